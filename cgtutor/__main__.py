@@ -1,0 +1,3 @@
+from cgtutor.cli import main
+
+main()

@@ -1,0 +1,72 @@
+"""Errors that carry a message meant for a person.
+
+Every error cgtutor raises on purpose derives from :class:`CgtutorError`; the CLI turns
+these into one clear line (never a traceback). Math errors also derive from ``ValueError``
+so that library users can catch them the usual way.
+"""
+
+from __future__ import annotations
+
+
+class CgtutorError(Exception):
+    """Base class: ``str(err)`` is a complete sentence for the user."""
+
+
+class DomainError(CgtutorError, ValueError):
+    """An input outside a function's domain (zero vector, degenerate triangle, bad size)."""
+
+
+class ZeroVectorError(DomainError):
+    """A vector of length zero (or non-finite) cannot be normalised."""
+
+
+class DegenerateTriangleError(DomainError):
+    """A triangle of zero area has no barycentric coordinates."""
+
+
+class AnswerFormatError(CgtutorError, ValueError):
+    """A student's answer could not be parsed. Unparseable is not wrong: it is not graded.
+
+    ``position`` is the 0-based character offset where parsing failed, when known.
+    """
+
+    def __init__(self, message: str, position: int | None = None, text: str | None = None):
+        super().__init__(message)
+        self.position = position
+        self.text = text
+
+
+class SheetError(CgtutorError):
+    """An exercise sheet (TOML) that does not validate: names the file, exercise and field."""
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        file: str | None = None,
+        exercise: str | None = None,
+        field: str | None = None,
+        line: int | None = None,
+        column: int | None = None,
+    ):
+        self.file = file
+        self.exercise = exercise
+        self.field = field
+        self.line = line
+        self.column = column
+        self.detail = message
+        where = []
+        if file:
+            loc = file
+            if line is not None:
+                loc += f":{line}" + (f":{column}" if column is not None else "")
+            where.append(loc)
+        if exercise:
+            where.append(f"exercise {exercise!r}")
+        if field:
+            where.append(f"field {field!r}")
+        super().__init__((", ".join(where) + ": " if where else "") + message)
+
+
+class InputFileError(CgtutorError):
+    """A file of answers or a roster that cannot be read at all (not a single bad row)."""
