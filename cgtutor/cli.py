@@ -1,0 +1,366 @@
+"""The command line: parse arguments, call the library, render, exit. Kept thin.
+
+Library errors (:class:`~cgtutor.errors.CgtutorError`) become one clear line on stderr and
+exit status 2; an unexpected error prints one line saying where to report it (the traceback
+only with ``--debug``).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+
+from cgtutor.errors import CgtutorError
+
+REPORT_URL = "https://github.com/cgtutor/cgtutor/issues"
+EXIT_CORRECT, EXIT_INCORRECT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
+
+LANG_OPTION = click.option(
+    "--lang", type=click.Choice(["de", "en"]), default=None,
+    help="Language of statements and feedback (default: the sheet's, else German).",
+)
+
+
+class _State:
+    debug = False
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.option("--debug", is_flag=True, help="Show tracebacks of internal errors.")
+@click.version_option(package_name="cgtutor")
+def cli(debug: bool) -> None:
+    """cgtutor: exercises on Phong illumination, shading and textures, checked precisely.
+
+    \b
+    Example:
+        cgtutor solve exercises/slides.toml
+    """
+    _State.debug = debug
+
+
+def _console() -> Any:
+    from cgtutor.render import make_console
+
+    return make_console()
+
+
+def _emit_json(data: Any) -> None:
+    click.echo(json.dumps(data, ensure_ascii=False, indent=2))
+
+
+@cli.command("list")
+def list_cmd() -> None:
+    """List the exercise kinds and the shipped exercises.
+
+    \b
+    Example:
+        cgtutor list
+    """
+    from cgtutor.kinds import get_kind, kind_names
+    from cgtutor.sheets import SHIPPED_SHEETS, shipped_sheet
+
+    click.echo("Kinds (cgtutor new KIND):")
+    for name in kind_names():
+        k = get_kind(name)
+        click.echo(f"  {name:<16} {k.title('en')} / {k.title('de')}")
+    for sheet_name in SHIPPED_SHEETS:
+        sheet = shipped_sheet(sheet_name)
+        click.echo(f"\nShipped sheet {sheet_name!r}: {sheet.title}")
+        for ex in sheet.exercises:
+            click.echo(f"  {sheet_name}#{ex.id:<20} ({ex.kind})")
+
+
+@cli.command("new")
+@click.argument("kind")
+@click.option("--seed", type=click.IntRange(0, 2**63 - 1), default=None,
+              help="Seed of the variant (default: a random one, printed).")
+@LANG_OPTION
+@click.option("--json", "as_json", is_flag=True, help="Print the exercise as JSON.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
+              help="Write the exercise as a one-exercise sheet (TOML).")
+@click.option("--force", is_flag=True, help="Overwrite an existing output file.")
+def new_cmd(kind: str, seed: int | None, lang: str | None, as_json: bool, output: str | None,
+            force: bool) -> None:
+    """Generate a new exercise of KIND.
+
+    \b
+    Example:
+        cgtutor new diffuse --seed 7 --lang en
+    """
+    import secrets
+
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets import Sheet, dump_sheet, generate
+
+    if seed is None:
+        seed = secrets.randbelow(10**6)
+    ex = generate(kind, seed, lang=lang or "de")
+    k = get_kind(kind)
+    st = k.statement(ex.params, ex.lang)
+    if output:
+        sheet = Sheet(title=f"{k.title(ex.lang)} ({ex.id})", lang=ex.lang, exercises=[ex])
+        _write_new(Path(output), dump_sheet(sheet), force)
+        click.echo(f"wrote {output}", err=True)
+    if as_json:
+        _emit_json({"ref": ex.id, "kind": ex.kind, "seed": seed, "lang": ex.lang,
+                    "params": ex.params, "statement": st.text,
+                    "answer_format": st.answer_format})
+        return
+    from cgtutor import render
+
+    render.statement(_console(), k.title(ex.lang), ex.id, st)
+
+
+def _write_new(path: Path, text: str, force: bool) -> None:
+    from cgtutor.fsutil import atomic_write
+
+    if path.exists() and not force:
+        raise CgtutorError(f"{path} exists; use --force to overwrite it")
+    atomic_write(path, text)
+
+
+@cli.command("show")
+@click.argument("ref")
+@LANG_OPTION
+def show_cmd(ref: str, lang: str | None) -> None:
+    """Show an exercise's statement, with pictures where they help.
+
+    REF is FILE#ID, KIND@SEED, or a shipped exercise such as slides#mipmap.
+
+    \b
+    Example:
+        cgtutor show slides#mipmap
+    """
+    from cgtutor import render
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets import resolve
+
+    ex, _ = resolve(ref, lang=lang)
+    k = get_kind(ex.kind)
+    render.statement(_console(), k.title(ex.lang), ref, k.statement(ex.params, ex.lang))
+
+
+@cli.command("check")
+@click.argument("ref")
+@click.argument("answer")
+@LANG_OPTION
+@click.option("--json", "as_json", is_flag=True, help="Print the verdict as JSON.")
+def check_cmd(ref: str, answer: str, lang: str | None, as_json: bool) -> None:
+    """Check ANSWER to the exercise REF.
+
+    Exit status: 0 correct, 1 incorrect or partly correct, 2 unparseable or bad usage.
+
+    \b
+    Example:
+        cgtutor check slides#mipmap "158 133 / 113 108 / 128"
+    """
+    from cgtutor.kinds import get_kind
+    from cgtutor.kinds.base import Verdict
+    from cgtutor.sheets import resolve
+
+    ex, _ = resolve(ref, lang=lang)
+    res = get_kind(ex.kind).check(ex.params, answer, ex.lang)
+    if as_json:
+        _emit_json({"ref": ref, "answer": answer, **res.to_json()})
+    else:
+        from cgtutor import render
+
+        render.check_result(_console(), res, ex.lang)
+    code = {Verdict.CORRECT: EXIT_CORRECT, Verdict.UNPARSEABLE: EXIT_USAGE}.get(
+        res.verdict, EXIT_INCORRECT)
+    sys.exit(code)
+
+
+def _solution_json(ex: Any) -> dict[str, Any]:
+    from cgtutor.kinds import get_kind
+
+    k = get_kind(ex.kind)
+    exp = k.expected(ex.params)
+    sol = k.explain(ex.params, ex.lang)
+    return {
+        "id": ex.id, "kind": ex.kind, "seed": ex.seed, "student": ex.student,
+        "answer": {"values": [_json_number(v) for v in exp.values], "labels": list(exp.labels),
+                   "rows": list(exp.rows) if exp.rows else None,
+                   "choices": list(exp.choices) if exp.choices else None},
+        "canonical": exp.canonical(ex.lang),
+        "tolerance": exp.tolerance.describe(ex.lang),
+        "exact": sol.answer_exact, "decimal": sol.answer_decimal,
+        "steps": [s.__dict__ for s in sol.steps], "conventions": list(sol.conventions),
+    }
+
+
+def _json_number(v: Any) -> Any:
+    from fractions import Fraction
+
+    if isinstance(v, Fraction):
+        return int(v) if v.denominator == 1 else {"fraction": f"{v.numerator}/{v.denominator}",
+                                                  "float": float(v)}
+    return float(v)
+
+
+@cli.command("solve")
+@click.argument("ref")
+@click.option("--format", "fmt", type=click.Choice(["text", "markdown", "latex", "json"]),
+              default="text", show_default=True)
+@LANG_OPTION
+def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
+    """Show the worked solution of REF, or of every exercise in a sheet FILE.
+
+    \b
+    Example:
+        cgtutor solve slides#diffus --format markdown
+    """
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets import load_sheet, resolve
+
+    if "#" not in ref and "@" not in ref and Path(ref).is_file():
+        sheet = load_sheet(ref)
+        exercises = sheet.exercises
+        if lang:
+            from dataclasses import replace
+
+            exercises = [replace(e, lang=lang) for e in exercises]
+        title = sheet.title
+    else:
+        ex, _ = resolve(ref, lang=lang)
+        exercises = [ex]
+        title = ""
+    if fmt == "json":
+        _emit_json([_solution_json(e) for e in exercises])
+        return
+    if fmt in ("markdown", "latex"):
+        from cgtutor.explain import latex_document, solution_latex, solution_markdown
+
+        parts = []
+        for e in exercises:
+            k = get_kind(e.kind)
+            render_fn = solution_markdown if fmt == "markdown" else solution_latex
+            parts.append(render_fn(f"{k.title(e.lang)} ({e.id})",
+                                   k.statement(e.params, e.lang).text,
+                                   k.explain(e.params, e.lang), e.lang))
+        if fmt == "markdown":
+            click.echo((f"# {title}\n\n" if title else "") + "\n".join(parts))
+        else:
+            click.echo(latex_document(title or "cgtutor", parts, exercises[0].lang))
+        return
+    from cgtutor import render
+
+    con = _console()
+    if title:
+        con.print(f"[bold]{title}[/bold]")
+    for e in exercises:
+        k = get_kind(e.kind)
+        render.statement(con, k.title(e.lang), e.id, k.statement(e.params, e.lang))
+        render.solution(con, k.explain(e.params, e.lang), e.lang)
+        con.print()
+
+
+@cli.command("practice")
+@click.argument("kinds", nargs=-1)
+@LANG_OPTION
+@click.option("--seed", type=click.IntRange(0, 2**63 - 1), default=None,
+              help="Seed of the first exercise (the next ones follow from it).")
+@click.option("--count", type=click.IntRange(1, 1000), default=5, show_default=True,
+              help="How many exercises.")
+def practice_cmd(kinds: tuple[str, ...], lang: str | None, seed: int | None, count: int) -> None:
+    """Practise: exercise, answer, feedback; 'h' for a hint, 's' for the solution, 'q' to quit.
+
+    \b
+    Example:
+        cgtutor practice diffuse mipmap --lang en
+    """
+    import secrets
+
+    from cgtutor import render
+    from cgtutor.kinds import get_kind, kind_names
+    from cgtutor.kinds.base import Verdict, tr
+    from cgtutor.sheets import generate
+
+    names = list(kinds) or kind_names()
+    for n in names:
+        get_kind(n)  # unknown kinds fail before the first question
+    lg = lang or "de"
+    con = _console()
+    base = secrets.randbelow(10**6) if seed is None else seed
+    total = 0.0
+    done = 0
+    for i in range(count):
+        kind = names[i % len(names)]
+        ex = generate(kind, base + i, lang=lg)
+        k = get_kind(kind)
+        render.statement(con, k.title(lg), ex.id, k.statement(ex.params, lg))
+        while True:
+            try:
+                text = click.prompt(tr(lg, de="Antwort", en="Answer"), prompt_suffix="> ",
+                                    default="", show_default=False)
+            except (click.Abort, EOFError):
+                text = "q"
+            cmd = text.strip().lower()
+            if cmd in ("q", "quit", "exit"):
+                _practice_score(con, total, done, lg)
+                return
+            if cmd in ("s", "solution", "lösung", "losung"):
+                render.solution(con, k.explain(ex.params, lg), lg)
+                done += 1
+                break
+            if cmd in ("h", "hint", "hinweis", "?"):
+                con.print(k.statement(ex.params, lg).answer_format or "—")
+                continue
+            if not cmd:
+                continue
+            res = k.check(ex.params, text, lg)
+            render.check_result(con, res, lg)
+            if res.verdict is Verdict.UNPARSEABLE:
+                continue
+            total += res.score
+            done += 1
+            if not res.correct:
+                con.print(tr(lg, de="'s' zeigt die Lösung, Enter → weiter.",
+                             en="'s' shows the solution, Enter → next."))
+                again = click.prompt("", default="", show_default=False, prompt_suffix="> ")
+                if again.strip().lower() in ("s", "solution", "lösung"):
+                    render.solution(con, k.explain(ex.params, lg), lg)
+            break
+    _practice_score(con, total, done, lg)
+
+
+def _practice_score(con: Any, total: float, done: int, lang: str) -> None:
+    from cgtutor.kinds.base import tr
+
+    con.print(tr(lang, de=f"Punkte: {total:.2f} von {done}", en=f"Score: {total:.2f} of {done}"))
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: run the CLI, turning every error into one clear line."""
+    args = sys.argv[1:] if argv is None else argv
+    debug = "--debug" in args or os.environ.get("CGTUTOR_DEBUG") == "1"
+    try:
+        cli.main(args=args, prog_name="cgtutor", standalone_mode=False)
+    except click.exceptions.Exit as e:
+        sys.exit(e.exit_code)
+    except click.Abort:
+        click.echo("Aborted.", err=True)
+        sys.exit(130)
+    except click.ClickException as e:
+        e.show()
+        sys.exit(EXIT_USAGE)
+    except CgtutorError as e:
+        click.echo(f"Error: {e}", err=True)
+        sys.exit(EXIT_USAGE)
+    except KeyboardInterrupt:
+        click.echo("Interrupted.", err=True)
+        sys.exit(130)
+    except BrokenPipeError:
+        sys.exit(0)
+    except Exception as e:  # the last line of defence: never a traceback without --debug
+        if debug:
+            raise
+        click.echo(f"Internal error ({type(e).__name__}): {e}. This is a bug in cgtutor; "
+                   f"please report it at {REPORT_URL} (run with --debug for details).",
+                   err=True)
+        sys.exit(EXIT_INTERNAL)

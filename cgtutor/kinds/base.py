@@ -1,0 +1,348 @@
+"""The contract every exercise kind fulfils, and the generic checking machinery.
+
+A kind is one module in :mod:`cgtutor.kinds` exposing a :class:`Kind` instance ``KIND``.
+Its duties (the PrairieLearn shape: generate → parse → grade, data kept JSON-serialisable):
+
+``generate(rng)``
+    parameters from a :class:`random.Random` (deterministic on every platform: only
+    ``rng.randint``, ``rng.choice``, ``rng.shuffle``, ``rng.random`` are used, never numpy's RNG);
+``validate(params)``
+    normalise parameters read from a sheet, raising :class:`~cgtutor.errors.SheetError` that
+    names the field;
+``expected(params)``
+    the answer key as exact values (:class:`fractions.Fraction`) or correctly rounded floats
+    where the value is irrational; this path never imports sympy;
+``misconceptions(params)``
+    the answers that named mistakes produce (computed, never hard-coded);
+``statement(params, lang)``
+    the text and figures a student sees;
+``explain(params, lang)``
+    the worked solution, step by step (may import sympy lazily).
+
+Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and driven by the
+:class:`Expected` answer and the misconception answers; a kind may override them.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from enum import StrEnum
+from fractions import Fraction
+from typing import Any
+
+from cgtutor.answers import (
+    DEFAULT_TOLERANCE,
+    Answer,
+    Scalar,
+    Tolerance,
+    canonical_text,
+    parse_answer,
+)
+from cgtutor.errors import AnswerFormatError
+
+LANGS = ("de", "en")
+DEFAULT_LANG = "de"
+
+#: A value in an answer key: exact where the inputs are exact, else a float.
+Number = Fraction | float
+
+
+def tr(lang: str, *, de: str, en: str) -> str:
+    """Pick the German or English text (German is the lecture's language and the default)."""
+    return en if lang == "en" else de
+
+
+class Verdict(StrEnum):
+    CORRECT = "correct"
+    PARTIAL = "partial"
+    INCORRECT = "incorrect"
+    UNPARSEABLE = "unparseable"
+
+
+@dataclass(frozen=True)
+class Expected:
+    """The answer key of one exercise.
+
+    ``values`` are the components in the order a student writes them; ``labels`` name them
+    (``"R"``, ``"G"``, ``"B"``; ``"level 1 [0,0]"`` …) for feedback; ``rows`` gives the row
+    lengths when the answer is a matrix (or a list of levels); ``tolerance`` is the accepted
+    precision (exact integers use :meth:`Tolerance.absolute` ``(0)``); ``choices`` is set for
+    multiple-choice answers (then ``values`` holds the index of the right option).
+    """
+
+    values: tuple[Number, ...]
+    labels: tuple[str, ...]
+    tolerance: Tolerance = DEFAULT_TOLERANCE
+    rows: tuple[int, ...] | None = None
+    choices: tuple[str, ...] | None = None
+    integer: bool = False
+
+    def __post_init__(self) -> None:
+        if len(self.values) != len(self.labels):
+            raise ValueError("Expected: values and labels differ in length")
+
+    def canonical(self, lang: str = "en") -> str:
+        """A text that :func:`~cgtutor.answers.parse_answer` reads back as this answer."""
+        return self.text_for(self.values, lang)
+
+    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
+        """The canonical text of ``values`` written in this answer's shape and precision
+        (used for the key, and to write out what a misconception would answer)."""
+        if self.choices is not None:
+            return self.choices[int(values[0])]
+        places = self.tolerance.canonical_places()
+        return canonical_text(values, lang=lang, places=places, rows=self.rows)
+
+
+@dataclass(frozen=True)
+class Misconception:
+    """A named mistake: its stable code, and the answer it produces for these parameters."""
+
+    code: str
+    values: tuple[Number, ...]
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """The verdict on one answer. ``code`` is a misconception code, ``"format"`` for an
+    unparseable answer, ``"wrong-count"`` for the wrong number of values, or ``None``."""
+
+    verdict: Verdict
+    score: float
+    feedback: str
+    code: str | None = None
+    components: tuple[bool, ...] = ()
+
+    @property
+    def correct(self) -> bool:
+        return self.verdict is Verdict.CORRECT
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "verdict": str(self.verdict),
+            "score": self.score,
+            "feedback": self.feedback,
+            "misconception": self.code,
+            "components": list(self.components),
+        }
+
+
+@dataclass(frozen=True)
+class Step:
+    """One step of a worked solution: formula, then substitution, then value.
+
+    Plain fields are Unicode text for the terminal and Markdown; ``*_tex`` fields are LaTeX
+    math (without ``$``). ``exact`` and ``decimal`` are the value of the step; ``note`` says
+    which convention decided it, where one did.
+    """
+
+    title: str
+    formula: str = ""
+    formula_tex: str = ""
+    substitution: str = ""
+    substitution_tex: str = ""
+    exact: str = ""
+    exact_tex: str = ""
+    decimal: str = ""
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class Figure:
+    """Data for a picture; :mod:`cgtutor.render` draws it.
+
+    ``type`` is one of ``"grid"`` (``data["cells"]``: rows of numbers or ``None``, top row
+    first), ``"colors"`` (``data["cells"]``: rows of RGB triples in 0..1, top row first;
+    optional ``data["label"]``), ``"mask"`` (``data["mask"]``: rows of bools, top row first,
+    optional ``data["marks"]``: list of (row, col) cells to highlight), ``"table"``
+    (``data["header"]``, ``data["rows"]``).
+    """
+
+    type: str
+    data: Mapping[str, Any]
+    caption: str = ""
+
+
+@dataclass(frozen=True)
+class Statement:
+    text: str
+    figures: tuple[Figure, ...] = ()
+    answer_format: str = ""
+
+
+@dataclass(frozen=True)
+class Solution:
+    """The worked solution: the steps and the final answer in exact and decimal form."""
+
+    steps: tuple[Step, ...]
+    answer_exact: str
+    answer_decimal: str
+    answer_tex: str = ""
+    conventions: tuple[str, ...] = ()
+
+
+@dataclass
+class Kind:
+    """One exercise kind. Subclass and fill in the duties; see the module docstring."""
+
+    name: str = ""
+    title_de: str = ""
+    title_en: str = ""
+    #: misconception code -> (German message, English message); explains, never gives away.
+    messages: dict[str, tuple[str, str]] = field(default_factory=dict)
+
+    # -- duties every kind implements -------------------------------------------------
+    def generate(self, rng: random.Random) -> dict[str, Any]:
+        raise NotImplementedError
+
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        raise NotImplementedError
+
+    def expected(self, params: Mapping[str, Any]) -> Expected:
+        raise NotImplementedError
+
+    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        raise NotImplementedError
+
+    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+        raise NotImplementedError
+
+    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        raise NotImplementedError
+
+    # -- shared machinery ---------------------------------------------------------------
+    def title(self, lang: str) -> str:
+        return tr(lang, de=self.title_de, en=self.title_en)
+
+    def message(self, code: str, lang: str) -> str:
+        de, en = self.messages[code]
+        return tr(lang, de=de, en=en)
+
+    def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
+        """Parse a student's text for this exercise (raises AnswerFormatError)."""
+        exp = exp or self.expected(params)
+        if exp.choices is not None:
+            from cgtutor.answers import parse_choice
+
+            idx = exp.choices.index(parse_choice(text, exp.choices))
+            return Answer(values=(Scalar(float(idx), Fraction(idx)),), rows=None, text=text)
+        return parse_answer(text, expected_count=len(exp.values))
+
+    def check(
+        self,
+        params: Mapping[str, Any],
+        text: str,
+        lang: str = DEFAULT_LANG,
+        *,
+        exp: Expected | None = None,
+        wrong: Sequence[Misconception] | None = None,
+    ) -> CheckResult:
+        """Check a student's text: parse it, compare per component, diagnose mistakes."""
+        exp = exp or self.expected(params)
+        try:
+            answer = self.parse(params, text, exp=exp)
+        except AnswerFormatError as err:
+            return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
+        return self.grade(params, answer, lang, exp=exp, wrong=wrong)
+
+    def grade(
+        self,
+        params: Mapping[str, Any],
+        answer: Answer,
+        lang: str = DEFAULT_LANG,
+        *,
+        exp: Expected | None = None,
+        wrong: Sequence[Misconception] | None = None,
+    ) -> CheckResult:
+        """Grade a parsed answer against the key (partial credit per component)."""
+        exp = exp or self.expected(params)
+        return grade_values(self, exp, answer.values, lang, lambda: (
+            wrong if wrong is not None else self.misconceptions(params)
+        ))
+
+
+def _format_feedback(err: AnswerFormatError, lang: str) -> str:
+    prefix = tr(lang, de="Die Antwort ist nicht lesbar", en="The answer could not be read")
+    return f"{prefix}: {err}"
+
+
+def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Tolerance) -> bool:
+    return len(given) == len(target) and all(
+        tol.accepts(g, t) for g, t in zip(given, target, strict=True)
+    )
+
+
+def grade_values(
+    kind: Kind,
+    exp: Expected,
+    given: Sequence[Scalar],
+    lang: str,
+    wrong: Callable[[], Sequence[Misconception]],
+) -> CheckResult:
+    """The generic grading rule shared by all kinds.
+
+    Full marks when every component is within the tolerance. Otherwise each named
+    misconception's answer is compared with the given one (all components within the same
+    tolerance); the first that matches names the mistake. The score is the share of
+    correct components (partial credit), 0 for a multiple-choice answer that is wrong.
+    """
+    n = len(exp.values)
+    if len(given) != n:
+        msg = tr(
+            lang,
+            de=f"Erwartet werden {n} Werte, die Antwort hat {len(given)}.",
+            en=f"{n} values are expected, the answer has {len(given)}.",
+        )
+        return CheckResult(Verdict.INCORRECT, 0.0, msg, "wrong-count")
+    tol = exp.tolerance
+    comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    if all(comps):
+        ok = tr(lang, de="Richtig.", en="Correct.")
+        return CheckResult(Verdict.CORRECT, 1.0, ok, None, comps)
+    for mis in wrong():
+        if values_match(given, mis.values, tol):
+            score = 0.0 if exp.choices is not None else sum(comps) / n
+            verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
+            return CheckResult(verdict, score, kind.message(mis.code, lang), mis.code, comps)
+    score = 0.0 if exp.choices is not None else sum(comps) / n
+    if exp.choices is not None:
+        fb = tr(lang, de="Diese Wahl ist nicht richtig.", en="That choice is not right.")
+    elif n == 1:
+        fb = tr(
+            lang,
+            de=f"Der Wert ist nicht richtig ({tol.describe('de')} verlangt).",
+            en=f"The value is not right ({tol.describe('en')} required).",
+        )
+    else:
+        bad = ", ".join(lbl for lbl, ok in zip(exp.labels, comps, strict=True) if not ok)
+        fb = tr(
+            lang,
+            de=f"Nicht richtig: {bad} ({tol.describe('de')} verlangt).",
+            en=f"Not right: {bad} ({tol.describe('en')} required).",
+        )
+    verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
+    return CheckResult(verdict, score, fb, None, comps)
+
+
+def distinct_misconceptions(exp: Expected, wrong: Sequence[Misconception]) -> bool:
+    """True when no misconception's answer is accepted as correct, and no two coincide.
+
+    Generators reject variants for which this is False: such a variant teaches nothing
+    about the mistake (its answer would pass, or could not be told from another mistake).
+    """
+    tol = exp.tolerance
+    seen: list[tuple[Number, ...]] = []
+    for mis in wrong:
+        if len(mis.values) == len(exp.values) and all(
+            tol.accepts_number(m, t) for m, t in zip(mis.values, exp.values, strict=True)
+        ):
+            return False
+        for other in seen:
+            if len(other) == len(mis.values) and all(
+                tol.accepts_number(m, t) for m, t in zip(mis.values, other, strict=True)
+            ):
+                return False
+        seen.append(mis.values)
+    return True

@@ -1,0 +1,124 @@
+"""Everything a terminal shows, drawn with rich. Nothing below this module imports rich.
+
+Every function takes the :class:`rich.console.Console` to draw on, so tests can pass a console
+that records what a person would see. Colour appears only on a terminal, and NO_COLOR is
+respected (rich's own rules: https://no-color.org).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+from cgtutor.kinds.base import CheckResult, Figure, Solution, Statement, Verdict, tr
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+
+def make_console(*, stderr: bool = False, force_terminal: bool | None = None) -> Console:
+    from rich.console import Console
+
+    return Console(stderr=stderr, force_terminal=force_terminal, highlight=False,
+                   soft_wrap=False)
+
+
+def _rgb(c: Sequence[float]) -> str:
+    r, g, b = (max(0, min(255, round(float(x) * 255))) for x in c[:3])
+    return f"rgb({r},{g},{b})"
+
+
+def figure(console: Console, fig: Figure) -> None:
+    from rich.table import Table
+    from rich.text import Text
+
+    if fig.caption:
+        console.print(Text(fig.caption, style="bold"))
+    if fig.type == "grid":
+        rows = fig.data["cells"]
+        width = max((len(_cell(v)) for row in rows for v in row), default=1)
+        for row in rows:
+            console.print(" ".join(_cell(v).rjust(width) for v in row))
+    elif fig.type == "colors":
+        labels = fig.data.get("labels")
+        for r, row in enumerate(fig.data["cells"]):
+            line = Text()
+            for c, col in enumerate(row):
+                lab = labels[r][c] if labels else "  "
+                line.append(f"{lab:^2}"[:2] if labels else "  ", style=f"on {_rgb(col)}")
+            console.print(line)
+    elif fig.type == "mask":
+        marks = {tuple(m) for m in fig.data.get("marks", ())}
+        for r, row in enumerate(fig.data["mask"]):
+            line = Text()
+            for c, v in enumerate(row):
+                ch = "■" if v else "·"
+                style = "bold yellow" if (r, c) in marks else ("green" if v else "dim")
+                line.append(ch + " ", style=style)
+            console.print(line)
+    elif fig.type == "table":
+        t = Table(show_header=True, header_style="bold")
+        for h in fig.data["header"]:
+            t.add_column(str(h))
+        for row in fig.data["rows"]:
+            t.add_row(*[str(x) for x in row])
+        console.print(t)
+    else:  # pragma: no cover - a kind produced an unknown figure type
+        console.print(repr(fig.data))
+
+
+def _cell(v: Any) -> str:
+    return "" if v is None else str(v)
+
+
+def statement(console: Console, title: str, ref: str, st: Statement) -> None:
+    from rich.panel import Panel
+
+    console.print(Panel(st.text, title=f"{title}  [dim]{ref}[/dim]", expand=False))
+    for fig in st.figures:
+        figure(console, fig)
+    if st.answer_format:
+        console.print(st.answer_format, style="italic")
+
+
+def check_result(console: Console, res: CheckResult, lang: str) -> None:
+    style = {
+        Verdict.CORRECT: "bold green",
+        Verdict.PARTIAL: "bold yellow",
+        Verdict.INCORRECT: "bold red",
+        Verdict.UNPARSEABLE: "bold magenta",
+    }[res.verdict]
+    word = {
+        Verdict.CORRECT: tr(lang, de="richtig", en="correct"),
+        Verdict.PARTIAL: tr(lang, de="teilweise richtig", en="partly correct"),
+        Verdict.INCORRECT: tr(lang, de="falsch", en="incorrect"),
+        Verdict.UNPARSEABLE: tr(lang, de="nicht lesbar", en="unparseable"),
+    }[res.verdict]
+    console.print(f"[{style}]{word}[/{style}]  score {res.score:.2f}", highlight=False)
+    console.print(res.feedback, markup=False, highlight=False)
+    if res.code and res.code not in ("format",):
+        console.print(f"[dim]code: {res.code}[/dim]")
+
+
+def solution(console: Console, sol: Solution, lang: str) -> None:
+    from rich.text import Text
+
+    for i, s in enumerate(sol.steps, 1):
+        console.print(Text(f"{i}. {s.title}", style="bold"))
+        if s.formula:
+            console.print(Text("   " + s.formula))
+        if s.substitution:
+            console.print(Text("   = " + s.substitution))
+        if s.exact:
+            val = s.exact + (f"  ≈ {s.decimal}" if s.decimal and s.decimal != s.exact else "")
+            console.print(Text("   = " + val, style="cyan"))
+        elif s.decimal:
+            console.print(Text("   ≈ " + s.decimal, style="cyan"))
+        if s.note:
+            console.print(Text("   " + s.note, style="italic dim"))
+    ans = sol.answer_exact
+    if sol.answer_decimal and sol.answer_decimal != sol.answer_exact:
+        ans += f"  ≈ {sol.answer_decimal}"
+    console.print(Text(f"{tr(lang, de='Ergebnis', en='Answer')}: {ans}", style="bold green"))
+    for c in sol.conventions:
+        console.print(Text(c, style="italic"))

@@ -1,0 +1,153 @@
+"""Small validators for exercise parameters read from sheets (TOML) or generated.
+
+Each raises :class:`~cgtutor.errors.SheetError` naming the exercise and the field, and says
+what was expected. Numbers are kept exact: a TOML float such as ``0.8`` is read as the decimal
+the person wrote (``Fraction(repr(x))`` — the shortest repr round-trips), strings such as
+``"1/3"`` or ``"0,5"`` are parsed with the answer grammar (never evaluated).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from fractions import Fraction
+from typing import Any
+
+from cgtutor.errors import AnswerFormatError, SheetError
+
+#: Largest magnitude a parameter may have (keeps exact arithmetic and pictures sane).
+MAX_PARAM_MAGNITUDE = Fraction(10) ** 12
+
+
+def _err(msg: str, exercise: str | None, fld: str) -> SheetError:
+    return SheetError(msg, exercise=exercise, field=fld)
+
+
+def exact(value: Any, *, exercise: str | None = None, field: str = "value") -> Fraction:
+    """Read one number exactly: int, float (as written), or a string like ``"1/3"``."""
+    if isinstance(value, bool):
+        raise _err(f"expected a number, got {value!r}", exercise, field)
+    if isinstance(value, int):
+        out = Fraction(value)
+    elif isinstance(value, float):
+        if not math.isfinite(value):
+            raise _err(f"expected a finite number, got {value!r}", exercise, field)
+        out = Fraction(repr(value))
+    elif isinstance(value, Fraction):
+        out = value
+    elif isinstance(value, str):
+        from cgtutor.answers import parse_answer
+
+        try:
+            ans = parse_answer(value, expected_count=1)
+        except AnswerFormatError as e:
+            raise _err(f"expected a number, {e}", exercise, field) from None
+        if len(ans.values) != 1 or ans.values[0].exact is None:
+            raise _err(f"expected one rational number, got {value!r}", exercise, field)
+        out = ans.values[0].exact
+    else:
+        raise _err(f"expected a number, got {type(value).__name__}", exercise, field)
+    if abs(out) > MAX_PARAM_MAGNITUDE:
+        raise _err(f"the number {value!r} is too large (at most 1e12)", exercise, field)
+    return out
+
+
+def vector(
+    value: Any, n: int = 3, *, exercise: str | None = None, field: str = "vector"
+) -> tuple[Fraction, ...]:
+    """A list of exactly ``n`` numbers."""
+    if not isinstance(value, Sequence) or isinstance(value, str):
+        raise _err(f"expected a list of {n} numbers, got {value!r}", exercise, field)
+    if len(value) != n:
+        raise _err(f"expected {n} numbers, got {len(value)}", exercise, field)
+    return tuple(exact(v, exercise=exercise, field=f"{field}[{i}]") for i, v in enumerate(value))
+
+
+def nonzero_vector(
+    value: Any, n: int = 3, *, exercise: str | None = None, field: str = "vector"
+) -> tuple[Fraction, ...]:
+    v = vector(value, n, exercise=exercise, field=field)
+    if all(c == 0 for c in v):
+        raise _err("must not be the zero vector", exercise, field)
+    return v
+
+
+def number(
+    value: Any,
+    *,
+    exercise: str | None = None,
+    field: str = "value",
+    minimum: Fraction | int | None = None,
+    maximum: Fraction | int | None = None,
+) -> Fraction:
+    x = exact(value, exercise=exercise, field=field)
+    if minimum is not None and x < minimum:
+        raise _err(f"must be at least {minimum}, got {value!r}", exercise, field)
+    if maximum is not None and x > maximum:
+        raise _err(f"must be at most {maximum}, got {value!r}", exercise, field)
+    return x
+
+
+def integer(
+    value: Any,
+    *,
+    exercise: str | None = None,
+    field: str = "value",
+    minimum: int | None = None,
+    maximum: int | None = None,
+) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise _err(f"expected a whole number, got {value!r}", exercise, field)
+    if minimum is not None and value < minimum:
+        raise _err(f"must be at least {minimum}, got {value}", exercise, field)
+    if maximum is not None and value > maximum:
+        raise _err(f"must be at most {maximum}, got {value}", exercise, field)
+    return value
+
+
+def choice(value: Any, options: Sequence[str], *, exercise: str | None = None, field: str) -> str:
+    if not isinstance(value, str) or value not in options:
+        raise _err(f"expected one of {', '.join(options)}; got {value!r}", exercise, field)
+    return value
+
+
+def table(value: Any, *, exercise: str | None = None, field: str) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        raise _err(f"expected a table, got {value!r}", exercise, field)
+    return value
+
+
+def require(params: Mapping[str, Any], name: str, *, exercise: str | None = None) -> Any:
+    if name not in params:
+        raise _err("is missing", exercise, name)
+    return params[name]
+
+
+def no_unknown(
+    params: Mapping[str, Any], allowed: Sequence[str], *, exercise: str | None = None
+) -> None:
+    """Unknown fields are errors: a typo must not silently change an exercise."""
+    for key in params:
+        if key not in allowed:
+            raise _err(f"unknown field; allowed: {', '.join(sorted(allowed))}", exercise, key)
+
+
+def to_json_number(x: Fraction | int) -> int | str:
+    """The canonical JSON/TOML form of an exact number: an int, or a string '3/4' / '0.25'."""
+    x = Fraction(x)
+    if x.denominator == 1:
+        return int(x.numerator)
+    d = x.denominator
+    while d % 2 == 0:
+        d //= 2
+    while d % 5 == 0:
+        d //= 5
+    if d == 1:  # a terminating decimal: write it as one
+        k = 0
+        while (x * 10**k).denominator != 1:
+            k += 1
+        n = x * 10**k
+        sign = "-" if n < 0 else ""
+        digits = str(abs(int(n))).rjust(k + 1, "0")
+        return f"{sign}{digits[:-k]}.{digits[-k:]}"
+    return f"{x.numerator}/{x.denominator}"
