@@ -1,0 +1,637 @@
+"""Exercise kind ``mipmap``: all mip-map levels of one n×n texture channel (REFERENCE.md §6).
+
+The slides' exercise: the 4×4 red channel 159 160 133 133 / 157 156 133 133 / 110 113 8 107 /
+116 113 208 109 reduced with the 2×2 box filter
+C_d[i,j] = ¼ (C_{d−1}[2i,2j] + C_{d−1}[2i+1,2j] + C_{d−1}[2i,2j+1] + C_{d−1}[2i+1,2j+1])
+gives level 1 = 158 133 / 113 108 and level 2 = 128.
+
+Parameters (JSON/TOML form, as :meth:`MipmapKind.validate` returns them)::
+
+    channel   = [[159, 160, 133, 133], ...]   # n×n integers 0..255, n = 2^k, 2 ≤ n ≤ 16
+    levels    = [1, 2]                         # the levels asked (default: every level ≥ 1)
+    rounding  = "exact"                        # or "half-up" / "floor" (cgtutor.mipmap.Rounding)
+    tolerance = { places = 2 }                 # optional
+
+The answer is every asked level's texels row by row, level after level
+(``158 133; 113 108; 128``, one value per line, or ``158 133 / 113 108 / 128``).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import random
+import re
+from collections.abc import Mapping, Sequence
+from fractions import Fraction
+from typing import Any
+
+from cgtutor import mipmap as mm
+from cgtutor import schema
+from cgtutor.answers import (
+    Answer,
+    Tolerance,
+    ToleranceKind,
+    canonical_text,
+    format_number,
+    parse_answer,
+)
+from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds.base import (
+    Expected,
+    Figure,
+    Kind,
+    Misconception,
+    Solution,
+    Statement,
+    Step,
+    distinct_misconceptions,
+    tr,
+)
+
+#: Smallest and largest texture size n (n = 2^k) a sheet may give.
+MIN_SIZE = 2
+MAX_SIZE = 16
+#: Texel values are 8-bit unsigned (as on the slides).
+VALUE_MIN = 0
+VALUE_MAX = 255
+#: Generated sizes: mostly the slides' 4×4; rarely 8×8, then only the two smallest levels are
+#: asked (five numbers, as for 4×4).
+GENERATED_SIZES = (4,) * 9 + (8,)
+GENERATED_LEVELS = {4: (1, 2), 8: (2, 3)}
+#: Range of the overall average (the 1×1 level) of a generated channel, and at most one texel
+#: in CLIPPED_SHARE may be 0 or 255 (keeps numbers like the slides': 8 … 208, not all 255).
+GENERATED_AVERAGE = (48, 207)
+CLIPPED_SHARE = 8
+#: Bounded rejection sampling in :meth:`MipmapKind.generate`.
+MAX_TRIES = 200
+#: Precision for hand-written sheets whose exact levels are not integers: the exact fraction
+#: or 2 decimal places (every level value has a terminating decimal expansion, 1/4^d).
+FRACTIONAL_TOLERANCE = Tolerance.places(2)
+#: Integral answer keys are checked exactly.
+INTEGER_TOLERANCE = Tolerance.absolute(0)
+
+#: Mistakes every generated variant must tell apart from the key and from each other
+#: ("rounded-levels" only differs when exact levels are not integers, never when generated).
+REQUIRED_CODES = frozenset({"gpu-8bit-rounding", "from-level-0", "sum-not-average", "transposed"})
+
+FIELDS = ("channel", "levels", "rounding", "tolerance")
+
+#: `` / `` between values: a row separator when the parser read it as a division.
+_SLASH_ROW = re.compile(r"[ \t\u00a0\u202f\u2009]+/[ \t\u00a0\u202f\u2009]+")
+
+Grid = tuple[tuple[Fraction, ...], ...]
+
+_ROUNDING_TEXT = {
+    mm.Rounding.HALF_UP: (
+        "Runden Sie jede Stufe auf ganze Zahlen (x,5 wird aufgerundet), bevor Sie die nächste "
+        "berechnen.",
+        "Round every level to whole numbers (x.5 rounds up) before computing the next one.",
+    ),
+    mm.Rounding.FLOOR: (
+        "Runden Sie jede Stufe auf ganze Zahlen ab, bevor Sie die nächste berechnen.",
+        "Round every level down to whole numbers before computing the next one.",
+    ),
+}
+
+_ROUNDED_WORD = {
+    mm.Rounding.HALF_UP: ("gerundet (x,5 aufgerundet)", "rounded (x.5 up)"),
+    mm.Rounding.FLOOR: ("abgerundet", "rounded down"),
+}
+
+# --------------------------------------------------------------------------------------------
+# the answer key and the mistakes (all cached on a frozen key: channel, levels, rounding)
+# --------------------------------------------------------------------------------------------
+
+_Key = tuple[tuple[tuple[int, ...], ...], tuple[int, ...], str]
+
+
+def _key(params: Mapping[str, Any]) -> _Key:
+    channel = tuple(tuple(int(v) for v in row) for row in params["channel"])
+    n = len(channel)
+    levels = tuple(params.get("levels") or range(1, n.bit_length()))
+    return channel, levels, str(params.get("rounding", mm.Rounding.EXACT))
+
+
+def _flatten(grids: Sequence[Grid]) -> tuple[Fraction, ...]:
+    return tuple(v for g in grids for row in g for v in row)
+
+
+def _transpose(g: Grid) -> Grid:
+    return tuple(zip(*g, strict=True))
+
+
+def _rounded(x: Fraction, rounding: str) -> Fraction:
+    """The sheet's rounding policy (as cgtutor.mipmap.Rounding) applied to one value."""
+    if rounding == mm.Rounding.HALF_UP:
+        return Fraction(math.floor(x + Fraction(1, 2)))
+    if rounding == mm.Rounding.FLOOR:
+        return Fraction(math.floor(x))
+    return x
+
+
+def _corner_level(channel: Grid, d: int, rounding: str) -> Grid:
+    """Level d taken straight from level 0: only the top-left 2×2 of each 2^d×2^d block
+    (rounded by the sheet's policy, as the key's levels are)."""
+    s = 2**d
+    m = len(channel) // s
+    return tuple(
+        tuple(
+            _rounded(
+                (
+                    channel[s * i][s * j]
+                    + channel[s * i + 1][s * j]
+                    + channel[s * i][s * j + 1]
+                    + channel[s * i + 1][s * j + 1]
+                )
+                / 4,
+                rounding,
+            )
+            for j in range(m)
+        )
+        for i in range(m)
+    )
+
+
+def _sum_level(channel: Grid, d: int) -> Grid:
+    """Level d when every step adds the four texels and forgets the ¼ (block sums)."""
+    s = 2**d
+    m = len(channel) // s
+    return tuple(
+        tuple(
+            sum(
+                (channel[s * i + a][s * j + b] for a in range(s) for b in range(s)),
+                start=Fraction(0),
+            )
+            for j in range(m)
+        )
+        for i in range(m)
+    )
+
+
+@functools.lru_cache(maxsize=512)
+def _solve(key: _Key) -> tuple[list[Grid], tuple[tuple[str, tuple[Fraction, ...]], ...]]:
+    """The pyramid under the sheet's rounding (levels 0 … max asked) and every mistake's
+    answer (before filtering out those that coincide with the key)."""
+    channel_i, levels, rounding = key
+    top = max(levels)
+    pyr = mm.pyramid(channel_i, rounding=rounding, max_level=top)
+    channel = pyr[0]
+    wrong: list[tuple[str, tuple[Fraction, ...]]] = []
+    mesa = mm.mesa_u8_pyramid(channel_i, max_level=top)
+    mesa_levels = [tuple(tuple(Fraction(int(v)) for v in row) for row in mesa[d]) for d in levels]
+    wrong.append(("gpu-8bit-rounding", _flatten(mesa_levels)))
+    wrong.append(("from-level-0", _flatten([_corner_level(channel, d, rounding) for d in levels])))
+    wrong.append(("sum-not-average", _flatten([_sum_level(channel, d) for d in levels])))
+    wrong.append(("transposed", _flatten([_transpose(pyr[d]) for d in levels])))
+    if rounding == mm.Rounding.EXACT:
+        half_up = mm.pyramid(channel_i, rounding=mm.Rounding.HALF_UP, max_level=top)
+        wrong.append(("rounded-levels", _flatten([half_up[d] for d in levels])))
+    else:
+        exact = mm.pyramid(channel_i, max_level=top)
+        wrong.append(("levels-not-rounded", _flatten([exact[d] for d in levels])))
+    return pyr, tuple(wrong)
+
+
+def _looks_like_slides(channel: Sequence[Sequence[int]]) -> bool:
+    """A generated channel like the slides': a mid-range overall average, and few texels
+    clipped to 0 or 255 (a bright or dark average forces its block towards the bound)."""
+    n = len(channel)
+    flat = [v for row in channel for v in row]
+    clipped = sum(v in (VALUE_MIN, VALUE_MAX) for v in flat)
+    return (
+        GENERATED_AVERAGE[0] * n * n <= sum(flat) <= GENERATED_AVERAGE[1] * n * n
+        and clipped * CLIPPED_SHARE <= n * n
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# validation helpers
+# --------------------------------------------------------------------------------------------
+
+
+def _channel(value: Any, exercise: str | None) -> list[list[int]]:
+    fld = "channel"
+    if not isinstance(value, Sequence) or isinstance(value, str) or not value:
+        raise SheetError(
+            "expected a list of rows of texel values (integers 0..255)",
+            exercise=exercise,
+            field=fld,
+        )
+    rows: list[list[int]] = []
+    for r, row in enumerate(value):
+        if not isinstance(row, Sequence) or isinstance(row, str):
+            raise SheetError(f"row {r} is not a list of texel values", exercise=exercise, field=fld)
+        if rows and len(row) != len(rows[0]):
+            raise SheetError(
+                f"row {r} has {len(row)} values but row 0 has {len(rows[0])}; every row must "
+                "have the same length",
+                exercise=exercise,
+                field=fld,
+            )
+        rows.append(
+            [
+                schema.integer(
+                    v,
+                    exercise=exercise,
+                    field=f"channel[{r}][{c}]",
+                    minimum=VALUE_MIN,
+                    maximum=VALUE_MAX,
+                )
+                for c, v in enumerate(row)
+            ]
+        )
+    h, w = len(rows), len(rows[0])
+    if w != h:
+        raise SheetError(
+            f"the channel has {h} rows of {w} values; a mip-map exercise needs a square n×n "
+            "texture",
+            exercise=exercise,
+            field=fld,
+        )
+    if h & (h - 1):
+        raise SheetError(
+            f"the size {h}×{h} is not a power of two; the slides' mip-maps need n = 2^k "
+            f"(2, 4, 8 or 16)",
+            exercise=exercise,
+            field=fld,
+        )
+    if not MIN_SIZE <= h <= MAX_SIZE:
+        raise SheetError(
+            f"the size {h}×{h} is not allowed: a mip-map exercise needs n = 2^k with "
+            f"{MIN_SIZE} ≤ n ≤ {MAX_SIZE}",
+            exercise=exercise,
+            field=fld,
+        )
+    return rows
+
+
+def _levels(value: Any, n: int, exercise: str | None) -> list[int]:
+    last = n.bit_length() - 1
+    if value is None:
+        return list(range(1, last + 1))
+    if not isinstance(value, Sequence) or isinstance(value, str) or not value:
+        raise SheetError(
+            f"expected a non-empty list of level numbers from 1 to {last}",
+            exercise=exercise,
+            field="levels",
+        )
+    out = [
+        schema.integer(v, exercise=exercise, field=f"levels[{i}]", minimum=1, maximum=last)
+        for i, v in enumerate(value)
+    ]
+    if len(set(out)) != len(out):
+        raise SheetError("a level is listed twice", exercise=exercise, field="levels")
+    return sorted(out)
+
+
+def _tolerance_field(value: Any, exercise: str | None) -> dict[str, int | str]:
+    tab = schema.table(value, exercise=exercise, field="tolerance")
+    kinds = [str(k) for k in ToleranceKind]
+    if len(tab) != 1:
+        raise SheetError(
+            f"expected exactly one of {', '.join(kinds)}, e.g. {{ places = 2 }}",
+            exercise=exercise,
+            field="tolerance",
+        )
+    ((name, raw),) = tab.items()
+    fld = f"tolerance.{name}"
+    if name not in kinds:
+        raise SheetError(
+            f"unknown tolerance; use one of {', '.join(kinds)}", exercise=exercise, field=fld
+        )
+    if name in (ToleranceKind.PLACES, ToleranceKind.SIGNIFICANT):
+        lo = 0 if name == ToleranceKind.PLACES else 1
+        return {name: schema.integer(raw, exercise=exercise, field=fld, minimum=lo, maximum=15)}
+    x = schema.number(raw, exercise=exercise, field=fld, minimum=0)
+    return {name: schema.to_json_number(x)}
+
+
+def _tolerance_of(spec: Mapping[str, Any]) -> Tolerance:
+    ((name, raw),) = spec.items()
+    return Tolerance(ToleranceKind(name), schema.exact(raw))
+
+
+# --------------------------------------------------------------------------------------------
+# texts
+# --------------------------------------------------------------------------------------------
+
+
+def _num(x: Fraction, lang: str) -> str:
+    return format_number(x, None, lang)
+
+
+def _fraction_text(x: Fraction) -> str:
+    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
+
+
+def _exact_text(values: Sequence[Fraction | float], rows: Sequence[int] | None, lang: str) -> str:
+    """The key with exact fractions (``317/2``), rows joined by ``; `` like canonical_text."""
+    texts = [_fraction_text(Fraction(v)) for v in values]
+    if rows is None:
+        return tr(lang, de="; ", en=", ").join(texts)
+    out, k = [], 0
+    for r in rows:
+        out.append(" ".join(texts[k : k + r]))
+        k += r
+    return "; ".join(out)
+
+
+def _article(n: int) -> str:
+    """English article before "n×n" as read aloud ("an 8×8", "a 4×4")."""
+    return "an" if str(n).startswith("8") else "a"
+
+
+def _word(levels: Sequence[int], lang: str) -> str:
+    one = len(levels) == 1
+    return tr(lang, de="Stufe" if one else "Stufen", en="level" if one else "levels")
+
+
+def _levels_text(levels: Sequence[int], lang: str) -> str:
+    words = [str(d) for d in levels]
+    if len(words) == 1:
+        return words[0]
+    return ", ".join(words[:-1]) + tr(lang, de=" und ", en=" and ") + words[-1]
+
+
+class MipmapKind(Kind):
+    """All (or some) mip-map levels of an n×n channel by the slides' 2×2 box filter."""
+
+    # -- generate / validate ------------------------------------------------------------
+    def generate(self, rng: random.Random) -> dict[str, Any]:
+        params: dict[str, Any] = {}
+        for _ in range(MAX_TRIES):
+            n = rng.choice(GENERATED_SIZES)
+            channel = mm.make_integral_channel(rng, n, VALUE_MIN, VALUE_MAX)
+            params = {
+                "channel": [list(row) for row in channel],
+                "levels": list(GENERATED_LEVELS[n]),
+                "rounding": str(mm.Rounding.EXACT),
+            }
+            if not _looks_like_slides(channel):
+                continue
+            exp = self.expected(params)
+            wrong = self.misconceptions(params)
+            codes = {m.code for m in wrong}
+            if codes >= REQUIRED_CODES and distinct_misconceptions(exp, wrong):
+                return params
+        return params  # pragma: no cover - 200 rejections in a row do not happen
+
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        schema.no_unknown(params, FIELDS, exercise=exercise)
+        channel = _channel(schema.require(params, "channel", exercise=exercise), exercise)
+        levels = _levels(params.get("levels"), len(channel), exercise)
+        rounding = schema.choice(
+            params.get("rounding", str(mm.Rounding.EXACT)),
+            [str(r) for r in mm.Rounding],
+            exercise=exercise,
+            field="rounding",
+        )
+        out: dict[str, Any] = {"channel": channel, "levels": levels, "rounding": rounding}
+        if "tolerance" in params:
+            out["tolerance"] = _tolerance_field(params["tolerance"], exercise)
+        return out
+
+    # -- key and mistakes ---------------------------------------------------------------
+    def expected(self, params: Mapping[str, Any]) -> Expected:
+        key = _key(params)
+        pyr, _ = _solve(key)
+        levels = key[1]
+        values = _flatten([pyr[d] for d in levels])
+        labels = tuple(
+            f"C{d}[{i},{j}]" for d in levels for i in range(len(pyr[d])) for j in range(len(pyr[d]))
+        )
+        rows = tuple(len(pyr[d]) for d in levels for _ in pyr[d])
+        integer = all(v.denominator == 1 for v in values)
+        if "tolerance" in params:
+            tol = _tolerance_of(params["tolerance"])
+        else:
+            tol = INTEGER_TOLERANCE if integer else FRACTIONAL_TOLERANCE
+        return Expected(
+            values=values,
+            labels=labels,
+            tolerance=tol,
+            rows=rows if len(rows) >= 2 else None,
+            integer=integer,
+        )
+
+    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        exp = self.expected(params)
+        tol = exp.tolerance
+        out: list[Misconception] = []
+        for code, values in _solve(_key(params))[1]:
+            same = all(tol.accepts_number(m, t) for m, t in zip(values, exp.values, strict=True))
+            if not same:
+                out.append(Misconception(code, values))
+        return out
+
+    # -- parsing: ``a b / c d / e`` ends with a one-value row, which the grammar reads as a
+    # division; when that reading has the wrong count, the slashes are taken as row breaks.
+    def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
+        exp = exp or self.expected(params)
+        n = len(exp.values)
+        first: Answer | AnswerFormatError
+        try:
+            first = parse_answer(text, expected_count=n)
+        except AnswerFormatError as err:
+            first = err
+        if (isinstance(first, AnswerFormatError) or len(first.values) != n) and _SLASH_ROW.search(
+            text
+        ):
+            try:
+                alt = parse_answer(_SLASH_ROW.sub("\n", text), expected_count=n)
+            except AnswerFormatError:
+                pass
+            else:
+                if len(alt.values) == n:
+                    return Answer(alt.values, alt.rows, text)
+        if isinstance(first, AnswerFormatError):
+            raise first
+        return first
+
+    # -- texts ----------------------------------------------------------------------------
+    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+        channel, levels, rounding = _key(params)
+        n = len(channel)
+        exp = self.expected(params)
+        all_levels = list(levels) == list(range(1, n.bit_length()))
+        if all_levels:
+            ask = tr(
+                lang,
+                de="Berechnen Sie alle Mip-Map-Stufen des folgenden Rotkanals einer "
+                f"{n}×{n}-Textur.",
+                en="Compute all mip-map levels of the following red channel of "
+                f"{_article(n)} {n}×{n} texture.",
+            )
+        else:
+            which = _levels_text(levels, lang)
+            word = tr(
+                lang,
+                de="Stufe" if len(levels) == 1 else "Stufen",
+                en="level" if len(levels) == 1 else "levels",
+            )
+            ask = tr(
+                lang,
+                de=f"Berechnen Sie die Mip-Map-{word} {which} des folgenden Rotkanals einer "
+                f"{n}×{n}-Textur.",
+                en=f"Compute mip-map {word} {which} of the following red channel of "
+                f"{_article(n)} {n}×{n} texture.",
+            )
+        rule = tr(
+            lang,
+            de="Jeder Texel einer Stufe ist der Mittelwert des 2×2-Blocks der vorigen Stufe "
+            "(Stufe 0 ist die Textur).",
+            en="Each texel of a level is the average of a 2×2 block of the previous level "
+            "(level 0 is the texture).",
+        )
+        parts = [ask, rule]
+        if rounding in _ROUNDING_TEXT:
+            de, en = _ROUNDING_TEXT[mm.Rounding(rounding)]
+            parts.append(tr(lang, de=de, en=en))
+        figure = Figure(
+            type="grid",
+            data={"cells": [list(row) for row in channel]},
+            caption=tr(lang, de=f"Stufe 0 ({n}×{n})", en=f"Level 0 ({n}×{n})"),
+        )
+        sample = [Fraction(k) for k in range(1, len(exp.values) + 1)]
+        example = exp.text_for(sample, lang)
+        asked = f"{_word(levels, lang)} {_levels_text(levels, lang)}"
+        fmt = tr(
+            lang,
+            de=f"Antwort: die Werte der {asked} zeilenweise "
+            "(oberste Zeile zuerst), Stufe für Stufe; Zeilen durch „;“, „ / “ oder "
+            f"Zeilenumbruch getrennt, {exp.tolerance.describe('de')}, in dieser Form: {example}",
+            en=f"Answer: the values of {asked} row by row (top row "
+            "first), level after level; rows separated by ';', ' / ' or line breaks, "
+            f"{exp.tolerance.describe('en')}, in this shape: {example}",
+        )
+        return Statement(text=" ".join(parts), figures=(figure,), answer_format=fmt)
+
+    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        channel_i, levels, rounding = _key(params)
+        pyr, _ = _solve((channel_i, levels, rounding))
+        exp = self.expected(params)
+        steps: list[Step] = []
+        rounded = rounding != mm.Rounding.EXACT
+        for d in range(1, max(levels) + 1):
+            prev = pyr[d - 1]
+            for i in range(len(pyr[d])):
+                for j in range(len(pyr[d])):
+                    # the slide formula's four texels, in reading order (top row first)
+                    idx = [
+                        (2 * i, 2 * j),
+                        (2 * i, 2 * j + 1),
+                        (2 * i + 1, 2 * j),
+                        (2 * i + 1, 2 * j + 1),
+                    ]
+                    terms = [prev[r][c] for r, c in idx]
+                    total = sum(terms, start=Fraction(0))
+                    value = total / 4
+                    lhs = f"C{d}[{i},{j}]"
+                    src = " + ".join(f"C{d - 1}[{r},{c}]" for r, c in idx)
+                    src_tex = " + ".join(f"C_{{{d - 1}}}[{r},{c}]" for r, c in idx)
+                    nums = " + ".join(_num(t, lang) for t in terms)
+                    nums_tex = " + ".join(_num(t, lang) for t in terms)
+                    note = ""
+                    if rounded and pyr[d][i][j] != value:
+                        de_word, en_word = _ROUNDED_WORD[mm.Rounding(rounding)]
+                        shown = _num(pyr[d][i][j], lang)
+                        note = tr(lang, de=f"{de_word}: {shown}", en=f"{en_word}: {shown}")
+                    exact_txt = _fraction_text(value)
+                    exact_tex = (
+                        str(value.numerator)
+                        if value.denominator == 1
+                        else rf"\tfrac{{{value.numerator}}}{{{value.denominator}}}"
+                    )
+                    steps.append(
+                        Step(
+                            title=tr(
+                                lang,
+                                de=f"Stufe {d}, Texel [{i},{j}]",
+                                en=f"Level {d}, texel [{i},{j}]",
+                            ),
+                            formula=f"{lhs} = ¼ ({src})",
+                            formula_tex=rf"C_{{{d}}}[{i},{j}] = \tfrac14\,({src_tex})",
+                            substitution=f"¼ ({nums}) = {_num(total, lang)}/4",
+                            substitution_tex=rf"\tfrac14\,({nums_tex}) = "
+                            rf"\tfrac{{{_num(total, lang)}}}{{4}}",
+                            exact=exact_txt,
+                            exact_tex=exact_tex,
+                            decimal=_num(value, lang),
+                            note=note,
+                        )
+                    )
+        mesa = mm.mesa_u8_pyramid(channel_i, max_level=max(levels))
+        mesa_vals = [Fraction(int(v)) for d in levels for row in mesa[d] for v in row]
+        mesa_txt = canonical_text(mesa_vals, lang, None, rows=exp.rows)
+        key_note = tr(
+            lang,
+            de="Der Lösungsschlüssel folgt der Box-Formel der Folien.",
+            en="The answer key follows the slides' box formula.",
+        )
+        gl_note = tr(
+            lang,
+            de="OpenGL überlässt das Filter von glGenerateMipmap der Implementierung („a box "
+            "filter is recommended“). Mesas 8-Bit-Pfad mischt gerundet, blend(a, b) = "
+            "(128·a + 128·b + 128) >> 8, erst in jeder Zeile des Blocks, dann die beiden "
+            f"Zeilenergebnisse; er ergibt hier {mesa_txt}.",
+            en='OpenGL leaves the filter of glGenerateMipmap to the implementation ("a box '
+            "filter is recommended\"). Mesa's 8-bit path blends with rounding, blend(a, b) = "
+            "(128·a + 128·b + 128) >> 8, first within each row of the block, then the two row "
+            f"results; here it gives {mesa_txt}.",
+        )
+        steps.append(
+            Step(title=tr(lang, de="Konvention", en="Convention"), note=f"{key_note} {gl_note}")
+        )
+        places = exp.tolerance.canonical_places()
+        return Solution(
+            steps=tuple(steps),
+            answer_exact=_exact_text(exp.values, exp.rows, lang),
+            answer_decimal=canonical_text(exp.values, lang, places, rows=exp.rows),
+            conventions=(gl_note,),
+        )
+
+
+KIND = MipmapKind(
+    name="mipmap",
+    title_de="Mip-Map-Stufen",
+    title_en="Mip-map levels",
+    messages={
+        "gpu-8bit-rounding": (
+            "Das ist, was eine GPU mit 8-Bit-Texturen liefern kann (gerundete paarweise "
+            "Mischungen). Gefragt ist die Box-Formel der Folien: der exakte Mittelwert der vier "
+            "Texel.",
+            "That is what a GPU can give for an 8-bit texture (rounded pairwise blends). The "
+            "slides' box formula is asked: the exact average of the four texels.",
+        ),
+        "from-level-0": (
+            "Jede Stufe wird aus der vorigen Stufe berechnet, nicht aus einer 2×2-Ecke von "
+            "Stufe 0: alle Texel des Blocks zählen.",
+            "Each level is built from the previous level, not from a 2×2 corner of level 0: "
+            "every texel of the block counts.",
+        ),
+        "sum-not-average": (
+            "Die vier Texel werden nicht nur addiert: der Mittelwert teilt die Summe noch durch "
+            "vier.",
+            "The four texels are not just added: the average also divides the sum by four.",
+        ),
+        "transposed": (
+            "Die Werte stehen spaltenweise statt zeilenweise: C[i,j] ist Zeile i, Spalte j; "
+            "schreiben Sie jede Stufe Zeile für Zeile.",
+            "The values are written column by column: C[i,j] is row i, column j; write each "
+            "level row by row.",
+        ),
+        "rounded-levels": (
+            "Die Zwischenstufen wurden gerundet. Die Folien rechnen exakt weiter: runden Sie "
+            "keine Stufe, bevor Sie die nächste berechnen.",
+            "The intermediate levels were rounded. The slides keep exact values: do not round a "
+            "level before computing the next one.",
+        ),
+        "levels-not-rounded": (
+            "Die Aufgabe verlangt, jede Stufe auf ganze Zahlen zu runden, bevor die nächste "
+            "berechnet wird.",
+            "The exercise asks to round each level to whole numbers before the next one is "
+            "computed.",
+        ),
+    },
+)
