@@ -915,7 +915,9 @@ def _to_scalar(v: _Num) -> Scalar:
     return Scalar(f if f else 0.0, None)
 
 
-def _parse_reading(text: str, decimal_comma: bool) -> tuple[list[list[_Item]], tuple[Scalar, ...]]:
+def _parse_reading(
+    text: str, decimal_comma: bool, expected_count: int | None = None
+) -> tuple[list[list[_Item]], tuple[Scalar, ...]]:
     toks = _tokenize(text, decimal_comma)
     spaced = any(t.kind is _K.DIV and t.space_before and t.space_after for t in toks)
     tree: list[list[_Item]] | None = None
@@ -924,8 +926,19 @@ def _parse_reading(text: str, decimal_comma: bool) -> tuple[list[list[_Item]], t
             cand = _Parser(toks, text, slash_rows=True).parse()
         except AnswerFormatError:
             cand = None
-        if cand is not None and len(cand) >= 2 and all(_count(r) >= 2 for r in cand):
-            tree = cand
+        if cand is not None and len(cand) >= 2:
+            if all(_count(r) >= 2 for r in cand):
+                tree = cand
+            elif expected_count is not None and sum(_count(r) for r in cand) == expected_count:
+                # Rows of unequal length such as the levels of a mip-map ("158 133 / 113 108
+                # / 128"): the slash reading is taken when it, and only it, gives the
+                # expected number of values.
+                try:
+                    plain = _Parser(toks, text, slash_rows=False).parse()
+                except AnswerFormatError:
+                    plain = None
+                if plain is None or sum(_count(r) for r in plain) != expected_count:
+                    tree = cand
     if tree is None:
         tree = _Parser(toks, text, slash_rows=False).parse()
     flat: list[_Num] = []
@@ -1034,7 +1047,7 @@ def parse_answer(
                 found: dict[bool, tuple[list[list[_Item]], tuple[Scalar, ...]]] = {}
                 for m in (True, False):
                     try:
-                        found[m] = _parse_reading(norm, m)
+                        found[m] = _parse_reading(norm, m, expected_count)
                     except AnswerFormatError:
                         pass
                 matching = [m for m, r in found.items() if len(r[1]) == expected_count]
@@ -1056,7 +1069,7 @@ def parse_answer(
             mode = guess
     else:
         mode = bool(decimal_comma)
-    tree, values = _parse_reading(norm, mode)
+    tree, values = _parse_reading(norm, mode, expected_count)
     return Answer(values, _row_lengths(tree), norm)
 
 

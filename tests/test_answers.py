@@ -815,3 +815,14 @@ def test_round_trip_rows(values: list[int], lang: str) -> None:
     ans = parse_answer(text)
     assert ans.rows == (2, 2)
     assert tuple(s.exact for s in ans.values) == tuple(F(v) for v in values)
+
+
+def test_spaced_slash_rows_of_unequal_length_use_the_expected_count():
+    # The slides' mip-map answer: levels 1 and 2 written as rows "158 133 / 113 108 / 128".
+    ans = parse_answer("158 133 / 113 108 / 128", expected_count=5)
+    assert [v.exact for v in ans.values] == [158, 133, 113, 108, 128]
+    assert ans.rows == (2, 2, 1)
+    # Without the count the last row of one value makes the slashes divisions.
+    assert len(parse_answer("158 133 / 113 108 / 128").values) == 3
+    # A lone spaced slash is still a division when one value is expected.
+    assert parse_answer("1 / 2", expected_count=1).values[0].exact == F(1, 2)

@@ -21,7 +21,6 @@ from __future__ import annotations
 import functools
 import math
 import random
-import re
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
@@ -29,14 +28,12 @@ from typing import Any
 from cgtutor import mipmap as mm
 from cgtutor import schema
 from cgtutor.answers import (
-    Answer,
     Tolerance,
     ToleranceKind,
     canonical_text,
     format_number,
-    parse_answer,
 )
-from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.errors import SheetError
 from cgtutor.kinds.base import (
     Expected,
     Figure,
@@ -78,7 +75,6 @@ REQUIRED_CODES = frozenset({"gpu-8bit-rounding", "from-level-0", "sum-not-averag
 FIELDS = ("channel", "levels", "rounding", "tolerance")
 
 #: `` / `` between values: a row separator when the parser read it as a division.
-_SLASH_ROW = re.compile(r"[ \t\u00a0\u202f\u2009]+/[ \t\u00a0\u202f\u2009]+")
 
 Grid = tuple[tuple[Fraction, ...], ...]
 
@@ -424,30 +420,6 @@ class MipmapKind(Kind):
             if not same:
                 out.append(Misconception(code, values))
         return out
-
-    # -- parsing: ``a b / c d / e`` ends with a one-value row, which the grammar reads as a
-    # division; when that reading has the wrong count, the slashes are taken as row breaks.
-    def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
-        exp = exp or self.expected(params)
-        n = len(exp.values)
-        first: Answer | AnswerFormatError
-        try:
-            first = parse_answer(text, expected_count=n)
-        except AnswerFormatError as err:
-            first = err
-        if (isinstance(first, AnswerFormatError) or len(first.values) != n) and _SLASH_ROW.search(
-            text
-        ):
-            try:
-                alt = parse_answer(_SLASH_ROW.sub("\n", text), expected_count=n)
-            except AnswerFormatError:
-                pass
-            else:
-                if len(alt.values) == n:
-                    return Answer(alt.values, alt.rows, text)
-        if isinstance(first, AnswerFormatError):
-            raise first
-        return first
 
     # -- texts ----------------------------------------------------------------------------
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:

@@ -1,0 +1,791 @@
+"""Ask a real OpenGL driver: rasterize, interpolate, sample and build mip-maps on the GPU path.
+
+This module is the harness of the conformance suite (``tests/test_gl.py``): it hands the same
+inputs that cgtutor's math modules take to an OpenGL 4.5 implementation and reads the answers
+back, so that the answer keys can be held against what a real driver computes. The intended
+driver is Mesa's software renderer llvmpipe, headless through EGL (no screen, no GPU); it is
+installed by ``.ci/install-gl`` (Debian's ``libegl1 libgl1 libegl-mesa0 libgl1-mesa-dri`` and
+``pip install 'cgtutor[gl]'``, i.e. moderngl).
+
+moderngl is imported lazily inside the functions: importing this module never needs it.
+:func:`gl_available` tells whether a context can be had and, if not, why.
+
+Conventions (REFERENCE.md §3 to §6):
+
+- Window coordinates, y up; pixel ``(i, j)`` is the square ``[i, i+1) x [j, j+1)``; images are
+  returned as arrays indexed ``[j, i]`` with row 0 at the bottom (glReadPixels order).
+- Textures are arrays indexed ``[row, column]`` = ``[t texel, s texel]`` with row 0 at t = 0
+  (glTexImage2D order).
+- Everything the driver sees is float32: coordinates are rounded to float32 before upload.
+- No multisampling, no face culling, no depth test, no blending except where stated.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import math
+import os
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from cgtutor.errors import CgtutorError, DomainError
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    import moderngl
+
+__all__ = [
+    "GLUnavailableError",
+    "TexcoordImage",
+    "gl_available",
+    "gl_context",
+    "gl_renderer",
+    "generate_mipmaps",
+    "render_count_overlaps",
+    "render_coverage",
+    "render_texcoords",
+    "sample_texture",
+]
+
+#: Environment variables set (with ``os.environ.setdefault``) before the first context is made,
+#: so that Mesa picks its software rasterizer llvmpipe even where a GPU driver exists.
+SOFTWARE_RENDERER_ENV = {"LIBGL_ALWAYS_SOFTWARE": "1", "GALLIUM_DRIVER": "llvmpipe"}
+#: The OpenGL version asked for (moderngl's ``require``): 3.3 core is enough for every shader here.
+GL_REQUIRE = 330
+#: Sub-pixel precision of Mesa llvmpipe's rasterizer: vertices snap to a 1/256 pixel grid.
+SUBPIXEL_BITS = 8
+#: The largest viewport side this harness accepts (llvmpipe allows 16384; keep memory modest).
+MAX_VIEWPORT = 4096
+#: Width of the coordinate image used by :func:`sample_texture` (points are laid out in rows).
+SAMPLE_ROW_WIDTH = 1024
+#: What to tell a person who lacks the optional dependency.
+INSTALL_HINT = "moderngl is not installed: pip install 'cgtutor[gl]' (and run .ci/install-gl)."
+
+# Raw OpenGL enums (OpenGL 4.6 core, Table 8.x) for what moderngl does not expose.
+GL_TEXTURE_2D = 0x0DE1
+GL_TEXTURE_WRAP_S = 0x2802
+GL_TEXTURE_WRAP_T = 0x2803
+GL_TEXTURE_BORDER_COLOR = 0x1004
+GL_NEAREST = 0x2600
+GL_LINEAR = 0x2601
+#: Wrap modes by their GL names (the values of cgtutor.texture.Wrap compare equal to these).
+GL_WRAP_MODES = {
+    "GL_REPEAT": 0x2901,
+    "GL_MIRRORED_REPEAT": 0x8370,
+    "GL_CLAMP_TO_EDGE": 0x812F,
+    "GL_CLAMP_TO_BORDER": 0x812D,
+    "GL_MIRROR_CLAMP_TO_EDGE": 0x8743,
+}
+#: Filters by their GL names (the values of cgtutor.texture.Filter compare equal to these).
+GL_FILTERS = {"GL_NEAREST": GL_NEAREST, "GL_LINEAR": GL_LINEAR}
+
+
+class GLUnavailableError(CgtutorError, RuntimeError):
+    """No OpenGL context can be created here; ``str(err)`` says why and how to fix it."""
+
+
+@dataclass(frozen=True)
+class TexcoordImage:
+    """What :func:`render_texcoords` reads back.
+
+    Attributes
+    ----------
+    uv : numpy.ndarray
+        ``(height, width, 2)`` float32: the interpolated texture coordinate at each covered
+        pixel centre; 0 where the pixel is not covered.
+    mask : numpy.ndarray
+        ``(height, width)`` bool: which pixels the triangle covers, indexed ``[j, i]``.
+    """
+
+    uv: npt.NDArray[np.float32]
+    mask: npt.NDArray[np.bool_]
+
+
+_context: moderngl.Context | None = None
+_context_error: str | None = None
+
+
+def _create_context() -> moderngl.Context:
+    try:
+        import moderngl
+    except ImportError as exc:
+        raise GLUnavailableError(INSTALL_HINT) from exc
+    for name, value in SOFTWARE_RENDERER_ENV.items():
+        os.environ.setdefault(name, value)
+    try:
+        # moderngl's stubs type **settings wrongly; backend="egl" is glcontext's headless EGL.
+        settings: dict[str, Any] = {"backend": "egl"}
+        return moderngl.create_context(standalone=True, require=GL_REQUIRE, **settings)
+    except Exception as exc:  # moderngl raises bare Exception for EGL failures
+        raise GLUnavailableError(
+            f"No headless OpenGL {GL_REQUIRE // 100}.{GL_REQUIRE // 10 % 10} context through EGL "
+            f"could be created ({type(exc).__name__}: {exc}); install Mesa with .ci/install-gl."
+        ) from exc
+
+
+def gl_context() -> moderngl.Context:
+    """Return the cached standalone (headless EGL) moderngl context, creating it once.
+
+    Returns
+    -------
+    moderngl.Context
+        An OpenGL >= 3.3 core context (Mesa llvmpipe gives 4.5), current on this thread.
+
+    Raises
+    ------
+    GLUnavailableError
+        When moderngl is missing or EGL cannot give a context; the message says why. A failure
+        is remembered: later calls raise the same error without trying again.
+
+    Example
+    -------
+    >>> ctx = gl_context()  # doctest: +SKIP
+    >>> ctx.version_code >= 330  # doctest: +SKIP
+    True
+    """
+    global _context, _context_error
+    if _context is not None:
+        return _context
+    if _context_error is not None:
+        raise GLUnavailableError(_context_error)
+    try:
+        _context = _create_context()
+    except GLUnavailableError as exc:
+        _context_error = str(exc)
+        raise
+    return _context
+
+
+def gl_available() -> tuple[bool, str]:
+    """Tell whether OpenGL rendering works here, and why not if it does not.
+
+    Returns
+    -------
+    tuple of (bool, str)
+        ``(True, renderer)`` with the driver's GL_RENDERER and GL_VERSION strings, or
+        ``(False, reason)`` with a sentence such as :data:`INSTALL_HINT` or the EGL error.
+
+    Example
+    -------
+    >>> ok, why = gl_available()
+    >>> isinstance(ok, bool) and isinstance(why, str)
+    True
+    """
+    try:
+        ctx = gl_context()
+    except GLUnavailableError as exc:
+        return False, str(exc)
+    return True, f"{ctx.info['GL_RENDERER']} | OpenGL {ctx.info['GL_VERSION']}"
+
+
+def gl_renderer() -> str:
+    """Return the driver's GL_RENDERER string, e.g. ``"llvmpipe (LLVM 15.0.6, 256 bits)"``.
+
+    Raises
+    ------
+    GLUnavailableError
+        When no context can be created.
+
+    Example
+    -------
+    >>> "llvmpipe" in gl_renderer()  # doctest: +SKIP
+    True
+    """
+    return str(gl_context().info["GL_RENDERER"])
+
+
+_parking: dict[int, Any] = {}
+
+
+def _parking_framebuffer(ctx: moderngl.Context) -> Any:
+    key = id(ctx)
+    if key not in _parking:
+        _parking[key] = ctx.framebuffer(color_attachments=[ctx.renderbuffer((1, 1))])
+    return _parking[key]
+
+
+@contextmanager
+def _scratch() -> Iterator[tuple[moderngl.Context, list[Any]]]:
+    """Yield the context and a list; every GL object appended to it is released afterwards."""
+    ctx = gl_context()
+    _ = ctx.error  # glGetError clears a flag left by earlier queries (ctx.info sets some)
+    objects: list[Any] = []
+    try:
+        yield ctx, objects
+    finally:
+        # moderngl rebinds the framebuffer it last saw bound whenever it builds a new one: park
+        # on a framebuffer that lives as long as the context before releasing ours.
+        _parking_framebuffer(ctx).use()
+        for obj in reversed(objects):
+            obj.release()
+    error = ctx.error  # only reached without an exception, which it must not mask
+    if error != "GL_NO_ERROR":
+        raise GLUnavailableError(f"The OpenGL driver reported {error} during rendering.")
+
+
+# ----------------------------------------------------------------------------------------------
+# Raw GL entry points (moderngl has no MIRRORED_REPEAT / MIRROR_CLAMP_TO_EDGE wrap setters).
+
+_TexParameteri = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_uint, ctypes.c_int)
+_TexParameterfv = ctypes.CFUNCTYPE(
+    None, ctypes.c_uint, ctypes.c_uint, ctypes.POINTER(ctypes.c_float)
+)
+_GetTexParameteriv = ctypes.CFUNCTYPE(
+    None, ctypes.c_uint, ctypes.c_uint, ctypes.POINTER(ctypes.c_int)
+)
+_gl_functions: dict[str, Any] = {}
+
+
+def _gl_function(name: str, prototype: Any) -> Any:
+    """Load a core GL function through eglGetProcAddress (EGL 1.5 returns core entry points)."""
+    if name not in _gl_functions:
+        library = ctypes.util.find_library("EGL") or "libEGL.so.1"
+        egl = ctypes.CDLL(library)
+        egl.eglGetProcAddress.restype = ctypes.c_void_p
+        egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
+        address = egl.eglGetProcAddress(name.encode("ascii"))
+        if not address:
+            raise GLUnavailableError(f"eglGetProcAddress found no OpenGL function {name}.")
+        _gl_functions[name] = prototype(address)
+    return _gl_functions[name]
+
+
+def _set_wrap_and_border(
+    texture: moderngl.Texture, wrap_s: int, wrap_t: int, border: Sequence[float]
+) -> None:
+    """Set GL_TEXTURE_WRAP_S/T and the border colour on ``texture`` with raw glTexParameter."""
+    texture.use(location=0)  # glActiveTexture(GL_TEXTURE0); glBindTexture(GL_TEXTURE_2D, ...)
+    tex_parameteri = _gl_function("glTexParameteri", _TexParameteri)
+    tex_parameterfv = _gl_function("glTexParameterfv", _TexParameterfv)
+    get_tex_parameteriv = _gl_function("glGetTexParameteriv", _GetTexParameteriv)
+    tex_parameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap_s)
+    tex_parameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap_t)
+    colour = (ctypes.c_float * 4)(*border)
+    tex_parameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, colour)
+    for pname, wanted in ((GL_TEXTURE_WRAP_S, wrap_s), (GL_TEXTURE_WRAP_T, wrap_t)):
+        got = ctypes.c_int(0)
+        get_tex_parameteriv(GL_TEXTURE_2D, pname, ctypes.byref(got))
+        if got.value != wanted:
+            raise GLUnavailableError(
+                f"The driver did not accept wrap mode {wanted:#x} (it reports {got.value:#x})."
+            )
+
+
+# ----------------------------------------------------------------------------------------------
+# Rasterization
+
+_TRIANGLE_VS = """
+#version 330
+in vec2 in_pos;              // normalized device coordinates, computed in float64 on the CPU
+in vec2 in_uv;
+noperspective out vec2 v_uv;
+void main() {
+    gl_Position = vec4(in_pos, 0.0, 1.0);
+    v_uv = in_uv;
+}
+"""
+
+_ONE_FS = """
+#version 330
+noperspective in vec2 v_uv;
+out vec4 colour;
+void main() { colour = vec4(1.0); }
+"""
+
+_UV_FS = """
+#version 330
+noperspective in vec2 v_uv;
+out vec4 colour;
+void main() { colour = vec4(v_uv, 1.0, 1.0); }
+"""
+
+
+def _check_size(width: int, height: int) -> tuple[int, int]:
+    for name, value in (("width", width), ("height", height)):
+        if isinstance(value, bool) or not isinstance(value, int | np.integer):
+            raise DomainError(f"The viewport {name} must be an integer, not {value!r}.")
+        if not 1 <= int(value) <= MAX_VIEWPORT:
+            raise DomainError(
+                f"The viewport {name} must be between 1 and {MAX_VIEWPORT} pixels, not {value}."
+            )
+    return int(width), int(height)
+
+
+def _as_triangles(triangles: npt.ArrayLike, what: str = "triangles") -> npt.NDArray[np.float64]:
+    array = np.asarray(triangles, dtype=np.float64)
+    if array.ndim == 2:
+        array = array[np.newaxis]
+    if array.ndim != 3 or array.shape[1:] != (3, 2):
+        raise DomainError(
+            f"The {what} must have shape (3, 2) or (n, 3, 2) (x, y window coordinates), "
+            f"not {array.shape}."
+        )
+    if not np.all(np.isfinite(array)):
+        raise DomainError(f"The {what} must have finite coordinates.")
+    return array
+
+
+def _points(points: Sequence[npt.ArrayLike], what: str) -> npt.NDArray[np.float64]:
+    arrays = [np.asarray(p, dtype=np.float64) for p in points]
+    if any(p.shape != (2,) for p in arrays):
+        raise DomainError(f"Each of the {what} must be a pair of numbers (x, y).")
+    return np.stack(arrays)
+
+
+def _rasterize(
+    triangles: npt.NDArray[np.float64],
+    uvs: npt.NDArray[np.float64] | None,
+    width: int,
+    height: int,
+    *,
+    fragment_shader: str,
+    components: int,
+    dtype: Literal["f1", "f4"],
+    additive: bool,
+) -> npt.NDArray[Any]:
+    """Draw ``triangles`` (n, 3, 2) into a ``width x height`` image and read it back [j, i].
+
+    The viewport is exactly ``(0, 0, width, height)``, so the driver clips where an
+    application with that viewport would. Window coordinates become normalized device
+    coordinates ``x * 2 / width - 1`` in float64 and are rounded once to float32; the driver's
+    viewport transform back then errs by a few float32 ulps of ``width`` (below 1e-3 pixel
+    for sides up to :data:`MAX_VIEWPORT`), far less than half a 1/256 step, so a vertex on the
+    sub-pixel grid snaps back to itself.
+    """
+    n = triangles.shape[0]
+    if uvs is None:
+        uvs = np.zeros((n, 3, 2))
+    ndc = triangles * (2.0 / np.array([width, height], dtype=np.float64)) - 1.0
+    data = np.concatenate([ndc.astype(np.float32), uvs.astype(np.float32)], axis=2).reshape(-1, 4)
+    with _scratch() as (ctx, objects):
+        program = ctx.program(vertex_shader=_TRIANGLE_VS, fragment_shader=fragment_shader)
+        objects.append(program)
+        vbo = ctx.buffer(np.ascontiguousarray(data).tobytes())
+        objects.append(vbo)
+        attributes = ["in_pos"] + (["in_uv"] if "in_uv" in program else [])
+        layout = "2f 2f" if len(attributes) == 2 else "2f 8x"
+        vao = ctx.vertex_array(program, [(vbo, layout, *attributes)])
+        objects.append(vao)
+        target = ctx.renderbuffer((width, height), components=components, dtype=dtype)
+        objects.append(target)
+        fbo = ctx.framebuffer(color_attachments=[target])
+        objects.append(fbo)
+        fbo.use()
+        ctx.viewport = (0, 0, width, height)
+        ctx.disable(ctx.CULL_FACE | ctx.DEPTH_TEST | ctx.BLEND)
+        if additive:
+            ctx.enable(ctx.BLEND)
+            ctx.blend_func = ctx.ONE, ctx.ONE  # the blend equation stays FUNC_ADD
+        fbo.clear(0.0, 0.0, 0.0, 0.0)
+        vao.render(ctx.TRIANGLES)
+        raw = fbo.read(
+            viewport=(0, 0, width, height), components=components, dtype=dtype, alignment=1
+        )
+        ctx.disable(ctx.BLEND)
+    np_dtype = np.uint8 if dtype == "f1" else np.float32
+    image = np.frombuffer(raw, dtype=np_dtype).reshape(height, width, components)
+    return image.copy()
+
+
+def render_coverage(vertices: npt.ArrayLike, width: int, height: int) -> npt.NDArray[np.bool_]:
+    """Rasterize one triangle with the OpenGL driver and return which pixels it covers.
+
+    Implements the measurement behind REFERENCE.md §3 (OpenGL 4.6 §14.6.1, "Basic Polygon
+    Rasterization"): a pixel is covered when the driver produces a fragment for it.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (3, 2)
+        The corners in window coordinates (pixels, y up, origin at the lower-left corner of the
+        viewport), either winding. The driver snaps them to its sub-pixel grid (1/256 pixel
+        in llvmpipe, :data:`SUBPIXEL_BITS`); choose multiples of 1/256 for an exact comparison.
+    width, height : int
+        The viewport size in pixels, 1 to :data:`MAX_VIEWPORT`.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(height, width)`` bool, indexed ``[j, i]``, row 0 at the bottom. A zero-area
+        triangle covers nothing; nothing is culled; no multisampling. A triangle that
+        leaves the viewport is clipped by the driver first; the new vertices snap to the
+        sub-pixel grid, so centres within about 1/512 pixel of an edge can differ from the
+        unclipped rule (measured on llvmpipe; see the conformance suite).
+
+    Raises
+    ------
+    DomainError
+        For a wrong shape, non-finite coordinates or a bad viewport size.
+    GLUnavailableError
+        When no OpenGL context can be created.
+
+    Example
+    -------
+    >>> int(render_coverage([(0, 0), (5, 0), (5, 5)], 8, 8).sum())  # doctest: +SKIP
+    15
+    """
+    width, height = _check_size(width, height)
+    tri = _as_triangles(vertices, "vertices")
+    if tri.shape[0] != 1:
+        raise DomainError("render_coverage draws one triangle: give vertices of shape (3, 2).")
+    image = _rasterize(
+        tri,
+        None,
+        width,
+        height,
+        fragment_shader=_ONE_FS,
+        components=1,
+        dtype="f1",
+        additive=False,
+    )
+    return image[..., 0] > 0
+
+
+def render_count_overlaps(
+    triangles: npt.ArrayLike, width: int, height: int
+) -> npt.NDArray[np.int64]:
+    """Draw many triangles with additive blending and count the fragments at each pixel.
+
+    Every fragment adds 1.0 to an R32F target (blend ONE, ONE; exact for counts below 2**24),
+    so a pixel on an edge shared by two triangles reads 1 when the driver's tie-breaking rule
+    (REFERENCE.md §3; OpenGL 4.6 §14.6.1) gives it to exactly one of them.
+
+    Parameters
+    ----------
+    triangles : array_like, shape (n, 3, 2) or (3, 2)
+        Triangles in window coordinates (pixels, y up), either winding, drawn in one call.
+    width, height : int
+        The viewport size in pixels, 1 to :data:`MAX_VIEWPORT`.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(height, width)`` int64 fragment counts, indexed ``[j, i]``, row 0 at the bottom.
+
+    Raises
+    ------
+    DomainError
+        For a wrong shape, non-finite coordinates or a bad viewport size.
+    GLUnavailableError
+        When no OpenGL context can be created.
+
+    Example
+    -------
+    >>> fan = [[(0, 0), (5, 0), (5, 5)], [(0, 5), (0, 0), (5, 5)]]
+    >>> int(render_count_overlaps(fan, 5, 5).max())  # doctest: +SKIP
+    1
+    """
+    width, height = _check_size(width, height)
+    tris = _as_triangles(triangles)
+    image = _rasterize(
+        tris,
+        None,
+        width,
+        height,
+        fragment_shader=_ONE_FS,
+        components=1,
+        dtype="f4",
+        additive=True,
+    )
+    return np.rint(image[..., 0]).astype(np.int64)
+
+
+def render_texcoords(
+    a: npt.ArrayLike,
+    b: npt.ArrayLike,
+    c: npt.ArrayLike,
+    uv_a: npt.ArrayLike,
+    uv_b: npt.ArrayLike,
+    uv_c: npt.ArrayLike,
+    width: int,
+    height: int,
+) -> TexcoordImage:
+    """Interpolate texture coordinates over a triangle with the driver (screen-space, affine).
+
+    The varying is declared ``noperspective`` (OpenGL 4.6 §14.6.1, equation 14.9 without the
+    w division), so the driver computes uv = λ_a·uv_a + λ_b·uv_b + λ_c·uv_c at each pixel
+    centre with the 2D barycentric coordinates of REFERENCE.md §4, in float32. It is written
+    to an RGBA32F framebuffer and read back.
+
+    Parameters
+    ----------
+    a, b, c : array_like, shape (2,)
+        Corners in window coordinates (pixels, y up); multiples of 1/256 are reached exactly.
+    uv_a, uv_b, uv_c : array_like, shape (2,)
+        The texture coordinates at the corners (rounded to float32).
+    width, height : int
+        The viewport size in pixels, 1 to :data:`MAX_VIEWPORT`.
+
+    Returns
+    -------
+    TexcoordImage
+        ``uv`` (height, width, 2) float32 and ``mask`` (height, width) bool, both ``[j, i]``.
+
+    Raises
+    ------
+    DomainError
+        For wrong shapes, non-finite values or a bad viewport size.
+    GLUnavailableError
+        When no OpenGL context can be created.
+
+    Example
+    -------
+    >>> img = render_texcoords(
+    ...     (0, 0), (4, 0), (0, 4), (0, 0), (1, 0), (0, 1), 4, 4
+    ... )  # doctest: +SKIP
+    >>> img.uv[0, 0].tolist()  # centre (0.5, 0.5): λ_b = λ_c = 1/8  # doctest: +SKIP
+    [0.125, 0.125]
+    """
+    width, height = _check_size(width, height)
+    tri = _as_triangles(_points([a, b, c], "corners a, b, c"), "corners a, b, c")
+    names = "texture coordinates uv_a, uv_b, uv_c"
+    uv = _as_triangles(_points([uv_a, uv_b, uv_c], names), names)
+    image = _rasterize(
+        tri,
+        uv,
+        width,
+        height,
+        fragment_shader=_UV_FS,
+        components=4,
+        dtype="f4",
+        additive=False,
+    )
+    mask = image[..., 3] > 0
+    coords = np.where(mask[..., np.newaxis], image[..., :2], np.float32(0.0))
+    return TexcoordImage(uv=coords.astype(np.float32), mask=mask)
+
+
+# ----------------------------------------------------------------------------------------------
+# Sampling
+
+_FULLSCREEN_VS = """
+#version 330
+in vec2 in_pos;
+void main() { gl_Position = vec4(in_pos, 0.0, 1.0); }
+"""
+
+_SAMPLE_FS = """
+#version 330
+uniform sampler2D tex;       // unit 0: the texture under test
+uniform sampler2D coords;    // unit 1: RG32F, one (s, t) per pixel, NEAREST
+out vec4 colour;
+void main() {
+    vec2 st = texelFetch(coords, ivec2(gl_FragCoord.xy), 0).xy;
+    // Level 0 explicitly: no derivatives, so neighbouring coordinates cannot change the LOD.
+    colour = textureLod(tex, st, 0.0);
+}
+"""
+
+
+def _gl_enum(value: object, table: dict[str, int], what: str) -> int:
+    key = str(value)
+    if key not in table:
+        names = ", ".join(table)
+        raise DomainError(f"Unknown {what} {value!r}: use one of {names}.")
+    return table[key]
+
+
+def sample_texture(
+    texture: npt.ArrayLike,
+    s: npt.ArrayLike,
+    t: npt.ArrayLike,
+    wrap_s: str = "GL_REPEAT",
+    wrap_t: str = "GL_REPEAT",
+    filter: str = "GL_NEAREST",
+    border_color: float | Sequence[float] = (0.0, 0.0, 0.0, 0.0),
+) -> npt.NDArray[np.float32]:
+    """Sample a float texture at many (s, t) with the driver's own wrap and filter hardware.
+
+    Implements the measurement behind REFERENCE.md §5 (OpenGL 4.6 §8.14.2 "Coordinate
+    Wrapping and Texel Selection", Vulkan "Texel Coordinate Systems"). The texture is uploaded
+    as R32F / RG32F / RGB32F / RGBA32F; each coordinate pair goes into one texel of an RG32F
+    image; a full-screen pass runs ``textureLod(tex, st, 0.0)`` per pixel into an RGBA32F
+    framebuffer, which is read back. Wrap modes and the border colour are set with raw
+    ``glTexParameteri`` / ``glTexParameterfv`` (moderngl has no mirrored modes); MIN and MAG
+    filter are both ``filter``, level 0 only, so the level of detail does not matter.
+
+    Parameters
+    ----------
+    texture : array_like, shape (H, W) or (H, W, C) with C in 1..4
+        Texel values (rounded to float32), indexed ``[t texel, s texel]``, row 0 at t = 0.
+    s, t : array_like
+        Texture coordinates (broadcast together), rounded to float32 before upload; the
+        driver flushes denormals to 0 (REFERENCE.md §5).
+    wrap_s, wrap_t : str
+        ``"GL_REPEAT"``, ``"GL_MIRRORED_REPEAT"``, ``"GL_CLAMP_TO_EDGE"``,
+        ``"GL_CLAMP_TO_BORDER"`` or ``"GL_MIRROR_CLAMP_TO_EDGE"`` (a ``Wrap`` StrEnum works).
+    filter : str
+        ``"GL_NEAREST"`` or ``"GL_LINEAR"`` (a ``Filter`` StrEnum works).
+    border_color : float or sequence of up to 4 floats
+        The border colour (RGBA; missing components are 0) for GL_CLAMP_TO_BORDER.
+
+    Returns
+    -------
+    numpy.ndarray
+        float32 samples of shape ``broadcast(s, t).shape`` for a 2-D texture, or that shape
+        plus ``(C,)`` for a 3-D one.
+
+    Raises
+    ------
+    DomainError
+        For a bad texture shape, non-finite values or an unknown wrap mode or filter.
+    GLUnavailableError
+        When no OpenGL context can be created.
+
+    Example
+    -------
+    >>> tex = [[0.0, 1.0, 2.0, 3.0]]
+    >>> sample_texture(tex, [1.3, -0.2, 2.9, -1.1], 0.5).tolist()  # doctest: +SKIP
+    [1.0, 3.0, 3.0, 3.0]
+    """
+    texels = np.asarray(texture, dtype=np.float64)
+    squeeze = texels.ndim == 2
+    if squeeze:
+        texels = texels[..., np.newaxis]
+    if texels.ndim != 3 or not 1 <= texels.shape[2] <= 4 or 0 in texels.shape:
+        raise DomainError(
+            f"The texture must have shape (H, W) or (H, W, C) with C from 1 to 4, "
+            f"not {np.shape(texture)}."
+        )
+    th, tw, channels = texels.shape
+    if max(th, tw) > MAX_VIEWPORT:
+        raise DomainError(f"The texture may be at most {MAX_VIEWPORT} texels on a side.")
+    if not np.all(np.isfinite(texels)):
+        raise DomainError("The texture must have finite texel values.")
+    s_arr, t_arr = np.broadcast_arrays(np.asarray(s, dtype=np.float64), np.asarray(t, np.float64))
+    if not (np.all(np.isfinite(s_arr)) and np.all(np.isfinite(t_arr))):
+        raise DomainError("The texture coordinates s and t must be finite.")
+    mode_s = _gl_enum(wrap_s, GL_WRAP_MODES, "wrap mode")
+    mode_t = _gl_enum(wrap_t, GL_WRAP_MODES, "wrap mode")
+    gl_filter = _gl_enum(filter, GL_FILTERS, "filter")
+    border = np.zeros(4)
+    border_values = np.atleast_1d(np.asarray(border_color, dtype=np.float64))
+    if border_values.ndim != 1 or not 1 <= border_values.size <= 4:
+        raise DomainError("The border colour must be a number or up to 4 numbers (RGBA).")
+    if not np.all(np.isfinite(border_values)):
+        raise DomainError("The border colour must be finite.")
+    border[: border_values.size] = border_values
+
+    shape = s_arr.shape
+    n = int(s_arr.size)
+    if n == 0:
+        empty = np.zeros((*shape, channels), dtype=np.float32)
+        return empty[..., 0] if squeeze else empty
+    row = min(n, SAMPLE_ROW_WIDTH)
+    rows = math.ceil(n / row)
+    coords = np.zeros((rows * row, 2), dtype=np.float32)
+    coords[:n, 0] = s_arr.ravel()
+    coords[:n, 1] = t_arr.ravel()
+
+    with _scratch() as (ctx, objects):
+        tex = ctx.texture(
+            (tw, th), channels, np.ascontiguousarray(texels, np.float32).tobytes(), dtype="f4"
+        )
+        objects.append(tex)
+        tex.filter = (gl_filter, gl_filter)
+        _set_wrap_and_border(tex, mode_s, mode_t, border.tolist())
+        coord_tex = ctx.texture((row, rows), 2, coords.tobytes(), dtype="f4")
+        objects.append(coord_tex)
+        coord_tex.filter = (GL_NEAREST, GL_NEAREST)
+        program = ctx.program(vertex_shader=_FULLSCREEN_VS, fragment_shader=_SAMPLE_FS)
+        objects.append(program)
+        program["tex"].value = 0  # type: ignore[union-attr]
+        program["coords"].value = 1  # type: ignore[union-attr]
+        quad = np.array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1], dtype=np.float32)
+        vbo = ctx.buffer(quad.tobytes())
+        objects.append(vbo)
+        vao = ctx.vertex_array(program, [(vbo, "2f", "in_pos")])
+        objects.append(vao)
+        target = ctx.renderbuffer((row, rows), components=4, dtype="f4")
+        objects.append(target)
+        fbo = ctx.framebuffer(color_attachments=[target])
+        objects.append(fbo)
+        fbo.use()
+        ctx.viewport = (0, 0, row, rows)
+        ctx.disable(ctx.CULL_FACE | ctx.DEPTH_TEST | ctx.BLEND)
+        fbo.clear(0.0, 0.0, 0.0, 0.0)
+        tex.use(location=0)
+        coord_tex.use(location=1)
+        vao.render(ctx.TRIANGLES)
+        raw = fbo.read(components=4, dtype="f4", alignment=1)
+    result = np.frombuffer(raw, dtype=np.float32).reshape(-1, 4)[:n, :channels]
+    out = result.reshape(*shape, channels).copy()
+    return out[..., 0] if squeeze else out
+
+
+# ----------------------------------------------------------------------------------------------
+# Mip-maps
+
+
+def generate_mipmaps(
+    channel: npt.ArrayLike, dtype: Literal["f4", "u1"] = "f4"
+) -> list[npt.NDArray[Any]]:
+    """Let the driver build a mip-map chain (glGenerateMipmap) and read back every level.
+
+    Implements the measurement behind REFERENCE.md §6 (OpenGL 4.6 §8.14.4 "Manual Mipmap
+    Generation", which leaves the filter to the implementation). Sizes halve with floor,
+    ``max(1, ⌊w/2⌋)``, down to 1 x 1.
+
+    Parameters
+    ----------
+    channel : array_like, shape (H, W)
+        One channel, indexed ``[row, column]``, row 0 at t = 0.
+    dtype : {"f4", "u1"}
+        ``"f4"`` uploads an R32F texture; ``"u1"`` an R8 (unsigned normalized) texture, whose
+        values must be integers 0 to 255.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        Level 0 first; float32 arrays for ``"f4"``, uint8 for ``"u1"``, each ``(h_d, w_d)``.
+
+    Raises
+    ------
+    DomainError
+        For a bad shape, non-finite values, 8-bit values that are not integers 0..255, or an
+        unknown dtype.
+    GLUnavailableError
+        When no OpenGL context can be created.
+
+    Example
+    -------
+    >>> red = [[159, 160, 133, 133], [157, 156, 133, 133],
+    ...        [110, 113, 8, 107], [116, 113, 208, 109]]
+    >>> [lvl.tolist() for lvl in generate_mipmaps(red, "u1")][1:]  # doctest: +SKIP
+    [[[159, 133], [114, 109]], [[129]]]
+    """
+    values = np.asarray(channel, dtype=np.float64)
+    if values.ndim != 2 or 0 in values.shape:
+        raise DomainError(f"The channel must be a 2-D array (H, W), not shape {values.shape}.")
+    if max(values.shape) > MAX_VIEWPORT:
+        raise DomainError(f"The channel may be at most {MAX_VIEWPORT} texels on a side.")
+    if not np.all(np.isfinite(values)):
+        raise DomainError("The channel must have finite values.")
+    if dtype == "u1":
+        if np.any(values != np.round(values)) or values.min() < 0 or values.max() > 255:
+            raise DomainError("An 8-bit channel must hold integers from 0 to 255.")
+        data = values.astype(np.uint8)
+        np_dtype: type[np.generic] = np.uint8
+    elif dtype == "f4":
+        data = values.astype(np.float32)
+        np_dtype = np.float32
+    else:
+        raise DomainError(f"The dtype must be 'f4' or 'u1', not {dtype!r}.")
+    h, w = values.shape
+    levels = 1 + max(h, w).bit_length() - 1
+    out: list[npt.NDArray[Any]] = []
+    with _scratch() as (ctx, objects):
+        # moderngl's "f1" is R8 (unsigned normalized); its "u1" would be R8UI (no mip-maps).
+        gl_dtype = "f1" if dtype == "u1" else "f4"
+        tex = ctx.texture((w, h), 1, np.ascontiguousarray(data).tobytes(), dtype=gl_dtype)
+        objects.append(tex)
+        tex.build_mipmaps(base=0, max_level=levels - 1)
+        for level in range(levels):
+            lw, lh = max(1, w >> level), max(1, h >> level)
+            raw = tex.read(level=level, alignment=1)
+            out.append(np.frombuffer(raw, dtype=np_dtype).reshape(lh, lw).copy())
+    return out
