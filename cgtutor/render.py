@@ -19,8 +19,7 @@ if TYPE_CHECKING:
 def make_console(*, stderr: bool = False, force_terminal: bool | None = None) -> Console:
     from rich.console import Console
 
-    return Console(stderr=stderr, force_terminal=force_terminal, highlight=False,
-                   soft_wrap=False)
+    return Console(stderr=stderr, force_terminal=force_terminal, highlight=False, soft_wrap=False)
 
 
 def _rgb(c: Sequence[float]) -> str:
@@ -52,8 +51,9 @@ def figure(console: Console, fig: Figure) -> None:
         for r, row in enumerate(fig.data["mask"]):
             line = Text()
             for c, v in enumerate(row):
-                ch = "■" if v else "·"
-                style = "bold yellow" if (r, c) in marks else ("green" if v else "dim")
+                marked = (r, c) in marks
+                ch = "◆" if marked else ("■" if v else "·")
+                style = "bold yellow" if marked else ("green" if v else "dim")
                 line.append(ch + " ", style=style)
             console.print(line)
     elif fig.type == "table":

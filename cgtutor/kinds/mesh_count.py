@@ -1,0 +1,432 @@
+"""Exercise kind ``mesh-count``: lighting evaluations for a whole mesh (REFERENCE.md §2).
+
+Flat shading evaluates the lighting model once per triangle, Gouraud shading once per distinct
+vertex when the triangles share their vertices (else three times per triangle), Phong shading
+once per fragment (before the depth test). The mesh is a UV sphere (``s`` slices, ``r`` rings:
+``2·s·(r−1)`` triangles, ``s·(r−1)+2`` vertices; :func:`cgtutor.shading.uv_sphere`) or a mesh
+given by its counts.
+
+Parameters (exactly one of ``sphere``, ``sphere_triangles``, ``mesh``)::
+
+    sphere = { slices = 16, rings = 9 }
+    sphere_triangles = 256                 # the slides' spheres: 256, 1024, 16384
+    mesh = { triangles = 12, vertices = 8 }
+    shared = true                          # optional, default true (indexed mesh)
+    covered_pixels = 12000                 # fragments of all triangles, before the depth test
+    tolerance = { ... }                    # optional, ignored: the answer is three integers
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Mapping
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+from cgtutor import schema
+from cgtutor.answers import Tolerance
+from cgtutor.errors import DomainError, SheetError
+from cgtutor.kinds.base import (
+    Expected,
+    Kind,
+    Misconception,
+    Solution,
+    Statement,
+    Step,
+    distinct_misconceptions,
+    tr,
+)
+from cgtutor.shading import (
+    GOURAUD_EVALUATIONS_PER_TRIANGLE,
+    Shading,
+    mesh_evaluations,
+    sphere_for_triangles,
+    uv_sphere,
+)
+
+#: The slides' spheres (REFERENCE.md §2).
+SLIDES_SPHERE_TRIANGLES = (256, 1024, 16384)
+#: Largest count a sheet may give (slices, rings, triangles, vertices, fragments).
+MAX_COUNT = 10**9
+#: Slices and rings of generated UV spheres other than the slides' ones.
+GEN_SLICES = (4, 24)
+GEN_RINGS = (3, 16)
+#: Generated fragment counts: a multiple of GEN_PIXEL_STEP in this range.
+GEN_PIXELS = (2, 120)
+GEN_PIXEL_STEP = 500
+#: One in this many generated meshes stores every triangle's vertices separately.
+GEN_UNSHARED_ONE_IN = 5
+GEN_TRIES = 200
+
+SHAPES = ("sphere", "sphere_triangles", "mesh")
+FIELDS = (*SHAPES, "shared", "covered_pixels", "tolerance")
+LABELS = ("flat", "Gouraud", "Phong")
+
+
+@dataclass(frozen=True)
+class _Mesh:
+    triangles: int
+    vertices: int
+    shared: bool
+    pixels: int
+    slices: int | None = None
+    rings: int | None = None
+
+
+def _mesh(params: Mapping[str, Any]) -> _Mesh:
+    shared = bool(params.get("shared", True))
+    pixels = int(params["covered_pixels"])
+    if "mesh" in params:
+        m = params["mesh"]
+        return _Mesh(int(m["triangles"]), int(m["vertices"]), shared, pixels)
+    if "sphere" in params:
+        sph = uv_sphere(params["sphere"]["slices"], params["sphere"]["rings"])
+    else:
+        sph = sphere_for_triangles(params["sphere_triangles"])
+    return _Mesh(sph.triangles, sph.vertices, shared, pixels, sph.slices, sph.rings)
+
+
+def _answer(m: _Mesh) -> tuple[int, int, int]:
+    t, v, sh = m.triangles, m.vertices, m.shared
+    return (
+        mesh_evaluations(Shading.FLAT, triangles=t, vertices=v, shared=sh),
+        mesh_evaluations(Shading.GOURAUD, triangles=t, vertices=v, shared=sh),
+        mesh_evaluations(
+            Shading.PHONG, triangles=t, vertices=v, shared=sh, covered_pixels=m.pixels
+        ),
+    )
+
+
+def _n(x: int, lang: str) -> str:
+    """An integer with thin-space thousands groups from 10 000 on (never a '.' or ',')."""
+    return f"{x:,}".replace(",", "\u202f") if x >= 10_000 else str(x)
+
+
+def _f(*xs: int) -> tuple[Fraction, ...]:
+    return tuple(Fraction(x) for x in xs)
+
+
+class MeshCountKind(Kind):
+    """Lighting evaluations for a whole mesh: flat, Gouraud, Phong shading."""
+
+    def generate(self, rng: random.Random) -> dict[str, Any]:
+        params: dict[str, Any] = {}
+        for _ in range(GEN_TRIES):
+            params = {}
+            if rng.randint(0, 2) == 0:
+                params["sphere_triangles"] = rng.choice(SLIDES_SPHERE_TRIANGLES)
+            else:
+                params["sphere"] = {
+                    "slices": rng.randint(*GEN_SLICES),
+                    "rings": rng.randint(*GEN_RINGS),
+                }
+            params["shared"] = rng.randint(1, GEN_UNSHARED_ONE_IN) != 1
+            params["covered_pixels"] = rng.randint(*GEN_PIXELS) * GEN_PIXEL_STEP
+            if distinct_misconceptions(self.expected(params), self.misconceptions(params)):
+                return params
+        return {"sphere_triangles": SLIDES_SPHERE_TRIANGLES[0], "shared": True,
+                "covered_pixels": 12_000}  # fmt: skip
+
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        schema.no_unknown(params, FIELDS, exercise=exercise)
+        if "tolerance" in params:  # accepted for uniformity, unused: counts are exact
+            schema.table(params["tolerance"], exercise=exercise, field="tolerance")
+        given = [s for s in SHAPES if s in params]
+        if not given:
+            raise SheetError(
+                "is missing: give the mesh as sphere = { slices, rings }, sphere_triangles = N "
+                "or mesh = { triangles, vertices }",
+                exercise=exercise,
+                field="sphere",
+            )
+        if len(given) > 1:
+            raise SheetError(
+                f"cannot be given together with {given[0]!r}: use only one of " + ", ".join(SHAPES),
+                exercise=exercise,
+                field=given[1],
+            )
+        out: dict[str, Any] = {}
+        shape = given[0]
+
+        def count(table: Mapping[str, Any], key: str, minimum: int) -> int:
+            fld = f"{shape}.{key}"
+            if key not in table:
+                raise SheetError("is missing", exercise=exercise, field=fld)
+            return schema.integer(table[key], exercise=exercise, field=fld, minimum=minimum,
+                                  maximum=MAX_COUNT)  # fmt: skip
+
+        if shape == "sphere":
+            table = schema.table(params["sphere"], exercise=exercise, field="sphere")
+            schema.no_unknown(table, ("slices", "rings"), exercise=exercise)
+            s = count(table, "slices", 3)
+            r = count(table, "rings", 2)
+            out["sphere"] = {"slices": s, "rings": r}
+        elif shape == "sphere_triangles":
+            n = schema.integer(params["sphere_triangles"], exercise=exercise,
+                               field="sphere_triangles", minimum=1, maximum=MAX_COUNT)  # fmt: skip
+            try:
+                sphere_for_triangles(n)
+            except DomainError as e:
+                raise SheetError(str(e), exercise=exercise, field="sphere_triangles") from None
+            out["sphere_triangles"] = n
+        else:
+            table = schema.table(params["mesh"], exercise=exercise, field="mesh")
+            schema.no_unknown(table, ("triangles", "vertices"), exercise=exercise)
+            t = count(table, "triangles", 1)
+            v = count(table, "vertices", 3)
+            try:
+                mesh_evaluations(Shading.FLAT, triangles=t, vertices=v)
+            except DomainError as e:
+                raise SheetError(str(e), exercise=exercise, field="mesh.vertices") from None
+            out["mesh"] = {"triangles": t, "vertices": v}
+        shared = params.get("shared", True)
+        if not isinstance(shared, bool):
+            raise SheetError(
+                f"expected true or false, got {shared!r}", exercise=exercise, field="shared"
+            )
+        out["shared"] = shared
+        out["covered_pixels"] = schema.integer(
+            schema.require(params, "covered_pixels", exercise=exercise),
+            exercise=exercise,
+            field="covered_pixels",
+            minimum=0,
+            maximum=MAX_COUNT,
+        )
+        return out
+
+    def expected(self, params: Mapping[str, Any]) -> Expected:
+        return Expected(
+            values=_f(*_answer(_mesh(params))),
+            labels=LABELS,
+            tolerance=Tolerance.absolute(0),
+            integer=True,
+        )
+
+    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        m = _mesh(params)
+        flat, gouraud, phong = _answer(m)
+        per_corner = GOURAUD_EVALUATIONS_PER_TRIANGLE * m.triangles
+        out = [
+            Misconception("gouraud-once", _f(flat, m.triangles, phong)),
+            Misconception("phong-per-vertex", _f(flat, gouraud, gouraud)),
+            Misconception("phong-once", _f(flat, gouraud, m.triangles)),
+        ]
+        if m.shared:
+            out.append(Misconception("gouraud-three-per-triangle", _f(flat, per_corner, phong)))
+            out.append(Misconception("phong-three", _f(flat, gouraud, per_corner)))
+            if m.slices is not None and m.rings is not None:
+                out.append(Misconception("vertices-formula", _f(flat, m.slices * m.rings, phong)))
+        else:
+            out.append(Misconception("gouraud-shared-assumed", _f(flat, m.vertices, phong)))
+        return out
+
+    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+        m = _mesh(params)
+        if "mesh" in params:
+            what = tr(
+                lang,
+                de=f"Ein Dreiecksnetz aus {_n(m.triangles, lang)} Dreiecken mit "
+                f"{_n(m.vertices, lang)} verschiedenen Eckpunkten",
+                en=f"A triangle mesh of {_n(m.triangles, lang)} triangles with "
+                f"{_n(m.vertices, lang)} distinct vertices",
+            )
+        elif "sphere_triangles" in params:
+            what = tr(
+                lang,
+                de=f"Die Kugel aus den Folien mit {_n(m.triangles, lang)} Dreiecken (eine "
+                f"UV-Kugel mit s = {m.slices} Segmenten und r = {m.rings} Ringen)",
+                en=f"The slides' sphere of {_n(m.triangles, lang)} triangles (a UV sphere with "
+                f"s = {m.slices} slices and r = {m.rings} rings)",
+            )
+        else:
+            what = tr(
+                lang,
+                de=f"Eine UV-Kugel mit s = {m.slices} Segmenten (Längengraden) und "
+                f"r = {m.rings} Ringen (Breitenbändern)",
+                en=f"A UV sphere with s = {m.slices} slices (longitudes) and r = {m.rings} rings "
+                "(latitude bands)",
+            )
+        storage = (
+            tr(
+                lang,
+                de="Die Dreiecke teilen sich ihre Eckpunkte (indiziertes Netz).",
+                en="The triangles share their vertices (an indexed mesh).",
+            )
+            if m.shared
+            else tr(
+                lang,
+                de="Jedes Dreieck speichert seine drei Eckpunkte selbst (kein Teilen).",
+                en="Every triangle stores its own three vertices (nothing is shared).",
+            )
+        )
+        text = tr(
+            lang,
+            de=f"{what} wird gezeichnet. {storage} Beim Rastern entstehen insgesamt "
+            f"{_n(m.pixels, lang)} Fragmente (alle Dreiecke zusammen, vor dem Tiefentest). Wie "
+            "oft wird das Beleuchtungsmodell für das ganze Netz ausgewertet bei Flat Shading, "
+            "bei Gouraud Shading und bei Phong Shading?",
+            en=f"{what} is drawn. {storage} Rasterization produces {_n(m.pixels, lang)} "
+            "fragments in total (all triangles, before the depth test). How often is the "
+            "lighting model evaluated for the whole mesh with flat shading, with Gouraud "
+            "shading and with Phong shading?",
+        )
+        exact_words = Tolerance.absolute(0).describe(lang)
+        fmt = tr(
+            lang,
+            de="Antwort: drei ganze Zahlen Flat Gouraud Phong, durch Leerzeichen getrennt, "
+            f"{exact_words}, z. B. 7 8 9",
+            en="Answer: three whole numbers flat Gouraud Phong, separated by spaces, "
+            f"{exact_words}, e.g. 7 8 9",
+        )
+        return Statement(text=text, answer_format=fmt)
+
+    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        m = _mesh(params)
+        flat, gouraud, phong = _answer(m)
+        steps: list[Step] = []
+        if m.slices is not None and m.rings is not None:
+            s, r = m.slices, m.rings
+            steps.append(
+                Step(
+                    title=tr(lang, de="Dreiecke der UV-Kugel", en="triangles of the UV sphere"),
+                    formula="T = 2·s·(r − 1)",
+                    formula_tex=r"T = 2\,s\,(r-1)",
+                    substitution=f"T = 2·{s}·({r} − 1) = 2·{s}·{r - 1}",
+                    exact=str(m.triangles),
+                    note=tr(
+                        lang,
+                        de="Die zwei Polkappen sind Dreiecksfächer (s Dreiecke je Pol), jedes "
+                        "der r − 2 übrigen Bänder hat s Vierecke aus je zwei Dreiecken.",
+                        en="The two polar caps are triangle fans (s triangles per pole); each of "
+                        "the other r − 2 bands has s quads of two triangles.",
+                    ),
+                )
+            )
+            steps.append(
+                Step(
+                    title=tr(lang, de="Eckpunkte der UV-Kugel", en="vertices of the UV sphere"),
+                    formula="V = s·(r − 1) + 2",
+                    formula_tex=r"V = s\,(r-1) + 2",
+                    substitution=f"V = {s}·({r} − 1) + 2 = {s}·{r - 1} + 2",
+                    exact=str(m.vertices),
+                    note=tr(
+                        lang,
+                        de="r − 1 Breitenkreise mit je s Punkten, dazu die zwei Pole.",
+                        en="r − 1 circles of latitude with s points each, plus the two poles.",
+                    ),
+                )
+            )
+        steps.append(
+            Step(
+                title=tr(lang, de="Flat Shading", en="flat shading"),
+                formula=tr(
+                    lang, de="eine Auswertung pro Dreieck", en="one evaluation per triangle"
+                ),
+                substitution=f"T = {m.triangles}",
+                exact=str(flat),
+            )
+        )
+        if m.shared:
+            steps.append(
+                Step(
+                    title=tr(lang, de="Gouraud Shading", en="Gouraud shading"),
+                    formula=tr(
+                        lang,
+                        de="eine Auswertung pro (geteiltem) Eckpunkt",
+                        en="one evaluation per (shared) vertex",
+                    ),
+                    substitution=f"V = {m.vertices}",
+                    exact=str(gouraud),
+                    note=tr(
+                        lang,
+                        de=f"Nicht 3·T = {3 * m.triangles}: ein geteilter Eckpunkt wird nur "
+                        "einmal beleuchtet.",
+                        en=f"Not 3·T = {3 * m.triangles}: a shared vertex is lit only once.",
+                    ),
+                )
+            )
+        else:
+            steps.append(
+                Step(
+                    title=tr(lang, de="Gouraud Shading", en="Gouraud shading"),
+                    formula=tr(
+                        lang,
+                        de="drei Auswertungen pro Dreieck (nichts wird geteilt)",
+                        en="three evaluations per triangle (nothing is shared)",
+                    ),
+                    substitution=f"3·T = 3·{m.triangles}",
+                    exact=str(gouraud),
+                )
+            )
+        steps.append(
+            Step(
+                title=tr(lang, de="Phong Shading", en="Phong shading"),
+                formula=tr(
+                    lang,
+                    de="eine Auswertung pro Fragment (vor dem Tiefentest)",
+                    en="one evaluation per fragment (before the depth test)",
+                ),
+                substitution=tr(
+                    lang,
+                    de=f"{_n(m.pixels, lang)} Fragmente",
+                    en=f"{_n(m.pixels, lang)} fragments",
+                ),
+                exact=str(phong),
+                note=tr(
+                    lang,
+                    de="Gezählt wird vor dem Tiefentest: in der Pipeline der Vorlesung wird jedes "
+                    "Fragment beleuchtet, auch wenn es später verdeckt wird.",
+                    en="Counted before the depth test: in the lecture's pipeline every fragment "
+                    "is lit, even if it is hidden later.",
+                ),
+            )
+        )
+        answer = f"{flat} {gouraud} {phong}"
+        return Solution(steps=tuple(steps), answer_exact=answer, answer_decimal=answer)
+
+
+KIND = MeshCountKind(
+    name="mesh-count",
+    title_de="Auswertungen des Beleuchtungsmodells für ein Dreiecksnetz",
+    title_en="Lighting evaluations for a triangle mesh",
+    messages={
+        "gouraud-once": (
+            "Gouraud Shading wertet nicht einmal pro Dreieck aus, sondern an den Eckpunkten.",
+            "Gouraud shading does not evaluate once per triangle but at the vertices.",
+        ),
+        "gouraud-three-per-triangle": (
+            "Die Dreiecke teilen sich ihre Eckpunkte: jeder Eckpunkt wird nur einmal beleuchtet, "
+            "nicht einmal für jedes Dreieck, zu dem er gehört.",
+            "The triangles share their vertices: each vertex is lit once, not once for every "
+            "triangle it belongs to.",
+        ),
+        "gouraud-shared-assumed": (
+            "Hier teilen sich die Dreiecke keine Eckpunkte: jedes Dreieck beleuchtet seine drei "
+            "eigenen Ecken.",
+            "Here the triangles share no vertices: every triangle lights its own three corners.",
+        ),
+        "phong-per-vertex": (
+            "Phong Shading interpoliert die Normalen und wertet für jedes Fragment aus, nicht an "
+            "den Eckpunkten.",
+            "Phong shading interpolates the normals and evaluates for every fragment, not at the "
+            "vertices.",
+        ),
+        "phong-three": (
+            "Phong Shading wertet nicht dreimal pro Dreieck aus, sondern für jedes Fragment.",
+            "Phong shading does not evaluate three times per triangle but for every fragment.",
+        ),
+        "phong-once": (
+            "Phong Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: es läuft "
+            "für jedes Fragment.",
+            "Phong shading does not mean evaluating the Phong model once per triangle: it runs "
+            "for every fragment.",
+        ),
+        "vertices-formula": (
+            "Eine UV-Kugel hat r − 1 Breitenkreise mit je s Punkten und zusätzlich die zwei Pole, "
+            "nicht s·r Eckpunkte.",
+            "A UV sphere has r − 1 circles of latitude with s points each plus the two poles, "
+            "not s·r vertices.",
+        ),
+    },
+)

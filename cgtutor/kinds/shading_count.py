@@ -1,0 +1,544 @@
+"""Exercise kind ``shading-count``: lighting evaluations for one triangle (REFERENCE.md §2, §3).
+
+How often does the lighting model run when one triangle is drawn with flat, Gouraud and Phong
+shading? Flat: once per triangle; Gouraud: once per vertex (3); Phong shading: once per covered
+pixel (fragment), counted with pixel centres and the top-left tie rule of REFERENCE.md §3
+(:func:`cgtutor.shading.coverage`).
+
+Parameters (a sheet table or a generated variant)::
+
+    triangle = [[1, 1], [12, 3], [4, 14]]   # window coordinates, pixels, y up; exact
+    viewport = [16, 16]                     # width, height in pixels (1..4096)
+    tolerance = { ... }                     # optional, ignored: the answer is three integers
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Mapping, Sequence
+from fractions import Fraction
+from typing import Any
+
+from cgtutor import schema
+from cgtutor.answers import Tolerance, format_number
+from cgtutor.errors import SheetError
+from cgtutor.kinds.base import (
+    Expected,
+    Figure,
+    Kind,
+    Misconception,
+    Solution,
+    Statement,
+    Step,
+    distinct_misconceptions,
+    tr,
+)
+from cgtutor.shading import (
+    FLAT_EVALUATIONS_PER_TRIANGLE,
+    GOURAUD_EVALUATIONS_PER_TRIANGLE,
+    Coverage,
+    coverage,
+)
+
+#: Largest viewport side a sheet may ask for (pictures and counting stay sane).
+MAX_VIEWPORT = 4096
+#: Viewport sides of generated exercises (like the slides' 16 × 16).
+GEN_VIEWPORT_MIN, GEN_VIEWPORT_MAX = 8, 16
+#: Fewest and most covered pixels of a generated triangle (countable by hand).
+GEN_MIN_PIXELS, GEN_MAX_PIXELS = 4, 80
+#: Tries before the generator falls back to the slides' triangle.
+GEN_TRIES = 200
+#: One in this many generated variants has pixel centres exactly on an edge.
+GEN_TIE_ONE_IN = 3
+#: More covered rows than this are summarised in one step of the worked solution.
+MAX_ROW_STEPS = 40
+#: The slides' triangle (REFERENCE.md §3: Mesa covers 69 pixels in 16 × 16).
+SLIDES_TRIANGLE = ((1, 1), (12, 3), (4, 14))
+SLIDES_VIEWPORT = (16, 16)
+
+FIELDS = ("triangle", "viewport", "tolerance")
+LABELS = ("flat", "Gouraud", "Phong")
+HALF = Fraction(1, 2)
+
+Point = tuple[Fraction, Fraction]
+
+
+# -- geometry helpers (private; the coverage itself is cgtutor.shading.coverage) ------------
+def _points(params: Mapping[str, Any]) -> list[Point]:
+    return [(Fraction(schema.exact(x)), Fraction(schema.exact(y))) for x, y in params["triangle"]]
+
+
+def _cross(a: Point, b: Point, c: Point) -> Fraction:
+    """Twice the signed area of a, b, c (positive when counter-clockwise)."""
+    return (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])
+
+
+def _ccw_order(pts: Sequence[Point]) -> list[int]:
+    """Vertex indices in counter-clockwise order, starting with the first vertex."""
+    return [0, 1, 2] if _cross(*pts) > 0 else [0, 2, 1]
+
+
+def _edge_centres(a: Point, b: Point, width: int, height: int) -> set[tuple[int, int]]:
+    """Pixels (i, j) of the viewport whose centre lies exactly on the closed segment a–b."""
+    out: set[tuple[int, int]] = set()
+    (xa, ya), (xb, yb) = a, b
+    if ya == yb:
+        j = ya - HALF
+        if j.denominator == 1 and 0 <= j < height:
+            lo = max(0, math.ceil(min(xa, xb) - HALF))
+            hi = min(width - 1, math.floor(max(xa, xb) - HALF))
+            out.update((i, int(j)) for i in range(lo, hi + 1))
+        return out
+    lo = max(0, math.ceil(min(ya, yb) - HALF))
+    hi = min(height - 1, math.floor(max(ya, yb) - HALF))
+    for row in range(lo, hi + 1):
+        col = xa + (row + HALF - ya) * (xb - xa) / (yb - ya) - HALF
+        if col.denominator == 1 and 0 <= col < width:
+            out.add((int(col), row))
+    return out
+
+
+def _ties(pts: Sequence[Point], width: int, height: int) -> set[tuple[int, int]]:
+    out: set[tuple[int, int]] = set()
+    for k in range(3):
+        out |= _edge_centres(pts[k], pts[(k + 1) % 3], width, height)
+    return out
+
+
+def _bbox_pixels(pts: Sequence[Point], width: int, height: int) -> int:
+    """Pixels of the viewport whose centre lies in the triangle's (closed) bounding box."""
+    xs = [p[0] for p in pts]
+    ys = [p[1] for p in pts]
+    nx = max(0, min(width - 1, math.floor(max(xs) - HALF)) - max(0, math.ceil(min(xs) - HALF)) + 1)
+    ny = max(0, min(height - 1, math.floor(max(ys) - HALF)) - max(0, math.ceil(min(ys) - HALF)) + 1)
+    return nx * ny
+
+
+def _cov(params: Mapping[str, Any]) -> Coverage:
+    w, h = params["viewport"]
+    return coverage(_points(params), w, h)
+
+
+def _fmt(x: Fraction, lang: str) -> str:
+    return format_number(x, None, lang)
+
+
+def _pt(p: Point, lang: str) -> str:
+    sep = ", " if lang == "en" or all(c.denominator == 1 for c in p) else "; "
+    return f"({_fmt(p[0], lang)}{sep}{_fmt(p[1], lang)})"
+
+
+def _centre(i: int, j: int, lang: str) -> str:
+    return _pt((i + HALF, j + HALF), lang)
+
+
+def _edge_side(dx: Fraction, dy: Fraction, lang: str) -> str:
+    """Which side a counter-clockwise edge is on (y up): the words of the top-left rule."""
+    if dy < 0:
+        return tr(lang, de="linke Kante, läuft nach unten", en="left edge, runs downward")
+    if dy > 0:
+        return tr(lang, de="rechte Kante, läuft nach oben", en="right edge, runs upward")
+    if dx > 0:
+        return tr(lang, de="untere Kante, nach rechts", en="bottom edge, to the right")
+    return tr(lang, de="obere Kante, nach links", en="top edge, to the left")
+
+
+class ShadingCountKind(Kind):
+    """Lighting evaluations for one triangle: flat, Gouraud, Phong shading."""
+
+    # -- generate ---------------------------------------------------------------------------
+    def generate(self, rng: random.Random) -> dict[str, Any]:
+        want_ties = rng.randint(1, GEN_TIE_ONE_IN) == 1
+        for _ in range(GEN_TRIES):
+            w = rng.randint(GEN_VIEWPORT_MIN, GEN_VIEWPORT_MAX)
+            h = rng.randint(GEN_VIEWPORT_MIN, GEN_VIEWPORT_MAX)
+            tri = [[rng.randint(0, w), rng.randint(0, h)] for _ in range(3)]
+            params = {"triangle": tri, "viewport": [w, h]}
+            pts = _points(params)
+            if _cross(*pts) == 0:
+                continue
+            cov = coverage(pts, w, h)
+            if not GEN_MIN_PIXELS <= cov.count <= GEN_MAX_PIXELS:
+                continue
+            ties = _ties(pts, w, h)
+            if bool(ties) != want_ties:
+                continue
+            if want_ties and not any(cov.mask[j, i] for i, j in ties):
+                continue  # the tie rule must decide at least one pixel in its favour
+            if not distinct_misconceptions(self.expected(params), self.misconceptions(params)):
+                continue
+            return params
+        return {"triangle": [list(p) for p in SLIDES_TRIANGLE], "viewport": list(SLIDES_VIEWPORT)}
+
+    # -- validate ---------------------------------------------------------------------------
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        schema.no_unknown(params, FIELDS, exercise=exercise)
+        if "tolerance" in params:  # accepted for uniformity, unused: counts are exact
+            schema.table(params["tolerance"], exercise=exercise, field="tolerance")
+        vp = schema.require(params, "viewport", exercise=exercise)
+        if not isinstance(vp, Sequence) or isinstance(vp, str) or len(vp) != 2:
+            raise SheetError(
+                f"expected [width, height] in pixels, got {vp!r}",
+                exercise=exercise,
+                field="viewport",
+            )
+        w, h = (
+            schema.integer(
+                v, exercise=exercise, field=f"viewport[{k}]", minimum=1, maximum=MAX_VIEWPORT
+            )
+            for k, v in enumerate(vp)
+        )
+        raw = schema.require(params, "triangle", exercise=exercise)
+        if not isinstance(raw, Sequence) or isinstance(raw, str) or len(raw) != 3:
+            raise SheetError(
+                f"expected three vertices [[x, y], [x, y], [x, y]], got {raw!r}",
+                exercise=exercise,
+                field="triangle",
+            )
+        vecs = [
+            schema.vector(p, 2, exercise=exercise, field=f"triangle[{k}]")
+            for k, p in enumerate(raw)
+        ]
+        pts = [(v[0], v[1]) for v in vecs]
+        if _cross(*pts) == 0:
+            raise SheetError(
+                "the three vertices lie on one line: a triangle of zero area covers no pixel",
+                exercise=exercise,
+                field="triangle",
+            )
+        return {
+            "triangle": [[schema.to_json_number(c) for c in p] for p in pts],
+            "viewport": [w, h],
+        }
+
+    # -- answer key and mistakes ------------------------------------------------------------
+    def expected(self, params: Mapping[str, Any]) -> Expected:
+        n = _cov(params).count
+        return Expected(
+            values=(
+                Fraction(FLAT_EVALUATIONS_PER_TRIANGLE),
+                Fraction(GOURAUD_EVALUATIONS_PER_TRIANGLE),
+                Fraction(n),
+            ),
+            labels=LABELS,
+            tolerance=Tolerance.absolute(0),
+            integer=True,
+        )
+
+    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        w, h = params["viewport"]
+        pts = _points(params)
+        cov = coverage(pts, w, h)
+        flat = Fraction(FLAT_EVALUATIONS_PER_TRIANGLE)
+        gouraud = Fraction(GOURAUD_EVALUATIONS_PER_TRIANGLE)
+        n = Fraction(cov.count)
+        out = [
+            Misconception("gouraud-once", (flat, flat, n)),  # Gouraud once per triangle
+            Misconception("phong-three", (flat, gouraud, gouraud)),  # Phong at the vertices
+            Misconception("phong-once", (flat, gouraud, flat)),  # Phong shading = model once
+            Misconception("swapped-gouraud-flat", (gouraud, flat, n)),
+            Misconception("bbox-pixels", (flat, gouraud, Fraction(_bbox_pixels(pts, w, h)))),
+        ]
+        # The area as typed, and rounded like a count. For integer vertices and no centre on
+        # an edge the area *equals* the count (a Pick-like lattice fact), so the mistake only
+        # shows where the two differ; it is left out where it would be the right answer.
+        area = abs(_cross(*pts)) / 2
+        for guess in dict.fromkeys((area, Fraction(math.floor(area + HALF)))):
+            if guess != n:
+                out.append(Misconception("area-as-pixels", (flat, gouraud, guess)))
+        ties = _ties(pts, w, h)
+        counted = sum(1 for i, j in ties if cov.mask[j, i])
+        if counted < len(ties):  # every centre on an edge counted
+            out.append(
+                Misconception("ties-counted-twice", (flat, gouraud, n + len(ties) - counted))
+            )
+        if counted > 0:  # no centre on an edge counted
+            out.append(Misconception("ties-excluded", (flat, gouraud, n - counted)))
+        return out
+
+    # -- statement --------------------------------------------------------------------------
+    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+        w, h = params["viewport"]
+        pts = _points(params)
+        names = ("a", "b", "c")
+        corners = ", ".join(f"{nm} = {_pt(p, lang)}" for nm, p in zip(names, pts))
+        text = tr(
+            lang,
+            de=(
+                f"Ein Dreieck mit den Ecken {corners} (Fensterkoordinaten in Pixeln, y nach oben) "
+                f"wird in einen Viewport von {w} × {h} Pixeln gerastert. Wie oft wird das "
+                "Beleuchtungsmodell ausgewertet bei Flat Shading, bei Gouraud Shading und bei "
+                "Phong Shading? Ein Pixel (i, j) ist bedeckt, wenn sein Mittelpunkt "
+                "(i + ½, j + ½) im Dreieck liegt."
+            ),
+            en=(
+                f"A triangle with the vertices {corners} (window coordinates in pixels, y up) is "
+                f"rasterized into a viewport of {w} × {h} pixels. How often is the lighting model "
+                "evaluated with flat shading, with Gouraud shading and with Phong shading? A pixel "
+                "(i, j) is covered when its centre (i + ½, j + ½) lies inside the triangle."
+            ),
+        )
+        if _ties(pts, w, h):
+            text += " " + tr(
+                lang,
+                de=(
+                    "Liegt ein Mittelpunkt genau auf einer Kante, gilt die Top-Left-Regel (y nach "
+                    "oben, Ecken gegen den Uhrzeigersinn): er zählt nur auf einer linken Kante "
+                    "(sie läuft nach unten) oder einer unteren Kante (waagrecht nach rechts)."
+                ),
+                en=(
+                    "A centre exactly on an edge follows the top-left rule (y up, vertices "
+                    "counter-clockwise): it counts only on a left edge (running downward) or a "
+                    "bottom edge (running horizontally to the right)."
+                ),
+            )
+        marks = sorted(
+            {
+                (h - 1 - min(h - 1, max(0, math.floor(y))), min(w - 1, max(0, math.floor(x))))
+                for x, y in pts
+            }
+        )
+        fig = Figure(
+            type="mask",
+            data={"mask": [[False] * w for _ in range(h)], "marks": [list(m) for m in marks]},
+            caption=tr(
+                lang,
+                de=(
+                    f"Viewport {w} × {h}, Pixel (0, 0) unten links; markiert: die Pixel, an "
+                    "deren linker unterer Ecke (bzw. in denen) die Dreiecksecken liegen"
+                ),
+                en=(
+                    f"Viewport {w} × {h}, pixel (0, 0) at the bottom left; marked: the pixels "
+                    "whose lower-left corner is (or which contain) a triangle vertex"
+                ),
+            ),
+        )
+        fmt = tr(
+            lang,
+            de=(
+                "Antwort: drei ganze Zahlen Flat Gouraud Phong, durch Leerzeichen getrennt, "
+                f"{Tolerance.absolute(0).describe('de')}, z. B. 7 8 9"
+            ),
+            en=(
+                "Answer: three whole numbers flat Gouraud Phong, separated by spaces, "
+                f"{Tolerance.absolute(0).describe('en')}, e.g. 7 8 9"
+            ),
+        )
+        return Statement(text=text, figures=(fig,), answer_format=fmt)
+
+    # -- worked solution --------------------------------------------------------------------
+    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        w, h = params["viewport"]
+        pts = _points(params)
+        cov = coverage(pts, w, h)
+        order = _ccw_order(pts)
+        names = ("a", "b", "c")
+        steps: list[Step] = [
+            Step(
+                title=tr(lang, de="Flat Shading", en="Flat shading"),
+                formula=tr(
+                    lang,
+                    de="eine Auswertung pro Dreieck (z. B. im Schwerpunkt oder an der ersten Ecke)",
+                    en="one evaluation per triangle (e.g. at the centroid or the first vertex)",
+                ),
+                exact=str(FLAT_EVALUATIONS_PER_TRIANGLE),
+            ),
+            Step(
+                title=tr(lang, de="Gouraud Shading", en="Gouraud shading"),
+                formula=tr(
+                    lang,
+                    de="eine Auswertung pro Ecke, die Farben werden über das Dreieck interpoliert",
+                    en="one evaluation per vertex; the colours are interpolated over the triangle",
+                ),
+                substitution=tr(lang, de="3 Ecken a, b, c", en="3 vertices a, b, c"),
+                exact=str(GOURAUD_EVALUATIONS_PER_TRIANGLE),
+            ),
+        ]
+        edges = []
+        for k in range(3):
+            p, q = order[k], order[(k + 1) % 3]
+            (xa, ya), (xb, yb) = pts[p], pts[q]
+            dx, dy = xb - xa, yb - ya
+            edges.append(
+                f"E_{names[p]}{names[q]}(x, y) = ({_fmt(dx, lang)})·(y − {_fmt(ya, lang)})"
+                f" − ({_fmt(dy, lang)})·(x − {_fmt(xa, lang)})"
+            )
+        ccw = " → ".join(names[k] for k in order)
+        steps.append(
+            Step(
+                title=tr(
+                    lang, de="Phong Shading: Kantenfunktionen", en="Phong shading: edge functions"
+                ),
+                formula=tr(
+                    lang,
+                    de=(
+                        "eine Auswertung pro bedecktem Pixel (Fragment); Pixel (i, j) bedeckt ⇔ "
+                        "E(i + ½, j + ½) ≥ 0 für alle drei Kanten, E_pq(x, y) = "
+                        "(q_x − p_x)(y − p_y) − (q_y − p_y)(x − p_x)"
+                    ),
+                    en=(
+                        "one evaluation per covered pixel (fragment); pixel (i, j) covered ⇔ "
+                        "E(i + ½, j + ½) ≥ 0 for all three edges, E_pq(x, y) = "
+                        "(q_x − p_x)(y − p_y) − (q_y − p_y)(x − p_x)"
+                    ),
+                ),
+                substitution=tr(
+                    lang, de=f"gegen den Uhrzeigersinn {ccw}: ", en=f"counter-clockwise {ccw}: "
+                )
+                + "; ".join(edges),
+                note=tr(
+                    lang,
+                    de="E = 0 (Mittelpunkt auf der Kante) entscheidet die Top-Left-Regel.",
+                    en="E = 0 (centre on the edge) is decided by the top-left rule.",
+                ),
+            )
+        )
+        spans: list[tuple[int, int, int]] = []
+        for j in range(h):
+            cols = [i for i in range(w) if cov.mask[j, i]]
+            if cols:
+                spans.append((j, cols[0], cols[-1]))
+        if len(spans) <= MAX_ROW_STEPS:
+            for j, i0, i1 in spans:
+                steps.append(
+                    Step(
+                        title=tr(
+                            lang,
+                            de=f"Zeile j = {j} (y = {_fmt(j + HALF, lang)})",
+                            en=f"row j = {j} (y = {_fmt(j + HALF, lang)})",
+                        ),
+                        substitution=tr(
+                            lang, de=f"Pixel i = {i0} … {i1}", en=f"pixels i = {i0} … {i1}"
+                        ),
+                        exact=str(i1 - i0 + 1),
+                    )
+                )
+        else:
+            steps.append(
+                Step(
+                    title=tr(lang, de="Zeilen zählen", en="count the rows"),
+                    substitution=tr(
+                        lang,
+                        de=f"{len(spans)} Zeilen j = {spans[0][0]} … {spans[-1][0]}",
+                        en=f"{len(spans)} rows j = {spans[0][0]} … {spans[-1][0]}",
+                    ),
+                    exact=str(cov.count),
+                )
+            )
+        conventions: list[str] = []
+        on_edges: dict[tuple[int, int], list[str]] = {}
+        for k in range(3):
+            p, q = order[k], order[(k + 1) % 3]
+            dx, dy = pts[q][0] - pts[p][0], pts[q][1] - pts[p][1]
+            side = _edge_side(dx, dy, lang)
+            for c in _edge_centres(pts[p], pts[q], w, h):
+                on_edges.setdefault(c, []).append(f"{names[p]}→{names[q]} ({side})")
+        ties = sorted(on_edges, key=lambda t: (t[1], t[0]))
+        if ties:
+            listed = "; ".join(
+                f"{_centre(i, j, lang)} {tr(lang, de='auf', en='on')} "
+                + tr(lang, de=" und ", en=" and ").join(on_edges[(i, j)])
+                + ": "
+                + (
+                    tr(lang, de="gezählt", en="counted")
+                    if cov.mask[j, i]
+                    else tr(lang, de="nicht gezählt", en="not counted")
+                )
+                for i, j in ties
+            )
+            rule = tr(
+                lang,
+                de=(
+                    "Top-Left-Regel (Mesa, Direct3D; y nach oben, Ecken gegen den Uhrzeigersinn): "
+                    "ein Mittelpunkt auf einer Kante zählt nur, wenn die Kante nach unten läuft "
+                    "(linke Kante) oder waagrecht nach rechts (untere Kante); so gehört er zu "
+                    "genau einem von zwei Dreiecken mit gemeinsamer Kante."
+                ),
+                en=(
+                    "Top-left rule (Mesa, Direct3D; y up, vertices counter-clockwise): a centre "
+                    "on an edge counts only when the edge runs downward (left edge) or "
+                    "horizontally to the right (bottom edge); so it belongs to exactly one of two "
+                    "triangles sharing the edge."
+                ),
+            )
+            steps.append(
+                Step(
+                    title=tr(lang, de="Mittelpunkte auf einer Kante", en="centres on an edge"),
+                    substitution=listed,
+                    note=rule,
+                )
+            )
+            conventions.append(rule)
+        row_sum = " + ".join(str(i1 - i0 + 1) for _, i0, i1 in spans) or "0"
+        steps.append(
+            Step(
+                title=tr(lang, de="Phong Shading: Summe", en="Phong shading: total"),
+                substitution=row_sum if len(spans) <= MAX_ROW_STEPS else "",
+                exact=str(cov.count),
+            )
+        )
+        answer = f"{FLAT_EVALUATIONS_PER_TRIANGLE} {GOURAUD_EVALUATIONS_PER_TRIANGLE} {cov.count}"
+        return Solution(
+            steps=tuple(steps),
+            answer_exact=answer,
+            answer_decimal=answer,
+            conventions=tuple(conventions),
+        )
+
+
+KIND = ShadingCountKind(
+    name="shading-count",
+    title_de="Auswertungen des Beleuchtungsmodells pro Dreieck",
+    title_en="Lighting evaluations per triangle",
+    messages={
+        "gouraud-once": (
+            "Gouraud Shading wertet das Beleuchtungsmodell nicht einmal pro Dreieck aus, sondern "
+            "an jeder Ecke; dazwischen werden die Farben interpoliert.",
+            "Gouraud shading does not evaluate the lighting model once per triangle but at every "
+            "vertex; the colours in between are interpolated.",
+        ),
+        "phong-three": (
+            "Phong Shading wertet nicht nur an den Ecken aus: die Normalen werden interpoliert und "
+            "das Beleuchtungsmodell läuft für jeden bedeckten Pixel (jedes Fragment).",
+            "Phong shading does not evaluate at the vertices only: the normals are interpolated "
+            "and the lighting model runs for every covered pixel (fragment).",
+        ),
+        "phong-once": (
+            "Phong Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: es wird "
+            "für jeden bedeckten Pixel (jedes Fragment) ausgewertet.",
+            "Phong shading does not mean evaluating the Phong model once per triangle: it is "
+            "evaluated for every covered pixel (fragment).",
+        ),
+        "swapped-gouraud-flat": (
+            "Flat und Gouraud sind vertauscht: Flat Shading wertet einmal pro Dreieck aus, "
+            "Gouraud Shading an jeder Ecke.",
+            "Flat and Gouraud are swapped: flat shading evaluates once per triangle, Gouraud "
+            "shading at every vertex.",
+        ),
+        "bbox-pixels": (
+            "Gezählt werden nur die Pixel, deren Mittelpunkt im Dreieck liegt, nicht alle Pixel "
+            "des umschließenden Rechtecks.",
+            "Only pixels whose centre lies inside the triangle count, not every pixel of the "
+            "bounding box.",
+        ),
+        "area-as-pixels": (
+            "Die Fläche des Dreiecks ist nicht die Zahl der bedeckten Pixel: gezählt werden die "
+            "Pixelmittelpunkte, die im Dreieck liegen.",
+            "The triangle's area is not the number of covered pixels: count the pixel centres "
+            "that lie inside the triangle.",
+        ),
+        "ties-counted-twice": (
+            "Ein Mittelpunkt genau auf einer Kante zählt nicht immer: nach der Top-Left-Regel nur "
+            "auf einer linken oder unteren Kante (sonst zählten zwei Nachbardreiecke ihn doppelt).",
+            "A centre exactly on an edge does not always count: by the top-left rule only on a "
+            "left or bottom edge (else two neighbouring triangles would both count it).",
+        ),
+        "ties-excluded": (
+            "Ein Mittelpunkt genau auf einer linken oder unteren Kante gehört nach der "
+            "Top-Left-Regel zum Dreieck und wird mitgezählt.",
+            "A centre exactly on a left or bottom edge belongs to the triangle by the top-left "
+            "rule and is counted.",
+        ),
+    },
+)
