@@ -1,0 +1,155 @@
+"""The command line, in process (click's CliRunner): exit codes and exact messages."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+import click
+from click.testing import CliRunner
+
+from cgtutor.cli import cli, main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@dataclass
+class Result:
+    exit_code: int
+    stdout: str
+    stderr: str
+    output: str  # stdout and stderr interleaved, as a person sees them
+
+
+def run(*args: str, input: str | None = None) -> Result:
+    """Run the real entry point ``main`` in process, with its error handling."""
+    runner = CliRunner()
+    with runner.isolation(input=input) as streams:
+        try:
+            main(list(args))
+            code = 0
+        except SystemExit as e:
+            code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+    out, err, both = (s.getvalue().decode("utf-8") for s in streams)
+    return Result(code, out, err, both)
+
+
+def test_shipped_sheet_is_the_packaged_copy():
+    packaged = ROOT / "cgtutor" / "data" / "slides.toml"
+    assert packaged.read_bytes() == (ROOT / "exercises" / "slides.toml").read_bytes()
+
+
+def test_help_lists_commands_with_examples():
+    res = run("--help")
+    assert res.exit_code == 0
+    for cmd in ("list", "new", "show", "check", "solve", "practice"):
+        assert cmd in res.output
+        sub = run(cmd, "--help")
+        assert sub.exit_code == 0, cmd
+        assert "Example" in sub.output, cmd
+
+
+def test_list_names_kinds_and_slides():
+    res = run("list")
+    assert res.exit_code == 0
+    assert "mipmap" in res.output and "slides#mipmap" in res.output
+
+
+def test_check_slides_mipmap_correct_and_json():
+    res = run("check", "slides#mipmap", "158 133 / 113 108 / 128", "--json")
+    assert res.exit_code == 0
+    data = json.loads(res.output)
+    assert data["verdict"] == "correct" and data["score"] == 1.0
+    assert data["misconception"] is None
+
+
+def test_check_gpu_rounding_is_named():
+    # Mesa's 8-bit result (REFERENCE.md §6) is a named misconception, exit status 1.
+    res = run("check", "slides#mipmap", "159 133 / 114 109 / 129", "--json")
+    assert res.exit_code == 1
+    data = json.loads(res.output)
+    # 133 is right, the other four values are not: one fifth of the credit.
+    assert data["verdict"] == "partial" and data["score"] == 0.2
+    assert data["misconception"] == "gpu-8bit-rounding"
+
+
+def test_check_unparseable_exits_2_with_message():
+    res = run("check", "slides#mipmap", "158 133 / 113 108 / ((", "--json")
+    assert res.exit_code == 2
+    assert json.loads(res.output)["verdict"] == "unparseable"
+
+
+def test_unknown_ref_is_one_line_exit_2():
+    res = run("check", "nosuchkind@1", "1")
+    assert res.exit_code == 2
+    assert "unknown exercise kind 'nosuchkind'" in res.output
+    assert "Traceback" not in res.output
+
+
+def test_missing_sheet_file_is_one_line():
+    res = run("show", "does/not/exist.toml#x")
+    assert res.exit_code == 2
+    assert "does/not/exist.toml" in res.output and "cannot be read" in res.output
+
+
+def test_new_is_reproducible_and_writes_sheet(tmp_path):
+    a = run("new", "mipmap", "--seed", "5", "--json")
+    b = run("new", "mipmap", "--seed", "5", "--json")
+    assert a.exit_code == 0 and a.output == b.output
+    out = tmp_path / "one.toml"
+    res = run("new", "mipmap", "--seed", "5", "-o", str(out))
+    assert res.exit_code == 0 and out.exists()
+    again = run("new", "mipmap", "--seed", "5", "-o", str(out))
+    assert again.exit_code == 2 and "--force" in again.output
+    # the written sheet is usable as a reference
+    sol = run("solve", f"{out}#mipmap@5", "--format", "json")
+    assert sol.exit_code == 0
+    assert json.loads(sol.output)[0]["kind"] == "mipmap"
+
+
+def test_solve_json_canonical_text_checks():
+    res = run("solve", "slides#mipmap", "--format", "json")
+    assert res.exit_code == 0
+    entry = json.loads(res.output)[0]
+    assert entry["answer"]["values"] == [158, 133, 113, 108, 128]
+    chk = run("check", "slides#mipmap", entry["canonical"])
+    assert chk.exit_code == 0
+
+
+@pytest.mark.parametrize("fmt", ["text", "markdown", "latex", "json"])
+def test_solve_sheet_every_format(fmt):
+    res = run("solve", str(ROOT / "exercises" / "slides.toml"), "--format", fmt)
+    assert res.exit_code == 0, res.output
+    assert "Traceback" not in res.output
+
+
+def test_show_slides_mipmap_has_grid():
+    res = run("show", "slides#mipmap", "--lang", "en")
+    assert res.exit_code == 0
+    assert "159" in res.output and "208" in res.output
+
+
+def test_practice_loop_scores_and_quits():
+    res = run("practice", "mipmap", "--seed", "1", "--count", "2", "--lang", "en",
+              input="s\nq\n")
+    assert res.exit_code == 0
+    assert "Score:" in res.output
+
+
+def test_internal_error_is_one_line(monkeypatch):
+    import cgtutor.sheets
+
+    def boom(*a, **k):
+        raise RuntimeError("kaputt")
+
+    monkeypatch.setattr(cgtutor.sheets, "resolve", boom)
+    res = run("show", "slides#mipmap")
+    assert res.exit_code == 3
+    assert "Internal error (RuntimeError): kaputt" in res.output
+    assert "Traceback" not in res.output
+
+
+def test_cli_group_object_is_click():
+    assert isinstance(cli, click.Group)
