@@ -13,7 +13,6 @@ import random
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -87,7 +86,9 @@ def rng_for(kind: str, seed: int) -> random.Random:
     return random.Random(stable_seed("cgtutor-exercise", kind, seed))
 
 
-def generate(kind: str, seed: int, *, lang: str = DEFAULT_LANG, ex_id: str | None = None) -> Exercise:
+def generate(
+    kind: str, seed: int, *, lang: str = DEFAULT_LANG, ex_id: str | None = None
+) -> Exercise:
     """Generate exercise ``kind@seed`` (the kind validates its own output)."""
     k = get_kind(kind)
     params = k.validate(k.generate(rng_for(kind, seed)), exercise=ex_id or f"{kind}@{seed}")
@@ -95,7 +96,7 @@ def generate(kind: str, seed: int, *, lang: str = DEFAULT_LANG, ex_id: str | Non
 
 
 # -- reading ---------------------------------------------------------------------------
-def parse_sheet(text: str, *, file: str | None = None) -> Sheet:
+def parse_sheet(text: str, *, file: str | None = None, only: str | None = None) -> Sheet:
     """Parse and validate a sheet's TOML text. Errors name the file, line, exercise, field."""
     try:
         data = tomllib.loads(text)
@@ -109,16 +110,23 @@ def parse_sheet(text: str, *, file: str | None = None) -> Sheet:
             line, col = int(m.group(1)), int(m.group(2))
             msg = msg[: m.start()].strip()
         raise SheetError(f"TOML syntax error: {msg}", file=file, line=line, column=col) from None
-    return sheet_from_data(data, file=file)
+    return sheet_from_data(data, file=file, only=only)
 
 
-def sheet_from_data(data: Mapping[str, Any], *, file: str | None = None) -> Sheet:
+def sheet_from_data(
+    data: Mapping[str, Any], *, file: str | None = None, only: str | None = None
+) -> Sheet:
+    """Build and validate a sheet. With ``only``, just that exercise's parameters are
+    validated (its kind alone is imported: start-up stays small); the others are read as
+    they are, but their ids and kinds are still checked."""
     title = data.get("title", "")
     if not isinstance(title, str):
         raise SheetError("must be a string", file=file, field="title")
     lang = data.get("lang", data.get("language", DEFAULT_LANG))
     if lang not in LANGS:
-        raise SheetError(f"must be one of {', '.join(LANGS)}, got {lang!r}", file=file, field="lang")
+        raise SheetError(
+            f"must be one of {', '.join(LANGS)}, got {lang!r}", file=file, field="lang"
+        )
     seed = data.get("seed")
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
         raise SheetError("must be a whole number ≥ 0", file=file, field="seed")
@@ -128,23 +136,31 @@ def sheet_from_data(data: Mapping[str, Any], *, file: str | None = None) -> Shee
     exercises: list[Exercise] = []
     seen: set[str] = set()
     for n, table in enumerate(raw, start=1):
-        exercises.append(_exercise_from_table(table, n, lang, file, seen))
-    meta = {k: v for k, v in data.items() if k not in ("title", "lang", "language", "seed", "exercise")}
+        exercises.append(_exercise_from_table(table, n, lang, file, seen, only))
+    meta = {
+        k: v for k, v in data.items() if k not in ("title", "lang", "language", "seed", "exercise")
+    }
     return Sheet(title=title, lang=lang, exercises=exercises, path=file, seed=seed, meta=meta)
 
 
 def _exercise_from_table(
-    table: Any, n: int, lang: str, file: str | None, seen: set[str]
+    table: Any, n: int, lang: str, file: str | None, seen: set[str], only: str | None = None
 ) -> Exercise:
     where = f"#{n}"
     if not isinstance(table, Mapping):
         raise SheetError("must be a table", file=file, exercise=where)
     ex_id = table.get("id")
     if not isinstance(ex_id, str) or not ex_id.strip():
-        raise SheetError("is missing or not a non-empty string", file=file, exercise=where, field="id")
+        raise SheetError(
+            "is missing or not a non-empty string", file=file, exercise=where, field="id"
+        )
     if "#" in ex_id or "\x00" in ex_id or len(ex_id) > 200:
-        raise SheetError("must not contain '#' or NUL and be at most 200 characters",
-                         file=file, exercise=where, field="id")
+        raise SheetError(
+            "must not contain '#' or NUL and be at most 200 characters",
+            file=file,
+            exercise=where,
+            field="id",
+        )
     if ex_id in seen:
         raise SheetError("is used twice in this sheet", file=file, exercise=ex_id, field="id")
     seen.add(ex_id)
@@ -152,22 +168,32 @@ def _exercise_from_table(
     if kind not in KIND_MODULES:
         raise SheetError(
             f"unknown kind {kind!r}; known kinds: {', '.join(KIND_MODULES)}",
-            file=file, exercise=ex_id, field="kind",
+            file=file,
+            exercise=ex_id,
+            field="kind",
         )
     params = {k: v for k, v in table.items() if k not in RESERVED_KEYS}
     seed = table.get("seed")
     student = table.get("student")
     variant = table.get("variant")
+    if only is not None and ex_id != only:
+        return Exercise(id=ex_id, kind=kind, params=dict(params), lang=lang, seed=seed)
     try:
         clean = get_kind(kind).validate(params, exercise=ex_id)
     except SheetError as e:
         raise SheetError(e.detail, file=file, exercise=ex_id, field=e.field) from None
-    return Exercise(id=ex_id, kind=kind, params=clean, lang=lang, seed=seed,
-                    student=student if isinstance(student, str) else None,
-                    variant=variant if isinstance(variant, str) else None)
+    return Exercise(
+        id=ex_id,
+        kind=kind,
+        params=clean,
+        lang=lang,
+        seed=seed,
+        student=student if isinstance(student, str) else None,
+        variant=variant if isinstance(variant, str) else None,
+    )
 
 
-def load_sheet(path: str | Path) -> Sheet:
+def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
     p = Path(path)
     try:
         raw = p.read_bytes()
@@ -177,12 +203,12 @@ def load_sheet(path: str | Path) -> Sheet:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
         raise SheetError(f"is not UTF-8 (byte {e.start})", file=str(p)) from None
-    return parse_sheet(text, file=str(p))
+    return parse_sheet(text, file=str(p), only=only)
 
 
-def shipped_sheet(name: str) -> Sheet:
-    text = resources.files("cgtutor").joinpath("data", f"{name}.toml").read_text("utf-8")
-    return parse_sheet(text, file=f"{name}.toml")
+def shipped_sheet(name: str, *, only: str | None = None) -> Sheet:
+    path = Path(__file__).with_name("data") / f"{name}.toml"
+    return parse_sheet(path.read_text("utf-8"), file=f"{name}.toml", only=only)
 
 
 # -- references ------------------------------------------------------------------------
@@ -199,7 +225,11 @@ def resolve(ref: str, *, lang: str | None = None) -> tuple[Exercise, Sheet | Non
         return generate(kind, int(seed_text), lang=lang or DEFAULT_LANG), None
     if "#" in ref:
         src, _, ex_id = ref.rpartition("#")
-        sheet = shipped_sheet(src) if src in SHIPPED_SHEETS and not Path(src).exists() else load_sheet(src)
+        sheet = (
+            shipped_sheet(src)
+            if src in SHIPPED_SHEETS and not Path(src).exists()
+            else load_sheet(src)
+        )
         ex = sheet.get(ex_id)
         if lang and lang != ex.lang:
             ex = Exercise(ex.id, ex.kind, ex.params, lang, ex.seed, ex.student, ex.variant)
