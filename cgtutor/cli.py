@@ -21,7 +21,9 @@ REPORT_URL = "https://github.com/cgtutor/cgtutor/issues"
 EXIT_CORRECT, EXIT_INCORRECT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 
 LANG_OPTION = click.option(
-    "--lang", type=click.Choice(["de", "en"]), default=None,
+    "--lang",
+    type=click.Choice(["de", "en"]),
+    default=None,
     help="Language of statements and feedback (default: the sheet's, else German).",
 )
 
@@ -30,7 +32,39 @@ class _State:
     debug = False
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class LazyGroup(click.Group):
+    """A group whose bigger commands live in their own modules, imported only when used
+    (click's documented lazy-loading pattern), so start-up stays small."""
+
+    #: command name -> "module:attribute"
+    lazy: dict[str, str] = {
+        "sheet": "cgtutor.cli_sheet:sheet_cmd",
+        "export": "cgtutor.cli_sheet:export_cmd",
+        "grade": "cgtutor.cli_grade:grade_cmd",
+        "bench": "cgtutor.cli_bench:bench_cmd",
+        "gl": "cgtutor.cli_gl:gl_cmd",
+    }
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted([*super().list_commands(ctx), *self.lazy])
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        if cmd_name in self.lazy:
+            import importlib
+
+            module, _, attr = self.lazy[cmd_name].partition(":")
+            try:
+                mod = importlib.import_module(module)
+            except ModuleNotFoundError as e:
+                if e.name != module:
+                    raise
+                return None
+            cmd: click.Command = getattr(mod, attr)
+            return cmd
+        return super().get_command(ctx, cmd_name)
+
+
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.option("--debug", is_flag=True, help="Show tracebacks of internal errors.")
 @click.version_option(package_name="cgtutor")
 def cli(debug: bool) -> None:
@@ -77,15 +111,25 @@ def list_cmd() -> None:
 
 @cli.command("new")
 @click.argument("kind")
-@click.option("--seed", type=click.IntRange(0, 2**63 - 1), default=None,
-              help="Seed of the variant (default: a random one, printed).")
+@click.option(
+    "--seed",
+    type=click.IntRange(0, 2**63 - 1),
+    default=None,
+    help="Seed of the variant (default: a random one, printed).",
+)
 @LANG_OPTION
 @click.option("--json", "as_json", is_flag=True, help="Print the exercise as JSON.")
-@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
-              help="Write the exercise as a one-exercise sheet (TOML).")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Write the exercise as a one-exercise sheet (TOML).",
+)
 @click.option("--force", is_flag=True, help="Overwrite an existing output file.")
-def new_cmd(kind: str, seed: int | None, lang: str | None, as_json: bool, output: str | None,
-            force: bool) -> None:
+def new_cmd(
+    kind: str, seed: int | None, lang: str | None, as_json: bool, output: str | None, force: bool
+) -> None:
     """Generate a new exercise of KIND.
 
     \b
@@ -107,9 +151,17 @@ def new_cmd(kind: str, seed: int | None, lang: str | None, as_json: bool, output
         _write_new(Path(output), dump_sheet(sheet), force)
         click.echo(f"wrote {output}", err=True)
     if as_json:
-        _emit_json({"ref": ex.id, "kind": ex.kind, "seed": seed, "lang": ex.lang,
-                    "params": ex.params, "statement": st.text,
-                    "answer_format": st.answer_format})
+        _emit_json(
+            {
+                "ref": ex.id,
+                "kind": ex.kind,
+                "seed": seed,
+                "lang": ex.lang,
+                "params": ex.params,
+                "statement": st.text,
+                "answer_format": st.answer_format,
+            }
+        )
         return
     from cgtutor import render
 
@@ -172,7 +224,8 @@ def check_cmd(ref: str, answer: str, lang: str | None, as_json: bool) -> None:
 
         render.check_result(_console(), res, ex.lang)
     code = {Verdict.CORRECT: EXIT_CORRECT, Verdict.UNPARSEABLE: EXIT_USAGE}.get(
-        res.verdict, EXIT_INCORRECT)
+        res.verdict, EXIT_INCORRECT
+    )
     sys.exit(code)
 
 
@@ -183,14 +236,22 @@ def _solution_json(ex: Any) -> dict[str, Any]:
     exp = k.expected(ex.params)
     sol = k.explain(ex.params, ex.lang)
     return {
-        "id": ex.id, "kind": ex.kind, "seed": ex.seed, "student": ex.student,
-        "answer": {"values": [_json_number(v) for v in exp.values], "labels": list(exp.labels),
-                   "rows": list(exp.rows) if exp.rows else None,
-                   "choices": list(exp.choices) if exp.choices else None},
+        "id": ex.id,
+        "kind": ex.kind,
+        "seed": ex.seed,
+        "student": ex.student,
+        "answer": {
+            "values": [_json_number(v) for v in exp.values],
+            "labels": list(exp.labels),
+            "rows": list(exp.rows) if exp.rows else None,
+            "choices": list(exp.choices) if exp.choices else None,
+        },
         "canonical": exp.canonical(ex.lang),
         "tolerance": exp.tolerance.describe(ex.lang),
-        "exact": sol.answer_exact, "decimal": sol.answer_decimal,
-        "steps": [s.__dict__ for s in sol.steps], "conventions": list(sol.conventions),
+        "exact": sol.answer_exact,
+        "decimal": sol.answer_decimal,
+        "steps": [s.__dict__ for s in sol.steps],
+        "conventions": list(sol.conventions),
     }
 
 
@@ -198,15 +259,23 @@ def _json_number(v: Any) -> Any:
     from fractions import Fraction
 
     if isinstance(v, Fraction):
-        return int(v) if v.denominator == 1 else {"fraction": f"{v.numerator}/{v.denominator}",
-                                                  "float": float(v)}
+        return (
+            int(v)
+            if v.denominator == 1
+            else {"fraction": f"{v.numerator}/{v.denominator}", "float": float(v)}
+        )
     return float(v)
 
 
 @cli.command("solve")
 @click.argument("ref")
-@click.option("--format", "fmt", type=click.Choice(["text", "markdown", "latex", "json"]),
-              default="text", show_default=True)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["text", "markdown", "latex", "json"]),
+    default="text",
+    show_default=True,
+)
 @LANG_OPTION
 def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
     """Show the worked solution of REF, or of every exercise in a sheet FILE.
@@ -240,9 +309,14 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
         for e in exercises:
             k = get_kind(e.kind)
             render_fn = solution_markdown if fmt == "markdown" else solution_latex
-            parts.append(render_fn(f"{k.title(e.lang)} ({e.id})",
-                                   k.statement(e.params, e.lang).text,
-                                   k.explain(e.params, e.lang), e.lang))
+            parts.append(
+                render_fn(
+                    f"{k.title(e.lang)} ({e.id})",
+                    k.statement(e.params, e.lang).text,
+                    k.explain(e.params, e.lang),
+                    e.lang,
+                )
+            )
         if fmt == "markdown":
             click.echo((f"# {title}\n\n" if title else "") + "\n".join(parts))
         else:
@@ -263,10 +337,19 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
 @cli.command("practice")
 @click.argument("kinds", nargs=-1)
 @LANG_OPTION
-@click.option("--seed", type=click.IntRange(0, 2**63 - 1), default=None,
-              help="Seed of the first exercise (the next ones follow from it).")
-@click.option("--count", type=click.IntRange(1, 1000), default=5, show_default=True,
-              help="How many exercises.")
+@click.option(
+    "--seed",
+    type=click.IntRange(0, 2**63 - 1),
+    default=None,
+    help="Seed of the first exercise (the next ones follow from it).",
+)
+@click.option(
+    "--count",
+    type=click.IntRange(1, 1000),
+    default=5,
+    show_default=True,
+    help="How many exercises.",
+)
 def practice_cmd(kinds: tuple[str, ...], lang: str | None, seed: int | None, count: int) -> None:
     """Practise: exercise, answer, feedback; 'h' for a hint, 's' for the solution, 'q' to quit.
 
@@ -296,8 +379,12 @@ def practice_cmd(kinds: tuple[str, ...], lang: str | None, seed: int | None, cou
         render.statement(con, k.title(lg), ex.id, k.statement(ex.params, lg))
         while True:
             try:
-                text = click.prompt(tr(lg, de="Antwort", en="Answer"), prompt_suffix="> ",
-                                    default="", show_default=False)
+                text = click.prompt(
+                    tr(lg, de="Antwort", en="Answer"),
+                    prompt_suffix="> ",
+                    default="",
+                    show_default=False,
+                )
             except (click.Abort, EOFError):
                 text = "q"
             cmd = text.strip().lower()
@@ -320,8 +407,13 @@ def practice_cmd(kinds: tuple[str, ...], lang: str | None, seed: int | None, cou
             total += res.score
             done += 1
             if not res.correct:
-                con.print(tr(lg, de="'s' zeigt die Lösung, Enter → weiter.",
-                             en="'s' shows the solution, Enter → next."))
+                con.print(
+                    tr(
+                        lg,
+                        de="'s' zeigt die Lösung, Enter → weiter.",
+                        en="'s' shows the solution, Enter → next.",
+                    )
+                )
                 again = click.prompt("", default="", show_default=False, prompt_suffix="> ")
                 if again.strip().lower() in ("s", "solution", "lösung"):
                     render.solution(con, k.explain(ex.params, lg), lg)
@@ -360,7 +452,9 @@ def main(argv: list[str] | None = None) -> None:
     except Exception as e:  # the last line of defence: never a traceback without --debug
         if debug:
             raise
-        click.echo(f"Internal error ({type(e).__name__}): {e}. This is a bug in cgtutor; "
-                   f"please report it at {REPORT_URL} (run with --debug for details).",
-                   err=True)
+        click.echo(
+            f"Internal error ({type(e).__name__}): {e}. This is a bug in cgtutor; "
+            f"please report it at {REPORT_URL} (run with --debug for details).",
+            err=True,
+        )
         sys.exit(EXIT_INTERNAL)

@@ -10,11 +10,15 @@ from cgtutor.kinds.base import Solution, Step, tr
 def _md_step(i: int, s: Step, lang: str) -> list[str]:
     out = [f"{i}. **{s.title}**"]
     if s.formula_tex or s.formula:
-        out.append(f"   - {tr(lang, de='Formel', en='Formula')}: "
-                   + (f"${s.formula_tex}$" if s.formula_tex else s.formula))
+        out.append(
+            f"   - {tr(lang, de='Formel', en='Formula')}: "
+            + (f"${s.formula_tex}$" if s.formula_tex else s.formula)
+        )
     if s.substitution_tex or s.substitution:
-        out.append(f"   - {tr(lang, de='Eingesetzt', en='Substituted')}: "
-                   + (f"${s.substitution_tex}$" if s.substitution_tex else s.substitution))
+        out.append(
+            f"   - {tr(lang, de='Eingesetzt', en='Substituted')}: "
+            + (f"${s.substitution_tex}$" if s.substitution_tex else s.substitution)
+        )
     if s.exact_tex or s.exact:
         val = f"${s.exact_tex}$" if s.exact_tex else s.exact
         if s.decimal and s.decimal != s.exact:
@@ -44,13 +48,34 @@ def solution_markdown(title: str, statement: str, sol: Solution, lang: str) -> s
 
 
 _TEX_ESCAPES = {
-    "\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#",
-    "_": r"\_", "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}",
+    "\\": r"\textbackslash{}",
+    "&": r"\&",
+    "%": r"\%",
+    "$": r"\$",
+    "#": r"\#",
+    "_": r"\_",
+    "{": r"\{",
+    "}": r"\}",
+    "~": r"\textasciitilde{}",
+    "^": r"\textasciicircum{}",
 }
 _TEX_UNICODE = {
-    "√": r"$\sqrt{}$", "·": r"$\cdot$", "⊙": r"$\odot$", "≈": r"$\approx$", "≤": r"$\le$",
-    "≥": r"$\ge$", "λ": r"$\lambda$", "−": "-", "×": r"$\times$", "→": r"$\to$", "ρ": r"$\rho$",
-    "Σ": r"$\Sigma$", "⌊": r"$\lfloor$", "⌋": r"$\rfloor$", "½": r"$\frac12$", "²": r"$^2$",
+    "√": r"$\sqrt{}$",
+    "·": r"$\cdot$",
+    "⊙": r"$\odot$",
+    "≈": r"$\approx$",
+    "≤": r"$\le$",
+    "≥": r"$\ge$",
+    "λ": r"$\lambda$",
+    "−": "-",
+    "×": r"$\times$",
+    "→": r"$\to$",
+    "ρ": r"$\rho$",
+    "Σ": r"$\Sigma$",
+    "⌊": r"$\lfloor$",
+    "⌋": r"$\rfloor$",
+    "½": r"$\frac12$",
+    "²": r"$^2$",
 }
 
 
@@ -69,8 +94,12 @@ def tex_escape(text: str) -> str:
 
 def solution_latex(title: str, statement: str, sol: Solution, lang: str) -> str:
     """A LaTeX fragment (a subsection); :func:`latex_document` wraps fragments."""
-    lines = [rf"\subsection*{{{tex_escape(title)}}}", tex_escape(statement), "",
-             r"\begin{enumerate}"]
+    lines = [
+        rf"\subsection*{{{tex_escape(title)}}}",
+        tex_escape(statement),
+        "",
+        r"\begin{enumerate}",
+    ]
     for s in sol.steps:
         lines.append(rf"\item \textbf{{{tex_escape(s.title)}}}")
         parts = []

@@ -258,9 +258,13 @@ class Kind:
     ) -> CheckResult:
         """Grade a parsed answer against the key (partial credit per component)."""
         exp = exp or self.expected(params)
-        return grade_values(self, exp, answer.values, lang, lambda: (
-            wrong if wrong is not None else self.misconceptions(params)
-        ))
+        return grade_values(
+            self,
+            exp,
+            answer.values,
+            lang,
+            lambda: wrong if wrong is not None else self.misconceptions(params),
+        )
 
 
 def _format_feedback(err: AnswerFormatError, lang: str) -> str:
