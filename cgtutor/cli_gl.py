@@ -1,0 +1,40 @@
+"""``cgtutor gl REF``: the exercise rendered by the local OpenGL driver, beside the key."""
+
+from __future__ import annotations
+
+import click
+
+
+@click.command("gl")
+@click.argument("ref")
+@click.option("--lang", type=click.Choice(["de", "en"]), default=None)
+def gl_cmd(ref: str, lang: str | None) -> None:
+    """Render REF with the local OpenGL (Mesa llvmpipe) and show it beside the answer key.
+
+    Needs the optional extra: pip install 'cgtutor[gl]' (and Mesa's EGL driver).
+
+    \b
+    Example:
+        cgtutor gl slides#schattierung
+    """
+    from rich.table import Table
+
+    from cgtutor import render
+    from cgtutor.glcompare import compare
+    from cgtutor.kinds.base import tr
+    from cgtutor.sheets import resolve
+
+    ex, _ = resolve(ref, lang=lang)
+    res = compare(ex.kind, ex.params, ex.lang)
+    con = render.make_console()
+    con.print(f"OpenGL: [bold]{res.renderer}[/bold]")
+    table = Table(show_header=True, header_style="bold")
+    for h in ("", tr(ex.lang, de="Schlüssel", en="key"), "OpenGL", ""):
+        table.add_column(h)
+    for what, key, gl, ok in res.rows:
+        table.add_row(what, key, gl, "[green]=[/green]" if ok else "[red]≠[/red]")
+    con.print(table)
+    for fig in res.figures:
+        render.figure(con, fig)
+    for note in res.notes:
+        con.print(note, style="italic")

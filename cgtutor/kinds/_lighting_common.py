@@ -1,0 +1,1275 @@
+"""Shared machinery of the lighting kinds ``diffuse``, ``specular`` and ``phong``.
+
+One shape for the three kinds (REFERENCE.md §1):
+
+* :class:`SceneFields` says which fields a kind takes; :func:`validate_scene` checks a sheet's
+  table field by field (SheetError naming the field) and returns the normalised JSON form;
+  :func:`scene_of` turns that form into a :class:`Scene`.
+* :func:`key_terms` is the answer key's path: :func:`cgtutor.lighting.phong_terms` (float64,
+  scale-safe, no sympy).
+* :func:`mistaken_terms` evaluates the same model in plain floats *while making named
+  mistakes* (a set of misconception codes); with no mistakes it is the model itself. The kinds
+  compose their answers from its terms, so every misconception is computed, never hard-coded.
+* :func:`separated_misconceptions` drops the mistakes whose answers coincide with the key or
+  with an earlier mistake, with a safety margin so that a rounded mistaken answer can never
+  be read as another one.
+* :func:`exact_scene` and the ``*_step`` helpers build the worked solution with sympy, which
+  they import inside (never at module import time).
+* :func:`generate_scene` draws slide-like scenes (small integers, simple normals, one-decimal
+  reflectances) from a :class:`random.Random` using only ``randint``/``choice``.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import random
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import TYPE_CHECKING, Any
+
+from cgtutor import lighting, schema
+from cgtutor.answers import Tolerance, ToleranceKind, format_number
+from cgtutor.errors import SheetError
+from cgtutor.kinds.base import Expected, Figure, Misconception, Number, Step, tr
+from cgtutor.lighting import Backface, SpecularModel
+
+if TYPE_CHECKING:  # pragma: no cover
+    import sympy
+
+Vec = tuple[Fraction, Fraction, Fraction]
+FVec = tuple[float, float, float]
+
+#: Lighting answers are irrational in general: correctly rounded to 3 decimal places by default.
+DEFAULT_PLACES = 3
+DEFAULT_TOLERANCE = Tolerance.places(DEFAULT_PLACES)
+#: A sheet may list at most this many lights.
+MAX_LIGHTS = 8
+#: Colours, reflectances and the shininess must not exceed these bounds on a sheet.
+MAX_COLOR = Fraction(1000)
+MAX_SHININESS = Fraction(10000)
+#: Two answers "coincide" when every component is within this many tolerance half-widths:
+#: more than 2 keeps a mistaken answer written with the key's precision apart from the key
+#: (and from every other mistake).
+SEPARATION_FACTOR = 3
+#: Mistaken answers larger than this are not offered (nobody types them; keeps texts short).
+MAX_MISCONCEPTION_MAGNITUDE = 1e9
+#: Entries of the caches of scenes and terms (small frozen values).
+CACHE_SIZE = 4096
+#: Bounded rejection sampling in the generators.
+GENERATE_TRIES = 400
+#: Channel labels.
+CHANNELS = ("R", "G", "B")
+#: Decimal places of intermediate values in worked solutions.
+EXPLAIN_PLACES = 4
+#: Exact forms longer than this are shown as decimals with LONG_DECIMAL_PLACES places.
+MAX_EXACT_TEXT = 60
+#: Exact rationals with more bits than this are shown as decimals.
+MAX_EXACT_BITS = 160
+#: Exact powers (cosine)^m are expanded only up to this whole m.
+MAX_EXPAND_POWER = 64
+LONG_DECIMAL_PLACES = 10
+
+# Misconception codes (stable, kebab-case).
+LIGHT_NOT_NORMALIZED = "light-not-normalized"
+NORMAL_NOT_NORMALIZED = "normal-not-normalized"
+OBSERVER_IN_DIFFUSE = "observer-in-diffuse"
+COLOR_NOT_COMPONENTWISE = "color-not-componentwise"
+VECTOR_REVERSED = "vector-reversed"
+NO_CLAMP = "no-clamp"
+REFLECT_PLUS = "reflect-plus"
+BLINN_FOR_PHONG = "blinn-for-phong"
+PHONG_FOR_BLINN = "phong-for-blinn"
+NO_EXPONENT = "no-exponent"
+HALFWAY_NOT_NORMALIZED = "halfway-not-normalized"
+AMBIENT_PER_LIGHT = "ambient-per-light"
+MISSING_AMBIENT = "missing-ambient"
+MISSING_SPECULAR = "missing-specular"
+ONLY_FIRST_LIGHT = "only-first-light"
+
+#: The German and English messages of every code (explain the mistake, never the answer).
+MESSAGES: dict[str, tuple[str, str]] = {
+    LIGHT_NOT_NORMALIZED: (
+        "Der Lichtvektor L = Lichtposition − x wurde nicht normiert. Alle Vektoren im "
+        "Phong-Modell müssen Länge 1 haben: L = (l − x)/|l − x|.",
+        "The light vector L = light position − x was not normalised. Every vector in the "
+        "Phong model must have length 1: L = (l − x)/|l − x|.",
+    ),
+    NORMAL_NOT_NORMALIZED: (
+        "Die Normale wurde nicht normiert. Auch N muss Länge 1 haben: N = n/|n|.",
+        "The normal was not normalised. N must have length 1 as well: N = n/|n|.",
+    ),
+    OBSERVER_IN_DIFFUSE: (
+        "Für den diffusen Anteil wurde die Richtung zum Betrachter statt der Richtung zum "
+        "Licht verwendet. Diffuse Reflexion hängt nur von N·L ab, nicht vom Betrachter.",
+        "The direction to the observer was used for the diffuse term instead of the direction "
+        "to the light. Diffuse reflection depends only on N·L, not on the observer.",
+    ),
+    COLOR_NOT_COMPONENTWISE: (
+        "Reflexionskoeffizient und Lichtfarbe wurden wie Vektoren skalar multipliziert. "
+        "Farben werden komponentenweise multipliziert (⊙): jeder Kanal R, G, B für sich.",
+        "Reflectance and light colour were combined by a dot product. Colours are multiplied "
+        "component-wise (⊙): each channel R, G, B on its own.",
+    ),
+    VECTOR_REVERSED: (
+        "Der Lichtvektor zeigt in die falsche Richtung: L zeigt vom Punkt x zum Licht, "
+        "also L = l − x (nicht x − l).",
+        "The light vector points the wrong way: L points from the point x to the light, "
+        "L = l − x (not x − l).",
+    ),
+    NO_CLAMP: (
+        "N·L ist hier negativ: das Licht liegt hinter der Fläche. Der diffuse Anteil ist dann "
+        "0 (max(N·L, 0)), er wird nie negativ.",
+        "N·L is negative here: the light is behind the surface. The diffuse term is then 0 "
+        "(max(N·L, 0)); it is never negative.",
+    ),
+    REFLECT_PLUS: (
+        "Der reflektierte Vektor wurde mit dem falschen Vorzeichen gebildet. Richtig ist "
+        "R = 2(N·L)N − L.",
+        "The reflected vector has the wrong sign. It is R = 2(N·L)N − L.",
+    ),
+    BLINN_FOR_PHONG: (
+        "Hier ist das Phong-Modell mit (R·E)^m gefragt, nicht Blinn-Phong mit dem Halbvektor H.",
+        "This asks for Phong's (R·E)^m, not Blinn-Phong's half vector H.",
+    ),
+    PHONG_FOR_BLINN: (
+        "Hier ist Blinn-Phong mit (N·H)^m und H = normalize(L + E) gefragt, nicht Phongs (R·E)^m.",
+        "This asks for Blinn-Phong's (N·H)^m with H = normalize(L + E), not Phong's (R·E)^m.",
+    ),
+    NO_EXPONENT: (
+        "Der Glanzexponent m wurde vergessen: der Kosinus wird mit m potenziert.",
+        "The shininess exponent m was forgotten: the cosine is raised to the power m.",
+    ),
+    HALFWAY_NOT_NORMALIZED: (
+        "Der Halbvektor wurde nicht normiert: H = (L + E)/|L + E|.",
+        "The half vector was not normalised: H = (L + E)/|L + E|.",
+    ),
+    AMBIENT_PER_LIGHT: (
+        "Der ambiente Anteil wurde für jede Lichtquelle addiert. Er hängt von keiner "
+        "Lichtquelle ab und kommt genau einmal vor: r_a ⊙ L_a + Σ_j (…).",
+        "The ambient term was added once per light. It does not depend on any light and "
+        "appears exactly once: r_a ⊙ L_a + Σ_j (…).",
+    ),
+    MISSING_AMBIENT: (
+        "Der ambiente Anteil r_a ⊙ L_a fehlt in der Summe.",
+        "The ambient term r_a ⊙ L_a is missing from the sum.",
+    ),
+    MISSING_SPECULAR: (
+        "Der spiegelnde (spekulare) Anteil fehlt in der Summe.",
+        "The specular term is missing from the sum.",
+    ),
+    ONLY_FIRST_LIGHT: (
+        "Es wurde nur die erste Lichtquelle berücksichtigt. Diffuser und spiegelnder Anteil "
+        "werden über alle Lichtquellen summiert.",
+        "Only the first light was used. The diffuse and specular terms are summed over all lights.",
+    ),
+}
+
+
+# --------------------------------------------------------------------------------------------
+# Scenes
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Light:
+    position: Vec
+    color: Vec
+    specular_color: Vec | None = None
+
+    @property
+    def L_s(self) -> Vec:
+        """The specular colour (defaults to the light's colour)."""
+        return self.specular_color if self.specular_color is not None else self.color
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene with exact (Fraction) inputs."""
+
+    point: Vec
+    normal: Vec
+    observer: Vec | None
+    lights: tuple[Light, ...]
+    r_a: Vec
+    r_d: Vec
+    r_s: Vec
+    ambient_light: Vec
+    shininess: Fraction
+    model: SpecularModel
+    backface: Backface
+    light: int  # 1-based index of the light asked (diffuse/specular)
+    tolerance: Tolerance
+
+    @property
+    def asked(self) -> Light:
+        return self.lights[self.light - 1]
+
+
+@dataclass(frozen=True)
+class SceneFields:
+    """Which fields a lighting kind takes."""
+
+    #: Keys of ``reflectance`` the kind needs (all required).
+    reflectance: tuple[str, ...]
+    #: The observer is required (it is optional where only the diffuse term is asked).
+    observer_required: bool
+    #: ``shininess``, ``model``, ``backface`` and per-light ``specular`` colours.
+    specular: bool
+    #: ``ambient_light`` (required when present).
+    ambient_light: bool
+    #: ``light = j`` selects the light asked.
+    asks_light: bool
+    #: Most lights a sheet may list.
+    max_lights: int = MAX_LIGHTS
+
+    def allowed(self) -> tuple[str, ...]:
+        out = ["point", "normal", "observer", "lights", "reflectance", "tolerance"]
+        if self.specular:
+            out += ["shininess", "model", "backface"]
+        if self.ambient_light:
+            out.append("ambient_light")
+        if self.asks_light:
+            out.append("light")
+        return tuple(out)
+
+
+ZERO: Vec = (Fraction(0), Fraction(0), Fraction(0))
+
+
+def _json_vec(v: Sequence[Fraction]) -> list[int | str]:
+    return [schema.to_json_number(c) for c in v]
+
+
+def _vec3(v: Sequence[Fraction]) -> Vec:
+    return (Fraction(v[0]), Fraction(v[1]), Fraction(v[2]))
+
+
+def _rgb(value: Any, exercise: str | None, fld: str) -> Vec:
+    v = schema.vector(value, 3, exercise=exercise, field=fld)
+    for i, c in enumerate(v):
+        if c < 0:
+            raise SheetError(
+                f"colours and reflectances must not be negative, got {value!r}",
+                exercise=exercise,
+                field=f"{fld}[{i}]",
+            )
+        if c > MAX_COLOR:
+            raise SheetError(
+                f"must be at most {MAX_COLOR}, got {value!r}",
+                exercise=exercise,
+                field=f"{fld}[{i}]",
+            )
+    return _vec3(v)
+
+
+def _tolerance_field(value: Any, exercise: str | None) -> dict[str, int | str]:
+    tab = schema.table(value, exercise=exercise, field="tolerance")
+    kinds = [str(k) for k in ToleranceKind]
+    if len(tab) != 1:
+        raise SheetError(
+            f"expected exactly one of {', '.join(kinds)}, e.g. {{ places = 3 }}",
+            exercise=exercise,
+            field="tolerance",
+        )
+    ((name, raw),) = tab.items()
+    fld = f"tolerance.{name}"
+    if name not in kinds:
+        raise SheetError(
+            f"unknown tolerance; use one of {', '.join(kinds)}", exercise=exercise, field=fld
+        )
+    if name in (ToleranceKind.PLACES, ToleranceKind.SIGNIFICANT):
+        lo = 0 if name == ToleranceKind.PLACES else 1
+        return {name: schema.integer(raw, exercise=exercise, field=fld, minimum=lo, maximum=15)}
+    x = schema.number(raw, exercise=exercise, field=fld, minimum=0)
+    if x == 0:
+        raise SheetError(
+            "must be greater than 0 (lighting answers are irrational in general)",
+            exercise=exercise,
+            field=fld,
+        )
+    return {name: schema.to_json_number(x)}
+
+
+def tolerance_of(params: Mapping[str, Any]) -> Tolerance:
+    spec = params.get("tolerance")
+    if not spec:
+        return DEFAULT_TOLERANCE
+    ((name, raw),) = spec.items()
+    return Tolerance(ToleranceKind(name), schema.exact(raw))
+
+
+def validate_scene(
+    params: Mapping[str, Any], fields: SceneFields, *, exercise: str | None = None
+) -> dict[str, Any]:
+    """Check a lighting exercise's table and return its normalised JSON form.
+
+    Every error is a :class:`~cgtutor.errors.SheetError` naming the field: unknown fields,
+    wrong vector lengths, a zero normal, a light or the observer at the point, negative
+    colours, a negative shininess, an unknown model or convention, a light index out of
+    range.
+    """
+    if not isinstance(params, Mapping):
+        raise SheetError("the exercise must be a table", exercise=exercise)
+    schema.no_unknown(params, fields.allowed(), exercise=exercise)
+    out: dict[str, Any] = {}
+    point = _vec3(schema.vector(schema.require(params, "point", exercise=exercise), 3,
+                                exercise=exercise, field="point"))  # fmt: skip
+    out["point"] = _json_vec(point)
+    normal = schema.nonzero_vector(
+        schema.require(params, "normal", exercise=exercise), 3, exercise=exercise, field="normal"
+    )
+    out["normal"] = _json_vec(normal)
+    if "observer" in params or fields.observer_required:
+        obs = _vec3(schema.vector(schema.require(params, "observer", exercise=exercise), 3,
+                                  exercise=exercise, field="observer"))  # fmt: skip
+        if obs == point:
+            raise SheetError(
+                "the observer is at the surface point, so the direction to the observer is "
+                "undefined",
+                exercise=exercise,
+                field="observer",
+            )
+        out["observer"] = _json_vec(obs)
+    raw_lights = schema.require(params, "lights", exercise=exercise)
+    if not isinstance(raw_lights, Sequence) or isinstance(raw_lights, str) or not raw_lights:
+        raise SheetError(
+            "expected a non-empty list of lights, e.g. [{ position = [6, 1, 6], "
+            "color = [1, 1, 1] }]",
+            exercise=exercise,
+            field="lights",
+        )
+    if len(raw_lights) > fields.max_lights:
+        raise SheetError(
+            f"at most {fields.max_lights} lights, got {len(raw_lights)}",
+            exercise=exercise,
+            field="lights",
+        )
+    lights_out = []
+    light_keys = ("position", "color", "specular") if fields.specular else ("position", "color")
+    for i, raw in enumerate(raw_lights):
+        fld = f"lights[{i}]"
+        tab = schema.table(raw, exercise=exercise, field=fld)
+        for key in tab:
+            if key not in light_keys:
+                raise SheetError(
+                    f"unknown field; allowed: {', '.join(light_keys)}",
+                    exercise=exercise,
+                    field=f"{fld}.{key}",
+                )
+        if "position" not in tab:
+            raise SheetError("is missing", exercise=exercise, field=f"{fld}.position")
+        if "color" not in tab:
+            raise SheetError("is missing", exercise=exercise, field=f"{fld}.color")
+        pos = _vec3(schema.vector(tab["position"], 3, exercise=exercise, field=f"{fld}.position"))
+        if pos == point:
+            raise SheetError(
+                "the light is at the surface point, so the direction to the light is undefined",
+                exercise=exercise,
+                field=f"{fld}.position",
+            )
+        entry: dict[str, Any] = {
+            "position": _json_vec(pos),
+            "color": _json_vec(_rgb(tab["color"], exercise, f"{fld}.color")),
+        }
+        if "specular" in tab:
+            entry["specular"] = _json_vec(_rgb(tab["specular"], exercise, f"{fld}.specular"))
+        lights_out.append(entry)
+    out["lights"] = lights_out
+    refl = schema.table(
+        schema.require(params, "reflectance", exercise=exercise),
+        exercise=exercise,
+        field="reflectance",
+    )
+    for key in refl:
+        if key not in fields.reflectance:
+            raise SheetError(
+                f"unknown field; allowed: {', '.join(fields.reflectance)}",
+                exercise=exercise,
+                field=f"reflectance.{key}",
+            )
+    refl_out = {}
+    for key in fields.reflectance:
+        if key not in refl:
+            raise SheetError("is missing", exercise=exercise, field=f"reflectance.{key}")
+        refl_out[key] = _json_vec(_rgb(refl[key], exercise, f"reflectance.{key}"))
+    out["reflectance"] = refl_out
+    if fields.ambient_light:
+        amb = schema.require(params, "ambient_light", exercise=exercise)
+        out["ambient_light"] = _json_vec(_rgb(amb, exercise, "ambient_light"))
+    if fields.specular:
+        m = schema.number(
+            schema.require(params, "shininess", exercise=exercise),
+            exercise=exercise,
+            field="shininess",
+            minimum=0,
+            maximum=MAX_SHININESS,
+        )
+        out["shininess"] = schema.to_json_number(m)
+        if "model" in params:
+            out["model"] = schema.choice(
+                params["model"], [str(x) for x in SpecularModel], exercise=exercise, field="model"
+            )
+        if "backface" in params:
+            out["backface"] = schema.choice(
+                params["backface"], [str(x) for x in Backface], exercise=exercise, field="backface"
+            )
+    if fields.asks_light and "light" in params:
+        out["light"] = schema.integer(
+            params["light"], exercise=exercise, field="light", minimum=1, maximum=len(lights_out)
+        )
+    if "tolerance" in params:
+        out["tolerance"] = _tolerance_field(params["tolerance"], exercise)
+    return out
+
+
+def scene_of(params: Mapping[str, Any]) -> Scene:
+    """The :class:`Scene` of normalised parameters (missing fields take their defaults).
+
+    Cached on the parameters' JSON text (a frozen key: later changes to ``params`` are
+    seen), since checking one answer asks for the key and every misconception."""
+    try:
+        key = json.dumps(params, sort_keys=True)
+    except (TypeError, ValueError):
+        return _scene_of(params)
+    return _scene_cached(key)
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def _scene_cached(key: str) -> Scene:
+    return _scene_of(json.loads(key))
+
+
+def _scene_of(params: Mapping[str, Any]) -> Scene:
+
+    def vec(v: Any) -> Vec:
+        return _vec3([schema.exact(c) for c in v])
+
+    refl = params.get("reflectance", {})
+    lights = tuple(
+        Light(
+            vec(x["position"]),
+            vec(x["color"]),
+            vec(x["specular"]) if "specular" in x else None,
+        )
+        for x in params["lights"]
+    )
+    return Scene(
+        point=vec(params["point"]),
+        normal=vec(params["normal"]),
+        observer=vec(params["observer"]) if "observer" in params else None,
+        lights=lights,
+        r_a=vec(refl["ambient"]) if "ambient" in refl else ZERO,
+        r_d=vec(refl["diffuse"]) if "diffuse" in refl else ZERO,
+        r_s=vec(refl["specular"]) if "specular" in refl else ZERO,
+        ambient_light=vec(params["ambient_light"]) if "ambient_light" in params else ZERO,
+        shininess=schema.exact(params.get("shininess", 1)),
+        model=SpecularModel(params.get("model", SpecularModel.PHONG)),
+        backface=Backface(params.get("backface", Backface.OPENGL)),
+        light=int(params.get("light", 1)),
+        tolerance=tolerance_of(params),
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# The key (lighting.phong_terms) and the mistaken evaluator
+# --------------------------------------------------------------------------------------------
+
+
+def _f(v: Sequence[Fraction]) -> list[float]:
+    return [float(c) for c in v]
+
+
+def _eye(sc: Scene) -> Vec:
+    """The observer, or (for a diffuse-only exercise without one) a stand-in above the point:
+    only the specular term uses it, and it is zero there."""
+    if sc.observer is not None:
+        return sc.observer
+    return _vec3([p + n for p, n in zip(sc.point, sc.normal, strict=True)])
+
+
+@dataclass(frozen=True)
+class Terms:
+    """The model's terms at the point: ambient, and diffuse and specular per light."""
+
+    ambient: FVec
+    diffuse: tuple[FVec, ...]
+    specular: tuple[FVec, ...]
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def key_terms(sc: Scene) -> Terms:
+    """The answer key's terms: :func:`cgtutor.lighting.phong_terms` (float64, robust)."""
+    t = lighting.phong_terms(
+        _f(sc.point),
+        _f(sc.normal),
+        _f(_eye(sc)),
+        [_f(x.position) for x in sc.lights],
+        [_f(x.color) for x in sc.lights],
+        r_a=_f(sc.r_a),
+        r_d=_f(sc.r_d),
+        r_s=_f(sc.r_s),
+        m=float(sc.shininess),
+        ambient_light=_f(sc.ambient_light),
+        light_specular=[_f(x.L_s) for x in sc.lights],
+        model=sc.model,
+        backface=sc.backface,
+    )
+
+    def tri(a: Any) -> FVec:
+        return (float(a[0]), float(a[1]), float(a[2]))
+
+    return Terms(
+        tri(t.ambient),
+        tuple(tri(d) for d in t.diffuse),
+        tuple(tri(s) for s in t.specular),
+    )
+
+
+def _sub(a: Sequence[float], b: Sequence[float]) -> FVec:
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _add(a: Sequence[float], b: Sequence[float]) -> FVec:
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+def _scale(k: float, a: Sequence[float]) -> FVec:
+    return (k * a[0], k * a[1], k * a[2])
+
+
+def _dot(a: Sequence[float], b: Sequence[float]) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _unit(a: Sequence[float]) -> FVec:
+    n = math.hypot(a[0], a[1], a[2])
+    if n == 0.0:
+        return (0.0, 0.0, 0.0)
+    return (a[0] / n, a[1] / n, a[2] / n)
+
+
+def _power(x: float, m: float) -> float:
+    """max(0, x)^m with the condition x > 0 deciding for m = 0 (REFERENCE.md §7)."""
+    if x <= 0.0:
+        return 0.0
+    if m == 0.0:
+        return 1.0
+    try:
+        return x**m
+    except OverflowError:
+        return math.inf
+
+
+def mistaken_terms(sc: Scene, mistakes: Iterable[str] = ()) -> Terms:
+    """See :func:`_mistaken_terms` (cached on the frozen scene and the set of mistakes)."""
+    return _mistaken_terms(sc, frozenset(mistakes))
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
+    """The model's terms in plain floats, making the named mistakes (misconception codes).
+
+    Mistakes that change the terms: ``light-not-normalized`` (L = l − x), ``normal-not-
+    normalized`` (N = n), ``observer-in-diffuse`` (N·E in the diffuse term), ``vector-
+    reversed`` (L from the light to the point), ``no-clamp`` (diffuse N·L not clamped at 0),
+    ``color-not-componentwise`` (r·c as a scalar in every channel), ``reflect-plus`` (R =
+    2(N·L)N + L), ``blinn-for-phong`` / ``phong-for-blinn`` (the other model),
+    ``no-exponent`` (m = 1), ``halfway-not-normalized`` (H = L + E). The back-face
+    convention of the scene is kept, decided by the (mistaken) N·L. Without mistakes this is
+    the model of REFERENCE.md §1 (the tests hold it against :func:`key_terms`).
+    """
+    x = _f(sc.point)
+    n = _f(sc.normal)
+    N = tuple(n) if NORMAL_NOT_NORMALIZED in mk else _unit(n)
+    E = _unit(_sub(_f(_eye(sc)), x))
+    model = sc.model
+    if BLINN_FOR_PHONG in mk or PHONG_FOR_BLINN in mk:
+        model = SpecularModel.BLINN if model is SpecularModel.PHONG else SpecularModel.PHONG
+    m = 1.0 if NO_EXPONENT in mk else float(sc.shininess)
+
+    def color(r: Vec, c: Vec) -> FVec:
+        rf, cf = _f(r), _f(c)
+        if COLOR_NOT_COMPONENTWISE in mk:
+            s = _dot(rf, cf)
+            return (s, s, s)
+        return (rf[0] * cf[0], rf[1] * cf[1], rf[2] * cf[2])
+
+    diffs: list[FVec] = []
+    specs: list[FVec] = []
+    for light in sc.lights:
+        d = _sub(_f(light.position), x)
+        if VECTOR_REVERSED in mk:
+            d = _scale(-1.0, d)
+        L = d if LIGHT_NOT_NORMALIZED in mk else _unit(d)
+        n_dot_l = _dot(N, L)
+        k_d = _dot(N, E) if OBSERVER_IN_DIFFUSE in mk else n_dot_l
+        if NO_CLAMP not in mk:
+            k_d = max(k_d, 0.0)
+        diffs.append(_scale(k_d, color(sc.r_d, light.color)))
+        if model is SpecularModel.PHONG:
+            two = _scale(2.0 * n_dot_l, N)
+            R = _add(two, L) if REFLECT_PLUS in mk else _sub(two, L)
+            cosine = _dot(R, E)
+        else:
+            H = _add(L, E)
+            if HALFWAY_NOT_NORMALIZED not in mk:
+                H = _unit(H)
+            cosine = _dot(N, H)
+        s = _power(cosine, m)
+        if sc.backface is Backface.OPENGL and n_dot_l <= 0.0:
+            s = 0.0
+        specs.append(_scale(s, color(sc.r_s, light.L_s)))
+    amb = (
+        _f(sc.r_a)[0] * _f(sc.ambient_light)[0],
+        _f(sc.r_a)[1] * _f(sc.ambient_light)[1],
+        _f(sc.r_a)[2] * _f(sc.ambient_light)[2],
+    )
+    if COLOR_NOT_COMPONENTWISE in mk:
+        amb = color(sc.r_a, sc.ambient_light)
+    return Terms(amb, tuple(diffs), tuple(specs))
+
+
+def facing(sc: Scene) -> list[bool]:
+    """N·(l_j − x) > 0 for each light, exactly (Fractions)."""
+    out = []
+    for light in sc.lights:
+        d = [a - b for a, b in zip(light.position, sc.point, strict=True)]
+        out.append(sum((a * b for a, b in zip(sc.normal, d, strict=True)), Fraction(0)) > 0)
+    return out
+
+
+def conventions_differ(sc: Scene) -> list[bool]:
+    """Per light: whether OpenGL's and the slides' back-face conventions give different
+    highlights (:func:`cgtutor.lighting.backface_conventions_differ`)."""
+    if sc.observer is None:
+        return [False] * len(sc.lights)
+    res = lighting.backface_conventions_differ(
+        _f(sc.point),
+        _f(sc.normal),
+        _f(sc.observer),
+        [_f(x.position) for x in sc.lights],
+        model=sc.model,
+    )
+    return [bool(v) for v in res]
+
+
+def expected_rgb(values: Sequence[float], tol: Tolerance) -> Expected:
+    return Expected(values=tuple(float(v) for v in values), labels=CHANNELS, tolerance=tol)
+
+
+def _coincide(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
+    """All components within SEPARATION_FACTOR half-widths (floats suffice for a margin)."""
+    for x, y in zip(a, b, strict=True):
+        fx, fy = float(x), float(y)
+        band = float(tol.band(Fraction(fy))) * SEPARATION_FACTOR
+        band += lighting.EPS * 64 * max(abs(fx), abs(fy))
+        if abs(fx - fy) > band:
+            return False
+    return True
+
+
+def separated_misconceptions(
+    exp: Expected, candidates: Iterable[tuple[str, Sequence[float]]]
+) -> list[Misconception]:
+    """The candidates whose answers differ from the key and from every earlier kept one by
+    more than :data:`SEPARATION_FACTOR` tolerance half-widths in some component; the others
+    are dropped (they would teach nothing, or could not be told apart). Values that are not
+    finite or exceed :data:`MAX_MISCONCEPTION_MAGNITUDE` are dropped too."""
+    kept: list[Misconception] = []
+    for code, vals in candidates:
+        v = tuple(float(c) for c in vals)
+        if not all(math.isfinite(c) and abs(c) <= MAX_MISCONCEPTION_MAGNITUDE for c in v):
+            continue
+        if _coincide(v, exp.values, exp.tolerance):
+            continue
+        if any(_coincide(v, k.values, exp.tolerance) for k in kept):
+            continue
+        kept.append(Misconception(code, v))
+    return kept
+
+
+def total(t: Terms, lights: Sequence[int] | None = None) -> FVec:
+    """ambient + Σ_j (diffuse_j + specular_j) over the given light indices (0-based)."""
+    idx = range(len(t.diffuse)) if lights is None else lights
+    acc = list(t.ambient)
+    for j in idx:
+        for c in range(3):
+            acc[c] += t.diffuse[j][c] + t.specular[j][c]
+    return (acc[0], acc[1], acc[2])
+
+
+# --------------------------------------------------------------------------------------------
+# Texts
+# --------------------------------------------------------------------------------------------
+
+
+def num(x: Fraction, lang: str) -> str:
+    """An exact input number as written on a sheet: 0,8 (de) / 0.8 (en), or 1/3."""
+    return format_number(x, None, lang)
+
+
+def vec_text(v: Sequence[Fraction], lang: str) -> str:
+    sep = "; " if lang == "de" else ", "
+    return "(" + sep.join(num(c, lang) for c in v) + ")"
+
+
+def dec(x: float, lang: str, places: int = EXPLAIN_PLACES) -> str:
+    return format_number(x, places, lang)
+
+
+def dec_vec(v: Sequence[float], lang: str, places: int = EXPLAIN_PLACES) -> str:
+    sep = "; " if lang == "de" else ", "
+    return "(" + sep.join(dec(c, lang, places) for c in v) + ")"
+
+
+def scene_table(sc: Scene, lang: str, *, rows: Sequence[tuple[str, str]] = ()) -> Figure:
+    """A table of the scene: point, normal, observer, lights, and the kind's own rows."""
+    body: list[list[str]] = [
+        [tr(lang, de="Punkt x", en="point x"), vec_text(sc.point, lang)],
+        [tr(lang, de="Normale n", en="normal n"), vec_text(sc.normal, lang)],
+    ]
+    if sc.observer is not None:
+        body.append([tr(lang, de="Betrachter (Auge)", en="observer (eye)"),
+                     vec_text(sc.observer, lang)])  # fmt: skip
+    for j, light in enumerate(sc.lights, 1):
+        body.append([tr(lang, de=f"Licht {j}: Position", en=f"light {j}: position"),
+                     vec_text(light.position, lang)])  # fmt: skip
+        body.append([tr(lang, de=f"Licht {j}: Farbe", en=f"light {j}: colour"),
+                     vec_text(light.color, lang)])  # fmt: skip
+        if light.specular_color is not None:
+            body.append([
+                tr(lang, de=f"Licht {j}: spiegelnde Farbe L_s", en=f"light {j}: specular L_s"),
+                vec_text(light.specular_color, lang),
+            ])  # fmt: skip
+    body.extend([a, b] for a, b in rows)
+    header = [tr(lang, de="Größe", en="quantity"), tr(lang, de="Wert", en="value")]
+    return Figure("table", {"header": header, "rows": body},
+                  tr(lang, de="Szene", en="Scene"))  # fmt: skip
+
+
+def answer_format(exp: Expected, lang: str) -> str:
+    places = exp.tolerance.canonical_places()
+    ex = [Fraction(1, 10), Fraction(1, 4), Fraction(3, 2)]
+    example = " ".join(format_number(v, places, lang) for v in ex)
+    return tr(
+        lang,
+        de=f"Antwort: drei Zahlen R G B (durch Leerzeichen getrennt), "
+        f"{exp.tolerance.describe('de')}, z. B. {example}. Werte über 1 nicht abschneiden.",
+        en=f"Answer: three numbers R G B (separated by spaces), "
+        f"{exp.tolerance.describe('en')}, e.g. {example}. Do not clamp values above 1.",
+    )
+
+
+def final_decimal(exp: Expected, lang: str) -> str:
+    """The key as the worked solution's decimal answer (accepted by check)."""
+    places = exp.tolerance.canonical_places()
+    return " ".join(format_number(v, places if places is not None else 10, lang)
+                    for v in exp.values)  # fmt: skip
+
+
+def model_name(model: SpecularModel, lang: str) -> str:
+    if model is SpecularModel.PHONG:
+        return tr(lang, de="Phong, (R·E)^m mit R = 2(N·L)N − L",
+                  en="Phong, (R·E)^m with R = 2(N·L)N − L")  # fmt: skip
+    return tr(lang, de="Blinn-Phong, (N·H)^m mit H = normalize(L + E)",
+              en="Blinn-Phong, (N·H)^m with H = normalize(L + E)")  # fmt: skip
+
+
+def luminance_note(lang: str) -> str:
+    return tr(
+        lang,
+        de="Die Ergebnisse sind Leuchtdichten, als Farben geschrieben: sie dürfen größer als 1 "
+        "sein und werden nur für die Anzeige auf [0, 1] abgeschnitten.",
+        en="The results are luminances written as colours: they may exceed 1 and are clamped "
+        "to [0, 1] only for display.",
+    )
+
+
+def backface_note(sc: Scene, j: int, lang: str) -> str:
+    """Says which convention decided light j's highlight (only called where they differ)."""
+    if sc.backface is Backface.OPENGL:
+        return tr(
+            lang,
+            de=f"Licht {j} liegt hinter der Fläche (N·L ≤ 0), der Spiegelkosinus ist aber "
+            "positiv. Verwendet wird die OpenGL-Konvention (OpenGL 2.1 §2.14.1): kein "
+            "Glanzlicht, wenn N·L ≤ 0. Die Folien verlangen nur R·E > 0 (backface = "
+            '"slides") und gäben hier ein Glanzlicht.',
+            en=f"Light {j} is behind the surface (N·L ≤ 0), but the specular cosine is "
+            "positive. The OpenGL convention is used (OpenGL 2.1 §2.14.1): no highlight when "
+            'N·L ≤ 0. The slides ask only R·E > 0 (backface = "slides") and would give a '
+            "highlight here.",
+        )
+    return tr(
+        lang,
+        de=f"Licht {j} liegt hinter der Fläche (N·L ≤ 0), der Spiegelkosinus ist aber "
+        "positiv. Verwendet wird die Konvention der Folien (nur R·E > 0 bzw. N·H > 0): es gibt "
+        "ein Glanzlicht. OpenGL (2.1 §2.14.1) setzt es bei N·L ≤ 0 auf 0.",
+        en=f"Light {j} is behind the surface (N·L ≤ 0), but the specular cosine is positive. "
+        "The slides' convention is used (only R·E > 0 resp. N·H > 0): there is a highlight. "
+        "OpenGL (2.1 §2.14.1) sets it to 0 when N·L ≤ 0.",
+    )
+
+
+def convention_sentence(sc: Scene, lang: str) -> str:
+    """A sentence for the statement naming the back-face convention (where it matters)."""
+    if sc.backface is Backface.OPENGL:
+        return tr(
+            lang,
+            de="Konvention (OpenGL): liegt das Licht hinter der Fläche (N·L ≤ 0), gibt es kein "
+            "Glanzlicht.",
+            en="Convention (OpenGL): a light behind the surface (N·L ≤ 0) gives no highlight.",
+        )
+    return tr(
+        lang,
+        de="Konvention (Folien): es zählt nur die Bedingung des Spiegelkosinus (> 0), auch "
+        "wenn das Licht hinter der Fläche liegt.",
+        en="Convention (slides): only the specular cosine condition (> 0) counts, even when "
+        "the light is behind the surface.",
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# Exact worked solutions (sympy, imported inside)
+# --------------------------------------------------------------------------------------------
+
+
+def sym_text(e: sympy.Expr, lang: str = "en") -> str:
+    """Unicode text of an exact value: 3·√13/13, 2/5. A value whose exact form is longer
+    than :data:`MAX_EXACT_TEXT` characters (nested roots from a half vector, say) is written
+    as a 10-place decimal ``≈ 0.1234567890`` instead."""
+    import re
+
+    import sympy as sp
+
+    if e.is_Rational and max(abs(int(e.p)), int(e.q)).bit_length() > MAX_EXACT_BITS:
+        return "≈ " + format_number(sym_float(e), LONG_DECIMAL_PLACES, lang)
+    try:
+        s = sp.sstr(e)
+    except ValueError:  # integers beyond Python's str limit
+        return "≈ " + format_number(sym_float(e), LONG_DECIMAL_PLACES, lang)
+    s = re.sub(r"sqrt\((\d+)\)", r"√\1", s)
+    s = s.replace("sqrt(", "√(").replace("**", "^").replace("*", "·")
+    if len(s) > MAX_EXACT_TEXT:
+        return "≈ " + format_number(sym_float(e), LONG_DECIMAL_PLACES, lang)
+    return s
+
+
+def paren(s: str) -> str:
+    """Parenthesise a compound text (2·√13 → (2·√13)) where it follows a '/' or '^'."""
+    return f"({s})" if any(c in s for c in "·/+−- ") else s
+
+
+def sym_vec_text(v: Sequence[sympy.Expr], lang: str) -> str:
+    sep = "; " if lang == "de" else ", "
+    return "(" + sep.join(sym_text(c, lang) for c in v) + ")"
+
+
+def sym_tex(e: sympy.Expr) -> str:
+    """LaTeX of an exact value (a decimal where the exact form is too long, see sym_text)."""
+    import sympy as sp
+
+    t = sym_text(e)
+    if t.startswith("≈"):
+        return r"\approx " + t[2:]
+    return str(sp.latex(e))
+
+
+def sym_vec_tex(v: Sequence[sympy.Expr]) -> str:
+    return r"\left(" + ", ".join(sym_tex(c) for c in v) + r"\right)"
+
+
+def sym_float(e: sympy.Expr) -> float:
+    import sympy as sp
+
+    return float(sp.N(e, 30))
+
+
+def sym_dec_vec(v: Sequence[sympy.Expr], lang: str) -> str:
+    return dec_vec([sym_float(c) for c in v], lang)
+
+
+@dataclass(frozen=True)
+class ExactLight:
+    d: tuple[Any, ...]  # l − x
+    length: Any  # |l − x|
+    L: tuple[Any, ...]
+    n_dot_l: Any
+    R: tuple[Any, ...] | None
+    H: tuple[Any, ...] | None  # None for L + E = 0 (no highlight)
+    cosine: Any  # R·E or N·H (not clamped)
+    spec: Any  # the specular factor after clamp, power and convention
+    diffuse: tuple[Any, ...]
+    specular: tuple[Any, ...]
+
+
+@dataclass(frozen=True)
+class ExactScene:
+    N: tuple[Any, ...]
+    n_len: Any
+    e: tuple[Any, ...] | None
+    e_len: Any
+    E: tuple[Any, ...] | None
+    ambient: tuple[Any, ...]
+    lights: tuple[ExactLight, ...]
+
+
+def expandable(sc: Scene) -> bool:
+    """Whether exact powers (cosine)^m may be expanded: m a whole number ≤ MAX_EXPAND_POWER
+    (an expanded (a + b√c)^10000 would never finish)."""
+    return sc.shininess.denominator == 1 and sc.shininess <= MAX_EXPAND_POWER
+
+
+def simpler(e: Any) -> Any:
+    """``radsimp(expand(e))`` where that is shorter (and printable), else ``e``."""
+    import sympy as sp
+
+    try:
+        out = sp.radsimp(sp.expand(e))
+        return out if len(sp.sstr(out)) <= len(sp.sstr(e)) else e
+    except ValueError:  # a rational too long to print: keep it, sym_text writes a decimal
+        return e
+
+
+def exact_sum(sc: Scene, terms: Sequence[Any]) -> Any:
+    """The exact sum of terms, simplified where that is safe (see :func:`expandable`)."""
+    import sympy as sp
+
+    total = sp.Add(*terms)
+    return simpler(total) if expandable(sc) else total
+
+
+def exact_scene(sc: Scene, *, with_specular: bool) -> ExactScene:
+    """Every intermediate value exactly: :func:`cgtutor.exact.exact_phong_terms` (sympy,
+    imported here), plus the unnormalised vectors and their lengths for the substitutions.
+    Values are put in a simpler form for display (radicals out of denominators, powers
+    expanded where they stay short); a specular factor is kept where ``with_specular``."""
+    import sympy as sp
+
+    from cgtutor.exact import exact_phong_terms
+
+    def simple(e: Any) -> Any:
+        return simpler(e)
+
+    def simple_spec(e: Any) -> Any:
+        return simpler(e) if expandable(sc) else e
+
+    def sv(v: Sequence[Any]) -> tuple[Any, ...]:
+        return tuple(simple(c) for c in v)
+
+    def q(v: Sequence[Fraction]) -> tuple[Any, ...]:
+        return tuple(sp.Rational(c.numerator, c.denominator) for c in v)
+
+    def norm(v: Sequence[Any]) -> Any:
+        return sp.sqrt(sum(c * c for c in v))
+
+    x = q(sc.point)
+    zero = (Fraction(0),) * 3
+    t = exact_phong_terms(
+        sc.point,
+        sc.normal,
+        _eye(sc),
+        [lt.position for lt in sc.lights],
+        [lt.color for lt in sc.lights],
+        r_a=sc.r_a,
+        r_d=sc.r_d,
+        r_s=sc.r_s if with_specular else zero,
+        m=sc.shininess,
+        ambient_light=sc.ambient_light,
+        light_specular=[lt.L_s for lt in sc.lights],
+        model=sc.model,
+        backface=sc.backface,
+    )
+    e = e_len = E = None
+    if sc.observer is not None:
+        e = tuple(a - b for a, b in zip(q(sc.observer), x, strict=True))
+        e_len = norm(e)
+        E = sv(t.E)
+    out = []
+    for light, st in zip(sc.lights, t.lights, strict=True):
+        d = tuple(a - b for a, b in zip(q(light.position), x, strict=True))
+        R = H = None
+        if sc.model is SpecularModel.PHONG:
+            R = sv(st.R_or_H)
+        elif any(c != 0 for c in st.R_or_H):
+            H = sv(st.R_or_H)
+        out.append(
+            ExactLight(
+                d=d,
+                length=norm(d),
+                L=sv(st.L),
+                n_dot_l=simple(st.n_dot_l),
+                R=R,
+                H=H,
+                cosine=simple(st.spec_cosine),
+                spec=simple_spec(st.spec_factor),
+                diffuse=sv(st.diffuse),
+                specular=tuple(simple_spec(c) for c in st.specular),
+            )
+        )
+    return ExactScene(sv(t.N), norm(q(sc.normal)), e, e_len, E, sv(t.ambient), tuple(out))
+
+
+def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: bool) -> list[Step]:
+    """The steps for light j (1-based): L, N·L, and (with_specular) R or H, the cosine, the
+    power."""
+
+    lt = ex.lights[j - 1]
+    light = sc.lights[j - 1]
+    tag = f"_{j}" if len(sc.lights) > 1 else ""
+    steps = [
+        Step(
+            title=tr(lang, de=f"Richtung zum Licht {j}", en=f"Direction to light {j}"),
+            formula=f"L{tag} = (l{tag} − x)/|l{tag} − x|",
+            formula_tex=rf"L{tag} = \frac{{l{tag} - x}}{{\lVert l{tag} - x \rVert}}",
+            substitution=f"({vec_text(light.position, lang)} − {vec_text(sc.point, lang)})"
+            f"/|{sym_vec_text(lt.d, lang)}| = "
+            f"{sym_vec_text(lt.d, lang)}/{paren(sym_text(lt.length))}",
+            substitution_tex=rf"\frac{{{sym_vec_tex(lt.d)}}}{{{sym_tex(lt.length)}}}",
+            exact=sym_vec_text(lt.L, lang),
+            exact_tex=sym_vec_tex(lt.L),
+            decimal=sym_dec_vec(lt.L, lang),
+        )
+    ]
+    facing_txt = (
+        tr(lang, de="N·L > 0: das Licht beleuchtet die Vorderseite.",
+           en="N·L > 0: the light shines on the front side.")
+        if lt.n_dot_l > 0
+        else tr(lang, de="N·L ≤ 0: das Licht liegt hinter der Fläche, der diffuse Anteil ist 0.",
+                en="N·L ≤ 0: the light is behind the surface; the diffuse term is 0.")
+    )  # fmt: skip
+    steps.append(
+        Step(
+            title=tr(lang, de="Kosinus N·L", en="Cosine N·L"),
+            formula=f"N·L{tag}",
+            formula_tex=rf"N \cdot L{tag}",
+            substitution=f"{sym_vec_text(ex.N, lang)} · {sym_vec_text(lt.L, lang)}",
+            exact=sym_text(lt.n_dot_l),
+            exact_tex=sym_tex(lt.n_dot_l),
+            decimal=dec(sym_float(lt.n_dot_l), lang),
+            note=facing_txt,
+        )
+    )
+    if not with_specular:
+        return steps
+    if sc.model is SpecularModel.PHONG and lt.R is not None:
+        steps.append(
+            Step(
+                title=tr(lang, de="Reflektierter Vektor R", en="Reflected vector R"),
+                formula=f"R{tag} = 2(N·L{tag})N − L{tag}",
+                formula_tex=rf"R{tag} = 2(N \cdot L{tag})\,N - L{tag}",
+                substitution=f"2·{paren(sym_text(lt.n_dot_l))}·{sym_vec_text(ex.N, lang)} − "
+                f"{sym_vec_text(lt.L, lang)}",
+                exact=sym_vec_text(lt.R, lang),
+                exact_tex=sym_vec_tex(lt.R),
+                decimal=sym_dec_vec(lt.R, lang),
+            )
+        )
+        cos_name, cos_tex = f"R{tag}·E", rf"R{tag} \cdot E"
+        assert ex.E is not None
+        sub = f"{sym_vec_text(lt.R, lang)} · {sym_vec_text(ex.E, lang)}"
+    else:
+        assert ex.E is not None
+        if lt.H is None:
+            steps.append(
+                Step(
+                    title=tr(lang, de="Halbvektor H", en="Half vector H"),
+                    formula=f"H{tag} = (L{tag} + E)/|L{tag} + E|",
+                    exact=tr(lang, de="undefiniert (L + E = 0)", en="undefined (L + E = 0)"),
+                    note=tr(
+                        lang,
+                        de="L und E zeigen genau entgegengesetzt: kein Glanzlicht.",
+                        en="L and E point exactly opposite: no highlight.",
+                    ),
+                )  # fmt: skip
+            )
+            sub = "0"
+        else:
+            steps.append(
+                Step(
+                    title=tr(lang, de="Halbvektor H", en="Half vector H"),
+                    formula=f"H{tag} = (L{tag} + E)/|L{tag} + E|",
+                    formula_tex=rf"H{tag} = \frac{{L{tag} + E}}{{\lVert L{tag} + E \rVert}}",
+                    substitution=f"({sym_vec_text(lt.L, lang)} + {sym_vec_text(ex.E, lang)})/|…|",
+                    exact=sym_vec_text(lt.H, lang),
+                    exact_tex=sym_vec_tex(lt.H),
+                    decimal=sym_dec_vec(lt.H, lang),
+                )
+            )
+            sub = f"{sym_vec_text(ex.N, lang)} · {sym_vec_text(lt.H, lang)}"
+        cos_name, cos_tex = f"N·H{tag}", rf"N \cdot H{tag}"
+    steps.append(
+        Step(
+            title=tr(lang, de=f"Spiegelkosinus {cos_name}", en=f"Specular cosine {cos_name}"),
+            formula=cos_name,
+            formula_tex=cos_tex,
+            substitution=sub,
+            exact=sym_text(lt.cosine),
+            exact_tex=sym_tex(lt.cosine),
+            decimal=dec(sym_float(lt.cosine), lang),
+        )
+    )
+    m = sc.shininess
+    if lt.cosine > 0 and (lt.n_dot_l > 0 or sc.backface is Backface.SLIDES):
+        note = ""
+    elif not lt.cosine > 0:
+        note = tr(lang, de=f"{cos_name} ≤ 0: kein Glanzlicht.",
+                  en=f"{cos_name} ≤ 0: no highlight.")  # fmt: skip
+    else:
+        note = tr(lang, de="N·L ≤ 0: nach der OpenGL-Konvention kein Glanzlicht.",
+                  en="N·L ≤ 0: no highlight under the OpenGL convention.")  # fmt: skip
+    steps.append(
+        Step(
+            title=tr(lang, de="Potenz mit dem Glanzexponenten m", en="Power with shininess m"),
+            formula=f"max({cos_name}, 0)^m",
+            formula_tex=rf"\max({cos_tex}, 0)^{{m}}",
+            substitution=f"max({sym_text(lt.cosine)}, 0)^{num(m, lang)}",
+            exact=sym_text(lt.spec),
+            exact_tex=sym_tex(lt.spec),
+            decimal=dec(sym_float(lt.spec), lang),
+            note=note,
+        )
+    )
+    return steps
+
+
+def observer_steps(sc: Scene, ex: ExactScene, lang: str) -> list[Step]:
+
+    assert sc.observer is not None and ex.e is not None and ex.E is not None
+    return [
+        Step(
+            title=tr(lang, de="Richtung zum Betrachter", en="Direction to the observer"),
+            formula="E = (eye − x)/|eye − x|",
+            formula_tex=r"E = \frac{eye - x}{\lVert eye - x \rVert}",
+            substitution=f"({vec_text(sc.observer, lang)} − {vec_text(sc.point, lang)})"
+            f"/|{sym_vec_text(ex.e, lang)}| = "
+            f"{sym_vec_text(ex.e, lang)}/{paren(sym_text(ex.e_len))}",
+            substitution_tex=rf"\frac{{{sym_vec_tex(ex.e)}}}{{{sym_tex(ex.e_len)}}}",
+            exact=sym_vec_text(ex.E, lang),
+            exact_tex=sym_vec_tex(ex.E),
+            decimal=sym_dec_vec(ex.E, lang),
+        )
+    ]
+
+
+def normal_step(sc: Scene, ex: ExactScene, lang: str) -> Step:
+    return Step(
+        title=tr(lang, de="Normierte Normale", en="Unit normal"),
+        formula="N = n/|n|",
+        formula_tex=r"N = \frac{n}{\lVert n \rVert}",
+        substitution=f"{vec_text(sc.normal, lang)}/{paren(sym_text(ex.n_len))}",
+        exact=sym_vec_text(ex.N, lang),
+        exact_tex=sym_vec_tex(ex.N),
+        decimal=sym_dec_vec(ex.N, lang),
+        note=""
+        if ex.n_len == 1
+        else tr(lang, de="n hat nicht Länge 1: erst normieren.",
+                en="n does not have length 1: normalise it first."),
+    )  # fmt: skip
+
+
+def channel_step(
+    title: str,
+    formula: str,
+    formula_tex: str,
+    substitution: str,
+    values: Sequence[Any],
+    lang: str,
+    note: str = "",
+) -> Step:
+    return Step(
+        title=title,
+        formula=formula,
+        formula_tex=formula_tex,
+        substitution=substitution,
+        exact=sym_vec_text(values, lang),
+        exact_tex=sym_vec_tex(values),
+        decimal=sym_dec_vec(values, lang),
+        note=note,
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# Generation (slide-like scenes)
+# --------------------------------------------------------------------------------------------
+
+#: Normals as on the slides: axis-aligned, or simple like (0, 1, 1).
+NORMALS: tuple[tuple[int, int, int], ...] = (
+    (0, 0, 1), (0, 1, 0), (1, 0, 0), (0, 0, 1), (0, 1, 0),
+    (0, 1, 1), (1, 0, 1), (1, 1, 0), (0, 0, 2),
+)  # fmt: skip
+#: Offsets with integer lengths (3, 5, 6, 7, 9): exact forms stay simple.
+NICE_OFFSETS: tuple[tuple[int, int, int], ...] = (
+    (3, 0, 4), (0, 3, 4), (4, 0, 3), (0, 4, 3), (1, 2, 2), (2, 1, 2), (2, 2, 1),
+    (2, 3, 6), (3, 2, 6), (6, 2, 3), (4, 4, 2), (2, 4, 4), (0, 0, 5), (0, 0, 3),
+)  # fmt: skip
+#: Reflectances with one decimal.
+TENTHS = tuple(Fraction(k, 10) for k in range(1, 10))
+#: Simple light colours.
+COLORS: tuple[tuple[Fraction, Fraction, Fraction], ...] = tuple(
+    _vec3([Fraction(c) for c in v])
+    for v in (
+        (1, 1, 1), (1, 1, 1), (1, 1, 1), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0),
+        (Fraction(1, 2), Fraction(1, 2), Fraction(1, 2)), (1, Fraction(1, 2), 0),
+        (0, Fraction(1, 2), 1), (1, 0, 1),
+    )
+)  # fmt: skip
+
+
+def nice_offset(rng: random.Random) -> tuple[int, int, int]:
+    """A permuted, signed one of NICE_OFFSETS (an integer length)."""
+    base = list(rng.choice(NICE_OFFSETS))
+    rng.shuffle(base)
+    return (
+        base[0] * rng.choice((1, -1)),
+        base[1] * rng.choice((1, -1)),
+        base[2] * rng.choice((1, -1)),
+    )
+
+
+def offset(rng: random.Random) -> tuple[int, int, int]:
+    """A small integer offset: :func:`nice_offset`, or random like the slides' (4, 0, 6)."""
+    if rng.randint(0, 1):
+        return nice_offset(rng)
+    return (rng.randint(-5, 6), rng.randint(-5, 6), rng.randint(-5, 6))
+
+
+def frac_dot(a: Sequence[Fraction | int], b: Sequence[Fraction | int]) -> Fraction:
+    return sum((Fraction(x) * Fraction(y) for x, y in zip(a, b, strict=True)), Fraction(0))
+
+
+def mirror_offset(n: Sequence[int], d: Sequence[int]) -> tuple[Fraction, Fraction, Fraction]:
+    """The mirror image 2(n·d)n/|n|² − d of d about n (integer for the NORMALS)."""
+    k = 2 * frac_dot(n, d) / frac_dot(n, n)
+    return _vec3([k * a - b for a, b in zip(n, d, strict=True)])
+
+
+def one_decimal_rgb(rng: random.Random, *, gray: bool = False) -> Vec:
+    if gray:
+        v = rng.choice(TENTHS)
+        return (v, v, v)
+    return (rng.choice(TENTHS), rng.choice(TENTHS), rng.choice(TENTHS))
+
+
+def json_rgb(v: Sequence[Fraction]) -> list[int | str]:
+    return _json_vec(v)
+
+
+def json_int(v: Sequence[int | Fraction]) -> list[int | str]:
+    return _json_vec([Fraction(c) for c in v])
+
+
+def generate_until(
+    rng: random.Random,
+    draw: Callable[[random.Random], dict[str, Any] | None],
+    accept: Callable[[dict[str, Any]], bool],
+    what: str,
+) -> dict[str, Any]:
+    """Draw candidates until one is accepted (bounded; a RuntimeError is a generator bug)."""
+    for _ in range(GENERATE_TRIES):
+        p = draw(rng)
+        if p is not None and accept(p):
+            return p
+    raise RuntimeError(f"no acceptable {what} exercise found in {GENERATE_TRIES} tries")

@@ -1,0 +1,288 @@
+"""Exercise kind ``phong``: the full Phong model with ambient light and n coloured lights.
+
+REFERENCE.md §1: L_Phong = r_a ⊙ L_a + Σ_j (r_d ⊙ L_d,j · max(N·L_j, 0) + r_s ⊙ L_s,j · spec_j)
+with spec_j = (R_j·E)^m (Phong, R_j·E > 0) or (N·H_j)^m (Blinn-Phong, N·H_j > 0), and no
+highlight from a light behind the surface under ``backface = "opengl"`` (the default).
+
+Sheet fields::
+
+    point = [0, 0, 0]
+    normal = [0, 0, 1]
+    observer = [-3, 0, 4]
+    ambient_light = [0.2, 0.2, 0.2]
+    reflectance = { ambient = [0.5, 0.5, 0.5], diffuse = [0.5, 0.5, 0.5],
+                    specular = [0.5, 0.5, 0.5] }      # (one line in TOML)
+    lights = [{ position = [3, 0, 4], color = [1, 0, 0] },
+              { position = [0, 0, 2], color = [0, 1, 0] }]   # (one line in TOML)
+    shininess = 2
+    model = "phong"            # optional: "phong" (default) or "blinn-phong"
+    backface = "opengl"        # optional: "opengl" (default) or "slides"
+    tolerance = { places = 3 } # optional (default: 3 places)
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Mapping
+from fractions import Fraction
+from typing import Any
+
+from cgtutor.kinds import _lighting_common as lc
+from cgtutor.kinds.base import Expected, Kind, Misconception, Solution, Statement, Step, tr
+from cgtutor.lighting import SpecularModel
+
+FIELDS = lc.SceneFields(
+    reflectance=("ambient", "diffuse", "specular"),
+    observer_required=True,
+    specular=True,
+    ambient_light=True,
+    asks_light=False,
+)
+
+#: Shininess exponents of generated exercises.
+SHININESS = (1, 2, 2, 3, 3, 4, 4, 5, 8, 10)
+#: Ambient lights of generated exercises.
+AMBIENT_LIGHTS = tuple(
+    lc._vec3([Fraction(c) for c in v])
+    for v in (
+        ("0.1", "0.1", "0.1"), ("0.2", "0.2", "0.2"), ("0.3", "0.3", "0.3"), ("0.2", "0.2", "0.4"),
+    )
+)  # fmt: skip
+#: Every generated variant carries these misconceptions.
+CORE_CODES = frozenset({lc.MISSING_AMBIENT, lc.MISSING_SPECULAR, lc.COLOR_NOT_COMPONENTWISE})
+
+CODES = (
+    lc.AMBIENT_PER_LIGHT,
+    lc.MISSING_AMBIENT,
+    lc.MISSING_SPECULAR,
+    lc.ONLY_FIRST_LIGHT,
+    lc.COLOR_NOT_COMPONENTWISE,
+    lc.LIGHT_NOT_NORMALIZED,
+)
+
+
+def _draw(rng: random.Random, blinn: bool) -> dict[str, Any] | None:
+    x = (rng.randint(0, 3), rng.randint(0, 3), rng.randint(0, 3))
+    n = rng.choice(lc.NORMALS)
+    count = rng.choice((1, 2, 2, 3))
+    offsets = [lc.nice_offset(rng) if blinn else lc.offset(rng) for _ in range(count)]
+    if any(lc.frac_dot(n, d) <= 0 for d in offsets):
+        return None  # every light in front: no convention question, no clamping
+    if blinn:
+        e: list[Any] = list(lc.nice_offset(rng))
+    else:  # near the mirror direction of the first light: a visible highlight
+        e = [c + rng.randint(-2, 2) for c in lc.mirror_offset(n, offsets[0])]
+    if lc.frac_dot(n, e) <= 0:
+        return None
+    r_d = lc.one_decimal_rgb(rng)
+    r_a = r_d if rng.randint(0, 1) else lc.one_decimal_rgb(rng)
+    p: dict[str, Any] = {
+        "point": lc.json_int(x),
+        "normal": lc.json_int(n),
+        "observer": lc.json_int([a + b for a, b in zip(x, e, strict=True)]),
+        "ambient_light": lc.json_rgb(rng.choice(AMBIENT_LIGHTS)),
+        "reflectance": {
+            "ambient": lc.json_rgb(r_a),
+            "diffuse": lc.json_rgb(r_d),
+            "specular": lc.json_rgb(lc.one_decimal_rgb(rng, gray=True)),
+        },
+        "lights": [
+            {
+                "position": lc.json_int([a + b for a, b in zip(x, d, strict=True)]),
+                "color": lc.json_rgb(rng.choice(lc.COLORS)),
+            }
+            for d in offsets
+        ],
+        "shininess": rng.choice(SHININESS),
+    }
+    if blinn:
+        p["model"] = str(SpecularModel.BLINN)
+    return p
+
+
+class PhongKind(Kind):
+    def generate(self, rng: random.Random) -> dict[str, Any]:
+        def accept(p: dict[str, Any]) -> bool:
+            if any(lc.conventions_differ(lc.scene_of(p))):
+                return False
+            codes = {m.code for m in self.misconceptions(p)}
+            return CORE_CODES <= codes
+
+        blinn = rng.randint(0, 3) == 0  # one in four exercises is Blinn-Phong
+        return lc.generate_until(rng, lambda r: _draw(r, blinn), accept, "phong")
+
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        return lc.validate_scene(params, FIELDS, exercise=exercise)
+
+    def expected(self, params: Mapping[str, Any]) -> Expected:
+        sc = lc.scene_of(params)
+        return lc.expected_rgb(lc.total(lc.key_terms(sc)), sc.tolerance)
+
+    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        sc = lc.scene_of(params)
+        exp = self.expected(params)
+        t = lc.mistaken_terms(sc)
+
+        def made(mistake: str) -> lc.FVec:
+            return lc.total(lc.mistaken_terms(sc, [mistake]))
+
+        n = len(sc.lights)
+        zero = (0.0, 0.0, 0.0)
+        no_amb = lc.Terms(zero, t.diffuse, t.specular)
+        no_spec = lc.Terms(t.ambient, t.diffuse, (zero,) * n)
+        per_light = tuple(a * n for a in t.ambient)
+        cands = [
+            (lc.AMBIENT_PER_LIGHT, lc.total(lc.Terms((per_light[0], per_light[1], per_light[2]),
+                                                     t.diffuse, t.specular))),
+            (lc.MISSING_AMBIENT, lc.total(no_amb)),
+            (lc.MISSING_SPECULAR, lc.total(no_spec)),
+            (lc.ONLY_FIRST_LIGHT, lc.total(t, [0])),
+            (lc.COLOR_NOT_COMPONENTWISE, made(lc.COLOR_NOT_COMPONENTWISE)),
+            (lc.LIGHT_NOT_NORMALIZED, made(lc.LIGHT_NOT_NORMALIZED)),
+        ]  # fmt: skip
+        return lc.separated_misconceptions(exp, cands)
+
+    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+        sc = lc.scene_of(params)
+        exp = self.expected(params)
+        assert sc.observer is not None
+        n = len(sc.lights)
+        m = lc.num(sc.shininess, lang)
+        text = tr(
+            lang,
+            de=f"Ein Flächenpunkt x = {lc.vec_text(sc.point, lang)} mit der Normalen "
+            f"n = {lc.vec_text(sc.normal, lang)} wird von "
+            f"{n} farbigen Punktlichtquelle{'n' if n > 1 else ''} und ambientem Licht "
+            f"L_a = {lc.vec_text(sc.ambient_light, lang)} beleuchtet; der Betrachter befindet "
+            f"sich bei {lc.vec_text(sc.observer, lang)}. Reflexionskoeffizienten, "
+            "Lichtpositionen und -farben stehen in der Tabelle.\n"
+            "Berechnen Sie die Farbe L_Phong im Punkt x nach dem Phong-Beleuchtungsmodell "
+            "(ambienter + diffuser + spiegelnder Anteil, summiert über alle Lichtquellen); "
+            f"Glanzlicht nach {lc.model_name(sc.model, lang)}, m = {m}.",
+            en=f"A surface point x = {lc.vec_text(sc.point, lang)} with normal "
+            f"n = {lc.vec_text(sc.normal, lang)} is lit by {n} coloured point "
+            f"light{'s' if n > 1 else ''} and ambient light "
+            f"L_a = {lc.vec_text(sc.ambient_light, lang)}; the observer is at "
+            f"{lc.vec_text(sc.observer, lang)}. The reflectances, light positions and colours "
+            "are in the table.\n"
+            "Compute the colour L_Phong at x by the Phong illumination model (ambient + "
+            "diffuse + specular, summed over all lights); highlight by "
+            f"{lc.model_name(sc.model, lang)}, m = {m}.",
+        )
+        if any(lc.conventions_differ(sc)):
+            text += " " + lc.convention_sentence(sc, lang)
+        rows = [
+            (tr(lang, de="ambientes Licht L_a", en="ambient light L_a"),
+             lc.vec_text(sc.ambient_light, lang)),
+            (tr(lang, de="r_a (ambient)", en="r_a (ambient)"), lc.vec_text(sc.r_a, lang)),
+            (tr(lang, de="r_d (diffus)", en="r_d (diffuse)"), lc.vec_text(sc.r_d, lang)),
+            (tr(lang, de="r_s (spiegelnd)", en="r_s (specular)"), lc.vec_text(sc.r_s, lang)),
+            (tr(lang, de="Glanzexponent m", en="shininess m"), m),
+        ]  # fmt: skip
+        fig = lc.scene_table(sc, lang, rows=rows)
+        return Statement(text=text, figures=(fig,), answer_format=lc.answer_format(exp, lang))
+
+    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        import sympy as sp
+
+        sc = lc.scene_of(params)
+        exp = self.expected(params)
+        ex = lc.exact_scene(sc, with_specular=True)
+        n = len(sc.lights)
+        steps: list[Step] = [lc.normal_step(sc, ex, lang)]
+        steps += lc.observer_steps(sc, ex, lang)
+        steps.append(
+            lc.channel_step(
+                tr(lang, de="Ambienter Anteil", en="Ambient term"),
+                "L_amb = r_a ⊙ L_a",
+                r"L_{amb} = r_a \odot L_a",
+                f"{lc.vec_text(sc.r_a, lang)} ⊙ {lc.vec_text(sc.ambient_light, lang)}",
+                ex.ambient,
+                lang,
+                note=tr(
+                    lang,
+                    de="Einmal, unabhängig von den Lichtquellen.",
+                    en="Once, independent of the lights.",
+                ),
+            )  # fmt: skip
+        )
+        differ = lc.conventions_differ(sc)
+        conventions: list[str] = []
+        cos = "R·E" if sc.model is SpecularModel.PHONG else "N·H"
+        cos_tex = r"R \cdot E" if sc.model is SpecularModel.PHONG else r"N \cdot H"
+        for j in range(1, n + 1):
+            lt = ex.lights[j - 1]
+            light = sc.lights[j - 1]
+            tag = f"_{j}" if n > 1 else ""
+            steps += lc.light_steps(sc, ex, j, lang, with_specular=True)
+            steps.append(
+                lc.channel_step(
+                    tr(lang, de=f"Diffuser Anteil von Licht {j}", en=f"Diffuse term of light {j}"),
+                    f"L_diff{tag} = r_d ⊙ L_d{tag} · max(N·L{tag}, 0)",
+                    rf"L_{{diff{tag}}} = r_d \odot L_{{d{tag}}} \cdot \max(N \cdot L{tag}, 0)",
+                    f"{lc.vec_text(sc.r_d, lang)} ⊙ {lc.vec_text(light.color, lang)} · "
+                    f"{lc.paren(lc.sym_text(sp.Max(lt.n_dot_l, 0)))}",
+                    lt.diffuse,
+                    lang,
+                )
+            )
+            note = ""
+            if differ[j - 1]:
+                note = lc.backface_note(sc, j, lang)
+                conventions.append(note)
+            steps.append(
+                lc.channel_step(
+                    tr(
+                        lang,
+                        de=f"Spiegelnder Anteil von Licht {j}",
+                        en=f"Specular term of light {j}",
+                    ),
+                    f"L_spec{tag} = r_s ⊙ L_s{tag} · max({cos}{tag}, 0)^m",
+                    rf"L_{{spec{tag}}} = r_s \odot L_{{s{tag}}} \cdot \max({cos_tex}{tag}, 0)^m",
+                    f"{lc.vec_text(sc.r_s, lang)} ⊙ {lc.vec_text(light.L_s, lang)} · "
+                    f"{lc.paren(lc.sym_text(lt.spec))}",
+                    lt.specular,
+                    lang,
+                    note=note,
+                )  # fmt: skip
+            )
+        total = [
+            lc.exact_sum(
+                sc,
+                [ex.ambient[c], *(t for lt in ex.lights for t in (lt.diffuse[c], lt.specular[c]))],
+            )
+            for c in range(3)
+        ]
+        sum_formula = "L_Phong = L_amb + Σ_j (L_diff,j + L_spec,j)"
+        steps.append(
+            lc.channel_step(
+                tr(lang, de="Summe", en="Sum"),
+                sum_formula,
+                r"L_{Phong} = L_{amb} + \sum_j (L_{diff,j} + L_{spec,j})",
+                " + ".join(
+                    [lc.sym_dec_vec(ex.ambient, lang)]
+                    + [
+                        f"{lc.sym_dec_vec(lt.diffuse, lang)} + {lc.sym_dec_vec(lt.specular, lang)}"
+                        for lt in ex.lights
+                    ]
+                ),
+                total,
+                lang,
+                note=lc.luminance_note(lang),
+            )
+        )
+        return Solution(
+            steps=tuple(steps),
+            answer_exact=lc.sym_vec_text(total, lang),
+            answer_decimal=lc.final_decimal(exp, lang),
+            answer_tex=lc.sym_vec_tex(total),
+            conventions=tuple(conventions),
+        )
+
+
+KIND = PhongKind(
+    name="phong",
+    title_de="Phong-Beleuchtungsmodell mit mehreren Lichtquellen",
+    title_en="Phong illumination with several lights",
+    messages={code: lc.MESSAGES[code] for code in CODES},
+)

@@ -1,0 +1,224 @@
+"""Exercise kind ``specular``: the specular (highlight) term of light source j.
+
+REFERENCE.md §1 (the slides' Phong model): Phong L_spec = r_s ⊙ L_s,j · (R·E)^m with
+R = 2(N·L)N − L, for R·E > 0; Blinn-Phong L_spec = r_s ⊙ L_s,j · (N·H)^m with
+H = normalize(L + E), for N·H > 0. A light behind the surface (N·L ≤ 0) gives no highlight
+under the default convention ``backface = "opengl"`` (OpenGL 2.1 §2.14.1); ``"slides"`` asks
+only the cosine condition. Generated exercises avoid scenes where the two differ.
+
+Sheet fields::
+
+    point = [0, 0, 0]
+    normal = [0, 0, 1]
+    observer = [-3, 0, 4]
+    reflectance = { specular = [0.5, 0.5, 0.5] }
+    lights = [{ position = [3, 0, 4], color = [1, 1, 1] }]   # optional specular = [...]
+    shininess = 4
+    model = "phong"            # optional: "phong" (default) or "blinn-phong"
+    backface = "opengl"        # optional: "opengl" (default) or "slides"
+    light = 1                  # optional: which light j (1-based)
+    tolerance = { places = 3 } # optional (default: 3 places)
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Mapping
+from typing import Any
+
+from cgtutor.kinds import _lighting_common as lc
+from cgtutor.kinds.base import Expected, Kind, Misconception, Solution, Statement, Step, tr
+from cgtutor.lighting import SpecularModel
+
+FIELDS = lc.SceneFields(
+    reflectance=("specular",),
+    observer_required=True,
+    specular=True,
+    ambient_light=False,
+    asks_light=True,
+)
+
+#: Shininess exponents of generated exercises (small ones more often: hand computation).
+SHININESS = (2, 2, 3, 3, 4, 4, 5, 6, 8, 10, 20)
+#: The smallest largest channel of a generated answer (a visible highlight).
+MIN_ANSWER = 0.05
+#: Every generated variant carries these misconceptions (plus the model swap).
+CORE_CODES = frozenset({lc.NO_EXPONENT, lc.LIGHT_NOT_NORMALIZED})
+
+CODES = (
+    lc.BLINN_FOR_PHONG,
+    lc.PHONG_FOR_BLINN,
+    lc.REFLECT_PLUS,
+    lc.HALFWAY_NOT_NORMALIZED,
+    lc.NO_EXPONENT,
+    lc.LIGHT_NOT_NORMALIZED,
+    lc.NORMAL_NOT_NORMALIZED,
+)
+
+
+def swap_code(model: SpecularModel) -> str:
+    return lc.BLINN_FOR_PHONG if model is SpecularModel.PHONG else lc.PHONG_FOR_BLINN
+
+
+def _draw(rng: random.Random, blinn: bool) -> dict[str, Any] | None:
+    x = (rng.randint(0, 3), rng.randint(0, 3), rng.randint(0, 3))
+    n = rng.choice(lc.NORMALS)
+    d = lc.offset(rng)
+    if lc.frac_dot(n, d) <= 0:
+        return None  # no highlight from behind (and the conventions agree)
+    if blinn:
+        # L and E of integer lengths: H = (L + E)/|L + E| has a single square root
+        d = lc.nice_offset(rng)
+        if lc.frac_dot(n, d) <= 0:
+            return None
+        e: list[Any] = list(lc.nice_offset(rng))
+    else:
+        e = [c + rng.randint(-2, 2) for c in lc.mirror_offset(n, d)]
+    if lc.frac_dot(n, e) <= 0:
+        return None
+    p: dict[str, Any] = {
+        "point": lc.json_int(x),
+        "normal": lc.json_int(n),
+        "observer": lc.json_int([a + b for a, b in zip(x, e, strict=True)]),
+        "lights": [
+            {
+                "position": lc.json_int([a + b for a, b in zip(x, d, strict=True)]),
+                "color": lc.json_rgb(rng.choice(lc.COLORS)),
+            }
+        ],
+        "reflectance": {
+            "specular": lc.json_rgb(lc.one_decimal_rgb(rng, gray=rng.randint(0, 2) > 0))
+        },
+        "shininess": rng.choice(SHININESS),
+    }
+    if blinn:
+        p["model"] = str(SpecularModel.BLINN)
+    return p
+
+
+class SpecularKind(Kind):
+    def generate(self, rng: random.Random) -> dict[str, Any]:
+        def accept(p: dict[str, Any]) -> bool:
+            sc = lc.scene_of(p)
+            if any(lc.conventions_differ(sc)):
+                return False
+            exp = self.expected(p)
+            if max(exp.values) < MIN_ANSWER:
+                return False
+            codes = {m.code for m in self.misconceptions(p)}
+            return CORE_CODES | {swap_code(sc.model)} <= codes
+
+        blinn = rng.randint(0, 2) == 0  # one in three exercises is Blinn-Phong
+        return lc.generate_until(rng, lambda r: _draw(r, blinn), accept, "specular")
+
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        return lc.validate_scene(params, FIELDS, exercise=exercise)
+
+    def expected(self, params: Mapping[str, Any]) -> Expected:
+        sc = lc.scene_of(params)
+        return lc.expected_rgb(lc.key_terms(sc).specular[sc.light - 1], sc.tolerance)
+
+    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        sc = lc.scene_of(params)
+        exp = self.expected(params)
+        j = sc.light - 1
+
+        def made(*mistakes: str) -> tuple[float, float, float]:
+            return lc.mistaken_terms(sc, mistakes).specular[j]
+
+        swap = swap_code(sc.model)
+        cands = [(swap, made(swap))]
+        if sc.model is SpecularModel.PHONG:
+            cands.append((lc.REFLECT_PLUS, made(lc.REFLECT_PLUS)))
+        else:
+            cands.append((lc.HALFWAY_NOT_NORMALIZED, made(lc.HALFWAY_NOT_NORMALIZED)))
+        cands += [
+            (lc.NO_EXPONENT, made(lc.NO_EXPONENT)),
+            (lc.LIGHT_NOT_NORMALIZED, made(lc.LIGHT_NOT_NORMALIZED)),
+            (lc.NORMAL_NOT_NORMALIZED, made(lc.NORMAL_NOT_NORMALIZED)),
+        ]
+        return lc.separated_misconceptions(exp, cands)
+
+    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+        sc = lc.scene_of(params)
+        exp = self.expected(params)
+        j = sc.light
+        many = len(sc.lights) > 1
+        assert sc.observer is not None
+        rs = lc.vec_text(sc.r_s, lang)
+        m = lc.num(sc.shininess, lang)
+        light_de = f"der Lichtquelle {j}" if many else "der Lichtquelle"
+        light_en = f"light source {j}" if many else "the light source"
+        text = tr(
+            lang,
+            de=f"Ein Flächenpunkt x = {lc.vec_text(sc.point, lang)} mit der Normalen "
+            f"n = {lc.vec_text(sc.normal, lang)} wird von "
+            f"{'Punktlichtquellen' if many else 'einer Punktlichtquelle'} beleuchtet "
+            "(Positionen und Farben siehe Tabelle); der Betrachter befindet sich bei "
+            f"{lc.vec_text(sc.observer, lang)}. Der spiegelnde Reflexionskoeffizient ist "
+            f"r_s = {rs}, der Glanzexponent m = {m}.\n"
+            f"Berechnen Sie den spiegelnden Anteil (Glanzlicht) {light_de} nach "
+            f"{lc.model_name(sc.model, lang)}.",
+            en=f"A surface point x = {lc.vec_text(sc.point, lang)} with normal "
+            f"n = {lc.vec_text(sc.normal, lang)} is lit by "
+            f"{'point lights' if many else 'a point light'} (positions and colours in the "
+            f"table); the observer is at {lc.vec_text(sc.observer, lang)}. The specular "
+            f"reflectance is r_s = {rs}, the shininess m = {m}.\n"
+            f"Compute the specular term (highlight) of {light_en} by "
+            f"{lc.model_name(sc.model, lang)}.",
+        )
+        if lc.conventions_differ(sc)[j - 1]:
+            text += " " + lc.convention_sentence(sc, lang)
+        rows = [
+            (tr(lang, de="r_s (spiegelnd)", en="r_s (specular)"), rs),
+            (tr(lang, de="Glanzexponent m", en="shininess m"), m),
+        ]
+        fig = lc.scene_table(sc, lang, rows=rows)
+        return Statement(text=text, figures=(fig,), answer_format=lc.answer_format(exp, lang))
+
+    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        sc = lc.scene_of(params)
+        exp = self.expected(params)
+        ex = lc.exact_scene(sc, with_specular=True)
+        j = sc.light
+        lt = ex.lights[j - 1]
+        light = sc.lights[j - 1]
+        tag = f"_{j}" if len(sc.lights) > 1 else ""
+        steps: list[Step] = [lc.normal_step(sc, ex, lang)]
+        steps += lc.observer_steps(sc, ex, lang)
+        steps += lc.light_steps(sc, ex, j, lang, with_specular=True)
+        cos = "R·E" if sc.model is SpecularModel.PHONG else "N·H"
+        cos_tex = r"R \cdot E" if sc.model is SpecularModel.PHONG else r"N \cdot H"
+        conventions: tuple[str, ...] = ()
+        note = lc.luminance_note(lang)
+        if lc.conventions_differ(sc)[j - 1]:
+            conv = lc.backface_note(sc, j, lang)
+            conventions = (conv,)
+            note = conv + " " + note
+        steps.append(
+            lc.channel_step(
+                tr(lang, de="Spiegelnder Anteil, je Farbkanal", en="Specular term, per channel"),
+                f"L_spec = r_s ⊙ L_s{tag} · max({cos}, 0)^m",
+                rf"L_{{spec}} = r_s \odot L_{{s{tag}}} \cdot \max({cos_tex}, 0)^m",
+                f"{lc.vec_text(sc.r_s, lang)} ⊙ {lc.vec_text(light.L_s, lang)} · "
+                f"{lc.paren(lc.sym_text(lt.spec))}",
+                lt.specular,
+                lang,
+                note=note,
+            )
+        )
+        return Solution(
+            steps=tuple(steps),
+            answer_exact=lc.sym_vec_text(lt.specular, lang),
+            answer_decimal=lc.final_decimal(exp, lang),
+            answer_tex=lc.sym_vec_tex(lt.specular),
+            conventions=conventions,
+        )
+
+
+KIND = SpecularKind(
+    name="specular",
+    title_de="Spiegelnde Reflexion (Glanzlicht)",
+    title_en="Specular reflection (highlight)",
+    messages={code: lc.MESSAGES[code] for code in CODES},
+)

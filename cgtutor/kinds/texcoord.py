@@ -1,0 +1,517 @@
+"""Exercise kind ``texcoord``: texture coordinates at a point of a triangle (REFERENCE.md §4).
+
+The slides' exercise: a triangle a, b, c in the image plane carries texture coordinates
+uv_a, uv_b, uv_c at its corners; the texture coordinate at a point x is
+uv(x) = λ_a·uv_a + λ_b·uv_b + λ_c·uv_c with the barycentric coordinates
+λ_a = A(x, b, c)/A(a, b, c), λ_b = A(a, x, c)/A(a, b, c), λ_c = A(a, b, x)/A(a, b, c)
+(A the signed area). Triangle (0,0), (4,0), (0,4) with uv (0,0), (1,0), (0,1) and x = (1, 2)
+gives λ = (1/4, 1/4, 1/2) and uv = (1/4, 1/2).
+
+Parameters (JSON/TOML form, as :meth:`TexcoordKind.validate` returns them)::
+
+    triangle  = [[0, 0], [4, 0], [0, 4]]   # a, b, c (exact numbers; not collinear)
+    uv        = [[0, 0], [1, 0], [0, 1]]   # uv at a, b, c
+    point     = [1, 2]                     # x (outside the triangle: extrapolated)
+    tolerance = { places = 2 }             # optional (default: 2 decimal places)
+
+The answer is ``u v``: two numbers, exact fractions (``1/4``) or decimals to the stated places.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import random
+from collections.abc import Mapping, Sequence
+from fractions import Fraction
+from typing import Any
+
+from cgtutor import schema
+from cgtutor.answers import DEFAULT_TOLERANCE, Tolerance, ToleranceKind, format_number
+from cgtutor.errors import DegenerateTriangleError, SheetError
+from cgtutor.kinds.base import (
+    Expected,
+    Figure,
+    Kind,
+    Misconception,
+    Solution,
+    Statement,
+    Step,
+    distinct_misconceptions,
+    tr,
+)
+from cgtutor.texture import texcoord_at
+
+FIELDS = ("triangle", "uv", "point", "tolerance")
+#: Largest |coordinate| a sheet may give (keeps pictures and fractions sane).
+MAX_COORD = 1000
+#: Generated corner and point coordinates lie in 0..GEN_MAX (small integers as on the slides).
+GEN_MAX = 6
+#: Smallest doubled area |(b−a)×(c−a)| of a generated triangle.
+GEN_MIN_DOUBLE_AREA = 8
+#: Generated texture coordinates: each component from this set (0, ½, 1).
+GEN_UV_VALUES = (Fraction(0), Fraction(1, 2), Fraction(1))
+#: Generated answers have denominators from this set ("simple fractions").
+GEN_DENOMINATORS = frozenset({1, 2, 3, 4, 5, 6, 8})
+#: Places of the decimal values shown in worked solutions (non-terminating fractions).
+DECIMAL_PLACES = 4
+#: Entries of the per-parameters caches of the answer key and the mistakes.
+CACHE_SIZE = 1024
+#: Bounded rejection sampling.
+MAX_TRIES = 200
+
+Pair = tuple[Fraction, Fraction]
+
+# --------------------------------------------------------------------------------------------
+# shared helpers (also used by the other texture kinds)
+# --------------------------------------------------------------------------------------------
+
+
+def tolerance_field(value: Any, exercise: str | None) -> dict[str, int | str]:
+    """Validate a ``tolerance = { places = 3 }`` table (one of places/significant/absolute/
+    relative) and return its normalised JSON form."""
+    tab = schema.table(value, exercise=exercise, field="tolerance")
+    kinds = [str(k) for k in ToleranceKind]
+    if len(tab) != 1:
+        raise SheetError(
+            f"expected exactly one of {', '.join(kinds)}, e.g. {{ places = 2 }}",
+            exercise=exercise,
+            field="tolerance",
+        )
+    ((name, raw),) = tab.items()
+    fld = f"tolerance.{name}"
+    if name not in kinds:
+        raise SheetError(
+            f"unknown tolerance; use one of {', '.join(kinds)}", exercise=exercise, field=fld
+        )
+    if name in (ToleranceKind.PLACES, ToleranceKind.SIGNIFICANT):
+        lo = 0 if name == ToleranceKind.PLACES else 1
+        return {name: schema.integer(raw, exercise=exercise, field=fld, minimum=lo, maximum=15)}
+    x = schema.number(raw, exercise=exercise, field=fld, minimum=0)
+    return {name: schema.to_json_number(x)}
+
+
+def tolerance_of(params: Mapping[str, Any], default: Tolerance = DEFAULT_TOLERANCE) -> Tolerance:
+    spec = params.get("tolerance")
+    if not spec:
+        return default
+    ((name, raw),) = spec.items()
+    return Tolerance(ToleranceKind(name), schema.exact(raw))
+
+
+def num(x: Fraction | int, lang: str) -> str:
+    """A number as text: integers and terminating decimals in full, else ``p/q``."""
+    return format_number(Fraction(x), None, lang)
+
+
+def frac(x: Fraction | int) -> str:
+    """A number as an exact fraction ``p/q`` (or an integer)."""
+    q = Fraction(x)
+    return str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
+
+
+def decimal_text(x: Fraction, lang: str) -> str:
+    """A terminating decimal in full, anything else rounded to DECIMAL_PLACES places."""
+    t = num(x, lang)
+    return format_number(x, DECIMAL_PLACES, lang) if "/" in t else t
+
+
+def paren(x: Fraction, lang: str) -> str:
+    """A number for a product: negative numbers in parentheses."""
+    t = num(x, lang)
+    return f"({t})" if x < 0 else t
+
+
+def point_text(p: Sequence[Fraction], lang: str) -> str:
+    """``(0,5; 1)`` in German (the comma is the decimal comma), ``(0.5, 1)`` in English."""
+    return "(" + tr(lang, de="; ", en=", ").join(num(c, lang) for c in p) + ")"
+
+
+def _pairs(
+    value: Any, n: int, *, exercise: str | None, field: str, limit: int = MAX_COORD
+) -> tuple[Pair, ...]:
+    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != n:
+        raise SheetError(
+            f"expected a list of {n} pairs [x, y], got {value!r}", exercise=exercise, field=field
+        )
+    out = []
+    for i, p in enumerate(value):
+        x, y = schema.vector(p, 2, exercise=exercise, field=f"{field}[{i}]")
+        if abs(x) > limit or abs(y) > limit:
+            raise SheetError(
+                f"coordinates must lie within ±{limit}", exercise=exercise, field=f"{field}[{i}]"
+            )
+        out.append((x, y))
+    return tuple(out)
+
+
+# --------------------------------------------------------------------------------------------
+# the mathematics
+# --------------------------------------------------------------------------------------------
+
+
+def _read(params: Mapping[str, Any]) -> tuple[tuple[Pair, ...], tuple[Pair, ...], Pair]:
+    tri = tuple((schema.exact(p[0]), schema.exact(p[1])) for p in params["triangle"])
+    uv = tuple((schema.exact(p[0]), schema.exact(p[1])) for p in params["uv"])
+    x = (schema.exact(params["point"][0]), schema.exact(params["point"][1]))
+    return tri, uv, x
+
+
+def signed_area(p: Pair, q: Pair, r: Pair) -> Fraction:
+    """A(p, q, r) = ½·((q − p) × (r − p)): positive when p, q, r run counter-clockwise."""
+    return ((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])) / 2
+
+
+def _strictly_inside_int(tri: Sequence[tuple[int, int]], x: tuple[int, int]) -> bool:
+    """Integer test (generator): x strictly inside the counter-clockwise triangle."""
+
+    def edge(p: tuple[int, int], q: tuple[int, int]) -> int:
+        return (q[0] - p[0]) * (x[1] - p[1]) - (q[1] - p[1]) * (x[0] - p[0])
+
+    a, b, c = tri
+    return edge(a, b) > 0 and edge(b, c) > 0 and edge(c, a) > 0
+
+
+def _areas(tri: Sequence[Pair], x: Pair) -> tuple[Fraction, Fraction, Fraction, Fraction]:
+    a, b, c = tri
+    return signed_area(a, b, c), signed_area(x, b, c), signed_area(a, x, c), signed_area(a, b, x)
+
+
+def _combine(weights: Sequence[Fraction], uv: Sequence[Pair]) -> tuple[Fraction, Fraction]:
+    u = sum((w * t[0] for w, t in zip(weights, uv, strict=True)), Fraction(0))
+    v = sum((w * t[1] for w, t in zip(weights, uv, strict=True)), Fraction(0))
+    return u, v
+
+
+def _solve(params: Mapping[str, Any]) -> tuple[tuple[Fraction, ...], tuple[Fraction, Fraction]]:
+    tri, uv, x = _read(params)
+    res = texcoord_at(tri[0], tri[1], tri[2], uv[0], uv[1], uv[2], x)
+    lam = tuple(Fraction(w) for w in res.weights)
+    return lam, (Fraction(res.uv[0]), Fraction(res.uv[1]))
+
+
+def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
+    """Every mistake's answer, computed by making the mistake (may coincide with the key)."""
+    tri, uv, x = _read(params)
+    lam, (u, v) = _solve(params)
+    tol = tolerance_of(params)
+    out: list[Misconception] = []
+    # weights-wrong-vertices: λ_a, λ_b, λ_c paired with the corners rotated by one (λ_a with
+    # b, ...); if that rotation happens to give the key, the other rotation.
+    for shift in (1, 2):
+        rot = [uv[(k + shift) % 3] for k in range(3)]
+        cand = _combine(lam, rot)
+        if not (tol.accepts_number(cand[0], u) and tol.accepts_number(cand[1], v)):
+            break
+    out.append(Misconception("weights-wrong-vertices", cand))
+    out.append(Misconception("uv-swapped", (v, u)))
+    _, A_a, A_b, A_c = _areas(tri, x)
+    out.append(Misconception("unnormalised-weights", _combine((A_a, A_b, A_c), uv)))
+    xs = [p[0] for p in tri]
+    ys = [p[1] for p in tri]
+    w, h = max(xs) - min(xs), max(ys) - min(ys)
+    out.append(Misconception("cartesian-as-uv", ((x[0] - min(xs)) / w, (x[1] - min(ys)) / h)))
+    return out
+
+
+def _distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconception]:
+    """Drop mistakes whose answer is accepted as the key or equals an earlier mistake's."""
+    kept: list[Misconception] = []
+    for m in wrong:
+        if distinct_misconceptions(exp, [*kept, m]):
+            kept.append(m)
+    return kept
+
+
+def cache_key(params: Mapping[str, Any]) -> str:
+    """A frozen key of the parameters (their canonical JSON text)."""
+    return json.dumps(params, sort_keys=True, default=str)
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def _keyed(key: str) -> tuple[Expected, tuple[Misconception, ...]]:
+    """The key and the distinct mistakes, cached on the parameters' JSON text."""
+    params = json.loads(key)
+    _, uv = _solve(params)
+    exp = Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
+    return exp, tuple(_distinct(exp, _raw_misconceptions(params)))
+
+
+# --------------------------------------------------------------------------------------------
+# the kind
+# --------------------------------------------------------------------------------------------
+
+
+class TexcoordKind(Kind):
+    def generate(self, rng: random.Random) -> dict[str, Any]:
+        for _ in range(MAX_TRIES):
+            tri = [(rng.randint(0, GEN_MAX), rng.randint(0, GEN_MAX)) for _ in range(3)]
+            a, b, c = [(Fraction(p[0]), Fraction(p[1])) for p in tri]
+            two_a = 2 * signed_area(a, b, c)
+            if two_a < GEN_MIN_DOUBLE_AREA:  # counter-clockwise and not too small
+                continue
+            if rng.randint(0, 2) == 0:
+                uvs = [
+                    (Fraction(0), Fraction(0)),
+                    (Fraction(1), Fraction(0)),
+                    (Fraction(0), Fraction(1)),
+                ]
+                rng.shuffle(uvs)
+            else:
+                uvs = [(rng.choice(GEN_UV_VALUES), rng.choice(GEN_UV_VALUES)) for _ in range(3)]
+            if signed_area(*uvs) == 0:
+                continue
+            inside = [
+                (px, py)
+                for px in range(GEN_MAX + 1)
+                for py in range(GEN_MAX + 1)
+                if _strictly_inside_int(tri, (px, py))
+            ]
+            if not inside:
+                continue
+            x = rng.choice(inside)
+            params = {
+                "triangle": [list(p) for p in tri],
+                "uv": [[schema.to_json_number(q) for q in p] for p in uvs],
+                "point": list(x),
+            }
+            lam, uv = _solve(params)
+            if any(q.denominator not in GEN_DENOMINATORS for q in (*lam, *uv)):
+                continue
+            exp = self.expected(params)
+            if not distinct_misconceptions(exp, _raw_misconceptions(params)):
+                continue
+            return params
+        # Fallback (never reached in practice): the slides' exercise.
+        return {
+            "triangle": [[0, 0], [4, 0], [0, 4]],
+            "uv": [[0, 0], [1, 0], [0, 1]],
+            "point": [1, 2],
+        }
+
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        schema.no_unknown(params, FIELDS, exercise=exercise)
+        tri = _pairs(
+            schema.require(params, "triangle", exercise=exercise),
+            3,
+            exercise=exercise,
+            field="triangle",
+        )
+        uv = _pairs(
+            schema.require(params, "uv", exercise=exercise), 3, exercise=exercise, field="uv"
+        )
+        x = schema.vector(
+            schema.require(params, "point", exercise=exercise), 2, exercise=exercise, field="point"
+        )
+        if any(abs(c) > MAX_COORD for c in x):
+            raise SheetError(
+                f"coordinates must lie within ±{MAX_COORD}", exercise=exercise, field="point"
+            )
+        if signed_area(*tri) == 0:
+            raise SheetError(
+                "the triangle is degenerate (its corners are collinear), so it has no "
+                "barycentric coordinates",
+                exercise=exercise,
+                field="triangle",
+            )
+        out: dict[str, Any] = {
+            "triangle": [[schema.to_json_number(c) for c in p] for p in tri],
+            "uv": [[schema.to_json_number(c) for c in p] for p in uv],
+            "point": [schema.to_json_number(c) for c in x],
+        }
+        if params.get("tolerance") is not None:
+            out["tolerance"] = tolerance_field(params["tolerance"], exercise)
+        try:
+            _solve(out)
+        except DegenerateTriangleError as e:  # pragma: no cover - caught above
+            raise SheetError(str(e), exercise=exercise, field="triangle") from None
+        return out
+
+    def expected(self, params: Mapping[str, Any]) -> Expected:
+        return _keyed(cache_key(params))[0]
+
+    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        return list(_keyed(cache_key(params))[1])
+
+    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+        tri, uv, x = _read(params)
+        lam, _ = _solve(params)
+        names = ("a", "b", "c")
+        corners = ", ".join(f"{n} = {point_text(p, lang)}" for n, p in zip(names, tri, strict=True))
+        uvs = ", ".join(f"uv_{n} = {point_text(p, lang)}" for n, p in zip(names, uv, strict=True))
+        text = tr(
+            lang,
+            de=f"Gegeben ist das Dreieck {corners} in der Bildebene mit den Texturkoordinaten "
+            f"{uvs}. Berechnen Sie mit baryzentrischen Koordinaten die Texturkoordinaten "
+            f"(u, v) im Punkt x = {point_text(x, lang)}.",
+            en=f"The triangle {corners} in the image plane has the texture coordinates {uvs}. "
+            f"Use barycentric coordinates to compute the texture coordinates (u, v) at the "
+            f"point x = {point_text(x, lang)}.",
+        )
+        if any(w < 0 for w in lam):
+            text += " " + tr(
+                lang,
+                de="Der Punkt liegt außerhalb des Dreiecks: die Texturkoordinaten werden "
+                "extrapoliert (ein baryzentrisches Gewicht ist negativ).",
+                en="The point lies outside the triangle: the texture coordinates are "
+                "extrapolated (one barycentric weight is negative).",
+            )
+        table = Figure(
+            "table",
+            {
+                "header": [tr(lang, de="Punkt", en="point"), "x", "y", "u", "v"],
+                "rows": [
+                    [n, num(p[0], lang), num(p[1], lang), num(q[0], lang), num(q[1], lang)]
+                    for n, p, q in zip(names, tri, uv, strict=True)
+                ]
+                + [["x", num(x[0], lang), num(x[1], lang), "?", "?"]],
+            },
+            caption=tr(
+                lang, de="Dreieck und Texturkoordinaten", en="Triangle and texture coordinates"
+            ),
+        )
+        tol = tolerance_of(params)
+        example = tr(lang, de="z. B. 1/3 0,75", en="e.g. 1/3 0.75")
+        fmt = tr(
+            lang,
+            de=f"Antwort: zwei Zahlen u v, exakt (als Bruch) oder {tol.describe('de')}, {example}",
+            en=f"Answer: two numbers u v, exact (as fractions) or {tol.describe('en')}, {example}",
+        )
+        return Statement(text=text, figures=(table,), answer_format=fmt)
+
+    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        tri, uv, x = _read(params)
+        a, b, c = tri
+        lam, (u, v) = _solve(params)
+        A, A_a, A_b, A_c = _areas(tri, x)
+        n = lambda q: paren(q, lang)  # noqa: E731
+
+        def area_sub(p: Pair, q: Pair, r: Pair) -> str:
+            return (
+                f"½·(({n(q[0])} − {n(p[0])})·({n(r[1])} − {n(p[1])}) − "
+                f"({n(q[1])} − {n(p[1])})·({n(r[0])} − {n(p[0])}))"
+            )
+
+        def dec(q: Fraction) -> str:
+            return decimal_text(q, lang)
+
+        steps = [
+            Step(
+                title=tr(
+                    lang,
+                    de="Fläche des Dreiecks (vorzeichenbehaftet)",
+                    en="Signed area of the triangle",
+                ),
+                formula="A(a, b, c) = ½·((b_x − a_x)·(c_y − a_y) − (b_y − a_y)·(c_x − a_x))",
+                formula_tex=r"A(a,b,c)=\tfrac12\big((b_x-a_x)(c_y-a_y)-(b_y-a_y)(c_x-a_x)\big)",
+                substitution=area_sub(a, b, c),
+                exact=frac(A),
+                decimal=dec(A),
+                note=tr(
+                    lang,
+                    de="Positiv, weil a, b, c gegen den Uhrzeigersinn laufen."
+                    if A > 0
+                    else "Negativ, weil a, b, c im Uhrzeigersinn laufen; die Gewichte bleiben "
+                    "gleich, da alle Teilflächen dasselbe Vorzeichen bekommen.",
+                    en="Positive since a, b, c run counter-clockwise."
+                    if A > 0
+                    else "Negative since a, b, c run clockwise; the weights do not change, "
+                    "as every partial area gets the same sign.",
+                ),
+            )
+        ]
+        for name, part, (p, q, r), w in (
+            ("a", A_a, (x, b, c), lam[0]),
+            ("b", A_b, (a, x, c), lam[1]),
+            ("c", A_c, (a, b, x), lam[2]),
+        ):
+            args = {"a": "x, b, c", "b": "a, x, c", "c": "a, b, x"}[name]
+            steps.append(
+                Step(
+                    title=f"λ_{name} = A({args}) / A(a, b, c)",
+                    formula=f"A({args}) = ½·((q_x − p_x)·(r_y − p_y) − (q_y − p_y)·(r_x − p_x))"
+                    f" {tr(lang, de='mit', en='with')} (p, q, r) = ({args})",
+                    formula_tex=rf"\lambda_{name}=\frac{{A({args})}}{{A(a,b,c)}}",
+                    substitution=f"A({args}) = {area_sub(p, q, r)} = {frac(part)}; "
+                    f"λ_{name} = {frac(part)} / {frac(A)}",
+                    exact=frac(w),
+                    decimal=dec(w),
+                    note=tr(
+                        lang,
+                        de="Negativ: x liegt jenseits der Kante gegenüber von "
+                        f"{name} (Extrapolation).",
+                        en=f"Negative: x lies beyond the edge opposite {name} (extrapolation).",
+                    )
+                    if w < 0
+                    else "",
+                )
+            )
+        steps.append(
+            Step(
+                title=tr(lang, de="Kontrolle", en="Check"),
+                formula="λ_a + λ_b + λ_c = 1",
+                substitution=f"{frac(lam[0])} + {frac(lam[1])} + {frac(lam[2])}",
+                exact=frac(sum(lam, Fraction(0))),
+            )
+        )
+        for comp, idx, val in (("u", 0, u), ("v", 1, v)):
+            steps.append(
+                Step(
+                    title=tr(lang, de=f"Texturkoordinate {comp}", en=f"Texture coordinate {comp}"),
+                    formula=f"{comp} = λ_a·{comp}_a + λ_b·{comp}_b + λ_c·{comp}_c",
+                    formula_tex=rf"{comp}=\lambda_a {comp}_a+\lambda_b {comp}_b+\lambda_c {comp}_c",
+                    substitution=" + ".join(
+                        f"{frac(w)}·{n(t[idx])}" for w, t in zip(lam, uv, strict=True)
+                    ),
+                    exact=frac(val),
+                    decimal=dec(val),
+                )
+            )
+        exp = self.expected(params)
+        return Solution(
+            steps=tuple(steps),
+            answer_exact=f"{frac(u)} {frac(v)}",
+            answer_decimal=exp.text_for(exp.values, lang),
+            answer_tex=rf"(u, v) = \left({_tex(u)}, {_tex(v)}\right)",
+        )
+
+
+def _tex(q: Fraction) -> str:
+    if q.denominator == 1:
+        return str(q.numerator)
+    sign = "-" if q < 0 else ""
+    return rf"{sign}\tfrac{{{abs(q.numerator)}}}{{{q.denominator}}}"
+
+
+KIND = TexcoordKind(
+    name="texcoord",
+    title_de="Texturkoordinaten im Dreieck",
+    title_en="Texture coordinates in a triangle",
+    messages={
+        "weights-wrong-vertices": (
+            "Die Gewichte gehören zu den falschen Ecken: λ_a ist die Fläche des Teildreiecks "
+            "gegenüber von a (mit x statt a) und multipliziert uv_a.",
+            "The weights belong to the wrong corners: λ_a is the area of the sub-triangle "
+            "opposite a (x in place of a) and multiplies uv_a.",
+        ),
+        "uv-swapped": (
+            "u und v sind vertauscht: u kommt aus den ersten, v aus den zweiten Komponenten "
+            "der Texturkoordinaten.",
+            "u and v are swapped: u comes from the first components of the texture "
+            "coordinates, v from the second.",
+        ),
+        "unnormalised-weights": (
+            "Die Teilflächen wurden nicht durch die Gesamtfläche A(a, b, c) geteilt: die "
+            "Gewichte müssen zusammen 1 ergeben.",
+            "The partial areas were not divided by the total area A(a, b, c): the weights "
+            "must add up to 1.",
+        ),
+        "cartesian-as-uv": (
+            "Die Bildkoordinaten von x wurden nur auf das umschließende Rechteck des Dreiecks "
+            "normiert; die Texturkoordinaten ergeben sich aber aus den baryzentrischen "
+            "Gewichten und den uv-Werten der Ecken.",
+            "The image coordinates of x were only normalised to the triangle's bounding box; "
+            "the texture coordinates come from the barycentric weights and the corners' uv.",
+        ),
+    },
+)

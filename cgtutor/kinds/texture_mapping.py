@@ -1,0 +1,896 @@
+"""Exercise kind ``texture-mapping``: sketch a textured rectangle (REFERENCE.md §5).
+
+The slides' exercise "sketch the textured rectangle": a rectangle carries texture coordinates
+at its four corners; the texture is drawn with a wrap mode and GL_NEAREST. cgtutor samples the
+rectangle at the centres of a small grid of pixels (default 8 × 4) and asks either which of
+several drawn candidates is right (``question = "choice"``) or which colour is seen at given
+points (``question = "texels"``). The wrong candidates come from real mistakes (u and v
+swapped, clamping for repeating, mirrored for repeat, the corners' uv rotated, t counted from
+the top).
+
+Parameters (JSON/TOML form, as :meth:`TextureMappingKind.validate` returns them)::
+
+    texture    = [["red", "green"], ["blue", "yellow"]]  # top row first, as drawn;
+                                                         # names or RGB triples in 0..1
+    uv         = [[0, 0], [2, 0], [2, 1], [0, 1]]        # at bottom-left, bottom-right,
+                                                         # top-right, top-left
+    wrap       = "GL_REPEAT"           # any GL wrap mode (for s and t)
+    border     = "black"               # border colour (GL_CLAMP_TO_BORDER), default black
+    size       = [8, 4]                # columns, rows of the sampled picture
+    question   = "choice"              # or "texels"
+    candidates = ["rotated", "correct", "uv-swapped", "v-flipped"]   # choice: A, B, C, D
+    points     = [["0.3", "0.6"], ...] # texels: points (x, y) in [0, 1]², (0, 0) bottom-left
+
+Conventions: s runs to the right, t upwards; the texture's bottom row (as written, the last)
+is at t = 0, its top row at t = 1 (OpenGL's first row is t = 0; the slides draw images top
+row first). The rectangle is drawn as two triangles, so uv is affine across it: the four
+corners' uv must form a parallelogram. Texel selection is :func:`cgtutor.texture.
+nearest_texel_exact` per axis (coordinate-space rule for mirrored modes).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import random
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+from cgtutor import schema
+from cgtutor.answers import Answer, Tolerance
+from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds.base import (
+    Expected,
+    Figure,
+    Kind,
+    Misconception,
+    Number,
+    Solution,
+    Statement,
+    Step,
+    distinct_misconceptions,
+    tr,
+)
+from cgtutor.kinds.texcoord import CACHE_SIZE, cache_key, num, point_text
+from cgtutor.kinds.wrap import parse_tokens
+from cgtutor.texture import BORDER, Wrap, nearest_texel_exact
+
+FIELDS = ("texture", "uv", "wrap", "border", "size", "question", "candidates", "points")
+QUESTIONS = ("choice", "texels")
+MAX_TEX = 8
+MAX_SIZE = 16
+#: Generated pictures: two pixels per texel where that keeps them at most this tall.
+MAX_ROWS_GENERATED = 8
+DEFAULT_SIZE = (8, 4)
+MAX_UV = 16
+MAX_POINTS = 8
+#: At most this many wrong candidates are drawn next to the right one (A–D).
+MAX_WRONG = 3
+LETTERS = "ABCDEFGH"
+CORRECT = "correct"
+MAX_TRIES = 200
+INTEGER_TOLERANCE = Tolerance.absolute(0)
+DEFAULT_BORDER = "black"
+
+RGB = tuple[Fraction, Fraction, Fraction]
+Pair = tuple[Fraction, Fraction]
+Picture = tuple[tuple[RGB, ...], ...]
+
+
+def _f(*v: int | str) -> RGB:
+    r, g, b = (Fraction(x) for x in v)
+    return (r, g, b)
+
+
+#: The palette: English name -> (RGB, German name, short label en, short label de).
+PALETTE: dict[str, tuple[RGB, str, str, str]] = {
+    "red": (_f(1, 0, 0), "rot", "re", "ro"),
+    "green": (_f(0, 1, 0), "grün", "gn", "gn"),
+    "blue": (_f(0, 0, 1), "blau", "bl", "bl"),
+    "yellow": (_f(1, 1, 0), "gelb", "ye", "ge"),
+    "white": (_f(1, 1, 1), "weiß", "wh", "ws"),
+    "black": (_f(0, 0, 0), "schwarz", "bk", "sw"),
+    "orange": (_f(1, "1/2", 0), "orange", "or", "or"),
+    "purple": (_f("1/2", 0, "1/2"), "violett", "pu", "vi"),
+    "cyan": (_f(0, 1, 1), "cyan", "cy", "cy"),
+    "magenta": (_f(1, 0, 1), "magenta", "ma", "ma"),
+    "gray": (_f("1/2", "1/2", "1/2"), "grau", "gy", "gr"),
+}
+PALETTE_NAMES = tuple(PALETTE)
+_BY_RGB = {v[0]: k for k, v in PALETTE.items()}
+#: Words a student (or a sheet) may use for a palette colour, casefolded.
+COLOUR_WORDS: dict[str, str] = {
+    **{k: k for k in PALETTE},
+    **{v[1].casefold(): k for k, v in PALETTE.items()},
+    "grey": "gray",
+    "violet": "purple",
+    "lila": "purple",
+    "gruen": "green",
+    "weiss": "white",
+    "türkis": "cyan",
+    "tuerkis": "cyan",
+}
+#: Colours the generator draws textures from (border colours: the rest).
+GEN_COLOURS = ("red", "green", "blue", "yellow", "white", "orange", "purple", "cyan", "magenta")
+GEN_SHAPES = ((2, 2), (2, 3), (3, 2))
+GEN_U_RANGES = ((0, 1), (0, 2), (-1, 1), (0, 3), (-1, 2), (1, -1), (2, 0))
+GEN_V_RANGES = ((0, 1), (0, 2), (-1, 1), (1, 0))
+GEN_WRAPS = (Wrap.REPEAT, Wrap.MIRRORED_REPEAT, Wrap.CLAMP_TO_EDGE, Wrap.CLAMP_TO_BORDER)
+#: Generated texel points: coordinates in tenths.
+GEN_POINT_TENTHS = tuple(range(1, 10))
+GEN_POINTS = 3
+
+CORNERS = ("bottom-left", "bottom-right", "top-right", "top-left")
+CORNERS_DE = ("unten links", "unten rechts", "oben rechts", "oben links")
+
+# --------------------------------------------------------------------------------------------
+# reading parameters
+# --------------------------------------------------------------------------------------------
+
+
+def _colour(value: Any, *, exercise: str | None, field: str) -> str | list[int | str]:
+    """A palette name (English or German) or an RGB triple in 0..1 (named when in the palette)."""
+    if isinstance(value, str):
+        key = COLOUR_WORDS.get(value.strip().casefold())
+        if key is None:
+            raise SheetError(
+                f"unknown colour {value!r}; use one of {', '.join(PALETTE_NAMES)} "
+                "or an RGB triple [r, g, b] in 0..1",
+                exercise=exercise,
+                field=field,
+            )
+        return key
+    rgb = schema.vector(value, 3, exercise=exercise, field=field)
+    if any(not 0 <= c <= 1 for c in rgb):
+        raise SheetError("RGB components must lie in 0..1", exercise=exercise, field=field)
+    r, g, b = rgb
+    name = _BY_RGB.get((r, g, b))
+    return name if name is not None else [schema.to_json_number(c) for c in rgb]
+
+
+def _rgb(c: str | Sequence[Any]) -> RGB:
+    if isinstance(c, str):
+        return PALETTE[c][0]
+    r, g, b = (schema.exact(x) for x in c)
+    return (r, g, b)
+
+
+@dataclass(frozen=True)
+class _Setup:
+    texture: tuple[tuple[RGB, ...], ...]  # top row first
+    uv: tuple[Pair, Pair, Pair, Pair]
+    wrap: Wrap
+    border: RGB
+    size: tuple[int, int]
+
+
+def _setup(params: Mapping[str, Any]) -> _Setup:
+    tex = tuple(tuple(_rgb(c) for c in row) for row in params["texture"])
+    uvs = tuple((schema.exact(p[0]), schema.exact(p[1])) for p in params["uv"])
+    assert len(uvs) == 4
+    size = params.get("size", DEFAULT_SIZE)
+    return _Setup(
+        tex,
+        (uvs[0], uvs[1], uvs[2], uvs[3]),
+        Wrap(params["wrap"]),
+        _rgb(params.get("border", DEFAULT_BORDER)),
+        (int(size[0]), int(size[1])),
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# sampling, and the mistakes
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Variant:
+    uv: tuple[Pair, Pair, Pair, Pair]
+    wrap: Wrap
+    flip: bool = False
+
+
+def _uv_at(uv: Sequence[Pair], x: Fraction, y: Fraction) -> Pair:
+    """Affine uv across the rectangle: uv_bl + x·(uv_br − uv_bl) + y·(uv_tl − uv_bl)."""
+    bl, br, _, tl = uv
+    return (
+        bl[0] + x * (br[0] - bl[0]) + y * (tl[0] - bl[0]),
+        bl[1] + x * (br[1] - bl[1]) + y * (tl[1] - bl[1]),
+    )
+
+
+@functools.lru_cache(maxsize=4 * CACHE_SIZE)
+def _index(s: Fraction, n: int, wrap: Wrap) -> int:
+    return nearest_texel_exact(s, n, wrap)
+
+
+def _texel(st: _Setup, var: _Variant, s: Fraction, t: Fraction) -> tuple[int, int]:
+    """(column, row as written) of the texel, or (BORDER, BORDER)."""
+    H, W = len(st.texture), len(st.texture[0])
+    i = _index(s, W, var.wrap)
+    j = _index(t, H, var.wrap)
+    if i == BORDER or j == BORDER:
+        return BORDER, BORDER
+    return i, (j if var.flip else H - 1 - j)
+
+
+def _colour_at(st: _Setup, var: _Variant, x: Fraction, y: Fraction) -> RGB:
+    s, t = _uv_at(var.uv, x, y)
+    i, r = _texel(st, var, s, t)
+    return st.border if i == BORDER else st.texture[r][i]
+
+
+def _centres(st: _Setup) -> tuple[tuple[Fraction, ...], tuple[Fraction, ...]]:
+    cols, rows = st.size
+    xs = tuple(Fraction(2 * c + 1, 2 * cols) for c in range(cols))
+    ys = tuple(Fraction(2 * (rows - 1 - r) + 1, 2 * rows) for r in range(rows))  # top first
+    return xs, ys
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def _picture(st: _Setup, var: _Variant) -> Picture:
+    xs, ys = _centres(st)
+    return tuple(tuple(_colour_at(st, var, x, y) for x in xs) for y in ys)
+
+
+def _mistakes(st: _Setup) -> list[tuple[str, list[_Variant]]]:
+    """Each applicable mistake with its variant(s) (a list: the first that differs counts)."""
+    uv, w = st.uv, st.wrap
+    out: list[tuple[str, list[_Variant]]] = []
+    swapped = tuple((p[1], p[0]) for p in uv)
+    out.append(("uv-swapped", [_Variant((swapped[0], swapped[1], swapped[2], swapped[3]), w)]))
+    if w in (Wrap.CLAMP_TO_EDGE, Wrap.CLAMP_TO_BORDER):
+        out.append(("clamp-for-repeat", [_Variant(uv, Wrap.REPEAT)]))
+    else:
+        out.append(("clamp-for-repeat", [_Variant(uv, Wrap.CLAMP_TO_EDGE)]))
+    if w is Wrap.REPEAT:
+        out.append(("mirrored-for-repeat", [_Variant(uv, Wrap.MIRRORED_REPEAT)]))
+    elif w is Wrap.MIRRORED_REPEAT:
+        out.append(("repeat-for-mirrored", [_Variant(uv, Wrap.REPEAT)]))
+    if w is Wrap.CLAMP_TO_BORDER:
+        out.append(("clamp-to-border-as-edge", [_Variant(uv, Wrap.CLAMP_TO_EDGE)]))
+    fwd = (uv[1], uv[2], uv[3], uv[0])
+    back = (uv[3], uv[0], uv[1], uv[2])
+    out.append(("rotated", [_Variant(fwd, w), _Variant(back, w)]))
+    out.append(("v-flipped", [_Variant(uv, w, flip=True)]))
+    return out
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def _mistake_pictures_cached(st: _Setup) -> tuple[tuple[str, Picture], ...]:
+    right = _picture(st, _Variant(st.uv, st.wrap))
+    out = []
+    for code, variants in _mistakes(st):
+        for var in variants:
+            pic = _picture(st, var)
+            if pic != right:
+                break
+        out.append((code, pic))
+    return tuple(out)
+
+
+def _mistake_pictures(st: _Setup) -> dict[str, Picture]:
+    """Mistake code -> the picture it draws (the first of its variants that differs from the
+    right picture; it may still equal the right one)."""
+    return dict(_mistake_pictures_cached(st))
+
+
+def _distinct_pictures(st: _Setup, codes: Sequence[str] | None = None) -> dict[str, Picture]:
+    """The mistakes among ``codes`` (default: all, in the fixed order of :func:`_mistakes`)
+    whose picture differs from the right one and from every earlier one's among ``codes``."""
+    pics = _mistake_pictures(st)
+    seen = [_picture(st, _Variant(st.uv, st.wrap))]
+    out: dict[str, Picture] = {}
+    for code in pics if codes is None else codes:
+        if code in pics and pics[code] not in seen:
+            seen.append(pics[code])
+            out[code] = pics[code]
+    return out
+
+
+def _points(params: Mapping[str, Any]) -> tuple[Pair, ...]:
+    return tuple((schema.exact(p[0]), schema.exact(p[1])) for p in params.get("points", ()))
+
+
+def _colour_index(st: _Setup, rgb: RGB) -> int:
+    return PALETTE_NAMES.index(_BY_RGB[rgb])
+
+
+def _texel_values(st: _Setup, var: _Variant, pts: Sequence[Pair]) -> tuple[Fraction, ...]:
+    return tuple(Fraction(_colour_index(st, _colour_at(st, var, x, y))) for x, y in pts)
+
+
+def _raw_texel_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
+    st = _setup(params)
+    pts = _points(params)
+    right = _texel_values(st, _Variant(st.uv, st.wrap), pts)
+    out = []
+    for code, variants in _mistakes(st):
+        for var in variants:
+            vals = _texel_values(st, var, pts)
+            if vals != right:
+                break
+        out.append(Misconception(code, vals))
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# answers written as colour names
+# --------------------------------------------------------------------------------------------
+
+
+def colour_name(name: str, lang: str) -> str:
+    return PALETTE[name][1] if lang == "de" else name
+
+
+def _rgb_text(c: RGB, lang: str) -> str:
+    name = _BY_RGB.get(c)
+    if name is not None:
+        return colour_name(name, lang)
+    return "RGB(" + ", ".join(num(x, "en") for x in c) + ")"
+
+
+def _label(c: RGB, lang: str) -> str:
+    name = _BY_RGB.get(c)
+    if name is None:
+        return "  "
+    return PALETTE[name][3] if lang == "de" else PALETTE[name][2]
+
+
+@dataclass(frozen=True)
+class ColourExpected(Expected):
+    """The key of a ``texels`` question: palette indices, written as colour names."""
+
+    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
+        return " ".join(colour_name(PALETTE_NAMES[int(v)], lang) for v in values)
+
+
+def _colour_figure(pic: Picture, lang: str, caption: str) -> Figure:
+    return Figure(
+        "colors",
+        {
+            "cells": [[[float(x) for x in c] for c in row] for row in pic],
+            "labels": [[_label(c, lang) for c in row] for row in pic],
+            "label": caption,
+        },
+        caption=caption,
+    )
+
+
+def _expected(params: Mapping[str, Any]) -> Expected:
+    if params.get("question", "choice") == "texels":
+        st = _setup(params)
+        pts = _points(params)
+        vals = _texel_values(st, _Variant(st.uv, st.wrap), pts)
+        labels = tuple(f"P{k + 1}" for k in range(len(pts)))
+        return ColourExpected(values=vals, labels=labels, tolerance=INTEGER_TOLERANCE, integer=True)
+    cands = params["candidates"]
+    return Expected(
+        values=(Fraction(cands.index(CORRECT)),),
+        labels=(tr("en", de="Bild", en="picture"),),
+        tolerance=INTEGER_TOLERANCE,
+        choices=tuple(LETTERS[: len(cands)]),
+        integer=True,
+    )
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def _keyed(key: str) -> tuple[Expected, tuple[Misconception, ...]]:
+    """The key and the mistakes, cached on the parameters' JSON text."""
+    params = json.loads(key)
+    exp = _expected(params)
+    if params.get("question", "choice") == "texels":
+        kept: list[Misconception] = []
+        for m in _raw_texel_misconceptions(params):
+            if distinct_misconceptions(exp, [*kept, m]):
+                kept.append(m)
+        return exp, tuple(kept)
+    wrong = tuple(
+        Misconception(c, (Fraction(i),)) for i, c in enumerate(params["candidates"]) if c != CORRECT
+    )
+    return exp, wrong
+
+
+# --------------------------------------------------------------------------------------------
+# the kind
+# --------------------------------------------------------------------------------------------
+
+
+class TextureMappingKind(Kind):
+    def generate(self, rng: random.Random) -> dict[str, Any]:
+        for _ in range(MAX_TRIES):
+            H, W = rng.choice(GEN_SHAPES)
+            names = rng.sample(GEN_COLOURS, H * W)
+            texture = [names[r * W : (r + 1) * W] for r in range(H)]
+            u0, u1 = rng.choice(GEN_U_RANGES)
+            v0, v1 = rng.choice(GEN_V_RANGES)
+            wrap = rng.choice(GEN_WRAPS)
+            border = "black"
+            du, dv = abs(u1 - u0), abs(v1 - v0)
+            cols = du * W * 2 if du * W * 2 <= MAX_SIZE else du * W
+            rows = dv * H * 2 if dv * H * 2 <= MAX_ROWS_GENERATED else dv * H
+            params: dict[str, Any] = {
+                "texture": texture,
+                "uv": [[u0, v0], [u1, v0], [u1, v1], [u0, v1]],
+                "wrap": str(wrap),
+                "border": border,
+                "size": [cols, rows],
+            }
+            if rng.randint(0, 2) == 0:
+                params["question"] = "texels"
+                pts = [
+                    [
+                        schema.to_json_number(Fraction(rng.choice(GEN_POINT_TENTHS), 10))
+                        for _ in range(2)
+                    ]
+                    for _ in range(GEN_POINTS)
+                ]
+                params["points"] = pts
+                if not self._points_clear(params):
+                    continue
+                exp = self.expected(params)
+                if not distinct_misconceptions(exp, _raw_texel_misconceptions(params)):
+                    continue
+                return params
+            params["question"] = "choice"
+            st = _setup(params)
+            wrong = list(_distinct_pictures(st))
+            if len(wrong) < MAX_WRONG:
+                continue
+            order = [*rng.sample(wrong, MAX_WRONG), CORRECT]
+            rng.shuffle(order)
+            params["candidates"] = order
+            return params
+        return {
+            "texture": [["red", "green"], ["blue", "yellow"]],  # pragma: no cover
+            "uv": [[0, 0], [2, 0], [2, 1], [0, 1]],
+            "wrap": "GL_REPEAT",
+            "border": "black",
+            "size": [8, 2],
+            "question": "choice",
+            "candidates": ["uv-swapped", "correct", "rotated", "v-flipped"],
+        }
+
+    @staticmethod
+    def _points_clear(params: Mapping[str, Any]) -> bool:
+        """No point's s·W or t·H is a whole number (off texel boundaries) in any mistake."""
+        st = _setup(params)
+        H, W = len(st.texture), len(st.texture[0])
+        variants = [_Variant(st.uv, st.wrap)] + [v for _, vs in _mistakes(st) for v in vs]
+        for x, y in _points(params):
+            for var in variants:
+                s, t = _uv_at(var.uv, x, y)
+                if (s * W).denominator == 1 or (t * H).denominator == 1:
+                    return False
+        return True
+
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        ex = exercise
+        schema.no_unknown(params, FIELDS, exercise=ex)
+        raw = schema.require(params, "texture", exercise=ex)
+        if (
+            not isinstance(raw, Sequence)
+            or isinstance(raw, str)
+            or not 1 <= len(raw) <= MAX_TEX
+            or any(not isinstance(r, Sequence) or isinstance(r, str) for r in raw)
+        ):
+            raise SheetError(
+                f"expected 1 to {MAX_TEX} rows of colours, top row first",
+                exercise=ex,
+                field="texture",
+            )
+        widths = {len(r) for r in raw}
+        if len(widths) != 1 or not 1 <= widths.pop() <= MAX_TEX:
+            raise SheetError(
+                f"every row must have the same number (1 to {MAX_TEX}) of colours",
+                exercise=ex,
+                field="texture",
+            )
+        texture = [
+            [_colour(c, exercise=ex, field=f"texture[{r}][{k}]") for k, c in enumerate(row)]
+            for r, row in enumerate(raw)
+        ]
+        uv_raw = schema.require(params, "uv", exercise=ex)
+        if not isinstance(uv_raw, Sequence) or isinstance(uv_raw, str) or len(uv_raw) != 4:
+            raise SheetError(
+                "expected 4 pairs [u, v]: bottom-left, bottom-right, top-right, top-left",
+                exercise=ex,
+                field="uv",
+            )
+        uvs = [schema.vector(p, 2, exercise=ex, field=f"uv[{i}]") for i, p in enumerate(uv_raw)]
+        if any(abs(c) > MAX_UV for p in uvs for c in p):
+            raise SheetError(
+                f"texture coordinates must lie within ±{MAX_UV}", exercise=ex, field="uv"
+            )
+        bl, br, tr_, tl = uvs
+        if any(bl[k] + tr_[k] != br[k] + tl[k] for k in range(2)):
+            raise SheetError(
+                "the corners' texture coordinates must form a parallelogram "
+                "(uv_bottom-left + uv_top-right = uv_bottom-right + uv_top-left): the rectangle "
+                "is drawn as two triangles, so otherwise the picture depends on the diagonal",
+                exercise=ex,
+                field="uv",
+            )
+        try:
+            wrap = str(Wrap.parse(schema.require(params, "wrap", exercise=ex)))
+        except AnswerFormatError as e:
+            raise SheetError(str(e), exercise=ex, field="wrap") from None
+        border = _colour(params.get("border", DEFAULT_BORDER), exercise=ex, field="border")
+        size_raw = params.get("size", list(DEFAULT_SIZE))
+        if not isinstance(size_raw, Sequence) or isinstance(size_raw, str) or len(size_raw) != 2:
+            raise SheetError("expected [columns, rows]", exercise=ex, field="size")
+        size = [
+            schema.integer(v, exercise=ex, field=f"size[{i}]", minimum=1, maximum=MAX_SIZE)
+            for i, v in enumerate(size_raw)
+        ]
+        question = schema.choice(
+            params.get("question", "choice"), QUESTIONS, exercise=ex, field="question"
+        )
+        out: dict[str, Any] = {
+            "texture": texture,
+            "uv": [[schema.to_json_number(c) for c in p] for p in uvs],
+            "wrap": wrap,
+            "border": border,
+            "size": size,
+            "question": question,
+        }
+        if question == "texels":
+            if "candidates" in params:
+                raise SheetError('only for question = "choice"', exercise=ex, field="candidates")
+            named = all(isinstance(c, str) for row in texture for c in row)
+            if not named or not isinstance(border, str):
+                raise SheetError(
+                    'question = "texels" needs palette colours (names) in the '
+                    "texture and the border",
+                    exercise=ex,
+                    field="question",
+                )
+            pts_raw = schema.require(params, "points", exercise=ex)
+            if (
+                not isinstance(pts_raw, Sequence)
+                or isinstance(pts_raw, str)
+                or not 1 <= len(pts_raw) <= MAX_POINTS
+            ):
+                raise SheetError(
+                    f"expected 1 to {MAX_POINTS} points [x, y]", exercise=ex, field="points"
+                )
+            pts = []
+            for i, p in enumerate(pts_raw):
+                x, y = schema.vector(p, 2, exercise=ex, field=f"points[{i}]")
+                if not (0 <= x <= 1 and 0 <= y <= 1):
+                    raise SheetError(
+                        "points lie in the rectangle: 0 ≤ x, y ≤ 1",
+                        exercise=ex,
+                        field=f"points[{i}]",
+                    )
+                pts.append([schema.to_json_number(x), schema.to_json_number(y)])
+            out["points"] = pts
+            return out
+        if "points" in params:
+            raise SheetError('only for question = "texels"', exercise=ex, field="points")
+        out["candidates"] = self._candidates(out, params.get("candidates"), ex)
+        return out
+
+    @staticmethod
+    def _candidates(out: Mapping[str, Any], raw: Any, ex: str | None) -> list[str]:
+        st = _setup(out)
+        distinct = _distinct_pictures(st)
+        allowed = (CORRECT, *(code for code, _ in _mistakes(st)))
+        if raw is None:
+            key = json.dumps(out, sort_keys=True)
+            rng = random.Random(key)  # str seeds are hashed with SHA-512: stable everywhere
+            wrong = list(distinct)
+            order = [*rng.sample(wrong, min(MAX_WRONG, len(wrong))), CORRECT]
+            rng.shuffle(order)
+        else:
+            if not isinstance(raw, Sequence) or isinstance(raw, str):
+                raise SheetError(
+                    f"expected a list of codes from {', '.join(allowed)}",
+                    exercise=ex,
+                    field="candidates",
+                )
+            for i, c in enumerate(raw):
+                if c not in allowed:
+                    raise SheetError(
+                        f"unknown candidate {c!r} for {st.wrap}; use {', '.join(allowed)}",
+                        exercise=ex,
+                        field=f"candidates[{i}]",
+                    )
+            if len(set(raw)) != len(raw) or raw.count(CORRECT) != 1:
+                raise SheetError(
+                    'each code at most once, and "correct" exactly once',
+                    exercise=ex,
+                    field="candidates",
+                )
+            if len(raw) > len(LETTERS):
+                raise SheetError(
+                    f"at most {len(LETTERS)} candidates", exercise=ex, field="candidates"
+                )
+            # drop candidates that look exactly like the right picture or an earlier one
+            listed = _distinct_pictures(st, raw)
+            order = [c for c in raw if c == CORRECT or c in listed]
+        if len(order) < 2:
+            raise SheetError(
+                "no listed mistake gives a picture different from the right one; change uv or wrap",
+                exercise=ex,
+                field="candidates" if raw is not None else "uv",
+            )
+        return order
+
+    # -- keys -----------------------------------------------------------------------------
+    def expected(self, params: Mapping[str, Any]) -> Expected:
+        return _keyed(cache_key(params))[0]
+
+    def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
+        if params.get("question", "choice") != "texels":
+            return super().parse(params, text, exp=exp)
+        border = PALETTE_NAMES.index(params.get("border", DEFAULT_BORDER))
+
+        def word(tok: str) -> int | None:
+            if tok in ("border", "rand"):
+                return border
+            name = COLOUR_WORDS.get(tok)
+            return None if name is None else PALETTE_NAMES.index(name)
+
+        return parse_tokens(text, word, numbers=False, unknown="a colour name")
+
+    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        return list(_keyed(cache_key(params))[1])
+
+    # -- texts ----------------------------------------------------------------------------
+    def _setting_text(self, st: _Setup, lang: str) -> str:
+        H, W = len(st.texture), len(st.texture[0])
+        corners = CORNERS_DE if lang == "de" else CORNERS
+        uv = ", ".join(f"{c} {point_text(p, lang)}" for c, p in zip(corners, st.uv, strict=True))
+        border = ""
+        if st.wrap is Wrap.CLAMP_TO_BORDER or any(
+            code == "clamp-to-border-as-edge" for code, _ in _mistakes(st)
+        ):
+            border = tr(
+                lang,
+                de=f", Randfarbe {_rgb_text(st.border, 'de')}",
+                en=f", border colour {_rgb_text(st.border, 'en')}",
+            )
+        return tr(
+            lang,
+            de=f"Ein Rechteck wird mit der abgebildeten Textur ({W} × {H} Texel; s läuft nach "
+            f"rechts, t nach oben, die oberste Zeile liegt bei t = 1) texturiert. "
+            f"Texturkoordinaten (s; t) an den Ecken: {uv}. Wrap-Modus {st.wrap} für s und t, "
+            f"Filter GL_NEAREST{border}.",
+            en=f"A rectangle is textured with the texture shown ({W} × {H} texels; s runs to "
+            f"the right, t upwards, the top row lies at t = 1). Texture coordinates (s, t) at "
+            f"the corners: {uv}. Wrap mode {st.wrap} for s and t, filter GL_NEAREST{border}.",
+        )
+
+    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+        st = _setup(params)
+        text = self._setting_text(st, lang)
+        figs = [_colour_figure(st.texture, lang, tr(lang, de="Textur", en="Texture"))]
+        cols, rows = st.size
+        if params.get("question", "choice") == "texels":
+            pts = _points(params)
+            pt = ", ".join(f"P{k + 1} = {point_text(p, lang)}" for k, p in enumerate(pts))
+            text += " " + tr(
+                lang,
+                de=f"Welche Farbe zeigt das Rechteck an den Punkten {pt}? (Koordinaten im "
+                "Rechteck: (0; 0) unten links, (1; 1) oben rechts.)",
+                en=f"Which colour does the rectangle show at the points {pt}? (Coordinates in "
+                "the rectangle: (0, 0) bottom-left, (1, 1) top-right.)",
+            )
+            fmt = tr(
+                lang,
+                de="Antwort: je Punkt ein Farbname in der Reihenfolge P1, P2, …, exakt, "
+                "z. B. rot blau gelb",
+                en="Answer: one colour name per point in the order P1, P2, …, exactly, "
+                "e.g. red blue yellow",
+            )
+            return Statement(text=text, figures=tuple(figs), answer_format=fmt)
+        cands = params["candidates"]
+        letters = LETTERS[: len(cands)]
+        text += " " + tr(
+            lang,
+            de=f"Skizzieren Sie das texturierte Rechteck: welches der Bilder "
+            f"{letters[0]}–{letters[-1]} zeigt es (abgetastet in den Mitten von {cols} × {rows} "
+            "Pixeln)?",
+            en=f"Sketch the textured rectangle: which of the pictures {letters[0]}–{letters[-1]} "
+            f"shows it (sampled at the centres of {cols} × {rows} pixels)?",
+        )
+        pics = self._candidate_pictures(params)
+        for letter, pic in zip(letters, pics, strict=True):
+            figs.append(
+                _colour_figure(pic, lang, tr(lang, de=f"Bild {letter}", en=f"Picture {letter}"))
+            )
+        fmt = tr(
+            lang,
+            de=f"Antwort: ein Buchstabe {', '.join(letters)}",
+            en=f"Answer: one letter {', '.join(letters)}",
+        )
+        return Statement(text=text, figures=tuple(figs), answer_format=fmt)
+
+    @staticmethod
+    def _candidate_pictures(params: Mapping[str, Any]) -> list[Picture]:
+        st = _setup(params)
+        right = _picture(st, _Variant(st.uv, st.wrap))
+        wrong = _mistake_pictures(st)
+        return [right if c == CORRECT else wrong[c] for c in params["candidates"]]
+
+    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        st = _setup(params)
+        H, W = len(st.texture), len(st.texture[0])
+        corners = CORNERS_DE if lang == "de" else CORNERS
+        steps: list[Step] = []
+        steps.append(
+            Step(
+                title=tr(lang, de="Ecken in Texelkoordinaten", en="Corners in texel units"),
+                formula=f"(s·W, t·H) = (s·{W}, t·{H})",
+                substitution="; ".join(
+                    f"{c}: {point_text(p, lang)} → {point_text((p[0] * W, p[1] * H), lang)}"
+                    for c, p in zip(corners, st.uv, strict=True)
+                ),
+                note=tr(
+                    lang,
+                    de="Die unterste Textur-Zeile liegt bei t ∈ [0, 1/H), die oberste bei "
+                    "t ∈ [(H−1)/H, 1]; s zählt die Spalten von links.",
+                    en="The bottom texture row lies at t ∈ [0, 1/H), the top row at "
+                    "t ∈ [(H−1)/H, 1]; s counts columns from the left.",
+                ),
+            )
+        )
+        s_vals = [p[0] for p in st.uv]
+        t_vals = [p[1] for p in st.uv]
+        steps.append(
+            Step(
+                title=tr(lang, de=f"Wrap-Modus {st.wrap}", en=f"Wrap mode {st.wrap}"),
+                formula=_WRAP_EFFECT[st.wrap][0 if lang == "de" else 1],
+                substitution=tr(
+                    lang,
+                    de=f"s läuft von {num(min(s_vals), lang)} bis {num(max(s_vals), lang)}, "
+                    f"t von {num(min(t_vals), lang)} bis {num(max(t_vals), lang)}",
+                    en=f"s runs from {num(min(s_vals), lang)} to {num(max(s_vals), lang)}, "
+                    f"t from {num(min(t_vals), lang)} to {num(max(t_vals), lang)}",
+                ),
+            )
+        )
+        right = _picture(st, _Variant(st.uv, st.wrap))
+        rows_text = " / ".join(" ".join(_rgb_text(c, lang) for c in row) for row in right)
+        steps.append(
+            Step(
+                title=tr(
+                    lang,
+                    de="Das texturierte Rechteck (oberste Pixelzeile zuerst)",
+                    en="The textured rectangle (top pixel row first)",
+                ),
+                formula=tr(
+                    lang,
+                    de="Pixelmitte (x, y) → uv = uv_ul + x·(uv_ur − uv_ul) + y·(uv_ol − uv_ul) "
+                    "→ Texel (⌊s'·W⌋, ⌊t'·H⌋)",
+                    en="pixel centre (x, y) → uv = uv_bl + x·(uv_br − uv_bl) + y·(uv_tl − uv_bl) "
+                    "→ texel (⌊s'·W⌋, ⌊t'·H⌋)",
+                ),
+                exact=rows_text,
+            )
+        )
+        exp = self.expected(params)
+        if params.get("question", "choice") == "texels":
+            for k, (x, y) in enumerate(_points(params)):
+                s, t = _uv_at(st.uv, x, y)
+                i, r = _texel(st, _Variant(st.uv, st.wrap), s, t)
+                colour = _colour_at(st, _Variant(st.uv, st.wrap), x, y)
+                where = (
+                    tr(lang, de="Randfarbe", en="border colour")
+                    if i == BORDER
+                    else tr(
+                        lang,
+                        de=f"Spalte {i + 1} von links, Zeile {r + 1} von oben",
+                        en=f"column {i + 1} from the left, row {r + 1} from the top",
+                    )
+                )
+                steps.append(
+                    Step(
+                        title=f"P{k + 1} = {point_text((x, y), lang)}",
+                        substitution=f"(s, t) = {point_text((s, t), lang)} → {where}",
+                        exact=_rgb_text(colour, lang),
+                    )
+                )
+            answer = exp.text_for(exp.values, lang)
+        else:
+            answer = LETTERS[params["candidates"].index(CORRECT)]
+            others = [
+                f"{LETTERS[i]}: {self.message(c, lang)}"
+                for i, c in enumerate(params["candidates"])
+                if c != CORRECT
+            ]
+            steps.append(
+                Step(
+                    title=tr(
+                        lang, de="Vergleich mit den Bildern", en="Comparison with the pictures"
+                    ),
+                    substitution=" ".join(others),
+                    exact=tr(lang, de=f"Bild {answer}", en=f"picture {answer}"),
+                )
+            )
+        conventions: tuple[str, ...] = ()
+        if st.wrap in (Wrap.MIRRORED_REPEAT, Wrap.MIRROR_CLAMP_TO_EDGE):
+            conventions = (
+                tr(
+                    lang,
+                    de="Gespiegelte Modi: Koordinatenraum-Regel (erst spiegeln, dann ⌊s'·W⌋), "
+                    "wie Mesa.",
+                    en="Mirrored modes: coordinate-space rule (mirror first, then ⌊s'·W⌋), as "
+                    "Mesa does.",
+                ),
+            )
+        return Solution(
+            steps=tuple(steps), answer_exact=answer, answer_decimal=answer, conventions=conventions
+        )
+
+
+_WRAP_EFFECT: dict[Wrap, tuple[str, str]] = {
+    Wrap.REPEAT: (
+        "s' = s − ⌊s⌋: die Textur wiederholt sich in jedem ganzzahligen Intervall.",
+        "s' = s − ⌊s⌋: the texture repeats in every unit interval.",
+    ),
+    Wrap.MIRRORED_REPEAT: (
+        "Wie GL_REPEAT, aber jede zweite Wiederholung (⌊s⌋ ungerade) ist gespiegelt.",
+        "Like GL_REPEAT, but every second repetition (⌊s⌋ odd) is mirrored.",
+    ),
+    Wrap.CLAMP_TO_EDGE: (
+        "Koordinaten außerhalb von [0, 1] werden begrenzt: das Randtexel wird gestreckt.",
+        "Coordinates outside [0, 1] are clamped: the edge texel is stretched.",
+    ),
+    Wrap.CLAMP_TO_BORDER: (
+        "Außerhalb von [0, 1] erscheint die Randfarbe.",
+        "Outside [0, 1] the border colour appears.",
+    ),
+    Wrap.MIRROR_CLAMP_TO_EDGE: (
+        "Einmal an 0 gespiegelt (|s|), dann wie GL_CLAMP_TO_EDGE.",
+        "Mirrored once at 0 (|s|), then like GL_CLAMP_TO_EDGE.",
+    ),
+}
+
+
+KIND = TextureMappingKind(
+    name="texture-mapping",
+    title_de="Texturiertes Rechteck skizzieren",
+    title_en="Sketch the textured rectangle",
+    messages={
+        "uv-swapped": (
+            "u und v sind vertauscht: s läuft entlang der Spalten (nach rechts), t entlang der "
+            "Zeilen (nach oben).",
+            "u and v are swapped: s runs along the columns (to the right), t along the rows "
+            "(upwards).",
+        ),
+        "clamp-for-repeat": (
+            "Wiederholen und Begrenzen wurden verwechselt: GL_REPEAT wiederholt die Textur, die "
+            "CLAMP-Modi strecken den Rand bzw. zeigen die Randfarbe.",
+            "Repeating and clamping were confused: GL_REPEAT repeats the texture, the CLAMP "
+            "modes stretch the edge or show the border colour.",
+        ),
+        "mirrored-for-repeat": (
+            "Bei GL_REPEAT wird nicht gespiegelt: jede Wiederholung zeigt die Textur gleich herum.",
+            "GL_REPEAT does not mirror: every repetition shows the texture the same way round.",
+        ),
+        "repeat-for-mirrored": (
+            "Bei GL_MIRRORED_REPEAT ist jede zweite Wiederholung gespiegelt.",
+            "Under GL_MIRRORED_REPEAT every second repetition is mirrored.",
+        ),
+        "clamp-to-border-as-edge": (
+            "GL_CLAMP_TO_BORDER streckt nicht das Randtexel: außerhalb von [0, 1] erscheint die "
+            "Randfarbe.",
+            "GL_CLAMP_TO_BORDER does not stretch the edge texel: outside [0, 1] the border "
+            "colour appears.",
+        ),
+        "rotated": (
+            "Die Texturkoordinaten gehören zu den falschen Ecken (um eine Ecke verdreht): die "
+            "Liste beginnt unten links und läuft gegen den Uhrzeigersinn.",
+            "The texture coordinates belong to the wrong corners (rotated by one): the list "
+            "starts at the bottom left and runs counter-clockwise.",
+        ),
+        "v-flipped": (
+            "t wurde von oben gezählt: t = 0 ist die unterste Zeile der Textur, t = 1 die oberste.",
+            "t was counted from the top: t = 0 is the texture's bottom row, t = 1 its top row.",
+        ),
+    },
+)

@@ -1,0 +1,573 @@
+"""Exercise kind ``wrap``: which texel GL_NEAREST picks under each wrap mode (REFERENCE.md §5).
+
+For a texture w texels wide and coordinates s outside [0, 1], name the texel index that
+``GL_NEAREST`` selects under GL_REPEAT, GL_MIRRORED_REPEAT, GL_CLAMP_TO_EDGE and
+GL_CLAMP_TO_BORDER (and GL_MIRROR_CLAMP_TO_EDGE if asked). REFERENCE.md §5's Mesa table:
+w = 4, s = 1.3, −0.2, 2.9, −1.1 gives REPEAT 1 3 3 3, MIRRORED_REPEAT 2 0 3 3,
+CLAMP_TO_EDGE 3 0 3 0 and CLAMP_TO_BORDER the border colour four times.
+
+Parameters (JSON/TOML form, as :meth:`WrapKind.validate` returns them)::
+
+    width  = 4                                  # texels, 1..16
+    coords = ["1.3", "-0.2", "2.9", "-1.1"]     # s values, read as exact decimals
+    modes  = ["GL_REPEAT", "GL_MIRRORED_REPEAT", "GL_CLAMP_TO_EDGE", "GL_CLAMP_TO_BORDER"]
+    filter = "GL_NEAREST"                       # the only filter asked (optional)
+
+Coordinates are read exactly (``1.3`` in TOML is 13/10, REFERENCE.md §5 "Decimal input").
+
+Answer: one row per mode (in the order of ``modes``), one texel index per coordinate; rows
+separated by ``;`` or new lines. The border colour is written ``border`` (German ``Rand``; the
+short forms ``b`` and ``r`` and the number ``-1`` are accepted too). In the answer key the
+border colour is the value −1 (:data:`cgtutor.texture.BORDER`). Mirrored modes follow the
+coordinate-space rule of ARB_texture_mirrored_repeat (as Mesa does).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import random
+import re
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+from cgtutor import schema
+from cgtutor.answers import MAX_LENGTH, Answer, Scalar, Tolerance, parse_answer
+from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds.base import (
+    Expected,
+    Figure,
+    Kind,
+    Misconception,
+    Number,
+    Solution,
+    Statement,
+    Step,
+    distinct_misconceptions,
+    tr,
+)
+from cgtutor.kinds.texcoord import CACHE_SIZE, cache_key, num
+from cgtutor.texture import (
+    BORDER,
+    Filter,
+    Wrap,
+    nearest_texel_exact,
+    nearest_texel_index_space_exact,
+    wrap_coord_exact,
+    wrap_index_exact,
+)
+
+FIELDS = ("width", "coords", "modes", "filter")
+MIN_WIDTH, MAX_WIDTH = 1, 16
+MAX_COORDS = 8
+#: |s| allowed in sheets.
+MAX_COORD = 100
+#: The four modes of the slides, the default of ``modes``.
+DEFAULT_MODES = (Wrap.REPEAT, Wrap.MIRRORED_REPEAT, Wrap.CLAMP_TO_EDGE, Wrap.CLAMP_TO_BORDER)
+MIRRORED_MODES = frozenset({Wrap.MIRRORED_REPEAT, Wrap.MIRROR_CLAMP_TO_EDGE})
+#: Generated widths, number of coordinates, and coordinates in tenths.
+GEN_WIDTHS = (2, 3, 4, 5, 6, 8)
+GEN_COUNTS = (3, 4)
+GEN_TENTHS = (-25, 35)
+MAX_TRIES = 200
+#: Integer answers are compared exactly.
+INTEGER_TOLERANCE = Tolerance.absolute(0)
+
+#: Words accepted for "the border colour" (case-insensitive), and the ones written.
+BORDER_WORDS = frozenset({"border", "b", "rand", "r"})
+BORDER_TEXT = {"de": "Rand", "en": "border"}
+
+#: Answer tokens: everything between separators (whitespace, ',', ';', '/', brackets).
+_TOKEN = re.compile(r"[^\s,;/\[\]()]+")
+_ROW_SPLIT = re.compile(r"[;\n]|\s/\s")
+
+# --------------------------------------------------------------------------------------------
+# answers written with words (shared with texture-mapping)
+# --------------------------------------------------------------------------------------------
+
+
+def parse_tokens(
+    text: str,
+    word: Callable[[str], int | None],
+    *,
+    numbers: bool = True,
+    unknown: str = "a texel index or the word 'border'",
+) -> Answer:
+    """Read an answer of whitespace/comma/semicolon-separated tokens.
+
+    ``word(token)`` maps a word (casefolded) to its value or returns None; other tokens must be
+    one whole number read with :func:`~cgtutor.answers.parse_answer` (when ``numbers``).
+    Rows are separated by ``;``, new lines or `` / ``.
+
+    Raises
+    ------
+    AnswerFormatError
+        For a token that is neither a known word nor a whole number.
+    """
+    if not isinstance(text, str):
+        raise TypeError("an answer must be a str")
+    if len(text) > MAX_LENGTH:
+        raise AnswerFormatError(
+            f"The answer is longer than {MAX_LENGTH:,} characters.", None, text[:80]
+        )
+    values: list[Scalar] = []
+    for m in _TOKEN.finditer(text):
+        tok = m.group()
+        w = word(tok.casefold())
+        if w is not None:
+            values.append(Scalar(float(w), Fraction(w)))
+            continue
+        if not numbers or tok.isalpha():
+            raise AnswerFormatError(
+                f"at character {m.start() + 1}: '{tok[:20]}' is not {unknown}.", m.start(), text
+            )
+        try:
+            ans = parse_answer(tok, decimal_comma=False, expected_count=1)
+        except AnswerFormatError as e:
+            raise AnswerFormatError(
+                f"at character {m.start() + 1}: '{tok[:20]}': {e}", m.start(), text
+            ) from None
+        ex = ans.values[0].exact if len(ans.values) == 1 else None
+        if ex is None or ex.denominator != 1:
+            raise AnswerFormatError(
+                f"at character {m.start() + 1}: '{tok[:20]}' is not a whole number (a texel "
+                "index) or the word 'border'.",
+                m.start(),
+                text,
+            )
+        values.append(Scalar(float(ex), ex))
+    if not values:
+        raise AnswerFormatError("The answer is empty.", 0, text)
+    lens = [len(_TOKEN.findall(part)) for part in _ROW_SPLIT.split(text)]
+    lens = [n for n in lens if n]
+    rows = tuple(lens) if len(lens) >= 2 and sum(lens) == len(values) else None
+    return Answer(values=tuple(values), rows=rows, text=text)
+
+
+def _border_word(tok: str) -> int | None:
+    return BORDER if tok in BORDER_WORDS else None
+
+
+@dataclass(frozen=True)
+class WrapExpected(Expected):
+    """The key of a wrap exercise: texel indices, BORDER (−1) written as a word."""
+
+    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
+        words = [index_text(int(v), lang) for v in values]
+        rows = self.rows or (len(words),)
+        out, k = [], 0
+        for r in rows:
+            out.append(" ".join(words[k : k + r]))
+            k += r
+        return "; ".join(out)
+
+
+def index_text(i: int, lang: str) -> str:
+    return BORDER_TEXT["de" if lang == "de" else "en"] if i == BORDER else str(i)
+
+
+# --------------------------------------------------------------------------------------------
+# the mathematics and the mistakes
+# --------------------------------------------------------------------------------------------
+
+
+def _read(params: Mapping[str, Any]) -> tuple[int, tuple[Fraction, ...], tuple[Wrap, ...]]:
+    w = int(params["width"])
+    coords = tuple(schema.exact(s) for s in params["coords"])
+    modes = tuple(Wrap(m) for m in params.get("modes") or DEFAULT_MODES)
+    return w, coords, modes
+
+
+def _ceil_texel(s: Fraction, w: int, mode: Wrap) -> int:
+    """The 'ceil-not-floor' mistake: ⌈s·w⌉ (after mirroring for mirrored modes)."""
+    if mode in MIRRORED_MODES:
+        return min(max(math.ceil(wrap_coord_exact(s, mode, w) * w), 0), w - 1)
+    return wrap_index_exact(math.ceil(s * w), w, mode)
+
+
+def _negative_mod_texel(s: Fraction, w: int, mode: Wrap) -> int:
+    """The 'negative-mod' mistake under REPEAT: the fractional part of a negative s taken
+    as the digits after the point (|s| − ⌊|s|⌋, C's fmod without the sign)."""
+    a = abs(s)
+    return math.floor((a - math.floor(a)) * w)
+
+
+def _rows(
+    w: int,
+    coords: Sequence[Fraction],
+    modes: Sequence[Wrap],
+    rule: Callable[[Fraction, int, Wrap], int],
+    applies: Callable[[Wrap], bool] = lambda m: True,
+) -> tuple[int, ...]:
+    return tuple(
+        rule(s, w, m) if applies(m) else nearest_texel_exact(s, w, m) for m in modes for s in coords
+    )
+
+
+def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
+    w, coords, modes = _read(params)
+    out: list[Misconception] = []
+    if Wrap.MIRRORED_REPEAT in modes:
+        out.append(
+            Misconception(
+                "repeat-for-mirrored",
+                _rows(
+                    w,
+                    coords,
+                    modes,
+                    lambda s, n, m: nearest_texel_exact(s, n, Wrap.REPEAT),
+                    lambda m: m is Wrap.MIRRORED_REPEAT,
+                ),
+            )
+        )
+    if Wrap.CLAMP_TO_BORDER in modes:
+        out.append(
+            Misconception(
+                "clamp-to-border-as-edge",
+                _rows(
+                    w,
+                    coords,
+                    modes,
+                    lambda s, n, m: nearest_texel_exact(s, n, Wrap.CLAMP_TO_EDGE),
+                    lambda m: m is Wrap.CLAMP_TO_BORDER,
+                ),
+            )
+        )
+    out.append(Misconception("ceil-not-floor", _rows(w, coords, modes, _ceil_texel)))
+    if Wrap.REPEAT in modes:
+        out.append(
+            Misconception(
+                "negative-mod",
+                _rows(w, coords, modes, _negative_mod_texel, lambda m: m is Wrap.REPEAT),
+            )
+        )
+    if any(m in MIRRORED_MODES for m in modes):
+        out.append(
+            Misconception(
+                "index-space-mirror",
+                _rows(
+                    w, coords, modes, nearest_texel_index_space_exact, lambda m: m in MIRRORED_MODES
+                ),
+            )
+        )
+    return out
+
+
+def _distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconception]:
+    kept: list[Misconception] = []
+    for m in wrong:
+        if distinct_misconceptions(exp, [*kept, m]):
+            kept.append(m)
+    return kept
+
+
+def _expected(params: Mapping[str, Any]) -> WrapExpected:
+    w, coords, modes = _read(params)
+    values = tuple(Fraction(nearest_texel_exact(s, w, m)) for m in modes for s in coords)
+    labels = tuple(f"{m} s={num(s, 'en')}" for m in modes for s in coords)
+    rows = (len(coords),) * len(modes) if len(modes) >= 2 else None
+    return WrapExpected(
+        values=values, labels=labels, tolerance=INTEGER_TOLERANCE, rows=rows, integer=True
+    )
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def _keyed(key: str) -> tuple[WrapExpected, tuple[Misconception, ...]]:
+    """The key and the distinct mistakes, cached on the parameters' JSON text."""
+    params = json.loads(key)
+    exp = _expected(params)
+    wrong = [
+        Misconception(m.code, tuple(Fraction(v) for v in m.values))
+        for m in _raw_misconceptions(params)
+    ]
+    return exp, tuple(_distinct(exp, wrong))
+
+
+def _mode_name(m: Wrap) -> str:
+    return str(m)
+
+
+# --------------------------------------------------------------------------------------------
+# the kind
+# --------------------------------------------------------------------------------------------
+
+
+class WrapKind(Kind):
+    def generate(self, rng: random.Random) -> dict[str, Any]:
+        for _ in range(MAX_TRIES):
+            w = rng.choice(GEN_WIDTHS)
+            n = rng.choice(GEN_COUNTS)
+            tenths = [rng.randint(*GEN_TENTHS) for _ in range(n)]
+            if len(set(tenths)) != n or 0 in tenths:
+                continue
+            coords = [Fraction(t, 10) for t in tenths]
+            if not any(s < 0 for s in coords) or not any(s > 1 for s in coords):
+                continue
+            # keep every coordinate off texel boundaries (decisive for the mirrored modes)
+            if any((s * w).denominator == 1 for s in coords):
+                continue
+            params = {
+                "width": w,
+                "coords": [schema.to_json_number(s) for s in coords],
+                "modes": [str(m) for m in DEFAULT_MODES],
+            }
+            exp = self.expected(params)
+            raw = [m for m in _raw_misconceptions(params) if m.code != "index-space-mirror"]
+            if not distinct_misconceptions(exp, raw):
+                continue
+            return params
+        return {
+            "width": 4,
+            "coords": ["1.3", "-0.2", "2.9", "-1.1"],  # pragma: no cover
+            "modes": [str(m) for m in DEFAULT_MODES],
+        }
+
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        schema.no_unknown(params, FIELDS, exercise=exercise)
+        w = schema.integer(
+            schema.require(params, "width", exercise=exercise),
+            exercise=exercise,
+            field="width",
+            minimum=MIN_WIDTH,
+            maximum=MAX_WIDTH,
+        )
+        raw = schema.require(params, "coords", exercise=exercise)
+        if not isinstance(raw, Sequence) or isinstance(raw, str) or not 1 <= len(raw) <= MAX_COORDS:
+            raise SheetError(
+                f"expected a list of 1 to {MAX_COORDS} coordinates s",
+                exercise=exercise,
+                field="coords",
+            )
+        coords = [
+            schema.number(
+                s, exercise=exercise, field=f"coords[{i}]", minimum=-MAX_COORD, maximum=MAX_COORD
+            )
+            for i, s in enumerate(raw)
+        ]
+        modes_raw = params.get("modes", [str(m) for m in DEFAULT_MODES])
+        if isinstance(modes_raw, str):
+            modes_raw = [modes_raw]
+        if not isinstance(modes_raw, Sequence) or not modes_raw:
+            raise SheetError(
+                'expected a list of wrap modes such as "GL_REPEAT"',
+                exercise=exercise,
+                field="modes",
+            )
+        modes: list[str] = []
+        for i, m in enumerate(modes_raw):
+            try:
+                mode = str(Wrap.parse(m))
+            except AnswerFormatError as e:
+                raise SheetError(str(e), exercise=exercise, field=f"modes[{i}]") from None
+            if mode in modes:
+                raise SheetError(f"{mode} is listed twice", exercise=exercise, field="modes")
+            modes.append(mode)
+        flt = params.get("filter", str(Filter.NEAREST))
+        try:
+            f = Filter.parse(flt)
+        except AnswerFormatError as e:
+            raise SheetError(str(e), exercise=exercise, field="filter") from None
+        if f is not Filter.NEAREST:
+            raise SheetError(
+                "only GL_NEAREST is asked in this exercise kind", exercise=exercise, field="filter"
+            )
+        return {"width": w, "coords": [schema.to_json_number(s) for s in coords], "modes": modes}
+
+    def expected(self, params: Mapping[str, Any]) -> Expected:
+        return _keyed(cache_key(params))[0]
+
+    def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
+        return parse_tokens(text, _border_word)
+
+    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        return list(_keyed(cache_key(params))[1])
+
+    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+        w, coords, modes = _read(params)
+        cs = (
+            ", ".join(num(s, lang) for s in coords)
+            if lang == "en"
+            else "; ".join(num(s, lang) for s in coords)
+        )
+        ms = ", ".join(_mode_name(m) for m in modes)
+        text = tr(
+            lang,
+            de=f"Eine Textur ist {w} Texel breit (Texel 0 bis {w - 1}). Welches Texel wählt "
+            f"GL_NEAREST für die Texturkoordinaten s = {cs} bei den Wrap-Modi {ms}?",
+            en=f"A texture is {w} texels wide (texels 0 to {w - 1}). Which texel does "
+            f"GL_NEAREST pick for the texture coordinates s = {cs} under the wrap modes {ms}?",
+        )
+        table = Figure(
+            "table",
+            {
+                "header": [tr(lang, de="Modus", en="mode")]
+                + [f"s = {num(s, lang)}" for s in coords],
+                "rows": [[_mode_name(m)] + ["?"] * len(coords) for m in modes],
+            },
+            caption=tr(lang, de="Gesuchte Texel", en="Texels asked"),
+        )
+        fmt = tr(
+            lang,
+            de=f"Antwort: eine Zeile je Modus in der Reihenfolge {ms}, je Koordinate ein "
+            "Texelindex; Zeilen durch ';' getrennt, für die Randfarbe 'Rand' (oder b), "
+            "exakt, z. B. 0 1 2; Rand 1 0",
+            en=f"Answer: one row per mode in the order {ms}, one texel index per coordinate; "
+            "rows separated by ';', 'border' (or b) for the border colour, exactly, "
+            "e.g. 0 1 2; border 1 0",
+        )
+        return Statement(text=text, figures=(table,), answer_format=fmt)
+
+    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        w, coords, modes = _read(params)
+        steps: list[Step] = []
+        conventions: list[str] = []
+        decided = False
+        for m in modes:
+            parts: list[str] = []
+            results: list[str] = []
+            for s in coords:
+                i = nearest_texel_exact(s, w, m)
+                results.append(index_text(i, lang))
+                if m is Wrap.CLAMP_TO_BORDER:
+                    raw = math.floor(s * w)
+                    parts.append(
+                        f"s = {num(s, lang)}: ⌊{num(s, lang)}·{w}⌋ = {raw} → {index_text(i, lang)}"
+                    )
+                    continue
+                sp = wrap_coord_exact(s, m, w)
+                fl = math.floor(sp * w)
+                txt = f"s = {num(s, lang)}: s' = {num(sp, lang)}, ⌊{num(sp, lang)}·{w}⌋ = {fl}"
+                if fl != i:
+                    txt += tr(lang, de=f", begrenzt auf {i}", en=f", clamped to {i}")
+                txt += f" → {i}"
+                if m in MIRRORED_MODES and nearest_texel_index_space_exact(s, w, m) != i:
+                    decided = True
+                    txt += tr(
+                        lang,
+                        de=f" (Indexraum-Formel: {nearest_texel_index_space_exact(s, w, m)})",
+                        en=f" (index-space formula: {nearest_texel_index_space_exact(s, w, m)})",
+                    )
+                parts.append(txt)
+            formula, note = _mode_rule(m, w, lang)
+            steps.append(
+                Step(
+                    title=_mode_name(m),
+                    formula=formula,
+                    substitution="; ".join(parts),
+                    exact=" ".join(results),
+                    note=note,
+                )
+            )
+        if any(m in MIRRORED_MODES for m in modes):
+            conventions.append(
+                tr(
+                    lang,
+                    de="Gespiegelte Modi: Koordinatenraum-Regel (erst s spiegeln, dann ⌊s'·w⌋; "
+                    "ARB_texture_mirrored_repeat, wie Mesa)."
+                    + (
+                        " Sie entscheidet hier: die Indexraum-Formel der Vulkan-Spezifikation "
+                        "ergibt auf Texelgrenzen ein anderes Texel."
+                        if decided
+                        else ""
+                    ),
+                    en="Mirrored modes: coordinate-space rule (mirror s first, then ⌊s'·w⌋; "
+                    "ARB_texture_mirrored_repeat, as Mesa does)."
+                    + (
+                        " It decides the answer here: the Vulkan specification's index-space "
+                        "formula picks another texel on texel boundaries."
+                        if decided
+                        else ""
+                    ),
+                )
+            )
+        exp = self.expected(params)
+        text = exp.text_for(exp.values, lang)
+        return Solution(
+            steps=tuple(steps),
+            answer_exact=text,
+            answer_decimal=text,
+            conventions=tuple(conventions),
+        )
+
+
+#: Per mode: (formula de, formula en, note de, note en); {lo}/{hi} are the clamp bounds.
+_MODE_RULES: dict[Wrap, tuple[str, str, str, str]] = {
+    Wrap.REPEAT: (
+        "s' = s − ⌊s⌋, i = ⌊s'·w⌋",
+        "s' = s − ⌊s⌋, i = ⌊s'·w⌋",
+        "Nur der Nachkommateil zählt; für negative s ist s − ⌊s⌋ = 1 − |Nachkommateil|.",
+        "Only the fractional part counts; for negative s, s − ⌊s⌋ = 1 − |fractional digits|.",
+    ),
+    Wrap.MIRRORED_REPEAT: (
+        "f = ⌊s⌋; s' = s − f für gerades f, sonst 1 − (s − f); i = min(⌊s'·w⌋, w − 1)",
+        "f = ⌊s⌋; s' = s − f for even f, else 1 − (s − f); i = min(⌊s'·w⌋, w − 1)",
+        "Jede zweite Wiederholung ist gespiegelt.",
+        "Every second repetition is mirrored.",
+    ),
+    Wrap.CLAMP_TO_EDGE: (
+        "s' = clamp(s, 1/(2w), 1 − 1/(2w)) = clamp(s, {lo}, {hi}), i = ⌊s'·w⌋",
+        "s' = clamp(s, 1/(2w), 1 − 1/(2w)) = clamp(s, {lo}, {hi}), i = ⌊s'·w⌋",
+        "Außerhalb von [0, 1] wird das Randtexel wiederholt.",
+        "Outside [0, 1] the edge texel is repeated.",
+    ),
+    Wrap.CLAMP_TO_BORDER: (
+        "i = ⌊s·w⌋; i < 0 oder i ≥ w → Rand",
+        "i = ⌊s·w⌋; i < 0 or i ≥ w → border",
+        "Außerhalb der Textur wird die Randfarbe (GL_TEXTURE_BORDER_COLOR) geliefert.",
+        "Outside the texture the border colour (GL_TEXTURE_BORDER_COLOR) is returned.",
+    ),
+    Wrap.MIRROR_CLAMP_TO_EDGE: (
+        "s' = clamp(|s|, {lo}, {hi}), i = ⌊s'·w⌋",
+        "s' = clamp(|s|, {lo}, {hi}), i = ⌊s'·w⌋",
+        "Einmal an 0 gespiegelt, dann wie GL_CLAMP_TO_EDGE.",
+        "Mirrored once at 0, then like GL_CLAMP_TO_EDGE.",
+    ),
+}
+
+
+def _mode_rule(m: Wrap, w: int, lang: str) -> tuple[str, str]:
+    lo, hi = num(Fraction(1, 2 * w), lang), num(1 - Fraction(1, 2 * w), lang)
+    f_de, f_en, n_de, n_en = _MODE_RULES[m]
+    return tr(lang, de=f_de, en=f_en).format(lo=lo, hi=hi), tr(lang, de=n_de, en=n_en)
+
+
+KIND = WrapKind(
+    name="wrap",
+    title_de="Wrap-Modi und Texelauswahl",
+    title_en="Wrap modes and texel selection",
+    messages={
+        "repeat-for-mirrored": (
+            "Bei GL_MIRRORED_REPEAT wurde wie bei GL_REPEAT gerechnet: in jeder zweiten "
+            "Wiederholung (⌊s⌋ ungerade) läuft die Textur gespiegelt.",
+            "GL_MIRRORED_REPEAT was treated like GL_REPEAT: every second repetition "
+            "(⌊s⌋ odd) runs mirrored.",
+        ),
+        "clamp-to-border-as-edge": (
+            "GL_CLAMP_TO_BORDER wurde wie GL_CLAMP_TO_EDGE behandelt: außerhalb der Textur "
+            "liefert es die Randfarbe, nicht das Randtexel.",
+            "GL_CLAMP_TO_BORDER was treated like GL_CLAMP_TO_EDGE: outside the texture it "
+            "returns the border colour, not the edge texel.",
+        ),
+        "ceil-not-floor": (
+            "Der Texelindex wurde aufgerundet (oder gerundet): GL_NEAREST nimmt ⌊s·w⌋, also "
+            "abrunden.",
+            "The texel index was rounded up (or rounded): GL_NEAREST takes ⌊s·w⌋, i.e. "
+            "rounds down.",
+        ),
+        "negative-mod": (
+            "Für negative s wurden bei GL_REPEAT einfach die Nachkommastellen genommen (wie "
+            "C's fmod): richtig ist s − ⌊s⌋, das für negative s von der anderen Seite zählt.",
+            "For negative s under GL_REPEAT the digits after the point were used (like C's "
+            "fmod): the rule is s − ⌊s⌋, which counts from the other side for negative s.",
+        ),
+        "index-space-mirror": (
+            "Auf einer Texelgrenze wurde erst ⌊s·w⌋ gebildet und dann der Index gespiegelt; "
+            "hier gilt die Koordinatenraum-Regel: erst s spiegeln, dann ⌊s'·w⌋.",
+            "On a texel boundary ⌊s·w⌋ was taken first and the index mirrored; here the "
+            "coordinate-space rule applies: mirror s first, then ⌊s'·w⌋.",
+        ),
+    },
+)
