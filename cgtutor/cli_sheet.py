@@ -1,0 +1,214 @@
+"""The ``sheet`` and ``export`` commands (loaded lazily by :class:`cgtutor.cli.LazyGroup`).
+
+Thin: read the options, call :mod:`cgtutor.problemsets` / :mod:`cgtutor.export`, report.
+Library errors are :class:`~cgtutor.errors.CgtutorError` and become one line, exit 2.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from cgtutor.errors import CgtutorError
+
+#: Folder for the key and the worked solutions (relative to the working directory).
+DEFAULT_SOLUTIONS_DIR = "solutions"
+
+
+@click.command("sheet")
+@click.option(
+    "--kind",
+    "kinds",
+    multiple=True,
+    metavar="KIND[:COUNT]",
+    help="Exercise kind and how many (repeatable, or comma-separated).",
+)
+@click.option(
+    "--seed",
+    type=click.IntRange(0, 2**63 - 1),
+    default=None,
+    help="Seed of the sheet (default: a random one, recorded in the sheet).",
+)
+@click.option(
+    "--lang",
+    type=click.Choice(["de", "en"]),
+    default="de",
+    show_default=True,
+    help="Language of the sheet.",
+)
+@click.option("--title", default=None, help="Title of the sheet (default: from its name).")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="The sheet to write, e.g. exercises/week1.toml.",
+)
+@click.option("--force", is_flag=True, help="Overwrite existing files.")
+@click.option(
+    "--roster",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="CSV of students: every student gets their own variant of every exercise.",
+)
+@click.option(
+    "--id-column",
+    default=None,
+    help="Header of the roster's id column (default: 'student', else the first).",
+)
+@click.option(
+    "--solutions-dir",
+    type=click.Path(file_okay=False),
+    default=DEFAULT_SOLUTIONS_DIR,
+    show_default=True,
+    help="Folder for NAME.key.json and the worked solutions NAME.LANG.md.",
+)
+@click.option(
+    "--solution-lang",
+    "solution_langs",
+    multiple=True,
+    type=click.Choice(["de", "en"]),
+    help="Languages of the worked solutions (repeatable; default: the sheet's).",
+)
+@click.option(
+    "--no-student-files",
+    is_flag=True,
+    help="With --roster: do not write NAME/STUDENT.md and .toml per student.",
+)
+@click.option(
+    "--regenerate-key",
+    "regen",
+    type=click.Path(dir_okay=False, exists=True),
+    default=None,
+    metavar="SHEET",
+    help="Rebuild SHEET's answer key from the sheet alone (checks the variants).",
+)
+def sheet_cmd(
+    kinds: tuple[str, ...],
+    seed: int | None,
+    lang: str,
+    title: str | None,
+    output: str | None,
+    force: bool,
+    roster: str | None,
+    id_column: str | None,
+    solutions_dir: str,
+    solution_langs: tuple[str, ...],
+    no_student_files: bool,
+    regen: str | None,
+) -> None:
+    """Write a sheet of generated exercises, its answer key and its worked solutions.
+
+    Exercise ids are KIND-1, KIND-2, …; each records its seed. With --roster every student
+    gets a variant of every exercise, seeded by stable_seed(sheet seed, student id,
+    exercise id), plus NAME/STUDENT.md and .toml next to the sheet.
+
+    \b
+    Examples:
+        cgtutor sheet --kind diffuse:2 --kind mipmap --seed 7 -o exercises/week1.toml
+        cgtutor sheet --kind phong:3 --seed 7 --roster students.csv -o exercises/w2.toml
+        cgtutor sheet --regenerate-key exercises/w2.toml --solutions-dir check
+    """
+    from cgtutor import problemsets as ps
+    from cgtutor.fsutil import atomic_write, safe_stem
+    from cgtutor.sheets import load_sheet
+
+    if regen is not None:
+        if kinds or roster or output:
+            raise click.UsageError(
+                "--regenerate-key takes only the sheet (and --solutions-dir, --force)."
+            )
+        sheet = load_sheet(regen)
+        key = ps.regenerate_key(sheet)
+        target = Path(solutions_dir) / f"{ps.sheet_name(sheet)}.key.json"  # a safe stem
+        if target.exists() and not force:
+            raise CgtutorError(f"{target} exists; use --force to overwrite.")
+        atomic_write(target, ps.key_json(key))
+        click.echo(f"wrote {target}", err=True)
+        return
+    if output is None:
+        raise click.UsageError("Give the sheet to write with -o exercises/NAME.toml.")
+    specs = ps.parse_kind_specs(kinds)
+    if seed is None:
+        import secrets
+
+        seed = secrets.randbelow(10**9)
+        click.echo(f"seed {seed}", err=True)
+    students = ps.read_roster(roster, id_column=id_column) if roster else None
+    name = safe_stem(Path(output).stem)
+    sheet = ps.build_sheet(specs, seed, name=name, lang=lang, title=title, students=students)
+    outputs = ps.plan_outputs(
+        sheet,
+        output,
+        solutions_dir,
+        solution_langs=list(dict.fromkeys(solution_langs)) or None,
+        student_files=not no_student_files,
+    )
+    written = ps.write_files(outputs, force=force)
+    click.echo(
+        f"wrote {len(written)} files: {output}, the key and the worked solutions in "
+        f"{solutions_dir}",
+        err=True,
+    )
+    if students:
+        where = "" if no_student_files else f"; student sheets in {Path(output).parent / name}"
+        n = len(students) * len(sheet.exercises)
+        click.echo(f"{len(students)} students, {n} variants{where}", err=True)
+
+
+@click.command("export")
+@click.argument("sheet_path", metavar="SHEET", type=click.Path(dir_okay=False, exists=True))
+@click.option(
+    "--format",
+    "fmt",
+    required=True,
+    type=click.Choice(["markdown", "latex", "moodle-xml", "gift", "json"]),
+    help="Export format.",
+)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="File to write (default: standard output).",
+)
+@click.option(
+    "--solutions",
+    is_flag=True,
+    help="markdown/latex: the worked solutions instead of the printable sheet.",
+)
+@click.option(
+    "--lang", type=click.Choice(["de", "en"]), default=None, help="Language (default: the sheet's)."
+)
+@click.option("--force", is_flag=True, help="Overwrite an existing output file.")
+def export_cmd(
+    sheet_path: str, fmt: str, output: str | None, solutions: bool, lang: str | None, force: bool
+) -> None:
+    """Export SHEET as Markdown, LaTeX, Moodle XML, GIFT or JSON.
+
+    Moodle XML: one category per exercise, one question per variant (numerical, cloze for
+    several values, multichoice); GIFT: numerical questions, one per value.
+
+    \b
+    Examples:
+        cgtutor export exercises/week1.toml --format latex -o week1.tex
+        cgtutor export exercises/week1.toml --format latex --solutions -o week1-solutions.tex
+        cgtutor export exercises/w2.toml --format moodle-xml -o w2.xml
+    """
+    from cgtutor.export import export_sheet
+    from cgtutor.fsutil import atomic_write
+    from cgtutor.sheets import load_sheet
+
+    if solutions and fmt not in ("markdown", "latex"):
+        raise click.UsageError("--solutions applies to --format markdown and latex only.")
+    sheet = load_sheet(sheet_path)
+    text = export_sheet(sheet, fmt, lang=lang, solutions=solutions)
+    if output is None:
+        click.echo(text, nl=False)
+        return
+    target = Path(output)
+    if target.exists() and not force:
+        raise CgtutorError(f"{target} exists; use --force to overwrite it.")
+    atomic_write(target, text)
+    click.echo(f"wrote {target}", err=True)

@@ -1,0 +1,613 @@
+"""Problem sets: generated sheets, per-student variants, answer keys and worked solutions.
+
+A generated sheet records everything needed to rebuild it: its seed, the kind list
+(``kinds = ["diffuse:2", "mipmap:1"]``) and, with a roster, the students' ids. Exercise
+``E`` (ids ``diffuse-1``, ``diffuse-2``, …) of a shared sheet has the seed
+``stable_seed(sheet_seed, E)``; the variant of student ``S`` has the seed
+``stable_seed(sheet_seed, S, E)`` (:func:`cgtutor.sheets.stable_seed`, SHA-256), so a key can
+be regenerated at any time from the sheet alone — no database, no list of seeds
+(README "Problem sets").
+
+A roster sheet is compact and follows the lookup rule of :mod:`cgtutor.grading` (rule 2,
+"derived variant"): top-level ``seed``, ``per_student = true`` and ``students = [...]``, and one
+seed-less entry per exercise whose parameters are only a sample. :func:`expand_variants` turns
+it into explicit per-student exercises (``id = E``, ``student = S``, ``variant = "KIND@SEED"``,
+``seed`` = the derived seed), exactly as grading derives them. Each student's own files
+(``NAME/STEM.toml`` and ``.md``) hold those explicit entries. Student ids reach file names only
+through :func:`student_stems` (``fsutil.safe_stem``, a collision check that ignores case,
+and ``fsutil.inside``).
+
+This module writes nothing by itself except in :func:`write_files`, which checks every target
+before writing any (``force`` to overwrite).
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import json
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from cgtutor.errors import CgtutorError, InputFileError, SheetError
+from cgtutor.export import answer_record, sheet_markdown, variant_code
+from cgtutor.fsutil import atomic_write, inside, safe_stem
+from cgtutor.kinds import KIND_MODULES, get_kind
+from cgtutor.kinds.base import LANGS, tr
+from cgtutor.sheets import Exercise, Sheet, dump_sheet, generate, stable_seed
+
+#: Version tag of the answer key file (bump on incompatible changes).
+KEY_FORMAT = "cgtutor-key/1"
+#: The most exercises of one kind in a sheet (``--kind KIND:COUNT``).
+MAX_COUNT = 100
+#: The most students in a roster.
+MAX_STUDENTS = 10_000
+#: The longest student id accepted from a roster (characters).
+MAX_STUDENT_ID = 200
+#: The default header of the roster's id column (else the first column is used).
+DEFAULT_ID_COLUMN = "student"
+#: Separators a roster may use (the header line decides).
+ROSTER_DELIMITERS = (",", ";", "\t")
+#: Device names Windows refuses as file names (whatever the extension).
+_WINDOWS_RESERVED = frozenset(
+    [
+        "CON",
+        "PRN",
+        "AUX",
+        "NUL",
+        *(f"COM{i}" for i in range(1, 10)),
+        *(f"LPT{i}" for i in range(1, 10)),
+    ]
+)
+
+
+class RosterError(InputFileError):
+    """A roster that cannot be used (names the file and line)."""
+
+
+@dataclass(frozen=True)
+class KindCount:
+    """One ``--kind KIND[:COUNT]`` request."""
+
+    kind: str
+    count: int = 1
+
+    def __str__(self) -> str:
+        return f"{self.kind}:{self.count}"
+
+
+def parse_kind_spec(text: str) -> KindCount:
+    """Read ``KIND`` or ``KIND:COUNT`` (1 ≤ COUNT ≤ MAX_COUNT).
+
+    Raises :class:`~cgtutor.errors.CgtutorError` for an unknown kind or a bad count.
+
+    Example
+    -------
+    >>> parse_kind_spec("mipmap:3")
+    KindCount(kind='mipmap', count=3)
+    """
+    kind, sep, count_text = text.strip().partition(":")
+    kind = kind.strip()
+    if kind not in KIND_MODULES:
+        raise CgtutorError(
+            f"Unknown exercise kind {kind!r} in --kind {text!r}; known kinds: "
+            f"{', '.join(KIND_MODULES)}."
+        )
+    if not sep:
+        return KindCount(kind, 1)
+    count_text = count_text.strip()
+    if not count_text.isdigit() or not 1 <= int(count_text) <= MAX_COUNT:
+        raise CgtutorError(
+            f"The count in --kind {text!r} must be a whole number from 1 to {MAX_COUNT}."
+        )
+    return KindCount(kind, int(count_text))
+
+
+def parse_kind_specs(texts: Iterable[str]) -> list[KindCount]:
+    """Read several ``--kind`` values; each may also be a comma-separated list."""
+    out = [parse_kind_spec(part) for t in texts for part in t.split(",") if part.strip()]
+    if not out:
+        raise CgtutorError("Name at least one exercise kind with --kind KIND[:COUNT].")
+    return out
+
+
+def exercise_ids(specs: Sequence[KindCount]) -> list[tuple[str, str]]:
+    """The (exercise id, kind) pairs: ``diffuse-1``, ``diffuse-2``, … (numbering continues
+    when a kind is named twice)."""
+    seen: dict[str, int] = {}
+    out = []
+    for spec in specs:
+        for _ in range(spec.count):
+            seen[spec.kind] = seen.get(spec.kind, 0) + 1
+            out.append((f"{spec.kind}-{seen[spec.kind]}", spec.kind))
+    return out
+
+
+def exercise_seed(sheet_seed: int, ex_id: str) -> int:
+    """The seed of shared exercise ``ex_id``: ``stable_seed(sheet_seed, ex_id)``."""
+    return stable_seed(sheet_seed, ex_id)
+
+
+def variant_seed(sheet_seed: int, student: str, ex_id: str) -> int:
+    """The seed of student ``student``'s variant of ``ex_id``:
+    ``stable_seed(sheet_seed, student, ex_id)``.
+
+    Example
+    -------
+    >>> variant_seed(1, "anna", "mipmap-1") == stable_seed(1, "anna", "mipmap-1")
+    True
+    """
+    return stable_seed(sheet_seed, student, ex_id)
+
+
+# ---------------------------------------------------------------------------------------------
+# rosters
+# ---------------------------------------------------------------------------------------------
+
+
+def _delimiter(header_line: str) -> str:
+    counts = {d: header_line.count(d) for d in ROSTER_DELIMITERS}
+    best = max(counts, key=lambda d: counts[d])
+    return best if counts[best] else ","
+
+
+def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster") -> list[str]:
+    """The student ids of a roster's text (CSV with a header row).
+
+    The id column is ``id_column`` (header compared without case and surrounding spaces),
+    else the column headed ``student``, else the first column. A UTF-8 BOM and ``;`` or tab
+    separators are accepted. Ids are stripped of surrounding spaces; blank rows are skipped;
+    an empty id in a row with other cells, a duplicate id, an id longer than
+    ``MAX_STUDENT_ID`` or a roster without students is a :class:`RosterError` naming the line.
+
+    Example
+    -------
+    >>> parse_roster("name;student\\nAnna;s1\\nBen;s2\\n")
+    ['s1', 's2']
+    """
+    text = text.removeprefix("\ufeff")
+    lines = text.splitlines()
+    first = next((ln for ln in lines if ln.strip()), "")
+    if not first:
+        raise RosterError(f"{file}: the roster is empty.")
+    try:
+        rows = list(csv.reader(io.StringIO(text, newline=""), delimiter=_delimiter(first)))
+    except csv.Error as e:
+        raise RosterError(f"{file}: the roster is not valid CSV ({e}).") from None
+    numbered = [(n, row) for n, row in enumerate(rows, 1) if any(c.strip() for c in row)]
+    (header_line, header), body = numbered[0], numbered[1:]
+    names = [h.strip().removeprefix("\ufeff").casefold() for h in header]
+    if id_column is not None:
+        want = id_column.strip().casefold()
+        if want not in names:
+            shown = ", ".join(repr(h.strip()) for h in header)
+            raise RosterError(
+                f"{file}: line {header_line}: there is no column {id_column!r}; "
+                f"the columns are {shown}."
+            )
+        col = names.index(want)
+    else:
+        col = names.index(DEFAULT_ID_COLUMN) if DEFAULT_ID_COLUMN in names else 0
+    ids: list[str] = []
+    where: dict[str, int] = {}
+    for n, row in body:
+        sid = row[col].strip() if col < len(row) else ""
+        if not sid:
+            raise RosterError(f"{file}: line {n}: the student id (column {col + 1}) is empty.")
+        if len(sid) > MAX_STUDENT_ID:
+            raise RosterError(
+                f"{file}: line {n}: the student id is longer than {MAX_STUDENT_ID} characters."
+            )
+        if sid in where:
+            raise RosterError(
+                f"{file}: line {n}: the student id {sid!r} is already on line {where[sid]}."
+            )
+        where[sid] = n
+        ids.append(sid)
+    if not ids:
+        raise RosterError(f"{file}: the roster has a header but no students.")
+    if len(ids) > MAX_STUDENTS:
+        raise RosterError(f"{file}: the roster has more than {MAX_STUDENTS} students.")
+    return ids
+
+
+def read_roster(path: str | Path, *, id_column: str | None = None) -> list[str]:
+    """The student ids of the roster file ``path`` (UTF-8, see :func:`parse_roster`)."""
+    p = Path(path)
+    try:
+        raw = p.read_bytes()
+    except OSError as e:
+        raise RosterError(f"{p}: the roster cannot be read ({e.strerror}).") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise RosterError(
+            f"{p}: the roster is not UTF-8 (byte {e.start}); save it as CSV UTF-8."
+        ) from None
+    return parse_roster(text, id_column=id_column, file=str(p))
+
+
+def student_stems(ids: Sequence[str]) -> dict[str, str]:
+    """A distinct, safe file stem for every student id.
+
+    ``fsutil.safe_stem`` cleans each id (hash suffix when it changed anything); stems are then
+    made distinct ignoring case (case-insensitive file systems) by adding a longer hash of
+    the id, and a Windows device name (``CON``, ``NUL.txt`` …) gets a leading ``_``.
+
+    Example
+    -------
+    >>> student_stems(["anna", "Anna"])["Anna"].startswith("Anna-")
+    True
+    """
+    used: set[str] = set()
+    out: dict[str, str] = {}
+    for sid in ids:
+        stem = safe_stem(sid)
+        if stem.split(".")[0].upper() in _WINDOWS_RESERVED:
+            stem = "_" + stem  # safe_stem never starts with "_": no other id gets this stem
+        if stem.casefold() in used:
+            digest = hashlib.sha256(sid.encode("utf-8", "surrogatepass")).hexdigest()
+            stem = f"{stem}-{digest[:16]}"
+        if stem.casefold() in used:
+            raise RosterError(f"two student ids give the same file name {stem!r}.")
+        used.add(stem.casefold())
+        out[sid] = stem
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# building sheets
+# ---------------------------------------------------------------------------------------------
+
+
+def default_title(name: str, lang: str) -> str:
+    return tr(lang, de=f"Übungsblatt {name}", en=f"Problem set {name}")
+
+
+def build_sheet(
+    specs: Sequence[KindCount],
+    seed: int,
+    *,
+    name: str,
+    lang: str = "de",
+    title: str | None = None,
+    students: Sequence[str] | None = None,
+) -> Sheet:
+    """Generate a sheet of exercises ``KIND-1``, ``KIND-2``, … (README "Problem sets").
+
+    Without ``students`` every exercise is shared and records its seed
+    ``stable_seed(seed, id)``. With ``students`` the sheet is per-student: ``per_student =
+    true``, ``students = [...]`` and seed-less sample entries (their parameters are those of
+    ``stable_seed(seed, id)``); :func:`expand_variants` gives each student's variants.
+    The sheet records ``seed``, ``name`` and ``kinds`` either way.
+
+    Example
+    -------
+    >>> s = build_sheet([KindCount("mipmap", 2)], 7, name="w1")
+    >>> [e.id for e in s.exercises], s.meta["kinds"]
+    (['mipmap-1', 'mipmap-2'], ['mipmap:2'])
+    """
+    if lang not in LANGS:
+        raise CgtutorError(f"The language must be one of {', '.join(LANGS)}.")
+    ids = exercise_ids(specs)
+    for _, kind in ids:
+        _require_kind(kind)
+    meta: dict[str, Any] = {"name": name, "kinds": [str(s) for s in specs]}
+    exercises: list[Exercise] = []
+    for ex_id, kind in ids:
+        ex = generate(kind, exercise_seed(seed, ex_id), lang=lang, ex_id=ex_id)
+        if students is not None:  # a seed-less sample: every student's variant is derived
+            ex = Exercise(ex.id, kind, ex.params, lang)
+        exercises.append(ex)
+    if students is not None:
+        student_stems(students)  # refuses ids that cannot get distinct file names
+        meta["per_student"] = True
+        meta["students"] = list(students)
+    return Sheet(
+        title=title if title is not None else default_title(name, lang),
+        lang=lang,
+        exercises=exercises,
+        seed=seed,
+        meta=meta,
+    )
+
+
+def is_per_student(sheet: Sheet) -> bool:
+    """True for a sheet whose seed-less exercises are derived per student (grading rule 2)."""
+    return sheet.meta.get("per_student") is True and sheet.seed is not None
+
+
+def roster_of(sheet: Sheet) -> list[str]:
+    """The ``students`` list of a per-student sheet (SheetError when it is not a list of
+    strings)."""
+    students = sheet.meta.get("students", [])
+    if not isinstance(students, list) or not all(isinstance(x, str) for x in students):
+        raise SheetError(
+            "must be a list of strings (the roster's ids)", file=sheet.path, field="students"
+        )
+    return students
+
+
+def derive_variant(sheet: Sheet, ex: Exercise, student: str) -> Exercise:
+    """Student ``student``'s variant of the seed-less entry ``ex`` of a per-student sheet:
+    ``generate(kind, stable_seed(sheet.seed, student, ex.id))``, with ``student`` and
+    ``variant = "KIND@SEED"`` set (the rule of :func:`cgtutor.grading.resolve_variant`)."""
+    if sheet.seed is None:
+        raise SheetError("has no seed to derive variants from", file=sheet.path, field="seed")
+    seed = variant_seed(sheet.seed, student, ex.id)
+    g = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
+    return Exercise(ex.id, ex.kind, g.params, sheet.lang, seed, student, f"{ex.kind}@{seed}")
+
+
+def expand_variants(sheet: Sheet) -> Sheet:
+    """The sheet with every per-student variant explicit (other sheets are returned as is).
+
+    For each student of ``students`` (in order) and each seed-less, student-less entry, the
+    derived variant; entries with their own seed stay shared (the same for everyone) and
+    come first; explicit per-student entries are kept.
+    """
+    if not is_per_student(sheet):
+        return sheet
+    students = roster_of(sheet)
+    shared = [e for e in sheet.exercises if e.student is None and e.seed is not None]
+    samples = [e for e in sheet.exercises if e.student is None and e.seed is None]
+    explicit = [e for e in sheet.exercises if e.student is not None]
+    out = list(shared)
+    for sid in students:
+        out.extend(derive_variant(sheet, ex, sid) for ex in samples)
+    out.extend(explicit)
+    return Sheet(
+        title=sheet.title,
+        lang=sheet.lang,
+        exercises=out,
+        path=sheet.path,
+        seed=sheet.seed,
+        meta=dict(sheet.meta),
+    )
+
+
+def _require_kind(kind: str) -> None:
+    try:
+        get_kind(kind)
+    except ModuleNotFoundError:
+        raise CgtutorError(
+            f"The exercise kind {kind!r} is not available in this installation."
+        ) from None
+
+
+def sheet_name(sheet: Sheet, path: str | Path | None = None) -> str:
+    """The sheet's name as a safe file stem: its ``name`` field, else the file's stem
+    (``fsutil.safe_stem``, so a name such as ``../x`` never leads outside a folder)."""
+    name = sheet.meta.get("name")
+    if not (isinstance(name, str) and name):
+        p = path or sheet.path
+        name = Path(p).stem if p else "sheet"
+    return safe_stem(name)
+
+
+def is_generated(sheet: Sheet) -> bool:
+    """True for a sheet written by :func:`build_sheet` (seed and kind list recorded)."""
+    return sheet.seed is not None and isinstance(sheet.meta.get("kinds"), list)
+
+
+def regenerate(sheet: Sheet) -> Sheet:
+    """Rebuild a generated sheet from its seed, kind list and roster ids alone.
+
+    Raises :class:`~cgtutor.errors.SheetError` when the sheet does not record them.
+    """
+    if not is_generated(sheet) or sheet.seed is None:
+        raise SheetError(
+            "was not generated by 'cgtutor sheet' (no seed and kinds recorded)", file=sheet.path
+        )
+    kinds = sheet.meta["kinds"]
+    if not all(isinstance(k, str) for k in kinds):
+        raise SheetError("must be a list of strings KIND:COUNT", file=sheet.path, field="kinds")
+    students = roster_of(sheet) if is_per_student(sheet) else None
+    return build_sheet(
+        parse_kind_specs(kinds),
+        sheet.seed,
+        name=sheet_name(sheet),
+        lang=sheet.lang,
+        title=sheet.title,
+        students=students,
+    )
+
+
+def verify_generated(sheet: Sheet) -> None:
+    """Check that a generated sheet's exercises are what its seed generates.
+
+    Raises :class:`~cgtutor.errors.SheetError` naming the first exercise that differs (edited
+    by hand, or generated by a different cgtutor version).
+    """
+    fresh = regenerate(sheet)
+    have = [_ex_tuple(e) for e in sheet.exercises]
+    want = [_ex_tuple(e) for e in fresh.exercises]
+    if len(have) != len(want):
+        raise SheetError(
+            f"has {len(have)} exercises, but its seed, kinds and students give {len(want)}",
+            file=sheet.path,
+        )
+    for h, w in zip(have, want, strict=True):
+        if h != w:
+            raise SheetError(
+                "differs from what the sheet's seed generates (edited by hand, or made by "
+                "another cgtutor version)",
+                file=sheet.path,
+                exercise=h[0],
+            )
+
+
+def _ex_tuple(ex: Exercise) -> tuple[Any, ...]:
+    return (ex.id, ex.kind, ex.seed, ex.student, ex.variant, json.dumps(ex.params, sort_keys=True))
+
+
+def student_sheet(sheet: Sheet, student: str) -> Sheet:
+    """The sheet of one student: the shared exercises and their own variants, as explicit
+    entries (``id``, ``student``, ``variant``, ``seed``) in the order of the sheet."""
+    full = expand_variants(sheet)
+    exercises = [ex for ex in full.exercises if ex.student in (None, student)]
+    if not any(ex.student == student for ex in exercises):
+        raise CgtutorError(f"The sheet has no variants for student {student!r}.")
+    order = {ex.id: n for n, ex in enumerate(sheet.exercises)}
+    exercises.sort(key=lambda e: order.get(e.id, len(order)))
+    meta = {"name": sheet_name(sheet), "student": student}
+    return Sheet(
+        title=sheet.title, lang=sheet.lang, exercises=exercises, seed=sheet.seed, meta=meta
+    )
+
+
+def students_of(sheet: Sheet) -> list[str]:
+    """The students with variants in the sheet, in order (the ``students`` list of a
+    per-student sheet, then any student of an explicit entry)."""
+    listed = roster_of(sheet) if is_per_student(sheet) else []
+    explicit = [ex.student for ex in sheet.exercises if ex.student is not None]
+    return list(dict.fromkeys([*listed, *explicit]))
+
+
+# ---------------------------------------------------------------------------------------------
+# the answer key and the worked solutions
+# ---------------------------------------------------------------------------------------------
+
+
+def _key_entry(ex: Exercise) -> dict[str, Any]:
+    k = get_kind(ex.kind)
+    return {
+        "id": ex.id,
+        "kind": ex.kind,
+        "seed": ex.seed,
+        "variant": ex.variant,
+        "code": variant_code(ex),
+        **answer_record(k.expected(ex.params)),
+    }
+
+
+def answer_key(sheet: Sheet, *, name: str | None = None) -> dict[str, Any]:
+    """The answer key: per exercise id (and per student) the values, exact values, labels,
+    canonical texts, tolerance and bands (see :func:`cgtutor.export.answer_record`).
+
+    ``exercises`` maps shared exercise ids to entries (for a per-student sheet: only entries
+    with their own seed; the samples are not part of the key); ``students`` maps each student
+    id to ``{exercise id: entry}``; ``roster`` lists the student ids in order.
+    """
+    full = expand_variants(sheet)
+    shared: dict[str, Any] = {}
+    per_student: dict[str, dict[str, Any]] = {}
+    for ex in full.exercises:
+        if ex.student is None:
+            shared[ex.id] = _key_entry(ex)
+        else:
+            per_student.setdefault(ex.student, {})[ex.id] = _key_entry(ex)
+    return {
+        "format": KEY_FORMAT,
+        "sheet": name or sheet_name(sheet),
+        "title": sheet.title,
+        "lang": sheet.lang,
+        "seed": sheet.seed,
+        "kinds": sheet.meta.get("kinds"),
+        "roster": students_of(sheet) or None,
+        "per_student": is_per_student(sheet),
+        "exercises": shared,
+        "students": per_student,
+    }
+
+
+def key_json(key: Mapping[str, Any]) -> str:
+    return json.dumps(key, ensure_ascii=False, indent=2, sort_keys=False) + "\n"
+
+
+# ---------------------------------------------------------------------------------------------
+# planning and writing the files
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """Every file of a problem set, path → text, in writing order."""
+
+    files: dict[Path, str]
+
+    def existing(self) -> list[Path]:
+        return [p for p in self.files if p.exists() or p.is_symlink()]
+
+
+def plan_outputs(
+    sheet: Sheet,
+    sheet_path: str | Path,
+    solutions_dir: str | Path,
+    *,
+    solution_langs: Sequence[str] | None = None,
+    student_files: bool = True,
+) -> Outputs:
+    """All files of a problem set: the sheet (TOML), the key, the worked solutions per
+    language and, for a roster, ``NAME/STEM.md`` and ``NAME/STEM.toml`` per student next to
+    the sheet. Every student path is built with ``fsutil.inside`` (never outside the folder).
+    """
+    sp = Path(sheet_path)
+    name = sheet_name(sheet, sp)
+    if sp.name in ("", ".", ".."):
+        raise CgtutorError(f"{sheet_path} is not a file name for the sheet.")
+    sol = Path(solutions_dir)
+    files: dict[Path, str] = {}
+    header = (
+        f"Generated by cgtutor: cgtutor sheet --seed {sheet.seed} "
+        f"{' '.join('--kind ' + k for k in sheet.meta.get('kinds', []))}\n"
+        "Regenerate the key: cgtutor sheet --regenerate-key THIS_FILE"
+    )
+    files[sp] = dump_sheet(sheet, header=header)
+    files[_inside(sol, f"{name}.key.json")] = key_json(answer_key(sheet, name=name))
+    for lg in solution_langs or (sheet.lang,):
+        files[_inside(sol, f"{name}.{lg}.md")] = sheet_markdown(sheet, lang=lg, solutions=True)
+    students = students_of(sheet)
+    if student_files and students:
+        folder = sp.parent / name
+        stems = student_stems(students)
+        for sid in students:
+            sub = student_sheet(sheet, sid)
+            files[_inside(folder, stems[sid] + ".md")] = sheet_markdown(sub)
+            files[_inside(folder, stems[sid] + ".toml")] = dump_sheet(sub)
+    seen: set[str] = set()
+    for p in files:
+        key = str(p.resolve()).casefold()
+        if key in seen:  # pragma: no cover - stems are distinct by construction
+            raise CgtutorError(f"Two outputs would be written to {p}.")
+        seen.add(key)
+    return Outputs(files)
+
+
+def _inside(folder: Path, name: str) -> Path:
+    try:
+        return inside(folder, name)
+    except ValueError as e:
+        raise CgtutorError(f"Refusing to write a file outside {folder}: {name!r}.") from e
+
+
+def write_files(outputs: Outputs, *, force: bool = False) -> list[Path]:
+    """Write every planned file (atomically each); without ``force`` nothing is written when
+    any target exists. Returns the paths written."""
+    if not force:
+        clash = outputs.existing()
+        if clash:
+            more = f" (and {len(clash) - 1} more)" if len(clash) > 1 else ""
+            raise CgtutorError(f"{clash[0]} exists{more}; use --force to overwrite.")
+    for p in outputs.files:
+        if p.is_dir():
+            raise CgtutorError(f"{p} is a folder; cannot write the file there.")
+    for p, text in outputs.files.items():
+        atomic_write(p, text)
+    return list(outputs.files)
+
+
+def regenerate_key(sheet: Sheet, *, verify: bool = True) -> dict[str, Any]:
+    """The answer key of a sheet, rebuilt from the sheet alone.
+
+    A generated sheet is first regenerated from its seed, kinds and roster ids and compared
+    with the stored exercises (``verify``); a hand-written sheet's key comes from its tables.
+    """
+    if is_generated(sheet):
+        if verify:
+            verify_generated(sheet)
+        return answer_key(regenerate(sheet), name=sheet_name(sheet))
+    return answer_key(sheet, name=sheet_name(sheet))
