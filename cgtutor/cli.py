@@ -197,14 +197,16 @@ def show_cmd(ref: str, lang: str | None) -> None:
     render.statement(_console(), k.title(ex.lang), ref, k.statement(ex.params, ex.lang))
 
 
-@cli.command("check")
+@cli.command("check", context_settings={"ignore_unknown_options": True})
 @click.argument("ref")
-@click.argument("answer")
+@click.argument("answer", nargs=-1, required=True)
 @LANG_OPTION
 @click.option("--json", "as_json", is_flag=True, help="Print the verdict as JSON.")
-def check_cmd(ref: str, answer: str, lang: str | None, as_json: bool) -> None:
+def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool) -> None:
     """Check ANSWER to the exercise REF.
 
+    ANSWER may be quoted or not; several words are joined with spaces, and an answer that
+    starts with a minus sign (-0.5) is an answer, not an option.
     Exit status: 0 correct, 1 incorrect or partly correct, 2 unparseable or bad usage.
 
     \b
@@ -215,10 +217,11 @@ def check_cmd(ref: str, answer: str, lang: str | None, as_json: bool) -> None:
     from cgtutor.kinds.base import Verdict
     from cgtutor.sheets import resolve
 
+    text = " ".join(answer)
     ex, _ = resolve(ref, lang=lang)
-    res = get_kind(ex.kind).check(ex.params, answer, ex.lang)
+    res = get_kind(ex.kind).check(ex.params, text, ex.lang)
     if as_json:
-        _emit_json({"ref": ref, "answer": answer, **res.to_json()})
+        _emit_json({"ref": ref, "answer": text, **res.to_json()})
     else:
         from cgtutor import render
 
@@ -431,6 +434,15 @@ def main(argv: list[str] | None = None) -> None:
     """Entry point: run the CLI, turning every error into one clear line."""
     args = sys.argv[1:] if argv is None else argv
     debug = "--debug" in args or os.environ.get("CGTUTOR_DEBUG") == "1"
+    # Text from the command line may hold bytes that are not UTF-8 (surrogate escapes):
+    # write them escaped instead of failing on output.
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            try:
+                reconfigure(errors="backslashreplace")
+            except (ValueError, OSError):  # pragma: no cover - a stream that cannot
+                pass
     try:
         cli.main(args=args, prog_name="cgtutor", standalone_mode=False)
     except click.exceptions.Exit as e:

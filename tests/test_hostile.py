@@ -1,0 +1,113 @@
+"""Hostile and malformed input through the real command line and the sheet reader.
+
+Every hostile answer of the corpus in tests/test_answers.py is refused by ``cgtutor check``
+with exit status 2 and no side effect (no file appears, nothing is run); sheets that do not
+validate get a message naming the file, line and column, or the exercise and the field.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import pytest
+
+from cgtutor.errors import SheetError
+from cgtutor.sheets import parse_sheet
+from tests.test_answers import HOSTILE
+from tests.test_cli import run
+
+#: Generous bound for one hostile answer through the whole CLI (in process); these are
+#: refused by length and structure checks before anything is computed.
+PER_ANSWER_SECONDS = 5.0
+
+
+@pytest.mark.parametrize("ref", ["slides#mipmap", "slides#diffus", "slides#texturkoordinaten"])
+def test_hostile_answers_exit_2_without_side_effects(ref, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    canary = tmp_path / "pwned"
+    for text in HOSTILE + [
+        f"__import__('os').system('touch {canary}')",
+        f"open('{canary}', 'w')",
+    ]:
+        start = time.perf_counter()
+        res = run("check", ref, text, "--json")
+        took = time.perf_counter() - start
+        assert res.exit_code == 2, (text[:80], res.output[:300])
+        assert '"verdict": "unparseable"' in res.stdout
+        assert "Traceback" not in res.output
+        assert took < PER_ANSWER_SECONDS, (text[:80], took)
+    assert not canary.exists()
+    assert sorted(os.listdir(tmp_path)) == []
+
+
+@pytest.mark.parametrize(
+    ("text", "where"),
+    [
+        ('title = "x"\n[[exercise]\nid = "a"\n', "s.toml:2:"),
+        ('title = "x"\nlang = "fr"\n[[exercise]]\nid="a"\nkind="mipmap"\n', "field 'lang'"),
+    ],
+)
+def test_toml_and_header_errors_name_the_place(text, where):
+    with pytest.raises(SheetError) as err:
+        parse_sheet(text, file="s.toml")
+    assert where in str(err.value)
+
+
+SHEET_ERRORS = [
+    # (exercise table body, field named in the message)
+    ('kind = "nope"', "field 'kind'"),
+    ('kind = "mipmap"\nchannel = [[1, 2, 3], [4, 5, 6], [7, 8, 9]]', "field 'channel'"),
+    ('kind = "mipmap"\nchannel = [[1, 2], [3]]', "field 'channel'"),
+    ('kind = "diffuse"\npoint = [0, 0, 0]\nnormal = [0, 0, 0]\n'
+     'lights = [{ position = [1, 1, 1], color = [1, 1, 1] }]\n'
+     'reflectance = { diffuse = [1, 1, 1] }', "field 'normal'"),
+    ('kind = "diffuse"\npoint = [0, 0]\nnormal = [0, 0, 1]\n'
+     'lights = [{ position = [1, 1, 1], color = [1, 1, 1] }]\n'
+     'reflectance = { diffuse = [1, 1, 1] }', "field 'point'"),
+    ('kind = "specular"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nobserver = [0, 1, 1]\n'
+     'lights = [{ position = [1, 1, 1], color = [1, 1, 1] }]\n'
+     'reflectance = { specular = [1, 1, 1] }\nshininess = -2', "field 'shininess'"),
+    ('kind = "texcoord"\ntriangle = [[0, 0], [1, 1], [2, 2]]\nuv = [[0, 0], [1, 0], [0, 1]]\n'
+     'point = [1, 1]', "field 'triangle'"),
+    ('kind = "shading-count"\ntriangle = [[0, 0], [4, 0], [8, 0]]\nviewport = [8, 8]',
+     "field 'triangle'"),
+    ('kind = "wrap"\nwidth = 4\ncoords = [0.5]\nmodes = ["GL_CLAMP"]', "field 'modes"),
+    ('kind = "mipmap"\nchannel = [[1, 2], [3, 4]]\ncolour = 1', "field 'colour'"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("body", "field"), SHEET_ERRORS)
+def test_schema_errors_name_exercise_and_field(body, field):
+    text = f'title = "t"\n[[exercise]]\nid = "ex1"\n{body}\n'
+    with pytest.raises(SheetError) as err:
+        parse_sheet(text, file="s.toml")
+    msg = str(err.value)
+    assert msg.startswith("s.toml, exercise 'ex1', ") or "exercise 'ex1'" in msg, msg
+    assert field in msg, msg
+
+
+def test_duplicate_ids_are_named():
+    text = (
+        'title = "t"\n'
+        '[[exercise]]\nid = "a"\nkind = "mipmap"\nchannel = [[1, 2], [3, 4]]\n'
+        '[[exercise]]\nid = "a"\nkind = "mipmap"\nchannel = [[1, 2], [3, 4]]\n'
+    )
+    with pytest.raises(SheetError, match="exercise 'a', field 'id': is used twice"):
+        parse_sheet(text, file="s.toml")
+
+
+def test_bad_sheet_through_cli_is_one_line(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(
+        'title = "t"\n[[exercise]]\nid = "m"\nkind = "mipmap"\n'
+        "channel = [[1, 2, 3], [4, 5, 6], [7, 8, 9]]\n",
+        "utf-8",
+    )
+    res = run("solve", str(bad))
+    assert res.exit_code == 2
+    assert res.stderr.count("\n") == 1 and "exercise 'm', field 'channel'" in res.stderr
+    binary = tmp_path / "junk.toml"
+    binary.write_bytes(b"\xff\xfe\x00\x01garbage")
+    res = run("solve", str(binary))
+    assert res.exit_code == 2 and "is not UTF-8" in res.stderr
