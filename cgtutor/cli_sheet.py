@@ -109,9 +109,11 @@ def sheet_cmd(
         cgtutor sheet --kind diffuse:2 --kind mipmap --seed 7 -o exercises/week1.toml
         cgtutor sheet --kind phong:3 --seed 7 --roster students.csv -o exercises/w2.toml
         cgtutor sheet --regenerate-key exercises/w2.toml --solutions-dir check
+        cgtutor sheet --regenerate-key exercises/slides.toml --solution-lang de \\
+            --solution-lang en --force
     """
     from cgtutor import problemsets as ps
-    from cgtutor.fsutil import atomic_write, safe_stem
+    from cgtutor.fsutil import safe_stem
     from cgtutor.sheets import load_sheet
 
     if regen is not None:
@@ -119,13 +121,20 @@ def sheet_cmd(
             raise click.UsageError(
                 "--regenerate-key takes only the sheet (and --solutions-dir, --force)."
             )
+        from cgtutor.export import sheet_markdown
+
         sheet = load_sheet(regen)
         key = ps.regenerate_key(sheet)
-        target = Path(solutions_dir) / f"{ps.sheet_name(sheet)}.key.json"  # a safe stem
-        if target.exists() and not force:
-            raise CgtutorError(f"{target} exists; use --force to overwrite.")
-        atomic_write(target, ps.key_json(key))
-        click.echo(f"wrote {target}", err=True)
+        name = ps.sheet_name(sheet)  # a safe stem
+        files = {Path(solutions_dir) / f"{name}.key.json": ps.key_json(key)}
+        if ps.is_generated(sheet):
+            sheet = ps.regenerate(sheet)
+        for lg in dict.fromkeys(solution_langs or (sheet.lang,)):
+            files[Path(solutions_dir) / f"{name}.{lg}.md"] = sheet_markdown(
+                sheet, lang=lg, solutions=True
+            )
+        written = ps.write_files(ps.Outputs(files), force=force)
+        click.echo(f"wrote {', '.join(str(p) for p in written)}", err=True)
         return
     if output is None:
         raise click.UsageError("Give the sheet to write with -o exercises/NAME.toml.")
