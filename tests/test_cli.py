@@ -6,8 +6,8 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-import pytest
 import click
+import pytest
 from click.testing import CliRunner
 
 from cgtutor.cli import cli, main
@@ -132,8 +132,7 @@ def test_show_slides_mipmap_has_grid():
 
 
 def test_practice_loop_scores_and_quits():
-    res = run("practice", "mipmap", "--seed", "1", "--count", "2", "--lang", "en",
-              input="s\nq\n")
+    res = run("practice", "mipmap", "--seed", "1", "--count", "2", "--lang", "en", input="s\nq\n")
     assert res.exit_code == 0
     assert "Score:" in res.output
 

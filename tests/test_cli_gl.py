@@ -26,7 +26,9 @@ def _need_gl():
         pytest.skip(why)
 
 
-@pytest.mark.parametrize("ref", ["slides#schattierung", "slides#texturkoordinaten", "slides#mipmap"])
+@pytest.mark.parametrize(
+    "ref", ["slides#schattierung", "slides#texturkoordinaten", "slides#mipmap"]
+)
 def test_slides_exercises_render_and_agree(ref):
     ex, _ = resolve(ref)
     res = compare(ex.kind, ex.params, "en")

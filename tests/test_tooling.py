@@ -26,8 +26,7 @@ def test_ruff_lint_passes():
 
 
 def test_ruff_format_is_clean():
-    subprocess.run([*_tool("ruff"), "format", "--check", "cgtutor", "tests"], cwd=ROOT,
-                   check=True)
+    subprocess.run([*_tool("ruff"), "format", "--check", "cgtutor", "tests"], cwd=ROOT, check=True)
 
 
 def test_mypy_passes():
