@@ -1,0 +1,196 @@
+"""``cgtutor grade``: batch grading from the command line (a thin layer over
+:mod:`cgtutor.grading`; rich is imported only for the summary table and the progress bar)."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+
+from cgtutor.errors import CgtutorError
+
+#: ``--jobs 0`` means one worker per CPU.
+AUTO_JOBS = 0
+
+
+def _jobs(n: int) -> int:
+    return max(1, os.cpu_count() or 1) if n == AUTO_JOBS else n
+
+
+@click.command("grade")
+@click.argument("answers", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "--sheet",
+    "sheet_path",
+    required=True,
+    type=click.Path(path_type=Path),
+    help="The exercise sheet (TOML) the answers belong to, or a shipped one (slides).",
+)
+@click.option(
+    "-o",
+    "--out",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Report file (written atomically). Without it the rows go to stdout.",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["csv", "json"]),
+    default=None,
+    help="Report format (default: json for a .json report, else csv).",
+)
+@click.option(
+    "--jobs",
+    "-j",
+    type=click.IntRange(0, 64),
+    default=1,
+    show_default=True,
+    help="Worker processes (0: one per CPU).",
+)
+@click.option(
+    "--student-column",
+    default="student",
+    show_default=True,
+    help="Header name (JSON key) of the student id.",
+)
+@click.option(
+    "--exercise-column",
+    default="exercise",
+    show_default=True,
+    help="Header name (JSON key) of the exercise id.",
+)
+@click.option(
+    "--answer-column",
+    default="answer",
+    show_default=True,
+    help="Header name (JSON key) of the answer.",
+)
+@click.option(
+    "--encoding",
+    default=None,
+    help="Encoding of ANSWERS (default: UTF-8, else Windows-1252, detected per file).",
+)
+@click.option(
+    "--delimiter",
+    default=None,
+    help="CSV delimiter (default: detected from the header line; \\t for a tab).",
+)
+@click.option(
+    "--lang",
+    type=click.Choice(["de", "en"]),
+    default=None,
+    help="Language of the feedback (default: the sheet's).",
+)
+@click.option("--force", is_flag=True, help="Overwrite an existing report.")
+@click.option(
+    "--summary/--no-summary", default=True, show_default=True, help="Print a summary table."
+)
+def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None, jobs: int,
+              student_column: str, exercise_column: str, answer_column: str,
+              encoding: str | None, delimiter: str | None, lang: str | None, force: bool,
+              summary: bool) -> None:  # fmt: skip
+    """Grade a file of answers (CSV, TSV or JSON Lines) against SHEET.
+
+    Columns student, exercise, answer (names configurable). Every input row appears in the
+    report with a status (graded, unparseable, unknown-exercise, unknown-student,
+    malformed-row, blank). A CSV report gets REPORT.students.csv and REPORT.items.csv next to
+    it. Exit status 0 when the run completed, 2 when it could not be done.
+
+    \b
+    Example:
+        cgtutor grade answers.csv --sheet exercises/slides.toml --out report.csv
+    """
+    from cgtutor import grading
+    from cgtutor.sheets import SHIPPED_SHEETS, load_sheet, shipped_sheet
+
+    if delimiter is not None:
+        delimiter = {"\\t": "\t", "tab": "\t", "TAB": "\t"}.get(delimiter, delimiter)
+        if len(delimiter) != 1 or delimiter in '"\r\n':
+            raise CgtutorError(f"--delimiter must be one character other than a quote or a "
+                               f"newline, got {delimiter!r}")  # fmt: skip
+    if encoding is not None:
+        import codecs
+
+        try:
+            codecs.lookup(encoding)
+        except LookupError:
+            raise CgtutorError(f"--encoding: unknown encoding {encoding!r}") from None
+    if fmt is None:
+        fmt = "json" if out is not None and out.suffix.lower() == ".json" else "csv"
+    if out is not None:
+        if out.exists() and not force:
+            raise CgtutorError(f"{out} exists; use --force to overwrite it")
+        if answers.exists() and out.resolve() == answers.resolve():
+            raise CgtutorError(f"{out}: the report would overwrite the answers file")
+        if not out.parent.is_dir() and str(out.parent):
+            raise CgtutorError(f"{out}: the folder {out.parent} does not exist")
+    if str(sheet_path) in SHIPPED_SHEETS and not sheet_path.exists():
+        sheet = shipped_sheet(str(sheet_path))
+    else:
+        sheet = load_sheet(sheet_path)
+    opts = grading.GradeOptions(
+        columns=(student_column, exercise_column, answer_column), encoding=encoding,
+        delimiter=delimiter, lang=lang, format=fmt, jobs=_jobs(jobs),
+    )  # fmt: skip
+    err = sys.stderr
+    progress_cb, bar = _progress(err)
+    try:
+        if out is None:
+            res = grading.grade_file(answers, sheet, None, opts, stream=click.get_text_stream(
+                "stdout"), progress=progress_cb)  # fmt: skip
+        else:
+            res = grading.grade_file(answers, sheet, out, opts, progress=progress_cb)
+    finally:
+        if bar is not None:
+            bar.stop()
+    for note in res.notices:
+        click.echo(f"Note: {note}", err=True)
+    if summary:
+        _print_summary(res, to_stdout=out is not None)
+
+
+def _progress(stream: Any) -> tuple[Any, Any]:
+    """A rich progress bar over the bytes read, on a terminal only (no refresh thread, so
+    worker processes can be forked safely)."""
+    if not (hasattr(stream, "isatty") and stream.isatty()):
+        return None, None
+    from rich.console import Console
+    from rich.progress import BarColumn, DownloadColumn, Progress, TimeRemainingColumn
+
+    bar = Progress("[progress.description]{task.description}", BarColumn(), DownloadColumn(),
+                   TimeRemainingColumn(), console=Console(file=stream), auto_refresh=False,
+                   transient=True)  # fmt: skip
+    task = bar.add_task("grading", total=None)
+    bar.start()
+
+    def cb(done: int, total: int) -> None:
+        bar.update(task, completed=done, total=total)
+        bar.refresh()
+
+    return cb, bar
+
+
+def _print_summary(res: Any, *, to_stdout: bool) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    con = Console(file=sys.stdout if to_stdout else sys.stderr)
+    t = Table(title=f"{res.answers}: {res.records:,} rows ({res.lines:,} lines) "
+                    f"against {res.sheet}")  # fmt: skip
+    t.add_column("status")
+    t.add_column("rows", justify="right")
+    for k, v in res.status.items():
+        t.add_row(k, f"{v:,}")
+    t.add_section()
+    for k, v in res.verdicts.items():
+        t.add_row(f"  verdict {k}", f"{v:,}")
+    t.add_section()
+    t.add_row("students", f"{res.students:,}")
+    t.add_row("mean score (graded)", "—" if res.mean_score is None else f"{res.mean_score:.3f}")
+    con.print(t)
+    for p in res.outputs:
+        con.print(f"wrote {p}")

@@ -1,0 +1,438 @@
+"""Batch grading (issue 4): every kind of row, counts, atomic output, determinism, jobs, CLI."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as hs
+
+from cgtutor import grading
+from cgtutor.answers import parse_answer
+from cgtutor.cli import cli
+from cgtutor.grading import (
+    GradeOptions,
+    Grader,
+    UnknownExerciseError,
+    UnknownStudentError,
+    fast_values,
+    grade_file,
+    resolve_variant,
+)
+from cgtutor.kinds import get_kind
+from cgtutor.sheets import Sheet, dump_sheet, generate, load_sheet, shipped_sheet, stable_seed
+
+ROOT = Path(__file__).resolve().parent.parent
+SLIDES = ROOT / "exercises" / "slides.toml"
+
+# The slides' mip-map (REFERENCE.md §6, test_kind_mipmap): level 1 = 158 133 / 113 108,
+# level 2 = 128; e.g. (159+160+157+156)/4 = 158.
+MIPMAP_OK = "158 133; 113 108; 128"
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    with open(path, encoding="utf-8", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _mipmap_misconception() -> tuple[str, str]:
+    ex = shipped_sheet("slides").get("mipmap")
+    k = get_kind("mipmap")
+    exp = k.expected(ex.params)
+    mis = k.misconceptions(ex.params)[0]
+    return exp.text_for(mis.values, "en"), mis.code
+
+
+@pytest.fixture()
+def sheet() -> Sheet:
+    return load_sheet(SLIDES)
+
+
+# -- resolve_variant -------------------------------------------------------------------------
+def _roster_sheet(tmp_path: Path) -> Path:
+    shared = generate("mesh-count", 5, ex_id="mesh")
+    own = replace(generate("mipmap", 1, ex_id="mip"), seed=None)
+    s = Sheet(title="t", lang="en", exercises=[shared, own], seed=99,
+              meta={"per_student": True, "students": ["anna", "ben"]})  # fmt: skip
+    p = tmp_path / "roster.toml"
+    p.write_text(dump_sheet(s), encoding="utf-8")
+    return p
+
+
+def test_resolve_variant_rules(tmp_path: Path) -> None:
+    sheet = load_sheet(_roster_sheet(tmp_path))
+    # rule 2: derived from stable_seed(sheet seed, student, exercise id)
+    a = resolve_variant(sheet, "anna", "mip")
+    expect = generate("mipmap", stable_seed(99, "anna", "mip"), ex_id="mip")
+    assert a.params == expect.params and a.student == "anna"
+    assert resolve_variant(sheet, "ben", "mip").params != a.params
+    # an exercise with its own seed is shared by everyone
+    assert (
+        resolve_variant(sheet, "anna", "mesh").params == resolve_variant(sheet, "x", "mesh").params
+    )
+    with pytest.raises(UnknownStudentError):
+        resolve_variant(sheet, "zoe", "mip")  # not on the roster
+    with pytest.raises(UnknownExerciseError):
+        resolve_variant(sheet, "anna", "nope")
+    # rule 1: an explicit per-student entry wins
+    mine = replace(generate("mipmap", 7, ex_id="mip"), student="anna")
+    sheet2 = replace(sheet, exercises=[mine, *sheet.exercises])
+    assert resolve_variant(sheet2, "anna", "mip") is mine
+    # rule 4: only other students' entries → unknown student
+    sheet3 = Sheet(title="t", lang="en", exercises=[mine])
+    with pytest.raises(UnknownStudentError):
+        resolve_variant(sheet3, "ben", "mip")
+
+
+# -- the fast path gives the same values and verdicts as the full parser ----------------------
+_num = hs.builds(
+    lambda sign, a, b: f"{sign}{a}" + (f".{b}" if b is not None else ""),
+    hs.sampled_from(["", "-", "+"]),
+    hs.integers(0, 10**6).map(str) | hs.sampled_from(["0", "007", "1"]),
+    hs.none() | hs.integers(0, 10**5).map(str),
+)
+_sep = hs.sampled_from([" ", "  ", ", ", ",", "; ", ";", "\n", " ; ", "\t", ",  ", " , "])
+
+
+@settings(deadline=None, max_examples=300)
+@given(hs.lists(_num, min_size=1, max_size=6), hs.data(), hs.booleans())
+def test_fast_values_match_parse_answer(nums: list[str], data: hs.DataObject, comma: bool) -> None:
+    if comma:
+        nums = [n.replace(".", ",") for n in nums]
+    seps = [data.draw(_sep) for _ in nums[1:]]
+    text = nums[0] + "".join(s + n for s, n in zip(seps, nums[1:]))
+    for n in {len(nums), len(nums) + 1}:
+        fast = fast_values(text, n)
+        if fast is None:
+            continue
+        full = parse_answer(text, expected_count=n)
+        assert [s.exact for s in full.values] == [Fraction(N, 10**k) for N, k, _ in fast]
+
+
+@settings(deadline=None, max_examples=120)
+@given(
+    hs.sampled_from(
+        ["diffuse", "specular", "phong", "mipmap", "mesh-count", "shading-count", "texcoord"]
+    ),  # fmt: skip
+    hs.integers(0, 50),
+    hs.data(),
+)
+def test_fast_path_verdicts_equal_kind_check(
+    kind_name: str, seed: int, data: hs.DataObject
+) -> None:
+    ex = generate(kind_name, seed)
+    k = get_kind(kind_name)
+    exp = k.expected(ex.params)
+    wrong = k.misconceptions(ex.params)
+    # candidates: the key, each misconception, and perturbed keys (near the tolerance edge)
+    base = [exp.values, *(m.values for m in wrong)]
+    vals = list(data.draw(hs.sampled_from(base)))
+    band = exp.tolerance.band(Fraction(vals[0]))
+    for i in data.draw(hs.lists(hs.integers(0, len(vals) - 1), max_size=2)):
+        step = data.draw(hs.sampled_from([Fraction(0), band, -band, band * 2, Fraction(1, 1000)]))
+        vals[i] = Fraction(vals[i]) + step
+    places = data.draw(hs.sampled_from([0, 1, 2, 3, 4, 6]))
+    text = data.draw(hs.sampled_from(["; ", ", ", " "])).join(
+        f"{float(v):.{places}f}" for v in vals
+    )
+    if data.draw(hs.booleans()):
+        text = text.replace(".", ",") if "; " in text or " " in text else text
+    g = Grader(Sheet(title="t", lang="en", exercises=[ex]), lang="en")
+    got = g.grade("s", ex.id, text)
+    ref = k.check(ex.params, text, "en", exp=exp, wrong=wrong)
+    assert got[1:4] == (str(ref.verdict), grading._fmt_score(ref.score), ref.code or "")
+    assert got[4] == ref.feedback
+    # a second, fresh grader that has seen other outcomes first decides the same way
+    g2 = Grader(Sheet(title="t", lang="en", exercises=[ex]), lang="en")
+    g2.grade("s", ex.id, exp.canonical("en"))
+    assert g2.grade("s", ex.id, text) == got
+
+
+def test_fast_path_is_taken() -> None:
+    g = Grader(shipped_sheet("slides"), lang="en")
+    for text in (
+        MIPMAP_OK,
+        "158 133; 113 108; 127",
+        "158 133; 113 108; 126",
+        " 158 133 113 108 128",
+    ):
+        g.grade("s", "mipmap", text)
+    # the first outcome of each kind is confirmed by the kind's own grade; repeats are fast
+    assert g.stats["fast"] >= 2 and g.stats["cached"] == 0
+
+
+# -- a file with every kind of row ------------------------------------------------------------
+def _every_row_file(path: Path) -> tuple[int, dict[str, int]]:
+    mis_text, _ = _mipmap_misconception()
+    lines = [
+        "student;exercise;answer",
+        f"anna;mipmap;{MIPMAP_OK}",  # 5 fields: unquoted ';' → malformed
+        f'anna;mipmap;"{MIPMAP_OK}"',  # correct
+        'ben;mipmap;"158 133; 113 108; 100"',  # partial (4 of 5)
+        f'carl;mipmap;"{mis_text}"',  # a misconception
+        # x = (1, 2) in a=(0,0), b=(4,0), c=(0,4): weights 1/4 of b, 2/4 of c → (u, v) =
+        # (1/4, 1/2); decimal commas
+        'dora;texturkoordinaten;"0,25; 0,50"',
+        "eva;mipmap;sqrt(",  # unparseable
+        "fritz;nope;1",  # unknown exercise
+        "gina;mipmap",  # too few fields
+        "",  # blank line
+        "  ;  ; ",  # blank record
+        'hans;mipmap;"158 133\n113 108\n128"',  # quoted newlines: one record, 3 lines
+        "ida;mipmap;\x00\x01\x02",  # binary junk (valid UTF-8 control characters)
+        "jan;mipmap;" + "9" * (grading.MAX_FIELD + 5),  # over-long field
+    ]
+    raw = ("\ufeff" + "\n".join(lines) + "\n").encode("utf-8")
+    raw += b"kai;mipmap;\xff\xfe junk\n"  # bytes that are not UTF-8
+    raw += b'lena;mipmap;"128"\n'  # wrong count
+    path.write_bytes(raw)
+    expect = {"graded": 6, "unparseable": 2, "unknown-exercise": 1, "unknown-student": 0,
+              "malformed-row": 4, "blank": 2}  # fmt: skip
+    return 15, expect
+
+
+def test_every_kind_of_row(tmp_path: Path, sheet: Sheet) -> None:
+    src = tmp_path / "answers.csv"
+    n_records, expect = _every_row_file(src)
+    out = tmp_path / "report.csv"
+    summary = grade_file(src, sheet, out, GradeOptions(lang="en"))
+    rows = _rows(out)
+    assert len(rows) == n_records == summary.records
+    assert summary.status == expect
+    assert sum(summary.status.values()) == summary.records
+    assert summary.lines == 18  # header + 14 + 2 extra lines of the quoted newlines + 2 bytes rows
+    assert summary.delimiter == ";" and summary.encoding == "utf-8-sig"
+    by_student = {r["student"]: r for r in rows if r["student"]}
+    assert by_student["anna"]["status"] == "graded" and by_student["anna"]["verdict"] == "correct"
+    assert [r["line"] for r in rows][:3] == ["2", "3", "4"]
+    assert rows[0]["status"] == "malformed-row" and "5 fields" in rows[0]["feedback"]
+    assert by_student["ben"]["verdict"] == "partial" and by_student["ben"]["score"] == "0.8"
+    _, code = _mipmap_misconception()
+    assert by_student["carl"]["misconception"] == code
+    assert by_student["dora"]["verdict"] == "correct"
+    assert by_student["eva"]["status"] == "unparseable"
+    assert by_student["fritz"]["status"] == "unknown-exercise"
+    assert by_student["gina"]["status"] == "malformed-row"
+    assert by_student["hans"]["verdict"] == "correct" and by_student["hans"]["line"] == "12"
+    assert by_student["hans"]["answer"] == "158 133\n113 108\n128"  # verbatim
+    assert by_student["ida"]["status"] == "unparseable"
+    jan = by_student["jan"]
+    assert jan["status"] == "malformed-row" and "longer than 100,000" in jan["feedback"]
+    assert jan["answer"].startswith("9" * grading.KEEP_CHARS) and "truncated" in jan["answer"]
+    assert len(jan["answer"]) < grading.KEEP_CHARS + 100
+    assert by_student["kai"]["status"] == "malformed-row"
+    assert by_student["kai"]["feedback"] == "malformed row: not UTF-8"
+    assert by_student["lena"]["misconception"] == "wrong-count"
+    assert [r["status"] for r in rows].count("blank") == 2
+    # totals: students in order of first appearance; items in sheet order
+    students = _rows(Path(str(out) + ".students.csv"))
+    assert students[0]["student"] == "anna" and students[0]["score"] == "1"
+    items = {r["exercise"]: r for r in _rows(Path(str(out) + ".items.csv"))}
+    assert list(items) == ["diffus", "schattierung", "rechteck", "texturkoordinaten", "mipmap"]
+    mip = items["mipmap"]
+    # mipmap rows graded: anna, ben, carl, hans, lena (+ unparseable eva, ida)
+    assert (mip["n"], mip["graded"], mip["correct"], mip["unparseable"]) == ("7", "5", "2", "2")
+    assert f"{code}=1" in mip["misconceptions"]
+
+
+def test_cp1252_file(tmp_path: Path, sheet: Sheet) -> None:
+    src = tmp_path / "excel.csv"
+    text = 'student;exercise;answer\r\nMüller;texturkoordinaten;"0,25; 0,5"\r\nJürgen;mipmap;x\r\n'
+    src.write_bytes(text.encode("cp1252"))
+    s = grade_file(src, sheet, tmp_path / "r.csv")
+    rows = _rows(tmp_path / "r.csv")
+    assert s.encoding == "cp1252" and any("Windows-1252" in n for n in s.notices)
+    assert rows[0]["student"] == "Müller" and rows[0]["verdict"] == "correct"
+    assert rows[1]["student"] == "Jürgen" and rows[1]["status"] == "unparseable"
+
+
+def test_tsv_and_jsonl(tmp_path: Path, sheet: Sheet) -> None:
+    tsv = tmp_path / "a.tsv"
+    tsv.write_text(f"Student\tExercise\tAnswer\nanna\tmipmap\t{MIPMAP_OK}\n", encoding="utf-8")
+    assert grade_file(tsv, sheet, tmp_path / "t.csv").status["graded"] == 1
+    jl = tmp_path / "a.jsonl"
+    jl.write_text(
+        json.dumps({"student": "anna", "exercise": "mipmap", "answer": MIPMAP_OK}) + "\n"
+        + '{"student": "ben", "exercise": "schattierung", "answer": 1}\n'
+        + "\n" + "not json\n" + "[1]\n" + '{"student": "x"}\n',
+        encoding="utf-8",
+    )  # fmt: skip
+    s = grade_file(jl, sheet, tmp_path / "j.json", GradeOptions(format="json"))
+    doc = json.loads((tmp_path / "j.json").read_text(encoding="utf-8"))
+    assert [r["status"] for r in doc["rows"]] == [
+        "graded",
+        "graded",
+        "blank",
+        "malformed-row",
+        "malformed-row",
+        "malformed-row",
+    ]
+    assert doc["rows"][1]["answer"] == "1" and doc["rows"][1]["verdict"] == "incorrect"
+    assert doc["summary"]["records"] == 6 == s.records
+    assert doc["students"][0]["student"] == "anna" and doc["items"][-1]["exercise"] == "mipmap"
+
+
+def test_header_errors(tmp_path: Path, sheet: Sheet) -> None:
+    p = tmp_path / "a.csv"
+    p.write_text("name,task,value\n1,2,3\n", encoding="utf-8")
+    with pytest.raises(grading.InputFileError, match="no column 'student'"):
+        grade_file(p, sheet, tmp_path / "r.csv")
+    assert not (tmp_path / "r.csv").exists()
+    s = grade_file(p, sheet, tmp_path / "r.csv",
+                   GradeOptions(columns=("name", "task", "value")))  # fmt: skip
+    assert s.status["unknown-exercise"] == 1
+    (tmp_path / "e.csv").write_bytes(b"")
+    with pytest.raises(grading.InputFileError, match="empty"):
+        grade_file(tmp_path / "e.csv", sheet, tmp_path / "r2.csv")
+
+
+# -- atomic output, determinism, jobs -------------------------------------------------------
+def _big_file(path: Path, n: int) -> None:
+    with open(path, "w", encoding="utf-8", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["student", "exercise", "answer"])
+        for i in range(n):
+            ans = [MIPMAP_OK, f"158 133; 113 108; {i % 300}", "x", "0,5; 0,25"][i % 4]
+            ex = ["mipmap", "mipmap", "diffus", "texturkoordinaten"][i % 4]
+            w.writerow([f"s{i % 97}", ex, ans])
+
+
+def test_failure_mid_write_keeps_old_report(tmp_path: Path, sheet: Sheet,
+                                            monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+    src = tmp_path / "a.csv"
+    _big_file(src, 3000)
+    out = tmp_path / "report.csv"
+    out.write_text("old report\n", encoding="utf-8")
+    calls = {"n": 0}
+    real = grading._CsvRows.__init__
+
+    def flaky_init(self: grading._CsvRows, f: io.TextIOBase) -> None:
+        real(self, f)
+        inner = self.writerow
+
+        def writerow(row: tuple[object, ...]) -> None:
+            calls["n"] += 1
+            if calls["n"] > 1000:
+                raise OSError("disk full (simulated)")
+            inner(row)
+
+        self.writerow = writerow  # type: ignore[method-assign]
+
+    monkeypatch.setattr(grading._CsvRows, "__init__", flaky_init)
+    with pytest.raises(OSError, match="simulated"):
+        grade_file(src, sheet, out)
+    assert out.read_text(encoding="utf-8") == "old report\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "report.csv"]
+
+
+def test_deterministic_and_jobs(tmp_path: Path, sheet: Sheet) -> None:
+    src = tmp_path / "a.csv"
+    _big_file(src, 12_000)  # more than two work units of CHUNK_ROWS
+    outs = []
+    for name, jobs in (("a", 1), ("b", 1), ("c", 2)):
+        out = tmp_path / f"{name}.csv"
+        grade_file(src, sheet, out, GradeOptions(jobs=jobs))
+        outs.append([out.read_bytes(), Path(f"{out}.students.csv").read_bytes(),
+                     Path(f"{out}.items.csv").read_bytes()])  # fmt: skip
+    assert outs[0] == outs[1] == outs[2]
+    j1 = tmp_path / "j1.json"
+    j2 = tmp_path / "j2.json"
+    grade_file(src, sheet, j1, GradeOptions(format="json"))
+    grade_file(src, sheet, j2, GradeOptions(format="json", jobs=2))
+    assert j1.read_bytes() == j2.read_bytes()
+    assert len(json.loads(j1.read_text(encoding="utf-8"))["rows"]) == 12_000
+
+
+def test_per_student_sheet_grading(tmp_path: Path) -> None:
+    sp = _roster_sheet(tmp_path)
+    sheet = load_sheet(sp)
+    k = get_kind("mipmap")
+    ok = k.expected(resolve_variant(sheet, "anna", "mip").params).canonical("en")
+    src = tmp_path / "a.csv"
+    src.write_text(f"student,exercise,answer\nanna,mip,\"{ok}\"\nben,mip,\"{ok}\"\n"
+                   f"zoe,mip,1\n", encoding="utf-8")  # fmt: skip
+    s = grade_file(src, sheet, tmp_path / "r.csv")
+    rows = _rows(tmp_path / "r.csv")
+    assert [r["verdict"] for r in rows[:2]] == ["correct", "incorrect"]  # ben has another variant
+    assert rows[2]["status"] == "unknown-student" and s.status["unknown-student"] == 1
+
+
+# -- CLI --------------------------------------------------------------------------------------
+def test_cli_exit_codes_and_messages(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    src = tmp_path / "a.csv"
+    src.write_text(f'student,exercise,answer\nanna,mipmap,"{MIPMAP_OK}"\nben,mipmap,zzz\n',
+                   encoding="utf-8")  # fmt: skip
+    r = CliRunner()
+    out = tmp_path / "r.csv"
+    res = r.invoke(cli, ["grade", str(src), "--sheet", str(SLIDES), "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    assert "graded" in res.output and out.exists()
+    # exists without --force → usage error (exit 2 through cgtutor.cli.main)
+    from cgtutor.cli import main
+
+    def run(args: list[str]) -> tuple[int, str]:
+        capsys.readouterr()
+        try:
+            main(args)
+        except SystemExit as e:
+            code = int(e.code or 0)
+        else:
+            code = 0
+        got = capsys.readouterr()
+        return code, got.out + got.err
+
+    code, msg = run(["grade", str(src), "--sheet", str(SLIDES), "--out", str(out)])
+    assert code == 2 and "exists; use --force" in msg
+    code, msg = run(["grade", str(src), "--sheet", str(SLIDES), "--out", str(out), "--force",
+                     "--no-summary"])  # fmt: skip
+    assert code == 0 and msg == ""
+    code, msg = run(["grade", str(tmp_path / "missing.csv"), "--sheet", str(SLIDES)])
+    assert code == 2 and "missing.csv: no such file" in msg
+    bad_sheet = tmp_path / "bad.toml"
+    bad_sheet.write_text("title = 1\n", encoding="utf-8")
+    code, msg = run(["grade", str(src), "--sheet", str(bad_sheet)])
+    assert code == 2 and "bad.toml" in msg
+    (tmp_path / "h.csv").write_text("a,b\n", encoding="utf-8")
+    code, msg = run(["grade", str(tmp_path / "h.csv"), "--sheet", str(SLIDES)])
+    assert code == 2 and "line 1: the header has no column 'student'" in msg
+    # without --out: rows on stdout
+    res = r.invoke(cli, ["grade", str(src), "--sheet", str(SLIDES), "--no-summary",
+                         "--lang", "en"])  # fmt: skip
+    assert res.exit_code == 0
+    assert res.output.splitlines()[0] == ",".join(grading.ROW_COLUMNS)
+    assert "Correct." in res.output
+
+
+# -- a real process killed mid-run ------------------------------------------------------------
+def test_sigkill_leaves_no_partial_report(tmp_path: Path) -> None:
+    src = tmp_path / "big.csv"
+    _big_file(src, 600_000)
+    out = tmp_path / "report.csv"
+    cmd = [sys.executable, "-m", "cgtutor", "grade", str(src), "--sheet", str(SLIDES),
+           "--out", str(out), "--no-summary"]  # fmt: skip
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen(cmd, env=env, cwd=tmp_path)
+    time.sleep(1.2)  # started: importing, reading, grading (the whole run takes seconds)
+    assert proc.poll() is None, "the run ended before it could be killed"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    assert not out.exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["big.csv"]  # no temp file either
+    done = subprocess.run(cmd + ["--force"], env=env, cwd=tmp_path, capture_output=True,
+                          timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    with open(out, encoding="utf-8", newline="") as f:
+        assert sum(1 for _ in csv.reader(f)) == 600_001
