@@ -15,7 +15,7 @@ import pytest
 from cgtutor.errors import SheetError
 from cgtutor.sheets import parse_sheet
 from tests.test_answers import HOSTILE
-from tests.test_cli import run
+from tests.test_cli import ROOT, run
 
 #: Generous bound for one hostile answer through the whole CLI (in process); these are
 #: refused by length and structure checks before anything is computed.
@@ -111,3 +111,37 @@ def test_bad_sheet_through_cli_is_one_line(tmp_path):
     binary.write_bytes(b"\xff\xfe\x00\x01garbage")
     res = run("solve", str(binary))
     assert res.exit_code == 2 and "is not UTF-8" in res.stderr
+
+
+def test_grading_survives_a_100_mb_line(tmp_path):
+    """A 100 MB line between good rows: the good rows are graded, the long one is reported
+    with its line number, and memory stays far below the line's size (streaming)."""
+    import csv
+    import resource
+    import subprocess
+    import sys
+
+    src = tmp_path / "answers.csv"
+    with src.open("wb") as f:
+        f.write(b"student,exercise,answer\n")
+        f.write(b'anna,mipmap,"158 133 / 113 108 / 128"\n')
+        f.write(b"bert,mipmap," + b"7" * 100_000_000 + b"\n")
+        f.write(b'carl,mipmap,"158 133 / 113 108 / 129"\n')
+    sheet = ROOT / "exercises" / "slides.toml"
+    out = tmp_path / "report.csv"
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    proc = subprocess.run(
+        [sys.executable, "-m", "cgtutor", "grade", str(src), "--sheet", str(sheet),
+         "--out", str(out), "--no-summary"],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    assert proc.returncode == 0, proc.stderr
+    with out.open(encoding="utf-8", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert [r["student"] for r in rows if r["status"] == "graded"] == ["anna", "carl"]
+    bad = [r for r in rows if r["status"] == "malformed-row"]
+    assert len(bad) == 1 and bad[0]["line"] == "3"
+    assert len(rows) == 3
+    if before < peak_mb * 1024:  # this child set the high-water mark: it is its own peak
+        assert peak_mb < 300, peak_mb
