@@ -223,9 +223,13 @@ def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool
     if as_json:
         _emit_json({"ref": ref, "answer": text, **res.to_json()})
     else:
-        from cgtutor import render
+        # Plain click output: `check` is the start-up-critical command, so it does not load
+        # rich's console; colour only on a terminal, and never with NO_COLOR.
+        from cgtutor.render import check_lines
 
-        render.check_result(_console(), res, ex.lang)
+        color = False if os.environ.get("NO_COLOR") else None
+        for line, fg, bold in check_lines(res, ex.lang):
+            click.secho(line, fg=fg, bold=bold, color=color)
     code = {Verdict.CORRECT: EXIT_CORRECT, Verdict.UNPARSEABLE: EXIT_USAGE}.get(
         res.verdict, EXIT_INCORRECT
     )

@@ -81,23 +81,45 @@ def statement(console: Console, title: str, ref: str, st: Statement) -> None:
         console.print(st.answer_format, style="italic")
 
 
-def check_result(console: Console, res: CheckResult, lang: str) -> None:
-    style = {
-        Verdict.CORRECT: "bold green",
-        Verdict.PARTIAL: "bold yellow",
-        Verdict.INCORRECT: "bold red",
-        Verdict.UNPARSEABLE: "bold magenta",
-    }[res.verdict]
-    word = {
+#: Verdict -> colour name (understood by rich and by click alike).
+VERDICT_COLOR = {
+    Verdict.CORRECT: "green",
+    Verdict.PARTIAL: "yellow",
+    Verdict.INCORRECT: "red",
+    Verdict.UNPARSEABLE: "magenta",
+}
+
+
+def verdict_word(verdict: Verdict, lang: str) -> str:
+    return {
         Verdict.CORRECT: tr(lang, de="richtig", en="correct"),
         Verdict.PARTIAL: tr(lang, de="teilweise richtig", en="partly correct"),
         Verdict.INCORRECT: tr(lang, de="falsch", en="incorrect"),
         Verdict.UNPARSEABLE: tr(lang, de="nicht lesbar", en="unparseable"),
-    }[res.verdict]
-    console.print(f"[{style}]{word}[/{style}]  score {res.score:.2f}", highlight=False)
-    console.print(res.feedback, markup=False, highlight=False)
-    if res.code and res.code not in ("format",):
-        console.print(f"[dim]code: {res.code}[/dim]")
+    }[verdict]
+
+
+def check_lines(res: CheckResult, lang: str) -> list[tuple[str, str | None, bool]]:
+    """The lines a verdict is shown as: (text, colour or None, bold)."""
+    lines: list[tuple[str, str | None, bool]] = [
+        (
+            f"{verdict_word(res.verdict, lang)}  score {res.score:.2f}",
+            VERDICT_COLOR[res.verdict],
+            True,
+        ),
+        (res.feedback, None, False),
+    ]
+    if res.code and res.code != "format":
+        lines.append((f"code: {res.code}", "bright_black", False))
+    return lines
+
+
+def check_result(console: Console, res: CheckResult, lang: str) -> None:
+    from rich.text import Text
+
+    for text, color, bold in check_lines(res, lang):
+        style = " ".join(x for x in ("bold" if bold else "", color or "") if x)
+        console.print(Text(text, style=style or ""))
 
 
 def solution(console: Console, sol: Solution, lang: str) -> None:

@@ -225,11 +225,10 @@ def resolve(ref: str, *, lang: str | None = None) -> tuple[Exercise, Sheet | Non
         return generate(kind, int(seed_text), lang=lang or DEFAULT_LANG), None
     if "#" in ref:
         src, _, ex_id = ref.rpartition("#")
-        sheet = (
-            shipped_sheet(src)
-            if src in SHIPPED_SHEETS and not Path(src).exists()
-            else load_sheet(src)
-        )
+        if src in SHIPPED_SHEETS and not Path(src).exists():
+            sheet = shipped_sheet(src, only=ex_id)
+        else:
+            sheet = load_sheet(src, only=ex_id)
         ex = sheet.get(ex_id)
         if lang and lang != ex.lang:
             ex = Exercise(ex.id, ex.kind, ex.params, lang, ex.seed, ex.student, ex.variant)

@@ -152,3 +152,24 @@ def test_internal_error_is_one_line(monkeypatch):
 
 def test_cli_group_object_is_click():
     assert isinstance(cli, click.Group)
+
+
+def test_check_imports_only_what_it_needs():
+    # Start-up: `check` loads its own kind only, and neither sympy nor rich's console.
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from cgtutor.cli import main\n"
+        "try:\n"
+        "    main(['check', 'slides#mipmap', '158 133 / 113 108 / 128'])\n"
+        "except SystemExit as e:\n"
+        "    assert e.code == 0, e.code\n"
+        "mods = set(sys.modules)\n"
+        "kinds = sorted(m for m in mods if m.startswith('cgtutor.kinds.') and m != "
+        "'cgtutor.kinds.base')\n"
+        "assert kinds == ['cgtutor.kinds.mipmap'], kinds\n"
+        "assert 'sympy' not in mods and 'rich.console' not in mods, 'heavy import'\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
