@@ -7,7 +7,6 @@ only with ``--debug``).
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 from pathlib import Path
@@ -84,6 +83,8 @@ def _console() -> Any:
 
 
 def _emit_json(data: Any) -> None:
+    import json
+
     click.echo(json.dumps(data, ensure_ascii=False, indent=2))
 
 

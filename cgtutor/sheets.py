@@ -8,7 +8,6 @@ reproducible: a variant's seed derives from a stable hash (SHA-256), never from 
 
 from __future__ import annotations
 
-import hashlib
 import random
 import tomllib
 from collections.abc import Mapping
@@ -78,6 +77,8 @@ class Sheet:
 def stable_seed(*parts: object) -> int:
     """A 63-bit seed from the parts, identical on every machine and Python version."""
     text = "\x1f".join(str(p) for p in parts)
+    import hashlib  # only generated exercises need it: kept off the start-up path
+
     return int.from_bytes(hashlib.sha256(text.encode("utf-8")).digest()[:8], "big") >> 1
 
 
