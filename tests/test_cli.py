@@ -44,7 +44,19 @@ def test_shipped_sheet_is_the_packaged_copy():
 def test_help_lists_commands_with_examples():
     res = run("--help")
     assert res.exit_code == 0
-    for cmd in ("list", "new", "show", "check", "solve", "practice"):
+    for cmd in (
+        "list",
+        "new",
+        "show",
+        "check",
+        "solve",
+        "practice",
+        "sheet",
+        "export",
+        "grade",
+        "bench",
+        "gl",
+    ):
         assert cmd in res.output
         sub = run(cmd, "--help")
         assert sub.exit_code == 0, cmd
