@@ -1562,12 +1562,26 @@ def bench_batched(quick: bool, repeats: int, scale: float = 1.0) -> dict[str, An
             "target_ratio": BATCHED_TARGET_RATIO, "runs": runs}  # fmt: skip
 
 
+def _entry() -> list[str]:
+    """How a person starts cgtutor: the console script installed beside this interpreter
+    (run by this interpreter, so a pyenv shim adds nothing), else ``-m cgtutor``."""
+    from pathlib import Path
+
+    script = Path(sys.executable).with_name("cgtutor")
+    try:
+        is_python_script = script.read_bytes()[:2] == b"#!"
+    except OSError:
+        is_python_script = False
+    return [str(script)] if is_python_script else ["-m", "cgtutor"]
+
+
+_CLI = _entry()
 STARTUP_COMMANDS: dict[str, list[str]] = {
     "bare import numpy, click, rich": ["-c", "import numpy, click, rich"],
-    "check slides#mipmap": ["-m", "cgtutor", "check", "slides#mipmap", "158 133 / 113 108 / 128"],
-    "new mipmap --seed 1": ["-m", "cgtutor", "new", "mipmap", "--seed", "1"],
-    "show slides#mipmap": ["-m", "cgtutor", "show", "slides#mipmap"],
-    "solve slides#mipmap": ["-m", "cgtutor", "solve", "slides#mipmap"],
+    "check slides#mipmap": [*_CLI, "check", "slides#mipmap", "158 133 / 113 108 / 128"],
+    "new mipmap --seed 1": [*_CLI, "new", "mipmap", "--seed", "1"],
+    "show slides#mipmap": [*_CLI, "show", "slides#mipmap"],
+    "solve slides#mipmap": [*_CLI, "solve", "slides#mipmap"],
 }
 
 
