@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import StrEnum
 from typing import Any
 
@@ -323,11 +323,17 @@ def _unit_columns(T: FloatArray, lead: tuple[int, ...], what: str) -> FloatArray
 
 
 def _power(x: FloatArray, m: float) -> FloatArray:
-    """max(0, x) ** m for clamped cosines x; for m = 0, 1 where x > FACING_TOLERANCE else 0."""
+    """x ** m for clamped cosines x > FACING_TOLERANCE, else 0 (for m = 0: 1 or 0).
+
+    A cosine within rounding of 0 counts as 0 for every m, as for N·L: an exactly grazing
+    highlight (R·E = 0 in exact arithmetic, ~1e-16 in float) gives no highlight rather than
+    rounding noise, and the two back-face conventions agree wherever
+    :func:`backface_conventions_differ` says they do.
+    """
     if m == 0.0:
         return np.asarray(x > FACING_TOLERANCE, dtype=np.float64)
     with np.errstate(under="ignore"):
-        return np.asarray(np.power(np.maximum(x, 0.0), m), dtype=np.float64)
+        return np.asarray(np.power(np.where(x > FACING_TOLERANCE, x, 0.0), m), dtype=np.float64)
 
 
 # --------------------------------------------------------------------------------------------
@@ -762,6 +768,24 @@ def _prepare(
     )
 
 
+def _lights_maybe_facing(sc: _Scene) -> BoolArray:
+    """Lights that may face some point, shape (J,): stage 1 of :func:`_front` over all points.
+
+    A light outside it is proven (by the same bound as :func:`_front`) to face away from
+    every point, so its diffuse term is 0 everywhere (and, under Backface.OPENGL, its
+    specular term too).
+    """
+    XT, NT = sc.XT, sc.NT
+    n_dot_x = NT[0] * XT[0] + NT[1] * XT[1] + NT[2] * XT[2]
+    x_l1_max = float(np.max(np.abs(XT[0]) + np.abs(XT[1]) + np.abs(XT[2])))
+    bound = FRONT_CERTAINTY_FACTOR * EPS * (sc.light_l1_max + x_l1_max) + FRONT_ABSOLUTE_FLOOR
+    n_lo, n_hi = NT.min(axis=1), NT.max(axis=1)
+    a, b = sc.lights * n_lo, sc.lights * n_hi
+    hi = np.maximum(a, b).sum(axis=1) - float(n_dot_x.min())
+    out: BoolArray = hi >= -bound
+    return out
+
+
 def _front(sc: _Scene, p0: int, p1: int) -> BoolArray:
     """Facing test for the pairs (light j, point p0 + i), shape (J, Pc).
 
@@ -961,10 +985,21 @@ def _evaluate(
     else:
         diff_on = np.ones(J, dtype=bool)
         spec_on = np.ones(J, dtype=bool)
+    step = max(1, PAIR_CHUNK // max(1, J))  # blocks sized by all lights, as without skip
+    if skip and not want_terms and J:
+        # Lights proven to add nothing at any point are dropped before the blocks are cut:
+        # their rows would be exact zeros, and adding 0.0 changes no sum.
+        work = _lights_maybe_facing(sc) & (diff_on | spec_on)
+        if sc.backface is not Backface.OPENGL:
+            work |= spec_on
+        if not work.all():
+            keep = np.flatnonzero(work)
+            sc = replace(sc, J=int(keep.size), lights=sc.lights[keep], cdJ=sc.cdJ[keep],
+                         csJ=sc.csJ[keep])  # fmt: skip
+            diff_on, spec_on, J = diff_on[keep], spec_on[keep], int(keep.size)
     total = np.empty((3, P))
     D_all = np.empty((J, 3, P)) if want_terms else None
     S_all = np.empty((J, 3, P)) if want_terms else None
-    step = max(1, PAIR_CHUNK // J)
     with np.errstate(under="ignore"):
         for p0 in range(0, P, step):
             p1 = min(P, p0 + step)

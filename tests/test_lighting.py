@@ -14,7 +14,7 @@ from unittest import mock
 import numpy as np
 import pytest
 import sympy
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 import cgtutor.lighting as lighting
@@ -330,6 +330,8 @@ nonzero_vec3 = vec3.filter(lambda v: v != (0, 0, 0))
     lights=st.lists(vec3, min_size=1, max_size=5),
     model=st.sampled_from(SpecularModel),
 )
+# Exactly grazing light with R·E = 0 exactly: float R·E ~ 1e-16 must give no highlight.
+@example(n=(1, -5, 3), eye=(1, -5, 3), lights=[(1, 2, 3)], model=SpecularModel.PHONG)
 def test_backface_conventions_agree_where_they_should(n, eye, lights, model):
     assume(eye != (0, 0, 0) and all(lp != (0, 0, 0) for lp in lights))
     kw = dict(r_a=[0.1, 0.2, 0.3], r_d=[0.5, 0.5, 0.5], r_s=[0.7, 0.6, 0.5], m=3, model=model)
