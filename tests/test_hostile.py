@@ -117,7 +117,6 @@ def test_grading_survives_a_100_mb_line(tmp_path):
     """A 100 MB line between good rows: the good rows are graded, the long one is reported
     with its line number, and memory stays far below the line's size (streaming)."""
     import csv
-    import resource
     import subprocess
     import sys
 
@@ -129,19 +128,32 @@ def test_grading_survives_a_100_mb_line(tmp_path):
         f.write(b'carl,mipmap,"158 133 / 113 108 / 129"\n')
     sheet = ROOT / "exercises" / "slides.toml"
     out = tmp_path / "report.csv"
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    # The child reports its own peak: VmHWM of its own address space (ru_maxrss would carry
+    # the forked parent's size across exec, and RUSAGE_CHILDREN counts other children).
+    code = (
+        "import sys\n"
+        "from cgtutor.cli import main\n"
+        "code = 0\n"
+        "try:\n"
+        "    main(sys.argv[1:])\n"
+        "except SystemExit as e:\n"
+        "    code = e.code\n"
+        "hwm = [ln for ln in open('/proc/self/status') if ln.startswith('VmHWM')]\n"
+        "print(hwm[0].split()[1] if hwm else -1, file=sys.stderr)\n"
+        "sys.exit(code)\n"
+    )
     proc = subprocess.run(
-        [sys.executable, "-m", "cgtutor", "grade", str(src), "--sheet", str(sheet),
+        [sys.executable, "-c", code, "grade", str(src), "--sheet", str(sheet),
          "--out", str(out), "--no-summary"],
         capture_output=True, text=True, timeout=300,
     )  # fmt: skip
-    peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     assert proc.returncode == 0, proc.stderr
+    peak_kb = int(proc.stderr.strip().splitlines()[-1])
+    if peak_kb >= 0:  # Linux: far below the 100 MB line, i.e. the line is never held
+        assert peak_kb < 80 * 1024, peak_kb
     with out.open(encoding="utf-8", newline="") as f:
         rows = list(csv.DictReader(f))
     assert [r["student"] for r in rows if r["status"] == "graded"] == ["anna", "carl"]
     bad = [r for r in rows if r["status"] == "malformed-row"]
     assert len(bad) == 1 and bad[0]["line"] == "3"
     assert len(rows) == 3
-    if before < peak_mb * 1024:  # this child set the high-water mark: it is its own peak
-        assert peak_mb < 300, peak_mb

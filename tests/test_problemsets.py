@@ -447,8 +447,9 @@ def test_a_hostile_sheet_name_stays_inside(tmp_path):
     path.write_text(ps.dump_sheet(sheet), encoding="utf-8")
     res = run("sheet", "--regenerate-key", str(path), "--solutions-dir", str(out / "sol"))
     assert res.exit_code == 0, res.stderr
-    (written,) = all_files(out / "sol")
-    assert written.parent == out / "sol" and ".." not in written.name
+    written = all_files(out / "sol")  # the key and the worked solutions
+    assert len(written) == 2
+    assert all(w.parent == out / "sol" and ".." not in w.name for w in written)
     # a sheet file called '...toml' has the stem '..': its student folder is made safe too
     res = run(
         "sheet",
