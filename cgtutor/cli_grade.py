@@ -140,8 +140,8 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
     progress_cb, bar = _progress(err)
     try:
         if out is None:
-            res = grading.grade_file(answers, sheet, None, opts, stream=click.get_text_stream(
-                "stdout"), progress=progress_cb)  # fmt: skip
+            res = grading.grade_file(answers, sheet, None, opts, stream=sys.stdout,
+                                     progress=progress_cb)  # fmt: skip
         else:
             res = grading.grade_file(answers, sheet, out, opts, progress=progress_cb)
     finally:
