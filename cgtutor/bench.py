@@ -63,7 +63,7 @@ EXACT_DIGITS = 40
 EPS64 = 2.0**-52
 
 #: Stated error bounds of the default (float64 robust) paths on the stress families; the
-#: measured maxima (/work/notes/bench.md) are at least four times smaller.
+#: measured maxima (`cgtutor bench --json`, README "Accuracy") are at least four times smaller.
 #: Diffuse: |error| ≤ DIFFUSE_ABS_BOUND · ε · max(r_d ⊙ L_d), componentwise.
 DIFFUSE_ABS_BOUND = 32.0
 #: Specular (Phong, OpenGL backface rule): |error| ≤ SPECULAR_ABS_BOUND · ε · (1 + m) ·

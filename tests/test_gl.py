@@ -33,7 +33,7 @@ EPS32 = float(np.finfo(np.float32).eps)
 #: max(1, |s*w|)) to a texel boundary, without being on it, is left out (REFERENCE.md §5).
 NEAR_BOUNDARY_ULPS = 4
 #: Tolerances in units of the float32 rounding scale (measured worst cases: about 2.4 for
-#: LINEAR weights, 0.73 for varyings; see /work/notes/gl-report.md).
+#: LINEAR weights, 0.73 for varyings, measured with this suite).
 WEIGHT_TOLERANCE_ULPS = 8
 VARYING_TOLERANCE_ULPS = 4
 
@@ -262,7 +262,7 @@ def crossing_triangles() -> npt.NDArray[np.float64]:
     strict=True,
     reason="Mesa clips triangles that leave the viewport; the clipped vertices snap to the "
     "1/256 grid and move the edge by up to 1/512 px, so centres that close to an edge can "
-    "flip. shading.coverage models no clipping (see /work/notes/gl-report.md).",
+    "flip. shading.coverage models no clipping (README: Checked against real OpenGL).",
 )
 def test_coverage_triangles_crossing_the_viewport_border() -> None:
     assert_same_coverage(crossing_triangles(), 16, 16)
