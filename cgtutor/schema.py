@@ -11,9 +11,12 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.errors import AnswerFormatError, SheetError
+
+if TYPE_CHECKING:
+    from cgtutor.answers import Tolerance
 
 #: Largest magnitude a parameter may have (keeps exact arithmetic and pictures sane).
 MAX_PARAM_MAGNITUDE = Fraction(10) ** 12
@@ -151,3 +154,41 @@ def to_json_number(x: Fraction | int) -> int | str:
         digits = str(abs(int(n))).rjust(k + 1, "0")
         return f"{sign}{digits[:-k]}.{digits[-k:]}"
     return f"{x.numerator}/{x.denominator}"
+
+
+def tolerance_field(
+    value: Any, *, exercise: str | None = None, positive: bool = False
+) -> dict[str, int | str]:
+    """Validate a ``tolerance = { places = 3 }`` table — exactly one of places, significant,
+    absolute, relative — and return its normalised JSON form. With ``positive``, an absolute
+    or relative tolerance of 0 is refused (for answers that are irrational in general)."""
+    from cgtutor.answers import ToleranceKind
+
+    tab = table(value, exercise=exercise, field="tolerance")
+    kinds = [str(k) for k in ToleranceKind]
+    if len(tab) != 1:
+        raise _err(f"expected exactly one of {', '.join(kinds)}, e.g. {{ places = 2 }}",
+                   exercise, "tolerance")  # fmt: skip
+    ((name, raw),) = tab.items()
+    fld = f"tolerance.{name}"
+    if name not in kinds:
+        raise _err(f"unknown tolerance; use one of {', '.join(kinds)}", exercise, fld)
+    if name in (ToleranceKind.PLACES, ToleranceKind.SIGNIFICANT):
+        lo = 0 if name == ToleranceKind.PLACES else 1
+        return {name: integer(raw, exercise=exercise, field=fld, minimum=lo, maximum=15)}
+    x = number(raw, exercise=exercise, field=fld, minimum=0)
+    if positive and x == 0:
+        raise _err("must be greater than 0 (these answers are irrational in general)",
+                   exercise, fld)  # fmt: skip
+    return {name: to_json_number(x)}
+
+
+def tolerance_of(params: Mapping[str, Any], default: Tolerance) -> Tolerance:
+    """The tolerance a validated exercise asks for, else ``default``."""
+    from cgtutor.answers import Tolerance, ToleranceKind
+
+    spec = params.get("tolerance")
+    if not spec:
+        return default
+    ((name, raw),) = spec.items()
+    return Tolerance(ToleranceKind(name), exact(raw))

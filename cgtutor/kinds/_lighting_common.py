@@ -31,7 +31,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 from cgtutor import lighting, schema
-from cgtutor.answers import Tolerance, ToleranceKind, format_number
+from cgtutor.answers import Tolerance, format_number
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Expected, Figure, Misconception, Number, Step, tr
 from cgtutor.lighting import Backface, SpecularModel
@@ -265,42 +265,6 @@ def _rgb(value: Any, exercise: str | None, fld: str) -> Vec:
     return _vec3(v)
 
 
-def _tolerance_field(value: Any, exercise: str | None) -> dict[str, int | str]:
-    tab = schema.table(value, exercise=exercise, field="tolerance")
-    kinds = [str(k) for k in ToleranceKind]
-    if len(tab) != 1:
-        raise SheetError(
-            f"expected exactly one of {', '.join(kinds)}, e.g. {{ places = 3 }}",
-            exercise=exercise,
-            field="tolerance",
-        )
-    ((name, raw),) = tab.items()
-    fld = f"tolerance.{name}"
-    if name not in kinds:
-        raise SheetError(
-            f"unknown tolerance; use one of {', '.join(kinds)}", exercise=exercise, field=fld
-        )
-    if name in (ToleranceKind.PLACES, ToleranceKind.SIGNIFICANT):
-        lo = 0 if name == ToleranceKind.PLACES else 1
-        return {name: schema.integer(raw, exercise=exercise, field=fld, minimum=lo, maximum=15)}
-    x = schema.number(raw, exercise=exercise, field=fld, minimum=0)
-    if x == 0:
-        raise SheetError(
-            "must be greater than 0 (lighting answers are irrational in general)",
-            exercise=exercise,
-            field=fld,
-        )
-    return {name: schema.to_json_number(x)}
-
-
-def tolerance_of(params: Mapping[str, Any]) -> Tolerance:
-    spec = params.get("tolerance")
-    if not spec:
-        return DEFAULT_TOLERANCE
-    ((name, raw),) = spec.items()
-    return Tolerance(ToleranceKind(name), schema.exact(raw))
-
-
 def validate_scene(
     params: Mapping[str, Any], fields: SceneFields, *, exercise: str | None = None
 ) -> dict[str, Any]:
@@ -421,7 +385,9 @@ def validate_scene(
             params["light"], exercise=exercise, field="light", minimum=1, maximum=len(lights_out)
         )
     if "tolerance" in params:
-        out["tolerance"] = _tolerance_field(params["tolerance"], exercise)
+        out["tolerance"] = schema.tolerance_field(
+            params["tolerance"], exercise=exercise, positive=True
+        )
     return out
 
 
@@ -469,7 +435,7 @@ def _scene_of(params: Mapping[str, Any]) -> Scene:
         model=SpecularModel(params.get("model", SpecularModel.PHONG)),
         backface=Backface(params.get("backface", Backface.OPENGL)),
         light=int(params.get("light", 1)),
-        tolerance=tolerance_of(params),
+        tolerance=schema.tolerance_of(params, DEFAULT_TOLERANCE),
     )
 
 

@@ -29,7 +29,6 @@ from cgtutor import mipmap as mm
 from cgtutor import schema
 from cgtutor.answers import (
     Tolerance,
-    ToleranceKind,
     canonical_text,
     format_number,
 )
@@ -281,33 +280,6 @@ def _levels(value: Any, n: int, exercise: str | None) -> list[int]:
     return sorted(out)
 
 
-def _tolerance_field(value: Any, exercise: str | None) -> dict[str, int | str]:
-    tab = schema.table(value, exercise=exercise, field="tolerance")
-    kinds = [str(k) for k in ToleranceKind]
-    if len(tab) != 1:
-        raise SheetError(
-            f"expected exactly one of {', '.join(kinds)}, e.g. {{ places = 2 }}",
-            exercise=exercise,
-            field="tolerance",
-        )
-    ((name, raw),) = tab.items()
-    fld = f"tolerance.{name}"
-    if name not in kinds:
-        raise SheetError(
-            f"unknown tolerance; use one of {', '.join(kinds)}", exercise=exercise, field=fld
-        )
-    if name in (ToleranceKind.PLACES, ToleranceKind.SIGNIFICANT):
-        lo = 0 if name == ToleranceKind.PLACES else 1
-        return {name: schema.integer(raw, exercise=exercise, field=fld, minimum=lo, maximum=15)}
-    x = schema.number(raw, exercise=exercise, field=fld, minimum=0)
-    return {name: schema.to_json_number(x)}
-
-
-def _tolerance_of(spec: Mapping[str, Any]) -> Tolerance:
-    ((name, raw),) = spec.items()
-    return Tolerance(ToleranceKind(name), schema.exact(raw))
-
-
 # --------------------------------------------------------------------------------------------
 # texts
 # --------------------------------------------------------------------------------------------
@@ -385,7 +357,7 @@ class MipmapKind(Kind):
         )
         out: dict[str, Any] = {"channel": channel, "levels": levels, "rounding": rounding}
         if "tolerance" in params:
-            out["tolerance"] = _tolerance_field(params["tolerance"], exercise)
+            out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=exercise)
         return out
 
     # -- key and mistakes ---------------------------------------------------------------
@@ -400,7 +372,7 @@ class MipmapKind(Kind):
         rows = tuple(len(pyr[d]) for d in levels for _ in pyr[d])
         integer = all(v.denominator == 1 for v in values)
         if "tolerance" in params:
-            tol = _tolerance_of(params["tolerance"])
+            tol = schema.tolerance_of(params, FRACTIONAL_TOLERANCE)
         else:
             tol = INTEGER_TOLERANCE if integer else FRACTIONAL_TOLERANCE
         return Expected(

@@ -27,7 +27,7 @@ from fractions import Fraction
 from typing import Any
 
 from cgtutor import schema
-from cgtutor.answers import DEFAULT_TOLERANCE, Tolerance, ToleranceKind, format_number
+from cgtutor.answers import DEFAULT_TOLERANCE, Tolerance, format_number
 from cgtutor.errors import DegenerateTriangleError, SheetError
 from cgtutor.kinds.base import (
     Expected,
@@ -67,36 +67,8 @@ Pair = tuple[Fraction, Fraction]
 # --------------------------------------------------------------------------------------------
 
 
-def tolerance_field(value: Any, exercise: str | None) -> dict[str, int | str]:
-    """Validate a ``tolerance = { places = 3 }`` table (one of places/significant/absolute/
-    relative) and return its normalised JSON form."""
-    tab = schema.table(value, exercise=exercise, field="tolerance")
-    kinds = [str(k) for k in ToleranceKind]
-    if len(tab) != 1:
-        raise SheetError(
-            f"expected exactly one of {', '.join(kinds)}, e.g. {{ places = 2 }}",
-            exercise=exercise,
-            field="tolerance",
-        )
-    ((name, raw),) = tab.items()
-    fld = f"tolerance.{name}"
-    if name not in kinds:
-        raise SheetError(
-            f"unknown tolerance; use one of {', '.join(kinds)}", exercise=exercise, field=fld
-        )
-    if name in (ToleranceKind.PLACES, ToleranceKind.SIGNIFICANT):
-        lo = 0 if name == ToleranceKind.PLACES else 1
-        return {name: schema.integer(raw, exercise=exercise, field=fld, minimum=lo, maximum=15)}
-    x = schema.number(raw, exercise=exercise, field=fld, minimum=0)
-    return {name: schema.to_json_number(x)}
-
-
 def tolerance_of(params: Mapping[str, Any], default: Tolerance = DEFAULT_TOLERANCE) -> Tolerance:
-    spec = params.get("tolerance")
-    if not spec:
-        return default
-    ((name, raw),) = spec.items()
-    return Tolerance(ToleranceKind(name), schema.exact(raw))
+    return schema.tolerance_of(params, default)
 
 
 def num(x: Fraction | int, lang: str) -> str:
@@ -320,7 +292,7 @@ class TexcoordKind(Kind):
             "point": [schema.to_json_number(c) for c in x],
         }
         if params.get("tolerance") is not None:
-            out["tolerance"] = tolerance_field(params["tolerance"], exercise)
+            out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=exercise)
         try:
             _solve(out)
         except DegenerateTriangleError as e:  # pragma: no cover - caught above
