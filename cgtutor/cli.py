@@ -311,7 +311,8 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
         _emit_json([_solution_json(e) for e in exercises])
         return
     if fmt in ("markdown", "latex"):
-        from cgtutor.explain import latex_document, solution_latex, solution_markdown
+        from cgtutor.explain import solution_latex, solution_markdown
+        from cgtutor.export import latex_document
 
         parts = []
         for e in exercises:

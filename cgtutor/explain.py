@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 from cgtutor.kinds.base import Solution, Step, tr
 
 
@@ -93,7 +91,7 @@ def tex_escape(text: str) -> str:
 
 
 def solution_latex(title: str, statement: str, sol: Solution, lang: str) -> str:
-    """A LaTeX fragment (a subsection); :func:`latex_document` wraps fragments."""
+    """A LaTeX fragment (a subsection); :func:`cgtutor.export.latex_document` wraps them."""
     lines = [
         rf"\subsection*{{{tex_escape(title)}}}",
         tex_escape(statement),
@@ -128,20 +126,3 @@ def solution_latex(title: str, statement: str, sol: Solution, lang: str) -> str:
         lines.append("")
         lines.append(r"\emph{" + tex_escape(c) + "}")
     return "\n".join(lines) + "\n"
-
-
-def latex_document(title: str, body: Sequence[str], lang: str) -> str:
-    babel = "ngerman" if lang == "de" else "english"
-    head = [
-        r"\documentclass[11pt,a4paper]{article}",
-        r"\usepackage[utf8]{inputenc}",
-        r"\usepackage[T1]{fontenc}",
-        rf"\usepackage[{babel}]{{babel}}",
-        r"\usepackage{amsmath,amssymb}",
-        r"\usepackage[margin=2cm]{geometry}",
-        rf"\title{{{tex_escape(title)}}}",
-        r"\date{}",
-        r"\begin{document}",
-        r"\maketitle",
-    ]
-    return "\n".join(head) + "\n" + "\n".join(body) + "\n\\end{document}\n"

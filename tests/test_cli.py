@@ -185,3 +185,19 @@ def test_check_imports_only_what_it_needs():
         "assert 'sympy' not in mods and 'rich.console' not in mods, 'heavy import'\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
+
+
+def test_solve_latex_compiles_where_pdflatex_exists(tmp_path):
+    import shutil
+    import subprocess
+
+    if shutil.which("pdflatex") is None:
+        pytest.skip("pdflatex is not installed")
+    res = run("solve", str(ROOT / "exercises" / "slides.toml"), "--format", "latex")
+    assert res.exit_code == 0
+    (tmp_path / "s.tex").write_text(res.stdout, encoding="utf-8")
+    proc = subprocess.run(
+        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "s.tex"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stdout[-2000:]
