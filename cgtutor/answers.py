@@ -203,45 +203,99 @@ _CONTROL_NAMES = {
 }
 
 
-def _char_label(ch: str) -> str:
-    """``U+200B ZERO WIDTH SPACE`` style label for a character."""
+_UNNAMED = {
+    Language.EN: {
+        "Cc": "(a control character)",
+        "Cs": "(a lone surrogate)",
+        "": "(an unassigned or private-use character)",
+    },
+    Language.DE: {
+        "Cc": "(ein Steuerzeichen)",
+        "Cs": "(ein einzelnes Surrogat)",
+        "": "(ein nicht zugewiesenes Zeichen oder Zeichen zur privaten Nutzung)",
+    },
+}
+
+
+def _char_label(ch: str, lang: Language = Language.EN) -> str:
+    """``U+200B ZERO WIDTH SPACE`` style label for a character (Unicode names stay English)."""
     cp = ord(ch)
     name = unicodedata.name(ch, "") or _CONTROL_NAMES.get(cp, "")
     if not name:
         cat = unicodedata.category(ch)
-        name = {"Cc": "(a control character)", "Cs": "(a lone surrogate)"}.get(
-            cat, "(an unassigned or private-use character)"
-        )
+        unnamed = _UNNAMED[lang]
+        name = unnamed.get(cat, unnamed[""])
     if 0x20 < cp < 0x7F:
         return f"'{ch}' (U+{cp:04X} {name})"
     return f"U+{cp:04X} {name}"
 
 
-def _refusal(ch: str) -> str:
+_REFUSAL_HINTS = {
+    "digit": ("use the ASCII digits 0-9", "verwenden Sie die Ziffern 0-9"),
+    "invisible": (
+        "it is invisible (probably pasted), delete it",
+        "das Zeichen ist unsichtbar (vermutlich mitkopiert), bitte löschen Sie es",
+    ),
+    "bidi": (
+        "it is a text-direction control, delete it",
+        "das Zeichen steuert die Schreibrichtung, bitte löschen Sie es",
+    ),
+    "control": (
+        "control characters cannot be part of an answer",
+        "Steuerzeichen können nicht Teil einer Antwort sein",
+    ),
+    "letter": (
+        "the only words an answer may contain are sqrt and pi",
+        "die einzigen Wörter, die eine Antwort enthalten darf, sind sqrt und pi",
+    ),
+}
+
+
+def _refusal(ch: str, lang: Language = Language.EN) -> str:
+    """Why ``ch`` is refused, in ``lang`` (the Unicode name stays English in both)."""
     cp = ord(ch)
-    hint = ""
+    hint = None
     if 0xFF10 <= cp <= 0xFF19:
-        hint = "; use the ASCII digits 0-9"
+        hint = "digit"
     elif ch in _ZERO_WIDTH:
-        hint = "; it is invisible (probably pasted), delete it"
+        hint = "invisible"
     elif ch in _BIDI:
-        hint = "; it is a text-direction control, delete it"
+        hint = "bidi"
     elif unicodedata.category(ch) == "Cc":
-        hint = "; control characters cannot be part of an answer"
+        hint = "control"
     elif unicodedata.category(ch).startswith("L"):
-        hint = "; the only words an answer may contain are sqrt and pi"
-    return f"{_char_label(ch)} is not allowed{hint}"
+        hint = "letter"
+    de = lang is Language.DE
+    tail = "" if hint is None else "; " + _REFUSAL_HINTS[hint][1 if de else 0]
+    verb = "ist nicht erlaubt" if de else "is not allowed"
+    return f"{_char_label(ch, lang)} {verb}{tail}"
 
 
-def _at(pos: int | None, message: str) -> str:
-    return message if pos is None else f"at character {pos + 1}: {message}"
+def _at(pos: int | None, message: str, lang: Language = Language.EN) -> str:
+    if pos is None:
+        return message
+    where = "bei Zeichen" if lang is Language.DE else "at character"
+    return f"{where} {pos + 1}: {message}"
 
 
-def _fail(message: str, pos: int | None, text: str) -> AnswerFormatError:
-    full = _at(pos, message)
-    if not full.endswith("."):
-        full += "."
-    return AnswerFormatError(full, pos, text)
+def _sentence(text: str) -> str:
+    return text if text.endswith(".") else text + "."
+
+
+def _fail(message: str, pos: int | None, text: str, *, de: str) -> AnswerFormatError:
+    """An AnswerFormatError with the English ``message`` and its German twin ``de``, both
+    prefixed with the position ("at character N: " / "bei Zeichen N: ") when known."""
+    return AnswerFormatError(
+        _sentence(_at(pos, message)),
+        pos,
+        text,
+        message_de=_sentence(_at(pos, de, Language.DE)),
+    )
+
+
+def _n_de(n: int) -> str:
+    """A whole number with German thousands separators (4.000)."""
+    return f"{n:,}".replace(",", ".")
 
 
 def _prepare(text: str) -> str:
@@ -253,13 +307,20 @@ def _prepare(text: str) -> str:
             f"the answer is {len(text):,} characters long; at most {MAX_LENGTH:,} are allowed",
             None,
             text,
+            de=f"die Antwort ist {_n_de(len(text))} Zeichen lang; erlaubt sind höchstens "
+            f"{_n_de(MAX_LENGTH)} Zeichen",
         )
     norm = unicodedata.normalize("NFC", text)
     if len(norm) > MAX_LENGTH:
-        raise _fail(f"the answer is longer than {MAX_LENGTH:,} characters", None, text)
+        raise _fail(
+            f"the answer is longer than {MAX_LENGTH:,} characters",
+            None,
+            text,
+            de=f"die Antwort ist länger als {_n_de(MAX_LENGTH)} Zeichen",
+        )
     for i, ch in enumerate(norm):
         if ch not in _ALLOWED:
-            raise _fail(_refusal(ch), i, norm)
+            raise _fail(_refusal(ch), i, norm, de=_refusal(ch, Language.DE))
     return norm
 
 
@@ -298,10 +359,29 @@ class _Tok:
     space_before: bool = False
     space_after: bool = False
 
-    def describe(self) -> str:
+    def describe(self, lang: Language = Language.EN, *, dative: bool = False) -> str:
+        """The token in words: "the end of the answer", "the number '3'", "')'". German
+        needs the grammatical case: nominative ("das Ende der Antwort") or, after "nach" /
+        "zwischen", dative ("dem Ende der Antwort")."""
+        if lang is Language.DE:
+            if self.kind is _K.NUM:
+                return f"{'der' if dative else 'die'} Zahl '{self.text}'"
+            if self.kind is _K.END:
+                return f"{'dem' if dative else 'das'} Ende der Antwort"
+            if self.kind is _K.NEWLINE:
+                return "einem Zeilenumbruch" if dative else "ein Zeilenumbruch"
+            return f"'{self.text}'"
         if self.kind in (_K.NUM, _K.END, _K.NEWLINE):
             return self.kind.value if self.kind is not _K.NUM else f"the number '{self.text}'"
         return f"'{self.text}'"
+
+    def de(self) -> str:
+        """German description, nominative."""
+        return self.describe(Language.DE)
+
+    def de_dat(self) -> str:
+        """German description, dative."""
+        return self.describe(Language.DE, dative=True)
 
 
 _SINGLE = {
@@ -316,12 +396,25 @@ _SINGLE = {
     "\u221a": _K.ROOT,
     "\u03c0": _K.PI,
 }
-_REFUSED_WORDS = {
-    "nan": "'nan' (not a number) cannot be an answer",
-    "inf": "'inf' (infinity) cannot be an answer; answers are finite numbers",
-    "infinity": "'infinity' cannot be an answer; answers are finite numbers",
-    "e": "'e' is not allowed here (scientific notation is written 1e-3; Euler's number is "
-    "not part of answers)",
+_REFUSED_WORDS = {  # English, German
+    "nan": (
+        "'nan' (not a number) cannot be an answer",
+        "'nan' (keine Zahl) kann keine Antwort sein",
+    ),
+    "inf": (
+        "'inf' (infinity) cannot be an answer; answers are finite numbers",
+        "'inf' (unendlich) kann keine Antwort sein; Antworten sind endliche Zahlen",
+    ),
+    "infinity": (
+        "'infinity' cannot be an answer; answers are finite numbers",
+        "'infinity' (unendlich) kann keine Antwort sein; Antworten sind endliche Zahlen",
+    ),
+    "e": (
+        "'e' is not allowed here (scientific notation is written 1e-3; Euler's number is "
+        "not part of answers)",
+        "'e' ist hier nicht erlaubt (die wissenschaftliche Schreibweise ist 1e-3; die Eulersche "
+        "Zahl kommt in Antworten nicht vor)",
+    ),
 }
 
 
@@ -357,7 +450,8 @@ def _tokenize(text: str, decimal_comma: bool) -> list[_Tok]:
             elif low == "pi":
                 tok = _Tok(_K.PI, i, word)
             elif low in _REFUSED_WORDS:
-                raise _fail(_REFUSED_WORDS[low], i, text)
+                en, de = _REFUSED_WORDS[low]
+                raise _fail(en, i, text, de=de)
             else:
                 shown = word if len(word) <= 20 else word[:20] + "…"
                 raise _fail(
@@ -365,6 +459,8 @@ def _tokenize(text: str, decimal_comma: bool) -> list[_Tok]:
                     "+ - * / ^, parentheses, sqrt and pi",
                     i,
                     text,
+                    de=f"das Wort '{shown}' ist nicht erlaubt; eine Antwort besteht aus Zahlen, "
+                    "+ - * / ^, Klammern, sqrt und pi",
                 )
             i = j
         elif ch == "*" and i + 1 < n and text[i + 1] == "*":
@@ -401,7 +497,12 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
     while i < n and text[i] in _DIGITS:
         i += 1
         if i - int_start > MAX_DIGITS:
-            raise _fail(f"a number may have at most {MAX_DIGITS} digits", start, text)
+            raise _fail(
+                f"a number may have at most {MAX_DIGITS} digits",
+                start,
+                text,
+                de=f"eine Zahl darf höchstens {MAX_DIGITS} Ziffern haben",
+            )
     int_digits = text[int_start:i]
     frac_digits = ""
     has_sep = False
@@ -418,24 +519,47 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
         while i < n and text[i] in _DIGITS:
             i += 1
             if len(int_digits) + (i - frac_start) > MAX_DIGITS:
-                raise _fail(f"a number may have at most {MAX_DIGITS} digits", start, text)
+                raise _fail(
+                    f"a number may have at most {MAX_DIGITS} digits",
+                    start,
+                    text,
+                    de=f"eine Zahl darf höchstens {MAX_DIGITS} Ziffern haben",
+                )
         frac_digits = text[frac_start:i]
         if i < n and (
             text[i] == "."
             or (decimal_comma and text[i] == "," and i + 1 < n and text[i + 1] in _DIGITS)
         ):
             if text[i] != sep:
-                raise _fail("a number cannot use both '.' and ',' as decimal separators", i, text)
+                raise _fail(
+                    "a number cannot use both '.' and ',' as decimal separators",
+                    i,
+                    text,
+                    de="eine Zahl kann nicht '.' und ',' zugleich als Dezimaltrennzeichen "
+                    "verwenden",
+                )
             if sep == ",":
                 raise _fail(
                     "this comma is ambiguous after a decimal comma; separate values with "
                     "'; ' or ', ' (comma and space)",
                     i,
                     text,
+                    de="dieses Komma ist nach einem Dezimalkomma mehrdeutig; trennen Sie Werte "
+                    "mit '; ' oder ', ' (Komma und Leerzeichen)",
                 )
-            raise _fail("a number has a second decimal point", i, text)
+            raise _fail(
+                "a number has a second decimal point",
+                i,
+                text,
+                de="eine Zahl hat ein zweites Dezimaltrennzeichen",
+            )
     if not int_digits and not frac_digits:
-        raise _fail("expected digits before or after '.'", start, text)
+        raise _fail(
+            "expected digits before or after '.'",
+            start,
+            text,
+            de="vor oder nach '.' werden Ziffern erwartet",
+        )
     exponent = 0
     if i < n and text[i] in "eE":
         j = i + 1
@@ -448,7 +572,10 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
                 break
         if j == exp_start:
             raise _fail(
-                f"expected the digits of an exponent after '{text[i]}' (like 1e-3)", i, text
+                f"expected the digits of an exponent after '{text[i]}' (like 1e-3)",
+                i,
+                text,
+                de=f"nach '{text[i]}' werden die Ziffern eines Exponenten erwartet (wie in 1e-3)",
             )
         exp_text = text[exp_start:j]
         exponent = int(exp_text)
@@ -456,15 +583,20 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
             exponent = -exponent
         if abs(exponent) > MAX_EXPONENT or (j < n and text[j] in _DIGITS):
             what = "too small" if exponent < 0 else "too large (overflow)"
+            what_de = "zu klein" if exponent < 0 else "zu groß (Überlauf)"
             shown = text[start:j] if j - start <= 70 else text[start : start + 70] + "…"
             raise _fail(
                 f"the number {shown} is {what}: the exponent may be at most {MAX_EXPONENT} in size",
                 start,
                 text,
+                de=f"die Zahl {shown} ist {what_de}: der Exponent darf betragsmäßig höchstens "
+                f"{MAX_EXPONENT} sein",
             )
         i = j
     if i < n and text[i] == ".":
-        raise _fail("unexpected '.' after a number", i, text)
+        raise _fail(
+            "unexpected '.' after a number", i, text, de="unerwarteter Punkt '.' nach einer Zahl"
+        )
     mantissa = int(int_digits + frac_digits) if (int_digits + frac_digits) else 0
     scale = exponent - len(frac_digits)
     value = Fraction(mantissa * 10**scale) if scale >= 0 else Fraction(mantissa, 10**-scale)
@@ -474,12 +606,16 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
             f"the number {literal} is too large (overflow): at most 1e300 in size is allowed",
             start,
             text,
+            de=f"die Zahl {literal} ist zu groß (Überlauf): erlaubt ist betragsmäßig höchstens "
+            "1e300",
         )
     if value and value < MIN_MAGNITUDE:
         raise _fail(
             f"the number {literal} is too small: a non-zero number must be at least 1e-300 in size",
             start,
             text,
+            de=f"die Zahl {literal} ist zu klein: eine von null verschiedene Zahl muss "
+            "betragsmäßig mindestens 1e-300 sein",
         )
     integer = not has_sep and exponent == 0 and literal == int_digits
     return _Tok(_K.NUM, start, literal, value=value, integer=integer), i
@@ -515,6 +651,10 @@ class _Group:
 _Item = Fraction | Decimal | _Group
 
 
+#: What a list cannot be: English, German (see :meth:`_Parser.scalar`).
+_ROOT_ARG = ("the argument of a square root", "das Argument einer Quadratwurzel sein")
+
+
 class _Parser:
     def __init__(self, toks: list[_Tok], text: str, slash_rows: bool):
         self.toks = toks
@@ -534,8 +674,19 @@ class _Parser:
             self.i += 1
         return tok
 
-    def fail(self, message: str, pos: int | None) -> AnswerFormatError:
-        return _fail(message, pos, self.text)
+    def fail(self, message: str, pos: int | None, *, de: str) -> AnswerFormatError:
+        return _fail(message, pos, self.text, de=de)
+
+    def expected_number(self, tok: _Tok) -> AnswerFormatError:
+        """'expected a number after X, found Y' for the token ``tok``."""
+        prev = self.toks[self.i - 1] if self.i else None
+        after = f" after {prev.describe()}" if prev else ""
+        de = (
+            f"nach {prev.de_dat()} wird eine Zahl erwartet, stattdessen folgt {tok.de()}"
+            if prev
+            else f"erwartet wird eine Zahl, stattdessen steht hier {tok.de()}"
+        )
+        return self.fail(f"expected a number{after}, found {tok.describe()}", tok.pos, de=de)
 
     def is_row_slash(self, tok: _Tok) -> bool:
         return self.slash_rows and tok.kind is _K.DIV and tok.space_before and tok.space_after
@@ -561,18 +712,30 @@ class _Parser:
             d = abs(v)
             big, small = d > _DEC_MAX, bool(d) and d < _DEC_MIN
         if big:
-            raise self.fail("the result is too large (more than 1e300 in size)", pos)
+            raise self.fail(
+                "the result is too large (more than 1e300 in size)",
+                pos,
+                de="das Ergebnis ist zu groß (betragsmäßig über 1e300)",
+            )
         if small:
-            raise self.fail("the result is too small (non-zero but below 1e-300 in size)", pos)
+            raise self.fail(
+                "the result is too small (non-zero but below 1e-300 in size)",
+                pos,
+                de="das Ergebnis ist zu klein (nicht null, aber betragsmäßig unter 1e-300)",
+            )
         if isinstance(v, Fraction) and _bits(v) > MAX_EXACT_BITS:
             return _dec(v)
         return v
 
-    def scalar(self, item: _Item, pos: int, what: str) -> _Num:
+    def scalar(self, item: _Item, pos: int, what: str, what_de: str) -> _Num:
+        """``item`` as a number; a list cannot be ``what`` ("multiplied") / ``what_de``
+        ("multipliziert werden")."""
         if isinstance(item, _Group):
             raise self.fail(
                 f"a list of several values cannot be {what}; write each value on its own",
                 item.pos,
+                de=f"eine Liste mehrerer Werte kann nicht {what_de}; schreiben Sie jeden Wert "
+                "einzeln",
             )
         return item
 
@@ -583,7 +746,9 @@ class _Parser:
         rows = self.rows(None)
         tok = self.peek()
         if tok.kind is not _K.END:
-            raise self.fail(f"unexpected {tok.describe()}", tok.pos)
+            raise self.fail(
+                f"unexpected {tok.describe()}", tok.pos, de=f"hier steht unerwartet {tok.de()}"
+            )
         return rows
 
     def rows(self, opener: _Tok | None) -> list[list[_Item]]:
@@ -596,20 +761,25 @@ class _Parser:
             tok = self.peek()
             if not self.starts_value(tok):
                 if tok.kind is _K.END and opener is None and not rows and not row:
-                    raise self.fail("the answer is empty: expected a number", None)
+                    raise self.fail(
+                        "the answer is empty: expected a number",
+                        None,
+                        de="die Antwort ist leer: erwartet wird eine Zahl",
+                    )
                 if tok.kind is _K.END and opener is not None:
                     raise self.fail(
                         f"'{opener.text}' at character {opener.pos + 1} is never closed",
                         tok.pos,
+                        de=f"'{opener.text}' bei Zeichen {opener.pos + 1} wird nie geschlossen",
                     )
                 if tok.kind is closer and not rows and not row:
+                    pair = f"{opener.text if opener else ''}{tok.text}"
                     raise self.fail(
-                        f"empty '{opener.text if opener else ''}{tok.text}': expected a number",
+                        f"empty '{pair}': expected a number",
                         tok.pos,
+                        de=f"leeres '{pair}': erwartet wird eine Zahl",
                     )
-                prev = self.toks[self.i - 1] if self.i else None
-                after = f" after {prev.describe()}" if prev else ""
-                raise self.fail(f"expected a number{after}, found {tok.describe()}", tok.pos)
+                raise self.expected_number(tok)
             row.append(self.expr())
             tok = self.peek()
             if tok.kind is _K.COMMA:
@@ -632,19 +802,29 @@ class _Parser:
             elif tok.space_before and self.starts_value(tok):
                 continue
             elif tok.kind is _K.END:
+                if opener:
+                    raise self.fail(
+                        f"'{opener.text}' at character {opener.pos + 1} is never closed",
+                        tok.pos,
+                        de=f"'{opener.text}' bei Zeichen {opener.pos + 1} wird nie geschlossen",
+                    )
                 raise self.fail(
-                    f"'{opener.text}' at character {opener.pos + 1} is never closed"
-                    if opener
-                    else "unexpected end of the answer",
-                    tok.pos,
+                    "unexpected end of the answer", tok.pos, de="unerwartetes Ende der Antwort"
                 )
             elif tok.kind in (_K.RPAREN, _K.RBRACK):
                 if opener is None:
-                    raise self.fail(f"{tok.describe()} has no matching opening bracket", tok.pos)
+                    raise self.fail(
+                        f"{tok.describe()} has no matching opening bracket",
+                        tok.pos,
+                        de=f"zu {tok.de_dat()} fehlt die öffnende Klammer",
+                    )
+                want = ")" if closer is _K.RPAREN else "]"
                 raise self.fail(
-                    f"expected '{')' if closer is _K.RPAREN else ']'}' to close "
+                    f"expected '{want}' to close "
                     f"'{opener.text}' at character {opener.pos + 1}, found {tok.describe()}",
                     tok.pos,
+                    de=f"erwartet wird '{want}', um '{opener.text}' bei Zeichen {opener.pos + 1} "
+                    f"zu schließen, stattdessen steht hier {tok.de()}",
                 )
             else:
                 prev = self.toks[self.i - 1]
@@ -652,6 +832,8 @@ class _Parser:
                     f"expected an operator or a separator between {prev.describe()} and "
                     f"{tok.describe()}",
                     tok.pos,
+                    de=f"zwischen {prev.de_dat()} und {tok.de_dat()} fehlt ein Rechenzeichen "
+                    "oder ein Trennzeichen",
                 )
         rows.append(row)
         return rows
@@ -670,8 +852,9 @@ class _Parser:
                 return left  # "1 -2": the sign of the next value
             self.next()
             right = self.term()
-            a = self.scalar(left, tok.pos, "added or subtracted")
-            b = self.scalar(right, tok.pos, "added or subtracted")
+            plus = ("added or subtracted", "addiert oder subtrahiert werden")
+            a = self.scalar(left, tok.pos, *plus)
+            b = self.scalar(right, tok.pos, *plus)
             if isinstance(a, Fraction) and isinstance(b, Fraction):
                 left = self.check(a + b if tok.kind is _K.PLUS else a - b, tok.pos)
             else:
@@ -688,13 +871,15 @@ class _Parser:
             self.next()
             nxt = self.peek()
             if not self.starts_value(nxt):
-                raise self.fail(
-                    f"expected a number after '{tok.text}', found {nxt.describe()}", nxt.pos
-                )
+                raise self.expected_number(nxt)
             right = self.unary()
-            what = "multiplied" if tok.kind is _K.MUL else "divided"
-            a = self.scalar(left, tok.pos, what)
-            b = self.scalar(right, tok.pos, what)
+            what = (
+                ("multiplied", "multipliziert werden")
+                if tok.kind is _K.MUL
+                else ("divided", "dividiert werden")
+            )
+            a = self.scalar(left, tok.pos, *what)
+            b = self.scalar(right, tok.pos, *what)
             left = self.mul(a, b, tok) if tok.kind is _K.MUL else self.div(a, b, tok)
 
     def mul(self, a: _Num, b: _Num, tok: _Tok) -> _Num:
@@ -704,7 +889,7 @@ class _Parser:
 
     def div(self, a: _Num, b: _Num, tok: _Tok) -> _Num:
         if not b:
-            raise self.fail("division by zero", tok.pos)
+            raise self.fail("division by zero", tok.pos, de="Division durch null")
         if isinstance(a, Fraction) and isinstance(b, Fraction):
             return self.check(a / b, tok.pos)
         return self.check(_CTX.divide(_dec(a), _dec(b)), tok.pos)
@@ -716,15 +901,13 @@ class _Parser:
         self.next()
         nxt = self.peek()
         if nxt.kind in (_K.PLUS, _K.MINUS):
-            raise self.fail("two signs in a row", nxt.pos)
+            raise self.fail("two signs in a row", nxt.pos, de="zwei Vorzeichen hintereinander")
         if not self.starts_value(nxt):
-            raise self.fail(
-                f"expected a number after '{tok.text}', found {nxt.describe()}", nxt.pos
-            )
+            raise self.expected_number(nxt)
         v = self.implicit()
         if tok.kind is _K.PLUS:
             return v
-        x = self.scalar(v, tok.pos, "negated")
+        x = self.scalar(v, tok.pos, "negated", "negiert werden")
         return -x if isinstance(x, Fraction) else _CTX.minus(x)
 
     def implicit(self) -> _Item:
@@ -741,7 +924,7 @@ class _Parser:
             nxt = self.peek()
             if nxt.kind not in (_K.ROOT, _K.SQRT, _K.PI) or nxt.space_before:
                 return v
-            f = self.scalar(self.power(), nxt.pos, "multiplied")
+            f = self.scalar(self.power(), nxt.pos, "multiplied", "multipliziert werden")
             v = self.mul(v, f, nxt)
 
     def power(self) -> _Item:
@@ -750,13 +933,15 @@ class _Parser:
         if tok.kind is not _K.POW:
             return base
         self.next()
-        b = self.scalar(base, tok.pos, "raised to a power")
+        b = self.scalar(base, tok.pos, "raised to a power", "potenziert werden")
         e = self.exponent(tok)
         after = self.peek()
         if after.kind is _K.POW:
             raise self.fail(
                 "powers cannot be chained (a^b^c); the exponent must be one whole number",
                 after.pos,
+                de="Potenzen können nicht verkettet werden (a^b^c); der Exponent muss eine "
+                "einzelne ganze Zahl sein",
             )
         return self.pow(b, e, tok)
 
@@ -772,8 +957,12 @@ class _Parser:
             f"the exponent after '{caret.text}' must be a whole number between "
             f"-{MAX_POWER} and {MAX_POWER} (use sqrt(...) for square roots)"
         )
+        msg_de = (
+            f"der Exponent nach '{caret.text}' muss eine ganze Zahl zwischen "
+            f"-{MAX_POWER} und {MAX_POWER} sein (für Quadratwurzeln verwenden Sie sqrt(...))"
+        )
         if tok.kind is not _K.NUM or not tok.integer:
-            raise self.fail(msg, tok.pos)
+            raise self.fail(msg, tok.pos, de=msg_de)
         self.next()
         assert tok.value is not None
         e = sign * int(tok.value)
@@ -781,20 +970,26 @@ class _Parser:
             raise self.fail(
                 f"the exponent {e} is too large; at most {MAX_POWER} in size is allowed",
                 tok.pos,
+                de=f"der Exponent {e} ist zu groß; erlaubt sind Exponenten von -{MAX_POWER} bis "
+                f"{MAX_POWER}",
             )
         if paren is not None:
             close = self.peek()
             if close.kind is not _K.RPAREN:
-                raise self.fail(msg, close.pos)
+                raise self.fail(msg, close.pos, de=msg_de)
             self.next()
         return e
 
     def pow(self, b: _Num, e: int, tok: _Tok) -> _Num:
         if not b:
             if e == 0:
-                raise self.fail("0^0 is undefined", tok.pos)
+                raise self.fail("0^0 is undefined", tok.pos, de="0^0 ist nicht definiert")
             if e < 0:
-                raise self.fail("division by zero (0 to a negative power)", tok.pos)
+                raise self.fail(
+                    "division by zero (0 to a negative power)",
+                    tok.pos,
+                    de="Division durch null (0 hoch eine negative Zahl)",
+                )
             return Fraction(0)
         if e == 0:
             return Fraction(1)
@@ -807,7 +1002,16 @@ class _Parser:
             slack = 1.0
         if abs(log10 * e) > 300 + slack * abs(e) + 1:
             what = "too large" if log10 * e > 0 else "too small"
-            raise self.fail(f"the power is {what} (beyond 1e300 or 1e-300 in size)", tok.pos)
+            what_de = (
+                "zu groß (betragsmäßig über 1e300)"
+                if log10 * e > 0
+                else ("zu klein (betragsmäßig unter 1e-300)")
+            )
+            raise self.fail(
+                f"the power is {what} (beyond 1e300 or 1e-300 in size)",
+                tok.pos,
+                de=f"die Potenz ist {what_de}",
+            )
         if isinstance(b, Fraction) and _bits(b) * abs(e) <= MAX_EXACT_BITS:
             return self.check(b**e, tok.pos)
         return self.check(_CTX.power(_dec(b), e), tok.pos)
@@ -826,8 +1030,8 @@ class _Parser:
             self.enter(tok)
             nxt = self.peek()
             if nxt.kind not in (_K.NUM, _K.PI, _K.ROOT, _K.SQRT, _K.LPAREN):
-                raise self.fail(f"expected a number after '√', found {nxt.describe()}", nxt.pos)
-            arg = self.scalar(self.atom(), tok.pos, "the argument of a square root")
+                raise self.expected_number(nxt)
+            arg = self.scalar(self.atom(), tok.pos, *_ROOT_ARG)
             self.depth -= 1
             return self.sqrt(arg, tok)
         if tok.kind is _K.SQRT:
@@ -837,9 +1041,11 @@ class _Parser:
                 raise self.fail(
                     f"expected '(' after '{tok.text}' (write sqrt(2)), found {opener.describe()}",
                     opener.pos,
+                    de=f"nach '{tok.text}' wird '(' erwartet (schreiben Sie sqrt(2)), "
+                    f"stattdessen folgt {opener.de()}",
                 )
             inner = self.atom()  # the parentheses count towards MAX_DEPTH
-            arg = self.scalar(inner, tok.pos, "the argument of a square root")
+            arg = self.scalar(inner, tok.pos, *_ROOT_ARG)
             return self.sqrt(arg, tok)
         if tok.kind in (_K.LPAREN, _K.LBRACK):
             self.next()
@@ -851,9 +1057,7 @@ class _Parser:
             if len(rows) == 1 and len(rows[0]) == 1:
                 return rows[0][0]
             return _Group(rows, tok.pos)
-        prev = self.toks[self.i - 1] if self.i else None
-        after = f" after {prev.describe()}" if prev else ""
-        raise self.fail(f"expected a number{after}, found {tok.describe()}", tok.pos)
+        raise self.expected_number(tok)
 
     def enter(self, tok: _Tok) -> None:
         self.depth += 1
@@ -861,11 +1065,16 @@ class _Parser:
             raise self.fail(
                 f"parentheses, brackets and roots are nested more than {MAX_DEPTH} deep",
                 tok.pos,
+                de=f"Klammern und Wurzeln sind mehr als {MAX_DEPTH}-fach ineinander verschachtelt",
             )
 
     def sqrt(self, x: _Num, tok: _Tok) -> _Num:
         if x < 0:
-            raise self.fail("the square root of a negative number is not a real number", tok.pos)
+            raise self.fail(
+                "the square root of a negative number is not a real number",
+                tok.pos,
+                de="die Quadratwurzel einer negativen Zahl ist keine reelle Zahl",
+            )
         if isinstance(x, Fraction):
             p, q = x.numerator, x.denominator
             rp, rq = math.isqrt(p), math.isqrt(q)
@@ -944,7 +1153,12 @@ def _parse_reading(
     flat: list[_Num] = []
     _flatten(tree, flat)
     if len(flat) > MAX_VALUES:
-        raise _fail(f"an answer may hold at most {MAX_VALUES:,} values", None, text)
+        raise _fail(
+            f"an answer may hold at most {MAX_VALUES:,} values",
+            None,
+            text,
+            de=f"eine Antwort darf höchstens {_n_de(MAX_VALUES)} Werte enthalten",
+        )
     return tree, tuple(_to_scalar(v) for v in flat)
 
 
@@ -1065,6 +1279,9 @@ def parse_answer(
                     "', ' (comma and space)",
                     m_.end(1),
                     norm,
+                    de=f"'{a},{b}' kann eine Zahl mit Dezimalkomma oder zwei Werte ({a} und {b}) "
+                    f"bedeuten; schreiben Sie {a}.{b} (mit Punkt) oder trennen Sie Werte mit "
+                    "'; ' oder ', ' (Komma und Leerzeichen)",
                 )
             mode = guess
     else:
@@ -1091,10 +1308,20 @@ def parse_int(text: str) -> int:
     """
     ans = parse_answer(text, expected_count=1)
     if len(ans.values) != 1:
-        raise _fail(f"expected one whole number, found {len(ans.values)} values", None, text)
+        raise _fail(
+            f"expected one whole number, found {len(ans.values)} values",
+            None,
+            text,
+            de=f"erwartet wird eine einzelne ganze Zahl, die Antwort hat {len(ans.values)} Werte",
+        )
     ex = ans.values[0].exact
     if ex is None or ex.denominator != 1:
-        raise _fail("expected a whole number (like 3 or -12)", None, text)
+        raise _fail(
+            "expected a whole number (like 3 or -12)",
+            None,
+            text,
+            de="erwartet wird eine ganze Zahl (wie 3 oder -12)",
+        )
     return int(ex)
 
 
@@ -1132,12 +1359,17 @@ def parse_choice(text: str, options: Sequence[str]) -> str:
     if not isinstance(text, str):
         raise TypeError("an answer must be a str")
     if len(text) > MAX_LENGTH:
-        raise _fail(f"the answer is longer than {MAX_LENGTH:,} characters", None, text)
+        raise _fail(
+            f"the answer is longer than {MAX_LENGTH:,} characters",
+            None,
+            text,
+            de=f"die Antwort ist länger als {_n_de(MAX_LENGTH)} Zeichen",
+        )
     norm = unicodedata.normalize("NFC", text)
     for i, ch in enumerate(norm):
         cat = unicodedata.category(ch)
         if (cat in ("Cc", "Cf", "Cs", "Co", "Cn") and ch not in _CHOICE_STRIP) or ch in _BIDI:
-            raise _fail(_refusal(ch), i, norm)
+            raise _fail(_refusal(ch), i, norm, de=_refusal(ch, Language.DE))
     s = norm.strip(_CHOICE_STRIP)
     candidates = [s]
     if len(s) >= 2 and (s[0], s[-1]) in (("(", ")"), ("[", "]")):
@@ -1149,7 +1381,12 @@ def parse_choice(text: str, options: Sequence[str]) -> str:
         if key in keys:
             return options[keys.index(key)]
     listed = ", ".join(options)
-    raise _fail(f"expected one of: {listed}", None, norm)
+    raise _fail(
+        f"expected one of: {listed}",
+        None,
+        norm,
+        de=f"erwartet wird eine der Antwortmöglichkeiten: {listed}",
+    )
 
 
 # --------------------------------------------------------------------------------------------

@@ -28,12 +28,36 @@ class AnswerFormatError(CgtutorError, ValueError):
     """A student's answer could not be parsed. Unparseable is not wrong: it is not graded.
 
     ``position`` is the 0-based character offset where parsing failed, when known.
+    ``str(err)`` is the English message; ``message_de`` is its German twin, when given (the
+    lecture's language): use :meth:`localized` to pick the one for a student.
     """
 
-    def __init__(self, message: str, position: int | None = None, text: str | None = None):
+    def __init__(
+        self,
+        message: str,
+        position: int | None = None,
+        text: str | None = None,
+        *,
+        message_de: str | None = None,
+    ):
         super().__init__(message)
         self.position = position
         self.text = text
+        self.message_de = message_de
+
+    def localized(self, lang: str) -> str:
+        """The message in ``lang``: German for ``"de"`` when a German text exists, else
+        English (``str(err)``).
+
+        Example
+        -------
+        >>> err = AnswerFormatError("The answer is empty.", message_de="Die Antwort ist leer.")
+        >>> err.localized("de"), err.localized("en")
+        ('Die Antwort ist leer.', 'The answer is empty.')
+        """
+        if lang == "de" and self.message_de:
+            return self.message_de
+        return str(self)
 
 
 class SheetError(CgtutorError):

@@ -826,3 +826,109 @@ def test_spaced_slash_rows_of_unequal_length_use_the_expected_count():
     assert len(parse_answer("158 133 / 113 108 / 128").values) == 3
     # A lone spaced slash is still a division when one value is expected.
     assert parse_answer("1 / 2", expected_count=1).values[0].exact == F(1, 2)
+
+
+# ----------------------------------------------------------------------------------------
+# German messages: every format error has a German twin (the lecture's language)
+# ----------------------------------------------------------------------------------------
+
+#: English fragments that must not leak into a German message.
+ENGLISH_MARKERS = ("at character", "expected", "is not allowed", "the answer", "number")
+
+
+@pytest.mark.parametrize("text", HOSTILE, ids=[repr(h[:25]) for h in HOSTILE])
+def test_hostile_corpus_has_german_messages(text: str) -> None:
+    err = refused(text)
+    assert err.message_de and err.message_de != str(err)
+    assert err.localized("de") == err.message_de
+    assert err.localized("en") == str(err)
+    assert not any(m in err.message_de for m in ENGLISH_MARKERS), err.message_de
+    if err.position is not None:
+        assert err.message_de.startswith(f"bei Zeichen {err.position + 1}: ")
+
+
+def test_german_messages_quoted() -> None:
+    # the position prefix and the token descriptions in both grammatical cases
+    err = refused("1,")
+    assert str(err) == "at character 3: expected a number after ',', found the end of the answer."
+    assert err.localized("de") == (
+        "bei Zeichen 3: nach ',' wird eine Zahl erwartet, stattdessen folgt das Ende der Antwort."
+    )
+    err = refused("5[6")
+    assert err.localized("de") == (
+        "bei Zeichen 2: zwischen der Zahl '5' und '[' fehlt ein Rechenzeichen oder ein "
+        "Trennzeichen."
+    )
+    # Unicode names stay English; the rest is German
+    assert refused("１２").localized("de") == (
+        "bei Zeichen 1: U+FF11 FULLWIDTH DIGIT ONE ist nicht erlaubt; verwenden Sie die Ziffern "
+        "0-9."
+    )
+    # German thousands separator: 1.024, not 1,024
+    assert refused(" ".join(["1"] * (MAX_VALUES + 1))).localized("de") == (
+        "eine Antwort darf höchstens 1.024 Werte enthalten."
+    )
+    # a language other than "de" falls back to the English text
+    assert refused("1/0").localized("en") == "at character 2: division by zero."
+    assert refused("1/0").localized("fr") == "at character 2: division by zero."
+
+
+def test_german_messages_of_parse_int_and_parse_choice() -> None:
+    with pytest.raises(AnswerFormatError) as info:
+        parse_int("3.5")
+    assert info.value.localized("de") == "erwartet wird eine ganze Zahl (wie 3 oder -12)."
+    with pytest.raises(AnswerFormatError) as info:
+        parse_choice("d", ["A", "B", "C"])
+    assert info.value.localized("de") == "erwartet wird eine der Antwortmöglichkeiten: A, B, C."
+    with pytest.raises(AnswerFormatError) as info:
+        parse_choice("a\u200b", ["A", "B"])
+    assert info.value.localized("de").startswith("bei Zeichen 2: U+200B ZERO WIDTH SPACE ist ")
+
+
+def test_german_message_survives_pickling() -> None:
+    import pickle
+
+    err = refused("9**9**9")
+    back = pickle.loads(pickle.dumps(err))
+    assert (str(back), back.message_de, back.position) == (
+        str(err),
+        err.message_de,
+        err.position,
+    )
+
+
+def test_german_feedback_end_to_end() -> None:
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets import generate
+
+    mip = get_kind("mipmap")
+    params = generate("mipmap", 1).params
+    de = mip.check(params, "9**9**9", "de")
+    assert de.code == "format"
+    assert de.feedback == (
+        "Die Antwort ist nicht lesbar: bei Zeichen 5: Potenzen können nicht verkettet werden "
+        "(a^b^c); der Exponent muss eine einzelne ganze Zahl sein."
+    )
+    # the English feedback is unchanged
+    assert mip.check(params, "9**9**9", "en").feedback == (
+        "The answer could not be read: at character 5: powers cannot be chained (a^b^c); "
+        "the exponent must be one whole number."
+    )
+    assert mip.check(params, "１２", "de").feedback == (
+        "Die Antwort ist nicht lesbar: bei Zeichen 1: U+FF11 FULLWIDTH DIGIT ONE ist nicht "
+        "erlaubt; verwenden Sie die Ziffern 0-9."
+    )
+    # answers read word by word (wrap modes: texel indices or 'Rand'), also nested errors
+    wrap = get_kind("wrap")
+    wparams = generate("wrap", 1).params
+    assert wrap.check(wparams, "rand foo", "de").feedback == (
+        "Die Antwort ist nicht lesbar: bei Zeichen 6: 'foo' ist kein Texelindex und nicht das "
+        "Wort 'Rand' (oder 'border')."
+    )
+    assert wrap.check(wparams, "rand foo", "en").feedback == (
+        "The answer could not be read: at character 6: 'foo' is not a texel index or the word "
+        "'border'."
+    )
+    nested = wrap.check(wparams, "1 9**9**9", "de").feedback
+    assert nested.startswith("Die Antwort ist nicht lesbar: bei Zeichen 3: '9**9**9': bei ")
+    assert "at character" not in nested and "Potenzen" in nested

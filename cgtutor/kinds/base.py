@@ -269,7 +269,7 @@ class Kind:
 
 def _format_feedback(err: AnswerFormatError, lang: str) -> str:
     prefix = tr(lang, de="Die Antwort ist nicht lesbar", en="The answer could not be read")
-    return f"{prefix}: {err}"
+    return f"{prefix}: {err.localized(lang)}"
 
 
 def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Tolerance) -> bool:

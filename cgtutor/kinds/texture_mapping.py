@@ -634,7 +634,9 @@ class TextureMappingKind(Kind):
             name = COLOUR_WORDS.get(tok)
             return None if name is None else PALETTE_NAMES.index(name)
 
-        return parse_tokens(text, word, numbers=False, unknown="a colour name")
+        return parse_tokens(
+            text, word, numbers=False, unknown="a colour name", unknown_de="kein Farbname"
+        )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
         return list(_keyed(cache_key(params))[1])
