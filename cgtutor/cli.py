@@ -9,12 +9,14 @@ from __future__ import annotations
 
 import os
 import sys
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
 from cgtutor.errors import CgtutorError
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 REPORT_URL = "https://github.com/cgtutor/cgtutor/issues"
 EXIT_CORRECT, EXIT_INCORRECT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
@@ -149,6 +151,8 @@ def new_cmd(
     st = k.statement(ex.params, ex.lang)
     if output:
         sheet = Sheet(title=f"{k.title(ex.lang)} ({ex.id})", lang=ex.lang, exercises=[ex])
+        from pathlib import Path
+
         _write_new(Path(output), dump_sheet(sheet), force)
         click.echo(f"wrote {output}", err=True)
     if as_json:
@@ -295,7 +299,7 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
     from cgtutor.kinds import get_kind
     from cgtutor.sheets import load_sheet, resolve
 
-    if "#" not in ref and "@" not in ref and Path(ref).is_file():
+    if "#" not in ref and "@" not in ref and os.path.isfile(ref):
         sheet = load_sheet(ref)
         exercises = sheet.exercises
         if lang:

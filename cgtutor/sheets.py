@@ -8,16 +8,19 @@ reproducible: a variant's seed derives from a stable hash (SHA-256), never from 
 
 from __future__ import annotations
 
+import os
 import random
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.errors import CgtutorError, SheetError
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import DEFAULT_LANG, LANGS
+
+if TYPE_CHECKING:  # pathlib costs ~3 ms at start-up; os.path does the job here
+    from pathlib import Path
 
 #: Sheets that ship with cgtutor, addressable as ``NAME#ID`` (e.g. ``slides#mipmap``).
 SHIPPED_SHEETS = ("slides",)
@@ -195,21 +198,24 @@ def _exercise_from_table(
 
 
 def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
-    p = Path(path)
+    name = os.fspath(path)
     try:
-        raw = p.read_bytes()
+        with open(name, "rb") as f:
+            raw = f.read()
     except OSError as e:
-        raise SheetError(f"cannot be read: {e.strerror}", file=str(p)) from None
+        raise SheetError(f"cannot be read: {e.strerror}", file=name) from None
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
-        raise SheetError(f"is not UTF-8 (byte {e.start})", file=str(p)) from None
-    return parse_sheet(text, file=str(p), only=only)
+        raise SheetError(f"is not UTF-8 (byte {e.start})", file=name) from None
+    return parse_sheet(text, file=name, only=only)
 
 
 def shipped_sheet(name: str, *, only: str | None = None) -> Sheet:
-    path = Path(__file__).with_name("data") / f"{name}.toml"
-    return parse_sheet(path.read_text("utf-8"), file=f"{name}.toml", only=only)
+    path = os.path.join(os.path.dirname(__file__), "data", f"{name}.toml")
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    return parse_sheet(text, file=f"{name}.toml", only=only)
 
 
 # -- references ------------------------------------------------------------------------
@@ -226,7 +232,7 @@ def resolve(ref: str, *, lang: str | None = None) -> tuple[Exercise, Sheet | Non
         return generate(kind, int(seed_text), lang=lang or DEFAULT_LANG), None
     if "#" in ref:
         src, _, ex_id = ref.rpartition("#")
-        if src in SHIPPED_SHEETS and not Path(src).exists():
+        if src in SHIPPED_SHEETS and not os.path.exists(src):
             sheet = shipped_sheet(src, only=ex_id)
         else:
             sheet = load_sheet(src, only=ex_id)

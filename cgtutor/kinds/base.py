@@ -25,12 +25,11 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
-import random
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import (
     DEFAULT_TOLERANCE,
@@ -41,6 +40,9 @@ from cgtutor.answers import (
     parse_answer,
 )
 from cgtutor.errors import AnswerFormatError
+
+if TYPE_CHECKING:
+    import random
 
 LANGS = ("de", "en")
 DEFAULT_LANG = "de"
