@@ -437,7 +437,8 @@ def practice_cmd(kinds: tuple[str, ...], lang: str | None, seed: int | None, cou
 def _practice_score(con: Any, total: float, done: int, lang: str) -> None:
     from cgtutor.kinds.base import tr
 
-    con.print(tr(lang, de=f"Punkte: {total:.2f} von {done}", en=f"Score: {total:.2f} of {done}"))
+    de_total = f"{total:.2f}".replace(".", ",")
+    con.print(tr(lang, de=f"Punkte: {de_total} von {done}", en=f"Score: {total:.2f} of {done}"))
 
 
 def main(argv: list[str] | None = None) -> None:
