@@ -103,7 +103,8 @@ def check_lines(res: CheckResult, lang: str) -> list[tuple[str, str | None, bool
     """The lines a verdict is shown as: (text, colour or None, bold)."""
     lines: list[tuple[str, str | None, bool]] = [
         (
-            f"{verdict_word(res.verdict, lang)}  score {res.score:.2f}",
+            f"{verdict_word(res.verdict, lang)}  "
+            + tr(lang, de=f"Punkte {res.score:.2f}".replace(".", ","), en=f"score {res.score:.2f}"),
             VERDICT_COLOR[res.verdict],
             True,
         ),
