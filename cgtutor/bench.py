@@ -104,7 +104,7 @@ METHODS = ("exact", "float64-robust", "float64-textbook", "float32", "uint8-mesa
 QUICK_ITEMS, FULL_ITEMS = 4_000, 40_000
 QUICK_SUBSAMPLE, FULL_SUBSAMPLE = 150, 600
 QUICK_REPEATS, FULL_REPEATS = 3, 5
-QUICK_STARTUP_RUNS, FULL_STARTUP_RUNS = 3, 7
+QUICK_STARTUP_RUNS, FULL_STARTUP_RUNS = 5, 15
 #: Start-up target: ``cgtutor check`` within this factor of ``import numpy, click, rich``.
 STARTUP_TARGET_RATIO = 1.3
 #: Skip target: skip=True at least this much faster (64 lights, 3/4 facing away).
@@ -1647,15 +1647,19 @@ def bench_startup(runs: int) -> dict[str, Any]:
         "commands": {},
         "bytecode": "cached (PYTHONPYCACHEPREFIX, one warm-up run each)",
     }
+    best = dict.fromkeys(STARTUP_COMMANDS, math.inf)
+    codes = dict.fromkeys(STARTUP_COMMANDS, 0)
     with tempfile.TemporaryDirectory(prefix="cgtutor-pycache-") as cache:
         env = _startup_env(cache)
-        for name, args in STARTUP_COMMANDS.items():
+        for args in STARTUP_COMMANDS.values():
             _run_once(args, env)  # warm-up: writes the bytecode cache
-            best, code = math.inf, 0
-            for _ in range(runs):
-                t, code = _run_once(args, env)
-                best = min(best, t)
-            res["commands"][name] = {"seconds": best, "exit_code": code}
+        # Interleaved rounds, so that a change of load hits every command alike.
+        for _ in range(runs):
+            for name, args in STARTUP_COMMANDS.items():
+                t, codes[name] = _run_once(args, env)
+                best[name] = min(best[name], t)
+    for name in STARTUP_COMMANDS:
+        res["commands"][name] = {"seconds": best[name], "exit_code": codes[name]}
     bare = res["commands"]["bare import numpy, click, rich"]["seconds"]
     for v in res["commands"].values():
         v["ratio_to_bare"] = v["seconds"] / bare
