@@ -1567,7 +1567,8 @@ def _floor_log10(a: Fraction) -> int:
 # --------------------------------------------------------------------------------------------
 
 
-def _terminating(x: Fraction) -> bool:
+def is_terminating(x: Fraction) -> bool:
+    """True when ``x`` has a finite decimal expansion (denominator 2^a·5^b)."""
     q = x.denominator
     for p in (2, 5):
         while q % p == 0:
@@ -1577,7 +1578,7 @@ def _terminating(x: Fraction) -> bool:
 
 def _plain_decimal(x: Fraction, lang: Language) -> str:
     """A terminating fraction written out in full (else 12 significant digits)."""
-    if _terminating(x):
+    if is_terminating(x):
         places = 0
         while (x * 10**places).denominator != 1:
             places += 1
@@ -1638,7 +1639,7 @@ def format_number(
     too_long = DomainError(f"The number cannot be written with at most {MAX_DIGITS} digits.")
     limit = 10**MAX_DIGITS
     if places is None:
-        if not _terminating(v):
+        if not is_terminating(v):
             if abs(v.numerator) >= limit or v.denominator >= limit:
                 raise too_long
             return f"{v.numerator}/{v.denominator}"

@@ -29,10 +29,6 @@ LANG_OPTION = click.option(
 )
 
 
-class _State:
-    debug = False
-
-
 class LazyGroup(click.Group):
     """A group whose bigger commands live in their own modules, imported only when used
     (click's documented lazy-loading pattern), so start-up stays small."""
@@ -75,7 +71,7 @@ def cli(debug: bool) -> None:
     Example:
         cgtutor solve exercises/slides.toml
     """
-    _State.debug = debug
+    # --debug is read by main() from the arguments (errors while parsing need it too).
 
 
 def _console() -> Any:

@@ -41,7 +41,7 @@ from enum import StrEnum
 from fractions import Fraction
 from typing import Any
 
-from cgtutor.answers import format_number
+from cgtutor.answers import format_number, is_terminating
 from cgtutor.explain import solution_latex, solution_markdown, tex_escape
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Expected, Figure, Number, Statement, tr
@@ -130,20 +130,12 @@ def number_text(v: Number | int) -> str:
     else the float's shortest repr (``1/3`` → ``0.3333333333333333``); ``.`` as separator."""
     if isinstance(v, Fraction):
         try:
-            return format_number(v, None, "en") if _terminating(v) else repr(float(v))
+            return format_number(v, None, "en") if is_terminating(v) else repr(float(v))
         except ValueError:  # more digits than format_number writes
             return repr(float(v))
     if isinstance(v, int):
         return str(v)
     return repr(float(v))
-
-
-def _terminating(x: Fraction) -> bool:
-    q = x.denominator
-    for p in (2, 5):
-        while q % p == 0:
-            q //= p
-    return q == 1
 
 
 def bands(exp: Expected) -> list[Number]:

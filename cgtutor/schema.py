@@ -136,24 +136,11 @@ def no_unknown(
 
 
 def to_json_number(x: Fraction | int) -> int | str:
-    """The canonical JSON/TOML form of an exact number: an int, or a string '3/4' / '0.25'."""
+    """The canonical JSON/TOML form of an exact number: an int, or a string '0.25' / '3/4'."""
+    from cgtutor.answers import format_number
+
     x = Fraction(x)
-    if x.denominator == 1:
-        return int(x.numerator)
-    d = x.denominator
-    while d % 2 == 0:
-        d //= 2
-    while d % 5 == 0:
-        d //= 5
-    if d == 1:  # a terminating decimal: write it as one
-        k = 0
-        while (x * 10**k).denominator != 1:
-            k += 1
-        n = x * 10**k
-        sign = "-" if n < 0 else ""
-        digits = str(abs(int(n))).rjust(k + 1, "0")
-        return f"{sign}{digits[:-k]}.{digits[-k:]}"
-    return f"{x.numerator}/{x.denominator}"
+    return int(x) if x.denominator == 1 else format_number(x, None, "en")
 
 
 def tolerance_field(

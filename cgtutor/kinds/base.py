@@ -352,3 +352,14 @@ def distinct_misconceptions(exp: Expected, wrong: Sequence[Misconception]) -> bo
                 return False
         seen.append(mis.values)
     return True
+
+
+def keep_distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconception]:
+    """The misconceptions, in order, without those whose answer the key's tolerance accepts
+    as correct or as an earlier one's (for hand-written sheets, where generators could not
+    reject the variant)."""
+    kept: list[Misconception] = []
+    for m in wrong:
+        if distinct_misconceptions(exp, [*kept, m]):
+            kept.append(m)
+    return kept

@@ -38,6 +38,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     distinct_misconceptions,
+    keep_distinct,
     tr,
 )
 from cgtutor.texture import texcoord_at
@@ -186,15 +187,6 @@ def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     return out
 
 
-def _distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconception]:
-    """Drop mistakes whose answer is accepted as the key or equals an earlier mistake's."""
-    kept: list[Misconception] = []
-    for m in wrong:
-        if distinct_misconceptions(exp, [*kept, m]):
-            kept.append(m)
-    return kept
-
-
 def cache_key(params: Mapping[str, Any]) -> str:
     """A frozen key of the parameters (their canonical JSON text)."""
     return json.dumps(params, sort_keys=True, default=str)
@@ -206,7 +198,7 @@ def _keyed(key: str) -> tuple[Expected, tuple[Misconception, ...]]:
     params = json.loads(key)
     _, uv = _solve(params)
     exp = Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
-    return exp, tuple(_distinct(exp, _raw_misconceptions(params)))
+    return exp, tuple(keep_distinct(exp, _raw_misconceptions(params)))
 
 
 # --------------------------------------------------------------------------------------------

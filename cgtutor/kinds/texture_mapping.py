@@ -51,6 +51,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     distinct_misconceptions,
+    keep_distinct,
     tr,
 )
 from cgtutor.kinds.texcoord import CACHE_SIZE, cache_key, num, point_text
@@ -382,11 +383,7 @@ def _keyed(key: str) -> tuple[Expected, tuple[Misconception, ...]]:
     params = json.loads(key)
     exp = _expected(params)
     if params.get("question", "choice") == "texels":
-        kept: list[Misconception] = []
-        for m in _raw_texel_misconceptions(params):
-            if distinct_misconceptions(exp, [*kept, m]):
-                kept.append(m)
-        return exp, tuple(kept)
+        return exp, tuple(keep_distinct(exp, _raw_texel_misconceptions(params)))
     wrong = tuple(
         Misconception(c, (Fraction(i),)) for i, c in enumerate(params["candidates"]) if c != CORRECT
     )

@@ -47,6 +47,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     distinct_misconceptions,
+    keep_distinct,
     tr,
 )
 from cgtutor.kinds.texcoord import CACHE_SIZE, cache_key, num
@@ -270,14 +271,6 @@ def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     return out
 
 
-def _distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconception]:
-    kept: list[Misconception] = []
-    for m in wrong:
-        if distinct_misconceptions(exp, [*kept, m]):
-            kept.append(m)
-    return kept
-
-
 def _expected(params: Mapping[str, Any]) -> WrapExpected:
     w, coords, modes = _read(params)
     values = tuple(Fraction(nearest_texel_exact(s, w, m)) for m in modes for s in coords)
@@ -297,7 +290,7 @@ def _keyed(key: str) -> tuple[WrapExpected, tuple[Misconception, ...]]:
         Misconception(m.code, tuple(Fraction(v) for v in m.values))
         for m in _raw_misconceptions(params)
     ]
-    return exp, tuple(_distinct(exp, wrong))
+    return exp, tuple(keep_distinct(exp, wrong))
 
 
 def _mode_name(m: Wrap) -> str:
