@@ -1,3 +1,3 @@
-from cgtutor.cli import main
+from cgtutor.cli import entry
 
-main()
+entry()

@@ -7,6 +7,7 @@ only with ``--debug``).
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 from typing import TYPE_CHECKING, Any
@@ -435,6 +436,40 @@ def _practice_score(con: Any, total: float, done: int, lang: str) -> None:
 
     de_total = f"{total:.2f}".replace(".", ",")
     con.print(tr(lang, de=f"Punkte: {de_total} von {done}", en=f"Score: {total:.2f} of {done}"))
+
+
+#: Commands that work on one exercise. Their numpy work is a few small arrays, so a BLAS
+#: thread pool is pure overhead: OpenBLAS starts it when numpy loads, and its worker spins
+#: while the main thread finishes start-up (on a 2-core machine `check slides#mipmap` took
+#: ~25 ms longer with it). They run with one BLAS thread unless the user set the variables.
+ONE_EXERCISE_COMMANDS = frozenset({"check", "new", "show", "solve", "list", "practice"})
+SINGLE_THREAD_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")
+
+
+def command_name(args: list[str]) -> str | None:
+    """The subcommand in ``args`` (the first word that is not a group option)."""
+    return next((a for a in args if not a.startswith("-")), None)
+
+
+def entry() -> None:
+    """The console script's (and ``python -m cgtutor``'s) entry point: :func:`main` as a
+    process of its own (tests call :func:`main` in process; this function changes the
+    process's environment and garbage collector, so they do not).
+
+    - One-exercise commands get one BLAS thread (:data:`ONE_EXERCISE_COMMANDS`), set before
+      numpy loads.
+    - When the command is done, every object moves to the GC's permanent generation
+      (:func:`gc.freeze`), so the final collection at shut-down does not walk them all
+      (~15 ms of a ``check``). Nothing depends on that collection: files are written through
+      context managers, and the standard streams are flushed at exit as always.
+    """
+    if command_name(sys.argv[1:]) in ONE_EXERCISE_COMMANDS:
+        for var in SINGLE_THREAD_ENV:
+            os.environ.setdefault(var, "1")
+    try:
+        main()
+    finally:
+        gc.freeze()
 
 
 def main(argv: list[str] | None = None) -> None:

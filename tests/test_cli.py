@@ -187,6 +187,71 @@ def test_check_imports_only_what_it_needs():
     subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
 
 
+def _entry_state(*args: str, env_extra: dict[str, str] | None = None) -> tuple[int, str]:
+    """Run ``cgtutor.cli.entry`` as a process; its BLAS thread variable and whether the GC
+    was frozen, as seen at exit."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import atexit, gc, os, sys\n"
+        "atexit.register(lambda: sys.stderr.write("
+        "f\"STATE {os.environ.get('OPENBLAS_NUM_THREADS')} {gc.get_freeze_count() > 0}\\n\"))\n"
+        f"sys.argv = ['cgtutor', *{list(args)!r}]\n"
+        "from cgtutor.cli import entry\n"
+        "entry()\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS",)}
+    env.update(env_extra or {})
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    state = next(line for line in p.stderr.splitlines() if line.startswith("STATE "))
+    return p.returncode, state.removeprefix("STATE ")
+
+
+def test_entry_one_blas_thread_for_one_exercise_commands_and_frozen_gc_at_exit():
+    assert _entry_state("check", "slides#mipmap", "158 133 / 113 108 / 128") == (0, "1 True")
+    assert _entry_state("--debug", "check", "slides#mipmap", "1") == (1, "1 True")
+    # a user's own setting wins; commands with batched work keep the BLAS default
+    assert _entry_state("show", "slides#mipmap", env_extra={"OPENBLAS_NUM_THREADS": "3"}) == (
+        0,
+        "3 True",
+    )
+    assert _entry_state("bench", "--help") == (0, "None True")
+    # main() itself (called in process by tests and library users) changes neither
+    import gc
+    import os
+
+    frozen, blas = gc.get_freeze_count(), os.environ.get("OPENBLAS_NUM_THREADS")
+    res = run("check", "slides#mipmap", "158 133 / 113 108 / 128")
+    assert res.exit_code == 0
+    assert (gc.get_freeze_count(), os.environ.get("OPENBLAS_NUM_THREADS")) == (frozen, blas)
+
+
+def test_command_name():
+    from cgtutor.cli import command_name
+
+    assert command_name(["--debug", "check", "x", "-0.5"]) == "check"
+    assert command_name(["--version"]) is None
+    assert command_name([]) is None
+
+
+def test_console_script_and_module_run_entry():
+    import sys
+    import tomllib
+
+    scripts = tomllib.loads((ROOT / "pyproject.toml").read_text("utf-8"))["project"]["scripts"]
+    assert scripts == {"cgtutor": "cgtutor.cli:entry"}
+    import subprocess
+
+    p = subprocess.run(
+        [sys.executable, "-m", "cgtutor", "check", "slides#mipmap", "158 133 / 113 108 / 128"],
+        capture_output=True,
+        text=True,
+    )
+    assert p.returncode == 0 and "Richtig." in p.stdout, p.stderr
+
+
 def test_solve_latex_compiles_where_pdflatex_exists(tmp_path):
     import shutil
     import subprocess
