@@ -45,7 +45,7 @@ import statistics
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from decimal import Context, Decimal
 from fractions import Fraction
@@ -1576,13 +1576,33 @@ def _entry() -> list[str]:
 
 
 _CLI = _entry()
-STARTUP_COMMANDS: dict[str, list[str]] = {
-    "bare import numpy, click, rich": ["-c", "import numpy, click, rich"],
-    "check slides#mipmap": [*_CLI, "check", "slides#mipmap", "158 133 / 113 108 / 128"],
+BARE = "bare import numpy, click, rich"
+BARE_CODE = "import numpy, click, rich"
+#: The same bare import with one BLAS thread, as cgtutor's one-exercise commands run
+#: (:data:`cgtutor.cli.ONE_EXERCISE_COMMANDS`): shows that the ratio is not bought by a slower
+#: baseline.
+BARE_ONE_THREAD = "bare import, OPENBLAS_NUM_THREADS=1"
+STARTUP_OTHER: dict[str, list[str]] = {
     "new mipmap --seed 1": [*_CLI, "new", "mipmap", "--seed", "1"],
     "show slides#mipmap": [*_CLI, "show", "slides#mipmap"],
     "solve slides#mipmap": [*_CLI, "solve", "slides#mipmap"],
 }
+
+
+def startup_commands() -> dict[str, list[str]]:
+    """The timed commands: the bare import, ``check`` of every shipped slide exercise with the
+    key's own canonical answer (so each exits 0), then ``new``, ``show`` and ``solve``."""
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets import shipped_sheet
+
+    cmds: dict[str, list[str]] = {
+        BARE: ["-c", BARE_CODE],
+        BARE_ONE_THREAD: ["-c", f"import os; os.environ['OPENBLAS_NUM_THREADS']='1'; {BARE_CODE}"],
+    }
+    for ex in shipped_sheet("slides").exercises:
+        answer = get_kind(ex.kind).expected(ex.params).canonical(ex.lang)
+        cmds[f"check slides#{ex.id}"] = [*_CLI, "check", f"slides#{ex.id}", answer]
+    return {**cmds, **STARTUP_OTHER}
 
 
 def _startup_env(cache_dir: str) -> dict[str, str]:
@@ -1604,10 +1624,12 @@ def _run_once(args: list[str], env: dict[str, str] | None = None) -> tuple[float
     return time.perf_counter() - t0, p.returncode
 
 
-def _import_times(args: list[str]) -> dict[str, tuple[float, float]]:
+def _import_times(
+    args: list[str], env: dict[str, str] | None = None
+) -> dict[str, tuple[float, float]]:
     """module -> (self, cumulative) seconds from ``python -X importtime``."""
     p = subprocess.run([sys.executable, "-X", "importtime", *args], capture_output=True,  # noqa: S603
-                       text=True, check=False)  # fmt: skip
+                       text=True, check=False, env=env)  # fmt: skip
     out: dict[str, tuple[float, float]] = {}
     for line in p.stderr.splitlines():
         if not line.startswith("import time:") or "cumulative" in line:
@@ -1617,10 +1639,13 @@ def _import_times(args: list[str]) -> dict[str, tuple[float, float]]:
     return out
 
 
-def import_costs(args: list[str], baseline: list[str], top: int = 15) -> dict[str, Any]:
-    """What ``args`` imports beyond ``baseline`` (both via ``python -X importtime``): the
-    extra modules' self times, grouped (cgtutor modules one by one, others by package)."""
-    mine, base = _import_times(args), _import_times(baseline)
+def import_costs(
+    args: list[str], baseline: list[str], top: int = 15, env: dict[str, str] | None = None
+) -> dict[str, Any]:
+    """What ``args`` imports beyond ``baseline`` (both via ``python -X importtime``, in
+    ``env``): the extra modules' self times, grouped (cgtutor modules one by one, others by
+    package)."""
+    mine, base = _import_times(args, env), _import_times(baseline, env)
     extra: dict[str, float] = {}
     count: dict[str, int] = {}
     for mod, (self_s, _) in mine.items():
@@ -1638,40 +1663,50 @@ def import_costs(args: list[str], baseline: list[str], top: int = 15) -> dict[st
 
 
 def bench_startup(runs: int) -> dict[str, Any]:
-    """Start-up of the commands (subprocess, best of ``runs``) against the bare import."""
+    """Start-up of the commands (subprocess, best of ``runs``) against the bare import.
+
+    The target holds when every ``check`` (one per shipped slide exercise) is within
+    :data:`STARTUP_TARGET_RATIO` of the bare import and exits 0; when it does not, the
+    report says what the slowest ``check`` imports beyond the bare import."""
     import tempfile
 
+    commands = startup_commands()
+    checks = [k for k in commands if k.startswith("check ")]
+    best = dict.fromkeys(commands, math.inf)
+    codes = dict.fromkeys(commands, 0)
     res: dict[str, Any] = {
         "runs": runs,
         "python": sys.executable,
         "commands": {},
         "bytecode": "cached (PYTHONPYCACHEPREFIX, one warm-up run each)",
+        "target_ratio": STARTUP_TARGET_RATIO,
     }
-    best = dict.fromkeys(STARTUP_COMMANDS, math.inf)
-    codes = dict.fromkeys(STARTUP_COMMANDS, 0)
     with tempfile.TemporaryDirectory(prefix="cgtutor-pycache-") as cache:
         env = _startup_env(cache)
-        for args in STARTUP_COMMANDS.values():
+        for args in commands.values():
             _run_once(args, env)  # warm-up: writes the bytecode cache
         # Interleaved rounds, so that a change of load hits every command alike.
         for _ in range(runs):
-            for name, args in STARTUP_COMMANDS.items():
+            for name, args in commands.items():
                 t, codes[name] = _run_once(args, env)
                 best[name] = min(best[name], t)
-    for name in STARTUP_COMMANDS:
-        res["commands"][name] = {"seconds": best[name], "exit_code": codes[name]}
-    bare = res["commands"]["bare import numpy, click, rich"]["seconds"]
-    for v in res["commands"].values():
-        v["ratio_to_bare"] = v["seconds"] / bare
-    check = res["commands"]["check slides#mipmap"]
-    res["target_ratio"] = STARTUP_TARGET_RATIO
-    res["check_meets_target"] = check["ratio_to_bare"] <= STARTUP_TARGET_RATIO
-    if not res["check_meets_target"] or check["exit_code"] != 0:
-        res["check_imports"] = import_costs(
-            STARTUP_COMMANDS["check slides#mipmap"],
-            STARTUP_COMMANDS["bare import numpy, click, rich"],
+        for name in commands:
+            res["commands"][name] = {"seconds": best[name], "exit_code": codes[name],
+                                     "ratio_to_bare": best[name] / best[BARE]}  # fmt: skip
+        worst = _worst_check(best)
+        res["check_worst"] = worst
+        res["check_worst_ratio"] = res["commands"][worst]["ratio_to_bare"]
+        res["check_meets_target"] = all(
+            res["commands"][k]["ratio_to_bare"] <= STARTUP_TARGET_RATIO and codes[k] == 0
+            for k in checks
         )
+        if not res["check_meets_target"]:
+            res["check_imports"] = import_costs(commands[worst], commands[BARE], env=env)
     return res
+
+
+def _worst_check(seconds: Mapping[str, float]) -> str:
+    return max((k for k in seconds if k.startswith("check ")), key=lambda k: seconds[k])
 
 
 # --------------------------------------------------------------------------------------------

@@ -199,7 +199,10 @@ def _scene_tables(report: dict[str, Any]) -> list[Any]:
         out.append(t)
     s = report.get("startup")
     if s:
-        t = Table(title=f"Start-up (subprocess, best of {s['runs']})")
+        verdict = "met" if s["check_meets_target"] else "MISSED"
+        t = Table(title=f"Start-up (subprocess, best of {s['runs']}); target: every check within "
+                  f"{s['target_ratio']}× of the bare import: {verdict} (slowest: "
+                  f"{s['check_worst']}, {s['check_worst_ratio']:.2f}×)")  # fmt: skip
         for c in ("command", "time", "ratio to bare import", "exit code"):
             t.add_column(c)
         for name, v in s["commands"].items():

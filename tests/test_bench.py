@@ -55,7 +55,7 @@ def test_quick_json_has_every_kernel_and_method() -> None:
     nums = _numbers(report)
     assert nums and all(math.isfinite(v) for v in nums)
     assert report["scenes"]["lighting_skip"]["array_equal"] is True
-    assert set(report["startup"]["commands"]) == set(bench.STARTUP_COMMANDS)
+    assert set(report["startup"]["commands"]) == set(bench.startup_commands())
     assert {"abs_max", "rel_max", "ulp_max"} <= set(
         next(r for r in report["results"] if r["kernel"] == "diffuse")
     )
