@@ -33,7 +33,6 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import replace
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -45,6 +44,7 @@ from cgtutor.answers import Scalar  # noqa: E402
 from cgtutor.grading import Grader, resolve_variant  # noqa: E402
 from cgtutor.kinds import get_kind, kind_names  # noqa: E402
 from cgtutor.kinds.base import grade_values  # noqa: E402
+from cgtutor.records import replace  # noqa: E402
 from cgtutor.sheets import Sheet, dump_sheet, generate, load_sheet  # noqa: E402
 
 #: Kinds whose variants are cheap to generate: these get per-student variants.

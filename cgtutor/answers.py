@@ -51,12 +51,12 @@ import math
 import re
 import unicodedata
 from collections.abc import Sequence
-from dataclasses import dataclass
 from decimal import Context, Decimal, DivisionByZero, InvalidOperation, Overflow
 from enum import Enum, StrEnum
 from fractions import Fraction
 
 from cgtutor.errors import AnswerFormatError, DomainError
+from cgtutor.records import Record
 
 __all__ = [
     "DEFAULT_TOLERANCE",
@@ -143,8 +143,7 @@ def _lang(lang: Language | str) -> Language:
         raise DomainError(f"The language {lang!r} is not supported; use 'de' or 'en'.") from None
 
 
-@dataclass(frozen=True)
-class Scalar:
+class Scalar(Record):
     """One value of an answer.
 
     ``value`` is the float (correctly rounded from the exact or 50-digit value); ``exact`` is
@@ -160,15 +159,27 @@ class Scalar:
     value: float
     exact: Fraction | None = None
 
+    def __init__(self, value: float, exact: Fraction | None = None) -> None:
+        # Written out (one Scalar per value of every graded answer): twice as fast as
+        # Record's generic __init__.
+        d = self.__dict__
+        d["value"] = value
+        d["exact"] = exact
 
-@dataclass(frozen=True)
-class Answer:
+
+class Answer(Record):
     """A parsed answer: its values in reading order, the row lengths if the student wrote
     rows (see the module docstring), and the text as typed."""
 
     values: tuple[Scalar, ...]
     rows: tuple[int, ...] | None
     text: str
+
+    def __init__(self, values: tuple[Scalar, ...], rows: tuple[int, ...] | None, text: str) -> None:
+        d = self.__dict__
+        d["values"] = values
+        d["rows"] = rows
+        d["text"] = text
 
     @property
     def floats(self) -> tuple[float, ...]:
@@ -349,15 +360,31 @@ class _K(Enum):
     END = "the end of the answer"
 
 
-@dataclass
 class _Tok:
-    kind: _K
-    pos: int
-    text: str
-    value: Fraction | None = None
-    integer: bool = False  # a plain digit string (usable as an exponent)
-    space_before: bool = False
-    space_after: bool = False
+    """A token (mutable: the tokenizer sets the spacing flags afterwards)."""
+
+    __slots__ = ("kind", "pos", "text", "value", "integer", "space_before", "space_after")
+
+    def __init__(
+        self,
+        kind: _K,
+        pos: int,
+        text: str,
+        value: Fraction | None = None,
+        integer: bool = False,  # a plain digit string (usable as an exponent)
+        space_before: bool = False,
+        space_after: bool = False,
+    ) -> None:
+        self.kind = kind
+        self.pos = pos
+        self.text = text
+        self.value = value
+        self.integer = integer
+        self.space_before = space_before
+        self.space_after = space_after
+
+    def __repr__(self) -> str:
+        return f"_Tok({self.kind.name}, {self.pos}, {self.text!r})"
 
     def describe(self, lang: Language = Language.EN, *, dative: bool = False) -> str:
         """The token in words: "the end of the answer", "the number '3'", "')'". German
@@ -1413,8 +1440,7 @@ def _exact_of(x: float | Fraction | int | str, what: str) -> Fraction:
     return Fraction(x)
 
 
-@dataclass(frozen=True)
-class Tolerance:
+class Tolerance(Record):
     """An accepted precision. Build with :meth:`places`, :meth:`significant`,
     :meth:`absolute` or :meth:`relative`.
 

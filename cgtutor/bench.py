@@ -46,10 +46,11 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from decimal import Context, Decimal
 from fractions import Fraction
 from typing import Any
+
+from cgtutor.records import Record
 
 # --------------------------------------------------------------------------------------------
 # Constants
@@ -1123,8 +1124,7 @@ def _answers_f32(inp: dict[str, Any]) -> Array:
 # ---- the registry ----------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class Kernel:
+class Kernel(Record):
     """One benchmarked computation: how to draw inputs, and each way to compute it."""
 
     name: str

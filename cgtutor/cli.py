@@ -240,6 +240,7 @@ def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool
 
 def _solution_json(ex: Any) -> dict[str, Any]:
     from cgtutor.kinds import get_kind
+    from cgtutor.records import as_dict
 
     k = get_kind(ex.kind)
     exp = k.expected(ex.params)
@@ -259,7 +260,7 @@ def _solution_json(ex: Any) -> dict[str, Any]:
         "tolerance": exp.tolerance.describe(ex.lang),
         "exact": sol.answer_exact,
         "decimal": sol.answer_decimal,
-        "steps": [s.__dict__ for s in sol.steps],
+        "steps": [as_dict(s) for s in sol.steps],
         "conventions": list(sol.conventions),
     }
 
@@ -300,7 +301,7 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
         sheet = load_sheet(ref)
         exercises = sheet.exercises
         if lang:
-            from dataclasses import replace
+            from cgtutor.records import replace
 
             exercises = [replace(e, lang=lang) for e in exercises]
         title = sheet.title

@@ -18,7 +18,6 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Sequence
-from dataclasses import dataclass
 from decimal import Decimal
 from fractions import Fraction
 from typing import Any
@@ -27,6 +26,7 @@ import sympy
 
 from cgtutor.errors import DomainError, ZeroVectorError
 from cgtutor.lighting import Backface, SpecularModel
+from cgtutor.records import Record
 
 __all__ = [
     "EXACT_EVAL_DIGITS",
@@ -245,8 +245,7 @@ def exact_ambient(r_a: Sequence[Any], L_a: Sequence[Any]) -> ExactVector:
     return tuple(a * b for a, b in zip(_rgb(r_a, "r_a"), _rgb(L_a, "L_a"), strict=True))
 
 
-@dataclass(frozen=True)
-class ExactLightSteps:
+class ExactLightSteps(Record):
     """The intermediate values for one light, for a worked solution."""
 
     #: normalize(light − point).
@@ -267,8 +266,7 @@ class ExactLightSteps:
     conventions_differ: bool
 
 
-@dataclass(frozen=True)
-class ExactPhongTerms:
+class ExactPhongTerms(Record):
     """Exact twin of :class:`cgtutor.lighting.PhongTerms` for one point."""
 
     ambient: ExactVector

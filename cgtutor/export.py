@@ -36,7 +36,6 @@ import re
 import unicodedata
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Sequence
-from dataclasses import replace
 from enum import StrEnum
 from fractions import Fraction
 from typing import Any
@@ -45,6 +44,7 @@ from cgtutor.answers import format_number, is_terminating
 from cgtutor.explain import solution_latex, solution_markdown, tex_escape
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Expected, Figure, Number, Statement, tr
+from cgtutor.records import replace
 from cgtutor.sheets import Exercise, Sheet
 
 #: Version tag of the JSON export (bump on incompatible changes).

@@ -28,13 +28,13 @@ import math
 import os
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import numpy.typing as npt
 
 from cgtutor.errors import CgtutorError, DomainError
+from cgtutor.records import Record
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     import moderngl
@@ -89,8 +89,7 @@ class GLUnavailableError(CgtutorError, RuntimeError):
     """No OpenGL context can be created here; ``str(err)`` says why and how to fix it."""
 
 
-@dataclass(frozen=True)
-class TexcoordImage:
+class TexcoordImage(Record):
     """What :func:`render_texcoords` reads back.
 
     Attributes

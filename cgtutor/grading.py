@@ -45,12 +45,13 @@ import re
 import tempfile
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from enum import StrEnum
 from fractions import Fraction
 from pathlib import Path
 from typing import IO, Any
 
+from cgtutor import records
 from cgtutor.answers import MAX_LENGTH, Answer, Scalar
 from cgtutor.errors import CgtutorError, InputFileError
 from cgtutor.kinds import get_kind
@@ -203,7 +204,7 @@ def resolve_variant(sheet: Sheet, student: str, exercise_id: str) -> Exercise:
                 raise UnknownStudentError(f"student {student!r} is not on the sheet's roster")
             seed = stable_seed(sheet.seed, student, exercise_id)
             ex = generate(shared.kind, seed, lang=sheet.lang, ex_id=exercise_id)
-            return replace(ex, student=student, variant=f"{shared.kind}@{seed}")
+            return records.replace(ex, student=student, variant=f"{shared.kind}@{seed}")
         return shared
     if others:
         raise UnknownStudentError(f"the sheet has no variant of {exercise_id!r} for {student!r}")
@@ -494,8 +495,7 @@ class Grader:
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class InputInfo:
+class InputInfo(records.Record):
     format: str  #: "csv" or "jsonl"
     encoding: str
     delimiter: str | None
@@ -570,8 +570,7 @@ def _decodes(f: IO[bytes], encoding: str, head: bytes) -> bool:
     return True
 
 
-@dataclass(frozen=True)
-class GradeOptions:
+class GradeOptions(records.Record):
     """How to read the answers and write the report (the CLI's options)."""
 
     columns: tuple[str, str, str] = DEFAULT_COLUMNS

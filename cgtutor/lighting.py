@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import dataclass, replace
 from enum import StrEnum
 from typing import Any
 
@@ -30,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cgtutor.errors import DomainError, ZeroVectorError
+from cgtutor.records import Record, replace
 
 __all__ = [
     "COLOR_LIMIT",
@@ -621,8 +621,7 @@ def specular(
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class PhongTerms:
+class PhongTerms(Record):
     """The Phong model's terms for every point (read-only arrays).
 
     ``total = ambient + Σ_j (diffuse[..., j, :] + specular[..., j, :])``, summed light by
@@ -643,8 +642,7 @@ class PhongTerms:
     backface: Backface
 
 
-@dataclass(frozen=True)
-class _Scene:
+class _Scene(Record):
     """Validated, flattened inputs of :func:`phong` in component-major layout."""
 
     lead: tuple[int, ...]

@@ -24,7 +24,6 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Sequence
-from dataclasses import dataclass
 from decimal import Decimal
 from enum import StrEnum
 from fractions import Fraction
@@ -35,6 +34,7 @@ import numpy as np
 import numpy.typing as npt
 
 from cgtutor.errors import DomainError
+from cgtutor.records import Record
 
 __all__ = [
     "DEFAULT_MAX_LOD",
@@ -952,8 +952,7 @@ def texture_lod(
 # --- mip level selection -------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class MipSelection:
+class MipSelection(Record):
     """Which levels a lookup reads, and how they are blended (OpenGL 4.6 §8.14.3).
 
     The result is ``(1 − weight)·τ[level0] + weight·τ[level1]``. ``magnified`` is True when

@@ -28,7 +28,6 @@ import hashlib
 import io
 import json
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +36,7 @@ from cgtutor.export import answer_record, sheet_markdown, variant_code
 from cgtutor.fsutil import atomic_write, inside, safe_stem
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import LANGS, tr
+from cgtutor.records import Record
 from cgtutor.sheets import Exercise, Sheet, dump_sheet, generate, stable_seed
 
 #: Version tag of the answer key file (bump on incompatible changes).
@@ -68,8 +68,7 @@ class RosterError(InputFileError):
     """A roster that cannot be used (names the file and line)."""
 
 
-@dataclass(frozen=True)
-class KindCount:
+class KindCount(Record):
     """One ``--kind KIND[:COUNT]`` request."""
 
     kind: str
@@ -523,8 +522,7 @@ def key_json(key: Mapping[str, Any]) -> str:
 # ---------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class Outputs:
+class Outputs(Record):
     """Every file of a problem set, path → text, in writing order."""
 
     files: dict[Path, str]

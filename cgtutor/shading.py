@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
 from decimal import Decimal
 from enum import StrEnum
 from fractions import Fraction
@@ -29,6 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from cgtutor.errors import DomainError
+from cgtutor.records import Record
 
 __all__ = [
     "Coverage",
@@ -238,8 +238,7 @@ def mesh_evaluations(
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class SphereSize:
+class SphereSize(Record):
     """Size of a UV sphere with ``slices`` longitudes and ``rings`` latitude bands.
 
     ``vertices`` counts shared (indexed) vertices; ``unshared_vertices = 3 * triangles``
@@ -322,8 +321,7 @@ def sphere_for_triangles(n: int) -> SphereSize:
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True, eq=False)
-class Coverage:
+class Coverage(Record):
     """The pixels a triangle covers.
 
     Attributes
@@ -335,11 +333,14 @@ class Coverage:
     count
         Number of covered pixels (``mask.sum()``).
 
-    Instances compare by identity (``eq=False``): numpy arrays have no single truth value.
+    Instances compare by identity: numpy arrays have no single truth value.
     """
 
     mask: npt.NDArray[np.bool_]
     count: int
+
+    __eq__ = object.__eq__
+    __hash__ = object.__hash__
 
 
 def _fraction(value: object) -> Fraction:

@@ -12,12 +12,13 @@ import os
 import random
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 from cgtutor.errors import CgtutorError, SheetError
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import DEFAULT_LANG, LANGS
+from cgtutor.records import Record
 
 if TYPE_CHECKING:  # pathlib costs ~3 ms at start-up; os.path does the job here
     from pathlib import Path
@@ -30,8 +31,7 @@ MAX_SEED = 2**63 - 1
 RESERVED_KEYS = ("id", "kind", "seed", "variant", "title", "student")
 
 
-@dataclass(frozen=True)
-class Exercise:
+class Exercise(Record):
     id: str
     kind: str
     params: dict[str, Any]
@@ -56,14 +56,14 @@ class Exercise:
         return out
 
 
-@dataclass
-class Sheet:
+class Sheet(Record):
     title: str
     lang: str
     exercises: list[Exercise]
     path: str | None = None
     seed: int | None = None
-    meta: dict[str, Any] = field(default_factory=dict)
+    #: The sheet's other top-level keys (read-only).
+    meta: Mapping[str, Any] = MappingProxyType({})
 
     def get(self, ex_id: str) -> Exercise:
         for ex in self.exercises:

@@ -28,7 +28,6 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Sequence
-from dataclasses import dataclass
 from decimal import Decimal
 from enum import StrEnum
 from fractions import Fraction
@@ -38,6 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cgtutor.errors import AnswerFormatError, DegenerateTriangleError, DomainError
+from cgtutor.records import Record
 
 __all__ = [
     "BORDER",
@@ -531,8 +531,7 @@ def barycentric_exact(
     return lam_a, lam_b, lam_c
 
 
-@dataclass(frozen=True)
-class TexcoordResult:
+class TexcoordResult(Record):
     """Texture coordinates of a point in a triangle (REFERENCE.md §4).
 
     Attributes

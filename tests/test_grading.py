@@ -10,7 +10,6 @@ import signal
 import subprocess
 import sys
 import time
-from dataclasses import replace
 from fractions import Fraction
 from pathlib import Path
 
@@ -32,6 +31,7 @@ from cgtutor.grading import (
     resolve_variant,
 )
 from cgtutor.kinds import get_kind
+from cgtutor.records import replace
 from cgtutor.sheets import Sheet, dump_sheet, generate, load_sheet, shipped_sheet, stable_seed
 
 ROOT = Path(__file__).resolve().parent.parent

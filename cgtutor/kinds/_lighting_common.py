@@ -26,7 +26,6 @@ import json
 import math
 import random
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
@@ -35,6 +34,7 @@ from cgtutor.answers import Tolerance, format_number
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Expected, Figure, Misconception, Number, Step, tr
 from cgtutor.lighting import Backface, SpecularModel
+from cgtutor.records import Record
 
 if TYPE_CHECKING:  # pragma: no cover
     import sympy
@@ -173,8 +173,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class Light:
+class Light(Record):
     position: Vec
     color: Vec
     specular_color: Vec | None = None
@@ -185,8 +184,7 @@ class Light:
         return self.specular_color if self.specular_color is not None else self.color
 
 
-@dataclass(frozen=True)
-class Scene:
+class Scene(Record):
     """A validated scene with exact (Fraction) inputs."""
 
     point: Vec
@@ -208,8 +206,7 @@ class Scene:
         return self.lights[self.light - 1]
 
 
-@dataclass(frozen=True)
-class SceneFields:
+class SceneFields(Record):
     """Which fields a lighting kind takes."""
 
     #: Keys of ``reflectance`` the kind needs (all required).
@@ -456,8 +453,7 @@ def _eye(sc: Scene) -> Vec:
     return _vec3([p + n for p, n in zip(sc.point, sc.normal, strict=True)])
 
 
-@dataclass(frozen=True)
-class Terms:
+class Terms(Record):
     """The model's terms at the point: ambient, and diffuse and specular per light."""
 
     ambient: FVec
@@ -857,8 +853,7 @@ def sym_dec_vec(v: Sequence[sympy.Expr], lang: str) -> str:
     return dec_vec([sym_float(c) for c in v], lang)
 
 
-@dataclass(frozen=True)
-class ExactLight:
+class ExactLight(Record):
     d: tuple[Any, ...]  # l − x
     length: Any  # |l − x|
     L: tuple[Any, ...]
@@ -871,8 +866,7 @@ class ExactLight:
     specular: tuple[Any, ...]
 
 
-@dataclass(frozen=True)
-class ExactScene:
+class ExactScene(Record):
     N: tuple[Any, ...]
     n_len: Any
     e: tuple[Any, ...] | None

@@ -26,7 +26,6 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
 from enum import StrEnum
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -40,6 +39,7 @@ from cgtutor.answers import (
     parse_answer,
 )
 from cgtutor.errors import AnswerFormatError
+from cgtutor.records import Record
 
 if TYPE_CHECKING:
     import random
@@ -63,8 +63,7 @@ class Verdict(StrEnum):
     UNPARSEABLE = "unparseable"
 
 
-@dataclass(frozen=True)
-class Expected:
+class Expected(Record):
     """The answer key of one exercise.
 
     ``values`` are the components in the order a student writes them; ``labels`` name them
@@ -98,16 +97,14 @@ class Expected:
         return canonical_text(values, lang=lang, places=places, rows=self.rows)
 
 
-@dataclass(frozen=True)
-class Misconception:
+class Misconception(Record):
     """A named mistake: its stable code, and the answer it produces for these parameters."""
 
     code: str
     values: tuple[Number, ...]
 
 
-@dataclass(frozen=True)
-class CheckResult:
+class CheckResult(Record):
     """The verdict on one answer. ``code`` is a misconception code, ``"format"`` for an
     unparseable answer, ``"wrong-count"`` for the wrong number of values, or ``None``."""
 
@@ -116,6 +113,22 @@ class CheckResult:
     feedback: str
     code: str | None = None
     components: tuple[bool, ...] = ()
+
+    def __init__(
+        self,
+        verdict: Verdict,
+        score: float,
+        feedback: str,
+        code: str | None = None,
+        components: tuple[bool, ...] = (),
+    ) -> None:
+        # Written out (one per graded answer): twice as fast as Record's generic __init__.
+        d = self.__dict__
+        d["verdict"] = verdict
+        d["score"] = score
+        d["feedback"] = feedback
+        d["code"] = code
+        d["components"] = components
 
     @property
     def correct(self) -> bool:
@@ -131,8 +144,7 @@ class CheckResult:
         }
 
 
-@dataclass(frozen=True)
-class Step:
+class Step(Record):
     """One step of a worked solution: formula, then substitution, then value.
 
     Plain fields are Unicode text for the terminal and Markdown; ``*_tex`` fields are LaTeX
@@ -151,8 +163,7 @@ class Step:
     note: str = ""
 
 
-@dataclass(frozen=True)
-class Figure:
+class Figure(Record):
     """Data for a picture; :mod:`cgtutor.render` draws it.
 
     ``type`` is one of ``"grid"`` (``data["cells"]``: rows of numbers or ``None``, top row
@@ -167,15 +178,13 @@ class Figure:
     caption: str = ""
 
 
-@dataclass(frozen=True)
-class Statement:
+class Statement(Record):
     text: str
     figures: tuple[Figure, ...] = ()
     answer_format: str = ""
 
 
-@dataclass(frozen=True)
-class Solution:
+class Solution(Record):
     """The worked solution: the steps and the final answer in exact and decimal form."""
 
     steps: tuple[Step, ...]
@@ -185,15 +194,27 @@ class Solution:
     conventions: tuple[str, ...] = ()
 
 
-@dataclass
 class Kind:
-    """One exercise kind. Subclass and fill in the duties; see the module docstring."""
+    """One exercise kind. Subclass and fill in the duties; see the module docstring.
 
-    name: str = ""
-    title_de: str = ""
-    title_en: str = ""
-    #: misconception code -> (German message, English message); explains, never gives away.
-    messages: dict[str, tuple[str, str]] = field(default_factory=dict)
+    ``messages`` maps each misconception code to its (German, English) message, which
+    explains the mistake and never gives the answer away.
+    """
+
+    def __init__(
+        self,
+        name: str = "",
+        title_de: str = "",
+        title_en: str = "",
+        messages: dict[str, tuple[str, str]] | None = None,
+    ) -> None:
+        self.name = name
+        self.title_de = title_de
+        self.title_en = title_en
+        self.messages: dict[str, tuple[str, str]] = dict(messages or {})
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(name={self.name!r})"
 
     # -- duties every kind implements -------------------------------------------------
     def generate(self, rng: random.Random) -> dict[str, Any]:

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import random
 from collections.abc import Mapping
-from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
@@ -37,6 +36,7 @@ from cgtutor.kinds.base import (
     distinct_misconceptions,
     tr,
 )
+from cgtutor.records import Record
 from cgtutor.shading import (
     GOURAUD_EVALUATIONS_PER_TRIANGLE,
     Shading,
@@ -64,8 +64,7 @@ FIELDS = (*SHAPES, "shared", "covered_pixels", "tolerance")
 LABELS = ("flat", "Gouraud", "Phong")
 
 
-@dataclass(frozen=True)
-class _Mesh:
+class _Mesh(Record):
     triangles: int
     vertices: int
     shared: bool

@@ -34,7 +34,6 @@ import functools
 import json
 import random
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
@@ -56,6 +55,7 @@ from cgtutor.kinds.base import (
 )
 from cgtutor.kinds.texcoord import CACHE_SIZE, cache_key, num, point_text
 from cgtutor.kinds.wrap import parse_tokens
+from cgtutor.records import Record
 from cgtutor.texture import BORDER, Wrap, nearest_texel_exact
 
 FIELDS = ("texture", "uv", "wrap", "border", "size", "question", "candidates", "points")
@@ -158,8 +158,7 @@ def _rgb(c: str | Sequence[Any]) -> RGB:
     return (r, g, b)
 
 
-@dataclass(frozen=True)
-class _Setup:
+class _Setup(Record):
     texture: tuple[tuple[RGB, ...], ...]  # top row first
     uv: tuple[Pair, Pair, Pair, Pair]
     wrap: Wrap
@@ -186,8 +185,7 @@ def _setup(params: Mapping[str, Any]) -> _Setup:
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class _Variant:
+class _Variant(Record):
     uv: tuple[Pair, Pair, Pair, Pair]
     wrap: Wrap
     flip: bool = False
@@ -340,7 +338,6 @@ def _label(c: RGB, lang: str) -> str:
     return PALETTE[name][3] if lang == "de" else PALETTE[name][2]
 
 
-@dataclass(frozen=True)
 class ColourExpected(Expected):
     """The key of a ``texels`` question: palette indices, written as colour names."""
 

@@ -30,7 +30,6 @@ import math
 import random
 import re
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
@@ -166,7 +165,6 @@ def _border_word(tok: str) -> int | None:
     return BORDER if tok in BORDER_WORDS else None
 
 
-@dataclass(frozen=True)
 class WrapExpected(Expected):
     """The key of a wrap exercise: texel indices, BORDER (−1) written as a word."""
 
