@@ -166,25 +166,46 @@ def test_cli_group_object_is_click():
     assert isinstance(cli, click.Group)
 
 
-def test_check_imports_only_what_it_needs():
-    # Start-up: `check` loads its own kind only, and neither sympy nor rich's console.
+@pytest.mark.parametrize(
+    ("ex_id", "kind_modules"),
+    [
+        ("diffus", ["cgtutor.kinds._lighting_common", "cgtutor.kinds.diffuse"]),
+        ("schattierung", ["cgtutor.kinds.shading_count"]),
+        (
+            "rechteck",
+            ["cgtutor.kinds.texcoord", "cgtutor.kinds.texture_mapping", "cgtutor.kinds.wrap"],
+        ),
+        ("texturkoordinaten", ["cgtutor.kinds.texcoord"]),
+        ("mipmap", ["cgtutor.kinds.mipmap"]),
+    ],
+)
+def test_check_imports_only_what_it_needs(ex_id, kind_modules):
+    # Start-up: `check` loads its own kind only (with the modules it is built from), neither
+    # sympy nor rich's console, and no dataclasses (they compile code at import).
     import subprocess
     import sys
 
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets import shipped_sheet
+
+    ex = shipped_sheet("slides").get(ex_id)
+    answer = get_kind(ex.kind).expected(ex.params).canonical(ex.lang)
     code = (
         "import sys\n"
         "from cgtutor.cli import main\n"
         "try:\n"
-        "    main(['check', 'slides#mipmap', '158 133 / 113 108 / 128'])\n"
+        f"    main(['check', 'slides#{ex_id}', {answer!r}])\n"
         "except SystemExit as e:\n"
         "    assert e.code == 0, e.code\n"
         "mods = set(sys.modules)\n"
         "kinds = sorted(m for m in mods if m.startswith('cgtutor.kinds.') and m != "
         "'cgtutor.kinds.base')\n"
-        "assert kinds == ['cgtutor.kinds.mipmap'], kinds\n"
+        f"assert kinds == {kind_modules!r}, kinds\n"
         "assert 'sympy' not in mods and 'rich.console' not in mods, 'heavy import'\n"
+        "assert 'dataclasses' not in mods, 'records on the start-up path are cgtutor.records'\n"
     )
-    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
 
 
 def _entry_state(*args: str, env_extra: dict[str, str] | None = None) -> tuple[int, str]:
