@@ -407,6 +407,8 @@ def practice_cmd(kinds: tuple[str, ...], lang: str | None, seed: int | None, cou
                 done += 1
                 break
             if cmd in ("h", "hint", "hinweis", "?"):
+                for line in k.hint(ex.params, lg):
+                    con.print(line, markup=False, highlight=False)
                 con.print(k.statement(ex.params, lg).answer_format or "—")
                 continue
             if not cmd:

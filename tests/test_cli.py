@@ -149,6 +149,36 @@ def test_practice_loop_scores_and_quits():
     assert "Score:" in res.output
 
 
+def test_practice_hint_shows_the_method_not_the_answer():
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets import generate
+
+    res = run("practice", "mipmap", "--seed", "1", "--count", "1", "--lang", "en", input="h\nq\n")
+    assert res.exit_code == 0
+    # the slide formula C_d[i,j] = ¼ (…) of the first texel, then the answer format
+    assert "C1[0,0] = ¼ (C0[0,0] + C0[0,1] + C0[1,0] + C0[1,1])" in res.output
+    assert "Score: 0.00 of 0" in res.output
+    ex = generate("mipmap", 1, lang="en")
+    key = get_kind("mipmap").expected(ex.params).canonical("en")
+    assert key not in res.output
+
+
+def test_hint_of_every_kind_has_formulas_and_no_key():
+    from cgtutor.kinds import get_kind, kind_names
+    from cgtutor.kinds.base import HINT_LINES
+    from cgtutor.sheets import generate
+
+    for name in kind_names():
+        ex = generate(name, 3, lang="de")
+        k = get_kind(name)
+        lines = k.hint(ex.params, "de")
+        assert 1 <= len(lines) <= HINT_LINES, name
+        assert all(": " in line or line == "…" for line in lines), name
+        key = k.expected(ex.params).canonical("de")
+        if len(key) > 2:  # a choice letter ("D") is in any German text
+            assert key not in "\n".join(lines), name
+
+
 def test_internal_error_is_one_line(monkeypatch):
     import cgtutor.sheets
 

@@ -47,6 +47,9 @@ if TYPE_CHECKING:
 LANGS = ("de", "en")
 DEFAULT_LANG = "de"
 
+#: At most this many lines in a hint (:meth:`Kind.hint`).
+HINT_LINES = 8
+
 #: A value in an answer key: exact where the inputs are exact, else a float.
 Number = Fraction | float
 
@@ -236,6 +239,19 @@ class Kind:
         raise NotImplementedError
 
     # -- shared machinery ---------------------------------------------------------------
+    def hint(self, params: Mapping[str, Any], lang: str) -> list[str]:
+        """The method without the working: the worked solution's steps as "title: formula",
+        each formula once, at most :data:`HINT_LINES` of them (practice's 'h')."""
+        seen: set[str] = set()
+        lines: list[str] = []
+        for step in self.explain(params, lang).steps:
+            if step.formula and step.formula not in seen:
+                seen.add(step.formula)
+                lines.append(f"{step.title}: {step.formula}")
+        if len(lines) > HINT_LINES:
+            lines = [*lines[: HINT_LINES - 1], "…"]
+        return lines
+
     def title(self, lang: str) -> str:
         return tr(lang, de=self.title_de, en=self.title_en)
 
