@@ -314,18 +314,21 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
         return
     if fmt in ("markdown", "latex"):
         from cgtutor.explain import solution_latex, solution_markdown
-        from cgtutor.export import latex_document
+        from cgtutor.export import figure_latex, figure_markdown, latex_document
 
         parts = []
         for e in exercises:
             k = get_kind(e.kind)
             render_fn = solution_markdown if fmt == "markdown" else solution_latex
+            figure_fn = figure_markdown if fmt == "markdown" else figure_latex
+            st = k.statement(e.params, e.lang)
             parts.append(
                 render_fn(
                     f"{k.title(e.lang)} ({e.id})",
-                    k.statement(e.params, e.lang).text,
+                    st.text,
                     k.explain(e.params, e.lang),
                     e.lang,
+                    [figure_fn(f, e.lang) for f in st.figures],
                 )
             )
         if fmt == "markdown":

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from cgtutor.kinds.base import Solution, Step, tr
 
 
@@ -29,8 +31,14 @@ def _md_step(i: int, s: Step, lang: str) -> list[str]:
     return out
 
 
-def solution_markdown(title: str, statement: str, sol: Solution, lang: str) -> str:
+def solution_markdown(
+    title: str, statement: str, sol: Solution, lang: str, figures: Sequence[str] = ()
+) -> str:
+    """A worked solution as Markdown; ``figures`` are the statement's figures, already
+    rendered (:func:`cgtutor.export.figure_markdown`), shown after the statement."""
     lines = [f"### {title}", "", statement, ""]
+    for fig in figures:
+        lines += [fig.rstrip("\n"), ""]
     lines.append(f"**{tr(lang, de='Lösungsweg', en='Worked solution')}**")
     lines.append("")
     for i, s in enumerate(sol.steps, 1):
@@ -90,14 +98,16 @@ def tex_escape(text: str) -> str:
     return "".join(out)
 
 
-def solution_latex(title: str, statement: str, sol: Solution, lang: str) -> str:
-    """A LaTeX fragment (a subsection); :func:`cgtutor.export.latex_document` wraps them."""
-    lines = [
-        rf"\subsection*{{{tex_escape(title)}}}",
-        tex_escape(statement),
-        "",
-        r"\begin{enumerate}",
-    ]
+def solution_latex(
+    title: str, statement: str, sol: Solution, lang: str, figures: Sequence[str] = ()
+) -> str:
+    """A LaTeX fragment (a subsection); :func:`cgtutor.export.latex_document` wraps them.
+    ``figures`` are the statement's figures, already rendered
+    (:func:`cgtutor.export.figure_latex`)."""
+    lines = [rf"\subsection*{{{tex_escape(title)}}}", tex_escape(statement), ""]
+    for fig in figures:
+        lines += [fig.rstrip("\n"), ""]
+    lines.append(r"\begin{enumerate}")
     for s in sol.steps:
         lines.append(rf"\item \textbf{{{tex_escape(s.title)}}}")
         parts = []

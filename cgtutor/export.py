@@ -365,8 +365,11 @@ def sheet_markdown(sheet: Sheet, *, lang: str | None = None, solutions: bool = F
                 k = get_kind(ex.kind)
                 st = k.statement(ex.params, lg)
                 text = st.text + "\n\n" + identity_line(ex, name, lg)
+                figs = [figure_markdown(f, lg) for f in st.figures]
                 out.append(
-                    solution_markdown(f"{n}. {_title(ex, lg)}", text, k.explain(ex.params, lg), lg)
+                    solution_markdown(
+                        f"{n}. {_title(ex, lg)}", text, k.explain(ex.params, lg), lg, figs
+                    )
                 )
             else:
                 out.append(exercise_markdown(ex, lg, n, sheet_name=name))
@@ -625,7 +628,8 @@ def sheet_latex(sheet: Sheet, *, lang: str | None = None, solutions: bool = Fals
             if solutions:
                 k = get_kind(ex.kind)
                 st = k.statement(ex.params, lg)
-                frag = solution_latex(_title(ex, lg), st.text, k.explain(ex.params, lg), lg)
+                figs = [figure_latex(f, lg) for f in st.figures]
+                frag = solution_latex(_title(ex, lg), st.text, k.explain(ex.params, lg), lg, figs)
                 body.append(frag)
                 body.append(r"{\footnotesize " + tex_escape(identity_line(ex, name, lg)) + "}")
             else:

@@ -179,6 +179,17 @@ def test_hint_of_every_kind_has_formulas_and_no_key():
             assert key not in "\n".join(lines), name
 
 
+def test_worked_solutions_show_the_statements_figures():
+    # the slides' 4×4 red channel (its rows) and the four candidate pictures of the rectangle
+    md = run("solve", "slides#mipmap", "--format", "markdown", "--lang", "en").stdout
+    assert "| 0 | 159 | 160 | 133 | 133 |" in md and "| 3 | 116 | 113 | 208 | 109 |" in md
+    assert md.index("| 0 | 159") < md.index("**Worked solution**")
+    md = run("solve", "slides#rechteck", "--format", "markdown", "--lang", "en").stdout
+    assert all(f"**Picture {c}**" in md for c in "ABCD")
+    tex = run("solve", "slides#mipmap", "--format", "latex").stdout
+    assert "208" in tex.split(r"\begin{enumerate}")[0]
+
+
 def test_internal_error_is_one_line(monkeypatch):
     import cgtutor.sheets
 
