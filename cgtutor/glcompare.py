@@ -3,7 +3,8 @@
 For an instructor in class: the triangle of a ``shading-count`` exercise rasterized by the
 driver, the texture coordinates a ``texcoord`` exercise asks for as the driver interpolates
 them, the texels a ``wrap`` exercise reaches under every wrap mode, the mip-map levels that
-``glGenerateMipmap`` builds for a ``mipmap`` exercise (float and 8-bit). Everything runs through
+``glGenerateMipmap`` builds for a ``mipmap`` exercise (float and 8-bit), the level of detail and
+the levels the driver reads for a ``lod`` exercise. Everything runs through
 :mod:`cgtutor.glrender` (Mesa llvmpipe, headless); where OpenGL leaves a choice to the
 implementation (the mip-map filter, clipping at the viewport border), the notes say so.
 """
@@ -228,11 +229,49 @@ def _mipmap(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
     )
 
 
+#: Mesa llvmpipe computes λ with an approximate log2: measured within 0.043 of log2 ρ on the
+#: generated ``lod`` exercises and the edge cases of tests/test_gl.py.
+MESA_LOD_TOLERANCE = 0.05
+
+
+def _lod(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+    from cgtutor.glrender import render_lod
+    from cgtutor.kinds.lod import KIND
+
+    rho, lam, d, d1, d2, w = KIND.expected(params).values
+    (tw, th), quad = params["texture"], params["quad"]
+    rep = tuple(float(_frac(v)) for v in params.get("repeat", (1, 1)))
+    gl = render_lod((int(tw), int(th)), (int(quad[0]), int(quad[1])), (rep[0], rep[1]))
+    blend = float(d1) + float(w)
+    out.rows += [
+        ("λ", f"{float(lam):.4f}", f"{gl.lod:.4f}", abs(gl.lod - float(lam)) <= MESA_LOD_TOLERANCE),
+        (tr(lang, de="Stufe (GL_LINEAR_MIPMAP_NEAREST)", en="level (GL_LINEAR_MIPMAP_NEAREST)"),
+         str(int(d)), f"{gl.nearest_level:g}", gl.nearest_level == float(d)),
+        (tr(lang, de="d₁ + w (GL_LINEAR_MIPMAP_LINEAR)", en="d₁ + w (GL_LINEAR_MIPMAP_LINEAR)"),
+         f"{blend:.4f}", f"{gl.linear_value:.4f}",
+         abs(gl.linear_value - blend) <= MESA_LOD_TOLERANCE),
+    ]  # fmt: skip
+    out.notes.append(
+        tr(
+            lang,
+            de="Jede Stufe der Textur hält ihre Nummer als Wert: gelesen wird also die Stufe "
+            "(MIPMAP_NEAREST) bzw. d₁ + w (MIPMAP_LINEAR); λ liefert textureQueryLod. llvmpipe "
+            f"rechnet log₂ genähert (bis {MESA_LOD_TOLERANCE} neben log₂ ρ); der Schlüssel "
+            "folgt der Formel der Spezifikation.",
+            en="Each level of the texture holds its number as its value, so the lookup reads "
+            "the level (MIPMAP_NEAREST) or d₁ + w (MIPMAP_LINEAR); textureQueryLod gives λ. "
+            f"llvmpipe approximates log₂ (within {MESA_LOD_TOLERANCE} of log₂ ρ); the key "
+            "follows the specification's formula.",
+        )
+    )
+
+
 _COMPARERS: dict[str, Callable[[Mapping[str, Any], str, GLComparison], None]] = {
     "shading-count": _shading,
     "texcoord": _texcoord,
     "wrap": _wrap,
     "mipmap": _mipmap,
+    "lod": _lod,
 }
 
 

@@ -46,8 +46,10 @@ __all__ = [
     "gl_context",
     "gl_renderer",
     "generate_mipmaps",
+    "LodImage",
     "render_count_overlaps",
     "render_coverage",
+    "render_lod",
     "render_texcoords",
     "sample_texture",
 ]
@@ -83,6 +85,8 @@ GL_WRAP_MODES = {
 }
 #: Filters by their GL names (the values of cgtutor.texture.Filter compare equal to these).
 GL_FILTERS = {"GL_NEAREST": GL_NEAREST, "GL_LINEAR": GL_LINEAR}
+GL_LINEAR_MIPMAP_NEAREST = 0x2701
+GL_LINEAR_MIPMAP_LINEAR = 0x2703
 
 
 class GLUnavailableError(CgtutorError, RuntimeError):
@@ -788,3 +792,111 @@ def generate_mipmaps(
             raw = tex.read(level=level, alignment=1)
             out.append(np.frombuffer(raw, dtype=np_dtype).reshape(lh, lw).copy())
     return out
+
+
+# ----------------------------------------------------------------------------------------------
+# Level of detail
+
+_LOD_VS = """
+#version 330
+in vec2 in_pos;
+in vec2 in_uv;
+out vec2 uv;
+void main() {
+    uv = in_uv;
+    gl_Position = vec4(in_pos, 0.0, 1.0);
+}
+"""
+
+# textureQueryLod needs GLSL 4.00 (llvmpipe has 4.50).
+_LOD_FS = """
+#version 400
+uniform sampler2D tex;
+in vec2 uv;
+out vec4 color;
+void main() {
+    vec2 q = textureQueryLod(tex, uv);
+    color = vec4(texture(tex, uv).r, q.x, q.y, 1.0);
+}
+"""
+
+
+class LodImage(Record):
+    """What the driver does on a screen-aligned textured rectangle (:func:`render_lod`).
+
+    Every pixel sees the same derivatives, so each field is one number: the median over the
+    pixels (they agree to float32 rounding).
+    """
+
+    #: The value read with GL_LINEAR_MIPMAP_NEAREST: the level d (level d holds the value d).
+    nearest_level: float
+    #: The value read with GL_LINEAR_MIPMAP_LINEAR: (1 − w)·d1 + w·d2 = d1 + w.
+    linear_value: float
+    #: textureQueryLod(...).y: the driver's λ.
+    lod: float
+
+
+def render_lod(
+    texture: tuple[int, int], quad: tuple[int, int], repeat: tuple[float, float] = (1.0, 1.0)
+) -> LodImage:
+    """Draw a W×H mip-mapped texture on a Px×Py screen-aligned rectangle with texture
+    coordinates (0, 0) … (S, T) and report the level of detail the driver uses.
+
+    Level d of the texture holds the value d everywhere, so the sampled value is the level
+    (GL_LINEAR_MIPMAP_NEAREST) or d1 + w (GL_LINEAR_MIPMAP_LINEAR, levels d1 and d1 + 1 blended
+    by w); ``textureQueryLod`` gives λ itself (OpenGL 4.6 §8.14.1, §8.14.3).
+
+    Raises
+    ------
+    DomainError
+        Sides that are not powers of two, or too large.
+    GLUnavailableError
+        When no OpenGL context can be created.
+    """
+    w, h = (int(v) for v in texture)
+    px, py = _check_size(*(int(v) for v in quad))
+    if min(w, h) < 1 or max(w, h) > MAX_VIEWPORT or w & (w - 1) or h & (h - 1):
+        raise DomainError(
+            f"The texture sides must be powers of two up to {MAX_VIEWPORT}, not {w} × {h}."
+        )
+    s, t = (float(v) for v in repeat)
+    levels = max(w, h).bit_length()
+    quad_data = np.array(
+        [[-1, -1, 0, 0], [1, -1, s, 0], [-1, 1, 0, t], [-1, 1, 0, t], [1, -1, s, 0], [1, 1, s, t]],
+        dtype=np.float32,
+    )
+    values = []
+    with _scratch() as (ctx, objects):
+        tex = ctx.texture((w, h), 1, np.zeros((h, w), np.float32).tobytes(), dtype="f4")
+        objects.append(tex)
+        tex.build_mipmaps(base=0, max_level=levels - 1)
+        for d in range(levels):
+            lw, lh = max(1, w >> d), max(1, h >> d)
+            tex.write(np.full((lh, lw), float(d), np.float32).tobytes(), level=d)
+        program = ctx.program(vertex_shader=_LOD_VS, fragment_shader=_LOD_FS)
+        objects.append(program)
+        program["tex"].value = 0  # type: ignore[union-attr]
+        vbo = ctx.buffer(quad_data.tobytes())
+        objects.append(vbo)
+        vao = ctx.vertex_array(program, [(vbo, "2f 2f", "in_pos", "in_uv")])
+        objects.append(vao)
+        target = ctx.renderbuffer((px, py), components=4, dtype="f4")
+        objects.append(target)
+        fbo = ctx.framebuffer(color_attachments=[target])
+        objects.append(fbo)
+        fbo.use()
+        ctx.viewport = (0, 0, px, py)
+        ctx.disable(ctx.CULL_FACE | ctx.DEPTH_TEST | ctx.BLEND)
+        tex.use(location=0)
+        for min_filter in (GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR_MIPMAP_LINEAR):
+            tex.filter = (min_filter, GL_LINEAR)
+            fbo.clear(0.0, 0.0, 0.0, 0.0)
+            vao.render(ctx.TRIANGLES)
+            raw = fbo.read(components=4, dtype="f4", alignment=1)
+            values.append(np.frombuffer(raw, dtype=np.float32).reshape(py, px, 4))
+    near, lin = values
+    return LodImage(
+        nearest_level=float(np.median(near[..., 0])),
+        linear_value=float(np.median(lin[..., 0])),
+        lod=float(np.median(near[..., 2])),
+    )

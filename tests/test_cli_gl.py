@@ -36,6 +36,13 @@ def test_slides_exercises_render_and_agree(ref):
     assert res.rows and res.agree
 
 
+def test_lod_exercise_renders_and_agrees():
+    ex, _ = resolve("lod@3")
+    res = compare(ex.kind, ex.params, "en")
+    assert res.rows and res.agree
+    assert "lod" in supported_kinds()
+
+
 def test_slides_triangle_covers_69_on_the_driver():
     ex, _ = resolve("slides#schattierung")
     res = compare(ex.kind, ex.params, "en")

@@ -463,6 +463,38 @@ def test_mipmaps_u8_non_square_equal_mesa_model() -> None:
 
 
 # ----------------------------------------------------------------------------------------------
+# Level of detail: the lod kind's key against the driver's λ and the levels it reads
+
+
+def test_lod_harness_powers_of_two_are_exact() -> None:
+    # ρ a power of two: every log2 is exact, also llvmpipe's approximation.
+    # 256/64 = 4 → λ = 2: MIPMAP_NEAREST ⌈2.5⌉ − 1 = 2, MIPMAP_LINEAR levels 2, 3 with w = 0
+    assert glrender.render_lod((256, 256), (64, 64)) == glrender.LodImage(2.0, 2.0, 2.0)
+    # 64/256 = 1/4 → λ = −2: magnification, the base level
+    assert glrender.render_lod((64, 64), (256, 256)) == glrender.LodImage(0.0, 0.0, -2.0)
+    # 16·4/1 = 64 → λ = 6 beyond the last level 4: both filters read level 4
+    assert glrender.render_lod((16, 16), (1, 1), (4, 4)) == glrender.LodImage(4.0, 4.0, 6.0)
+
+
+def test_lod_kind_levels_equal_the_drivers_and_lambda_within_its_log2() -> None:
+    from cgtutor.glcompare import MESA_LOD_TOLERANCE
+    from cgtutor.kinds.lod import KIND
+    from cgtutor.sheets import generate
+
+    worst = 0.0
+    for seed in range(150):
+        p = generate("lod", seed).params
+        rho, lam, d, d1, d2, w = KIND.expected(p).values
+        rep = tuple(float(Fraction(str(v))) for v in p["repeat"])
+        gl = glrender.render_lod(tuple(p["texture"]), tuple(p["quad"]), rep)
+        assert gl.nearest_level == float(d), (seed, p, gl)
+        worst = max(worst, abs(gl.lod - float(lam)), abs(gl.linear_value - float(d1) - float(w)))
+    # llvmpipe's approximate log2 (measured worst 0.043); the level decisions above are exact
+    # because generated λ keep 0.1 away from the rounding points.
+    assert worst <= MESA_LOD_TOLERANCE
+
+
+# ----------------------------------------------------------------------------------------------
 # Texture coordinates: cgtutor.texture.barycentric / interpolate against noperspective varyings
 
 

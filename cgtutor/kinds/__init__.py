@@ -22,6 +22,7 @@ KIND_MODULES: dict[str, str] = {
     "texcoord": "cgtutor.kinds.texcoord",
     "wrap": "cgtutor.kinds.wrap",
     "mipmap": "cgtutor.kinds.mipmap",
+    "lod": "cgtutor.kinds.lod",
 }
 
 
