@@ -77,6 +77,8 @@ __all__ = [
     "ToleranceKind",
     "canonical_text",
     "format_number",
+    "fraction_tex",
+    "fraction_text",
     "parse_answer",
     "parse_choice",
     "parse_int",
@@ -1679,6 +1681,33 @@ def format_number(
     if abs(v) * 10**places >= limit:
         raise too_long
     return _fixed(v, places, lg)
+
+
+def fraction_text(x: Fraction | int) -> str:
+    """An exact rational as ``p/q``, an integer as itself (for worked solutions and keys).
+
+    Example
+    -------
+    >>> fraction_text(Fraction(633, 4)), fraction_text(Fraction(-6, 3))
+    ('633/4', '-2')
+    """
+    q = Fraction(x)
+    return str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
+
+
+def fraction_tex(x: Fraction | int) -> str:
+    r"""An exact rational in LaTeX math: ``\tfrac{p}{q}``, the sign in front.
+
+    Example
+    -------
+    >>> fraction_tex(Fraction(-1, 4)), fraction_tex(Fraction(5))
+    ('-\\tfrac{1}{4}', '5')
+    """
+    q = Fraction(x)
+    if q.denominator == 1:
+        return str(q.numerator)
+    sign = "-" if q < 0 else ""
+    return rf"{sign}\tfrac{{{abs(q.numerator)}}}{{{q.denominator}}}"
 
 
 def canonical_text(

@@ -40,7 +40,7 @@ from enum import StrEnum
 from fractions import Fraction
 from typing import Any
 
-from cgtutor.answers import format_number, is_terminating
+from cgtutor.answers import format_number, fraction_text, is_terminating
 from cgtutor.explain import solution_latex, solution_markdown, tex_escape
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Expected, Figure, Number, Statement, tr
@@ -187,15 +187,11 @@ def answer_record(exp: Expected) -> dict[str, Any]:
         else None,
         "tolerance": {
             "kind": str(tol.kind),
-            "value": _fraction_text(tol.value),
+            "value": fraction_text(tol.value),
             "describe": {"de": tol.describe("de"), "en": tol.describe("en")},
         },
         "bands": [float(b) for b in bands(exp)],
     }
-
-
-def _fraction_text(x: Fraction) -> str:
-    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
 
 
 def _lang_of(sheet: Sheet, lang: str | None) -> str:

@@ -231,6 +231,26 @@ def _scratch() -> Iterator[tuple[moderngl.Context, list[Any]]]:
         raise GLUnavailableError(f"The OpenGL driver reported {error} during rendering.")
 
 
+def _render_target(
+    ctx: moderngl.Context,
+    objects: list[Any],
+    width: int,
+    height: int,
+    components: int,
+    dtype: Literal["f1", "f4"],
+) -> Any:
+    """A framebuffer on one ``width × height`` renderbuffer, bound, its viewport set, with
+    culling, depth test and blending off (both objects go to ``objects`` for release)."""
+    target = ctx.renderbuffer((width, height), components=components, dtype=dtype)
+    objects.append(target)
+    fbo = ctx.framebuffer(color_attachments=[target])
+    objects.append(fbo)
+    fbo.use()
+    ctx.viewport = (0, 0, width, height)
+    ctx.disable(ctx.CULL_FACE | ctx.DEPTH_TEST | ctx.BLEND)
+    return fbo
+
+
 # ----------------------------------------------------------------------------------------------
 # Raw GL entry points (moderngl has no MIRRORED_REPEAT / MIRROR_CLAMP_TO_EDGE wrap setters).
 
@@ -374,13 +394,7 @@ def _rasterize(
         layout = "2f 2f" if len(attributes) == 2 else "2f 8x"
         vao = ctx.vertex_array(program, [(vbo, layout, *attributes)])
         objects.append(vao)
-        target = ctx.renderbuffer((width, height), components=components, dtype=dtype)
-        objects.append(target)
-        fbo = ctx.framebuffer(color_attachments=[target])
-        objects.append(fbo)
-        fbo.use()
-        ctx.viewport = (0, 0, width, height)
-        ctx.disable(ctx.CULL_FACE | ctx.DEPTH_TEST | ctx.BLEND)
+        fbo = _render_target(ctx, objects, width, height, components, dtype)
         if additive:
             ctx.enable(ctx.BLEND)
             ctx.blend_func = ctx.ONE, ctx.ONE  # the blend equation stays FUNC_ADD
@@ -703,13 +717,7 @@ def sample_texture(
         objects.append(vbo)
         vao = ctx.vertex_array(program, [(vbo, "2f", "in_pos")])
         objects.append(vao)
-        target = ctx.renderbuffer((row, rows), components=4, dtype="f4")
-        objects.append(target)
-        fbo = ctx.framebuffer(color_attachments=[target])
-        objects.append(fbo)
-        fbo.use()
-        ctx.viewport = (0, 0, row, rows)
-        ctx.disable(ctx.CULL_FACE | ctx.DEPTH_TEST | ctx.BLEND)
+        fbo = _render_target(ctx, objects, row, rows, 4, "f4")
         fbo.clear(0.0, 0.0, 0.0, 0.0)
         tex.use(location=0)
         coord_tex.use(location=1)
@@ -880,13 +888,7 @@ def render_lod(
         objects.append(vbo)
         vao = ctx.vertex_array(program, [(vbo, "2f 2f", "in_pos", "in_uv")])
         objects.append(vao)
-        target = ctx.renderbuffer((px, py), components=4, dtype="f4")
-        objects.append(target)
-        fbo = ctx.framebuffer(color_attachments=[target])
-        objects.append(fbo)
-        fbo.use()
-        ctx.viewport = (0, 0, px, py)
-        ctx.disable(ctx.CULL_FACE | ctx.DEPTH_TEST | ctx.BLEND)
+        fbo = _render_target(ctx, objects, px, py, 4, "f4")
         tex.use(location=0)
         for min_filter in (GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR_MIPMAP_LINEAR):
             tex.filter = (min_filter, GL_LINEAR)

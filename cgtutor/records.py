@@ -1,7 +1,7 @@
 """Immutable records, without code generation at import time.
 
 ``@dataclass(frozen=True)`` compiles four to six methods for every class when its module is
-imported (about 0.5 ms a class on the machines cgtutor is measured on); the 22 records that
+imported (about 0.5 ms a class on the machines cgtutor is measured on); the 22 dataclasses that
 ``cgtutor check slides#diffus`` imports cost 7–17 ms of its start-up that way, more than the
 check itself. :class:`Record` gives the same value semantics from a handful of generic methods:
 

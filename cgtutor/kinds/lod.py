@@ -38,7 +38,7 @@ from typing import Any
 
 from cgtutor import mipmap as mm
 from cgtutor import schema
-from cgtutor.answers import Tolerance, canonical_text, format_number
+from cgtutor.answers import Tolerance, canonical_text, format_number, fraction_tex, fraction_text
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import (
     Expected,
@@ -148,9 +148,9 @@ def _solve(key: _Key) -> tuple[tuple[Number, ...], tuple[tuple[str, tuple[Number
         wrong.append(("repeat-ignored", _answer(max(Fraction(w, px), Fraction(h, py)), q)))
     if rx != ry:
         wrong.append(("min-footprint", _answer(min(rx, ry), q)))
-    d1, d2, weight = _linear_levels(rho, q)
-    floor_d = Fraction(min(d1, q))
-    wrong.append(("nearest-truncated", (*right[:2], floor_d, *right[3:])))
+    d1, d2, weight = right[3:]
+    # ⌊λ⌋ for MIPMAP_NEAREST: the key's d1 (0 when magnified, q beyond the last level)
+    wrong.append(("nearest-truncated", (*right[:2], d1, *right[3:])))
     if d1 != d2:
         wrong.append(("weight-reversed", (*right[:5], 1 - weight)))
     return right, tuple(wrong)
@@ -170,16 +170,6 @@ def _good_generated(rho: Fraction, q: int) -> bool:
 
 def _num(x: Number, lang: str, places: int | None = None) -> str:
     return format_number(x, places, lang)
-
-
-def _exact(x: Fraction) -> str:
-    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
-
-
-def _exact_tex(x: Fraction) -> str:
-    return (
-        str(x.numerator) if x.denominator == 1 else rf"\tfrac{{{x.numerator}}}{{{x.denominator}}}"
-    )
 
 
 def _pair(a: Number, b: Number, lang: str) -> str:
@@ -244,7 +234,7 @@ class LodKind(Kind):
         for i, c in enumerate(rep):
             if not MIN_REPEAT <= c <= MAX_REPEAT:
                 raise SheetError(
-                    f"the texture coordinate {_exact(c)} is outside 1/64 … 1024",
+                    f"the texture coordinate {fraction_text(c)} is outside 1/64 … 1024",
                     exercise=ex,
                     field=f"repeat[{i}]",
                 )
@@ -338,10 +328,10 @@ class LodKind(Kind):
                 formula_tex=r"\frac{\partial u}{\partial x} = \frac{W S}{P_x},\ "
                 r"\frac{\partial v}{\partial y} = \frac{H T}{P_y},\ "
                 r"\frac{\partial v}{\partial x} = \frac{\partial u}{\partial y} = 0",
-                substitution=f"∂u/∂x = {w}·{_num(s, lang)}/{px} = {_exact(rx)}, "
-                f"∂v/∂y = {h}·{_num(t, lang)}/{py} = {_exact(ry)}",
-                substitution_tex=rf"\frac{{\partial u}}{{\partial x}} = {_exact_tex(rx)},\ "
-                rf"\frac{{\partial v}}{{\partial y}} = {_exact_tex(ry)}",
+                substitution=f"∂u/∂x = {w}·{_num(s, lang)}/{px} = {fraction_text(rx)}, "
+                f"∂v/∂y = {h}·{_num(t, lang)}/{py} = {fraction_text(ry)}",
+                substitution_tex=rf"\frac{{\partial u}}{{\partial x}} = {fraction_tex(rx)},\ "
+                rf"\frac{{\partial v}}{{\partial y}} = {fraction_tex(ry)}",
                 note=tr(
                     lang,
                     de="Das Rechteck liegt parallel zum Bildschirm: u ändert sich nur mit x, "
@@ -356,10 +346,10 @@ class LodKind(Kind):
                 formula_tex=r"\rho = \max\Big(\sqrt{(\partial u/\partial x)^2 + "
                 r"(\partial v/\partial x)^2},\ \sqrt{(\partial u/\partial y)^2 + "
                 r"(\partial v/\partial y)^2}\Big)",
-                substitution=f"max({_exact(rx)}, {_exact(ry)})",
-                substitution_tex=rf"\max({_exact_tex(rx)}, {_exact_tex(ry)})",
-                exact=_exact(rho_f),
-                exact_tex=_exact_tex(rho_f),
+                substitution=f"max({fraction_text(rx)}, {fraction_text(ry)})",
+                substitution_tex=rf"\max({fraction_tex(rx)}, {fraction_tex(ry)})",
+                exact=fraction_text(rho_f),
+                exact_tex=fraction_tex(rho_f),
                 decimal=_num(rho_f, lang, places),
                 note=tr(
                     lang,
@@ -373,8 +363,8 @@ class LodKind(Kind):
                 title=tr(lang, de="Detailstufe λ", en="Level of detail λ"),
                 formula="λ = log₂ ρ",
                 formula_tex=r"\lambda = \log_2 \rho",
-                substitution=f"log₂({_exact(rho_f)})",
-                substitution_tex=rf"\log_2 {_exact_tex(rho_f)}",
+                substitution=f"log₂({fraction_text(rho_f)})",
+                substitution_tex=rf"\log_2 {fraction_tex(rho_f)}",
                 decimal=_num(lam, lang, places),
                 note=tr(
                     lang,
@@ -454,9 +444,9 @@ class LodKind(Kind):
         steps.append(Step(title=tr(lang, de="Konvention", en="Convention"), note=convention))
         sep = "; " if lang == "de" else ", "
         exact_text = sep.join(
-            [_exact(rho_f), f"log₂({_exact(rho_f)})", _num(d, lang), _num(d1, lang),
+            [fraction_text(rho_f), f"log₂({fraction_text(rho_f)})", _num(d, lang), _num(d1, lang),
              _num(d2, lang),
-             (f"log₂({_exact(rho_f)}) − {_num(d1, lang)}" if d1 != d2 else "0")]
+             (f"log₂({fraction_text(rho_f)}) − {_num(d1, lang)}" if d1 != d2 else "0")]
         )  # fmt: skip
         return Solution(
             steps=tuple(steps),

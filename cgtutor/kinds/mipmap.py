@@ -31,6 +31,8 @@ from cgtutor.answers import (
     Tolerance,
     canonical_text,
     format_number,
+    fraction_tex,
+    fraction_text,
 )
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import (
@@ -289,13 +291,9 @@ def _num(x: Fraction, lang: str) -> str:
     return format_number(x, None, lang)
 
 
-def _fraction_text(x: Fraction) -> str:
-    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
-
-
 def _exact_text(values: Sequence[Fraction | float], rows: Sequence[int] | None, lang: str) -> str:
     """The key with exact fractions (``317/2``), rows joined by ``; `` like canonical_text."""
-    texts = [_fraction_text(Fraction(v)) for v in values]
+    texts = [fraction_text(Fraction(v)) for v in values]
     if rows is None:
         return tr(lang, de="; ", en=", ").join(texts)
     out, k = [], 0
@@ -481,12 +479,8 @@ class MipmapKind(Kind):
                         de_word, en_word = _ROUNDED_WORD[mm.Rounding(rounding)]
                         shown = _num(pyr[d][i][j], lang)
                         note = tr(lang, de=f"{de_word}: {shown}", en=f"{en_word}: {shown}")
-                    exact_txt = _fraction_text(value)
-                    exact_tex = (
-                        str(value.numerator)
-                        if value.denominator == 1
-                        else rf"\tfrac{{{value.numerator}}}{{{value.denominator}}}"
-                    )
+                    exact_txt = fraction_text(value)
+                    exact_tex = fraction_tex(value)
                     steps.append(
                         Step(
                             title=tr(

@@ -27,7 +27,7 @@ from fractions import Fraction
 from typing import Any
 
 from cgtutor import schema
-from cgtutor.answers import DEFAULT_TOLERANCE, Tolerance, format_number
+from cgtutor.answers import DEFAULT_TOLERANCE, Tolerance, format_number, fraction_tex, fraction_text
 from cgtutor.errors import DegenerateTriangleError, SheetError
 from cgtutor.kinds.base import (
     Expected,
@@ -75,12 +75,6 @@ def tolerance_of(params: Mapping[str, Any], default: Tolerance = DEFAULT_TOLERAN
 def num(x: Fraction | int, lang: str) -> str:
     """A number as text: integers and terminating decimals in full, else ``p/q``."""
     return format_number(Fraction(x), None, lang)
-
-
-def frac(x: Fraction | int) -> str:
-    """A number as an exact fraction ``p/q`` (or an integer)."""
-    q = Fraction(x)
-    return str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
 
 
 def decimal_text(x: Fraction, lang: str) -> str:
@@ -369,7 +363,7 @@ class TexcoordKind(Kind):
                 formula="A(a, b, c) = ½·((b_x − a_x)·(c_y − a_y) − (b_y − a_y)·(c_x − a_x))",
                 formula_tex=r"A(a,b,c)=\tfrac12\big((b_x-a_x)(c_y-a_y)-(b_y-a_y)(c_x-a_x)\big)",
                 substitution=area_sub(a, b, c),
-                exact=frac(A),
+                exact=fraction_text(A),
                 decimal=dec(A),
                 note=tr(
                     lang,
@@ -396,9 +390,9 @@ class TexcoordKind(Kind):
                     formula=f"A({args}) = ½·((q_x − p_x)·(r_y − p_y) − (q_y − p_y)·(r_x − p_x))"
                     f" {tr(lang, de='mit', en='with')} (p, q, r) = ({args})",
                     formula_tex=rf"\lambda_{name}=\frac{{A({args})}}{{A(a,b,c)}}",
-                    substitution=f"A({args}) = {area_sub(p, q, r)} = {frac(part)}; "
-                    f"λ_{name} = {frac(part)} / {frac(A)}",
-                    exact=frac(w),
+                    substitution=f"A({args}) = {area_sub(p, q, r)} = {fraction_text(part)}; "
+                    f"λ_{name} = {fraction_text(part)} / {fraction_text(A)}",
+                    exact=fraction_text(w),
                     decimal=dec(w),
                     note=tr(
                         lang,
@@ -414,8 +408,8 @@ class TexcoordKind(Kind):
             Step(
                 title=tr(lang, de="Kontrolle", en="Check"),
                 formula="λ_a + λ_b + λ_c = 1",
-                substitution=f"{frac(lam[0])} + {frac(lam[1])} + {frac(lam[2])}",
-                exact=frac(sum(lam, Fraction(0))),
+                substitution=" + ".join(fraction_text(x) for x in lam),
+                exact=fraction_text(sum(lam, Fraction(0))),
             )
         )
         for comp, idx, val in (("u", 0, u), ("v", 1, v)):
@@ -425,26 +419,19 @@ class TexcoordKind(Kind):
                     formula=f"{comp} = λ_a·{comp}_a + λ_b·{comp}_b + λ_c·{comp}_c",
                     formula_tex=rf"{comp}=\lambda_a {comp}_a+\lambda_b {comp}_b+\lambda_c {comp}_c",
                     substitution=" + ".join(
-                        f"{frac(w)}·{n(t[idx])}" for w, t in zip(lam, uv, strict=True)
+                        f"{fraction_text(w)}·{n(t[idx])}" for w, t in zip(lam, uv, strict=True)
                     ),
-                    exact=frac(val),
+                    exact=fraction_text(val),
                     decimal=dec(val),
                 )
             )
         exp = self.expected(params)
         return Solution(
             steps=tuple(steps),
-            answer_exact=f"{frac(u)} {frac(v)}",
+            answer_exact=f"{fraction_text(u)} {fraction_text(v)}",
             answer_decimal=exp.text_for(exp.values, lang),
-            answer_tex=rf"(u, v) = \left({_tex(u)}, {_tex(v)}\right)",
+            answer_tex=rf"(u, v) = \left({fraction_tex(u)}, {fraction_tex(v)}\right)",
         )
-
-
-def _tex(q: Fraction) -> str:
-    if q.denominator == 1:
-        return str(q.numerator)
-    sign = "-" if q < 0 else ""
-    return rf"{sign}\tfrac{{{abs(q.numerator)}}}{{{q.denominator}}}"
 
 
 KIND = TexcoordKind(
