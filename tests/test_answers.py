@@ -899,7 +899,7 @@ def test_german_message_survives_pickling() -> None:
 
 def test_german_feedback_end_to_end() -> None:
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets import generate
+    from cgtutor.sheets.sheet import generate
 
     mip = get_kind("mipmap")
     params = generate("mipmap", 1).params

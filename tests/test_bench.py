@@ -8,9 +8,9 @@ from typing import Any
 
 from click.testing import CliRunner
 
-from cgtutor import bench
+from cgtutor.bench import core as bench
 from cgtutor.cli import cli
-from cgtutor.cli_bench import plot
+from cgtutor.cli.bench import plot
 
 
 def _numbers(x: Any) -> list[float]:

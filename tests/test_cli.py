@@ -151,7 +151,7 @@ def test_practice_loop_scores_and_quits():
 
 def test_practice_hint_shows_the_method_not_the_answer():
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets import generate
+    from cgtutor.sheets.sheet import generate
 
     res = run("practice", "mipmap", "--seed", "1", "--count", "1", "--lang", "en", input="h\nq\n")
     assert res.exit_code == 0
@@ -166,7 +166,7 @@ def test_practice_hint_shows_the_method_not_the_answer():
 def test_hint_of_every_kind_has_formulas_and_no_key():
     from cgtutor.kinds import get_kind, kind_names
     from cgtutor.kinds.base import HINT_LINES
-    from cgtutor.sheets import generate
+    from cgtutor.sheets.sheet import generate
 
     for name in kind_names():
         ex = generate(name, 3, lang="de")
@@ -191,12 +191,12 @@ def test_worked_solutions_show_the_statements_figures():
 
 
 def test_internal_error_is_one_line(monkeypatch):
-    import cgtutor.sheets
+    import cgtutor.sheets.sheet
 
     def boom(*a, **k):
         raise RuntimeError("kaputt")
 
-    monkeypatch.setattr(cgtutor.sheets, "resolve", boom)
+    monkeypatch.setattr(cgtutor.sheets.sheet, "resolve", boom)
     res = run("show", "slides#mipmap")
     assert res.exit_code == 3
     assert "Internal error (RuntimeError): kaputt" in res.output
@@ -227,7 +227,7 @@ def test_check_imports_only_what_it_needs(ex_id, kind_modules):
     import sys
 
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets import shipped_sheet
+    from cgtutor.sheets.sheet import shipped_sheet
 
     ex = shipped_sheet("slides").get(ex_id)
     answer = get_kind(ex.kind).expected(ex.params).canonical(ex.lang)
@@ -239,8 +239,8 @@ def test_check_imports_only_what_it_needs(ex_id, kind_modules):
         "except SystemExit as e:\n"
         "    assert e.code == 0, e.code\n"
         "mods = set(sys.modules)\n"
-        "kinds = sorted(m for m in mods if m.startswith('cgtutor.kinds.') and m != "
-        "'cgtutor.kinds.base')\n"
+        "shared = {'cgtutor.kinds.base', 'cgtutor.kinds.fields', 'cgtutor.kinds.text'}\n"
+        "kinds = sorted(m for m in mods if m.startswith('cgtutor.kinds.') and m not in shared)\n"
         f"assert kinds == {kind_modules!r}, kinds\n"
         "assert 'sympy' not in mods and 'rich.console' not in mods, 'heavy import'\n"
         "assert 'dataclasses' not in mods, 'records on the start-up path are cgtutor.records'\n"

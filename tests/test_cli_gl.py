@@ -9,15 +9,15 @@ import os
 
 import pytest
 
-from cgtutor.glcompare import compare, supported_kinds
-from cgtutor.sheets import resolve
+from cgtutor.gl.compare import compare, supported_kinds
+from cgtutor.sheets.sheet import resolve
 
 pytestmark = pytest.mark.gl
 
 
 @pytest.fixture(scope="module", autouse=True)
 def _need_gl():
-    from cgtutor.glrender import gl_available
+    from cgtutor.gl.render import gl_available
 
     ok, why = gl_available()
     if not ok:

@@ -18,12 +18,12 @@ from click.testing import CliRunner
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cgtutor import export as ex_mod
-from cgtutor import problemsets as ps
 from cgtutor.cli import main
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import Verdict
-from cgtutor.sheets import Sheet, load_sheet, sheet_from_data
+from cgtutor.outputs import export as ex_mod
+from cgtutor.outputs import problemsets as ps
+from cgtutor.sheets.sheet import Sheet, load_sheet, sheet_from_data
 
 ROOT = Path(__file__).resolve().parents[1]
 AVAILABLE = [k for k, mod in KIND_MODULES.items() if importlib.util.find_spec(mod) is not None]

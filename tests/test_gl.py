@@ -1,7 +1,7 @@
 """Conformance suite: cgtutor's answer keys against a real OpenGL driver (Mesa llvmpipe).
 
 Every test is marked ``gl``. Without an OpenGL context the module is skipped with the reason
-from :func:`cgtutor.glrender.gl_available` -- except under CI (``CI=true``), where a missing
+from :func:`cgtutor.gl.render.gl_available` -- except under CI (``CI=true``), where a missing
 context is an error: CI must not pass by skipping the comparison with the driver.
 
 First the harness itself is checked against values measured on Mesa and quoted in
@@ -18,8 +18,9 @@ import numpy as np
 import numpy.typing as npt
 import pytest
 
-from cgtutor import glrender, mipmap, shading, texture
-from cgtutor.texture import BORDER, Filter, Wrap
+from cgtutor.gl import render as glrender
+from cgtutor.math import mipmap, shading, texture
+from cgtutor.math.texture import BORDER, Filter, Wrap
 
 pytestmark = pytest.mark.gl
 
@@ -211,7 +212,7 @@ def test_harness_mipmaps_slides() -> None:
 
 
 # ----------------------------------------------------------------------------------------------
-# Coverage: cgtutor.shading.coverage against the driver
+# Coverage: cgtutor.math.shading.coverage against the driver
 
 
 def test_coverage_random_small_viewport() -> None:
@@ -408,7 +409,7 @@ def test_shared_edges_grid_mesh_covers_every_pixel_once() -> None:
 
 
 # ----------------------------------------------------------------------------------------------
-# Mip-maps: cgtutor.mipmap against glGenerateMipmap
+# Mip-maps: cgtutor.math.mipmap against glGenerateMipmap
 
 
 def test_mipmaps_float_integer_values_equal_slide_formula_exactly() -> None:
@@ -477,9 +478,9 @@ def test_lod_harness_powers_of_two_are_exact() -> None:
 
 
 def test_lod_kind_levels_equal_the_drivers_and_lambda_within_its_log2() -> None:
-    from cgtutor.glcompare import MESA_LOD_TOLERANCE
+    from cgtutor.gl.compare import MESA_LOD_TOLERANCE
     from cgtutor.kinds.lod import KIND
-    from cgtutor.sheets import generate
+    from cgtutor.sheets.sheet import generate
 
     worst = 0.0
     for seed in range(150):
@@ -495,7 +496,7 @@ def test_lod_kind_levels_equal_the_drivers_and_lambda_within_its_log2() -> None:
 
 
 # ----------------------------------------------------------------------------------------------
-# Texture coordinates: cgtutor.texture.barycentric / interpolate against noperspective varyings
+# Texture coordinates: cgtutor.math.texture.barycentric / interpolate against noperspective varyings
 
 
 def test_texcoords_interpolated_at_every_covered_centre() -> None:
@@ -541,7 +542,7 @@ def test_texcoords_exact_at_a_few_centres() -> None:
 
 
 # ----------------------------------------------------------------------------------------------
-# Sampling: cgtutor.texture against the driver's wrap and filter
+# Sampling: cgtutor.math.texture against the driver's wrap and filter
 
 
 def float32_coords(rng: np.random.Generator, w: int, n: int = 500) -> npt.NDArray[np.float32]:

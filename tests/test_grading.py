@@ -18,10 +18,10 @@ from click.testing import CliRunner
 from hypothesis import given, settings
 from hypothesis import strategies as hs
 
-from cgtutor import grading
 from cgtutor.answers import parse_answer
 from cgtutor.cli import cli
-from cgtutor.grading import (
+from cgtutor.grading import engine as grading
+from cgtutor.grading.engine import (
     GradeOptions,
     Grader,
     UnknownExerciseError,
@@ -32,7 +32,7 @@ from cgtutor.grading import (
 )
 from cgtutor.kinds import get_kind
 from cgtutor.records import replace
-from cgtutor.sheets import Sheet, dump_sheet, generate, load_sheet, shipped_sheet, stable_seed
+from cgtutor.sheets.sheet import Sheet, dump_sheet, generate, load_sheet, shipped_sheet, stable_seed
 
 ROOT = Path(__file__).resolve().parent.parent
 SLIDES = ROOT / "exercises" / "slides.toml"

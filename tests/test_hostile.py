@@ -13,7 +13,7 @@ import time
 import pytest
 
 from cgtutor.errors import SheetError
-from cgtutor.sheets import parse_sheet
+from cgtutor.sheets.sheet import parse_sheet
 from tests.test_answers import HOSTILE
 from tests.test_cli import ROOT, run
 

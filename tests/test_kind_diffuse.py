@@ -13,7 +13,7 @@ from cgtutor.errors import SheetError
 from cgtutor.kinds import _lighting_common as lc
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Verdict
-from cgtutor.sheets import generate
+from cgtutor.sheets.sheet import generate
 
 K = get_kind("diffuse")
 SLIDES = Path(__file__).resolve().parents[1] / "exercises" / "slides.toml"

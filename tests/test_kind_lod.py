@@ -11,10 +11,10 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cgtutor import mipmap as mm
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict
 from cgtutor.kinds.lod import KIND
+from cgtutor.math import mipmap as mm
 
 # 256×256 texels on 100×192 pixels, coordinates up to (2, 3):
 #   ∂u/∂x = 256·2/100 = 512/100 = 128/25 = 5.12,  ∂v/∂y = 256·3/192 = 768/192 = 4

@@ -7,7 +7,7 @@ import pytest
 from cgtutor.errors import SheetError
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Verdict
-from cgtutor.sheets import generate
+from cgtutor.sheets.sheet import generate
 
 K = get_kind("mesh-count")
 SLIDES_256 = {"sphere_triangles": 256, "covered_pixels": 12000}

@@ -10,7 +10,7 @@ import pytest
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict, distinct_misconceptions
 from cgtutor.kinds.mipmap import KIND
-from cgtutor.sheets import generate
+from cgtutor.sheets.sheet import generate
 
 SLIDES = [
     [159, 160, 133, 133],

@@ -7,7 +7,7 @@ import pytest
 from cgtutor.errors import SheetError
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Verdict
-from cgtutor.sheets import generate
+from cgtutor.sheets.sheet import generate
 
 K = get_kind("shading-count")
 SLIDES = {"triangle": [[1, 1], [12, 3], [4, 14]], "viewport": [16, 16]}

@@ -11,7 +11,7 @@ from cgtutor.errors import SheetError
 from cgtutor.kinds import _lighting_common as lc
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Verdict
-from cgtutor.sheets import generate
+from cgtutor.sheets.sheet import generate
 
 K = get_kind("specular")
 

@@ -12,7 +12,7 @@ import sympy
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict
 from cgtutor.kinds.texcoord import KIND
-from cgtutor.sheets import generate
+from cgtutor.sheets.sheet import generate
 
 SLIDES = Path(__file__).resolve().parents[1] / "exercises" / "slides.toml"
 

@@ -10,7 +10,7 @@ import pytest
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict
 from cgtutor.kinds.texture_mapping import KIND, PALETTE
-from cgtutor.sheets import generate
+from cgtutor.sheets.sheet import generate
 
 SLIDES = Path(__file__).resolve().parents[1] / "exercises" / "slides.toml"
 R, G, Bl, Y, K = ([float(c) for c in PALETTE[n][0]] for n in ("red", "green", "blue", "yellow",
@@ -235,11 +235,11 @@ def test_golden_seeds(seed):
 
 
 def test_pictures_agree_with_float_sampling():
-    """The right candidate equals cgtutor.texture.sample (float64, row 0 at t = 0) at the pixel
+    """The right candidate equals cgtutor.math.texture.sample (float64, row 0 at t = 0) at the pixel
     centres; generated pictures keep off texel boundaries, so float and exact agree."""
     import numpy as np
 
-    from cgtutor.texture import sample
+    from cgtutor.math.texture import sample
 
     for seed in range(40):
         p = generate("texture-mapping", seed).params

@@ -9,7 +9,7 @@ import pytest
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict
 from cgtutor.kinds.wrap import KIND
-from cgtutor.sheets import generate
+from cgtutor.sheets.sheet import generate
 
 B = -1  # the border colour in the answer key
 

@@ -17,7 +17,7 @@ import pytest
 
 from cgtutor.kinds import get_kind, kind_names
 from cgtutor.kinds.base import Verdict
-from cgtutor.sheets import generate
+from cgtutor.sheets.sheet import generate
 
 ROUND_TRIP_SEEDS = range(1000)
 EXPLAIN_SEEDS = range(0, 1000, 50)
@@ -105,7 +105,7 @@ def test_check_path_does_not_import_sympy():
     code = (
         "import sys\n"
         "from cgtutor.kinds import get_kind, kind_names\n"
-        "from cgtutor.sheets import generate\n"
+        "from cgtutor.sheets.sheet import generate\n"
         "for n in kind_names():\n"
         "    k = get_kind(n); ex = generate(n, 3)\n"
         "    k.check(ex.params, k.expected(ex.params).canonical('en'))\n"

@@ -1,4 +1,4 @@
-"""Tests for cgtutor.lighting (and its exact twins in cgtutor.exact).
+"""Tests for cgtutor.math.lighting (and its exact twins in cgtutor.math.exact).
 
 Expected values are computed by hand (arithmetic in the comments), exactly with sympy /
 fractions / decimal, or quoted from REFERENCE.md.
@@ -17,9 +17,9 @@ import sympy
 from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
-import cgtutor.lighting as lighting
+import cgtutor.math.lighting as lighting
 from cgtutor.errors import DomainError, ZeroVectorError
-from cgtutor.exact import (
+from cgtutor.math.exact import (
     exact_diffuse,
     exact_half_vector,
     exact_normalize,
@@ -29,7 +29,7 @@ from cgtutor.exact import (
     exact_specular,
     to_float,
 )
-from cgtutor.lighting import (
+from cgtutor.math.lighting import (
     Backface,
     SpecularModel,
     ambient,

@@ -1,4 +1,4 @@
-"""Tests for cgtutor.mipmap (REFERENCE.md §6; OpenGL 4.6 §8.14.1 and §8.14.3).
+"""Tests for cgtutor.math.mipmap (REFERENCE.md §6; OpenGL 4.6 §8.14.1 and §8.14.3).
 
 Every expected value is worked by hand in a comment, quoted from REFERENCE.md, or computed
 independently (fractions, or a plain-Python loop written here).
@@ -18,9 +18,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from cgtutor import mipmap
 from cgtutor.errors import DomainError
-from cgtutor.mipmap import (
+from cgtutor.math import mipmap
+from cgtutor.math.mipmap import (
     DEFAULT_MAX_LOD,
     DEFAULT_MIN_LOD,
     MipFilter,

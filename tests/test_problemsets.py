@@ -16,11 +16,11 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from cgtutor import problemsets as ps
 from cgtutor.cli import main
 from cgtutor.errors import CgtutorError, SheetError
 from cgtutor.kinds import KIND_MODULES
-from cgtutor.sheets import generate, load_sheet, parse_sheet, stable_seed
+from cgtutor.outputs import problemsets as ps
+from cgtutor.sheets.sheet import generate, load_sheet, parse_sheet, stable_seed
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The kinds whose module exists (others are being written in parallel).
@@ -237,10 +237,11 @@ def test_variants_derive_from_the_sheet_alone_and_differ(kind):
 
 
 @pytest.mark.skipif(
-    importlib.util.find_spec("cgtutor.grading") is None, reason="cgtutor.grading not written yet"
+    importlib.util.find_spec("cgtutor.grading.engine") is None,
+    reason="cgtutor.grading.engine not written yet",
 )
 def test_variants_are_those_grading_resolves():
-    from cgtutor.grading import resolve_variant
+    from cgtutor.grading.engine import resolve_variant
 
     kind = CHEAP[0]
     sheet = parse_sheet(

@@ -1,4 +1,4 @@
-"""Tests for cgtutor.shading: evaluation counts (REFERENCE.md §2) and coverage (§3).
+"""Tests for cgtutor.math.shading: evaluation counts (REFERENCE.md §2) and coverage (§3).
 
 Expected values are quoted from REFERENCE.md (the Mesa llvmpipe measurements), counted by hand
 (the arithmetic is in the comments), or computed by the brute-force Fraction oracle below,
@@ -17,9 +17,9 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from cgtutor import shading
 from cgtutor.errors import DomainError
-from cgtutor.shading import (
+from cgtutor.math import shading
+from cgtutor.math.shading import (
     Coverage,
     Shading,
     SphereSize,

@@ -1,8 +1,8 @@
 """The default (float64 robust) paths held to exact results on the stress families (issue 5).
 
 References are exact: Fractions (with 40-digit square roots, logarithms and exponentials for
-lighting), computed in cgtutor.bench from the exact binary values of the float inputs. The
-bounds are the named constants of cgtutor.bench (quoted in the README).
+lighting), computed in cgtutor.bench.core from the exact binary values of the float inputs. The
+bounds are the named constants of cgtutor.bench.core (quoted in the README).
 """
 
 from __future__ import annotations
@@ -15,7 +15,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cgtutor import answers, bench, mipmap, shading, texture
+from cgtutor import answers
+from cgtutor.bench import core as bench
+from cgtutor.math import mipmap, shading, texture
 
 N = 400  # stress items per continuous kernel
 

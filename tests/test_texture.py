@@ -1,4 +1,4 @@
-"""Tests for cgtutor.texture (REFERENCE.md §4 and §5).
+"""Tests for cgtutor.math.texture (REFERENCE.md §4 and §5).
 
 Expected values are worked by hand in the comments, computed exactly with fractions, or quoted
 from REFERENCE.md (the "Mesa" values).
@@ -16,9 +16,9 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-import cgtutor.texture as texture
+import cgtutor.math.texture as texture
 from cgtutor.errors import AnswerFormatError, DegenerateTriangleError, DomainError
-from cgtutor.texture import (
+from cgtutor.math.texture import (
     BORDER,
     DEGENERATE_RELATIVE_AREA,
     Filter,

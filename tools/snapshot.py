@@ -43,6 +43,7 @@ KINDS = (
     "lod",
 )
 SLIDES = ("diffus", "schattierung", "rechteck", "texturkoordinaten", "mipmap")
+ROOT = Path(__file__).resolve().parents[1]
 COMMANDS = ("list", "new", "show", "check", "solve", "practice", "sheet", "export", "grade")
 
 
@@ -77,8 +78,9 @@ class Recorder:
                     files.append(f"--- file {rel}\n{data.decode('utf-8', 'backslashreplace')}")
                 else:
                     files.append(f"--- file {rel} sha256 {hashlib.sha256(data).hexdigest()}")
+        shown = [a.replace(str(ROOT), "ROOT") for a in args]
         text = (
-            f"args: {json.dumps(args, ensure_ascii=False)}\ninput: {input!r}\nexit: {code}\n"
+            f"args: {json.dumps(shown, ensure_ascii=False)}\ninput: {input!r}\nexit: {code}\n"
             f"--- stdout\n{out}--- stderr\n{err}" + "\n".join(files)
         )
         safe = "".join(c if c.isalnum() or c in "-_.@#" else "_" for c in name)
@@ -89,8 +91,9 @@ class Recorder:
 
 def key_answers(rec: Recorder, ref: str, lang: str) -> list[str]:
     """The key's canonical answer for ``ref`` (from ``solve --format json``)."""
-    code, out = rec.record(f"solve-json-{ref}-{lang}", ["solve", ref, "--format", "json",
-                                                        "--lang", lang])
+    code, out = rec.record(
+        f"solve-json-{ref}-{lang}", ["solve", ref, "--format", "json", "--lang", lang]
+    )
     if code != 0:
         return []
     data = json.loads(out)
@@ -105,8 +108,9 @@ def per_exercise(rec: Recorder, ref: str, lang: str, first: bool) -> None:
         rec.record(f"solve-{fmt}-{ref}-{lang}", ["solve", ref, "--format", fmt, "--lang", lang])
     if answers:
         rec.record(f"check-key-{ref}-{lang}", ["check", ref, answers[0], "--lang", lang])
-        rec.record(f"check-key-json-{ref}-{other}",
-                   ["check", ref, answers[0], "--json", "--lang", other])
+        rec.record(
+            f"check-key-json-{ref}-{other}", ["check", ref, answers[0], "--json", "--lang", other]
+        )
     for i, wrong in enumerate(("0 0 0", "1", "1 2; 3 4", "x")):
         rec.record(f"check-wrong{i}-{ref}-{lang}", ["check", ref, wrong, "--json", "--lang", lang])
 
@@ -121,7 +125,7 @@ def main_(argv: list[str] | None = None) -> int:
     a.out.mkdir(parents=True, exist_ok=True)
     work = Path(tempfile.mkdtemp(prefix="cgtutor-snapshot-"))
     cwd = os.getcwd()
-    root = Path(__file__).resolve().parents[1]
+    root = ROOT
     os.chdir(work)
     work_dir = work / "w"
     work_dir.mkdir()
@@ -136,21 +140,32 @@ def main_(argv: list[str] | None = None) -> int:
             for seed in range(a.seeds):
                 lang = "de" if seed % 2 == 0 else "en"
                 rec.record(f"new-{kind}-{seed}", ["new", kind, "--seed", str(seed)])
-                rec.record(f"new-json-{kind}-{seed}",
-                           ["new", kind, "--seed", str(seed), "--json", "--lang", "en"])
+                rec.record(
+                    f"new-json-{kind}-{seed}",
+                    ["new", kind, "--seed", str(seed), "--json", "--lang", "en"],
+                )
                 per_exercise(rec, f"{kind}@{seed}", lang, first=seed < 5)
-            rec.record(f"practice-{kind}", ["practice", kind, "--seed", "3", "--count", "2"],
-                       input="h\n0 0 0\ns\n\n1\n\nq\n")
+            rec.record(
+                f"practice-{kind}",
+                ["practice", kind, "--seed", "3", "--count", "2"],
+                input="h\n0 0 0\ns\n\n1\n\nq\n",
+            )
         for ex in SLIDES:
             for lang in ("de", "en"):
                 per_exercise(rec, f"slides#{ex}", lang, first=True)
         sheet = str(root / "exercises" / "slides.toml")
         for lang in ("de", "en"):
             for fmt in ("text", "markdown", "latex", "json"):
-                rec.record(f"solve-sheet-{fmt}-{lang}", ["solve", sheet, "--format", fmt,
-                                                          "--lang", lang])
-        for bad in (["check", "nope@1", "1"], ["check", "diffuse@x", "1"],
-                    ["show", "missing.toml#a"], ["new", "nokind"], ["solve", "slides#nix"]):
+                rec.record(
+                    f"solve-sheet-{fmt}-{lang}", ["solve", sheet, "--format", fmt, "--lang", lang]
+                )
+        for bad in (
+            ["check", "nope@1", "1"],
+            ["check", "diffuse@x", "1"],
+            ["show", "missing.toml#a"],
+            ["new", "nokind"],
+            ["solve", "slides#nix"],
+        ):
             rec.record("error-" + "-".join(bad), bad)
         if not a.no_files:
             files(rec, root)
@@ -165,15 +180,30 @@ def files(rec: Recorder, root: Path) -> None:
     roster = "student,name\nanna,Anna\nbob,Bob\n"
     kinds = ",".join(f"{k}:1" for k in KINDS)
 
-    def with_sheet(name: str, extra: list[str], prepare_answers: bool = False,
-                   input: str | None = None) -> None:
+    def with_sheet(
+        name: str, extra: list[str], prepare_answers: bool = False, input: str | None = None
+    ) -> None:
         # Each recorded command runs in an emptied folder: rebuild the sheet first.
         for p in list(rec.work.iterdir()):
             shutil.rmtree(p) if p.is_dir() else p.unlink()
         (rec.work / "roster.csv").write_text(roster, "utf-8")
-        code, _, err = run(["sheet", "--kind", kinds, "--seed", "11", "--roster", "roster.csv",
-                            "-o", "week.toml", "--solution-lang", "de", "--solution-lang",
-                            "en"])
+        code, _, err = run(
+            [
+                "sheet",
+                "--kind",
+                kinds,
+                "--seed",
+                "11",
+                "--roster",
+                "roster.csv",
+                "-o",
+                "week.toml",
+                "--solution-lang",
+                "de",
+                "--solution-lang",
+                "en",
+            ]
+        )
         assert code == 0, err
         sheet_text = (rec.work / "week.toml").read_text("utf-8")
         (rec.work / "keep").mkdir()
@@ -185,24 +215,28 @@ def files(rec: Recorder, root: Path) -> None:
             lines = ["student,exercise,answer"]
             for i, k in enumerate(KINDS):
                 for st in ("anna", "bob", "carl"):
-                    lines.append(f"{st},{k}-1,\"{['0 0 0', '1', '2; 3', 'x'][i % 4]}\"")
+                    lines.append(f'{st},{k}-1,"{["0 0 0", "1", "2; 3", "x"][i % 4]}"')
             lines.append("anna,nope,1")
             lines.append("broken")
             (rec.work / "keep" / "answers.csv").write_text("\n".join(lines) + "\n", "utf-8")
-            js = [json.dumps({"student": "anna", "exercise": f"{k}-1", "answer": "1"})
-                  for k in KINDS]
+            js = [
+                json.dumps({"student": "anna", "exercise": f"{k}-1", "answer": "1"}) for k in KINDS
+            ]
             (rec.work / "keep" / "answers.jsonl").write_text("\n".join(js) + "\n", "utf-8")
         code, out, err = run(extra, input)
         saved = rec.work / "keep"
         # record: the listing of what exists after, and the outputs
-        rec_args = extra
+        rec_args = [a.replace(str(ROOT), "ROOT") for a in extra]
         tmp_out = rec.out / f"{name}.txt"
         parts = [f"args: {json.dumps(rec_args)}\nexit: {code}\n--- stdout\n{out}--- stderr\n{err}"]
         for p in sorted(rec.work.rglob("*")):
-            if p.is_file() and not (p.parent == saved and p.name in ("week.toml", "answers.csv",
-                                                                       "answers.jsonl")):
-                parts.append(f"--- file {p.relative_to(rec.work)}\n"
-                             + p.read_bytes().decode("utf-8", "backslashreplace"))
+            if p.is_file() and not (
+                p.parent == saved and p.name in ("week.toml", "answers.csv", "answers.jsonl")
+            ):
+                parts.append(
+                    f"--- file {p.relative_to(rec.work)}\n"
+                    + p.read_bytes().decode("utf-8", "backslashreplace")
+                )
         tmp_out.write_text("\n".join(parts), "utf-8")
         rec.n += 1
 
@@ -210,28 +244,68 @@ def files(rec: Recorder, root: Path) -> None:
     for p in list(rec.work.iterdir()):
         shutil.rmtree(p) if p.is_dir() else p.unlink()
     (rec.work / "roster.csv").write_text(roster, "utf-8")
-    rec.record("sheet-roster", ["sheet", "--kind", kinds, "--seed", "11", "--roster",
-                                "roster.csv", "-o", "week.toml", "--solution-lang", "de",
-                                "--solution-lang", "en"])
-    rec.record("sheet-plain", ["sheet", "--kind", kinds, "--seed", "5", "-o", "plain.toml",
-                               "--lang", "en"])
+    rec.record(
+        "sheet-roster",
+        [
+            "sheet",
+            "--kind",
+            kinds,
+            "--seed",
+            "11",
+            "--roster",
+            "roster.csv",
+            "-o",
+            "week.toml",
+            "--solution-lang",
+            "de",
+            "--solution-lang",
+            "en",
+        ],
+    )
+    rec.record(
+        "sheet-plain", ["sheet", "--kind", kinds, "--seed", "5", "-o", "plain.toml", "--lang", "en"]
+    )
     for fmt in ("markdown", "latex", "moodle", "gift", "json"):
         for lang in ("de", "en"):
-            with_sheet(f"export-{fmt}-{lang}", ["export", "keep/week.toml", "--format", fmt,
-                                                "--lang", lang, "-o", f"out.{fmt}"])
-    with_sheet("regenerate", ["sheet", "--regenerate-key", "keep/week.toml", "--solutions-dir",
-                              "regen"])
+            with_sheet(
+                f"export-{fmt}-{lang}",
+                ["export", "keep/week.toml", "--format", fmt, "--lang", lang, "-o", f"out.{fmt}"],
+            )
+    with_sheet(
+        "regenerate", ["sheet", "--regenerate-key", "keep/week.toml", "--solutions-dir", "regen"]
+    )
     with_sheet("solve-week", ["solve", "keep/week.toml", "--lang", "en"])
-    with_sheet("grade-csv", ["grade", "keep/answers.csv", "--sheet", "keep/week.toml", "--out",
-                             "report.csv"], prepare_answers=True)
-    with_sheet("grade-json", ["grade", "keep/answers.jsonl", "--sheet", "keep/week.toml",
-                              "--out", "report.json", "--lang", "en"], prepare_answers=True)
-    with_sheet("grade-stdout", ["grade", "keep/answers.csv", "--sheet", "keep/week.toml",
-                                "--no-summary"], prepare_answers=True)
-    with_sheet("grade-slides", ["grade", "keep/answers.csv", "--sheet", "slides"],
-               prepare_answers=True)
-    rec.record("export-slides-json", ["export", str(root / "exercises" / "slides.toml"),
-                                      "--format", "json"])
+    with_sheet(
+        "grade-csv",
+        ["grade", "keep/answers.csv", "--sheet", "keep/week.toml", "--out", "report.csv"],
+        prepare_answers=True,
+    )
+    with_sheet(
+        "grade-json",
+        [
+            "grade",
+            "keep/answers.jsonl",
+            "--sheet",
+            "keep/week.toml",
+            "--out",
+            "report.json",
+            "--lang",
+            "en",
+        ],
+        prepare_answers=True,
+    )
+    with_sheet(
+        "grade-stdout",
+        ["grade", "keep/answers.csv", "--sheet", "keep/week.toml", "--no-summary"],
+        prepare_answers=True,
+    )
+    with_sheet(
+        "grade-slides", ["grade", "keep/answers.csv", "--sheet", "slides"], prepare_answers=True
+    )
+    rec.record(
+        "export-slides-json",
+        ["export", str(root / "exercises" / "slides.toml"), "--format", "json"],
+    )
 
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@ One shape for the three kinds (REFERENCE.md §1):
 * :class:`SceneFields` says which fields a kind takes; :func:`validate_scene` checks a sheet's
   table field by field (SheetError naming the field) and returns the normalised JSON form;
   :func:`scene_of` turns that form into a :class:`Scene`.
-* :func:`key_terms` is the answer key's path: :func:`cgtutor.lighting.phong_terms` (float64,
+* :func:`key_terms` is the answer key's path: :func:`cgtutor.math.lighting.phong_terms` (float64,
   scale-safe, no sympy).
 * :func:`mistaken_terms` evaluates the same model in plain floats *while making named
   mistakes* (a set of misconception codes); with no mistakes it is the model itself. The kinds
@@ -29,11 +29,12 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor import lighting, schema
 from cgtutor.answers import Tolerance, format_number
 from cgtutor.errors import SheetError
+from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import Expected, Figure, Misconception, Number, Step, tr
-from cgtutor.lighting import Backface, SpecularModel
+from cgtutor.math import lighting
+from cgtutor.math.lighting import Backface, SpecularModel
 from cgtutor.records import Record
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -463,7 +464,7 @@ class Terms(Record):
 
 @functools.lru_cache(maxsize=CACHE_SIZE)
 def key_terms(sc: Scene) -> Terms:
-    """The answer key's terms: :func:`cgtutor.lighting.phong_terms` (float64, robust)."""
+    """The answer key's terms: :func:`cgtutor.math.lighting.phong_terms` (float64, robust)."""
     t = lighting.phong_terms(
         _f(sc.point),
         _f(sc.normal),
@@ -605,7 +606,7 @@ def facing(sc: Scene) -> list[bool]:
 
 def conventions_differ(sc: Scene) -> list[bool]:
     """Per light: whether OpenGL's and the slides' back-face conventions give different
-    highlights (:func:`cgtutor.lighting.backface_conventions_differ`)."""
+    highlights (:func:`cgtutor.math.lighting.backface_conventions_differ`)."""
     if sc.observer is None:
         return [False] * len(sc.lights)
     res = lighting.backface_conventions_differ(
@@ -902,13 +903,13 @@ def exact_sum(sc: Scene, terms: Sequence[Any]) -> Any:
 
 
 def exact_scene(sc: Scene, *, with_specular: bool) -> ExactScene:
-    """Every intermediate value exactly: :func:`cgtutor.exact.exact_phong_terms` (sympy,
+    """Every intermediate value exactly: :func:`cgtutor.math.exact.exact_phong_terms` (sympy,
     imported here), plus the unnormalised vectors and their lengths for the substitutions.
     Values are put in a simpler form for display (radicals out of denominators, powers
     expanded where they stay short); a specular factor is kept where ``with_specular``."""
     import sympy as sp
 
-    from cgtutor.exact import exact_phong_terms
+    from cgtutor.math.exact import exact_phong_terms
 
     def simple(e: Any) -> Any:
         return simpler(e)

@@ -167,7 +167,7 @@ class Step(Record):
 
 
 class Figure(Record):
-    """Data for a picture; :mod:`cgtutor.render` draws it.
+    """Data for a picture; :mod:`cgtutor.cli.render` draws it.
 
     ``type`` is one of ``"grid"`` (``data["cells"]``: rows of numbers or ``None``, top row
     first), ``"colors"`` (``data["cells"]``: rows of RGB triples in 0..1, top row first;

@@ -14,7 +14,7 @@ running from (0, 0) to (S, T) (S, T > 1 repeat the texture). Across the rectangl
 with q = log2 max(W, H) the last level. ρ is exact (a fraction), and every level decision is
 made on ρ exactly (λ ≤ ½ ⇔ ρ² ≤ 2, ⌊λ⌋ = d ⇔ 2^d ≤ ρ < 2^(d+1)); λ and w are irrational in
 general and are checked to the exercise's precision (2 decimal places by default). The rules
-are those of :func:`cgtutor.mipmap.select_mip` (tests hold the two against each other).
+are those of :func:`cgtutor.math.mipmap.select_mip` (tests hold the two against each other).
 
 Parameters (JSON/TOML form, as :meth:`LodKind.validate` returns them)::
 
@@ -36,10 +36,9 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor import mipmap as mm
-from cgtutor import schema
 from cgtutor.answers import Tolerance, canonical_text, format_number, fraction_tex, fraction_text
 from cgtutor.errors import SheetError
+from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
     Figure,
@@ -53,6 +52,7 @@ from cgtutor.kinds.base import (
     keep_distinct,
     tr,
 )
+from cgtutor.math import mipmap as mm
 
 #: Largest texture side and rectangle side a sheet may give.
 MAX_TEXELS = 8192

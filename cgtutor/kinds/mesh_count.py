@@ -3,7 +3,7 @@
 Flat shading evaluates the lighting model once per triangle, Gouraud shading once per distinct
 vertex when the triangles share their vertices (else three times per triangle), Phong shading
 once per fragment (before the depth test). The mesh is a UV sphere (``s`` slices, ``r`` rings:
-``2·s·(r−1)`` triangles, ``s·(r−1)+2`` vertices; :func:`cgtutor.shading.uv_sphere`) or a mesh
+``2·s·(r−1)`` triangles, ``s·(r−1)+2`` vertices; :func:`cgtutor.math.shading.uv_sphere`) or a mesh
 given by its counts.
 
 Parameters (exactly one of ``sphere``, ``sphere_triangles``, ``mesh``)::
@@ -23,9 +23,9 @@ from collections.abc import Mapping
 from fractions import Fraction
 from typing import Any
 
-from cgtutor import schema
 from cgtutor.answers import Tolerance
 from cgtutor.errors import DomainError, SheetError
+from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
     Kind,
@@ -36,14 +36,14 @@ from cgtutor.kinds.base import (
     distinct_misconceptions,
     tr,
 )
-from cgtutor.records import Record
-from cgtutor.shading import (
+from cgtutor.math.shading import (
     GOURAUD_EVALUATIONS_PER_TRIANGLE,
     Shading,
     mesh_evaluations,
     sphere_for_triangles,
     uv_sphere,
 )
+from cgtutor.records import Record
 
 #: The slides' spheres (REFERENCE.md §2).
 SLIDES_SPHERE_TRIANGLES = (256, 1024, 16384)

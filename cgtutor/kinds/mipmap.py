@@ -9,7 +9,7 @@ Parameters (JSON/TOML form, as :meth:`MipmapKind.validate` returns them)::
 
     channel   = [[159, 160, 133, 133], ...]   # n×n integers 0..255, n = 2^k, 2 ≤ n ≤ 16
     levels    = [1, 2]                         # the levels asked (default: every level ≥ 1)
-    rounding  = "exact"                        # or "half-up" / "floor" (cgtutor.mipmap.Rounding)
+    rounding  = "exact"                        # or "half-up" / "floor" (math.mipmap.Rounding)
     tolerance = { places = 2 }                 # optional
 
 The answer is every asked level's texels row by row, level after level
@@ -25,8 +25,6 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor import mipmap as mm
-from cgtutor import schema
 from cgtutor.answers import (
     Tolerance,
     canonical_text,
@@ -35,6 +33,7 @@ from cgtutor.answers import (
     fraction_text,
 )
 from cgtutor.errors import SheetError
+from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
     Figure,
@@ -46,6 +45,7 @@ from cgtutor.kinds.base import (
     distinct_misconceptions,
     tr,
 )
+from cgtutor.math import mipmap as mm
 
 #: Smallest and largest texture size n (n = 2^k) a sheet may give.
 MIN_SIZE = 2
@@ -119,7 +119,7 @@ def _transpose(g: Grid) -> Grid:
 
 
 def _rounded(x: Fraction, rounding: str) -> Fraction:
-    """The sheet's rounding policy (as cgtutor.mipmap.Rounding) applied to one value."""
+    """The sheet's rounding policy (as cgtutor.math.mipmap.Rounding) applied to one value."""
     if rounding == mm.Rounding.HALF_UP:
         return Fraction(math.floor(x + Fraction(1, 2)))
     if rounding == mm.Rounding.FLOOR:

@@ -3,7 +3,7 @@
 How often does the lighting model run when one triangle is drawn with flat, Gouraud and Phong
 shading? Flat: once per triangle; Gouraud: once per vertex (3); Phong shading: once per covered
 pixel (fragment), counted with pixel centres and the top-left tie rule of REFERENCE.md §3
-(:func:`cgtutor.shading.coverage`).
+(:func:`cgtutor.math.shading.coverage`).
 
 Parameters (a sheet table or a generated variant)::
 
@@ -20,9 +20,9 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor import schema
 from cgtutor.answers import Tolerance, format_number
 from cgtutor.errors import SheetError
+from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
     Figure,
@@ -34,7 +34,7 @@ from cgtutor.kinds.base import (
     distinct_misconceptions,
     tr,
 )
-from cgtutor.shading import (
+from cgtutor.math.shading import (
     FLAT_EVALUATIONS_PER_TRIANGLE,
     GOURAUD_EVALUATIONS_PER_TRIANGLE,
     Coverage,
@@ -64,7 +64,7 @@ HALF = Fraction(1, 2)
 Point = tuple[Fraction, Fraction]
 
 
-# -- geometry helpers (private; the coverage itself is cgtutor.shading.coverage) ------------
+# -- geometry helpers (private; the coverage itself is cgtutor.math.shading.coverage) ------------
 def _points(params: Mapping[str, Any]) -> list[Point]:
     return [(Fraction(schema.exact(x)), Fraction(schema.exact(y))) for x, y in params["triangle"]]
 

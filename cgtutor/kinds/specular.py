@@ -28,7 +28,7 @@ from typing import Any
 
 from cgtutor.kinds import _lighting_common as lc
 from cgtutor.kinds.base import Expected, Kind, Misconception, Solution, Statement, Step, tr
-from cgtutor.lighting import SpecularModel
+from cgtutor.math.lighting import SpecularModel
 
 FIELDS = lc.SceneFields(
     reflectance=("specular",),

@@ -26,9 +26,9 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor import schema
 from cgtutor.answers import DEFAULT_TOLERANCE, Tolerance, format_number, fraction_tex, fraction_text
 from cgtutor.errors import DegenerateTriangleError, SheetError
+from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
     Figure,
@@ -41,7 +41,7 @@ from cgtutor.kinds.base import (
     keep_distinct,
     tr,
 )
-from cgtutor.texture import texcoord_at
+from cgtutor.math.texture import texcoord_at
 
 FIELDS = ("triangle", "uv", "point", "tolerance")
 #: Largest |coordinate| a sheet may give (keeps pictures and fractions sane).

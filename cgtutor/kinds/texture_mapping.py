@@ -24,7 +24,7 @@ Parameters (JSON/TOML form, as :meth:`TextureMappingKind.validate` returns them)
 Conventions: s runs to the right, t upwards; the texture's bottom row (as written, the last)
 is at t = 0, its top row at t = 1 (OpenGL's first row is t = 0; the slides draw images top
 row first). The rectangle is drawn as two triangles, so uv is affine across it: the four
-corners' uv must form a parallelogram. Texel selection is :func:`cgtutor.texture.
+corners' uv must form a parallelogram. Texel selection is :func:`cgtutor.math.texture.
 nearest_texel_exact` per axis (coordinate-space rule for mirrored modes).
 """
 
@@ -37,9 +37,9 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor import schema
 from cgtutor.answers import Answer, Tolerance
 from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
     Figure,
@@ -55,8 +55,8 @@ from cgtutor.kinds.base import (
 )
 from cgtutor.kinds.texcoord import CACHE_SIZE, cache_key, num, point_text
 from cgtutor.kinds.wrap import parse_tokens
+from cgtutor.math.texture import BORDER, Wrap, nearest_texel_exact
 from cgtutor.records import Record
-from cgtutor.texture import BORDER, Wrap, nearest_texel_exact
 
 FIELDS = ("texture", "uv", "wrap", "border", "size", "question", "candidates", "points")
 QUESTIONS = ("choice", "texels")

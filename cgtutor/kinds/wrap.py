@@ -18,7 +18,7 @@ Coordinates are read exactly (``1.3`` in TOML is 13/10, REFERENCE.md §5 "Decima
 Answer: one row per mode (in the order of ``modes``), one texel index per coordinate; rows
 separated by ``;`` or new lines. The border colour is written ``border`` (German ``Rand``; the
 short forms ``b`` and ``r`` and the number ``-1`` are accepted too). In the answer key the
-border colour is the value −1 (:data:`cgtutor.texture.BORDER`). Mirrored modes follow the
+border colour is the value −1 (:data:`cgtutor.math.texture.BORDER`). Mirrored modes follow the
 coordinate-space rule of ARB_texture_mirrored_repeat (as Mesa does).
 """
 
@@ -33,9 +33,9 @@ from collections.abc import Callable, Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor import schema
 from cgtutor.answers import MAX_LENGTH, Answer, Scalar, Tolerance, parse_answer
 from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
     Figure,
@@ -50,7 +50,7 @@ from cgtutor.kinds.base import (
     tr,
 )
 from cgtutor.kinds.texcoord import CACHE_SIZE, cache_key, num
-from cgtutor.texture import (
+from cgtutor.math.texture import (
     BORDER,
     Filter,
     Wrap,

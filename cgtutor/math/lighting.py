@@ -15,7 +15,7 @@ Conventions are named parameters:
 
 Results are luminances written as RGB colours; they may exceed 1 and are never clamped here
 (clamp only for display). Only numpy and the standard library are imported; the exact twins
-of these functions live in :mod:`cgtutor.exact`.
+of these functions live in :mod:`cgtutor.math.exact`.
 """
 
 from __future__ import annotations
@@ -221,7 +221,7 @@ def _as_unit(value: ArrayLike, name: str) -> FloatArray:
         at = f" at index {_index_text(where)}" if arr.ndim > 1 else ""
         raise DomainError(
             f"{name}{at} must be a unit vector, but {_vector_text(arr[where])} has length "
-            f"{float(length[where]):.6g}; normalise it first (cgtutor.lighting.normalize)."
+            f"{float(length[where]):.6g}; normalise it first (cgtutor.math.lighting.normalize)."
         )
     return arr
 

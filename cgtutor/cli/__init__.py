@@ -36,11 +36,11 @@ class LazyGroup(click.Group):
 
     #: command name -> "module:attribute"
     lazy: dict[str, str] = {
-        "sheet": "cgtutor.cli_sheet:sheet_cmd",
-        "export": "cgtutor.cli_sheet:export_cmd",
-        "grade": "cgtutor.cli_grade:grade_cmd",
-        "bench": "cgtutor.cli_bench:bench_cmd",
-        "gl": "cgtutor.cli_gl:gl_cmd",
+        "sheet": "cgtutor.cli.sheet:sheet_cmd",
+        "export": "cgtutor.cli.sheet:export_cmd",
+        "grade": "cgtutor.cli.grade:grade_cmd",
+        "bench": "cgtutor.cli.bench:bench_cmd",
+        "gl": "cgtutor.cli.gl:gl_cmd",
     }
 
     def list_commands(self, ctx: click.Context) -> list[str]:
@@ -76,7 +76,7 @@ def cli(debug: bool) -> None:
 
 
 def _console() -> Any:
-    from cgtutor.render import make_console
+    from cgtutor.cli.render import make_console
 
     return make_console()
 
@@ -96,7 +96,7 @@ def list_cmd() -> None:
         cgtutor list
     """
     from cgtutor.kinds import get_kind, kind_names
-    from cgtutor.sheets import SHIPPED_SHEETS, shipped_sheet
+    from cgtutor.sheets.sheet import SHIPPED_SHEETS, shipped_sheet
 
     click.echo("Kinds (cgtutor new KIND):")
     for name in kind_names():
@@ -139,7 +139,7 @@ def new_cmd(
     import secrets
 
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets import Sheet, dump_sheet, generate
+    from cgtutor.sheets.sheet import Sheet, dump_sheet, generate
 
     if seed is None:
         seed = secrets.randbelow(10**6)
@@ -165,7 +165,7 @@ def new_cmd(
             }
         )
         return
-    from cgtutor import render
+    from cgtutor.cli import render
 
     render.statement(_console(), k.title(ex.lang), ex.id, st)
 
@@ -190,9 +190,9 @@ def show_cmd(ref: str, lang: str | None) -> None:
     Example:
         cgtutor show slides#mipmap
     """
-    from cgtutor import render
+    from cgtutor.cli import render
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets import resolve
+    from cgtutor.sheets.sheet import resolve
 
     ex, _ = resolve(ref, lang=lang)
     k = get_kind(ex.kind)
@@ -217,7 +217,7 @@ def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool
     """
     from cgtutor.kinds import get_kind
     from cgtutor.kinds.base import Verdict
-    from cgtutor.sheets import resolve
+    from cgtutor.sheets.sheet import resolve
 
     text = " ".join(answer)
     ex, _ = resolve(ref, lang=lang)
@@ -227,7 +227,7 @@ def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool
     else:
         # Plain click output: `check` is the start-up-critical command, so it does not load
         # rich's console; colour only on a terminal, and never with NO_COLOR.
-        from cgtutor.render import check_lines
+        from cgtutor.cli.render import check_lines
 
         color = False if os.environ.get("NO_COLOR") else None
         for line, fg, bold in check_lines(res, ex.lang):
@@ -295,7 +295,7 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
         cgtutor solve slides#diffus --format markdown
     """
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets import load_sheet, resolve
+    from cgtutor.sheets.sheet import load_sheet, resolve
 
     if "#" not in ref and "@" not in ref and os.path.isfile(ref):
         sheet = load_sheet(ref)
@@ -313,8 +313,8 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
         _emit_json([_solution_json(e) for e in exercises])
         return
     if fmt in ("markdown", "latex"):
-        from cgtutor.explain import solution_latex, solution_markdown
-        from cgtutor.export import figure_latex, figure_markdown, latex_document
+        from cgtutor.outputs.export import figure_latex, figure_markdown, latex_document
+        from cgtutor.outputs.solution import solution_latex, solution_markdown
 
         parts = []
         for e in exercises:
@@ -336,7 +336,7 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
         else:
             click.echo(latex_document(title or "cgtutor", parts, exercises[0].lang))
         return
-    from cgtutor import render
+    from cgtutor.cli import render
 
     con = _console()
     if title:
@@ -373,10 +373,10 @@ def practice_cmd(kinds: tuple[str, ...], lang: str | None, seed: int | None, cou
     """
     import secrets
 
-    from cgtutor import render
+    from cgtutor.cli import render
     from cgtutor.kinds import get_kind, kind_names
     from cgtutor.kinds.base import Verdict, tr
-    from cgtutor.sheets import generate
+    from cgtutor.sheets.sheet import generate
 
     names = list(kinds) or kind_names()
     for n in names:

@@ -19,10 +19,10 @@ def gl_cmd(ref: str, lang: str | None) -> None:
     """
     from rich.table import Table
 
-    from cgtutor import render
-    from cgtutor.glcompare import compare
+    from cgtutor.cli import render
+    from cgtutor.gl.compare import compare
     from cgtutor.kinds.base import tr
-    from cgtutor.sheets import resolve
+    from cgtutor.sheets.sheet import resolve
 
     ex, _ = resolve(ref, lang=lang)
     res = compare(ex.kind, ex.params, ex.lang)

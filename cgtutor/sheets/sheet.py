@@ -212,7 +212,7 @@ def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
 
 
 def shipped_sheet(name: str, *, only: str | None = None) -> Sheet:
-    path = os.path.join(os.path.dirname(__file__), "data", f"{name}.toml")
+    path = os.path.join(os.path.dirname(os.path.dirname(__file__)), "data", f"{name}.toml")
     with open(path, encoding="utf-8") as f:
         text = f.read()
     return parse_sheet(text, file=f"{name}.toml", only=only)

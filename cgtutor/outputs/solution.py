@@ -35,7 +35,7 @@ def solution_markdown(
     title: str, statement: str, sol: Solution, lang: str, figures: Sequence[str] = ()
 ) -> str:
     """A worked solution as Markdown; ``figures`` are the statement's figures, already
-    rendered (:func:`cgtutor.export.figure_markdown`), shown after the statement."""
+    rendered (:func:`cgtutor.outputs.export.figure_markdown`), shown after the statement."""
     lines = [f"### {title}", "", statement, ""]
     for fig in figures:
         lines += [fig.rstrip("\n"), ""]
@@ -101,9 +101,9 @@ def tex_escape(text: str) -> str:
 def solution_latex(
     title: str, statement: str, sol: Solution, lang: str, figures: Sequence[str] = ()
 ) -> str:
-    """A LaTeX fragment (a subsection); :func:`cgtutor.export.latex_document` wraps them.
+    """A LaTeX fragment (a subsection); :func:`cgtutor.outputs.export.latex_document` wraps them.
     ``figures`` are the statement's figures, already rendered
-    (:func:`cgtutor.export.figure_latex`)."""
+    (:func:`cgtutor.outputs.export.figure_latex`)."""
     lines = [rf"\subsection*{{{tex_escape(title)}}}", tex_escape(statement), ""]
     for fig in figures:
         lines += [fig.rstrip("\n"), ""]

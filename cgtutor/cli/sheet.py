@@ -1,6 +1,7 @@
 """The ``sheet`` and ``export`` commands (loaded lazily by :class:`cgtutor.cli.LazyGroup`).
 
-Thin: read the options, call :mod:`cgtutor.problemsets` / :mod:`cgtutor.export`, report.
+Thin: read the options, call :mod:`cgtutor.outputs.problemsets` /
+:mod:`cgtutor.outputs.export`, report.
 Library errors are :class:`~cgtutor.errors.CgtutorError` and become one line, exit 2.
 """
 
@@ -112,16 +113,16 @@ def sheet_cmd(
         cgtutor sheet --regenerate-key exercises/slides.toml --solution-lang de \\
             --solution-lang en --force
     """
-    from cgtutor import problemsets as ps
     from cgtutor.fsutil import safe_stem
-    from cgtutor.sheets import load_sheet
+    from cgtutor.outputs import problemsets as ps
+    from cgtutor.sheets.sheet import load_sheet
 
     if regen is not None:
         if kinds or roster or output:
             raise click.UsageError(
                 "--regenerate-key takes only the sheet (and --solutions-dir, --force)."
             )
-        from cgtutor.export import sheet_markdown
+        from cgtutor.outputs.export import sheet_markdown
 
         sheet = load_sheet(regen)
         key = ps.regenerate_key(sheet)
@@ -205,9 +206,9 @@ def export_cmd(
         cgtutor export exercises/week1.toml --format latex --solutions -o week1-solutions.tex
         cgtutor export exercises/w2.toml --format moodle-xml -o w2.xml
     """
-    from cgtutor.export import export_sheet
     from cgtutor.fsutil import atomic_write
-    from cgtutor.sheets import load_sheet
+    from cgtutor.outputs.export import export_sheet
+    from cgtutor.sheets.sheet import load_sheet
 
     if solutions and fmt not in ("markdown", "latex"):
         raise click.UsageError("--solutions applies to --format markdown and latex only.")

@@ -1,5 +1,5 @@
 """``cgtutor grade``: batch grading from the command line (a thin layer over
-:mod:`cgtutor.grading`; rich is imported only for the summary table and the progress bar)."""
+:mod:`cgtutor.grading.engine`; rich is imported only for the summary table and the progress bar)."""
 
 from __future__ import annotations
 
@@ -104,8 +104,8 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
     Example:
         cgtutor grade answers.csv --sheet exercises/slides.toml --out report.csv
     """
-    from cgtutor import grading
-    from cgtutor.sheets import SHIPPED_SHEETS, load_sheet, shipped_sheet
+    from cgtutor.grading import engine as grading
+    from cgtutor.sheets.sheet import SHIPPED_SHEETS, load_sheet, shipped_sheet
 
     if delimiter is not None:
         delimiter = {"\\t": "\t", "tab": "\t", "TAB": "\t"}.get(delimiter, delimiter)

@@ -1,4 +1,4 @@
-"""Exact twins of :mod:`cgtutor.lighting`, in sympy: for worked solutions and as test oracles.
+"""Exact twins of :mod:`cgtutor.math.lighting`, in sympy: for worked solutions and as test oracles.
 
 Every function takes exact numbers -- ``int``, :class:`fractions.Fraction`,
 :class:`decimal.Decimal`, ``float`` (its exact binary value), or a real sympy number such as
@@ -6,8 +6,8 @@ Every function takes exact numbers -- ``int``, :class:`fractions.Fraction`,
 ``sympy.Rational`` and ``sympy.sqrt`` (sympy writes ``4/sqrt(52)`` as ``2*sqrt(13)/13`` by
 itself). Text is never accepted: sympy's ``sympify`` would ``eval`` it (REFERENCE.md §8).
 
-The formulas and conventions are those of REFERENCE.md §1 and of :mod:`cgtutor.lighting`:
-:class:`~cgtutor.lighting.Backface` and :class:`~cgtutor.lighting.SpecularModel` mean the
+The formulas and conventions are those of REFERENCE.md §1 and of :mod:`cgtutor.math.lighting`:
+:class:`~cgtutor.math.lighting.Backface` and :class:`~cgtutor.math.lighting.SpecularModel` mean the
 same here. No clamping is needed: exact cosines lie in [−1, 1].
 
 This module imports sympy, so it is imported only where a worked solution is built.
@@ -25,7 +25,7 @@ from typing import Any
 import sympy
 
 from cgtutor.errors import DomainError, ZeroVectorError
-from cgtutor.lighting import Backface, SpecularModel
+from cgtutor.math.lighting import Backface, SpecularModel
 from cgtutor.records import Record
 
 __all__ = [
@@ -159,7 +159,7 @@ def exact_dot(a: Sequence[Any], b: Sequence[Any]) -> sympy.Expr:
 
 
 def exact_normalize(v: Sequence[Any]) -> ExactVector:
-    """Exact unit vector v / |v| (twin of :func:`cgtutor.lighting.normalize`).
+    """Exact unit vector v / |v| (twin of :func:`cgtutor.math.lighting.normalize`).
 
     Raises
     ------
@@ -180,7 +180,7 @@ def exact_normalize(v: Sequence[Any]) -> ExactVector:
 
 
 def exact_reflect(N: Sequence[Any], L: Sequence[Any]) -> ExactVector:
-    """Exact R = 2(N·L)N − L for unit vectors N, L (twin of :func:`cgtutor.lighting.reflect`).
+    """Exact R = 2(N·L)N − L for unit vectors N, L (twin of :func:`cgtutor.math.lighting.reflect`).
 
     Examples
     --------
@@ -195,7 +195,7 @@ def exact_reflect(N: Sequence[Any], L: Sequence[Any]) -> ExactVector:
 def exact_half_vector(L: Sequence[Any], E: Sequence[Any]) -> ExactVector:
     """Exact H = normalize(L + E); the zero vector (no highlight) where L + E = 0.
 
-    Twin of :func:`cgtutor.lighting.half_vector`.
+    Twin of :func:`cgtutor.math.lighting.half_vector`.
 
     Examples
     --------
@@ -235,7 +235,7 @@ def _rgb(v: Any, name: str) -> ExactVector:
 
 
 def exact_ambient(r_a: Sequence[Any], L_a: Sequence[Any]) -> ExactVector:
-    """Exact r_a ⊙ L_a (twin of :func:`cgtutor.lighting.ambient`).
+    """Exact r_a ⊙ L_a (twin of :func:`cgtutor.math.lighting.ambient`).
 
     Examples
     --------
@@ -267,7 +267,7 @@ class ExactLightSteps(Record):
 
 
 class ExactPhongTerms(Record):
-    """Exact twin of :class:`cgtutor.lighting.PhongTerms` for one point."""
+    """Exact twin of :class:`cgtutor.math.lighting.PhongTerms` for one point."""
 
     ambient: ExactVector
     #: One RGB triple per light.
@@ -380,7 +380,7 @@ def exact_specular(
     """Exact specular term r_s ⊙ L_s · spec from positions (REFERENCE.md §1).
 
     spec = (R·E)^m (Phong) or (N·H)^m (Blinn-Phong) where that cosine is > 0, and under
-    :attr:`~cgtutor.lighting.Backface.OPENGL` also N·L > 0; else 0. m = 0 gives 1 where the
+    :attr:`~cgtutor.math.lighting.Backface.OPENGL` also N·L > 0; else 0. m = 0 gives 1 where the
     conditions hold. The power is kept unexpanded (m may be 1e4).
 
     Examples
@@ -421,7 +421,8 @@ def exact_phong_terms(
     model: SpecularModel = SpecularModel.PHONG,
     backface: Backface = Backface.OPENGL,
 ) -> ExactPhongTerms:
-    """Exact Phong model at one point for n lights (twin of :func:`~cgtutor.lighting.phong_terms`).
+    """Exact Phong model at one point for n lights (twin of
+    :func:`~cgtutor.math.lighting.phong_terms`).
 
     ``L_Phong = r_a ⊙ L_a + Σ_j (r_d ⊙ L_d,j · max(N·L_j, 0) + r_s ⊙ L_s,j · spec_j)``
     (REFERENCE.md §1), with the steps of every light kept for explanations.
@@ -433,7 +434,7 @@ def exact_phong_terms(
     r_a, r_d, r_s, ambient_light : RGB triples of exact numbers
     m : exact number >= 0
     light_specular : per-light specular colours (default: ``light_colors``)
-    model, backface : conventions as in :mod:`cgtutor.lighting`
+    model, backface : conventions as in :mod:`cgtutor.math.lighting`
 
     Examples
     --------

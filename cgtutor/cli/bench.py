@@ -1,6 +1,6 @@
 """``cgtutor bench``: accuracy and speed of every kernel and method (issue 5).
 
-The measuring is in :mod:`cgtutor.bench`; this module parses options and draws the tables
+The measuring is in :mod:`cgtutor.bench.core`; this module parses options and draws the tables
 and the time-against-error plot with rich.
 """
 
@@ -12,7 +12,7 @@ from typing import Any
 
 import click
 
-from cgtutor import bench
+from cgtutor.bench import core as bench
 
 PLOT_ROWS = 14
 PLOT_COLS = 64

@@ -2,7 +2,7 @@
 
 Every export is built from the kinds' own duties (statement, expected, explain), so what is
 printed, imported into Moodle or handed to another tool is the same key that ``cgtutor check``
-grades with. No click, no rich here (the CLI in :mod:`cgtutor.cli_sheet` is thin).
+grades with. No click, no rich here (the CLI in :mod:`cgtutor.cli.sheet` is thin).
 
 Formats (README "Exports"):
 
@@ -20,7 +20,7 @@ Formats (README "Exports"):
     Moodle's GIFT text format: ``$CATEGORY:`` lines, ``::name:: text {#value:tolerance}``;
     several values become one question per component (GIFT has no cloze).
 ``json``
-    the sheet (re-readable by :func:`cgtutor.sheets.sheet_from_data`), statements, answers,
+    the sheet (re-readable by :func:`cgtutor.sheets.sheet.sheet_from_data`), statements, answers,
     canonical texts and tolerances, for other tools.
 
 Tolerances are absolute bands: :meth:`cgtutor.answers.Tolerance.band` of each expected value
@@ -41,11 +41,11 @@ from fractions import Fraction
 from typing import Any
 
 from cgtutor.answers import format_number, fraction_text, is_terminating
-from cgtutor.explain import solution_latex, solution_markdown, tex_escape
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Expected, Figure, Number, Statement, tr
+from cgtutor.outputs.solution import solution_latex, solution_markdown, tex_escape
 from cgtutor.records import replace
-from cgtutor.sheets import Exercise, Sheet
+from cgtutor.sheets.sheet import Exercise, Sheet
 
 #: Version tag of the JSON export (bump on incompatible changes).
 JSON_FORMAT = "cgtutor-sheet/1"
@@ -94,7 +94,7 @@ def variant_code(ex: Exercise) -> str:
 
     Example
     -------
-    >>> from cgtutor.sheets import Exercise
+    >>> from cgtutor.sheets.sheet import Exercise
     >>> variant_code(Exercise("a", "mipmap", {"channel": [[1]]}))
     'eaa61a7a'
     """
@@ -221,7 +221,7 @@ def _by_id(sheet: Sheet) -> list[tuple[str, list[Exercise]]]:
 
 def expanded(sheet: Sheet) -> Sheet:
     """The sheet with per-student variants explicit (``problemsets.expand_variants``)."""
-    from cgtutor.problemsets import expand_variants
+    from cgtutor.outputs.problemsets import expand_variants
 
     return expand_variants(sheet)
 
@@ -343,7 +343,7 @@ def sheet_markdown(sheet: Sheet, *, lang: str | None = None, solutions: bool = F
 
     Example
     -------
-    >>> from cgtutor.sheets import shipped_sheet
+    >>> from cgtutor.sheets.sheet import shipped_sheet
     >>> "## 5." in sheet_markdown(shipped_sheet("slides"))
     True
     """
@@ -928,7 +928,7 @@ def _gift_questions(ex: Exercise, lang: str, sheet_name: str | None) -> Iterable
 
 
 def sheet_data(sheet: Sheet) -> dict[str, Any]:
-    """The sheet as the data :func:`cgtutor.sheets.sheet_from_data` reads (TOML's shape)."""
+    """The sheet as the data :func:`cgtutor.sheets.sheet.sheet_from_data` reads (TOML's shape)."""
     data: dict[str, Any] = {"title": sheet.title, "lang": sheet.lang}
     if sheet.seed is not None:
         data["seed"] = sheet.seed
@@ -996,7 +996,7 @@ def export_sheet(
 
     Example
     -------
-    >>> from cgtutor.sheets import shipped_sheet
+    >>> from cgtutor.sheets.sheet import shipped_sheet
     >>> export_sheet(shipped_sheet("slides"), "gift").startswith("//")
     True
     """

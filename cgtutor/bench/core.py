@@ -265,7 +265,7 @@ def _diffuse_exact(inp: dict[str, Any]) -> list[tuple[Fraction, ...]]:
 
 
 def _diffuse_robust(inp: dict[str, Any]) -> Array:
-    from cgtutor import lighting
+    from cgtutor.math import lighting
 
     N = lighting.normalize(inp["n"])
     L = lighting.normalize(inp["light"] - inp["x"])
@@ -355,7 +355,7 @@ def _by_m(inp: dict[str, Any], fn: Callable[[dict[str, Any], float], Array]) -> 
 
 
 def _specular_robust(inp: dict[str, Any]) -> Array:
-    from cgtutor import lighting
+    from cgtutor.math import lighting
 
     def one(d: dict[str, Any], m: float) -> Array:
         N = lighting.normalize(d["n"])
@@ -471,7 +471,7 @@ def _phong_kw(sh: dict[str, Any]) -> dict[str, Any]:
 
 
 def _phong_robust(inp: dict[str, Any]) -> Array:
-    from cgtutor import lighting
+    from cgtutor.math import lighting
 
     sh = inp["shared"]
     return lighting.phong(inp["x"], inp["n"], sh["eye"], sh["lights"], sh["cols"], **_phong_kw(sh))
@@ -502,7 +502,7 @@ def _phong_numpy(
 
 
 def _phong_textbook(inp: dict[str, Any]) -> Array:
-    from cgtutor import lighting
+    from cgtutor.math import lighting
 
     sh = inp["shared"]
     ref = getattr(lighting, "phong_reference_float", None)
@@ -561,8 +561,8 @@ def _make_barycentric(family: str, n: int, rng: Any) -> dict[str, Any]:
 
 
 def _barycentric_exact(inp: dict[str, Any]) -> list[tuple[Fraction, ...] | None]:
-    from cgtutor import texture
     from cgtutor.errors import CgtutorError
+    from cgtutor.math import texture
 
     out: list[tuple[Fraction, ...] | None] = []
     for a, b, c, x in zip(*(inp[k].tolist() for k in ("a", "b", "c", "x"))):
@@ -574,13 +574,13 @@ def _barycentric_exact(inp: dict[str, Any]) -> list[tuple[Fraction, ...] | None]
 
 
 def _barycentric_robust(inp: dict[str, Any]) -> Array:
-    from cgtutor import texture
+    from cgtutor.math import texture
 
     return texture.barycentric(inp["a"], inp["b"], inp["c"], inp["x"])
 
 
 def _barycentric_textbook(inp: dict[str, Any]) -> Array:
-    from cgtutor import texture
+    from cgtutor.math import texture
 
     return texture.barycentric_cramer(inp["a"], inp["b"], inp["c"], inp["x"])
 
@@ -643,7 +643,7 @@ def _make_texel(family: str, n: int, rng: Any) -> dict[str, Any]:
 
 
 def _texel_exact(inp: dict[str, Any]) -> list[tuple[int]]:
-    from cgtutor import texture
+    from cgtutor.math import texture
 
     return [
         (texture.nearest_texel_exact(s, int(w), m),)
@@ -664,7 +664,7 @@ def _groups(inp: dict[str, Any], keys: Sequence[str]) -> list[tuple[tuple[Any, .
 def _texel_robust(inp: dict[str, Any]) -> Array:
     import numpy as np
 
-    from cgtutor import texture
+    from cgtutor.math import texture
 
     s = np.array([float(v) for v in inp["s"]])
     out = np.empty((len(s), 1), np.int64)
@@ -709,7 +709,7 @@ def _texel_f32(inp: dict[str, Any]) -> Array:
     """GPU-style: s as float32, i = ⌊s·w⌋ in float32, index-space wrap (Vulkan)."""
     import numpy as np
 
-    from cgtutor import texture
+    from cgtutor.math import texture
 
     s = np.array([float(v) for v in inp["s"]], dtype=np.float32)
     out = np.empty((len(s), 1), np.int64)
@@ -758,7 +758,7 @@ def _make_bilinear(family: str, n: int, rng: Any) -> dict[str, Any]:
 
 def _bilinear_exact(inp: dict[str, Any], rounded: bool = True) -> list[tuple[Fraction]]:
     """Exact GL_LINEAR of the float64 value of each coordinate (``rounded``) or of its text."""
-    from cgtutor import texture
+    from cgtutor.math import texture
 
     tex = [[Fraction(v) for v in row] for row in inp["shared"]["tex"].tolist()]
     H, W = len(tex), len(tex[0])
@@ -776,7 +776,7 @@ def _bilinear_exact(inp: dict[str, Any], rounded: bool = True) -> list[tuple[Fra
 def _bilinear_robust(inp: dict[str, Any]) -> Array:
     import numpy as np
 
-    from cgtutor import texture
+    from cgtutor.math import texture
 
     s = np.array([float(v) for v in inp["s"]])
     t = np.array([float(v) for v in inp["t"]])
@@ -842,7 +842,7 @@ def _bilinear_f32(inp: dict[str, Any]) -> Array:
 def _make_mipmap(family: str, n: int, rng: Any) -> dict[str, Any]:
     import numpy as np
 
-    from cgtutor import mipmap
+    from cgtutor.math import mipmap
 
     if family == "typical":
         size = 4
@@ -865,7 +865,7 @@ def _flat_levels(levels: Sequence[Any], n: int) -> Array:
 
 
 def _mipmap_exact(inp: dict[str, Any]) -> list[tuple[Fraction, ...]]:
-    from cgtutor import mipmap
+    from cgtutor.math import mipmap
 
     out = []
     for t in inp["tex"].tolist():
@@ -875,7 +875,7 @@ def _mipmap_exact(inp: dict[str, Any]) -> list[tuple[Fraction, ...]]:
 
 
 def _mipmap_robust(inp: dict[str, Any]) -> Array:
-    from cgtutor import mipmap
+    from cgtutor.math import mipmap
 
     return _flat_levels(mipmap.pyramid_float(inp["tex"]), len(inp["tex"]))
 
@@ -900,7 +900,7 @@ def _mipmap_f32(inp: dict[str, Any]) -> Array:
 def _mipmap_mesa(inp: dict[str, Any]) -> Array:
     import numpy as np
 
-    from cgtutor import mipmap
+    from cgtutor.math import mipmap
 
     tex = np.clip(np.rint(inp["tex"]), 0, 255).astype(np.uint8)
     return _flat_levels(mipmap.mesa_u8_pyramid(tex), len(tex)).astype(np.float64)
@@ -1014,14 +1014,14 @@ def _coverage_exact(inp: dict[str, Any]) -> list[Array]:
 
 
 def _coverage_robust(inp: dict[str, Any]) -> list[Array]:
-    from cgtutor import shading
+    from cgtutor.math import shading
 
     S = COVERAGE_SIZE
     return [shading.coverage([tuple(p) for p in t], S, S).mask for t in inp["tri"].tolist()]
 
 
 def _coverage_textbook(inp: dict[str, Any]) -> list[Array]:
-    from cgtutor import shading
+    from cgtutor.math import shading
 
     S = COVERAGE_SIZE
     return [shading.coverage_float([tuple(p) for p in t], S, S).mask for t in inp["tri"].tolist()]
@@ -1424,7 +1424,7 @@ def bench_kernel(
 
 
 def _texel_exact_rounded(s: str, w: int, mode: str, cast: Any) -> int:
-    from cgtutor import texture
+    from cgtutor.math import texture
 
     return texture.nearest_texel_exact(float(cast(float(s))), w, mode)
 
@@ -1449,7 +1449,7 @@ def bench_scenes(quick: bool, repeats: int, scale: float = 1.0) -> dict[str, Any
     """Timings of the work a scene does not need (issue 5, "Skip what a scene does not need")."""
     import numpy as np
 
-    from cgtutor import lighting, mipmap, shading
+    from cgtutor.math import lighting, mipmap, shading
 
     rng = np.random.default_rng(SEED)
     out: dict[str, Any] = {}
@@ -1528,7 +1528,7 @@ def bench_batched(quick: bool, repeats: int, scale: float = 1.0) -> dict[str, An
     """Full Phong over a million (point, light) pairs: lighting.phong vs the numpy one-liner."""
     import numpy as np
 
-    from cgtutor import lighting
+    from cgtutor.math import lighting
 
     rng = np.random.default_rng(SEED + 1)
     pairs = max(64, int(1_000_000 * scale))
@@ -1593,7 +1593,7 @@ def startup_commands() -> dict[str, list[str]]:
     """The timed commands: the bare import, ``check`` of every shipped slide exercise with the
     key's own canonical answer (so each exits 0), then ``new``, ``show`` and ``solve``."""
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets import shipped_sheet
+    from cgtutor.sheets.sheet import shipped_sheet
 
     cmds: dict[str, list[str]] = {
         BARE: ["-c", BARE_CODE],

@@ -5,7 +5,7 @@ driver, the texture coordinates a ``texcoord`` exercise asks for as the driver i
 them, the texels a ``wrap`` exercise reaches under every wrap mode, the mip-map levels that
 ``glGenerateMipmap`` builds for a ``mipmap`` exercise (float and 8-bit), the level of detail and
 the levels the driver reads for a ``lod`` exercise. Everything runs through
-:mod:`cgtutor.glrender` (Mesa llvmpipe, headless); where OpenGL leaves a choice to the
+:mod:`cgtutor.gl.render` (Mesa llvmpipe, headless); where OpenGL leaves a choice to the
 implementation (the mip-map filter, clipping at the viewport border), the notes say so.
 """
 
@@ -41,7 +41,7 @@ class GLComparison:
 
 
 def _frac(v: Any) -> Fraction:
-    from cgtutor.schema import exact
+    from cgtutor.kinds.fields import exact
 
     return exact(v)
 
@@ -51,8 +51,8 @@ def _mask_rows(mask: np.ndarray) -> list[list[bool]]:
 
 
 def _shading(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
-    from cgtutor.glrender import render_coverage
-    from cgtutor.shading import coverage
+    from cgtutor.gl.render import render_coverage
+    from cgtutor.math.shading import coverage
 
     tri = [tuple(_frac(c) for c in v) for v in params["triangle"]]
     w, h = (int(x) for x in params["viewport"])
@@ -94,8 +94,8 @@ def _shading(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
 
 
 def _texcoord(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
-    from cgtutor.glrender import render_texcoords
-    from cgtutor.texture import texcoord_at
+    from cgtutor.gl.render import render_texcoords
+    from cgtutor.math.texture import texcoord_at
 
     a, b, c = ([_frac(x) for x in v] for v in params["triangle"])
     uva, uvb, uvc = ([_frac(x) for x in v] for v in params["uv"])
@@ -144,8 +144,8 @@ def _texcoord(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
 
 
 def _wrap(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
-    from cgtutor.glrender import sample_texture
-    from cgtutor.texture import BORDER, Wrap, nearest_texel_exact
+    from cgtutor.gl.render import sample_texture
+    from cgtutor.math.texture import BORDER, Wrap, nearest_texel_exact
 
     w = int(params["width"])
     coords = [_frac(s) for s in params["coords"]]
@@ -187,8 +187,8 @@ def _texel_text(i: int) -> str:
 
 
 def _mipmap(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
-    from cgtutor.glrender import generate_mipmaps
-    from cgtutor.mipmap import mesa_u8_pyramid, pyramid
+    from cgtutor.gl.render import generate_mipmaps
+    from cgtutor.math.mipmap import mesa_u8_pyramid, pyramid
 
     channel = params["channel"]
     key = pyramid(channel)
@@ -235,7 +235,7 @@ MESA_LOD_TOLERANCE = 0.05
 
 
 def _lod(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
-    from cgtutor.glrender import render_lod
+    from cgtutor.gl.render import render_lod
     from cgtutor.kinds.lod import KIND
 
     rho, lam, d, d1, d2, w = KIND.expected(params).values
@@ -285,7 +285,7 @@ def compare(kind: str, params: Mapping[str, Any], lang: str = "de") -> GLCompari
         raise CgtutorError(
             f"'cgtutor gl' shows kinds {', '.join(_COMPARERS)}; {kind!r} has no GPU picture"
         )
-    from cgtutor.glrender import GLUnavailableError, gl_available, gl_renderer
+    from cgtutor.gl.render import GLUnavailableError, gl_available, gl_renderer
 
     ok, why = gl_available()
     if not ok:

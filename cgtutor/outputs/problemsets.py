@@ -4,11 +4,11 @@ A generated sheet records everything needed to rebuild it: its seed, the kind li
 (``kinds = ["diffuse:2", "mipmap:1"]``) and, with a roster, the students' ids. Exercise
 ``E`` (ids ``diffuse-1``, ``diffuse-2``, …) of a shared sheet has the seed
 ``stable_seed(sheet_seed, E)``; the variant of student ``S`` has the seed
-``stable_seed(sheet_seed, S, E)`` (:func:`cgtutor.sheets.stable_seed`, SHA-256), so a key can
+``stable_seed(sheet_seed, S, E)`` (:func:`cgtutor.sheets.sheet.stable_seed`, SHA-256), so a key can
 be regenerated at any time from the sheet alone — no database, no list of seeds
 (README "Problem sets").
 
-A roster sheet is compact and follows the lookup rule of :mod:`cgtutor.grading` (rule 2,
+A roster sheet is compact and follows the lookup rule of :mod:`cgtutor.grading.engine` (rule 2,
 "derived variant"): top-level ``seed``, ``per_student = true`` and ``students = [...]``, and one
 seed-less entry per exercise whose parameters are only a sample. :func:`expand_variants` turns
 it into explicit per-student exercises (``id = E``, ``student = S``, ``variant = "KIND@SEED"``,
@@ -32,12 +32,12 @@ from pathlib import Path
 from typing import Any
 
 from cgtutor.errors import CgtutorError, InputFileError, SheetError
-from cgtutor.export import answer_record, sheet_markdown, variant_code
 from cgtutor.fsutil import atomic_write, inside, safe_stem
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import LANGS, tr
+from cgtutor.outputs.export import answer_record, sheet_markdown, variant_code
 from cgtutor.records import Record
-from cgtutor.sheets import Exercise, Sheet, dump_sheet, generate, stable_seed
+from cgtutor.sheets.sheet import Exercise, Sheet, dump_sheet, generate, stable_seed
 
 #: Version tag of the answer key file (bump on incompatible changes).
 KEY_FORMAT = "cgtutor-key/1"
@@ -333,7 +333,7 @@ def roster_of(sheet: Sheet) -> list[str]:
 def derive_variant(sheet: Sheet, ex: Exercise, student: str) -> Exercise:
     """Student ``student``'s variant of the seed-less entry ``ex`` of a per-student sheet:
     ``generate(kind, stable_seed(sheet.seed, student, ex.id))``, with ``student`` and
-    ``variant = "KIND@SEED"`` set (the rule of :func:`cgtutor.grading.resolve_variant`)."""
+    ``variant = "KIND@SEED"`` set (the rule of :func:`cgtutor.grading.engine.resolve_variant`)."""
     if sheet.seed is None:
         raise SheetError("has no seed to derive variants from", file=sheet.path, field="seed")
     seed = variant_seed(sheet.seed, student, ex.id)
@@ -485,7 +485,7 @@ def _key_entry(ex: Exercise) -> dict[str, Any]:
 
 def answer_key(sheet: Sheet, *, name: str | None = None) -> dict[str, Any]:
     """The answer key: per exercise id (and per student) the values, exact values, labels,
-    canonical texts, tolerance and bands (see :func:`cgtutor.export.answer_record`).
+    canonical texts, tolerance and bands (see :func:`cgtutor.outputs.export.answer_record`).
 
     ``exercises`` maps shared exercise ids to entries (for a per-student sheet: only entries
     with their own seed; the samples are not part of the key); ``students`` maps each student

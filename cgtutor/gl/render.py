@@ -75,7 +75,7 @@ GL_TEXTURE_WRAP_T = 0x2803
 GL_TEXTURE_BORDER_COLOR = 0x1004
 GL_NEAREST = 0x2600
 GL_LINEAR = 0x2601
-#: Wrap modes by their GL names (the values of cgtutor.texture.Wrap compare equal to these).
+#: Wrap modes by their GL names (the values of cgtutor.math.texture.Wrap compare equal to these).
 GL_WRAP_MODES = {
     "GL_REPEAT": 0x2901,
     "GL_MIRRORED_REPEAT": 0x8370,
@@ -83,7 +83,7 @@ GL_WRAP_MODES = {
     "GL_CLAMP_TO_BORDER": 0x812D,
     "GL_MIRROR_CLAMP_TO_EDGE": 0x8743,
 }
-#: Filters by their GL names (the values of cgtutor.texture.Filter compare equal to these).
+#: Filters by their GL names (the values of cgtutor.math.texture.Filter compare equal to these).
 GL_FILTERS = {"GL_NEAREST": GL_NEAREST, "GL_LINEAR": GL_LINEAR}
 GL_LINEAR_MIPMAP_NEAREST = 0x2701
 GL_LINEAR_MIPMAP_LINEAR = 0x2703
@@ -276,6 +276,12 @@ def _gl_function(name: str, prototype: Any) -> Any:
             raise GLUnavailableError(f"eglGetProcAddress found no OpenGL function {name}.")
         _gl_functions[name] = prototype(address)
     return _gl_functions[name]
+
+
+def _set_uniform(program: Any, name: str, value: int) -> None:
+    """Set a sampler uniform (moderngl types ``program[name]`` as a union of members; typed
+    ``Any`` here so the check reads the same with and without moderngl installed)."""
+    program[name].value = value
 
 
 def _set_wrap_and_border(
@@ -710,8 +716,8 @@ def sample_texture(
         coord_tex.filter = (GL_NEAREST, GL_NEAREST)
         program = ctx.program(vertex_shader=_FULLSCREEN_VS, fragment_shader=_SAMPLE_FS)
         objects.append(program)
-        program["tex"].value = 0  # type: ignore[union-attr]
-        program["coords"].value = 1  # type: ignore[union-attr]
+        _set_uniform(program, "tex", 0)
+        _set_uniform(program, "coords", 1)
         quad = np.array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1], dtype=np.float32)
         vbo = ctx.buffer(quad.tobytes())
         objects.append(vbo)
@@ -883,7 +889,7 @@ def render_lod(
             tex.write(np.full((lh, lw), float(d), np.float32).tobytes(), level=d)
         program = ctx.program(vertex_shader=_LOD_VS, fragment_shader=_LOD_FS)
         objects.append(program)
-        program["tex"].value = 0  # type: ignore[union-attr]
+        _set_uniform(program, "tex", 0)
         vbo = ctx.buffer(quad_data.tobytes())
         objects.append(vbo)
         vao = ctx.vertex_array(program, [(vbo, "2f 2f", "in_pos", "in_uv")])

@@ -56,7 +56,7 @@ from cgtutor.answers import MAX_LENGTH, Answer, Scalar
 from cgtutor.errors import CgtutorError, InputFileError
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import DEFAULT_LANG, Expected, Kind, Misconception, Verdict, tr
-from cgtutor.sheets import Exercise, Sheet, generate, stable_seed
+from cgtutor.sheets.sheet import Exercise, Sheet, generate, stable_seed
 
 __all__ = [
     "ITEM_COLUMNS",
@@ -182,7 +182,7 @@ def resolve_variant(sheet: Sheet, student: str, exercise_id: str) -> Exercise:
 
     Example
     -------
-    >>> from cgtutor.sheets import shipped_sheet
+    >>> from cgtutor.sheets.sheet import shipped_sheet
     >>> resolve_variant(shipped_sheet("slides"), "s1", "mipmap").kind
     'mipmap'
     """
@@ -365,7 +365,7 @@ class Grader:
 
     Example
     -------
-    >>> from cgtutor.sheets import shipped_sheet
+    >>> from cgtutor.sheets.sheet import shipped_sheet
     >>> g = Grader(shipped_sheet("slides"), lang="en")
     >>> g.grade("s1", "mipmap", "158 133; 113 108; 128")[:3]
     ('graded', 'correct', '1')
@@ -1139,7 +1139,7 @@ def grade_file(
     Example
     -------
     >>> import tempfile, pathlib
-    >>> from cgtutor.sheets import shipped_sheet
+    >>> from cgtutor.sheets.sheet import shipped_sheet
     >>> d = pathlib.Path(tempfile.mkdtemp())
     >>> _ = (d / "a.csv").write_text("student,exercise,answer\\ns1,mipmap,158 133; 113 108; 128\\n")
     >>> grade_file(d / "a.csv", shipped_sheet("slides"), d / "r.csv").status["graded"]
