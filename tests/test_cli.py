@@ -191,12 +191,12 @@ def test_worked_solutions_show_the_statements_figures():
 
 
 def test_internal_error_is_one_line(monkeypatch):
-    import cgtutor.sheets.sheet
+    import cgtutor.sheets.refs
 
     def boom(*a, **k):
         raise RuntimeError("kaputt")
 
-    monkeypatch.setattr(cgtutor.sheets.sheet, "resolve", boom)
+    monkeypatch.setattr(cgtutor.sheets.refs, "resolve", boom)
     res = run("show", "slides#mipmap")
     assert res.exit_code == 3
     assert "Internal error (RuntimeError): kaputt" in res.output
@@ -227,7 +227,7 @@ def test_check_imports_only_what_it_needs(ex_id, kind_modules):
     import sys
 
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets.sheet import shipped_sheet
+    from cgtutor.sheets.refs import shipped_sheet
 
     ex = shipped_sheet("slides").get(ex_id)
     answer = get_kind(ex.kind).expected(ex.params).canonical(ex.lang)

@@ -10,7 +10,7 @@ import os
 import pytest
 
 from cgtutor.gl.compare import compare, supported_kinds
-from cgtutor.sheets.sheet import resolve
+from cgtutor.sheets.refs import resolve
 
 pytestmark = pytest.mark.gl
 

@@ -24,6 +24,7 @@ from cgtutor.kinds.base import Verdict
 from cgtutor.outputs import export as ex_mod
 from cgtutor.outputs import problemsets as ps
 from cgtutor.sheets.sheet import Sheet, load_sheet, sheet_from_data
+from cgtutor.sheets.variants import expand_variants
 
 ROOT = Path(__file__).resolve().parents[1]
 AVAILABLE = [k for k, mod in KIND_MODULES.items() if importlib.util.find_spec(mod) is not None]
@@ -83,7 +84,7 @@ def test_moodle_xml_parses_with_required_elements_and_key_values(kind, which):
     assert "<![CDATA[" in text
     root = ET.fromstring(text.encode("utf-8"))
     assert root.tag == "quiz"
-    variants = ps.expand_variants(sheet).exercises
+    variants = expand_variants(sheet).exercises
     expected_by_cat: dict[str, list] = {}
     for ex in variants:
         expected_by_cat.setdefault(ex_mod.moodle_category(sheet, ex.id), []).append(ex)
@@ -225,7 +226,7 @@ def test_gift_parses_back_to_the_key(kind, which):
     sheet = shared_sheet(kind) if which == "shared" else roster_sheet(kind)
     questions = parse_gift(ex_mod.gift(sheet))
     i = 0
-    for ex in ps.expand_variants(sheet).exercises:
+    for ex in expand_variants(sheet).exercises:
         exp, values, bands = key_of(ex)
         n = 1 if exp.choices is not None else len(values)
         mine, i = questions[i : i + n], i + n
@@ -268,7 +269,7 @@ def test_json_round_trips_and_its_canonical_texts_check_correct(kind):
         back = sheet_from_data(data["sheet"])
         assert back.exercises == sheet.exercises and back.meta == sheet.meta
         assert back.seed == sheet.seed and back.title == sheet.title
-        variants = ps.expand_variants(sheet).exercises
+        variants = expand_variants(sheet).exercises
         assert [(e["id"], e["student"]) for e in data["exercises"]] == [
             (v.id, v.student) for v in variants
         ]
@@ -294,7 +295,7 @@ def test_markdown_contains_every_exercise(kind):
         lang = sheet.lang
         md = ex_mod.sheet_markdown(sheet)
         sol = ex_mod.sheet_markdown(sheet, solutions=True)
-        for ex in ps.expand_variants(sheet).exercises:
+        for ex in expand_variants(sheet).exercises:
             k = get_kind(ex.kind)
             stmt = k.statement(ex.params, lang)
             assert ex_mod.md_escape(stmt.text.split("\n")[0]) in md

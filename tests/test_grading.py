@@ -21,18 +21,12 @@ from hypothesis import strategies as hs
 from cgtutor.answers import parse_answer
 from cgtutor.cli import cli
 from cgtutor.grading import engine as grading
-from cgtutor.grading.engine import (
-    GradeOptions,
-    Grader,
-    UnknownExerciseError,
-    UnknownStudentError,
-    fast_values,
-    grade_file,
-    resolve_variant,
-)
+from cgtutor.grading.engine import GradeOptions, Grader, fast_values, grade_file
 from cgtutor.kinds import get_kind
 from cgtutor.records import replace
-from cgtutor.sheets.sheet import Sheet, dump_sheet, generate, load_sheet, shipped_sheet, stable_seed
+from cgtutor.sheets.refs import shipped_sheet
+from cgtutor.sheets.sheet import Sheet, dump_sheet, generate, load_sheet, stable_seed
+from cgtutor.sheets.variants import UnknownExerciseError, UnknownStudentError, resolve_variant
 
 ROOT = Path(__file__).resolve().parent.parent
 SLIDES = ROOT / "exercises" / "slides.toml"

@@ -21,6 +21,7 @@ from cgtutor.errors import CgtutorError, SheetError
 from cgtutor.kinds import KIND_MODULES
 from cgtutor.outputs import problemsets as ps
 from cgtutor.sheets.sheet import generate, load_sheet, parse_sheet, stable_seed
+from cgtutor.sheets.variants import expand_variants
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The kinds whose module exists (others are being written in parallel).
@@ -226,7 +227,7 @@ def test_variants_derive_from_the_sheet_alone_and_differ(kind):
     assert sheet.meta["per_student"] is True and sheet.meta["students"] == students
     (sample,) = sheet.exercises
     assert sample.seed is None and sample.student is None  # grading rule 2: derived
-    full = ps.expand_variants(parse_sheet(ps.dump_sheet(sheet)))
+    full = expand_variants(parse_sheet(ps.dump_sheet(sheet)))
     assert [e.student for e in full.exercises] == students
     for ex in full.exercises:
         seed = stable_seed(99, ex.student, f"{kind}-1")
@@ -241,13 +242,13 @@ def test_variants_derive_from_the_sheet_alone_and_differ(kind):
     reason="cgtutor.grading.engine not written yet",
 )
 def test_variants_are_those_grading_resolves():
-    from cgtutor.grading.engine import resolve_variant
+    from cgtutor.sheets.variants import resolve_variant
 
     kind = CHEAP[0]
     sheet = parse_sheet(
         ps.dump_sheet(ps.build_sheet([ps.KindCount(kind, 2)], 5, name="w", students=["a", "b/c"]))
     )
-    for ex in ps.expand_variants(sheet).exercises:
+    for ex in expand_variants(sheet).exercises:
         assert ex.student is not None
         assert resolve_variant(sheet, ex.student, ex.id) == ex
 

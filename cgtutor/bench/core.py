@@ -1593,7 +1593,7 @@ def startup_commands() -> dict[str, list[str]]:
     """The timed commands: the bare import, ``check`` of every shipped slide exercise with the
     key's own canonical answer (so each exits 0), then ``new``, ``show`` and ``solve``."""
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets.sheet import shipped_sheet
+    from cgtutor.sheets.refs import shipped_sheet
 
     cmds: dict[str, list[str]] = {
         BARE: ["-c", BARE_CODE],

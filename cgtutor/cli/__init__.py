@@ -96,7 +96,7 @@ def list_cmd() -> None:
         cgtutor list
     """
     from cgtutor.kinds import get_kind, kind_names
-    from cgtutor.sheets.sheet import SHIPPED_SHEETS, shipped_sheet
+    from cgtutor.sheets.refs import SHIPPED_SHEETS, shipped_sheet
 
     click.echo("Kinds (cgtutor new KIND):")
     for name in kind_names():
@@ -192,7 +192,7 @@ def show_cmd(ref: str, lang: str | None) -> None:
     """
     from cgtutor.cli import render
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets.sheet import resolve
+    from cgtutor.sheets.refs import resolve
 
     ex, _ = resolve(ref, lang=lang)
     k = get_kind(ex.kind)
@@ -217,7 +217,7 @@ def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool
     """
     from cgtutor.kinds import get_kind
     from cgtutor.kinds.base import Verdict
-    from cgtutor.sheets.sheet import resolve
+    from cgtutor.sheets.refs import resolve
 
     text = " ".join(answer)
     ex, _ = resolve(ref, lang=lang)
@@ -295,7 +295,8 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
         cgtutor solve slides#diffus --format markdown
     """
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets.sheet import load_sheet, resolve
+    from cgtutor.sheets.refs import resolve
+    from cgtutor.sheets.sheet import load_sheet
 
     if "#" not in ref and "@" not in ref and os.path.isfile(ref):
         sheet = load_sheet(ref)

@@ -22,7 +22,7 @@ def gl_cmd(ref: str, lang: str | None) -> None:
     from cgtutor.cli import render
     from cgtutor.gl.compare import compare
     from cgtutor.kinds.base import tr
-    from cgtutor.sheets.sheet import resolve
+    from cgtutor.sheets.refs import resolve
 
     ex, _ = resolve(ref, lang=lang)
     res = compare(ex.kind, ex.params, ex.lang)

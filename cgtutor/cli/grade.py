@@ -105,7 +105,8 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
         cgtutor grade answers.csv --sheet exercises/slides.toml --out report.csv
     """
     from cgtutor.grading import engine as grading
-    from cgtutor.sheets.sheet import SHIPPED_SHEETS, load_sheet, shipped_sheet
+    from cgtutor.sheets.refs import SHIPPED_SHEETS, shipped_sheet
+    from cgtutor.sheets.sheet import load_sheet
 
     if delimiter is not None:
         delimiter = {"\\t": "\t", "tab": "\t", "TAB": "\t"}.get(delimiter, delimiter)

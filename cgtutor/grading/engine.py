@@ -53,10 +53,16 @@ from typing import IO, Any
 
 from cgtutor import records
 from cgtutor.answers import MAX_LENGTH, Answer, Scalar
-from cgtutor.errors import CgtutorError, InputFileError
+from cgtutor.errors import InputFileError
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import DEFAULT_LANG, Expected, Kind, Misconception, Verdict, tr
-from cgtutor.sheets.sheet import Exercise, Sheet, generate, stable_seed
+from cgtutor.sheets.sheet import Exercise, Sheet
+from cgtutor.sheets.variants import (
+    UnknownExerciseError,
+    UnknownStudentError,
+    is_per_student,
+    resolve_variant,
+)
 
 __all__ = [
     "ITEM_COLUMNS",
@@ -140,75 +146,6 @@ Result = tuple[str, str, str, str, str]
 # --------------------------------------------------------------------------------------------
 # Per-student variants
 # --------------------------------------------------------------------------------------------
-
-
-class UnknownStudentError(CgtutorError):
-    """The sheet has per-student variants of an exercise, none for this student."""
-
-
-class UnknownExerciseError(CgtutorError):
-    """The sheet has no exercise with this id."""
-
-
-def _per_student(sheet: Sheet) -> bool:
-    return sheet.seed is not None and sheet.meta.get("per_student") is True
-
-
-def _roster(sheet: Sheet) -> frozenset[str] | None:
-    raw = sheet.meta.get("students")
-    if isinstance(raw, list) and all(isinstance(s, str) for s in raw):
-        return frozenset(raw)
-    return None
-
-
-def resolve_variant(sheet: Sheet, student: str, exercise_id: str) -> Exercise:
-    """The exercise ``exercise_id`` as student ``student`` got it.
-
-    The rule (README "Batch grading", shared with ``cgtutor sheet --roster``):
-
-    1. an ``[[exercise]]`` with ``id == exercise_id`` and ``student == student`` → it;
-    2. else, if the sheet has a top-level ``seed`` and ``per_student = true``, and the shared
-       entry (no ``student``) with that id has no ``seed`` of its own → the derived variant
-       ``generate(kind, stable_seed(sheet.seed, student, exercise_id))`` (a student missing
-       from a top-level ``students = [...]`` list has none → :class:`UnknownStudentError`);
-    3. else the shared entry with that id;
-    4. else :class:`UnknownStudentError` if an entry with that id exists for another student, else
-       :class:`UnknownExerciseError`.
-
-    Raises
-    ------
-    UnknownStudentError, UnknownExerciseError
-        As above (both are :class:`~cgtutor.errors.CgtutorError`).
-
-    Example
-    -------
-    >>> from cgtutor.sheets.sheet import shipped_sheet
-    >>> resolve_variant(shipped_sheet("slides"), "s1", "mipmap").kind
-    'mipmap'
-    """
-    shared: Exercise | None = None
-    others = False
-    for ex in sheet.exercises:
-        if ex.id != exercise_id:
-            continue
-        if ex.student is None:
-            shared = shared or ex
-        elif ex.student == student:
-            return ex
-        else:
-            others = True
-    if shared is not None:
-        if _per_student(sheet) and shared.seed is None:
-            roster = _roster(sheet)
-            if roster is not None and student not in roster:
-                raise UnknownStudentError(f"student {student!r} is not on the sheet's roster")
-            seed = stable_seed(sheet.seed, student, exercise_id)
-            ex = generate(shared.kind, seed, lang=sheet.lang, ex_id=exercise_id)
-            return records.replace(ex, student=student, variant=f"{shared.kind}@{seed}")
-        return shared
-    if others:
-        raise UnknownStudentError(f"the sheet has no variant of {exercise_id!r} for {student!r}")
-    raise UnknownExerciseError(f"the sheet has no exercise {exercise_id!r}")
 
 
 # --------------------------------------------------------------------------------------------
@@ -365,7 +302,7 @@ class Grader:
 
     Example
     -------
-    >>> from cgtutor.sheets.sheet import shipped_sheet
+    >>> from cgtutor.sheets.refs import shipped_sheet
     >>> g = Grader(shipped_sheet("slides"), lang="en")
     >>> g.grade("s1", "mipmap", "158 133; 113 108; 128")[:3]
     ('graded', 'correct', '1')
@@ -376,7 +313,7 @@ class Grader:
         self.lang = lang or sheet.lang or DEFAULT_LANG
         self._shared_only: set[str] = set()
         per_student_ids = {e.id for e in sheet.exercises if e.student is not None}
-        derive = _per_student(sheet)
+        derive = is_per_student(sheet)
         for e in sheet.exercises:
             if (
                 e.student is None
@@ -1139,7 +1076,7 @@ def grade_file(
     Example
     -------
     >>> import tempfile, pathlib
-    >>> from cgtutor.sheets.sheet import shipped_sheet
+    >>> from cgtutor.sheets.refs import shipped_sheet
     >>> d = pathlib.Path(tempfile.mkdtemp())
     >>> _ = (d / "a.csv").write_text("student,exercise,answer\\ns1,mipmap,158 133; 113 108; 128\\n")
     >>> grade_file(d / "a.csv", shipped_sheet("slides"), d / "r.csv").status["graded"]

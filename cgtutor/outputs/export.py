@@ -46,6 +46,7 @@ from cgtutor.kinds.base import Expected, Figure, Number, Statement, tr
 from cgtutor.outputs.solution import solution_latex, solution_markdown, tex_escape
 from cgtutor.records import replace
 from cgtutor.sheets.sheet import Exercise, Sheet
+from cgtutor.sheets.variants import expand_variants
 
 #: Version tag of the JSON export (bump on incompatible changes).
 JSON_FORMAT = "cgtutor-sheet/1"
@@ -220,9 +221,8 @@ def _by_id(sheet: Sheet) -> list[tuple[str, list[Exercise]]]:
 
 
 def expanded(sheet: Sheet) -> Sheet:
-    """The sheet with per-student variants explicit (``problemsets.expand_variants``)."""
-    from cgtutor.outputs.problemsets import expand_variants
-
+    """The sheet with per-student variants explicit
+    (:func:`~cgtutor.sheets.variants.expand_variants`)."""
     return expand_variants(sheet)
 
 
@@ -343,7 +343,7 @@ def sheet_markdown(sheet: Sheet, *, lang: str | None = None, solutions: bool = F
 
     Example
     -------
-    >>> from cgtutor.sheets.sheet import shipped_sheet
+    >>> from cgtutor.sheets.refs import shipped_sheet
     >>> "## 5." in sheet_markdown(shipped_sheet("slides"))
     True
     """
@@ -996,7 +996,7 @@ def export_sheet(
 
     Example
     -------
-    >>> from cgtutor.sheets.sheet import shipped_sheet
+    >>> from cgtutor.sheets.refs import shipped_sheet
     >>> export_sheet(shipped_sheet("slides"), "gift").startswith("//")
     True
     """

@@ -37,7 +37,14 @@ from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import LANGS, tr
 from cgtutor.outputs.export import answer_record, sheet_markdown, variant_code
 from cgtutor.records import Record
-from cgtutor.sheets.sheet import Exercise, Sheet, dump_sheet, generate, stable_seed
+from cgtutor.sheets.sheet import Exercise, Sheet, dump_sheet, generate
+from cgtutor.sheets.variants import (
+    exercise_seed,
+    expand_variants,
+    is_per_student,
+    roster_of,
+    students_of,
+)
 
 #: Version tag of the answer key file (bump on incompatible changes).
 KEY_FORMAT = "cgtutor-key/1"
@@ -123,23 +130,6 @@ def exercise_ids(specs: Sequence[KindCount]) -> list[tuple[str, str]]:
             seen[spec.kind] = seen.get(spec.kind, 0) + 1
             out.append((f"{spec.kind}-{seen[spec.kind]}", spec.kind))
     return out
-
-
-def exercise_seed(sheet_seed: int, ex_id: str) -> int:
-    """The seed of shared exercise ``ex_id``: ``stable_seed(sheet_seed, ex_id)``."""
-    return stable_seed(sheet_seed, ex_id)
-
-
-def variant_seed(sheet_seed: int, student: str, ex_id: str) -> int:
-    """The seed of student ``student``'s variant of ``ex_id``:
-    ``stable_seed(sheet_seed, student, ex_id)``.
-
-    Example
-    -------
-    >>> variant_seed(1, "anna", "mipmap-1") == stable_seed(1, "anna", "mipmap-1")
-    True
-    """
-    return stable_seed(sheet_seed, student, ex_id)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -314,60 +304,6 @@ def build_sheet(
     )
 
 
-def is_per_student(sheet: Sheet) -> bool:
-    """True for a sheet whose seed-less exercises are derived per student (grading rule 2)."""
-    return sheet.meta.get("per_student") is True and sheet.seed is not None
-
-
-def roster_of(sheet: Sheet) -> list[str]:
-    """The ``students`` list of a per-student sheet (SheetError when it is not a list of
-    strings)."""
-    students = sheet.meta.get("students", [])
-    if not isinstance(students, list) or not all(isinstance(x, str) for x in students):
-        raise SheetError(
-            "must be a list of strings (the roster's ids)", file=sheet.path, field="students"
-        )
-    return students
-
-
-def derive_variant(sheet: Sheet, ex: Exercise, student: str) -> Exercise:
-    """Student ``student``'s variant of the seed-less entry ``ex`` of a per-student sheet:
-    ``generate(kind, stable_seed(sheet.seed, student, ex.id))``, with ``student`` and
-    ``variant = "KIND@SEED"`` set (the rule of :func:`cgtutor.grading.engine.resolve_variant`)."""
-    if sheet.seed is None:
-        raise SheetError("has no seed to derive variants from", file=sheet.path, field="seed")
-    seed = variant_seed(sheet.seed, student, ex.id)
-    g = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
-    return Exercise(ex.id, ex.kind, g.params, sheet.lang, seed, student, f"{ex.kind}@{seed}")
-
-
-def expand_variants(sheet: Sheet) -> Sheet:
-    """The sheet with every per-student variant explicit (other sheets are returned as is).
-
-    For each student of ``students`` (in order) and each seed-less, student-less entry, the
-    derived variant; entries with their own seed stay shared (the same for everyone) and
-    come first; explicit per-student entries are kept.
-    """
-    if not is_per_student(sheet):
-        return sheet
-    students = roster_of(sheet)
-    shared = [e for e in sheet.exercises if e.student is None and e.seed is not None]
-    samples = [e for e in sheet.exercises if e.student is None and e.seed is None]
-    explicit = [e for e in sheet.exercises if e.student is not None]
-    out = list(shared)
-    for sid in students:
-        out.extend(derive_variant(sheet, ex, sid) for ex in samples)
-    out.extend(explicit)
-    return Sheet(
-        title=sheet.title,
-        lang=sheet.lang,
-        exercises=out,
-        path=sheet.path,
-        seed=sheet.seed,
-        meta=dict(sheet.meta),
-    )
-
-
 def _require_kind(kind: str) -> None:
     try:
         get_kind(kind)
@@ -456,14 +392,6 @@ def student_sheet(sheet: Sheet, student: str) -> Sheet:
     return Sheet(
         title=sheet.title, lang=sheet.lang, exercises=exercises, seed=sheet.seed, meta=meta
     )
-
-
-def students_of(sheet: Sheet) -> list[str]:
-    """The students with variants in the sheet, in order (the ``students`` list of a
-    per-student sheet, then any student of an explicit entry)."""
-    listed = roster_of(sheet) if is_per_student(sheet) else []
-    explicit = [ex.student for ex in sheet.exercises if ex.student is not None]
-    return list(dict.fromkeys([*listed, *explicit]))
 
 
 # ---------------------------------------------------------------------------------------------

@@ -15,7 +15,7 @@ from collections.abc import Mapping
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.errors import CgtutorError, SheetError
+from cgtutor.errors import SheetError
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import DEFAULT_LANG, LANGS
 from cgtutor.records import Record
@@ -23,8 +23,6 @@ from cgtutor.records import Record
 if TYPE_CHECKING:  # pathlib costs ~3 ms at start-up; os.path does the job here
     from pathlib import Path
 
-#: Sheets that ship with cgtutor, addressable as ``NAME#ID`` (e.g. ``slides#mipmap``).
-SHIPPED_SHEETS = ("slides",)
 #: The largest seed accepted on the command line and in sheets.
 MAX_SEED = 2**63 - 1
 #: Reserved exercise keys (everything else belongs to the kind).
@@ -209,43 +207,6 @@ def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
     except UnicodeDecodeError as e:
         raise SheetError(f"is not UTF-8 (byte {e.start})", file=name) from None
     return parse_sheet(text, file=name, only=only)
-
-
-def shipped_sheet(name: str, *, only: str | None = None) -> Sheet:
-    path = os.path.join(os.path.dirname(os.path.dirname(__file__)), "data", f"{name}.toml")
-    with open(path, encoding="utf-8") as f:
-        text = f.read()
-    return parse_sheet(text, file=f"{name}.toml", only=only)
-
-
-# -- references ------------------------------------------------------------------------
-class RefError(CgtutorError):
-    pass
-
-
-def resolve(ref: str, *, lang: str | None = None) -> tuple[Exercise, Sheet | None]:
-    """Resolve ``FILE#ID``, ``KIND@SEED``, ``KIND`` (seed 1) or ``slides#ID``."""
-    if "@" in ref and "#" not in ref:
-        kind, _, seed_text = ref.partition("@")
-        if not seed_text.isdigit() or len(seed_text) > 19 or int(seed_text) > MAX_SEED:
-            raise RefError(f"{ref!r}: the seed must be a whole number from 0 to {MAX_SEED}")
-        return generate(kind, int(seed_text), lang=lang or DEFAULT_LANG), None
-    if "#" in ref:
-        src, _, ex_id = ref.rpartition("#")
-        if src in SHIPPED_SHEETS and not os.path.exists(src):
-            sheet = shipped_sheet(src, only=ex_id)
-        else:
-            sheet = load_sheet(src, only=ex_id)
-        ex = sheet.get(ex_id)
-        if lang and lang != ex.lang:
-            ex = Exercise(ex.id, ex.kind, ex.params, lang, ex.seed, ex.student, ex.variant)
-        return ex, sheet
-    if ref in KIND_MODULES:
-        return generate(ref, 1, lang=lang or DEFAULT_LANG), None
-    raise RefError(
-        f"{ref!r} is not an exercise reference: use FILE#ID, KIND@SEED or slides#ID "
-        f"(kinds: {', '.join(KIND_MODULES)})"
-    )
 
 
 # -- writing ---------------------------------------------------------------------------
