@@ -212,10 +212,7 @@ def test_cli_group_object_is_click():
     [
         ("diffus", ["cgtutor.kinds._lighting_common", "cgtutor.kinds.diffuse"]),
         ("schattierung", ["cgtutor.kinds.shading_count"]),
-        (
-            "rechteck",
-            ["cgtutor.kinds.texcoord", "cgtutor.kinds.texture_mapping", "cgtutor.kinds.wrap"],
-        ),
+        ("rechteck", ["cgtutor.kinds.texture_mapping"]),
         ("texturkoordinaten", ["cgtutor.kinds.texcoord"]),
         ("mipmap", ["cgtutor.kinds.mipmap"]),
     ],

@@ -33,6 +33,7 @@ from cgtutor.answers import Tolerance, format_number
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import Expected, Figure, Misconception, Number, Step, tr
+from cgtutor.kinds.text import num, point_text
 from cgtutor.math import lighting
 from cgtutor.math.lighting import Backface, SpecularModel
 from cgtutor.records import Record
@@ -669,43 +670,34 @@ def total(t: Terms, lights: Sequence[int] | None = None) -> FVec:
 # --------------------------------------------------------------------------------------------
 
 
-def num(x: Fraction, lang: str) -> str:
-    """An exact input number as written on a sheet: 0,8 (de) / 0.8 (en), or 1/3."""
-    return format_number(x, None, lang)
-
-
-def vec_text(v: Sequence[Fraction], lang: str) -> str:
-    sep = "; " if lang == "de" else ", "
-    return "(" + sep.join(num(c, lang) for c in v) + ")"
-
-
 def dec(x: float, lang: str, places: int = EXPLAIN_PLACES) -> str:
-    return format_number(x, places, lang)
+    """A float of a worked solution, to :data:`EXPLAIN_PLACES` places."""
+    return num(x, lang, places)
 
 
 def dec_vec(v: Sequence[float], lang: str, places: int = EXPLAIN_PLACES) -> str:
-    sep = "; " if lang == "de" else ", "
-    return "(" + sep.join(dec(c, lang, places) for c in v) + ")"
+    """A vector of floats of a worked solution, to :data:`EXPLAIN_PLACES` places."""
+    return point_text(v, lang, places)
 
 
 def scene_table(sc: Scene, lang: str, *, rows: Sequence[tuple[str, str]] = ()) -> Figure:
     """A table of the scene: point, normal, observer, lights, and the kind's own rows."""
     body: list[list[str]] = [
-        [tr(lang, de="Punkt x", en="point x"), vec_text(sc.point, lang)],
-        [tr(lang, de="Normale n", en="normal n"), vec_text(sc.normal, lang)],
+        [tr(lang, de="Punkt x", en="point x"), point_text(sc.point, lang)],
+        [tr(lang, de="Normale n", en="normal n"), point_text(sc.normal, lang)],
     ]
     if sc.observer is not None:
         body.append([tr(lang, de="Betrachter (Auge)", en="observer (eye)"),
-                     vec_text(sc.observer, lang)])  # fmt: skip
+                     point_text(sc.observer, lang)])  # fmt: skip
     for j, light in enumerate(sc.lights, 1):
         body.append([tr(lang, de=f"Licht {j}: Position", en=f"light {j}: position"),
-                     vec_text(light.position, lang)])  # fmt: skip
+                     point_text(light.position, lang)])  # fmt: skip
         body.append([tr(lang, de=f"Licht {j}: Farbe", en=f"light {j}: colour"),
-                     vec_text(light.color, lang)])  # fmt: skip
+                     point_text(light.color, lang)])  # fmt: skip
         if light.specular_color is not None:
             body.append([
                 tr(lang, de=f"Licht {j}: spiegelnde Farbe L_s", en=f"light {j}: specular L_s"),
-                vec_text(light.specular_color, lang),
+                point_text(light.specular_color, lang),
             ])  # fmt: skip
     body.extend([a, b] for a, b in rows)
     header = [tr(lang, de="Größe", en="quantity"), tr(lang, de="Wert", en="value")]
@@ -985,7 +977,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
             title=tr(lang, de=f"Richtung zum Licht {j}", en=f"Direction to light {j}"),
             formula=f"L{tag} = (l{tag} − x)/|l{tag} − x|",
             formula_tex=rf"L{tag} = \frac{{l{tag} - x}}{{\lVert l{tag} - x \rVert}}",
-            substitution=f"({vec_text(light.position, lang)} − {vec_text(sc.point, lang)})"
+            substitution=f"({point_text(light.position, lang)} − {point_text(sc.point, lang)})"
             f"/|{sym_vec_text(lt.d, lang)}| = "
             f"{sym_vec_text(lt.d, lang)}/{paren(sym_text(lt.length))}",
             substitution_tex=rf"\frac{{{sym_vec_tex(lt.d)}}}{{{sym_tex(lt.length)}}}",
@@ -1104,7 +1096,7 @@ def observer_steps(sc: Scene, ex: ExactScene, lang: str) -> list[Step]:
             title=tr(lang, de="Richtung zum Betrachter", en="Direction to the observer"),
             formula="E = (eye − x)/|eye − x|",
             formula_tex=r"E = \frac{eye - x}{\lVert eye - x \rVert}",
-            substitution=f"({vec_text(sc.observer, lang)} − {vec_text(sc.point, lang)})"
+            substitution=f"({point_text(sc.observer, lang)} − {point_text(sc.point, lang)})"
             f"/|{sym_vec_text(ex.e, lang)}| = "
             f"{sym_vec_text(ex.e, lang)}/{paren(sym_text(ex.e_len))}",
             substitution_tex=rf"\frac{{{sym_vec_tex(ex.e)}}}{{{sym_tex(ex.e_len)}}}",
@@ -1120,7 +1112,7 @@ def normal_step(sc: Scene, ex: ExactScene, lang: str) -> Step:
         title=tr(lang, de="Normierte Normale", en="Unit normal"),
         formula="N = n/|n|",
         formula_tex=r"N = \frac{n}{\lVert n \rVert}",
-        substitution=f"{vec_text(sc.normal, lang)}/{paren(sym_text(ex.n_len))}",
+        substitution=f"{point_text(sc.normal, lang)}/{paren(sym_text(ex.n_len))}",
         exact=sym_vec_text(ex.N, lang),
         exact_tex=sym_vec_tex(ex.N),
         decimal=sym_dec_vec(ex.N, lang),

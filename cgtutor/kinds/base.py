@@ -219,6 +219,46 @@ class Kind:
     def __repr__(self) -> str:
         return f"{type(self).__name__}(name={self.name!r})"
 
+    #: How many parameter sets :meth:`solve` keeps (least recently used first out).
+    SOLVE_CACHE = 1024
+    #: Whether grading may read this kind's plain numeric answers with its fast reader
+    #: (:mod:`cgtutor.grading.fast`) instead of :meth:`parse`. ``None``: decided from the
+    #: class (True unless it overrides :meth:`parse`, :meth:`check` or :meth:`grade`). A
+    #: kind that overrides them and still reads plain numbers as the grammar does sets True.
+    FAST_PARSE: bool | None = None
+
+    @property
+    def fast_parse(self) -> bool:
+        """True when grading may use the fast numeric reader for this kind (see FAST_PARSE)."""
+        t = type(self)
+        if t.check is not Kind.check or t.grade is not Kind.grade:
+            return False
+        if self.FAST_PARSE is not None:
+            return self.FAST_PARSE
+        return t.parse is Kind.parse
+
+    def solve(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        """The answer key and the named mistakes of ``params``, memoised on the parameters'
+        canonical JSON text (a frozen key: later changes to ``params`` are seen), since
+        checking one answer asks for the key and every misconception. The work is
+        :meth:`compute`'s."""
+        import json
+
+        key = json.dumps(params, sort_keys=True, default=str)
+        memo = self.__dict__.setdefault("_solved", {})
+        hit = memo.pop(key, None)
+        if hit is None:
+            hit = self.compute(json.loads(key))
+            if len(memo) >= self.SOLVE_CACHE:
+                del memo[next(iter(memo))]
+        memo[key] = hit  # (re)inserted last: the dict's order is the recency order
+        return hit
+
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        """The key and the distinct named mistakes, not memoised (kinds that implement it
+        inherit :meth:`expected` and :meth:`misconceptions` through :meth:`solve`)."""
+        raise NotImplementedError
+
     # -- duties every kind implements -------------------------------------------------
     def generate(self, rng: random.Random) -> dict[str, Any]:
         raise NotImplementedError
@@ -227,10 +267,10 @@ class Kind:
         raise NotImplementedError
 
     def expected(self, params: Mapping[str, Any]) -> Expected:
-        raise NotImplementedError
+        return self.solve(params)[0]
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
-        raise NotImplementedError
+        return list(self.solve(params)[1])
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         raise NotImplementedError

@@ -120,29 +120,29 @@ class DiffuseKind(Kind):
         exp = self.expected(params)
         j = sc.light
         many = len(sc.lights) > 1
-        rd = lc.vec_text(sc.r_d, lang)
+        rd = lc.point_text(sc.r_d, lang)
         light_de = f"der Lichtquelle {j}" if many else "der Lichtquelle"
         light_en = f"light source {j}" if many else "the light source"
         obs_de = (
-            f" Der Betrachter befindet sich bei {lc.vec_text(sc.observer, lang)}."
+            f" Der Betrachter befindet sich bei {lc.point_text(sc.observer, lang)}."
             if sc.observer is not None
             else ""
         )
         obs_en = (
-            f" The observer is at {lc.vec_text(sc.observer, lang)}." if sc.observer is not None
+            f" The observer is at {lc.point_text(sc.observer, lang)}." if sc.observer is not None
             else ""
         )  # fmt: skip
         text = tr(
             lang,
-            de=f"Ein Flächenpunkt x = {lc.vec_text(sc.point, lang)} mit der Normalen "
-            f"n = {lc.vec_text(sc.normal, lang)} wird von "
+            de=f"Ein Flächenpunkt x = {lc.point_text(sc.point, lang)} mit der Normalen "
+            f"n = {lc.point_text(sc.normal, lang)} wird von "
             f"{'Punktlichtquellen' if many else 'einer Punktlichtquelle'} beleuchtet "
             f"(Positionen und Farben siehe Tabelle).{obs_de} Der diffuse "
             f"Reflexionskoeffizient ist r_d = {rd}.\n"
             f"Welche diffuse Farbe wird von {light_de} zum Betrachter reflektiert? "
             "(Nur der diffuse Anteil des Phong-Modells.)",
-            en=f"A surface point x = {lc.vec_text(sc.point, lang)} with normal "
-            f"n = {lc.vec_text(sc.normal, lang)} is lit by "
+            en=f"A surface point x = {lc.point_text(sc.point, lang)} with normal "
+            f"n = {lc.point_text(sc.normal, lang)} is lit by "
             f"{'point lights' if many else 'a point light'} (positions and colours in the "
             f"table).{obs_en} The diffuse reflectance is r_d = {rd}.\n"
             f"Which diffuse colour is reflected from {light_en} to the observer? (Only the "
@@ -169,7 +169,7 @@ class DiffuseKind(Kind):
                 tr(lang, de="Diffuser Anteil, je Farbkanal", en="Diffuse term, per channel"),
                 f"L_diff = r_d ⊙ L_d{tag} · max(N·L{tag}, 0)",
                 rf"L_{{diff}} = r_d \odot L_{{d{tag}}} \cdot \max(N \cdot L{tag}, 0)",
-                f"{lc.vec_text(sc.r_d, lang)} ⊙ {lc.vec_text(light.color, lang)} · "
+                f"{lc.point_text(sc.r_d, lang)} ⊙ {lc.point_text(light.color, lang)} · "
                 f"{lc.sym_text(clamp)}",
                 lt.diffuse,
                 lang,

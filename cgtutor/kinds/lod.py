@@ -36,7 +36,7 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor.answers import Tolerance, canonical_text, format_number, fraction_tex, fraction_text
+from cgtutor.answers import Tolerance, canonical_text, fraction_tex, fraction_text
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -52,6 +52,7 @@ from cgtutor.kinds.base import (
     keep_distinct,
     tr,
 )
+from cgtutor.kinds.text import num, point_text
 from cgtutor.math import mipmap as mm
 
 #: Largest texture side and rectangle side a sheet may give.
@@ -168,15 +169,6 @@ def _good_generated(rho: Fraction, q: int) -> bool:
 # --------------------------------------------------------------------------------------------
 
 
-def _num(x: Number, lang: str, places: int | None = None) -> str:
-    return format_number(x, places, lang)
-
-
-def _pair(a: Number, b: Number, lang: str) -> str:
-    sep = "; " if lang == "de" else ", "
-    return f"({_num(a, lang)}{sep}{_num(b, lang)})"
-
-
 LABELS = ("ρ", "λ", "d (MIPMAP_NEAREST)", "d1 (MIPMAP_LINEAR)", "d2 (MIPMAP_LINEAR)", "w")
 
 
@@ -265,7 +257,7 @@ class LodKind(Kind):
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         w, h, px, py, s, t = _key(params)
         exp = self.expected(params)
-        corner = _pair(s, t, lang)
+        corner = point_text((s, t), lang)
         text = tr(
             lang,
             de=f"Eine Textur mit {w} × {h} Texeln und vollständiger Mip-Map wird auf ein "
@@ -292,7 +284,7 @@ class LodKind(Kind):
             [tr(lang, de="Rechteck", en="rectangle"), f"{px} × {py} {pixels}"],
             [
                 tr(lang, de="Texturkoordinaten", en="texture coordinates"),
-                f"{_pair(0, 0, lang)} … {corner}",
+                f"{point_text((0, 0), lang)} … {corner}",
             ],
         ]
         figure = Figure(
@@ -328,8 +320,8 @@ class LodKind(Kind):
                 formula_tex=r"\frac{\partial u}{\partial x} = \frac{W S}{P_x},\ "
                 r"\frac{\partial v}{\partial y} = \frac{H T}{P_y},\ "
                 r"\frac{\partial v}{\partial x} = \frac{\partial u}{\partial y} = 0",
-                substitution=f"∂u/∂x = {w}·{_num(s, lang)}/{px} = {fraction_text(rx)}, "
-                f"∂v/∂y = {h}·{_num(t, lang)}/{py} = {fraction_text(ry)}",
+                substitution=f"∂u/∂x = {w}·{num(s, lang)}/{px} = {fraction_text(rx)}, "
+                f"∂v/∂y = {h}·{num(t, lang)}/{py} = {fraction_text(ry)}",
                 substitution_tex=rf"\frac{{\partial u}}{{\partial x}} = {fraction_tex(rx)},\ "
                 rf"\frac{{\partial v}}{{\partial y}} = {fraction_tex(ry)}",
                 note=tr(
@@ -350,7 +342,7 @@ class LodKind(Kind):
                 substitution_tex=rf"\max({fraction_tex(rx)}, {fraction_tex(ry)})",
                 exact=fraction_text(rho_f),
                 exact_tex=fraction_tex(rho_f),
-                decimal=_num(rho_f, lang, places),
+                decimal=num(rho_f, lang, places),
                 note=tr(
                     lang,
                     de="Der größere Fußabdruck zählt: sonst flimmert die Textur (Aliasing) "
@@ -365,7 +357,7 @@ class LodKind(Kind):
                 formula_tex=r"\lambda = \log_2 \rho",
                 substitution=f"log₂({fraction_text(rho_f)})",
                 substitution_tex=rf"\log_2 {fraction_tex(rho_f)}",
-                decimal=_num(lam, lang, places),
+                decimal=num(lam, lang, places),
                 note=tr(
                     lang,
                     de="λ > 0: Verkleinerung, die Mip-Map wird benutzt."
@@ -386,9 +378,9 @@ class LodKind(Kind):
                 if lang == "de"
                 else f"d = ⌈λ + ½⌉ − 1 (0 for λ ≤ ½, at most q = {q})",
                 formula_tex=r"d = \lceil \lambda + \tfrac12 \rceil - 1",
-                substitution=f"⌈{_num(lam, lang, places)} + ½⌉ − 1",
-                exact=_num(d, lang),
-                decimal=_num(d, lang),
+                substitution=f"⌈{num(lam, lang, places)} + ½⌉ − 1",
+                exact=num(d, lang),
+                decimal=num(d, lang),
                 note=tr(
                     lang,
                     de="Die Stufe, deren Texelgröße auf der log₂-Skala am nächsten liegt "
@@ -406,9 +398,9 @@ class LodKind(Kind):
                 formula="d₁ = ⌊λ⌋, d₂ = d₁ + 1, w = λ − ⌊λ⌋; τ = (1 − w)·τ[d₁] + w·τ[d₂]",
                 formula_tex=r"d_1 = \lfloor\lambda\rfloor,\ d_2 = d_1 + 1,\ "
                 r"w = \lambda - \lfloor\lambda\rfloor;\ \tau = (1 - w)\,\tau_{d_1} + w\,\tau_{d_2}",
-                substitution=f"d₁ = {_num(d1, lang)}, d₂ = {_num(d2, lang)}, "
-                f"w = {_num(lam, lang, places)} − {_num(d1, lang)}",
-                decimal=_num(weight, lang, places),
+                substitution=f"d₁ = {num(d1, lang)}, d₂ = {num(d2, lang)}, "
+                f"w = {num(lam, lang, places)} − {num(d1, lang)}",
+                decimal=num(weight, lang, places),
                 note=tr(
                     lang,
                     de="w gewichtet die gröbere Stufe d₂: je größer λ, desto mehr zählt sie.",
@@ -444,9 +436,9 @@ class LodKind(Kind):
         steps.append(Step(title=tr(lang, de="Konvention", en="Convention"), note=convention))
         sep = "; " if lang == "de" else ", "
         exact_text = sep.join(
-            [fraction_text(rho_f), f"log₂({fraction_text(rho_f)})", _num(d, lang), _num(d1, lang),
-             _num(d2, lang),
-             (f"log₂({fraction_text(rho_f)}) − {_num(d1, lang)}" if d1 != d2 else "0")]
+            [fraction_text(rho_f), f"log₂({fraction_text(rho_f)})", num(d, lang), num(d1, lang),
+             num(d2, lang),
+             (f"log₂({fraction_text(rho_f)}) − {num(d1, lang)}" if d1 != d2 else "0")]
         )  # fmt: skip
         return Solution(
             steps=tuple(steps),

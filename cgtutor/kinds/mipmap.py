@@ -28,7 +28,6 @@ from typing import Any
 from cgtutor.answers import (
     Tolerance,
     canonical_text,
-    format_number,
     fraction_tex,
     fraction_text,
 )
@@ -45,6 +44,7 @@ from cgtutor.kinds.base import (
     distinct_misconceptions,
     tr,
 )
+from cgtutor.kinds.text import num
 from cgtutor.math import mipmap as mm
 
 #: Smallest and largest texture size n (n = 2^k) a sheet may give.
@@ -287,10 +287,6 @@ def _levels(value: Any, n: int, exercise: str | None) -> list[int]:
 # --------------------------------------------------------------------------------------------
 
 
-def _num(x: Fraction, lang: str) -> str:
-    return format_number(x, None, lang)
-
-
 def _exact_text(values: Sequence[Fraction | float], rows: Sequence[int] | None, lang: str) -> str:
     """The key with exact fractions (``317/2``), rows joined by ``; `` like canonical_text."""
     texts = [fraction_text(Fraction(v)) for v in values]
@@ -472,12 +468,12 @@ class MipmapKind(Kind):
                     lhs = f"C{d}[{i},{j}]"
                     src = " + ".join(f"C{d - 1}[{r},{c}]" for r, c in idx)
                     src_tex = " + ".join(f"C_{{{d - 1}}}[{r},{c}]" for r, c in idx)
-                    nums = " + ".join(_num(t, lang) for t in terms)
-                    nums_tex = " + ".join(_num(t, lang) for t in terms)
+                    nums = " + ".join(num(t, lang) for t in terms)
+                    nums_tex = " + ".join(num(t, lang) for t in terms)
                     note = ""
                     if rounded and pyr[d][i][j] != value:
                         de_word, en_word = _ROUNDED_WORD[mm.Rounding(rounding)]
-                        shown = _num(pyr[d][i][j], lang)
+                        shown = num(pyr[d][i][j], lang)
                         note = tr(lang, de=f"{de_word}: {shown}", en=f"{en_word}: {shown}")
                     exact_txt = fraction_text(value)
                     exact_tex = fraction_tex(value)
@@ -490,12 +486,12 @@ class MipmapKind(Kind):
                             ),
                             formula=f"{lhs} = ¼ ({src})",
                             formula_tex=rf"C_{{{d}}}[{i},{j}] = \tfrac14\,({src_tex})",
-                            substitution=f"¼ ({nums}) = {_num(total, lang)}/4",
+                            substitution=f"¼ ({nums}) = {num(total, lang)}/4",
                             substitution_tex=rf"\tfrac14\,({nums_tex}) = "
-                            rf"\tfrac{{{_num(total, lang)}}}{{4}}",
+                            rf"\tfrac{{{num(total, lang)}}}{{4}}",
                             exact=exact_txt,
                             exact_tex=exact_tex,
-                            decimal=_num(value, lang),
+                            decimal=num(value, lang),
                             note=note,
                         )
                     )

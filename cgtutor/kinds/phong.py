@@ -150,20 +150,20 @@ class PhongKind(Kind):
         m = lc.num(sc.shininess, lang)
         text = tr(
             lang,
-            de=f"Ein Flächenpunkt x = {lc.vec_text(sc.point, lang)} mit der Normalen "
-            f"n = {lc.vec_text(sc.normal, lang)} wird von "
+            de=f"Ein Flächenpunkt x = {lc.point_text(sc.point, lang)} mit der Normalen "
+            f"n = {lc.point_text(sc.normal, lang)} wird von "
             f"{n} farbigen Punktlichtquelle{'n' if n > 1 else ''} und ambientem Licht "
-            f"L_a = {lc.vec_text(sc.ambient_light, lang)} beleuchtet; der Betrachter befindet "
-            f"sich bei {lc.vec_text(sc.observer, lang)}. Reflexionskoeffizienten, "
+            f"L_a = {lc.point_text(sc.ambient_light, lang)} beleuchtet; der Betrachter befindet "
+            f"sich bei {lc.point_text(sc.observer, lang)}. Reflexionskoeffizienten, "
             "Lichtpositionen und -farben stehen in der Tabelle.\n"
             "Berechnen Sie die Farbe L_Phong im Punkt x nach dem Phong-Beleuchtungsmodell "
             "(ambienter + diffuser + spiegelnder Anteil, summiert über alle Lichtquellen); "
             f"Glanzlicht nach {lc.model_name(sc.model, lang)}, m = {m}.",
-            en=f"A surface point x = {lc.vec_text(sc.point, lang)} with normal "
-            f"n = {lc.vec_text(sc.normal, lang)} is lit by {n} coloured point "
+            en=f"A surface point x = {lc.point_text(sc.point, lang)} with normal "
+            f"n = {lc.point_text(sc.normal, lang)} is lit by {n} coloured point "
             f"light{'s' if n > 1 else ''} and ambient light "
-            f"L_a = {lc.vec_text(sc.ambient_light, lang)}; the observer is at "
-            f"{lc.vec_text(sc.observer, lang)}. The reflectances, light positions and colours "
+            f"L_a = {lc.point_text(sc.ambient_light, lang)}; the observer is at "
+            f"{lc.point_text(sc.observer, lang)}. The reflectances, light positions and colours "
             "are in the table.\n"
             "Compute the colour L_Phong at x by the Phong illumination model (ambient + "
             "diffuse + specular, summed over all lights); highlight by "
@@ -173,10 +173,10 @@ class PhongKind(Kind):
             text += " " + lc.convention_sentence(sc, lang)
         rows = [
             (tr(lang, de="ambientes Licht L_a", en="ambient light L_a"),
-             lc.vec_text(sc.ambient_light, lang)),
-            (tr(lang, de="r_a (ambient)", en="r_a (ambient)"), lc.vec_text(sc.r_a, lang)),
-            (tr(lang, de="r_d (diffus)", en="r_d (diffuse)"), lc.vec_text(sc.r_d, lang)),
-            (tr(lang, de="r_s (spiegelnd)", en="r_s (specular)"), lc.vec_text(sc.r_s, lang)),
+             lc.point_text(sc.ambient_light, lang)),
+            (tr(lang, de="r_a (ambient)", en="r_a (ambient)"), lc.point_text(sc.r_a, lang)),
+            (tr(lang, de="r_d (diffus)", en="r_d (diffuse)"), lc.point_text(sc.r_d, lang)),
+            (tr(lang, de="r_s (spiegelnd)", en="r_s (specular)"), lc.point_text(sc.r_s, lang)),
             (tr(lang, de="Glanzexponent m", en="shininess m"), m),
         ]  # fmt: skip
         fig = lc.scene_table(sc, lang, rows=rows)
@@ -196,7 +196,7 @@ class PhongKind(Kind):
                 tr(lang, de="Ambienter Anteil", en="Ambient term"),
                 "L_amb = r_a ⊙ L_a",
                 r"L_{amb} = r_a \odot L_a",
-                f"{lc.vec_text(sc.r_a, lang)} ⊙ {lc.vec_text(sc.ambient_light, lang)}",
+                f"{lc.point_text(sc.r_a, lang)} ⊙ {lc.point_text(sc.ambient_light, lang)}",
                 ex.ambient,
                 lang,
                 note=tr(
@@ -220,7 +220,7 @@ class PhongKind(Kind):
                     tr(lang, de=f"Diffuser Anteil von Licht {j}", en=f"Diffuse term of light {j}"),
                     f"L_diff{tag} = r_d ⊙ L_d{tag} · max(N·L{tag}, 0)",
                     rf"L_{{diff{tag}}} = r_d \odot L_{{d{tag}}} \cdot \max(N \cdot L{tag}, 0)",
-                    f"{lc.vec_text(sc.r_d, lang)} ⊙ {lc.vec_text(light.color, lang)} · "
+                    f"{lc.point_text(sc.r_d, lang)} ⊙ {lc.point_text(light.color, lang)} · "
                     f"{lc.paren(lc.sym_text(sp.Max(lt.n_dot_l, 0)))}",
                     lt.diffuse,
                     lang,
@@ -239,7 +239,7 @@ class PhongKind(Kind):
                     ),
                     f"L_spec{tag} = r_s ⊙ L_s{tag} · max({cos}{tag}, 0)^m",
                     rf"L_{{spec{tag}}} = r_s \odot L_{{s{tag}}} \cdot \max({cos_tex}{tag}, 0)^m",
-                    f"{lc.vec_text(sc.r_s, lang)} ⊙ {lc.vec_text(light.L_s, lang)} · "
+                    f"{lc.point_text(sc.r_s, lang)} ⊙ {lc.point_text(light.L_s, lang)} · "
                     f"{lc.paren(lc.sym_text(lt.spec))}",
                     lt.specular,
                     lang,

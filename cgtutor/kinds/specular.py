@@ -145,24 +145,24 @@ class SpecularKind(Kind):
         j = sc.light
         many = len(sc.lights) > 1
         assert sc.observer is not None
-        rs = lc.vec_text(sc.r_s, lang)
+        rs = lc.point_text(sc.r_s, lang)
         m = lc.num(sc.shininess, lang)
         light_de = f"der Lichtquelle {j}" if many else "der Lichtquelle"
         light_en = f"light source {j}" if many else "the light source"
         text = tr(
             lang,
-            de=f"Ein Flächenpunkt x = {lc.vec_text(sc.point, lang)} mit der Normalen "
-            f"n = {lc.vec_text(sc.normal, lang)} wird von "
+            de=f"Ein Flächenpunkt x = {lc.point_text(sc.point, lang)} mit der Normalen "
+            f"n = {lc.point_text(sc.normal, lang)} wird von "
             f"{'Punktlichtquellen' if many else 'einer Punktlichtquelle'} beleuchtet "
             "(Positionen und Farben siehe Tabelle); der Betrachter befindet sich bei "
-            f"{lc.vec_text(sc.observer, lang)}. Der spiegelnde Reflexionskoeffizient ist "
+            f"{lc.point_text(sc.observer, lang)}. Der spiegelnde Reflexionskoeffizient ist "
             f"r_s = {rs}, der Glanzexponent m = {m}.\n"
             f"Berechnen Sie den spiegelnden Anteil (Glanzlicht) {light_de} nach "
             f"{lc.model_name(sc.model, lang)}.",
-            en=f"A surface point x = {lc.vec_text(sc.point, lang)} with normal "
-            f"n = {lc.vec_text(sc.normal, lang)} is lit by "
+            en=f"A surface point x = {lc.point_text(sc.point, lang)} with normal "
+            f"n = {lc.point_text(sc.normal, lang)} is lit by "
             f"{'point lights' if many else 'a point light'} (positions and colours in the "
-            f"table); the observer is at {lc.vec_text(sc.observer, lang)}. The specular "
+            f"table); the observer is at {lc.point_text(sc.observer, lang)}. The specular "
             f"reflectance is r_s = {rs}, the shininess m = {m}.\n"
             f"Compute the specular term (highlight) of {light_en} by "
             f"{lc.model_name(sc.model, lang)}.",
@@ -200,7 +200,7 @@ class SpecularKind(Kind):
                 tr(lang, de="Spiegelnder Anteil, je Farbkanal", en="Specular term, per channel"),
                 f"L_spec = r_s ⊙ L_s{tag} · max({cos}, 0)^m",
                 rf"L_{{spec}} = r_s \odot L_{{s{tag}}} \cdot \max({cos_tex}, 0)^m",
-                f"{lc.vec_text(sc.r_s, lang)} ⊙ {lc.vec_text(light.L_s, lang)} · "
+                f"{lc.point_text(sc.r_s, lang)} ⊙ {lc.point_text(light.L_s, lang)} · "
                 f"{lc.paren(lc.sym_text(lt.spec))}",
                 lt.specular,
                 lang,

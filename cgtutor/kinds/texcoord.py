@@ -19,8 +19,6 @@ The answer is ``u v``: two numbers, exact fractions (``1/4``) or decimals to the
 
 from __future__ import annotations
 
-import functools
-import json
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
@@ -41,6 +39,7 @@ from cgtutor.kinds.base import (
     keep_distinct,
     tr,
 )
+from cgtutor.kinds.text import num, paren, point_text
 from cgtutor.math.texture import texcoord_at
 
 FIELDS = ("triangle", "uv", "point", "tolerance")
@@ -57,14 +56,13 @@ GEN_DENOMINATORS = frozenset({1, 2, 3, 4, 5, 6, 8})
 #: Places of the decimal values shown in worked solutions (non-terminating fractions).
 DECIMAL_PLACES = 4
 #: Entries of the per-parameters caches of the answer key and the mistakes.
-CACHE_SIZE = 1024
 #: Bounded rejection sampling.
 MAX_TRIES = 200
 
 Pair = tuple[Fraction, Fraction]
 
 # --------------------------------------------------------------------------------------------
-# shared helpers (also used by the other texture kinds)
+# helpers
 # --------------------------------------------------------------------------------------------
 
 
@@ -72,26 +70,10 @@ def tolerance_of(params: Mapping[str, Any], default: Tolerance = DEFAULT_TOLERAN
     return schema.tolerance_of(params, default)
 
 
-def num(x: Fraction | int, lang: str) -> str:
-    """A number as text: integers and terminating decimals in full, else ``p/q``."""
-    return format_number(Fraction(x), None, lang)
-
-
 def decimal_text(x: Fraction, lang: str) -> str:
     """A terminating decimal in full, anything else rounded to DECIMAL_PLACES places."""
     t = num(x, lang)
     return format_number(x, DECIMAL_PLACES, lang) if "/" in t else t
-
-
-def paren(x: Fraction, lang: str) -> str:
-    """A number for a product: negative numbers in parentheses."""
-    t = num(x, lang)
-    return f"({t})" if x < 0 else t
-
-
-def point_text(p: Sequence[Fraction], lang: str) -> str:
-    """``(0,5; 1)`` in German (the comma is the decimal comma), ``(0.5, 1)`` in English."""
-    return "(" + tr(lang, de="; ", en=", ").join(num(c, lang) for c in p) + ")"
 
 
 def _pairs(
@@ -179,20 +161,6 @@ def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     w, h = max(xs) - min(xs), max(ys) - min(ys)
     out.append(Misconception("cartesian-as-uv", ((x[0] - min(xs)) / w, (x[1] - min(ys)) / h)))
     return out
-
-
-def cache_key(params: Mapping[str, Any]) -> str:
-    """A frozen key of the parameters (their canonical JSON text)."""
-    return json.dumps(params, sort_keys=True, default=str)
-
-
-@functools.lru_cache(maxsize=CACHE_SIZE)
-def _keyed(key: str) -> tuple[Expected, tuple[Misconception, ...]]:
-    """The key and the distinct mistakes, cached on the parameters' JSON text."""
-    params = json.loads(key)
-    _, uv = _solve(params)
-    exp = Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
-    return exp, tuple(keep_distinct(exp, _raw_misconceptions(params)))
 
 
 # --------------------------------------------------------------------------------------------
@@ -285,11 +253,11 @@ class TexcoordKind(Kind):
             raise SheetError(str(e), exercise=exercise, field="triangle") from None
         return out
 
-    def expected(self, params: Mapping[str, Any]) -> Expected:
-        return _keyed(cache_key(params))[0]
-
-    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
-        return list(_keyed(cache_key(params))[1])
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        """The key and the distinct mistakes (memoised by :meth:`Kind.solve`)."""
+        _, uv = _solve(params)
+        exp = Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
+        return exp, tuple(keep_distinct(exp, _raw_misconceptions(params)))
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         tri, uv, x = _read(params)

@@ -38,6 +38,7 @@ from fractions import Fraction
 from typing import Any
 
 from cgtutor.answers import Answer, Tolerance
+from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -53,8 +54,7 @@ from cgtutor.kinds.base import (
     keep_distinct,
     tr,
 )
-from cgtutor.kinds.texcoord import CACHE_SIZE, cache_key, num, point_text
-from cgtutor.kinds.wrap import parse_tokens
+from cgtutor.kinds.text import num, point_text
 from cgtutor.math.texture import BORDER, Wrap, nearest_texel_exact
 from cgtutor.records import Record
 
@@ -78,6 +78,9 @@ DEFAULT_BORDER = "black"
 RGB = tuple[Fraction, Fraction, Fraction]
 Pair = tuple[Fraction, Fraction]
 Picture = tuple[tuple[RGB, ...], ...]
+
+#: Entries in each of the pictures' caches.
+CACHE_SIZE = 1024
 
 
 def _f(*v: int | str) -> RGB:
@@ -374,19 +377,6 @@ def _expected(params: Mapping[str, Any]) -> Expected:
     )
 
 
-@functools.lru_cache(maxsize=CACHE_SIZE)
-def _keyed(key: str) -> tuple[Expected, tuple[Misconception, ...]]:
-    """The key and the mistakes, cached on the parameters' JSON text."""
-    params = json.loads(key)
-    exp = _expected(params)
-    if params.get("question", "choice") == "texels":
-        return exp, tuple(keep_distinct(exp, _raw_texel_misconceptions(params)))
-    wrong = tuple(
-        Misconception(c, (Fraction(i),)) for i, c in enumerate(params["candidates"]) if c != CORRECT
-    )
-    return exp, wrong
-
-
 # --------------------------------------------------------------------------------------------
 # the kind
 # --------------------------------------------------------------------------------------------
@@ -614,8 +604,17 @@ class TextureMappingKind(Kind):
         return order
 
     # -- keys -----------------------------------------------------------------------------
-    def expected(self, params: Mapping[str, Any]) -> Expected:
-        return _keyed(cache_key(params))[0]
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        """The key and the mistakes (memoised by :meth:`Kind.solve`)."""
+        exp = _expected(params)
+        if params.get("question", "choice") == "texels":
+            return exp, tuple(keep_distinct(exp, _raw_texel_misconceptions(params)))
+        wrong = tuple(
+            Misconception(c, (Fraction(i),))
+            for i, c in enumerate(params["candidates"])
+            if c != CORRECT
+        )
+        return exp, wrong
 
     def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
         if params.get("question", "choice") != "texels":
@@ -631,9 +630,6 @@ class TextureMappingKind(Kind):
         return parse_tokens(
             text, word, numbers=False, unknown="a colour name", unknown_de="kein Farbname"
         )
-
-    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
-        return list(_keyed(cache_key(params))[1])
 
     # -- texts ----------------------------------------------------------------------------
     def _setting_text(self, st: _Setup, lang: str) -> str:

@@ -24,16 +24,14 @@ coordinate-space rule of ARB_texture_mirrored_repeat (as Mesa does).
 
 from __future__ import annotations
 
-import functools
-import json
 import math
 import random
-import re
 from collections.abc import Callable, Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor.answers import MAX_LENGTH, Answer, Scalar, Tolerance, parse_answer
+from cgtutor.answers import Answer, Tolerance
+from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -49,7 +47,7 @@ from cgtutor.kinds.base import (
     keep_distinct,
     tr,
 )
-from cgtutor.kinds.texcoord import CACHE_SIZE, cache_key, num
+from cgtutor.kinds.text import num
 from cgtutor.math.texture import (
     BORDER,
     Filter,
@@ -81,84 +79,6 @@ BORDER_WORDS = frozenset({"border", "b", "rand", "r"})
 BORDER_TEXT = {"de": "Rand", "en": "border"}
 
 #: Answer tokens: everything between separators (whitespace, ',', ';', '/', brackets).
-_TOKEN = re.compile(r"[^\s,;/\[\]()]+")
-_ROW_SPLIT = re.compile(r"[;\n]|\s/\s")
-
-# --------------------------------------------------------------------------------------------
-# answers written with words (shared with texture-mapping)
-# --------------------------------------------------------------------------------------------
-
-
-def parse_tokens(
-    text: str,
-    word: Callable[[str], int | None],
-    *,
-    numbers: bool = True,
-    unknown: str = "a texel index or the word 'border'",
-    unknown_de: str = "kein Texelindex und nicht das Wort 'Rand' (oder 'border')",
-) -> Answer:
-    """Read an answer of whitespace/comma/semicolon-separated tokens.
-
-    ``word(token)`` maps a word (casefolded) to its value or returns None; other tokens must be
-    one whole number read with :func:`~cgtutor.answers.parse_answer` (when ``numbers``).
-    Rows are separated by ``;``, new lines or `` / ``. An unknown token is reported as
-    "'x' is not {unknown}" / "'x' ist {unknown_de}" (so ``unknown_de`` is negated:
-    "kein Farbname"); every error carries both texts (``AnswerFormatError.localized``).
-
-    Raises
-    ------
-    AnswerFormatError
-        For a token that is neither a known word nor a whole number.
-    """
-    if not isinstance(text, str):
-        raise TypeError("an answer must be a str")
-    if len(text) > MAX_LENGTH:
-        raise AnswerFormatError(
-            f"The answer is longer than {MAX_LENGTH:,} characters.",
-            None,
-            text[:80],
-            message_de=f"Die Antwort ist länger als {MAX_LENGTH:,} Zeichen.".replace(",", "."),
-        )
-    values: list[Scalar] = []
-    for m in _TOKEN.finditer(text):
-        tok = m.group()
-        w = word(tok.casefold())
-        if w is not None:
-            values.append(Scalar(float(w), Fraction(w)))
-            continue
-        at, bei, shown = f"at character {m.start() + 1}", f"bei Zeichen {m.start() + 1}", tok[:20]
-        if not numbers or tok.isalpha():
-            raise AnswerFormatError(
-                f"{at}: '{shown}' is not {unknown}.",
-                m.start(),
-                text,
-                message_de=f"{bei}: '{shown}' ist {unknown_de}.",
-            )
-        try:
-            ans = parse_answer(tok, decimal_comma=False, expected_count=1)
-        except AnswerFormatError as e:
-            raise AnswerFormatError(
-                f"{at}: '{shown}': {e}",
-                m.start(),
-                text,
-                message_de=f"{bei}: '{shown}': {e.localized('de')}",
-            ) from None
-        ex = ans.values[0].exact if len(ans.values) == 1 else None
-        if ex is None or ex.denominator != 1:
-            raise AnswerFormatError(
-                f"{at}: '{shown}' is not a whole number (a texel index) or the word 'border'.",
-                m.start(),
-                text,
-                message_de=f"{bei}: '{shown}' ist weder eine ganze Zahl (ein Texelindex) noch "
-                "das Wort 'Rand' (oder 'border').",
-            )
-        values.append(Scalar(float(ex), ex))
-    if not values:
-        raise AnswerFormatError("The answer is empty.", 0, text, message_de="Die Antwort ist leer.")
-    lens = [len(_TOKEN.findall(part)) for part in _ROW_SPLIT.split(text)]
-    lens = [n for n in lens if n]
-    rows = tuple(lens) if len(lens) >= 2 and sum(lens) == len(values) else None
-    return Answer(values=tuple(values), rows=rows, text=text)
 
 
 def _border_word(tok: str) -> int | None:
@@ -279,18 +199,6 @@ def _expected(params: Mapping[str, Any]) -> WrapExpected:
     )
 
 
-@functools.lru_cache(maxsize=CACHE_SIZE)
-def _keyed(key: str) -> tuple[WrapExpected, tuple[Misconception, ...]]:
-    """The key and the distinct mistakes, cached on the parameters' JSON text."""
-    params = json.loads(key)
-    exp = _expected(params)
-    wrong = [
-        Misconception(m.code, tuple(Fraction(v) for v in m.values))
-        for m in _raw_misconceptions(params)
-    ]
-    return exp, tuple(keep_distinct(exp, wrong))
-
-
 def _mode_name(m: Wrap) -> str:
     return str(m)
 
@@ -381,14 +289,17 @@ class WrapKind(Kind):
             )
         return {"width": w, "coords": [schema.to_json_number(s) for s in coords], "modes": modes}
 
-    def expected(self, params: Mapping[str, Any]) -> Expected:
-        return _keyed(cache_key(params))[0]
+    def compute(self, params: Mapping[str, Any]) -> tuple[WrapExpected, tuple[Misconception, ...]]:
+        """The key and the distinct mistakes (memoised by :meth:`Kind.solve`)."""
+        exp = _expected(params)
+        wrong = [
+            Misconception(m.code, tuple(Fraction(v) for v in m.values))
+            for m in _raw_misconceptions(params)
+        ]
+        return exp, tuple(keep_distinct(exp, wrong))
 
     def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
         return parse_tokens(text, _border_word)
-
-    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
-        return list(_keyed(cache_key(params))[1])
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         w, coords, modes = _read(params)
