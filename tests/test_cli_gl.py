@@ -9,7 +9,7 @@ import os
 
 import pytest
 
-from cgtutor.gl.compare import compare, supported_kinds
+from cgtutor.kinds.glcheck import compare, supported_kinds
 from cgtutor.sheets.refs import resolve
 
 pytestmark = pytest.mark.gl

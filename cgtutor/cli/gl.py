@@ -20,8 +20,8 @@ def gl_cmd(ref: str, lang: str | None) -> None:
     from rich.table import Table
 
     from cgtutor.cli import render
-    from cgtutor.gl.compare import compare
     from cgtutor.kinds.base import tr
+    from cgtutor.kinds.glcheck import compare
     from cgtutor.sheets.refs import resolve
 
     ex, _ = resolve(ref, lang=lang)

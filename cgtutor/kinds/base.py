@@ -44,6 +44,8 @@ from cgtutor.records import Record
 if TYPE_CHECKING:
     import random
 
+    from cgtutor.kinds.glcheck import GLComparison
+
 LANGS = ("de", "en")
 DEFAULT_LANG = "de"
 
@@ -276,6 +278,12 @@ class Kind:
         raise NotImplementedError
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        raise NotImplementedError
+
+    def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+        """Optional: fill ``out`` with what a real OpenGL driver (Mesa llvmpipe, through
+        :mod:`cgtutor.gl.render`) does with this exercise, beside the key (``cgtutor gl``).
+        Kinds without a GPU picture do not override it."""
         raise NotImplementedError
 
     # -- shared machinery ---------------------------------------------------------------

@@ -34,7 +34,7 @@ import math
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Tolerance, canonical_text, fraction_tex, fraction_text
 from cgtutor.errors import SheetError
@@ -80,6 +80,9 @@ REQUIRED_CODES = frozenset(
 )
 
 _Key = tuple[int, int, int, int, Fraction, Fraction]
+
+if TYPE_CHECKING:
+    from cgtutor.kinds.glcheck import GLComparison
 
 
 def _key(params: Mapping[str, Any]) -> _Key:
@@ -173,6 +176,9 @@ LABELS = ("ρ", "λ", "d (MIPMAP_NEAREST)", "d1 (MIPMAP_LINEAR)", "d2 (MIPMAP_LI
 
 
 class LodKind(Kind):
+    def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+        _gl_compare(params, lang, out)
+
     """Scale factor ρ, level of detail λ and the mip levels of a screen-aligned textured
     rectangle."""
 
@@ -491,3 +497,35 @@ KIND = LodKind(
         ),
     },
 )
+
+
+def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+    from cgtutor.gl.render import render_lod
+    from cgtutor.kinds.glcheck import MESA_LOD_TOLERANCE, frac
+
+    rho, lam, d, d1, d2, w = KIND.expected(params).values
+    (tw, th), quad = params["texture"], params["quad"]
+    rep = tuple(float(frac(v)) for v in params.get("repeat", (1, 1)))
+    gl = render_lod((int(tw), int(th)), (int(quad[0]), int(quad[1])), (rep[0], rep[1]))
+    blend = float(d1) + float(w)
+    out.rows += [
+        ("λ", f"{float(lam):.4f}", f"{gl.lod:.4f}", abs(gl.lod - float(lam)) <= MESA_LOD_TOLERANCE),
+        (tr(lang, de="Stufe (GL_LINEAR_MIPMAP_NEAREST)", en="level (GL_LINEAR_MIPMAP_NEAREST)"),
+         str(int(d)), f"{gl.nearest_level:g}", gl.nearest_level == float(d)),
+        (tr(lang, de="d₁ + w (GL_LINEAR_MIPMAP_LINEAR)", en="d₁ + w (GL_LINEAR_MIPMAP_LINEAR)"),
+         f"{blend:.4f}", f"{gl.linear_value:.4f}",
+         abs(gl.linear_value - blend) <= MESA_LOD_TOLERANCE),
+    ]  # fmt: skip
+    out.notes.append(
+        tr(
+            lang,
+            de="Jede Stufe der Textur hält ihre Nummer als Wert: gelesen wird also die Stufe "
+            "(MIPMAP_NEAREST) bzw. d₁ + w (MIPMAP_LINEAR); λ liefert textureQueryLod. llvmpipe "
+            f"rechnet log₂ genähert (bis {MESA_LOD_TOLERANCE} neben log₂ ρ); der Schlüssel "
+            "folgt der Formel der Spezifikation.",
+            en="Each level of the texture holds its number as its value, so the lookup reads "
+            "the level (MIPMAP_NEAREST) or d₁ + w (MIPMAP_LINEAR); textureQueryLod gives λ. "
+            f"llvmpipe approximates log₂ (within {MESA_LOD_TOLERANCE} of log₂ ρ); the key "
+            "follows the specification's formula.",
+        )
+    )

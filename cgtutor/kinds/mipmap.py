@@ -23,7 +23,7 @@ import math
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import (
     Tolerance,
@@ -101,6 +101,9 @@ _ROUNDED_WORD = {
 # --------------------------------------------------------------------------------------------
 
 _Key = tuple[tuple[tuple[int, ...], ...], tuple[int, ...], str]
+
+if TYPE_CHECKING:
+    from cgtutor.kinds.glcheck import GLComparison
 
 
 def _key(params: Mapping[str, Any]) -> _Key:
@@ -317,6 +320,9 @@ def _levels_text(levels: Sequence[int], lang: str) -> str:
 
 
 class MipmapKind(Kind):
+    def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+        _gl_compare(params, lang, out)
+
     """All (or some) mip-map levels of an n×n channel by the slides' 2×2 box filter."""
 
     # -- generate / validate ------------------------------------------------------------
@@ -569,3 +575,53 @@ KIND = MipmapKind(
         ),
     },
 )
+
+
+def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+
+    import numpy as np
+
+    from cgtutor.gl.render import generate_mipmaps
+    from cgtutor.math.mipmap import mesa_u8_pyramid, pyramid
+
+    channel = params["channel"]
+    key = pyramid(channel)
+    model = mesa_u8_pyramid(np.array(channel, dtype=np.uint8))
+    f32 = generate_mipmaps(np.array(channel, dtype=np.float32), dtype="f4")
+    u8 = generate_mipmaps(np.array(channel, dtype=np.uint8), dtype="u1")
+    for d in range(1, len(key)):
+        exact = [v for row in key[d] for v in row]
+        got_f = [float(v) for v in np.ravel(f32[d])]
+        got_b = [int(v) for v in np.ravel(u8[d])]
+        want_b = [int(v) for v in np.ravel(model[d])]
+        out.rows.append(
+            (
+                tr(lang, de=f"Stufe {d} (float)", en=f"level {d} (float)"),
+                " ".join(str(v) for v in exact),
+                " ".join(f"{v:g}" for v in got_f),
+                [float(v) for v in exact] == got_f,
+            )
+        )
+        out.rows.append(
+            (
+                tr(lang, de=f"Stufe {d} (8 Bit, Rundungsmodell)", en=f"level {d} (8-bit, model)"),
+                " ".join(str(v) for v in want_b),
+                " ".join(str(v) for v in got_b),
+                want_b == got_b,
+            )
+        )
+    out.notes.append(
+        tr(
+            lang,
+            de='OpenGL überlässt den Filter von glGenerateMipmap der Implementierung ("a box '
+            'filter is recommended"): die 8-Bit-Stufen weichen vom Schlüssel ab; ihre Zeile '
+            "vergleicht das Rundungsmodell aus REFERENCE.md §6 mit dem Treiber.",
+            en="OpenGL leaves glGenerateMipmap's filter to the implementation (\"a box filter is "
+            'recommended"): the 8-bit levels differ from the key; their row holds the rounding '
+            "model of REFERENCE.md §6 against the driver.",
+        )
+    )
+
+
+#: Mesa llvmpipe computes λ with an approximate log2: measured within 0.043 of log2 ρ on the
+#: generated ``lod`` exercises and the edge cases of tests/test_gl.py.

@@ -18,7 +18,7 @@ import math
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Tolerance, format_number
 from cgtutor.errors import SheetError
@@ -62,6 +62,9 @@ LABELS = ("flat", "Gouraud", "Phong")
 HALF = Fraction(1, 2)
 
 Point = tuple[Fraction, Fraction]
+
+if TYPE_CHECKING:
+    from cgtutor.kinds.glcheck import GLComparison
 
 
 # -- geometry helpers (private; the coverage itself is cgtutor.math.shading.coverage) ------------
@@ -145,6 +148,9 @@ def _edge_side(dx: Fraction, dy: Fraction, lang: str) -> str:
 
 
 class ShadingCountKind(Kind):
+    def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+        _gl_compare(params, lang, out)
+
     """Lighting evaluations for one triangle: flat, Gouraud, Phong shading."""
 
     # -- generate ---------------------------------------------------------------------------
@@ -542,3 +548,50 @@ KIND = ShadingCountKind(
         ),
     },
 )
+
+
+def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+
+    import numpy as np
+
+    from cgtutor.gl.render import render_coverage
+    from cgtutor.kinds.glcheck import SUBPIXEL, frac, mask_rows
+    from cgtutor.math.shading import coverage
+
+    tri = [tuple(frac(c) for c in v) for v in params["triangle"]]
+    w, h = (int(x) for x in params["viewport"])
+    key = coverage(tri, w, h)
+    gl = render_coverage([[float(c) for c in v] for v in tri], w, h)
+    diff = int(np.count_nonzero(key.mask != gl))
+    out.rows.append(
+        (
+            tr(lang, de="bedeckte Pixel", en="covered pixels"),
+            str(key.count),
+            str(int(gl.sum())),
+            diff == 0,
+        )
+    )
+    out.figures.append(
+        Figure(
+            "mask", {"mask": mask_rows(key.mask)}, tr(lang, de="Antwortschlüssel", en="answer key")
+        )
+    )
+    out.figures.append(Figure("mask", {"mask": mask_rows(gl)}, "OpenGL"))
+    if any((c * SUBPIXEL).denominator != 1 for v in tri for c in v):
+        out.notes.append(
+            tr(
+                lang,
+                de="Die Ecken liegen nicht auf dem 1/256-Raster: der Treiber rundet sie zuerst.",
+                en="The corners are not on the 1/256 grid: the driver snaps them first.",
+            )
+        )
+    if any(c < 0 or c > lim for v in tri for c, lim in zip(v, (w, h), strict=True)):
+        out.notes.append(
+            tr(
+                lang,
+                de="Das Dreieck ragt aus dem Viewport: der Treiber clippt es, die neuen Ecken "
+                "werden gerundet (bis 1/512 Pixel).",
+                en="The triangle leaves the viewport: the driver clips it and snaps the new "
+                "corners (up to 1/512 pixel).",
+            )
+        )

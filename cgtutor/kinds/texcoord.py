@@ -22,7 +22,7 @@ from __future__ import annotations
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import DEFAULT_TOLERANCE, Tolerance, format_number, fraction_tex, fraction_text
 from cgtutor.errors import DegenerateTriangleError, SheetError
@@ -64,6 +64,9 @@ Pair = tuple[Fraction, Fraction]
 # --------------------------------------------------------------------------------------------
 # helpers
 # --------------------------------------------------------------------------------------------
+
+if TYPE_CHECKING:
+    from cgtutor.kinds.glcheck import GLComparison
 
 
 def tolerance_of(params: Mapping[str, Any], default: Tolerance = DEFAULT_TOLERANCE) -> Tolerance:
@@ -169,6 +172,9 @@ def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
 
 
 class TexcoordKind(Kind):
+    def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+        _gl_compare(params, lang, out)
+
     def generate(self, rng: random.Random) -> dict[str, Any]:
         for _ in range(MAX_TRIES):
             tri = [(rng.randint(0, GEN_MAX), rng.randint(0, GEN_MAX)) for _ in range(3)]
@@ -434,3 +440,56 @@ KIND = TexcoordKind(
         ),
     },
 )
+
+
+def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+    import math
+
+    from cgtutor.gl.render import render_texcoords
+    from cgtutor.kinds.glcheck import frac
+    from cgtutor.math.texture import texcoord_at
+
+    a, b, c = ([frac(x) for x in v] for v in params["triangle"])
+    uva, uvb, uvc = ([frac(x) for x in v] for v in params["uv"])
+    x = [frac(v) for v in params["point"]]
+    res = texcoord_at(a, b, c, uva, uvb, uvc, x, exact=True)
+    if not res.inside or res.on_edge:
+        out.notes.append(
+            tr(
+                lang,
+                de="Der Punkt liegt nicht im Innern: der Treiber erzeugt dort kein Fragment.",
+                en="The point is not inside: the driver makes no fragment there.",
+            )
+        )
+        return
+    # Move the triangle so that x lands on a pixel centre (noperspective interpolation is
+    # affine, so a translation does not change the interpolated value).
+    lo = [min(v[k] for v in (a, b, c)) for k in (0, 1)]
+    shift = [Fraction(1, 2) - (x[k] - math.floor(x[k])) + 2 - math.floor(lo[k]) for k in (0, 1)]
+    moved = [[float(v[k] + shift[k]) for k in (0, 1)] for v in (a, b, c)]
+    px = [int(math.floor(x[k] + shift[k])) for k in (0, 1)]
+    size = [int(math.ceil(max(v[k] for v in (a, b, c)) + shift[k])) + 2 for k in (0, 1)]
+    img = render_texcoords(
+        moved[0],
+        moved[1],
+        moved[2],
+        [float(v) for v in uva],
+        [float(v) for v in uvb],
+        [float(v) for v in uvc],
+        size[0],
+        size[1],
+    )
+    if not img.mask[px[1], px[0]]:
+        out.notes.append("OpenGL made no fragment at x.")
+        return
+    got = img.uv[px[1], px[0]]
+    for name, key, val in (("u", res.uv[0], got[0]), ("v", res.uv[1], got[1])):
+        ok = abs(float(key) - float(val)) <= 1e-5 * (1 + abs(float(key)))
+        out.rows.append((name, f"{key} ≈ {float(key):.6f}", f"{float(val):.6f}", ok))
+    out.notes.append(
+        tr(
+            lang,
+            de="Der Treiber interpoliert in float32: Abweichungen in der 7. Stelle sind Rundung.",
+            en="The driver interpolates in float32: differences in the 7th digit are rounding.",
+        )
+    )

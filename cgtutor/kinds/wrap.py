@@ -28,7 +28,7 @@ import math
 import random
 from collections.abc import Callable, Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Answer, Tolerance
 from cgtutor.answers.tokens import parse_tokens
@@ -79,6 +79,9 @@ BORDER_WORDS = frozenset({"border", "b", "rand", "r"})
 BORDER_TEXT = {"de": "Rand", "en": "border"}
 
 #: Answer tokens: everything between separators (whitespace, ',', ';', '/', brackets).
+
+if TYPE_CHECKING:
+    from cgtutor.kinds.glcheck import GLComparison
 
 
 def _border_word(tok: str) -> int | None:
@@ -209,6 +212,9 @@ def _mode_name(m: Wrap) -> str:
 
 
 class WrapKind(Kind):
+    def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+        _gl_compare(params, lang, out)
+
     def generate(self, rng: random.Random) -> dict[str, Any]:
         for _ in range(MAX_TRIES):
             w = rng.choice(GEN_WIDTHS)
@@ -487,3 +493,46 @@ KIND = WrapKind(
         ),
     },
 )
+
+
+def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+
+    import numpy as np
+
+    from cgtutor.gl.render import sample_texture
+    from cgtutor.kinds.glcheck import frac, texel_text
+    from cgtutor.math.texture import BORDER, Wrap, nearest_texel_exact
+
+    w = int(params["width"])
+    coords = [frac(s) for s in params["coords"]]
+    tex = np.arange(w, dtype=np.float32).reshape(1, w)
+    s = np.array([float(v) for v in coords], dtype=np.float64)
+    t = np.full_like(s, 0.5)
+    for mode in params["modes"]:
+        got = sample_texture(
+            tex,
+            s,
+            t,
+            wrap_s=mode,
+            wrap_t="GL_CLAMP_TO_EDGE",
+            filter="GL_NEAREST",
+            border_color=(-1.0, -1.0, -1.0, -1.0),
+        )
+        for sv, g in zip(coords, np.ravel(got), strict=True):
+            key = nearest_texel_exact(sv, w, Wrap(mode))
+            gl_idx = int(round(float(g)))
+            out.rows.append(
+                (
+                    f"{mode} s={float(sv):g}",
+                    texel_text(key),
+                    texel_text(gl_idx),
+                    (key == BORDER and gl_idx == -1) or key == gl_idx,
+                )
+            )
+    out.notes.append(
+        tr(
+            lang,
+            de="Der Treiber rechnet in float32: s wird vorher auf float32 gerundet (REFERENCE §5).",
+            en="The driver computes in float32: s is rounded to float32 first (REFERENCE §5).",
+        )
+    )
