@@ -1,0 +1,164 @@
+"""Tolerances: how close an answer must be to the key (places, absolute, relative)."""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from fractions import Fraction
+
+from cgtutor.answers.limits import FLOAT_SLACK_RELATIVE, MAX_PLACES
+from cgtutor.answers.numbers import _exact_of, _floor_log10, _plain_decimal
+from cgtutor.answers.values import Language, Scalar, _lang
+from cgtutor.errors import DomainError
+from cgtutor.records import Record
+
+# --------------------------------------------------------------------------------------------
+# Tolerances
+# --------------------------------------------------------------------------------------------
+
+
+class ToleranceKind(StrEnum):
+    """How close an answer must be to the key."""
+
+    ABSOLUTE = "absolute"  #: |given − expected| ≤ value
+    RELATIVE = "relative"  #: |given − expected| ≤ value · |expected|
+    PLACES = "places"  #: correctly rounded to ``value`` decimal places
+    SIGNIFICANT = "significant"  #: correctly rounded to ``value`` significant figures
+
+
+class Tolerance(Record):
+    """An accepted precision. Build with :meth:`places`, :meth:`significant`,
+    :meth:`absolute` or :meth:`relative`.
+
+    A correctly rounded answer to the stated precision passes: for ``places(p)`` the band is
+    ``|given − expected| ≤ ½·10^−p`` (inclusive, so both roundings of an exact tie pass); for
+    ``significant(n)`` it is ``½·10^(e−n+1)`` with ``10^e ≤ |expected| < 10^(e+1)``. The
+    comparison is exact (``Fraction``); when the key or the answer is an inexact float, a slack
+    of ``FLOAT_SLACK_RELATIVE · max(|given|, |expected|)`` is added.
+
+    Example
+    -------
+    >>> from cgtutor.answers import parse_answer
+    >>> Tolerance.places(2).accepts(parse_answer("0.71").values[0], 0.7071067811865476)
+    True
+    >>> Tolerance.places(2).describe("de")
+    'auf 2 Nachkommastellen'
+    """
+
+    kind: ToleranceKind
+    value: Fraction
+
+    def __post_init__(self) -> None:
+        kind = ToleranceKind(self.kind)
+        value = _exact_of(self.value, "A tolerance")
+        if value < 0:
+            raise DomainError("A tolerance cannot be negative.")
+        if kind in (ToleranceKind.PLACES, ToleranceKind.SIGNIFICANT):
+            if value.denominator != 1 or value > MAX_PLACES:
+                raise DomainError(f"Decimal places must be a whole number from 0 to {MAX_PLACES}.")
+            if kind is ToleranceKind.SIGNIFICANT and value < 1:
+                raise DomainError("At least one significant figure is needed.")
+        object.__setattr__(self, "kind", kind)
+        object.__setattr__(self, "value", value)
+
+    @classmethod
+    def places(cls, n: int) -> Tolerance:
+        """Correctly rounded to ``n`` decimal places (0 ≤ n ≤ MAX_PLACES)."""
+        return cls(ToleranceKind.PLACES, Fraction(n))
+
+    @classmethod
+    def significant(cls, n: int) -> Tolerance:
+        """Correctly rounded to ``n`` significant figures (1 ≤ n ≤ MAX_PLACES)."""
+        return cls(ToleranceKind.SIGNIFICANT, Fraction(n))
+
+    @classmethod
+    def absolute(cls, x: float | Fraction | int | str) -> Tolerance:
+        """Within ``x`` of the key (``absolute(0)``: exactly equal, e.g. integers)."""
+        return cls(ToleranceKind.ABSOLUTE, _exact_of(x, "A tolerance"))
+
+    @classmethod
+    def relative(cls, x: float | Fraction | int | str) -> Tolerance:
+        """Within ``x·|expected|`` of the key (``relative("0.01")``: 1 %)."""
+        return cls(ToleranceKind.RELATIVE, _exact_of(x, "A tolerance"))
+
+    def band(self, expected: Fraction) -> Fraction:
+        """The accepted half-width around ``expected`` (without float slack)."""
+        k, v = self.kind, self.value
+        if k is ToleranceKind.ABSOLUTE:
+            return v
+        if k is ToleranceKind.RELATIVE:
+            return v * abs(expected)
+        if k is ToleranceKind.PLACES:
+            return Fraction(1, 2 * 10 ** int(v))
+        a = abs(expected)
+        if not a:
+            return Fraction(0)
+        e = _floor_log10(a)
+        return Fraction(1, 2) * Fraction(10) ** (e - int(v) + 1)
+
+    def accepts(
+        self, given: Scalar | float | Fraction | int, expected: float | Fraction | int
+    ) -> bool:
+        """True when ``given`` is within this tolerance of ``expected``.
+
+        Raises DomainError for a non-finite ``expected`` (an answer-key bug).
+        """
+        exact_e = not isinstance(expected, float)
+        e = _exact_of(expected, "An expected value")
+        if isinstance(given, Scalar):
+            exact_g = given.exact is not None
+            g = given.exact if given.exact is not None else _exact_of(given.value, "An answer")
+        else:
+            exact_g = not isinstance(given, float)
+            g = _exact_of(given, "An answer")
+        band = self.band(e)
+        if not (exact_e and exact_g):
+            band += FLOAT_SLACK_RELATIVE * max(abs(e), abs(g))
+        return abs(g - e) <= band
+
+    def accepts_number(
+        self, given: float | Fraction | int, expected: float | Fraction | int
+    ) -> bool:
+        """:meth:`accepts` for two plain numbers (a float counts as inexact)."""
+        return self.accepts(given, expected)
+
+    def canonical_places(self) -> int | None:
+        """Decimal places for writing a key so that this tolerance accepts it: ``p`` for
+        ``places(p)``, the fewest places whose rounding error fits an absolute tolerance, and
+        ``None`` (full precision) for relative and significant tolerances."""
+        k, v = self.kind, self.value
+        if k is ToleranceKind.PLACES:
+            return int(v)
+        if k is ToleranceKind.ABSOLUTE:
+            if v == 0:
+                return None
+            for p in range(MAX_PLACES + 1):
+                if Fraction(1, 2 * 10**p) <= v:
+                    return p
+        return None
+
+    def describe(self, lang: Language | str = Language.DE) -> str:
+        """The precision in words: "auf 2 Nachkommastellen" / "to 2 decimal places"."""
+        de = _lang(lang) is Language.DE
+        k, v = self.kind, self.value
+        n = int(v) if v.denominator == 1 else 0
+        if k is ToleranceKind.PLACES:
+            if n == 0:
+                return "auf ganze Zahlen gerundet" if de else "rounded to whole numbers"
+            if de:
+                return f"auf {n} Nachkommastelle{'n' if n != 1 else ''}"
+            return f"to {n} decimal place{'s' if n != 1 else ''}"
+        if k is ToleranceKind.SIGNIFICANT:
+            if de:
+                return f"auf {n} signifikante Stelle{'n' if n != 1 else ''}"
+            return f"to {n} significant figure{'s' if n != 1 else ''}"
+        if k is ToleranceKind.ABSOLUTE:
+            if v == 0:
+                return "exakt" if de else "exactly"
+            txt = _plain_decimal(v, Language.DE if de else Language.EN)
+            return f"mit einer Toleranz von ±{txt}" if de else f"within ±{txt}"
+        txt = _plain_decimal(v * 100, Language.DE if de else Language.EN)
+        return f"mit einer relativen Toleranz von {txt} %" if de else f"within {txt} % (relative)"
+
+
+#: The default precision of answers: correctly rounded to 2 decimal places.
+DEFAULT_TOLERANCE = Tolerance.places(2)
