@@ -8,7 +8,9 @@ from typing import Any
 
 from click.testing import CliRunner
 
-from cgtutor.bench import core as bench
+from cgtutor.bench import kernels
+from cgtutor.bench.report import headline_error, pareto
+from cgtutor.bench.startup import startup_commands
 from cgtutor.cli import cli
 from cgtutor.cli.bench import plot
 
@@ -46,7 +48,10 @@ def test_quick_json_has_every_kernel_and_method() -> None:
     report = json.loads(res.output)
     got = {(r["kernel"], r["method"], r["family"]) for r in report["results"]}
     want = {
-        (k.name, m[0], f) for k in bench.KERNELS.values() for m in k.methods for f in bench.FAMILIES
+        (k.name, m[0], f)
+        for k in kernels.KERNELS.values()
+        for m in k.methods
+        for f in kernels.FAMILIES
     }
     assert got == want
     for r in report["results"]:
@@ -55,7 +60,7 @@ def test_quick_json_has_every_kernel_and_method() -> None:
     nums = _numbers(report)
     assert nums and all(math.isfinite(v) for v in nums)
     assert report["scenes"]["lighting_skip"]["array_equal"] is True
-    assert set(report["startup"]["commands"]) == set(bench.startup_commands())
+    assert set(report["startup"]["commands"]) == set(startup_commands())
     assert {"abs_max", "rel_max", "ulp_max"} <= set(
         next(r for r in report["results"] if r["kernel"] == "diffuse")
     )
@@ -95,16 +100,16 @@ def test_table_output_renders() -> None:
 
 def test_pareto_and_headline() -> None:
     # (1, 1) and (2, 0) are not beaten; (3, 3) is beaten by both; (1, 2) by (1, 1)
-    assert bench.pareto([(1, 1), (2, 0), (3, 3), (1, 2)]) == [True, True, False, False]
-    assert bench.headline_error({"nonfinite": 2, "rel_max": 1e-16}) == math.inf
-    assert bench.headline_error({"nonfinite": 0, "wrong_fraction": 0.25}) == 0.25
-    assert bench.headline_error({"nonfinite": 0, "rel_max": 3e-16}) == 3e-16
+    assert pareto([(1, 1), (2, 0), (3, 3), (1, 2)]) == [True, True, False, False]
+    assert headline_error({"nonfinite": 2, "rel_max": 1e-16}) == math.inf
+    assert headline_error({"nonfinite": 0, "wrong_fraction": 0.25}) == 0.25
+    assert headline_error({"nonfinite": 0, "rel_max": 3e-16}) == 3e-16
 
 
 def test_decimal_text_is_exact() -> None:
     from fractions import Fraction
 
-    assert bench._decimal_text(Fraction(29, 100)) == "0.29"
-    assert bench._decimal_text(Fraction(-1, 8)) == "-0.125"
-    assert bench._decimal_text(Fraction(10**12) + Fraction(3, 4)) == "1000000000000.75"
-    assert Fraction(bench._exact_text(Fraction(1, 3))) == Fraction(1, 3)
+    assert kernels._decimal_text(Fraction(29, 100)) == "0.29"
+    assert kernels._decimal_text(Fraction(-1, 8)) == "-0.125"
+    assert kernels._decimal_text(Fraction(10**12) + Fraction(3, 4)) == "1000000000000.75"
+    assert Fraction(kernels._exact_text(Fraction(1, 3))) == Fraction(1, 3)

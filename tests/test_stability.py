@@ -1,8 +1,8 @@
 """The default (float64 robust) paths held to exact results on the stress families (issue 5).
 
 References are exact: Fractions (with 40-digit square roots, logarithms and exponentials for
-lighting), computed in cgtutor.bench.core from the exact binary values of the float inputs. The
-bounds are the named constants of cgtutor.bench.core (quoted in the README).
+lighting), computed in cgtutor.kernels.kernels from the exact binary values of the float inputs.
+The bounds are the named constants of cgtutor.kernels.bounds (quoted in the README).
 """
 
 from __future__ import annotations
@@ -16,14 +16,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cgtutor import answers
-from cgtutor.bench import core as bench
+from cgtutor.bench import bounds, kernels
 from cgtutor.math import mipmap, shading, texture
 
 N = 400  # stress items per continuous kernel
 
 
 def _robust(kernel: str):  # noqa: ANN202
-    return dict((m[0], m[2]) for m in bench.KERNELS[kernel].methods)["float64-robust"]
+    return dict((m[0], m[2]) for m in kernels.KERNELS[kernel].methods)["float64-robust"]
 
 
 @pytest.mark.parametrize(
@@ -39,20 +39,20 @@ def _robust(kernel: str):  # noqa: ANN202
 )
 @pytest.mark.parametrize("family", ["stress", "typical"])
 def test_continuous_default_paths_meet_stated_bounds(kernel: str, n: int, family: str) -> None:
-    inp = bench.make_inputs(kernel, family, n, seed=11)
+    inp = kernels.make_inputs(kernel, family, n, seed=11)
     out = np.asarray(_robust(kernel)(inp))
     assert np.all(np.isfinite(out))
-    ref = bench.reference(kernel, inp)
-    ratios = bench.bound_ratios(kernel, inp, out, ref)
-    assert len(ratios) >= 0.95 * bench.batch_size(inp)
-    assert max(ratios) <= bench.KERNEL_BOUND[kernel]
+    ref = kernels.reference(kernel, inp)
+    ratios = bounds.bound_ratios(kernel, inp, out, ref)
+    assert len(ratios) >= 0.95 * kernels.batch_size(inp)
+    assert max(ratios) <= bounds.KERNEL_BOUND[kernel]
 
 
 def test_textbook_norm_overflows_where_robust_does_not() -> None:
     # REFERENCE.md §7: np.linalg.norm of a 1e200 vector is inf; the robust path normalises.
-    inp = bench.make_inputs("diffuse", "stress", N, seed=11)
-    assert not np.all(np.isfinite(bench._diffuse_textbook(inp)))
-    assert np.all(np.isfinite(bench._diffuse_robust(inp)))
+    inp = kernels.make_inputs("diffuse", "stress", N, seed=11)
+    assert not np.all(np.isfinite(kernels._diffuse_textbook(inp)))
+    assert np.all(np.isfinite(kernels._diffuse_robust(inp)))
 
 
 def test_sliver_refused_by_cramer_solved_by_edge_form() -> None:
@@ -67,7 +67,7 @@ def test_sliver_refused_by_cramer_solved_by_edge_form() -> None:
     exact = texture.barycentric_exact(a, b, c, x)
     kappa = 1 / math.sin(1e-9)
     for got, want in zip(lam.tolist(), exact):
-        assert abs(Fraction(got) - want) <= bench.BARYCENTRIC_REL_BOUND * bench.EPS64 * kappa * 2
+        assert abs(Fraction(got) - want) <= bounds.BARYCENTRIC_REL_BOUND * bounds.EPS64 * kappa * 2
 
 
 @settings(deadline=None, max_examples=60)
@@ -100,15 +100,15 @@ def test_barycentric_slivers_hypothesis(
         lam = texture.barycentric(a, b, c, x)
     except texture.DegenerateTriangleError:
         # refused only when the area is below its own rounding error
-        assert bench.bound_units("barycentric", inp, 0) > 1e-3
+        assert bounds.bound_units("barycentric", inp, 0) > 1e-3
         return
     assert np.all(np.isfinite(lam))
-    ratio = bench.bound_ratios("barycentric", inp, [lam], [exact])[0]
-    assert ratio <= bench.BARYCENTRIC_REL_BOUND
+    ratio = bounds.bound_ratios("barycentric", inp, [lam], [exact])[0]
+    assert ratio <= bounds.BARYCENTRIC_REL_BOUND
 
 
 def test_mipmap_8bit_extremes_exact() -> None:
-    inp = bench.make_inputs("mipmap", "stress", 40, seed=3)
+    inp = kernels.make_inputs("mipmap", "stress", 40, seed=3)
     tex = np.where(inp["tex"] > 127, 255.0, 0.0)
     levels = mipmap.pyramid_float(tex)
     for k in range(0, len(tex), 7):
@@ -121,11 +121,11 @@ def test_mipmap_8bit_extremes_exact() -> None:
 
 
 def test_coverage_exact_on_stress_family() -> None:
-    inp = bench.make_inputs("coverage", "stress", 120, seed=5)
-    S = bench.COVERAGE_SIZE
+    inp = kernels.make_inputs("coverage", "stress", 120, seed=5)
+    S = kernels.COVERAGE_SIZE
     for tri in inp["tri"].tolist():
         got = shading.coverage([tuple(p) for p in tri], S, S).mask
-        assert np.array_equal(got, bench._coverage_oracle(tri, S, S)), tri
+        assert np.array_equal(got, kernels._coverage_oracle(tri, S, S)), tri
 
 
 @settings(deadline=None, max_examples=60)
@@ -134,9 +134,9 @@ def test_coverage_exact_on_stress_family() -> None:
 def test_coverage_hypothesis_centres_on_edges(pts: list[tuple[int, int]], den: int) -> None:
     # vertices on a 1/den grid: many centres lie exactly on edges
     tri = [(f"{x}/{den}", f"{y}/{den}") for x, y in pts]
-    got = shading.coverage(tri, bench.COVERAGE_SIZE, bench.COVERAGE_SIZE).mask
+    got = shading.coverage(tri, kernels.COVERAGE_SIZE, kernels.COVERAGE_SIZE).mask
     assert np.array_equal(
-        got, bench._coverage_oracle(tri, bench.COVERAGE_SIZE, bench.COVERAGE_SIZE)
+        got, kernels._coverage_oracle(tri, kernels.COVERAGE_SIZE, kernels.COVERAGE_SIZE)
     )
 
 
@@ -155,7 +155,7 @@ def _texel_oracle(s: Fraction, w: int, mode: str) -> int:
 
 
 def test_texel_answer_key_path_exact_on_boundaries() -> None:
-    inp = bench.make_inputs("texel", "stress", 3000, seed=5)
+    inp = kernels.make_inputs("texel", "stress", 3000, seed=5)
     for s, w, m in zip(inp["s"], inp["w"].tolist(), inp["mode"]):
         assert texture.nearest_texel_exact(s, w, m) == _texel_oracle(Fraction(s), w, m), (s, w, m)
 
@@ -163,9 +163,9 @@ def test_texel_answer_key_path_exact_on_boundaries() -> None:
 def test_texel_float_path_wrong_only_within_rounding_of_a_boundary() -> None:
     # nearest_texel rounds s·w (REFERENCE.md §5); on its own float input it may only miss when
     # s·w (or s'·w for mirrored modes) is within a few ulps of an integer.
-    inp = bench.make_inputs("texel", "stress", 3000, seed=5)
+    inp = kernels.make_inputs("texel", "stress", 3000, seed=5)
     s = np.array([float(v) for v in inp["s"]])
-    got = bench._texel_robust(inp)[:, 0]
+    got = kernels._texel_robust(inp)[:, 0]
     for k, (sv, w, m) in enumerate(zip(s.tolist(), inp["w"].tolist(), inp["mode"])):
         want = texture.nearest_texel_exact(sv, w, m)
         if got[k] != want:
@@ -174,16 +174,16 @@ def test_texel_float_path_wrong_only_within_rounding_of_a_boundary() -> None:
                 f = math.floor(q)
                 q = q - f if f % 2 == 0 else 1 - (q - f)
             u = q * w
-            assert abs(u - round(u)) <= 4 * bench.EPS64 * max(1, abs(float(u)), abs(sv) * w)
+            assert abs(u - round(u)) <= 4 * bounds.EPS64 * max(1, abs(float(u)), abs(sv) * w)
 
 
 def test_answers_decisions_exact_on_tolerance_boundaries() -> None:
-    inp = bench.make_inputs("answers", "stress", 600, seed=5)
-    got = bench._answers_robust(inp)[:, 0].tolist()
-    want = [r[0] for r in bench._answers_exact(inp)]
+    inp = kernels.make_inputs("answers", "stress", 600, seed=5)
+    got = kernels._answers_robust(inp)[:, 0].tolist()
+    want = [r[0] for r in kernels._answers_exact(inp)]
     assert got == want
     # the float textbook comparison gets some of these wrong (0.13 − 0.125 > 0.005 in float)
-    assert bench._answers_textbook(inp)[:, 0].tolist() != want
+    assert kernels._answers_textbook(inp)[:, 0].tolist() != want
 
 
 @settings(deadline=None, max_examples=80)
@@ -192,7 +192,7 @@ def test_answers_hypothesis_ties(cents: int, step: int, exp: int) -> None:
     mag = Fraction(10) ** exp
     key = Fraction(cents, 100) + mag + Fraction(1, 200)
     given_value = Fraction(cents + step, 100) + mag
-    text = bench._decimal_text(given_value)
+    text = kernels._decimal_text(given_value)
     ok = answers.Tolerance.places(2).accepts(
         answers.parse_answer(text, expected_count=1).values[0], key
     )

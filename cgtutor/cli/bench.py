@@ -1,7 +1,7 @@
 """``cgtutor bench``: accuracy and speed of every kernel and method (issue 5).
 
-The measuring is in :mod:`cgtutor.bench.core`; this module parses options and draws the tables
-and the time-against-error plot with rich.
+The measuring is in :mod:`cgtutor.bench` (the report is built by :mod:`cgtutor.bench.report`);
+this module parses options and draws the tables and the time-against-error plot with rich.
 """
 
 from __future__ import annotations
@@ -12,7 +12,8 @@ from typing import Any
 
 import click
 
-from cgtutor.bench import core as bench
+from cgtutor.bench.kernels import FAMILIES, KERNELS
+from cgtutor.bench.report import headline_error, pareto, run_bench
 
 PLOT_ROWS = 14
 PLOT_COLS = 64
@@ -114,11 +115,11 @@ def plot(report: dict[str, Any], family: str) -> str:
     """
     rows = [r for r in report["results"] if r["family"] == family and r["seconds_per_item"]]
     kernels = list(dict.fromkeys(r["kernel"] for r in rows))
-    pts = [(r["seconds_per_item"], bench.headline_error(r)) for r in rows]
+    pts = [(r["seconds_per_item"], headline_error(r)) for r in rows]
     front: dict[int, bool] = {}
     for k in kernels:
         idx = [i for i, r in enumerate(rows) if r["kernel"] == k]
-        for i, f in zip(idx, bench.pareto([pts[i] for i in idx])):
+        for i, f in zip(idx, pareto([pts[i] for i in idx])):
             front[i] = f
     ts = [math.log10(t) for t, _ in pts]
     errs = [math.log10(e) for _, e in pts if 0 < e < math.inf]
@@ -225,7 +226,7 @@ def _scene_tables(report: dict[str, Any]) -> list[Any]:
 @click.command("bench")
 @click.option("--quick", is_flag=True, help="Smaller batches (under 30 s).")
 @click.option("--json", "as_json", is_flag=True, help="Print every figure as JSON.")
-@click.option("--kernel", "kernels", multiple=True, type=click.Choice(list(bench.KERNELS)),
+@click.option("--kernel", "kernels", multiple=True, type=click.Choice(list(KERNELS)),
               help="Only these kernels (repeatable).")  # fmt: skip
 @click.option("--items", type=click.IntRange(8), default=None, hidden=True)
 @click.option("--subsample", type=click.IntRange(2), default=None, hidden=True)
@@ -253,7 +254,7 @@ def bench_cmd(
         if not as_json:
             click.echo(f"… {msg}", err=True)
 
-    report = bench.run_bench(
+    report = run_bench(
         quick=quick, kernels=list(kernels) or None, items=items, subsample=subsample,
         repeats=repeats, startup_runs=0 if kernels and startup_runs is None else startup_runs,
         scenes=not no_scenes and not kernels, progress=progress,
@@ -266,7 +267,7 @@ def bench_cmd(
     console = Console(file=sys.stdout)
     console.print(_methods_table(report))
     console.print(_results_table(report))
-    for fam in bench.FAMILIES:
+    for fam in FAMILIES:
         console.print(plot(report, fam), highlight=False, markup=False)
     for t in _scene_tables(report):
         console.print(t)
