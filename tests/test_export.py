@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 from cgtutor.cli import main
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import Verdict
-from cgtutor.outputs import export as ex_mod
+from cgtutor.outputs import common, gift, json_export, latex, markdown, moodle, record
 from cgtutor.outputs import problemsets as ps
 from cgtutor.sheets.sheet import Sheet, load_sheet, sheet_from_data
 from cgtutor.sheets.variants import expand_variants
@@ -49,7 +49,7 @@ def sheets_for(kind: str) -> list[Sheet]:
 
 def key_of(ex) -> tuple:
     exp = get_kind(ex.kind).expected(ex.params)
-    return exp, [float(v) for v in exp.values], [float(b) for b in ex_mod.bands(exp)]
+    return exp, [float(v) for v in exp.values], [float(b) for b in record.bands(exp)]
 
 
 def close(a: float, b: float) -> bool:
@@ -79,7 +79,7 @@ CLOZE = re.compile(r"\{1:(NUMERICAL|SHORTANSWER):([^}]*)\}")
 @pytest.mark.parametrize("which", ["shared", "roster"])
 def test_moodle_xml_parses_with_required_elements_and_key_values(kind, which):
     sheet = shared_sheet(kind) if which == "shared" else roster_sheet(kind)
-    text = ex_mod.moodle_xml(sheet)
+    text = moodle.moodle_xml(sheet)
     assert text.startswith('<?xml version="1.0" encoding="UTF-8"?>')
     assert "<![CDATA[" in text
     root = ET.fromstring(text.encode("utf-8"))
@@ -87,7 +87,7 @@ def test_moodle_xml_parses_with_required_elements_and_key_values(kind, which):
     variants = expand_variants(sheet).exercises
     expected_by_cat: dict[str, list] = {}
     for ex in variants:
-        expected_by_cat.setdefault(ex_mod.moodle_category(sheet, ex.id), []).append(ex)
+        expected_by_cat.setdefault(moodle.moodle_category(sheet, ex.id), []).append(ex)
     current = None
     got_by_cat: dict[str, list[ET.Element]] = {}
     for q in root:
@@ -118,7 +118,7 @@ def _check_question(q: ET.Element, ex) -> None:
     assert q.find("questiontext").get("format") == "html"
     assert q.findtext("name/text").startswith(ex.id)
     qtext = q.findtext("questiontext/text")
-    assert ex_mod.variant_code(ex) in qtext  # the variant's identity is shown
+    assert common.variant_code(ex) in qtext  # the variant's identity is shown
     if ex.student is not None:
         assert ex.variant in qtext
     assert q.findtext("hidden") == "0" and float(q.findtext("penalty")) > 0
@@ -147,11 +147,11 @@ def _check_question(q: ET.Element, ex) -> None:
                 assert close(float(value), values[i]) and close(float(tol), bands[i])
             else:  # a word, e.g. 'border': the canonical component text
                 words = [w.removeprefix("=") for w in body.split("~")]
-                assert ex_mod.component_text(exp, i, ex.lang) in words
+                assert record.component_text(exp, i, ex.lang) in words
 
 
 def test_moodle_cdata_survives_a_closing_marker():
-    cd = ex_mod._Cdata("x")
+    cd = moodle._Cdata("x")
     tok = cd.token("a]]>b")
     xml = cd.fill(f"<t>{tok}</t>")
     assert ET.fromstring(xml).text == "a]]>b"
@@ -224,7 +224,7 @@ def parse_gift(text: str) -> list[dict]:
 @pytest.mark.parametrize("which", ["shared", "roster"])
 def test_gift_parses_back_to_the_key(kind, which):
     sheet = shared_sheet(kind) if which == "shared" else roster_sheet(kind)
-    questions = parse_gift(ex_mod.gift(sheet))
+    questions = parse_gift(gift.gift(sheet))
     i = 0
     for ex in expand_variants(sheet).exercises:
         exp, values, bands = key_of(ex)
@@ -232,9 +232,9 @@ def test_gift_parses_back_to_the_key(kind, which):
         mine, i = questions[i : i + n], i + n
         assert len(mine) == n
         for j, q in enumerate(mine):
-            assert q["category"] == ex_mod.moodle_category(sheet, ex.id)
+            assert q["category"] == moodle.moodle_category(sheet, ex.id)
             assert q["name"].startswith(ex.id) and q["format"] == "html"
-            assert ex_mod.variant_code(ex) in q["body"]
+            assert common.variant_code(ex) in q["body"]
             if exp.choices is not None:
                 assert [t for _, t in q["choices"]] == list(exp.choices)
                 assert [ok for ok, _ in q["choices"]].index(True) == int(exp.values[0])
@@ -242,7 +242,7 @@ def test_gift_parses_back_to_the_key(kind, which):
                 value, tol = q["numerical"]
                 assert close(value, values[j]) and close(tol, bands[j])
             else:
-                assert ex_mod.component_text(exp, j, ex.lang) in q["words"]
+                assert record.component_text(exp, j, ex.lang) in q["words"]
     assert i == len(questions)
 
 
@@ -250,7 +250,7 @@ def test_gift_parses_back_to_the_key(kind, which):
 @given(st.text(alphabet=st.characters(blacklist_categories=("Cs",)), max_size=40))
 def test_gift_escape_round_trips(text):
     flat = " ".join(text.split("\n"))
-    escaped = ex_mod.gift_escape(flat)
+    escaped = gift.gift_escape(flat)
     for ch in "~=#{}:":
         assert re.search(rf"(?<!\\){re.escape(ch)}", escaped.replace("\\\\", "")) is None
     assert gift_unescape(escaped) == re.sub(r"\s*\n\s*", " ", flat)
@@ -264,8 +264,8 @@ def test_gift_escape_round_trips(text):
 @pytest.mark.parametrize("kind", AVAILABLE)
 def test_json_round_trips_and_its_canonical_texts_check_correct(kind):
     for sheet in sheets_for(kind):
-        data = json.loads(ex_mod.sheet_json(sheet))
-        assert data["format"] == ex_mod.JSON_FORMAT
+        data = json.loads(json_export.sheet_json(sheet))
+        assert data["format"] == json_export.JSON_FORMAT
         back = sheet_from_data(data["sheet"])
         assert back.exercises == sheet.exercises and back.meta == sheet.meta
         assert back.seed == sheet.seed and back.title == sheet.title
@@ -293,14 +293,14 @@ def test_json_round_trips_and_its_canonical_texts_check_correct(kind):
 def test_markdown_contains_every_exercise(kind):
     for sheet in sheets_for(kind):
         lang = sheet.lang
-        md = ex_mod.sheet_markdown(sheet)
-        sol = ex_mod.sheet_markdown(sheet, solutions=True)
+        md = markdown.sheet_markdown(sheet)
+        sol = markdown.sheet_markdown(sheet, solutions=True)
         for ex in expand_variants(sheet).exercises:
             k = get_kind(ex.kind)
             stmt = k.statement(ex.params, lang)
-            assert ex_mod.md_escape(stmt.text.split("\n")[0]) in md
+            assert markdown.md_escape(stmt.text.split("\n")[0]) in md
             assert (
-                ex_mod.identity_line(ex, "w1" if sheet.meta["name"] == "w1" else "w2", lang).split(
+                common.identity_line(ex, "w1" if sheet.meta["name"] == "w1" else "w2", lang).split(
                     " · "
                 )[-1]
                 in md
@@ -308,7 +308,7 @@ def test_markdown_contains_every_exercise(kind):
             assert f"({ex.id})" in sol
         if sheet.meta.get("per_student"):
             for sid in STUDENTS:
-                assert f" {ex_mod.md_escape(sid)}\n" in md
+                assert f" {markdown.md_escape(sid)}\n" in md
         assert md.count("\n| ") >= 1 or not any(
             get_kind(e.kind).statement(e.params, lang).figures for e in sheet.exercises
         )
@@ -335,7 +335,7 @@ def _braces_balanced(tex: str) -> bool:
 
 
 def latex_docs(kind: str) -> list[str]:
-    return [ex_mod.sheet_latex(s, solutions=sol) for s in sheets_for(kind) for sol in (False, True)]
+    return [latex.sheet_latex(s, solutions=sol) for s in sheets_for(kind) for sol in (False, True)]
 
 
 @pytest.mark.parametrize("kind", AVAILABLE)
@@ -351,7 +351,7 @@ def test_latex_is_balanced_and_declares_its_unicode(kind):
 
 
 def test_unicode_declarations_cover_known_symbols():
-    lines = ex_mod.unicode_declarations("λΛ⌊x⌋ ≤ ½ é ü \u202f ✓ ⊕ ο")
+    lines = latex.unicode_declarations("λΛ⌊x⌋ ≤ ½ é ü \u202f ✓ ⊕ ο")
     text = "\n".join(lines)
     assert r"{03BB}{\ensuremath{\lambda}}" in text and r"{230A}{\ensuremath{\lfloor}}" in text
     assert r"{039B}{\ensuremath{\Lambda}}" in text and "{03BF}{o}" in text
@@ -388,7 +388,7 @@ def test_slides_latex_compiles(tmp_path):
     if not all(importlib.util.find_spec(KIND_MODULES[e.kind]) for e in sheet.exercises):
         pytest.skip("a kind of the slides is not written yet")
     for sol in (False, True):
-        res = _pdflatex(tmp_path, f"slides{int(sol)}", ex_mod.sheet_latex(sheet, solutions=sol))
+        res = _pdflatex(tmp_path, f"slides{int(sol)}", latex.sheet_latex(sheet, solutions=sol))
         assert res.returncode == 0, res.stdout[-3000:]
 
 

@@ -314,8 +314,8 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
         _emit_json([_solution_json(e) for e in exercises])
         return
     if fmt in ("markdown", "latex"):
-        from cgtutor.outputs.export import figure_latex, figure_markdown, latex_document
-        from cgtutor.outputs.solution import solution_latex, solution_markdown
+        from cgtutor.outputs.latex import figure_latex, latex_document, solution_latex
+        from cgtutor.outputs.markdown import figure_markdown, solution_markdown
 
         parts = []
         for e in exercises:

@@ -122,7 +122,7 @@ def sheet_cmd(
             raise click.UsageError(
                 "--regenerate-key takes only the sheet (and --solutions-dir, --force)."
             )
-        from cgtutor.outputs.export import sheet_markdown
+        from cgtutor.outputs.markdown import sheet_markdown
 
         sheet = load_sheet(regen)
         key = ps.regenerate_key(sheet)

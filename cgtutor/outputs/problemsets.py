@@ -35,7 +35,9 @@ from cgtutor.errors import CgtutorError, InputFileError, SheetError
 from cgtutor.fsutil import atomic_write, inside, safe_stem
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import LANGS, tr
-from cgtutor.outputs.export import answer_record, sheet_markdown, variant_code
+from cgtutor.outputs.common import variant_code
+from cgtutor.outputs.markdown import sheet_markdown
+from cgtutor.outputs.record import answer_record
 from cgtutor.records import Record
 from cgtutor.sheets.sheet import Exercise, Sheet, dump_sheet, generate
 from cgtutor.sheets.variants import (
@@ -413,7 +415,7 @@ def _key_entry(ex: Exercise) -> dict[str, Any]:
 
 def answer_key(sheet: Sheet, *, name: str | None = None) -> dict[str, Any]:
     """The answer key: per exercise id (and per student) the values, exact values, labels,
-    canonical texts, tolerance and bands (see :func:`cgtutor.outputs.export.answer_record`).
+    canonical texts, tolerance and bands (see :func:`cgtutor.outputs.record.answer_record`).
 
     ``exercises`` maps shared exercise ids to entries (for a per-student sheet: only entries
     with their own seed; the samples are not part of the key); ``students`` maps each student

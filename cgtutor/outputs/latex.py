@@ -1,0 +1,370 @@
+"""LaTeX: statements, figures, sheets as a compilable document, and worked solutions."""
+
+from __future__ import annotations
+
+import re
+import unicodedata
+
+#: Version tag of the JSON export (bump on incompatible changes).
+from collections.abc import Sequence
+from typing import Any
+
+from cgtutor.kinds import get_kind
+from cgtutor.kinds.base import Figure, Solution, tr
+from cgtutor.outputs.common import (
+    _by_student,
+    _lang_of,
+    _sheet_name,
+    _title,
+    expanded,
+    identity_line,
+    printable,
+)
+from cgtutor.outputs.markdown import _answer_word, _figure_rows, _num
+from cgtutor.sheets.sheet import Exercise, Sheet
+
+# ---------------------------------------------------------------------------------------------
+# LaTeX
+# ---------------------------------------------------------------------------------------------
+
+#: Characters beyond Latin-1 that pdflatex's utf8 input does not know everywhere, as TeX.
+_TEX_CHARS: dict[str, str] = {
+    "\u202f": r"\,",
+    "\u2009": r"\,",
+    "\u2007": r"\enspace{}",
+    "\u2011": "-",
+    "\u2010": "-",
+    "\u2212": r"\ensuremath{-}",
+    "\u2013": r"\textendash{}",
+    "\u2014": r"\textemdash{}",
+    "\u2018": "`",
+    "\u2019": "'",
+    "\u201a": r"\quotesinglbase{}",
+    "\u201c": "``",
+    "\u201d": "''",
+    "\u201e": r"\quotedblbase{}",
+    "\u2026": r"\ldots{}",
+    "\u2022": r"\textbullet{}",
+    "\u221a": r"\ensuremath{\surd}",
+    "\u2264": r"\ensuremath{\le}",
+    "\u2265": r"\ensuremath{\ge}",
+    "\u2248": r"\ensuremath{\approx}",
+    "\u2260": r"\ensuremath{\ne}",
+    "\u21d4": r"\ensuremath{\Leftrightarrow}",
+    "\u21d2": r"\ensuremath{\Rightarrow}",
+    "\u2192": r"\ensuremath{\to}",
+    "\u2190": r"\ensuremath{\leftarrow}",
+    "\u2194": r"\ensuremath{\leftrightarrow}",
+    "\u21a6": r"\ensuremath{\mapsto}",
+    "\u230a": r"\ensuremath{\lfloor}",
+    "\u230b": r"\ensuremath{\rfloor}",
+    "\u2308": r"\ensuremath{\lceil}",
+    "\u2309": r"\ensuremath{\rceil}",
+    "\u22c5": r"\ensuremath{\cdot}",
+    "\u2299": r"\ensuremath{\odot}",
+    "\u2016": r"\ensuremath{\|}",
+    "\u221e": r"\ensuremath{\infty}",
+    "\u2208": r"\ensuremath{\in}",
+    "\u2211": r"\ensuremath{\sum}",
+    "\u220f": r"\ensuremath{\prod}",
+    "\u2227": r"\ensuremath{\wedge}",
+    "\u2228": r"\ensuremath{\vee}",
+    "\u2261": r"\ensuremath{\equiv}",
+    "\u2200": r"\ensuremath{\forall}",
+    "\u2202": r"\ensuremath{\partial}",
+    "\u2207": r"\ensuremath{\nabla}",
+    "\u2032": r"\ensuremath{'}",
+    "\u2033": r"\ensuremath{''}",
+    "\u2116": "No.",
+    "\u25a0": r"\ensuremath{\blacksquare}",
+    "\u25a1": r"\ensuremath{\square}",
+    "\u2713": r"\ensuremath{\checkmark}",
+    "\u2717": r"\ensuremath{\times}",
+    "\u00b7": r"\ensuremath{\cdot}",
+    "\u00d7": r"\ensuremath{\times}",
+    "\u00bd": r"\ensuremath{\tfrac12}",
+    "\u00bc": r"\ensuremath{\tfrac14}",
+    "\u00be": r"\ensuremath{\tfrac34}",
+    "\u2153": r"\ensuremath{\tfrac13}",
+    "\u2154": r"\ensuremath{\tfrac23}",
+    "\u215b": r"\ensuremath{\tfrac18}",
+    "\u00b2": r"\ensuremath{^2}",
+    "\u00b3": r"\ensuremath{^3}",
+    "\u00b9": r"\ensuremath{^1}",
+    "\u2070": r"\ensuremath{^0}",
+    "\u2074": r"\ensuremath{^4}",
+    "\u207f": r"\ensuremath{^n}",
+    "\u2080": r"\ensuremath{_0}",
+    "\u2081": r"\ensuremath{_1}",
+    "\u2082": r"\ensuremath{_2}",
+    "\u2083": r"\ensuremath{_3}",
+    "\u00b1": r"\ensuremath{\pm}",
+    "\u00b0": r"\ensuremath{^\circ}",
+}
+#: Latin-1 characters that T1 + utf8 typeset in text mode (letters and common signs).
+_LATIN1_TEXT = {chr(c) for c in range(0xC0, 0x100)} - {"\u00d7", "\u00f7"} | set("§«»¡¿£©®")
+
+
+#: Greek capitals that differ from Latin letters (LaTeX has a command for each).
+_GREEK_CAPITALS = frozenset("gamma delta theta lambda xi pi sigma upsilon phi psi omega".split())
+
+
+def _greek_tex(ch: str) -> str | None:
+    name = unicodedata.name(ch, "")
+    m = re.fullmatch(r"GREEK (SMALL|CAPITAL) LETTER ([A-Z]+)", name)
+    if not m:
+        return None
+    word = {"lamda": "lambda"}.get(m.group(2).lower(), m.group(2).lower())
+    if m.group(1) == "CAPITAL":
+        if word in _GREEK_CAPITALS:
+            return rf"\ensuremath{{\{word.capitalize()}}}"
+        return None
+    if word == "omicron":
+        return "o"
+    return rf"\ensuremath{{\{word}}}" if word != "o" else "o"
+
+
+def unicode_declarations(text: str) -> list[str]:
+    """``\\DeclareUnicodeCharacter`` lines for every character of ``text`` beyond ASCII that
+    pdflatex's utf8 input would not typeset (explain's fragments keep Unicode in notes)."""
+    out = []
+    for ch in sorted(set(text)):
+        if ord(ch) < 0x80 or ch in _LATIN1_TEXT:
+            continue
+        tex = _TEX_CHARS.get(ch) or _greek_tex(ch)
+        if tex is None:
+            if unicodedata.category(ch).startswith("Z"):
+                tex = " "
+            else:
+                tex = rf"\ensuremath{{\langle}}U+{ord(ch):04X}\ensuremath{{\rangle}}"
+        out.append(rf"\DeclareUnicodeCharacter{{{ord(ch):04X}}}{{{tex}}}")
+    return out
+
+
+def tex(text: str) -> str:
+    """Escape text for LaTeX text mode (explain.tex_escape; line breaks become paragraphs)."""
+    return "\n\n".join(tex_escape(p) for p in text.split("\n"))
+
+
+def _tex_rgb(c: Sequence[Any]) -> str:
+    r, g, b = (max(0.0, min(1.0, float(x))) for x in c[:3])
+    return f"{r:.3f},{g:.3f},{b:.3f}"
+
+
+def figure_latex(fig: Figure, lang: str) -> str:
+    """A figure as a LaTeX ``tabular`` (colours as coloured boxes), with its caption."""
+    lines = [r"\begin{center}"]
+    if fig.caption:
+        lines.append(r"\textbf{" + tex_escape(fig.caption) + r"}\\[2pt]")
+    if fig.type in ("grid", "colors", "mask"):
+        key = "mask" if fig.type == "mask" else "cells"
+        cells = fig.data[key]
+        width = max((len(r) for r in cells), default=0)
+        marks = {tuple(m) for m in fig.data.get("marks", ())}
+        labels = fig.data.get("labels")
+        small = r"\scriptsize" if width > 8 else r"\small"
+        lines.append(r"{" + small + r"\setlength{\tabcolsep}{2pt}")
+        lines.append(r"\begin{tabular}{r|" + "c" * width + "}")
+        lines.append(" & ".join([""] + [str(j) for j in range(width)]) + r" \\ \hline")
+        for i, row in enumerate(cells):
+            out = [str(i)]
+            for j, v in enumerate(row):
+                if fig.type == "grid":
+                    out.append("" if v is None else tex_escape(_num(v, lang)))
+                elif fig.type == "colors":
+                    box = r"\textcolor[rgb]{" + _tex_rgb(v) + r"}{\rule{1.4em}{1.4em}}"
+                    lab = labels[i][j] if labels else ""
+                    out.append(
+                        box
+                        + (
+                            r"\llap{\makebox[1.4em]{\tiny\colorbox{white}{"
+                            + tex_escape(str(lab))
+                            + "}}}"
+                            if lab
+                            else ""
+                        )
+                    )
+                else:
+                    sym = r"$\blacksquare$" if v else r"$\cdot$"
+                    if (i, j) in marks:
+                        sym = r"$\boxtimes$" if v else r"$\square$"
+                    out.append(sym)
+            lines.append(" & ".join(out) + r" \\")
+        lines.append(r"\end{tabular}}")
+        if fig.type == "mask" and marks:
+            lines.append(
+                r"\\[2pt]{\small $\boxtimes$/$\square$: "
+                + tr(lang, de="markierte Pixel", en="marked pixels")
+                + "}"
+            )
+    else:
+        header, rows = _figure_rows(fig, lang)
+        lines.append(r"\begin{tabular}{" + "l" * len(header) + "}")
+        lines.append(" & ".join(r"\textbf{" + tex_escape(h) + "}" for h in header) + r" \\ \hline")
+        for row in rows:
+            lines.append(" & ".join(tex_escape(c) for c in row) + r" \\")
+        lines.append(r"\end{tabular}")
+    lines.append(r"\end{center}")
+    return "\n".join(lines)
+
+
+def exercise_latex(ex: Exercise, lang: str, *, sheet_name: str | None = None) -> str:
+    """One exercise as a LaTeX fragment: subsection, identity, statement, figures, answer line."""
+    k = get_kind(ex.kind)
+    st = k.statement(ex.params, lang)
+    lines = [
+        r"\subsection{" + tex_escape(_title(ex, lang)) + "}",
+        r"{\footnotesize " + tex_escape(identity_line(ex, sheet_name, lang)) + r"}\par\smallskip",
+        tex(st.text),
+    ]
+    lines += [figure_latex(fig, lang) for fig in st.figures]
+    if st.answer_format:
+        lines.append(r"\par\emph{" + tex_escape(st.answer_format) + "}")
+    lines.append(
+        r"\par\bigskip\noindent "
+        + _answer_word(lang)
+        + r": \makebox[0.8\linewidth]{\hrulefill}\par\bigskip"
+    )
+    return "\n".join(lines) + "\n"
+
+
+def latex_document(title: str, body: Sequence[str], lang: str) -> str:
+    """A complete LaTeX document (pdflatex, standard packages only) around ``body``."""
+    babel = "ngerman" if lang == "de" else "english"
+    text = "\n".join(body)
+    head = [
+        r"\documentclass[11pt,a4paper]{article}",
+        r"\usepackage[utf8]{inputenc}",
+        r"\usepackage[T1]{fontenc}",
+        rf"\usepackage[{babel}]{{babel}}",
+        r"\usepackage{amsmath,amssymb}",
+        r"\usepackage{color}",
+        r"\usepackage[margin=2cm]{geometry}",
+        r"\setlength{\parindent}{0pt}",
+        r"\setlength{\parskip}{4pt}",
+        *unicode_declarations(text + title),
+        rf"\title{{{tex_escape(title)}}}",
+        r"\author{}",
+        r"\date{}",
+        r"\begin{document}",
+        r"\maketitle",
+    ]
+    return "\n".join(head) + "\n" + text + "\n\\end{document}\n"
+
+
+def sheet_latex(sheet: Sheet, *, lang: str | None = None, solutions: bool = False) -> str:
+    """The sheet as a LaTeX document (``solutions=True``: the worked solutions).
+
+    A per-student sheet gets one section per student, each starting on a new page.
+    """
+    sheet = expanded(sheet)
+    lg = _lang_of(sheet, lang)
+    name = _sheet_name(sheet)
+    body: list[str] = []
+    for n_group, (student, exercises) in enumerate(_by_student(sheet)):
+        if student is not None:
+            if n_group:
+                body.append(r"\clearpage")
+            body.append(
+                r"\section*{"
+                + tr(lg, de="Student/in ", en="Student ")
+                + tex_escape(printable(student))
+                + "}"
+            )
+        for ex in exercises:
+            if solutions:
+                k = get_kind(ex.kind)
+                st = k.statement(ex.params, lg)
+                figs = [figure_latex(f, lg) for f in st.figures]
+                frag = solution_latex(_title(ex, lg), st.text, k.explain(ex.params, lg), lg, figs)
+                body.append(frag)
+                body.append(r"{\footnotesize " + tex_escape(identity_line(ex, name, lg)) + "}")
+            else:
+                body.append(exercise_latex(ex, lg, sheet_name=name))
+    title = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
+    return latex_document(title or "cgtutor", body, lg)
+
+
+_TEX_ESCAPES = {
+    "\\": r"\textbackslash{}",
+    "&": r"\&",
+    "%": r"\%",
+    "$": r"\$",
+    "#": r"\#",
+    "_": r"\_",
+    "{": r"\{",
+    "}": r"\}",
+    "~": r"\textasciitilde{}",
+    "^": r"\textasciicircum{}",
+}
+_TEX_UNICODE = {
+    "√": r"$\sqrt{}$",
+    "·": r"$\cdot$",
+    "⊙": r"$\odot$",
+    "≈": r"$\approx$",
+    "≤": r"$\le$",
+    "≥": r"$\ge$",
+    "λ": r"$\lambda$",
+    "−": "-",
+    "×": r"$\times$",
+    "→": r"$\to$",
+    "ρ": r"$\rho$",
+    "Σ": r"$\Sigma$",
+    "⌊": r"$\lfloor$",
+    "⌋": r"$\rfloor$",
+    "½": r"$\frac12$",
+    "²": r"$^2$",
+}
+
+
+def tex_escape(text: str) -> str:
+    """Escape text for LaTeX (not math): special characters and a few Unicode symbols."""
+    out = []
+    for ch in text:
+        if ch in _TEX_ESCAPES:
+            out.append(_TEX_ESCAPES[ch])
+        elif ch in _TEX_UNICODE:
+            out.append(_TEX_UNICODE[ch])
+        else:
+            out.append(ch)
+    return "".join(out)
+
+
+def solution_latex(
+    title: str, statement: str, sol: Solution, lang: str, figures: Sequence[str] = ()
+) -> str:
+    """A LaTeX fragment (a subsection); :func:`cgtutor.outputs.latex.latex_document` wraps them.
+    ``figures`` are the statement's figures, already rendered
+    (:func:`cgtutor.outputs.latex.figure_latex`)."""
+    lines = [rf"\subsection*{{{tex_escape(title)}}}", tex_escape(statement), ""]
+    for fig in figures:
+        lines += [fig.rstrip("\n"), ""]
+    lines.append(r"\begin{enumerate}")
+    for s in sol.steps:
+        lines.append(rf"\item \textbf{{{tex_escape(s.title)}}}")
+        parts = []
+        if s.formula_tex:
+            parts.append(rf"\[ {s.formula_tex} \]")
+        elif s.formula:
+            parts.append(tex_escape(s.formula))
+        if s.substitution_tex:
+            parts.append(rf"\[ {s.substitution_tex} \]")
+        elif s.substitution:
+            parts.append(tex_escape(s.substitution))
+        if s.exact_tex:
+            val = rf"\[ {s.exact_tex}"
+            if s.decimal and s.decimal != s.exact:
+                val += rf" \approx {s.decimal}"
+            parts.append(val + r" \]")
+        elif s.exact or s.decimal:
+            parts.append(tex_escape(s.exact or s.decimal))
+        if s.note:
+            parts.append(r"\emph{" + tex_escape(s.note) + "}")
+        lines.extend(parts)
+    lines.append(r"\end{enumerate}")
+    ans = rf"${sol.answer_tex}$" if sol.answer_tex else tex_escape(sol.answer_exact)
+    lines.append(rf"\textbf{{{tr(lang, de='Ergebnis', en='Answer')}:}} {ans}")
+    for c in sol.conventions:
+        lines.append("")
+        lines.append(r"\emph{" + tex_escape(c) + "}")
+    return "\n".join(lines) + "\n"
