@@ -19,7 +19,7 @@ THE SYMPY BASELINE (the only place where text is parsed with sympy, and only tex
 generated itself, never user input): each component of a numeric answer is read with
 ``sympy.parse_expr`` and the same verdict rule (:func:`cgtutor.kinds.base.grade_values`) is
 applied; it is timed on a subsample and extrapolated per row; its verdicts are checked against
-``cgtutor.grading.engine.Grader`` on that subsample.
+``cgtutor.grading.grader.Grader`` on that subsample.
 """
 
 from __future__ import annotations
@@ -41,11 +41,12 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from cgtutor.answers import Scalar  # noqa: E402
-from cgtutor.grading.engine import Grader, resolve_variant  # noqa: E402
+from cgtutor.grading.grader import Grader  # noqa: E402
 from cgtutor.kinds import get_kind, kind_names  # noqa: E402
 from cgtutor.kinds.base import grade_values  # noqa: E402
 from cgtutor.records import replace  # noqa: E402
 from cgtutor.sheets.sheet import Sheet, dump_sheet, generate, load_sheet  # noqa: E402
+from cgtutor.sheets.variants import resolve_variant  # noqa: E402
 
 #: Kinds whose variants are cheap to generate: these get per-student variants.
 PER_STUDENT_KINDS = ("mipmap", "mesh-count")

@@ -7,6 +7,7 @@ import io
 import json
 import os
 import signal
+import stat
 import subprocess
 import sys
 import time
@@ -20,8 +21,14 @@ from hypothesis import strategies as hs
 
 from cgtutor.answers import parse_answer
 from cgtutor.cli import cli
-from cgtutor.grading import engine as grading
-from cgtutor.grading.engine import GradeOptions, Grader, fast_values, grade_file
+from cgtutor.errors import InputFileError
+from cgtutor.fsutil import atomic_write
+from cgtutor.grading.engine import grade_file
+from cgtutor.grading.fast import fast_values
+from cgtutor.grading.grader import Grader
+from cgtutor.grading.reader import KEEP_CHARS, MAX_FIELD, GradeOptions
+from cgtutor.grading.report import ROW_COLUMNS, CsvRows
+from cgtutor.grading.results import fmt_score
 from cgtutor.kinds import get_kind
 from cgtutor.records import replace
 from cgtutor.sheets.refs import shipped_sheet
@@ -146,7 +153,7 @@ def test_fast_path_verdicts_equal_kind_check(
     g = Grader(Sheet(title="t", lang="en", exercises=[ex]), lang="en")
     got = g.grade("s", ex.id, text)
     ref = k.check(ex.params, text, "en", exp=exp, wrong=wrong)
-    assert got[1:4] == (str(ref.verdict), grading._fmt_score(ref.score), ref.code or "")
+    assert got[1:4] == (str(ref.verdict), fmt_score(ref.score), ref.code or "")
     assert got[4] == ref.feedback
     # a second, fresh grader that has seen other outcomes first decides the same way
     g2 = Grader(Sheet(title="t", lang="en", exercises=[ex]), lang="en")
@@ -186,7 +193,7 @@ def _every_row_file(path: Path) -> tuple[int, dict[str, int]]:
         "  ;  ; ",  # blank record
         'hans;mipmap;"158 133\n113 108\n128"',  # quoted newlines: one record, 3 lines
         "ida;mipmap;\x00\x01\x02",  # binary junk (valid UTF-8 control characters)
-        "jan;mipmap;" + "9" * (grading.MAX_FIELD + 5),  # over-long field
+        "jan;mipmap;" + "9" * (MAX_FIELD + 5),  # over-long field
     ]
     raw = ("\ufeff" + "\n".join(lines) + "\n").encode("utf-8")
     raw += b"kai;mipmap;\xff\xfe junk\n"  # bytes that are not UTF-8
@@ -224,8 +231,8 @@ def test_every_kind_of_row(tmp_path: Path, sheet: Sheet) -> None:
     assert by_student["ida"]["status"] == "unparseable"
     jan = by_student["jan"]
     assert jan["status"] == "malformed-row" and "longer than 100,000" in jan["feedback"]
-    assert jan["answer"].startswith("9" * grading.KEEP_CHARS) and "truncated" in jan["answer"]
-    assert len(jan["answer"]) < grading.KEEP_CHARS + 100
+    assert jan["answer"].startswith("9" * KEEP_CHARS) and "truncated" in jan["answer"]
+    assert len(jan["answer"]) < KEEP_CHARS + 100
     assert by_student["kai"]["status"] == "malformed-row"
     assert by_student["kai"]["feedback"] == "malformed row: not UTF-8"
     assert by_student["lena"]["misconception"] == "wrong-count"
@@ -281,14 +288,14 @@ def test_tsv_and_jsonl(tmp_path: Path, sheet: Sheet) -> None:
 def test_header_errors(tmp_path: Path, sheet: Sheet) -> None:
     p = tmp_path / "a.csv"
     p.write_text("name,task,value\n1,2,3\n", encoding="utf-8")
-    with pytest.raises(grading.InputFileError, match="no column 'student'"):
+    with pytest.raises(InputFileError, match="no column 'student'"):
         grade_file(p, sheet, tmp_path / "r.csv")
     assert not (tmp_path / "r.csv").exists()
     s = grade_file(p, sheet, tmp_path / "r.csv",
                    GradeOptions(columns=("name", "task", "value")))  # fmt: skip
     assert s.status["unknown-exercise"] == 1
     (tmp_path / "e.csv").write_bytes(b"")
-    with pytest.raises(grading.InputFileError, match="empty"):
+    with pytest.raises(InputFileError, match="empty"):
         grade_file(tmp_path / "e.csv", sheet, tmp_path / "r2.csv")
 
 
@@ -310,9 +317,9 @@ def test_failure_mid_write_keeps_old_report(tmp_path: Path, sheet: Sheet,
     out = tmp_path / "report.csv"
     out.write_text("old report\n", encoding="utf-8")
     calls = {"n": 0}
-    real = grading._CsvRows.__init__
+    real = CsvRows.__init__
 
-    def flaky_init(self: grading._CsvRows, f: io.TextIOBase) -> None:
+    def flaky_init(self: CsvRows, f: io.TextIOBase) -> None:
         real(self, f)
         inner = self.writerow
 
@@ -324,11 +331,48 @@ def test_failure_mid_write_keeps_old_report(tmp_path: Path, sheet: Sheet,
 
         self.writerow = writerow  # type: ignore[method-assign]
 
-    monkeypatch.setattr(grading._CsvRows, "__init__", flaky_init)
+    monkeypatch.setattr(CsvRows, "__init__", flaky_init)
     with pytest.raises(OSError, match="simulated"):
         grade_file(src, sheet, out)
     assert out.read_text(encoding="utf-8") == "old report\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "report.csv"]
+
+
+# The permissions open() gives a new file: 0666 less the umask (written out, not computed).
+_OPEN_MODE = {0o022: 0o644, 0o002: 0o664, 0o077: 0o600}
+
+
+@pytest.mark.parametrize("umask", sorted(_OPEN_MODE), ids=lambda u: f"umask{u:03o}")
+@pytest.mark.parametrize("tmpfile", [True, False], ids=["O_TMPFILE", "named-temp"])
+def test_report_and_atomic_write_get_open_permissions(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, umask: int, tmpfile: bool
+) -> None:
+    """A report written by ``grade`` (its side files too) and a file written by atomic_write
+    get the permissions of a plain open(), whether the temporary file is an unnamed O_TMPFILE
+    or (without it) a named one: never mkstemp's private 0600."""
+    if not tmpfile:
+        monkeypatch.delattr(os, "O_TMPFILE", raising=False)
+    src = tmp_path / "a.csv"
+    src.write_text(f'student,exercise,answer\nanna,mipmap,"{MIPMAP_OK}"\n', encoding="utf-8")
+    out = tmp_path / "out"
+    out.mkdir()
+    old = os.umask(umask)
+    try:
+        for name in ("r.csv", "r.json"):
+            res = CliRunner().invoke(cli, ["grade", str(src), "--sheet", str(SLIDES), "--out",
+                                           str(out / name), "--no-summary"])  # fmt: skip
+            assert res.exit_code == 0, res.output
+        atomic_write(out / "text.txt", "x")
+        atomic_write(out / "new" / "bytes.bin", b"x")  # a new folder too
+    finally:
+        os.umask(old)
+    files = sorted(p for p in out.rglob("*") if p.is_file())
+    assert [p.relative_to(out).as_posix() for p in files] == [
+        "new/bytes.bin", "r.csv", "r.csv.items.csv", "r.csv.students.csv", "r.json", "text.txt",
+    ]  # fmt: skip
+    assert {p.name: oct(stat.S_IMODE(p.stat().st_mode)) for p in files} == {
+        p.name: oct(_OPEN_MODE[umask]) for p in files
+    }
 
 
 def test_deterministic_and_jobs(tmp_path: Path, sheet: Sheet) -> None:
@@ -405,7 +449,7 @@ def test_cli_exit_codes_and_messages(tmp_path: Path, capsys: pytest.CaptureFixtu
     res = r.invoke(cli, ["grade", str(src), "--sheet", str(SLIDES), "--no-summary",
                          "--lang", "en"])  # fmt: skip
     assert res.exit_code == 0
-    assert res.output.splitlines()[0] == ",".join(grading.ROW_COLUMNS)
+    assert res.output.splitlines()[0] == ",".join(ROW_COLUMNS)
     assert "Correct." in res.output
 
 

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
+from cgtutor.cli.options import force_option, lang_option, refuse_existing
 from cgtutor.errors import CgtutorError
 
 if TYPE_CHECKING:
@@ -22,12 +23,7 @@ if TYPE_CHECKING:
 REPORT_URL = "https://github.com/cgtutor/cgtutor/issues"
 EXIT_CORRECT, EXIT_INCORRECT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 
-LANG_OPTION = click.option(
-    "--lang",
-    type=click.Choice(["de", "en"]),
-    default=None,
-    help="Language of statements and feedback (default: the sheet's, else German).",
-)
+LANG_OPTION = lang_option()
 
 
 class LazyGroup(click.Group):
@@ -126,7 +122,7 @@ def list_cmd() -> None:
     default=None,
     help="Write the exercise as a one-exercise sheet (TOML).",
 )
-@click.option("--force", is_flag=True, help="Overwrite an existing output file.")
+@force_option()
 def new_cmd(
     kind: str, seed: int | None, lang: str | None, as_json: bool, output: str | None, force: bool
 ) -> None:
@@ -173,8 +169,7 @@ def new_cmd(
 def _write_new(path: Path, text: str, force: bool) -> None:
     from cgtutor.fsutil import atomic_write
 
-    if path.exists() and not force:
-        raise CgtutorError(f"{path} exists; use --force to overwrite it")
+    refuse_existing(path, force)
     atomic_write(path, text)
 
 

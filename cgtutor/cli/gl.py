@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import click
 
+from cgtutor.cli.options import lang_option
+
 
 @click.command("gl")
 @click.argument("ref")
-@click.option("--lang", type=click.Choice(["de", "en"]), default=None)
+@lang_option()
 def gl_cmd(ref: str, lang: str | None) -> None:
     """Render REF with the local OpenGL (Mesa llvmpipe) and show it beside the answer key.
 

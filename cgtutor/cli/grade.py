@@ -1,5 +1,5 @@
 """``cgtutor grade``: batch grading from the command line (a thin layer over
-:mod:`cgtutor.grading.engine`; rich is imported only for the summary table and the progress bar)."""
+:mod:`cgtutor.grading`; rich is imported only for the summary table and the progress bar)."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ from typing import Any
 
 import click
 
+from cgtutor.cli.options import force_option, lang_option, refuse_existing
 from cgtutor.errors import CgtutorError
 
 #: ``--jobs 0`` means one worker per CPU.
@@ -79,13 +80,8 @@ def _jobs(n: int) -> int:
     default=None,
     help="CSV delimiter (default: detected from the header line; \\t for a tab).",
 )
-@click.option(
-    "--lang",
-    type=click.Choice(["de", "en"]),
-    default=None,
-    help="Language of the feedback (default: the sheet's).",
-)
-@click.option("--force", is_flag=True, help="Overwrite an existing report.")
+@lang_option("Language of the feedback (default: the sheet's).")
+@force_option("Overwrite an existing report.")
 @click.option(
     "--summary/--no-summary", default=True, show_default=True, help="Print a summary table."
 )
@@ -104,7 +100,8 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
     Example:
         cgtutor grade answers.csv --sheet exercises/slides.toml --out report.csv
     """
-    from cgtutor.grading import engine as grading
+    from cgtutor.grading.engine import grade_file
+    from cgtutor.grading.reader import GradeOptions
     from cgtutor.sheets.refs import SHIPPED_SHEETS, shipped_sheet
     from cgtutor.sheets.sheet import load_sheet
 
@@ -123,8 +120,7 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
     if fmt is None:
         fmt = "json" if out is not None and out.suffix.lower() == ".json" else "csv"
     if out is not None:
-        if out.exists() and not force:
-            raise CgtutorError(f"{out} exists; use --force to overwrite it")
+        refuse_existing(out, force)
         if answers.exists() and out.resolve() == answers.resolve():
             raise CgtutorError(f"{out}: the report would overwrite the answers file")
         if not out.parent.is_dir() and str(out.parent):
@@ -133,7 +129,7 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
         sheet = shipped_sheet(str(sheet_path))
     else:
         sheet = load_sheet(sheet_path)
-    opts = grading.GradeOptions(
+    opts = GradeOptions(
         columns=(student_column, exercise_column, answer_column), encoding=encoding,
         delimiter=delimiter, lang=lang, format=fmt, jobs=_jobs(jobs),
     )  # fmt: skip
@@ -141,10 +137,10 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
     progress_cb, bar = _progress(err)
     try:
         if out is None:
-            res = grading.grade_file(answers, sheet, None, opts, stream=sys.stdout,
-                                     progress=progress_cb)  # fmt: skip
+            res = grade_file(answers, sheet, None, opts, stream=sys.stdout,
+                             progress=progress_cb)  # fmt: skip
         else:
-            res = grading.grade_file(answers, sheet, out, opts, progress=progress_cb)
+            res = grade_file(answers, sheet, out, opts, progress=progress_cb)
     finally:
         if bar is not None:
             bar.stop()

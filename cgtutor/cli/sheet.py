@@ -11,7 +11,7 @@ from pathlib import Path
 
 import click
 
-from cgtutor.errors import CgtutorError
+from cgtutor.cli.options import force_option, lang_option, refuse_existing
 
 #: Folder for the key and the worked solutions (relative to the working directory).
 DEFAULT_SOLUTIONS_DIR = "solutions"
@@ -31,13 +31,7 @@ DEFAULT_SOLUTIONS_DIR = "solutions"
     default=None,
     help="Seed of the sheet (default: a random one, recorded in the sheet).",
 )
-@click.option(
-    "--lang",
-    type=click.Choice(["de", "en"]),
-    default="de",
-    show_default=True,
-    help="Language of the sheet.",
-)
+@lang_option("Language of the sheet.", default="de", show_default=True)
 @click.option("--title", default=None, help="Title of the sheet (default: from its name).")
 @click.option(
     "-o",
@@ -46,7 +40,7 @@ DEFAULT_SOLUTIONS_DIR = "solutions"
     default=None,
     help="The sheet to write, e.g. exercises/week1.toml.",
 )
-@click.option("--force", is_flag=True, help="Overwrite existing files.")
+@force_option("Overwrite existing files.")
 @click.option(
     "--roster",
     type=click.Path(dir_okay=False),
@@ -188,10 +182,8 @@ def sheet_cmd(
     is_flag=True,
     help="markdown/latex: the worked solutions instead of the printable sheet.",
 )
-@click.option(
-    "--lang", type=click.Choice(["de", "en"]), default=None, help="Language (default: the sheet's)."
-)
-@click.option("--force", is_flag=True, help="Overwrite an existing output file.")
+@lang_option("Language (default: the sheet's).")
+@force_option()
 def export_cmd(
     sheet_path: str, fmt: str, output: str | None, solutions: bool, lang: str | None, force: bool
 ) -> None:
@@ -218,7 +210,6 @@ def export_cmd(
         click.echo(text, nl=False)
         return
     target = Path(output)
-    if target.exists() and not force:
-        raise CgtutorError(f"{target} exists; use --force to overwrite it.")
+    refuse_existing(target, force)
     atomic_write(target, text)
     click.echo(f"wrote {target}", err=True)

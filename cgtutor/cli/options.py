@@ -1,0 +1,41 @@
+"""Options and checks the commands share: ``--lang``, ``--force`` and the existing-file rule."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+import click
+
+from cgtutor.errors import CgtutorError
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+#: The languages of statements, feedback and sheets (German is the lecture's, and the default).
+LANG_CHOICES = ("de", "en")
+LANG_HELP = "Language of statements and feedback (default: the sheet's, else German)."
+
+
+def lang_option(
+    help: str = LANG_HELP, *, default: str | None = None, show_default: bool = False
+) -> Callable[[Any], Any]:
+    """The ``--lang`` option (each command says what the language applies to)."""
+    return click.option(
+        "--lang",
+        type=click.Choice(list(LANG_CHOICES)),
+        default=default,
+        show_default=show_default,
+        help=help,
+    )
+
+
+def force_option(help: str = "Overwrite an existing output file.") -> Callable[[Any], Any]:
+    """The ``--force`` flag that allows replacing an existing output."""
+    return click.option("--force", is_flag=True, help=help)
+
+
+def refuse_existing(path: Path, force: bool) -> None:
+    """Refuse to replace ``path`` unless ``--force`` was given (one message for every command)."""
+    if path.exists() and not force:
+        raise CgtutorError(f"{path} exists; use --force to overwrite it.")

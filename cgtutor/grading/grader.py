@@ -1,0 +1,194 @@
+"""The :class:`Grader`: one (student, exercise, answer) triple → one :data:`Result`, with the
+prepared variants and the answers cached (the fast path first, the kind's own ``check`` else)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+from cgtutor.answers import Answer, Scalar
+from cgtutor.grading.fast import POW10, Bound, accepts, bound, fast_capable, fast_values
+from cgtutor.grading.results import Result, Status, fmt_score
+from cgtutor.kinds import get_kind
+from cgtutor.kinds.base import DEFAULT_LANG, Expected, Kind, Misconception, Verdict, tr
+from cgtutor.sheets.sheet import Exercise, Sheet
+from cgtutor.sheets.variants import (
+    UnknownExerciseError,
+    UnknownStudentError,
+    is_per_student,
+    resolve_variant,
+)
+
+__all__ = ["ANSWER_CACHE_MAX", "VARIANT_CACHE_MAX", "Grader"]
+
+#: Cached (variant, answer text) results; the cache is emptied when it holds more.
+ANSWER_CACHE_MAX = 200_000
+#: Cached prepared variants (keys, misconceptions, bounds); emptied when it holds more.
+VARIANT_CACHE_MAX = 20_000
+
+
+@dataclass
+class _Prepared:
+    kind: Kind
+    params: Mapping[str, Any]
+    exp: Expected
+    wrong: list[Misconception]
+    lang: str
+    fast: bool
+    exp_bounds: list[Bound]
+    mis_bounds: list[tuple[str, list[Bound]]]
+    #: key of the shared feedback cache: same kind, labels and tolerance → same texts
+    fb_key: tuple[str, tuple[str, ...], Any]
+    answers: dict[str, Result] = field(default_factory=dict)
+
+
+def _prepare(ex: Exercise, lang: str) -> _Prepared:
+    kind = get_kind(ex.kind)
+    exp = kind.expected(ex.params)
+    wrong = list(kind.misconceptions(ex.params))
+    fast = fast_capable(kind, exp)
+    n = len(exp.values)
+    exp_bounds = [bound(v, exp) for v in exp.values] if fast else []
+    mis_bounds = (
+        [(m.code, [bound(v, exp) for v in m.values]) for m in wrong if len(m.values) == n]
+        if fast
+        else []
+    )
+    return _Prepared(kind, ex.params, exp, wrong, lang, fast, exp_bounds, mis_bounds,
+                     (kind.name, exp.labels, exp.tolerance))  # fmt: skip
+
+
+class Grader:
+    """Grades (student, exercise, answer) triples against one sheet, with caches.
+
+    A :data:`Result` depends only on the sheet, the language and the triple: the caches
+    change the speed, never a result. ``stats`` counts fast-path decisions, full checks by the
+    kind, cache hits and prepared variants.
+
+    Example
+    -------
+    >>> from cgtutor.sheets.refs import shipped_sheet
+    >>> g = Grader(shipped_sheet("slides"), lang="en")
+    >>> g.grade("s1", "mipmap", "158 133; 113 108; 128")[:3]
+    ('graded', 'correct', '1')
+    """
+
+    def __init__(self, sheet: Sheet, *, lang: str | None = None):
+        self.sheet = sheet
+        self.lang = lang or sheet.lang or DEFAULT_LANG
+        self._shared_only: set[str] = set()
+        per_student_ids = {e.id for e in sheet.exercises if e.student is not None}
+        derive = is_per_student(sheet)
+        for e in sheet.exercises:
+            if (
+                e.student is None
+                and e.id not in per_student_ids
+                and not (derive and e.seed is None)
+            ):
+                self._shared_only.add(e.id)
+        self._variants: dict[Any, _Prepared | Result] = {}
+        self._feedback: dict[tuple[Any, tuple[bool, ...], str | None], str] = {}
+        self._cached = 0
+        self.stats = {"fast": 0, "full": 0, "cached": 0, "variants": 0}
+
+    # -- variants --------------------------------------------------------------------
+    def _variant(self, student: str, ex_id: str) -> _Prepared | Result:
+        key: Any = ex_id if ex_id in self._shared_only else (student, ex_id)
+        got = self._variants.get(key)
+        if got is not None:
+            return got
+        if len(self._variants) >= VARIANT_CACHE_MAX:
+            self._variants.clear()
+            self._cached = 0
+        lang = self.lang
+        out: _Prepared | Result
+        try:
+            ex = resolve_variant(self.sheet, student, ex_id)
+        except UnknownExerciseError:
+            msg = tr(lang, de=f"Das Blatt hat keine Aufgabe {ex_id!r}.",
+                     en=f"The sheet has no exercise {ex_id!r}.")  # fmt: skip
+            out = (Status.UNKNOWN_EXERCISE.value, "", "", "", msg)
+        except UnknownStudentError:
+            msg = tr(lang, de=f"Das Blatt hat keine Variante von {ex_id!r} für {student!r}.",
+                     en=f"The sheet has no variant of {ex_id!r} for {student!r}.")  # fmt: skip
+            out = (Status.UNKNOWN_STUDENT.value, "", "", "", msg)
+        else:
+            self.stats["variants"] += 1
+            out = _prepare(ex, lang)
+        self._variants[key] = out
+        return out
+
+    # -- answers ---------------------------------------------------------------------
+    def grade(self, student: str, ex_id: str, answer: str) -> Result:
+        """Grade one answer (``student`` and ``ex_id`` stripped and non-empty)."""
+        prep = self._variant(student, ex_id)
+        if isinstance(prep, tuple):
+            return prep
+        hit = prep.answers.get(answer)
+        if hit is not None:
+            self.stats["cached"] += 1
+            return hit
+        res = self._grade_new(prep, answer)
+        if self._cached >= ANSWER_CACHE_MAX:
+            for v in self._variants.values():
+                if not isinstance(v, tuple):
+                    v.answers.clear()
+            self._cached = 0
+        prep.answers[answer] = res
+        self._cached += 1
+        return res
+
+    def _grade_new(self, prep: _Prepared, text: str) -> Result:
+        if prep.fast:
+            vals = fast_values(text, len(prep.exp.values))
+            if vals is not None:
+                verdict, score, code, comps = self._fast(prep, vals)
+                fkey = (prep.fb_key, comps, code)
+                fb = self._feedback.get(fkey)
+                if fb is not None:
+                    self.stats["fast"] += 1
+                    return (Status.GRADED.value, verdict, fmt_score(score), code or "", fb)
+                # First time this outcome is seen: the library writes the feedback (and
+                # confirms the fast verdict).
+                exact = [Fraction(N, POW10[k]) for N, k, _ in vals]
+                answer = Answer(tuple(Scalar(float(q), q) for q in exact), None, text)
+                full = prep.kind.grade(prep.params, answer, prep.lang, exp=prep.exp,
+                                       wrong=prep.wrong)  # fmt: skip
+                self.stats["full"] += 1
+                if (str(full.verdict), full.score, full.code, full.components) == (
+                    verdict,
+                    score,
+                    code,
+                    comps,
+                ):
+                    self._feedback[fkey] = full.feedback
+                else:  # never expected: the library's verdict wins, the fast path stops
+                    prep.fast = False
+                return self._result(full)
+        self.stats["full"] += 1
+        res = prep.kind.check(prep.params, text, prep.lang, exp=prep.exp, wrong=prep.wrong)
+        return self._result(res)
+
+    @staticmethod
+    def _result(res: Any) -> Result:
+        status = Status.UNPARSEABLE if res.verdict is Verdict.UNPARSEABLE else Status.GRADED
+        return (status.value, str(res.verdict), fmt_score(res.score), res.code or "",
+                res.feedback)  # fmt: skip
+
+    @staticmethod
+    def _fast(
+        prep: _Prepared, vals: list[tuple[int, int, str]]
+    ) -> tuple[str, float, str | None, tuple[bool, ...]]:
+        exp = prep.exp
+        comps = tuple(accepts(b, v, exp) for b, v in zip(prep.exp_bounds, vals))
+        n = len(comps)
+        if all(comps):
+            return (Verdict.CORRECT.value, 1.0, None, comps)
+        score = sum(comps) / n
+        verdict = (Verdict.PARTIAL if score > 0 else Verdict.INCORRECT).value
+        for code, bounds in prep.mis_bounds:
+            if all(accepts(b, v, exp) for b, v in zip(bounds, vals)):
+                return (verdict, score, code, comps)
+        return (verdict, score, None, comps)
