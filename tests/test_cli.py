@@ -126,7 +126,8 @@ def test_solve_json_canonical_text_checks():
     assert res.exit_code == 0
     entry = json.loads(res.output)[0]
     assert entry["answer"]["values"] == [158, 133, 113, 108, 128]
-    chk = run("check", "slides#mipmap", entry["canonical"])
+    assert entry["answer"]["exact"] == ["158", "133", "113", "108", "128"]
+    chk = run("check", "slides#mipmap", entry["answer"]["canonical"]["de"])
     assert chk.exit_code == 0
 
 

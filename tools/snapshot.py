@@ -97,7 +97,11 @@ def key_answers(rec: Recorder, ref: str, lang: str) -> list[str]:
     if code != 0:
         return []
     data = json.loads(out)
-    return [item["canonical"] for item in data]
+    out = []
+    for item in data:  # solve's JSON before and after the answer record became one shape
+        c = item["canonical"] if "canonical" in item else item["answer"]["canonical"][lang]
+        out.append(c)
+    return out
 
 
 def per_exercise(rec: Recorder, ref: str, lang: str, first: bool) -> None:

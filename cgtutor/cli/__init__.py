@@ -233,45 +233,6 @@ def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool
     sys.exit(code)
 
 
-def _solution_json(ex: Any) -> dict[str, Any]:
-    from cgtutor.kinds import get_kind
-    from cgtutor.records import as_dict
-
-    k = get_kind(ex.kind)
-    exp = k.expected(ex.params)
-    sol = k.explain(ex.params, ex.lang)
-    return {
-        "id": ex.id,
-        "kind": ex.kind,
-        "seed": ex.seed,
-        "student": ex.student,
-        "answer": {
-            "values": [_json_number(v) for v in exp.values],
-            "labels": list(exp.labels),
-            "rows": list(exp.rows) if exp.rows else None,
-            "choices": list(exp.choices) if exp.choices else None,
-        },
-        "canonical": exp.canonical(ex.lang),
-        "tolerance": exp.tolerance.describe(ex.lang),
-        "exact": sol.answer_exact,
-        "decimal": sol.answer_decimal,
-        "steps": [as_dict(s) for s in sol.steps],
-        "conventions": list(sol.conventions),
-    }
-
-
-def _json_number(v: Any) -> Any:
-    from fractions import Fraction
-
-    if isinstance(v, Fraction):
-        return (
-            int(v)
-            if v.denominator == 1
-            else {"fraction": f"{v.numerator}/{v.denominator}", "float": float(v)}
-        )
-    return float(v)
-
-
 @cli.command("solve")
 @click.argument("ref")
 @click.option(
@@ -306,7 +267,9 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
         exercises = [ex]
         title = ""
     if fmt == "json":
-        _emit_json([_solution_json(e) for e in exercises])
+        from cgtutor.outputs.record import solution_record
+
+        _emit_json([solution_record(e) for e in exercises])
         return
     if fmt in ("markdown", "latex"):
         from cgtutor.outputs.latex import figure_latex, latex_document, solution_latex

@@ -20,7 +20,7 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.answers import Tolerance, format_number
+from cgtutor.answers import Tolerance
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -34,6 +34,7 @@ from cgtutor.kinds.base import (
     distinct_misconceptions,
     tr,
 )
+from cgtutor.kinds.text import num, point_text
 from cgtutor.math.shading import (
     FLAT_EVALUATIONS_PER_TRIANGLE,
     GOURAUD_EVALUATIONS_PER_TRIANGLE,
@@ -123,17 +124,8 @@ def _cov(params: Mapping[str, Any]) -> Coverage:
     return coverage(_points(params), w, h)
 
 
-def _fmt(x: Fraction, lang: str) -> str:
-    return format_number(x, None, lang)
-
-
-def _pt(p: Point, lang: str) -> str:
-    sep = ", " if lang == "en" or all(c.denominator == 1 for c in p) else "; "
-    return f"({_fmt(p[0], lang)}{sep}{_fmt(p[1], lang)})"
-
-
 def _centre(i: int, j: int, lang: str) -> str:
-    return _pt((i + HALF, j + HALF), lang)
+    return point_text((i + HALF, j + HALF), lang)
 
 
 def _edge_side(dx: Fraction, dy: Fraction, lang: str) -> str:
@@ -268,7 +260,7 @@ class ShadingCountKind(Kind):
         w, h = params["viewport"]
         pts = _points(params)
         names = ("a", "b", "c")
-        corners = ", ".join(f"{nm} = {_pt(p, lang)}" for nm, p in zip(names, pts))
+        corners = ", ".join(f"{nm} = {point_text(p, lang)}" for nm, p in zip(names, pts))
         text = tr(
             lang,
             de=(
@@ -367,8 +359,8 @@ class ShadingCountKind(Kind):
             (xa, ya), (xb, yb) = pts[p], pts[q]
             dx, dy = xb - xa, yb - ya
             edges.append(
-                f"E_{names[p]}{names[q]}(x, y) = ({_fmt(dx, lang)})·(y − {_fmt(ya, lang)})"
-                f" − ({_fmt(dy, lang)})·(x − {_fmt(xa, lang)})"
+                f"E_{names[p]}{names[q]}(x, y) = ({num(dx, lang)})·(y − {num(ya, lang)})"
+                f" − ({num(dy, lang)})·(x − {num(xa, lang)})"
             )
         ccw = " → ".join(names[k] for k in order)
         steps.append(
@@ -411,8 +403,8 @@ class ShadingCountKind(Kind):
                     Step(
                         title=tr(
                             lang,
-                            de=f"Zeile j = {j} (y = {_fmt(j + HALF, lang)})",
-                            en=f"row j = {j} (y = {_fmt(j + HALF, lang)})",
+                            de=f"Zeile j = {j} (y = {num(j + HALF, lang)})",
+                            en=f"row j = {j} (y = {num(j + HALF, lang)})",
                         ),
                         substitution=tr(
                             lang, de=f"Pixel i = {i0} … {i1}", en=f"pixels i = {i0} … {i1}"

@@ -10,8 +10,10 @@ from fractions import Fraction
 from typing import Any
 
 from cgtutor.answers import fraction_text
+from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Expected, Number
 from cgtutor.records import replace
+from cgtutor.sheets.sheet import Exercise
 
 
 def bands(exp: Expected) -> list[Number]:
@@ -67,4 +69,26 @@ def answer_record(exp: Expected) -> dict[str, Any]:
             "describe": {"de": tol.describe("de"), "en": tol.describe("en")},
         },
         "bands": [float(b) for b in bands(exp)],
+    }
+
+
+def solution_record(ex: Exercise) -> dict[str, Any]:
+    """``solve --format json`` for one exercise: its identity, the answer key as
+    :func:`answer_record` writes it (the same shape as ``key.json`` and the JSON export), and
+    the worked solution (exact and decimal answer, steps, conventions)."""
+    from cgtutor.records import as_dict
+
+    k = get_kind(ex.kind)
+    sol = k.explain(ex.params, ex.lang)
+    return {
+        "id": ex.id,
+        "kind": ex.kind,
+        "seed": ex.seed,
+        "student": ex.student,
+        "variant": ex.variant,
+        "answer": answer_record(k.expected(ex.params)),
+        "exact": sol.answer_exact,
+        "decimal": sol.answer_decimal,
+        "steps": [as_dict(s) for s in sol.steps],
+        "conventions": list(sol.conventions),
     }
