@@ -144,8 +144,8 @@ def test_validate_normalises_and_drops_tolerance():
 def test_statements_de_en():
     p = K.validate(SLIDES)
     de, en = K.statement(p, "de"), K.statement(p, "en")
-    assert "Viewport von 16 × 16" in de.text and "(12, 3)" in de.text
-    assert "16 × 16 pixels" in en.text
+    assert "Viewport von 16 × 16" in de.text and "(12; 3)" in de.text  # German points use ";"
+    assert "16 × 16 pixels" in en.text and "(12, 3)" in en.text
     assert "Top-Left-Regel" in de.text and "top-left rule" in en.text  # (2.5, 7.5) is a tie
     assert "exakt" in de.answer_format and "exactly" in en.answer_format
     (fig,) = de.figures
