@@ -2,9 +2,9 @@
 
 Students type answers in a terminal or in a CSV column: the text is **untrusted**. It is read
 by a hand-written tokenizer and recursive-descent parser whose grammar accepts only what
-answers need (REFERENCE.md §8: ``sympify``/``parse_expr``/``eval`` are never used). Every
+answers need (docs/conventions.md §8: ``sympify``/``parse_expr``/``eval`` are never used). Every
 rational value is kept exact as a :class:`fractions.Fraction` (``0.29`` is ``29/100``, never a
-float first: REFERENCE.md §5 "Decimal input"); irrational values (``sqrt(2)``, ``pi``) are
+float first: docs/conventions.md §5 "Decimal input"); irrational values (``sqrt(2)``, ``pi``) are
 computed with 50 significant digits and rounded once to a float.
 
 Grammar (whitespace is space, tab, U+00A0, U+202F, U+2009; positions are 0-based offsets in
@@ -1113,7 +1113,7 @@ def parse_answer(
 ) -> Answer:
     """Parse a student's answer (untrusted text) into exact and float values.
 
-    Implements the grammar of this module's docstring (REFERENCE.md §5 "Decimal input" and
+    Implements the grammar of this module's docstring (docs/conventions.md §5 "Decimal input" and
     §8 "Untrusted text"). The text is checked for length first, then NFC-normalised (never
     NFKC: full-width digits stay full-width and are refused), then screened character by
     character, then tokenized and parsed; nothing is evaluated by Python.

@@ -18,13 +18,13 @@ EPS64 = 2.0**-52
 #: Diffuse: |error| ≤ DIFFUSE_ABS_BOUND · ε · max(r_d ⊙ L_d), componentwise.
 DIFFUSE_ABS_BOUND = 32.0
 #: Specular (Phong, OpenGL backface rule): |error| ≤ SPECULAR_ABS_BOUND · ε · (1 + m) ·
-#: max(r_s ⊙ L_s) (x^m multiplies the error of x by m, REFERENCE.md §7).
+#: max(r_s ⊙ L_s) (x^m multiplies the error of x by m, docs/conventions.md §7).
 SPECULAR_ABS_BOUND = 32.0
 #: Full Phong over J lights: |error| ≤ PHONG_ABS_BOUND · ε · Σ_j (max(r_d ⊙ L_d,j) + (1 + m) ·
 #: max(r_s ⊙ L_s,j)) + ε·|ambient|.
 PHONG_ABS_BOUND = 4.0
 #: Barycentric (edge form): max_k |λ_k − λ_k*| ≤ BARYCENTRIC_REL_BOUND · ε · κ · (1 + max|λ*|),
-#: κ = (|ab_x·ac_y| + |ab_y·ac_x|) / |A| ≈ 1/sin θ for a sliver of angle θ (REFERENCE.md §4).
+#: κ = (|ab_x·ac_y| + |ab_y·ac_x|) / |A| ≈ 1/sin θ for a sliver of angle θ (docs/conventions.md §4).
 BARYCENTRIC_REL_BOUND = 4.0
 #: Bilinear sampling: |error| ≤ BILINEAR_ABS_BOUND · ε · (1 + |s|·w + |t|·h) · max|τ|
 #: (the weight α = s·w − ½ − ⌊·⌋ carries the rounding of s·w).

@@ -160,7 +160,7 @@ def _specular_exact_item(
     d = [a - b for a, b in zip(Lp, X)]
     e = [a - b for a, b in zip(Ep, X)]
     nd = _fdot(Nn, d)
-    if nd <= 0:  # OpenGL backface rule (REFERENCE.md §1)
+    if nd <= 0:  # OpenGL backface rule (docs/conventions.md §1)
         return (Fraction(0),) * 3
     c = _ctx()
     nn, dd, ee = _fdot(Nn, Nn), _fdot(d, d), _fdot(e, e)
@@ -514,7 +514,7 @@ def _texel_robust(inp: dict[str, Any]) -> Array:
 
 
 def _texel_formula(s: Array, w: int, mode: str, dtype: Any) -> Array:
-    """Textbook coordinate-space wrap, then i = ⌊s'·w⌋ (REFERENCE.md §5 tables), in dtype."""
+    """Textbook coordinate-space wrap, then i = ⌊s'·w⌋ (docs/conventions.md §5 tables), in dtype."""
     import numpy as np
 
     s = s.astype(dtype)
@@ -810,7 +810,8 @@ def _exact_text(v: Any) -> str:
 
 
 def _coverage_oracle(tri: Sequence[Sequence[float]], w: int, h: int) -> Array:
-    """Pixel-by-pixel Fraction edge functions with the top-left tie rule (REFERENCE.md §3)."""
+    """Pixel-by-pixel Fraction edge functions with the top-left tie rule (docs/conventions.md
+    §3)."""
     import numpy as np
 
     P = [(Fraction(x), Fraction(y)) for x, y in tri]  # exact text (decimal or p/q)

@@ -10,7 +10,7 @@ installed by ``.ci/install-gl`` (Debian's ``libegl1 libgl1 libegl-mesa0 libgl1-m
 moderngl is imported lazily inside the functions: importing this module never needs it.
 :func:`gl_available` tells whether a context can be had and, if not, why.
 
-Conventions (REFERENCE.md §3 to §6):
+Conventions (docs/conventions.md §3 to §6):
 
 - Window coordinates, y up; pixel ``(i, j)`` is the square ``[i, i+1) x [j, j+1)``; images are
   returned as arrays indexed ``[j, i]`` with row 0 at the bottom (glReadPixels order).
@@ -418,7 +418,7 @@ def _rasterize(
 def render_coverage(vertices: npt.ArrayLike, width: int, height: int) -> npt.NDArray[np.bool_]:
     """Rasterize one triangle with the OpenGL driver and return which pixels it covers.
 
-    Implements the measurement behind REFERENCE.md §3 (OpenGL 4.6 §14.6.1, "Basic Polygon
+    Implements the measurement behind docs/conventions.md §3 (OpenGL 4.6 §14.6.1, "Basic Polygon
     Rasterization"): a pixel is covered when the driver produces a fragment for it.
 
     Parameters
@@ -475,7 +475,7 @@ def render_count_overlaps(
 
     Every fragment adds 1.0 to an R32F target (blend ONE, ONE; exact for counts below 2**24),
     so a pixel on an edge shared by two triangles reads 1 when the driver's tie-breaking rule
-    (REFERENCE.md §3; OpenGL 4.6 §14.6.1) gives it to exactly one of them.
+    (docs/conventions.md §3; OpenGL 4.6 §14.6.1) gives it to exactly one of them.
 
     Parameters
     ----------
@@ -531,7 +531,7 @@ def render_texcoords(
 
     The varying is declared ``noperspective`` (OpenGL 4.6 §14.6.1, equation 14.9 without the
     w division), so the driver computes uv = λ_a·uv_a + λ_b·uv_b + λ_c·uv_c at each pixel
-    centre with the 2D barycentric coordinates of REFERENCE.md §4, in float32. It is written
+    centre with the 2D barycentric coordinates of docs/conventions.md §4, in float32. It is written
     to an RGBA32F framebuffer and read back.
 
     Parameters
@@ -623,7 +623,7 @@ def sample_texture(
 ) -> npt.NDArray[np.float32]:
     """Sample a float texture at many (s, t) with the driver's own wrap and filter hardware.
 
-    Implements the measurement behind REFERENCE.md §5 (OpenGL 4.6 §8.14.2 "Coordinate
+    Implements the measurement behind docs/conventions.md §5 (OpenGL 4.6 §8.14.2 "Coordinate
     Wrapping and Texel Selection", Vulkan "Texel Coordinate Systems"). The texture is uploaded
     as R32F / RG32F / RGB32F / RGBA32F; each coordinate pair goes into one texel of an RG32F
     image; a full-screen pass runs ``textureLod(tex, st, 0.0)`` per pixel into an RGBA32F
@@ -637,7 +637,7 @@ def sample_texture(
         Texel values (rounded to float32), indexed ``[t texel, s texel]``, row 0 at t = 0.
     s, t : array_like
         Texture coordinates (broadcast together), rounded to float32 before upload; the
-        driver flushes denormals to 0 (REFERENCE.md §5).
+        driver flushes denormals to 0 (docs/conventions.md §5).
     wrap_s, wrap_t : str
         ``"GL_REPEAT"``, ``"GL_MIRRORED_REPEAT"``, ``"GL_CLAMP_TO_EDGE"``,
         ``"GL_CLAMP_TO_BORDER"`` or ``"GL_MIRROR_CLAMP_TO_EDGE"`` (a ``Wrap`` StrEnum works).
@@ -743,7 +743,7 @@ def generate_mipmaps(
 ) -> list[npt.NDArray[Any]]:
     """Let the driver build a mip-map chain (glGenerateMipmap) and read back every level.
 
-    Implements the measurement behind REFERENCE.md §6 (OpenGL 4.6 §8.14.4 "Manual Mipmap
+    Implements the measurement behind docs/conventions.md §6 (OpenGL 4.6 §8.14.4 "Manual Mipmap
     Generation", which leaves the filter to the implementation). Sizes halve with floor,
     ``max(1, ⌊w/2⌋)``, down to 1 x 1.
 

@@ -1,6 +1,6 @@
 """Shared machinery of the lighting kinds ``diffuse``, ``specular`` and ``phong``.
 
-One shape for the three kinds (REFERENCE.md §1):
+One shape for the three kinds (docs/conventions.md §1):
 
 * :class:`SceneFields` says which fields a kind takes; :func:`validate_scene` checks a sheet's
   table field by field (SheetError naming the field) and returns the normalised JSON form;
@@ -516,7 +516,7 @@ def _unit(a: Sequence[float]) -> FVec:
 
 
 def _power(x: float, m: float) -> float:
-    """max(0, x)^m with the condition x > 0 deciding for m = 0 (REFERENCE.md §7)."""
+    """max(0, x)^m with the condition x > 0 deciding for m = 0 (docs/conventions.md §7)."""
     if x <= 0.0:
         return 0.0
     if m == 0.0:
@@ -543,7 +543,7 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
     2(N·L)N + L), ``blinn-for-phong`` / ``phong-for-blinn`` (the other model),
     ``no-exponent`` (m = 1), ``halfway-not-normalized`` (H = L + E). The back-face
     convention of the scene is kept, decided by the (mistaken) N·L. Without mistakes this is
-    the model of REFERENCE.md §1 (the tests hold it against :func:`key_terms`).
+    the model of docs/conventions.md §1 (the tests hold it against :func:`key_terms`).
     """
     x = _f(sc.point)
     n = _f(sc.normal)

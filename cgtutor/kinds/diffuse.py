@@ -1,6 +1,6 @@
 """Exercise kind ``diffuse``: the diffuse colour reflected from light source j.
 
-REFERENCE.md §1 (the slides' Phong model): L_diff = r_d ⊙ L_d,j · (N·L_j) for N·L_j > 0,
+docs/conventions.md §1 (the slides' Phong model): L_diff = r_d ⊙ L_d,j · (N·L_j) for N·L_j > 0,
 else 0, with L_j = normalize(l_j − x) and N = normalize(n). The observer is not needed.
 
 Sheet fields (the slides' exercise 1, ``slides#diffus``)::

@@ -1,4 +1,4 @@
-"""Exercise kind ``lod``: level of detail and the mip levels a lookup reads (REFERENCE.md §6;
+"""Exercise kind ``lod``: level of detail and the mip levels a lookup reads (docs/conventions.md §6;
 OpenGL 4.6 §8.14.1 scale factor and level of detail, §8.14.3 mipmapping).
 
 A W×H texture is drawn on a screen-aligned rectangle of Px×Py pixels, its texture coordinates

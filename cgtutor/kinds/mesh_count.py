@@ -1,4 +1,4 @@
-"""Exercise kind ``mesh-count``: lighting evaluations for a whole mesh (REFERENCE.md §2).
+"""Exercise kind ``mesh-count``: lighting evaluations for a whole mesh (docs/conventions.md §2).
 
 Flat shading evaluates the lighting model once per triangle, Gouraud shading once per distinct
 vertex when the triangles share their vertices (else three times per triangle), Phong shading
@@ -45,7 +45,7 @@ from cgtutor.math.shading import (
 )
 from cgtutor.records import Record
 
-#: The slides' spheres (REFERENCE.md §2).
+#: The slides' spheres (docs/conventions.md §2).
 SLIDES_SPHERE_TRIANGLES = (256, 1024, 16384)
 #: Largest count a sheet may give (slices, rings, triangles, vertices, fragments).
 MAX_COUNT = 10**9

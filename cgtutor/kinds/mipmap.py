@@ -1,4 +1,4 @@
-"""Exercise kind ``mipmap``: all mip-map levels of one n×n texture channel (REFERENCE.md §6).
+"""Exercise kind ``mipmap``: all mip-map levels of one n×n texture channel (docs/conventions.md §6).
 
 The slides' exercise: the 4×4 red channel 159 160 133 133 / 157 156 133 133 / 110 113 8 107 /
 116 113 208 109 reduced with the 2×2 box filter
@@ -615,10 +615,10 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
             lang,
             de='OpenGL überlässt den Filter von glGenerateMipmap der Implementierung ("a box '
             'filter is recommended"): die 8-Bit-Stufen weichen vom Schlüssel ab; ihre Zeile '
-            "vergleicht das Rundungsmodell aus REFERENCE.md §6 mit dem Treiber.",
+            "vergleicht das Rundungsmodell aus docs/conventions.md §6 mit dem Treiber.",
             en="OpenGL leaves glGenerateMipmap's filter to the implementation (\"a box filter is "
             'recommended"): the 8-bit levels differ from the key; their row holds the rounding '
-            "model of REFERENCE.md §6 against the driver.",
+            "model of docs/conventions.md §6 against the driver.",
         )
     )
 

@@ -1,7 +1,7 @@
 """Exercise kind ``phong``: the full Phong model with ambient light and n coloured lights.
 
-REFERENCE.md §1: L_Phong = r_a ⊙ L_a + Σ_j (r_d ⊙ L_d,j · max(N·L_j, 0) + r_s ⊙ L_s,j · spec_j)
-with spec_j = (R_j·E)^m (Phong, R_j·E > 0) or (N·H_j)^m (Blinn-Phong, N·H_j > 0), and no
+docs/conventions.md §1: L_Phong = r_a ⊙ L_a + Σ_j (r_d ⊙ L_d,j · max(N·L_j, 0) + r_s ⊙ L_s,j ·
+spec_j) with spec_j = (R_j·E)^m (Phong, R_j·E > 0) or (N·H_j)^m (Blinn-Phong, N·H_j > 0), and no
 highlight from a light behind the surface under ``backface = "opengl"`` (the default).
 
 Sheet fields::

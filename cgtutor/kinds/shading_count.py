@@ -1,8 +1,8 @@
-"""Exercise kind ``shading-count``: lighting evaluations for one triangle (REFERENCE.md §2, §3).
+"""Exercise kind ``shading-count``: lighting evaluations for one triangle (conventions §2, §3).
 
 How often does the lighting model run when one triangle is drawn with flat, Gouraud and Phong
 shading? Flat: once per triangle; Gouraud: once per vertex (3); Phong shading: once per covered
-pixel (fragment), counted with pixel centres and the top-left tie rule of REFERENCE.md §3
+pixel (fragment), counted with pixel centres and the top-left tie rule of docs/conventions.md §3
 (:func:`cgtutor.math.shading.coverage`).
 
 Parameters (a sheet table or a generated variant)::
@@ -54,7 +54,7 @@ GEN_TRIES = 200
 GEN_TIE_ONE_IN = 3
 #: More covered rows than this are summarised in one step of the worked solution.
 MAX_ROW_STEPS = 40
-#: The slides' triangle (REFERENCE.md §3: Mesa covers 69 pixels in 16 × 16).
+#: The slides' triangle (docs/conventions.md §3: Mesa covers 69 pixels in 16 × 16).
 SLIDES_TRIANGLE = ((1, 1), (12, 3), (4, 14))
 SLIDES_VIEWPORT = (16, 16)
 

@@ -1,6 +1,6 @@
 """Exercise kind ``specular``: the specular (highlight) term of light source j.
 
-REFERENCE.md §1 (the slides' Phong model): Phong L_spec = r_s ⊙ L_s,j · (R·E)^m with
+docs/conventions.md §1 (the slides' Phong model): Phong L_spec = r_s ⊙ L_s,j · (R·E)^m with
 R = 2(N·L)N − L, for R·E > 0; Blinn-Phong L_spec = r_s ⊙ L_s,j · (N·H)^m with
 H = normalize(L + E), for N·H > 0. A light behind the surface (N·L ≤ 0) gives no highlight
 under the default convention ``backface = "opengl"`` (OpenGL 2.1 §2.14.1); ``"slides"`` asks

@@ -1,4 +1,4 @@
-"""Exercise kind ``texcoord``: texture coordinates at a point of a triangle (REFERENCE.md §4).
+"""Exercise kind ``texcoord``: texture coordinates at a point of a triangle (conventions §4).
 
 The slides' exercise: a triangle a, b, c in the image plane carries texture coordinates
 uv_a, uv_b, uv_c at its corners; the texture coordinate at a point x is

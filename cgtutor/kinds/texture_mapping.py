@@ -1,4 +1,4 @@
-"""Exercise kind ``texture-mapping``: sketch a textured rectangle (REFERENCE.md §5).
+"""Exercise kind ``texture-mapping``: sketch a textured rectangle (docs/conventions.md §5).
 
 The slides' exercise "sketch the textured rectangle": a rectangle carries texture coordinates
 at its four corners; the texture is drawn with a wrap mode and GL_NEAREST. cgtutor samples the

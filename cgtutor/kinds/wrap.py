@@ -1,8 +1,8 @@
-"""Exercise kind ``wrap``: which texel GL_NEAREST picks under each wrap mode (REFERENCE.md §5).
+"""Exercise kind ``wrap``: which texel GL_NEAREST picks under each wrap mode (conventions §5).
 
 For a texture w texels wide and coordinates s outside [0, 1], name the texel index that
 ``GL_NEAREST`` selects under GL_REPEAT, GL_MIRRORED_REPEAT, GL_CLAMP_TO_EDGE and
-GL_CLAMP_TO_BORDER (and GL_MIRROR_CLAMP_TO_EDGE if asked). REFERENCE.md §5's Mesa table:
+GL_CLAMP_TO_BORDER (and GL_MIRROR_CLAMP_TO_EDGE if asked). docs/conventions.md §5's Mesa table:
 w = 4, s = 1.3, −0.2, 2.9, −1.1 gives REPEAT 1 3 3 3, MIRRORED_REPEAT 2 0 3 3,
 CLAMP_TO_EDGE 3 0 3 0 and CLAMP_TO_BORDER the border colour four times.
 
@@ -13,7 +13,7 @@ Parameters (JSON/TOML form, as :meth:`WrapKind.validate` returns them)::
     modes  = ["GL_REPEAT", "GL_MIRRORED_REPEAT", "GL_CLAMP_TO_EDGE", "GL_CLAMP_TO_BORDER"]
     filter = "GL_NEAREST"                       # the only filter asked (optional)
 
-Coordinates are read exactly (``1.3`` in TOML is 13/10, REFERENCE.md §5 "Decimal input").
+Coordinates are read exactly (``1.3`` in TOML is 13/10, docs/conventions.md §5 "Decimal input").
 
 Answer: one row per mode (in the order of ``modes``), one texel index per coordinate; rows
 separated by ``;`` or new lines. The border colour is written ``border`` (German ``Rand``; the
@@ -532,7 +532,9 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     out.notes.append(
         tr(
             lang,
-            de="Der Treiber rechnet in float32: s wird vorher auf float32 gerundet (REFERENCE §5).",
-            en="The driver computes in float32: s is rounded to float32 first (REFERENCE §5).",
+            de="Der Treiber rechnet in float32: s wird vorher auf float32 gerundet "
+            "(docs/conventions.md §5).",
+            en="The driver computes in float32: s is rounded to float32 first "
+            "(docs/conventions.md §5).",
         )
     )

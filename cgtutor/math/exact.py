@@ -4,9 +4,10 @@ Every function takes exact numbers -- ``int``, :class:`fractions.Fraction`,
 :class:`decimal.Decimal`, ``float`` (its exact binary value), or a real sympy number such as
 ``sympy.Rational(1, 3)`` or ``sympy.sqrt(2)`` -- and returns sympy expressions built with
 ``sympy.Rational`` and ``sympy.sqrt`` (sympy writes ``4/sqrt(52)`` as ``2*sqrt(13)/13`` by
-itself). Text is never accepted: sympy's ``sympify`` would ``eval`` it (REFERENCE.md §8).
+itself). Text is never accepted: sympy's ``sympify`` would ``eval`` it (docs/conventions.md §8).
 
-The formulas and conventions are those of REFERENCE.md §1 and of :mod:`cgtutor.math.lighting`:
+The formulas and conventions are those of docs/conventions.md §1 and of
+:mod:`cgtutor.math.lighting`:
 :class:`~cgtutor.math.lighting.Backface` and :class:`~cgtutor.math.lighting.SpecularModel` mean the
 same here. No clamping is needed: exact cosines lie in [−1, 1].
 
@@ -345,7 +346,7 @@ def exact_diffuse(
     r_d: Sequence[Any],
     L_d: Sequence[Any],
 ) -> ExactVector:
-    """Exact diffuse term r_d ⊙ L_d · max(N·L, 0) from positions (REFERENCE.md §1).
+    """Exact diffuse term r_d ⊙ L_d · max(N·L, 0) from positions (docs/conventions.md §1).
 
     N = normalize(normal), L = normalize(light_pos − point).
 
@@ -377,7 +378,7 @@ def exact_specular(
     model: SpecularModel = SpecularModel.PHONG,
     backface: Backface = Backface.OPENGL,
 ) -> ExactVector:
-    """Exact specular term r_s ⊙ L_s · spec from positions (REFERENCE.md §1).
+    """Exact specular term r_s ⊙ L_s · spec from positions (docs/conventions.md §1).
 
     spec = (R·E)^m (Phong) or (N·H)^m (Blinn-Phong) where that cosine is > 0, and under
     :attr:`~cgtutor.math.lighting.Backface.OPENGL` also N·L > 0; else 0. m = 0 gives 1 where the
@@ -425,7 +426,7 @@ def exact_phong_terms(
     :func:`~cgtutor.math.lighting.phong_terms`).
 
     ``L_Phong = r_a ⊙ L_a + Σ_j (r_d ⊙ L_d,j · max(N·L_j, 0) + r_s ⊙ L_s,j · spec_j)``
-    (REFERENCE.md §1), with the steps of every light kept for explanations.
+    (docs/conventions.md §1), with the steps of every light kept for explanations.
 
     Parameters
     ----------

@@ -1,8 +1,9 @@
 """Local illumination: the Phong model with ambient, diffuse and specular terms.
 
-Implements REFERENCE.md §1 (the lecture slides' Phong model: coloured lights as component-wise
-products ⊙, n light sources, Phong and Blinn-Phong highlights) with the floating-point rules of
-REFERENCE.md §7 (scale-safe normalisation, cosines clamped to [−1, 1], powers as
+Implements docs/conventions.md §1 (the lecture slides' Phong model: coloured lights as
+component-wise products ⊙, n light sources, Phong and Blinn-Phong highlights) with the
+floating-point rules of docs/conventions.md §7 (scale-safe normalisation, cosines clamped to [−1,
+1], powers as
 ``max(0, x) ** m``).
 
 Conventions are named parameters:
@@ -103,7 +104,7 @@ FRONT_ABSOLUTE_FLOOR: float = 1e-290
 class Backface(StrEnum):
     """Which specular condition applies when the light is behind the surface (N·L ≤ 0).
 
-    REFERENCE.md §1: the slides state only R·E > 0; OpenGL 2.1 §2.14.1 multiplies the
+    docs/conventions.md §1: the slides state only R·E > 0; OpenGL 2.1 §2.14.1 multiplies the
     specular term by f = 0 when N·L ≤ 0. The two differ only when N·L ≤ 0 and the specular
     cosine is positive (see :func:`backface_conventions_differ`).
     """
@@ -115,7 +116,7 @@ class Backface(StrEnum):
 
 
 class SpecularModel(StrEnum):
-    """The highlight model (REFERENCE.md §1)."""
+    """The highlight model (docs/conventions.md §1)."""
 
     #: (R·E)^m with R = 2(N·L)N − L.
     PHONG = "phong"
@@ -344,7 +345,7 @@ def _power(x: FloatArray, m: float) -> FloatArray:
 def normalize(v: ArrayLike, axis: int = -1) -> FloatArray:
     """Scale a vector (or each vector of an array) to length 1, without overflow or underflow.
 
-    REFERENCE.md §7: ``numpy.linalg.norm`` squares without scaling (1e200 → inf, 1e-200 → 0).
+    docs/conventions.md §7: ``numpy.linalg.norm`` squares without scaling (1e200 → inf, 1e-200 → 0).
     This divides by the largest |component| first (rounded down to a power of two, so the
     division is exact) and then by the norm of the scaled vector, so components of 1e200,
     1e-200 or 5e-324 normalise to within 2 ulp.
@@ -414,15 +415,15 @@ def dot(a: ArrayLike, b: ArrayLike) -> FloatArray:
 
 
 def _cos(N: FloatArray, L: FloatArray) -> FloatArray:
-    """Clamped cosine between unit vectors (REFERENCE.md §7)."""
+    """Clamped cosine between unit vectors (docs/conventions.md §7)."""
     return np.asarray(np.clip(np.sum(N * L, axis=-1), -1.0, 1.0), dtype=np.float64)
 
 
 def reflect(N: ArrayLike, L: ArrayLike) -> FloatArray:
     """Mirror the light direction L about the normal N: R = 2(N·L)N − L.
 
-    Slides "Phong model, specular term"; REFERENCE.md §1. N·L is clamped to [−1, 1]
-    (REFERENCE.md §7). The result is a unit vector (to within rounding) pointing away from
+    Slides "Phong model, specular term"; docs/conventions.md §1. N·L is clamped to [−1, 1]
+    (docs/conventions.md §7). The result is a unit vector (to within rounding) pointing away from
     the surface when N·L > 0.
 
     Parameters
@@ -453,7 +454,7 @@ def reflect(N: ArrayLike, L: ArrayLike) -> FloatArray:
 def half_vector(L: ArrayLike, E: ArrayLike) -> FloatArray:
     """Blinn's half vector H = normalize(L + E).
 
-    Slides "Blinn-Phong"; REFERENCE.md §1. Where L + E = 0 (light exactly opposite the eye)
+    Slides "Blinn-Phong"; docs/conventions.md §1. Where L + E = 0 (light exactly opposite the eye)
     H is undefined: the result is the zero vector, which means **no highlight** (N·H = 0),
     never NaN. "Exactly opposite" includes sums within :data:`OPPOSITE_TOLERANCE` of zero
     (rounding left by normalising L and E).
@@ -493,7 +494,7 @@ def half_vector(L: ArrayLike, E: ArrayLike) -> FloatArray:
 
 
 def ambient(r_a: ArrayLike, L_a: ArrayLike) -> FloatArray:
-    """Ambient term L_amb = r_a ⊙ L_a (REFERENCE.md §1; independent of the light sources).
+    """Ambient term L_amb = r_a ⊙ L_a (docs/conventions.md §1; independent of the light sources).
 
     Parameters
     ----------
@@ -516,8 +517,8 @@ def ambient(r_a: ArrayLike, L_a: ArrayLike) -> FloatArray:
 def diffuse(N: ArrayLike, L: ArrayLike, r_d: ArrayLike, L_d: ArrayLike) -> FloatArray:
     """Diffuse (Lambert) term L_diff = r_d ⊙ L_d · max(N·L, 0).
 
-    Slides "Phong model, diffuse term"; REFERENCE.md §1 (zero when N·L ≤ 0). The cosine is
-    clamped to [−1, 1] first (REFERENCE.md §7); N·L ≤ :data:`FACING_TOLERANCE` counts as 0
+    Slides "Phong model, diffuse term"; docs/conventions.md §1 (zero when N·L ≤ 0). The cosine is
+    clamped to [−1, 1] first (docs/conventions.md §7); N·L ≤ :data:`FACING_TOLERANCE` counts as 0
     (grazing: rounding must not turn an exact 0 into "facing").
 
     Parameters
@@ -562,7 +563,7 @@ def specular(
 ) -> FloatArray:
     """Specular term r_s ⊙ L_s · (R·E)^m (Phong) or r_s ⊙ L_s · (N·H)^m (Blinn-Phong).
 
-    Slides "Phong model, specular term" and "Blinn-Phong"; REFERENCE.md §1, §7. The cosine
+    Slides "Phong model, specular term" and "Blinn-Phong"; docs/conventions.md §1, §7. The cosine
     x = R·E resp. N·H is clamped to [−1, 1] and the power is ``max(0, x) ** m``: zero when
     x ≤ 0 (for m = 0: x ≤ :data:`FACING_TOLERANCE`), never complex or NaN. Under
     :attr:`Backface.OPENGL` (default) the term is also zero when N·L ≤ FACING_TOLERANCE
@@ -1046,7 +1047,7 @@ def phong(
 ) -> FloatArray:
     """The Phong model at many points for n lights.
 
-    REFERENCE.md §1 (slides: ambient, diffuse, specular; coloured lights as ⊙; n lights):
+    docs/conventions.md §1 (slides: ambient, diffuse, specular; coloured lights as ⊙; n lights):
     ``L_Phong = r_a ⊙ L_a + Σ_j (r_d ⊙ L_d,j · max(N·L_j, 0) + r_s ⊙ L_s,j · spec_j)`` with
     N = normalize(normal), L_j = normalize(light_j − x), E = normalize(eye − x) (all
     scale-safe), spec_j = max(0, R_j·E)^m (Phong) or max(0, N·H_j)^m (Blinn-Phong), and under
@@ -1128,7 +1129,7 @@ def phong_terms(
 ) -> PhongTerms:
     """The Phong model's terms, per light, for explanations (same arguments as :func:`phong`).
 
-    REFERENCE.md §1. ``phong_terms(...).total`` is bitwise equal to ``phong(...)``.
+    docs/conventions.md §1. ``phong_terms(...).total`` is bitwise equal to ``phong(...)``.
 
     Returns
     -------
@@ -1171,7 +1172,7 @@ def backface_conventions_differ(
 ) -> BoolArray:
     """Where :attr:`Backface.OPENGL` and :attr:`Backface.SLIDES` give different highlights.
 
-    REFERENCE.md §1: generated exercises should avoid scenes where the two conventions
+    docs/conventions.md §1: generated exercises should avoid scenes where the two conventions
     differ. They differ exactly for the pairs that face away (N·L ≤ 0, decided as in
     :func:`phong`) while the specular cosine (R·E or N·H) is positive.
 
@@ -1227,9 +1228,9 @@ def phong_reference_float(
 ) -> FloatArray:
     """The shortest plain-numpy Phong model: a baseline for benchmarks, not for answers.
 
-    Same formula and arguments as :func:`phong` (REFERENCE.md §1), written as direct
+    Same formula and arguments as :func:`phong` (docs/conventions.md §1), written as direct
     broadcasting over (points, lights, 3) with ``np.linalg.norm``: no scale-safe
-    normalisation (coordinates beyond ~1e150 overflow, REFERENCE.md §7), no skipping, no
+    normalisation (coordinates beyond ~1e150 overflow, docs/conventions.md §7), no skipping, no
     validation beyond what numpy does. Opposite L and E give no Blinn-Phong highlight.
     Points of shape (P, 3) or (3,); lights (J, 3).
 

@@ -1,6 +1,6 @@
 """Mip-maps: the slides' box filter (exact and fast), Mesa's 8-bit model, and level of detail.
 
-Everything here follows REFERENCE.md §6 and the OpenGL 4.6 core specification, §8.14.1
+Everything here follows docs/conventions.md §6 and the OpenGL 4.6 core specification, §8.14.1
 (scale factor and level of detail) and §8.14.3 (mipmapping). Only numpy and the standard
 library are used.
 
@@ -78,10 +78,10 @@ HALF = Fraction(1, 2)
 """½, used by the half-up rounding policy: round(x) = ⌊x + ½⌋."""
 
 MESA_BLEND_WEIGHT = 128
-"""Weight of each operand in Mesa's 8-bit linear blend (REFERENCE §6): 128/256 = ½."""
+"""Weight of each operand in Mesa's 8-bit linear blend (docs/conventions.md §6): 128/256 = ½."""
 
 MESA_BLEND_ROUND = 128
-"""Rounding term added before the shift in Mesa's 8-bit blend (REFERENCE §6)."""
+"""Rounding term added before the shift in Mesa's 8-bit blend (docs/conventions.md §6)."""
 
 MESA_BLEND_SHIFT = 8
 """Right shift of Mesa's 8-bit blend: blend(a, b) = (128·a + 128·b + 128) >> 8."""
@@ -96,7 +96,8 @@ DEFAULT_MAX_LOD = 1000.0
 """Initial value of GL_TEXTURE_MAX_LOD (OpenGL 4.6 §8.14.1 and its state tables)."""
 
 MAGNIFICATION_THRESHOLD = 0.0
-"""The constant c of OpenGL 4.6 §8.14.1: λ ≤ c means magnification (REFERENCE §6: λ ≤ 0)."""
+"""The constant c of OpenGL 4.6 §8.14.1: λ ≤ c means magnification (docs/conventions.md §6: λ ≤
+0)."""
 
 NEAREST_MIPMAP_THRESHOLD = 0.5
 """For *_MIPMAP_NEAREST, λ ≤ ½ selects the base level (OpenGL 4.6 §8.14.3)."""
@@ -192,7 +193,7 @@ def level_sizes(
 ) -> list[tuple[int, int]]:
     """Sizes ``(width, height)`` of every mip level, from level 0 down to 1×1.
 
-    Implements REFERENCE.md §6 and OpenGL 4.6 §8.14.3: each level is max(1, ⌊w/2⌋) ×
+    Implements docs/conventions.md §6 and OpenGL 4.6 §8.14.3: each level is max(1, ⌊w/2⌋) ×
     max(1, ⌊h/2⌋) of the previous one.
 
     Parameters
@@ -228,7 +229,7 @@ def level_count(
 ) -> int:
     """Number of mip levels of a ``width×height`` texture, level 0 included.
 
-    REFERENCE.md §6: an n×n texture with n = 2^k has k + 1 levels. In general (OpenGL 4.6
+    docs/conventions.md §6: an n×n texture with n = 2^k has k + 1 levels. In general (OpenGL 4.6
     §8.14.3) the count is ⌊log2 max(w, h)⌋ + 1.
 
     Parameters
@@ -335,7 +336,7 @@ def box_reduce(
 ) -> ExactLevel:
     """One box-filter step: the next mip level, exactly.
 
-    Slide formula (REFERENCE.md §6):
+    Slide formula (docs/conventions.md §6):
     C_d[i,j] = ¼ (C[2i,2j] + C[2i+1,2j] + C[2i,2j+1] + C[2i+1,2j+1]). A dimension of size 1
     stays 1 and the box spans only the other axis (an average of 2). Under ``npot="floor"``
     an odd dimension loses its last row/column (see :class:`NonPowerOfTwo`).
@@ -398,7 +399,7 @@ def pyramid(
     npot: NonPowerOfTwo | str = NonPowerOfTwo.ERROR,
     max_level: int | None = None,
 ) -> list[ExactLevel]:
-    """The exact mip pyramid of one channel, level 0 first (REFERENCE.md §6).
+    """The exact mip pyramid of one channel, level 0 first (docs/conventions.md §6).
 
     Each level is :func:`box_reduce` of the previous (rounded) level; only levels
     0 … ``max_level`` are computed.
@@ -443,7 +444,7 @@ def pyramid(
 def integral_levels(channel: object, *, npot: NonPowerOfTwo | str = NonPowerOfTwo.ERROR) -> bool:
     """True iff every exact mip level of ``channel`` (level 0 included) is an integer grid.
 
-    Uses the exact slide formula (REFERENCE.md §6); stops at the first fractional level.
+    Uses the exact slide formula (docs/conventions.md §6); stops at the first fractional level.
 
     Parameters
     ----------
@@ -573,7 +574,7 @@ def pyramid_float(
 ) -> list[FloatArray]:
     """The mip pyramid in float64, vectorised (reshape and mean), with batch axes.
 
-    Same box filter and size rules as :func:`pyramid` (REFERENCE.md §6, OpenGL 4.6 §8.14.3),
+    Same box filter and size rules as :func:`pyramid` (docs/conventions.md §6, OpenGL 4.6 §8.14.3),
     no rounding. For 8-bit input every level equals the exact pyramid exactly.
 
     Parameters
@@ -629,7 +630,7 @@ def _mesa_reduce(a: npt.NDArray[np.int64]) -> npt.NDArray[np.int64]:
 def mesa_u8_pyramid(
     channel: npt.ArrayLike, *, max_level: int | None = None
 ) -> list[npt.NDArray[np.uint8]]:
-    """The 8-bit mip pyramid that Mesa's glGenerateMipmap produced (REFERENCE.md §6).
+    """The 8-bit mip pyramid that Mesa's glGenerateMipmap produced (docs/conventions.md §6).
 
     blend(a, b) = (128·a + 128·b + 128) >> 8; per 2×2 block, first the two horizontal
     neighbours in each of its two rows, then the two row results; each level is built from the
@@ -706,7 +707,7 @@ def scale_factor(
     """The scale factor ρ of OpenGL 4.6 §8.14.1, from derivatives in texels.
 
     ρ = max(√((∂u/∂x)² + (∂v/∂x)²), √((∂u/∂y)² + (∂v/∂y)²)), computed with ``hypot`` (no
-    overflow or underflow in the squares; REFERENCE.md §7). u, v are in texels (u = w·s).
+    overflow or underflow in the squares; docs/conventions.md §7). u, v are in texels (u = w·s).
 
     Parameters
     ----------

@@ -2,10 +2,10 @@
 
 Two topics from the lecture's shading part:
 
-* **Evaluation counts** (REFERENCE.md §2): flat shading evaluates the lighting model once per
+* **Evaluation counts** (docs/conventions.md §2): flat shading evaluates the lighting model once per
   triangle, Gouraud shading once per vertex, Phong shading once per covered pixel (fragment).
   :func:`uv_sphere` and :func:`sphere_for_triangles` give the sizes of the slides' UV spheres.
-* **Coverage** (REFERENCE.md §3): pixel ``(i, j)`` is covered when its centre
+* **Coverage** (docs/conventions.md §3): pixel ``(i, j)`` is covered when its centre
   ``(i + 1/2, j + 1/2)`` lies inside the triangle, with the top-left tie rule written for y-up
   window coordinates. :func:`coverage` decides every centre *exactly* with integer edge
   functions; :func:`coverage_float` is the textbook float64 version, kept for benchmarks and
@@ -50,15 +50,15 @@ __all__ = [
 TRIANGLE_VERTICES = 3
 #: Coordinates per vertex in window space (x, y).
 WINDOW_DIMENSIONS = 2
-#: Lighting evaluations per triangle for flat shading (REFERENCE.md §2).
+#: Lighting evaluations per triangle for flat shading (docs/conventions.md §2).
 FLAT_EVALUATIONS_PER_TRIANGLE = 1
-#: Lighting evaluations per triangle for Gouraud shading: once per vertex (REFERENCE.md §2).
+#: Lighting evaluations per triangle for Gouraud shading: once per vertex (docs/conventions.md §2).
 GOURAUD_EVALUATIONS_PER_TRIANGLE = TRIANGLE_VERTICES
 #: Fewest slices of a UV sphere (two slices give a flat, degenerate "sphere").
 MIN_SLICES = 3
 #: Fewest rings (latitude bands) of a UV sphere: two polar fans, no middle band.
 MIN_RINGS = 2
-#: Mesa llvmpipe's sub-pixel grid: vertices are snapped to 1/256 pixel (REFERENCE.md §3).
+#: Mesa llvmpipe's sub-pixel grid: vertices are snapped to 1/256 pixel (docs/conventions.md §3).
 MESA_SUBPIXEL_STEPS = 256
 #: Largest value an int64 can hold; the exact path uses int64 numpy only below this bound.
 INT64_MAX = np.iinfo(np.int64).max
@@ -81,7 +81,7 @@ Triangle: TypeAlias = Sequence[Sequence[Coordinate]] | npt.NDArray[Any]
 
 
 class Shading(StrEnum):
-    """Shading methods of the lecture (REFERENCE.md §2).
+    """Shading methods of the lecture (docs/conventions.md §2).
 
     Example
     -------
@@ -95,7 +95,7 @@ class Shading(StrEnum):
 
 
 # --------------------------------------------------------------------------------------------
-# Evaluation counts (REFERENCE.md §2)
+# Evaluation counts (docs/conventions.md §2)
 # --------------------------------------------------------------------------------------------
 
 
@@ -122,7 +122,7 @@ def _count(value: object, name: str, minimum: int = 0) -> int:
 
 
 def evaluations_per_triangle(shading: Shading | str, covered_pixels: int | None = None) -> int:
-    """Lighting-model evaluations needed to shade one triangle (REFERENCE.md §2).
+    """Lighting-model evaluations needed to shade one triangle (docs/conventions.md §2).
 
     Parameters
     ----------
@@ -173,7 +173,7 @@ def mesh_evaluations(
     covered_pixels: int | None = None,
     shared: bool = True,
 ) -> int:
-    """Lighting-model evaluations needed to shade a whole mesh (REFERENCE.md §2).
+    """Lighting-model evaluations needed to shade a whole mesh (docs/conventions.md §2).
 
     Parameters
     ----------
@@ -234,7 +234,7 @@ def mesh_evaluations(
 
 
 # --------------------------------------------------------------------------------------------
-# UV spheres (REFERENCE.md §2)
+# UV spheres (docs/conventions.md §2)
 # --------------------------------------------------------------------------------------------
 
 
@@ -253,7 +253,7 @@ class SphereSize(Record):
 
 
 def uv_sphere(slices: int, rings: int) -> SphereSize:
-    """Triangle and vertex counts of a UV sphere (REFERENCE.md §2).
+    """Triangle and vertex counts of a UV sphere (docs/conventions.md §2).
 
     The ``rings`` latitude bands are bounded by ``rings - 1`` circles of ``slices`` vertices
     plus the two poles; the two polar bands are triangle fans, every other band is
@@ -294,7 +294,7 @@ def sphere_for_triangles(n: int) -> SphereSize:
 
     With ``k = rings - 1`` such a sphere has ``2 * 2k * k = 4*k**2`` triangles, so ``n`` must
     be four times a square with ``k >= 2`` (16, 36, 64, ...). The slides' 256, 1024 and 16384
-    triangles give s=16, r=9 / s=32, r=17 / s=128, r=65 (REFERENCE.md §2).
+    triangles give s=16, r=9 / s=32, r=17 / s=128, r=65 (docs/conventions.md §2).
 
     Raises
     ------
@@ -317,7 +317,7 @@ def sphere_for_triangles(n: int) -> SphereSize:
 
 
 # --------------------------------------------------------------------------------------------
-# Coverage (REFERENCE.md §3)
+# Coverage (docs/conventions.md §3)
 # --------------------------------------------------------------------------------------------
 
 
@@ -439,7 +439,7 @@ def _ceil_div(numerator: Any, denominator: Any) -> Any:
 
 
 def coverage(vertices: Triangle, width: int, height: int, *, snap: int | None = None) -> Coverage:
-    """Pixels whose centres lie inside a triangle, decided exactly (REFERENCE.md §3).
+    """Pixels whose centres lie inside a triangle, decided exactly (docs/conventions.md §3).
 
     Pixel ``(i, j)`` is the square ``[i, i+1) x [j, j+1)`` in window coordinates (y up); it
     is covered when its centre ``(i + 1/2, j + 1/2)`` is inside. A centre exactly on an edge
@@ -565,7 +565,7 @@ def coverage(vertices: Triangle, width: int, height: int, *, snap: int | None = 
 def coverage_float(vertices: Triangle, width: int, height: int) -> Coverage:
     """Coverage by the textbook float64 edge functions: no exactness guarantee.
 
-    Same conventions as :func:`coverage` (REFERENCE.md §3: pixel centres, top-left tie rule
+    Same conventions as :func:`coverage` (docs/conventions.md §3: pixel centres, top-left tie rule
     in y-up form, either winding, zero area covers nothing), but the vertices are rounded to
     float64 and the edge functions ``E = dx*(y - ya) - dy*(x - xa)`` are evaluated in float64
     at every pixel centre of the clipped bounding box. Rounding can flip the sign of ``E`` for

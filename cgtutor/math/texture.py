@@ -1,6 +1,6 @@
 """Texture coordinates inside a triangle, wrap modes and texel lookup.
 
-Implements REFERENCE.md §4 (barycentric texture coordinates) and §5 (wrap modes, NEAREST and
+Implements docs/conventions.md §4 (barycentric texture coordinates) and §5 (wrap modes, NEAREST and
 LINEAR texel selection), following OpenGL 4.6 §8.14.2 "Coordinate Wrapping and Texel
 Selection", the Vulkan specification ("Texel Coordinate Systems", "Wrapping Operation") and
 the extension ARB_texture_mirrored_repeat.
@@ -14,9 +14,9 @@ Two kinds of functions live here:
   exactly) or decimal/fraction strings such as ``"0.29"`` or ``"1/3"`` (parsed by ``Fraction``,
   never evaluated) and compute with rationals. Use them wherever an index depends on what a
   person typed: ``nearest_texel_exact("0.29", 100, Wrap.REPEAT)`` is 29, while the float
-  ``0.29 * 100`` is 28.999999999999996 and gives texel 28 (REFERENCE.md §5).
+  ``0.29 * 100`` is 28.999999999999996 and gives texel 28 (docs/conventions.md §5).
 
-Convention for mirrored wrap modes (REFERENCE.md §5): texel selection uses the
+Convention for mirrored wrap modes (docs/conventions.md §5): texel selection uses the
 *coordinate-space* rule of ARB_texture_mirrored_repeat (mirror s, then take ``⌊s'·w⌋``), which
 Mesa follows. The *index-space* formula as the Vulkan specification states it (take ``⌊s·w⌋``,
 then mirror the index) is available as ``nearest_texel_index_space`` so the difference can be
@@ -99,7 +99,7 @@ Number: TypeAlias = Fraction | float
 
 
 class Wrap(StrEnum):
-    """Texture wrap mode (``GL_TEXTURE_WRAP_S/T``), REFERENCE.md §5, OpenGL 4.6 §8.14.2.
+    """Texture wrap mode (``GL_TEXTURE_WRAP_S/T``), docs/conventions.md §5, OpenGL 4.6 §8.14.2.
 
     The legacy ``GL_CLAMP`` (removed from core OpenGL 3.1) is not modelled; the short name
     ``"clamp"`` means ``GL_CLAMP_TO_EDGE`` as in Direct3D and Vulkan usage.
@@ -188,7 +188,7 @@ _MIRRORED_MODES = frozenset({Wrap.MIRRORED_REPEAT, Wrap.MIRROR_CLAMP_TO_EDGE})
 
 
 class Filter(StrEnum):
-    """Texture filter (``GL_TEXTURE_MIN/MAG_FILTER`` without mip-maps), REFERENCE.md §5.
+    """Texture filter (``GL_TEXTURE_MIN/MAG_FILTER`` without mip-maps), docs/conventions.md §5.
 
     Examples
     --------
@@ -359,21 +359,21 @@ def _first_bad(mask: NDArray[np.bool_]) -> str:
 
 
 # --------------------------------------------------------------------------------------------
-# Barycentric coordinates (REFERENCE.md §4)
+# Barycentric coordinates (docs/conventions.md §4)
 # --------------------------------------------------------------------------------------------
 
 
 def barycentric(a: ArrayLike, b: ArrayLike, c: ArrayLike, x: ArrayLike) -> NDArray[np.float64]:
     """Barycentric coordinates (λ_a, λ_b, λ_c) of x in triangle abc, edge-function form.
 
-    REFERENCE.md §4: λ_a = A(x, b, c)/A(a, b, c), λ_b = A(a, x, c)/A, λ_c = A(a, b, x)/A with A
-    the signed area (edge function). Each edge function is formed from differences relative
-    to a vertex of that edge (λ_a relative to b, λ_b and λ_c and A relative to a), which keeps
-    the result translation-robust. Error: |λ_k − λ_k*| ≲ 4·ε·(M_k + |λ_k|·M_A)/|A| with
-    M = |p_x q_y| + |p_y q_x| the term magnitudes of each cross product (ε = FLOAT_EPS);
-    for a point in a sliver of angle θ this is about ε/sin θ (REFERENCE.md §4). The
-    differences are first scaled by an exact power of two (largest edge component in
-    [1/2, 1)), so coordinates of 1e200 or 1e-200 neither overflow nor underflow.
+    docs/conventions.md §4: λ_a = A(x, b, c)/A(a, b, c), λ_b = A(a, x, c)/A, λ_c = A(a, b, x)/A with
+    A the signed area (edge function). Each edge function is formed from differences relative to a
+    vertex of that edge (λ_a relative to b, λ_b and λ_c and A relative to a), which keeps the result
+    translation-robust. Error: |λ_k − λ_k*| ≲ 4·ε·(M_k + |λ_k|·M_A)/|A| with M = |p_x q_y| + |p_y
+    q_x| the term magnitudes of each cross product (ε = FLOAT_EPS); for a point in a sliver of angle
+    θ this is about ε/sin θ (docs/conventions.md §4). The differences are first scaled by an exact
+    power of two (largest edge component in [1/2, 1)), so coordinates of 1e200 or 1e-200 neither
+    overflow nor underflow.
 
     Parameters
     ----------
@@ -439,7 +439,7 @@ def barycentric_cramer(
     With v0 = b − a, v1 = c − a, v2 = x − a and d_ij the dot products:
     λ_b = (d11·d20 − d01·d21)/D, λ_c = (d00·d21 − d01·d20)/D, λ_a = 1 − λ_b − λ_c,
     D = d00·d11 − d01². D = |v0|²|v1|² sin²θ, so the error grows like ε/sin²θ on slivers
-    (REFERENCE.md §4), against ε/sin θ for :func:`barycentric`.
+    (docs/conventions.md §4), against ε/sin θ for :func:`barycentric`.
 
     Parameters and return value as for :func:`barycentric`.
 
@@ -492,7 +492,7 @@ def barycentric_cramer(
 def barycentric_exact(
     a: PointLike, b: PointLike, c: PointLike, x: PointLike
 ) -> tuple[Fraction, Fraction, Fraction]:
-    """Exact barycentric coordinates with rationals (REFERENCE.md §4, edge-function form).
+    """Exact barycentric coordinates with rationals (docs/conventions.md §4, edge-function form).
 
     Parameters
     ----------
@@ -532,7 +532,7 @@ def barycentric_exact(
 
 
 class TexcoordResult(Record):
-    """Texture coordinates of a point in a triangle (REFERENCE.md §4).
+    """Texture coordinates of a point in a triangle (docs/conventions.md §4).
 
     Attributes
     ----------
@@ -565,8 +565,9 @@ def texcoord_at(
     *,
     exact: bool = True,
 ) -> TexcoordResult:
-    """Texture coordinate at image-plane point x of a triangle with per-vertex uv (REFERENCE.md
-    §4: uv(x) = Σ λ_k · uv_k, affine interpolation in the image plane, no perspective).
+    """Texture coordinate at image-plane point x of a triangle with per-vertex uv
+    (docs/conventions.md §4: uv(x) = Σ λ_k · uv_k, affine interpolation in the image plane, no
+    perspective).
 
     Points outside the triangle are not an error: they get a negative weight, ``inside=False``
     and an extrapolated uv.
@@ -620,7 +621,7 @@ def texcoord_at(
 
 def interpolate(weights: ArrayLike, uvs: ArrayLike) -> NDArray[np.float64]:
     """Interpolate per-vertex attributes with barycentric weights: Σ_k λ_k · uv_k
-    (REFERENCE.md §4).
+    (docs/conventions.md §4).
 
     Parameters
     ----------
@@ -661,16 +662,16 @@ def interpolate(weights: ArrayLike, uvs: ArrayLike) -> NDArray[np.float64]:
 
 
 # --------------------------------------------------------------------------------------------
-# Wrapping: coordinate space and index space (REFERENCE.md §5)
+# Wrapping: coordinate space and index space (docs/conventions.md §5)
 # --------------------------------------------------------------------------------------------
 
 
 def _mirror_float(s: NDArray[np.float64], mode: Wrap) -> NDArray[np.float64]:
     """Mirror step of the mirrored modes, s' in [0, 1] (no edge clamp yet).
 
-    MIRRORED_REPEAT: the triangle wave |s − 2·round(s/2)|, which equals the REFERENCE rule
-    (f = ⌊s⌋; s − f if f even, else 1 − (s − f)) and is computed exactly in float64
-    (s/2 and the subtraction are exact, Sterbenz). MIRROR_CLAMP_TO_EDGE: min(|s|, 1).
+    MIRRORED_REPEAT: the triangle wave |s − 2·round(s/2)|, which equals the rule of
+    docs/conventions.md (f = ⌊s⌋; s − f if f even, else 1 − (s − f)) and is computed exactly in
+    float64 (s/2 and the subtraction are exact, Sterbenz). MIRROR_CLAMP_TO_EDGE: min(|s|, 1).
     """
     if mode is Wrap.MIRRORED_REPEAT:
         return np.asarray(np.abs(s - 2.0 * np.round(s / 2.0)), dtype=np.float64)
@@ -686,7 +687,7 @@ def _mirror_exact(s: Fraction, mode: Wrap) -> Fraction:
 
 
 def wrap_coord(s: ArrayLike, mode: Wrap | str, w: int) -> NDArray[np.float64]:
-    """Wrap a normalised texture coordinate in coordinate space (REFERENCE.md §5 table).
+    """Wrap a normalised texture coordinate in coordinate space (docs/conventions.md §5 table).
 
     ============================  ==============================================================
     REPEAT                        s − ⌊s⌋, in [0, 1) (a tiny negative s whose s − ⌊s⌋ rounds
@@ -733,7 +734,7 @@ def wrap_coord(s: ArrayLike, mode: Wrap | str, w: int) -> NDArray[np.float64]:
 
 
 def wrap_coord_exact(s: ExactLike, mode: Wrap | str, w: int) -> Fraction:
-    """Exact twin of :func:`wrap_coord` for one coordinate (REFERENCE.md §5 table).
+    """Exact twin of :func:`wrap_coord` for one coordinate (docs/conventions.md §5 table).
 
     Parameters
     ----------
@@ -786,7 +787,7 @@ def _wrap_index_array(i: NDArray[Any], n: int, m: Wrap) -> NDArray[np.int64]:
 
 def wrap_index(i: ArrayLike, w: int, mode: Wrap | str) -> NDArray[np.int64]:
     """Wrap integer texel indices, as the Vulkan specification states it ("Wrapping Operation";
-    REFERENCE.md §5). mod is floored (as Python's %), mirror(n) = n for n ≥ 0 else −(1 + n):
+    docs/conventions.md §5). mod is floored (as Python's %), mirror(n) = n for n ≥ 0 else −(1 + n):
 
     ======================  ================================================
     REPEAT                  i mod w
@@ -871,7 +872,7 @@ def wrap_index_exact(i: ExactLike, w: int, mode: Wrap | str) -> int:
 
 
 # --------------------------------------------------------------------------------------------
-# Texel selection (REFERENCE.md §5; OpenGL 4.6 §8.14.2)
+# Texel selection (docs/conventions.md §5; OpenGL 4.6 §8.14.2)
 # --------------------------------------------------------------------------------------------
 
 
@@ -884,7 +885,7 @@ def _scaled(x: NDArray[np.float64], n: int) -> NDArray[np.float64]:
 
 
 def nearest_texel(s: ArrayLike, w: int, mode: Wrap | str) -> NDArray[np.int64]:
-    """GL_NEAREST texel index along one axis (REFERENCE.md §5), float64.
+    """GL_NEAREST texel index along one axis (docs/conventions.md §5), float64.
 
     Non-mirrored modes: i = ⌊s·w⌋, then :func:`wrap_index` (CLAMP_TO_EDGE clamps to
     [0, w − 1]; CLAMP_TO_BORDER gives BORDER for i < 0 or i ≥ w). Mirrored modes use the
@@ -892,7 +893,7 @@ def nearest_texel(s: ArrayLike, w: int, mode: Wrap | str) -> NDArray[np.int64]:
     i = ⌊s'·w⌋ clamped to [0, w − 1] (the same as clamping s' to [1/(2w), 1 − 1/(2w)] first).
     See :func:`nearest_texel_index_space` for the Vulkan index-space variant.
 
-    Float hazard (REFERENCE.md §5): s·w is rounded, so coordinates within rounding of a texel
+    Float hazard (docs/conventions.md §5): s·w is rounded, so coordinates within rounding of a texel
     boundary can pick the neighbour (0.29·100 = 28.999999999999996 gives texel 28). Use
     :func:`nearest_texel_exact` for typed decimals.
 
@@ -926,7 +927,7 @@ def nearest_texel(s: ArrayLike, w: int, mode: Wrap | str) -> NDArray[np.int64]:
 def nearest_texel_index_space(s: ArrayLike, w: int, mode: Wrap | str) -> NDArray[np.int64]:
     """GL_NEAREST texel by the index-space formula for every mode: i = ⌊s·w⌋ then
     :func:`wrap_index` (Vulkan "Wrapping Operation"). Same as :func:`nearest_texel` except for
-    mirrored modes on exact texel boundaries (REFERENCE.md §5: w = 2, s = −0.5 gives 0 here,
+    mirrored modes on exact texel boundaries (docs/conventions.md §5: w = 2, s = −0.5 gives 0 here,
     1 by the coordinate-space rule). For teaching the difference; answer keys use
     :func:`nearest_texel`.
 
@@ -984,7 +985,7 @@ def nearest_texel_index_space_exact(s: ExactLike, w: int, mode: Wrap | str) -> i
 def linear_texels(
     s: ArrayLike, w: int, mode: Wrap | str
 ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
-    """GL_LINEAR texel pair and weight along one axis (REFERENCE.md §5, OpenGL 4.6 §8.14.2).
+    """GL_LINEAR texel pair and weight along one axis (docs/conventions.md §5, OpenGL 4.6 §8.14.2).
 
     u = s·w − ½, i0 = ⌊u⌋, i1 = i0 + 1, α = u − i0 ∈ [0, 1); both indices go through
     :func:`wrap_index`; the filtered value is (1 − α)·τ[i0] + α·τ[i1]. For the mirrored modes
@@ -1088,7 +1089,7 @@ def sample(
     border: ArrayLike = (0.0, 0.0, 0.0, 0.0),
 ) -> NDArray[np.float64]:
     """Sample a texture at (s, t) with GL wrap modes and NEAREST or LINEAR filtering, no
-    mip-maps (REFERENCE.md §5, OpenGL 4.6 §8.14.2).
+    mip-maps (docs/conventions.md §5, OpenGL 4.6 §8.14.2).
 
     Column index from s (width W = shape[1]), row index from t (height H = shape[0]); row 0
     is at t = 0. NEAREST takes :func:`nearest_texel` per axis; LINEAR blends the four texels of
