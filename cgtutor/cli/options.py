@@ -12,6 +12,10 @@ from cgtutor.errors import CgtutorError
 if TYPE_CHECKING:
     from pathlib import Path
 
+#: Exit statuses: a correct answer (or a completed command), a wrong or partly right answer,
+#: bad usage or an unreadable answer, an internal error.
+EXIT_CORRECT, EXIT_INCORRECT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
+
 #: The languages of statements, feedback and sheets (German is the lecture's, and the default).
 LANG_CHOICES = ("de", "en")
 LANG_HELP = "Language of statements and feedback (default: the sheet's, else German)."

@@ -1,0 +1,359 @@
+"""The commands on one exercise: ``list``, ``new``, ``show``, ``check``, ``solve``, ``practice``.
+
+Thin: resolve the reference, call the kind, render (:mod:`cgtutor.cli.render`), exit with
+:data:`~cgtutor.cli.options.EXIT_CORRECT` and friends.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from typing import TYPE_CHECKING, Any
+
+import click
+
+from cgtutor.cli.options import (
+    EXIT_CORRECT,
+    EXIT_INCORRECT,
+    EXIT_USAGE,
+    force_option,
+    lang_option,
+    refuse_existing,
+)
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+LANG_OPTION = lang_option()
+
+
+def _console() -> Any:
+    from cgtutor.cli.render import make_console
+
+    return make_console()
+
+
+def _emit_json(data: Any) -> None:
+    import json
+
+    click.echo(json.dumps(data, ensure_ascii=False, indent=2))
+
+
+@click.command("list")
+def list_cmd() -> None:
+    """List the exercise kinds and the shipped exercises.
+
+    \b
+    Example:
+        cgtutor list
+    """
+    from cgtutor.kinds import get_kind, kind_names
+    from cgtutor.sheets.refs import SHIPPED_SHEETS, shipped_sheet
+
+    click.echo("Kinds (cgtutor new KIND):")
+    for name in kind_names():
+        k = get_kind(name)
+        click.echo(f"  {name:<16} {k.title('en')} / {k.title('de')}")
+    for sheet_name in SHIPPED_SHEETS:
+        sheet = shipped_sheet(sheet_name)
+        click.echo(f"\nShipped sheet {sheet_name!r}: {sheet.title}")
+        for ex in sheet.exercises:
+            click.echo(f"  {sheet_name}#{ex.id:<20} ({ex.kind})")
+
+
+@click.command("new")
+@click.argument("kind")
+@click.option(
+    "--seed",
+    type=click.IntRange(0, 2**63 - 1),
+    default=None,
+    help="Seed of the variant (default: a random one, printed).",
+)
+@LANG_OPTION
+@click.option("--json", "as_json", is_flag=True, help="Print the exercise as JSON.")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Write the exercise as a one-exercise sheet (TOML).",
+)
+@force_option()
+def new_cmd(
+    kind: str, seed: int | None, lang: str | None, as_json: bool, output: str | None, force: bool
+) -> None:
+    """Generate a new exercise of KIND.
+
+    \b
+    Example:
+        cgtutor new diffuse --seed 7 --lang en
+    """
+    import secrets
+
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets.sheet import Sheet, dump_sheet, generate
+
+    if seed is None:
+        seed = secrets.randbelow(10**6)
+    ex = generate(kind, seed, lang=lang or "de")
+    k = get_kind(kind)
+    st = k.statement(ex.params, ex.lang)
+    if output:
+        sheet = Sheet(title=f"{k.title(ex.lang)} ({ex.id})", lang=ex.lang, exercises=[ex])
+        from pathlib import Path
+
+        _write_new(Path(output), dump_sheet(sheet), force)
+        click.echo(f"wrote {output}", err=True)
+    if as_json:
+        _emit_json(
+            {
+                "ref": ex.id,
+                "kind": ex.kind,
+                "seed": seed,
+                "lang": ex.lang,
+                "params": ex.params,
+                "statement": st.text,
+                "answer_format": st.answer_format,
+            }
+        )
+        return
+    from cgtutor.cli import render
+
+    render.statement(_console(), k.title(ex.lang), ex.id, st)
+
+
+def _write_new(path: Path, text: str, force: bool) -> None:
+    from cgtutor.fsutil import atomic_write
+
+    refuse_existing(path, force)
+    atomic_write(path, text)
+
+
+@click.command("show")
+@click.argument("ref")
+@LANG_OPTION
+def show_cmd(ref: str, lang: str | None) -> None:
+    """Show an exercise's statement, with pictures where they help.
+
+    REF is FILE#ID, KIND@SEED, or a shipped exercise such as slides#mipmap.
+
+    \b
+    Example:
+        cgtutor show slides#mipmap
+    """
+    from cgtutor.cli import render
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets.refs import resolve
+
+    ex, _ = resolve(ref, lang=lang)
+    k = get_kind(ex.kind)
+    render.statement(_console(), k.title(ex.lang), ref, k.statement(ex.params, ex.lang))
+
+
+@click.command("check", context_settings={"ignore_unknown_options": True})
+@click.argument("ref")
+@click.argument("answer", nargs=-1, required=True)
+@LANG_OPTION
+@click.option("--json", "as_json", is_flag=True, help="Print the verdict as JSON.")
+def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool) -> None:
+    """Check ANSWER to the exercise REF.
+
+    ANSWER may be quoted or not; several words are joined with spaces, and an answer that
+    starts with a minus sign (-0.5) is an answer, not an option.
+    Exit status: 0 correct, 1 incorrect or partly correct, 2 unparseable or bad usage.
+
+    \b
+    Example:
+        cgtutor check slides#mipmap "158 133 / 113 108 / 128"
+    """
+    from cgtutor.kinds import get_kind
+    from cgtutor.kinds.base import Verdict
+    from cgtutor.sheets.refs import resolve
+
+    text = " ".join(answer)
+    ex, _ = resolve(ref, lang=lang)
+    res = get_kind(ex.kind).check(ex.params, text, ex.lang)
+    if as_json:
+        _emit_json({"ref": ref, "answer": text, **res.to_json()})
+    else:
+        # Plain click output: `check` is the start-up-critical command, so it does not load
+        # rich's console; colour only on a terminal, and never with NO_COLOR.
+        from cgtutor.cli.render import check_lines
+
+        color = False if os.environ.get("NO_COLOR") else None
+        for line, fg, bold in check_lines(res, ex.lang):
+            click.secho(line, fg=fg, bold=bold, color=color)
+    code = {Verdict.CORRECT: EXIT_CORRECT, Verdict.UNPARSEABLE: EXIT_USAGE}.get(
+        res.verdict, EXIT_INCORRECT
+    )
+    sys.exit(code)
+
+
+@click.command("solve")
+@click.argument("ref")
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["text", "markdown", "latex", "json"]),
+    default="text",
+    show_default=True,
+)
+@LANG_OPTION
+def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
+    """Show the worked solution of REF, or of every exercise in a sheet FILE.
+
+    \b
+    Example:
+        cgtutor solve slides#diffus --format markdown
+    """
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets.refs import resolve
+    from cgtutor.sheets.sheet import load_sheet
+
+    if "#" not in ref and "@" not in ref and os.path.isfile(ref):
+        sheet = load_sheet(ref)
+        exercises = sheet.exercises
+        if lang:
+            from cgtutor.records import replace
+
+            exercises = [replace(e, lang=lang) for e in exercises]
+        title = sheet.title
+    else:
+        ex, _ = resolve(ref, lang=lang)
+        exercises = [ex]
+        title = ""
+    if fmt == "json":
+        from cgtutor.outputs.record import solution_record
+
+        _emit_json([solution_record(e) for e in exercises])
+        return
+    if fmt in ("markdown", "latex"):
+        from cgtutor.outputs.latex import figure_latex, latex_document, solution_latex
+        from cgtutor.outputs.markdown import figure_markdown, solution_markdown
+
+        parts = []
+        for e in exercises:
+            k = get_kind(e.kind)
+            render_fn = solution_markdown if fmt == "markdown" else solution_latex
+            figure_fn = figure_markdown if fmt == "markdown" else figure_latex
+            st = k.statement(e.params, e.lang)
+            parts.append(
+                render_fn(
+                    f"{k.title(e.lang)} ({e.id})",
+                    st.text,
+                    k.explain(e.params, e.lang),
+                    e.lang,
+                    [figure_fn(f, e.lang) for f in st.figures],
+                )
+            )
+        if fmt == "markdown":
+            click.echo((f"# {title}\n\n" if title else "") + "\n".join(parts))
+        else:
+            click.echo(latex_document(title or "cgtutor", parts, exercises[0].lang))
+        return
+    from cgtutor.cli import render
+
+    con = _console()
+    if title:
+        con.print(f"[bold]{title}[/bold]")
+    for e in exercises:
+        k = get_kind(e.kind)
+        render.statement(con, k.title(e.lang), e.id, k.statement(e.params, e.lang))
+        render.solution(con, k.explain(e.params, e.lang), e.lang)
+        con.print()
+
+
+@click.command("practice")
+@click.argument("kinds", nargs=-1)
+@LANG_OPTION
+@click.option(
+    "--seed",
+    type=click.IntRange(0, 2**63 - 1),
+    default=None,
+    help="Seed of the first exercise (the next ones follow from it).",
+)
+@click.option(
+    "--count",
+    type=click.IntRange(1, 1000),
+    default=5,
+    show_default=True,
+    help="How many exercises.",
+)
+def practice_cmd(kinds: tuple[str, ...], lang: str | None, seed: int | None, count: int) -> None:
+    """Practise: exercise, answer, feedback; 'h' for a hint, 's' for the solution, 'q' to quit.
+
+    \b
+    Example:
+        cgtutor practice diffuse mipmap --lang en
+    """
+    import secrets
+
+    from cgtutor.cli import render
+    from cgtutor.kinds import get_kind, kind_names
+    from cgtutor.kinds.base import Verdict, tr
+    from cgtutor.sheets.sheet import generate
+
+    names = list(kinds) or kind_names()
+    for n in names:
+        get_kind(n)  # unknown kinds fail before the first question
+    lg = lang or "de"
+    con = _console()
+    base = secrets.randbelow(10**6) if seed is None else seed
+    total = 0.0
+    done = 0
+    for i in range(count):
+        kind = names[i % len(names)]
+        ex = generate(kind, base + i, lang=lg)
+        k = get_kind(kind)
+        render.statement(con, k.title(lg), ex.id, k.statement(ex.params, lg))
+        while True:
+            try:
+                text = click.prompt(
+                    tr(lg, de="Antwort", en="Answer"),
+                    prompt_suffix="> ",
+                    default="",
+                    show_default=False,
+                )
+            except (click.Abort, EOFError):
+                text = "q"
+            cmd = text.strip().lower()
+            if cmd in ("q", "quit", "exit"):
+                _practice_score(con, total, done, lg)
+                return
+            if cmd in ("s", "solution", "lösung", "losung"):
+                render.solution(con, k.explain(ex.params, lg), lg)
+                done += 1
+                break
+            if cmd in ("h", "hint", "hinweis", "?"):
+                for line in k.hint(ex.params, lg):
+                    con.print(line, markup=False, highlight=False)
+                con.print(k.statement(ex.params, lg).answer_format or "—")
+                continue
+            if not cmd:
+                continue
+            res = k.check(ex.params, text, lg)
+            render.check_result(con, res, lg)
+            if res.verdict is Verdict.UNPARSEABLE:
+                continue
+            total += res.score
+            done += 1
+            if not res.correct:
+                con.print(
+                    tr(
+                        lg,
+                        de="'s' zeigt die Lösung, Enter → weiter.",
+                        en="'s' shows the solution, Enter → next.",
+                    )
+                )
+                again = click.prompt("", default="", show_default=False, prompt_suffix="> ")
+                if again.strip().lower() in ("s", "solution", "lösung"):
+                    render.solution(con, k.explain(ex.params, lg), lg)
+            break
+    _practice_score(con, total, done, lg)
+
+
+def _practice_score(con: Any, total: float, done: int, lang: str) -> None:
+    from cgtutor.kinds.base import tr
+
+    de_total = f"{total:.2f}".replace(".", ",")
+    con.print(tr(lang, de=f"Punkte: {de_total} von {done}", en=f"Score: {total:.2f} of {done}"))
