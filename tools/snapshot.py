@@ -269,7 +269,7 @@ def files(rec: Recorder, root: Path) -> None:
     rec.record(
         "sheet-plain", ["sheet", "--kind", kinds, "--seed", "5", "-o", "plain.toml", "--lang", "en"]
     )
-    for fmt in ("markdown", "latex", "moodle", "gift", "json"):
+    for fmt in ("markdown", "latex", "moodle-xml", "gift", "json"):
         for lang in ("de", "en"):
             with_sheet(
                 f"export-{fmt}-{lang}",

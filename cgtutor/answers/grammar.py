@@ -2,7 +2,7 @@
 
 Students type answers in a terminal or in a CSV column: the text is **untrusted**. It is read
 by a hand-written tokenizer and recursive-descent parser whose grammar accepts only what
-answers need (docs/conventions.md §8: ``sympify``/``parse_expr``/``eval`` are never used). Every
+answers need (docs/conventions.md §9: ``sympify``/``parse_expr``/``eval`` are never used). Every
 rational value is kept exact as a :class:`fractions.Fraction` (``0.29`` is ``29/100``, never a
 float first: docs/conventions.md §5 "Decimal input"); irrational values (``sqrt(2)``, ``pi``) are
 computed with 50 significant digits and rounded once to a float.

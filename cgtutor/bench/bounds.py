@@ -1,5 +1,5 @@
 """The stated error bounds of the default (float64 robust) paths (the named ``*_BOUND``
-constants that tests/test_stability.py checks and the README quotes), and the per-item bound
+constants that tests/test_stability.py checks and docs/accuracy.md quotes), and the per-item bound
 units and ratios that measure a result against them."""
 
 from __future__ import annotations
@@ -14,11 +14,11 @@ from cgtutor.bench.exact import _ctx, _dec, _dsqrt, _fdot, _fvec
 EPS64 = 2.0**-52
 
 #: Stated error bounds of the default (float64 robust) paths on the stress families; the
-#: measured maxima (`cgtutor bench --json`, README "Accuracy") are at least four times smaller.
+#: measured maxima (`cgtutor bench --json`, docs/accuracy.md) are at least four times smaller.
 #: Diffuse: |error| ≤ DIFFUSE_ABS_BOUND · ε · max(r_d ⊙ L_d), componentwise.
 DIFFUSE_ABS_BOUND = 32.0
 #: Specular (Phong, OpenGL backface rule): |error| ≤ SPECULAR_ABS_BOUND · ε · (1 + m) ·
-#: max(r_s ⊙ L_s) (x^m multiplies the error of x by m, docs/conventions.md §7).
+#: max(r_s ⊙ L_s) (x^m multiplies the error of x by m, docs/conventions.md §8).
 SPECULAR_ABS_BOUND = 32.0
 #: Full Phong over J lights: |error| ≤ PHONG_ABS_BOUND · ε · Σ_j (max(r_d ⊙ L_d,j) + (1 + m) ·
 #: max(r_s ⊙ L_s,j)) + ε·|ambient|.

@@ -516,7 +516,7 @@ def _unit(a: Sequence[float]) -> FVec:
 
 
 def _power(x: float, m: float) -> float:
-    """max(0, x)^m with the condition x > 0 deciding for m = 0 (docs/conventions.md §7)."""
+    """max(0, x)^m with the condition x > 0 deciding for m = 0 (docs/conventions.md §8)."""
     if x <= 0.0:
         return 0.0
     if m == 0.0:

@@ -4,7 +4,7 @@ Every function takes exact numbers -- ``int``, :class:`fractions.Fraction`,
 :class:`decimal.Decimal`, ``float`` (its exact binary value), or a real sympy number such as
 ``sympy.Rational(1, 3)`` or ``sympy.sqrt(2)`` -- and returns sympy expressions built with
 ``sympy.Rational`` and ``sympy.sqrt`` (sympy writes ``4/sqrt(52)`` as ``2*sqrt(13)/13`` by
-itself). Text is never accepted: sympy's ``sympify`` would ``eval`` it (docs/conventions.md §8).
+itself). Text is never accepted: sympy's ``sympify`` would ``eval`` it (docs/conventions.md §9).
 
 The formulas and conventions are those of docs/conventions.md §1 and of
 :mod:`cgtutor.math.lighting`:

@@ -2,7 +2,7 @@
 
 Implements docs/conventions.md §1 (the lecture slides' Phong model: coloured lights as
 component-wise products ⊙, n light sources, Phong and Blinn-Phong highlights) with the
-floating-point rules of docs/conventions.md §7 (scale-safe normalisation, cosines clamped to [−1,
+floating-point rules of docs/conventions.md §8 (scale-safe normalisation, cosines clamped to [−1,
 1], powers as
 ``max(0, x) ** m``).
 
@@ -345,7 +345,7 @@ def _power(x: FloatArray, m: float) -> FloatArray:
 def normalize(v: ArrayLike, axis: int = -1) -> FloatArray:
     """Scale a vector (or each vector of an array) to length 1, without overflow or underflow.
 
-    docs/conventions.md §7: ``numpy.linalg.norm`` squares without scaling (1e200 → inf, 1e-200 → 0).
+    docs/conventions.md §8: ``numpy.linalg.norm`` squares without scaling (1e200 → inf, 1e-200 → 0).
     This divides by the largest |component| first (rounded down to a power of two, so the
     division is exact) and then by the norm of the scaled vector, so components of 1e200,
     1e-200 or 5e-324 normalise to within 2 ulp.
@@ -415,7 +415,7 @@ def dot(a: ArrayLike, b: ArrayLike) -> FloatArray:
 
 
 def _cos(N: FloatArray, L: FloatArray) -> FloatArray:
-    """Clamped cosine between unit vectors (docs/conventions.md §7)."""
+    """Clamped cosine between unit vectors (docs/conventions.md §8)."""
     return np.asarray(np.clip(np.sum(N * L, axis=-1), -1.0, 1.0), dtype=np.float64)
 
 
@@ -423,7 +423,7 @@ def reflect(N: ArrayLike, L: ArrayLike) -> FloatArray:
     """Mirror the light direction L about the normal N: R = 2(N·L)N − L.
 
     Slides "Phong model, specular term"; docs/conventions.md §1. N·L is clamped to [−1, 1]
-    (docs/conventions.md §7). The result is a unit vector (to within rounding) pointing away from
+    (docs/conventions.md §8). The result is a unit vector (to within rounding) pointing away from
     the surface when N·L > 0.
 
     Parameters
@@ -518,7 +518,7 @@ def diffuse(N: ArrayLike, L: ArrayLike, r_d: ArrayLike, L_d: ArrayLike) -> Float
     """Diffuse (Lambert) term L_diff = r_d ⊙ L_d · max(N·L, 0).
 
     Slides "Phong model, diffuse term"; docs/conventions.md §1 (zero when N·L ≤ 0). The cosine is
-    clamped to [−1, 1] first (docs/conventions.md §7); N·L ≤ :data:`FACING_TOLERANCE` counts as 0
+    clamped to [−1, 1] first (docs/conventions.md §8); N·L ≤ :data:`FACING_TOLERANCE` counts as 0
     (grazing: rounding must not turn an exact 0 into "facing").
 
     Parameters
@@ -1230,7 +1230,7 @@ def phong_reference_float(
 
     Same formula and arguments as :func:`phong` (docs/conventions.md §1), written as direct
     broadcasting over (points, lights, 3) with ``np.linalg.norm``: no scale-safe
-    normalisation (coordinates beyond ~1e150 overflow, docs/conventions.md §7), no skipping, no
+    normalisation (coordinates beyond ~1e150 overflow, docs/conventions.md §8), no skipping, no
     validation beyond what numpy does. Opposite L and E give no Blinn-Phong highlight.
     Points of shape (P, 3) or (3,); lights (J, 3).
 

@@ -707,7 +707,7 @@ def scale_factor(
     """The scale factor ρ of OpenGL 4.6 §8.14.1, from derivatives in texels.
 
     ρ = max(√((∂u/∂x)² + (∂v/∂x)²), √((∂u/∂y)² + (∂v/∂y)²)), computed with ``hypot`` (no
-    overflow or underflow in the squares; docs/conventions.md §7). u, v are in texels (u = w·s).
+    overflow or underflow in the squares; docs/conventions.md §8). u, v are in texels (u = w·s).
 
     Parameters
     ----------

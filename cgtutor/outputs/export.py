@@ -4,7 +4,7 @@ Every export is built from the kinds' own duties (statement, expected, explain),
 printed, imported into Moodle or handed to another tool is the same key that ``cgtutor check``
 grades with. No click, no rich here (the CLI in :mod:`cgtutor.cli.sheet` is thin).
 
-Formats (README "Exports"):
+Formats (docs/exports.md):
 
 ``markdown`` / ``latex``
     a printable sheet (statements, figures as Markdown tables / LaTeX ``tabular``, an answer

@@ -6,7 +6,7 @@ A generated sheet records everything needed to rebuild it: its seed, the kind li
 ``stable_seed(sheet_seed, E)``; the variant of student ``S`` has the seed
 ``stable_seed(sheet_seed, S, E)`` (:func:`cgtutor.sheets.sheet.stable_seed`, SHA-256), so a key can
 be regenerated at any time from the sheet alone — no database, no list of seeds
-(README "Problem sets").
+(docs/sheets.md).
 
 A roster sheet is compact and follows the lookup rule of :mod:`cgtutor.grading.engine` (rule 2,
 "derived variant"): top-level ``seed``, ``per_student = true`` and ``students = [...]``, and one
@@ -267,7 +267,7 @@ def build_sheet(
     title: str | None = None,
     students: Sequence[str] | None = None,
 ) -> Sheet:
-    """Generate a sheet of exercises ``KIND-1``, ``KIND-2``, … (README "Problem sets").
+    """Generate a sheet of exercises ``KIND-1``, ``KIND-2``, … (docs/sheets.md).
 
     Without ``students`` every exercise is shared and records its seed
     ``stable_seed(seed, id)``. With ``students`` the sheet is per-student: ``per_student =

@@ -1,7 +1,7 @@
 """Exercise sheets: TOML files of exercises, references to exercises, and seeds.
 
 A sheet is a title, a language and a list of ``[[exercise]]`` tables, each with ``id``,
-``kind`` and the kind's parameters (see README, "Exercise sheets"). Generated exercises are
+``kind`` and the kind's parameters (see docs/sheets.md). Generated exercises are
 reproducible: a variant's seed derives from a stable hash (SHA-256), never from Python's
 ``hash`` or numpy's generators, so the same seed gives the same exercise everywhere.
 """

@@ -1,0 +1,65 @@
+"""The documentation tells the truth about the code: every module path and name it mentions
+exists, its Python examples run (doctest), and its links point at files that exist."""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PAGES = sorted([ROOT / "README.md", ROOT / "CONTRIBUTING.md", *(ROOT / "docs").glob("*.md")])
+DOTTED = re.compile(r"(?<![\w/.])cgtutor(?:\.[A-Za-z_][A-Za-z0-9_]*)+")
+LINK = re.compile(r"\]\(([^)#\s]+)(?:#[^)]*)?\)")
+
+
+def resolves(dotted: str) -> bool:
+    """True when ``dotted`` is a module, or an attribute reached from the longest module."""
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:cut]))
+        except ModuleNotFoundError:
+            continue
+        try:
+            for attr in parts[cut:]:
+                obj = getattr(obj, attr)
+        except AttributeError:
+            return False
+        return True
+    return False
+
+
+@pytest.mark.parametrize("page", PAGES, ids=[p.name for p in PAGES])
+def test_every_module_path_and_name_exists(page: Path) -> None:
+    text = page.read_text("utf-8")
+    missing = sorted({d for d in DOTTED.findall(text) if not resolves(d.rstrip("."))})
+    assert not missing, f"{page.name} names what the code does not have: {missing}"
+
+
+@pytest.mark.parametrize("page", PAGES, ids=[p.name for p in PAGES])
+def test_links_point_at_files_that_exist(page: Path) -> None:
+    text = page.read_text("utf-8")
+    broken = [
+        link
+        for link in LINK.findall(text)
+        if "://" not in link and not (page.parent / link).exists()
+    ]
+    assert not broken, f"{page.name} links to missing files: {broken}"
+
+
+def test_python_api_examples_run() -> None:
+    page = ROOT / "docs" / "python-api.md"
+    result = doctest.testfile(str(page), module_relative=False, optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 0, "the API page should show runnable examples"
+    assert result.failed == 0
+
+
+def test_resolves_tells_missing_names_apart() -> None:
+    assert resolves("cgtutor.answers.parse_answer")
+    assert resolves("cgtutor.math.lighting")
+    assert not resolves("cgtutor.answers.no_such_function")
+    assert not resolves("cgtutor.no_such_module")
