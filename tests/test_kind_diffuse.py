@@ -54,7 +54,7 @@ def test_slides_explanation_is_exact():
     assert "Richtung zum Licht" in titles
     nl = next(s for s in sol.steps if s.formula == "N·L")
     assert nl.exact == "3·√13/13" and nl.decimal == "0,8321"
-    assert "Betrachter wird für den diffusen Anteil nicht gebraucht" in sol.steps[-1].note
+    assert "Beobachter wird für den diffusen Anteil nicht gebraucht" in sol.steps[-1].note
     assert "größer als 1" in sol.steps[-1].note
     assert K.check(p, sol.answer_decimal, "de").correct
     en = K.explain(p, "en")
@@ -64,7 +64,7 @@ def test_slides_explanation_is_exact():
 def test_statements_de_en():
     p = slides_params()
     de, en = K.statement(p, "de"), K.statement(p, "en")
-    assert "(6; 1; 6)" in str(de.figures[0].data["rows"]) and "Betrachter" in de.text
+    assert "(6; 1; 6)" in str(de.figures[0].data["rows"]) and "Beobachter" in de.text
     assert "observer" in en.text and "(0.8, 0.6, 0.2)" in en.text
     assert "3 Nachkommastellen" in de.answer_format
     assert "3 decimal places" in en.answer_format
@@ -92,7 +92,8 @@ def test_slides_misconceptions_computed_and_detected():
         res = K.check(p, text, "en")
         assert res.code == m.code and res.verdict is not Verdict.CORRECT
         assert res.feedback == K.message(m.code, "en")
-    assert K.check(p, "0 0 0").code == "vector-reversed"
+    zero = K.check(p, "0 0 0")  # a null answer: no credit, whatever else gives it
+    assert zero.code == "all-zero" and zero.score == 0
     assert K.check(p, "-0.666 -0.499 -0.166").code == "vector-reversed"
 
 
@@ -186,22 +187,9 @@ def test_tolerance_field():
 
 
 GOLDEN = {
-    1: {
-        "point": [2, 3, 3], "normal": [1, 0, 1], "observer": [6, 3, 6],
-        "lights": [{"position": [3, 0, 6], "color": [0, 0, 1]},
-                   {"position": [8, 0, 1], "color": [1, 1, 0]}],
-        "reflectance": {"diffuse": ["0.4", "0.4", "0.9"]}, "light": 1,
-    },
-    2: {
-        "point": [0, 2, 3], "normal": [0, 0, 1], "observer": [2, -3, 6],
-        "lights": [{"position": [2, 2, 7], "color": [1, 1, 0]}],
-        "reflectance": {"diffuse": ["0.1", "0.3", "0.6"]},
-    },
-    3: {
-        "point": [3, 0, 3], "normal": [0, 1, 0], "observer": [7, 6, 5],
-        "lights": [{"position": [0, 3, 4], "color": [0, "0.5", 1]}],
-        "reflectance": {"diffuse": ["0.5", "0.4", "0.2"]},
-    },
+    1: {"point": [1, 2, 2], "normal": [0, 0, 2], "observer": [1, 2, 5], "lights": [{"position": [-1, -2, 7], "color": [0, 0, 1]}, {"position": [-2, 5, 3], "color": [1, 1, 1]}], "reflectance": {"diffuse": ["0.2", "0.7", "0.3"]}, "light": 1},
+    2: {"point": [3, 3, 0], "normal": [1, 0, 0], "observer": [6, 7, 0], "lights": [{"position": [6, 2, -1], "color": ["0.5", "0.5", "0.5"]}], "reflectance": {"diffuse": ["0.4", "0.9", "0.2"]}},
+    3: {"point": [3, 0, 3], "normal": [1, 1, 0], "observer": [3, 4, 6], "lights": [{"position": [6, 0, -1], "color": [1, 0, 1]}], "reflectance": {"diffuse": ["0.1", "0.5", "0.8"]}},
 }  # fmt: skip
 
 
@@ -211,6 +199,7 @@ def test_golden_seeds(seed):
 
 
 def test_golden_seed_2_by_hand():
-    # l − x = (2, 0, 4), |·| = 2√5, N·L = 4/(2√5) = 2/√5; yellow light: (0.1, 0.3, 0)·2/√5
+    # l − x = (3, −1, −1), |·| = √11, N·L = 3/√11; grey light ½: (0.2, 0.45, 0.1)·3/√11
     exp = K.expected(GOLDEN[2])
-    assert exp.values == pytest.approx([0.1 * 2 / math.sqrt(5), 0.3 * 2 / math.sqrt(5), 0.0])
+    r11 = math.sqrt(11)
+    assert exp.values == pytest.approx([0.6 / r11, 1.35 / r11, 0.3 / r11], rel=1e-15)

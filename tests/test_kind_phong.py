@@ -117,37 +117,23 @@ def test_validation_errors_name_the_field(change, field):
     assert err.value.field == field
 
 
-def test_generated_scenes_are_front_lit_and_conventions_agree():
-    for seed in range(100):
+def test_generated_scenes_have_several_lights_some_behind_and_conventions_agree():
+    behind = 0
+    for seed in range(200):
         sc = lc.scene_of(generate("phong", seed).params)
-        assert all(lc.facing(sc)) and not any(lc.conventions_differ(sc))
-        assert 1 <= len(sc.lights) <= 3
+        assert not any(lc.conventions_differ(sc))
+        assert 2 <= len(sc.lights) <= 3  # "several lights"
+        assert lc.facing(sc)[0]  # the first light makes the highlight
+        behind += any(lc.behind(sc))
+        if any(lc.behind(sc)):  # the slides' "sonst 0": a missing clamp is named
+            assert "no-clamp" in {m.code for m in K.misconceptions(generate("phong", seed).params)}
+    assert 40 <= behind <= 120  # about a third (BEHIND_ONE_IN = 2, before rejections)
 
 
 GOLDEN = {
-    1: {
-        "point": [3, 3, 0], "normal": [0, 0, 1], "observer": [0, 3, 4],
-        "lights": [{"position": [7, 1, 4], "color": [1, 1, 1]},
-                   {"position": [-2, 8, 6], "color": [1, 1, 1]}],
-        "reflectance": {"ambient": ["0.4", "0.9", "0.4"], "diffuse": ["0.4", "0.9", "0.4"],
-                        "specular": ["0.1", "0.1", "0.1"]},
-        "ambient_light": ["0.3", "0.3", "0.3"], "shininess": 10,
-    },
-    2: {
-        "point": [3, 2, 0], "normal": [0, 0, 1], "observer": [5, 2, 2],
-        "lights": [{"position": [2, 2, 2], "color": [0, 1, 0]}],
-        "reflectance": {"ambient": ["0.4", "0.6", "0.4"], "diffuse": ["0.7", "0.5", "0.1"],
-                        "specular": ["0.5", "0.5", "0.5"]},
-        "ambient_light": ["0.2", "0.2", "0.4"], "shininess": 3,
-    },
-    3: {
-        "point": [3, 1, 2], "normal": [0, 0, 1], "observer": [3, 2, 4],
-        "lights": [{"position": [5, -1, 3], "color": [1, 1, 1]},
-                   {"position": [1, 3, 3], "color": [1, 0, 1]}],
-        "reflectance": {"ambient": ["0.9", "0.7", "0.1"], "diffuse": ["0.9", "0.7", "0.1"],
-                        "specular": ["0.4", "0.4", "0.4"]},
-        "ambient_light": ["0.2", "0.2", "0.4"], "shininess": 8,
-    },
+    1: {"point": [1, 0, 3], "normal": [0, 1, 0], "observer": [-1, 2, 2], "lights": [{"position": [1, 4, 6], "color": [1, 0, 0], "specular": ["0.5", "0.5", "0.5"]}, {"position": [-1, 1, 5], "color": [0, 1, 0], "specular": [1, 1, 1]}, {"position": [7, 2, 0], "color": [1, 1, 1], "specular": [1, 0, 1]}], "reflectance": {"ambient": ["0.3", "0.9", "0.9"], "diffuse": ["0.3", "0.9", "0.9"], "specular": ["0.9", "0.8", "0.1"]}, "ambient_light": ["0.2", "0.2", "0.2"], "shininess": 5},
+    2: {"point": [3, 0, 2], "normal": [0, 0, 2], "observer": [2, 2, 4], "lights": [{"position": [1, -1, 4], "color": [1, 0, 0], "specular": [1, 1, 1]}, {"position": [3, 4, 5], "color": [1, 1, 1], "specular": [1, 0, 1]}], "reflectance": {"ambient": ["0.4", "0.3", "0.5"], "diffuse": ["0.4", "0.3", "0.5"], "specular": ["0.7", "0.7", "0.9"]}, "ambient_light": ["0.1", "0.1", "0.1"], "shininess": 1},
+    3: {"point": [3, 1, 2], "normal": [0, 0, 1], "observer": [5, 0, 4], "lights": [{"position": [2, -1, 4], "color": [1, 1, 0], "specular": ["0.5", "0.5", "0.5"]}, {"position": [5, 5, 6], "color": [1, 1, 1], "specular": ["0.5", "0.5", "0.5"]}, {"position": [7, 3, 6], "color": [1, 0, 1], "specular": ["0.5", "0.5", "0.5"]}], "reflectance": {"ambient": ["0.6", "0.6", "0.5"], "diffuse": ["0.6", "0.6", "0.5"], "specular": ["0.5", "0.9", "0.5"]}, "ambient_light": ["0.3", "0.3", "0.3"], "shininess": 2},
 }  # fmt: skip
 
 
@@ -157,11 +143,14 @@ def test_golden_seeds(seed):
 
 
 def test_golden_seed_2_by_hand():
-    # E = (2,0,2)/(2√2) = (√2/2, 0, √2/2); L = (−1,0,2)/√5, N·L = 2/√5;
-    # R = (1, 0, 2)/√5, R·E = 3/√10; green light:
-    # G = 0.6·0.2 + 0.5·2/√5 + 0.5·(3/√10)^3; R = 0.4·0.2 = 0.08; B = 0.4·0.4 = 0.16
-    g = 0.12 + 0.5 * 2 / 5**0.5 + 0.5 * (3 / 10**0.5) ** 3
-    assert K.expected(GOLDEN[2]).values == pytest.approx((0.08, g, 0.16), abs=1e-14)
+    # N = (0, 0, 1); E = (−1, 2, 2)/3. Light 1: L = (−2, −1, 2)/3, N·L = 2/3,
+    # R = (2, 1, 2)/3, R·E = 4/9, m = 1. Light 2: L = (0, 4, 3)/5, N·L = 3/5,
+    # R = (0, −4, 3)/5, R·E = −2/15 → no highlight. Ambient (0.04, 0.03, 0.05);
+    # diffuse (4/15, 0, 0) + (0.24, 0.18, 0.3); specular 4/9·(0.7, 0.7, 0.9):
+    # R = 1/25 + 4/15 + 6/25 + 14/45 = 193/225, G = 3/100 + 9/50 + 14/45 = 469/900,
+    # B = 1/20 + 3/10 + 2/5 = 3/4
+    assert K.expected(GOLDEN[2]).values == pytest.approx((193 / 225, 469 / 900, 3 / 4))
+    assert K.explain(GOLDEN[2], "en").answer_exact == "(193/225, 469/900, 3/4)"
 
 
 def test_mistaken_evaluator_without_mistakes_is_the_key():

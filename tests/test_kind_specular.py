@@ -170,21 +170,9 @@ def test_observer_is_required():
 
 
 GOLDEN = {
-    1: {
-        "point": [0, 2, 2], "normal": [0, 0, 2], "observer": [-7, 0, 6],
-        "lights": [{"position": [6, 5, 4], "color": [1, "0.5", 0]}],
-        "reflectance": {"specular": ["0.9", "0.9", "0.9"]}, "shininess": 6,
-    },
-    2: {
-        "point": [2, 0, 3], "normal": [0, 1, 0], "observer": [-1, 4, 7],
-        "lights": [{"position": [4, 4, -1], "color": [1, 1, 0]}],
-        "reflectance": {"specular": ["0.2", "0.2", "0.2"]}, "shininess": 8,
-    },
-    3: {
-        "point": [3, 1, 3], "normal": [0, 1, 0], "observer": [1, 5, 3],
-        "lights": [{"position": [4, 3, 5], "color": [0, 1, 0]}],
-        "reflectance": {"specular": ["0.9", "0.9", "0.9"]}, "shininess": 4,
-    },
+    1: {"point": [3, 0, 3], "normal": [0, 0, 1], "observer": [3, 3, 7], "lights": [{"position": [0, -6, 5], "color": [0, "0.5", 1], "specular": [1, 0, 1]}], "reflectance": {"specular": ["0.5", "0.8", "0.6"]}, "shininess": 3},
+    2: {"point": [0, 0, 2], "normal": [0, 0, 2], "observer": [4, 2, 6], "lights": [{"position": [-6, 2, 5], "color": [1, 1, 1], "specular": [0, "0.5", 1]}], "reflectance": {"specular": ["0.8", "0.6", "0.8"]}, "shininess": 3},
+    3: {"point": [1, 2, 2], "normal": [0, 0, 1], "observer": [1, -1, 6], "lights": [{"position": [-1, 3, 4], "color": [1, 1, 1], "specular": [0, 0, 1]}], "reflectance": {"specular": ["0.7", "0.4", "0.5"]}, "shininess": 6},
 }  # fmt: skip
 
 
@@ -194,12 +182,12 @@ def test_golden_seeds(seed):
 
 
 def test_golden_seed_3_by_hand():
-    # l − x = (1, 2, 2), |·| = 3, L = (1,2,2)/3, N·L = 2/3, R = (−1, 2, −2)/3;
-    # e − x = (−2, 4, 0), |·| = 2√5, R·E = (2 + 8)/(3·2√5) = 5/(3√5) = √5/3;
-    # (√5/3)^4 = 25/81; green light: (0, 0.9·25/81, 0) = (0, 5/18, 0)
+    # e − x = (0, −3, 4), |·| = 5, E = (0, −3, 4)/5; l − x = (−2, 1, 2), |·| = 3, N·L = 2/3;
+    # R = 2(2/3)(0, 0, 1) − L = (2, −1, 2)/3, R·E = (3 + 8)/15 = 11/15; m = 6;
+    # L_s = (0, 0, 1), r_s = (0.7, 0.4, 0.5): B = 0.5·(11/15)^6 = 1771561/22781250
     exp = K.expected(GOLDEN[3])
-    assert exp.values == pytest.approx((0.0, 5 / 18, 0.0), abs=1e-15)
-    assert K.explain(GOLDEN[3], "en").answer_exact == "(0, 5/18, 0)"
+    assert exp.values == pytest.approx((0.0, 0.0, 1771561 / 22781250), abs=1e-15)
+    assert K.explain(GOLDEN[3], "en").answer_exact == "(0, 0, 1771561/22781250)"
 
 
 def test_mistaken_evaluator_without_mistakes_is_the_key():

@@ -8,6 +8,7 @@ agrees with the key.
 
 from __future__ import annotations
 
+import functools
 import json
 import subprocess
 import sys
@@ -16,10 +17,12 @@ from fractions import Fraction
 import pytest
 
 from cgtutor.kinds import get_kind, kind_names
-from cgtutor.kinds.base import Verdict
-from cgtutor.sheets.sheet import generate
+from cgtutor.kinds.base import Verdict, distinct_misconceptions
+from cgtutor.sheets.sheet import generate as _generate
 
 ROUND_TRIP_SEEDS = range(1000)
+#: One generation per (kind, seed) for all the tests of this module (generators are pure).
+generate = functools.cache(_generate)
 EXPLAIN_SEEDS = range(0, 1000, 50)
 
 
@@ -51,8 +54,29 @@ def test_registry_kind_has_every_duty(name):
         assert de.strip() and en.strip() and de != en
 
 
+def _credit_without(exp, nulls, changed_parts, given):
+    """The score the credit model (docs/credit.md) gives the answer ``values`` of a named
+    mistake: components right and outside the parts the mistake changes earn credit, unless
+    a null answer is right there too; such a right "given-away" component does not count at
+    all, every other one counts. ``given`` is the answer as parsed (the mistake's values
+    written to the exercise's precision)."""
+    tol = exp.tolerance
+    part = exp.part_of()
+    n = len(exp.values)
+    right = [tol.accepts(given[i], exp.values[i]) for i in range(n)]
+    away = [any(tol.accepts_number(z.values[i], exp.values[i]) for z in nulls) for i in range(n)]
+    credited = [right[i] and not away[i] and part[i] not in changed_parts for i in range(n)]
+    counted = [not (right[i] and away[i]) or part[i] in changed_parts for i in range(n)]
+    return sum(credited) / sum(counted) if any(counted) else 0.0
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("name", kind_names())
 def test_round_trip_over_seeds(name):
+    """Over 1,000 generated variants: the key is correct; a null answer (all zeros, a copied
+    input, the ambient term alone) scores 0; the named mistakes are pairwise distinct (and
+    distinct from the key and the null answers), each is named alone and scores 0 on every
+    part it changes; a perturbed answer fails."""
     k = get_kind(name)
     seen_codes: set[str] = set()
     for seed in ROUND_TRIP_SEEDS:
@@ -64,18 +88,61 @@ def test_round_trip_over_seeds(name):
             res = k.check(ex.params, exp.canonical(lang), lang)
             assert res.verdict is Verdict.CORRECT, (seed, lang, exp.canonical(lang), res)
             assert res.score == 1.0
+        nulls = k.null_answers(ex.params)
+        if exp.choices is None:
+            assert any(z.code == "all-zero" or set(z.values) == {0} for z in nulls)
+        for z in nulls:
+            res = k.check(ex.params, exp.text_for(z.values, "en"), "en")
+            assert res.score == 0 and res.verdict is Verdict.INCORRECT, (seed, z, res)
+            assert res.code == z.code, (seed, z, res)
         wrong = k.misconceptions(ex.params)
         assert len({m.code for m in wrong}) >= 3
+        assert distinct_misconceptions(exp, wrong, nulls), (seed, wrong)
+        part = exp.part_of()
         for mis in wrong:
             text = exp.text_for(mis.values, "en")
             res = k.check(ex.params, text, "en")
-            assert res.code == mis.code, (seed, mis, text, res)
+            assert res.code == mis.code and res.candidates == (mis.code,), (seed, mis, res)
             assert res.verdict is not Verdict.CORRECT
+            changed = {
+                part[i]
+                for i in range(len(exp.values))
+                if not exp.tolerance.accepts_number(mis.values[i], exp.values[i])
+            }
+            given = k.parse(ex.params, text, exp=exp).values
+            assert res.score == pytest.approx(_credit_without(exp, nulls, changed, given))
+            assert res.score < 1
             seen_codes.add(mis.code)
         bad = _perturbed(exp)
         res = k.check(ex.params, bad, "en")
         assert res.verdict in (Verdict.INCORRECT, Verdict.PARTIAL), (seed, bad, res)
     assert seen_codes <= set(k.messages)
+
+
+@pytest.mark.slow
+def test_lighting_variants_stress_what_the_slides_stress():
+    """A share of the diffuse and phong variants has a light behind the surface; no variant
+    has N·L = 1 (then r_d ⊙ L_d is the answer and nothing is normalised); the specular and
+    phong answers' exact forms stay short (each channel at most MAX_GENERATED_EXACT
+    characters, as p/q: their directions all have rational lengths)."""
+    from cgtutor.answers import fraction_text
+    from cgtutor.kinds import _lighting_common as lc
+
+    behind = {"diffuse": 0, "phong": 0}
+    for name in ("diffuse", "specular", "phong"):
+        for seed in ROUND_TRIP_SEEDS:
+            sc = lc.scene_of(generate(name, seed).params)
+            assert not lc.cosine_is_one(sc), (name, seed)
+            if name in behind:
+                behind[name] += any(lc.behind(sc))
+            if name != "diffuse":
+                every = range(len(sc.lights)) if name == "phong" else None
+                exact = lc.rational_answer(sc, specular=True, ambient=name == "phong",
+                                           lights=every)  # fmt: skip
+                assert exact is not None, (name, seed)
+                assert max(len(fraction_text(v)) for v in exact) <= lc.MAX_GENERATED_EXACT
+    n = len(ROUND_TRIP_SEEDS)
+    assert behind["diffuse"] >= n // 10 and behind["phong"] >= n // 10, behind
 
 
 @pytest.mark.parametrize("name", kind_names())

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from enum import StrEnum
 from fractions import Fraction
 
@@ -102,6 +103,9 @@ class Tolerance(Record):
 
         Raises DomainError for a non-finite ``expected`` (an answer-key bug).
         """
+        quick = self._float_decision(given, expected)
+        if quick is not None:
+            return quick
         exact_e = not isinstance(expected, float)
         e = _exact_of(expected, "An expected value")
         if isinstance(given, Scalar):
@@ -114,6 +118,37 @@ class Tolerance(Record):
         if not (exact_e and exact_g):
             band += FLOAT_SLACK_RELATIVE * max(abs(e), abs(g))
         return abs(g - e) <= band
+
+    def _float_decision(
+        self, given: Scalar | float | Fraction | int, expected: float | Fraction | int
+    ) -> bool | None:
+        """The verdict of :meth:`accepts` when floats decide it for sure: the distance is
+        more than a relative 1e-9 (plus 1e-12 of the magnitudes) away from the band's edge,
+        far beyond any rounding of the floats involved; None near the edge, where the exact
+        comparison decides."""
+        k = self.kind
+        if k is ToleranceKind.SIGNIFICANT:
+            return None
+        g = given.value if isinstance(given, Scalar) else given
+        try:
+            gf, ef = float(g), float(expected)
+        except (OverflowError, TypeError, ValueError):
+            return None
+        if not (math.isfinite(gf) and math.isfinite(ef)):
+            return None
+        if k is ToleranceKind.PLACES:
+            band = 0.5 * 10.0 ** -int(self.value)
+        elif k is ToleranceKind.ABSOLUTE:
+            band = float(self.value)
+        else:
+            band = float(self.value) * abs(ef)
+        d = abs(gf - ef)
+        margin = 1e-9 * band + 1e-12 * max(abs(gf), abs(ef))
+        if d > band + margin:
+            return False
+        if d < band - margin:
+            return True
+        return None
 
     def accepts_number(
         self, given: float | Fraction | int, expected: float | Fraction | int

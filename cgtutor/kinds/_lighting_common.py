@@ -29,10 +29,10 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.answers import Tolerance, format_number
+from cgtutor.answers import Tolerance, format_number, fraction_text
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import Expected, Figure, Misconception, Number, Step, tr
+from cgtutor.kinds.base import COPIED_INPUT, Expected, Figure, Misconception, Number, Step, tr
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import lighting
 from cgtutor.math.lighting import Backface, SpecularModel
@@ -90,6 +90,22 @@ AMBIENT_PER_LIGHT = "ambient-per-light"
 MISSING_AMBIENT = "missing-ambient"
 MISSING_SPECULAR = "missing-specular"
 ONLY_FIRST_LIGHT = "only-first-light"
+LIGHT_COLOR_IGNORED = "light-color-ignored"
+REFLECTANCE_FORGOTTEN = "reflectance-forgotten"
+POSITION_AS_DIRECTION = "position-as-direction"
+EYE_POSITION_AS_DIRECTION = "eye-position-as-direction"
+ROUNDED_EARLY = "rounded-early"
+GLSL_REFLECT_SIGN = "glsl-reflect-sign"
+#: The specular kind's all-zero answer: no highlight (also what R of the wrong sign gives).
+NO_HIGHLIGHT = "no-highlight"
+CLAMPED_TO_ONE = "clamped-to-one"
+ALL_LIGHTS_SUMMED = "all-lights-summed"
+WRONG_LIGHT = "wrong-light"
+#: A null answer of the phong kind: the ambient term r_a ⊙ L_a alone.
+AMBIENT_ONLY = "ambient-only"
+#: Places to which ROUNDED_EARLY rounds the cosines (as a hand computation that writes
+#: N·L ≈ 0,83 and goes on with it).
+EARLY_PLACES = 2
 
 #: The German and English messages of every code (explain the mistake, never the answer).
 MESSAGES: dict[str, tuple[str, str]] = {
@@ -104,8 +120,8 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "The normal was not normalised. N must have length 1 as well: N = n/|n|.",
     ),
     OBSERVER_IN_DIFFUSE: (
-        "Für den diffusen Anteil wurde die Richtung zum Betrachter statt der Richtung zum "
-        "Licht verwendet. Diffuse Reflexion hängt nur von N·L ab, nicht vom Betrachter.",
+        "Für den diffusen Anteil wurde die Richtung zum Beobachter statt der Richtung zum "
+        "Licht verwendet. Diffuse Reflexion hängt nur von N·L ab, nicht vom Beobachter.",
         "The direction to the observer was used for the diffuse term instead of the direction "
         "to the light. Diffuse reflection depends only on N·L, not on the observer.",
     ),
@@ -159,13 +175,80 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "The ambient term r_a ⊙ L_a is missing from the sum.",
     ),
     MISSING_SPECULAR: (
-        "Der spiegelnde (spekulare) Anteil fehlt in der Summe.",
-        "The specular term is missing from the sum.",
+        "Der spekulare Anteil fehlt in der Summe (auch ein reflektierter Vektor mit falschem "
+        "Vorzeichen, wie ihn GLSLs reflect(L, N) liefert, lässt ihn verschwinden: "
+        "R = 2(N·L)N − L = reflect(−L, N)).",
+        "The specular term is missing from the sum (a reflected vector of the wrong sign, as "
+        "GLSL's reflect(L, N) gives, makes it vanish too: R = 2(N·L)N − L = reflect(−L, N)).",
+    ),
+    NO_HIGHLIGHT: (
+        "Die Antwort ist 0: kein Glanzlicht. Gefragt ist r_s ⊙ L_s · max(cos, 0)^m mit dem "
+        "spekularen Kosinus der Szene. Ein reflektierter Vektor mit falschem Vorzeichen "
+        "(GLSLs reflect(L, N) statt reflect(−L, N)) gibt genau diese 0.",
+        "The answer is 0: no highlight. The question asks r_s ⊙ L_s · max(cos, 0)^m with the "
+        "scene's specular cosine. A reflected vector of the wrong sign (GLSL's reflect(L, N) "
+        "instead of reflect(−L, N)) gives exactly this 0.",
     ),
     ONLY_FIRST_LIGHT: (
-        "Es wurde nur die erste Lichtquelle berücksichtigt. Diffuser und spiegelnder Anteil "
+        "Es wurde nur die erste Lichtquelle berücksichtigt. Diffuser und spekularer Anteil "
         "werden über alle Lichtquellen summiert.",
         "Only the first light was used. The diffuse and specular terms are summed over all lights.",
+    ),
+    LIGHT_COLOR_IGNORED: (
+        "Die Farbe der Lichtquelle fehlt: der Reflexionskoeffizient wird komponentenweise mit "
+        "der Lichtfarbe multipliziert (r ⊙ L), ein farbiges Licht ist nicht weiß.",
+        "The light's colour is missing: the reflectance is multiplied component-wise by the "
+        "light's colour (r ⊙ L); a coloured light is not white.",
+    ),
+    REFLECTANCE_FORGOTTEN: (
+        "Der Reflexionskoeffizient der Fläche fehlt: das Licht wird mit r ⊙ L gewichtet, "
+        "nicht mit der Lichtfarbe allein.",
+        "The surface's reflectance is missing: the light is weighted by r ⊙ L, not by the "
+        "light's colour alone.",
+    ),
+    POSITION_AS_DIRECTION: (
+        "Die Position der Lichtquelle wurde als Richtung verwendet. Die Richtung zum Licht "
+        "geht vom Flächenpunkt aus: L = (l − x)/|l − x|.",
+        "The light's position was used as the direction. The direction to the light starts "
+        "at the surface point: L = (l − x)/|l − x|.",
+    ),
+    EYE_POSITION_AS_DIRECTION: (
+        "Die Position des Beobachters wurde als Richtung verwendet. Die Richtung zum "
+        "Beobachter geht vom Flächenpunkt aus: E = (e − x)/|e − x|.",
+        "The observer's position was used as the direction. The direction to the observer "
+        "starts at the surface point: E = (e − x)/|e − x|.",
+    ),
+    ROUNDED_EARLY: (
+        "Zwischenergebnisse (die Kosinus) wurden zu früh gerundet; der Fehler wächst durch "
+        "die weiteren Schritte. Mit vollen Stellen weiterrechnen und erst am Ende runden.",
+        "Intermediate values (the cosines) were rounded too early; the error grows in the "
+        "later steps. Keep every digit and round only at the end.",
+    ),
+    GLSL_REFLECT_SIGN: (
+        "Der reflektierte Vektor zeigt in die falsche Richtung: GLSLs reflect(I, N) "
+        "erwartet den einfallenden Vektor I = −L; R = 2(N·L)N − L = reflect(−L, N).",
+        "The reflected vector points the wrong way: GLSL's reflect(I, N) takes the incident "
+        "vector I = −L; R = 2(N·L)N − L = reflect(−L, N).",
+    ),
+    CLAMPED_TO_ONE: (
+        "Das Ergebnis wurde auf 1 abgeschnitten. Gefragt ist die Leuchtdichte; sie darf "
+        "größer als 1 sein (abgeschnitten wird nur für die Anzeige).",
+        "The result was clamped to 1. The luminance is asked; it may exceed 1 (it is "
+        "clamped only for display).",
+    ),
+    ALL_LIGHTS_SUMMED: (
+        "Gefragt ist der Anteil einer einzigen Lichtquelle, nicht die Summe über alle.",
+        "The term of one light source is asked, not the sum over all of them.",
+    ),
+    WRONG_LIGHT: (
+        "Das ist der Anteil einer anderen Lichtquelle als der gefragten.",
+        "This is the term of another light source than the one asked.",
+    ),
+    AMBIENT_ONLY: (
+        "Das ist nur der ambiente Anteil r_a ⊙ L_a; diffuser und spekularer Anteil der "
+        "Lichtquellen fehlen ganz.",
+        "This is the ambient term r_a ⊙ L_a alone; the lights' diffuse and specular terms "
+        "are missing.",
     ),
 }
 
@@ -200,12 +283,17 @@ class Scene(Record):
     shininess: Fraction
     model: SpecularModel
     backface: Backface
-    light: int  # 1-based index of the light asked (diffuse/specular)
+    light: int  # 1-based index of the light asked (diffuse/specular); 0: all lights summed
     tolerance: Tolerance
 
     @property
     def asked(self) -> Light:
         return self.lights[self.light - 1]
+
+    @property
+    def asked_lights(self) -> list[int]:
+        """The 0-based indices of the lights whose terms the answer sums."""
+        return list(range(len(self.lights))) if self.light == 0 else [self.light - 1]
 
 
 class SceneFields(Record):
@@ -236,6 +324,8 @@ class SceneFields(Record):
 
 
 ZERO: Vec = (Fraction(0), Fraction(0), Fraction(0))
+#: ``light = "all"``: the answer sums the term over every light.
+ALL_LIGHTS = "all"
 
 
 def _json_vec(v: Sequence[Fraction]) -> list[int | str]:
@@ -380,9 +470,13 @@ def validate_scene(
                 params["backface"], [str(x) for x in Backface], exercise=exercise, field="backface"
             )
     if fields.asks_light and "light" in params:
-        out["light"] = schema.integer(
-            params["light"], exercise=exercise, field="light", minimum=1, maximum=len(lights_out)
-        )
+        if params["light"] == ALL_LIGHTS:
+            out["light"] = ALL_LIGHTS
+        else:
+            out["light"] = schema.integer(
+                params["light"], exercise=exercise, field="light", minimum=1,
+                maximum=len(lights_out),
+            )  # fmt: skip
     if "tolerance" in params:
         out["tolerance"] = schema.tolerance_field(
             params["tolerance"], exercise=exercise, positive=True
@@ -433,7 +527,7 @@ def _scene_of(params: Mapping[str, Any]) -> Scene:
         shininess=schema.exact(params.get("shininess", 1)),
         model=SpecularModel(params.get("model", SpecularModel.PHONG)),
         backface=Backface(params.get("backface", Backface.OPENGL)),
-        light=int(params.get("light", 1)),
+        light=0 if params.get("light") == ALL_LIGHTS else int(params.get("light", 1)),
         tolerance=schema.tolerance_of(params, DEFAULT_TOLERANCE),
     )
 
@@ -548,7 +642,13 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
     x = _f(sc.point)
     n = _f(sc.normal)
     N = tuple(n) if NORMAL_NOT_NORMALIZED in mk else _unit(n)
-    E = _unit(_sub(_f(_eye(sc)), x))
+    eye = _f(_eye(sc))
+    E = _unit(eye) if EYE_POSITION_AS_DIRECTION in mk else _unit(_sub(eye, x))
+    early = ROUNDED_EARLY in mk
+
+    def cut(c: float) -> float:
+        return round(c, EARLY_PLACES) if early else c
+
     model = sc.model
     if BLINN_FOR_PHONG in mk or PHONG_FOR_BLINN in mk:
         model = SpecularModel.BLINN if model is SpecularModel.PHONG else SpecularModel.PHONG
@@ -556,6 +656,10 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
 
     def color(r: Vec, c: Vec) -> FVec:
         rf, cf = _f(r), _f(c)
+        if LIGHT_COLOR_IGNORED in mk:
+            cf = [1.0, 1.0, 1.0]
+        if REFLECTANCE_FORGOTTEN in mk:
+            rf = [1.0, 1.0, 1.0]
         if COLOR_NOT_COMPONENTWISE in mk:
             s = _dot(rf, cf)
             return (s, s, s)
@@ -564,24 +668,26 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
     diffs: list[FVec] = []
     specs: list[FVec] = []
     for light in sc.lights:
-        d = _sub(_f(light.position), x)
+        d = _f(light.position) if POSITION_AS_DIRECTION in mk else _sub(_f(light.position), x)
         if VECTOR_REVERSED in mk:
             d = _scale(-1.0, d)
         L = d if LIGHT_NOT_NORMALIZED in mk else _unit(d)
-        n_dot_l = _dot(N, L)
-        k_d = _dot(N, E) if OBSERVER_IN_DIFFUSE in mk else n_dot_l
+        n_dot_l = cut(_dot(N, L))
+        k_d = cut(_dot(N, E)) if OBSERVER_IN_DIFFUSE in mk else n_dot_l
         if NO_CLAMP not in mk:
             k_d = max(k_d, 0.0)
         diffs.append(_scale(k_d, color(sc.r_d, light.color)))
         if model is SpecularModel.PHONG:
             two = _scale(2.0 * n_dot_l, N)
             R = _add(two, L) if REFLECT_PLUS in mk else _sub(two, L)
-            cosine = _dot(R, E)
+            if GLSL_REFLECT_SIGN in mk:
+                R = _scale(-1.0, R)  # reflect(L, N) = L − 2(N·L)N = −R
+            cosine = cut(_dot(R, E))
         else:
             H = _add(L, E)
             if HALFWAY_NOT_NORMALIZED not in mk:
                 H = _unit(H)
-            cosine = _dot(N, H)
+            cosine = cut(_dot(N, H))
         s = _power(cosine, m)
         if sc.backface is Backface.OPENGL and n_dot_l <= 0.0:
             s = 0.0
@@ -649,10 +755,154 @@ def separated_misconceptions(
             continue
         if _coincide(v, exp.values, exp.tolerance):
             continue
-        if any(_coincide(v, k.values, exp.tolerance) for k in kept):
-            continue
+        if any(k.code == code and _coincide(v, k.values, exp.tolerance) for k in kept):
+            continue  # the same mistake reached twice (the same answer)
         kept.append(Misconception(code, v))
     return kept
+
+
+def well_separated(
+    exp: Expected, wrong: Sequence[Misconception], nulls: Sequence[Misconception]
+) -> bool:
+    """For generators: every mistake's answer is more than :data:`SEPARATION_FACTOR`
+    half-widths away from every other mistake's and from every null answer (so grading can
+    name it for sure), and no null answer is near the key."""
+    tol = exp.tolerance
+    if any(_coincide(z.values, exp.values, tol) for z in nulls):
+        return False
+    for i, m in enumerate(wrong):
+        if any(_coincide(m.values, z.values, tol) for z in nulls):
+            return False
+        if any(_coincide(m.values, o.values, tol) for o in wrong[i + 1 :]):
+            return False
+    return True
+
+
+def scene_vectors(sc: Scene) -> list[Vec]:
+    """Every vector of three numbers the statement shows (what an answer could copy)."""
+    out: list[Vec] = [sc.point, sc.normal]
+    if sc.observer is not None:
+        out.append(sc.observer)
+    for light in sc.lights:
+        out += [light.position, light.color]
+        if light.specular_color is not None:
+            out.append(light.specular_color)
+    out += [v for v in (sc.r_a, sc.r_d, sc.r_s, sc.ambient_light) if v != ZERO]
+    return out
+
+
+def copied_inputs(sc: Scene) -> list[Misconception]:
+    """The null answers of a lighting kind besides all zeros: each input vector copied."""
+    seen: set[Vec] = set()
+    out = []
+    for v in scene_vectors(sc):
+        if v not in seen and v != ZERO:
+            seen.add(v)
+            out.append(Misconception(COPIED_INPUT, tuple(v)))
+    return out
+
+
+#: The longest exact form (characters of ``p/q``) of a channel of a generated specular or
+#: phong answer: the slides' answers are short (√2/2, 1/4), so are generated ones.
+MAX_GENERATED_EXACT = 24
+
+
+def _isqrt_exact(q: Fraction) -> Fraction | None:
+    """√q when q is the square of a fraction, else None."""
+    if q < 0:
+        return None
+    a, b = math.isqrt(q.numerator), math.isqrt(q.denominator)
+    return Fraction(a, b) if a * a == q.numerator and b * b == q.denominator else None
+
+
+def _runit(v: Sequence[Fraction]) -> tuple[Fraction, ...] | None:
+    n = _isqrt_exact(frac_dot(v, v))
+    if not n:
+        return None
+    return tuple(c / n for c in v)
+
+
+def rational_answer(
+    sc: Scene, *, specular: bool, ambient: bool, lights: Sequence[int] | None = None
+) -> list[Fraction] | None:
+    """The exact answer as fractions when every direction has a rational length (the
+    diffuse and, with ``specular``, the specular terms of ``lights`` (default: the asked
+    lights); with ``ambient``
+    the ambient term too), else None. No sympy: generators use it to keep exact answers
+    short (:data:`MAX_GENERATED_EXACT`)."""
+    N = _runit(sc.normal)
+    if N is None:
+        return None
+    x = sc.point
+    E = None
+    if specular:
+        if sc.observer is None or sc.shininess.denominator != 1:
+            return None
+        E = _runit([a - b for a, b in zip(sc.observer, x, strict=True)])
+        if E is None:
+            return None
+    m = int(sc.shininess)
+    acc = [sc.r_a[c] * sc.ambient_light[c] if ambient else Fraction(0) for c in range(3)]
+    for j in sc.asked_lights if lights is None else lights:
+        light = sc.lights[j]
+        L = _runit([a - b for a, b in zip(light.position, x, strict=True)])
+        if L is None:
+            return None
+        nl = frac_dot(N, L)
+        for c in range(3):
+            acc[c] += sc.r_d[c] * light.color[c] * max(nl, Fraction(0))
+        if not specular or E is None:
+            continue
+        if sc.model is SpecularModel.PHONG:
+            R = [2 * nl * n - lc for n, lc in zip(N, L, strict=True)]
+            cos = frac_dot(R, E)
+        else:
+            H = _runit([a + b for a, b in zip(L, E, strict=True)])
+            if H is None:
+                return None
+            cos = frac_dot(N, H)
+        spec = Fraction(0) if cos <= 0 or (sc.backface is Backface.OPENGL and nl <= 0) else cos**m
+        for c in range(3):
+            acc[c] += sc.r_s[c] * light.L_s[c] * spec
+    return acc
+
+
+def exact_short(values: Sequence[Fraction] | None) -> bool:
+    """Every channel's exact form ``p/q`` has at most :data:`MAX_GENERATED_EXACT` characters."""
+    return values is not None and all(len(fraction_text(v)) <= MAX_GENERATED_EXACT for v in values)
+
+
+def cosine_is_one(sc: Scene) -> bool:
+    """Some light lies exactly along the normal (N·L = 1): then r_d ⊙ L_d is the answer and
+    the normalisation is never exercised."""
+    for light in sc.lights:
+        d = [a - b for a, b in zip(light.position, sc.point, strict=True)]
+        nd = frac_dot(sc.normal, d)
+        if nd > 0 and nd * nd == frac_dot(sc.normal, sc.normal) * frac_dot(d, d):
+            return True
+    return False
+
+
+def behind(sc: Scene) -> list[bool]:
+    """Per light: N·(l − x) < 0, the light is behind the surface."""
+    out = []
+    for light in sc.lights:
+        d = [a - b for a, b in zip(light.position, sc.point, strict=True)]
+        out.append(frac_dot(sc.normal, d) < 0)
+    return out
+
+
+def summed(terms: Sequence[FVec], lights: Sequence[int]) -> FVec:
+    """Σ of the terms of the given lights (0-based), per channel."""
+    acc = [0.0, 0.0, 0.0]
+    for j in lights:
+        for c in range(3):
+            acc[c] += terms[j][c]
+    return (acc[0], acc[1], acc[2])
+
+
+def clamped_to_one(v: Sequence[float]) -> FVec:
+    return (min(v[0], 1.0), min(v[1], 1.0), min(v[2], 1.0))
 
 
 def total(t: Terms, lights: Sequence[int] | None = None) -> FVec:
@@ -687,7 +937,7 @@ def scene_table(sc: Scene, lang: str, *, rows: Sequence[tuple[str, str]] = ()) -
         [tr(lang, de="Normale n", en="normal n"), point_text(sc.normal, lang)],
     ]
     if sc.observer is not None:
-        body.append([tr(lang, de="Betrachter (Auge)", en="observer (eye)"),
+        body.append([tr(lang, de="Beobachter (Auge)", en="observer (eye)"),
                      point_text(sc.observer, lang)])  # fmt: skip
     for j, light in enumerate(sc.lights, 1):
         body.append([tr(lang, de=f"Licht {j}: Position", en=f"light {j}: position"),
@@ -696,7 +946,7 @@ def scene_table(sc: Scene, lang: str, *, rows: Sequence[tuple[str, str]] = ()) -
                      point_text(light.color, lang)])  # fmt: skip
         if light.specular_color is not None:
             body.append([
-                tr(lang, de=f"Licht {j}: spiegelnde Farbe L_s", en=f"light {j}: specular L_s"),
+                tr(lang, de=f"Licht {j}: spekulare Farbe L_s", en=f"light {j}: specular L_s"),
                 point_text(light.specular_color, lang),
             ])  # fmt: skip
     body.extend([a, b] for a, b in rows)
@@ -748,7 +998,7 @@ def backface_note(sc: Scene, j: int, lang: str) -> str:
     if sc.backface is Backface.OPENGL:
         return tr(
             lang,
-            de=f"Licht {j} liegt hinter der Fläche (N·L ≤ 0), der Spiegelkosinus ist aber "
+            de=f"Licht {j} liegt hinter der Fläche (N·L ≤ 0), der spekulare Kosinus ist aber "
             "positiv. Verwendet wird die OpenGL-Konvention (OpenGL 2.1 §2.14.1): kein "
             "Glanzlicht, wenn N·L ≤ 0. Die Folien verlangen nur R·E > 0 (backface = "
             '"slides") und gäben hier ein Glanzlicht.',
@@ -759,7 +1009,7 @@ def backface_note(sc: Scene, j: int, lang: str) -> str:
         )
     return tr(
         lang,
-        de=f"Licht {j} liegt hinter der Fläche (N·L ≤ 0), der Spiegelkosinus ist aber "
+        de=f"Licht {j} liegt hinter der Fläche (N·L ≤ 0), der spekulare Kosinus ist aber "
         "positiv. Verwendet wird die Konvention der Folien (nur R·E > 0 bzw. N·H > 0): es gibt "
         "ein Glanzlicht. OpenGL (2.1 §2.14.1) setzt es bei N·L ≤ 0 auf 0.",
         en=f"Light {j} is behind the surface (N·L ≤ 0), but the specular cosine is positive. "
@@ -779,7 +1029,7 @@ def convention_sentence(sc: Scene, lang: str) -> str:
         )
     return tr(
         lang,
-        de="Konvention (Folien): es zählt nur die Bedingung des Spiegelkosinus (> 0), auch "
+        de="Konvention (Folien): es zählt nur die Bedingung des spekularen Kosinus (> 0), auch "
         "wenn das Licht hinter der Fläche liegt.",
         en="Convention (slides): only the specular cosine condition (> 0) counts, even when "
         "the light is behind the surface.",
@@ -1055,7 +1305,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
         cos_name, cos_tex = f"N·H{tag}", rf"N \cdot H{tag}"
     steps.append(
         Step(
-            title=tr(lang, de=f"Spiegelkosinus {cos_name}", en=f"Specular cosine {cos_name}"),
+            title=tr(lang, de=f"Spekularer Kosinus {cos_name}", en=f"Specular cosine {cos_name}"),
             formula=cos_name,
             formula_tex=cos_tex,
             substitution=sub,
@@ -1093,7 +1343,7 @@ def observer_steps(sc: Scene, ex: ExactScene, lang: str) -> list[Step]:
     assert sc.observer is not None and ex.e is not None and ex.E is not None
     return [
         Step(
-            title=tr(lang, de="Richtung zum Betrachter", en="Direction to the observer"),
+            title=tr(lang, de="Richtung zum Beobachter", en="Direction to the observer"),
             formula="E = (eye − x)/|eye − x|",
             formula_tex=r"E = \frac{eye - x}{\lVert eye - x \rVert}",
             substitution=f"({point_text(sc.observer, lang)} − {point_text(sc.point, lang)})"
@@ -1182,6 +1432,34 @@ def nice_offset(rng: random.Random) -> tuple[int, int, int]:
     )
 
 
+#: The NORMALS of integer length (specular and phong keep every length rational).
+UNIT_LENGTH_NORMALS = tuple(
+    v for v in NORMALS if math.isqrt(sum(c * c for c in v)) ** 2 == sum(c * c for c in v)
+)
+
+
+def nice_offset_on_side(
+    rng: random.Random, n: Sequence[int], side: int, tries: int = 30
+) -> tuple[int, int, int] | None:
+    """A :func:`nice_offset` in front of the surface (``side = 1``) or behind it (``-1``)."""
+    for _ in range(tries):
+        d = nice_offset(rng)
+        if frac_dot(n, d) * side > 0:
+            return d
+    return None
+
+
+def blinn_observer(rng: random.Random, d: Sequence[int]) -> tuple[int, int, int]:
+    """An observer offset for light offset ``d`` whose half vector is a nice direction h:
+    e = 2(h·d)h − |h|²d mirrors d about h, so L + E ∥ h and every length is an integer
+    (H, N·H and the answer stay rational)."""
+    h = nice_offset(rng)
+    hh = frac_dot(h, h)
+    e = [2 * frac_dot(h, d) * a - hh * b for a, b in zip(h, d, strict=True)]
+    g = math.gcd(*(int(c) for c in e)) or 1
+    return (int(e[0]) // g, int(e[1]) // g, int(e[2]) // g)
+
+
 def offset(rng: random.Random) -> tuple[int, int, int]:
     """A small integer offset: :func:`nice_offset`, or random like the slides' (4, 0, 6)."""
     if rng.randint(0, 1):
@@ -1204,6 +1482,14 @@ def one_decimal_rgb(rng: random.Random, *, gray: bool = False) -> Vec:
         v = rng.choice(TENTHS)
         return (v, v, v)
     return (rng.choice(TENTHS), rng.choice(TENTHS), rng.choice(TENTHS))
+
+
+def coloured_rgb(rng: random.Random) -> Vec:
+    """A reflectance with one decimal whose channels are not all equal (a coloured surface)."""
+    while True:
+        v = one_decimal_rgb(rng)
+        if len(set(v)) > 1:
+            return v
 
 
 def json_rgb(v: Sequence[Fraction]) -> list[int | str]:

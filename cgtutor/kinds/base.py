@@ -25,7 +25,7 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -64,8 +64,58 @@ def tr(lang: str, *, de: str, en: str) -> str:
 class Verdict(StrEnum):
     CORRECT = "correct"
     PARTIAL = "partial"
+    #: The right values, but to fewer places than asked (or rounded the wrong way).
+    IMPRECISE = "imprecise"
     INCORRECT = "incorrect"
     UNPARSEABLE = "unparseable"
+
+
+class Basis(StrEnum):
+    """Why a component earned its credit, or did not (``check --json``: ``"basis"``)."""
+
+    #: Within the tolerance of the key.
+    CORRECT = "correct"
+    #: Computed correctly from the student's own (wrong) earlier part.
+    FOLLOW_THROUGH = "follow-through"
+    #: Right, but a null answer (all zero, a copied input) gets it right too: no evidence.
+    GIVEN_AWAY = "given-away"
+    #: Changed by the named mistake the answer shows.
+    MISTAKE = "mistake"
+    #: Not right.
+    WRONG = "wrong"
+
+
+class Policy(Record):
+    """How a sheet wants answers credited (top-level keys of a sheet; defaults here).
+
+    ``imprecise_credit`` is the score of an :attr:`Verdict.IMPRECISE` answer (the right values
+    to fewer places than asked), from 0 (the default) to 1.
+    """
+
+    imprecise_credit: float = 0.0
+
+
+DEFAULT_POLICY = Policy()
+
+#: Codes of the answers that show no use of the asked computation (no credit, ever).
+ALL_ZERO = "all-zero"
+COPIED_INPUT = "copied-input"
+#: A right answer to fewer places than asked (or truncated instead of rounded).
+IMPRECISE = "imprecise"
+
+#: Messages of the codes every kind shares (German, English).
+SHARED_MESSAGES: dict[str, tuple[str, str]] = {
+    ALL_ZERO: (
+        "Eine Antwort aus lauter Nullen zeigt keine Rechnung; sie bekommt keine Punkte.",
+        "An answer of all zeros shows no working; it earns no credit.",
+    ),
+    COPIED_INPUT: (
+        "Diese Antwort ist ein Wert aus der Aufgabenstellung, unverändert übernommen; "
+        "gefragt ist, was sich daraus ergibt.",
+        "This answer is a value from the statement, copied unchanged; the question asks what "
+        "follows from it.",
+    ),
+}
 
 
 class Expected(Record):
@@ -84,10 +134,24 @@ class Expected(Record):
     rows: tuple[int, ...] | None = None
     choices: tuple[str, ...] | None = None
     integer: bool = False
+    #: The parts of the answer (component indices, in order), where a mistake in one part
+    #: carries into the next (lod's ρ → λ → levels, a mip-map's levels) or parts belong
+    #: together (wrap's rows). None: every component is a part of its own.
+    parts: tuple[tuple[int, ...], ...] | None = None
 
     def __post_init__(self) -> None:
         if len(self.values) != len(self.labels):
             raise ValueError("Expected: values and labels differ in length")
+
+    def part_of(self) -> tuple[int, ...]:
+        """The part index of every component."""
+        if self.parts is None:
+            return tuple(range(len(self.values)))
+        out = [0] * len(self.values)
+        for k, idx in enumerate(self.parts):
+            for i in idx:
+                out[i] = k
+        return tuple(out)
 
     def canonical(self, lang: str = "en") -> str:
         """A text that :func:`~cgtutor.answers.parse_answer` reads back as this answer."""
@@ -118,6 +182,11 @@ class CheckResult(Record):
     feedback: str
     code: str | None = None
     components: tuple[bool, ...] = ()
+    #: Every named mistake (or null answer) the answer matches, ``code`` first: where several
+    #: mistakes give the same answer, the answer cannot tell which one was made.
+    candidates: tuple[str, ...] = ()
+    #: Per component, why it earned its credit or not (:class:`Basis` values).
+    basis: tuple[str, ...] = ()
 
     def __init__(
         self,
@@ -126,6 +195,8 @@ class CheckResult(Record):
         feedback: str,
         code: str | None = None,
         components: tuple[bool, ...] = (),
+        candidates: tuple[str, ...] = (),
+        basis: tuple[str, ...] = (),
     ) -> None:
         # Written out (one per graded answer): twice as fast as Record's generic __init__.
         d = self.__dict__
@@ -134,6 +205,8 @@ class CheckResult(Record):
         d["feedback"] = feedback
         d["code"] = code
         d["components"] = components
+        d["candidates"] = candidates
+        d["basis"] = basis
 
     @property
     def correct(self) -> bool:
@@ -145,7 +218,9 @@ class CheckResult(Record):
             "score": self.score,
             "feedback": self.feedback,
             "misconception": self.code,
+            "candidates": list(self.candidates),
             "components": list(self.components),
+            "basis": list(self.basis),
         }
 
 
@@ -256,6 +331,34 @@ class Kind:
         memo[key] = hit  # (re)inserted last: the dict's order is the recency order
         return hit
 
+    def null_evidence(
+        self, params: Mapping[str, Any], exp: Expected
+    ) -> tuple[tuple[Misconception, ...], tuple[bool, ...]]:
+        """The null answers of ``params`` and, per component, whether one of them is right
+        there too ("given away"); memoised like :meth:`solve` (grading asks for every
+        answer)."""
+        import json
+
+        key = json.dumps(params, sort_keys=True, default=str)
+        memo = self.__dict__.setdefault("_nulls", {})
+        hit = memo.pop(key, None)
+        if hit is None:
+            nulls = tuple(self.null_answers(params))
+            n = len(exp.values)
+            tol = exp.tolerance
+            away = tuple(
+                any(
+                    len(z.values) == n and tol.accepts_number(z.values[i], exp.values[i])
+                    for z in nulls
+                )
+                for i in range(n)
+            )
+            hit = (nulls, away)
+            if len(memo) >= self.SOLVE_CACHE:
+                del memo[next(iter(memo))]
+        memo[key] = hit
+        return hit
+
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         """The key and the distinct named mistakes, not memoised (kinds that implement it
         inherit :meth:`expected` and :meth:`misconceptions` through :meth:`solve`)."""
@@ -304,8 +407,26 @@ class Kind:
         return tr(lang, de=self.title_de, en=self.title_en)
 
     def message(self, code: str, lang: str) -> str:
-        de, en = self.messages[code]
+        de, en = self.messages[code] if code in self.messages else SHARED_MESSAGES[code]
         return tr(lang, de=de, en=en)
+
+    def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """Answers that show no use of the asked computation: all zeros (numeric answers),
+        and what a kind adds (a vector of the statement copied, the ambient term alone).
+        Such an answer scores 0, and a component that one of them gets right earns no credit
+        of its own (:class:`Basis` ``given-away``)."""
+        exp = self.expected(params)
+        if exp.choices is not None:
+            return []
+        return [Misconception(ALL_ZERO, tuple(Fraction(0) for _ in exp.values))]
+
+    def follow_through(
+        self, params: Mapping[str, Any], given: Sequence[Fraction]
+    ) -> Sequence[Number | None] | None:
+        """For answers in parts that build on each other: what each component should be,
+        computed from the student's own earlier parts (None where nothing follows). A part
+        that matches it earns its credit even where the earlier part was wrong."""
+        return None
 
     def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
         """Parse a student's text for this exercise (raises AnswerFormatError)."""
@@ -325,6 +446,7 @@ class Kind:
         *,
         exp: Expected | None = None,
         wrong: Sequence[Misconception] | None = None,
+        policy: Policy = DEFAULT_POLICY,
     ) -> CheckResult:
         """Check a student's text: parse it, compare per component, diagnose mistakes."""
         exp = exp or self.expected(params)
@@ -332,7 +454,7 @@ class Kind:
             answer = self.parse(params, text, exp=exp)
         except AnswerFormatError as err:
             return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
-        return self.grade(params, answer, lang, exp=exp, wrong=wrong)
+        return self.grade(params, answer, lang, exp=exp, wrong=wrong, policy=policy)
 
     def grade(
         self,
@@ -342,15 +464,18 @@ class Kind:
         *,
         exp: Expected | None = None,
         wrong: Sequence[Misconception] | None = None,
+        policy: Policy = DEFAULT_POLICY,
     ) -> CheckResult:
-        """Grade a parsed answer against the key (partial credit per component)."""
+        """Grade a parsed answer against the key (see :func:`grade_values`)."""
         exp = exp or self.expected(params)
         return grade_values(
             self,
+            params,
             exp,
             answer.values,
             lang,
-            lambda: wrong if wrong is not None else self.misconceptions(params),
+            wrong if wrong is not None else self.misconceptions(params),
+            policy,
         )
 
 
@@ -367,17 +492,27 @@ def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Toleran
 
 def grade_values(
     kind: Kind,
+    params: Mapping[str, Any],
     exp: Expected,
     given: Sequence[Scalar],
     lang: str,
-    wrong: Callable[[], Sequence[Misconception]],
+    wrong: Sequence[Misconception],
+    policy: Policy = DEFAULT_POLICY,
 ) -> CheckResult:
-    """The generic grading rule shared by all kinds.
+    """The credit model every kind shares (docs/credit.md).
 
-    Full marks when every component is within the tolerance. Otherwise each named
-    misconception's answer is compared with the given one (all components within the same
-    tolerance); the first that matches names the mistake. The score is the share of
-    correct components (partial credit), 0 for a multiple-choice answer that is wrong.
+    1. Every component within the tolerance: correct, full marks.
+    2. A null answer (all zeros, a copied input, :meth:`Kind.null_answers`): 0.
+    3. A named mistake's answer: 0 on every part the mistake changes; the other parts keep
+       their credit. Where several mistakes (or a null answer) give the same answer, all of
+       them are candidates and the feedback says that the answer cannot tell them apart.
+    4. The right values to fewer places than asked, or truncated: *imprecise*, scored
+       ``policy.imprecise_credit`` (default 0).
+    5. Otherwise the share of the components that show understanding: a component earns
+       credit when it is right, or computed correctly from the student's own earlier part
+       (:meth:`Kind.follow_through`), and no null answer gets it right as well.
+
+    A multiple-choice answer scores 1 or 0.
     """
     n = len(exp.values)
     if len(given) != n:
@@ -391,60 +526,244 @@ def grade_values(
     comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
     if all(comps):
         ok = tr(lang, de="Richtig.", en="Correct.")
-        return CheckResult(Verdict.CORRECT, 1.0, ok, None, comps)
-    for mis in wrong():
-        if values_match(given, mis.values, tol):
-            score = 0.0 if exp.choices is not None else sum(comps) / n
-            verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
-            return CheckResult(verdict, score, kind.message(mis.code, lang), mis.code, comps)
-    score = 0.0 if exp.choices is not None else sum(comps) / n
+        basis = tuple(Basis.CORRECT.value for _ in comps)
+        return CheckResult(Verdict.CORRECT, 1.0, ok, None, comps, (), basis)
     if exp.choices is not None:
+        for mis in wrong:
+            if values_match(given, mis.values, tol):
+                return CheckResult(
+                    Verdict.INCORRECT, 0.0, kind.message(mis.code, lang), mis.code, comps,
+                    (mis.code,), (Basis.MISTAKE.value,),
+                )  # fmt: skip
         fb = tr(lang, de="Diese Wahl ist nicht richtig.", en="That choice is not right.")
-    elif n == 1:
+        return CheckResult(Verdict.INCORRECT, 0.0, fb, None, comps, (), (Basis.WRONG.value,))
+    nulls, given_away = kind.null_evidence(params, exp)
+    null_hits = [z for z in nulls if values_match(given, z.values, tol)]
+    hits = [m for m in wrong if values_match(given, m.values, tol)]
+    candidates = tuple(dict.fromkeys(m.code for m in (*null_hits, *hits)))
+    if null_hits:
+        code = null_hits[0].code
+        fb = kind.message(code, lang)
+        if hits:
+            fb += " " + _also_mistakes(kind, [m.code for m in hits], lang)
+        basis = tuple(Basis.GIVEN_AWAY.value if c else Basis.WRONG.value for c in comps)
+        return CheckResult(Verdict.INCORRECT, 0.0, fb, code, comps, candidates, basis)
+    part = exp.part_of()
+    if hits:
+        changed = {
+            part[i]
+            for m in hits
+            for i in range(n)
+            if not tol.accepts_number(m.values[i], exp.values[i])
+        }
+        basis = tuple(
+            Basis.MISTAKE.value
+            if part[i] in changed
+            else (Basis.GIVEN_AWAY.value if given_away[i] else Basis.CORRECT.value)
+            if comps[i]
+            else Basis.WRONG.value
+            for i in range(n)
+        )
+        score = _share(basis, given_away)
+        if len(hits) == 1:
+            fb = kind.message(hits[0].code, lang)
+        else:
+            fb = _several_mistakes(kind, [m.code for m in hits], lang)
+        verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
+        return CheckResult(verdict, score, fb, hits[0].code, comps, candidates, basis)
+    rough = _imprecise(exp, given, comps)
+    if rough is not None:
+        basis = tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps)
+        fb = _imprecise_feedback(rough, tol, lang)
+        credit = float(policy.imprecise_credit)
+        return CheckResult(Verdict.IMPRECISE, credit, fb, IMPRECISE, comps, (IMPRECISE,), basis)
+    follow = _followed(kind, params, exp, given, comps)
+    basis = tuple(
+        (Basis.GIVEN_AWAY.value if given_away[i] else Basis.CORRECT.value)
+        if comps[i]
+        else Basis.FOLLOW_THROUGH.value
+        if follow[i]
+        else Basis.WRONG.value
+        for i in range(n)
+    )
+    score = _share(basis, given_away)
+    bad = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.WRONG.value]
+    if n == 1:
         fb = tr(
             lang,
             de=f"Der Wert ist nicht richtig ({tol.describe('de')} verlangt).",
             en=f"The value is not right ({tol.describe('en')} required).",
         )
     else:
-        bad = ", ".join(lbl for lbl, ok in zip(exp.labels, comps, strict=True) if not ok)
         fb = tr(
             lang,
-            de=f"Nicht richtig: {bad} ({tol.describe('de')} verlangt).",
-            en=f"Not right: {bad} ({tol.describe('en')} required).",
+            de=f"Nicht richtig: {', '.join(bad)} ({tol.describe('de')} verlangt).",
+            en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
+        )
+    ft = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.FOLLOW_THROUGH.value]
+    if ft:
+        fb += " " + tr(
+            lang,
+            de=f"Folgerichtig aus deinen eigenen früheren Werten gerechnet und angerechnet: "
+            f"{', '.join(ft)}.",
+            en=f"Computed correctly from your own earlier values, and credited: {', '.join(ft)}.",
+        )
+    away = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.GIVEN_AWAY.value]
+    if away and score < 1:
+        fb += " " + tr(
+            lang,
+            de=f"Ohne Punkte, weil schon eine Null-Antwort sie trifft: {', '.join(away)}.",
+            en=f"No credit where a null answer is right too: {', '.join(away)}.",
         )
     verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
-    return CheckResult(verdict, score, fb, None, comps)
+    return CheckResult(verdict, score, fb, None, comps, (), basis)
 
 
-def distinct_misconceptions(exp: Expected, wrong: Sequence[Misconception]) -> bool:
-    """True when no misconception's answer is accepted as correct, and no two coincide.
+def _share(basis: Sequence[str], given_away: Sequence[bool]) -> float:
+    """Credited components over the components that count: a component that a null answer
+    gets right too counts only when the student got it wrong (no credit, no penalty when
+    right); every other component counts."""
+    good = (Basis.CORRECT.value, Basis.FOLLOW_THROUGH.value)
+    counted = sum(1 for b in basis if b != Basis.GIVEN_AWAY.value)
+    if counted == 0:
+        return 0.0
+    return sum(1 for b in basis if b in good) / counted
+
+
+def _several_mistakes(kind: Kind, codes: Sequence[str], lang: str) -> str:
+    head = tr(
+        lang,
+        de="Diese Antwort ergibt sich aus mehreren Fehlern; welcher es war, lässt sich an ihr "
+        "nicht erkennen:",
+        en="This answer is what several mistakes give; which one was made cannot be told from it:",
+    )
+    return head + " " + " ".join(f"({k + 1}) {kind.message(c, lang)}" for k, c in enumerate(codes))
+
+
+def _also_mistakes(kind: Kind, codes: Sequence[str], lang: str) -> str:
+    head = tr(lang, de="Sie ergibt sich auch aus:", en="It is also what this gives:")
+    return head + " " + " ".join(f"({k + 1}) {kind.message(c, lang)}" for k, c in enumerate(codes))
+
+
+def _places_written(x: Fraction) -> int | None:
+    """How many decimal places ``x`` was written with (None: not a terminating decimal)."""
+    d = x.denominator
+    twos = fives = 0
+    while d % 2 == 0:
+        d //= 2
+        twos += 1
+    while d % 5 == 0:
+        d //= 5
+        fives += 1
+    return max(twos, fives) if d == 1 else None
+
+
+def _imprecise(
+    exp: Expected, given: Sequence[Scalar], comps: Sequence[bool]
+) -> tuple[str, int] | None:
+    """("short", places) when every wrong component is the key to fewer places than asked,
+    ("truncated", places) when they are the key cut off instead of rounded; else None."""
+    tol = exp.tolerance
+    asked = tol.canonical_places() if tol.kind == "places" else None
+    if asked is None:
+        return None
+    how: set[str] = set()
+    fewest = asked
+    for g, t, ok in zip(given, exp.values, comps, strict=True):
+        if ok:
+            continue
+        if g.exact is None:
+            return None
+        p = _places_written(g.exact)
+        key = Fraction(t)
+        if p is None:
+            return None
+        unit = Fraction(1, 10**p)
+        if p < asked and abs(g.exact - key) <= unit / 2:
+            how.add("short")
+            fewest = min(fewest, p)
+        elif p >= asked and 0 < abs(g.exact - key) < unit and abs(g.exact) <= abs(key):
+            how.add("truncated")
+        else:
+            return None
+    if not how:
+        return None
+    return ("truncated", asked) if how == {"truncated"} else ("short", fewest)
+
+
+def _imprecise_feedback(rough: tuple[str, int], tol: Tolerance, lang: str) -> str:
+    how, _ = rough
+    if how == "short":
+        return tr(
+            lang,
+            de=f"Die Werte stimmen, sind aber zu grob angegeben: {tol.describe('de')} verlangt.",
+            en=f"The values are right but given too coarsely: {tol.describe('en')} required.",
+        )
+    return tr(
+        lang,
+        de=f"Die Werte sind abgeschnitten statt gerundet: {tol.describe('de')} verlangt, "
+        "gerundet wird zur nächsten Stelle.",
+        en=f"The values are cut off instead of rounded: {tol.describe('en')} required, "
+        "rounded to the nearest.",
+    )
+
+
+def _followed(
+    kind: Kind, params: Mapping[str, Any], exp: Expected, given: Sequence[Scalar],
+    comps: Sequence[bool],
+) -> tuple[bool, ...]:  # fmt: skip
+    """Which wrong components follow correctly from the student's own earlier parts."""
+    n = len(exp.values)
+    if all(comps) or exp.parts is None or any(g.exact is None for g in given):
+        return tuple(False for _ in range(n))
+    exact = [g.exact for g in given if g.exact is not None]
+    want = kind.follow_through(params, exact)
+    if want is None:
+        return tuple(False for _ in range(n))
+    tol = exp.tolerance
+    part = exp.part_of()
+    first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
+    out = []
+    for i in range(n):
+        w = want[i]
+        out.append(
+            not comps[i] and w is not None and part[i] != first_wrong and tol.accepts(given[i], w)
+        )
+    return tuple(out)
+
+
+def distinct_misconceptions(
+    exp: Expected, wrong: Sequence[Misconception], nulls: Sequence[Misconception] = ()
+) -> bool:
+    """True when no misconception's answer is accepted as correct, no two coincide, and none
+    coincides with a null answer (:meth:`Kind.null_answers`).
 
     Generators reject variants for which this is False: such a variant teaches nothing
     about the mistake (its answer would pass, or could not be told from another mistake).
     """
     tol = exp.tolerance
-    seen: list[tuple[Number, ...]] = []
+
+    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
+        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+    seen: list[tuple[Number, ...]] = [z.values for z in nulls]
     for mis in wrong:
-        if len(mis.values) == len(exp.values) and all(
-            tol.accepts_number(m, t) for m, t in zip(mis.values, exp.values, strict=True)
-        ):
+        if same(mis.values, exp.values) or any(same(mis.values, o) for o in seen):
             return False
-        for other in seen:
-            if len(other) == len(mis.values) and all(
-                tol.accepts_number(m, t) for m, t in zip(mis.values, other, strict=True)
-            ):
-                return False
         seen.append(mis.values)
     return True
 
 
 def keep_distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconception]:
     """The misconceptions, in order, without those whose answer the key's tolerance accepts
-    as correct or as an earlier one's (for hand-written sheets, where generators could not
-    reject the variant)."""
-    kept: list[Misconception] = []
-    for m in wrong:
-        if distinct_misconceptions(exp, [*kept, m]):
-            kept.append(m)
-    return kept
+    as correct (such a mistake cannot be seen in an answer). Mistakes that give the same
+    answer are all kept: grading names every one of them as a candidate."""
+    tol = exp.tolerance
+    return [
+        m
+        for m in wrong
+        if not (
+            len(m.values) == len(exp.values)
+            and all(tol.accepts_number(x, y) for x, y in zip(m.values, exp.values, strict=True))
+        )
+    ]

@@ -1,7 +1,9 @@
-"""Exercise kind ``diffuse``: the diffuse colour reflected from light source j.
+"""Exercise kind ``diffuse``: the diffuse colour reflected from light source j, or from all.
 
 docs/conventions.md §1 (the slides' Phong model): L_diff = r_d ⊙ L_d,j · (N·L_j) for N·L_j > 0,
-else 0, with L_j = normalize(l_j − x) and N = normalize(n). The observer is not needed.
+else 0 (the slides' "sonst 0"), with L_j = normalize(l_j − x) and N = normalize(n). The
+observer is not needed. With ``light = "all"`` the answer is the sum over every light, and a
+light behind the surface contributes 0.
 
 Sheet fields (the slides' exercise 1, ``slides#diffus``)::
 
@@ -10,14 +12,14 @@ Sheet fields (the slides' exercise 1, ``slides#diffus``)::
     observer = [0, 5, 1]                              # optional (not needed for the answer)
     reflectance = { diffuse = [0.8, 0.6, 0.2] }
     lights = [{ position = [6, 1, 6], color = [1, 1, 1] }]
-    light = 1                                         # optional: which light j (1-based)
+    light = 1                                         # optional: which light j (1-based), or "all"
     tolerance = { places = 3 }                        # optional (default: 3 places)
 """
 
 from __future__ import annotations
 
 import random
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from cgtutor.kinds import _lighting_common as lc
@@ -37,6 +39,9 @@ CORE_CODES = frozenset(
 )
 #: The smallest largest channel of a generated answer (no near-black answers).
 MIN_ANSWER = 0.05
+#: How generated variants ask: one light, one of several, or the sum over two lights with one
+#: of them behind the surface (the slides' "sonst 0").
+MODES = ("one", "one", "one-of-several", "all-with-one-behind")
 
 CODES = (
     lc.LIGHT_NOT_NORMALIZED,
@@ -45,23 +50,50 @@ CODES = (
     lc.COLOR_NOT_COMPONENTWISE,
     lc.VECTOR_REVERSED,
     lc.NO_CLAMP,
+    lc.LIGHT_COLOR_IGNORED,
+    lc.REFLECTANCE_FORGOTTEN,
+    lc.POSITION_AS_DIRECTION,
+    lc.ROUNDED_EARLY,
+    lc.CLAMPED_TO_ONE,
+    lc.ALL_LIGHTS_SUMMED,
+    lc.WRONG_LIGHT,
+    lc.ONLY_FIRST_LIGHT,
 )
+
+
+def _front(rng: random.Random, n: Sequence[int], sign: int = 1) -> tuple[int, int, int] | None:
+    """An offset in front of the surface (``sign = -1``: behind it), or None."""
+    for _ in range(20):
+        d = lc.offset(rng)
+        if lc.frac_dot(n, d) * sign > 0:
+            return d
+    return None
 
 
 def _draw(rng: random.Random) -> dict[str, Any] | None:
     x = (rng.randint(0, 3), rng.randint(0, 3), rng.randint(0, 3))
     n = rng.choice(lc.NORMALS)
-    count = rng.choice((1, 1, 1, 2))
-    lights = []
-    for _ in range(count):
-        d = lc.offset(rng)
-        if lc.frac_dot(n, d) <= 0:
-            return None  # generated lights are never behind the surface
-        pos = [a + b for a, b in zip(x, d, strict=True)]
-        lights.append({"position": lc.json_int(pos), "color": lc.json_rgb(rng.choice(lc.COLORS))})
-    e = lc.offset(rng)
-    if lc.frac_dot(n, e) <= 0:
-        return None  # the observer looks at the front side
+    mode = rng.choice(MODES)
+    offsets: list[tuple[int, int, int] | None]
+    if mode == "one":
+        offsets = [_front(rng, n)]
+    elif mode == "one-of-several":
+        offsets = [_front(rng, n) for _ in range(rng.choice((2, 2, 3)))]
+    else:  # one light in front, one behind; both summed
+        offsets = [_front(rng, n), _front(rng, n, -1)]
+    if any(d is None for d in offsets):
+        return None
+    lights = [
+        {
+            "position": lc.json_int([a + b for a, b in zip(x, d, strict=True)]),
+            "color": lc.json_rgb(rng.choice(lc.COLORS)),
+        }
+        for d in offsets
+        if d is not None
+    ]
+    e = _front(rng, n)  # the observer looks at the front side
+    if e is None:
+        return None
     p: dict[str, Any] = {
         "point": lc.json_int(x),
         "normal": lc.json_int(n),
@@ -69,36 +101,50 @@ def _draw(rng: random.Random) -> dict[str, Any] | None:
         "lights": lights,
         "reflectance": {"diffuse": lc.json_rgb(lc.one_decimal_rgb(rng))},
     }
-    if count > 1:
-        p["light"] = rng.randint(1, count)
+    if mode == "one-of-several":
+        p["light"] = rng.randint(1, len(lights))
+    elif mode == "all-with-one-behind":
+        p["light"] = lc.ALL_LIGHTS
     return p
 
 
 class DiffuseKind(Kind):
     def generate(self, rng: random.Random) -> dict[str, Any]:
         def accept(p: dict[str, Any]) -> bool:
+            sc = lc.scene_of(p)
+            if lc.cosine_is_one(sc):
+                return False  # N·L = 1: r_d ⊙ L_d is the answer, nothing is normalised
             exp = self.expected(p)
             if max(exp.values) < MIN_ANSWER:
                 return False
-            codes = {m.code for m in self.misconceptions(p)}
-            return CORE_CODES <= codes
+            wrong = self.misconceptions(p)
+            codes = {m.code for m in wrong}
+            if sc.light == 0 and lc.NO_CLAMP not in codes:
+                return False
+            return CORE_CODES <= codes and lc.well_separated(exp, wrong, self.null_answers(p))
 
         return lc.generate_until(rng, _draw, accept, "diffuse")
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
         return lc.validate_scene(params, FIELDS, exercise=exercise)
 
-    def expected(self, params: Mapping[str, Any]) -> Expected:
+    def _key(self, params: Mapping[str, Any]) -> Expected:
         sc = lc.scene_of(params)
-        return lc.expected_rgb(lc.key_terms(sc).diffuse[sc.light - 1], sc.tolerance)
+        return lc.expected_rgb(lc.summed(lc.key_terms(sc).diffuse, sc.asked_lights), sc.tolerance)
 
-    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        return self._key(params), tuple(self._mistakes(params))
+
+    def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
+        return [*super().null_answers(params), *lc.copied_inputs(lc.scene_of(params))]
+
+    def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
         sc = lc.scene_of(params)
-        exp = self.expected(params)
-        j = sc.light - 1
+        exp = self._key(params)
+        asked = sc.asked_lights
 
         def made(*mistakes: str) -> tuple[float, float, float]:
-            return lc.mistaken_terms(sc, mistakes).diffuse[j]
+            return lc.summed(lc.mistaken_terms(sc, mistakes).diffuse, asked)
 
         cands: list[tuple[str, tuple[float, float, float]]] = [
             (lc.LIGHT_NOT_NORMALIZED, made(lc.LIGHT_NOT_NORMALIZED)),
@@ -108,11 +154,22 @@ class DiffuseKind(Kind):
             cands.append((lc.OBSERVER_IN_DIFFUSE, made(lc.OBSERVER_IN_DIFFUSE)))
         cands += [
             (lc.COLOR_NOT_COMPONENTWISE, made(lc.COLOR_NOT_COMPONENTWISE)),
-            # reversed L: clamped (the surface seems lit from behind) or not clamped
-            (lc.VECTOR_REVERSED, made(lc.VECTOR_REVERSED)),
+            # reversed L, not clamped (clamped it gives 0 for a light in front: no answer
+            # at all, which the null answers cover)
             (lc.VECTOR_REVERSED, made(lc.VECTOR_REVERSED, lc.NO_CLAMP)),
             (lc.NO_CLAMP, made(lc.NO_CLAMP)),
+            (lc.LIGHT_COLOR_IGNORED, made(lc.LIGHT_COLOR_IGNORED)),
+            (lc.REFLECTANCE_FORGOTTEN, made(lc.REFLECTANCE_FORGOTTEN)),
+            (lc.POSITION_AS_DIRECTION, made(lc.POSITION_AS_DIRECTION)),
+            (lc.ROUNDED_EARLY, made(lc.ROUNDED_EARLY)),
+            (lc.CLAMPED_TO_ONE, lc.clamped_to_one(made())),
         ]
+        terms = lc.mistaken_terms(sc, ()).diffuse
+        if sc.light == 0:
+            cands.append((lc.ONLY_FIRST_LIGHT, terms[0]))
+        elif len(sc.lights) > 1:
+            cands.append((lc.ALL_LIGHTS_SUMMED, lc.summed(terms, range(len(terms)))))
+            cands += [(lc.WRONG_LIGHT, t) for k, t in enumerate(terms) if k != sc.light - 1]
         return lc.separated_misconceptions(exp, cands)
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
@@ -123,8 +180,11 @@ class DiffuseKind(Kind):
         rd = lc.point_text(sc.r_d, lang)
         light_de = f"der Lichtquelle {j}" if many else "der Lichtquelle"
         light_en = f"light source {j}" if many else "the light source"
+        if j == 0:
+            light_de = "allen Lichtquellen zusammen (summiert)"
+            light_en = "all the light sources together (summed)"
         obs_de = (
-            f" Der Betrachter befindet sich bei {lc.point_text(sc.observer, lang)}."
+            f" Der Beobachter befindet sich bei {lc.point_text(sc.observer, lang)}."
             if sc.observer is not None
             else ""
         )
@@ -139,7 +199,7 @@ class DiffuseKind(Kind):
             f"{'Punktlichtquellen' if many else 'einer Punktlichtquelle'} beleuchtet "
             f"(Positionen und Farben siehe Tabelle).{obs_de} Der diffuse "
             f"Reflexionskoeffizient ist r_d = {rd}.\n"
-            f"Welche diffuse Farbe wird von {light_de} zum Betrachter reflektiert? "
+            f"Welche diffuse Farbe wird von {light_de} zum Beobachter reflektiert? "
             "(Nur der diffuse Anteil des Phong-Modells.)",
             en=f"A surface point x = {lc.point_text(sc.point, lang)} with normal "
             f"n = {lc.point_text(sc.normal, lang)} is lit by "
@@ -157,36 +217,67 @@ class DiffuseKind(Kind):
         sc = lc.scene_of(params)
         exp = self.expected(params)
         ex = lc.exact_scene(sc, with_specular=False)
-        j = sc.light
-        lt = ex.lights[j - 1]
-        light = sc.lights[j - 1]
         steps: list[Step] = [lc.normal_step(sc, ex, lang)]
-        steps += lc.light_steps(sc, ex, j, lang, with_specular=False)
-        tag = f"_{j}" if len(sc.lights) > 1 else ""
-        clamp = sp.Max(lt.n_dot_l, 0)
-        steps.append(
-            lc.channel_step(
-                tr(lang, de="Diffuser Anteil, je Farbkanal", en="Diffuse term, per channel"),
-                f"L_diff = r_d ⊙ L_d{tag} · max(N·L{tag}, 0)",
-                rf"L_{{diff}} = r_d \odot L_{{d{tag}}} \cdot \max(N \cdot L{tag}, 0)",
-                f"{lc.point_text(sc.r_d, lang)} ⊙ {lc.point_text(light.color, lang)} · "
-                f"{lc.sym_text(clamp)}",
-                lt.diffuse,
-                lang,
-                note=tr(
-                    lang,
-                    de="Der Betrachter wird für den diffusen Anteil nicht gebraucht: diffuse "
-                    "Reflexion ist in alle Richtungen gleich hell. " + lc.luminance_note(lang),
-                    en="The observer is not needed for the diffuse term: diffuse reflection "
-                    "is equally bright in every direction. " + lc.luminance_note(lang),
-                ),
-            )
+        note = tr(
+            lang,
+            de="Der Beobachter wird für den diffusen Anteil nicht gebraucht: diffuse "
+            "Reflexion ist in alle Richtungen gleich hell. " + lc.luminance_note(lang),
+            en="The observer is not needed for the diffuse term: diffuse reflection "
+            "is equally bright in every direction. " + lc.luminance_note(lang),
         )
+        asked = [j + 1 for j in sc.asked_lights]
+        for j in asked:
+            lt = ex.lights[j - 1]
+            light = sc.lights[j - 1]
+            steps += lc.light_steps(sc, ex, j, lang, with_specular=False)
+            tag = f"_{j}" if len(sc.lights) > 1 else ""
+            clamp = sp.Max(lt.n_dot_l, 0)
+            behind_note = ""
+            if lt.n_dot_l.is_negative:
+                behind_note = tr(
+                    lang,
+                    de=f"N·L{tag} < 0: Licht {j} liegt hinter der Fläche und trägt 0 bei "
+                    "(„sonst 0“).",
+                    en=f"N·L{tag} < 0: light {j} is behind the surface and contributes 0.",
+                )
+            steps.append(
+                lc.channel_step(
+                    tr(lang, de="Diffuser Anteil, je Farbkanal", en="Diffuse term, per channel")
+                    if len(asked) == 1
+                    else tr(
+                        lang, de=f"Diffuser Anteil von Licht {j}", en=f"Diffuse term of light {j}"
+                    ),
+                    f"L_diff{tag} = r_d ⊙ L_d{tag} · max(N·L{tag}, 0)",
+                    rf"L_{{diff{tag}}} = r_d \odot L_{{d{tag}}} \cdot \max(N \cdot L{tag}, 0)",
+                    f"{lc.point_text(sc.r_d, lang)} ⊙ {lc.point_text(light.color, lang)} · "
+                    f"{lc.sym_text(clamp)}",
+                    lt.diffuse,
+                    lang,
+                    note=behind_note or (note if len(asked) == 1 else ""),
+                )
+            )
+        if len(asked) == 1:
+            total = list(ex.lights[asked[0] - 1].diffuse)
+        else:
+            total = [
+                lc.exact_sum(sc, [ex.lights[j - 1].diffuse[c] for j in asked]) for c in range(3)
+            ]
+            steps.append(
+                lc.channel_step(
+                    tr(lang, de="Summe über die Lichtquellen", en="Sum over the lights"),
+                    "L_diff = Σ_j L_diff,j",
+                    r"L_{diff} = \sum_j L_{diff,j}",
+                    " + ".join(lc.sym_dec_vec(ex.lights[j - 1].diffuse, lang) for j in asked),
+                    total,
+                    lang,
+                    note=note,
+                )
+            )
         return Solution(
             steps=tuple(steps),
-            answer_exact=lc.sym_vec_text(lt.diffuse, lang),
+            answer_exact=lc.sym_vec_text(total, lang),
             answer_decimal=lc.final_decimal(exp, lang),
-            answer_tex=lc.sym_vec_tex(lt.diffuse),
+            answer_tex=lc.sym_vec_tex(total),
         )
 
 

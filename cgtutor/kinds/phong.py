@@ -23,7 +23,7 @@ Sheet fields::
 from __future__ import annotations
 
 import random
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
@@ -50,6 +50,8 @@ AMBIENT_LIGHTS = tuple(
 )  # fmt: skip
 #: Every generated variant carries these misconceptions.
 CORE_CODES = frozenset({lc.MISSING_AMBIENT, lc.MISSING_SPECULAR, lc.COLOR_NOT_COMPONENTWISE})
+#: One in this many generated variants has a light behind the surface (the slides' "sonst 0").
+BEHIND_ONE_IN = 2
 
 CODES = (
     lc.AMBIENT_PER_LIGHT,
@@ -58,24 +60,59 @@ CODES = (
     lc.ONLY_FIRST_LIGHT,
     lc.COLOR_NOT_COMPONENTWISE,
     lc.LIGHT_NOT_NORMALIZED,
+    lc.NO_CLAMP,
+    lc.LIGHT_COLOR_IGNORED,
+    lc.POSITION_AS_DIRECTION,
+    lc.EYE_POSITION_AS_DIRECTION,
+    lc.ROUNDED_EARLY,
+    lc.CLAMPED_TO_ONE,
+    lc.AMBIENT_ONLY,
 )
+
+
+def _on_side(
+    rng: random.Random, n: Sequence[int], side: int, e: Sequence[int]
+) -> tuple[int, int, int] | None:
+    for _ in range(30):
+        d = lc.blinn_observer(rng, e)
+        if lc.frac_dot(n, d) * side > 0:
+            return d
+    return None
 
 
 def _draw(rng: random.Random, blinn: bool) -> dict[str, Any] | None:
     x = (rng.randint(0, 3), rng.randint(0, 3), rng.randint(0, 3))
-    n = rng.choice(lc.NORMALS)
-    count = rng.choice((1, 2, 2, 3))
-    offsets = [lc.nice_offset(rng) if blinn else lc.offset(rng) for _ in range(count)]
-    if any(lc.frac_dot(n, d) <= 0 for d in offsets):
-        return None  # every light in front: no convention question, no clamping
-    if blinn:
-        e: list[Any] = list(lc.nice_offset(rng))
-    else:  # near the mirror direction of the first light: a visible highlight
-        e = [c + rng.randint(-2, 2) for c in lc.mirror_offset(n, offsets[0])]
+    n = rng.choice(lc.UNIT_LENGTH_NORMALS)
+    count = rng.choice((2, 2, 3))  # "several lights": at least two
+    sides = [1] * count  # the first light makes the highlight
+    if rng.randint(1, BEHIND_ONE_IN) == 1:
+        sides[rng.randrange(1, count)] = -1
+    first = lc.nice_offset_on_side(rng, n, 1)
+    if first is None:
+        return None
+    e: list[Any] = list(lc.blinn_observer(rng, first) if blinn else lc.nice_offset(rng))
     if lc.frac_dot(n, e) <= 0:
         return None
+    offsets = [first]
+    for side in sides[1:]:
+        # Blinn-Phong: each light the mirror image of E about a nice half vector, so every
+        # H_j is rational too
+        d = _on_side(rng, n, side, e) if blinn else lc.nice_offset_on_side(rng, n, side)
+        if d is None:
+            return None
+        offsets.append(d)
     r_d = lc.one_decimal_rgb(rng)
     r_a = r_d if rng.randint(0, 1) else lc.one_decimal_rgb(rng)
+    lights = []
+    for d in offsets:
+        color = rng.choice(lc.COLORS)
+        lights.append(
+            {
+                "position": lc.json_int([a + b for a, b in zip(x, d, strict=True)]),
+                "color": lc.json_rgb(color),
+                "specular": lc.json_rgb(rng.choice([c for c in lc.COLORS if c != color])),
+            }
+        )
     p: dict[str, Any] = {
         "point": lc.json_int(x),
         "normal": lc.json_int(n),
@@ -84,15 +121,9 @@ def _draw(rng: random.Random, blinn: bool) -> dict[str, Any] | None:
         "reflectance": {
             "ambient": lc.json_rgb(r_a),
             "diffuse": lc.json_rgb(r_d),
-            "specular": lc.json_rgb(lc.one_decimal_rgb(rng, gray=True)),
+            "specular": lc.json_rgb(lc.coloured_rgb(rng)),
         },
-        "lights": [
-            {
-                "position": lc.json_int([a + b for a, b in zip(x, d, strict=True)]),
-                "color": lc.json_rgb(rng.choice(lc.COLORS)),
-            }
-            for d in offsets
-        ],
+        "lights": lights,
         "shininess": rng.choice(SHININESS),
     }
     if blinn:
@@ -103,10 +134,20 @@ def _draw(rng: random.Random, blinn: bool) -> dict[str, Any] | None:
 class PhongKind(Kind):
     def generate(self, rng: random.Random) -> dict[str, Any]:
         def accept(p: dict[str, Any]) -> bool:
-            if any(lc.conventions_differ(lc.scene_of(p))):
+            sc = lc.scene_of(p)
+            if any(lc.conventions_differ(sc)) or lc.cosine_is_one(sc):
                 return False
-            codes = {m.code for m in self.misconceptions(p)}
-            return CORE_CODES <= codes
+            every = range(len(sc.lights))
+            if not lc.exact_short(
+                lc.rational_answer(sc, specular=True, ambient=True, lights=every)
+            ):
+                return False
+            exp = self.expected(p)
+            wrong = self.misconceptions(p)
+            codes = {m.code for m in wrong}
+            if any(lc.behind(sc)) and lc.NO_CLAMP not in codes:
+                return False
+            return CORE_CODES <= codes and lc.well_separated(exp, wrong, self.null_answers(p))
 
         blinn = rng.randint(0, 3) == 0  # one in four exercises is Blinn-Phong
         return lc.generate_until(rng, lambda r: _draw(r, blinn), accept, "phong")
@@ -114,13 +155,16 @@ class PhongKind(Kind):
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
         return lc.validate_scene(params, FIELDS, exercise=exercise)
 
-    def expected(self, params: Mapping[str, Any]) -> Expected:
+    def _key(self, params: Mapping[str, Any]) -> Expected:
         sc = lc.scene_of(params)
         return lc.expected_rgb(lc.total(lc.key_terms(sc)), sc.tolerance)
 
-    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        return self._key(params), tuple(self._mistakes(params))
+
+    def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
         sc = lc.scene_of(params)
-        exp = self.expected(params)
+        exp = self._key(params)
         t = lc.mistaken_terms(sc)
 
         def made(mistake: str) -> lc.FVec:
@@ -139,8 +183,19 @@ class PhongKind(Kind):
             (lc.ONLY_FIRST_LIGHT, lc.total(t, [0])),
             (lc.COLOR_NOT_COMPONENTWISE, made(lc.COLOR_NOT_COMPONENTWISE)),
             (lc.LIGHT_NOT_NORMALIZED, made(lc.LIGHT_NOT_NORMALIZED)),
+            (lc.NO_CLAMP, made(lc.NO_CLAMP)),
+            (lc.LIGHT_COLOR_IGNORED, made(lc.LIGHT_COLOR_IGNORED)),
+            (lc.POSITION_AS_DIRECTION, made(lc.POSITION_AS_DIRECTION)),
+            (lc.EYE_POSITION_AS_DIRECTION, made(lc.EYE_POSITION_AS_DIRECTION)),
+            (lc.ROUNDED_EARLY, made(lc.ROUNDED_EARLY)),
+            (lc.CLAMPED_TO_ONE, lc.clamped_to_one(lc.total(t))),
         ]  # fmt: skip
         return lc.separated_misconceptions(exp, cands)
+
+    def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
+        sc = lc.scene_of(params)
+        ambient = Misconception(lc.AMBIENT_ONLY, lc.mistaken_terms(sc).ambient)
+        return [*super().null_answers(params), *lc.copied_inputs(sc), ambient]
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         sc = lc.scene_of(params)
@@ -153,11 +208,11 @@ class PhongKind(Kind):
             de=f"Ein Flächenpunkt x = {lc.point_text(sc.point, lang)} mit der Normalen "
             f"n = {lc.point_text(sc.normal, lang)} wird von "
             f"{n} farbigen Punktlichtquelle{'n' if n > 1 else ''} und ambientem Licht "
-            f"L_a = {lc.point_text(sc.ambient_light, lang)} beleuchtet; der Betrachter befindet "
+            f"L_a = {lc.point_text(sc.ambient_light, lang)} beleuchtet; der Beobachter befindet "
             f"sich bei {lc.point_text(sc.observer, lang)}. Reflexionskoeffizienten, "
             "Lichtpositionen und -farben stehen in der Tabelle.\n"
             "Berechnen Sie die Farbe L_Phong im Punkt x nach dem Phong-Beleuchtungsmodell "
-            "(ambienter + diffuser + spiegelnder Anteil, summiert über alle Lichtquellen); "
+            "(ambienter + diffuser + spekularer Anteil, summiert über alle Lichtquellen); "
             f"Glanzlicht nach {lc.model_name(sc.model, lang)}, m = {m}.",
             en=f"A surface point x = {lc.point_text(sc.point, lang)} with normal "
             f"n = {lc.point_text(sc.normal, lang)} is lit by {n} coloured point "
@@ -176,7 +231,7 @@ class PhongKind(Kind):
              lc.point_text(sc.ambient_light, lang)),
             (tr(lang, de="r_a (ambient)", en="r_a (ambient)"), lc.point_text(sc.r_a, lang)),
             (tr(lang, de="r_d (diffus)", en="r_d (diffuse)"), lc.point_text(sc.r_d, lang)),
-            (tr(lang, de="r_s (spiegelnd)", en="r_s (specular)"), lc.point_text(sc.r_s, lang)),
+            (tr(lang, de="r_s (spekular)", en="r_s (specular)"), lc.point_text(sc.r_s, lang)),
             (tr(lang, de="Glanzexponent m", en="shininess m"), m),
         ]  # fmt: skip
         fig = lc.scene_table(sc, lang, rows=rows)
@@ -234,7 +289,7 @@ class PhongKind(Kind):
                 lc.channel_step(
                     tr(
                         lang,
-                        de=f"Spiegelnder Anteil von Licht {j}",
+                        de=f"Spekularer Anteil von Licht {j}",
                         en=f"Specular term of light {j}",
                     ),
                     f"L_spec{tag} = r_s ⊙ L_s{tag} · max({cos}{tag}, 0)^m",

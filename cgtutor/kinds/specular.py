@@ -39,7 +39,7 @@ FIELDS = lc.SceneFields(
 )
 
 #: Shininess exponents of generated exercises (small ones more often: hand computation).
-SHININESS = (2, 2, 3, 3, 4, 4, 5, 6, 8, 10, 20)
+SHININESS = (1, 2, 2, 3, 3, 4, 4, 5, 6, 8, 10)
 #: The smallest largest channel of a generated answer (a visible highlight).
 MIN_ANSWER = 0.05
 #: Every generated variant carries these misconceptions (plus the model swap).
@@ -49,10 +49,17 @@ CODES = (
     lc.BLINN_FOR_PHONG,
     lc.PHONG_FOR_BLINN,
     lc.REFLECT_PLUS,
+    lc.NO_HIGHLIGHT,
     lc.HALFWAY_NOT_NORMALIZED,
     lc.NO_EXPONENT,
     lc.LIGHT_NOT_NORMALIZED,
     lc.NORMAL_NOT_NORMALIZED,
+    lc.LIGHT_COLOR_IGNORED,
+    lc.REFLECTANCE_FORGOTTEN,
+    lc.POSITION_AS_DIRECTION,
+    lc.EYE_POSITION_AS_DIRECTION,
+    lc.ROUNDED_EARLY,
+    lc.CLAMPED_TO_ONE,
 )
 
 
@@ -62,20 +69,16 @@ def swap_code(model: SpecularModel) -> str:
 
 def _draw(rng: random.Random, blinn: bool) -> dict[str, Any] | None:
     x = (rng.randint(0, 3), rng.randint(0, 3), rng.randint(0, 3))
-    n = rng.choice(lc.NORMALS)
-    d = lc.offset(rng)
-    if lc.frac_dot(n, d) <= 0:
-        return None  # no highlight from behind (and the conventions agree)
-    if blinn:
-        # L and E of integer lengths: H = (L + E)/|L + E| has a single square root
-        d = lc.nice_offset(rng)
-        if lc.frac_dot(n, d) <= 0:
-            return None
-        e: list[Any] = list(lc.nice_offset(rng))
-    else:
-        e = [c + rng.randint(-2, 2) for c in lc.mirror_offset(n, d)]
+    n = rng.choice(lc.UNIT_LENGTH_NORMALS)
+    # N, L and E of integer lengths: the exact answer stays a short fraction
+    d = lc.nice_offset_on_side(rng, n, 1)  # no highlight from behind (conventions agree)
+    if d is None:
+        return None
+    e: list[Any] = list(lc.blinn_observer(rng, d) if blinn else lc.nice_offset(rng))
     if lc.frac_dot(n, e) <= 0:
         return None
+    color = rng.choice(lc.COLORS)
+    specular = rng.choice([c for c in lc.COLORS if c != color])  # L_s ≠ L_d
     p: dict[str, Any] = {
         "point": lc.json_int(x),
         "normal": lc.json_int(n),
@@ -83,12 +86,11 @@ def _draw(rng: random.Random, blinn: bool) -> dict[str, Any] | None:
         "lights": [
             {
                 "position": lc.json_int([a + b for a, b in zip(x, d, strict=True)]),
-                "color": lc.json_rgb(rng.choice(lc.COLORS)),
+                "color": lc.json_rgb(color),
+                "specular": lc.json_rgb(specular),
             }
         ],
-        "reflectance": {
-            "specular": lc.json_rgb(lc.one_decimal_rgb(rng, gray=rng.randint(0, 2) > 0))
-        },
+        "reflectance": {"specular": lc.json_rgb(lc.coloured_rgb(rng))},
         "shininess": rng.choice(SHININESS),
     }
     if blinn:
@@ -100,13 +102,18 @@ class SpecularKind(Kind):
     def generate(self, rng: random.Random) -> dict[str, Any]:
         def accept(p: dict[str, Any]) -> bool:
             sc = lc.scene_of(p)
-            if any(lc.conventions_differ(sc)):
+            if any(lc.conventions_differ(sc)) or lc.cosine_is_one(sc):
+                return False
+            if not lc.exact_short(lc.rational_answer(sc, specular=True, ambient=False)):
                 return False
             exp = self.expected(p)
             if max(exp.values) < MIN_ANSWER:
                 return False
-            codes = {m.code for m in self.misconceptions(p)}
-            return CORE_CODES | {swap_code(sc.model)} <= codes
+            wrong = self.misconceptions(p)
+            codes = {m.code for m in wrong}
+            return CORE_CODES | {swap_code(sc.model)} <= codes and lc.well_separated(
+                exp, wrong, self.null_answers(p)
+            )
 
         blinn = rng.randint(0, 2) == 0  # one in three exercises is Blinn-Phong
         return lc.generate_until(rng, lambda r: _draw(r, blinn), accept, "specular")
@@ -114,13 +121,16 @@ class SpecularKind(Kind):
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
         return lc.validate_scene(params, FIELDS, exercise=exercise)
 
-    def expected(self, params: Mapping[str, Any]) -> Expected:
+    def _key(self, params: Mapping[str, Any]) -> Expected:
         sc = lc.scene_of(params)
         return lc.expected_rgb(lc.key_terms(sc).specular[sc.light - 1], sc.tolerance)
 
-    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        return self._key(params), tuple(self._mistakes(params))
+
+    def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
         sc = lc.scene_of(params)
-        exp = self.expected(params)
+        exp = self._key(params)
         j = sc.light - 1
 
         def made(*mistakes: str) -> tuple[float, float, float]:
@@ -136,8 +146,19 @@ class SpecularKind(Kind):
             (lc.NO_EXPONENT, made(lc.NO_EXPONENT)),
             (lc.LIGHT_NOT_NORMALIZED, made(lc.LIGHT_NOT_NORMALIZED)),
             (lc.NORMAL_NOT_NORMALIZED, made(lc.NORMAL_NOT_NORMALIZED)),
+            (lc.LIGHT_COLOR_IGNORED, made(lc.LIGHT_COLOR_IGNORED)),
+            (lc.REFLECTANCE_FORGOTTEN, made(lc.REFLECTANCE_FORGOTTEN)),
+            (lc.POSITION_AS_DIRECTION, made(lc.POSITION_AS_DIRECTION)),
+            (lc.EYE_POSITION_AS_DIRECTION, made(lc.EYE_POSITION_AS_DIRECTION)),
+            (lc.ROUNDED_EARLY, made(lc.ROUNDED_EARLY)),
+            (lc.CLAMPED_TO_ONE, lc.clamped_to_one(made())),
         ]
         return lc.separated_misconceptions(exp, cands)
+
+    def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
+        # All zeros is "no highlight": what a reflected vector of the wrong sign gives too
+        zero = Misconception(lc.NO_HIGHLIGHT, (0.0, 0.0, 0.0))
+        return [zero, *lc.copied_inputs(lc.scene_of(params))]
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         sc = lc.scene_of(params)
@@ -154,10 +175,10 @@ class SpecularKind(Kind):
             de=f"Ein Flächenpunkt x = {lc.point_text(sc.point, lang)} mit der Normalen "
             f"n = {lc.point_text(sc.normal, lang)} wird von "
             f"{'Punktlichtquellen' if many else 'einer Punktlichtquelle'} beleuchtet "
-            "(Positionen und Farben siehe Tabelle); der Betrachter befindet sich bei "
-            f"{lc.point_text(sc.observer, lang)}. Der spiegelnde Reflexionskoeffizient ist "
+            "(Positionen und Farben siehe Tabelle); der Beobachter befindet sich bei "
+            f"{lc.point_text(sc.observer, lang)}. Der spekulare Reflexionskoeffizient ist "
             f"r_s = {rs}, der Glanzexponent m = {m}.\n"
-            f"Berechnen Sie den spiegelnden Anteil (Glanzlicht) {light_de} nach "
+            f"Berechnen Sie den spekularen Anteil (Glanzlicht) {light_de} nach "
             f"{lc.model_name(sc.model, lang)}.",
             en=f"A surface point x = {lc.point_text(sc.point, lang)} with normal "
             f"n = {lc.point_text(sc.normal, lang)} is lit by "
@@ -170,7 +191,7 @@ class SpecularKind(Kind):
         if lc.conventions_differ(sc)[j - 1]:
             text += " " + lc.convention_sentence(sc, lang)
         rows = [
-            (tr(lang, de="r_s (spiegelnd)", en="r_s (specular)"), rs),
+            (tr(lang, de="r_s (spekular)", en="r_s (specular)"), rs),
             (tr(lang, de="Glanzexponent m", en="shininess m"), m),
         ]
         fig = lc.scene_table(sc, lang, rows=rows)
@@ -197,7 +218,7 @@ class SpecularKind(Kind):
             note = conv + " " + note
         steps.append(
             lc.channel_step(
-                tr(lang, de="Spiegelnder Anteil, je Farbkanal", en="Specular term, per channel"),
+                tr(lang, de="Spekularer Anteil, je Farbkanal", en="Specular term, per channel"),
                 f"L_spec = r_s ⊙ L_s{tag} · max({cos}, 0)^m",
                 rf"L_{{spec}} = r_s \odot L_{{s{tag}}} \cdot \max({cos_tex}, 0)^m",
                 f"{lc.point_text(sc.r_s, lang)} ⊙ {lc.point_text(light.L_s, lang)} · "
@@ -218,7 +239,7 @@ class SpecularKind(Kind):
 
 KIND = SpecularKind(
     name="specular",
-    title_de="Spiegelnde Reflexion (Glanzlicht)",
+    title_de="Spekulare Reflexion (Glanzlicht)",
     title_en="Specular reflection (highlight)",
     messages={code: lc.MESSAGES[code] for code in CODES},
 )

@@ -1,0 +1,40 @@
+"""Tolerance.accepts lets floats decide far from the band's edge: it must agree with the exact
+comparison everywhere (held against Fractions on values chosen near the edge)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from cgtutor.answers import Tolerance
+
+TOLERANCES = [Tolerance.places(p) for p in range(0, 6)] + [
+    Tolerance.absolute(Fraction(1, 100)),
+    Tolerance.absolute(0),
+    Tolerance.relative(Fraction(1, 1000)),
+]
+
+
+def exact_accepts(tol: Tolerance, g: Fraction, e: Fraction, inexact: bool) -> bool:
+    """The rule written out with Fractions only: |g − e| ≤ band, plus 2⁻⁴⁵ of the
+    magnitudes when a float took part (docs/usage.md, tolerances)."""
+    band = tol.band(e)
+    if inexact:
+        band += Fraction(1, 2**45) * max(abs(e), abs(g))
+    return abs(g - e) <= band
+
+
+@given(
+    st.sampled_from(TOLERANCES),
+    st.fractions(min_value=-1000, max_value=1000, max_denominator=10**6),
+    st.integers(-3, 3),
+    st.fractions(min_value=-2, max_value=2, max_denominator=1000),
+)
+def test_fast_decision_agrees_with_exact_near_the_edge(tol, e, sign, wiggle):
+    # g sits at e ± band, moved by a tiny wiggle: the hard region for a float shortcut
+    g = e + sign * tol.band(e) + wiggle * Fraction(1, 10**12)
+    assert tol.accepts(g, e) == exact_accepts(tol, g, e, inexact=False)
+    gf, ef = float(g), float(e)
+    assert tol.accepts(gf, ef) == exact_accepts(tol, Fraction(gf), Fraction(ef), inexact=True)
