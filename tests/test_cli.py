@@ -82,9 +82,11 @@ def test_check_gpu_rounding_is_named():
     res = run("check", "slides#mipmap", "159 133 / 114 109 / 129", "--json")
     assert res.exit_code == 1
     data = json.loads(res.output)
-    # 133 is right, the other four values are not: one fifth of the credit.
-    assert data["verdict"] == "partial" and data["score"] == 0.2
+    # The mistake changes both levels (159 133 / 114 109 and 129): each level is a part, and
+    # a part a named mistake changes earns nothing, the 133 in it included.
+    assert data["verdict"] == "incorrect" and data["score"] == 0.0
     assert data["misconception"] == "gpu-8bit-rounding"
+    assert data["basis"] == ["mistake"] * 5
 
 
 def test_check_unparseable_exits_2_with_message():
@@ -156,8 +158,9 @@ def test_practice_hint_shows_the_method_not_the_answer():
 
     res = run("practice", "mipmap", "--seed", "1", "--count", "1", "--lang", "en", input="h\nq\n")
     assert res.exit_code == 0
-    # the slide formula C_d[i,j] = ¼ (…) of the first texel, then the answer format
-    assert "C1[0,0] = ¼ (C0[0,0] + C0[0,1] + C0[1,0] + C0[1,1])" in res.output
+    # the slide formula C_d[i,j] = ¼ (C[2i,2j] + C[2i+1,2j] + C[2i,2j+1] + C[2i+1,2j+1]) of the
+    # first texel (i the column), then the answer format
+    assert "C1[0,0] = ¼ (C0[0,0] + C0[1,0] + C0[0,1] + C0[1,1])" in res.output
     assert "Score: 0.00 of 0" in res.output
     ex = generate("mipmap", 1, lang="en")
     key = get_kind("mipmap").expected(ex.params).canonical("en")

@@ -183,9 +183,9 @@ def _every_row_file(path: Path) -> tuple[int, dict[str, int]]:
         f'anna;mipmap;"{MIPMAP_OK}"',  # correct
         'ben;mipmap;"158 133; 113 108; 100"',  # partial (4 of 5)
         f'carl;mipmap;"{mis_text}"',  # a misconception
-        # x = (1, 2) in a=(0,0), b=(4,0), c=(0,4): weights 1/4 of b, 2/4 of c → (u, v) =
-        # (1/4, 1/2); decimal commas
-        'dora;texturkoordinaten;"0,25; 0,50"',
+        # x = (3, 3) in a=(1,1), b=(5,2), c=(2,5) with uv (0,0), (1,0), (½,1): weights 1/5,
+        # 2/5, 2/5 → (u, v) = (2/5 + 1/5, 2/5) = (3/5, 2/5); decimal commas
+        'dora;texturkoordinaten;"0,60; 0,40"',
         "eva;mipmap;sqrt(",  # unparseable
         "fritz;nope;1",  # unknown exercise
         "gina;mipmap",  # too few fields
@@ -250,7 +250,7 @@ def test_every_kind_of_row(tmp_path: Path, sheet: Sheet) -> None:
 
 def test_cp1252_file(tmp_path: Path, sheet: Sheet) -> None:
     src = tmp_path / "excel.csv"
-    text = 'student;exercise;answer\r\nMüller;texturkoordinaten;"0,25; 0,5"\r\nJürgen;mipmap;x\r\n'
+    text = 'student;exercise;answer\r\nMüller;texturkoordinaten;"0,6; 0,4"\r\nJürgen;mipmap;x\r\n'
     src.write_bytes(text.encode("cp1252"))
     s = grade_file(src, sheet, tmp_path / "r.csv")
     rows = _rows(tmp_path / "r.csv")
@@ -403,7 +403,10 @@ def test_per_student_sheet_grading(tmp_path: Path) -> None:
                    f"zoe,mip,1\n", encoding="utf-8")  # fmt: skip
     s = grade_file(src, sheet, tmp_path / "r.csv")
     rows = _rows(tmp_path / "r.csv")
-    assert [r["verdict"] for r in rows[:2]] == ["correct", "incorrect"]  # ben has another variant
+    # ben has another variant: anna's level 1 is wrong for it, and anna's level 2, computed
+    # correctly from that level 1, earns its follow-through credit (1 of 5)
+    assert [r["verdict"] for r in rows[:2]] == ["correct", "partial"]
+    assert rows[1]["score"] == "0.2"
     assert rows[2]["status"] == "unknown-student" and s.status["unknown-student"] == 1
 
 

@@ -187,10 +187,32 @@ def test_tolerance_field():
 
 
 GOLDEN = {
-    1: {"point": [1, 2, 2], "normal": [0, 0, 2], "observer": [1, 2, 5], "lights": [{"position": [-1, -2, 7], "color": [0, 0, 1]}, {"position": [-2, 5, 3], "color": [1, 1, 1]}], "reflectance": {"diffuse": ["0.2", "0.7", "0.3"]}, "light": 1},
-    2: {"point": [3, 3, 0], "normal": [1, 0, 0], "observer": [6, 7, 0], "lights": [{"position": [6, 2, -1], "color": ["0.5", "0.5", "0.5"]}], "reflectance": {"diffuse": ["0.4", "0.9", "0.2"]}},
-    3: {"point": [3, 0, 3], "normal": [1, 1, 0], "observer": [3, 4, 6], "lights": [{"position": [6, 0, -1], "color": [1, 0, 1]}], "reflectance": {"diffuse": ["0.1", "0.5", "0.8"]}},
-}  # fmt: skip
+    1: {
+        "point": [1, 2, 2],
+        "normal": [0, 0, 2],
+        "observer": [1, 2, 5],
+        "lights": [
+            {"position": [-1, -2, 7], "color": [0, 0, 1]},
+            {"position": [-2, 5, 3], "color": [1, 1, 1]},
+        ],
+        "reflectance": {"diffuse": ["0.2", "0.7", "0.3"]},
+        "light": 1,
+    },
+    2: {
+        "point": [3, 3, 0],
+        "normal": [1, 0, 0],
+        "observer": [6, 7, 0],
+        "lights": [{"position": [6, 2, -1], "color": ["0.5", "0.5", "0.5"]}],
+        "reflectance": {"diffuse": ["0.4", "0.9", "0.2"]},
+    },
+    3: {
+        "point": [3, 0, 3],
+        "normal": [1, 1, 0],
+        "observer": [3, 4, 6],
+        "lights": [{"position": [6, 0, -1], "color": [1, 0, 1]}],
+        "reflectance": {"diffuse": ["0.1", "0.5", "0.8"]},
+    },
+}
 
 
 @pytest.mark.parametrize("seed", sorted(GOLDEN))

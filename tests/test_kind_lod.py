@@ -12,9 +12,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cgtutor.errors import SheetError
-from cgtutor.kinds.base import Verdict
-from cgtutor.kinds.lod import KIND
+from cgtutor.kinds.base import Verdict, distinct_misconceptions
+from cgtutor.kinds.lod import GEN_FRACTION_MARGIN, KIND
 from cgtutor.math import mipmap as mm
+from cgtutor.sheets.sheet import generate
+
+GEN_SEEDS = range(1000)
 
 # 256×256 texels on 100×192 pixels, coordinates up to (2, 3):
 #   ∂u/∂x = 256·2/100 = 512/100 = 128/25 = 5.12,  ∂v/∂y = 256·3/192 = 768/192 = 4
@@ -102,6 +105,165 @@ def test_misconceptions_are_the_mistakes():
     assert "nearest-truncated" not in codes
     res = KIND.check(EXAMPLE, "2,56; 1,36; 1; 1; 2; 0,36", "de")
     assert res.code == "repeat-ignored" and res.verdict is Verdict.PARTIAL
+
+
+# The answer's parts: ρ | λ | d | d1 d2 | w.
+MISTAKE, FT, OK = "mistake", "follow-through", "correct"
+
+
+@pytest.mark.parametrize(
+    ("code", "basis", "score"),
+    [
+        # ρ' = 25/128: ρ and everything after it changed (λ' ≤ 0: levels 0, 0, 0, w = 0)
+        ("rho-inverted", (MISTAKE,) * 6, 0),
+        # ρ right; λ' = 5.12: NEAREST ⌈5.62⌉ − 1 = 5, LINEAR 5 and 6, w = 5.12 − 5 = 0.12
+        ("lambda-not-log", (OK, MISTAKE, MISTAKE, MISTAKE, MISTAKE, MISTAKE), 1 / 6),
+        # ρ' = 2.56, λ' = 1.356: NEAREST 1, LINEAR 1 and 2; w = 0.356 is the key's own
+        ("repeat-ignored", (MISTAKE, MISTAKE, MISTAKE, MISTAKE, MISTAKE, OK), 1 / 6),
+        # ρ' = 4, λ' = 2: NEAREST ⌈2.5⌉ − 1 = 2, LINEAR 2 and 3 (= the key's), w = 0
+        ("min-footprint", (MISTAKE, MISTAKE, OK, OK, OK, MISTAKE), 3 / 6),
+        # only w changed: 1 − 0.356 = 0.644
+        ("weight-reversed", (OK, OK, OK, OK, OK, MISTAKE), 5 / 6),
+    ],
+)
+def test_each_mistake_scores_0_on_the_parts_it_changes(code, basis, score):
+    """A named mistake scores 0 on every part whose value it changes (what follows from it
+    included: the mistake is the student's, not a slip); parts it leaves as the key keep
+    their credit. No component of this key is one a null answer gets right."""
+    p = KIND.validate(EXAMPLE)
+    exp = KIND.expected(p)
+    (mis,) = [m for m in KIND.misconceptions(p) if m.code == code]
+    res = KIND.check(p, exp.text_for(mis.values, "en"), "en")
+    assert res.code == code
+    assert res.verdict is (Verdict.PARTIAL if score else Verdict.INCORRECT)
+    assert res.basis == basis
+    assert res.score == pytest.approx(score)
+    assert res.feedback == KIND.message(code, "en")
+
+
+def test_nearest_truncated_costs_the_nearest_level_only():
+    # the parameters below: key 6.4; 2.68; 3; 2; 3; 0.68 — truncating changes d alone: 5/6
+    params = KIND.validate({"texture": [128, 128], "quad": [80, 192], "repeat": [4, 1]})
+    res = KIND.check(params, "6,4; 2,68; 2; 2; 3; 0,68", "de")
+    assert res.code == "nearest-truncated"
+    assert res.basis == (OK, OK, MISTAKE, OK, OK, OK) and res.score == pytest.approx(5 / 6)
+
+
+# The exercise lod@5 was before the generator changed: 256×256 texels on 80×100 pixels, (3, 2).
+#   ∂u/∂x = 256·3/80 = 9.6, ∂v/∂y = 256·2/100 = 5.12: ρ = 9.6 = 48/5, λ = log2 9.6 = 3.263
+#   NEAREST ⌈3.763⌉ − 1 = 3; LINEAR 3 and 4, w = 0.263. Key: 9,60; 3,26; 3; 3; 4; 0,26.
+OLD_LOD_5 = {"texture": [256, 256], "quad": [80, 100], "repeat": [3, 2]}
+
+
+def test_follow_through_after_a_wrong_rho():
+    """The issue's answer 3.2; 1.68; 2; 1; 2; 0.68 is the named mistake repeat-ignored
+    (ρ = 256/80 = 3.2 leaves out the repeat; λ = log2 3.2 = 1.678 → 1.68; NEAREST ⌈2.18⌉ − 1 =
+    2; LINEAR 1 and 2; w = 0.68): a named mistake scores 0 on every part it changes, here all
+    six. A wrong ρ that is no named mistake, with the rest computed correctly from it, keeps
+    the five later parts: 5/6."""
+    p = KIND.validate(OLD_LOD_5)
+    exp = KIND.expected(p)
+    assert exp.values[0] == Fraction(48, 5) and exp.values[2:5] == (3, 3, 4)
+    assert exp.values[1] == pytest.approx(_lam(48, 5), abs=1e-14)
+    res = KIND.check(p, "3.2; 1.68; 2; 1; 2; 0.68", "de")
+    assert res.code == "repeat-ignored" and res.verdict is Verdict.INCORRECT
+    assert res.score == 0 and res.basis == (MISTAKE,) * 6
+    # a wrong ρ that no named mistake gives: ρ = 4 (λ = 2, ⌈2.5⌉ − 1 = 2, 2 and 3, w = 0)
+    other = KIND.check(p, "4; 2; 2; 2; 3; 0", "de")
+    assert other.code is None and other.score == pytest.approx(5 / 6)
+    assert other.basis == ("wrong", FT, FT, FT, FT, FT)
+    assert "Folgerichtig aus Ihren eigenen früheren Werten" in other.feedback
+    # a later part that does not follow from the student's own earlier values earns nothing:
+    # λ = 1.68 gives NEAREST 2, not 1 (and the key's is 3)
+    res = KIND.check(p, "3.2; 1.68; 1; 1; 2; 0.68", "en")
+    assert res.code is None
+    assert res.basis == ("wrong", FT, "wrong", FT, FT, FT) and res.score == pytest.approx(4 / 6)
+
+
+def test_follow_through_takes_the_written_precision():
+    # ρ' = 25/128 = 0.1953… written as 0.20 stands for 0.195 … 0.205; λ = −2.36 (from 0.1953)
+    # follows from it, λ = −2.00 does not (log2 0.205 = −2.286)
+    p = KIND.validate(EXAMPLE)
+    want = KIND.follow_through(p, [Fraction(1, 5), Fraction(-236, 100), 0, 0, 0, 0])
+    assert want[0] is None
+    assert math.log2(0.195) - 1e-12 <= want[1] <= math.log2(0.205) + 1e-12
+    assert KIND.expected(p).tolerance.accepts(Fraction(-236, 100), want[1])
+    want2 = KIND.follow_through(p, [Fraction(1, 5), Fraction(-2), 0, 0, 0, 0])
+    assert not KIND.expected(p).tolerance.accepts(Fraction(-2), want2[1])
+
+
+def test_null_answers_score_nothing():
+    p = KIND.validate(EXAMPLE)
+    exp = KIND.expected(p)
+    nulls = {m.code: m.values for m in KIND.null_answers(p)}
+    assert nulls["copied-input"] == (256, 256, 100, 192, 2, 3)
+    for text in ("0 0 0 0 0 0", "256 256 100 192 2 3"):
+        res = KIND.check(p, text, "en")
+        assert res.score == 0 and res.code in ("all-zero", "copied-input"), text
+    assert all(v != z for z in nulls.values() for v in [exp.values])
+
+
+def test_worked_solution_for_small_lambda_and_magnification():
+    # ρ = 4/3, λ = log2(4/3) = 0.415 ≤ ½: level 0 by the rule, not by ⌈−…⌉ arithmetic
+    p = KIND.validate({"texture": [4, 4], "quad": [3, 3]})
+    (near,) = [s for s in KIND.explain(p, "en").steps if "NEAREST" in s.title]
+    assert near.substitution == "λ = 0.42 ≤ ½ → d = 0" and near.exact == "0"
+    # ρ = 64/256 = 1/4, λ = −2: magnification, level 0 (⌈−2 + ½⌉ − 1 would be −2)
+    m = KIND.validate({"texture": [64, 64], "quad": [256, 256]})
+    (near,) = [s for s in KIND.explain(m, "de").steps if "NEAREST" in s.title]
+    assert near.substitution == "λ = -2,00 ≤ 0: Vergrößerung, gelesen wird Stufe 0"
+    assert "⌈" not in near.substitution
+    # ρ = 64 beyond the last level q = 4: ⌈6 + ½⌉ − 1 = 6 > q → d = 4
+    b = KIND.validate({"texture": [16, 16], "quad": [1, 1], "repeat": [4, 4]})
+    (near,) = [s for s in KIND.explain(b, "en").steps if "NEAREST" in s.title]
+    assert near.substitution == "⌈6.00 + ½⌉ − 1 = 6 > q → d = 4"
+
+
+def test_generated_variants_magnify_repeat_and_tell_mistakes_apart():
+    magnify = no_repeat = 0
+    for seed in GEN_SEEDS:
+        p = generate("lod", seed).params
+        exp = KIND.expected(p)
+        rho, lam, d, d1, d2, w = exp.values
+        wrong = KIND.misconceptions(p)
+        nulls = KIND.null_answers(p)
+        assert distinct_misconceptions(exp, wrong, nulls), seed
+        codes = {m.code for m in wrong}
+        assert {"rho-inverted", "lambda-not-log", "min-footprint"} <= codes, seed
+        if p["repeat"] == [1, 1]:
+            no_repeat += 1
+            assert "repeat-ignored" not in codes
+        else:
+            assert "repeat-ignored" in codes
+        if lam <= 0:
+            magnify += 1
+            # clear of λ = 0; level 0 only, no blend
+            assert lam <= -GEN_FRACTION_MARGIN and (d, d1, d2, w) == (0, 0, 0, 0), seed
+        else:
+            frac = lam - math.floor(lam)
+            assert lam > 0.6 and GEN_FRACTION_MARGIN < frac < 1 - GEN_FRACTION_MARGIN, seed
+            assert abs(frac - 0.5) > GEN_FRACTION_MARGIN, seed
+            assert "weight-reversed" in codes
+        # no null answer gets a component of the key right, but for a level 0 (the zeros
+        # of magnification, or of a blend of levels 0 and 1 for λ < 1)
+        assert not any(
+            v != 0 and exp.tolerance.accepts_number(z.values[i], v)
+            for z in nulls
+            for i, v in enumerate(exp.values)
+        ), seed
+        for z in nulls:
+            assert KIND.check(p, exp.text_for(z.values, "en"), "en").score == 0, (seed, z)
+    # two in ten magnify, two in ten more minify a single copy (some magnifying ones too)
+    assert 0.12 < magnify / len(GEN_SEEDS) < 0.28
+    assert 0.18 < no_repeat / len(GEN_SEEDS) < 0.35
+
+
+def test_statement_says_how_magnification_is_answered():
+    for lang, words in (("de", "bei Vergrößerung, λ ≤ 0, ist das Stufe 0"),
+                        ("en", "under magnification, λ ≤ 0, that is level 0")):  # fmt: skip
+        text = KIND.statement(KIND.validate(EXAMPLE), lang).text
+        assert words in text
+        assert "der größere der beiden" not in text
 
 
 def test_nearest_truncated_when_the_fraction_exceeds_a_half():

@@ -10,7 +10,10 @@ import pytest
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict, distinct_misconceptions
 from cgtutor.kinds.mipmap import KIND
+from cgtutor.math import mipmap as mm
 from cgtutor.sheets.sheet import generate
+
+GEN_SEEDS = range(1000)
 
 SLIDES = [
     [159, 160, 133, 133],
@@ -55,7 +58,10 @@ def test_slides_key(slides):
     assert exp.rows == (2, 2, 1)
     assert exp.integer
     assert exp.tolerance.describe("en") == "exactly"
-    assert exp.labels == ("C1[0,0]", "C1[0,1]", "C1[1,0]", "C1[1,1]", "C2[0,0]")
+    # C[i,j]: i the column, j the row (the slides' convention), written row by row:
+    # 158 = C1[0,0], 133 = C1[1,0] (column 1 of the top row), 113 = C1[0,1], 108 = C1[1,1]
+    assert exp.labels == ("C1[0,0]", "C1[1,0]", "C1[0,1]", "C1[1,1]", "C2[0,0]")
+    assert exp.parts == ((0, 1, 2, 3), (4,))
     assert exp.canonical("en") == "158 133; 113 108; 128"
 
 
@@ -86,8 +92,35 @@ def test_wrong_answers(slides):
     res = KIND.check(slides, "158 133 / 113 108 / 127", "en")
     assert res.verdict is Verdict.PARTIAL and res.score == pytest.approx(0.8)
     assert "C2[0,0]" in res.feedback
-    assert KIND.check(slides, "158 133 113 108", "en").code == "wrong-count"
+    # four values are level 1 without level 2: named (missing-last-level), not wrong-count
+    assert KIND.check(slides, "158 133 113 108", "en").code == "missing-last-level"
+    assert KIND.check(slides, "158 133 113", "en").code == "wrong-count"
     assert KIND.check(slides, "158 133 ) 113", "en").verdict is Verdict.UNPARSEABLE
+
+
+def test_missing_last_level(slides):
+    """The 1×1 level left out: 4 of the 5 values given, all right: 4/5 of the credit (the
+    all-zero answer gets none of the five right, so all five count)."""
+    for lang in ("de", "en"):
+        res = KIND.check(slides, "158 133 / 113 108", lang)
+        assert res.code == "missing-last-level" and res.verdict is Verdict.PARTIAL
+        assert res.score == pytest.approx(4 / 5)
+        assert res.components == (True, True, True, True, False)
+        assert res.basis == ("correct", "correct", "correct", "correct", "wrong")
+        assert res.feedback == KIND.message("missing-last-level", lang)
+        assert "128" not in res.feedback
+    # one given value wrong as well: 3/5, and the feedback names it
+    res = KIND.check(slides, "158 133 / 113 100", "en")
+    assert res.code == "missing-last-level" and res.score == pytest.approx(3 / 5)
+    assert "Not right: C1[1,1]" in res.feedback
+    # a single asked level cannot be "all levels but the last"
+    only1 = KIND.validate({"channel": SLIDES, "levels": [1]})
+    assert KIND.check(only1, "158 133", "en").code == "wrong-count"
+    # 8×8, levels 2 and 3: level 2 has 2×2 values, level 3 one; four values are level 2
+    big = KIND.validate({"channel": [[v for v in row for _ in (0, 1)] for row in SLIDES
+                                     for _ in (0, 1)], "levels": [2, 3]})  # fmt: skip
+    assert KIND.expected(big).values == SLIDES_KEY  # each texel doubled: the same averages
+    assert KIND.check(big, "158 133 113 108", "en").code == "missing-last-level"
 
 
 def test_subset_of_levels():
@@ -116,7 +149,10 @@ def test_fractional_levels_exact_or_two_places():
         "158.25 133.25 113 108 128.12",  # |128.12 − 128.125| = 0.005: still 2-place rounding
     ):
         assert KIND.check(p, text, "en").verdict is Verdict.CORRECT, text
-    assert KIND.check(p, "158.25 133.25 113 108 128.1", "en").verdict is Verdict.PARTIAL
+    # 128.1 is the key to one place where two are asked: imprecise (no credit by default)
+    res = KIND.check(p, "158.25 133.25 113 108 128.1", "en")
+    assert res.verdict is Verdict.IMPRECISE and res.score == 0
+    assert KIND.check(p, "158.25 133.25 113 108 128.5", "en").verdict is Verdict.PARTIAL
     # each level rounded half-up before the next: 158 133 113 108, (158+133+113+108)/4 = 128
     assert _codes(p)["rounded-levels"] == (158, 133, 113, 108, 128)
     assert KIND.check(p, "158 133; 113 108; 128", "en").code == "rounded-levels"
@@ -158,9 +194,77 @@ def test_slides_misconceptions(slides):
     assert codes["sum-not-average"] == (632, 532, 452, 432, 2048)
     # level 1 written column by column: 158 113 / 133 108
     assert codes["transposed"] == (158, 113, 133, 108, 128)
+    # the top-left texel of each block picked, not averaged: C0[0,0] = 159, C0[2,0] = 133,
+    # C0[0,2] = 110, C0[2,2] = 8; level 2: the top-left of the top-left, 159
+    assert codes["top-left-texel"] == (159, 133, 110, 8, 159)
     # the exact levels are integers, so rounding them changes nothing: not listed
     assert "rounded-levels" not in codes
-    assert distinct_misconceptions(KIND.expected(slides), KIND.misconceptions(slides))
+    assert distinct_misconceptions(
+        KIND.expected(slides), KIND.misconceptions(slides), KIND.null_answers(slides)
+    )
+
+
+@pytest.mark.parametrize(
+    ("code", "score"),
+    [
+        # every level changed: nothing
+        ("gpu-8bit-rounding", 0.0),
+        ("sum-not-average", 0.0),
+        ("top-left-texel", 0.0),
+        # level 1 only (level 2 = 128 stays): 1 of 5
+        ("transposed", 0.2),
+        # level 2 only (158 instead of 128): 4 of 5
+        ("from-level-0", 0.8),
+    ],
+)
+def test_each_mistake_costs_the_levels_it_changes(slides, code, score):
+    exp = KIND.expected(slides)
+    (mis,) = [m for m in KIND.misconceptions(slides) if m.code == code]
+    res = KIND.check(slides, exp.text_for(mis.values, "en"), "en")
+    assert res.code == code and res.score == pytest.approx(score)
+    changed = {k for k, (a, b) in enumerate(zip(mis.values, exp.values)) if a != b}
+    levels = [set(p) for p in exp.parts]
+    for k, b in enumerate(res.basis):
+        part = next(p for p in levels if k in p)
+        assert (b == "mistake") == bool(part & changed), (code, k, b)
+
+
+def test_follow_through_from_the_students_own_level():
+    # exact: C1[1,1] = 107 instead of 108; level 2 from the student's own level 1:
+    # (158 + 133 + 113 + 107)/4 = 511/4 = 127.75 — credited: 4 of 5
+    p = KIND.validate({"channel": SLIDES})
+    res = KIND.check(p, "158 133 / 113 107 / 127.75", "en")
+    assert res.basis == ("correct", "correct", "correct", "wrong", "follow-through")
+    assert res.score == pytest.approx(4 / 5)
+    assert "credited: C2[0,0]" in res.feedback
+    # 128 is the key's value (right, not follow-through); 127 is neither (no rounding asked)
+    assert KIND.check(p, "158 133 / 113 107 / 128", "en").basis[4] == "correct"
+    assert KIND.check(p, "158 133 / 113 107 / 127", "en").basis[4] == "wrong"
+    # under the rounding rule: half-up key 158 133 / 113 108 / 128 (FRACTIONAL, below);
+    # 159 134 / 113 108: (159 + 134 + 113 + 108)/4 = 514/4 = 128.5 → half-up 129: credited
+    h = KIND.validate({"channel": FRACTIONAL, "rounding": "half-up"})
+    res = KIND.check(h, "159 134 / 113 108 / 129", "en")
+    assert res.basis == ("wrong", "wrong", "correct", "correct", "follow-through")
+    assert res.score == pytest.approx(3 / 5)
+    # floor: 128.5 → 128, so 129 does not follow
+    f = KIND.validate({"channel": FRACTIONAL, "rounding": "floor"})
+    assert KIND.check(f, "159 134 / 113 108 / 129", "en").basis[4] == "wrong"
+
+
+def test_top_left_texel_and_other_rounding():
+    res = KIND.check(KIND.validate({"channel": SLIDES}), "159 133 / 110 8 / 159", "de")
+    assert res.code == "top-left-texel" and res.score == 0
+    # FRACTIONAL under floor: 633/4 = 158.25 → 158, 533/4 → 133, 113, 108; level 2
+    # (158 + 133 + 113 + 108)/4 = 128. Half-up gives the same level 1 (.25 rounds down) —
+    # change one texel so that a block averages to x.75:
+    #   (159 + 161 + 157 + 158)/4 = 635/4 = 158.75: floor 158, half-up 159
+    ch = [row[:] for row in FRACTIONAL]
+    ch[1][1] = 158
+    f = KIND.validate({"channel": ch, "rounding": "floor"})
+    assert KIND.expected(f).values == (158, 133, 113, 108, 128)
+    # half-up instead: 159 133 / 113 108, (159 + 133 + 113 + 108)/4 = 513/4 = 128.25 → 128
+    assert _codes(f)["other-rounding"] == (159, 133, 113, 108, 128)
+    assert KIND.check(f, "159 133 / 113 108 / 128", "en").code == "other-rounding"
 
 
 @pytest.mark.parametrize(
@@ -178,6 +282,12 @@ def test_misconceptions_detected(slides, text, code):
         assert res.code == code
         assert res.verdict is not Verdict.CORRECT
         assert res.feedback == KIND.message(code, lang)
+
+
+def test_transposed_message_follows_the_slides_index():
+    de, en = KIND.messages["transposed"]
+    assert "i die Spalte" in de and "j die Zeile" in de
+    assert "i is the column" in en and "j the row" in en
 
 
 def test_messages_do_not_give_numbers_away():
@@ -240,14 +350,25 @@ def test_statements(slides):
     assert "Stufe 2" in some.text
     rounded = KIND.statement(KIND.validate({"channel": SLIDES, "rounding": "floor"}), "en")
     assert "Round every level down" in rounded.text
+    # the index convention of the slides is stated, and the answer's order
+    assert "column i and row j" in en.text and "row 0 is the top one" in en.text
+    assert "Spalte i und Zeile j" in de.text and "oberste Zeile zuerst" in de.answer_format
 
 
 def test_explain_slides(slides):
     sol = KIND.explain(slides, "en")
     first = sol.steps[0]
-    assert first.formula == "C1[0,0] = ¼ (C0[0,0] + C0[0,1] + C0[1,0] + C0[1,1])"
+    # the slides' formula C1[i,j] = ¼ (C0[2i,2j] + C0[2i+1,2j] + C0[2i,2j+1] + C0[2i+1,2j+1]),
+    # i the column: C0[1,0] is the top row's second texel (160), C0[0,1] the second row's first
+    assert first.formula == "C1[0,0] = ¼ (C0[0,0] + C0[1,0] + C0[0,1] + C0[1,1])"
     assert first.substitution == "¼ (159 + 160 + 157 + 156) = 632/4"
     assert first.exact == "158"
+    # C1[1,0]: column 1 of the top row, the top-right block (all 133)
+    assert sol.steps[1].formula == "C1[1,0] = ¼ (C0[2,0] + C0[3,0] + C0[2,1] + C0[3,1])"
+    assert sol.steps[1].substitution == "¼ (133 + 133 + 133 + 133) = 532/4"
+    # C1[0,1]: the bottom-left block 110 113 / 116 113
+    assert sol.steps[2].formula == "C1[0,1] = ¼ (C0[0,2] + C0[1,2] + C0[0,3] + C0[1,3])"
+    assert sol.steps[2].substitution == "¼ (110 + 113 + 116 + 113) = 452/4"
     level2 = sol.steps[4]
     assert level2.substitution == "¼ (158 + 133 + 113 + 108) = 512/4" and level2.exact == "128"
     assert sol.answer_exact == "158 133; 113 108; 128"
@@ -276,25 +397,25 @@ def test_explain_fractional():
 GOLDEN = {
     0: {
         "channel": [
-            [208, 238, 220, 51],
-            [23, 231, 65, 172],
-            [230, 239, 245, 246],
-            [225, 82, 247, 238],
+            [197, 187, 242, 117],
+            [177, 53, 149, 96],
+            [36, 128, 193, 25],
+            [69, 175, 63, 204],
         ],
         "levels": [1, 2],
-        "rounding": "exact",
+        "rounding": "floor",
     },
     1: {
-        "channel": [[5, 69, 2, 39], [48, 2, 10, 29], [127, 188, 133, 63], [52, 173, 149, 63]],
+        "channel": [[9, 66, 0, 21], [60, 25, 59, 224], [0, 86, 2, 201], [131, 11, 4, 205]],
         "levels": [1, 2],
         "rounding": "exact",
     },
     2: {
         "channel": [
-            [241, 144, 14, 13],
-            [126, 185, 17, 8],
-            [46, 248, 255, 244],
-            [70, 248, 112, 253],
+            [44, 42, 23, 156],
+            [22, 32, 120, 189],
+            [162, 188, 41, 54],
+            [210, 248, 19, 50],
         ],
         "levels": [1, 2],
         "rounding": "exact",
@@ -309,26 +430,46 @@ def test_golden_seeds(seed):
 
 
 def test_golden_seed_0_key():
-    # (208+238+23+231)/4 = 700/4 = 175   (220+51+65+172)/4 = 508/4 = 127
-    # (230+239+225+82)/4 = 776/4 = 194   (245+246+247+238)/4 = 976/4 = 244
-    # (175+127+194+244)/4 = 740/4 = 185
-    assert KIND.expected(GOLDEN[0]).values == (175, 127, 194, 244, 185)
+    # rounded down ("floor"), level by level:
+    # (197+187+177+53)/4 = 614/4 = 153.5 → 153   (242+117+149+96)/4 = 604/4 = 151
+    # (36+128+69+175)/4 = 408/4 = 102            (193+25+63+204)/4 = 485/4 = 121.25 → 121
+    # (153+151+102+121)/4 = 527/4 = 131.75 → 131
+    assert KIND.expected(GOLDEN[0]).values == (153, 151, 102, 121, 131)
+    assert "Round every level down" in KIND.statement(GOLDEN[0], "en").text
+    # not rounded: 307/2 151 / 102 485/4, and (614/4 + 604/4 + 408/4 + 485/4)/4 = 2111/16
+    assert _codes(GOLDEN[0])["levels-not-rounded"] == (
+        Fraction(307, 2),
+        151,
+        102,
+        Fraction(485, 4),
+        Fraction(2111, 16),
+    )
 
 
-def test_generated_variants_are_integral_and_distinct():
-    sizes = set()
-    for seed in range(60):
+def test_generated_variants_round_sometimes_and_tell_mistakes_apart():
+    rounded = 0
+    for seed in GEN_SEEDS:
         p = generate("mipmap", seed).params
-        n = len(p["channel"])
-        sizes.add(n)
         exp = KIND.expected(p)
         assert exp.integer and len(exp.values) == 5
         wrong = KIND.misconceptions(p)
-        assert {m.code for m in wrong} >= {
-            "gpu-8bit-rounding",
-            "from-level-0",
-            "sum-not-average",
-            "transposed",
-        }
-        assert distinct_misconceptions(exp, wrong)
-    assert 4 in sizes
+        nulls = KIND.null_answers(p)
+        assert distinct_misconceptions(exp, wrong, nulls), seed
+        codes = {m.code for m in wrong}
+        assert {"from-level-0", "sum-not-average", "transposed", "top-left-texel"} <= codes
+        for mis in wrong:
+            assert KIND.check(p, exp.text_for(mis.values, "en"), "en").code == mis.code
+        if p["rounding"] == "exact":
+            assert "gpu-8bit-rounding" in codes
+            assert mm.integral_levels(p["channel"])
+        else:
+            rounded += 1
+            # averages that are not whole numbers, and the rule stated
+            assert "levels-not-rounded" in codes
+            exact = mm.pyramid(p["channel"])
+            d = p["levels"][0]
+            assert sum(v.denominator != 1 for row in exact[d] for v in row) >= 1, seed
+            text = KIND.statement(p, "en").text
+            assert "Round every level" in text, seed
+        assert KIND.check(p, exp.text_for([0] * len(exp.values), "en"), "en").score == 0
+    assert 0.25 < rounded / len(GEN_SEEDS) < 0.42

@@ -131,10 +131,57 @@ def test_generated_scenes_have_several_lights_some_behind_and_conventions_agree(
 
 
 GOLDEN = {
-    1: {"point": [1, 0, 3], "normal": [0, 1, 0], "observer": [-1, 2, 2], "lights": [{"position": [1, 4, 6], "color": [1, 0, 0], "specular": ["0.5", "0.5", "0.5"]}, {"position": [-1, 1, 5], "color": [0, 1, 0], "specular": [1, 1, 1]}, {"position": [7, 2, 0], "color": [1, 1, 1], "specular": [1, 0, 1]}], "reflectance": {"ambient": ["0.3", "0.9", "0.9"], "diffuse": ["0.3", "0.9", "0.9"], "specular": ["0.9", "0.8", "0.1"]}, "ambient_light": ["0.2", "0.2", "0.2"], "shininess": 5},
-    2: {"point": [3, 0, 2], "normal": [0, 0, 2], "observer": [2, 2, 4], "lights": [{"position": [1, -1, 4], "color": [1, 0, 0], "specular": [1, 1, 1]}, {"position": [3, 4, 5], "color": [1, 1, 1], "specular": [1, 0, 1]}], "reflectance": {"ambient": ["0.4", "0.3", "0.5"], "diffuse": ["0.4", "0.3", "0.5"], "specular": ["0.7", "0.7", "0.9"]}, "ambient_light": ["0.1", "0.1", "0.1"], "shininess": 1},
-    3: {"point": [3, 1, 2], "normal": [0, 0, 1], "observer": [5, 0, 4], "lights": [{"position": [2, -1, 4], "color": [1, 1, 0], "specular": ["0.5", "0.5", "0.5"]}, {"position": [5, 5, 6], "color": [1, 1, 1], "specular": ["0.5", "0.5", "0.5"]}, {"position": [7, 3, 6], "color": [1, 0, 1], "specular": ["0.5", "0.5", "0.5"]}], "reflectance": {"ambient": ["0.6", "0.6", "0.5"], "diffuse": ["0.6", "0.6", "0.5"], "specular": ["0.5", "0.9", "0.5"]}, "ambient_light": ["0.3", "0.3", "0.3"], "shininess": 2},
-}  # fmt: skip
+    1: {
+        "point": [1, 0, 3],
+        "normal": [0, 1, 0],
+        "observer": [-1, 2, 2],
+        "lights": [
+            {"position": [1, 4, 6], "color": [1, 0, 0], "specular": ["0.5", "0.5", "0.5"]},
+            {"position": [-1, 1, 5], "color": [0, 1, 0], "specular": [1, 1, 1]},
+            {"position": [7, 2, 0], "color": [1, 1, 1], "specular": [1, 0, 1]},
+        ],
+        "reflectance": {
+            "ambient": ["0.3", "0.9", "0.9"],
+            "diffuse": ["0.3", "0.9", "0.9"],
+            "specular": ["0.9", "0.8", "0.1"],
+        },
+        "ambient_light": ["0.2", "0.2", "0.2"],
+        "shininess": 5,
+    },
+    2: {
+        "point": [3, 0, 2],
+        "normal": [0, 0, 2],
+        "observer": [2, 2, 4],
+        "lights": [
+            {"position": [1, -1, 4], "color": [1, 0, 0], "specular": [1, 1, 1]},
+            {"position": [3, 4, 5], "color": [1, 1, 1], "specular": [1, 0, 1]},
+        ],
+        "reflectance": {
+            "ambient": ["0.4", "0.3", "0.5"],
+            "diffuse": ["0.4", "0.3", "0.5"],
+            "specular": ["0.7", "0.7", "0.9"],
+        },
+        "ambient_light": ["0.1", "0.1", "0.1"],
+        "shininess": 1,
+    },
+    3: {
+        "point": [3, 1, 2],
+        "normal": [0, 0, 1],
+        "observer": [5, 0, 4],
+        "lights": [
+            {"position": [2, -1, 4], "color": [1, 1, 0], "specular": ["0.5", "0.5", "0.5"]},
+            {"position": [5, 5, 6], "color": [1, 1, 1], "specular": ["0.5", "0.5", "0.5"]},
+            {"position": [7, 3, 6], "color": [1, 0, 1], "specular": ["0.5", "0.5", "0.5"]},
+        ],
+        "reflectance": {
+            "ambient": ["0.6", "0.6", "0.5"],
+            "diffuse": ["0.6", "0.6", "0.5"],
+            "specular": ["0.5", "0.9", "0.5"],
+        },
+        "ambient_light": ["0.3", "0.3", "0.3"],
+        "shininess": 2,
+    },
+}
 
 
 @pytest.mark.parametrize("seed", sorted(GOLDEN))

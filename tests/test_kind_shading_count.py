@@ -6,8 +6,10 @@ import pytest
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds import get_kind
-from cgtutor.kinds.base import Verdict
+from cgtutor.kinds.base import Verdict, distinct_misconceptions
 from cgtutor.sheets.sheet import generate
+
+GEN_SEEDS = range(1000)
 
 K = get_kind("shading-count")
 SLIDES = {"triangle": [[1, 1], [12, 3], [4, 14]], "viewport": [16, 16]}
@@ -69,6 +71,8 @@ def test_triangle_outside_viewport_covers_nothing():
         ("1 3 68.5", "area-as-pixels"),
         # the one centre on an edge, (2.5, 7.5) on c→a (x = 1 + 3·6.5/13 = 2.5), left out
         ("1 3 68", "ties-excluded"),
+        # every pixel of the 16 × 16 viewport: 256
+        ("1 3 256", "viewport-pixels"),
     ],
 )
 def test_slides_misconceptions(text, code):
@@ -77,6 +81,15 @@ def test_slides_misconceptions(text, code):
     assert res.verdict is not Verdict.CORRECT
     assert K.message(code, "de") and K.message(code, "en")
     assert "69" not in K.message(code, "de") + K.message(code, "en")
+
+
+def test_viewport_pixels_costs_the_phong_count_only():
+    # flat 1 and Gouraud 3 right, Phong 256 = 16·16 (every viewport pixel) instead of 69: 2/3
+    res = K.check(K.validate(SLIDES), "1 3 256", "en")
+    assert res.code == "viewport-pixels" and res.verdict is Verdict.PARTIAL
+    assert res.basis == ("correct", "correct", "mistake")
+    assert res.score == pytest.approx(2 / 3)
+    assert "covers" in res.feedback and "256" not in res.feedback
 
 
 def test_ties_counted_twice():
@@ -165,6 +178,11 @@ def test_statement_without_ties_does_not_mention_the_rule():
 def test_explain_slides_triangle():
     p = K.validate(SLIDES)
     sol = K.explain(p, "en")
+    # flat shading: no claim about a "first vertex"; OpenGL's provoking vertex is the last
+    flat = sol.steps[0]
+    assert "first vertex" not in flat.formula + flat.note
+    assert "GL_LAST_VERTEX_CONVENTION" in flat.note and "last one" in flat.note
+    assert "ersten Ecke" not in K.explain(p, "de").steps[0].formula
     assert sol.answer_exact == "1 3 69"
     assert K.check(p, sol.answer_decimal, "en").correct
     rows = [s for s in sol.steps if s.title.startswith("row j")]
@@ -201,16 +219,21 @@ def test_golden_seeds(seed):
 
 def test_generated_variants_look_like_the_slides():
     with_ties = 0
-    for seed in range(60):
+    for seed in GEN_SEEDS:
         p = generate("shading-count", seed).params
         w, h = p["viewport"]
         assert 8 <= w <= 16 and 8 <= h <= 16
         assert all(isinstance(c, int) for v in p["triangle"] for c in v)
-        flat, gouraud, phong = K.expected(p).values
+        exp = K.expected(p)
+        flat, gouraud, phong = exp.values
         assert (flat, gouraud) == (1, 3) and phong >= 4
-        codes = {m.code for m in K.misconceptions(p)}
-        assert len(codes) >= 3
+        wrong = K.misconceptions(p)
+        codes = {m.code for m in wrong}
+        assert len(codes) >= 3 and "viewport-pixels" in codes
+        # every mistake gives its own answer, none the all-zero one
+        assert distinct_misconceptions(exp, wrong, K.null_answers(p)), seed
+        assert K.check(p, "0 0 0", "en").score == 0
         if "top-left" in K.statement(p, "en").text:
             with_ties += 1
             assert "ties-excluded" in codes
-    assert 0 < with_ties < 60
+    assert 0 < with_ties < len(GEN_SEEDS)

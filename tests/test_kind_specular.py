@@ -170,10 +170,31 @@ def test_observer_is_required():
 
 
 GOLDEN = {
-    1: {"point": [3, 0, 3], "normal": [0, 0, 1], "observer": [3, 3, 7], "lights": [{"position": [0, -6, 5], "color": [0, "0.5", 1], "specular": [1, 0, 1]}], "reflectance": {"specular": ["0.5", "0.8", "0.6"]}, "shininess": 3},
-    2: {"point": [0, 0, 2], "normal": [0, 0, 2], "observer": [4, 2, 6], "lights": [{"position": [-6, 2, 5], "color": [1, 1, 1], "specular": [0, "0.5", 1]}], "reflectance": {"specular": ["0.8", "0.6", "0.8"]}, "shininess": 3},
-    3: {"point": [1, 2, 2], "normal": [0, 0, 1], "observer": [1, -1, 6], "lights": [{"position": [-1, 3, 4], "color": [1, 1, 1], "specular": [0, 0, 1]}], "reflectance": {"specular": ["0.7", "0.4", "0.5"]}, "shininess": 6},
-}  # fmt: skip
+    1: {
+        "point": [3, 0, 3],
+        "normal": [0, 0, 1],
+        "observer": [3, 3, 7],
+        "lights": [{"position": [0, -6, 5], "color": [0, "0.5", 1], "specular": [1, 0, 1]}],
+        "reflectance": {"specular": ["0.5", "0.8", "0.6"]},
+        "shininess": 3,
+    },
+    2: {
+        "point": [0, 0, 2],
+        "normal": [0, 0, 2],
+        "observer": [4, 2, 6],
+        "lights": [{"position": [-6, 2, 5], "color": [1, 1, 1], "specular": [0, "0.5", 1]}],
+        "reflectance": {"specular": ["0.8", "0.6", "0.8"]},
+        "shininess": 3,
+    },
+    3: {
+        "point": [1, 2, 2],
+        "normal": [0, 0, 1],
+        "observer": [1, -1, 6],
+        "lights": [{"position": [-1, 3, 4], "color": [1, 1, 1], "specular": [0, 0, 1]}],
+        "reflectance": {"specular": ["0.7", "0.4", "0.5"]},
+        "shininess": 6,
+    },
+}
 
 
 @pytest.mark.parametrize("seed", sorted(GOLDEN))

@@ -10,9 +10,11 @@ import pytest
 import sympy
 
 from cgtutor.errors import SheetError
-from cgtutor.kinds.base import Verdict
+from cgtutor.kinds.base import Verdict, distinct_misconceptions
 from cgtutor.kinds.texcoord import KIND
 from cgtutor.sheets.sheet import generate
+
+GEN_SEEDS = range(1000)
 
 SLIDES = Path(__file__).resolve().parents[1] / "exercises" / "slides.toml"
 
@@ -30,45 +32,83 @@ def slides():
 
 
 def test_slides_exercise(slides):
-    # a = (0,0), b = (4,0), c = (0,4), x = (1,2):
-    # A(a,b,c) = ½·(4·4 − 0·0) = 8
-    # A(x,b,c) = ½·((4−1)(4−2) − (0−2)(0−1)) = ½·(6 − 2) = 2  → λ_a = 1/4
-    # A(a,x,c) = ½·((1−0)(4−0) − (2−0)(0−0)) = 2             → λ_b = 1/4
-    # A(a,b,x) = ½·((4−0)(2−0) − (0−0)(1−0)) = 4             → λ_c = 1/2
-    # uv = 1/4·(0,0) + 1/4·(1,0) + 1/2·(0,1) = (1/4, 1/2)
+    # a = (1,1), b = (5,2), c = (2,5), x = (3,3), uv (0,0), (1,0), (½,1):
+    # A(a,b,c) = ½·((5−1)(5−1) − (2−1)(2−1)) = ½·(16 − 1) = 15/2
+    # A(x,b,c) = ½·((5−3)(5−3) − (2−3)(2−3)) = ½·(4 − 1) = 3/2   → λ_a = 3/15 = 1/5
+    # A(a,x,c) = ½·((3−1)(5−1) − (3−1)(2−1)) = ½·(8 − 2) = 3     → λ_b = 6/15 = 2/5
+    # A(a,b,x) = ½·((5−1)(3−1) − (2−1)(3−1)) = ½·(8 − 2) = 3     → λ_c = 2/5
+    # uv = 1/5·(0,0) + 2/5·(1,0) + 2/5·(½,1) = (2/5 + 1/5, 2/5) = (3/5, 2/5)
+    assert slides == {"triangle": [[1, 1], [5, 2], [2, 5]], "uv": [[0, 0], [1, 0], ["0.5", 1]],
+                      "point": [3, 3]}  # fmt: skip
     exp = KIND.expected(slides)
-    assert exp.values == (Fraction(1, 4), Fraction(1, 2))
-    for text in ("1/4 1/2", "0.25 0.5", "0,25; 0,5", "0.25, 0.50"):
+    assert exp.values == (Fraction(3, 5), Fraction(2, 5))
+    for text in ("3/5 2/5", "0.6 0.4", "0,6; 0,4", "0.60, 0.40"):
         assert KIND.check(slides, text).verdict is Verdict.CORRECT, text
     sol = KIND.explain(slides, "de")
     exacts = [s.exact for s in sol.steps]
-    assert exacts[:4] == ["8", "1/4", "1/4", "1/2"]
-    assert sol.answer_exact == "1/4 1/2"
+    assert exacts[:4] == ["15/2", "1/5", "2/5", "2/5"]
+    assert "λ_a = (3/2) / (15/2)" in sol.steps[1].substitution
+    assert sol.answer_exact == "3/5 2/5"
 
 
 def test_statements_exist(slides):
     de = KIND.statement(slides, "de")
     en = KIND.statement(slides, "en")
     assert "baryzentrisch" in de.text and "barycentric" in en.text
-    assert "x = (1; 2)" in de.text and "x = (1, 2)" in en.text
+    assert "x = (3; 3)" in de.text and "x = (3, 3)" in en.text
+    assert "uv_c = (0,5; 1)" in de.text and "uv_c = (0.5, 1)" in en.text
     assert "Nachkommastellen" in de.answer_format and "decimal places" in en.answer_format
     assert "außerhalb" not in de.text
 
 
 def test_misconceptions_on_slides(slides):
+    """The shipped values are chosen so that every mistake gives its own answer, distinct
+    from the key and from the null answers (zeros, a corner's uv, x)."""
     codes = {m.code: m.values for m in KIND.misconceptions(slides)}
-    # λ_a with uv_b, λ_b with uv_c, λ_c with uv_a: 1/4·(1,0) + 1/4·(0,1) + 1/2·(0,0)
-    assert codes["weights-wrong-vertices"] == (Fraction(1, 4), Fraction(1, 4))
-    assert codes["uv-swapped"] == (Fraction(1, 2), Fraction(1, 4))
-    # areas 2, 2, 4 not divided by 8: 2·(0,0) + 2·(1,0) + 4·(0,1) = (2, 4)
-    assert codes["unnormalised-weights"] == (2, 4)
-    # the bounding box [0,4]² gives (1/4, 1/2) = the key: not a diagnosable mistake here
-    assert "cartesian-as-uv" not in codes
-    for text, code in (("1/4 1/4", "weights-wrong-vertices"), ("1/2 1/4", "uv-swapped"),
-                       ("2 4", "unnormalised-weights")):  # fmt: skip
+    # λ_a with uv_b, λ_b with uv_c, λ_c with uv_a: 1/5·(1,0) + 2/5·(½,1) + 2/5·(0,0) = (2/5, 2/5)
+    assert codes["weights-wrong-vertices"] == (Fraction(2, 5), Fraction(2, 5))
+    assert codes["uv-swapped"] == (Fraction(2, 5), Fraction(3, 5))
+    # areas 3/2, 3, 3 not divided by 15/2: 3·(1,0) + 3·(½,1) = (9/2, 3)
+    assert codes["unnormalised-weights"] == (Fraction(9, 2), 3)
+    # the bounding box [1,5]²: ((3−1)/4, (3−1)/4) = (½, ½), not (3/5, 2/5)
+    assert codes["cartesian-as-uv"] == (Fraction(1, 2), Fraction(1, 2))
+    exp = KIND.expected(slides)
+    assert distinct_misconceptions(exp, KIND.misconceptions(slides), KIND.null_answers(slides))
+    answers = {
+        "2/5 2/5": "weights-wrong-vertices",
+        "0.4 0.6": "uv-swapped",
+        "4.5 3": "unnormalised-weights",
+        "1/2 1/2": "cartesian-as-uv",
+    }
+    for text, code in answers.items():
         res = KIND.check(slides, text, "en")
-        assert res.code == code and res.verdict is not Verdict.CORRECT
-        assert "1/4" not in res.feedback and "0.25" not in res.feedback
+        assert res.code == code and res.candidates == (code,)
+        assert res.verdict is not Verdict.CORRECT
+        assert "3/5" not in res.feedback and "0.6" not in res.feedback
+
+
+def test_null_answers_on_slides(slides):
+    nulls = [(m.code, m.values) for m in KIND.null_answers(slides)]
+    # zeros (= uv_a, listed once), uv_b, uv_c, x
+    assert nulls == [
+        ("all-zero", (0, 0)),
+        ("copied-input", (1, 0)),
+        ("copied-input", (Fraction(1, 2), 1)),
+        ("copied-input", (3, 3)),
+    ]
+    for text in ("0 0", "1 0", "0.5 1", "3 3"):
+        res = KIND.check(slides, text, "en")
+        assert res.score == 0 and res.code in ("all-zero", "copied-input"), text
+
+
+def test_old_shipped_values_hid_a_mistake():
+    """Why the shipped exercise changed: on (0,0), (4,0), (0,4) with uv (0,0), (1,0), (0,1)
+    the uv is x/4, so the bounding-box shortcut gives the key and cannot be seen."""
+    old = KIND.validate({"triangle": [[0, 0], [4, 0], [0, 4]], "uv": [[0, 0], [1, 0], [0, 1]],
+                         "point": [1, 2]})  # fmt: skip
+    # λ = (1/4, 1/4, 1/2), uv = (1/4, 1/2); bounding box [0,4]²: (1/4, 2/4) — the same
+    assert KIND.expected(old).values == (Fraction(1, 4), Fraction(1, 2))
+    assert "cartesian-as-uv" not in {m.code for m in KIND.misconceptions(old)}
 
 
 def test_cartesian_as_uv():
@@ -162,6 +202,20 @@ def test_generated_against_sympy():
         v = sum(w * t[1] for w, t in zip(lam, uvs, strict=True))
         assert KIND.expected(p).values == (Fraction(str(u)), Fraction(str(v))), seed
         assert len(KIND.misconceptions(p)) == 4, seed
+
+
+def test_generated_variants_tell_mistakes_and_copies_apart():
+    """Over many seeds: the four mistakes give four answers, none the key's or a null
+    answer's, and no null answer (zeros, a corner's uv, x) gets u or v of the key right."""
+    for seed in GEN_SEEDS:
+        p = generate("texcoord", seed).params
+        exp = KIND.expected(p)
+        nulls = KIND.null_answers(p)
+        wrong = KIND.misconceptions(p)
+        assert len(wrong) == 4 and distinct_misconceptions(exp, wrong, nulls), seed
+        assert not any(z.values[i] == exp.values[i] for z in nulls for i in (0, 1)), seed
+        for z in nulls:
+            assert KIND.check(p, exp.text_for(z.values, "en"), "en").score == 0, (seed, z)
 
 
 GOLDEN = {

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from cgtutor.errors import SheetError
-from cgtutor.kinds.base import Verdict
+from cgtutor.kinds.base import Verdict, distinct_misconceptions
 from cgtutor.kinds.texture_mapping import KIND, PALETTE
 from cgtutor.sheets.sheet import generate
 
@@ -139,6 +139,31 @@ def test_border_and_texels_question():
     assert KIND.check(p, sol.answer_decimal).correct
 
 
+def test_all_red_is_a_null_answer_only_where_red_is_not_in_the_picture():
+    """Colour answers: the all-zero answer is red everywhere (palette index 0). Where red is
+    a texel, reds are an answer like any other and earn the credit of the red points; where
+    red is neither a texel nor the border, red everywhere shows no working: no credit."""
+    p = KIND.validate({
+        "texture": [["red", "green"], ["blue", "yellow"]],
+        "uv": [[0, 0], [1, 0], [1, 1], [0, 1]],
+        "wrap": "GL_REPEAT",
+        "question": "texels",
+        "points": [["0.3", "0.7"], ["0.7", "0.7"], ["0.3", "0.2"]],
+    })  # fmt: skip
+    # P1 (0.3, 0.7): column 0, top row → red; P2: column 1, top row → green; P3: blue
+    assert KIND.expected(p).canonical("en") == "red green blue"
+    assert KIND.null_answers(p) == []
+    res = KIND.check(p, "red red red", "en")
+    assert res.code is None and res.score == pytest.approx(1 / 3)
+    assert KIND.check(p, "0 0 0", "en").verdict is Verdict.UNPARSEABLE
+    q = KIND.validate({**p, "texture": [["white", "green"], ["blue", "yellow"]]})
+    assert [z.code for z in KIND.null_answers(q)] == ["all-zero"]
+    res = KIND.check(q, "rot rot rot", "de")
+    assert res.code == "all-zero" and res.score == 0 and "Überall Rot" in res.feedback
+    # a letter has no null answer
+    assert KIND.null_answers(KIND.validate({**BASE, "candidates": ["correct", "rotated"]})) == []
+
+
 def test_statements_exist(slides):
     de = KIND.statement(slides, "de")
     en = KIND.statement(slides, "en")
@@ -206,7 +231,11 @@ def test_generated_choices_have_four_distinct_pictures():
     for seed in range(60):
         p = generate("texture-mapping", seed).params
         if p["question"] != "choice":
-            assert len(KIND.misconceptions(p)) >= 3
+            wrong = KIND.misconceptions(p)
+            assert len(wrong) >= 3
+            assert distinct_misconceptions(KIND.expected(p), wrong, KIND.null_answers(p))
+            assert "red" not in {c for row in p["texture"] for c in row}
+            assert [z.code for z in KIND.null_answers(p)] == ["all-zero"]
             continue
         pics = _pictures(p)
         assert len(pics) == 4
@@ -222,7 +251,9 @@ GOLDEN = {
         "uv": [[0, -1], [2, -1], [2, 1], [0, 1]], "wrap": "GL_REPEAT", "border": "black",
         "size": [8, 6], "question": "choice",
         "candidates": ["clamp-for-repeat", "uv-swapped", "v-flipped", "correct"]},
-    4: {"texture": [["orange", "magenta", "red"], ["cyan", "blue", "white"]],
+    # a texels question: red replaced (by the first unused colour, green), so that red
+    # everywhere, the all-zero answer, names no colour of the picture
+    4: {"texture": [["orange", "magenta", "green"], ["cyan", "blue", "white"]],
         "uv": [[0, 0], [2, 0], [2, 1], [0, 1]], "wrap": "GL_CLAMP_TO_BORDER", "border": "black",
         "size": [12, 4], "question": "texels",
         "points": [["0.6", "0.6"], ["0.6", "0.3"], ["0.4", "0.2"]]},

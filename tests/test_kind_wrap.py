@@ -7,9 +7,11 @@ from fractions import Fraction
 import pytest
 
 from cgtutor.errors import SheetError
-from cgtutor.kinds.base import Verdict
+from cgtutor.kinds.base import Verdict, distinct_misconceptions
 from cgtutor.kinds.wrap import KIND
 from cgtutor.sheets.sheet import generate
+
+GEN_SEEDS = range(1000)
 
 B = -1  # the border colour in the answer key
 
@@ -79,6 +81,46 @@ def test_misconceptions_on_mesa_table(mesa):
         res = KIND.check(mesa, text, "de")
         assert res.code == code and res.verdict is Verdict.PARTIAL
         assert res.feedback == KIND.message(code, "de")
+
+
+# The key's zeros (MIRRORED s=−0.2, EDGE s=−0.2 and s=−1.1: positions 5, 9, 11) are what the
+# all-zero answer gets right too: right, they earn no credit and do not count; changed by a
+# mistake (position 5 in the MIRRORED row), they count.
+GIVEN_AWAY = {5, 9, 11}
+
+
+@pytest.mark.parametrize(
+    ("code", "rows", "score"),
+    [
+        # the MIRRORED row (4–7, 5 included) costs its credit; REPEAT 4, EDGE 8 and 10,
+        # BORDER 4 credited; 16 − 2 (9, 11) = 14 count
+        ("repeat-for-mirrored", {1}, 10 / 14),
+        # the BORDER row; REPEAT 4, MIRRORED 4, 6, 7, EDGE 8, 10; 16 − 3 count
+        ("clamp-to-border-as-edge", {3}, 9 / 13),
+        # the REPEAT row; MIRRORED 4, 6, 7, EDGE 8, 10, BORDER 4; 16 − 3 count
+        ("negative-mod", {0}, 9 / 13),
+        # ⌈·⌉ changes REPEAT, MIRRORED and BORDER; the EDGE row (clamped) keeps 8 and 10;
+        # 16 − 2 count
+        ("ceil-not-floor", {0, 1, 3}, 2 / 14),
+    ],
+)
+def test_a_mistake_costs_its_rows(mesa, code, rows, score):
+    exp = KIND.expected(mesa)
+    assert exp.parts == ((0, 1, 2, 3), (4, 5, 6, 7), (8, 9, 10, 11), (12, 13, 14, 15))
+    (mis,) = [m for m in KIND.misconceptions(mesa) if m.code == code]
+    res = KIND.check(mesa, exp.text_for(mis.values, "en"), "en")
+    assert res.code == code
+    for k, b in enumerate(res.basis):
+        if k // 4 in rows:
+            assert b == "mistake", (k, b)
+        else:
+            assert b == ("given-away" if k in GIVEN_AWAY else "correct"), (k, b)
+    assert res.score == pytest.approx(score)
+
+
+def test_null_answer_scores_nothing(mesa):
+    res = KIND.check(mesa, "0 0 0 0; 0 0 0 0; 0 0 0 0; 0 0 0 0", "en")
+    assert res.code == "all-zero" and res.score == 0
 
 
 def test_index_space_mirror_on_a_boundary():
@@ -158,24 +200,38 @@ def test_validate_is_idempotent(mesa):
     assert KIND.expected(p).values == (3, 2)
 
 
-def test_generated_exercises_keep_off_boundaries():
-    for seed in range(150):
+def test_generated_exercises_mix_inside_and_outside():
+    """Every variant has a coordinate inside [0, 1] (where all modes agree) and ones outside,
+    below 0 and above 1 (where they differ); none on a texel boundary; the four named
+    mistakes each give their own answer, and none the all-zero one."""
+    for seed in GEN_SEEDS:
         p = generate("wrap", seed).params
         w = p["width"]
         coords = [Fraction(s) for s in p["coords"]]
         assert 2 <= w <= 8 and 3 <= len(coords) <= 4
-        assert any(s < 0 for s in coords) and any(s > 1 for s in coords)
+        assert any(0 < s < 1 for s in coords), seed
+        assert any(s < 0 for s in coords) and any(s > 1 for s in coords), seed
         assert all((s * w).denominator != 1 for s in coords)
         assert all((s * 10).denominator == 1 for s in coords)
-        codes = {m.code for m in KIND.misconceptions(p)}
-        assert codes == {"repeat-for-mirrored", "clamp-to-border-as-edge", "ceil-not-floor",
-                         "negative-mod"}, seed  # fmt: skip
+        exp = KIND.expected(p)
+        wrong = KIND.misconceptions(p)
+        assert {m.code for m in wrong} == {"repeat-for-mirrored", "clamp-to-border-as-edge",
+                                           "ceil-not-floor", "negative-mod"}, seed  # fmt: skip
+        assert distinct_misconceptions(exp, wrong, KIND.null_answers(p)), seed
+        # the key is never the all-zero answer (the border row has the border colour)
+        zeros = exp.text_for([0] * len(exp.values), "en")
+        assert KIND.check(p, zeros, "en").code == "all-zero", seed
+        # inside [0, 1] every mode picks ⌊s·w⌋
+        n = len(coords)
+        for k, s in enumerate(coords):
+            if 0 < s < 1:
+                assert {exp.values[m * n + k] for m in range(4)} == {int(s * w)}
 
 
 GOLDEN = {
-    1: {"width": 6, "coords": ["1.2", "2.2", "-0.8"]},
-    2: {"width": 2, "coords": ["2.8", "-0.2", "2.9"]},
-    3: {"width": 4, "coords": ["-0.9", "1.8", "-0.6"]},
+    1: {"width": 4, "coords": ["1.1", "-2.3", "0.8"]},
+    2: {"width": 3, "coords": ["-1.9", "0.5", "1.7", "1.8"]},
+    3: {"width": 4, "coords": ["0.6", "2.9", "-0.2", "1.4"]},
 }
 ALL_MODES = ["GL_REPEAT", "GL_MIRRORED_REPEAT", "GL_CLAMP_TO_EDGE", "GL_CLAMP_TO_BORDER"]
 

@@ -564,7 +564,7 @@ def grade_values(
             else Basis.WRONG.value
             for i in range(n)
         )
-        score = _share(basis, given_away)
+        score = credit_share(basis, given_away)
         if len(hits) == 1:
             fb = kind.message(hits[0].code, lang)
         else:
@@ -586,7 +586,7 @@ def grade_values(
         else Basis.WRONG.value
         for i in range(n)
     )
-    score = _share(basis, given_away)
+    score = credit_share(basis, given_away)
     bad = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.WRONG.value]
     if n == 1:
         fb = tr(
@@ -604,7 +604,7 @@ def grade_values(
     if ft:
         fb += " " + tr(
             lang,
-            de=f"Folgerichtig aus deinen eigenen früheren Werten gerechnet und angerechnet: "
+            de=f"Folgerichtig aus Ihren eigenen früheren Werten gerechnet und angerechnet: "
             f"{', '.join(ft)}.",
             en=f"Computed correctly from your own earlier values, and credited: {', '.join(ft)}.",
         )
@@ -619,7 +619,7 @@ def grade_values(
     return CheckResult(verdict, score, fb, None, comps, (), basis)
 
 
-def _share(basis: Sequence[str], given_away: Sequence[bool]) -> float:
+def credit_share(basis: Sequence[str], given_away: Sequence[bool]) -> float:
     """Credited components over the components that count: a component that a null answer
     gets right too counts only when the student got it wrong (no credit, no penalty when
     right); every other component counts."""

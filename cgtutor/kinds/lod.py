@@ -24,7 +24,11 @@ Parameters (JSON/TOML form, as :meth:`LodKind.validate` returns them)::
     tolerance = { places = 2 }   # optional
 
 The answer: ρ; λ; the GL_*_MIPMAP_NEAREST level; the two GL_*_MIPMAP_LINEAR levels; the weight
-of the second (``2,67; 1,42; 1; 1; 2; 0,42``).
+of the second (``2,67; 1,42; 1; 1; 2; 0,42``). It comes in parts that build on each other
+(ρ → λ → d; λ → d₁, d₂ → w): a part computed correctly from the student's own earlier values
+earns its credit (:meth:`LodKind.follow_through`), also after a named mistake in an earlier
+part (:meth:`LodKind.grade`). Null answers: all zeros, and the six inputs W, H, Px, Py, S, T
+copied in the statement's order.
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ from cgtutor.answers import Tolerance, canonical_text, fraction_tex, fraction_te
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
+    COPIED_INPUT,
     Expected,
     Figure,
     Kind,
@@ -64,20 +69,29 @@ MIN_REPEAT, MAX_REPEAT = Fraction(1, 64), Fraction(1024)
 GEN_SIZES = (64, 128, 256, 512, 1024)
 GEN_PIXELS = (16, 20, 24, 32, 40, 48, 60, 64, 80, 96, 100, 120, 128, 160, 192, 200, 256)
 GEN_REPEATS = (1, 2, 3, 4)
-#: λ of a generated exercise lies in (GEN_LAMBDA_MIN, q − 1) and its fractional part keeps
-#: GEN_FRACTION_MARGIN away from 0, ½ and 1 (no hair-splitting at the rounding points).
+#: Magnifying variants: smaller textures on the same rectangles.
+GEN_MAGNIFY_SIZES = (8, 16, 32, 64)
+#: Of every GEN_CASES generated variants, GEN_MAGNIFY magnify (λ ≤ 0), GEN_NO_REPEAT minify
+#: one copy of the texture (repeat = [1, 1]); the rest minify a repeated texture.
+GEN_CASES, GEN_MAGNIFY, GEN_NO_REPEAT = 10, 2, 2
+#: λ of a minifying generated exercise lies in (GEN_LAMBDA_MIN, q − 1) and its fractional part
+#: keeps GEN_FRACTION_MARGIN away from 0, ½ and 1 (no hair-splitting at the rounding points);
+#: a magnifying one has GEN_MAGNIFY_LAMBDA ≤ λ ≤ −GEN_FRACTION_MARGIN (clear of λ = 0).
 GEN_LAMBDA_MIN = 0.6
 GEN_FRACTION_MARGIN = 0.1
+GEN_MAGNIFY_LAMBDA = -3.0
 #: The two footprints of a generated exercise differ by at least this factor.
 GEN_FOOTPRINT_RATIO = Fraction(5, 4)
 MAX_TRIES = 400
 DEFAULT_TOLERANCE = Tolerance.places(2)
 
 FIELDS = ("texture", "quad", "repeat", "tolerance")
-#: Mistakes every generated variant must tell apart from the key and from each other.
-REQUIRED_CODES = frozenset(
-    {"rho-inverted", "lambda-not-log", "repeat-ignored", "min-footprint", "weight-reversed"}
-)
+#: Mistakes every generated variant must tell apart from the key and from each other (a
+#: repeated texture adds "repeat-ignored"; λ ≤ 0 reads level 0 only, so no weight to reverse).
+REQUIRED_MINIFY = frozenset({"rho-inverted", "lambda-not-log", "min-footprint", "weight-reversed"})
+REQUIRED_MAGNIFY = frozenset({"rho-inverted", "lambda-not-log", "min-footprint"})
+#: The parts of the answer: ρ → λ → d (MIPMAP_NEAREST); λ → d₁, d₂ (MIPMAP_LINEAR) → w.
+PARTS = ((0,), (1,), (2,), (3, 4), (5,))
 
 _Key = tuple[int, int, int, int, Fraction, Fraction]
 
@@ -120,6 +134,18 @@ def _linear_levels(rho: Fraction, q: int) -> tuple[int, int, Number]:
     while rho >= 2 ** (d1 + 1):
         d1 += 1
     return d1, d1 + 1, _log2(rho / 2**d1)
+
+
+def _levels_of_lambda(lam: Fraction, q: int) -> tuple[int, int, int]:
+    """(d, d1, d2) for a rational λ (a student's own, or a mistake's): d = 0 for λ ≤ ½, else
+    ⌈λ + ½⌉ − 1, at most q; d1 = ⌊λ⌋, d2 = d1 + 1, both 0 for λ ≤ 0 and q for λ ≥ q."""
+    d = 0 if lam <= Fraction(1, 2) else min(q, math.ceil(lam + Fraction(1, 2)) - 1)
+    if lam <= 0:
+        return d, 0, 0
+    if lam >= q:
+        return d, q, q
+    d1 = math.floor(lam)
+    return d, d1, d1 + 1
 
 
 def _answer(rho: Fraction, q: int) -> tuple[Number, ...]:
@@ -172,6 +198,27 @@ def _good_generated(rho: Fraction, q: int) -> bool:
 # --------------------------------------------------------------------------------------------
 
 
+def _nearest_substitution(rho: Fraction, lam: Number, q: int, lang: str, places: int | None) -> str:
+    """The NEAREST rule applied: "λ ≤ ½ → 0" (λ ≤ 0: magnification), ⌈λ + ½⌉ − 1, or the
+    last level when that lies beyond it. Decided on ρ exactly (λ ≤ ½ ⇔ ρ² ≤ 2)."""
+    lam_t = num(lam, lang, places)
+    if rho <= 1:
+        return tr(
+            lang,
+            de=f"λ = {lam_t} ≤ 0: Vergrößerung, gelesen wird Stufe 0",
+            en=f"λ = {lam_t} ≤ 0: magnification, level 0 is read",
+        )
+    if rho * rho <= 2:
+        return tr(lang, de=f"λ = {lam_t} ≤ ½ → d = 0", en=f"λ = {lam_t} ≤ ½ → d = 0")
+    raw = 0  # ⌈λ + ½⌉ − 1, decided exactly: the d with 2^(2d−1) < ρ² ≤ 2^(2d+1)
+    while rho * rho > 2 ** (2 * raw + 1):
+        raw += 1
+    text = f"⌈{lam_t} + ½⌉ − 1 = {raw}"
+    if raw > q:
+        text += tr(lang, de=f" > q → d = {q}", en=f" > q → d = {q}")
+    return text
+
+
 LABELS = ("ρ", "λ", "d (MIPMAP_NEAREST)", "d1 (MIPMAP_LINEAR)", "d2 (MIPMAP_LINEAR)", "w")
 
 
@@ -184,23 +231,49 @@ class LodKind(Kind):
 
     # -- generate / validate ------------------------------------------------------------
     def generate(self, rng: random.Random) -> dict[str, Any]:
+        """A variant: GEN_MAGNIFY in GEN_CASES magnify (λ ≤ 0), GEN_NO_REPEAT in GEN_CASES
+        minify one copy of the texture, the rest minify a repeated one. Every named mistake
+        gives its own answer, none a null answer's, and no null answer gets a component of
+        the key right (but the zeros that magnification gives)."""
+        case = rng.randint(1, GEN_CASES)
+        magnify = case <= GEN_MAGNIFY
+        no_repeat = GEN_MAGNIFY < case <= GEN_MAGNIFY + GEN_NO_REPEAT
         params: dict[str, Any] = {}
         for _ in range(MAX_TRIES):
-            n = rng.choice(GEN_SIZES)
+            n = rng.choice(GEN_MAGNIFY_SIZES if magnify else GEN_SIZES)
             px, py = rng.choice(GEN_PIXELS), rng.choice(GEN_PIXELS)
-            s, t = rng.choice(GEN_REPEATS), rng.choice(GEN_REPEATS)
-            if (s, t) == (1, 1):
+            s, t = (1, 1) if no_repeat else (rng.choice(GEN_REPEATS), rng.choice(GEN_REPEATS))
+            if (s, t) == (1, 1) and not (no_repeat or magnify):
                 continue
             rx, ry = Fraction(n * s, px), Fraction(n * t, py)
             if max(rx, ry) < GEN_FOOTPRINT_RATIO * min(rx, ry):
                 continue
-            if not _good_generated(max(rx, ry), _last_level(n, n)):
+            q = _last_level(n, n)
+            rho = max(rx, ry)
+            if magnify:
+                if not GEN_MAGNIFY_LAMBDA <= _log2(rho) <= -GEN_FRACTION_MARGIN:
+                    continue
+            elif not _good_generated(rho, q):
                 continue
             params = {"texture": [n, n], "quad": [px, py], "repeat": [s, t]}
             exp = self.expected(params)
             wrong = self.misconceptions(params)
-            if {m.code for m in wrong} >= REQUIRED_CODES and distinct_misconceptions(exp, wrong):
-                return params
+            nulls = self.null_answers(params)
+            required = REQUIRED_MAGNIFY if magnify else REQUIRED_MINIFY
+            if (s, t) != (1, 1):
+                required = required | {"repeat-ignored"}
+            if not {m.code for m in wrong} >= required:
+                continue
+            if not distinct_misconceptions(exp, wrong, nulls):
+                continue
+            tol = exp.tolerance
+            if any(
+                v != 0 and tol.accepts_number(z.values[i], v)
+                for z in nulls
+                for i, v in enumerate(exp.values)
+            ):
+                continue
+            return params
         return params  # pragma: no cover - 400 rejections in a row do not happen
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
@@ -251,7 +324,10 @@ class LodKind(Kind):
     def expected(self, params: Mapping[str, Any]) -> Expected:
         values, _ = _solve(_key(params))
         return Expected(
-            values=values, labels=LABELS, tolerance=schema.tolerance_of(params, DEFAULT_TOLERANCE)
+            values=values,
+            labels=LABELS,
+            tolerance=schema.tolerance_of(params, DEFAULT_TOLERANCE),
+            parts=PARTS,
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
@@ -259,7 +335,43 @@ class LodKind(Kind):
         exp = self.expected(params)
         return keep_distinct(exp, [Misconception(code, values) for code, values in wrong])
 
-    # -- texts ----------------------------------------------------------------------------
+    def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """All zeros, and the statement's six numbers W, H, Px, Py, S, T copied in order."""
+        w, h, px, py, s, t = _key(params)
+        copied = tuple(Fraction(v) for v in (w, h, px, py, s, t))
+        return [*super().null_answers(params), Misconception(COPIED_INPUT, copied)]
+
+    def follow_through(
+        self, params: Mapping[str, Any], given: Sequence[Fraction]
+    ) -> Sequence[Number | None] | None:
+        """From the student's own values: λ = log₂ ρ; d, d₁, d₂ from their λ by the GL rules;
+        w = λ − d₁ from their λ and d₁ (0 where their d₁ = d₂).
+
+        A value written to the asked precision stands for any value within its tolerance
+        band, so each part is what follows from some value of that band: the student's own
+        answer clamped into the range the band allows (λ from a ρ of 0.20 may be anything
+        from log₂ 0.195 to log₂ 0.205)."""
+        if len(given) != len(LABELS):
+            return None
+        w, h, *_ = _key(params)
+        q = _last_level(w, h)
+        tol = schema.tolerance_of(params, DEFAULT_TOLERANCE)
+        rho, lam, d, d1, d2, weight = given
+        out: list[Number | None] = [None] * len(LABELS)
+        lo, hi = rho - tol.band(rho), rho + tol.band(rho)
+        if lo > 0:
+            out[1] = min(max(float(lam), _log2(lo)), _log2(hi))
+        band = tol.band(lam)
+        low, high = _levels_of_lambda(lam - band, q), _levels_of_lambda(lam + band, q)
+        for i, mine in ((2, d), (3, d1), (4, d2)):
+            k = i - 2
+            out[i] = Fraction(min(max(mine, Fraction(low[k])), Fraction(high[k])))
+        if d1 == d2:
+            out[5] = Fraction(0)
+        else:
+            out[5] = min(max(weight, lam - band - d1), lam + band - d1)
+        return out
+
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         w, h, px, py, s, t = _key(params)
         exp = self.expected(params)
@@ -270,16 +382,19 @@ class LodKind(Kind):
             f"bildschirmparalleles Rechteck von {px} × {py} Pixeln abgebildet; die "
             f"Texturkoordinaten laufen von (0; 0) in der einen Ecke bis {corner} in der "
             "gegenüberliegenden (GL_REPEAT). Berechnen Sie den Skalierungsfaktor ρ (Texel pro "
-            "Pixelschritt, der größere der beiden Richtungen), die Detailstufe λ = log₂ ρ, die "
-            "Mip-Map-Stufe d, die GL_LINEAR_MIPMAP_NEAREST liest, sowie die beiden Stufen "
-            "d₁ < d₂ und das Gewicht w der Stufe d₂ bei GL_LINEAR_MIPMAP_LINEAR.",
+            "Pixelschritt; es zählt die Richtung, in der er größer ist), die Detailstufe "
+            "λ = log₂ ρ, die Mip-Map-Stufe d, die GL_LINEAR_MIPMAP_NEAREST liest, sowie die "
+            "beiden Stufen d₁ ≤ d₂, die GL_LINEAR_MIPMAP_LINEAR mischt, und das Gewicht w der "
+            "Stufe d₂. Wird nur eine Stufe gelesen (bei Vergrößerung, λ ≤ 0, ist das Stufe 0), "
+            "dann ist d₁ = d₂ und w = 0.",
             en=f"A texture of {w} × {h} texels with a complete mip-map is drawn on a "
             f"screen-aligned rectangle of {px} × {py} pixels; its texture coordinates run from "
             f"(0, 0) at one corner to {corner} at the opposite one (GL_REPEAT). Compute the "
-            "scale factor ρ (texels per pixel step, the larger of the two directions), the "
+            "scale factor ρ (texels per pixel step, in the direction where it is larger), the "
             "level of detail λ = log₂ ρ, the mip level d that GL_LINEAR_MIPMAP_NEAREST reads, "
-            "and the two levels d₁ < d₂ and the weight w of level d₂ for "
-            "GL_LINEAR_MIPMAP_LINEAR.",
+            "and the two levels d₁ ≤ d₂ that GL_LINEAR_MIPMAP_LINEAR blends, with the weight w "
+            "of level d₂. Where only one level is read (under magnification, λ ≤ 0, that is "
+            "level 0), d₁ = d₂ and w = 0.",
         )
         q = _last_level(w, h)
         texels = tr(lang, de="Texel", en="texels")
@@ -384,7 +499,7 @@ class LodKind(Kind):
                 if lang == "de"
                 else f"d = ⌈λ + ½⌉ − 1 (0 for λ ≤ ½, at most q = {q})",
                 formula_tex=r"d = \lceil \lambda + \tfrac12 \rceil - 1",
-                substitution=f"⌈{num(lam, lang, places)} + ½⌉ − 1",
+                substitution=_nearest_substitution(rho_f, lam, q, lang, places),
                 exact=num(d, lang),
                 decimal=num(d, lang),
                 note=tr(

@@ -2,18 +2,26 @@
 
 Flat shading evaluates the lighting model once per triangle, Gouraud shading once per distinct
 vertex when the triangles share their vertices (else three times per triangle), Phong shading
-once per fragment (before the depth test). The mesh is a UV sphere (``s`` slices, ``r`` rings:
-``2·s·(r−1)`` triangles, ``s·(r−1)+2`` vertices; :func:`cgtutor.math.shading.uv_sphere`) or a mesh
+once per fragment. The mesh is a UV sphere (``s`` slices, ``r`` rings: ``2·s·(r−1)``
+triangles, ``s·(r−1)+2`` vertices; :func:`cgtutor.math.shading.uv_sphere`), a closed
+triangulated sphere given by its triangle count (the slides give only the counts 256, 1024 and
+16384; any closed triangulated sphere has V = T/2 + 2 vertices, by Euler's formula), or a mesh
 given by its counts.
 
-Parameters (exactly one of ``sphere``, ``sphere_triangles``, ``mesh``)::
+Parameters (exactly one of ``sphere``, ``sphere_triangles``, ``mesh``, and exactly one of
+``covered_pixels``, ``fragments_per_triangle``)::
 
     sphere = { slices = 16, rings = 9 }
-    sphere_triangles = 256                 # the slides' spheres: 256, 1024, 16384
+    sphere_triangles = 256                 # a closed triangulated sphere (T even, T ≥ 4)
     mesh = { triangles = 12, vertices = 8 }
     shared = true                          # optional, default true (indexed mesh)
-    covered_pixels = 12000                 # fragments of all triangles, before the depth test
+    fragments_per_triangle = 40            # fragments per triangle on average: P = 40·T
+    covered_pixels = 12000                 # or: the fragments of all triangles together
     tolerance = { ... }                    # optional, ignored: the answer is three integers
+
+Generated variants are UV spheres with ``fragments_per_triangle``: every count is computed,
+none is a number of the statement. Null answers: all zeros, and the statement's three numbers
+copied in order (s, r, f for a UV sphere).
 """
 
 from __future__ import annotations
@@ -27,6 +35,7 @@ from cgtutor.answers import Tolerance
 from cgtutor.errors import DomainError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
+    COPIED_INPUT,
     Expected,
     Kind,
     Misconception,
@@ -40,27 +49,31 @@ from cgtutor.math.shading import (
     GOURAUD_EVALUATIONS_PER_TRIANGLE,
     Shading,
     mesh_evaluations,
-    sphere_for_triangles,
     uv_sphere,
 )
 from cgtutor.records import Record
 
-#: The slides' spheres (docs/conventions.md §2).
+#: The slides' spheres (docs/conventions.md §2) have 256, 1024 and 16384 triangles; the UV
+#: spheres with these counts (slices = 2·(rings − 1)) are among the generated ones.
 SLIDES_SPHERE_TRIANGLES = (256, 1024, 16384)
+SLIDES_UV_SPHERES = ((16, 9), (32, 17), (128, 65))
 #: Largest count a sheet may give (slices, rings, triangles, vertices, fragments).
 MAX_COUNT = 10**9
-#: Slices and rings of generated UV spheres other than the slides' ones.
+#: Slices and rings of generated UV spheres; one in GEN_SLIDES_ONE_IN has a slides' count.
 GEN_SLICES = (4, 24)
 GEN_RINGS = (3, 16)
-#: Generated fragment counts: a multiple of GEN_PIXEL_STEP in this range.
-GEN_PIXELS = (2, 120)
-GEN_PIXEL_STEP = 500
+GEN_SLIDES_ONE_IN = 3
+#: Generated fragments per triangle (on average).
+GEN_FRAGMENTS = (2, 60)
 #: One in this many generated meshes stores every triangle's vertices separately.
 GEN_UNSHARED_ONE_IN = 5
 GEN_TRIES = 200
+#: A closed triangulated sphere: 3T = 2E needs an even T, and the smallest has 4 triangles.
+MIN_SPHERE_TRIANGLES = 4
 
 SHAPES = ("sphere", "sphere_triangles", "mesh")
-FIELDS = (*SHAPES, "shared", "covered_pixels", "tolerance")
+FRAGMENTS = ("fragments_per_triangle", "covered_pixels")
+FIELDS = (*SHAPES, "shared", *FRAGMENTS, "tolerance")
 LABELS = ("flat", "Gouraud", "Phong")
 
 
@@ -69,21 +82,41 @@ class _Mesh(Record):
     vertices: int
     shared: bool
     pixels: int
+    per_triangle: int | None = None
     slices: int | None = None
     rings: int | None = None
 
 
 def _mesh(params: Mapping[str, Any]) -> _Mesh:
     shared = bool(params.get("shared", True))
-    pixels = int(params["covered_pixels"])
+    slices = rings = None
     if "mesh" in params:
-        m = params["mesh"]
-        return _Mesh(int(m["triangles"]), int(m["vertices"]), shared, pixels)
-    if "sphere" in params:
+        t, v = int(params["mesh"]["triangles"]), int(params["mesh"]["vertices"])
+    elif "sphere" in params:
         sph = uv_sphere(params["sphere"]["slices"], params["sphere"]["rings"])
+        t, v, slices, rings = sph.triangles, sph.vertices, sph.slices, sph.rings
     else:
-        sph = sphere_for_triangles(params["sphere_triangles"])
-    return _Mesh(sph.triangles, sph.vertices, shared, pixels, sph.slices, sph.rings)
+        t = int(params["sphere_triangles"])
+        v = t // 2 + 2  # Euler: V − E + T = 2 with E = 3T/2
+    per = params.get("fragments_per_triangle")
+    per_triangle = None if per is None else int(per)
+    pixels = per_triangle * t if per_triangle is not None else int(params["covered_pixels"])
+    return _Mesh(t, v, shared, pixels, per_triangle, slices, rings)
+
+
+def _inputs(params: Mapping[str, Any]) -> tuple[int, ...]:
+    """The numbers of the statement, in its order."""
+    out: list[int] = []
+    if "mesh" in params:
+        out += [int(params["mesh"]["triangles"]), int(params["mesh"]["vertices"])]
+    elif "sphere" in params:
+        out += [int(params["sphere"]["slices"]), int(params["sphere"]["rings"])]
+    else:
+        out.append(int(params["sphere_triangles"]))
+    for key in FRAGMENTS:
+        if key in params:
+            out.append(int(params[key]))
+    return tuple(out)
 
 
 def _answer(m: _Mesh) -> tuple[int, int, int]:
@@ -110,22 +143,27 @@ class MeshCountKind(Kind):
     """Lighting evaluations for a whole mesh: flat, Gouraud, Phong shading."""
 
     def generate(self, rng: random.Random) -> dict[str, Any]:
+        """A UV sphere (one in GEN_SLIDES_ONE_IN with a slides' triangle count) and the
+        fragments per triangle: every count of the answer must be computed, none is a number
+        of the statement, and every named mistake gives its own answer."""
         params: dict[str, Any] = {}
         for _ in range(GEN_TRIES):
-            params = {}
-            if rng.randint(0, 2) == 0:
-                params["sphere_triangles"] = rng.choice(SLIDES_SPHERE_TRIANGLES)
+            if rng.randint(1, GEN_SLIDES_ONE_IN) == 1:
+                s, r = rng.choice(SLIDES_UV_SPHERES)
             else:
-                params["sphere"] = {
-                    "slices": rng.randint(*GEN_SLICES),
-                    "rings": rng.randint(*GEN_RINGS),
-                }
-            params["shared"] = rng.randint(1, GEN_UNSHARED_ONE_IN) != 1
-            params["covered_pixels"] = rng.randint(*GEN_PIXELS) * GEN_PIXEL_STEP
-            if distinct_misconceptions(self.expected(params), self.misconceptions(params)):
+                s, r = rng.randint(*GEN_SLICES), rng.randint(*GEN_RINGS)
+            params = {
+                "sphere": {"slices": s, "rings": r},
+                "shared": rng.randint(1, GEN_UNSHARED_ONE_IN) != 1,
+                "fragments_per_triangle": rng.randint(*GEN_FRAGMENTS),
+            }
+            exp = self.expected(params)
+            if set(exp.values) & set(_inputs(params)):
+                continue
+            if distinct_misconceptions(exp, self.misconceptions(params), self.null_answers(params)):
                 return params
-        return {"sphere_triangles": SLIDES_SPHERE_TRIANGLES[0], "shared": True,
-                "covered_pixels": 12_000}  # fmt: skip
+        return {"sphere": {"slices": 16, "rings": 9}, "shared": True,
+                "fragments_per_triangle": 40}  # fmt: skip
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
         schema.no_unknown(params, FIELDS, exercise=exercise)
@@ -163,11 +201,14 @@ class MeshCountKind(Kind):
             out["sphere"] = {"slices": s, "rings": r}
         elif shape == "sphere_triangles":
             n = schema.integer(params["sphere_triangles"], exercise=exercise,
-                               field="sphere_triangles", minimum=1, maximum=MAX_COUNT)  # fmt: skip
-            try:
-                sphere_for_triangles(n)
-            except DomainError as e:
-                raise SheetError(str(e), exercise=exercise, field="sphere_triangles") from None
+                               field="sphere_triangles", minimum=MIN_SPHERE_TRIANGLES,
+                               maximum=MAX_COUNT)  # fmt: skip
+            if n % 2:
+                raise SheetError(
+                    f"a closed triangle mesh has an even number of triangles (3T = 2E), not {n}",
+                    exercise=exercise,
+                    field="sphere_triangles",
+                )
             out["sphere_triangles"] = n
         else:
             table = schema.table(params["mesh"], exercise=exercise, field="mesh")
@@ -185,11 +226,27 @@ class MeshCountKind(Kind):
                 f"expected true or false, got {shared!r}", exercise=exercise, field="shared"
             )
         out["shared"] = shared
-        out["covered_pixels"] = schema.integer(
-            schema.require(params, "covered_pixels", exercise=exercise),
+        frag = [k for k in FRAGMENTS if k in params]
+        if not frag:
+            raise SheetError(
+                "is missing: give fragments_per_triangle = N (fragments per triangle on "
+                "average) or covered_pixels = N (the fragments of all triangles)",
+                exercise=exercise,
+                field="fragments_per_triangle",
+            )
+        if len(frag) > 1:
+            raise SheetError(
+                f"cannot be given together with {frag[0]!r}: use only one of "
+                + ", ".join(FRAGMENTS),
+                exercise=exercise,
+                field=frag[1],
+            )
+        key = frag[0]
+        out[key] = schema.integer(
+            params[key],
             exercise=exercise,
-            field="covered_pixels",
-            minimum=0,
+            field=key,
+            minimum=0 if key == "covered_pixels" else 1,
             maximum=MAX_COUNT,
         )
         return out
@@ -218,6 +275,19 @@ class MeshCountKind(Kind):
                 out.append(Misconception("vertices-formula", _f(flat, m.slices * m.rings, phong)))
         else:
             out.append(Misconception("gouraud-shared-assumed", _f(flat, m.vertices, phong)))
+        if m.per_triangle is not None:
+            # the average per triangle taken for the whole mesh
+            out.append(Misconception("fragments-per-triangle", _f(flat, gouraud, m.per_triangle)))
+        exp = _f(flat, gouraud, phong)
+        return [mis for mis in out if mis.values != exp]
+
+    def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """All zeros, and the statement's numbers copied in order when there are three
+        (never the key itself: a sheet may give its answer away, grading cannot tell)."""
+        out = super().null_answers(params)
+        copied = _f(*_inputs(params))
+        if len(copied) == len(LABELS) and copied != _f(*_answer(_mesh(params))):
+            out.append(Misconception(COPIED_INPUT, copied))
         return out
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
@@ -233,10 +303,10 @@ class MeshCountKind(Kind):
         elif "sphere_triangles" in params:
             what = tr(
                 lang,
-                de=f"Die Kugel aus den Folien mit {_n(m.triangles, lang)} Dreiecken (eine "
-                f"UV-Kugel mit s = {m.slices} Segmenten und r = {m.rings} Ringen)",
-                en=f"The slides' sphere of {_n(m.triangles, lang)} triangles (a UV sphere with "
-                f"s = {m.slices} slices and r = {m.rings} rings)",
+                de=f"Eine geschlossene, triangulierte Kugel aus {_n(m.triangles, lang)} "
+                "Dreiecken (wie die Kugeln der Folien)",
+                en=f"A closed triangulated sphere of {_n(m.triangles, lang)} triangles (like "
+                "the slides' spheres)",
             )
         else:
             what = tr(
@@ -259,16 +329,32 @@ class MeshCountKind(Kind):
                 en="Every triangle stores its own three vertices (nothing is shared).",
             )
         )
+        if m.per_triangle is not None:
+            fragments = tr(
+                lang,
+                de=f"Beim Rastern erzeugt jedes Dreieck im Mittel {_n(m.per_triangle, lang)} "
+                "Fragmente.",
+                en=f"Rasterization produces {_n(m.per_triangle, lang)} fragments per triangle "
+                "on average.",
+            )
+        else:
+            fragments = tr(
+                lang,
+                de=f"Beim Rastern entstehen insgesamt {_n(m.pixels, lang)} Fragmente (alle "
+                "Dreiecke zusammen).",
+                en=f"Rasterization produces {_n(m.pixels, lang)} fragments in total (all "
+                "triangles together).",
+            )
         text = tr(
             lang,
-            de=f"{what} wird gezeichnet. {storage} Beim Rastern entstehen insgesamt "
-            f"{_n(m.pixels, lang)} Fragmente (alle Dreiecke zusammen, vor dem Tiefentest). Wie "
-            "oft wird das Beleuchtungsmodell für das ganze Netz ausgewertet bei Flat Shading, "
-            "bei Gouraud Shading und bei Phong Shading?",
-            en=f"{what} is drawn. {storage} Rasterization produces {_n(m.pixels, lang)} "
-            "fragments in total (all triangles, before the depth test). How often is the "
-            "lighting model evaluated for the whole mesh with flat shading, with Gouraud "
-            "shading and with Phong shading?",
+            de=f"{what} wird gezeichnet. {storage} {fragments} Wie oft wird das "
+            "Beleuchtungsmodell für das ganze Netz ausgewertet bei Flat Shading, bei Gouraud "
+            "Shading und bei Phong Shading? Zählen Sie bei Phong Shading jedes Fragment, das "
+            "beim Rastern entsteht.",
+            en=f"{what} is drawn. {storage} {fragments} How often is the lighting model "
+            "evaluated for the whole mesh with flat shading, with Gouraud shading and with "
+            "Phong shading? For Phong shading, count every fragment that rasterization "
+            "produces.",
         )
         exact_words = Tolerance.absolute(0).describe(lang)
         fmt = tr(
@@ -316,6 +402,28 @@ class MeshCountKind(Kind):
                     ),
                 )
             )
+        elif "sphere_triangles" in params:
+            t = m.triangles
+            steps.append(
+                Step(
+                    title=tr(
+                        lang,
+                        de="Eckpunkte einer geschlossenen Dreieckskugel (Euler)",
+                        en="vertices of a closed triangulated sphere (Euler)",
+                    ),
+                    formula="V − E + T = 2, E = 3T/2 ⇒ V = T/2 + 2",
+                    formula_tex=r"V - E + T = 2,\ E = \tfrac32 T \Rightarrow V = \tfrac12 T + 2",
+                    substitution=f"V = {t}/2 + 2 = {t // 2} + 2",
+                    exact=str(m.vertices),
+                    note=tr(
+                        lang,
+                        de="Jede Kante gehört zu genau zwei Dreiecken (E = 3T/2); das gilt für "
+                        "jede geschlossene, triangulierte Kugel, wie auch immer sie gebaut ist.",
+                        en="Every edge belongs to exactly two triangles (E = 3T/2); this holds "
+                        "for any closed triangulated sphere, however it is built.",
+                    ),
+                )
+            )
         steps.append(
             Step(
                 title=tr(lang, de="Flat Shading", en="flat shading"),
@@ -358,27 +466,22 @@ class MeshCountKind(Kind):
                     exact=str(gouraud),
                 )
             )
+        if m.per_triangle is not None:
+            phong_sub = f"P = f·T = {m.per_triangle}·{m.triangles}"
+        else:
+            phong_sub = tr(
+                lang, de=f"{_n(m.pixels, lang)} Fragmente", en=f"{_n(m.pixels, lang)} fragments"
+            )
         steps.append(
             Step(
                 title=tr(lang, de="Phong Shading", en="Phong shading"),
                 formula=tr(
                     lang,
-                    de="eine Auswertung pro Fragment (vor dem Tiefentest)",
-                    en="one evaluation per fragment (before the depth test)",
+                    de="eine Auswertung pro Fragment (die Normalen werden interpoliert)",
+                    en="one evaluation per fragment (the normals are interpolated)",
                 ),
-                substitution=tr(
-                    lang,
-                    de=f"{_n(m.pixels, lang)} Fragmente",
-                    en=f"{_n(m.pixels, lang)} fragments",
-                ),
+                substitution=phong_sub,
                 exact=str(phong),
-                note=tr(
-                    lang,
-                    de="Gezählt wird vor dem Tiefentest: in der Pipeline der Vorlesung wird jedes "
-                    "Fragment beleuchtet, auch wenn es später verdeckt wird.",
-                    en="Counted before the depth test: in the lecture's pipeline every fragment "
-                    "is lit, even if it is hidden later.",
-                ),
             )
         )
         answer = f"{flat} {gouraud} {phong}"
@@ -420,6 +523,12 @@ KIND = MeshCountKind(
             "für jedes Fragment.",
             "Phong shading does not mean evaluating the Phong model once per triangle: it runs "
             "for every fragment.",
+        ),
+        "fragments-per-triangle": (
+            "Die Fragmentzahl je Dreieck ist ein Mittelwert: für das ganze Netz zählen die "
+            "Fragmente aller Dreiecke zusammen.",
+            "The fragments per triangle are an average: for the whole mesh the fragments of all "
+            "triangles count together.",
         ),
         "vertices-formula": (
             "Eine UV-Kugel hat r − 1 Breitenkreise mit je s Punkten und zusätzlich die zwei Pole, "

@@ -12,8 +12,14 @@ Parameters (JSON/TOML form, as :meth:`MipmapKind.validate` returns them)::
     rounding  = "exact"                        # or "half-up" / "floor" (math.mipmap.Rounding)
     tolerance = { places = 2 }                 # optional
 
-The answer is every asked level's texels row by row, level after level
-(``158 133; 113 108; 128``, one value per line, or ``158 133 / 113 108 / 128``).
+The answer is every asked level's texels row by row (top row first), level after level
+(``158 133; 113 108; 128``, one value per line, or ``158 133 / 113 108 / 128``). As on the
+slides, C_d[i,j] is the texel in column i (i runs over the width) and row j (j = 0 the top
+row); the labels of the key follow that. Each level is a part of the answer: a level computed
+correctly from the student's own previous level earns its credit
+(:meth:`MipmapKind.follow_through`).
+An answer that leaves out the last level asked is named ("missing-last-level") and graded on
+the levels it gives (:meth:`MipmapKind.grade`).
 """
 
 from __future__ import annotations
@@ -34,13 +40,21 @@ from cgtutor.answers import (
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
+    DEFAULT_LANG,
+    DEFAULT_POLICY,
+    Basis,
+    CheckResult,
     Expected,
     Figure,
     Kind,
     Misconception,
+    Number,
+    Policy,
     Solution,
     Statement,
     Step,
+    Verdict,
+    credit_share,
     distinct_misconceptions,
     tr,
 )
@@ -61,6 +75,12 @@ GENERATED_LEVELS = {4: (1, 2), 8: (2, 3)}
 #: in CLIPPED_SHARE may be 0 or 255 (keeps numbers like the slides': 8 … 208, not all 255).
 GENERATED_AVERAGE = (48, 207)
 CLIPPED_SHARE = 8
+#: One in GEN_ROUNDED_ONE_IN generated variants has averages that are not whole numbers and a
+#: rounding rule (half-up or floor, stated in the text); at least GEN_MIN_FRACTIONS of the
+#: first asked level's exact averages are then fractions.
+GEN_ROUNDED_ONE_IN = 3
+GEN_ROUNDINGS = (mm.Rounding.HALF_UP, mm.Rounding.FLOOR)
+GEN_MIN_FRACTIONS = 2
 #: Bounded rejection sampling in :meth:`MipmapKind.generate`.
 MAX_TRIES = 200
 #: Precision for hand-written sheets whose exact levels are not integers: the exact fraction
@@ -70,8 +90,15 @@ FRACTIONAL_TOLERANCE = Tolerance.places(2)
 INTEGER_TOLERANCE = Tolerance.absolute(0)
 
 #: Mistakes every generated variant must tell apart from the key and from each other
-#: ("rounded-levels" only differs when exact levels are not integers, never when generated).
-REQUIRED_CODES = frozenset({"gpu-8bit-rounding", "from-level-0", "sum-not-average", "transposed"})
+#: ("rounded-levels" only differs when exact levels are not integers, never in an exact
+#: generated variant; a GPU's rounded blends can be the key of a rounded one).
+REQUIRED_CODES = frozenset(
+    {"gpu-8bit-rounding", "from-level-0", "sum-not-average", "transposed", "top-left-texel"}
+)
+REQUIRED_ROUNDED = frozenset(
+    {"from-level-0", "sum-not-average", "transposed", "top-left-texel", "levels-not-rounded"}
+)
+MISSING_LAST_LEVEL = "missing-last-level"
 
 FIELDS = ("channel", "levels", "rounding", "tolerance")
 
@@ -103,6 +130,7 @@ _ROUNDED_WORD = {
 _Key = tuple[tuple[tuple[int, ...], ...], tuple[int, ...], str]
 
 if TYPE_CHECKING:
+    from cgtutor.answers import Answer
     from cgtutor.kinds.glcheck import GLComparison
 
 
@@ -153,6 +181,19 @@ def _corner_level(channel: Grid, d: int, rounding: str) -> Grid:
     )
 
 
+def _top_left_level(channel: Grid, d: int) -> Grid:
+    """Level d when every step picks the top-left texel of each 2×2 block instead of
+    averaging the four: the level-0 texel at the top-left of each 2^d×2^d block."""
+    s = 2**d
+    m = len(channel) // s
+    return tuple(tuple(channel[s * r][s * c] for c in range(m)) for r in range(m))
+
+
+def _other_rounding(rounding: str) -> str:
+    """The rounding a student uses who rounds the other way than the exercise says."""
+    return mm.Rounding.FLOOR if rounding == mm.Rounding.HALF_UP else mm.Rounding.HALF_UP
+
+
 def _sum_level(channel: Grid, d: int) -> Grid:
     """Level d when every step adds the four texels and forgets the ¼ (block sums)."""
     s = 2**d
@@ -184,13 +225,26 @@ def _solve(key: _Key) -> tuple[list[Grid], tuple[tuple[str, tuple[Fraction, ...]
     wrong.append(("from-level-0", _flatten([_corner_level(channel, d, rounding) for d in levels])))
     wrong.append(("sum-not-average", _flatten([_sum_level(channel, d) for d in levels])))
     wrong.append(("transposed", _flatten([_transpose(pyr[d]) for d in levels])))
+    wrong.append(("top-left-texel", _flatten([_top_left_level(channel, d) for d in levels])))
     if rounding == mm.Rounding.EXACT:
         half_up = mm.pyramid(channel_i, rounding=mm.Rounding.HALF_UP, max_level=top)
         wrong.append(("rounded-levels", _flatten([half_up[d] for d in levels])))
     else:
         exact = mm.pyramid(channel_i, max_level=top)
         wrong.append(("levels-not-rounded", _flatten([exact[d] for d in levels])))
+        other = mm.pyramid(channel_i, rounding=_other_rounding(rounding), max_level=top)
+        wrong.append(("other-rounding", _flatten([other[d] for d in levels])))
     return pyr, tuple(wrong)
+
+
+def _fractions_in_first_level(params: Mapping[str, Any]) -> int:
+    """How many box averages of the first asked level are not whole numbers (before the
+    exercise's rounding; built from the rounded previous level)."""
+    key = _key(params)
+    pyr, _ = _solve(key)
+    d = key[1][0]
+    raw = mm.box_reduce(pyr[d - 1])
+    return sum(1 for row in raw for v in row if v.denominator != 1)
 
 
 def _looks_like_slides(channel: Sequence[Sequence[int]]) -> bool:
@@ -327,21 +381,38 @@ class MipmapKind(Kind):
 
     # -- generate / validate ------------------------------------------------------------
     def generate(self, rng: random.Random) -> dict[str, Any]:
+        """A variant: mostly the slides' 4×4 with whole-number averages ("exact"); one in
+        GEN_ROUNDED_ONE_IN has averages that are not whole numbers and a rounding rule. Every
+        named mistake gives its own answer, none a null answer's."""
+        rounding = mm.Rounding.EXACT
+        if rng.randint(1, GEN_ROUNDED_ONE_IN) == 1:
+            rounding = rng.choice(GEN_ROUNDINGS)
         params: dict[str, Any] = {}
         for _ in range(MAX_TRIES):
             n = rng.choice(GENERATED_SIZES)
-            channel = mm.make_integral_channel(rng, n, VALUE_MIN, VALUE_MAX)
+            if rounding == mm.Rounding.EXACT:
+                channel = mm.make_integral_channel(rng, n, VALUE_MIN, VALUE_MAX)
+            else:
+                channel = tuple(
+                    tuple(rng.randint(VALUE_MIN, VALUE_MAX) for _ in range(n)) for _ in range(n)
+                )
             params = {
                 "channel": [list(row) for row in channel],
                 "levels": list(GENERATED_LEVELS[n]),
-                "rounding": str(mm.Rounding.EXACT),
+                "rounding": str(rounding),
             }
             if not _looks_like_slides(channel):
+                continue
+            if (
+                rounding != mm.Rounding.EXACT
+                and _fractions_in_first_level(params) < GEN_MIN_FRACTIONS
+            ):
                 continue
             exp = self.expected(params)
             wrong = self.misconceptions(params)
             codes = {m.code for m in wrong}
-            if codes >= REQUIRED_CODES and distinct_misconceptions(exp, wrong):
+            required = REQUIRED_CODES if rounding == mm.Rounding.EXACT else REQUIRED_ROUNDED
+            if codes >= required and distinct_misconceptions(exp, wrong, self.null_answers(params)):
                 return params
         return params  # pragma: no cover - 200 rejections in a row do not happen
 
@@ -366,10 +437,17 @@ class MipmapKind(Kind):
         pyr, _ = _solve(key)
         levels = key[1]
         values = _flatten([pyr[d] for d in levels])
+        # C_d[i,j]: i the column, j the row (the slides' convention); values row by row
         labels = tuple(
-            f"C{d}[{i},{j}]" for d in levels for i in range(len(pyr[d])) for j in range(len(pyr[d]))
+            f"C{d}[{i},{j}]" for d in levels for j in range(len(pyr[d])) for i in range(len(pyr[d]))
         )
         rows = tuple(len(pyr[d]) for d in levels for _ in pyr[d])
+        parts: list[tuple[int, ...]] = []
+        start = 0
+        for d in levels:
+            size = len(pyr[d]) ** 2
+            parts.append(tuple(range(start, start + size)))
+            start += size
         integer = all(v.denominator == 1 for v in values)
         if "tolerance" in params:
             tol = schema.tolerance_of(params, FRACTIONAL_TOLERANCE)
@@ -381,6 +459,7 @@ class MipmapKind(Kind):
             tolerance=tol,
             rows=rows if len(rows) >= 2 else None,
             integer=integer,
+            parts=tuple(parts),
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
@@ -392,6 +471,86 @@ class MipmapKind(Kind):
             if not same:
                 out.append(Misconception(code, values))
         return out
+
+    def follow_through(
+        self, params: Mapping[str, Any], given: Sequence[Fraction]
+    ) -> Sequence[Number | None] | None:
+        """Level d from the student's own level d − 1 (where both are asked): the 2×2 box
+        averages of their values, rounded by the exercise's rule."""
+        channel, levels, rounding = _key(params)
+        n = len(channel)
+        sizes = [n >> d for d in levels]
+        if len(given) != sum(m * m for m in sizes):
+            return None
+        out: list[Number | None] = []
+        start = 0
+        prev: list[list[Fraction]] | None = None
+        for k, (d, m) in enumerate(zip(levels, sizes, strict=True)):
+            grid = [list(given[start + r * m : start + (r + 1) * m]) for r in range(m)]
+            if prev is not None and k > 0 and levels[k - 1] == d - 1:
+                out.extend(
+                    _rounded(
+                        (prev[2 * r][2 * c] + prev[2 * r][2 * c + 1] + prev[2 * r + 1][2 * c]
+                         + prev[2 * r + 1][2 * c + 1]) / 4,
+                        rounding,
+                    )
+                    for r in range(m)
+                    for c in range(m)
+                )  # fmt: skip
+            else:
+                out.extend(None for _ in range(m * m))
+            prev = grid
+            start += m * m
+        return out
+
+    @property
+    def fast_parse(self) -> bool:
+        """True: :meth:`grade` differs from the shared one only for answers one level short,
+        which the fast reader never takes (it reads exactly as many values as the key has)."""
+        return True
+
+    def grade(
+        self,
+        params: Mapping[str, Any],
+        answer: Answer,
+        lang: str = DEFAULT_LANG,
+        *,
+        exp: Expected | None = None,
+        wrong: Sequence[Misconception] | None = None,
+        policy: Policy = DEFAULT_POLICY,
+    ) -> CheckResult:
+        """The shared credit model, and one named wrong count: all asked levels but the last
+        ("missing-last-level"), graded on the levels given (their right values over all
+        values of the key that a null answer does not get right as well)."""
+        exp = exp or self.expected(params)
+        channel, levels, _ = _key(params)
+        last = (len(channel) >> levels[-1]) ** 2
+        given = answer.values
+        if len(levels) < 2 or len(given) != len(exp.values) - last:
+            return super().grade(params, answer, lang, exp=exp, wrong=wrong, policy=policy)
+        tol = exp.tolerance
+        n = len(exp.values)
+        comps = tuple(i < len(given) and tol.accepts(given[i], exp.values[i]) for i in range(n))
+        nulls = self.null_answers(params)
+        away = [any(tol.accepts_number(z.values[i], v) for z in nulls)
+                for i, v in enumerate(exp.values)]  # fmt: skip
+        basis = tuple(
+            (Basis.GIVEN_AWAY if away[i] else Basis.CORRECT).value if c else Basis.WRONG.value
+            for i, c in enumerate(comps)
+        )
+        score = credit_share(basis, away)  # the shared rule for values a null answer gets right
+        feedback = self.message(MISSING_LAST_LEVEL, lang)
+        bad = [lbl for lbl, c in zip(exp.labels[: len(given)], comps, strict=False) if not c]
+        if bad:
+            feedback += " " + tr(
+                lang,
+                de=f"Nicht richtig: {', '.join(bad)} ({tol.describe('de')} verlangt).",
+                en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
+            )
+        verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
+        return CheckResult(
+            verdict, score, feedback, MISSING_LAST_LEVEL, comps, (MISSING_LAST_LEVEL,), basis
+        )
 
     # -- texts ----------------------------------------------------------------------------
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
@@ -424,9 +583,15 @@ class MipmapKind(Kind):
         rule = tr(
             lang,
             de="Jeder Texel einer Stufe ist der Mittelwert des 2×2-Blocks der vorigen Stufe "
-            "(Stufe 0 ist die Textur).",
+            "(Stufe 0 ist die Textur): der Texel in Spalte i und Zeile j der Stufe d ist "
+            "¼ (C_{d−1}[2i,2j] + C_{d−1}[2i+1,2j] + C_{d−1}[2i,2j+1] + C_{d−1}[2i+1,2j+1]). "
+            "Wie auf den Folien läuft der erste Index über die Breite (die Spalten), der zweite "
+            "über die Zeilen; Zeile 0 ist oben.",
             en="Each texel of a level is the average of a 2×2 block of the previous level "
-            "(level 0 is the texture).",
+            "(level 0 is the texture): the texel in column i and row j of level d is "
+            "¼ (C_{d−1}[2i,2j] + C_{d−1}[2i+1,2j] + C_{d−1}[2i,2j+1] + C_{d−1}[2i+1,2j+1]). "
+            "As on the slides, the first index runs over the width (the columns), the second "
+            "over the rows; row 0 is the top one.",
         )
         parts = [ask, rule]
         if rounding in _ROUNDING_TEXT:
@@ -443,11 +608,12 @@ class MipmapKind(Kind):
         fmt = tr(
             lang,
             de=f"Antwort: die Werte der {asked} zeilenweise "
-            "(oberste Zeile zuerst), Stufe für Stufe; Zeilen durch „;“, „ / “ oder "
-            f"Zeilenumbruch getrennt, {exp.tolerance.describe('de')}, in dieser Form: {example}",
+            "(oberste Zeile zuerst, in jeder Zeile i = 0, 1, …), Stufe für Stufe; Zeilen durch "
+            f"„;“, „ / “ oder Zeilenumbruch getrennt, {exp.tolerance.describe('de')}, in dieser "
+            f"Form: {example}",
             en=f"Answer: the values of {asked} row by row (top row "
-            "first), level after level; rows separated by ';', ' / ' or line breaks, "
-            f"{exp.tolerance.describe('en')}, in this shape: {example}",
+            "first, each row i = 0, 1, …), level after level; rows separated by ';', ' / ' or "
+            f"line breaks, {exp.tolerance.describe('en')}, in this shape: {example}",
         )
         return Statement(text=" ".join(parts), figures=(figure,), answer_format=fmt)
 
@@ -459,27 +625,25 @@ class MipmapKind(Kind):
         rounded = rounding != mm.Rounding.EXACT
         for d in range(1, max(levels) + 1):
             prev = pyr[d - 1]
-            for i in range(len(pyr[d])):
-                for j in range(len(pyr[d])):
-                    # the slide formula's four texels, in reading order (top row first)
-                    idx = [
-                        (2 * i, 2 * j),
-                        (2 * i, 2 * j + 1),
-                        (2 * i + 1, 2 * j),
-                        (2 * i + 1, 2 * j + 1),
-                    ]
+            for j in range(len(pyr[d])):  # row j (j = 0 the top row)
+                for i in range(len(pyr[d])):  # column i (across the width)
+                    # the slide formula's four texels C[2i,2j], C[2i+1,2j], C[2i,2j+1],
+                    # C[2i+1,2j+1] as (column, row), and where they stand: (row, column)
+                    cols_rows = [(2 * i, 2 * j), (2 * i + 1, 2 * j), (2 * i, 2 * j + 1),
+                                 (2 * i + 1, 2 * j + 1)]  # fmt: skip
+                    idx = [(r, c) for c, r in cols_rows]
                     terms = [prev[r][c] for r, c in idx]
                     total = sum(terms, start=Fraction(0))
                     value = total / 4
                     lhs = f"C{d}[{i},{j}]"
-                    src = " + ".join(f"C{d - 1}[{r},{c}]" for r, c in idx)
-                    src_tex = " + ".join(f"C_{{{d - 1}}}[{r},{c}]" for r, c in idx)
+                    src = " + ".join(f"C{d - 1}[{c},{r}]" for c, r in cols_rows)
+                    src_tex = " + ".join(f"C_{{{d - 1}}}[{c},{r}]" for c, r in cols_rows)
                     nums = " + ".join(num(t, lang) for t in terms)
                     nums_tex = " + ".join(num(t, lang) for t in terms)
                     note = ""
-                    if rounded and pyr[d][i][j] != value:
+                    if rounded and pyr[d][j][i] != value:
                         de_word, en_word = _ROUNDED_WORD[mm.Rounding(rounding)]
-                        shown = num(pyr[d][i][j], lang)
+                        shown = num(pyr[d][j][i], lang)
                         note = tr(lang, de=f"{de_word}: {shown}", en=f"{en_word}: {shown}")
                     exact_txt = fraction_text(value)
                     exact_tex = fraction_tex(value)
@@ -556,10 +720,32 @@ KIND = MipmapKind(
             "The four texels are not just added: the average also divides the sum by four.",
         ),
         "transposed": (
-            "Die Werte stehen spaltenweise statt zeilenweise: C[i,j] ist Zeile i, Spalte j; "
-            "schreiben Sie jede Stufe Zeile für Zeile.",
-            "The values are written column by column: C[i,j] is row i, column j; write each "
-            "level row by row.",
+            "Die Werte stehen spaltenweise statt zeilenweise. In C[i,j] ist i die Spalte (i "
+            "läuft über die Breite) und j die Zeile; geschrieben wird jede Stufe Zeile für "
+            "Zeile, die oberste zuerst, in jeder Zeile i aufsteigend.",
+            "The values are written column by column. In C[i,j], i is the column (i runs over "
+            "the width) and j the row; each level is written row by row, the top row first, "
+            "i ascending in each row.",
+        ),
+        "top-left-texel": (
+            "Ein Texel der nächsten Stufe ist der Mittelwert aller vier Texel seines "
+            "2×2-Blocks, nicht der Wert des Texels oben links.",
+            "A texel of the next level is the average of all four texels of its 2×2 block, not "
+            "the value of its top-left texel.",
+        ),
+        "other-rounding": (
+            "Gerundet wurde anders, als die Aufgabe verlangt: sie legt fest, ob zur nächsten "
+            "ganzen Zahl gerundet wird (die Hälfte aufwärts) oder stets abwärts.",
+            "The rounding is not the one the exercise asks for: it says whether to round to "
+            "the nearest whole number (halves up) or always down.",
+        ),
+        MISSING_LAST_LEVEL: (
+            "Die Antwort endet eine Stufe zu früh: die letzte gefragte Stufe fehlt (sind alle "
+            "Stufen gefragt, ist das die kleinste, ein einzelner Texel). Bewertet sind die "
+            "angegebenen Stufen.",
+            "The answer stops one level early: the last level asked is missing (when all "
+            "levels are asked, that is the smallest, a single texel). The levels given are "
+            "graded.",
         ),
         "rounded-levels": (
             "Die Zwischenstufen wurden gerundet. Die Folien rechnen exakt weiter: runden Sie "

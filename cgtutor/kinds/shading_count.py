@@ -164,7 +164,9 @@ class ShadingCountKind(Kind):
                 continue
             if want_ties and not any(cov.mask[j, i] for i, j in ties):
                 continue  # the tie rule must decide at least one pixel in its favour
-            if not distinct_misconceptions(self.expected(params), self.misconceptions(params)):
+            exp = self.expected(params)
+            wrong = self.misconceptions(params)
+            if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
                 continue
             return params
         return {"triangle": [list(p) for p in SLIDES_TRIANGLE], "viewport": list(SLIDES_VIEWPORT)}
@@ -237,6 +239,8 @@ class ShadingCountKind(Kind):
             Misconception("phong-once", (flat, gouraud, flat)),  # Phong shading = model once
             Misconception("swapped-gouraud-flat", (gouraud, flat, n)),
             Misconception("bbox-pixels", (flat, gouraud, Fraction(_bbox_pixels(pts, w, h)))),
+            # every pixel of the viewport shaded, not only the covered ones
+            Misconception("viewport-pixels", (flat, gouraud, Fraction(w * h))),
         ]
         # The area as typed, and rounded like a count. For integer vertices and no centre on
         # an edge the area *equals* the count (a Pick-like lattice fact), so the mistake only
@@ -337,10 +341,19 @@ class ShadingCountKind(Kind):
                 title=tr(lang, de="Flat Shading", en="Flat shading"),
                 formula=tr(
                     lang,
-                    de="eine Auswertung pro Dreieck (z. B. im Schwerpunkt oder an der ersten Ecke)",
-                    en="one evaluation per triangle (e.g. at the centroid or the first vertex)",
+                    de="eine Auswertung pro Dreieck; die ganze Fläche bekommt diese eine Farbe",
+                    en="one evaluation per triangle; the whole face gets that one colour",
                 ),
                 exact=str(FLAT_EVALUATIONS_PER_TRIANGLE),
+                note=tr(
+                    lang,
+                    de="Die Folien sagen nur „einmal pro Polygon“. In OpenGL bekommt die Fläche "
+                    "die Farbe des provozierenden Eckpunkts, voreingestellt des letzten "
+                    "(GL_LAST_VERTEX_CONVENTION).",
+                    en='The slides say only "once per polygon". In OpenGL the face gets the '
+                    "colour of the provoking vertex, by default the last one "
+                    "(GL_LAST_VERTEX_CONVENTION).",
+                ),
             ),
             Step(
                 title=tr(lang, de="Gouraud Shading", en="Gouraud shading"),
@@ -519,6 +532,12 @@ KIND = ShadingCountKind(
             "des umschließenden Rechtecks.",
             "Only pixels whose centre lies inside the triangle count, not every pixel of the "
             "bounding box.",
+        ),
+        "viewport-pixels": (
+            "Phong Shading wertet nicht für jeden Pixel des Viewports aus, sondern nur für die "
+            "Pixel, die das Dreieck bedeckt (deren Mittelpunkt im Dreieck liegt).",
+            "Phong shading does not evaluate for every pixel of the viewport, only for the "
+            "pixels the triangle covers (whose centre lies inside the triangle).",
         ),
         "area-as-pixels": (
             "Die Fläche des Dreiecks ist nicht die Zahl der bedeckten Pixel: gezählt werden die "

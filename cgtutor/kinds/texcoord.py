@@ -4,8 +4,10 @@ The slides' exercise: a triangle a, b, c in the image plane carries texture coor
 uv_a, uv_b, uv_c at its corners; the texture coordinate at a point x is
 uv(x) = λ_a·uv_a + λ_b·uv_b + λ_c·uv_c with the barycentric coordinates
 λ_a = A(x, b, c)/A(a, b, c), λ_b = A(a, x, c)/A(a, b, c), λ_c = A(a, b, x)/A(a, b, c)
-(A the signed area). Triangle (0,0), (4,0), (0,4) with uv (0,0), (1,0), (0,1) and x = (1, 2)
-gives λ = (1/4, 1/4, 1/2) and uv = (1/4, 1/2).
+(A the signed area). The shipped exercise: triangle a = (1,1), b = (5,2), c = (2,5) with uv
+(0,0), (1,0), (½,1) and x = (3,3) gives λ = (1/5, 2/5, 2/5) and uv = (3/5, 2/5), and every named
+mistake there gives its own answer. Null answers (no credit, :meth:`TexcoordKind.null_answers`):
+all zeros, a corner's uv and the point x copied.
 
 Parameters (JSON/TOML form, as :meth:`TexcoordKind.validate` returns them)::
 
@@ -28,6 +30,7 @@ from cgtutor.answers import DEFAULT_TOLERANCE, Tolerance, format_number, fractio
 from cgtutor.errors import DegenerateTriangleError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
+    COPIED_INPUT,
     Expected,
     Figure,
     Kind,
@@ -77,6 +80,12 @@ def decimal_text(x: Fraction, lang: str) -> str:
     """A terminating decimal in full, anything else rounded to DECIMAL_PLACES places."""
     t = num(x, lang)
     return format_number(x, DECIMAL_PLACES, lang) if "/" in t else t
+
+
+def _quotient_part(x: Fraction) -> str:
+    """A fraction as a dividend or divisor: ``(3/2)`` in parentheses, whole numbers bare."""
+    t = fraction_text(x)
+    return f"({t})" if "/" in t or x < 0 else t
 
 
 def _pairs(
@@ -211,14 +220,17 @@ class TexcoordKind(Kind):
             if any(q.denominator not in GEN_DENOMINATORS for q in (*lam, *uv)):
                 continue
             exp = self.expected(params)
-            if not distinct_misconceptions(exp, _raw_misconceptions(params)):
+            nulls = self.null_answers(params)
+            if not distinct_misconceptions(exp, _raw_misconceptions(params), nulls):
                 continue
+            if any(z.values[i] == exp.values[i] for z in nulls for i in range(2)):
+                continue  # no null answer gets u or v right: each earns its credit
             return params
-        # Fallback (never reached in practice): the slides' exercise.
+        # Fallback (never reached in practice): the shipped exercise.
         return {
-            "triangle": [[0, 0], [4, 0], [0, 4]],
-            "uv": [[0, 0], [1, 0], [0, 1]],
-            "point": [1, 2],
+            "triangle": [[1, 1], [5, 2], [2, 5]],
+            "uv": [[0, 0], [1, 0], ["0.5", 1]],
+            "point": [3, 3],
         }
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
@@ -264,6 +276,17 @@ class TexcoordKind(Kind):
         _, uv = _solve(params)
         exp = Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
         return exp, tuple(keep_distinct(exp, _raw_misconceptions(params)))
+
+    def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """All zeros, each corner's uv and the point x, copied from the statement."""
+        tri, uv, x = _read(params)
+        out = super().null_answers(params)
+        seen = {m.values for m in out}
+        for pair in (*uv, x):
+            if pair not in seen:
+                seen.add(pair)
+                out.append(Misconception(COPIED_INPUT, pair))
+        return out
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         tri, uv, x = _read(params)
@@ -365,7 +388,7 @@ class TexcoordKind(Kind):
                     f" {tr(lang, de='mit', en='with')} (p, q, r) = ({args})",
                     formula_tex=rf"\lambda_{name}=\frac{{A({args})}}{{A(a,b,c)}}",
                     substitution=f"A({args}) = {area_sub(p, q, r)} = {fraction_text(part)}; "
-                    f"λ_{name} = {fraction_text(part)} / {fraction_text(A)}",
+                    f"λ_{name} = {_quotient_part(part)} / {_quotient_part(A)}",
                     exact=fraction_text(w),
                     decimal=dec(w),
                     note=tr(

@@ -42,6 +42,7 @@ from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
+    ALL_ZERO,
     Expected,
     Figure,
     Kind,
@@ -403,6 +404,11 @@ class TextureMappingKind(Kind):
                 "size": [cols, rows],
             }
             if rng.randint(0, 2) == 0:
+                # no red in the picture: red everywhere (all zeros) then shows no working
+                spare = next(c for c in GEN_COLOURS if c not in names and c != PALETTE_NAMES[0])
+                params["texture"] = [
+                    [spare if c == PALETTE_NAMES[0] else c for c in row] for row in texture
+                ]
                 params["question"] = "texels"
                 pts = [
                     [
@@ -415,7 +421,8 @@ class TextureMappingKind(Kind):
                 if not self._points_clear(params):
                     continue
                 exp = self.expected(params)
-                if not distinct_misconceptions(exp, _raw_texel_misconceptions(params)):
+                nulls = self.null_answers(params)
+                if not distinct_misconceptions(exp, _raw_texel_misconceptions(params), nulls):
                     continue
                 return params
             params["question"] = "choice"
@@ -615,6 +622,19 @@ class TextureMappingKind(Kind):
             if c != CORRECT
         )
         return exp, wrong
+
+    def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """A letter has none. Colour names: the all-zero answer is red at every point
+        (palette index 0), a null answer only where red is neither a texel nor the border
+        colour; where it is, an answer of reds is an answer like any other. No number of the
+        statement can be copied into a colour name."""
+        if params.get("question", "choice") != "texels":
+            return []
+        st = _setup(params)
+        red = PALETTE[PALETTE_NAMES[0]][0]
+        if red == st.border or any(red in row for row in st.texture):
+            return []
+        return super().null_answers(params)
 
     def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
         if params.get("question", "choice") != "texels":
@@ -848,6 +868,12 @@ KIND = TextureMappingKind(
     title_de="Texturiertes Rechteck skizzieren",
     title_en="Sketch the textured rectangle",
     messages={
+        ALL_ZERO: (
+            "Überall Rot, eine Farbe, die weder in der Textur noch als Randfarbe vorkommt: "
+            "diese Antwort zeigt keine Rechnung; sie bekommt keine Punkte.",
+            "Red everywhere, a colour that is neither in the texture nor the border colour: "
+            "this answer shows no working; it earns no credit.",
+        ),
         "uv-swapped": (
             "u und v sind vertauscht: s läuft entlang der Spalten (nach rechts), t entlang der "
             "Zeilen (nach oben).",

@@ -19,7 +19,8 @@ Answer: one row per mode (in the order of ``modes``), one texel index per coordi
 separated by ``;`` or new lines. The border colour is written ``border`` (German ``Rand``; the
 short forms ``b`` and ``r`` and the number ``-1`` are accepted too). In the answer key the
 border colour is the value −1 (:data:`cgtutor.math.texture.BORDER`). Mirrored modes follow the
-coordinate-space rule of ARB_texture_mirrored_repeat (as Mesa does).
+coordinate-space rule of ARB_texture_mirrored_repeat (as Mesa does). Each row (one mode) is a
+part of the answer: a mistake in one mode's rule costs that row's credit only.
 """
 
 from __future__ import annotations
@@ -66,10 +67,17 @@ MAX_COORD = 100
 #: The four modes of the slides, the default of ``modes``.
 DEFAULT_MODES = (Wrap.REPEAT, Wrap.MIRRORED_REPEAT, Wrap.CLAMP_TO_EDGE, Wrap.CLAMP_TO_BORDER)
 MIRRORED_MODES = frozenset({Wrap.MIRRORED_REPEAT, Wrap.MIRROR_CLAMP_TO_EDGE})
-#: Generated widths, number of coordinates, and coordinates in tenths.
+#: Generated widths, number of coordinates, and coordinates in tenths. Every generated
+#: variant mixes coordinates inside [0, 1] (where the modes agree) with ones outside (where
+#: they differ): at least one inside, one negative and one above 1.
 GEN_WIDTHS = (2, 3, 4, 5, 6, 8)
 GEN_COUNTS = (3, 4)
 GEN_TENTHS = (-25, 35)
+#: The named mistakes every generated variant shows, each with its own answer
+#: ("index-space-mirror" differs only on texel boundaries, which generated variants avoid).
+REQUIRED_CODES = frozenset(
+    {"repeat-for-mirrored", "clamp-to-border-as-edge", "ceil-not-floor", "negative-mod"}
+)
 MAX_TRIES = 200
 #: Integer answers are compared exactly.
 INTEGER_TOLERANCE = Tolerance.absolute(0)
@@ -197,8 +205,15 @@ def _expected(params: Mapping[str, Any]) -> WrapExpected:
     values = tuple(Fraction(nearest_texel_exact(s, w, m)) for m in modes for s in coords)
     labels = tuple(f"{m} s={num(s, 'en')}" for m in modes for s in coords)
     rows = (len(coords),) * len(modes) if len(modes) >= 2 else None
+    n = len(coords)
+    parts = tuple(tuple(range(k * n, (k + 1) * n)) for k in range(len(modes)))
     return WrapExpected(
-        values=values, labels=labels, tolerance=INTEGER_TOLERANCE, rows=rows, integer=True
+        values=values,
+        labels=labels,
+        tolerance=INTEGER_TOLERANCE,
+        rows=rows,
+        integer=True,
+        parts=parts,
     )
 
 
@@ -223,7 +238,11 @@ class WrapKind(Kind):
             if len(set(tenths)) != n or 0 in tenths:
                 continue
             coords = [Fraction(t, 10) for t in tenths]
-            if not any(s < 0 for s in coords) or not any(s > 1 for s in coords):
+            if not (
+                any(0 < s < 1 for s in coords)
+                and any(s < 0 for s in coords)
+                and any(s > 1 for s in coords)
+            ):
                 continue
             # keep every coordinate off texel boundaries (decisive for the mirrored modes)
             if any((s * w).denominator == 1 for s in coords):
@@ -234,13 +253,15 @@ class WrapKind(Kind):
                 "modes": [str(m) for m in DEFAULT_MODES],
             }
             exp = self.expected(params)
-            raw = [m for m in _raw_misconceptions(params) if m.code != "index-space-mirror"]
-            if not distinct_misconceptions(exp, raw):
+            wrong = self.misconceptions(params)
+            if {m.code for m in wrong} != REQUIRED_CODES:
+                continue
+            if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
                 continue
             return params
         return {
             "width": 4,
-            "coords": ["1.3", "-0.2", "2.9", "-1.1"],  # pragma: no cover
+            "coords": ["1.3", "-0.2", "0.6", "-1.1"],  # pragma: no cover
             "modes": [str(m) for m in DEFAULT_MODES],
         }
 
