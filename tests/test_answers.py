@@ -36,6 +36,13 @@ from cgtutor.answers import (
 )
 from cgtutor.errors import AnswerFormatError, DomainError
 
+#: A parsed irrational (50 working digits, rounded once to the nearest double) against math's
+#: float expression of it, which rounds at every step: about two ulps (2⁻⁵² ≈ 2.2e-16).
+IRRATIONAL_REL = 4e-16
+#: ((1.000000001^64)^64)^64 (exact while small, then 50 digits) against an 80-digit decimal
+#: oracle rounded once: a few ulps (≈ 4.5·2⁻⁵²).
+NESTED_POWER_REL = 1e-15
+
 
 def exact(text: str, **kw: object) -> tuple[F | None, ...]:
     return tuple(s.exact for s in parse_answer(text, **kw).values)  # type: ignore[arg-type]
@@ -56,7 +63,7 @@ ACCEPTED: list[tuple[str, tuple[F, ...]]] = [
     ("0.707", (F(707, 1000),)),
     (".5", (F(1, 2),)),
     ("5.", (F(5),)),
-    ("0.29", (F(29, 100),)),  # never 0.28999999999999998 first (REFERENCE §5)
+    ("0.29", (F(29, 100),)),  # never 0.28999999999999998 first (docs/conventions.md §5)
     ("1e-3", (F(1, 1000),)),
     ("2.5E+2", (F(250),)),  # 2.5 · 100
     ("1E2", (F(100),)),
@@ -134,7 +141,7 @@ IRRATIONAL: list[tuple[str, float]] = [
 def test_accepted_irrational(text: str, want: float) -> None:
     (s,) = parse_answer(text).values
     assert s.exact is None
-    assert math.isclose(s.value, want, rel_tol=4e-16)
+    assert math.isclose(s.value, want, rel_tol=IRRATIONAL_REL)
 
 
 def test_irrational_float_is_correctly_rounded() -> None:
@@ -409,7 +416,7 @@ def test_power_limits() -> None:
     with decimal.localcontext() as ctx:
         ctx.prec = 80
         want = float(decimal.Decimal("1.000000001") ** (64**3))
-    assert math.isclose(s.value, want, rel_tol=1e-15)
+    assert math.isclose(s.value, want, rel_tol=NESTED_POWER_REL)
 
 
 def test_value_count_limit() -> None:

@@ -3,37 +3,14 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
 from pathlib import Path
 
 import click
 import pytest
-from click.testing import CliRunner
 
-from cgtutor.cli import cli, main
+from cgtutor.cli import cli
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-@dataclass
-class Result:
-    exit_code: int
-    stdout: str
-    stderr: str
-    output: str  # stdout and stderr interleaved, as a person sees them
-
-
-def run(*args: str, input: str | None = None) -> Result:
-    """Run the real entry point ``main`` in process, with its error handling."""
-    runner = CliRunner()
-    with runner.isolation(input=input) as streams:
-        try:
-            main(list(args))
-            code = 0
-        except SystemExit as e:
-            code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
-    out, err, both = (s.getvalue().decode("utf-8") for s in streams)
-    return Result(code, out, err, both)
 
 
 def test_shipped_sheet_is_the_packaged_copy():
@@ -41,7 +18,7 @@ def test_shipped_sheet_is_the_packaged_copy():
     assert packaged.read_bytes() == (ROOT / "exercises" / "slides.toml").read_bytes()
 
 
-def test_help_lists_commands_with_examples():
+def test_help_lists_commands_with_examples(run):
     res = run("--help")
     assert res.exit_code == 0
     for cmd in (
@@ -63,13 +40,13 @@ def test_help_lists_commands_with_examples():
         assert "Example" in sub.output, cmd
 
 
-def test_list_names_kinds_and_slides():
+def test_list_names_kinds_and_slides(run):
     res = run("list")
     assert res.exit_code == 0
     assert "mipmap" in res.output and "slides#mipmap" in res.output
 
 
-def test_check_slides_mipmap_correct_and_json():
+def test_check_slides_mipmap_correct_and_json(run):
     res = run("check", "slides#mipmap", "158 133 / 113 108 / 128", "--json")
     assert res.exit_code == 0
     data = json.loads(res.output)
@@ -77,8 +54,8 @@ def test_check_slides_mipmap_correct_and_json():
     assert data["misconception"] is None
 
 
-def test_check_gpu_rounding_is_named():
-    # Mesa's 8-bit result (REFERENCE.md §6) is a named misconception, exit status 1.
+def test_check_gpu_rounding_is_named(run):
+    # Mesa's 8-bit result (docs/conventions.md §6) is a named misconception, exit status 1.
     res = run("check", "slides#mipmap", "159 133 / 114 109 / 129", "--json")
     assert res.exit_code == 1
     data = json.loads(res.output)
@@ -87,26 +64,26 @@ def test_check_gpu_rounding_is_named():
     assert data["misconception"] == "gpu-8bit-rounding"
 
 
-def test_check_unparseable_exits_2_with_message():
+def test_check_unparseable_exits_2_with_message(run):
     res = run("check", "slides#mipmap", "158 133 / 113 108 / ((", "--json")
     assert res.exit_code == 2
     assert json.loads(res.output)["verdict"] == "unparseable"
 
 
-def test_unknown_ref_is_one_line_exit_2():
+def test_unknown_ref_is_one_line_exit_2(run):
     res = run("check", "nosuchkind@1", "1")
     assert res.exit_code == 2
     assert "unknown exercise kind 'nosuchkind'" in res.output
     assert "Traceback" not in res.output
 
 
-def test_missing_sheet_file_is_one_line():
+def test_missing_sheet_file_is_one_line(run):
     res = run("show", "does/not/exist.toml#x")
     assert res.exit_code == 2
     assert "does/not/exist.toml" in res.output and "cannot be read" in res.output
 
 
-def test_new_is_reproducible_and_writes_sheet(tmp_path):
+def test_new_is_reproducible_and_writes_sheet(tmp_path, run):
     a = run("new", "mipmap", "--seed", "5", "--json")
     b = run("new", "mipmap", "--seed", "5", "--json")
     assert a.exit_code == 0 and a.output == b.output
@@ -121,7 +98,7 @@ def test_new_is_reproducible_and_writes_sheet(tmp_path):
     assert json.loads(sol.output)[0]["kind"] == "mipmap"
 
 
-def test_solve_json_canonical_text_checks():
+def test_solve_json_canonical_text_checks(run):
     res = run("solve", "slides#mipmap", "--format", "json")
     assert res.exit_code == 0
     entry = json.loads(res.output)[0]
@@ -132,25 +109,25 @@ def test_solve_json_canonical_text_checks():
 
 
 @pytest.mark.parametrize("fmt", ["text", "markdown", "latex", "json"])
-def test_solve_sheet_every_format(fmt):
+def test_solve_sheet_every_format(fmt, run):
     res = run("solve", str(ROOT / "exercises" / "slides.toml"), "--format", fmt)
     assert res.exit_code == 0, res.output
     assert "Traceback" not in res.output
 
 
-def test_show_slides_mipmap_has_grid():
+def test_show_slides_mipmap_has_grid(run):
     res = run("show", "slides#mipmap", "--lang", "en")
     assert res.exit_code == 0
     assert "159" in res.output and "208" in res.output
 
 
-def test_practice_loop_scores_and_quits():
+def test_practice_loop_scores_and_quits(run):
     res = run("practice", "mipmap", "--seed", "1", "--count", "2", "--lang", "en", input="s\nq\n")
     assert res.exit_code == 0
     assert "Score:" in res.output
 
 
-def test_practice_hint_shows_the_method_not_the_answer():
+def test_practice_hint_shows_the_method_not_the_answer(run):
     from cgtutor.kinds import get_kind
     from cgtutor.sheets.sheet import generate
 
@@ -180,7 +157,7 @@ def test_hint_of_every_kind_has_formulas_and_no_key():
             assert key not in "\n".join(lines), name
 
 
-def test_worked_solutions_show_the_statements_figures():
+def test_worked_solutions_show_the_statements_figures(run):
     # the slides' 4×4 red channel (its rows) and the four candidate pictures of the rectangle
     md = run("solve", "slides#mipmap", "--format", "markdown", "--lang", "en").stdout
     assert "| 0 | 159 | 160 | 133 | 133 |" in md and "| 3 | 116 | 113 | 208 | 109 |" in md
@@ -191,7 +168,7 @@ def test_worked_solutions_show_the_statements_figures():
     assert "208" in tex.split(r"\begin{enumerate}")[0]
 
 
-def test_internal_error_is_one_line(monkeypatch):
+def test_internal_error_is_one_line(monkeypatch, run):
     import cgtutor.sheets.refs
 
     def boom(*a, **k):
@@ -269,7 +246,7 @@ def _entry_state(*args: str, env_extra: dict[str, str] | None = None) -> tuple[i
     return p.returncode, state.removeprefix("STATE ")
 
 
-def test_entry_one_blas_thread_for_one_exercise_commands_and_frozen_gc_at_exit():
+def test_entry_one_blas_thread_for_one_exercise_commands_and_frozen_gc_at_exit(run):
     assert _entry_state("check", "slides#mipmap", "158 133 / 113 108 / 128") == (0, "1 True")
     assert _entry_state("--debug", "check", "slides#mipmap", "1") == (1, "1 True")
     # a user's own setting wins; commands with batched work keep the BLAS default
@@ -312,7 +289,7 @@ def test_console_script_and_module_run_entry():
     assert p.returncode == 0 and "Richtig." in p.stdout, p.stderr
 
 
-def test_solve_latex_compiles_where_pdflatex_exists(tmp_path):
+def test_solve_latex_compiles_where_pdflatex_exists(tmp_path, run):
     import shutil
     import subprocess
 

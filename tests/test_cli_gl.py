@@ -46,20 +46,20 @@ def test_lod_exercise_renders_and_agrees():
 def test_slides_triangle_covers_69_on_the_driver():
     ex, _ = resolve("slides#schattierung")
     res = compare(ex.kind, ex.params, "en")
-    assert res.rows[0][1:3] == ("69", "69")  # REFERENCE.md §3, Mesa value
+    assert res.rows[0][1:3] == ("69", "69")  # docs/conventions.md §3, Mesa value
 
 
 def test_mipmap_shows_the_drivers_8bit_levels():
     ex, _ = resolve("slides#mipmap")
     res = compare(ex.kind, ex.params, "en")
     rows = {r[0]: r[2] for r in res.rows}
-    assert rows["level 1 (8-bit, model)"] == "159 133 114 109"  # REFERENCE.md §6
+    assert rows["level 1 (8-bit, model)"] == "159 133 114 109"  # docs/conventions.md §6
     assert rows["level 2 (8-bit, model)"] == "129"
     assert rows["level 1 (float)"] == "158 133 113 108"
 
 
 def test_wrap_mesa_table_agrees():
-    # REFERENCE.md §5: 4 texels, s = 1.3, -0.2, 2.9, -1.1.
+    # docs/conventions.md §5: 4 texels, s = 1.3, -0.2, 2.9, -1.1.
     params = {
         "width": 4,
         "coords": ["1.3", "-0.2", "2.9", "-1.1"],

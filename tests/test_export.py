@@ -14,11 +14,9 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cgtutor.cli import main
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import Verdict
 from cgtutor.outputs import common, gift, json_export, latex, markdown, moodle, record
@@ -54,18 +52,6 @@ def key_of(ex) -> tuple:
 
 def close(a: float, b: float) -> bool:
     return abs(a - b) <= REL * max(1.0, abs(a), abs(b))
-
-
-def run(*args: str) -> tuple[int, str, str]:
-    runner = CliRunner()
-    with runner.isolation() as streams:
-        try:
-            main(list(args))
-            code = 0
-        except SystemExit as e:
-            code = e.code if isinstance(e.code, int) else 1
-    out, err, _ = (s.getvalue().decode("utf-8") for s in streams)
-    return code, out, err
 
 
 # ------------------------------------------------------------------------------------------
@@ -397,23 +383,30 @@ def test_slides_latex_compiles(tmp_path):
 # ------------------------------------------------------------------------------------------
 
 
-def test_export_command_writes_refuses_and_prints(tmp_path):
+def test_export_command_writes_refuses_and_prints(tmp_path, run):
     kind = AVAILABLE[0]
     sheet_path = tmp_path / "w1.toml"
     sheet_path.write_text(ps.dump_sheet(shared_sheet(kind)), encoding="utf-8")
     out = tmp_path / "w1.xml"
-    code, _, err = run("export", str(sheet_path), "--format", "moodle-xml", "-o", str(out))
+    res = run("export", str(sheet_path), "--format", "moodle-xml", "-o", str(out))
+    code, _, err = res.exit_code, res.stdout, res.stderr
     assert code == 0, err
     ET.fromstring(out.read_bytes())
-    code, _, err = run("export", str(sheet_path), "--format", "gift", "-o", str(out))
+    res = run("export", str(sheet_path), "--format", "gift", "-o", str(out))
+    code, _, err = res.exit_code, res.stdout, res.stderr
     assert code == 2 and err.strip() == f"Error: {out} exists; use --force to overwrite it."
-    code, _, err = run("export", str(sheet_path), "--format", "gift", "-o", str(out), "--force")
+    res = run("export", str(sheet_path), "--format", "gift", "-o", str(out), "--force")
+    code, _, err = res.exit_code, res.stdout, res.stderr
     assert code == 0 and out.read_text("utf-8").startswith("//")
-    code, stdout, _ = run("export", str(sheet_path), "--format", "json")
+    res = run("export", str(sheet_path), "--format", "json")
+    code, stdout, _ = res.exit_code, res.stdout, res.stderr
     assert code == 0 and json.loads(stdout)["sheet"]["seed"] == 21
-    code, stdout, _ = run("export", str(sheet_path), "--format", "latex", "--solutions")
+    res = run("export", str(sheet_path), "--format", "latex", "--solutions")
+    code, stdout, _ = res.exit_code, res.stdout, res.stderr
     assert code == 0 and _environments_balanced(stdout)
-    code, _, err = run("export", str(sheet_path), "--format", "gift", "--solutions")
+    res = run("export", str(sheet_path), "--format", "gift", "--solutions")
+    code, _, err = res.exit_code, res.stdout, res.stderr
     assert code == 2 and "--solutions applies to" in err
-    code, _, err = run("export", str(tmp_path / "nope.toml"), "--format", "json")
+    res = run("export", str(tmp_path / "nope.toml"), "--format", "json")
+    code, _, err = res.exit_code, res.stdout, res.stderr
     assert code == 2

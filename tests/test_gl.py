@@ -5,7 +5,7 @@ from :func:`cgtutor.gl.render.gl_available` -- except under CI (``CI=true``), wh
 context is an error: CI must not pass by skipping the comparison with the driver.
 
 First the harness itself is checked against values measured on Mesa and quoted in
-REFERENCE.md §3, §5 and §6; then cgtutor's math modules are compared with the driver on many
+docs/conventions.md §3, §5 and §6; then cgtutor's math modules are compared with the driver on many
 seeded random cases, batched so that the module runs in a few seconds.
 """
 
@@ -24,19 +24,25 @@ from cgtutor.math.texture import BORDER, Filter, Wrap
 
 pytestmark = pytest.mark.gl
 
-#: Mesa llvmpipe's sub-pixel grid (REFERENCE.md §3): vertices on it reach the rasterizer exactly.
+#: Mesa llvmpipe's sub-pixel grid (docs/conventions.md §3): vertices on it reach the rasterizer
+# exactly.
 GRID = 256
 #: Set by CI; there a missing OpenGL context must fail the run instead of skipping it.
 CI_FLAG = "CI"
 #: float32 machine epsilon: the driver computes coordinates, weights and varyings in float32.
 EPS32 = float(np.finfo(np.float32).eps)
 #: A coordinate whose float32 value is closer than this many float32 ulps (relative to
-#: max(1, |s*w|)) to a texel boundary, without being on it, is left out (REFERENCE.md §5).
+#: max(1, |s*w|)) to a texel boundary, without being on it, is left out (docs/conventions.md §5).
 NEAR_BOUNDARY_ULPS = 4
 #: Tolerances in units of the float32 rounding scale (measured worst cases: about 2.4 for
 #: LINEAR weights, 0.73 for varyings, measured with this suite).
 WEIGHT_TOLERANCE_ULPS = 8
 VARYING_TOLERANCE_ULPS = 4
+#: Each mip level adds at most a few float32 roundings of values of magnitude <= 1.
+LEVEL_TOLERANCE_ULPS = 8
+#: A hand-worked LINEAR blend (0.7) read back from the driver's float32 result: a few float32
+#: ulps (2⁻²³ ≈ 1.2e-7) of the blend and the weights.
+HARNESS_BLEND_ABS = 1e-6
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -70,18 +76,18 @@ def assert_same_coverage(triangles: npt.ArrayLike, width: int, height: int) -> N
 
 
 # ----------------------------------------------------------------------------------------------
-# The harness, against the Mesa values quoted in REFERENCE.md
+# The harness, against the Mesa values quoted in docs/conventions.md
 
 
 def test_renderer_is_llvmpipe() -> None:
-    # REFERENCE.md's measured values are llvmpipe's; a hardware driver may snap differently.
+    # docs/conventions.md's measured values are llvmpipe's; a hardware driver may snap differently.
     assert "llvmpipe" in glrender.gl_renderer()
 
 
 @pytest.mark.parametrize(
     ("vertices", "size", "count"),
     [
-        # REFERENCE.md §3, "Mesa values".
+        # docs/conventions.md §3, "Mesa values".
         ([(0, 0), (5, 0), (5, 5)], 8, 15),
         ([(0, 5), (0, 0), (5, 5)], 8, 10),
         ([(0.5, 0.5), (6.5, 0.5), (0.5, 6.5)], 8, 21),
@@ -105,7 +111,8 @@ def test_harness_coverage_orientation() -> None:
 
 
 def test_harness_shared_diagonal_counted_once() -> None:
-    # REFERENCE.md §3: the two halves of the 5x5 square cover 15 + 10 = 25 pixels, none twice.
+    # docs/conventions.md §3: the two halves of the 5x5 square cover 15 + 10 = 25 pixels, none
+    # twice.
     counts = glrender.render_count_overlaps(
         [[(0, 0), (5, 0), (5, 5)], [(0, 5), (0, 0), (5, 5)]], 5, 5
     )
@@ -134,7 +141,7 @@ TEXELS_4 = [[0.0, 1.0, 2.0, 3.0]]  # texel i holds the value i
 @pytest.mark.parametrize(
     ("wrap", "expected"),
     [
-        # REFERENCE.md §5, Mesa values for 4 texels, NEAREST, s = 1.3, -0.2, 2.9, -1.1.
+        # docs/conventions.md §5, Mesa values for 4 texels, NEAREST, s = 1.3, -0.2, 2.9, -1.1.
         ("GL_REPEAT", [1, 3, 3, 3]),
         ("GL_MIRRORED_REPEAT", [2, 0, 3, 3]),
         ("GL_CLAMP_TO_EDGE", [3, 0, 3, 0]),
@@ -149,21 +156,22 @@ def test_harness_wrap_modes(wrap: str, expected: list[int]) -> None:
 
 
 def test_harness_mirrored_boundary_follows_coordinate_space_rule() -> None:
-    # REFERENCE.md §5: w = 2, s = -0.5: mirror first (f = -1 odd: s' = 1 - 0.5 = 0.5, texel
+    # docs/conventions.md §5: w = 2, s = -0.5: mirror first (f = -1 odd: s' = 1 - 0.5 = 0.5, texel
     # floor(0.5 * 2) = 1), not floor(s * w) = -1 mirrored to index 0.
     got = glrender.sample_texture([[0.0, 1.0]], -0.5, 0.5, "GL_MIRRORED_REPEAT", "GL_REPEAT")
     assert got.tolist() == 1.0
 
 
 def test_harness_float32_repeat_rounding() -> None:
-    # REFERENCE.md §5: s = float32(-0.2), w = 5: exact s*w is just below -1 (texel 3), Mesa's
+    # docs/conventions.md §5: s = float32(-0.2), w = 5: exact s*w is just below -1 (texel 3), Mesa's
     # float32 frac(s) * 5 = 4.0 gives texel 4.
     got = glrender.sample_texture([[0.0, 1.0, 2.0, 3.0, 4.0]], np.float32(-0.2), 0.5)
     assert got.tolist() == 4.0
 
 
 def test_harness_denormal_coordinates_flushed_to_zero() -> None:
-    # REFERENCE.md §5: Mesa flushes denormal coordinates to 0. s = -1e-40 (a float32 denormal)
+    # docs/conventions.md §5: Mesa flushes denormal coordinates to 0. s = -1e-40 (a float32
+    # denormal)
     # then reads texel 0 under REPEAT (exactly: frac(s) * 4 is just below 4, texel 3) and
     # texel 0, not the border, under CLAMP_TO_BORDER. s = -1e-30 is normal: REPEAT gives 3.
     def texel(s: float, wrap: str) -> float:
@@ -182,7 +190,7 @@ def test_harness_linear_blend() -> None:
     # 0.1*3.4 + 0.9*0.4 = 0.7.
     tex = [[0.0, 1.0, 2.0], [3.0, 4.0, 5.0]]
     got = glrender.sample_texture(tex, 0.1, 0.2, filter="GL_LINEAR")
-    assert got.tolist() == pytest.approx(0.7, abs=1e-6)
+    assert got.tolist() == pytest.approx(0.7, abs=HARNESS_BLEND_ABS)
 
 
 def test_harness_multichannel_texture_shape() -> None:
@@ -202,7 +210,7 @@ SLIDE_RED = [
 
 
 def test_harness_mipmaps_slides() -> None:
-    # REFERENCE.md §6: float texture -> the slide formula 158 133 / 113 108 and 128;
+    # docs/conventions.md §6: float texture -> the slide formula 158 133 / 113 108 and 128;
     # 8-bit texture -> Mesa's 159 133 / 114 109 and 129.
     f4 = glrender.generate_mipmaps(SLIDE_RED, "f4")
     u1 = glrender.generate_mipmaps(SLIDE_RED, "u1")
@@ -236,7 +244,7 @@ def test_coverage_large_viewport_4096() -> None:
 
 
 def test_coverage_off_grid_vertices_with_snap() -> None:
-    # Off the 1/256 grid the driver snaps first (REFERENCE.md §3): shading.coverage(snap=256)
+    # Off the 1/256 grid the driver snaps first (docs/conventions.md §3): shading.coverage(snap=256)
     # models the round-half-to-even snap. Half steps (exact ties, exact in float32 in a 16 px
     # viewport) and random float32 vertices.
     rng = np.random.default_rng(9)
@@ -434,12 +442,11 @@ def test_mipmaps_float_random_values_within_float32() -> None:
         mesa = glrender.generate_mipmaps(channel, "f4")
         ours = mipmap.pyramid_float(channel.astype(np.float64))
         for got, want in zip(mesa, ours, strict=True):
-            # Each level adds at most a few float32 roundings of values of magnitude <= 1.
-            np.testing.assert_allclose(got, want, rtol=0, atol=8 * np.finfo(np.float32).eps)
+            np.testing.assert_allclose(got, want, rtol=0, atol=LEVEL_TOLERANCE_ULPS * EPS32)
 
 
 def test_mipmaps_u8_equal_mesa_model() -> None:
-    # REFERENCE.md §6: Mesa's 8-bit levels are the rounded linear blends of mesa_u8_pyramid.
+    # docs/conventions.md §6: Mesa's 8-bit levels are the rounded linear blends of mesa_u8_pyramid.
     rng = np.random.default_rng(19)
     for size in [2, 4, 8, 16, 32, 64]:
         for _ in range(3):
@@ -557,7 +564,7 @@ def float32_coords(rng: np.random.Generator, w: int, n: int = 500) -> npt.NDArra
 
 def near_boundary(s32: npt.NDArray[np.float32], w: int, offset: Fraction) -> npt.NDArray[np.bool_]:
     """True where s*w - offset (exact, from the float32 value) is within a few float32 ulps
-    of an integer without being one: REFERENCE.md §5 says to leave those out."""
+    of an integer without being one: docs/conventions.md §5 says to leave those out."""
     x = [Fraction(float(v)) * w - offset for v in s32]
     distance = np.array([float(abs(v - round(v))) for v in x])
     tol = NEAR_BOUNDARY_ULPS * EPS32 * np.maximum(1.0, np.abs(s32.astype(np.float64)) * w)
@@ -653,7 +660,7 @@ def test_linear_sample_2d_random_textures() -> None:
 
 
 def test_mipmaps_non_power_of_two_level_sizes() -> None:
-    # OpenGL 4.6 §8.14.3 (REFERENCE.md §6): max(1, floor(n/2)) per level. Only the sizes are
+    # OpenGL 4.6 §8.14.3 (docs/conventions.md §6): max(1, floor(n/2)) per level. Only the sizes are
     # compared: for odd sizes Mesa's filter is not the 2x2 box (see gl-report.md).
     for w, h in [(3, 3), (5, 4), (6, 6), (7, 3), (1, 5), (12, 5)]:
         levels = glrender.generate_mipmaps(np.ones((h, w)), "f4")

@@ -38,7 +38,7 @@ from cgtutor.sheets.variants import UnknownExerciseError, UnknownStudentError, r
 ROOT = Path(__file__).resolve().parent.parent
 SLIDES = ROOT / "exercises" / "slides.toml"
 
-# The slides' mip-map (REFERENCE.md §6, test_kind_mipmap): level 1 = 158 133 / 113 108,
+# The slides' mip-map (docs/conventions.md §6, test_kind_mipmap): level 1 = 158 133 / 113 108,
 # level 2 = 128; e.g. (159+160+157+156)/4 = 158.
 MIPMAP_OK = "158 133; 113 108; 128"
 

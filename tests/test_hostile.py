@@ -9,21 +9,27 @@ from __future__ import annotations
 
 import os
 import time
+from pathlib import Path
 
 import pytest
 
+# tests/ is not a package: pytest's default ("prepend") import mode puts tests/ itself on
+# sys.path and imports tests/test_answers.py as the module `test_answers`, so this is the same
+# module under both `pytest` and `python -m pytest` (`tests.test_answers` is not importable
+# under plain `pytest`).
+from test_answers import HOSTILE
+
 from cgtutor.errors import SheetError
 from cgtutor.sheets.sheet import parse_sheet
-from tests.test_answers import HOSTILE
-from tests.test_cli import ROOT, run
 
+ROOT = Path(__file__).resolve().parents[1]
 #: Generous bound for one hostile answer through the whole CLI (in process); these are
 #: refused by length and structure checks before anything is computed.
 PER_ANSWER_SECONDS = 5.0
 
 
 @pytest.mark.parametrize("ref", ["slides#mipmap", "slides#diffus", "slides#texturkoordinaten"])
-def test_hostile_answers_exit_2_without_side_effects(ref, tmp_path, monkeypatch):
+def test_hostile_answers_exit_2_without_side_effects(ref, tmp_path, monkeypatch, run):
     monkeypatch.chdir(tmp_path)
     canary = tmp_path / "pwned"
     for text in HOSTILE + [
@@ -97,7 +103,7 @@ def test_duplicate_ids_are_named():
         parse_sheet(text, file="s.toml")
 
 
-def test_bad_sheet_through_cli_is_one_line(tmp_path):
+def test_bad_sheet_through_cli_is_one_line(tmp_path, run):
     bad = tmp_path / "bad.toml"
     bad.write_text(
         'title = "t"\n[[exercise]]\nid = "m"\nkind = "mipmap"\n'

@@ -1,4 +1,4 @@
-"""Tests of the exercise kind ``diffuse`` (REFERENCE.md §1, the slides' exercise 1)."""
+"""Tests of the exercise kind ``diffuse`` (docs/conventions.md §1, the slides' exercise 1)."""
 
 from __future__ import annotations
 
@@ -17,6 +17,14 @@ from cgtutor.sheets.sheet import generate
 
 K = get_kind("diffuse")
 SLIDES = Path(__file__).resolve().parents[1] / "exercises" / "slides.toml"
+#: The key's float against the exact (sympy) value rounded once: a normalisation and a product,
+#: a few roundings (1e-15 ≈ 4.5 ulps of 2⁻⁵²).
+KEY_REL = 1e-15
+#: The mistaken-term evaluator with no mistake against the key's evaluator: one formula along
+#: two code paths. Relative 1e-12 for terms of order 1 (loose: any real mistake is far larger);
+#: the absolute part lets a term that is 0 in one path be a rounding residue in the other.
+SAME_FORMULA_REL = 1e-12
+SAME_FORMULA_ABS = 1e-15
 
 
 def slides_params() -> dict:
@@ -36,7 +44,7 @@ def test_slides_answer_exact_and_float():
     p = slides_params()
     exp = K.expected(p)
     for got, want in zip(exp.values, SLIDES_EXACT, strict=True):
-        assert math.isclose(got, float(want), rel_tol=1e-15)
+        assert math.isclose(got, float(want), rel_tol=KEY_REL)
     assert exp.canonical("en") == "0.666, 0.499, 0.166"
     assert K.check(p, "0.666 0.499 0.166").verdict is Verdict.CORRECT
     assert K.check(p, "0,666; 0,499; 0,166", "de").verdict is Verdict.CORRECT
@@ -134,7 +142,7 @@ def test_mistaken_evaluator_without_mistakes_is_the_key():
         p = generate("diffuse", seed).params
         sc = lc.scene_of(p)
         for got, key in zip(lc.mistaken_terms(sc).diffuse, lc.key_terms(sc).diffuse, strict=True):
-            assert got == pytest.approx(key, rel=1e-12, abs=1e-15)
+            assert got == pytest.approx(key, rel=SAME_FORMULA_REL, abs=SAME_FORMULA_ABS)
 
 
 BASE = {

@@ -1,4 +1,4 @@
-"""Tests of the exercise kind ``lod`` (REFERENCE.md §6: λ = log2 ρ, ρ the larger footprint;
+"""Tests of the exercise kind ``lod`` (docs/conventions.md §6: λ = log2 ρ, ρ the larger footprint;
 OpenGL 4.6 §8.14.3 for the levels). Expected values are worked by hand below, λ with sympy."""
 
 from __future__ import annotations
@@ -22,6 +22,17 @@ from cgtutor.math import mipmap as mm
 #   NEAREST: ⌈2.356 + ½⌉ − 1 = ⌈2.856⌉ − 1 = 2;  LINEAR: levels 2 and 3, w = 0.3561…
 EXAMPLE = {"texture": [256, 256], "quad": [100, 192], "repeat": [2, 3]}
 
+#: λ and the LINEAR weight of the key against sympy's 30-digit log2 rounded once: the key's
+#: float log2 is within an ulp or two; 1e-14 is ≈ 20 ulps at λ ≈ 2.4.
+LAMBDA_ABS = 1e-14
+#: The key's exact ρ against mipmap.scale_factor on the float derivatives (each rounded once,
+#: then a maximum): a few ulps.
+RHO_REL = 1e-15
+#: λ and the weight from the exact ρ against math.log2 of the float ρ: log2 turns ρ's relative
+#: error δ into an absolute error δ/ln 2 of λ (a few 1e-16); 1e-12 is loose on purpose, since
+#: the level decisions next to it are compared exactly.
+LAMBDA_FLOAT_ABS = 1e-12
+
 
 def _lam(num: int, den: int) -> float:
     return float(sympy.log(sympy.Rational(num, den), 2).evalf(30))
@@ -31,9 +42,9 @@ def test_example_by_hand():
     exp = KIND.expected(KIND.validate(EXAMPLE))
     rho, lam, d, d1, d2, w = exp.values
     assert rho == Fraction(128, 25)
-    assert lam == pytest.approx(_lam(128, 25), abs=1e-14)
+    assert lam == pytest.approx(_lam(128, 25), abs=LAMBDA_ABS)
     assert (d, d1, d2) == (2, 2, 3)
-    assert w == pytest.approx(_lam(128, 25) - 2, abs=1e-14)
+    assert w == pytest.approx(_lam(128, 25) - 2, abs=LAMBDA_ABS)
     assert exp.canonical("de") == "5,12; 2,36; 2,00; 2,00; 3,00; 0,36"
     for text in ("5,12; 2,36; 2; 2; 3; 0,36", "128/25, 2.36, 2, 2, 3, 0.36"):
         lang = "de" if ";" in text else "en"
@@ -58,8 +69,8 @@ def test_example_by_hand():
 def test_boundaries_by_hand(params, key):
     exp = KIND.expected(KIND.validate(params))
     assert exp.values[0] == key[0] and exp.values[2:5] == key[2:5]
-    assert exp.values[1] == pytest.approx(key[1], abs=1e-14)
-    assert exp.values[5] == pytest.approx(key[5], abs=1e-14)
+    assert exp.values[1] == pytest.approx(key[1], abs=LAMBDA_ABS)
+    assert exp.values[5] == pytest.approx(key[5], abs=LAMBDA_ABS)
 
 
 @settings(max_examples=300, deadline=None)
@@ -75,15 +86,15 @@ def test_levels_agree_with_select_mip_and_scale_factor(w, h, px, py, s, t):
     params = KIND.validate({"texture": [w, h], "quad": [px, py], "repeat": [str(s), str(t)]})
     rho, lam, d, d1, d2, weight = KIND.expected(params).values
     rho_f = mm.scale_factor(float(w * s / px), 0.0, 0.0, float(h * t / py))
-    assert float(rho) == pytest.approx(rho_f, rel=1e-15)
+    assert float(rho) == pytest.approx(rho_f, rel=RHO_REL)
     q = mm.level_count(w, h) - 1
     lam_f = math.log2(rho_f)
-    assert lam == pytest.approx(lam_f, abs=1e-12)
+    assert lam == pytest.approx(lam_f, abs=LAMBDA_FLOAT_ABS)
     near = mm.select_mip(lam_f, q + 1, "nearest")
     lin = mm.select_mip(lam_f, q + 1, "linear")
     assert d == near.level0
     assert (d1, d2) == (lin.level0, lin.level1)
-    assert weight == pytest.approx(lin.weight, abs=1e-12)
+    assert weight == pytest.approx(lin.weight, abs=LAMBDA_FLOAT_ABS)
 
 
 def test_misconceptions_are_the_mistakes():
@@ -95,7 +106,7 @@ def test_misconceptions_are_the_mistakes():
     # the smaller footprint: ρ' = 4, λ' = 2
     assert codes["min-footprint"][:2] == (4, 2)
     # the weight of the finer level: 1 − 0.356
-    assert codes["weight-reversed"][5] == pytest.approx(1 - (_lam(128, 25) - 2), abs=1e-14)
+    assert codes["weight-reversed"][5] == pytest.approx(1 - (_lam(128, 25) - 2), abs=LAMBDA_ABS)
     # λ taken as ρ itself (5.12): NEAREST ⌈5.62⌉ − 1 = 5, LINEAR levels 5 and 6, w = 0.12
     assert codes["lambda-not-log"][1:5] == (5.12, 5, 5, 6)
     # λ's fraction 0.356 < ½: truncating gives the same NEAREST level, so it is not offered

@@ -1,4 +1,4 @@
-"""Tests for the exercise kind ``mesh-count`` (REFERENCE.md §2)."""
+"""Tests for the exercise kind ``mesh-count`` (docs/conventions.md §2)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tests of the exercise kind ``mipmap`` (REFERENCE.md §6; the slides' 4×4 red channel)."""
+"""Tests of the exercise kind ``mipmap`` (docs/conventions.md §6; the slides' 4×4 red channel)."""
 
 from __future__ import annotations
 
@@ -150,7 +150,7 @@ def test_tolerance_field():
 
 def test_slides_misconceptions(slides):
     codes = _codes(slides)
-    # REFERENCE.md §6: Mesa's 8-bit glGenerateMipmap gave 159 133 / 114 109 and 129
+    # docs/conventions.md §6: Mesa's 8-bit glGenerateMipmap gave 159 133 / 114 109 and 129
     assert codes["gpu-8bit-rounding"] == (159, 133, 114, 109, 129)
     # level 2 from level 0's top-left 2×2 only: (159 + 160 + 157 + 156) / 4 = 158
     assert codes["from-level-0"] == (158, 133, 113, 108, 158)

@@ -1,4 +1,4 @@
-"""Tests of the exercise kind ``phong`` (REFERENCE.md §1: the full model, n lights)."""
+"""Tests of the exercise kind ``phong`` (docs/conventions.md §1: the full model, n lights)."""
 
 from __future__ import annotations
 
@@ -12,6 +12,12 @@ from cgtutor.kinds.base import Verdict
 from cgtutor.sheets.sheet import generate
 
 K = get_kind("phong")
+#: The key's float against a value worked by hand in fractions (components <= 1): a few
+#: roundings (1e-15 ≈ 4.5 ulps of 1).
+BY_HAND_ABS = 1e-15
+#: ... against a hand formula that is itself evaluated in floats (roots and a cube), so both
+#: sides carry rounding: 1e-14 ≈ 45 ulps of 1.
+BY_HAND_FLOAT_ABS = 1e-14
 
 # Two coloured lights, by hand. x = 0, n = (0,0,1), observer (−3,0,4): E = (−3/5, 0, 4/5).
 # Light 1 (3,0,4) red: L1 = (3/5,0,4/5), N·L1 = 4/5, R1 = (−3/5,0,4/5) = E, R1·E = 1.
@@ -38,7 +44,7 @@ def test_two_coloured_lights_by_hand_and_sympy():
     red = half / 5 + half * N.dot(L1) + half * R1.dot(E) ** 2
     green = half / 5 + half * N.dot(L2) + half * R2.dot(E) ** 2
     assert (red, green) == (1, sp.Rational(23, 25))
-    assert K.expected(p).values == pytest.approx((1.0, 0.92, 0.1), abs=1e-15)
+    assert K.expected(p).values == pytest.approx((1.0, 0.92, 0.1), abs=BY_HAND_ABS)
     assert K.check(p, "1 0.92 0.1").correct
     sol = K.explain(p, "en")
     assert sol.answer_exact == "(1, 23/25, 1/10)"
@@ -73,7 +79,7 @@ def test_one_light_drops_coinciding_misconceptions():
 
 
 def test_backface_note_in_phong():
-    # light 2 below the surface, eye where its mirror image points (REFERENCE.md §1)
+    # light 2 below the surface, eye where its mirror image points (docs/conventions.md §1)
     scene = {
         **TWO, "observer": [0, -3, -4],
         "lights": [{"position": [0, 0, 2], "color": [1, 1, 1]},
@@ -161,7 +167,7 @@ def test_golden_seed_2_by_hand():
     # R = (1, 0, 2)/√5, R·E = 3/√10; green light:
     # G = 0.6·0.2 + 0.5·2/√5 + 0.5·(3/√10)^3; R = 0.4·0.2 = 0.08; B = 0.4·0.4 = 0.16
     g = 0.12 + 0.5 * 2 / 5**0.5 + 0.5 * (3 / 10**0.5) ** 3
-    assert K.expected(GOLDEN[2]).values == pytest.approx((0.08, g, 0.16), abs=1e-14)
+    assert K.expected(GOLDEN[2]).values == pytest.approx((0.08, g, 0.16), abs=BY_HAND_FLOAT_ABS)
 
 
 def test_mistaken_evaluator_without_mistakes_is_the_key():

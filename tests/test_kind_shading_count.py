@@ -1,4 +1,4 @@
-"""Tests for the exercise kind ``shading-count`` (REFERENCE.md §2, §3)."""
+"""Tests for the exercise kind ``shading-count`` (docs/conventions.md §2, §3)."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ def _key(params):
 
 # -- answer keys -----------------------------------------------------------------------------
 def test_slides_triangle_is_1_3_69():
-    # flat 1, Gouraud 3 (one per vertex), Phong 69 covered pixels (Mesa, REFERENCE.md §3).
+    # flat 1, Gouraud 3 (one per vertex), Phong 69 covered pixels (Mesa, docs/conventions.md §3).
     p = K.validate(SLIDES)
     assert _key(p) == (1, 3, 69)
     for text in ("1 3 69", "1, 3, 69", "1; 3; 69"):
@@ -32,7 +32,7 @@ def test_slides_triangle_is_1_3_69():
 @pytest.mark.parametrize(
     ("triangle", "viewport", "pixels"),
     [
-        # Mesa values quoted from REFERENCE.md §3.
+        # Mesa values quoted from docs/conventions.md §3.
         ([[0, 0], [5, 0], [5, 5]], [5, 5], 15),
         ([[0, 5], [0, 0], [5, 5]], [5, 5], 10),
         ([["0.5", "0.5"], ["6.5", "0.5"], ["0.5", "6.5"]], [8, 8], 21),

@@ -1,4 +1,4 @@
-"""Tests of the exercise kind ``specular`` (REFERENCE.md §1: Phong and Blinn-Phong)."""
+"""Tests of the exercise kind ``specular`` (docs/conventions.md §1: Phong and Blinn-Phong)."""
 
 from __future__ import annotations
 
@@ -14,6 +14,14 @@ from cgtutor.kinds.base import Verdict
 from cgtutor.sheets.sheet import generate
 
 K = get_kind("specular")
+#: The key's float against a value worked by hand (components <= 1): a normalisation, a
+#: reflection or halfway vector and a power, a few roundings (1e-15 ≈ 4.5 ulps of 1).
+BY_HAND_ABS = 1e-15
+#: The mistaken-term evaluator with no mistake against the key's evaluator: one formula along
+#: two code paths. Relative 1e-12 for terms of order 1 (loose: any real mistake is far larger);
+#: the absolute part lets a term that is 0 in one path be a rounding residue in the other.
+SAME_FORMULA_REL = 1e-12
+SAME_FORMULA_ABS = 1e-15
 
 # Phong by hand: x = 0, n = (0,0,1), light (3,0,4): L = (3/5, 0, 4/5), N·L = 4/5;
 # R = 2·(4/5)·(0,0,1) − L = (−3/5, 0, 4/5); observer (0,0,5): E = (0,0,1); R·E = 4/5;
@@ -36,7 +44,7 @@ BLINN = {
 
 def test_phong_by_hand():
     p = K.validate(PHONG)
-    assert K.expected(p).values == pytest.approx((0.32, 0.32, 0.32), abs=1e-15)
+    assert K.expected(p).values == pytest.approx((0.32, 0.32, 0.32), abs=BY_HAND_ABS)
     assert K.check(p, "0.32 0.32 0.32").correct
     sol = K.explain(p, "en")
     assert sol.answer_exact == "(8/25, 8/25, 8/25)"
@@ -70,7 +78,7 @@ def test_blinn_by_hand():
     p = K.validate(BLINN)
     exact = [sp.Rational(4, 10) * c * (3 / sp.sqrt(10)) ** 4 for c in (1, sp.Rational(1, 2), 0)]
     assert exact == [sp.Rational(81, 250), sp.Rational(81, 500), 0]
-    assert K.expected(p).values == pytest.approx([float(v) for v in exact], abs=1e-15)
+    assert K.expected(p).values == pytest.approx([float(v) for v in exact], abs=BY_HAND_ABS)
     sol = K.explain(p, "de")
     assert sol.answer_exact == "(81/250; 81/500; 0)"
     h = next(s for s in sol.steps if s.title == "Halbvektor H")
@@ -198,7 +206,7 @@ def test_golden_seed_3_by_hand():
     # e − x = (−2, 4, 0), |·| = 2√5, R·E = (2 + 8)/(3·2√5) = 5/(3√5) = √5/3;
     # (√5/3)^4 = 25/81; green light: (0, 0.9·25/81, 0) = (0, 5/18, 0)
     exp = K.expected(GOLDEN[3])
-    assert exp.values == pytest.approx((0.0, 5 / 18, 0.0), abs=1e-15)
+    assert exp.values == pytest.approx((0.0, 5 / 18, 0.0), abs=BY_HAND_ABS)
     assert K.explain(GOLDEN[3], "en").answer_exact == "(0, 5/18, 0)"
 
 
@@ -207,4 +215,4 @@ def test_mistaken_evaluator_without_mistakes_is_the_key():
         sc = lc.scene_of(generate("specular", seed).params)
         for got, key in zip(lc.mistaken_terms(sc).specular, lc.key_terms(sc).specular,
                             strict=True):  # fmt: skip
-            assert got == pytest.approx(key, rel=1e-12, abs=1e-15)
+            assert got == pytest.approx(key, rel=SAME_FORMULA_REL, abs=SAME_FORMULA_ABS)

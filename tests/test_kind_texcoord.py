@@ -1,4 +1,4 @@
-"""Tests of the exercise kind ``texcoord`` (REFERENCE.md §4)."""
+"""Tests of the exercise kind ``texcoord`` (docs/conventions.md §4)."""
 
 from __future__ import annotations
 

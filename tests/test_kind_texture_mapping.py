@@ -1,4 +1,5 @@
-"""Tests of the exercise kind ``texture-mapping`` (REFERENCE.md §5, the slides' rectangle)."""
+"""Tests of the exercise kind ``texture-mapping`` (docs/conventions.md §5, the slides'
+rectangle)."""
 
 from __future__ import annotations
 

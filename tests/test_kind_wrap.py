@@ -1,4 +1,4 @@
-"""Tests of the exercise kind ``wrap`` (REFERENCE.md §5)."""
+"""Tests of the exercise kind ``wrap`` (docs/conventions.md §5)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from cgtutor.sheets.sheet import generate
 
 B = -1  # the border colour in the answer key
 
-#: REFERENCE.md §5, Mesa, 4 texels, NEAREST, s = 1.3, −0.2, 2.9, −1.1.
+#: docs/conventions.md §5, Mesa, 4 texels, NEAREST, s = 1.3, −0.2, 2.9, −1.1.
 MESA = {"width": 4, "coords": [1.3, -0.2, 2.9, -1.1]}
 MESA_KEY = (1, 3, 3, 3, 2, 0, 3, 3, 3, 0, 3, 0, B, B, B, B)
 
@@ -82,7 +82,7 @@ def test_misconceptions_on_mesa_table(mesa):
 
 
 def test_index_space_mirror_on_a_boundary():
-    # REFERENCE.md §5: w = 2, s = −0.5: coordinate-space rule 1, index-space formula 0.
+    # docs/conventions.md §5: w = 2, s = −0.5: coordinate-space rule 1, index-space formula 0.
     # s = 1.3: f = 1 odd, s' = 0.7, ⌊1.4⌋ = 1; index space ⌊2.6⌋ = 2 → 1 − mirror(0) = 1.
     p = KIND.validate({"width": 2, "coords": [-0.5, 1.3], "modes": ["GL_MIRRORED_REPEAT"]})
     exp = KIND.expected(p)

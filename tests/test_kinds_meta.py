@@ -51,6 +51,7 @@ def test_registry_kind_has_every_duty(name):
         assert de.strip() and en.strip() and de != en
 
 
+@pytest.mark.slow  # 1,000 seeds per kind: ~90 s for all kinds together
 @pytest.mark.parametrize("name", kind_names())
 def test_round_trip_over_seeds(name):
     k = get_kind(name)

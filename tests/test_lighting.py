@@ -1,7 +1,7 @@
 """Tests for cgtutor.math.lighting (and its exact twins in cgtutor.math.exact).
 
 Expected values are computed by hand (arithmetic in the comments), exactly with sympy /
-fractions / decimal, or quoted from REFERENCE.md.
+fractions / decimal, or quoted from docs/conventions.md.
 """
 
 from __future__ import annotations
@@ -51,6 +51,30 @@ BLACK = (0.0, 0.0, 0.0)
 SLOW = settings(deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow])
 FAST = settings(deadline=None, max_examples=150)
 
+# Tolerances of float64 results beyond the tight, hand-derived multiples of EPS written in place.
+#: A result against its hand-worked value through a normalisation, a reflection and a power
+#: (m = 10 multiplies the cosine's relative error by ten): 1e-14 ≈ 45 EPS.
+BY_HAND_REL = 1e-14
+#: phong_terms (vectorised) against the scalar term functions: one formula in another order.
+#: Diffuse: a few roundings; specular through x^8 (eight times the cosine's error); the total
+#: is a sum of those terms. The absolute part is for terms that are (nearly) 0.
+TERMS_DIFFUSE_REL = 1e-13
+TERMS_SPECULAR_REL = 1e-12
+TERMS_SUM_REL = 1e-14
+TERMS_ABS = 1e-15
+#: phong against phong_reference_float (the textbook float64 order) with m = 12.
+REFERENCE_REL = 1e-12
+REFERENCE_ABS = 1e-14
+#: Float64 against the exact (sympy) terms: the relative part of compare_with_exact's stated
+#: bound, loose on purpose; its absolute parts are the tight, EPS-based ones.
+EXACT_REL = 1e-12
+#: An absolute floor far below every nonzero value of these scenes: a component whose exact
+#: value is 0 may come out as 0 or an underflow residue instead of only bit-exact 0.
+ZERO_FLOOR = 1e-300
+#: |N·L| below which the facing decision may go either way: FACING_TOLERANCE (8 EPS) plus the
+#: rounding of N·L itself.
+FACING_BAND = 1e-14
+
 
 def ulps(computed: float, exact: Decimal) -> float:
     """Distance of a float from an exact value in units of the exact value's float ulp."""
@@ -71,7 +95,7 @@ def exact_unit(v: list[float]) -> list[Decimal]:
 
 
 def test_componentwise_product_reference():
-    # REFERENCE.md §1: (1,2,3) ⊙ (2,3,1) = (2,6,3)
+    # docs/conventions.md §1: (1,2,3) ⊙ (2,3,1) = (2,6,3)
     assert ambient([1, 2, 3], [2, 3, 1]).tolist() == [2.0, 6.0, 3.0]
 
 
@@ -138,19 +162,19 @@ def test_two_lights_total_by_hand():
         [0, 0, 0], [0, 0, 2], [0, 0, 9], [[3, 0, 4], [0, -4, 3]], [[1, 1, 1], [0, 1, 2]],
         r_a=[0.5, 0.5, 0.5], r_d=[1, 0.5, 0], r_s=BLACK, m=3, ambient_light=[0.2, 0.4, 0],
     )  # fmt: skip
-    np.testing.assert_allclose(got, [0.9, 0.9, 0.0], rtol=8 * EPS, atol=1e-300)
+    np.testing.assert_allclose(got, [0.9, 0.9, 0.0], rtol=8 * EPS, atol=ZERO_FLOOR)
     assert float(dot([1, 2, 3], [4, 5, 6])) == 32.0  # 4 + 10 + 18
 
 
 def test_results_are_not_clamped():
-    # REFERENCE.md §1: luminances may exceed 1. r_d = 2, light (0,0,1) above: N·L = 1 → 2·3.
+    # docs/conventions.md §1: luminances may exceed 1. r_d = 2, light (0,0,1) above: N·L = 1 → 2·3.
     got = phong([0, 0, 0], [0, 0, 1], [0, 0, 2], [[0, 0, 1]], [[3, 3, 3]],
                 r_a=BLACK, r_d=[2, 2, 2], r_s=BLACK, m=1)  # fmt: skip
     assert got.tolist() == [6.0, 6.0, 6.0]
 
 
 # --------------------------------------------------------------------------------------------
-# Normalisation (REFERENCE.md §7)
+# Normalisation (docs/conventions.md §7)
 # --------------------------------------------------------------------------------------------
 
 
@@ -175,7 +199,7 @@ def test_normalize_extreme_scales_within_2_ulp(v):
 
 
 def test_numpy_norm_fails_where_normalize_does_not():
-    # REFERENCE.md §7: np.linalg.norm squares without scaling.
+    # docs/conventions.md §7: np.linalg.norm squares without scaling.
     with np.errstate(over="ignore", under="ignore"):
         assert np.linalg.norm([1e200, 0, 0]) == np.inf
         assert np.linalg.norm([1e-200, 0, 0]) == 0.0
@@ -248,7 +272,7 @@ def test_phong_errors_name_the_culprit():
 
 
 def test_opposite_light_and_eye_give_no_highlight_not_nan():
-    # REFERENCE.md §1: L + E = 0 → H undefined → no highlight.
+    # docs/conventions.md §1: L + E = 0 → H undefined → no highlight.
     assert half_vector([0, 0, 1], [0, 0, -1]).tolist() == [0.0, 0.0, 0.0]
     assert half_vector([[0.6, 0, 0.8]], [[-0.6, 0, -0.8]]).tolist() == [[0.0, 0.0, 0.0]]
     got = specular([0, 0, 1], [0.6, 0, 0.8], [-0.6, 0, -0.8], WHITE, WHITE, 5,
@@ -266,7 +290,7 @@ def test_opposite_light_and_eye_give_no_highlight_not_nan():
 
 
 def test_powers_never_complex_or_nan():
-    # (−1e−17) ** 0.5 would be complex (REFERENCE.md §7): max(0, x) ** m instead.
+    # (−1e−17) ** 0.5 would be complex (docs/conventions.md §7): max(0, x) ** m instead.
     x = np.array([-1e-17, -1.0, 0.0, 1e-300, 0.5, 1.0])
     for m in (0.0, 0.5, 1.0, 7.0, 1e4):
         got = lighting._power(x, m)
@@ -307,7 +331,7 @@ def test_backface_conventions_differ_on_constructed_scene():
     gl = phong(*args, backface=Backface.OPENGL, **kw)
     sl = phong(*args, backface=Backface.SLIDES, **kw)
     assert gl.tolist() == [0.0, 0.0, 0.0]
-    np.testing.assert_allclose(sl, [1, 0.5, 0.25], rtol=1e-14)
+    np.testing.assert_allclose(sl, [1, 0.5, 0.25], rtol=BY_HAND_REL)
     assert backface_conventions_differ(*args[:4]).tolist() == [True]
     half, quarter = Fraction(1, 2), Fraction(1, 4)
     ex = exact_specular((0, 0, 0), (0, 0, 1), (0, 3, -4), (0, -3, -4), (1, 1, 1),
@@ -418,11 +442,15 @@ def test_phong_matches_the_term_functions():
                 L = normalize(lp - x)
                 dj = diffuse(N, L, [0.3, 0.6, 0.9], colors[j])
                 sj = specular(N, L, E, [1, 1, 1], colors[j], 8, model=model)
-                np.testing.assert_allclose(t.diffuse[i, j], dj, rtol=1e-13, atol=1e-15)
-                np.testing.assert_allclose(t.specular[i, j], sj, rtol=1e-12, atol=1e-15)
+                np.testing.assert_allclose(
+                    t.diffuse[i, j], dj, rtol=TERMS_DIFFUSE_REL, atol=TERMS_ABS
+                )
+                np.testing.assert_allclose(
+                    t.specular[i, j], sj, rtol=TERMS_SPECULAR_REL, atol=TERMS_ABS
+                )
         amb = np.array([0.2, 0.1, 0.05])
         np.testing.assert_allclose(
-            t.total, amb + t.diffuse.sum(axis=1) + t.specular.sum(axis=1), rtol=1e-14
+            t.total, amb + t.diffuse.sum(axis=1) + t.specular.sum(axis=1), rtol=TERMS_SUM_REL
         )
 
 
@@ -500,7 +528,7 @@ def test_reference_float_agrees_with_phong():
                       backface=bf)  # fmt: skip
             a = phong(points, normals, [0, 0, 15], lights, colors, **kw)
             b = phong_reference_float(points, normals, [0, 0, 15], lights, colors, **kw)
-            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-14)
+            np.testing.assert_allclose(a, b, rtol=REFERENCE_REL, atol=REFERENCE_ABS)
 
 
 # --------------------------------------------------------------------------------------------
@@ -509,7 +537,7 @@ def test_reference_float_agrees_with_phong():
 
 
 def compare_with_exact(point, normal, eye, lights, colors, r_a, r_d, r_s, m, La, model, bf,
-                       *, rel=1e-12, spec_abs_per_m=16 * EPS, diff_abs=16 * EPS,
+                       *, rel=EXACT_REL, spec_abs_per_m=16 * EPS, diff_abs=16 * EPS,
                        decision_band=0.0):  # fmt: skip
     """Float64 phong_terms against exact_phong_terms, term by term.
 
@@ -537,14 +565,14 @@ def compare_with_exact(point, normal, eye, lights, colors, r_a, r_d, r_s, m, La,
                 ok = False
                 continue
             e_s = to_float(steps.specular[c])
-            bound = rel * abs(e_s) + max(m, 1) * spec_abs_per_m * cs[c] + 1e-300
+            bound = rel * abs(e_s) + max(m, 1) * spec_abs_per_m * cs[c] + ZERO_FLOOR
             assert abs(t.specular[j, c] - e_s) <= bound, (j, c, t.specular[j, c], e_s)
     if ok:
         for c in range(3):
             e = to_float(ex.total[c])
             slack = sum(diff_abs * colors[j][c] * r_d[c] + max(m, 1) * spec_abs_per_m
                         * colors[j][c] * r_s[c] for j in range(len(lights)))  # fmt: skip
-            assert abs(t.total[c] - e) <= rel * abs(e) + slack + 1e-300
+            assert abs(t.total[c] - e) <= rel * abs(e) + slack + ZERO_FLOOR
 
 
 dyadic = st.integers(0, 8).map(lambda k: k / 8)  # exact in binary: float and exact agree
@@ -565,6 +593,7 @@ def int_scene(draw, coords=COORDS):
     return point, normal, eye, lights, colors
 
 
+@pytest.mark.slow  # exact sympy arithmetic on 60 examples: ~2.5 s
 @SLOW
 @given(
     scene=int_scene(),
@@ -622,9 +651,10 @@ def test_exact_vs_float_grazing_light(n, t, eps_exp, sign, eye, model, bf, m):
     # |N·L| <= 1e-14 (FACING_TOLERANCE plus rounding), so those highlights are not compared.
     compare_with_exact((0, 0, 0), n, eye, [light], [(1.0, 1.0, 1.0)], (0.0, 0.0, 0.0),
                        (1.0, 0.5, 0.25), (1.0, 1.0, 1.0), m, (0.0, 0.0, 0.0), model, bf,
-                       decision_band=1e-14)  # fmt: skip
+                       decision_band=FACING_BAND)  # fmt: skip
 
 
+@pytest.mark.slow  # exact sympy powers up to m = 10,000: ~2.5 s
 @settings(deadline=None, max_examples=30)
 @given(
     n=st.tuples(st.integers(-2, 2), st.integers(-2, 2), st.integers(1, 3)),
@@ -648,7 +678,7 @@ def test_exact_vs_float_huge_shininess(n, d, wobble, k, m, model):
     for bf in Backface:
         compare_with_exact((0, 0, 0), n, eye, [d], [(1.0, 1.0, 1.0)], (0.0, 0.0, 0.0),
                            (0.0, 0.0, 0.0), (1.0, 0.5, 0.25), m, (0.0, 0.0, 0.0), model, bf,
-                           rel=1e-12 + m * 32 * EPS)  # fmt: skip
+                           rel=EXACT_REL + m * 32 * EPS)  # fmt: skip
 
 
 def test_exact_twins_by_hand():

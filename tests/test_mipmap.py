@@ -1,6 +1,6 @@
-"""Tests for cgtutor.math.mipmap (REFERENCE.md §6; OpenGL 4.6 §8.14.1 and §8.14.3).
+"""Tests for cgtutor.math.mipmap (docs/conventions.md §6; OpenGL 4.6 §8.14.1 and §8.14.3).
 
-Every expected value is worked by hand in a comment, quoted from REFERENCE.md, or computed
+Every expected value is worked by hand in a comment, quoted from docs/conventions.md, or computed
 independently (fractions, or a plain-Python loop written here).
 """
 
@@ -42,7 +42,14 @@ from cgtutor.math.mipmap import (
     texture_lod,
 )
 
-# The slides' 4×4 red channel (REFERENCE.md §6), rows top to bottom.
+#: texture_lod against the independent math.log2: one log2 of a correctly rounded ρ, a few ulps.
+LOG2_REL = 1e-15
+#: texture_lod against lod(scale_factor(...)), two paths to one λ over every derivative
+#: hypothesis draws (5e-324 to 1.8e308): λ is clamped to [min_lod, max_lod], and 1e-12 absolute
+#: is far below any level decision.
+LAMBDA_ABS = 1e-12
+
+# The slides' 4×4 red channel (docs/conventions.md §6), rows top to bottom.
 SLIDES_RED = [
     [159, 160, 133, 133],
     [157, 156, 133, 133],
@@ -83,7 +90,7 @@ def test_slides_float_pyramid_matches_hand_values() -> None:
 
 
 def test_slides_mesa_u8_model() -> None:
-    # REFERENCE.md §6, blend(a, b) = (128a + 128b + 128) >> 8 = ⌊(a + b + 1) / 2⌋:
+    # docs/conventions.md §6, blend(a, b) = (128a + 128b + 128) >> 8 = ⌊(a + b + 1) / 2⌋:
     #   block 1: rows 159,160 -> 160 and 157,156 -> 157; then 160,157 -> 159
     #   block 2: 133 everywhere -> 133
     #   block 3: 110,113 -> 112 and 116,113 -> 115; then 112,115 -> 114
@@ -353,7 +360,8 @@ def test_float_pyramid_equals_exact_pyramid(tex: np.ndarray) -> None:
 
 
 def mesa_reference(tex: list[list[int]]) -> list[list[list[int]]]:
-    """Plain-Python loop version of REFERENCE §6's Mesa model (independent of the module)."""
+    """Plain-Python loop version of docs/conventions.md §6's Mesa model (independent of the
+    module)."""
 
     def blend(a: int, b: int) -> int:
         return (128 * a + 128 * b + 128) >> 8
@@ -495,7 +503,7 @@ def test_lod_by_hand() -> None:
     assert lod(8.0, max_lod=2.0) == 2.0
     assert lod(8.0, min_lod=4.0, max_lod=5.0) == 4.0
     # λ = log2 5 for the ρ = 5 example; compare with the independent math.log2
-    assert texture_lod(3.0, 4.0, 0.0, 2.0) == pytest.approx(math.log2(5), rel=1e-15, abs=0)
+    assert texture_lod(3.0, 4.0, 0.0, 2.0) == pytest.approx(math.log2(5), rel=LOG2_REL, abs=0)
     assert np.asarray(lod(np.array([1.0, 2.0, 4.0]))).tolist() == [0.0, 1.0, 2.0]
 
 
@@ -552,7 +560,7 @@ def test_no_nan_ever(a: float, b: float, c: float, d: float, k: int) -> None:
         lam2 = lod(rho)
         assert math.isfinite(lam2)
         if rho > 0 and rho != math.inf:
-            assert lam == pytest.approx(lam2, abs=1e-12)
+            assert lam == pytest.approx(lam2, abs=LAMBDA_ABS)
     for mode in MipFilter:
         sel = select_mip(lam, k, mode)
         assert 0 <= sel.level0 <= sel.level1 <= k - 1

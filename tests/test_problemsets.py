@@ -10,13 +10,10 @@ import csv
 import importlib.util
 import io
 import json
-from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 
-from cgtutor.cli import main
 from cgtutor.errors import CgtutorError, SheetError
 from cgtutor.kinds import KIND_MODULES
 from cgtutor.outputs import problemsets as ps
@@ -56,26 +53,6 @@ NASTY_IDS = [
     "a:b",
     "NUL",
 ]
-
-
-@dataclass
-class Result:
-    exit_code: int
-    stdout: str
-    stderr: str
-
-
-def run(*args: str) -> Result:
-    """Run the real entry point ``main`` in process, with its error handling."""
-    runner = CliRunner()
-    with runner.isolation() as streams:
-        try:
-            main(list(args))
-            code = 0
-        except SystemExit as e:
-            code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
-    out, err, _ = (s.getvalue().decode("utf-8") for s in streams)
-    return Result(code, out, err)
 
 
 def write_roster(
@@ -300,7 +277,7 @@ def _sheet_args(out: Path, *extra: str) -> list[str]:
     ]
 
 
-def test_sheet_without_roster_writes_sheet_key_and_solutions(tmp_path):
+def test_sheet_without_roster_writes_sheet_key_and_solutions(tmp_path, run):
     out = tmp_path / "out"
     res = run(*_sheet_args(out, "--lang", "en", "--solution-lang", "de", "--solution-lang", "en"))
     assert res.exit_code == 0, res.stderr
@@ -316,7 +293,7 @@ def test_sheet_without_roster_writes_sheet_key_and_solutions(tmp_path):
     assert all(f"({e.id})" in md for e in sheet.exercises) and "Worked solution" in md
 
 
-def test_sheet_with_nasty_roster_stays_inside_the_output_folder(tmp_path):
+def test_sheet_with_nasty_roster_stays_inside_the_output_folder(tmp_path, run):
     roster = write_roster(tmp_path / "roster.csv", NASTY_IDS, delimiter=";", bom=True)
     out = tmp_path / "out"
     outside_before = sorted(p for p in tmp_path.rglob("*") if out not in p.parents and p != out)
@@ -346,7 +323,7 @@ def test_sheet_with_nasty_roster_stays_inside_the_output_folder(tmp_path):
     assert seen == set(ids)
 
 
-def test_existing_files_block_everything_without_force(tmp_path):
+def test_existing_files_block_everything_without_force(tmp_path, run):
     out = tmp_path / "out"
     (out / "solutions").mkdir(parents=True)
     key = out / "solutions" / "w1.key.json"
@@ -361,7 +338,7 @@ def test_existing_files_block_everything_without_force(tmp_path):
     assert (out / "w1.toml").is_file()
 
 
-def test_regenerated_key_equals_the_original(tmp_path):
+def test_regenerated_key_equals_the_original(tmp_path, run):
     roster = write_roster(tmp_path / "r.csv", ["anna", "ben", "../x"])
     out = tmp_path / "out"
     assert run(*_sheet_args(out, "--roster", str(roster))).exit_code == 0
@@ -387,7 +364,7 @@ def test_regenerated_key_equals_the_original(tmp_path):
     assert "differs from what the sheet's seed generates" in res.stderr
 
 
-def test_regenerate_key_of_a_hand_written_sheet(tmp_path):
+def test_regenerate_key_of_a_hand_written_sheet(tmp_path, run):
     sheet = load_sheet(ROOT / "exercises" / "slides.toml")
     if not all(importlib.util.find_spec(KIND_MODULES[e.kind]) for e in sheet.exercises):
         pytest.skip("a kind of the slides is not written yet")
@@ -411,7 +388,7 @@ def test_regenerate_key_of_a_hand_written_sheet(tmp_path):
     assert res.exit_code == 2 and "use --force" in res.stderr
 
 
-def test_usage_errors_exit_2(tmp_path):
+def test_usage_errors_exit_2(tmp_path, run):
     res = run("sheet", "--kind", CHEAP[0], "--seed", "1")
     assert res.exit_code == 2 and "-o exercises/NAME.toml" in res.stderr
     res = run("sheet", "--kind", "nokind", "--seed", "1", "-o", str(tmp_path / "a.toml"))
@@ -441,7 +418,7 @@ def test_verify_generated_notices_a_changed_roster():
         ps.verify_generated(sheet)
 
 
-def test_a_hostile_sheet_name_stays_inside(tmp_path):
+def test_a_hostile_sheet_name_stays_inside(tmp_path, run):
     out = tmp_path / "out"
     sheet = ps.build_sheet([ps.KindCount(CHEAP[0])], 3, name="../../evil", students=["a"])
     path = out / "w.toml"

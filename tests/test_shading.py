@@ -1,6 +1,7 @@
-"""Tests for cgtutor.math.shading: evaluation counts (REFERENCE.md §2) and coverage (§3).
+"""Tests for cgtutor.math.shading: evaluation counts (docs/conventions.md §2) and coverage (§3).
 
-Expected values are quoted from REFERENCE.md (the Mesa llvmpipe measurements), counted by hand
+Expected values are quoted from docs/conventions.md (the Mesa llvmpipe measurements), counted by
+hand
 (the arithmetic is in the comments), or computed by the brute-force Fraction oracle below,
 which tests every pixel centre with exact edge functions and shares no code with the module.
 """
@@ -34,7 +35,7 @@ from cgtutor.math.shading import (
 F = Fraction  # short name for the many exact constants below
 
 # --------------------------------------------------------------------------------------------
-# Independent oracle: every pixel centre, exact Fraction edge functions, REFERENCE.md §3 rule
+# Independent oracle: every pixel centre, exact Fraction edge functions, docs/conventions.md §3 rule
 # --------------------------------------------------------------------------------------------
 
 
@@ -136,7 +137,7 @@ def to_inputs(pts, kind):
 
 
 # --------------------------------------------------------------------------------------------
-# REFERENCE.md §3: every Mesa value
+# docs/conventions.md §3: every Mesa value
 # --------------------------------------------------------------------------------------------
 
 MESA_CASES = [
@@ -598,7 +599,7 @@ def test_float_path_too_large_for_float64():
 
 
 # --------------------------------------------------------------------------------------------
-# Evaluation counts and UV spheres (REFERENCE.md §2)
+# Evaluation counts and UV spheres (docs/conventions.md §2)
 # --------------------------------------------------------------------------------------------
 
 
@@ -638,7 +639,7 @@ def test_mesh_evaluations():
 
 
 def test_uv_sphere():
-    # 2*s*(r-1) triangles, s*(r-1)+2 vertices (REFERENCE.md §2).
+    # 2*s*(r-1) triangles, s*(r-1)+2 vertices (docs/conventions.md §2).
     assert uv_sphere(16, 9) == SphereSize(16, 9, 256, 130, 768)
     # s = 3, r = 2: a triangular bipyramid: 2*3*1 = 6 triangles, 3 + 2 = 5 vertices.
     assert uv_sphere(3, 2) == SphereSize(3, 2, 6, 5, 18)

@@ -12,14 +12,12 @@ from pathlib import Path
 
 import pytest
 
-from tests.test_cli import run
-
 ROOT = Path(__file__).resolve().parents[1]
 SHEETS = sorted((ROOT / "exercises").glob("*.toml"))
 
 
 @pytest.mark.parametrize("sheet", SHEETS, ids=[s.stem for s in SHEETS])
-def test_solutions_are_up_to_date(sheet, tmp_path):
+def test_solutions_are_up_to_date(sheet, tmp_path, run):
     res = run(
         "sheet",
         "--regenerate-key",

@@ -49,7 +49,7 @@ def test_continuous_default_paths_meet_stated_bounds(kernel: str, n: int, family
 
 
 def test_textbook_norm_overflows_where_robust_does_not() -> None:
-    # REFERENCE.md §7: np.linalg.norm of a 1e200 vector is inf; the robust path normalises.
+    # docs/conventions.md §8: np.linalg.norm of a 1e200 vector is inf; the robust path normalises.
     inp = kernels.make_inputs("diffuse", "stress", N, seed=11)
     assert not np.all(np.isfinite(kernels._diffuse_textbook(inp)))
     assert np.all(np.isfinite(kernels._diffuse_robust(inp)))
@@ -141,7 +141,7 @@ def test_coverage_hypothesis_centres_on_edges(pts: list[tuple[int, int]], den: i
 
 
 def _texel_oracle(s: Fraction, w: int, mode: str) -> int:
-    """REFERENCE.md §5 by hand: coordinate-space mirror, ⌊s·w⌋, index wrap."""
+    """docs/conventions.md §5 by hand: coordinate-space mirror, ⌊s·w⌋, index wrap."""
     if mode == "mirrored_repeat":
         f = math.floor(s)
         sp = s - f if f % 2 == 0 else 1 - (s - f)
@@ -161,7 +161,8 @@ def test_texel_answer_key_path_exact_on_boundaries() -> None:
 
 
 def test_texel_float_path_wrong_only_within_rounding_of_a_boundary() -> None:
-    # nearest_texel rounds s·w (REFERENCE.md §5); on its own float input it may only miss when
+    # nearest_texel rounds s·w (docs/conventions.md §5); on its own float input it may only miss
+    # when
     # s·w (or s'·w for mirrored modes) is within a few ulps of an integer.
     inp = kernels.make_inputs("texel", "stress", 3000, seed=5)
     s = np.array([float(v) for v in inp["s"]])

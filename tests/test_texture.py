@@ -1,7 +1,7 @@
-"""Tests for cgtutor.math.texture (REFERENCE.md §4 and §5).
+"""Tests for cgtutor.math.texture (docs/conventions.md §4 and §5).
 
 Expected values are worked by hand in the comments, computed exactly with fractions, or quoted
-from REFERENCE.md (the "Mesa" values).
+from docs/conventions.md (the "Mesa" values).
 """
 
 from __future__ import annotations
@@ -45,6 +45,16 @@ from cgtutor.math.texture import (
 )
 
 U = 2.0**-53  # unit roundoff of float64
+#: Barycentric coordinates of small hand-worked cases against their exact values: the edge
+#: form rounds a few times (1e-15 ≈ 9 U); the Gram/Cramer form loses more (error ~ ε/θ², see
+#: test_barycentric_float_vs_exact_slivers): 1e-14. Used as relative and absolute tolerance.
+EDGE_FORM_TOL = 1e-15
+CRAMER_TOL = 1e-14
+#: A LINEAR weight α = u − ⌊u⌋ with u = s·w − ½ against its decimal value: s·w and the
+#: subtraction round at the size of u (0.7 here): 1e-15. The index-space form subtracts from a
+#: larger u (4.7), so its rounding is about ten times that: 1e-14.
+WEIGHT_ABS = 1e-15
+INDEX_WEIGHT_ABS = 1e-14
 PROPERTY = settings(deadline=None, max_examples=150)
 ALL_WRAPS = list(Wrap)
 MIRRORED = (Wrap.MIRRORED_REPEAT, Wrap.MIRROR_CLAMP_TO_EDGE)
@@ -133,7 +143,7 @@ def test_as_fraction_rejects_values(value: object) -> None:
 
 
 # ------------------------------------------------------------------------------------------
-# Barycentric coordinates, hand-worked (REFERENCE.md §4)
+# Barycentric coordinates, hand-worked (docs/conventions.md §4)
 # ------------------------------------------------------------------------------------------
 
 # a=(0,0), b=(4,0), c=(0,4), x=(1,1): A = 4·4 − 0·0 = 16;
@@ -164,8 +174,12 @@ def test_barycentric_hand_values(tri, x, expected) -> None:
     a, b, c = tri
     assert barycentric_exact(a, b, c, x) == tuple(Fraction(v) for v in expected)
     want = [float(v) for v in expected]
-    np.testing.assert_allclose(barycentric(a, b, c, x), want, rtol=1e-15, atol=1e-15)
-    np.testing.assert_allclose(barycentric_cramer(a, b, c, x), want, rtol=1e-14, atol=1e-14)
+    np.testing.assert_allclose(
+        barycentric(a, b, c, x), want, rtol=EDGE_FORM_TOL, atol=EDGE_FORM_TOL
+    )
+    np.testing.assert_allclose(
+        barycentric_cramer(a, b, c, x), want, rtol=CRAMER_TOL, atol=CRAMER_TOL
+    )
 
 
 def test_barycentric_exact_accepts_strings_decimals_fractions() -> None:
@@ -222,8 +236,10 @@ def test_barycentric_huge_and_tiny_coordinates_no_overflow() -> None:
     # Scaling by 1e200 or 1e-200 leaves λ unchanged (it is scale-invariant): (1/2, 1/4, 1/4).
     for k in (1e200, 1e-200):
         tri = [(k * p[0], k * p[1]) for p in RIGHT]
-        np.testing.assert_allclose(barycentric(*tri, (k, k)), [0.5, 0.25, 0.25], rtol=1e-15)
-        np.testing.assert_allclose(barycentric_cramer(*tri, (k, k)), [0.5, 0.25, 0.25], rtol=1e-14)
+        np.testing.assert_allclose(barycentric(*tri, (k, k)), [0.5, 0.25, 0.25], rtol=EDGE_FORM_TOL)
+        np.testing.assert_allclose(
+            barycentric_cramer(*tri, (k, k)), [0.5, 0.25, 0.25], rtol=CRAMER_TOL
+        )
 
 
 def test_barycentric_subnormal_leg_is_not_degenerate() -> None:
@@ -235,7 +251,7 @@ def test_barycentric_subnormal_leg_is_not_degenerate() -> None:
 
 
 def test_cramer_loses_accuracy_on_sliver() -> None:
-    # θ = 1e-6: edge-function error ~ ε/θ, Gram/Cramer ~ ε/θ² (REFERENCE.md §4).
+    # θ = 1e-6: edge-function error ~ ε/θ, Gram/Cramer ~ ε/θ² (docs/conventions.md §4).
     th = 1e-6
     a, b, c = (0.0, 0.0), (1.0, 0.0), (math.cos(th), math.sin(th))
     x = ((a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3)
@@ -305,7 +321,7 @@ def test_interpolate_shapes() -> None:
 
 
 # ------------------------------------------------------------------------------------------
-# Wrap modes and NEAREST texel selection (REFERENCE.md §5)
+# Wrap modes and NEAREST texel selection (docs/conventions.md §5)
 # ------------------------------------------------------------------------------------------
 
 MESA_S = ("1.3", "-0.2", "2.9", "-1.1")
@@ -319,7 +335,7 @@ MESA_NEAREST_W4 = {
 
 @pytest.mark.parametrize("mode", list(MESA_NEAREST_W4))
 def test_mesa_nearest_values(mode: Wrap) -> None:
-    expected = MESA_NEAREST_W4[mode]  # quoted from REFERENCE.md §5 (Mesa llvmpipe)
+    expected = MESA_NEAREST_W4[mode]  # quoted from docs/conventions.md §5 (Mesa llvmpipe)
     floats = [float(s) for s in MESA_S]
     assert nearest_texel(floats, 4, mode).tolist() == list(expected)
     assert [nearest_texel_exact(s, 4, mode) for s in MESA_S] == list(expected)
@@ -372,7 +388,7 @@ def test_negative_coordinates() -> None:
     assert nearest_texel([-0.1, -1.0, -2.6], 4, Wrap.REPEAT).tolist() == [3, 0, 1]
     assert [nearest_texel_exact(s, 4, "repeat") for s in ("-0.1", "-1", "-2.6")] == [3, 0, 1]
     # s = −0.2, w = 5: the decimal gives s·w = −1 exactly → texel 4; the float32 value of −0.2
-    # is −0.20000000298…, so exactly s·w is just below −1 → texel 3 (REFERENCE.md §5).
+    # is −0.20000000298…, so exactly s·w is just below −1 → texel 3 (docs/conventions.md §5).
     assert nearest_texel_exact("-0.2", 5, Wrap.REPEAT) == 4
     assert nearest_texel_exact(np.float32(-0.2), 5, Wrap.REPEAT) == 3
     # float64: −0.2·5 rounds to −1.0 exactly → 4 (lucky), although the exact product of the
@@ -382,7 +398,8 @@ def test_negative_coordinates() -> None:
 
 
 def test_mirrored_boundary_coordinate_vs_index_space() -> None:
-    # REFERENCE.md §5: w = 2, s = −0.5. Coordinate space: f = −1 odd, s' = 1 − (−0.5 + 1) = 0.5
+    # docs/conventions.md §5: w = 2, s = −0.5. Coordinate space: f = −1 odd, s' = 1 − (−0.5 + 1) =
+    # 0.5
     # → ⌊1⌋ = 1. Index space: ⌊−1⌋ = −1, (−1 mod 4) − 2 = 1, mirror(1) = 1, (2 − 1) − 1 = 0.
     assert int(nearest_texel(-0.5, 2, Wrap.MIRRORED_REPEAT)) == 1
     assert int(nearest_texel_index_space(-0.5, 2, Wrap.MIRRORED_REPEAT)) == 0
@@ -394,7 +411,7 @@ def test_mirrored_boundary_coordinate_vs_index_space() -> None:
 
 
 def test_decimal_029_times_100() -> None:
-    # REFERENCE.md §5: exactly 0.29·100 = 29 → texel 29.
+    # docs/conventions.md §5: exactly 0.29·100 = 29 → texel 29.
     assert nearest_texel_exact("0.29", 100, Wrap.REPEAT) == 29
     assert nearest_texel_exact(Decimal("0.29"), 100, Wrap.REPEAT) == 29
     assert nearest_texel_exact(Fraction(29, 100), 100, Wrap.CLAMP_TO_EDGE) == 29
@@ -475,7 +492,7 @@ def test_non_finite_coordinates_raise() -> None:
 
 
 # ------------------------------------------------------------------------------------------
-# LINEAR (REFERENCE.md §5: u = s·w − ½)
+# LINEAR (docs/conventions.md §5: u = s·w − ½)
 # ------------------------------------------------------------------------------------------
 
 
@@ -483,7 +500,7 @@ def test_linear_texels_by_hand() -> None:
     # s = 0.3, w = 4: u = 1.2 − 0.5 = 0.7 → i0 = 0, i1 = 1, α = 0.7
     assert linear_texels_exact("0.3", 4, Wrap.REPEAT) == (0, 1, Fraction(7, 10))
     i0, i1, a = linear_texels(0.3, 4, Wrap.REPEAT)
-    assert (int(i0), int(i1)) == (0, 1) and float(a) == pytest.approx(0.7, abs=1e-15)
+    assert (int(i0), int(i1)) == (0, 1) and float(a) == pytest.approx(0.7, abs=WEIGHT_ABS)
     # s = 0.05, w = 4: u = 0.2 − 0.5 = −0.3 → i0 = −1, i1 = 0, α = −0.3 − (−1) = 0.7
     assert linear_texels_exact("0.05", 4, Wrap.REPEAT) == (3, 0, Fraction(7, 10))
     assert linear_texels_exact("0.05", 4, Wrap.CLAMP_TO_EDGE) == (0, 0, Fraction(7, 10))
@@ -493,7 +510,7 @@ def test_linear_texels_by_hand() -> None:
     # index-space form: u = 5.2 − 0.5 = 4.7 → i0 = 4 → 3, i1 = 5 → 2, α = 0.7: the same blend
     # 0.7·τ2 + 0.3·τ3.
     j0, j1, b = linear_texels_index_space(1.3, 4, Wrap.MIRRORED_REPEAT)
-    assert (int(j0), int(j1)) == (3, 2) and float(b) == pytest.approx(0.7, abs=1e-14)
+    assert (int(j0), int(j1)) == (3, 2) and float(b) == pytest.approx(0.7, abs=INDEX_WEIGHT_ABS)
     # s = 0.99, w = 4, clamp: u = 3.96 − 0.5 = 3.46 → i0 = 3, i1 = 4 → 3, α = 0.46
     assert linear_texels_exact("0.99", 4, Wrap.CLAMP_TO_EDGE) == (3, 3, Fraction(46, 100))
     # mirror clamp, s = −0.05 → s' = 0.05 → u = −0.3 → i0 = −1 → 0, i1 = 0, α = 0.7
