@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import Verdict
-from cgtutor.outputs import common, gift, json_export, latex, markdown, moodle, record
+from cgtutor.outputs import common, feedback, gift, json_export, latex, markdown, moodle, record
 from cgtutor.outputs import problemsets as ps
 from cgtutor.sheets.sheet import Sheet, load_sheet, sheet_from_data
 from cgtutor.sheets.variants import expand_variants
@@ -58,6 +58,62 @@ def close(a: float, b: float) -> bool:
 # Moodle XML
 # ------------------------------------------------------------------------------------------
 
+
+def cloze_unescape(text: str) -> str:
+    return re.sub(r"\\(.)", r"\1", text)
+
+
+def _split_unescaped(text: str, sep: str) -> list[str]:
+    parts, cur, i = [], [], 0
+    while i < len(text):
+        if text[i] == "\\" and i + 1 < len(text):
+            cur.append(text[i : i + 2])
+            i += 2
+            continue
+        if text[i] == sep:
+            parts.append("".join(cur))
+            cur = []
+        else:
+            cur.append(text[i])
+        i += 1
+    parts.append("".join(cur))
+    return parts
+
+
+def parse_cloze(qtext: str) -> list[dict]:
+    """The embedded answers of a cloze question text: type, and per answer its fraction,
+    text (numerical: value and tolerance) and feedback. Strict: a field that does not read
+    as Moodle's syntax fails the test."""
+    fields = []
+    for m in re.finditer(r"\{(\d+):(NUMERICAL|SHORTANSWER|MULTICHOICE[A-Z_]*):", qtext):
+        end = m.end()
+        while qtext[end] != "}":
+            end += 2 if qtext[end] == "\\" else 1
+        answers = []
+        for raw in _split_unescaped(qtext[m.end() : end], "~"):
+            fm = re.match(r"(=|%(-?\d+(?:\.\d+)?)%)", raw)
+            assert fm, f"an answer without = or %n%: {raw[:60]!r}"
+            fraction = 100.0 if fm.group(1) == "=" else float(fm.group(2))
+            body, *fb = _split_unescaped(raw[fm.end() :], "#")
+            assert len(fb) <= 1, "an unescaped # in a feedback"
+            entry = {"fraction": fraction, "feedback": cloze_unescape(fb[0]) if fb else ""}
+            if m.group(2) == "NUMERICAL":
+                nm = re.fullmatch(r"(-?\d+(?:\.\d+)?):(\d+(?:\.\d+)?)", body)
+                assert nm, f"not plain decimal value:tolerance: {body!r}"
+                entry["value"], entry["tol"] = float(nm.group(1)), float(nm.group(2))
+            else:
+                entry["text"] = cloze_unescape(body)
+            answers.append(entry)
+        fields.append({"type": m.group(2), "weight": int(m.group(1)), "answers": answers})
+    return fields
+
+
+def html_unescape(text: str) -> str:
+    import html
+
+    return html.unescape(text)
+
+
 CLOZE = re.compile(r"\{1:(NUMERICAL|SHORTANSWER):([^}]*)\}")
 
 
@@ -86,7 +142,7 @@ def test_moodle_xml_parses_with_required_elements_and_key_values(kind, which):
         got_by_cat[current].append(q)
     assert list(got_by_cat) == list(expected_by_cat)  # one category per exercise, in order
     for cat, questions in got_by_cat.items():
-        assert len(questions) == len(expected_by_cat[cat])  # one question per variant
+        assert len(questions) == len(expected_by_cat[cat])  # one whole question per variant
         for q, ex in zip(questions, expected_by_cat[cat], strict=True):
             _check_question(q, ex)
 
@@ -102,38 +158,119 @@ def _check_question(q: ET.Element, ex) -> None:
     ):
         assert q.find(path) is not None, path
     assert q.find("questiontext").get("format") == "html"
-    assert q.findtext("name/text").startswith(ex.id)
+    name = q.findtext("name/text")
+    assert name.startswith(ex.id)
     qtext = q.findtext("questiontext/text")
-    assert common.variant_code(ex) in qtext  # the variant's identity is shown
-    if ex.student is not None:
-        assert ex.variant in qtext
+    assert common.variant_code(ex) in qtext and common.variant_code(ex) in name
+    # a random draw gives any student this question: no student, no seed, no KIND@SEED
+    assert "Student" not in qtext and (ex.student is None or ex.student not in name)
+    assert ex.variant is None or ex.variant not in text_of(q)
+    assert ex.seed is None or ex.seed < 10**6 or str(ex.seed) not in text_of(q)
     assert q.findtext("hidden") == "0" and float(q.findtext("penalty")) > 0
+    assert "<ol>" in q.findtext("generalfeedback/text")  # the worked solution
+    k = get_kind(ex.kind)
     exp, values, bands = key_of(ex)
+    wrong = k.misconceptions(ex.params)
     kind = q.get("type")
     if exp.choices is not None:
         assert kind == "multichoice"
         answers = q.findall("answer")
-        assert [a.findtext("text") for a in answers] == list(exp.choices)
+        assert [html_unescape(a.findtext("text")) for a in answers] == list(exp.choices)
         right = [i for i, a in enumerate(answers) if a.get("fraction") == "100"]
         assert right == [int(exp.values[0])]
+        why = feedback.choice_feedback(k, exp, wrong, ex.lang)
+        for i, a in enumerate(answers):
+            if i in why:
+                assert html_unescape(a.findtext("feedback/text")) == why[i]
     elif kind == "numerical":
         assert len(values) == 1
-        (a,) = q.findall("answer")
-        assert a.get("fraction") == "100"
-        assert close(float(a.findtext("text")), values[0])
-        assert close(float(a.findtext("tolerance")), bands[0])
+        first, *others = q.findall("answer")
+        assert first.get("fraction") == "100"
+        assert close(float(first.findtext("text")), values[0])
+        assert close(float(first.findtext("tolerance")), bands[0])
+        wrongs = feedback.component_wrongs(k, exp, wrong, 0, ex.lang)
+        assert [(a.get("fraction"), float(a.findtext("text"))) for a in others] == [
+            ("0", float(w.value)) for w in wrongs
+        ]
+        for a, w in zip(others, wrongs, strict=True):
+            assert html_unescape(a.findtext("feedback/text")) == w.feedback
     else:
-        assert kind == "cloze"
-        fields = CLOZE.findall(qtext)
-        assert len(fields) == len(values)
+        assert kind == "cloze"  # several values: one question, one field per component
+        fields = parse_cloze(qtext)
+        assert len(fields) == len(values) == len(CLOZE.findall(qtext))
         assert int(q.findtext("defaultgrade")) == len(values)
-        for i, (typ, body) in enumerate(fields):
-            if typ == "NUMERICAL":
-                value, tol = body.removeprefix("=").split(":")
-                assert close(float(value), values[i]) and close(float(tol), bands[i])
-            else:  # a word, e.g. 'border': the canonical component text
-                words = [w.removeprefix("=") for w in body.split("~")]
-                assert record.component_text(exp, i, ex.lang) in words
+        for i, field in enumerate(fields):
+            _check_cloze_field(k, exp, wrong, i, field, ex.lang, values[i], bands[i])
+
+
+def _check_cloze_field(k, exp, wrong, i, field, lang, value, band) -> None:
+    right, *others = field["answers"]
+    assert right["fraction"] == 100
+    wrongs = feedback.component_wrongs(k, exp, wrong, i, lang)
+    if field["type"] == "NUMERICAL":
+        assert close(right["value"], value) and close(right["tol"], band)
+        wrongs = [w for w in wrongs if record.is_numeric_text(w.text)]
+        assert len(others) == len(wrongs)
+        for a, w in zip(others, wrongs, strict=True):
+            assert a["fraction"] == 0 and close(a["value"], float(w.value))
+            assert close(a["tol"], float(exp.tolerance.band(Fraction(w.value))))
+    else:  # a word, e.g. 'border': the canonical component text
+        rights = [right] + [a for a in others if a["fraction"] == 100]
+        others = [a for a in others if a["fraction"] != 100]
+        assert record.component_text(exp, i, lang) in [a["text"] for a in rights]
+        words = {a["text"].casefold() for a in rights}
+        wrongs = [w for w in wrongs if w.text.casefold() not in words]
+        assert [a["text"] for a in others] == [w.text for w in wrongs]
+    for a, w in zip(others, wrongs, strict=True):
+        # check's own message (both, where two mistakes give the same value)
+        assert html_unescape(a["feedback"]) == w.feedback
+        assert all(k.message(c, lang) in w.feedback for c in w.codes)
+
+
+def text_of(q: ET.Element) -> str:
+    return "\n".join(t.text or "" for t in q.iter("text"))
+
+
+def test_every_cloze_field_carries_the_misconceptions_with_feedback():
+    # the slides' diffuse exercise: 'light-not-normalized' gives (0.8, 0.6, 0.2)·3 … at 0 %
+    sheet = load_sheet(ROOT / "exercises" / "slides.toml", only="diffus")
+    sheet = Sheet(title="s", lang="de", exercises=[sheet.get("diffus")])
+    q = next(q for q in ET.fromstring(moodle.moodle_xml(sheet)) if q.get("type") == "cloze")
+    fields = parse_cloze(q.findtext("questiontext/text"))
+    k = get_kind("diffuse")
+    ex = sheet.exercises[0]
+    codes = {m.code for m in k.misconceptions(ex.params)}
+    for field in fields:
+        assert field["answers"][0]["fraction"] == 100
+        seen = {a["feedback"] for a in field["answers"][1:]}
+        assert all(a["fraction"] == 0 for a in field["answers"][1:])
+        assert len(field["answers"]) > 1
+        assert seen <= {feedback.shared_feedback(k, [c], "de") for c in codes} | {
+            f for f in seen if "verschiedenen Fehlern" in f
+        }
+    assert "{1:NUMERICAL:=0.6656" in q.findtext("questiontext/text")
+
+
+def test_a_value_two_misconceptions_share_names_both():
+    from cgtutor.kinds.base import Misconception
+
+    ex = load_sheet(ROOT / "exercises" / "slides.toml", only="diffus").get("diffus")
+    k = get_kind("diffuse")
+    exp = k.expected(ex.params)
+    a, b = "light-not-normalized", "normal-not-normalized"
+    same = (Fraction(2), Fraction(3), Fraction(4))
+    wrong = [Misconception(a, same), Misconception(b, same)]
+    for lang in ("de", "en"):
+        (w,) = feedback.component_wrongs(k, exp, wrong, 0, lang)
+        assert w.codes == (a, b)
+        assert k.message(a, lang) in w.feedback and k.message(b, lang) in w.feedback
+        assert ("2 verschiedenen Fehlern" if lang == "de" else "2 different mistakes") in (
+            w.feedback
+        )
+        field = moodle.cloze_field(k, exp, wrong, 0, lang)
+        (parsed,) = parse_cloze(field)
+        assert [x["fraction"] for x in parsed["answers"]] == [100, 0]  # one answer for both
+        assert html_unescape(parsed["answers"][1]["feedback"]) == w.feedback
 
 
 def test_moodle_cdata_survives_a_closing_marker():
@@ -144,8 +281,10 @@ def test_moodle_cdata_survives_a_closing_marker():
 
 
 # ------------------------------------------------------------------------------------------
-# GIFT: a small parser of its grammar
+# GIFT: a parser of its grammar (numerical, short answer, multiple choice, feedback)
 # ------------------------------------------------------------------------------------------
+
+GIFT_NUMBER = r"-?\d+(?:\.\d+)?"  # GIFT's numbers: plain decimals, no exponent
 
 
 def gift_unescape(text: str) -> str:
@@ -165,8 +304,58 @@ def gift_split(text: str, start: int, opener: str, closer: str) -> int:
     raise AssertionError(f"no {closer!r} after {opener!r}")
 
 
+def _unescaped(text: str, chars: str) -> list[str]:
+    """The unescaped characters of ``chars`` in ``text``."""
+    return [ch for ch in re.sub(r"\\.", "", text) if ch in chars]
+
+
+def _gift_answers(block: str) -> dict:
+    """One answer block (between ``{`` and ``}``) by the GIFT grammar."""
+    general = None
+    parts = re.split(r"(?<!\\)####", block)
+    if len(parts) > 1:
+        *head, general = parts
+        block = "####".join(head)
+        general = gift_unescape(general).strip()
+    block = block.strip()
+    if block.startswith("#"):  # numerical
+        body = block[1:].strip()
+        answers = []
+        if not body.startswith("="):
+            m = re.fullmatch(rf"({GIFT_NUMBER}):({GIFT_NUMBER})(?:#(.*))?", body, re.S)
+            assert m, f"not a numerical answer: {body[:80]!r}"
+            answers.append((100.0, float(m.group(1)), float(m.group(2)), m.group(3) or ""))
+        else:
+            for raw in [a for a in re.split(r"(?<!\\)=", body) if a.strip()]:
+                m = re.fullmatch(
+                    rf"\s*(?:%(-?\d+(?:\.\d+)?)%)?({GIFT_NUMBER}):({GIFT_NUMBER})(?:#(.*?))?\s*",
+                    raw,
+                    re.S,
+                )
+                assert m, f"not a numerical answer: {raw[:80]!r}"
+                fraction = float(m.group(1)) if m.group(1) is not None else 100.0
+                fb = gift_unescape(m.group(4) or "").strip()
+                answers.append((fraction, float(m.group(2)), float(m.group(3)), fb))
+        return {"type": "numerical", "answers": answers, "general": general}
+    opts = re.findall(r"(?<!\\)([=~])((?:\\.|[^=~\\])*)", block)
+    assert opts and re.sub(r"(?<!\\)[=~]((?:\\.|[^=~\\])*)", "", block).strip() == ""
+    answers = []
+    for mark, raw in opts:
+        m = re.fullmatch(r"\s*(?:%(-?\d+(?:\.\d+)?)%)?((?:\\.|[^#\\])*)(?:#(.*))?", raw, re.S)
+        assert m, raw
+        assert not _unescaped(m.group(2), "{}#:"), f"unescaped syntax in {raw!r}"
+        fraction = float(m.group(1)) if m.group(1) else (100.0 if mark == "=" else 0.0)
+        fb = gift_unescape(m.group(3) or "").strip()
+        answers.append((fraction, gift_unescape(m.group(2)).strip(), fb))
+    kind = "multichoice" if any(mark == "~" for mark, _ in opts) else "shortanswer"
+    return {"type": kind, "answers": answers, "general": general}
+
+
 def parse_gift(text: str) -> list[dict]:
-    """Questions as dicts: category, name, body, and answer (numeric list, words, choices)."""
+    """Questions as dicts: category, name, format, body, type, answers (fraction, value or
+    text, [tolerance,] feedback) and the general feedback. Strict: text GIFT would read
+    differently (an unescaped ``{ } ~ = #`` in a name or text, a category over two lines, a
+    number with an exponent, text after the answer block) fails the test."""
     questions = []
     category = None
     for block in re.split(r"\n\s*\n", text.strip()):
@@ -174,12 +363,14 @@ def parse_gift(text: str) -> list[dict]:
         if not lines:
             continue
         if lines[0].startswith("$CATEGORY:"):
-            assert len(lines) == 1
+            assert len(lines) == 1, "a category is one line"
             category = lines[0].removeprefix("$CATEGORY:").strip()
             continue
         q = "\n".join(lines)
+        assert "\n" not in q, "a question on several lines"
         assert q.startswith("::"), q[:40]
         end = gift_split(q, 2, "::", "::")
+        assert not _unescaped(q[2:end], "{}~=#:"), "unescaped syntax in a name"
         name = gift_unescape(q[2:end])
         rest = q[end + 2 :]
         fmt = None
@@ -189,47 +380,150 @@ def parse_gift(text: str) -> list[dict]:
         open_at = gift_split(rest, 0, "body", "{")
         close_at = gift_split(rest, open_at + 1, "{", "}")
         assert rest[close_at + 1 :].strip() == "", "text after the answer"
+        assert not _unescaped(rest[:open_at], "}~=#"), "unescaped syntax in the text"
         body = gift_unescape(rest[:open_at]).strip()
-        ans = rest[open_at + 1 : close_at]
-        if ans.startswith("#"):
-            value, tol = ans[1:].split(":")
-            answer = {"numerical": (float(value), float(tol))}
-        elif ans.lstrip().startswith("=") and "~" not in ans:
-            words = [gift_unescape(w).strip() for w in re.split(r"(?<!\\)=", ans) if w.strip()]
-            answer = {"words": words}
-        else:
-            opts = re.findall(r"(?<!\\)([=~])((?:\\.|[^=~\\])*)", ans)
-            answer = {"choices": [(mark == "=", gift_unescape(t).strip()) for mark, t in opts]}
-        questions.append(
-            {"category": category, "name": name, "format": fmt, "body": body, **answer}
-        )
+        ans = _gift_answers(rest[open_at + 1 : close_at])
+        questions.append({"category": category, "name": name, "format": fmt, "body": body, **ans})
     return questions
+
+
+def check_gift(sheet: Sheet, questions: list[dict]) -> None:
+    """Every variant is one question in its exercise's category, carrying the key and each
+    misconception with check's feedback; no student, no seed."""
+    variants = expand_variants(sheet).exercises
+    assert len(questions) == len(variants)
+    for q, ex in zip(questions, variants, strict=True):
+        k = get_kind(ex.kind)
+        exp, values, bands = key_of(ex)
+        wrong = k.misconceptions(ex.params)
+        lang = ex.lang
+        assert q["category"] == moodle.moodle_category(sheet, ex.id)
+        assert q["name"].startswith(ex.id) and q["format"] == "html"
+        assert common.variant_code(ex) in q["body"] and "Student" not in q["body"]
+        assert ex.seed is None or ex.seed < 10**6 or str(ex.seed) not in q["body"] + q["name"]
+        assert q["general"] and "<ol>" in q["general"]  # the worked solution
+        if exp.choices is not None:
+            assert q["type"] == "multichoice"
+            assert [html_unescape(t) for _, t, _ in q["answers"]] == list(exp.choices)
+            assert [f for f, _, _ in q["answers"]].index(100.0) == int(exp.values[0])
+            why = feedback.choice_feedback(k, exp, wrong, lang)
+            for i, (_, _, fb) in enumerate(q["answers"]):
+                if i in why:
+                    assert html_unescape(fb) == why[i]
+        elif len(values) == 1 and record.is_numeric_text(record.component_text(exp, 0, lang)):
+            assert q["type"] == "numerical"
+            (f0, v0, t0, _), *others = q["answers"]
+            assert f0 == 100 and close(v0, values[0]) and close(t0, bands[0])
+            wrongs = [
+                w
+                for w in feedback.component_wrongs(k, exp, wrong, 0, lang)
+                if record.is_numeric_text(w.text)
+            ]
+            assert len(others) == len(wrongs)
+            for (f, v, _, fb), w in zip(others, wrongs, strict=True):
+                assert f == 0 and close(v, float(w.value)) and html_unescape(fb) == w.feedback
+        elif len(values) == 1:
+            assert q["type"] == "shortanswer"
+            texts = [t for f, t, _ in q["answers"] if f == 100]
+            assert record.component_text(exp, 0, lang) in texts
+            for f, t, fb in q["answers"]:
+                if f == 0:
+                    res = k.check(ex.params, t, lang)
+                    assert (
+                        res.feedback == html_unescape(fb)
+                        or "verschieden" in fb
+                        or ("different" in fb)
+                    )
+        else:  # several values: the whole exercise as one multiple-choice question
+            assert q["type"] == "multichoice"
+            rights = [t for f, t, _ in q["answers"] if f == 100]
+            assert rights == [exp.canonical(lang)]
+            options = feedback.whole_wrongs(k, exp, wrong, lang)
+            assert sorted((t, html_unescape(fb)) for f, t, fb in q["answers"] if f == 0) == sorted(
+                (w.text, w.feedback) for w in options
+            )
+            for w in options:
+                res = k.check(ex.params, w.text, lang)  # what check says to this answer
+                assert res.verdict is not Verdict.CORRECT
+                if len(w.codes) == 1 and res.code == w.codes[0]:
+                    assert res.feedback == w.feedback
 
 
 @pytest.mark.parametrize("kind", AVAILABLE)
 @pytest.mark.parametrize("which", ["shared", "roster"])
 def test_gift_parses_back_to_the_key(kind, which):
     sheet = shared_sheet(kind) if which == "shared" else roster_sheet(kind)
-    questions = parse_gift(gift.gift(sheet))
-    i = 0
-    for ex in expand_variants(sheet).exercises:
-        exp, values, bands = key_of(ex)
-        n = 1 if exp.choices is not None else len(values)
-        mine, i = questions[i : i + n], i + n
-        assert len(mine) == n
-        for j, q in enumerate(mine):
-            assert q["category"] == moodle.moodle_category(sheet, ex.id)
-            assert q["name"].startswith(ex.id) and q["format"] == "html"
-            assert common.variant_code(ex) in q["body"]
-            if exp.choices is not None:
-                assert [t for _, t in q["choices"]] == list(exp.choices)
-                assert [ok for ok, _ in q["choices"]].index(True) == int(exp.values[0])
-            elif "numerical" in q:
-                value, tol = q["numerical"]
-                assert close(value, values[j]) and close(tol, bands[j])
-            else:
-                assert record.component_text(exp, j, ex.lang) in q["words"]
-    assert i == len(questions)
+    check_gift(sheet, parse_gift(gift.gift(sheet)))
+
+
+def variants_sheet(kind: str, n: int, lang: str = "de") -> Sheet:
+    from cgtutor.sheets.sheet import generate
+
+    exercises = [generate(kind, seed, lang=lang, ex_id=f"{kind}-{seed}") for seed in range(n)]
+    return Sheet(title=f"{n} {kind}", lang=lang, exercises=exercises, meta={"name": "v"})
+
+
+@pytest.mark.parametrize("kind", AVAILABLE)
+def test_gift_of_many_variants_parses(kind):
+    sheet = variants_sheet(kind, 12)
+    check_gift(sheet, parse_gift(gift.gift(sheet)))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kind", AVAILABLE)
+def test_gift_of_1000_variants_per_kind_parses(kind):
+    sheet = variants_sheet(kind, 1000)
+    check_gift(sheet, parse_gift(gift.gift(sheet)))
+
+
+TINY_KEY_SHEET = """
+title = "tiny"
+lang = "en"
+[[exercise]]
+id = "tiny"
+kind = "specular"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+observer = [5, 0, 1]
+lights = [{ position = [-1, 0, 4], color = [1, 1, 1] }]
+reflectance = { specular = [1, 0.5, 0.25] }
+shininess = 30
+model = "phong"
+tolerance = { relative = 0.001 }
+"""
+
+
+def test_a_key_below_1e_4_is_plain_decimal_in_gift_and_moodle():
+    from cgtutor.sheets.sheet import parse_sheet
+
+    sheet = parse_sheet(TINY_KEY_SHEET)
+    (ex,) = sheet.exercises
+    exp = get_kind(ex.kind).expected(ex.params)
+    assert 0 < min(float(v) for v in exp.values) < 1e-4
+    text = gift.gift(sheet)
+    (q,) = parse_gift(text)
+    assert all(not re.search(r"\d[eE][-+]?\d", a[1]) for a in q["answers"])
+    check_gift(sheet, [q])
+    q = next(q for q in ET.fromstring(moodle.moodle_xml(sheet)) if q.get("type") == "cloze")
+    qtext = q.findtext("questiontext/text")
+    fields = parse_cloze(qtext)  # numbers are plain decimals, or the parser fails
+    assert close(fields[0]["answers"][0]["value"], float(exp.values[0]))
+    assert common.plain_decimal(2.0370359763344249e-10) == "0.00000000020370359763344249"
+
+
+def test_gift_refuses_what_it_cannot_carry():
+    exp_sheet = variants_sheet("diffuse", 1)
+    k = get_kind("diffuse")
+    ex = exp_sheet.exercises[0]
+    # a diffuse exercise whose mistakes were all removed: no whole answer to choose from
+    orig = k.misconceptions
+    try:
+        k.misconceptions = lambda params: []  # type: ignore[method-assign]
+        with pytest.raises(gift.GiftError, match="moodle-xml"):
+            gift.gift(exp_sheet)
+    finally:
+        k.misconceptions = orig  # type: ignore[method-assign]
+    assert ex.id in gift.gift(exp_sheet)
 
 
 @settings(deadline=None, max_examples=200)

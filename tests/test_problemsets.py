@@ -17,8 +17,9 @@ import pytest
 from cgtutor.errors import CgtutorError, SheetError
 from cgtutor.kinds import KIND_MODULES
 from cgtutor.outputs import problemsets as ps
+from cgtutor.sheets.secret import SECRET_FILE, read_secret
 from cgtutor.sheets.sheet import generate, load_sheet, parse_sheet, stable_seed
-from cgtutor.sheets.variants import expand_variants
+from cgtutor.sheets.variants import exercise_seed, expand_variants, variant_code, variant_seed
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The kinds whose module exists (others are being written in parallel).
@@ -282,10 +283,18 @@ def test_sheet_without_roster_writes_sheet_key_and_solutions(tmp_path, run):
     res = run(*_sheet_args(out, "--lang", "en", "--solution-lang", "de", "--solution-lang", "en"))
     assert res.exit_code == 0, res.stderr
     names = sorted(str(p.relative_to(out)) for p in all_files(out))
-    assert names == ["solutions/w1.de.md", "solutions/w1.en.md", "solutions/w1.key.json", "w1.toml"]
+    assert names == [
+        SECRET_FILE,  # created on first use, next to the sheet
+        "solutions/w1.de.md",
+        "solutions/w1.en.md",
+        "solutions/w1.key.json",
+        "w1.toml",
+    ]
     sheet = load_sheet(out / "w1.toml")
+    secret = read_secret(out / SECRET_FILE)
+    assert sheet.meta["secret_id"] == secret.id
     assert [e.id for e in sheet.exercises] == [f"{k}-1" for k in CHEAP]
-    assert all(e.seed == stable_seed(42, e.id) for e in sheet.exercises)
+    assert all(e.seed == exercise_seed(42, e.id, secret) for e in sheet.exercises)
     key = json.loads((out / "solutions" / "w1.key.json").read_text("utf-8"))
     assert set(key["exercises"]) == {e.id for e in sheet.exercises}
     assert key["students"] == {} and key["roster"] is None
@@ -306,21 +315,40 @@ def test_sheet_with_nasty_roster_stays_inside_the_output_folder(tmp_path, run):
     outside_after = sorted(p for p in tmp_path.rglob("*") if out not in p.parents and p != out)
     assert outside_after == outside_before  # nothing appeared next to out/
     ids = [s.strip() for s in NASTY_IDS]
-    students = [p for p in files if p.parent == root / "w1"]
-    assert len(students) == 2 * len(ids)  # one .md and one .toml each, none overwritten
+    handouts = [p for p in files if p.parent == root / "w1"]
+    records = [p for p in files if p.parent == root / "solutions" / "w1"]
+    assert len(handouts) == len(records) == len(ids)  # one .md and one .toml each
+    assert all(p.suffix == ".md" for p in handouts) and all(p.suffix == ".toml" for p in records)
+    secret = read_secret(out / SECRET_FILE)
     # each student's TOML is a valid sheet holding exactly that student's variants
     seen = set()
-    for p in students:
-        if p.suffix != ".toml":
-            continue
+    for p in records:
         sub = load_sheet(p)
         (sid,) = {e.student for e in sub.exercises}
         seen.add(sid)
         for ex in sub.exercises:
-            assert ex.seed == stable_seed(42, sid, ex.id)
-        md = p.with_suffix(".md").read_text("utf-8")
-        assert all(ex.variant in md for ex in sub.exercises)  # identity shown
+            assert ex.seed == variant_seed(42, sid, ex.id, secret)
+        md = (root / "w1" / p.with_suffix(".md").name).read_text("utf-8")
+        assert all(variant_code(ex) in md for ex in sub.exercises)  # identity shown
+        assert not any(ex.variant in md for ex in sub.exercises)  # but no KIND@SEED
     assert seen == set(ids)
+
+
+def test_handouts_and_records_are_kept_apart(tmp_path, run):
+    roster = write_roster(tmp_path / "roster.csv", ["anna", "ben"])
+    out = tmp_path / "out"
+    assert run(*_sheet_args(out, "--roster", str(roster))).exit_code == 0
+    secret = read_secret(out / SECRET_FILE)
+    handouts = sorted(p.name for p in (out / "w1").iterdir())
+    assert handouts == ["anna.md", "ben.md"]  # what students receive: codes only
+    records = sorted(p.name for p in (out / "solutions" / "w1").iterdir())
+    assert records == ["anna.toml", "ben.toml"]  # the instructor's record of the parameters
+    for sid in ("anna", "ben"):
+        sub = load_sheet(out / "solutions" / "w1" / f"{sid}.toml")
+        md = (out / "w1" / f"{sid}.md").read_text("utf-8")
+        for ex in sub.exercises:
+            assert ex.seed == variant_seed(42, sid, ex.id, secret)
+            assert variant_code(ex) in md and str(ex.seed) not in md and ex.variant not in md
 
 
 def test_existing_files_block_everything_without_force(tmp_path, run):

@@ -6,7 +6,7 @@ its own (never ``eval``/``sympify``). The public names are re-exported here.
 
 from __future__ import annotations
 
-from cgtutor.answers.grammar import parse_answer, parse_choice, parse_int
+from cgtutor.answers.grammar import parse_answer, parse_choice, parse_int, visible
 from cgtutor.answers.limits import (
     FLOAT_SLACK_RELATIVE,
     MAX_DEPTH,
@@ -58,4 +58,5 @@ __all__ = [
     "parse_answer",
     "parse_choice",
     "parse_int",
+    "visible",
 ]

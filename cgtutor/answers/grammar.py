@@ -135,6 +135,40 @@ def _char_label(ch: str, lang: Language = Language.EN) -> str:
     return f"U+{cp:04X} {name}"
 
 
+#: Unicode categories a terminal may act on or that cannot be seen: controls (C0, DEL, C1),
+#: format characters (zero-width, text direction), lone surrogates, line/paragraph separators.
+_HIDDEN_CATEGORIES = frozenset({"Cc", "Cf", "Cs", "Zl", "Zp"})
+
+
+def _is_hidden(ch: str) -> bool:
+    return ch in _BIDI or ch in _ZERO_WIDTH or unicodedata.category(ch) in _HIDDEN_CATEGORIES
+
+
+def visible(text: str, *, keep: str = "") -> str:
+    r"""``text`` with every character the answer screen refuses as control, invisible or
+    text-direction character (C0 and C1 controls, DEL, zero-width and bidirectional
+    characters, lone surrogates, line separators) written as a Python-style escape
+    (``\x1b``, ``\u202e``), so that echoing untrusted text can neither drive a terminal
+    nor reorder what is shown. Characters in ``keep`` (e.g. ``"\n"``) pass unchanged.
+
+    Example
+    -------
+    >>> visible("1 \x1bc2 \u202e")
+    '1 \\x1bc2 \\u202e'
+    """
+    if text.isprintable():  # every hidden character is unprintable: the common case, fast
+        return text
+    out = []
+    for ch in text:
+        if ch in keep or not _is_hidden(ch):
+            out.append(ch)
+            continue
+        cp = ord(ch)
+        out.append(f"\\x{cp:02x}" if cp < 0x100 else f"\\u{cp:04x}" if cp < 0x10000 else
+                   f"\\U{cp:08x}")  # fmt: skip
+    return "".join(out)
+
+
 _REFUSAL_HINTS = {
     "digit": ("use the ASCII digits 0-9", "verwenden Sie die Ziffern 0-9"),
     "invisible": (
@@ -1108,8 +1142,62 @@ def _comma_heuristic(text: str) -> bool | None:
     return None
 
 
+#: A number written with thousands separators (``1,000``, ``16,384``, ``1,000,000``): a first
+#: group of one to three digits that does not start with 0, then groups of exactly three.
+_THOUSANDS = re.compile(r"(?<![0-9.,])[1-9][0-9]{0,2}(?:,[0-9]{3})+(?![0-9]|,[0-9])(?:\.[0-9]+)?")
+
+
+def _thousands_refusal(m: re.Match[str], text: str) -> AnswerFormatError:
+    """``1,000.5``, ``1,000,000`` or (in English) ``16,384``: a thousands separator, which the
+    grammar does not read, or a decimal comma, or a comma between values — it asks."""
+    shown = m.group()
+    plain = shown.replace(",", "")
+    head, _, tail = shown.partition(",")
+    if "," in tail or "." in tail:
+        en = f"'{shown}' looks like {plain} written with thousands separators; write {plain}"
+        de = f"'{shown}' sieht wie {plain} mit Tausendertrennzeichen aus; schreiben Sie {plain}"
+    else:
+        en = (
+            f"'{shown}' could be {plain} with a thousands separator or the decimal number "
+            f"{head}.{tail}; write {plain} or {head}.{tail}"
+        )
+        de = (
+            f"'{shown}' kann {plain} mit Tausendertrennzeichen oder die Dezimalzahl {head},{tail} "
+            f"bedeuten; schreiben Sie {plain} oder {head}.{tail}"
+        )
+    return _fail(
+        f"{en} (thousands separators are not read), or separate values with ', ' (comma and space)",
+        m.start() + len(head),
+        text,
+        de=f"{de} (Tausendertrennzeichen werden nicht gelesen), oder trennen Sie Werte mit '; ' "
+        "oder ', ' (Komma und Leerzeichen)",
+    )
+
+
+def _refuse_thousands(text: str, expected_count: int | None, lang: Language | str | None) -> None:
+    """Refuse a number written with thousands separators where it can be one: when the text
+    uses decimal points (``1,000.5``) or is English (``16,384``), unless ``expected_count``
+    rules the thousands reading out (``159,160,157,156`` as four texel values)."""
+    m = _THOUSANDS.search(text)
+    if m is None or not ("." in text or lang == Language.EN):
+        return
+    if expected_count is not None:
+        joined = _THOUSANDS.sub(lambda g: g.group().replace(",", ""), text)
+        try:
+            count = len(_parse_reading(joined, False, expected_count)[1])
+        except AnswerFormatError:
+            count = None
+        if count != expected_count:
+            return
+    raise _thousands_refusal(m, text)
+
+
 def parse_answer(
-    text: str, *, decimal_comma: bool | None = None, expected_count: int | None = None
+    text: str,
+    *,
+    decimal_comma: bool | None = None,
+    expected_count: int | None = None,
+    lang: Language | str | None = None,
 ) -> Answer:
     """Parse a student's answer (untrusted text) into exact and float values.
 
@@ -1133,6 +1221,11 @@ def parse_answer(
       decimal comma (so ``0,707; 0,5; 0,25`` is three numbers and ``(1,5, 2,5)`` is 1.5 and
       2.5). If none applies (``1,5`` alone) the answer is refused as ambiguous.
 
+    Thousands separators are never read. In auto mode a number shaped like one (``1,000``,
+    ``16,384``: one to three digits, then groups of exactly three) is refused as ambiguous
+    when the text also uses a decimal point (``1,000.5``) or ``lang`` is English, unless
+    ``expected_count`` rules that reading out (``159,160,157,156`` as four values).
+
     ``expected_count`` only disambiguates; an answer with another number of values is
     returned as read (the caller reports the wrong count).
 
@@ -1144,6 +1237,9 @@ def parse_answer(
         See above.
     expected_count : int or None
         The number of values the exercise expects, if known.
+    lang : "de", "en" or None
+        The language the student answers in, if known: in English (decimal points) a comma
+        before a group of three digits may be a thousands separator (see above).
 
     Returns
     -------
@@ -1174,6 +1270,8 @@ def parse_answer(
     ):
         raise ValueError("expected_count must be a positive int or None")
     norm = _prepare(text)
+    if decimal_comma is None and "," in norm:
+        _refuse_thousands(norm, expected_count, lang)
     if decimal_comma is None:
         if not _TIGHT_COMMA.search(norm):
             mode = False

@@ -10,7 +10,7 @@ import re
 from collections.abc import Callable
 from fractions import Fraction
 
-from cgtutor.answers import MAX_LENGTH, Answer, Scalar, parse_answer
+from cgtutor.answers import MAX_LENGTH, Answer, Scalar, parse_answer, visible
 from cgtutor.errors import AnswerFormatError
 
 _TOKEN = re.compile(r"[^\s,;/\[\]()]+")
@@ -54,7 +54,8 @@ def parse_tokens(
         if w is not None:
             values.append(Scalar(float(w), Fraction(w)))
             continue
-        at, bei, shown = f"at character {m.start() + 1}", f"bei Zeichen {m.start() + 1}", tok[:20]
+        at, bei = f"at character {m.start() + 1}", f"bei Zeichen {m.start() + 1}"
+        shown = visible(tok[:20])  # echoed: a control character is written as an escape
         if not numbers or tok.isalpha():
             raise AnswerFormatError(
                 f"{at}: '{shown}' is not {unknown}.",

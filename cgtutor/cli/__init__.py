@@ -1,8 +1,11 @@
 """The command line: parse arguments, call the library, render, exit. Kept thin.
 
-Library errors (:class:`~cgtutor.errors.CgtutorError`) become one clear line on stderr and
-exit status 2; an unexpected error prints one line saying where to report it (the traceback
-only with ``--debug``).
+Library errors (:class:`~cgtutor.errors.CgtutorError`) and errors of the operating system
+(:class:`OSError`: a full disk, a read-only file system, permission denied …) become one clear
+line on stderr and exit status 2, as does running out of memory; Ctrl-C ends with one line and
+status 130; an unexpected error prints one line saying it is a bug (the traceback only with
+``--debug``). Every such line shows control characters as escapes (they may come from a
+sheet, a roster or an answer).
 """
 
 from __future__ import annotations
@@ -16,7 +19,10 @@ import click
 from cgtutor.cli.options import EXIT_INTERNAL, EXIT_USAGE
 from cgtutor.errors import CgtutorError
 
-REPORT_URL = "https://github.com/cgtutor/cgtutor/issues"
+
+class _CtrlCError(Exception):
+    """Ctrl-C inside a command, carried past click (which would print a blank line and
+    "Aborted.") to :func:`main`."""
 
 
 class LazyGroup(click.Group):
@@ -56,6 +62,12 @@ class LazyGroup(click.Group):
             return cmd
         return super().get_command(ctx, cmd_name)
 
+    def invoke(self, ctx: click.Context) -> object:
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt:
+            raise _CtrlCError from None
+
 
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.option("--debug", is_flag=True, help="Show tracebacks of internal errors.")
@@ -76,6 +88,8 @@ def cli(debug: bool) -> None:
 #: ~25 ms longer with it). They run with one BLAS thread unless the user set the variables.
 ONE_EXERCISE_COMMANDS = frozenset({"check", "new", "show", "solve", "list", "practice"})
 SINGLE_THREAD_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")
+#: The longest error line printed (characters); longer messages are cut.
+MAX_ERROR_LINE = 2_000
 
 
 def command_name(args: list[str]) -> str | None:
@@ -104,9 +118,45 @@ def entry() -> None:
         gc.freeze()
 
 
+def _line(text: object) -> str:
+    """One line of an error message, with control characters shown as escapes, and cut at
+    :data:`MAX_ERROR_LINE` characters (a message may quote a value from a 4 MiB sheet)."""
+    from cgtutor.answers.grammar import visible
+
+    line = visible(str(text))
+    if len(line) > MAX_ERROR_LINE:
+        line = f"{line[: MAX_ERROR_LINE - 40]}… ({len(line):,} characters in all)"
+    return line
+
+
+def _os_error(e: OSError) -> str:
+    """``FILE: reason`` for an error of the operating system (the reason alone without a file)."""
+    reason = e.strerror or str(e) or type(e).__name__
+    names = [n for n in (e.filename, e.filename2) if n is not None]
+    if (
+        isinstance(e, FileExistsError)
+        and isinstance(e.filename, str)
+        and os.path.isfile(e.filename)
+    ):
+        reason += " (a file, where a folder is needed)"  # an output path through a file
+    if not names:
+        return reason
+    shown = [os.fsdecode(n) if isinstance(n, str | bytes) else str(n) for n in names]
+    return f"{' -> '.join(shown)}: {reason}"
+
+
+def _interrupted() -> None:
+    # On a terminal the ^C echo is still on the line: start a new one.
+    click.echo(("\n" if sys.stderr is not None and sys.stderr.isatty() else "") + "Interrupted.",
+               err=True)  # fmt: skip
+    sys.exit(130)
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the CLI, turning every error into one clear line."""
     args = sys.argv[1:] if argv is None else argv
+    if sys.stdin is None:  # started with standard input closed (`cgtutor practice <&-`)
+        sys.stdin = open(os.devnull)  # noqa: SIM115 - read as an empty input, for the whole run
     debug = "--debug" in args or os.environ.get("CGTUTOR_DEBUG") == "1"
     # Text from the command line may hold bytes that are not UTF-8 (surrogate escapes):
     # write them escaped instead of failing on output.
@@ -121,26 +171,38 @@ def main(argv: list[str] | None = None) -> None:
         cli.main(args=args, prog_name="cgtutor", standalone_mode=False)
     except click.exceptions.Exit as e:
         sys.exit(e.exit_code)
-    except click.Abort:
+    except click.Abort as e:
+        if isinstance(e.__context__, KeyboardInterrupt):
+            _interrupted()
         click.echo("Aborted.", err=True)
         sys.exit(130)
     except click.ClickException as e:
         e.show()
         sys.exit(EXIT_USAGE)
     except CgtutorError as e:
-        click.echo(f"Error: {e}", err=True)
+        click.echo(f"Error: {_line(e)}", err=True)
         sys.exit(EXIT_USAGE)
-    except KeyboardInterrupt:
-        click.echo("Interrupted.", err=True)
-        sys.exit(130)
+    except (KeyboardInterrupt, _CtrlCError):
+        _interrupted()
     except BrokenPipeError:
         sys.exit(0)
+    except OSError as e:  # not a bug: the disk is full, a folder is read-only, …
+        if debug:
+            raise
+        click.echo(f"Error: {_line(_os_error(e))}", err=True)
+        sys.exit(EXIT_USAGE)
+    except MemoryError:
+        if debug:
+            raise
+        what = command_name(args) or "cgtutor"
+        click.echo(f"Error: out of memory while running 'cgtutor {_line(what)}'.", err=True)
+        sys.exit(EXIT_USAGE)
     except Exception as e:  # the last line of defence: never a traceback without --debug
         if debug:
             raise
         click.echo(
-            f"Internal error ({type(e).__name__}): {e}. This is a bug in cgtutor; "
-            f"please report it at {REPORT_URL} (run with --debug for details).",
+            f"Internal error ({type(e).__name__}): {_line(e)}. This is a bug in cgtutor "
+            "(run with --debug for the traceback).",
             err=True,
         )
         sys.exit(EXIT_INTERNAL)

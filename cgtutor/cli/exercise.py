@@ -25,6 +25,35 @@ if TYPE_CHECKING:
     from pathlib import Path
 
 LANG_OPTION = lang_option()
+#: ``--student`` and ``--secret`` of show, check and solve: a student's variant of a sheet.
+STUDENT_OPTION = click.option(
+    "--student",
+    default=None,
+    metavar="ID",
+    help="With FILE#ID: this student's variant (per-student sheets).",
+)
+SECRET_OPTION = click.option(
+    "--secret",
+    "secret_file",
+    type=click.Path(dir_okay=False, exists=True),
+    default=None,
+    metavar="FILE",
+    help="The sheet's course secret (default: cgtutor-secret next to the sheet or above it).",
+)
+
+
+def _resolve(ref: str, lang: str | None, student: str | None, secret_file: str | None) -> Any:
+    """``resolve`` with a student and a course secret (read only when given)."""
+    from cgtutor.sheets.refs import resolve
+
+    if student is None and secret_file is None:
+        return resolve(ref, lang=lang)[0]
+    if "#" not in ref:
+        raise click.UsageError("--student and --secret need a FILE#ID (or FILE#CODE) reference.")
+    from cgtutor.sheets.secret import read_secret
+
+    secret = read_secret(secret_file) if secret_file is not None else None
+    return resolve(ref, lang=lang, student=student, secret=secret)[0]
 
 
 def _console() -> Any:
@@ -36,7 +65,29 @@ def _console() -> Any:
 def _emit_json(data: Any) -> None:
     import json
 
-    click.echo(json.dumps(data, ensure_ascii=False, indent=2))
+    click.echo(json_text(json.dumps(data, ensure_ascii=False, indent=2)))
+
+
+def json_text(dumped: str) -> str:
+    """JSON text with every control, invisible and text-direction character written as a
+    ``\\uXXXX`` escape (json.dumps with ``ensure_ascii=False`` leaves C1 controls, U+2028
+    and bidirectional overrides raw): the same data, safe to print on a terminal."""
+    if dumped.isprintable():
+        return dumped
+    from cgtutor.answers import visible
+
+    def escape(ch: str) -> str:
+        cp = ord(ch)
+        if cp < 0x10000:
+            return f"\\u{cp:04x}"
+        hi, lo = divmod(cp - 0x10000, 0x400)  # JSON writes astral characters as a pair
+        return f"\\u{0xD800 + hi:04x}\\u{0xDC00 + lo:04x}"
+
+    # outside strings only the layout's new lines are unprintable (kept)
+    return "".join(
+        ch if ch.isprintable() or ch == "\n" or len(visible(ch)) == 1 else escape(ch)
+        for ch in dumped
+    )
 
 
 @click.command("list")
@@ -132,7 +183,9 @@ def _write_new(path: Path, text: str, force: bool) -> None:
 @click.command("show")
 @click.argument("ref")
 @LANG_OPTION
-def show_cmd(ref: str, lang: str | None) -> None:
+@STUDENT_OPTION
+@SECRET_OPTION
+def show_cmd(ref: str, lang: str | None, student: str | None, secret_file: str | None) -> None:
     """Show an exercise's statement, with pictures where they help.
 
     REF is FILE#ID, KIND@SEED, or a shipped exercise such as slides#mipmap.
@@ -143,9 +196,8 @@ def show_cmd(ref: str, lang: str | None) -> None:
     """
     from cgtutor.cli import render
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets.refs import resolve
 
-    ex, _ = resolve(ref, lang=lang)
+    ex = _resolve(ref, lang, student, secret_file)
     k = get_kind(ex.kind)
     render.statement(_console(), k.title(ex.lang), ref, k.statement(ex.params, ex.lang))
 
@@ -155,7 +207,16 @@ def show_cmd(ref: str, lang: str | None) -> None:
 @click.argument("answer", nargs=-1, required=True)
 @LANG_OPTION
 @click.option("--json", "as_json", is_flag=True, help="Print the verdict as JSON.")
-def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool) -> None:
+@STUDENT_OPTION
+@SECRET_OPTION
+def check_cmd(
+    ref: str,
+    answer: tuple[str, ...],
+    lang: str | None,
+    as_json: bool,
+    student: str | None,
+    secret_file: str | None,
+) -> None:
     """Check ANSWER to the exercise REF.
 
     ANSWER may be quoted or not; several words are joined with spaces, and an answer that
@@ -168,10 +229,9 @@ def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool
     """
     from cgtutor.kinds import get_kind
     from cgtutor.kinds.base import Verdict
-    from cgtutor.sheets.refs import resolve
 
     text = " ".join(answer)
-    ex, _ = resolve(ref, lang=lang)
+    ex = _resolve(ref, lang, student, secret_file)
     res = get_kind(ex.kind).check(ex.params, text, ex.lang)
     if as_json:
         _emit_json({"ref": ref, "answer": text, **res.to_json()})
@@ -199,28 +259,43 @@ def check_cmd(ref: str, answer: tuple[str, ...], lang: str | None, as_json: bool
     show_default=True,
 )
 @LANG_OPTION
-def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
+@STUDENT_OPTION
+@SECRET_OPTION
+def solve_cmd(
+    ref: str, fmt: str, lang: str | None, student: str | None, secret_file: str | None
+) -> None:
     """Show the worked solution of REF, or of every exercise in a sheet FILE.
 
+    A per-student sheet's variant: FILE#ID --student S, or FILE#CODE with the code printed
+    on the student's sheet; a secret sheet needs its course secret (found next to the sheet,
+    or --secret FILE).
+
     \b
-    Example:
+    Examples:
         cgtutor solve slides#diffus --format markdown
+        cgtutor solve exercises/w2.toml#phong-1 --student anna
     """
     from cgtutor.kinds import get_kind
-    from cgtutor.sheets.refs import resolve
     from cgtutor.sheets.sheet import load_sheet
 
     if "#" not in ref and "@" not in ref and os.path.isfile(ref):
         sheet = load_sheet(ref)
         exercises = sheet.exercises
+        if student is not None or secret_file is not None:
+            from cgtutor.outputs.problemsets import student_sheet
+            from cgtutor.sheets.secret import read_secret, with_secret
+
+            if secret_file is not None:
+                sheet = with_secret(sheet, read_secret(secret_file))
+            if student is not None:
+                exercises = student_sheet(sheet, student).exercises
         if lang:
             from cgtutor.records import replace
 
             exercises = [replace(e, lang=lang) for e in exercises]
         title = sheet.title
     else:
-        ex, _ = resolve(ref, lang=lang)
-        exercises = [ex]
+        exercises = [_resolve(ref, lang, student, secret_file)]
         title = ""
     if fmt == "json":
         from cgtutor.outputs.record import solution_record
@@ -246,16 +321,19 @@ def solve_cmd(ref: str, fmt: str, lang: str | None) -> None:
                     [figure_fn(f, e.lang) for f in st.figures],
                 )
             )
+        from cgtutor.answers import visible
+
         if fmt == "markdown":
-            click.echo((f"# {title}\n\n" if title else "") + "\n".join(parts))
+            doc = (f"# {title}\n\n" if title else "") + "\n".join(parts)
         else:
-            click.echo(latex_document(title or "cgtutor", parts, exercises[0].lang))
+            doc = latex_document(title or "cgtutor", parts, exercises[0].lang)
+        click.echo(visible(doc, keep="\n\t"))  # control characters from a sheet, as escapes
         return
     from cgtutor.cli import render
 
     con = _console()
     if title:
-        con.print(f"[bold]{title}[/bold]")
+        render.heading(con, title)
     for e in exercises:
         k = get_kind(e.kind)
         render.statement(con, k.title(e.lang), e.id, k.statement(e.params, e.lang))

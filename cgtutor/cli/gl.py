@@ -29,14 +29,15 @@ def gl_cmd(ref: str, lang: str | None) -> None:
     ex, _ = resolve(ref, lang=lang)
     res = compare(ex.kind, ex.params, ex.lang)
     con = render.make_console()
-    con.print(f"OpenGL: [bold]{res.renderer}[/bold]")
+    con.print(render.text("OpenGL: ") + render.text(res.renderer, "bold"))  # no markup read
     table = Table(show_header=True, header_style="bold")
     for h in ("", tr(ex.lang, de="Schlüssel", en="key"), "OpenGL", ""):
         table.add_column(h)
     for what, key, gl, ok in res.rows:
-        table.add_row(what, key, gl, "[green]=[/green]" if ok else "[red]≠[/red]")
+        mark = render.text("=", "green") if ok else render.text("≠", "red")
+        table.add_row(render.text(what), render.text(key), render.text(gl), mark)
     con.print(table)
     for fig in res.figures:
         render.figure(con, fig)
     for note in res.notes:
-        con.print(note, style="italic")
+        con.print(render.text(note, "italic"))

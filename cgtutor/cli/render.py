@@ -3,6 +3,12 @@
 Every function takes the :class:`rich.console.Console` to draw on, so tests can pass a console
 that records what a person would see. Colour appears only on a terminal, and NO_COLOR is
 respected (rich's own rules: https://no-color.org).
+
+Every text reaches rich as a :class:`rich.text.Text` (:func:`text`), never as a string with
+markup: titles, ids, statements and table cells come from sheets, rosters and answers, and
+``[link=…]`` or ``[/x]`` in them is shown as written. Control and text-direction characters
+in them are shown as escapes (:func:`cgtutor.answers.visible`), so they cannot drive the
+terminal.
 """
 
 from __future__ import annotations
@@ -10,10 +16,25 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
+from cgtutor.answers import visible
 from cgtutor.kinds.base import CheckResult, Figure, Solution, Statement, Verdict, tr
 
 if TYPE_CHECKING:
     from rich.console import Console
+    from rich.text import Text
+
+
+def text(s: object, style: str = "") -> Text:
+    """``s`` as rich text: no markup is read, control characters are shown as escapes (new
+    lines and tabs are kept)."""
+    from rich.text import Text
+
+    return Text(visible(str(s), keep="\n\t"), style=style)
+
+
+def heading(console: Console, title: str) -> None:
+    """A bold line (a sheet's title)."""
+    console.print(text(title, "bold"))
 
 
 def make_console(*, stderr: bool = False, force_terminal: bool | None = None) -> Console:
@@ -32,19 +53,19 @@ def figure(console: Console, fig: Figure) -> None:
     from rich.text import Text
 
     if fig.caption:
-        console.print(Text(fig.caption, style="bold"))
+        console.print(text(fig.caption, "bold"))
     if fig.type == "grid":
         rows = fig.data["cells"]
         width = max((len(_cell(v)) for row in rows for v in row), default=1)
         for row in rows:
-            console.print(" ".join(_cell(v).rjust(width) for v in row))
+            console.print(text(" ".join(_cell(v).rjust(width) for v in row)))
     elif fig.type == "colors":
         labels = fig.data.get("labels")
         for r, row in enumerate(fig.data["cells"]):
             line = Text()
             for c, col in enumerate(row):
                 lab = labels[r][c] if labels else "  "
-                line.append(f"{lab:^2}"[:2] if labels else "  ", style=f"on {_rgb(col)}")
+                line.append(visible(f"{lab:^2}"[:2]) if labels else "  ", style=f"on {_rgb(col)}")
             console.print(line)
     elif fig.type == "mask":
         marks = {tuple(m) for m in fig.data.get("marks", ())}
@@ -59,12 +80,12 @@ def figure(console: Console, fig: Figure) -> None:
     elif fig.type == "table":
         t = Table(show_header=True, header_style="bold")
         for h in fig.data["header"]:
-            t.add_column(str(h))
+            t.add_column(text(h))
         for row in fig.data["rows"]:
-            t.add_row(*[str(x) for x in row])
+            t.add_row(*[text(x) for x in row])
         console.print(t)
     else:  # pragma: no cover - a kind produced an unknown figure type
-        console.print(repr(fig.data))
+        console.print(text(repr(fig.data)))
 
 
 def _cell(v: Any) -> str:
@@ -73,12 +94,14 @@ def _cell(v: Any) -> str:
 
 def statement(console: Console, title: str, ref: str, st: Statement) -> None:
     from rich.panel import Panel
+    from rich.text import Text
 
-    console.print(Panel(st.text, title=f"{title}  [dim]{ref}[/dim]", expand=False))
+    head = Text.assemble(text(title), "  ", text(ref, "dim"))
+    console.print(Panel(text(st.text), title=head, expand=False))
     for fig in st.figures:
         figure(console, fig)
     if st.answer_format:
-        console.print(st.answer_format, style="italic")
+        console.print(text(st.answer_format, "italic"))
 
 
 #: Verdict -> colour name (understood by rich and by click alike).
@@ -108,7 +131,7 @@ def check_lines(res: CheckResult, lang: str) -> list[tuple[str, str | None, bool
             VERDICT_COLOR[res.verdict],
             True,
         ),
-        (res.feedback, None, False),
+        (visible(res.feedback, keep="\n"), None, False),
     ]
     if res.code and res.code != "format":
         lines.append((f"code: {res.code}", "bright_black", False))
@@ -116,32 +139,28 @@ def check_lines(res: CheckResult, lang: str) -> list[tuple[str, str | None, bool
 
 
 def check_result(console: Console, res: CheckResult, lang: str) -> None:
-    from rich.text import Text
-
-    for text, color, bold in check_lines(res, lang):
+    for line, color, bold in check_lines(res, lang):
         style = " ".join(x for x in ("bold" if bold else "", color or "") if x)
-        console.print(Text(text, style=style or ""))
+        console.print(text(line, style))
 
 
 def solution(console: Console, sol: Solution, lang: str) -> None:
-    from rich.text import Text
-
     for i, s in enumerate(sol.steps, 1):
-        console.print(Text(f"{i}. {s.title}", style="bold"))
+        console.print(text(f"{i}. {s.title}", "bold"))
         if s.formula:
-            console.print(Text("   " + s.formula))
+            console.print(text("   " + s.formula))
         if s.substitution:
-            console.print(Text("   = " + s.substitution))
+            console.print(text("   = " + s.substitution))
         if s.exact:
             val = s.exact + (f"  ≈ {s.decimal}" if s.decimal and s.decimal != s.exact else "")
-            console.print(Text("   = " + val, style="cyan"))
+            console.print(text("   = " + val, "cyan"))
         elif s.decimal:
-            console.print(Text("   ≈ " + s.decimal, style="cyan"))
+            console.print(text("   ≈ " + s.decimal, "cyan"))
         if s.note:
-            console.print(Text("   " + s.note, style="italic dim"))
+            console.print(text("   " + s.note, "italic dim"))
     ans = sol.answer_exact
     if sol.answer_decimal and sol.answer_decimal != sol.answer_exact:
         ans += f"  ≈ {sol.answer_decimal}"
-    console.print(Text(f"{tr(lang, de='Ergebnis', en='Answer')}: {ans}", style="bold green"))
+    console.print(text(f"{tr(lang, de='Ergebnis', en='Answer')}: {ans}", "bold green"))
     for c in sol.conventions:
-        console.print(Text(c, style="italic"))
+        console.print(text(c, "italic"))

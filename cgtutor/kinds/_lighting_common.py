@@ -49,9 +49,11 @@ DEFAULT_PLACES = 3
 DEFAULT_TOLERANCE = Tolerance.places(DEFAULT_PLACES)
 #: A sheet may list at most this many lights.
 MAX_LIGHTS = 8
-#: Colours, reflectances and the shininess must not exceed these bounds on a sheet.
+#: Colours, reflectances and the shininess must not exceed these bounds on a sheet. The
+#: shininess bound is OpenGL's (GL_SHININESS lies in [0, 128]); the exact worked solution
+#: raises a cosine to m, and m = 9999.99 took minutes (docs/security.md).
 MAX_COLOR = Fraction(1000)
-MAX_SHININESS = Fraction(10000)
+MAX_SHININESS = Fraction(128)
 #: Two answers "coincide" when every component is within this many tolerance half-widths:
 #: more than 2 keeps a mistaken answer written with the key's precision apart from the key
 #: (and from every other mistake).

@@ -13,7 +13,7 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.errors import AnswerFormatError, DomainError, SheetError
 
 if TYPE_CHECKING:
     from cgtutor.answers import Tolerance
@@ -52,6 +52,16 @@ def exact(value: Any, *, exercise: str | None = None, field: str = "value") -> F
         raise _err(f"expected a number, got {type(value).__name__}", exercise, field)
     if abs(out) > MAX_PARAM_MAGNITUDE:
         raise _err(f"the number {value!r} is too large (at most 1e12)", exercise, field)
+    if out and abs(out) < 1 / MAX_PARAM_MAGNITUDE:  # 5e-324 or 1e-300: no answer writes it
+        raise _err(f"the number {value!r} is too small (other than 0: at least 1e-12)",
+                   exercise, field)  # fmt: skip
+    from cgtutor.answers import format_number
+
+    try:  # every number of a sheet is written back (keys, exports) and read by the grammar
+        format_number(out, None)
+    except DomainError:
+        raise _err(f"the number {value!r} has too many digits to be written back",
+                   exercise, field) from None  # fmt: skip
     return out
 
 

@@ -42,8 +42,10 @@ from cgtutor.math.shading import (
     coverage,
 )
 
-#: Largest viewport side a sheet may ask for (pictures and counting stay sane).
-MAX_VIEWPORT = 4096
+#: Largest viewport side a sheet may ask for: the picture of every pixel is part of the
+#: statement, the solution and each export, so this bounds their size (64 × 64 pixels: about
+#: 110 KB for the largest export; 4096 × 4096 made a 554 MB GIFT file). docs/security.md.
+MAX_VIEWPORT = 64
 #: Viewport sides of generated exercises (like the slides' 16 × 16).
 GEN_VIEWPORT_MIN, GEN_VIEWPORT_MAX = 8, 16
 #: Fewest and most covered pixels of a generated triangle (countable by hand).
@@ -299,7 +301,11 @@ class ShadingCountKind(Kind):
         )
         fig = Figure(
             type="mask",
-            data={"mask": [[False] * w for _ in range(h)], "marks": [list(m) for m in marks]},
+            data={
+                "mask": [[False] * w for _ in range(h)],
+                "marks": [list(m) for m in marks],
+                "origin": "bottom-left",  # rows are stored top first and labelled by y
+            },
             caption=tr(
                 lang,
                 de=(

@@ -355,6 +355,7 @@ def _colour_figure(pic: Picture, lang: str, caption: str) -> Figure:
             "cells": [[[float(x) for x in c] for c in row] for row in pic],
             "labels": [[_label(c, lang) for c in row] for row in pic],
             "label": caption,
+            "origin": "bottom-left",  # rows top first, labelled by t (texel) or y (pixel) index
         },
         caption=caption,
     )

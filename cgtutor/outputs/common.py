@@ -3,20 +3,20 @@ and the grouping of a sheet's exercises (by student, by id)."""
 
 from __future__ import annotations
 
-import hashlib
 import json
-
-#: Version tag of the JSON export (bump on incompatible changes).
+import re
 from fractions import Fraction
 
-from cgtutor.answers import format_number, is_terminating
+from cgtutor.answers import is_terminating
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Number, tr
 from cgtutor.sheets.sheet import Exercise, Sheet
+from cgtutor.sheets.variants import VARIANT_CODE_LENGTH as _VARIANT_CODE_LENGTH
 from cgtutor.sheets.variants import expand_variants
+from cgtutor.sheets.variants import variant_code as variant_code  # derived there, once
 
-#: Length of the variant code printed on every per-student exercise (hex digits).
-VARIANT_CODE_LENGTH = 8
+#: Length of the variant code printed on every exercise (hex digits).
+VARIANT_CODE_LENGTH = _VARIANT_CODE_LENGTH
 
 
 # ---------------------------------------------------------------------------------------------
@@ -24,35 +24,23 @@ VARIANT_CODE_LENGTH = 8
 # ---------------------------------------------------------------------------------------------
 
 
-def variant_code(ex: Exercise) -> str:
-    """A short code identifying a variant's content (kind and parameters, SHA-256).
+def identity_line(
+    ex: Exercise, sheet_name: str | None, lang: str, *, with_student: bool = True
+) -> str:
+    """One line naming a variant: sheet, student, exercise and its opaque code (plain text).
 
-    Printed on every exercise of a student's sheet, so a question about "my diffuse-1" can be
-    traced to the exact parameters (and a hand-edited sheet is noticed: the code changes).
-
-    Example
-    -------
-    >>> from cgtutor.sheets.sheet import Exercise
-    >>> variant_code(Exercise("a", "mipmap", {"channel": [[1]]}))
-    'eaa61a7a'
+    Never a seed or a ``KIND@SEED`` reference: what a student receives must not let
+    ``cgtutor solve`` rebuild the exercise (the code leads back to it only with the sheet,
+    and for a secret sheet its course secret). ``with_student=False`` leaves the student out
+    (questions a learning platform draws at random for anyone).
     """
-    blob = json.dumps({"kind": ex.kind, "params": ex.params}, sort_keys=True, ensure_ascii=True)
-    return hashlib.sha256(blob.encode("ascii")).hexdigest()[:VARIANT_CODE_LENGTH]
-
-
-def identity_line(ex: Exercise, sheet_name: str | None, lang: str) -> str:
-    """One line naming a variant: sheet, student, exercise, seed and code (plain text)."""
     parts = []
     if sheet_name:
         parts.append(tr(lang, de=f"Blatt {sheet_name}", en=f"Sheet {sheet_name}"))
-    if ex.student is not None:
+    if ex.student is not None and with_student:
         parts.append(tr(lang, de="Student/in ", en="Student ") + printable(ex.student))
     parts.append(tr(lang, de=f"Aufgabe {ex.id}", en=f"Exercise {ex.id}"))
-    if ex.variant is not None:
-        parts.append(tr(lang, de=f"Variante {ex.variant}", en=f"Variant {ex.variant}"))
-    elif ex.seed is not None:
-        parts.append(f"Seed {ex.seed}")
-    parts.append(tr(lang, de="Code ", en="Code ") + variant_code(ex))
+    parts.append("Code " + variant_code(ex))
     return " · ".join(parts)
 
 
@@ -63,17 +51,66 @@ def printable(text: str) -> str:
     return json.dumps(text, ensure_ascii=False)
 
 
-def number_text(v: Number | int) -> str:
-    """A key value written for other programs: an integer, a terminating decimal in full,
-    else the float's shortest repr (``1/3`` → ``0.3333333333333333``); ``.`` as separator."""
-    if isinstance(v, Fraction):
-        try:
-            return format_number(v, None, "en") if is_terminating(v) else repr(float(v))
-        except ValueError:  # more digits than format_number writes
-            return repr(float(v))
+def _xml_char_ok(ch: str) -> bool:
+    c = ord(ch)
+    return (
+        (
+            c in (0x9, 0xA, 0xD)
+            or 0x20 <= c <= 0xD7FF
+            or 0xE000 <= c <= 0xFFFD
+            or 0x10000 <= c <= 0x10FFFF
+        )
+        and not (0x7F <= c <= 0x9F)
+        and not (0xFDD0 <= c <= 0xFDEF)
+        and (c & 0xFFFE) != 0xFFFE
+    )
+
+
+def clean_text(text: str) -> str:
+    """``text`` without the characters no output format may carry: control characters
+    (other than tab and line breaks), surrogates and non-characters (U+FFFE, U+FFFF, …)
+    become U+FFFD, so every text is valid XML 1.0 and prints in LaTeX."""
+    if all(_xml_char_ok(ch) for ch in text):
+        return text
+    return "".join(ch if _xml_char_ok(ch) else "\ufffd" for ch in text)
+
+
+_LINE_BREAKS = re.compile(r"[\r\n\v\f\x1c-\x1e\x85\u2028\u2029]+")
+
+
+def one_line(text: str) -> str:
+    """``text`` on one line (:func:`clean_text`; line breaks of any kind become spaces):
+    for names, ids and titles that land in a heading, a table cell or a GIFT line."""
+    return _LINE_BREAKS.sub(" ", clean_text(text).replace("\t", " "))
+
+
+def plain_decimal(v: Number | int) -> str:
+    """A number in plain decimal notation (never ``1e-10``; ``.`` as separator), for formats
+    whose grammar has no exponent (GIFT) and for every LMS answer: exact for an integer or a
+    terminating fraction, else the float's shortest round-trip digits written out.
+
+    Example
+    -------
+    >>> plain_decimal(2.0370359763344249e-10), plain_decimal(Fraction(1, 8)), plain_decimal(3)
+    ('0.00000000020370359763344249', '0.125', '3')
+    """
     if isinstance(v, int):
         return str(v)
-    return repr(float(v))
+    if isinstance(v, Fraction) and v.denominator == 1:
+        return str(v.numerator)
+    from decimal import Decimal
+
+    if isinstance(v, Fraction) and is_terminating(v):
+        d = Decimal(v.numerator) / Decimal(v.denominator)  # exact: a terminating fraction
+        exact = Fraction(d)
+        if exact != v:  # more digits than the decimal context holds
+            d = Decimal(repr(float(v)))
+    else:
+        d = Decimal(repr(float(v)))
+    text = format(d, "f")
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "") else text
 
 
 def _lang_of(sheet: Sheet, lang: str | None) -> str:

@@ -8,28 +8,30 @@ Formats (docs/exports.md):
 
 ``markdown`` / ``latex``
     a printable sheet (statements, figures as Markdown tables / LaTeX ``tabular``, an answer
-    line per exercise) or, with ``solutions=True``, the worked solutions (math from the
-    ``Step.*_tex`` fields). The LaTeX document needs only packages of a standard TeX
-    installation (inputenc, fontenc, babel, amsmath, amssymb, geometry, color).
+    line per exercise) or, with ``solutions=True``, the worked solutions. The LaTeX document
+    needs only packages of a standard TeX installation (inputenc, fontenc, lmodern, babel,
+    amsmath, amssymb, geometry, color).
 ``moodle-xml``
     Moodle's quiz import XML (built with :mod:`xml.etree.ElementTree`): one ``category``
-    question per exercise, then one question per variant: ``numerical`` for a single value,
-    ``cloze`` (``{1:NUMERICAL:=value:tolerance}``) for several values, ``multichoice`` for
-    multiple-choice kinds. Moodle's random question then draws one variant per student.
+    question per exercise, then one whole question per variant: ``numerical`` for a single
+    value, ``cloze`` (``{1:NUMERICAL:=value:tolerance#…~%0%wrong:tolerance#…}``) for several
+    values, ``multichoice`` for multiple-choice kinds; every named misconception's answer at
+    0 % with ``check``'s feedback. Moodle's random question then draws one variant per student.
 ``gift``
-    Moodle's GIFT text format: ``$CATEGORY:`` lines, ``::name:: text {#value:tolerance}``;
-    several values become one question per component (GIFT has no cloze).
+    Moodle's GIFT text format, where its grammar can carry the exercise (several values: one
+    multiple-choice question of whole answers; :mod:`cgtutor.outputs.gift`).
 ``json``
     the sheet (re-readable by :func:`cgtutor.sheets.sheet.sheet_from_data`), statements, answers,
-    canonical texts and tolerances, for other tools.
+    canonical texts and tolerances, for other tools (the instructor's: it holds the key).
 
-Tolerances are absolute bands: :meth:`cgtutor.answers.Tolerance.band` of each expected value
-(inclusive, like Moodle's own comparison).
+What students receive names each variant by an opaque code, never a seed
+(:func:`cgtutor.outputs.common.identity_line`); text from a sheet or a roster is escaped for each
+format. Tolerances are absolute bands: :meth:`cgtutor.answers.Tolerance.band` of each expected
+value (inclusive, like Moodle's own comparison).
 """
 
 from __future__ import annotations
 
-#: Version tag of the JSON export (bump on incompatible changes).
 from enum import StrEnum
 
 from cgtutor.outputs.gift import gift

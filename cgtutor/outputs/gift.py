@@ -1,24 +1,48 @@
-"""GIFT: Moodle's plain-text question format."""
+"""GIFT: Moodle's plain-text question format.
+
+GIFT has one answer block per question and no cloze, so what it can carry decides the
+question (docs/exports.md):
+
+- one number → a numerical question ``{#=value:tolerance#… =%0%wrong:tolerance#…}``;
+- one word (``border``, a colour) → a short answer ``{=word#… =%0%wrong#…}``;
+- a choice → a multiple-choice question ``{=right#… ~wrong#…}``;
+- several values → the whole exercise as one multiple-choice question of whole answers: the
+  right one and the answer of each named misconception, each with ``check``'s feedback. An
+  exercise with no misconception answer to offer cannot be carried: :class:`GiftError` (use
+  Moodle XML, whose cloze question keeps the values together).
+
+Every wrong answer carries its misconception's feedback (:mod:`cgtutor.outputs.feedback`);
+numbers are plain decimals (GIFT's grammar has no exponent); every text from a sheet or roster
+is put on one line and escaped (:func:`gift_escape`). No question names a student: a random
+draw from the exercise's category may give anyone any variant.
+"""
 
 from __future__ import annotations
 
 import html
 import re
-
-#: Version tag of the JSON export (bump on incompatible changes).
 from collections.abc import Iterable
+from fractions import Fraction
 
+from cgtutor.errors import CgtutorError
 from cgtutor.kinds import get_kind
-from cgtutor.kinds.base import tr
+from cgtutor.kinds.base import Expected, Kind, Misconception
 from cgtutor.outputs.common import (
     _by_id,
     _lang_of,
     _sheet_name,
     expanded,
     identity_line,
-    number_text,
+    one_line,
+    plain_decimal,
 )
-from cgtutor.outputs.moodle import _question_name, moodle_category, statement_html
+from cgtutor.outputs.feedback import (
+    choice_feedback,
+    component_wrongs,
+    right_feedback,
+    whole_wrongs,
+)
+from cgtutor.outputs.moodle import _question_name, moodle_category, solution_html, statement_html
 from cgtutor.outputs.record import bands, component_text, is_numeric_text
 from cgtutor.sheets.sheet import Exercise, Sheet
 
@@ -26,9 +50,8 @@ from cgtutor.sheets.sheet import Exercise, Sheet
 GIFT_SPECIAL = "\\~=#{}:"
 
 
-# ---------------------------------------------------------------------------------------------
-# GIFT
-# ---------------------------------------------------------------------------------------------
+class GiftError(CgtutorError):
+    """An exercise GIFT's grammar cannot carry."""
 
 
 def gift_escape(text: str) -> str:
@@ -38,18 +61,30 @@ def gift_escape(text: str) -> str:
     return re.sub(r"\s*\n\s*", " ", out)
 
 
-def gift(sheet: Sheet, *, lang: str | None = None) -> str:
-    """The sheet as Moodle GIFT text.
+def _g(text: str) -> str:
+    """Any text for a GIFT line: on one line, control characters replaced, escaped."""
+    return gift_escape(one_line(text))
 
-    ``$CATEGORY:`` per exercise; a single value is ``{#value:tolerance}``, several values
-    become one question per component (GIFT has no cloze; use Moodle XML to keep a student's
-    components together); a component written as a word is a short answer ``{=word}``;
-    choices are ``{=right ~wrong …}``. Texts are ``[html]``.
+
+def _fb(text: str) -> str:
+    """A feedback text (HTML, like the question text)."""
+    return _g(html.escape(text, quote=False))
+
+
+def gift(sheet: Sheet, *, lang: str | None = None) -> str:
+    """The sheet as Moodle GIFT text: ``$CATEGORY:`` per exercise, one question per variant
+    (see the module docstring). Texts are ``[html]``; the worked solution is the general
+    feedback (``####``).
+
+    Raises
+    ------
+    GiftError
+        An exercise GIFT cannot carry (several values and no misconception answer).
     """
     sheet = expanded(sheet)
     lg = _lang_of(sheet, lang)
     name = _sheet_name(sheet)
-    blocks = [f"// {' '.join(sheet.title.split())} (cgtutor)"]
+    blocks = [f"// {' '.join(one_line(sheet.title).split())} (cgtutor)"]
     for ref, variants in _by_id(sheet):
         blocks.append(f"$CATEGORY: {moodle_category(sheet, ref)}")
         for ex in variants:
@@ -60,30 +95,51 @@ def gift(sheet: Sheet, *, lang: str | None = None) -> str:
 def _gift_questions(ex: Exercise, lang: str, sheet_name: str | None) -> Iterable[str]:
     k = get_kind(ex.kind)
     exp = k.expected(ex.params)
+    wrong = k.misconceptions(ex.params)
     st = k.statement(ex.params, lang)
-    text = statement_html(st, lang, identity_line(ex, sheet_name, lang))
-    qname = _question_name(ex, lang)
+    text = statement_html(st, lang, identity_line(ex, sheet_name, lang, with_student=False))
+    general = solution_html(ex, lang)
+    head = f"::{_g(_question_name(ex, lang))}::[html]{_g(text)} "
+    yield head + "{" + _answer_block(k, exp, wrong, ex, lang) + f" ####{_g(general)}" + "}"
+
+
+def _answer_block(
+    k: Kind, exp: Expected, wrong: list[Misconception], ex: Exercise, lang: str
+) -> str:
+    ok = _fb(right_feedback(lang))
     if exp.choices is not None:
         right = int(exp.values[0])
-        opts = " ".join(
-            ("=" if i == right else "~") + gift_escape(c) for i, c in enumerate(exp.choices)
-        )
-        yield f"::{gift_escape(qname)}::[html]{gift_escape(text)} {{{opts}}}"
-        return
-    band = bands(exp)
-    n = len(exp.values)
-    for i, label in enumerate(exp.labels):
-        word = component_text(exp, i, lang)
+        why = choice_feedback(k, exp, wrong, lang)
+        opts = []
+        for i, c in enumerate(exp.choices):
+            mark, fb = ("=", ok) if i == right else ("~", _fb(why[i]) if i in why else "")
+            opts.append(f"{mark}{_g(html.escape(c, quote=False))}" + (f"#{fb}" if fb else ""))
+        return " ".join(opts)
+    if len(exp.values) == 1:
+        word = component_text(exp, 0, lang)
+        wrongs = component_wrongs(k, exp, wrong, 0, lang)
         if is_numeric_text(word):
-            ans = f"{{#{number_text(exp.values[i])}:{number_text(band[i])}}}"
-        else:
-            words = dict.fromkeys(
-                [word, component_text(exp, i, "en"), component_text(exp, i, "de")]
-            )
-            ans = "{" + " ".join("=" + gift_escape(w) for w in words) + "}"
-        if n == 1:
-            yield f"::{gift_escape(qname)}::[html]{gift_escape(text)} {ans}"
-        else:
-            ask = tr(lang, de=f"Wert {i + 1} von {n}: {label}", en=f"Value {i + 1} of {n}: {label}")
-            part = text + f"<p><strong>{html.escape(ask)}</strong></p>"
-            yield f"::{gift_escape(qname + ' [' + label + ']')}::[html]{gift_escape(part)} {ans}"
+            parts = [f"#={plain_decimal(exp.values[0])}:{plain_decimal(bands(exp)[0])}#{ok}"]
+            for w in wrongs:
+                if is_numeric_text(w.text):
+                    tol = plain_decimal(exp.tolerance.band(Fraction(w.value)))
+                    parts.append(f"=%0%{plain_decimal(w.value)}:{tol}#{_fb(w.feedback)}")
+            return " ".join(parts)
+        words = dict.fromkeys([word, component_text(exp, 0, "en"), component_text(exp, 0, "de")])
+        parts = [f"={_g(w)}#{ok}" for w in words]
+        rights = {w.casefold() for w in words}
+        parts += [
+            f"=%0%{_g(w.text)}#{_fb(w.feedback)}" for w in wrongs if w.text.casefold() not in rights
+        ]
+        return " ".join(parts)
+    options = whole_wrongs(k, exp, wrong, lang)
+    if not options:
+        raise GiftError(
+            f"GIFT cannot carry exercise {one_line(ex.id)!r}: it asks for {len(exp.values)} "
+            "values, and GIFT has no question with several fields (and no named mistake gives "
+            "a whole answer to choose from); export the sheet with --format moodle-xml"
+        )
+    entries = [(exp.canonical(lang), f"={_g(exp.canonical(lang))}#{ok}")]
+    entries += [(w.text, f"~{_g(w.text)}#{_fb(w.feedback)}") for w in options]
+    entries.sort(key=lambda e: e[0])  # the right answer is not always the first
+    return " ".join(e for _, e in entries)

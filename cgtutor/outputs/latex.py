@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import re
 import unicodedata
-
-#: Version tag of the JSON export (bump on incompatible changes).
 from collections.abc import Sequence
 from typing import Any
 
@@ -16,11 +14,20 @@ from cgtutor.outputs.common import (
     _lang_of,
     _sheet_name,
     _title,
+    clean_text,
     expanded,
     identity_line,
+    one_line,
     printable,
 )
-from cgtutor.outputs.markdown import _answer_word, _figure_rows, _num
+from cgtutor.outputs.markdown import (
+    _answer_word,
+    _figure_rows,
+    _num,
+    figure_notes,
+    mask_marked_symbols,
+    row_labels,
+)
 from cgtutor.sheets.sheet import Exercise, Sheet
 
 # ---------------------------------------------------------------------------------------------
@@ -142,8 +149,41 @@ def unicode_declarations(text: str) -> list[str]:
 
 
 def tex(text: str) -> str:
-    """Escape text for LaTeX text mode (explain.tex_escape; line breaks become paragraphs)."""
+    """Escape a kind's text for LaTeX text mode (:func:`tex_escape`; each line a paragraph)."""
     return "\n\n".join(tex_escape(p) for p in text.split("\n"))
+
+
+def tex_inline(text: str) -> str:
+    """External text (a title, an id, a student id) for a heading or a line: on one line
+    (:func:`~cgtutor.outputs.common.one_line`; a line break would end the argument), escaped."""
+    return tex_escape(one_line(text))
+
+
+def tex_math(fragment: str, lang: str) -> str:
+    """A math fragment (a step's ``*_tex`` field, a decimal) ready for math mode: German
+    decimal commas as ``{,}`` (``0{,}5547``, not the list spacing ``0, 5547``)."""
+    if lang == "de":
+        return re.sub(r"(?<=\d),(?=\d)", "{,}", fragment)
+    return fragment
+
+
+#: Longer display math is set inline in its own paragraph, where TeX may break it at its
+#: relations and operators (a ``\[ … \]`` display never breaks and would run into the margin).
+MAX_DISPLAY_MATH = 110
+
+
+def _breakable(body: str) -> str:
+    r"""Inline math that may break: ``\left( … \right)`` (one unbreakable box) as plain
+    parentheses, and a break allowed after each comma of a list."""
+    body = re.sub(r"\\(?:left|right)(?=[()\[\]])", "", body)
+    return re.sub(r",(?=\s)", r",\\allowbreak", body)
+
+
+def _math_par(fragment: str, lang: str) -> str:
+    body = tex_math(fragment, lang)
+    if len(body) > MAX_DISPLAY_MATH:
+        return r"\par\noindent$" + _breakable(body) + r"$\par"
+    return rf"\[ {body} \]"
 
 
 def _tex_rgb(c: Sequence[Any]) -> str:
@@ -151,23 +191,36 @@ def _tex_rgb(c: Sequence[Any]) -> str:
     return f"{r:.3f},{g:.3f},{b:.3f}"
 
 
+#: Mask cells: (set, marked) → LaTeX symbol.
+_TEX_MASK = {
+    (True, False): r"$\blacksquare$",
+    (False, False): r"$\cdot$",
+    (True, True): r"$\boxtimes$",
+    (False, True): r"$\square$",
+}
+
+
 def figure_latex(fig: Figure, lang: str) -> str:
-    """A figure as a LaTeX ``tabular`` (colours as coloured boxes), with its caption."""
+    """A figure as a LaTeX ``tabular`` (colours as coloured boxes), with its caption; rows
+    labelled as in Markdown (:func:`~cgtutor.outputs.markdown.row_labels`), with the same
+    notes (:func:`~cgtutor.outputs.markdown.figure_notes`)."""
     lines = [r"\begin{center}"]
     if fig.caption:
-        lines.append(r"\textbf{" + tex_escape(fig.caption) + r"}\\[2pt]")
+        lines.append(r"\textbf{" + tex_inline(fig.caption) + r"}\\[2pt]")
+    symbols: list[str] = []
     if fig.type in ("grid", "colors", "mask"):
         key = "mask" if fig.type == "mask" else "cells"
         cells = fig.data[key]
         width = max((len(r) for r in cells), default=0)
         marks = {tuple(m) for m in fig.data.get("marks", ())}
         labels = fig.data.get("labels")
+        rows = row_labels(fig, len(cells))
         small = r"\scriptsize" if width > 8 else r"\small"
         lines.append(r"{" + small + r"\setlength{\tabcolsep}{2pt}")
         lines.append(r"\begin{tabular}{r|" + "c" * width + "}")
         lines.append(" & ".join([""] + [str(j) for j in range(width)]) + r" \\ \hline")
         for i, row in enumerate(cells):
-            out = [str(i)]
+            out = [rows[i]]
             for j, v in enumerate(row):
                 if fig.type == "grid":
                     out.append("" if v is None else tex_escape(_num(v, lang)))
@@ -178,32 +231,35 @@ def figure_latex(fig: Figure, lang: str) -> str:
                         box
                         + (
                             r"\llap{\makebox[1.4em]{\tiny\colorbox{white}{"
-                            + tex_escape(str(lab))
+                            + tex_inline(str(lab))
                             + "}}}"
-                            if lab
+                            if lab.strip()
                             else ""
                         )
                     )
                 else:
-                    sym = r"$\blacksquare$" if v else r"$\cdot$"
-                    if (i, j) in marks:
-                        sym = r"$\boxtimes$" if v else r"$\square$"
-                    out.append(sym)
+                    out.append(_TEX_MASK[(bool(v), (i, j) in marks)])
             lines.append(" & ".join(out) + r" \\")
         lines.append(r"\end{tabular}}")
-        if fig.type == "mask" and marks:
-            lines.append(
-                r"\\[2pt]{\small $\boxtimes$/$\square$: "
-                + tr(lang, de="markierte Pixel", en="marked pixels")
-                + "}"
-            )
+        if fig.type == "mask":
+            symbols = mask_marked_symbols(fig, _TEX_MASK)
     else:
-        header, rows = _figure_rows(fig, lang)
+        header, body = _figure_rows(fig, lang)
+        lines.append(r"{\small\setlength{\tabcolsep}{4pt}")
         lines.append(r"\begin{tabular}{" + "l" * len(header) + "}")
-        lines.append(" & ".join(r"\textbf{" + tex_escape(h) + "}" for h in header) + r" \\ \hline")
-        for row in rows:
-            lines.append(" & ".join(tex_escape(c) for c in row) + r" \\")
-        lines.append(r"\end{tabular}")
+        lines.append(" & ".join(r"\textbf{" + tex_inline(h) + "}" for h in header) + r" \\ \hline")
+        for row in body:
+            lines.append(" & ".join(tex_inline(c) for c in row) + r" \\")
+        lines.append(r"\end{tabular}}")
+    notes = figure_notes(fig, lang)
+    if symbols:
+        what = tr(lang, de="markierte Pixel", en="marked pixels")
+        notes.append(", ".join(symbols) + " = " + tex_escape(what))
+        notes = [tex_escape(n) for n in notes[:-1]] + notes[-1:]
+    else:
+        notes = [tex_escape(n) for n in notes]
+    if notes:
+        lines.append(r"\\[2pt]{\small " + r"\\ ".join(notes) + "}")
     lines.append(r"\end{center}")
     return "\n".join(lines)
 
@@ -213,37 +269,36 @@ def exercise_latex(ex: Exercise, lang: str, *, sheet_name: str | None = None) ->
     k = get_kind(ex.kind)
     st = k.statement(ex.params, lang)
     lines = [
-        r"\subsection{" + tex_escape(_title(ex, lang)) + "}",
-        r"{\footnotesize " + tex_escape(identity_line(ex, sheet_name, lang)) + r"}\par\smallskip",
+        r"\subsection{" + tex_inline(_title(ex, lang)) + "}",
+        r"{\footnotesize " + tex_inline(identity_line(ex, sheet_name, lang)) + r"}\par\smallskip",
         tex(st.text),
     ]
     lines += [figure_latex(fig, lang) for fig in st.figures]
     if st.answer_format:
         lines.append(r"\par\emph{" + tex_escape(st.answer_format) + "}")
-    lines.append(
-        r"\par\bigskip\noindent "
-        + _answer_word(lang)
-        + r": \makebox[0.8\linewidth]{\hrulefill}\par\bigskip"
-    )
+    lines.append(r"\par\bigskip\noindent " + _answer_word(lang) + r": \hrulefill\par\bigskip")
     return "\n".join(lines) + "\n"
 
 
 def latex_document(title: str, body: Sequence[str], lang: str) -> str:
-    """A complete LaTeX document (pdflatex, standard packages only) around ``body``."""
+    """A complete LaTeX document (pdflatex, standard packages only: vector fonts from
+    ``lmodern``) around ``body``."""
     babel = "ngerman" if lang == "de" else "english"
     text = "\n".join(body)
     head = [
         r"\documentclass[11pt,a4paper]{article}",
         r"\usepackage[utf8]{inputenc}",
         r"\usepackage[T1]{fontenc}",
+        r"\usepackage{lmodern}",
         rf"\usepackage[{babel}]{{babel}}",
         r"\usepackage{amsmath,amssymb}",
         r"\usepackage{color}",
         r"\usepackage[margin=2cm]{geometry}",
         r"\setlength{\parindent}{0pt}",
         r"\setlength{\parskip}{4pt}",
+        r"\setlength{\emergencystretch}{3em}",
         *unicode_declarations(text + title),
-        rf"\title{{{tex_escape(title)}}}",
+        rf"\title{{{tex_inline(title)}}}",
         r"\author{}",
         r"\date{}",
         r"\begin{document}",
@@ -268,7 +323,7 @@ def sheet_latex(sheet: Sheet, *, lang: str | None = None, solutions: bool = Fals
             body.append(
                 r"\section*{"
                 + tr(lg, de="Student/in ", en="Student ")
-                + tex_escape(printable(student))
+                + tex_inline(printable(student))
                 + "}"
             )
         for ex in exercises:
@@ -278,7 +333,7 @@ def sheet_latex(sheet: Sheet, *, lang: str | None = None, solutions: bool = Fals
                 figs = [figure_latex(f, lg) for f in st.figures]
                 frag = solution_latex(_title(ex, lg), st.text, k.explain(ex.params, lg), lg, figs)
                 body.append(frag)
-                body.append(r"{\footnotesize " + tex_escape(identity_line(ex, name, lg)) + "}")
+                body.append(r"{\footnotesize " + tex_inline(identity_line(ex, name, lg)) + "}")
             else:
                 body.append(exercise_latex(ex, lg, sheet_name=name))
     title = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
@@ -291,14 +346,18 @@ _TEX_ESCAPES = {
     "%": r"\%",
     "$": r"\$",
     "#": r"\#",
-    "_": r"\_",
+    "_": r"\_\allowbreak{}",  # GL_MIRRORED_REPEAT may break after an underscore
     "{": r"\{",
     "}": r"\}",
     "~": r"\textasciitilde{}",
     "^": r"\textasciicircum{}",
+    "<": r"\textless{}",
+    ">": r"\textgreater{}",
+    "|": r"\textbar{}",
+    "\t": " ",
 }
 _TEX_UNICODE = {
-    "√": r"$\sqrt{}$",
+    "√": r"$\surd$",
     "·": r"$\cdot$",
     "⊙": r"$\odot$",
     "≈": r"$\approx$",
@@ -316,9 +375,15 @@ _TEX_UNICODE = {
     "²": r"$^2$",
 }
 
+#: A radical with its argument (``√13``, ``√0,5``, ``√x``) and an exponent (``^10``, ``^m``):
+#: typeset as math, never as an empty radical or a caret.
+_TEX_MATHLIKE = re.compile(
+    r"√(?P<root>\d+(?:[.,]\d+)?|[A-Za-z][A-Za-z0-9]*)"
+    r"|\^(?P<exp>-?\d+(?:[.,]\d+)?|-?[A-Za-z][A-Za-z0-9]*|\{[-A-Za-z0-9.,]+\})"
+)
 
-def tex_escape(text: str) -> str:
-    """Escape text for LaTeX (not math): special characters and a few Unicode symbols."""
+
+def _tex_chars(text: str) -> str:
     out = []
     for ch in text:
         if ch in _TEX_ESCAPES:
@@ -330,13 +395,40 @@ def tex_escape(text: str) -> str:
     return "".join(out)
 
 
+def tex_escape(text: str) -> str:
+    r"""Escape text for LaTeX (not math): special characters, a few Unicode symbols, control
+    characters (:func:`~cgtutor.outputs.common.clean_text`); radicals and exponents written
+    in plain text become math (``2·√13/13`` → ``2$\cdot$\ensuremath{\sqrt{13}}/13``).
+
+    Example
+    -------
+    >>> tex_escape("(R·E)^m, √2, 50% & x_1")
+    '(R$\\cdot$E)\\ensuremath{^{m}}, \\ensuremath{\\sqrt{2}}, 50\\% \\& x\\_\\allowbreak{}1'
+    """
+    text = clean_text(text)
+    out = []
+    pos = 0
+    for m in _TEX_MATHLIKE.finditer(text):
+        out.append(_tex_chars(text[pos : m.start()]))
+        if m.group("root") is not None:
+            arg = m.group("root").replace(",", "{,}")
+            out.append(r"\ensuremath{\sqrt{" + arg + "}}")
+        else:
+            arg = m.group("exp").strip("{}").replace(",", "{,}")
+            out.append(r"\ensuremath{^{" + arg + "}}")
+        pos = m.end()
+    out.append(_tex_chars(text[pos:]))
+    return "".join(out)
+
+
 def solution_latex(
     title: str, statement: str, sol: Solution, lang: str, figures: Sequence[str] = ()
 ) -> str:
     """A LaTeX fragment (a subsection); :func:`cgtutor.outputs.latex.latex_document` wraps them.
     ``figures`` are the statement's figures, already rendered
-    (:func:`cgtutor.outputs.latex.figure_latex`)."""
-    lines = [rf"\subsection*{{{tex_escape(title)}}}", tex_escape(statement), ""]
+    (:func:`cgtutor.outputs.latex.figure_latex`). Math comes from the steps' ``*_tex`` fields
+    (:func:`tex_math`), each part of a step in its own paragraph."""
+    lines = [rf"\subsection*{{{tex_inline(title)}}}", tex(statement), ""]
     for fig in figures:
         lines += [fig.rstrip("\n"), ""]
     lines.append(r"\begin{enumerate}")
@@ -344,25 +436,29 @@ def solution_latex(
         lines.append(rf"\item \textbf{{{tex_escape(s.title)}}}")
         parts = []
         if s.formula_tex:
-            parts.append(rf"\[ {s.formula_tex} \]")
+            parts.append(_math_par(s.formula_tex, lang))
         elif s.formula:
             parts.append(tex_escape(s.formula))
         if s.substitution_tex:
-            parts.append(rf"\[ {s.substitution_tex} \]")
+            parts.append(_math_par(s.substitution_tex, lang))
         elif s.substitution:
             parts.append(tex_escape(s.substitution))
         if s.exact_tex:
-            val = rf"\[ {s.exact_tex}"
+            val = s.exact_tex
             if s.decimal and s.decimal != s.exact:
-                val += rf" \approx {s.decimal}"
-            parts.append(val + r" \]")
+                val += rf" \approx \text{{{tex_escape(s.decimal)}}}"
+            parts.append(_math_par(val, lang))
         elif s.exact or s.decimal:
             parts.append(tex_escape(s.exact or s.decimal))
         if s.note:
             parts.append(r"\emph{" + tex_escape(s.note) + "}")
-        lines.extend(parts)
+        lines.append("\n\n".join(parts))
     lines.append(r"\end{enumerate}")
-    ans = rf"${sol.answer_tex}$" if sol.answer_tex else tex_escape(sol.answer_exact)
+    ans = (
+        "$" + _breakable(tex_math(sol.answer_tex, lang)) + "$"
+        if sol.answer_tex
+        else tex_escape(sol.answer_exact)
+    )
     lines.append(rf"\textbf{{{tr(lang, de='Ergebnis', en='Answer')}:}} {ans}")
     for c in sol.conventions:
         lines.append("")

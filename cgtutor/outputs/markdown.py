@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 import re
-
-#: Version tag of the JSON export (bump on incompatible changes).
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
@@ -18,8 +16,10 @@ from cgtutor.outputs.common import (
     _lang_of,
     _sheet_name,
     _title,
+    clean_text,
     expanded,
     identity_line,
+    one_line,
     printable,
 )
 from cgtutor.sheets.sheet import Exercise, Sheet
@@ -27,13 +27,34 @@ from cgtutor.sheets.sheet import Exercise, Sheet
 # ---------------------------------------------------------------------------------------------
 # Markdown
 # ---------------------------------------------------------------------------------------------
+#
+# The Markdown renders the same in a plain CommonMark renderer and in a math-aware one (GitHub,
+# Pandoc, Jupyter): no ``$…$`` math (a plain renderer eats its ``\,`` and turns ``_`` into
+# emphasis), the worked solutions' plain Unicode fields instead (``3·√13/13``), and a
+# backslash only before a character that would otherwise be syntax (``$`` too, which a
+# math-aware renderer would read as math). External text (titles, ids, student ids) is put on
+# one line (:func:`~cgtutor.outputs.common.one_line`) and escaped (:func:`md_inline`).
 
-_MD_SPECIAL = re.compile(r"([\\`*_\[\]<>|])")
+#: Characters escaped everywhere; ``_`` only where it could open or close emphasis.
+_MD_SPECIAL = re.compile(r"([\\`*\[\]<>|$~&])|(?<![0-9A-Za-z])_|_(?![0-9A-Za-z])")
 
 
 def md_escape(text: str) -> str:
-    """Escape Markdown's inline syntax characters (``\\ ` * _ [ ] < > |``) with a backslash."""
-    return _MD_SPECIAL.sub(r"\\\1", text)
+    r"""Escape Markdown's inline syntax characters (``\ ` * [ ] < > | $ ~ &``, and ``_``
+    unless it stands between letters or digits, as in ``r_d``) with a backslash.
+
+    Example
+    -------
+    >>> md_escape("r_d * 2 <b> $x$ _a_")
+    'r_d \\* 2 \\<b\\> \\$x\\$ \\_a\\_'
+    """
+    return _MD_SPECIAL.sub(lambda m: "\\" + m.group(0), text)
+
+
+def md_inline(text: str) -> str:
+    """External text (a title, an id, a student id) for a heading, a table cell or an
+    emphasis: on one line, control characters replaced, syntax escaped."""
+    return md_escape(one_line(text))
 
 
 def _num(x: Any, lang: str) -> str:
@@ -52,8 +73,55 @@ def _rgb_text(c: Sequence[Any], lang: str) -> str:
     return "(" + sep.join(_num(x, lang) for x in c[:3]) + ")"
 
 
+def bottom_up(fig: Figure) -> bool:
+    """True for a figure whose rows are counted from the bottom (``data["origin"] ==
+    "bottom-left"``: pixel rows by y, texel rows by t); its rows are still stored top row
+    first."""
+    return fig.data.get("origin") == "bottom-left"
+
+
+def row_labels(fig: Figure, n_rows: int) -> list[str]:
+    """The label of each stored row (top row first): its index from the top, or for a
+    :func:`bottom_up` figure its y (or t) index, 0 at the bottom."""
+    if bottom_up(fig):
+        return [str(n_rows - 1 - i) for i in range(n_rows)]
+    return [str(i) for i in range(n_rows)]
+
+
+#: Mask cells: (set, marked) → symbol.
+MASK_SYMBOLS = {(True, False): "■", (False, False): "·", (True, True): "(■)", (False, True): "(·)"}
+
+
+def mask_marked_symbols(fig: Figure, symbols: dict[tuple[bool, bool], str]) -> list[str]:
+    """The symbols the marked cells of a mask figure show, in a fixed order (for a legend
+    that says what the cells show)."""
+    mask = fig.data["mask"]
+    used = {bool(mask[i][j]) for i, j in (tuple(m) for m in fig.data.get("marks", ()))
+            if 0 <= i < len(mask) and 0 <= j < len(mask[i])}  # fmt: skip
+    return [symbols[(v, True)] for v in (True, False) if v in used]
+
+
+def figure_notes(fig: Figure, lang: str, symbols: Sequence[str] = ()) -> list[str]:
+    """The lines under a figure: where row 0 is, and what the marked cells' symbols mean
+    (``symbols``: as the format draws them, :func:`mask_marked_symbols`)."""
+    notes = []
+    if bottom_up(fig):
+        notes.append(
+            tr(
+                lang,
+                de="Zeile 0 unten, Spalte 0 links",
+                en="row 0 at the bottom, column 0 at the left",
+            )
+        )
+    if symbols:
+        what = tr(lang, de="markierte Pixel", en="marked pixels")
+        notes.append(f"{', '.join(symbols)} = {what}")
+    return notes
+
+
 def _figure_rows(fig: Figure, lang: str) -> tuple[list[str], list[list[str]]]:
-    """A figure as a header and rows of plain cell texts (shared by Markdown and HTML)."""
+    """A figure as a header and rows of plain cell texts (shared by Markdown and HTML); the
+    first column of a grid, colour or mask figure holds the row labels (:func:`row_labels`)."""
     if fig.type == "table":
         return [str(h) for h in fig.data["header"]], [
             [str(x) for x in row] for row in fig.data["rows"]
@@ -61,19 +129,21 @@ def _figure_rows(fig: Figure, lang: str) -> tuple[list[str], list[list[str]]]:
     if fig.type == "grid":
         cells = fig.data["cells"]
         width = max((len(r) for r in cells), default=0)
+        labels = row_labels(fig, len(cells))
         return [""] + [str(j) for j in range(width)], [
-            [str(i)] + ["" if v is None else _num(v, lang) for v in row]
+            [labels[i]] + ["" if v is None else _num(v, lang) for v in row]
             for i, row in enumerate(cells)
         ]
     if fig.type == "colors":
         cells = fig.data["cells"]
-        labels = fig.data.get("labels")
+        names = fig.data.get("labels")
         width = max((len(r) for r in cells), default=0)
+        labels = row_labels(fig, len(cells))
         rows = []
         for i, row in enumerate(cells):
-            out = [str(i)]
+            out = [labels[i]]
             for j, col in enumerate(row):
-                lab = labels[i][j] if labels else ""
+                lab = names[i][j] if names else ""
                 out.append(f"{lab} {_rgb_text(col, lang)}".strip())
             rows.append(out)
         return [""] + [str(j) for j in range(width)], rows
@@ -81,36 +151,44 @@ def _figure_rows(fig: Figure, lang: str) -> tuple[list[str], list[list[str]]]:
         mask = fig.data["mask"]
         marks = {tuple(m) for m in fig.data.get("marks", ())}
         width = max((len(r) for r in mask), default=0)
+        labels = row_labels(fig, len(mask))
         rows = []
         for i, row in enumerate(mask):
-            out = [str(i)]
+            out = [labels[i]]
             for j, v in enumerate(row):
-                ch = "■" if v else "·"
-                out.append(f"({ch})" if (i, j) in marks else ch)
+                out.append(MASK_SYMBOLS[(bool(v), (i, j) in marks)])
             rows.append(out)
         return [""] + [str(j) for j in range(width)], rows
     return ["data"], [[json.dumps(dict(fig.data), ensure_ascii=False, default=str)]]
 
 
 def figure_markdown(fig: Figure, lang: str) -> str:
-    """A figure as a Markdown (GFM) table, with its caption in bold above it."""
+    """A figure as a Markdown (GFM) table, with its caption in bold above it and its notes
+    (:func:`figure_notes`) below."""
     header, rows = _figure_rows(fig, lang)
     lines = []
     if fig.caption:
-        lines += [f"**{md_escape(fig.caption)}**", ""]
+        lines += [f"**{md_inline(fig.caption)}**", ""]
     if fig.type == "colors" and fig.data.get("label") and fig.data.get("label") != fig.caption:
-        lines += [md_escape(str(fig.data["label"])), ""]
-    lines.append("| " + " | ".join(md_escape(h) or " " for h in header) + " |")
+        lines += [md_inline(str(fig.data["label"])), ""]
+    lines.append("| " + " | ".join(md_inline(h) or " " for h in header) + " |")
     lines.append("|" + "|".join("---" for _ in header) + "|")
     for row in rows:
-        lines.append("| " + " | ".join(md_escape(c) or " " for c in row) + " |")
-    if fig.type == "mask" and fig.data.get("marks"):
-        lines += ["", tr(lang, de="(■) = markierte Pixel", en="(■) = marked pixels")]
+        lines.append("| " + " | ".join(md_inline(c) or " " for c in row) + " |")
+    symbols = mask_marked_symbols(fig, MASK_SYMBOLS) if fig.type == "mask" else []
+    notes = figure_notes(fig, lang, symbols)
+    if notes:
+        lines += ["", "  \n".join(md_inline(n) for n in notes)]
     return "\n".join(lines) + "\n"
 
 
 def _answer_word(lang: str) -> str:
     return tr(lang, de="Antwort", en="Answer")
+
+
+def _paragraphs(text: str) -> list[str]:
+    """A kind's text, one escaped Markdown paragraph per line."""
+    return [md_escape(clean_text(p)) for p in text.split("\n") if p.strip()]
 
 
 def exercise_markdown(
@@ -119,14 +197,14 @@ def exercise_markdown(
     """One exercise as Markdown: heading, identity, statement, figures, answer format, line."""
     k = get_kind(ex.kind)
     st = k.statement(ex.params, lang)
-    lines = [f"## {number}. {md_escape(_title(ex, lang))}", ""]
-    lines += [f"*{md_escape(identity_line(ex, sheet_name, lang))}*", ""]
-    lines += [md_escape(p) + "\n" for p in st.text.split("\n")]
+    lines = [f"## {number}. {md_inline(_title(ex, lang))}", ""]
+    lines += [f"*{md_inline(identity_line(ex, sheet_name, lang))}*", ""]
+    lines += [p + "\n" for p in _paragraphs(st.text)]
     for fig in st.figures:
         lines += [figure_markdown(fig, lang)]
     if st.answer_format:
-        lines += [f"*{md_escape(st.answer_format)}*", ""]
-    lines += [f"**{_answer_word(lang)}:** " + r"\_" * 40, ""]
+        lines += [f"*{md_inline(st.answer_format)}*", ""]
+    lines += [f"**{_answer_word(lang)}:** " + "_" * 40, ""]
     return "\n".join(lines)
 
 
@@ -145,20 +223,24 @@ def sheet_markdown(sheet: Sheet, *, lang: str | None = None, solutions: bool = F
     lg = _lang_of(sheet, lang)
     name = _sheet_name(sheet)
     head = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
-    out = [f"# {md_escape(head)}", ""]
+    out = [f"# {md_inline(head)}", ""]
     for student, exercises in _by_student(sheet):
         if student is not None:
             who = tr(lg, de="Student/in", en="Student")
-            out += [f"# {who} {md_escape(printable(student))}", ""]
+            out += [f"# {who} {md_inline(printable(student))}", ""]
         for n, ex in enumerate(exercises, 1):
             if solutions:
                 k = get_kind(ex.kind)
                 st = k.statement(ex.params, lg)
-                text = st.text + "\n\n" + identity_line(ex, name, lg)
                 figs = [figure_markdown(f, lg) for f in st.figures]
                 out.append(
                     solution_markdown(
-                        f"{n}. {_title(ex, lg)}", text, k.explain(ex.params, lg), lg, figs
+                        f"{n}. {_title(ex, lg)}",
+                        st.text,
+                        k.explain(ex.params, lg),
+                        lg,
+                        figs,
+                        identity=identity_line(ex, name, lg),
                     )
                 )
             else:
@@ -167,35 +249,42 @@ def sheet_markdown(sheet: Sheet, *, lang: str | None = None, solutions: bool = F
 
 
 def _md_step(i: int, s: Step, lang: str) -> list[str]:
-    out = [f"{i}. **{s.title}**"]
-    if s.formula_tex or s.formula:
+    out = [f"{i}. **{md_inline(s.title)}**"]
+    if s.formula:
+        out.append(f"   - {tr(lang, de='Formel', en='Formula')}: {md_inline(s.formula)}")
+    if s.substitution:
         out.append(
-            f"   - {tr(lang, de='Formel', en='Formula')}: "
-            + (f"${s.formula_tex}$" if s.formula_tex else s.formula)
+            f"   - {tr(lang, de='Eingesetzt', en='Substituted')}: {md_inline(s.substitution)}"
         )
-    if s.substitution_tex or s.substitution:
-        out.append(
-            f"   - {tr(lang, de='Eingesetzt', en='Substituted')}: "
-            + (f"${s.substitution_tex}$" if s.substitution_tex else s.substitution)
-        )
-    if s.exact_tex or s.exact:
-        val = f"${s.exact_tex}$" if s.exact_tex else s.exact
-        if s.decimal and s.decimal != s.exact:
-            val += f" ≈ {s.decimal}"
+    if s.exact or s.decimal:
+        val = md_inline(s.exact or s.decimal)
+        if s.exact and s.decimal and s.decimal != s.exact:
+            val += f" ≈ {md_inline(s.decimal)}"
         out.append(f"   - {tr(lang, de='Wert', en='Value')}: {val}")
-    elif s.decimal:
-        out.append(f"   - {tr(lang, de='Wert', en='Value')}: {s.decimal}")
     if s.note:
-        out.append(f"   - *{s.note}*")
+        out.append(f"   - *{md_inline(s.note)}*")
     return out
 
 
 def solution_markdown(
-    title: str, statement: str, sol: Solution, lang: str, figures: Sequence[str] = ()
+    title: str,
+    statement: str,
+    sol: Solution,
+    lang: str,
+    figures: Sequence[str] = (),
+    *,
+    identity: str = "",
 ) -> str:
     """A worked solution as Markdown; ``figures`` are the statement's figures, already
-    rendered (:func:`cgtutor.outputs.markdown.figure_markdown`), shown after the statement."""
-    lines = [f"### {title}", "", statement, ""]
+    rendered (:func:`cgtutor.outputs.markdown.figure_markdown`), shown after the statement.
+    ``title``, ``statement`` and ``identity`` are plain text (escaped here); the steps are
+    written from their plain Unicode fields, so a plain and a math-aware renderer show the
+    same."""
+    lines = [f"### {md_inline(title)}", ""]
+    for p in _paragraphs(statement):
+        lines += [p, ""]
+    if identity:
+        lines += [f"*{md_inline(identity)}*", ""]
     for fig in figures:
         lines += [fig.rstrip("\n"), ""]
     lines.append(f"**{tr(lang, de='Lösungsweg', en='Worked solution')}**")
@@ -203,10 +292,11 @@ def solution_markdown(
     for i, s in enumerate(sol.steps, 1):
         lines.extend(_md_step(i, s, lang))
     lines.append("")
-    ans = f"${sol.answer_tex}$" if sol.answer_tex else sol.answer_exact
-    lines.append(f"**{tr(lang, de='Ergebnis', en='Answer')}:** {ans}")
+    lines.append(f"**{tr(lang, de='Ergebnis', en='Answer')}:** {md_inline(sol.answer_exact)}")
     if sol.answer_decimal and sol.answer_decimal != sol.answer_exact:
-        lines.append(f"({tr(lang, de='dezimal', en='decimal')}: {sol.answer_decimal})")
+        lines.append("")
+        lines.append(f"({tr(lang, de='dezimal', en='decimal')}: {md_inline(sol.answer_decimal)})")
     for c in sol.conventions:
-        lines.append(f"> {c}")
+        lines.append("")
+        lines.append(f"> {md_inline(c)}")
     return "\n".join(lines) + "\n"

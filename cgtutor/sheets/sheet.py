@@ -15,7 +15,8 @@ from collections.abc import Mapping
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.errors import SheetError
+from cgtutor.answers import visible
+from cgtutor.errors import DomainError, SheetError
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import DEFAULT_LANG, LANGS
 from cgtutor.records import Record
@@ -27,6 +28,13 @@ if TYPE_CHECKING:  # pathlib costs ~3 ms at start-up; os.path does the job here
 MAX_SEED = 2**63 - 1
 #: Reserved exercise keys (everything else belongs to the kind).
 RESERVED_KEYS = ("id", "kind", "seed", "variant", "title", "student")
+#: The most shared ``[[exercise]]`` tables (no ``student``) in one sheet: ten kinds of
+#: ``cgtutor sheet --kind KIND:100``. Checked before any exercise is validated.
+MAX_EXERCISES = 1_000
+#: The most per-student ``[[exercise]]`` tables (with ``student``) in one sheet, and the
+#: longest ``students`` list: the roster limit (10,000 students).
+MAX_STUDENT_ENTRIES = 10_000
+MAX_STUDENTS = 10_000
 
 
 class Exercise(Record):
@@ -102,6 +110,10 @@ def parse_sheet(text: str, *, file: str | None = None, only: str | None = None) 
     """Parse and validate a sheet's TOML text. Errors name the file, line, exercise, field."""
     try:
         data = tomllib.loads(text)
+    except RecursionError:  # tomllib reads nested arrays and tables recursively
+        raise SheetError(
+            "TOML syntax error: arrays or tables are nested too deeply", file=file
+        ) from None
     except tomllib.TOMLDecodeError as e:
         msg = str(e)
         line = col = None
@@ -112,6 +124,8 @@ def parse_sheet(text: str, *, file: str | None = None, only: str | None = None) 
             line, col = int(m.group(1)), int(m.group(2))
             msg = msg[: m.start()].strip()
         raise SheetError(f"TOML syntax error: {msg}", file=file, line=line, column=col) from None
+    except ValueError:  # an integer of more than 4,300 digits (int()'s own limit)
+        raise SheetError("TOML syntax error: a number has too many digits", file=file) from None
     return sheet_from_data(data, file=file, only=only)
 
 
@@ -130,11 +144,12 @@ def sheet_from_data(
             f"must be one of {', '.join(LANGS)}, got {lang!r}", file=file, field="lang"
         )
     seed = data.get("seed")
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
-        raise SheetError("must be a whole number ≥ 0", file=file, field="seed")
+    if seed is not None and not _is_seed(seed):
+        raise SheetError(f"must be a whole number from 0 to {MAX_SEED}", file=file, field="seed")
     raw = data.get("exercise", [])
     if not isinstance(raw, list) or not raw:
         raise SheetError("has no [[exercise]] tables", file=file)
+    _check_counts(data, raw, file)
     exercises: list[Exercise] = []
     seen: set[str] = set()
     for n, table in enumerate(raw, start=1):
@@ -143,6 +158,34 @@ def sheet_from_data(
         k: v for k, v in data.items() if k not in ("title", "lang", "language", "seed", "exercise")
     }
     return Sheet(title=title, lang=lang, exercises=exercises, path=file, seed=seed, meta=meta)
+
+
+def _is_seed(x: Any) -> bool:
+    return isinstance(x, int) and not isinstance(x, bool) and 0 <= x <= MAX_SEED
+
+
+def _check_counts(data: Mapping[str, Any], raw: list[Any], file: str | None) -> None:
+    """The size limits of a sheet, checked before any exercise is validated."""
+    personal = sum(1 for t in raw if isinstance(t, Mapping) and "student" in t)
+    if len(raw) - personal > MAX_EXERCISES:
+        raise SheetError(
+            f"has {len(raw) - personal:,} [[exercise]] tables; a sheet may have at most "
+            f"{MAX_EXERCISES:,} (split it into several sheets)",
+            file=file,
+        )
+    if personal > MAX_STUDENT_ENTRIES:
+        raise SheetError(
+            f"has {personal:,} per-student [[exercise]] tables (with 'student'); a sheet may "
+            f"have at most {MAX_STUDENT_ENTRIES:,}",
+            file=file,
+        )
+    students = data.get("students")
+    if isinstance(students, list) and len(students) > MAX_STUDENTS:
+        raise SheetError(
+            f"lists {len(students):,} students; at most {MAX_STUDENTS:,} are allowed",
+            file=file,
+            field="students",
+        )
 
 
 def _exercise_from_table(
@@ -176,6 +219,10 @@ def _exercise_from_table(
         )
     params = {k: v for k, v in table.items() if k not in RESERVED_KEYS}
     seed = table.get("seed")
+    if seed is not None and not _is_seed(seed):
+        raise SheetError(
+            f"must be a whole number from 0 to {MAX_SEED}", file=file, exercise=ex_id, field="seed"
+        )
     student = table.get("student")
     variant = table.get("variant")
     if only is not None and ex_id != only:
@@ -184,6 +231,8 @@ def _exercise_from_table(
         clean = get_kind(kind).validate(params, exercise=ex_id)
     except SheetError as e:
         raise SheetError(e.detail, file=file, exercise=ex_id, field=e.field) from None
+    except DomainError as e:  # a check below the fields' own: still name the place
+        raise SheetError(str(e), file=file, exercise=ex_id) from None
     return Exercise(
         id=ex_id,
         kind=kind,
@@ -196,12 +245,15 @@ def _exercise_from_table(
 
 
 def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
+    """Read and validate the sheet file ``path`` (a regular file of at most
+    :data:`~cgtutor.sheets.files.MAX_SHEET_BYTES`, UTF-8); see :func:`parse_sheet`."""
+    from cgtutor.sheets.files import MAX_SHEET_BYTES, UnreadableFileError, read_limited
+
     name = os.fspath(path)
     try:
-        with open(name, "rb") as f:
-            raw = f.read()
-    except OSError as e:
-        raise SheetError(f"cannot be read: {e.strerror}", file=name) from None
+        raw = read_limited(name, MAX_SHEET_BYTES, "sheet")
+    except UnreadableFileError as e:
+        raise SheetError(e.detail, file=name) from None
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
@@ -210,15 +262,62 @@ def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
 
 
 # -- writing ---------------------------------------------------------------------------
+class _NotTextError(ValueError):
+    """A string with a lone surrogate (no Unicode text: it has no UTF-8 form)."""
+
+    def __init__(self, ch: str):
+        super().__init__(
+            f"contains U+{ord(ch):04X}, a lone surrogate (a byte that is not UTF-8, e.g. "
+            "from the command line), which cannot be written to a sheet"
+        )
+
+
+#: The short escapes of TOML basic strings.
+_TOML_ESCAPES = {
+    '"': '\\"',
+    "\\": "\\\\",
+    "\b": "\\b",
+    "\t": "\\t",
+    "\n": "\\n",
+    "\f": "\\f",
+    "\r": "\\r",
+}
+
+
+def _toml_string(text: str) -> str:
+    """``text`` as a TOML basic string: the quote, the backslash and every control character
+    escaped (TOML 1.0 requires U+0000–U+001F and U+007F to be; C1 controls, text-direction
+    and other invisible characters are escaped too, so the file shows them). A lone
+    surrogate raises :class:`_NotTextError`."""
+    if text.isprintable() and '"' not in text and "\\" not in text:
+        return f'"{text}"'
+    import unicodedata
+
+    out = ['"']
+    for ch in text:
+        esc = _TOML_ESCAPES.get(ch)
+        if esc is not None:
+            out.append(esc)
+            continue
+        cat = unicodedata.category(ch)
+        if cat == "Cs":
+            raise _NotTextError(ch)
+        if cat in ("Cc", "Cf", "Zl", "Zp"):
+            cp = ord(ch)
+            out.append(f"\\u{cp:04X}" if cp < 0x10000 else f"\\U{cp:08X}")
+        else:
+            out.append(ch)
+    out.append('"')
+    return "".join(out)
+
+
 def _toml_value(v: Any) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, int | float):
         return repr(v)
     if isinstance(v, str):
-        import json
-
-        return json.dumps(v, ensure_ascii=False)
+        return _toml_string(v)
     if isinstance(v, Mapping):
         return "{ " + ", ".join(f"{_toml_key(k)} = {_toml_value(x)}" for k, x in v.items()) + " }"
     if isinstance(v, list | tuple):
@@ -232,17 +331,27 @@ def _toml_key(k: str) -> str:
     return k if re.fullmatch(r"[A-Za-z0-9_-]+", k) else _toml_value(k)
 
 
+def _toml_line(key: str, value: Any, exercise: str | None = None) -> str:
+    try:
+        return f"{_toml_key(key)} = {_toml_value(value)}"
+    except _NotTextError as e:
+        raise SheetError(str(e), exercise=exercise, field=key) from None
+
+
 def dump_sheet(sheet: Sheet, *, header: str = "") -> str:
-    lines = [f"# {h}" for h in header.splitlines()] if header else []
-    lines.append(f"title = {_toml_value(sheet.title)}")
-    lines.append(f"lang = {_toml_value(sheet.lang)}")
+    """The sheet as TOML text that :func:`parse_sheet` reads back to the same sheet (every
+    string escaped as TOML requires). Raises :class:`~cgtutor.errors.SheetError` naming the
+    field for a string that is not Unicode text (a lone surrogate)."""
+    lines = [f"# {visible(h)}" for h in header.splitlines()] if header else []
+    lines.append(_toml_line("title", sheet.title))
+    lines.append(_toml_line("lang", sheet.lang))
     if sheet.seed is not None:
         lines.append(f"seed = {sheet.seed}")
     for k, v in sheet.meta.items():
-        lines.append(f"{_toml_key(k)} = {_toml_value(v)}")
+        lines.append(_toml_line(k, v))
     for ex in sheet.exercises:
         lines.append("")
         lines.append("[[exercise]]")
         for k, v in ex.to_table().items():
-            lines.append(f"{_toml_key(k)} = {_toml_value(v)}")
+            lines.append(_toml_line(k, v, ex.id))
     return "\n".join(lines) + "\n"

@@ -2,16 +2,40 @@
 
 A sheet made with ``cgtutor sheet --roster`` has a top-level ``seed``, ``per_student = true``
 and a ``students`` list; its seed-less entries are samples, and each student's variant of
-such an entry is ``generate(kind, stable_seed(sheet seed, student, exercise id))``.
+such an entry is ``generate(kind, variant_seed(sheet seed, student, exercise id))``.
 :func:`resolve_variant` (grading), :func:`expand_variants` (exports, answer keys, student
 files) and :func:`derive_variant` all follow this rule; nothing else derives a variant.
+
+**Secret sheets.** A sheet that records ``secret_id`` derives its variants from a course
+secret (:mod:`cgtutor.sheets.secret`): ``variant_seed = HMAC-SHA256(secret, [sheet seed,
+student, exercise id])``, so nobody without the secret can rebuild a student's exercise from
+what the student was given. A sheet without ``secret_id`` uses the public
+``stable_seed(sheet seed, student, exercise id)`` (SHA-256) as before. The secret is the one the
+sheet carries (:func:`cgtutor.sheets.secret.with_secret`), else the ``cgtutor-secret`` found
+next to the sheet or above it.
+
+**Codes.** Every variant has an opaque code (:func:`variant_code`), printed on what students
+receive instead of a seed; :func:`find_code` finds the variant of a code (for a secret sheet
+only with the secret).
 """
 
 from __future__ import annotations
 
+import re
+from typing import TYPE_CHECKING, Any
+
 from cgtutor import records
 from cgtutor.errors import CgtutorError, SheetError
 from cgtutor.sheets.sheet import Exercise, Sheet, generate, stable_seed
+
+if TYPE_CHECKING:
+    from cgtutor.sheets.secret import CourseSecret
+
+#: Hex digits of a variant's code (48 bits: codes of 100 000 variants collide with odds
+#: below 1 in 50 000, and a collision is reported, never guessed).
+VARIANT_CODE_LENGTH = 12
+#: What a code looks like (lower-case hex digits, as printed).
+CODE_PATTERN = re.compile(rf"[0-9a-f]{{{VARIANT_CODE_LENGTH}}}")
 
 
 class UnknownStudentError(CgtutorError):
@@ -22,21 +46,106 @@ class UnknownExerciseError(CgtutorError):
     """The sheet has no exercise with this id."""
 
 
-def exercise_seed(sheet_seed: int, ex_id: str) -> int:
-    """The seed of shared exercise ``ex_id``: ``stable_seed(sheet_seed, ex_id)``."""
+class SecretRequiredError(CgtutorError):
+    """The sheet's variants derive from a course secret that was not found."""
+
+
+def exercise_seed(sheet_seed: int, ex_id: str, secret: CourseSecret | None = None) -> int:
+    """The seed of shared exercise ``ex_id``: ``stable_seed(sheet_seed, ex_id)``, or with a
+    course secret ``HMAC(secret, ["exercise", sheet_seed, ex_id])``."""
+    if secret is not None:
+        return secret.derive("cgtutor-exercise", sheet_seed, ex_id)
     return stable_seed(sheet_seed, ex_id)
 
 
-def variant_seed(sheet_seed: int, student: str, ex_id: str) -> int:
+def variant_seed(
+    sheet_seed: int, student: str, ex_id: str, secret: CourseSecret | None = None
+) -> int:
     """The seed of student ``student``'s variant of ``ex_id``:
-    ``stable_seed(sheet_seed, student, ex_id)``.
+    ``stable_seed(sheet_seed, student, ex_id)``, or with a course secret
+    ``HMAC-SHA256(secret, ["variant", sheet_seed, student, ex_id])`` (63 bits).
 
     Example
     -------
     >>> variant_seed(1, "anna", "mipmap-1") == stable_seed(1, "anna", "mipmap-1")
     True
     """
+    if secret is not None:
+        return secret.derive("cgtutor-variant", sheet_seed, student, ex_id)
     return stable_seed(sheet_seed, student, ex_id)
+
+
+def seed_code(kind: str, seed: int) -> str:
+    """The code of the generated variant ``kind@seed``: SHA-256 of both, one way (the seed
+    cannot be read back from it)."""
+    import hashlib
+    import json
+
+    blob = json.dumps(["cgtutor-code", kind, int(seed)]).encode("ascii")
+    return hashlib.sha256(blob).hexdigest()[:VARIANT_CODE_LENGTH]
+
+
+def variant_code(ex: Exercise) -> str:
+    """A short opaque code naming a variant, printed on what students receive.
+
+    A generated exercise (it has a seed) gets :func:`seed_code` of its kind and seed; a
+    hand-written one a hash of its kind and parameters (SHA-256), so a hand-edited copy is
+    noticed. Neither gives the seed or the parameters back.
+
+    Example
+    -------
+    >>> variant_code(Exercise("a", "mipmap", {"channel": [[1]]}))
+    'eaa61a7a5055'
+    """
+    if ex.seed is not None:
+        return seed_code(ex.kind, ex.seed)
+    import hashlib
+    import json
+
+    blob = json.dumps({"kind": ex.kind, "params": ex.params}, sort_keys=True, ensure_ascii=True)
+    return hashlib.sha256(blob.encode("ascii")).hexdigest()[:VARIANT_CODE_LENGTH]
+
+
+def looks_like_code(text: str) -> bool:
+    """True for a text written like a variant code (twelve hex digits)."""
+    return CODE_PATTERN.fullmatch(text.strip().lower()) is not None
+
+
+def needs_secret(sheet: Sheet) -> bool:
+    """True for a sheet whose variants derive from a course secret (it records ``secret_id``)."""
+    return isinstance(sheet.meta.get("secret_id"), str)
+
+
+def sheet_secret(sheet: Sheet, secret: CourseSecret | None = None) -> CourseSecret | None:
+    """The course secret of ``sheet``: None for a sheet without ``secret_id``; else ``secret``,
+    the one the sheet carries, or the ``cgtutor-secret`` found next to it or above.
+
+    Raises
+    ------
+    SecretRequiredError
+        No secret was found.
+    cgtutor.sheets.secret.SecretError
+        The secret found is not the one the sheet was made with (its id differs), or the file
+        is not private.
+    """
+    if not needs_secret(sheet):
+        return None
+    from cgtutor.sheets import secret as sec
+
+    want = sheet.meta["secret_id"]
+    found = secret or sec.attached_secret(sheet) or sec.find_secret(sheet.path)
+    if found is None:
+        where = f" next to {sheet.path} or above it" if sheet.path else ""
+        raise SecretRequiredError(
+            f"{sheet.path or 'the sheet'}: its variants derive from a course secret (id "
+            f"{want}), and no {sec.SECRET_FILE} was found{where}; give it with --secret FILE"
+        )
+    if found.id != want:
+        raise sec.SecretError(
+            f"{found.path or 'the secret given'} is not the course secret of "
+            f"{sheet.path or 'the sheet'} (its id is {found.id}, the sheet needs {want})"
+        )
+    return found
 
 
 def is_per_student(sheet: Sheet) -> bool:
@@ -73,18 +182,22 @@ def students_of(sheet: Sheet) -> list[str]:
     return list(dict.fromkeys([*listed, *explicit]))
 
 
-def derive_variant(sheet: Sheet, ex: Exercise, student: str) -> Exercise:
+def derive_variant(
+    sheet: Sheet, ex: Exercise, student: str, secret: CourseSecret | None = None
+) -> Exercise:
     """Student ``student``'s variant of the seed-less entry ``ex`` of a per-student sheet:
-    ``generate(kind, stable_seed(sheet.seed, student, ex.id))``, with ``student`` and
-    ``variant = "KIND@SEED"`` set."""
+    ``generate(kind, variant_seed(sheet.seed, student, ex.id, secret))`` (the secret of a
+    secret sheet: :func:`sheet_secret`), with ``student`` and ``variant = "KIND@SEED"`` set."""
     if sheet.seed is None:
         raise SheetError("has no seed to derive variants from", file=sheet.path, field="seed")
-    seed = variant_seed(sheet.seed, student, ex.id)
+    seed = variant_seed(sheet.seed, student, ex.id, sheet_secret(sheet, secret))
     g = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
     return records.replace(g, student=student, variant=f"{ex.kind}@{seed}")
 
 
-def resolve_variant(sheet: Sheet, student: str, exercise_id: str) -> Exercise:
+def resolve_variant(
+    sheet: Sheet, student: str, exercise_id: str, secret: CourseSecret | None = None
+) -> Exercise:
     """The exercise ``exercise_id`` as student ``student`` got it.
 
     The rule (docs/sheets.md, "Per-student variants"; ``cgtutor sheet --roster`` writes it):
@@ -102,6 +215,8 @@ def resolve_variant(sheet: Sheet, student: str, exercise_id: str) -> Exercise:
     ------
     UnknownStudentError, UnknownExerciseError
         As above (both are :class:`~cgtutor.errors.CgtutorError`).
+    SecretRequiredError
+        A derived variant of a secret sheet, and no secret (:func:`sheet_secret`).
 
     Example
     -------
@@ -125,19 +240,90 @@ def resolve_variant(sheet: Sheet, student: str, exercise_id: str) -> Exercise:
             roster = _listed(sheet)
             if roster is not None and student not in roster:
                 raise UnknownStudentError(f"student {student!r} is not on the sheet's roster")
-            return derive_variant(sheet, shared, student)
+            return derive_variant(sheet, shared, student, secret)
         return shared
     if others:
         raise UnknownStudentError(f"the sheet has no variant of {exercise_id!r} for {student!r}")
     raise UnknownExerciseError(f"the sheet has no exercise {exercise_id!r}")
 
 
-def expand_variants(sheet: Sheet) -> Sheet:
+def resolve_code(sheet: Sheet, code: str, secret: CourseSecret | None = None) -> Exercise:
+    """The variant whose code (:func:`variant_code`, as printed on a student's sheet) is
+    ``code``, by the rule of :func:`resolve_variant`.
+
+    Raises
+    ------
+    UnknownExerciseError
+        No variant of the sheet has this code.
+    SecretRequiredError
+        A secret sheet, and no secret (:func:`sheet_secret`).
+    """
+    found = find_code(sheet, code, secret) if looks_like_code(code) else None
+    if found is None:
+        raise UnknownExerciseError(f"no variant of the sheet has the code {code.strip()!r}")
+    student, ex_id = found
+    if student is None:
+        return next(e for e in sheet.exercises if e.id == ex_id and e.student is None)
+    return resolve_variant(sheet, student, ex_id, secret)
+
+
+def variant_codes(sheet: Sheet, secret: CourseSecret | None = None) -> dict[str, list[Any]]:
+    """Every code of the sheet → the ``(student or None, exercise id)`` pairs it names.
+
+    Derived variants are named by their seeds alone (:func:`seed_code`), so no exercise is
+    generated: a roster of thousands is indexed in a fraction of a second. For a secret
+    sheet with derived variants the secret is needed (:func:`sheet_secret`).
+    """
+    out: dict[str, list[Any]] = {}
+
+    def add(code: str, who: str | None, ex_id: str) -> None:
+        pairs = out.setdefault(code, [])
+        if (who, ex_id) not in pairs:
+            pairs.append((who, ex_id))
+
+    derive = is_per_student(sheet)
+    samples = [e for e in sheet.exercises if e.student is None and e.seed is None and derive]
+    sample_ids = {id(e) for e in samples}
+    for ex in sheet.exercises:
+        if id(ex) not in sample_ids:
+            add(variant_code(ex), ex.student, ex.id)
+    if samples and sheet.seed is not None:
+        key = sheet_secret(sheet, secret)
+        for sid in roster_of(sheet):
+            for ex in samples:
+                seed = variant_seed(sheet.seed, sid, ex.id, key)
+                add(seed_code(ex.kind, seed), sid, ex.id)
+    return out
+
+
+def find_code(
+    sheet: Sheet, code: str, secret: CourseSecret | None = None
+) -> tuple[str | None, str] | None:
+    """The ``(student or None, exercise id)`` whose variant has ``code``, or None.
+
+    Raises
+    ------
+    CgtutorError
+        Two variants share the code (a collision; name the exercise and student instead).
+    """
+    want = code.strip().lower()
+    pairs = variant_codes(sheet, secret).get(want, [])
+    if len(pairs) > 1:
+        names = ", ".join(f"{e} ({s})" if s else e for s, e in pairs)
+        raise CgtutorError(
+            f"the code {want} names several variants ({names}); give the exercise id and "
+            "--student instead"
+        )
+    return pairs[0] if pairs else None
+
+
+def expand_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Sheet:
     """The sheet with every per-student variant explicit (other sheets are returned as is).
 
     For each student of ``students`` (in order) and each seed-less, student-less entry, the
     derived variant; entries with their own seed stay shared (the same for everyone) and
-    come first; explicit per-student entries are kept.
+    come first; explicit per-student entries are kept. The secret of a secret sheet is read
+    once (:func:`sheet_secret`).
     """
     if not is_per_student(sheet):
         return sheet
@@ -145,15 +331,9 @@ def expand_variants(sheet: Sheet) -> Sheet:
     shared = [e for e in sheet.exercises if e.student is None and e.seed is not None]
     samples = [e for e in sheet.exercises if e.student is None and e.seed is None]
     explicit = [e for e in sheet.exercises if e.student is not None]
+    key = sheet_secret(sheet, secret) if samples and students else None
     out = list(shared)
     for sid in students:
-        out.extend(derive_variant(sheet, ex, sid) for ex in samples)
+        out.extend(derive_variant(sheet, ex, sid, key) for ex in samples)
     out.extend(explicit)
-    return Sheet(
-        title=sheet.title,
-        lang=sheet.lang,
-        exercises=out,
-        path=sheet.path,
-        seed=sheet.seed,
-        meta=dict(sheet.meta),
-    )
+    return records.replace(sheet, exercises=out, meta=dict(sheet.meta))
