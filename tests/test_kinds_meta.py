@@ -70,7 +70,7 @@ def _credit_without(exp, nulls, changed_parts, given):
     return sum(credited) / sum(counted) if any(counted) else 0.0
 
 
-@pytest.mark.slow
+@pytest.mark.slow  # 1,000 seeds per kind
 @pytest.mark.parametrize("name", kind_names())
 def test_round_trip_over_seeds(name):
     """Over 1,000 generated variants: the key is correct; a null answer (all zeros, a copied
