@@ -1,15 +1,35 @@
-"""File helpers: atomic writes (:class:`AtomicOutput`, :func:`atomic_write`) and safe names for
-files derived from untrusted ids."""
+"""File helpers: sets of files replaced as a unit (:class:`FileSet`), atomic single files
+(:class:`AtomicOutput`, :func:`atomic_write`), input files opened safely
+(:func:`open_regular`) and safe names for files derived from untrusted ids."""
 
 from __future__ import annotations
 
+import errno
+import io
 import os
 import re
+import stat
 import unicodedata
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
-from typing import TextIO
+from typing import BinaryIO, TextIO
 
-__all__ = ["MAX_STEM", "NEW_FILE_MODE", "AtomicOutput", "atomic_write", "inside", "safe_stem"]
+from cgtutor.errors import CgtutorError, InputFileError
+
+__all__ = [
+    "EXISTS_MESSAGE",
+    "MAX_STEM",
+    "NEW_FILE_MODE",
+    "AtomicOutput",
+    "FileSet",
+    "OutputError",
+    "OutputExistsError",
+    "atomic_write",
+    "inside",
+    "open_regular",
+    "safe_stem",
+]
 
 #: The longest file-name stem derived from an id.
 MAX_STEM = 80
@@ -17,17 +37,408 @@ MAX_STEM = 80
 #: atomically written file gets the permissions a plain write would give it (0644 under
 #: umask 022).
 NEW_FILE_MODE = 0o666
+#: What a :class:`FileSet` that may not overwrite says when a target exists (``{path}``).
+EXISTS_MESSAGE = "{path} exists; use --force to overwrite it."
+
+# link() is not supported on this file system (vfat, some FUSE file systems).
+_NO_LINK = {errno.EPERM, errno.EOPNOTSUPP, errno.ENOTSUP, errno.EMLINK, errno.ENOSYS}
+
+
+class OutputError(CgtutorError, OSError):
+    """An output file that cannot be written: full disk, read-only file system, no permission,
+    a missing folder, a file where a folder should be. ``str(err)`` names the file. It is
+    also an :class:`OSError`, so code that catches those keeps working."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
+
+
+class OutputExistsError(OutputError):
+    """A target of a :class:`FileSet` that may not overwrite exists (a dangling symlink counts)."""
+
+
+def _reason(err: OSError) -> str:
+    return err.strerror or str(err)
+
+
+def _output_error(path: Path | str, err: BaseException) -> BaseException:
+    """``err`` as an :class:`OutputError` naming ``path`` (other exceptions unchanged)."""
+    if isinstance(err, OutputError) or not isinstance(err, OSError):
+        return err
+    if err.errno == errno.ENOTDIR:
+        return OutputError(f"{path}: cannot write: a part of the path is a file, not a folder")
+    if err.errno == errno.ENOENT and not os.path.isdir(Path(path).parent):
+        return OutputError(f"{path}: cannot write: the folder {Path(path).parent} does not exist")
+    return OutputError(f"{path}: cannot write: {_reason(err)}")
+
+
+class _RawOut(io.FileIO):
+    """The raw file under a :class:`FileSet` text file: a failed write (a full disk) raises
+    :class:`OutputError` naming the target, not the temporary file."""
+
+    target = ""
+
+    def write(self, b: bytes | bytearray | memoryview) -> int:  # type: ignore[override]
+        try:
+            return super().write(b)
+        except OSError as e:
+            raise _output_error(self.target, e) from None
+
+
+class _Entry:
+    __slots__ = ("path", "target", "file", "tmp", "unnamed")
+
+    def __init__(self, path: Path, target: Path, file: TextIO, tmp: str | None):
+        self.path = path  # as given (messages)
+        self.target = target  # where the file goes (a symlink's target when followed)
+        self.file = file
+        self.tmp = tmp  # the temporary file's name; None for an unnamed O_TMPFILE
+        self.unnamed = tmp is None
+
+
+class FileSet:
+    """Files that are replaced together, as a unit (context manager).
+
+    :meth:`open` gives, for each target, a text file (UTF-8, no newline translation; bytes
+    go to ``file.buffer``) that is a temporary file in the target's folder: an unnamed
+    ``O_TMPFILE`` on Linux (nothing is left behind even after SIGKILL), else a hidden
+    ``.NAME.*.tmp``; either is created with :data:`NEW_FILE_MODE` less the umask, as
+    ``open()`` creates a file. :meth:`commit` then
+
+    1. flushes and fsyncs every temporary file (a full disk fails here, before any target
+       changed);
+    2. puts them in place in the order they were opened (put the file that marks the set as
+       complete last), then fsyncs the folders. Without ``overwrite`` each file is linked to
+       its name with ``link()``, which fails when the name exists (a dangling symlink too):
+       the existence check is atomic, so of two runs started together one gets the files and
+       the other :class:`OutputExistsError`. With ``overwrite`` each replaces its target with
+       ``rename()``; ``follow_symlinks`` writes through a symlink to its target (the link
+       stays), else the link itself is replaced.
+
+    An error while committing undoes what was done (new names removed, replaced files
+    restored from hard links taken just before), so the old set stays whole; SIGINT, SIGTERM
+    and SIGHUP wait until the commit is done. Only a SIGKILL or a power cut during the few
+    renames themselves (microseconds) can leave a mix. Leaving the block without
+    :meth:`commit` (an error, Ctrl-C) discards every temporary file and the folders
+    :meth:`open` created. Errors of the file system are :class:`OutputError` naming the file.
+
+    Example
+    -------
+    >>> import tempfile, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> with FileSet(overwrite=False) as fs:
+    ...     _ = fs.open(d / "a.txt").write("a\\n")
+    ...     _ = fs.open(d / "b.txt").write("b\\n")
+    ...     fs.commit()
+    >>> sorted(p.name for p in d.iterdir())
+    ['a.txt', 'b.txt']
+    """
+
+    def __init__(
+        self,
+        *,
+        overwrite: bool = True,
+        follow_symlinks: bool = False,
+        errors: str = "strict",
+        exists_message: str = EXISTS_MESSAGE,
+    ):
+        self.overwrite = overwrite
+        self.follow_symlinks = follow_symlinks
+        self.errors = errors
+        self.exists_message = exists_message
+        self.entries: list[_Entry] = []
+        self.created: list[Path] = []  # folders made by open(), outermost first
+        self.committed = False
+
+    def __enter__(self) -> FileSet:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if not self.committed:
+            self.discard()
+
+    # -- opening ---------------------------------------------------------------------------
+    def open(self, path: Path | str, *, make_parents: bool = False) -> TextIO:
+        """A new temporary file for ``path`` (the folder is created with ``make_parents``)."""
+        p = Path(path)
+        target = p
+        if self.overwrite and self.follow_symlinks and os.path.islink(p):
+            target = Path(os.path.realpath(p))
+        if make_parents:
+            self._make_parents(p, target.parent)
+        if os.path.isdir(target) and not os.path.islink(target):
+            raise OutputError(f"{p} is a folder; cannot write the file there")
+        key = os.path.normcase(os.path.abspath(target))
+        if any(os.path.normcase(os.path.abspath(e.target)) == key for e in self.entries):
+            raise OutputError(f"{p}: two outputs would be written to the same file")
+        try:
+            fd, tmp = _create_temp(target)
+        except OSError as e:
+            raise _output_error(p, e) from None
+        raw = _RawOut(fd, "w")
+        raw.target = str(p)
+        buf = io.BufferedWriter(raw)  # type: ignore[type-var]
+        file = io.TextIOWrapper(buf, encoding="utf-8", errors=self.errors, newline="")
+        self.entries.append(_Entry(p, target, file, tmp))
+        return file
+
+    def _make_parents(self, shown: Path, folder: Path) -> None:
+        missing = []
+        d = folder
+        while not os.path.isdir(d):
+            if os.path.lexists(d):
+                raise OutputError(f"{shown}: cannot write: {d} is a file, not a folder")
+            missing.append(d)
+            if d.parent == d:
+                break
+            d = d.parent
+        for d in reversed(missing):
+            try:
+                os.mkdir(d)
+            except FileExistsError:
+                if not os.path.isdir(d):
+                    raise OutputError(f"{shown}: cannot write: {d} is a file, not a folder") \
+                        from None  # fmt: skip
+                continue
+            except OSError as e:
+                raise OutputError(f"{shown}: cannot create the folder {d}: {_reason(e)}") \
+                    from None  # fmt: skip
+            self.created.append(d)
+
+    # -- committing ------------------------------------------------------------------------
+    def commit(self) -> None:
+        """Sync every file, then put them all in place (see the class)."""
+        if self.committed:
+            return
+        entries = self.entries
+        for e in entries:
+            try:
+                e.file.flush()
+                os.fsync(e.file.fileno())
+            except OSError as err:
+                raise _output_error(e.path, err) from None
+        with _signals_held():
+            if self.overwrite:
+                self._replace_all(entries)
+            else:
+                self._link_all(entries)
+            self.committed = True
+            for e in entries:
+                _close_quietly(e.file)
+            for d in dict.fromkeys([*(e.target.parent for e in entries),
+                                    *(c.parent for c in self.created)]):  # fmt: skip
+                _fsync_dir(d)
+
+    def _link_all(self, entries: list[_Entry]) -> None:
+        done: list[_Entry] = []
+        try:
+            for e in entries:
+                self._link_new(e)
+                done.append(e)
+        except BaseException as err:
+            for e in reversed(done):
+                _unlink(e.target)
+            raise _output_error(entries[len(done)].path, err) from None
+        for e in entries:
+            if e.tmp is not None:
+                _unlink(e.tmp)
+                e.tmp = None
+
+    def _link_new(self, e: _Entry) -> None:
+        try:  # link(): fails with EEXIST when the name exists in any form
+            if e.unnamed:
+                _link_fd(e.file.fileno(), e.target)
+            else:
+                assert e.tmp is not None
+                os.link(e.tmp, e.target, follow_symlinks=False)
+            return
+        except FileExistsError:
+            raise OutputExistsError(self.exists_message.format(path=e.path)) from None
+        except OSError as err:
+            if err.errno not in _NO_LINK or e.unnamed:
+                raise
+        # No hard links on this file system: check, then rename (not atomic; documented).
+        assert e.tmp is not None
+        if os.path.lexists(e.target):
+            raise OutputExistsError(self.exists_message.format(path=e.path))
+        os.rename(e.tmp, e.target)
+        e.tmp = None
+
+    def _replace_all(self, entries: list[_Entry]) -> None:
+        backups: list[str | None] = []
+        done = 0
+        try:
+            for e in entries:  # every temporary file gets a name before anything changes
+                if e.unnamed:
+                    e.tmp = _link_unnamed(e.file.fileno(), e.target)
+            for e in entries:  # the old files stay reachable until the set is in place
+                backups.append(_backup(e.target))
+            for e in entries:
+                assert e.tmp is not None
+                os.replace(e.tmp, e.target)
+                e.tmp = None
+                done += 1
+        except BaseException as err:
+            for e, b in zip(entries[:done], backups):
+                try:
+                    if b is not None:
+                        os.replace(b, e.target)
+                    else:
+                        os.unlink(e.target)
+                except OSError:  # pragma: no cover - nothing more can be done
+                    pass
+            for b in backups[done:]:
+                if b is not None:
+                    _unlink(b)
+            for e in entries:
+                if e.tmp is not None:
+                    _unlink(e.tmp)
+                    e.tmp = None
+            raise _output_error(entries[min(done, len(entries) - 1)].path, err) from None
+        for b in backups:
+            if b is not None:
+                _unlink(b)
+
+    # -- discarding ------------------------------------------------------------------------
+    def discard(self) -> None:
+        """Drop every temporary file (and the folders :meth:`open` created, when empty)."""
+        for e in self.entries:
+            _close_quietly(e.file)
+            if e.tmp is not None and not self.committed:
+                _unlink(e.tmp)
+                e.tmp = None
+        if not self.committed:
+            for d in reversed(self.created):
+                try:
+                    os.rmdir(d)
+                except OSError:
+                    pass
+            self.created = []
+
+
+def _create_temp(target: Path) -> tuple[int, str | None]:
+    """A temporary file in ``target``'s folder: an unnamed ``O_TMPFILE`` (name ``None``)
+    where the system has it, else a new hidden ``.NAME.*.tmp`` (``O_EXCL``, like ``mkstemp``
+    but with the permissions of ``open()``)."""
+    folder = target.parent
+    tmpfile = getattr(os, "O_TMPFILE", 0)
+    if tmpfile and os.path.isdir("/proc/self/fd"):
+        try:
+            return os.open(folder, tmpfile | os.O_WRONLY | os.O_CLOEXEC, NEW_FILE_MODE), None
+        except OSError:
+            pass  # not supported here: a named temporary file
+    flags = (os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
+             | getattr(os, "O_BINARY", 0) | getattr(os, "O_CLOEXEC", 0))  # fmt: skip
+    for _ in range(100):
+        name = str(folder / f".{target.name}.{os.urandom(6).hex()}.tmp")
+        try:
+            return os.open(name, flags, NEW_FILE_MODE), name
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, f"cannot create a temporary file next to {target}")
+
+
+def _link_fd(fd: int, dst: Path) -> None:
+    """Give the open (unnamed ``O_TMPFILE``) file ``fd`` the name ``dst``: linkat() with
+    AT_SYMLINK_FOLLOW on ``/proc/self/fd/FD`` (what ``os.link`` does given a folder fd)."""
+    dfd = os.open(dst.parent, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    try:
+        os.link(f"/proc/self/fd/{fd}", dst.name, dst_dir_fd=dfd)
+    finally:
+        os.close(dfd)
+
+
+def _link_unnamed(fd: int, target: Path) -> str:
+    """Give an unnamed ``O_TMPFILE`` a hidden name next to ``target``."""
+    for _ in range(100):
+        cand = target.parent / f".{target.name}.{os.urandom(6).hex()}.tmp"
+        try:
+            _link_fd(fd, cand)
+        except FileExistsError:
+            continue
+        return str(cand)
+    raise FileExistsError(errno.EEXIST, f"cannot name a temporary file next to {target}")
+
+
+def _backup(target: Path) -> str | None:
+    """A hidden hard link to the current ``target`` (``None`` when there is none, or the file
+    system has no hard links: then an error while committing cannot restore it)."""
+    if not os.path.lexists(target):
+        return None
+    for _ in range(100):
+        cand = str(target.parent / f".{target.name}.{os.urandom(6).hex()}.old")
+        try:
+            os.link(target, cand, follow_symlinks=False)
+        except FileExistsError:
+            continue
+        except OSError as e:
+            if e.errno in _NO_LINK:
+                return None
+            raise
+        return cand
+    return None
+
+
+def _fsync_dir(folder: Path) -> None:
+    try:
+        fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:  # some file systems cannot sync a folder; the files are synced
+        pass
+    finally:
+        os.close(fd)
+
+
+def _close_quietly(f: TextIO) -> None:
+    try:
+        f.close()
+    except OSError:  # a write that failed once fails again on close; the file is closed
+        pass
+
+
+@contextmanager
+def _signals_held() -> Iterator[None]:
+    """Hold SIGINT, SIGTERM and SIGHUP back while a set is being put in place (main thread
+    only), then deliver them as they would have been."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+
+    def hold(signum: int, frame: object) -> None:
+        caught.append(signum)
+
+    old = {}
+    for name in ("SIGINT", "SIGTERM", "SIGHUP"):
+        sig = getattr(signal, name, None)
+        if sig is None:
+            continue
+        prev = signal.getsignal(sig)
+        if prev is None or prev == signal.SIG_IGN:
+            continue
+        old[sig] = signal.signal(sig, hold)
+    try:
+        yield
+    finally:
+        for sig, prev in old.items():
+            signal.signal(sig, prev)
+        for sig in dict.fromkeys(caught):
+            signal.raise_signal(sig)
 
 
 class AtomicOutput:
-    """A text file that appears at ``path`` only when complete (context manager).
-
-    On Linux the data goes to an unnamed ``O_TMPFILE`` in the same folder (nothing is left
-    behind even after SIGKILL); elsewhere to a hidden ``.NAME.*.tmp`` file that is removed on
-    any exception. Either is created with :data:`NEW_FILE_MODE` less the umask, as ``open()``
-    creates a file. :meth:`commit` fsyncs and ``os.replace``-s it into place; leaving the block
-    without :meth:`commit` (an error, Ctrl-C) discards it and the old file stays intact.
-    ``file`` is the text file (UTF-8, no newline translation); bytes go to ``file.buffer``.
+    """A text file that appears at ``path`` only when complete (context manager): a
+    :class:`FileSet` of one file that replaces ``path`` (a symlink there is replaced, not
+    followed). :meth:`commit` fsyncs and renames it into place; leaving the block without
+    :meth:`commit` (an error, Ctrl-C) discards it and the old file stays intact. ``file`` is
+    the text file (UTF-8, no newline translation; ``errors`` as for :func:`open`); bytes go to
+    ``file.buffer``.
 
     Example
     -------
@@ -40,20 +451,11 @@ class AtomicOutput:
     'x\\n'
     """
 
-    def __init__(self, path: Path | str):
+    def __init__(self, path: Path | str, *, errors: str = "strict"):
         self.path = Path(path)
         self.dir = self.path.parent
-        self._name: str | None = None
-        fd = -1
-        tmpfile = getattr(os, "O_TMPFILE", 0)
-        if tmpfile and os.path.isdir("/proc/self/fd"):
-            try:
-                fd = os.open(self.dir, tmpfile | os.O_WRONLY, NEW_FILE_MODE)
-            except OSError:
-                fd = -1
-        if fd < 0:
-            fd, self._name = self._create_named()
-        self.file: TextIO = open(fd, "w", encoding="utf-8", newline="")  # noqa: SIM115
+        self._set = FileSet(overwrite=True, errors=errors)
+        self.file: TextIO = self._set.open(self.path)
         self.committed = False
 
     def __enter__(self) -> AtomicOutput:
@@ -61,57 +463,18 @@ class AtomicOutput:
 
     def commit(self) -> None:
         """Flush, fsync and move into place."""
-        self.file.flush()
-        os.fsync(self.file.fileno())
-        if self._name is None:
-            self._name = self._link()
-        self.file.close()
-        try:
-            os.replace(self._name, self.path)
-        except BaseException:
-            _unlink(self._name)
-            raise
+        self._set.commit()
         self.committed = True
 
-    def _create_named(self) -> tuple[int, str]:
-        """A new hidden ``.NAME.*.tmp`` next to the target (``O_EXCL``, like ``mkstemp`` but
-        with the permissions of ``open()``)."""
-        flags = (os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
-                 | getattr(os, "O_BINARY", 0))  # fmt: skip
-        for _ in range(100):
-            name = str(self.dir / f".{self.path.name}.{os.urandom(6).hex()}.tmp")
-            try:
-                return os.open(name, flags, NEW_FILE_MODE), name
-            except FileExistsError:
-                continue
-        raise FileExistsError(f"cannot create a temporary file next to {self.path}")
-
-    def _link(self) -> str:
-        dfd = os.open(self.dir, os.O_RDONLY)
-        try:
-            for _ in range(100):
-                cand = f".{self.path.name}.{os.urandom(6).hex()}.tmp"
-                try:  # linkat(AT_SYMLINK_FOLLOW): give the unnamed file a name
-                    os.link(f"/proc/self/fd/{self.file.fileno()}", cand, dst_dir_fd=dfd)
-                except FileExistsError:
-                    continue
-                return str(self.dir / cand)
-        finally:
-            os.close(dfd)
-        raise OSError(f"cannot create a temporary file next to {self.path}")
-
     def discard(self) -> None:
-        if not self.file.closed:
-            self.file.close()
-        if self._name is not None and not self.committed:
-            _unlink(self._name)
+        self._set.discard()
 
     def __exit__(self, *exc: object) -> None:
         if not self.committed:
             self.discard()
 
 
-def _unlink(name: str) -> None:
+def _unlink(name: str | Path) -> None:
     try:
         os.unlink(name)
     except FileNotFoundError:
@@ -127,6 +490,53 @@ def atomic_write(path: Path | str, data: str | bytes, *, encoding: str = "utf-8"
     with AtomicOutput(p) as out:
         out.file.buffer.write(raw)
         out.commit()
+
+
+def open_regular(path: Path | str, *, max_bytes: int | None = None) -> BinaryIO:
+    """Open an input file for reading in binary, refusing what is not a regular file (a
+    folder, a named pipe, a device such as ``/dev/zero``) or is larger than ``max_bytes``,
+    before a byte is read. The check is made on the opened file (``fstat``), so the file
+    cannot be swapped in between, and opening a named pipe does not block.
+
+    Raises :class:`~cgtutor.errors.InputFileError` naming the file.
+    """
+    p = str(path)
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    try:
+        fd = os.open(p, flags | getattr(os, "O_CLOEXEC", 0))
+    except FileNotFoundError:
+        raise InputFileError(f"{p}: no such file") from None
+    except IsADirectoryError:
+        raise InputFileError(f"{p}: not a regular file (a folder)") from None
+    except OSError as e:
+        raise InputFileError(f"{p}: cannot be read: {_reason(e)}") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise InputFileError(f"{p}: not a regular file ({_kind_of(st.st_mode)})")
+        if max_bytes is not None and st.st_size > max_bytes:
+            raise InputFileError(f"{p}: the file is too large ({st.st_size:,} bytes; the limit "
+                                 f"is {max_bytes:,})")  # fmt: skip
+        if flags & getattr(os, "O_NONBLOCK", 0):
+            os.set_blocking(fd, True)
+        return open(fd, "rb")  # noqa: SIM115 - the caller closes it
+    except BaseException:
+        os.close(fd)
+        raise
+
+
+def _kind_of(mode: int) -> str:
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISFIFO(mode):
+        return "a named pipe"
+    if stat.S_ISCHR(mode):
+        return "a character device"
+    if stat.S_ISBLK(mode):
+        return "a block device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "an unusual file"
 
 
 def safe_stem(ident: str) -> str:

@@ -240,11 +240,18 @@ def test_every_kind_of_row(tmp_path: Path, sheet: Sheet) -> None:
     # totals: students in order of first appearance; items in sheet order
     students = _rows(Path(str(out) + ".students.csv"))
     assert students[0]["student"] == "anna" and students[0]["score"] == "1"
+    # anna's malformed row (5 fields) counts among her rows, 0 toward her score (issue 16)
+    assert (students[0]["rows"], students[0]["malformed"]) == ("2", "1")
+    # the malformed rows of ids seen nowhere else (gina, kai, jan) are in the summary only
+    assert {s["student"] for s in students} == {"anna", "ben", "carl", "dora", "eva", "fritz",
+                                                "hans", "ida", "lena"}  # fmt: skip
     items = {r["exercise"]: r for r in _rows(Path(str(out) + ".items.csv"))}
     assert list(items) == ["diffus", "schattierung", "rechteck", "texturkoordinaten", "mipmap"]
     mip = items["mipmap"]
     # mipmap rows graded: anna, ben, carl, hans, lena (+ unparseable eva, ida)
     assert (mip["n"], mip["graded"], mip["correct"], mip["unparseable"]) == ("7", "5", "2", "2")
+    # the mean counts the unparseable answers as 0; mean_graded leaves them out (issue 16)
+    assert (mip["mean_score"], mip["mean_graded"]) == ("0.4286", "0.6")
     assert f"{code}=1" in mip["misconceptions"]
 
 
@@ -321,7 +328,7 @@ def test_failure_mid_write_keeps_old_report(tmp_path: Path, sheet: Sheet,
 
     def flaky_init(self: CsvRows, f: io.TextIOBase) -> None:
         real(self, f)
-        inner = self.writerow
+        inner = self.unchecked
 
         def writerow(row: tuple[object, ...]) -> None:
             calls["n"] += 1
@@ -329,7 +336,7 @@ def test_failure_mid_write_keeps_old_report(tmp_path: Path, sheet: Sheet,
                 raise OSError("disk full (simulated)")
             inner(row)
 
-        self.writerow = writerow  # type: ignore[method-assign]
+        self.unchecked = writerow  # the engine writes through it
 
     monkeypatch.setattr(CsvRows, "__init__", flaky_init)
     with pytest.raises(OSError, match="simulated"):

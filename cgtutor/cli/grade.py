@@ -10,7 +10,7 @@ from typing import Any
 
 import click
 
-from cgtutor.cli.options import force_option, lang_option, refuse_existing
+from cgtutor.cli.options import force_option, lang_option
 from cgtutor.errors import CgtutorError
 
 #: ``--jobs 0`` means one worker per CPU.
@@ -81,14 +81,19 @@ def _jobs(n: int) -> int:
     help="CSV delimiter (default: detected from the header line; \\t for a tab).",
 )
 @lang_option("Language of the feedback (default: the sheet's).")
-@force_option("Overwrite an existing report.")
+@force_option("Overwrite an existing report and its side files (a symlink is written through).")
 @click.option(
     "--summary/--no-summary", default=True, show_default=True, help="Print a summary table."
 )
+@click.option(
+    "--secret", "secret_file", type=click.Path(dir_okay=False, exists=True), default=None,
+    metavar="FILE",
+    help="The sheet's course secret (default: cgtutor-secret next to the sheet or above it).",
+)  # fmt: skip
 def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None, jobs: int,
               student_column: str, exercise_column: str, answer_column: str,
               encoding: str | None, delimiter: str | None, lang: str | None, force: bool,
-              summary: bool) -> None:  # fmt: skip
+              summary: bool, secret_file: str | None = None) -> None:  # fmt: skip
     """Grade a file of answers (CSV, TSV or JSON Lines) against SHEET.
 
     Columns student, exercise, answer (names configurable). Every input row appears in the
@@ -114,21 +119,25 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
         import codecs
 
         try:
-            codecs.lookup(encoding)
+            info = codecs.lookup(encoding)
         except LookupError:
             raise CgtutorError(f"--encoding: unknown encoding {encoding!r}") from None
+        if not getattr(info, "_is_text_encoding", True):  # rot13, zlib, base64, …
+            raise CgtutorError(f"--encoding: {encoding!r} is not a text encoding")
     if fmt is None:
         fmt = "json" if out is not None and out.suffix.lower() == ".json" else "csv"
     if out is not None:
-        refuse_existing(out, force)
-        if answers.exists() and out.resolve() == answers.resolve():
-            raise CgtutorError(f"{out}: the report would overwrite the answers file")
-        if not out.parent.is_dir() and str(out.parent):
-            raise CgtutorError(f"{out}: the folder {out.parent} does not exist")
+        _check_report_paths(answers, out, fmt, force)
     if str(sheet_path) in SHIPPED_SHEETS and not sheet_path.exists():
         sheet = shipped_sheet(str(sheet_path))
     else:
         sheet = load_sheet(sheet_path)
+    if secret_file is not None or "secret_id" in sheet.meta:  # a secret sheet's variants
+        from cgtutor.sheets.secret import read_secret, with_secret
+        from cgtutor.sheets.variants import sheet_secret
+
+        given = read_secret(secret_file) if secret_file is not None else None
+        sheet = with_secret(sheet, sheet_secret(sheet, given) or given)  # found once, up front
     opts = GradeOptions(
         columns=(student_column, exercise_column, answer_column), encoding=encoding,
         delimiter=delimiter, lang=lang, format=fmt, jobs=_jobs(jobs),
@@ -140,7 +149,7 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
             res = grade_file(answers, sheet, None, opts, stream=sys.stdout,
                              progress=progress_cb)  # fmt: skip
         else:
-            res = grade_file(answers, sheet, out, opts, progress=progress_cb)
+            res = grade_file(answers, sheet, out, opts, progress=progress_cb, overwrite=force)
     finally:
         if bar is not None:
             bar.stop()
@@ -148,6 +157,29 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
         click.echo(f"Note: {note}", err=True)
     if summary:
         _print_summary(res, to_stdout=out is not None)
+
+
+def _check_report_paths(answers: Path, out: Path, fmt: str, force: bool) -> None:
+    """Refuse early what the report cannot be (the library checks again, atomically, when it
+    puts the files in place): without --force an existing report or side file, a dangling
+    symlink too; the answers file; a folder that is missing or a file."""
+    from cgtutor.grading.report import report_files
+
+    paths = report_files(out, fmt)
+    if not force:
+        for p in paths:
+            if p.exists() or p.is_symlink():
+                raise CgtutorError(f"{p} exists; use --force to overwrite it.")
+    if answers.exists():
+        src = answers.resolve()
+        for p in paths:
+            if p.resolve() == src:
+                raise CgtutorError(f"{p}: the report would overwrite the answers file")
+    parent = out.parent
+    if str(parent) and not parent.is_dir():
+        if parent.exists() or parent.is_symlink():
+            raise CgtutorError(f"{out}: {parent} is not a folder")
+        raise CgtutorError(f"{out}: the folder {parent} does not exist")
 
 
 def _progress(stream: Any) -> tuple[Any, Any]:

@@ -79,6 +79,21 @@ DEFAULT_SOLUTIONS_DIR = "solutions"
     metavar="SHEET",
     help="Rebuild SHEET's answer key from the sheet alone (checks the variants).",
 )
+@click.option(
+    "--secret",
+    "secret_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    metavar="FILE",
+    help="The course secret the variants derive from (default: cgtutor-secret next to the "
+    "sheet or above it; created, mode 0600, on first use).",
+)
+@click.option(
+    "--no-secret",
+    is_flag=True,
+    help="A public sheet: seeds from the sheet's seed alone (anyone with the sheet can "
+    "rebuild it).",
+)
 def sheet_cmd(
     kinds: tuple[str, ...],
     seed: int | None,
@@ -92,12 +107,16 @@ def sheet_cmd(
     solution_langs: tuple[str, ...],
     no_student_files: bool,
     regen: str | None,
+    secret_file: str | None,
+    no_secret: bool,
 ) -> None:
     """Write a sheet of generated exercises, its answer key and its worked solutions.
 
     Exercise ids are KIND-1, KIND-2, …; each records its seed. With --roster every student
-    gets a variant of every exercise, seeded by stable_seed(sheet seed, student id,
-    exercise id), plus NAME/STUDENT.md and .toml next to the sheet.
+    gets a variant of every exercise, plus NAME/STUDENT.md next to the sheet (the handout:
+    codes, no seeds) and NAME/STUDENT.toml in the solutions folder (the instructor's record).
+    The variants derive from a course secret (HMAC-SHA256; cgtutor-secret, never printed);
+    hand out only the .md files and the exports without --solutions.
 
     \b
     Examples:
@@ -111,14 +130,19 @@ def sheet_cmd(
     from cgtutor.outputs import problemsets as ps
     from cgtutor.sheets.sheet import load_sheet
 
+    if no_secret and secret_file:
+        raise click.UsageError("--secret and --no-secret exclude each other.")
     if regen is not None:
-        if kinds or roster or output:
+        if kinds or roster or output or no_secret:
             raise click.UsageError(
-                "--regenerate-key takes only the sheet (and --solutions-dir, --force)."
+                "--regenerate-key takes only the sheet (and --solutions-dir, --secret, --force)."
             )
         from cgtutor.outputs.markdown import sheet_markdown
+        from cgtutor.sheets.secret import read_secret, with_secret
 
         sheet = load_sheet(regen)
+        if secret_file is not None:
+            sheet = with_secret(sheet, read_secret(secret_file))
         key = ps.regenerate_key(sheet)
         name = ps.sheet_name(sheet)  # a safe stem
         files = {Path(solutions_dir) / f"{name}.key.json": ps.key_json(key)}
@@ -141,7 +165,14 @@ def sheet_cmd(
         click.echo(f"seed {seed}", err=True)
     students = ps.read_roster(roster, id_column=id_column) if roster else None
     name = safe_stem(Path(output).stem)
-    sheet = ps.build_sheet(specs, seed, name=name, lang=lang, title=title, students=students)
+    secret, new_secret = None, False
+    if not no_secret:
+        from cgtutor.sheets.secret import plan_secret
+
+        secret, new_secret = plan_secret(output, secret_file)
+    sheet = ps.build_sheet(
+        specs, seed, name=name, lang=lang, title=title, students=students, secret=secret
+    )
     outputs = ps.plan_outputs(
         sheet,
         output,
@@ -149,14 +180,31 @@ def sheet_cmd(
         solution_langs=list(dict.fromkeys(solution_langs)) or None,
         student_files=not no_student_files,
     )
+    if secret is not None and new_secret and (force or not outputs.existing()):
+        from cgtutor.sheets.secret import create_secret_file
+
+        assert secret.path is not None
+        Path(secret.path).parent.mkdir(parents=True, exist_ok=True)
+        create_secret_file(secret.path, secret)  # before the sheet that needs it
     written = ps.write_files(outputs, force=force)
+    if secret is not None:
+        state = "created" if new_secret else "used"
+        click.echo(
+            f"{state} the course secret {secret.path} (id {secret.id}); keep it private",
+            err=True,
+        )
     click.echo(
         f"wrote {len(written)} files: {output}, the key and the worked solutions in "
         f"{solutions_dir}",
         err=True,
     )
     if students:
-        where = "" if no_student_files else f"; student sheets in {Path(output).parent / name}"
+        where = (
+            ""
+            if no_student_files
+            else f"; handouts in {Path(output).parent / name}, "
+            f"parameter records in {Path(solutions_dir) / name}"
+        )
         n = len(students) * len(sheet.exercises)
         click.echo(f"{len(students)} students, {n} variants{where}", err=True)
 
@@ -184,13 +232,30 @@ def sheet_cmd(
 )
 @lang_option("Language (default: the sheet's).")
 @force_option()
+@click.option(
+    "--secret",
+    "secret_file",
+    type=click.Path(dir_okay=False, exists=True),
+    default=None,
+    metavar="FILE",
+    help="The sheet's course secret (default: cgtutor-secret next to the sheet or above it).",
+)
 def export_cmd(
-    sheet_path: str, fmt: str, output: str | None, solutions: bool, lang: str | None, force: bool
+    sheet_path: str,
+    fmt: str,
+    output: str | None,
+    solutions: bool,
+    lang: str | None,
+    force: bool,
+    secret_file: str | None,
 ) -> None:
     """Export SHEET as Markdown, LaTeX, Moodle XML, GIFT or JSON.
 
     Moodle XML: one category per exercise, one question per variant (numerical, cloze for
-    several values, multichoice); GIFT: numerical questions, one per value.
+    several values, multichoice), each wrong answer a named mistake with its feedback; GIFT:
+    the same where its grammar can carry it (several values: one multiple-choice question of
+    whole answers). Student-facing exports carry codes, never seeds; JSON is the
+    instructor's (it holds the key).
 
     \b
     Examples:
@@ -205,6 +270,10 @@ def export_cmd(
     if solutions and fmt not in ("markdown", "latex"):
         raise click.UsageError("--solutions applies to --format markdown and latex only.")
     sheet = load_sheet(sheet_path)
+    if secret_file is not None:
+        from cgtutor.sheets.secret import read_secret, with_secret
+
+        sheet = with_secret(sheet, read_secret(secret_file))
     text = export_sheet(sheet, fmt, lang=lang, solutions=solutions)
     if output is None:
         click.echo(text, nl=False)

@@ -18,23 +18,30 @@ worker processes) uses them all.
   strictly valid UTF-8 (BOM or not) → UTF-8; otherwise, if no line of the file is non-ASCII
   valid UTF-8 → Windows-1252 (German Excel), with a notice; else UTF-8, and each row holding
   bytes that are not UTF-8 becomes ``malformed-row`` ("malformed row: not UTF-8").
-  Undecodable bytes never stop the run.
+  Undecodable bytes never stop the run, in any encoding
+  (:data:`~cgtutor.grading.reader.DECODE_ERRORS`), and text that is not Unicode (a lone
+  surrogate, e.g. from a JSON ``\\ud800`` escape) makes its row ``malformed-row``.
 * **Nothing is lost**: every record after the header (a CSV record may span several physical
   lines through a quoted newline; a JSON Lines record is one line) becomes exactly one report
   row with a :class:`~cgtutor.grading.results.Status`;
   ``sum(summary["status"].values()) == summary["records"]``. Blank records (nothing but
   whitespace and delimiters) are reported with status ``blank``.
-* **Limits** (:mod:`~cgtutor.grading.reader`): a field longer than ``MAX_FIELD`` characters
-  makes its row ``malformed-row`` and the report keeps the first ``KEEP_CHARS`` characters
-  plus a marker; a physical line longer than ``MAX_LINE`` characters is skipped (the record
-  holding it is ``malformed-row``); a CSV field growing past ``CSV_FIELD_LIMIT`` characters
-  (an unclosed quote) ends its record as ``malformed-row``. Memory stays bounded by these
-  limits, the grader's caches (``ANSWER_CACHE_MAX``, ``VARIANT_CACHE_MAX``) and the
+* **Limits** (:mod:`~cgtutor.grading.reader`): the answers file must be a regular file of at
+  most ``MAX_INPUT_BYTES``; a field longer than ``MAX_FIELD`` characters makes its row
+  ``malformed-row`` and the report keeps the first ``KEEP_CHARS`` characters plus a marker; a
+  physical line longer than ``MAX_LINE`` characters (its line end not counted) is skipped
+  (the record holding it is ``malformed-row``); a CSV record over several lines holding more
+  than ``MAX_RECORD`` characters is stopped, read to its end and reported as one
+  ``malformed-row``. Memory stays bounded by these limits, the grader's caches
+  (``ANSWER_CACHE_BYTES``, ``ANSWER_CACHE_MAX``, ``VARIANT_CACHE_MAX``) and the
   per-student/per-item totals.
-* **Output** is written atomically (:class:`cgtutor.fsutil.AtomicOutput`): an unnamed temporary
-  file in the report's folder (``O_TMPFILE`` on Linux, else a hidden ``.NAME.*.tmp``), fsync,
-  then ``os.replace``. The rows file holds no timestamp; rows keep the input order; the same
-  input gives a byte-identical report, with any ``jobs``.
+* **Output**: the report and its side files are one :class:`cgtutor.fsutil.FileSet`: unnamed
+  temporary files in the report's folder (``O_TMPFILE`` on Linux, else hidden
+  ``.NAME.*.tmp``), all fsynced, then put in place together (without overwriting: ``link()``,
+  which refuses an existing name atomically). CSV cells that would run as spreadsheet
+  formulas get a leading ``'`` (:func:`~cgtutor.grading.report.csv_cell`). The rows file
+  holds no timestamp; rows keep the input order; the same input gives a byte-identical
+  report, with any ``jobs``.
 * **Speed**: prepared variants (key, misconceptions, exact comparison bounds) are cached;
   results are cached per (variant, answer text); plain numeric answers take a fast path
   (:func:`~cgtutor.grading.fast.fast_values`) that reads exactly what

@@ -8,13 +8,26 @@ import itertools
 import os
 from collections import deque
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import IO, Any
 
-from cgtutor.fsutil import AtomicOutput
+from cgtutor.errors import CgtutorError
+from cgtutor.fsutil import FileSet, OutputError
 from cgtutor.grading.grader import Grader
 from cgtutor.grading.reader import GradeOptions, Reader, Record
-from cgtutor.grading.report import CsvRows, JsonRows, Summary, Totals, write_side_files
+from cgtutor.grading.report import (
+    FORMULA_START,
+    REPORT_ERRORS,
+    CsvRows,
+    JsonRows,
+    Summary,
+    Totals,
+    csv_row,
+    report_files,
+    side_tables,
+    write_csv_table,
+)
 from cgtutor.grading.results import Result
 from cgtutor.sheets.sheet import Sheet
 
@@ -31,6 +44,13 @@ _WORKER: Grader | None = None
 
 
 def _worker_init(sheet: Sheet, lang: str | None) -> None:
+    import signal
+
+    # Ctrl-C is the parent's to handle (it ends the pool): a worker that died of it could
+    # hold a lock of the pool's queues, and its traceback would reach the terminal.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     global _WORKER
     _WORKER = Grader(sheet, lang=lang)
 
@@ -49,18 +69,28 @@ def grade_file(
     *,
     stream: IO[str] | None = None,
     progress: Callable[[int, int], None] | None = None,
+    overwrite: bool = True,
 ) -> Summary:
     """Grade every record of ``answers`` against ``sheet`` and write the report.
 
-    ``out`` is the report path (written atomically; for the CSV format
-    ``REPORT.students.csv`` and ``REPORT.items.csv`` are written next to it, the main report
-    last). With ``out=None`` the report goes to ``stream`` (no totals files). ``progress(done,
-    total)`` (bytes) is called every :data:`CHUNK_ROWS` records. A bad row never stops the run.
+    ``out`` is the report path; for the CSV format ``REPORT.students.csv`` and
+    ``REPORT.items.csv`` go next to it. The report's files are one
+    :class:`~cgtutor.fsutil.FileSet`: written to temporary files, all synced, then put in
+    place together (the main report last), so a failure or a kill leaves the old set or the
+    new one. ``overwrite=False`` refuses, atomically and when the files are put in place,
+    to replace any of them (:class:`~cgtutor.fsutil.OutputExistsError`); with ``overwrite``
+    a symlink is written through to its target. With ``out=None`` the report goes to
+    ``stream`` (no totals files). ``progress(done, total)`` (bytes) is called every
+    :data:`CHUNK_ROWS` records. A bad row never stops the run.
 
     Raises
     ------
     InputFileError
-        The answers file is missing, unreadable or empty, or its header lacks a column.
+        The answers file is missing, unreadable, not a regular file, too large or empty, or
+        its header lacks a column.
+    OutputError
+        A report file cannot be written (full disk, read-only file system, no permission),
+        or exists and ``overwrite`` is false.
 
     Example
     -------
@@ -81,14 +111,28 @@ def grade_file(
         grader = Grader(sheet, lang=opts.lang)
         if out is None:
             assert stream is not None
-            return _grade_to(stream, reader, records, grader, totals, opts, sheet, progress)
+            try:
+                summary = _grade_to(stream, reader, records, grader, totals, opts, sheet,
+                                    progress)  # fmt: skip
+                stream.flush()
+                return summary
+            except (BrokenPipeError, CgtutorError):
+                raise
+            except OSError as e:
+                name = getattr(stream, "name", "the output")
+                raise OutputError(f"{name}: cannot write the report: {e.strerror or e}") \
+                    from None  # fmt: skip
         outp = Path(out)
-        with AtomicOutput(outp) as ao:
-            summary = _grade_to(ao.file, reader, records, grader, totals, opts, sheet, progress)
-            if opts.format == "csv":
-                summary.outputs.extend(write_side_files(outp, totals))
-            ao.commit()  # the main report last: when it is there, the set is complete
-        summary.outputs.insert(0, str(outp))
+        paths = report_files(outp, opts.format)
+        with FileSet(overwrite=overwrite, follow_symlinks=True, errors=REPORT_ERRORS) as fs:
+            # the side files first, the main report last: when it is new, so is the set
+            side_files = [fs.open(p) for p in paths[1:]]
+            main = fs.open(outp)
+            summary = _grade_to(main, reader, records, grader, totals, opts, sheet, progress)
+            for f, (_, cols, rows) in zip(side_files, side_tables(totals)):
+                write_csv_table(f, cols, rows)
+            fs.commit()
+        summary.outputs.extend(str(p) for p in paths)
         return summary
     finally:
         reader.close()
@@ -111,7 +155,7 @@ def _grade_to(
         records=sum(status.values()),
         status=status,
         verdicts=totals.verdict_counts(),
-        students=len({k[0] for k in totals.outcomes}),
+        students=totals.student_count(),
         mean_score=totals.mean_score(),
         notices=list(reader.notices),
         cache=stats,
@@ -126,6 +170,12 @@ def _run(
     progress: Callable[[int, int], None] | None,
 ) -> dict[str, int]:  # fmt: skip
     writerow = writer.writerow
+    # A CSV report's cells are checked for formulas here, inline (csv_cell); the JSON
+    # report is verbatim.
+    escape = isinstance(writer, CsvRows)
+    if escape:
+        writerow = writer.unchecked  # type: ignore[union-attr]
+    F = FORMULA_START
     add = totals.add
     if opts.jobs <= 1:
         grade = grader.grade
@@ -133,7 +183,13 @@ def _run(
         for line, st, ex, an, res in records:
             if res is None:
                 res = grade(st.strip(), ex.strip(), an)
-            writerow((line, st, ex, an, *res))
+            # (every first character of FORMULA_START sorts before "A": a cheap test first)
+            if escape and ((an < "A" and an[:1] in F) or (st < "A" and st[:1] in F)
+                           or (ex < "A" and ex[:1] in F) or (res[4] < "A" and res[4][:1] in F)
+                           or (res[3] and res[3] < "A" and res[3][:1] in F)):  # fmt: skip
+                writerow(csv_row((line, st, ex, an, *res)))
+            else:
+                writerow((line, st, ex, an, *res))
             add(st, ex, res)
             n += 1
             if progress is not None and n % CHUNK_ROWS == 0:
@@ -148,7 +204,7 @@ def _run(
         else "spawn"  # fmt: skip
     ctx = mp.get_context(method)
     stats: dict[int, dict[str, int]] = {}
-    with ctx.Pool(opts.jobs, initializer=_worker_init, initargs=(sheet, opts.lang)) as pool:
+    with _start_pool(ctx, opts.jobs, sheet, opts.lang) as pool:
         pending: deque[tuple[list[Record], Any]] = deque()
         limit = opts.jobs * IN_FLIGHT_PER_JOB
 
@@ -160,7 +216,13 @@ def _run(
             for line, st, ex, an, res in chunk:
                 if res is None:
                     res = next(it)
-                writerow((line, st, ex, an, *res))
+                if escape and ((an < "A" and an[:1] in F) or (st < "A" and st[:1] in F)
+                               or (ex < "A" and ex[:1] in F)
+                               or (res[4] < "A" and res[4][:1] in F)
+                               or (res[3] and res[3] < "A" and res[3][:1] in F)):  # fmt: skip
+                    writerow(csv_row((line, st, ex, an, *res)))
+                else:
+                    writerow((line, st, ex, an, *res))
                 add(st, ex, res)
             if progress is not None:
                 progress(reader.bytes_done(), reader.size)
@@ -180,3 +242,27 @@ def _run(
         for k, v in s.items():
             total[k] = total.get(k, 0) + v
     return total
+
+
+@contextmanager
+def _start_pool(ctx: Any, jobs: int, sheet: Sheet, lang: str | None) -> Iterator[Any]:
+    """The worker pool (ended with ``terminate`` on leaving the block, as ``with Pool``
+    does), started with SIGINT blocked so that no worker can get a Ctrl-C before it ignores
+    it (:func:`_worker_init`); a Ctrl-C meanwhile reaches the parent once the pool is in
+    the block, which ends it and exits cleanly."""
+    import signal
+
+    block = hasattr(signal, "pthread_sigmask")
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT}) if block else set()
+    try:
+        pool = ctx.Pool(jobs, initializer=_worker_init, initargs=(sheet, lang))
+    except OSError as e:
+        if block:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        raise CgtutorError(f"cannot start {jobs} worker processes: {e.strerror or e}") from None
+    try:
+        if block:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        yield pool
+    finally:
+        pool.terminate()

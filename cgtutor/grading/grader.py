@@ -3,6 +3,7 @@ prepared variants and the answers cached (the fast path first, the kind's own ``
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -21,10 +22,16 @@ from cgtutor.sheets.variants import (
     resolve_variant,
 )
 
-__all__ = ["ANSWER_CACHE_MAX", "VARIANT_CACHE_MAX", "Grader"]
+__all__ = ["ANSWER_CACHE_BYTES", "ANSWER_CACHE_MAX", "VARIANT_CACHE_MAX", "Grader"]
 
 #: Cached (variant, answer text) results; the cache is emptied when it holds more.
 ANSWER_CACHE_MAX = 200_000
+#: The answer cache's size in bytes (the answer texts and the results, as ``sys.getsizeof``
+#: counts them, plus a fixed cost per entry); the cache is emptied before it grows past it.
+#: Per process: each worker of ``jobs > 1`` has its own.
+ANSWER_CACHE_BYTES = 64 * 1024 * 1024
+#: Bytes counted per cached answer besides its texts (the dict slot and the result tuple).
+_ENTRY_BYTES = 200
 #: Cached prepared variants (keys, misconceptions, bounds); emptied when it holds more.
 VARIANT_CACHE_MAX = 20_000
 
@@ -91,6 +98,7 @@ class Grader:
         self._variants: dict[Any, _Prepared | Result] = {}
         self._feedback: dict[tuple[Any, tuple[bool, ...], str | None], str] = {}
         self._cached = 0
+        self._cached_bytes = 0
         self.stats = {"fast": 0, "full": 0, "cached": 0, "variants": 0}
 
     # -- variants --------------------------------------------------------------------
@@ -101,7 +109,7 @@ class Grader:
             return got
         if len(self._variants) >= VARIANT_CACHE_MAX:
             self._variants.clear()
-            self._cached = 0
+            self._cached = self._cached_bytes = 0
         lang = self.lang
         out: _Prepared | Result
         try:
@@ -131,13 +139,15 @@ class Grader:
             self.stats["cached"] += 1
             return hit
         res = self._grade_new(prep, answer)
-        if self._cached >= ANSWER_CACHE_MAX:
+        size = _ENTRY_BYTES + sys.getsizeof(answer) + sys.getsizeof(res[4])
+        if self._cached >= ANSWER_CACHE_MAX or self._cached_bytes + size > ANSWER_CACHE_BYTES:
             for v in self._variants.values():
                 if not isinstance(v, tuple):
                     v.answers.clear()
-            self._cached = 0
+            self._cached = self._cached_bytes = 0
         prep.answers[answer] = res
         self._cached += 1
+        self._cached_bytes += size
         return res
 
     def _grade_new(self, prep: _Prepared, text: str) -> Result:

@@ -1,7 +1,7 @@
 """Reading an answers file as a stream of records: the encoding and the format (CSV/TSV or
-JSON Lines) detected per file, lines and fields capped, and every record after the header
-turned into exactly one :data:`Record` (bad ones already carrying their ``malformed-row``
-result); also :class:`GradeOptions`, the options of a run."""
+JSON Lines) detected per file, lines, records and fields capped, and every record after the
+header turned into exactly one :data:`Record` (bad ones already carrying their
+``malformed-row`` result); also :class:`GradeOptions`, the options of a run."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import csv
 import io
 import itertools
 import json
+import os
 import re
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
@@ -17,14 +18,18 @@ from typing import IO, Any
 
 from cgtutor import records
 from cgtutor.errors import InputFileError
+from cgtutor.fsutil import open_regular
 from cgtutor.grading.results import Result, Status
 
 __all__ = [
     "CSV_FIELD_LIMIT",
+    "DECODE_ERRORS",
     "DEFAULT_COLUMNS",
     "KEEP_CHARS",
     "MAX_FIELD",
+    "MAX_INPUT_BYTES",
     "MAX_LINE",
+    "MAX_RECORD",
     "SCAN_CHUNK",
     "GradeOptions",
     "InputInfo",
@@ -38,15 +43,35 @@ __all__ = [
 MAX_FIELD = 100_000
 #: Characters of an over-long field kept in the report.
 KEEP_CHARS = 1_000
-#: Longest physical input line read; a longer line is skipped (its record is malformed-row).
+#: Longest physical input line read, in characters, not counting its line end; a longer line
+#: is skipped (its record is malformed-row).
 MAX_LINE = 1_000_000
-#: The csv module's field limit: a quoted field growing past it (an unclosed quote) ends the
-#: record as malformed-row.
-CSV_FIELD_LIMIT = MAX_LINE
+#: Longest CSV record that spans several lines (quoted newlines), in characters, its line ends
+#: included; a longer one is one malformed-row, read to its end.
+MAX_RECORD = 1_000_000
+#: The csv module's field limit, above anything a record within the limits can hold (the
+#: reader stops a record itself, at :data:`MAX_RECORD`).
+CSV_FIELD_LIMIT = MAX_LINE + MAX_RECORD + 8
+#: Largest answers file read, in bytes (checked before reading, with the file's type).
+MAX_INPUT_BYTES = 2 * 1024**3
 #: Bytes read at a time while checking the encoding.
 SCAN_CHUNK = 1 << 20
 #: Default column names (header names; JSON keys).
 DEFAULT_COLUMNS = ("student", "exercise", "answer")
+#: The decoding error handler: every byte that cannot be decoded becomes U+DC00 + byte (as
+#: ``surrogateescape``, for all bytes), so that a bad byte in any encoding (UTF-16 too) is
+#: kept in its row, which becomes malformed-row, and never stops the reading.
+DECODE_ERRORS = "cgtutor-bytes"
+
+
+def _escape_bytes(err: UnicodeError) -> tuple[str, int]:
+    if isinstance(err, UnicodeDecodeError):
+        bad = err.object[err.start : err.end]
+        return "".join(chr(0xDC00 + b) for b in bad), err.end
+    raise err
+
+
+codecs.register_error(DECODE_ERRORS, _escape_bytes)
 
 
 class InputInfo(records.Record):
@@ -57,15 +82,48 @@ class InputInfo(records.Record):
     clean: bool  #: every byte decodes in ``encoding`` (no per-row check needed)
 
 
-_SURROGATE = re.compile("[\udc80-\udcff]")
+#: Text that cannot be written as UTF-8: lone surrogates (from bytes that could not be
+#: decoded, or a JSON ``\ud800`` escape).
+_SURROGATE = re.compile("[\ud800-\udfff]")
+_BYTE_ESCAPES = re.compile("[\udc00-\udcff]+")
+_UTF8_BYTE_ESCAPES = re.compile("[\udc80-\udcff]+")
+#: Codecs whose strict decoding never yields a lone surrogate (the others are checked row by
+#: row even when the whole file decodes, e.g. ``unicode_escape``, ``utf-7``).
+_NO_SURROGATES = re.compile(
+    r"(utf-8(-sig)?|utf-16(-[lb]e)?|utf-32(-[lb]e)?|ascii|latin-1|iso8859-\d+|cp\d+|mac-.+"
+    r"|koi8-.+|windows-\d+|gb.+|big5.*|euc.+|shift_jis.*|iso2022.+)\Z"
+)
+
+
+def _lookup(path: Path, encoding: str) -> str:
+    """The codec's name; refuses unknown encodings and codecs that do not decode bytes to
+    text (``rot13``, ``zlib``)."""
+    try:
+        info = codecs.lookup(encoding)
+    except LookupError:
+        raise InputFileError(f"{path}: unknown encoding {encoding!r}") from None
+    if not getattr(info, "_is_text_encoding", True):
+        raise InputFileError(f"{path}: {encoding!r} is not a text encoding (it does not decode "
+                             "bytes to text)")  # fmt: skip
+    return info.name
+
+
+def _display_encoding(encoding: str) -> str:
+    name = encoding.lower()
+    if name.startswith("utf-8") or name.startswith("utf8"):
+        return "UTF-8"
+    if name.startswith("utf"):
+        return encoding.upper()
+    return encoding
 
 
 def detect_encoding(path: Path, encoding: str | None = None) -> tuple[str, bool, str | None]:
     """Decide how to decode the answers file: ``(encoding, clean, notice)``.
 
     The rule is in :mod:`cgtutor.grading` ("Encoding"). ``clean`` is True when the whole file
-    decodes strictly (rows need no per-row check). Raises :class:`InputFileError` when the file
-    cannot be read.
+    decodes strictly and the codec cannot yield text that is not Unicode (rows need no
+    per-row check). Raises :class:`InputFileError` when the file cannot be read, is not a
+    regular file or is too large, or ``encoding`` is not a text encoding.
 
     Example
     -------
@@ -75,51 +133,56 @@ def detect_encoding(path: Path, encoding: str | None = None) -> tuple[str, bool,
     >>> detect_encoding(p)[:2]
     ('cp1252', True)
     """
+    with open_regular(path, max_bytes=MAX_INPUT_BYTES) as f:
+        return _detect(f, Path(path), encoding)
+
+
+def _detect(f: IO[bytes], path: Path, encoding: str | None) -> tuple[str, bool, str | None]:
     try:
-        with open(path, "rb") as f:
-            head = f.read(4)
-            if encoding is not None:
-                return encoding, _decodes(f, encoding, head), None
-            if head.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
-                return "utf-16", _decodes(f, "utf-16", head), None
-            if _decodes(f, "utf-8", head):
-                return "utf-8-sig", True, None
-            # Not UTF-8: is any line valid non-ASCII UTF-8?
-            f.seek(0)
-            real = False
-            while line := f.readline(SCAN_CHUNK):
-                if line.isascii():
-                    continue
-                try:
-                    line.decode("utf-8")
-                except UnicodeDecodeError:
-                    continue
-                real = True
-                break
+        head = f.read(4)
+        if encoding is not None:
+            name = _lookup(path, encoding)
+            clean = _decodes(f, encoding) and bool(_NO_SURROGATES.match(name))
+            return encoding, clean, None
+        if head.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+            return "utf-16", _decodes(f, "utf-16"), None
+        if _decodes(f, "utf-8"):
+            return "utf-8-sig", True, None
+        # Not UTF-8: is any line valid non-ASCII UTF-8?
+        f.seek(0)
+        real = False
+        while line := f.readline(SCAN_CHUNK):
+            if line.isascii():
+                continue
+            try:
+                line.decode("utf-8")
+            except UnicodeDecodeError:
+                continue
+            real = True
+            break
+        if real:
+            return (
+                "utf-8-sig",
+                False,
+                (
+                    f"{path.name} is UTF-8 with some bytes that are not; those rows are "
+                    "reported as malformed-row"
+                ),
+            )
+        clean = _decodes(f, "cp1252")
     except OSError as e:
-        raise InputFileError(f"{path}: cannot be read: {e.strerror}") from None
-    if real:
-        return (
-            "utf-8-sig",
-            False,
-            (
-                f"{path.name} is UTF-8 with some bytes that are not; those rows are reported as "
-                "malformed-row"
-            ),
-        )
-    with open(path, "rb") as f:
-        clean = _decodes(f, "cp1252", b"")
+        raise InputFileError(f"{path}: cannot be read: {e.strerror or e}") from None
     return "cp1252", clean, f"{path.name} is not UTF-8; read as Windows-1252 (cp1252)"
 
 
-def _decodes(f: IO[bytes], encoding: str, head: bytes) -> bool:
+def _decodes(f: IO[bytes], encoding: str) -> bool:
     f.seek(0)
     dec = codecs.getincrementaldecoder(encoding)("strict")
     try:
         while chunk := f.read(SCAN_CHUNK):
             dec.decode(chunk)
         dec.decode(b"", final=True)
-    except (UnicodeDecodeError, LookupError):
+    except (UnicodeDecodeError, LookupError, TypeError, ValueError):
         return False
     return True
 
@@ -159,84 +222,95 @@ def detect_format(
     return "csv", ","
 
 
-def _capped_lines(f: IO[str], overlong: dict[int, tuple[str, int]]) -> Iterator[str]:
-    """Physical lines of ``f``, each at most MAX_LINE characters. A longer line is replaced by
-    a bare newline and recorded in ``overlong`` (line number → first characters, length)."""
-    readline = f.readline
-    cap = MAX_LINE
-    n = 0
-    while True:
-        line = readline(cap)
-        if not line:
-            return
-        n += 1
-        if len(line) == cap and line[-1] not in "\r\n":
-            total = len(line)
-            keep = line[:KEEP_CHARS]
-            while True:
-                more = readline(cap)
-                total += len(more)
-                if not more or more[-1] in "\r\n":
-                    break
-            overlong[n] = (keep, total)
-            yield "\n"
-            continue
-        yield line
+# -- where a CSV record ends ---------------------------------------------------------------
+# The states of the csv module's reader (default dialect, strict=False) that matter for where
+# a record ends: at a field's start, in an unquoted field, in a quoted field, just after a
+# quote in a quoted field. A record goes on past a line end only in a quoted field.
+_START, _FIELD, _QUOTED, _QUOTE = 0, 1, 2, 3
+_QUOTED_RUN = re.compile(r'[^"]*(?:""[^"]*)*')
+_UNQUOTED_RUNS: dict[str, re.Pattern[str]] = {}
+
+
+def _csv_state(text: str, state: int, delim: str) -> int:
+    """The csv reader's state after ``text`` (part of a line, or a whole line without its
+    end) from ``state``; the regular expressions skip whole runs, so the work per character
+    is done in C."""
+    runs = _UNQUOTED_RUNS.get(delim)
+    if runs is None:
+        d = re.escape(delim)
+        runs = _UNQUOTED_RUNS[delim] = re.compile(rf'(?:(?:[^"{d}][^{d}]*)?{d})*')
+    i, n = 0, len(text)
+    while i < n:
+        if state == _QUOTED:
+            i = _QUOTED_RUN.match(text, i).end()  # type: ignore[union-attr]
+            if i >= n:
+                return _QUOTED
+            i += 1  # a quote: the end of the quoted field, or the first of a pair
+            state = _QUOTE
+        elif state == _QUOTE:
+            c = text[i]
+            i += 1
+            state = _QUOTED if c == '"' else _START if c == delim else _FIELD
+        elif state == _START:
+            i = runs.match(text, i).end()  # type: ignore[union-attr]
+            if i >= n:
+                return _START
+            if text[i] == '"':
+                i += 1
+                state = _QUOTED
+            else:
+                state = _FIELD
+        else:
+            j = text.find(delim, i)
+            if j < 0:
+                return _FIELD
+            i, state = j + 1, _START
+    return state
+
+
+def _line_end(s: str) -> int:
+    """Length of the line end of ``s`` (``\\r\\n``, ``\\n`` or ``\\r``; 0 for none)."""
+    if s.endswith("\r\n"):
+        return 2
+    return 1 if s and s[-1] in "\r\n" else 0
 
 
 #: A record: (first line number, student, exercise, answer, result or None = to be graded).
 Record = tuple[int, str, str, str, "Result | None"]
 _BLANK: Result = (Status.BLANK.value, "", "", "", "")
+#: What the csv module is given to end a record that grew past MAX_RECORD (it is in a quoted
+#: field then: the quote closes it, the newline ends the record).
+_CUT = '"\n'
 
 
 def _truncated(s: str) -> str:
     return f"{s[:KEEP_CHARS]} […truncated: {len(s):,} characters]"
 
 
-def _desurrogate(s: str) -> str:
-    if s.isascii():
+def _cap(s: str) -> str:
+    return s if len(s) <= MAX_FIELD else _truncated(s)
+
+
+def _writable(s: str, utf8: bool) -> str:
+    """``s`` with every lone surrogate made into text: bytes of a UTF-8 file that are not
+    UTF-8 → U+FFFD (as a UTF-8 decoder replaces them), bytes of another encoding →
+    ``\\xNN``, any other lone surrogate → ``\\uXXXX``."""
+    if s.isascii() or not _SURROGATE.search(s):
         return s
-    return s.encode("utf-8", "surrogateescape").decode("utf-8", "replace")
+    if utf8:
+        s = _UTF8_BYTE_ESCAPES.sub(
+            lambda m: m.group().encode("utf-8", "surrogateescape").decode("utf-8", "replace"), s
+        )
+    else:
+        s = _BYTE_ESCAPES.sub(lambda m: "".join(f"\\x{ord(c) - 0xDC00:02x}" for c in m.group()), s)
+    return _SURROGATE.sub(lambda m: f"\\u{ord(m.group()):04x}", s)
 
 
-def _malformed(line: int, student: str, exercise: str, answer: str, msg: str) -> Record:
-    res = (Status.MALFORMED.value, "", "", "", msg)
-    return (line, _desurrogate(student), _desurrogate(exercise), _desurrogate(answer), res)
+def _reject_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not allowed")
 
 
-def _check_fields(
-    line: int, student: str, exercise: str, answer: str, clean: bool, encoding: str
-) -> Record:
-    """The slow checks of one record (the reader calls this only when a quick test fails)."""
-    if not clean:
-        for v in (student, exercise, answer):
-            if not v.isascii() and _SURROGATE.search(v):
-                name = "UTF-8" if encoding.startswith("utf-8") else encoding
-                return _malformed(line, student, exercise, answer, f"malformed row: not {name}")
-    for name, v in (("student", student), ("exercise", exercise), ("answer", answer)):
-        if len(v) > MAX_FIELD:
-            s, e, a = (_truncated(x) if len(x) > MAX_FIELD else x
-                       for x in (student, exercise, answer))  # fmt: skip
-            return _malformed(line, s, e, a,
-                              f"malformed row: the {name} is longer than {MAX_FIELD:,} "
-                              f"characters ({len(v):,}); the report keeps the first "
-                              f"{KEEP_CHARS:,}")  # fmt: skip
-    if not student.strip():
-        return _malformed(line, student, exercise, answer, "malformed row: no student")
-    if not exercise.strip():
-        return _malformed(line, student, exercise, answer, "malformed row: no exercise")
-    return (line, student, exercise, answer, None)
-
-
-def _open_text(path: Path, encoding: str) -> IO[str]:
-    try:
-        raw = open(path, "rb")  # noqa: SIM115 - closed through the wrapper by the caller
-    except OSError as e:
-        raise InputFileError(f"{path}: cannot be read: {e.strerror}") from None
-    return io.TextIOWrapper(raw, encoding=encoding, errors="surrogateescape", newline="")
-
-
-def _column_index(header: list[str], names: Sequence[str], path: Path) -> list[int]:
+def _column_index(header: list[str], names: Sequence[str], path: Path, hint: str) -> list[int]:
     norm = [h.strip().casefold() for h in header]
     out = []
     for name in names:
@@ -246,7 +320,7 @@ def _column_index(header: list[str], names: Sequence[str], path: Path) -> list[i
             have = ", ".join(repr(h.strip()) for h in header) or "(nothing)"
             raise InputFileError(
                 f"{path}, line 1: the header has no column {name!r}; it has: {have} "
-                "(use --student-column/--exercise-column/--answer-column to name them)"
+                f"(use --student-column/--exercise-column/--answer-column to name them){hint}"
             )
         if len(hits) > 1:
             raise InputFileError(f"{path}, line 1: the header has the column {name!r} twice")
@@ -256,33 +330,59 @@ def _column_index(header: list[str], names: Sequence[str], path: Path) -> list[i
 
 class Reader:
     """The records of an answers file after its header (:attr:`records`, an iterator of
-    :data:`Record`), and the count of physical lines."""
+    :data:`Record`), and the count of physical lines (:attr:`line_count`).
+
+    The file is opened once (:func:`cgtutor.fsutil.open_regular`: a regular file of at most
+    :data:`MAX_INPUT_BYTES`), its encoding decided, then read line by line: a line longer
+    than :data:`MAX_LINE` characters is skipped (``overlong``), a CSV record whose lines
+    hold more than :data:`MAX_RECORD` characters is stopped and read to its end (one
+    malformed-row), every byte that does not decode is kept (:data:`DECODE_ERRORS`) and its
+    row reported.
+    """
 
     def __init__(self, path: Path, opts: GradeOptions):
-        if not path.is_file():
-            raise InputFileError(f"{path}: no such file" if not path.exists()
-                                 else f"{path}: not a file")  # fmt: skip
         self.path = path
-        enc, clean, notice = detect_encoding(path, opts.encoding)
-        self.encoding, self.clean = enc, clean
-        self.notices = [notice] if notice else []
-        self.size = path.stat().st_size
-        self.f = _open_text(path, enc)
-        self.raw: IO[bytes] = self.f.buffer  # type: ignore[attr-defined]
-        self.overlong: dict[int, tuple[str, int]] = {}
-        self._jsonl_lines = 0
+        raw = open_regular(path, max_bytes=MAX_INPUT_BYTES)
         try:
-            self.lines = _capped_lines(self.f, self.overlong)
+            enc, clean, notice = _detect(raw, path, opts.encoding)
+            raw.seek(0)
+            self.size = os.fstat(raw.fileno()).st_size
+        except BaseException:
+            raw.close()
+            raise
+        self.encoding, self.clean = enc, clean
+        self.given_encoding = opts.encoding is not None
+        self.utf8 = _display_encoding(enc) == "UTF-8"
+        self.notices = [notice] if notice else []
+        self.f = io.TextIOWrapper(raw, encoding=enc, errors=DECODE_ERRORS, newline="")
+        self.raw: IO[bytes] = raw
+        self.overlong: dict[int, tuple[str, int]] = {}
+        self.n = 0  #: physical lines read so far
+        self.delimiter: str | None = None
+        # The CSV record being read: [its first line (0: none)]; the line source counts its
+        # characters and stops the record at MAX_RECORD (``cut``).
+        self._rec = [0]
+        self.cut = 0
+        self._skipping = False
+        try:
+            self.lines = self._lines()
             first = next(self.lines, "")
             if not first:
                 raise InputFileError(f"{path}: the file is empty; expected a header line")
             self.format, self.delimiter = detect_format(path, first, opts.delimiter)
-            src = itertools.chain([first], self.lines)
             if self.format == "jsonl":
-                self.records: Iterator[Record] = self._jsonl(src, opts.columns)
+                self.records: Iterator[Record] = self._jsonl(
+                    itertools.chain([first], self.lines), opts.columns
+                )
             else:
+                if 1 in self.overlong:
+                    total = self.overlong[1][1]
+                    raise InputFileError(f"{path}, line 1: the header line is longer than "
+                                         f"{MAX_LINE:,} characters ({total:,})")  # fmt: skip
                 assert self.delimiter is not None
                 csv.field_size_limit(max(csv.field_size_limit(), CSV_FIELD_LIMIT))
+                self._rec[0] = 1  # the header is a record too (its first line not counted)
+                src = itertools.chain([first], self.lines)
                 self.reader = csv.reader(src, delimiter=self.delimiter, strict=False)
                 self.records = self._csv(opts.columns)
         except BaseException:
@@ -291,7 +391,7 @@ class Reader:
 
     @property
     def line_count(self) -> int:
-        return self._jsonl_lines if self.format == "jsonl" else self.reader.line_num
+        return self.n
 
     def bytes_done(self) -> int:
         try:
@@ -302,45 +402,215 @@ class Reader:
     def close(self) -> None:
         self.f.close()
 
+    # -- lines -----------------------------------------------------------------------------
+    def _lines(self) -> Iterator[str]:
+        """Physical lines, each at most MAX_LINE characters (a longer one is replaced by a
+        stand-in, see :meth:`_long`); counts them (``n``) and stops a CSV record growing past
+        MAX_RECORD characters (``cut``)."""
+        try:
+            readline = self.f.readline
+            size = MAX_LINE + 2  # a line of MAX_LINE characters and a CRLF
+            rec = self._rec
+            pending: list[str] = []  # a line read ahead (after a CR at the limit)
+            n = chars = 0
+            while True:
+                line = pending.pop() if pending else readline(size)
+                if not line:
+                    return
+                if len(line) > MAX_LINE:
+                    line = self._long(line, n + 1, readline, size, pending)
+                n += 1
+                self.n = n
+                first = rec[0]
+                if first:
+                    if n > first:
+                        chars += len(line)
+                        if chars > MAX_RECORD:
+                            # Stop the record: read on to its end here, then end it for the
+                            # csv module (which is in a quoted field: see _CUT).
+                            rec[0] = 0
+                            self.cut = first
+                            n = self._skip_quoted(line, n, readline, size, pending)
+                            yield _CUT
+                            continue
+                    else:
+                        chars = len(line)
+                yield line
+        except OSError as e:
+            raise InputFileError(f"{self.path}: cannot be read: {e.strerror or e}") from None
+        except UnicodeError as e:  # a codec's own refusal, e.g. UTF-16 without a BOM
+            hint = " (is the encoding given the right one?)" if self.given_encoding else ""
+            raise InputFileError(f"{self.path}: cannot be read as {self.encoding}: "
+                                 f"{e}{hint}") from None  # fmt: skip
+
+    def _long(self, line: str, n: int, readline: Any, size: int, pending: list[str]) -> str:
+        """``line`` (from ``readline(size)``) has more than MAX_LINE characters: the whole
+        line if its text (without the line end) is within MAX_LINE, else the rest of the line
+        is read and dropped, recorded in ``overlong`` (line number → first characters,
+        length), and a stand-in returned that leaves a CSV reader in the same state (in a
+        quoted field or not) as the line would have."""
+        if len(line) - _line_end(line) <= MAX_LINE:
+            return line  # MAX_LINE characters and a line end
+        delim = self.delimiter if self._rec[0] or self._skipping else None
+        quoted = bool(self._skipping or (self._rec[0] and n > self._rec[0]))
+        state = _QUOTED if quoted else _START
+        keep = line[:KEEP_CHARS]
+        total = 0
+        chunk = line
+        while True:
+            end = _line_end(chunk)
+            total += len(chunk) - end
+            if delim is not None:
+                state = _csv_state(chunk[: len(chunk) - end], state, delim)
+            if end and chunk[-1] == "\r" and len(chunk) == size:
+                nxt = readline(size)  # a CRLF cut at the limit: "\n" is the rest of it
+                if nxt and nxt != "\n":
+                    pending.append(nxt)
+                break
+            if end or len(chunk) < size:
+                break
+            chunk = readline(size)
+            if not chunk:
+                break
+        self.overlong[n] = (keep, total)
+        if delim is None or quoted == (state == _QUOTED):
+            return "\n"
+        return '"\n'
+
+    def _drop_overlong(self, start: int, end: int) -> tuple[int, tuple[str, int]] | None:
+        """Remove the over-long lines of lines ``start``..``end``; returns the first."""
+        found = None
+        for n in sorted(k for k in self.overlong if start <= k <= end):
+            got = self.overlong.pop(n)
+            if found is None:
+                found = (n, got)
+        return found
+
     def _overlong_record(self, start: int, end: int) -> Record | None:
-        for n in range(start, end + 1):
-            if n in self.overlong:
-                keep, total = self.overlong.pop(n)
-                return _malformed(start, "", "", f"{keep} […truncated: {total:,} characters]",
-                                  f"malformed row: line {n} is longer than {MAX_LINE:,} "
-                                  f"characters ({total:,}); it was skipped")  # fmt: skip
-        return None
+        found = self._drop_overlong(start, end)
+        if found is None:
+            return None
+        n, (keep, total) = found
+        return self._malformed(start, "", "", f"{keep} […truncated: {total:,} characters]",
+                               f"malformed row: line {n} is longer than {MAX_LINE:,} "
+                               f"characters ({total:,}); it was skipped")  # fmt: skip
+
+    def _skip_quoted(self, line: str, n: int, readline: Any, size: int,
+                     pending: list[str]) -> int:  # fmt: skip
+        """Read the rest of a record stopped in a quoted field, from its line ``line`` (number
+        ``n``) to the line where it ends (or the end of the file); returns that line's
+        number (also in ``n``)."""
+        assert self.delimiter is not None
+        delim = self.delimiter
+        state = _QUOTED
+        self._skipping = True
+        try:
+            while True:
+                if '"' in line:
+                    state = _csv_state(line[: len(line) - _line_end(line)], state, delim)
+                    if state != _QUOTED:
+                        break
+                line = pending.pop() if pending else readline(size)
+                if not line:
+                    break
+                if len(line) > MAX_LINE:
+                    line = self._long(line, n + 1, readline, size, pending)
+                n += 1
+        finally:
+            self._skipping = False
+            self.n = n
+        return n
+
+    # -- records ---------------------------------------------------------------------------
+    def _malformed(self, line: int, student: str, exercise: str, answer: str,
+                   msg: str) -> Record:  # fmt: skip
+        res = (Status.MALFORMED.value, "", "", "", msg)
+        u = self.utf8
+        return (line, _writable(student, u), _writable(exercise, u), _writable(answer, u), res)
+
+    def _check_fields(self, line: int, student: str, exercise: str, answer: str) -> Record:
+        """The slow checks of one record (the reader calls this only when a quick test
+        fails, or the file is not clean)."""
+        if not self.clean:
+            for name, v in (("student", student), ("exercise", exercise), ("answer", answer)):
+                if not v.isascii():
+                    m = _SURROGATE.search(v)
+                    if m is not None:
+                        msg = self._not_text(name, m.group())
+                        return self._malformed(line, _cap(student), _cap(exercise),
+                                               _cap(answer), msg)  # fmt: skip
+        for name, v in (("student", student), ("exercise", exercise), ("answer", answer)):
+            if len(v) > MAX_FIELD:
+                s, e, a = (_truncated(x) if len(x) > MAX_FIELD else x
+                           for x in (student, exercise, answer))  # fmt: skip
+                return self._malformed(line, s, e, a,
+                                       f"malformed row: the {name} is longer than "
+                                       f"{MAX_FIELD:,} characters ({len(v):,}); the report "
+                                       f"keeps the first {KEEP_CHARS:,}")  # fmt: skip
+        if not student.strip():
+            return self._malformed(line, student, exercise, answer, "malformed row: no student")
+        if not exercise.strip():
+            return self._malformed(line, student, exercise, answer, "malformed row: no exercise")
+        return (line, student, exercise, answer, None)
+
+    def _not_text(self, name: str, char: str, *, escape: bool = False) -> str:
+        if 0xDC00 <= ord(char) <= 0xDCFF and not self.clean and not escape:
+            return f"malformed row: not {_display_encoding(self.encoding)}"
+        how = f"a \\u{ord(char):04x} escape" if escape else f"U+{ord(char):04X}"
+        return (f"malformed row: the {name} holds a lone surrogate ({how}), which is not text "
+                "and cannot be written as UTF-8")  # fmt: skip
 
     def _csv(self, columns: Sequence[str]) -> Iterator[Record]:
         reader, path, clean, enc = self.reader, self.path, self.clean, self.encoding
+        rec = self._rec
         try:
             header = next(reader)
         except (csv.Error, StopIteration) as e:
             raise InputFileError(f"{path}, line 1: the header cannot be read: {e}") from None
+        if self.cut:
+            raise InputFileError(f"{path}, line 1: the header record is longer than "
+                                 f"{MAX_RECORD:,} characters (an unclosed quote?)")  # fmt: skip
         if not any(h.strip() for h in header):
             raise InputFileError(f"{path}, line 1: the header line is empty")
+        hint = ""
+        if not clean and self.given_encoding:
+            hint = (f"; the file does not decode as {enc}, the encoding given: is it the right "
+                    "one?")  # fmt: skip
         if not clean and any(_SURROGATE.search(h) for h in header):
-            raise InputFileError(f"{path}, line 1: the header is not valid {enc}")
-        si, ei, ai = _column_index(header, columns, path)
+            raise InputFileError(f"{path}, line 1: the header is not valid "
+                                 f"{_display_encoding(enc)}{hint}")  # fmt: skip
+        si, ei, ai = _column_index(header, columns, path, hint)
         width = len(header)
         overlong = self.overlong
         delim = self.delimiter or ","
-        seen = reader.line_num
         limit = MAX_FIELD
         while True:
-            start = seen + 1
+            start = self.n + 1
+            rec[0] = start
             try:
                 row = next(reader)
             except StopIteration:
                 return
-            except csv.Error as e:
-                seen = reader.line_num
-                yield self._overlong_record(start, seen) or _malformed(
-                    start, "", "", "", f"malformed row: {e} (an unclosed quote?)")  # fmt: skip
+            except csv.Error as e:  # not expected (the records are capped before): one row
+                end = self.n
+                yield self._overlong_record(start, end) or self._malformed(
+                    start, "", "", "", f"malformed row: {e}")  # fmt: skip
                 continue
-            end = seen = reader.line_num
+            if self.cut:
+                self.cut = 0
+                end = self.n
+                self._drop_overlong(start, end)
+                st = row[si] if si < len(row) else ""
+                ex = row[ei] if ei < len(row) else ""
+                an = row[ai] if ai < len(row) else ""
+                yield self._malformed(
+                    start, _cap(st), _cap(ex), f"{an[:KEEP_CHARS]} […truncated]",
+                    f"malformed row: the record is longer than {MAX_RECORD:,} characters "
+                    f"(lines {start:,} to {end:,}: a quoted field with newlines, or an "
+                    "unclosed quote); it was skipped")  # fmt: skip
+                continue
             if overlong:
-                bad = self._overlong_record(start, end)
+                bad = self._overlong_record(start, self.n)
                 if bad is not None:
                     yield bad
                     continue
@@ -351,7 +621,7 @@ class Reader:
                     yield (start, st, ex, an, None)
                     continue
                 if "".join(row).strip():
-                    yield _check_fields(start, st, ex, an, clean, enc)
+                    yield self._check_fields(start, st, ex, an)
                     continue
             if not "".join(row).strip():
                 yield (start, "", "", "", _BLANK)
@@ -359,20 +629,20 @@ class Reader:
             st = row[si] if si < len(row) else ""
             ex = row[ei] if ei < len(row) else ""
             an = delim.join(row[ai:]) if ai < len(row) else ""
-            rec = _check_fields(start, st, ex, an, clean, enc)
-            if rec[4] is not None:
-                yield rec
+            checked = self._check_fields(start, st, ex, an)
+            if checked[4] is not None:
+                yield checked
                 continue
             hint = " (an unquoted delimiter or decimal comma in a field?)" if len(row) > width \
                 else ""  # fmt: skip
             msg = f"malformed row: {len(row)} fields, the header has {width}{hint}"
-            yield _malformed(start, st, ex, an, msg)
+            yield self._malformed(start, st, ex, an, msg)
 
     def _jsonl(self, src: Iterable[str], columns: Sequence[str]) -> Iterator[Record]:
         skey, ekey, akey = columns
-        clean, enc = self.clean, self.encoding
-        for n, line in enumerate(src, start=1):
-            self._jsonl_lines = n
+        clean = self.clean
+        for line in src:
+            n = self.n
             if self.overlong:
                 bad = self._overlong_record(n, n)
                 if bad is not None:
@@ -382,18 +652,19 @@ class Reader:
             if not text.strip():
                 yield (n, "", "", "", _BLANK)
                 continue
-            if not clean and _SURROGATE.search(text):
-                name = "UTF-8" if enc.startswith("utf-8") else enc
-                yield _malformed(n, "", "", text[:MAX_FIELD], f"malformed row: not {name}")
-                continue
+            if not clean:
+                m = _SURROGATE.search(text)
+                if m is not None:
+                    yield self._malformed(n, "", "", _cap(text), self._not_text("line", m.group()))
+                    continue
             try:
                 obj = json.loads(text, parse_float=str, parse_int=str,
                                  parse_constant=_reject_constant)  # fmt: skip
             except (ValueError, RecursionError) as e:
-                yield _malformed(n, "", "", _cap(text), f"malformed row: not JSON ({e})")
+                yield self._malformed(n, "", "", _cap(text), f"malformed row: not JSON ({e})")
                 continue
             if not isinstance(obj, dict):
-                yield _malformed(n, "", "", _cap(text), "malformed row: not a JSON object")
+                yield self._malformed(n, "", "", _cap(text), "malformed row: not a JSON object")
                 continue
             vals: list[str] = []
             bad_msg = None
@@ -401,21 +672,18 @@ class Reader:
                 v = obj.get(key)
                 if v is None:
                     bad_msg = f"malformed row: no {key!r} field"
-                elif not isinstance(v, str):
-                    bad_msg = f"malformed row: the {key!r} field must be a string or a number"
-                if bad_msg:
                     break
-                vals.append(str(v))
+                if not isinstance(v, str):
+                    bad_msg = f"malformed row: the {key!r} field must be a string or a number"
+                    break
+                vals.append(v)
+                m = None if v.isascii() else _SURROGATE.search(v)
+                if m is not None:  # a \ud800 escape: valid JSON, not text
+                    bad_msg = self._not_text(f"{key!r} field", m.group(), escape=True)
+                    break
             if bad_msg:
                 vals += [""] * (3 - len(vals))
-                yield _malformed(n, vals[0], vals[1], vals[2] or _cap(text), bad_msg)
+                yield self._malformed(n, _cap(vals[0]), _cap(vals[1]), _cap(vals[2]) or _cap(text),
+                                      bad_msg)  # fmt: skip
                 continue
-            yield _check_fields(n, vals[0], vals[1], vals[2], True, enc)
-
-
-def _cap(s: str) -> str:
-    return s if len(s) <= MAX_FIELD else _truncated(s)
-
-
-def _reject_constant(name: str) -> Any:
-    raise ValueError(f"{name} is not allowed")
+            yield self._check_fields(n, vals[0], vals[1], vals[2])

@@ -3,19 +3,23 @@
 A generated sheet records everything needed to rebuild it: its seed, the kind list
 (``kinds = ["diffuse:2", "mipmap:1"]``) and, with a roster, the students' ids. Exercise
 ``E`` (ids ``diffuse-1``, ``diffuse-2``, …) of a shared sheet has the seed
-``stable_seed(sheet_seed, E)``; the variant of student ``S`` has the seed
-``stable_seed(sheet_seed, S, E)`` (:func:`cgtutor.sheets.sheet.stable_seed`, SHA-256), so a key can
-be regenerated at any time from the sheet alone — no database, no list of seeds
-(docs/sheets.md).
+``exercise_seed(sheet_seed, E)``; the variant of student ``S`` has the seed
+``variant_seed(sheet_seed, S, E)`` (:mod:`cgtutor.sheets.variants`, the one place variants
+are derived). ``cgtutor sheet`` makes **secret sheets**: the seeds derive from a course secret
+(HMAC-SHA256, :mod:`cgtutor.sheets.secret`) kept in the instructor's ``cgtutor-secret``, and the
+sheet records only its fingerprint (``secret_id``); a key can be regenerated at any time from
+the sheet and the secret — no database, no list of seeds (docs/sheets.md).
 
-A roster sheet is compact and follows the lookup rule of :mod:`cgtutor.grading.engine` (rule 2,
-"derived variant"): top-level ``seed``, ``per_student = true`` and ``students = [...]``, and one
-seed-less entry per exercise whose parameters are only a sample. :func:`expand_variants` turns
-it into explicit per-student exercises (``id = E``, ``student = S``, ``variant = "KIND@SEED"``,
-``seed`` = the derived seed), exactly as grading derives them. Each student's own files
-(``NAME/STEM.toml`` and ``.md``) hold those explicit entries. Student ids reach file names only
-through :func:`student_stems` (``fsutil.safe_stem``, a collision check that ignores case,
-and ``fsutil.inside``).
+A roster sheet is compact and follows the lookup rule of
+:func:`cgtutor.sheets.variants.resolve_variant` (rule 2, "derived variant"): top-level
+``seed``, ``per_student = true`` and ``students = [...]``, and one seed-less entry per exercise
+whose parameters are only a sample. :func:`expand_variants` turns it into explicit per-student
+exercises (``id = E``, ``student = S``, ``variant = "KIND@SEED"``, ``seed`` = the derived
+seed), exactly as grading derives them. What students receive (``NAME/STEM.md`` next to the
+sheet) names each variant by its opaque code; the explicit entries (``STEM.toml``) are the
+instructor's record and go beside the key. Student ids reach file names only through
+:func:`student_stems` (``fsutil.safe_stem``, a collision check that ignores case, and
+``fsutil.inside``).
 
 This module writes nothing by itself except in :func:`write_files`, which checks every target
 before writing any (``force`` to overwrite).
@@ -32,19 +36,22 @@ from pathlib import Path
 from typing import Any
 
 from cgtutor.errors import CgtutorError, InputFileError, SheetError
-from cgtutor.fsutil import atomic_write, inside, safe_stem
+from cgtutor.fsutil import FileSet, inside, safe_stem
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import LANGS, tr
 from cgtutor.outputs.common import variant_code
 from cgtutor.outputs.markdown import sheet_markdown
 from cgtutor.outputs.record import answer_record
 from cgtutor.records import Record
+from cgtutor.sheets.secret import CourseSecret, with_secret
 from cgtutor.sheets.sheet import Exercise, Sheet, dump_sheet, generate
 from cgtutor.sheets.variants import (
+    derive_variant,
     exercise_seed,
     expand_variants,
     is_per_student,
     roster_of,
+    sheet_secret,
     students_of,
 )
 
@@ -207,11 +214,13 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
 
 def read_roster(path: str | Path, *, id_column: str | None = None) -> list[str]:
     """The student ids of the roster file ``path`` (UTF-8, see :func:`parse_roster`)."""
+    from cgtutor.sheets.files import MAX_ROSTER_BYTES, UnreadableFileError, read_limited
+
     p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except OSError as e:
-        raise RosterError(f"{p}: the roster cannot be read ({e.strerror}).") from None
+    try:  # a regular file of bounded size (never a pipe or a device), checked before reading
+        raw = read_limited(p, MAX_ROSTER_BYTES, "roster")
+    except UnreadableFileError as e:
+        raise RosterError(f"{p}: the roster {e.detail}.") from None
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
@@ -266,6 +275,7 @@ def build_sheet(
     lang: str = "de",
     title: str | None = None,
     students: Sequence[str] | None = None,
+    secret: CourseSecret | None = None,
 ) -> Sheet:
     """Generate a sheet of exercises ``KIND-1``, ``KIND-2``, … (docs/sheets.md).
 
@@ -274,6 +284,10 @@ def build_sheet(
     true``, ``students = [...]`` and seed-less sample entries (their parameters are those of
     ``stable_seed(seed, id)``); :func:`expand_variants` gives each student's variants.
     The sheet records ``seed``, ``name`` and ``kinds`` either way.
+
+    With a course ``secret`` every seed derives from it (:mod:`cgtutor.sheets.secret`): the
+    sheet records ``secret_id`` (the secret's fingerprint, never the secret) and carries the
+    secret for what is built from it (keys, exports, student files).
 
     Example
     -------
@@ -289,7 +303,7 @@ def build_sheet(
     meta: dict[str, Any] = {"name": name, "kinds": [str(s) for s in specs]}
     exercises: list[Exercise] = []
     for ex_id, kind in ids:
-        ex = generate(kind, exercise_seed(seed, ex_id), lang=lang, ex_id=ex_id)
+        ex = generate(kind, exercise_seed(seed, ex_id, secret), lang=lang, ex_id=ex_id)
         if students is not None:  # a seed-less sample: every student's variant is derived
             ex = Exercise(ex.id, kind, ex.params, lang)
         exercises.append(ex)
@@ -297,13 +311,16 @@ def build_sheet(
         student_stems(students)  # refuses ids that cannot get distinct file names
         meta["per_student"] = True
         meta["students"] = list(students)
-    return Sheet(
+    if secret is not None:
+        meta["secret_id"] = secret.id
+    sheet = Sheet(
         title=title if title is not None else default_title(name, lang),
         lang=lang,
         exercises=exercises,
         seed=seed,
         meta=meta,
     )
+    return with_secret(sheet, secret)
 
 
 def _require_kind(kind: str) -> None:
@@ -330,8 +347,9 @@ def is_generated(sheet: Sheet) -> bool:
     return sheet.seed is not None and isinstance(sheet.meta.get("kinds"), list)
 
 
-def regenerate(sheet: Sheet) -> Sheet:
-    """Rebuild a generated sheet from its seed, kind list and roster ids alone.
+def regenerate(sheet: Sheet, secret: CourseSecret | None = None) -> Sheet:
+    """Rebuild a generated sheet from its seed, kind list and roster ids alone (and, for a
+    secret sheet, its course secret: :func:`cgtutor.sheets.variants.sheet_secret`).
 
     Raises :class:`~cgtutor.errors.SheetError` when the sheet does not record them.
     """
@@ -350,16 +368,17 @@ def regenerate(sheet: Sheet) -> Sheet:
         lang=sheet.lang,
         title=sheet.title,
         students=students,
+        secret=sheet_secret(sheet, secret),
     )
 
 
-def verify_generated(sheet: Sheet) -> None:
+def verify_generated(sheet: Sheet, secret: CourseSecret | None = None) -> None:
     """Check that a generated sheet's exercises are what its seed generates.
 
     Raises :class:`~cgtutor.errors.SheetError` naming the first exercise that differs (edited
     by hand, or generated by a different cgtutor version).
     """
-    fresh = regenerate(sheet)
+    fresh = regenerate(sheet, secret)
     have = [_ex_tuple(e) for e in sheet.exercises]
     want = [_ex_tuple(e) for e in fresh.exercises]
     if len(have) != len(want):
@@ -381,11 +400,21 @@ def _ex_tuple(ex: Exercise) -> tuple[Any, ...]:
     return (ex.id, ex.kind, ex.seed, ex.student, ex.variant, json.dumps(ex.params, sort_keys=True))
 
 
-def student_sheet(sheet: Sheet, student: str) -> Sheet:
+def student_sheet(sheet: Sheet, student: str, secret: CourseSecret | None = None) -> Sheet:
     """The sheet of one student: the shared exercises and their own variants, as explicit
-    entries (``id``, ``student``, ``variant``, ``seed``) in the order of the sheet."""
-    full = expand_variants(sheet)
-    exercises = [ex for ex in full.exercises if ex.student in (None, student)]
+    entries (``id``, ``student``, ``variant``, ``seed``) in the order of the sheet.
+
+    Written as TOML it is the instructor's record of the student's parameters (it solves
+    without any secret); its Markdown carries only codes (what the student receives)."""
+    per_student = is_per_student(sheet)
+    samples = [e for e in sheet.exercises if per_student and e.student is None and e.seed is None]
+    shared = [e for e in sheet.exercises if e.student is None and all(e is not x for x in samples)]
+    derived: list[Exercise] = []
+    if samples and student in roster_of(sheet):  # the rule of expand_variants, one student
+        key = sheet_secret(sheet, secret)
+        derived = [derive_variant(sheet, ex, student, key) for ex in samples]
+    explicit = [e for e in sheet.exercises if e.student == student]
+    exercises = [*shared, *derived, *explicit]
     if not any(ex.student == student for ex in exercises):
         raise CgtutorError(f"The sheet has no variants for student {student!r}.")
     order = {ex.id: n for n, ex in enumerate(sheet.exercises)}
@@ -413,7 +442,9 @@ def _key_entry(ex: Exercise) -> dict[str, Any]:
     }
 
 
-def answer_key(sheet: Sheet, *, name: str | None = None) -> dict[str, Any]:
+def answer_key(
+    sheet: Sheet, *, name: str | None = None, secret: CourseSecret | None = None
+) -> dict[str, Any]:
     """The answer key: per exercise id (and per student) the values, exact values, labels,
     canonical texts, tolerance and bands (see :func:`cgtutor.outputs.record.answer_record`).
 
@@ -421,7 +452,7 @@ def answer_key(sheet: Sheet, *, name: str | None = None) -> dict[str, Any]:
     with their own seed; the samples are not part of the key); ``students`` maps each student
     id to ``{exercise id: entry}``; ``roster`` lists the student ids in order.
     """
-    full = expand_variants(sheet)
+    full = expand_variants(sheet, secret)
     shared: dict[str, Any] = {}
     per_student: dict[str, dict[str, Any]] = {}
     for ex in full.exercises:
@@ -438,6 +469,7 @@ def answer_key(sheet: Sheet, *, name: str | None = None) -> dict[str, Any]:
         "kinds": sheet.meta.get("kinds"),
         "roster": students_of(sheet) or None,
         "per_student": is_per_student(sheet),
+        "secret_id": sheet.meta.get("secret_id"),
         "exercises": shared,
         "students": per_student,
     }
@@ -470,8 +502,9 @@ def plan_outputs(
     student_files: bool = True,
 ) -> Outputs:
     """All files of a problem set: the sheet (TOML), the key, the worked solutions per
-    language and, for a roster, ``NAME/STEM.md`` and ``NAME/STEM.toml`` per student next to
-    the sheet. Every student path is built with ``fsutil.inside`` (never outside the folder).
+    language and, for a roster, per student ``NAME/STEM.md`` next to the sheet (the handout)
+    and ``NAME/STEM.toml`` in the solutions folder (the instructor's record). Every student
+    path is built with ``fsutil.inside`` (never outside the folder).
     """
     sp = Path(sheet_path)
     name = sheet_name(sheet, sp)
@@ -484,24 +517,38 @@ def plan_outputs(
         f"{' '.join('--kind ' + k for k in sheet.meta.get('kinds', []))}\n"
         "Regenerate the key: cgtutor sheet --regenerate-key THIS_FILE"
     )
+    if sheet.meta.get("secret_id"):
+        header += (
+            "\nIts variants derive from the course secret with this secret_id (cgtutor-secret"
+            "\nnext to this file or above it): keep both away from students."
+        )
     files[sp] = dump_sheet(sheet, header=header)
     files[_inside(sol, f"{name}.key.json")] = key_json(answer_key(sheet, name=name))
     for lg in solution_langs or (sheet.lang,):
         files[_inside(sol, f"{name}.{lg}.md")] = sheet_markdown(sheet, lang=lg, solutions=True)
     students = students_of(sheet)
     if student_files and students:
-        folder = sp.parent / name
+        # Handouts (codes only) next to the sheet; the per-student parameters, which solve
+        # without any secret, are the instructor's record and go beside the key.
+        folder, records = sp.parent / name, sol / name
         stems = student_stems(students)
         for sid in students:
             sub = student_sheet(sheet, sid)
             files[_inside(folder, stems[sid] + ".md")] = sheet_markdown(sub)
-            files[_inside(folder, stems[sid] + ".toml")] = dump_sheet(sub)
+            files[_inside(records, stems[sid] + ".toml")] = dump_sheet(sub)
     seen: set[str] = set()
     for p in files:
         key = str(p.resolve()).casefold()
         if key in seen:  # pragma: no cover - stems are distinct by construction
             raise CgtutorError(f"Two outputs would be written to {p}.")
         seen.add(key)
+    for p in files:  # a name clash: a file planned where another needs its folder
+        for folder in p.resolve().parents:
+            if str(folder).casefold() in seen:
+                raise CgtutorError(
+                    f"{folder} would be both a file and the folder of {p}; give the sheet a "
+                    f"name ending in .toml (e.g. {folder.name}.toml)."
+                )
     return Outputs(files)
 
 
@@ -513,8 +560,16 @@ def _inside(folder: Path, name: str) -> Path:
 
 
 def write_files(outputs: Outputs, *, force: bool = False) -> list[Path]:
-    """Write every planned file (atomically each); without ``force`` nothing is written when
-    any target exists. Returns the paths written."""
+    """Write every planned file, all of them or none: one :class:`~cgtutor.fsutil.FileSet`
+    (each file to a temporary file, all synced, then put in place together, the first
+    planned one, the sheet, last; the folders are created, and removed again on a failure).
+    Without ``force`` nothing is written when any target exists, checked first and again,
+    atomically, when the files are put in place; with ``force`` a symlink is written
+    through to its target. Returns the paths written.
+
+    Raises :class:`~cgtutor.errors.CgtutorError` (a target exists, is a folder or cannot be
+    written: :class:`~cgtutor.fsutil.OutputError`, naming the file).
+    """
     if not force:
         clash = outputs.existing()
         if clash:
@@ -523,19 +578,24 @@ def write_files(outputs: Outputs, *, force: bool = False) -> list[Path]:
     for p in outputs.files:
         if p.is_dir():
             raise CgtutorError(f"{p} is a folder; cannot write the file there.")
-    for p, text in outputs.files.items():
-        atomic_write(p, text)
+    with FileSet(overwrite=force, follow_symlinks=True,
+                 exists_message="{path} exists; use --force to overwrite.") as fs:  # fmt: skip
+        for p, text in reversed(outputs.files.items()):
+            fs.open(p, make_parents=True).write(text)
+        fs.commit()
     return list(outputs.files)
 
 
-def regenerate_key(sheet: Sheet, *, verify: bool = True) -> dict[str, Any]:
-    """The answer key of a sheet, rebuilt from the sheet alone.
+def regenerate_key(
+    sheet: Sheet, *, verify: bool = True, secret: CourseSecret | None = None
+) -> dict[str, Any]:
+    """The answer key of a sheet, rebuilt from the sheet alone (and its course secret).
 
     A generated sheet is first regenerated from its seed, kinds and roster ids and compared
     with the stored exercises (``verify``); a hand-written sheet's key comes from its tables.
     """
     if is_generated(sheet):
         if verify:
-            verify_generated(sheet)
-        return answer_key(regenerate(sheet), name=sheet_name(sheet))
-    return answer_key(sheet, name=sheet_name(sheet))
+            verify_generated(sheet, secret)
+        return answer_key(regenerate(sheet, secret), name=sheet_name(sheet))
+    return answer_key(sheet, name=sheet_name(sheet), secret=secret)
