@@ -170,8 +170,9 @@ def test_fast_path_is_taken() -> None:
         " 158 133 113 108 128",
     ):
         g.grade("s", "mipmap", text)
-    # the first outcome of each kind is confirmed by the kind's own grade; repeats are fast
-    assert g.stats["fast"] >= 2 and g.stats["cached"] == 0
+    # the fast reader takes every one of them; a right answer is answered from the cache of
+    # the kind's own first "correct" result, everything else the kind's credit model decides
+    assert g.stats["fast"] == 1 and g.stats["full"] == 3 and g.stats["cached"] == 0
 
 
 # -- a file with every kind of row ------------------------------------------------------------
@@ -250,8 +251,10 @@ def test_every_kind_of_row(tmp_path: Path, sheet: Sheet) -> None:
     mip = items["mipmap"]
     # mipmap rows graded: anna, ben, carl, hans, lena (+ unparseable eva, ida)
     assert (mip["n"], mip["graded"], mip["correct"], mip["unparseable"]) == ("7", "5", "2", "2")
-    # the mean counts the unparseable answers as 0; mean_graded leaves them out (issue 16)
-    assert (mip["mean_score"], mip["mean_graded"]) == ("0.4286", "0.6")
+    # scores 1 (anna), 1 (hans), 0.8 (ben: level 1 right, level 2 wrong), 0 (carl: the GPU's
+    # rounding changes both levels, docs/credit.md), 0 (lena: wrong count); the mean counts the
+    # unparseable answers as 0: 2.8/7 = 0.4; mean_graded leaves them out: 2.8/5 = 0.56
+    assert (mip["mean_score"], mip["mean_graded"]) == ("0.4", "0.56")
     assert f"{code}=1" in mip["misconceptions"]
 
 

@@ -44,16 +44,23 @@ SECRET_OPTION = click.option(
 
 def _resolve(ref: str, lang: str | None, student: str | None, secret_file: str | None) -> Any:
     """``resolve`` with a student and a course secret (read only when given)."""
+    return _resolve_in(ref, lang, student, secret_file)[0]
+
+
+def _resolve_in(
+    ref: str, lang: str | None, student: str | None, secret_file: str | None
+) -> tuple[Any, Any]:
+    """The exercise and its sheet (None for ``KIND@SEED``)."""
     from cgtutor.sheets.refs import resolve
 
     if student is None and secret_file is None:
-        return resolve(ref, lang=lang)[0]
+        return resolve(ref, lang=lang)
     if "#" not in ref:
         raise click.UsageError("--student and --secret need a FILE#ID (or FILE#CODE) reference.")
     from cgtutor.sheets.secret import read_secret
 
     secret = read_secret(secret_file) if secret_file is not None else None
-    return resolve(ref, lang=lang, student=student, secret=secret)[0]
+    return resolve(ref, lang=lang, student=student, secret=secret)
 
 
 def _console() -> Any:
@@ -231,8 +238,13 @@ def check_cmd(
     from cgtutor.kinds.base import Verdict
 
     text = " ".join(answer)
-    ex = _resolve(ref, lang, student, secret_file)
-    res = get_kind(ex.kind).check(ex.params, text, ex.lang)
+    ex, sheet = _resolve_in(ref, lang, student, secret_file)
+    if sheet is None:
+        res = get_kind(ex.kind).check(ex.params, text, ex.lang)
+    else:  # the sheet says how it credits an imprecise answer (docs/credit.md)
+        from cgtutor.sheets.sheet import policy_of
+
+        res = get_kind(ex.kind).check(ex.params, text, ex.lang, policy=policy_of(sheet))
     if as_json:
         _emit_json({"ref": ref, "answer": text, **res.to_json()})
     else:

@@ -108,6 +108,7 @@ def statement(console: Console, title: str, ref: str, st: Statement) -> None:
 VERDICT_COLOR = {
     Verdict.CORRECT: "green",
     Verdict.PARTIAL: "yellow",
+    Verdict.IMPRECISE: "yellow",
     Verdict.INCORRECT: "red",
     Verdict.UNPARSEABLE: "magenta",
 }
@@ -117,6 +118,7 @@ def verdict_word(verdict: Verdict, lang: str) -> str:
     return {
         Verdict.CORRECT: tr(lang, de="richtig", en="correct"),
         Verdict.PARTIAL: tr(lang, de="teilweise richtig", en="partly correct"),
+        Verdict.IMPRECISE: tr(lang, de="zu ungenau", en="imprecise"),
         Verdict.INCORRECT: tr(lang, de="falsch", en="incorrect"),
         Verdict.UNPARSEABLE: tr(lang, de="nicht lesbar", en="unparseable"),
     }[verdict]

@@ -15,6 +15,8 @@ from cgtutor.kinds.base import Expected, Kind
 __all__ = ["FLOAT_MARGIN", "POW10", "Bound", "accepts", "bound", "fast_capable", "fast_values"]
 
 _TIGHT_COMMA = re.compile(r"[0-9],[0-9]")
+#: A number shaped like one with thousands separators (as the grammar's refusal reads it).
+_THOUSANDS = re.compile(r"(?<![0-9.,])[1-9][0-9]{0,2}(?:,[0-9]{3})+(?![0-9]|,[0-9])")
 _NUM_DOT = r"[+-]?[0-9]{1,15}(?:\.[0-9]{1,15})?"
 _NUM_COMMA = r"[+-]?[0-9]{1,15}(?:[.,][0-9]{1,15})?"
 # Separators the grammar reads as "next value": spaces, one ';' or newline, or a comma (a
@@ -39,7 +41,7 @@ def fast_capable(kind: Kind, exp: Expected) -> bool:
     return exp.choices is None and kind.fast_parse
 
 
-def fast_values(text: str, n: int) -> list[tuple[int, int, str]] | None:
+def fast_values(text: str, n: int, lang: str | None = None) -> list[tuple[int, int, str]] | None:
     """Read a plain numeric answer of exactly ``n`` values, or ``None`` when unsure.
 
     Accepts only what :func:`~cgtutor.answers.parse_answer` ``(text, expected_count=n)``
@@ -56,6 +58,8 @@ def fast_values(text: str, n: int) -> list[tuple[int, int, str]] | None:
     >>> fast_values("1,5", 2) is None
     True
     """
+    if lang == "en" and _THOUSANDS.search(text):
+        return None  # 16,384 in English: the grammar decides (refused as ambiguous)
     if len(text) > MAX_LENGTH:
         return None
     if _TIGHT_COMMA.search(text):

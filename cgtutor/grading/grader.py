@@ -14,7 +14,7 @@ from cgtutor.grading.fast import POW10, Bound, accepts, bound, fast_capable, fas
 from cgtutor.grading.results import Result, Status, fmt_score
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import DEFAULT_LANG, Expected, Kind, Misconception, Verdict, tr
-from cgtutor.sheets.sheet import Exercise, Sheet
+from cgtutor.sheets.sheet import Exercise, Sheet, policy_of
 from cgtutor.sheets.variants import (
     UnknownExerciseError,
     UnknownStudentError,
@@ -45,8 +45,7 @@ class _Prepared:
     lang: str
     fast: bool
     exp_bounds: list[Bound]
-    mis_bounds: list[tuple[str, list[Bound]]]
-    #: key of the shared feedback cache: same kind, labels and tolerance → same texts
+    #: key of the shared "correct" cache: same kind, labels and tolerance → same text
     fb_key: tuple[str, tuple[str, ...], Any]
     answers: dict[str, Result] = field(default_factory=dict)
 
@@ -56,14 +55,8 @@ def _prepare(ex: Exercise, lang: str) -> _Prepared:
     exp = kind.expected(ex.params)
     wrong = list(kind.misconceptions(ex.params))
     fast = fast_capable(kind, exp)
-    n = len(exp.values)
     exp_bounds = [bound(v, exp) for v in exp.values] if fast else []
-    mis_bounds = (
-        [(m.code, [bound(v, exp) for v in m.values]) for m in wrong if len(m.values) == n]
-        if fast
-        else []
-    )
-    return _Prepared(kind, ex.params, exp, wrong, lang, fast, exp_bounds, mis_bounds,
+    return _Prepared(kind, ex.params, exp, wrong, lang, fast, exp_bounds,
                      (kind.name, exp.labels, exp.tolerance))  # fmt: skip
 
 
@@ -96,7 +89,8 @@ class Grader:
             ):
                 self._shared_only.add(e.id)
         self._variants: dict[Any, _Prepared | Result] = {}
-        self._feedback: dict[tuple[Any, tuple[bool, ...], str | None], str] = {}
+        self._correct: dict[tuple[str, tuple[str, ...], Any], Result] = {}
+        self.policy = policy_of(sheet)
         self._cached = 0
         self._cached_bytes = 0
         self.stats = {"fast": 0, "full": 0, "cached": 0, "variants": 0}
@@ -151,54 +145,38 @@ class Grader:
         return res
 
     def _grade_new(self, prep: _Prepared, text: str) -> Result:
+        """The fast path only reads: a plain numeric answer is read by :func:`fast_values`
+        instead of the full grammar, and a right one (every component within its exact
+        bound) is answered from a cache of the library's own "correct" result. Everything
+        else is decided by the kind (:meth:`Kind.grade`: the one credit model)."""
         if prep.fast:
-            vals = fast_values(text, len(prep.exp.values))
+            vals = fast_values(text, len(prep.exp.values), prep.lang)
             if vals is not None:
-                verdict, score, code, comps = self._fast(prep, vals)
-                fkey = (prep.fb_key, comps, code)
-                fb = self._feedback.get(fkey)
-                if fb is not None:
-                    self.stats["fast"] += 1
-                    return (Status.GRADED.value, verdict, fmt_score(score), code or "", fb)
-                # First time this outcome is seen: the library writes the feedback (and
-                # confirms the fast verdict).
+                right = all(accepts(b, v, prep.exp) for b, v in zip(prep.exp_bounds, vals))
+                if right:
+                    hit = self._correct.get(prep.fb_key)
+                    if hit is not None:
+                        self.stats["fast"] += 1
+                        return hit
                 exact = [Fraction(N, POW10[k]) for N, k, _ in vals]
                 answer = Answer(tuple(Scalar(float(q), q) for q in exact), None, text)
                 full = prep.kind.grade(prep.params, answer, prep.lang, exp=prep.exp,
-                                       wrong=prep.wrong)  # fmt: skip
+                                       wrong=prep.wrong, policy=self.policy)  # fmt: skip
                 self.stats["full"] += 1
-                if (str(full.verdict), full.score, full.code, full.components) == (
-                    verdict,
-                    score,
-                    code,
-                    comps,
-                ):
-                    self._feedback[fkey] = full.feedback
-                else:  # never expected: the library's verdict wins, the fast path stops
-                    prep.fast = False
-                return self._result(full)
+                res = self._result(full)
+                if right:
+                    if full.verdict is Verdict.CORRECT:
+                        self._correct[prep.fb_key] = res
+                    else:  # never expected: the library's verdict wins, the fast path stops
+                        prep.fast = False
+                return res
         self.stats["full"] += 1
-        res = prep.kind.check(prep.params, text, prep.lang, exp=prep.exp, wrong=prep.wrong)
-        return self._result(res)
+        checked = prep.kind.check(prep.params, text, prep.lang, exp=prep.exp, wrong=prep.wrong,
+                                  policy=self.policy)  # fmt: skip
+        return self._result(checked)
 
     @staticmethod
     def _result(res: Any) -> Result:
         status = Status.UNPARSEABLE if res.verdict is Verdict.UNPARSEABLE else Status.GRADED
         return (status.value, str(res.verdict), fmt_score(res.score), res.code or "",
                 res.feedback)  # fmt: skip
-
-    @staticmethod
-    def _fast(
-        prep: _Prepared, vals: list[tuple[int, int, str]]
-    ) -> tuple[str, float, str | None, tuple[bool, ...]]:
-        exp = prep.exp
-        comps = tuple(accepts(b, v, exp) for b, v in zip(prep.exp_bounds, vals))
-        n = len(comps)
-        if all(comps):
-            return (Verdict.CORRECT.value, 1.0, None, comps)
-        score = sum(comps) / n
-        verdict = (Verdict.PARTIAL if score > 0 else Verdict.INCORRECT).value
-        for code, bounds in prep.mis_bounds:
-            if all(accepts(b, v, exp) for b, v in zip(bounds, vals)):
-                return (verdict, score, code, comps)
-        return (verdict, score, None, comps)

@@ -170,7 +170,8 @@ class Totals:
         stats: dict[str, list[int]] = {}
         order: dict[str, tuple[int, int]] = {}
         best: dict[tuple[str, str], float] = {}
-        col = {"correct": 2, "partial": 3, "incorrect": 4}
+        # an imprecise answer (right values, too few places) counts with the partial ones
+        col = {"correct": 2, "partial": 3, "imprecise": 3, "incorrect": 4}
         for i, ((st, ex, res), n) in enumerate(self.outcomes.items()):
             row = stats.get(st)
             if row is None:
@@ -223,7 +224,7 @@ class Totals:
             if e.id not in items:
                 # kind, n, graded, correct, partial, incorrect, unparseable, score sum, codes
                 items[e.id] = [e.kind, 0, 0, 0, 0, 0, 0, 0.0, {}]
-        col = {"correct": 3, "partial": 4, "incorrect": 5}
+        col = {"correct": 3, "partial": 4, "imprecise": 4, "incorrect": 5}
         for (_, ex, res), n in self.outcomes.items():
             status = res[0]
             if status != "graded" and status != "unparseable":

@@ -428,15 +428,24 @@ class Kind:
         that matches it earns its credit even where the earlier part was wrong."""
         return None
 
-    def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
-        """Parse a student's text for this exercise (raises AnswerFormatError)."""
+    def parse(
+        self,
+        params: Mapping[str, Any],
+        text: str,
+        *,
+        exp: Expected | None = None,
+        lang: str | None = None,
+    ) -> Answer:
+        """Parse a student's text for this exercise (raises AnswerFormatError). ``lang`` is
+        the student's language: in English a number shaped like ``16,384`` is refused as
+        ambiguous (docs/usage.md)."""
         exp = exp or self.expected(params)
         if exp.choices is not None:
             from cgtutor.answers import parse_choice
 
             idx = exp.choices.index(parse_choice(text, exp.choices))
             return Answer(values=(Scalar(float(idx), Fraction(idx)),), rows=None, text=text)
-        return parse_answer(text, expected_count=len(exp.values))
+        return parse_answer(text, expected_count=len(exp.values), lang=lang)
 
     def check(
         self,
@@ -451,7 +460,7 @@ class Kind:
         """Check a student's text: parse it, compare per component, diagnose mistakes."""
         exp = exp or self.expected(params)
         try:
-            answer = self.parse(params, text, exp=exp)
+            answer = self.parse(params, text, exp=exp, lang=lang)
         except AnswerFormatError as err:
             return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
         return self.grade(params, answer, lang, exp=exp, wrong=wrong, policy=policy)

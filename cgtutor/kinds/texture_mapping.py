@@ -637,9 +637,16 @@ class TextureMappingKind(Kind):
             return []
         return super().null_answers(params)
 
-    def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
+    def parse(
+        self,
+        params: Mapping[str, Any],
+        text: str,
+        *,
+        exp: Expected | None = None,
+        lang: str | None = None,
+    ) -> Answer:
         if params.get("question", "choice") != "texels":
-            return super().parse(params, text, exp=exp)
+            return super().parse(params, text, exp=exp, lang=lang)
         border = PALETTE_NAMES.index(params.get("border", DEFAULT_BORDER))
 
         def word(tok: str) -> int | None:

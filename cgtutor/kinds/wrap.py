@@ -325,7 +325,14 @@ class WrapKind(Kind):
         ]
         return exp, tuple(keep_distinct(exp, wrong))
 
-    def parse(self, params: Mapping[str, Any], text: str, *, exp: Expected | None = None) -> Answer:
+    def parse(
+        self,
+        params: Mapping[str, Any],
+        text: str,
+        *,
+        exp: Expected | None = None,
+        lang: str | None = None,
+    ) -> Answer:
         return parse_tokens(text, _border_word)
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:

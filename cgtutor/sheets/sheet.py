@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 from cgtutor.answers import visible
 from cgtutor.errors import DomainError, SheetError
 from cgtutor.kinds import KIND_MODULES, get_kind
-from cgtutor.kinds.base import DEFAULT_LANG, LANGS
+from cgtutor.kinds.base import DEFAULT_LANG, LANGS, Policy
 from cgtutor.records import Record
 
 if TYPE_CHECKING:  # pathlib costs ~3 ms at start-up; os.path does the job here
@@ -242,6 +242,18 @@ def _exercise_from_table(
         student=student if isinstance(student, str) else None,
         variant=variant if isinstance(variant, str) else None,
     )
+
+
+def policy_of(sheet: Sheet) -> Policy:
+    """How the sheet wants answers credited: its top-level ``imprecise_credit`` (a number
+    from 0 to 1, default 0: the score of the right values to fewer places than asked;
+    docs/credit.md)."""
+    raw = sheet.meta.get("imprecise_credit", 0)
+    if isinstance(raw, bool) or not isinstance(raw, int | float) or not 0 <= raw <= 1:
+        raise SheetError(
+            f"must be a number from 0 to 1, got {raw!r}", file=sheet.path, field="imprecise_credit"
+        )
+    return Policy(imprecise_credit=float(raw))
 
 
 def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
