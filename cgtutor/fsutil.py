@@ -492,6 +492,28 @@ def atomic_write(path: Path | str, data: str | bytes, *, encoding: str = "utf-8"
         out.commit()
 
 
+def open_input(path: Path | str) -> tuple[int, os.stat_result]:
+    """The one way input files are opened: a file descriptor for reading, and its
+    ``fstat``, without blocking on a named pipe and without becoming a terminal's
+    controlling process. The caller checks the kind and size (on the open file, so it cannot
+    be swapped in between), then calls :func:`ready` or closes the descriptor. Raises
+    OSError as the system does."""
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    fd = os.open(str(path), flags | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0))
+    try:
+        return fd, os.fstat(fd)
+    except BaseException:
+        os.close(fd)
+        raise
+
+
+def ready(fd: int) -> int:
+    """Back to blocking reads once the file is known to be a regular file."""
+    if getattr(os, "O_NONBLOCK", 0):
+        os.set_blocking(fd, True)
+    return fd
+
+
 def open_regular(path: Path | str, *, max_bytes: int | None = None) -> BinaryIO:
     """Open an input file for reading in binary, refusing what is not a regular file (a
     folder, a named pipe, a device such as ``/dev/zero``) or is larger than ``max_bytes``,
@@ -501,9 +523,8 @@ def open_regular(path: Path | str, *, max_bytes: int | None = None) -> BinaryIO:
     Raises :class:`~cgtutor.errors.InputFileError` naming the file.
     """
     p = str(path)
-    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
     try:
-        fd = os.open(p, flags | getattr(os, "O_CLOEXEC", 0))
+        fd, st = open_input(p)
     except FileNotFoundError:
         raise InputFileError(f"{p}: no such file") from None
     except IsADirectoryError:
@@ -511,15 +532,12 @@ def open_regular(path: Path | str, *, max_bytes: int | None = None) -> BinaryIO:
     except OSError as e:
         raise InputFileError(f"{p}: cannot be read: {_reason(e)}") from None
     try:
-        st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
             raise InputFileError(f"{p}: not a regular file ({_kind_of(st.st_mode)})")
         if max_bytes is not None and st.st_size > max_bytes:
             raise InputFileError(f"{p}: the file is too large ({st.st_size:,} bytes; the limit "
                                  f"is {max_bytes:,})")  # fmt: skip
-        if flags & getattr(os, "O_NONBLOCK", 0):
-            os.set_blocking(fd, True)
-        return open(fd, "rb")  # noqa: SIM115 - the caller closes it
+        return open(ready(fd), "rb")  # noqa: SIM115 - the caller closes it
     except BaseException:
         os.close(fd)
         raise

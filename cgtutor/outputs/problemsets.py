@@ -44,7 +44,7 @@ from cgtutor.outputs.markdown import sheet_markdown
 from cgtutor.outputs.record import answer_record
 from cgtutor.records import Record
 from cgtutor.sheets.secret import CourseSecret, with_secret
-from cgtutor.sheets.sheet import Exercise, Sheet, dump_sheet, generate
+from cgtutor.sheets.sheet import MAX_STUDENTS, Exercise, Sheet, dump_sheet, generate
 from cgtutor.sheets.variants import (
     derive_variant,
     exercise_seed,
@@ -59,8 +59,6 @@ from cgtutor.sheets.variants import (
 KEY_FORMAT = "cgtutor-key/1"
 #: The most exercises of one kind in a sheet (``--kind KIND:COUNT``).
 MAX_COUNT = 100
-#: The most students in a roster.
-MAX_STUDENTS = 10_000
 #: The longest student id accepted from a roster (characters).
 MAX_STUDENT_ID = 200
 #: The default header of the roster's id column (else the first column is used).

@@ -13,6 +13,7 @@ import os
 import stat
 
 from cgtutor.errors import InputFileError
+from cgtutor.fsutil import open_input, ready
 
 #: The largest sheet read (bytes). A per-student sheet for the largest roster (10,000 ASCII
 #: ids of 200 characters) is about 2 MiB; tomllib reads 4 MiB in 0.5 s (a list of ids) to
@@ -57,14 +58,11 @@ def read_limited(path: str | os.PathLike[str], limit: int, what: str) -> bytes:
     from a file that is refused.
     """
     name = os.fspath(path)
-    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
-    flags |= getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
     try:
-        fd = os.open(name, flags)
+        fd, st = open_input(name)
     except OSError as e:
         raise UnreadableFileError(name, f"cannot be read ({e.strerror or e})") from None
     try:
-        st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
             raise UnreadableFileError(
                 name, f"cannot be read: it is {_what_it_is(st.st_mode)}, not a {what} file"
@@ -72,8 +70,7 @@ def read_limited(path: str | os.PathLike[str], limit: int, what: str) -> bytes:
         most = f"a {what} may be at most {_size(limit)} ({limit:,} bytes)"
         if st.st_size > limit:
             raise UnreadableFileError(name, f"is too large: {st.st_size:,} bytes; {most}")
-        if flags & getattr(os, "O_NONBLOCK", 0):
-            os.set_blocking(fd, True)
+        ready(fd)
         chunks: list[bytes] = []
         left = limit + 1
         while left > 0:
