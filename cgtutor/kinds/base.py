@@ -299,16 +299,17 @@ class Kind:
     #: How many parameter sets :meth:`solve` keeps (least recently used first out).
     SOLVE_CACHE = 1024
     #: Whether grading may read this kind's plain numeric answers with its fast reader
-    #: (:mod:`cgtutor.grading.fast`) instead of :meth:`parse`. ``None``: decided from the
-    #: class (True unless it overrides :meth:`parse`, :meth:`check` or :meth:`grade`). A
-    #: kind that overrides them and still reads plain numbers as the grammar does sets True.
+    #: (:mod:`cgtutor.grading.fast`) instead of :meth:`parse` (the verdict is still the
+    #: kind's own :meth:`grade`). ``None``: decided from the class (True unless it overrides
+    #: :meth:`parse` or :meth:`check`). A kind that overrides them and still reads plain
+    #: numbers as the grammar does sets True.
     FAST_PARSE: bool | None = None
 
     @property
     def fast_parse(self) -> bool:
         """True when grading may use the fast numeric reader for this kind (see FAST_PARSE)."""
         t = type(self)
-        if t.check is not Kind.check or t.grade is not Kind.grade:
+        if t.check is not Kind.check:
             return False
         if self.FAST_PARSE is not None:
             return self.FAST_PARSE

@@ -503,12 +503,6 @@ class MipmapKind(Kind):
             start += m * m
         return out
 
-    @property
-    def fast_parse(self) -> bool:
-        """True: :meth:`grade` differs from the shared one only for answers one level short,
-        which the fast reader never takes (it reads exactly as many values as the key has)."""
-        return True
-
     def grade(
         self,
         params: Mapping[str, Any],
