@@ -146,7 +146,9 @@ def _number(x: Any) -> str:
 _SPLIT = re.compile(r"[;\s]+|,\s+")
 
 
-def sympy_check(kind: Any, exp: Any, wrong: Any, text: str, lang: str) -> tuple[str, str | None]:
+def sympy_check(
+    kind: Any, params: Any, exp: Any, wrong: Any, text: str, lang: str
+) -> tuple[str, str | None]:
     """BASELINE ONLY: read each component with sympy.parse_expr (benchmark-generated text)."""
     import sympy
     from sympy.parsing.sympy_parser import parse_expr
@@ -174,7 +176,7 @@ def sympy_check(kind: Any, exp: Any, wrong: Any, text: str, lang: str) -> tuple[
         except (OverflowError, ValueError, TypeError):
             return "unparseable", "format"
     try:
-        res = grade_values(kind, exp, vals, lang, lambda: wrong)
+        res = grade_values(kind, params, exp, vals, lang, wrong)
     except Exception:
         return "unparseable", "format"
     return str(res.verdict), res.code
@@ -206,7 +208,7 @@ def baseline(answers: Path, sheet_path: Path, sample: int) -> dict[str, Any]:
         key = (st if ex.endswith("-own") else "", ex)
         if key not in prepared:
             exp = k.expected(e.params)
-            prepared[key] = (k, exp, k.misconceptions(e.params))
+            prepared[key] = (k, e.params, exp, k.misconceptions(e.params))
         picked.append((key, st, ex, text))
         if len(picked) >= sample:
             break
