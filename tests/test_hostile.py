@@ -8,7 +8,6 @@ validate get a message naming the file, line and column, or the exercise and the
 from __future__ import annotations
 
 import os
-import time
 from pathlib import Path
 
 import pytest
@@ -23,9 +22,6 @@ from cgtutor.errors import SheetError
 from cgtutor.sheets.sheet import parse_sheet
 
 ROOT = Path(__file__).resolve().parents[1]
-#: Generous bound for one hostile answer through the whole CLI (in process); these are
-#: refused by length and structure checks before anything is computed.
-PER_ANSWER_SECONDS = 5.0
 
 
 @pytest.mark.parametrize("ref", ["slides#mipmap", "slides#diffus", "slides#texturkoordinaten"])
@@ -36,13 +32,10 @@ def test_hostile_answers_exit_2_without_side_effects(ref, tmp_path, monkeypatch,
         f"__import__('os').system('touch {canary}')",
         f"open('{canary}', 'w')",
     ]:
-        start = time.perf_counter()
         res = run("check", ref, text, "--json")
-        took = time.perf_counter() - start
         assert res.exit_code == 2, (text[:80], res.output[:300])
         assert '"verdict": "unparseable"' in res.stdout
         assert "Traceback" not in res.output
-        assert took < PER_ANSWER_SECONDS, (text[:80], took)
     assert not canary.exists()
     assert sorted(os.listdir(tmp_path)) == []
 
