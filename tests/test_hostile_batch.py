@@ -488,6 +488,13 @@ def test_sheet_files_are_one_set(tmp_path: Path, run, monkeypatch) -> None:
     assert (tmp_path / "out.toml").is_file() and (tmp_path / "solutions" / "out.key.json").is_file()
 
 
+def _sigint_default() -> None:
+    """In the child before exec: SIGINT to its default, as in a terminal. A shell runs a
+    background job (``cmd &``) with SIGINT ignored, and an ignored signal stays ignored across
+    exec, so without this the child would never see the Ctrl-C the test sends."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_with_jobs_is_clean(tmp_path: Path) -> None:
     """A real SIGINT to the process group (what Ctrl-C sends) while ``--jobs 2`` runs: exit
     130, one line, no traceback, no report; never a hang (it hung in 2 of 8 tries, and
@@ -501,6 +508,7 @@ def test_ctrl_c_with_jobs_is_clean(tmp_path: Path) -> None:
             [sys.executable, "-m", "cgtutor", "grade", str(src), "--sheet", str(SLIDES), "-o",
              str(out), "--jobs", "2", "--no-summary"],
             env=ENV, stderr=subprocess.PIPE, start_new_session=True,
+            preexec_fn=_sigint_default,
         )  # fmt: skip
         time.sleep(rng.uniform(0.2, 2.5))
         assert proc.poll() is None, "the run ended before the interrupt"

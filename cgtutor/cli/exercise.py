@@ -19,6 +19,7 @@ from cgtutor.cli.options import (
     force_option,
     lang_option,
     refuse_existing,
+    secret_option,
 )
 
 if TYPE_CHECKING:
@@ -32,14 +33,7 @@ STUDENT_OPTION = click.option(
     metavar="ID",
     help="With FILE#ID: this student's variant (per-student sheets).",
 )
-SECRET_OPTION = click.option(
-    "--secret",
-    "secret_file",
-    type=click.Path(dir_okay=False, exists=True),
-    default=None,
-    metavar="FILE",
-    help="The sheet's course secret (default: cgtutor-secret next to the sheet or above it).",
-)
+SECRET_OPTION = secret_option()
 
 
 def _resolve(ref: str, lang: str | None, student: str | None, secret_file: str | None) -> Any:
@@ -417,7 +411,7 @@ def practice_cmd(kinds: tuple[str, ...], lang: str | None, seed: int | None, cou
             if cmd in ("h", "hint", "hinweis", "?"):
                 for line in k.hint(ex.params, lg):
                     con.print(line, markup=False, highlight=False)
-                con.print(k.statement(ex.params, lg).answer_format or "—")
+                con.print(render.text(k.statement(ex.params, lg).answer_format or "—"))
                 continue
             if not cmd:
                 continue

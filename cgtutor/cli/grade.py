@@ -10,7 +10,7 @@ from typing import Any
 
 import click
 
-from cgtutor.cli.options import force_option, lang_option
+from cgtutor.cli.options import force_option, lang_option, secret_option
 from cgtutor.errors import CgtutorError
 
 #: ``--jobs 0`` means one worker per CPU.
@@ -85,11 +85,7 @@ def _jobs(n: int) -> int:
 @click.option(
     "--summary/--no-summary", default=True, show_default=True, help="Print a summary table."
 )
-@click.option(
-    "--secret", "secret_file", type=click.Path(dir_okay=False, exists=True), default=None,
-    metavar="FILE",
-    help="The sheet's course secret (default: cgtutor-secret next to the sheet or above it).",
-)  # fmt: skip
+@secret_option()
 def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None, jobs: int,
               student_column: str, exercise_column: str, answer_column: str,
               encoding: str | None, delimiter: str | None, lang: str | None, force: bool,
@@ -207,9 +203,12 @@ def _print_summary(res: Any, *, to_stdout: bool) -> None:
     from rich.console import Console
     from rich.table import Table
 
+    from cgtutor.cli.render import text
+
     con = Console(file=sys.stdout if to_stdout else sys.stderr)
-    t = Table(title=f"{res.answers}: {res.records:,} rows ({res.lines:,} lines) "
-                    f"against {res.sheet}")  # fmt: skip
+    # file names come from the command line: shown as written, never read as markup
+    t = Table(title=text(f"{res.answers}: {res.records:,} rows ({res.lines:,} lines) "
+                         f"against {res.sheet}"))  # fmt: skip
     t.add_column("status")
     t.add_column("rows", justify="right")
     for k, v in res.status.items():
@@ -222,4 +221,4 @@ def _print_summary(res: Any, *, to_stdout: bool) -> None:
     t.add_row("mean score (graded)", "—" if res.mean_score is None else f"{res.mean_score:.3f}")
     con.print(t)
     for p in res.outputs:
-        con.print(f"wrote {p}")
+        con.print(text(f"wrote {p}"))

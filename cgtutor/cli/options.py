@@ -43,3 +43,18 @@ def refuse_existing(path: Path, force: bool) -> None:
     """Refuse to replace ``path`` unless ``--force`` was given (one message for every command)."""
     if path.exists() and not force:
         raise CgtutorError(f"{path} exists; use --force to overwrite it.")
+
+
+SECRET_HELP = "The sheet's course secret (default: cgtutor-secret next to the sheet or above it)."
+
+
+def secret_option(help: str = SECRET_HELP, *, must_exist: bool = True) -> Callable[[Any], Any]:
+    """The ``--secret FILE`` option (a sheet's course secret, docs/sheets.md)."""
+    return click.option(
+        "--secret",
+        "secret_file",
+        type=click.Path(dir_okay=False, exists=must_exist),
+        default=None,
+        metavar="FILE",
+        help=help,
+    )

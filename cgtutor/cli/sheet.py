@@ -11,7 +11,7 @@ from pathlib import Path
 
 import click
 
-from cgtutor.cli.options import force_option, lang_option, refuse_existing
+from cgtutor.cli.options import force_option, lang_option, refuse_existing, secret_option
 
 #: Folder for the key and the worked solutions (relative to the working directory).
 DEFAULT_SOLUTIONS_DIR = "solutions"
@@ -79,14 +79,10 @@ DEFAULT_SOLUTIONS_DIR = "solutions"
     metavar="SHEET",
     help="Rebuild SHEET's answer key from the sheet alone (checks the variants).",
 )
-@click.option(
-    "--secret",
-    "secret_file",
-    type=click.Path(dir_okay=False),
-    default=None,
-    metavar="FILE",
-    help="The course secret the variants derive from (default: cgtutor-secret next to the "
+@secret_option(
+    "The course secret the variants derive from (default: cgtutor-secret next to the "
     "sheet or above it; created, mode 0600, on first use).",
+    must_exist=False,
 )
 @click.option(
     "--no-secret",
@@ -232,14 +228,7 @@ def sheet_cmd(
 )
 @lang_option("Language (default: the sheet's).")
 @force_option()
-@click.option(
-    "--secret",
-    "secret_file",
-    type=click.Path(dir_okay=False, exists=True),
-    default=None,
-    metavar="FILE",
-    help="The sheet's course secret (default: cgtutor-secret next to the sheet or above it).",
-)
+@secret_option()
 def export_cmd(
     sheet_path: str,
     fmt: str,
