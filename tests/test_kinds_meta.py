@@ -180,3 +180,50 @@ def test_check_path_does_not_import_sympy():
         "assert 'sympy' not in sys.modules, 'sympy was imported'\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+#: Seeds of the step meta-test (every kind's solution as named steps, practice --steps).
+STEP_SEEDS = range(0, 1000, 10)
+
+
+def _same(exp, a, b):
+    return len(a) == len(b) and all(
+        exp.tolerance.accepts_number(x, y) for x, y in zip(a, b, strict=True)
+    )
+
+
+@pytest.mark.parametrize("name", kind_names())
+def test_steps_over_seeds(name):
+    """Every kind's steps: named in ASCII, titled in both languages, ending in the whole
+    answer; the key of each step checks as correct in both languages; given the right earlier
+    values a step expects its key; each step mistake is named at its step, not correct; a
+    step only builds on earlier ones."""
+    from cgtutor.kinds.base import SHARED_MESSAGES
+
+    k = get_kind(name)
+    for seed in STEP_SEEDS:
+        ex = generate(name, seed)
+        steps = k.steps(ex.params)
+        names = [st.name for st in steps]
+        assert steps and len(set(names)) == len(names), (seed, names)
+        exp = k.expected(ex.params)
+        last = steps[-1]
+        assert _same(exp, last.key, exp.values), (seed, last.key, exp.values)
+        right = {st.name: [Fraction(v) for v in st.key] for st in steps}
+        for st, again in zip(steps, k.steps(ex.params, right), strict=True):
+            assert _same(st.expected, again.expected.values, st.key), (seed, st.name)
+        for i, st in enumerate(steps):
+            assert st.name.isascii() and st.name.replace("_", "").isalnum(), st.name
+            assert st.title_de and st.title_en and st.title_de != "" and st.title_en != ""
+            assert set(st.after) <= set(names[:i]), (seed, st.name, st.after)
+            assert _same(st.expected, st.expected.values, st.key), (seed, st.name)
+            for lang in ("de", "en"):
+                text = st.expected.text_for(st.key, lang)
+                res = k.check_step(ex.params, st.name, text, lang)
+                assert res.verdict is Verdict.CORRECT, (seed, st.name, text, res)
+            for m in st.mistakes:
+                assert m.code in k.messages or m.code in SHARED_MESSAGES, (st.name, m.code)
+                assert not _same(st.expected, m.values, st.key), (seed, st.name, m.code)
+                text = st.expected.text_for(m.values, "en")
+                res = k.check_step(ex.params, st.name, text, "en")
+                assert not res.correct and m.code in res.candidates, (seed, st.name, m, res)

@@ -38,7 +38,7 @@ from cgtutor.answers import (
     canonical_text,
     parse_answer,
 )
-from cgtutor.errors import AnswerFormatError
+from cgtutor.errors import AnswerFormatError, CgtutorError
 from cgtutor.records import Record
 
 if TYPE_CHECKING:
@@ -274,6 +274,38 @@ class Solution(Record):
     conventions: tuple[str, ...] = ()
 
 
+class TutorStep(Record):
+    """One step of a solution that a student can be asked for (``practice --steps``,
+    ``check --step``).
+
+    ``name`` is a short ASCII id (``L1``, ``NL1``, ``rho``), stable across releases, since
+    scripts name it. ``expected`` is the step's value computed from the student's *own*
+    earlier step values where they were given (follow-through), ``key`` the value computed
+    from the right earlier values; they differ only after a wrong earlier step. ``mistakes``
+    are the answers named mistakes give at this step (codes in :attr:`Kind.messages`), from
+    the same earlier values as ``expected``. ``after`` names the earlier steps this one uses.
+    """
+
+    name: str
+    title_de: str
+    title_en: str
+    expected: Expected
+    key: tuple[Number, ...]
+    mistakes: tuple[Misconception, ...] = ()
+    after: tuple[str, ...] = ()
+
+    def title(self, lang: str) -> str:
+        return tr(lang, de=self.title_de, en=self.title_en)
+
+
+#: Earlier step values a student gave: step name -> the values (exact where written exactly).
+Given = Mapping[str, Sequence[Fraction]]
+
+
+class UnknownStepError(CgtutorError):
+    """``check --step NAME`` with a name the exercise's solution does not have."""
+
+
 class Kind:
     """One exercise kind. Subclass and fill in the duties; see the module docstring.
 
@@ -403,6 +435,82 @@ class Kind:
         if len(lines) > HINT_LINES:
             lines = [*lines[: HINT_LINES - 1], "…"]
         return lines
+
+    # -- steps, for the tutor -------------------------------------------------------------
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """The solution as named steps, in order, the last one being the whole answer.
+
+        ``given`` holds the student's own values of earlier steps: each step's ``expected``
+        is computed from them where present (follow-through), its ``key`` from the right
+        values. The default is one step, the answer; kinds override it with the chain their
+        worked solution computes (the steps a student can be asked for one by one)."""
+        exp = self.expected(params)
+        wrong = keep_distinct(exp, self.misconceptions(params))
+        return (
+            TutorStep(
+                name="answer", title_de="Ergebnis", title_en="Result", expected=exp,
+                key=exp.values, mistakes=tuple(wrong),
+            ),
+        )  # fmt: skip
+
+    def step_names(self, params: Mapping[str, Any]) -> tuple[str, ...]:
+        return tuple(st.name for st in self.steps(params))
+
+    def check_step(
+        self,
+        params: Mapping[str, Any],
+        name: str,
+        text: str,
+        lang: str = DEFAULT_LANG,
+        *,
+        given: Given | None = None,
+    ) -> CheckResult:
+        """Check the student's ``text`` for the step ``name``, against the step computed from
+        the student's own earlier values ``given`` (raises :class:`UnknownStepError`)."""
+        by_name = {st.name: st for st in self.steps(params, given)}
+        if name not in by_name:
+            raise UnknownStepError(
+                tr(
+                    lang,
+                    de=f"Die Lösung hat keinen Schritt {name!r}; ihre Schritte: "
+                    f"{', '.join(by_name)}.",
+                    en=f"The solution has no step {name!r}; its steps: {', '.join(by_name)}.",
+                )
+            )
+        st = by_name[name]
+        try:
+            answer = self.parse_step(params, st, text, lang=lang)
+        except AnswerFormatError as err:
+            return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
+        return grade_step(self, st, answer.values, lang, given or {})
+
+    def parse_step(
+        self, params: Mapping[str, Any], st: TutorStep, text: str, *, lang: str | None = None
+    ) -> Answer:
+        """Parse a student's text for one step: by default :meth:`parse` with the step's own
+        key (so a kind's vocabulary, colour names or ``Rand``, is read at every step)."""
+        return self.parse(params, text, exp=st.expected, lang=lang)
+
+    def idea(self, params: Mapping[str, Any], lang: str) -> str:
+        """The first hint: which quantities matter, in the order they are computed (the
+        steps' titles). Kinds may say more."""
+        titles = [st.title(lang) for st in self.steps(params)]
+        return tr(lang, de="Der Weg: ", en="The way: ") + " → ".join(titles) + "."
+
+    def hint_ladder(self, params: Mapping[str, Any], lang: str) -> list[list[str]]:
+        """Hints that escalate, one list of lines per level: the idea, then the formulas,
+        then the worked solution's steps one by one with this exercise's numbers."""
+        levels = [[self.idea(params, lang)], self.hint(params, lang)]
+        for step in self.explain(params, lang).steps:
+            line = step.title
+            body = " = ".join(x for x in (step.formula, step.substitution) if x)
+            value = step.exact or step.decimal
+            if body:
+                line += f": {body}"
+            if value:
+                line += f" = {value}" if body else f": {value}"
+            levels.append([line] + ([step.note] if step.note else []))
+        return levels
 
     def title(self, lang: str) -> str:
         return tr(lang, de=self.title_de, en=self.title_en)
@@ -624,6 +732,83 @@ def grade_values(
             lang,
             de=f"Ohne Punkte, weil schon eine Null-Antwort sie trifft: {', '.join(away)}.",
             en=f"No credit where a null answer is right too: {', '.join(away)}.",
+        )
+    verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
+    return CheckResult(verdict, score, fb, None, comps, (), basis)
+
+
+def step_values(given: Sequence[Scalar]) -> tuple[Fraction, ...]:
+    """A step's parsed values as exact rationals, to carry into the next steps."""
+    return tuple(g.exact if g.exact is not None else Fraction(g.value) for g in given)
+
+
+def grade_step(
+    kind: Kind, st: TutorStep, given: Sequence[Scalar], lang: str, earlier: Given
+) -> CheckResult:
+    """Grade one step: right against the key; right from the student's own earlier values
+    (follow-through, full credit for the step, said so); a named mistake (0, its message);
+    all zeros (0); else the share of the right components."""
+    exp = st.expected
+    n = len(exp.values)
+    if len(given) != n:
+        msg = tr(
+            lang,
+            de=f"Erwartet werden {n} Werte, die Antwort hat {len(given)}.",
+            en=f"{n} values are expected, the answer has {len(given)}.",
+        )
+        return CheckResult(Verdict.INCORRECT, 0.0, msg, "wrong-count")
+    tol = exp.tolerance
+    on_key = tuple(tol.accepts(g, t) for g, t in zip(given, st.key, strict=True))
+    if all(on_key):
+        basis = tuple(Basis.CORRECT.value for _ in on_key)
+        ok = tr(lang, de="Richtig.", en="Correct.")
+        return CheckResult(Verdict.CORRECT, 1.0, ok, None, on_key, (), basis)
+    comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    if all(comps):
+        used = [a for a in st.after if a in earlier]
+        basis = tuple(
+            Basis.CORRECT.value if k else Basis.FOLLOW_THROUGH.value for k in on_key
+        )
+        fb = tr(
+            lang,
+            de="Folgerichtig: aus Ihren eigenen früheren Werten richtig gerechnet"
+            + (f" ({', '.join(used)})" if used else "")
+            + "; der Schritt zählt. Mit den richtigen Werten ergäbe sich ein anderer Wert.",
+            en="Follow-through: computed correctly from your own earlier values"
+            + (f" ({', '.join(used)})" if used else "")
+            + "; the step counts. With the right values it would come out differently.",
+        )
+        return CheckResult(Verdict.CORRECT, 1.0, fb, None, comps, (), basis)
+    if exp.choices is None and all(g.value == 0 for g in given):
+        basis = tuple(Basis.WRONG.value for _ in comps)
+        return CheckResult(
+            Verdict.INCORRECT, 0.0, kind.message(ALL_ZERO, lang), ALL_ZERO, comps, (ALL_ZERO,),
+            basis,
+        )  # fmt: skip
+    hits = [m for m in st.mistakes if values_match(given, m.values, tol)]
+    if hits:
+        codes = tuple(dict.fromkeys(m.code for m in hits))
+        fb = (
+            kind.message(codes[0], lang)
+            if len(codes) == 1
+            else _several_mistakes(kind, list(codes), lang)
+        )
+        basis = tuple(Basis.MISTAKE.value for _ in comps)
+        return CheckResult(Verdict.INCORRECT, 0.0, fb, codes[0], comps, codes, basis)
+    basis = tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps)
+    score = sum(comps) / n
+    bad = [lbl for lbl, c in zip(exp.labels, comps, strict=True) if not c]
+    if n == 1:
+        fb = tr(
+            lang,
+            de=f"Der Wert ist nicht richtig ({tol.describe('de')} verlangt).",
+            en=f"The value is not right ({tol.describe('en')} required).",
+        )
+    else:
+        fb = tr(
+            lang,
+            de=f"Nicht richtig: {', '.join(bad)} ({tol.describe('de')} verlangt).",
+            en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
         )
     verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
     return CheckResult(verdict, score, fb, None, comps, (), basis)
