@@ -246,3 +246,41 @@ def test_sheets_without_a_secret_keep_working(tmp_path, run):
     assert res.exit_code == 0
     res = run("sheet", "--kind", "wrap", "--no-secret", "--secret", "x", "-o", str(out / "q.toml"))
     assert res.exit_code == 2
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_grade_reads_the_handouts_codes_in_the_exercise_column(course, run, tmp_path, jobs):
+    """Students copy the code printed on their handout into the exercise column: it is graded
+    as their exercise, counted under that exercise in the item analysis and once per student;
+    another student's code is not graded as theirs."""
+    sheet = course["sheet"]
+    mine = next(x for x in instructor_variants(course) if x.student == "bob" and x.kind == "wrap")
+    code = variant_code(mine)
+    handout = (sheet.parent / "w2" / "bob.md").read_text("utf-8")
+    assert f"Code {code}" in handout  # the code as the student sees it
+    right = get_kind(mine.kind).expected(mine.params).canonical("de")
+    answers = tmp_path / "answers.csv"
+    with answers.open("w", encoding="utf-8", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["student", "exercise", "answer"])
+        w.writerow(["bob", code, right])
+        w.writerow(["bob", f"w2#{code.upper()}", right])  # as FILE#CODE, in capitals
+        w.writerow(["anna", code, right])  # bob's code in anna's row
+        w.writerow(["bob", "0123456789ab", right])  # no code of this sheet
+    report = tmp_path / "report.csv"
+    res = run("grade", str(answers), "--sheet", str(sheet), "--no-summary", "--out", str(report),
+              "--jobs", jobs)  # fmt: skip
+    assert res.exit_code == 0, res.stderr
+    rows = list(csv.DictReader(report.read_text("utf-8").splitlines()))
+    assert [r["status"] for r in rows] == [
+        "graded", "graded", "unknown-student", "unknown-exercise",
+    ]  # fmt: skip
+    assert rows[0]["verdict"] == rows[1]["verdict"] == "correct"
+    assert rows[0]["exercise"] == code  # the report keeps what was written
+    assert "another person" in rows[2]["feedback"] or "anderen Person" in rows[2]["feedback"]
+    items = {r["exercise"]: r for r in csv.DictReader(
+        (tmp_path / "report.csv.items.csv").read_text("utf-8").splitlines())}  # fmt: skip
+    assert code not in items and items[mine.id]["graded"] == "2"
+    students = {r["student"]: r for r in csv.DictReader(
+        (tmp_path / "report.csv.students.csv").read_text("utf-8").splitlines())}  # fmt: skip
+    assert students["bob"]["exercises"] == "1" and students["bob"]["score"] == "1"

@@ -16,9 +16,11 @@ from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import DEFAULT_LANG, Expected, Kind, Misconception, Verdict, tr
 from cgtutor.sheets.sheet import Exercise, Sheet, policy_of
 from cgtutor.sheets.variants import (
+    CodeIndex,
     UnknownExerciseError,
     UnknownStudentError,
     is_per_student,
+    looks_like_code,
     resolve_variant,
 )
 
@@ -91,6 +93,8 @@ class Grader:
         self._variants: dict[Any, _Prepared | Result] = {}
         self._correct: dict[tuple[str, tuple[str, ...], Any], Result] = {}
         self.policy = policy_of(sheet)
+        #: codes of handouts written in the exercise column (read once, when first seen)
+        self.codes = CodeIndex(sheet)
         self._cached = 0
         self._cached_bytes = 0
         self.stats = {"fast": 0, "full": 0, "cached": 0, "variants": 0}
@@ -124,7 +128,32 @@ class Grader:
 
     # -- answers ---------------------------------------------------------------------
     def grade(self, student: str, ex_id: str, answer: str) -> Result:
-        """Grade one answer (``student`` and ``ex_id`` stripped and non-empty)."""
+        """Grade one answer (``student`` and ``ex_id`` stripped and non-empty). ``ex_id`` may
+        be the code of the student's handout (:class:`~cgtutor.sheets.variants.CodeIndex`)."""
+        if ex_id not in self.codes.ids:
+            hit = self.codes.lookup(ex_id)
+            if hit is not None:
+                who, real = hit
+                if who is not None and who != student:
+                    msg = tr(
+                        self.lang,
+                        de=f"Der Code {ex_id!r} gehört zur Variante einer anderen Person, "
+                        f"nicht zu der von {student!r}.",
+                        en=f"The code {ex_id!r} is another person's variant, not {student!r}'s.",
+                    )
+                    return (Status.UNKNOWN_STUDENT.value, "", "", "", msg)
+                ex_id = real
+            elif self.codes.error is not None and self.codes.lookup(ex_id) is None:
+                code = ex_id.rsplit("#", 1)[-1].strip().lower()
+                if looks_like_code(code):
+                    msg = tr(
+                        self.lang,
+                        de=f"Das Blatt hat keine Aufgabe {ex_id!r}; Codes lassen sich nur mit "
+                        f"dem Kursgeheimnis lesen ({self.codes.error}).",
+                        en=f"The sheet has no exercise {ex_id!r}; codes can be read only with "
+                        f"the course secret ({self.codes.error}).",
+                    )
+                    return (Status.UNKNOWN_EXERCISE.value, "", "", "", msg)
         prep = self._variant(student, ex_id)
         if isinstance(prep, tuple):
             return prep

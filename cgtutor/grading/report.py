@@ -17,7 +17,7 @@ from cgtutor.fsutil import AtomicOutput, FileSet
 from cgtutor.grading.results import Result, Status, fmt_score
 from cgtutor.kinds.base import Verdict
 from cgtutor.sheets.sheet import Sheet
-from cgtutor.sheets.variants import students_of
+from cgtutor.sheets.variants import CodeIndex, students_of
 
 __all__ = [
     "FORMULA_START",
@@ -128,6 +128,8 @@ class Totals:
         #: malformed-row records with a student id: id → [count, len(outcomes) when first
         #: seen] (the position keeps the students in order of first appearance)
         self.malformed: dict[str, list[int]] = {}
+        #: a code written in the exercise column counts for its exercise
+        self.codes = CodeIndex(sheet)
 
     def add(self, st: str, ex: str, res: Result) -> None:
         status = res[0]
@@ -142,7 +144,10 @@ class Totals:
                 return
             self.unattributed[status] = self.unattributed.get(status, 0) + 1
             return
-        k = (st.strip(), ex.strip(), res)
+        st, ex = st.strip(), ex.strip()
+        if ex not in self.codes.ids and status in ("graded", "unparseable"):
+            ex = self.codes.exercise_id(st, ex)
+        k = (st, ex, res)
         self.outcomes[k] = self.outcomes.get(k, 0) + 1
 
     def status_counts(self) -> dict[str, int]:

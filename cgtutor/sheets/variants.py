@@ -337,3 +337,44 @@ def expand_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Sheet:
         out.extend(derive_variant(sheet, ex, sid, key) for ex in samples)
     out.extend(explicit)
     return records.replace(sheet, exercises=out, meta=dict(sheet.meta))
+
+
+class CodeIndex:
+    """Reads the exercise column of an answers file where students wrote the code of their
+    handout (``149311a9f884``, or ``w#149311a9f884``) instead of the exercise id.
+
+    :meth:`lookup` gives the ``(student or None, exercise id)`` of a written code, or None
+    for an exercise id of the sheet and for text that is no code of it. The codes are indexed
+    once, on the first text that is not an exercise id but looks like a code; a secret sheet
+    needs its course secret for that (without it no code is found, and :attr:`error` says
+    why).
+    """
+
+    def __init__(self, sheet: Sheet, secret: CourseSecret | None = None) -> None:
+        self.sheet = sheet
+        self.secret = secret
+        self.ids = frozenset(e.id for e in sheet.exercises)
+        self._codes: dict[str, list[Any]] | None = None
+        self.error: str | None = None
+
+    def lookup(self, written: str) -> tuple[str | None, str] | None:
+        if written in self.ids:
+            return None
+        code = written.rsplit("#", 1)[-1].strip().lower()
+        if not looks_like_code(code):
+            return None
+        if self._codes is None:
+            try:
+                self._codes = variant_codes(self.sheet, self.secret)
+            except CgtutorError as err:
+                self._codes, self.error = {}, str(err)
+        pairs = self._codes.get(code, [])
+        return pairs[0] if len(pairs) == 1 else None
+
+    def exercise_id(self, student: str, written: str) -> str:
+        """The exercise id a row names: ``written`` itself, or the exercise of its code when
+        the code is ``student``'s own variant (or a shared exercise)."""
+        hit = self.lookup(written)
+        if hit is None or (hit[0] is not None and hit[0] != student):
+            return written
+        return hit[1]
