@@ -3,7 +3,7 @@
 Layers, lowest first; a module may import its own layer and the layers below it:
 
     base (cgtutor itself, errors, records, fsutil) < math, gl < answers < kinds < sheets
-    < outputs < grading < bench < cli (and __main__, the ``python -m cgtutor`` entry)
+    < outputs < grading, tutor < bench < cli (and __main__, the ``python -m cgtutor`` entry)
 
 Every import counts for the layers, also one inside a function or under ``TYPE_CHECKING``.
 The import cycle check looks at the imports that run when a module is imported: those at
@@ -37,6 +37,7 @@ LAYERS: dict[str, int] = {
     "cgtutor.sheets": 4,
     "cgtutor.outputs": 5,
     "cgtutor.grading": 6,
+    "cgtutor.tutor": 6,
     "cgtutor.bench": 7,
     "cgtutor.cli": 8,
     "cgtutor.__main__": 8,

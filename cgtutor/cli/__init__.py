@@ -36,7 +36,7 @@ class LazyGroup(click.Group):
         "show": "cgtutor.cli.exercise:show_cmd",
         "check": "cgtutor.cli.exercise:check_cmd",
         "solve": "cgtutor.cli.exercise:solve_cmd",
-        "practice": "cgtutor.cli.exercise:practice_cmd",
+        "practice": "cgtutor.cli.practice:practice_cmd",
         "sheet": "cgtutor.cli.sheet:sheet_cmd",
         "export": "cgtutor.cli.sheet:export_cmd",
         "grade": "cgtutor.cli.grade:grade_cmd",

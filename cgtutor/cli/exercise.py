@@ -208,6 +208,19 @@ def show_cmd(ref: str, lang: str | None, student: str | None, secret_file: str |
 @click.argument("answer", nargs=-1, required=True)
 @LANG_OPTION
 @click.option("--json", "as_json", is_flag=True, help="Print the verdict as JSON.")
+@click.option(
+    "--step",
+    default=None,
+    metavar="NAME",
+    help="Check ANSWER as one step of the solution (practice --steps asks them in order).",
+)
+@click.option(
+    "--given",
+    multiple=True,
+    metavar="NAME=VALUES",
+    help="With --step: the student's own value of an earlier step (repeatable); the step is "
+    "checked against it (follow-through).",
+)
 @STUDENT_OPTION
 @SECRET_OPTION
 def check_cmd(
@@ -215,6 +228,8 @@ def check_cmd(
     answer: tuple[str, ...],
     lang: str | None,
     as_json: bool,
+    step: str | None,
+    given: tuple[str, ...],
     student: str | None,
     secret_file: str | None,
 ) -> None:
@@ -233,14 +248,22 @@ def check_cmd(
 
     text = " ".join(answer)
     ex, sheet = _resolve_in(ref, lang, student, secret_file)
-    if sheet is None:
+    if given and step is None:
+        raise click.UsageError("--given needs --step.")
+    if step is not None:
+        kind = get_kind(ex.kind)
+        res = kind.check_step(
+            ex.params, step, text, ex.lang, given=_given_steps(kind, ex, given)
+        )
+    elif sheet is None:
         res = get_kind(ex.kind).check(ex.params, text, ex.lang)
     else:  # the sheet says how it credits an imprecise answer (docs/credit.md)
         from cgtutor.sheets.sheet import policy_of
 
         res = get_kind(ex.kind).check(ex.params, text, ex.lang, policy=policy_of(sheet))
     if as_json:
-        _emit_json({"ref": ref, "answer": text, **res.to_json()})
+        head = {"ref": ref, "answer": text} | ({"step": step} if step is not None else {})
+        _emit_json({**head, **res.to_json()})
     else:
         # Plain click output: `check` is the start-up-critical command, so it does not load
         # rich's console; colour only on a terminal, and never with NO_COLOR.
@@ -253,6 +276,29 @@ def check_cmd(
         res.verdict, EXIT_INCORRECT
     )
     sys.exit(code)
+
+
+def _given_steps(kind: Any, ex: Any, given: tuple[str, ...]) -> dict[str, list[Any]]:
+    """``--given NAME=VALUES`` as step values, each read as its step reads an answer."""
+    from cgtutor.errors import AnswerFormatError, CgtutorError
+    from cgtutor.kinds.base import step_values
+
+    steps = {st.name: st for st in kind.steps(ex.params)}
+    out: dict[str, list[Any]] = {}
+    for item in given:
+        name, eq, values = item.partition("=")
+        name = name.strip()
+        if not eq or name not in steps:
+            raise CgtutorError(
+                f"--given {item!r}: expected NAME=VALUES with NAME one of the steps "
+                f"{', '.join(steps)}."
+            )
+        try:
+            parsed = kind.parse_step(ex.params, steps[name], values, lang=ex.lang)
+        except AnswerFormatError as err:
+            raise CgtutorError(f"--given {name}: {err.localized(ex.lang)}") from None
+        out[name] = list(step_values(parsed.values))
+    return out
 
 
 @click.command("solve")
@@ -345,99 +391,3 @@ def solve_cmd(
         render.statement(con, k.title(e.lang), e.id, k.statement(e.params, e.lang))
         render.solution(con, k.explain(e.params, e.lang), e.lang)
         con.print()
-
-
-@click.command("practice")
-@click.argument("kinds", nargs=-1)
-@LANG_OPTION
-@click.option(
-    "--seed",
-    type=click.IntRange(0, 2**63 - 1),
-    default=None,
-    help="Seed of the first exercise (the next ones follow from it).",
-)
-@click.option(
-    "--count",
-    type=click.IntRange(1, 1000),
-    default=5,
-    show_default=True,
-    help="How many exercises.",
-)
-def practice_cmd(kinds: tuple[str, ...], lang: str | None, seed: int | None, count: int) -> None:
-    """Practise: exercise, answer, feedback; 'h' for a hint, 's' for the solution, 'q' to quit.
-
-    \b
-    Example:
-        cgtutor practice diffuse mipmap --lang en
-    """
-    import secrets
-
-    from cgtutor.cli import render
-    from cgtutor.kinds import get_kind, kind_names
-    from cgtutor.kinds.base import Verdict, tr
-    from cgtutor.sheets.sheet import generate
-
-    names = list(kinds) or kind_names()
-    for n in names:
-        get_kind(n)  # unknown kinds fail before the first question
-    lg = lang or "de"
-    con = _console()
-    base = secrets.randbelow(10**6) if seed is None else seed
-    total = 0.0
-    done = 0
-    for i in range(count):
-        kind = names[i % len(names)]
-        ex = generate(kind, base + i, lang=lg)
-        k = get_kind(kind)
-        render.statement(con, k.title(lg), ex.id, k.statement(ex.params, lg))
-        while True:
-            try:
-                text = click.prompt(
-                    tr(lg, de="Antwort", en="Answer"),
-                    prompt_suffix="> ",
-                    default="",
-                    show_default=False,
-                )
-            except (click.Abort, EOFError):
-                text = "q"
-            cmd = text.strip().lower()
-            if cmd in ("q", "quit", "exit"):
-                _practice_score(con, total, done, lg)
-                return
-            if cmd in ("s", "solution", "lösung", "losung"):
-                render.solution(con, k.explain(ex.params, lg), lg)
-                done += 1
-                break
-            if cmd in ("h", "hint", "hinweis", "?"):
-                for line in k.hint(ex.params, lg):
-                    con.print(line, markup=False, highlight=False)
-                con.print(render.text(k.statement(ex.params, lg).answer_format or "—"))
-                continue
-            if not cmd:
-                continue
-            res = k.check(ex.params, text, lg)
-            render.check_result(con, res, lg)
-            if res.verdict is Verdict.UNPARSEABLE:
-                continue
-            total += res.score
-            done += 1
-            if not res.correct:
-                con.print(
-                    tr(
-                        lg,
-                        de="'s' zeigt die Lösung, Enter → weiter.",
-                        en="'s' shows the solution, Enter → next.",
-                    )
-                )
-                again = click.prompt("", default="", show_default=False, prompt_suffix="> ")
-                if again.strip().lower() in ("s", "solution", "lösung"):
-                    render.solution(con, k.explain(ex.params, lg), lg)
-            break
-    _practice_score(con, total, done, lg)
-
-
-def _practice_score(con: Any, total: float, done: int, lang: str) -> None:
-    from cgtutor.kinds.base import tr
-
-    de_total = f"{total:.2f}".replace(".", ",")
-    con.print(tr(lang, de=f"Punkte: {de_total} von {done}", en=f"Score: {total:.2f} of {done}"))

@@ -1,0 +1,222 @@
+"""The tutor's practice session, end to end on piped standard input (one line, one input),
+and the session engine with a scripted terminal (no terminal needed)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from cgtutor.kinds import get_kind
+from cgtutor.sheets.sheet import generate
+from cgtutor.tutor import Session, Settings
+
+# diffuse@7 (read off `cgtutor show diffuse@7 --lang en`): x = (1, 1, 2), n = (0, 1, 1),
+# one white light at (5, 3, 8), r_d = (0.4, 0.6, 0.7). By hand: L = (4, 2, 6)/√56,
+# N = (0, 1, 1)/√2, N·L = 8/√112 = 2/√7, so the diffuse colour is r_d · 2/√7.
+COS = 2 / math.sqrt(7)
+DIFFUSE_7 = " ".join(f"{c * COS:.3f}" for c in (0.4, 0.6, 0.7))
+
+
+def test_the_statement_of_diffuse_7_is_the_one_computed_by_hand():
+    p = generate("diffuse", 7).params
+    assert p["point"] == [1, 1, 2] and p["normal"] == [0, 1, 1]
+    assert [lt["position"] for lt in p["lights"]] == [[5, 3, 8]]
+    assert DIFFUSE_7 == "0.302 0.454 0.529"
+
+
+def test_wrong_then_right_then_quit(run):
+    """The issue's done-when: a wrong answer, then the right one, then q."""
+    res = run(
+        "practice", "diffuse", "--seed", "7", "--lang", "en",
+        input=f"0.5 0.5 0.5\n{DIFFUSE_7}\nq\n",
+    )  # fmt: skip
+    assert res.exit_code == 0, res.output
+    out = res.output
+    wrong = out.index("incorrect  score 0.00")
+    right = out.index("correct  score 1.00")
+    assert wrong < right
+    # the same exercise: no second statement between the two verdicts
+    assert out.count("Exercise 1/5") == 1 and "Exercise 2/5" not in out
+    assert "Answer (attempt 2/3)> " + DIFFUSE_7 in out
+    summary = out[out.index("Summary") :]
+    assert "diffuse@7" in summary
+    row = next(line for line in summary.splitlines() if "diffuse@7" in line)
+    assert row.split("│")[3].strip() == "2"  # two attempts
+    assert row.split("│")[5].strip() == "0.75"  # the second attempt: 1 − 0.25
+    assert out.rstrip().endswith("Score: 0.75 of 1")
+
+
+def test_keys_and_rules_are_stated_once_at_the_start(run):
+    res = run("practice", "diffuse", "--seed", "7", "--lang", "de", input="q\n")
+    head = res.output.split("Aufgabe 1/5")[0]
+    assert "h Hinweis" in head and "s Lösung" in head and "q Ende" in head
+    assert "n andere Variante" in head and "hilfe" in head
+    assert "3 Versuche je Aufgabe; jeder weitere kostet 25 % der Punkte" in head
+    assert res.output.count("Tasten:") == 1
+    assert all(len(line) <= 80 for line in head.splitlines())
+
+
+def test_german_words_for_the_keys(run):
+    res = run("practice", "diffuse", "--seed", "7", "--lang", "de", input="hilfe\nende\n")
+    assert res.exit_code == 0
+    assert "Hinweis 1/" in res.output
+    assert "nicht lesbar" not in res.output
+
+
+def test_attempts_run_out_then_the_solution_is_offered(run):
+    res = run(
+        "practice", "diffuse", "--seed", "7", "--lang", "en", "--attempts", "2",
+        input="0.5 0.5 0.5\n0.4 0.4 0.4\ns\n\nq\n",
+    )  # fmt: skip
+    out = res.output
+    assert res.exit_code == 0
+    assert "Answer (attempt 3/" not in out
+    assert "No attempts left" in out
+    after = out[out.index("No attempts left") :]
+    assert "Answer: " in after  # the worked solution's last line
+    # a pause after the solution: the next exercise comes only after Enter
+    assert after.index("Enter → next") < after.index("Exercise 2/5")
+    assert "Score: 0.00 of 1" in out
+
+
+def test_garbage_is_not_an_attempt(run):
+    res = run(
+        "practice", "diffuse", "--seed", "7", "--lang", "en",
+        input=f"foo bar\n{DIFFUSE_7}\nq\n",
+    )  # fmt: skip
+    assert "does not count as an attempt" in res.output
+    assert "Answer (attempt 1/3)> " + DIFFUSE_7 in res.output
+    assert "Score: 1.00 of 1" in res.output
+
+
+def test_hints_escalate_and_cost_what_is_set(run):
+    res = run(
+        "practice", "diffuse", "--seed", "7", "--lang", "en", "--hint-cost", "0.1", "--json",
+        input=f"h\nh\nh\n{DIFFUSE_7}\nq\n",
+    )  # fmt: skip
+    assert res.exit_code == 0
+    log = json.loads(res.stdout)
+    ex = log["exercises"][0]
+    assert ex["hints"] == [1, 2, 3]
+    assert ex["score"] == pytest.approx(1 - 3 * 0.1)
+    assert log["settings"] == {"attempts": 3, "penalty": 0.25, "hint_cost": 0.1, "steps": False}
+    levels = get_kind("diffuse").hint_ladder(generate("diffuse", 7).params, "en")
+    assert len(levels) >= 3
+    # level 1 the idea, level 2 the formulas, level 3 the first step with the numbers
+    err = res.stderr
+    assert err.index("Hint 1/") < err.index("Hint 2/") < err.index("Hint 3/")
+    assert levels[1][0] in err and levels[2][0] in err
+    assert "0.302" not in err.split(DIFFUSE_7)[0]  # no hint gives the answer away
+
+
+def test_another_variant_after_a_solved_one(run):
+    res = run(
+        "practice", "diffuse", "--seed", "7", "--count", "1", "--lang", "en", "--json",
+        input=f"{DIFFUSE_7}\nn\nq\n",
+    )  # fmt: skip
+    log = json.loads(res.stdout)
+    refs = [e["exercise"] for e in log["exercises"]]
+    assert refs[0] == "diffuse@7" and len(refs) == 2 and refs[1].startswith("diffuse@")
+    assert refs[1] != refs[0]
+    assert "Exercise 2/2" in res.stderr
+    assert log["ended_by"] == "quit"
+
+
+def test_end_of_input_ends_cleanly_with_the_score_on_its_own_line(run):
+    res = run("practice", "diffuse", "--seed", "7", "--lang", "de", input="0.5 0.5 0.5\n")
+    assert res.exit_code == 0
+    lines = res.output.rstrip().splitlines()
+    assert lines[-1] == "Punkte: 0,00 von 1"
+    assert not any(line.startswith("Antwort") and "Punkte" in line for line in lines)
+
+
+def test_log_file_is_the_json_of_the_session(run, tmp_path):
+    log = tmp_path / "log.json"
+    res = run(
+        "practice", "diffuse", "--seed", "7", "--lang", "en", "--log", str(log),
+        input=f"0.5 0.5 0.5\n{DIFFUSE_7}\nq\n",
+    )  # fmt: skip
+    assert res.exit_code == 0
+    data = json.loads(log.read_text("utf-8"))
+    a = data["exercises"][0]["attempts"]
+    assert [x["verdict"] for x in a] == ["incorrect", "correct"]
+    assert [x["earned"] for x in a] == [0.0, 0.75]
+    assert data["score"] == 0.75 and data["out_of"] == 1
+
+
+class Scripted:
+    """A terminal that types the given lines and records what it is shown."""
+
+    def __init__(self, lines, *, interrupt_at=None):
+        self.lines = list(lines)
+        self.interrupt_at = interrupt_at
+        self.asked = 0
+        self.shown: list[tuple[str, object]] = []
+
+    def ask(self, prompt):
+        self.asked += 1
+        if self.interrupt_at is not None and self.asked == self.interrupt_at:
+            raise KeyboardInterrupt
+        return self.lines.pop(0) if self.lines else None
+
+    def keys(self, lines):
+        self.shown.append(("keys", lines))
+
+    def exercise(self, index, total, kind, ex, st):
+        self.shown.append(("exercise", (index, total, ex.id)))
+
+    def result(self, res, note=""):
+        self.shown.append(("result", res))
+
+    def solution(self, sol):
+        self.shown.append(("solution", sol))
+
+    def hint(self, level, levels, lines):
+        self.shown.append(("hint", level))
+
+    def say(self, line):
+        self.shown.append(("say", line))
+
+    def summary(self, log):
+        self.shown.append(("summary", log))
+
+
+def test_ctrl_c_ends_the_session_with_a_summary():
+    term = Scripted(["0.5 0.5 0.5"], interrupt_at=2)
+    log = Session(term, [("diffuse", 7), ("diffuse", 8)], lang="en").run()
+    assert log.ended_by == "interrupt"
+    assert term.shown[-1][0] == "summary"
+    assert len(log.exercises[0].attempts) == 1
+
+
+def test_steps_follow_through_in_a_session():
+    """lod's steps build on each other: a wrong ρ, then λ computed from it, is credited as
+    follow-through (the step's verdict is correct, its basis says why)."""
+    kind = get_kind("lod")
+    ex = generate("lod", 3)
+    chain = kind.steps(ex.params)
+    if len(chain) < 2:
+        pytest.skip("lod has no steps yet")
+    first = chain[0]
+    wrong = [v * 2 + 1 for v in first.key]
+    given = {first.name: wrong}
+    second = kind.steps(ex.params, given)[1]
+    assert second.after and first.name in second.after
+    text1 = first.expected.text_for(wrong, "en")
+    text2 = second.expected.text_for(second.expected.values, "en")
+    term = Scripted([text1, "w", text2, "q"])
+    log = Session(term, [("lod", 3)], lang="en", settings=Settings(steps=True)).run()
+    steps = log.exercises[0].steps
+    assert steps[0].score == 0.0
+    assert steps[1].attempts[0].verdict == "correct"
+    assert "follow-through" in steps[1].attempts[0].basis
+
+
+def test_settings_refuse_nonsense():
+    with pytest.raises(ValueError):
+        Settings(attempts=0)
+    with pytest.raises(ValueError):
+        Settings(penalty=2)
+    assert [Settings().factor(k) for k in (1, 2, 3, 5, 9)] == [1.0, 0.75, 0.5, 0.0, 0.0]
