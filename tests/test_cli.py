@@ -133,8 +133,11 @@ def test_practice_hint_shows_the_method_not_the_answer(run):
     from cgtutor.kinds import get_kind
     from cgtutor.sheets.sheet import generate
 
-    res = run("practice", "mipmap", "--seed", "1", "--count", "1", "--lang", "en", input="h\nq\n")
+    # the first hint is the idea, the second the formulas
+    res = run("practice", "mipmap", "--seed", "1", "--count", "1", "--lang", "en",
+              input="h\nh\nq\n")  # fmt: skip
     assert res.exit_code == 0
+    assert res.output.index("Hint 1/") < res.output.index("Hint 2/")
     # the slide formula C_d[i,j] = ¼ (C[2i,2j] + C[2i+1,2j] + C[2i,2j+1] + C[2i+1,2j+1]) of the
     # first texel (i the column), then the answer format
     assert "C1[0,0] = ¼ (C0[0,0] + C0[1,0] + C0[0,1] + C0[1,1])" in res.output

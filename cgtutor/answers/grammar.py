@@ -42,7 +42,11 @@ arithmetic. Rules that decide between readings:
   (rows separated by ``;``, newlines or slash rows, at the top level or inside one bracket
   pair, or written as a list of bracketed vectors ``[[1, 2], [3, 4]]``) and some row holds
   more than one value; a list like ``0,5; 0,25`` or a column ``[a; b; c]`` has ``rows=None``.
-* **Decimal commas**: see :func:`parse_answer`.
+* **Digit groups**: U+00A0, U+202F or U+2009 between a head of one to three digits (not
+  starting with 0) and groups of exactly three digits groups one number (``54 500`` as the
+  statements write it is 54500); anywhere else it is whitespace. Plain spaces group digits
+  only where the expected number of values decides (see :func:`parse_answer`).
+* **Decimal commas, thousands commas and German thousands points**: see :func:`parse_answer`.
 """
 
 from __future__ import annotations
@@ -54,6 +58,7 @@ from collections.abc import Sequence
 from decimal import Context, Decimal, DivisionByZero, InvalidOperation, Overflow
 from enum import Enum
 from fractions import Fraction
+from typing import Any
 
 from cgtutor.answers.limits import (
     MAX_DEPTH,
@@ -444,21 +449,52 @@ def _tokenize(text: str, decimal_comma: bool) -> list[_Tok]:
     return toks
 
 
+#: Spaces that group digits in a number (``54 500`` as the statements write it) when they
+#: stand between a head of one to three digits and groups of exactly three digits.
+_GROUP_SPACES = frozenset("\u00a0\u202f\u2009")
+
+
+def _group_follows(text: str, i: int, parts: list[str]) -> bool:
+    """Whether ``text[i]`` is a group separator inside the number whose integer digit groups
+    so far are ``parts``: a no-break, narrow no-break or thin space after a head of one to
+    three digits (not starting with 0) and groups of three, followed by exactly three digits.
+    Anywhere else such a space separates values, as a plain space does."""
+    head, n = parts[0], len(text)
+    return (
+        i + 3 < n
+        and text[i] in _GROUP_SPACES
+        and 1 <= len(head) <= 3
+        and head[0] != "0"
+        and all(len(p) == 3 for p in parts[1:])
+        and all(c in _DIGITS for c in text[i + 1 : i + 4])
+        and (i + 4 == n or text[i + 4] not in _DIGITS)
+    )
+
+
 def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
     """Scan one number literal; digits are counted before any conversion."""
     n = len(text)
     start = i
-    int_start = i
-    while i < n and text[i] in _DIGITS:
-        i += 1
-        if i - int_start > MAX_DIGITS:
-            raise _fail(
-                f"a number may have at most {MAX_DIGITS} digits",
-                start,
-                text,
-                de=f"eine Zahl darf höchstens {MAX_DIGITS} Ziffern haben",
-            )
-    int_digits = text[int_start:i]
+    parts: list[str] = []  # the integer part's digit groups (one unless grouped: 54 500)
+    count = 0
+    while True:
+        seg = i
+        while i < n and text[i] in _DIGITS:
+            i += 1
+            count += 1
+            if count > MAX_DIGITS:
+                raise _fail(
+                    f"a number may have at most {MAX_DIGITS} digits",
+                    start,
+                    text,
+                    de=f"eine Zahl darf höchstens {MAX_DIGITS} Ziffern haben",
+                )
+        parts.append(text[seg:i])
+        if not _group_follows(text, i, parts):
+            break
+        i += 1  # the group separator (U+00A0, U+202F or U+2009)
+    int_digits = "".join(parts)
+    int_end = i
     frac_digits = ""
     has_sep = False
     if i < n and (
@@ -572,7 +608,7 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
             de=f"die Zahl {literal} ist zu klein: eine von null verschiedene Zahl muss "
             "betragsmäßig mindestens 1e-300 sein",
         )
-    integer = not has_sep and exponent == 0 and literal == int_digits
+    integer = not has_sep and i == int_end  # digits only (possibly grouped: 1 000)
     return _Tok(_K.NUM, start, literal, value=value, integer=integer), i
 
 
@@ -1192,6 +1228,197 @@ def _refuse_thousands(text: str, expected_count: int | None, lang: Language | st
     raise _thousands_refusal(m, text)
 
 
+#: A number written with German thousands points (``54.500``, ``1.024``, ``1.024.000``, also
+#: ``1.500,5``): a head of one to three digits that does not start with 0, then groups of
+#: exactly three digits after points. In a German answer it is refused as ambiguous.
+_GERMAN_POINT = re.compile(
+    r"(?<![0-9.,])[1-9][0-9]{0,2}(?:\.[0-9]{3})+(?![0-9eE]|\.[0-9])(?:,[0-9]+)?"
+)
+
+
+def _spaced(digits: str) -> str:
+    """``54500`` → ``54 500`` (groups of three with plain spaces, as a person may type it)."""
+    head = len(digits) % 3 or 3
+    return " ".join([digits[:head]] + [digits[k : k + 3] for k in range(head, len(digits), 3)])
+
+
+#: A decimal number with one point (a chain like ``1.024.000`` is not one).
+_POINT = re.compile(r"(?<![0-9.])([0-9]*)\.([0-9]+)(?![0-9]|\.[0-9])")
+
+
+def _points_are_decimal(text: str) -> bool:
+    """Whether the text shows that its points are decimal points: some point cannot be a
+    thousands point (``0.920``, ``3.14``, ``.5``, ``1234.500``) and no comma stands between
+    digits (a German decimal comma would make the points thousands points)."""
+    if _TIGHT_COMMA.search(text):
+        return False
+    for m in _POINT.finditer(text):
+        head, frac = m.group(1), m.group(2)
+        if not (1 <= len(head) <= 3 and head[0] != "0" and len(frac) == 3):
+            return True
+    return False
+
+
+def _refuse_german_point(text: str) -> None:
+    """In a German answer a point before exactly three digits (``54.500``, ``1.024``) can be a
+    thousands point (54500) or a decimal point (54.5): it is refused, never read as 54.5,
+    unless another number of the answer shows the points are decimal points (``1.000 0.920
+    0.100``, see :func:`_points_are_decimal`). ``0.125`` (a head of 0) and ``3.14`` stay
+    decimal points."""
+    exempt: bool | None = None
+    for m in _GERMAN_POINT.finditer(text):
+        whole, _, frac = m.group().partition(",")
+        if whole.count(".") == 1 and not frac:  # one point: decimal if the text shows it
+            if exempt is None:
+                exempt = _points_are_decimal(text)
+            if exempt:
+                continue
+        raise _german_point_refusal(m, text)
+
+
+def _german_point_refusal(m: re.Match[str], text: str) -> AnswerFormatError:
+    """The refusal of ``54.500`` (or ``1.024.000``, ``1.500,5``) in a German answer."""
+    shown = m.group()
+    whole, _, frac = shown.partition(",")
+    digits = whole.replace(".", "")
+    head, _, tail = whole.partition(".")
+    if frac or "." in tail:
+        number = digits + ("," + frac if frac else "")
+        spaced = _spaced(digits) + ("," + frac if frac else "")
+        en = (
+            f"'{shown}' looks like {number} written with German thousands points; write "
+            f"{number} or {spaced}"
+        )
+        de = (
+            f"'{shown}' sieht wie {number} mit Tausenderpunkten aus; schreiben Sie {number} "
+            f"oder {spaced}"
+        )
+    else:
+        dec = tail.rstrip("0") or "0"
+        en = (
+            f"'{shown}' could be the whole number {digits} with a thousands point or the "
+            f"decimal number {head}.{dec}; write {digits} or {_spaced(digits)} for the whole "
+            f"number, {head},{dec} for the decimal number"
+        )
+        de = (
+            f"'{shown}' kann die ganze Zahl {digits} mit Tausenderpunkt oder die Dezimalzahl "
+            f"{head},{dec} bedeuten; schreiben Sie {digits} oder {_spaced(digits)} für die "
+            f"ganze Zahl, {head},{dec} für die Dezimalzahl"
+        )
+    return _fail(en, m.start() + len(head), text, de=de)
+
+
+#: Where a plain space may group digits (``54 500``): a digit, one space, three digits.
+_PLAIN_GROUP = re.compile(r"[0-9] [0-9]{3}(?![0-9])")
+_RUN = re.compile(r"[0-9]+")
+_SIGNS = frozenset("+") | _MINUS
+_OPENERS = frozenset("([;") | _SPACES | _NEWLINES
+_GROUP_END = frozenset(",;)]") | _SPACES | _NEWLINES
+
+
+def _plain_groups(
+    norm: str,
+    plain: Answer,
+    decimal_comma: bool | None,
+    expected_count: int,
+    lang: Language | str | None,
+) -> Answer:
+    """The answer read with plain spaces as digit-group separators where exactly one grouping
+    gives ``expected_count`` values (``140 72 54 500`` with 3 expected: 140, 72, 54500);
+    ``plain`` (the spaces separating values) when none does; refused when several do.
+
+    A group is a whole number of exactly three digits after one plain space, directly after
+    a head of one to three digits (not starting with 0, standing at the start of a value) or
+    an earlier group; a group ends the number or is followed by a separator or by a decimal
+    part (``1 500.5``). Every grouping joins two values into one, so the readings with
+    ``len(plain.values) - expected_count`` joins are the ones that fit; they are counted
+    (at most 2 are told apart) by a pass over the digit runs.
+    """
+    if not _PLAIN_GROUP.search(norm):
+        return plain
+    need = len(plain.values) - expected_count
+    n = len(norm)
+    runs = [(m.start(), m.end()) for m in _RUN.finditer(norm)]
+
+    def head_ok(a: int, b: int) -> bool:
+        if not (1 <= b - a <= 3) or norm[a] == "0":
+            return False
+        if a == 0 or norm[a - 1] in _OPENERS:
+            return True
+        return norm[a - 1] in _SIGNS and (a == 1 or norm[a - 2] in _OPENERS)
+
+    def group_ok(k: int) -> bool:
+        a, b = runs[k]
+        pa, pb = runs[k - 1]
+        if b - a != 3 or pb != a - 1 or norm[pb] != " ":
+            return False
+        if b == n or norm[b] in _GROUP_END:
+            return True
+        # a decimal part may follow the last group: 1 500.5, 1 500,5
+        return norm[b] in ".," and b + 1 < n and norm[b + 1] in _DIGITS
+
+    cand = [k > 0 and group_ok(k) for k in range(len(runs))]
+    total = sum(cand)
+    if total < need:
+        return plain
+    # states: (joins, the chain ending here takes a group) -> (readings, capped at 2; for a
+    # single reading the gaps it joins, as a linked list (k, rest) of run indices)
+    states: dict[tuple[int, bool], tuple[int, Any]] = {}
+    left = total
+    for k, (a, b) in enumerate(runs):
+        ok = head_ok(a, b)
+        if k == 0:
+            states = {(0, ok): (1, None)}
+            continue
+        left -= cand[k]
+        new: dict[tuple[int, bool], tuple[int, Any]] = {}
+        for (j, takes), (ways, path) in states.items():
+            moves = [((j, ok), path)]  # the space separates values
+            if cand[k] and takes:
+                moves.append(((j + 1, True), (k, path)))  # the space groups digits
+            for key, p in moves:
+                if key[0] > need or key[0] + left < need:
+                    continue  # too many joins, or too few left to reach ``need``
+                old = new.get(key)
+                new[key] = (min(ways, 2), p) if old is None else (min(old[0] + ways, 2), None)
+        states = new
+    ways = sum(w for (j, _), (w, _p) in states.items() if j == need)
+    if ways == 0:
+        return plain
+    first = next(k for k in range(len(runs)) if cand[k])
+    a0, b0 = runs[first]
+    pa0, pb0 = runs[first - 1]
+    if ways >= 2:
+        left_v, right_v, joined = norm[pa0:pb0], norm[a0:b0], norm[pa0:pb0] + norm[a0:b0]
+        sep = "; " if lang == Language.DE else ", "
+        raise _fail(
+            f"{expected_count} values are expected and the answer has {len(plain.values)} if "
+            f"every space separates values; read as digit groups ('{left_v} {right_v}' as "
+            f"{joined}) its spaces give {expected_count} values in more than one way; write a "
+            f"number without spaces inside ({joined}) and separate values with '{sep}' "
+            f"({left_v}{sep}{right_v})",
+            pb0,
+            norm,
+            de=f"erwartet werden {expected_count} Werte, und trennt jedes Leerzeichen Werte, hat "
+            f"die Antwort {len(plain.values)}; als Zifferngruppen gelesen ('{left_v} {right_v}' "
+            f"als {joined}) ergeben die Leerzeichen auf mehr als eine Weise {expected_count} "
+            f"Werte; schreiben Sie Zahlen ohne Leerzeichen ({joined}) und trennen Sie Werte mit "
+            f"'; ' ({left_v}; {right_v})",
+        )
+    path = next(p for (j, _), (w, p) in states.items() if j == need and w == 1)
+    chars = list(norm)
+    while path is not None:
+        k, path = path
+        chars[runs[k][0] - 1] = "\u202f"  # the same length: positions stay as typed
+    try:
+        grouped = _read("".join(chars), decimal_comma, expected_count, lang)
+    except AnswerFormatError:
+        return plain
+    if len(grouped.values) != expected_count:
+        return plain
+    return Answer(grouped.values, grouped.rows, norm)
+
+
 def parse_answer(
     text: str,
     *,
@@ -1226,6 +1453,21 @@ def parse_answer(
     when the text also uses a decimal point (``1,000.5``) or ``lang`` is English, unless
     ``expected_count`` rules that reading out (``159,160,157,156`` as four values).
 
+    German thousands points are never read either: with ``lang="de"`` a point after a head of
+    one to three digits (not starting with 0) and before exactly three digits (``54.500``,
+    ``1.024``; also ``1.024.000`` and ``1.500,5``) is refused as ambiguous, with a message
+    that says how to write the whole number (54500, 54 500) and the decimal (54,5). ``0.125``,
+    ``3.14`` and ``1234.500`` keep their decimal point, and so does ``1.000`` where another
+    number of the answer shows the points are decimal points (``1.000 0.920``).
+
+    Digit groups: a no-break, narrow no-break or thin space between digit groups (see the
+    module docstring) groups one number. Plain spaces do so only when ``expected_count`` is
+    given, the answer read with every space separating values has more values than that,
+    and exactly one grouping (heads of one to three digits at the start of a value, then
+    whole groups of three) gives ``expected_count`` values: ``140 72 54 500`` with 3 expected
+    is 140, 72, 54500. When two groupings give it (``1 500 2 500`` with 3 expected) the
+    answer is refused as ambiguous; when none does, it is returned as read.
+
     ``expected_count`` only disambiguates; an answer with another number of values is
     returned as read (the caller reports the wrong count).
 
@@ -1239,7 +1481,8 @@ def parse_answer(
         The number of values the exercise expects, if known.
     lang : "de", "en" or None
         The language the student answers in, if known: in English (decimal points) a comma
-        before a group of three digits may be a thousands separator (see above).
+        before a group of three digits may be a thousands separator, in German a point
+        before a group of three digits may be a thousands point (see above).
 
     Returns
     -------
@@ -1270,6 +1513,22 @@ def parse_answer(
     ):
         raise ValueError("expected_count must be a positive int or None")
     norm = _prepare(text)
+    if lang == Language.DE:
+        _refuse_german_point(norm)
+    ans = _read(norm, decimal_comma, expected_count, lang)
+    if expected_count is not None and len(ans.values) > expected_count:
+        return _plain_groups(norm, ans, decimal_comma, expected_count, lang)
+    return ans
+
+
+def _read(
+    norm: str,
+    decimal_comma: bool | None,
+    expected_count: int | None,
+    lang: Language | str | None,
+) -> Answer:
+    """:func:`parse_answer` on the screened text, spaces read as written (no plain-space
+    digit groups)."""
     if decimal_comma is None and "," in norm:
         _refuse_thousands(norm, expected_count, lang)
     if decimal_comma is None:
@@ -1292,6 +1551,12 @@ def parse_answer(
                 m_ = _TIGHT_COMMA.search(norm)
                 assert m_ is not None
                 a, b = m_.group(1), m_.group(2)
+                # in German a.b is itself ambiguous when b has three digits (1.500)
+                point_de = (
+                    ""
+                    if lang == Language.DE and _GERMAN_POINT.fullmatch(f"{a}.{b}")
+                    else f"schreiben Sie {a}.{b} (mit Punkt) oder "
+                )
                 raise _fail(
                     f"'{a},{b}' could be one number with a decimal comma ({a}.{b}) or two "
                     f"values ({a} and {b}); write {a}.{b}, or separate values with '; ' or "
@@ -1299,7 +1564,7 @@ def parse_answer(
                     m_.end(1),
                     norm,
                     de=f"'{a},{b}' kann eine Zahl mit Dezimalkomma oder zwei Werte ({a} und {b}) "
-                    f"bedeuten; schreiben Sie {a}.{b} (mit Punkt) oder trennen Sie Werte mit "
+                    f"bedeuten; {point_de}trennen Sie Werte mit "
                     "'; ' oder ', ' (Komma und Leerzeichen)",
                 )
             mode = guess

@@ -92,25 +92,47 @@ def json_text(dumped: str) -> str:
 
 
 @click.command("list")
-def list_cmd() -> None:
+@lang_option("Language of the titles (default: German).")
+def list_cmd(lang: str | None) -> None:
     """List the exercise kinds and the shipped exercises.
+
+    Lines fit the terminal's width (COLUMNS), wrapped between words.
 
     \b
     Example:
-        cgtutor list
+        cgtutor list --lang en
     """
+    import shutil
+
+    from cgtutor.answers import visible
+    from cgtutor.cli.render import entry_lines, wrap_words
     from cgtutor.kinds import get_kind, kind_names
+    from cgtutor.kinds.base import tr
     from cgtutor.sheets.refs import SHIPPED_SHEETS, shipped_sheet
 
-    click.echo("Kinds (cgtutor new KIND):")
-    for name in kind_names():
-        k = get_kind(name)
-        click.echo(f"  {name:<16} {k.title('en')} / {k.title('de')}")
+    lg = lang or "de"
+    width = shutil.get_terminal_size().columns
+    click.echo(tr(lg, de="Aufgabenarten (cgtutor new KIND):", en="Kinds (cgtutor new KIND):"))
+    for line in entry_lines([(n, get_kind(n).title(lg)) for n in kind_names()], width):
+        click.echo(line)
     for sheet_name in SHIPPED_SHEETS:
         sheet = shipped_sheet(sheet_name)
-        click.echo(f"\nShipped sheet {sheet_name!r}: {sheet.title}")
-        for ex in sheet.exercises:
-            click.echo(f"  {sheet_name}#{ex.id:<20} ({ex.kind})")
+        head = tr(
+            lg,
+            de=f"Mitgeliefertes Blatt '{sheet_name}': {visible(sheet.title)}",
+            en=f"Shipped sheet '{sheet_name}': {visible(sheet.title)}",
+        )
+        click.echo("")
+        first, *rest = wrap_words(head, width - 2)
+        click.echo(first)
+        for line in rest:
+            click.echo("  " + line)
+        rows = [
+            (f"{sheet_name}#{ex.id}", f"{get_kind(ex.kind).title(lg)} ({ex.kind})")
+            for ex in sheet.exercises
+        ]
+        for line in entry_lines(rows, width):
+            click.echo(line)
 
 
 @click.command("new")

@@ -92,16 +92,100 @@ def _cell(v: Any) -> str:
     return "" if v is None else str(v)
 
 
-def statement(console: Console, title: str, ref: str, st: Statement) -> None:
-    from rich.panel import Panel
+#: Cells a panel's title line takes besides the title: two corners, two border pieces and
+#: the title's padding (rich's Panel draws ``╭─ title ─╮``).
+PANEL_TITLE_FRAME = 6
+
+
+def shorten(s: str, width: int) -> str:
+    """``s`` in at most ``width`` terminal cells: as is when it fits, else cut at a word
+    boundary (when that keeps at least half of the room, else mid-word) and ended with
+    ``…``. Wide characters count as two cells."""
+    from rich.cells import cell_len
+
+    if cell_len(s) <= width:
+        return s
+    if width < 1:
+        return ""
+    k, used = 0, 0
+    while k < len(s) and used + cell_len(s[k]) <= width - 1:  # room for the "…"
+        used += cell_len(s[k])
+        k += 1
+    cut = s[:k]
+    if k < len(s) and not s[k].isspace():  # mid-word: back to the last space, if not too far
+        space = cut.rfind(" ")
+        if space >= (width - 1) // 2:
+            cut = cut[:space]
+    return cut.rstrip(" -–:,;(") + "…"
+
+
+def panel_head(title: str, ref: str, width: int) -> tuple[Text, str | None]:
+    """The title line of an exercise's panel on a console ``width`` cells wide, and the
+    reference to print on its own line above the panel when even the reference does not fit
+    in the title line (else None). The reference is never cut (a cut reference such as
+    ``phong@2049209672270804912`` → ``phong@20492096722708049`` is another valid exercise):
+    the title is shortened with ``…`` instead."""
+    from rich.cells import cell_len
     from rich.text import Text
 
-    head = Text.assemble(text(title), "  ", text(ref, "dim"))
+    room = width - PANEL_TITLE_FRAME
+    shown_title, shown_ref = visible(title), visible(ref)
+    if cell_len(shown_title) + 2 + cell_len(shown_ref) <= room:
+        return Text.assemble(text(title), "  ", text(ref, "dim")), None
+    if cell_len(shown_ref) + 3 <= room:  # at least "…" of the title, two spaces, the reference
+        short = shorten(shown_title, room - 2 - cell_len(shown_ref))
+        return Text.assemble(Text(short), "  ", Text(shown_ref, style="dim")), None
+    return Text(shorten(shown_title, room)), ref
+
+
+def statement(console: Console, title: str, ref: str, st: Statement) -> None:
+    from rich.panel import Panel
+
+    head, own_line = panel_head(title, ref, console.width)
+    if own_line is not None:
+        console.print(text(own_line, "dim"), soft_wrap=True)  # whole: the terminal wraps it
     console.print(Panel(text(st.text), title=head, expand=False))
     for fig in st.figures:
         figure(console, fig)
     if st.answer_format:
         console.print(text(st.answer_format, "italic"))
+
+
+def wrap_words(s: str, width: int) -> list[str]:
+    """``s`` in lines of at most ``width`` cells, broken only between words (a hyphenated
+    word such as ``texture-mapping`` stays whole); a word longer than a line is shortened
+    with ``…``."""
+    import textwrap
+
+    from rich.cells import cell_len
+
+    width = max(width, 1)
+    lines = textwrap.wrap(s, width, break_long_words=False, break_on_hyphens=False) or [""]
+    return [ln if cell_len(ln) <= width else shorten(ln, width) for ln in lines]
+
+
+def entry_lines(rows: Sequence[tuple[str, str]], width: int, *, indent: int = 2) -> list[str]:
+    """Two columns for a terminal ``width`` cells wide: a name (never broken or cut), two
+    spaces, and a text wrapped at whole words beside it, continuation lines under the text. When the
+    room beside the longest name is too narrow (under 20 cells), the texts go on lines of
+    their own, indented by four more cells."""
+    from rich.cells import cell_len
+
+    names = [visible(n) for n, _ in rows]
+    col = max((cell_len(n) for n in names), default=0) + 2
+    room = width - indent - col
+    out: list[str] = []
+    for name, (_, body) in zip(names, rows, strict=True):
+        body = visible(body)
+        if room >= 20:
+            first, *rest = wrap_words(body, room)
+            pad = " " * (col - cell_len(name))
+            out.append(f"{' ' * indent}{name}{pad}{first}".rstrip())
+            out.extend(f"{' ' * (indent + col)}{ln}" for ln in rest)
+        else:
+            out.append(f"{' ' * indent}{name}")
+            out.extend(f"{' ' * (indent + 4)}{ln}" for ln in wrap_words(body, width - indent - 4))
+    return out
 
 
 #: Verdict -> colour name (understood by rich and by click alike).

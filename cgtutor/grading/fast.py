@@ -17,6 +17,9 @@ __all__ = ["FLOAT_MARGIN", "POW10", "Bound", "accepts", "bound", "fast_capable",
 _TIGHT_COMMA = re.compile(r"[0-9],[0-9]")
 #: A number shaped like one with thousands separators (as the grammar's refusal reads it).
 _THOUSANDS = re.compile(r"(?<![0-9.,])[1-9][0-9]{0,2}(?:,[0-9]{3})+(?![0-9]|,[0-9])")
+#: A number shaped like one with German thousands points (``54.500``, ``1.024``): refused as
+#: ambiguous in a German answer (as the grammar's refusal reads it; ``0.125`` is not).
+_GERMAN_POINT = re.compile(r"(?<![0-9.,])[1-9][0-9]{0,2}(?:\.[0-9]{3})+(?![0-9eE]|\.[0-9])")
 _NUM_DOT = r"[+-]?[0-9]{1,15}(?:\.[0-9]{1,15})?"
 _NUM_COMMA = r"[+-]?[0-9]{1,15}(?:[.,][0-9]{1,15})?"
 # Separators the grammar reads as "next value": spaces, one ';' or newline, or a comma (a
@@ -49,7 +52,10 @@ def fast_values(text: str, n: int, lang: str | None = None) -> list[tuple[int, i
     each side of the point) separated by spaces, one ``;``, one newline, or a comma; a comma
     between digits makes every such comma a decimal comma (then a separating comma needs a
     space after it). Returns ``(N, k, token)`` per value, the value being ``N / 10**k``.
-    ``None`` means "use the full parser", never "wrong".
+    ``None`` means "use the full parser", never "wrong": so for digit groups (``54 500``
+    with a no-break or a plain space: as many tokens as values is read as the grammar reads
+    it, any other count goes to the grammar), German thousands points (``54.500`` with
+    ``lang="de"``) and English thousands commas (``16,384`` with ``lang="en"``).
 
     Example
     -------
@@ -58,8 +64,10 @@ def fast_values(text: str, n: int, lang: str | None = None) -> list[tuple[int, i
     >>> fast_values("1,5", 2) is None
     True
     """
-    if lang == "en" and _THOUSANDS.search(text):
-        return None  # 16,384 in English: the grammar decides (refused as ambiguous)
+    if (lang == "en" or "." in text) and _THOUSANDS.search(text):
+        return None  # 16,384 in English, 1,000 beside 0.5: the grammar decides (refuses)
+    if lang == "de" and _GERMAN_POINT.search(text):
+        return None  # 54.500 in German: the grammar decides (refused as ambiguous)
     if len(text) > MAX_LENGTH:
         return None
     if _TIGHT_COMMA.search(text):
