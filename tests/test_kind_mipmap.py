@@ -318,8 +318,8 @@ def test_validate_errors():
     assert _field({"channel": [[1, 2], [-1, 4]]}).field == "channel[1][0]"
     assert _field({"channel": [[1, 2.5], [3, 4]]}).field == "channel[0][1]"
     assert _field({"channel": [[1, True], [3, 4]]}).field == "channel[0][1]"
-    assert "2 ≤ n ≤ 16" in _field({"channel": [[7]]}).detail
-    assert "2 ≤ n ≤ 16" in _field({"channel": [[0] * 32] * 32}).detail
+    assert "2 ≤ n ≤ 256" in _field({"channel": [[7]]}).detail
+    assert "2 ≤ n ≤ 256" in _field({"channel": [[0] * 512] * 512}).detail
     assert _field({"channel": "159 160"}).field == "channel"
     assert _field({"levels": [1]}).field == "channel"
     assert _field({"channel": SLIDES, "colour": "red"}).field == "colour"

@@ -29,6 +29,9 @@ of the second (``2,67; 1,42; 1; 1; 2; 0,42``). It comes in parts that build on e
 earns its credit (:meth:`LodKind.follow_through`), also after a named mistake in an earlier
 part (:meth:`LodKind.grade`). Null answers: all zeros, and the six inputs W, H, Px, Py, S, T
 copied in the statement's order.
+
+Steps (``practice --steps``, :meth:`LodKind.steps`): ``rho``, ``lam``, ``d``, ``d12``, ``w`` (the
+answer's parts, each from the student's own earlier steps), then the whole answer ``answer``.
 """
 
 from __future__ import annotations
@@ -47,12 +50,14 @@ from cgtutor.kinds.base import (
     COPIED_INPUT,
     Expected,
     Figure,
+    Given,
     Kind,
     Misconception,
     Number,
     Solution,
     Statement,
     Step,
+    TutorStep,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -94,6 +99,17 @@ REQUIRED_MAGNIFY = frozenset({"rho-inverted", "lambda-not-log", "min-footprint"}
 PARTS = ((0,), (1,), (2,), (3, 4), (5,))
 
 _Key = tuple[int, int, int, int, Fraction, Fraction]
+#: One step of :meth:`LodKind.steps`: name, titles, the answer's components, the values it
+#: expects, its named mistakes, the steps it uses.
+_PlanRow = tuple[
+    str,
+    str,
+    str,
+    tuple[int, ...],
+    tuple[Number, ...],
+    list[tuple[str, tuple[Number, ...]]],
+    tuple[str, ...],
+]
 
 if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
@@ -191,6 +207,26 @@ def _good_generated(rho: Fraction, q: int) -> bool:
     frac = lam - math.floor(lam)
     m = GEN_FRACTION_MARGIN
     return GEN_LAMBDA_MIN < lam < q - 1 and m < frac < 1 - m and abs(frac - 0.5) > m
+
+
+def _step_mistakes(
+    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
+) -> tuple[Misconception, ...]:
+    """A step's named mistakes that an answer can show: not within the tolerance of the key
+    or of the student's own follow-through value, and not all zeros to the asked precision (an
+    answer written as all zeros is named as such first)."""
+    tol = exp.tolerance
+
+    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
+        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+    return tuple(
+        Misconception(code, tuple(values))
+        for code, values in wrong
+        if not same(values, key)
+        and not same(values, exp.values)
+        and not same(values, [0] * len(values))
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -340,6 +376,116 @@ class LodKind(Kind):
         w, h, px, py, s, t = _key(params)
         copied = tuple(Fraction(v) for v in (w, h, px, py, s, t))
         return [*super().null_answers(params), Misconception(COPIED_INPUT, copied)]
+
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """The answer's parts (:data:`PARTS`) as steps ``rho``, ``lam``, ``d``, ``d12``,
+        ``w``, and last the whole answer (``answer``): ρ, λ = log₂ ρ, the MIPMAP_NEAREST level
+        d, the MIPMAP_LINEAR levels d₁, d₂ and the weight w. Each step's ``expected`` follows
+        from the student's own earlier steps by the rules of :meth:`follow_through` (λ from
+        their ρ; d, d₁, d₂ from their λ, or exactly from their ρ; w = λ − d₁ from their λ and
+        d₁, 0 where d₁ = d₂). The final step restates the parts, each judged as at its own
+        step (its ρ is the key's). Mistakes are named where they happen: ``rho-inverted``,
+        ``repeat-ignored`` and ``min-footprint`` at ρ, ``lambda-not-log`` at λ,
+        ``nearest-truncated`` at d, ``weight-reversed`` at w; the final step names the kind's
+        misconceptions."""
+        g = given or {}
+        key = _key(params)
+        w, h, px, py, s, t = key
+        q = _last_level(w, h)
+        tol = schema.tolerance_of(params, DEFAULT_TOLERANCE)
+        right, _ = _solve(key)
+
+        def own(name: str, n: int) -> list[Fraction] | None:
+            v = g.get(name)
+            return [Fraction(x) for x in v] if v is not None and len(v) == n else None
+
+        rho_g, lam_g, d12_g = own("rho", 1), own("lam", 1), own("d12", 2)
+        rho_own = rho_g[0] if rho_g and rho_g[0] > 0 else None
+        # λ: from the student's ρ (log₂ of a positive ρ), else the key's
+        lam_e: Number = _log2(rho_own) if rho_own is not None else right[1]
+        # d, d₁, d₂: from the student's λ (the GL rules on a rational λ), else exactly from
+        # their ρ, else the key's
+        if lam_g is not None:
+            lam_used: Number = lam_g[0]
+            d_e, d1_e, d2_e = (Fraction(x) for x in _levels_of_lambda(lam_g[0], q))
+        elif rho_own is not None:
+            lam_used = lam_e
+            d_e = Fraction(_nearest_level(rho_own, q))
+            a, b, _ = _linear_levels(rho_own, q)
+            d1_e, d2_e = Fraction(a), Fraction(b)
+        else:
+            lam_used = right[1]
+            d_e, d1_e, d2_e = (Fraction(x) for x in right[2:5])
+        # w: λ − d₁ from the student's λ and d₁ (0 where d₁ = d₂)
+        d1_w, d2_w = (d12_g[0], d12_g[1]) if d12_g is not None else (d1_e, d2_e)
+        if lam_g is None and rho_own is None and d12_g is None:
+            w_e: Number = right[5]
+        elif d1_w == d2_w:
+            w_e = Fraction(0)
+        else:
+            w_e = lam_used - d1_w
+        rx, ry = Fraction(w) * s / px, Fraction(h) * t / py
+        rho_wrong: list[tuple[str, Number]] = [("rho-inverted", 1 / right[0])]
+        if (s, t) != (1, 1):
+            rho_wrong.append(("repeat-ignored", max(Fraction(w, px), Fraction(h, py))))
+        if rx != ry:
+            rho_wrong.append(("min-footprint", min(rx, ry)))
+        rho_prev: Number = rho_own if rho_own is not None else right[0]
+        trunc = (
+            Fraction(_levels_of_lambda(lam_g[0], q)[1]) if lam_g is not None else d1_e
+        )  # ⌊λ⌋ instead of ⌈λ + ½⌉ − 1
+        w_wrong: list[tuple[str, tuple[Number, ...]]] = (
+            [("weight-reversed", (1 - w_e,))] if d1_w != d2_w else []
+        )
+        plan: list[_PlanRow] = [
+            ("rho", "Skalierungsfaktor ρ", "Scale factor ρ", (0,), (right[0],),
+             [(c, (v,)) for c, v in rho_wrong], ()),
+            ("lam", "Detailstufe λ = log₂ ρ", "Level of detail λ = log₂ ρ", (1,), (lam_e,),
+             [("lambda-not-log", (float(rho_prev),))], ("rho",)),
+            ("d", "Stufe d (GL_LINEAR_MIPMAP_NEAREST)", "Level d (GL_LINEAR_MIPMAP_NEAREST)",
+             (2,), (d_e,), [("nearest-truncated", (trunc,))], ("lam",)),
+            ("d12", "Stufen d₁, d₂ (GL_LINEAR_MIPMAP_LINEAR)",
+             "Levels d₁, d₂ (GL_LINEAR_MIPMAP_LINEAR)", (3, 4), (d1_e, d2_e), [], ("lam",)),
+            ("w", "Gewicht w der Stufe d₂", "Weight w of level d₂", (5,), (w_e,),
+             w_wrong, ("lam", "d12")),
+        ]  # fmt: skip
+        out: list[TutorStep] = []
+        whole: list[Number] = []
+        for name, de, en, idx, values, mistakes, after in plan:
+            exp = Expected(values=values, labels=tuple(LABELS[i] for i in idx), tolerance=tol)
+            kv = tuple(right[i] for i in idx)
+            whole.extend(values)
+            out.append(
+                TutorStep(
+                    name=name, title_de=de, title_en=en, expected=exp, key=kv,
+                    mistakes=_step_mistakes(exp, kv, mistakes), after=after,
+                )
+            )  # fmt: skip
+        full = self.expected(params)
+        exp = Expected(values=tuple(whole), labels=full.labels, tolerance=tol, parts=full.parts)
+        part = full.part_of()
+        final: list[tuple[str, tuple[Number, ...]]] = []
+        for m in self.misconceptions(params):
+            changed = {
+                part[i] for i in range(len(right)) if not tol.accepts_number(m.values[i], right[i])
+            }
+            final.append(
+                (
+                    m.code,
+                    tuple(
+                        m.values[i] if part[i] in changed else whole[i] for i in range(len(right))
+                    ),
+                )
+            )
+        out.append(
+            TutorStep(
+                name="answer", title_de="Ergebnis: ρ; λ; d; d₁; d₂; w",
+                title_en="Result: ρ, λ, d, d₁, d₂, w", expected=exp, key=right,
+                mistakes=_step_mistakes(exp, right, final),
+                after=("rho", "lam", "d", "d12", "w"),
+            )
+        )  # fmt: skip
+        return tuple(out)
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]

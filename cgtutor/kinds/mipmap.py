@@ -7,8 +7,9 @@ gives level 1 = 158 133 / 113 108 and level 2 = 128.
 
 Parameters (JSON/TOML form, as :meth:`MipmapKind.validate` returns them)::
 
-    channel   = [[159, 160, 133, 133], ...]   # n×n integers 0..255, n = 2^k, 2 ≤ n ≤ 16
-    levels    = [1, 2]                         # the levels asked (default: every level ≥ 1)
+    channel   = [[159, 160, 133, 133], ...]   # n×n integers 0..255, n = 2^k, 2 ≤ n ≤ 256
+    levels    = [1, 2]                         # the levels asked (default: every level ≥ 1;
+                                               # above 32×32 the levels of ≤ 16×16 texels)
     rounding  = "exact"                        # or "half-up" / "floor" (math.mipmap.Rounding)
     tolerance = { places = 2 }                 # optional
 
@@ -20,6 +21,18 @@ correctly from the student's own previous level earns its credit
 (:meth:`MipmapKind.follow_through`).
 An answer that leaves out the last level asked is named ("missing-last-level") and graded on
 the levels it gives (:meth:`MipmapKind.grade`).
+
+Large textures (32×32 … 256×256). By hand one computes the levels of a 4×4 or 8×8 texture; a
+larger one belongs to an exercise where the levels are computed with a program, and what an
+instructor checks is a few small levels, not 256² + 128² + … values. So the answer holds the
+asked levels only, at most MAX_ANSWER_VALUES = 341 values (every level of a 32×32 texture, or
+the five smallest of any: 16×16 … 1×1), well inside the answer parser's limits; a sheet that
+asks more is refused (field ``levels``), and without ``levels`` a texture above 32×32 asks its
+levels of at most 16×16 texels (for 256×256: levels 4 … 8). The statement's picture shows the
+top-left 16×16 texels with an ellipsis row and column and says so (the whole texture is in the
+sheet); the worked solution works a level of more than 8×8 texels by its first texel and a
+summary; the tutor's steps (:meth:`MipmapKind.steps`) start at the first level of at most 256
+values. Generated variants stay 4×4 and 8×8.
 """
 
 from __future__ import annotations
@@ -37,7 +50,7 @@ from cgtutor.answers import (
     fraction_tex,
     fraction_text,
 )
-from cgtutor.errors import SheetError
+from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     DEFAULT_LANG,
@@ -46,6 +59,7 @@ from cgtutor.kinds.base import (
     CheckResult,
     Expected,
     Figure,
+    Given,
     Kind,
     Misconception,
     Number,
@@ -53,6 +67,7 @@ from cgtutor.kinds.base import (
     Solution,
     Statement,
     Step,
+    TutorStep,
     Verdict,
     credit_share,
     distinct_misconceptions,
@@ -63,7 +78,29 @@ from cgtutor.math import mipmap as mm
 
 #: Smallest and largest texture size n (n = 2^k) a sheet may give.
 MIN_SIZE = 2
-MAX_SIZE = 16
+MAX_SIZE = 256
+#: Most values an answer may hold: every level of a 32×32 texture, or the five smallest
+#: levels of any (16² + 8² + 4² + 2² + 1 = 341). Well inside the answer parser's limits
+#: (1,024 values, 4,000 characters: 341 values of "127.75" and a separator are 2,387).
+MAX_ANSWER_VALUES = 341
+#: Without ``levels``, a texture up to this size asks every level; a larger one asks the
+#: levels of at most this many texels per side (the five smallest: 16×16 … 1×1).
+FULL_LEVELS_SIZE = 32
+DEFAULT_LEVEL_SIDE = 16
+#: The statement's picture of a channel shows at most FIGURE_CELLS × FIGURE_CELLS texels (the
+#: top-left corner, then an ellipsis column and row): 17 columns of 3-digit values fit 80.
+FIGURE_CELLS = 16
+ELLIPSIS = "…"
+#: The worked solution works every texel of a level with at most EXPLAIN_SIDE texels per side
+#: (every level of a texture up to 16×16); a larger level shows its first texel worked and a
+#: summary.
+EXPLAIN_SIDE = 8
+#: A tutor step (one level) holds at most this many values (a 16×16 level); the steps of a
+#: larger texture start at the first level that small, computed from level 0.
+MAX_STEP_VALUES = 256
+#: The answer format's example writes out at most this many values (every level of 16×16);
+#: a longer answer is described by its rows.
+EXAMPLE_VALUES = 85
 #: Texel values are 8-bit unsigned (as on the slides).
 VALUE_MIN = 0
 VALUE_MAX = 255
@@ -134,10 +171,19 @@ if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
 
 
+def _default_levels(n: int) -> list[int]:
+    """The levels asked when a sheet names none: every level ≥ 1 of a texture up to
+    FULL_LEVELS_SIZE, else the levels of at most DEFAULT_LEVEL_SIDE texels per side."""
+    last = n.bit_length() - 1
+    if n <= FULL_LEVELS_SIZE:
+        return list(range(1, last + 1))
+    return [d for d in range(1, last + 1) if n >> d <= DEFAULT_LEVEL_SIDE]
+
+
 def _key(params: Mapping[str, Any]) -> _Key:
     channel = tuple(tuple(int(v) for v in row) for row in params["channel"])
     n = len(channel)
-    levels = tuple(params.get("levels") or range(1, n.bit_length()))
+    levels = tuple(params.get("levels") or _default_levels(n))
     return channel, levels, str(params.get("rounding", mm.Rounding.EXACT))
 
 
@@ -194,20 +240,23 @@ def _other_rounding(rounding: str) -> str:
     return mm.Rounding.FLOOR if rounding == mm.Rounding.HALF_UP else mm.Rounding.HALF_UP
 
 
-def _sum_level(channel: Grid, d: int) -> Grid:
-    """Level d when every step adds the four texels and forgets the ¼ (block sums)."""
-    s = 2**d
-    m = len(channel) // s
+def _box_sum(g: Grid) -> Grid:
+    """One step of the 'sum-not-average' mistake: the four texels of each 2×2 block added."""
+    m = len(g) // 2
     return tuple(
-        tuple(
-            sum(
-                (channel[s * i + a][s * j + b] for a in range(s) for b in range(s)),
-                start=Fraction(0),
-            )
-            for j in range(m)
-        )
+        tuple(g[2 * i][2 * j] + g[2 * i][2 * j + 1] + g[2 * i + 1][2 * j] + g[2 * i + 1][2 * j + 1]
+              for j in range(m))
         for i in range(m)
-    )
+    )  # fmt: skip
+
+
+def _sum_levels(channel: Sequence[Sequence[int]], top: int) -> list[Grid]:
+    """Levels 0 … top when every step adds the four texels and forgets the ¼ (block sums,
+    each level from the previous one; summed as integers)."""
+    out: list[Any] = [tuple(tuple(int(v) for v in row) for row in channel)]
+    for _ in range(top):
+        out.append(_box_sum(out[-1]))
+    return [tuple(tuple(Fraction(v) for v in row) for row in g) for g in out]
 
 
 @functools.lru_cache(maxsize=512)
@@ -223,18 +272,87 @@ def _solve(key: _Key) -> tuple[list[Grid], tuple[tuple[str, tuple[Fraction, ...]
     mesa_levels = [tuple(tuple(Fraction(int(v)) for v in row) for row in mesa[d]) for d in levels]
     wrong.append(("gpu-8bit-rounding", _flatten(mesa_levels)))
     wrong.append(("from-level-0", _flatten([_corner_level(channel, d, rounding) for d in levels])))
-    wrong.append(("sum-not-average", _flatten([_sum_level(channel, d) for d in levels])))
+    sums = _sum_levels(channel_i, top)
+    wrong.append(("sum-not-average", _flatten([sums[d] for d in levels])))
     wrong.append(("transposed", _flatten([_transpose(pyr[d]) for d in levels])))
     wrong.append(("top-left-texel", _flatten([_top_left_level(channel, d) for d in levels])))
     if rounding == mm.Rounding.EXACT:
-        half_up = mm.pyramid(channel_i, rounding=mm.Rounding.HALF_UP, max_level=top)
+        half_up = mm.pyramid(channel, rounding=mm.Rounding.HALF_UP, max_level=top)
         wrong.append(("rounded-levels", _flatten([half_up[d] for d in levels])))
     else:
-        exact = mm.pyramid(channel_i, max_level=top)
+        exact = mm.pyramid(channel, max_level=top)
         wrong.append(("levels-not-rounded", _flatten([exact[d] for d in levels])))
-        other = mm.pyramid(channel_i, rounding=_other_rounding(rounding), max_level=top)
+        other = mm.pyramid(channel, rounding=_other_rounding(rounding), max_level=top)
         wrong.append(("other-rounding", _flatten([other[d] for d in levels])))
     return pyr, tuple(wrong)
+
+
+# --------------------------------------------------------------------------------------------
+# steps (practice --steps): level after level, each from the student's own previous level
+# --------------------------------------------------------------------------------------------
+
+
+def _box_average(g: Sequence[Sequence[Fraction]]) -> Grid:
+    """The exact 2×2 box averages of a level (rows of values, top row first)."""
+    m = len(g) // 2
+    return tuple(
+        tuple((g[2 * r][2 * c] + g[2 * r][2 * c + 1] + g[2 * r + 1][2 * c]
+               + g[2 * r + 1][2 * c + 1]) / 4 for c in range(m))
+        for r in range(m)
+    )  # fmt: skip
+
+
+def _round_grid(g: Grid, rounding: str) -> Grid:
+    return tuple(tuple(_rounded(v, rounding) for v in row) for row in g)
+
+
+def _grid_of(values: Sequence[Fraction], m: int) -> Grid:
+    return tuple(tuple(Fraction(v) for v in values[r * m : (r + 1) * m]) for r in range(m))
+
+
+def _level_mistakes(
+    prev: Grid, channel: Grid, d: int, rounding: str
+) -> list[tuple[str, tuple[Fraction, ...]]]:
+    """What the named mistakes give for level d when made in this step, from the level
+    ``prev`` the step is computed from (the student's own where given)."""
+    box = _box_average(prev)
+    m = len(box)
+    out: list[tuple[str, tuple[Fraction, ...]]] = [
+        ("sum-not-average", _flatten([tuple(tuple(4 * v for v in row) for row in box)])),
+        ("top-left-texel",
+         tuple(prev[2 * r][2 * c] for r in range(m) for c in range(m))),
+        ("transposed", _flatten([_transpose(_round_grid(box, rounding))])),
+    ]  # fmt: skip
+    if all(v.denominator == 1 and VALUE_MIN <= v <= VALUE_MAX for row in prev for v in row):
+        gpu = mm.mesa_u8_pyramid([[int(v) for v in row] for row in prev], max_level=1)[1]
+        out.append(("gpu-8bit-rounding", tuple(Fraction(int(v)) for row in gpu for v in row)))
+    if d >= 2:
+        out.append(("from-level-0", _flatten([_corner_level(channel, d, rounding)])))
+    if rounding == mm.Rounding.EXACT:
+        out.append(("rounded-levels", _flatten([_round_grid(box, mm.Rounding.HALF_UP)])))
+    else:
+        out.append(("levels-not-rounded", _flatten([box])))
+        out.append(("other-rounding", _flatten([_round_grid(box, _other_rounding(rounding))])))
+    return out
+
+
+def _step_mistakes(
+    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
+) -> tuple[Misconception, ...]:
+    """A step's named mistakes that an answer can show: not the key, not the student's own
+    follow-through value, not all zeros (an all-zero answer is named as such first)."""
+    tol = exp.tolerance
+
+    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
+        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+    return tuple(
+        Misconception(code, tuple(values))
+        for code, values in wrong
+        if not same(values, key)
+        and not same(values, exp.values)
+        and not same(values, [0] * len(values))
+    )
 
 
 def _fractions_in_first_level(params: Mapping[str, Any]) -> int:
@@ -306,7 +424,7 @@ def _channel(value: Any, exercise: str | None) -> list[list[int]]:
     if h & (h - 1):
         raise SheetError(
             f"the size {h}×{h} is not a power of two; the slides' mip-maps need n = 2^k "
-            f"(2, 4, 8 or 16)",
+            f"(2, 4, 8, …, {MAX_SIZE})",
             exercise=exercise,
             field=fld,
         )
@@ -323,7 +441,7 @@ def _channel(value: Any, exercise: str | None) -> list[list[int]]:
 def _levels(value: Any, n: int, exercise: str | None) -> list[int]:
     last = n.bit_length() - 1
     if value is None:
-        return list(range(1, last + 1))
+        return _default_levels(n)
     if not isinstance(value, Sequence) or isinstance(value, str) or not value:
         raise SheetError(
             f"expected a non-empty list of level numbers from 1 to {last}",
@@ -336,6 +454,15 @@ def _levels(value: Any, n: int, exercise: str | None) -> list[int]:
     ]
     if len(set(out)) != len(out):
         raise SheetError("a level is listed twice", exercise=exercise, field="levels")
+    count = sum((n >> d) ** 2 for d in out)
+    if count > MAX_ANSWER_VALUES:
+        raise SheetError(
+            f"the levels asked hold {count:,} values in all; an answer may hold at most "
+            f"{MAX_ANSWER_VALUES} (ask smaller levels: level d of {n}×{n} has (n/2^d)² "
+            f"values, e.g. levels = {_default_levels(n)})",
+            exercise=exercise,
+            field="levels",
+        )
     return sorted(out)
 
 
@@ -366,11 +493,86 @@ def _word(levels: Sequence[int], lang: str) -> str:
     return tr(lang, de="Stufe" if one else "Stufen", en="level" if one else "levels")
 
 
+def _channel_figure(channel: Sequence[Sequence[int]], lang: str) -> Figure:
+    """Level 0 as a grid; a channel wider than FIGURE_CELLS shows its top-left
+    FIGURE_CELLS × FIGURE_CELLS texels (row and column numbers stay those of the texture),
+    an ellipsis column and row, and a caption that says so."""
+    n = len(channel)
+    if n <= FIGURE_CELLS:
+        cells: list[list[Any]] = [list(row) for row in channel]
+        caption = tr(lang, de=f"Stufe 0 ({n}×{n})", en=f"Level 0 ({n}×{n})")
+    else:
+        k = FIGURE_CELLS
+        cells = [[*channel[r][:k], ELLIPSIS] for r in range(k)]
+        cells.append([ELLIPSIS] * (k + 1))
+        caption = tr(
+            lang,
+            de=f"Stufe 0 ({n}×{n}), gezeigt sind die oberen linken {k}×{k} Texel; die ganze "
+            "Textur steht im Aufgabenblatt (channel)",
+            en=f"Level 0 ({n}×{n}), showing the top-left {k}×{k} texels; the whole texture "
+            "is in the sheet (channel)",
+        )
+    return Figure(type="grid", data={"cells": cells}, caption=caption)
+
+
+def _shape_text(n: int, levels: Sequence[int], lang: str) -> str:
+    """The shape of a long answer in words: per asked level its rows of values."""
+    parts = []
+    for d in levels:
+        m = n >> d
+        if m == 1:
+            parts.append(tr(lang, de=f"Stufe {d}: ein Wert", en=f"level {d}: one value"))
+        else:
+            parts.append(
+                tr(lang, de=f"Stufe {d}: {m} Zeilen mit je {m} Werten",
+                   en=f"level {d}: {m} rows of {m} values")
+            )  # fmt: skip
+    return "; ".join(parts)
+
+
 def _levels_text(levels: Sequence[int], lang: str) -> str:
     words = [str(d) for d in levels]
     if len(words) == 1:
         return words[0]
     return ", ".join(words[:-1]) + tr(lang, de=" und ", en=" and ") + words[-1]
+
+
+def _folded(values: Sequence[Fraction], lang: str, shown: int = FIGURE_CELLS) -> str:
+    """At most ``shown`` values of a long list, then how many there are in all."""
+    head = " ".join(num(v, lang) for v in values[:shown])
+    if len(values) <= shown:
+        return head
+    rest = f"{len(values):,}".replace(",", "." if lang == "de" else ",")
+    return head + tr(lang, de=f" … ({rest} Werte)", en=f" … ({rest} values)")
+
+
+def _level_summary(d: int, grid: Grid, rounding: str, lang: str) -> Step:
+    """The worked solution's line for a level too large to work texel by texel: the same
+    rule for every texel, its first row shown (folded), its smallest and largest value."""
+    side = len(grid)
+    flat = [v for row in grid for v in row]
+    rounded = rounding != mm.Rounding.EXACT
+    de_how = " und gerundet" if rounded else ""
+    en_how = " and rounded" if rounded else ""
+    return Step(
+        title=tr(
+            lang,
+            de=f"Stufe {d} ({side}×{side}): alle Texel ebenso",
+            en=f"Level {d} ({side}×{side}): every texel alike",
+        ),
+        formula=f"C{d}[i,j] = ¼ (C{d - 1}[2i,2j] + C{d - 1}[2i+1,2j] + C{d - 1}[2i,2j+1] "
+        f"+ C{d - 1}[2i+1,2j+1])",
+        substitution=tr(lang, de="oberste Zeile: ", en="top row: ") + _folded(list(grid[0]), lang),
+        note=tr(
+            lang,
+            de=f"{side * side} Mittelwerte{de_how}, von {num(min(flat), lang)} bis "
+            f"{num(max(flat), lang)}; ausgeschrieben wird jede Stufe bis {EXPLAIN_SIDE}×"
+            f"{EXPLAIN_SIDE}.",
+            en=f"{side * side} averages{en_how}, from {num(min(flat), lang)} to "
+            f"{num(max(flat), lang)}; each level up to {EXPLAIN_SIDE}×{EXPLAIN_SIDE} is worked "
+            "texel by texel.",
+        ),
+    )
 
 
 class MipmapKind(Kind):
@@ -546,6 +748,110 @@ class MipmapKind(Kind):
             verdict, score, feedback, MISSING_LAST_LEVEL, comps, (MISSING_LAST_LEVEL,), basis
         )
 
+    # -- steps ----------------------------------------------------------------------------
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """Level after level as the worked solution computes them: ``L1`` (the 2×2 box
+        averages of level 0, rounded by the exercise's rule where it has one), then ``L2``
+        from the student's own ``L1`` where given (follow-through), … down to the last level
+        asked; last the whole answer (``answer``: the asked levels, each judged as at its own
+        step). A texture larger than 16×16 starts at the first level of at most
+        MAX_STEP_VALUES values, computed from level 0. Mistakes at the level where they are
+        made, from the level the step builds on: a wrong box rule (``sum-not-average``,
+        ``top-left-texel``, ``from-level-0``), ``transposed``, ``gpu-8bit-rounding``, and
+        the rounding mistakes; the final step also names an answer without its last level
+        (``missing-last-level``, :meth:`check_step`)."""
+        g = given or {}
+        channel_i, levels, rounding = _key(params)
+        pyr, _ = _solve((channel_i, levels, rounding))
+        n = len(channel_i)
+        top = max(levels)
+        full = self.expected(params)
+        tol = full.tolerance
+        d0 = next(d for d in range(1, levels[0] + 1) if (n >> d) ** 2 <= MAX_STEP_VALUES)
+        out: list[TutorStep] = []
+        expects: dict[int, tuple[Fraction, ...]] = {}
+        for d in range(d0, top + 1):
+            m = n >> d
+            prev = pyr[d - 1]
+            own = g.get(f"L{d - 1}") if d > d0 else None
+            if own is not None and len(own) == (2 * m) ** 2:
+                prev = _grid_of(own, 2 * m)
+            values = _flatten([_round_grid(_box_average(prev), rounding)])
+            expects[d] = values
+            key = _flatten([pyr[d]])
+            exp = Expected(
+                values=values,
+                labels=tuple(f"C{d}[{i},{j}]" for j in range(m) for i in range(m)),
+                tolerance=tol,
+                rows=(m,) * m if m >= 2 else None,
+                integer=all(v.denominator == 1 for v in values),
+            )
+            out.append(
+                TutorStep(
+                    name=f"L{d}",
+                    title_de=f"Stufe {d} ({m}×{m}) aus Stufe {d - 1}",
+                    title_en=f"Level {d} ({m}×{m}) from level {d - 1}",
+                    expected=exp,
+                    key=key,
+                    mistakes=_step_mistakes(exp, key, _level_mistakes(prev, pyr[0], d, rounding)),
+                    after=(f"L{d - 1}",) if d > d0 else (),
+                )
+            )
+        whole = tuple(v for d in levels for v in expects[d])
+        exp = Expected(
+            values=whole, labels=full.labels, tolerance=tol, rows=full.rows,
+            integer=full.integer, parts=full.parts,
+        )  # fmt: skip
+        part = full.part_of()
+        final = []
+        for mis in self.misconceptions(params):
+            changed = {
+                part[i]
+                for i, (a, b) in enumerate(zip(mis.values, full.values, strict=True))
+                if not tol.accepts_number(a, b)
+            }
+            final.append(
+                (mis.code,
+                 tuple(v if part[i] in changed else whole[i] for i, v in enumerate(mis.values)))
+            )  # fmt: skip
+        out.append(
+            TutorStep(
+                name="answer",
+                title_de=f"Ergebnis: {_word(levels, 'de')} {_levels_text(levels, 'de')}",
+                title_en=f"Result: {_word(levels, 'en')} {_levels_text(levels, 'en')}",
+                expected=exp,
+                key=full.values,
+                mistakes=_step_mistakes(exp, full.values, final),
+                after=tuple(f"L{d}" for d in levels),
+            )
+        )
+        return tuple(out)
+
+    def check_step(
+        self,
+        params: Mapping[str, Any],
+        name: str,
+        text: str,
+        lang: str = DEFAULT_LANG,
+        *,
+        given: Given | None = None,
+    ) -> CheckResult:
+        """As :meth:`Kind.check_step`; at the final step an answer that leaves out the last
+        level asked is named ("missing-last-level") and graded on the levels it gives, as
+        :meth:`grade` does for the whole answer."""
+        if name == "answer":
+            _, levels, _ = _key(params)
+            st = self.steps(params, given)[-1]
+            try:
+                answer = self.parse_step(params, st, text, lang=lang)
+            except AnswerFormatError:
+                answer = None
+            if answer is not None and len(levels) >= 2:
+                n = len(params["channel"])
+                if len(answer.values) == len(st.expected.values) - (n >> levels[-1]) ** 2:
+                    return self.grade(params, answer, lang, exp=st.expected)
+        return super().check_step(params, name, text, lang, given=given)
+
     # -- texts ----------------------------------------------------------------------------
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         channel, levels, rounding = _key(params)
@@ -591,13 +897,12 @@ class MipmapKind(Kind):
         if rounding in _ROUNDING_TEXT:
             de, en = _ROUNDING_TEXT[mm.Rounding(rounding)]
             parts.append(tr(lang, de=de, en=en))
-        figure = Figure(
-            type="grid",
-            data={"cells": [list(row) for row in channel]},
-            caption=tr(lang, de=f"Stufe 0 ({n}×{n})", en=f"Level 0 ({n}×{n})"),
-        )
-        sample = [Fraction(k) for k in range(1, len(exp.values) + 1)]
-        example = exp.text_for(sample, lang)
+        figure = _channel_figure(channel, lang)
+        if len(exp.values) <= EXAMPLE_VALUES:
+            sample = [Fraction(k) for k in range(1, len(exp.values) + 1)]
+            example = exp.text_for(sample, lang)
+        else:
+            example = _shape_text(n, levels, lang)
         asked = f"{_word(levels, lang)} {_levels_text(levels, lang)}"
         fmt = tr(
             lang,
@@ -619,8 +924,11 @@ class MipmapKind(Kind):
         rounded = rounding != mm.Rounding.EXACT
         for d in range(1, max(levels) + 1):
             prev = pyr[d - 1]
-            for j in range(len(pyr[d])):  # row j (j = 0 the top row)
-                for i in range(len(pyr[d])):  # column i (across the width)
+            side = len(pyr[d])
+            for j in range(side):  # row j (j = 0 the top row)
+                for i in range(side):  # column i (across the width)
+                    if side > EXPLAIN_SIDE and (i, j) != (0, 0):
+                        continue  # a large level: its first texel, then a summary
                     # the slide formula's four texels C[2i,2j], C[2i+1,2j], C[2i,2j+1],
                     # C[2i+1,2j+1] as (column, row), and where they stand: (row, column)
                     cols_rows = [(2 * i, 2 * j), (2 * i + 1, 2 * j), (2 * i, 2 * j + 1),
@@ -659,6 +967,8 @@ class MipmapKind(Kind):
                             note=note,
                         )
                     )
+            if side > EXPLAIN_SIDE:
+                steps.append(_level_summary(d, pyr[d], rounding, lang))
         mesa = mm.mesa_u8_pyramid(channel_i, max_level=max(levels))
         mesa_vals = [Fraction(int(v)) for d in levels for row in mesa[d] for v in row]
         mesa_txt = canonical_text(mesa_vals, lang, None, rows=exp.rows)
@@ -757,6 +1067,16 @@ KIND = MipmapKind(
 )
 
 
+def _gl_values(texts: Sequence[str], lang: str) -> str:
+    """A level's values for a row of ``cgtutor gl``: all of a small level; of a level with
+    larger level (more texels than an 8×8 one) the first eight and the count (the agreement
+    column compares all)."""
+    if len(texts) <= EXPLAIN_SIDE * EXPLAIN_SIDE:
+        return " ".join(texts)
+    count = f"{len(texts):,}".replace(",", "." if lang == "de" else ",")
+    return " ".join(texts[:8]) + tr(lang, de=f" … ({count} Werte)", en=f" … ({count} values)")
+
+
 def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
 
     import numpy as np
@@ -777,16 +1097,16 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         out.rows.append(
             (
                 tr(lang, de=f"Stufe {d} (float)", en=f"level {d} (float)"),
-                " ".join(str(v) for v in exact),
-                " ".join(f"{v:g}" for v in got_f),
+                _gl_values([str(v) for v in exact], lang),
+                _gl_values([f"{v:g}" for v in got_f], lang),
                 [float(v) for v in exact] == got_f,
             )
         )
         out.rows.append(
             (
                 tr(lang, de=f"Stufe {d} (8 Bit, Rundungsmodell)", en=f"level {d} (8-bit, model)"),
-                " ".join(str(v) for v in want_b),
-                " ".join(str(v) for v in got_b),
+                _gl_values([str(v) for v in want_b], lang),
+                _gl_values([str(v) for v in got_b], lang),
                 want_b == got_b,
             )
         )

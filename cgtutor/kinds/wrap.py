@@ -21,6 +21,10 @@ short forms ``b`` and ``r`` and the number ``-1`` are accepted too). In the answ
 border colour is the value −1 (:data:`cgtutor.math.texture.BORDER`). Mirrored modes follow the
 coordinate-space rule of ARB_texture_mirrored_repeat (as Mesa does). Each row (one mode) is a
 part of the answer: a mistake in one mode's rule costs that row's credit only.
+
+Steps (``practice --steps``, :meth:`WrapKind.steps`): per mode its wrapped coordinates s'
+(``repeat_s``, … exact numbers) and then its texels (``repeat_i``, …, from the student's own
+s'); GL_CLAMP_TO_BORDER has only ``clamp_to_border_i``; last the whole answer (``answer``).
 """
 
 from __future__ import annotations
@@ -31,19 +35,21 @@ from collections.abc import Callable, Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.answers import Answer, Tolerance
+from cgtutor.answers import Answer, Tolerance, parse_answer
 from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
     Figure,
+    Given,
     Kind,
     Misconception,
     Number,
     Solution,
     Statement,
     Step,
+    TutorStep,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -217,6 +223,49 @@ def _expected(params: Mapping[str, Any]) -> WrapExpected:
     )
 
 
+# --------------------------------------------------------------------------------------------
+# steps (practice --steps): per mode the wrapped coordinates s', then the texel indices
+# --------------------------------------------------------------------------------------------
+
+
+def _step_id(m: Wrap) -> str:
+    """``GL_MIRRORED_REPEAT`` → ``mirrored_repeat`` (step names ``mirrored_repeat_s``, …)."""
+    return str(m).removeprefix("GL_").lower()
+
+
+def _index_of(sp: Fraction, w: int) -> int:
+    """The texel of a wrapped coordinate s' as the worked solution takes it: ⌊s'·w⌋, clamped
+    to 0 … w − 1 (only an s' outside [0, 1) needs the clamp)."""
+    return min(max(math.floor(sp * w), 0), w - 1)
+
+
+def _ceil_of(sp: Fraction, w: int, m: Wrap) -> int:
+    """The 'ceil-not-floor' mistake from a wrapped coordinate: ⌈s'·w⌉, wrapped as the mode's
+    index (REPEAT: modulo w, as :func:`_ceil_texel`; the others clamped)."""
+    if m is Wrap.REPEAT:
+        return math.ceil(sp * w) % w
+    return min(max(math.ceil(sp * w), 0), w - 1)
+
+
+def _step_mistakes(
+    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
+) -> tuple[Misconception, ...]:
+    """A step's named mistakes that an answer can show: not the key, not the student's own
+    follow-through value, not all zeros (an all-zero answer is named as such first)."""
+    tol = exp.tolerance
+
+    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
+        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+    return tuple(
+        Misconception(code, tuple(Fraction(v) for v in values))
+        for code, values in wrong
+        if not same(values, key)
+        and not same(values, exp.values)
+        and not same(values, [0] * len(values))
+    )
+
+
 def _mode_name(m: Wrap) -> str:
     return str(m)
 
@@ -334,6 +383,127 @@ class WrapKind(Kind):
         lang: str | None = None,
     ) -> Answer:
         return parse_tokens(text, _border_word)
+
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """The worked solution's order: per mode (in the order of ``modes``) the wrapped
+        coordinates s' of every asked s (step ``MODE_s``, e.g. ``repeat_s``; exact values),
+        then their texels ⌊s'·w⌋ (``MODE_i``, computed from the student's own s' where given);
+        GL_CLAMP_TO_BORDER does not wrap, its step ``clamp_to_border_i`` takes ⌊s·w⌋ or the
+        border. Last the whole answer (``answer``), each row judged as at its index step.
+        Mistakes where they happen: ``negative-mod`` at REPEAT's s', ``repeat-for-mirrored``
+        at MIRRORED_REPEAT's s', ``ceil-not-floor`` and ``index-space-mirror`` at the
+        indices, ``clamp-to-border-as-edge`` at the border mode's indices."""
+        g = given or {}
+        w, coords, modes = _read(params)
+        n = len(coords)
+        full = self.expected(params)
+        tol = full.tolerance
+        out: list[TutorStep] = []
+        whole: list[Fraction] = []
+        for m in modes:
+            sid = _step_id(m)
+            name = str(m)
+            right_idx = tuple(Fraction(nearest_texel_exact(s, w, m)) for s in coords)
+            idx_wrong: list[tuple[str, tuple[int, ...]]] = []
+            if m is Wrap.CLAMP_TO_BORDER:
+                idx_e = right_idx
+                idx_wrong.append(
+                    ("clamp-to-border-as-edge",
+                     tuple(nearest_texel_exact(s, w, Wrap.CLAMP_TO_EDGE) for s in coords))
+                )  # fmt: skip
+                idx_wrong.append(("ceil-not-floor", tuple(_ceil_texel(s, w, m) for s in coords)))
+                after: tuple[str, ...] = ()
+            else:
+                right_sp = tuple(wrap_coord_exact(s, m, w) for s in coords)
+                sp_wrong: list[tuple[str, tuple[Fraction, ...]]] = []
+                if m is Wrap.REPEAT:
+                    sp_wrong.append(
+                        ("negative-mod", tuple(abs(s) - math.floor(abs(s)) for s in coords))
+                    )
+                if m is Wrap.MIRRORED_REPEAT:
+                    sp_wrong.append(
+                        ("repeat-for-mirrored", tuple(s - math.floor(s) for s in coords))
+                    )
+                sp_exp = Expected(
+                    values=right_sp,
+                    labels=tuple(f"{name} s={num(s, 'en')}: s'" for s in coords),
+                    tolerance=tol,
+                )
+                out.append(
+                    TutorStep(
+                        name=f"{sid}_s",
+                        title_de=f"{name}: die umgerechnete Koordinate s' je s",
+                        title_en=f"{name}: the wrapped coordinate s' of each s",
+                        expected=sp_exp,
+                        key=right_sp,
+                        mistakes=_step_mistakes(sp_exp, right_sp, sp_wrong),
+                    )
+                )
+                own = g.get(f"{sid}_s")
+                sp = (
+                    tuple(Fraction(v) for v in own)
+                    if own is not None and len(own) == n
+                    else right_sp
+                )
+                idx_e = tuple(Fraction(_index_of(v, w)) for v in sp)
+                idx_wrong.append(("ceil-not-floor", tuple(_ceil_of(v, w, m) for v in sp)))
+                if m in MIRRORED_MODES:
+                    idx_wrong.append(
+                        ("index-space-mirror",
+                         tuple(nearest_texel_index_space_exact(s, w, m) for s in coords))
+                    )  # fmt: skip
+                after = (f"{sid}_s",)
+            idx_exp = WrapExpected(
+                values=idx_e,
+                labels=tuple(f"{name} s={num(s, 'en')}" for s in coords),
+                tolerance=tol,
+                integer=True,
+            )
+            whole.extend(idx_e)
+            out.append(
+                TutorStep(
+                    name=f"{sid}_i",
+                    title_de=f"{name}: das Texel (oder der Rand) je s",
+                    title_en=f"{name}: the texel (or the border) of each s",
+                    expected=idx_exp,
+                    key=right_idx,
+                    mistakes=_step_mistakes(idx_exp, right_idx, idx_wrong),
+                    after=after,
+                )
+            )
+        exp = WrapExpected(
+            values=tuple(whole), labels=full.labels, tolerance=tol, rows=full.rows,
+            integer=True, parts=full.parts,
+        )  # fmt: skip
+        part = full.part_of()
+        final = []
+        for mis in self.misconceptions(params):
+            changed = {part[i] for i, (a, b) in enumerate(zip(mis.values, full.values)) if a != b}
+            final.append(
+                (mis.code,
+                 tuple(v if part[i] in changed else whole[i] for i, v in enumerate(mis.values)))
+            )  # fmt: skip
+        out.append(
+            TutorStep(
+                name="answer",
+                title_de="Ergebnis: eine Zeile je Modus",
+                title_en="Result: one row per mode",
+                expected=exp,
+                key=full.values,
+                mistakes=_step_mistakes(exp, full.values, final),
+                after=tuple(st.name for st in out if st.name.endswith("_i")),
+            )
+        )
+        return tuple(out)
+
+    def parse_step(
+        self, params: Mapping[str, Any], st: TutorStep, text: str, *, lang: str | None = None
+    ) -> Answer:
+        """The s' steps are numbers (exact decimals or fractions, the answer grammar); the
+        index steps and the answer are texel indices and the border word (:meth:`parse`)."""
+        if st.name.endswith("_s"):
+            return parse_answer(text, expected_count=len(st.expected.values), lang=lang)
+        return self.parse(params, text, exp=st.expected, lang=lang)
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         w, coords, modes = _read(params)

@@ -272,6 +272,10 @@ def _check_max_level(max_level: int | None, count: int) -> int:
 
 
 def _to_fraction(value: object, row: int, col: int) -> Fraction:
+    if type(value) is Fraction:  # the common cases first: levels built by box_reduce,
+        return value
+    if type(value) is int:  # and 8-bit channels
+        return Fraction(value)
     where = f"Texel [{row}][{col}]"
     if isinstance(value, bool | np.bool_):
         raise DomainError(f"{where} is the truth value {value!r}, not a number.")
@@ -376,14 +380,17 @@ def box_reduce(
     sy = BOX_SPAN if h > 1 else 1
     sx = BOX_SPAN if w > 1 else 1
     count = sy * sx
+    # The sums in integers over a common denominator (exactly the Fraction sums, and much
+    # faster for the large levels of a 256×256 texture).
+    den = math.lcm(*{v.denominator for row in lv for v in row})
+    scaled = [[v.numerator * (den // v.denominator) for v in row] for row in lv]
     return tuple(
         tuple(
             _round(
-                sum(
-                    (lv[sy * i + a][sx * j + b] for a in range(sy) for b in range(sx)),
-                    start=Fraction(0),
-                )
-                / count,
+                Fraction(
+                    sum(scaled[sy * i + a][sx * j + b] for a in range(sy) for b in range(sx)),
+                    count * den,
+                ),
                 rounding,
             )
             for j in range(_next_size(w))
