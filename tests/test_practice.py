@@ -197,8 +197,7 @@ def test_steps_follow_through_in_a_session():
     kind = get_kind("lod")
     ex = generate("lod", 3)
     chain = kind.steps(ex.params)
-    if len(chain) < 2:
-        pytest.skip("lod has no steps yet")
+    assert [st.name for st in chain][:2] == ["rho", "lam"]
     first = chain[0]
     wrong = [v * 2 + 1 for v in first.key]
     given = {first.name: wrong}
@@ -220,3 +219,35 @@ def test_settings_refuse_nonsense():
     with pytest.raises(ValueError):
         Settings(penalty=2)
     assert [Settings().factor(k) for k in (1, 2, 3, 5, 9)] == [1.0, 0.75, 0.5, 0.0, 0.0]
+
+
+def test_check_one_step_with_the_students_own_earlier_value(run):
+    """lod@3 (1024² texture, 40 × 100 pixels, coordinates up to (4, 1)): by hand
+    ρ = max(4·1024/40, 1·1024/100) = 102.4. With the student's own wrong ρ = 4, λ = log₂ 4 = 2
+    is follow-through; the same λ alone is wrong (log₂ 102.4 ≈ 6.68)."""
+    res = run("check", "lod@3", "--step", "lam", "2", "--given", "rho=4", "--lang", "en", "--json")
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["step"] == "lam" and data["basis"] == ["follow-through"]
+    res = run("check", "lod@3", "--step", "lam", "2", "--lang", "en")
+    assert res.exit_code == 1
+    res = run("check", "lod@3", "--step", "lam", f"{math.log2(102.4):.2f}", "--lang", "en")
+    assert res.exit_code == 0, res.output
+    res = run("check", "lod@3", "--step", "nope", "2", "--lang", "en")
+    assert res.exit_code == 2 and "rho" in res.stderr  # names the steps there are
+
+
+def test_practice_steps_on_piped_input_shows_follow_through(run):
+    res = run(
+        "practice", "lod", "--seed", "3", "--steps", "--lang", "en", "--json",
+        input="4\nw\n2\nq\n",
+    )  # fmt: skip
+    assert res.exit_code == 0, res.stderr
+    log = json.loads(res.stdout)
+    steps = log["exercises"][0]["steps"]
+    assert [s["step"] for s in steps] == ["rho", "lam", "d"]  # quit at d
+    assert steps[2]["attempts"] == []
+    assert steps[1]["attempts"][0]["basis"] == ["follow-through"]
+    assert "Follow-through" in res.stderr
+    n = len(get_kind("lod").steps(generate("lod", 3).params))
+    assert log["exercises"][0]["score"] == pytest.approx(1 / n)  # one step of n credited

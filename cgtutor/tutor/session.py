@@ -478,7 +478,7 @@ class Session:
                 text = self.ask(prompt)
                 cmd = command_of(text)
                 if cmd == "quit":
-                    self._close_steps(log, counted)
+                    self._close_steps(log, counted, total)
                     raise _Quit("quit")
                 if cmd == "hint":
                     if ladder is None:
@@ -524,14 +524,14 @@ class Session:
                     if left
                     else "",
                 )
-        self._close_steps(log, counted)
+        self._close_steps(log, counted, total)
 
-    def _close_steps(self, log: ExerciseLog, counted: bool) -> None:
+    def _close_steps(self, log: ExerciseLog, counted: bool, total: int) -> None:
+        """The steps' mean over every step of the chain (a step not reached counts 0)."""
         log.finished = True
         if not counted or not log.steps:
             return
-        chain_len = max(len(log.steps), 1)
-        mean = sum(s.score for s in log.steps) / chain_len
+        mean = sum(s.score for s in log.steps) / max(total, 1)
         cost = self.settings.hint_cost * len(log.hints)
         log.best = max(log.best, max(0.0, mean - cost))
         if log.steps and log.steps[-1].attempts and log.steps[-1].score > 0:
