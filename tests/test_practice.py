@@ -250,4 +250,4 @@ def test_practice_steps_on_piped_input_shows_follow_through(run):
     assert steps[1]["attempts"][0]["basis"] == ["follow-through"]
     assert "Follow-through" in res.stderr
     n = len(get_kind("lod").steps(generate("lod", 3).params))
-    assert log["exercises"][0]["score"] == pytest.approx(1 / n)  # one step of n credited
+    assert log["exercises"][0]["score"] == round(1 / n, 6)  # one step of n credited
