@@ -23,7 +23,17 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from cgtutor.kinds import _lighting_common as lc
-from cgtutor.kinds.base import Expected, Kind, Misconception, Solution, Statement, Step, tr
+from cgtutor.kinds.base import (
+    Expected,
+    Given,
+    Kind,
+    Misconception,
+    Solution,
+    Statement,
+    Step,
+    TutorStep,
+    tr,
+)
 
 FIELDS = lc.SceneFields(
     reflectance=("diffuse",),
@@ -171,6 +181,25 @@ class DiffuseKind(Kind):
             cands.append((lc.ALL_LIGHTS_SUMMED, lc.summed(terms, range(len(terms)))))
             cands += [(lc.WRONG_LIGHT, t) for k, t in enumerate(terms) if k != sc.light - 1]
         return lc.separated_misconceptions(exp, cands)
+
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """N (when n is not of length 1), then per asked light L_j, N·L_j and the diffuse
+        term; with ``light = "all"`` the sum over the lights last."""
+        return lc.steps_of(self, params, given, diffuse=True, specular=False, ambient=False)
+
+    def idea(self, params: Mapping[str, Any], lang: str) -> str:
+        sc = lc.scene_of(params)
+        summed_de = ", summiert über alle Lichtquellen" if sc.light == 0 else ""
+        summed_en = ", summed over all lights" if sc.light == 0 else ""
+        return tr(
+            lang,
+            de="Gebraucht werden die Richtung zur Lichtquelle L, ihr Kosinus mit der Normalen "
+            f"N·L (nur wenn positiv), r_d und die Lichtfarbe L_d{summed_de}; der Beobachter "
+            "spielt für den diffusen Anteil keine Rolle.",
+            en="What matters is the direction to the light L, its cosine with the normal N·L "
+            f"(only where positive), r_d and the light's colour L_d{summed_en}; the observer "
+            "plays no part in the diffuse term.",
+        )
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         sc = lc.scene_of(params)

@@ -28,7 +28,17 @@ from fractions import Fraction
 from typing import Any
 
 from cgtutor.kinds import _lighting_common as lc
-from cgtutor.kinds.base import Expected, Kind, Misconception, Solution, Statement, Step, tr
+from cgtutor.kinds.base import (
+    Expected,
+    Given,
+    Kind,
+    Misconception,
+    Solution,
+    Statement,
+    Step,
+    TutorStep,
+    tr,
+)
 from cgtutor.math.lighting import SpecularModel
 
 FIELDS = lc.SceneFields(
@@ -67,6 +77,19 @@ CODES = (
     lc.ROUNDED_EARLY,
     lc.CLAMPED_TO_ONE,
     lc.AMBIENT_ONLY,
+)
+#: Mistakes named only at a step of the solution (``practice --steps``), not in the answer.
+STEP_CODES = (
+    lc.NORMAL_NOT_NORMALIZED,
+    lc.VECTOR_REVERSED,
+    lc.REFLECTANCE_FORGOTTEN,
+    lc.OBSERVER_IN_DIFFUSE,
+    lc.REFLECT_PLUS,
+    lc.GLSL_REFLECT_SIGN,
+    lc.BLINN_FOR_PHONG,
+    lc.PHONG_FOR_BLINN,
+    lc.HALFWAY_NOT_NORMALIZED,
+    lc.NO_EXPONENT,
 )
 
 
@@ -196,6 +219,31 @@ class PhongKind(Kind):
         sc = lc.scene_of(params)
         ambient = Misconception(lc.AMBIENT_ONLY, lc.mistaken_terms(sc).ambient)
         return [*super().null_answers(params), *lc.copied_inputs(sc), ambient]
+
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """N (when n is not of length 1), E, then per light L_j, N·L_j, the diffuse term,
+        R_j or H_j, the specular cosine and term; the ambient term and the sum last."""
+        return lc.steps_of(self, params, given, diffuse=True, specular=True, ambient=True)
+
+    def idea(self, params: Mapping[str, Any], lang: str) -> str:
+        sc = lc.scene_of(params)
+        if sc.model is SpecularModel.PHONG:
+            cos_de = "R_j·E mit R_j = 2(N·L_j)N − L_j"
+            cos_en = "R_j·E with R_j = 2(N·L_j)N − L_j"
+        else:
+            cos_de = "N·H_j mit H_j = (L_j + E)/|L_j + E|"
+            cos_en = "N·H_j with H_j = (L_j + E)/|L_j + E|"
+        return tr(
+            lang,
+            de="Gebraucht werden der ambiente Anteil r_a ⊙ L_a (genau einmal) und für jede "
+            "Lichtquelle j die Richtung L_j, der Kosinus N·L_j für den diffusen Anteil mit r_d "
+            f"und L_d,j sowie der spekulare Kosinus {cos_de}, mit m potenziert, mit r_s und "
+            "L_s,j; alle Anteile werden summiert.",
+            en="What matters is the ambient term r_a ⊙ L_a (exactly once) and, for every light "
+            "j, the direction L_j, the cosine N·L_j for the diffuse term with r_d and L_d,j, "
+            f"and the specular cosine {cos_en}, raised to m, with r_s and L_s,j; all the "
+            "terms are summed.",
+        )
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         sc = lc.scene_of(params)
@@ -339,5 +387,5 @@ KIND = PhongKind(
     name="phong",
     title_de="Phong-Beleuchtungsmodell mit mehreren Lichtquellen",
     title_en="Phong illumination with several lights",
-    messages={code: lc.MESSAGES[code] for code in CODES},
+    messages={code: lc.MESSAGES[code] for code in (*CODES, *STEP_CODES)},
 )

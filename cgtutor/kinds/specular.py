@@ -27,7 +27,17 @@ from collections.abc import Mapping
 from typing import Any
 
 from cgtutor.kinds import _lighting_common as lc
-from cgtutor.kinds.base import Expected, Kind, Misconception, Solution, Statement, Step, tr
+from cgtutor.kinds.base import (
+    Expected,
+    Given,
+    Kind,
+    Misconception,
+    Solution,
+    Statement,
+    Step,
+    TutorStep,
+    tr,
+)
 from cgtutor.math.lighting import SpecularModel
 
 FIELDS = lc.SceneFields(
@@ -60,6 +70,14 @@ CODES = (
     lc.EYE_POSITION_AS_DIRECTION,
     lc.ROUNDED_EARLY,
     lc.CLAMPED_TO_ONE,
+)
+#: Mistakes named only at a step of the solution (``practice --steps``), not in the answer.
+STEP_CODES = (
+    lc.VECTOR_REVERSED,
+    lc.GLSL_REFLECT_SIGN,
+    lc.COLOR_NOT_COMPONENTWISE,
+    lc.ALL_LIGHTS_SUMMED,
+    lc.WRONG_LIGHT,
 )
 
 
@@ -160,6 +178,37 @@ class SpecularKind(Kind):
         zero = Misconception(lc.NO_HIGHLIGHT, (0.0, 0.0, 0.0))
         return [zero, *lc.copied_inputs(lc.scene_of(params))]
 
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """N (when n is not of length 1), E, L_j, N·L_j, R_j (Phong) or H_j (Blinn-Phong),
+        the specular cosine, and the specular term (the answer)."""
+        return lc.steps_of(self, params, given, diffuse=False, specular=True, ambient=False)
+
+    def idea(self, params: Mapping[str, Any], lang: str) -> str:
+        sc = lc.scene_of(params)
+        if sc.model is SpecularModel.PHONG:
+            return tr(
+                lang,
+                de="Gebraucht werden die Richtungen zum Licht L und zum Beobachter E, der "
+                "reflektierte Vektor R = 2(N·L)N − L, sein Kosinus R·E mit dem Glanzexponenten "
+                "m sowie r_s und die spekulare Lichtfarbe L_s; N·L entscheidet, ob das Licht "
+                "die Fläche überhaupt von vorn trifft.",
+                en="What matters is the directions to the light L and to the observer E, the "
+                "reflected vector R = 2(N·L)N − L, its cosine R·E with the shininess m, and r_s "
+                "and the light's specular colour L_s; N·L decides whether the light reaches "
+                "the front of the surface at all.",
+            )
+        return tr(
+            lang,
+            de="Gebraucht werden die Richtungen zum Licht L und zum Beobachter E, der "
+            "Halbvektor H = (L + E)/|L + E|, sein Kosinus N·H mit dem Glanzexponenten m sowie "
+            "r_s und die spekulare Lichtfarbe L_s; N·L entscheidet, ob das Licht die Fläche "
+            "überhaupt von vorn trifft.",
+            en="What matters is the directions to the light L and to the observer E, the half "
+            "vector H = (L + E)/|L + E|, its cosine N·H with the shininess m, and r_s and the "
+            "light's specular colour L_s; N·L decides whether the light reaches the front of "
+            "the surface at all.",
+        )
+
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         sc = lc.scene_of(params)
         exp = self.expected(params)
@@ -241,5 +290,5 @@ KIND = SpecularKind(
     name="specular",
     title_de="Spekulare Reflexion (Glanzlicht)",
     title_en="Specular reflection (highlight)",
-    messages={code: lc.MESSAGES[code] for code in CODES},
+    messages={code: lc.MESSAGES[code] for code in (*CODES, *STEP_CODES)},
 )
