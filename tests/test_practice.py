@@ -53,7 +53,7 @@ def test_keys_and_rules_are_stated_once_at_the_start(run):
     head = res.output.split("Aufgabe 1/5")[0]
     assert "h Hinweis" in head and "s Lösung" in head and "q Ende" in head
     assert "n andere Variante" in head and "hilfe" in head
-    assert "3 Versuche je Aufgabe; jeder weitere kostet 25 % der Punkte" in head
+    assert "3 Versuche je Aufgabe, ab dem zweiten je 25 % Abzug; Hinweise kosten nichts." in head
     assert res.output.count("Tasten:") == 1
     assert all(len(line) <= 80 for line in head.splitlines())
 
@@ -251,3 +251,12 @@ def test_practice_steps_on_piped_input_shows_follow_through(run):
     assert "Follow-through" in res.stderr
     n = len(get_kind("lod").steps(generate("lod", 3).params))
     assert log["exercises"][0]["score"] == round(1 / n, 6)  # one step of n credited
+
+
+def test_a_step_answer_of_the_wrong_length_is_not_carried_on(run):
+    res = run(
+        "practice", "diffuse", "--seed", "7", "--steps", "--lang", "en", "--json",
+        input="1.5\nw\n0 0 0\n0 0 0\n0 0 0\n1\n1\n1\nq\n",
+    )  # fmt: skip
+    assert res.exit_code == 0, res.stderr
+    assert "Traceback" not in res.stderr and "Internal error" not in res.stderr

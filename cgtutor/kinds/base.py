@@ -467,6 +467,8 @@ class Kind:
     ) -> CheckResult:
         """Check the student's ``text`` for the step ``name``, against the step computed from
         the student's own earlier values ``given`` (raises :class:`UnknownStepError`)."""
+        if given:
+            given = self.snap_given(params, given)
         by_name = {st.name: st for st in self.steps(params, given)}
         if name not in by_name:
             raise UnknownStepError(
@@ -483,6 +485,30 @@ class Kind:
         except AnswerFormatError as err:
             return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
         return grade_step(self, st, answer.values, lang, given or {})
+
+    def snap_given(self, params: Mapping[str, Any], given: Given) -> dict[str, list[Fraction]]:
+        """The student's earlier step values, each replaced by the exact value it stands for
+        when it is within the step's tolerance of it: of the step computed from the student's
+        own earlier values (follow-through), else of the key. A student types N = 0.707 for
+        √2/2; the next steps are then computed from √2/2, not from the rounded 0.707, so that
+        rounding never turns a right next step wrong."""
+        out: dict[str, list[Fraction]] = {}
+        for st in self.steps(params):
+            if st.name not in given:
+                continue
+            own = list(given[st.name])
+            now = next(x for x in self.steps(params, out) if x.name == st.name)
+            tol = now.expected.tolerance
+            for target in (now.expected.values, now.key):
+                if len(own) == len(target) and all(
+                    tol.accepts_number(g, t) for g, t in zip(own, target, strict=True)
+                ):
+                    own = [Fraction(t) for t in target]
+                    break
+            out[st.name] = own
+        for n, v in given.items():  # names the chain does not have stay as given
+            out.setdefault(n, list(v))
+        return out
 
     def parse_step(
         self, params: Mapping[str, Any], st: TutorStep, text: str, *, lang: str | None = None
@@ -634,12 +660,7 @@ def grade_values(
     """
     n = len(exp.values)
     if len(given) != n:
-        msg = tr(
-            lang,
-            de=f"Erwartet werden {n} Werte, die Antwort hat {len(given)}.",
-            en=f"{n} values are expected, the answer has {len(given)}.",
-        )
-        return CheckResult(Verdict.INCORRECT, 0.0, msg, "wrong-count")
+        return CheckResult(Verdict.INCORRECT, 0.0, _count_message(n, len(given), lang), "wrong-count")
     tol = exp.tolerance
     comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
     if all(comps):
@@ -751,12 +772,7 @@ def grade_step(
     exp = st.expected
     n = len(exp.values)
     if len(given) != n:
-        msg = tr(
-            lang,
-            de=f"Erwartet werden {n} Werte, die Antwort hat {len(given)}.",
-            en=f"{n} values are expected, the answer has {len(given)}.",
-        )
-        return CheckResult(Verdict.INCORRECT, 0.0, msg, "wrong-count")
+        return CheckResult(Verdict.INCORRECT, 0.0, _count_message(n, len(given), lang), "wrong-count")
     tol = exp.tolerance
     on_key = tuple(tol.accepts(g, t) for g, t in zip(given, st.key, strict=True))
     if all(on_key):
@@ -812,6 +828,20 @@ def grade_step(
         )
     verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
     return CheckResult(verdict, score, fb, None, comps, (), basis)
+
+
+def _count_message(n: int, got: int, lang: str) -> str:
+    if n == 1:
+        return tr(
+            lang,
+            de=f"Erwartet wird ein Wert, die Antwort hat {got}.",
+            en=f"One value is expected, the answer has {got}.",
+        )
+    return tr(
+        lang,
+        de=f"Erwartet werden {n} Werte, die Antwort hat {got}.",
+        en=f"{n} values are expected, the answer has {got}.",
+    )
 
 
 def credit_share(basis: Sequence[str], given_away: Sequence[bool]) -> float:

@@ -239,20 +239,18 @@ class Session:
                 "Keys: h hint · s solution · x step by step · n another variant · q quit",
             ),
             self.t(
-                "Auch als Wort: hilfe, lösung, schritte, neu, ende (oder hint, solution, "
-                "steps, new, quit).",
-                "Also as words: hint, solution, steps, new, quit (or hilfe, lösung, schritte, "
-                "neu, ende).",
+                "Auch als Wort: hilfe, lösung, schritte, neu, ende.",
+                "Also as words: hint, solution, steps, new, quit.",
             ),
             self.t(
-                f"{s.attempts} Versuche je Aufgabe; jeder weitere kostet {pen} der Punkte"
+                f"{s.attempts} Versuche je Aufgabe, ab dem zweiten je {pen} Abzug; "
                 + (
-                    f"; jeder Hinweis {_percent(s.hint_cost, 'de')}."
+                    f"je Hinweis {_percent(s.hint_cost, 'de')} Abzug."
                     if s.hint_cost
-                    else "; Hinweise kosten nichts."
+                    else "Hinweise kosten nichts."
                 ),
-                f"{s.attempts} attempts per exercise; each further one costs {pen} of the score"
-                + (f"; each hint {_percent(s.hint_cost, 'en')}." if s.hint_cost else "; hints are free."),
+                f"{s.attempts} attempts per exercise, {pen} off for each further one; "
+                + (f"{_percent(s.hint_cost, 'en')} off per hint." if s.hint_cost else "hints are free."),
             ),
         ]
         return lines
@@ -508,7 +506,9 @@ class Session:
                     Attempt(text, str(res.verdict), res.score, earned, res.code, res.basis)
                 )
                 slog.score = max(slog.score, earned)
-                last_values = _parsed(kind, ex, step, text, self.lang)
+                parsed = _parsed(kind, ex, step, text, self.lang)
+                if parsed is not None and len(parsed) == len(step.expected.values):
+                    last_values = parsed  # a value of the wrong length carries nothing
                 if res.correct:
                     self.term.result(res)
                     if last_values is not None:
