@@ -63,3 +63,38 @@ def test_resolves_tells_missing_names_apart() -> None:
     assert resolves("cgtutor.math.lighting")
     assert not resolves("cgtutor.answers.no_such_function")
     assert not resolves("cgtutor.no_such_module")
+
+
+TRANSCRIPT = re.compile(r"```text\n\$ printf '([^']*)' \| cgtutor (practice[^\n]*)\n(.*?)```", re.S)
+
+
+def _transcripts() -> list[tuple[str, str, str]]:
+    return TRANSCRIPT.findall((ROOT / "README.md").read_text("utf-8"))
+
+
+def test_the_readme_shows_practice_in_german_and_english() -> None:
+    found = _transcripts()
+    assert len(found) >= 2
+    assert any("--lang en" in cmd for _, cmd, _ in found)
+    assert any("--lang" not in cmd for _, cmd, _ in found)  # German, the default
+
+
+@pytest.mark.parametrize("case", range(2))
+def test_readme_practice_transcripts_replay(case: int, run, monkeypatch) -> None:
+    """Each transcript is what its command prints: its lines appear in the output in order
+    (``⋮`` stands for lines left out)."""
+    import shlex
+
+    typed, cmd, shown = _transcripts()[case]
+    monkeypatch.setenv("COLUMNS", "80")
+    res = run(*shlex.split(cmd), input=typed.encode().decode("unicode_escape"))
+    assert res.exit_code == 0, res.output
+    out = [line.rstrip() for line in res.output.splitlines()]
+    at = 0
+    for line in shown.splitlines():
+        if line == "⋮":
+            continue
+        while at < len(out) and out[at] != line.rstrip():
+            at += 1
+        assert at < len(out), f"README line not in the output (in order): {line!r}"
+        at += 1
