@@ -43,10 +43,12 @@ def test_lod_exercise_renders_and_agrees():
     assert "lod" in supported_kinds()
 
 
-def test_slides_triangle_covers_69_on_the_driver():
+def test_slides_triangle_covers_12_on_the_driver():
+    # (1, 1), (6, 3), (4, 7) in 8×8: pixel centres by hand, rows 1 + 3 + 4 + 2 + 2, none on
+    # an edge
     ex, _ = resolve("slides#schattierung")
     res = compare(ex.kind, ex.params, "en")
-    assert res.rows[0][1:3] == ("69", "69")  # docs/conventions.md §3, Mesa value
+    assert res.rows[0][1:3] == ("12", "12")
 
 
 def test_mipmap_shows_the_drivers_8bit_levels():

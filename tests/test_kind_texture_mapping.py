@@ -170,9 +170,13 @@ def test_statements_exist(slides):
     en = KIND.statement(slides, "en")
     assert "Skizzieren" in de.text and "Sketch" in en.text
     assert de.figures[0].type == "colors" and len(de.figures) == 1 + len(slides["candidates"])
-    assert [f.caption for f in en.figures[1:]] == [f"Picture {c}" for c in
-                                                   "ABCD"[: len(slides["candidates"])]]  # fmt: skip
+    # each caption names the picture, then its legend (the codes of its cells)
+    assert [f.caption.split(" (")[0] for f in en.figures[1:]] == [
+        f"Picture {c}" for c in "ABCD"[: len(slides["candidates"])]
+    ]
     assert de.figures[0].data["labels"] == [["ro", "gn"], ["bl", "ge"]]
+    assert de.figures[0].caption == "Textur (ro = rot, gn = grün, bl = blau, ge = gelb)"
+    assert en.figures[0].caption == "Texture (re = red, gn = green, bl = blue, ye = yellow)"
     assert "Buchstabe" in de.answer_format and "letter" in en.answer_format
 
 

@@ -42,5 +42,5 @@ def test_slides_key_holds_the_slides_answers():
     key = json.loads((ROOT / "solutions" / "slides.key.json").read_text("utf-8"))
     text = json.dumps(key)
     assert key["exercises"]["mipmap"]["values"] == [158, 133, 113, 108, 128]
-    assert key["exercises"]["schattierung"]["values"] == [1, 3, 69]  # Mesa: 69 pixels
+    assert key["exercises"]["schattierung"]["values"] == [1, 3, 12]  # by hand: rows 1+3+4+2+2
     assert "diffus" in text and "texturkoordinaten" in text

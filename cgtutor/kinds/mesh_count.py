@@ -22,6 +22,11 @@ Parameters (exactly one of ``sphere``, ``sphere_triangles``, ``mesh``, and exact
 Generated variants are UV spheres with ``fragments_per_triangle``: every count is computed,
 none is a number of the statement. Null answers: all zeros, and the statement's three numbers
 copied in order (s, r, f for a UV sphere).
+
+Steps (:meth:`MeshCountKind.steps`), as the worked solution computes them: ``T`` (triangles of a
+UV sphere) and ``V`` (its vertices; of a closed sphere: V = T/2 + 2) where the statement does
+not give them, then ``flat``, ``gouraud``, ``phong`` and ``answer`` (the three counts). Each
+follows through from the student's own T and V.
 """
 
 from __future__ import annotations
@@ -37,12 +42,15 @@ from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     COPIED_INPUT,
     Expected,
+    Given,
     Kind,
     Misconception,
     Solution,
     Statement,
     Step,
+    TutorStep,
     distinct_misconceptions,
+    keep_distinct,
     tr,
 )
 from cgtutor.math.shading import (
@@ -137,6 +145,64 @@ def _n(x: int, lang: str) -> str:
 
 def _f(*xs: int) -> tuple[Fraction, ...]:
     return tuple(Fraction(x) for x in xs)
+
+
+def _own(given: Given, name: str, default: int) -> int:
+    """The student's own whole value of step ``name`` (else ``default``)."""
+    vals = given.get(name)
+    if vals is None or len(vals) != 1 or Fraction(vals[0]).denominator != 1:
+        return default
+    return int(vals[0])
+
+
+def _pixels(m: _Mesh, triangles: int) -> int:
+    """The fragments: f·T from the (student's) T, or the statement's total."""
+    return m.per_triangle * triangles if m.per_triangle is not None else m.pixels
+
+
+def _counts(m: _Mesh) -> tuple[int, int, int]:
+    """Flat, Gouraud, Phong for any counts (the student's own T and V too): T, V or 3·T, P."""
+    gouraud = m.vertices if m.shared else GOURAUD_EVALUATIONS_PER_TRIANGLE * m.triangles
+    return m.triangles, gouraud, m.pixels
+
+
+def _nonzero(ms: list[Misconception]) -> list[Misconception]:
+    return [x for x in ms if any(v != 0 for v in x.values)]
+
+
+def _step(
+    name: str, title_de: str, title_en: str, value: int, key: int,
+    mistakes: list[Misconception] | None = None, after: tuple[str, ...] = (),
+) -> TutorStep:  # fmt: skip
+    exp = Expected(values=_f(value), labels=(name,), tolerance=Tolerance.absolute(0),
+                   integer=True)  # fmt: skip
+    return TutorStep(
+        name=name, title_de=title_de, title_en=title_en, expected=exp, key=_f(key),
+        mistakes=tuple(_nonzero(keep_distinct(exp, mistakes or []))), after=after,
+    )  # fmt: skip
+
+
+def _misconceptions(m: _Mesh) -> list[Misconception]:
+    """Every named mistake's answer for the mesh ``m`` (its counts may be a student's own)."""
+    flat, gouraud, phong = _counts(m)
+    per_corner = GOURAUD_EVALUATIONS_PER_TRIANGLE * m.triangles
+    out = [
+        Misconception("gouraud-once", _f(flat, m.triangles, phong)),
+        Misconception("phong-per-vertex", _f(flat, gouraud, gouraud)),
+        Misconception("phong-once", _f(flat, gouraud, m.triangles)),
+    ]
+    if m.shared:
+        out.append(Misconception("gouraud-three-per-triangle", _f(flat, per_corner, phong)))
+        out.append(Misconception("phong-three", _f(flat, gouraud, per_corner)))
+        if m.slices is not None and m.rings is not None:
+            out.append(Misconception("vertices-formula", _f(flat, m.slices * m.rings, phong)))
+    else:
+        out.append(Misconception("gouraud-shared-assumed", _f(flat, m.vertices, phong)))
+    if m.per_triangle is not None:
+        # the average per triangle taken for the whole mesh
+        out.append(Misconception("fragments-per-triangle", _f(flat, gouraud, m.per_triangle)))
+    exp = _f(flat, gouraud, phong)
+    return [mis for mis in out if mis.values != exp]
 
 
 class MeshCountKind(Kind):
@@ -260,26 +326,65 @@ class MeshCountKind(Kind):
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        return _misconceptions(_mesh(params))
+
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """T and V where the statement does not give them, then flat, gouraud, phong and the
+        answer, each from the student's own T and V (follow-through)."""
+        given = given or {}
         m = _mesh(params)
-        flat, gouraud, phong = _answer(m)
-        per_corner = GOURAUD_EVALUATIONS_PER_TRIANGLE * m.triangles
-        out = [
-            Misconception("gouraud-once", _f(flat, m.triangles, phong)),
-            Misconception("phong-per-vertex", _f(flat, gouraud, gouraud)),
-            Misconception("phong-once", _f(flat, gouraud, m.triangles)),
-        ]
-        if m.shared:
-            out.append(Misconception("gouraud-three-per-triangle", _f(flat, per_corner, phong)))
-            out.append(Misconception("phong-three", _f(flat, gouraud, per_corner)))
-            if m.slices is not None and m.rings is not None:
-                out.append(Misconception("vertices-formula", _f(flat, m.slices * m.rings, phong)))
+        out: list[TutorStep] = []
+        earlier: list[str] = []
+        t, v = m.triangles, m.vertices
+        if m.slices is not None and m.rings is not None:
+            out.append(_step("T", "Dreiecke der UV-Kugel", "triangles of the UV sphere", t, t))
+            t_own = _own(given, "T", t)
+            earlier.append("T")
         else:
-            out.append(Misconception("gouraud-shared-assumed", _f(flat, m.vertices, phong)))
-        if m.per_triangle is not None:
-            # the average per triangle taken for the whole mesh
-            out.append(Misconception("fragments-per-triangle", _f(flat, gouraud, m.per_triangle)))
-        exp = _f(flat, gouraud, phong)
-        return [mis for mis in out if mis.values != exp]
+            t_own = t
+        if "mesh" not in params:
+            # V = s·(r − 1) + 2 and V = T/2 + 2 use only the statement's numbers
+            mis: list[Misconception] = []
+            if m.slices is not None and m.rings is not None:
+                mis = [Misconception("vertices-formula", _f(m.slices * m.rings))]
+                title = ("Eckpunkte der UV-Kugel", "vertices of the UV sphere")
+            else:
+                title = ("Eckpunkte (Euler: V = T/2 + 2)", "vertices (Euler: V = T/2 + 2)")
+            out.append(_step("V", *title, v, v, mis))
+            v_own = _own(given, "V", v)
+            earlier.append("V")
+        else:
+            v_own = v
+        m_own = _Mesh(t_own, v_own, m.shared, _pixels(m, t_own), m.per_triangle, m.slices, m.rings)
+        flat, gouraud, phong = _counts(m_own)
+        kf, kg, kp = _counts(m)
+        mis = _misconceptions(m_own)
+
+        def at(k: int) -> list[Misconception]:
+            """The mistakes that change component k, as one value."""
+            right = (flat, gouraud, phong)
+            return [
+                Misconception(x.code, (x.values[k],))
+                for x in mis
+                if x.values[k] != right[k]
+                and all(x.values[i] == right[i] for i in range(3) if i != k)
+            ]
+
+        after = tuple(earlier)
+        out.append(_step("flat", "Flat Shading", "flat shading", flat, kf, at(0), after))
+        out.append(_step("gouraud", "Gouraud Shading", "Gouraud shading", gouraud, kg, at(1),
+                         after))  # fmt: skip
+        out.append(_step("phong", "Phong Shading", "Phong shading", phong, kp, at(2), after))
+        exp = Expected(values=_f(flat, gouraud, phong), labels=LABELS,
+                       tolerance=Tolerance.absolute(0), integer=True)  # fmt: skip
+        out.append(
+            TutorStep(
+                name="answer", title_de="Ergebnis: Flat, Gouraud, Phong",
+                title_en="result: flat, Gouraud, Phong", expected=exp, key=_f(kf, kg, kp),
+                mistakes=tuple(_nonzero(keep_distinct(exp, mis))), after=after,
+            )
+        )  # fmt: skip
+        return tuple(out)
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         """All zeros, and the statement's numbers copied in order when there are three

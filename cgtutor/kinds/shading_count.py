@@ -10,28 +10,49 @@ Parameters (a sheet table or a generated variant)::
     triangle = [[1, 1], [12, 3], [4, 14]]   # window coordinates, pixels, y up; exact
     viewport = [16, 16]                     # width, height in pixels (1..4096)
     tolerance = { ... }                     # optional, ignored: the answer is three integers
+
+The general answer. The slides ask "how often per triangle?" and answer "1, 3, once per covered
+pixel". That answer is accepted for every triangle, in either language and any case:
+``1 3 Pixel``, ``1 3 pixels``, ``1, 3, einmal pro bedecktem Pixel``, ``1 3 once per pixel``,
+``1 3 Fragmente``. It is credited in full (verdict correct, score 1, as if the count were
+written): it is the slides' own answer, and "once per covered pixel" is right whatever the
+count. The feedback says that the concrete count is the number of covered pixel centres (in
+the worked solution), without giving it. A word after a number is read as its unit
+(``1 3 12 Pixel`` is ``1 3 12``). In the steps (``practice --steps``) the word is accepted at the
+steps ``phong`` and ``answer``, not at ``pixels``, which asks for the count.
+
+Steps (:meth:`ShadingCountKind.steps`): ``flat`` (1), ``gouraud`` (3), ``pixels`` (the covered
+pixel centres, counted), ``phong`` (= the student's own count, follow-through), ``answer``
+(the three counts; its Phong part follows the student's own ``pixels``).
 """
 
 from __future__ import annotations
 
 import math
 import random
+import re
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.answers import Tolerance
-from cgtutor.errors import SheetError
+from cgtutor.answers import Answer, Scalar, Tolerance, parse_answer
+from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
+    DEFAULT_POLICY,
+    CheckResult,
     Expected,
     Figure,
+    Given,
     Kind,
     Misconception,
+    Policy,
     Solution,
     Statement,
     Step,
+    TutorStep,
     distinct_misconceptions,
+    keep_distinct,
     tr,
 )
 from cgtutor.kinds.text import num, point_text
@@ -41,6 +62,7 @@ from cgtutor.math.shading import (
     Coverage,
     coverage,
 )
+from cgtutor.records import replace
 
 #: Largest viewport side a sheet may ask for: the picture of every pixel is part of the
 #: statement, the solution and each export, so this bounds their size (64 × 64 pixels: about
@@ -65,6 +87,17 @@ LABELS = ("flat", "Gouraud", "Phong")
 HALF = Fraction(1, 2)
 
 Point = tuple[Fraction, Fraction]
+
+#: The slides' general answer for Phong shading, "once per covered pixel", written after the
+#: numbers (case-insensitive): ``Pixel``, ``pixels``, ``einmal pro bedecktem Pixel``,
+#: ``once per covered pixel``, ``Fragmente``. After a number it is read as the number's unit.
+_GENERAL = re.compile(
+    r"(?:(?:einmal|once)\s+)?(?:(?:pro|je|per|for\s+each|for\s+every|each|every)\s+)?"
+    r"(?:(?:bedeckte[mnrs]?|covered)\s+)?(?:pixel[ns]?|fragment(?:e|en|s)?)\s*[.!]?\s*\Z",
+    re.IGNORECASE,
+)
+#: Steps at which the general answer is accepted (``pixels`` asks for the count itself).
+GENERAL_STEPS = ("phong", "answer")
 
 if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
@@ -229,37 +262,131 @@ class ShadingCountKind(Kind):
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        return _misconceptions(params)
+
+    # -- the general answer ("1 3 Pixel") -------------------------------------------------
+    FAST_PARSE = True  # plain numbers are read by the grammar; only the word is the kind's
+
+    def parse(
+        self,
+        params: Mapping[str, Any],
+        text: str,
+        *,
+        exp: Expected | None = None,
+        lang: str | None = None,
+    ) -> Answer:
+        """The grammar's numbers, or the slides' general answer ``1 3 Pixel`` (the word
+        stands for the Phong count, so it is read as the key's count)."""
+        exp = exp or self.expected(params)
+        general = exp.values[-1] if len(exp.values) == len(LABELS) else None
+        return _parse(text, exp, lang, general)
+
+    def parse_step(
+        self, params: Mapping[str, Any], st: TutorStep, text: str, *, lang: str | None = None
+    ) -> Answer:
+        general = st.key[-1] if st.name in GENERAL_STEPS else None
+        return _parse(text, st.expected, lang, general)
+
+    def grade(
+        self,
+        params: Mapping[str, Any],
+        answer: Answer,
+        lang: str = "de",
+        *,
+        exp: Expected | None = None,
+        wrong: Sequence[Misconception] | None = None,
+        policy: Policy = DEFAULT_POLICY,
+    ) -> CheckResult:
+        res = super().grade(params, answer, lang, exp=exp, wrong=wrong, policy=policy)
+        if not res.correct or not is_general(answer.text):
+            return res
+        note = tr(
+            lang,
+            de="Die allgemeine Antwort der Folien („einmal pro bedecktem Pixel“) wird voll "
+            "angerechnet. Für dieses Dreieck ist das die Zahl der Pixel, deren Mittelpunkt im "
+            "Dreieck liegt (siehe Lösungsweg).",
+            en='The slides\' general answer ("once per covered pixel") earns full credit. For '
+            "this triangle it is the number of pixels whose centre lies inside the triangle "
+            "(see the worked solution).",
+        )
+        return replace(res, feedback=f"{res.feedback} {note}")
+
+    # -- steps ------------------------------------------------------------------------------
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """flat → gouraud → pixels (the covered centres) → phong (= the student's count) →
+        answer (the three counts; Phong follows the student's own count)."""
+        given = given or {}
         w, h = params["viewport"]
-        pts = _points(params)
-        cov = coverage(pts, w, h)
+        n = Fraction(_cov(params).count)
+        own = _given_one(given, "pixels", n)
         flat = Fraction(FLAT_EVALUATIONS_PER_TRIANGLE)
         gouraud = Fraction(GOURAUD_EVALUATIONS_PER_TRIANGLE)
-        n = Fraction(cov.count)
-        out = [
-            Misconception("gouraud-once", (flat, flat, n)),  # Gouraud once per triangle
-            Misconception("phong-three", (flat, gouraud, gouraud)),  # Phong at the vertices
-            Misconception("phong-once", (flat, gouraud, flat)),  # Phong shading = model once
-            Misconception("swapped-gouraud-flat", (gouraud, flat, n)),
-            Misconception("bbox-pixels", (flat, gouraud, Fraction(_bbox_pixels(pts, w, h)))),
-            # every pixel of the viewport shaded, not only the covered ones
-            Misconception("viewport-pixels", (flat, gouraud, Fraction(w * h))),
-        ]
-        # The area as typed, and rounded like a count. For integer vertices and no centre on
-        # an edge the area *equals* the count (a Pick-like lattice fact), so the mistake only
-        # shows where the two differ; it is left out where it would be the right answer.
-        area = abs(_cross(*pts)) / 2
-        for guess in dict.fromkeys((area, Fraction(math.floor(area + HALF)))):
-            if guess != n:
-                out.append(Misconception("area-as-pixels", (flat, gouraud, guess)))
-        ties = _ties(pts, w, h)
-        counted = sum(1 for i, j in ties if cov.mask[j, i])
-        if counted < len(ties):  # every centre on an edge counted
-            out.append(
-                Misconception("ties-counted-twice", (flat, gouraud, n + len(ties) - counted))
+        mis = _misconceptions(params)
+        by_code: dict[str, list[tuple[Fraction, ...]]] = {}
+        for m in mis:
+            by_code.setdefault(m.code, []).append(tuple(Fraction(v) for v in m.values))
+
+        def one(label: str, value: Fraction) -> Expected:
+            return Expected(
+                values=(value,), labels=(label,), tolerance=Tolerance.absolute(0), integer=True
             )
-        if counted > 0:  # no centre on an edge counted
-            out.append(Misconception("ties-excluded", (flat, gouraud, n - counted)))
-        return out
+
+        def pick(e: Expected, ms: Sequence[Misconception]) -> tuple[Misconception, ...]:
+            kept = keep_distinct(e, ms)
+            return tuple(m for m in kept if any(v != 0 for v in m.values))
+
+        pixel_codes = ("bbox-pixels", "viewport-pixels", "area-as-pixels", "ties-counted-twice",
+                       "ties-excluded")  # fmt: skip
+        e_flat = one("flat", flat)
+        e_gouraud = one("Gouraud", gouraud)
+        e_pixels = one("covered pixels", n)
+        e_phong = one("Phong", own)
+        e_answer = replace(self.expected(params), values=(flat, gouraud, own))
+        ans_mis = [
+            Misconception(m.code, (m.values[0], m.values[1], own))
+            if m.code in ("gouraud-once", "swapped-gouraud-flat")
+            else m
+            for m in mis
+        ]
+        return (
+            TutorStep(
+                name="flat", title_de="Flat Shading: Auswertungen pro Dreieck",
+                title_en="flat shading: evaluations per triangle", expected=e_flat, key=(flat,),
+                mistakes=pick(e_flat, [Misconception("swapped-gouraud-flat", (gouraud,))]),
+            ),
+            TutorStep(
+                name="gouraud", title_de="Gouraud Shading: Auswertungen pro Dreieck",
+                title_en="Gouraud shading: evaluations per triangle", expected=e_gouraud,
+                key=(gouraud,), mistakes=pick(e_gouraud, [Misconception("gouraud-once", (flat,))]),
+            ),
+            TutorStep(
+                name="pixels", title_de="bedeckte Pixel (Mittelpunkt im Dreieck)",
+                title_en="covered pixels (centre inside the triangle)", expected=e_pixels,
+                key=(n,),
+                mistakes=pick(
+                    e_pixels,
+                    [Misconception(c, (v[2],)) for c in pixel_codes for v in by_code.get(c, [])],
+                ),
+            ),
+            TutorStep(
+                name="phong", title_de="Phong Shading: Auswertungen (einmal pro bedecktem Pixel)",
+                title_en="Phong shading: evaluations (once per covered pixel)", expected=e_phong,
+                key=(n,),
+                mistakes=pick(
+                    e_phong,
+                    [
+                        Misconception("phong-three", (gouraud,)),
+                        Misconception("phong-once", (flat,)),
+                    ],
+                ),
+                after=("pixels",),
+            ),
+            TutorStep(
+                name="answer", title_de="Ergebnis: Flat, Gouraud, Phong",
+                title_en="result: flat, Gouraud, Phong", expected=e_answer,
+                key=(flat, gouraud, n), mistakes=pick(e_answer, ans_mis), after=("pixels",),
+            ),
+        )  # fmt: skip
 
     # -- statement --------------------------------------------------------------------------
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
@@ -502,6 +629,94 @@ class ShadingCountKind(Kind):
             answer_decimal=answer,
             conventions=tuple(conventions),
         )
+
+
+def _misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
+    """Every named mistake's answer (three counts) for these parameters."""
+    w, h = params["viewport"]
+    pts = _points(params)
+    cov = coverage(pts, w, h)
+    flat = Fraction(FLAT_EVALUATIONS_PER_TRIANGLE)
+    gouraud = Fraction(GOURAUD_EVALUATIONS_PER_TRIANGLE)
+    n = Fraction(cov.count)
+    out = [
+        Misconception("gouraud-once", (flat, flat, n)),  # Gouraud once per triangle
+        Misconception("phong-three", (flat, gouraud, gouraud)),  # Phong at the vertices
+        Misconception("phong-once", (flat, gouraud, flat)),  # Phong shading = model once
+        Misconception("swapped-gouraud-flat", (gouraud, flat, n)),
+        Misconception("bbox-pixels", (flat, gouraud, Fraction(_bbox_pixels(pts, w, h)))),
+        # every pixel of the viewport shaded, not only the covered ones
+        Misconception("viewport-pixels", (flat, gouraud, Fraction(w * h))),
+    ]
+    # The area as typed, and rounded like a count. For integer vertices and no centre on
+    # an edge the area *equals* the count (a Pick-like lattice fact), so the mistake only
+    # shows where the two differ; it is left out where it would be the right answer.
+    area = abs(_cross(*pts)) / 2
+    for guess in dict.fromkeys((area, Fraction(math.floor(area + HALF)))):
+        if guess != n:
+            out.append(Misconception("area-as-pixels", (flat, gouraud, guess)))
+    ties = _ties(pts, w, h)
+    counted = sum(1 for i, j in ties if cov.mask[j, i])
+    if counted < len(ties):  # every centre on an edge counted
+        out.append(Misconception("ties-counted-twice", (flat, gouraud, n + len(ties) - counted)))
+    if counted > 0:  # no centre on an edge counted
+        out.append(Misconception("ties-excluded", (flat, gouraud, n - counted)))
+    return out
+
+
+def is_general(text: str) -> bool:
+    """Whether ``text`` ends in the slides' general answer for Phong shading (a word, not a
+    number: ``1 3 Pixel``); ``1 3 12 Pixel`` is not (the word is the count's unit)."""
+    m = _GENERAL.search(text) if isinstance(text, str) else None
+    if m is None:
+        return False
+    head = text[: m.start()].rstrip(" \t\n,;:")
+    return not head or not head[-1].isdigit() or len(_numbers(head)) < len(LABELS)
+
+
+def _numbers(head: str) -> list[str]:
+    return re.findall(r"[0-9]+(?:[.,][0-9]+)?", head)
+
+
+def _parse(text: str, exp: Expected, lang: str | None, general: Fraction | None) -> Answer:
+    """The grammar's numbers; or numbers followed by the general answer's word (it stands for
+    ``general``, the Phong count, where that is accepted), or by ``Pixel`` as their unit."""
+    n = len(exp.values)
+    m = _GENERAL.search(text) if isinstance(text, str) else None
+    if m is None:
+        return parse_answer(text, expected_count=n, lang=lang)
+    head = text[: m.start()].rstrip(" \t\n,;:")
+    if not head.strip():
+        values: tuple[Scalar, ...] = ()
+    else:
+        values = parse_answer(head, expected_count=n, lang=lang).values
+    if len(values) == n:  # "12 Pixel": the unit of the count
+        return Answer(values=values, rows=None, text=text)
+    if general is not None and len(values) == n - 1:
+        return Answer(values=(*values, Scalar(float(general), Fraction(general))), rows=None,
+                      text=text)  # fmt: skip
+    word = m.group().strip()
+    if general is None:
+        raise AnswerFormatError(
+            f"'{word}' stands for a count here: write the number of covered pixels.",
+            m.start(),
+            text,
+            message_de=f"'{word}' steht hier für eine Anzahl: schreiben Sie die Zahl der "
+            "bedeckten Pixel.",
+        )
+    raise AnswerFormatError(
+        f"{n} values are expected: {', '.join(exp.labels)} (the last may be the word 'pixel').",
+        m.start(),
+        text,
+        message_de=f"Erwartet werden {n} Werte: {', '.join(exp.labels)} (der letzte darf das "
+        "Wort 'Pixel' sein).",
+    )
+
+
+def _given_one(given: Given, name: str, default: Fraction) -> Fraction:
+    """The student's own single value of step ``name``, else ``default``."""
+    vals = given.get(name)
+    return Fraction(vals[0]) if vals is not None and len(vals) == 1 else default
 
 
 KIND = ShadingCountKind(

@@ -17,6 +17,11 @@ Parameters (JSON/TOML form, as :meth:`TexcoordKind.validate` returns them)::
     tolerance = { places = 2 }             # optional (default: 2 decimal places)
 
 The answer is ``u v``: two numbers, exact fractions (``1/4``) or decimals to the stated places.
+
+Steps (:meth:`TexcoordKind.steps`): ``lam``, the barycentric coordinates (λ_a, λ_b, λ_c) of x
+(mistake there: the areas not divided by A(a, b, c)); then ``uv`` = Σ λ_k·uv_k, the whole
+answer, computed from the student's own λ (follow-through), with the pairing, swapping and
+bounding-box mistakes.
 """
 
 from __future__ import annotations
@@ -33,11 +38,13 @@ from cgtutor.kinds.base import (
     COPIED_INPUT,
     Expected,
     Figure,
+    Given,
     Kind,
     Misconception,
     Solution,
     Statement,
     Step,
+    TutorStep,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -151,10 +158,16 @@ def _solve(params: Mapping[str, Any]) -> tuple[tuple[Fraction, ...], tuple[Fract
     return lam, (Fraction(res.uv[0]), Fraction(res.uv[1]))
 
 
-def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
-    """Every mistake's answer, computed by making the mistake (may coincide with the key)."""
+def _raw_misconceptions(
+    params: Mapping[str, Any], lam_own: Sequence[Fraction] | None = None
+) -> list[Misconception]:
+    """Every mistake's answer, computed by making the mistake (may coincide with the key);
+    with ``lam_own`` (a student's own λ) the mistakes made after λ start from it."""
     tri, uv, x = _read(params)
     lam, (u, v) = _solve(params)
+    if lam_own is not None:
+        lam = tuple(lam_own)
+        u, v = _combine(lam, uv)
     tol = tolerance_of(params)
     out: list[Misconception] = []
     # weights-wrong-vertices: λ_a, λ_b, λ_c paired with the corners rotated by one (λ_a with
@@ -173,6 +186,11 @@ def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     w, h = max(xs) - min(xs), max(ys) - min(ys)
     out.append(Misconception("cartesian-as-uv", ((x[0] - min(xs)) / w, (x[1] - min(ys)) / h)))
     return out
+
+
+def _nonzero(ms: Sequence[Misconception]) -> list[Misconception]:
+    """Without all-zero answers (a step grades those as "no working" first)."""
+    return [m for m in ms if any(v != 0 for v in m.values)]
 
 
 # --------------------------------------------------------------------------------------------
@@ -276,6 +294,31 @@ class TexcoordKind(Kind):
         _, uv = _solve(params)
         exp = Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
         return exp, tuple(keep_distinct(exp, _raw_misconceptions(params)))
+
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """``lam`` (λ_a, λ_b, λ_c), then ``uv`` = Σ λ_k·uv_k from the student's own λ."""
+        tri, uv, x = _read(params)
+        lam, key_uv = _solve(params)
+        tol = tolerance_of(params)
+        _, A_a, A_b, A_c = _areas(tri, x)
+        e_lam = Expected(values=lam, labels=("λ_a", "λ_b", "λ_c"), tolerance=tol)
+        unnorm = [Misconception("unnormalised-weights", (A_a, A_b, A_c))]
+        own = (given or {}).get("lam")
+        lam_own = tuple(Fraction(w) for w in own) if own is not None and len(own) == 3 else lam
+        e_uv = Expected(values=_combine(lam_own, uv), labels=("u", "v"), tolerance=tol)
+        wrong = _raw_misconceptions(params, lam_own)
+        return (
+            TutorStep(
+                name="lam", title_de="baryzentrische Koordinaten λ_a, λ_b, λ_c von x",
+                title_en="barycentric coordinates λ_a, λ_b, λ_c of x", expected=e_lam, key=lam,
+                mistakes=tuple(_nonzero(keep_distinct(e_lam, unnorm))),
+            ),
+            TutorStep(
+                name="uv", title_de="Texturkoordinaten (u, v) = Σ λ_k·uv_k",
+                title_en="texture coordinates (u, v) = Σ λ_k·uv_k", expected=e_uv, key=key_uv,
+                mistakes=tuple(_nonzero(keep_distinct(e_uv, wrong))), after=("lam",),
+            ),
+        )  # fmt: skip
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         """All zeros, each corner's uv and the point x, copied from the statement."""

@@ -3,10 +3,25 @@
 The slides' exercise "sketch the textured rectangle": a rectangle carries texture coordinates
 at its four corners; the texture is drawn with a wrap mode and GL_NEAREST. cgtutor samples the
 rectangle at the centres of a small grid of pixels (default 8 × 4) and asks either which of
-several drawn candidates is right (``question = "choice"``) or which colour is seen at given
-points (``question = "texels"``). The wrong candidates come from real mistakes (u and v
-swapped, clamping for repeating, mirrored for repeat, the corners' uv rotated, t counted from
-the top).
+several drawn candidates is right (``question = "choice"``), which colour is seen at given
+points (``question = "texels"``), or asks the student to draw the rectangle
+(``question = "draw"``): the answer is the colour grid in words, ``rows`` rows of ``cols``
+colour names or codes, top pixel row first, rows separated by ``;``, new lines or `` / ``
+(the grammar of the texels answer). One in :data:`GEN_DRAW_ONE_IN` generated picture questions
+is a draw question, sampled with one pixel per texel span so that it stays short to write;
+``slides#rechteck`` keeps the choice of pictures (the slides say "skizzieren"; a sheet selects
+the drawing with ``question = "draw"``). The wrong candidates, and the named mistakes of the
+other questions, come from real mistakes (u and v swapped, clamping for repeating, mirrored for
+repeat, the corners' uv rotated, t counted from the top).
+
+Colours are written as names (English or German) or as the pictures' two-letter codes, of
+either language, case-insensitive (``ro``, ``re``, ``rot``, ``Red``); the caption of every
+picture carries its legend (``ro = rot, gn = grün``), so it reads without colour too.
+
+Steps (:meth:`TextureMappingKind.steps`) of a texels question: ``st`` (s, t) of each point,
+``texel`` the texel (i, j) there, j counted from the bottom like the texture's row labels
+(``Rand``/``border`` for the border colour), then ``answer`` the colours, each from the
+student's own earlier values (follow-through). Choice and draw questions are one step.
 
 Parameters (JSON/TOML form, as :meth:`TextureMappingKind.validate` returns them)::
 
@@ -17,7 +32,7 @@ Parameters (JSON/TOML form, as :meth:`TextureMappingKind.validate` returns them)
     wrap       = "GL_REPEAT"           # any GL wrap mode (for s and t)
     border     = "black"               # border colour (GL_CLAMP_TO_BORDER), default black
     size       = [8, 4]                # columns, rows of the sampled picture
-    question   = "choice"              # or "texels"
+    question   = "choice"              # or "texels", or "draw" (the colour grid in words)
     candidates = ["rotated", "correct", "uv-swapped", "v-flipped"]   # choice: A, B, C, D
     points     = [["0.3", "0.6"], ...] # texels: points (x, y) in [0, 1]², (0, 0) bottom-left
 
@@ -37,30 +52,38 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor.answers import Answer, Tolerance
+from cgtutor.answers import Answer, Tolerance, parse_answer
 from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     ALL_ZERO,
+    SHARED_MESSAGES,
+    Basis,
+    CheckResult,
     Expected,
     Figure,
+    Given,
     Kind,
     Misconception,
     Number,
     Solution,
     Statement,
     Step,
+    TutorStep,
+    Verdict,
     distinct_misconceptions,
     keep_distinct,
     tr,
 )
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math.texture import BORDER, Wrap, nearest_texel_exact
-from cgtutor.records import Record
+from cgtutor.records import Record, replace
 
 FIELDS = ("texture", "uv", "wrap", "border", "size", "question", "candidates", "points")
-QUESTIONS = ("choice", "texels")
+QUESTIONS = ("choice", "texels", "draw")
+#: Questions answered with colour names (palette colours only).
+COLOUR_QUESTIONS = ("texels", "draw")
 MAX_TEX = 8
 MAX_SIZE = 16
 #: Generated pictures: two pixels per texel where that keeps them at most this tall.
@@ -74,6 +97,12 @@ LETTERS = "ABCDEFGH"
 CORRECT = "correct"
 MAX_TRIES = 200
 INTEGER_TOLERANCE = Tolerance.absolute(0)
+#: Precision of the texture coordinates (s, t) in the steps of a ``texels`` question.
+COORD_TOLERANCE = Tolerance.places(3)
+#: Words for the border colour (GL_CLAMP_TO_BORDER), casefolded.
+BORDER_WORDS = frozenset({"border", "rand"})
+#: The mistakes made in the texture coordinates themselves (the rest: in the texel lookup).
+UV_MISTAKES = ("uv-swapped", "rotated")
 DEFAULT_BORDER = "black"
 
 RGB = tuple[Fraction, Fraction, Fraction]
@@ -89,15 +118,19 @@ def _f(*v: int | str) -> RGB:
     return (r, g, b)
 
 
-#: The palette: English name -> (RGB, German name, short label en, short label de).
+#: The palette: English name -> (RGB, German name, short label en, short label de). The
+#: two-letter codes label the pictures' cells (a legend in each caption names them); in each
+#: language no two codes are equal or anagrams of each other (``ro``/``or``, ``ws``/``sw``
+#: would be), and across both languages every code names one colour, so a student may answer
+#: with the codes of either language (:data:`COLOUR_WORDS`).
 PALETTE: dict[str, tuple[RGB, str, str, str]] = {
     "red": (_f(1, 0, 0), "rot", "re", "ro"),
     "green": (_f(0, 1, 0), "grün", "gn", "gn"),
     "blue": (_f(0, 0, 1), "blau", "bl", "bl"),
     "yellow": (_f(1, 1, 0), "gelb", "ye", "ge"),
     "white": (_f(1, 1, 1), "weiß", "wh", "ws"),
-    "black": (_f(0, 0, 0), "schwarz", "bk", "sw"),
-    "orange": (_f(1, "1/2", 0), "orange", "or", "or"),
+    "black": (_f(0, 0, 0), "schwarz", "bk", "sz"),
+    "orange": (_f(1, "1/2", 0), "orange", "or", "og"),
     "purple": (_f("1/2", 0, "1/2"), "violett", "pu", "vi"),
     "cyan": (_f(0, 1, 1), "cyan", "cy", "cy"),
     "magenta": (_f(1, 0, 1), "magenta", "ma", "ma"),
@@ -105,10 +138,13 @@ PALETTE: dict[str, tuple[RGB, str, str, str]] = {
 }
 PALETTE_NAMES = tuple(PALETTE)
 _BY_RGB = {v[0]: k for k, v in PALETTE.items()}
-#: Words a student (or a sheet) may use for a palette colour, casefolded.
+#: Words a student (or a sheet) may use for a palette colour, casefolded: the English and
+#: German names, both languages' codes, and a few spellings.
 COLOUR_WORDS: dict[str, str] = {
     **{k: k for k in PALETTE},
     **{v[1].casefold(): k for k, v in PALETTE.items()},
+    **{v[2]: k for k, v in PALETTE.items()},
+    **{v[3]: k for k, v in PALETTE.items()},
     "grey": "gray",
     "violet": "purple",
     "lila": "purple",
@@ -126,6 +162,9 @@ GEN_WRAPS = (Wrap.REPEAT, Wrap.MIRRORED_REPEAT, Wrap.CLAMP_TO_EDGE, Wrap.CLAMP_T
 #: Generated texel points: coordinates in tenths.
 GEN_POINT_TENTHS = tuple(range(1, 10))
 GEN_POINTS = 3
+#: One in this many generated picture questions asks the student to draw the rectangle
+#: (``question = "draw"``) instead of picking one of the pictures.
+GEN_DRAW_ONE_IN = 3
 
 CORNERS = ("bottom-left", "bottom-right", "top-right", "top-left")
 CORNERS_DE = ("unten links", "unten rechts", "oben rechts", "oben links")
@@ -305,6 +344,17 @@ def _texel_values(st: _Setup, var: _Variant, pts: Sequence[Pair]) -> tuple[Fract
     return tuple(Fraction(_colour_index(st, _colour_at(st, var, x, y))) for x, y in pts)
 
 
+def _flat_picture(pic: Picture) -> tuple[Fraction, ...]:
+    """A picture as palette indices, top row first (the answer of a ``draw`` question)."""
+    return tuple(Fraction(PALETTE_NAMES.index(_BY_RGB[c])) for row in pic for c in row)
+
+
+def _raw_draw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
+    """Each mistake's picture as palette indices (may equal the right picture)."""
+    st = _setup(params)
+    return [Misconception(code, _flat_picture(pic)) for code, pic in _mistake_pictures(st).items()]
+
+
 def _raw_texel_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     st = _setup(params)
     pts = _points(params)
@@ -343,13 +393,38 @@ def _label(c: RGB, lang: str) -> str:
 
 
 class ColourExpected(Expected):
-    """The key of a ``texels`` question: palette indices, written as colour names."""
+    """The key of a ``texels`` or ``draw`` question: palette indices, written as colour names
+    (a ``draw`` answer in rows, top row first, separated by `` / ``)."""
 
     def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        return " ".join(colour_name(PALETTE_NAMES[int(v)], lang) for v in values)
+        words = [colour_name(PALETTE_NAMES[int(v)], lang) for v in values]
+        if not self.rows or sum(self.rows) != len(words):
+            return " ".join(words)
+        out, k = [], 0
+        for n in self.rows:
+            out.append(" ".join(words[k : k + n]))
+            k += n
+        return " / ".join(out)
+
+
+def legend(pic: Picture, lang: str) -> str:
+    """What the codes of ``pic``'s cells mean (``ro = rot, gn = grün``), in the order they
+    first appear (top row first); empty when no cell is a palette colour."""
+    seen: dict[str, None] = {}
+    for row in pic:
+        for c in row:
+            name = _BY_RGB.get(c)
+            if name is not None:
+                seen.setdefault(name, None)
+    return ", ".join(f"{_label(PALETTE[n][0], lang)} = {colour_name(n, lang)}" for n in seen)
 
 
 def _colour_figure(pic: Picture, lang: str, caption: str) -> Figure:
+    """A picture of colours, each cell labelled with its code; the caption carries the
+    legend, so every output (terminal, Markdown, LaTeX, Moodle) shows it, in colour or not."""
+    key = legend(pic, lang)
+    if key:
+        caption = f"{caption} ({key})"
     return Figure(
         "colors",
         {
@@ -363,6 +438,17 @@ def _colour_figure(pic: Picture, lang: str, caption: str) -> Figure:
 
 
 def _expected(params: Mapping[str, Any]) -> Expected:
+    if params.get("question", "choice") == "draw":
+        st = _setup(params)
+        cols, rows = st.size
+        pic = _picture(st, _Variant(st.uv, st.wrap))
+        return ColourExpected(
+            values=_flat_picture(pic),
+            labels=tuple(f"[{r + 1},{c + 1}]" for r in range(rows) for c in range(cols)),
+            tolerance=INTEGER_TOLERANCE,
+            rows=tuple(cols for _ in range(rows)),
+            integer=True,
+        )
     if params.get("question", "choice") == "texels":
         st = _setup(params)
         pts = _points(params)
@@ -377,6 +463,34 @@ def _expected(params: Mapping[str, Any]) -> Expected:
         choices=tuple(LETTERS[: len(cands)]),
         integer=True,
     )
+
+
+class TexelExpected(Expected):
+    """Texel indices (i, j) per point, the border colour written as a word."""
+
+    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
+        word = "Rand" if lang == "de" else "border"
+        return " ".join(word if int(v) == BORDER else str(int(v)) for v in values)
+
+
+def _texel_index(st: _Setup, var: _Variant, s: Fraction, t: Fraction) -> tuple[int, int]:
+    """(i, j) of the texel at (s, t), j counted from the bottom (t), or (BORDER, BORDER)."""
+    i, r = _texel(st, var, s, t)
+    if i == BORDER:
+        return BORDER, BORDER
+    return i, len(st.texture) - 1 - r
+
+
+def _own(given: Given, name: str, default: tuple[Fraction, ...]) -> tuple[Fraction, ...]:
+    vals = given.get(name)
+    if vals is None or len(vals) != len(default):
+        return default
+    return tuple(Fraction(v) for v in vals)
+
+
+def _nonzero(ms: Sequence[Misconception]) -> list[Misconception]:
+    """Without all-zero answers (a step grades those as "no working" first)."""
+    return [m for m in ms if any(v != 0 for v in m.values)]
 
 
 # --------------------------------------------------------------------------------------------
@@ -434,6 +548,21 @@ class TextureMappingKind(Kind):
             order = [*rng.sample(wrong, MAX_WRONG), CORRECT]
             rng.shuffle(order)
             params["candidates"] = order
+            if rng.randint(1, GEN_DRAW_ONE_IN) == 1:
+                # the student draws the rectangle: one pixel per texel span (short to write)
+                draw = {k: v for k, v in params.items() if k != "candidates"}
+                # no red in the picture: red everywhere (all zeros) then shows no working
+                spare = next(c for c in GEN_COLOURS if c not in names and c != PALETTE_NAMES[0])
+                draw["texture"] = [
+                    [spare if c == PALETTE_NAMES[0] else c for c in row] for row in texture
+                ]
+                draw["question"] = "draw"
+                draw["size"] = [du * W, dv * H]
+                exp, wrong_draw = self.compute(draw)
+                if len(wrong_draw) >= MAX_WRONG and distinct_misconceptions(
+                    exp, wrong_draw, self.null_answers(draw)
+                ):
+                    return draw
             return params
         return {
             "texture": [["red", "green"], ["blue", "yellow"]],  # pragma: no cover
@@ -528,17 +657,22 @@ class TextureMappingKind(Kind):
             "size": size,
             "question": question,
         }
-        if question == "texels":
+        if question in COLOUR_QUESTIONS:
             if "candidates" in params:
                 raise SheetError('only for question = "choice"', exercise=ex, field="candidates")
             named = all(isinstance(c, str) for row in texture for c in row)
             if not named or not isinstance(border, str):
                 raise SheetError(
-                    'question = "texels" needs palette colours (names) in the '
+                    f'question = "{question}" needs palette colours (names) in the '
                     "texture and the border",
                     exercise=ex,
                     field="question",
                 )
+        if question == "draw":
+            if "points" in params:
+                raise SheetError('only for question = "texels"', exercise=ex, field="points")
+            return out
+        if question == "texels":
             pts_raw = schema.require(params, "points", exercise=ex)
             if (
                 not isinstance(pts_raw, Sequence)
@@ -617,6 +751,8 @@ class TextureMappingKind(Kind):
         exp = _expected(params)
         if params.get("question", "choice") == "texels":
             return exp, tuple(keep_distinct(exp, _raw_texel_misconceptions(params)))
+        if params.get("question", "choice") == "draw":
+            return exp, tuple(keep_distinct(exp, _raw_draw_misconceptions(params)))
         wrong = tuple(
             Misconception(c, (Fraction(i),))
             for i, c in enumerate(params["candidates"])
@@ -629,7 +765,7 @@ class TextureMappingKind(Kind):
         (palette index 0), a null answer only where red is neither a texel nor the border
         colour; where it is, an answer of reds is an answer like any other. No number of the
         statement can be copied into a colour name."""
-        if params.get("question", "choice") != "texels":
+        if params.get("question", "choice") not in COLOUR_QUESTIONS:
             return []
         st = _setup(params)
         red = PALETTE[PALETTE_NAMES[0]][0]
@@ -645,19 +781,152 @@ class TextureMappingKind(Kind):
         exp: Expected | None = None,
         lang: str | None = None,
     ) -> Answer:
-        if params.get("question", "choice") != "texels":
+        if params.get("question", "choice") not in COLOUR_QUESTIONS:
             return super().parse(params, text, exp=exp, lang=lang)
         border = PALETTE_NAMES.index(params.get("border", DEFAULT_BORDER))
 
         def word(tok: str) -> int | None:
-            if tok in ("border", "rand"):
+            if tok in BORDER_WORDS:
                 return border
             name = COLOUR_WORDS.get(tok)
             return None if name is None else PALETTE_NAMES.index(name)
 
         return parse_tokens(
-            text, word, numbers=False, unknown="a colour name", unknown_de="kein Farbname"
+            text,
+            word,
+            numbers=False,
+            unknown="a colour name or code",
+            unknown_de="kein Farbname und kein Farbkürzel",
         )
+
+    def parse_step(
+        self, params: Mapping[str, Any], st: TutorStep, text: str, *, lang: str | None = None
+    ) -> Answer:
+        """``st``: numbers; ``texel``: whole numbers and the word ``Rand``/``border``; the
+        colours: colour names and codes, as :meth:`parse`."""
+        if st.name == "st":
+            return parse_answer(text, expected_count=len(st.expected.values), lang=lang)
+        if st.name == "texel":
+            return parse_tokens(text, lambda tok: BORDER if tok in BORDER_WORDS else None)
+        return self.parse(params, text, exp=st.expected, lang=lang)
+
+    # -- steps ----------------------------------------------------------------------------
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """A ``texels`` question as its worked solution computes it: ``st``, the texture
+        coordinates (s, t) of every point; ``texel``, the texel indices (i, j) there (j from
+        the bottom, as the texture's rows are labelled; ``Rand`` for the border colour) from the
+        student's own (s, t); ``answer``, the colours of the student's own texels. The other
+        questions are one step, the answer."""
+        if params.get("question", "choice") != "texels":
+            return super().steps(params, given)
+        given = given or {}
+        st = _setup(params)
+        pts = _points(params)
+        right = _Variant(st.uv, st.wrap)
+        k = len(pts)
+
+        def coords(var: _Variant) -> tuple[Fraction, ...]:
+            return tuple(c for x, y in pts for c in _uv_at(var.uv, x, y))
+
+        def texels(var: _Variant, vals: Sequence[Fraction]) -> tuple[Fraction, ...]:
+            return tuple(
+                Fraction(v)
+                for n in range(k)
+                for v in _texel_index(st, var, vals[2 * n], vals[2 * n + 1])
+            )
+
+        key_st = coords(right)
+        e_st = Expected(
+            values=key_st,
+            labels=tuple(f"{c}(P{n + 1})" for n in range(k) for c in ("s", "t")),
+            tolerance=COORD_TOLERANCE,
+        )
+        own_st = _own(given, "st", key_st)
+        key_tx = texels(right, key_st)
+        e_tx = TexelExpected(
+            values=texels(right, own_st),
+            labels=tuple(f"{c}(P{n + 1})" for n in range(k) for c in ("i", "j")),
+            tolerance=INTEGER_TOLERANCE,
+            integer=True,
+        )
+        mis_st: list[Misconception] = []
+        mis_tx: list[Misconception] = []
+        for code, variants in _mistakes(st):
+            if code in UV_MISTAKES:  # the mistake is in (s, t)
+                for var in variants:
+                    vals = coords(var)
+                    if vals != key_st:
+                        break
+                mis_st.append(Misconception(code, vals))
+            else:  # in the wrap mode or the rows: the texel from the student's own (s, t)
+                for var in variants:
+                    vals = texels(var, own_st)
+                    if vals != e_tx.values:
+                        break
+                mis_tx.append(Misconception(code, vals))
+        own_tx = _own(given, "texel", key_tx)
+        exp = self.expected(params)
+        border = Fraction(PALETTE_NAMES.index(_BY_RGB[st.border]))
+        H, W = len(st.texture), len(st.texture[0])
+        colours = []
+        for n in range(k):
+            i, j = own_tx[2 * n], own_tx[2 * n + 1]
+            if i == BORDER and j == BORDER:
+                colours.append(border)
+            elif i.denominator == j.denominator == 1 and 0 <= i < W and 0 <= j < H:
+                colours.append(Fraction(_colour_index(st, st.texture[H - 1 - int(j)][int(i)])))
+            else:  # no texel of the texture: nothing follows from it
+                colours.append(Fraction(exp.values[n]))
+        e_ans = replace(exp, values=tuple(colours))
+        return (
+            TutorStep(
+                name="st", title_de="Texturkoordinaten (s; t) der Punkte",
+                title_en="texture coordinates (s, t) of the points", expected=e_st, key=key_st,
+                mistakes=tuple(_nonzero(keep_distinct(e_st, mis_st))),
+            ),
+            TutorStep(
+                name="texel", title_de="Texel (i; j) der Punkte (GL_NEAREST, Wrap-Modus)",
+                title_en="texels (i, j) of the points (GL_NEAREST, wrap mode)", expected=e_tx,
+                key=key_tx, mistakes=tuple(_nonzero(keep_distinct(e_tx, mis_tx))),
+                after=("st",),
+            ),
+            TutorStep(
+                name="answer", title_de="Farben an den Punkten", title_en="colours at the points",
+                expected=e_ans, key=exp.values,
+                mistakes=tuple(_nonzero(keep_distinct(e_ans, self.misconceptions(params)))),
+                after=("texel",),
+            ),
+        )  # fmt: skip
+
+    def check_step(
+        self,
+        params: Mapping[str, Any],
+        name: str,
+        text: str,
+        lang: str = "de",
+        *,
+        given: Given | None = None,
+    ) -> CheckResult:
+        """As :meth:`Kind.check_step`; an all-zero answer gets the message that fits it: for
+        numbers (s, t, texel indices) the shared one, for colours "red everywhere" only where
+        red is no colour of the picture (else it is graded like any other answer)."""
+        res = super().check_step(params, name, text, lang, given=given)
+        if res.code != ALL_ZERO:
+            return res
+        if name in ("st", "texel"):
+            de, en = SHARED_MESSAGES[ALL_ZERO]
+            return replace(res, feedback=tr(lang, de=de, en=en))
+        if self.null_answers(params):
+            return res
+        st_ = {s.name: s for s in self.steps(params, given)}[name]
+        comps = res.components
+        score = sum(comps) / len(comps) if comps else 0.0
+        bad = [lbl for lbl, c in zip(st_.expected.labels, comps, strict=True) if not c]
+        fb = tr(lang, de=f"Nicht richtig: {', '.join(bad)}.", en=f"Not right: {', '.join(bad)}.")
+        return CheckResult(
+            Verdict.PARTIAL if score > 0 else Verdict.INCORRECT, score, fb, None, comps, (),
+            tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps),
+        )  # fmt: skip
 
     # -- texts ----------------------------------------------------------------------------
     def _setting_text(self, st: _Setup, lang: str) -> str:
@@ -705,6 +974,26 @@ class TextureMappingKind(Kind):
                 "z. B. rot blau gelb",
                 en="Answer: one colour name per point in the order P1, P2, …, exactly, "
                 "e.g. red blue yellow",
+            )
+            return Statement(text=text, figures=tuple(figs), answer_format=fmt)
+        if params.get("question", "choice") == "draw":
+            text += " " + tr(
+                lang,
+                de=f"Skizzieren Sie das texturierte Rechteck: welche Farbe zeigt es in den "
+                f"Mitten von {cols} × {rows} Pixeln ({cols} Spalten, {rows} Zeilen)? Schreiben "
+                "Sie die Farben Zeile für Zeile, die oberste Pixelzeile zuerst, jede Zeile von "
+                "links nach rechts.",
+                en=f"Sketch the textured rectangle: which colour does it show at the centres of "
+                f"{cols} × {rows} pixels ({cols} columns, {rows} rows)? Write the colours row by "
+                "row, the top pixel row first, each row from left to right.",
+            )
+            fmt = tr(
+                lang,
+                de=f"Antwort: {rows} Zeilen aus je {cols} Farbnamen oder Farbkürzeln (wie in "
+                "der Legende), Zeilen durch ; oder / getrennt, exakt, z. B. ro ro gn gn / bl bl "
+                "ge ge",
+                en=f"Answer: {rows} rows of {cols} colour names or codes each (as in the "
+                "legend), rows separated by ; or /, exactly, e.g. re re gn gn / bl bl ye ye",
             )
             return Statement(text=text, figures=tuple(figs), answer_format=fmt)
         cands = params["candidates"]
@@ -814,6 +1103,8 @@ class TextureMappingKind(Kind):
                         exact=_rgb_text(colour, lang),
                     )
                 )
+            answer = exp.text_for(exp.values, lang)
+        elif params.get("question", "choice") == "draw":
             answer = exp.text_for(exp.values, lang)
         else:
             answer = LETTERS[params["candidates"].index(CORRECT)]
