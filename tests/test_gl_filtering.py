@@ -1,0 +1,176 @@
+"""Conformance: GL_LINEAR and GL_LINEAR_MIPMAP_LINEAR from Mesa llvmpipe against the exact keys of
+:mod:`cgtutor.math.filtering` and the kinds ``bilinear`` and ``trilinear`` (docs/conventions.md §7).
+
+Marked ``gl``; without an OpenGL context the module is skipped, under ``CI=true`` it fails.
+
+Precision, stated:
+
+* float textures (R32F): the driver rounds s, t to float32 (|s| ≤ 2.5: half an ulp is
+  2⁻²³ ≈ 1.2e-7), so u = s·w moves by at most 8 · 1.2e-7 ≈ 1e-6 texels, which changes a
+  blend of values 0…255 by at most 255 · 1e-6 ≈ 2.5e-4; the float32 blend itself adds a few
+  float32 roundings of 255 (≈ 1.5e-5 each). FLOAT_ABS = 5e-4 (measured worst: 1.3e-4).
+* 8-bit textures (R8 unorm, values k/255, compared in units of 1/255): llvmpipe's 8-bit path
+  blends with 8-bit fixed-point weights (steps of 1/256 on each axis, up to 255 · 2/256 ≈ 2
+  units) and rounds the result to 8 bits (½ unit). U8_ABS = 2.5 units (measured worst: 1.5).
+"""
+
+from __future__ import annotations
+
+import os
+import random
+from fractions import Fraction
+
+import pytest
+
+from cgtutor.gl import render as glrender
+from cgtutor.math import filtering as flt
+
+pytestmark = pytest.mark.gl
+
+CI_FLAG = "CI"
+FLOAT_ABS = 5e-4
+U8_ABS = 2.5
+MODES = ("GL_REPEAT", "GL_MIRRORED_REPEAT", "GL_CLAMP_TO_EDGE", "GL_CLAMP_TO_BORDER")
+#: Coordinates in fortieths in [−1.5, 2.5]: every float32 rounding is far from a texel boundary
+#: (a boundary of a w ≤ 8 texture is a multiple of 1/16 away from s·w − ½, in sixteenths).
+COORD_RANGE = (-60, 100)
+GL_SEEDS = range(0, 400, 20)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def gl_context() -> None:
+    ok, why = glrender.gl_available()
+    if not ok:
+        if os.environ.get(CI_FLAG) == "true":
+            pytest.fail(f"CI=true but the OpenGL conformance tests cannot run: {why}")
+        pytest.skip(why)
+
+
+def _sample(*args, **kwargs):
+    from cgtutor.gl.filtering import sample_mipmapped
+
+    return sample_mipmapped(*args, **kwargs)
+
+
+def _coords(rng: random.Random, n: int) -> list[Fraction]:
+    return [Fraction(rng.randint(*COORD_RANGE), 40) for _ in range(n)]
+
+
+# ----------------------------------------------------------------------------------------------
+# hand-worked values
+
+
+def test_bilinear_by_hand_on_the_driver():
+    tex = [[0, 10], [20, 30]]  # row j = 0 at t = 0
+    # (0.5, 0.5): u = v = 0.5: the four texels with weight ¼ each: (0 + 10 + 20 + 30)/4 = 15.
+    # (0.1, 0.5) under CLAMP_TO_BORDER (border 100): u = −0.3, i0 = border, α = 0.7; v = 0.5:
+    #   0.3·0.5·100 + 0.7·0.5·0 + 0.3·0.5·100 + 0.7·0.5·20 = 15 + 0 + 15 + 7 = 37.
+    # (1.05, 0.25) under REPEAT: u = 1.6, i0 = 1, i1 = 2 mod 2 = 0, α = 0.6; v = 0 → j0 = 0, j1 = 1,
+    #   β = 0: 0.4·10 + 0.6·0 = 4.
+    cases = [(0.5, 0.5, "GL_REPEAT", 15.0), (0.1, 0.5, "GL_CLAMP_TO_BORDER", 37.0),
+             (1.05, 0.25, "GL_REPEAT", 4.0)]  # fmt: skip
+    for s, t, mode, want in cases:
+        got = _sample([tex], [s], [t], 0.0, mode, "GL_LINEAR", border=100.0)
+        assert abs(float(got[0]) - want) <= FLOAT_ABS, (s, t, mode, got)
+
+
+def test_trilinear_by_hand_on_the_driver():
+    tex = [[0, 4, 8, 12], [16, 20, 24, 28], [32, 36, 40, 44], [48, 52, 56, 60]]
+    # level 1 (box): [[10, 18], [42, 50]], level 2: 30.
+    levels = [[[float(v) for v in row] for row in lv] for lv in flt.box_levels_exact(tex)]
+    assert levels[1] == [[10.0, 18.0], [42.0, 50.0]] and levels[2] == [[30.0]]
+    # (s, t) = (0.25, 0.25): level 0: u = v = 0.5, between texels 0, 1 and rows 0, 1:
+    #   (0 + 4 + 16 + 20)/4 = 10; level 1: u = v = 0: texel [0][0] = 10. λ = 0.25: 10.
+    # λ = 1.75: levels 1 and 2, f = 0.75: 10 + 0.75·(30 − 10) = 25.
+    # λ = 3 (beyond the last level 2): only level 2: 30.
+    for lam, want in ((0.25, 10.0), (1.75, 25.0), (3.0, 30.0), (2.0, 30.0)):
+        got = _sample(levels, [0.25], [0.25], [lam], "GL_REPEAT")
+        assert abs(float(got[0]) - want) <= FLOAT_ABS, (lam, got)
+
+
+# ----------------------------------------------------------------------------------------------
+# random cases against the exact keys
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_bilinear_float_texture_matches_exact_key(mode):
+    rng = random.Random(f"bilinear-{mode}")
+    for _ in range(12):
+        w, h = rng.choice((1, 2, 4, 8)), rng.choice((1, 2, 4, 8))
+        tex = [[rng.randint(0, 255) for _ in range(w)] for _ in range(h)]
+        border = rng.choice((0, 77, 255))
+        ss, ts = _coords(rng, 100), _coords(rng, 100)
+        got = _sample([tex], [float(x) for x in ss], [float(x) for x in ts], 0.0, mode,
+                      "GL_LINEAR", border=float(border))  # fmt: skip
+        bad = []
+        for s, t, g in zip(ss, ts, got, strict=True):
+            key = flt.bilinear_exact(tex, s, t, mode, border=border).value
+            if abs(float(g) - float(key)) > FLOAT_ABS:
+                bad.append((str(s), str(t), float(key), float(g)))
+        assert not bad, (tex, bad[:5])
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_bilinear_8bit_texture_within_8bit_precision(mode):
+    rng = random.Random(f"bilinear-u8-{mode}")
+    for _ in range(12):
+        w, h = rng.choice((2, 4, 8)), rng.choice((2, 4, 8))
+        tex = [[rng.randint(0, 255) for _ in range(w)] for _ in range(h)]
+        border = rng.choice((0, 77, 255))
+        ss, ts = _coords(rng, 100), _coords(rng, 100)
+        got = _sample([tex], [float(x) for x in ss], [float(x) for x in ts], 0.0, mode,
+                      "GL_LINEAR", border=float(border), dtype="u1")  # fmt: skip
+        for s, t, g in zip(ss, ts, got, strict=True):
+            key = flt.bilinear_exact(tex, s, t, mode, border=border).value
+            assert abs(float(g) - float(key)) <= U8_ABS, (tex, str(s), str(t), float(key), g)
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_trilinear_float_texture_matches_exact_key(mode):
+    """λ in tenths from −1 (magnification: level 0, GL_LINEAR) to 4 (beyond the last level)."""
+    rng = random.Random(f"trilinear-{mode}")
+    for _ in range(10):
+        n = rng.choice((2, 4, 8))
+        tex = [[rng.randint(0, 255) for _ in range(n)] for _ in range(n)]
+        levels = flt.box_levels_exact(tex)
+        border = rng.choice((0, 200))
+        ss, ts = _coords(rng, 100), _coords(rng, 100)
+        lams = [Fraction(rng.randint(-10, 40), 10) for _ in range(100)]
+        got = _sample([[[float(v) for v in row] for row in lv] for lv in levels],
+                      [float(x) for x in ss], [float(x) for x in ts], [float(x) for x in lams],
+                      mode, border=float(border))  # fmt: skip
+        bad = []
+        for s, t, lam, g in zip(ss, ts, lams, got, strict=True):
+            key = flt.trilinear_exact(tex, s, t, lam, mode, border=border, levels=levels).value
+            if abs(float(g) - float(key)) > FLOAT_ABS:
+                bad.append((str(s), str(t), str(lam), float(key), float(g)))
+        assert not bad, (tex, bad[:5])
+
+
+def test_trilinear_float_helper_agrees_with_exact():
+    # the float64 twin in cgtutor.math.filtering against the exact one (no driver needed,
+    # but kept beside the driver comparison it explains): a few ulps of 255.
+    rng = random.Random(3)
+    tex = [[rng.randint(0, 255) for _ in range(4)] for _ in range(4)]
+    levels = flt.box_levels_exact(tex)
+    flevels = [[[float(v) for v in row] for row in lv] for lv in levels]
+    for lam in (Fraction(-1, 2), Fraction(3, 10), Fraction(17, 10), Fraction(5, 2)):
+        s, t = Fraction(-13, 40), Fraction(57, 40)
+        want = flt.trilinear_exact(tex, s, t, lam, "GL_REPEAT", levels=levels).value
+        got = float(flt.trilinear(flevels, float(s), float(t), float(lam), "GL_REPEAT"))
+        assert abs(got - float(want)) <= 1e-9
+
+
+# ----------------------------------------------------------------------------------------------
+# the kinds' `cgtutor gl` pictures
+
+
+@pytest.mark.parametrize("name", ["bilinear", "trilinear"])
+def test_kind_gl_compare_agrees_on_generated_exercises(name):
+    from cgtutor.kinds.glcheck import compare
+    from cgtutor.sheets.sheet import generate
+
+    for seed in GL_SEEDS:
+        ex = generate(name, seed)
+        out = compare(name, ex.params, "en")
+        assert out.rows and out.agree, (seed, out.rows)
