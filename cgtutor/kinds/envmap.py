@@ -1,0 +1,1039 @@
+"""Exercise kind ``envmap``: the reflection vector and where it reads an environment map
+(docs/conventions.md §7 "Cube maps", "Reflection vector"; OpenGL 4.6 §8.13 "Cube Map Texture
+Selection", Table 8.19; the sphere map of OpenGL 2.1 §2.11.4, GL_SPHERE_MAP).
+
+A Beobachter looks at a point of a mirroring surface with the normal N; E points from the
+surface point to the eye. With unit vectors, the reflected view direction is
+R = 2(N·E)N − E. A cube map is read on the face of R's major axis (ties as Mesa decides them:
+z wins when |z| ≥ max(|x|, |y|), else x only if |x| > |y|, else y), at
+s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1) with (sc, tc, ma) from the OpenGL table, and, on an
+n×n face, at the texel (⌊s·n⌋, ⌊t·n⌋) clamped to n − 1. The sphere map (eye space) is read at
+s = R_x/m + ½, t = R_y/m + ½ with m = 2·√(R_x² + R_y² + (R_z + 1)²).
+
+Parameters (JSON/TOML form, as :meth:`EnvmapKind.validate` returns them)::
+
+    normal = [0, 0, 1]       # N, any nonzero vector of rational length (normalised here)
+    eye    = [2, 3, 6]       # E, from the surface point to the eye, rational length, N·E > 0
+    map    = "cube"          # optional: "cube" (default) or "sphere"
+    size   = 8               # optional, cube only: the face is size × size texels; asks the texel
+    tolerance = { places = 2 }   # optional (default: 2 decimal places)
+
+The answer, in rows: ``R_x R_y R_z; face; s t`` and ``; i j`` when ``size`` is given (cube), or
+``R_x R_y R_z; m; s t`` (sphere). The face is written ``+X``, ``-X``, ``+Y``, ``-Y``, ``+Z``,
+``-Z`` (any case, the minus may be ``−``; ``px`` … ``nz`` work too); in the key it is the signed
+axis number (+X = 1, −X = −1, … −Z = −3, :data:`cgtutor.math.envmap.FACE_CODES`). The parts build
+on each other (R → face → (s, t) → texel; R → m → (s, t)): a part computed correctly from the
+student's own earlier part earns its credit (:meth:`EnvmapKind.follow_through`).
+"""
+
+from __future__ import annotations
+
+import random
+import re
+from collections.abc import Mapping, Sequence
+from fractions import Fraction
+from typing import TYPE_CHECKING, Any
+
+from cgtutor.answers import Answer, Tolerance, format_number, fraction_text, parse_answer
+from cgtutor.errors import DomainError, SheetError
+from cgtutor.kinds import fields as schema
+from cgtutor.kinds.base import (
+    Expected,
+    Figure,
+    Given,
+    Kind,
+    Misconception,
+    Number,
+    Solution,
+    Statement,
+    Step,
+    TutorStep,
+    distinct_misconceptions,
+    keep_distinct,
+    tr,
+)
+from cgtutor.kinds.text import num, point_text
+from cgtutor.math import envmap as em
+
+if TYPE_CHECKING:
+    from cgtutor.kinds.glcheck import GLComparison
+
+FIELDS = ("normal", "eye", "map", "size", "tolerance")
+MAPS = ("cube", "sphere")
+#: Largest |component| of N and E in a sheet.
+MAX_COMPONENT = 1000
+MIN_SIZE, MAX_SIZE = 1, 4096
+DEFAULT_TOLERANCE = Tolerance.places(2)
+#: Generated eye directions: integer vectors with integer lengths (Pythagorean quadruples),
+#: used in every order and with every sign.
+GEN_EYE_BASES = ((3, 4, 0), (1, 2, 2), (2, 3, 6), (1, 4, 8), (4, 4, 7), (2, 6, 9), (6, 6, 7))
+#: Generated normals: the axes (GEN_AXIS_WEIGHT of GEN_AXIS_OF tries) or these, permuted.
+GEN_NORMAL_BASES = ((3, 4, 0), (1, 2, 2))
+GEN_AXIS_OF, GEN_AXIS_WEIGHT = 3, 2
+#: One generated variant in GEN_SPHERE_ONE_IN asks the sphere map; of the cube variants, the
+#: face size is asked in all but one in GEN_NO_SIZE_ONE_IN.
+GEN_SPHERE_ONE_IN = 4
+GEN_NO_SIZE_ONE_IN = 3
+GEN_SIZES = (4, 8, 16)
+#: Denominators of a generated R stay at most this (the answers are written as fractions).
+GEN_MAX_DENOMINATOR = 100
+MAX_TRIES = 400
+#: The mistakes every generated variant shows, each with its own answer.
+REQUIRED_CUBE = frozenset({"reflect-toward", "not-normalised", "st-swapped", "sc-sign", "tc-sign"})
+REQUIRED_SPHERE = frozenset(
+    {"reflect-toward", "not-normalised", "st-swapped", "sphere-no-plus-one", "sphere-no-half"}
+)
+#: The face words of an answer (read before the numbers): +X, -x, −Z, px, NZ, …
+FACE_WORD = re.compile(
+    r"(?<![0-9A-Za-z_.])(?:([+\-−])\s*([xyzXYZ])|([pnPN])([xyzXYZ]))(?![0-9A-Za-z_])"
+)
+#: The mistakes, by the step they happen at.
+NE_MISTAKES = ("not-normalised",)
+R_MISTAKES = ("reflect-toward", "not-normalised")
+FACE_MISTAKES = ("minor-axis", "tie-rule")
+ST_CUBE_MISTAKES = ("st-swapped", "sc-sign", "tc-sign", "ma-not-abs")
+TEXEL_MISTAKES = ("texel-round",)
+M_MISTAKES = ("sphere-no-plus-one", "sphere-no-factor-2")
+ST_SPHERE_MISTAKES = ("st-swapped", "sphere-no-half")
+
+Vec = tuple[Fraction, Fraction, Fraction]
+
+
+class EnvmapExpected(Expected):
+    """The key of an envmap exercise: the face component (``face_at``) is written as a word,
+    whole-number components (``whole``) without decimals."""
+
+    face_at: int | None = None
+    whole: tuple[int, ...] = ()
+
+    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
+        places = self.tolerance.canonical_places()
+        words: list[str] = []
+        for i, v in enumerate(values):
+            if i == self.face_at and v in em.FACE_CODES.values():
+                words.append(em.face_name(int(v)))
+            elif i == self.face_at or i in self.whole:
+                x = Fraction(v)
+                words.append(format_number(x, None if x.denominator == 1 else places, lang))
+            else:
+                words.append(format_number(v, places, lang))
+        rows = self.rows or (len(words),)
+        out, k = [], 0
+        for r in rows:
+            out.append(" ".join(words[k : k + r]))
+            k += r
+        return "; ".join(out)
+
+
+# --------------------------------------------------------------------------------------------
+# the mathematics and the mistakes, step by step
+# --------------------------------------------------------------------------------------------
+
+
+class _Ex:
+    """The parsed parameters."""
+
+    def __init__(self, params: Mapping[str, Any]) -> None:
+        self.n_raw: Vec = tuple(schema.exact(x) for x in params["normal"])  # type: ignore[assignment]
+        self.e_raw: Vec = tuple(schema.exact(x) for x in params["eye"])  # type: ignore[assignment]
+        self.n = em.unit(self.n_raw)
+        self.e = em.unit(self.e_raw)
+        self.map = str(params.get("map", "cube"))
+        self.size: int | None = int(params["size"]) if params.get("size") is not None else None
+        self.tol = schema.tolerance_of(params, DEFAULT_TOLERANCE)
+
+    @property
+    def cube(self) -> bool:
+        return self.map == "cube"
+
+
+def _ne(ex: _Ex, code: str | None = None) -> Fraction:
+    if code == "not-normalised":
+        return em.dot(ex.n_raw, ex.e_raw)
+    return em.dot(ex.n, ex.e)
+
+
+def _r(ex: _Ex, ne: Fraction, code: str | None = None) -> Vec:
+    if code == "not-normalised":
+        k = 2 * em.dot(ex.n_raw, ex.e_raw)
+        return tuple(k * a - b for a, b in zip(ex.n_raw, ex.e_raw, strict=True))  # type: ignore[return-value]
+    r = tuple(2 * ne * a - b for a, b in zip(ex.n, ex.e, strict=True))
+    if code == "reflect-toward":
+        return tuple(-c for c in r)  # type: ignore[return-value]
+    return r  # type: ignore[return-value]
+
+
+def _tied(r: Sequence[Fraction]) -> list[int]:
+    """The axes whose |component| is the largest."""
+    a = [abs(Fraction(c)) for c in r]
+    top = max(a)
+    return [i for i in range(3) if a[i] == top]
+
+
+def _face(r: Sequence[Fraction], code: str | None = None) -> int | None:
+    if all(c == 0 for c in r):
+        return None
+    if code == "minor-axis":
+        a = [abs(Fraction(c)) for c in r]
+        low = min(a)
+        axes = [i for i in range(3) if a[i] == low]
+        if len(axes) != 1 or low == 0:
+            return None
+        i = axes[0]
+        return (i + 1) * (1 if r[i] > 0 else -1)
+    if code == "tie-rule":
+        tied = _tied(r)
+        if len(tied) < 2:
+            return None
+        mesa = abs(em.major_axis(r)) - 1
+        i = next(k for k in tied if k != mesa)
+        return (i + 1) * (1 if r[i] >= 0 else -1)
+    return em.major_axis(r)
+
+
+def _st_cube(
+    r: Sequence[Fraction], face: int, code: str | None = None
+) -> tuple[Fraction, ...] | None:
+    try:
+        sc, tc, ma, s, t = em.cube_coords(r, face)
+    except DomainError:
+        return None
+    if code == "st-swapped":
+        return (t, s)
+    if code == "sc-sign":
+        return (1 - s, t)
+    if code == "tc-sign":
+        return (s, 1 - t)
+    if code == "ma-not-abs":
+        return ((sc / ma + 1) / 2, (tc / ma + 1) / 2)
+    return (s, t)
+
+
+def _texel(st: Sequence[Number], n: int, code: str | None = None) -> tuple[Fraction, Fraction]:
+    def one(x: Number) -> Fraction:
+        x = Fraction(x)
+        if code == "texel-round":
+            return Fraction(min(max(int((x * n + Fraction(1, 2)) // 1), 0), n - 1))
+        return Fraction(min(max(int((x * n) // 1), 0), n - 1))
+
+    return one(st[0]), one(st[1])
+
+
+def _m(r: Sequence[Fraction], code: str | None = None) -> Number | None:
+    x, y, z = (Fraction(c) for c in r)
+    if code == "sphere-no-plus-one":
+        q = x * x + y * y + z * z
+    else:
+        q = x * x + y * y + (z + 1) ** 2
+    if q == 0:
+        return None
+    root = em.sqrt_number(q)
+    return root if code == "sphere-no-factor-2" else 2 * root
+
+
+def _st_sphere(
+    r: Sequence[Fraction], m: Number, code: str | None = None
+) -> tuple[Number, ...] | None:
+    if m == 0:
+        return None
+    x, y = Fraction(r[0]), Fraction(r[1])
+    if isinstance(m, float):
+        s: Number
+        t: Number
+        s, t = float(x) / m + 0.5, float(y) / m + 0.5
+        if code == "sphere-no-half":
+            s, t = float(x) / m, float(y) / m
+        if x == 0:
+            s = 0.0 if code == "sphere-no-half" else 0.5
+        if y == 0:
+            t = 0.0 if code == "sphere-no-half" else 0.5
+        if m == _m(r) and code != "sphere-no-half":
+            _, s_ex, t_ex = em.sphere_map(r)  # the correctly rounded key
+            s, t = s_ex, t_ex
+        pair: tuple[Number, Number] = (s, t)
+    else:
+        half = Fraction(0) if code == "sphere-no-half" else Fraction(1, 2)
+        pair = (x / m + half, y / m + half)
+    if code == "st-swapped":
+        return (pair[1], pair[0])
+    return pair
+
+
+def _valid_face(v: Fraction) -> bool:
+    return v in em.FACE_CODES.values()
+
+
+class _Plan:
+    """The chain of a solution: each step's value from the earlier values used (the
+    student's own where given, else the right ones), and the mistakes' values there."""
+
+    def __init__(self, ex: _Ex, given: Given | None = None, code: str | None = None) -> None:
+        g = {k: [Fraction(x) for x in v] for k, v in (given or {}).items()}
+        self.values: dict[str, tuple[Number, ...]] = {}
+        self.wrong: dict[str, list[tuple[str, tuple[Number, ...]]]] = {}
+        self.ok = True
+
+        def used(name: str, n: int) -> tuple[Number, ...]:
+            v = g.get(name)
+            if v is not None and len(v) == n:
+                return tuple(v)
+            return self.values[name]
+
+        def at(name: str, codes: Sequence[str]) -> str | None:
+            return code if code in codes else None
+
+        ne = _ne(ex, at("NE", NE_MISTAKES))
+        self.values["NE"] = (ne,)
+        self.wrong["NE"] = [(c, (_ne(ex, c),)) for c in NE_MISTAKES]
+        ne_u = Fraction(used("NE", 1)[0])
+        r = _r(ex, ne_u, at("R", R_MISTAKES))
+        self.values["R"] = r
+        self.wrong["R"] = [(c, _r(ex, ne_u, c)) for c in R_MISTAKES]
+        r_u = tuple(Fraction(x) for x in used("R", 3))
+        if all(c == 0 for c in r_u):
+            r_u = r
+        if ex.cube:
+            face = _face(r_u, at("face", FACE_MISTAKES))
+            if face is None:
+                self.ok = False
+                return
+            self.values["face"] = (Fraction(face),)
+            self.wrong["face"] = [
+                (c, (Fraction(f),)) for c in FACE_MISTAKES if (f := _face(r_u, c)) is not None
+            ]
+            f_g = g.get("face")
+            f_u = int(f_g[0]) if f_g and len(f_g) == 1 and _valid_face(f_g[0]) else face
+            if r_u[abs(f_u) - 1] == 0:
+                f_u = face
+            st = _st_cube(r_u, f_u, at("st", ST_CUBE_MISTAKES))
+            if st is None:
+                self.ok = False
+                return
+            self.values["st"] = st
+            self.wrong["st"] = [
+                (c, v) for c in ST_CUBE_MISTAKES if (v := _st_cube(r_u, f_u, c)) is not None
+            ]
+            if ex.size is not None:
+                st_u = used("st", 2)
+                self.values["texel"] = _texel(st_u, ex.size, at("texel", TEXEL_MISTAKES))
+                self.wrong["texel"] = [(c, _texel(st_u, ex.size, c)) for c in TEXEL_MISTAKES]
+        else:
+            m = _m(r_u, at("m", M_MISTAKES))
+            if m is None:
+                self.ok = False
+                return
+            self.values["m"] = (m,)
+            self.wrong["m"] = [(c, (mv,)) for c in M_MISTAKES if (mv := _m(r_u, c)) is not None]
+            m_u = used("m", 1)[0]
+            if m_u == 0:
+                m_u = m
+            st_s = _st_sphere(r_u, m_u, at("st", ST_SPHERE_MISTAKES))
+            if st_s is None:
+                self.ok = False
+                return
+            self.values["st"] = st_s
+            self.wrong["st"] = [
+                (c, sv) for c in ST_SPHERE_MISTAKES if (sv := _st_sphere(r_u, m_u, c)) is not None
+            ]
+
+    def answer(self, ex: _Ex) -> tuple[Number, ...]:
+        names = _answer_steps(ex)
+        return tuple(v for n in names for v in self.values[n])
+
+
+def _answer_steps(ex: _Ex) -> tuple[str, ...]:
+    if ex.cube:
+        return ("R", "face", "st", "texel") if ex.size is not None else ("R", "face", "st")
+    return ("R", "m", "st")
+
+
+#: Step titles (German, English).
+STEP_TITLES = {
+    "NE": ("Skalarprodukt N·E der normierten Vektoren", "Dot product N·E of the unit vectors"),
+    "R": ("Reflexionsvektor R = 2(N·E)N − E", "Reflection vector R = 2(N·E)N − E"),
+    "face": ("Seite der Cube-Map (Hauptachse von R)", "Cube-map face (major axis of R)"),
+    "st": ("Texturkoordinaten (s, t)", "Texture coordinates (s, t)"),
+    "texel": ("Texel (i, j) auf der Seite", "Texel (i, j) on the face"),
+    "m": ("m = 2·√(R_x² + R_y² + (R_z + 1)²)", "m = 2·√(R_x² + R_y² + (R_z + 1)²)"),
+    "answer": ("Ergebnis", "Result"),
+}
+STEP_LABELS = {
+    "NE": ("N·E",),
+    "R": ("R_x", "R_y", "R_z"),
+    "face": ("face",),
+    "st": ("s", "t"),
+    "texel": ("i", "j"),
+    "m": ("m",),
+}
+STEP_AFTER = {
+    "NE": (),
+    "R": ("NE",),
+    "face": ("R",),
+    "st": ("R", "face"),
+    "texel": ("st",),
+    "m": ("R",),
+}
+
+
+def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> EnvmapExpected:
+    labels: list[str] = []
+    rows: list[int] = []
+    face_at: int | None = None
+    whole: list[int] = []
+    for name in names:
+        if name == "face":
+            face_at = len(labels)
+        if name == "texel":
+            whole.extend((len(labels), len(labels) + 1))
+        labels.extend(STEP_LABELS[name])
+        rows.append(len(STEP_LABELS[name]))
+    k, parts = 0, []
+    for r in rows:
+        parts.append(tuple(range(k, k + r)))
+        k += r
+    return EnvmapExpected(
+        values=tuple(values),
+        labels=tuple(labels),
+        tolerance=ex.tol,
+        rows=tuple(rows) if len(rows) >= 2 else None,
+        parts=tuple(parts) if len(parts) >= 2 else None,
+        face_at=face_at,
+        whole=tuple(whole),
+    )
+
+
+def _raw_misconceptions(ex: _Ex) -> list[Misconception]:
+    codes = [*R_MISTAKES]
+    if ex.cube:
+        codes += [*FACE_MISTAKES, *ST_CUBE_MISTAKES]
+        if ex.size is not None:
+            codes += TEXEL_MISTAKES
+    else:
+        codes += [*M_MISTAKES, *ST_SPHERE_MISTAKES]
+    out = []
+    for c in codes:
+        plan = _Plan(ex, code=c)
+        if plan.ok:
+            out.append(Misconception(c, plan.answer(ex)))
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# the kind
+# --------------------------------------------------------------------------------------------
+
+
+def _permuted(base: Sequence[int], rng: random.Random) -> list[int]:
+    v = list(base)
+    rng.shuffle(v)
+    return [c * rng.choice((1, -1)) for c in v]
+
+
+def _no_ties(r: Sequence[Fraction]) -> bool:
+    return len(_tied(r)) == 1
+
+
+class EnvmapKind(Kind):
+    FAST_PARSE = False
+
+    def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+        _gl_compare(params, lang, out)
+
+    def generate(self, rng: random.Random) -> dict[str, Any]:
+        sphere = rng.randint(1, GEN_SPHERE_ONE_IN) == 1
+        for _ in range(MAX_TRIES):
+            if rng.randint(1, GEN_AXIS_OF) <= GEN_AXIS_WEIGHT:
+                axis = rng.randint(0, 2)
+                n = [0, 0, 0]
+                n[axis] = rng.choice((1, -1)) * rng.choice((1, 1, 2))
+            else:
+                n = _permuted(rng.choice(GEN_NORMAL_BASES), rng)
+            e = _permuted(rng.choice(GEN_EYE_BASES), rng)
+            if sphere:
+                e[2] = abs(e[2])  # the eye looks down −z: E points towards +z mostly
+            nf = [Fraction(c) for c in n]
+            ef = [Fraction(c) for c in e]
+            if em.dot(nf, ef) <= 0:
+                continue
+            r = em.reflect(nf, ef)
+            if r == em.unit(ef) or any(c.denominator > GEN_MAX_DENOMINATOR for c in r):
+                continue
+            params: dict[str, Any] = {"normal": n, "eye": e, "map": "sphere" if sphere else "cube"}
+            if sphere:
+                if abs(r[2]) == 1:
+                    continue
+            else:
+                if not _no_ties(r):
+                    continue
+                if rng.randint(1, GEN_NO_SIZE_ONE_IN) != 1:
+                    size = rng.choice(GEN_SIZES)
+                    _, _, _, s, t = em.cube_coords(r)
+                    if (s * size).denominator == 1 or (t * size).denominator == 1:
+                        continue
+                    params["size"] = size
+            exp, wrong = self.compute(params)
+            required = REQUIRED_SPHERE if sphere else REQUIRED_CUBE
+            if not required <= {m.code for m in wrong}:
+                continue
+            if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
+                continue
+            return params
+        return {"normal": [0, 0, 1], "eye": [2, 3, 6], "map": "cube", "size": 8}  # pragma: no cover
+
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        schema.no_unknown(params, FIELDS, exercise=exercise)
+        vecs = {}
+        for name in ("normal", "eye"):
+            v = schema.nonzero_vector(
+                schema.require(params, name, exercise=exercise), 3, exercise=exercise, field=name
+            )
+            if any(abs(c) > MAX_COMPONENT for c in v):
+                raise SheetError(
+                    f"components must lie within ±{MAX_COMPONENT}", exercise=exercise, field=name
+                )
+            if em.rational_sqrt(em.dot(v, v)) is None:
+                raise SheetError(
+                    "the vector must have a rational length (e.g. (0, 0, 1), (3, 4, 0) of "
+                    "length 5 or (2, 3, 6) of length 7), so that R is exact",
+                    exercise=exercise,
+                    field=name,
+                )
+            vecs[name] = v
+        if em.dot(vecs["normal"], vecs["eye"]) <= 0:
+            raise SheetError(
+                "the eye lies behind the surface or in its plane (N·E ≤ 0)",
+                exercise=exercise,
+                field="eye",
+            )
+        kind = params.get("map", "cube")
+        schema.choice(kind, MAPS, exercise=exercise, field="map")
+        out: dict[str, Any] = {
+            "normal": [schema.to_json_number(c) for c in vecs["normal"]],
+            "eye": [schema.to_json_number(c) for c in vecs["eye"]],
+            "map": kind,
+        }
+        if params.get("size") is not None:
+            if kind != "cube":
+                raise SheetError(
+                    'a face size is asked only for map = "cube"', exercise=exercise, field="size"
+                )
+            out["size"] = schema.integer(
+                params["size"], exercise=exercise, field="size", minimum=MIN_SIZE, maximum=MAX_SIZE
+            )
+        if params.get("tolerance") is not None:
+            out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=exercise)
+        r = em.reflect(vecs["normal"], vecs["eye"])
+        if kind == "sphere" and r[2] == -1:
+            raise SheetError(
+                "R = (0, 0, −1) has no sphere-map coordinates (m = 0)", exercise=exercise,
+                field="eye",
+            )  # fmt: skip
+        return out
+
+    def compute(
+        self, params: Mapping[str, Any]
+    ) -> tuple[EnvmapExpected, tuple[Misconception, ...]]:
+        ex = _Ex(params)
+        plan = _Plan(ex)
+        exp = _expected_of(ex, _answer_steps(ex), plan.answer(ex))
+        return exp, tuple(keep_distinct(exp, _raw_misconceptions(ex)))
+
+    def parse(
+        self,
+        params: Mapping[str, Any],
+        text: str,
+        *,
+        exp: Expected | None = None,
+        lang: str | None = None,
+    ) -> Answer:
+        """The number grammar, after each face word (``+X`` … ``-Z``, ``px`` … ``nz``) is read
+        as its code (±1, ±2, ±3)."""
+        exp = exp or self.expected(params)
+        if not isinstance(text, str):
+            raise TypeError("an answer must be a str")
+
+        def code(m: re.Match[str]) -> str:
+            word = (m.group(1) or m.group(3)) + (m.group(2) or m.group(4))
+            return f" {em.face_code(word)} "
+
+        read = FACE_WORD.sub(code, text) if len(text) <= 10_000 else text
+        ans = parse_answer(read, expected_count=len(exp.values), lang=lang)
+        return Answer(values=ans.values, rows=ans.rows, text=text)
+
+    def follow_through(
+        self, params: Mapping[str, Any], given: Sequence[Fraction]
+    ) -> Sequence[Number | None] | None:
+        """Each part from the student's own earlier parts: the face from their R, (s, t) from
+        their R and face (or m), the texel from their (s, t)."""
+        ex = _Ex(params)
+        names = _answer_steps(ex)
+        own: dict[str, list[Fraction]] = {}
+        k = 0
+        for n in names:
+            size = len(STEP_LABELS[n])
+            own[n] = list(given[k : k + size])
+            k += size
+        plan = _Plan(ex, own)
+        if not plan.ok:
+            return None
+        out: list[Number | None] = [None, None, None]
+        for n in names[1:]:
+            out.extend(plan.values[n])
+        return out
+
+    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+        """``NE`` (N̂·Ê), ``R``, then ``face``, ``st`` and ``texel`` (cube) or ``m`` and ``st``
+        (sphere), and last the whole answer (``answer``). Each step's ``expected`` comes from
+        the student's own earlier steps where given; the mistakes are named where they
+        happen."""
+        ex = _Ex(params)
+        right = _Plan(ex)
+        plan = _Plan(ex, given) if given else right
+        if not plan.ok:
+            plan = right
+        names = ("NE", *_answer_steps(ex))
+        out: list[TutorStep] = []
+        for name in names:
+            exp = _expected_of(ex, (name,), plan.values[name])
+            key = right.values[name]
+            out.append(
+                TutorStep(
+                    name=name,
+                    title_de=STEP_TITLES[name][0],
+                    title_en=STEP_TITLES[name][1],
+                    expected=exp,
+                    key=key,
+                    mistakes=_step_mistakes(exp, key, plan.wrong.get(name, [])),
+                    after=("R", "m") if name == "st" and not ex.cube else STEP_AFTER[name],
+                )
+            )
+        full, wrong = self.solve(params)
+        whole = plan.answer(ex)
+        exp = _expected_of(ex, _answer_steps(ex), whole)
+        final = _step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
+        out.append(
+            TutorStep(
+                name="answer", title_de=STEP_TITLES["answer"][0], title_en=STEP_TITLES["answer"][1],
+                expected=exp, key=full.values, mistakes=final, after=names,
+            )
+        )  # fmt: skip
+        return tuple(out)
+
+    # -- texts ------------------------------------------------------------------------------
+    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+        ex = _Ex(params)
+        n, e = point_text(ex.n_raw, lang), point_text(ex.e_raw, lang)
+        unit_note = _unit_note(ex, lang)
+        text = tr(
+            lang,
+            de=f"Ein Beobachter blickt auf einen Punkt einer spiegelnden Fläche. Die Normale "
+            f"dort ist N = {n}, der Vektor vom Flächenpunkt zum Beobachter E = {e}{unit_note}. "
+            "Berechnen Sie mit den normierten Vektoren den Reflexionsvektor R = 2(N·E)N − E",
+            en=f"A viewer looks at a point of a mirroring surface. The normal there is N = {n}, "
+            f"the vector from the surface point to the eye E = {e}{unit_note}. Using the unit "
+            "vectors, compute the reflection vector R = 2(N·E)N − E",
+        )
+        figures: list[Figure] = []
+        if ex.cube:
+            text += tr(
+                lang,
+                de=", die Seite der Cube-Map, die R auswählt (Hauptachse; bei Gleichstand gilt "
+                "Mesas Regel: z vor x vor y), und die Texturkoordinaten (s, t) auf dieser Seite, "
+                "s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1) nach der Tabelle.",
+                en=", the cube-map face R selects (major axis; on a tie Mesa's rule: z before x "
+                "before y), and the texture coordinates (s, t) on that face, "
+                "s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1) by the table.",
+            )
+            if ex.size is not None:
+                text += tr(
+                    lang,
+                    de=f" Jede Seite hat {ex.size}×{ex.size} Texel: welches Texel (i, j) = "
+                    f"(⌊s·{ex.size}⌋, ⌊t·{ex.size}⌋) liest GL_NEAREST?",
+                    en=f" Each face has {ex.size}×{ex.size} texels: which texel (i, j) = "
+                    f"(⌊s·{ex.size}⌋, ⌊t·{ex.size}⌋) does GL_NEAREST read?",
+                )
+            figures.append(_cube_table(lang))
+        else:
+            text += tr(
+                lang,
+                de=" (im Kamerakoordinatensystem) und die Texturkoordinaten der Sphere-Map: "
+                "m = 2·√(R_x² + R_y² + (R_z + 1)²), s = R_x/m + ½, t = R_y/m + ½.",
+                en=" (in eye space) and the sphere-map texture coordinates: "
+                "m = 2·√(R_x² + R_y² + (R_z + 1)²), s = R_x/m + ½, t = R_y/m + ½.",
+            )
+        desc = ex.tol.describe(lang)
+        if ex.cube:
+            shape_de = "R_x R_y R_z; Seite; s t" + ("; i j" if ex.size is not None else "")
+            shape_en = "R_x R_y R_z; face; s t" + ("; i j" if ex.size is not None else "")
+            eg_de = "z. B. 1/3 -2/3 0,67; -Y; 0,25 1/2" + ("; 1 2" if ex.size is not None else "")
+            eg_en = "e.g. 1/3 -2/3 0.67; -Y; 0.25 1/2" + ("; 1 2" if ex.size is not None else "")
+            fmt = tr(
+                lang,
+                de=f"Antwort: {shape_de}, Zeilen durch ';' getrennt; die Seite als +X, -X, +Y, "
+                f"-Y, +Z oder -Z; Zahlen exakt (als Bruch) oder {desc}, {eg_de}",
+                en=f"Answer: {shape_en}, rows separated by ';'; the face as +X, -X, +Y, -Y, +Z "
+                f"or -Z; numbers exact (as fractions) or {desc}, {eg_en}",
+            )
+        else:
+            fmt = tr(
+                lang,
+                de=f"Antwort: R_x R_y R_z; m; s t, Zeilen durch ';' getrennt, exakt (als Bruch) "
+                f"oder {desc}, z. B. 1/3 -2/3 2/3; 2,58; 0,63 0,24",
+                en=f"Answer: R_x R_y R_z; m; s t, rows separated by ';', exact (as fractions) "
+                f"or {desc}, e.g. 1/3 -2/3 2/3; 2.58; 0.63 0.24",
+            )
+        return Statement(text=text, figures=tuple(figures), answer_format=fmt)
+
+    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+        ex = _Ex(params)
+        plan = _Plan(ex)
+        r = tuple(Fraction(c) for c in plan.values["R"])
+        ne = plan.values["NE"][0]
+        places = ex.tol.canonical_places()
+
+        def vec(v: Sequence[Number]) -> str:
+            return point_text([Fraction(c) for c in v], lang)
+
+        def dec(x: Number) -> str:
+            return format_number(x, places if places is not None else 4, lang)
+
+        steps = [
+            Step(
+                title=tr(lang, de="Normieren", en="Normalise"),
+                formula="N̂ = N/|N|, Ê = E/|E|",
+                substitution=f"|N| = {num(_length(ex.n_raw), lang)}, "
+                f"|E| = {num(_length(ex.e_raw), lang)}",
+                exact=f"N̂ = {vec(ex.n)}, Ê = {vec(ex.e)}",
+            ),
+            Step(
+                title=tr(lang, de=STEP_TITLES["NE"][0], en=STEP_TITLES["NE"][1]),
+                formula="N̂·Ê = N̂_x·Ê_x + N̂_y·Ê_y + N̂_z·Ê_z",
+                substitution=" + ".join(
+                    f"{_factor(a, lang)}·{_factor(b, lang)}"
+                    for a, b in zip(ex.n, ex.e, strict=True)
+                ),
+                exact=fraction_text(Fraction(ne)),
+                decimal=dec(ne),
+                note=tr(
+                    lang,
+                    de="Positiv: der Beobachter liegt vor der Fläche.",
+                    en="Positive: the viewer is in front of the surface.",
+                ),
+            ),
+            Step(
+                title=tr(lang, de=STEP_TITLES["R"][0], en=STEP_TITLES["R"][1]),
+                formula="R = 2(N̂·Ê)N̂ − Ê",
+                formula_tex=r"R = 2(\hat N\cdot\hat E)\hat N - \hat E",
+                substitution=f"2·{_factor(ne, lang)}·{vec(ex.n)} − {vec(ex.e)}",
+                exact=vec(r),
+                note=tr(
+                    lang,
+                    de="E zeigt zum Beobachter; R zeigt von der Fläche weg (GLSL: reflect(−E, N)).",
+                    en="E points to the viewer; R points away from the surface (GLSL: "
+                    "reflect(−E, N)).",
+                ),
+            ),
+        ]
+        conventions: list[str] = []
+        if ex.cube:
+            face = int(plan.values["face"][0])
+            tied = _tied(r)
+            note = ""
+            if len(tied) > 1:
+                note = tr(
+                    lang,
+                    de="Gleichstand der Beträge: nach Mesas Regel (z vor x vor y) entscheidet "
+                    "hier die Regel der Implementierung; OpenGL legt sie nicht fest.",
+                    en="The magnitudes tie: Mesa's rule (z before x before y) decides here; "
+                    "OpenGL leaves it to the implementation.",
+                )
+                conventions.append(note)
+            steps.append(
+                Step(
+                    title=tr(lang, de=STEP_TITLES["face"][0], en=STEP_TITLES["face"][1]),
+                    formula="max(|R_x|, |R_y|, |R_z|), " + tr(lang, de="Vorzeichen", en="sign"),
+                    substitution=", ".join(
+                        f"|R_{a}| = {num(abs(Fraction(c)), lang)}"
+                        for a, c in zip("xyz", r, strict=True)
+                    ),
+                    exact=em.face_name(face),
+                    note=note,
+                )
+            )
+            sc, tc, ma, s, t = em.cube_coords(r, face)
+            rowsc, rowtc, rowma = _table_row(face)
+            steps.append(
+                Step(
+                    title=tr(lang, de=STEP_TITLES["st"][0], en=STEP_TITLES["st"][1]),
+                    formula=f"{em.face_name(face)}: sc = {rowsc}, tc = {rowtc}, ma = {rowma}; "
+                    "s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1)",
+                    formula_tex=r"s=\tfrac12\left(\frac{s_c}{|m_a|}+1\right),\ "
+                    r"t=\tfrac12\left(\frac{t_c}{|m_a|}+1\right)",
+                    substitution=f"sc = {num(sc, lang)}, tc = {num(tc, lang)}, "
+                    f"ma = {num(ma, lang)}; "
+                    f"s = ½({_factor(sc, lang)}/{_factor(abs(ma), lang)} + 1), "
+                    f"t = ½({_factor(tc, lang)}/{_factor(abs(ma), lang)} + 1)",
+                    exact=f"s = {fraction_text(s)}, t = {fraction_text(t)}",
+                    decimal=f"s ≈ {dec(s)}, t ≈ {dec(t)}",
+                )
+            )
+            if ex.size is not None:
+                i, j = plan.values["texel"]
+                steps.append(
+                    Step(
+                        title=tr(lang, de=STEP_TITLES["texel"][0], en=STEP_TITLES["texel"][1]),
+                        formula="i = min(⌊s·n⌋, n − 1), j = min(⌊t·n⌋, n − 1)",
+                        substitution=f"⌊{num(s, lang)}·{ex.size}⌋, ⌊{num(t, lang)}·{ex.size}⌋",
+                        exact=f"({int(i)}, {int(j)})",
+                        note=tr(
+                            lang,
+                            de="Mesa begrenzt auf Cube-Maps immer auf den Rand "
+                            "(GL_CLAMP_TO_EDGE), gleich welcher Wrap-Modus eingestellt ist.",
+                            en="Mesa clamps to the edge on cube maps whatever the wrap mode.",
+                        ),
+                    )
+                )
+        else:
+            m = plan.values["m"][0]
+            sx, tx = plan.values["st"]
+            steps.append(
+                Step(
+                    title=STEP_TITLES["m"][0 if lang == "de" else 1],
+                    formula="m = 2·√(R_x² + R_y² + (R_z + 1)²)",
+                    formula_tex=r"m = 2\sqrt{R_x^2+R_y^2+(R_z+1)^2}",
+                    substitution=f"2·√({num(Fraction(r[0]) ** 2, lang)} + "
+                    f"{num(Fraction(r[1]) ** 2, lang)} + {num((Fraction(r[2]) + 1) ** 2, lang)})",
+                    exact=fraction_text(m) if isinstance(m, Fraction) else "",
+                    decimal=dec(m),
+                )
+            )
+            steps.append(
+                Step(
+                    title=tr(lang, de=STEP_TITLES["st"][0], en=STEP_TITLES["st"][1]),
+                    formula="s = R_x/m + ½, t = R_y/m + ½",
+                    formula_tex=r"s=\frac{R_x}{m}+\tfrac12,\ t=\frac{R_y}{m}+\tfrac12",
+                    substitution=f"s = {_factor(r[0], lang)}/{_factor(m, lang)} + ½, "
+                    f"t = {_factor(r[1], lang)}/{_factor(m, lang)} + ½",
+                    exact=(
+                        f"s = {fraction_text(sx)}, t = {fraction_text(tx)}"
+                        if isinstance(sx, Fraction) and isinstance(tx, Fraction)
+                        else ""
+                    ),
+                    decimal=f"s ≈ {dec(sx)}, t ≈ {dec(tx)}",
+                    note=tr(
+                        lang,
+                        de="Die Sphere-Map gilt im Kamerakoordinatensystem (Beobachter blickt "
+                        "entlang −z).",
+                        en="The sphere map works in eye space (the viewer looks along −z).",
+                    ),
+                )
+            )
+        exp = self.expected(params)
+        assert isinstance(exp, EnvmapExpected)
+        exact_vals = exp.values
+        exact_text = "; ".join(
+            " ".join(
+                em.face_name(int(v)) if i == exp.face_at else fraction_text(Fraction(v))
+                if isinstance(v, Fraction) else dec(v)
+                for i, v in enumerate(exact_vals)
+                if i in idx
+            )
+            for idx in (exp.parts or (tuple(range(len(exact_vals))),))
+        )  # fmt: skip
+        return Solution(
+            steps=tuple(steps),
+            answer_exact=exact_text,
+            answer_decimal=exp.text_for(exp.values, lang),
+            conventions=tuple(conventions),
+        )
+
+
+def _unit_note(ex: _Ex, lang: str) -> str:
+    """Which of N and E the statement gives unnormalised."""
+    n_raw, e_raw = ex.n != ex.n_raw, ex.e != ex.e_raw
+    if n_raw and e_raw:
+        return tr(lang, de=" (beide noch nicht normiert)", en=" (neither normalised yet)")
+    if n_raw:
+        return tr(lang, de=" (N noch nicht normiert)", en=" (N not normalised yet)")
+    if e_raw:
+        return tr(lang, de=" (E noch nicht normiert)", en=" (E not normalised yet)")
+    return ""
+
+
+def _factor(x: Number, lang: str) -> str:
+    """A number as a factor or quotient part: fractions and negative numbers in parentheses,
+    an irrational float to 4 places."""
+    t = num(x, lang, 4) if isinstance(x, float) else num(x, lang)
+    return f"({t})" if "/" in t or t.startswith("-") else t
+
+
+def _length(v: Sequence[Fraction]) -> Fraction:
+    out = em.rational_sqrt(em.dot(v, v))
+    assert out is not None
+    return out
+
+
+def _table_row(face: int) -> tuple[str, str, str]:
+    (ia, sa), (ib, sb), (im, _) = em.CUBE_TABLE[face]
+    axes = "xyz"
+
+    def signed(i: int, sign: int) -> str:
+        return ("−" if sign < 0 else "+") + "r" + axes[i]
+
+    return signed(ia, sa), signed(ib, sb), "r" + axes[im]
+
+
+def _cube_table(lang: str) -> Figure:
+    rows = [[name, *_table_row(em.FACE_CODES[name])] for name in em.FACES]
+    return Figure(
+        "table",
+        {"header": [tr(lang, de="Seite", en="face"), "sc", "tc", "ma"], "rows": rows},
+        caption=tr(
+            lang,
+            de="OpenGL-Tabelle der Cube-Map-Seiten (OpenGL 4.6, Tabelle 8.19)",
+            en="OpenGL's table of cube-map faces (OpenGL 4.6, Table 8.19)",
+        ),
+    )
+
+
+def _step_mistakes(
+    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
+) -> tuple[Misconception, ...]:
+    """A step's mistakes an answer can show: off the key and off the student's own
+    follow-through value, and not all zeros (an all-zero answer is named as such first)."""
+    tol = exp.tolerance
+
+    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
+        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+    return tuple(
+        Misconception(code, tuple(values))
+        for code, values in wrong
+        if not same(values, key)
+        and not same(values, exp.values)
+        and not same(values, [0] * len(values))
+    )
+
+
+KIND = EnvmapKind(
+    name="envmap",
+    title_de="Environment Mapping: Reflexionsvektor und Cube-Map",
+    title_en="Environment mapping: reflection vector and cube map",
+    messages={
+        "reflect-toward": (
+            "R zeigt in die falsche Richtung: gespiegelt wird der Vektor zum Beobachter an der "
+            "Normalen, R = 2(N·E)N − E zeigt von der Fläche weg. Vertauschte Vorzeichen (oder "
+            "−E statt E) kehren R um.",
+            "R points the wrong way: the vector to the viewer is mirrored about the normal, and "
+            "R = 2(N·E)N − E points away from the surface. Swapped signs (or −E in place of E) "
+            "turn R around.",
+        ),
+        "not-normalised": (
+            "N und E wurden nicht normiert: die Formel R = 2(N·E)N − E gilt für Einheitsvektoren.",
+            "N and E were not normalised: the formula R = 2(N·E)N − E holds for unit vectors.",
+        ),
+        "minor-axis": (
+            "Die Seite wurde nach der kleinsten Komponente gewählt: die Cube-Map nimmt die "
+            "Hauptachse, die Komponente mit dem größten Betrag.",
+            "The face was chosen by the smallest component: the cube map takes the major axis, "
+            "the component of largest magnitude.",
+        ),
+        "tie-rule": (
+            "Bei gleich großen Beträgen entscheidet die Implementierung; hier gilt Mesas Regel: "
+            "z vor x, x nur bei |x| > |y|, sonst y.",
+            "When magnitudes tie the implementation decides; here Mesa's rule applies: z before "
+            "x, x only if |x| > |y|, else y.",
+        ),
+        "st-swapped": (
+            "s und t sind vertauscht: s kommt aus sc, t aus tc (bei der Sphere-Map aus R_x "
+            "und R_y).",
+            "s and t are swapped: s comes from sc, t from tc (for the sphere map from R_x and "
+            "R_y).",
+        ),
+        "sc-sign": (
+            "Das Vorzeichen von sc stimmt nicht: die Tabelle gibt für jede Seite an, welche "
+            "Komponente mit welchem Vorzeichen sc ist.",
+            "The sign of sc is wrong: the table gives, for each face, which component with which "
+            "sign is sc.",
+        ),
+        "tc-sign": (
+            "Das Vorzeichen von tc stimmt nicht: auf den Seiten ±X und ±Z ist tc = −r_y, t läuft "
+            "also nach unten; die Tabelle gilt Seite für Seite.",
+            "The sign of tc is wrong: on the faces ±X and ±Z, tc = −r_y, so t runs downwards; "
+            "the table holds face by face.",
+        ),
+        "ma-not-abs": (
+            "Geteilt wurde durch ma statt durch |ma|: auf den negativen Seiten kehrt das beide "
+            "Koordinaten um.",
+            "The division was by ma instead of |ma|: on the negative faces that flips both "
+            "coordinates.",
+        ),
+        "texel-round": (
+            "Der Texelindex wurde gerundet: GL_NEAREST nimmt ⌊s·n⌋, also abrunden.",
+            "The texel index was rounded: GL_NEAREST takes ⌊s·n⌋, i.e. rounds down.",
+        ),
+        "sphere-no-plus-one": (
+            "In m fehlt das +1 bei R_z: m = 2·√(R_x² + R_y² + (R_z + 1)²), nicht 2·|R|.",
+            "m lacks the +1 on R_z: m = 2·√(R_x² + R_y² + (R_z + 1)²), not 2·|R|.",
+        ),
+        "sphere-no-factor-2": (
+            "Der Faktor 2 vor der Wurzel fehlt in m.",
+            "The factor 2 in front of the square root is missing in m.",
+        ),
+        "sphere-no-half": (
+            "Das + ½ fehlt: s und t liegen in [0, 1], R_x/m und R_y/m in [−½, ½].",
+            "The + ½ is missing: s and t lie in [0, 1], R_x/m and R_y/m in [−½, ½].",
+        ),
+    },
+)
+
+
+def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
+    """R from GLSL's reflect(−E, N); for a cube map the face and texel Mesa samples
+    (GL_NEAREST on a cube map whose texels hold their own face and index) and (s, t) (GL_LINEAR
+    on a face whose texels hold their centres, exact inside the face)."""
+    from cgtutor.gl.envmap import reflect_on_gpu, sample_cube_faces, sample_cube_st
+
+    ex = _Ex(params)
+    plan = _Plan(ex)
+    r = plan.values["R"]
+    got = reflect_on_gpu([[float(c) for c in ex.n]], [[float(c) for c in ex.e]])[0]
+    for name, key, val in zip(("R_x", "R_y", "R_z"), r, got, strict=True):
+        ok = abs(float(key) - float(val)) <= 1e-5
+        out.rows.append((name, f"{num(key, lang)} ≈ {float(key):.6f}", f"{float(val):.6f}", ok))
+    if not ex.cube:
+        out.notes.append(
+            tr(
+                lang,
+                de="Die Sphere-Map (GL_SPHERE_MAP) gibt es nur im alten Fixed-Function-OpenGL; "
+                "verglichen wird hier nur R.",
+                en="The sphere map (GL_SPHERE_MAP) exists only in legacy fixed-function OpenGL; "
+                "only R is compared here.",
+            )
+        )
+        return
+    direction = [[float(c) for c in r]]
+    n = ex.size or 1
+    face, i, j = sample_cube_faces(direction, n)[0]
+    key_face = int(plan.values["face"][0])
+    out.rows.append(
+        (tr(lang, de="Seite", en="face"), em.face_name(key_face),
+         em.face_name(int(face)) if int(face) in em.FACE_CODES.values() else str(face),
+         int(face) == key_face)
+    )  # fmt: skip
+    s_gl, t_gl = sample_cube_st(direction)[0]
+    for name, key, val in zip(("s", "t"), plan.values["st"], (s_gl, t_gl), strict=True):
+        ok = abs(float(key) - float(val)) <= 1e-4
+        out.rows.append((name, f"{num(key, lang)} ≈ {float(key):.6f}", f"{float(val):.6f}", ok))
+    if ex.size is not None:
+        ki, kj = (int(v) for v in plan.values["texel"])
+        out.rows.append(("(i, j)", f"({ki}, {kj})", f"({int(i)}, {int(j)})", (ki, kj) == (i, j)))
+    out.notes.append(
+        tr(
+            lang,
+            de="s und t liest der Treiber mit GL_LINEAR aus einer Seite, deren Texel ihre eigene "
+            "Mitte speichern: bis auf float32-Rundung genau, außer im halben Randtexel.",
+            en="The driver's s and t are read with GL_LINEAR from a face whose texels hold their "
+            "own centres: exact to float32 rounding, except within half a texel of the edge.",
+        )
+    )
