@@ -13,9 +13,10 @@ from cgtutor.cli import cli
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_shipped_sheet_is_the_packaged_copy():
-    packaged = ROOT / "cgtutor" / "data" / "slides.toml"
-    assert packaged.read_bytes() == (ROOT / "exercises" / "slides.toml").read_bytes()
+@pytest.mark.parametrize("name", ["slides", "texturen"])
+def test_shipped_sheet_is_the_packaged_copy(name):
+    packaged = ROOT / "cgtutor" / "data" / f"{name}.toml"
+    assert packaged.read_bytes() == (ROOT / "exercises" / f"{name}.toml").read_bytes()
 
 
 def test_help_lists_commands_with_examples(run):
@@ -169,7 +170,8 @@ def test_worked_solutions_show_the_statements_figures(run):
     assert "| 0 | 159 | 160 | 133 | 133 |" in md and "| 3 | 116 | 113 | 208 | 109 |" in md
     assert md.index("| 0 | 159") < md.index("**Worked solution**")
     md = run("solve", "slides#rechteck", "--format", "markdown", "--lang", "en").stdout
-    assert all(f"**Picture {c}**" in md for c in "ABCD")
+    assert all(f"**Picture {c} (" in md for c in "ABCD")  # each with its legend
+    assert "re = red" in md
     tex = run("solve", "slides#mipmap", "--format", "latex").stdout
     assert "208" in tex.split(r"\begin{enumerate}")[0]
 

@@ -188,7 +188,7 @@ def test_text_that_is_not_unicode_is_refused_with_the_field(tmp_path, run):
         ('kind = "diffuse"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n'
          "lights = [" + ", ".join(["{ position = [1, 1, 1], color = [1, 1, 1] }"] * 9) + "]\n"
          "reflectance = { diffuse = [1, 1, 1] }", "lights", "8"),
-        ('kind = "mipmap"\nchannel = ' + str([[1] * 32] * 32), "channel", "16"),
+        ('kind = "mipmap"\nchannel = ' + str([[1] * 512] * 512), "channel", "256"),
     ],
 )  # fmt: skip
 def test_sizes_that_drive_output_are_bounded(body, field, limit):
