@@ -227,3 +227,44 @@ def test_steps_over_seeds(name):
                 text = st.expected.text_for(m.values, "en")
                 res = k.check_step(ex.params, st.name, text, "en")
                 assert not res.correct and m.code in res.candidates, (seed, st.name, m, res)
+
+
+def _perturb(st):
+    """A wrong value for step ``st``: every component moved well outside its tolerance."""
+    out = []
+    for v in st.key:
+        f = Fraction(v)
+        out.append(f + 1 if st.expected.integer else f + Fraction(1, 2) + abs(f) / 3)
+    return out
+
+
+@pytest.mark.parametrize("name", kind_names())
+def test_follow_through_is_live_for_every_kind(name):
+    """Every kind has, on some of its first 40 seeds, a step that builds on an earlier one, and
+    a wrong earlier value carries into it: the later step computed from the wrong value is
+    credited as follow-through, while that same value without the wrong earlier one is not
+    correct."""
+    k = get_kind(name)
+    for seed in range(40):
+        ex = generate(name, seed)
+        steps = k.steps(ex.params)
+        by_name = {st.name: st for st in steps}
+        for later in steps:
+            for earlier_name in later.after:
+                earlier = by_name[earlier_name]
+                if earlier.expected.choices is not None:
+                    continue
+                wrong = _perturb(earlier)
+                given = {earlier_name: wrong}
+                moved = next(x for x in k.steps(ex.params, given) if x.name == later.name)
+                if moved.expected.choices is not None or _same(
+                    moved.expected, moved.expected.values, later.key
+                ):
+                    continue  # this wrong value happens to change nothing later
+                text = moved.expected.text_for(moved.expected.values, "en")
+                res = k.check_step(ex.params, later.name, text, "en", given=given)
+                if res.correct and "follow-through" in res.basis:
+                    alone = k.check_step(ex.params, later.name, text, "en")
+                    assert not alone.correct, (seed, later.name, text)
+                    return
+    pytest.fail(f"{name}: no step credited a later value computed from a wrong earlier one")

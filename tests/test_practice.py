@@ -260,3 +260,38 @@ def test_a_step_answer_of_the_wrong_length_is_not_carried_on(run):
     )  # fmt: skip
     assert res.exit_code == 0, res.stderr
     assert "Traceback" not in res.stderr and "Internal error" not in res.stderr
+
+
+def test_a_real_ctrl_c_ends_practice_with_the_score_on_its_own_line():
+    """SIGINT (what Ctrl-C sends) while practice waits for an answer: the session ends,
+    the summary and the score follow on lines of their own, exit 0, no traceback."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    if os.name != "posix":
+        pytest.skip("POSIX signals")
+    env = {**os.environ, "COLUMNS": "80", "NO_COLOR": "1"}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cgtutor", "practice", "diffuse", "--seed", "7", "--lang", "de"],
+        stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),  # noqa: PLW1509
+    )  # fmt: skip
+    assert proc.stdin is not None and proc.stdout is not None
+    proc.stdin.write(b"0.5 0.5 0.5\n")
+    proc.stdin.flush()
+    deadline = time.monotonic() + 60
+    seen = b""
+    while b"Versuch 2/3" not in seen and time.monotonic() < deadline:
+        seen += os.read(proc.stdout.fileno(), 4096)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    text = (seen + out).decode()
+    assert proc.returncode == 0, err.decode()
+    assert "Traceback" not in err.decode()
+    lines = text.rstrip().splitlines()
+    assert lines[-1] == "Punkte: 0,00 von 1"
+    assert any(line.startswith("Antwort (Versuch 2/3)>") for line in lines)
+    assert not any(line.startswith("Antwort") and "Punkte" in line for line in lines)
