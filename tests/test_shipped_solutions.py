@@ -44,3 +44,38 @@ def test_slides_key_holds_the_slides_answers():
     assert key["exercises"]["mipmap"]["values"] == [158, 133, 113, 108, 128]
     assert key["exercises"]["schattierung"]["values"] == [1, 3, 12]  # by hand: rows 1+3+4+2+2
     assert "diffus" in text and "texturkoordinaten" in text
+
+
+def test_texturen_key_holds_the_values_worked_by_hand():
+    """The second-half sheet's answers, by hand (the sheet's comments show the working)."""
+    from fractions import Fraction
+    from math import isclose, sqrt
+
+    key = json.loads((ROOT / "solutions" / "texturen.key.json").read_text("utf-8"))
+    ex = {k: v["values"] for k, v in key["exercises"].items()}
+    # Gouraud: centre (2.5, 2.5) of (0,0), (8,0), (0,8): weights 3/8, 5/16, 5/16 of R, G, B
+    assert ex["gouraud"] == [0.375, 0.3125, 0.3125]
+    # GL_LINEAR, 2×2 [[10, 200], [90, 40]], s = 1.05, t = −0.3, GL_REPEAT: u = 1.6, v = −1.1
+    a, b = Fraction(6, 10), Fraction(9, 10)  # α, β; texels τ[1,0] = 200, τ[0,0] = 10, ...
+    tau = (1 - a) * (1 - b) * 200 + a * (1 - b) * 10 + (1 - a) * b * 40 + a * b * 90
+    assert ex["bilinear"] == [1, 0, 0, 1, 0.6, 0.9, float(tau)] and tau == Fraction(358, 5)
+    # GL_LINEAR_MIPMAP_LINEAR, λ = 1.3: level 1 = box averages 10 18 / 42 50, level 2 = 30
+    v0 = (
+        Fraction(16, 100) * 42
+        + Fraction(4, 100) * 50
+        + Fraction(64, 100) * 10
+        + Fraction(16, 100) * 18
+    )
+    assert ex["trilinear"] == [1, 2, 0.3, float(v0), 30, float(v0 + Fraction(3, 10) * (30 - v0))]
+    # atlas 64², sub-texture 8×32 at (24, 16), (u, v) = (0.05, 0.99)
+    assert ex["atlas"][:8] == [24.4 / 64, 47.68 / 64, 24, 47, 23, 24, 47, 48]
+    # light map 2×2 at (0.3, 0.6): α = 0.1, β = 0.7; red: .27·1 + .03·.2 + .63·.6 + .07·0
+    assert isclose(ex["lightmap"][0], 0.654) and isclose(ex["lightmap"][3], 0.8 * 0.654)
+    # bump, central differences at (1, 1): h_u = 0.2, h_v = 0.15, N' = (−0.2, −0.15, 1)/√1.0625
+    n = sqrt(1.0625)
+    assert ex["bump"][:2] == [0.2, 0.15]
+    assert all(isclose(a, b) for a, b in zip(ex["bump"][2:5], (-0.2 / n, -0.15 / n, 1 / n)))
+    assert isclose(ex["bump"][5], 1.45 / 3 / n) and isclose(ex["bump"][6], 2 / 3)
+    # cube map: N = (0, 0, 1), E = (2, 3, 6)/7: R = (−2, −3, 6)/7 on +Z (code 3), s = 1/3,
+    # t = 3/4, texel (2, 6) of 8×8
+    assert ex["envmap"] == [-2 / 7, -3 / 7, 6 / 7, 3, 1 / 3, 0.75, 2, 6]

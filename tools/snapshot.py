@@ -41,6 +41,14 @@ KINDS = (
     "wrap",
     "mipmap",
     "lod",
+    "envmap",
+    "atlas",
+    "bilinear",
+    "trilinear",
+    "lightmap",
+    "bump",
+    "gouraud",
+    "phong-shading",
 )
 SLIDES = ("diffus", "schattierung", "rechteck", "texturkoordinaten", "mipmap")
 ROOT = Path(__file__).resolve().parents[1]

@@ -274,9 +274,7 @@ def check_cmd(
         raise click.UsageError("--given needs --step.")
     if step is not None:
         kind = get_kind(ex.kind)
-        res = kind.check_step(
-            ex.params, step, text, ex.lang, given=_given_steps(kind, ex, given)
-        )
+        res = kind.check_step(ex.params, step, text, ex.lang, given=_given_steps(kind, ex, given))
     elif sheet is None:
         res = get_kind(ex.kind).check(ex.params, text, ex.lang)
     else:  # the sheet says how it credits an imprecise answer (docs/credit.md)

@@ -70,7 +70,9 @@ class RichTerminal:
         from cgtutor.cli import render
 
         self.con.print()
-        self.con.print(render.text(self.t(f"Aufgabe {index}/{total}", f"Exercise {index}/{total}"), "bold"))
+        self.con.print(
+            render.text(self.t(f"Aufgabe {index}/{total}", f"Exercise {index}/{total}"), "bold")
+        )
         render.statement(self.con, kind.title(self.lang), ex.id, st)
 
     def result(self, res: CheckResult, note: str = "") -> None:
@@ -88,7 +90,9 @@ class RichTerminal:
     def hint(self, level: int, levels: int, lines: Sequence[str]) -> None:
         from cgtutor.cli import render
 
-        self.con.print(render.text(self.t(f"Hinweis {level}/{levels}", f"Hint {level}/{levels}"), "bold"))
+        self.con.print(
+            render.text(self.t(f"Hinweis {level}/{levels}", f"Hint {level}/{levels}"), "bold")
+        )
         for line in lines:
             self.con.print(render.text("  " + line))
 
@@ -137,7 +141,9 @@ class RichTerminal:
         total = _num(log.score, self.lang)
         out_of = len(log.counted)
         self.con.print(
-            render.text(self.t(f"Punkte: {total} von {out_of}", f"Score: {total} of {out_of}"), "bold")
+            render.text(
+                self.t(f"Punkte: {total} von {out_of}", f"Score: {total} of {out_of}"), "bold"
+            )
         )
 
 

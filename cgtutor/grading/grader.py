@@ -131,9 +131,9 @@ class Grader:
         """Grade one answer (``student`` and ``ex_id`` stripped and non-empty). ``ex_id`` may
         be the code of the student's handout (:class:`~cgtutor.sheets.variants.CodeIndex`)."""
         if ex_id not in self.codes.ids:
-            hit = self.codes.lookup(ex_id)
-            if hit is not None:
-                who, real = hit
+            found = self.codes.lookup(ex_id)
+            if found is not None:
+                who, real = found
                 if who is not None and who != student:
                     msg = tr(
                         self.lang,

@@ -23,6 +23,14 @@ KIND_MODULES: dict[str, str] = {
     "wrap": "cgtutor.kinds.wrap",
     "mipmap": "cgtutor.kinds.mipmap",
     "lod": "cgtutor.kinds.lod",
+    "gouraud": "cgtutor.kinds.gouraud",
+    "phong-shading": "cgtutor.kinds.phong_shading",
+    "bilinear": "cgtutor.kinds.bilinear",
+    "trilinear": "cgtutor.kinds.trilinear",
+    "lightmap": "cgtutor.kinds.lightmap",
+    "bump": "cgtutor.kinds.bump",
+    "envmap": "cgtutor.kinds.envmap",
+    "atlas": "cgtutor.kinds.atlas",
 }
 
 

@@ -660,7 +660,9 @@ def grade_values(
     """
     n = len(exp.values)
     if len(given) != n:
-        return CheckResult(Verdict.INCORRECT, 0.0, _count_message(n, len(given), lang), "wrong-count")
+        return CheckResult(
+            Verdict.INCORRECT, 0.0, _count_message(n, len(given), lang), "wrong-count"
+        )
     tol = exp.tolerance
     comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
     if all(comps):
@@ -772,7 +774,9 @@ def grade_step(
     exp = st.expected
     n = len(exp.values)
     if len(given) != n:
-        return CheckResult(Verdict.INCORRECT, 0.0, _count_message(n, len(given), lang), "wrong-count")
+        return CheckResult(
+            Verdict.INCORRECT, 0.0, _count_message(n, len(given), lang), "wrong-count"
+        )
     tol = exp.tolerance
     on_key = tuple(tol.accepts(g, t) for g, t in zip(given, st.key, strict=True))
     if all(on_key):
@@ -782,9 +786,7 @@ def grade_step(
     comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
     if all(comps):
         used = [a for a in st.after if a in earlier]
-        basis = tuple(
-            Basis.CORRECT.value if k else Basis.FOLLOW_THROUGH.value for k in on_key
-        )
+        basis = tuple(Basis.CORRECT.value if k else Basis.FOLLOW_THROUGH.value for k in on_key)
         fb = tr(
             lang,
             de="Folgerichtig: aus Ihren eigenen früheren Werten richtig gerechnet"

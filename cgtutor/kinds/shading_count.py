@@ -278,13 +278,13 @@ class ShadingCountKind(Kind):
         """The grammar's numbers, or the slides' general answer ``1 3 Pixel`` (the word
         stands for the Phong count, so it is read as the key's count)."""
         exp = exp or self.expected(params)
-        general = exp.values[-1] if len(exp.values) == len(LABELS) else None
+        general = Fraction(exp.values[-1]) if len(exp.values) == len(LABELS) else None
         return _parse(text, exp, lang, general)
 
     def parse_step(
         self, params: Mapping[str, Any], st: TutorStep, text: str, *, lang: str | None = None
     ) -> Answer:
-        general = st.key[-1] if st.name in GENERAL_STEPS else None
+        general = Fraction(st.key[-1]) if st.name in GENERAL_STEPS else None
         return _parse(text, st.expected, lang, general)
 
     def grade(

@@ -14,7 +14,7 @@ if TYPE_CHECKING:
     from cgtutor.sheets.secret import CourseSecret
 
 #: Sheets that ship with cgtutor, addressable as ``NAME#ID`` (e.g. ``slides#mipmap``).
-SHIPPED_SHEETS = ("slides",)
+SHIPPED_SHEETS = ("slides", "texturen")
 
 
 def shipped_sheet(name: str, *, only: str | None = None) -> Sheet:

@@ -186,9 +186,7 @@ class Terminal(Protocol):
     def keys(self, lines: Sequence[str]) -> None:
         """The session's keys and rules, once at the start."""
 
-    def exercise(
-        self, index: int, total: int, kind: Kind, ex: Exercise, st: Statement
-    ) -> None: ...
+    def exercise(self, index: int, total: int, kind: Kind, ex: Exercise, st: Statement) -> None: ...
 
     def result(self, res: CheckResult, note: str = "") -> None: ...
 
@@ -201,7 +199,7 @@ class Terminal(Protocol):
     def summary(self, log: SessionLog) -> None: ...
 
 
-class _Quit(Exception):
+class _QuitError(Exception):
     def __init__(self, how: str) -> None:
         self.how = how
 
@@ -250,7 +248,11 @@ class Session:
                     else "Hinweise kosten nichts."
                 ),
                 f"{s.attempts} attempts per exercise, {pen} off for each further one; "
-                + (f"{_percent(s.hint_cost, 'en')} off per hint." if s.hint_cost else "hints are free."),
+                + (
+                    f"{_percent(s.hint_cost, 'en')} off per hint."
+                    if s.hint_cost
+                    else "hints are free."
+                ),
             ),
         ]
         return lines
@@ -259,9 +261,9 @@ class Session:
         try:
             line = self.term.ask(prompt)
         except KeyboardInterrupt:
-            raise _Quit("interrupt") from None
+            raise _QuitError("interrupt") from None
         if line is None:
-            raise _Quit("end-of-input")
+            raise _QuitError("end-of-input")
         return line
 
     # -- the session -------------------------------------------------------------------
@@ -277,7 +279,7 @@ class Session:
                     self._extras += 1
                     queue.insert(i + 1, (kind, self._extra(kind, self._extras)))
                 i += 1
-        except _Quit as q:
+        except _QuitError as q:
             self.log.ended_by = q.how
         self.term.summary(self.log)
         return self.log
@@ -305,7 +307,7 @@ class Session:
             text = self.ask(prompt)
             cmd = command_of(text)
             if cmd == "quit":
-                raise _Quit("quit")
+                raise _QuitError("quit")
             if cmd == "hint":
                 if ladder is None:
                     ladder = kind.hint_ladder(ex.params, self.lang)
@@ -328,7 +330,8 @@ class Session:
             res = kind.check(ex.params, text, self.lang)
             if res.verdict is Verdict.UNPARSEABLE:
                 self.term.result(
-                    res, self.t("Das zählt nicht als Versuch.", "That does not count as an attempt.")
+                    res,
+                    self.t("Das zählt nicht als Versuch.", "That does not count as an attempt."),
                 )
                 continue
             earned = self._earned(res.score, n + 1, log)
@@ -358,9 +361,7 @@ class Session:
         return max(0.0, score * self.settings.factor(attempt) - cost)
 
     def _earned_note(self, earned: float) -> str:
-        return self.t(
-            f"Angerechnet: {_num(earned, 'de')}.", f"Credited: {_num(earned, 'en')}."
-        )
+        return self.t(f"Angerechnet: {_num(earned, 'de')}.", f"Credited: {_num(earned, 'en')}.")
 
     def _hint(self, ladder: list[list[str]], log: ExerciseLog) -> None:
         level = len(log.hints)
@@ -393,7 +394,7 @@ class Session:
         while True:
             cmd = command_of(self.ask(""))
             if cmd == "quit":
-                raise _Quit("quit")
+                raise _QuitError("quit")
             if cmd == "solution":
                 self._show_solution(kind, ex, log)
                 return self._pause()
@@ -419,7 +420,7 @@ class Session:
         self.term.say(msg)
         cmd = command_of(self.ask(""))
         if cmd == "quit":
-            raise _Quit("quit")
+            raise _QuitError("quit")
         if cmd == "solution" and not log.solution_shown:
             self._show_solution(kind, ex, log)
             return self._pause()
@@ -427,10 +428,14 @@ class Session:
 
     def _pause(self) -> bool:
         cmd = command_of(
-            self.ask(self.t("Enter → weiter, 'n' → andere Variante", "Enter → next, 'n' → another variant"))
+            self.ask(
+                self.t(
+                    "Enter → weiter, 'n' → andere Variante", "Enter → next, 'n' → another variant"
+                )
+            )
         )
         if cmd == "quit":
-            raise _Quit("quit")
+            raise _QuitError("quit")
         return cmd == "new"
 
     # -- step by step --------------------------------------------------------------------
@@ -464,8 +469,7 @@ class Session:
                             self.t(
                                 "Weiter mit Ihrem Wert; die nächsten Schritte werden an ihm "
                                 "gemessen.",
-                                "Going on with your value; the next steps are measured "
-                                "against it.",
+                                "Going on with your value; the next steps are measured against it.",
                             )
                         )
                     break
@@ -477,7 +481,7 @@ class Session:
                 cmd = command_of(text)
                 if cmd == "quit":
                     self._close_steps(log, counted, total)
-                    raise _Quit("quit")
+                    raise _QuitError("quit")
                 if cmd == "hint":
                     if ladder is None:
                         ladder = kind.hint_ladder(ex.params, self.lang)
@@ -498,7 +502,9 @@ class Session:
                 if res.verdict is Verdict.UNPARSEABLE:
                     self.term.result(
                         res,
-                        self.t("Das zählt nicht als Versuch.", "That does not count as an attempt."),
+                        self.t(
+                            "Das zählt nicht als Versuch.", "That does not count as an attempt."
+                        ),
                     )
                     continue
                 earned = max(0.0, res.score * self.settings.factor(n + 1))
@@ -552,7 +558,9 @@ class Session:
         )
 
 
-def _parsed(kind: Kind, ex: Exercise, step: TutorStep, text: str, lang: str) -> list[Fraction] | None:
+def _parsed(
+    kind: Kind, ex: Exercise, step: TutorStep, text: str, lang: str
+) -> list[Fraction] | None:
     from cgtutor.errors import AnswerFormatError
 
     try:

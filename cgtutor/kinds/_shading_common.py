@@ -1,0 +1,384 @@
+"""What the shading kinds ``gouraud`` and ``phong-shading`` share (docs/conventions.md §7).
+
+Reading and validating a triangle with a pixel inside it and unit vertex normals, the Phong
+model for a directional light (:class:`Lighting`, exact through
+:mod:`cgtutor.math.interpolation`), small vector helpers for exact and float values, the
+selection of misconceptions that keeps exact values exact (:func:`exact_kept`), and how
+values are written in worked solutions. No sympy.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Mapping, Sequence
+from fractions import Fraction
+from typing import Any
+
+from cgtutor.answers import Tolerance, format_number, fraction_text
+from cgtutor.errors import SheetError
+from cgtutor.kinds import fields as schema
+from cgtutor.kinds.base import Expected, Misconception, Number
+from cgtutor.kinds.text import num, point_text
+from cgtutor.math import interpolation as ip
+
+Pair = tuple[Fraction, Fraction]
+
+#: Shading answers are irrational in general (a normalised normal): 3 places, as the lighting
+#: kinds (docs/conventions.md §1).
+DEFAULT_PLACES = 3
+DEFAULT_TOLERANCE = Tolerance.places(DEFAULT_PLACES)
+#: Largest |coordinate| of a sheet's triangle (the GL picture draws it in a viewport).
+MAX_COORD = 256
+MAX_COLOR = Fraction(1000)
+#: OpenGL's bound of GL_SHININESS; a whole number, so (R·E)^m stays a surd.
+MAX_SHININESS = 128
+#: Places of intermediate decimals in the worked solutions.
+EXPLAIN_PLACES = 4
+#: Exact texts longer than this are shown as decimals.
+MAX_EXACT_TEXT = 24
+CHANNELS = ("R", "G", "B")
+NAMES = ("a", "b", "c")
+#: Two answers "coincide" when every component is within this many tolerance half-widths
+#: (as in the lighting kinds: more than 2 keeps a mistake written to the key's precision apart
+#: from the key and from every other mistake).
+SEPARATION_FACTOR = 3
+#: Direction offsets with integer lengths (3, 5, 6, 7, 9), as the lighting kinds use.
+NICE_OFFSETS: tuple[tuple[int, int, int], ...] = (
+    (3, 0, 4),
+    (0, 3, 4),
+    (4, 0, 3),
+    (0, 4, 3),
+    (1, 2, 2),
+    (2, 1, 2),
+    (2, 2, 1),
+    (2, 3, 6),
+    (3, 2, 6),
+    (6, 2, 3),
+    (4, 4, 2),
+    (2, 4, 4),
+    (0, 0, 5),
+    (0, 0, 3),
+)
+TENTHS = tuple(Fraction(k, 10) for k in range(1, 10))
+NO_EXPONENT = "no-exponent"
+NO_EXPONENT_MESSAGE = (
+    "Der Glanzexponent m wurde vergessen: der Kosinus wird mit m potenziert.",
+    "The shininess exponent m was forgotten: the cosine is raised to the power m.",
+)
+
+
+def frac_dot(a: Sequence[Number | int], b: Sequence[Number | int]) -> Fraction:
+    return sum((Fraction(x) * Fraction(y) for x, y in zip(a, b, strict=True)), Fraction(0))
+
+
+def tenths_rgb(rng: random.Random, *, gray: bool = False, coloured: bool = False) -> tuple:
+    """A reflectance with one decimal (``gray``: equal channels; ``coloured``: not all
+    equal)."""
+    while True:
+        if gray:
+            v = rng.choice(TENTHS)
+            return (v, v, v)
+        out = (rng.choice(TENTHS), rng.choice(TENTHS), rng.choice(TENTHS))
+        if not coloured or len(set(out)) > 1:
+            return out
+
+
+def well_separated(
+    exp: Expected, wrong: Sequence[Misconception], nulls: Sequence[Misconception]
+) -> bool:
+    """For generators: no null answer near the key, and every mistake's answer more than
+    SEPARATION_FACTOR half-widths from every null answer and every other mistake."""
+    tol = exp.tolerance
+    if any(coincide(z.values, exp.values, tol) for z in nulls):
+        return False
+    for i, m in enumerate(wrong):
+        if any(coincide(m.values, z.values, tol) for z in nulls):
+            return False
+        if any(coincide(m.values, o.values, tol) for o in wrong[i + 1 :]):
+            return False
+    return True
+
+
+def exact(x: Any) -> Fraction:
+    """A number of validated parameters (an int, or a string such as "0.5" or "3/4")."""
+    if isinstance(x, int) and not isinstance(x, bool):
+        return Fraction(x)
+    if isinstance(x, str) and "," not in x:
+        try:
+            return Fraction(x)
+        except ValueError:
+            pass
+    return schema.exact(x)
+
+
+def triangle_of(params: Mapping[str, Any]) -> tuple[Pair, Pair, Pair]:
+    a, b, c = ((exact(p[0]), exact(p[1])) for p in params["triangle"])
+    return a, b, c
+
+
+def centre_of(params: Mapping[str, Any]) -> Pair:
+    i, j = params["pixel"]
+    return Fraction(2 * i + 1, 2), Fraction(2 * j + 1, 2)
+
+
+def vecs(raw: Sequence[Any]) -> list[tuple[Fraction, ...]]:
+    return [tuple(exact(c) for c in v) for v in raw]
+
+
+def tolerance_of(params: Mapping[str, Any]) -> Tolerance:
+    return schema.tolerance_of(params, DEFAULT_TOLERANCE)
+
+
+def nearest(tri: Sequence[Pair], x: Pair) -> int | None:
+    d = [(p[0] - x[0]) ** 2 + (p[1] - x[1]) ** 2 for p in tri]
+    best = min(d)
+    return d.index(best) if d.count(best) == 1 else None
+
+
+def add(a: Sequence[Number], b: Sequence[Number]) -> tuple[Number, ...]:
+    return tuple(x + y for x, y in zip(a, b, strict=True))
+
+
+def sub(a: Sequence[Number], b: Sequence[Number]) -> tuple[Number, ...]:
+    return tuple(x - y for x, y in zip(a, b, strict=True))
+
+
+def scale(k: Number, a: Sequence[Number]) -> tuple[Number, ...]:
+    return tuple(k * x for x in a)
+
+
+class Lighting:
+    """The Phong model of docs/conventions.md §1 without the ambient term, for a
+    directional light l and observer direction e (the same at every point of the triangle):
+    r_d ⊙ L · max(N·L, 0) + r_s ⊙ L · max(R·E, 0)^m, no highlight for N·L ≤ 0 (OpenGL)."""
+
+    def __init__(self, params: Mapping[str, Any]) -> None:
+        self.normals = vecs(params["normals"])
+        self.l = tuple(exact(c) for c in params["light"])
+        eye = params.get("observer")
+        self.e = tuple(exact(c) for c in eye) if eye is not None else None
+        refl = params["reflectance"]
+        zero = [0, 0, 0]
+        self.r_d = tuple(exact(c) for c in refl.get("diffuse", zero))
+        self.r_s = tuple(exact(c) for c in refl.get("specular", zero))
+        self.m = int(params.get("shininess", 0))
+        self.color = tuple(exact(c) for c in params.get("color", [1, 1, 1]))
+        self.kd = tuple(r * c for r, c in zip(self.r_d, self.color, strict=True))
+        self.ks = tuple(r * c for r, c in zip(self.r_s, self.color, strict=True))
+
+    @property
+    def eye(self) -> tuple[Fraction, ...]:
+        """The observer direction (where the exercise has one)."""
+        if self.e is None:
+            raise ValueError("this exercise has no observer")
+        return self.e
+
+    def diffuse(self, n: ip.Vec, renormalize: bool = True) -> tuple[Number, ...]:
+        cos = ip.diffuse_cosine(n, self.l, renormalize=renormalize)
+        if not cos.positive():
+            return (Fraction(0),) * 3
+        return tuple(cos.times(k).value() for k in self.kd)
+
+    def specular(self, n: ip.Vec, renormalize: bool = True) -> tuple[Number, ...]:
+        if self.e is None or not any(self.ks):
+            return (Fraction(0),) * 3
+        f = ip.specular_factor(n, self.l, self.e, self.m, renormalize=renormalize)
+        return tuple(f.times(k).value() for k in self.ks)
+
+    def colour(self, n: ip.Vec, renormalize: bool = True) -> tuple[Number, ...]:
+        return add(self.diffuse(n, renormalize), self.specular(n, renormalize))
+
+
+def rotated(lam: Sequence[Number], colors: Sequence[Sequence[Number]], shift: int):
+    return ip.combine(lam, [colors[(k + shift) % 3] for k in range(3)])
+
+
+def pairs3(value: Any, *, exercise: str | None, field: str) -> list[Pair]:
+    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 3:
+        raise SheetError(
+            f"expected three pairs [x, y], got {value!r}", exercise=exercise, field=field
+        )
+    out = []
+    for k, p in enumerate(value):
+        x, y = schema.vector(p, 2, exercise=exercise, field=f"{field}[{k}]")
+        if abs(x) > MAX_COORD or abs(y) > MAX_COORD:
+            raise SheetError(
+                f"coordinates must lie within ±{MAX_COORD}",
+                exercise=exercise,
+                field=f"{field}[{k}]",
+            )
+        out.append((x, y))
+    return out
+
+
+def rgb(value: Any, *, exercise: str | None, field: str) -> tuple[Fraction, ...]:
+    v = schema.vector(value, 3, exercise=exercise, field=field)
+    for k, c in enumerate(v):
+        if c < 0 or c > MAX_COLOR:
+            raise SheetError(
+                f"colour components lie in 0..{MAX_COLOR}", exercise=exercise, field=f"{field}[{k}]"
+            )
+    return v
+
+
+def json_vec(v: Sequence[Fraction]) -> list[int | str]:
+    return [schema.to_json_number(c) for c in v]
+
+
+def validate_geometry(
+    params: Mapping[str, Any], *, exercise: str | None
+) -> tuple[list[Pair], list[int]]:
+    """The triangle (not degenerate) and a pixel whose centre lies strictly inside it."""
+    tri = pairs3(
+        schema.require(params, "triangle", exercise=exercise), exercise=exercise, field="triangle"
+    )
+    if ip.edge_function(*tri) == 0:
+        raise SheetError(
+            "the corners lie on one line: the triangle has no area",
+            exercise=exercise,
+            field="triangle",
+        )
+    px = schema.require(params, "pixel", exercise=exercise)
+    if not isinstance(px, Sequence) or isinstance(px, str) or len(px) != 2:
+        raise SheetError(f"expected a pixel [i, j], got {px!r}", exercise=exercise, field="pixel")
+    ij = [
+        schema.integer(
+            v, exercise=exercise, field=f"pixel[{k}]", minimum=-MAX_COORD, maximum=MAX_COORD
+        )
+        for k, v in enumerate(px)
+    ]
+    x = (Fraction(2 * ij[0] + 1, 2), Fraction(2 * ij[1] + 1, 2))
+    if any(w <= 0 for w in ip.barycentric(tri[0], tri[1], tri[2], x)):
+        raise SheetError(
+            f"the pixel's centre ({num(x[0], 'en')}, {num(x[1], 'en')}) must lie inside the "
+            "triangle (the driver makes a fragment only there)",
+            exercise=exercise,
+            field="pixel",
+        )
+    return tri, ij
+
+
+def unit_normals(value: Any, *, exercise: str | None) -> list[tuple[Fraction, ...]]:
+    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 3:
+        raise SheetError("expected three vertex normals", exercise=exercise, field="normals")
+    out = []
+    for k, v in enumerate(value):
+        n = schema.vector(v, 3, exercise=exercise, field=f"normals[{k}]")
+        if sum(c * c for c in n) != 1:
+            raise SheetError(
+                "a vertex normal must be a unit vector, given exactly (e.g. [0.6, 0, 0.8] or "
+                '["2/3", "1/3", "2/3"]): a mesh stores its normals normalised',
+                exercise=exercise,
+                field=f"normals[{k}]",
+            )
+        out.append(n)
+    return out
+
+
+def value_text(x: Number, lang: str) -> str:
+    """An exact value in full when short, else ≈ a decimal."""
+    if isinstance(x, Fraction) and len(fraction_text(x)) <= MAX_EXACT_TEXT:
+        t = num(x, lang)
+        if len(t) <= MAX_EXACT_TEXT:
+            return t
+    return "≈ " + format_number(x, EXPLAIN_PLACES, lang)
+
+
+def vec_text(v: Sequence[Number], lang: str, sep: str | None = None, paren: bool = True) -> str:
+    """A vector exactly when every component is short and exact, else ≈ its decimals."""
+    sep = sep if sep is not None else ("; " if lang == "de" else ", ")
+    exact = exact_vec(v, lang, sep=sep, paren=paren)
+    if exact:
+        return exact
+    body = sep.join(format_number(x, EXPLAIN_PLACES, lang) for x in v)
+    return "≈ " + (f"({body})" if paren else body)
+
+
+def exact_vec(v: Sequence[Number], lang: str, sep: str | None = None, paren: bool = True) -> str:
+    """The vector's exact text, or "" when a component is inexact or long."""
+    sep = sep if sep is not None else ("; " if lang == "de" else ", ")
+    if not all(isinstance(x, Fraction) and len(fraction_text(x)) <= MAX_EXACT_TEXT for x in v):
+        return ""
+    body = sep.join(num(x, lang) for x in v)
+    return f"({body})" if paren else body
+
+
+def eq(x: Number, lang: str) -> str:
+    """ "= x" for a short exact value, else "≈ x" to EXPLAIN_PLACES places."""
+    t = value_text(x, lang)
+    return t if t.startswith("≈") else "= " + t
+
+
+def answer_text(values: Sequence[Number], lang: str) -> str:
+    """The answer exactly when every value is a short exact number, else ≈ 6 decimals."""
+    if all(isinstance(v, Fraction) and len(fraction_text(v)) <= MAX_EXACT_TEXT for v in values):
+        return " ".join(num(v, lang) for v in values)
+    return "≈ " + " ".join(format_number(v, 6, lang) for v in values)
+
+
+def dec_vec(v: Sequence[Number], lang: str) -> str:
+    return point_text(v, lang, EXPLAIN_PLACES)
+
+
+def coincide(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
+    """Every component within SEPARATION_FACTOR half-widths of the tolerance."""
+    for x, y in zip(a, b, strict=True):
+        band = float(tol.band(Fraction(float(y)))) * SEPARATION_FACTOR
+        if abs(float(x) - float(y)) > band + 1e-12 * max(abs(float(x)), abs(float(y))):
+            return False
+    return True
+
+
+def exact_kept(exp: Expected, cands: Sequence[tuple[str, Sequence[Number]]]) -> list[Misconception]:
+    """The candidates that differ from the key (and from an earlier answer of the same code)
+    by more than the separation margin, their values kept exact where they are."""
+    kept: list[Misconception] = []
+    for code, vals in cands:
+        v = tuple(vals)
+        if len(v) != len(exp.values) or coincide(v, exp.values, exp.tolerance):
+            continue
+        if any(k.code == code and coincide(v, k.values, exp.tolerance) for k in kept):
+            continue
+        kept.append(Misconception(code, v))
+    return kept
+
+
+def inside_pixels(tri: Sequence[Pair]) -> list[list[int]]:
+    """The pixels [i, j] whose centre lies strictly inside the triangle (integer edge
+    functions: every coordinate scaled by 2·D, D the common denominator)."""
+    den = 2
+    for p in tri:
+        for c in p:
+            den = den * c.denominator // math.gcd(den, c.denominator)
+    pts = [(int(p[0] * den), int(p[1] * den)) for p in tri]
+    if (pts[1][0] - pts[0][0]) * (pts[2][1] - pts[0][1]) < (pts[2][0] - pts[0][0]) * (
+        pts[1][1] - pts[0][1]
+    ):
+        pts = [pts[0], pts[2], pts[1]]  # counter-clockwise
+    half = den // 2
+    xs = [p[0] for p in tri]
+    ys = [p[1] for p in tri]
+    out = []
+    for i in range(math.floor(min(xs)) - 1, math.ceil(max(xs)) + 1):
+        for j in range(math.floor(min(ys)) - 1, math.ceil(max(ys)) + 1):
+            X, Y = i * den + half, j * den + half
+            if all(
+                (q[0] - p[0]) * (Y - p[1]) - (q[1] - p[1]) * (X - p[0]) > 0
+                for p, q in ((pts[0], pts[1]), (pts[1], pts[2]), (pts[2], pts[0]))
+            ):
+                out.append([i, j])
+    return out
+
+
+def int_dir(v: Sequence[Number]) -> tuple[int, int, int] | None:
+    """The shortest integer vector with the direction of the rational vector v (None for 0)."""
+    q = [Fraction(c) for c in v]
+    den = 1
+    for c in q:
+        den = den * c.denominator // math.gcd(den, c.denominator)
+    ints = [int(c * den) for c in q]
+    g = math.gcd(*ints)
+    if g == 0:
+        return None
+    return (ints[0] // g, ints[1] // g, ints[2] // g)

@@ -1,0 +1,192 @@
+"""Conformance of the shading kinds with Mesa llvmpipe (docs/conventions.md §7).
+
+Marked ``gl``: without an OpenGL context the module is skipped, except under ``CI=true``,
+where that is an error. The Gouraud colour is Mesa's own smooth interpolation of the vertex
+colours at the pixel centre; the Phong-shaded value comes from a fragment shader that
+normalises the interpolated normal (cgtutor.gl.shading). Both are held against the exact keys
+within float32 precision (RGBA32F) and within half an 8-bit step (RGBA8).
+"""
+
+from __future__ import annotations
+
+import os
+from fractions import Fraction as F  # noqa: N817
+
+import numpy as np
+import pytest
+
+from cgtutor.gl import render as glrender
+from cgtutor.gl.shading import GL_FLOAT_TOLERANCE, place_triangle, render_gouraud, render_phong
+from cgtutor.kinds import get_kind
+from cgtutor.kinds.gouraud import solved as gouraud_solved
+from cgtutor.kinds.phong_shading import solved as phong_solved
+from cgtutor.math import interpolation as ip
+from cgtutor.sheets.sheet import generate
+
+pytestmark = pytest.mark.gl
+
+#: float32 rounding of a shader's normalize, dot and pow: relative error of a Phong factor
+#: (measured: at most 5e-7 on these 80 seeds; pow multiplies the cosine's error by m ≤ 20).
+PHONG_TOLERANCE = 1e-5
+#: An 8-bit channel is round(255·v): within half a step of the exact value, plus float32 slack.
+U8_TOLERANCE = 0.5 + 1e-3
+GOURAUD = get_kind("gouraud")
+
+
+@pytest.fixture(scope="module", autouse=True)
+def gl_context() -> None:
+    ok, why = glrender.gl_available()
+    if not ok:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"CI=true but the OpenGL conformance tests cannot run: {why}")
+        pytest.skip(why)
+
+
+def test_harness_gouraud_by_hand() -> None:
+    # (0,0), (4,0), (0,4), pixel (0,0): centre (0.5, 0.5), λ = (3/4, 1/8, 1/8): red, green and
+    # blue corners give (0.75, 0.125, 0.125), exact in float32.
+    img = render_gouraud([(0, 0), (4, 0), (0, 4)], [(1, 0, 0), (0, 1, 0), (0, 0, 1)], 4, 4)
+    assert img[0, 0, :3].tolist() == [0.75, 0.125, 0.125] and img[0, 0, 3] == 1
+    assert img[3, 3, 3] == 0  # centre (3.5, 3.5) lies outside
+    img8 = render_gouraud(
+        [(0, 0), (4, 0), (0, 4)], [(1, 0, 0), (0, 1, 0), (0, 0, 1)], 4, 4, dtype="f1"
+    )
+    assert img8[0, 0, :3].tolist() == [191, 32, 32]  # round(255·0.75) = 191, round(31.875) = 32
+
+
+def test_harness_phong_by_hand() -> None:
+    # N = (0,0,1) everywhere, L = (0, 0.6, 0.8): N·L = 0.8; E = (0, −0.6, 0.8) is the mirror
+    # direction R = 2·0.8·N − L, so R·E = 1 and the highlight factor is 1 for any m.
+    tri = [(0, 0), (4, 0), (0, 4)]
+    f = render_phong(tri, [(0, 0, 1)] * 3, 4, 4, light=(0, 3, 4))
+    assert float(f[1, 1]) == pytest.approx(0.8, rel=1e-6)
+    s = render_phong(
+        tri, [(0, 0, 1)] * 3, 4, 4, light=(0, 3, 4), eye=(0, -3, 4), term="specular", shininess=7
+    )
+    assert float(s[1, 1]) == pytest.approx(1.0, rel=1e-6)
+    # halfway normals: n = (0.3, 0, 0.9) at the centre of the edge between (0,0,1) and
+    # (0.6, 0, 0.8) is shorter than 1 (|n|² = 0.9); without normalize() N·L = 0.72
+    n = [(0, 0, 1), (0.6, 0, 0.8), (0.6, 0, 0.8)]
+    big = [(0, 0), (2, 0), (0, 16)]
+    raw = render_phong(big, n, 2, 16, light=(0, 0, 1), normalize=False)
+    lam = ip.barycentric((F(0), F(0)), (F(2), F(0)), (F(0), F(16)), (F(1, 2), F(1, 2)))
+    nn = ip.combine(lam, [tuple(F(str(c)) for c in v) for v in n])
+    assert float(raw[0, 0]) == pytest.approx(float(nn[2]), rel=1e-6)
+
+
+def test_gouraud_keys_equal_mesa_smooth_interpolation() -> None:
+    worst = 0.0
+    checked = 0
+    for seed in range(120):
+        ex = generate("gouraud", seed)
+        p = ex.params
+        s = gouraud_solved(p)
+        placed = place_triangle(s.tri, p["pixel"])
+        i, j = placed.pixel
+        cols = [[float(v) for v in c] for c in s.colors]
+        img = render_gouraud(placed.triangle, cols, placed.width, placed.height)
+        got = img[j, i, :3].astype(np.float64)
+        want = np.array([float(v) for v in s.gouraud])
+        if p.get("ask", "color") == "color":
+            assert np.allclose([float(v) for v in GOURAUD.expected(p).values], want)
+        err = np.abs(got - want) / (1 + np.abs(want))
+        worst = max(worst, float(err.max()))
+        assert err.max() <= GL_FLOAT_TOLERANCE, (seed, got.tolist(), want.tolist())
+        if want.max() <= 1:
+            img8 = render_gouraud(placed.triangle, cols, placed.width, placed.height, "f1")
+            diff = np.abs(img8[j, i, :3].astype(np.float64) - 255 * want)
+            assert diff.max() <= U8_TOLERANCE, (seed, img8[j, i].tolist(), (255 * want).tolist())
+        checked += 1
+    assert checked == 120 and worst < GL_FLOAT_TOLERANCE
+
+
+def test_scanline_interpolation_equals_mesa_at_every_pixel() -> None:
+    # the slides' edge-and-scan-line interpolation (exact) against Mesa at every covered pixel
+    rng = np.random.default_rng(5)
+    for _ in range(12):
+        tri = [(F(int(x), 4), F(int(y), 4)) for x, y in rng.integers(0, 48, size=(3, 2))]
+        if ip.edge_function(*tri) == 0:
+            continue
+        cols = [tuple(F(int(c), 8) for c in rng.integers(0, 9, size=3)) for _ in range(3)]
+        img = render_gouraud(
+            [(float(x), float(y)) for x, y in tri], [[float(c) for c in v] for v in cols], 12, 12
+        )
+        for j in range(12):
+            for i in range(12):
+                x = (F(2 * i + 1, 2), F(2 * j + 1, 2))
+                lam = ip.barycentric(*tri, x)
+                if any(w <= 0 for w in lam):
+                    continue  # ties on an edge: covered or not by the top-left rule
+                assert img[j, i, 3] == 1
+                want = ip.scanline_interpolate(tri, cols, x).value
+                got = img[j, i, :3]
+                for g, w in zip(got, want, strict=True):
+                    assert abs(float(g) - float(w)) <= GL_FLOAT_TOLERANCE, (tri, i, j)
+
+
+def test_phong_shading_keys_equal_a_fragment_shader() -> None:
+    seen = {"diffuse": 0, "specular": 0}
+    for seed in range(80):
+        p = generate("phong-shading", seed).params
+        s = phong_solved(p)
+        h = s.light
+        placed = place_triangle(s.tri, p["pixel"])
+        i, j = placed.pixel
+        normals = [[float(c) for c in n] for n in s.normals]
+        eye = [float(c) for c in h.e] if h.e is not None else [0.0, 0.0, 1.0]
+        k = h.kd if s.term == "diffuse" else h.ks
+        for flag, key in ((True, s.phong), (False, s.lit(s.n, renormalize=False))):
+            img = render_phong(
+                placed.triangle,
+                normals,
+                placed.width,
+                placed.height,
+                light=[float(c) for c in h.l],
+                eye=eye,
+                term=s.term,
+                shininess=h.m,
+                normalize=flag,
+            )
+            f = float(img[j, i])
+            for c in range(3):
+                want = float(key[c])
+                got = float(k[c]) * f
+                assert abs(got - want) <= PHONG_TOLERANCE * (1 + abs(want)), (seed, flag, c)
+            if flag:
+                img8 = render_phong(
+                    placed.triangle,
+                    normals,
+                    placed.width,
+                    placed.height,
+                    light=[float(c) for c in h.l],
+                    eye=eye,
+                    term=s.term,
+                    shininess=h.m,
+                    dtype="f1",
+                )
+                factor = float(key[0]) / float(k[0]) if k[0] else None
+                if factor is not None and factor <= 1:
+                    assert abs(int(img8[j, i]) - 255 * factor) <= U8_TOLERANCE, seed
+        # the Gouraud value of the same pixel from the driver's smooth colours
+        img = render_gouraud(
+            placed.triangle, [[float(v) for v in c] for c in s.vertex], placed.width, placed.height
+        )
+        for c in range(3):
+            want = float(s.gouraud[c])
+            assert abs(float(img[j, i, c]) - want) <= GL_FLOAT_TOLERANCE * (1 + abs(want))
+        seen[s.term] += 1
+    assert seen["diffuse"] > 10 and seen["specular"] > 10
+
+
+def test_normalisation_matters_on_mesa() -> None:
+    # docs/conventions.md §7: leaving out the normalisation changes the lit value visibly
+    # in generated exercises (the key's tolerance is 0.0005).
+    big = 0.0
+    for seed in range(40):
+        p = generate("phong-shading", seed).params
+        s = phong_solved(p)
+        big = max(
+            big,
+            max(abs(float(a) - float(b)) for a, b in zip(s.phong, s.lit(s.n, renormalize=False))),
+        )
+    assert big > 0.01
