@@ -121,6 +121,9 @@ def test_texture_figure_labels_texels_as_the_solution_counts_them():
     md = markdown.sheet_markdown(sheet)
     tex = latex.sheet_latex(sheet)
     md_t, tex_t = md_tables(md), tex_tables(tex)
+    # captions carry their legend: "Texture (re = red, …)"
+    md_t = {k.split(" (")[0]: v for k, v in md_t.items()}
+    tex_t = {k.split(" (")[0]: v for k, v in tex_t.items()}
     texture_md, picture_md = md_t["Texture"], md_t["Picture A"]  # A is the right picture
     texture_tex, picture_tex = tex_t["Texture"], tex_t["Picture A"]
     assert get_choice(ex) == "A"
