@@ -295,3 +295,30 @@ def test_a_real_ctrl_c_ends_practice_with_the_score_on_its_own_line():
     assert lines[-1] == "Punkte: 0,00 von 1"
     assert any(line.startswith("Antwort (Versuch 2/3)>") for line in lines)
     assert not any(line.startswith("Antwort") and "Punkte" in line for line in lines)
+
+
+def test_practice_a_shipped_sheet_with_its_own_settings(run, tmp_path):
+    res = run("practice", "slides", "--lang", "en", "--json", input="q\n")
+    assert res.exit_code == 0, res.stderr
+    assert "Exercise 1/5" in res.stderr and "slides#diffus" in res.stderr
+    sheet = tmp_path / "p.toml"
+    sheet.write_text(
+        'title = "p"\nlang = "en"\npractice = { attempts = 2, hint_cost = 0.1 }\n'
+        '[[exercise]]\nid = "m"\nkind = "mipmap"\nchannel = [[1, 2], [3, 4]]\n',
+        encoding="utf-8",
+    )
+    # level 1 of [[1, 2], [3, 4]] by hand: (1 + 2 + 3 + 4)/4 = 2.5
+    res = run("practice", str(sheet), "--json", input="h\n9\n2.5\nq\n")
+    assert res.exit_code == 0, res.stderr
+    log = json.loads(res.stdout)
+    assert log["settings"]["attempts"] == 2 and log["settings"]["hint_cost"] == 0.1
+    ex = log["exercises"][0]
+    assert ex["exercise"] == f"{sheet}#m"
+    assert ex["score"] == pytest.approx(0.75 - 0.1)  # second attempt, one hint
+    res = run("practice", str(sheet), "--attempts", "1", "--json", input="9\nq\n")
+    assert json.loads(res.stdout)["settings"]["attempts"] == 1  # the option wins
+    sheet.write_text(sheet.read_text("utf-8").replace("attempts = 2", "attempts = 0"), "utf-8")
+    res = run("practice", str(sheet))
+    assert res.exit_code == 2 and "practice.attempts" in res.stderr
+    res = run("practice", "nosuch")
+    assert res.exit_code == 2 and "neither a kind" in res.stderr

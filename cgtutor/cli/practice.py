@@ -147,6 +147,56 @@ class RichTerminal:
         )
 
 
+def _plan(what: tuple[str, ...]) -> tuple[list[str], list[Any], Any, str | None]:
+    """Kinds, exercises (of sheets and references), the last sheet named (its practice
+    settings apply) and its language, from practice's arguments."""
+    import os
+
+    from cgtutor.errors import CgtutorError
+    from cgtutor.kinds import KIND_MODULES
+    from cgtutor.sheets.refs import SHIPPED_SHEETS, resolve, shipped_sheet
+    from cgtutor.sheets.sheet import load_sheet
+    from cgtutor.sheets.variants import is_per_student
+
+    kinds: list[str] = []
+    exercises: list[Any] = []
+    sheet = None
+    for arg in what:
+        if arg in KIND_MODULES:
+            kinds.append(arg)
+            continue
+        if "#" in arg or "@" in arg:
+            ex, from_sheet = resolve(arg)
+            exercises.append(_named(ex, arg))
+            sheet = from_sheet or sheet
+            continue
+        if arg in SHIPPED_SHEETS and not os.path.exists(arg):
+            sh = shipped_sheet(arg)
+        elif os.path.exists(arg):
+            sh = load_sheet(arg)
+        else:
+            raise CgtutorError(
+                f"{arg!r} is neither a kind ({', '.join(KIND_MODULES)}), a sheet file, a "
+                f"shipped sheet ({', '.join(SHIPPED_SHEETS)}) nor a reference (FILE#ID, "
+                "KIND@SEED)."
+            )
+        if is_per_student(sh):
+            raise CgtutorError(
+                f"{arg}: a per-student sheet; practise your own variant with FILE#CODE (the "
+                "code on your sheet)."
+            )
+        exercises.extend(_named(e, f"{arg}#{e.id}") for e in sh.exercises if e.student is None)
+        sheet = sh
+    return kinds, exercises, sheet, sheet.lang if sheet is not None else None
+
+
+def _named(ex: Any, ref: str) -> Any:
+    """``ex`` shown and logged under the reference that reaches it (``slides#mipmap``)."""
+    from cgtutor.sheets.sheet import Exercise
+
+    return Exercise(ref, ex.kind, ex.params, ex.lang, ex.seed, ex.student, ex.variant)
+
+
 def _table(caption: str, header: list[str], rows: list[list[str]]) -> Any:
     from cgtutor.kinds.base import Figure
 
@@ -159,7 +209,7 @@ def _num(x: float, lang: str) -> str:
 
 
 @click.command("practice")
-@click.argument("kinds", nargs=-1)
+@click.argument("what", nargs=-1, metavar="[KIND|SHEET|REF]...")
 @lang_option()
 @click.option(
     "--seed",
@@ -168,21 +218,22 @@ def _num(x: float, lang: str) -> str:
     help="Seed of the first exercise (the next ones follow from it).",
 )
 @click.option(
-    "--count", type=click.IntRange(1, 1000), default=5, show_default=True,
-    help="How many exercises.",
+    "--count", type=click.IntRange(1, 1000), default=None,
+    help="How many exercises of the kinds (default 5; a sheet's: all of them).",
 )  # fmt: skip
 @click.option("--steps", is_flag=True, help="Ask each exercise step by step (follow-through).")
 @click.option(
-    "--attempts", type=click.IntRange(1, 20), default=3, show_default=True,
-    help="Answers allowed per exercise (and per step).",
+    "--attempts", type=click.IntRange(1, 20), default=None,
+    help="Answers allowed per exercise (and per step); default 3, or the sheet's.",
 )  # fmt: skip
 @click.option(
-    "--penalty", type=click.FloatRange(0, 1), default=0.25, show_default=True,
-    help="What each further attempt costs, as a share of the score.",
+    "--penalty", type=click.FloatRange(0, 1), default=None,
+    help="What each further attempt costs, as a share of the score; default 0.25, or the "
+    "sheet's.",
 )  # fmt: skip
 @click.option(
-    "--hint-cost", type=click.FloatRange(0, 1), default=0.0, show_default=True,
-    help="What each hint level costs, as a share of the score.",
+    "--hint-cost", type=click.FloatRange(0, 1), default=None,
+    help="What each hint level costs, as a share of the score; default 0, or the sheet's.",
 )  # fmt: skip
 @click.option(
     "--json", "as_json", is_flag=True,
@@ -194,25 +245,29 @@ def _num(x: float, lang: str) -> str:
     help="Also write the session's log as JSON to FILE.",
 )  # fmt: skip
 def practice_cmd(
-    kinds: tuple[str, ...],
+    what: tuple[str, ...],
     lang: str | None,
     seed: int | None,
-    count: int,
+    count: int | None,
     steps: bool,
-    attempts: int,
-    penalty: float,
-    hint_cost: float,
+    attempts: int | None,
+    penalty: float | None,
+    hint_cost: float | None,
     as_json: bool,
     log_file: str | None,
 ) -> None:
     """Practise: exercise, answer, feedback, another attempt; 'h' for hints that escalate,
     'x' step by step, 's' for the solution, 'n' another variant, 'q' to quit.
 
-    Piped into standard input, one line is one input (a session can be replayed).
+    WHAT is exercise kinds (generated variants, by default every kind), a sheet (a FILE or a
+    shipped sheet such as slides: all its exercises, with the sheet's practice settings), or
+    exercise references (FILE#ID, slides#mipmap, KIND@SEED). Piped into standard input, one
+    line is one input (a session can be replayed).
 
     \b
     Examples:
         cgtutor practice diffuse mipmap --lang en
+        cgtutor practice slides
         cgtutor practice diffuse --steps --seed 7
         printf '0.5 0.5 0.5\\nq\\n' | cgtutor practice diffuse --seed 7 --lang en
     """
@@ -221,19 +276,27 @@ def practice_cmd(
 
     from cgtutor.cli.render import make_console
     from cgtutor.kinds import get_kind, kind_names
-    from cgtutor.tutor import Session, Settings
+    from cgtutor.tutor import Session
+    from cgtutor.tutor.session import settings_of
 
-    names = list(kinds) or kind_names()
+    kinds, plan_items, sheet, sheet_lang = _plan(what)
+    names = kinds or ([] if plan_items else kind_names())
     for n in names:
         get_kind(n)  # unknown kinds fail before the first question
-    lg = lang or "de"
+    lg = lang or sheet_lang or "de"
     base = secrets.randbelow(10**6) if seed is None else seed
-    plan = [(names[i % len(names)], base + i) for i in range(count)]
+    n_kinds = 5 if count is None else count
+    plan: list[Any] = list(plan_items)
+    if count is not None and plan:
+        plan = plan[:count]
+    plan += [(names[i % len(names)], base + i) for i in range(n_kinds)] if names else []
     con = make_console(stderr=as_json)
     stream = sys.stdin
     tty = bool(stream is not None and not stream.closed and stream.isatty())
     term = RichTerminal(con, lg, tty=tty, err=as_json)
-    settings = Settings(attempts=attempts, penalty=penalty, hint_cost=hint_cost, steps=steps)
+    settings = settings_of(
+        sheet, attempts=attempts, penalty=penalty, hint_cost=hint_cost, steps=steps or None
+    )
     log = Session(term, plan, lang=lg, settings=settings).run()
     data = json.dumps(log.to_json(), ensure_ascii=False, indent=2)
     if log_file is not None:

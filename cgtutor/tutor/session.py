@@ -204,13 +204,45 @@ class _QuitError(Exception):
         self.how = how
 
 
+#: One exercise of a session: a generated variant (kind, seed), or an exercise of a sheet.
+PlanItem = tuple[str, int] | Exercise
+
+
+def settings_of(sheet: Any, **given: Any) -> Settings:
+    """The practice settings of ``sheet`` (its top-level ``practice`` table: ``attempts``,
+    ``penalty``, ``hint_cost``), with the ``given`` ones (not None) taking precedence."""
+    from cgtutor.errors import SheetError
+
+    raw = sheet.meta.get("practice", {}) if sheet is not None else {}
+    if not isinstance(raw, dict):
+        raise SheetError("must be a table, e.g. practice = { attempts = 3 }", file=sheet.path,
+                         field="practice")  # fmt: skip
+    values: dict[str, Any] = {}
+    for key, v in raw.items():
+        if key == "attempts" and isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 20:
+            values[key] = v
+        elif key in ("penalty", "hint_cost") and isinstance(v, int | float) \
+                and not isinstance(v, bool) and 0 <= v <= 1:  # fmt: skip
+            values[key] = float(v)
+        else:
+            raise SheetError(
+                "expected attempts (a whole number from 1 to 20), penalty and hint_cost "
+                f"(numbers from 0 to 1); got {key} = {v!r}",
+                file=sheet.path,
+                field=f"practice.{key}",
+            )
+    values.update({k: v for k, v in given.items() if v is not None})
+    return Settings(**values)
+
+
 class Session:
-    """One practice session over ``plan``: a list of (kind, seed) to practise in order."""
+    """One practice session over ``plan``: generated variants (kind, seed) or exercises of a
+    sheet, in order."""
 
     def __init__(
         self,
         term: Terminal,
-        plan: Sequence[tuple[str, int]],
+        plan: Sequence[PlanItem],
         *,
         lang: str = "de",
         settings: Settings | None = None,
@@ -221,7 +253,8 @@ class Session:
         self.lang = lang
         self.settings = settings or Settings()
         self.log = SessionLog(lang=lang, settings=self.settings)
-        self._extra = extra_seed or (lambda kind, k: self.plan[0][1] + len(plan) + k)
+        first = next((p[1] for p in self.plan if isinstance(p, tuple)), 0)
+        self._extra = extra_seed or (lambda kind, k: first + len(plan) + k)
         self._extras = 0
 
     # -- the texts ---------------------------------------------------------------------
@@ -273,8 +306,9 @@ class Session:
         i = 0
         try:
             while i < len(queue):
-                kind, seed = queue[i]
-                again = self._exercise(kind, seed, i + 1, len(queue))
+                item = queue[i]
+                kind = item.kind if isinstance(item, Exercise) else item[0]
+                again = self._exercise(item, i + 1, len(queue))
                 if again:
                     self._extras += 1
                     queue.insert(i + 1, (kind, self._extra(kind, self._extras)))
@@ -284,10 +318,14 @@ class Session:
         self.term.summary(self.log)
         return self.log
 
-    def _exercise(self, kind_name: str, seed: int, index: int, total: int) -> bool:
+    def _exercise(self, item: PlanItem, index: int, total: int) -> bool:
         """Practise one exercise; True when the student asks for another variant."""
+        if isinstance(item, Exercise):
+            ex = item
+        else:
+            ex = generate(item[0], item[1], lang=self.lang)
+        kind_name = ex.kind
         kind = get_kind(kind_name)
-        ex = generate(kind_name, seed, lang=self.lang)
         st = kind.statement(ex.params, self.lang)
         log = ExerciseLog(ref=ex.id, kind=kind_name, title=kind.title(self.lang))
         self.log.exercises.append(log)
