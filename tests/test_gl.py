@@ -271,7 +271,7 @@ def crossing_triangles() -> npt.NDArray[np.float64]:
     strict=True,
     reason="Mesa clips triangles that leave the viewport; the clipped vertices snap to the "
     "1/256 grid and move the edge by up to 1/512 px, so centres that close to an edge can "
-    "flip. shading.coverage models no clipping (README: Checked against real OpenGL).",
+    "flip. shading.coverage models no clipping (docs/opengl.md).",
 )
 def test_coverage_triangles_crossing_the_viewport_border() -> None:
     assert_same_coverage(crossing_triangles(), 16, 16)
