@@ -362,6 +362,16 @@ def test_seeds_are_ascii_digits(ref, run):
     _one_line(res)
 
 
+@pytest.mark.parametrize("seed", ["٣", "１", "+7", "7_0", "-1", "9223372036854775808", "0x1"])
+@pytest.mark.parametrize("cmd", ["new", "practice", "sheet"])
+def test_seed_options_are_ascii_digits(seed, cmd, run):
+    # was: `cgtutor new mipmap --seed ٣` made mipmap@3 (click's int() takes Unicode digits)
+    args = {"new": ("new", "mipmap"), "practice": ("practice", "mipmap"),
+            "sheet": ("sheet", "--kind", "mipmap")}[cmd]  # fmt: skip
+    res = run(*args, "--seed", seed, input="q\n")
+    assert res.exit_code == 2 and "is not a whole number from 0 to" in res.stderr, res.output
+
+
 @pytest.mark.parametrize(
     ("body", "field"),
     [

@@ -16,6 +16,7 @@ from cgtutor.cli.options import (
     EXIT_CORRECT,
     EXIT_INCORRECT,
     EXIT_USAGE,
+    SEED,
     force_option,
     lang_option,
     refuse_existing,
@@ -139,7 +140,7 @@ def list_cmd(lang: str | None) -> None:
 @click.argument("kind")
 @click.option(
     "--seed",
-    type=click.IntRange(0, 2**63 - 1),
+    type=SEED,
     default=None,
     help="Seed of the variant (default: a random one, printed).",
 )

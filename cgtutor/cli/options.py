@@ -58,3 +58,24 @@ def secret_option(help: str = SECRET_HELP, *, must_exist: bool = True) -> Callab
         metavar="FILE",
         help=help,
     )
+
+
+class SeedType(click.ParamType):
+    """A seed: ASCII digits only, 0 … 2^63 − 1 (``int()`` alone would take ``'٣'`` and
+    ``'²'``-free Unicode digits, and ``+7`` or ``7_0``; references take ASCII digits only)."""
+
+    name = "seed"
+    MAX = 2**63 - 1
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            text = str(value)
+        else:
+            text = str(value).strip()
+        if not (text.isascii() and text.isdigit()) or len(text) > 19 or int(text) > self.MAX:
+            self.fail(f"{value!r} is not a whole number from 0 to {self.MAX}", param, ctx)
+        return int(text)
+
+
+#: The ``--seed`` option's type, shared by new, practice and sheet.
+SEED = SeedType()

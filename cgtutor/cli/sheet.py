@@ -11,7 +11,7 @@ from pathlib import Path
 
 import click
 
-from cgtutor.cli.options import force_option, lang_option, refuse_existing, secret_option
+from cgtutor.cli.options import SEED, force_option, lang_option, refuse_existing, secret_option
 
 #: Folder for the key and the worked solutions (relative to the working directory).
 DEFAULT_SOLUTIONS_DIR = "solutions"
@@ -27,7 +27,7 @@ DEFAULT_SOLUTIONS_DIR = "solutions"
 )
 @click.option(
     "--seed",
-    type=click.IntRange(0, 2**63 - 1),
+    type=SEED,
     default=None,
     help="Seed of the sheet (default: a random one, recorded in the sheet).",
 )
