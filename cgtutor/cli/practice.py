@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from cgtutor.cli.options import lang_option
+from cgtutor.cli.options import SEED, lang_option
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -213,7 +213,7 @@ def _num(x: float, lang: str) -> str:
 @lang_option()
 @click.option(
     "--seed",
-    type=click.IntRange(0, 2**63 - 1),
+    type=SEED,
     default=None,
     help="Seed of the first exercise (the next ones follow from it).",
 )
