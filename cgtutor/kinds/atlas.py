@@ -92,7 +92,7 @@ STEP_TITLES = {
     "nearest": ("Texel (i, j) bei GL_NEAREST", "Texel (i, j) under GL_NEAREST"),
     "linear": ("Spalten i₀, i₁ und Zeilen j₀, j₁ bei GL_LINEAR",
                "Columns i₀, i₁ and rows j₀, j₁ under GL_LINEAR"),
-    "mip": ("Saubere Mip-Stufen D", "Clean mip levels D"),
+    "mip": ("Saubere Mip-Map-Stufen D", "Clean mip levels D"),
     "answer": ("Ergebnis", "Result"),
 }  # fmt: skip
 STEP_LABELS = {
@@ -465,7 +465,7 @@ class AtlasKind(Kind):
         text = tr(
             lang,
             de=f"Ein Textur-Atlas ist {big_w}×{big_h} Texel groß. Eine Teiltextur von {w}×{h} "
-            f"Texeln beginnt bei Texel ({u0}, {v0}) (Spalte, Zeile). Der Sampler verwendet "
+            f"Texeln beginnt bei Texel ({u0}; {v0}) (Spalte, Zeile). Der Sampler verwendet "
             f"{ex.wrap}. Für die Texturkoordinaten (u, v) = {uv} der Teiltextur: Berechnen Sie "
             "die Atlas-Koordinaten (u', v'), das Texel (i, j) des Atlas, das GL_NEAREST liest, "
             "und die Spalten i₀, i₁ = i₀ + 1 und Zeilen j₀, j₁ = j₀ + 1, die GL_LINEAR mischt.",
@@ -479,7 +479,7 @@ class AtlasKind(Kind):
             text += " " + tr(
                 lang,
                 de=f"Um die Teiltextur liegt ein Rand (Padding) von {ex.padding} Texeln, die "
-                "zu ihr gehören (ihre Randtexel wiederholt). Die Mip-Stufen entstehen mit dem "
+                "zu ihr gehören (ihre Randtexel wiederholt). Die Mip-Map-Stufen entstehen mit dem "
                 "2×2-Boxfilter. Wie viele Stufen D, ab Stufe 0, enthalten in jedem Texel, das die "
                 "Teiltextur überdeckt, nur Texel der Teiltextur oder ihres Rands?",
                 en=f"Around the sub-texture lies a padding of {ex.padding} texels that belong to "
@@ -673,7 +673,7 @@ KIND = AtlasKind(
             "GL_REPEAT repeats the whole atlas, not the sub-texture.",
         ),
         "mip-all-clean": (
-            "Nicht jede Mip-Stufe bleibt sauber: ein Texel der Stufe d mittelt einen "
+            "Nicht jede Mip-Map-Stufe bleibt sauber: ein Texel der Stufe d mittelt einen "
             "2^d×2^d-Block, der über den Rand der Teiltextur hinausreichen kann.",
             "Not every mip level stays clean: a texel of level d averages a 2^d×2^d block, "
             "which can reach past the sub-texture's border.",

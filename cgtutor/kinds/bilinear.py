@@ -665,7 +665,7 @@ KIND = BilinearKind(
             "four texels by their weights.",
         ),
         "weights-reversed": (
-            "Die Gewichte sitzen auf den falschen Texeln: α gehört zu i1 (das Texel, dem u "
+            "Die Gewichte sitzen auf den falschen Texeln: α gehört zu i1 (dem Texel, dem u "
             "näher kommt, je größer α), 1 − α zu i0; ebenso β zu j1.",
             "The weights sit on the wrong texels: α belongs to i1 (the texel u approaches as α "
             "grows), 1 − α to i0; likewise β to j1.",

@@ -116,7 +116,7 @@ REQUIRED = frozenset({"no-renormalize", "height-sign", "unperturbed-diffuse"})
 CORRECT = "correct"
 OPTIONS: dict[str, tuple[str, str]] = {
     CORRECT: (
-        "Gouraud-Shading wertet das Beleuchtungsmodell nur an den Eckpunkten aus, mit deren "
+        "Gouraud Shading wertet das Beleuchtungsmodell nur an den Eckpunkten aus, mit deren "
         "Normalen, und interpoliert die Farben. Die gestörten Normalen N' entstehen aber erst "
         "je Pixel aus der Höhenkarte; sie gehen in keine Beleuchtungsrechnung ein.",
         "Gouraud shading evaluates the lighting model only at the vertices, with their "
@@ -124,23 +124,23 @@ OPTIONS: dict[str, tuple[str, str]] = {
         "the height map; they never enter a lighting computation.",
     ),
     "gouraud-interpolates-normals": (
-        "Gouraud-Shading interpoliert die Normalen, normiert sie aber nicht, so dass die "
+        "Gouraud Shading interpoliert die Normalen, normiert sie aber nicht, so dass die "
         "gestörten Normalen zu kurz werden.",
         "Gouraud shading interpolates the normals but does not normalise them, so the "
         "perturbed normals come out too short.",
     ),
     "bump-moves-vertices": (
-        "Bump Mapping verschiebt die Eckpunkte, Gouraud-Shading rechnet aber mit den "
+        "Bump Mapping verschiebt die Eckpunkte, Gouraud Shading rechnet aber mit den "
         "ursprünglichen Positionen.",
         "Bump mapping moves the vertices, but Gouraud shading computes with the original "
         "positions.",
     ),
     "gouraud-no-textures": (
-        "Gouraud-Shading kann überhaupt keine Texturen verwenden, also auch keine Höhenkarte.",
+        "Gouraud Shading kann überhaupt keine Texturen verwenden, also auch keine Höhenkarte.",
         "Gouraud shading cannot use textures at all, so no height map either.",
     ),
     "bump-specular-only": (
-        "Bump Mapping ändert nur den spekularen Anteil, und Gouraud-Shading lässt den "
+        "Bump Mapping ändert nur den spekularen Anteil, und Gouraud Shading lässt den "
         "spekularen Anteil weg.",
         "Bump mapping changes only the specular term, and Gouraud shading leaves the specular "
         "term out.",
@@ -198,7 +198,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "The light direction l was not normalised. The cosine takes L = l/|l| of length 1.",
     ),
     "gouraud-interpolates-normals": (
-        "Normalen interpolieren (und normieren) ist Phong-Shading. Gouraud-Shading "
+        "Normalen interpolieren (und normieren) ist Phong Shading. Gouraud Shading "
         "interpoliert die an den Eckpunkten berechneten Farben.",
         "Interpolating (and normalising) normals is Phong shading. Gouraud shading "
         "interpolates the colours computed at the vertices.",
@@ -216,7 +216,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "model is evaluated.",
     ),
     "bump-specular-only": (
-        "Die gestörte Normale ändert auch den diffusen Anteil (N'·L), und Gouraud-Shading "
+        "Die gestörte Normale ändert auch den diffusen Anteil (N'·L), und Gouraud Shading "
         "kann den spekularen Anteil an den Eckpunkten sehr wohl berechnen.",
         "The perturbed normal changes the diffuse term too (N'·L), and Gouraud shading can "
         "well compute the specular term at the vertices.",
@@ -587,7 +587,7 @@ class BumpKind(Kind):
         text = tr(
             lang,
             de=f"Eine ebene Fläche hat die Tangente T = {T}, die Bitangente B = {B} und die "
-            f"Normale N = T × B = {N}. Eine Bump Map gibt die Höhen h[i, j] auf einem Gitter "
+            f"Normale N = T × B = {N}. Eine Bump Map enthält die Höhen h[i, j] auf einem Gitter "
             "(Tabelle; Spalte i entlang u, also T, Zeile j entlang v, also B; Gitterabstand 1).\n"
             f"Berechnen Sie am Gitterpunkt (i, j) = {ij} h_u und h_v mit {name_de} ({f_de}), "
             "die gestörte Normale N' = normalize(N − h_u·T − h_v·B) (Blinn) und den diffusen "
@@ -700,7 +700,7 @@ class BumpKind(Kind):
                 decimal=num(d, lang, places),
                 note=tr(
                     lang,
-                    de="Gouraud-Shading könnte das nicht zeigen: N' gibt es nur je Pixel.",
+                    de="Gouraud Shading könnte das nicht zeigen: N' gibt es nur je Pixel.",
                     en="Gouraud shading could not show this: N' exists per pixel only.",
                 ),
             ),  # fmt: skip
@@ -777,7 +777,7 @@ def _choice_statement(params: Mapping[str, Any], lang: str) -> Statement:
     text = tr(
         lang,
         de="Ein Dreiecksnetz trägt eine Bump Map (eine Höhenkarte, aus der die gestörte "
-        "Normale N' = normalize(N − h_u·T − h_v·B) gebildet wird). Warum zeigt Gouraud-"
+        "Normale N' = normalize(N − h_u·T − h_v·B) gebildet wird). Warum zeigt Gouraud "
         "Shading die Beulen nicht?\n" + "\n".join(lines),
         en="A triangle mesh carries a bump map (a height map from which the perturbed normal "
         "N' = normalize(N − h_u·T − h_v·B) is formed). Why does Gouraud shading not show the "
@@ -817,7 +817,7 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
             substitution=tr(
                 lang,
                 de="Je Pixel aus der Höhenkarte (h_u, h_v am Fragment). Nur "
-                "Beleuchtung je Pixel (Phong-Shading) kann sie zeigen.",
+                "Beleuchtung je Pixel (Phong Shading) kann sie zeigen.",
                 en="Per pixel, from the height map (h_u, h_v at the fragment). "
                 "Only per-pixel lighting (Phong shading) can show it.",
             ),

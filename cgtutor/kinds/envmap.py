@@ -787,7 +787,7 @@ class EnvmapKind(Kind):
                         exact=f"({int(i)}, {int(j)})",
                         note=tr(
                             lang,
-                            de="Mesa begrenzt auf Cube-Maps immer auf den Rand "
+                            de="Mesa begrenzt bei Cube-Maps immer auf den Rand "
                             "(GL_CLAMP_TO_EDGE), gleich welcher Wrap-Modus eingestellt ist.",
                             en="Mesa clamps to the edge on cube maps whatever the wrap mode.",
                         ),

@@ -670,7 +670,7 @@ class GouraudKind(Kind):
                 + tr(
                     lang,
                     de=f"An den Ecken sind die Farben gegeben (Tabelle). Welche Farbe erhält der "
-                    f"Pixel ({i}, {j}) mit dem Mittelpunkt {xc}? Interpolieren Sie {how}.",
+                    f"Pixel ({i}; {j}) mit dem Mittelpunkt {xc}? Interpolieren Sie {how}.",
                     en=f"The colours at the corners are given (table). Which colour does pixel "
                     f"({i}, {j}) with centre {xc} get? Interpolate {how}.",
                 )
@@ -728,10 +728,11 @@ class GouraudKind(Kind):
                     f"jedem Punkt gleich). r_d = {point_text(h.r_d, lang)}, r_s = "
                     f"{point_text(h.r_s, lang)}, m = {h.m}, Lichtfarbe "
                     f"{point_text(h.color, lang)}. "
-                    f"Betrachtet wird der Pixel ({i}, {j}) mit dem Mittelpunkt {xc}. {ask} "
+                    f"Betrachtet wird der Pixel ({i}; {j}) mit dem Mittelpunkt {xc}. {ask} "
                     "(Phong Shading: die Normalen werden interpoliert und normiert, beleuchtet "
                     "wird "
-                    "am Pixel; spekular gilt die OpenGL-Regel: kein Glanzlicht für N·L ≤ 0.)",
+                    "am Pixel; für den spekularen Anteil gilt die OpenGL-Regel: kein Glanzlicht "
+                    "für N·L ≤ 0.)",
                     en=f"At the corners the Phong model (diffuse + specular, no ambient term) is "
                     f"evaluated with the vertex normals of the table. Light and observer are far "
                     f"away: the direction to the light is l = {point_text(h.l, lang)}, to the "

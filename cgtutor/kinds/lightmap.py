@@ -155,7 +155,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "four nearest texels are blended with the weights α and β.",
     ),
     "no-half-texel": (
-        "Der halbe Texel fehlt: bei GL_LINEAR liegt die Texelmitte bei i + ½, also "
+        "Das halbe Texel fehlt: bei GL_LINEAR liegt die Texelmitte bei i + ½, also "
         "u = s·w − ½ (ebenso v = t·h − ½), nicht u = s·w.",
         "The half texel is missing: under GL_LINEAR a texel's centre lies at i + ½, so "
         "u = s·w − ½ (likewise v = t·h − ½), not u = s·w.",

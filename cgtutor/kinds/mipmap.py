@@ -882,8 +882,8 @@ class MipmapKind(Kind):
             )
         rule = tr(
             lang,
-            de="Jeder Texel einer Stufe ist der Mittelwert des 2×2-Blocks der vorigen Stufe "
-            "(Stufe 0 ist die Textur): der Texel in Spalte i und Zeile j der Stufe d ist "
+            de="Jedes Texel einer Stufe ist der Mittelwert des 2×2-Blocks der vorigen Stufe "
+            "(Stufe 0 ist die Textur): das Texel in Spalte i und Zeile j der Stufe d ist "
             "¼ (C_{d−1}[2i,2j] + C_{d−1}[2i+1,2j] + C_{d−1}[2i,2j+1] + C_{d−1}[2i+1,2j+1]). "
             "Wie auf den Folien läuft der erste Index über die Breite (die Spalten), der zweite "
             "über die Zeilen; Zeile 0 ist oben.",
@@ -979,7 +979,7 @@ class MipmapKind(Kind):
         )
         gl_note = tr(
             lang,
-            de="OpenGL überlässt das Filter von glGenerateMipmap der Implementierung („a box "
+            de="OpenGL überlässt den Filter von glGenerateMipmap der Implementierung („a box "
             "filter is recommended“). Mesas 8-Bit-Pfad mischt gerundet, blend(a, b) = "
             "(128·a + 128·b + 128) >> 8, erst in jeder Zeile des Blocks, dann die beiden "
             f"Zeilenergebnisse; er ergibt hier {mesa_txt}.",
@@ -1045,7 +1045,7 @@ KIND = MipmapKind(
         ),
         MISSING_LAST_LEVEL: (
             "Die Antwort endet eine Stufe zu früh: die letzte gefragte Stufe fehlt (sind alle "
-            "Stufen gefragt, ist das die kleinste, ein einzelner Texel). Bewertet sind die "
+            "Stufen gefragt, ist das die kleinste, ein einzelnes Texel). Bewertet sind die "
             "angegebenen Stufen.",
             "The answer stops one level early: the last level asked is missing (when all "
             "levels are asked, that is the smallest, a single texel). The levels given are "

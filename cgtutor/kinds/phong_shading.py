@@ -555,7 +555,7 @@ class PhongShadingKind(Kind):
             f"Flächennormale {point_text(s.face, lang)}) hat an den Ecken die Normalen der "
             f"Tabelle. Licht und Beobachter sind weit entfernt: die Richtung zum Licht ist "
             f"l = {point_text(h.l, lang)}{eye_de} (an jedem Punkt gleich, noch zu normieren), "
-            f"Lichtfarbe {point_text(h.color, lang)}. Berechnen Sie für den Pixel ({i}, {j}) "
+            f"Lichtfarbe {point_text(h.color, lang)}. Berechnen Sie für den Pixel ({i}; {j}) "
             f"mit dem Mittelpunkt {xc} mit Phong Shading {term_de}. {ask_de}",
             en=f"A triangle with the corners {corners} (window coordinates in pixels, y up; face "
             f"normal {point_text(s.face, lang)}) has the vertex normals of the table. Light and "

@@ -360,7 +360,7 @@ class ShadingCountKind(Kind):
                 key=(gouraud,), mistakes=pick(e_gouraud, [Misconception("gouraud-once", (flat,))]),
             ),
             TutorStep(
-                name="pixels", title_de="bedeckte Pixel (Mittelpunkt im Dreieck)",
+                name="pixels", title_de="Bedeckte Pixel (Mittelpunkt im Dreieck)",
                 title_en="covered pixels (centre inside the triangle)", expected=e_pixels,
                 key=(n,),
                 mistakes=pick(

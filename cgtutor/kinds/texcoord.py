@@ -309,7 +309,7 @@ class TexcoordKind(Kind):
         wrong = _raw_misconceptions(params, lam_own)
         return (
             TutorStep(
-                name="lam", title_de="baryzentrische Koordinaten λ_a, λ_b, λ_c von x",
+                name="lam", title_de="Baryzentrische Koordinaten λ_a, λ_b, λ_c von x",
                 title_en="barycentric coordinates λ_a, λ_b, λ_c of x", expected=e_lam, key=lam,
                 mistakes=tuple(_nonzero(keep_distinct(e_lam, unnorm))),
             ),

@@ -1174,9 +1174,9 @@ KIND = TextureMappingKind(
             "this answer shows no working; it earns no credit.",
         ),
         "uv-swapped": (
-            "u und v sind vertauscht: s läuft entlang der Spalten (nach rechts), t entlang der "
+            "s und t sind vertauscht: s läuft entlang der Spalten (nach rechts), t entlang der "
             "Zeilen (nach oben).",
-            "u and v are swapped: s runs along the columns (to the right), t along the rows "
+            "s and t are swapped: s runs along the columns (to the right), t along the rows "
             "(upwards).",
         ),
         "clamp-for-repeat": (

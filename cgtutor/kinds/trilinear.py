@@ -358,7 +358,8 @@ class TrilinearKind(Kind):
             lang,
             de=f"Eine Textur mit {p.n} × {p.n} Texeln (Grauwerte, Tabelle) hat eine vollständige "
             "Mip-Map; jede Stufe entsteht aus der vorigen mit dem 2×2-Boxfilter der Folien "
-            "(Mittelwert von vier Texeln). Ein Pixel wird mit GL_LINEAR_MIPMAP_LINEAR an "
+            "(Mittelwert von vier Texeln). Für einen Pixel wird die Textur mit "
+            "GL_LINEAR_MIPMAP_LINEAR an "
             f"(s; t) = ({num(p.s, lang)}; {num(p.t, lang)}) gelesen, Wrap-Modus {p.mode}.{border} "
             f"Sein Skalierungsfaktor ist ρ = 2^{num(p.lam, lang)} ≈ {num(rho, lang, 3)} Texel "
             "pro Pixel (so angegeben, damit λ = log₂ ρ exakt ist). Geben Sie die beiden "

@@ -679,7 +679,7 @@ KIND = WrapKind(
         ),
         "negative-mod": (
             "Für negative s wurden bei GL_REPEAT einfach die Nachkommastellen genommen (wie "
-            "C's fmod): richtig ist s − ⌊s⌋, das für negative s von der anderen Seite zählt.",
+            "fmod in C): richtig ist s − ⌊s⌋, das für negative s von der anderen Seite zählt.",
             "For negative s under GL_REPEAT the digits after the point were used (like C's "
             "fmod): the rule is s − ⌊s⌋, which counts from the other side for negative s.",
         ),
