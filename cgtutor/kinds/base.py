@@ -25,7 +25,7 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -54,6 +54,25 @@ HINT_LINES = 8
 
 #: A value in an answer key: exact where the inputs are exact, else a float.
 Number = Fraction | float
+
+
+def memoised(
+    memo: dict[str, Any], params: Mapping[str, Any], build: Callable[[Any], Any], size: int
+) -> Any:
+    """``build(params)``, remembered in ``memo`` under the parameters' canonical JSON text (a
+    frozen key: later changes to ``params`` are seen; ``build`` gets a fresh copy), keeping the
+    ``size`` most recently used (the dict's order is the recency order). The one memo rule
+    of the kinds' keys, null answers and shared computations."""
+    import json
+
+    key = json.dumps(params, sort_keys=True, default=str)
+    hit = memo.pop(key, None)
+    if hit is None:
+        hit = build(json.loads(key))
+        if len(memo) >= size:
+            del memo[next(iter(memo))]
+    memo[key] = hit  # (re)inserted last
+    return hit
 
 
 def tr(lang: str, *, de: str, en: str) -> str:
@@ -352,17 +371,8 @@ class Kind:
         canonical JSON text (a frozen key: later changes to ``params`` are seen), since
         checking one answer asks for the key and every misconception. The work is
         :meth:`compute`'s."""
-        import json
-
-        key = json.dumps(params, sort_keys=True, default=str)
         memo = self.__dict__.setdefault("_solved", {})
-        hit = memo.pop(key, None)
-        if hit is None:
-            hit = self.compute(json.loads(key))
-            if len(memo) >= self.SOLVE_CACHE:
-                del memo[next(iter(memo))]
-        memo[key] = hit  # (re)inserted last: the dict's order is the recency order
-        return hit
+        return memoised(memo, params, self.compute, self.SOLVE_CACHE)
 
     def null_evidence(
         self, params: Mapping[str, Any], exp: Expected
@@ -370,13 +380,9 @@ class Kind:
         """The null answers of ``params`` and, per component, whether one of them is right
         there too ("given away"); memoised like :meth:`solve` (grading asks for every
         answer)."""
-        import json
 
-        key = json.dumps(params, sort_keys=True, default=str)
-        memo = self.__dict__.setdefault("_nulls", {})
-        hit = memo.pop(key, None)
-        if hit is None:
-            nulls = tuple(self.null_answers(params))
+        def build(p: Mapping[str, Any]) -> tuple[tuple[Misconception, ...], tuple[bool, ...]]:
+            nulls = tuple(self.null_answers(p))
             n = len(exp.values)
             tol = exp.tolerance
             away = tuple(
@@ -386,11 +392,10 @@ class Kind:
                 )
                 for i in range(n)
             )
-            hit = (nulls, away)
-            if len(memo) >= self.SOLVE_CACHE:
-                del memo[next(iter(memo))]
-        memo[key] = hit
-        return hit
+            return nulls, away
+
+        memo = self.__dict__.setdefault("_nulls", {})
+        return memoised(memo, params, build, self.SOLVE_CACHE)
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         """The key and the distinct named mistakes, not memoised (kinds that implement it

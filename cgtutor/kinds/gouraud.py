@@ -58,6 +58,7 @@ from cgtutor.kinds.base import (
     Step,
     TutorStep,
     keep_distinct,
+    memoised,
     tr,
 )
 from cgtutor.kinds.text import num, point_text
@@ -198,16 +199,8 @@ def _is_highlight(params: Mapping[str, Any]) -> bool:
 def solved(params: Mapping[str, Any]) -> Solved:
     """:class:`Solved` for params, memoised on their canonical JSON text (the generator,
     the key, the null answers and the steps all ask for it)."""
-    import json
-
-    key = json.dumps(params, sort_keys=True, default=str)
-    hit = _SOLVED.pop(key, None)
-    if hit is None:
-        hit = Solved(json.loads(key))
-        if len(_SOLVED) >= SOLVED_CACHE:
-            del _SOLVED[next(iter(_SOLVED))]
-    _SOLVED[key] = hit
-    return hit
+    solved_: Solved = memoised(_SOLVED, params, Solved, SOLVED_CACHE)
+    return solved_
 
 
 #: Entries of the memo of :func:`solved` (least recently used out first).
