@@ -43,6 +43,7 @@ from typing import Any
 
 from cgtutor.answers import Tolerance
 from cgtutor.errors import DomainError, SheetError
+from cgtutor.kinds import choice
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
@@ -113,7 +114,7 @@ MAX_TRIES = 400
 REQUIRED = frozenset({"no-renormalize", "height-sign", "unperturbed-diffuse"})
 
 # -- the Gouraud question --------------------------------------------------------------------
-CORRECT = "correct"
+CORRECT = choice.CORRECT
 OPTIONS: dict[str, tuple[str, str]] = {
     CORRECT: (
         "Gouraud Shading wertet das Beleuchtungsmodell nur an den Eckpunkten aus, mit deren "
@@ -147,8 +148,15 @@ OPTIONS: dict[str, tuple[str, str]] = {
     ),
 }
 DEFAULT_OPTIONS = tuple(OPTIONS)
-LETTERS = "ABCDEFGH"
-MIN_WRONG_OPTIONS = 3
+#: The question's text (German, English); the options follow it.
+QUESTION = (
+    "Ein Dreiecksnetz trägt eine Bump Map (eine Höhenkarte, aus der die gestörte "
+    "Normale N' = normalize(N − h_u·T − h_v·B) gebildet wird). Warum zeigt Gouraud "
+    "Shading die Beulen nicht?",
+    "A triangle mesh carries a bump map (a height map from which the perturbed normal "
+    "N' = normalize(N − h_u·T − h_v·B) is formed). Why does Gouraud shading not show the "
+    "bumps?",
+)
 
 MESSAGES: dict[str, tuple[str, str]] = {
     "no-renormalize": (
@@ -340,14 +348,6 @@ def _value_expected(params: Mapping[str, Any]) -> Expected:
                     rows=ROWS, parts=PARTS)  # fmt: skip
 
 
-def _choice_expected(params: Mapping[str, Any]) -> Expected:
-    opts = list(params["options"])
-    return Expected(
-        values=(Fraction(opts.index(CORRECT)),), labels=("choice",),
-        tolerance=Tolerance.absolute(0), choices=tuple(LETTERS[: len(opts)]), integer=True,
-    )  # fmt: skip
-
-
 def _coincide(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
     return len(a) == len(b) and all(
         abs(float(x) - float(y)) <= SEPARATION * float(tol.band(Fraction(float(y))))
@@ -450,7 +450,10 @@ class BumpKind(Kind):
                              exercise=exercise, field="question")  # fmt: skip
         if q == GOURAUD:
             schema.no_unknown(params, CHOICE_FIELDS, exercise=exercise)
-            return {"question": GOURAUD, "options": _options(params, exercise)}
+            return {
+                "question": GOURAUD,
+                "options": choice.validate_options(params, DEFAULT_OPTIONS, exercise=exercise),
+            }
         schema.no_unknown(params, VALUE_FIELDS, exercise=exercise)
         raw = schema.require(params, "heights", exercise=exercise)
         if (not isinstance(raw, Sequence) or isinstance(raw, str)
@@ -512,10 +515,8 @@ class BumpKind(Kind):
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         if params.get("question") == GOURAUD:
-            exp = _choice_expected(params)
-            wrong = [Misconception(o, (Fraction(k),)) for k, o in enumerate(params["options"])
-                     if o != CORRECT]  # fmt: skip
-            return exp, tuple(wrong)
+            exp = choice.expected(params["options"])
+            return exp, tuple(choice.mistakes(params["options"]))
         exp = _value_expected(params)
         return exp, tuple(keep_distinct(exp, _whole_mistakes(_Setup(params))))
 
@@ -573,7 +574,7 @@ class BumpKind(Kind):
     # -- texts ----------------------------------------------------------------------------
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         if params.get("question") == GOURAUD:
-            return _choice_statement(params, lang)
+            return choice.statement(QUESTION, params["options"], OPTIONS, lang)
         st = _Setup(params)
         exp = self.expected(params)
         T, B, N = (point_text(v, lang) for v in (st.T, st.B, st.N))
@@ -754,43 +755,8 @@ def _answer_format(exp: Expected, lang: str) -> str:
     )
 
 
-def _options(params: Mapping[str, Any], exercise: str | None) -> list[str]:
-    raw = params.get("options", list(DEFAULT_OPTIONS))
-    if not isinstance(raw, Sequence) or isinstance(raw, str):
-        raise SheetError("expected a list of option names", exercise=exercise, field="options")
-    out: list[str] = []
-    for k, o in enumerate(raw):
-        schema.choice(o, DEFAULT_OPTIONS, exercise=exercise, field=f"options[{k}]")
-        if o in out:
-            raise SheetError(f"{o} is listed twice", exercise=exercise, field="options")
-        out.append(o)
-    if CORRECT not in out or len(out) - 1 < MIN_WRONG_OPTIONS:
-        raise SheetError(f"the options need {CORRECT!r} and at least {MIN_WRONG_OPTIONS} others",
-                         exercise=exercise, field="options")  # fmt: skip
-    return out
-
-
-def _choice_statement(params: Mapping[str, Any], lang: str) -> Statement:
-    opts = params["options"]
-    lines = [f"{LETTERS[k]}) {tr(lang, de=OPTIONS[o][0], en=OPTIONS[o][1])}"
-             for k, o in enumerate(opts)]  # fmt: skip
-    text = tr(
-        lang,
-        de="Ein Dreiecksnetz trägt eine Bump Map (eine Höhenkarte, aus der die gestörte "
-        "Normale N' = normalize(N − h_u·T − h_v·B) gebildet wird). Warum zeigt Gouraud "
-        "Shading die Beulen nicht?\n" + "\n".join(lines),
-        en="A triangle mesh carries a bump map (a height map from which the perturbed normal "
-        "N' = normalize(N − h_u·T − h_v·B) is formed). Why does Gouraud shading not show the "
-        "bumps?\n" + "\n".join(lines),
-    )
-    letters = ", ".join(LETTERS[: len(opts)])
-    fmt = tr(lang, de=f"Antwort: ein Buchstabe ({letters}), z. B. B",
-             en=f"Answer: one letter ({letters}), e.g. B")  # fmt: skip
-    return Statement(text=text, answer_format=fmt)
-
-
 def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
-    letter = LETTERS[list(params["options"]).index(CORRECT)]
+    letter = choice.letter(params["options"])
     steps = (
         Step(
             title=tr(lang, de="Wo wird beleuchtet?", en="Where is the lighting evaluated?"),

@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Tolerance
 from cgtutor.errors import SheetError
+from cgtutor.kinds import choice
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
@@ -101,7 +102,7 @@ MAX_TRIES = 300
 REQUIRED = frozenset({"lightmap-added", "lightmap-nearest", "no-half-texel", "texel-forgotten"})
 
 # -- the Phong question ----------------------------------------------------------------------
-CORRECT = "correct"
+CORRECT = choice.CORRECT
 #: Option id -> (German, English) text. The right one first.
 OPTIONS: dict[str, tuple[str, str]] = {
     CORRECT: (
@@ -138,8 +139,16 @@ OPTIONS: dict[str, tuple[str, str]] = {
     ),
 }
 DEFAULT_OPTIONS = tuple(OPTIONS)
-LETTERS = "ABCDEFGH"
-MIN_WRONG_OPTIONS = 3
+#: The question's text (German, English); the options follow it.
+QUESTION = (
+    "Eine Light Map wird mit dem vollständigen Phong-Modell vorberechnet (ambient, "
+    "diffus und spekular, für einen Beobachter an einer festen Position) und beim Zeichnen "
+    "nur noch mit der Texelfarbe multipliziert. Was geschieht, wenn sich der Beobachter "
+    "bewegt?",
+    "A light map is precomputed with the full Phong model (ambient, diffuse and "
+    "specular, for an observer at a fixed position) and when drawing only multiplied by "
+    "the texel colour. What happens when the observer moves?",
+)
 
 MESSAGES: dict[str, tuple[str, str]] = {
     "lightmap-added": (
@@ -327,19 +336,6 @@ def _value_mistakes(params: Mapping[str, Any], light: Sequence[Fraction] | None 
 # -- the Phong question ----------------------------------------------------------------------
 
 
-def _choice_expected(params: Mapping[str, Any]) -> Expected:
-    opts = list(params["options"])
-    return Expected(
-        values=(Fraction(opts.index(CORRECT)),), labels=("choice",),
-        tolerance=Tolerance.absolute(0), choices=tuple(LETTERS[: len(opts)]), integer=True,
-    )  # fmt: skip
-
-
-def _choice_mistakes(params: Mapping[str, Any]) -> list[Misconception]:
-    return [Misconception(o, (Fraction(k),)) for k, o in enumerate(params["options"])
-            if o != CORRECT]  # fmt: skip
-
-
 # --------------------------------------------------------------------------------------------
 # the kind
 # --------------------------------------------------------------------------------------------
@@ -429,7 +425,10 @@ class LightmapKind(Kind):
                              exercise=exercise, field="question")  # fmt: skip
         if q == PHONG:
             schema.no_unknown(params, PHONG_FIELDS, exercise=exercise)
-            return {"question": PHONG, "options": _options(params, exercise)}
+            return {
+                "question": PHONG,
+                "options": choice.validate_options(params, DEFAULT_OPTIONS, exercise=exercise),
+            }
         schema.no_unknown(params, VALUE_FIELDS, exercise=exercise)
         texel = _rgb(schema.require(params, "texel", exercise=exercise), exercise, "texel")
         raw = schema.require(params, "lightmap", exercise=exercise)
@@ -484,8 +483,8 @@ class LightmapKind(Kind):
     # -- the key --------------------------------------------------------------------------
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         if params.get("question") == PHONG:
-            exp = _choice_expected(params)
-            return exp, tuple(_choice_mistakes(params))
+            exp = choice.expected(params["options"])
+            return exp, tuple(choice.mistakes(params["options"]))
         exp = _value_expected(params)
         return exp, tuple(keep_distinct(exp, _value_mistakes(params)))
 
@@ -546,7 +545,7 @@ class LightmapKind(Kind):
     # -- texts ----------------------------------------------------------------------------
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         if params.get("question") == PHONG:
-            return _phong_statement(params, lang)
+            return choice.statement(QUESTION, params["options"], OPTIONS, lang)
         texel, grid, s, t = _read(params)
         w, h = _size(grid)
         exp = self.expected(params)
@@ -711,22 +710,6 @@ def _rgb(value: Any, exercise: str | None, fld: str) -> list[int | str]:
     return [_json(c) for c in v]
 
 
-def _options(params: Mapping[str, Any], exercise: str | None) -> list[str]:
-    raw = params.get("options", list(DEFAULT_OPTIONS))
-    if not isinstance(raw, Sequence) or isinstance(raw, str):
-        raise SheetError("expected a list of option names", exercise=exercise, field="options")
-    out: list[str] = []
-    for k, o in enumerate(raw):
-        schema.choice(o, DEFAULT_OPTIONS, exercise=exercise, field=f"options[{k}]")
-        if o in out:
-            raise SheetError(f"{o} is listed twice", exercise=exercise, field="options")
-        out.append(o)
-    if CORRECT not in out or len(out) - 1 < MIN_WRONG_OPTIONS:
-        raise SheetError(f"the options need {CORRECT!r} and at least {MIN_WRONG_OPTIONS} others",
-                         exercise=exercise, field="options")  # fmt: skip
-    return out
-
-
 def _answer_format(exp: Expected, lang: str) -> str:
     places = exp.tolerance.canonical_places()
     from cgtutor.answers import format_number
@@ -742,29 +725,9 @@ def _answer_format(exp: Expected, lang: str) -> str:
     )
 
 
-def _phong_statement(params: Mapping[str, Any], lang: str) -> Statement:
-    opts = params["options"]
-    lines = [f"{LETTERS[k]}) {tr(lang, de=OPTIONS[o][0], en=OPTIONS[o][1])}"
-             for k, o in enumerate(opts)]  # fmt: skip
-    text = tr(
-        lang,
-        de="Eine Light Map wird mit dem vollständigen Phong-Modell vorberechnet (ambient, "
-        "diffus und spekular, für einen Beobachter an einer festen Position) und beim Zeichnen "
-        "nur noch mit der Texelfarbe multipliziert. Was geschieht, wenn sich der Beobachter "
-        "bewegt?\n" + "\n".join(lines),
-        en="A light map is precomputed with the full Phong model (ambient, diffuse and "
-        "specular, for an observer at a fixed position) and when drawing only multiplied by "
-        "the texel colour. What happens when the observer moves?\n" + "\n".join(lines),
-    )
-    letters = ", ".join(LETTERS[: len(opts)])
-    fmt = tr(lang, de=f"Antwort: ein Buchstabe ({letters}), z. B. B",
-             en=f"Answer: one letter ({letters}), e.g. B")  # fmt: skip
-    return Statement(text=text, answer_format=fmt)
-
-
 def _phong_explain(params: Mapping[str, Any], lang: str) -> Solution:
     opts = params["options"]
-    letter = LETTERS[opts.index(CORRECT)]
+    letter = choice.letter(opts)
     steps = (
         Step(
             title=tr(lang, de="Was hängt vom Beobachter ab?", en="What depends on the observer?"),
