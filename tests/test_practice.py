@@ -322,3 +322,18 @@ def test_practice_a_shipped_sheet_with_its_own_settings(run, tmp_path):
     assert res.exit_code == 2 and "practice.attempts" in res.stderr
     res = run("practice", "nosuch")
     assert res.exit_code == 2 and "neither a kind" in res.stderr
+
+
+@pytest.mark.parametrize("name", __import__("cgtutor.kinds", fromlist=["x"]).kind_names())
+def test_steps_session_for_every_kind(name):
+    """`practice --steps` for every kind: each step answered with its key, in German, is
+    correct at the first attempt, and the exercise scores 1."""
+    kind = get_kind(name)
+    ex = generate(name, 3, lang="de")
+    lines = [st.expected.text_for(st.key, "de") for st in kind.steps(ex.params)]
+    term = Scripted([*lines, "q"])
+    log = Session(term, [(name, 3)], lang="de", settings=Settings(steps=True)).run()
+    steps = log.exercises[0].steps
+    assert [s.name for s in steps] == [st.name for st in kind.steps(ex.params)]
+    assert all(len(s.attempts) == 1 and s.attempts[0].verdict == "correct" for s in steps)
+    assert log.exercises[0].score == 1.0 and log.exercises[0].solved
