@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from cgtutor.kinds import get_kind
+from cgtutor.kinds import get_kind, kind_names
 from cgtutor.sheets.sheet import generate
 from cgtutor.tutor import Session, Settings
 
@@ -324,7 +324,7 @@ def test_practice_a_shipped_sheet_with_its_own_settings(run, tmp_path):
     assert res.exit_code == 2 and "neither a kind" in res.stderr
 
 
-@pytest.mark.parametrize("name", __import__("cgtutor.kinds", fromlist=["x"]).kind_names())
+@pytest.mark.parametrize("name", kind_names())
 def test_steps_session_for_every_kind(name):
     """`practice --steps` for every kind: each step answered with its key, in German, is
     correct at the first attempt, and the exercise scores 1."""
