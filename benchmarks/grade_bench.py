@@ -137,9 +137,12 @@ def build_answers(path: Path, sheet_path: Path, rows: int, students: int, seed: 
 
 
 def _number(x: Any) -> str:
+    """A wrong answer's number, written with a point and two places: on the German sheet a
+    point before exactly three digits (``81.170``) is refused as ambiguous (docs/usage.md),
+    which would turn these rows into unparseable ones."""
     if isinstance(x, Fraction) and x.denominator == 1:
         return str(x.numerator)
-    return f"{float(x):.3f}"
+    return f"{float(x):.2f}"
 
 
 # -- the sympy baseline -------------------------------------------------------------------
@@ -203,7 +206,9 @@ def baseline(answers: Path, sheet_path: Path, sample: int) -> dict[str, Any]:
         except Exception:
             continue
         k = get_kind(e.kind)
-        if e.kind == "wrap" or k.expected(e.params).choices is not None:
+        # the baseline reads numbers only: no choices, no kind that reads words of its own
+        # (wrap's border, envmap's faces; Kind.fast_parse is False for those)
+        if not k.fast_parse or k.expected(e.params).choices is not None:
             continue
         key = (st if ex.endswith("-own") else "", ex)
         if key not in prepared:

@@ -26,8 +26,29 @@ def _err(msg: str, exercise: str | None, fld: str) -> SheetError:
     return SheetError(msg, exercise=exercise, field=fld)
 
 
+#: Numbers already read (an int, float, str or Fraction value → its Fraction): kinds read
+#: their parameters again for every answer they grade; a string goes through the answer
+#: grammar, and every number is checked to be writable back.
+_EXACT_READ: dict[tuple[type, Any], Fraction] = {}
+#: The cache is emptied when it holds more.
+EXACT_CACHE_MAX = 4096
+
+
 def exact(value: Any, *, exercise: str | None = None, field: str = "value") -> Fraction:
     """Read one number exactly: int, float (as written), or a string like ``"1/3"``."""
+    if isinstance(value, str | float | int | Fraction) and not isinstance(value, bool):
+        hit = _EXACT_READ.get((type(value), value))
+        if hit is not None:
+            return hit
+        out = _exact(value, exercise=exercise, field=field)
+        if len(_EXACT_READ) >= EXACT_CACHE_MAX:
+            _EXACT_READ.clear()
+        _EXACT_READ[(type(value), value)] = out
+        return out
+    return _exact(value, exercise=exercise, field=field)
+
+
+def _exact(value: Any, *, exercise: str | None, field: str) -> Fraction:
     if isinstance(value, bool):
         raise _err(f"expected a number, got {value!r}", exercise, field)
     if isinstance(value, int):
