@@ -103,6 +103,7 @@ class RichTerminal:
 
     def summary(self, log: SessionLog) -> None:
         from cgtutor.cli import render
+        from cgtutor.tutor.session import score_text
 
         rows = []
         shown = [e for e in log.exercises if e.attempts or e.steps or e.hints or e.finished]
@@ -117,7 +118,7 @@ class RichTerminal:
             if e.solution_shown:
                 how = ", ".join(x for x in (how, self.t("Lösung gezeigt", "solution shown")) if x)
             rows.append(
-                [str(k), e.ref, str(tries), str(len(e.hints)), _num(e.score, self.lang), how]
+                [str(k), e.ref, str(tries), str(len(e.hints)), score_text(e.score, self.lang), how]
             )
         self.con.print()
         if rows and not any(r[-1] for r in rows):
@@ -138,7 +139,7 @@ class RichTerminal:
                     rows,
                 ),
             )
-        total = _num(log.score, self.lang)
+        total = score_text(log.score, self.lang)
         out_of = len(log.counted)
         self.con.print(
             render.text(
@@ -201,11 +202,6 @@ def _table(caption: str, header: list[str], rows: list[list[str]]) -> Any:
     from cgtutor.kinds.base import Figure
 
     return Figure(type="table", data={"header": header, "rows": rows}, caption=caption)
-
-
-def _num(x: float, lang: str) -> str:
-    s = f"{x:.2f}"
-    return s.replace(".", ",") if lang == "de" else s
 
 
 @click.command("practice")

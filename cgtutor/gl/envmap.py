@@ -21,7 +21,6 @@ Directions are rounded to float32 before upload, as everything the driver sees.
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -36,6 +35,7 @@ from cgtutor.gl.render import (
     _render_target,
     _scratch,
     _set_uniform,
+    full_screen_quad,
 )
 
 __all__ = ["reflect_on_gpu", "sample_cube_faces", "sample_cube_map", "sample_cube_st"]
@@ -93,15 +93,6 @@ def _vectors(v: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
     return arr
 
 
-def _full_screen(ctx: Any, objects: list[Any], program: Any) -> Any:
-    quad = np.array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1], dtype=np.float32)
-    vbo = ctx.buffer(quad.tobytes())
-    objects.append(vbo)
-    vao = ctx.vertex_array(program, [(vbo, "2f", "in_pos")])
-    objects.append(vao)
-    return vao
-
-
 def reflect_on_gpu(normals: npt.ArrayLike, eyes: npt.ArrayLike) -> npt.NDArray[np.float32]:
     """GLSL's ``reflect(-E, N)`` for each pair: R = 2(N·E)N − E for unit N and E.
 
@@ -138,7 +129,7 @@ def reflect_on_gpu(normals: npt.ArrayLike, eyes: npt.ArrayLike) -> npt.NDArray[n
         objects.append(program)
         _set_uniform(program, "normals", 0)
         _set_uniform(program, "eyes", 1)
-        vao = _full_screen(ctx, objects, program)
+        vao = full_screen_quad(ctx, objects, program)
         fbo = _render_target(ctx, objects, row, rows, 4, "f4")
         fbo.clear(0.0, 0.0, 0.0, 0.0)
         textures[0].use(location=0)
@@ -197,7 +188,7 @@ def sample_cube_map(
         objects.append(program)
         _set_uniform(program, "cube", 0)
         _set_uniform(program, "dirs", 1)
-        vao = _full_screen(ctx, objects, program)
+        vao = full_screen_quad(ctx, objects, program)
         fbo = _render_target(ctx, objects, row, rows, 4, "f4")
         fbo.clear(0.0, 0.0, 0.0, 0.0)
         cube.use(location=0)

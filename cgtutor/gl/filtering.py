@@ -35,6 +35,7 @@ from cgtutor.gl.render import (
     _scratch,
     _set_uniform,
     _set_wrap_and_border,
+    full_screen_quad,
 )
 
 __all__ = ["MIN_FILTERS", "sample_mipmapped"]
@@ -161,11 +162,7 @@ def sample_mipmapped(
         objects.append(program)
         _set_uniform(program, "tex", 0)
         _set_uniform(program, "coords", 1)
-        quad = np.array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1], dtype=np.float32)
-        vbo = ctx.buffer(quad.tobytes())
-        objects.append(vbo)
-        vao = ctx.vertex_array(program, [(vbo, "2f", "in_pos")])
-        objects.append(vao)
+        vao = full_screen_quad(ctx, objects, program)
         fbo = _render_target(ctx, objects, row, rows, 4, "f4")
         fbo.clear(0.0, 0.0, 0.0, 0.0)
         tex.use(location=0)

@@ -278,6 +278,17 @@ def _gl_function(name: str, prototype: Any) -> Any:
     return _gl_functions[name]
 
 
+def full_screen_quad(ctx: Any, objects: list[Any], program: Any) -> Any:
+    """The vertex array of two triangles covering the viewport (``in_pos`` in clip space) for
+    ``program``; its buffers join ``objects`` (released with the scratch context)."""
+    quad = np.array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1], dtype=np.float32)
+    vbo = ctx.buffer(quad.tobytes())
+    objects.append(vbo)
+    vao = ctx.vertex_array(program, [(vbo, "2f", "in_pos")])
+    objects.append(vao)
+    return vao
+
+
 def _set_uniform(program: Any, name: str, value: int) -> None:
     """Set a sampler uniform (moderngl types ``program[name]`` as a union of members; typed
     ``Any`` here so the check reads the same with and without moderngl installed)."""
@@ -718,11 +729,7 @@ def sample_texture(
         objects.append(program)
         _set_uniform(program, "tex", 0)
         _set_uniform(program, "coords", 1)
-        quad = np.array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1], dtype=np.float32)
-        vbo = ctx.buffer(quad.tobytes())
-        objects.append(vbo)
-        vao = ctx.vertex_array(program, [(vbo, "2f", "in_pos")])
-        objects.append(vao)
+        vao = full_screen_quad(ctx, objects, program)
         fbo = _render_target(ctx, objects, row, rows, 4, "f4")
         fbo.clear(0.0, 0.0, 0.0, 0.0)
         tex.use(location=0)

@@ -458,9 +458,6 @@ class Kind:
             ),
         )  # fmt: skip
 
-    def step_names(self, params: Mapping[str, Any]) -> tuple[str, ...]:
-        return tuple(st.name for st in self.steps(params))
-
     def check_step(
         self,
         params: Mapping[str, Any],
@@ -734,18 +731,7 @@ def grade_values(
     )
     score = credit_share(basis, given_away)
     bad = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.WRONG.value]
-    if n == 1:
-        fb = tr(
-            lang,
-            de=f"Der Wert ist nicht richtig ({tol.describe('de')} verlangt).",
-            en=f"The value is not right ({tol.describe('en')} required).",
-        )
-    else:
-        fb = tr(
-            lang,
-            de=f"Nicht richtig: {', '.join(bad)} ({tol.describe('de')} verlangt).",
-            en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
-        )
+    fb = _not_right(n, bad, tol, lang)
     ft = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.FOLLOW_THROUGH.value]
     if ft:
         fb += " " + tr(
@@ -821,20 +807,24 @@ def grade_step(
     basis = tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps)
     score = sum(comps) / n
     bad = [lbl for lbl, c in zip(exp.labels, comps, strict=True) if not c]
+    fb = _not_right(n, bad, tol, lang)
+    verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
+    return CheckResult(verdict, score, fb, None, comps, (), basis)
+
+
+def _not_right(n: int, bad: Sequence[str], tol: Tolerance, lang: str) -> str:
+    """The feedback on wrong values: the one value, or the components by their labels."""
     if n == 1:
-        fb = tr(
+        return tr(
             lang,
             de=f"Der Wert ist nicht richtig ({tol.describe('de')} verlangt).",
             en=f"The value is not right ({tol.describe('en')} required).",
         )
-    else:
-        fb = tr(
-            lang,
-            de=f"Nicht richtig: {', '.join(bad)} ({tol.describe('de')} verlangt).",
-            en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
-        )
-    verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
-    return CheckResult(verdict, score, fb, None, comps, (), basis)
+    return tr(
+        lang,
+        de=f"Nicht richtig: {', '.join(bad)} ({tol.describe('de')} verlangt).",
+        en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
+    )
 
 
 def _count_message(n: int, got: int, lang: str) -> str:

@@ -399,7 +399,9 @@ class Session:
         return max(0.0, score * self.settings.factor(attempt) - cost)
 
     def _earned_note(self, earned: float) -> str:
-        return self.t(f"Angerechnet: {_num(earned, 'de')}.", f"Credited: {_num(earned, 'en')}.")
+        return self.t(
+            f"Angerechnet: {score_text(earned, 'de')}.", f"Credited: {score_text(earned, 'en')}."
+        )
 
     def _hint(self, ladder: list[list[str]], log: ExerciseLog) -> None:
         level = len(log.hints)
@@ -583,8 +585,8 @@ class Session:
             log.solved = log.solved or last.verdict == str(Verdict.CORRECT)
         self.term.say(
             self.t(
-                f"Schritte: {_num(log.best, 'de')} von 1 angerechnet (Mittel der Schritte).",
-                f"Steps: {_num(log.best, 'en')} of 1 credited (the mean of the steps).",
+                f"Schritte: {score_text(log.best, 'de')} von 1 angerechnet (Mittel der Schritte).",
+                f"Steps: {score_text(log.best, 'en')} of 1 credited (the mean of the steps).",
             )
         )
 
@@ -617,7 +619,8 @@ def _count_en(step: TutorStep) -> str:
     return "one value" if n == 1 else f"{n} values"
 
 
-def _num(x: float, lang: str) -> str:
+def score_text(x: float, lang: str) -> str:
+    """A score as shown: two places, a decimal comma in German."""
     s = f"{x:.2f}"
     return s.replace(".", ",") if lang == "de" else s
 
