@@ -47,7 +47,7 @@ def bench_scenes(quick: bool, repeats: int, scale: float = 1.0) -> dict[str, Any
     }  # fmt: skip
     # zero reflectances / zero light colours, every light in front
     front = np.c_[rng.uniform(-20, 20, (J, 2)), rng.uniform(1, 10, J)]
-    kw0 = dict(kw, r_s=[0.0] * 3)
+    kw0: dict[str, Any] = dict(kw, r_s=[0.0] * 3)
     t_rs, t_rs0 = _timed_pair(
         lambda: lighting.phong(pts, nrm, eye, front, cols, **kw),
         lambda: lighting.phong(pts, nrm, eye, front, cols, **kw0), repeats)  # fmt: skip
