@@ -196,11 +196,18 @@ def test_cli_group_object_is_click():
 @pytest.mark.parametrize(
     ("ex_id", "kind_modules"),
     [
-        ("diffus", ["cgtutor.kinds._lighting_common", "cgtutor.kinds.diffuse"]),
-        ("schattierung", ["cgtutor.kinds.shading_count"]),
-        ("rechteck", ["cgtutor.kinds.texture_mapping"]),
-        ("texturkoordinaten", ["cgtutor.kinds.texcoord"]),
-        ("mipmap", ["cgtutor.kinds.mipmap"]),
+        (
+            "diffus",
+            [
+                "cgtutor.kinds.lighting",
+                "cgtutor.kinds.lighting._common",
+                "cgtutor.kinds.lighting.diffuse",
+            ],
+        ),
+        ("schattierung", ["cgtutor.kinds.shading", "cgtutor.kinds.shading.shading_count"]),
+        ("rechteck", ["cgtutor.kinds.texturing", "cgtutor.kinds.texturing.texture_mapping"]),
+        ("texturkoordinaten", ["cgtutor.kinds.texturing", "cgtutor.kinds.texturing.texcoord"]),
+        ("mipmap", ["cgtutor.kinds.texturing", "cgtutor.kinds.texturing.mipmap"]),
     ],
 )
 def test_check_imports_only_what_it_needs(ex_id, kind_modules):

@@ -486,7 +486,7 @@ def test_lod_harness_powers_of_two_are_exact() -> None:
 
 def test_lod_kind_levels_equal_the_drivers_and_lambda_within_its_log2() -> None:
     from cgtutor.kinds.glcheck import MESA_LOD_TOLERANCE
-    from cgtutor.kinds.lod import KIND
+    from cgtutor.kinds.texturing.lod import KIND
     from cgtutor.sheets.sheet import generate
 
     worst = 0.0

@@ -18,8 +18,8 @@ import pytest
 from cgtutor.gl import render as glrender
 from cgtutor.gl.shading import GL_FLOAT_TOLERANCE, place_triangle, render_gouraud, render_phong
 from cgtutor.kinds import get_kind
-from cgtutor.kinds.gouraud import solved as gouraud_solved
-from cgtutor.kinds.phong_shading import solved as phong_solved
+from cgtutor.kinds.shading.gouraud import solved as gouraud_solved
+from cgtutor.kinds.shading.phong_shading import solved as phong_solved
 from cgtutor.math import interpolation as ip
 from cgtutor.sheets.sheet import generate
 

@@ -14,7 +14,7 @@ import pytest
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict
-from cgtutor.kinds.bilinear import KIND
+from cgtutor.kinds.texturing.bilinear import KIND
 from cgtutor.math.texture import sample
 from cgtutor.sheets.sheet import generate
 

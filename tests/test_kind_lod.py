@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict, distinct_misconceptions
-from cgtutor.kinds.lod import GEN_FRACTION_MARGIN, KIND
+from cgtutor.kinds.texturing.lod import GEN_FRACTION_MARGIN, KIND
 from cgtutor.math import mipmap as mm
 from cgtutor.sheets.sheet import generate
 

@@ -9,7 +9,7 @@ import pytest
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict, distinct_misconceptions
-from cgtutor.kinds.mipmap import KIND
+from cgtutor.kinds.texturing.mipmap import KIND
 from cgtutor.math import mipmap as mm
 from cgtutor.sheets.sheet import generate
 

@@ -8,9 +8,9 @@ import pytest
 import sympy as sp
 
 from cgtutor.errors import SheetError
-from cgtutor.kinds import _lighting_common as lc
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Verdict
+from cgtutor.kinds.lighting import _common as lc
 from cgtutor.sheets.sheet import generate
 
 K = get_kind("specular")

@@ -11,7 +11,7 @@ import sympy
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict, distinct_misconceptions
-from cgtutor.kinds.texcoord import KIND
+from cgtutor.kinds.texturing.texcoord import KIND
 from cgtutor.sheets.sheet import generate
 
 GEN_SEEDS = range(1000)

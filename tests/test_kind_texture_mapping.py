@@ -10,7 +10,7 @@ import pytest
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict, distinct_misconceptions
-from cgtutor.kinds.texture_mapping import KIND, PALETTE
+from cgtutor.kinds.texturing.texture_mapping import KIND, PALETTE
 from cgtutor.sheets.sheet import generate
 
 SLIDES = Path(__file__).resolve().parents[1] / "exercises" / "slides.toml"

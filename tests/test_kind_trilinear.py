@@ -13,7 +13,7 @@ import pytest
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict
-from cgtutor.kinds.trilinear import KIND
+from cgtutor.kinds.texturing.trilinear import KIND
 from cgtutor.math import filtering as flt
 from cgtutor.sheets.sheet import generate
 

@@ -8,7 +8,7 @@ import pytest
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict, distinct_misconceptions
-from cgtutor.kinds.wrap import KIND
+from cgtutor.kinds.texturing.wrap import KIND
 from cgtutor.sheets.sheet import generate
 
 GEN_SEEDS = range(1000)

@@ -126,7 +126,7 @@ def test_lighting_variants_stress_what_the_slides_stress():
     phong answers' exact forms stay short (each channel at most MAX_GENERATED_EXACT
     characters, as p/q: their directions all have rational lengths)."""
     from cgtutor.answers import fraction_text
-    from cgtutor.kinds import _lighting_common as lc
+    from cgtutor.kinds.lighting import _common as lc
 
     behind = {"diffuse": 0, "phong": 0}
     for name in ("diffuse", "specular", "phong"):

@@ -186,7 +186,7 @@ def test_texcoord_follow_through_from_own_weights():
 
 # -- texture-mapping: codes and legends --------------------------------------------------------
 def test_codes_are_neither_equal_nor_anagrams_and_name_one_colour():
-    from cgtutor.kinds.texture_mapping import PALETTE
+    from cgtutor.kinds.texturing.texture_mapping import PALETTE
 
     for k in (2, 3):  # English codes, German codes
         codes = [v[k] for v in PALETTE.values()]

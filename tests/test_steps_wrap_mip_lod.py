@@ -11,9 +11,9 @@ import pytest
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds.base import Verdict
-from cgtutor.kinds.lod import KIND as LOD
-from cgtutor.kinds.mipmap import KIND as MIP
-from cgtutor.kinds.wrap import KIND as WRAP
+from cgtutor.kinds.texturing.lod import KIND as LOD
+from cgtutor.kinds.texturing.mipmap import KIND as MIP
+from cgtutor.kinds.texturing.wrap import KIND as WRAP
 
 F = Fraction
 

@@ -14,8 +14,8 @@ import argparse
 import sys
 
 from cgtutor.answers import fraction_text
-from cgtutor.kinds import _lighting_common as lc
 from cgtutor.kinds import get_kind
+from cgtutor.kinds.lighting import _common as lc
 from cgtutor.sheets.sheet import generate
 
 

@@ -44,7 +44,6 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import format_number, fraction_text
 from cgtutor.errors import SheetError
-from cgtutor.kinds import _shading_common as sh
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
@@ -61,6 +60,7 @@ from cgtutor.kinds.base import (
     memoised,
     tr,
 )
+from cgtutor.kinds.shading import _common as sh
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import interpolation as ip
 

@@ -27,7 +27,6 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor.kinds import _lighting_common as lc
 from cgtutor.kinds.base import (
     Expected,
     Given,
@@ -39,6 +38,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     tr,
 )
+from cgtutor.kinds.lighting import _common as lc
 from cgtutor.math.lighting import SpecularModel
 
 FIELDS = lc.SceneFields(

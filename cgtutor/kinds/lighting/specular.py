@@ -26,7 +26,6 @@ import random
 from collections.abc import Mapping
 from typing import Any
 
-from cgtutor.kinds import _lighting_common as lc
 from cgtutor.kinds.base import (
     Expected,
     Given,
@@ -38,6 +37,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     tr,
 )
+from cgtutor.kinds.lighting import _common as lc
 from cgtutor.math.lighting import SpecularModel
 
 FIELDS = lc.SceneFields(

@@ -22,7 +22,6 @@ import random
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from cgtutor.kinds import _lighting_common as lc
 from cgtutor.kinds.base import (
     Expected,
     Given,
@@ -34,6 +33,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     tr,
 )
+from cgtutor.kinds.lighting import _common as lc
 
 FIELDS = lc.SceneFields(
     reflectance=("diffuse",),

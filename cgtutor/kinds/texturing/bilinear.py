@@ -45,14 +45,6 @@ from cgtutor.answers import Answer, Tolerance, fraction_text, parse_answer
 from cgtutor.answers.numbers import format_number
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds._filtering_common import (
-    clearly_distinct,
-    index_text,
-    texture_rows,
-)
-from cgtutor.kinds._filtering_common import given_values as _steps_given
-from cgtutor.kinds._filtering_common import step_mistakes as _step_mistakes
-from cgtutor.kinds._filtering_common import texture_figure as _texture_figure
 from cgtutor.kinds.base import (
     Expected,
     Given,
@@ -68,6 +60,14 @@ from cgtutor.kinds.base import (
     tr,
 )
 from cgtutor.kinds.text import num, paren
+from cgtutor.kinds.texturing._filtering import (
+    clearly_distinct,
+    index_text,
+    texture_rows,
+)
+from cgtutor.kinds.texturing._filtering import given_values as _steps_given
+from cgtutor.kinds.texturing._filtering import step_mistakes as _step_mistakes
+from cgtutor.kinds.texturing._filtering import texture_figure as _texture_figure
 from cgtutor.math import filtering as flt
 from cgtutor.math.texture import BORDER, Wrap, wrap_coord_exact, wrap_index_exact
 

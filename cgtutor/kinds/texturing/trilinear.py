@@ -41,14 +41,6 @@ from cgtutor.answers import Tolerance, fraction_text
 from cgtutor.answers.numbers import format_number
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds._filtering_common import (
-    clearly_distinct,
-    given_values,
-    index_text,
-    texture_figure,
-    texture_rows,
-)
-from cgtutor.kinds._filtering_common import step_mistakes as _step_mistakes
 from cgtutor.kinds.base import (
     Expected,
     Given,
@@ -64,6 +56,14 @@ from cgtutor.kinds.base import (
     tr,
 )
 from cgtutor.kinds.text import num, paren
+from cgtutor.kinds.texturing._filtering import (
+    clearly_distinct,
+    given_values,
+    index_text,
+    texture_figure,
+    texture_rows,
+)
+from cgtutor.kinds.texturing._filtering import step_mistakes as _step_mistakes
 from cgtutor.math import filtering as flt
 from cgtutor.math.texture import Wrap, wrap_index_exact
 

@@ -1,0 +1,1 @@
+"""The lighting kinds: the Phong model's diffuse and specular terms and the whole model."""

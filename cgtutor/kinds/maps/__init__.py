@@ -1,0 +1,1 @@
+"""The map kinds: light maps, bump maps, environment maps and texture atlases."""
