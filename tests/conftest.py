@@ -18,6 +18,41 @@ from click.testing import CliRunner
 
 from cgtutor.cli import main
 
+#: The test depth: "quick" (the default: every code path, in minutes) or "full" (also the
+#: heavy volumes, marked ``full``: 1,000 seeds per kind, 18,000 GIFT questions, 1M rows).
+#: ``python -m pytest --depth full`` or CGTUTOR_TEST_DEPTH=full; .ci/run runs both.
+DEPTHS = ("quick", "full")
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption(
+        "--depth",
+        choices=DEPTHS,
+        default=None,
+        help="quick (default): every code path; full: also the heavy volumes (marker full)",
+    )
+
+
+def test_depth(config: pytest.Config) -> str:
+    import os
+
+    depth = config.getoption("--depth") or os.environ.get("CGTUTOR_TEST_DEPTH") or "quick"
+    if depth not in DEPTHS:
+        raise pytest.UsageError(f"CGTUTOR_TEST_DEPTH must be one of {DEPTHS}, not {depth!r}")
+    return depth
+
+
+test_depth.__test__ = False  # type: ignore[attr-defined]  # a helper, not a test
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if test_depth(config) == "full":
+        return
+    skip = pytest.mark.skip(reason="heavy volume: runs with --depth full (.ci/run does)")
+    for item in items:
+        if "full" in item.keywords:
+            item.add_marker(skip)
+
 
 @dataclass
 class Result:
