@@ -45,6 +45,13 @@ def test_depth(config: pytest.Config) -> str:
 test_depth.__test__ = False  # type: ignore[attr-defined]  # a helper, not a test
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    import os
+
+    # Test modules read the depth at import (to size their seed sets): CGTUTOR_TEST_DEPTH.
+    os.environ["CGTUTOR_TEST_DEPTH"] = test_depth(config)
+
+
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     if test_depth(config) == "full":
         return

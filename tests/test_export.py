@@ -465,11 +465,11 @@ def variants_sheet(kind: str, n: int, lang: str = "de") -> Sheet:
 
 @pytest.mark.parametrize("kind", AVAILABLE)
 def test_gift_of_many_variants_parses(kind):
-    sheet = variants_sheet(kind, 12)
+    sheet = variants_sheet(kind, 20)  # every code occurs by seed 14 (test_kinds_meta)
     check_gift(sheet, parse_gift(gift.gift(sheet)))
 
 
-@pytest.mark.slow
+@pytest.mark.full  # 18,000 questions
 @pytest.mark.parametrize("kind", AVAILABLE)
 def test_gift_of_1000_variants_per_kind_parses(kind):
     sheet = variants_sheet(kind, 1000)

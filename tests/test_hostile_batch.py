@@ -616,7 +616,7 @@ def test_fault_injection_keeps_old_or_new_set(tmp_path: Path) -> None:
     _fault_trials(tmp_path, 60_000, kills=8, disk_faults=4)
 
 
-@pytest.mark.slow
+@pytest.mark.full  # 1M rows
 def test_fault_injection_over_a_million_rows(tmp_path: Path) -> None:
     _fault_trials(tmp_path, 1_000_000, kills=6, disk_faults=3)
 

@@ -1,6 +1,8 @@
 """Meta-tests over the registry: every kind fulfils every duty, on many seeds.
 
-Round trips over 1,000 seeds per kind: the key's canonical text checks as correct, each
+Round trips over the seeds of the test depth (the quick depth: QUICK_SEEDS, chosen so that
+every named mistake and null answer of every kind occurs, which the full depth proves over
+1,000 seeds per kind, in the round trip itself): the key's canonical text checks as correct, each
 misconception's answer is reported as that misconception, a perturbed answer fails, the
 parameters validate to themselves, and (on a sample) the worked solution is built and
 agrees with the key.
@@ -10,6 +12,7 @@ from __future__ import annotations
 
 import functools
 import json
+import os
 import subprocess
 import sys
 from fractions import Fraction
@@ -20,7 +23,14 @@ from cgtutor.kinds import get_kind, kind_names
 from cgtutor.kinds.base import Verdict, distinct_misconceptions
 from cgtutor.sheets.sheet import generate as _generate
 
-ROUND_TRIP_SEEDS = range(1000)
+FULL = os.environ.get("CGTUTOR_TEST_DEPTH") == "full"
+#: The full depth's volume: 1,000 seeds per kind.
+VOLUME_SEEDS = range(1000)
+#: The quick depth's seeds: every misconception and null-answer code that any of the 1,000
+#: seeds reaches first occurs by seed 14 (bump); the full depth's round trip checks that
+#: these 40 reach every code the 1,000 do.
+QUICK_SEEDS = range(40)
+ROUND_TRIP_SEEDS = VOLUME_SEEDS if FULL else QUICK_SEEDS
 #: One generation per (kind, seed) for all the tests of this module (generators are pure).
 generate = functools.cache(_generate)
 EXPLAIN_SEEDS = range(0, 1000, 50)
@@ -70,15 +80,33 @@ def _credit_without(exp, nulls, changed_parts, given):
     return sum(credited) / sum(counted) if any(counted) else 0.0
 
 
-@pytest.mark.slow  # 1,000 seeds per kind
+def _codes_over(name: str, seeds: range) -> set[str]:
+    """Every misconception and null-answer code the variants of ``seeds`` name."""
+    k = get_kind(name)
+    codes: set[str] = set()
+    for seed in seeds:
+        params = generate(name, seed).params
+        codes |= {m.code for m in k.misconceptions(params)}
+        codes |= {z.code for z in k.null_answers(params)}
+    return codes
+
+
+@pytest.mark.parametrize("name", kind_names())
+def test_quick_seeds_reach_several_codes(name):
+    """A smoke check in the quick depth: the quick seeds name at least three mistakes."""
+    assert len(_codes_over(name, QUICK_SEEDS)) >= 3
+
+
+@pytest.mark.volume
 @pytest.mark.parametrize("name", kind_names())
 def test_round_trip_over_seeds(name):
-    """Over 1,000 generated variants: the key is correct; a null answer (all zeros, a copied
-    input, the ambient term alone) scores 0; the named mistakes are pairwise distinct (and
-    distinct from the key and the null answers), each is named alone and scores 0 on every
-    part it changes; a perturbed answer fails."""
+    """Over the depth's generated variants (1,000 in the full depth): the key is correct; a
+    null answer (all zeros, a copied input, the ambient term alone) scores 0; the named
+    mistakes are pairwise distinct (and distinct from the key and the null answers), each is
+    named alone and scores 0 on every part it changes; a perturbed answer fails."""
     k = get_kind(name)
     seen_codes: set[str] = set()
+    seen_nulls: set[str] = set()
     for seed in ROUND_TRIP_SEEDS:
         ex = generate(name, seed)
         # generated parameters are JSON-serialisable and validate to themselves
@@ -89,6 +117,7 @@ def test_round_trip_over_seeds(name):
             assert res.verdict is Verdict.CORRECT, (seed, lang, exp.canonical(lang), res)
             assert res.score == 1.0
         nulls = k.null_answers(ex.params)
+        seen_nulls |= {z.code for z in nulls}
         if exp.choices is None:
             assert any(z.code == "all-zero" or set(z.values) == {0} for z in nulls)
         for z in nulls:
@@ -117,6 +146,11 @@ def test_round_trip_over_seeds(name):
         res = k.check(ex.params, bad, "en")
         assert res.verdict in (Verdict.INCORRECT, Verdict.PARTIAL), (seed, bad, res)
     assert seen_codes <= set(k.messages)
+    if ROUND_TRIP_SEEDS is not QUICK_SEEDS:
+        # the quick depth loses no path: what 1,000 seeds name, the quick seeds name too
+        quick = _codes_over(name, QUICK_SEEDS)
+        lost = (seen_codes | seen_nulls) - quick
+        assert not lost, f"only seeds past {QUICK_SEEDS} name {sorted(lost)}"
 
 
 @pytest.mark.slow
@@ -130,7 +164,7 @@ def test_lighting_variants_stress_what_the_slides_stress():
 
     behind = {"diffuse": 0, "phong": 0}
     for name in ("diffuse", "specular", "phong"):
-        for seed in ROUND_TRIP_SEEDS:
+        for seed in VOLUME_SEEDS:
             sc = lc.scene_of(generate(name, seed).params)
             assert not lc.cosine_is_one(sc), (name, seed)
             if name in behind:
@@ -141,7 +175,7 @@ def test_lighting_variants_stress_what_the_slides_stress():
                                            lights=every)  # fmt: skip
                 assert exact is not None, (name, seed)
                 assert max(len(fraction_text(v)) for v in exact) <= lc.MAX_GENERATED_EXACT
-    n = len(ROUND_TRIP_SEEDS)
+    n = len(VOLUME_SEEDS)
     assert behind["diffuse"] >= n // 10 and behind["phong"] >= n // 10, behind
 
 
