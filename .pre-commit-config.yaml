@@ -7,13 +7,13 @@ repos:
     hooks:
       - id: ruff
         name: ruff (lint)
-        entry: ruff check --force-exclude
+        entry: python -m ruff check --force-exclude
         language: system
         types_or: [python, pyi]
         require_serial: true
       - id: ruff-format
         name: ruff format
-        entry: ruff format --force-exclude
+        entry: python -m ruff format --force-exclude
         language: system
         types_or: [python, pyi]
         require_serial: true
@@ -21,7 +21,7 @@ repos:
         name: mypy
         # The files to check come from pyproject.toml ([tool.mypy] files = ["cgtutor"]):
         # mypy checks the whole package at once, not the staged files one by one.
-        entry: mypy
+        entry: python -m mypy
         language: system
         types_or: [python, pyi]
         pass_filenames: false
