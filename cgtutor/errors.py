@@ -9,7 +9,22 @@ from __future__ import annotations
 
 
 class CgtutorError(Exception):
-    """Base class: ``str(err)`` is a complete sentence for the user."""
+    """Base class: ``str(err)`` is a complete sentence for the user, in English;
+    ``message_de`` is its German twin where one is written (:meth:`localized` picks)."""
+
+    message_de: str | None = None
+
+    def localized(self, lang: str) -> str:
+        """The message in ``lang``: German for ``"de"`` when a German text exists, else
+        English (``str(err)``)."""
+        if lang == "de" and self.message_de:
+            return self.message_de
+        return str(self)
+
+    def with_german(self, message_de: str) -> CgtutorError:
+        """This error with its German message (returns ``self``, for ``raise``)."""
+        self.message_de = message_de
+        return self
 
 
 class DomainError(CgtutorError, ValueError):

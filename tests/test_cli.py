@@ -38,7 +38,9 @@ def test_help_lists_commands_with_examples(run):
         assert cmd in res.output
         sub = run(cmd, "--help")
         assert sub.exit_code == 0, cmd
-        assert "Example" in sub.output, cmd
+        assert "Beispiel" in sub.output and "Aufruf:" in sub.output, cmd  # German by default
+        sub = run(cmd, "--help", "--lang", "en")
+        assert "Example" in sub.output and "Usage:" in sub.output, cmd
 
 
 def test_list_names_kinds_and_slides(run):
@@ -76,8 +78,10 @@ def test_check_unparseable_exits_2_with_message(run):
 def test_unknown_ref_is_one_line_exit_2(run):
     res = run("check", "nosuchkind@1", "1")
     assert res.exit_code == 2
-    assert "unknown exercise kind 'nosuchkind'" in res.output
+    assert res.output.startswith("Fehler: Eine Aufgabenart 'nosuchkind' gibt es nicht;")
     assert "Traceback" not in res.output
+    res = run("check", "nosuchkind@1", "1", "--lang", "en")
+    assert res.output.startswith("Error: unknown exercise kind 'nosuchkind';")
 
 
 def test_missing_sheet_file_is_one_line(run):
@@ -185,7 +189,7 @@ def test_internal_error_is_one_line(monkeypatch, run):
     monkeypatch.setattr(cgtutor.sheets.refs, "resolve", boom)
     res = run("show", "slides#mipmap")
     assert res.exit_code == 3
-    assert "Internal error (RuntimeError): kaputt" in res.output
+    assert "Interner Fehler (RuntimeError): kaputt" in res.output
     assert "Traceback" not in res.output
 
 

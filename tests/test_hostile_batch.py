@@ -521,8 +521,8 @@ def test_ctrl_c_with_jobs_is_clean(tmp_path: Path) -> None:
             pytest.fail("grade --jobs 2 hung after Ctrl-C")
         text = err.decode()
         assert proc.returncode == 130, text
-        # one line (click's "Aborted.", or "Interrupted." when it came before click ran)
-        assert text.strip() in ("Aborted.", "Interrupted.") and "Traceback" not in text
+        # one line ("Abgebrochen." from click's Abort, or "Unterbrochen." before click ran)
+        assert text.strip() in ("Abgebrochen.", "Unterbrochen.") and "Traceback" not in text
         assert _files(tmp_path) == ["a.csv"]
 
 

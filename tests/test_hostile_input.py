@@ -293,8 +293,8 @@ def test_deep_nesting_is_a_clear_error(tmp_path, run):
 
 @pytest.mark.parametrize(
     ("code", "reason"),
-    [(errno.ENOSPC, "No space left on device"), (errno.EROFS, "Read-only file system"),
-     (errno.EACCES, "Permission denied")],
+    [(errno.ENOSPC, "Kein Platz mehr auf dem Gerät"),
+     (errno.EROFS, "Das Dateisystem ist schreibgeschützt"), (errno.EACCES, "Keine Berechtigung")],
 )  # fmt: skip
 def test_operating_system_errors_are_one_line(code, reason, tmp_path, monkeypatch, run):
     # was: Internal error (OSError) … This is a bug in cgtutor; please report it at <no such site>
@@ -307,13 +307,15 @@ def test_operating_system_errors_are_one_line(code, reason, tmp_path, monkeypatc
     out = tmp_path / "n.toml"
     res = run("new", "mipmap", "--seed", "1", "-o", str(out))
     assert res.exit_code == 2, res.output
-    assert res.stderr == f"Error: {out}: {reason}\n"
+    assert res.stderr == f"Fehler: {out}: {reason}\n"
+    res = run("new", "mipmap", "--seed", "1", "-o", str(out), "--lang", "en")
+    assert res.stderr == f"Error: {out}: {os.strerror(code)}\n"
 
 
 def test_output_through_a_file_is_one_line(tmp_path, run):
     (tmp_path / "f").write_text("x", "utf-8")
     res = run("new", "mipmap", "--seed", "1", "-o", str(tmp_path / "f" / "n.toml"))
-    assert res.exit_code == 2 and "Error: " in res.stderr and "bug" not in res.stderr
+    assert res.exit_code == 2 and "Fehler: " in res.stderr and "Fehler in cgtutor" not in res.stderr
     _one_line(res)
 
 
@@ -325,7 +327,7 @@ def test_a_full_standard_output_is_one_line(monkeypatch, run):
 
     monkeypatch.setattr(cgtutor.cli.exercise, "json_text", full)
     res = run("solve", "slides#mipmap", "--format", "json")
-    assert res.exit_code == 2 and res.stderr == "Error: No space left on device\n"
+    assert res.exit_code == 2 and res.stderr == "Fehler: Kein Platz mehr auf dem Gerät\n"
 
 
 def test_memory_error_is_one_line(monkeypatch, run):
@@ -337,6 +339,8 @@ def test_memory_error_is_one_line(monkeypatch, run):
     monkeypatch.setattr(cgtutor.sheets.refs, "resolve", exhausted)
     res = run("show", "slides#mipmap")
     assert res.exit_code == 2
+    assert res.stderr == "Fehler: Der Speicher reicht nicht für 'cgtutor show'.\n"
+    res = run("show", "slides#mipmap", "--lang", "en")
     assert res.stderr == "Error: out of memory while running 'cgtutor show'.\n"
 
 
@@ -350,7 +354,7 @@ def test_internal_error_names_no_invented_address(monkeypatch, run):
     res = run("show", "slides#mipmap")
     assert res.exit_code == 3
     assert "http" not in res.stderr and "\x1b" not in res.stderr
-    assert "This is a bug in cgtutor (run with --debug for the traceback)" in res.stderr
+    assert "Das ist ein Fehler in cgtutor (mit --debug zeigt cgtutor die Aufrufliste)" in res.stderr
     _one_line(res)
 
 
@@ -467,5 +471,5 @@ def test_ctrl_c_is_one_line_and_status_130(target, args, tmp_path, monkeypatch, 
     root = Path(__file__).resolve().parents[1]
     res = run(*(a.format(tmp=tmp_path, root=root) for a in args))
     assert res.exit_code == 130, res.output
-    assert res.stderr == "Interrupted.\n"
+    assert res.stderr == "Unterbrochen.\n"
     assert res.stdout == ""

@@ -28,6 +28,7 @@ PACKAGE = ROOT / "cgtutor"
 LAYERS: dict[str, int] = {
     "cgtutor": 0,
     "cgtutor.errors": 0,
+    "cgtutor.i18n": 0,
     "cgtutor.records": 0,
     "cgtutor.fsutil": 0,
     "cgtutor.math": 1,

@@ -10,13 +10,15 @@ sheet, a roster or an answer).
 
 from __future__ import annotations
 
+import errno
 import gc
 import os
 import sys
 
 import click
 
-from cgtutor.cli.options import EXIT_INTERNAL, EXIT_USAGE
+from cgtutor.cli import i18n
+from cgtutor.cli.options import EXIT_INTERNAL, EXIT_USAGE, FRAME_LANG_HELP, LANG_CHOICES
 from cgtutor.errors import CgtutorError
 
 
@@ -59,8 +61,9 @@ class LazyGroup(click.Group):
                     raise
                 return None
             cmd: click.Command = getattr(mod, attr)
-            return cmd
-        return super().get_command(ctx, cmd_name)
+            return i18n.localize(cmd)
+        found = super().get_command(ctx, cmd_name)
+        return None if found is None else i18n.localize(found)
 
     def invoke(self, ctx: click.Context) -> object:
         try:
@@ -71,15 +74,22 @@ class LazyGroup(click.Group):
 
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.option("--debug", is_flag=True, help="Show tracebacks of internal errors.")
+@click.option(
+    "--lang",
+    type=click.Choice(list(LANG_CHOICES)),
+    default=None,
+    help=FRAME_LANG_HELP,
+)
 @click.version_option(package_name="cgtutor")
-def cli(debug: bool) -> None:
+def cli(debug: bool, lang: str | None) -> None:
     """cgtutor: exercises on Phong illumination, shading and textures, checked precisely.
 
     \b
     Example:
         cgtutor solve exercises/slides.toml
     """
-    # --debug is read by main() from the arguments (errors while parsing need it too).
+    # --debug and --lang are read by main() from the arguments (errors while parsing need
+    # them too); the commands' own --lang falls back to this one (cgtutor.cli.i18n.asked).
 
 
 #: Commands that work on one exercise. Their numpy work is a few small arrays, so a BLAS
@@ -129,16 +139,39 @@ def _line(text: object) -> str:
     return line
 
 
-def _os_error(e: OSError) -> str:
+#: The reasons of the operating system's common errors in German (errno → text); any other
+#: keeps the system's own (English) text.
+OS_REASONS_DE: dict[int, str] = {
+    errno.ENOSPC: "Kein Platz mehr auf dem Gerät",
+    errno.EROFS: "Das Dateisystem ist schreibgeschützt",
+    errno.EACCES: "Keine Berechtigung",
+    errno.EPERM: "Nicht erlaubt",
+    errno.ENOENT: "Datei oder Ordner nicht gefunden",
+    errno.EEXIST: "Gibt es schon",
+    errno.EISDIR: "Ist ein Ordner",
+    errno.ENOTDIR: "Ist kein Ordner",
+    errno.EDQUOT: "Das Kontingent ist erschöpft",
+    errno.EIO: "Ein-/Ausgabefehler",
+}
+
+
+def _os_error(e: OSError, lang: str = "en") -> str:
     """``FILE: reason`` for an error of the operating system (the reason alone without a file)."""
     reason = e.strerror or str(e) or type(e).__name__
+    if lang == "de" and e.errno in OS_REASONS_DE:
+        reason = OS_REASONS_DE[e.errno]
     names = [n for n in (e.filename, e.filename2) if n is not None]
     if (
         isinstance(e, FileExistsError)
         and isinstance(e.filename, str)
         and os.path.isfile(e.filename)
     ):
-        reason += " (a file, where a folder is needed)"  # an output path through a file
+        # an output path through a file
+        reason += (
+            " (eine Datei, wo ein Ordner nötig ist)"
+            if lang == "de"
+            else (" (a file, where a folder is needed)")
+        )
     if not names:
         return reason
     shown = [os.fsdecode(n) if isinstance(n, str | bytes) else str(n) for n in names]
@@ -147,9 +180,15 @@ def _os_error(e: OSError) -> str:
 
 def _interrupted() -> None:
     # On a terminal the ^C echo is still on the line: start a new one.
-    click.echo(("\n" if sys.stderr is not None and sys.stderr.isatty() else "") + "Interrupted.",
-               err=True)  # fmt: skip
+    click.echo(("\n" if sys.stderr is not None and sys.stderr.isatty() else "")
+               + i18n.tr(de="Unterbrochen.", en="Interrupted."), err=True)  # fmt: skip
     sys.exit(130)
+
+
+def _error(text: str, lang: str) -> None:
+    """One error line on stderr, ``Fehler: …`` in German, ``Error: …`` in English (a message
+    that has no German twin yet keeps its English prefix: no line mixes the languages)."""
+    click.echo(f"{'Fehler' if lang == 'de' else 'Error'}: {_line(text)}", err=True)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -158,6 +197,11 @@ def main(argv: list[str] | None = None) -> None:
     if sys.stdin is None:  # started with standard input closed (`cgtutor practice <&-`)
         sys.stdin = open(os.devnull)  # noqa: SIM115 - read as an empty input, for the whole run
     debug = "--debug" in args or os.environ.get("CGTUTOR_DEBUG") == "1"
+    from cgtutor.i18n import arg_lang, env_lang, frame_lang
+
+    lang = frame_lang(args)
+    i18n.install(lang, arg_lang(args) or env_lang())
+    i18n.localize(cli)
     # Text from the command line may hold bytes that are not UTF-8 (surrogate escapes):
     # write them escaped instead of failing on output.
     for stream in (sys.stdout, sys.stderr):
@@ -174,13 +218,14 @@ def main(argv: list[str] | None = None) -> None:
     except click.Abort as e:
         if isinstance(e.__context__, KeyboardInterrupt):
             _interrupted()
-        click.echo("Aborted.", err=True)
+        click.echo(i18n.tr(de="Abgebrochen.", en="Aborted."), err=True)
         sys.exit(130)
     except click.ClickException as e:
         e.show()
         sys.exit(EXIT_USAGE)
     except CgtutorError as e:
-        click.echo(f"Error: {_line(e)}", err=True)
+        text = e.localized(lang)
+        _error(text, lang if text != str(e) or lang == "en" else "en")
         sys.exit(EXIT_USAGE)
     except (KeyboardInterrupt, _CtrlCError):
         _interrupted()
@@ -189,20 +234,25 @@ def main(argv: list[str] | None = None) -> None:
     except OSError as e:  # not a bug: the disk is full, a folder is read-only, …
         if debug:
             raise
-        click.echo(f"Error: {_line(_os_error(e))}", err=True)
+        _error(_os_error(e, lang), lang)
         sys.exit(EXIT_USAGE)
     except MemoryError:
         if debug:
             raise
-        what = command_name(args) or "cgtutor"
-        click.echo(f"Error: out of memory while running 'cgtutor {_line(what)}'.", err=True)
+        what = _line(command_name(args) or "cgtutor")
+        _error(i18n.tr(de=f"Der Speicher reicht nicht für 'cgtutor {what}'.",
+                       en=f"out of memory while running 'cgtutor {what}'."), lang)  # fmt: skip
         sys.exit(EXIT_USAGE)
     except Exception as e:  # the last line of defence: never a traceback without --debug
         if debug:
             raise
         click.echo(
-            f"Internal error ({type(e).__name__}): {_line(e)}. This is a bug in cgtutor "
-            "(run with --debug for the traceback).",
+            i18n.tr(
+                de=f"Interner Fehler ({type(e).__name__}): {_line(e)}. Das ist ein Fehler in "
+                "cgtutor (mit --debug zeigt cgtutor die Aufrufliste).",
+                en=f"Internal error ({type(e).__name__}): {_line(e)}. This is a bug in cgtutor "
+                "(run with --debug for the traceback).",
+            ),
             err=True,
         )
         sys.exit(EXIT_INTERNAL)

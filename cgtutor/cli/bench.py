@@ -14,6 +14,7 @@ import click
 
 from cgtutor.bench.kernels import FAMILIES, KERNELS
 from cgtutor.bench.report import headline_error, pareto, run_bench
+from cgtutor.cli.options import FRAME_LANG_HELP, lang_option
 
 PLOT_ROWS = 14
 PLOT_COLS = 64
@@ -224,6 +225,7 @@ def _scene_tables(report: dict[str, Any]) -> list[Any]:
 
 
 @click.command("bench")
+@lang_option(FRAME_LANG_HELP)
 @click.option("--quick", is_flag=True, help="Smaller batches (under 30 s).")
 @click.option("--json", "as_json", is_flag=True, help="Print every figure as JSON.")
 @click.option("--kernel", "kernels", multiple=True, type=click.Choice(list(KERNELS)),
@@ -234,7 +236,7 @@ def _scene_tables(report: dict[str, Any]) -> list[Any]:
 @click.option("--startup-runs", type=click.IntRange(0), default=None, hidden=True)
 @click.option("--no-scenes", is_flag=True, hidden=True)
 def bench_cmd(
-    quick: bool, as_json: bool, kernels: tuple[str, ...], items: int | None,
+    lang: str | None, quick: bool, as_json: bool, kernels: tuple[str, ...], items: int | None,
     subsample: int | None, repeats: int | None, startup_runs: int | None, no_scenes: bool,
 ) -> None:  # fmt: skip
     """Time every kernel and method and measure its error against exact results.

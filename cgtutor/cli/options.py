@@ -19,17 +19,28 @@ EXIT_CORRECT, EXIT_INCORRECT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 #: The languages of statements, feedback and sheets (German is the lecture's, and the default).
 LANG_CHOICES = ("de", "en")
 LANG_HELP = "Language of statements and feedback (default: the sheet's, else German)."
+#: The help of ``--lang`` where it applies to the frame alone (the group, bench).
+FRAME_LANG_HELP = "Language of everything cgtutor prints (default: CGTUTOR_LANG, else German)."
 
 
 def lang_option(
     help: str = LANG_HELP, *, default: str | None = None, show_default: bool = False
 ) -> Callable[[Any], Any]:
-    """The ``--lang`` option (each command says what the language applies to)."""
+    """The ``--lang`` option (each command says what the language applies to). Not given,
+    it takes the language asked for elsewhere: ``cgtutor --lang en …`` or CGTUTOR_LANG
+    (:func:`cgtutor.cli.i18n.asked`), else ``default``."""
+
+    def fallback(ctx: click.Context, param: click.Parameter, value: str | None) -> str | None:
+        from cgtutor.cli import i18n
+
+        return value or i18n.asked() or default
+
     return click.option(
         "--lang",
         type=click.Choice(list(LANG_CHOICES)),
-        default=default,
-        show_default=show_default,
+        default=None,
+        show_default=repr(default) if show_default else False,
+        callback=fallback,
         help=help,
     )
 

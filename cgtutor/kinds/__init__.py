@@ -49,6 +49,8 @@ def get_kind(name: str) -> Kind:
     except KeyError:
         raise UnknownKindError(
             f"unknown exercise kind {name!r}; known kinds: {', '.join(KIND_MODULES)}"
+        ).with_german(
+            f"Eine Aufgabenart {name!r} gibt es nicht; bekannt sind: {', '.join(KIND_MODULES)}"
         ) from None
     kind: Kind = importlib.import_module(path).KIND
     return kind
