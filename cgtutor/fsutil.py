@@ -26,7 +26,9 @@ __all__ = [
     "OutputError",
     "OutputExistsError",
     "atomic_write",
+    "check_output",
     "inside",
+    "is_stream",
     "open_regular",
     "safe_stem",
 ]
@@ -86,14 +88,18 @@ class _RawOut(io.FileIO):
 
 
 class _Entry:
-    __slots__ = ("path", "target", "file", "tmp", "unnamed")
+    __slots__ = ("path", "target", "file", "tmp", "unnamed", "stream")
 
-    def __init__(self, path: Path, target: Path, file: TextIO, tmp: str | None):
+    def __init__(self, path: Path, target: Path, file: TextIO, tmp: str | None,
+                 stream: int | None = None):  # fmt: skip
         self.path = path  # as given (messages)
         self.target = target  # where the file goes (a symlink's target when followed)
         self.file = file
         self.tmp = tmp  # the temporary file's name; None for an unnamed O_TMPFILE
         self.unnamed = tmp is None
+        #: a character device or named pipe written in place: its open descriptor (``file``
+        #: is then an unnamed temporary file holding the text until the commit)
+        self.stream = stream
 
 
 class FileSet:
@@ -112,8 +118,16 @@ class FileSet:
        its name with ``link()``, which fails when the name exists (a dangling symlink too):
        the existence check is atomic, so of two runs started together one gets the files and
        the other :class:`OutputExistsError`. With ``overwrite`` each replaces its target with
-       ``rename()``; ``follow_symlinks`` writes through a symlink to its target (the link
-       stays), else the link itself is replaced.
+       ``rename()``. A symlink is written through to its target (the link stays); only
+       ``follow_symlinks=False`` replaces the link itself.
+
+    Only a regular file is ever replaced. What else may be at a name (:func:`check_output`):
+    a character device (``/dev/null``, a terminal) or a named pipe is written to in place,
+    never replaced or removed, and needs no ``overwrite`` (nothing is lost); its text is held
+    in an unnamed temporary file until :meth:`commit` and only then written to it (before the
+    regular files are put in place), so a failed run writes nothing there. A named pipe must
+    have a reader when :meth:`open` is called. A folder, a socket or a block device is refused
+    (:class:`OutputError`).
 
     An error while committing undoes what was done (new names removed, replaced files
     restored from hard links taken just before), so the old set stays whole; SIGINT, SIGTERM
@@ -138,7 +152,7 @@ class FileSet:
         self,
         *,
         overwrite: bool = True,
-        follow_symlinks: bool = False,
+        follow_symlinks: bool = True,
         errors: str = "strict",
         exists_message: str = EXISTS_MESSAGE,
     ):
@@ -159,18 +173,24 @@ class FileSet:
 
     # -- opening ---------------------------------------------------------------------------
     def open(self, path: Path | str, *, make_parents: bool = False) -> TextIO:
-        """A new temporary file for ``path`` (the folder is created with ``make_parents``)."""
+        """A new temporary file for ``path`` (the folder is created with ``make_parents``).
+        A character device or named pipe at ``path`` (or at a symlink's target) is opened
+        for writing now, so a pipe without a reader or a device that cannot be written is
+        reported before any work; see the class."""
         p = Path(path)
         target = p
-        if self.overwrite and self.follow_symlinks and os.path.islink(p):
+        if self.follow_symlinks and os.path.islink(p):
             target = Path(os.path.realpath(p))
         if make_parents:
             self._make_parents(p, target.parent)
-        if os.path.isdir(target) and not os.path.islink(target):
-            raise OutputError(f"{p} is a folder; cannot write the file there")
+        kind = _existing_kind(p, target)
         key = os.path.normcase(os.path.abspath(target))
         if any(os.path.normcase(os.path.abspath(e.target)) == key for e in self.entries):
             raise OutputError(f"{p}: two outputs would be written to the same file")
+        if kind == "stream":
+            sfd = _open_stream(p, target)
+            if sfd is not None:
+                return self._add_stream(p, target, sfd)
         try:
             fd, tmp = _create_temp(target)
         except OSError as e:
@@ -180,6 +200,22 @@ class FileSet:
         buf = io.BufferedWriter(raw)  # type: ignore[type-var]
         file = io.TextIOWrapper(buf, encoding="utf-8", errors=self.errors, newline="")
         self.entries.append(_Entry(p, target, file, tmp))
+        return file
+
+    def _add_stream(self, p: Path, target: Path, sfd: int) -> TextIO:
+        import tempfile
+
+        try:
+            tfd, name = tempfile.mkstemp(prefix=".cgtutor-", suffix=".tmp")
+            os.unlink(name)
+        except OSError as e:
+            _close_fd(sfd)
+            raise OutputError(f"{p}: cannot make a temporary file: {_reason(e)}") from None
+        raw = _RawOut(tfd, "w")
+        raw.target = str(p)
+        buf = io.BufferedWriter(raw)  # type: ignore[type-var]
+        file = io.TextIOWrapper(buf, encoding="utf-8", errors=self.errors, newline="")
+        self.entries.append(_Entry(p, target, file, None, stream=sfd))
         return file
 
     def _make_parents(self, shown: Path, folder: Path) -> None:
@@ -210,13 +246,16 @@ class FileSet:
         """Sync every file, then put them all in place (see the class)."""
         if self.committed:
             return
-        entries = self.entries
+        streams = [e for e in self.entries if e.stream is not None]
+        entries = [e for e in self.entries if e.stream is None]
         for e in entries:
             try:
                 e.file.flush()
                 os.fsync(e.file.fileno())
             except OSError as err:
                 raise _output_error(e.path, err) from None
+        for e in streams:  # written in place: the text goes out now (a reader may block us)
+            _copy_to_stream(e)
         with _signals_held():
             if self.overwrite:
                 self._replace_all(entries)
@@ -304,6 +343,9 @@ class FileSet:
         """Drop every temporary file (and the folders :meth:`open` created, when empty)."""
         for e in self.entries:
             _close_quietly(e.file)
+            if e.stream is not None:
+                _close_fd(e.stream)
+                e.stream = None
             if e.tmp is not None and not self.committed:
                 _unlink(e.tmp)
                 e.tmp = None
@@ -314,6 +356,155 @@ class FileSet:
                 except OSError:
                     pass
             self.created = []
+
+
+#: What an output may be (said when something else is at its name).
+_NOT_AN_OUTPUT = (
+    "an output can be a regular file, a character device such as /dev/null, or a named pipe"
+)
+
+
+def _existing_kind(shown: Path, target: Path) -> str:
+    """What is at ``target`` now: ``"missing"``, ``"file"`` or ``"stream"`` (a character
+    device or a named pipe); a folder, a socket or a block device is refused."""
+    try:
+        st = os.stat(target)
+    except OSError:
+        return "missing"  # creating the temporary file reports what is wrong, if anything
+    mode = st.st_mode
+    if stat.S_ISREG(mode):
+        return "file"
+    if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
+        return "stream"
+    if stat.S_ISDIR(mode):
+        raise OutputError(f"{shown} is a folder; cannot write the file there")
+    raise OutputError(f"{shown} is {_kind_of(mode)}; {_NOT_AN_OUTPUT}")
+
+
+def _open_stream(shown: Path, target: Path) -> int | None:
+    """``target`` (a character device or named pipe) opened for writing in place, never
+    truncated or created; ``None`` when it turned out to be a regular file after all (it was
+    swapped: the caller replaces it as one)."""
+    flags = os.O_WRONLY | getattr(os, "O_NOCTTY", 0) | getattr(os, "O_CLOEXEC", 0)
+    try:  # non-blocking: a named pipe without a reader fails (ENXIO) instead of hanging
+        fd = os.open(target, flags | getattr(os, "O_NONBLOCK", 0))
+    except OSError as e:
+        if e.errno == errno.ENXIO:
+            raise OutputError(f"{shown}: cannot write: a named pipe that nobody reads (start "
+                              "the reader first)") from None  # fmt: skip
+        raise _output_error(shown, e) from None
+    try:
+        mode = os.fstat(fd).st_mode
+        if stat.S_ISREG(mode):
+            os.close(fd)
+            return None
+        if not (stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)):
+            raise OutputError(f"{shown} is {_kind_of(mode)}; {_NOT_AN_OUTPUT}")
+        if getattr(os, "O_NONBLOCK", 0):
+            os.set_blocking(fd, True)
+    except BaseException:
+        _close_fd(fd)
+        raise
+    return fd
+
+
+def _copy_to_stream(e: _Entry) -> None:
+    """Write the text held for a character device or named pipe to it, then close both."""
+    assert e.stream is not None
+    try:
+        e.file.flush()
+        tfd = e.file.fileno()
+        os.lseek(tfd, 0, os.SEEK_SET)
+        while chunk := os.read(tfd, 1 << 20):
+            view = memoryview(chunk)
+            while view:
+                n = os.write(e.stream, view)
+                view = view[n:]
+    except BrokenPipeError:
+        raise OutputError(f"{e.path}: cannot write: the reader of the pipe has gone") from None
+    except OSError as err:
+        raise _output_error(e.path, err) from None
+    finally:
+        _close_quietly(e.file)
+        _close_fd(e.stream)
+        e.stream = None
+
+
+def _close_fd(fd: int) -> None:
+    try:
+        os.close(fd)
+    except OSError:
+        pass
+
+
+def is_stream(path: Path | str) -> bool:
+    """True when ``path`` (or its symlink's target) is a character device or a named pipe,
+    which outputs write to in place (:class:`FileSet`)."""
+    try:
+        mode = os.stat(path).st_mode
+    except (OSError, ValueError):
+        return False
+    return stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)
+
+
+def check_output(path: Path | str, *, overwrite: bool, make_parents: bool = False) -> None:
+    """Refuse, before any work, what an output at ``path`` cannot be (the writer checks
+    again when it writes: :class:`FileSet`): without ``overwrite`` an existing regular file
+    or a dangling symlink (:class:`OutputExistsError`, :data:`EXISTS_MESSAGE`); a folder, a
+    socket or a block device; a missing folder (unless ``make_parents``) or a file where a
+    folder should be; a folder that cannot be written. A character device or a named pipe
+    passes, with or without ``overwrite``: it is written to in place, nothing is lost.
+
+    Raises :class:`OutputError` naming ``path``.
+    """
+    p = Path(path)
+    try:
+        st = os.stat(p)
+    except FileNotFoundError:
+        _check_new(p, overwrite=overwrite, make_parents=make_parents)
+        return
+    except NotADirectoryError:
+        d = p.parent
+        while d.parent != d and not os.path.lexists(d):
+            d = d.parent
+        raise OutputError(f"{p}: cannot write: {d} is not a folder but a file") from None
+    except OSError as e:
+        raise _output_error(p, e) from None
+    mode = st.st_mode
+    if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
+        return
+    if stat.S_ISDIR(mode):
+        raise OutputError(f"{p} is a folder; cannot write the file there")
+    if not stat.S_ISREG(mode):
+        raise OutputError(f"{p} is {_kind_of(mode)}; {_NOT_AN_OUTPUT}")
+    if not overwrite:
+        raise OutputExistsError(EXISTS_MESSAGE.format(path=p))
+    folder = Path(os.path.realpath(p)).parent
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputError(f"{p}: cannot write: the folder {folder} is not writable (the file "
+                          "is replaced as a whole)")  # fmt: skip
+
+
+def _check_new(p: Path, *, overwrite: bool, make_parents: bool) -> None:
+    if os.path.islink(p):  # a dangling symlink: its target would be created
+        if not overwrite:
+            raise OutputExistsError(EXISTS_MESSAGE.format(path=p))
+        folder = Path(os.path.realpath(p)).parent
+    else:
+        folder = p.parent
+    d = folder
+    while not os.path.isdir(d):  # the nearest part that exists says what is wrong
+        if os.path.lexists(d):
+            raise OutputError(f"{p}: cannot write: {d} is not a folder but a file")
+        if d.parent == d:
+            break
+        d = d.parent
+    if d != folder:
+        if not make_parents:
+            raise OutputError(f"{p}: the folder {folder} does not exist")
+        folder = d
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputError(f"{p}: cannot write: the folder {folder} is not writable")
 
 
 def _create_temp(target: Path) -> tuple[int, str | None]:
@@ -434,11 +625,14 @@ def _signals_held() -> Iterator[None]:
 
 class AtomicOutput:
     """A text file that appears at ``path`` only when complete (context manager): a
-    :class:`FileSet` of one file that replaces ``path`` (a symlink there is replaced, not
-    followed). :meth:`commit` fsyncs and renames it into place; leaving the block without
-    :meth:`commit` (an error, Ctrl-C) discards it and the old file stays intact. ``file`` is
-    the text file (UTF-8, no newline translation; ``errors`` as for :func:`open`); bytes go to
-    ``file.buffer``.
+    :class:`FileSet` of one file. A regular file at ``path`` is replaced (only with
+    ``overwrite``; else :class:`OutputExistsError`, atomically), a symlink is written through
+    to its target (the link stays), a character device or named pipe is written to in place
+    (never replaced), anything else is refused. :meth:`commit` fsyncs and renames it into
+    place; leaving the block without :meth:`commit` (an error, Ctrl-C) discards it and the
+    old file stays intact. The temporary file is made when the object is created, so a
+    missing folder is reported before any work. ``file`` is the text file (UTF-8, no newline
+    translation; ``errors`` as for :func:`open`); bytes go to ``file.buffer``.
 
     Example
     -------
@@ -451,10 +645,10 @@ class AtomicOutput:
     'x\\n'
     """
 
-    def __init__(self, path: Path | str, *, errors: str = "strict"):
+    def __init__(self, path: Path | str, *, errors: str = "strict", overwrite: bool = True):
         self.path = Path(path)
         self.dir = self.path.parent
-        self._set = FileSet(overwrite=True, errors=errors)
+        self._set = FileSet(overwrite=overwrite, errors=errors)
         self.file: TextIO = self._set.open(self.path)
         self.committed = False
 
@@ -481,13 +675,16 @@ def _unlink(name: str | Path) -> None:
         pass
 
 
-def atomic_write(path: Path | str, data: str | bytes, *, encoding: str = "utf-8") -> None:
+def atomic_write(
+    path: Path | str, data: str | bytes, *, encoding: str = "utf-8", overwrite: bool = True
+) -> None:
     """Write ``data`` to ``path`` atomically through :class:`AtomicOutput` (the folder is
-    created first). A crash or Ctrl-C leaves either the old file or the new one."""
+    created first; an existing file is replaced only with ``overwrite``). A crash or Ctrl-C
+    leaves either the old file or the new one."""
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
     raw = data.encode(encoding) if isinstance(data, str) else data
-    with AtomicOutput(p) as out:
+    with AtomicOutput(p, overwrite=overwrite) as out:
         out.file.buffer.write(raw)
         out.commit()
 

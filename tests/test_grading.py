@@ -329,8 +329,8 @@ def test_failure_mid_write_keeps_old_report(tmp_path: Path, sheet: Sheet,
     calls = {"n": 0}
     real = CsvRows.__init__
 
-    def flaky_init(self: CsvRows, f: io.TextIOBase) -> None:
-        real(self, f)
+    def flaky_init(self: CsvRows, f: io.TextIOBase, *args: object, **kw: object) -> None:
+        real(self, f, *args, **kw)  # type: ignore[arg-type]
         inner = self.unchecked
 
         def writerow(row: tuple[object, ...]) -> None:

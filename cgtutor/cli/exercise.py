@@ -201,7 +201,7 @@ def _write_new(path: Path, text: str, force: bool) -> None:
     from cgtutor.fsutil import atomic_write
 
     refuse_existing(path, force)
-    atomic_write(path, text)
+    atomic_write(path, text, overwrite=force)
 
 
 @click.command("show")

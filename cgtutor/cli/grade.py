@@ -80,6 +80,13 @@ def _jobs(n: int) -> int:
     default=None,
     help="CSV delimiter (default: detected from the header line; \\t for a tab).",
 )
+@click.option(
+    "--csv-dialect",
+    type=click.Choice(["en", "de"]),
+    default=None,
+    help="How a CSV report is written: en (',' and a decimal point, the default) or de (';' "
+    "and a decimal comma, with a UTF-8 byte-order mark: what a German spreadsheet opens).",
+)
 @lang_option("Language of the feedback (default: the sheet's).")
 @force_option("Overwrite an existing report and its side files (a symlink is written through).")
 @click.option(
@@ -88,8 +95,9 @@ def _jobs(n: int) -> int:
 @secret_option()
 def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None, jobs: int,
               student_column: str, exercise_column: str, answer_column: str,
-              encoding: str | None, delimiter: str | None, lang: str | None, force: bool,
-              summary: bool, secret_file: str | None = None) -> None:  # fmt: skip
+              encoding: str | None, delimiter: str | None, csv_dialect: str | None,
+              lang: str | None, force: bool, summary: bool,
+              secret_file: str | None = None) -> None:  # fmt: skip
     """Grade a file of answers (CSV, TSV or JSON Lines) against SHEET.
 
     Columns student, exercise, answer (names configurable). Every input row appears in the
@@ -122,6 +130,8 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
             raise CgtutorError(f"--encoding: {encoding!r} is not a text encoding")
     if fmt is None:
         fmt = "json" if out is not None and out.suffix.lower() == ".json" else "csv"
+    if csv_dialect is not None and fmt != "csv":
+        raise click.UsageError("--csv-dialect applies to a CSV report only (--format csv).")
     if out is not None:
         _check_report_paths(answers, out, fmt, force)
     if str(sheet_path) in SHIPPED_SHEETS and not sheet_path.exists():
@@ -137,6 +147,7 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
     opts = GradeOptions(
         columns=(student_column, exercise_column, answer_column), encoding=encoding,
         delimiter=delimiter, lang=lang, format=fmt, jobs=_jobs(jobs),
+        csv_dialect=csv_dialect or "en",
     )  # fmt: skip
     err = sys.stderr
     progress_cb, bar = _progress(err)
@@ -157,25 +168,21 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
 
 def _check_report_paths(answers: Path, out: Path, fmt: str, force: bool) -> None:
     """Refuse early what the report cannot be (the library checks again, atomically, when it
-    puts the files in place): without --force an existing report or side file, a dangling
-    symlink too; the answers file; a folder that is missing or a file."""
+    puts the files in place; :func:`cgtutor.fsutil.check_output`): without --force an
+    existing report or side file, a dangling symlink too; the answers file; a folder that is
+    missing or a file; a folder, socket or block device at a report's name. A character
+    device or named pipe is written to in place (and has no side files)."""
+    from cgtutor.fsutil import check_output
     from cgtutor.grading.report import report_files
 
     paths = report_files(out, fmt)
-    if not force:
-        for p in paths:
-            if p.exists() or p.is_symlink():
-                raise CgtutorError(f"{p} exists; use --force to overwrite it.")
     if answers.exists():
         src = answers.resolve()
         for p in paths:
             if p.resolve() == src:
                 raise CgtutorError(f"{p}: the report would overwrite the answers file")
-    parent = out.parent
-    if str(parent) and not parent.is_dir():
-        if parent.exists() or parent.is_symlink():
-            raise CgtutorError(f"{out}: {parent} is not a folder")
-        raise CgtutorError(f"{out}: the folder {parent} does not exist")
+    for p in paths:
+        check_output(p, overwrite=force)
 
 
 def _progress(stream: Any) -> tuple[Any, Any]:

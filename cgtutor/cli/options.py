@@ -7,8 +7,6 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from cgtutor.errors import CgtutorError
-
 if TYPE_CHECKING:
     from pathlib import Path
 
@@ -39,10 +37,14 @@ def force_option(help: str = "Overwrite an existing output file.") -> Callable[[
     return click.option("--force", is_flag=True, help=help)
 
 
-def refuse_existing(path: Path, force: bool) -> None:
-    """Refuse to replace ``path`` unless ``--force`` was given (one message for every command)."""
-    if path.exists() and not force:
-        raise CgtutorError(f"{path} exists; use --force to overwrite it.")
+def refuse_existing(path: Path | str, force: bool, *, make_parents: bool = True) -> None:
+    """Check an output path before any work (one rule and one message for every command,
+    :func:`cgtutor.fsutil.check_output`): an existing file is replaced only with ``--force``;
+    a character device or named pipe is written to in place; a folder, a socket or a block
+    device is refused; without ``make_parents`` a missing folder too."""
+    from cgtutor.fsutil import check_output
+
+    check_output(path, overwrite=force, make_parents=make_parents)
 
 
 SECRET_HELP = "The sheet's course secret (default: cgtutor-secret next to the sheet or above it)."

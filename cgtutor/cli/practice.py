@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from cgtutor.cli.options import SEED, lang_option
+from cgtutor.cli.options import SEED, force_option, lang_option, refuse_existing
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -238,8 +238,9 @@ def _table(caption: str, header: list[str], rows: list[list[str]]) -> Any:
 )  # fmt: skip
 @click.option(
     "--log", "log_file", type=click.Path(dir_okay=False), default=None, metavar="FILE",
-    help="Also write the session's log as JSON to FILE.",
+    help="Also write the session's log as JSON to FILE (checked before the session starts).",
 )  # fmt: skip
+@force_option("Overwrite an existing --log file.")
 def practice_cmd(
     what: tuple[str, ...],
     lang: str | None,
@@ -251,6 +252,7 @@ def practice_cmd(
     hint_cost: float | None,
     as_json: bool,
     log_file: str | None,
+    force: bool,
 ) -> None:
     """Practise: exercise, answer, feedback, another attempt; 'h' for hints that escalate,
     'x' step by step, 's' for the solution, 'n' another variant, 'q' to quit.
@@ -267,13 +269,9 @@ def practice_cmd(
         cgtutor practice diffuse --steps --seed 7
         printf '0.5 0.5 0.5\\nq\\n' | cgtutor practice diffuse --seed 7 --lang en
     """
-    import json
     import secrets
 
-    from cgtutor.cli.render import make_console
     from cgtutor.kinds import get_kind, kind_names
-    from cgtutor.tutor import Session
-    from cgtutor.tutor.session import settings_of
 
     kinds, plan_items, sheet, sheet_lang = _plan(what)
     names = kinds or ([] if plan_items else kind_names())
@@ -286,6 +284,34 @@ def practice_cmd(
     if count is not None and plan:
         plan = plan[:count]
     plan += [(names[i % len(names)], base + i) for i in range(n_kinds)] if names else []
+    log_out = None
+    if log_file is not None:  # before the session: a session is never lost to a bad path
+        from cgtutor.fsutil import AtomicOutput
+
+        refuse_existing(log_file, force, make_parents=False)
+        log_out = AtomicOutput(log_file, overwrite=force)
+    try:
+        data = _session(plan, lg, sheet, attempts, penalty, hint_cost, steps, as_json)
+        if log_out is not None:
+            log_out.file.write(data + "\n")
+            log_out.commit()
+    finally:
+        if log_out is not None:
+            log_out.discard()
+    if as_json:
+        click.echo(data)
+
+
+def _session(plan: list[Any], lg: str, sheet: Any, attempts: int | None,
+             penalty: float | None, hint_cost: float | None, steps: bool,
+             as_json: bool) -> str:  # fmt: skip
+    """Run the session; its log as JSON text."""
+    import json
+
+    from cgtutor.cli.render import make_console
+    from cgtutor.tutor import Session
+    from cgtutor.tutor.session import settings_of
+
     con = make_console(stderr=as_json)
     stream = sys.stdin
     tty = bool(stream is not None and not stream.closed and stream.isatty())
@@ -294,14 +320,4 @@ def practice_cmd(
         sheet, attempts=attempts, penalty=penalty, hint_cost=hint_cost, steps=steps or None
     )
     log = Session(term, plan, lang=lg, settings=settings).run()
-    data = json.dumps(log.to_json(), ensure_ascii=False, indent=2)
-    if log_file is not None:
-        from pathlib import Path
-
-        from cgtutor.fsutil import AtomicOutput
-
-        with AtomicOutput(Path(log_file)) as out:
-            out.file.write(data + "\n")
-            out.commit()
-    if as_json:
-        click.echo(data)
+    return json.dumps(log.to_json(), ensure_ascii=False, indent=2)

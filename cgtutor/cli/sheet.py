@@ -153,13 +153,17 @@ def sheet_cmd(
         return
     if output is None:
         raise click.UsageError("Give the sheet to write with -o exercises/NAME.toml.")
+    refuse_existing(Path(output), force)  # before the work (every file is checked again)
     specs = ps.parse_kind_specs(kinds)
     if seed is None:
         import secrets
 
         seed = secrets.randbelow(10**9)
         click.echo(f"seed {seed}", err=True)
-    students = ps.read_roster(roster, id_column=id_column) if roster else None
+    notes: list[str] = []
+    students = ps.read_roster(roster, id_column=id_column, notices=notes) if roster else None
+    for note in notes:
+        click.echo(f"Note: {note}", err=True)
     name = safe_stem(Path(output).stem)
     secret, new_secret = None, False
     if not no_secret:
@@ -258,6 +262,8 @@ def export_cmd(
 
     if solutions and fmt not in ("markdown", "latex"):
         raise click.UsageError("--solutions applies to --format markdown and latex only.")
+    if output is not None:
+        refuse_existing(Path(output), force)  # before the work
     sheet = load_sheet(sheet_path)
     if secret_file is not None:
         from cgtutor.sheets.secret import read_secret, with_secret
@@ -268,6 +274,5 @@ def export_cmd(
         click.echo(text, nl=False)
         return
     target = Path(output)
-    refuse_existing(target, force)
-    atomic_write(target, text)
+    atomic_write(target, text, overwrite=force)
     click.echo(f"wrote {target}", err=True)

@@ -17,7 +17,7 @@ from cgtutor.fsutil import FileSet, OutputError
 from cgtutor.grading.grader import Grader
 from cgtutor.grading.reader import GradeOptions, Reader, Record
 from cgtutor.grading.report import (
-    FORMULA_START,
+    CSV_DIALECTS,
     REPORT_ERRORS,
     CsvRows,
     JsonRows,
@@ -25,6 +25,7 @@ from cgtutor.grading.report import (
     Totals,
     csv_row,
     report_files,
+    risky,
     side_tables,
     write_csv_table,
 )
@@ -128,9 +129,11 @@ def grade_file(
             # the side files first, the main report last: when it is new, so is the set
             side_files = [fs.open(p) for p in paths[1:]]
             main = fs.open(outp)
-            summary = _grade_to(main, reader, records, grader, totals, opts, sheet, progress)
+            summary = _grade_to(main, reader, records, grader, totals, opts, sheet, progress,
+                                bom=True)  # fmt: skip
+            dialect = CSV_DIALECTS[opts.csv_dialect]
             for f, (_, cols, rows) in zip(side_files, side_tables(totals)):
-                write_csv_table(f, cols, rows)
+                write_csv_table(f, cols, rows, dialect, bom=True)
             fs.commit()
         summary.outputs.extend(str(p) for p in paths)
         return summary
@@ -141,8 +144,10 @@ def grade_file(
 def _grade_to(
     f: IO[str], reader: Reader, records: Iterator[Record], grader: Grader, totals: Totals,
     opts: GradeOptions, sheet: Sheet, progress: Callable[[int, int], None] | None,
+    *, bom: bool = False,
 ) -> Summary:  # fmt: skip
-    writer = CsvRows(f) if opts.format == "csv" else JsonRows(f)
+    writer = CsvRows(f, CSV_DIALECTS[opts.csv_dialect], bom=bom) if opts.format == "csv" \
+        else JsonRows(f)  # fmt: skip
     stats = _run(records, grader, writer, totals, opts, sheet, reader, progress)
     status = totals.status_counts()
     summary = Summary(
@@ -157,7 +162,7 @@ def _grade_to(
         verdicts=totals.verdict_counts(),
         students=totals.student_count(),
         mean_score=totals.mean_score(),
-        notices=list(reader.notices),
+        notices=[*reader.notices, *totals.notices()],
         cache=stats,
     )
     writer.finish(totals, summary)
@@ -170,12 +175,12 @@ def _run(
     progress: Callable[[int, int], None] | None,
 ) -> dict[str, int]:  # fmt: skip
     writerow = writer.writerow
-    # A CSV report's cells are checked for formulas here, inline (csv_cell); the JSON
-    # report is verbatim.
+    # A CSV report's cells are checked for formulas here, inline (risky, then csv_cell);
+    # the JSON report is verbatim.
     escape = isinstance(writer, CsvRows)
     if escape:
-        writerow = writer.unchecked  # type: ignore[union-attr]
-    F = FORMULA_START
+        writerow = writer.unchecked  # type: ignore[union-attr,assignment]
+    R = risky
     add = totals.add
     if opts.jobs <= 1:
         grade = grader.grade
@@ -183,10 +188,8 @@ def _run(
         for line, st, ex, an, res in records:
             if res is None:
                 res = grade(st.strip(), ex.strip(), an)
-            # (every first character of FORMULA_START sorts before "A": a cheap test first)
-            if escape and ((an < "A" and an[:1] in F) or (st < "A" and st[:1] in F)
-                           or (ex < "A" and ex[:1] in F) or (res[4] < "A" and res[4][:1] in F)
-                           or (res[3] and res[3] < "A" and res[3][:1] in F)):  # fmt: skip
+            if escape and (R(an) or R(st) or R(ex) or R(res[4])
+                           or (res[3] and R(res[3]))):  # fmt: skip
                 writerow(csv_row((line, st, ex, an, *res)))
             else:
                 writerow((line, st, ex, an, *res))
@@ -216,10 +219,8 @@ def _run(
             for line, st, ex, an, res in chunk:
                 if res is None:
                     res = next(it)
-                if escape and ((an < "A" and an[:1] in F) or (st < "A" and st[:1] in F)
-                               or (ex < "A" and ex[:1] in F)
-                               or (res[4] < "A" and res[4][:1] in F)
-                               or (res[3] and res[3] < "A" and res[3][:1] in F)):  # fmt: skip
+                if escape and (R(an) or R(st) or R(ex) or R(res[4])
+                               or (res[3] and R(res[3]))):  # fmt: skip
                     writerow(csv_row((line, st, ex, an, *res)))
                 else:
                     writerow((line, st, ex, an, *res))

@@ -17,6 +17,7 @@ from cgtutor.kinds.base import DEFAULT_LANG, Expected, Kind, Misconception, Verd
 from cgtutor.sheets.sheet import Exercise, Sheet, policy_of
 from cgtutor.sheets.variants import (
     CodeIndex,
+    StudentIds,
     UnknownExerciseError,
     UnknownStudentError,
     is_per_student,
@@ -95,6 +96,8 @@ class Grader:
         self.policy = policy_of(sheet)
         #: codes of handouts written in the exercise column (read once, when first seen)
         self.codes = CodeIndex(sheet)
+        #: ids compared after NFC normalisation, the sheet's spelling kept
+        self.ids = StudentIds(sheet)
         self._cached = 0
         self._cached_bytes = 0
         self.stats = {"fast": 0, "full": 0, "cached": 0, "variants": 0}
@@ -129,7 +132,9 @@ class Grader:
     # -- answers ---------------------------------------------------------------------
     def grade(self, student: str, ex_id: str, answer: str) -> Result:
         """Grade one answer (``student`` and ``ex_id`` stripped and non-empty). ``ex_id`` may
-        be the code of the student's handout (:class:`~cgtutor.sheets.variants.CodeIndex`)."""
+        be the code of the student's handout (:class:`~cgtutor.sheets.variants.CodeIndex`);
+        ``student`` is compared after NFC normalisation (:class:`StudentIds`)."""
+        student = self.ids.canonical(student)
         if ex_id not in self.codes.ids:
             found = self.codes.lookup(ex_id)
             if found is not None:

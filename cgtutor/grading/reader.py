@@ -196,6 +196,9 @@ class GradeOptions(records.Record):
     lang: str | None = None
     format: str = "csv"  #: "csv" or "json"
     jobs: int = 1
+    #: how a CSV report is written: "en" (``,``, decimal point) or "de" (``;``, decimal
+    #: comma, a byte-order mark); :data:`cgtutor.grading.report.CSV_DIALECTS`
+    csv_dialect: str = "en"
 
 
 def detect_format(
@@ -440,7 +443,9 @@ class Reader:
             raise InputFileError(f"{self.path}: cannot be read: {e.strerror or e}") from None
         except UnicodeError as e:  # a codec's own refusal, e.g. UTF-16 without a BOM
             hint = " (is the encoding given the right one?)" if self.given_encoding else ""
-            raise InputFileError(f"{self.path}: cannot be read as {self.encoding}: "
+            # the decoder reads ahead: the bytes are in a line after the last one read
+            where = "line 1" if self.n == 0 else f"after line {self.n:,}"
+            raise InputFileError(f"{self.path}, {where}: cannot be read as {self.encoding}: "
                                  f"{e}{hint}") from None  # fmt: skip
 
     def _long(self, line: str, n: int, readline: Any, size: int, pending: list[str]) -> str:

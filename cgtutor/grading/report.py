@@ -8,16 +8,17 @@ from __future__ import annotations
 import csv
 import json
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
-from cgtutor.fsutil import AtomicOutput, FileSet
+from cgtutor.fsutil import AtomicOutput, FileSet, is_stream
 from cgtutor.grading.results import Result, Status, fmt_score
 from cgtutor.kinds.base import Verdict
+from cgtutor.records import Record
 from cgtutor.sheets.sheet import Sheet
-from cgtutor.sheets.variants import CodeIndex, students_of
+from cgtutor.sheets.variants import CodeIndex, StudentIds, students_of
 
 __all__ = [
     "FORMULA_START",
@@ -26,6 +27,10 @@ __all__ = [
     "ROW_COLUMNS",
     "SIDE_SUFFIXES",
     "STUDENT_COLUMNS",
+    "CSV_DIALECTS",
+    "DEFAULT_DIALECT",
+    "SPLIT_CHARS",
+    "CsvDialect",
     "CsvRows",
     "JsonRows",
     "Summary",
@@ -33,6 +38,7 @@ __all__ = [
     "csv_cell",
     "csv_row",
     "needs_escape",
+    "risky",
     "report_files",
     "side_tables",
     "write_csv_table",
@@ -63,38 +69,66 @@ SIDE_SUFFIXES = (".students.csv", ".items.csv")
 #: How the report files write text that is not Unicode (never expected: the reader makes
 #: such rows malformed-row and escapes them): backslash escapes, never a failure.
 REPORT_ERRORS = "backslashreplace"
-#: First characters that make a spreadsheet read a CSV cell as a formula (OWASP, "CSV
-#: injection"): such a cell gets a leading ``'``, unless it is only numbers (:func:`csv_cell`).
-#: All of them sort before ``"A"`` (the engine tests that first, for speed).
+#: Characters that make a spreadsheet read a CSV cell as a formula when one starts it (OWASP,
+#: "CSV injection"); a tab or carriage return may be dropped before such a character.
 FORMULA_START = frozenset("=+-@\t\r")
-#: A signed number or list of numbers: digits, spaces and ``. , ; / + -`` only, a digit
-#: among the first characters. A spreadsheet can at most compute with it: no function,
-#: reference or link can be written with these characters.
-_NUMBERS = re.compile(r"[+-][.,]*[0-9][0-9.,;/ +-]*\Z")
+#: Characters a spreadsheet may split a line into cells on: the delimiters it offers or guesses
+#: (``,``, ``;``, tab, ``|``) and line breaks. A cell is checked at its start and after every
+#: one of these (:func:`csv_cell`), so that it is inert whichever a spreadsheet splits on.
+SPLIT_CHARS = ",;\t|\r\n"
+#: Where a part of a cell (in some spreadsheet's split) starts with a formula character, after
+#: spaces and double quotes (a superset of what :func:`csv_cell` changes: the engine tests it
+#: first, for speed).
+_RISK = re.compile(r'(?:\A|[,;\t|\r\n])[ "]*[=+\-@\t\r]')
+_PART_START = re.compile(r'(?:\A|(?<=[,;\t|\r\n]))[ "]*(?=[=+\-@\t\r])')
+#: A signed number or list of numbers from a part's start: digits, spaces and ``. , ; / + -``
+#: only, a digit among the first characters, up to the end of the cell or to a split character
+#: outside that set (tab, ``|``, a line break). A spreadsheet can at most compute with it: no
+#: function, reference or link can be written with these characters.
+_NUMBERS = re.compile(r"[+-][.,]*[0-9][0-9.,;/ +-]*(?=\Z|[\t|\r\n])")
+#: Whether a cell may need :func:`csv_cell` (``None``: it is certainly unchanged).
+risky = _RISK.search
 
 
 def csv_cell(text: str) -> str:
-    """A cell as the CSV reports write it: text starting with ``=``, ``+``, ``-``, ``@``, a
-    tab or a carriage return gets a leading ``'`` so that no spreadsheet runs it as a
-    formula (``=HYPERLINK(…)``, ``=cmd|' /C calc'!A0``, ``-1+cmd|…``, ``@SUM(…)``), except a
-    signed number or list of numbers (``-0.5``, ``-0,521; 0,25``, ``-1/2``), which students
-    write and which holds nothing a spreadsheet could run.
+    """A cell as the CSV reports write it, inert in a spreadsheet whichever delimiter it
+    splits the line on: wherever a part of the cell starts (the cell's start, and after each
+    of :data:`SPLIT_CHARS`) with ``=``, ``+``, ``-``, ``@``, a tab or a carriage return
+    (after spaces and double quotes), a ``'`` is put before that character, so that no
+    spreadsheet runs it as a formula (``=HYPERLINK(…)``, ``=cmd|' /C calc'!A0``,
+    ``-1+cmd|…``, ``@SUM(…)``, and ``x;=cmd…``, which a German spreadsheet splits on ``;``).
+    A signed number or list of numbers (``-0.5``, ``-0,521; 0,25``, ``-1/2``), which students
+    write and which holds nothing a spreadsheet could run, is left as it is.
 
     Example
     -------
     >>> csv_cell("=1+1"), csv_cell("-0.5"), csv_cell("-0,5; 1"), csv_cell("-sqrt(2)")
     ("'=1+1", '-0.5', '-0,5; 1', "'-sqrt(2)")
+    >>> csv_cell("x;=cmd|' /C calc'!A0;"), csv_cell("a, b"), csv_cell('1,"@SUM(A1)"')
+    ("x;'=cmd|' /C calc'!A0;", 'a, b', '1,"\\'@SUM(A1)"')
     """
-    if text[:1] in FORMULA_START and not (text[0] in "+-" and _NUMBERS.match(text)):
-        return "'" + text
-    return text
+    if _RISK.search(text) is None:
+        return text
+    out: list[str] = []
+    last = 0
+    for m in _PART_START.finditer(text):
+        i = m.end()
+        if text[i] in "+-" and _NUMBERS.match(text, i):
+            continue
+        out.append(text[last:i])
+        out.append("'")
+        last = i
+    if not out:
+        return text
+    out.append(text[last:])
+    return "".join(out)
 
 
 def needs_escape(row: tuple[Any, ...]) -> bool:
-    """Whether a report row (:data:`ROW_COLUMNS`) has a text cell :func:`csv_cell` changes
+    """Whether a report row (:data:`ROW_COLUMNS`) has a text cell :func:`csv_cell` may change
     (the engine makes this test inline, for speed)."""
-    f = FORMULA_START
-    return any(row[i][:1] in f for i in (1, 2, 3, 7, 8))
+    r = _RISK.search
+    return any(r(row[i]) for i in (1, 2, 3, 7, 8))
 
 
 def csv_row(row: tuple[Any, ...]) -> tuple[Any, ...]:
@@ -105,11 +139,38 @@ def csv_row(row: tuple[Any, ...]) -> tuple[Any, ...]:
             csv_cell(code), csv_cell(feedback))  # fmt: skip
 
 
+class CsvDialect(Record):
+    """How the CSV reports are written for a spreadsheet (``grade --csv-dialect``):
+    ``en`` (the default) ``,`` between cells and a decimal point, ``de`` (a German
+    spreadsheet) ``;`` and a decimal comma, with a UTF-8 byte-order mark at the start of
+    a report file, which a spreadsheet needs to read the file as UTF-8."""
+
+    name: str
+    delimiter: str
+    decimal: str
+    bom: bool
+
+    def number(self, text: str) -> str:
+        """A score or mean as this dialect writes it (``0.75`` → ``0,75`` in ``de``)."""
+        return text if self.decimal == "." else text.replace(".", self.decimal)
+
+
+#: The CSV dialects of ``grade --csv-dialect`` (docs/grading.md).
+CSV_DIALECTS = {
+    "en": CsvDialect("en", ",", ".", False),
+    "de": CsvDialect("de", ";", ",", True),
+}
+#: The dialect used when none is asked for.
+DEFAULT_DIALECT = CSV_DIALECTS["en"]
+
+
 def report_files(report: Path | str, fmt: str = "csv") -> list[Path]:
     """The files a report ``report`` of format ``fmt`` consists of, the report itself first
-    (a CSV report has its two side files, :data:`SIDE_SUFFIXES`)."""
+    (a CSV report has its two side files, :data:`SIDE_SUFFIXES`, unless it goes to a
+    character device or named pipe such as ``/dev/stdout``: then, as on standard output,
+    the report alone)."""
     p = Path(report)
-    if fmt != "csv":
+    if fmt != "csv" or is_stream(p):
         return [p]
     return [p, *(Path(str(p) + suffix) for suffix in SIDE_SUFFIXES)]
 
@@ -118,7 +179,9 @@ class Totals:
     """Counts while the rows stream by; per-student totals and the item analysis at the end.
 
     Per row only one dict is touched: outcomes are counted per (student, exercise, result).
-    Students come in order of first appearance, items in sheet order.
+    Students come in order of first appearance (then the roster's students without a row),
+    items in sheet order. Student ids count after NFC normalisation, in the sheet's spelling
+    (:class:`~cgtutor.sheets.variants.StudentIds`).
     """
 
     def __init__(self, sheet: Sheet):
@@ -130,11 +193,16 @@ class Totals:
         self.malformed: dict[str, list[int]] = {}
         #: a code written in the exercise column counts for its exercise
         self.codes = CodeIndex(sheet)
+        self.ids = StudentIds(sheet)
+
+    def notices(self) -> list[str]:
+        """Notes for the summary: ids written in more than one Unicode form."""
+        return self.ids.notices()
 
     def add(self, st: str, ex: str, res: Result) -> None:
         status = res[0]
         if status == "blank" or status == "malformed-row":
-            sid = st.strip() if status == "malformed-row" else ""
+            sid = self.ids.canonical(st.strip()) if status == "malformed-row" else ""
             if sid:
                 m = self.malformed.get(sid)
                 if m is None:
@@ -144,7 +212,7 @@ class Totals:
                 return
             self.unattributed[status] = self.unattributed.get(status, 0) + 1
             return
-        st, ex = st.strip(), ex.strip()
+        st, ex = self.ids.canonical(st.strip()), ex.strip()
         if ex not in self.codes.ids and status in ("graded", "unparseable"):
             ex = self.codes.exercise_id(st, ex)
         k = (st, ex, res)
@@ -167,8 +235,9 @@ class Totals:
         return out
 
     def student_rows(self) -> list[list[str]]:
-        """One row per known student (:data:`STUDENT_COLUMNS`), in order of first appearance:
-        a student of a record that is not malformed, or of the sheet's roster. Their
+        """One row per known student (:data:`STUDENT_COLUMNS`): a student of a record that is
+        not malformed, in order of first appearance, and every student of the sheet's roster
+        (the ones without any record last, in the roster's order, with zeros). Their
         malformed-row records count in ``rows`` and ``malformed`` (0 toward the score);
         malformed records of other ids stay in the summary's count only."""
         # rows, graded, correct, partial, incorrect, unparseable, not_graded, malformed
@@ -195,8 +264,9 @@ class Totals:
             score = float(res[2])
             if best.get((st, ex), -1.0) < score:
                 best[(st, ex)] = score
+        listed = students_of(self.sheet)
         if self.malformed:
-            roster = set(students_of(self.sheet))
+            roster = set(listed)
             for st, (n, pos) in self.malformed.items():
                 row = stats.get(st)
                 if row is None:
@@ -206,6 +276,11 @@ class Totals:
                 order[st] = min(order.get(st, (pos, 0)), (pos, 0))
                 row[0] += n
                 row[7] += n
+        end = len(self.outcomes) + 1
+        for k, st in enumerate(listed):  # the roster's students without a row: zeros
+            if st not in stats:
+                stats[st] = [0] * 8
+                order[st] = (end + k, 2)
         total: dict[str, float] = {}
         count: dict[str, int] = {}
         for (st, _), score in best.items():
@@ -216,11 +291,10 @@ class Totals:
                 for st in sorted(stats, key=order.__getitem__)]  # fmt: skip
 
     def student_count(self) -> int:
-        """The number of known students (the rows of :meth:`student_rows`)."""
+        """The number of known students (the rows of :meth:`student_rows`: the roster's
+        students, and every other id of a record that is not malformed)."""
         known = {k[0] for k in self.outcomes}
-        if self.malformed:
-            roster = set(students_of(self.sheet))
-            known.update(s for s in self.malformed if s in roster)
+        known.update(students_of(self.sheet))
         return len(known)
 
     def _items(self) -> dict[str, list[Any]]:
@@ -297,13 +371,27 @@ class Summary:
 
 class CsvRows:
     """The report's rows as CSV, the header (:data:`ROW_COLUMNS`) first; the cells from the
-    input (and the texts) through :func:`csv_cell`."""
+    input (and the texts) through :func:`csv_cell`; ``dialect`` a :class:`CsvDialect`
+    (``bom``: write its byte-order mark first, for a file)."""
 
-    def __init__(self, f: IO[str]):
-        self.w = csv.writer(f)
+    def __init__(self, f: IO[str], dialect: CsvDialect = DEFAULT_DIALECT, *,
+                 bom: bool = False):  # fmt: skip
+        if bom and dialect.bom:
+            f.write("\ufeff")
+        self.w = csv.writer(f, delimiter=dialect.delimiter)
         self.w.writerow(ROW_COLUMNS)
         #: writes a row as it is (for a caller that checked it: :func:`needs_escape`)
-        self.unchecked = self.w.writerow
+        self.unchecked: Callable[[tuple[Any, ...]], None] = self.w.writerow
+        if dialect.decimal != ".":
+            write, number = self.w.writerow, dialect.number
+
+            def unchecked(row: tuple[Any, ...]) -> None:
+                score = row[6]
+                if "." in score:
+                    row = (*row[:6], number(score), *row[7:])
+                write(row)
+
+            self.unchecked = unchecked
 
     def writerow(self, row: tuple[Any, ...]) -> None:
         self.unchecked(csv_row(row) if needs_escape(row) else row)
@@ -338,17 +426,39 @@ class JsonRows:
         self.f.write("}\n")
 
 
-def write_csv_table(f: IO[str], cols: Sequence[str], rows: Iterable[list[str]]) -> None:
-    """A CSV table (header ``cols``, then ``rows``, every cell through :func:`csv_cell`)."""
-    w = csv.writer(f)
+#: The columns of the side files that hold a decimal number (written in the dialect's way).
+DECIMAL_COLUMNS = frozenset({"score", "mean_score", "mean_graded"})
+
+
+def write_csv_table(
+    f: IO[str],
+    cols: Sequence[str],
+    rows: Iterable[list[str]],
+    dialect: CsvDialect = DEFAULT_DIALECT,
+    *,
+    bom: bool = False,
+) -> None:
+    """A CSV table (header ``cols``, then ``rows``, every cell through :func:`csv_cell`; the
+    :data:`DECIMAL_COLUMNS` in the dialect's decimal sign; ``bom``: the dialect's
+    byte-order mark first)."""
+    if bom and dialect.bom:
+        f.write("\ufeff")
+    w = csv.writer(f, delimiter=dialect.delimiter)
     w.writerow(cols)
-    w.writerows([csv_cell(c) for c in r] for r in rows)
+    dec = [i for i, c in enumerate(cols) if c in DECIMAL_COLUMNS] if dialect.decimal != "." \
+        else []  # fmt: skip
+    for r in rows:
+        cells = [csv_cell(c) for c in r]
+        for i in dec:
+            cells[i] = dialect.number(cells[i])
+        w.writerow(cells)
 
 
-def write_table(path: Path, cols: Sequence[str], rows: Iterable[list[str]]) -> None:
+def write_table(path: Path, cols: Sequence[str], rows: Iterable[list[str]],
+                dialect: CsvDialect = DEFAULT_DIALECT) -> None:  # fmt: skip
     """A CSV file (header ``cols``, then ``rows``), written atomically."""
     with AtomicOutput(path, errors=REPORT_ERRORS) as ao:
-        write_csv_table(ao.file, cols, rows)
+        write_csv_table(ao.file, cols, rows, dialect, bom=True)
         ao.commit()
 
 
@@ -360,14 +470,15 @@ def side_tables(totals: Totals) -> list[tuple[str, Sequence[str], list[list[str]
     ]
 
 
-def write_side_files(report: Path, totals: Totals) -> list[str]:
+def write_side_files(report: Path, totals: Totals,
+                     dialect: CsvDialect = DEFAULT_DIALECT) -> list[str]:  # fmt: skip
     """Write ``REPORT.students.csv`` and ``REPORT.items.csv`` next to ``report`` (a CSV
     report), both or neither (one :class:`~cgtutor.fsutil.FileSet`); returns their paths."""
     written = []
     with FileSet(overwrite=True, errors=REPORT_ERRORS) as fs:
         for suffix, cols, rows in side_tables(totals):
             side = Path(str(report) + suffix)
-            write_csv_table(fs.open(side), cols, rows)
+            write_csv_table(fs.open(side), cols, rows, dialect, bom=True)
             written.append(str(side))
         fs.commit()
     return written

@@ -31,6 +31,7 @@ import csv
 import hashlib
 import io
 import json
+import unicodedata
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -155,7 +156,9 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
 
     The id column is ``id_column`` (header compared without case and surrounding spaces),
     else the column headed ``student``, else the first column. A UTF-8 BOM and ``;`` or tab
-    separators are accepted. Ids are stripped of surrounding spaces; blank rows are skipped;
+    separators are accepted. Ids are stripped of surrounding spaces and put in Unicode NFC
+    form (composed letters; so ids that differ only in that are a duplicate); blank rows are
+    skipped;
     an empty id in a row with other cells, a duplicate id, an id longer than
     ``MAX_STUDENT_ID`` or a roster without students is a :class:`RosterError` naming the line.
 
@@ -189,8 +192,10 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
         col = names.index(DEFAULT_ID_COLUMN) if DEFAULT_ID_COLUMN in names else 0
     ids: list[str] = []
     where: dict[str, int] = {}
+    spelled: dict[str, str] = {}
     for n, row in body:
-        sid = row[col].strip() if col < len(row) else ""
+        # NFC: the same letters composed or decomposed (a Mac's NFD) are one id
+        sid = unicodedata.normalize("NFC", row[col].strip()) if col < len(row) else ""
         if not sid:
             raise RosterError(f"{file}: line {n}: the student id (column {col + 1}) is empty.")
         if len(sid) > MAX_STUDENT_ID:
@@ -198,10 +203,13 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
                 f"{file}: line {n}: the student id is longer than {MAX_STUDENT_ID} characters."
             )
         if sid in where:
+            form = (" (the same letters, written in another Unicode form)"
+                    if spelled[sid] != row[col].strip() else "")  # fmt: skip
             raise RosterError(
-                f"{file}: line {n}: the student id {sid!r} is already on line {where[sid]}."
+                f"{file}: line {n}: the student id {sid!r} is already on line {where[sid]}{form}."
             )
         where[sid] = n
+        spelled[sid] = row[col].strip()
         ids.append(sid)
     if not ids:
         raise RosterError(f"{file}: the roster has a header but no students.")
@@ -210,21 +218,28 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
     return ids
 
 
-def read_roster(path: str | Path, *, id_column: str | None = None) -> list[str]:
-    """The student ids of the roster file ``path`` (UTF-8, see :func:`parse_roster`)."""
-    from cgtutor.sheets.files import MAX_ROSTER_BYTES, UnreadableFileError, read_limited
+def read_roster(
+    path: str | Path, *, id_column: str | None = None, notices: list[str] | None = None
+) -> list[str]:
+    """The student ids of the roster file ``path`` (see :func:`parse_roster`), decoded as
+    answers files are (UTF-8 with or without a BOM, UTF-16 with a BOM, else Windows-1252:
+    :func:`cgtutor.sheets.files.decode_text`, which names the line of a byte that does not
+    decode); a note on the encoding is added to ``notices``."""
+    from cgtutor.sheets.files import (
+        MAX_ROSTER_BYTES,
+        UnreadableFileError,
+        decode_text,
+        read_limited,
+    )
 
     p = Path(path)
     try:  # a regular file of bounded size (never a pipe or a device), checked before reading
         raw = read_limited(p, MAX_ROSTER_BYTES, "roster")
+        text, note = decode_text(raw, str(p), "roster")
     except UnreadableFileError as e:
         raise RosterError(f"{p}: the roster {e.detail}.") from None
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise RosterError(
-            f"{p}: the roster is not UTF-8 (byte {e.start}); save it as CSV UTF-8."
-        ) from None
+    if note is not None and notices is not None:
+        notices.append(note)
     return parse_roster(text, id_column=id_column, file=str(p))
 
 

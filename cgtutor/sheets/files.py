@@ -86,3 +86,59 @@ def read_limited(path: str | os.PathLike[str], limit: int, what: str) -> bytes:
         raise UnreadableFileError(name, f"cannot be read ({e.strerror or e})") from None
     finally:
         os.close(fd)
+
+
+#: Windows-1252, as the encoding of a file that is not UTF-8 (what Excel writes as "CSV").
+CP1252 = "cp1252"
+
+
+def _line_of(raw: bytes, offset: int) -> tuple[int, int]:
+    """The line (from 1) and the byte in it (from 1) of ``offset`` in ``raw``."""
+    start = raw.rfind(b"\n", 0, offset) + 1
+    return raw.count(b"\n", 0, offset) + 1, offset - start + 1
+
+
+def decode_text(raw: bytes, name: str, what: str) -> tuple[str, str | None]:
+    """The text of a small input file (a roster) and a note, by the rule the answers files
+    follow (:mod:`cgtutor.grading`, "Encoding"): UTF-16 with a byte-order mark, UTF-8 with or
+    without one, else Windows-1252 when no line is valid non-ASCII UTF-8 (the note says so).
+    Raises :class:`UnreadableFileError` naming the line and byte that do not decode.
+
+    Example
+    -------
+    >>> decode_text("student\\nM\\xfcller\\n".encode("cp1252"), "r.csv", "roster")
+    ('student\\nMüller\\n', 'r.csv is not UTF-8; read as Windows-1252 (cp1252)')
+    """
+    import codecs
+
+    if raw.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+        try:
+            return raw.decode("utf-16"), None
+        except UnicodeDecodeError as e:
+            raise UnreadableFileError(name, f"is not valid UTF-16 (byte {e.start + 1} of the "
+                                      f"file); save the {what} as CSV UTF-8") from None  # fmt: skip
+    try:
+        return raw.decode("utf-8-sig"), None
+    except UnicodeDecodeError as e:
+        first_bad = e.start
+    utf8_line = None
+    for n, line in enumerate(raw.split(b"\n"), 1):
+        if not line.isascii():
+            try:
+                line.decode("utf-8")
+            except UnicodeDecodeError:
+                continue
+            utf8_line = n
+            break
+    if utf8_line is not None:
+        ln, col = _line_of(raw, first_bad)
+        raise UnreadableFileError(name, f"line {ln}: byte {col} is not UTF-8, though line "
+                                  f"{utf8_line} is; save the {what} as CSV UTF-8")  # fmt: skip
+    try:
+        text = raw.decode(CP1252)
+    except UnicodeDecodeError as e:
+        ln, col = _line_of(raw, e.start)
+        raise UnreadableFileError(name, f"line {ln}: byte {col} (0x{raw[e.start]:02x}) is "
+                                  f"neither UTF-8 nor Windows-1252; save the {what} as CSV "
+                                  "UTF-8") from None  # fmt: skip
+    return text, f"{os.path.basename(name)} is not UTF-8; read as Windows-1252 (cp1252)"

@@ -22,6 +22,7 @@ only with the secret).
 from __future__ import annotations
 
 import re
+import unicodedata
 from typing import TYPE_CHECKING, Any
 
 from cgtutor import records
@@ -378,3 +379,63 @@ class CodeIndex:
         if hit is None or (hit[0] is not None and hit[0] != student):
             return written
         return hit[1]
+
+
+class StudentIds:
+    """Student ids as an answers file writes them → the id the sheet knows: ids are compared
+    after Unicode NFC normalisation (a name typed on a Mac or copied from a PDF may come
+    decomposed, NFD: ``"Zoe\\u0308"`` for ``"Zoë"``), and a student of the sheet keeps the
+    sheet's own spelling (its variants derive from it). Spellings that were changed are
+    recorded in :attr:`respelled` (the id → the other spellings seen), for a note.
+
+    Example
+    -------
+    >>> from cgtutor.sheets.sheet import Sheet
+    >>> sheet = Sheet("w", "de", [], seed=1, meta={"per_student": True, "students": ["Zo\\xeb"]})
+    >>> ids = StudentIds(sheet)
+    >>> ascii(ids.canonical("Zoe\\u0308")), ascii(ids.respelled)
+    ("'Zo\\\\xeb'", "{'Zo\\\\xeb': ['Zoe\\\\u0308']}")
+    """
+
+    #: Spellings remembered (then the memo starts again; the result is the same).
+    MEMO_MAX = 100_000
+
+    def __init__(self, sheet: Sheet) -> None:
+        self.known: dict[str, str] = {}
+        for sid in students_of(sheet):
+            self.known.setdefault(unicodedata.normalize("NFC", sid), sid)
+        self._memo: dict[str, str] = {}
+        self.respelled: dict[str, list[str]] = {}
+
+    def canonical(self, sid: str) -> str:
+        """The id ``sid`` counts as (``sid`` itself when it is ASCII and written as the sheet
+        writes it, the common case)."""
+        got = self._memo.get(sid)
+        if got is not None:
+            return got
+        if sid.isascii():
+            got = sid  # ASCII is its own NFC form
+        else:
+            nfc = unicodedata.normalize("NFC", sid)
+            got = self.known.get(nfc, nfc)
+            if got != sid:
+                seen = self.respelled.setdefault(got, [])
+                if sid not in seen and len(seen) < 10:
+                    seen.append(sid)
+        if len(self._memo) >= self.MEMO_MAX:
+            self._memo.clear()
+        self._memo[sid] = got
+        return got
+
+    def notices(self) -> list[str]:
+        """One note per id that was written in another Unicode form than the sheet's (or
+        than its NFC form), showing the forms as escapes (they look the same)."""
+        out = []
+        for sid, others in self.respelled.items():
+            forms = ", ".join(ascii(o) for o in others)
+            out.append(
+                f"the student id {sid!r} ({ascii(sid)}) was also written as {forms}: the same "
+                "letters in another Unicode form (composed or decomposed); counted as one "
+                "student (ids are compared after NFC normalisation)"
+            )
+        return out
