@@ -179,11 +179,11 @@ class FileSet:
         reported before any work; see the class."""
         p = Path(path)
         target = p
-        if self.follow_symlinks and os.path.islink(p):
+        if self.overwrite and self.follow_symlinks and os.path.islink(p):
             target = Path(os.path.realpath(p))
         if make_parents:
             self._make_parents(p, target.parent)
-        kind = _existing_kind(p, target)
+        kind = _existing_kind(p, target)  # (through a symlink: a device behind it is written)
         key = os.path.normcase(os.path.abspath(target))
         if any(os.path.normcase(os.path.abspath(e.target)) == key for e in self.entries):
             raise OutputError(f"{p}: two outputs would be written to the same file")

@@ -639,7 +639,10 @@ def test_formulas_are_escaped_in_csv_reports_only(tmp_path: Path, run) -> None:
               "--no-summary")  # fmt: skip
     assert res.exit_code == 0, res.output
     rows = _rows(tmp_path / "r.csv")
-    assert [r["answer"] for r in rows[: len(evil)]] == ["'" + a for a in evil]
+    # a tab or CR is a split point too: the part after it gets its own quote (issue 22)
+    assert [r["answer"] for r in rows[: len(evil)]] == [
+        "'=HYPERLINK(\"http://x\",\"y\")", "'=cmd|' /C calc'!A0", "'@SUM(1+1)", "'+1+cmd|x!A",
+        "'-1+cmd|' /C calc'!A0", "'\t'=1", "'\r'=1"]  # fmt: skip
     assert [r["answer"] for r in rows[len(evil) : -1]] == fine
     assert {r["student"] for r in rows[:-1]} == {"'=evil()"}
     assert (rows[-1]["student"], rows[-1]["exercise"]) == ("'-anna", "'@mipmap")

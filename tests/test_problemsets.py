@@ -167,8 +167,10 @@ def test_roster_errors_name_file_and_line(tmp_path):
     p.write_text("student\n", encoding="utf-8")
     with pytest.raises(ps.RosterError, match="no students"):
         ps.read_roster(p)
-    p.write_bytes(b"student\nJ\xf6rg\n")
-    with pytest.raises(ps.RosterError, match="not UTF-8"):
+    p.write_bytes(b"student\nJ\xf6rg\n")  # Windows-1252, as answers files (issue 22)
+    assert ps.read_roster(p) == ["J\u00f6rg"]
+    p.write_bytes(b"student\nJ\xc3\xb6rg\nJ\xf6rg\n")  # UTF-8 but line 3
+    with pytest.raises(ps.RosterError, match="line 3: byte 2 is not UTF-8"):
         ps.read_roster(p)
     p.write_text("student\n" + "x" * 201 + "\n", encoding="utf-8")
     with pytest.raises(ps.RosterError, match="longer than 200"):
