@@ -51,32 +51,35 @@ def _is_same_device(p: Path) -> bool:
 
 
 class _PipeReader:
-    """Reads a named pipe in a thread until its writer closes it."""
+    """Reads a named pipe in a thread: a reader from the moment it is made (the pipe is
+    opened non-blocking at once), collecting until :meth:`result` is called after the
+    writer is done (a writer that comes and goes does not end it)."""
 
     def __init__(self, fifo: Path):
-        self.data = b""
-        self.t = threading.Thread(target=self._read, args=(fifo,), daemon=True)
+        self.fd = os.open(fifo, os.O_RDONLY | os.O_NONBLOCK)
+        self.chunks: list[bytes] = []
+        self.stop = threading.Event()
+        self.t = threading.Thread(target=self._read, daemon=True)
         self.t.start()
-        deadline = time.monotonic() + 10
-        while not self._has_reader(fifo) and time.monotonic() < deadline:
+
+    def _read(self) -> None:
+        while True:
+            try:
+                chunk = os.read(self.fd, 1 << 16)
+            except BlockingIOError:  # a writer, no data yet
+                chunk = b""
+            if chunk:
+                self.chunks.append(chunk)
+                continue
+            if self.stop.is_set():
+                return
             time.sleep(0.01)
 
-    def _read(self, fifo: Path) -> None:
-        with open(fifo, "rb") as f:
-            self.data = f.read()
-
-    @staticmethod
-    def _has_reader(fifo: Path) -> bool:
-        try:  # a non-blocking open for writing succeeds once a reader is there
-            fd = os.open(fifo, os.O_WRONLY | os.O_NONBLOCK)
-        except OSError:
-            return False
-        os.close(fd)  # the reader sees no end of file yet: it waits for the real writer
-        return True
-
     def result(self) -> bytes:
+        self.stop.set()
         self.t.join(10)
-        return self.data
+        os.close(self.fd)
+        return b"".join(self.chunks)
 
 
 def _one_line_error(res: object, *names: str) -> None:
