@@ -25,7 +25,7 @@ from cgtutor.grading.report import (
     Totals,
     csv_row,
     report_files,
-    risky,
+    row_risky,
     side_tables,
     write_csv_table,
 )
@@ -175,12 +175,12 @@ def _run(
     progress: Callable[[int, int], None] | None,
 ) -> dict[str, int]:  # fmt: skip
     writerow = writer.writerow
-    # A CSV report's cells are checked for formulas here, inline (risky, then csv_cell);
-    # the JSON report is verbatim.
+    # A CSV report's cells are checked for formulas here (row_risky, then csv_cell); the
+    # JSON report is verbatim.
     escape = isinstance(writer, CsvRows)
     if escape:
         writerow = writer.unchecked  # type: ignore[union-attr,assignment]
-    R = risky
+    R = row_risky
     add = totals.add
     if opts.jobs <= 1:
         grade = grader.grade
@@ -188,8 +188,7 @@ def _run(
         for line, st, ex, an, res in records:
             if res is None:
                 res = grade(st.strip(), ex.strip(), an)
-            if escape and (R(an) or R(st) or R(ex) or R(res[4])
-                           or (res[3] and R(res[3]))):  # fmt: skip
+            if escape and R(st, ex, an, res):
                 writerow(csv_row((line, st, ex, an, *res)))
             else:
                 writerow((line, st, ex, an, *res))
@@ -219,8 +218,7 @@ def _run(
             for line, st, ex, an, res in chunk:
                 if res is None:
                     res = next(it)
-                if escape and (R(an) or R(st) or R(ex) or R(res[4])
-                               or (res[3] and R(res[3]))):  # fmt: skip
+                if escape and R(st, ex, an, res):
                     writerow(csv_row((line, st, ex, an, *res)))
                 else:
                     writerow((line, st, ex, an, *res))

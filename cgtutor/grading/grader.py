@@ -134,7 +134,8 @@ class Grader:
         """Grade one answer (``student`` and ``ex_id`` stripped and non-empty). ``ex_id`` may
         be the code of the student's handout (:class:`~cgtutor.sheets.variants.CodeIndex`);
         ``student`` is compared after NFC normalisation (:class:`StudentIds`)."""
-        student = self.ids.canonical(student)
+        if not (student.isascii() and self.ids.ascii_same):
+            student = self.ids.canonical(student)
         if ex_id not in self.codes.ids:
             found = self.codes.lookup(ex_id)
             if found is not None:

@@ -39,6 +39,7 @@ __all__ = [
     "csv_row",
     "needs_escape",
     "risky",
+    "row_risky",
     "report_files",
     "side_tables",
     "write_csv_table",
@@ -88,6 +89,33 @@ _PART_START = re.compile(r'(?:\A|(?<=[,;\t|\r\n]))[ "]*(?=[=+\-@\t\r])')
 _NUMBERS = re.compile(r"[+-][.,]*[0-9][0-9.,;/ +-]*(?=\Z|[\t|\r\n])")
 #: Whether a cell may need :func:`csv_cell` (``None``: it is certainly unchanged).
 risky = _RISK.search
+#: The library's texts of a result (feedback, misconception) → whether they may need
+#: :func:`csv_cell`: the same few texts come back row after row (emptied when full).
+_TEXT_RISK: dict[str, bool] = {}
+_TEXT_RISK_MAX = 10_000
+
+
+def row_risky(st: str, ex: str, an: str, res: Result) -> bool:
+    """Whether a report row's text cells (student, exercise, answer, and the result's
+    misconception and feedback) may need :func:`csv_cell` (the engine's test per row: a
+    plain search for a formula character first, the library's texts remembered)."""
+    s = st + ex + an
+    if ("=" in s or "-" in s or "+" in s or "@" in s or "\t" in s or "\r" in s) and (
+        _RISK.search(an) or _RISK.search(st) or _RISK.search(ex)
+    ):
+        return True
+    memo = _TEXT_RISK
+    for text in (res[4], res[3]):
+        if not text:
+            continue
+        got = memo.get(text)
+        if got is None:
+            if len(memo) >= _TEXT_RISK_MAX:
+                memo.clear()
+            got = memo[text] = _RISK.search(text) is not None
+        if got:
+            return True
+    return False
 
 
 def csv_cell(text: str) -> str:
@@ -136,7 +164,21 @@ def csv_row(row: tuple[Any, ...]) -> tuple[Any, ...]:
     feedback) through :func:`csv_cell`."""
     line, st, ex, an, status, verdict, score, code, feedback = row
     return (line, csv_cell(st), csv_cell(ex), csv_cell(an), status, verdict, score,
-            csv_cell(code), csv_cell(feedback))  # fmt: skip
+            _library_cell(code), _library_cell(feedback))  # fmt: skip
+
+
+#: The library's texts (feedback, misconception codes) as :func:`csv_cell` writes them: the
+#: same few come back row after row (emptied when full).
+_LIBRARY_CELLS: dict[str, str] = {}
+
+
+def _library_cell(text: str) -> str:
+    got = _LIBRARY_CELLS.get(text)
+    if got is None:
+        if len(_LIBRARY_CELLS) >= _TEXT_RISK_MAX:
+            _LIBRARY_CELLS.clear()
+        got = _LIBRARY_CELLS[text] = csv_cell(text)
+    return got
 
 
 class CsvDialect(Record):
@@ -212,7 +254,9 @@ class Totals:
                 return
             self.unattributed[status] = self.unattributed.get(status, 0) + 1
             return
-        st, ex = self.ids.canonical(st.strip()), ex.strip()
+        st, ex = st.strip(), ex.strip()
+        if not (st.isascii() and self.ids.ascii_same):
+            st = self.ids.canonical(st)
         if ex not in self.codes.ids and status in ("graded", "unparseable"):
             ex = self.codes.exercise_id(st, ex)
         k = (st, ex, res)

@@ -406,6 +406,9 @@ class StudentIds:
             self.known.setdefault(unicodedata.normalize("NFC", sid), sid)
         self._memo: dict[str, str] = {}
         self.respelled: dict[str, list[str]] = {}
+        #: an ASCII id is its own canonical form (ASCII is NFC, and no id of the sheet is
+        #: spelled otherwise and normalises to ASCII): callers may skip :meth:`canonical`
+        self.ascii_same = all(k == v for k, v in self.known.items() if k.isascii())
 
     def canonical(self, sid: str) -> str:
         """The id ``sid`` counts as (``sid`` itself when it is ASCII and written as the sheet
@@ -413,8 +416,8 @@ class StudentIds:
         got = self._memo.get(sid)
         if got is not None:
             return got
-        if sid.isascii():
-            got = sid  # ASCII is its own NFC form
+        if sid.isascii() and self.ascii_same:
+            got = sid
         else:
             nfc = unicodedata.normalize("NFC", sid)
             got = self.known.get(nfc, nfc)
