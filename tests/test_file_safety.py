@@ -217,6 +217,16 @@ def test_folder_and_socket_are_refused(tmp_path: Path, run) -> None:
         with pytest.raises(OutputError, match="is a folder"):
             check_output(tmp_path / "d", overwrite=True)
         assert stat.S_ISSOCK(os.lstat(sock_path).st_mode)
+        blk = tmp_path / "blk"  # a block device node (never opened: refused by its kind)
+        try:
+            os.mknod(blk, 0o600 | stat.S_IFBLK, os.makedev(7, 250))
+        except PermissionError:
+            return
+        with pytest.raises(OutputError, match="is a block device"):
+            check_output(blk, overwrite=True)
+        with pytest.raises(OutputError, match="is a block device"):
+            AtomicOutput(blk)
+        assert stat.S_ISBLK(os.lstat(blk).st_mode)
     finally:
         sock.close()
 

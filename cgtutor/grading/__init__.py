@@ -38,8 +38,11 @@ worker processes) uses them all.
 * **Output**: the report and its side files are one :class:`cgtutor.fsutil.FileSet`: unnamed
   temporary files in the report's folder (``O_TMPFILE`` on Linux, else hidden
   ``.NAME.*.tmp``), all fsynced, then put in place together (without overwriting: ``link()``,
-  which refuses an existing name atomically). CSV cells that would run as spreadsheet
-  formulas get a leading ``'`` (:func:`~cgtutor.grading.report.csv_cell`). The rows file
+  which refuses an existing name atomically); a character device or named pipe at the
+  report's name is written to in place, alone, never replaced. CSV cells that would run as
+  spreadsheet formulas, at their start or after any ``,`` ``;`` tab ``|`` or line break, get a
+  ``'`` there (:func:`~cgtutor.grading.report.csv_cell`); ``csv_dialect`` ``de`` writes ``;``
+  and decimal commas (:data:`~cgtutor.grading.report.CSV_DIALECTS`). The rows file
   holds no timestamp; rows keep the input order; the same input gives a byte-identical
   report, with any ``jobs``.
 * **Speed**: prepared variants (key, misconceptions, exact comparison bounds) are cached;
