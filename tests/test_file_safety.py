@@ -451,3 +451,10 @@ def test_sheet_roster_in_cp1252_from_the_command_line(tmp_path: Path, run) -> No
     assert "read as Windows-1252" in res.stderr
     sheet = load_sheet(tmp_path / "w.toml")
     assert list(sheet.meta["students"]) == ["m\u00fcller", "anna"]
+
+
+def test_sheet_decoding_error_names_line_and_byte(tmp_path: Path, run) -> None:
+    p = tmp_path / "s.toml"
+    p.write_bytes(b'title = "W"\nlang = "de"\n# W\xfcrfel\n')  # line 3, byte 4: 0xfc
+    res = run("solve", str(p))
+    _one_line_error(res, "s.toml:3: byte 4 of the line is not UTF-8 (0xfc)")

@@ -92,7 +92,7 @@ def read_limited(path: str | os.PathLike[str], limit: int, what: str) -> bytes:
 CP1252 = "cp1252"
 
 
-def _line_of(raw: bytes, offset: int) -> tuple[int, int]:
+def line_of(raw: bytes, offset: int) -> tuple[int, int]:
     """The line (from 1) and the byte in it (from 1) of ``offset`` in ``raw``."""
     start = raw.rfind(b"\n", 0, offset) + 1
     return raw.count(b"\n", 0, offset) + 1, offset - start + 1
@@ -131,13 +131,13 @@ def decode_text(raw: bytes, name: str, what: str) -> tuple[str, str | None]:
             utf8_line = n
             break
     if utf8_line is not None:
-        ln, col = _line_of(raw, first_bad)
+        ln, col = line_of(raw, first_bad)
         raise UnreadableFileError(name, f"line {ln}: byte {col} is not UTF-8, though line "
                                   f"{utf8_line} is; save the {what} as CSV UTF-8")  # fmt: skip
     try:
         text = raw.decode(CP1252)
     except UnicodeDecodeError as e:
-        ln, col = _line_of(raw, e.start)
+        ln, col = line_of(raw, e.start)
         raise UnreadableFileError(name, f"line {ln}: byte {col} (0x{raw[e.start]:02x}) is "
                                   f"neither UTF-8 nor Windows-1252; save the {what} as CSV "
                                   "UTF-8") from None  # fmt: skip

@@ -259,7 +259,7 @@ def policy_of(sheet: Sheet) -> Policy:
 def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
     """Read and validate the sheet file ``path`` (a regular file of at most
     :data:`~cgtutor.sheets.files.MAX_SHEET_BYTES`, UTF-8); see :func:`parse_sheet`."""
-    from cgtutor.sheets.files import MAX_SHEET_BYTES, UnreadableFileError, read_limited
+    from cgtutor.sheets.files import MAX_SHEET_BYTES, UnreadableFileError, line_of, read_limited
 
     name = os.fspath(path)
     try:
@@ -269,7 +269,9 @@ def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
-        raise SheetError(f"is not UTF-8 (byte {e.start})", file=name) from None
+        line, col = line_of(raw, e.start)
+        raise SheetError(f"byte {col} of the line is not UTF-8 (0x{raw[e.start]:02x}); a TOML "
+                         "sheet is UTF-8: save it so", file=name, line=line) from None  # fmt: skip
     return parse_sheet(text, file=name, only=only)
 
 
