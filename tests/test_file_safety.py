@@ -458,3 +458,13 @@ def test_sheet_decoding_error_names_line_and_byte(tmp_path: Path, run) -> None:
     p.write_bytes(b'title = "W"\nlang = "de"\n# W\xfcrfel\n')  # line 3, byte 4: 0xfc
     res = run("solve", str(p))
     _one_line_error(res, "s.toml:3: byte 4 of the line is not UTF-8 (0xfc)")
+
+
+def test_sheet_checks_its_key_before_the_work(tmp_path: Path, run) -> None:
+    sol = tmp_path / "sol"
+    sol.mkdir()
+    (sol / "w.key.json").write_text("{}")  # a key left from an earlier sheet
+    res = run("sheet", "--kind", "mipmap", "--seed", "7", "-o", str(tmp_path / "w.toml"),
+              "--no-secret", "--solutions-dir", str(sol))  # fmt: skip
+    _one_line_error(res, "w.key.json exists; use --force")
+    assert not (tmp_path / "w.toml").exists() and (sol / "w.key.json").read_text() == "{}"

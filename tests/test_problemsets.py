@@ -359,8 +359,8 @@ def test_existing_files_block_everything_without_force(tmp_path, run):
     key = out / "solutions" / "w1.key.json"
     key.write_text("mine", encoding="utf-8")
     res = run(*_sheet_args(out))
-    assert res.exit_code == 2
-    assert res.stderr.strip() == f"Error: {key.resolve()} exists; use --force to overwrite."
+    assert res.exit_code == 2  # checked before the work (issue 22)
+    assert res.stderr.strip() == f"Error: {key.resolve()} exists; use --force to overwrite it."
     assert all_files(out) == [key] and key.read_text("utf-8") == "mine"  # nothing written
     res = run(*_sheet_args(out, "--force"))
     assert res.exit_code == 0, res.stderr

@@ -153,7 +153,6 @@ def sheet_cmd(
         return
     if output is None:
         raise click.UsageError("Give the sheet to write with -o exercises/NAME.toml.")
-    refuse_existing(Path(output), force)  # before the work (every file is checked again)
     specs = ps.parse_kind_specs(kinds)
     if seed is None:
         import secrets
@@ -165,6 +164,15 @@ def sheet_cmd(
     for note in notes:
         click.echo(f"Note: {note}", err=True)
     name = safe_stem(Path(output).stem)
+    # before the work: the sheet, its key and worked solutions (every file of the set, the
+    # students' too, is checked again when it is written)
+    sol = Path(solutions_dir)
+    for p in (
+        Path(output),
+        sol / f"{name}.key.json",
+        *(sol / f"{name}.{lg}.md" for lg in dict.fromkeys(solution_langs or (lang,))),
+    ):
+        refuse_existing(p, force)  # fmt: skip
     secret, new_secret = None, False
     if not no_secret:
         from cgtutor.sheets.secret import plan_secret
