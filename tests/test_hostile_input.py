@@ -315,7 +315,8 @@ def test_operating_system_errors_are_one_line(code, reason, tmp_path, monkeypatc
 def test_output_through_a_file_is_one_line(tmp_path, run):
     (tmp_path / "f").write_text("x", "utf-8")
     res = run("new", "mipmap", "--seed", "1", "-o", str(tmp_path / "f" / "n.toml"))
-    assert res.exit_code == 2 and "Fehler: " in res.stderr and "Fehler in cgtutor" not in res.stderr
+    assert res.exit_code == 2 and res.stderr.startswith(("Fehler: ", "Error: "))
+    assert "Fehler in cgtutor" not in res.stderr and "bug" not in res.stderr
     _one_line(res)
 
 

@@ -427,6 +427,12 @@ _de(
     "geht auf die Standardfehlerausgabe).",
 )
 _de(
+    "Also write the session's log as JSON to FILE (checked before the session starts).",
+    "Das Protokoll der Sitzung zusätzlich als JSON in DATEI schreiben (vor Beginn der Sitzung "
+    "geprüft).",
+)
+_de("Overwrite an existing --log file.", "Eine vorhandene --log-Datei überschreiben.")
+_de(
     "Also write the session's log as JSON to FILE.",
     "Das Protokoll der Sitzung zusätzlich als JSON in DATEI schreiben.",
 )
@@ -620,6 +626,13 @@ _de(
     "Link hindurch).",
 )
 _de("Print a summary table.", "Eine Übersichtstabelle ausgeben.")
+_de(
+    "How a CSV report is written: en (',' and a decimal point, the default) or de (';' and a "
+    "decimal comma, with a UTF-8 byte-order mark: what a German spreadsheet opens).",
+    "Wie ein CSV-Bericht geschrieben wird: en („,“ und ein Dezimalpunkt, die Vorgabe) oder de "
+    "(„;“ und ein Dezimalkomma, mit UTF-8-Byte-Order-Mark: was eine deutsche Tabellenkalkulation "
+    "öffnet).",
+)
 
 # --- gl, bench ------------------------------------------------------------------------------
 _de(
