@@ -150,3 +150,59 @@ def test_generated_atlas_exercises_agree_with_mesa() -> None:
         ex = generate("atlas", seed)
         out = compare("atlas", ex.params, "en")
         assert len(out.rows) == 4 and out.agree, (seed, ex.params, out.rows)
+
+
+#: Seeded draws of N and E of any length (integer components −9 … 9: mostly irrational
+#: lengths), per wrap mode; the key's face and texel from the exact direction.
+ANY_LENGTH_DRAWS = 1000
+
+
+def _any_length_cases(seed: int, k: int, n: int) -> list[tuple[list[int], list[int]]]:
+    rng = random.Random(seed)
+    out: list[tuple[list[int], list[int]]] = []
+    while len(out) < k:
+        nn = [rng.randint(-9, 9) for _ in range(3)]
+        ee = [rng.randint(-9, 9) for _ in range(3)]
+        if not any(nn) or not any(ee) or sum(a * b for a, b in zip(nn, ee, strict=True)) <= 0:
+            continue
+        d = em.reflect_direction(nn, ee)
+        mags = sorted((abs(c) for c in d), reverse=True)
+        if 0 < mags[0] - mags[1] <= TIE_MARGIN * mags[0]:
+            continue  # a near tie (exact ties are kept: the float R keeps them)
+        _, _, _, s, t = em.cube_coords(d)
+        if any(abs(x * n - round(x * n)) < BOUNDARY_MARGIN for x in (s, t)):
+            continue
+        out.append((nn, ee))
+    return out
+
+
+@pytest.mark.parametrize("wrap", ["GL_REPEAT", "GL_MIRRORED_REPEAT", "GL_CLAMP_TO_EDGE",
+                                  "GL_CLAMP_TO_BORDER"])  # fmt: skip
+def test_any_length_face_and_texel_under_every_wrap_mode(wrap: str) -> None:
+    """The envmap key for N, E of any length (face and texel exact from d = |E|·R) against
+    what Mesa samples at the float R the kind sends, with the cube map's wrap mode set to
+    ``wrap``: Mesa clamps to the edge whatever the mode (docs/conventions.md §7)."""
+    from cgtutor.kinds import get_kind
+
+    kind = get_kind("envmap")
+    n = 8
+    cases = _any_length_cases(len(wrap), ANY_LENGTH_DRAWS, n)
+    keys, dirs = [], []
+    for nn, ee in cases:
+        p = kind.validate({"normal": nn, "eye": ee, "size": n, "wrap": wrap})
+        v = kind.expected(p).values
+        keys.append([int(v[3]), int(v[6]), int(v[7])])
+        dirs.append([float(c) for c in v[:3]])
+    got = glenv.sample_cube_faces(dirs, n, wrap).tolist()
+    bad = [(c, k, g) for c, k, g in zip(cases, keys, got, strict=True) if k != g]
+    print(f"envmap any length, {wrap}: {len(cases) - len(bad)} of {len(cases)} agree")
+    assert not bad, bad[:5]
+
+
+def test_done_when_envmap_irrational() -> None:
+    """Issue 25: N = (0, 1, 1), E = (1, 2, 3) (|N| = √2, |E| = √14) through ``cgtutor gl``."""
+    from cgtutor.kinds.glcheck import compare
+
+    out = compare("envmap", {"normal": [0, 1, 1], "eye": [1, 2, 3], "map": "cube", "size": 8,
+                             "wrap": "GL_REPEAT"}, "en")  # fmt: skip
+    assert out.agree, out.rows

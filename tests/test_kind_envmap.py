@@ -157,8 +157,9 @@ def test_canonical_text_writes_the_face_word() -> None:
 @pytest.mark.parametrize(
     ("params", "field"),
     [
-        ({"normal": [0, 0, 1], "eye": [1, 1, 0]}, "eye"),  # |E| = √2
-        ({"normal": [1, 1, 0], "eye": [0, 0, 1]}, "normal"),  # |N| = √2
+        ({"normal": [0, 0, 1], "eye": [1, 1, 0]}, "eye"),  # N·E = 0: in the plane
+        ({"normal": [0, 0, 1], "eye": [2, 3, 6], "wrap": "GL_SIDEWAYS"}, "wrap"),
+        ({"normal": [0, 0, 1], "eye": [2, 3, 6], "map": "sphere", "wrap": "repeat"}, "wrap"),
         ({"normal": [0, 0, 1], "eye": [2, 3, -6]}, "eye"),  # N·E < 0: behind
         ({"normal": [0, 0, 0], "eye": [2, 3, 6]}, "normal"),
         ({"normal": [0, 0, 1], "eye": [2, 3, 6], "map": "sphere", "size": 4}, "size"),
@@ -215,3 +216,68 @@ def test_generated_variants() -> None:
         if p["map"] == "cube":
             mags = sorted((abs(c) for c in r), reverse=True)
             assert mags[0] > mags[1], (s, r)  # off ties
+
+
+# --- directions of any length (issue 25) --------------------------------------------------------
+
+#: N = (0, 1, 1), E = (1, 2, 3): |N| = √2, |E| = √14, N·E = 5, so N̂·Ê = 5/√28 and
+#: R = (2·5/2·(0, 1, 1) − (1, 2, 3))/√14 = (−1, 3, 2)/√14. |d_y| = 3 is largest, positive: +Y;
+#: sc = r_x, tc = r_z, ma = r_y: s = ½(−1/3 + 1) = 1/3, t = ½(2/3 + 1) = 5/6; on 8×8:
+#: ⌊8/3⌋ = 2, ⌊20/3⌋ = 6. Sphere: m = 2·√(2 + 2·2/√14) (R_x² + R_y² + R_z² = 1).
+IRRATIONAL = {"normal": [0, 1, 1], "eye": [1, 2, 3]}
+
+
+def _sympy_r(n: list[int], e: list[int]) -> list:
+    import sympy as sp
+
+    nn, ee = sp.Matrix(n), sp.Matrix(e)
+    nh, eh = nn / nn.norm(), ee / ee.norm()
+    return list(2 * nh.dot(eh) * nh - eh)
+
+
+def test_irrational_lengths_cube_key_exact_face_and_st() -> None:
+    p = K.validate({**IRRATIONAL, "size": 8, "wrap": "GL_REPEAT"}, exercise="e")
+    assert p["wrap"] == "GL_REPEAT"
+    key = K.expected(p).values
+    r = _sympy_r([0, 1, 1], [1, 2, 3])
+    assert key[:3] == tuple(float(c.evalf(30)) for c in r)  # correctly rounded
+    assert key[3:] == (F(2), F(1, 3), F(5, 6), F(2), F(6))
+    assert K.check(p, "-0.27 0.80 0.53; +Y; 1/3 5/6; 2 6", "en").correct
+    sol = K.explain(p, "en")
+    assert "√14" in sol.steps[0].substitution and "(-1, 3, 2)/√14" in sol.steps[2].substitution
+    assert "GL_REPEAT" in K.statement(p, "en").text
+
+
+def test_irrational_lengths_sphere_key_correctly_rounded() -> None:
+    import sympy as sp
+
+    p = K.validate({**IRRATIONAL, "map": "sphere"})
+    r = _sympy_r([0, 1, 1], [1, 2, 3])
+    m = 2 * sp.sqrt(r[0] ** 2 + r[1] ** 2 + (r[2] + 1) ** 2)
+    want = [*r, m, r[0] / m + sp.Rational(1, 2), r[1] / m + sp.Rational(1, 2)]
+    got = K.expected(p).values
+    for g, w in zip(got, want, strict=True):
+        assert abs(Fraction(g) - Fraction(str(sp.N(w, 40)))) <= Fraction(abs(float(w))) * 2**-53
+
+
+def test_irrational_lengths_ties_decided_exactly() -> None:
+    """N = (1, 1, 1), E = (1, 0, 0): d = 2/3·(1, 1, 1) − (1, 0, 0) = (−1/3, 2/3, 2/3): |y| = |z|
+    tie exactly, Mesa's rule gives +Z; scaling N or E keeps the direction and the tie."""
+    for n, e in (([1, 1, 1], [1, 0, 0]), ([2, 2, 2], [2, 0, 0]), ([1, 1, 1], [3, 0, 0])):
+        p = K.validate({"normal": n, "eye": e})
+        assert K.expected(p).values[3] == 3  # +Z
+    # |N| = √3, |E| = √2: N = (1, 1, 1), E = (1, 1, 0): d = 4/3·(1, 1, 1) − (1, 1, 0)
+    # = (1/3, 1/3, 4/3): +Z with s = ½(1/4 + 1) = 5/8, t = ½(−1/4 + 1) = 3/8.
+    p = K.validate({"normal": [1, 1, 1], "eye": [1, 1, 0]})
+    assert K.expected(p).values[3:] == (F(3), F(5, 8), F(3, 8))
+
+
+def test_irrational_lengths_mistakes_and_follow_through() -> None:
+    p = K.validate({**IRRATIONAL, "size": 8})
+    # not normalised: R = 2·5·(0, 1, 1) − (1, 2, 3) = (−1, 8, 7): +Y, s = ½(−1/8 + 1) = 7/16,
+    # t = ½(7/8 + 1) = 15/16; texel (3, 7).
+    res = K.check(p, "-1 8 7; +Y; 7/16 15/16; 3 7", "en")
+    assert res.code == "not-normalised" and not res.correct, res
+    # the student's own R (rounded) carries the face and (s, t): full follow-through credit
+    res = K.check(p, "-0.27 0.80 0.53; +Y; 0.33 0.83; 2 6", "en")
+    assert res.correct

@@ -30,11 +30,17 @@ from cgtutor.gl.render import (
     _FULLSCREEN_VS,
     GL_LINEAR,
     GL_NEAREST,
+    GL_TEXTURE_WRAP_S,
+    GL_TEXTURE_WRAP_T,
+    GL_WRAP_MODES,
     MAX_VIEWPORT,
     SAMPLE_ROW_WIDTH,
+    _gl_enum,
+    _gl_function,
     _render_target,
     _scratch,
     _set_uniform,
+    _TexParameteri,
     full_screen_quad,
 )
 
@@ -46,6 +52,8 @@ GL_FACE_CODES = (1, -1, 2, -2, 3, -3)
 ST_FACE_SIZE = 64
 #: Largest cube-map face this harness uploads (6·n²·16 bytes).
 MAX_FACE = 512
+GL_TEXTURE_CUBE_MAP = 0x8513
+GL_TEXTURE_WRAP_R = 0x8072
 
 _REFLECT_FS = """
 #version 330
@@ -140,7 +148,10 @@ def reflect_on_gpu(normals: npt.ArrayLike, eyes: npt.ArrayLike) -> npt.NDArray[n
 
 
 def sample_cube_map(
-    faces: npt.ArrayLike, directions: npt.ArrayLike, filter: str = "GL_NEAREST"
+    faces: npt.ArrayLike,
+    directions: npt.ArrayLike,
+    filter: str = "GL_NEAREST",
+    wrap: str = "GL_CLAMP_TO_EDGE",
 ) -> npt.NDArray[np.float32]:
     """Sample a float cube map at many directions with the driver's own cube-map selection.
 
@@ -153,6 +164,9 @@ def sample_cube_map(
         The lookup directions (need not be unit; rounded to float32).
     filter : {"GL_NEAREST", "GL_LINEAR"}
         MIN and MAG filter, level 0 only.
+    wrap : str
+        GL_TEXTURE_WRAP_S, _T and _R of the cube map (a GL name, as for ``sample_texture``);
+        Mesa clamps on cube maps whatever it is (docs/conventions.md §7).
 
     Returns
     -------
@@ -167,6 +181,7 @@ def sample_cube_map(
         raise DomainError(f"The faces must be square, 1 to {MAX_FACE} texels on a side.")
     if not np.all(np.isfinite(tex_data)):
         raise DomainError("The cube map must have finite texel values.")
+    mode = _gl_enum(wrap, GL_WRAP_MODES, "wrap mode")
     gl_filter = {"GL_NEAREST": GL_NEAREST, "GL_LINEAR": GL_LINEAR}.get(str(filter))
     if gl_filter is None:
         raise DomainError(f"Unknown filter {filter!r}: use GL_NEAREST or GL_LINEAR.")
@@ -181,6 +196,10 @@ def sample_cube_map(
         )
         objects.append(cube)
         cube.filter = (gl_filter, gl_filter)
+        cube.use(location=0)  # glBindTexture(GL_TEXTURE_CUBE_MAP, …) on unit 0
+        tex_parameteri = _gl_function("glTexParameteri", _TexParameteri)
+        for pname in (GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R):
+            tex_parameteri(GL_TEXTURE_CUBE_MAP, pname, mode)
         dirs = ctx.texture((row, rows), 3, d_data.tobytes(), dtype="f4")
         objects.append(dirs)
         dirs.filter = (GL_NEAREST, GL_NEAREST)
@@ -210,7 +229,9 @@ def _index_faces(n: int) -> npt.NDArray[np.float32]:
     return faces
 
 
-def sample_cube_faces(directions: npt.ArrayLike, n: int) -> npt.NDArray[np.int64]:
+def sample_cube_faces(
+    directions: npt.ArrayLike, n: int, wrap: str = "GL_CLAMP_TO_EDGE"
+) -> npt.NDArray[np.int64]:
     """(face code, i, j) that GL_NEAREST reads for each direction on an n×n cube map.
 
     Example
@@ -220,7 +241,7 @@ def sample_cube_faces(directions: npt.ArrayLike, n: int) -> npt.NDArray[np.int64
     """
     if not 1 <= int(n) <= MAX_FACE:
         raise DomainError(f"The face size must be 1 to {MAX_FACE}.")
-    got = sample_cube_map(_index_faces(int(n)), directions, "GL_NEAREST")
+    got = sample_cube_map(_index_faces(int(n)), directions, "GL_NEAREST", wrap)
     return np.rint(got[:, :3]).astype(np.int64)
 
 

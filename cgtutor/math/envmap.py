@@ -19,9 +19,12 @@ Faces are written ``+X``, ``-X``, …; in answer keys a face is the signed axis 
 Their order in GL (GL_TEXTURE_CUBE_MAP_POSITIVE_X + k) is :data:`FACES`.
 
 Everything is exact (:class:`fractions.Fraction`) where the inputs are: the direction of R is
-rational for rational N and E, R itself needs |E| rational (|N|² always is), and the cube
-map's s and t are ratios of R's components, so they never need a square root. The sphere map's
-m is irrational in general; it is then a correctly rounded float.
+rational for rational N and E of any length (:func:`reflect_direction`: R = d/|E| with
+d = 2(N·E)/|N|²·N − E), so the face (the major axis of d) and the cube map's s and t (ratios of
+d's components) never need a square root. R itself is exact when |E| is rational, else each
+component d_k/|E| is a correctly rounded float (:func:`surd_quotient`). The sphere map's m is
+irrational in general: a correctly rounded float (of R to :data:`SQRT_DIGITS` digits,
+:func:`unit_approx`, where R is irrational).
 """
 
 from __future__ import annotations
@@ -45,10 +48,14 @@ __all__ = [
     "major_axis",
     "rational_sqrt",
     "reflect",
+    "reflect_direction",
     "reflect_unit",
+    "reflected",
     "sphere_map",
     "sqrt_number",
+    "surd_quotient",
     "unit",
+    "unit_approx",
 ]
 
 Number: TypeAlias = Fraction | float
@@ -136,6 +143,77 @@ def _sqrt_approx(q: Fraction) -> Fraction:
     """√q to :data:`SQRT_DIGITS` decimal digits (rounded down), exactly as a Fraction."""
     root = math.isqrt(q.numerator * q.denominator * 10 ** (2 * SQRT_DIGITS))
     return Fraction(root, q.denominator * 10**SQRT_DIGITS)
+
+
+def surd_quotient(p: Fraction, q: Fraction) -> Number:
+    """p/√q (q > 0): exact when √q is rational, else the float nearest to it (its sign is p's;
+    |p|/√q = √(p²/q) from an integer square root to :data:`SQRT_DIGITS` digits).
+
+    >>> surd_quotient(Fraction(3), Fraction(9, 4)), surd_quotient(Fraction(-1), Fraction(2))
+    (Fraction(2, 1), -0.7071067811865476)
+    """
+    p, q = Fraction(p), Fraction(q)
+    if q <= 0:
+        raise DomainError("A division by the square root of a number that is not positive.")
+    root = rational_sqrt(q)
+    if root is not None:
+        return p / root
+    if p == 0:
+        return 0.0
+    mag = float(_sqrt_approx(p * p / q))
+    return mag if p > 0 else -mag
+
+
+def reflect_direction(n: Sequence[Fraction], e: Sequence[Fraction]) -> Vec:
+    """d = 2(N·E)/|N|²·N − E: the direction of the unit reflection vector R = d/|E|, exact for
+    rational N ≠ 0 and E of any length (R̂ = 2(N̂·Ê)N̂ − Ê = (2(N·E)N/|N|² − E)/|E|).
+
+    >>> reflect_direction((0, 1, 1), (1, 2, 3))
+    (Fraction(-1, 1), Fraction(3, 1), Fraction(2, 1))
+    """
+    nn = tuple(Fraction(x) for x in n)
+    ee = tuple(Fraction(x) for x in e)
+    n2 = dot(nn, nn)
+    if n2 == 0 or dot(ee, ee) == 0:
+        raise DomainError("N and E must not be the zero vector.")
+    k = 2 * dot(nn, ee) / n2
+    return (k * nn[0] - ee[0], k * nn[1] - ee[1], k * nn[2] - ee[2])
+
+
+def reflected(n: Sequence[Fraction], e: Sequence[Fraction]) -> tuple[Number, Number, Number]:
+    """The unit reflection vector R = 2(N̂·Ê)N̂ − Ê for rational N ≠ 0 and E of any length:
+    exact when |E| is rational, else correctly rounded floats.
+
+    >>> reflected((0, 0, 2), (2, 3, 6))
+    (Fraction(-2, 7), Fraction(-3, 7), Fraction(6, 7))
+    >>> reflected((0, 1, 1), (1, 2, 3))  # d = (−1, 3, 2), |E| = √14
+    (-0.2672612419124244, 0.8017837257372732, 0.5345224838248488)
+    """
+    d = reflect_direction(n, e)
+    e2 = dot([Fraction(x) for x in e], [Fraction(x) for x in e])
+    return (surd_quotient(d[0], e2), surd_quotient(d[1], e2), surd_quotient(d[2], e2))
+
+
+def unit_approx(v: Sequence[Fraction]) -> Vec:
+    """v/|v| to :data:`SQRT_DIGITS` digits (each magnitude rounded down, the sign kept, so
+    equal magnitudes stay equal), exact where |v| is rational.
+
+    >>> [round(float(c), 12) for c in unit_approx((1, 1, 0))]
+    [0.707106781187, 0.707106781187, 0.0]
+    """
+    vv = tuple(Fraction(x) for x in v)
+    q = dot(vv, vv)
+    if q == 0:
+        raise DomainError("The zero vector has no direction.")
+    root = rational_sqrt(q)
+    if root is not None:
+        return (vv[0] / root, vv[1] / root, vv[2] / root)
+
+    def one(c: Fraction) -> Fraction:
+        mag = _sqrt_approx(c * c / q)
+        return mag if c >= 0 else -mag
+
+    return (one(vv[0]), one(vv[1]), one(vv[2]))
 
 
 def unit(v: Sequence[Fraction]) -> Vec:

@@ -12,10 +12,12 @@ s = R_x/m + ½, t = R_y/m + ½ with m = 2·√(R_x² + R_y² + (R_z + 1)²).
 
 Parameters (JSON/TOML form, as :meth:`EnvmapKind.validate` returns them)::
 
-    normal = [0, 0, 1]       # N, any nonzero vector of rational length (normalised here)
-    eye    = [2, 3, 6]       # E, from the surface point to the eye, rational length, N·E > 0
+    normal = [0, 1, 1]       # N, any nonzero vector (normalised here)
+    eye    = [1, 2, 3]       # E, from the surface point to the eye, any length, N·E > 0
     map    = "cube"          # optional: "cube" (default) or "sphere"
     size   = 8               # optional, cube only: the face is size × size texels; asks the texel
+    wrap   = "GL_REPEAT"     # optional, cube only: the wrap mode set (Mesa clamps to the edge
+                             # on cube maps whatever it is; the statement says so)
     tolerance = { places = 2 }   # optional (default: 2 decimal places)
 
 The answer, in rows: ``R_x R_y R_z; face; s t`` and ``; i j`` when ``size`` is given (cube), or
@@ -24,6 +26,11 @@ The answer, in rows: ``R_x R_y R_z; face; s t`` and ``; i j`` when ``size`` is g
 axis number (+X = 1, −X = −1, … −Z = −3, :data:`cgtutor.math.envmap.FACE_CODES`). The parts build
 on each other (R → face → (s, t) → texel; R → m → (s, t)): a part computed correctly from the
 student's own earlier part earns its credit (:meth:`EnvmapKind.follow_through`).
+
+N and E may have any length. R = d/|E| with the rational direction d = 2(N·E)/|N|²·N − E, so
+the face, (s, t) and the texel come from d exactly (the major axis and the ratios decide); R and
+N̂·Ê are exact where |E| and |N| are rational, else correctly rounded floats, and the sphere
+map's m, s, t are correctly rounded floats where they are irrational.
 """
 
 from __future__ import annotations
@@ -35,7 +42,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Answer, Tolerance, format_number, fraction_text, parse_answer
-from cgtutor.errors import DomainError, SheetError
+from cgtutor.errors import AnswerFormatError, DomainError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
@@ -54,11 +61,12 @@ from cgtutor.kinds.base import (
 )
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import envmap as em
+from cgtutor.math.texture import Wrap
 
 if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
 
-FIELDS = ("normal", "eye", "map", "size", "tolerance")
+FIELDS = ("normal", "eye", "map", "size", "wrap", "tolerance")
 MAPS = ("cube", "sphere")
 #: Largest |component| of N and E in a sheet.
 MAX_COMPONENT = 1000
@@ -131,14 +139,29 @@ class EnvmapExpected(Expected):
 
 
 class _Ex:
-    """The parsed parameters."""
+    """The parsed parameters; N̂, Ê, N̂·Ê and R exact where the lengths are rational, else
+    correctly rounded floats; ``r_exact`` the R the later steps use: R itself when exact, else
+    (cube) the rational direction d = |E|·R, which gives the same face and (s, t), or (sphere)
+    R to 40 digits."""
 
     def __init__(self, params: Mapping[str, Any]) -> None:
         self.n_raw: Vec = tuple(schema.exact(x) for x in params["normal"])  # type: ignore[assignment]
         self.e_raw: Vec = tuple(schema.exact(x) for x in params["eye"])  # type: ignore[assignment]
-        self.n = em.unit(self.n_raw)
-        self.e = em.unit(self.e_raw)
+        self.n2 = em.dot(self.n_raw, self.n_raw)
+        self.e2 = em.dot(self.e_raw, self.e_raw)
+        self.n: tuple[Number, ...] = tuple(em.surd_quotient(c, self.n2) for c in self.n_raw)
+        self.e: tuple[Number, ...] = tuple(em.surd_quotient(c, self.e2) for c in self.e_raw)
+        self.ne: Number = em.surd_quotient(em.dot(self.n_raw, self.e_raw), self.n2 * self.e2)
+        self.d = em.reflect_direction(self.n_raw, self.e_raw)
+        self.r: tuple[Number, ...] = em.reflected(self.n_raw, self.e_raw)
         self.map = str(params.get("map", "cube"))
+        self.wrap: str | None = params.get("wrap")
+        if em.rational_sqrt(self.e2) is not None:
+            self.r_exact: Vec = tuple(Fraction(c) for c in self.r)  # type: ignore[assignment]
+        elif self.map == "cube":
+            self.r_exact = self.d
+        else:
+            self.r_exact = em.unit_approx(self.d)
         self.size: int | None = int(params["size"]) if params.get("size") is not None else None
         self.tol = schema.tolerance_of(params, DEFAULT_TOLERANCE)
 
@@ -147,20 +170,36 @@ class _Ex:
         return self.map == "cube"
 
 
-def _ne(ex: _Ex, code: str | None = None) -> Fraction:
+def _ne(ex: _Ex, code: str | None = None) -> Number:
     if code == "not-normalised":
         return em.dot(ex.n_raw, ex.e_raw)
-    return em.dot(ex.n, ex.e)
+    return ex.ne
 
 
-def _r(ex: _Ex, ne: Fraction, code: str | None = None) -> Vec:
+def _r(ex: _Ex, ne: Number, code: str | None = None) -> tuple[Number, ...]:
+    """R as the answer writes it (from N̂·Ê = ne)."""
     if code == "not-normalised":
         k = 2 * em.dot(ex.n_raw, ex.e_raw)
-        return tuple(k * a - b for a, b in zip(ex.n_raw, ex.e_raw, strict=True))  # type: ignore[return-value]
-    r = tuple(2 * ne * a - b for a, b in zip(ex.n, ex.e, strict=True))
+        return tuple(k * a - b for a, b in zip(ex.n_raw, ex.e_raw, strict=True))
+    if ne == ex.ne:
+        r = ex.r
+    elif all(isinstance(c, Fraction) for c in (*ex.n, *ex.e)):
+        r = tuple(
+            2 * Fraction(ne) * Fraction(a) - Fraction(b) for a, b in zip(ex.n, ex.e, strict=True)
+        )
+    else:
+        r = tuple(2 * float(ne) * float(a) - float(b) for a, b in zip(ex.n, ex.e, strict=True))
     if code == "reflect-toward":
-        return tuple(-c for c in r)  # type: ignore[return-value]
-    return r  # type: ignore[return-value]
+        return tuple(-c for c in r)
+    return r
+
+
+def _r_used(ex: _Ex, ne: Number, code: str | None = None) -> Vec:
+    """The exact R (or a positive multiple of it, for the cube) the later steps use."""
+    if code != "not-normalised" and ne == ex.ne:
+        r = ex.r_exact
+        return tuple(-c for c in r) if code == "reflect-toward" else r  # type: ignore[return-value]
+    return tuple(Fraction(c) for c in _r(ex, ne, code))  # type: ignore[return-value]
 
 
 def _tied(r: Sequence[Fraction]) -> list[int]:
@@ -285,13 +324,16 @@ class _Plan:
         ne = _ne(ex, at("NE", NE_MISTAKES))
         self.values["NE"] = (ne,)
         self.wrong["NE"] = [(c, (_ne(ex, c),)) for c in NE_MISTAKES]
-        ne_u = Fraction(used("NE", 1)[0])
+        ne_u = used("NE", 1)[0]
         r = _r(ex, ne_u, at("R", R_MISTAKES))
         self.values["R"] = r
         self.wrong["R"] = [(c, _r(ex, ne_u, c)) for c in R_MISTAKES]
-        r_u = tuple(Fraction(x) for x in used("R", 3))
-        if all(c == 0 for c in r_u):
-            r_u = r
+        g_r = g.get("R")
+        if g_r is not None and len(g_r) == 3 and any(c != 0 for c in g_r):
+            r_u: Vec = tuple(g_r)  # type: ignore[assignment]
+        else:
+            r_u = _r_used(ex, ne_u, at("R", R_MISTAKES))
+        self.r_used = r_u
         if ex.cube:
             face = _face(r_u, at("face", FACE_MISTAKES))
             if face is None:
@@ -491,13 +533,6 @@ class EnvmapKind(Kind):
                 raise SheetError(
                     f"components must lie within ±{MAX_COMPONENT}", exercise=exercise, field=name
                 )
-            if em.rational_sqrt(em.dot(v, v)) is None:
-                raise SheetError(
-                    "the vector must have a rational length (e.g. (0, 0, 1), (3, 4, 0) of "
-                    "length 5 or (2, 3, 6) of length 7), so that R is exact",
-                    exercise=exercise,
-                    field=name,
-                )
             vecs[name] = v
         if em.dot(vecs["normal"], vecs["eye"]) <= 0:
             raise SheetError(
@@ -520,10 +555,19 @@ class EnvmapKind(Kind):
             out["size"] = schema.integer(
                 params["size"], exercise=exercise, field="size", minimum=MIN_SIZE, maximum=MAX_SIZE
             )
+        if params.get("wrap") is not None:
+            if kind != "cube":
+                raise SheetError(
+                    'a wrap mode is set only for map = "cube"', exercise=exercise, field="wrap"
+                )
+            try:
+                out["wrap"] = str(Wrap.parse(params["wrap"]))
+            except (AnswerFormatError, DomainError) as e:
+                raise SheetError(str(e), exercise=exercise, field="wrap") from None
         if params.get("tolerance") is not None:
             out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=exercise)
-        r = em.reflect(vecs["normal"], vecs["eye"])
-        if kind == "sphere" and r[2] == -1:
+        r = em.reflect_direction(vecs["normal"], vecs["eye"])
+        if kind == "sphere" and r[0] == r[1] == 0 and r[2] < 0:
             raise SheetError(
                 "R = (0, 0, −1) has no sphere-map coordinates (m = 0)", exercise=exercise,
                 field="eye",
@@ -652,6 +696,14 @@ class EnvmapKind(Kind):
                     en=f" Each face has {ex.size}×{ex.size} texels: which texel (i, j) = "
                     f"(⌊s·{ex.size}⌋, ⌊t·{ex.size}⌋) does GL_NEAREST read?",
                 )
+            if ex.wrap is not None:
+                text += tr(
+                    lang,
+                    de=f" Eingestellt ist der Wrap-Modus {ex.wrap}; Mesa begrenzt bei Cube-Maps "
+                    "aber immer auf den Rand (GL_CLAMP_TO_EDGE), gleich welcher Modus gilt.",
+                    en=f" The wrap mode set is {ex.wrap}; Mesa, however, clamps to the edge on "
+                    "cube maps (GL_CLAMP_TO_EDGE) whatever the mode.",
+                )
             figures.append(_cube_table(lang))
         else:
             text += tr(
@@ -687,32 +739,62 @@ class EnvmapKind(Kind):
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         ex = _Ex(params)
         plan = _Plan(ex)
-        r = tuple(Fraction(c) for c in plan.values["R"])
+        r = ex.r_exact
+        rv = plan.values["R"]
         ne = plan.values["NE"][0]
         places = ex.tol.canonical_places()
+        exact_units = all(isinstance(c, Fraction) for c in (*ex.n, *ex.e))
+        exact_r = all(isinstance(c, Fraction) for c in rv)
 
         def vec(v: Sequence[Number]) -> str:
-            return point_text([Fraction(c) for c in v], lang)
+            if all(isinstance(c, Fraction | int) for c in v):
+                return point_text([Fraction(c) for c in v], lang)
+            return point_text([float(c) for c in v], lang, 4)
 
         def dec(x: Number) -> str:
             return format_number(x, places if places is not None else 4, lang)
 
+        len_n, len_e = _length_text(ex.n2, lang), _length_text(ex.e2, lang)
+        ne_raw = em.dot(ex.n_raw, ex.e_raw)
+        if exact_units:
+            ne_sub = " + ".join(
+                f"{_factor(a, lang)}·{_factor(b, lang)}" for a, b in zip(ex.n, ex.e, strict=True)
+            )
+            r_formula, r_sub = "R = 2(N̂·Ê)N̂ − Ê", f"2·{_factor(ne, lang)}·{vec(ex.n)} − {vec(ex.e)}"
+        else:
+            ne_sub = f"N·E/(|N|·|E|) = {num(ne_raw, lang)}/({len_n}·{len_e})"
+            r_formula = "R = 2(N̂·Ê)N̂ − Ê = (2(N·E)/|N|²·N − E)/|E|"
+            r_sub = (
+                f"(2·{_factor(ne_raw, lang)}/{_factor(ex.n2, lang)}·{point_text(ex.n_raw, lang)}"
+                " "
+                f"− {point_text(ex.e_raw, lang)})/{len_e} = {point_text(ex.d, lang)}/{len_e}"
+            )
+        r_note = tr(
+            lang,
+            de="E zeigt zum Beobachter; R zeigt von der Fläche weg (GLSL: reflect(−E, N)).",
+            en="E points to the viewer; R points away from the surface (GLSL: reflect(−E, N)).",
+        )
+        if not exact_r and ex.cube:
+            r_note += tr(
+                lang,
+                de=f" Seite und (s, t) hängen nur von der Richtung ab: sie folgen exakt aus "
+                f"d = {point_text(ex.d, lang)} = |E|·R (Hauptachse und Verhältnisse).",
+                en=f" The face and (s, t) depend on the direction only: they follow exactly from "
+                f"d = {point_text(ex.d, lang)} = |E|·R (the major axis and the ratios).",
+            )
         steps = [
             Step(
                 title=tr(lang, de="Normieren", en="Normalise"),
                 formula="N̂ = N/|N|, Ê = E/|E|",
-                substitution=f"|N| = {num(_length(ex.n_raw), lang)}, "
-                f"|E| = {num(_length(ex.e_raw), lang)}",
-                exact=f"N̂ = {vec(ex.n)}, Ê = {vec(ex.e)}",
+                substitution=f"|N| = {len_n}, |E| = {len_e}",
+                exact=f"N̂ = {vec(ex.n)}, Ê = {vec(ex.e)}" if exact_units else "",
+                decimal="" if exact_units else f"{vec(ex.n)}, {vec(ex.e)}",
             ),
             Step(
                 title=tr(lang, de=STEP_TITLES["NE"][0], en=STEP_TITLES["NE"][1]),
                 formula="N̂·Ê = N̂_x·Ê_x + N̂_y·Ê_y + N̂_z·Ê_z",
-                substitution=" + ".join(
-                    f"{_factor(a, lang)}·{_factor(b, lang)}"
-                    for a, b in zip(ex.n, ex.e, strict=True)
-                ),
-                exact=fraction_text(Fraction(ne)),
+                substitution=ne_sub,
+                exact=fraction_text(ne) if isinstance(ne, Fraction) else "",
                 decimal=dec(ne),
                 note=tr(
                     lang,
@@ -722,16 +804,12 @@ class EnvmapKind(Kind):
             ),
             Step(
                 title=tr(lang, de=STEP_TITLES["R"][0], en=STEP_TITLES["R"][1]),
-                formula="R = 2(N̂·Ê)N̂ − Ê",
+                formula=r_formula,
                 formula_tex=r"R = 2(\hat N\cdot\hat E)\hat N - \hat E",
-                substitution=f"2·{_factor(ne, lang)}·{vec(ex.n)} − {vec(ex.e)}",
-                exact=vec(r),
-                note=tr(
-                    lang,
-                    de="E zeigt zum Beobachter; R zeigt von der Fläche weg (GLSL: reflect(−E, N)).",
-                    en="E points to the viewer; R points away from the surface (GLSL: "
-                    "reflect(−E, N)).",
-                ),
+                substitution=r_sub,
+                exact=vec(rv) if exact_r else "",
+                decimal="" if exact_r else vec(rv),
+                note=r_note,
             ),
         ]
         conventions: list[str] = []
@@ -753,7 +831,7 @@ class EnvmapKind(Kind):
                     title=tr(lang, de=STEP_TITLES["face"][0], en=STEP_TITLES["face"][1]),
                     formula="max(|R_x|, |R_y|, |R_z|), " + tr(lang, de="Vorzeichen", en="sign"),
                     substitution=", ".join(
-                        f"|R_{a}| = {num(abs(Fraction(c)), lang)}"
+                        f"|{'R' if exact_r else 'd'}_{a}| = {num(abs(Fraction(c)), lang)}"
                         for a, c in zip("xyz", r, strict=True)
                     ),
                     exact=em.face_name(face),
@@ -769,7 +847,8 @@ class EnvmapKind(Kind):
                     "s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1)",
                     formula_tex=r"s=\tfrac12\left(\frac{s_c}{|m_a|}+1\right),\ "
                     r"t=\tfrac12\left(\frac{t_c}{|m_a|}+1\right)",
-                    substitution=f"sc = {num(sc, lang)}, tc = {num(tc, lang)}, "
+                    substitution=("" if exact_r else tr(lang, de="mit d: ", en="with d: "))
+                    + f"sc = {num(sc, lang)}, tc = {num(tc, lang)}, "
                     f"ma = {num(ma, lang)}; "
                     f"s = ½({_factor(sc, lang)}/{_factor(abs(ma), lang)} + 1), "
                     f"t = ½({_factor(tc, lang)}/{_factor(abs(ma), lang)} + 1)",
@@ -785,12 +864,7 @@ class EnvmapKind(Kind):
                         formula="i = min(⌊s·n⌋, n − 1), j = min(⌊t·n⌋, n − 1)",
                         substitution=f"⌊{num(s, lang)}·{ex.size}⌋, ⌊{num(t, lang)}·{ex.size}⌋",
                         exact=f"({int(i)}, {int(j)})",
-                        note=tr(
-                            lang,
-                            de="Mesa begrenzt bei Cube-Maps immer auf den Rand "
-                            "(GL_CLAMP_TO_EDGE), gleich welcher Wrap-Modus eingestellt ist.",
-                            en="Mesa clamps to the edge on cube maps whatever the wrap mode.",
-                        ),
+                        note=_clamp_note(ex, lang),
                     )
                 )
         else:
@@ -802,7 +876,10 @@ class EnvmapKind(Kind):
                     formula="m = 2·√(R_x² + R_y² + (R_z + 1)²)",
                     formula_tex=r"m = 2\sqrt{R_x^2+R_y^2+(R_z+1)^2}",
                     substitution=f"2·√({num(Fraction(r[0]) ** 2, lang)} + "
-                    f"{num(Fraction(r[1]) ** 2, lang)} + {num((Fraction(r[2]) + 1) ** 2, lang)})",
+                    f"{num(Fraction(r[1]) ** 2, lang)} + {num((Fraction(r[2]) + 1) ** 2, lang)})"
+                    if exact_r
+                    else f"2·√({dec(float(rv[0]) ** 2)} + {dec(float(rv[1]) ** 2)} + "
+                    f"{dec((float(rv[2]) + 1) ** 2)})",
                     exact=fraction_text(m) if isinstance(m, Fraction) else "",
                     decimal=dec(m),
                 )
@@ -812,8 +889,8 @@ class EnvmapKind(Kind):
                     title=tr(lang, de=STEP_TITLES["st"][0], en=STEP_TITLES["st"][1]),
                     formula="s = R_x/m + ½, t = R_y/m + ½",
                     formula_tex=r"s=\frac{R_x}{m}+\tfrac12,\ t=\frac{R_y}{m}+\tfrac12",
-                    substitution=f"s = {_factor(r[0], lang)}/{_factor(m, lang)} + ½, "
-                    f"t = {_factor(r[1], lang)}/{_factor(m, lang)} + ½",
+                    substitution=f"s = {_factor(rv[0], lang)}/{_factor(m, lang)} + ½, "
+                    f"t = {_factor(rv[1], lang)}/{_factor(m, lang)} + ½",
                     exact=(
                         f"s = {fraction_text(sx)}, t = {fraction_text(tx)}"
                         if isinstance(sx, Fraction) and isinstance(tx, Fraction)
@@ -850,7 +927,7 @@ class EnvmapKind(Kind):
 
 def _unit_note(ex: _Ex, lang: str) -> str:
     """Which of N and E the statement gives unnormalised."""
-    n_raw, e_raw = ex.n != ex.n_raw, ex.e != ex.e_raw
+    n_raw, e_raw = ex.n2 != 1, ex.e2 != 1
     if n_raw and e_raw:
         return tr(lang, de=" (beide noch nicht normiert)", en=" (neither normalised yet)")
     if n_raw:
@@ -867,10 +944,24 @@ def _factor(x: Number, lang: str) -> str:
     return f"({t})" if "/" in t or t.startswith("-") else t
 
 
-def _length(v: Sequence[Fraction]) -> Fraction:
-    out = em.rational_sqrt(em.dot(v, v))
-    assert out is not None
-    return out
+def _length_text(q: Fraction, lang: str) -> str:
+    """√q as text: the rational root, else ``√q``."""
+    root = em.rational_sqrt(q)
+    if root is not None:
+        return num(root, lang)
+    t = num(q, lang)
+    return f"√{t}" if "/" not in t else f"√({t})"
+
+
+def _clamp_note(ex: _Ex, lang: str) -> str:
+    """Mesa clamps on cube maps whatever the wrap mode (the sheet's mode named)."""
+    mode = f" ({ex.wrap})" if ex.wrap else ""
+    return tr(
+        lang,
+        de="Mesa begrenzt bei Cube-Maps immer auf den Rand (GL_CLAMP_TO_EDGE), gleich welcher "
+        f"Wrap-Modus eingestellt ist{mode}.",
+        en=f"Mesa clamps to the edge on cube maps whatever the wrap mode{mode}.",
+    )
 
 
 def _table_row(face: int) -> tuple[str, str, str]:
@@ -1014,7 +1105,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         return
     direction = [[float(c) for c in r]]
     n = ex.size or 1
-    face, i, j = sample_cube_faces(direction, n)[0]
+    face, i, j = sample_cube_faces(direction, n, ex.wrap or "GL_CLAMP_TO_EDGE")[0]
     key_face = int(plan.values["face"][0])
     out.rows.append(
         (tr(lang, de="Seite", en="face"), em.face_name(key_face),
