@@ -190,3 +190,42 @@ def test_normalisation_matters_on_mesa() -> None:
             max(abs(float(a) - float(b)) for a, b in zip(s.phong, s.lit(s.n, renormalize=False))),
         )
     assert big > 0.01
+
+
+def test_phong_shading_normals_of_any_length_equal_a_fragment_shader() -> None:
+    """Issue 25: generated phong-shading exercises with each vertex normal scaled by a seeded
+    factor 1/2 … 3 (normals of length 2 among them), interpolated as given or normalised
+    first, against the fragment shader (which interpolates what the vertex stage passes)."""
+    import random
+
+    rng = random.Random(25)
+    worst, checked = 0.0, 0
+    for seed in range(60):
+        p = dict(generate("phong-shading", seed).params)
+        factors = [rng.choice(("1/2", 2, 3, "3/2")) for _ in range(3)]
+        p["normals"] = [
+            [ip.dot([F(c)], [F(f)]) for c in nk]
+            for nk, f in zip(p["normals"], factors, strict=True)
+        ]
+        p["normals"] = [[str(c) for c in nk] for nk in p["normals"]]
+        p["vertex_normals"] = "normalised" if seed % 2 else "as-given"
+        p = get_kind("phong-shading").validate(p)
+        s = phong_solved(p)
+        h = s.light
+        placed = place_triangle(s.tri, p["pixel"])
+        i, j = placed.pixel
+        img = render_phong(
+            placed.triangle, [[float(c) for c in n] for n in s.normals], placed.width,
+            placed.height, light=[float(c) for c in h.l],
+            eye=[float(c) for c in h.e] if h.e is not None else [0.0, 0.0, 1.0], term=s.term,
+            shininess=h.m,
+        )  # fmt: skip
+        k = h.kd if s.term == "diffuse" else h.ks
+        for c in range(3):
+            want = float(s.phong[c])
+            err = abs(float(k[c]) * float(img[j, i]) - want) / (1 + abs(want))
+            worst = max(worst, err)
+            assert err <= PHONG_TOLERANCE, (seed, p["normals"], c)
+        checked += 1
+    print(f"phong-shading, normals of any length: {checked} exercises, worst relative {worst:.1e}")
+    assert checked == 60

@@ -142,7 +142,16 @@ def test_generated_keys_against_sympy():
 
 def test_validation_names_the_field():
     cases = [
-        ({**DIFFUSE, "normals": [[0, 0, 2], [0, 0, 1], [0, 0, 1]]}, "normals[0]"),
+        ({**DIFFUSE, "normals": [[0, 0, 0], [0, 0, 1], [0, 0, 1]]}, "normals[0]"),
+        (
+            {
+                **DIFFUSE,
+                "normals": [[0, 0, 2], [1, 1, 0], [0, 0, 1]],
+                "vertex_normals": "normalised",
+            },
+            "normals[1]",
+        ),  # |N_b| = √2: not exact once normalised
+        ({**DIFFUSE, "vertex_normals": "renormalised"}, "vertex_normals"),
         ({**DIFFUSE, "pixel": [3, 3]}, "pixel"),
         ({**DIFFUSE, "term": "ambient"}, "term"),
         ({**DIFFUSE, "light": [0, 0, 0]}, "light"),
@@ -168,3 +177,24 @@ def test_statement_and_solution(diffuse):
     assert "|n|² = 0.91375" in sol.steps[2].substitution  # 1462/1600
     assert K.check(diffuse, sol.answer_decimal, "en").verdict is Verdict.CORRECT
     assert "without normalising" in sol.steps[2].note
+
+
+@pytest.mark.parametrize("how", ["as-given", "normalised"])
+def test_vertex_normals_of_any_length(how):
+    """Issue 25: normals of length 2 (and 2·(0.6, 0, 0.8)), worked with sympy: as given,
+    n = Σ λ_k N_k; normalised first, n = Σ λ_k N_k/|N_k|; then N = n/|n| and
+    r_d · max(N·L, 0). λ at (0.5, 0.5) in (0,0), (4,0), (0,4): (3/4, 1/8, 1/8)."""
+    normals = [[0, 0, 2], ["1.2", 0, "1.6"], [0, "0.6", "0.8"]]
+    p = K.validate({**DIFFUSE, "normals": normals, "vertex_normals": how})
+    lam = [sympy.Rational(3, 4), sympy.Rational(1, 8), sympy.Rational(1, 8)]
+    vs = [sympy.Matrix([sympy.Rational(str(c)) for c in nk]) for nk in normals]
+    if how == "normalised":
+        vs = [v / v.norm() for v in vs]
+    n = sum((w * v for w, v in zip(lam, vs, strict=True)), sympy.zeros(3, 1))
+    L = sympy.Matrix([0, 3, 4]) / 5
+    cos = (n / n.norm()).dot(L)
+    want = [float(sympy.Rational(str(r)) * cos) for r in RD]
+    assert [float(v) for v in K.expected(p).values] == pytest.approx(want, rel=1e-15)
+    text = K.statement(p, "en").text
+    assert ("each is normalised first" in text) == (how == "normalised")
+    assert "interpolated as given" in text or how == "normalised"

@@ -276,6 +276,30 @@ def unit_normals(value: Any, *, exercise: str | None) -> list[tuple[Fraction, ..
     return out
 
 
+def vertex_normals(value: Any, *, exercise: str | None) -> list[tuple[Fraction, ...]]:
+    """Three vertex normals of any nonzero length (a mesh's float32 normals are not exactly
+    unit): SheetError names ``normals[k]``."""
+    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 3:
+        raise SheetError("expected three vertex normals", exercise=exercise, field="normals")
+    return [
+        schema.nonzero_vector(v, 3, exercise=exercise, field=f"normals[{k}]")
+        for k, v in enumerate(value)
+    ]
+
+
+def has_rational_length(v: Sequence[Fraction]) -> bool:
+    """True when |v| is rational (v/|v| exact)."""
+    return all(isinstance(c, Fraction) for c in ip.unit(v))
+
+
+def unit_exact(v: Sequence[Fraction]) -> tuple[Fraction, ...]:
+    """v/|v| for a v of rational length (:func:`has_rational_length`), exactly."""
+    out = ip.unit(v)
+    if not all(isinstance(c, Fraction) for c in out):
+        raise ValueError("the vector has an irrational length")
+    return tuple(Fraction(c) for c in out)
+
+
 def value_text(x: Number, lang: str) -> str:
     """An exact value in full when short, else ≈ a decimal."""
     if isinstance(x, Fraction) and len(fraction_text(x)) <= MAX_EXACT_TEXT:

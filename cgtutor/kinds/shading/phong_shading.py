@@ -9,6 +9,9 @@ docs/conventions.md §1). Light and observer are directional (far away): the sam
 every point. With ``ask = "compare"`` the answer also gives the Gouraud colour at the same
 pixel (the same term evaluated at the vertices, the colours interpolated).
 
+The vertex normals may have any nonzero length (a mesh's float32 normals are not exactly unit):
+by default they are interpolated as given (a normal of length 2 weighs double), with
+``vertex_normals = "normalised"`` each is normalised first; the statement says which.
 Even with unit vertex normals the blend n is shorter than 1: leaving out the normalisation is
 a real mistake (docs/conventions.md §7). :mod:`cgtutor.math.interpolation` computes exactly;
 square roots are rounded once (correctly rounded floats), the answer is checked to 3 places.
@@ -17,7 +20,9 @@ Parameters::
 
     triangle = [[1, 1], [8, 2], [3, 7]]        # window coordinates (pixels, y up); exact
     pixel = [4, 3]                             # its centre must lie inside the triangle
-    normals = [["0.6", 0, "0.8"], [0, 0, 1], ["-2/3", "1/3", "2/3"]]  # unit vectors, exact
+    normals = [["0.6", 0, "0.8"], [0, 0, 2], ["-2/3", "1/3", "2/3"]]  # any nonzero length
+    vertex_normals = "as-given"                # optional: or "normalised" (each N_k/|N_k|
+                                               # first; then every length must be rational)
     light = [1, 2, 2]                          # direction to the light (every point)
     observer = [0, 0, 1]                       # direction to the observer (specular only)
     term = "diffuse"                           # or "specular"
@@ -78,8 +83,11 @@ FIELDS = (
     "color",
     "face_normal",
     "ask",
+    "vertex_normals",
     "tolerance",
 )
+#: How the vertex normals enter the blend: as given, or each normalised first.
+VERTEX_NORMALS = ("as-given", "normalised")
 CHANNELS = sh.CHANNELS
 NAMES = sh.NAMES
 #: Generated corners lie in 0..GEN_MAX; doubled areas between these bounds.
@@ -199,7 +207,13 @@ class Solved:
         self.lam = ip.barycentric(self.tri[0], self.tri[1], self.tri[2], self.x)
         self.areas = ip.partial_areas(self.tri[0], self.tri[1], self.tri[2], self.x)
         self.light = sh.Lighting(params)
-        self.normals = self.light.normals
+        self.given_normals = self.light.normals
+        self.normalise_first = params.get("vertex_normals", "as-given") == "normalised"
+        self.normals = (
+            [sh.unit_exact(nk) for nk in self.given_normals]
+            if self.normalise_first
+            else self.given_normals
+        )
         self.term = params["term"]
         self.ask = params["ask"]
         self.tol = sh.tolerance_of(params)
@@ -308,10 +322,27 @@ class PhongShadingKind(Kind):
         schema.no_unknown(params, FIELDS, exercise=exercise)
         tri, ij = sh.validate_geometry(params, exercise=exercise)
         out: dict[str, Any] = {"triangle": [sh.json_vec(p) for p in tri], "pixel": ij}
-        normals = sh.unit_normals(
+        given = sh.vertex_normals(
             schema.require(params, "normals", exercise=exercise), exercise=exercise
         )
-        out["normals"] = [sh.json_vec(n) for n in normals]
+        out["normals"] = [sh.json_vec(n) for n in given]
+        how = schema.choice(
+            params.get("vertex_normals", "as-given"), VERTEX_NORMALS, exercise=exercise,
+            field="vertex_normals",
+        )  # fmt: skip
+        normals = given
+        if how == "normalised":
+            out["vertex_normals"] = how
+            for k, nk in enumerate(given):
+                if not sh.has_rational_length(nk):
+                    raise SheetError(
+                        'with vertex_normals = "normalised" every vertex normal needs a '
+                        "rational length (e.g. [0, 0, 2] or [1, 2, 2]); or interpolate them "
+                        'as given (vertex_normals = "as-given")',
+                        exercise=exercise,
+                        field=f"normals[{k}]",
+                    )
+            normals = [sh.unit_exact(nk) for nk in given]
         term = schema.choice(params.get("term", "diffuse"), TERMS, exercise=exercise, field="term")
         light = schema.nonzero_vector(
             schema.require(params, "light", exercise=exercise), 3, exercise=exercise, field="light"
@@ -557,9 +588,10 @@ class PhongShadingKind(Kind):
             f"{point_text(h.color, lang)}. For pixel ({i}, {j}) with centre {xc}, compute with "
             f"Phong shading {term_en}. {ask_en}",
         )
+        text += _vertex_normals_note(s, lang)
         rows = [
             [n, num(p[0], lang), num(p[1], lang), point_text(nv, lang)]
-            for n, p, nv in zip(NAMES, s.tri, s.normals)
+            for n, p, nv in zip(NAMES, s.tri, s.given_normals)
         ]
         fig = Figure(
             "table",
@@ -631,6 +663,7 @@ class PhongShadingKind(Kind):
                 ),
                 exact=sh.exact_vec(s.n, lang),
                 decimal=sh.dec_vec(s.n, lang),
+                note=_vertex_normals_note(s, lang).strip(),
             ),
             Step(
                 title=tr(lang, de="Normieren", en="Normalise"),
@@ -644,6 +677,14 @@ class PhongShadingKind(Kind):
                     "Normieren wäre die Beleuchtung zu dunkel (docs/conventions.md §7).",
                     en="A blend of unit vectors is shorter than 1: without normalising, the "
                     "lighting would come out too dark (docs/conventions.md §7).",
+                )
+                if all(ip.dot(nk, nk) == 1 for nk in s.normals)
+                else tr(
+                    lang,
+                    de="Die Mischung hat nicht die Länge 1: ohne Normieren wäre die "
+                    "Beleuchtung falsch (docs/conventions.md §7).",
+                    en="The blend does not have length 1: without normalising, the lighting "
+                    "would come out wrong (docs/conventions.md §7).",
                 ),
             ),
         ]
@@ -757,6 +798,28 @@ KIND = PhongShadingKind(
     title_en="Phong shading: the interpolated normal at a pixel",
     messages=MESSAGES,
 )
+
+
+def _vertex_normals_note(s: Solved, lang: str) -> str:
+    """What the statement says about vertex normals that are not all unit (empty otherwise)."""
+    if all(ip.dot(nk, nk) == 1 for nk in s.given_normals):
+        return ""
+    if s.normalise_first:
+        return tr(
+            lang,
+            de=" Die Eck-Normalen haben nicht alle die Länge 1: jede wird zuerst normiert "
+            "(N_k/|N_k|), dann wird interpoliert.",
+            en=" The vertex normals are not all of length 1: each is normalised first "
+            "(N_k/|N_k|), then they are interpolated.",
+        )
+    return tr(
+        lang,
+        de=" Die Eck-Normalen haben nicht alle die Länge 1: sie werden so interpoliert, wie sie "
+        "gegeben sind (nicht vorher normiert), wie ein Vertex-Shader ohne normalize() sie "
+        "weitergibt.",
+        en=" The vertex normals are not all of length 1: they are interpolated as given (not "
+        "normalised first), as a vertex shader without normalize() passes them on.",
+    )
 
 
 def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
