@@ -174,3 +174,73 @@ def test_kind_gl_compare_agrees_on_generated_exercises(name):
         ex = generate(name, seed)
         out = compare(name, ex.params, "en")
         assert out.rows and out.agree, (seed, out.rows)
+
+
+#: Issue 25's general trilinear inputs: every mip filter, wrap_s ≠ wrap_t, float textures (values
+#: k/8 from −8 to 320, exact in float32, as are their box levels) and any border colour.
+GENERAL_FILTERS = ("GL_LINEAR_MIPMAP_LINEAR", "GL_NEAREST_MIPMAP_LINEAR",
+                   "GL_LINEAR_MIPMAP_NEAREST", "GL_NEAREST_MIPMAP_NEAREST")  # fmt: skip
+
+
+def _near_boundary(p, lam: Fraction) -> bool:
+    """A GL_NEAREST coordinate on a texel boundary of a level read (float32 decides there)."""
+    from cgtutor.kinds.texturing import trilinear as tri
+
+    if not p.nearest_texels or lam <= 0:
+        return False
+    d0, d1, _ = tri._levels_read(p, lam)
+    return any((x * (p.n >> d)).denominator == 1 for x in (p.s, p.t) for d in {d0, d1})
+
+
+@pytest.mark.parametrize("fil", GENERAL_FILTERS)
+def test_trilinear_general_inputs_match_exact_key(fil):
+    """Seeded draws: n = 2, 4, 8, wrap_s and wrap_t drawn apart, border any k/8, λ in tenths
+    from −1 to 4 (off k + ½ under GL_*_MIPMAP_NEAREST); the kind's key (``_answer``) against
+    ``textureLod`` with the same min filter. Prints the worst difference."""
+    from cgtutor.kinds.texturing import trilinear as tri
+
+    rng = random.Random(f"trilinear-general-{fil}")
+    worst, count = 0.0, 0
+    for _ in range(10):
+        n = rng.choice((2, 4, 8))
+        tex = [[Fraction(rng.randint(-64, 2560), 8) for _ in range(n)] for _ in range(n)]
+        ms, mt = rng.sample(MODES, 2)
+        border = Fraction(rng.randint(-80, 2560), 8)
+        cases = []
+        while len(cases) < 100:
+            s, t = _coords(rng, 2)
+            lam = Fraction(rng.randint(-10, 40), 10)
+            if fil.endswith("_MIPMAP_NEAREST") and (lam * 2).denominator == 1 and lam > 0 \
+                    and (lam * 2).numerator % 2:  # fmt: skip
+                continue
+            params = {"texture": [[str(v) for v in row] for row in tex], "s": str(s),
+                      "t": str(t), "lod": str(lam), "wrap_s": ms, "wrap_t": mt,
+                      "border": str(border), "filter": fil}  # fmt: skip
+            p = tri._P(params)
+            if _near_boundary(p, lam):
+                continue
+            cases.append((s, t, lam, tri._answer(p, lam)[5]))
+        levels = [[[float(v) for v in row] for row in lv] for lv in flt.box_levels_exact(tex)]
+        got = _sample(levels, [float(c[0]) for c in cases], [float(c[1]) for c in cases],
+                      [float(c[2]) for c in cases], ms, fil, border=float(border),
+                      wrap_t=mt)  # fmt: skip
+        for (s, t, lam, key), g in zip(cases, got, strict=True):
+            err = abs(float(g) - float(key))
+            worst = max(worst, err)
+            assert err <= FLOAT_ABS, (fil, ms, mt, str(s), str(t), str(lam), float(key), float(g))
+            count += 1
+    print(f"trilinear general inputs, {fil}: {count} samples, worst |key − Mesa| {worst:.1e}")
+
+
+def test_done_when_trilinear_nearest_mipmap_linear_float_texture():
+    """Issue 25: GL_NEAREST_MIPMAP_LINEAR, wrap_s ≠ wrap_t, a float texture, through
+    ``cgtutor gl``."""
+    from cgtutor.kinds.glcheck import compare
+    from cgtutor.kinds.texturing.trilinear import KIND
+
+    p = KIND.validate({"texture": [[0, "4.5", 8, 12], [16, 20, 24, "28/3"], [32, 36, 40, 44],
+                                   [48, 52, 56, 60]], "s": "0.35", "t": "0.6", "lod": "1.3",
+                       "wrap_s": "GL_REPEAT", "wrap_t": "GL_CLAMP_TO_BORDER",
+                       "border": "-2.5", "filter": "GL_NEAREST_MIPMAP_LINEAR"})  # fmt: skip
+    out = compare("trilinear", p, "en")
+    assert out.rows and out.agree, out.rows

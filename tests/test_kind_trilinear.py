@@ -107,7 +107,10 @@ def test_validation_names_the_field():
     cases: list[tuple[dict[str, Any], str]] = [
         ({**EXAMPLE, "texture": [[1, 2, 3], [4, 5, 6], [7, 8, 9]]}, "texture"),
         ({**EXAMPLE, "texture": [[1, 2], [3, 4], [5, 6], [7, 8]]}, "texture"),
-        ({**EXAMPLE, "texture": [[1, -2], [3, 4]]}, "texture[0][1]"),
+        ({**EXAMPLE, "texture": [[1, 10**7], [3, 4]]}, "texture[0][1]"),
+        ({**EXAMPLE, "filter": "GL_LINEAR_MIPMAP_NEAREST", "lod": "1.5"}, "lod"),
+        ({**EXAMPLE, "filter": "GL_NEAREST"}, "filter"),
+        ({**EXAMPLE, "wrap_t": "sideways"}, "wrap_t"),
         ({**EXAMPLE, "lod": 9}, "lod"),
         ({k: v for k, v in EXAMPLE.items() if k != "lod"}, "lod"),
         ({**EXAMPLE, "wrap": "sideways"}, "wrap"),
@@ -138,3 +141,47 @@ def test_generated_variants():
         assert (d0, d1, f) == (int(lam), int(lam) + 1, lam - int(lam)), seed
         assert v == v0 + f * (v1 - v0)
         assert p["wrap"] != "GL_CLAMP_TO_BORDER"
+
+
+# --- every min filter, one wrap mode per axis, float textures (issue 25) ------------------------
+
+#: A float texture: level 1 = (0 + 4.5 + 16 + 20)/4 = 10.125, (8 + 12 + 24 + 28/3)/4 = 40/3 in
+#: row 0, (32 + 36 + 48 + 52)/4 = 42, (40 + 44 + 56 + 60)/4 = 50 in row 1; level 2 = their
+#: mean (10.125 + 40/3 + 42 + 50)/4 = 2771/96.
+FLOAT_TEX = [[0, "4.5", 8, 12], [16, 20, 24, "28/3"], [32, 36, 40, 44], [48, 52, 56, 60]]
+GENERAL = {"texture": FLOAT_TEX, "s": "0.35", "t": "0.6", "lod": "1.3",
+           "wrap_s": "GL_REPEAT", "wrap_t": "GL_CLAMP_TO_BORDER", "border": "-2.5"}  # fmt: skip
+
+
+def test_nearest_mipmap_linear_with_separate_wrap_modes_on_a_float_texture():
+    """GL_NEAREST_MIPMAP_LINEAR at λ = 1.3: levels 1 and 2, f = 3/10; level 1 (2×2):
+    i = ⌊0.7⌋ = 0, j = ⌊1.2⌋ = 1 → 42; level 2 (1×1): the one texel 2771/96;
+    v = 42 + 3/10·(2771/96 − 42)."""
+    p = KIND.validate({**GENERAL, "filter": "GL_NEAREST_MIPMAP_LINEAR"}, exercise="e")
+    assert (p["wrap_s"], p["wrap_t"], p["filter"]) == ("GL_REPEAT", "GL_CLAMP_TO_BORDER",
+                                                       "GL_NEAREST_MIPMAP_LINEAR")  # fmt: skip
+    v0, v1 = F(42), F(2771, 96)
+    assert KIND.expected(p).values == (1, 2, F(3, 10), v0, v1, v0 + F(3, 10) * (v1 - v0))
+    text = KIND.statement(p, "en").text
+    assert "GL_REPEAT (s), GL_CLAMP_TO_BORDER (t)" in text and "-2.5" in text
+
+
+def test_other_mip_filters_and_the_border_under_wrap_t():
+    # GL_LINEAR_MIPMAP_NEAREST, λ = 1.3: d = ⌈1.8⌉ − 1 = 1. Level 1, GL_LINEAR:
+    # u = 0.35·2 − ½ = 0.2 (i0 = 0, i1 = 1, α = 0.2, REPEAT); v = 0.6·2 − ½ = 0.7 (j0 = 0,
+    # j1 = 1, β = 0.7): rows 10.125 + 0.2·(40/3 − 10.125) and 42 + 0.2·8 = 43.6.
+    p = KIND.validate({**GENERAL, "filter": "GL_LINEAR_MIPMAP_NEAREST"})
+    r0 = F(10125, 1000) + F(1, 5) * (F(40, 3) - F(10125, 1000))
+    val = r0 + F(7, 10) * (F(436, 10) - r0)
+    assert KIND.expected(p).values == (1, 1, 0, val, val, val)
+    # GL_NEAREST_MIPMAP_NEAREST at t = 1.15: level 1, j = ⌊2.3⌋ = 2 is outside: the border
+    p = KIND.validate({**GENERAL, "t": "1.15", "filter": "GL_NEAREST_MIPMAP_NEAREST"})
+    assert KIND.expected(p).values == (1, 1, 0, F(-5, 2), F(-5, 2), F(-5, 2))
+    # λ ≤ 0 magnifies with GL_LINEAR whatever the min filter: level 0, u = 0.9 (i0 = 0,
+    # α = 0.9), v = 1.9 (j0 = 1, β = 0.9): rows 0 + 0.9·4.5 = 4.05, 16 + 0.9·4 = 19.6 in
+    # rows 0 and 1 … j0 = 1 is row 1 (16, 20), j1 = 2 is row 2 (32, 36).
+    p = KIND.validate({**GENERAL, "lod": "-0.5", "filter": "GL_NEAREST_MIPMAP_NEAREST"})
+    a, b = F(16) + F(9, 10) * 4, F(32) + F(9, 10) * 4
+    assert KIND.expected(p).values[3] == a + F(9, 10) * (b - a)
+    # the default filter keeps the old normal form
+    assert "filter" not in KIND.validate({**GENERAL, "filter": "GL_LINEAR_MIPMAP_LINEAR"})

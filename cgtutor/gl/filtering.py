@@ -43,7 +43,9 @@ __all__ = ["MIN_FILTERS", "sample_mipmapped"]
 #: Min filters by their GL names (the magnification filter is always GL_LINEAR here).
 MIN_FILTERS = {
     **GL_FILTERS,
+    "GL_NEAREST_MIPMAP_NEAREST": 0x2700,
     "GL_LINEAR_MIPMAP_NEAREST": GL_LINEAR_MIPMAP_NEAREST,
+    "GL_NEAREST_MIPMAP_LINEAR": 0x2702,
     "GL_LINEAR_MIPMAP_LINEAR": GL_LINEAR_MIPMAP_LINEAR,
 }
 
@@ -86,6 +88,7 @@ def sample_mipmapped(
     min_filter: str = "GL_LINEAR_MIPMAP_LINEAR",
     border: float = 0.0,
     dtype: Literal["f4", "u1"] = "f4",
+    wrap_t: str | None = None,
 ) -> npt.NDArray[np.float32]:
     """Sample a one-channel texture whose levels are given at many (s, t, λ) with
     ``textureLod`` (the magnification filter is GL_LINEAR; λ ≤ 0 magnifies).
@@ -98,10 +101,10 @@ def sample_mipmapped(
     s, t, lod : array_like
         Broadcast together; rounded to float32.
     wrap : str
-        The wrap mode of both axes (a GL name, as for ``sample_texture``).
+        The wrap mode of s, and of t unless ``wrap_t`` is given (a GL name, as for
+        ``sample_texture``).
     min_filter : str
-        ``GL_NEAREST``, ``GL_LINEAR``, ``GL_LINEAR_MIPMAP_NEAREST`` or
-        ``GL_LINEAR_MIPMAP_LINEAR``.
+        ``GL_NEAREST``, ``GL_LINEAR`` or any of the four ``GL_*_MIPMAP_*``.
     border : float
         The border colour (in texel units: 0..255 for ``"u1"``).
     dtype : {"f4", "u1"}
@@ -120,6 +123,7 @@ def sample_mipmapped(
         raise DomainError(f"The dtype must be 'f4' or 'u1', not {dtype!r}.")
     lv = _levels(levels, dtype)
     mode = _gl_enum(wrap, GL_WRAP_MODES, "wrap mode")
+    mode_t = mode if wrap_t is None else _gl_enum(wrap_t, GL_WRAP_MODES, "wrap mode")
     fmin = _gl_enum(min_filter, MIN_FILTERS, "min filter")
     if not math.isfinite(float(border)):
         raise DomainError("The border colour must be finite.")
@@ -154,7 +158,7 @@ def sample_mipmapped(
                 tex.write(data(lv[d]), level=d, alignment=1)
         tex.filter = (fmin, GL_LINEAR)
         b = float(border) / scale
-        _set_wrap_and_border(tex, mode, mode, [b, b, b, b])
+        _set_wrap_and_border(tex, mode, mode_t, [b, b, b, b])
         coord_tex = ctx.texture((row, rows), 4, coords.tobytes(), dtype="f4")
         objects.append(coord_tex)
         coord_tex.filter = (GL_NEAREST, GL_NEAREST)

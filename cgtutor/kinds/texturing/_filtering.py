@@ -24,9 +24,12 @@ def index_text(i: int, lang: str) -> str:
     return BORDER_TEXT["de" if lang == "de" else "en"] if i == BORDER else str(i)
 
 
-def texture_rows(value: Any, ex: str | None, max_size: int) -> list[list[int]]:
+def texture_rows(
+    value: Any, ex: str | None, max_size: int, float_limit: int | None = None
+) -> list[list[Any]]:
     """The ``texture`` field: rows of grey values 0..255 of equal length (SheetError names
-    the field, and the texel)."""
+    the field, and the texel). With ``float_limit``, any exact numbers of magnitude at most
+    that (a float texture), in their JSON form (whole numbers stay ints)."""
     fld = "texture"
     if not isinstance(value, Sequence) or isinstance(value, str) or not value:
         raise SheetError("expected a list of rows of grey values (integers 0..255)",
@@ -38,6 +41,15 @@ def texture_rows(value: Any, ex: str | None, max_size: int) -> list[list[int]]:
         if rows and len(row) != len(rows[0]):
             raise SheetError(f"row {r} has {len(row)} values but row 0 has {len(rows[0])}",
                              exercise=ex, field=fld)  # fmt: skip
+        if float_limit is not None:
+            rows.append([
+                schema.to_json_number(schema.number(
+                    v, exercise=ex, field=f"texture[{r}][{c}]", minimum=-float_limit,
+                    maximum=float_limit,
+                ))
+                for c, v in enumerate(row)
+            ])  # fmt: skip
+            continue
         rows.append([
             schema.integer(v, exercise=ex, field=f"texture[{r}][{c}]", minimum=VALUE_MIN,
                            maximum=VALUE_MAX)

@@ -16,13 +16,24 @@ For λ ≤ 0 (magnification) only level 0 is read with GL_LINEAR, and at or beyo
 
 Parameters (JSON/TOML form, as :meth:`TrilinearKind.validate` returns them)::
 
-    texture = [[...], ...]     # n×n grey values 0..255, n = 2, 4, 8 or 16, row 0 at t = 0
+    texture = [[...], ...]     # n×n values, n = 2, 4, 8 or 16, row 0 at t = 0: grey values
+                               # 0..255 (8-bit) or any exact numbers (a float texture)
     s = "0.35"                 # exact
     t = "1.15"
     lod = "1.3"                # λ, rational (ρ = 2^λ), −8 … 8
-    wrap = "GL_REPEAT"         # any of the four modes of the slides (both axes)
-    border = 0                 # the border colour (GL_CLAMP_TO_BORDER; default 0)
+    wrap = "GL_REPEAT"         # any of the four modes of the slides (both axes), or
+    wrap_s = "GL_REPEAT"       # … one per axis (wrap_s, wrap_t; either defaults to wrap)
+    wrap_t = "GL_CLAMP_TO_EDGE"
+    filter = "GL_LINEAR_MIPMAP_LINEAR"  # optional: the min filter, any of the four mip-map
+                               # filters (the magnification filter is GL_LINEAR)
+    border = 0                 # the border colour (GL_CLAMP_TO_BORDER; default 0), any number
     tolerance = { places = 2 } # optional
+
+The other min filters fit the same answer: GL_NEAREST_MIPMAP_LINEAR reads the same two levels
+with GL_NEAREST on each (v0, v1 the texels); GL_*_MIPMAP_NEAREST reads one level,
+d = 0 for λ ≤ ½, else ⌈λ + ½⌉ − 1 (at most q), so d0 = d1 = d and f = 0. λ ≤ 0 magnifies
+with GL_LINEAR on level 0 whatever the min filter (Mesa switches at λ = 0). A tie λ = k + ½
+under GL_*_MIPMAP_NEAREST is refused: OpenGL takes the lower level, Mesa rounds to even.
 
 The answer: ``d0 d1 f; v0 v1; v``. Parts: the levels with f, v0, v1, v; v0 and v1 computed
 correctly on the student's own levels, and v from the student's own f, v0, v1, earn their credit
@@ -65,12 +76,22 @@ from cgtutor.kinds.texturing._filtering import (
 )
 from cgtutor.kinds.texturing._filtering import step_mistakes as _step_mistakes
 from cgtutor.math import filtering as flt
-from cgtutor.math.texture import Wrap, wrap_index_exact
+from cgtutor.math.texture import Wrap, nearest_texel_exact, wrap_index_exact
 
 if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
 
-FIELDS = ("texture", "s", "t", "lod", "wrap", "border", "tolerance")
+FIELDS = ("texture", "s", "t", "lod", "wrap", "wrap_s", "wrap_t", "filter", "border", "tolerance")
+#: The min filters with mip-maps; the first is the default.
+FILTERS = (
+    "GL_LINEAR_MIPMAP_LINEAR",
+    "GL_NEAREST_MIPMAP_LINEAR",
+    "GL_LINEAR_MIPMAP_NEAREST",
+    "GL_NEAREST_MIPMAP_NEAREST",
+)
+DEFAULT_FILTER = FILTERS[0]
+#: Largest magnitude of a texel value or border colour of a float texture.
+MAX_FLOAT_VALUE = 10**6
 MIN_SIZE, MAX_SIZE = 2, 16
 VALUE_MIN, VALUE_MAX = 0, 255
 MAX_COORD = 100
@@ -117,19 +138,50 @@ class TrilinearExpected(Expected):
 
 class _P:
     def __init__(self, params: Mapping[str, Any]) -> None:
-        self.grid = tuple(tuple(Fraction(int(v)) for v in row) for row in params["texture"])
+        self.grid = tuple(tuple(schema.exact(v) for v in row) for row in params["texture"])
         self.n = len(self.grid)
         self.s = schema.exact(params["s"])
         self.t = schema.exact(params["t"])
         self.lam = schema.exact(params["lod"])
-        self.mode = Wrap(params["wrap"])
-        self.border = Fraction(int(params.get("border", 0)))
+        self.ms = Wrap(params.get("wrap_s", params.get("wrap", str(Wrap.REPEAT))))
+        self.mt = Wrap(params.get("wrap_t", params.get("wrap", str(Wrap.REPEAT))))
+        self.mode = self.ms
+        self.filter = str(params.get("filter", DEFAULT_FILTER))
+        self.border = schema.exact(params.get("border", 0))
         self.levels = flt.box_levels_exact(self.grid)
         self.q = len(self.levels) - 1
 
+    @property
+    def nearest_texels(self) -> bool:
+        """GL_NEAREST within a level (GL_NEAREST_MIPMAP_*)."""
+        return self.filter.startswith("GL_NEAREST_")
+
+    @property
+    def nearest_level(self) -> bool:
+        """One level only (GL_*_MIPMAP_NEAREST)."""
+        return self.filter.endswith("_MIPMAP_NEAREST")
+
+    def wrap_text(self) -> str:
+        return str(self.ms) if self.ms is self.mt else f"{self.ms} (s), {self.mt} (t)"
+
+
+def _linear(p: _P, d: int) -> Fraction:
+    return flt.bilinear_exact(p.levels[d], p.s, p.t, p.ms, p.mt, border=p.border).value
+
+
+def _nearest(p: _P, d: int) -> Fraction:
+    lv = p.levels[d]
+    i = nearest_texel_exact(p.s, len(lv[0]), p.ms)
+    j = nearest_texel_exact(p.t, len(lv), p.mt)
+    return flt.texel_exact(lv, i, j, p.border)
+
 
 def _bil(p: _P, d: int) -> Fraction:
-    return flt.bilinear_exact(p.levels[d], p.s, p.t, p.mode, border=p.border).value
+    """Level d with the min filter's texel filter (GL_LINEAR or GL_NEAREST); λ ≤ 0 magnifies
+    with GL_LINEAR."""
+    if p.nearest_texels and p.lam > 0:
+        return _nearest(p, d)
+    return _linear(p, d)
 
 
 def _bil_corner(p: _P, d: int) -> Fraction:
@@ -137,10 +189,10 @@ def _bil_corner(p: _P, d: int) -> Fraction:
     lv = p.levels[d]
     w = len(lv)
     out = []
-    for x in (p.s, p.t):
+    for x, m in ((p.s, p.ms), (p.t, p.mt)):
         u = x * w
         f = math.floor(u)
-        out.append((wrap_index_exact(f, w, p.mode), wrap_index_exact(f + 1, w, p.mode), u - f))
+        out.append((wrap_index_exact(f, w, m), wrap_index_exact(f + 1, w, m), u - f))
     (i0, i1, a), (j0, j1, b) = out
     return flt.blend_exact(lv, i0, i1, j0, j1, a, b, p.border)
 
@@ -150,10 +202,10 @@ def _bil_base(p: _P, d: int) -> Fraction:
     lv = p.levels[d]
     w = len(lv)
     out = []
-    for x in (p.s, p.t):
+    for x, m in ((p.s, p.ms), (p.t, p.mt)):
         u = x * p.n - Fraction(1, 2)
         f = math.floor(u)
-        out.append((wrap_index_exact(f, w, p.mode), wrap_index_exact(f + 1, w, p.mode), u - f))
+        out.append((wrap_index_exact(f, w, m), wrap_index_exact(f + 1, w, m), u - f))
     (i0, i1, a), (j0, j1, b) = out
     return flt.blend_exact(lv, i0, i1, j0, j1, a, b, p.border)
 
@@ -165,8 +217,16 @@ def _nearest_level(lam: Fraction, q: int) -> int:
     return min(q, math.ceil(lam + Fraction(1, 2)) - 1)
 
 
+def _levels_read(p: _P, lam: Fraction) -> tuple[int, int, Fraction]:
+    """(d0, d1, f) the min filter reads at λ (λ ≤ 0: level 0, magnification)."""
+    if p.nearest_level and lam > 0:
+        d = _nearest_level(lam, p.q)
+        return d, d, Fraction(0)
+    return flt.mip_levels_exact(lam, p.q)
+
+
 def _answer(p: _P, lam: Fraction, sampler: Any = _bil) -> tuple[Fraction, ...]:
-    d0, d1, f = flt.mip_levels_exact(lam, p.q)
+    d0, d1, f = _levels_read(p, lam)
     v0 = sampler(p, d0)
     v1 = v0 if d1 == d0 else sampler(p, d1)
     return (Fraction(d0), Fraction(d1), f, v0, v1, v0 + f * (v1 - v0))
@@ -180,7 +240,7 @@ def _raw_mistakes(p: _P) -> list[tuple[str, tuple[Fraction, ...]]]:
     near = _nearest_level(p.lam, p.q)
     out.append(("mipmap-nearest", (*key[:5], _bil(p, near))))
     r = Fraction(math.floor(p.lam + Fraction(1, 2)))
-    rd0, rd1, _ = flt.mip_levels_exact(r, p.q)
+    rd0, rd1, _ = _levels_read(p, r)
     rv0 = _bil(p, rd0)
     rv1 = rv0 if rd1 == rd0 else _bil(p, rd1)
     out.append(("lambda-rounded", (Fraction(rd0), Fraction(rd1), Fraction(0), rv0, rv1, rv0)))
@@ -247,25 +307,49 @@ class TrilinearKind(Kind):
             )
             for name, lim in (("s", MAX_COORD), ("t", MAX_COORD), ("lod", MAX_LOD))
         }  # fmt: skip
-        try:
-            mode = Wrap.parse(params.get("wrap", str(Wrap.REPEAT)))
-        except AnswerFormatError as e:
-            raise SheetError(str(e), exercise=ex, field="wrap") from None
-        if mode not in MODES:
-            raise SheetError("use one of " + ", ".join(str(m) for m in MODES), exercise=ex,
-                             field="wrap")  # fmt: skip
+        modes = {}
+        for name, default in (("wrap", str(Wrap.REPEAT)), ("wrap_s", None), ("wrap_t", None)):
+            raw = params.get(name, default)
+            if raw is None:
+                continue
+            try:
+                mode = Wrap.parse(raw)
+            except AnswerFormatError as e:
+                raise SheetError(str(e), exercise=ex, field=name) from None
+            if mode not in MODES:
+                raise SheetError("use one of " + ", ".join(str(m) for m in MODES), exercise=ex,
+                                 field=name)  # fmt: skip
+            modes[name] = mode
+        ms = modes.get("wrap_s", modes["wrap"])
+        mt = modes.get("wrap_t", modes["wrap"])
+        fil = schema.choice(params.get("filter", DEFAULT_FILTER), FILTERS, exercise=ex,
+                            field="filter")  # fmt: skip
         out: dict[str, Any] = {
             "texture": texture,
             "s": schema.to_json_number(vals["s"]),
             "t": schema.to_json_number(vals["t"]),
             "lod": schema.to_json_number(vals["lod"]),
-            "wrap": str(mode),
         }
-        if "border" in params or mode is Wrap.CLAMP_TO_BORDER:
-            out["border"] = schema.integer(
+        if ms is mt:
+            out["wrap"] = str(ms)
+        else:
+            out["wrap_s"], out["wrap_t"] = str(ms), str(mt)
+        if fil != DEFAULT_FILTER:
+            out["filter"] = fil
+            lam = vals["lod"]
+            if fil.endswith("_MIPMAP_NEAREST") and lam > 0 and (2 * lam).denominator == 1 \
+                    and (2 * lam).numerator % 2 == 1:  # fmt: skip
+                raise SheetError(
+                    f"λ = {num(lam, 'en')} is a tie between two levels under {fil}: OpenGL "
+                    "takes the lower level, Mesa rounds to the even one; choose λ off k + ½",
+                    exercise=ex,
+                    field="lod",
+                )
+        if "border" in params or Wrap.CLAMP_TO_BORDER in (ms, mt):
+            out["border"] = schema.to_json_number(schema.number(
                 params.get("border", 0), exercise=ex, field="border",
-                minimum=VALUE_MIN, maximum=VALUE_MAX,
-            )  # fmt: skip
+                minimum=-MAX_FLOAT_VALUE, maximum=MAX_FLOAT_VALUE,
+            ))  # fmt: skip
         if "tolerance" in params:
             out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=ex)
         return out
@@ -326,8 +410,8 @@ class TrilinearKind(Kind):
                    ("base-size-coords", (_bil_base(p, int(d)),))]  # fmt: skip
             out.append(TutorStep(
                 name=name,
-                title_de=f"{name}: GL_LINEAR auf Stufe {'d0' if k == 3 else 'd1'}",
-                title_en=f"{name}: GL_LINEAR on level {'d0' if k == 3 else 'd1'}",
+                title_de=f"{name}: {_texel_filter(p)} auf Stufe {'d0' if k == 3 else 'd1'}",
+                title_en=f"{name}: {_texel_filter(p)} on level {'d0' if k == 3 else 'd1'}",
                 expected=e, key=(key[k],), mistakes=_step_mistakes(e, (key[k],), raw),
                 after=("lev",),
             ))  # fmt: skip
@@ -351,7 +435,7 @@ class TrilinearKind(Kind):
         exp = self.expected(params)
         rho = 2.0 ** float(p.lam)
         border = ""
-        if p.mode is Wrap.CLAMP_TO_BORDER:
+        if Wrap.CLAMP_TO_BORDER in (p.ms, p.mt):
             border = tr(lang, de=f" Die Randfarbe ist {num(p.border, lang)}.",
                         en=f" The border colour is {num(p.border, lang)}.")  # fmt: skip
         text = tr(
@@ -359,23 +443,25 @@ class TrilinearKind(Kind):
             de=f"Eine Textur mit {p.n} × {p.n} Texeln (Grauwerte, Tabelle) hat eine vollständige "
             "Mip-Map; jede Stufe entsteht aus der vorigen mit dem 2×2-Boxfilter der Folien "
             "(Mittelwert von vier Texeln). Für einen Pixel wird die Textur mit "
-            "GL_LINEAR_MIPMAP_LINEAR an "
-            f"(s; t) = ({num(p.s, lang)}; {num(p.t, lang)}) gelesen, Wrap-Modus {p.mode}.{border} "
+            f"{p.filter} an "
+            f"(s; t) = ({num(p.s, lang)}; {num(p.t, lang)}) gelesen, Wrap-Modus "
+            f"{p.wrap_text()}.{border} "
             f"Sein Skalierungsfaktor ist ρ = 2^{num(p.lam, lang)} ≈ {num(rho, lang, 3)} Texel "
             "pro Pixel (so angegeben, damit λ = log₂ ρ exakt ist). Geben Sie die beiden "
-            "gelesenen Stufen d0 ≤ d1, das Gewicht f der Stufe d1, die GL_LINEAR-Werte v0 und "
+            f"gelesenen Stufen d0 ≤ d1, das Gewicht f der Stufe d1, die {_texel_filter(p)}-Werte v0 und "
             "v1 der beiden Stufen und das Ergebnis v an. Wird nur eine Stufe gelesen, ist "
             "d0 = d1 und f = 0. τ[i, j]: Spalte i aus s, Zeile j aus t (Zeile 0 bei t = 0).",
             en=f"A texture of {p.n} × {p.n} texels (grey values, table) has a complete mip-map; "
             "each level is made from the previous one with the slides' 2×2 box filter (the "
-            "average of four texels). A pixel is read with GL_LINEAR_MIPMAP_LINEAR at "
-            f"(s, t) = ({num(p.s, lang)}, {num(p.t, lang)}), wrap mode {p.mode}.{border} Its "
+            f"average of four texels). A pixel is read with {p.filter} at "
+            f"(s, t) = ({num(p.s, lang)}, {num(p.t, lang)}), wrap mode {p.wrap_text()}.{border} Its "
             f"scale factor is ρ = 2^{num(p.lam, lang)} ≈ {num(rho, lang, 3)} texels per pixel "
             "(given so that λ = log₂ ρ is exact). Give the two levels read, d0 ≤ d1, the "
-            "weight f of level d1, the GL_LINEAR values v0 and v1 of the two levels, and the "
+            f"weight f of level d1, the {_texel_filter(p)} values v0 and v1 of the two levels, and the "
             "result v. Where only one level is read, d0 = d1 and f = 0. τ[i, j]: column i "
             "from s, row j from t (row 0 at t = 0).",
         )
+        text += _filter_rule(p, lang)
         fig = texture_figure(p.grid, lang, tr(lang, de="Stufe 0", en="Level 0"))
         example = exp.text_for([1, 2, Fraction(3, 10), Fraction(12345, 100),
                                 Fraction(6789, 100), Fraction(10271, 100)], lang)  # fmt: skip
@@ -406,6 +492,9 @@ class TrilinearKind(Kind):
                 de=f"λ = {lam_t} ≥ q = {p.q}: nur die letzte Stufe {p.q}",
                 en=f"λ = {lam_t} ≥ q = {p.q}: the last level {p.q} only",
             )
+        elif p.nearest_level:
+            sub = f"d = ⌈{lam_t} + ½⌉ − 1 = {int(d0)}" if p.lam > Fraction(1, 2) else \
+                f"λ = {lam_t} ≤ ½: d = 0"  # fmt: skip
         else:
             sub = f"d0 = ⌊{lam_t}⌋ = {int(d0)}, d1 = {int(d1)}, f = {lam_t} − {int(d0)}"
         steps = [
@@ -419,8 +508,10 @@ class TrilinearKind(Kind):
             Step(
                 title=tr(lang, de="Die beiden Stufen und ihr Gewicht",
                          en="The two levels and their weight"),
-                formula="d0 = ⌊λ⌋, d1 = d0 + 1, f = λ − ⌊λ⌋",
-                formula_tex=r"d_0 = \lfloor\lambda\rfloor,\ d_1 = d_0 + 1,\ "
+                formula="d0 = d1 = d, f = 0" if p.nearest_level else
+                "d0 = ⌊λ⌋, d1 = d0 + 1, f = λ − ⌊λ⌋",
+                formula_tex=r"d_0 = d_1 = d,\ f = 0" if p.nearest_level else
+                r"d_0 = \lfloor\lambda\rfloor,\ d_1 = d_0 + 1,\ "
                 r"f = \lambda - \lfloor\lambda\rfloor",
                 substitution=sub,
                 exact=f"{int(d0)} {int(d1)} {num(f, lang)}",
@@ -444,7 +535,21 @@ class TrilinearKind(Kind):
                     note=tr(lang, de="Zeilen j = 0, 1, … durch / getrennt.",
                             en="Rows j = 0, 1, … separated by /."),
                 ))  # fmt: skip
-            r = flt.bilinear_exact(lv, p.s, p.t, p.mode, border=p.border)
+            if _texel_filter(p) == "GL_NEAREST":
+                i = nearest_texel_exact(p.s, w, p.ms)
+                j = nearest_texel_exact(p.t, w, p.mt)
+                val = flt.texel_exact(lv, i, j, p.border)
+                steps.append(Step(
+                    title=tr(lang, de=f"GL_NEAREST auf Stufe {d} (Breite {w})",
+                             en=f"GL_NEAREST on level {d} (width {w})"),
+                    formula="i = wrap(⌊s·w_d⌋), j = wrap(⌊t·w_d⌋)",
+                    substitution=f"⌊{paren(p.s, lang)}·{w}⌋ → i = {_idx(i, lang)}{sep}"
+                    f"⌊{paren(p.t, lang)}·{w}⌋ → j = {_idx(j, lang)}",
+                    exact=fraction_text(val),
+                    decimal=num(val, lang, places),
+                ))  # fmt: skip
+                continue
+            r = flt.bilinear_exact(lv, p.s, p.t, p.ms, p.mt, border=p.border)
             steps.append(Step(
                 title=tr(lang, de=f"GL_LINEAR auf Stufe {d} (Breite {w})",
                          en=f"GL_LINEAR on level {d} (width {w})"),
@@ -494,12 +599,46 @@ class TrilinearKind(Kind):
         )
 
 
+def _texel_filter(p: _P) -> str:
+    """The filter within a level: GL_NEAREST for GL_NEAREST_MIPMAP_* when minifying, else
+    GL_LINEAR (the magnification filter, and GL_LINEAR_MIPMAP_*)."""
+    return "GL_NEAREST" if p.nearest_texels and p.lam > 0 else "GL_LINEAR"
+
+
+def _filter_rule(p: _P, lang: str) -> str:
+    """The statement's sentence on a min filter other than GL_LINEAR_MIPMAP_LINEAR."""
+    if p.filter == DEFAULT_FILTER:
+        return ""
+    within = "GL_NEAREST" if p.nearest_texels else "GL_LINEAR"
+    if p.nearest_level:
+        de = (
+            f" {p.filter} liest eine Stufe, d = 0 für λ ≤ ½, sonst d = ⌈λ + ½⌉ − 1 (höchstens "
+            f"die letzte), mit {within}: dann ist d0 = d1 = d und f = 0."
+        )
+        en = (
+            f" {p.filter} reads one level, d = 0 for λ ≤ ½, else d = ⌈λ + ½⌉ − 1 (at most the "
+            f"last), with {within}: then d0 = d1 = d and f = 0."
+        )
+    else:
+        de = (
+            f" {p.filter} liest die Stufen ⌊λ⌋ und ⌊λ⌋ + 1, jede mit {within}, und mischt "
+            "sie mit f = λ − ⌊λ⌋."
+        )
+        en = (
+            f" {p.filter} reads the levels ⌊λ⌋ and ⌊λ⌋ + 1, each with {within}, and blends "
+            "them with f = λ − ⌊λ⌋."
+        )
+    de += " Für λ ≤ 0 (Vergrößerung) liest der Vergrößerungsfilter GL_LINEAR Stufe 0."
+    en += " For λ ≤ 0 (magnification) the magnification filter GL_LINEAR reads level 0."
+    return tr(lang, de=de, en=en)  # fmt: skip
+
+
 def _idx(i: int, lang: str) -> str:
     return index_text(i, lang)
 
 
-def _texture(value: Any, ex: str | None) -> list[list[int]]:
-    rows = texture_rows(value, ex, MAX_SIZE)
+def _texture(value: Any, ex: str | None) -> list[list[int | str]]:
+    rows = texture_rows(value, ex, MAX_SIZE, float_limit=MAX_FLOAT_VALUE)
     n = len(rows)
     if len(rows[0]) != n or n & (n - 1) or not MIN_SIZE <= n <= MAX_SIZE:
         raise SheetError(
@@ -561,15 +700,15 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     p = _P(params)
     exp = KIND.expected(params)
     levels = [[[float(x) for x in row] for row in lv] for lv in p.levels]
-    got = sample_mipmapped(levels, [float(p.s)], [float(p.t)], [float(p.lam)], str(p.mode),
-                           border=float(p.border))  # fmt: skip
+    kw = {"wrap_t": str(p.mt), "min_filter": p.filter, "border": float(p.border)}
+    got = sample_mipmapped(levels, [float(p.s)], [float(p.t)], [float(p.lam)], str(p.ms), **kw)
     key = float(exp.values[5])
     g = float(got[0])
-    out.rows.append(("v (GL_LINEAR_MIPMAP_LINEAR)", f"{key:.4f}", f"{g:.4f}",
+    out.rows.append((f"v ({p.filter})", f"{key:.4f}", f"{g:.4f}",
                      abs(g - key) <= GL_VALUE_TOLERANCE))  # fmt: skip
     for d, k in ((int(exp.values[0]), 3), (int(exp.values[1]), 4)):
         gd = float(sample_mipmapped(levels, [float(p.s)], [float(p.t)], [float(d)],
-                                    str(p.mode), border=float(p.border))[0])  # fmt: skip
+                                    str(p.ms), **kw)[0])  # fmt: skip
         kd = float(exp.values[k])
         out.rows.append((tr(lang, de=f"Stufe {d} allein (λ = {d})", en=f"level {d} alone "
                             f"(λ = {d})"), f"{kd:.4f}", f"{gd:.4f}",
