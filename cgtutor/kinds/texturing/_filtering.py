@@ -34,7 +34,7 @@ def texture_rows(
     if not isinstance(value, Sequence) or isinstance(value, str) or not value:
         raise SheetError("expected a list of rows of grey values (integers 0..255)",
                          exercise=ex, field=fld)  # fmt: skip
-    rows: list[list[int]] = []
+    rows: list[list[Any]] = []
     for r, row in enumerate(value):
         if not isinstance(row, Sequence) or isinstance(row, str) or not row:
             raise SheetError(f"row {r} is not a list of grey values", exercise=ex, field=fld)

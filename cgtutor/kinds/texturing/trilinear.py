@@ -448,17 +448,18 @@ class TrilinearKind(Kind):
             f"{p.wrap_text()}.{border} "
             f"Sein Skalierungsfaktor ist ρ = 2^{num(p.lam, lang)} ≈ {num(rho, lang, 3)} Texel "
             "pro Pixel (so angegeben, damit λ = log₂ ρ exakt ist). Geben Sie die beiden "
-            f"gelesenen Stufen d0 ≤ d1, das Gewicht f der Stufe d1, die {_texel_filter(p)}-Werte v0 und "
-            "v1 der beiden Stufen und das Ergebnis v an. Wird nur eine Stufe gelesen, ist "
+            "gelesenen Stufen d0 ≤ d1, das Gewicht f der Stufe d1, die "
+            f"{_texel_filter(p)}-Werte v0 und v1 der beiden Stufen und das Ergebnis v an. Wird nur eine Stufe gelesen, ist "
             "d0 = d1 und f = 0. τ[i, j]: Spalte i aus s, Zeile j aus t (Zeile 0 bei t = 0).",
             en=f"A texture of {p.n} × {p.n} texels (grey values, table) has a complete mip-map; "
             "each level is made from the previous one with the slides' 2×2 box filter (the "
             f"average of four texels). A pixel is read with {p.filter} at "
-            f"(s, t) = ({num(p.s, lang)}, {num(p.t, lang)}), wrap mode {p.wrap_text()}.{border} Its "
+            f"(s, t) = ({num(p.s, lang)}, {num(p.t, lang)}), wrap mode {p.wrap_text()}.{border} "
+            "Its "
             f"scale factor is ρ = 2^{num(p.lam, lang)} ≈ {num(rho, lang, 3)} texels per pixel "
             "(given so that λ = log₂ ρ is exact). Give the two levels read, d0 ≤ d1, the "
-            f"weight f of level d1, the {_texel_filter(p)} values v0 and v1 of the two levels, and the "
-            "result v. Where only one level is read, d0 = d1 and f = 0. τ[i, j]: column i "
+            f"weight f of level d1, the {_texel_filter(p)} values v0 and v1 of the two levels, "
+            "and the result v. Where only one level is read, d0 = d1 and f = 0. τ[i, j]: column i "
             "from s, row j from t (row 0 at t = 0).",
         )
         text += _filter_rule(p, lang)
@@ -700,7 +701,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     p = _P(params)
     exp = KIND.expected(params)
     levels = [[[float(x) for x in row] for row in lv] for lv in p.levels]
-    kw = {"wrap_t": str(p.mt), "min_filter": p.filter, "border": float(p.border)}
+    kw: dict[str, Any] = {"wrap_t": str(p.mt), "min_filter": p.filter, "border": float(p.border)}
     got = sample_mipmapped(levels, [float(p.s)], [float(p.t)], [float(p.lam)], str(p.ms), **kw)
     key = float(exp.values[5])
     g = float(got[0])
