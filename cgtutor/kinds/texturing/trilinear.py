@@ -440,7 +440,7 @@ class TrilinearKind(Kind):
                         en=f" The border colour is {num(p.border, lang)}.")  # fmt: skip
         text = tr(
             lang,
-            de=f"Eine Textur mit {p.n} × {p.n} Texeln (Grauwerte, Tabelle) hat eine vollständige "
+            de=f"Eine Textur mit {p.n} × {p.n} Texeln (Werte, Tabelle) hat eine vollständige "
             "Mip-Map; jede Stufe entsteht aus der vorigen mit dem 2×2-Boxfilter der Folien "
             "(Mittelwert von vier Texeln). Für einen Pixel wird die Textur mit "
             f"{p.filter} an "
@@ -449,9 +449,10 @@ class TrilinearKind(Kind):
             f"Sein Skalierungsfaktor ist ρ = 2^{num(p.lam, lang)} ≈ {num(rho, lang, 3)} Texel "
             "pro Pixel (so angegeben, damit λ = log₂ ρ exakt ist). Geben Sie die beiden "
             "gelesenen Stufen d0 ≤ d1, das Gewicht f der Stufe d1, die "
-            f"{_texel_filter(p)}-Werte v0 und v1 der beiden Stufen und das Ergebnis v an. Wird nur eine Stufe gelesen, ist "
+            f"{_texel_filter(p)}-Werte v0 und v1 der beiden Stufen und das Ergebnis v an. "
+            "Wird nur eine Stufe gelesen, ist "
             "d0 = d1 und f = 0. τ[i, j]: Spalte i aus s, Zeile j aus t (Zeile 0 bei t = 0).",
-            en=f"A texture of {p.n} × {p.n} texels (grey values, table) has a complete mip-map; "
+            en=f"A texture of {p.n} × {p.n} texels (values, table) has a complete mip-map; "
             "each level is made from the previous one with the slides' 2×2 box filter (the "
             f"average of four texels). A pixel is read with {p.filter} at "
             f"(s, t) = ({num(p.s, lang)}, {num(p.t, lang)}), wrap mode {p.wrap_text()}.{border} "
