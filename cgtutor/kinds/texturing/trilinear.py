@@ -161,6 +161,11 @@ class _P:
         """One level only (GL_*_MIPMAP_NEAREST)."""
         return self.filter.endswith("_MIPMAP_NEAREST")
 
+    def values_word(self, lang: str) -> str:
+        """'grey values' for an 8-bit texture (whole numbers 0..255), else 'values'."""
+        grey = all(v.denominator == 1 and 0 <= v <= 255 for row in self.grid for v in row)
+        return tr(lang, de="Grauwerte" if grey else "Werte", en="grey values" if grey else "values")
+
     def wrap_text(self) -> str:
         return str(self.ms) if self.ms is self.mt else f"{self.ms} (s), {self.mt} (t)"
 
@@ -440,7 +445,8 @@ class TrilinearKind(Kind):
                         en=f" The border colour is {num(p.border, lang)}.")  # fmt: skip
         text = tr(
             lang,
-            de=f"Eine Textur mit {p.n} × {p.n} Texeln (Werte, Tabelle) hat eine vollständige "
+            de=f"Eine Textur mit {p.n} × {p.n} Texeln ({p.values_word('de')}, Tabelle) hat eine "
+            "vollständige "
             "Mip-Map; jede Stufe entsteht aus der vorigen mit dem 2×2-Boxfilter der Folien "
             "(Mittelwert von vier Texeln). Für einen Pixel wird die Textur mit "
             f"{p.filter} an "
@@ -452,7 +458,8 @@ class TrilinearKind(Kind):
             f"{_texel_filter(p)}-Werte v0 und v1 der beiden Stufen und das Ergebnis v an. "
             "Wird nur eine Stufe gelesen, ist "
             "d0 = d1 und f = 0. τ[i, j]: Spalte i aus s, Zeile j aus t (Zeile 0 bei t = 0).",
-            en=f"A texture of {p.n} × {p.n} texels (values, table) has a complete mip-map; "
+            en=f"A texture of {p.n} × {p.n} texels ({p.values_word('en')}, table) has a "
+            "complete mip-map; "
             "each level is made from the previous one with the slides' 2×2 box filter (the "
             f"average of four texels). A pixel is read with {p.filter} at "
             f"(s, t) = ({num(p.s, lang)}, {num(p.t, lang)}), wrap mode {p.wrap_text()}.{border} "
