@@ -469,3 +469,29 @@ def test_ctrl_c_is_one_line_and_status_130(target, args, tmp_path, monkeypatch, 
     assert res.exit_code == 130, res.output
     assert res.stderr == "Interrupted.\n"
     assert res.stdout == ""
+
+
+def test_a_number_whose_solution_needs_more_than_60_digits_names_the_field(tmp_path):
+    """Issue 25: 1/6 + 2^-149 (46 digits over 46) as a light map's texel colour makes the
+    worked solution's products longer than 60 digits: the refusal names file, exercise and
+    field, not only "The number cannot be written with at most 60 digits."."""
+    from fractions import Fraction
+
+    x = Fraction(1, 6) + Fraction(1, 2**149)
+    sheet = tmp_path / "long.toml"
+    sheet.write_text(
+        'title = "t"\nlang = "en"\n[[exercise]]\nid = "lm"\nkind = "lightmap"\n'
+        f'texel = ["{x.numerator}/{x.denominator}", 0.6, 0.4]\n'
+        "lightmap = [[[1, 0.8, 0.6], [0.2, 0.4, 0.2]], [[0.6, 0.6, 1], [0, 0.2, 0.4]]]\n"
+        "st = [0.3, 0.6]\n",
+        encoding="utf-8",
+    )
+    with pytest.raises(SheetError) as err:
+        load_sheet(sheet)
+    e = err.value
+    assert (e.file, e.exercise, e.field) == (str(sheet), "lm", "texel[0]"), e
+    assert "at most 60 digits" in str(e)
+    # the same sheet with a short number loads
+    sheet.write_text(sheet.read_text(encoding="utf-8").replace(
+        f"{x.numerator}/{x.denominator}", "1/6"), encoding="utf-8")  # fmt: skip
+    assert load_sheet(sheet).exercises[0].id == "lm"

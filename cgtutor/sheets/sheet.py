@@ -188,6 +188,66 @@ def _check_counts(data: Mapping[str, Any], raw: list[Any], file: str | None) -> 
         )
 
 
+#: A number of a sheet whose numerator or denominator has more digits than this may make a
+#: value of the worked solution too long to write (at most 60 digits): the solution is then
+#: worked once at load time, so that the refusal names the file, exercise and field.
+LONG_NUMBER_DIGITS = 15
+
+
+def _numbers(value: Any, path: str = "") -> list[tuple[str, Any]]:
+    """Every number (int, float, numeric string) in a validated parameter table, with its
+    field path (``s``, ``texture[0][1]``, ``reflectance.diffuse[2]``)."""
+    out: list[tuple[str, Any]] = []
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            out += _numbers(v, f"{path}.{k}" if path else str(k))
+    elif isinstance(value, list | tuple):
+        for i, v in enumerate(value):
+            out += _numbers(v, f"{path}[{i}]")
+    elif isinstance(value, int | float | str) and not isinstance(value, bool):
+        out.append((path, value))
+    return out
+
+
+def _digits(value: Any) -> int:
+    """Digits of the longer of numerator and denominator (0 for a non-number)."""
+    from fractions import Fraction
+
+    try:
+        x = Fraction(str(value)) if not isinstance(value, int) else Fraction(value)
+    except (ValueError, ZeroDivisionError):
+        return 0
+    return max(len(str(abs(x.numerator))), len(str(x.denominator)))
+
+
+def _check_writable(
+    kind: str, params: Mapping[str, Any], lang: str, file: str | None, ex_id: str
+) -> None:
+    """Refuse, naming the field, an exercise whose key, statement or worked solution needs a
+    number of more than 60 digits (only when some number of it is long: the check works the
+    solution, which the other exercises need not pay for)."""
+    nums = [(p, _digits(v)) for p, v in _numbers(params)]
+    long = [(d, p) for p, d in nums if d > LONG_NUMBER_DIGITS]
+    if not long:
+        return
+    k = get_kind(kind)
+    lg = lang if lang in LANGS else DEFAULT_LANG
+    try:
+        exp = k.expected(params)
+        exp.text_for(exp.values, lg)
+        k.statement(params, lg)
+        k.explain(params, lg)
+    except DomainError as e:
+        field = max(long)[1]
+        raise SheetError(
+            f"{e} A value worked from this number (the longest of the exercise, "
+            f"{max(long)[0]} digits) needs more; give it with fewer digits",
+            file=file,
+            exercise=ex_id,
+            field=field,
+        ) from None
+
+
 def _exercise_from_table(
     table: Any, n: int, lang: str, file: str | None, seen: set[str], only: str | None = None
 ) -> Exercise:
@@ -233,6 +293,7 @@ def _exercise_from_table(
         raise SheetError(e.detail, file=file, exercise=ex_id, field=e.field) from None
     except DomainError as e:  # a check below the fields' own: still name the place
         raise SheetError(str(e), file=file, exercise=ex_id) from None
+    _check_writable(kind, clean, lang, file, ex_id)
     return Exercise(
         id=ex_id,
         kind=kind,
