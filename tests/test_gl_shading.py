@@ -229,3 +229,48 @@ def test_phong_shading_normals_of_any_length_equal_a_fragment_shader() -> None:
         checked += 1
     print(f"phong-shading, normals of any length: {checked} exercises, worst relative {worst:.1e}")
     assert checked == 60
+
+
+def test_gouraud_edge_pixels_and_negative_colours_against_mesa() -> None:
+    """Issue 25: seeded triangles with corners on the half-pixel grid (so many centres lie on
+    edges) and vertex colours k/8 in −2 … 2: every pixel the kind accepts is one the driver
+    covers, every centre on an edge the kind refuses is one it does not cover, and the key
+    equals the float (RGBA32F) colour, negative values kept."""
+    import random
+
+    from cgtutor.errors import SheetError
+
+    rng = random.Random(2025)
+    accepted = refused = on_edge = 0
+    worst = 0.0
+    for _ in range(40):
+        tri = [[F(rng.randint(0, 24), 2), F(rng.randint(0, 24), 2)] for _ in range(3)]
+        if ip.edge_function(*tri) == 0:
+            continue
+        cols = [[F(rng.randint(-16, 16), 8) for _ in range(3)] for _ in range(3)]
+        img = render_gouraud([(float(x), float(y)) for x, y in tri],
+                             [[float(c) for c in v] for v in cols], 12, 12)  # fmt: skip
+        for j in range(12):
+            for i in range(12):
+                params = {"triangle": [[str(c) for c in p] for p in tri], "pixel": [i, j],
+                          "colors": [[str(c) for c in v] for v in cols]}  # fmt: skip
+                lam = ip.barycentric(*tri, (F(2 * i + 1, 2), F(2 * j + 1, 2)))
+                edge = any(w == 0 for w in lam) and all(w >= 0 for w in lam)
+                on_edge += edge
+                try:
+                    p = GOURAUD.validate(params)
+                except SheetError:
+                    assert img[j, i, 3] == 0, (tri, i, j)  # refused: no fragment there
+                    refused += edge
+                    continue
+                assert img[j, i, 3] == 1, (tri, i, j)
+                accepted += 1
+                want = [float(v) for v in GOURAUD.expected(p).values]
+                err = max(abs(float(g) - w) / (1 + abs(w)) for g, w in zip(img[j, i, :3], want))
+                worst = max(worst, err)
+                assert err <= GL_FLOAT_TOLERANCE, (tri, i, j, want, img[j, i].tolist())
+    print(
+        f"gouraud: {accepted} pixels accepted, {on_edge} centres on edges ({refused} refused "
+        f"by the top-left rule), worst relative {worst:.1e}"
+    )
+    assert on_edge > 50 and refused > 10

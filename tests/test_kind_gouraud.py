@@ -185,7 +185,10 @@ def test_validation_names_the_field(plain):
         ({**PLAIN, "pixel": [9, 9]}, "pixel"),
         ({**PLAIN, "triangle": [[0, 0], [1, 1], [2, 2]]}, "triangle"),
         ({**PLAIN, "colors": [[1, 0, 0], [0, 1, 0]]}, "colors"),
-        ({**PLAIN, "colors": [[1, 0, -1], [0, 1, 0], [0, 0, 1]]}, "colors[0][2]"),
+        ({**PLAIN, "colors": [[1, 0, -1001], [0, 1, 0], [0, 0, 1]]}, "colors[0][2]"),
+        # (0, 5), (0, 0), (5, 5): the centre (2.5, 2.5) lies on the diagonal, which the
+        # top-left rule gives to (0, 0), (5, 0), (5, 5) (docs/conventions.md §3)
+        ({**PLAIN, "triangle": [[0, 5], [0, 0], [5, 5]], "pixel": [2, 2]}, "pixel"),
         ({**PLAIN, "method": "zigzag"}, "method"),
         ({**PLAIN, "colour": 1}, "colour"),
         ({**HIGHLIGHT, "normals": [[1, 1, 0], [0, 0, 1], [0, 0, 1]]}, "normals[0]"),
@@ -249,3 +252,20 @@ def test_golden_seeds():
         assert K.check(ex.params, exp.canonical("de"), "de").correct
     # gouraud@1 is the plain exercise above, generated
     assert generate("gouraud", 1).params == K.validate(PLAIN)
+
+
+def test_negative_colours_and_a_centre_on_an_edge():
+    """Issue 25: colours −1000 … 1000; the centre (2.5, 2.5) on the diagonal a–c of
+    (0, 0), (5, 0), (5, 5), which the top-left rule gives to this triangle (15 pixels, the
+    diagonal's five included; docs/conventions.md §3): λ = (½, 0, ½), so the colour is
+    ½·(−1, 0, 0.5) + ½·(0, 0, 1) = (−0.5, 0, 0.75)."""
+    p = K.validate({"triangle": [[0, 0], [5, 0], [5, 5]], "pixel": [2, 2],
+                    "colors": [[-1, 0, "0.5"], [0, 1, 0], [0, 0, 1]]})  # fmt: skip
+    assert K.expected(p).values == (F(-1, 2), F(0), F(3, 4))
+    sol = K.explain(p, "en")
+    assert any("top-left rule" in c for c in sol.conventions)
+    assert K.check(p, "-0.5 0 0.75", "en").correct
+    # the same pixel of the neighbour (0, 5), (0, 0), (5, 5) is refused: no fragment there
+    with pytest.raises(SheetError) as err:
+        K.validate({**p, "triangle": [[0, 5], [0, 0], [5, 5]]}, exercise="g")
+    assert err.value.field == "pixel" and "top-left" in str(err.value)

@@ -18,7 +18,7 @@ from typing import Any
 from cgtutor.answers import Tolerance, format_number, fraction_text
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import Expected, Misconception, Number
+from cgtutor.kinds.base import Expected, Misconception, Number, tr
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import interpolation as ip
 
@@ -212,12 +212,19 @@ def pairs3(value: Any, *, exercise: str | None, field: str) -> list[Pair]:
     return out
 
 
-def rgb(value: Any, *, exercise: str | None, field: str) -> tuple[Fraction, ...]:
+def rgb(
+    value: Any, *, exercise: str | None, field: str, signed: bool = False
+) -> tuple[Fraction, ...]:
+    """An RGB triple with components in 0 … MAX_COLOR, or −MAX_COLOR … MAX_COLOR with
+    ``signed`` (Gouraud's vertex colours: a float framebuffer keeps negative values)."""
     v = schema.vector(value, 3, exercise=exercise, field=field)
+    lo = -MAX_COLOR if signed else 0
     for k, c in enumerate(v):
-        if c < 0 or c > MAX_COLOR:
+        if c < lo or c > MAX_COLOR:
             raise SheetError(
-                f"colour components lie in 0..{MAX_COLOR}", exercise=exercise, field=f"{field}[{k}]"
+                f"colour components lie in {num(lo, 'en')}..{MAX_COLOR}",
+                exercise=exercise,
+                field=f"{field}[{k}]",
             )
     return v
 
@@ -249,14 +256,47 @@ def validate_geometry(
         for k, v in enumerate(px)
     ]
     x = (Fraction(2 * ij[0] + 1, 2), Fraction(2 * ij[1] + 1, 2))
-    if any(w <= 0 for w in ip.barycentric(tri[0], tri[1], tri[2], x)):
+    lam = ip.barycentric(tri[0], tri[1], tri[2], x)
+    if any(w < 0 for w in lam):
         raise SheetError(
-            f"the pixel's centre ({num(x[0], 'en')}, {num(x[1], 'en')}) must lie inside the "
-            "triangle (the driver makes a fragment only there)",
+            f"the pixel's centre ({num(x[0], 'en')}, {num(x[1], 'en')}) lies outside the "
+            "triangle: the driver makes no fragment there",
+            exercise=exercise,
+            field="pixel",
+        )
+    if any(w == 0 for w in lam) and not on_edge_covered(tri, ij):
+        raise SheetError(
+            f"the pixel's centre ({num(x[0], 'en')}, {num(x[1], 'en')}) lies on an edge that "
+            "the top-left rule gives to the neighbouring triangle (docs/conventions.md §3): "
+            "this triangle makes no fragment there",
             exercise=exercise,
             field="pixel",
         )
     return tri, ij
+
+
+def on_edge_covered(tri: Sequence[Pair], ij: Sequence[int]) -> bool:
+    """True when the triangle covers pixel (i, j) by the top-left rule of docs/conventions.md
+    §3 (the ``shading-count`` kind's :func:`cgtutor.math.shading.coverage`, on the 1×1
+    viewport of that pixel)."""
+    from cgtutor.math.shading import coverage
+
+    i, j = ij
+    moved = [(p[0] - i, p[1] - j) for p in tri]
+    return bool(coverage(moved, 1, 1).mask[0, 0])
+
+
+def edge_note(lam: Sequence[Fraction], lang: str) -> str:
+    """The worked solution's word on a centre on an edge (a weight 0), else empty."""
+    if not any(w == 0 for w in lam):
+        return ""
+    return tr(
+        lang,
+        de="Der Mittelpunkt liegt auf einer Kante (ein Gewicht ist 0); nach der Top-Left-Regel "
+        "(docs/conventions.md §3) gehört der Pixel zu diesem Dreieck.",
+        en="The centre lies on an edge (a weight is 0); by the top-left rule "
+        "(docs/conventions.md §3) the pixel belongs to this triangle.",
+    )
 
 
 def unit_normals(value: Any, *, exercise: str | None) -> list[tuple[Fraction, ...]]:

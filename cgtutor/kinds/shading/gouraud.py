@@ -10,8 +10,10 @@ and the same as what Mesa's smooth interpolation gives (tests/test_gl_shading.py
 Two variants. **Colours** given at the vertices (the answer is exact)::
 
     triangle = [[1, 1], [7, 2], [3, 6]]       # window coordinates (pixels, y up); exact
-    pixel = [3, 3]                            # its centre (3.5, 3.5) must lie inside
-    colors = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    pixel = [3, 3]                            # its centre (3.5, 3.5) must lie inside, or
+                                              # on an edge the top-left rule gives it
+    colors = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]  # components −1000 … 1000: a float target
+                                              # keeps negative values (an 8-bit one clamps)
     method = "scanline"                       # or "barycentric": the way the solution goes
     tolerance = { places = 3 }                # optional (default: 3 places)
 
@@ -43,7 +45,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import format_number, fraction_text
-from cgtutor.errors import SheetError
+from cgtutor.errors import DomainError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
@@ -219,12 +221,16 @@ class Solved:
         self.highlight = sh.Lighting(params) if _is_highlight(params) else None
         self.ask = params.get("ask", "color")
         self.method = params.get("method", "barycentric")
+        self.scan_along_edge = False
         self.tol = sh.tolerance_of(params)
         if self.highlight is None:
             self.colors: list[tuple[Number, ...]] = [tuple(c) for c in sh.vecs(params["colors"])]
-            self.scan: ip.ScanlineResult | None = ip.scanline_interpolate(
-                self.tri, self.colors, self.x
-            )
+            self.scan: ip.ScanlineResult | None = None
+            try:
+                self.scan = ip.scanline_interpolate(self.tri, self.colors, self.x)
+            except DomainError:  # the centre on a horizontal edge (or the lowest/highest
+                self.scan_along_edge = True  # corner): the scan line touches only that edge
+                self.method = "barycentric"
         else:
             h = self.highlight
             self.colors = [h.colour(n) for n in h.normals]
@@ -262,18 +268,18 @@ class Solved:
 def _plain_mistakes(s: Solved) -> list[tuple[str, Sequence[Number]]]:
     out: list[tuple[str, Sequence[Number]]] = []
     scan = s.scan
-    assert scan is not None
-    out.append(
-        (
-            SCANLINE_SWAPPED,
-            sh.add(sh.scale(scan.t, scan.left.value), sh.scale(1 - scan.t, scan.right.value)),
+    if scan is not None:  # None: the scan line runs along a horizontal edge
+        out.append(
+            (
+                SCANLINE_SWAPPED,
+                sh.add(sh.scale(scan.t, scan.left.value), sh.scale(1 - scan.t, scan.right.value)),
+            )
         )
-    )
-    lv, rv = _swapped_edge(s, scan.left), _swapped_edge(s, scan.right)
-    out.append((EDGE_SWAPPED, sh.add(sh.scale(1 - scan.t, lv), sh.scale(scan.t, rv))))
-    wrong = _wrong_pair(s)
-    if wrong is not None:
-        out.append((WRONG_EDGE_PAIR, wrong))
+        lv, rv = _swapped_edge(s, scan.left), _swapped_edge(s, scan.right)
+        out.append((EDGE_SWAPPED, sh.add(sh.scale(1 - scan.t, lv), sh.scale(scan.t, rv))))
+        wrong = _wrong_pair(s)
+        if wrong is not None:
+            out.append((WRONG_EDGE_PAIR, wrong))
     out.append((NOT_NORMALIZED, ip.combine([abs(a) for a in s.areas[1:]], s.colors)))
     near = sh.nearest(s.tri, s.x)
     if near is not None:
@@ -393,7 +399,7 @@ class GouraudKind(Kind):
                     "expected three colours [r, g, b]", exercise=exercise, field="colors"
                 )
             out["colors"] = [
-                sh.json_vec(sh.rgb(c, exercise=exercise, field=f"colors[{k}]"))
+                sh.json_vec(sh.rgb(c, exercise=exercise, field=f"colors[{k}]", signed=True))
                 for k, c in enumerate(raw)
             ]
             out["method"] = schema.choice(
@@ -925,8 +931,23 @@ class GouraudKind(Kind):
                     )
                 )
         places = exp.tolerance.canonical_places()
+        edge = sh.edge_note(s.lam, lang)
+        if s.scan_along_edge:
+            edge += tr(
+                lang,
+                de=" Die Scanline läuft hier entlang einer waagrechten Kante (oder nur durch "
+                "eine Ecke): die Interpolation entlang der Kanten hat keine zwei Enden, daher "
+                "die baryzentrischen Gewichte (sie geben dasselbe).",
+                en=" The scan line runs along a horizontal edge here (or through one corner "
+                "only): the interpolation along the edges has no two ends, so the barycentric "
+                "weights are used (they give the same).",
+            )
+        if edge:
+            steps.append(Step(title=tr(lang, de="Pixel auf einer Kante", en="Pixel on an edge"),
+                              note=edge))  # fmt: skip
         return Solution(
             steps=tuple(steps),
+            conventions=(edge,) if edge else (),
             answer_exact=sh.answer_text(exp.values, lang),
             answer_decimal=" ".join(
                 format_number(v, places if places is not None else 10, lang) for v in exp.values

@@ -735,8 +735,13 @@ class PhongShadingKind(Kind):
                 )
             )
         places = exp.tolerance.canonical_places()
+        edge = sh.edge_note(s.lam, lang)
+        if edge:
+            steps.append(Step(title=tr(lang, de="Pixel auf einer Kante", en="Pixel on an edge"),
+                              note=edge))  # fmt: skip
         return Solution(
             steps=tuple(steps),
+            conventions=(edge,) if edge else (),
             answer_exact=sh.answer_text(exp.values, lang),
             answer_decimal=" ".join(
                 format_number(v, places if places is not None else 10, lang) for v in exp.values
