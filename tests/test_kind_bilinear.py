@@ -148,15 +148,15 @@ def test_golden_seed_1_by_hand():
 
 def test_validation_names_the_field():
     cases: list[tuple[dict[str, Any], str]] = [
-        ({**REPEAT, "texture": [[10, 300]]}, "texture[0][1]"),
+        ({**REPEAT, "texture": [[10, 10**7]]}, "texture[0][1]"),
         ({**REPEAT, "texture": [[1, 2], [3]]}, "texture"),
-        ({**REPEAT, "texture": [[1] * 9]}, "texture"),
+        ({**REPEAT, "texture": [[1] * 17]}, "texture"),
         ({**REPEAT, "wrap": "GL_CLAMP"}, "wrap"),
         ({**REPEAT, "wrap": "GL_MIRROR_CLAMP_TO_EDGE"}, "wrap"),
         ({k: v for k, v in REPEAT.items() if k != "s"}, "s"),
         ({**REPEAT, "t": "abc"}, "t"),
         ({**REPEAT, "s": 1000}, "s"),
-        ({**BORDER, "border": 256}, "border"),
+        ({**BORDER, "border": 10**7}, "border"),
         ({**REPEAT, "colour": 1}, "colour"),
     ]
     for params, field in cases:
@@ -204,3 +204,15 @@ def test_whole_answer_value_follows_own_weights():
     res = KIND.check(REPEAT, "1 0; 0 1; 0.5 0.9; 69", "en")
     assert res.verdict is Verdict.PARTIAL
     assert res.basis[6] == "follow-through"
+
+
+def test_sixteen_texels_a_side_float_values_and_any_border():
+    """Issue 25: a 16×1 float texture τ[i] = i/4 − 1, s = 0.99, t = 0.5, GL_CLAMP_TO_BORDER
+    with border −3: u = 15.84 − ½ = 15.34 (i0 = 15, i1 = 16 → border, α = 0.34);
+    v = 0.5 − ½ = 0 (j0 = 0, j1 = 1 → border, β = 0): τ = 0.66·(15/4 − 1) + 0.34·(−3)."""
+    tex = [[str(F(i, 4) - 1) for i in range(16)]]
+    p = KIND.validate({"texture": tex, "s": "0.99", "t": "0.5", "wrap": "GL_CLAMP_TO_BORDER",
+                       "border": "-3"})  # fmt: skip
+    v = KIND.expected(p).values
+    assert v[-1] == F(66, 100) * (F(15, 4) - 1) + F(34, 100) * -3
+    assert "values" in KIND.statement(p, "en").text

@@ -15,6 +15,8 @@ from cgtutor.kinds.text import num
 from cgtutor.math.texture import BORDER
 
 VALUE_MIN, VALUE_MAX = 0, 255
+#: Largest magnitude of a texel value or border colour of a float texture.
+MAX_FLOAT_VALUE = 10**6
 #: The word written for the border colour's index (BORDER, −1) in keys.
 BORDER_TEXT = {"de": "Rand", "en": "border"}
 

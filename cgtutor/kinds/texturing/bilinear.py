@@ -15,11 +15,13 @@ GL_CLAMP_TO_BORDER an index outside the texture is the border colour. Everything
 
 Parameters (JSON/TOML form, as :meth:`BilinearKind.validate` returns them)::
 
-    texture = [[10, 200], [90, 40]]   # H rows of W grey values 0..255, row 0 at t = 0; 1..8
+    texture = [[10, 200], [90, 40]]   # H rows of W values, row 0 at t = 0; 1..16 a side:
+                                      # grey values 0..255, or any exact numbers (float)
     s = "1.05"                         # exact (decimals are read as written)
     t = "-0.3"
     wrap = "GL_REPEAT"                 # one of the four modes of the slides (both axes)
-    border = 0                         # the border colour (GL_CLAMP_TO_BORDER; default 0)
+    border = 0                         # the border colour (GL_CLAMP_TO_BORDER; default 0),
+                                       # any number
     tolerance = { places = 2 }         # optional (default: 2 decimal places)
 
 The answer: ``i0 i1; j0 j1; α β; τ`` (``3 0; 1 2; 0,70 0,30; 123,45``); a texel index that is
@@ -61,6 +63,7 @@ from cgtutor.kinds.base import (
 )
 from cgtutor.kinds.text import num, paren
 from cgtutor.kinds.texturing._filtering import (
+    MAX_FLOAT_VALUE,
     clearly_distinct,
     index_text,
     texture_rows,
@@ -75,7 +78,7 @@ if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
 
 FIELDS = ("texture", "s", "t", "wrap", "border", "tolerance")
-MIN_SIZE, MAX_SIZE = 1, 8
+MIN_SIZE, MAX_SIZE = 1, 16
 VALUE_MIN, VALUE_MAX = 0, 255
 #: |s|, |t| allowed in sheets.
 MAX_COORD = 100
@@ -137,16 +140,22 @@ class FilterExpected(Expected):
 # --------------------------------------------------------------------------------------------
 
 
+def _values_word(p: _P, lang: str) -> str:
+    """'grey values' for an 8-bit texture (whole numbers 0..255), else 'values'."""
+    grey = all(v.denominator == 1 and 0 <= v <= 255 for row in p.grid for v in row)
+    return tr(lang, de="Grauwerte" if grey else "Werte", en="grey values" if grey else "values")
+
+
 class _P:
     """The parameters, read once."""
 
     def __init__(self, params: Mapping[str, Any]) -> None:
-        self.grid = tuple(tuple(Fraction(int(v)) for v in row) for row in params["texture"])
+        self.grid = tuple(tuple(schema.exact(v) for v in row) for row in params["texture"])
         self.h, self.w = len(self.grid), len(self.grid[0])
         self.s = schema.exact(params["s"])
         self.t = schema.exact(params["t"])
         self.mode = Wrap(params["wrap"])
-        self.border = Fraction(int(params.get("border", 0)))
+        self.border = schema.exact(params.get("border", 0))
 
 
 def _axis(u: Fraction, n: int, mode: Wrap) -> tuple[int, int, Fraction]:
@@ -286,7 +295,8 @@ class BilinearKind(Kind):
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
         ex = exercise
         schema.no_unknown(params, FIELDS, exercise=ex)
-        texture = texture_rows(schema.require(params, "texture", exercise=ex), ex, MAX_SIZE)
+        texture = texture_rows(schema.require(params, "texture", exercise=ex), ex, MAX_SIZE,
+                               float_limit=MAX_FLOAT_VALUE)  # fmt: skip
         coords = {
             name: schema.number(
                 schema.require(params, name, exercise=ex), exercise=ex, field=name,
@@ -302,10 +312,10 @@ class BilinearKind(Kind):
             "wrap": str(mode),
         }
         if "border" in params or mode is Wrap.CLAMP_TO_BORDER:
-            out["border"] = schema.integer(
+            out["border"] = schema.to_json_number(schema.number(
                 params.get("border", 0), exercise=ex, field="border",
-                minimum=VALUE_MIN, maximum=VALUE_MAX,
-            )  # fmt: skip
+                minimum=-MAX_FLOAT_VALUE, maximum=MAX_FLOAT_VALUE,
+            ))  # fmt: skip
         if "tolerance" in params:
             out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=ex)
         return out
@@ -463,14 +473,16 @@ class BilinearKind(Kind):
             )
         text = tr(
             lang,
-            de=f"Eine Textur mit {p.w} × {p.h} Texeln (Grauwerte, Tabelle) wird mit GL_LINEAR "
+            de=f"Eine Textur mit {p.w} × {p.h} Texeln ({_values_word(p, 'de')}, Tabelle) wird mit "
+            "GL_LINEAR "
             f"(Vergrößerung, nur Stufe 0) an der Stelle (s; t) = ({num(p.s, lang)}; "
             f"{num(p.t, lang)}) gelesen, Wrap-Modus {mode} in s und t.{border} τ[i, j] ist das "
             "Texel in Spalte i (aus s) und Zeile j (aus t; Zeile 0 liegt bei t = 0). Geben Sie "
             "die vier beteiligten Texel an, also die Spalten i0, i1 und die Zeilen j0, j1 nach "
             "Anwendung des Wrap-Modus, die Gewichte α (von i1) und β (von j1) und den gefilterten "
             "Wert τ.",
-            en=f"A texture of {p.w} × {p.h} texels (grey values, table) is read with GL_LINEAR "
+            en=f"A texture of {p.w} × {p.h} texels ({_values_word(p, 'en')}, table) is read with "
+            "GL_LINEAR "
             f"(magnification, level 0 only) at (s, t) = ({num(p.s, lang)}, {num(p.t, lang)}), "
             f"wrap mode {mode} in s and t.{border} τ[i, j] is the texel in column i (from s) "
             "and row j (from t; row 0 lies at t = 0). Give the four texels involved, i.e. the "

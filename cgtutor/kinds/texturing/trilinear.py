@@ -68,6 +68,7 @@ from cgtutor.kinds.base import (
 )
 from cgtutor.kinds.text import num, paren
 from cgtutor.kinds.texturing._filtering import (
+    MAX_FLOAT_VALUE,
     clearly_distinct,
     given_values,
     index_text,
@@ -90,8 +91,7 @@ FILTERS = (
     "GL_NEAREST_MIPMAP_NEAREST",
 )
 DEFAULT_FILTER = FILTERS[0]
-#: Largest magnitude of a texel value or border colour of a float texture.
-MAX_FLOAT_VALUE = 10**6
+
 MIN_SIZE, MAX_SIZE = 2, 16
 VALUE_MIN, VALUE_MAX = 0, 255
 MAX_COORD = 100
