@@ -94,20 +94,31 @@ def test_trilinear_by_hand_on_the_driver():
 
 @pytest.mark.parametrize("mode", MODES)
 def test_bilinear_float_texture_matches_exact_key(mode):
+    """Sides 1 … 16 (the bilinear kind's range), values 0…255 and, in every other texture,
+    float values k/8 from −8 to 320 and a border k/8 (issue 25). Prints the worst gap."""
     rng = random.Random(f"bilinear-{mode}")
-    for _ in range(12):
-        w, h = rng.choice((1, 2, 4, 8)), rng.choice((1, 2, 4, 8))
-        tex = [[rng.randint(0, 255) for _ in range(w)] for _ in range(h)]
-        border = rng.choice((0, 77, 255))
+    worst, count = 0.0, 0
+    for k in range(12):
+        w, h = rng.choice((1, 2, 3, 4, 8, 11, 16)), rng.choice((1, 2, 4, 5, 8, 16))
+        if k % 2:
+            tex = [[Fraction(rng.randint(-64, 2560), 8) for _ in range(w)] for _ in range(h)]
+            border = Fraction(rng.randint(-80, 2560), 8)
+        else:
+            tex = [[Fraction(rng.randint(0, 255)) for _ in range(w)] for _ in range(h)]
+            border = Fraction(rng.choice((0, 77, 255)))
         ss, ts = _coords(rng, 100), _coords(rng, 100)
-        got = _sample([tex], [float(x) for x in ss], [float(x) for x in ts], 0.0, mode,
-                      "GL_LINEAR", border=float(border))  # fmt: skip
+        got = _sample([[[float(v) for v in row] for row in tex]], [float(x) for x in ss],
+                      [float(x) for x in ts], 0.0, mode, "GL_LINEAR",
+                      border=float(border))  # fmt: skip
         bad = []
         for s, t, g in zip(ss, ts, got, strict=True):
             key = flt.bilinear_exact(tex, s, t, mode, border=border).value
+            worst = max(worst, abs(float(g) - float(key)))
+            count += 1
             if abs(float(g) - float(key)) > FLOAT_ABS:
                 bad.append((str(s), str(t), float(key), float(g)))
         assert not bad, (tex, bad[:5])
+    print(f"GL_LINEAR R32F, {mode}: {count} samples, worst |key − Mesa| {worst:.1e}")
 
 
 @pytest.mark.parametrize("mode", MODES)
@@ -244,3 +255,99 @@ def test_done_when_trilinear_nearest_mipmap_linear_float_texture():
                        "border": "-2.5", "filter": "GL_NEAREST_MIPMAP_LINEAR"})  # fmt: skip
     out = compare("trilinear", p, "en")
     assert out.rows and out.agree, out.rows
+
+
+# ----------------------------------------------------------------------------------------------
+# what a GPU shows: the model of cgtutor.math.gpu against Mesa, bit for bit (issue 25)
+
+ALL_PAIRS = [(a, b) for a in MODES for b in MODES]
+#: Sides of the model's draws: powers of two and not (GL_REPEAT differs between them).
+MODEL_SIDES = (1, 2, 3, 4, 5, 7, 8, 11, 16)
+
+
+def _model_coords(rng: random.Random, k: int) -> list[float]:
+    """Coordinates of any float64 value in [−1.5, 2.5] (boundaries included by chance, and a
+    few exactly on texel boundaries of small sides)."""
+    out = [rng.uniform(-1.5, 2.5) for _ in range(k - 8)]
+    return out + [rng.choice((-1, 0, 1, 2)) + rng.randint(0, 16) / 16 for _ in range(8)]
+
+
+def test_gpu_model_linear_r32f_bit_for_bit():
+    """cgtutor.math.gpu.linear_float32 equals Mesa's R32F GL_LINEAR in every bit: every pair of
+    wrap modes (wrap_s, wrap_t), sides 1 … 16, float values k/8 and decimals."""
+    from cgtutor.math import gpu
+
+    rng = random.Random("gpu-model-r32f")
+    total = same = 0
+    for ms, mt in ALL_PAIRS:
+        for k in range(3):
+            w, h = rng.choice(MODEL_SIDES), rng.choice(MODEL_SIDES)
+            if k % 2:
+                tex = [[rng.randint(-64, 2560) / 8 for _ in range(w)] for _ in range(h)]
+            else:
+                tex = [[round(rng.uniform(-1, 300), 3) for _ in range(w)] for _ in range(h)]
+            border = rng.choice((0.0, 77.5, -2.25))
+            ss, ts = _model_coords(rng, 100), _model_coords(rng, 100)
+            got = _sample([tex], ss, ts, 0.0, ms, "GL_LINEAR", border=border, wrap_t=mt)
+            for s, t, g in zip(ss, ts, got, strict=True):
+                m = gpu.linear_float32(tex, s, t, ms, mt, border)
+                total += 1
+                same += bool(m == g)
+                assert m == g, (ms, mt, w, h, tex, s, t, float(m), float(g))
+    print(f"gpu model, GL_LINEAR R32F: {same} of {total} samples bit for bit")
+
+
+def test_gpu_model_linear_r8_bit_for_bit():
+    """cgtutor.math.gpu.linear_unorm8 equals Mesa's R8 GL_LINEAR in every bit: the fixed-point
+    path (GL_REPEAT, GL_CLAMP_TO_EDGE; an integer 0 … 255) and the float path (any other
+    mode; the driver's float32 value in 0 … 1), every pair of wrap modes, sides 1 … 16."""
+    import numpy as np
+
+    from cgtutor.math import gpu
+
+    rng = random.Random("gpu-model-r8")
+    total = same = fixed = 0
+    for ms, mt in ALL_PAIRS:
+        for _ in range(3):
+            w, h = rng.choice(MODEL_SIDES), rng.choice(MODEL_SIDES)
+            tex = [[rng.randint(0, 255) for _ in range(w)] for _ in range(h)]
+            border = rng.randint(0, 255)
+            ss, ts = _model_coords(rng, 100), _model_coords(rng, 100)
+            got = _sample([tex], ss, ts, 0.0, ms, "GL_LINEAR", border=float(border),
+                          dtype="u1", wrap_t=mt)  # fmt: skip
+            for s, t, g in zip(ss, ts, got, strict=True):
+                v = gpu.linear_unorm8(tex, s, t, ms, mt, border, normalized=True)
+                want = np.float32(v) * np.float32(255)  # the harness reads back ×255
+                if gpu.fixed_point_path(ms, mt):
+                    fixed += 1
+                    ok = float(np.rint(g)) == round(v * 255) and abs(float(g) - v * 255) < 1e-3
+                else:
+                    ok = bool(want == g)
+                total += 1
+                same += ok
+                assert ok, (ms, mt, w, h, tex, s, t, v * 255, float(g))
+    print(f"gpu model, GL_LINEAR R8: {same} of {total} samples bit for bit ({fixed} on the "
+          "fixed-point path)")  # fmt: skip
+
+
+def test_gpu_model_trilinear_r32f_bit_for_bit():
+    """cgtutor.math.gpu.trilinear_float32 equals Mesa's GL_LINEAR_MIPMAP_LINEAR (textureLod,
+    R32F levels: the exact box levels in float32) in every bit, λ any float in [−1, 5]."""
+    from cgtutor.math import gpu
+
+    rng = random.Random("gpu-model-trilinear")
+    total = 0
+    for ms, mt in ALL_PAIRS:
+        for _ in range(2):
+            n = rng.choice((2, 4, 8, 16))
+            tex = [[Fraction(rng.randint(-64, 2560), 8) for _ in range(n)] for _ in range(n)]
+            levels = [[[float(v) for v in row] for row in lv] for lv in flt.box_levels_exact(tex)]
+            border = rng.choice((0.0, 200.0, -1.5))
+            ss, ts = _model_coords(rng, 100), _model_coords(rng, 100)
+            lams = [rng.uniform(-1, 5) for _ in range(100)]
+            got = _sample(levels, ss, ts, lams, ms, border=border, wrap_t=mt)
+            for s, t, lam, g in zip(ss, ts, lams, got, strict=True):
+                m = gpu.trilinear_float32(levels, s, t, lam, ms, mt, border)
+                total += 1
+                assert m == g, (ms, mt, n, s, t, lam, float(m), float(g))
+    print(f"gpu model, GL_LINEAR_MIPMAP_LINEAR R32F: {total} of {total} samples bit for bit")
