@@ -31,11 +31,17 @@ def gl_cmd(ref: str, lang: str | None) -> None:
     con = render.make_console()
     con.print(render.text("OpenGL: ") + render.text(res.renderer, "bold"))  # no markup read
     table = Table(show_header=True, header_style="bold")
-    for h in ("", tr(ex.lang, de="Schlüssel", en="key"), "OpenGL", ""):
+    model = tr(ex.lang, de="Modell", en="model")
+    heads = ("", tr(ex.lang, de="Schlüssel", en="key"), *((model,) if res.models else ()),
+             "OpenGL", "")  # fmt: skip
+    for h in heads:
         table.add_column(h)
-    for what, key, gl, ok in res.rows:
+    for k, (what, key, gl, ok) in enumerate(res.rows):
         mark = render.text("=", "green") if ok else render.text("≠", "red")
-        table.add_row(render.text(what), render.text(key), render.text(gl), mark)
+        cells = [render.text(what), render.text(key)]
+        if res.models:
+            cells.append(render.text(res.models.get(k, "")))
+        table.add_row(*cells, render.text(gl), mark)
     con.print(table)
     for fig in res.figures:
         render.figure(con, fig)

@@ -35,10 +35,13 @@ MESA_LOD_TOLERANCE = 0.05
 
 @dataclass
 class GLComparison:
-    """Rows of (what, answer key, OpenGL, agree), figures and notes."""
+    """Rows of (what, answer key, OpenGL, agree), figures and notes; ``models`` maps a row's
+    index to what a stated model of the driver gives there (:mod:`cgtutor.math.gpu`: "what
+    your GPU shows"), shown between the key and the driver."""
 
     renderer: str
     rows: list[tuple[str, str, str, bool]] = field(default_factory=list)
+    models: dict[int, str] = field(default_factory=dict)
     figures: list[Figure] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 

@@ -156,8 +156,9 @@ def bilinear_exact(
     texture: Any, s: ExactLike, t: ExactLike, wrap_s: Wrap | str,
     wrap_t: Wrap | str | None = None, border: ExactLike = 0,
 ) -> BilinearResult:  # fmt: skip
-    """GL_LINEAR at (s, t) on one level, exactly (OpenGL 4.6 §8.14.2; Mesa agrees bit-exactly
-    on float textures, docs/conventions.md §7).
+    """GL_LINEAR at (s, t) on one level, exactly (OpenGL 4.6 §8.14.2; Mesa computes the same
+    in float32, within float32 rounding on float textures, docs/conventions.md §7; what it
+    shows bit for bit: :mod:`cgtutor.math.gpu`).
 
     ``texture[j][i]``: row j from t (row 0 at t = 0), column i from s, as glTexImage2D.
 

@@ -50,6 +50,7 @@ from cgtutor.math.texture import Wrap
 
 __all__ = [
     "MODEL_DRIVER",
+    "round_float32",
     "fixed_point_path",
     "linear_float32",
     "linear_unorm8",
@@ -64,7 +65,7 @@ _HALF = _F32(0.5)
 _BORDER = -1
 
 
-def _round32(q: Fraction) -> np.float32:
+def round_float32(q: Fraction) -> np.float32:
     """q rounded once to the nearest float32 (ties to even)."""
     f = _F32(float(q))  # within one float32 step of q; pick the nearest of f and its neighbours
     best = f
@@ -77,7 +78,7 @@ def _round32(q: Fraction) -> np.float32:
 
 def _fma(a: np.float32, b: np.float32, c: np.float32) -> np.float32:
     """a·b + c rounded once to float32."""
-    return _round32(Fraction(float(a)) * Fraction(float(b)) + Fraction(float(c)))
+    return round_float32(Fraction(float(a)) * Fraction(float(b)) + Fraction(float(c)))
 
 
 def _mode(m: Wrap | str) -> Wrap:

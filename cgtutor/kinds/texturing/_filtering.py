@@ -10,7 +10,7 @@ from typing import Any
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import Expected, Figure, Misconception, Number
+from cgtutor.kinds.base import Expected, Figure, Misconception, Number, Step, tr
 from cgtutor.kinds.text import num
 from cgtutor.math.texture import BORDER
 
@@ -61,6 +61,58 @@ def texture_rows(
         raise SheetError(f"the texture must have 1 to {max_size} rows and columns",
                          exercise=ex, field=fld)  # fmt: skip
     return rows
+
+
+def float32_text(x: Any, lang: str) -> str:
+    """A float32 value in its shortest form that reads back as the same float32."""
+    import numpy as np
+
+    t = np.format_float_positional(np.float32(x), unique=True, trim="-")
+    return t.replace(".", ",") if lang == "de" else t
+
+
+def is_8bit(grid: Sequence[Sequence[Fraction]], border: Fraction) -> bool:
+    """True for an 8-bit texture: whole numbers 0 … 255 (and such a border colour)."""
+    vals = [*(v for row in grid for v in row), Fraction(border)]
+    return all(v.denominator == 1 and VALUE_MIN <= v <= VALUE_MAX for v in vals)
+
+
+def gpu_step(key: Fraction, r32f: Any, r8: float | None, r8_fixed: bool, lang: str) -> Step | None:
+    """The worked solution's "what a GPU shows": the value of :mod:`cgtutor.math.gpu`'s model
+    of Mesa llvmpipe on an R32F texture and (``r8``, for an 8-bit texture) on an R8 one, where
+    either differs from the exact key (R32F: from the key rounded to float32); None where
+    both show the key."""
+    from cgtutor.math.gpu import MODEL_DRIVER, round_float32
+
+    differs = r32f != round_float32(key) or (r8 is not None and Fraction(r8) != key)
+    if not differs:
+        return None
+    parts = [f"R32F: {float32_text(r32f, lang)}"]
+    if r8 is not None:
+        r8_text = str(int(r8)) if r8_fixed else num(Fraction(r8), lang, 4)
+        parts.append(f"R8: {r8_text}")
+    how = tr(
+        lang,
+        de="float32: u = s·w − ½ in float32, jede Mischung fma(α, b − a, a); R8 unter "
+        "GL_REPEAT und GL_CLAMP_TO_EDGE: Festkomma, α in 1/256, auf 8 Bit gerundet",
+        en="float32: u = s·w − ½ in float32, every blend fma(α, b − a, a); R8 under GL_REPEAT "
+        "and GL_CLAMP_TO_EDGE: fixed point, α in 1/256, rounded to 8 bits",
+    )
+    note = tr(
+        lang,
+        de=f"Der Schlüssel ist exakt. Eine GPU rechnet in float32 (8-Bit-Texturen teils in "
+        f"Festkomma) und zeigt daher diesen Wert; das Modell (cgtutor.math.gpu) gleicht "
+        f"{MODEL_DRIVER} Bit für Bit (tests/test_gl_filtering.py). Andere GPUs runden anders.",
+        en=f"The key is exact. A GPU computes in float32 (8-bit textures partly in fixed point) "
+        f"and so shows this value; the model (cgtutor.math.gpu) equals {MODEL_DRIVER} bit for "
+        "bit (tests/test_gl_filtering.py). Other GPUs round differently.",
+    )
+    return Step(
+        title=tr(lang, de="Was eine GPU zeigt (Modell)", en="What a GPU shows (model)"),
+        formula=how,
+        substitution="; ".join(parts),
+        note=note,
+    )
 
 
 def texture_figure(grid: Sequence[Sequence[Fraction]], lang: str, caption: str) -> Figure:

@@ -65,7 +65,10 @@ from cgtutor.kinds.text import num, paren
 from cgtutor.kinds.texturing._filtering import (
     MAX_FLOAT_VALUE,
     clearly_distinct,
+    float32_text,
+    gpu_step,
     index_text,
+    is_8bit,
     texture_rows,
 )
 from cgtutor.kinds.texturing._filtering import given_values as _steps_given
@@ -567,10 +570,10 @@ class BilinearKind(Kind):
             lang,
             de="OpenGL 4.6 §8.14.2: der Wrap-Modus wirkt auf die Texelindizes (Indexraum-Form); "
             "bei GL_CLAMP_TO_BORDER liefert ein Index außerhalb die Randfarbe. Mesa rechnet "
-            "das auf Float-Texturen bitgenau so (docs/conventions.md §7).",
+            "dasselbe in float32 (docs/conventions.md §7).",
             en="OpenGL 4.6 §8.14.2: the wrap mode acts on the texel indices (index-space "
             "form); under GL_CLAMP_TO_BORDER an index outside gives the border colour. Mesa "
-            "computes exactly this on float textures (docs/conventions.md §7).",
+            "computes the same in float32 (docs/conventions.md §7).",
         )
         if p.mode is MIRRORED and (math.floor(p.s) % 2 or math.floor(p.t) % 2):
             conv += " " + tr(
@@ -588,12 +591,51 @@ class BilinearKind(Kind):
             [" ".join(exact_vals[0:2]), " ".join(exact_vals[2:4]), " ".join(exact_vals[4:6]),
              exact_vals[6]]
         )  # fmt: skip
+        shown = _gpu_step(p, Fraction(value), lang)
+        if shown is not None:
+            steps.append(shown)
         return Solution(
             steps=tuple(steps),
             answer_exact=exact_text,
             answer_decimal=exp.text_for(exp.values, lang),
             conventions=(conv,),
         )
+
+
+def _gpu_models(p: _P) -> tuple[Any, float | None, bool]:
+    """What Mesa llvmpipe shows (cgtutor.math.gpu): the R32F value, the R8 value (for an
+    8-bit texture, else None) and whether R8 takes the fixed-point path."""
+    from cgtutor.math import gpu
+
+    grid = [[float(v) for v in row] for row in p.grid]
+    s, t, b = float(p.s), float(p.t), float(p.border)
+    r32f = gpu.linear_float32(grid, s, t, p.mode, p.mode, b)
+    if not is_8bit(p.grid, p.border):
+        return r32f, None, False
+    r8 = gpu.linear_unorm8(grid, s, t, p.mode, p.mode, int(p.border))
+    return r32f, r8, gpu.fixed_point_path(p.mode, p.mode)
+
+
+def _gpu_step(p: _P, key: Fraction, lang: str) -> Step | None:
+    r32f, r8, fixed = _gpu_models(p)
+    return gpu_step(key, r32f, r8, fixed, lang)
+
+
+#: The key against the driver on an R8 texture: llvmpipe's 8-bit fixed point (weights in
+#: 1/256, the result rounded to 8 bits) is up to 1.5 units off (tests/test_gl_filtering.py).
+GL_U8_TOLERANCE = 2.5
+
+
+def _model_note(same: int, total: int, lang: str) -> str:
+    from cgtutor.math.gpu import MODEL_DRIVER
+
+    return tr(
+        lang,
+        de=f"Modell: cgtutor.math.gpu, Mesa llvmpipe nachgebildet ({MODEL_DRIVER}); es gleicht "
+        f"diesem Treiber in {same} von {total} Zeilen Bit für Bit.",
+        en=f"Model: cgtutor.math.gpu, after Mesa llvmpipe ({MODEL_DRIVER}); it equals this "
+        f"driver bit for bit in {same} of {total} rows.",
+    )
 
 
 def _wrap_note(mode: Wrap, lang: str) -> str:
@@ -710,8 +752,20 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
                                 "GL_NEAREST", **kw))[0]
     )  # fmt: skip
     key = float(exp.values[6])
-    out.rows.append(("τ (GL_LINEAR)", f"{key:.4f}", f"{got:.4f}",
+    r32f, r8, fixed = _gpu_models(p)
+    out.models[len(out.rows)] = float32_text(r32f, "en")
+    out.rows.append(("τ (GL_LINEAR, R32F)", f"{key:.4f}", float32_text(got, "en"),
                      abs(got - key) <= GL_VALUE_TOLERANCE))  # fmt: skip
+    same = [bool(np.float32(got) == r32f)]
+    if r8 is not None:
+        from cgtutor.gl.filtering import sample_mipmapped
+
+        g8 = float(sample_mipmapped([tex], [float(p.s)], [float(p.t)], 0.0, str(p.mode),
+                                    "GL_LINEAR", border=b, dtype="u1")[0])  # fmt: skip
+        out.models[len(out.rows)] = str(int(r8)) if fixed else f"{r8:.4f}"
+        out.rows.append(("τ (GL_LINEAR, R8)", f"{key:.4f}", f"{g8:.4f}",
+                         abs(g8 - key) <= GL_U8_TOLERANCE))  # fmt: skip
+        same.append(abs(g8 - r8) < 1e-3)
     p_near = _P(params)
     idx = [int(v) for v in exp.values[:4]]
     near_key = float(_nearest_value(p_near, idx, Fraction(exp.values[4]), Fraction(exp.values[5])))
@@ -728,3 +782,4 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
             "'nearest-not-linear' gives.",
         )
     )
+    out.notes.append(_model_note(sum(same), len(same), lang))

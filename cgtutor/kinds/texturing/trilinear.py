@@ -70,7 +70,9 @@ from cgtutor.kinds.text import num, paren
 from cgtutor.kinds.texturing._filtering import (
     MAX_FLOAT_VALUE,
     clearly_distinct,
+    float32_text,
     given_values,
+    gpu_step,
     index_text,
     texture_figure,
     texture_rows,
@@ -600,12 +602,28 @@ class TrilinearKind(Kind):
             f"{fraction_text(Fraction(v0))} {fraction_text(Fraction(v1))}",
             fraction_text(Fraction(v)),
         ])  # fmt: skip
+        model = _gpu_model(p)
+        shown = None if model is None else gpu_step(Fraction(v), model, None, False, lang)
+        if shown is not None:
+            steps.insert(len(steps) - 1, shown)  # before the convention
         return Solution(
             steps=tuple(steps),
             answer_exact=exact_text,
             answer_decimal=exp.text_for(exp.values, lang),
             conventions=(conv,),
         )
+
+
+def _gpu_model(p: _P) -> Any:
+    """What Mesa llvmpipe shows for GL_LINEAR_MIPMAP_LINEAR on R32F levels (the exact box
+    levels in float32; cgtutor.math.gpu), None for the other filters (no model)."""
+    if p.filter != DEFAULT_FILTER:
+        return None
+    from cgtutor.math import gpu
+
+    levels = [[[float(x) for x in row] for row in lv] for lv in p.levels]
+    return gpu.trilinear_float32(levels, float(p.s), float(p.t), float(p.lam), p.ms, p.mt,
+                                 float(p.border))  # fmt: skip
 
 
 def _texel_filter(p: _P) -> str:
@@ -713,15 +731,27 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     got = sample_mipmapped(levels, [float(p.s)], [float(p.t)], [float(p.lam)], str(p.ms), **kw)
     key = float(exp.values[5])
     g = float(got[0])
-    out.rows.append((f"v ({p.filter})", f"{key:.4f}", f"{g:.4f}",
+    model = _gpu_model(p)
+    if model is not None:
+        out.models[len(out.rows)] = float32_text(model, "en")
+    out.rows.append((f"v ({p.filter})", f"{key:.4f}", float32_text(g, "en"),
                      abs(g - key) <= GL_VALUE_TOLERANCE))  # fmt: skip
+    within = _texel_filter(p)
+    one = {**kw, "min_filter": within}
     for d, k in ((int(exp.values[0]), 3), (int(exp.values[1]), 4)):
-        gd = float(sample_mipmapped(levels, [float(p.s)], [float(p.t)], [float(d)],
-                                    str(p.ms), **kw)[0])  # fmt: skip
+        # level d on its own, with the filter the key uses there (λ = 1 minifies a one-level
+        # texture: GL_NEAREST then applies; λ = 0 magnifies with GL_LINEAR)
+        lam_d = 1.0 if within == "GL_NEAREST" else 0.0
+        gd = float(sample_mipmapped([levels[d]], [float(p.s)], [float(p.t)], [lam_d],
+                                    str(p.ms), **one)[0])  # fmt: skip
         kd = float(exp.values[k])
         out.rows.append((tr(lang, de=f"Stufe {d} allein (λ = {d})", en=f"level {d} alone "
                             f"(λ = {d})"), f"{kd:.4f}", f"{gd:.4f}",
                          abs(gd - kd) <= GL_VALUE_TOLERANCE))  # fmt: skip
+    if model is not None:
+        from cgtutor.kinds.texturing.bilinear import _model_note
+
+        out.notes.append(_model_note(int(bool(model == got[0])), 1, lang))
     out.notes.append(
         tr(
             lang,
