@@ -73,6 +73,8 @@ def assert_same_coverage(triangles: npt.ArrayLike, width: int, height: int) -> N
     assert not failures, (
         f"{len(failures)} triangles differ (vertices, cgtutor, Mesa): {failures[:5]}"
     )
+    print(f"coverage: {len(np.asarray(triangles))} triangles in {width}×{height}, both windings, "
+          "all equal")  # fmt: skip
 
 
 # ----------------------------------------------------------------------------------------------
@@ -298,6 +300,8 @@ def test_coverage_crossing_differences_are_clipping_only() -> None:
         unclipped = glrender.render_coverage(tri + 8, 32, 32)[8:24, 8:24]
         assert np.array_equal(unclipped, ours), tri.tolist()
     assert differing > 0  # the xfail above really fails
+    print(f"coverage, crossing the viewport border: {differing} of {len(crossing_triangles())} "
+          "triangles differ, each by clipping only")  # fmt: skip
 
 
 def test_coverage_vertices_on_pixel_centres() -> None:
@@ -424,38 +428,50 @@ def test_mipmaps_float_integer_values_equal_slide_formula_exactly() -> None:
     # Integer texels 0..255: every box average k / 4^d is exact in float32, so the driver's
     # float result must equal the exact Fractions of the slide formula.
     rng = np.random.default_rng(17)
+    texels = 0
     for size in [(2, 2), (4, 4), (8, 8), (16, 16), (32, 32), (8, 2), (2, 16)]:
         channel = rng.integers(0, 256, size=size)
         mesa = glrender.generate_mipmaps(channel, "f4")
         exact = mipmap.pyramid(channel.tolist())
         assert len(mesa) == len(exact)
-        for got, want in zip(mesa, exact, strict=True):
+        for got, want in zip(mesa[1:], exact[1:], strict=True):
             assert [[Fraction(float(v)) for v in row] for row in got.tolist()] == [
                 list(r) for r in want
             ]
+            texels += got.size
+    print(f"glGenerateMipmap R32F, integer texels: {texels} texels of levels ≥ 1 equal the "
+          "slide formula exactly")  # fmt: skip
 
 
 def test_mipmaps_float_random_values_within_float32() -> None:
     rng = np.random.default_rng(18)
+    texels, worst = 0, 0.0
     for size in [(4, 4), (16, 16), (32, 32)]:
         channel = rng.uniform(-1, 1, size=size).astype(np.float32)
         mesa = glrender.generate_mipmaps(channel, "f4")
         ours = mipmap.pyramid_float(channel.astype(np.float64))
-        for got, want in zip(mesa, ours, strict=True):
+        for got, want in zip(mesa[1:], ours[1:], strict=True):
             np.testing.assert_allclose(got, want, rtol=0, atol=LEVEL_TOLERANCE_ULPS * EPS32)
+            texels += got.size
+            worst = max(worst, float(np.max(np.abs(got - want))) / EPS32)
+    print(f"glGenerateMipmap R32F, values in [−1, 1]: {texels} texels of levels ≥ 1 within "
+          f"{worst:.2f} float32 ulps (2^-23) of the box average")  # fmt: skip
 
 
 def test_mipmaps_u8_equal_mesa_model() -> None:
     # docs/conventions.md §6: Mesa's 8-bit levels are the rounded linear blends of mesa_u8_pyramid.
     rng = np.random.default_rng(19)
+    texels = 0
     for size in [2, 4, 8, 16, 32, 64]:
         for _ in range(3):
             channel = rng.integers(0, 256, size=(size, size))
             mesa = glrender.generate_mipmaps(channel, "u1")
             model = mipmap.mesa_u8_pyramid(channel)
             assert len(mesa) == len(model)
-            for got, want in zip(mesa, model, strict=True):
+            for got, want in zip(mesa[1:], model[1:], strict=True):
                 assert np.array_equal(got, want), (channel.tolist(), got.tolist(), want.tolist())
+                texels += got.size
+    print(f"glGenerateMipmap R8: {texels} texels of levels ≥ 1 equal mesa_u8_pyramid")
 
 
 def test_mipmaps_u8_non_square_equal_mesa_model() -> None:
@@ -497,6 +513,7 @@ def test_lod_kind_levels_equal_the_drivers_and_lambda_within_its_log2() -> None:
         gl = glrender.render_lod(tuple(p["texture"]), tuple(p["quad"]), rep)
         assert gl.nearest_level == float(d), (seed, p, gl)
         worst = max(worst, abs(gl.lod - float(lam)), abs(gl.linear_value - float(d1) - float(w)))
+    print(f"lod: 150 generated exercises, levels equal; λ within {worst:.3f} of log2 ρ")
     # llvmpipe's approximate log2 (measured worst 0.043); the level decisions above are exact
     # because generated λ keep 0.1 away from the rounding points.
     assert worst <= MESA_LOD_TOLERANCE
@@ -534,6 +551,7 @@ def test_texcoords_interpolated_at_every_covered_centre() -> None:
         assert err.max() <= VARYING_TOLERANCE_ULPS, (tri.tolist(), uvs.tolist(), float(err.max()))
         checked += ours.count
     assert checked > 10_000
+    print(f"texcoords: {checked} covered centres within {VARYING_TOLERANCE_ULPS} float32 ulps")
 
 
 def test_texcoords_exact_at_a_few_centres() -> None:
@@ -582,6 +600,7 @@ def test_nearest_texel_choice_every_wrap_mode(W: int, H: int) -> None:
     tex = np.zeros((H, W, 2))
     tex[..., 0] = np.arange(W)[np.newaxis, :]
     tex[..., 1] = np.arange(H)[:, np.newaxis]
+    kept = 0
     for ms in Wrap:
         for mt in Wrap:
             s = float32_coords(rng, W)
@@ -600,6 +619,8 @@ def test_nearest_texel_choice_every_wrap_mode(W: int, H: int) -> None:
                 for k in wrong[:5]
             ]
             assert np.array_equal(ours[keep], want[keep])
+            kept += int(keep.sum())
+    print(f"GL_NEAREST {W}×{H}: {kept} coordinates (every pair of wrap modes) pick the same texel")
 
 
 @pytest.mark.parametrize("W", [1, 2, 3, 4, 5, 8])

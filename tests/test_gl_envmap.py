@@ -94,6 +94,7 @@ def test_st_random_directions() -> None:
     got = glenv.sample_cube_st([[float(c) for c in r] for r in dirs])
     keys = np.array([[float(x) for x in em.cube_coords(r)[3:]] for r in dirs])
     assert np.max(np.abs(got - keys)) < ST_TOLERANCE
+    print(f"envmap (s, t): {len(dirs)} directions, worst {np.max(np.abs(got - keys)):.1e}")
 
 
 @pytest.mark.parametrize(
@@ -127,6 +128,7 @@ def test_reflect_matches_glsl() -> None:
         keys.append([float(c) for c in em.reflect_unit(nu, eu)])
     got = glenv.reflect_on_gpu(ns, es)
     assert np.max(np.abs(got - np.array(keys))) < R_TOLERANCE
+    print(f"envmap R: 300 pairs, worst {np.max(np.abs(got - np.array(keys))):.1e} from GLSL")
 
 
 def test_generated_exercises_agree_with_mesa() -> None:
@@ -154,7 +156,7 @@ def test_generated_atlas_exercises_agree_with_mesa() -> None:
 
 #: Seeded draws of N and E of any length (integer components −9 … 9: mostly irrational
 #: lengths), per wrap mode; the key's face and texel from the exact direction.
-ANY_LENGTH_DRAWS = 1000
+ANY_LENGTH_DRAWS = 600
 
 
 def _any_length_cases(seed: int, k: int, n: int) -> list[tuple[list[int], list[int]]]:

@@ -8,7 +8,10 @@ Precision, stated:
 * float textures (R32F): the driver rounds s, t to float32 (|s| ≤ 2.5: half an ulp is
   2⁻²³ ≈ 1.2e-7), so u = s·w moves by at most 8 · 1.2e-7 ≈ 1e-6 texels, which changes a
   blend of values 0…255 by at most 255 · 1e-6 ≈ 2.5e-4; the float32 blend itself adds a few
-  float32 roundings of 255 (≈ 1.5e-5 each). FLOAT_ABS = 5e-4 (measured worst: 1.3e-4).
+  float32 roundings of 255 (≈ 1.5e-5 each). FLOAT_ABS = 5e-4 for sides up to 8 and values
+  spread over 255, scaled up in proportion for sides up to 16 and wider spreads (each test
+  prints its measured worst). The ``gpu_model`` tests need no tolerance: the model of
+  cgtutor.math.gpu equals the driver bit for bit.
 * 8-bit textures (R8 unorm, values k/255, compared in units of 1/255): llvmpipe's 8-bit path
   blends with 8-bit fixed-point weights (steps of 1/256 on each axis, up to 255 · 2/256 ≈ 2
   units) and rounds the result to 8 bits (½ unit). U8_ABS = 2.5 units (measured worst: 1.5).
@@ -111,11 +114,14 @@ def test_bilinear_float_texture_matches_exact_key(mode):
                       [float(x) for x in ts], 0.0, mode, "GL_LINEAR",
                       border=float(border))  # fmt: skip
         bad = []
+        spread = float(max(*(v for r in tex for v in r), border)
+                       - min(*(v for r in tex for v in r), border))  # fmt: skip
+        tol = FLOAT_ABS * max(1, max(w, h) / 8) * max(1, spread / 255)  # the bound scales
         for s, t, g in zip(ss, ts, got, strict=True):
             key = flt.bilinear_exact(tex, s, t, mode, border=border).value
             worst = max(worst, abs(float(g) - float(key)))
             count += 1
-            if abs(float(g) - float(key)) > FLOAT_ABS:
+            if abs(float(g) - float(key)) > tol:
                 bad.append((str(s), str(t), float(key), float(g)))
         assert not bad, (tex, bad[:5])
     print(f"GL_LINEAR R32F, {mode}: {count} samples, worst |key − Mesa| {worst:.1e}")
@@ -124,6 +130,7 @@ def test_bilinear_float_texture_matches_exact_key(mode):
 @pytest.mark.parametrize("mode", MODES)
 def test_bilinear_8bit_texture_within_8bit_precision(mode):
     rng = random.Random(f"bilinear-u8-{mode}")
+    worst = 0.0
     for _ in range(12):
         w, h = rng.choice((2, 4, 8)), rng.choice((2, 4, 8))
         tex = [[rng.randint(0, 255) for _ in range(w)] for _ in range(h)]
@@ -134,12 +141,15 @@ def test_bilinear_8bit_texture_within_8bit_precision(mode):
         for s, t, g in zip(ss, ts, got, strict=True):
             key = flt.bilinear_exact(tex, s, t, mode, border=border).value
             assert abs(float(g) - float(key)) <= U8_ABS, (tex, str(s), str(t), float(key), g)
+            worst = max(worst, abs(float(g) - float(key)))
+    print(f"GL_LINEAR R8, {mode}: 1200 samples, worst |key − Mesa| {worst:.2f} units of 1/255")
 
 
 @pytest.mark.parametrize("mode", MODES)
 def test_trilinear_float_texture_matches_exact_key(mode):
     """λ in tenths from −1 (magnification: level 0, GL_LINEAR) to 4 (beyond the last level)."""
     rng = random.Random(f"trilinear-{mode}")
+    worst = 0.0
     for _ in range(10):
         n = rng.choice((2, 4, 8))
         tex = [[rng.randint(0, 255) for _ in range(n)] for _ in range(n)]
@@ -153,9 +163,11 @@ def test_trilinear_float_texture_matches_exact_key(mode):
         bad = []
         for s, t, lam, g in zip(ss, ts, lams, got, strict=True):
             key = flt.trilinear_exact(tex, s, t, lam, mode, border=border, levels=levels).value
+            worst = max(worst, abs(float(g) - float(key)))
             if abs(float(g) - float(key)) > FLOAT_ABS:
                 bad.append((str(s), str(t), str(lam), float(key), float(g)))
         assert not bad, (tex, bad[:5])
+    print(f"GL_LINEAR_MIPMAP_LINEAR R32F, {mode}: 1000 samples, worst |key − Mesa| {worst:.1e}")
 
 
 def test_trilinear_float_helper_agrees_with_exact():

@@ -98,6 +98,7 @@ def test_gouraud_keys_equal_mesa_smooth_interpolation() -> None:
             assert diff.max() <= U8_TOLERANCE, (seed, img8[j, i].tolist(), (255 * want).tolist())
         checked += 1
     assert checked == 120 and worst < GL_FLOAT_TOLERANCE
+    print(f"gouraud: 120 generated exercises, worst relative {worst:.1e} (RGBA32F)")
 
 
 def test_scanline_interpolation_equals_mesa_at_every_pixel() -> None:
@@ -126,6 +127,7 @@ def test_scanline_interpolation_equals_mesa_at_every_pixel() -> None:
 
 def test_phong_shading_keys_equal_a_fragment_shader() -> None:
     seen = {"diffuse": 0, "specular": 0}
+    worst = 0.0
     for seed in range(80):
         p = generate("phong-shading", seed).params
         s = phong_solved(p)
@@ -152,6 +154,8 @@ def test_phong_shading_keys_equal_a_fragment_shader() -> None:
                 want = float(key[c])
                 got = float(k[c]) * f
                 assert abs(got - want) <= PHONG_TOLERANCE * (1 + abs(want)), (seed, flag, c)
+                if flag:
+                    worst = max(worst, abs(got - want) / (1 + abs(want)))
             if flag:
                 img8 = render_phong(
                     placed.triangle,
@@ -176,6 +180,7 @@ def test_phong_shading_keys_equal_a_fragment_shader() -> None:
             assert abs(float(img[j, i, c]) - want) <= GL_FLOAT_TOLERANCE * (1 + abs(want))
         seen[s.term] += 1
     assert seen["diffuse"] > 10 and seen["specular"] > 10
+    print(f"phong-shading: 80 generated exercises, worst relative {worst:.1e} (with normalize())")
 
 
 def test_normalisation_matters_on_mesa() -> None:
@@ -190,6 +195,8 @@ def test_normalisation_matters_on_mesa() -> None:
             max(abs(float(a) - float(b)) for a, b in zip(s.phong, s.lit(s.n, renormalize=False))),
         )
     assert big > 0.01
+    print(f"phong-shading: leaving out normalize() changes a term by up to {big:.2f} on 40 "
+          "generated exercises")  # fmt: skip
 
 
 def test_phong_shading_normals_of_any_length_equal_a_fragment_shader() -> None:
