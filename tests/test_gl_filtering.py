@@ -363,3 +363,30 @@ def test_gpu_model_trilinear_r32f_bit_for_bit():
                 total += 1
                 assert m == g, (ms, mt, n, s, t, lam, float(m), float(g))
     print(f"gpu model, GL_LINEAR_MIPMAP_LINEAR R32F: {total} of {total} samples bit for bit")
+
+
+def test_gpu_model_nearest_texel_bit_for_bit():
+    """cgtutor.math.gpu.nearest_texel_float32 picks Mesa's GL_NEAREST texel on every coordinate:
+    random ones, every texel boundary k/w in [−3, 3], their float32 neighbours and denormals,
+    four wrap modes, sides 1 … 16 (powers of two and not)."""
+    import numpy as np
+
+    from cgtutor.math import gpu
+
+    rng = random.Random("gpu-model-nearest")
+    total = 0
+    for mode in MODES:
+        for n in MODEL_SIDES:
+            base = [rng.uniform(-3, 3) for _ in range(200)] + [
+                k / n for k in range(-3 * n, 3 * n + 1)
+            ]
+            s32 = np.array(base + [1e-45, -1e-45], dtype=np.float32)
+            s32 = np.concatenate([s32, np.nextafter(s32, np.float32(9)),
+                                  np.nextafter(s32, np.float32(-9))])  # fmt: skip
+            tex = np.arange(n, dtype=np.float64).reshape(1, n)
+            got = np.ravel(glrender.sample_texture(tex, s32, 0.5, mode, "GL_CLAMP_TO_EDGE",
+                                                   "GL_NEAREST", -1.0))  # fmt: skip
+            for s, g in zip(s32.tolist(), got.tolist(), strict=True):
+                assert gpu.nearest_texel_float32(s, n, mode) == int(g), (mode, n, s, g)
+                total += 1
+    print(f"gpu model, GL_NEAREST: {total} of {total} coordinates pick Mesa's texel")

@@ -72,3 +72,19 @@ def test_bilinear_solution_states_what_a_gpu_shows():
     assert BILINEAR.expected(p).values[-1] == Fraction(255, 2)
     step = BILINEAR.explain(p, "en").steps[-1]
     assert step.title == "What a GPU shows (model)" and "R8: 128" in step.substitution
+
+
+def test_wrap_solution_states_the_float32_texel_next_to_a_boundary():
+    """s = 0.79999999 on 5 texels, GL_REPEAT: exactly ⌊3.99999995⌋ = 3; float32(s) =
+    0.800000011920929 (the float32 nearest, 2.2e-8 away), ·5 = 4.0000000596 → 4.0 in float32,
+    texel 4: the solution says what a GPU shows."""
+    from cgtutor.kinds.texturing.wrap import KIND as WRAP
+
+    assert gpu.nearest_texel_float32(0.79999999, 5, "GL_REPEAT") == 4
+    p = WRAP.validate({"width": 5, "coords": ["0.79999999"], "modes": ["GL_REPEAT"]})
+    assert WRAP.expected(p).values == (3,)
+    step = WRAP.explain(p, "en").steps[-1]
+    assert step.title == "What a GPU shows (model)" and "4 (key 3)" in step.substitution
+    # the slides' −0.2 on 5 texels: the decimal key and the float32 GPU agree (texel 4)
+    p = WRAP.validate({"width": 5, "coords": ["-0.2"], "modes": ["GL_REPEAT"]})
+    assert all(st.title != "What a GPU shows (model)" for st in WRAP.explain(p, "en").steps)

@@ -6,8 +6,8 @@ states that number by a model, reproduced from Mesa 22.3.6's llvmpipe (LLVM 15, 
 held against it bit for bit by ``tests/test_gl_filtering.py`` (the ``gpu-model`` tests print
 how many samples agree). Nothing here needs a driver; only numpy and the standard library.
 
-The model, per axis of a w-texel level (x = s rounded to float32, every operation rounded to
-float32, ⌊·⌋ the floor, fma(a, b, c) = a·b + c rounded once)::
+The model, per axis of a w-texel level (x = s rounded to float32, a denormal x taken as 0, every
+operation rounded to float32, ⌊·⌋ the floor, fma(a, b, c) = a·b + c rounded once)::
 
     GL_REPEAT, w a power of two   u = (x·w) − ½
     GL_REPEAT, other w            u = ((x − ⌊x⌋)·w) − ½
@@ -24,6 +24,8 @@ float32, ⌊·⌋ the floor, fma(a, b, c) = a·b + c rounded once)::
   1/256 texel), i0 = v >> 8, α = v & 255 (in 1/256), lerp(α, a, b) = a + ((α·(b − a) + 128) >> 8)
   on the integers; the result is an integer 0 … 255. With any other mode, the float path above
   on the texels k·(1/255) (float32), and the result is not rounded to 8 bits.
+- **GL_NEAREST** (:func:`nearest_texel_float32`): i = ⌊x·w⌋ (GL_REPEAT on a side that is not a
+  power of two: ⌊(x − ⌊x⌋)·w⌋; GL_MIRRORED_REPEAT: min(⌊m·w⌋, w − 1)), wrapped.
 - **GL_LINEAR_MIPMAP_LINEAR** (R32F, λ from ``textureLod``): λ as float32; λ ≤ 0: level 0;
   λ ≥ q (the last level): level q; else d = ⌊λ⌋, f = λ − d and v = fma(f, v1 − v0, v0) with v0,
   v1 the GL_LINEAR values of levels d and d + 1.
@@ -54,6 +56,7 @@ __all__ = [
     "fixed_point_path",
     "linear_float32",
     "linear_unorm8",
+    "nearest_texel_float32",
     "trilinear_float32",
 ]
 
@@ -88,9 +91,43 @@ def _mode(m: Wrap | str) -> Wrap:
     return w
 
 
+def _ftz(x: float) -> np.float32:
+    """x in float32, denormals flushed to zero (as llvmpipe does)."""
+    xf = _F32(x)
+    return _F32(0) if abs(float(xf)) < 2.0**-126 else xf
+
+
+def nearest_texel_float32(s: float, w: int, mode: Wrap | str) -> int:
+    """The texel index GL_NEAREST reads on one axis of a w-texel level, as Mesa llvmpipe
+    computes it in float32 (−1: the border colour): i = ⌊x·w⌋ (GL_REPEAT on a side that is not
+    a power of two: ⌊(x − ⌊x⌋)·w⌋; GL_MIRRORED_REPEAT: min(⌊m·w⌋, w − 1) with the module's m),
+    wrapped; denormal coordinates count as 0.
+
+    >>> nearest_texel_float32(-0.2, 5, "GL_REPEAT")  # exact: ⌊0.8·5⌋ = 3; float32: 4
+    4
+    """
+    m = _mode(mode)
+    n = int(w)
+    if n < 1:
+        raise DomainError("A texture has at least one texel.")
+    xf = _ftz(s)
+    if m is Wrap.MIRRORED_REPEAT:
+        h = _F32(xf * _HALF)
+        mm = _F32(abs(_F32(_F32(h - _F32(np.round(h))) * _F32(2))))
+        return min(int(_F32(mm * _F32(n))), n - 1)
+    if m is Wrap.REPEAT:
+        if n & (n - 1):
+            xf = _F32(xf - _F32(np.floor(xf)))
+        return math.floor(_F32(xf * _F32(n))) % n
+    i = math.floor(_F32(xf * _F32(n)))
+    if m is Wrap.CLAMP_TO_EDGE:
+        return min(max(i, 0), n - 1)
+    return i if 0 <= i < n else _BORDER
+
+
 def _axis(x: float, n: int, mode: Wrap) -> tuple[int, int, np.float32]:
     """(i0, i1, α) of the float path on one axis (i = −1: the border colour)."""
-    xf = _F32(x)
+    xf = _ftz(x)
     if mode is Wrap.MIRRORED_REPEAT:
         h = _F32(xf * _HALF)
         m = _F32(abs(_F32(_F32(h - _F32(np.round(h))) * _F32(2))))

@@ -603,6 +603,9 @@ class WrapKind(Kind):
                     ),
                 )
             )
+        shown = _gpu_step(w, coords, modes, lang)
+        if shown is not None:
+            steps.append(shown)
         exp = self.expected(params)
         text = exp.text_for(exp.values, lang)
         return Solution(
@@ -611,6 +614,41 @@ class WrapKind(Kind):
             answer_decimal=text,
             conventions=tuple(conventions),
         )
+
+
+def _gpu_step(w: int, coords: Sequence[Fraction], modes: Sequence[Wrap], lang: str) -> Step | None:
+    """What a GPU shows where float32 picks another texel than the exact key (s rounded to
+    float32 next to a texel boundary): the model of cgtutor.math.gpu (Mesa llvmpipe); None where
+    it agrees everywhere."""
+    from cgtutor.math.gpu import MODEL_DRIVER, nearest_texel_float32
+
+    rows = []
+    for m in modes:
+        if m not in (Wrap.REPEAT, Wrap.MIRRORED_REPEAT, Wrap.CLAMP_TO_EDGE, Wrap.CLAMP_TO_BORDER):
+            continue
+        for sv in coords:
+            key = nearest_texel_exact(sv, w, m)
+            gpu = nearest_texel_float32(float(sv), w, m)
+            if gpu != key:
+                rows.append(f"{m}, s = {num(sv, lang)}: {index_text(gpu, lang)} "
+                            f"({tr(lang, de='Schlüssel', en='key')} {index_text(key, lang)})")  # fmt: skip
+    if not rows:
+        return None
+    return Step(
+        title=tr(lang, de="Was eine GPU zeigt (Modell)", en="What a GPU shows (model)"),
+        formula=tr(lang, de="i = ⌊s·w⌋ mit s in float32", en="i = ⌊s·w⌋ with s in float32"),
+        substitution="; ".join(rows),
+        note=tr(
+            lang,
+            de="Der Schlüssel rechnet mit dem exakten s. Eine GPU rundet s vorher auf float32 "
+            "und liegt so neben einer Texelgrenze auf der anderen Seite; das Modell "
+            f"(cgtutor.math.gpu) gleicht {MODEL_DRIVER} Bit für Bit "
+            "(tests/test_gl_filtering.py).",
+            en="The key uses the exact s. A GPU rounds s to float32 first and so lands on the "
+            "other side of a texel boundary next to it; the model (cgtutor.math.gpu) equals "
+            f"{MODEL_DRIVER} bit for bit (tests/test_gl_filtering.py).",
+        ),
+    )
 
 
 #: Per mode: (formula de, formula en, note de, note en); {lo}/{hi} are the clamp bounds.
@@ -719,6 +757,11 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         for sv, g in zip(coords, np.ravel(got), strict=True):
             key = nearest_texel_exact(sv, w, Wrap(mode))
             gl_idx = int(round(float(g)))
+            if Wrap(mode) in (Wrap.REPEAT, Wrap.MIRRORED_REPEAT, Wrap.CLAMP_TO_EDGE,
+                              Wrap.CLAMP_TO_BORDER):  # fmt: skip
+                from cgtutor.math.gpu import nearest_texel_float32
+
+                out.models[len(out.rows)] = texel_text(nearest_texel_float32(float(sv), w, mode))
             out.rows.append(
                 (
                     f"{mode} s={float(sv):g}",
