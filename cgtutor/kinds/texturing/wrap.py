@@ -630,8 +630,11 @@ def _gpu_step(w: int, coords: Sequence[Fraction], modes: Sequence[Wrap], lang: s
             key = nearest_texel_exact(sv, w, m)
             gpu = nearest_texel_float32(float(sv), w, m)
             if gpu != key:
-                rows.append(f"{m}, s = {num(sv, lang)}: {index_text(gpu, lang)} "
-                            f"({tr(lang, de='Schlüssel', en='key')} {index_text(key, lang)})")  # fmt: skip
+                word = tr(lang, de="Schlüssel", en="key")
+                rows.append(
+                    f"{m}, s = {num(sv, lang)}: {index_text(gpu, lang)} "
+                    f"({word} {index_text(key, lang)})"
+                )
     if not rows:
         return None
     return Step(
