@@ -281,3 +281,17 @@ def test_gouraud_edge_pixels_and_negative_colours_against_mesa() -> None:
         f"by the top-left rule), worst relative {worst:.1e}"
     )
     assert on_edge > 50 and refused > 10
+
+
+def test_done_when_phong_shading_normals_of_length_2() -> None:
+    """Issue 25: a phong-shading triangle whose vertex normals have length 2, through
+    ``cgtutor gl`` (key, driver with and without normalize(), Gouraud)."""
+    from cgtutor.kinds.glcheck import compare
+
+    p = get_kind("phong-shading").validate({
+        "triangle": [[1, 1], [8, 2], [3, 7]], "pixel": [4, 3],
+        "normals": [["1.2", 0, "1.6"], [0, 0, 2], ["-4/3", "2/3", "4/3"]],
+        "light": [1, 2, 2], "term": "diffuse", "reflectance": {"diffuse": [0.8, 0.6, 0.2]},
+    })  # fmt: skip
+    out = compare("phong-shading", p, "en")
+    assert out.rows and out.agree, out.rows
