@@ -1091,7 +1091,12 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     got = reflect_on_gpu([[float(c) for c in ex.n]], [[float(c) for c in ex.e]])[0]
     for name, key, val in zip(("R_x", "R_y", "R_z"), r, got, strict=True):
         ok = abs(float(key) - float(val)) <= 1e-5
-        out.rows.append((name, f"{num(key, lang)} ≈ {float(key):.6f}", f"{float(val):.6f}", ok))
+        text = (
+            f"{float(key):.6f}"
+            if isinstance(key, float)
+            else f"{num(key, lang)} ≈ {float(key):.6f}"
+        )
+        out.rows.append((name, text, f"{float(val):.6f}", ok))
     if not ex.cube:
         out.notes.append(
             tr(
