@@ -281,3 +281,12 @@ def test_irrational_lengths_mistakes_and_follow_through() -> None:
     # the student's own R (rounded) carries the face and (s, t): full follow-through credit
     res = K.check(p, "-0.27 0.80 0.53; +Y; 0.33 0.83; 2 6", "en")
     assert res.correct
+
+
+def test_an_exact_tolerance_is_refused_where_the_key_is_irrational():
+    """|E| = √14: R cannot be written exactly, so a zero absolute tolerance would let no
+    answer pass; it is refused naming the field. With |E| = 7 it stays allowed."""
+    with pytest.raises(SheetError) as err:
+        K.validate({**IRRATIONAL, "tolerance": {"absolute": 0}}, exercise="e")
+    assert err.value.field == "tolerance.absolute"
+    K.validate({**CUBE, "tolerance": {"absolute": 0}})

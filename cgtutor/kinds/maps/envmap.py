@@ -564,14 +564,18 @@ class EnvmapKind(Kind):
                 out["wrap"] = str(Wrap.parse(params["wrap"]))
             except (AnswerFormatError, DomainError) as e:
                 raise SheetError(str(e), exercise=exercise, field="wrap") from None
-        if params.get("tolerance") is not None:
-            out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=exercise)
         r = em.reflect_direction(vecs["normal"], vecs["eye"])
         if kind == "sphere" and r[0] == r[1] == 0 and r[2] < 0:
             raise SheetError(
                 "R = (0, 0, −1) has no sphere-map coordinates (m = 0)", exercise=exercise,
                 field="eye",
             )  # fmt: skip
+        if params.get("tolerance") is not None:
+            ex = _Ex(out)
+            irrational = any(isinstance(v, float) for v in _Plan(ex).answer(ex))
+            out["tolerance"] = schema.tolerance_field(
+                params["tolerance"], exercise=exercise, positive=irrational
+            )
         return out
 
     def compute(
