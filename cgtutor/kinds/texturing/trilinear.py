@@ -402,8 +402,11 @@ class TrilinearKind(Kind):
             ("blend-reversed", (lev_key[0], lev_key[1], 1 - lev_key[2])),
         ]
         st_lev = TutorStep(
-            name="lev", title_de="Die Stufen d0 = ⌊λ⌋, d1 = d0 + 1 und das Gewicht f = λ − ⌊λ⌋",
-            title_en="The levels d0 = ⌊λ⌋, d1 = d0 + 1 and the weight f = λ − ⌊λ⌋",
+            name="lev",
+            title_de="Die gelesene Stufe d (d0 = d1 = d, f = 0)" if p.nearest_level else
+            "Die Stufen d0 = ⌊λ⌋, d1 = d0 + 1 und das Gewicht f = λ − ⌊λ⌋",
+            title_en="The level read, d (d0 = d1 = d, f = 0)" if p.nearest_level else
+            "The levels d0 = ⌊λ⌋, d1 = d0 + 1 and the weight f = λ − ⌊λ⌋",
             expected=exp_lev, key=lev_key, mistakes=_step_mistakes(exp_lev, lev_key, raw_lev),
         )  # fmt: skip
         glev = given_values(given, "lev", 3)
