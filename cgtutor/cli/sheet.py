@@ -159,8 +159,20 @@ def sheet_cmd(
 
         seed = secrets.randbelow(10**9)
         click.echo(f"seed {seed}", err=True)
-    students = ps.read_roster(roster, id_column=id_column) if roster else None
+    notes: list[str] = []
+    students = ps.read_roster(roster, id_column=id_column, notices=notes) if roster else None
+    for note in notes:
+        click.echo(f"Note: {note}", err=True)
     name = safe_stem(Path(output).stem)
+    # before the work: the sheet, its key and worked solutions (every file of the set, the
+    # students' too, is checked again when it is written)
+    sol = Path(solutions_dir)
+    for p in (
+        Path(output),
+        sol / f"{name}.key.json",
+        *(sol / f"{name}.{lg}.md" for lg in dict.fromkeys(solution_langs or (lang,))),
+    ):
+        refuse_existing(p, force)  # fmt: skip
     secret, new_secret = None, False
     if not no_secret:
         from cgtutor.sheets.secret import plan_secret
@@ -258,6 +270,8 @@ def export_cmd(
 
     if solutions and fmt not in ("markdown", "latex"):
         raise click.UsageError("--solutions applies to --format markdown and latex only.")
+    if output is not None:
+        refuse_existing(Path(output), force)  # before the work
     sheet = load_sheet(sheet_path)
     if secret_file is not None:
         from cgtutor.sheets.secret import read_secret, with_secret
@@ -268,6 +282,5 @@ def export_cmd(
         click.echo(text, nl=False)
         return
     target = Path(output)
-    refuse_existing(target, force)
-    atomic_write(target, text)
+    atomic_write(target, text, overwrite=force)
     click.echo(f"wrote {target}", err=True)
