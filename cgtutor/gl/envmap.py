@@ -26,16 +26,16 @@ import numpy as np
 import numpy.typing as npt
 
 from cgtutor.errors import DomainError
-from cgtutor.gl.render import (
-    _FULLSCREEN_VS,
+from cgtutor.gl.core import (
+    FULLSCREEN_VS,
     GL_LINEAR,
     GL_NEAREST,
     MAX_VIEWPORT,
     SAMPLE_ROW_WIDTH,
-    _render_target,
-    _scratch,
-    _set_uniform,
     full_screen_quad,
+    render_target,
+    scratch,
+    set_uniform,
 )
 
 __all__ = ["reflect_on_gpu", "sample_cube_faces", "sample_cube_map", "sample_cube_st"]
@@ -118,19 +118,19 @@ def reflect_on_gpu(normals: npt.ArrayLike, eyes: npt.ArrayLike) -> npt.NDArray[n
     k = n.shape[0]
     n_data, row, rows = _rows(n)
     e_data, _, _ = _rows(e)
-    with _scratch() as (ctx, objects):
+    with scratch() as (ctx, objects):
         textures = []
         for data in (n_data, e_data):
             tex = ctx.texture((row, rows), 3, data.tobytes(), dtype="f4")
             objects.append(tex)
             tex.filter = (GL_NEAREST, GL_NEAREST)
             textures.append(tex)
-        program = ctx.program(vertex_shader=_FULLSCREEN_VS, fragment_shader=_REFLECT_FS)
+        program = ctx.program(vertex_shader=FULLSCREEN_VS, fragment_shader=_REFLECT_FS)
         objects.append(program)
-        _set_uniform(program, "normals", 0)
-        _set_uniform(program, "eyes", 1)
+        set_uniform(program, "normals", 0)
+        set_uniform(program, "eyes", 1)
         vao = full_screen_quad(ctx, objects, program)
-        fbo = _render_target(ctx, objects, row, rows, 4, "f4")
+        fbo = render_target(ctx, objects, row, rows, 4, "f4")
         fbo.clear(0.0, 0.0, 0.0, 0.0)
         textures[0].use(location=0)
         textures[1].use(location=1)
@@ -175,7 +175,7 @@ def sample_cube_map(
         raise DomainError("A lookup direction must not be the zero vector.")
     k = d.shape[0]
     d_data, row, rows = _rows(d)
-    with _scratch() as (ctx, objects):
+    with scratch() as (ctx, objects):
         cube = ctx.texture_cube(
             (n, n), 4, np.ascontiguousarray(tex_data, np.float32).tobytes(), dtype="f4"
         )
@@ -184,12 +184,12 @@ def sample_cube_map(
         dirs = ctx.texture((row, rows), 3, d_data.tobytes(), dtype="f4")
         objects.append(dirs)
         dirs.filter = (GL_NEAREST, GL_NEAREST)
-        program = ctx.program(vertex_shader=_FULLSCREEN_VS, fragment_shader=_CUBE_FS)
+        program = ctx.program(vertex_shader=FULLSCREEN_VS, fragment_shader=_CUBE_FS)
         objects.append(program)
-        _set_uniform(program, "cube", 0)
-        _set_uniform(program, "dirs", 1)
+        set_uniform(program, "cube", 0)
+        set_uniform(program, "dirs", 1)
         vao = full_screen_quad(ctx, objects, program)
-        fbo = _render_target(ctx, objects, row, rows, 4, "f4")
+        fbo = render_target(ctx, objects, row, rows, 4, "f4")
         fbo.clear(0.0, 0.0, 0.0, 0.0)
         cube.use(location=0)
         dirs.use(location=1)

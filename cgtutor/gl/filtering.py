@@ -20,8 +20,8 @@ import numpy as np
 import numpy.typing as npt
 
 from cgtutor.errors import DomainError
-from cgtutor.gl.render import (
-    _FULLSCREEN_VS,
+from cgtutor.gl.core import (
+    FULLSCREEN_VS,
     GL_FILTERS,
     GL_LINEAR,
     GL_LINEAR_MIPMAP_LINEAR,
@@ -30,12 +30,12 @@ from cgtutor.gl.render import (
     GL_WRAP_MODES,
     MAX_VIEWPORT,
     SAMPLE_ROW_WIDTH,
-    _gl_enum,
-    _render_target,
-    _scratch,
-    _set_uniform,
-    _set_wrap_and_border,
     full_screen_quad,
+    gl_enum,
+    render_target,
+    scratch,
+    set_uniform,
+    set_wrap_and_border,
 )
 
 __all__ = ["MIN_FILTERS", "sample_mipmapped"]
@@ -119,8 +119,8 @@ def sample_mipmapped(
     if dtype not in ("f4", "u1"):
         raise DomainError(f"The dtype must be 'f4' or 'u1', not {dtype!r}.")
     lv = _levels(levels, dtype)
-    mode = _gl_enum(wrap, GL_WRAP_MODES, "wrap mode")
-    fmin = _gl_enum(min_filter, MIN_FILTERS, "min filter")
+    mode = gl_enum(wrap, GL_WRAP_MODES, "wrap mode")
+    fmin = gl_enum(min_filter, MIN_FILTERS, "min filter")
     if not math.isfinite(float(border)):
         raise DomainError("The border colour must be finite.")
     s_arr, t_arr, l_arr = np.broadcast_arrays(
@@ -138,7 +138,7 @@ def sample_mipmapped(
     coords[:n, 0], coords[:n, 1], coords[:n, 2] = s_arr.ravel(), t_arr.ravel(), l_arr.ravel()
     scale = 255.0 if dtype == "u1" else 1.0
     h, w = lv[0].shape
-    with _scratch() as (ctx, objects):
+    with scratch() as (ctx, objects):
 
         def data(a: npt.NDArray[np.float64]) -> bytes:
             if dtype == "u1":
@@ -154,16 +154,16 @@ def sample_mipmapped(
                 tex.write(data(lv[d]), level=d, alignment=1)
         tex.filter = (fmin, GL_LINEAR)
         b = float(border) / scale
-        _set_wrap_and_border(tex, mode, mode, [b, b, b, b])
+        set_wrap_and_border(tex, mode, mode, [b, b, b, b])
         coord_tex = ctx.texture((row, rows), 4, coords.tobytes(), dtype="f4")
         objects.append(coord_tex)
         coord_tex.filter = (GL_NEAREST, GL_NEAREST)
-        program = ctx.program(vertex_shader=_FULLSCREEN_VS, fragment_shader=_LOD_SAMPLE_FS)
+        program = ctx.program(vertex_shader=FULLSCREEN_VS, fragment_shader=_LOD_SAMPLE_FS)
         objects.append(program)
-        _set_uniform(program, "tex", 0)
-        _set_uniform(program, "coords", 1)
+        set_uniform(program, "tex", 0)
+        set_uniform(program, "coords", 1)
         vao = full_screen_quad(ctx, objects, program)
-        fbo = _render_target(ctx, objects, row, rows, 4, "f4")
+        fbo = render_target(ctx, objects, row, rows, 4, "f4")
         fbo.clear(0.0, 0.0, 0.0, 0.0)
         tex.use(location=0)
         coord_tex.use(location=1)

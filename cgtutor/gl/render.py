@@ -22,22 +22,38 @@ Conventions (docs/conventions.md §3 to §6):
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
 import math
-import os
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
-from typing import TYPE_CHECKING, Any, Literal
+from collections.abc import Sequence
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
 
-from cgtutor.errors import CgtutorError, DomainError
+from cgtutor.errors import DomainError
+from cgtutor.gl.core import (
+    FULLSCREEN_VS,
+    GL_FILTERS,
+    GL_LINEAR,
+    GL_LINEAR_MIPMAP_LINEAR,
+    GL_LINEAR_MIPMAP_NEAREST,
+    GL_NEAREST,
+    GL_WRAP_MODES,
+    MAX_VIEWPORT,
+    SAMPLE_ROW_WIDTH,
+    GLUnavailableError,
+    as_triangles,
+    check_size,
+    full_screen_quad,
+    gl_available,
+    gl_context,
+    gl_enum,
+    gl_renderer,
+    render_target,
+    scratch,
+    set_uniform,
+    set_wrap_and_border,
+)
 from cgtutor.records import Record
-
-if TYPE_CHECKING:  # pragma: no cover - typing only
-    import moderngl
 
 __all__ = [
     "GLUnavailableError",
@@ -54,44 +70,6 @@ __all__ = [
     "sample_texture",
 ]
 
-#: Environment variables set (with ``os.environ.setdefault``) before the first context is made,
-#: so that Mesa picks its software rasterizer llvmpipe even where a GPU driver exists.
-SOFTWARE_RENDERER_ENV = {"LIBGL_ALWAYS_SOFTWARE": "1", "GALLIUM_DRIVER": "llvmpipe"}
-#: The OpenGL version asked for (moderngl's ``require``): 3.3 core is enough for every shader here.
-GL_REQUIRE = 330
-#: Sub-pixel precision of Mesa llvmpipe's rasterizer: vertices snap to a 1/256 pixel grid.
-SUBPIXEL_BITS = 8
-#: The largest viewport side this harness accepts (llvmpipe allows 16384; keep memory modest).
-MAX_VIEWPORT = 4096
-#: Width of the coordinate image used by :func:`sample_texture` (points are laid out in rows).
-SAMPLE_ROW_WIDTH = 1024
-#: What to tell a person who lacks the optional dependency.
-INSTALL_HINT = "moderngl is not installed: pip install 'cgtutor[gl]' (and run .ci/install-gl)."
-
-# Raw OpenGL enums (OpenGL 4.6 core, Table 8.x) for what moderngl does not expose.
-GL_TEXTURE_2D = 0x0DE1
-GL_TEXTURE_WRAP_S = 0x2802
-GL_TEXTURE_WRAP_T = 0x2803
-GL_TEXTURE_BORDER_COLOR = 0x1004
-GL_NEAREST = 0x2600
-GL_LINEAR = 0x2601
-#: Wrap modes by their GL names (the values of cgtutor.math.texture.Wrap compare equal to these).
-GL_WRAP_MODES = {
-    "GL_REPEAT": 0x2901,
-    "GL_MIRRORED_REPEAT": 0x8370,
-    "GL_CLAMP_TO_EDGE": 0x812F,
-    "GL_CLAMP_TO_BORDER": 0x812D,
-    "GL_MIRROR_CLAMP_TO_EDGE": 0x8743,
-}
-#: Filters by their GL names (the values of cgtutor.math.texture.Filter compare equal to these).
-GL_FILTERS = {"GL_NEAREST": GL_NEAREST, "GL_LINEAR": GL_LINEAR}
-GL_LINEAR_MIPMAP_NEAREST = 0x2701
-GL_LINEAR_MIPMAP_LINEAR = 0x2703
-
-
-class GLUnavailableError(CgtutorError, RuntimeError):
-    """No OpenGL context can be created here; ``str(err)`` says why and how to fix it."""
-
 
 class TexcoordImage(Record):
     """What :func:`render_texcoords` reads back.
@@ -107,213 +85,6 @@ class TexcoordImage(Record):
 
     uv: npt.NDArray[np.float32]
     mask: npt.NDArray[np.bool_]
-
-
-_context: moderngl.Context | None = None
-_context_error: str | None = None
-
-
-def _create_context() -> moderngl.Context:
-    try:
-        import moderngl
-    except ImportError as exc:
-        raise GLUnavailableError(INSTALL_HINT) from exc
-    for name, value in SOFTWARE_RENDERER_ENV.items():
-        os.environ.setdefault(name, value)
-    try:
-        # moderngl's stubs type **settings wrongly; backend="egl" is glcontext's headless EGL.
-        settings: dict[str, Any] = {"backend": "egl"}
-        return moderngl.create_context(standalone=True, require=GL_REQUIRE, **settings)
-    except Exception as exc:  # moderngl raises bare Exception for EGL failures
-        raise GLUnavailableError(
-            f"No headless OpenGL {GL_REQUIRE // 100}.{GL_REQUIRE // 10 % 10} context through EGL "
-            f"could be created ({type(exc).__name__}: {exc}); install Mesa with .ci/install-gl."
-        ) from exc
-
-
-def gl_context() -> moderngl.Context:
-    """Return the cached standalone (headless EGL) moderngl context, creating it once.
-
-    Returns
-    -------
-    moderngl.Context
-        An OpenGL >= 3.3 core context (Mesa llvmpipe gives 4.5), current on this thread.
-
-    Raises
-    ------
-    GLUnavailableError
-        When moderngl is missing or EGL cannot give a context; the message says why. A failure
-        is remembered: later calls raise the same error without trying again.
-
-    Example
-    -------
-    >>> ctx = gl_context()  # doctest: +SKIP
-    >>> ctx.version_code >= 330  # doctest: +SKIP
-    True
-    """
-    global _context, _context_error
-    if _context is not None:
-        return _context
-    if _context_error is not None:
-        raise GLUnavailableError(_context_error)
-    try:
-        _context = _create_context()
-    except GLUnavailableError as exc:
-        _context_error = str(exc)
-        raise
-    return _context
-
-
-def gl_available() -> tuple[bool, str]:
-    """Tell whether OpenGL rendering works here, and why not if it does not.
-
-    Returns
-    -------
-    tuple of (bool, str)
-        ``(True, renderer)`` with the driver's GL_RENDERER and GL_VERSION strings, or
-        ``(False, reason)`` with a sentence such as :data:`INSTALL_HINT` or the EGL error.
-
-    Example
-    -------
-    >>> ok, why = gl_available()
-    >>> isinstance(ok, bool) and isinstance(why, str)
-    True
-    """
-    try:
-        ctx = gl_context()
-    except GLUnavailableError as exc:
-        return False, str(exc)
-    return True, f"{ctx.info['GL_RENDERER']} | OpenGL {ctx.info['GL_VERSION']}"
-
-
-def gl_renderer() -> str:
-    """Return the driver's GL_RENDERER string, e.g. ``"llvmpipe (LLVM 15.0.6, 256 bits)"``.
-
-    Raises
-    ------
-    GLUnavailableError
-        When no context can be created.
-
-    Example
-    -------
-    >>> "llvmpipe" in gl_renderer()  # doctest: +SKIP
-    True
-    """
-    return str(gl_context().info["GL_RENDERER"])
-
-
-_parking: dict[int, Any] = {}
-
-
-def _parking_framebuffer(ctx: moderngl.Context) -> Any:
-    key = id(ctx)
-    if key not in _parking:
-        _parking[key] = ctx.framebuffer(color_attachments=[ctx.renderbuffer((1, 1))])
-    return _parking[key]
-
-
-@contextmanager
-def _scratch() -> Iterator[tuple[moderngl.Context, list[Any]]]:
-    """Yield the context and a list; every GL object appended to it is released afterwards."""
-    ctx = gl_context()
-    _ = ctx.error  # glGetError clears a flag left by earlier queries (ctx.info sets some)
-    objects: list[Any] = []
-    try:
-        yield ctx, objects
-    finally:
-        # moderngl rebinds the framebuffer it last saw bound whenever it builds a new one: park
-        # on a framebuffer that lives as long as the context before releasing ours.
-        _parking_framebuffer(ctx).use()
-        for obj in reversed(objects):
-            obj.release()
-    error = ctx.error  # only reached without an exception, which it must not mask
-    if error != "GL_NO_ERROR":
-        raise GLUnavailableError(f"The OpenGL driver reported {error} during rendering.")
-
-
-def _render_target(
-    ctx: moderngl.Context,
-    objects: list[Any],
-    width: int,
-    height: int,
-    components: int,
-    dtype: Literal["f1", "f4"],
-) -> Any:
-    """A framebuffer on one ``width × height`` renderbuffer, bound, its viewport set, with
-    culling, depth test and blending off (both objects go to ``objects`` for release)."""
-    target = ctx.renderbuffer((width, height), components=components, dtype=dtype)
-    objects.append(target)
-    fbo = ctx.framebuffer(color_attachments=[target])
-    objects.append(fbo)
-    fbo.use()
-    ctx.viewport = (0, 0, width, height)
-    ctx.disable(ctx.CULL_FACE | ctx.DEPTH_TEST | ctx.BLEND)
-    return fbo
-
-
-# ----------------------------------------------------------------------------------------------
-# Raw GL entry points (moderngl has no MIRRORED_REPEAT / MIRROR_CLAMP_TO_EDGE wrap setters).
-
-_TexParameteri = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_uint, ctypes.c_int)
-_TexParameterfv = ctypes.CFUNCTYPE(
-    None, ctypes.c_uint, ctypes.c_uint, ctypes.POINTER(ctypes.c_float)
-)
-_GetTexParameteriv = ctypes.CFUNCTYPE(
-    None, ctypes.c_uint, ctypes.c_uint, ctypes.POINTER(ctypes.c_int)
-)
-_gl_functions: dict[str, Any] = {}
-
-
-def _gl_function(name: str, prototype: Any) -> Any:
-    """Load a core GL function through eglGetProcAddress (EGL 1.5 returns core entry points)."""
-    if name not in _gl_functions:
-        library = ctypes.util.find_library("EGL") or "libEGL.so.1"
-        egl = ctypes.CDLL(library)
-        egl.eglGetProcAddress.restype = ctypes.c_void_p
-        egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
-        address = egl.eglGetProcAddress(name.encode("ascii"))
-        if not address:
-            raise GLUnavailableError(f"eglGetProcAddress found no OpenGL function {name}.")
-        _gl_functions[name] = prototype(address)
-    return _gl_functions[name]
-
-
-def full_screen_quad(ctx: Any, objects: list[Any], program: Any) -> Any:
-    """The vertex array of two triangles covering the viewport (``in_pos`` in clip space) for
-    ``program``; its buffers join ``objects`` (released with the scratch context)."""
-    quad = np.array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1], dtype=np.float32)
-    vbo = ctx.buffer(quad.tobytes())
-    objects.append(vbo)
-    vao = ctx.vertex_array(program, [(vbo, "2f", "in_pos")])
-    objects.append(vao)
-    return vao
-
-
-def _set_uniform(program: Any, name: str, value: int) -> None:
-    """Set a sampler uniform (moderngl types ``program[name]`` as a union of members; typed
-    ``Any`` here so the check reads the same with and without moderngl installed)."""
-    program[name].value = value
-
-
-def _set_wrap_and_border(
-    texture: moderngl.Texture, wrap_s: int, wrap_t: int, border: Sequence[float]
-) -> None:
-    """Set GL_TEXTURE_WRAP_S/T and the border colour on ``texture`` with raw glTexParameter."""
-    texture.use(location=0)  # glActiveTexture(GL_TEXTURE0); glBindTexture(GL_TEXTURE_2D, ...)
-    tex_parameteri = _gl_function("glTexParameteri", _TexParameteri)
-    tex_parameterfv = _gl_function("glTexParameterfv", _TexParameterfv)
-    get_tex_parameteriv = _gl_function("glGetTexParameteriv", _GetTexParameteriv)
-    tex_parameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap_s)
-    tex_parameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap_t)
-    colour = (ctypes.c_float * 4)(*border)
-    tex_parameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, colour)
-    for pname, wanted in ((GL_TEXTURE_WRAP_S, wrap_s), (GL_TEXTURE_WRAP_T, wrap_t)):
-        got = ctypes.c_int(0)
-        get_tex_parameteriv(GL_TEXTURE_2D, pname, ctypes.byref(got))
-        if got.value != wanted:
-            raise GLUnavailableError(
-                f"The driver did not accept wrap mode {wanted:#x} (it reports {got.value:#x})."
-            )
 
 
 # ----------------------------------------------------------------------------------------------
@@ -343,31 +114,6 @@ noperspective in vec2 v_uv;
 out vec4 colour;
 void main() { colour = vec4(v_uv, 1.0, 1.0); }
 """
-
-
-def _check_size(width: int, height: int) -> tuple[int, int]:
-    for name, value in (("width", width), ("height", height)):
-        if isinstance(value, bool) or not isinstance(value, int | np.integer):
-            raise DomainError(f"The viewport {name} must be an integer, not {value!r}.")
-        if not 1 <= int(value) <= MAX_VIEWPORT:
-            raise DomainError(
-                f"The viewport {name} must be between 1 and {MAX_VIEWPORT} pixels, not {value}."
-            )
-    return int(width), int(height)
-
-
-def _as_triangles(triangles: npt.ArrayLike, what: str = "triangles") -> npt.NDArray[np.float64]:
-    array = np.asarray(triangles, dtype=np.float64)
-    if array.ndim == 2:
-        array = array[np.newaxis]
-    if array.ndim != 3 or array.shape[1:] != (3, 2):
-        raise DomainError(
-            f"The {what} must have shape (3, 2) or (n, 3, 2) (x, y window coordinates), "
-            f"not {array.shape}."
-        )
-    if not np.all(np.isfinite(array)):
-        raise DomainError(f"The {what} must have finite coordinates.")
-    return array
 
 
 def _points(points: Sequence[npt.ArrayLike], what: str) -> npt.NDArray[np.float64]:
@@ -402,7 +148,7 @@ def _rasterize(
         uvs = np.zeros((n, 3, 2))
     ndc = triangles * (2.0 / np.array([width, height], dtype=np.float64)) - 1.0
     data = np.concatenate([ndc.astype(np.float32), uvs.astype(np.float32)], axis=2).reshape(-1, 4)
-    with _scratch() as (ctx, objects):
+    with scratch() as (ctx, objects):
         program = ctx.program(vertex_shader=_TRIANGLE_VS, fragment_shader=fragment_shader)
         objects.append(program)
         vbo = ctx.buffer(np.ascontiguousarray(data).tobytes())
@@ -411,7 +157,7 @@ def _rasterize(
         layout = "2f 2f" if len(attributes) == 2 else "2f 8x"
         vao = ctx.vertex_array(program, [(vbo, layout, *attributes)])
         objects.append(vao)
-        fbo = _render_target(ctx, objects, width, height, components, dtype)
+        fbo = render_target(ctx, objects, width, height, components, dtype)
         if additive:
             ctx.enable(ctx.BLEND)
             ctx.blend_func = ctx.ONE, ctx.ONE  # the blend equation stays FUNC_ADD
@@ -437,7 +183,8 @@ def render_coverage(vertices: npt.ArrayLike, width: int, height: int) -> npt.NDA
     vertices : array_like, shape (3, 2)
         The corners in window coordinates (pixels, y up, origin at the lower-left corner of the
         viewport), either winding. The driver snaps them to its sub-pixel grid (1/256 pixel
-        in llvmpipe, :data:`SUBPIXEL_BITS`); choose multiples of 1/256 for an exact comparison.
+        in llvmpipe, :data:`cgtutor.gl.core.SUBPIXEL_BITS`); choose multiples of 1/256 for an
+        exact comparison.
     width, height : int
         The viewport size in pixels, 1 to :data:`MAX_VIEWPORT`.
 
@@ -462,8 +209,8 @@ def render_coverage(vertices: npt.ArrayLike, width: int, height: int) -> npt.NDA
     >>> int(render_coverage([(0, 0), (5, 0), (5, 5)], 8, 8).sum())  # doctest: +SKIP
     15
     """
-    width, height = _check_size(width, height)
-    tri = _as_triangles(vertices, "vertices")
+    width, height = check_size(width, height)
+    tri = as_triangles(vertices, "vertices")
     if tri.shape[0] != 1:
         raise DomainError("render_coverage draws one triangle: give vertices of shape (3, 2).")
     image = _rasterize(
@@ -513,8 +260,8 @@ def render_count_overlaps(
     >>> int(render_count_overlaps(fan, 5, 5).max())  # doctest: +SKIP
     1
     """
-    width, height = _check_size(width, height)
-    tris = _as_triangles(triangles)
+    width, height = check_size(width, height)
+    tris = as_triangles(triangles)
     image = _rasterize(
         tris,
         None,
@@ -574,10 +321,10 @@ def render_texcoords(
     >>> img.uv[0, 0].tolist()  # centre (0.5, 0.5): λ_b = λ_c = 1/8  # doctest: +SKIP
     [0.125, 0.125]
     """
-    width, height = _check_size(width, height)
-    tri = _as_triangles(_points([a, b, c], "corners a, b, c"), "corners a, b, c")
+    width, height = check_size(width, height)
+    tri = as_triangles(_points([a, b, c], "corners a, b, c"), "corners a, b, c")
     names = "texture coordinates uv_a, uv_b, uv_c"
-    uv = _as_triangles(_points([uv_a, uv_b, uv_c], names), names)
+    uv = as_triangles(_points([uv_a, uv_b, uv_c], names), names)
     image = _rasterize(
         tri,
         uv,
@@ -596,11 +343,6 @@ def render_texcoords(
 # ----------------------------------------------------------------------------------------------
 # Sampling
 
-_FULLSCREEN_VS = """
-#version 330
-in vec2 in_pos;
-void main() { gl_Position = vec4(in_pos, 0.0, 1.0); }
-"""
 
 _SAMPLE_FS = """
 #version 330
@@ -613,14 +355,6 @@ void main() {
     colour = textureLod(tex, st, 0.0);
 }
 """
-
-
-def _gl_enum(value: object, table: dict[str, int], what: str) -> int:
-    key = str(value)
-    if key not in table:
-        names = ", ".join(table)
-        raise DomainError(f"Unknown {what} {value!r}: use one of {names}.")
-    return table[key]
 
 
 def sample_texture(
@@ -693,9 +427,9 @@ def sample_texture(
     s_arr, t_arr = np.broadcast_arrays(np.asarray(s, dtype=np.float64), np.asarray(t, np.float64))
     if not (np.all(np.isfinite(s_arr)) and np.all(np.isfinite(t_arr))):
         raise DomainError("The texture coordinates s and t must be finite.")
-    mode_s = _gl_enum(wrap_s, GL_WRAP_MODES, "wrap mode")
-    mode_t = _gl_enum(wrap_t, GL_WRAP_MODES, "wrap mode")
-    gl_filter = _gl_enum(filter, GL_FILTERS, "filter")
+    mode_s = gl_enum(wrap_s, GL_WRAP_MODES, "wrap mode")
+    mode_t = gl_enum(wrap_t, GL_WRAP_MODES, "wrap mode")
+    gl_filter = gl_enum(filter, GL_FILTERS, "filter")
     border = np.zeros(4)
     border_values = np.atleast_1d(np.asarray(border_color, dtype=np.float64))
     if border_values.ndim != 1 or not 1 <= border_values.size <= 4:
@@ -715,22 +449,22 @@ def sample_texture(
     coords[:n, 0] = s_arr.ravel()
     coords[:n, 1] = t_arr.ravel()
 
-    with _scratch() as (ctx, objects):
+    with scratch() as (ctx, objects):
         tex = ctx.texture(
             (tw, th), channels, np.ascontiguousarray(texels, np.float32).tobytes(), dtype="f4"
         )
         objects.append(tex)
         tex.filter = (gl_filter, gl_filter)
-        _set_wrap_and_border(tex, mode_s, mode_t, border.tolist())
+        set_wrap_and_border(tex, mode_s, mode_t, border.tolist())
         coord_tex = ctx.texture((row, rows), 2, coords.tobytes(), dtype="f4")
         objects.append(coord_tex)
         coord_tex.filter = (GL_NEAREST, GL_NEAREST)
-        program = ctx.program(vertex_shader=_FULLSCREEN_VS, fragment_shader=_SAMPLE_FS)
+        program = ctx.program(vertex_shader=FULLSCREEN_VS, fragment_shader=_SAMPLE_FS)
         objects.append(program)
-        _set_uniform(program, "tex", 0)
-        _set_uniform(program, "coords", 1)
+        set_uniform(program, "tex", 0)
+        set_uniform(program, "coords", 1)
         vao = full_screen_quad(ctx, objects, program)
-        fbo = _render_target(ctx, objects, row, rows, 4, "f4")
+        fbo = render_target(ctx, objects, row, rows, 4, "f4")
         fbo.clear(0.0, 0.0, 0.0, 0.0)
         tex.use(location=0)
         coord_tex.use(location=1)
@@ -802,7 +536,7 @@ def generate_mipmaps(
     h, w = values.shape
     levels = 1 + max(h, w).bit_length() - 1
     out: list[npt.NDArray[Any]] = []
-    with _scratch() as (ctx, objects):
+    with scratch() as (ctx, objects):
         # moderngl's "f1" is R8 (unsigned normalized); its "u1" would be R8UI (no mip-maps).
         gl_dtype = "f1" if dtype == "u1" else "f4"
         tex = ctx.texture((w, h), 1, np.ascontiguousarray(data).tobytes(), dtype=gl_dtype)
@@ -875,7 +609,7 @@ def render_lod(
         When no OpenGL context can be created.
     """
     w, h = (int(v) for v in texture)
-    px, py = _check_size(*(int(v) for v in quad))
+    px, py = check_size(*(int(v) for v in quad))
     if min(w, h) < 1 or max(w, h) > MAX_VIEWPORT or w & (w - 1) or h & (h - 1):
         raise DomainError(
             f"The texture sides must be powers of two up to {MAX_VIEWPORT}, not {w} × {h}."
@@ -887,7 +621,7 @@ def render_lod(
         dtype=np.float32,
     )
     values = []
-    with _scratch() as (ctx, objects):
+    with scratch() as (ctx, objects):
         tex = ctx.texture((w, h), 1, np.zeros((h, w), np.float32).tobytes(), dtype="f4")
         objects.append(tex)
         tex.build_mipmaps(base=0, max_level=levels - 1)
@@ -896,12 +630,12 @@ def render_lod(
             tex.write(np.full((lh, lw), float(d), np.float32).tobytes(), level=d)
         program = ctx.program(vertex_shader=_LOD_VS, fragment_shader=_LOD_FS)
         objects.append(program)
-        _set_uniform(program, "tex", 0)
+        set_uniform(program, "tex", 0)
         vbo = ctx.buffer(quad_data.tobytes())
         objects.append(vbo)
         vao = ctx.vertex_array(program, [(vbo, "2f 2f", "in_pos", "in_uv")])
         objects.append(vao)
-        fbo = _render_target(ctx, objects, px, py, 4, "f4")
+        fbo = render_target(ctx, objects, px, py, 4, "f4")
         tex.use(location=0)
         for min_filter in (GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR_MIPMAP_LINEAR):
             tex.filter = (min_filter, GL_LINEAR)

@@ -28,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from cgtutor.errors import DomainError
-from cgtutor.gl import render as _gl
+from cgtutor.gl import core as _gl
 from cgtutor.records import Record
 
 __all__ = [
@@ -141,13 +141,13 @@ def _draw(
     dtype: Literal["f1", "f4"],
     uniforms: dict[str, Any] | None = None,
 ) -> npt.NDArray[Any]:
-    width, height = _gl._check_size(width, height)
-    tri = _gl._as_triangles(triangle, "corners")
+    width, height = _gl.check_size(width, height)
+    tri = _gl.as_triangles(triangle, "corners")
     if tri.shape[0] != 1:
         raise DomainError("Give one triangle of shape (3, 2).")
     ndc = tri[0] * (2.0 / np.array([width, height], dtype=np.float64)) - 1.0
     data = np.concatenate([ndc, attrs], axis=1).astype(np.float32)
-    with _gl._scratch() as (ctx, objects):
+    with _gl.scratch() as (ctx, objects):
         program = ctx.program(vertex_shader=_VS, fragment_shader=fragment_shader)
         objects.append(program)
         for name, value in (uniforms or {}).items():
@@ -157,7 +157,7 @@ def _draw(
         objects.append(vbo)
         vao = ctx.vertex_array(program, [(vbo, "2f 3f", "in_pos", "in_attr")])
         objects.append(vao)
-        fbo = _gl._render_target(ctx, objects, width, height, 4, dtype)
+        fbo = _gl.render_target(ctx, objects, width, height, 4, dtype)
         fbo.clear(0.0, 0.0, 0.0, 0.0)
         vao.render(ctx.TRIANGLES)
         raw = fbo.read(viewport=(0, 0, width, height), components=4, dtype=dtype, alignment=1)
