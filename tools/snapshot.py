@@ -73,9 +73,23 @@ class Recorder:
         self.work = work
         self.n = 0
 
-    def record(self, name: str, args: list[str], input: str | None = None) -> tuple[int, str]:
+    def record(
+        self,
+        name: str,
+        args: list[str],
+        input: str | None = None,
+        *,
+        given: dict[str, str] | None = None,
+        secret: bool = False,
+    ) -> tuple[int, str]:
+        """Run ``args`` in the emptied work folder holding the files ``given`` (name → text)
+        and, with ``secret``, the fixed course secret."""
         for p in self.work.iterdir():
             shutil.rmtree(p) if p.is_dir() else p.unlink()
+        for fname, text in (given or {}).items():
+            (self.work / fname).write_text(text, "utf-8")
+        if secret:
+            _write_secret(self.work / "cgtutor-secret")
         code, out, err = run(args, input)
         files = []
         for p in sorted(self.work.rglob("*")):
@@ -90,7 +104,7 @@ class Recorder:
         text = (
             f"args: {json.dumps(shown, ensure_ascii=False)}\ninput: {input!r}\nexit: {code}\n"
             f"--- stdout\n{out}--- stderr\n{err}" + "\n".join(files)
-        )
+        ).replace(str(self.work), "WORK")  # the temporary folder's name differs every run
         safe = "".join(c if c.isalnum() or c in "-_.@#" else "_" for c in name)
         (self.out / f"{safe}.txt").write_text(text, "utf-8")
         self.n += 1
@@ -188,6 +202,16 @@ def main_(argv: list[str] | None = None) -> int:
     return 0
 
 
+#: The course secret of the snapshot's sheet (fixed, so that two runs write the same files).
+SNAPSHOT_SECRET = hashlib.sha256(b"cgtutor snapshot").hexdigest()
+
+
+def _write_secret(path: Path) -> None:
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+    with os.fdopen(fd, "w", encoding="utf-8") as f:
+        f.write(f'secret = "{SNAPSHOT_SECRET}"\n')
+
+
 def files(rec: Recorder, root: Path) -> None:
     roster = "student,name\nanna,Anna\nbob,Bob\n"
     kinds = ",".join(f"{k}:1" for k in KINDS)
@@ -199,6 +223,8 @@ def files(rec: Recorder, root: Path) -> None:
         for p in list(rec.work.iterdir()):
             shutil.rmtree(p) if p.is_dir() else p.unlink()
         (rec.work / "roster.csv").write_text(roster, "utf-8")
+        # A fixed course secret (else every run derives other variants from a new random one).
+        _write_secret(rec.work / "cgtutor-secret")
         code, _, err = run(
             [
                 "sheet",
@@ -220,6 +246,7 @@ def files(rec: Recorder, root: Path) -> None:
         sheet_text = (rec.work / "week.toml").read_text("utf-8")
         (rec.work / "keep").mkdir()
         (rec.work / "keep" / "week.toml").write_text(sheet_text, "utf-8")
+        _write_secret(rec.work / "keep" / "cgtutor-secret")
         for p in list(rec.work.iterdir()):
             if p.name != "keep":
                 shutil.rmtree(p) if p.is_dir() else p.unlink()
@@ -243,7 +270,8 @@ def files(rec: Recorder, root: Path) -> None:
         parts = [f"args: {json.dumps(rec_args)}\nexit: {code}\n--- stdout\n{out}--- stderr\n{err}"]
         for p in sorted(rec.work.rglob("*")):
             if p.is_file() and not (
-                p.parent == saved and p.name in ("week.toml", "answers.csv", "answers.jsonl")
+                p.parent == saved
+                and p.name in ("week.toml", "answers.csv", "answers.jsonl", "cgtutor-secret")
             ):
                 parts.append(
                     f"--- file {p.relative_to(rec.work)}\n"
@@ -255,7 +283,6 @@ def files(rec: Recorder, root: Path) -> None:
     # The sheet command itself, with everything it writes.
     for p in list(rec.work.iterdir()):
         shutil.rmtree(p) if p.is_dir() else p.unlink()
-    (rec.work / "roster.csv").write_text(roster, "utf-8")
     rec.record(
         "sheet-roster",
         [
@@ -273,9 +300,13 @@ def files(rec: Recorder, root: Path) -> None:
             "--solution-lang",
             "en",
         ],
+        given={"roster.csv": roster},
+        secret=True,
     )
     rec.record(
-        "sheet-plain", ["sheet", "--kind", kinds, "--seed", "5", "-o", "plain.toml", "--lang", "en"]
+        "sheet-plain",
+        ["sheet", "--kind", kinds, "--seed", "5", "-o", "plain.toml", "--lang", "en"],
+        secret=True,
     )
     for fmt in ("markdown", "latex", "moodle-xml", "gift", "json"):
         for lang in ("de", "en"):
