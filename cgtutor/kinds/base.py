@@ -25,7 +25,7 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -502,9 +502,7 @@ class Kind:
             now = next(x for x in self.steps(params, out) if x.name == st.name)
             tol = now.expected.tolerance
             for target in (now.expected.values, now.key):
-                if len(own) == len(target) and all(
-                    tol.accepts_number(g, t) for g, t in zip(own, target, strict=True)
-                ):
+                if same_values(own, target, tol):
                     own = [Fraction(t) for t in target]
                     break
             out[st.name] = own
@@ -634,6 +632,36 @@ def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Toleran
     return len(given) == len(target) and all(
         tol.accepts(g, t) for g, t in zip(given, target, strict=True)
     )
+
+
+def same_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
+    """True when ``a`` and ``b`` have the same length and ``tol`` accepts every component of
+    ``a`` as the one of ``b`` (``b`` is the reference: a relative band is taken around it).
+    The one tolerance-aware equality of answer vectors (misconceptions, keys, null answers)."""
+    return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+
+def step_mistakes(
+    exp: Expected, key: Sequence[Number], raw: Iterable[tuple[str, Sequence[Number]]]
+) -> tuple[Misconception, ...]:
+    """A step's named mistakes that an answer can show, in order, their values as given.
+
+    Dropped: a candidate of another length than the step's answer, and one that the step's
+    tolerance accepts as the key, as the step's expected value (the student's own
+    follow-through value) or as all zeros. The last is decided with the tolerance, not
+    exactly: a mistake whose answer cannot be told from zeros to the asked precision is
+    never named (an answer of zeros is graded as all-zero first, :func:`grade_step`)."""
+    tol = exp.tolerance
+    n = len(exp.values)
+    out = []
+    for code, vals in raw:
+        vs = tuple(vals)
+        if len(vs) != n or same_values(vs, key, tol) or same_values(vs, exp.values, tol):
+            continue
+        if same_values(vs, [0] * n, tol):
+            continue
+        out.append(Misconception(code, vs))
+    return tuple(out)
 
 
 def grade_values(
@@ -964,13 +992,11 @@ def distinct_misconceptions(
     about the mistake (its answer would pass, or could not be told from another mistake).
     """
     tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
     seen: list[tuple[Number, ...]] = [z.values for z in nulls]
     for mis in wrong:
-        if same(mis.values, exp.values) or any(same(mis.values, o) for o in seen):
+        if same_values(mis.values, exp.values, tol) or any(
+            same_values(mis.values, o, tol) for o in seen
+        ):
             return False
         seen.append(mis.values)
     return True
@@ -980,12 +1006,4 @@ def keep_distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconc
     """The misconceptions, in order, without those whose answer the key's tolerance accepts
     as correct (such a mistake cannot be seen in an answer). Mistakes that give the same
     answer are all kept: grading names every one of them as a candidate."""
-    tol = exp.tolerance
-    return [
-        m
-        for m in wrong
-        if not (
-            len(m.values) == len(exp.values)
-            and all(tol.accepts_number(x, y) for x, y in zip(m.values, exp.values, strict=True))
-        )
-    ]
+    return [m for m in wrong if not same_values(m.values, exp.values, exp.tolerance)]

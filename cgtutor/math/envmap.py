@@ -32,6 +32,7 @@ from fractions import Fraction
 from typing import TypeAlias
 
 from cgtutor.errors import DomainError
+from cgtutor.math.rational import rational_sqrt
 
 __all__ = [
     "CUBE_TABLE",
@@ -104,21 +105,6 @@ def dot(a: Sequence[Fraction], b: Sequence[Fraction]) -> Fraction:
     return sum((Fraction(x) * Fraction(y) for x, y in zip(a, b, strict=True)), Fraction(0))
 
 
-def rational_sqrt(q: Fraction) -> Fraction | None:
-    """√q when it is rational, else None (q ≥ 0).
-
-    >>> rational_sqrt(Fraction(9, 4)), rational_sqrt(Fraction(2))
-    (Fraction(3, 2), None)
-    """
-    q = Fraction(q)
-    if q < 0:
-        raise DomainError("A square root of a negative number.")
-    a, b = math.isqrt(q.numerator), math.isqrt(q.denominator)
-    if a * a == q.numerator and b * b == q.denominator:
-        return Fraction(a, b)
-    return None
-
-
 def sqrt_number(q: Fraction) -> Number:
     """√q exactly when rational, else the float nearest to it (computed from an integer square
     root to :data:`SQRT_DIGITS` digits, so the float is correctly rounded).
@@ -126,6 +112,8 @@ def sqrt_number(q: Fraction) -> Number:
     >>> sqrt_number(Fraction(25, 16)), sqrt_number(Fraction(2))
     (Fraction(5, 4), 1.4142135623730951)
     """
+    if q < 0:
+        raise DomainError("A square root of a negative number.")
     exact = rational_sqrt(q)
     if exact is not None:
         return exact

@@ -38,6 +38,7 @@ from collections.abc import Sequence
 from fractions import Fraction
 
 from cgtutor.errors import DegenerateTriangleError, DomainError, ZeroVectorError
+from cgtutor.math.rational import rational_sqrt
 from cgtutor.records import Record
 
 __all__ = [
@@ -191,13 +192,6 @@ def scanline_interpolate(
 # -- square roots, rounded once ----------------------------------------------------------------
 
 
-def _rational_sqrt(r: Fraction) -> Fraction | None:
-    """√r when it is rational, else None."""
-    p, q = r.numerator, r.denominator
-    sp, sq = math.isqrt(p), math.isqrt(q)
-    return Fraction(sp, sq) if sp * sp == p and sq * sq == q else None
-
-
 def sqrt_float(r: Fraction) -> float:
     """The correctly rounded float64 of √r for a rational r ≥ 0.
 
@@ -230,7 +224,7 @@ class Surd(Record):
 
     def value(self) -> Number:
         """A Fraction when √rad is rational, else the correctly rounded float."""
-        root = _rational_sqrt(self.rad)
+        root = rational_sqrt(self.rad)
         if root is not None:
             return self.coef * root
         if self.coef == 0:

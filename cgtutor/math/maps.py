@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cgtutor.errors import DomainError
+from cgtutor.math.rational import rational_sqrt
 from cgtutor.math.texture import Wrap, linear_texels_exact, nearest_texel_exact
 from cgtutor.records import Record
 
@@ -68,18 +69,6 @@ class Differences(StrEnum):
 # --------------------------------------------------------------------------------------------
 # Square roots, correctly rounded
 # --------------------------------------------------------------------------------------------
-
-
-def rational_sqrt(q: Fraction) -> Fraction | None:
-    """√q when q ≥ 0 is the square of a rational, else None.
-
-    >>> rational_sqrt(Fraction(9, 4)), rational_sqrt(Fraction(2))
-    (Fraction(3, 2), None)
-    """
-    if q < 0:
-        return None
-    a, b = math.isqrt(q.numerator), math.isqrt(q.denominator)
-    return Fraction(a, b) if a * a == q.numerator and b * b == q.denominator else None
 
 
 def sqrt_ratio(p: Fraction | int, q: Fraction | int) -> Number:

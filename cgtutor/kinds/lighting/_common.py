@@ -52,6 +52,7 @@ from cgtutor.kinds.base import (
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import lighting
 from cgtutor.math.lighting import Backface, SpecularModel
+from cgtutor.math.rational import rational_sqrt
 from cgtutor.records import Record
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -825,16 +826,8 @@ def copied_inputs(sc: Scene) -> list[Misconception]:
 MAX_GENERATED_EXACT = 24
 
 
-def _isqrt_exact(q: Fraction) -> Fraction | None:
-    """√q when q is the square of a fraction, else None."""
-    if q < 0:
-        return None
-    a, b = math.isqrt(q.numerator), math.isqrt(q.denominator)
-    return Fraction(a, b) if a * a == q.numerator and b * b == q.denominator else None
-
-
 def _runit(v: Sequence[Fraction]) -> tuple[Fraction, ...] | None:
-    n = _isqrt_exact(frac_dot(v, v))
+    n = rational_sqrt(frac_dot(v, v))
     if not n:
         return None
     return tuple(c / n for c in v)
@@ -1603,7 +1596,7 @@ def x_div(a: X, b: X) -> X:
 def x_sqrt(q: X) -> X:
     """√q (q ≥ 0): exact where q is the square of a fraction."""
     if isinstance(q, Fraction):
-        r = _isqrt_exact(q)
+        r = rational_sqrt(q)
         if r is not None:
             return r
     return _SCTX.sqrt(_xd(q))

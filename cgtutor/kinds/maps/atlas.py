@@ -50,6 +50,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, paren, point_text
@@ -272,22 +273,6 @@ def _raw_misconceptions(ex: _Ex) -> list[Misconception]:
     return out
 
 
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(values))
-        for code, values in wrong
-        if not same(values, key) and not same(values, exp.values)
-        and not same(values, [0] * len(values))
-    )  # fmt: skip
-
-
 class AtlasKind(Kind):
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
         _gl_compare(params, lang, out)
@@ -442,13 +427,13 @@ class AtlasKind(Kind):
             out.append(
                 TutorStep(
                     name=name, title_de=STEP_TITLES[name][0], title_en=STEP_TITLES[name][1],
-                    expected=exp, key=key, mistakes=_step_mistakes(exp, key, plan.wrong[name]),
+                    expected=exp, key=key, mistakes=step_mistakes(exp, key, plan.wrong[name]),
                     after=STEP_AFTER[name],
                 )
             )  # fmt: skip
         full, wrong = self.solve(params)
         exp = _expected_of(ex, ex.names(), plan.answer(ex))
-        final = _step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
+        final = step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
         out.append(
             TutorStep(
                 name="answer", title_de=STEP_TITLES["answer"][0], title_en=STEP_TITLES["answer"][1],

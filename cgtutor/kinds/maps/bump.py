@@ -58,6 +58,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, paren, point_text
@@ -366,15 +367,9 @@ def _separated(exp: Expected, answers: Sequence[Sequence[Number]]) -> bool:
 
 def _clean(
     key: Sequence[Number], exp: Expected, mis: Sequence[Misconception]
-) -> list[Misconception]:
-    """Step mistakes an answer can show: not the key, not what the step expects, not all zeros."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return [m for m in mis if len(m.values) == len(exp.values) and not same(m.values, key)
-            and not same(m.values, exp.values) and not all(v == 0 for v in m.values)]  # fmt: skip
+) -> tuple[Misconception, ...]:
+    """Step mistakes an answer can show (:func:`~cgtutor.kinds.base.step_mistakes`)."""
+    return step_mistakes(exp, key, [(m.code, m.values) for m in mis])
 
 
 def _json(x: Fraction) -> int | str:

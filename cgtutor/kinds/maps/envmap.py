@@ -50,6 +50,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, point_text
@@ -603,14 +604,14 @@ class EnvmapKind(Kind):
                     title_en=STEP_TITLES[name][1],
                     expected=exp,
                     key=key,
-                    mistakes=_step_mistakes(exp, key, plan.wrong.get(name, [])),
+                    mistakes=step_mistakes(exp, key, plan.wrong.get(name, [])),
                     after=("R", "m") if name == "st" and not ex.cube else STEP_AFTER[name],
                 )
             )
         full, wrong = self.solve(params)
         whole = plan.answer(ex)
         exp = _expected_of(ex, _answer_steps(ex), whole)
-        final = _step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
+        final = step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
         out.append(
             TutorStep(
                 name="answer", title_de=STEP_TITLES["answer"][0], title_en=STEP_TITLES["answer"][1],
@@ -893,25 +894,6 @@ def _cube_table(lang: str) -> Figure:
             de="OpenGL-Tabelle der Cube-Map-Seiten (OpenGL 4.6, Tabelle 8.19)",
             en="OpenGL's table of cube-map faces (OpenGL 4.6, Table 8.19)",
         ),
-    )
-
-
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    """A step's mistakes an answer can show: off the key and off the student's own
-    follow-through value, and not all zeros (an all-zero answer is named as such first)."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(values))
-        for code, values in wrong
-        if not same(values, key)
-        and not same(values, exp.values)
-        and not same(values, [0] * len(values))
     )
 
 

@@ -54,6 +54,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, point_text
@@ -686,19 +687,10 @@ class LightmapKind(Kind):
         )  # fmt: skip
 
 
-def _clean(key: Expected, exp: Expected, mis: Sequence[Misconception]) -> list[Misconception]:
-    """Step mistakes that an answer can show: not the key, not what the step expects, not all
-    zeros (that is the shared null answer), the first of equal ones kept only once per code."""
-    out = []
-    for m in keep_distinct(key, mis):
-        if len(m.values) != len(exp.values) or all(v == 0 for v in m.values):
-            continue
-        if all(
-            exp.tolerance.accepts_number(x, y) for x, y in zip(m.values, exp.values, strict=True)
-        ):
-            continue
-        out.append(m)
-    return out
+def _clean(key: Expected, exp: Expected, mis: Sequence[Misconception]) -> tuple[Misconception, ...]:
+    """Step mistakes that an answer can show (:func:`~cgtutor.kinds.base.step_mistakes`; the
+    key and the step share the exercise's tolerance)."""
+    return step_mistakes(exp, key.values, [(m.code, m.values) for m in mis])
 
 
 def _rgb(value: Any, exercise: str | None, fld: str) -> list[int | str]:

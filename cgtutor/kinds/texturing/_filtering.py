@@ -10,7 +10,7 @@ from typing import Any
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import Expected, Figure, Misconception, Number
+from cgtutor.kinds.base import Expected, Figure, Number
 from cgtutor.kinds.text import num
 from cgtutor.math.texture import BORDER
 
@@ -64,23 +64,6 @@ def given_values(given: Mapping[str, Sequence[Fraction]] | None, name: str,
         return None
     vals = tuple(Fraction(v) for v in given[name])
     return vals if len(vals) == n else None
-
-
-def step_mistakes(
-    exp: Expected, key: Sequence[Number], raw: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    """A step's named mistakes, without those the tolerance cannot tell from the key or from
-    the step's expected value, and without an all-zero answer (graded as such first)."""
-    tol = exp.tolerance
-    out = []
-    for code, vals in raw:
-        vs = tuple(vals)
-        same_key = all(tol.accepts_number(x, y) for x, y in zip(vs, key, strict=True))
-        same_exp = all(tol.accepts_number(x, y) for x, y in zip(vs, exp.values, strict=True))
-        if same_key or same_exp or all(v == 0 for v in vs):
-            continue
-        out.append(Misconception(code, vs))
-    return tuple(out)
 
 
 def clearly_distinct(exp: Expected, answers: Sequence[Sequence[Number]]) -> bool:

@@ -57,6 +57,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, paren
@@ -66,7 +67,6 @@ from cgtutor.kinds.texturing._filtering import (
     texture_rows,
 )
 from cgtutor.kinds.texturing._filtering import given_values as _steps_given
-from cgtutor.kinds.texturing._filtering import step_mistakes as _step_mistakes
 from cgtutor.kinds.texturing._filtering import texture_figure as _texture_figure
 from cgtutor.math import filtering as flt
 from cgtutor.math.texture import BORDER, Wrap, wrap_coord_exact, wrap_index_exact
@@ -374,7 +374,7 @@ class BilinearKind(Kind):
         st_uv = TutorStep(
             name="uv", title_de="u = s·W − ½ und v = t·H − ½",
             title_en="u = s·W − ½ and v = t·H − ½", expected=exp_uv, key=u_key,
-            mistakes=_step_mistakes(exp_uv, u_key, raw_uv),
+            mistakes=step_mistakes(exp_uv, u_key, raw_uv),
         )  # fmt: skip
         # ij
         ia = _axis(uv[0], p.w, p.mode)
@@ -402,7 +402,7 @@ class BilinearKind(Kind):
             name="ij", title_de="Die vier Texel: i0, i1 (Spalten) und j0, j1 (Zeilen) nach dem "
             "Wrap-Modus", title_en="The four texels: i0, i1 (columns) and j0, j1 (rows) after "
             "the wrap mode", expected=exp_ij, key=ij_key,
-            mistakes=_step_mistakes(exp_ij, ij_key, raw_ij), after=("uv",),
+            mistakes=step_mistakes(exp_ij, ij_key, raw_ij), after=("uv",),
         )  # fmt: skip
         # ab
         ab_exp = (ia[2], ja[2])
@@ -416,7 +416,7 @@ class BilinearKind(Kind):
         ]  # fmt: skip
         st_ab = TutorStep(
             name="ab", title_de="Die Gewichte α und β", title_en="The weights α and β",
-            expected=exp_ab, key=ab_key, mistakes=_step_mistakes(exp_ab, ab_key, raw_ab),
+            expected=exp_ab, key=ab_key, mistakes=step_mistakes(exp_ab, ab_key, raw_ab),
             after=("uv",),
         )  # fmt: skip
         # tau
@@ -434,7 +434,7 @@ class BilinearKind(Kind):
         st_tau = TutorStep(
             name="tau", title_de="Der Wert τ: die vier Texel gewichtet gemischt",
             title_en="The value τ: the four texels blended by their weights",
-            expected=exp_tau, key=tau_key, mistakes=_step_mistakes(exp_tau, tau_key, raw_tau),
+            expected=exp_tau, key=tau_key, mistakes=step_mistakes(exp_tau, tau_key, raw_tau),
             after=("ij", "ab"),
         )  # fmt: skip
         # answer
@@ -444,7 +444,7 @@ class BilinearKind(Kind):
         raw_all = [(m.code, m.values) for m in self.misconceptions(params)]
         st_all = TutorStep(
             name="answer", title_de="Die ganze Antwort", title_en="The whole answer",
-            expected=exp_all, key=key, mistakes=_step_mistakes(exp_all, key, raw_all),
+            expected=exp_all, key=key, mistakes=step_mistakes(exp_all, key, raw_all),
             after=("ij", "ab", "tau"),
         )  # fmt: skip
         return (st_uv, st_ij, st_ab, st_tau, st_all)

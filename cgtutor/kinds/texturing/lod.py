@@ -60,6 +60,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, point_text
@@ -207,26 +208,6 @@ def _good_generated(rho: Fraction, q: int) -> bool:
     frac = lam - math.floor(lam)
     m = GEN_FRACTION_MARGIN
     return GEN_LAMBDA_MIN < lam < q - 1 and m < frac < 1 - m and abs(frac - 0.5) > m
-
-
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    """A step's named mistakes that an answer can show: not within the tolerance of the key
-    or of the student's own follow-through value, and not all zeros to the asked precision (an
-    answer written as all zeros is named as such first)."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(values))
-        for code, values in wrong
-        if not same(values, key)
-        and not same(values, exp.values)
-        and not same(values, [0] * len(values))
-    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -458,7 +439,7 @@ class LodKind(Kind):
             out.append(
                 TutorStep(
                     name=name, title_de=de, title_en=en, expected=exp, key=kv,
-                    mistakes=_step_mistakes(exp, kv, mistakes), after=after,
+                    mistakes=step_mistakes(exp, kv, mistakes), after=after,
                 )
             )  # fmt: skip
         full = self.expected(params)
@@ -481,7 +462,7 @@ class LodKind(Kind):
             TutorStep(
                 name="answer", title_de="Ergebnis: ρ; λ; d; d₁; d₂; w",
                 title_en="Result: ρ, λ, d, d₁, d₂, w", expected=exp, key=right,
-                mistakes=_step_mistakes(exp, right, final),
+                mistakes=step_mistakes(exp, right, final),
                 after=("rho", "lam", "d", "d12", "w"),
             )
         )  # fmt: skip

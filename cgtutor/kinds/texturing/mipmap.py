@@ -71,6 +71,8 @@ from cgtutor.kinds.base import (
     Verdict,
     credit_share,
     distinct_misconceptions,
+    same_values,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num
@@ -334,25 +336,6 @@ def _level_mistakes(
         out.append(("levels-not-rounded", _flatten([box])))
         out.append(("other-rounding", _flatten([_round_grid(box, _other_rounding(rounding))])))
     return out
-
-
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    """A step's named mistakes that an answer can show: not the key, not the student's own
-    follow-through value, not all zeros (an all-zero answer is named as such first)."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(values))
-        for code, values in wrong
-        if not same(values, key)
-        and not same(values, exp.values)
-        and not same(values, [0] * len(values))
-    )
 
 
 def _fractions_in_first_level(params: Mapping[str, Any]) -> int:
@@ -669,8 +652,7 @@ class MipmapKind(Kind):
         tol = exp.tolerance
         out: list[Misconception] = []
         for code, values in _solve(_key(params))[1]:
-            same = all(tol.accepts_number(m, t) for m, t in zip(values, exp.values, strict=True))
-            if not same:
+            if not same_values(values, exp.values, tol):
                 out.append(Misconception(code, values))
         return out
 
@@ -793,7 +775,7 @@ class MipmapKind(Kind):
                     title_en=f"Level {d} ({m}×{m}) from level {d - 1}",
                     expected=exp,
                     key=key,
-                    mistakes=_step_mistakes(exp, key, _level_mistakes(prev, pyr[0], d, rounding)),
+                    mistakes=step_mistakes(exp, key, _level_mistakes(prev, pyr[0], d, rounding)),
                     after=(f"L{d - 1}",) if d > d0 else (),
                 )
             )
@@ -821,7 +803,7 @@ class MipmapKind(Kind):
                 title_en=f"Result: {_word(levels, 'en')} {_levels_text(levels, 'en')}",
                 expected=exp,
                 key=full.values,
-                mistakes=_step_mistakes(exp, full.values, final),
+                mistakes=step_mistakes(exp, full.values, final),
                 after=tuple(f"L{d}" for d in levels),
             )
         )

@@ -53,6 +53,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, paren
@@ -63,7 +64,6 @@ from cgtutor.kinds.texturing._filtering import (
     texture_figure,
     texture_rows,
 )
-from cgtutor.kinds.texturing._filtering import step_mistakes as _step_mistakes
 from cgtutor.math import filtering as flt
 from cgtutor.math.texture import Wrap, wrap_index_exact
 
@@ -313,7 +313,7 @@ class TrilinearKind(Kind):
         st_lev = TutorStep(
             name="lev", title_de="Die Stufen d0 = ⌊λ⌋, d1 = d0 + 1 und das Gewicht f = λ − ⌊λ⌋",
             title_en="The levels d0 = ⌊λ⌋, d1 = d0 + 1 and the weight f = λ − ⌊λ⌋",
-            expected=exp_lev, key=lev_key, mistakes=_step_mistakes(exp_lev, lev_key, raw_lev),
+            expected=exp_lev, key=lev_key, mistakes=step_mistakes(exp_lev, lev_key, raw_lev),
         )  # fmt: skip
         glev = given_values(given, "lev", 3)
         d0 = glev[0] if glev and _level_ok(p, glev[0]) else key[0]
@@ -328,7 +328,7 @@ class TrilinearKind(Kind):
                 name=name,
                 title_de=f"{name}: GL_LINEAR auf Stufe {'d0' if k == 3 else 'd1'}",
                 title_en=f"{name}: GL_LINEAR on level {'d0' if k == 3 else 'd1'}",
-                expected=e, key=(key[k],), mistakes=_step_mistakes(e, (key[k],), raw),
+                expected=e, key=(key[k],), mistakes=step_mistakes(e, (key[k],), raw),
                 after=("lev",),
             ))  # fmt: skip
         g0 = given_values(given, "v0", 1)
@@ -341,7 +341,7 @@ class TrilinearKind(Kind):
         out.append(TutorStep(
             name="answer", title_de="Die Mischung v = v0 + f·(v1 − v0): die ganze Antwort",
             title_en="The blend v = v0 + f·(v1 − v0): the whole answer", expected=exp_all,
-            key=key, mistakes=_step_mistakes(exp_all, key, raw_all), after=("lev", "v0", "v1"),
+            key=key, mistakes=step_mistakes(exp_all, key, raw_all), after=("lev", "v0", "v1"),
         ))  # fmt: skip
         return tuple(out)
 

@@ -52,6 +52,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num
@@ -247,23 +248,9 @@ def _ceil_of(sp: Fraction, w: int, m: Wrap) -> int:
     return min(max(math.ceil(sp * w), 0), w - 1)
 
 
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    """A step's named mistakes that an answer can show: not the key, not the student's own
-    follow-through value, not all zeros (an all-zero answer is named as such first)."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(Fraction(v) for v in values))
-        for code, values in wrong
-        if not same(values, key)
-        and not same(values, exp.values)
-        and not same(values, [0] * len(values))
-    )
+def _exact(wrong: Sequence[tuple[str, Sequence[Number]]]) -> list[tuple[str, tuple[Fraction, ...]]]:
+    """The candidates with their values as Fractions (texel indices are computed as ints)."""
+    return [(code, tuple(Fraction(v) for v in values)) for code, values in wrong]
 
 
 def _mode_name(m: Wrap) -> str:
@@ -436,7 +423,7 @@ class WrapKind(Kind):
                         title_en=f"{name}: the wrapped coordinate s' of each s",
                         expected=sp_exp,
                         key=right_sp,
-                        mistakes=_step_mistakes(sp_exp, right_sp, sp_wrong),
+                        mistakes=step_mistakes(sp_exp, right_sp, _exact(sp_wrong)),
                     )
                 )
                 own = g.get(f"{sid}_s")
@@ -467,7 +454,7 @@ class WrapKind(Kind):
                     title_en=f"{name}: the texel (or the border) of each s",
                     expected=idx_exp,
                     key=right_idx,
-                    mistakes=_step_mistakes(idx_exp, right_idx, idx_wrong),
+                    mistakes=step_mistakes(idx_exp, right_idx, _exact(idx_wrong)),
                     after=after,
                 )
             )
@@ -490,7 +477,7 @@ class WrapKind(Kind):
                 title_en="Result: one row per mode",
                 expected=exp,
                 key=full.values,
-                mistakes=_step_mistakes(exp, full.values, final),
+                mistakes=step_mistakes(exp, full.values, _exact(final)),
                 after=tuple(st.name for st in out if st.name.endswith("_i")),
             )
         )
