@@ -35,10 +35,10 @@ from cgtutor.answers import (
     Answer,
     Scalar,
     Tolerance,
-    canonical_text,
     parse_answer,
 )
 from cgtutor.errors import AnswerFormatError, CgtutorError
+from cgtutor.kinds.text import LAYOUTS, answer_text
 from cgtutor.records import Record
 
 if TYPE_CHECKING:
@@ -145,6 +145,11 @@ class Expected(Record):
     lengths when the answer is a matrix (or a list of levels); ``tolerance`` is the accepted
     precision (exact integers use :meth:`Tolerance.absolute` ``(0)``); ``choices`` is set for
     multiple-choice answers (then ``values`` holds the index of the right option).
+
+    The answer's written shape is data: ``formats`` names each component's format (a name
+    of :data:`cgtutor.kinds.text.COMPONENT_FORMATS`: ``number``, ``whole``, ``index``, a
+    kind's words; None or a shorter tuple: ``number`` for the rest) and ``layout`` how the
+    components are joined (:data:`cgtutor.kinds.text.LAYOUTS`).
     """
 
     values: tuple[Number, ...]
@@ -157,10 +162,14 @@ class Expected(Record):
     #: carries into the next (lod's ρ → λ → levels, a mip-map's levels) or parts belong
     #: together (wrap's rows). None: every component is a part of its own.
     parts: tuple[tuple[int, ...], ...] | None = None
+    formats: tuple[str, ...] | None = None
+    layout: str = "list"
 
     def __post_init__(self) -> None:
         if len(self.values) != len(self.labels):
             raise ValueError("Expected: values and labels differ in length")
+        if self.layout not in LAYOUTS:
+            raise ValueError(f"Expected: unknown layout {self.layout!r}")
 
     def part_of(self) -> tuple[int, ...]:
         """The part index of every component."""
@@ -182,7 +191,7 @@ class Expected(Record):
         if self.choices is not None:
             return self.choices[int(values[0])]
         places = self.tolerance.canonical_places()
-        return canonical_text(values, lang=lang, places=places, rows=self.rows)
+        return answer_text(values, self.formats, self.layout, self.rows, places, lang)
 
 
 class Misconception(Record):

@@ -1,4 +1,7 @@
-"""Numbers and points as the kinds write them in statements and worked solutions.
+"""Numbers and points as the kinds write them in statements and worked solutions, and the
+answer's shape as data: how each component of a key is written (:data:`COMPONENT_FORMATS`,
+named in :attr:`~cgtutor.kinds.base.Expected.formats`) and how the components are joined
+(:data:`LAYOUTS`, :attr:`~cgtutor.kinds.base.Expected.layout`).
 
 German uses the decimal comma, so the components of a point are separated by ``;``
 (``(0,5; 1)``); English writes ``(0.5, 1)``. Exact numbers are written in full when they
@@ -7,10 +10,11 @@ terminate, else as ``p/q``; ``places`` rounds (floats, or a fixed number of plac
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from fractions import Fraction
 
-from cgtutor.answers import format_number
+from cgtutor.answers import canonical_text, format_number
+from cgtutor.math.texture import BORDER
 
 
 def num(x: Fraction | float | int, lang: str, places: int | None = None) -> str:
@@ -29,3 +33,93 @@ def point_text(p: Sequence[Fraction | float | int], lang: str, places: int | Non
     """``(0,5; 1)`` in German (the comma is the decimal comma), ``(0.5, 1)`` in English."""
     sep = "; " if lang == "de" else ", "
     return "(" + sep.join(num(c, lang, places) for c in p) + ")"
+
+
+# -- the answer's shape ----------------------------------------------------------------------
+
+#: The word written for the border colour's index (BORDER, −1) in keys.
+BORDER_TEXT = {"de": "Rand", "en": "border"}
+
+
+def index_text(i: int, lang: str) -> str:
+    """A texel index, or the border word."""
+    return BORDER_TEXT["de" if lang == "de" else "en"] if i == BORDER else str(i)
+
+
+#: How one component is written: (value, the key's places, language) → text.
+ComponentWriter = Callable[[Fraction | float | int, int | None, str], str]
+
+
+def _number(v: Fraction | float | int, places: int | None, lang: str) -> str:
+    return format_number(v, places, lang)
+
+
+def _whole(v: Fraction | float | int, places: int | None, lang: str) -> str:
+    x = Fraction(v)
+    return format_number(x, None if x.denominator == 1 else places, lang)
+
+
+def _index(v: Fraction | float | int, places: int | None, lang: str) -> str:
+    return (
+        index_text(int(v), lang) if Fraction(v).denominator == 1 else format_number(v, places, lang)
+    )
+
+
+#: The component formats by name: ``number`` (to the key's places), ``whole`` (a whole number
+#: without decimals, any other to the places: levels, texel indices), ``index`` (a texel index,
+#: the border's −1 as the word ``Rand``/``border``). A kind adds its own words with
+#: :func:`register_format` (``face`` in envmap, ``colour`` in texture-mapping).
+COMPONENT_FORMATS: dict[str, ComponentWriter] = {
+    "number": _number,
+    "whole": _whole,
+    "index": _index,
+}
+
+#: How the components are joined: ``list`` (the grammar's canonical text: ``", "`` or, in
+#: German, ``"; "``; with two or more rows, a row's components by spaces and rows by ``"; "``),
+#: ``rows`` (spaces within a row, ``"; "`` between rows; no rows: one row), ``pictures``
+#: (spaces within a row, `` / `` between rows, top row first; no rows: one row).
+LAYOUTS = ("list", "rows", "pictures")
+
+
+def register_format(name: str, writer: ComponentWriter) -> None:
+    """Add a component format (a kind's words); a name is given once."""
+    if COMPONENT_FORMATS.get(name, writer) is not writer:
+        raise ValueError(f"the component format {name!r} exists already")
+    COMPONENT_FORMATS[name] = writer
+
+
+def _in_rows(words: Sequence[str], rows: Sequence[int]) -> list[str]:
+    out, k = [], 0
+    for r in rows:
+        out.append(" ".join(words[k : k + r]))
+        k += r
+    return out
+
+
+def answer_text(
+    values: Sequence[Fraction | float | int],
+    formats: Sequence[str] | None,
+    layout: str,
+    rows: Sequence[int] | None,
+    places: int | None,
+    lang: str,
+) -> str:
+    """The text of an answer's ``values``: each component in its format (``formats[k]``;
+    ``number`` where none is named), joined as ``layout`` says (:data:`LAYOUTS`)."""
+    if formats is None and layout == "list":
+        return canonical_text(values, lang=lang, places=places, rows=rows)
+    fmts = formats or ()
+    words = [
+        COMPONENT_FORMATS[fmts[k] if k < len(fmts) else "number"](v, places, lang)
+        for k, v in enumerate(values)
+    ]
+    if layout == "rows":
+        return "; ".join(_in_rows(words, rows or (len(words),)))
+    if layout == "pictures":
+        if not rows or sum(rows) != len(words):
+            return " ".join(words)
+        return " / ".join(_in_rows(words, rows))
+    if not rows or len(rows) < 2:
+        return ("; " if lang == "de" else ", ").join(words)
+    return "; ".join(_in_rows(words, rows))

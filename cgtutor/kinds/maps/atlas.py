@@ -222,6 +222,9 @@ class _Plan:
 
 
 def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Expected:
+    """The key of the steps ``names``: (u, v) to the places, texel indices and levels as whole
+    numbers, a row per step."""
+    n_uv = 2 if names[0] == "uv" else 0
     labels: list[str] = []
     rows: list[int] = []
     for n in names:
@@ -231,34 +234,15 @@ def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Exp
     for r in rows:
         parts.append(tuple(range(k, k + r)))
         k += r
-    return AtlasExpected(
+    return Expected(
         values=tuple(values),
         labels=tuple(labels),
         tolerance=ex.tol,
         rows=tuple(rows) if len(rows) >= 2 else None,
         parts=tuple(parts) if len(parts) >= 2 else None,
-        whole=tuple(range(0 if names[0] != "uv" else 2, len(labels))),
+        formats=("number",) * n_uv + ("whole",) * (len(labels) - n_uv),
+        layout="rows",
     )
-
-
-class AtlasExpected(Expected):
-    """Whole-number components (``whole``: texel indices, levels) written without decimals."""
-
-    whole: tuple[int, ...] = ()
-
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        places = self.tolerance.canonical_places()
-        words = []
-        for i, v in enumerate(values):
-            x = Fraction(v)
-            exact = i in self.whole and x.denominator == 1
-            words.append(format_number(x, None if exact else places, lang))
-        rows = self.rows or (len(words),)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
 
 
 def _raw_misconceptions(ex: _Ex) -> list[Misconception]:

@@ -53,7 +53,7 @@ from cgtutor.kinds.base import (
     step_mistakes,
     tr,
 )
-from cgtutor.kinds.text import num, point_text
+from cgtutor.kinds.text import num, point_text, register_format
 from cgtutor.math import envmap as em
 
 if TYPE_CHECKING:
@@ -100,30 +100,16 @@ ST_SPHERE_MISTAKES = ("st-swapped", "sphere-no-half")
 Vec = tuple[Fraction, Fraction, Fraction]
 
 
-class EnvmapExpected(Expected):
-    """The key of an envmap exercise: the face component (``face_at``) is written as a word,
-    whole-number components (``whole``) without decimals."""
+def _face_text(v: Number, places: int | None, lang: str) -> str:
+    """The cube face component: a face code (±1, ±2, ±3) as its word (``+X`` … ``-Z``), any
+    other value as a number (whole numbers without decimals)."""
+    if v in em.FACE_CODES.values():
+        return em.face_name(int(v))
+    x = Fraction(v)
+    return format_number(x, None if x.denominator == 1 else places, lang)
 
-    face_at: int | None = None
-    whole: tuple[int, ...] = ()
 
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        places = self.tolerance.canonical_places()
-        words: list[str] = []
-        for i, v in enumerate(values):
-            if i == self.face_at and v in em.FACE_CODES.values():
-                words.append(em.face_name(int(v)))
-            elif i == self.face_at or i in self.whole:
-                x = Fraction(v)
-                words.append(format_number(x, None if x.denominator == 1 else places, lang))
-            else:
-                words.append(format_number(v, places, lang))
-        rows = self.rows or (len(words),)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
+register_format("face", _face_text)
 
 
 # --------------------------------------------------------------------------------------------
@@ -376,30 +362,34 @@ STEP_AFTER = {
 }
 
 
-def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> EnvmapExpected:
+def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Expected:
+    """The key of the steps ``names``: the face code written as a word, the texel indices as
+    whole numbers, a row per step."""
     labels: list[str] = []
     rows: list[int] = []
-    face_at: int | None = None
-    whole: list[int] = []
+    formats: list[str] = []
     for name in names:
+        n = len(STEP_LABELS[name])
         if name == "face":
-            face_at = len(labels)
-        if name == "texel":
-            whole.extend((len(labels), len(labels) + 1))
+            formats.extend(["face"] + ["number"] * (n - 1))
+        elif name == "texel":
+            formats.extend(["whole", "whole"] + ["number"] * (n - 2))
+        else:
+            formats.extend(["number"] * n)
         labels.extend(STEP_LABELS[name])
-        rows.append(len(STEP_LABELS[name]))
+        rows.append(n)
     k, parts = 0, []
     for r in rows:
         parts.append(tuple(range(k, k + r)))
         k += r
-    return EnvmapExpected(
+    return Expected(
         values=tuple(values),
         labels=tuple(labels),
         tolerance=ex.tol,
         rows=tuple(rows) if len(rows) >= 2 else None,
         parts=tuple(parts) if len(parts) >= 2 else None,
-        face_at=face_at,
-        whole=tuple(whole),
+        formats=tuple(formats),
+        layout="rows",
     )
 
 
@@ -531,9 +521,7 @@ class EnvmapKind(Kind):
             )  # fmt: skip
         return out
 
-    def compute(
-        self, params: Mapping[str, Any]
-    ) -> tuple[EnvmapExpected, tuple[Misconception, ...]]:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         ex = _Ex(params)
         plan = _Plan(ex)
         exp = _expected_of(ex, _answer_steps(ex), plan.answer(ex))
@@ -830,11 +818,11 @@ class EnvmapKind(Kind):
                 )
             )
         exp = self.expected(params)
-        assert isinstance(exp, EnvmapExpected)
         exact_vals = exp.values
         exact_text = "; ".join(
             " ".join(
-                em.face_name(int(v)) if i == exp.face_at else fraction_text(Fraction(v))
+                em.face_name(int(v)) if exp.formats and exp.formats[i] == "face"
+                else fraction_text(Fraction(v))
                 if isinstance(v, Fraction) else dec(v)
                 for i, v in enumerate(exact_vals)
                 if i in idx

@@ -12,16 +12,8 @@ from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import Expected, Figure, Number
 from cgtutor.kinds.text import num
-from cgtutor.math.texture import BORDER
 
 VALUE_MIN, VALUE_MAX = 0, 255
-#: The word written for the border colour's index (BORDER, −1) in keys.
-BORDER_TEXT = {"de": "Rand", "en": "border"}
-
-
-def index_text(i: int, lang: str) -> str:
-    """A texel index, or the border word."""
-    return BORDER_TEXT["de" if lang == "de" else "en"] if i == BORDER else str(i)
 
 
 def texture_rows(value: Any, ex: str | None, max_size: int) -> list[list[int]]:

@@ -42,7 +42,6 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Answer, Tolerance, fraction_text, parse_answer
-from cgtutor.answers.numbers import format_number
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -60,10 +59,9 @@ from cgtutor.kinds.base import (
     step_mistakes,
     tr,
 )
-from cgtutor.kinds.text import num, paren
+from cgtutor.kinds.text import index_text, num, paren
 from cgtutor.kinds.texturing._filtering import (
     clearly_distinct,
-    index_text,
     texture_rows,
 )
 from cgtutor.kinds.texturing._filtering import given_values as _steps_given
@@ -104,32 +102,10 @@ REQUIRED_EXTRA = {
 LABELS = ("i0", "i1", "j0", "j1", "α", "β", "τ")
 ROWS = (2, 2, 2, 1)
 PARTS = ((0, 1), (2, 3), (4,), (5,), (6,))
+#: The texel indices i0 i1 j0 j1 as whole numbers (the border as a word), α β τ as numbers.
+INDEX_FORMATS = ("index",) * 4
 
 _BORDER_RE = re.compile(r"(?<![\w.])(?:border|rand|b|r)(?![\w.])", re.IGNORECASE)
-
-
-class FilterExpected(Expected):
-    """A key whose first ``indices`` components are texel indices (written as whole numbers,
-    the border colour as a word), the rest numbers to the tolerance's places."""
-
-    indices: int = 0
-
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        places = self.tolerance.canonical_places()
-        words = [
-            index_text(int(v), lang)
-            if k < self.indices and Fraction(v).denominator == 1
-            else format_number(v, places, lang)
-            for k, v in enumerate(values)
-        ]
-        rows = self.rows
-        if not rows or len(rows) < 2:
-            return ("; " if lang == "de" else ", ").join(words)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
 
 
 # --------------------------------------------------------------------------------------------
@@ -311,14 +287,14 @@ class BilinearKind(Kind):
         return out
 
     # -- key and mistakes ---------------------------------------------------------------
-    def _expected(self, params: Mapping[str, Any], values: Sequence[Number]) -> FilterExpected:
-        return FilterExpected(
+    def _expected(self, params: Mapping[str, Any], values: Sequence[Number]) -> Expected:
+        return Expected(
             values=tuple(values),
             labels=LABELS,
             tolerance=schema.tolerance_of(params, DEFAULT_TOLERANCE),
             rows=ROWS,
             parts=PARTS,
-            indices=4,
+            formats=INDEX_FORMATS,
         )
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
@@ -381,9 +357,9 @@ class BilinearKind(Kind):
         ja = _axis(uv[1], p.h, p.mode)
         ij_exp = tuple(Fraction(v) for v in (ia[0], ia[1], ja[0], ja[1]))
         ij_key = key[:4]
-        exp_ij = FilterExpected(
+        exp_ij = Expected(
             values=ij_exp, labels=LABELS[:4], tolerance=INDEX_TOLERANCE, rows=(2, 2),
-            integer=True, indices=4,
+            integer=True, formats=INDEX_FORMATS,
         )  # fmt: skip
         raw_ij: list[tuple[str, Sequence[Number]]] = []
         if p.mode is Wrap.CLAMP_TO_BORDER:

@@ -76,7 +76,7 @@ from cgtutor.kinds.base import (
     keep_distinct,
     tr,
 )
-from cgtutor.kinds.text import num, point_text
+from cgtutor.kinds.text import num, point_text, register_format
 from cgtutor.math.texture import BORDER, Wrap, nearest_texel_exact
 from cgtutor.records import Record, replace
 
@@ -392,19 +392,12 @@ def _label(c: RGB, lang: str) -> str:
     return PALETTE[name][3] if lang == "de" else PALETTE[name][2]
 
 
-class ColourExpected(Expected):
-    """The key of a ``texels`` or ``draw`` question: palette indices, written as colour names
-    (a ``draw`` answer in rows, top row first, separated by `` / ``)."""
+def _colour_text(v: Number, places: int | None, lang: str) -> str:
+    """A palette index written as its colour's name."""
+    return colour_name(PALETTE_NAMES[int(v)], lang)
 
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        words = [colour_name(PALETTE_NAMES[int(v)], lang) for v in values]
-        if not self.rows or sum(self.rows) != len(words):
-            return " ".join(words)
-        out, k = [], 0
-        for n in self.rows:
-            out.append(" ".join(words[k : k + n]))
-            k += n
-        return " / ".join(out)
+
+register_format("colour", _colour_text)
 
 
 def legend(pic: Picture, lang: str) -> str:
@@ -442,19 +435,29 @@ def _expected(params: Mapping[str, Any]) -> Expected:
         st = _setup(params)
         cols, rows = st.size
         pic = _picture(st, _Variant(st.uv, st.wrap))
-        return ColourExpected(
-            values=_flat_picture(pic),
+        values = _flat_picture(pic)
+        return Expected(
+            values=values,
             labels=tuple(f"[{r + 1},{c + 1}]" for r in range(rows) for c in range(cols)),
             tolerance=INTEGER_TOLERANCE,
             rows=tuple(cols for _ in range(rows)),
             integer=True,
+            formats=("colour",) * len(values),
+            layout="pictures",
         )
     if params.get("question", "choice") == "texels":
         st = _setup(params)
         pts = _points(params)
         vals = _texel_values(st, _Variant(st.uv, st.wrap), pts)
         labels = tuple(f"P{k + 1}" for k in range(len(pts)))
-        return ColourExpected(values=vals, labels=labels, tolerance=INTEGER_TOLERANCE, integer=True)
+        return Expected(
+            values=vals,
+            labels=labels,
+            tolerance=INTEGER_TOLERANCE,
+            integer=True,
+            formats=("colour",) * len(vals),
+            layout="pictures",
+        )
     cands = params["candidates"]
     return Expected(
         values=(Fraction(cands.index(CORRECT)),),
@@ -463,14 +466,6 @@ def _expected(params: Mapping[str, Any]) -> Expected:
         choices=tuple(LETTERS[: len(cands)]),
         integer=True,
     )
-
-
-class TexelExpected(Expected):
-    """Texel indices (i, j) per point, the border colour written as a word."""
-
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        word = "Rand" if lang == "de" else "border"
-        return " ".join(word if int(v) == BORDER else str(int(v)) for v in values)
 
 
 def _texel_index(st: _Setup, var: _Variant, s: Fraction, t: Fraction) -> tuple[int, int]:
@@ -843,11 +838,14 @@ class TextureMappingKind(Kind):
         )
         own_st = _own(given, "st", key_st)
         key_tx = texels(right, key_st)
-        e_tx = TexelExpected(
-            values=texels(right, own_st),
+        own_tx = texels(right, own_st)
+        e_tx = Expected(
+            values=own_tx,
             labels=tuple(f"{c}(P{n + 1})" for n in range(k) for c in ("i", "j")),
             tolerance=INTEGER_TOLERANCE,
             integer=True,
+            formats=("index",) * len(own_tx),
+            layout="rows",
         )
         mis_st: list[Misconception] = []
         mis_tx: list[Misconception] = []

@@ -38,7 +38,6 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Tolerance, fraction_text
-from cgtutor.answers.numbers import format_number
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -56,16 +55,16 @@ from cgtutor.kinds.base import (
     step_mistakes,
     tr,
 )
-from cgtutor.kinds.text import num, paren
+from cgtutor.kinds.text import index_text, num, paren
 from cgtutor.kinds.texturing._filtering import (
     clearly_distinct,
     given_values,
-    index_text,
     texture_figure,
     texture_rows,
 )
 from cgtutor.math import filtering as flt
 from cgtutor.math.texture import Wrap, wrap_index_exact
+from cgtutor.records import replace
 
 if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
@@ -92,27 +91,21 @@ REQUIRED_CODES = frozenset(
 LABELS = ("d0", "d1", "f", "v0", "v1", "v")
 ROWS = (3, 2, 1)
 PARTS = ((0, 1, 2), (3,), (4,), (5,))
+#: The levels d0 d1 as whole numbers, the rest to the tolerance's places.
+LEVEL_FORMATS = ("whole", "whole")
 
 
 class TrilinearExpected(Expected):
-    """Levels as whole numbers, the rest to the tolerance's places."""
+    """A key whose :attr:`formats` hold for the whole answer and the level step only: a
+    lone component (as the JSON record writes each one) is written as a number to the
+    places, the levels too (``0,00``), as this kind has always written it. Kept apart so
+    that the output does not change; making it the rule of every key is a change of output.
+    """
 
     def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        places = self.tolerance.canonical_places()
-        n_int = 2 if len(values) in (3, 6) else 0
-        words = [
-            str(int(v)) if k < n_int and Fraction(v).denominator == 1
-            else format_number(v, places, lang)
-            for k, v in enumerate(values)
-        ]  # fmt: skip
-        rows = self.rows
-        if not rows or len(rows) < 2:
-            return ("; " if lang == "de" else ", ").join(words)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
+        if len(values) not in (3, 6):
+            return Expected.text_for(replace(self, formats=None), values, lang)
+        return super().text_for(values, lang)
 
 
 class _P:
@@ -274,6 +267,7 @@ class TrilinearKind(Kind):
         return TrilinearExpected(
             values=tuple(values), labels=LABELS,
             tolerance=schema.tolerance_of(params, DEFAULT_TOLERANCE), rows=ROWS, parts=PARTS,
+            formats=LEVEL_FORMATS,
         )  # fmt: skip
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
@@ -303,7 +297,9 @@ class TrilinearKind(Kind):
         tol = schema.tolerance_of(params, DEFAULT_TOLERANCE)
         key = _answer(p, p.lam)
         lev_key = key[:3]
-        exp_lev = TrilinearExpected(values=lev_key, labels=LABELS[:3], tolerance=tol)
+        exp_lev = TrilinearExpected(
+            values=lev_key, labels=LABELS[:3], tolerance=tol, formats=LEVEL_FORMATS
+        )
         r = Fraction(math.floor(p.lam + Fraction(1, 2)))
         rd0, rd1, _ = flt.mip_levels_exact(r, p.q)
         raw_lev: list[tuple[str, Sequence[Number]]] = [

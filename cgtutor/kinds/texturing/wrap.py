@@ -55,7 +55,7 @@ from cgtutor.kinds.base import (
     step_mistakes,
     tr,
 )
-from cgtutor.kinds.text import num
+from cgtutor.kinds.text import index_text, num
 from cgtutor.math.texture import (
     BORDER,
     Filter,
@@ -91,7 +91,6 @@ INTEGER_TOLERANCE = Tolerance.absolute(0)
 
 #: Words accepted for "the border colour" (case-insensitive), and the ones written.
 BORDER_WORDS = frozenset({"border", "b", "rand", "r"})
-BORDER_TEXT = {"de": "Rand", "en": "border"}
 
 #: Answer tokens: everything between separators (whitespace, ',', ';', '/', brackets).
 
@@ -99,25 +98,14 @@ if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
 
 
+def _index_expected(**fields: Any) -> Expected:
+    """The key of a wrap exercise (or step): texel indices, BORDER (−1) written as a word,
+    a row per mode."""
+    return Expected(formats=("index",) * len(fields["values"]), layout="rows", **fields)
+
+
 def _border_word(tok: str) -> int | None:
     return BORDER if tok in BORDER_WORDS else None
-
-
-class WrapExpected(Expected):
-    """The key of a wrap exercise: texel indices, BORDER (−1) written as a word."""
-
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        words = [index_text(int(v), lang) for v in values]
-        rows = self.rows or (len(words),)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
-
-
-def index_text(i: int, lang: str) -> str:
-    return BORDER_TEXT["de" if lang == "de" else "en"] if i == BORDER else str(i)
 
 
 # --------------------------------------------------------------------------------------------
@@ -207,14 +195,14 @@ def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     return out
 
 
-def _expected(params: Mapping[str, Any]) -> WrapExpected:
+def _expected(params: Mapping[str, Any]) -> Expected:
     w, coords, modes = _read(params)
     values = tuple(Fraction(nearest_texel_exact(s, w, m)) for m in modes for s in coords)
     labels = tuple(f"{m} s={num(s, 'en')}" for m in modes for s in coords)
     rows = (len(coords),) * len(modes) if len(modes) >= 2 else None
     n = len(coords)
     parts = tuple(tuple(range(k * n, (k + 1) * n)) for k in range(len(modes)))
-    return WrapExpected(
+    return _index_expected(
         values=values,
         labels=labels,
         tolerance=INTEGER_TOLERANCE,
@@ -352,7 +340,7 @@ class WrapKind(Kind):
             )
         return {"width": w, "coords": [schema.to_json_number(s) for s in coords], "modes": modes}
 
-    def compute(self, params: Mapping[str, Any]) -> tuple[WrapExpected, tuple[Misconception, ...]]:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         """The key and the distinct mistakes (memoised by :meth:`Kind.solve`)."""
         exp = _expected(params)
         wrong = [
@@ -440,7 +428,7 @@ class WrapKind(Kind):
                          tuple(nearest_texel_index_space_exact(s, w, m) for s in coords))
                     )  # fmt: skip
                 after = (f"{sid}_s",)
-            idx_exp = WrapExpected(
+            idx_exp = _index_expected(
                 values=idx_e,
                 labels=tuple(f"{name} s={num(s, 'en')}" for s in coords),
                 tolerance=tol,
@@ -458,7 +446,7 @@ class WrapKind(Kind):
                     after=after,
                 )
             )
-        exp = WrapExpected(
+        exp = _index_expected(
             values=tuple(whole), labels=full.labels, tolerance=tol, rows=full.rows,
             integer=True, parts=full.parts,
         )  # fmt: skip
