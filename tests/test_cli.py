@@ -200,7 +200,13 @@ def test_cli_group_object_is_click():
             "diffus",
             [
                 "cgtutor.kinds.lighting",
+                "cgtutor.kinds.lighting._codes",
                 "cgtutor.kinds.lighting._common",
+                "cgtutor.kinds.lighting._explain",
+                "cgtutor.kinds.lighting._generate",
+                "cgtutor.kinds.lighting._key",
+                "cgtutor.kinds.lighting._scene",
+                "cgtutor.kinds.lighting._steps",
                 "cgtutor.kinds.lighting.diffuse",
             ],
         ),
