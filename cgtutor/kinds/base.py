@@ -25,6 +25,7 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
@@ -630,6 +631,24 @@ class Kind:
             wrong if wrong is not None else self.misconceptions(params),
             policy,
         )
+
+
+def parse_with_words(
+    text: str,
+    exp: Expected,
+    lang: str | None,
+    words: re.Pattern[str],
+    number: str | Callable[[re.Match[str]], str],
+) -> Answer:
+    """The answer grammar after each match of ``words`` is replaced by ``number`` (a text or a
+    function of the match: the border word as ``(-1)``, a face word as its code), the
+    student's text kept as written. A text over 10,000 characters is read as it is (the
+    grammar refuses it with its own message)."""
+    if not isinstance(text, str):
+        raise TypeError("an answer must be a str")
+    read = words.sub(number, text) if len(text) <= 10_000 else text
+    ans = parse_answer(read, expected_count=len(exp.values), lang=lang)
+    return Answer(values=ans.values, rows=ans.rows, text=text)
 
 
 def _format_feedback(err: AnswerFormatError, lang: str) -> str:

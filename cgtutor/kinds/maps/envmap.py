@@ -34,7 +34,7 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.answers import Answer, Tolerance, format_number, fraction_text, parse_answer
+from cgtutor.answers import Answer, Tolerance, format_number, fraction_text
 from cgtutor.errors import DomainError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -50,6 +50,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    parse_with_words,
     step_mistakes,
     tr,
 )
@@ -537,17 +538,12 @@ class EnvmapKind(Kind):
     ) -> Answer:
         """The number grammar, after each face word (``+X`` … ``-Z``, ``px`` … ``nz``) is read
         as its code (±1, ±2, ±3)."""
-        exp = exp or self.expected(params)
-        if not isinstance(text, str):
-            raise TypeError("an answer must be a str")
 
         def code(m: re.Match[str]) -> str:
             word = (m.group(1) or m.group(3)) + (m.group(2) or m.group(4))
             return f" {em.face_code(word)} "
 
-        read = FACE_WORD.sub(code, text) if len(text) <= 10_000 else text
-        ans = parse_answer(read, expected_count=len(exp.values), lang=lang)
-        return Answer(values=ans.values, rows=ans.rows, text=text)
+        return parse_with_words(text, exp or self.expected(params), lang, FACE_WORD, code)
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]

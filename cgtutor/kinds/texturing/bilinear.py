@@ -41,7 +41,7 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.answers import Answer, Tolerance, fraction_text, parse_answer
+from cgtutor.answers import Answer, Tolerance, fraction_text
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -56,6 +56,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    parse_with_words,
     step_mistakes,
     tr,
 )
@@ -325,12 +326,7 @@ class BilinearKind(Kind):
     ) -> Answer:
         """The answer grammar, with the words ``Rand``/``border`` (``b``, ``r``) read as the
         border colour's index −1."""
-        exp = exp or self.expected(params)
-        if not isinstance(text, str):
-            raise TypeError("an answer must be a str")
-        replaced = _BORDER_RE.sub("(-1)", text) if len(text) <= 10_000 else text
-        ans = parse_answer(replaced, expected_count=len(exp.values), lang=lang)
-        return Answer(values=ans.values, rows=ans.rows, text=text)
+        return parse_with_words(text, exp or self.expected(params), lang, _BORDER_RE, "(-1)")
 
     # -- steps ----------------------------------------------------------------------------
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
