@@ -362,8 +362,8 @@ class Kind:
     #: Whether grading may read this kind's plain numeric answers with its fast reader
     #: (:mod:`cgtutor.grading.fast`) instead of :meth:`parse` (the verdict is still the
     #: kind's own :meth:`grade`). ``None``: decided from the class (True unless it overrides
-    #: :meth:`parse` or :meth:`check`). A kind that overrides them and still reads plain
-    #: numbers as the grammar does sets True.
+    #: :meth:`parse`, :meth:`read_answer` or :meth:`check`). A kind that overrides them and
+    #: still reads plain numbers as the grammar does sets True.
     FAST_PARSE: bool | None = None
 
     @property
@@ -374,7 +374,7 @@ class Kind:
             return False
         if self.FAST_PARSE is not None:
             return self.FAST_PARSE
-        return t.parse is Kind.parse
+        return t.parse is Kind.parse and t.read_answer is Kind.read_answer
 
     def solve(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         """The answer key and the named mistakes of ``params``, memoised on the parameters'
@@ -590,6 +590,14 @@ class Kind:
 
             idx = exp.choices.index(parse_choice(text, exp.choices))
             return Answer(values=(Scalar(float(idx), Fraction(idx)),), rows=None, text=text)
+        return self.read_answer(params, text, exp, lang)
+
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
+    ) -> Answer:
+        """A value answer (the key has no choices): the answer grammar. A kind whose answers
+        hold words (the border, a face, a colour) overrides this, not :meth:`parse`, so that
+        the value-or-choice switch stays in one place."""
         return parse_answer(text, expected_count=len(exp.values), lang=lang)
 
     def check(

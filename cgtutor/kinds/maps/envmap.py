@@ -528,13 +528,8 @@ class EnvmapKind(Kind):
         exp = _expected_of(ex, _answer_steps(ex), plan.answer(ex))
         return exp, tuple(keep_distinct(exp, _raw_misconceptions(ex)))
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         """The number grammar, after each face word (``+X`` … ``-Z``, ``px`` … ``nz``) is read
         as its code (±1, ±2, ±3)."""
@@ -543,7 +538,7 @@ class EnvmapKind(Kind):
             word = (m.group(1) or m.group(3)) + (m.group(2) or m.group(4))
             return f" {em.face_code(word)} "
 
-        return parse_with_words(text, exp or self.expected(params), lang, FACE_WORD, code)
+        return parse_with_words(text, exp, lang, FACE_WORD, code)
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]

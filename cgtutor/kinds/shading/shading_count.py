@@ -267,17 +267,11 @@ class ShadingCountKind(Kind):
     # -- the general answer ("1 3 Pixel") -------------------------------------------------
     FAST_PARSE = True  # plain numbers are read by the grammar; only the word is the kind's
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         """The grammar's numbers, or the slides' general answer ``1 3 Pixel`` (the word
         stands for the Phong count, so it is read as the key's count)."""
-        exp = exp or self.expected(params)
         general = Fraction(exp.values[-1]) if len(exp.values) == len(LABELS) else None
         return _parse(text, exp, lang, general)
 

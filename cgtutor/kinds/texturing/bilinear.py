@@ -316,17 +316,12 @@ class BilinearKind(Kind):
             out[6] = _blend(p, [int(v) for v in given[:4]], given[4], given[5])
         return out
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         """The answer grammar, with the words ``Rand``/``border`` (``b``, ``r``) read as the
         border colour's index −1."""
-        return parse_with_words(text, exp or self.expected(params), lang, _BORDER_RE, "(-1)")
+        return parse_with_words(text, exp, lang, _BORDER_RE, "(-1)")
 
     # -- steps ----------------------------------------------------------------------------
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:

@@ -768,16 +768,11 @@ class TextureMappingKind(Kind):
             return []
         return super().null_answers(params)
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         if params.get("question", "choice") not in COLOUR_QUESTIONS:
-            return super().parse(params, text, exp=exp, lang=lang)
+            return super().read_answer(params, text, exp, lang)
         border = PALETTE_NAMES.index(params.get("border", DEFAULT_BORDER))
 
         def word(tok: str) -> int | None:

@@ -349,13 +349,8 @@ class WrapKind(Kind):
         ]
         return exp, tuple(keep_distinct(exp, wrong))
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         return parse_tokens(text, _border_word)
 
