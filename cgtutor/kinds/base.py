@@ -25,7 +25,8 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+import re
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -35,10 +36,10 @@ from cgtutor.answers import (
     Answer,
     Scalar,
     Tolerance,
-    canonical_text,
     parse_answer,
 )
 from cgtutor.errors import AnswerFormatError, CgtutorError
+from cgtutor.kinds.text import LAYOUTS, answer_text
 from cgtutor.records import Record
 
 if TYPE_CHECKING:
@@ -145,6 +146,11 @@ class Expected(Record):
     lengths when the answer is a matrix (or a list of levels); ``tolerance`` is the accepted
     precision (exact integers use :meth:`Tolerance.absolute` ``(0)``); ``choices`` is set for
     multiple-choice answers (then ``values`` holds the index of the right option).
+
+    The answer's written shape is data: ``formats`` names each component's format (a name
+    of :data:`cgtutor.kinds.text.COMPONENT_FORMATS`: ``number``, ``whole``, ``index``, a
+    kind's words; None or a shorter tuple: ``number`` for the rest) and ``layout`` how the
+    components are joined (:data:`cgtutor.kinds.text.LAYOUTS`).
     """
 
     values: tuple[Number, ...]
@@ -157,10 +163,14 @@ class Expected(Record):
     #: carries into the next (lod's ρ → λ → levels, a mip-map's levels) or parts belong
     #: together (wrap's rows). None: every component is a part of its own.
     parts: tuple[tuple[int, ...], ...] | None = None
+    formats: tuple[str, ...] | None = None
+    layout: str = "list"
 
     def __post_init__(self) -> None:
         if len(self.values) != len(self.labels):
             raise ValueError("Expected: values and labels differ in length")
+        if self.layout not in LAYOUTS:
+            raise ValueError(f"Expected: unknown layout {self.layout!r}")
 
     def part_of(self) -> tuple[int, ...]:
         """The part index of every component."""
@@ -182,7 +192,7 @@ class Expected(Record):
         if self.choices is not None:
             return self.choices[int(values[0])]
         places = self.tolerance.canonical_places()
-        return canonical_text(values, lang=lang, places=places, rows=self.rows)
+        return answer_text(values, self.formats, self.layout, self.rows, places, lang)
 
 
 class Misconception(Record):
@@ -352,8 +362,8 @@ class Kind:
     #: Whether grading may read this kind's plain numeric answers with its fast reader
     #: (:mod:`cgtutor.grading.fast`) instead of :meth:`parse` (the verdict is still the
     #: kind's own :meth:`grade`). ``None``: decided from the class (True unless it overrides
-    #: :meth:`parse` or :meth:`check`). A kind that overrides them and still reads plain
-    #: numbers as the grammar does sets True.
+    #: :meth:`parse`, :meth:`read_answer` or :meth:`check`). A kind that overrides them and
+    #: still reads plain numbers as the grammar does sets True.
     FAST_PARSE: bool | None = None
 
     @property
@@ -364,7 +374,7 @@ class Kind:
             return False
         if self.FAST_PARSE is not None:
             return self.FAST_PARSE
-        return t.parse is Kind.parse
+        return t.parse is Kind.parse and t.read_answer is Kind.read_answer
 
     def solve(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         """The answer key and the named mistakes of ``params``, memoised on the parameters'
@@ -502,9 +512,7 @@ class Kind:
             now = next(x for x in self.steps(params, out) if x.name == st.name)
             tol = now.expected.tolerance
             for target in (now.expected.values, now.key):
-                if len(own) == len(target) and all(
-                    tol.accepts_number(g, t) for g, t in zip(own, target, strict=True)
-                ):
+                if same_values(own, target, tol):
                     own = [Fraction(t) for t in target]
                     break
             out[st.name] = own
@@ -582,6 +590,14 @@ class Kind:
 
             idx = exp.choices.index(parse_choice(text, exp.choices))
             return Answer(values=(Scalar(float(idx), Fraction(idx)),), rows=None, text=text)
+        return self.read_answer(params, text, exp, lang)
+
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
+    ) -> Answer:
+        """A value answer (the key has no choices): the answer grammar. A kind whose answers
+        hold words (the border, a face, a colour) overrides this, not :meth:`parse`, so that
+        the value-or-choice switch stays in one place."""
         return parse_answer(text, expected_count=len(exp.values), lang=lang)
 
     def check(
@@ -625,6 +641,24 @@ class Kind:
         )
 
 
+def parse_with_words(
+    text: str,
+    exp: Expected,
+    lang: str | None,
+    words: re.Pattern[str],
+    number: str | Callable[[re.Match[str]], str],
+) -> Answer:
+    """The answer grammar after each match of ``words`` is replaced by ``number`` (a text or a
+    function of the match: the border word as ``(-1)``, a face word as its code), the
+    student's text kept as written. A text over 10,000 characters is read as it is (the
+    grammar refuses it with its own message)."""
+    if not isinstance(text, str):
+        raise TypeError("an answer must be a str")
+    read = words.sub(number, text) if len(text) <= 10_000 else text
+    ans = parse_answer(read, expected_count=len(exp.values), lang=lang)
+    return Answer(values=ans.values, rows=ans.rows, text=text)
+
+
 def _format_feedback(err: AnswerFormatError, lang: str) -> str:
     prefix = tr(lang, de="Die Antwort ist nicht lesbar", en="The answer could not be read")
     return f"{prefix}: {err.localized(lang)}"
@@ -634,6 +668,36 @@ def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Toleran
     return len(given) == len(target) and all(
         tol.accepts(g, t) for g, t in zip(given, target, strict=True)
     )
+
+
+def same_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
+    """True when ``a`` and ``b`` have the same length and ``tol`` accepts every component of
+    ``a`` as the one of ``b`` (``b`` is the reference: a relative band is taken around it).
+    The one tolerance-aware equality of answer vectors (misconceptions, keys, null answers)."""
+    return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+
+def step_mistakes(
+    exp: Expected, key: Sequence[Number], raw: Iterable[tuple[str, Sequence[Number]]]
+) -> tuple[Misconception, ...]:
+    """A step's named mistakes that an answer can show, in order, their values as given.
+
+    Dropped: a candidate of another length than the step's answer, and one that the step's
+    tolerance accepts as the key, as the step's expected value (the student's own
+    follow-through value) or as all zeros. The last is decided with the tolerance, not
+    exactly: a mistake whose answer cannot be told from zeros to the asked precision is
+    never named (an answer of zeros is graded as all-zero first, :func:`grade_step`)."""
+    tol = exp.tolerance
+    n = len(exp.values)
+    out = []
+    for code, vals in raw:
+        vs = tuple(vals)
+        if len(vs) != n or same_values(vs, key, tol) or same_values(vs, exp.values, tol):
+            continue
+        if same_values(vs, [0] * n, tol):
+            continue
+        out.append(Misconception(code, vs))
+    return tuple(out)
 
 
 def grade_values(
@@ -964,13 +1028,11 @@ def distinct_misconceptions(
     about the mistake (its answer would pass, or could not be told from another mistake).
     """
     tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
     seen: list[tuple[Number, ...]] = [z.values for z in nulls]
     for mis in wrong:
-        if same(mis.values, exp.values) or any(same(mis.values, o) for o in seen):
+        if same_values(mis.values, exp.values, tol) or any(
+            same_values(mis.values, o, tol) for o in seen
+        ):
             return False
         seen.append(mis.values)
     return True
@@ -980,12 +1042,4 @@ def keep_distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconc
     """The misconceptions, in order, without those whose answer the key's tolerance accepts
     as correct (such a mistake cannot be seen in an answer). Mistakes that give the same
     answer are all kept: grading names every one of them as a candidate."""
-    tol = exp.tolerance
-    return [
-        m
-        for m in wrong
-        if not (
-            len(m.values) == len(exp.values)
-            and all(tol.accepts_number(x, y) for x, y in zip(m.values, exp.values, strict=True))
-        )
-    ]
+    return [m for m in wrong if not same_values(m.values, exp.values, exp.tolerance)]

@@ -50,6 +50,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, paren, point_text
@@ -221,6 +222,9 @@ class _Plan:
 
 
 def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Expected:
+    """The key of the steps ``names``: (u, v) to the places, texel indices and levels as whole
+    numbers, a row per step."""
+    n_uv = 2 if names[0] == "uv" else 0
     labels: list[str] = []
     rows: list[int] = []
     for n in names:
@@ -230,34 +234,15 @@ def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Exp
     for r in rows:
         parts.append(tuple(range(k, k + r)))
         k += r
-    return AtlasExpected(
+    return Expected(
         values=tuple(values),
         labels=tuple(labels),
         tolerance=ex.tol,
         rows=tuple(rows) if len(rows) >= 2 else None,
         parts=tuple(parts) if len(parts) >= 2 else None,
-        whole=tuple(range(0 if names[0] != "uv" else 2, len(labels))),
+        formats=("number",) * n_uv + ("whole",) * (len(labels) - n_uv),
+        layout="rows",
     )
-
-
-class AtlasExpected(Expected):
-    """Whole-number components (``whole``: texel indices, levels) written without decimals."""
-
-    whole: tuple[int, ...] = ()
-
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        places = self.tolerance.canonical_places()
-        words = []
-        for i, v in enumerate(values):
-            x = Fraction(v)
-            exact = i in self.whole and x.denominator == 1
-            words.append(format_number(x, None if exact else places, lang))
-        rows = self.rows or (len(words),)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
 
 
 def _raw_misconceptions(ex: _Ex) -> list[Misconception]:
@@ -270,22 +255,6 @@ def _raw_misconceptions(ex: _Ex) -> list[Misconception]:
         if plan.ok:
             out.append(Misconception(c, plan.answer(ex)))
     return out
-
-
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(values))
-        for code, values in wrong
-        if not same(values, key) and not same(values, exp.values)
-        and not same(values, [0] * len(values))
-    )  # fmt: skip
 
 
 class AtlasKind(Kind):
@@ -442,13 +411,13 @@ class AtlasKind(Kind):
             out.append(
                 TutorStep(
                     name=name, title_de=STEP_TITLES[name][0], title_en=STEP_TITLES[name][1],
-                    expected=exp, key=key, mistakes=_step_mistakes(exp, key, plan.wrong[name]),
+                    expected=exp, key=key, mistakes=step_mistakes(exp, key, plan.wrong[name]),
                     after=STEP_AFTER[name],
                 )
             )  # fmt: skip
         full, wrong = self.solve(params)
         exp = _expected_of(ex, ex.names(), plan.answer(ex))
-        final = _step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
+        final = step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
         out.append(
             TutorStep(
                 name="answer", title_de=STEP_TITLES["answer"][0], title_en=STEP_TITLES["answer"][1],

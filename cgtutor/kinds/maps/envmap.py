@@ -41,7 +41,7 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.answers import Answer, Tolerance, format_number, fraction_text, parse_answer
+from cgtutor.answers import Answer, Tolerance, format_number, fraction_text
 from cgtutor.errors import AnswerFormatError, DomainError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -57,9 +57,11 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    parse_with_words,
+    step_mistakes,
     tr,
 )
-from cgtutor.kinds.text import num, point_text
+from cgtutor.kinds.text import num, point_text, register_format
 from cgtutor.math import envmap as em
 from cgtutor.math.texture import Wrap
 
@@ -107,30 +109,16 @@ ST_SPHERE_MISTAKES = ("st-swapped", "sphere-no-half")
 Vec = tuple[Fraction, Fraction, Fraction]
 
 
-class EnvmapExpected(Expected):
-    """The key of an envmap exercise: the face component (``face_at``) is written as a word,
-    whole-number components (``whole``) without decimals."""
+def _face_text(v: Number, places: int | None, lang: str) -> str:
+    """The cube face component: a face code (±1, ±2, ±3) as its word (``+X`` … ``-Z``), any
+    other value as a number (whole numbers without decimals)."""
+    if v in em.FACE_CODES.values():
+        return em.face_name(int(v))
+    x = Fraction(v)
+    return format_number(x, None if x.denominator == 1 else places, lang)
 
-    face_at: int | None = None
-    whole: tuple[int, ...] = ()
 
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        places = self.tolerance.canonical_places()
-        words: list[str] = []
-        for i, v in enumerate(values):
-            if i == self.face_at and v in em.FACE_CODES.values():
-                words.append(em.face_name(int(v)))
-            elif i == self.face_at or i in self.whole:
-                x = Fraction(v)
-                words.append(format_number(x, None if x.denominator == 1 else places, lang))
-            else:
-                words.append(format_number(v, places, lang))
-        rows = self.rows or (len(words),)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
+register_format("face", _face_text)
 
 
 # --------------------------------------------------------------------------------------------
@@ -417,30 +405,34 @@ STEP_AFTER = {
 }
 
 
-def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> EnvmapExpected:
+def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Expected:
+    """The key of the steps ``names``: the face code written as a word, the texel indices as
+    whole numbers, a row per step."""
     labels: list[str] = []
     rows: list[int] = []
-    face_at: int | None = None
-    whole: list[int] = []
+    formats: list[str] = []
     for name in names:
+        n = len(STEP_LABELS[name])
         if name == "face":
-            face_at = len(labels)
-        if name == "texel":
-            whole.extend((len(labels), len(labels) + 1))
+            formats.extend(["face"] + ["number"] * (n - 1))
+        elif name == "texel":
+            formats.extend(["whole", "whole"] + ["number"] * (n - 2))
+        else:
+            formats.extend(["number"] * n)
         labels.extend(STEP_LABELS[name])
-        rows.append(len(STEP_LABELS[name]))
+        rows.append(n)
     k, parts = 0, []
     for r in rows:
         parts.append(tuple(range(k, k + r)))
         k += r
-    return EnvmapExpected(
+    return Expected(
         values=tuple(values),
         labels=tuple(labels),
         tolerance=ex.tol,
         rows=tuple(rows) if len(rows) >= 2 else None,
         parts=tuple(parts) if len(parts) >= 2 else None,
-        face_at=face_at,
-        whole=tuple(whole),
+        formats=tuple(formats),
+        layout="rows",
     )
 
 
@@ -578,35 +570,23 @@ class EnvmapKind(Kind):
             )
         return out
 
-    def compute(
-        self, params: Mapping[str, Any]
-    ) -> tuple[EnvmapExpected, tuple[Misconception, ...]]:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         ex = _Ex(params)
         plan = _Plan(ex)
         exp = _expected_of(ex, _answer_steps(ex), plan.answer(ex))
         return exp, tuple(keep_distinct(exp, _raw_misconceptions(ex)))
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         """The number grammar, after each face word (``+X`` … ``-Z``, ``px`` … ``nz``) is read
         as its code (±1, ±2, ±3)."""
-        exp = exp or self.expected(params)
-        if not isinstance(text, str):
-            raise TypeError("an answer must be a str")
 
         def code(m: re.Match[str]) -> str:
             word = (m.group(1) or m.group(3)) + (m.group(2) or m.group(4))
             return f" {em.face_code(word)} "
 
-        read = FACE_WORD.sub(code, text) if len(text) <= 10_000 else text
-        ans = parse_answer(read, expected_count=len(exp.values), lang=lang)
-        return Answer(values=ans.values, rows=ans.rows, text=text)
+        return parse_with_words(text, exp, lang, FACE_WORD, code)
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -651,14 +631,14 @@ class EnvmapKind(Kind):
                     title_en=STEP_TITLES[name][1],
                     expected=exp,
                     key=key,
-                    mistakes=_step_mistakes(exp, key, plan.wrong.get(name, [])),
+                    mistakes=step_mistakes(exp, key, plan.wrong.get(name, [])),
                     after=("R", "m") if name == "st" and not ex.cube else STEP_AFTER[name],
                 )
             )
         full, wrong = self.solve(params)
         whole = plan.answer(ex)
         exp = _expected_of(ex, _answer_steps(ex), whole)
-        final = _step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
+        final = step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
         out.append(
             TutorStep(
                 name="answer", title_de=STEP_TITLES["answer"][0], title_en=STEP_TITLES["answer"][1],
@@ -910,11 +890,11 @@ class EnvmapKind(Kind):
                 )
             )
         exp = self.expected(params)
-        assert isinstance(exp, EnvmapExpected)
         exact_vals = exp.values
         exact_text = "; ".join(
             " ".join(
-                em.face_name(int(v)) if i == exp.face_at else fraction_text(Fraction(v))
+                em.face_name(int(v)) if exp.formats and exp.formats[i] == "face"
+                else fraction_text(Fraction(v))
                 if isinstance(v, Fraction) else dec(v)
                 for i, v in enumerate(exact_vals)
                 if i in idx
@@ -988,25 +968,6 @@ def _cube_table(lang: str) -> Figure:
             de="OpenGL-Tabelle der Cube-Map-Seiten (OpenGL 4.6, Tabelle 8.19)",
             en="OpenGL's table of cube-map faces (OpenGL 4.6, Table 8.19)",
         ),
-    )
-
-
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    """A step's mistakes an answer can show: off the key and off the student's own
-    follow-through value, and not all zeros (an all-zero answer is named as such first)."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(values))
-        for code, values in wrong
-        if not same(values, key)
-        and not same(values, exp.values)
-        and not same(values, [0] * len(values))
     )
 
 

@@ -43,8 +43,7 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.answers import Answer, Tolerance, fraction_text, parse_answer
-from cgtutor.answers.numbers import format_number
+from cgtutor.answers import Answer, Tolerance, fraction_text
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -59,20 +58,20 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    parse_with_words,
+    step_mistakes,
     tr,
 )
-from cgtutor.kinds.text import num, paren
+from cgtutor.kinds.text import index_text, num, paren
 from cgtutor.kinds.texturing._filtering import (
     MAX_FLOAT_VALUE,
     clearly_distinct,
     float32_text,
     gpu_step,
-    index_text,
     is_8bit,
     texture_rows,
 )
 from cgtutor.kinds.texturing._filtering import given_values as _steps_given
-from cgtutor.kinds.texturing._filtering import step_mistakes as _step_mistakes
 from cgtutor.kinds.texturing._filtering import texture_figure as _texture_figure
 from cgtutor.math import filtering as flt
 from cgtutor.math.texture import BORDER, Wrap, wrap_coord_exact, wrap_index_exact
@@ -110,32 +109,10 @@ REQUIRED_EXTRA = {
 LABELS = ("i0", "i1", "j0", "j1", "α", "β", "τ")
 ROWS = (2, 2, 2, 1)
 PARTS = ((0, 1), (2, 3), (4,), (5,), (6,))
+#: The texel indices i0 i1 j0 j1 as whole numbers (the border as a word), α β τ as numbers.
+INDEX_FORMATS = ("index",) * 4
 
 _BORDER_RE = re.compile(r"(?<![\w.])(?:border|rand|b|r)(?![\w.])", re.IGNORECASE)
-
-
-class FilterExpected(Expected):
-    """A key whose first ``indices`` components are texel indices (written as whole numbers,
-    the border colour as a word), the rest numbers to the tolerance's places."""
-
-    indices: int = 0
-
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        places = self.tolerance.canonical_places()
-        words = [
-            index_text(int(v), lang)
-            if k < self.indices and Fraction(v).denominator == 1
-            else format_number(v, places, lang)
-            for k, v in enumerate(values)
-        ]
-        rows = self.rows
-        if not rows or len(rows) < 2:
-            return ("; " if lang == "de" else ", ").join(words)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
 
 
 # --------------------------------------------------------------------------------------------
@@ -324,14 +301,14 @@ class BilinearKind(Kind):
         return out
 
     # -- key and mistakes ---------------------------------------------------------------
-    def _expected(self, params: Mapping[str, Any], values: Sequence[Number]) -> FilterExpected:
-        return FilterExpected(
+    def _expected(self, params: Mapping[str, Any], values: Sequence[Number]) -> Expected:
+        return Expected(
             values=tuple(values),
             labels=LABELS,
             tolerance=schema.tolerance_of(params, DEFAULT_TOLERANCE),
             rows=ROWS,
             parts=PARTS,
-            indices=4,
+            formats=INDEX_FORMATS,
         )
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
@@ -352,22 +329,12 @@ class BilinearKind(Kind):
             out[6] = _blend(p, [int(v) for v in given[:4]], given[4], given[5])
         return out
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         """The answer grammar, with the words ``Rand``/``border`` (``b``, ``r``) read as the
         border colour's index −1."""
-        exp = exp or self.expected(params)
-        if not isinstance(text, str):
-            raise TypeError("an answer must be a str")
-        replaced = _BORDER_RE.sub("(-1)", text) if len(text) <= 10_000 else text
-        ans = parse_answer(replaced, expected_count=len(exp.values), lang=lang)
-        return Answer(values=ans.values, rows=ans.rows, text=text)
+        return parse_with_words(text, exp, lang, _BORDER_RE, "(-1)")
 
     # -- steps ----------------------------------------------------------------------------
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
@@ -387,16 +354,16 @@ class BilinearKind(Kind):
         st_uv = TutorStep(
             name="uv", title_de="u = s·W − ½ und v = t·H − ½",
             title_en="u = s·W − ½ and v = t·H − ½", expected=exp_uv, key=u_key,
-            mistakes=_step_mistakes(exp_uv, u_key, raw_uv),
+            mistakes=step_mistakes(exp_uv, u_key, raw_uv),
         )  # fmt: skip
         # ij
         ia = _axis(uv[0], p.w, p.mode)
         ja = _axis(uv[1], p.h, p.mode)
         ij_exp = tuple(Fraction(v) for v in (ia[0], ia[1], ja[0], ja[1]))
         ij_key = key[:4]
-        exp_ij = FilterExpected(
+        exp_ij = Expected(
             values=ij_exp, labels=LABELS[:4], tolerance=INDEX_TOLERANCE, rows=(2, 2),
-            integer=True, indices=4,
+            integer=True, formats=INDEX_FORMATS,
         )  # fmt: skip
         raw_ij: list[tuple[str, Sequence[Number]]] = []
         if p.mode is Wrap.CLAMP_TO_BORDER:
@@ -415,7 +382,7 @@ class BilinearKind(Kind):
             name="ij", title_de="Die vier Texel: i0, i1 (Spalten) und j0, j1 (Zeilen) nach dem "
             "Wrap-Modus", title_en="The four texels: i0, i1 (columns) and j0, j1 (rows) after "
             "the wrap mode", expected=exp_ij, key=ij_key,
-            mistakes=_step_mistakes(exp_ij, ij_key, raw_ij), after=("uv",),
+            mistakes=step_mistakes(exp_ij, ij_key, raw_ij), after=("uv",),
         )  # fmt: skip
         # ab
         ab_exp = (ia[2], ja[2])
@@ -429,7 +396,7 @@ class BilinearKind(Kind):
         ]  # fmt: skip
         st_ab = TutorStep(
             name="ab", title_de="Die Gewichte α und β", title_en="The weights α and β",
-            expected=exp_ab, key=ab_key, mistakes=_step_mistakes(exp_ab, ab_key, raw_ab),
+            expected=exp_ab, key=ab_key, mistakes=step_mistakes(exp_ab, ab_key, raw_ab),
             after=("uv",),
         )  # fmt: skip
         # tau
@@ -447,7 +414,7 @@ class BilinearKind(Kind):
         st_tau = TutorStep(
             name="tau", title_de="Der Wert τ: die vier Texel gewichtet gemischt",
             title_en="The value τ: the four texels blended by their weights",
-            expected=exp_tau, key=tau_key, mistakes=_step_mistakes(exp_tau, tau_key, raw_tau),
+            expected=exp_tau, key=tau_key, mistakes=step_mistakes(exp_tau, tau_key, raw_tau),
             after=("ij", "ab"),
         )  # fmt: skip
         # answer
@@ -457,7 +424,7 @@ class BilinearKind(Kind):
         raw_all = [(m.code, m.values) for m in self.misconceptions(params)]
         st_all = TutorStep(
             name="answer", title_de="Die ganze Antwort", title_en="The whole answer",
-            expected=exp_all, key=key, mistakes=_step_mistakes(exp_all, key, raw_all),
+            expected=exp_all, key=key, mistakes=step_mistakes(exp_all, key, raw_all),
             after=("ij", "ab", "tau"),
         )  # fmt: skip
         return (st_uv, st_ij, st_ab, st_tau, st_all)

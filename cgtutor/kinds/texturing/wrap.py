@@ -52,9 +52,10 @@ from cgtutor.kinds.base import (
     TutorStep,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
-from cgtutor.kinds.text import num
+from cgtutor.kinds.text import index_text, num
 from cgtutor.math.texture import (
     BORDER,
     Filter,
@@ -90,7 +91,6 @@ INTEGER_TOLERANCE = Tolerance.absolute(0)
 
 #: Words accepted for "the border colour" (case-insensitive), and the ones written.
 BORDER_WORDS = frozenset({"border", "b", "rand", "r"})
-BORDER_TEXT = {"de": "Rand", "en": "border"}
 
 #: Answer tokens: everything between separators (whitespace, ',', ';', '/', brackets).
 
@@ -98,25 +98,14 @@ if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
 
 
+def _index_expected(**fields: Any) -> Expected:
+    """The key of a wrap exercise (or step): texel indices, BORDER (−1) written as a word,
+    a row per mode."""
+    return Expected(formats=("index",) * len(fields["values"]), layout="rows", **fields)
+
+
 def _border_word(tok: str) -> int | None:
     return BORDER if tok in BORDER_WORDS else None
-
-
-class WrapExpected(Expected):
-    """The key of a wrap exercise: texel indices, BORDER (−1) written as a word."""
-
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        words = [index_text(int(v), lang) for v in values]
-        rows = self.rows or (len(words),)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
-
-
-def index_text(i: int, lang: str) -> str:
-    return BORDER_TEXT["de" if lang == "de" else "en"] if i == BORDER else str(i)
 
 
 # --------------------------------------------------------------------------------------------
@@ -206,14 +195,14 @@ def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     return out
 
 
-def _expected(params: Mapping[str, Any]) -> WrapExpected:
+def _expected(params: Mapping[str, Any]) -> Expected:
     w, coords, modes = _read(params)
     values = tuple(Fraction(nearest_texel_exact(s, w, m)) for m in modes for s in coords)
     labels = tuple(f"{m} s={num(s, 'en')}" for m in modes for s in coords)
     rows = (len(coords),) * len(modes) if len(modes) >= 2 else None
     n = len(coords)
     parts = tuple(tuple(range(k * n, (k + 1) * n)) for k in range(len(modes)))
-    return WrapExpected(
+    return _index_expected(
         values=values,
         labels=labels,
         tolerance=INTEGER_TOLERANCE,
@@ -247,23 +236,9 @@ def _ceil_of(sp: Fraction, w: int, m: Wrap) -> int:
     return min(max(math.ceil(sp * w), 0), w - 1)
 
 
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    """A step's named mistakes that an answer can show: not the key, not the student's own
-    follow-through value, not all zeros (an all-zero answer is named as such first)."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(Fraction(v) for v in values))
-        for code, values in wrong
-        if not same(values, key)
-        and not same(values, exp.values)
-        and not same(values, [0] * len(values))
-    )
+def _exact(wrong: Sequence[tuple[str, Sequence[Number]]]) -> list[tuple[str, tuple[Fraction, ...]]]:
+    """The candidates with their values as Fractions (texel indices are computed as ints)."""
+    return [(code, tuple(Fraction(v) for v in values)) for code, values in wrong]
 
 
 def _mode_name(m: Wrap) -> str:
@@ -365,7 +340,7 @@ class WrapKind(Kind):
             )
         return {"width": w, "coords": [schema.to_json_number(s) for s in coords], "modes": modes}
 
-    def compute(self, params: Mapping[str, Any]) -> tuple[WrapExpected, tuple[Misconception, ...]]:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         """The key and the distinct mistakes (memoised by :meth:`Kind.solve`)."""
         exp = _expected(params)
         wrong = [
@@ -374,13 +349,8 @@ class WrapKind(Kind):
         ]
         return exp, tuple(keep_distinct(exp, wrong))
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         return parse_tokens(text, _border_word)
 
@@ -436,7 +406,7 @@ class WrapKind(Kind):
                         title_en=f"{name}: the wrapped coordinate s' of each s",
                         expected=sp_exp,
                         key=right_sp,
-                        mistakes=_step_mistakes(sp_exp, right_sp, sp_wrong),
+                        mistakes=step_mistakes(sp_exp, right_sp, _exact(sp_wrong)),
                     )
                 )
                 own = g.get(f"{sid}_s")
@@ -453,7 +423,7 @@ class WrapKind(Kind):
                          tuple(nearest_texel_index_space_exact(s, w, m) for s in coords))
                     )  # fmt: skip
                 after = (f"{sid}_s",)
-            idx_exp = WrapExpected(
+            idx_exp = _index_expected(
                 values=idx_e,
                 labels=tuple(f"{name} s={num(s, 'en')}" for s in coords),
                 tolerance=tol,
@@ -467,11 +437,11 @@ class WrapKind(Kind):
                     title_en=f"{name}: the texel (or the border) of each s",
                     expected=idx_exp,
                     key=right_idx,
-                    mistakes=_step_mistakes(idx_exp, right_idx, idx_wrong),
+                    mistakes=step_mistakes(idx_exp, right_idx, _exact(idx_wrong)),
                     after=after,
                 )
             )
-        exp = WrapExpected(
+        exp = _index_expected(
             values=tuple(whole), labels=full.labels, tolerance=tol, rows=full.rows,
             integer=True, parts=full.parts,
         )  # fmt: skip
@@ -490,7 +460,7 @@ class WrapKind(Kind):
                 title_en="Result: one row per mode",
                 expected=exp,
                 key=full.values,
-                mistakes=_step_mistakes(exp, full.values, final),
+                mistakes=step_mistakes(exp, full.values, _exact(final)),
                 after=tuple(st.name for st in out if st.name.endswith("_i")),
             )
         )
