@@ -609,7 +609,9 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
             "betragsmäßig mindestens 1e-300 sein",
         )
     integer = not has_sep and i == int_end  # digits only (possibly grouped: 1 000)
-    return _Tok(_K.NUM, start, literal, value=value, integer=integer), i
+    # the decimal places as written (trailing zeros count: 0.500 has 3)
+    lit = _Written(value, max(0, len(frac_digits) - exponent))
+    return _Tok(_K.NUM, start, literal, value=lit, integer=integer), i
 
 
 # --------------------------------------------------------------------------------------------
@@ -627,6 +629,19 @@ def _dec(x: _Num) -> Decimal:
     if isinstance(x, Decimal):
         return x
     return _CTX.divide(Decimal(x.numerator), Decimal(x.denominator))
+
+
+class _Written(Fraction):
+    """A number literal's value with the decimal places it was written with (``places``).
+    Arithmetic on it gives a plain :class:`~fractions.Fraction`: only a literal (or a
+    negated one) states its precision."""
+
+    __slots__ = ("places",)
+
+    def __new__(cls, value: Fraction, places: int) -> _Written:
+        self = super().__new__(cls, value.numerator, value.denominator)
+        self.places = places
+        return self
 
 
 class _Group:
@@ -899,6 +914,8 @@ class _Parser:
         if tok.kind is _K.PLUS:
             return v
         x = self.scalar(v, tok.pos, "negated", "negiert werden")
+        if isinstance(x, _Written):
+            return _Written(-x, x.places)
         return -x if isinstance(x, Fraction) else _CTX.minus(x)
 
     def implicit(self) -> _Item:
@@ -1109,6 +1126,9 @@ def _row_lengths(rows: list[list[_Item]]) -> tuple[int, ...] | None:
 
 
 def _to_scalar(v: _Num) -> Scalar:
+    if isinstance(v, _Written):
+        plain = Fraction(v.numerator, v.denominator)
+        return Scalar(float(plain) if plain else 0.0, plain, v.places)
     if isinstance(v, Fraction):
         return Scalar(float(v) if v else 0.0, v)
     f = float(v)
@@ -1500,7 +1520,7 @@ def parse_answer(
     Example
     -------
     >>> parse_answer("sqrt(2)/2, 1/4").values[1]
-    Scalar(value=0.25, exact=Fraction(1, 4))
+    Scalar(value=0.25, exact=Fraction(1, 4), places=None)
     >>> [s.exact for s in parse_answer("0,707; 0,5; 0,25").values]
     [Fraction(707, 1000), Fraction(1, 2), Fraction(1, 4)]
     >>> parse_answer("[158 133; 113 108]").rows

@@ -32,24 +32,30 @@ class Scalar(Record):
 
     ``value`` is the float (correctly rounded from the exact or 50-digit value); ``exact`` is
     the exact rational value when the expression is rational (``sqrt`` of a perfect-square
-    rational stays exact), else ``None``.
+    rational stays exact), else ``None``. ``places`` is the number of decimal places the
+    student wrote when the value is one decimal literal (``0.500``: 3, trailing zeros
+    included; ``-2``: 0), else ``None`` (an expression such as ``2/3`` states no precision).
 
     Example
     -------
     >>> from cgtutor.answers import parse_answer
-    >>> parse_answer("0.29").values[0]
-    Scalar(value=0.29, exact=Fraction(29, 100))
+    >>> parse_answer("0.290").values[0]
+    Scalar(value=0.29, exact=Fraction(29, 100), places=3)
     """
 
     value: float
     exact: Fraction | None = None
+    places: int | None = None
 
-    def __init__(self, value: float, exact: Fraction | None = None) -> None:
+    def __init__(
+        self, value: float, exact: Fraction | None = None, places: int | None = None
+    ) -> None:
         # Written out (one Scalar per value of every graded answer): twice as fast as
         # Record's generic __init__.
         d = self.__dict__
         d["value"] = value
         d["exact"] = exact
+        d["places"] = places
 
 
 class Answer(Record):

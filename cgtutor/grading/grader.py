@@ -187,8 +187,11 @@ class Grader:
                     if hit is not None:
                         self.stats["fast"] += 1
                         return hit
-                exact = [Fraction(N, POW10[k]) for N, k, _ in vals]
-                answer = Answer(tuple(Scalar(float(q), q) for q in exact), None, text)
+                answer = Answer(
+                    tuple(Scalar(float(q), q, k) for q, k in
+                          ((Fraction(N, POW10[k]), k) for N, k, _ in vals)),
+                    None, text,
+                )  # fmt: skip
                 full = prep.kind.grade(prep.params, answer, prep.lang, exp=prep.exp,
                                        wrong=prep.wrong, policy=self.policy)  # fmt: skip
                 self.stats["full"] += 1

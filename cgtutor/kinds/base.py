@@ -25,6 +25,7 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
@@ -119,6 +120,8 @@ DEFAULT_POLICY = Policy()
 #: Codes of the answers that show no use of the asked computation (no credit, ever).
 ALL_ZERO = "all-zero"
 COPIED_INPUT = "copied-input"
+#: A degenerate value (a cosine of 1, an identity) where the key is not: no evidence.
+DEGENERATE = "degenerate"
 #: A right answer to fewer places than asked (or truncated instead of rounded).
 IMPRECISE = "imprecise"
 
@@ -133,6 +136,12 @@ SHARED_MESSAGES: dict[str, tuple[str, str]] = {
         "gefragt ist, was sich daraus ergibt.",
         "This answer is a value from the statement, copied unchanged; the question asks what "
         "follows from it.",
+    ),
+    DEGENERATE: (
+        "Dieser Wert (eine 1, eine Einheitsmatrix) ändert nichts und zeigt keine Rechnung; "
+        "er bekommt keine Punkte, und was aus ihm folgt, auch nicht.",
+        "This value (a 1, an identity) changes nothing and shows no working; it earns no "
+        "credit, and neither does what follows from it.",
     ),
 }
 
@@ -312,6 +321,10 @@ class TutorStep(Record):
     key: tuple[Number, ...]
     mistakes: tuple[Misconception, ...] = ()
     after: tuple[str, ...] = ()
+    #: Values that show nothing of this step's method (a copied input, N' = N where a map
+    #: should tilt it), beside the degenerate ones every step has (:func:`degenerate`):
+    #: such a value scores 0 here and earns no follow-through for the later steps.
+    nulls: tuple[tuple[Number, ...], ...] = ()
 
     def title(self, lang: str) -> str:
         return tr(lang, de=self.title_de, en=self.title_en)
@@ -486,7 +499,35 @@ class Kind:
             answer = self.parse_step(params, st, text, lang=lang)
         except AnswerFormatError as err:
             return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
-        return grade_step(self, st, answer.values, lang, given or {})
+        weak = self.unsupported_steps(params, given) if given else frozenset()
+        return grade_step(self, st, answer.values, lang, given or {}, weak)
+
+    def unsupported_steps(self, params: Mapping[str, Any], given: Given) -> frozenset[str]:
+        """The earlier steps whose given values are no evidence of their method, so that no
+        later step earns follow-through from them: a value off the key that is degenerate
+        (:func:`degenerate`: a zero vector, a zero cosine, an identity) or one of the step's
+        :attr:`TutorStep.nulls`, or a value that follows only from such a value."""
+        weak: set[str] = set()
+        for st in self.steps(params, given):
+            if st.name not in given:
+                continue
+            own = [Fraction(v) for v in given[st.name]]
+            tol = st.expected.tolerance
+            if len(own) != len(st.key):
+                weak.add(st.name)
+                continue
+            if all(tol.accepts_number(g, k) for g, k in zip(own, st.key, strict=True)):
+                continue
+            followed = all(
+                tol.accepts_number(g, e) for g, e in zip(own, st.expected.values, strict=True)
+            )
+            if (
+                degenerate(own, st.key, tol, integer=_integer(st.expected))
+                or any(_near_values(own, z, tol) for z in st.nulls)
+                or (followed and any(a in weak for a in st.after))
+            ):
+                weak.add(st.name)
+        return frozenset(weak)
 
     def snap_given(self, params: Mapping[str, Any], given: Given) -> dict[str, list[Fraction]]:
         """The student's earlier step values, each replaced by the exact value it stands for
@@ -523,13 +564,26 @@ class Kind:
         """The first hint: which quantities matter, in the order they are computed (the
         steps' titles). Kinds may say more."""
         titles = [st.title(lang) for st in self.steps(params)]
+        if len(titles) <= 1:  # one step, the answer: the worked solution's steps say more
+            sol = self.explain(params, lang).steps
+            titles = list(dict.fromkeys(st.title for st in sol[:-1] or sol))
+            first = next((st for st in sol if st.formula), None)
+            if first is not None and len(titles) <= 1:
+                return tr(lang, de="Ansatz: ", en="Start from: ") + (
+                    f"{first.title}: {first.formula}."
+                )
         return tr(lang, de="Der Weg: ", en="The way: ") + " → ".join(titles) + "."
 
     def hint_ladder(self, params: Mapping[str, Any], lang: str) -> list[list[str]]:
         """Hints that escalate, one list of lines per level: the idea, then the formulas,
-        then the worked solution's steps one by one with this exercise's numbers."""
+        then the worked solution's steps one by one with this exercise's numbers, up to the
+        first that shows the answer, which is the last level: reaching it counts as seeing
+        the solution (the session says so at the start)."""
         levels = [[self.idea(params, lang)], self.hint(params, lang)]
-        for step in self.explain(params, lang).steps:
+        sol = self.explain(params, lang)
+        exp = self.expected(params)
+        shown = {x for x in (sol.answer_exact, sol.answer_decimal, exp.canonical(lang)) if x}
+        for step in sol.steps:
             line = step.title
             body = " = ".join(x for x in (step.formula, step.substitution) if x)
             value = step.exact or step.decimal
@@ -538,6 +592,8 @@ class Kind:
             if value:
                 line += f" = {value}" if body else f": {value}"
             levels.append([line] + ([step.note] if step.note else []))
+            if step.exact in shown or step.decimal in shown or any(a in line for a in shown):
+                break
         return levels
 
     def title(self, lang: str) -> str:
@@ -756,12 +812,46 @@ def step_values(given: Sequence[Scalar]) -> tuple[Fraction, ...]:
     return tuple(g.exact if g.exact is not None else Fraction(g.value) for g in given)
 
 
+def _integer(exp: Expected) -> bool:
+    """Whether the answer is whole numbers (counts, indices): asked exactly, or flagged."""
+    return exp.integer or (exp.tolerance.kind == "absolute" and exp.tolerance.value == 0)
+
+
+def _near_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
+    return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+
+def degenerate(
+    values: Sequence[Number], key: Sequence[Number], tol: Tolerance, *, integer: bool = False
+) -> bool:
+    """True when ``values`` is a degenerate value that the key is not: all zeros (a zero
+    vector, a zero cosine), the single value 1 (a cosine of 1, a factor that changes
+    nothing; not for ``integer`` answers, counts and indices, where 1 is a value like any
+    other) or an identity matrix (4, 9, 16 values). Such a value shows no use of the
+    method; what follows from it earns no follow-through."""
+    n = len(values)
+    shapes: list[tuple[Number, ...]] = [(Fraction(0),) * n]
+    if n == 1 and not integer:
+        shapes.append((Fraction(1),))
+    k = math.isqrt(n)
+    if k >= 2 and k * k == n:
+        shapes.append(tuple(Fraction(int(i // k == i % k)) for i in range(n)))
+    return any(_near_values(values, z, tol) and not _near_values(key, z, tol) for z in shapes)
+
+
 def grade_step(
-    kind: Kind, st: TutorStep, given: Sequence[Scalar], lang: str, earlier: Given
+    kind: Kind,
+    st: TutorStep,
+    given: Sequence[Scalar],
+    lang: str,
+    earlier: Given,
+    weak: frozenset[str] = frozenset(),
 ) -> CheckResult:
     """Grade one step: right against the key; right from the student's own earlier values
-    (follow-through, full credit for the step, said so); a named mistake (0, its message);
-    all zeros (0); else the share of the right components."""
+    (follow-through, full credit for the step, said so) unless one of them is no evidence
+    (``weak``, :meth:`Kind.unsupported_steps`: then the step is measured against the key);
+    a degenerate value or a null answer of the step (0); a named mistake (0, its message);
+    else the share of the right components."""
     exp = st.expected
     n = len(exp.values)
     if len(given) != n:
@@ -774,7 +864,27 @@ def grade_step(
         basis = tuple(Basis.CORRECT.value for _ in on_key)
         ok = tr(lang, de="Richtig.", en="Correct.")
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, on_key, (), basis)
-    comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    if any(a in weak for a in st.after):
+        comps = on_key  # built on a value that shows nothing: no follow-through
+    else:
+        comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    mine = step_values(given)
+    named = any(values_match(given, m.values, tol) for m in st.mistakes)
+    if (
+        exp.choices is None
+        and not named
+        and (
+            degenerate(mine, st.key, tol, integer=_integer(exp))
+            or any(_near_values(mine, z, tol) for z in st.nulls)
+        )
+    ):
+        basis = tuple(Basis.WRONG.value for _ in comps)
+        code = ALL_ZERO if all(g.value == 0 for g in given) else COPIED_INPUT
+        if code == COPIED_INPUT and not any(_near_values(mine, z, tol) for z in st.nulls):
+            code = DEGENERATE
+        return CheckResult(
+            Verdict.INCORRECT, 0.0, kind.message(code, lang), code, comps, (code,), basis
+        )
     if all(comps):
         used = [a for a in st.after if a in earlier]
         basis = tuple(Basis.CORRECT.value if k else Basis.FOLLOW_THROUGH.value for k in on_key)
@@ -788,12 +898,6 @@ def grade_step(
             + "; the step counts. With the right values it would come out differently.",
         )
         return CheckResult(Verdict.CORRECT, 1.0, fb, None, comps, (), basis)
-    if exp.choices is None and all(g.value == 0 for g in given):
-        basis = tuple(Basis.WRONG.value for _ in comps)
-        return CheckResult(
-            Verdict.INCORRECT, 0.0, kind.message(ALL_ZERO, lang), ALL_ZERO, comps, (ALL_ZERO,),
-            basis,
-        )  # fmt: skip
     hits = [m for m in st.mistakes if values_match(given, m.values, tol)]
     if hits:
         codes = tuple(dict.fromkeys(m.code for m in hits))
@@ -896,7 +1000,8 @@ def _imprecise(
             continue
         if g.exact is None:
             return None
-        p = _places_written(g.exact)
+        # the places as typed (0.500: 3); an expression's value where nothing was typed
+        p = g.places if g.places is not None else _places_written(g.exact)
         key = Fraction(t)
         if p is None:
             return None
@@ -945,11 +1050,29 @@ def _followed(
     tol = exp.tolerance
     part = exp.part_of()
     first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
+    # A wrong part that is degenerate (all zeros, a 1, an identity) is no evidence: nothing
+    # after it earns follow-through (lod's ρ = 1, so λ = 0, so level 0).
+    assert exp.parts is not None
+    void = min(
+        (
+            k
+            for k, idx in enumerate(exp.parts)
+            if not all(comps[i] for i in idx)
+            and degenerate(
+                [exact[i] for i in idx], [exp.values[i] for i in idx], tol, integer=_integer(exp)
+            )
+        ),
+        default=None,
+    )
     out = []
     for i in range(n):
         w = want[i]
         out.append(
-            not comps[i] and w is not None and part[i] != first_wrong and tol.accepts(given[i], w)
+            not comps[i]
+            and w is not None
+            and part[i] != first_wrong
+            and (void is None or part[i] < void)
+            and tol.accepts(given[i], w)
         )
     return tuple(out)
 

@@ -12,10 +12,14 @@ How a session scores (stated to the student at the start, docs/usage.md):
   best attempt. An unreadable answer is not an attempt.
 - Each hint level used costs ``hint_cost`` (default 0 in practice), taken off the exercise's
   score (never below 0).
-- Asking for the solution before solving it ends the exercise with what was earned so far.
+- Asking for the solution before solving it ends the exercise with what was earned so far;
+  so does the last hint level, which shows the answer (said at the start).
 - Step by step (``--steps``, or ``x`` after a wrong answer) each step allows ``attempts``
   answers with the same penalty, is checked against the student's own earlier values
-  (follow-through), and the exercise's score is the mean of its steps' scores.
+  (follow-through, but never from a value that shows nothing: all zeros, a 1, a copied
+  input), and the exercise's score is the mean of its steps' scores. Steps opened after k
+  failed attempts carry their penalty: a step's first answer earns at most what attempt
+  k + 1 would. ``solved`` means the key itself was reached.
 """
 
 from __future__ import annotations
@@ -27,7 +31,16 @@ from fractions import Fraction
 from typing import Any, Protocol
 
 from cgtutor.kinds import get_kind
-from cgtutor.kinds.base import CheckResult, Kind, Solution, Statement, TutorStep, Verdict, tr
+from cgtutor.kinds.base import (
+    Basis,
+    CheckResult,
+    Kind,
+    Solution,
+    Statement,
+    TutorStep,
+    Verdict,
+    tr,
+)
 from cgtutor.kinds.base import step_values as _step_values
 from cgtutor.records import Record
 from cgtutor.sheets.sheet import Exercise, generate
@@ -287,6 +300,12 @@ class Session:
                     else "hints are free."
                 ),
             ),
+            self.t(
+                "Der letzte Hinweis zeigt das Ergebnis: er zählt wie 's' (Lösung), die Aufgabe "
+                "endet dann mit dem bis dahin Erreichten.",
+                "The last hint shows the answer: it counts as 's' (solution), and the exercise "
+                "ends with what was earned until then.",
+            ),
         ]
         return lines
 
@@ -350,6 +369,8 @@ class Session:
                 if ladder is None:
                     ladder = kind.hint_ladder(ex.params, self.lang)
                 self._hint(ladder, log)
+                if log.solution_shown:
+                    return self._after(log, kind, ex)
                 continue
             if cmd == "solution":
                 self._show_solution(kind, ex, log)
@@ -415,6 +436,18 @@ class Session:
             return
         log.hints.append(level + 1)
         self.term.hint(level + 1, len(ladder), ladder[level])
+        if level + 1 == len(ladder) and not log.solved:
+            # the last level shows the answer: it counts as seeing the solution
+            log.solution_shown = True
+            log.finished = True
+            self.term.say(
+                self.t(
+                    "Das war der letzte Hinweis: er zeigt das Ergebnis und zählt wie die Lösung; "
+                    "die Aufgabe endet mit dem bis hierher Erreichten.",
+                    "That was the last hint: it shows the answer and counts as the solution; "
+                    "the exercise ends with what was earned so far.",
+                )
+            )
 
     def _show_solution(self, kind: Kind, ex: Exercise, log: ExerciseLog) -> None:
         log.solution_shown = True
@@ -484,6 +517,9 @@ class Session:
         ``counted``: the steps' mean becomes the exercise's score (False after the attempts
         are spent: then going through the steps is practice only)."""
         given: dict[str, list[Fraction]] = {}
+        # Steps opened after failed attempts go on from them: step attempt k earns at most
+        # what attempt (earlier attempts + k) of the whole answer would.
+        prior = len(log.attempts)
         chain = kind.steps(ex.params)
         total = len(chain)
         self.term.say(
@@ -526,6 +562,9 @@ class Session:
                     if ladder is None:
                         ladder = kind.hint_ladder(ex.params, self.lang)
                     self._hint(ladder, log)
+                    if log.solution_shown:
+                        self._close_steps(log, counted, total)
+                        return
                     continue
                 if cmd == "solution":
                     slog.shown = True
@@ -547,7 +586,7 @@ class Session:
                         ),
                     )
                     continue
-                earned = max(0.0, res.score * self.settings.factor(n + 1))
+                earned = max(0.0, res.score * self.settings.factor(prior + n + 1))
                 slog.attempts.append(
                     Attempt(text, str(res.verdict), res.score, earned, res.code, res.basis)
                 )
@@ -581,8 +620,12 @@ class Session:
         cost = self.settings.hint_cost * len(log.hints)
         log.best = max(log.best, max(0.0, mean - cost))
         if log.steps and log.steps[-1].attempts and log.steps[-1].score > 0:
+            # solved: the key itself was reached (not a follow-through from a wrong value)
             last = log.steps[-1].attempts[-1]
-            log.solved = log.solved or last.verdict == str(Verdict.CORRECT)
+            reached = last.verdict == str(Verdict.CORRECT) and all(
+                b == Basis.CORRECT.value for b in last.basis
+            )
+            log.solved = log.solved or reached
         self.term.say(
             self.t(
                 f"Schritte: {score_text(log.best, 'de')} von 1 angerechnet (Mittel der Schritte).",
