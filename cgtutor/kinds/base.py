@@ -122,6 +122,8 @@ ALL_ZERO = "all-zero"
 COPIED_INPUT = "copied-input"
 #: A degenerate value (a cosine of 1, an identity) where the key is not: no evidence.
 DEGENERATE = "degenerate"
+#: One constant written for every component (:func:`constant_answers`).
+CONSTANT = "constant"
 #: A right answer to fewer places than asked (or truncated instead of rounded).
 IMPRECISE = "imprecise"
 
@@ -136,6 +138,10 @@ SHARED_MESSAGES: dict[str, tuple[str, str]] = {
         "gefragt ist, was sich daraus ergibt.",
         "This answer is a value from the statement, copied unchanged; the question asks what "
         "follows from it.",
+    ),
+    CONSTANT: (
+        "Überall derselbe Wert zeigt keine Rechnung; diese Antwort bekommt keine Punkte.",
+        "The same value everywhere shows no working; this answer earns no credit.",
     ),
     DEGENERATE: (
         "Dieser Wert (eine 1, eine Einheitsmatrix) ändert nichts und zeigt keine Rechnung; "
@@ -405,7 +411,7 @@ class Kind:
                 )
                 for i in range(n)
             )
-            return nulls, away
+            return (*nulls, *constant_answers(exp, nulls)), away
 
         memo = self.__dict__.setdefault("_nulls", {})
         return memoised(memo, params, build, self.SOLVE_CACHE)
@@ -739,6 +745,10 @@ def grade_values(
     nulls, given_away = kind.null_evidence(params, exp)
     null_hits = [z for z in nulls if values_match(given, z.values, tol)]
     hits = [m for m in wrong if values_match(given, m.values, tol)]
+    if hits:  # a constant that a named mistake gives is that mistake's answer
+        null_hits = [z for z in null_hits if z.code != CONSTANT]
+    elif not null_hits and _one_constant(given, exp):
+        null_hits = [Misconception(CONSTANT, tuple(step_values(given)))]
     candidates = tuple(dict.fromkeys(m.code for m in (*null_hits, *hits)))
     if null_hits:
         code = null_hits[0].code
@@ -812,9 +822,54 @@ def step_values(given: Sequence[Scalar]) -> tuple[Fraction, ...]:
     return tuple(g.exact if g.exact is not None else Fraction(g.value) for g in given)
 
 
+#: The constants a guesser writes everywhere (0 is :data:`ALL_ZERO`).
+GUESSED_CONSTANTS = (Fraction(1), Fraction(2), Fraction(-1), Fraction(1, 2))
+
+
+def constant_answers(
+    exp: Expected, nulls: Sequence[Misconception] = ()
+) -> tuple[Misconception, ...]:
+    """One constant written for every component (1, 2, −1, ½), of an answer of several
+    values: null answers that are matched whole (score 0, code ``constant``), never the key.
+    They do not make a right component "given away" (a constant often hits an index or a
+    level): only the answer that is the constant everywhere shows nothing."""
+    n = len(exp.values)
+    if exp.choices is not None or n < 2:
+        return ()
+    tol = exp.tolerance
+    out = []
+    for c in GUESSED_CONSTANTS:
+        vals = (c,) * n
+        if _near_values(exp.values, vals, tol) or any(
+            _near_values(z.values, vals, tol) for z in nulls
+        ):
+            continue
+        out.append(Misconception(CONSTANT, vals))
+    return tuple(out)
+
+
 def _integer(exp: Expected) -> bool:
     """Whether the answer is whole numbers (counts, indices): asked exactly, or flagged."""
     return exp.integer or (exp.tolerance.kind == "absolute" and exp.tolerance.value == 0)
+
+
+def _one_constant(given: Sequence[Scalar], exp: Expected) -> bool:
+    """An answer of at least four values, all one number, where the key is not one number
+    (a mip-map filled with one value, its mean say): a null answer whatever the number."""
+    if len(given) < 4 or exp.choices is not None:
+        return False
+    first = given[0].value
+    if any(g.value != first for g in given):
+        return False
+    return not all(exp.tolerance.accepts_number(v, exp.values[0]) for v in exp.values)
+
+
+def _constant_part(values: Sequence[Number], key: Sequence[Number], tol: Tolerance) -> bool:
+    """A part of several values written as one constant where the key's part is not one
+    (a mip-map level filled with one number): nothing follows from it."""
+    if len(values) < 2 or any(v != values[0] for v in values):
+        return False
+    return not _near_values(key, [key[0]] * len(key), tol)
 
 
 def _near_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
@@ -1058,8 +1113,14 @@ def _followed(
             k
             for k, idx in enumerate(exp.parts)
             if not all(comps[i] for i in idx)
-            and degenerate(
-                [exact[i] for i in idx], [exp.values[i] for i in idx], tol, integer=_integer(exp)
+            and (
+                degenerate(
+                    [exact[i] for i in idx],
+                    [exp.values[i] for i in idx],
+                    tol,
+                    integer=_integer(exp),
+                )
+                or _constant_part([exact[i] for i in idx], [exp.values[i] for i in idx], tol)
             )
         ),
         default=None,

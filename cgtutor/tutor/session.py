@@ -9,7 +9,8 @@ How a session scores (stated to the student at the start, docs/usage.md):
 
 - An exercise allows ``attempts`` answers (default 3). Attempt k earns the answer's score
   times ``1 − penalty·(k − 1)`` (default penalty 0.25: 1, 0.75, 0.5); the exercise keeps its
-  best attempt. An unreadable answer is not an attempt.
+  best attempt. An unreadable answer is not an attempt. In multiple choice only the first
+  answer earns credit (a sweep through the options scores at chance).
 - Each hint level used costs ``hint_cost`` (default 0 in practice), taken off the exercise's
   score (never below 0).
 - Asking for the solution before solving it ends the exercise with what was earned so far;
@@ -301,6 +302,10 @@ class Session:
                 ),
             ),
             self.t(
+                "Bei Auswahlaufgaben zählt nur die erste Antwort; weitere Versuche sind Übung.",
+                "In multiple choice only the first answer counts; further attempts are practice.",
+            ),
+            self.t(
                 "Der letzte Hinweis zeigt das Ergebnis: er zählt wie 's' (Lösung), die Aufgabe "
                 "endet dann mit dem bis dahin Erreichten.",
                 "The last hint shows the answer: it counts as 's' (solution), and the exercise "
@@ -393,7 +398,10 @@ class Session:
                     self.t("Das zählt nicht als Versuch.", "That does not count as an attempt."),
                 )
                 continue
-            earned = self._earned(res.score, n + 1, log)
+            choice = kind.expected(ex.params).choices is not None
+            # multiple choice: only the first answer earns credit, so that trying the
+            # options one by one scores at chance, no more
+            earned = self._earned(res.score, n + 1, log) if not (choice and n) else 0.0
             log.attempts.append(
                 Attempt(text, str(res.verdict), res.score, earned, res.code, res.basis)
             )

@@ -1,0 +1,283 @@
+"""Verdicts that hold against clever students (issue 21): precision judged from what was
+typed, follow-through only from values that are evidence, the attempts' penalty carried into
+the steps, hints that end at the answer, null strategies (constants) held at 0, multiple
+choice at chance. Values are computed by hand in the comments."""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import pytest
+
+from cgtutor.answers import parse_answer
+from cgtutor.kinds import get_kind, kind_names
+from cgtutor.kinds.base import CONSTANT, GUESSED_CONSTANTS, Verdict, degenerate
+from cgtutor.sheets.sheet import generate, load_sheet
+from cgtutor.tutor import Session, Settings
+
+# -- precision from what was written ----------------------------------------------------------
+
+
+def test_places_are_read_as_typed_trailing_zeros_included():
+    vals = parse_answer("0.500 -0.50 7 6.66e-1 2/3 0,250", decimal_comma=True).values
+    assert [v.places for v in vals] == [3, 2, 0, 3, None, 3]
+    assert vals[0].exact == Fraction(1, 2) and vals[1].exact == Fraction(-1, 2)
+    assert vals[3].exact == Fraction(666, 1000)
+
+
+def _slides_diffus():
+    sheet = load_sheet("exercises/slides.toml")
+    ex = next(e for e in sheet.exercises if e.id == "diffus")
+    return get_kind(ex.kind), ex.params
+
+
+def test_slides_diffus_precision_is_judged_on_the_typed_places():
+    """slides#diffus: x = (2, 1, 0), n = (0, 0, 1), light at (6, 1, 6): L = (4, 0, 6)/√52,
+    N·L = 6/√52 = 3/√13, so the colour is (0.8, 0.6, 0.2)·3/√13 = (0.66564, 0.49923,
+    0.16641): to 3 places 0.666 0.499 0.166. 0.500 written with 3 places is 0.00077 from
+    0.49923: wrong, not "too coarse"; 0.5 written with 1 place is."""
+    k, p = _slides_diffus()
+    g = Fraction(6, 10) * 3 / Fraction(math.sqrt(13))
+    assert abs(float(g) - 0.49923) < 1e-5
+    assert k.check(p, "0.666 0.499 0.166", "en").verdict is Verdict.CORRECT
+    res = k.check(p, "0.666 0.500 0.166", "en")
+    assert res.verdict is Verdict.PARTIAL and res.code is None
+    assert res.basis == ("correct", "wrong", "correct")
+    assert res.score == pytest.approx(2 / 3)
+    assert k.check(p, "0.67 0.50 0.17", "en").verdict is Verdict.IMPRECISE
+    # 0.200 for 0.166 is a wrong value, not an imprecise one (it was written to 3 places)
+    assert k.check(p, "0.666 0.499 0.200", "en").code != "imprecise"
+    assert k.check(p, "0.666 0.499 0.2", "en").verdict is Verdict.IMPRECISE
+
+
+def test_grading_reads_places_as_the_checker_does(tmp_path):
+    """The batch grader's fast reader keeps the typed places too (same verdict as check)."""
+    from cgtutor.grading.grader import Grader
+
+    k, p = _slides_diffus()
+    assert Grader is not None  # the fast path builds Scalars with the places read
+    from cgtutor.grading.fast import fast_values
+
+    assert [v[1] for v in fast_values("0.666 0.500 0.166", 3)] == [3, 3, 3]
+
+
+# -- follow-through needs evidence ----------------------------------------------------------
+
+
+def test_degenerate_values():
+    tol = get_kind("diffuse").expected(generate("diffuse", 7).params).tolerance
+    assert degenerate([Fraction(0)] * 3, [Fraction(1, 3)] * 3, tol)
+    assert not degenerate([Fraction(0)] * 3, [Fraction(0)] * 3, tol)
+    assert degenerate([Fraction(1)], [Fraction(1, 2)], tol)
+    assert not degenerate([Fraction(1)], [Fraction(1, 2)], tol, integer=True)
+    eye = [Fraction(int(i in (0, 4, 8))) for i in range(9)]
+    assert degenerate(eye, [Fraction(2)] * 9, tol)
+
+
+def test_no_follow_through_from_a_zero_or_unit_cosine():
+    """diffuse@7 (see test_practice): N·L = 2/√7 ≈ 0.756. Given N·L = 0 (or 1) the diffuse
+    term "follows" as 0 0 0 (or r_d = 0.4 0.6 0.7): no evidence, 0 on the step."""
+    k = get_kind("diffuse")
+    p = generate("diffuse", 7).params
+    assert k.check_step(p, "diff", "0 0 0", "en", given={"NL": [Fraction(0)]}).score == 0
+    res = k.check_step(p, "diff", "0.4 0.6 0.7", "en", given={"NL": [Fraction(1)]})
+    assert res.score == 0 and res.verdict is not Verdict.CORRECT
+    # a wrong but real cosine still carries: N·L = 1/2 gives r_d/2 = (0.2, 0.3, 0.35)
+    res = k.check_step(p, "diff", "0.200 0.300 0.350", "en", given={"NL": [Fraction(1, 2)]})
+    assert res.correct and "follow-through" in res.basis
+
+
+def test_the_cli_example_of_the_issue(run):
+    res = run("check", "diffuse@7", "0 0 0", "--step", "diff", "--given", "NL=0", "--lang", "en")
+    assert "score 0.00" in res.output, res.output
+
+
+class Scripted:
+    def __init__(self, lines):
+        self.lines = list(lines)
+        self.hints: list[int] = []
+        self.said: list[str] = []
+
+    def ask(self, prompt):
+        return self.lines.pop(0) if self.lines else None
+
+    def keys(self, lines):
+        self.said.extend(lines)
+
+    def exercise(self, *a):
+        pass
+
+    def result(self, res, note=""):
+        pass
+
+    def solution(self, sol):
+        self.said.append("<solution>")
+
+    def hint(self, level, levels, lines):
+        self.hints.append(level)
+
+    def say(self, line):
+        self.said.append(line)
+
+    def summary(self, log):
+        pass
+
+
+def test_zeros_and_go_on_earn_nothing_in_steps():
+    """Answering zeros at every step and going on used to earn follow-through on
+    the later steps (0.64 on diffuse); now every step scores 0 and nothing is solved."""
+    kind = get_kind("diffuse")
+    chain = kind.steps(generate("diffuse", 7).params)
+    lines = []
+    for st in chain:
+        lines.append(" ".join("0" for _ in st.key))  # one attempt: the value carries on
+    log = Session(Scripted(lines + ["q"]), [("diffuse", 7)], lang="en",
+                  settings=Settings(steps=True, attempts=1)).run()  # fmt: skip
+    ex = log.exercises[0]
+    assert [s.score for s in ex.steps] == [0.0] * len(chain)
+    assert ex.score == 0 and not ex.solved
+
+
+def test_steps_after_failed_attempts_carry_the_penalty():
+    """Two wrong answers, then 'x' and every step right: the steps' first attempts earn at
+    most what the third attempt would, 1 − 2·0.25 = 0.5."""
+    kind = get_kind("diffuse")
+    p = generate("diffuse", 7).params
+    chain = kind.steps(p)
+    lines = ["0.5 0.5 0.5", "0.4 0.4 0.4", "x"]
+    lines += [st.expected.text_for(st.key, "en") for st in chain]
+    log = Session(Scripted(lines + ["q"]), [("diffuse", 7)], lang="en").run()
+    ex = log.exercises[0]
+    assert [s.score for s in ex.steps] == [0.5] * len(chain)
+    assert ex.score == pytest.approx(0.5) and ex.solved
+
+
+def test_solved_means_the_key_was_reached():
+    """lod@3: a wrong ρ, then every later step computed from it: credited as follow-through,
+    but the key is not reached, so the exercise is not solved."""
+    kind = get_kind("lod")
+    p = generate("lod", 3).params
+    first = kind.steps(p)[0]
+    wrong = [v * 2 + 1 for v in first.key]
+    given = {first.name: wrong}
+    lines = [first.expected.text_for(wrong, "en")]  # one attempt: the value carries on
+    for st in kind.steps(p, given)[1:]:
+        lines.append(st.expected.text_for(st.expected.values, "en"))
+    log = Session(Scripted(lines + ["q"]), [("lod", 3)], lang="en",
+                  settings=Settings(steps=True, attempts=1)).run()  # fmt: skip
+    ex = log.exercises[0]
+    assert ex.steps[-1].attempts[-1].verdict == "correct"
+    assert "follow-through" in ex.steps[-1].attempts[-1].basis
+    assert not ex.solved and 0 < ex.score < 1
+
+
+# -- hints that teach -----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", kind_names())
+def test_hint_ladder_ends_at_the_answer_and_starts_with_substance(name):
+    k = get_kind(name)
+    for seed in (0, 5):
+        p = generate(name, seed).params
+        for lang in ("de", "en"):
+            ladder = k.hint_ladder(p, lang)
+            key = k.expected(p).canonical(lang)
+            first = ladder[0][0]
+            assert first not in ("Der Weg: Ergebnis.", "The way: Result."), (name, first)
+            assert len(first) > 25, (name, first)
+            if k.expected(p).choices is not None:
+                continue  # the key is a letter: the worked steps name no letter before the end
+            for level in ladder[:-1]:
+                assert all(key not in line for line in level), (name, seed, level)
+
+
+def test_the_last_hint_counts_as_the_solution():
+    k = get_kind("diffuse")
+    levels = len(k.hint_ladder(generate("diffuse", 7).params, "en"))
+    term = Scripted(["h"] * levels + ["0.302 0.454 0.529", "q"])
+    log = Session(term, [("diffuse", 7)], lang="en").run()
+    ex = log.exercises[0]
+    assert ex.solution_shown and not ex.attempts and ex.score == 0
+    assert any("last hint shows the answer" in s for s in term.said)
+
+
+# -- null strategies held at 0 --------------------------------------------------------------
+
+
+def _null_strategies(k, p):
+    """The catalogue every kind answers: all zeros, one constant everywhere (1, 2, −1, ½),
+    every null answer of the kind (copied inputs, the ambient term alone, …)."""
+    exp = k.expected(p)
+    n = len(exp.values)
+    out = [("all-zero", [Fraction(0)] * n)]
+    out += [(f"constant {c}", [c] * n) for c in GUESSED_CONSTANTS]
+    out += [(z.code, list(z.values)) for z in k.null_answers(p)]
+    return exp, out
+
+
+def _sweep(names, seeds):
+    bad = []
+    for name in names:
+        k = get_kind(name)
+        for seed in seeds:
+            p = generate(name, seed).params
+            exp, cat = _null_strategies(k, p)
+            if exp.choices is not None:
+                scores = [k.check(p, c, "en").score for c in exp.choices]
+                if sum(scores) / len(scores) > 1 / len(scores) + 1e-12:
+                    bad.append((name, seed, "letter sweep", scores))
+                continue
+            for what, vals in cat:
+                if len(exp.values) > 1 or what == "all-zero" or what in k.messages:
+                    text = exp.text_for(vals, "en")
+                    res = k.check(p, text, "en")
+                    if res.correct:
+                        continue  # the key itself is a constant here: not a null answer
+                    if res.score > 0:
+                        bad.append((name, seed, what, text, res.score))
+    return bad
+
+
+@pytest.mark.parametrize("name", kind_names())
+def test_null_strategies_score_nothing_quick(name):
+    assert _sweep([name], range(0, 1000, 40)) == []
+
+
+@pytest.mark.full
+@pytest.mark.parametrize("name", kind_names())
+def test_null_strategies_score_nothing_over_1000_seeds(name):
+    assert _sweep([name], range(1000)) == []
+
+
+def test_the_issues_constant_examples():
+    """lod `1, 1, 1, 1, 1, 1`, trilinear `1 1 1; 1 1; 1`, a mip-map of one constant: 0."""
+    for name, text in (("lod", "1, 1, 1, 1, 1, 1"), ("trilinear", "1 1 1; 1 1; 1")):
+        for seed in range(20):
+            res = get_kind(name).check(generate(name, seed).params, text, "en")
+            assert res.score == 0, (name, seed, res)
+            assert res.correct or res.code == CONSTANT or res.verdict is Verdict.INCORRECT
+    k = get_kind("mipmap")
+    for seed in range(20):
+        p = generate("mipmap", seed).params
+        exp = k.expected(p)
+        res = k.check(p, exp.text_for([Fraction(100)] * len(exp.values), "en"), "en")
+        assert res.score == 0, (seed, res)
+
+
+def test_a_letter_sweep_in_practice_earns_chance_at_most():
+    """Only the first answer of a multiple-choice exercise earns credit: a sweep A, B, C, …
+    earns 1/k on average over the k positions of the key."""
+    for name in ("lightmap", "bump", "texture-mapping"):
+        k = get_kind(name)
+        for seed in range(200):
+            p = generate(name, seed).params
+            exp = k.expected(p)
+            if exp.choices is None:
+                continue
+            term = Scripted([*exp.choices, "q"])
+            log = Session(term, [(name, seed)], lang="en",
+                          settings=Settings(attempts=len(exp.choices))).run()  # fmt: skip
+            right = int(exp.values[0])
+            assert log.exercises[0].score == (1.0 if right == 0 else 0.0), (name, seed)
+            break
