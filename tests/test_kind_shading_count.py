@@ -83,13 +83,18 @@ def test_slides_misconceptions(text, code):
     assert "69" not in K.message(code, "de") + K.message(code, "en")
 
 
-def test_viewport_pixels_costs_the_phong_count_only():
-    # flat 1 and Gouraud 3 right, Phong 256 = 16·16 (every viewport pixel) instead of 69: 2/3
+def test_viewport_pixels_costs_the_phong_count():
+    # flat 1 and Gouraud 3 hold for every triangle (the null answer 1 3 0 gets them right:
+    # "given away", they earn nothing), Phong 256 = 16·16 (every viewport pixel) instead of
+    # 69: nothing of this triangle is right, 0
     res = K.check(K.validate(SLIDES), "1 3 256", "en")
-    assert res.code == "viewport-pixels" and res.verdict is Verdict.PARTIAL
-    assert res.basis == ("correct", "correct", "mistake")
-    assert res.score == pytest.approx(2 / 3)
+    assert res.code == "viewport-pixels" and res.verdict is Verdict.INCORRECT
+    assert res.basis == ("given-away", "given-away", "mistake")
+    assert res.score == 0
     assert "covers" in res.feedback and "256" not in res.feedback
+    # a mistake in Gouraud with the right count keeps the count's credit: 1 of 2 counted
+    res = K.check(K.validate(SLIDES), "1 1 69", "en")
+    assert res.code == "gouraud-once" and res.score == pytest.approx(1 / 2)
 
 
 def test_ties_counted_twice():

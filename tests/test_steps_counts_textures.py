@@ -95,26 +95,32 @@ def test_shading_follow_through_from_the_students_own_count():
         ("1 3 Fragmente", "de"),
     ],
 )
-def test_general_answer_of_the_slides_is_credited_in_full(text, lang):
+def test_general_answer_of_the_slides_is_read_and_earns_nothing(text, lang):
+    """The statement asks for the count of this triangle (12); the general word is right for
+    every triangle, as are 1 and 3: no evidence, 0 (issue 21), and the count is not given."""
     p = SC.validate(SMALL)
     res = SC.check(p, text, lang)
-    assert res.verdict is Verdict.CORRECT and res.score == 1.0
-    assert ("Folien" if lang == "de" else "slides") in res.feedback
+    assert res.verdict is Verdict.INCORRECT and res.score == 0.0
+    assert res.code == "general-word"
     assert "12" not in res.feedback  # the count is not given away
 
 
 def test_general_answer_in_any_triangle_and_with_mistakes():
     tri = {"triangle": [[1, 1], [12, 3], [4, 14]], "viewport": [16, 16]}  # 69 pixels (Mesa)
-    assert SC.check(SC.validate(tri), "1 3 Pixel", "de").correct
+    assert SC.check(SC.validate(tri), "1 3 Pixel", "de").score == 0
     p = SC.validate(SMALL)
-    assert SC.check(p, "1 1 Pixel", "de").code == "gouraud-once"
+    res = SC.check(p, "1 1 Pixel", "de")
+    assert res.code == "gouraud-once" and res.score == 0
     assert SC.check(p, "3 1 pixels", "en").code == "swapped-gouraud-flat"
     # the word after a number is its unit
     assert SC.check(p, "1 3 12 Pixel", "de").correct
-    assert SC.check(p, "1 3 13 Pixel", "de").verdict is Verdict.PARTIAL
-    # at the steps: Phong may be "Pixel", the count of covered pixels may not
-    assert SC.check_step(p, "phong", "Pixel", "de").correct
-    assert SC.check_step(p, "answer", "1 3 pixels", "en").correct
+    # 1 and 3 hold for every triangle ("given away"): a wrong count leaves nothing credited
+    res = SC.check(p, "1 3 13 Pixel", "de")
+    assert res.score == 0 and res.basis == ("given-away", "given-away", "wrong")
+    assert SC.check(p, "1 3 0", "de").code == "general-word"
+    # at the steps: the word is read at phong and answer (and earns nothing), not at pixels
+    assert SC.check_step(p, "phong", "Pixel", "de").score == 0
+    assert SC.check_step(p, "answer", "1 3 pixels", "en").code == "general-word"
     assert SC.check_step(p, "pixels", "Pixel", "de").verdict is Verdict.UNPARSEABLE
     assert SC.check(p, "Pixel", "de").verdict is Verdict.UNPARSEABLE
 

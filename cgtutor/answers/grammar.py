@@ -637,6 +637,7 @@ class _Written(Fraction):
     negated one) states its precision."""
 
     __slots__ = ("places",)
+    places: int
 
     def __new__(cls, value: Fraction, places: int) -> _Written:
         self = super().__new__(cls, value.numerator, value.denominator)

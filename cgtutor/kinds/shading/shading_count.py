@@ -12,14 +12,15 @@ Parameters (a sheet table or a generated variant)::
     tolerance = { ... }                     # optional, ignored: the answer is three integers
 
 The general answer. The slides ask "how often per triangle?" and answer "1, 3, once per covered
-pixel". That answer is accepted for every triangle, in either language and any case:
-``1 3 Pixel``, ``1 3 pixels``, ``1, 3, einmal pro bedecktem Pixel``, ``1 3 once per pixel``,
-``1 3 Fragmente``. It is credited in full (verdict correct, score 1, as if the count were
-written): it is the slides' own answer, and "once per covered pixel" is right whatever the
-count. The feedback says that the concrete count is the number of covered pixel centres (in
-the worked solution), without giving it. A word after a number is read as its unit
-(``1 3 12 Pixel`` is ``1 3 12``). In the steps (``practice --steps``) the word is accepted at the
-steps ``phong`` and ``answer``, not at ``pixels``, which asks for the count.
+pixel". That answer is read in either language and any case: ``1 3 Pixel``, ``1 3 pixels``,
+``1, 3, einmal pro bedecktem Pixel``, ``1 3 once per pixel``, ``1 3 Fragmente``; but the
+statement asks for the count of a drawn triangle, and the word is right for every triangle,
+as are 1 and 3: it scores 0 (code ``general-word``, its feedback says that the count is
+asked, without giving it). For the same reason 1 and 3 earn no credit of their own (the null
+answer ``1 3 0`` makes them "given away"): only the count of this triangle does. A word after
+a number is read as its unit (``1 3 12 Pixel`` is ``1 3 12``). In the steps (``practice
+--steps``) the word is read at the steps ``phong`` and ``answer`` (and scores 0 there), at
+``pixels`` it is refused as unreadable.
 
 Steps (:meth:`ShadingCountKind.steps`): ``flat`` (1), ``gouraud`` (3), ``pixels`` (the covered
 pixel centres, counted), ``phong`` (= the student's own count, follow-through), ``answer``
@@ -51,6 +52,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    Verdict,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -298,18 +300,35 @@ class ShadingCountKind(Kind):
         policy: Policy = DEFAULT_POLICY,
     ) -> CheckResult:
         res = super().grade(params, answer, lang, exp=exp, wrong=wrong, policy=policy)
-        if not res.correct or not is_general(answer.text):
+        if not is_general(answer.text):
             return res
-        note = tr(
-            lang,
-            de="Die allgemeine Antwort der Folien („einmal pro bedecktem Pixel“) wird voll "
-            "angerechnet. Für dieses Dreieck ist das die Zahl der Pixel, deren Mittelpunkt im "
-            "Dreieck liegt (siehe Lösungsweg).",
-            en='The slides\' general answer ("once per covered pixel") earns full credit. For '
-            "this triangle it is the number of pixels whose centre lies inside the triangle "
-            "(see the worked solution).",
-        )
-        return replace(res, feedback=f"{res.feedback} {note}")
+        # the word stands in for the count: nothing of this triangle was computed
+        if res.code is not None and res.code in self.messages and res.code != GENERAL_WORD:
+            return replace(res, verdict=Verdict.INCORRECT, score=0.0)  # a named mistake too
+        return _general_verdict(len(LABELS), lang)
+
+    def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """All zeros, and the counts that hold for every triangle, 1 and 3, with no count
+        for Phong shading (the general answer's numbers): flat and Gouraud earn no credit of
+        their own, only the count of this triangle does."""
+        out = super().null_answers(params)
+        if self.expected(params).values[-1] != 0:
+            out.append(Misconception(GENERAL_WORD, (Fraction(1), Fraction(3), Fraction(0))))
+        return out
+
+    def check_step(
+        self,
+        params: Mapping[str, Any],
+        name: str,
+        text: str,
+        lang: str = "de",
+        *,
+        given: Given | None = None,
+    ) -> CheckResult:
+        if name in GENERAL_STEPS and is_general(text):
+            n = len(LABELS) if name == "answer" else 1
+            return _general_verdict(n, lang)
+        return super().check_step(params, name, text, lang, given=given)
 
     # -- steps ------------------------------------------------------------------------------
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
@@ -713,6 +732,19 @@ def _parse(text: str, exp: Expected, lang: str | None, general: Fraction | None)
     )
 
 
+#: The slides' general answer where the count is asked, or 1 and 3 alone: no evidence.
+GENERAL_WORD = "general-word"
+
+
+def _general_verdict(n: int, lang: str) -> CheckResult:
+    """The verdict on the general answer ("once per covered pixel") where the statement asks
+    for the count: read, and 0 (the word is right for every triangle; the count is asked)."""
+    comps = (True, True, False)[-n:] if n <= 3 else (False,) * n
+    basis = tuple("given-away" if c else "wrong" for c in comps)
+    msg = KIND.message(GENERAL_WORD, lang)
+    return CheckResult(Verdict.INCORRECT, 0.0, msg, GENERAL_WORD, comps, (GENERAL_WORD,), basis)
+
+
 def _given_one(given: Given, name: str, default: Fraction) -> Fraction:
     """The student's own single value of step ``name``, else ``default``."""
     vals = given.get(name)
@@ -724,6 +756,16 @@ KIND = ShadingCountKind(
     title_de="Auswertungen des Beleuchtungsmodells pro Dreieck",
     title_en="Lighting evaluations per triangle",
     messages={
+        GENERAL_WORD: (
+            "Flat Shading einmal und Gouraud Shading dreimal gilt für jedes Dreieck, und "
+            "„einmal pro bedecktem Pixel“ auch; gefragt ist die Zahl für dieses Dreieck: wie "
+            "viele Pixelmittelpunkte es bedeckt. Ohne diese Zahl zeigt die Antwort keine "
+            "Rechnung und bekommt keine Punkte.",
+            "Once for flat and three times for Gouraud shading hold for every triangle, and so "
+            'does "once per covered pixel"; the question asks for the count of this triangle: '
+            "how many pixel centres it covers. Without that count the answer shows no working "
+            "and earns no credit.",
+        ),
         "gouraud-once": (
             "Gouraud Shading wertet das Beleuchtungsmodell nicht einmal pro Dreieck aus, sondern "
             "an jeder Ecke; dazwischen werden die Farben interpoliert.",
