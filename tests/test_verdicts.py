@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 
@@ -281,3 +282,56 @@ def test_a_letter_sweep_in_practice_earns_chance_at_most():
             right = int(exp.values[0])
             assert log.exercises[0].score == (1.0 if right == 0 else 0.0), (name, seed)
             break
+
+
+# -- repeated rows in grade -----------------------------------------------------------------
+
+
+def _students(path):
+    import csv
+
+    with open(path, encoding="utf-8", newline="") as f:
+        return {r["student"]: r for r in csv.DictReader(f)}
+
+
+@pytest.mark.parametrize(
+    ("policy", "anna", "ben"), [(None, "1", "0"), ("first", "0", "1"), ("best", "1", "1")]
+)
+def test_repeated_rows_follow_the_stated_policy(tmp_path, policy, anna, ben):
+    """anna: wrong, then right (and an unreadable row, no submission); ben: right, then
+    wrong. The last row counts by default, the first or the best as the sheet says."""
+    from cgtutor.grading.engine import grade_file
+
+    text = Path("exercises/slides.toml").read_text(encoding="utf-8")
+    if policy is not None:
+        text = f'repeated_answers = "{policy}"\n' + text
+    sp = tmp_path / "s.toml"
+    sp.write_text(text, encoding="utf-8")
+    src = tmp_path / "a.csv"
+    src.write_text(
+        "student,exercise,answer\n"
+        "anna,diffus,0.1 0.1 0.1\n"
+        "anna,diffus,0.666 0.499 0.166\n"
+        "anna,diffus,sqrt(\n"
+        "ben,diffus,0.666 0.499 0.166\n"
+        "ben,diffus,0.1 0.1 0.1\n"
+        "ben,mipmap,0\n",
+        encoding="utf-8",
+    )
+    s = grade_file(src, load_sheet(sp), tmp_path / "r.csv")
+    rows = _students(f"{tmp_path / 'r.csv'}.students.csv")
+    assert rows["anna"]["score"] == anna and rows["ben"]["score"] == ben
+    assert rows["anna"]["repeated"] == "diffus=3" and rows["ben"]["repeated"] == "diffus=2"
+    (note,) = [n for n in s.notices if "several rows" in n]
+    assert note.startswith("2 times") and f'"{policy or "last"}"' in note
+
+
+def test_a_bad_repeated_policy_names_the_field(tmp_path):
+    from cgtutor.errors import SheetError
+    from cgtutor.sheets.sheet import policy_of
+
+    sp = tmp_path / "s.toml"
+    text = Path("exercises/slides.toml").read_text(encoding="utf-8")
+    sp.write_text('repeated_answers = "max"\n' + text, encoding="utf-8")
+    with pytest.raises(SheetError, match="repeated_answers"):
+        policy_of(load_sheet(sp))

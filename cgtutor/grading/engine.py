@@ -157,7 +157,7 @@ def _grade_to(
         verdicts=totals.verdict_counts(),
         students=totals.student_count(),
         mean_score=totals.mean_score(),
-        notices=list(reader.notices),
+        notices=[*reader.notices, *totals.notices()],
         cache=stats,
     )
     writer.finish(totals, summary)

@@ -50,7 +50,7 @@ ROW_COLUMNS = (
 #: records count 0 toward ``score``).
 STUDENT_COLUMNS = (
     "student", "rows", "graded", "correct", "partial", "incorrect", "unparseable",
-    "not_graded", "malformed", "exercises", "score",
+    "not_graded", "malformed", "exercises", "score", "repeated",
 )  # fmt: skip
 #: Per-exercise item analysis (``REPORT.items.csv``): ``n`` = graded + unparseable;
 #: ``mean_score`` counts the unparseable answers as 0, ``mean_graded`` leaves them out.
@@ -117,12 +117,19 @@ def report_files(report: Path | str, fmt: str = "csv") -> list[Path]:
 class Totals:
     """Counts while the rows stream by; per-student totals and the item analysis at the end.
 
-    Per row only one dict is touched: outcomes are counted per (student, exercise, result).
-    Students come in order of first appearance, items in sheet order.
+    Per row two dicts are touched: outcomes are counted per (student, exercise, result), and
+    per (student, exercise) the first, last and best score and the number of rows (which
+    one counts: the sheet's ``repeated_answers``, the last by default). Students come in
+    order of first appearance, items in sheet order.
     """
 
     def __init__(self, sheet: Sheet):
+        from cgtutor.sheets.sheet import policy_of
+
         self.sheet = sheet
+        self.repeated = policy_of(sheet).repeated_answers
+        #: (student, exercise) → [first, last, best score of the graded rows, rows, graded?]
+        self.answered: dict[tuple[str, str], list[Any]] = {}
         self.outcomes: dict[tuple[str, str, Result], int] = {}
         self.unattributed: dict[str, int] = {}
         #: malformed-row records with a student id: id → [count, len(outcomes) when first
@@ -149,6 +156,38 @@ class Totals:
             ex = self.codes.exercise_id(st, ex)
         k = (st, ex, res)
         self.outcomes[k] = self.outcomes.get(k, 0) + 1
+        if status == "graded" or status == "unparseable":
+            # an unreadable row is no submission (as in practice): it scores 0 only where
+            # the student has no graded row for the exercise
+            graded = status == "graded"
+            score = float(res[2]) if graded else 0.0
+            a = self.answered.get((st, ex))
+            if a is None:
+                self.answered[(st, ex)] = [score, score, score, 1, graded]
+            elif graded and not a[4]:
+                a[:] = [score, score, score, a[3] + 1, True]
+            else:
+                if graded:
+                    a[1] = score
+                    if score > a[2]:
+                        a[2] = score
+                a[3] += 1
+
+    def repeated_pairs(self) -> int:
+        """How many (student, exercise) pairs were answered in more than one row."""
+        return sum(1 for a in self.answered.values() if a[3] > 1)
+
+    def notices(self) -> list[str]:
+        """The warning about repeated rows, with the policy that decided (empty when none)."""
+        n = self.repeated_pairs()
+        if not n:
+            return []
+        which = {"last": "the last row", "first": "the first row", "best": "the best row"}
+        return [
+            f"{n} time{'s' if n != 1 else ''} a student answered one exercise in several rows; "
+            f"counted: {which[self.repeated]} (sheet setting repeated_answers = "
+            f'"{self.repeated}"; the students file lists the rows per exercise).'
+        ]
 
     def status_counts(self) -> dict[str, int]:
         out = {s.value: 0 for s in Status}
@@ -174,10 +213,9 @@ class Totals:
         # rows, graded, correct, partial, incorrect, unparseable, not_graded, malformed
         stats: dict[str, list[int]] = {}
         order: dict[str, tuple[int, int]] = {}
-        best: dict[tuple[str, str], float] = {}
         # an imprecise answer (right values, too few places) counts with the partial ones
         col = {"correct": 2, "partial": 3, "imprecise": 3, "incorrect": 4}
-        for i, ((st, ex, res), n) in enumerate(self.outcomes.items()):
+        for i, ((st, _ex, res), n) in enumerate(self.outcomes.items()):
             row = stats.get(st)
             if row is None:
                 row = stats[st] = [0] * 8
@@ -191,10 +229,6 @@ class Totals:
                 row[5] += n
             else:
                 row[6] += n
-                continue
-            score = float(res[2])
-            if best.get((st, ex), -1.0) < score:
-                best[(st, ex)] = score
         if self.malformed:
             roster = set(students_of(self.sheet))
             for st, (n, pos) in self.malformed.items():
@@ -208,11 +242,15 @@ class Totals:
                 row[7] += n
         total: dict[str, float] = {}
         count: dict[str, int] = {}
-        for (st, _), score in best.items():
-            total[st] = total.get(st, 0.0) + score
+        repeated: dict[str, list[str]] = {}
+        pick = {"first": 0, "last": 1, "best": 2}[self.repeated]
+        for (st, ex), a in self.answered.items():
+            total[st] = total.get(st, 0.0) + a[pick]
             count[st] = count.get(st, 0) + 1
+            if a[3] > 1:
+                repeated.setdefault(st, []).append(f"{ex}={int(a[3])}")
         return [[st, *(str(x) for x in stats[st]), str(count.get(st, 0)),
-                 fmt_score(total.get(st, 0.0))]
+                 fmt_score(total.get(st, 0.0)), "; ".join(repeated.get(st, ()))]
                 for st in sorted(stats, key=order.__getitem__)]  # fmt: skip
 
     def student_count(self) -> int:

@@ -109,13 +109,19 @@ class Policy(Record):
     """How a sheet wants answers credited (top-level keys of a sheet; defaults here).
 
     ``imprecise_credit`` is the score of an :attr:`Verdict.IMPRECISE` answer (the right values
-    to fewer places than asked), from 0 (the default) to 1.
+    to fewer places than asked), from 0 (the default) to 1. ``repeated_answers`` says which
+    row counts when ``grade`` reads several rows of one student for one exercise: ``"last"``
+    (the default, as a learning platform counts the last submission), ``"first"`` or
+    ``"best"``.
     """
 
     imprecise_credit: float = 0.0
+    repeated_answers: str = "last"
 
 
 DEFAULT_POLICY = Policy()
+#: The values of :attr:`Policy.repeated_answers`.
+REPEATED_ANSWERS = ("last", "first", "best")
 
 #: Codes of the answers that show no use of the asked computation (no credit, ever).
 ALL_ZERO = "all-zero"

@@ -247,13 +247,24 @@ def _exercise_from_table(
 def policy_of(sheet: Sheet) -> Policy:
     """How the sheet wants answers credited: its top-level ``imprecise_credit`` (a number
     from 0 to 1, default 0: the score of the right values to fewer places than asked;
-    docs/credit.md)."""
+    docs/credit.md) and ``repeated_answers`` (``"last"``, the default, ``"first"`` or
+    ``"best"``: which of several rows of one student for one exercise counts in ``grade``)."""
     raw = sheet.meta.get("imprecise_credit", 0)
     if isinstance(raw, bool) or not isinstance(raw, int | float) or not 0 <= raw <= 1:
         raise SheetError(
             f"must be a number from 0 to 1, got {raw!r}", file=sheet.path, field="imprecise_credit"
         )
-    return Policy(imprecise_credit=float(raw))
+    from cgtutor.kinds.base import REPEATED_ANSWERS
+
+    rep = sheet.meta.get("repeated_answers", "last")
+    if rep not in REPEATED_ANSWERS:
+        raise SheetError(
+            f"must be one of {', '.join(map(repr, REPEATED_ANSWERS))} (which row counts when a "
+            f"student answers an exercise in several rows), got {rep!r}",
+            file=sheet.path,
+            field="repeated_answers",
+        )
+    return Policy(imprecise_credit=float(raw), repeated_answers=rep)
 
 
 def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
