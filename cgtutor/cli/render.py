@@ -17,7 +17,15 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import visible
-from cgtutor.kinds.base import CheckResult, Figure, Solution, Statement, Verdict, tr
+from cgtutor.kinds.base import (
+    CheckResult,
+    Figure,
+    Solution,
+    Statement,
+    Verdict,
+    step_parts,
+    tr,
+)
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -233,15 +241,11 @@ def check_result(console: Console, res: CheckResult, lang: str) -> None:
 def solution(console: Console, sol: Solution, lang: str) -> None:
     for i, s in enumerate(sol.steps, 1):
         console.print(text(f"{i}. {s.title}", "bold"))
-        if s.formula:
-            console.print(text("   " + s.formula))
-        if s.substitution:
-            console.print(text("   = " + s.substitution))
-        if s.exact:
-            val = s.exact + (f"  ≈ {s.decimal}" if s.decimal and s.decimal != s.exact else "")
-            console.print(text("   = " + val, "cyan"))
-        elif s.decimal:
-            console.print(text("   ≈ " + s.decimal, "cyan"))
+        parts = step_parts(s)
+        value = bool(s.exact or s.decimal)
+        for k, line in enumerate(parts):
+            last = value and k == len(parts) - 1
+            console.print(text("   " + line, "cyan" if last else ""))
         if s.note:
             console.print(text("   " + s.note, "italic dim"))
     ans = sol.answer_exact

@@ -283,6 +283,57 @@ class Step(Record):
     note: str = ""
 
 
+def _own_statement(t: str) -> bool:
+    """Whether ``t`` is an equation of its own (``|n|² = 1.1``, ``a = 1, b = 2``), not the
+    continuation of the one before (``1024·4/40 = 512/5``): it has an "=" with a named
+    quantity on its left, or several equations side by side."""
+    if "=" not in t:
+        return False
+    if _several(t):
+        return True
+    return any(ch.isalpha() for ch in t.split("=", 1)[0])
+
+
+def _several(t: str) -> bool:
+    """Whether ``t`` holds several equations side by side (``a = 1, b = 2``): split at the
+    commas and semicolons outside brackets, more than one part has an "="."""
+    depth = 0
+    parts = [""]
+    for ch in t:
+        if ch in "([{":
+            depth += 1
+        elif ch in ")]}":
+            depth -= 1
+        if depth == 0 and ch in ",;":
+            parts.append("")
+        else:
+            parts[-1] += ch
+    return sum("=" in p for p in parts) > 1
+
+
+def step_parts(step: Step) -> list[str]:
+    """A worked step's formula, substitution and value as lines that never chain unrelated
+    equalities: a substitution that is an equation of its own is not prefixed with "=", and
+    the value after an equation of its own (or several) is introduced with "⇒", not "="."""
+    out: list[str] = []
+    prev = ""
+    if step.formula:
+        out.append(step.formula)
+        prev = step.formula
+    if step.substitution:
+        own = _own_statement(step.substitution)
+        out.append(step.substitution if own or not prev else "= " + step.substitution)
+        prev = step.substitution if own or not prev else prev + " = " + step.substitution
+    value = step.exact or step.decimal
+    if value:
+        if step.exact and step.decimal and step.decimal != step.exact:
+            value = f"{step.exact}  ≈ {step.decimal}"
+        joiner = "≈ " if not step.exact else "= "
+        several = _several(prev) or (bool(step.substitution) and _own_statement(step.substitution))
+        out.append(("⇒ " if several else joiner) + value)
+    return out
+
+
 class Figure(Record):
     """Data for a picture; :mod:`cgtutor.cli.render` draws it.
 
@@ -312,6 +363,13 @@ class Solution(Record):
     answer_decimal: str
     answer_tex: str = ""
     conventions: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        # a convention that a step's note already states is said once, in the step
+        notes = [s.note for s in self.steps if s.note]
+        kept = tuple(c for c in self.conventions if not any(c in n for n in notes))
+        if kept != self.conventions:
+            object.__setattr__(self, "conventions", kept)
 
 
 class TutorStep(Record):
@@ -596,13 +654,10 @@ class Kind:
         exp = self.expected(params)
         shown = {x for x in (sol.answer_exact, sol.answer_decimal, exp.canonical(lang)) if x}
         for step in sol.steps:
-            line = step.title
-            body = " = ".join(x for x in (step.formula, step.substitution) if x)
-            value = step.exact or step.decimal
-            if body:
-                line += f": {body}"
-            if value:
-                line += f" = {value}" if body else f": {value}"
+            parts = step_parts(step)
+            if not (step.formula or step.substitution) and parts:
+                parts = [parts[0][2:]]  # the value alone: "title: value"
+            line = f"{step.title}: " + " ".join(parts)
             levels.append([line] + ([step.note] if step.note else []))
             if step.exact in shown or step.decimal in shown or any(a in line for a in shown):
                 break

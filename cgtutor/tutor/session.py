@@ -532,9 +532,11 @@ class Session:
         total = len(chain)
         self.term.say(
             self.t(
-                f"Schritt für Schritt ({total} Schritte); 'w' → weiter mit Ihrem letzten Wert, "
+                f"Schritt für Schritt ({total} {'Schritt' if total == 1 else 'Schritte'}); "
+                "'w' → weiter mit Ihrem letzten Wert, "
                 "'s' zeigt den Schritt.",
-                f"Step by step ({total} steps); 'w' → go on with your last value, 's' shows the "
+                f"Step by step ({total} {'step' if total == 1 else 'steps'}); 'w' → go on with "
+                "your last value, 's' shows the "
                 "step.",
             )
         )

@@ -387,7 +387,7 @@ def _json(x: Fraction) -> int | str:
 
 
 class BumpKind(Kind):
-    """Blinn's perturbed normal and its diffuse term (docs/conventions.md §7)."""
+    """Blinn's perturbed normal and its diffuse term."""
 
     def generate(self, rng: random.Random) -> dict[str, Any]:
         if rng.randint(1, GEN_CHOICE_ONE_IN) == 1:
@@ -671,8 +671,8 @@ class BumpKind(Kind):
                 exact=point_text(n, lang),
                 note=tr(
                     lang,
-                    de="Blinn: die Normale kippt gegen den Anstieg (docs/conventions.md §7).",
-                    en="Blinn: the normal tilts against the slope (docs/conventions.md §7).",
+                    de="Blinn: die Normale kippt gegen den Anstieg.",
+                    en="Blinn: the normal tilts against the slope.",
                 ),
             ),  # fmt: skip
             Step(
@@ -715,9 +715,9 @@ class BumpKind(Kind):
         return Solution(steps=tuple(steps), answer_exact=exact, answer_decimal=exp.canonical(lang),
                         conventions=(tr(lang,
                                         de="Blinns gestörte Normale N' = normalize(N − h_u·T − "
-                                        "h_v·B) (docs/conventions.md §7).",
+                                        "h_v·B).",
                                         en="Blinn's perturbed normal N' = normalize(N − h_u·T − "
-                                        "h_v·B) (docs/conventions.md §7)."),))  # fmt: skip
+                                        "h_v·B)."),))  # fmt: skip
 
 
 def _ratio_text(p: Fraction, q: Fraction, lang: str) -> str:
@@ -768,9 +768,9 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
             substitution=tr(
                 lang,
                 de="Gouraud: an den Eckpunkten, mit den Normalen der Eckpunkte; "
-                "dazwischen werden Farben interpoliert (docs/conventions.md §2).",
+                "dazwischen werden Farben interpoliert.",
                 en="Gouraud: at the vertices, with the vertices' normals; in "
-                "between, colours are interpolated (docs/conventions.md §2).",
+                "between, colours are interpolated.",
             ),
         ),  # fmt: skip
         Step(
@@ -788,7 +788,6 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
                 "Only per-pixel lighting (Phong shading) can show it.",
             ),
             exact=letter,
-            note=tr(lang, de="docs/conventions.md §7", en="docs/conventions.md §7"),
         ),  # fmt: skip
     )
     return Solution(steps=steps, answer_exact=letter, answer_decimal=letter)

@@ -346,7 +346,7 @@ def _json(x: Fraction) -> int | str:
 
 
 class LightmapKind(Kind):
-    """A texel colour modulated by a bilinearly sampled light map (docs/conventions.md §7)."""
+    """A texel colour modulated by a bilinearly sampled light map."""
 
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
         _gl_compare(params, lang, out)
@@ -668,8 +668,8 @@ class LightmapKind(Kind):
                 decimal=point_text(modulate(texel, b.value), lang, places),
                 note=tr(
                     lang,
-                    de="Die Light Map wird multipliziert, nicht addiert (docs/conventions.md §7).",
-                    en="The light map multiplies, it is not added (docs/conventions.md §7).",
+                    de="Die Light Map wird multipliziert, nicht addiert.",
+                    en="The light map multiplies, it is not added.",
                 ),
             ),  # fmt: skip
         ]
@@ -679,10 +679,8 @@ class LightmapKind(Kind):
                                    for k in (0, 3)),
             answer_decimal=exp.canonical(lang),
             conventions=(tr(lang,
-                            de="GL_LINEAR mit u = s·w − ½ und GL_CLAMP_TO_EDGE "
-                            "(docs/conventions.md §5, §7).",
-                            en="GL_LINEAR with u = s·w − ½ and GL_CLAMP_TO_EDGE "
-                            "(docs/conventions.md §5, §7)."),),
+                            de="GL_LINEAR mit u = s·w − ½ und GL_CLAMP_TO_EDGE.",
+                            en="GL_LINEAR with u = s·w − ½ and GL_CLAMP_TO_EDGE."),),
         )  # fmt: skip
 
 
@@ -739,7 +737,6 @@ def _phong_explain(params: Mapping[str, Any], lang: str) -> Solution:
                 en="N and L are fixed per surface point; E = normalize(e − x) "
                 "changes with the observer e.",
             ),  # fmt: skip
-            note=tr(lang, de="docs/conventions.md §1, §7", en="docs/conventions.md §1, §7"),
         ),
         Step(
             title=tr(lang, de="Was speichert die Light Map?", en="What does the light map store?"),

@@ -789,10 +789,9 @@ class GouraudKind(Kind):
             lang,
             de="Im Bildraum (w = 1) ist die Interpolation linear: Kanten und Scanline ergeben "
             "dasselbe wie die baryzentrischen Gewichte des Pixelmittelpunkts, und dasselbe "
-            "rechnet OpenGL (docs/conventions.md §7).",
+            "rechnet OpenGL.",
             en="In the image plane (w = 1) the interpolation is linear: edges and scan line give "
-            "the same as the pixel centre's barycentric weights, and OpenGL computes the same "
-            "(docs/conventions.md §7).",
+            "the same as the pixel centre's barycentric weights, and OpenGL computes the same.",
         )
         if s.highlight is not None:
             h = s.highlight

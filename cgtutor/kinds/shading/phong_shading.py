@@ -641,9 +641,9 @@ class PhongShadingKind(Kind):
                 note=tr(
                     lang,
                     de="Die Mischung von Einheitsvektoren ist kürzer als 1: ohne "
-                    "Normieren wäre die Beleuchtung zu dunkel (docs/conventions.md §7).",
+                    "Normieren wäre die Beleuchtung zu dunkel.",
                     en="A blend of unit vectors is shorter than 1: without normalising, the "
-                    "lighting would come out too dark (docs/conventions.md §7).",
+                    "lighting would come out too dark.",
                 ),
             ),
         ]
@@ -670,8 +670,8 @@ class PhongShadingKind(Kind):
                     decimal=sh.dec_vec(s.phong, lang),
                     note=tr(
                         lang,
-                        de="Kein Glanzlicht für N·L ≤ 0 (OpenGL-Regel, docs/conventions.md §1).",
-                        en="No highlight for N·L ≤ 0 (OpenGL's rule, docs/conventions.md §1).",
+                        de="Kein Glanzlicht für N·L ≤ 0 (OpenGL-Regel).",
+                        en="No highlight for N·L ≤ 0 (OpenGL's rule).",
                     ),
                 )
             )

@@ -555,10 +555,10 @@ class BilinearKind(Kind):
             lang,
             de="OpenGL 4.6 §8.14.2: der Wrap-Modus wirkt auf die Texelindizes (Indexraum-Form); "
             "bei GL_CLAMP_TO_BORDER liefert ein Index außerhalb die Randfarbe. Mesa rechnet "
-            "das auf Float-Texturen bitgenau so (docs/conventions.md §7).",
+            "das auf Float-Texturen bitgenau so.",
             en="OpenGL 4.6 §8.14.2: the wrap mode acts on the texel indices (index-space "
             "form); under GL_CLAMP_TO_BORDER an index outside gives the border colour. Mesa "
-            "computes exactly this on float textures (docs/conventions.md §7).",
+            "computes exactly this on float textures.",
         )
         if p.mode is MIRRORED and (math.floor(p.s) % 2 or math.floor(p.t) % 2):
             conv += " " + tr(

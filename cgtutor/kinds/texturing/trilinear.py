@@ -473,12 +473,12 @@ class TrilinearKind(Kind):
             lang,
             de="OpenGL 4.6 §8.14.3: GL_LINEAR_MIPMAP_LINEAR liest die Stufen ⌊λ⌋ und ⌊λ⌋ + 1, "
             "jede bilinear mit ihrer eigenen Größe, und mischt mit f = λ − ⌊λ⌋; ab der letzten "
-            "Stufe nur diese (Mesa, docs/conventions.md §7). Die Stufen folgen dem Boxfilter "
-            "der Folien (docs/conventions.md §6).",
+            "Stufe nur diese (Mesa). Die Stufen folgen dem Boxfilter "
+            "der Folien.",
             en="OpenGL 4.6 §8.14.3: GL_LINEAR_MIPMAP_LINEAR reads the levels ⌊λ⌋ and ⌊λ⌋ + 1, "
             "each bilinearly at its own size, and blends with f = λ − ⌊λ⌋; at or beyond the "
-            "last level only that one (Mesa, docs/conventions.md §7). The levels follow the "
-            "slides' box filter (docs/conventions.md §6).",
+            "last level only that one (Mesa). The levels follow the "
+            "slides' box filter.",
         )
         steps.append(Step(title=tr(lang, de="Konvention", en="Convention"), note=conv))
         exact_text = "; ".join([
