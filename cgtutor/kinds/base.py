@@ -848,8 +848,15 @@ def grade_values(
         credit = float(policy.imprecise_credit)
         return CheckResult(Verdict.IMPRECISE, credit, fb, IMPRECISE, comps, (IMPRECISE,), basis)
     follow = _followed(kind, params, exp, given, comps)
+    # after a part that shows nothing (R = 0 0 0), a right later part is no evidence either
+    void = _void_part(exp, given, comps)
+    part = exp.part_of()
     basis = tuple(
-        (Basis.GIVEN_AWAY.value if given_away[i] else Basis.CORRECT.value)
+        (
+            Basis.GIVEN_AWAY.value
+            if given_away[i] or (void is not None and part[i] > void)
+            else Basis.CORRECT.value
+        )
         if comps[i]
         else Basis.FOLLOW_THROUGH.value
         if follow[i]
@@ -1151,6 +1158,26 @@ def _imprecise_feedback(rough: tuple[str, int], tol: Tolerance, lang: str) -> st
     )
 
 
+def _void_part(exp: Expected, given: Sequence[Scalar], comps: Sequence[bool]) -> int | None:
+    """The first part of an answer in parts (:attr:`Expected.parts`) that is wrong and shows
+    nothing, a part of several values: all zeros or an identity (:func:`degenerate`), or one
+    constant where the key's part is not. What comes after it builds on nothing: no
+    follow-through, and a right value there is no evidence (it does not count). None when
+    there is no such part."""
+    if exp.parts is None or exp.choices is not None or any(g.exact is None for g in given):
+        return None
+    tol = exp.tolerance
+    exact = [g.exact for g in given if g.exact is not None]
+    for k, idx in enumerate(exp.parts):
+        if len(idx) < 2 or all(comps[i] for i in idx):
+            continue  # a single value (a level 0, a face) can be an honest answer
+        mine = [exact[i] for i in idx]
+        key = [exp.values[i] for i in idx]
+        if degenerate(mine, key, tol, integer=True) or _constant_part(mine, key, tol):
+            return k
+    return None
+
+
 def _followed(
     kind: Kind, params: Mapping[str, Any], exp: Expected, given: Sequence[Scalar],
     comps: Sequence[bool],
@@ -1168,24 +1195,7 @@ def _followed(
     first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
     # A wrong part that is degenerate (all zeros, a 1, an identity) is no evidence: nothing
     # after it earns follow-through (lod's ρ = 1, so λ = 0, so level 0).
-    assert exp.parts is not None
-    void = min(
-        (
-            k
-            for k, idx in enumerate(exp.parts)
-            if not all(comps[i] for i in idx)
-            and (
-                degenerate(
-                    [exact[i] for i in idx],
-                    [exp.values[i] for i in idx],
-                    tol,
-                    integer=_integer(exp),
-                )
-                or _constant_part([exact[i] for i in idx], [exp.values[i] for i in idx], tol)
-            )
-        ),
-        default=None,
-    )
+    void = _void_part(exp, given, comps)
     out = []
     for i in range(n):
         w = want[i]

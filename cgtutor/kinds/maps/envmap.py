@@ -637,20 +637,25 @@ class EnvmapKind(Kind):
         if ex.cube:
             text += tr(
                 lang,
-                de=", die Seite der Cube-Map, die R auswählt (Hauptachse; bei Gleichstand gilt "
-                "Mesas Regel: z vor x vor y), und die Texturkoordinaten (s, t) auf dieser Seite, "
+                de=", die Seite der Cube-Map, die R auswählt (Hauptachse; bei gleich großen "
+                "Beträgen gilt Mesas Regel: z, wenn |z| ≥ |x| und |z| ≥ |y|, sonst x nur bei "
+                "|x| > |y|, sonst y; |x| = |y| ergibt also ±Y), und die Texturkoordinaten (s, t) "
+                "auf dieser Seite, "
                 "s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1) nach der Tabelle.",
-                en=", the cube-map face R selects (major axis; on a tie Mesa's rule: z before x "
-                "before y), and the texture coordinates (s, t) on that face, "
+                en=", the cube-map face R selects (major axis; when magnitudes tie, Mesa's rule: "
+                "z if |z| ≥ |x| and |z| ≥ |y|, else x only if |x| > |y|, else y; so |x| = |y| "
+                "gives ±Y), and the texture coordinates (s, t) on that face, "
                 "s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1) by the table.",
             )
             if ex.size is not None:
                 text += tr(
                     lang,
                     de=f" Jede Seite hat {ex.size}×{ex.size} Texel: welches Texel (i, j) = "
-                    f"(⌊s·{ex.size}⌋, ⌊t·{ex.size}⌋) liest GL_NEAREST?",
+                    f"(min(⌊s·{ex.size}⌋, {ex.size - 1}), min(⌊t·{ex.size}⌋, {ex.size - 1})) "
+                    "liest GL_NEAREST?",
                     en=f" Each face has {ex.size}×{ex.size} texels: which texel (i, j) = "
-                    f"(⌊s·{ex.size}⌋, ⌊t·{ex.size}⌋) does GL_NEAREST read?",
+                    f"(min(⌊s·{ex.size}⌋, {ex.size - 1}), min(⌊t·{ex.size}⌋, {ex.size - 1})) "
+                    "does GL_NEAREST read?",
                 )
             figures.append(_cube_table(lang))
         else:
@@ -670,9 +675,13 @@ class EnvmapKind(Kind):
             fmt = tr(
                 lang,
                 de=f"Antwort: {shape_de}, Zeilen durch ';' getrennt; die Seite als +X, -X, +Y, "
-                f"-Y, +Z oder -Z; Zahlen exakt (als Bruch) oder {desc}, {eg_de}",
+                f"-Y, +Z oder -Z; R, s und t exakt (als Bruch) oder {desc}"
+                + ("; i, j als ganze Zahlen" if ex.size is not None else "")
+                + f", {eg_de}",
                 en=f"Answer: {shape_en}, rows separated by ';'; the face as +X, -X, +Y, -Y, +Z "
-                f"or -Z; numbers exact (as fractions) or {desc}, {eg_en}",
+                f"or -Z; R, s and t exact (as fractions) or {desc}"
+                + ("; i, j as whole numbers" if ex.size is not None else "")
+                + f", {eg_en}",
             )
         else:
             fmt = tr(
@@ -742,10 +751,12 @@ class EnvmapKind(Kind):
             if len(tied) > 1:
                 note = tr(
                     lang,
-                    de="Gleichstand der Beträge: nach Mesas Regel (z vor x vor y) entscheidet "
-                    "hier die Regel der Implementierung; OpenGL legt sie nicht fest.",
-                    en="The magnitudes tie: Mesa's rule (z before x before y) decides here; "
-                    "OpenGL leaves it to the implementation.",
+                    de="Gleich große Beträge: OpenGL überlässt die Wahl der Implementierung; "
+                    "Mesas Regel entscheidet (z, wenn |z| ≥ |x| und |z| ≥ |y|, sonst x nur bei "
+                    "|x| > |y|, sonst y).",
+                    en="The magnitudes tie: OpenGL leaves the choice to the implementation; "
+                    "Mesa's rule decides (z if |z| ≥ |x| and |z| ≥ |y|, else x only if "
+                    "|x| > |y|, else y).",
                 )
                 conventions.append(note)
             steps.append(

@@ -461,6 +461,18 @@ class BilinearKind(Kind):
                 de=f" Die Randfarbe (GL_TEXTURE_BORDER_COLOR) ist {num(p.border, lang)}.",
                 en=f" The border colour (GL_TEXTURE_BORDER_COLOR) is {num(p.border, lang)}.",
             )
+        if p.mode is Wrap.MIRRORED_REPEAT:
+            # the index form is asked (OpenGL 4.6 §8.14.2): said, since mirroring s itself
+            # first gives other texels where ⌊s⌋ is odd
+            border = tr(
+                lang,
+                de=" Der Wrap-Modus wirkt wie in OpenGL auf die Texelindizes: erst u = s·W − ½, "
+                "i0 = ⌊u⌋, i1 = i0 + 1, dann werden i0 und i1 gespiegelt (nicht s vor dem "
+                "Filtern); ebenso in t.",
+                en=" As in OpenGL the wrap mode acts on the texel indices: first u = s·W − ½, "
+                "i0 = ⌊u⌋, i1 = i0 + 1, then i0 and i1 are mirrored (not s before filtering); "
+                "likewise in t.",
+            )
         text = tr(
             lang,
             de=f"Eine Textur mit {p.w} × {p.h} Texeln (Grauwerte, Tabelle) wird mit GL_LINEAR "

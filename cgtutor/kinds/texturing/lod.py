@@ -561,12 +561,20 @@ class LodKind(Kind):
             caption=tr(lang, de="Gegeben", en="Given"),
         )  # fmt: skip
         example = exp.text_for([Fraction(5, 2), 1.32, 1, 1, 2, 0.32], lang)
+        # the levels are whole numbers: written so in the example (2.50, 1.32, 1, 1, 2, 0.32)
+        sep = "; " if lang == "de" else ", "
+        parts = example.split(sep)
+        if len(parts) == 6:
+            parts[2:5] = ["1", "1", "2"]
+            example = sep.join(parts)
         fmt = tr(
             lang,
-            de="Antwort: sechs Werte ρ; λ; d; d₁; d₂; w durch ';' getrennt, "
-            f"{exp.tolerance.describe('de')} (ρ auch als Bruch), z. B. {example}",
-            en="Answer: six values ρ, λ, d, d₁, d₂, w separated by ',', "
-            f"{exp.tolerance.describe('en')} (ρ also as a fraction), e.g. {example}",
+            de="Antwort: sechs Werte ρ; λ; d; d₁; d₂; w durch ';' getrennt, ρ, λ und w "
+            f"{exp.tolerance.describe('de')} (ρ auch als Bruch), die Stufen d, d₁, d₂ als "
+            f"ganze Zahlen, z. B. {example}",
+            en="Answer: six values ρ, λ, d, d₁, d₂, w separated by ',', ρ, λ and w "
+            f"{exp.tolerance.describe('en')} (ρ also as a fraction), the levels d, d₁, d₂ as "
+            f"whole numbers, e.g. {example}",
         )
         return Statement(text=text, figures=(figure,), answer_format=fmt)
 

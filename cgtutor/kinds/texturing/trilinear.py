@@ -365,7 +365,10 @@ class TrilinearKind(Kind):
             "pro Pixel (so angegeben, damit λ = log₂ ρ exakt ist). Geben Sie die beiden "
             "gelesenen Stufen d0 ≤ d1, das Gewicht f der Stufe d1, die GL_LINEAR-Werte v0 und "
             "v1 der beiden Stufen und das Ergebnis v an. Wird nur eine Stufe gelesen, ist "
-            "d0 = d1 und f = 0. τ[i, j]: Spalte i aus s, Zeile j aus t (Zeile 0 bei t = 0).",
+            "d0 = d1 und f = 0; für λ ≤ 0 (Vergrößerung) liest der Vergrößerungsfilter "
+            "GL_LINEAR nur Stufe 0. Die Textur ist eine Float-Textur: alle Werte, auch die der "
+            "Stufen, sind exakt, nichts wird auf 8 Bit gerundet. τ[i, j]: Spalte i aus s, "
+            "Zeile j aus t (Zeile 0 bei t = 0).",
             en=f"A texture of {p.n} × {p.n} texels (grey values, table) has a complete mip-map; "
             "each level is made from the previous one with the slides' 2×2 box filter (the "
             "average of four texels). A pixel is read with GL_LINEAR_MIPMAP_LINEAR at "
@@ -373,8 +376,11 @@ class TrilinearKind(Kind):
             f"scale factor is ρ = 2^{num(p.lam, lang)} ≈ {num(rho, lang, 3)} texels per pixel "
             "(given so that λ = log₂ ρ is exact). Give the two levels read, d0 ≤ d1, the "
             "weight f of level d1, the GL_LINEAR values v0 and v1 of the two levels, and the "
-            "result v. Where only one level is read, d0 = d1 and f = 0. τ[i, j]: column i "
-            "from s, row j from t (row 0 at t = 0).",
+            "result v. Where only one level is read, d0 = d1 and f = 0; for λ ≤ 0 "
+            "(magnification) the magnification filter GL_LINEAR reads level 0 only. The "
+            "texture is a float texture: every value, those of the levels too, is exact, "
+            "nothing is rounded to 8 bits. τ[i, j]: column i from s, row j from t (row 0 at "
+            "t = 0).",
         )
         fig = texture_figure(p.grid, lang, tr(lang, de="Stufe 0", en="Level 0"))
         example = exp.text_for([1, 2, Fraction(3, 10), Fraction(12345, 100),
