@@ -372,9 +372,10 @@ def test_explain_slides(slides):
     level2 = sol.steps[4]
     assert level2.substitution == "¼ (158 + 133 + 113 + 108) = 512/4" and level2.exact == "128"
     assert sol.answer_exact == "158 133; 113 108; 128"
-    assert any(
-        "159 133; 114 109; 129" in c and "box filter is recommended" in c for c in sol.conventions
-    )
+    # said once: in the convention step's note (not again among the conventions, issue 21)
+    said = [*sol.conventions, *(s.note for s in sol.steps)]
+    assert [c for c in said if "159 133; 114 109; 129" in c and "box filter is recommended" in c]
+    assert len([c for c in said if "box filter is recommended" in c]) == 1
     assert KIND.check(slides, sol.answer_decimal, "en").verdict is Verdict.CORRECT
     de = KIND.explain(slides, "de")
     assert de.steps[0].title == "Stufe 1, Texel [0,0]"

@@ -335,3 +335,119 @@ def test_a_bad_repeated_policy_names_the_field(tmp_path):
     sp.write_text('repeated_answers = "max"\n' + text, encoding="utf-8")
     with pytest.raises(SheetError, match="repeated_answers"):
         policy_of(load_sheet(sp))
+
+
+# -- statements and texts -------------------------------------------------------------------
+
+
+def _texts(k, p, lang):
+    sol = k.explain(p, lang)
+    st = k.statement(p, lang)
+    out = [st.text, st.answer_format, *sol.conventions]
+    for s in sol.steps:
+        out += [s.title, s.formula, s.substitution, s.exact, s.decimal, s.note]
+    for level in k.hint_ladder(p, lang):
+        out += level
+    return [t for t in out if t]
+
+
+@pytest.mark.parametrize("name", kind_names())
+def test_students_never_read_docs_conventions(name):
+    k = get_kind(name)
+    for seed in range(0, 200, 25):
+        p = generate(name, seed).params
+        for lang in ("de", "en"):
+            assert not [t for t in _texts(k, p, lang) if "conventions.md" in t], (name, seed)
+
+
+def test_envmap_states_the_tie_rule_and_the_clamp_the_key_follows():
+    """R = (−2/3, −2/3, 1/3): |x| = |y| > |z|, so Mesa (and the key) read −Y; the statement
+    says so, and the texel formula is clamped to n − 1."""
+    from cgtutor.math.envmap import major_axis
+
+    r = (Fraction(-2, 3), Fraction(-2, 3), Fraction(1, 3))
+    assert major_axis(r) == -2  # −Y
+    k = get_kind("envmap")
+    for seed in range(60):
+        p = generate("envmap", seed).params
+        exp = k.expected(p)
+        if "face" not in exp.labels:
+            continue
+        de, en = k.statement(p, "de").text, k.statement(p, "en").text
+        assert "z vor x vor y" not in de and "z before x before y" not in en
+        assert "|x| = |y| ergibt also ±Y" in de and "|x| = |y| gives ±Y" in en
+        if "i" in exp.labels:
+            assert "min(⌊s·" in de and "min(⌊s·" in en
+            assert "whole numbers" in k.statement(p, "en").answer_format
+
+
+def test_bilinear_mirrored_repeat_says_the_index_form_is_asked():
+    k = get_kind("bilinear")
+    p = k.validate({"texture": [[180, 250], [172, 52]], "s": "0.35", "t": "-1.05",
+                    "wrap": "GL_MIRRORED_REPEAT"})  # fmt: skip
+    assert "texel indices" in k.statement(p, "en").text
+    assert "Texelindizes" in k.statement(p, "de").text
+
+
+def test_trilinear_states_magnification_filter_and_float_texture():
+    k = get_kind("trilinear")
+    p = generate("trilinear", 0).params
+    en, de = k.statement(p, "en").text, k.statement(p, "de").text
+    assert "magnification filter GL_LINEAR reads level 0 only" in en and "float texture" in en
+    assert "Vergrößerungsfilter GL_LINEAR nur Stufe 0" in de and "Float-Textur" in de
+
+
+def test_lod_asks_the_levels_as_whole_numbers():
+    k = get_kind("lod")
+    p = generate("lod", 3).params
+    fmt = k.statement(p, "en").answer_format
+    assert "the levels d, d₁, d₂ as whole numbers" in fmt and "2.50, 1.32, 1, 1, 2, 0.32" in fmt
+    assert "als ganze Zahlen" in k.statement(p, "de").answer_format
+    # the key written with whole levels is correct
+    exp = k.expected(p)
+    vals = [exp.text_for(exp.values, "en").split(", ")[i] for i in range(6)]
+    vals[2:5] = [str(int(v)) for v in exp.values[2:5]]
+    assert k.check(p, ", ".join(vals), "en").correct
+
+
+def test_worked_steps_never_chain_unrelated_equalities():
+    """bump: N' = n/|n|, then |n|² = … is an equation of its own, and the value follows with
+    '⇒'; lod: the derivatives are listed, not chained as ∂v/∂x = ∂u/∂y = 0 = ∂u/∂x."""
+    from cgtutor.kinds.base import Step, step_parts
+
+    st = Step(title="Normalise", formula="N' = n/|n|", substitution="|n|² = 1.1", exact="x")
+    assert step_parts(st) == ["N' = n/|n|", "|n|² = 1.1", "⇒ x"]
+    st = Step(title="ρ", formula="ρ = max(a, b)", substitution="max(2, 3)", exact="3")
+    assert step_parts(st) == ["ρ = max(a, b)", "= max(2, 3)", "= 3"]
+    k = get_kind("lod")
+    for lang in ("de", "en"):
+        for level in k.hint_ladder(generate("lod", 3).params, lang):
+            assert all("= 0 = ∂u/∂x" not in line for line in level)
+    k = get_kind("bump")
+    for seed in range(10):
+        for level in k.hint_ladder(generate("bump", seed).params, "en"):
+            assert all("= |n|²" not in line for line in level), level
+
+
+def test_one_step_is_one_step():
+    term = Scripted(["q"])
+    Session(term, [("mipmap", 0)], lang="en", settings=Settings(steps=True)).run()
+    term2 = Scripted(["q"])
+    Session(term2, [("mipmap", 0)], lang="de", settings=Settings(steps=True)).run()
+    said = " ".join(term.said + term2.said)
+    assert "(1 steps)" not in said and "(1 Schritte)" not in said
+
+
+def test_envmap_zero_vector_and_a_guessed_face_score_nothing():
+    """R = 0 0 0 selects no face: a face that happens to be right is no evidence (issue 21:
+    zeros and +X used to score on 48 % of the variants)."""
+    k = get_kind("envmap")
+    for seed in range(80):
+        p = generate("envmap", seed).params
+        exp = k.expected(p)
+        if "face" not in exp.labels:
+            continue
+        for face in ("+X", "-X", "+Y", "-Y", "+Z", "-Z"):
+            groups = exp.text_for([0] * len(exp.values), "en").split("; ")
+            groups[1] = face
+            assert k.check(p, "; ".join(groups), "en").score == 0, (seed, face)

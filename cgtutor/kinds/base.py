@@ -311,10 +311,11 @@ def _several(t: str) -> bool:
     return sum("=" in p for p in parts) > 1
 
 
-def step_parts(step: Step) -> list[str]:
+def step_parts(step: Step, *, decimal: bool = True) -> list[str]:
     """A worked step's formula, substitution and value as lines that never chain unrelated
     equalities: a substitution that is an equation of its own is not prefixed with "=", and
-    the value after an equation of its own (or several) is introduced with "⇒", not "="."""
+    the value after an equation of its own (or several) is introduced with "⇒", not "=".
+    ``decimal``: the exact value followed by its decimal (else the exact value alone)."""
     out: list[str] = []
     prev = ""
     if step.formula:
@@ -326,7 +327,7 @@ def step_parts(step: Step) -> list[str]:
         prev = step.substitution if own or not prev else prev + " = " + step.substitution
     value = step.exact or step.decimal
     if value:
-        if step.exact and step.decimal and step.decimal != step.exact:
+        if decimal and step.exact and step.decimal and step.decimal != step.exact:
             value = f"{step.exact}  ≈ {step.decimal}"
         joiner = "≈ " if not step.exact else "= "
         several = _several(prev) or (bool(step.substitution) and _own_statement(step.substitution))
@@ -654,7 +655,7 @@ class Kind:
         exp = self.expected(params)
         shown = {x for x in (sol.answer_exact, sol.answer_decimal, exp.canonical(lang)) if x}
         for step in sol.steps:
-            parts = step_parts(step)
+            parts = step_parts(step, decimal=False)
             if not (step.formula or step.substitution) and parts:
                 parts = [parts[0][2:]]  # the value alone: "title: value"
             line = f"{step.title}: " + " ".join(parts)
@@ -933,9 +934,10 @@ def _one_constant(given: Sequence[Scalar], exp: Expected) -> bool:
 
 
 def _constant_part(values: Sequence[Number], key: Sequence[Number], tol: Tolerance) -> bool:
-    """A part of several values written as one constant where the key's part is not one
-    (a mip-map level filled with one number): nothing follows from it."""
-    if len(values) < 2 or any(v != values[0] for v in values):
+    """A part of four or more values (a matrix, a mip-map level) written as one constant
+    where the key's part is not one: nothing follows from it. (Three equal values can be an
+    honest grey colour.)"""
+    if len(values) < 4 or any(v != values[0] for v in values):
         return False
     return not _near_values(key, [key[0]] * len(key), tol)
 
