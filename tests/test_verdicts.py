@@ -451,3 +451,28 @@ def test_envmap_zero_vector_and_a_guessed_face_score_nothing():
             groups = exp.text_for([0] * len(exp.values), "en").split("; ")
             groups[1] = face
             assert k.check(p, "; ".join(groups), "en").score == 0, (seed, face)
+
+
+def test_choice_options_are_of_like_length_and_the_key_is_not_the_longest():
+    """lightmap and bump: the key was the longest option in every question (issue 21)."""
+    from cgtutor.kinds.maps import bump, lightmap
+
+    for mod in (lightmap, bump):
+        for lang in (0, 1):
+            lengths = {k: len(v[lang]) for k, v in mod.OPTIONS.items()}
+            assert max(lengths.values()) <= 1.25 * min(lengths.values()), (mod, lengths)
+            assert max(lengths, key=lengths.__getitem__) != "correct", (mod, lang)
+
+
+def test_the_keys_position_is_spread_over_the_letters():
+    """Over 300 seeds each letter holds the key of a lightmap/bump question at least once
+    for every five (chance 1/5: 20 %, here at least 8 %)."""
+    for name in ("lightmap", "bump"):
+        k = get_kind(name)
+        pos: dict[int, int] = {}
+        for seed in range(300):
+            exp = k.expected(generate(name, seed).params)
+            if exp.choices is not None:
+                pos[int(exp.values[0])] = pos.get(int(exp.values[0]), 0) + 1
+        n = sum(pos.values())
+        assert len(pos) == 5 and min(pos.values()) >= 0.08 * n, (name, pos)

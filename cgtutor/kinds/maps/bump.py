@@ -116,35 +116,37 @@ REQUIRED = frozenset({"no-renormalize", "height-sign", "unperturbed-diffuse"})
 # -- the Gouraud question --------------------------------------------------------------------
 CORRECT = choice.CORRECT
 OPTIONS: dict[str, tuple[str, str]] = {
+    # Options of like length and form (issue 21: the longest option must not be the key):
+    # each a claim and its reason, about 100 to 130 characters.
     CORRECT: (
-        "Gouraud Shading wertet das Beleuchtungsmodell nur an den Eckpunkten aus, mit deren "
-        "Normalen, und interpoliert die Farben. Die gestörten Normalen N' entstehen aber erst "
-        "je Pixel aus der Höhenkarte; sie gehen in keine Beleuchtungsrechnung ein.",
-        "Gouraud shading evaluates the lighting model only at the vertices, with their "
-        "normals, and interpolates the colours. The perturbed normals N' arise per pixel from "
-        "the height map; they never enter a lighting computation.",
+        "Gouraud Shading beleuchtet nur an den Eckpunkten, mit deren Normalen; die gestörten "
+        "Normalen N' gibt es nur je Pixel.",
+        "Gouraud shading lights only at the vertices, with their normals; the perturbed "
+        "normals N' arise only per pixel.",
     ),
     "gouraud-interpolates-normals": (
         "Gouraud Shading interpoliert die Normalen, normiert sie aber nicht, so dass die "
-        "gestörten Normalen zu kurz werden.",
+        "gestörten Normalen dort zu kurz werden.",
         "Gouraud shading interpolates the normals but does not normalise them, so the "
         "perturbed normals come out too short.",
     ),
     "bump-moves-vertices": (
-        "Bump Mapping verschiebt die Eckpunkte, Gouraud Shading rechnet aber mit den "
+        "Bump Mapping verschiebt die Eckpunkte, Gouraud Shading rechnet aber weiter mit den "
         "ursprünglichen Positionen.",
-        "Bump mapping moves the vertices, but Gouraud shading computes with the original "
-        "positions.",
+        "Bump mapping moves the vertices, but Gouraud shading goes on computing with the "
+        "original vertex positions.",
     ),
     "gouraud-no-textures": (
-        "Gouraud Shading kann überhaupt keine Texturen verwenden, also auch keine Höhenkarte.",
-        "Gouraud shading cannot use textures at all, so no height map either.",
+        "Gouraud Shading kann überhaupt keine Texturen verwenden, also auch keine Höhenkarte "
+        "für die Normalen.",
+        "Gouraud shading cannot use textures at all, so it cannot use a height map for the "
+        "normals either.",
     ),
     "bump-specular-only": (
         "Bump Mapping ändert nur den spekularen Anteil, und Gouraud Shading lässt den "
-        "spekularen Anteil weg.",
+        "spekularen Anteil ganz weg.",
         "Bump mapping changes only the specular term, and Gouraud shading leaves the specular "
-        "term out.",
+        "term out entirely.",
     ),
 }
 DEFAULT_OPTIONS = tuple(OPTIONS)

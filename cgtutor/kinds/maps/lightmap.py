@@ -105,37 +105,37 @@ REQUIRED = frozenset({"lightmap-added", "lightmap-nearest", "no-half-texel", "te
 CORRECT = choice.CORRECT
 #: Option id -> (German, English) text. The right one first.
 OPTIONS: dict[str, tuple[str, str]] = {
+    # Options of like length and form (issue 21: the longest option must not be the key):
+    # each a claim and its reason, about 110 to 130 characters.
     CORRECT: (
-        "Das Glanzlicht bleibt an der Stelle stehen, die es für den Beobachter der "
-        "Vorberechnung hatte: der spekulare Anteil hängt von der Richtung E zum Beobachter "
-        "ab, die Light Map speichert aber nur einen Wert je Flächenpunkt.",
-        "The highlight stays where it was for the observer of the precomputation: the "
-        "specular term depends on the direction E to the observer, but the light map stores "
-        "only one value per surface point.",
+        "Das Glanzlicht bleibt, wo es vorberechnet wurde: der spekulare Anteil hängt von E "
+        "ab, die Light Map hat einen Wert je Punkt.",
+        "The highlight stays where it was when precomputed: the specular term depends on E, "
+        "but the light map holds one value per point.",
     ),
     "resolution-only": (
-        "Nur die geringe Auflösung der Light Map stört: mit genug Texeln würde das Glanzlicht "
+        "Nur die geringe Auflösung stört: mit genug Texeln würde das vorberechnete Glanzlicht "
         "dem Beobachter richtig folgen.",
-        "Only the light map's low resolution is a problem: with enough texels the highlight "
+        "Only the low resolution is a problem: with enough texels the precomputed highlight "
         "would follow the observer correctly.",
     ),
     "specular-view-independent": (
-        "Nichts: der spekulare Anteil hängt wie der diffuse nur von N und L ab, die Light Map "
-        "bleibt für jeden Beobachter richtig.",
-        "Nothing: like the diffuse term, the specular term depends only on N and L, so the "
-        "light map stays right for every observer.",
+        "Nichts: der spekulare Anteil hängt wie der diffuse nur von N und L ab, ein Wert je "
+        "Punkt bleibt also für jeden Beobachter richtig.",
+        "Nothing: like the diffuse term, the specular term depends only on N and L, so one "
+        "value per point stays right for every observer.",
     ),
     "interpolation-moves-highlight": (
-        "Nichts: weil die Light Map bilinear je Fragment abgetastet wird, wandert das "
-        "Glanzlicht mit dem Beobachter mit.",
+        "Nichts: weil die Light Map je Fragment bilinear abgetastet wird, wandert das "
+        "Glanzlicht mit der Richtung E des Beobachters mit.",
         "Nothing: since the light map is sampled bilinearly per fragment, the highlight moves "
-        "along with the observer.",
+        "along with the observer's direction E.",
     ),
     "diffuse-view-dependent": (
-        "Die ganze Light Map wird falsch, denn auch der diffuse Anteil ändert sich, wenn sich "
-        "der Beobachter bewegt.",
-        "The whole light map becomes wrong, since the diffuse term changes too when the "
-        "observer moves.",
+        "Die ganze Light Map wird falsch: nicht nur das Glanzlicht, auch der diffuse Anteil "
+        "ändert sich, wenn sich der Beobachter bewegt.",
+        "The whole light map becomes wrong: not only the highlight, the diffuse term too "
+        "changes when the observer moves.",
     ),
 }
 DEFAULT_OPTIONS = tuple(OPTIONS)
