@@ -69,10 +69,21 @@ def _credit_without(exp, nulls, changed_parts, given):
     mistake: components right and outside the parts the mistake changes earn credit, unless
     a null answer is right there too; such a right "given-away" component does not count at
     all, every other one counts. ``given`` is the answer as parsed (the mistake's values
-    written to the exercise's precision)."""
+    written to the exercise's precision). An answer that is one constant everywhere (1, 2,
+    −1 or ½ in an answer of several values, any one number in four or more where the key is
+    not one number) shows nothing, whichever mistake it is too: 0."""
     tol = exp.tolerance
     part = exp.part_of()
     n = len(exp.values)
+    vals = [g.value for g in given]
+    if n >= 2 and len(set(vals)) == 1:
+        for c in (1, 2, -1, Fraction(1, 2)):
+            if all(tol.accepts(g, c) for g in given) and not all(
+                tol.accepts_number(v, c) for v in exp.values
+            ):
+                return 0.0  # a guessed constant that the key is not
+        if n >= 4 and not all(tol.accepts_number(v, exp.values[0]) for v in exp.values):
+            return 0.0  # any one number where the key is not one number
     right = [tol.accepts(given[i], exp.values[i]) for i in range(n)]
     away = [any(tol.accepts_number(z.values[i], exp.values[i]) for z in nulls) for i in range(n)]
     credited = [right[i] and not away[i] and part[i] not in changed_parts for i in range(n)]

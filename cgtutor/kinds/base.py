@@ -807,7 +807,9 @@ def grade_values(
     nulls, given_away = kind.null_evidence(params, exp)
     null_hits = [z for z in nulls if values_match(given, z.values, tol)]
     hits = [m for m in wrong if values_match(given, m.values, tol)]
-    if hits:  # a constant that a named mistake gives is that mistake's answer
+    # a constant that a named mistake gives is named as that mistake, and scores 0
+    constant = any(z.code == CONSTANT for z in null_hits) or _one_constant(given, exp)
+    if hits:
         null_hits = [z for z in null_hits if z.code != CONSTANT]
     elif not null_hits and _one_constant(given, exp):
         null_hits = [Misconception(CONSTANT, tuple(step_values(given)))]
@@ -835,7 +837,7 @@ def grade_values(
             else Basis.WRONG.value
             for i in range(n)
         )
-        score = credit_share(basis, given_away)
+        score = 0.0 if constant else credit_share(basis, given_away)
         if len(hits) == 1:
             fb = kind.message(hits[0].code, lang)
         else:
