@@ -383,9 +383,9 @@ def test_absent_roster_students_appear_with_zeros(tmp_path: Path) -> None:
     with open(tmp_path / "r.csv.students.csv", encoding="utf-8", newline="") as f:
         rows = list(csv.reader(f))
     assert rows[1:] == [
-        ["anna", "1", "0", "0", "0", "0", "1", "0", "0", "1", "0"],
-        ["bob", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0"],
-        ["carl", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0"],
+        ["anna", "1", "0", "0", "0", "0", "1", "0", "0", "1", "0", ""],
+        ["bob", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", ""],
+        ["carl", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", ""],
     ]
     assert s.students == 3
 

@@ -112,7 +112,7 @@ def test_tie_follows_mesa() -> None:
     # +X: sc = −r_z = −1/3, tc = −r_y = 2/3, ma = 2/3: s = ¼, t = 1
     assert K.check(p, "2/3 -2/3 1/3; +X; 1/4 1", "en").code == "tie-rule"
     sol = K.explain(p, "en")
-    assert any("Mesa" in c for c in sol.conventions)
+    assert any("Mesa" in c for c in (*sol.conventions, *(s.note for s in sol.steps)))
 
 
 def test_follow_through_in_the_whole_answer() -> None:

@@ -263,7 +263,7 @@ def test_negative_colours_and_a_centre_on_an_edge():
                     "colors": [[-1, 0, "0.5"], [0, 1, 0], [0, 0, 1]]})  # fmt: skip
     assert K.expected(p).values == (F(-1, 2), F(0), F(3, 4))
     sol = K.explain(p, "en")
-    assert any("top-left rule" in c for c in sol.conventions)
+    assert any("top-left rule" in c for c in (*sol.conventions, *(s.note for s in sol.steps)))
     assert K.check(p, "-0.5 0 0.75", "en").correct
     # the same pixel of the neighbour (0, 5), (0, 0), (5, 5) is refused: no fragment there
     with pytest.raises(SheetError) as err:

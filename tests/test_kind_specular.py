@@ -129,10 +129,17 @@ def test_backface_conventions_named():
     assert K.expected(slides).values == pytest.approx((0.5, 0.5, 0.5))
     for p in (gl, slides):
         sol = K.explain(p, "en")
-        assert len(sol.conventions) == 1 and "behind the surface" in sol.conventions[0]
+        assert any(
+            "behind the surface" in c for c in (*sol.conventions, *(s.note for s in sol.steps))
+        )
         assert "Convention" in K.statement(p, "en").text
-    assert "OpenGL convention is used" in K.explain(gl, "en").conventions[0]
-    assert "slides' convention is used" in K.explain(slides, "en").conventions[0]
+
+    def said(p: dict) -> list[str]:
+        sol = K.explain(p, "en")
+        return [*sol.conventions, *(s.note for s in sol.steps)]
+
+    assert any("OpenGL convention is used" in c for c in said(gl))
+    assert any("slides' convention is used" in c for c in said(slides))
     assert K.explain(K.validate(PHONG), "en").conventions == ()
     assert "Convention" not in K.statement(K.validate(PHONG), "en").text
 

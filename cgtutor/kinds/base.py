@@ -25,6 +25,7 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from enum import StrEnum
@@ -109,17 +110,27 @@ class Policy(Record):
     """How a sheet wants answers credited (top-level keys of a sheet; defaults here).
 
     ``imprecise_credit`` is the score of an :attr:`Verdict.IMPRECISE` answer (the right values
-    to fewer places than asked), from 0 (the default) to 1.
+    to fewer places than asked), from 0 (the default) to 1. ``repeated_answers`` says which
+    row counts when ``grade`` reads several rows of one student for one exercise: ``"last"``
+    (the default, as a learning platform counts the last submission), ``"first"`` or
+    ``"best"``.
     """
 
     imprecise_credit: float = 0.0
+    repeated_answers: str = "last"
 
 
 DEFAULT_POLICY = Policy()
+#: The values of :attr:`Policy.repeated_answers`.
+REPEATED_ANSWERS = ("last", "first", "best")
 
 #: Codes of the answers that show no use of the asked computation (no credit, ever).
 ALL_ZERO = "all-zero"
 COPIED_INPUT = "copied-input"
+#: A degenerate value (a cosine of 1, an identity) where the key is not: no evidence.
+DEGENERATE = "degenerate"
+#: One constant written for every component (:func:`constant_answers`).
+CONSTANT = "constant"
 #: A right answer to fewer places than asked (or truncated instead of rounded).
 IMPRECISE = "imprecise"
 
@@ -134,6 +145,16 @@ SHARED_MESSAGES: dict[str, tuple[str, str]] = {
         "gefragt ist, was sich daraus ergibt.",
         "This answer is a value from the statement, copied unchanged; the question asks what "
         "follows from it.",
+    ),
+    CONSTANT: (
+        "Überall derselbe Wert zeigt keine Rechnung; diese Antwort bekommt keine Punkte.",
+        "The same value everywhere shows no working; this answer earns no credit.",
+    ),
+    DEGENERATE: (
+        "Dieser Wert (eine 1, eine Einheitsmatrix) ändert nichts und zeigt keine Rechnung; "
+        "er bekommt keine Punkte, und was aus ihm folgt, auch nicht.",
+        "This value (a 1, an identity) changes nothing and shows no working; it earns no "
+        "credit, and neither does what follows from it.",
     ),
 }
 
@@ -272,6 +293,58 @@ class Step(Record):
     note: str = ""
 
 
+def _own_statement(t: str) -> bool:
+    """Whether ``t`` is an equation of its own (``|n|² = 1.1``, ``a = 1, b = 2``), not the
+    continuation of the one before (``1024·4/40 = 512/5``): it has an "=" with a named
+    quantity on its left, or several equations side by side."""
+    if "=" not in t:
+        return False
+    if _several(t):
+        return True
+    return any(ch.isalpha() for ch in t.split("=", 1)[0])
+
+
+def _several(t: str) -> bool:
+    """Whether ``t`` holds several equations side by side (``a = 1, b = 2``): split at the
+    commas and semicolons outside brackets, more than one part has an "="."""
+    depth = 0
+    parts = [""]
+    for ch in t:
+        if ch in "([{":
+            depth += 1
+        elif ch in ")]}":
+            depth -= 1
+        if depth == 0 and ch in ",;":
+            parts.append("")
+        else:
+            parts[-1] += ch
+    return sum("=" in p for p in parts) > 1
+
+
+def step_parts(step: Step, *, decimal: bool = True) -> list[str]:
+    """A worked step's formula, substitution and value as lines that never chain unrelated
+    equalities: a substitution that is an equation of its own is not prefixed with "=", and
+    the value after an equation of its own (or several) is introduced with "⇒", not "=".
+    ``decimal``: the exact value followed by its decimal (else the exact value alone)."""
+    out: list[str] = []
+    prev = ""
+    if step.formula:
+        out.append(step.formula)
+        prev = step.formula
+    if step.substitution:
+        own = _own_statement(step.substitution)
+        out.append(step.substitution if own or not prev else "= " + step.substitution)
+        prev = step.substitution if own or not prev else prev + " = " + step.substitution
+    value = step.exact or step.decimal
+    if value:
+        if decimal and step.exact and step.decimal and step.decimal != step.exact:
+            value = f"{step.exact}  ≈ {step.decimal}"
+        joiner = "≈ " if not step.exact else "= "
+        several = _several(prev) or (bool(step.substitution) and _own_statement(step.substitution))
+        out.append(("⇒ " if several else joiner) + value)
+    return out
+
+
 class Figure(Record):
     """Data for a picture; :mod:`cgtutor.cli.render` draws it.
 
@@ -302,6 +375,13 @@ class Solution(Record):
     answer_tex: str = ""
     conventions: tuple[str, ...] = ()
 
+    def __post_init__(self) -> None:
+        # a convention that a step's note already states is said once, in the step
+        notes = [s.note for s in self.steps if s.note]
+        kept = tuple(c for c in self.conventions if not any(c in n for n in notes))
+        if kept != self.conventions:
+            object.__setattr__(self, "conventions", kept)
+
 
 class TutorStep(Record):
     """One step of a solution that a student can be asked for (``practice --steps``,
@@ -322,6 +402,10 @@ class TutorStep(Record):
     key: tuple[Number, ...]
     mistakes: tuple[Misconception, ...] = ()
     after: tuple[str, ...] = ()
+    #: Values that show nothing of this step's method (a copied input, N' = N where a map
+    #: should tilt it), beside the degenerate ones every step has (:func:`degenerate`):
+    #: such a value scores 0 here and earns no follow-through for the later steps.
+    nulls: tuple[tuple[Number, ...], ...] = ()
 
     def title(self, lang: str) -> str:
         return tr(lang, de=self.title_de, en=self.title_en)
@@ -402,7 +486,7 @@ class Kind:
                 )
                 for i in range(n)
             )
-            return nulls, away
+            return (*nulls, *constant_answers(exp, nulls)), away
 
         memo = self.__dict__.setdefault("_nulls", {})
         return memoised(memo, params, build, self.SOLVE_CACHE)
@@ -496,7 +580,35 @@ class Kind:
             answer = self.parse_step(params, st, text, lang=lang)
         except AnswerFormatError as err:
             return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
-        return grade_step(self, st, answer.values, lang, given or {})
+        weak = self.unsupported_steps(params, given) if given else frozenset()
+        return grade_step(self, st, answer.values, lang, given or {}, weak)
+
+    def unsupported_steps(self, params: Mapping[str, Any], given: Given) -> frozenset[str]:
+        """The earlier steps whose given values are no evidence of their method, so that no
+        later step earns follow-through from them: a value off the key that is degenerate
+        (:func:`degenerate`: a zero vector, a zero cosine, an identity) or one of the step's
+        :attr:`TutorStep.nulls`, or a value that follows only from such a value."""
+        weak: set[str] = set()
+        for st in self.steps(params, given):
+            if st.name not in given:
+                continue
+            own = [Fraction(v) for v in given[st.name]]
+            tol = st.expected.tolerance
+            if len(own) != len(st.key):
+                weak.add(st.name)
+                continue
+            if all(tol.accepts_number(g, k) for g, k in zip(own, st.key, strict=True)):
+                continue
+            followed = all(
+                tol.accepts_number(g, e) for g, e in zip(own, st.expected.values, strict=True)
+            )
+            if (
+                degenerate(own, st.key, tol, integer=_integer(st.expected))
+                or any(_near_values(own, z, tol) for z in st.nulls)
+                or (followed and any(a in weak for a in st.after))
+            ):
+                weak.add(st.name)
+        return frozenset(weak)
 
     def snap_given(self, params: Mapping[str, Any], given: Given) -> dict[str, list[Fraction]]:
         """The student's earlier step values, each replaced by the exact value it stands for
@@ -531,21 +643,33 @@ class Kind:
         """The first hint: which quantities matter, in the order they are computed (the
         steps' titles). Kinds may say more."""
         titles = [st.title(lang) for st in self.steps(params)]
+        if len(titles) <= 1:  # one step, the answer: the worked solution's steps say more
+            sol = self.explain(params, lang).steps
+            titles = list(dict.fromkeys(st.title for st in sol[:-1] or sol))
+            first = next((st for st in sol if st.formula), None)
+            if first is not None and len(titles) <= 1:
+                return tr(lang, de="Ansatz: ", en="Start from: ") + (
+                    f"{first.title}: {first.formula}."
+                )
         return tr(lang, de="Der Weg: ", en="The way: ") + " → ".join(titles) + "."
 
     def hint_ladder(self, params: Mapping[str, Any], lang: str) -> list[list[str]]:
         """Hints that escalate, one list of lines per level: the idea, then the formulas,
-        then the worked solution's steps one by one with this exercise's numbers."""
+        then the worked solution's steps one by one with this exercise's numbers, up to the
+        first that shows the answer, which is the last level: reaching it counts as seeing
+        the solution (the session says so at the start)."""
         levels = [[self.idea(params, lang)], self.hint(params, lang)]
-        for step in self.explain(params, lang).steps:
-            line = step.title
-            body = " = ".join(x for x in (step.formula, step.substitution) if x)
-            value = step.exact or step.decimal
-            if body:
-                line += f": {body}"
-            if value:
-                line += f" = {value}" if body else f": {value}"
+        sol = self.explain(params, lang)
+        exp = self.expected(params)
+        shown = {x for x in (sol.answer_exact, sol.answer_decimal, exp.canonical(lang)) if x}
+        for step in sol.steps:
+            parts = step_parts(step, decimal=False)
+            if not (step.formula or step.substitution) and parts:
+                parts = [parts[0][2:]]  # the value alone: "title: value"
+            line = f"{step.title}: " + " ".join(parts)
             levels.append([line] + ([step.note] if step.note else []))
+            if step.exact in shown or step.decimal in shown or any(a in line for a in shown):
+                break
         return levels
 
     def title(self, lang: str) -> str:
@@ -747,6 +871,12 @@ def grade_values(
     nulls, given_away = kind.null_evidence(params, exp)
     null_hits = [z for z in nulls if values_match(given, z.values, tol)]
     hits = [m for m in wrong if values_match(given, m.values, tol)]
+    # a constant that a named mistake gives is named as that mistake, and scores 0
+    constant = any(z.code == CONSTANT for z in null_hits) or _one_constant(given, exp)
+    if hits:
+        null_hits = [z for z in null_hits if z.code != CONSTANT]
+    elif not null_hits and _one_constant(given, exp):
+        null_hits = [Misconception(CONSTANT, tuple(step_values(given)))]
     candidates = tuple(dict.fromkeys(m.code for m in (*null_hits, *hits)))
     if null_hits:
         code = null_hits[0].code
@@ -771,7 +901,7 @@ def grade_values(
             else Basis.WRONG.value
             for i in range(n)
         )
-        score = credit_share(basis, given_away)
+        score = 0.0 if constant else credit_share(basis, given_away)
         if len(hits) == 1:
             fb = kind.message(hits[0].code, lang)
         else:
@@ -785,8 +915,15 @@ def grade_values(
         credit = float(policy.imprecise_credit)
         return CheckResult(Verdict.IMPRECISE, credit, fb, IMPRECISE, comps, (IMPRECISE,), basis)
     follow = _followed(kind, params, exp, given, comps)
+    # after a part that shows nothing (R = 0 0 0), a right later part is no evidence either
+    void = _void_part(exp, given, comps)
+    part = exp.part_of()
     basis = tuple(
-        (Basis.GIVEN_AWAY.value if given_away[i] else Basis.CORRECT.value)
+        (
+            Basis.GIVEN_AWAY.value
+            if given_away[i] or (void is not None and part[i] > void)
+            else Basis.CORRECT.value
+        )
         if comps[i]
         else Basis.FOLLOW_THROUGH.value
         if follow[i]
@@ -820,12 +957,92 @@ def step_values(given: Sequence[Scalar]) -> tuple[Fraction, ...]:
     return tuple(g.exact if g.exact is not None else Fraction(g.value) for g in given)
 
 
+#: The constants a guesser writes everywhere (0 is :data:`ALL_ZERO`).
+GUESSED_CONSTANTS = (Fraction(1), Fraction(2), Fraction(-1), Fraction(1, 2))
+
+
+def constant_answers(
+    exp: Expected, nulls: Sequence[Misconception] = ()
+) -> tuple[Misconception, ...]:
+    """One constant written for every component (1, 2, −1, ½), of an answer of several
+    values: null answers that are matched whole (score 0, code ``constant``), never the key.
+    They do not make a right component "given away" (a constant often hits an index or a
+    level): only the answer that is the constant everywhere shows nothing."""
+    n = len(exp.values)
+    if exp.choices is not None or n < 2:
+        return ()
+    tol = exp.tolerance
+    out = []
+    for c in GUESSED_CONSTANTS:
+        vals = (c,) * n
+        if _near_values(exp.values, vals, tol) or any(
+            _near_values(z.values, vals, tol) for z in nulls
+        ):
+            continue
+        out.append(Misconception(CONSTANT, vals))
+    return tuple(out)
+
+
+def _integer(exp: Expected) -> bool:
+    """Whether the answer is whole numbers (counts, indices): asked exactly, or flagged."""
+    return exp.integer or (exp.tolerance.kind == "absolute" and exp.tolerance.value == 0)
+
+
+def _one_constant(given: Sequence[Scalar], exp: Expected) -> bool:
+    """An answer of at least four values, all one number, where the key is not one number
+    (a mip-map filled with one value, its mean say): a null answer whatever the number."""
+    if len(given) < 4 or exp.choices is not None:
+        return False
+    first = given[0].value
+    if any(g.value != first for g in given):
+        return False
+    return not all(exp.tolerance.accepts_number(v, exp.values[0]) for v in exp.values)
+
+
+def _constant_part(values: Sequence[Number], key: Sequence[Number], tol: Tolerance) -> bool:
+    """A part of four or more values (a matrix, a mip-map level) written as one constant
+    where the key's part is not one: nothing follows from it. (Three equal values can be an
+    honest grey colour.)"""
+    if len(values) < 4 or any(v != values[0] for v in values):
+        return False
+    return not _near_values(key, [key[0]] * len(key), tol)
+
+
+def _near_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
+    return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+
+def degenerate(
+    values: Sequence[Number], key: Sequence[Number], tol: Tolerance, *, integer: bool = False
+) -> bool:
+    """True when ``values`` is a degenerate value that the key is not: all zeros (a zero
+    vector, a zero cosine), the single value 1 (a cosine of 1, a factor that changes
+    nothing; not for ``integer`` answers, counts and indices, where 1 is a value like any
+    other) or an identity matrix (4, 9, 16 values). Such a value shows no use of the
+    method; what follows from it earns no follow-through."""
+    n = len(values)
+    shapes: list[tuple[Number, ...]] = [(Fraction(0),) * n]
+    if n == 1 and not integer:
+        shapes.append((Fraction(1),))
+    k = math.isqrt(n)
+    if k >= 2 and k * k == n:
+        shapes.append(tuple(Fraction(int(i // k == i % k)) for i in range(n)))
+    return any(_near_values(values, z, tol) and not _near_values(key, z, tol) for z in shapes)
+
+
 def grade_step(
-    kind: Kind, st: TutorStep, given: Sequence[Scalar], lang: str, earlier: Given
+    kind: Kind,
+    st: TutorStep,
+    given: Sequence[Scalar],
+    lang: str,
+    earlier: Given,
+    weak: frozenset[str] = frozenset(),
 ) -> CheckResult:
     """Grade one step: right against the key; right from the student's own earlier values
-    (follow-through, full credit for the step, said so); a named mistake (0, its message);
-    all zeros (0); else the share of the right components."""
+    (follow-through, full credit for the step, said so) unless one of them is no evidence
+    (``weak``, :meth:`Kind.unsupported_steps`: then the step is measured against the key);
+    a degenerate value or a null answer of the step (0); a named mistake (0, its message);
+    else the share of the right components."""
     exp = st.expected
     n = len(exp.values)
     if len(given) != n:
@@ -838,7 +1055,27 @@ def grade_step(
         basis = tuple(Basis.CORRECT.value for _ in on_key)
         ok = tr(lang, de="Richtig.", en="Correct.")
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, on_key, (), basis)
-    comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    if any(a in weak for a in st.after):
+        comps = on_key  # built on a value that shows nothing: no follow-through
+    else:
+        comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    mine = step_values(given)
+    named = any(values_match(given, m.values, tol) for m in st.mistakes)
+    if (
+        exp.choices is None
+        and not named
+        and (
+            degenerate(mine, st.key, tol, integer=_integer(exp))
+            or any(_near_values(mine, z, tol) for z in st.nulls)
+        )
+    ):
+        basis = tuple(Basis.WRONG.value for _ in comps)
+        code = ALL_ZERO if all(g.value == 0 for g in given) else COPIED_INPUT
+        if code == COPIED_INPUT and not any(_near_values(mine, z, tol) for z in st.nulls):
+            code = DEGENERATE
+        return CheckResult(
+            Verdict.INCORRECT, 0.0, kind.message(code, lang), code, comps, (code,), basis
+        )
     if all(comps):
         used = [a for a in st.after if a in earlier]
         basis = tuple(Basis.CORRECT.value if k else Basis.FOLLOW_THROUGH.value for k in on_key)
@@ -852,12 +1089,6 @@ def grade_step(
             + "; the step counts. With the right values it would come out differently.",
         )
         return CheckResult(Verdict.CORRECT, 1.0, fb, None, comps, (), basis)
-    if exp.choices is None and all(g.value == 0 for g in given):
-        basis = tuple(Basis.WRONG.value for _ in comps)
-        return CheckResult(
-            Verdict.INCORRECT, 0.0, kind.message(ALL_ZERO, lang), ALL_ZERO, comps, (ALL_ZERO,),
-            basis,
-        )  # fmt: skip
     hits = [m for m in st.mistakes if values_match(given, m.values, tol)]
     if hits:
         codes = tuple(dict.fromkeys(m.code for m in hits))
@@ -960,7 +1191,8 @@ def _imprecise(
             continue
         if g.exact is None:
             return None
-        p = _places_written(g.exact)
+        # the places as typed (0.500: 3); an expression's value where nothing was typed
+        p = g.places if g.places is not None else _places_written(g.exact)
         key = Fraction(t)
         if p is None:
             return None
@@ -994,6 +1226,26 @@ def _imprecise_feedback(rough: tuple[str, int], tol: Tolerance, lang: str) -> st
     )
 
 
+def _void_part(exp: Expected, given: Sequence[Scalar], comps: Sequence[bool]) -> int | None:
+    """The first part of an answer in parts (:attr:`Expected.parts`) that is wrong and shows
+    nothing, a part of several values: all zeros or an identity (:func:`degenerate`), or one
+    constant where the key's part is not. What comes after it builds on nothing: no
+    follow-through, and a right value there is no evidence (it does not count). None when
+    there is no such part."""
+    if exp.parts is None or exp.choices is not None or any(g.exact is None for g in given):
+        return None
+    tol = exp.tolerance
+    exact = [g.exact for g in given if g.exact is not None]
+    for k, idx in enumerate(exp.parts):
+        if len(idx) < 2 or all(comps[i] for i in idx):
+            continue  # a single value (a level 0, a face) can be an honest answer
+        mine = [exact[i] for i in idx]
+        key = [exp.values[i] for i in idx]
+        if degenerate(mine, key, tol, integer=True) or _constant_part(mine, key, tol):
+            return k
+    return None
+
+
 def _followed(
     kind: Kind, params: Mapping[str, Any], exp: Expected, given: Sequence[Scalar],
     comps: Sequence[bool],
@@ -1009,11 +1261,18 @@ def _followed(
     tol = exp.tolerance
     part = exp.part_of()
     first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
+    # A wrong part that is degenerate (all zeros, a 1, an identity) is no evidence: nothing
+    # after it earns follow-through (lod's ρ = 1, so λ = 0, so level 0).
+    void = _void_part(exp, given, comps)
     out = []
     for i in range(n):
         w = want[i]
         out.append(
-            not comps[i] and w is not None and part[i] != first_wrong and tol.accepts(given[i], w)
+            not comps[i]
+            and w is not None
+            and part[i] != first_wrong
+            and (void is None or part[i] < void)
+            and tol.accepts(given[i], w)
         )
     return tuple(out)
 

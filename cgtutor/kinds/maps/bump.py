@@ -117,35 +117,37 @@ REQUIRED = frozenset({"no-renormalize", "height-sign", "unperturbed-diffuse"})
 # -- the Gouraud question --------------------------------------------------------------------
 CORRECT = choice.CORRECT
 OPTIONS: dict[str, tuple[str, str]] = {
+    # Options of like length and form (issue 21: the longest option must not be the key):
+    # each a claim and its reason, about 100 to 130 characters.
     CORRECT: (
-        "Gouraud Shading wertet das Beleuchtungsmodell nur an den Eckpunkten aus, mit deren "
-        "Normalen, und interpoliert die Farben. Die gestörten Normalen N' entstehen aber erst "
-        "je Pixel aus der Höhenkarte; sie gehen in keine Beleuchtungsrechnung ein.",
-        "Gouraud shading evaluates the lighting model only at the vertices, with their "
-        "normals, and interpolates the colours. The perturbed normals N' arise per pixel from "
-        "the height map; they never enter a lighting computation.",
+        "Gouraud Shading beleuchtet nur an den Eckpunkten, mit deren Normalen; die gestörten "
+        "Normalen N' gibt es nur je Pixel.",
+        "Gouraud shading lights only at the vertices, with their normals; the perturbed "
+        "normals N' arise only per pixel.",
     ),
     "gouraud-interpolates-normals": (
         "Gouraud Shading interpoliert die Normalen, normiert sie aber nicht, so dass die "
-        "gestörten Normalen zu kurz werden.",
+        "gestörten Normalen dort zu kurz werden.",
         "Gouraud shading interpolates the normals but does not normalise them, so the "
         "perturbed normals come out too short.",
     ),
     "bump-moves-vertices": (
-        "Bump Mapping verschiebt die Eckpunkte, Gouraud Shading rechnet aber mit den "
+        "Bump Mapping verschiebt die Eckpunkte, Gouraud Shading rechnet aber weiter mit den "
         "ursprünglichen Positionen.",
-        "Bump mapping moves the vertices, but Gouraud shading computes with the original "
-        "positions.",
+        "Bump mapping moves the vertices, but Gouraud shading goes on computing with the "
+        "original vertex positions.",
     ),
     "gouraud-no-textures": (
-        "Gouraud Shading kann überhaupt keine Texturen verwenden, also auch keine Höhenkarte.",
-        "Gouraud shading cannot use textures at all, so no height map either.",
+        "Gouraud Shading kann überhaupt keine Texturen verwenden, also auch keine Höhenkarte "
+        "für die Normalen.",
+        "Gouraud shading cannot use textures at all, so it cannot use a height map for the "
+        "normals either.",
     ),
     "bump-specular-only": (
         "Bump Mapping ändert nur den spekularen Anteil, und Gouraud Shading lässt den "
-        "spekularen Anteil weg.",
+        "spekularen Anteil ganz weg.",
         "Bump mapping changes only the specular term, and Gouraud shading leaves the specular "
-        "term out.",
+        "term out entirely.",
     ),
 }
 DEFAULT_OPTIONS = tuple(OPTIONS)
@@ -382,7 +384,7 @@ def _json(x: Fraction) -> int | str:
 
 
 class BumpKind(Kind):
-    """Blinn's perturbed normal and its diffuse term (docs/conventions.md §7)."""
+    """Blinn's perturbed normal and its diffuse term."""
 
     def generate(self, rng: random.Random) -> dict[str, Any]:
         if rng.randint(1, GEN_CHOICE_ONE_IN) == 1:
@@ -666,8 +668,8 @@ class BumpKind(Kind):
                 exact=point_text(n, lang),
                 note=tr(
                     lang,
-                    de="Blinn: die Normale kippt gegen den Anstieg (docs/conventions.md §7).",
-                    en="Blinn: the normal tilts against the slope (docs/conventions.md §7).",
+                    de="Blinn: die Normale kippt gegen den Anstieg.",
+                    en="Blinn: the normal tilts against the slope.",
                 ),
             ),  # fmt: skip
             Step(
@@ -710,9 +712,9 @@ class BumpKind(Kind):
         return Solution(steps=tuple(steps), answer_exact=exact, answer_decimal=exp.canonical(lang),
                         conventions=(tr(lang,
                                         de="Blinns gestörte Normale N' = normalize(N − h_u·T − "
-                                        "h_v·B) (docs/conventions.md §7).",
+                                        "h_v·B).",
                                         en="Blinn's perturbed normal N' = normalize(N − h_u·T − "
-                                        "h_v·B) (docs/conventions.md §7)."),))  # fmt: skip
+                                        "h_v·B)."),))  # fmt: skip
 
 
 def _ratio_text(p: Fraction, q: Fraction, lang: str) -> str:
@@ -763,9 +765,9 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
             substitution=tr(
                 lang,
                 de="Gouraud: an den Eckpunkten, mit den Normalen der Eckpunkte; "
-                "dazwischen werden Farben interpoliert (docs/conventions.md §2).",
+                "dazwischen werden Farben interpoliert.",
                 en="Gouraud: at the vertices, with the vertices' normals; in "
-                "between, colours are interpolated (docs/conventions.md §2).",
+                "between, colours are interpolated.",
             ),
         ),  # fmt: skip
         Step(
@@ -783,7 +785,6 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
                 "Only per-pixel lighting (Phong shading) can show it.",
             ),
             exact=letter,
-            note=tr(lang, de="docs/conventions.md §7", en="docs/conventions.md §7"),
         ),  # fmt: skip
     )
     return Solution(steps=steps, answer_exact=letter, answer_decimal=letter)

@@ -674,17 +674,17 @@ class PhongShadingKind(Kind):
                 note=tr(
                     lang,
                     de="Die Mischung von Einheitsvektoren ist kürzer als 1: ohne "
-                    "Normieren wäre die Beleuchtung zu dunkel (docs/conventions.md §7).",
+                    "Normieren wäre die Beleuchtung zu dunkel.",
                     en="A blend of unit vectors is shorter than 1: without normalising, the "
-                    "lighting would come out too dark (docs/conventions.md §7).",
+                    "lighting would come out too dark.",
                 )
                 if all(ip.dot(nk, nk) == 1 for nk in s.normals)
                 else tr(
                     lang,
                     de="Die Mischung hat nicht die Länge 1: ohne Normieren wäre die "
-                    "Beleuchtung falsch (docs/conventions.md §7).",
+                    "Beleuchtung falsch.",
                     en="The blend does not have length 1: without normalising, the lighting "
-                    "would come out wrong (docs/conventions.md §7).",
+                    "would come out wrong.",
                 ),
             ),
         ]
@@ -711,8 +711,8 @@ class PhongShadingKind(Kind):
                     decimal=sh.dec_vec(s.phong, lang),
                     note=tr(
                         lang,
-                        de="Kein Glanzlicht für N·L ≤ 0 (OpenGL-Regel, docs/conventions.md §1).",
-                        en="No highlight for N·L ≤ 0 (OpenGL's rule, docs/conventions.md §1).",
+                        de="Kein Glanzlicht für N·L ≤ 0 (OpenGL-Regel).",
+                        en="No highlight for N·L ≤ 0 (OpenGL's rule).",
                     ),
                 )
             )

@@ -458,7 +458,10 @@ class TrilinearKind(Kind):
             "gelesenen Stufen d0 ≤ d1, das Gewicht f der Stufe d1, die "
             f"{_texel_filter(p)}-Werte v0 und v1 der beiden Stufen und das Ergebnis v an. "
             "Wird nur eine Stufe gelesen, ist "
-            "d0 = d1 und f = 0. τ[i, j]: Spalte i aus s, Zeile j aus t (Zeile 0 bei t = 0).",
+            "d0 = d1 und f = 0; für λ ≤ 0 (Vergrößerung) liest der Vergrößerungsfilter "
+            "GL_LINEAR nur Stufe 0. Die Textur ist eine Float-Textur: alle Werte, auch die der "
+            "Stufen, sind exakt, nichts wird auf 8 Bit gerundet. τ[i, j]: Spalte i aus s, "
+            "Zeile j aus t (Zeile 0 bei t = 0).",
             en=f"A texture of {p.n} × {p.n} texels ({p.values_word('en')}, table) has a "
             "complete mip-map; "
             "each level is made from the previous one with the slides' 2×2 box filter (the "
@@ -468,7 +471,10 @@ class TrilinearKind(Kind):
             f"scale factor is ρ = 2^{num(p.lam, lang)} ≈ {num(rho, lang, 3)} texels per pixel "
             "(given so that λ = log₂ ρ is exact). Give the two levels read, d0 ≤ d1, the "
             f"weight f of level d1, the {_texel_filter(p)} values v0 and v1 of the two levels, "
-            "and the result v. Where only one level is read, d0 = d1 and f = 0. τ[i, j]: column i "
+            "and the result v. Where only one level is read, d0 = d1 and f = 0; for λ ≤ 0 "
+            "(magnification) the magnification filter GL_LINEAR reads level 0 only. The "
+            "texture is a float texture: every value, those of the levels too, is exact, "
+            "nothing is rounded to 8 bits. τ[i, j]: column i "
             "from s, row j from t (row 0 at t = 0).",
         )
         text += _filter_rule(p, lang)
@@ -588,12 +594,12 @@ class TrilinearKind(Kind):
             lang,
             de="OpenGL 4.6 §8.14.3: GL_LINEAR_MIPMAP_LINEAR liest die Stufen ⌊λ⌋ und ⌊λ⌋ + 1, "
             "jede bilinear mit ihrer eigenen Größe, und mischt mit f = λ − ⌊λ⌋; ab der letzten "
-            "Stufe nur diese (Mesa, docs/conventions.md §7). Die Stufen folgen dem Boxfilter "
-            "der Folien (docs/conventions.md §6).",
+            "Stufe nur diese (Mesa). Die Stufen folgen dem Boxfilter "
+            "der Folien.",
             en="OpenGL 4.6 §8.14.3: GL_LINEAR_MIPMAP_LINEAR reads the levels ⌊λ⌋ and ⌊λ⌋ + 1, "
             "each bilinearly at its own size, and blends with f = λ − ⌊λ⌋; at or beyond the "
-            "last level only that one (Mesa, docs/conventions.md §7). The levels follow the "
-            "slides' box filter (docs/conventions.md §6).",
+            "last level only that one (Mesa). The levels follow the "
+            "slides' box filter.",
         )
         steps.append(Step(title=tr(lang, de="Konvention", en="Convention"), note=conv))
         exact_text = "; ".join([
