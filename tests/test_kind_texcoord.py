@@ -64,7 +64,9 @@ def test_statements_exist(slides):
 def test_misconceptions_on_slides(slides):
     """The shipped values are chosen so that every mistake gives its own answer, distinct
     from the key and from the null answers (zeros, a corner's uv, x)."""
-    codes = {m.code: m.values for m in KIND.misconceptions(slides)}
+    codes: dict[str, tuple] = {}
+    for m in KIND.misconceptions(slides):  # a code's first answer (pairings: the rotation)
+        codes.setdefault(m.code, m.values)
     # λ_a with uv_b, λ_b with uv_c, λ_c with uv_a: 1/5·(1,0) + 2/5·(½,1) + 2/5·(0,0) = (2/5, 2/5)
     assert codes["weights-wrong-vertices"] == (Fraction(2, 5), Fraction(2, 5))
     assert codes["uv-swapped"] == (Fraction(2, 5), Fraction(3, 5))
@@ -201,18 +203,22 @@ def test_generated_against_sympy():
         u = sum(w * t[0] for w, t in zip(lam, uvs, strict=True))
         v = sum(w * t[1] for w, t in zip(lam, uvs, strict=True))
         assert KIND.expected(p).values == (Fraction(str(u)), Fraction(str(v))), seed
-        assert len(KIND.misconceptions(p)) == 4, seed
+        codes = {m.code for m in KIND.misconceptions(p)}
+        assert {"weights-wrong-vertices", "uv-swapped", "unnormalised-weights",
+                "cartesian-as-uv"} <= codes, seed  # fmt: skip
 
 
 def test_generated_variants_tell_mistakes_and_copies_apart():
-    """Over many seeds: the four mistakes give four answers, none the key's or a null
+    """Over many seeds: the mistakes give distinct answers, none the key's or a null
     answer's, and no null answer (zeros, a corner's uv, x) gets u or v of the key right."""
     for seed in GEN_SEEDS:
         p = generate("texcoord", seed).params
         exp = KIND.expected(p)
         nulls = KIND.null_answers(p)
         wrong = KIND.misconceptions(p)
-        assert len(wrong) == 4 and distinct_misconceptions(exp, wrong, nulls), seed
+        assert len({m.code for m in wrong}) >= 4 and distinct_misconceptions(exp, wrong, nulls), (
+            seed
+        )
         assert not any(z.values[i] == exp.values[i] for z in nulls for i in (0, 1)), seed
         for z in nulls:
             assert KIND.check(p, exp.text_for(z.values, "en"), "en").score == 0, (seed, z)

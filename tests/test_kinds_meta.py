@@ -102,7 +102,8 @@ def test_round_trip_over_seeds(name):
         for mis in wrong:
             text = exp.text_for(mis.values, "en")
             res = k.check(ex.params, text, "en")
-            assert res.code == mis.code and res.candidates == (mis.code,), (seed, mis, res)
+            # a mistake with the same answer as another (Misconception.also) is named too
+            assert res.code == mis.code and res.candidates == mis.codes(), (seed, mis, res)
             assert res.verdict is not Verdict.CORRECT
             changed = {
                 part[i]

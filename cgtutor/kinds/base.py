@@ -186,10 +186,17 @@ class Expected(Record):
 
 
 class Misconception(Record):
-    """A named mistake: its stable code, and the answer it produces for these parameters."""
+    """A named mistake: its stable code, and the answer it produces for these parameters.
+    ``also`` names the other mistakes that give this same answer here (:func:`add_distinct`):
+    grading lists all of them as candidates and says that the answer cannot tell them apart."""
 
     code: str
     values: tuple[Number, ...]
+    also: tuple[str, ...] = ()
+
+    def codes(self) -> tuple[str, ...]:
+        """This mistake's code and those of the mistakes with the same answer."""
+        return (self.code, *(c for c in self.also if c != self.code))
 
 
 class CheckResult(Record):
@@ -683,12 +690,13 @@ def grade_values(
     nulls, given_away = kind.null_evidence(params, exp)
     null_hits = [z for z in nulls if values_match(given, z.values, tol)]
     hits = [m for m in wrong if values_match(given, m.values, tol)]
-    candidates = tuple(dict.fromkeys(m.code for m in (*null_hits, *hits)))
+    candidates = tuple(dict.fromkeys(c for m in (*null_hits, *hits) for c in m.codes()))
+    hit_codes = list(dict.fromkeys(c for m in hits for c in m.codes()))
     if null_hits:
         code = null_hits[0].code
         fb = kind.message(code, lang)
         if hits:
-            fb += " " + _also_mistakes(kind, [m.code for m in hits], lang)
+            fb += " " + _also_mistakes(kind, hit_codes, lang)
         basis = tuple(Basis.GIVEN_AWAY.value if c else Basis.WRONG.value for c in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, code, comps, candidates, basis)
     part = exp.part_of()
@@ -708,10 +716,10 @@ def grade_values(
             for i in range(n)
         )
         score = credit_share(basis, given_away)
-        if len(hits) == 1:
-            fb = kind.message(hits[0].code, lang)
+        if len(hit_codes) == 1:
+            fb = kind.message(hit_codes[0], lang)
         else:
-            fb = _several_mistakes(kind, [m.code for m in hits], lang)
+            fb = _several_mistakes(kind, hit_codes, lang)
         verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
         return CheckResult(verdict, score, fb, hits[0].code, comps, candidates, basis)
     rough = _imprecise(exp, given, comps)
@@ -796,7 +804,7 @@ def grade_step(
         )  # fmt: skip
     hits = [m for m in st.mistakes if values_match(given, m.values, tol)]
     if hits:
-        codes = tuple(dict.fromkeys(m.code for m in hits))
+        codes = tuple(dict.fromkeys(c for m in hits for c in m.codes()))
         fb = (
             kind.message(codes[0], lang)
             if len(codes) == 1
@@ -989,3 +997,33 @@ def keep_distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconc
             and all(tol.accepts_number(x, y) for x, y in zip(m.values, exp.values, strict=True))
         )
     ]
+
+
+def add_distinct(
+    exp: Expected,
+    named: Sequence[Misconception],
+    more: Sequence[Misconception],
+    nulls: Sequence[Sequence[Number]] = (),
+) -> list[Misconception]:
+    """``named`` followed by the mistakes of ``more``, each kept where an answer can show it:
+    one that the key's tolerance accepts, or that gives a null answer's values, is left out;
+    one that gives the same answer as a mistake before it is recorded in that one's ``also``
+    (grading then names both and says that the answer cannot tell them apart). A kind adds
+    its finer-grained mistakes so; the mistakes of ``named`` stay pairwise distinct, as its
+    generator asks, so the variants it accepts stay the same."""
+    tol = exp.tolerance
+
+    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
+        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+    out = list(named)
+    for m in more:
+        if same(m.values, exp.values) or any(same(m.values, z) for z in nulls):
+            continue
+        k = next((k for k, o in enumerate(out) if same(m.values, o.values)), None)
+        if k is None:
+            out.append(m)
+        elif m.code not in out[k].codes():
+            o = out[k]
+            out[k] = Misconception(o.code, o.values, (*o.also, m.code))
+    return out

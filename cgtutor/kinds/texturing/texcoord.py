@@ -45,6 +45,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -188,6 +189,47 @@ def _raw_misconceptions(
     return out
 
 
+def _finer_misconceptions(
+    params: Mapping[str, Any], lam_own: Sequence[Fraction] | None = None
+) -> list[Misconception]:
+    """The mistakes named after :func:`_raw_misconceptions` (:func:`add_distinct` keeps those
+    whose answer no earlier mistake, null answer or the key gives): the other pairings of
+    weights and corners, the doubled areas as weights, the corners' mean, a term left out,
+    weights over twice the area."""
+    tri, uv, x = _read(params)
+    lam = tuple(lam_own) if lam_own is not None else _solve(params)[0]
+    _, A_a, A_b, A_c = _areas(tri, x)
+    whole = signed_area(*tri)
+    out = [
+        Misconception("weights-wrong-vertices", _combine(lam, [uv[p] for p in perm]))
+        for perm in ((1, 2, 0), (2, 0, 1), (0, 2, 1), (1, 0, 2), (2, 1, 0))
+    ]
+    out.append(Misconception("unnormalised-weights", _combine((2 * A_a, 2 * A_b, 2 * A_c), uv)))
+    third = Fraction(1, 3)
+    out.append(Misconception("uv-averaged", _combine((third, third, third), uv)))
+    out.append(Misconception("weight-left-out", _combine(lam[:2], uv[:2])))
+    halves = (
+        tuple(a / (2 * whole) for a in (A_a, A_b, A_c))
+        if lam_own is None
+        else (tuple(w / 2 for w in lam))
+    )
+    out.append(Misconception("weights-halved", _combine(halves, uv)))
+    return out
+
+
+def _null_values(params: Mapping[str, Any]) -> list[tuple[Fraction, Fraction]]:
+    """The values of the null answers (:meth:`TexcoordKind.null_answers`)."""
+    _, uv, x = _read(params)
+    return [(Fraction(0), Fraction(0)), *uv, x]
+
+
+def _all_misconceptions(
+    exp: Expected, params: Mapping[str, Any], lam_own: Sequence[Fraction] | None = None
+) -> list[Misconception]:
+    named = keep_distinct(exp, _raw_misconceptions(params, lam_own))
+    return add_distinct(exp, named, _finer_misconceptions(params, lam_own), _null_values(params))
+
+
 def _nonzero(ms: Sequence[Misconception]) -> list[Misconception]:
     """Without all-zero answers (a step grades those as "no working" first)."""
     return [m for m in ms if any(v != 0 for v in m.values)]
@@ -293,7 +335,7 @@ class TexcoordKind(Kind):
         """The key and the distinct mistakes (memoised by :meth:`Kind.solve`)."""
         _, uv = _solve(params)
         exp = Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
-        return exp, tuple(keep_distinct(exp, _raw_misconceptions(params)))
+        return exp, tuple(_all_misconceptions(exp, params))
 
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
         """``lam`` (λ_a, λ_b, λ_c), then ``uv`` = Σ λ_k·uv_k from the student's own λ."""
@@ -306,7 +348,7 @@ class TexcoordKind(Kind):
         own = (given or {}).get("lam")
         lam_own = tuple(Fraction(w) for w in own) if own is not None and len(own) == 3 else lam
         e_uv = Expected(values=_combine(lam_own, uv), labels=("u", "v"), tolerance=tol)
-        wrong = _raw_misconceptions(params, lam_own)
+        wrong = _all_misconceptions(e_uv, params, lam_own)
         return (
             TutorStep(
                 name="lam", title_de="Baryzentrische Koordinaten λ_a, λ_b, λ_c von x",
@@ -503,6 +545,27 @@ KIND = TexcoordKind(
             "Gewichten und den uv-Werten der Ecken.",
             "The image coordinates of x were only normalised to the triangle's bounding box; "
             "the texture coordinates come from the barycentric weights and the corners' uv.",
+        ),
+        "uv-averaged": (
+            "Das ist der Mittelwert der drei uv-Werte der Ecken (der Schwerpunkt): die Lage "
+            "von x geht so nicht ein. Gewichten Sie jede Ecke mit ihrer baryzentrischen "
+            "Koordinate λ_a, λ_b, λ_c.",
+            "This is the mean of the three corners' uv (the centroid's): where x lies does "
+            "not enter. Weight each corner by its barycentric coordinate λ_a, λ_b, λ_c.",
+        ),
+        "weight-left-out": (
+            "In der Summe fehlt ein Term: uv(x) = λ_a·uv_a + λ_b·uv_b + λ_c·uv_c hat drei "
+            "Summanden, auch wenn ein Gewicht klein ist.",
+            "A term is missing from the sum: uv(x) = λ_a·uv_a + λ_b·uv_b + λ_c·uv_c has three "
+            "terms, even where a weight is small.",
+        ),
+        "weights-halved": (
+            "Die Gewichte sind halb so groß, wie sie sein müssen: Teilflächen und "
+            "Gesamtfläche A(a, b, c) mit demselben Faktor ½ rechnen (oder beide ohne), die "
+            "Gewichte ergeben zusammen 1.",
+            "The weights are half as large as they must be: take the partial areas and the "
+            "total area A(a, b, c) with the same factor ½ (or both without); the weights add "
+            "up to 1.",
         ),
     },
 )
