@@ -236,7 +236,7 @@ def test_generated_variants_magnify_repeat_and_tell_mistakes_apart():
         p = generate("lod", seed).params
         exp = KIND.expected(p)
         rho, lam, d, d1, d2, w = exp.values
-        wrong = KIND.misconceptions(p)
+        wrong = KIND.kept_apart(p)  # the finer mistakes may coincide with these
         nulls = KIND.null_answers(p)
         assert distinct_misconceptions(exp, wrong, nulls), seed
         codes = {m.code for m in wrong}

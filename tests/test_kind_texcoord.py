@@ -209,16 +209,15 @@ def test_generated_against_sympy():
 
 
 def test_generated_variants_tell_mistakes_and_copies_apart():
-    """Over many seeds: the mistakes give distinct answers, none the key's or a null
-    answer's, and no null answer (zeros, a corner's uv, x) gets u or v of the key right."""
+    """Over many seeds: the four mistakes the generator keeps apart give four answers, none
+    the key's or a null answer's, and no null answer (zeros, a corner's uv, x) gets u or v of
+    the key right."""
     for seed in GEN_SEEDS:
         p = generate("texcoord", seed).params
         exp = KIND.expected(p)
         nulls = KIND.null_answers(p)
-        wrong = KIND.misconceptions(p)
-        assert len({m.code for m in wrong}) >= 4 and distinct_misconceptions(exp, wrong, nulls), (
-            seed
-        )
+        wrong = KIND.kept_apart(p)
+        assert len(wrong) == 4 and distinct_misconceptions(exp, wrong, nulls), seed
         assert not any(z.values[i] == exp.values[i] for z in nulls for i in (0, 1)), seed
         for z in nulls:
             assert KIND.check(p, exp.text_for(z.values, "en"), "en").score == 0, (seed, z)

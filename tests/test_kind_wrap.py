@@ -214,7 +214,7 @@ def test_generated_exercises_mix_inside_and_outside():
         assert all((s * w).denominator != 1 for s in coords)
         assert all((s * 10).denominator == 1 for s in coords)
         exp = KIND.expected(p)
-        wrong = KIND.misconceptions(p)
+        wrong = KIND.kept_apart(p)  # the finer mistakes may coincide with these
         assert {m.code for m in wrong} == {"repeat-for-mirrored", "clamp-to-border-as-edge",
                                            "ceil-not-floor", "negative-mod"}, seed  # fmt: skip
         assert distinct_misconceptions(exp, wrong, KIND.null_answers(p)), seed

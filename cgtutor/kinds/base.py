@@ -186,17 +186,10 @@ class Expected(Record):
 
 
 class Misconception(Record):
-    """A named mistake: its stable code, and the answer it produces for these parameters.
-    ``also`` names the other mistakes that give this same answer here (:func:`add_distinct`):
-    grading lists all of them as candidates and says that the answer cannot tell them apart."""
+    """A named mistake: its stable code, and the answer it produces for these parameters."""
 
     code: str
     values: tuple[Number, ...]
-    also: tuple[str, ...] = ()
-
-    def codes(self) -> tuple[str, ...]:
-        """This mistake's code and those of the mistakes with the same answer."""
-        return (self.code, *(c for c in self.also if c != self.code))
 
 
 class CheckResult(Record):
@@ -690,13 +683,12 @@ def grade_values(
     nulls, given_away = kind.null_evidence(params, exp)
     null_hits = [z for z in nulls if values_match(given, z.values, tol)]
     hits = [m for m in wrong if values_match(given, m.values, tol)]
-    candidates = tuple(dict.fromkeys(c for m in (*null_hits, *hits) for c in m.codes()))
-    hit_codes = list(dict.fromkeys(c for m in hits for c in m.codes()))
+    candidates = tuple(dict.fromkeys(m.code for m in (*null_hits, *hits)))
     if null_hits:
         code = null_hits[0].code
         fb = kind.message(code, lang)
         if hits:
-            fb += " " + _also_mistakes(kind, hit_codes, lang)
+            fb += " " + _also_mistakes(kind, [m.code for m in hits], lang)
         basis = tuple(Basis.GIVEN_AWAY.value if c else Basis.WRONG.value for c in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, code, comps, candidates, basis)
     part = exp.part_of()
@@ -716,10 +708,10 @@ def grade_values(
             for i in range(n)
         )
         score = credit_share(basis, given_away)
-        if len(hit_codes) == 1:
-            fb = kind.message(hit_codes[0], lang)
+        if len(hits) == 1:
+            fb = kind.message(hits[0].code, lang)
         else:
-            fb = _several_mistakes(kind, hit_codes, lang)
+            fb = _several_mistakes(kind, [m.code for m in hits], lang)
         verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
         return CheckResult(verdict, score, fb, hits[0].code, comps, candidates, basis)
     rough = _imprecise(exp, given, comps)
@@ -804,7 +796,7 @@ def grade_step(
         )  # fmt: skip
     hits = [m for m in st.mistakes if values_match(given, m.values, tol)]
     if hits:
-        codes = tuple(dict.fromkeys(c for m in hits for c in m.codes()))
+        codes = tuple(dict.fromkeys(m.code for m in hits))
         fb = (
             kind.message(codes[0], lang)
             if len(codes) == 1
@@ -999,31 +991,31 @@ def keep_distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconc
     ]
 
 
+
 def add_distinct(
-    exp: Expected,
-    named: Sequence[Misconception],
-    more: Sequence[Misconception],
-    nulls: Sequence[Sequence[Number]] = (),
+    exp: Expected, named: Sequence[Misconception], more: Sequence[Misconception]
 ) -> list[Misconception]:
-    """``named`` followed by the mistakes of ``more``, each kept where an answer can show it:
-    one that the key's tolerance accepts, or that gives a null answer's values, is left out;
-    one that gives the same answer as a mistake before it is recorded in that one's ``also``
-    (grading then names both and says that the answer cannot tell them apart). A kind adds
-    its finer-grained mistakes so; the mistakes of ``named`` stay pairwise distinct, as its
-    generator asks, so the variants it accepts stay the same."""
+    """``named`` (the mistakes a generator keeps apart from each other and from the null
+    answers, :meth:`Kind.kept_apart`) followed by the finer-grained mistakes of ``more`` that
+    an answer can show: not one that reads as the key (within twice its tolerance band, so
+    that written to the asked places it is not taken for the key), nor one that gives the
+    same answer as an earlier mistake of the same code. They may give another mistake's or a
+    null answer's answer: grading then names every one of them as a candidate and says that
+    several different mistakes give it (:func:`grade_values`). Generators keep judging their
+    variants by ``named`` alone, so the variants they draw stay the same."""
     tol = exp.tolerance
 
     def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+        return len(a) == len(b) and all(
+            tol.accepts_number(x, y) or abs(Fraction(x) - Fraction(y)) <= 2 * tol.band(Fraction(y))
+            for x, y in zip(a, b, strict=True)
+        )
 
     out = list(named)
     for m in more:
-        if same(m.values, exp.values) or any(same(m.values, z) for z in nulls):
+        if same(m.values, exp.values):
             continue
-        k = next((k for k, o in enumerate(out) if same(m.values, o.values)), None)
-        if k is None:
-            out.append(m)
-        elif m.code not in out[k].codes():
-            o = out[k]
-            out[k] = Misconception(o.code, o.values, (*o.also, m.code))
+        if any(o.code == m.code and same(m.values, o.values) for o in out):
+            continue
+        out.append(m)
     return out

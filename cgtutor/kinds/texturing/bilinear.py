@@ -55,6 +55,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -235,6 +236,52 @@ def _raw_mistakes(p: _P) -> list[tuple[str, tuple[Fraction, ...]]]:
     return out
 
 
+def _finer_mistakes(p: _P) -> list[Misconception]:
+    """The mistakes named after :func:`_raw_mistakes` (:func:`add_distinct`): the texture's
+    rows read from the printed table's top, the four texels averaged, GL_REPEAT clamped, the
+    border colour taken as 0, ⌊u⌋ of a negative u truncated toward zero."""
+    key = _key(p)
+    idx = tuple(int(v) for v in key[:4])
+    a, b = key[4], key[5]
+    out: list[Misconception] = []
+    if p.h > 1:
+        flipped = _P.__new__(_P)
+        flipped.__dict__.update(vars(p))
+        flipped.grid = tuple(reversed(p.grid))
+        out.append(Misconception("rows-from-top", (*key[:6], _blend(flipped, idx, a, b))))
+    half = Fraction(1, 2)
+    out.append(Misconception("plain-average", (*key[:6], _blend(p, idx, half, half))))
+    if p.mode is Wrap.REPEAT:
+        cidx = tuple(
+            wrap_index_exact(math.floor(u) + k, n, Wrap.CLAMP_TO_EDGE)
+            for u, n in zip(_uv(p), (p.w, p.h), strict=True)
+            for k in (0, 1)
+        )
+        out.append(
+            Misconception("clamp-for-repeat", (*map(Fraction, cidx), a, b, _blend(p, cidx, a, b)))
+        )
+    if p.mode is Wrap.CLAMP_TO_BORDER and p.border != 0:
+        black = _P.__new__(_P)
+        black.__dict__.update(vars(p))
+        black.border = Fraction(0)
+        out.append(Misconception("border-as-zero", (*key[:6], _blend(black, idx, a, b))))
+    u, v = _uv(p)
+    if u < 0 or v < 0:
+        tr_axes = []
+        for x, n in ((u, p.w), (v, p.h)):
+            f = math.trunc(x)
+            tr_axes.append((wrap_index_exact(f, n, p.mode), wrap_index_exact(f + 1, n, p.mode),
+                            abs(x - f)))  # fmt: skip
+        (ti0, ti1, ta), (tj0, tj1, tb) = tr_axes
+        tidx = (ti0, ti1, tj0, tj1)
+        out.append(
+            Misconception(
+                "negative-truncated", (*map(Fraction, tidx), ta, tb, _blend(p, tidx, ta, tb))
+            )
+        )
+    return out
+
+
 class BilinearKind(Kind):
     """GL_LINEAR on one level: the four texels, their weights and the value."""
 
@@ -271,7 +318,7 @@ class BilinearKind(Kind):
             if mode is Wrap.CLAMP_TO_BORDER:
                 params["border"] = rng.choice(GEN_BORDERS)
             exp = self.expected(params)
-            wrong = self.misconceptions(params)
+            wrong = self.kept_apart(params)
             need = REQUIRED_COMMON | {REQUIRED_EXTRA[mode]}
             if not {m.code for m in wrong} >= need:
                 continue
@@ -324,8 +371,14 @@ class BilinearKind(Kind):
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         p = _P(params)
         exp = self._expected(params, _key(p))
-        wrong = [Misconception(c, v) for c, v in _raw_mistakes(p)]
-        return exp, tuple(keep_distinct(exp, wrong))
+        wrong = keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(p)])
+        return exp, tuple(add_distinct(exp, wrong, _finer_mistakes(p)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
+        exp = self.expected(params)
+        return keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -669,6 +722,35 @@ KIND = BilinearKind(
             "näher kommt, je größer α), 1 − α zu i0; ebenso β zu j1.",
             "The weights sit on the wrong texels: α belongs to i1 (the texel u approaches as α "
             "grows), 1 − α to i0; likewise β to j1.",
+        ),
+        "rows-from-top": (
+            "Die Zeilen der Textur wurden von oben gezählt: in der Tabelle steht Zeile j = 0 "
+            "unten (bei t = 0), die oberste Zeile ist j = H − 1.",
+            "The texture's rows were counted from the top: in the table row j = 0 is at the "
+            "bottom (at t = 0), the top row is j = H − 1.",
+        ),
+        "plain-average": (
+            "Die vier Texel wurden zu gleichen Teilen gemittelt. GL_LINEAR gewichtet sie mit "
+            "(1 − α)(1 − β), α(1 − β), (1 − α)β und αβ.",
+            "The four texels were averaged in equal parts. GL_LINEAR weights them by "
+            "(1 − α)(1 − β), α(1 − β), (1 − α)β and αβ.",
+        ),
+        "clamp-for-repeat": (
+            "Die Indizes wurden am Rand festgehalten (GL_CLAMP_TO_EDGE); bei GL_REPEAT wird "
+            "modulo der Größe weitergezählt: der Nachbar des letzten Texels ist Texel 0.",
+            "The indices were held at the edge (GL_CLAMP_TO_EDGE); under GL_REPEAT they count "
+            "on modulo the size: the neighbour of the last texel is texel 0.",
+        ),
+        "border-as-zero": (
+            "Für die Randfarbe wurde 0 genommen; GL_CLAMP_TO_BORDER liest die angegebene "
+            "Randfarbe.",
+            "The border colour was taken as 0; GL_CLAMP_TO_BORDER reads the given border colour.",
+        ),
+        "negative-truncated": (
+            "⌊u⌋ einer negativen Zahl wurde zur Null hin abgeschnitten: ⌊−0,3⌋ = −1, nicht 0; "
+            "α = u − ⌊u⌋ liegt immer in [0, 1).",
+            "⌊u⌋ of a negative number was cut toward zero: ⌊−0.3⌋ = −1, not 0; α = u − ⌊u⌋ "
+            "always lies in [0, 1).",
         ),
     },
 )

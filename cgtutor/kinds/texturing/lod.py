@@ -58,6 +58,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -202,6 +203,26 @@ def _solve(key: _Key) -> tuple[tuple[Number, ...], tuple[tuple[str, tuple[Number
     return right, tuple(wrong)
 
 
+def _finer(key: _Key) -> list[Misconception]:
+    """The mistakes named after those of :func:`_solve` (:func:`add_distinct`): another
+    logarithm for log₂, and ρ from another length (the two screen axes' derivatives combined,
+    the root forgotten, the footprint's area)."""
+    w, h, px, py, s, t = key
+    q = _last_level(w, h)
+    rx, ry = Fraction(w) * s / px, Fraction(h) * t / py
+    rho = max(rx, ry)
+    mixed = math.sqrt(float(rx * rx + ry * ry))
+    area = math.sqrt(float(rx * ry))
+    out = [
+        ("lambda-ln", _answer_from_lambda(rho, math.log(rho), q)),
+        ("lambda-log10", _answer_from_lambda(rho, math.log10(rho), q)),
+        ("rho-axes-mixed", _answer_from_lambda(mixed, math.log2(mixed), q)),
+        ("lambda-of-rho-squared", _answer_from_lambda(rho * rho, 2 * _log2(rho), q)),
+        ("rho-from-area", _answer_from_lambda(area, math.log2(area), q)),
+    ]
+    return [Misconception(code, values) for code, values in out]
+
+
 def _good_generated(rho: Fraction, q: int) -> bool:
     lam = _log2(rho)
     frac = lam - math.floor(lam)
@@ -293,7 +314,7 @@ class LodKind(Kind):
                 continue
             params = {"texture": [n, n], "quad": [px, py], "repeat": [s, t]}
             exp = self.expected(params)
-            wrong = self.misconceptions(params)
+            wrong = self.kept_apart(params)
             nulls = self.null_answers(params)
             required = REQUIRED_MAGNIFY if magnify else REQUIRED_MINIFY
             if (s, t) != (1, 1):
@@ -367,6 +388,11 @@ class LodKind(Kind):
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        return add_distinct(self.expected(params), self.kept_apart(params), _finer(_key(params)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer`) may coincide with them."""
         _, wrong = _solve(_key(params))
         exp = self.expected(params)
         return keep_distinct(exp, [Misconception(code, values) for code, values in wrong])
@@ -755,6 +781,40 @@ KIND = LodKind(
             "über d₁ zählt fast nur Stufe d₁.",
             "The weight λ − ⌊λ⌋ belongs to the coarser level d₂, not the finer one: for λ just "
             "above d₁ almost only level d₁ counts.",
+        ),
+        "lambda-ln": (
+            "λ ist hier der natürliche Logarithmus ln ρ; die Mip-Map-Stufen halbieren die "
+            "Auflösung, daher λ = log₂ ρ (= ln ρ / ln 2).",
+            "λ here is the natural logarithm ln ρ; the mip levels halve the resolution, so "
+            "λ = log₂ ρ (= ln ρ / ln 2).",
+        ),
+        "lambda-log10": (
+            "λ ist hier der Zehnerlogarithmus log₁₀ ρ; die Mip-Map-Stufen halbieren die "
+            "Auflösung, daher λ = log₂ ρ (= log₁₀ ρ / log₁₀ 2).",
+            "λ here is the base-10 logarithm log₁₀ ρ; the mip levels halve the resolution, so "
+            "λ = log₂ ρ (= log₁₀ ρ / log₁₀ 2).",
+        ),
+        "rho-axes-mixed": (
+            "In ρ stecken hier Ableitungen beider Bildschirmrichtungen in einer Länge "
+            "(∂u/∂x mit ∂v/∂y). Jede Länge gehört zu einer Richtung: √((∂u/∂x)² + (∂v/∂x)²) "
+            "für x, √((∂u/∂y)² + (∂v/∂y)²) für y; ρ ist die größere.",
+            "Here ρ combines derivatives of both screen directions in one length (∂u/∂x with "
+            "∂v/∂y). Each length belongs to one direction: √((∂u/∂x)² + (∂v/∂x)²) for x, "
+            "√((∂u/∂y)² + (∂v/∂y)²) for y; ρ is the larger.",
+        ),
+        "lambda-of-rho-squared": (
+            "Hier fehlt die Wurzel der Länge: λ wurde aus ρ² statt aus ρ berechnet und ist "
+            "doppelt so groß.",
+            "The length's square root is missing: λ was computed from ρ² instead of ρ and is "
+            "twice as large.",
+        ),
+        "rho-from-area": (
+            "ρ ist hier die Wurzel aus der Fläche des Footprints (beide Richtungen "
+            "gemittelt). OpenGL nimmt die größere der beiden Längen: ρ = max(…), sonst wird "
+            "in der gestreckten Richtung unterabgetastet.",
+            "Here ρ is the square root of the footprint's area (both directions averaged). "
+            "OpenGL takes the larger of the two lengths: ρ = max(…); otherwise the stretched "
+            "direction is undersampled.",
         ),
     },
 )

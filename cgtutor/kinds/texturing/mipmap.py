@@ -69,6 +69,7 @@ from cgtutor.kinds.base import (
     Step,
     TutorStep,
     Verdict,
+    add_distinct,
     credit_share,
     distinct_misconceptions,
     tr,
@@ -285,6 +286,44 @@ def _solve(key: _Key) -> tuple[list[Grid], tuple[tuple[str, tuple[Fraction, ...]
         other = mm.pyramid(channel, rounding=_other_rounding(rounding), max_level=top)
         wrong.append(("other-rounding", _flatten([other[d] for d in levels])))
     return pyr, tuple(wrong)
+
+
+def _finer_mistakes(key: _Key) -> list[Misconception]:
+    """The mistakes named after those of :func:`_solve` (:func:`add_distinct`): ÷ 2 instead of
+    ÷ 4, two texels averaged, each level's rows written bottom-up, the levels written coarsest
+    first, and (with a rounding rule) the levels rounded only when written."""
+    channel_i, levels, rounding = key
+    top = max(levels)
+    pyr = mm.pyramid(channel_i, rounding=rounding, max_level=top)
+
+    def chain(step: Any) -> list[Grid]:
+        out = [pyr[0]]
+        for _ in range(top):
+            g = out[-1]
+            m = len(g) // 2
+            out.append(tuple(tuple(_rounded(step(g, r, c), rounding) for c in range(m))
+                             for r in range(m)))  # fmt: skip
+        return out
+
+    def quad(g: Grid, r: int, c: int) -> Fraction:
+        return g[2 * r][2 * c] + g[2 * r][2 * c + 1] + g[2 * r + 1][2 * c] + g[2 * r + 1][2 * c + 1]
+
+    halved = chain(lambda g, r, c: quad(g, r, c) / 2)
+    two = chain(lambda g, r, c: (g[2 * r][2 * c] + g[2 * r][2 * c + 1]) / 2)
+    out = [
+        Misconception("divided-by-2", _flatten([halved[d] for d in levels])),
+        Misconception("two-texels-averaged", _flatten([two[d] for d in levels])),
+        Misconception("v-flipped", _flatten([tuple(reversed(pyr[d])) for d in levels])),
+    ]
+    if len(levels) > 1:
+        out.append(Misconception("levels-reversed", _flatten([pyr[d] for d in reversed(levels)])))
+    if rounding != mm.Rounding.EXACT:
+        exact = mm.pyramid(channel_i, max_level=top)
+        late = [
+            tuple(tuple(_rounded(v, rounding) for v in row) for row in exact[d]) for d in levels
+        ]
+        out.append(Misconception("rounded-late", _flatten(late)))
+    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -611,7 +650,7 @@ class MipmapKind(Kind):
             ):
                 continue
             exp = self.expected(params)
-            wrong = self.misconceptions(params)
+            wrong = self.kept_apart(params)
             codes = {m.code for m in wrong}
             required = REQUIRED_CODES if rounding == mm.Rounding.EXACT else REQUIRED_ROUNDED
             if codes >= required and distinct_misconceptions(exp, wrong, self.null_answers(params)):
@@ -665,6 +704,12 @@ class MipmapKind(Kind):
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        exp = self.expected(params)
+        return add_distinct(exp, self.kept_apart(params), _finer_mistakes(_key(params)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
         exp = self.expected(params)
         tol = exp.tolerance
         out: list[Misconception] = []
@@ -1062,6 +1107,36 @@ KIND = MipmapKind(
             "berechnet wird.",
             "The exercise asks to round each level to whole numbers before the next one is "
             "computed.",
+        ),
+        "divided-by-2": (
+            "Die Summe der vier Texel wurde durch zwei geteilt; der 2×2-Boxfilter mittelt "
+            "vier Texel: ein Viertel der Summe.",
+            "The four texels' sum was divided by two; the 2×2 box filter averages four "
+            "texels: a quarter of the sum.",
+        ),
+        "two-texels-averaged": (
+            "Gemittelt wurden nur zwei Texel eines Blocks; der Boxfilter nimmt den Mittelwert "
+            "aller vier Texel des 2×2-Blocks der vorigen Stufe.",
+            "Only two texels of a block were averaged; the box filter takes the mean of all "
+            "four texels of the previous level's 2×2 block.",
+        ),
+        "v-flipped": (
+            "Die Zeilen jeder Stufe stehen in umgekehrter Reihenfolge: gefragt ist wie in der "
+            "Abbildung die oberste Zeile zuerst.",
+            "Each level's rows are in reverse order: as in the figure, the top row comes "
+            "first.",
+        ),
+        "levels-reversed": (
+            "Die Stufen stehen in umgekehrter Reihenfolge: gefragt ist Stufe für Stufe mit "
+            "steigender Nummer, die feinste (größte) zuerst.",
+            "The levels are in reverse order: the answer goes level by level in rising number, "
+            "the finest (largest) first.",
+        ),
+        "rounded-late": (
+            "Gerundet wurde erst am Ende; die Aufgabe rundet jede Stufe, bevor aus ihr die "
+            "nächste berechnet wird.",
+            "The values were rounded only at the end; the exercise rounds each level before "
+            "the next one is computed from it.",
         ),
     },
 )

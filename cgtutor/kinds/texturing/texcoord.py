@@ -217,17 +217,11 @@ def _finer_misconceptions(
     return out
 
 
-def _null_values(params: Mapping[str, Any]) -> list[tuple[Fraction, Fraction]]:
-    """The values of the null answers (:meth:`TexcoordKind.null_answers`)."""
-    _, uv, x = _read(params)
-    return [(Fraction(0), Fraction(0)), *uv, x]
-
-
 def _all_misconceptions(
     exp: Expected, params: Mapping[str, Any], lam_own: Sequence[Fraction] | None = None
 ) -> list[Misconception]:
     named = keep_distinct(exp, _raw_misconceptions(params, lam_own))
-    return add_distinct(exp, named, _finer_misconceptions(params, lam_own), _null_values(params))
+    return add_distinct(exp, named, _finer_misconceptions(params, lam_own))
 
 
 def _nonzero(ms: Sequence[Misconception]) -> list[Misconception]:
@@ -336,6 +330,11 @@ class TexcoordKind(Kind):
         _, uv = _solve(params)
         exp = Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
         return exp, tuple(_all_misconceptions(exp, params))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_misconceptions`) may coincide with them."""
+        return keep_distinct(self.expected(params), _raw_misconceptions(params))
 
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
         """``lam`` (λ_a, λ_b, λ_c), then ``uv`` = Σ λ_k·uv_k from the student's own λ."""

@@ -51,6 +51,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -189,6 +190,47 @@ def _raw_mistakes(p: _P) -> list[tuple[str, tuple[Fraction, ...]]]:
     return out
 
 
+def _variant(p: _P, levels: Sequence[Sequence[Sequence[Fraction]]]) -> _P:
+    """``p`` with other mip levels (a mistake's pyramid)."""
+    out = _P.__new__(_P)
+    out.__dict__.update(vars(p))
+    out.levels = [tuple(tuple(row) for row in lv) for lv in levels]
+    return out
+
+
+def _finer_mistakes(p: _P) -> list[Misconception]:
+    """The mistakes named after :func:`_raw_mistakes` (:func:`add_distinct`): the two levels'
+    values exchanged, λ itself as the weight, the blend left out, the texture's rows read from
+    the printed table's top, the box filter ÷ 2, GL_REPEAT clamped."""
+    key = _answer(p, p.lam)
+    d0, d1, f, v0, v1, _ = key
+    out = [
+        Misconception("levels-swapped", (d0, d1, f, v1, v0, v1 + f * (v0 - v1))),
+        Misconception("one-level-only", (*key[:5], v0)),
+    ]
+    if p.lam >= 1 and d0 != d1:
+        out.append(Misconception("weight-not-fractional", (d0, d1, p.lam, v0, v1,
+                                                            v0 + p.lam * (v1 - v0))))  # fmt: skip
+    flipped = flt.box_levels_exact(list(reversed(p.grid)))
+    out.append(Misconception("rows-from-top", _answer(_variant(p, flipped), p.lam)))
+    halved = [p.levels[0]]
+    for _ in range(1, len(p.levels)):
+        below = halved[-1]
+        m = len(below) // 2
+        halved.append(tuple(
+            tuple((below[2 * r][2 * c] + below[2 * r][2 * c + 1] + below[2 * r + 1][2 * c]
+                   + below[2 * r + 1][2 * c + 1]) / 2 for c in range(m))
+            for r in range(m)
+        ))  # fmt: skip
+    out.append(Misconception("box-divided-by-2", _answer(_variant(p, halved), p.lam)))
+    if p.mode is Wrap.REPEAT:
+        clamped = _P.__new__(_P)
+        clamped.__dict__.update(vars(p))
+        clamped.mode = Wrap.CLAMP_TO_EDGE
+        out.append(Misconception("clamp-for-repeat", _answer(clamped, p.lam)))
+    return out
+
+
 def _level_ok(p: _P, d: Fraction) -> bool:
     return d.denominator == 1 and 0 <= d <= p.q
 
@@ -225,7 +267,7 @@ class TrilinearKind(Kind):
                 "wrap": str(mode),
             }
             exp = self.expected(params)
-            wrong = self.misconceptions(params)
+            wrong = self.kept_apart(params)
             if not {m.code for m in wrong} >= REQUIRED_CODES:
                 continue
             nulls = self.null_answers(params)
@@ -279,8 +321,14 @@ class TrilinearKind(Kind):
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         p = _P(params)
         exp = self._expected(params, _answer(p, p.lam))
-        wrong = [Misconception(c, v) for c, v in _raw_mistakes(p)]
-        return exp, tuple(keep_distinct(exp, wrong))
+        wrong = keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(p)])
+        return exp, tuple(add_distinct(exp, wrong, _finer_mistakes(p)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
+        exp = self.expected(params)
+        return keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -545,6 +593,42 @@ KIND = TrilinearKind(
             "von den Texelmitten aus, mit u = s·w − ½ auf jeder Stufe.",
             "The bilinear weights were measured from the texel corner: GL_LINEAR works from "
             "the texel centres, with u = s·w − ½ on every level.",
+        ),
+        "levels-swapped": (
+            "Die Werte der beiden Stufen sind vertauscht: v0 gehört zur feineren Stufe d0, "
+            "v1 zur gröberen Stufe d1, und v = v0 + f·(v1 − v0).",
+            "The two levels' values are swapped: v0 belongs to the finer level d0, v1 to the "
+            "coarser level d1, and v = v0 + f·(v1 − v0).",
+        ),
+        "one-level-only": (
+            "Als Ergebnis steht der Wert der Stufe d0 allein; GL_LINEAR_MIPMAP_LINEAR mischt "
+            "beide Stufen: v = v0 + f·(v1 − v0).",
+            "The result is level d0's value alone; GL_LINEAR_MIPMAP_LINEAR blends both "
+            "levels: v = v0 + f·(v1 − v0).",
+        ),
+        "weight-not-fractional": (
+            "Als Gewicht wurde λ selbst genommen; gemischt wird mit dem Nachkommaanteil "
+            "f = λ − ⌊λ⌋, der zwischen 0 und 1 liegt.",
+            "λ itself was taken as the weight; the blend uses its fractional part "
+            "f = λ − ⌊λ⌋, which lies between 0 and 1.",
+        ),
+        "rows-from-top": (
+            "Die Zeilen der Textur wurden von oben gezählt: in der Tabelle steht Zeile j = 0 "
+            "unten (bei t = 0), die oberste Zeile ist j = n − 1.",
+            "The texture's rows were counted from the top: in the table row j = 0 is at the "
+            "bottom (at t = 0), the top row is j = n − 1.",
+        ),
+        "box-divided-by-2": (
+            "Die Mip-Map-Stufen wurden mit ÷ 2 statt ÷ 4 gebildet: der 2×2-Boxfilter mittelt "
+            "vier Texel, C_d[i,j] = ¼ (… vier Texel der Stufe d − 1 …).",
+            "The mip levels were built with ÷ 2 instead of ÷ 4: the 2×2 box filter averages "
+            "four texels, C_d[i,j] = ¼ (… four texels of level d − 1 …).",
+        ),
+        "clamp-for-repeat": (
+            "Die Indizes wurden am Rand festgehalten (GL_CLAMP_TO_EDGE); bei GL_REPEAT wird "
+            "auf jeder Stufe modulo ihrer Größe weitergezählt.",
+            "The indices were held at the edge (GL_CLAMP_TO_EDGE); under GL_REPEAT they count "
+            "on modulo each level's size.",
         ),
     },
 )

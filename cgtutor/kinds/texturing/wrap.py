@@ -50,6 +50,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -206,6 +207,82 @@ def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     return out
 
 
+def _rounded_texel(s: Fraction, w: int, mode: Wrap) -> int:
+    """The 'rounded-not-floored' mistake: s·w rounded half up (after mirroring)."""
+    half = Fraction(1, 2)
+    if mode in MIRRORED_MODES:
+        return min(max(math.floor(wrap_coord_exact(s, mode, w) * w + half), 0), w - 1)
+    return wrap_index_exact(math.floor(s * w + half), w, mode)
+
+
+def _truncated_texel(s: Fraction, w: int, mode: Wrap) -> int:
+    """The 'truncated-toward-zero' mistake: s·w cut toward zero (a C cast)."""
+    if mode in MIRRORED_MODES:
+        return nearest_texel_exact(s, w, mode)
+    return wrap_index_exact(math.trunc(s * w), w, mode)
+
+
+def _finer_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
+    """The mistakes named after :func:`_raw_misconceptions` (:func:`add_distinct`): the index
+    rounded or truncated, the clamp to w, indices from 1, modes taken for one another, the
+    mirror's parity swapped."""
+    w, coords, modes = _read(params)
+
+    def rows(
+        rule: Callable[[Fraction, int, Wrap], int], applies: Callable[[Wrap], bool] = lambda m: True
+    ) -> tuple[Fraction, ...]:
+        return tuple(Fraction(v) for v in _rows(w, coords, modes, rule, applies))
+
+    def as_mode(mode: Wrap) -> Callable[[Fraction, int, Wrap], int]:
+        return lambda s, n, m: nearest_texel_exact(s, n, mode)
+
+    key = rows(nearest_texel_exact)
+    out = [
+        Misconception("rounded-not-floored", rows(_rounded_texel)),
+        Misconception("truncated-toward-zero", rows(_truncated_texel)),
+        Misconception("one-based", tuple(v if v == BORDER else v + 1 for v in key)),
+    ]
+    if Wrap.CLAMP_TO_EDGE in modes:
+        out.append(
+            Misconception(
+                "clamp-to-width",
+                rows(
+                    lambda s, n, m: math.floor(min(max(s, Fraction(0)), Fraction(1)) * n),
+                    lambda m: m is Wrap.CLAMP_TO_EDGE,
+                ),  # fmt: skip
+            )
+        )
+        out.append(
+            Misconception(
+                "edge-as-border",
+                rows(as_mode(Wrap.CLAMP_TO_BORDER), lambda m: m is Wrap.CLAMP_TO_EDGE),
+            )
+        )
+    if Wrap.MIRRORED_REPEAT in modes:
+        out.append(
+            Misconception(
+                "mirror-parity",
+                rows(
+                    lambda s, n, m: nearest_texel_exact(s + 1, n, Wrap.MIRRORED_REPEAT),
+                    lambda m: m is Wrap.MIRRORED_REPEAT,
+                ),  # fmt: skip
+            )
+        )
+    if Wrap.REPEAT in modes:
+        out.append(
+            Misconception(
+                "clamp-for-repeat", rows(as_mode(Wrap.CLAMP_TO_EDGE), lambda m: m is Wrap.REPEAT)
+            )
+        )
+        out.append(
+            Misconception(
+                "mirrored-for-repeat",
+                rows(as_mode(Wrap.MIRRORED_REPEAT), lambda m: m is Wrap.REPEAT),
+            )
+        )
+    return out
+
+
 def _expected(params: Mapping[str, Any]) -> WrapExpected:
     w, coords, modes = _read(params)
     values = tuple(Fraction(nearest_texel_exact(s, w, m)) for m in modes for s in coords)
@@ -302,7 +379,7 @@ class WrapKind(Kind):
                 "modes": [str(m) for m in DEFAULT_MODES],
             }
             exp = self.expected(params)
-            wrong = self.misconceptions(params)
+            wrong = self.kept_apart(params)
             if {m.code for m in wrong} != REQUIRED_CODES:
                 continue
             if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
@@ -372,7 +449,13 @@ class WrapKind(Kind):
             Misconception(m.code, tuple(Fraction(v) for v in m.values))
             for m in _raw_misconceptions(params)
         ]
-        return exp, tuple(keep_distinct(exp, wrong))
+        more = _finer_misconceptions(params)
+        return exp, tuple(add_distinct(exp, keep_distinct(exp, wrong), more))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_misconceptions`) may coincide with them."""
+        return keep_distinct(self.expected(params), _raw_misconceptions(params))
 
     def parse(
         self,
@@ -688,6 +771,54 @@ KIND = WrapKind(
             "hier gilt die Koordinatenraum-Regel: erst s spiegeln, dann ⌊s'·w⌋.",
             "On a texel boundary ⌊s·w⌋ was taken first and the index mirrored; here the "
             "coordinate-space rule applies: mirror s first, then ⌊s'·w⌋.",
+        ),
+        "rounded-not-floored": (
+            "Der Texelindex wurde gerundet; GL_NEAREST nimmt das Texel, in dem s·w liegt: "
+            "⌊s·w⌋ (abgerundet, auch bei ,5 und mehr).",
+            "The texel index was rounded; GL_NEAREST takes the texel that s·w falls in: "
+            "⌊s·w⌋ (rounded down, also from .5 on).",
+        ),
+        "truncated-toward-zero": (
+            "s·w wurde zur Null hin abgeschnitten; für negative Werte ist ⌊s·w⌋ die nächstkleinere "
+            "ganze Zahl: ⌊−1,2⌋ = −2, nicht −1.",
+            "s·w was cut toward zero; for negative values ⌊s·w⌋ is the next smaller integer: "
+            "⌊−1.2⌋ = −2, not −1.",
+        ),
+        "one-based": (
+            "Die Texel wurden ab 1 gezählt; die Indizes laufen von 0 bis w − 1.",
+            "The texels were counted from 1; the indices run from 0 to w − 1.",
+        ),
+        "clamp-to-width": (
+            "Bei GL_CLAMP_TO_EDGE ergibt s = 1 (oder mehr) mit ⌊s·w⌋ den Index w, den es nicht "
+            "gibt: der Index wird auf 0 … w − 1 begrenzt, das letzte Texel ist w − 1.",
+            "Under GL_CLAMP_TO_EDGE, s = 1 (or more) with ⌊s·w⌋ gives the index w, which does "
+            "not exist: the index is clamped to 0 … w − 1, the last texel is w − 1.",
+        ),
+        "edge-as-border": (
+            "GL_CLAMP_TO_EDGE liest außerhalb von [0, 1] das Randtexel der Textur (letzten "
+            "Farbwert wiederholen), nicht die Randfarbe; die gibt es nur bei "
+            "GL_CLAMP_TO_BORDER.",
+            "GL_CLAMP_TO_EDGE reads the texture's edge texel outside [0, 1] (the last colour "
+            "repeated), not the border colour; that belongs to GL_CLAMP_TO_BORDER only.",
+        ),
+        "mirror-parity": (
+            "Bei GL_MIRRORED_REPEAT wurden die falschen Perioden gespiegelt: [0, 1) bleibt, "
+            "wie es ist, [1, 2) wird gespiegelt, [2, 3) wieder nicht, usw. (gespiegelt, wo ⌊s⌋ "
+            "ungerade ist).",
+            "Under GL_MIRRORED_REPEAT the wrong periods were mirrored: [0, 1) stays as it is, "
+            "[1, 2) is mirrored, [2, 3) is not, and so on (mirrored where ⌊s⌋ is odd).",
+        ),
+        "clamp-for-repeat": (
+            "Bei GL_REPEAT wurde am Rand festgehalten (wie GL_CLAMP_TO_EDGE); GL_REPEAT "
+            "wiederholt die Textur periodisch: Index ⌊s·w⌋ modulo w.",
+            "Under GL_REPEAT the index was held at the edge (as GL_CLAMP_TO_EDGE); GL_REPEAT "
+            "repeats the texture periodically: index ⌊s·w⌋ modulo w.",
+        ),
+        "mirrored-for-repeat": (
+            "Bei GL_REPEAT wurde gespiegelt (wie GL_MIRRORED_REPEAT); GL_REPEAT wiederholt die "
+            "Textur ohne Spiegelung: Index ⌊s·w⌋ modulo w.",
+            "Under GL_REPEAT the texture was mirrored (as GL_MIRRORED_REPEAT); GL_REPEAT "
+            "repeats it without mirroring: index ⌊s·w⌋ modulo w.",
         ),
     },
 )
