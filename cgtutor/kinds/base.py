@@ -672,12 +672,17 @@ def grade_values(
         basis = tuple(Basis.CORRECT.value for _ in comps)
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, comps, (), basis)
     if exp.choices is not None:
-        for mis in wrong:
-            if values_match(given, mis.values, tol):
-                return CheckResult(
-                    Verdict.INCORRECT, 0.0, kind.message(mis.code, lang), mis.code, comps,
-                    (mis.code,), (Basis.MISTAKE.value,),
-                )  # fmt: skip
+        chosen = list(dict.fromkeys(m.code for m in wrong if values_match(given, m.values, tol)))
+        if chosen:
+            fb = (
+                kind.message(chosen[0], lang)
+                if len(chosen) == 1
+                else _several_mistakes(kind, chosen, lang)
+            )
+            return CheckResult(
+                Verdict.INCORRECT, 0.0, fb, chosen[0], comps, tuple(chosen),
+                (Basis.MISTAKE.value,),
+            )  # fmt: skip
         fb = tr(lang, de="Diese Wahl ist nicht richtig.", en="That choice is not right.")
         return CheckResult(Verdict.INCORRECT, 0.0, fb, None, comps, (), (Basis.WRONG.value,))
     nulls, given_away = kind.null_evidence(params, exp)
@@ -989,7 +994,6 @@ def keep_distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconc
             and all(tol.accepts_number(x, y) for x, y in zip(m.values, exp.values, strict=True))
         )
     ]
-
 
 
 def add_distinct(

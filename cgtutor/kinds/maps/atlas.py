@@ -48,13 +48,14 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
 )
 from cgtutor.kinds.text import num, paren, point_text
 from cgtutor.math import atlas as am
-from cgtutor.math.texture import Wrap
+from cgtutor.math.texture import Wrap, wrap_coord_exact, wrap_index_exact
 
 if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
@@ -86,6 +87,12 @@ UV_MISTAKES = ("no-offset", "no-scale", "offset-not-divided", "repeat-in-subtext
 NEAREST_MISTAKES = ("texel-off-by-one",)
 LINEAR_MISTAKES = ("linear-no-half", "linear-inside")
 MIP_MISTAKES = ("mip-all-clean", "alignment-ignored")
+#: Named beyond those (issue 21): they may give another mistake's answer (then grading names
+#: every one), so the generator does not judge its variants by them.
+UV_FINER = ("size-swapped",)
+NEAREST_FINER = ("texel-round", "subtexture-indices")
+LINEAR_FINER = ("subtexture-indices",)
+MIP_FINER = ("levels-after-base",)
 
 STEP_TITLES = {
     "uv": ("Atlas-Koordinaten (u', v')", "Atlas coordinates (u', v')"),
@@ -141,6 +148,8 @@ def _uv(ex: _Ex, code: str | None = None) -> tuple[Fraction, Fraction] | None:
             out.append((u0 + u) / big)
         elif code == "offset-not-divided":
             out.append(u0 + u * w / big)
+        elif code == "size-swapped":
+            out.append((u0 + u * ex.size[1 - a]) / big)
         elif code == "repeat-in-subtexture":
             if ex.wrap is Wrap.CLAMP_TO_EDGE or 0 <= u <= 1:
                 out.append(am.atlas_coord(u, u0, w, big))
@@ -157,7 +166,19 @@ def _uv(ex: _Ex, code: str | None = None) -> tuple[Fraction, Fraction] | None:
 def _nearest(ex: _Ex, uv: Sequence[Fraction], code: str | None = None) -> tuple[Fraction, ...]:
     out = []
     for a in (0, 1):
-        i = am.nearest_texel(Fraction(uv[a]), ex.big[a], ex.wrap)
+        big = ex.big[a]
+        if code == "texel-round":  # u'·W rounded, not floored
+            half = Fraction(1, 2)
+            if ex.wrap is Wrap.MIRRORED_REPEAT:
+                m = wrap_coord_exact(Fraction(uv[a]), ex.wrap, big)
+                i = min(max(math.floor(m * big + half), 0), big - 1)
+            else:
+                i = wrap_index_exact(math.floor(Fraction(uv[a]) * big + half), big, ex.wrap)
+        elif code == "subtexture-indices":  # the index within the sub-texture
+            w = ex.size[a]
+            i = min(max(math.floor(ex.uv[a] * w), 0), w - 1)
+        else:
+            i = am.nearest_texel(Fraction(uv[a]), big, ex.wrap)
         out.append(Fraction(i + 1 if code == "texel-off-by-one" else i))
     return tuple(out)
 
@@ -168,7 +189,11 @@ def _linear(
     out: list[Fraction] = []
     for a in (0, 1):
         big = ex.big[a]
-        if code == "linear-no-half":  # the sample point taken half a texel too far down
+        if code == "subtexture-indices":  # the pair within the sub-texture
+            w = ex.size[a]
+            f = math.floor(ex.uv[a] * w - Fraction(1, 2))
+            i0, i1 = min(max(f, 0), w - 1), min(max(f + 1, 0), w - 1)
+        elif code == "linear-no-half":  # the sample point taken half a texel too far down
             i0, i1 = am.linear_texels(Fraction(uv[a]) + Fraction(1, 2 * big), big, ex.wrap)
         else:
             i0, i1 = am.linear_texels(Fraction(uv[a]), big, ex.wrap)
@@ -186,6 +211,8 @@ def _mip(ex: _Ex, code: str | None = None) -> tuple[Fraction, ...]:
         return (Fraction(total),)
     if code == "alignment-ignored":
         return (Fraction(am.padding_only_levels(ex.padding, total)),)
+    if code == "levels-after-base":
+        return (Fraction(am.clean_mip_levels(ex.off, ex.size, ex.big, ex.padding) - 1),)
     return (Fraction(am.clean_mip_levels(ex.off, ex.size, ex.big, ex.padding)),)
 
 
@@ -198,7 +225,7 @@ class _Plan:
         self.values: dict[str, tuple[Fraction, ...]] = {}
         self.wrong: dict[str, list[tuple[str, tuple[Fraction, ...]]]] = {}
         self.ok = True
-        uv = _uv(ex, code if code in UV_MISTAKES else None)
+        uv = _uv(ex, code if code in UV_MISTAKES + UV_FINER else None)
         if uv is None:
             self.ok = False
             return
@@ -206,14 +233,15 @@ class _Plan:
         self.wrong["uv"] = [(c, v) for c in UV_MISTAKES if (v := _uv(ex, c)) is not None]
         own = g.get("uv")
         uv_u = tuple(own) if own is not None and len(own) == 2 else uv
-        self.values["nearest"] = _nearest(ex, uv_u, code if code in NEAREST_MISTAKES else None)
+        near = code if code in NEAREST_MISTAKES + NEAREST_FINER else None
+        self.values["nearest"] = _nearest(ex, uv_u, near)
         self.wrong["nearest"] = [(c, _nearest(ex, uv_u, c)) for c in NEAREST_MISTAKES]
-        lin = _linear(ex, uv_u, code if code in LINEAR_MISTAKES else None)
+        lin = _linear(ex, uv_u, code if code in LINEAR_MISTAKES + LINEAR_FINER else None)
         assert lin is not None
         self.values["linear"] = lin
         self.wrong["linear"] = [(c, lv) for c in LINEAR_MISTAKES if (lv := _linear(ex, uv_u, c))]
         if ex.padding is not None:
-            self.values["mip"] = _mip(ex, code if code in MIP_MISTAKES else None)
+            self.values["mip"] = _mip(ex, code if code in MIP_MISTAKES + MIP_FINER else None)
             self.wrong["mip"] = [(c, _mip(ex, c)) for c in MIP_MISTAKES]
 
     def answer(self, ex: _Ex) -> tuple[Fraction, ...]:
@@ -260,10 +288,16 @@ class AtlasExpected(Expected):
         return "; ".join(out)
 
 
-def _raw_misconceptions(ex: _Ex) -> list[Misconception]:
-    codes = [*UV_MISTAKES, *NEAREST_MISTAKES, *LINEAR_MISTAKES]
-    if ex.padding is not None:
-        codes += MIP_MISTAKES
+def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
+    """The mistakes the generator keeps apart, or (``finer``) those named beyond them."""
+    if finer:
+        codes = [*UV_FINER, *dict.fromkeys((*NEAREST_FINER, *LINEAR_FINER))]
+        if ex.padding is not None:
+            codes += MIP_FINER
+    else:
+        codes = [*UV_MISTAKES, *NEAREST_MISTAKES, *LINEAR_MISTAKES]
+        if ex.padding is not None:
+            codes += MIP_MISTAKES
     out = []
     for c in codes:
         plan = _Plan(ex, code=c)
@@ -340,7 +374,8 @@ class AtlasKind(Kind):
             if any((c * b).denominator == 1 or (c * b - Fraction(1, 2)).denominator == 1
                    for c, b in zip(coords, ex.big, strict=True)):  # fmt: skip
                 continue
-            exp, wrong = self.compute(params)
+            exp = self.expected(params)
+            wrong = self.kept_apart(params)
             codes = {m.code for m in wrong}
             if not REQUIRED <= codes or (outside and "repeat-in-subtexture" not in codes):
                 continue
@@ -415,7 +450,14 @@ class AtlasKind(Kind):
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         ex = _Ex(params)
         exp = _expected_of(ex, ex.names(), _Plan(ex).answer(ex))
-        return exp, tuple(keep_distinct(exp, _raw_misconceptions(ex)))
+        kept = keep_distinct(exp, _raw_misconceptions(ex))
+        return exp, tuple(add_distinct(exp, kept, _raw_misconceptions(ex, finer=True)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (UV_FINER, NEAREST_FINER, LINEAR_FINER, MIP_FINER) may
+        coincide with them."""
+        return keep_distinct(self.expected(params), _raw_misconceptions(_Ex(params)))
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -683,6 +725,27 @@ KIND = AtlasKind(
             "Vielfachen von 2^d, auf die Lage der Teiltextur kommt es also auch an.",
             "Only the padding was taken into account: the blocks of level d start at multiples "
             "of 2^d, so the sub-texture's position matters as well.",
+        ),
+        "size-swapped": (
+            "Breite und Höhe der Teiltextur sind vertauscht: u läuft über die w Spalten, v "
+            "über die h Zeilen.",
+            "The sub-texture's width and height are swapped: u runs over its w columns, v over "
+            "its h rows.",
+        ),
+        "texel-round": (
+            "Der Texelindex wurde gerundet: GL_NEAREST nimmt ⌊u'·W⌋, also abrunden.",
+            "The texel index was rounded: GL_NEAREST takes ⌊u'·W⌋, i.e. rounds down.",
+        ),
+        "subtexture-indices": (
+            "Die Indizes sind die der Teiltextur; gefragt sind die Texel des Atlas, den der "
+            "Sampler liest: i = ⌊u'·W⌋ mit den Atlas-Koordinaten, ab dem Anfang des Atlas "
+            "gezählt.",
+            "These are the sub-texture's indices; asked are the atlas texels the sampler "
+            "reads: i = ⌊u'·W⌋ from the atlas coordinates, counted from the atlas's start.",
+        ),
+        "levels-after-base": (
+            "Stufe 0 fehlt in der Zählung: D zählt die sauberen Stufen ab Stufe 0 mit.",
+            "Level 0 is missing from the count: D counts the clean levels from level 0 on.",
         ),
     },
 )

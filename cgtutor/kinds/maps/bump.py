@@ -56,6 +56,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -205,6 +206,24 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "Die Lichtrichtung l wurde nicht normiert. Im Kosinus steht L = l/|l| mit Länge 1.",
         "The light direction l was not normalised. The cosine takes L = l/|l| of length 1.",
     ),
+    "backward-differences": (
+        "Das sind Rückwärtsdifferenzen h(i) − h(i − 1); verlangt sind Vorwärtsdifferenzen: "
+        "h_u = h(i + 1, j) − h(i, j), h_v = h(i, j + 1) − h(i, j).",
+        "These are backward differences h(i) − h(i − 1); forward differences are asked: "
+        "h_u = h(i + 1, j) − h(i, j), h_v = h(i, j + 1) − h(i, j).",
+    ),
+    "grid-transposed": (
+        "Zeile und Spalte des Höhenfelds sind vertauscht: h[j][i] steht in Zeile j (entlang "
+        "v) und Spalte i (entlang u).",
+        "Row and column of the height grid are exchanged: h[j][i] is in row j (along v) and "
+        "column i (along u).",
+    ),
+    "v-direction-reversed": (
+        "v läuft hier in die falsche Richtung: Zeile j + 1 liegt in Richtung +v (die Zeilen "
+        "stehen mit Zeile 0 zuerst), also h_v aus der Zeile nach j.",
+        "v runs the wrong way here: row j + 1 lies towards +v (the rows are listed row 0 "
+        "first), so h_v comes from the row after j.",
+    ),
     "gouraud-interpolates-normals": (
         "Normalen interpolieren (und normieren) ist Phong Shading. Gouraud Shading "
         "interpoliert die an den Eckpunkten berechneten Farben.",
@@ -342,6 +361,26 @@ def _whole_mistakes(st: _Setup, dh: tuple[Fraction, Fraction] | None = None,
     return out
 
 
+def _finer_mistakes(st: _Setup) -> list[Misconception]:
+    """The mistakes named after :func:`_whole_mistakes` (:func:`add_distinct`): backward
+    differences for forward ones, the grid read transposed, v running against the rows."""
+    h, i, j = st.heights, st.i, st.j
+    rows = len(h)
+    out: list[tuple[str, tuple[Fraction, Fraction]]] = []
+    if st.scheme is Differences.FORWARD and i >= 1 and j >= 1:
+        out.append(("backward-differences", (h[j][i] - h[j][i - 1], h[j][i] - h[j - 1][i])))
+    others = (
+        ("grid-transposed", tuple(zip(*h, strict=True)), i, j),
+        ("v-direction-reversed", tuple(reversed(h)), i, rows - 1 - j),
+    )
+    for code, grid, ii, jj in others:
+        try:
+            out.append((code, height_differences(grid, ii, jj, st.scheme)))
+        except (DomainError, IndexError):
+            continue
+    return [Misconception(c, _key_values(st, a, b)) for c, (a, b) in out]
+
+
 def _value_expected(params: Mapping[str, Any]) -> Expected:
     st = _Setup(params)
     return Expected(values=_key_values(st, *st.dh()), labels=LABELS, tolerance=st.tol,
@@ -405,7 +444,7 @@ class BumpKind(Kind):
             exp = self.expected(p)
             if not MIN_DIFFUSE <= float(exp.values[5]) or float(exp.values[6]) >= 1:
                 continue
-            wrong = self.misconceptions(p)
+            wrong = self.kept_apart(p)
             if not REQUIRED <= {m.code for m in wrong}:
                 continue
             nulls = self.null_answers(p)
@@ -518,7 +557,16 @@ class BumpKind(Kind):
             exp = choice.expected(params["options"])
             return exp, tuple(choice.mistakes(params["options"]))
         exp = _value_expected(params)
-        return exp, tuple(keep_distinct(exp, _whole_mistakes(_Setup(params))))
+        st = _Setup(params)
+        kept = keep_distinct(exp, _whole_mistakes(st))
+        return exp, tuple(add_distinct(exp, kept, _finer_mistakes(st)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
+        if params.get("question") == GOURAUD:
+            return self.misconceptions(params)
+        return keep_distinct(self.expected(params), _whole_mistakes(_Setup(params)))
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]

@@ -48,6 +48,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -95,6 +96,11 @@ ST_CUBE_MISTAKES = ("st-swapped", "sc-sign", "tc-sign", "ma-not-abs")
 TEXEL_MISTAKES = ("texel-round",)
 M_MISTAKES = ("sphere-no-plus-one", "sphere-no-factor-2")
 ST_SPHERE_MISTAKES = ("st-swapped", "sphere-no-half")
+#: Named beyond those (issue 21): they may give another mistake's answer (then grading names
+#: every one), so the generator does not judge its variants by them.
+R_FINER = ("reflect-plus-e",)
+FACE_FINER = ("face-sign",)
+ST_CUBE_FINER = ("st-no-plus-one", "st-no-half")
 
 Vec = tuple[Fraction, Fraction, Fraction]
 
@@ -157,6 +163,8 @@ def _r(ex: _Ex, ne: Fraction, code: str | None = None) -> Vec:
     if code == "not-normalised":
         k = 2 * em.dot(ex.n_raw, ex.e_raw)
         return tuple(k * a - b for a, b in zip(ex.n_raw, ex.e_raw, strict=True))  # type: ignore[return-value]
+    if code == "reflect-plus-e":
+        return tuple(2 * ne * a + b for a, b in zip(ex.n, ex.e, strict=True))  # type: ignore[return-value]
     r = tuple(2 * ne * a - b for a, b in zip(ex.n, ex.e, strict=True))
     if code == "reflect-toward":
         return tuple(-c for c in r)  # type: ignore[return-value]
@@ -181,6 +189,8 @@ def _face(r: Sequence[Fraction], code: str | None = None) -> int | None:
             return None
         i = axes[0]
         return (i + 1) * (1 if r[i] > 0 else -1)
+    if code == "face-sign":
+        return -em.major_axis(r)
     if code == "tie-rule":
         tied = _tied(r)
         if len(tied) < 2:
@@ -206,6 +216,10 @@ def _st_cube(
         return (s, 1 - t)
     if code == "ma-not-abs":
         return ((sc / ma + 1) / 2, (tc / ma + 1) / 2)
+    if code == "st-no-plus-one":
+        return (sc / abs(ma) / 2, tc / abs(ma) / 2)
+    if code == "st-no-half":
+        return (sc / abs(ma) + 1, tc / abs(ma) + 1)
     return (s, t)
 
 
@@ -286,14 +300,14 @@ class _Plan:
         self.values["NE"] = (ne,)
         self.wrong["NE"] = [(c, (_ne(ex, c),)) for c in NE_MISTAKES]
         ne_u = Fraction(used("NE", 1)[0])
-        r = _r(ex, ne_u, at("R", R_MISTAKES))
+        r = _r(ex, ne_u, at("R", R_MISTAKES + R_FINER))
         self.values["R"] = r
         self.wrong["R"] = [(c, _r(ex, ne_u, c)) for c in R_MISTAKES]
         r_u = tuple(Fraction(x) for x in used("R", 3))
         if all(c == 0 for c in r_u):
             r_u = r
         if ex.cube:
-            face = _face(r_u, at("face", FACE_MISTAKES))
+            face = _face(r_u, at("face", FACE_MISTAKES + FACE_FINER))
             if face is None:
                 self.ok = False
                 return
@@ -305,7 +319,7 @@ class _Plan:
             f_u = int(f_g[0]) if f_g and len(f_g) == 1 and _valid_face(f_g[0]) else face
             if r_u[abs(f_u) - 1] == 0:
                 f_u = face
-            st = _st_cube(r_u, f_u, at("st", ST_CUBE_MISTAKES))
+            st = _st_cube(r_u, f_u, at("st", ST_CUBE_MISTAKES + ST_CUBE_FINER))
             if st is None:
                 self.ok = False
                 return
@@ -402,14 +416,16 @@ def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Env
     )
 
 
-def _raw_misconceptions(ex: _Ex) -> list[Misconception]:
-    codes = [*R_MISTAKES]
-    if ex.cube:
-        codes += [*FACE_MISTAKES, *ST_CUBE_MISTAKES]
+def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
+    """The mistakes the generator keeps apart, or (``finer``) those named beyond them."""
+    if finer:
+        codes = [*R_FINER, *FACE_FINER, *ST_CUBE_FINER] if ex.cube else [*R_FINER]
+    elif ex.cube:
+        codes = [*R_MISTAKES, *FACE_MISTAKES, *ST_CUBE_MISTAKES]
         if ex.size is not None:
             codes += TEXEL_MISTAKES
     else:
-        codes += [*M_MISTAKES, *ST_SPHERE_MISTAKES]
+        codes = [*R_MISTAKES, *M_MISTAKES, *ST_SPHERE_MISTAKES]
     out = []
     for c in codes:
         plan = _Plan(ex, code=c)
@@ -471,7 +487,8 @@ class EnvmapKind(Kind):
                     if (s * size).denominator == 1 or (t * size).denominator == 1:
                         continue
                     params["size"] = size
-            exp, wrong = self.compute(params)
+            exp = self.expected(params)
+            wrong = self.kept_apart(params)
             required = REQUIRED_SPHERE if sphere else REQUIRED_CUBE
             if not required <= {m.code for m in wrong}:
                 continue
@@ -536,7 +553,13 @@ class EnvmapKind(Kind):
         ex = _Ex(params)
         plan = _Plan(ex)
         exp = _expected_of(ex, _answer_steps(ex), plan.answer(ex))
-        return exp, tuple(keep_distinct(exp, _raw_misconceptions(ex)))
+        kept = keep_distinct(exp, _raw_misconceptions(ex))
+        return exp, tuple(add_distinct(exp, kept, _raw_misconceptions(ex, finer=True)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (R_FINER, FACE_FINER, ST_CUBE_FINER) may coincide with them."""
+        return keep_distinct(self.expected(params), _raw_misconceptions(_Ex(params)))
 
     def parse(
         self,
@@ -983,6 +1006,29 @@ KIND = EnvmapKind(
         "sphere-no-half": (
             "Das + ½ fehlt: s und t liegen in [0, 1], R_x/m und R_y/m in [−½, ½].",
             "The + ½ is missing: s and t lie in [0, 1], R_x/m and R_y/m in [−½, ½].",
+        ),
+        "reflect-plus-e": (
+            "In R = 2(N·E)N − E wird E abgezogen, nicht addiert: mit + E ist R nicht E an der "
+            "Normalen gespiegelt, sondern liegt auf der Seite von E und ist länger als 1.",
+            "In R = 2(N·E)N − E, E is subtracted, not added: with + E, R is not E mirrored "
+            "about the normal but lies on E's side and is longer than 1.",
+        ),
+        "face-sign": (
+            "Die Seite hat das falsche Vorzeichen: sie folgt dem Vorzeichen der Hauptachse von "
+            "R (ein negatives R_x liest die Seite −X).",
+            "The face has the wrong sign: it follows the sign of R's major axis (a negative "
+            "R_x reads the face −X).",
+        ),
+        "st-no-plus-one": (
+            "Das + 1 fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1, 1] auf [0, 1] ab, ebenso t.",
+            "The + 1 is missing: s = ½(sc/|ma| + 1) maps sc/|ma| from [−1, 1] to [0, 1], and "
+            "likewise t.",
+        ),
+        "st-no-half": (
+            "Der Faktor ½ fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1, 1] auf [0, 1] ab, "
+            "ebenso t.",
+            "The factor ½ is missing: s = ½(sc/|ma| + 1) maps sc/|ma| from [−1, 1] to [0, 1], "
+            "and likewise t.",
         ),
     },
 )

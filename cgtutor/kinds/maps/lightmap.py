@@ -52,6 +52,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -191,6 +192,36 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "The colour shown is not the light value alone: the light map modulates the texture's "
         "texel colour (texel colour ⊙ light value).",
     ),
+    "rows-from-top": (
+        "Die Zeilen der Light Map wurden in umgekehrter Reihenfolge gelesen: Zeile j = 0 liegt "
+        "bei t = 0 (in der Tabelle die erste Zeile, im Bild die unterste).",
+        "The light map's rows were read in reverse order: row j = 0 lies at t = 0 (the first "
+        "row of the table, the bottom row of the picture).",
+    ),
+    "light-averaged": (
+        "Der Lichtwert wurde zu einem Grauwert gemittelt; moduliert wird Kanal für Kanal: "
+        "R mit R, G mit G, B mit B (⊙).",
+        "The light value was averaged to one grey; the modulation goes channel by channel: "
+        "R with R, G with G, B with B (⊙).",
+    ),
+    "averaged-not-modulated": (
+        "Texelfarbe und Lichtwert wurden gemittelt (überblendet); eine Light Map moduliert: "
+        "beide werden komponentenweise multipliziert (⊙).",
+        "Texel colour and light value were averaged (blended); a light map modulates: the "
+        "two are multiplied component-wise (⊙).",
+    ),
+    "alpha-beta-swapped": (
+        "α und β sind vertauscht: α kommt aus s (u = s·w − ½) und gewichtet die Spalte i1, β "
+        "aus t und gewichtet die Zeile j1.",
+        "α and β are swapped: α comes from s (u = s·w − ½) and weights column i1, β from t "
+        "and weights row j1.",
+    ),
+    "plain-average": (
+        "Die vier Texel der Light Map wurden zu gleichen Teilen gemittelt; GL_LINEAR "
+        "gewichtet sie mit α und β nach der Lage des Punkts.",
+        "The light map's four texels were averaged in equal parts; GL_LINEAR weights them by "
+        "α and β, after where the point lies.",
+    ),
     "resolution-only": (
         "Es liegt nicht an der Auflösung: auch eine Light Map mit beliebig vielen Texeln hält "
         "je Flächenpunkt nur einen Wert, berechnet für einen einzigen Beobachter.",
@@ -305,6 +336,29 @@ def _colour_mistakes(texel: Sequence[Fraction], light: Sequence[Fraction]
     ]
 
 
+def _finer_mistakes(params: Mapping[str, Any]) -> list[Misconception]:
+    """The mistakes named after :func:`_value_mistakes` (:func:`add_distinct`): the rows read
+    from the printed top, the light averaged over the channels, texel and light averaged, α
+    and β exchanged, the four texels averaged."""
+    texel, grid, s, t = _read(params)
+    key = bilinear_exact(grid, s, t, WRAP)
+    light = key.value
+    half = Fraction(1, 2)
+    grey = sum(light, Fraction(0)) / 3
+    out = [
+        ("rows-from-top", _whole(texel, _light(tuple(reversed(grid)), s, t))),
+        ("averaged-not-modulated",
+         (*light, *((a + b) / 2 for a, b in zip(texel, light, strict=True)))),
+        ("alpha-beta-swapped", _whole(texel, blend(grid, key.i0, key.i1, key.beta, key.j0,
+                                                   key.j1, key.alpha)[2])),
+        ("plain-average", _whole(texel, blend(grid, key.i0, key.i1, half, key.j0, key.j1,
+                                              half)[2])),
+    ]  # fmt: skip
+    if len(set(light)) > 1:
+        out.append(("light-averaged", (*light, *(c * grey for c in texel))))
+    return [Misconception(c, v) for c, v in out]
+
+
 def _whole(texel: Sequence[Fraction], light: Sequence[Fraction]) -> tuple[Fraction, ...]:
     return (*light, *modulate(texel, light))
 
@@ -360,7 +414,7 @@ class LightmapKind(Kind):
         for _ in range(MAX_TRIES):
             p = self._draw(rng)
             exp = self.expected(p)
-            wrong = self.misconceptions(p)
+            wrong = self.kept_apart(p)
             if not REQUIRED <= {m.code for m in wrong}:
                 continue
             nulls = self.null_answers(p)
@@ -486,7 +540,15 @@ class LightmapKind(Kind):
             exp = choice.expected(params["options"])
             return exp, tuple(choice.mistakes(params["options"]))
         exp = _value_expected(params)
-        return exp, tuple(keep_distinct(exp, _value_mistakes(params)))
+        kept = keep_distinct(exp, _value_mistakes(params))
+        return exp, tuple(add_distinct(exp, kept, _finer_mistakes(params)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
+        if params.get("question") == PHONG:
+            return self.misconceptions(params)
+        return keep_distinct(self.expected(params), _value_mistakes(params))
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]

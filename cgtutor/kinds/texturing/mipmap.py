@@ -1123,8 +1123,7 @@ KIND = MipmapKind(
         "v-flipped": (
             "Die Zeilen jeder Stufe stehen in umgekehrter Reihenfolge: gefragt ist wie in der "
             "Abbildung die oberste Zeile zuerst.",
-            "Each level's rows are in reverse order: as in the figure, the top row comes "
-            "first.",
+            "Each level's rows are in reverse order: as in the figure, the top row comes first.",
         ),
         "levels-reversed": (
             "Die Stufen stehen in umgekehrter Reihenfolge: gefragt ist Stufe für Stufe mit "

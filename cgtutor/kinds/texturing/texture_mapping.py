@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
@@ -72,12 +73,19 @@ from cgtutor.kinds.base import (
     Step,
     TutorStep,
     Verdict,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
 )
 from cgtutor.kinds.text import num, point_text
-from cgtutor.math.texture import BORDER, Wrap, nearest_texel_exact
+from cgtutor.math.texture import (
+    BORDER,
+    Wrap,
+    nearest_texel_exact,
+    wrap_coord_exact,
+    wrap_index_exact,
+)
 from cgtutor.records import Record, replace
 
 FIELDS = ("texture", "uv", "wrap", "border", "size", "question", "candidates", "points")
@@ -369,6 +377,81 @@ def _raw_texel_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     return out
 
 
+# -- the finer mistakes (issue 21): named beside those above, they may give another's answer --
+
+#: How a finer mistake samples: (corners' uv, wrap mode, texel index rounded, s mirrored,
+#: pixel corners instead of centres).
+_Way = tuple[tuple[Pair, Pair, Pair, Pair], Wrap, bool, bool, bool]
+
+
+def _finer_ways(st: _Setup) -> list[tuple[str, _Way]]:
+    uv, w = st.uv, st.wrap
+    out: list[tuple[str, _Way]] = [
+        ("rotated", ((uv[3], uv[0], uv[1], uv[2]), w, False, False, False)),
+        ("texel-rounded", (uv, w, True, False, False)),
+        ("u-flipped", (uv, w, False, True, False)),
+        ("pixel-corner", (uv, w, False, False, True)),
+    ]
+    if w is Wrap.CLAMP_TO_EDGE:
+        out.append(("edge-as-border", (uv, Wrap.CLAMP_TO_BORDER, False, False, False)))
+    return out
+
+
+def _rounded_index(s: Fraction, n: int, wrap: Wrap) -> int:
+    """The texel index of s·n rounded instead of floored (mirrored modes: s mirrored first)."""
+    half = Fraction(1, 2)
+    if wrap in (Wrap.MIRRORED_REPEAT, Wrap.MIRROR_CLAMP_TO_EDGE):
+        return min(max(math.floor(wrap_coord_exact(s, wrap, n) * n + half), 0), n - 1)
+    return wrap_index_exact(math.floor(s * n + half), n, wrap)
+
+
+def _way_colour(st: _Setup, way: _Way, x: Fraction, y: Fraction) -> RGB:
+    uv, wrap, rounded, mirrored, _ = way
+    s, t = _uv_at(uv, x, y)
+    H, W = len(st.texture), len(st.texture[0])
+    index = _rounded_index if rounded else _index
+    i, j = index(s, W, wrap), index(t, H, wrap)
+    if i == BORDER or j == BORDER:
+        return st.border
+    return st.texture[H - 1 - j][W - 1 - i if mirrored else i]
+
+
+def _way_picture(st: _Setup, way: _Way) -> Picture:
+    if not way[4]:
+        xs, ys = _centres(st)
+    else:  # each pixel's top-left corner
+        cols, rows = st.size
+        xs = tuple(Fraction(c, cols) for c in range(cols))
+        ys = tuple(Fraction(rows - r, rows) for r in range(rows))
+    return tuple(tuple(_way_colour(st, way, x, y) for x in xs) for y in ys)
+
+
+def _finer_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
+    """The finer mistakes' answers: a draw question's picture, a texels question's colours,
+    or in a choice question the option whose picture the mistake draws (a mistake whose
+    picture is not shown cannot be chosen)."""
+    st = _setup(params)
+    question = params.get("question", "choice")
+    out: list[Misconception] = []
+    if question == "texels":
+        pts = _points(params)
+        for code, way in _finer_ways(st):
+            vals = tuple(Fraction(_colour_index(st, _way_colour(st, way, x, y))) for x, y in pts)
+            out.append(Misconception(code, vals))
+        return out
+    if question == "draw":
+        return [Misconception(c, _flat_picture(_way_picture(st, w))) for c, w in _finer_ways(st)]
+    pics = _mistake_pictures(st)
+    right = _picture(st, _Variant(st.uv, st.wrap))
+    shown = [right if c == CORRECT else pics.get(c) for c in params["candidates"]]
+    for code, way in _finer_ways(st):
+        pic = _way_picture(st, way)
+        for k, option in enumerate(shown):
+            if option == pic and params["candidates"][k] not in (CORRECT, code):
+                out.append(Misconception(code, (Fraction(k),)))
+    return out
+
+
 # --------------------------------------------------------------------------------------------
 # answers written as colour names
 # --------------------------------------------------------------------------------------------
@@ -558,7 +641,7 @@ class TextureMappingKind(Kind):
                 ]
                 draw["question"] = "draw"
                 draw["size"] = [du * W, dv * H]
-                exp, wrong_draw = self.compute(draw)
+                exp, wrong_draw = self._kept(draw)
                 if len(wrong_draw) >= MAX_WRONG and distinct_misconceptions(
                     exp, wrong_draw, self.null_answers(draw)
                 ):
@@ -747,7 +830,18 @@ class TextureMappingKind(Kind):
 
     # -- keys -----------------------------------------------------------------------------
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
-        """The key and the mistakes (memoised by :meth:`Kind.solve`)."""
+        """The key and the mistakes (memoised by :meth:`Kind.solve`): those the generator
+        keeps apart, then the finer ones (:func:`_finer_misconceptions`)."""
+        exp, kept = self._kept(params)
+        return exp, tuple(add_distinct(exp, kept, _finer_misconceptions(params)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones may coincide with them."""
+        return list(self._kept(params)[1])
+
+    @staticmethod
+    def _kept(params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         exp = _expected(params)
         if params.get("question", "choice") == "texels":
             return exp, tuple(keep_distinct(exp, _raw_texel_misconceptions(params)))
@@ -1208,6 +1302,28 @@ KIND = TextureMappingKind(
         "v-flipped": (
             "t wurde von oben gezählt: t = 0 ist die unterste Zeile der Textur, t = 1 die oberste.",
             "t was counted from the top: t = 0 is the texture's bottom row, t = 1 its top row.",
+        ),
+        "texel-rounded": (
+            "Der Texelindex wurde gerundet: GL_NEAREST nimmt das Texel, in dem s·w liegt, "
+            "also ⌊s·w⌋ (abgerundet).",
+            "The texel index was rounded: GL_NEAREST takes the texel that s·w falls in, i.e. "
+            "⌊s·w⌋ (rounded down).",
+        ),
+        "u-flipped": (
+            "s wurde von rechts gezählt (das Bild ist links-rechts gespiegelt): s = 0 ist die "
+            "linke Spalte der Textur.",
+            "s was counted from the right (the picture is mirrored left to right): s = 0 is "
+            "the texture's left column.",
+        ),
+        "pixel-corner": (
+            "Abgetastet wurde an den Ecken der Pixel; ein Pixel zeigt die Farbe an seiner Mitte.",
+            "The pixels were sampled at their corners; a pixel shows the colour at its centre.",
+        ),
+        "edge-as-border": (
+            "GL_CLAMP_TO_EDGE wiederholt außerhalb von [0, 1] das Randtexel der Textur; die "
+            "Randfarbe gibt es nur bei GL_CLAMP_TO_BORDER.",
+            "GL_CLAMP_TO_EDGE repeats the texture's edge texel outside [0, 1]; the border "
+            "colour belongs to GL_CLAMP_TO_BORDER only.",
         ),
     },
 )
