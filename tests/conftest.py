@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import pytest
 from click.testing import CliRunner
@@ -86,3 +87,32 @@ def run() -> Callable[..., Result]:
     allowed in hypothesis' ``@given`` tests (a function-scoped one is not).
     """
     return run_cli
+
+
+def check_named(kind: Any, params: Any, mis: Any, lang: str = "en") -> Any:
+    """Check the answer of the named mistake ``mis`` and assert that it is named: alone (its
+    code, its message) where no other named mistake or null answer of the variant gives the
+    same answer; else among the candidates with every one that does, and a null answer's
+    code (no credit) first where one is among them. Returns the CheckResult."""
+    from cgtutor.kinds.base import Verdict, values_match
+
+    exp = kind.expected(params)
+    text = exp.text_for(mis.values, lang)
+    given = kind.parse(params, text, exp=exp, lang=lang).values
+    tol = exp.tolerance
+    nulls = [z.code for z in kind.null_answers(params) if values_match(given, z.values, tol)]
+    hits = [m.code for m in kind.misconceptions(params) if values_match(given, m.values, tol)]
+    res = kind.check(params, text, lang)
+    assert res.verdict is not Verdict.CORRECT, (mis, res)
+    assert mis.code in hits, (mis, text, hits)
+    assert res.candidates == tuple(dict.fromkeys([*nulls, *hits])), (mis, text, res)
+    assert res.code == (nulls or hits)[0], (mis, res)
+    if len(res.candidates) == 1:
+        assert res.feedback == kind.message(mis.code, lang), (mis, res)
+    return res
+
+
+@pytest.fixture(scope="session")
+def named() -> Callable[..., Any]:
+    """:func:`check_named`: ``named(KIND, params, misconception)``."""
+    return check_named

@@ -83,7 +83,7 @@ def _codes(p):
     return [m.code for m in K.misconceptions(p)]
 
 
-def test_slides_misconceptions_computed_and_detected():
+def test_slides_misconceptions_computed_and_detected(named):
     p = slides_params()
     mis = {m.code: m.values for m in K.misconceptions(p)}
     # light-not-normalized: N·(l − x) = 6 → r_d·6 = (4.8, 3.6, 1.2)
@@ -96,10 +96,11 @@ def test_slides_misconceptions_computed_and_detected():
     assert "normal-not-normalized" not in mis
     assert "no-clamp" not in mis  # the light is in front
     for m in K.misconceptions(p):
-        text = K.expected(p).text_for(m.values, "en")
-        res = K.check(p, text, "en")
-        assert res.code == m.code and res.verdict is not Verdict.CORRECT
-        assert res.feedback == K.message(m.code, "en")
+        named(K, p, m)
+    # L turned round but clamped: every channel 0, the null answer, and said so
+    rev = K.check(p, "0 0 0", "en")
+    assert rev.candidates == ("all-zero", "vector-reversed")
+    assert K.message("vector-reversed", "en") in rev.feedback
     zero = K.check(p, "0 0 0")  # a null answer: no credit, whatever else gives it
     assert zero.code == "all-zero" and zero.score == 0
     assert K.check(p, "-0.666 -0.499 -0.166").code == "vector-reversed"

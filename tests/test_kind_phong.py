@@ -7,7 +7,6 @@ import sympy as sp
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds import get_kind
-from cgtutor.kinds.base import Verdict
 from cgtutor.kinds.lighting import _common as lc
 from cgtutor.sheets.sheet import generate
 
@@ -53,7 +52,7 @@ def test_two_coloured_lights_by_hand_and_sympy():
     assert sol.conventions == ()
 
 
-def test_misconceptions_by_hand():
+def test_misconceptions_by_hand(named):
     p = K.validate(TWO)
     mis = {m.code: m.values for m in K.misconceptions(p)}
     assert mis["ambient-per-light"] == pytest.approx((1.1, 1.02, 0.2))
@@ -66,8 +65,7 @@ def test_misconceptions_by_hand():
     # R2 = (0,0,2), R2·E = 8/5 → 0.5·64/25 = 1.28
     assert mis["light-not-normalized"] == pytest.approx((14.6, 2.38, 0.1))
     for m in K.misconceptions(p):
-        res = K.check(p, K.expected(p).text_for(m.values, "de"), "de")
-        assert res.code == m.code and res.verdict is not Verdict.CORRECT
+        named(K, p, m, "de")
     assert K.check(p, "1.1 1.02 0.2").feedback == K.message("ambient-per-light", "de")
 
 

@@ -74,7 +74,7 @@ def test_phong_misconceptions_by_hand():
         assert res.code == code and res.verdict is Verdict.INCORRECT  # fmt: skip
 
 
-def test_blinn_by_hand():
+def test_blinn_by_hand(named):
     p = K.validate(BLINN)
     exact = [sp.Rational(4, 10) * c * (3 / sp.sqrt(10)) ** 4 for c in (1, sp.Rational(1, 2), 0)]
     assert exact == [sp.Rational(81, 250), sp.Rational(81, 500), 0]
@@ -95,7 +95,7 @@ def test_blinn_by_hand():
     # light-not-normalized: H = normalize((0,3,4) + (0,0,1)) = (0,3,5)/√34, N·H = 5/√34
     assert mis["light-not-normalized"] == pytest.approx([0.4 * c * 625 / 1156 for c in (1, 0.5, 0)])
     for m in K.misconceptions(p):
-        assert K.check(p, K.expected(p).text_for(m.values, "de"), "de").code == m.code
+        named(K, p, m, "de")
 
 
 def test_normal_not_normalized():

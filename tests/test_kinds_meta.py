@@ -17,7 +17,7 @@ from fractions import Fraction
 import pytest
 
 from cgtutor.kinds import get_kind, kind_names
-from cgtutor.kinds.base import Verdict, distinct_misconceptions
+from cgtutor.kinds.base import Verdict, distinct_misconceptions, values_match
 from cgtutor.sheets.sheet import generate as _generate
 
 ROUND_TRIP_SEEDS = range(1000)
@@ -72,11 +72,12 @@ def _credit_without(exp, nulls, changed_parts, given):
 
 @pytest.mark.slow  # 1,000 seeds per kind
 @pytest.mark.parametrize("name", kind_names())
-def test_round_trip_over_seeds(name):
+def test_round_trip_over_seeds(name, named):
     """Over 1,000 generated variants: the key is correct; a null answer (all zeros, a copied
     input, the ambient term alone) scores 0; the named mistakes are pairwise distinct (and
     distinct from the key and the null answers), each is named alone and scores 0 on every
-    part it changes; a perturbed answer fails."""
+    part it changes; a mistake a kind names beyond those (``kept_apart``) may give
+    another's answer, and then is named among the candidates; a perturbed answer fails."""
     k = get_kind(name)
     seen_codes: set[str] = set()
     for seed in ROUND_TRIP_SEEDS:
@@ -97,20 +98,26 @@ def test_round_trip_over_seeds(name):
             assert res.code == z.code, (seed, z, res)
         wrong = k.misconceptions(ex.params)
         assert len({m.code for m in wrong}) >= 3
-        assert distinct_misconceptions(exp, wrong, nulls), (seed, wrong)
+        # the mistakes the generator keeps apart are distinct; a kind may name more (issue
+        # 21, its kept_apart() being the others) whose answers coincide with another's or a
+        # null answer's: then every one is a candidate
+        apart = getattr(k, "kept_apart", k.misconceptions)(ex.params)
+        assert distinct_misconceptions(exp, apart, nulls), (seed, wrong)
         part = exp.part_of()
         for mis in wrong:
+            res = named(k, ex.params, mis)
             text = exp.text_for(mis.values, "en")
-            res = k.check(ex.params, text, "en")
-            assert res.code == mis.code and res.candidates == (mis.code,), (seed, mis, res)
-            assert res.verdict is not Verdict.CORRECT
+            given = k.parse(ex.params, text, exp=exp).values
+            hits = [m for m in wrong if values_match(given, m.values, exp.tolerance)]
             changed = {
                 part[i]
+                for m in hits
                 for i in range(len(exp.values))
-                if not exp.tolerance.accepts_number(mis.values[i], exp.values[i])
+                if not exp.tolerance.accepts_number(m.values[i], exp.values[i])
             }
-            given = k.parse(ex.params, text, exp=exp).values
-            assert res.score == pytest.approx(_credit_without(exp, nulls, changed, given))
+            null_hit = any(values_match(given, z.values, exp.tolerance) for z in nulls)
+            want = 0.0 if null_hit else _credit_without(exp, nulls, changed, given)
+            assert res.score == pytest.approx(want), (seed, mis, res)
             assert res.score < 1
             seen_codes.add(mis.code)
         bad = _perturbed(exp)

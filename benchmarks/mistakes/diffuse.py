@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from benchmarks.mistakes import Model, Values, model
-from benchmarks.mistakes._light import asked, n_lights, terms
+from benchmarks.mistakes._light import asked, n_lights, num, terms
 
 KIND = "diffuse"
 
@@ -31,9 +31,11 @@ def n_raw(p: Mapping[str, Any]) -> Values:
     return _d(p, "N-raw")
 
 
-@model("nothing-normalised", "neither n nor l − x normalised: the raw dot product n·(l − x)",
-       "nothing-normalized", "light-not-normalized", "normal-not-normalized")  # fmt: skip
+@model("nothing-normalised", "neither n (|n| ≠ 1) nor l − x normalised: n·(l − x)",
+       "nothing-normalized")  # fmt: skip
 def both_raw(p: Mapping[str, Any]) -> Values:
+    if sum(num(c) ** 2 for c in p["normal"]) == 1:
+        return None  # then it is "L not normalised" alone
     return _d(p, "L-raw", "N-raw")
 
 

@@ -121,6 +121,16 @@ ALL_LIGHTS_SUMMED = "all-lights-summed"
 WRONG_LIGHT = "wrong-light"
 #: A null answer of the phong kind: the ambient term r_a ⊙ L_a alone.
 AMBIENT_ONLY = "ambient-only"
+#: Named mistakes of issue 21 (the diagnostics benchmark, benchmarks/diagnose_bench.py).
+EYE_NOT_NORMALIZED = "eye-not-normalized"
+NOTHING_NORMALIZED = "nothing-normalized"
+EYE_REVERSED = "eye-reversed"
+EXPONENT_ON_COLOR = "exponent-on-colour"
+EXPONENT_AS_FACTOR = "exponent-as-factor"
+SPECULAR_COLOR_FROM_DIFFUSE = "specular-color-from-diffuse"
+DIFFUSE_COSINE_IN_SPECULAR = "diffuse-cosine-in-specular"
+MISSING_DIFFUSE = "missing-diffuse"
+AMBIENT_WITH_DIFFUSE_REFLECTANCE = "ambient-with-diffuse-reflectance"
 #: Places to which ROUNDED_EARLY rounds the cosines (as a hand computation that writes
 #: N·L ≈ 0,83 and goes on with it).
 EARLY_PLACES = 2
@@ -267,6 +277,56 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "Lichtquellen fehlen ganz.",
         "This is the ambient term r_a ⊙ L_a alone; the lights' diffuse and specular terms "
         "are missing.",
+    ),
+    EYE_NOT_NORMALIZED: (
+        "Die Richtung zum Beobachter E = e − x wurde nicht normiert. Auch E muss die Länge 1 "
+        "haben: E = (e − x)/|e − x|.",
+        "The direction to the observer E = e − x was not normalised. E must have length 1 as "
+        "well: E = (e − x)/|e − x|.",
+    ),
+    NOTHING_NORMALIZED: (
+        "Weder die Normale noch die Richtung zur Lichtquelle wurde normiert. Beide müssen die "
+        "Länge 1 haben: N = n/|n| und L = (l − x)/|l − x|.",
+        "Neither the normal nor the direction to the light was normalised. Both must have "
+        "length 1: N = n/|n| and L = (l − x)/|l − x|.",
+    ),
+    EYE_REVERSED: (
+        "Die Richtung zum Beobachter zeigt in die falsche Richtung: E zeigt vom Punkt x zum "
+        "Beobachter, also E = (e − x)/|e − x| (nicht x − e).",
+        "The direction to the observer points the wrong way: E points from the point x to the "
+        "observer, E = (e − x)/|e − x| (not x − e).",
+    ),
+    EXPONENT_ON_COLOR: (
+        "Mit der Bündelung m wird nur der Kosinus potenziert, nicht das Produkt mit r_s und "
+        "L_s: r_s ⊙ L_s · (cos)^m.",
+        "Only the cosine is raised to the shininess m, not its product with r_s and L_s: "
+        "r_s ⊙ L_s · (cos)^m.",
+    ),
+    EXPONENT_AS_FACTOR: (
+        "Die Bündelung m ist ein Exponent, kein Faktor: (cos)^m, nicht m · cos.",
+        "The shininess m is an exponent, not a factor: (cos)^m, not m · cos.",
+    ),
+    SPECULAR_COLOR_FROM_DIFFUSE: (
+        "Für den spekularen Anteil zählt die spekulare Farbe der Lichtquelle L_s, nicht ihre "
+        "diffuse Farbe L_d: r_s ⊙ L_s · (cos)^m.",
+        "The specular term takes the light's specular colour L_s, not its diffuse colour L_d: "
+        "r_s ⊙ L_s · (cos)^m.",
+    ),
+    DIFFUSE_COSINE_IN_SPECULAR: (
+        "Für das Glanzlicht wurde der Kosinus N·L des diffusen Anteils potenziert. Gefragt ist "
+        "der Kosinus des Glanzwinkels: R·E (Phong) bzw. N·H (Blinn-Phong).",
+        "The highlight raised the diffuse cosine N·L to the power m. The specular cosine is "
+        "asked: R·E (Phong) or N·H (Blinn-Phong).",
+    ),
+    MISSING_DIFFUSE: (
+        "Der diffuse Anteil Σ_j r_d ⊙ L_d,j · max(N·L_j, 0) fehlt in der Summe.",
+        "The diffuse term Σ_j r_d ⊙ L_d,j · max(N·L_j, 0) is missing from the sum.",
+    ),
+    AMBIENT_WITH_DIFFUSE_REFLECTANCE: (
+        "Der ambiente Anteil wurde mit dem diffusen Reflexionsgrad r_d gebildet. Er verwendet "
+        "den ambienten Reflexionsfaktor: r_a ⊙ L_a.",
+        "The ambient term was formed with the diffuse reflectance r_d. It takes the ambient "
+        "reflectance: r_a ⊙ L_a.",
     ),
 }
 
@@ -661,7 +721,10 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
     n = _f(sc.normal)
     N = tuple(n) if NORMAL_NOT_NORMALIZED in mk else _unit(n)
     eye = _f(_eye(sc))
-    E = _unit(eye) if EYE_POSITION_AS_DIRECTION in mk else _unit(_sub(eye, x))
+    e_dir = eye if EYE_POSITION_AS_DIRECTION in mk else _sub(eye, x)
+    if EYE_REVERSED in mk:
+        e_dir = _scale(-1.0, e_dir)
+    E = e_dir if EYE_NOT_NORMALIZED in mk else _unit(e_dir)
     early = ROUNDED_EARLY in mk
 
     def cut(c: float) -> float:
@@ -695,7 +758,9 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
         if NO_CLAMP not in mk:
             k_d = max(k_d, 0.0)
         diffs.append(_scale(k_d, color(sc.r_d, light.color)))
-        if model is SpecularModel.PHONG:
+        if DIFFUSE_COSINE_IN_SPECULAR in mk:
+            cosine = n_dot_l
+        elif model is SpecularModel.PHONG:
             two = _scale(2.0 * n_dot_l, N)
             R = _add(two, L) if REFLECT_PLUS in mk else _sub(two, L)
             if GLSL_REFLECT_SIGN in mk:
@@ -709,14 +774,24 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
         s = _power(cosine, m)
         if sc.backface is Backface.OPENGL and n_dot_l <= 0.0:
             s = 0.0
-        specs.append(_scale(s, color(sc.r_s, light.L_s)))
+        ks = color(sc.r_s, light.color if SPECULAR_COLOR_FROM_DIFFUSE in mk else light.L_s)
+        if s == 0.0:
+            specs.append((0.0, 0.0, 0.0))
+        elif EXPONENT_AS_FACTOR in mk:
+            specs.append(_scale(m * cosine, ks))
+        elif EXPONENT_ON_COLOR in mk:
+            specs.append((_power(ks[0] * cosine, m), _power(ks[1] * cosine, m),
+                          _power(ks[2] * cosine, m)))  # fmt: skip
+        else:
+            specs.append(_scale(s, ks))
+    r_amb = sc.r_d if AMBIENT_WITH_DIFFUSE_REFLECTANCE in mk else sc.r_a
     amb = (
-        _f(sc.r_a)[0] * _f(sc.ambient_light)[0],
-        _f(sc.r_a)[1] * _f(sc.ambient_light)[1],
-        _f(sc.r_a)[2] * _f(sc.ambient_light)[2],
+        _f(r_amb)[0] * _f(sc.ambient_light)[0],
+        _f(r_amb)[1] * _f(sc.ambient_light)[1],
+        _f(r_amb)[2] * _f(sc.ambient_light)[2],
     )
     if COLOR_NOT_COMPONENTWISE in mk:
-        amb = color(sc.r_a, sc.ambient_light)
+        amb = color(r_amb, sc.ambient_light)
     return Terms(amb, tuple(diffs), tuple(specs))
 
 
@@ -777,6 +852,39 @@ def separated_misconceptions(
             continue  # the same mistake reached twice (the same answer)
         kept.append(Misconception(code, v))
     return kept
+
+
+def more_misconceptions(
+    exp: Expected,
+    kept: Sequence[Misconception],
+    candidates: Iterable[tuple[str, Sequence[float]]],
+) -> list[Misconception]:
+    """Named mistakes beyond the generators' well-separated ones (issue 21): each candidate
+    whose answer the key's tolerance does not accept and that no kept mistake of the same
+    code gives already. They may coincide with each other, with a kept mistake or a null
+    answer: grading then lists every one as a candidate and says that several different
+    mistakes give this answer (:func:`cgtutor.kinds.base.grade_values`). Generators keep
+    judging their variants by the separated mistakes alone."""
+    tol = exp.tolerance
+    places = tol.canonical_places()
+    out = list(kept)
+    for code, vals in candidates:
+        v = tuple(float(c) for c in vals)
+        if len(v) != len(exp.values) or not all(
+            math.isfinite(c) and abs(c) <= MAX_MISCONCEPTION_MAGNITUDE for c in v
+        ):
+            continue
+        if all(tol.accepts_number(a, b) for a, b in zip(v, exp.values, strict=True)):
+            continue
+        if places is not None and all(
+            tol.accepts_number(Fraction(round(a, places)), b)
+            for a, b in zip(v, exp.values, strict=True)
+        ):
+            continue  # written to the asked places it reads as the key
+        if any(k.code == code and _coincide(v, k.values, tol) for k in out):
+            continue
+        out.append(Misconception(code, v))
+    return out[len(kept) :]
 
 
 def well_separated(

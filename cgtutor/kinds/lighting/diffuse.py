@@ -69,6 +69,8 @@ CODES = (
     lc.WRONG_LIGHT,
     lc.ONLY_FIRST_LIGHT,
 )
+#: Named beyond the generators' separated mistakes (issue 21): they may coincide with others.
+MORE_CODES = (lc.NOTHING_NORMALIZED,)
 
 
 def _front(rng: random.Random, n: Sequence[int], sign: int = 1) -> tuple[int, int, int] | None:
@@ -127,7 +129,7 @@ class DiffuseKind(Kind):
             exp = self.expected(p)
             if max(exp.values) < MIN_ANSWER:
                 return False
-            wrong = self.misconceptions(p)
+            wrong = self._mistakes(p)
             codes = {m.code for m in wrong}
             if sc.light == 0 and lc.NO_CLAMP not in codes:
                 return False
@@ -143,14 +145,43 @@ class DiffuseKind(Kind):
         return lc.expected_rgb(lc.summed(lc.key_terms(sc).diffuse, sc.asked_lights), sc.tolerance)
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
-        return self._key(params), tuple(self._mistakes(params))
+        exp = self._key(params)
+        kept = self._mistakes(params)
+        more = [*self._cands(params), *self._more(params)]  # the first near the key too
+        return exp, (*kept, *lc.more_misconceptions(exp, kept, more))
+
+    def _more(self, params: Mapping[str, Any]) -> list[tuple[str, lc.FVec]]:
+        """Mistakes named although their answer may equal another's (then the feedback says
+        that several mistakes give it): L reversed but clamped (the lit side turns dark),
+        neither N nor L normalised, and the early rounding near the key."""
+        sc = lc.scene_of(params)
+
+        def made(*mistakes: str) -> lc.FVec:
+            return lc.summed(lc.mistaken_terms(sc, mistakes).diffuse, sc.asked_lights)
+
+        out = [
+            (lc.VECTOR_REVERSED, made(lc.VECTOR_REVERSED)),
+            (lc.ROUNDED_EARLY, made(lc.ROUNDED_EARLY)),
+        ]
+        if lc.frac_dot(sc.normal, sc.normal) != 1:
+            both = made(lc.LIGHT_NOT_NORMALIZED, lc.NORMAL_NOT_NORMALIZED)
+            out.append((lc.NOTHING_NORMALIZED, both))
+        return out
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         return [*super().null_answers(params), *lc.copied_inputs(lc.scene_of(params))]
 
     def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The well-separated named mistakes (the generator judges its variants by them)."""
+        return lc.separated_misconceptions(self._key(params), self._cands(params))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes kept apart from each other and from the null answers (the
+        others may coincide with one of them: tests/test_kinds_meta.py)."""
+        return self._mistakes(params)
+
+    def _cands(self, params: Mapping[str, Any]) -> list[tuple[str, lc.FVec]]:
         sc = lc.scene_of(params)
-        exp = self._key(params)
         asked = sc.asked_lights
 
         def made(*mistakes: str) -> tuple[float, float, float]:
@@ -180,7 +211,7 @@ class DiffuseKind(Kind):
         elif len(sc.lights) > 1:
             cands.append((lc.ALL_LIGHTS_SUMMED, lc.summed(terms, range(len(terms)))))
             cands += [(lc.WRONG_LIGHT, t) for k, t in enumerate(terms) if k != sc.light - 1]
-        return lc.separated_misconceptions(exp, cands)
+        return cands
 
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
         """N (when n is not of length 1), then per asked light L_j, N·L_j and the diffuse
@@ -314,5 +345,5 @@ KIND = DiffuseKind(
     name="diffuse",
     title_de="Diffuse Reflexion einer Lichtquelle",
     title_en="Diffuse reflection of one light",
-    messages={code: lc.MESSAGES[code] for code in CODES},
+    messages={code: lc.MESSAGES[code] for code in (*CODES, *MORE_CODES)},
 )

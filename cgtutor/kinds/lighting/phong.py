@@ -91,6 +91,13 @@ STEP_CODES = (
     lc.HALFWAY_NOT_NORMALIZED,
     lc.NO_EXPONENT,
 )
+#: Named beyond the generators' separated mistakes (issue 21): they may coincide with others.
+MORE_CODES = (
+    lc.MISSING_DIFFUSE,
+    lc.EYE_NOT_NORMALIZED,
+    lc.SPECULAR_COLOR_FROM_DIFFUSE,
+    lc.AMBIENT_WITH_DIFFUSE_REFLECTANCE,
+)
 
 
 def _on_side(
@@ -166,7 +173,7 @@ class PhongKind(Kind):
             ):
                 return False
             exp = self.expected(p)
-            wrong = self.misconceptions(p)
+            wrong = self._mistakes(p)
             codes = {m.code for m in wrong}
             if any(lc.behind(sc)) and lc.NO_CLAMP not in codes:
                 return False
@@ -183,11 +190,50 @@ class PhongKind(Kind):
         return lc.expected_rgb(lc.total(lc.key_terms(sc)), sc.tolerance)
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
-        return self._key(params), tuple(self._mistakes(params))
+        exp = self._key(params)
+        kept = self._mistakes(params)
+        more = [*self._cands(params), *self._more(params)]  # the first near the key too
+        return exp, (*kept, *lc.more_misconceptions(exp, kept, more))
+
+    def _more(self, params: Mapping[str, Any]) -> list[tuple[str, lc.FVec]]:
+        """Mistakes named although their answer may equal another's (then the feedback says
+        that several mistakes give it): the diffuse term left out, Phong and Blinn-Phong
+        swapped, E not normalised (equal to "L not normalised" where the lengths agree),
+        R = 2(N·L)N + L, the exponent forgotten, H not normalised, L_d for L_s, r_d for r_a."""
+        sc = lc.scene_of(params)
+        t = lc.mistaken_terms(sc)
+
+        def made(mistake: str) -> lc.FVec:
+            return lc.total(lc.mistaken_terms(sc, [mistake]))
+
+        zero = (0.0, 0.0, 0.0)
+        no_diffuse = lc.Terms(t.ambient, (zero,) * len(sc.lights), t.specular)
+        swap = lc.BLINN_FOR_PHONG if sc.model is SpecularModel.PHONG else lc.PHONG_FOR_BLINN
+        out: list[tuple[str, lc.FVec]] = [
+            (lc.MISSING_DIFFUSE, lc.total(no_diffuse)),
+            (swap, made(swap)),
+            (lc.EYE_NOT_NORMALIZED, made(lc.EYE_NOT_NORMALIZED)),
+            (lc.NO_EXPONENT, made(lc.NO_EXPONENT)),
+            (lc.SPECULAR_COLOR_FROM_DIFFUSE, made(lc.SPECULAR_COLOR_FROM_DIFFUSE)),
+            (lc.AMBIENT_WITH_DIFFUSE_REFLECTANCE, made(lc.AMBIENT_WITH_DIFFUSE_REFLECTANCE)),
+        ]
+        if sc.model is SpecularModel.PHONG:
+            out.append((lc.REFLECT_PLUS, made(lc.REFLECT_PLUS)))
+        else:
+            out.append((lc.HALFWAY_NOT_NORMALIZED, made(lc.HALFWAY_NOT_NORMALIZED)))
+        return out
 
     def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The well-separated named mistakes (the generator judges its variants by them)."""
+        return lc.separated_misconceptions(self._key(params), self._cands(params))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes kept apart from each other and from the null answers (the
+        others may coincide with one of them: tests/test_kinds_meta.py)."""
+        return self._mistakes(params)
+
+    def _cands(self, params: Mapping[str, Any]) -> list[tuple[str, lc.FVec]]:
         sc = lc.scene_of(params)
-        exp = self._key(params)
         t = lc.mistaken_terms(sc)
 
         def made(mistake: str) -> lc.FVec:
@@ -213,7 +259,7 @@ class PhongKind(Kind):
             (lc.ROUNDED_EARLY, made(lc.ROUNDED_EARLY)),
             (lc.CLAMPED_TO_ONE, lc.clamped_to_one(lc.total(t))),
         ]  # fmt: skip
-        return lc.separated_misconceptions(exp, cands)
+        return cands
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         sc = lc.scene_of(params)
@@ -387,5 +433,5 @@ KIND = PhongKind(
     name="phong",
     title_de="Phong-Beleuchtungsmodell mit mehreren Lichtquellen",
     title_en="Phong illumination with several lights",
-    messages={code: lc.MESSAGES[code] for code in (*CODES, *STEP_CODES)},
+    messages={code: lc.MESSAGES[code] for code in (*CODES, *STEP_CODES, *MORE_CODES)},
 )

@@ -38,7 +38,8 @@ from cgtutor.kinds.base import (
     tr,
 )
 from cgtutor.kinds.lighting import _common as lc
-from cgtutor.math.lighting import SpecularModel
+from cgtutor.math.lighting import Backface, SpecularModel
+from cgtutor.records import replace
 
 FIELDS = lc.SceneFields(
     reflectance=("specular",),
@@ -78,6 +79,15 @@ STEP_CODES = (
     lc.COLOR_NOT_COMPONENTWISE,
     lc.ALL_LIGHTS_SUMMED,
     lc.WRONG_LIGHT,
+)
+#: Named beyond the generators' separated mistakes (issue 21): they may coincide with others.
+MORE_CODES = (
+    lc.EYE_NOT_NORMALIZED,
+    lc.EYE_REVERSED,
+    lc.EXPONENT_ON_COLOR,
+    lc.EXPONENT_AS_FACTOR,
+    lc.SPECULAR_COLOR_FROM_DIFFUSE,
+    lc.DIFFUSE_COSINE_IN_SPECULAR,
 )
 
 
@@ -127,7 +137,7 @@ class SpecularKind(Kind):
             exp = self.expected(p)
             if max(exp.values) < MIN_ANSWER:
                 return False
-            wrong = self.misconceptions(p)
+            wrong = self._mistakes(p)
             codes = {m.code for m in wrong}
             return CORE_CODES | {swap_code(sc.model)} <= codes and lc.well_separated(
                 exp, wrong, self.null_answers(p)
@@ -144,11 +154,50 @@ class SpecularKind(Kind):
         return lc.expected_rgb(lc.key_terms(sc).specular[sc.light - 1], sc.tolerance)
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
-        return self._key(params), tuple(self._mistakes(params))
+        exp = self._key(params)
+        kept = self._mistakes(params)
+        more = [*self._cands(params), *self._more(params)]  # the first near the key too
+        return exp, (*kept, *lc.more_misconceptions(exp, kept, more))
+
+    def _more(self, params: Mapping[str, Any]) -> list[tuple[str, lc.FVec]]:
+        """Mistakes named although their answer may equal another's or a null answer's (then
+        the feedback says that several mistakes give it): E not normalised (equal to "L not
+        normalised" where |l − x| = |e − x|), E or L reversed (no highlight, or another one
+        under Blinn-Phong), GLSL's reflect(L, N), the exponent on the colour or as a factor,
+        the diffuse colour or cosine in the highlight, the early rounding near the key."""
+        sc = lc.scene_of(params)
+        j = sc.light - 1
+
+        def made(*mistakes: str, scene: lc.Scene = sc) -> lc.FVec:
+            return lc.mistaken_terms(scene, mistakes).specular[j]
+
+        # a student who turns L around does not apply the back-face rule to it
+        turned = replace(sc, backface=Backface.SLIDES)
+        out = [
+            (lc.EYE_NOT_NORMALIZED, made(lc.EYE_NOT_NORMALIZED)),
+            (lc.EYE_REVERSED, made(lc.EYE_REVERSED)),
+            (lc.VECTOR_REVERSED, made(lc.VECTOR_REVERSED, scene=turned)),
+            (lc.EXPONENT_ON_COLOR, made(lc.EXPONENT_ON_COLOR)),
+            (lc.EXPONENT_AS_FACTOR, made(lc.EXPONENT_AS_FACTOR)),
+            (lc.SPECULAR_COLOR_FROM_DIFFUSE, made(lc.SPECULAR_COLOR_FROM_DIFFUSE)),
+            (lc.DIFFUSE_COSINE_IN_SPECULAR, made(lc.DIFFUSE_COSINE_IN_SPECULAR)),
+            (lc.ROUNDED_EARLY, made(lc.ROUNDED_EARLY)),
+        ]
+        if sc.model is SpecularModel.PHONG:
+            out.append((lc.GLSL_REFLECT_SIGN, made(lc.GLSL_REFLECT_SIGN)))
+        return out
 
     def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The well-separated named mistakes (the generator judges its variants by them)."""
+        return lc.separated_misconceptions(self._key(params), self._cands(params))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes kept apart from each other and from the null answers (the
+        others may coincide with one of them: tests/test_kinds_meta.py)."""
+        return self._mistakes(params)
+
+    def _cands(self, params: Mapping[str, Any]) -> list[tuple[str, lc.FVec]]:
         sc = lc.scene_of(params)
-        exp = self._key(params)
         j = sc.light - 1
 
         def made(*mistakes: str) -> tuple[float, float, float]:
@@ -171,7 +220,7 @@ class SpecularKind(Kind):
             (lc.ROUNDED_EARLY, made(lc.ROUNDED_EARLY)),
             (lc.CLAMPED_TO_ONE, lc.clamped_to_one(made())),
         ]
-        return lc.separated_misconceptions(exp, cands)
+        return cands
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         # All zeros is "no highlight": what a reflected vector of the wrong sign gives too
@@ -290,5 +339,5 @@ KIND = SpecularKind(
     name="specular",
     title_de="Spekulare Reflexion (Glanzlicht)",
     title_en="Specular reflection (highlight)",
-    messages={code: lc.MESSAGES[code] for code in (*CODES, *STEP_CODES)},
+    messages={code: lc.MESSAGES[code] for code in (*CODES, *STEP_CODES, *MORE_CODES)},
 )
