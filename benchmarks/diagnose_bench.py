@@ -66,12 +66,8 @@ class Tally:
     #: Variants where the model does not apply or its answer is the key's.
     skipped: int = 0
     #: A few examples of false and unnamed answers: (seed, text, code, candidates).
-    false_examples: list[tuple[int, str, str | None, tuple[str, ...]]] = field(
-        default_factory=list
-    )
-    none_examples: list[tuple[int, str, str | None, tuple[str, ...]]] = field(
-        default_factory=list
-    )
+    false_examples: list[tuple[int, str, str | None, tuple[str, ...]]] = field(default_factory=list)
+    none_examples: list[tuple[int, str, str | None, tuple[str, ...]]] = field(default_factory=list)
 
     def add(self, other: Tally) -> None:
         self.answers += other.answers
@@ -103,7 +99,7 @@ def _finite(values: Sequence[Any]) -> bool:
 
 
 def classify(result: Any, true_codes: frozenset[str]) -> str:
-    """"true", "false" or "none" for one checked mistaken answer (see the module docstring)."""
+    """ "true", "false" or "none" for one checked mistaken answer (see the module docstring)."""
     code = result.code
     cands = tuple(result.candidates)
     if code in true_codes or (len(cands) > 1 and any(c in true_codes for c in cands)):

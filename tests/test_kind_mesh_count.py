@@ -240,7 +240,9 @@ def test_generated_variants_ask_rather_than_tell():
         wrong = K.misconceptions(p)
         nulls = K.null_answers(p)
         assert len({m.code for m in wrong}) >= 3
-        assert distinct_misconceptions(exp, wrong, nulls), seed
+        # the mistakes the generator keeps apart are distinct (the others, issue 21, may
+        # coincide with one of them: then grading lists them all)
+        assert distinct_misconceptions(exp, K.kept_apart(p), nulls), seed
         assert [z.values for z in nulls] == [(0, 0, 0), (s, r, f)]
         for z in nulls:
             assert K.check(p, exp.text_for(z.values, "en"), "en").score == 0

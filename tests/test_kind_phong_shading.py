@@ -54,9 +54,14 @@ def test_diffuse_mistakes(diffuse):
     assert set(res.candidates) == {"normal-not-renormalized", "colors-interpolated"}
     assert res.score == 0 and not res.correct
     # the face normal (0,0,1) gives N·L = 0.8: r_d·0.8 = (0.64, 0.48, 0.16); the nearest
-    # corner a has the same normal, so both are named
+    # corner a has the same normal, and the pixel's corner (0, 0) is the corner a (weights
+    # (1, 0, 0)), so all three are named
     res = K.check(diffuse, "0.64 0.48 0.16", "en")
-    assert set(res.candidates) == {"face-normal", "nearest-vertex-normal"}
+    assert set(res.candidates) == {"face-normal", "nearest-vertex-normal", "pixel-corner"}
+    assert "several" in res.feedback
+    # L not normalised: |l| = 5, so 5·N·L = 161/√1462 ≈ 4.2105, times r_d
+    res = K.check(diffuse, "3.369 2.526 0.842", "en")
+    assert res.candidates == ("light-not-normalized",)
 
 
 def test_diffuse_steps_and_follow_through(diffuse):

@@ -230,8 +230,9 @@ def test_generated_variants_look_like_the_slides():
         wrong = K.misconceptions(p)
         codes = {m.code for m in wrong}
         assert len(codes) >= 3 and "viewport-pixels" in codes
-        # every mistake gives its own answer, none the all-zero one
-        assert distinct_misconceptions(exp, wrong, K.null_answers(p)), seed
+        # every mistake the generator keeps apart gives its own answer, none the all-zero one
+        # (the others, issue 21, may coincide: then the candidates list them all)
+        assert distinct_misconceptions(exp, K.kept_apart(p), K.null_answers(p)), seed
         assert K.check(p, "0 0 0", "en").score == 0
         if "top-left" in K.statement(p, "en").text:
             with_ties += 1

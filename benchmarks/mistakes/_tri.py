@@ -86,7 +86,8 @@ def covered(t: Sequence[P], w: int, h: int, *, offset: Fraction = HALF, ties: st
             ) -> int:  # fmt: skip
     """Sample points (i + offset, j + offset) inside the triangle; on an edge: ``top-left``
     (y up: an edge running downward, or a horizontal one running right, keeps its points),
-    ``y-down`` (the rule read in y-down terms: upward and leftward edges), ``all``, ``none``."""
+    ``y-down`` (the rule's words for y down taken literally with y up: the left edges and the
+    top ones, running leftward), ``all``, ``none``."""
     a, b, c = t
     if cross(a, b, c) < 0:
         a, b, c = a, c, b
@@ -111,7 +112,7 @@ def covered(t: Sequence[P], w: int, h: int, *, offset: Fraction = HALF, ties: st
                     break
                 keep = dy < 0 or (dy == 0 and dx > 0)
                 if ties == "y-down":
-                    keep = dy > 0 or (dy == 0 and dx < 0)
+                    keep = dy < 0 or (dy == 0 and dx < 0)
                 if not keep:
                     ok = False
                     break

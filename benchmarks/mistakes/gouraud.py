@@ -44,9 +44,9 @@ def Fraction_(x: Any) -> Any:
     return Fraction(str(x))
 
 
-def _phong(p: Mapping[str, Any], *, renorm: bool = True) -> tuple[Any, ...]:
+def _phong(p: Mapping[str, Any], *, renorm: bool = True, at: Any = None) -> tuple[Any, ...]:
     lt = Light(p)
-    n = blend(bary(tri(p), centre(p)), lt.normals)
+    n = blend(bary(tri(p), centre(p) if at is None else at), lt.normals)
     return lt.colour(n, renorm=renorm)
 
 
@@ -73,7 +73,8 @@ def _perm(p: Mapping[str, Any], order: tuple[int, int, int]) -> Values:
 @model("corner-for-centre", "the pixel corner (i, j) taken for its centre (i + ½, j + ½)",
        "pixel-corner")  # fmt: skip
 def corner_(p: Mapping[str, Any]) -> Values:
-    return _answer(p, _g(p, bary(tri(p), corner(p))))
+    g = _g(p, bary(tri(p), corner(p)))
+    return _answer(p, g, _phong(p, at=corner(p)) if "normals" in p else None)
 
 
 @model("weights-rotated", "each corner given the weight of the next one (the partial area "

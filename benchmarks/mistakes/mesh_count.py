@@ -21,8 +21,13 @@ KIND = "mesh-count"
 def _tv(p: Mapping[str, Any]) -> tuple[int, int, int, int, bool, int]:
     """T, V, slices, rings, shared, fragments per triangle of a generated UV sphere."""
     s, r = int(p["sphere"]["slices"]), int(p["sphere"]["rings"])
-    return 2 * s * (r - 1), s * (r - 1) + 2, s, r, bool(p.get("shared", True)), int(
-        p["fragments_per_triangle"]
+    return (
+        2 * s * (r - 1),
+        s * (r - 1) + 2,
+        s,
+        r,
+        bool(p.get("shared", True)),
+        int(p["fragments_per_triangle"]),
     )
 
 
@@ -114,13 +119,13 @@ def t_quads(p: Mapping[str, Any]) -> Values:
     return _key(T2, V, sh, f)
 
 
-@model("triangles-as-quads", "quads counted as one triangle each: s·(r − 1)",
+@model("triangles-as-quads", "every quad counted as one triangle: 2s + s(r − 2) = s·r",
        "triangles-as-quads")  # fmt: skip
 def t_half(p: Mapping[str, Any]) -> Values:
     if not _sphere(p):
         return None
     T, V, s, r, sh, f = _tv(p)
-    T2 = s * (r - 1)
+    T2 = s * r
     return _key(T2, V, sh, f)
 
 

@@ -131,14 +131,16 @@ def no_exp(p: Mapping[str, Any]) -> Values:
 def r_plus(p: Mapping[str, Any]) -> Values:
     if p["term"] != "specular":
         return None
-    return _answer(p, _lit(p, _n(p), plus=True))
+    g = blend(bary(tri(p), centre(p)), [_lit(p, n, plus=True) for n in Light(p).normals])
+    return _answer(p, _lit(p, _n(p), plus=True), g)
 
 
 @model("blinn-for-phong", "Blinn-Phong's (N·H)^m for the highlight", "blinn-for-phong")
 def blinn(p: Mapping[str, Any]) -> Values:
     if p["term"] != "specular":
         return None
-    return _answer(p, _lit(p, _n(p), blinn=True))
+    g = blend(bary(tri(p), centre(p)), [_lit(p, n, blinn=True) for n in Light(p).normals])
+    return _answer(p, _lit(p, _n(p), blinn=True), g)
 
 
 @model("phong-gouraud-swapped", "the two colours written in the other order",

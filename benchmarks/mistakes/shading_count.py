@@ -4,7 +4,8 @@ per covered pixel (kind ``shading-count``).
 Sources: teaching experience with the slides' question "how often per triangle?" and the
 rasterisation errors the graphics-education literature reports: the shading methods' rates
 confused, the bounding box or the viewport counted, the area taken for the count, the pixel
-corner (i, j) sampled instead of its centre, the top-left rule ignored or read in y-down terms.
+corner (i, j) sampled instead of its centre, the top-left rule ignored or taken literally in
+y-up coordinates.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from fractions import Fraction
 from typing import Any
 
 from benchmarks.mistakes import Model, Values, model
-from benchmarks.mistakes._tri import cross, covered, tri
+from benchmarks.mistakes._tri import covered, cross, tri
 
 KIND = "shading-count"
 
@@ -95,8 +96,9 @@ def ties_none(p: Mapping[str, Any]) -> Values:
     return (1, 3, _n(p, ties="none"))
 
 
-@model("top-left-y-down", "the top-left rule read with y down (top and left edges kept, in the "
-       "window's y-up terms the wrong ones)", "top-left-y-down")  # fmt: skip
+@model("top-left-literal", "the top-left rule taken literally in y-up window coordinates: "
+       "centres on top and left edges kept (the rule, stated for y down, keeps bottom and left)",
+       "top-edge-kept")  # fmt: skip
 def ties_down(p: Mapping[str, Any]) -> Values:
     return (1, 3, _n(p, ties="y-down"))
 

@@ -688,7 +688,7 @@ def grade_values(
         code = null_hits[0].code
         fb = kind.message(code, lang)
         if hits:
-            fb += " " + _also_mistakes(kind, [m.code for m in hits], lang)
+            fb += " " + _also_mistakes(kind, list(dict.fromkeys(m.code for m in hits)), lang)
         basis = tuple(Basis.GIVEN_AWAY.value if c else Basis.WRONG.value for c in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, code, comps, candidates, basis)
     part = exp.part_of()
@@ -708,10 +708,11 @@ def grade_values(
             for i in range(n)
         )
         score = credit_share(basis, given_away)
-        if len(hits) == 1:
-            fb = kind.message(hits[0].code, lang)
+        codes = list(dict.fromkeys(m.code for m in hits))  # one mistake may give it twice
+        if len(codes) == 1:
+            fb = kind.message(codes[0], lang)
         else:
-            fb = _several_mistakes(kind, [m.code for m in hits], lang)
+            fb = _several_mistakes(kind, codes, lang)
         verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
         return CheckResult(verdict, score, fb, hits[0].code, comps, candidates, basis)
     rough = _imprecise(exp, given, comps)

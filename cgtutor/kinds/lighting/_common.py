@@ -881,8 +881,12 @@ def more_misconceptions(
             for a, b in zip(v, exp.values, strict=True)
         ):
             continue  # written to the asked places it reads as the key
-        if any(k.code == code and _coincide(v, k.values, tol) for k in out):
-            continue
+        if any(
+            k.code == code
+            and all(tol.accepts_number(a, b) for a, b in zip(v, k.values, strict=True))
+            for k in out
+        ):
+            continue  # the same mistake's answer again
         out.append(Misconception(code, v))
     return out[len(kept) :]
 

@@ -344,6 +344,39 @@ def exact_kept(exp: Expected, cands: Sequence[tuple[str, Sequence[Number]]]) -> 
     return kept
 
 
+def more_kept(
+    exp: Expected,
+    kept: Sequence[Misconception],
+    cands: Sequence[tuple[str, Sequence[Number]]],
+) -> list[Misconception]:
+    """Named mistakes beyond the generators' well-separated ones (issue 21): each candidate
+    that the key's tolerance does not accept (nor its value written to the asked places) and
+    that no kept mistake of the same code gives already. They may coincide with another
+    mistake or a null answer: grading then lists every one as a candidate."""
+    tol = exp.tolerance
+    places = tol.canonical_places()
+    out = list(kept)
+    for code, vals in cands:
+        v = tuple(vals)
+        if len(v) != len(exp.values):
+            continue
+        if all(tol.accepts_number(a, b) for a, b in zip(v, exp.values, strict=True)):
+            continue
+        if places is not None and all(
+            tol.accepts_number(Fraction(round(Fraction(a), places)), b)
+            for a, b in zip(v, exp.values, strict=True)
+        ):
+            continue  # written to the asked places it reads as the key
+        if any(
+            k.code == code
+            and all(tol.accepts_number(a, b) for a, b in zip(v, k.values, strict=True))
+            for k in out
+        ):
+            continue  # the same mistake's answer again
+        out.append(Misconception(code, v))
+    return out[len(kept) :]
+
+
 def inside_pixels(tri: Sequence[Pair]) -> list[list[int]]:
     """The pixels [i, j] whose centre lies strictly inside the triangle (integer edge
     functions: every coordinate scaled by 2·D, D the common denominator)."""

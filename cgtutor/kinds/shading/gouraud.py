@@ -114,6 +114,7 @@ SEES_HIGHLIGHT = "gouraud-sees-highlight"
 VERTEX_SPECULAR_MISSING = "vertex-specular-missing"
 DIFFERENCE_REVERSED = "difference-reversed"
 NORMAL_NOT_RENORMALIZED = "normal-not-renormalized"
+PIXEL_CORNER = "pixel-corner"
 
 MESSAGES: dict[str, tuple[str, str]] = {
     SCANLINE_SWAPPED: (
@@ -185,6 +186,12 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "Eck-Normalen Länge 1 haben, ist ihre Mischung kürzer: N = n/|n|.",
         "For the Phong colour the interpolated normal was not normalised. Even when the vertex "
         "normals have length 1, their blend is shorter: N = n/|n|.",
+    ),
+    PIXEL_CORNER: (
+        "Gerechnet wurde an der Ecke (i, j) des Pixels statt an seinem Mittelpunkt: Die Farbe "
+        "eines Pixels gilt für den Mittelpunkt (i + ½, j + ½).",
+        "This was computed at the pixel's corner (i, j) instead of its centre: a pixel's "
+        "colour holds at its centre (i + ½, j + ½).",
     ),
 }
 
@@ -332,6 +339,30 @@ def _highlight_mistakes(s: Solved) -> list[tuple[str, Sequence[Number]]]:
     return out
 
 
+def _more(s: Solved) -> list[tuple[str, Sequence[Number]]]:
+    """Named mistakes beyond the generator's well-separated ones (issue 21); their answers
+    may coincide with another's or a null answer's (then grading lists every one): the
+    weights given to the wrong corners in any other order, the pixel corner (i, j) taken for
+    its centre, and, for the difference alone, the interpolated normals (a zero difference)."""
+    p = s.phong if s.highlight is not None else None
+    out: list[tuple[str, Sequence[Number]]] = []
+    for perm in ((1, 2, 0), (1, 0, 2), (0, 2, 1), (2, 1, 0)):
+        g = ip.combine([s.lam[perm[k]] for k in range(3)], s.colors)
+        out.append((WRONG_VERTICES, s.answer(g, p)))
+    i, j = s.x[0] - Fraction(1, 2), s.x[1] - Fraction(1, 2)
+    lam = ip.barycentric(s.tri[0], s.tri[1], s.tri[2], (i, j))
+    g = ip.combine(lam, s.colors)
+    if s.highlight is not None:
+        out.append(
+            (PIXEL_CORNER, s.answer(g, s.highlight.colour(ip.combine(lam, s.highlight.normals))))
+        )
+        if s.ask == "difference":
+            out.append((SEES_HIGHLIGHT, s.answer(s.phong, s.phong)))
+    else:
+        out.append((PIXEL_CORNER, g))
+    return out
+
+
 # -- validation ------------------------------------------------------------------------------
 
 
@@ -349,7 +380,7 @@ class GouraudKind(Kind):
             p = draw(rng)
             if p is None:
                 continue
-            exp, wrong = self.solve(p)
+            exp, wrong = self.solve(p)[0], self.kept_apart(p)
             raw = [m.code for m in wrong]
             core = {NEAREST_VERTEX, NOT_NORMALIZED}
             if not highlight:
@@ -446,7 +477,17 @@ class GouraudKind(Kind):
         s = solved(params)
         exp = s.expected()
         cands = _highlight_mistakes(s) if s.highlight is not None else _plain_mistakes(s)
-        return exp, tuple(sh.exact_kept(exp, cands))
+        kept = sh.exact_kept(exp, cands)
+        # the separated candidates again: near the key too they are named, not "imprecise"
+        return exp, (*kept, *sh.more_kept(exp, kept, [*cands, *_more(s)]))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart (the others may coincide with one of
+        them or a null answer: then grading lists every one)."""
+        s = solved(params)
+        exp = s.expected()
+        cands = _highlight_mistakes(s) if s.highlight is not None else _plain_mistakes(s)
+        return sh.exact_kept(exp, cands)
 
     # -- steps --------------------------------------------------------------------------------
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
@@ -484,7 +525,7 @@ class GouraudKind(Kind):
             return tuple(v) if v is not None and len(v) == len(right) else tuple(right)
 
         exp = s.expected()
-        wrong = dict((m.code, m.values) for m in self.misconceptions(params))
+        wrong = dict((m.code, m.values) for m in self.kept_apart(params))
         if s.highlight is None and s.method == "scanline":
             scan = s.scan
             assert scan is not None

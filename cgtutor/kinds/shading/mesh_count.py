@@ -59,7 +59,7 @@ from cgtutor.math.shading import (
     mesh_evaluations,
     uv_sphere,
 )
-from cgtutor.records import Record
+from cgtutor.records import Record, replace
 
 #: The slides' spheres (docs/conventions.md §2) have 256, 1024 and 16384 triangles; the UV
 #: spheres with these counts (slices = 2·(rings − 1)) are among the generated ones.
@@ -205,6 +205,36 @@ def _misconceptions(m: _Mesh) -> list[Misconception]:
     return [mis for mis in out if mis.values != exp]
 
 
+def _more(m: _Mesh) -> list[Misconception]:
+    """Named mistakes beyond the generator's distinct ones (issue 21); their answers may
+    coincide with another mistake's (then grading lists both): flat counted at the corners,
+    flat and Gouraud swapped, the fragments counted per vertex, and for a UV sphere its
+    vertices without the poles or with a pole per slice, its triangles with the polar fans
+    counted as quads or every quad as one triangle."""
+    flat, gouraud, phong = _counts(m)
+    out = [
+        Misconception("flat-per-vertex", _f(GOURAUD_EVALUATIONS_PER_TRIANGLE * flat, gouraud,
+                                            phong)),
+        Misconception("swapped-gouraud-flat", _f(gouraud, flat, phong)),
+    ]  # fmt: skip
+    if m.per_triangle is not None:
+        out.append(
+            Misconception(
+                "phong-fragments-per-vertex", _f(flat, gouraud, m.per_triangle * m.vertices)
+            )
+        )
+    s, r = m.slices, m.rings
+    if s is not None and r is not None:
+        if m.shared:
+            out.append(Misconception("vertices-poles-forgotten", _f(flat, s * (r - 1), phong)))
+            out.append(Misconception("vertices-poles-per-slice", _f(flat, s * (r + 1), phong)))
+        for code, t in (("triangles-caps-as-quads", 2 * s * r), ("triangles-as-quads", s * r)):
+            wrong = replace(m, triangles=t, pixels=_pixels(m, t))
+            out.append(Misconception(code, _f(*_counts(wrong))))
+    exp = _f(flat, gouraud, phong)
+    return [mis for mis in out if mis.values != exp]
+
+
 class MeshCountKind(Kind):
     """Lighting evaluations for a whole mesh: flat, Gouraud, Phong shading."""
 
@@ -226,7 +256,7 @@ class MeshCountKind(Kind):
             exp = self.expected(params)
             if set(exp.values) & set(_inputs(params)):
                 continue
-            if distinct_misconceptions(exp, self.misconceptions(params), self.null_answers(params)):
+            if distinct_misconceptions(exp, self.kept_apart(params), self.null_answers(params)):
                 return params
         return {"sphere": {"slices": 16, "rings": 9}, "shared": True,
                 "fragments_per_triangle": 40}  # fmt: skip
@@ -326,6 +356,13 @@ class MeshCountKind(Kind):
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        m = _mesh(params)
+        core = _misconceptions(m)
+        return [*core, *(x for x in _more(m) if x not in core)]
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart (the others may coincide with one of
+        them or a null answer: then grading lists every one)."""
         return _misconceptions(_mesh(params))
 
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
@@ -634,6 +671,48 @@ KIND = MeshCountKind(
             "Fragmente aller Dreiecke zusammen.",
             "The fragments per triangle are an average: for the whole mesh the fragments of all "
             "triangles count together.",
+        ),
+        "flat-per-vertex": (
+            "Flat Shading wertet einmal pro Dreieck aus, nicht an jeder Ecke: das ganze Dreieck "
+            "erhält eine Farbe.",
+            "Flat shading evaluates once per triangle, not at every corner: the whole triangle "
+            "gets one colour.",
+        ),
+        "swapped-gouraud-flat": (
+            "Flat und Gouraud sind vertauscht: Flat Shading wertet einmal pro Dreieck aus, "
+            "Gouraud-Shading an den Eckpunkten.",
+            "Flat and Gouraud are swapped: flat shading evaluates once per triangle, Gouraud "
+            "shading at the vertices.",
+        ),
+        "phong-fragments-per-vertex": (
+            "Die Fragmente gehören zu den Dreiecken, nicht zu den Eckpunkten: Phong-Shading "
+            "wertet für jedes Fragment jedes Dreiecks aus.",
+            "The fragments belong to the triangles, not to the vertices: Phong shading "
+            "evaluates for every fragment of every triangle.",
+        ),
+        "vertices-poles-forgotten": (
+            "Zu den r − 1 Breitenkreisen mit je s Punkten kommen die zwei Pole als eigene "
+            "Eckpunkte hinzu.",
+            "The two poles are vertices of their own, besides the r − 1 circles of latitude "
+            "with s points each.",
+        ),
+        "vertices-poles-per-slice": (
+            "Jeder Pol ist ein einziger Eckpunkt, den alle s Dreiecke seiner Kappe teilen; er "
+            "zählt nicht einmal pro Längenkreis.",
+            "Each pole is a single vertex shared by all s triangles of its cap; it does not "
+            "count once per slice.",
+        ),
+        "triangles-caps-as-quads": (
+            "Die zwei Polkappen bestehen aus je s Dreiecken (Fächer), nicht aus Vierecken: eine "
+            "UV-Kugel hat 2·s·(r − 1) Dreiecke.",
+            "The two polar caps are fans of s triangles each, not quads: a UV sphere has "
+            "2·s·(r − 1) triangles.",
+        ),
+        "triangles-as-quads": (
+            "Jedes Viereck zwischen zwei Breitenkreisen besteht aus zwei Dreiecken; gezählt "
+            "werden Dreiecke, nicht Vierecke.",
+            "Every quad between two circles of latitude is two triangles; count triangles, not "
+            "quads.",
         ),
         "vertices-formula": (
             "Eine UV-Kugel hat r − 1 Breitenkreise mit je s Punkten und zusätzlich die zwei Pole, "

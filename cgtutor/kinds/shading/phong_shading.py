@@ -31,6 +31,7 @@ Parameters::
 
 from __future__ import annotations
 
+import math
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
@@ -124,6 +125,11 @@ NOT_NORMALIZED = "weights-not-normalized"
 NO_EXPONENT = sh.NO_EXPONENT
 SWAPPED = "phong-gouraud-swapped"
 GOURAUD_LIKE_PHONG = "gouraud-interpolates-normals"
+PIXEL_CORNER = "pixel-corner"
+AVERAGE_NORMAL = "average-of-normals"
+LIGHT_NOT_NORMALIZED = "light-not-normalized"
+REFLECT_PLUS = "reflect-plus"
+BLINN_FOR_PHONG = "blinn-for-phong"
 
 MESSAGES: dict[str, tuple[str, str]] = {
     NOT_RENORMALIZED: (
@@ -174,6 +180,32 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "interpoliert deren Farben, darum unterscheidet es sich von Phong Shading.",
         "Gouraud shading does not interpolate normals: it lights the three corners only and "
         "interpolates their colours, which is why it differs from Phong shading.",
+    ),
+    PIXEL_CORNER: (
+        "Gerechnet wurde an der Ecke (i, j) des Pixels statt an seinem Mittelpunkt: Die "
+        "Gewichte gehören zum Mittelpunkt (i + ½, j + ½).",
+        "This was computed at the pixel's corner (i, j) instead of its centre: the weights "
+        "belong to the centre (i + ½, j + ½).",
+    ),
+    AVERAGE_NORMAL: (
+        "Das ist der Mittelwert der drei Normalen; er gilt nur im Schwerpunkt. Die Gewichte "
+        "hängen von der Lage des Pixels im Dreieck ab.",
+        "This is the mean of the three normals, which holds only at the centroid. The weights "
+        "depend on where the pixel lies in the triangle.",
+    ),
+    LIGHT_NOT_NORMALIZED: (
+        "Die Richtung zur Lichtquelle wurde nicht normiert. Auch L muss die Länge 1 haben: "
+        "L = l/|l|.",
+        "The direction to the light was not normalised. L must have length 1 as well: L = l/|l|.",
+    ),
+    REFLECT_PLUS: (
+        "Die ideal reflektierte Lichtrichtung wurde mit dem falschen Vorzeichen gebildet. "
+        "Richtig ist R = 2(N·L)N − L.",
+        "The reflected vector has the wrong sign. It is R = 2(N·L)N − L.",
+    ),
+    BLINN_FOR_PHONG: (
+        "Hier ist das Phong-Modell mit (R·E)^m gefragt, nicht Blinn-Phong mit der Halbrichtung H.",
+        "This asks for Phong's (R·E)^m, not Blinn-Phong's half vector H.",
     ),
 }
 
@@ -272,6 +304,59 @@ def _mistakes(s: Solved) -> list[tuple[str, Sequence[Number]]]:
     return out
 
 
+def _lit_as(s: Solved, n: Sequence[Number], how: str) -> tuple[float, ...]:
+    """The asked term with the normal n (renormalised) lit with a mistake ``how``:
+    ``l-raw`` (L = l, not normalised), ``plus`` (R = 2(N·L)N + L), ``blinn`` ((N·H)^m)."""
+    N = [float(c) for c in ip.unit([Fraction(c) for c in n])]
+    lt = s.light
+    lf = [float(c) for c in lt.l]
+    ln = math.sqrt(sum(c * c for c in lf))
+    L = lf if how == "l-raw" else [c / ln for c in lf]
+    nl = sum(a * b for a, b in zip(N, L, strict=True))
+    if s.term == "diffuse":
+        return tuple(max(nl, 0.0) * float(k) for k in lt.kd)
+    E = [float(c) for c in ip.unit(list(lt.eye))]
+    if nl <= 0:
+        return (0.0, 0.0, 0.0)
+    if how == "blinn":
+        h = [a + b for a, b in zip(L, E, strict=True)]
+        hn = math.sqrt(sum(c * c for c in h))
+        cos = sum(a * b / hn for a, b in zip(N, h, strict=True))
+    else:
+        sign = 1.0 if how == "plus" else -1.0
+        R = [2 * nl * a + sign * b for a, b in zip(N, L, strict=True)]
+        cos = sum(a * b for a, b in zip(R, E, strict=True))
+    f = 0.0 if cos <= 0 else cos**lt.m
+    return tuple(f * float(k) for k in lt.ks)
+
+
+def _more(s: Solved) -> list[tuple[str, Sequence[Number]]]:
+    """Named mistakes beyond the generator's well-separated ones (issue 21); their answers
+    may coincide with another's or a null answer's (then grading lists every one): the
+    weights given to the wrong corners in any other order or not divided by the whole (which
+    the renormalisation hides at the pixel, not at the corners), the pixel corner (i, j) taken for
+    its centre, the normals averaged, L not normalised, R = 2(N·L)N + L, Blinn-Phong's
+    highlight; each made at the pixel and, for the comparison, at the corners too."""
+    out: list[tuple[str, Sequence[Number]]] = []
+
+    def weighted(w: Sequence[Number]) -> tuple[Number, ...]:
+        n = ip.combine(w, s.normals)
+        return s.answer(s.lit(n), ip.combine(w, s.vertex))
+
+    for perm in ((2, 0, 1), (1, 2, 0), (1, 0, 2), (0, 2, 1), (2, 1, 0)):
+        out.append((WRONG_VERTICES, weighted([s.lam[perm[k]] for k in range(3)])))
+    out.append((NOT_NORMALIZED, weighted([abs(a) for a in s.areas[1:]])))
+    corner = (s.x[0] - Fraction(1, 2), s.x[1] - Fraction(1, 2))
+    out.append((PIXEL_CORNER, weighted(ip.barycentric(s.tri[0], s.tri[1], s.tri[2], corner))))
+    out.append((AVERAGE_NORMAL, weighted([Fraction(1, 3)] * 3)))
+    hows = [(LIGHT_NOT_NORMALIZED, "l-raw")] if s.term == "diffuse" else [
+        (REFLECT_PLUS, "plus"), (BLINN_FOR_PHONG, "blinn")]  # fmt: skip
+    for code, how in hows:
+        g = ip.combine(s.lam, [_lit_as(s, nk, how) for nk in s.normals])
+        out.append((code, s.answer(_lit_as(s, s.n, how), g)))
+    return out
+
+
 def _unit_float_text(v: Sequence[Number], lang: str) -> str:
     return point_text(v, lang, sh.EXPLAIN_PLACES)
 
@@ -288,7 +373,7 @@ class PhongShadingKind(Kind):
             p = _draw(rng)
             if p is None:
                 continue
-            exp, wrong = self.solve(p)
+            exp, wrong = self.solve(p)[0], self.kept_apart(p)
             codes = {m.code for m in wrong}
             if not {NOT_RENORMALIZED, COLORS_INTERPOLATED, FACE_NORMAL_USED} <= codes:
                 continue
@@ -382,7 +467,22 @@ class PhongShadingKind(Kind):
             for m in sh.exact_kept(exp, _mistakes(s))
             if not any(sh.coincide(m.values, z.values, exp.tolerance) for z in nulls)
         ]  # a mistake that gives a null answer (no highlight at all) is left to that answer
-        return exp, tuple(kept)
+        # ... among the generator's mistakes; named beyond them (the separated ones again, so
+        # that near the key or at a null answer they are named too; issue 21)
+        more = sh.more_kept(exp, kept, [*_mistakes(s), *_more(s)])
+        return exp, (*kept, *more)
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart (the others may coincide with one of
+        them or a null answer: then grading lists every one)."""
+        s = solved(params)
+        exp = s.expected()
+        nulls = self.null_answers(params, exp)
+        return [
+            m
+            for m in sh.exact_kept(exp, _mistakes(s))
+            if not any(sh.coincide(m.values, z.values, exp.tolerance) for z in nulls)
+        ]
 
     def null_answers(
         self, params: Mapping[str, Any], exp: Expected | None = None
@@ -490,7 +590,7 @@ class PhongShadingKind(Kind):
         g_want = ip.combine(lam_g, s.vertex)
         exp = s.expected()
         want = s.answer(p_want, g_want)
-        ms = [(m.code, m.values) for m in self.misconceptions(params)]
+        ms = [(m.code, m.values) for m in self.kept_apart(params)]
         if s.ask == "compare":
             ms.append((SWAPPED, s.answer(g_want, p_want)))
         step(

@@ -200,7 +200,7 @@ class ShadingCountKind(Kind):
             if want_ties and not any(cov.mask[j, i] for i, j in ties):
                 continue  # the tie rule must decide at least one pixel in its favour
             exp = self.expected(params)
-            wrong = self.misconceptions(params)
+            wrong = _misconceptions(params)
             if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
                 continue
             return params
@@ -262,6 +262,12 @@ class ShadingCountKind(Kind):
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        core = _misconceptions(params)
+        return [*core, *_more(params, self.expected(params), core)]
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart (the others may coincide with one of
+        them or a null answer: then grading lists every one)."""
         return _misconceptions(params)
 
     # -- the general answer ("1 3 Pixel") -------------------------------------------------
@@ -664,6 +670,56 @@ def _misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     return out
 
 
+def _tie_count(pts: Sequence[Point], width: int, height: int, keep: Any) -> int:
+    """The centres on an edge that a tie rule keeps: ``keep(dx, dy)`` of every
+    counter-clockwise edge (y up) the centre lies on."""
+    order = _ccw_order(pts)
+    ccw = [pts[k] for k in order]
+    n = 0
+    for i, j in _ties(pts, width, height):
+        c = (i + HALF, j + HALF)
+        on = [
+            (ccw[(k + 1) % 3][0] - ccw[k][0], ccw[(k + 1) % 3][1] - ccw[k][1])
+            for k in range(3)
+            if _cross(ccw[k], ccw[(k + 1) % 3], c) == 0
+        ]
+        n += all(keep(dx, dy) for dx, dy in on)
+    return n
+
+
+def _more(
+    params: Mapping[str, Any], exp: Expected, core: Sequence[Misconception]
+) -> list[Misconception]:
+    """Named mistakes beyond the generator's distinct ones (issue 21); their answers may
+    coincide with another mistake's (then grading lists both): flat counted at the vertices,
+    Gouraud per pixel, the pixel corner (i, j) tested instead of its centre, the top-left rule
+    taken literally in window coordinates (y up: top and left edges kept, where it keeps the
+    bottom and left ones)."""
+    w, h = params["viewport"]
+    pts = _points(params)
+    cov = coverage(pts, w, h)
+    flat = Fraction(FLAT_EVALUATIONS_PER_TRIANGLE)
+    gouraud = Fraction(GOURAUD_EVALUATIONS_PER_TRIANGLE)
+    n = Fraction(cov.count)
+    shifted = [(x + HALF, y + HALF) for x, y in pts]  # centres of the shifted = corners
+    corners = Fraction(coverage(shifted, w, h).count)
+    ties = _ties(pts, w, h)
+    kept = sum(1 for i, j in ties if cov.mask[j, i])
+    top = _tie_count(pts, w, h, lambda dx, dy: dy < 0 or (dy == 0 and dx < 0))
+    cands = [
+        Misconception("flat-per-vertex", (gouraud, gouraud, n)),
+        Misconception("gouraud-per-pixel", (flat, n, n)),
+        Misconception("corner-sampled", (flat, gouraud, corners)),
+        Misconception("top-edge-kept", (flat, gouraud, n - kept + top)),
+    ]
+    return [
+        m
+        for m in cands
+        if m.values != exp.values and not any(o.code == m.code and o.values == m.values
+                                              for o in core)
+    ]  # fmt: skip
+
+
 def is_general(text: str) -> bool:
     """Whether ``text`` ends in the slides' general answer for Phong shading (a word, not a
     number: ``1 3 Pixel``); ``1 3 12 Pixel`` is not (the word is the count's unit)."""
@@ -771,6 +827,32 @@ KIND = ShadingCountKind(
             "auf einer linken oder unteren Kante (sonst zählten zwei Nachbardreiecke ihn doppelt).",
             "A centre exactly on an edge does not always count: by the top-left rule only on a "
             "left or bottom edge (else two neighbouring triangles would both count it).",
+        ),
+        "flat-per-vertex": (
+            "Flat Shading wertet das Beleuchtungsmodell einmal pro Dreieck aus, nicht an jeder "
+            "Ecke: das ganze Dreieck erhält eine Farbe.",
+            "Flat shading evaluates the lighting model once per triangle, not at every vertex: "
+            "the whole triangle gets one colour.",
+        ),
+        "gouraud-per-pixel": (
+            "Gouraud-Shading wertet das Beleuchtungsmodell nur an den drei Ecken aus; an den "
+            "Pixeln werden die Farben nur interpoliert, nicht neu berechnet.",
+            "Gouraud shading evaluates the lighting model at the three vertices only; at the "
+            "pixels the colours are only interpolated, not computed anew.",
+        ),
+        "corner-sampled": (
+            "Getestet wurde die Ecke (i, j) des Pixels statt seines Mittelpunkts. Ein Pixel "
+            "gilt als bedeckt, wenn sein Mittelpunkt (i + ½, j + ½) im Dreieck liegt.",
+            "The pixel's corner (i, j) was tested instead of its centre. A pixel is covered "
+            "when its centre (i + ½, j + ½) lies inside the triangle.",
+        ),
+        "top-edge-kept": (
+            "Auf einer waagrechten Kante zählt ein Mittelpunkt nur, wenn es die untere Kante "
+            "ist: Die Top-Left-Regel ist für eine nach unten zeigende y-Achse formuliert; in "
+            "Fensterkoordinaten (y nach oben) behält sie linke und untere Kanten.",
+            "On a horizontal edge a centre counts only when it is the bottom edge: the top-left "
+            "rule is stated for y pointing down; in window coordinates (y up) it keeps left and "
+            "bottom edges.",
         ),
         "ties-excluded": (
             "Ein Mittelpunkt genau auf einer linken oder unteren Kante gehört nach der "
