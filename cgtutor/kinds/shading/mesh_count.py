@@ -673,7 +673,7 @@ KIND = MeshCountKind(
             "triangles count together.",
         ),
         "flat-per-vertex": (
-            "Flat Shading wertet einmal pro Dreieck aus, nicht an jeder Ecke: das ganze Dreieck "
+            "Flat Shading wertet einmal pro Dreieck aus, nicht an jeder Ecke: Das ganze Dreieck "
             "erhält eine Farbe.",
             "Flat shading evaluates once per triangle, not at every corner: the whole triangle "
             "gets one colour.",

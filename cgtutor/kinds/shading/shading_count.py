@@ -830,7 +830,7 @@ KIND = ShadingCountKind(
         ),
         "flat-per-vertex": (
             "Flat Shading wertet das Beleuchtungsmodell einmal pro Dreieck aus, nicht an jeder "
-            "Ecke: das ganze Dreieck erhält eine Farbe.",
+            "Ecke: Das ganze Dreieck erhält eine Farbe.",
             "Flat shading evaluates the lighting model once per triangle, not at every vertex: "
             "the whole triangle gets one colour.",
         ),
