@@ -236,7 +236,7 @@ def test_generated_choices_have_four_distinct_pictures():
     for seed in range(60):
         p = generate("texture-mapping", seed).params
         if p["question"] != "choice":
-            wrong = KIND.misconceptions(p)
+            wrong = KIND.kept_apart(p)  # the finer mistakes may coincide with these
             assert len(wrong) >= 3
             assert distinct_misconceptions(KIND.expected(p), wrong, KIND.null_answers(p))
             assert "red" not in {c for row in p["texture"] for c in row}
