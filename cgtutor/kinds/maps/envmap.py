@@ -1008,13 +1008,13 @@ KIND = EnvmapKind(
             "The + ½ is missing: s and t lie in [0, 1], R_x/m and R_y/m in [−½, ½].",
         ),
         "reflect-plus-e": (
-            "In R = 2(N·E)N − E wird E abgezogen, nicht addiert: mit + E ist R nicht E an der "
+            "In R = 2(N·E)N − E wird E abgezogen, nicht addiert: Mit + E ist R nicht E an der "
             "Normalen gespiegelt, sondern liegt auf der Seite von E und ist länger als 1.",
             "In R = 2(N·E)N − E, E is subtracted, not added: with + E, R is not E mirrored "
             "about the normal but lies on E's side and is longer than 1.",
         ),
         "face-sign": (
-            "Die Seite hat das falsche Vorzeichen: sie folgt dem Vorzeichen der Hauptachse von "
+            "Die Seite hat das falsche Vorzeichen: Sie folgt dem Vorzeichen der Hauptachse von "
             "R (ein negatives R_x liest die Seite −X).",
             "The face has the wrong sign: it follows the sign of R's major axis (a negative "
             "R_x reads the face −X).",

@@ -724,7 +724,7 @@ KIND = BilinearKind(
             "grows), 1 − α to i0; likewise β to j1.",
         ),
         "rows-from-top": (
-            "Die Zeilen der Textur wurden von oben gezählt: in der Tabelle steht Zeile j = 0 "
+            "Die Zeilen der Textur wurden von oben gezählt: In der Tabelle steht Zeile j = 0 "
             "unten (bei t = 0), die oberste Zeile ist j = H − 1.",
             "The texture's rows were counted from the top: in the table row j = 0 is at the "
             "bottom (at t = 0), the top row is j = H − 1.",
@@ -737,7 +737,7 @@ KIND = BilinearKind(
         ),
         "clamp-for-repeat": (
             "Die Indizes wurden am Rand festgehalten (GL_CLAMP_TO_EDGE); bei GL_REPEAT wird "
-            "modulo der Größe weitergezählt: der Nachbar des letzten Texels ist Texel 0.",
+            "modulo der Größe weitergezählt: Der Nachbar des letzten Texels ist Texel 0.",
             "The indices were held at the edge (GL_CLAMP_TO_EDGE); under GL_REPEAT they count "
             "on modulo the size: the neighbour of the last texel is texel 0.",
         ),

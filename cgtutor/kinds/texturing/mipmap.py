@@ -1121,12 +1121,12 @@ KIND = MipmapKind(
             "four texels of the previous level's 2×2 block.",
         ),
         "v-flipped": (
-            "Die Zeilen jeder Stufe stehen in umgekehrter Reihenfolge: gefragt ist wie in der "
+            "Die Zeilen jeder Stufe stehen in umgekehrter Reihenfolge: Gefragt ist wie in der "
             "Abbildung die oberste Zeile zuerst.",
             "Each level's rows are in reverse order: as in the figure, the top row comes first.",
         ),
         "levels-reversed": (
-            "Die Stufen stehen in umgekehrter Reihenfolge: gefragt ist Stufe für Stufe mit "
+            "Die Stufen stehen in umgekehrter Reihenfolge: Gefragt ist Stufe für Stufe mit "
             "steigender Nummer, die feinste (größte) zuerst.",
             "The levels are in reverse order: the answer goes level by level in rising number, "
             "the finest (largest) first.",

@@ -546,7 +546,7 @@ KIND = TexcoordKind(
             "the texture coordinates come from the barycentric weights and the corners' uv.",
         ),
         "uv-averaged": (
-            "Das ist der Mittelwert der drei uv-Werte der Ecken (der Schwerpunkt): die Lage "
+            "Das ist der Mittelwert der drei uv-Werte der Ecken (der Schwerpunkt): Die Lage "
             "von x geht so nicht ein. Gewichten Sie jede Ecke mit ihrer baryzentrischen "
             "Koordinate λ_a, λ_b, λ_c.",
             "This is the mean of the three corners' uv (the centroid's): where x lies does "
@@ -559,9 +559,9 @@ KIND = TexcoordKind(
             "terms, even where a weight is small.",
         ),
         "weights-halved": (
-            "Die Gewichte sind halb so groß, wie sie sein müssen: Teilflächen und "
-            "Gesamtfläche A(a, b, c) mit demselben Faktor ½ rechnen (oder beide ohne), die "
-            "Gewichte ergeben zusammen 1.",
+            "Die Gewichte sind halb so groß, wie sie sein müssen. Rechnen Sie Teilflächen und "
+            "Gesamtfläche A(a, b, c) mit demselben Faktor ½ (oder beide ohne); die Gewichte "
+            "ergeben zusammen 1.",
             "The weights are half as large as they must be: take the partial areas and the "
             "total area A(a, b, c) with the same factor ½ (or both without); the weights add "
             "up to 1.",

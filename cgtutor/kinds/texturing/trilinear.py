@@ -224,8 +224,7 @@ def _finer_mistakes(p: _P) -> list[Misconception]:
         ))  # fmt: skip
     out.append(Misconception("box-divided-by-2", _answer(_variant(p, halved), p.lam)))
     if p.mode is Wrap.REPEAT:
-        clamped = _P.__new__(_P)
-        clamped.__dict__.update(vars(p))
+        clamped = _variant(p, p.levels)
         clamped.mode = Wrap.CLAMP_TO_EDGE
         out.append(Misconception("clamp-for-repeat", _answer(clamped, p.lam)))
     return out
@@ -613,13 +612,13 @@ KIND = TrilinearKind(
             "f = λ − ⌊λ⌋, which lies between 0 and 1.",
         ),
         "rows-from-top": (
-            "Die Zeilen der Textur wurden von oben gezählt: in der Tabelle steht Zeile j = 0 "
+            "Die Zeilen der Textur wurden von oben gezählt: In der Tabelle steht Zeile j = 0 "
             "unten (bei t = 0), die oberste Zeile ist j = n − 1.",
             "The texture's rows were counted from the top: in the table row j = 0 is at the "
             "bottom (at t = 0), the top row is j = n − 1.",
         ),
         "box-divided-by-2": (
-            "Die Mip-Map-Stufen wurden mit ÷ 2 statt ÷ 4 gebildet: der 2×2-Boxfilter mittelt "
+            "Die Mip-Map-Stufen wurden mit ÷ 2 statt ÷ 4 gebildet: Der 2×2-Boxfilter mittelt "
             "vier Texel, C_d[i,j] = ¼ (… vier Texel der Stufe d − 1 …).",
             "The mip levels were built with ÷ 2 instead of ÷ 4: the 2×2 box filter averages "
             "four texels, C_d[i,j] = ¼ (… four texels of level d − 1 …).",

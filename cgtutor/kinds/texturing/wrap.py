@@ -790,7 +790,7 @@ KIND = WrapKind(
         ),
         "clamp-to-width": (
             "Bei GL_CLAMP_TO_EDGE ergibt s = 1 (oder mehr) mit ⌊s·w⌋ den Index w, den es nicht "
-            "gibt: der Index wird auf 0 … w − 1 begrenzt, das letzte Texel ist w − 1.",
+            "gibt: Der Index wird auf 0 … w − 1 begrenzt, das letzte Texel ist w − 1.",
             "Under GL_CLAMP_TO_EDGE, s = 1 (or more) with ⌊s·w⌋ gives the index w, which does "
             "not exist: the index is clamped to 0 … w − 1, the last texel is w − 1.",
         ),
