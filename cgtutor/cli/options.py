@@ -7,8 +7,6 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from cgtutor.errors import CgtutorError
-
 if TYPE_CHECKING:
     from pathlib import Path
 
@@ -19,17 +17,28 @@ EXIT_CORRECT, EXIT_INCORRECT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 #: The languages of statements, feedback and sheets (German is the lecture's, and the default).
 LANG_CHOICES = ("de", "en")
 LANG_HELP = "Language of statements and feedback (default: the sheet's, else German)."
+#: The help of ``--lang`` where it applies to the frame alone (the group, bench).
+FRAME_LANG_HELP = "Language of everything cgtutor prints (default: CGTUTOR_LANG, else German)."
 
 
 def lang_option(
     help: str = LANG_HELP, *, default: str | None = None, show_default: bool = False
 ) -> Callable[[Any], Any]:
-    """The ``--lang`` option (each command says what the language applies to)."""
+    """The ``--lang`` option (each command says what the language applies to). Not given,
+    it takes the language asked for elsewhere: ``cgtutor --lang en …`` or CGTUTOR_LANG
+    (:func:`cgtutor.cli.i18n.asked`), else ``default``."""
+
+    def fallback(ctx: click.Context, param: click.Parameter, value: str | None) -> str | None:
+        from cgtutor.cli import i18n
+
+        return value or i18n.asked() or default
+
     return click.option(
         "--lang",
         type=click.Choice(list(LANG_CHOICES)),
-        default=default,
-        show_default=show_default,
+        default=None,
+        show_default=repr(default) if show_default else False,
+        callback=fallback,
         help=help,
     )
 
@@ -39,10 +48,14 @@ def force_option(help: str = "Overwrite an existing output file.") -> Callable[[
     return click.option("--force", is_flag=True, help=help)
 
 
-def refuse_existing(path: Path, force: bool) -> None:
-    """Refuse to replace ``path`` unless ``--force`` was given (one message for every command)."""
-    if path.exists() and not force:
-        raise CgtutorError(f"{path} exists; use --force to overwrite it.")
+def refuse_existing(path: Path | str, force: bool, *, make_parents: bool = True) -> None:
+    """Check an output path before any work (one rule and one message for every command,
+    :func:`cgtutor.fsutil.check_output`): an existing file is replaced only with ``--force``;
+    a character device or named pipe is written to in place; a folder, a socket or a block
+    device is refused; without ``make_parents`` a missing folder too."""
+    from cgtutor.fsutil import check_output
+
+    check_output(path, overwrite=force, make_parents=make_parents)
 
 
 SECRET_HELP = "The sheet's course secret (default: cgtutor-secret next to the sheet or above it)."

@@ -15,11 +15,13 @@ GL_CLAMP_TO_BORDER an index outside the texture is the border colour. Everything
 
 Parameters (JSON/TOML form, as :meth:`BilinearKind.validate` returns them)::
 
-    texture = [[10, 200], [90, 40]]   # H rows of W grey values 0..255, row 0 at t = 0; 1..8
+    texture = [[10, 200], [90, 40]]   # H rows of W values, row 0 at t = 0; 1..16 a side:
+                                      # grey values 0..255, or any exact numbers (float)
     s = "1.05"                         # exact (decimals are read as written)
     t = "-0.3"
     wrap = "GL_REPEAT"                 # one of the four modes of the slides (both axes)
-    border = 0                         # the border colour (GL_CLAMP_TO_BORDER; default 0)
+    border = 0                         # the border colour (GL_CLAMP_TO_BORDER; default 0),
+                                       # any number
     tolerance = { places = 2 }         # optional (default: 2 decimal places)
 
 The answer: ``i0 i1; j0 j1; α β; τ`` (``3 0; 1 2; 0,70 0,30; 123,45``); a texel index that is
@@ -62,8 +64,12 @@ from cgtutor.kinds.base import (
 )
 from cgtutor.kinds.text import num, paren
 from cgtutor.kinds.texturing._filtering import (
+    MAX_FLOAT_VALUE,
     clearly_distinct,
+    float32_text,
+    gpu_step,
     index_text,
+    is_8bit,
     texture_rows,
 )
 from cgtutor.kinds.texturing._filtering import given_values as _steps_given
@@ -76,7 +82,7 @@ if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
 
 FIELDS = ("texture", "s", "t", "wrap", "border", "tolerance")
-MIN_SIZE, MAX_SIZE = 1, 8
+MIN_SIZE, MAX_SIZE = 1, 16
 VALUE_MIN, VALUE_MAX = 0, 255
 #: |s|, |t| allowed in sheets.
 MAX_COORD = 100
@@ -138,16 +144,22 @@ class FilterExpected(Expected):
 # --------------------------------------------------------------------------------------------
 
 
+def _values_word(p: _P, lang: str) -> str:
+    """'grey values' for an 8-bit texture (whole numbers 0..255), else 'values'."""
+    grey = all(v.denominator == 1 and 0 <= v <= 255 for row in p.grid for v in row)
+    return tr(lang, de="Grauwerte" if grey else "Werte", en="grey values" if grey else "values")
+
+
 class _P:
     """The parameters, read once."""
 
     def __init__(self, params: Mapping[str, Any]) -> None:
-        self.grid = tuple(tuple(Fraction(int(v)) for v in row) for row in params["texture"])
+        self.grid = tuple(tuple(schema.exact(v) for v in row) for row in params["texture"])
         self.h, self.w = len(self.grid), len(self.grid[0])
         self.s = schema.exact(params["s"])
         self.t = schema.exact(params["t"])
         self.mode = Wrap(params["wrap"])
-        self.border = Fraction(int(params.get("border", 0)))
+        self.border = schema.exact(params.get("border", 0))
 
 
 def _axis(u: Fraction, n: int, mode: Wrap) -> tuple[int, int, Fraction]:
@@ -333,7 +345,8 @@ class BilinearKind(Kind):
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
         ex = exercise
         schema.no_unknown(params, FIELDS, exercise=ex)
-        texture = texture_rows(schema.require(params, "texture", exercise=ex), ex, MAX_SIZE)
+        texture = texture_rows(schema.require(params, "texture", exercise=ex), ex, MAX_SIZE,
+                               float_limit=MAX_FLOAT_VALUE)  # fmt: skip
         coords = {
             name: schema.number(
                 schema.require(params, name, exercise=ex), exercise=ex, field=name,
@@ -349,10 +362,10 @@ class BilinearKind(Kind):
             "wrap": str(mode),
         }
         if "border" in params or mode is Wrap.CLAMP_TO_BORDER:
-            out["border"] = schema.integer(
+            out["border"] = schema.to_json_number(schema.number(
                 params.get("border", 0), exercise=ex, field="border",
-                minimum=VALUE_MIN, maximum=VALUE_MAX,
-            )  # fmt: skip
+                minimum=-MAX_FLOAT_VALUE, maximum=MAX_FLOAT_VALUE,
+            ))  # fmt: skip
         if "tolerance" in params:
             out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=ex)
         return out
@@ -516,14 +529,16 @@ class BilinearKind(Kind):
             )
         text = tr(
             lang,
-            de=f"Eine Textur mit {p.w} × {p.h} Texeln (Grauwerte, Tabelle) wird mit GL_LINEAR "
+            de=f"Eine Textur mit {p.w} × {p.h} Texeln ({_values_word(p, 'de')}, Tabelle) wird mit "
+            "GL_LINEAR "
             f"(Vergrößerung, nur Stufe 0) an der Stelle (s; t) = ({num(p.s, lang)}; "
             f"{num(p.t, lang)}) gelesen, Wrap-Modus {mode} in s und t.{border} τ[i, j] ist das "
             "Texel in Spalte i (aus s) und Zeile j (aus t; Zeile 0 liegt bei t = 0). Geben Sie "
             "die vier beteiligten Texel an, also die Spalten i0, i1 und die Zeilen j0, j1 nach "
             "Anwendung des Wrap-Modus, die Gewichte α (von i1) und β (von j1) und den gefilterten "
             "Wert τ.",
-            en=f"A texture of {p.w} × {p.h} texels (grey values, table) is read with GL_LINEAR "
+            en=f"A texture of {p.w} × {p.h} texels ({_values_word(p, 'en')}, table) is read with "
+            "GL_LINEAR "
             f"(magnification, level 0 only) at (s, t) = ({num(p.s, lang)}, {num(p.t, lang)}), "
             f"wrap mode {mode} in s and t.{border} τ[i, j] is the texel in column i (from s) "
             "and row j (from t; row 0 lies at t = 0). Give the four texels involved, i.e. the "
@@ -608,10 +623,10 @@ class BilinearKind(Kind):
             lang,
             de="OpenGL 4.6 §8.14.2: der Wrap-Modus wirkt auf die Texelindizes (Indexraum-Form); "
             "bei GL_CLAMP_TO_BORDER liefert ein Index außerhalb die Randfarbe. Mesa rechnet "
-            "das auf Float-Texturen bitgenau so (docs/conventions.md §7).",
+            "dasselbe in float32 (docs/conventions.md §7).",
             en="OpenGL 4.6 §8.14.2: the wrap mode acts on the texel indices (index-space "
             "form); under GL_CLAMP_TO_BORDER an index outside gives the border colour. Mesa "
-            "computes exactly this on float textures (docs/conventions.md §7).",
+            "computes the same in float32 (docs/conventions.md §7).",
         )
         if p.mode is MIRRORED and (math.floor(p.s) % 2 or math.floor(p.t) % 2):
             conv += " " + tr(
@@ -629,12 +644,51 @@ class BilinearKind(Kind):
             [" ".join(exact_vals[0:2]), " ".join(exact_vals[2:4]), " ".join(exact_vals[4:6]),
              exact_vals[6]]
         )  # fmt: skip
+        shown = _gpu_step(p, Fraction(value), lang)
+        if shown is not None:
+            steps.append(shown)
         return Solution(
             steps=tuple(steps),
             answer_exact=exact_text,
             answer_decimal=exp.text_for(exp.values, lang),
             conventions=(conv,),
         )
+
+
+def _gpu_models(p: _P) -> tuple[Any, float | None, bool]:
+    """What Mesa llvmpipe shows (cgtutor.math.gpu): the R32F value, the R8 value (for an
+    8-bit texture, else None) and whether R8 takes the fixed-point path."""
+    from cgtutor.math import gpu
+
+    grid = [[float(v) for v in row] for row in p.grid]
+    s, t, b = float(p.s), float(p.t), float(p.border)
+    r32f = gpu.linear_float32(grid, s, t, p.mode, p.mode, b)
+    if not is_8bit(p.grid, p.border):
+        return r32f, None, False
+    r8 = gpu.linear_unorm8(grid, s, t, p.mode, p.mode, int(p.border))
+    return r32f, r8, gpu.fixed_point_path(p.mode, p.mode)
+
+
+def _gpu_step(p: _P, key: Fraction, lang: str) -> Step | None:
+    r32f, r8, fixed = _gpu_models(p)
+    return gpu_step(key, r32f, r8, fixed, lang)
+
+
+#: The key against the driver on an R8 texture: llvmpipe's 8-bit fixed point (weights in
+#: 1/256, the result rounded to 8 bits) is up to 1.5 units off (tests/test_gl_filtering.py).
+GL_U8_TOLERANCE = 2.5
+
+
+def _model_note(same: int, total: int, lang: str) -> str:
+    from cgtutor.math.gpu import MODEL_DRIVER
+
+    return tr(
+        lang,
+        de=f"Modell: cgtutor.math.gpu, Mesa llvmpipe nachgebildet ({MODEL_DRIVER}); es gleicht "
+        f"diesem Treiber in {same} von {total} Zeilen Bit für Bit.",
+        en=f"Model: cgtutor.math.gpu, after Mesa llvmpipe ({MODEL_DRIVER}); it equals this "
+        f"driver bit for bit in {same} of {total} rows.",
+    )
 
 
 def _wrap_note(mode: Wrap, lang: str) -> str:
@@ -780,8 +834,20 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
                                 "GL_NEAREST", **kw))[0]
     )  # fmt: skip
     key = float(exp.values[6])
-    out.rows.append(("τ (GL_LINEAR)", f"{key:.4f}", f"{got:.4f}",
+    r32f, r8, fixed = _gpu_models(p)
+    out.models[len(out.rows)] = float32_text(r32f, "en")
+    out.rows.append(("τ (GL_LINEAR, R32F)", f"{key:.4f}", float32_text(got, "en"),
                      abs(got - key) <= GL_VALUE_TOLERANCE))  # fmt: skip
+    same = [bool(np.float32(got) == r32f)]
+    if r8 is not None:
+        from cgtutor.gl.filtering import sample_mipmapped
+
+        g8 = float(sample_mipmapped([tex], [float(p.s)], [float(p.t)], 0.0, str(p.mode),
+                                    "GL_LINEAR", border=b, dtype="u1")[0])  # fmt: skip
+        out.models[len(out.rows)] = str(int(r8)) if fixed else f"{r8:.4f}"
+        out.rows.append(("τ (GL_LINEAR, R8)", f"{key:.4f}", f"{g8:.4f}",
+                         abs(g8 - key) <= GL_U8_TOLERANCE))  # fmt: skip
+        same.append(abs(g8 - r8) < 1e-3)
     p_near = _P(params)
     idx = [int(v) for v in exp.values[:4]]
     near_key = float(_nearest_value(p_near, idx, Fraction(exp.values[4]), Fraction(exp.values[5])))
@@ -798,3 +864,4 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
             "'nearest-not-linear' gives.",
         )
     )
+    out.notes.append(_model_note(sum(same), len(same), lang))
