@@ -25,6 +25,9 @@ none
     no diagnosis (this includes an answer accepted as correct, which is also counted on its
     own as "accepted": a mistaken answer should never be).
 
+"shared" is the part of the true ones named only among several candidates: the answer is
+what several different mistakes give, and the feedback says so.
+
 The targets (issue 21): at least 80 % true and at most 1 % false on every kind.
 """
 
@@ -63,6 +66,9 @@ class Tally:
     false: int = 0
     none: int = 0
     accepted: int = 0
+    #: True answers named only among several candidates (the feedback says that several
+    #: mistakes give this answer).
+    shared: int = 0
     #: Variants where the model does not apply or its answer is the key's.
     skipped: int = 0
     #: A few examples of false and unnamed answers: (seed, text, code, candidates).
@@ -75,6 +81,7 @@ class Tally:
         self.false += other.false
         self.none += other.none
         self.accepted += other.accepted
+        self.shared += other.shared
         self.skipped += other.skipped
 
     def pct(self, n: int) -> float:
@@ -87,6 +94,7 @@ class Tally:
             "false_pct": round(self.pct(self.false), 1),
             "none_pct": round(self.pct(self.none), 1),
             "accepted_pct": round(self.pct(self.accepted), 1),
+            "true_among_several_pct": round(self.pct(self.shared), 1),
             "skipped": self.skipped,
         }
 
@@ -149,6 +157,8 @@ def run_kind(
             setattr(t, cls, getattr(t, cls) + 1)
             if r.correct:
                 t.accepted += 1
+            if cls == "true" and len(set(r.candidates)) > 1:
+                t.shared += 1
             ex = (seed, text, r.code, tuple(r.candidates))
             if cls == "false" and len(t.false_examples) < examples:
                 t.false_examples.append(ex)
@@ -176,14 +186,15 @@ def run(
 
 def _table(results: Mapping[str, tuple[Tally, dict[str, Tally]]], by_model: bool) -> str:
     head = f"{'kind / model':<34} {'answers':>7} {'true %':>7} {'false %':>7} {'none %':>7} "
-    head += f"{'accepted %':>10}  targets"
+    head += f"{'accepted %':>10} {'shared %':>8}  targets"
     lines = [head, "-" * len(head)]
 
     def line(label: str, t: Tally, mark: str = "") -> str:
         r = t.row()
         return (
             f"{label:<34} {r['answers']:>7} {r['true_pct']:>7.1f} {r['false_pct']:>7.1f} "
-            f"{r['none_pct']:>7.1f} {r['accepted_pct']:>10.1f}  {mark}"
+            f"{r['none_pct']:>7.1f} {r['accepted_pct']:>10.1f} "
+            f"{r['true_among_several_pct']:>8.1f}  {mark}"
         )
 
     overall = Tally()

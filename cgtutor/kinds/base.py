@@ -861,15 +861,16 @@ def credit_share(basis: Sequence[str], given_away: Sequence[bool]) -> float:
 def _several_mistakes(kind: Kind, codes: Sequence[str], lang: str) -> str:
     head = tr(
         lang,
-        de="Diese Antwort ergibt sich aus mehreren Fehlern; welcher es war, lässt sich an ihr "
-        "nicht erkennen:",
+        # each of several different mistakes gives it (not: several together; german-review 2.1)
+        de="Diese Antwort kann durch verschiedene Fehler entstehen; welcher vorliegt, lässt sich "
+        "an ihr nicht erkennen:",
         en="This answer is what several mistakes give; which one was made cannot be told from it:",
     )
     return head + " " + " ".join(f"({k + 1}) {kind.message(c, lang)}" for k, c in enumerate(codes))
 
 
 def _also_mistakes(kind: Kind, codes: Sequence[str], lang: str) -> str:
-    head = tr(lang, de="Sie ergibt sich auch aus:", en="It is also what this gives:")
+    head = tr(lang, de="Sie kann auch entstehen durch:", en="It is also what this gives:")
     return head + " " + " ".join(f"({k + 1}) {kind.message(c, lang)}" for k, c in enumerate(codes))
 
 
