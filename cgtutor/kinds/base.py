@@ -860,12 +860,17 @@ def grade_values(
         basis = tuple(Basis.CORRECT.value for _ in comps)
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, comps, (), basis)
     if exp.choices is not None:
-        for mis in wrong:
-            if values_match(given, mis.values, tol):
-                return CheckResult(
-                    Verdict.INCORRECT, 0.0, kind.message(mis.code, lang), mis.code, comps,
-                    (mis.code,), (Basis.MISTAKE.value,),
-                )  # fmt: skip
+        chosen = list(dict.fromkeys(m.code for m in wrong if values_match(given, m.values, tol)))
+        if chosen:
+            fb = (
+                kind.message(chosen[0], lang)
+                if len(chosen) == 1
+                else _several_mistakes(kind, chosen, lang)
+            )
+            return CheckResult(
+                Verdict.INCORRECT, 0.0, fb, chosen[0], comps, tuple(chosen),
+                (Basis.MISTAKE.value,),
+            )  # fmt: skip
         fb = tr(lang, de="Diese Wahl ist nicht richtig.", en="That choice is not right.")
         return CheckResult(Verdict.INCORRECT, 0.0, fb, None, comps, (), (Basis.WRONG.value,))
     nulls, given_away = kind.null_evidence(params, exp)
@@ -882,7 +887,7 @@ def grade_values(
         code = null_hits[0].code
         fb = kind.message(code, lang)
         if hits:
-            fb += " " + _also_mistakes(kind, [m.code for m in hits], lang)
+            fb += " " + _also_mistakes(kind, list(dict.fromkeys(m.code for m in hits)), lang)
         basis = tuple(Basis.GIVEN_AWAY.value if c else Basis.WRONG.value for c in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, code, comps, candidates, basis)
     part = exp.part_of()
@@ -902,10 +907,11 @@ def grade_values(
             for i in range(n)
         )
         score = 0.0 if constant else credit_share(basis, given_away)
-        if len(hits) == 1:
-            fb = kind.message(hits[0].code, lang)
+        codes = list(dict.fromkeys(m.code for m in hits))  # one mistake may give it twice
+        if len(codes) == 1:
+            fb = kind.message(codes[0], lang)
         else:
-            fb = _several_mistakes(kind, [m.code for m in hits], lang)
+            fb = _several_mistakes(kind, codes, lang)
         verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
         return CheckResult(verdict, score, fb, hits[0].code, comps, candidates, basis)
     rough = _imprecise(exp, given, comps)
@@ -1150,15 +1156,16 @@ def credit_share(basis: Sequence[str], given_away: Sequence[bool]) -> float:
 def _several_mistakes(kind: Kind, codes: Sequence[str], lang: str) -> str:
     head = tr(
         lang,
-        de="Diese Antwort ergibt sich aus mehreren Fehlern; welcher es war, lässt sich an ihr "
-        "nicht erkennen:",
+        # each of several different mistakes gives it (not: several together; german-review 2.1)
+        de="Diese Antwort kann durch verschiedene Fehler entstehen; welcher vorliegt, lässt sich "
+        "an ihr nicht erkennen:",
         en="This answer is what several mistakes give; which one was made cannot be told from it:",
     )
     return head + " " + " ".join(f"({k + 1}) {kind.message(c, lang)}" for k, c in enumerate(codes))
 
 
 def _also_mistakes(kind: Kind, codes: Sequence[str], lang: str) -> str:
-    head = tr(lang, de="Sie ergibt sich auch aus:", en="It is also what this gives:")
+    head = tr(lang, de="Sie kann auch entstehen durch:", en="It is also what this gives:")
     return head + " " + " ".join(f"({k + 1}) {kind.message(c, lang)}" for k, c in enumerate(codes))
 
 
@@ -1302,3 +1309,32 @@ def keep_distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconc
     as correct (such a mistake cannot be seen in an answer). Mistakes that give the same
     answer are all kept: grading names every one of them as a candidate."""
     return [m for m in wrong if not same_values(m.values, exp.values, exp.tolerance)]
+
+
+def add_distinct(
+    exp: Expected, named: Sequence[Misconception], more: Sequence[Misconception]
+) -> list[Misconception]:
+    """``named`` (the mistakes a generator keeps apart from each other and from the null
+    answers, :meth:`Kind.kept_apart`) followed by the finer-grained mistakes of ``more`` that
+    an answer can show: not one that reads as the key (within twice its tolerance band, so
+    that written to the asked places it is not taken for the key), nor one that gives the
+    same answer as an earlier mistake of the same code. They may give another mistake's or a
+    null answer's answer: grading then names every one of them as a candidate and says that
+    several different mistakes give it (:func:`grade_values`). Generators keep judging their
+    variants by ``named`` alone, so the variants they draw stay the same."""
+    tol = exp.tolerance
+
+    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
+        return len(a) == len(b) and all(
+            tol.accepts_number(x, y) or abs(Fraction(x) - Fraction(y)) <= 2 * tol.band(Fraction(y))
+            for x, y in zip(a, b, strict=True)
+        )
+
+    out = list(named)
+    for m in more:
+        if same(m.values, exp.values):
+            continue
+        if any(o.code == m.code and same(m.values, o.values) for o in out):
+            continue
+        out.append(m)
+    return out

@@ -77,6 +77,16 @@ ALL_LIGHTS_SUMMED = "all-lights-summed"
 WRONG_LIGHT = "wrong-light"
 #: A null answer of the phong kind: the ambient term r_a ⊙ L_a alone.
 AMBIENT_ONLY = "ambient-only"
+#: Named mistakes of issue 21 (the diagnostics benchmark, benchmarks/diagnose_bench.py).
+EYE_NOT_NORMALIZED = "eye-not-normalized"
+NOTHING_NORMALIZED = "nothing-normalized"
+EYE_REVERSED = "eye-reversed"
+EXPONENT_ON_COLOR = "exponent-on-colour"
+EXPONENT_AS_FACTOR = "exponent-as-factor"
+SPECULAR_COLOR_FROM_DIFFUSE = "specular-color-from-diffuse"
+DIFFUSE_COSINE_IN_SPECULAR = "diffuse-cosine-in-specular"
+MISSING_DIFFUSE = "missing-diffuse"
+AMBIENT_WITH_DIFFUSE_REFLECTANCE = "ambient-with-diffuse-reflectance"
 #: Places to which ROUNDED_EARLY rounds the cosines (as a hand computation that writes
 #: N·L ≈ 0,83 and goes on with it).
 EARLY_PLACES = 2
@@ -223,5 +233,55 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "Lichtquellen fehlen ganz.",
         "This is the ambient term r_a ⊙ L_a alone; the lights' diffuse and specular terms "
         "are missing.",
+    ),
+    EYE_NOT_NORMALIZED: (
+        "Die Richtung zum Beobachter E = e − x wurde nicht normiert. Auch E muss die Länge 1 "
+        "haben: E = (e − x)/|e − x|.",
+        "The direction to the observer E = e − x was not normalised. E must have length 1 as "
+        "well: E = (e − x)/|e − x|.",
+    ),
+    NOTHING_NORMALIZED: (
+        "Weder die Normale noch die Richtung zur Lichtquelle wurde normiert. Beide müssen die "
+        "Länge 1 haben: N = n/|n| und L = (l − x)/|l − x|.",
+        "Neither the normal nor the direction to the light was normalised. Both must have "
+        "length 1: N = n/|n| and L = (l − x)/|l − x|.",
+    ),
+    EYE_REVERSED: (
+        "Die Richtung zum Beobachter zeigt in die falsche Richtung: E zeigt vom Punkt x zum "
+        "Beobachter, also E = (e − x)/|e − x| (nicht x − e).",
+        "The direction to the observer points the wrong way: E points from the point x to the "
+        "observer, E = (e − x)/|e − x| (not x − e).",
+    ),
+    EXPONENT_ON_COLOR: (
+        "Mit der Bündelung m wird nur der Kosinus potenziert, nicht das Produkt mit r_s und "
+        "L_s: r_s ⊙ L_s · (cos)^m.",
+        "Only the cosine is raised to the shininess m, not its product with r_s and L_s: "
+        "r_s ⊙ L_s · (cos)^m.",
+    ),
+    EXPONENT_AS_FACTOR: (
+        "Die Bündelung m ist ein Exponent, kein Faktor: (cos)^m, nicht m · cos.",
+        "The shininess m is an exponent, not a factor: (cos)^m, not m · cos.",
+    ),
+    SPECULAR_COLOR_FROM_DIFFUSE: (
+        "Für den spekularen Anteil zählt die spekulare Farbe der Lichtquelle L_s, nicht ihre "
+        "diffuse Farbe L_d: r_s ⊙ L_s · (cos)^m.",
+        "The specular term takes the light's specular colour L_s, not its diffuse colour L_d: "
+        "r_s ⊙ L_s · (cos)^m.",
+    ),
+    DIFFUSE_COSINE_IN_SPECULAR: (
+        "Für das Glanzlicht wurde der Kosinus N·L des diffusen Anteils potenziert. Gefragt ist "
+        "der Kosinus des Glanzwinkels: R·E (Phong) bzw. N·H (Blinn-Phong).",
+        "The highlight raised the diffuse cosine N·L to the power m. The specular cosine is "
+        "asked: R·E (Phong) or N·H (Blinn-Phong).",
+    ),
+    MISSING_DIFFUSE: (
+        "Der diffuse Anteil Σ_j r_d ⊙ L_d,j · max(N·L_j, 0) fehlt in der Summe.",
+        "The diffuse term Σ_j r_d ⊙ L_d,j · max(N·L_j, 0) is missing from the sum.",
+    ),
+    AMBIENT_WITH_DIFFUSE_REFLECTANCE: (
+        "Der ambiente Anteil wurde mit dem diffusen Reflexionsgrad r_d gebildet. Er verwendet "
+        "den ambienten Reflexionsfaktor: r_a ⊙ L_a.",
+        "The ambient term was formed with the diffuse reflectance r_d. It takes the ambient "
+        "reflectance: r_a ⊙ L_a.",
     ),
 }

@@ -40,6 +40,9 @@ from __future__ import annotations
 from cgtutor.kinds.lighting._codes import ALL_LIGHTS_SUMMED as ALL_LIGHTS_SUMMED
 from cgtutor.kinds.lighting._codes import AMBIENT_ONLY as AMBIENT_ONLY
 from cgtutor.kinds.lighting._codes import AMBIENT_PER_LIGHT as AMBIENT_PER_LIGHT
+from cgtutor.kinds.lighting._codes import (
+    AMBIENT_WITH_DIFFUSE_REFLECTANCE as AMBIENT_WITH_DIFFUSE_REFLECTANCE,
+)
 from cgtutor.kinds.lighting._codes import BLINN_FOR_PHONG as BLINN_FOR_PHONG
 from cgtutor.kinds.lighting._codes import CACHE_SIZE as CACHE_SIZE
 from cgtutor.kinds.lighting._codes import CHANNELS as CHANNELS
@@ -47,9 +50,14 @@ from cgtutor.kinds.lighting._codes import CLAMPED_TO_ONE as CLAMPED_TO_ONE
 from cgtutor.kinds.lighting._codes import COLOR_NOT_COMPONENTWISE as COLOR_NOT_COMPONENTWISE
 from cgtutor.kinds.lighting._codes import DEFAULT_PLACES as DEFAULT_PLACES
 from cgtutor.kinds.lighting._codes import DEFAULT_TOLERANCE as DEFAULT_TOLERANCE
+from cgtutor.kinds.lighting._codes import DIFFUSE_COSINE_IN_SPECULAR as DIFFUSE_COSINE_IN_SPECULAR
 from cgtutor.kinds.lighting._codes import EARLY_PLACES as EARLY_PLACES
 from cgtutor.kinds.lighting._codes import EXPLAIN_PLACES as EXPLAIN_PLACES
+from cgtutor.kinds.lighting._codes import EXPONENT_AS_FACTOR as EXPONENT_AS_FACTOR
+from cgtutor.kinds.lighting._codes import EXPONENT_ON_COLOR as EXPONENT_ON_COLOR
+from cgtutor.kinds.lighting._codes import EYE_NOT_NORMALIZED as EYE_NOT_NORMALIZED
 from cgtutor.kinds.lighting._codes import EYE_POSITION_AS_DIRECTION as EYE_POSITION_AS_DIRECTION
+from cgtutor.kinds.lighting._codes import EYE_REVERSED as EYE_REVERSED
 from cgtutor.kinds.lighting._codes import GENERATE_TRIES as GENERATE_TRIES
 from cgtutor.kinds.lighting._codes import GLSL_REFLECT_SIGN as GLSL_REFLECT_SIGN
 from cgtutor.kinds.lighting._codes import HALFWAY_NOT_NORMALIZED as HALFWAY_NOT_NORMALIZED
@@ -65,11 +73,13 @@ from cgtutor.kinds.lighting._codes import MAX_MISCONCEPTION_MAGNITUDE as MAX_MIS
 from cgtutor.kinds.lighting._codes import MAX_SHININESS as MAX_SHININESS
 from cgtutor.kinds.lighting._codes import MESSAGES as MESSAGES
 from cgtutor.kinds.lighting._codes import MISSING_AMBIENT as MISSING_AMBIENT
+from cgtutor.kinds.lighting._codes import MISSING_DIFFUSE as MISSING_DIFFUSE
 from cgtutor.kinds.lighting._codes import MISSING_SPECULAR as MISSING_SPECULAR
 from cgtutor.kinds.lighting._codes import NO_CLAMP as NO_CLAMP
 from cgtutor.kinds.lighting._codes import NO_EXPONENT as NO_EXPONENT
 from cgtutor.kinds.lighting._codes import NO_HIGHLIGHT as NO_HIGHLIGHT
 from cgtutor.kinds.lighting._codes import NORMAL_NOT_NORMALIZED as NORMAL_NOT_NORMALIZED
+from cgtutor.kinds.lighting._codes import NOTHING_NORMALIZED as NOTHING_NORMALIZED
 from cgtutor.kinds.lighting._codes import OBSERVER_IN_DIFFUSE as OBSERVER_IN_DIFFUSE
 from cgtutor.kinds.lighting._codes import ONLY_FIRST_LIGHT as ONLY_FIRST_LIGHT
 from cgtutor.kinds.lighting._codes import PHONG_FOR_BLINN as PHONG_FOR_BLINN
@@ -78,6 +88,7 @@ from cgtutor.kinds.lighting._codes import REFLECT_PLUS as REFLECT_PLUS
 from cgtutor.kinds.lighting._codes import REFLECTANCE_FORGOTTEN as REFLECTANCE_FORGOTTEN
 from cgtutor.kinds.lighting._codes import ROUNDED_EARLY as ROUNDED_EARLY
 from cgtutor.kinds.lighting._codes import SEPARATION_FACTOR as SEPARATION_FACTOR
+from cgtutor.kinds.lighting._codes import SPECULAR_COLOR_FROM_DIFFUSE as SPECULAR_COLOR_FROM_DIFFUSE
 from cgtutor.kinds.lighting._codes import VECTOR_REVERSED as VECTOR_REVERSED
 from cgtutor.kinds.lighting._codes import WRONG_LIGHT as WRONG_LIGHT
 from cgtutor.kinds.lighting._codes import FVec as FVec
@@ -136,6 +147,7 @@ from cgtutor.kinds.lighting._key import expected_rgb as expected_rgb
 from cgtutor.kinds.lighting._key import facing as facing
 from cgtutor.kinds.lighting._key import key_terms as key_terms
 from cgtutor.kinds.lighting._key import mistaken_terms as mistaken_terms
+from cgtutor.kinds.lighting._key import more_misconceptions as more_misconceptions
 from cgtutor.kinds.lighting._key import rational_answer as rational_answer
 from cgtutor.kinds.lighting._key import scene_vectors as scene_vectors
 from cgtutor.kinds.lighting._key import separated_misconceptions as separated_misconceptions

@@ -26,12 +26,18 @@ from cgtutor.records import Record
 if TYPE_CHECKING:  # pragma: no cover
     pass
 from cgtutor.kinds.lighting._codes import (
+    AMBIENT_WITH_DIFFUSE_REFLECTANCE,
     BLINN_FOR_PHONG,
     CACHE_SIZE,
     CHANNELS,
     COLOR_NOT_COMPONENTWISE,
+    DIFFUSE_COSINE_IN_SPECULAR,
     EARLY_PLACES,
+    EXPONENT_AS_FACTOR,
+    EXPONENT_ON_COLOR,
+    EYE_NOT_NORMALIZED,
     EYE_POSITION_AS_DIRECTION,
+    EYE_REVERSED,
     GLSL_REFLECT_SIGN,
     HALFWAY_NOT_NORMALIZED,
     LIGHT_COLOR_IGNORED,
@@ -47,6 +53,7 @@ from cgtutor.kinds.lighting._codes import (
     REFLECTANCE_FORGOTTEN,
     ROUNDED_EARLY,
     SEPARATION_FACTOR,
+    SPECULAR_COLOR_FROM_DIFFUSE,
     VECTOR_REVERSED,
     FVec,
     Vec,
@@ -171,7 +178,10 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
     n = _f(sc.normal)
     N = tuple(n) if NORMAL_NOT_NORMALIZED in mk else _unit(n)
     eye = _f(_eye(sc))
-    E = _unit(eye) if EYE_POSITION_AS_DIRECTION in mk else _unit(_sub(eye, x))
+    e_dir = eye if EYE_POSITION_AS_DIRECTION in mk else _sub(eye, x)
+    if EYE_REVERSED in mk:
+        e_dir = _scale(-1.0, e_dir)
+    E = e_dir if EYE_NOT_NORMALIZED in mk else _unit(e_dir)
     early = ROUNDED_EARLY in mk
 
     def cut(c: float) -> float:
@@ -205,7 +215,9 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
         if NO_CLAMP not in mk:
             k_d = max(k_d, 0.0)
         diffs.append(_scale(k_d, color(sc.r_d, light.color)))
-        if model is SpecularModel.PHONG:
+        if DIFFUSE_COSINE_IN_SPECULAR in mk:
+            cosine = n_dot_l
+        elif model is SpecularModel.PHONG:
             two = _scale(2.0 * n_dot_l, N)
             R = _add(two, L) if REFLECT_PLUS in mk else _sub(two, L)
             if GLSL_REFLECT_SIGN in mk:
@@ -219,14 +231,24 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
         s = _power(cosine, m)
         if sc.backface is Backface.OPENGL and n_dot_l <= 0.0:
             s = 0.0
-        specs.append(_scale(s, color(sc.r_s, light.L_s)))
+        ks = color(sc.r_s, light.color if SPECULAR_COLOR_FROM_DIFFUSE in mk else light.L_s)
+        if s == 0.0:
+            specs.append((0.0, 0.0, 0.0))
+        elif EXPONENT_AS_FACTOR in mk:
+            specs.append(_scale(m * cosine, ks))
+        elif EXPONENT_ON_COLOR in mk:
+            specs.append((_power(ks[0] * cosine, m), _power(ks[1] * cosine, m),
+                          _power(ks[2] * cosine, m)))  # fmt: skip
+        else:
+            specs.append(_scale(s, ks))
+    r_amb = sc.r_d if AMBIENT_WITH_DIFFUSE_REFLECTANCE in mk else sc.r_a
     amb = (
-        _f(sc.r_a)[0] * _f(sc.ambient_light)[0],
-        _f(sc.r_a)[1] * _f(sc.ambient_light)[1],
-        _f(sc.r_a)[2] * _f(sc.ambient_light)[2],
+        _f(r_amb)[0] * _f(sc.ambient_light)[0],
+        _f(r_amb)[1] * _f(sc.ambient_light)[1],
+        _f(r_amb)[2] * _f(sc.ambient_light)[2],
     )
     if COLOR_NOT_COMPONENTWISE in mk:
-        amb = color(sc.r_a, sc.ambient_light)
+        amb = color(r_amb, sc.ambient_light)
     return Terms(amb, tuple(diffs), tuple(specs))
 
 
@@ -287,6 +309,43 @@ def separated_misconceptions(
             continue  # the same mistake reached twice (the same answer)
         kept.append(Misconception(code, v))
     return kept
+
+
+def more_misconceptions(
+    exp: Expected,
+    kept: Sequence[Misconception],
+    candidates: Iterable[tuple[str, Sequence[float]]],
+) -> list[Misconception]:
+    """Named mistakes beyond the generators' well-separated ones (issue 21): each candidate
+    whose answer the key's tolerance does not accept and that no kept mistake of the same
+    code gives already. They may coincide with each other, with a kept mistake or a null
+    answer: grading then lists every one as a candidate and says that several different
+    mistakes give this answer (:func:`cgtutor.kinds.base.grade_values`). Generators keep
+    judging their variants by the separated mistakes alone."""
+    tol = exp.tolerance
+    places = tol.canonical_places()
+    out = list(kept)
+    for code, vals in candidates:
+        v = tuple(float(c) for c in vals)
+        if len(v) != len(exp.values) or not all(
+            math.isfinite(c) and abs(c) <= MAX_MISCONCEPTION_MAGNITUDE for c in v
+        ):
+            continue
+        if all(tol.accepts_number(a, b) for a, b in zip(v, exp.values, strict=True)):
+            continue
+        if places is not None and all(
+            tol.accepts_number(Fraction(round(a, places)), b)
+            for a, b in zip(v, exp.values, strict=True)
+        ):
+            continue  # written to the asked places it reads as the key
+        if any(
+            k.code == code
+            and all(tol.accepts_number(a, b) for a, b in zip(v, k.values, strict=True))
+            for k in out
+        ):
+            continue  # the same mistake's answer again
+        out.append(Misconception(code, v))
+    return out[len(kept) :]
 
 
 def well_separated(
