@@ -6,6 +6,7 @@ Usage::
     python benchmarks/grade_bench.py            # 1,000,000 rows
     python benchmarks/grade_bench.py --quick    # 100,000 rows
     python benchmarks/grade_bench.py --rows 300000 --jobs 1 --jobs 2 --students 300
+    python benchmarks/grade_bench.py --diverse 3600   # diverse answers against parse_expr
 
 It builds, in a temporary folder, a sheet with one shared exercise of every kind that loads
 (each with its own ``seed``), plus seed-less exercises of the cheap kinds that become
@@ -20,6 +21,17 @@ generated itself, never user input): each component of a numeric answer is read 
 ``sympy.parse_expr`` and the same verdict rule (:func:`cgtutor.kinds.base.grade_values`) is
 applied; it is timed on a subsample and extrapolated per row; its verdicts are checked against
 ``cgtutor.grading.grader.Grader`` on that subsample.
+
+DIVERSE ANSWERS (``--diverse N``): N distinct answers of the right shape to the numeric variants
+of the same sheet (no two alike, so no answer cache helps): random decimals to the key's
+places with a point or a German comma, fractions ``p/q``, roots ``a√b`` and ``√b/c``, the key's
+and a misconception's values mixed with wrong ones, and right answers. In process, each answer
+is graded by a :class:`~cgtutor.grading.grader.Grader` whose variants are prepared beforehand
+(as they are after the first rows of a real run), and, interleaved with it answer by answer (not
+after it, so both see the same machine), its components are read by sympy's ``parse_expr``
+alone (no verdict: the cost of reading them only; ``√b`` written ``sqrt(b)``, a decimal comma
+as a point). It prints the median and total time per answer of both and their ratios, and how
+many answers the fast path decided.
 """
 
 from __future__ import annotations
@@ -40,7 +52,7 @@ from typing import Any
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from cgtutor.answers import Scalar  # noqa: E402
+from cgtutor.answers import Scalar, canonical_text  # noqa: E402
 from cgtutor.grading.grader import Grader  # noqa: E402
 from cgtutor.kinds import get_kind, kind_names  # noqa: E402
 from cgtutor.kinds.base import grade_values  # noqa: E402
@@ -230,6 +242,109 @@ def baseline(answers: Path, sheet_path: Path, sample: int) -> dict[str, Any]:
             "agree": agree}  # fmt: skip
 
 
+# -- diverse answers against parse_expr alone ---------------------------------------------------
+def _diverse_number(rng: random.Random, key: Any, places: int, lang: str) -> tuple[str, str]:
+    """One component: (the text a student writes, the same number as parse_expr reads it)."""
+    r = rng.random()
+    if r < 0.45:  # a decimal of the key's magnitude and places
+        scale = max(1.0, abs(float(key)) * 2)
+        x = rng.uniform(-0.2 * scale, scale)
+        t = f"{x:.{places}f}" if places > 0 else str(round(x))
+        return (t.replace(".", ",") if lang == "de" else t), t
+    if r < 0.65:  # a fraction
+        q = rng.randint(2, 40)
+        t = f"{rng.randint(-q, 3 * q)}/{q}"
+        return t, t
+    if r < 0.8:  # a root
+        b = rng.choice((2, 3, 5, 6, 7, 10, 11, 13, 14, 17))
+        if rng.random() < 0.5:
+            a = rng.randint(2, 9)
+            return f"{a}√{b}", f"{a}*sqrt({b})"
+        c = rng.randint(2, 9)
+        return f"√{b}/{c}", f"sqrt({b})/{c}"
+    if r < 0.9:  # a whole number
+        t = str(rng.randint(-20, 300))
+        return t, t
+    t = f"{float(key):.{max(places, 1) + 2}f}"  # the key, more precisely than asked
+    return (t.replace(".", ",") if lang == "de" else t), t
+
+
+def diverse_answers(sheet: Sheet, n: int, seed: int = 22) -> list[tuple[str, str, str, str]]:
+    """``n`` distinct (student, exercise, text, text for parse_expr) of the right shape."""
+    rng = random.Random(seed)
+    variants = []
+    for ex in sheet.exercises:
+        st = "s00000" if ex.seed is None else "s00001"
+        e = resolve_variant(sheet, st, ex.id)
+        k = get_kind(e.kind)
+        exp = k.expected(e.params)
+        if not k.fast_parse or exp.choices is not None:
+            continue  # parse_expr reads numbers only (no choices, no words of a kind's own)
+        places = exp.tolerance.canonical_places() if exp.tolerance.kind == "places" else 0
+        wrong = [m.values for m in k.misconceptions(e.params)]
+        variants.append((st, ex.id, exp, places or 0, wrong))
+    out: list[tuple[str, str, str, str]] = []
+    seen: set[tuple[str, str]] = set()
+    while len(out) < n:
+        st, ex_id, exp, places, wrong = rng.choice(variants)
+        lang = rng.choice(("de", "de", "en"))
+        sep = "; " if lang == "de" else rng.choice(("; ", ", ", " "))
+        r = rng.random()
+        base = list(exp.values)
+        if r < 0.15 and wrong:  # a misconception's values, some components replaced
+            base = list(rng.choice(wrong))
+        parts = []
+        for v in base:
+            if r < 0.1:  # a right answer, written to the key's places
+                t = canonical_text([v], lang=lang, places=exp.tolerance.canonical_places())
+                parts.append((t, t.replace(",", ".")))
+            else:
+                parts.append(_diverse_number(rng, v, places, lang))
+        text = sep.join(p for p, _ in parts)
+        if (ex_id, text) in seen:
+            continue
+        seen.add((ex_id, text))
+        out.append((st, ex_id, text, " ".join(p for _, p in parts)))
+    return out
+
+
+def bench_diverse(sheet_path: Path, n: int) -> None:
+    import statistics
+
+    import sympy  # noqa: F401  (import time is not counted)
+    from sympy.parsing.sympy_parser import parse_expr
+
+    sheet = load_sheet(sheet_path)
+    answers = diverse_answers(sheet, n)
+    grader = Grader(sheet)
+    for st, ex in {(a[0], a[1]) for a in answers}:  # the variants, prepared beforehand
+        grader.grade(st, ex, "\x00")
+    stats0 = dict(grader.stats)
+    pc = time.perf_counter_ns
+    t_grade: list[int] = []
+    t_parse: list[int] = []
+    for st, ex, text, sym in answers:  # interleaved, answer by answer
+        t0 = pc()
+        grader.grade(st, ex, text)
+        t1 = pc()
+        for p in sym.split():
+            parse_expr(p, evaluate=True)
+        t2 = pc()
+        t_grade.append(t1 - t0)
+        t_parse.append(t2 - t1)
+    fast = grader.stats["fast"] - stats0["fast"]
+    full = grader.stats["full"] - stats0["full"]
+    mg, mp = statistics.median(t_grade) / 1e3, statistics.median(t_parse) / 1e3
+    sg, sp = sum(t_grade) / 1e3 / n, sum(t_parse) / 1e3 / n
+    q = statistics.quantiles(t_grade, n=100)
+    print(f"diverse answers: {n:,} distinct answers to {len({a[1] for a in answers})} numeric "
+          f"exercises (e.g. {answers[0][2]!r}, {answers[1][2]!r}, {answers[2][2]!r})")  # fmt: skip
+    print(f"  cgtutor Grader: median {mg:,.1f} µs, mean {sg:,.1f} µs, p99 {q[98] / 1e3:,.0f} µs "
+          f"per answer; fast path {fast:,}, full grammar {full:,}")  # fmt: skip
+    print(f"  parse_expr alone: median {mp:,.1f} µs, mean {sp:,.1f} µs per answer")
+    print(f"  ratio parse_expr / cgtutor: {mp / mg:,.1f}x (medians), {sp / sg:,.1f}x (means)")
+
+
 # -- running cgtutor grade ------------------------------------------------------------------
 _PARENT = (
     "import resource, subprocess, sys, time, json\n"
@@ -259,6 +374,8 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--jobs", type=int, action="append", help="repeatable (default: 1 and 2)")
     ap.add_argument("--sample", type=int, default=2_000, help="rows for the sympy baseline")
     ap.add_argument("--keep", type=Path, default=None, help="folder to keep the files in")
+    ap.add_argument("--diverse", type=int, default=0, metavar="N",
+                    help="only the diverse-answers benchmark, with N answers")  # fmt: skip
     args = ap.parse_args(argv)
     rows = 100_000 if args.quick else args.rows
     jobs = args.jobs or [1, 2]
@@ -266,6 +383,9 @@ def main(argv: list[str] | None = None) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     print(f"folder: {folder}")
     sheet = build_sheet(folder, args.students)
+    if args.diverse:
+        bench_diverse(sheet, args.diverse)
+        return
     answers = folder / "answers.csv"
     t = time.perf_counter()
     mix = build_answers(answers, sheet, rows, args.students)

@@ -24,7 +24,7 @@ from cgtutor.cli import cli
 from cgtutor.errors import InputFileError
 from cgtutor.fsutil import atomic_write
 from cgtutor.grading.engine import grade_file
-from cgtutor.grading.fast import fast_values
+from cgtutor.grading.fast import fast_scalars, fast_values
 from cgtutor.grading.grader import Grader
 from cgtutor.grading.reader import KEEP_CHARS, MAX_FIELD, GradeOptions
 from cgtutor.grading.report import ROW_COLUMNS, CsvRows
@@ -171,8 +171,56 @@ def test_fast_path_is_taken() -> None:
     ):
         g.grade("s", "mipmap", text)
     # the fast reader takes every one of them; a right answer is answered from the cache of
-    # the kind's own first "correct" result, everything else the kind's credit model decides
-    assert g.stats["fast"] == 1 and g.stats["full"] == 3 and g.stats["cached"] == 0
+    # the kind's own first "correct" result, everything else the shared credit model decides
+    # with the grader's matches (mipmap grades answers of every level with it alone)
+    assert g.stats["fast"] == 4 and g.stats["full"] == 0 and g.stats["cached"] == 0
+    g.grade("s", "mipmap", "158 133; 113 108; 1,5/2")  # not read fast: the grammar decides
+    assert g.stats["full"] == 1
+
+
+_value = hs.one_of(
+    _num,
+    hs.builds(lambda s, p, q: f"{s}{p}/{q}", hs.sampled_from(["", "-", "+"]),
+              hs.integers(0, 10**6), hs.integers(0, 50)),
+    hs.builds(lambda s, a, b, c: f"{s}{a}√{b}{c}", hs.sampled_from(["", "-"]),
+              hs.sampled_from(["", "2", "07", "13"]), hs.integers(0, 200),
+              hs.sampled_from(["", "/2", "/7", "/0", "/30"])),
+)  # fmt: skip
+
+
+@settings(deadline=None, max_examples=300)
+@given(hs.lists(_value, min_size=1, max_size=6), hs.data(), hs.booleans(),
+       hs.sampled_from([None, "de", "en"]))  # fmt: skip
+def test_fast_scalars_match_parse_answer(
+    vals: list[str], data: hs.DataObject, comma: bool, lang: str | None
+) -> None:
+    """Decimals, fractions and roots read fast are exactly the grammar's scalars (and a text
+    the grammar refuses is never read fast)."""
+    if comma:
+        vals = [v.replace(".", ",") for v in vals]
+    seps = [data.draw(_sep) for _ in vals[1:]]
+    text = vals[0] + "".join(s + v for s, v in zip(seps, vals[1:]))
+    for n in {len(vals), len(vals) + 1}:
+        fast = fast_scalars(text, n, lang)
+        if fast is None:
+            continue
+        full = parse_answer(text, expected_count=n, lang=lang)
+        assert [(s.value, s.exact) for s in full.values] == [
+            (sc.value, sc.exact) for _, _, sc in fast
+        ]
+        assert all(N is None or Fraction(N, D) == sc.exact for N, D, sc in fast)
+
+
+def test_fast_scalars_examples() -> None:
+    # roots and fractions of whole numbers; the grammar's refusals stay the grammar's
+    got = fast_scalars("√2/2; 3/4; 2√3", 3, "de")
+    assert got is not None
+    assert [sc.exact for _, _, sc in got] == [None, Fraction(3, 4), None]
+    assert got[0][2].value == parse_answer("√2/2").values[0].value
+    assert fast_scalars("1/0", 1) is None and fast_scalars("√2/0", 1) is None
+    assert fast_scalars("1 / 2", 1) is None  # spaces around a slash: the grammar decides
+    assert fast_scalars("1,5/2", 1) is None and fast_scalars("1/2/3", 1) is None
+    assert fast_scalars("√4", 1) is not None and fast_scalars("√4", 1)[0][2].exact == 2
 
 
 # -- a file with every kind of row ------------------------------------------------------------
@@ -487,3 +535,38 @@ def test_sigkill_leaves_no_partial_report(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     with open(out, encoding="utf-8", newline="") as f:
         assert sum(1 for _ in csv.reader(f)) == 600_001
+
+
+@settings(deadline=None, max_examples=80)
+@given(
+    hs.sampled_from(["diffuse", "phong", "mipmap", "lod", "bump", "shading-count", "lightmap"]),
+    hs.integers(0, 30),
+    hs.data(),
+)
+def test_fast_path_fractions_and_roots_equal_kind_check(
+    kind_name: str, seed: int, data: hs.DataObject
+) -> None:
+    """Answers written with fractions and roots, right, a mistake's or wrong: the grader's
+    verdict (read fast, matched with its bounds) is the kind's own check."""
+    ex = generate(kind_name, seed)
+    k = get_kind(kind_name)
+    exp = k.expected(ex.params)
+    wrong = k.misconceptions(ex.params)
+    vals = list(data.draw(hs.sampled_from([exp.values, *(m.values for m in wrong)])))
+    parts = []
+    for v in vals:
+        how = data.draw(hs.sampled_from(["frac", "root", "wrong", "same"]))
+        q = Fraction(v).limit_denominator(1000)
+        if how == "frac":
+            parts.append(f"{q.numerator}/{q.denominator}")
+        elif how == "root":
+            parts.append(data.draw(hs.sampled_from(["√2/2", "2√3", "-√5/7", "√4"])))
+        elif how == "wrong":
+            parts.append(f"{data.draw(hs.integers(-50, 500))}/{data.draw(hs.integers(1, 40))}")
+        else:
+            parts.append(f"{float(v):.6f}")
+    text = "; ".join(parts)
+    g = Grader(Sheet(title="t", lang="de", exercises=[ex]), lang="de")
+    got = g.grade("s", ex.id, text)
+    ref = k.check(ex.params, text, "de", exp=exp, wrong=wrong)
+    assert got[1:] == (str(ref.verdict), fmt_score(ref.score), ref.code or "", ref.feedback)

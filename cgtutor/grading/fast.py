@@ -1,7 +1,7 @@
-"""The fast path for plain numeric answers: :func:`fast_values` reads exactly what
-:func:`~cgtutor.answers.parse_answer` reads, and the comparison bounds decide a verdict with
-exact integer arithmetic (float keys: a float test with a safety margin, else the exact
-:meth:`~cgtutor.answers.Tolerance.accepts`)."""
+"""The fast path for plain numeric answers: :func:`fast_values` and :func:`fast_scalars` read
+exactly what :func:`~cgtutor.answers.parse_answer` reads, and the comparison bounds decide a
+verdict with exact integer arithmetic (float keys: a float test with a safety margin, else the
+exact :meth:`~cgtutor.answers.Tolerance.accepts`)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,19 @@ from typing import Any
 from cgtutor.answers import MAX_LENGTH, Scalar
 from cgtutor.kinds.base import Expected, Kind
 
-__all__ = ["FLOAT_MARGIN", "POW10", "Bound", "accepts", "bound", "fast_capable", "fast_values"]
+__all__ = [
+    "FLOAT_MARGIN",
+    "POW10",
+    "ROOT_CACHE",
+    "Bound",
+    "FastValue",
+    "accepts",
+    "accepts_value",
+    "bound",
+    "fast_capable",
+    "fast_scalars",
+    "fast_values",
+]
 
 _TIGHT_COMMA = re.compile(r"[0-9],[0-9]")
 #: A number shaped like one with thousands separators (as the grammar's refusal reads it).
@@ -31,6 +43,22 @@ _FULL_DOT = re.compile(rf"[ \t]*{_NUM_DOT}(?:{_SEP_DOT}{_NUM_DOT})*[ \t]*\Z")
 _FULL_COMMA = re.compile(rf"[ \t]*{_NUM_COMMA}(?:{_SEP_COMMA}{_NUM_COMMA})*[ \t]*\Z")
 _TOK_DOT = re.compile(_NUM_DOT)
 _TOK_COMMA = re.compile(_NUM_COMMA)
+# fast_scalars also reads a fraction of whole numbers (3/4) and a root of a whole number with
+# an optional whole factor and divisor (2√3, √2/2, -3√5/7): each is one value of the grammar
+# whatever surrounds it (no comma, no point, no space inside; a slash without spaces is a
+# division, docs/conventions.md), and none of them changes how the commas are read.
+_RATIO = r"[0-9]{1,15}/[0-9]{1,15}"
+_ROOT = r"[0-9]{0,15}√[0-9]{1,15}(?:/[0-9]{1,15})?"
+_VAL_DOT = rf"[+-]?(?:{_ROOT}|{_RATIO}|[0-9]{{1,15}}(?:\.[0-9]{{1,15}})?)"
+_VAL_COMMA = rf"[+-]?(?:{_ROOT}|{_RATIO}|[0-9]{{1,15}}(?:[.,][0-9]{{1,15}})?)"
+_VFULL_DOT = re.compile(rf"[ \t]*{_VAL_DOT}(?:{_SEP_DOT}{_VAL_DOT})*[ \t]*\Z")
+_VFULL_COMMA = re.compile(rf"[ \t]*{_VAL_COMMA}(?:{_SEP_COMMA}{_VAL_COMMA})*[ \t]*\Z")
+_VTOK_DOT = re.compile(_VAL_DOT)
+_VTOK_COMMA = re.compile(_VAL_COMMA)
+#: Roots read by the grammar and kept (their float is the grammar's own: 50 digits, rounded
+#: once); the oldest is dropped beyond this many, so memory stays bounded.
+ROOT_CACHE = 4096
+_roots: dict[str, Scalar | None] = {}
 #: ``10**k`` for the decimal places a fast value can have.
 POW10 = tuple(10**k for k in range(16))
 #: Relative safety margin of the float test for float keys (far above float64 rounding).
@@ -92,7 +120,99 @@ def fast_values(text: str, n: int, lang: str | None = None) -> list[tuple[int, i
     return out
 
 
-#: A comparison bound: (True, lo_num, lo_den, hi_num, hi_den) for an exact target, or
+#: One value read by :func:`fast_scalars`: ``(N, D, scalar)``, the value being ``N / D`` for a
+#: rational, or ``(None, None, scalar)`` for an irrational (a root: the grammar's float).
+FastValue = tuple[int | None, int | None, Scalar]
+
+
+def _pre_screen(text: str, lang: str | None) -> bool:
+    """False for the texts the grammar must decide (refusals of thousands separators and
+    German thousands points, over-long texts)."""
+    if (lang == "en" or "." in text) and _THOUSANDS.search(text):
+        return False  # 16,384 in English, 1,000 beside 0.5: the grammar decides (refuses)
+    if lang == "de" and _GERMAN_POINT.search(text):
+        return False  # 54.500 in German: the grammar decides (refused as ambiguous)
+    return len(text) <= MAX_LENGTH
+
+
+def _root(tok: str, lang: str | None) -> Scalar | None:
+    """The grammar's value of one root token (None when it refuses it: a division by 0)."""
+    hit = _roots.get(tok, False)
+    if hit is not False:
+        return hit  # type: ignore[return-value]
+    from cgtutor.answers import parse_answer
+    from cgtutor.errors import AnswerFormatError
+
+    try:
+        ans = parse_answer(tok, expected_count=1, lang=lang)
+        got: Scalar | None = ans.values[0] if len(ans.values) == 1 else None
+    except AnswerFormatError:
+        got = None
+    if len(_roots) >= ROOT_CACHE:
+        del _roots[next(iter(_roots))]
+    _roots[tok] = got
+    return got
+
+
+def fast_scalars(text: str, n: int, lang: str | None = None) -> list[FastValue] | None:
+    """Read an answer of exactly ``n`` values written as decimals (as :func:`fast_values`
+    reads them), fractions of whole numbers (``3/4``) or roots of whole numbers (``2√3``,
+    ``√2/2``), or ``None`` when unsure (then the full grammar decides).
+
+    Each value is exactly what :func:`~cgtutor.answers.parse_answer` ``(text,
+    expected_count=n, lang=lang)`` reads: a decimal or a fraction exact (``N / D``), a root
+    with the grammar's own float (the token is read by the grammar, and remembered).
+
+    Example
+    -------
+    >>> [(N, D) for N, D, _ in fast_scalars("0,5; 3/4; -2", 3)]
+    [(5, 10), (3, 4), (-2, 1)]
+    >>> fast_scalars("√2/2", 1)[0][2].value
+    0.7071067811865476
+    """
+    if not _pre_screen(text, lang):
+        return None
+    if _TIGHT_COMMA.search(text):
+        if not _VFULL_COMMA.match(text):
+            return None
+        toks = _VTOK_COMMA.findall(text)
+    else:
+        if not _VFULL_DOT.match(text):
+            return None
+        toks = _VTOK_DOT.findall(text)
+    if len(toks) != n:
+        return None
+    out: list[FastValue] = []
+    for t in toks:
+        if "√" in t:
+            sc = _root(t, lang)
+            if sc is None:
+                return None
+            if sc.exact is not None:
+                out.append((sc.exact.numerator, sc.exact.denominator, sc))
+            else:
+                out.append((None, None, sc))
+            continue
+        i = t.find("/")
+        if i >= 0:
+            den = int(t[i + 1 :])
+            if den == 0:
+                return None  # a division by zero: the grammar says so
+            num = int(t[:i])
+        else:
+            i = t.find(".")
+            if i < 0:
+                i = t.find(",")
+            if i < 0:
+                num, den = int(t), 1
+            else:
+                num, den = int(t[:i] + t[i + 1 :]), POW10[len(t) - i - 1]
+        q = Fraction(num, den)
+        out.append((num, den, Scalar(float(q) if q else 0.0, q)))
+    return out
+
+
+#: A comparison bound: (True, lo_num, lo_den, hi_num, hi_den, target) for an exact target, or
 #: (False, target_float, band_float, target) for a float target.
 Bound = tuple[Any, ...]
 
@@ -106,7 +226,7 @@ def bound(target: Any, exp: Expected) -> Bound:
     e = Fraction(target)
     band = tol.band(e)
     lo, hi = e - band, e + band
-    return (True, lo.numerator, lo.denominator, hi.numerator, hi.denominator)
+    return (True, lo.numerator, lo.denominator, hi.numerator, hi.denominator, target)
 
 
 def accepts(b: Bound, v: tuple[int, int, str], exp: Expected) -> bool:
@@ -126,3 +246,24 @@ def accepts(b: Bound, v: tuple[int, int, str], exp: Expected) -> bool:
     if d > rhs + m:
         return False
     return exp.tolerance.accepts(Scalar(g, Fraction(N, POW10[k])), b[3])
+
+
+def accepts_value(b: Bound, v: FastValue, exp: Expected) -> bool:
+    """Whether the value ``v`` (from :func:`fast_scalars`) lies within the bound ``b``: the
+    same decision as :meth:`~cgtutor.answers.Tolerance.accepts` of its scalar."""
+    N, D, sc = v
+    if N is None or D is None:  # an irrational answer: the tolerance's own test
+        return exp.tolerance.accepts(sc, b[5] if b[0] else b[3])
+    if b[0]:
+        return bool(b[1] * D <= N * b[2] and N * b[4] <= b[3] * D)
+    g = sc.value
+    e = b[1]
+    ag, ae = abs(g), abs(e)
+    rhs = b[2] + _SLACK * (ag if ag > ae else ae)
+    d = abs(g - e)
+    m = FLOAT_MARGIN * (ag + ae + b[2])
+    if d <= rhs - m:
+        return True
+    if d > rhs + m:
+        return False
+    return exp.tolerance.accepts(sc, b[3])

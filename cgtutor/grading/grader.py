@@ -6,14 +6,22 @@ from __future__ import annotations
 import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from fractions import Fraction
 from typing import Any
 
-from cgtutor.answers import Answer, Scalar
-from cgtutor.grading.fast import POW10, Bound, accepts, bound, fast_capable, fast_values
+from cgtutor.answers import Answer
+from cgtutor.grading.fast import Bound, accepts_value, bound, fast_capable, fast_scalars
 from cgtutor.grading.results import Result, Status, fmt_score
 from cgtutor.kinds import get_kind
-from cgtutor.kinds.base import DEFAULT_LANG, Expected, Kind, Misconception, Verdict, tr
+from cgtutor.kinds.base import (
+    DEFAULT_LANG,
+    Expected,
+    Kind,
+    Matched,
+    Misconception,
+    Verdict,
+    grade_values,
+    tr,
+)
 from cgtutor.sheets.sheet import Exercise, Sheet, policy_of
 from cgtutor.sheets.variants import (
     CodeIndex,
@@ -50,6 +58,12 @@ class _Prepared:
     #: key of the shared "correct" cache: same kind, labels and tolerance → same text
     fb_key: tuple[str, tuple[str, ...], Any]
     answers: dict[str, Result] = field(default_factory=dict)
+    #: for a kind graded by the shared credit model alone (:func:`grade_values`): the null
+    #: answers with the bounds of their values, whether a null answer gets each component
+    #: right, and the misconceptions with their bounds (those of the key's length)
+    nulls: list[tuple[Misconception, list[Bound]]] | None = None
+    given_away: tuple[bool, ...] = ()
+    mistakes: list[tuple[Misconception, list[Bound]]] = field(default_factory=list)
 
 
 def _prepare(ex: Exercise, lang: str) -> _Prepared:
@@ -58,8 +72,23 @@ def _prepare(ex: Exercise, lang: str) -> _Prepared:
     wrong = list(kind.misconceptions(ex.params))
     fast = fast_capable(kind, exp)
     exp_bounds = [bound(v, exp) for v in exp.values] if fast else []
-    return _Prepared(kind, ex.params, exp, wrong, lang, fast, exp_bounds,
+    prep = _Prepared(kind, ex.params, exp, wrong, lang, fast, exp_bounds,
                      (kind.name, exp.labels, exp.tolerance))  # fmt: skip
+    if fast and kind.shared_grade:
+        n = len(exp.values)
+        nulls, prep.given_away = kind.null_evidence(ex.params, exp)
+        prep.nulls = [(z, [bound(v, exp) for v in z.values]) for z in nulls if len(z.values) == n]
+        prep.mistakes = [(m, [bound(v, exp) for v in m.values]) for m in wrong
+                         if len(m.values) == n]  # fmt: skip
+    return prep
+
+
+def _hits(
+    cands: list[tuple[Misconception, list[Bound]]], vals: list[Any], exp: Expected
+) -> list[Misconception]:
+    """The candidates whose every value accepts the answer's (as ``values_match`` decides)."""
+    return [m for m, bs in cands
+            if all(accepts_value(b, v, exp) for b, v in zip(bs, vals))]  # fmt: skip
 
 
 class Grader:
@@ -174,24 +203,36 @@ class Grader:
         return res
 
     def _grade_new(self, prep: _Prepared, text: str) -> Result:
-        """The fast path only reads: a plain numeric answer is read by :func:`fast_values`
-        instead of the full grammar, and a right one (every component within its exact
-        bound) is answered from a cache of the library's own "correct" result. Everything
-        else is decided by the kind (:meth:`Kind.grade`: the one credit model)."""
+        """The fast path only reads: a plain numeric answer (decimals, fractions, roots) is
+        read by :func:`fast_scalars` instead of the full grammar, and a right one (every
+        component within its exact bound) is answered from a cache of the library's own
+        "correct" result. Everything else is decided by the kind's credit model
+        (:meth:`Kind.grade`); for a kind that keeps the shared one (:func:`grade_values`),
+        the matches of the key, the null answers and the mistakes are decided here with the
+        same bounds, and handed to it."""
         if prep.fast:
-            vals = fast_values(text, len(prep.exp.values), prep.lang)
+            exp = prep.exp
+            vals = fast_scalars(text, len(exp.values), prep.lang)
             if vals is not None:
-                right = all(accepts(b, v, prep.exp) for b, v in zip(prep.exp_bounds, vals))
+                comps = tuple(accepts_value(b, v, exp) for b, v in zip(prep.exp_bounds, vals))
+                right = all(comps)
                 if right:
                     hit = self._correct.get(prep.fb_key)
                     if hit is not None:
                         self.stats["fast"] += 1
                         return hit
-                exact = [Fraction(N, POW10[k]) for N, k, _ in vals]
-                answer = Answer(tuple(Scalar(float(q), q) for q in exact), None, text)
-                full = prep.kind.grade(prep.params, answer, prep.lang, exp=prep.exp,
-                                       wrong=prep.wrong, policy=self.policy)  # fmt: skip
-                self.stats["full"] += 1
+                given = tuple(v[2] for v in vals)
+                if prep.nulls is not None:
+                    matched = Matched(comps, prep.given_away, _hits(prep.nulls, vals, exp),
+                                      _hits(prep.mistakes, vals, exp))  # fmt: skip
+                    full = grade_values(prep.kind, prep.params, exp, given, prep.lang,
+                                        prep.wrong, self.policy, matched=matched)  # fmt: skip
+                    self.stats["fast"] += 1
+                else:
+                    answer = Answer(given, None, text)
+                    full = prep.kind.grade(prep.params, answer, prep.lang, exp=exp,
+                                           wrong=prep.wrong, policy=self.policy)  # fmt: skip
+                    self.stats["full"] += 1
                 res = self._result(full)
                 if right:
                     if full.verdict is Verdict.CORRECT:

@@ -25,6 +25,7 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
@@ -102,6 +103,14 @@ class Basis(StrEnum):
     MISTAKE = "mistake"
     #: Not right.
     WRONG = "wrong"
+
+
+#: The basis values as plain strings (an enum member's ``.value`` costs a lookup per use).
+_B_CORRECT = Basis.CORRECT.value
+_B_FOLLOW_THROUGH = Basis.FOLLOW_THROUGH.value
+_B_GIVEN_AWAY = Basis.GIVEN_AWAY.value
+_B_MISTAKE = Basis.MISTAKE.value
+_B_WRONG = Basis.WRONG.value
 
 
 class Policy(Record):
@@ -355,6 +364,20 @@ class Kind:
     #: :meth:`parse` or :meth:`check`). A kind that overrides them and still reads plain
     #: numbers as the grammar does sets True.
     FAST_PARSE: bool | None = None
+
+    #: Whether :meth:`grade` of a plain numeric answer (numbers only, no word) with the key's
+    #: number of values is the shared credit model alone (:func:`grade_values`), so that batch
+    #: grading may decide the matches of the key, the null answers and the mistakes with its
+    #: own bounds (:class:`Matched`). ``None``: True unless the class overrides :meth:`grade`.
+    SHARED_GRADE: bool | None = None
+
+    @property
+    def shared_grade(self) -> bool:
+        """True when plain numeric answers of the key's length are graded by
+        :func:`grade_values` alone (see SHARED_GRADE)."""
+        if self.SHARED_GRADE is not None:
+            return self.SHARED_GRADE
+        return type(self).grade is Kind.grade
 
     @property
     def fast_parse(self) -> bool:
@@ -636,6 +659,19 @@ def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Toleran
     )
 
 
+class Matched(Record):
+    """What :func:`grade_values` first decides about an answer, decided by a caller that has
+    the same tests faster (the batch grader's bounds, :mod:`cgtutor.grading.fast`): per
+    component whether the key accepts it, per component whether a null answer is right there
+    too (:meth:`Kind.null_evidence`), the null answers and the misconceptions whose every
+    value accepts the answer (as :func:`values_match` decides), in their order."""
+
+    comps: tuple[bool, ...]
+    given_away: tuple[bool, ...]
+    null_hits: list[Misconception]
+    hits: list[Misconception]
+
+
 def grade_values(
     kind: Kind,
     params: Mapping[str, Any],
@@ -644,6 +680,8 @@ def grade_values(
     lang: str,
     wrong: Sequence[Misconception],
     policy: Policy = DEFAULT_POLICY,
+    *,
+    matched: Matched | None = None,
 ) -> CheckResult:
     """The credit model every kind shares (docs/credit.md).
 
@@ -658,7 +696,8 @@ def grade_values(
        credit when it is right, or computed correctly from the student's own earlier part
        (:meth:`Kind.follow_through`), and no null answer gets it right as well.
 
-    A multiple-choice answer scores 1 or 0.
+    A multiple-choice answer scores 1 or 0. ``matched`` (numeric answers of the key's length
+    only) hands in the first decisions, made by the caller with the same tests.
     """
     n = len(exp.values)
     if len(given) != n:
@@ -666,30 +705,36 @@ def grade_values(
             Verdict.INCORRECT, 0.0, _count_message(n, len(given), lang), "wrong-count"
         )
     tol = exp.tolerance
-    comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    if matched is not None:
+        comps = matched.comps
+    else:
+        comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
     if all(comps):
         ok = tr(lang, de="Richtig.", en="Correct.")
-        basis = tuple(Basis.CORRECT.value for _ in comps)
+        basis = tuple(_B_CORRECT for _ in comps)
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, comps, (), basis)
     if exp.choices is not None:
         for mis in wrong:
             if values_match(given, mis.values, tol):
                 return CheckResult(
                     Verdict.INCORRECT, 0.0, kind.message(mis.code, lang), mis.code, comps,
-                    (mis.code,), (Basis.MISTAKE.value,),
+                    (mis.code,), (_B_MISTAKE,),
                 )  # fmt: skip
         fb = tr(lang, de="Diese Wahl ist nicht richtig.", en="That choice is not right.")
-        return CheckResult(Verdict.INCORRECT, 0.0, fb, None, comps, (), (Basis.WRONG.value,))
-    nulls, given_away = kind.null_evidence(params, exp)
-    null_hits = [z for z in nulls if values_match(given, z.values, tol)]
-    hits = [m for m in wrong if values_match(given, m.values, tol)]
+        return CheckResult(Verdict.INCORRECT, 0.0, fb, None, comps, (), (_B_WRONG,))
+    if matched is not None:
+        given_away, null_hits, hits = matched.given_away, matched.null_hits, matched.hits
+    else:
+        nulls, given_away = kind.null_evidence(params, exp)
+        null_hits = [z for z in nulls if values_match(given, z.values, tol)]
+        hits = [m for m in wrong if values_match(given, m.values, tol)]
     candidates = tuple(dict.fromkeys(m.code for m in (*null_hits, *hits)))
     if null_hits:
         code = null_hits[0].code
         fb = kind.message(code, lang)
         if hits:
             fb += " " + _also_mistakes(kind, [m.code for m in hits], lang)
-        basis = tuple(Basis.GIVEN_AWAY.value if c else Basis.WRONG.value for c in comps)
+        basis = tuple(_B_GIVEN_AWAY if c else _B_WRONG for c in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, code, comps, candidates, basis)
     part = exp.part_of()
     if hits:
@@ -700,11 +745,11 @@ def grade_values(
             if not tol.accepts_number(m.values[i], exp.values[i])
         }
         basis = tuple(
-            Basis.MISTAKE.value
+            _B_MISTAKE
             if part[i] in changed
-            else (Basis.GIVEN_AWAY.value if given_away[i] else Basis.CORRECT.value)
+            else (_B_GIVEN_AWAY if given_away[i] else _B_CORRECT)
             if comps[i]
-            else Basis.WRONG.value
+            else _B_WRONG
             for i in range(n)
         )
         score = credit_share(basis, given_away)
@@ -716,23 +761,23 @@ def grade_values(
         return CheckResult(verdict, score, fb, hits[0].code, comps, candidates, basis)
     rough = _imprecise(exp, given, comps)
     if rough is not None:
-        basis = tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps)
+        basis = tuple(_B_CORRECT if c else _B_WRONG for c in comps)
         fb = _imprecise_feedback(rough, tol, lang)
         credit = float(policy.imprecise_credit)
         return CheckResult(Verdict.IMPRECISE, credit, fb, IMPRECISE, comps, (IMPRECISE,), basis)
     follow = _followed(kind, params, exp, given, comps)
     basis = tuple(
-        (Basis.GIVEN_AWAY.value if given_away[i] else Basis.CORRECT.value)
+        (_B_GIVEN_AWAY if given_away[i] else _B_CORRECT)
         if comps[i]
-        else Basis.FOLLOW_THROUGH.value
+        else _B_FOLLOW_THROUGH
         if follow[i]
-        else Basis.WRONG.value
+        else _B_WRONG
         for i in range(n)
     )
     score = credit_share(basis, given_away)
-    bad = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.WRONG.value]
+    bad = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_WRONG]
     fb = _not_right(n, bad, tol, lang)
-    ft = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.FOLLOW_THROUGH.value]
+    ft = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_FOLLOW_THROUGH]
     if ft:
         fb += " " + tr(
             lang,
@@ -740,7 +785,7 @@ def grade_values(
             f"{', '.join(ft)}.",
             en=f"Computed correctly from your own earlier values, and credited: {', '.join(ft)}.",
         )
-    away = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.GIVEN_AWAY.value]
+    away = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_GIVEN_AWAY]
     if away and score < 1:
         fb += " " + tr(
             lang,
@@ -771,13 +816,13 @@ def grade_step(
     tol = exp.tolerance
     on_key = tuple(tol.accepts(g, t) for g, t in zip(given, st.key, strict=True))
     if all(on_key):
-        basis = tuple(Basis.CORRECT.value for _ in on_key)
+        basis = tuple(_B_CORRECT for _ in on_key)
         ok = tr(lang, de="Richtig.", en="Correct.")
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, on_key, (), basis)
     comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
     if all(comps):
         used = [a for a in st.after if a in earlier]
-        basis = tuple(Basis.CORRECT.value if k else Basis.FOLLOW_THROUGH.value for k in on_key)
+        basis = tuple(_B_CORRECT if k else _B_FOLLOW_THROUGH for k in on_key)
         fb = tr(
             lang,
             de="Folgerichtig: aus Ihren eigenen früheren Werten richtig gerechnet"
@@ -789,7 +834,7 @@ def grade_step(
         )
         return CheckResult(Verdict.CORRECT, 1.0, fb, None, comps, (), basis)
     if exp.choices is None and all(g.value == 0 for g in given):
-        basis = tuple(Basis.WRONG.value for _ in comps)
+        basis = tuple(_B_WRONG for _ in comps)
         return CheckResult(
             Verdict.INCORRECT, 0.0, kind.message(ALL_ZERO, lang), ALL_ZERO, comps, (ALL_ZERO,),
             basis,
@@ -802,9 +847,9 @@ def grade_step(
             if len(codes) == 1
             else _several_mistakes(kind, list(codes), lang)
         )
-        basis = tuple(Basis.MISTAKE.value for _ in comps)
+        basis = tuple(_B_MISTAKE for _ in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, codes[0], comps, codes, basis)
-    basis = tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps)
+    basis = tuple(_B_CORRECT if c else _B_WRONG for c in comps)
     score = sum(comps) / n
     bad = [lbl for lbl, c in zip(exp.labels, comps, strict=True) if not c]
     fb = _not_right(n, bad, tol, lang)
@@ -814,6 +859,11 @@ def grade_step(
 
 def _not_right(n: int, bad: Sequence[str], tol: Tolerance, lang: str) -> str:
     """The feedback on wrong values: the one value, or the components by their labels."""
+    return _not_right_text(n, tuple(bad), tol, lang)
+
+
+@functools.lru_cache(maxsize=1024)
+def _not_right_text(n: int, bad: tuple[str, ...], tol: Tolerance, lang: str) -> str:
     if n == 1:
         return tr(
             lang,
@@ -845,8 +895,8 @@ def credit_share(basis: Sequence[str], given_away: Sequence[bool]) -> float:
     """Credited components over the components that count: a component that a null answer
     gets right too counts only when the student got it wrong (no credit, no penalty when
     right); every other component counts."""
-    good = (Basis.CORRECT.value, Basis.FOLLOW_THROUGH.value)
-    counted = sum(1 for b in basis if b != Basis.GIVEN_AWAY.value)
+    good = (_B_CORRECT, _B_FOLLOW_THROUGH)
+    counted = sum(1 for b in basis if b != _B_GIVEN_AWAY)
     if counted == 0:
         return 0.0
     return sum(1 for b in basis if b in good) / counted
@@ -938,13 +988,15 @@ def _followed(
     n = len(exp.values)
     if all(comps) or exp.parts is None or any(g.exact is None for g in given):
         return tuple(False for _ in range(n))
+    part = exp.part_of()
+    first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
+    if all(comps[i] or part[i] == first_wrong for i in range(n)):
+        return tuple(False for _ in range(n))  # no wrong part after the first: none follows
     exact = [g.exact for g in given if g.exact is not None]
     want = kind.follow_through(params, exact)
     if want is None:
         return tuple(False for _ in range(n))
     tol = exp.tolerance
-    part = exp.part_of()
-    first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
     out = []
     for i in range(n):
         w = want[i]

@@ -266,6 +266,7 @@ class ShadingCountKind(Kind):
 
     # -- the general answer ("1 3 Pixel") -------------------------------------------------
     FAST_PARSE = True  # plain numbers are read by the grammar; only the word is the kind's
+    SHARED_GRADE = True  # the word alone adds a note (grade); plain numbers get the shared model
 
     def parse(
         self,

@@ -705,6 +705,9 @@ class MipmapKind(Kind):
             start += m * m
         return out
 
+    #: An answer with every level's values is graded by the shared credit model alone.
+    SHARED_GRADE = True
+
     def grade(
         self,
         params: Mapping[str, Any],
