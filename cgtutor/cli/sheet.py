@@ -252,8 +252,8 @@ def export_cmd(
         cgtutor export exercises/week1.toml --format latex --solutions -o week1-solutions.tex
         cgtutor export exercises/w2.toml --format moodle-xml -o w2.xml
     """
-    from cgtutor.fsutil import atomic_write
-    from cgtutor.outputs.export import export_sheet
+    from cgtutor.fsutil import AtomicOutput
+    from cgtutor.outputs.export import write_export
     from cgtutor.sheets.sheet import load_sheet
 
     if solutions and fmt not in ("markdown", "latex"):
@@ -263,11 +263,21 @@ def export_cmd(
         from cgtutor.sheets.secret import read_secret, with_secret
 
         sheet = with_secret(sheet, read_secret(secret_file))
-    text = export_sheet(sheet, fmt, lang=lang, solutions=solutions)
     if output is None:
-        click.echo(text, nl=False)
+        # to a temporary file first: standard output gets the export whole or, on an error
+        # (a GiftError), nothing, as before; memory stays bounded either way
+        import tempfile
+
+        with tempfile.TemporaryFile("w+", encoding="utf-8", newline="") as spool:
+            write_export(sheet, fmt, spool, lang=lang, solutions=solutions)
+            spool.seek(0)
+            while chunk := spool.read(1 << 20):
+                click.echo(chunk, nl=False)
         return
     target = Path(output)
     refuse_existing(target, force)
-    atomic_write(target, text)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with AtomicOutput(target) as out:  # appears only when complete (as atomic_write)
+        write_export(sheet, fmt, out.file, lang=lang, solutions=solutions)
+        out.commit()
     click.echo(f"wrote {target}", err=True)

@@ -5,14 +5,16 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Iterator
 from fractions import Fraction
+from typing import TextIO
 
 from cgtutor.answers import is_terminating
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Number, tr
 from cgtutor.sheets.sheet import Exercise, Sheet
 from cgtutor.sheets.variants import VARIANT_CODE_LENGTH as _VARIANT_CODE_LENGTH
-from cgtutor.sheets.variants import expand_variants
+from cgtutor.sheets.variants import expand_variants, iter_by_id, iter_by_student, iter_variants
 from cgtutor.sheets.variants import variant_code as variant_code  # derived there, once
 
 #: Length of the variant code printed on every exercise (hex digits).
@@ -136,6 +138,47 @@ def _by_id(sheet: Sheet) -> list[tuple[str, list[Exercise]]]:
     for ex in sheet.exercises:
         groups.setdefault(ex.id, []).append(ex)
     return list(groups.items())
+
+
+def by_student(sheet: Sheet) -> Iterator[tuple[str | None, list[Exercise]]]:
+    """:func:`_by_student` of :func:`expanded`, one student at a time (each student's
+    variants derived when reached: :func:`~cgtutor.sheets.variants.iter_by_student`)."""
+    return iter_by_student(sheet)
+
+
+def by_id(sheet: Sheet) -> Iterator[tuple[str, Iterator[Exercise]]]:
+    """:func:`_by_id` of :func:`expanded`, one exercise at a time, its variants derived one
+    by one (:func:`~cgtutor.sheets.variants.iter_by_id`)."""
+    return iter_by_id(sheet)
+
+
+def variants(sheet: Sheet) -> Iterator[Exercise]:
+    """The exercises of :func:`expanded`, one at a time
+    (:func:`~cgtutor.sheets.variants.iter_variants`)."""
+    return iter_variants(sheet)
+
+
+class JoinedLines:
+    """Writes pieces to ``out`` exactly as ``"\n".join(pieces).rstrip("\n") + "\n"``
+    would, one piece at a time (trailing line breaks are held back until text follows)."""
+
+    def __init__(self, out: TextIO) -> None:
+        self.out = out
+        self.first = True
+        self.held = ""
+
+    def add(self, piece: str) -> None:
+        text = piece if self.first else "\n" + piece
+        self.first = False
+        body = text.rstrip("\n")
+        if body:
+            self.out.write(self.held + body)
+            self.held = text[len(body) :]
+        else:
+            self.held += text
+
+    def close(self) -> None:
+        self.out.write("\n")
 
 
 def expanded(sheet: Sheet) -> Sheet:

@@ -32,13 +32,10 @@ value (inclusive, like Moodle's own comparison).
 
 from __future__ import annotations
 
+import io
 from enum import StrEnum
+from typing import TextIO
 
-from cgtutor.outputs.gift import gift
-from cgtutor.outputs.json_export import sheet_json
-from cgtutor.outputs.latex import sheet_latex
-from cgtutor.outputs.markdown import sheet_markdown
-from cgtutor.outputs.moodle import moodle_xml
 from cgtutor.sheets.sheet import Sheet
 
 
@@ -78,13 +75,43 @@ def export_sheet(
     >>> export_sheet(shipped_sheet("slides"), "gift").startswith("//")
     True
     """
+    buf = io.StringIO()
+    write_export(sheet, fmt, buf, lang=lang, solutions=solutions)
+    return buf.getvalue()
+
+
+def write_export(
+    sheet: Sheet,
+    fmt: ExportFormat | str,
+    out: TextIO,
+    *,
+    lang: str | None = None,
+    solutions: bool = False,
+) -> None:
+    """:func:`export_sheet` written to ``out`` as it is made: one student (Markdown, LaTeX)
+    or one question (Moodle XML, GIFT, JSON) at a time, each variant derived once when it is
+    reached, so memory does not grow with the roster. Only the format's own module is
+    imported, and worked solutions are built only where the format shows them (Markdown and
+    LaTeX with ``solutions``, Moodle XML and GIFT as the general feedback). On an error what
+    was written is incomplete: write to a file that is discarded then."""
     f = ExportFormat(fmt)
     if f is ExportFormat.MARKDOWN:
-        return sheet_markdown(sheet, lang=lang, solutions=solutions)
-    if f is ExportFormat.LATEX:
-        return sheet_latex(sheet, lang=lang, solutions=solutions)
-    if f is ExportFormat.MOODLE_XML:
-        return moodle_xml(sheet, lang=lang)
-    if f is ExportFormat.GIFT:
-        return gift(sheet, lang=lang)
-    return sheet_json(sheet, lang=lang)
+        from cgtutor.outputs.markdown import write_sheet_markdown
+
+        write_sheet_markdown(sheet, out, lang=lang, solutions=solutions)
+    elif f is ExportFormat.LATEX:
+        from cgtutor.outputs.latex import write_sheet_latex
+
+        write_sheet_latex(sheet, out, lang=lang, solutions=solutions)
+    elif f is ExportFormat.MOODLE_XML:
+        from cgtutor.outputs.moodle import write_moodle_xml
+
+        write_moodle_xml(sheet, out, lang=lang)
+    elif f is ExportFormat.GIFT:
+        from cgtutor.outputs.gift import write_gift
+
+        write_gift(sheet, out, lang=lang)
+    else:
+        from cgtutor.outputs.json_export import write_sheet_json
+
+        write_sheet_json(sheet, out, lang=lang)

@@ -20,18 +20,19 @@ draw from the exercise's category may give anyone any variant.
 from __future__ import annotations
 
 import html
+import io
 import re
 from collections.abc import Iterable
 from fractions import Fraction
+from typing import TextIO
 
 from cgtutor.errors import CgtutorError
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Expected, Kind, Misconception
 from cgtutor.outputs.common import (
-    _by_id,
     _lang_of,
     _sheet_name,
-    expanded,
+    by_id,
     identity_line,
     one_line,
     plain_decimal,
@@ -81,15 +82,23 @@ def gift(sheet: Sheet, *, lang: str | None = None) -> str:
     GiftError
         An exercise GIFT cannot carry (several values and no misconception answer).
     """
-    sheet = expanded(sheet)
+    buf = io.StringIO()
+    write_gift(sheet, buf, lang=lang)
+    return buf.getvalue()
+
+
+def write_gift(sheet: Sheet, out: TextIO, *, lang: str | None = None) -> None:
+    """:func:`gift` written to ``out`` one question at a time (bounded memory; on a
+    :class:`GiftError` what was written is incomplete: write to a file that is discarded)."""
     lg = _lang_of(sheet, lang)
     name = _sheet_name(sheet)
-    blocks = [f"// {' '.join(one_line(sheet.title).split())} (cgtutor)"]
-    for ref, variants in _by_id(sheet):
-        blocks.append(f"$CATEGORY: {moodle_category(sheet, ref)}")
+    out.write(f"// {' '.join(one_line(sheet.title).split())} (cgtutor)")
+    for ref, variants in by_id(sheet):
+        out.write(f"\n\n$CATEGORY: {moodle_category(sheet, ref)}")
         for ex in variants:
-            blocks.extend(_gift_questions(ex, lg, name))
-    return "\n\n".join(blocks) + "\n"
+            for block in _gift_questions(ex, lg, name):
+                out.write("\n\n" + block)
+    out.write("\n")
 
 
 def _gift_questions(ex: Exercise, lang: str, sheet_name: str | None) -> Iterable[str]:

@@ -2,17 +2,17 @@
 
 from __future__ import annotations
 
+import io
 import json
-
-#: Version tag of the JSON export (bump on incompatible changes).
-from typing import Any
+from typing import Any, TextIO
 
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Figure
-from cgtutor.outputs.common import _lang_of, expanded, variant_code
+from cgtutor.outputs.common import _lang_of, variant_code, variants
 from cgtutor.outputs.record import answer_record
-from cgtutor.sheets.sheet import Sheet
+from cgtutor.sheets.sheet import Exercise, Sheet
 
+#: Version tag of the JSON export (bump on incompatible changes).
 JSON_FORMAT = "cgtutor-sheet/1"
 
 
@@ -39,40 +39,58 @@ def _figure_json(fig: Figure) -> dict[str, Any]:
     }
 
 
+def _exercise_json(ex: Exercise, lg: str) -> dict[str, Any]:
+    k = get_kind(ex.kind)
+    st = k.statement(ex.params, lg)
+    return {
+        "id": ex.id,
+        "ref": ex.ref,
+        "kind": ex.kind,
+        "seed": ex.seed,
+        "student": ex.student,
+        "variant": ex.variant,
+        "code": variant_code(ex),
+        "title": k.title(lg),
+        "statement": {
+            "text": st.text,
+            "answer_format": st.answer_format,
+            "figures": [_figure_json(f) for f in st.figures],
+        },
+        "answer": answer_record(k.expected(ex.params)),
+    }
+
+
 def sheet_json_data(sheet: Sheet, *, lang: str | None = None) -> dict[str, Any]:
     """The JSON export as data: the sheet, and per exercise its statement and answer key."""
-    original, sheet = sheet, expanded(sheet)
     lg = _lang_of(sheet, lang)
-    exercises = []
-    for ex in sheet.exercises:
-        k = get_kind(ex.kind)
-        st = k.statement(ex.params, lg)
-        exercises.append(
-            {
-                "id": ex.id,
-                "ref": ex.ref,
-                "kind": ex.kind,
-                "seed": ex.seed,
-                "student": ex.student,
-                "variant": ex.variant,
-                "code": variant_code(ex),
-                "title": k.title(lg),
-                "statement": {
-                    "text": st.text,
-                    "answer_format": st.answer_format,
-                    "figures": [_figure_json(f) for f in st.figures],
-                },
-                "answer": answer_record(k.expected(ex.params)),
-            }
-        )
     return {
         "format": JSON_FORMAT,
         "lang": lg,
-        "sheet": sheet_data(original),
-        "exercises": exercises,
+        "sheet": sheet_data(sheet),
+        "exercises": [_exercise_json(ex, lg) for ex in variants(sheet)],
     }
 
 
 def sheet_json(sheet: Sheet, *, lang: str | None = None) -> str:
     """The JSON export as text (UTF-8, indented)."""
-    return json.dumps(sheet_json_data(sheet, lang=lang), ensure_ascii=False, indent=2) + "\n"
+    buf = io.StringIO()
+    write_sheet_json(sheet, buf, lang=lang)
+    return buf.getvalue()
+
+
+def write_sheet_json(sheet: Sheet, out: TextIO, *, lang: str | None = None) -> None:
+    """:func:`sheet_json` written to ``out`` one exercise at a time (bounded memory): the
+    same text as ``json.dumps(sheet_json_data(sheet), ensure_ascii=False, indent=2)``."""
+    lg = _lang_of(sheet, lang)
+    head = {"format": JSON_FORMAT, "lang": lg, "sheet": sheet_data(sheet), "exercises": []}
+    text = json.dumps(head, ensure_ascii=False, indent=2)
+    tail = "[]\n}"
+    assert text.endswith(tail)
+    out.write(text[: -len(tail)])
+    first = True
+    for ex in variants(sheet):
+        item = json.dumps(_exercise_json(ex, lg), ensure_ascii=False, indent=2)
+        out.write(("[\n    " if first else ",\n    ") + item.replace("\n", "\n    "))
+        first = False
+    out.write(tail if first else "\n  ]\n}")
+    out.write("\n")

@@ -2,20 +2,22 @@
 
 from __future__ import annotations
 
+import io
 import re
+import shutil
+import tempfile
 import unicodedata
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TextIO
 
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Figure, Solution, tr
 from cgtutor.outputs.common import (
-    _by_student,
     _lang_of,
     _sheet_name,
     _title,
+    by_student,
     clean_text,
-    expanded,
     identity_line,
     one_line,
     printable,
@@ -283,8 +285,15 @@ def exercise_latex(ex: Exercise, lang: str, *, sheet_name: str | None = None) ->
 def latex_document(title: str, body: Sequence[str], lang: str) -> str:
     """A complete LaTeX document (pdflatex, standard packages only: vector fonts from
     ``lmodern``) around ``body``."""
-    babel = "ngerman" if lang == "de" else "english"
     text = "\n".join(body)
+    return latex_head(title, text, lang) + "\n" + text + "\n\\end{document}\n"
+
+
+def latex_head(title: str, chars: str, lang: str) -> str:
+    """The preamble of :func:`latex_document` up to ``\\maketitle``: ``chars`` is the body's
+    text, or only the characters it uses (they decide the ``\\DeclareUnicodeCharacter``
+    lines)."""
+    babel = "ngerman" if lang == "de" else "english"
     head = [
         r"\documentclass[11pt,a4paper]{article}",
         r"\usepackage[utf8]{inputenc}",
@@ -297,14 +306,14 @@ def latex_document(title: str, body: Sequence[str], lang: str) -> str:
         r"\setlength{\parindent}{0pt}",
         r"\setlength{\parskip}{4pt}",
         r"\setlength{\emergencystretch}{3em}",
-        *unicode_declarations(text + title),
+        *unicode_declarations(chars + title),
         rf"\title{{{tex_inline(title)}}}",
         r"\author{}",
         r"\date{}",
         r"\begin{document}",
         r"\maketitle",
     ]
-    return "\n".join(head) + "\n" + text + "\n\\end{document}\n"
+    return "\n".join(head)
 
 
 def sheet_latex(sheet: Sheet, *, lang: str | None = None, solutions: bool = False) -> str:
@@ -312,32 +321,57 @@ def sheet_latex(sheet: Sheet, *, lang: str | None = None, solutions: bool = Fals
 
     A per-student sheet gets one section per student, each starting on a new page.
     """
-    sheet = expanded(sheet)
+    buf = io.StringIO()
+    write_sheet_latex(sheet, buf, lang=lang, solutions=solutions)
+    return buf.getvalue()
+
+
+def write_sheet_latex(
+    sheet: Sheet, out: TextIO, *, lang: str | None = None, solutions: bool = False
+) -> None:
+    """:func:`sheet_latex` written to ``out`` in bounded memory: the body goes to a temporary
+    file one student at a time (the preamble declares the characters it uses, so it is
+    written last), then the document to ``out``."""
     lg = _lang_of(sheet, lang)
     name = _sheet_name(sheet)
-    body: list[str] = []
-    for n_group, (student, exercises) in enumerate(_by_student(sheet)):
-        if student is not None:
-            if n_group:
-                body.append(r"\clearpage")
-            body.append(
-                r"\section*{"
-                + tr(lg, de="Student/in ", en="Student ")
-                + tex_inline(printable(student))
-                + "}"
-            )
-        for ex in exercises:
-            if solutions:
-                k = get_kind(ex.kind)
-                st = k.statement(ex.params, lg)
-                figs = [figure_latex(f, lg) for f in st.figures]
-                frag = solution_latex(_title(ex, lg), st.text, k.explain(ex.params, lg), lg, figs)
-                body.append(frag)
-                body.append(r"{\footnotesize " + tex_inline(identity_line(ex, name, lg)) + "}")
-            else:
-                body.append(exercise_latex(ex, lg, sheet_name=name))
-    title = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
-    return latex_document(title or "cgtutor", body, lg)
+    chars: set[str] = set()
+    with tempfile.TemporaryFile("w+", encoding="utf-8", errors="surrogatepass",
+                                newline="") as spool:  # fmt: skip
+        first = True
+
+        def add(piece: str) -> None:
+            nonlocal first
+            if not first:
+                spool.write("\n")
+            first = False
+            spool.write(piece)
+            chars.update(piece)
+
+        for n_group, (student, exercises) in enumerate(by_student(sheet)):
+            if student is not None:
+                if n_group:
+                    add(r"\clearpage")
+                add(
+                    r"\section*{"
+                    + tr(lg, de="Student/in ", en="Student ")
+                    + tex_inline(printable(student))
+                    + "}"
+                )
+            for ex in exercises:
+                if solutions:
+                    k = get_kind(ex.kind)
+                    st = k.statement(ex.params, lg)
+                    figs = [figure_latex(f, lg) for f in st.figures]
+                    sol = k.explain(ex.params, lg)
+                    add(solution_latex(_title(ex, lg), st.text, sol, lg, figs))
+                    add(r"{\footnotesize " + tex_inline(identity_line(ex, name, lg)) + "}")
+                else:
+                    add(exercise_latex(ex, lg, sheet_name=name))
+        title = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
+        out.write(latex_head(title or "cgtutor", "".join(sorted(chars)), lg) + "\n")
+        spool.seek(0)
+        shutil.copyfileobj(spool, out)
+    out.write("\n\\end{document}\n")
 
 
 _TEX_ESCAPES = {

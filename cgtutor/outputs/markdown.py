@@ -2,22 +2,23 @@
 
 from __future__ import annotations
 
+import io
 import json
 import re
 from collections.abc import Sequence
 from fractions import Fraction
-from typing import Any
+from typing import Any, TextIO
 
 from cgtutor.answers import format_number
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Figure, Solution, Step, tr
 from cgtutor.outputs.common import (
-    _by_student,
+    JoinedLines,
     _lang_of,
     _sheet_name,
     _title,
+    by_student,
     clean_text,
-    expanded,
     identity_line,
     one_line,
     printable,
@@ -219,21 +220,32 @@ def sheet_markdown(sheet: Sheet, *, lang: str | None = None, solutions: bool = F
     >>> "## 5." in sheet_markdown(shipped_sheet("slides"))
     True
     """
-    sheet = expanded(sheet)
+    buf = io.StringIO()
+    write_sheet_markdown(sheet, buf, lang=lang, solutions=solutions)
+    return buf.getvalue()
+
+
+def write_sheet_markdown(
+    sheet: Sheet, out: TextIO, *, lang: str | None = None, solutions: bool = False
+) -> None:
+    """:func:`sheet_markdown` written to ``out`` one student at a time (bounded memory)."""
     lg = _lang_of(sheet, lang)
     name = _sheet_name(sheet)
     head = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
-    out = [f"# {md_inline(head)}", ""]
-    for student, exercises in _by_student(sheet):
+    w = JoinedLines(out)
+    w.add(f"# {md_inline(head)}")
+    w.add("")
+    for student, exercises in by_student(sheet):
         if student is not None:
             who = tr(lg, de="Student/in", en="Student")
-            out += [f"# {who} {md_inline(printable(student))}", ""]
+            w.add(f"# {who} {md_inline(printable(student))}")
+            w.add("")
         for n, ex in enumerate(exercises, 1):
             if solutions:
                 k = get_kind(ex.kind)
                 st = k.statement(ex.params, lg)
                 figs = [figure_markdown(f, lg) for f in st.figures]
-                out.append(
+                w.add(
                     solution_markdown(
                         f"{n}. {_title(ex, lg)}",
                         st.text,
@@ -244,8 +256,8 @@ def sheet_markdown(sheet: Sheet, *, lang: str | None = None, solutions: bool = F
                     )
                 )
             else:
-                out.append(exercise_markdown(ex, lg, n, sheet_name=name))
-    return "\n".join(out).rstrip("\n") + "\n"
+                w.add(exercise_markdown(ex, lg, n, sheet_name=name))
+    w.close()
 
 
 def _md_step(i: int, s: Step, lang: str) -> list[str]:

@@ -4,21 +4,21 @@ from __future__ import annotations
 
 import hashlib
 import html
+import io
 import json
 import re
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from fractions import Fraction
-from typing import Any
+from typing import Any, TextIO
 
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Expected, Figure, Kind, Misconception, Statement, tr
 from cgtutor.outputs.common import (
-    _by_id,
     _lang_of,
     _sheet_name,
+    by_id,
     clean_text,
-    expanded,
     identity_line,
     one_line,
     plain_decimal,
@@ -219,7 +219,15 @@ def moodle_xml(sheet: Sheet, *, lang: str | None = None) -> str:
     XML 1.0 whatever the sheet holds; the worked solution is the general feedback. No
     question names a student: Moodle's random question may give anyone any variant.
     """
-    sheet = expanded(sheet)
+    buf = io.StringIO()
+    write_moodle_xml(sheet, buf, lang=lang)
+    return buf.getvalue()
+
+
+def write_moodle_xml(sheet: Sheet, out: TextIO, *, lang: str | None = None) -> None:
+    """:func:`moodle_xml` written to ``out`` one question at a time (bounded memory): each
+    question is built, indented and serialised on its own, exactly as the whole quiz's
+    ``ET.indent`` and ``ET.tostring`` would write it."""
     lg = _lang_of(sheet, lang)
     name = _sheet_name(sheet)
     cdata = _Cdata(
@@ -227,19 +235,32 @@ def moodle_xml(sheet: Sheet, *, lang: str | None = None) -> str:
             [sheet.title, [e.to_table() for e in sheet.exercises]], sort_keys=True, default=str
         )
     )
-    quiz = ET.Element("quiz")
-    for ref, variants in _by_id(sheet):
-        cat = ET.SubElement(quiz, "question", {"type": "category"})
+    out.write('<?xml version="1.0" encoding="UTF-8"?>\n')
+    opened = False
+
+    def emit(holder: ET.Element) -> None:
+        nonlocal opened
+        for q in holder:
+            ET.indent(q, level=1)  # as ET.indent(quiz) indents a question
+            body = ET.tostring(q, encoding="unicode")
+            for t in cdata.texts:
+                if f"@@cdata-{cdata.nonce}-" in t:  # pragma: no cover - a text with the token
+                    raise ValueError("a text contains the CDATA placeholder")
+            out.write(("" if opened else "<quiz>") + "\n  " + cdata.fill(body))
+            cdata.texts.clear()
+            opened = True
+
+    for ref, variants in by_id(sheet):
+        holder = ET.Element("quiz")
+        cat = ET.SubElement(holder, "question", {"type": "category"})
         _text_el(cat, "category", moodle_category(sheet, ref))
         _text_el(cat, "info", "", None, "html")
+        emit(holder)
         for n, ex in enumerate(variants, 1):
-            _moodle_question(quiz, ex, lg, name, cdata, f"{one_line(ref)}:{n}:{variant_code(ex)}")
-    ET.indent(quiz)
-    body = ET.tostring(quiz, encoding="unicode", xml_declaration=False)
-    for t in cdata.texts:
-        if f"@@cdata-{cdata.nonce}-" in t:  # pragma: no cover - a text containing the token
-            raise ValueError("a text contains the CDATA placeholder")
-    return '<?xml version="1.0" encoding="UTF-8"?>\n' + cdata.fill(body) + "\n"
+            holder = ET.Element("quiz")
+            _moodle_question(holder, ex, lg, name, cdata, f"{one_line(ref)}:{n}:{variant_code(ex)}")
+            emit(holder)
+    out.write("\n</quiz>\n" if opened else "<quiz />\n")
 
 
 def _answer_el(

@@ -22,6 +22,7 @@ only with the secret).
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from cgtutor import records
@@ -337,6 +338,99 @@ def expand_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Sheet:
         out.extend(derive_variant(sheet, ex, sid, key) for ex in samples)
     out.extend(explicit)
     return records.replace(sheet, exercises=out, meta=dict(sheet.meta))
+
+
+def _parts(
+    sheet: Sheet, secret: CourseSecret | None
+) -> tuple[list[Exercise], list[Exercise], list[Exercise], list[str], CourseSecret | None]:
+    """The shared, sample and explicit entries of a per-student sheet, its roster and its
+    secret (read once), as :func:`expand_variants` splits them."""
+    students = roster_of(sheet)
+    shared = [e for e in sheet.exercises if e.student is None and e.seed is not None]
+    samples = [e for e in sheet.exercises if e.student is None and e.seed is None]
+    explicit = [e for e in sheet.exercises if e.student is not None]
+    key = sheet_secret(sheet, secret) if samples and students else None
+    return shared, samples, explicit, students, key
+
+
+def iter_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Iterator[Exercise]:
+    """The exercises of :func:`expand_variants`, in its order, each variant derived only when
+    it is reached (a roster of thousands never sits in memory at once)."""
+    if not is_per_student(sheet):
+        yield from sheet.exercises
+        return
+    shared, samples, explicit, students, key = _parts(sheet, secret)
+    yield from shared
+    for sid in students:
+        for ex in samples:
+            yield derive_variant(sheet, ex, sid, key)
+    yield from explicit
+
+
+def iter_by_student(
+    sheet: Sheet, secret: CourseSecret | None = None
+) -> Iterator[tuple[str | None, list[Exercise]]]:
+    """The exercises of :func:`expand_variants` grouped by student (the shared ones first,
+    under ``None``), in order of first appearance: one student's variants at a time, derived
+    when the student is reached."""
+    if not is_per_student(sheet):
+        groups: dict[str | None, list[Exercise]] = {}
+        for ex in sheet.exercises:
+            groups.setdefault(ex.student, []).append(ex)
+        yield from groups.items()
+        return
+    shared, samples, explicit, students, key = _parts(sheet, secret)
+    own: dict[str, list[Exercise]] = {}
+    for ex in explicit:
+        assert ex.student is not None
+        own.setdefault(ex.student, []).append(ex)
+    times: dict[str, int] = {}
+    for sid in students:
+        times[sid] = times.get(sid, 0) + 1
+    order: list[str | None] = [None] if shared else []
+    order += list(dict.fromkeys([*(students if samples else []), *own]))
+    for who in order:
+        if who is None:
+            yield None, list(shared)
+            continue
+        derived = [
+            derive_variant(sheet, ex, who, key)
+            for _ in range(times.get(who, 0) if samples else 0)
+            for ex in samples
+        ]
+        yield who, derived + own.get(who, [])
+
+
+def iter_by_id(
+    sheet: Sheet, secret: CourseSecret | None = None
+) -> Iterator[tuple[str, Iterator[Exercise]]]:
+    """The exercises of :func:`expand_variants` grouped by exercise id (all variants of one
+    exercise together), in order of first appearance; each group's variants are derived one
+    at a time as the group is read (read each group before the next)."""
+    if not is_per_student(sheet):
+        groups: dict[str, list[Exercise]] = {}
+        for ex in sheet.exercises:
+            groups.setdefault(ex.id, []).append(ex)
+        for ref, exs in groups.items():
+            yield ref, iter(exs)
+        return
+    shared, samples, explicit, students, key = _parts(sheet, secret)
+    ids = [e.id for e in shared]
+    if students:
+        ids += [e.id for e in samples]
+    ids += [e.id for e in explicit]
+
+    def group(ref: str) -> Iterator[Exercise]:
+        yield from (e for e in shared if e.id == ref)
+        mine = [ex for ex in samples if ex.id == ref]
+        if mine:
+            for sid in students:
+                for ex in mine:
+                    yield derive_variant(sheet, ex, sid, key)
+        yield from (e for e in explicit if e.id == ref)
+
+    for ref in dict.fromkeys(ids):
+        yield ref, group(ref)
 
 
 class CodeIndex:
