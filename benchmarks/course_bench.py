@@ -155,7 +155,9 @@ def main(argv: list[str] | None = None) -> int:
         within = wall <= TARGET_SECONDS and mb <= TARGET_MB
         ok &= within
         walls = "/".join(f"{r['wall']:.1f}" for r in runs)
-        print(f"{name:22s} {wall:6.2f} s wall (runs {walls} s), peak RSS {mb:5.0f} MB"
+        cpu = min(r["cpu"] for r in runs)
+        print(f"{name:22s} {wall:6.2f} s wall (runs {walls} s), {cpu:6.2f} s CPU, "
+              f"peak RSS {mb:5.0f} MB"
               f"{size}  {'ok' if within else 'ABOVE'} (≤ {TARGET_SECONDS:.0f} s, "
               f"≤ {TARGET_MB:.0f} MB)")  # fmt: skip
     if args.keep is None:

@@ -169,20 +169,28 @@ def sheet_cmd(
     sheet = ps.build_sheet(
         specs, seed, name=name, lang=lang, title=title, students=students, secret=secret
     )
-    outputs = ps.plan_outputs(
-        sheet,
-        output,
-        solutions_dir,
-        solution_langs=list(dict.fromkeys(solution_langs)) or None,
-        student_files=not no_student_files,
+    langs = list(dict.fromkeys(solution_langs)) or None
+    paths = ps.plan_paths(
+        sheet, output, solutions_dir, solution_langs=langs, student_files=not no_student_files
     )
-    if secret is not None and new_secret and (force or not outputs.existing()):
+    if (
+        secret is not None
+        and new_secret
+        and (force or not any(p.exists() or p.is_symlink() for p in paths))
+    ):
         from cgtutor.sheets.secret import create_secret_file
 
         assert secret.path is not None
         Path(secret.path).parent.mkdir(parents=True, exist_ok=True)
         create_secret_file(secret.path, secret)  # before the sheet that needs it
-    written = ps.write_files(outputs, force=force)
+    written = ps.write_problem_set(
+        sheet,
+        output,
+        solutions_dir,
+        solution_langs=langs,
+        student_files=not no_student_files,
+        force=force,
+    )
     if secret is not None:
         state = "created" if new_secret else "used"
         click.echo(

@@ -236,28 +236,41 @@ def write_sheet_markdown(
     w.add(f"# {md_inline(head)}")
     w.add("")
     for student, exercises in by_student(sheet):
-        if student is not None:
-            who = tr(lg, de="Student/in", en="Student")
-            w.add(f"# {who} {md_inline(printable(student))}")
-            w.add("")
-        for n, ex in enumerate(exercises, 1):
-            if solutions:
-                k = get_kind(ex.kind)
-                st = k.statement(ex.params, lg)
-                figs = [figure_markdown(f, lg) for f in st.figures]
-                w.add(
-                    solution_markdown(
-                        f"{n}. {_title(ex, lg)}",
-                        st.text,
-                        k.explain(ex.params, lg),
-                        lg,
-                        figs,
-                        identity=identity_line(ex, name, lg),
-                    )
-                )
-            else:
-                w.add(exercise_markdown(ex, lg, n, sheet_name=name))
+        markdown_group(w, student, exercises, lg, name, solutions=solutions)
     w.close()
+
+
+def markdown_group(
+    w: JoinedLines,
+    student: str | None,
+    exercises: Sequence[Exercise],
+    lg: str,
+    name: str | None,
+    *,
+    solutions: bool,
+) -> None:
+    """One student's section of :func:`sheet_markdown` (the shared exercises: ``None``)."""
+    if student is not None:
+        who = tr(lg, de="Student/in", en="Student")
+        w.add(f"# {who} {md_inline(printable(student))}")
+        w.add("")
+    for n, ex in enumerate(exercises, 1):
+        if solutions:
+            k = get_kind(ex.kind)
+            st = k.statement(ex.params, lg)
+            figs = [figure_markdown(f, lg) for f in st.figures]
+            w.add(
+                solution_markdown(
+                    f"{n}. {_title(ex, lg)}",
+                    st.text,
+                    k.explain(ex.params, lg),
+                    lg,
+                    figs,
+                    identity=identity_line(ex, name, lg),
+                )
+            )
+        else:
+            w.add(exercise_markdown(ex, lg, n, sheet_name=name))
 
 
 def _md_step(i: int, s: Step, lang: str) -> list[str]:
