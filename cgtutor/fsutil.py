@@ -147,6 +147,7 @@ class FileSet:
         self.errors = errors
         self.exists_message = exists_message
         self.entries: list[_Entry] = []
+        self._keys: set[str] = set()  # the targets opened (a set: thousands of files)
         self.created: list[Path] = []  # folders made by open(), outermost first
         self.committed = False
 
@@ -169,7 +170,7 @@ class FileSet:
         if os.path.isdir(target) and not os.path.islink(target):
             raise OutputError(f"{p} is a folder; cannot write the file there")
         key = os.path.normcase(os.path.abspath(target))
-        if any(os.path.normcase(os.path.abspath(e.target)) == key for e in self.entries):
+        if key in self._keys:
             raise OutputError(f"{p}: two outputs would be written to the same file")
         try:
             fd, tmp = _create_temp(target)
@@ -180,6 +181,7 @@ class FileSet:
         buf = io.BufferedWriter(raw)  # type: ignore[type-var]
         file = io.TextIOWrapper(buf, encoding="utf-8", errors=self.errors, newline="")
         self.entries.append(_Entry(p, target, file, tmp))
+        self._keys.add(key)
         return file
 
     def _make_parents(self, shown: Path, folder: Path) -> None:

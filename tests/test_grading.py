@@ -13,6 +13,7 @@ import sys
 import time
 from fractions import Fraction
 from pathlib import Path
+from typing import Any
 
 import pytest
 from click.testing import CliRunner
@@ -30,6 +31,7 @@ from cgtutor.grading.reader import KEEP_CHARS, MAX_FIELD, GradeOptions
 from cgtutor.grading.report import ROW_COLUMNS, CsvRows
 from cgtutor.grading.results import fmt_score
 from cgtutor.kinds import get_kind
+from cgtutor.kinds.base import Verdict
 from cgtutor.records import replace
 from cgtutor.sheets.refs import shipped_sheet
 from cgtutor.sheets.sheet import Sheet, dump_sheet, generate, load_sheet, stable_seed
@@ -570,3 +572,22 @@ def test_fast_path_fractions_and_roots_equal_kind_check(
     got = g.grade("s", ex.id, text)
     ref = k.check(ex.params, text, "de", exp=exp, wrong=wrong)
     assert got[1:] == (str(ref.verdict), fmt_score(ref.score), ref.code or "", ref.feedback)
+
+
+@pytest.mark.parametrize("kind_name", ["diffuse", "specular", "phong", "texcoord"])
+def test_a_right_answer_computes_no_mistakes(kind_name: str, monkeypatch: Any) -> None:
+    """``check`` of a right answer needs the key only: the named mistakes (the costly part of
+    these kinds' keys) are computed only for an answer that is not right."""
+    ex = generate(kind_name, 11)
+    k = get_kind(kind_name)
+    right = k.expected(ex.params).canonical("de")
+    monkeypatch.setattr(k, "_solved", {})  # nothing remembered from generating it
+
+    def no_mistakes(params: Any) -> Any:
+        raise AssertionError("the mistakes were computed for a right answer")
+
+    monkeypatch.setattr(k, "compute", no_mistakes)
+    assert k.check(ex.params, right, "de").verdict is Verdict.CORRECT
+    monkeypatch.undo()
+    wrong = k.check(ex.params, "0; " * (len(k.expected(ex.params).values) - 1) + "7", "de")
+    assert wrong.verdict is not Verdict.CORRECT

@@ -26,7 +26,7 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -425,6 +425,26 @@ class Kind:
         inherit :meth:`expected` and :meth:`misconceptions` through :meth:`solve`)."""
         raise NotImplementedError
 
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        """Optional: the key alone, ``compute(params)[0]`` without the mistakes, for a kind
+        whose mistakes cost more than its key (:meth:`key` uses it)."""
+        return self.expected(params)
+
+    def key(self, params: Mapping[str, Any]) -> Expected:
+        """The answer key, without computing the named mistakes where the kind can
+        (:meth:`compute_key`) and they are not known yet: checking a right answer needs
+        none of them (:meth:`check`)."""
+        if type(self).compute_key is Kind.compute_key:
+            return self.expected(params)
+        memo = self.__dict__.get("_solved")
+        if memo:
+            import json
+
+            hit = memo.get(json.dumps(params, sort_keys=True, default=str))
+            if hit is not None:
+                return hit[0]  # type: ignore[no-any-return]
+        return self.compute_key(params)
+
     # -- duties every kind implements -------------------------------------------------
     def generate(self, rng: random.Random) -> dict[str, Any]:
         raise NotImplementedError
@@ -617,8 +637,9 @@ class Kind:
         wrong: Sequence[Misconception] | None = None,
         policy: Policy = DEFAULT_POLICY,
     ) -> CheckResult:
-        """Check a student's text: parse it, compare per component, diagnose mistakes."""
-        exp = exp or self.expected(params)
+        """Check a student's text: parse it, compare per component, diagnose mistakes (the
+        mistakes are computed only for an answer that is not right)."""
+        exp = exp or self.key(params)
         try:
             answer = self.parse(params, text, exp=exp, lang=lang)
         except AnswerFormatError as err:
@@ -635,17 +656,41 @@ class Kind:
         wrong: Sequence[Misconception] | None = None,
         policy: Policy = DEFAULT_POLICY,
     ) -> CheckResult:
-        """Grade a parsed answer against the key (see :func:`grade_values`)."""
-        exp = exp or self.expected(params)
+        """Grade a parsed answer against the key (see :func:`grade_values`); the mistakes, when
+        not given, are computed when the credit model first asks for them."""
+        exp = exp or self.key(params)
         return grade_values(
             self,
             params,
             exp,
             answer.values,
             lang,
-            wrong if wrong is not None else self.misconceptions(params),
+            wrong if wrong is not None else _LazyMistakes(self, params),
             policy,
         )
+
+
+class _LazyMistakes(Sequence[Misconception]):
+    """``kind.misconceptions(params)``, computed on first use (a right answer needs none)."""
+
+    def __init__(self, kind: Kind, params: Mapping[str, Any]) -> None:
+        self._kind = kind
+        self._params = params
+        self._list: list[Misconception] | None = None
+
+    def _get(self) -> list[Misconception]:
+        if self._list is None:
+            self._list = self._kind.misconceptions(self._params)
+        return self._list
+
+    def __len__(self) -> int:
+        return len(self._get())
+
+    def __getitem__(self, i: Any) -> Any:
+        return self._get()[i]
+
+    def __iter__(self) -> Iterator[Misconception]:
+        return iter(self._get())
 
 
 def _format_feedback(err: AnswerFormatError, lang: str) -> str:

@@ -145,6 +145,9 @@ class DiffuseKind(Kind):
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         return self._key(params), tuple(self._mistakes(params))
 
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        return self._key(params)
+
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         return [*super().null_answers(params), *lc.copied_inputs(lc.scene_of(params))]
 

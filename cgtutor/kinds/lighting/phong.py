@@ -185,6 +185,9 @@ class PhongKind(Kind):
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         return self._key(params), tuple(self._mistakes(params))
 
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        return self._key(params)
+
     def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
         sc = lc.scene_of(params)
         exp = self._key(params)

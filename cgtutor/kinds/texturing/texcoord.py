@@ -291,9 +291,12 @@ class TexcoordKind(Kind):
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         """The key and the distinct mistakes (memoised by :meth:`Kind.solve`)."""
-        _, uv = _solve(params)
-        exp = Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
+        exp = self.compute_key(params)
         return exp, tuple(keep_distinct(exp, _raw_misconceptions(params)))
+
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        _, uv = _solve(params)
+        return Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
 
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
         """``lam`` (λ_a, λ_b, λ_c), then ``uv`` = Σ λ_k·uv_k from the student's own λ."""
