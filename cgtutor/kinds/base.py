@@ -442,7 +442,7 @@ class Kind:
 
             hit = memo.get(json.dumps(params, sort_keys=True, default=str))
             if hit is not None:
-                return hit[0]  # type: ignore[no-any-return]
+                return hit[0]
         return self.compute_key(params)
 
     # -- duties every kind implements -------------------------------------------------
