@@ -159,8 +159,20 @@ def sheet_cmd(
 
         seed = secrets.randbelow(10**9)
         click.echo(f"seed {seed}", err=True)
-    students = ps.read_roster(roster, id_column=id_column) if roster else None
+    notes: list[str] = []
+    students = ps.read_roster(roster, id_column=id_column, notices=notes) if roster else None
+    for note in notes:
+        click.echo(f"Note: {note}", err=True)
     name = safe_stem(Path(output).stem)
+    # before the work: the sheet, its key and worked solutions (every file of the set, the
+    # students' too, is checked again when it is written)
+    sol = Path(solutions_dir)
+    for p in (
+        Path(output),
+        sol / f"{name}.key.json",
+        *(sol / f"{name}.{lg}.md" for lg in dict.fromkeys(solution_langs or (lang,))),
+    ):
+        refuse_existing(p, force)  # fmt: skip
     secret, new_secret = None, False
     if not no_secret:
         from cgtutor.sheets.secret import plan_secret
@@ -266,6 +278,8 @@ def export_cmd(
 
     if solutions and fmt not in ("markdown", "latex"):
         raise click.UsageError("--solutions applies to --format markdown and latex only.")
+    if output is not None:
+        refuse_existing(Path(output), force)  # before the work
     sheet = load_sheet(sheet_path)
     if secret_file is not None:
         from cgtutor.sheets.secret import read_secret, with_secret
@@ -283,9 +297,8 @@ def export_cmd(
                 click.echo(chunk, nl=False)
         return
     target = Path(output)
-    refuse_existing(target, force)
     target.parent.mkdir(parents=True, exist_ok=True)
-    with AtomicOutput(target) as out:  # appears only when complete (as atomic_write)
+    with AtomicOutput(target, overwrite=force) as out:  # appears only when complete
         write_export(sheet, fmt, out.file, lang=lang, solutions=solutions)
         out.commit()
     click.echo(f"wrote {target}", err=True)
