@@ -161,6 +161,7 @@ class FileSet:
         self.errors = errors
         self.exists_message = exists_message
         self.entries: list[_Entry] = []
+        self._keys: set[str] = set()  # the targets opened (a set: thousands of files)
         self.created: list[Path] = []  # folders made by open(), outermost first
         self.committed = False
 
@@ -185,11 +186,12 @@ class FileSet:
             self._make_parents(p, target.parent)
         kind = _existing_kind(p, target)  # (through a symlink: a device behind it is written)
         key = os.path.normcase(os.path.abspath(target))
-        if any(os.path.normcase(os.path.abspath(e.target)) == key for e in self.entries):
+        if key in self._keys:
             raise OutputError(f"{p}: two outputs would be written to the same file")
         if kind == "stream":
             sfd = _open_stream(p, target)
             if sfd is not None:
+                self._keys.add(key)
                 return self._add_stream(p, target, sfd)
         try:
             fd, tmp = _create_temp(target)
@@ -200,6 +202,7 @@ class FileSet:
         buf = io.BufferedWriter(raw)  # type: ignore[type-var]
         file = io.TextIOWrapper(buf, encoding="utf-8", errors=self.errors, newline="")
         self.entries.append(_Entry(p, target, file, tmp))
+        self._keys.add(key)
         return file
 
     def _add_stream(self, p: Path, target: Path, sfd: int) -> TextIO:

@@ -163,7 +163,8 @@ def test_text_that_is_not_unicode_is_refused_with_the_field(tmp_path, run):
     assert res.exit_code == 2, res.output
     assert "field 'title'" in res.stderr and "U+DCFF" in res.stderr
     _one_line(res)
-    assert sorted(p.name for p in tmp_path.iterdir() if p.name != "cgtutor.secret") == []
+    # refused before anything is written, the course secret included
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
     # and a TOML escape of a surrogate is refused at load with the place
     with pytest.raises(SheetError, match=r"s\.toml:1:"):
         parse_sheet('title = "\\udcff"\n[[exercise]]\nid = "a"\n' + MIPMAP, file="s.toml")
@@ -451,7 +452,7 @@ def test_practice_with_standard_input_closed_ends_cleanly():
     [
         ("cgtutor.outputs.problemsets.build_sheet", ("sheet", "--kind", "mipmap", "--seed", "1",
                                                      "-o", "{tmp}/w.toml")),
-        ("cgtutor.outputs.export.export_sheet", ("export", "{root}/exercises/slides.toml",
+        ("cgtutor.outputs.export.write_export", ("export", "{root}/exercises/slides.toml",
                                                  "--format", "gift")),
         ("cgtutor.sheets.refs.resolve", ("solve", "slides#mipmap")),
         ("cgtutor.sheets.sheet.load_sheet", ("solve", "{root}/exercises/slides.toml")),

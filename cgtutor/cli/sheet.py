@@ -181,20 +181,31 @@ def sheet_cmd(
     sheet = ps.build_sheet(
         specs, seed, name=name, lang=lang, title=title, students=students, secret=secret
     )
-    outputs = ps.plan_outputs(
-        sheet,
-        output,
-        solutions_dir,
-        solution_langs=list(dict.fromkeys(solution_langs)) or None,
-        student_files=not no_student_files,
+    langs = list(dict.fromkeys(solution_langs)) or None
+    paths = ps.plan_paths(
+        sheet, output, solutions_dir, solution_langs=langs, student_files=not no_student_files
     )
-    if secret is not None and new_secret and (force or not outputs.existing()):
+    from cgtutor.sheets.sheet import dump_sheet
+
+    dump_sheet(sheet)  # a text the sheet file cannot hold is refused before anything is written
+    if (
+        secret is not None
+        and new_secret
+        and (force or not any(p.exists() or p.is_symlink() for p in paths))
+    ):
         from cgtutor.sheets.secret import create_secret_file
 
         assert secret.path is not None
         Path(secret.path).parent.mkdir(parents=True, exist_ok=True)
         create_secret_file(secret.path, secret)  # before the sheet that needs it
-    written = ps.write_files(outputs, force=force)
+    written = ps.write_problem_set(
+        sheet,
+        output,
+        solutions_dir,
+        solution_langs=langs,
+        student_files=not no_student_files,
+        force=force,
+    )
     if secret is not None:
         state = "created" if new_secret else "used"
         click.echo(
@@ -264,8 +275,8 @@ def export_cmd(
         cgtutor export exercises/week1.toml --format latex --solutions -o week1-solutions.tex
         cgtutor export exercises/w2.toml --format moodle-xml -o w2.xml
     """
-    from cgtutor.fsutil import atomic_write
-    from cgtutor.outputs.export import export_sheet
+    from cgtutor.fsutil import AtomicOutput
+    from cgtutor.outputs.export import write_export
     from cgtutor.sheets.sheet import load_sheet
 
     if solutions and fmt not in ("markdown", "latex"):
@@ -277,10 +288,20 @@ def export_cmd(
         from cgtutor.sheets.secret import read_secret, with_secret
 
         sheet = with_secret(sheet, read_secret(secret_file))
-    text = export_sheet(sheet, fmt, lang=lang, solutions=solutions)
     if output is None:
-        click.echo(text, nl=False)
+        # to a temporary file first: standard output gets the export whole or, on an error
+        # (a GiftError), nothing, as before; memory stays bounded either way
+        import tempfile
+
+        with tempfile.TemporaryFile("w+", encoding="utf-8", newline="") as spool:
+            write_export(sheet, fmt, spool, lang=lang, solutions=solutions)
+            spool.seek(0)
+            while chunk := spool.read(1 << 20):
+                click.echo(chunk, nl=False)
         return
     target = Path(output)
-    atomic_write(target, text, overwrite=force)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with AtomicOutput(target, overwrite=force) as out:  # appears only when complete
+        write_export(sheet, fmt, out.file, lang=lang, solutions=solutions)
+        out.commit()
     click.echo(f"wrote {target}", err=True)

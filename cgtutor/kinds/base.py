@@ -25,9 +25,10 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
+import functools
 import math
 import re
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -104,6 +105,14 @@ class Basis(StrEnum):
     MISTAKE = "mistake"
     #: Not right.
     WRONG = "wrong"
+
+
+#: The basis values as plain strings (an enum member's ``.value`` costs a lookup per use).
+_B_CORRECT = Basis.CORRECT.value
+_B_FOLLOW_THROUGH = Basis.FOLLOW_THROUGH.value
+_B_GIVEN_AWAY = Basis.GIVEN_AWAY.value
+_B_MISTAKE = Basis.MISTAKE.value
+_B_WRONG = Basis.WRONG.value
 
 
 class Policy(Record):
@@ -450,6 +459,20 @@ class Kind:
     #: still reads plain numbers as the grammar does sets True.
     FAST_PARSE: bool | None = None
 
+    #: Whether :meth:`grade` of a plain numeric answer (numbers only, no word) with the key's
+    #: number of values is the shared credit model alone (:func:`grade_values`), so that batch
+    #: grading may decide the matches of the key, the null answers and the mistakes with its
+    #: own bounds (:class:`Matched`). ``None``: True unless the class overrides :meth:`grade`.
+    SHARED_GRADE: bool | None = None
+
+    @property
+    def shared_grade(self) -> bool:
+        """True when plain numeric answers of the key's length are graded by
+        :func:`grade_values` alone (see SHARED_GRADE)."""
+        if self.SHARED_GRADE is not None:
+            return self.SHARED_GRADE
+        return type(self).grade is Kind.grade
+
     @property
     def fast_parse(self) -> bool:
         """True when grading may use the fast numeric reader for this kind (see FAST_PARSE)."""
@@ -495,6 +518,26 @@ class Kind:
         """The key and the distinct named mistakes, not memoised (kinds that implement it
         inherit :meth:`expected` and :meth:`misconceptions` through :meth:`solve`)."""
         raise NotImplementedError
+
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        """Optional: the key alone, ``compute(params)[0]`` without the mistakes, for a kind
+        whose mistakes cost more than its key (:meth:`key` uses it)."""
+        return self.expected(params)
+
+    def key(self, params: Mapping[str, Any]) -> Expected:
+        """The answer key, without computing the named mistakes where the kind can
+        (:meth:`compute_key`) and they are not known yet: checking a right answer needs
+        none of them (:meth:`check`)."""
+        if type(self).compute_key is Kind.compute_key:
+            return self.expected(params)
+        memo = self.__dict__.get("_solved")
+        if memo:
+            import json
+
+            hit = memo.get(json.dumps(params, sort_keys=True, default=str))
+            if hit is not None:
+                return hit[0]
+        return self.compute_key(params)
 
     # -- duties every kind implements -------------------------------------------------
     def generate(self, rng: random.Random) -> dict[str, Any]:
@@ -734,8 +777,9 @@ class Kind:
         wrong: Sequence[Misconception] | None = None,
         policy: Policy = DEFAULT_POLICY,
     ) -> CheckResult:
-        """Check a student's text: parse it, compare per component, diagnose mistakes."""
-        exp = exp or self.expected(params)
+        """Check a student's text: parse it, compare per component, diagnose mistakes (the
+        mistakes are computed only for an answer that is not right)."""
+        exp = exp or self.key(params)
         try:
             answer = self.parse(params, text, exp=exp, lang=lang)
         except AnswerFormatError as err:
@@ -752,15 +796,16 @@ class Kind:
         wrong: Sequence[Misconception] | None = None,
         policy: Policy = DEFAULT_POLICY,
     ) -> CheckResult:
-        """Grade a parsed answer against the key (see :func:`grade_values`)."""
-        exp = exp or self.expected(params)
+        """Grade a parsed answer against the key (see :func:`grade_values`); the mistakes, when
+        not given, are computed when the credit model first asks for them."""
+        exp = exp or self.key(params)
         return grade_values(
             self,
             params,
             exp,
             answer.values,
             lang,
-            wrong if wrong is not None else self.misconceptions(params),
+            wrong if wrong is not None else _LazyMistakes(self, params),
             policy,
         )
 
@@ -781,6 +826,29 @@ def parse_with_words(
     read = words.sub(number, text) if len(text) <= 10_000 else text
     ans = parse_answer(read, expected_count=len(exp.values), lang=lang)
     return Answer(values=ans.values, rows=ans.rows, text=text)
+
+
+class _LazyMistakes(Sequence[Misconception]):
+    """``kind.misconceptions(params)``, computed on first use (a right answer needs none)."""
+
+    def __init__(self, kind: Kind, params: Mapping[str, Any]) -> None:
+        self._kind = kind
+        self._params = params
+        self._list: list[Misconception] | None = None
+
+    def _get(self) -> list[Misconception]:
+        if self._list is None:
+            self._list = self._kind.misconceptions(self._params)
+        return self._list
+
+    def __len__(self) -> int:
+        return len(self._get())
+
+    def __getitem__(self, i: Any) -> Any:
+        return self._get()[i]
+
+    def __iter__(self) -> Iterator[Misconception]:
+        return iter(self._get())
 
 
 def _format_feedback(err: AnswerFormatError, lang: str) -> str:
@@ -824,6 +892,19 @@ def step_mistakes(
     return tuple(out)
 
 
+class Matched(Record):
+    """What :func:`grade_values` first decides about an answer, decided by a caller that has
+    the same tests faster (the batch grader's bounds, :mod:`cgtutor.grading.fast`): per
+    component whether the key accepts it, per component whether a null answer is right there
+    too (:meth:`Kind.null_evidence`), the null answers and the misconceptions whose every
+    value accepts the answer (as :func:`values_match` decides), in their order."""
+
+    comps: tuple[bool, ...]
+    given_away: tuple[bool, ...]
+    null_hits: list[Misconception]
+    hits: list[Misconception]
+
+
 def grade_values(
     kind: Kind,
     params: Mapping[str, Any],
@@ -832,6 +913,8 @@ def grade_values(
     lang: str,
     wrong: Sequence[Misconception],
     policy: Policy = DEFAULT_POLICY,
+    *,
+    matched: Matched | None = None,
 ) -> CheckResult:
     """The credit model every kind shares (docs/credit.md).
 
@@ -846,7 +929,8 @@ def grade_values(
        credit when it is right, or computed correctly from the student's own earlier part
        (:meth:`Kind.follow_through`), and no null answer gets it right as well.
 
-    A multiple-choice answer scores 1 or 0.
+    A multiple-choice answer scores 1 or 0. ``matched`` (numeric answers of the key's length
+    only) hands in the first decisions, made by the caller with the same tests.
     """
     n = len(exp.values)
     if len(given) != n:
@@ -854,10 +938,13 @@ def grade_values(
             Verdict.INCORRECT, 0.0, _count_message(n, len(given), lang), "wrong-count"
         )
     tol = exp.tolerance
-    comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    if matched is not None:
+        comps = matched.comps
+    else:
+        comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
     if all(comps):
         ok = tr(lang, de="Richtig.", en="Correct.")
-        basis = tuple(Basis.CORRECT.value for _ in comps)
+        basis = tuple(_B_CORRECT for _ in comps)
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, comps, (), basis)
     if exp.choices is not None:
         chosen = list(dict.fromkeys(m.code for m in wrong if values_match(given, m.values, tol)))
@@ -869,13 +956,20 @@ def grade_values(
             )
             return CheckResult(
                 Verdict.INCORRECT, 0.0, fb, chosen[0], comps, tuple(chosen),
-                (Basis.MISTAKE.value,),
+                (_B_MISTAKE,),
             )  # fmt: skip
         fb = tr(lang, de="Diese Wahl ist nicht richtig.", en="That choice is not right.")
-        return CheckResult(Verdict.INCORRECT, 0.0, fb, None, comps, (), (Basis.WRONG.value,))
-    nulls, given_away = kind.null_evidence(params, exp)
-    null_hits = [z for z in nulls if values_match(given, z.values, tol)]
-    hits = [m for m in wrong if values_match(given, m.values, tol)]
+        return CheckResult(Verdict.INCORRECT, 0.0, fb, None, comps, (), (_B_WRONG,))
+    if matched is not None:
+        given_away, null_hits, hits = (
+            matched.given_away,
+            list(matched.null_hits),
+            list(matched.hits),
+        )
+    else:
+        nulls, given_away = kind.null_evidence(params, exp)
+        null_hits = [z for z in nulls if values_match(given, z.values, tol)]
+        hits = [m for m in wrong if values_match(given, m.values, tol)]
     # a constant that a named mistake gives is named as that mistake, and scores 0
     constant = any(z.code == CONSTANT for z in null_hits) or _one_constant(given, exp)
     if hits:
@@ -888,7 +982,7 @@ def grade_values(
         fb = kind.message(code, lang)
         if hits:
             fb += " " + _also_mistakes(kind, list(dict.fromkeys(m.code for m in hits)), lang)
-        basis = tuple(Basis.GIVEN_AWAY.value if c else Basis.WRONG.value for c in comps)
+        basis = tuple(_B_GIVEN_AWAY if c else _B_WRONG for c in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, code, comps, candidates, basis)
     part = exp.part_of()
     if hits:
@@ -899,11 +993,11 @@ def grade_values(
             if not tol.accepts_number(m.values[i], exp.values[i])
         }
         basis = tuple(
-            Basis.MISTAKE.value
+            _B_MISTAKE
             if part[i] in changed
-            else (Basis.GIVEN_AWAY.value if given_away[i] else Basis.CORRECT.value)
+            else (_B_GIVEN_AWAY if given_away[i] else _B_CORRECT)
             if comps[i]
-            else Basis.WRONG.value
+            else _B_WRONG
             for i in range(n)
         )
         score = 0.0 if constant else credit_share(basis, given_away)
@@ -916,7 +1010,7 @@ def grade_values(
         return CheckResult(verdict, score, fb, hits[0].code, comps, candidates, basis)
     rough = _imprecise(exp, given, comps)
     if rough is not None:
-        basis = tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps)
+        basis = tuple(_B_CORRECT if c else _B_WRONG for c in comps)
         fb = _imprecise_feedback(rough, tol, lang)
         credit = float(policy.imprecise_credit)
         return CheckResult(Verdict.IMPRECISE, credit, fb, IMPRECISE, comps, (IMPRECISE,), basis)
@@ -925,21 +1019,17 @@ def grade_values(
     void = _void_part(exp, given, comps)
     part = exp.part_of()
     basis = tuple(
-        (
-            Basis.GIVEN_AWAY.value
-            if given_away[i] or (void is not None and part[i] > void)
-            else Basis.CORRECT.value
-        )
+        (_B_GIVEN_AWAY if given_away[i] or (void is not None and part[i] > void) else _B_CORRECT)
         if comps[i]
-        else Basis.FOLLOW_THROUGH.value
+        else _B_FOLLOW_THROUGH
         if follow[i]
-        else Basis.WRONG.value
+        else _B_WRONG
         for i in range(n)
     )
     score = credit_share(basis, given_away)
-    bad = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.WRONG.value]
+    bad = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_WRONG]
     fb = _not_right(n, bad, tol, lang)
-    ft = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.FOLLOW_THROUGH.value]
+    ft = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_FOLLOW_THROUGH]
     if ft:
         fb += " " + tr(
             lang,
@@ -947,7 +1037,7 @@ def grade_values(
             f"{', '.join(ft)}.",
             en=f"Computed correctly from your own earlier values, and credited: {', '.join(ft)}.",
         )
-    away = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.GIVEN_AWAY.value]
+    away = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_GIVEN_AWAY]
     if away and score < 1:
         fb += " " + tr(
             lang,
@@ -1058,7 +1148,7 @@ def grade_step(
     tol = exp.tolerance
     on_key = tuple(tol.accepts(g, t) for g, t in zip(given, st.key, strict=True))
     if all(on_key):
-        basis = tuple(Basis.CORRECT.value for _ in on_key)
+        basis = tuple(_B_CORRECT for _ in on_key)
         ok = tr(lang, de="Richtig.", en="Correct.")
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, on_key, (), basis)
     if any(a in weak for a in st.after):
@@ -1084,7 +1174,7 @@ def grade_step(
         )
     if all(comps):
         used = [a for a in st.after if a in earlier]
-        basis = tuple(Basis.CORRECT.value if k else Basis.FOLLOW_THROUGH.value for k in on_key)
+        basis = tuple(_B_CORRECT if k else _B_FOLLOW_THROUGH for k in on_key)
         fb = tr(
             lang,
             de="Folgerichtig: aus Ihren eigenen früheren Werten richtig gerechnet"
@@ -1103,9 +1193,9 @@ def grade_step(
             if len(codes) == 1
             else _several_mistakes(kind, list(codes), lang)
         )
-        basis = tuple(Basis.MISTAKE.value for _ in comps)
+        basis = tuple(_B_MISTAKE for _ in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, codes[0], comps, codes, basis)
-    basis = tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps)
+    basis = tuple(_B_CORRECT if c else _B_WRONG for c in comps)
     score = sum(comps) / n
     bad = [lbl for lbl, c in zip(exp.labels, comps, strict=True) if not c]
     fb = _not_right(n, bad, tol, lang)
@@ -1115,6 +1205,11 @@ def grade_step(
 
 def _not_right(n: int, bad: Sequence[str], tol: Tolerance, lang: str) -> str:
     """The feedback on wrong values: the one value, or the components by their labels."""
+    return _not_right_text(n, tuple(bad), tol, lang)
+
+
+@functools.lru_cache(maxsize=1024)
+def _not_right_text(n: int, bad: tuple[str, ...], tol: Tolerance, lang: str) -> str:
     if n == 1:
         return tr(
             lang,
@@ -1146,8 +1241,8 @@ def credit_share(basis: Sequence[str], given_away: Sequence[bool]) -> float:
     """Credited components over the components that count: a component that a null answer
     gets right too counts only when the student got it wrong (no credit, no penalty when
     right); every other component counts."""
-    good = (Basis.CORRECT.value, Basis.FOLLOW_THROUGH.value)
-    counted = sum(1 for b in basis if b != Basis.GIVEN_AWAY.value)
+    good = (_B_CORRECT, _B_FOLLOW_THROUGH)
+    counted = sum(1 for b in basis if b != _B_GIVEN_AWAY)
     if counted == 0:
         return 0.0
     return sum(1 for b in basis if b in good) / counted
@@ -1261,6 +1356,10 @@ def _followed(
     n = len(exp.values)
     if all(comps) or exp.parts is None or any(g.exact is None for g in given):
         return tuple(False for _ in range(n))
+    part = exp.part_of()
+    first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
+    if all(comps[i] or part[i] == first_wrong for i in range(n)):
+        return tuple(False for _ in range(n))  # no wrong part after the first: none follows
     exact = [g.exact for g in given if g.exact is not None]
     want = kind.follow_through(params, exact)
     if want is None:

@@ -168,6 +168,9 @@ class DiffuseKind(Kind):
             out.append((lc.NOTHING_NORMALIZED, both))
         return out
 
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        return self._key(params)
+
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         return [*super().null_answers(params), *lc.copied_inputs(lc.scene_of(params))]
 

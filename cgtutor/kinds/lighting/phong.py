@@ -223,6 +223,9 @@ class PhongKind(Kind):
             out.append((lc.HALFWAY_NOT_NORMALIZED, made(lc.HALFWAY_NOT_NORMALIZED)))
         return out
 
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        return self._key(params)
+
     def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The well-separated named mistakes (the generator judges its variants by them)."""
         return lc.separated_misconceptions(self._key(params), self._cands(params))

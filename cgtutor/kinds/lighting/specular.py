@@ -187,6 +187,9 @@ class SpecularKind(Kind):
             out.append((lc.GLSL_REFLECT_SIGN, made(lc.GLSL_REFLECT_SIGN)))
         return out
 
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        return self._key(params)
+
     def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The well-separated named mistakes (the generator judges its variants by them)."""
         return lc.separated_misconceptions(self._key(params), self._cands(params))
