@@ -30,8 +30,9 @@ is graded by a :class:`~cgtutor.grading.grader.Grader` whose variants are prepar
 (as they are after the first rows of a real run), and, interleaved with it answer by answer (not
 after it, so both see the same machine), its components are read by sympy's ``parse_expr``
 alone (no verdict: the cost of reading them only; ``√b`` written ``sqrt(b)``, a decimal comma
-as a point). It prints the median and total time per answer of both and their ratios, and how
-many answers the fast path decided.
+as a point). It prints the median and mean time per answer of both and their ratios, in this
+thread's CPU time (what other processes on a shared machine disturb least) and in wall time,
+and how many answers the fast path decided.
 """
 
 from __future__ import annotations
@@ -320,29 +321,37 @@ def bench_diverse(sheet_path: Path, n: int) -> None:
     for st, ex in {(a[0], a[1]) for a in answers}:  # the variants, prepared beforehand
         grader.grade(st, ex, "\x00")
     stats0 = dict(grader.stats)
-    pc = time.perf_counter_ns
+    pc, cpu = time.perf_counter_ns, time.thread_time_ns
     t_grade: list[int] = []
     t_parse: list[int] = []
+    c_grade: list[int] = []
+    c_parse: list[int] = []
     for st, ex, text, sym in answers:  # interleaved, answer by answer
-        t0 = pc()
+        c0, t0 = cpu(), pc()
         grader.grade(st, ex, text)
-        t1 = pc()
+        c1, t1 = cpu(), pc()
         for p in sym.split():
             parse_expr(p, evaluate=True)
-        t2 = pc()
+        c2, t2 = cpu(), pc()
         t_grade.append(t1 - t0)
         t_parse.append(t2 - t1)
+        c_grade.append(c1 - c0)
+        c_parse.append(c2 - c1)
     fast = grader.stats["fast"] - stats0["fast"]
     full = grader.stats["full"] - stats0["full"]
-    mg, mp = statistics.median(t_grade) / 1e3, statistics.median(t_parse) / 1e3
-    sg, sp = sum(t_grade) / 1e3 / n, sum(t_parse) / 1e3 / n
-    q = statistics.quantiles(t_grade, n=100)
     print(f"diverse answers: {n:,} distinct answers to {len({a[1] for a in answers})} numeric "
-          f"exercises (e.g. {answers[0][2]!r}, {answers[1][2]!r}, {answers[2][2]!r})")  # fmt: skip
-    print(f"  cgtutor Grader: median {mg:,.1f} µs, mean {sg:,.1f} µs, p99 {q[98] / 1e3:,.0f} µs "
-          f"per answer; fast path {fast:,}, full grammar {full:,}")  # fmt: skip
-    print(f"  parse_expr alone: median {mp:,.1f} µs, mean {sp:,.1f} µs per answer")
-    print(f"  ratio parse_expr / cgtutor: {mp / mg:,.1f}x (medians), {sp / sg:,.1f}x (means)")
+          f"exercises (e.g. {answers[0][2]!r}, {answers[1][2]!r}, {answers[2][2]!r}); "
+          f"fast path {fast:,}, full grammar {full:,}")  # fmt: skip
+    # CPU time of this thread is what a shared machine leaves least disturbed (a wall-clock
+    # figure also holds the time slices other processes took); both are printed.
+    for what, tg, tp in (("CPU time", c_grade, c_parse), ("wall time", t_grade, t_parse)):
+        mg, mp = statistics.median(tg) / 1e3, statistics.median(tp) / 1e3
+        sg, sp = sum(tg) / 1e3 / n, sum(tp) / 1e3 / n
+        q = statistics.quantiles(tg, n=100)
+        print(f"  {what}: cgtutor Grader median {mg:,.1f} µs, mean {sg:,.1f} µs, "
+              f"p99 {q[98] / 1e3:,.0f} µs per answer; parse_expr alone median {mp:,.1f} µs, "
+              f"mean {sp:,.1f} µs; ratio parse_expr / cgtutor {mp / mg:,.1f}x (medians), "
+              f"{sp / sg:,.1f}x (means)")  # fmt: skip
 
 
 # -- running cgtutor grade ------------------------------------------------------------------

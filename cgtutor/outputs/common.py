@@ -68,13 +68,23 @@ def _xml_char_ok(ch: str) -> bool:
     )
 
 
+#: The characters :func:`_xml_char_ok` refuses, as one character class (a regular expression
+#: scans a text in C; tests/test_outputs_common.py holds it against the function for every
+#: code point).
+_NOT_XML = re.compile(
+    "[\x00-\x08\x0b\x0c\x0e-\x1f\x7f-\x9f\ud800-\udfff\ufdd0-\ufdef\ufffe\uffff"
+    + "".join(f"{chr(p << 16 | 0xFFFE)}{chr(p << 16 | 0xFFFF)}" for p in range(1, 17))
+    + "]"
+)
+
+
 def clean_text(text: str) -> str:
     """``text`` without the characters no output format may carry: control characters
     (other than tab and line breaks), surrogates and non-characters (U+FFFE, U+FFFF, …)
     become U+FFFD, so every text is valid XML 1.0 and prints in LaTeX."""
-    if all(_xml_char_ok(ch) for ch in text):
+    if _NOT_XML.search(text) is None:
         return text
-    return "".join(ch if _xml_char_ok(ch) else "\ufffd" for ch in text)
+    return _NOT_XML.sub("\ufffd", text)
 
 
 _LINE_BREAKS = re.compile(r"[\r\n\v\f\x1c-\x1e\x85\u2028\u2029]+")

@@ -249,6 +249,8 @@ def simpler(e: Any) -> Any:
     """``radsimp(expand(e))`` where that is shorter (and printable), else ``e``."""
     import sympy as sp
 
+    if getattr(e, "is_Rational", False):  # already simplest (0, 1, p/q): radsimp gives it back
+        return e
     try:
         out = sp.radsimp(sp.expand(e))
         return out if len(sp.sstr(out)) <= len(sp.sstr(e)) else e

@@ -126,7 +126,7 @@ class DiffuseKind(Kind):
             sc = lc.scene_of(p)
             if lc.cosine_is_one(sc):
                 return False  # N·L = 1: r_d ⊙ L_d is the answer, nothing is normalised
-            exp = self.expected(p)
+            exp = self.compute_key(p)  # the key alone: most drawn scenes are refused
             if max(exp.values) < MIN_ANSWER:
                 return False
             wrong = self._mistakes(p)

@@ -172,7 +172,7 @@ class PhongKind(Kind):
                 lc.rational_answer(sc, specular=True, ambient=True, lights=every)
             ):
                 return False
-            exp = self.expected(p)
+            exp = self.compute_key(p)  # the key alone: most drawn scenes are refused
             wrong = self._mistakes(p)
             codes = {m.code for m in wrong}
             if any(lc.behind(sc)) and lc.NO_CLAMP not in codes:

@@ -134,7 +134,7 @@ class SpecularKind(Kind):
                 return False
             if not lc.exact_short(lc.rational_answer(sc, specular=True, ambient=False)):
                 return False
-            exp = self.expected(p)
+            exp = self.compute_key(p)  # the key alone: most drawn scenes are refused
             if max(exp.values) < MIN_ANSWER:
                 return False
             wrong = self._mistakes(p)
