@@ -7,6 +7,7 @@ Usage::
     python benchmarks/grade_bench.py --quick    # 100,000 rows
     python benchmarks/grade_bench.py --rows 300000 --jobs 1 --jobs 2 --students 300
     python benchmarks/grade_bench.py --diverse 3600   # diverse answers against parse_expr
+    python benchmarks/grade_bench.py --memory 160000  # RSS on distinct long answers
 
 It builds, in a temporary folder, a sheet with one shared exercise of every kind that loads
 (each with its own ``seed``), plus seed-less exercises of the cheap kinds that become
@@ -354,6 +355,37 @@ def bench_diverse(sheet_path: Path, n: int) -> None:
               f"{sp / sg:,.1f}x (means)")  # fmt: skip
 
 
+def bench_memory(sheet_path: Path, n: int) -> None:
+    """One Grader fed ``n`` distinct long answers from a generator (nothing else holds them):
+    its resident size and CPU time per answer at eight points of the run."""
+    sheet = load_sheet(sheet_path)
+    targets = sorted(
+        {(a[0], a[1], a[2].count(";") + 1) for a in diverse_answers(sheet, 400) if ";" in a[2]}
+    )
+
+    def rss_mb() -> float:
+        return int(Path("/proc/self/statm").read_text().split()[1]) * 4096 / 2**20
+
+    def answers() -> Any:
+        rng = random.Random(22)
+        for i in range(n):
+            st, ex, k = targets[i % len(targets)]
+            # k components of about 60 digits each, a German comma: none alike
+            parts = [f"{rng.randint(0, 9)},{rng.getrandbits(190):058d}"[:62] for _ in range(k)]
+            yield st, ex, "; ".join(parts)
+
+    grader = Grader(sheet)
+    t = time.process_time()
+    chars = 0
+    for i, (st, ex, text) in enumerate(answers(), 1):
+        chars += len(text)
+        grader.grade(st, ex, text)
+        if i % max(1, n // 8) == 0:
+            print(f"  {i:9,d} distinct answers ({chars / i:,.0f} characters each): RSS "
+                  f"{rss_mb():6.1f} MB, {(time.process_time() - t) / i * 1e6:,.0f} µs CPU an "
+                  f"answer; {grader.stats}", flush=True)  # fmt: skip
+
+
 # -- running cgtutor grade ------------------------------------------------------------------
 _PARENT = (
     "import resource, subprocess, sys, time, json\n"
@@ -385,6 +417,8 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--keep", type=Path, default=None, help="folder to keep the files in")
     ap.add_argument("--diverse", type=int, default=0, metavar="N",
                     help="only the diverse-answers benchmark, with N answers")  # fmt: skip
+    ap.add_argument("--memory", type=int, default=0, metavar="N",
+                    help="only the memory run: N distinct long answers to one Grader")  # fmt: skip
     args = ap.parse_args(argv)
     rows = 100_000 if args.quick else args.rows
     jobs = args.jobs or [1, 2]
@@ -394,6 +428,9 @@ def main(argv: list[str] | None = None) -> None:
     sheet = build_sheet(folder, args.students)
     if args.diverse:
         bench_diverse(sheet, args.diverse)
+        return
+    if args.memory:
+        bench_memory(sheet, args.memory)
         return
     answers = folder / "answers.csv"
     t = time.perf_counter()
