@@ -5,7 +5,9 @@ environments; compiled with pdflatex where it is installed)."""
 from __future__ import annotations
 
 import importlib.util
+import itertools
 import json
+import math
 import re
 import shutil
 import subprocess
@@ -59,62 +61,95 @@ def close(a: float, b: float) -> bool:
 # ------------------------------------------------------------------------------------------
 
 
-def cloze_unescape(text: str) -> str:
-    return re.sub(r"\\(.)", r"\1", text)
+# A model of Moodle's multianswer parser (qtype_multianswer_extract_question in
+# question/type/multianswer/questiontype.php): its regular expressions (PCRE's variable
+# look-behind written as three), then, for an answer and a feedback, html_entity_decode and
+# the removal of the backslash of \\} and \\# -- no other.
+_M_FRACTION = r"=|%(-?[0-9]+(?:[.,][0-9]*)?)%"
+_M_ANSWER = r".+?(?<!\\)(?<!&)(?<!&amp;)(?=[~#}]|$)"
+_M_FEEDBACK = r".*?(?<!\\)(?=[~}]|$)"
+_M_ALT = "(" + _M_FRACTION + ")?(" + _M_ANSWER + ")(#(" + _M_FEEDBACK + "))?"
+_M_TYPES = r"(NUMERICAL|NM)|(MULTICHOICE|MC)|(SHORTANSWER|SA|MW)"
+_M_FIELD = r"\{([0-9]*):(" + _M_TYPES + "):(" + _M_ALT + "(~" + _M_ALT + ")*)\\}"
+_M_NUMBER = r"-?(([0-9]+[.,]?[0-9]*|[.,][0-9]+)([eE][-+]?[0-9]+)?)"
+_M_NUMERICAL = "^(" + _M_NUMBER + ")(:" + _M_NUMBER + ")?$"
 
 
-def _split_unescaped(text: str, sep: str) -> list[str]:
-    parts, cur, i = [], [], 0
-    while i < len(text):
-        if text[i] == "\\" and i + 1 < len(text):
-            cur.append(text[i : i + 2])
-            i += 2
-            continue
-        if text[i] == sep:
-            parts.append("".join(cur))
-            cur = []
-        else:
-            cur.append(text[i])
-        i += 1
-    parts.append("".join(cur))
-    return parts
+def moodle_decode(raw: str) -> str:
+    """What Moodle stores of an answer or feedback text (shown as HTML)."""
+    import html
+
+    return html.unescape(raw).replace("\\}", "}").replace("\\#", "#")
 
 
 def parse_cloze(qtext: str) -> list[dict]:
-    """The embedded answers of a cloze question text: type, and per answer its fraction,
-    text (numerical: value and tolerance) and feedback. Strict: a field that does not read
-    as Moodle's syntax fails the test."""
+    """The embedded answers of a cloze question text as Moodle reads them: type, and per
+    answer its fraction, text (numerical: value and tolerance, as exact fractions) and the
+    feedback Moodle stores. Strict: a field Moodle would not read fails the test."""
     fields = []
-    for m in re.finditer(r"\{(\d+):(NUMERICAL|SHORTANSWER|MULTICHOICE[A-Z_]*):", qtext):
-        end = m.end()
-        while qtext[end] != "}":
-            end += 2 if qtext[end] == "\\" else 1
+    while (m := re.search(_M_FIELD, qtext, re.S)) is not None:
+        typ = "NUMERICAL" if m.group(3) else "MULTICHOICE" if m.group(4) else "SHORTANSWER"
+        rest = m.group(6)
         answers = []
-        for raw in _split_unescaped(qtext[m.end() : end], "~"):
-            fm = re.match(r"(=|%(-?\d+(?:\.\d+)?)%)", raw)
-            assert fm, f"an answer without = or %n%: {raw[:60]!r}"
-            fraction = 100.0 if fm.group(1) == "=" else float(fm.group(2))
-            body, *fb = _split_unescaped(raw[fm.end() :], "#")
-            assert len(fb) <= 1, "an unescaped # in a feedback"
-            entry = {"fraction": fraction, "feedback": cloze_unescape(fb[0]) if fb else ""}
-            if m.group(2) == "NUMERICAL":
-                nm = re.fullmatch(r"(-?\d+(?:\.\d+)?):(\d+(?:\.\d+)?)", body)
-                assert nm, f"not plain decimal value:tolerance: {body!r}"
-                entry["value"], entry["tol"] = float(nm.group(1)), float(nm.group(2))
+        while rest:
+            a = re.match("~?" + _M_ALT, rest, re.S)
+            assert a and a.group(0), f"Moodle reads no answer in {rest[:60]!r}"
+            fraction = 100.0 if a.group(1) == "=" else float(a.group(2) or 0)
+            fb = moodle_decode(a.group(5)) if a.group(5) is not None else ""
+            entry = {"fraction": fraction, "feedback": fb, "raw_feedback": a.group(5) or ""}
+            if typ == "NUMERICAL":
+                nm = re.match(_M_NUMERICAL, a.group(3), re.S)
+                assert nm, f"not a number Moodle reads: {a.group(3)!r}"
+                assert re.fullmatch(r"-?\d+(\.\d+)?:\d+(\.\d+)?", a.group(3)), a.group(3)
+                entry["value"], entry["tol"] = (Fraction(x) for x in a.group(3).split(":"))
             else:
-                entry["text"] = cloze_unescape(body)
+                entry["text"] = moodle_decode(a.group(3))
             answers.append(entry)
-        fields.append({"type": m.group(2), "weight": int(m.group(1)), "answers": answers})
+            rest = rest[len(a.group(0)) :]
+        fields.append({"type": typ, "weight": int(m.group(1) or 1), "answers": answers})
+        qtext = qtext[: m.start()] + "{#}" + qtext[m.end() :]
     return fields
+
+
+def round_half_away(x: Fraction, places: int) -> Fraction:
+    """``x`` rounded to ``places`` decimal places, half away from zero (as taught)."""
+    scale = 10**places
+    sign = -1 if x < 0 else 1
+    return sign * Fraction(math.floor(abs(x) * scale + Fraction(1, 2)), scale)
+
+
+def exact(v) -> Fraction:
+    return Fraction(repr(v)) if isinstance(v, float) else Fraction(v)
+
+
+def key_places(exp) -> int | None:
+    """The places Moodle's answers are rounded to: the fewest whose rounding error the
+    key's band holds (None: an exact key)."""
+    band = exp.tolerance.band(exact(exp.values[0]))
+    if band == 0:
+        return None
+    return next(p for p in range(16) if Fraction(1, 2 * 10**p) <= band)
+
+
+def first_match(answers: list[dict], typed: Fraction) -> dict | None:
+    """Moodle's numerical grading: the first answer whose band holds the response."""
+    return next((a for a in answers if abs(typed - a["value"]) <= a["tol"]), None)
+
+
+def replaced_token(canonical: str, i: int, word: str) -> str | None:
+    """The canonical answer text with its ``i``-th value written as ``word`` (None when
+    the text's tokens are not its values one by one)."""
+    toks = list(re.finditer(r"[^\s;/]+", canonical))
+    if i >= len(toks):
+        return None
+    t = toks[i]
+    return canonical[: t.start()] + word + canonical[t.end() :]
 
 
 def html_unescape(text: str) -> str:
     import html
 
     return html.unescape(text)
-
-
-CLOZE = re.compile(r"\{1:(NUMERICAL|SHORTANSWER):([^}]*)\}")
 
 
 @pytest.mark.parametrize("kind", AVAILABLE)
@@ -182,49 +217,77 @@ def _check_question(q: ET.Element, ex) -> None:
         for i, a in enumerate(answers):
             if i in why:
                 assert html_unescape(a.findtext("feedback/text")) == why[i]
-    elif kind == "numerical":
+    elif kind == "numerical":  # one number: the same answers as a cloze field
         assert len(values) == 1
-        first, *others = q.findall("answer")
-        assert first.get("fraction") == "100"
-        assert close(float(first.findtext("text")), values[0])
-        assert close(float(first.findtext("tolerance")), bands[0])
-        wrongs = feedback.component_wrongs(k, exp, wrong, 0, ex.lang)
-        assert [(a.get("fraction"), float(a.findtext("text"))) for a in others] == [
-            ("0", float(w.value)) for w in wrongs
+        answers = [
+            {
+                "fraction": float(a.get("fraction")),
+                "value": Fraction(a.findtext("text")),
+                "tol": Fraction(a.findtext("tolerance")),
+                "feedback": a.findtext("feedback/text"),
+                "raw_feedback": "",
+            }
+            for a in q.findall("answer")
         ]
-        for a, w in zip(others, wrongs, strict=True):
-            assert html_unescape(a.findtext("feedback/text")) == w.feedback
+        field = {"type": "NUMERICAL", "answers": answers}
+        _check_cloze_field(k, exp, wrong, 0, field, ex.lang, values[0], bands[0], ex.params)
     else:
         assert kind == "cloze"  # several values: one question, one field per component
         fields = parse_cloze(qtext)
-        assert len(fields) == len(values) == len(CLOZE.findall(qtext))
+        assert len(fields) == len(values) == qtext.count("{1:")
         assert int(q.findtext("defaultgrade")) == len(values)
         for i, field in enumerate(fields):
-            _check_cloze_field(k, exp, wrong, i, field, ex.lang, values[i], bands[i])
+            _check_cloze_field(k, exp, wrong, i, field, ex.lang, values[i], bands[i], ex.params)
 
 
-def _check_cloze_field(k, exp, wrong, i, field, lang, value, band) -> None:
+def _check_cloze_field(k, exp, wrong, i, field, lang, value, band, params=None) -> None:
     right, *others = field["answers"]
     assert right["fraction"] == 100
-    wrongs = feedback.component_wrongs(k, exp, wrong, i, lang)
+    for a in field["answers"]:  # Moodle stores what check says, no stray backslash
+        assert "\\" not in a["feedback"] and "\\" not in a.get("text", "")
+        assert not re.search(r"\\[^}#]", a["raw_feedback"])  # only what Moodle undoes
     if field["type"] == "NUMERICAL":
-        assert close(right["value"], value) and close(right["tol"], band)
-        wrongs = [w for w in wrongs if record.is_numeric_text(w.text)]
-        assert len(others) == len(wrongs)
-        for a, w in zip(others, wrongs, strict=True):
-            assert a["fraction"] == 0 and close(a["value"], float(w.value))
-            assert close(a["tol"], float(exp.tolerance.band(Fraction(w.value))))
-    else:  # a word, e.g. 'border': the canonical component text
-        rights = [right] + [a for a in others if a["fraction"] == 100]
-        others = [a for a in others if a["fraction"] != 100]
-        assert record.component_text(exp, i, lang) in [a["text"] for a in rights]
-        words = {a["text"].casefold() for a in rights}
-        wrongs = [w for w in wrongs if w.text.casefold() not in words]
-        assert [a["text"] for a in others] == [w.text for w in wrongs]
-    for a, w in zip(others, wrongs, strict=True):
-        # check's own message (both, where two mistakes give the same value)
-        assert html_unescape(a["feedback"]) == w.feedback
-        assert all(k.message(c, lang) in w.feedback for c in w.codes)
+        key = exact(exp.values[i])
+        p = key_places(exp)
+        centre = key if p is None or key.denominator == 1 else round_half_away(key, p)
+        assert right["value"] == centre  # rounded as the statement asks: 0.666, not 0.6656…
+        assert abs(key - right["value"]) <= right["tol"] and right["tol"] == exp.tolerance.band(
+            centre
+        )
+        assert all(a["fraction"] == 0 for a in others)
+        for a, b in itertools.combinations(others, 2):  # no two mistakes' bands overlap
+            assert abs(a["value"] - b["value"]) >= a["tol"] + b["tol"]
+        for m in wrong:  # a student who makes mistake m and rounds gets m's feedback
+            if len(m.values) != len(exp.values) or exp.spellings(i, m.values[i]):
+                continue
+            mv = exact(m.values[i])
+            typed = mv if p is None or mv.denominator == 1 else round_half_away(mv, p)
+            hit = first_match(field["answers"], typed)
+            if exp.tolerance.accepts_number(m.values[i], exp.values[i]) or typed == centre:
+                continue  # the key's own answer (check accepts it too, or it reads as it)
+            assert hit is not None and hit is not right, (m.code, typed)
+            assert html_unescape(hit["feedback"]).find(k.message(m.code, lang)) >= 0
+    else:  # a word, e.g. 'border', a face '+X', a colour: every spelling the kind reads
+        rights = [a for a in field["answers"] if a["fraction"] == 100]
+        others = [a for a in field["answers"] if a["fraction"] != 100]
+        words = [a["text"] for a in rights]
+        assert list(exp.spellings(i, exp.values[i])) == [
+            w for w in dict.fromkeys(exp.spellings(i, exp.values[i])) if w in words
+        ] or set(words) <= set(exp.spellings(i, exp.values[i]))
+        if params is not None:
+            canon = exp.canonical(lang)
+            for w in words + [a["text"] for a in others]:
+                text = replaced_token(canon, i, w)
+                if text is None:
+                    break
+                res = k.check(params, text)
+                assert res.components[i] is (w in words), (w, text)
+        for a in others:
+            assert a["feedback"] and html_unescape(a["feedback"]) != right_fb(lang)
+
+
+def right_fb(lang: str) -> str:
+    return feedback.right_feedback(lang)
 
 
 def text_of(q: ET.Element) -> str:
@@ -248,7 +311,11 @@ def test_every_cloze_field_carries_the_misconceptions_with_feedback():
         assert seen <= {feedback.shared_feedback(k, [c], "de") for c in codes} | {
             f for f in seen if "verschiedenen Fehlern" in f
         }
-    assert "{1:NUMERICAL:=0.6656" in q.findtext("questiontext/text")
+    qtext = q.findtext("questiontext/text")
+    # the key 0.66564023547028… as the statement asks for it (3 places), Moodle's band ½·10⁻³
+    assert "{1:NUMERICAL:=0.666:0.0005#Richtig.~" in qtext
+    # the issue's example: "L = (l − x)/|l − x|", never "(l − x)\/|l − x|"
+    assert "(l − x)/|l − x|" in qtext and "\\/" not in qtext
 
 
 def test_a_value_two_misconceptions_share_names_both():

@@ -53,6 +53,12 @@ DEFAULT_SOLUTIONS_DIR = "solutions"
     help="Header of the roster's id column (default: 'student', else the first).",
 )
 @click.option(
+    "--name-column",
+    default=None,
+    help="Header of the roster's display-name column, printed on each handout (default: a "
+    "column headed 'name', else none).",
+)
+@click.option(
     "--solutions-dir",
     type=click.Path(file_okay=False),
     default=DEFAULT_SOLUTIONS_DIR,
@@ -99,6 +105,7 @@ def sheet_cmd(
     force: bool,
     roster: str | None,
     id_column: str | None,
+    name_column: str | None,
     solutions_dir: str,
     solution_langs: tuple[str, ...],
     no_student_files: bool,
@@ -160,6 +167,11 @@ def sheet_cmd(
         seed = secrets.randbelow(10**9)
         click.echo(f"seed {seed}", err=True)
     students = ps.read_roster(roster, id_column=id_column) if roster else None
+    names = (
+        ps.read_roster_names(roster, students, id_column=id_column, name_column=name_column)
+        if roster and students
+        else None
+    )
     name = safe_stem(Path(output).stem)
     secret, new_secret = None, False
     if not no_secret:
@@ -167,7 +179,14 @@ def sheet_cmd(
 
         secret, new_secret = plan_secret(output, secret_file)
     sheet = ps.build_sheet(
-        specs, seed, name=name, lang=lang, title=title, students=students, secret=secret
+        specs,
+        seed,
+        name=name,
+        lang=lang,
+        title=title,
+        students=students,
+        secret=secret,
+        names=names,
     )
     outputs = ps.plan_outputs(
         sheet,
@@ -263,11 +282,26 @@ def export_cmd(
         from cgtutor.sheets.secret import read_secret, with_secret
 
         sheet = with_secret(sheet, read_secret(secret_file))
-    text = export_sheet(sheet, fmt, lang=lang, solutions=solutions)
+    pictures = None
+    if fmt == "markdown" and output is not None:  # the pictures beside it, in figures/
+        from cgtutor.outputs.figures import Pictures
+        from cgtutor.outputs.markdown import sheet_markdown
+
+        pictures = Pictures()
+        text = sheet_markdown(sheet, lang=lang, solutions=solutions, pictures=pictures)
+    else:
+        text = export_sheet(sheet, fmt, lang=lang, solutions=solutions)
     if output is None:
         click.echo(text, nl=False)
         return
     target = Path(output)
     refuse_existing(target, force)
+    if pictures is not None and pictures.files:
+        from cgtutor.outputs.markdown import PICTURE_DIR
+
+        folder = target.parent / PICTURE_DIR
+        for name, svg_text in pictures.files.items():  # content-addressed: same name, same file
+            atomic_write(folder / name, svg_text)
+        click.echo(f"wrote {len(pictures.files)} pictures in {folder}", err=True)
     atomic_write(target, text)
     click.echo(f"wrote {target}", err=True)

@@ -184,6 +184,18 @@ class Expected(Record):
         places = self.tolerance.canonical_places()
         return canonical_text(values, lang=lang, places=places, rows=self.rows)
 
+    def spellings(self, i: int, value: Number) -> tuple[str, ...]:
+        """The words a student may write for ``value`` as component ``i`` (the ones keys
+        write first: German, English), or ``()`` where it is written as a number. A learning
+        platform's short-answer field accepts exactly these, ignoring case
+        (:mod:`cgtutor.outputs.lms`); each must be one that :meth:`Kind.parse` reads."""
+        return ()
+
+    def word_note(self, lang: str) -> str:
+        """The words this answer may hold, said in a phrase for a learning platform's
+        statement (``''``: numbers only): e.g. "für die Randfarbe: Rand (oder b)"."""
+        return ""
+
 
 class Misconception(Record):
     """A named mistake: its stable code, and the answer it produces for these parameters."""

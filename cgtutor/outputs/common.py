@@ -113,6 +113,31 @@ def plain_decimal(v: Number | int) -> str:
     return "0" if text in ("-0", "") else text
 
 
+def student_names(sheet: Sheet) -> dict[str, str]:
+    """Each student's display name (``names``, the roster's name column, in the order of
+    ``students``; one student's sheet: ``student_name``); a student without one is absent."""
+    one, name = sheet.meta.get("student"), sheet.meta.get("student_name")
+    if isinstance(one, str) and isinstance(name, str) and name.strip():
+        return {one: name}  # one student's sheet (problemsets.student_sheet)
+    ids, names = sheet.meta.get("students"), sheet.meta.get("names")
+    if not isinstance(ids, list) or not isinstance(names, list) or len(ids) != len(names):
+        return {}
+    return {
+        i: n
+        for i, n in zip(ids, names, strict=True)
+        if isinstance(i, str) and isinstance(n, str) and n.strip()
+    }
+
+
+def student_heading(sheet: Sheet, student: str, lang: str) -> str:
+    """The heading of a student's handout: the display name and the id (``Zoë Weiß
+    (s102)``), or ``Student/in s102`` without a name."""
+    name = student_names(sheet).get(student)
+    if name is not None and name.strip() != student:
+        return f"{printable(name.strip())} ({printable(student)})"
+    return tr(lang, de="Student/in ", en="Student ") + printable(student)
+
+
 def _lang_of(sheet: Sheet, lang: str | None) -> str:
     return lang or sheet.lang
 

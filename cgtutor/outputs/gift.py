@@ -22,11 +22,10 @@ from __future__ import annotations
 import html
 import re
 from collections.abc import Iterable
-from fractions import Fraction
 
 from cgtutor.errors import CgtutorError
 from cgtutor.kinds import get_kind
-from cgtutor.kinds.base import Expected, Kind, Misconception
+from cgtutor.kinds.base import Expected, Kind, Misconception, tr
 from cgtutor.outputs.common import (
     _by_id,
     _lang_of,
@@ -34,16 +33,16 @@ from cgtutor.outputs.common import (
     expanded,
     identity_line,
     one_line,
-    plain_decimal,
 )
 from cgtutor.outputs.feedback import (
     choice_feedback,
-    component_wrongs,
     right_feedback,
     whole_wrongs,
 )
+from cgtutor.outputs.figures import require_whole
+from cgtutor.outputs.lms import lms_answer_format, lms_field
 from cgtutor.outputs.moodle import _question_name, moodle_category, solution_html, statement_html
-from cgtutor.outputs.record import bands, component_text, is_numeric_text
+from cgtutor.records import replace
 from cgtutor.sheets.sheet import Exercise, Sheet
 
 #: Characters GIFT treats as syntax; escaped with a backslash in names and texts.
@@ -97,6 +96,12 @@ def _gift_questions(ex: Exercise, lang: str, sheet_name: str | None) -> Iterable
     exp = k.expected(ex.params)
     wrong = k.misconceptions(ex.params)
     st = k.statement(ex.params, lang)
+    require_whole(st.figures, ex.id)
+    if exp.choices is None and len(exp.values) == 1:  # one field: said as Moodle reads it
+        st = replace(st, answer_format=lms_answer_format(exp, lang, st.answer_format))
+    elif exp.choices is None:  # several values: one choice of whole answers (see above)
+        pick = tr(lang, de="Antwort: Wählen Sie die richtige.", en="Answer: choose the right one.")
+        st = replace(st, answer_format=pick)
     text = statement_html(st, lang, identity_line(ex, sheet_name, lang, with_student=False))
     general = solution_html(ex, lang)
     head = f"::{_g(_question_name(ex, lang))}::[html]{_g(text)} "
@@ -116,22 +121,13 @@ def _answer_block(
             opts.append(f"{mark}{_g(html.escape(c, quote=False))}" + (f"#{fb}" if fb else ""))
         return " ".join(opts)
     if len(exp.values) == 1:
-        word = component_text(exp, 0, lang)
-        wrongs = component_wrongs(k, exp, wrong, 0, lang)
-        if is_numeric_text(word):
-            parts = [f"#={plain_decimal(exp.values[0])}:{plain_decimal(bands(exp)[0])}#{ok}"]
-            for w in wrongs:
-                if is_numeric_text(w.text):
-                    tol = plain_decimal(exp.tolerance.band(Fraction(w.value)))
-                    parts.append(f"=%0%{plain_decimal(w.value)}:{tol}#{_fb(w.feedback)}")
-            return " ".join(parts)
-        words = dict.fromkeys([word, component_text(exp, 0, "en"), component_text(exp, 0, "de")])
-        parts = [f"={_g(w)}#{ok}" for w in words]
-        rights = {w.casefold() for w in words}
-        parts += [
-            f"=%0%{_g(w.text)}#{_fb(w.feedback)}" for w in wrongs if w.text.casefold() not in rights
-        ]
-        return " ".join(parts)
+        field = lms_field(k, exp, wrong, 0, lang)
+        parts = []
+        for a in field.answers:
+            mark = "=" if a.fraction == 100 else f"=%{a.fraction}%"
+            body = f"{a.text}:{a.tolerance}" if a.tolerance is not None else _g(a.text)
+            parts.append(f"{mark}{body}#{_fb(a.feedback)}")
+        return ("#" if field.type == "numerical" else "") + " ".join(parts)
     options = whole_wrongs(k, exp, wrong, lang)
     if not options:
         raise GiftError(

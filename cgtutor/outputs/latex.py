@@ -18,16 +18,23 @@ from cgtutor.outputs.common import (
     expanded,
     identity_line,
     one_line,
-    printable,
+    student_heading,
 )
-from cgtutor.outputs.markdown import (
-    _answer_word,
-    _figure_rows,
-    _num,
+from cgtutor.outputs.figures import (
+    Dot,
+    Drawing,
+    Line,
+    Poly,
+    Rect,
     figure_notes,
+    figure_rows,
     mask_marked_symbols,
+    num,
+    picture,
+    require_whole,
     row_labels,
 )
+from cgtutor.outputs.markdown import _answer_word
 from cgtutor.sheets.sheet import Exercise, Sheet
 
 # ---------------------------------------------------------------------------------------------
@@ -110,6 +117,23 @@ _TEX_CHARS: dict[str, str] = {
 }
 #: Latin-1 characters that T1 + utf8 typeset in text mode (letters and common signs).
 _LATIN1_TEXT = {chr(c) for c in range(0xC0, 0x100)} - {"\u00d7", "\u00f7"} | set("§«»¡¿£©®")
+#: The letters beyond Latin-1 that pdflatex's utf8 input sets with T1 fonts (the code points
+#: LaTeX's t1enc.dfu declares: Latin Extended-A and -B, Latin Extended Additional): Ayşe
+#: Şahin, Łukasz, Dvořák, Gündoğan need no declaration and never print as a placeholder.
+T1_LETTERS: tuple[tuple[int, int], ...] = (
+    (0x0100, 0x0125), (0x0128, 0x0137), (0x0139, 0x013E), (0x0141, 0x0148), (0x014A, 0x0165),
+    (0x0168, 0x017E), (0x01C4, 0x01D4), (0x01E2, 0x01E3), (0x01E6, 0x01EB), (0x01F0, 0x01F0),
+    (0x01F4, 0x01F5), (0x0218, 0x021B), (0x0232, 0x0233), (0x0237, 0x0237), (0x1E02, 0x1E03),
+    (0x1E0D, 0x1E0D), (0x1E1E, 0x1E21), (0x1E25, 0x1E25), (0x1E30, 0x1E31), (0x1E37, 0x1E37),
+    (0x1E43, 0x1E43), (0x1E45, 0x1E45), (0x1E47, 0x1E47), (0x1E5B, 0x1E5B), (0x1E63, 0x1E63),
+    (0x1E6D, 0x1E6D), (0x1E8E, 0x1E91), (0x1E9E, 0x1E9E), (0x1EF2, 0x1EF3),
+)  # fmt: skip
+
+
+def t1_letter(ch: str) -> bool:
+    """True for a letter pdflatex sets from T1 fonts with utf8 input (:data:`T1_LETTERS`)."""
+    c = ord(ch)
+    return ch in _LATIN1_TEXT or any(a <= c <= b for a, b in T1_LETTERS)
 
 
 #: Greek capitals that differ from Latin letters (LaTeX has a command for each).
@@ -136,7 +160,7 @@ def unicode_declarations(text: str) -> list[str]:
     pdflatex's utf8 input would not typeset (explain's fragments keep Unicode in notes)."""
     out = []
     for ch in sorted(set(text)):
-        if ord(ch) < 0x80 or ch in _LATIN1_TEXT:
+        if ord(ch) < 0x80 or (t1_letter(ch) and ch not in _TEX_CHARS):
             continue
         tex = _TEX_CHARS.get(ch) or _greek_tex(ch)
         if tex is None:
@@ -202,12 +226,23 @@ _TEX_MASK = {
 
 def figure_latex(fig: Figure, lang: str) -> str:
     """A figure as a LaTeX ``tabular`` (colours as coloured boxes), with its caption; rows
-    labelled as in Markdown (:func:`~cgtutor.outputs.markdown.row_labels`), with the same
-    notes (:func:`~cgtutor.outputs.markdown.figure_notes`)."""
+    labelled as in Markdown (:func:`~cgtutor.outputs.figures.row_labels`), with the same
+    notes (:func:`~cgtutor.outputs.figures.figure_notes`)."""
     lines = [r"\begin{center}"]
     if fig.caption:
         lines.append(r"\textbf{" + tex_inline(fig.caption) + r"}\\[2pt]")
     symbols: list[str] = []
+    drawing = picture(fig, lang)
+    if drawing is not None:  # the picture (TikZ); a colour or pixel grid needs no table then
+        lines.append(r"\resizebox{\ifdim\width>\linewidth\linewidth\else\width\fi}{!}{"
+                     + tikz(drawing) + "}")  # fmt: skip
+        if fig.type in ("colors", "mask"):
+            notes = [tex_escape(n) for n in figure_notes(fig, lang)]
+            if notes:
+                lines.append(r"\\[2pt]{\small " + r"\\ ".join(notes) + "}")
+            lines.append(r"\end{center}")
+            return "\n".join(lines)
+        lines.append(r"\\[4pt]")
     if fig.type in ("grid", "colors", "mask"):
         key = "mask" if fig.type == "mask" else "cells"
         cells = fig.data[key]
@@ -223,7 +258,7 @@ def figure_latex(fig: Figure, lang: str) -> str:
             out = [rows[i]]
             for j, v in enumerate(row):
                 if fig.type == "grid":
-                    out.append("" if v is None else tex_escape(_num(v, lang)))
+                    out.append("" if v is None else tex_escape(num(v, lang)))
                 elif fig.type == "colors":
                     box = r"\textcolor[rgb]{" + _tex_rgb(v) + r"}{\rule{1.4em}{1.4em}}"
                     lab = labels[i][j] if labels else ""
@@ -244,7 +279,7 @@ def figure_latex(fig: Figure, lang: str) -> str:
         if fig.type == "mask":
             symbols = mask_marked_symbols(fig, _TEX_MASK)
     else:
-        header, body = _figure_rows(fig, lang)
+        header, body = figure_rows(fig, lang)
         lines.append(r"{\small\setlength{\tabcolsep}{4pt}")
         lines.append(r"\begin{tabular}{" + "l" * len(header) + "}")
         lines.append(" & ".join(r"\textbf{" + tex_inline(h) + "}" for h in header) + r" \\ \hline")
@@ -264,12 +299,72 @@ def figure_latex(fig: Figure, lang: str) -> str:
     return "\n".join(lines)
 
 
-def exercise_latex(ex: Exercise, lang: str, *, sheet_name: str | None = None) -> str:
-    """One exercise as a LaTeX fragment: subsection, identity, statement, figures, answer line."""
+def _tikz_rgb(c: Sequence[float]) -> str:
+    r, g, b = (max(0.0, min(1.0, float(x))) for x in c[:3])
+    return f"{{rgb,1:red,{r:.3f};green,{g:.3f};blue,{b:.3f}}}"
+
+
+def _tk(x: float) -> str:
+    return f"{x:.2f}".rstrip("0").rstrip(".")
+
+
+#: TikZ font sizes for a label's size (SVG units).
+def _tikz_size(size: float) -> str:
+    return r"\tiny" if size < 8 else r"\scriptsize" if size < 10 else r"\small"
+
+
+def tikz(d: Drawing) -> str:
+    """A drawing (:mod:`cgtutor.outputs.figures`) as a ``tikzpicture``: the same shapes as its
+    SVG, 1 unit = 0.25 mm, y downwards as in SVG; texts escaped (:func:`tex_escape`)."""
+    out = [r"\begin{tikzpicture}[x=0.25mm,y=-0.25mm]"]
+    for s in d.shapes:
+        if isinstance(s, Rect):
+            opts = []
+            if s.fill is not None:
+                opts.append(f"fill={_tikz_rgb(s.fill)}")
+            opts.append(f"draw={_tikz_rgb(s.stroke)}" if s.stroke is not None else "draw=none")
+            out.append(
+                rf"\path[{','.join(opts)},line width=0.2mm] ({_tk(s.x)},{_tk(s.y)}) "
+                rf"rectangle ({_tk(s.x + s.w)},{_tk(s.y + s.h)});"
+            )
+        elif isinstance(s, Line):
+            head = ",-stealth" if s.arrow else ""
+            out.append(
+                rf"\draw[color={_tikz_rgb(s.color)},line width={_tk(s.width * 0.25)}mm{head}] "
+                rf"({_tk(s.x1)},{_tk(s.y1)}) -- ({_tk(s.x2)},{_tk(s.y2)});"
+            )
+        elif isinstance(s, Poly):
+            pts = " -- ".join(f"({_tk(x)},{_tk(y)})" for x, y in s.points)
+            out.append(
+                rf"\draw[color={_tikz_rgb(s.color)},line width={_tk(s.width * 0.25)}mm] "
+                rf"{pts} -- cycle;"
+            )
+        elif isinstance(s, Dot):
+            out.append(
+                rf"\fill[color={_tikz_rgb(s.color)}] ({_tk(s.x)},{_tk(s.y)}) "
+                rf"circle[radius={_tk(s.r * 0.25)}mm];"
+            )
+        else:
+            anchor = {"start": "base west", "end": "base east"}.get(s.anchor, "base")
+            out.append(
+                rf"\node[anchor={anchor},inner sep=0pt,text={_tikz_rgb(s.color)},"
+                rf"font={_tikz_size(s.size)}] at ({_tk(s.x)},{_tk(s.y)}) "
+                "{" + tex_escape(s.text) + "};"
+            )
+    out.append(r"\end{tikzpicture}")
+    return "\n".join(out)
+
+
+def exercise_latex(
+    ex: Exercise, lang: str, number: int = 1, *, sheet_name: str | None = None
+) -> str:
+    """One exercise as a LaTeX fragment: its heading ``number. title`` (numbered by the
+    caller: each student's exercises from 1), identity, statement, figures, answer line."""
     k = get_kind(ex.kind)
     st = k.statement(ex.params, lang)
+    require_whole(st.figures, ex.id)
     lines = [
-        r"\subsection{" + tex_inline(_title(ex, lang)) + "}",
+        r"\subsection*{" + f"{number}. " + tex_inline(_title(ex, lang)) + "}",
         r"{\footnotesize " + tex_inline(identity_line(ex, sheet_name, lang)) + r"}\par\smallskip",
         tex(st.text),
     ]
@@ -293,10 +388,13 @@ def latex_document(title: str, body: Sequence[str], lang: str) -> str:
         rf"\usepackage[{babel}]{{babel}}",
         r"\usepackage{amsmath,amssymb}",
         r"\usepackage{color}",
+        *([r"\usepackage{tikz}"] if r"\begin{tikzpicture}" in text else []),
+        r"\usepackage{graphicx}",
         r"\usepackage[margin=2cm]{geometry}",
         r"\setlength{\parindent}{0pt}",
         r"\setlength{\parskip}{4pt}",
         r"\setlength{\emergencystretch}{3em}",
+        r"\pagestyle{myheadings}",
         *unicode_declarations(text + title),
         rf"\title{{{tex_inline(title)}}}",
         r"\author{}",
@@ -320,22 +418,22 @@ def sheet_latex(sheet: Sheet, *, lang: str | None = None, solutions: bool = Fals
         if student is not None:
             if n_group:
                 body.append(r"\clearpage")
-            body.append(
-                r"\section*{"
-                + tr(lg, de="Student/in ", en="Student ")
-                + tex_inline(printable(student))
-                + "}"
-            )
-        for ex in exercises:
+            who = tex_inline(student_heading(sheet, student, lg))
+            body.append(r"\section*{" + who + "}")  # the name on each student's handout
+            body.append(r"\markright{" + who + "}")  # and in the head of each page
+            if n_group and sheet.title:  # the title again on each later student's first page
+                body.append(r"\emph{" + tex_inline(sheet.title) + r"}\par")
+        for n, ex in enumerate(exercises, 1):  # each student's exercises from 1
             if solutions:
                 k = get_kind(ex.kind)
                 st = k.statement(ex.params, lg)
                 figs = [figure_latex(f, lg) for f in st.figures]
-                frag = solution_latex(_title(ex, lg), st.text, k.explain(ex.params, lg), lg, figs)
+                title = f"{n}. {_title(ex, lg)}"
+                frag = solution_latex(title, st.text, k.explain(ex.params, lg), lg, figs)
                 body.append(frag)
                 body.append(r"{\footnotesize " + tex_inline(identity_line(ex, name, lg)) + "}")
             else:
-                body.append(exercise_latex(ex, lg, sheet_name=name))
+                body.append(exercise_latex(ex, lg, n, sheet_name=name))
     title = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
     return latex_document(title or "cgtutor", body, lg)
 
@@ -380,6 +478,9 @@ _TEX_UNICODE = {
 _TEX_MATHLIKE = re.compile(
     r"√(?P<root>\d+(?:[.,]\d+)?|[A-Za-z][A-Za-z0-9]*)"
     r"|\^(?P<exp>-?\d+(?:[.,]\d+)?|-?[A-Za-z][A-Za-z0-9]*|\{[-A-Za-z0-9.,]+\})"
+    # a one-letter symbol with a subscript (r_d, L_a, h_u, C_{d−1}[2i,2j]); never GL_REPEAT
+    r"|(?<![A-Za-z0-9_\\])(?P<base>[A-Za-z]'?)_(?P<sub>\{[-−+A-Za-z0-9 ]{1,20}\}|[A-Za-z0-9]{1,3})"
+    r"(?P<index>\[[-−+A-Za-z0-9, ]{1,20}\])?(?![A-Za-z0-9_])"
 )
 
 
@@ -403,7 +504,7 @@ def tex_escape(text: str) -> str:
     Example
     -------
     >>> tex_escape("(R·E)^m, √2, 50% & x_1")
-    '(R$\\cdot$E)\\ensuremath{^{m}}, \\ensuremath{\\sqrt{2}}, 50\\% \\& x\\_\\allowbreak{}1'
+    '(R$\\cdot$E)\\ensuremath{^{m}}, \\ensuremath{\\sqrt{2}}, 50\\% \\& \\ensuremath{x_{1}}'
     """
     text = clean_text(text)
     out = []
@@ -413,6 +514,13 @@ def tex_escape(text: str) -> str:
         if m.group("root") is not None:
             arg = m.group("root").replace(",", "{,}")
             out.append(r"\ensuremath{\sqrt{" + arg + "}}")
+        elif m.group("base") is not None:
+            sub = m.group("sub").strip("{}").replace("−", "-")
+            if len(sub) > 1 and sub.isalpha():  # a word (s_max): upright
+                sub = rf"\mathrm{{{sub}}}"
+            body = m.group("base") + "_{" + sub + "}"
+            body += (m.group("index") or "").replace("−", "-")
+            out.append(r"\ensuremath{" + body + "}")
         else:
             arg = m.group("exp").strip("{}").replace(",", "{,}")
             out.append(r"\ensuremath{^{" + arg + "}}")

@@ -2,13 +2,9 @@
 
 from __future__ import annotations
 
-import json
 import re
 from collections.abc import Sequence
-from fractions import Fraction
-from typing import Any
 
-from cgtutor.answers import format_number
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Figure, Solution, Step, tr
 from cgtutor.outputs.common import (
@@ -20,7 +16,16 @@ from cgtutor.outputs.common import (
     expanded,
     identity_line,
     one_line,
-    printable,
+    student_heading,
+)
+from cgtutor.outputs.figures import (
+    MASK_SYMBOLS,
+    Pictures,
+    figure_notes,
+    figure_rows,
+    mask_marked_symbols,
+    picture,
+    require_whole,
 )
 from cgtutor.sheets.sheet import Exercise, Sheet
 
@@ -35,20 +40,29 @@ from cgtutor.sheets.sheet import Exercise, Sheet
 # math-aware renderer would read as math). External text (titles, ids, student ids) is put on
 # one line (:func:`~cgtutor.outputs.common.one_line`) and escaped (:func:`md_inline`).
 
-#: Characters escaped everywhere; ``_`` only where it could open or close emphasis.
-_MD_SPECIAL = re.compile(r"([\\`*\[\]<>|$~&])|(?<![0-9A-Za-z])_|_(?![0-9A-Za-z])")
+#: Characters escaped everywhere; ``_`` only where it could open emphasis (after a
+#: character that is not a letter or digit: an ``_`` after one, as in ``C_{d−1}``, can only
+#: close an emphasis, and every opener is escaped); ``[`` only at the start of a line (a
+#: link reference definition) and ``]`` only where a link could follow (``](``, ``][``,
+#: ``]:``), so that ``[2i,2j]`` stays as written.
+_MD_SPECIAL = re.compile(r"([\\`*<>|$~&])|(?<![0-9A-Za-z])_|^\s{0,3}\[|\](?=[(\[:])", re.MULTILINE)
 
 
 def md_escape(text: str) -> str:
-    r"""Escape Markdown's inline syntax characters (``\ ` * [ ] < > | $ ~ &``, and ``_``
-    unless it stands between letters or digits, as in ``r_d``) with a backslash.
+    r"""Escape Markdown's inline syntax characters (``\ ` * < > | $ ~ &``; ``_`` where it
+    could open emphasis; ``[ ]`` where they could make a link) with a backslash.
 
     Example
     -------
-    >>> md_escape("r_d * 2 <b> $x$ _a_")
-    'r_d \\* 2 \\<b\\> \\$x\\$ \\_a\\_'
+    >>> md_escape("r_d * 2 <b> $x$ _a_ C_{d−1}[2i,2j] [x](y)")
+    'r_d \\* 2 \\<b\\> \\$x\\$ \\_a_ C_{d−1}[2i,2j] [x\\](y)'
     """
-    return _MD_SPECIAL.sub(lambda m: "\\" + m.group(0), text)
+    return _MD_SPECIAL.sub(_md_backslash, text)
+
+
+def _md_backslash(m: re.Match[str]) -> str:
+    t = m.group(0)
+    return t[:-1] + "\\" + t[-1]  # "   [" → "   \[": the indentation kept
 
 
 def md_inline(text: str) -> str:
@@ -57,118 +71,26 @@ def md_inline(text: str) -> str:
     return md_escape(one_line(text))
 
 
-def _num(x: Any, lang: str) -> str:
-    if isinstance(x, bool):
-        return str(x)
-    if isinstance(x, int | float | Fraction):
-        try:
-            return format_number(x, None, lang)
-        except ValueError:
-            return str(x)
-    return str(x)
+#: The folder, beside a Markdown file, that holds its pictures.
+PICTURE_DIR = "figures"
 
 
-def _rgb_text(c: Sequence[Any], lang: str) -> str:
-    sep = "; " if lang == "de" else ", "
-    return "(" + sep.join(_num(x, lang) for x in c[:3]) + ")"
-
-
-def bottom_up(fig: Figure) -> bool:
-    """True for a figure whose rows are counted from the bottom (``data["origin"] ==
-    "bottom-left"``: pixel rows by y, texel rows by t); its rows are still stored top row
-    first."""
-    return fig.data.get("origin") == "bottom-left"
-
-
-def row_labels(fig: Figure, n_rows: int) -> list[str]:
-    """The label of each stored row (top row first): its index from the top, or for a
-    :func:`bottom_up` figure its y (or t) index, 0 at the bottom."""
-    if bottom_up(fig):
-        return [str(n_rows - 1 - i) for i in range(n_rows)]
-    return [str(i) for i in range(n_rows)]
-
-
-#: Mask cells: (set, marked) → symbol.
-MASK_SYMBOLS = {(True, False): "■", (False, False): "·", (True, True): "(■)", (False, True): "(·)"}
-
-
-def mask_marked_symbols(fig: Figure, symbols: dict[tuple[bool, bool], str]) -> list[str]:
-    """The symbols the marked cells of a mask figure show, in a fixed order (for a legend
-    that says what the cells show)."""
-    mask = fig.data["mask"]
-    used = {bool(mask[i][j]) for i, j in (tuple(m) for m in fig.data.get("marks", ()))
-            if 0 <= i < len(mask) and 0 <= j < len(mask[i])}  # fmt: skip
-    return [symbols[(v, True)] for v in (True, False) if v in used]
-
-
-def figure_notes(fig: Figure, lang: str, symbols: Sequence[str] = ()) -> list[str]:
-    """The lines under a figure: where row 0 is, and what the marked cells' symbols mean
-    (``symbols``: as the format draws them, :func:`mask_marked_symbols`)."""
-    notes = []
-    if bottom_up(fig):
-        notes.append(
-            tr(
-                lang,
-                de="Zeile 0 unten, Spalte 0 links",
-                en="row 0 at the bottom, column 0 at the left",
-            )
-        )
-    if symbols:
-        what = tr(lang, de="markierte Pixel", en="marked pixels")
-        notes.append(f"{', '.join(symbols)} = {what}")
-    return notes
-
-
-def _figure_rows(fig: Figure, lang: str) -> tuple[list[str], list[list[str]]]:
-    """A figure as a header and rows of plain cell texts (shared by Markdown and HTML); the
-    first column of a grid, colour or mask figure holds the row labels (:func:`row_labels`)."""
-    if fig.type == "table":
-        return [str(h) for h in fig.data["header"]], [
-            [str(x) for x in row] for row in fig.data["rows"]
-        ]
-    if fig.type == "grid":
-        cells = fig.data["cells"]
-        width = max((len(r) for r in cells), default=0)
-        labels = row_labels(fig, len(cells))
-        return [""] + [str(j) for j in range(width)], [
-            [labels[i]] + ["" if v is None else _num(v, lang) for v in row]
-            for i, row in enumerate(cells)
-        ]
-    if fig.type == "colors":
-        cells = fig.data["cells"]
-        names = fig.data.get("labels")
-        width = max((len(r) for r in cells), default=0)
-        labels = row_labels(fig, len(cells))
-        rows = []
-        for i, row in enumerate(cells):
-            out = [labels[i]]
-            for j, col in enumerate(row):
-                lab = names[i][j] if names else ""
-                out.append(f"{lab} {_rgb_text(col, lang)}".strip())
-            rows.append(out)
-        return [""] + [str(j) for j in range(width)], rows
-    if fig.type == "mask":
-        mask = fig.data["mask"]
-        marks = {tuple(m) for m in fig.data.get("marks", ())}
-        width = max((len(r) for r in mask), default=0)
-        labels = row_labels(fig, len(mask))
-        rows = []
-        for i, row in enumerate(mask):
-            out = [labels[i]]
-            for j, v in enumerate(row):
-                out.append(MASK_SYMBOLS[(bool(v), (i, j) in marks)])
-            rows.append(out)
-        return [""] + [str(j) for j in range(width)], rows
-    return ["data"], [[json.dumps(dict(fig.data), ensure_ascii=False, default=str)]]
-
-
-def figure_markdown(fig: Figure, lang: str) -> str:
+def figure_markdown(fig: Figure, lang: str, pictures: Pictures | None = None) -> str:
     """A figure as a Markdown (GFM) table, with its caption in bold above it and its notes
-    (:func:`figure_notes`) below."""
-    header, rows = _figure_rows(fig, lang)
+    (:func:`figure_notes`) below; with ``pictures``, its picture
+    (:func:`~cgtutor.outputs.figures.picture`) too, as an image ``figures/NAME.svg`` whose
+    file is added to ``pictures`` (written beside the Markdown file)."""
+    header, rows = figure_rows(fig, lang)
     lines = []
     if fig.caption:
         lines += [f"**{md_inline(fig.caption)}**", ""]
+    drawing = picture(fig, lang) if pictures is not None else None
+    if drawing is not None and pictures is not None:
+        alt = md_inline(fig.caption or tr(lang, de="Abbildung", en="figure"))
+        lines += [
+            f"![{alt.replace(']', chr(92) + ']')}]({PICTURE_DIR}/{pictures.add(drawing)})",
+            "",
+        ]
     if fig.type == "colors" and fig.data.get("label") and fig.data.get("label") != fig.caption:
         lines += [md_inline(str(fig.data["label"])), ""]
     lines.append("| " + " | ".join(md_inline(h) or " " for h in header) + " |")
@@ -192,26 +114,41 @@ def _paragraphs(text: str) -> list[str]:
 
 
 def exercise_markdown(
-    ex: Exercise, lang: str, number: int, *, sheet_name: str | None = None
+    ex: Exercise,
+    lang: str,
+    number: int,
+    *,
+    sheet_name: str | None = None,
+    pictures: Pictures | None = None,
 ) -> str:
     """One exercise as Markdown: heading, identity, statement, figures, answer format, line."""
     k = get_kind(ex.kind)
     st = k.statement(ex.params, lang)
+    require_whole(st.figures, ex.id)
     lines = [f"## {number}. {md_inline(_title(ex, lang))}", ""]
     lines += [f"*{md_inline(identity_line(ex, sheet_name, lang))}*", ""]
     lines += [p + "\n" for p in _paragraphs(st.text)]
     for fig in st.figures:
-        lines += [figure_markdown(fig, lang)]
+        lines += [figure_markdown(fig, lang, pictures)]
     if st.answer_format:
         lines += [f"*{md_inline(st.answer_format)}*", ""]
     lines += [f"**{_answer_word(lang)}:** " + "_" * 40, ""]
     return "\n".join(lines)
 
 
-def sheet_markdown(sheet: Sheet, *, lang: str | None = None, solutions: bool = False) -> str:
+def sheet_markdown(
+    sheet: Sheet,
+    *,
+    lang: str | None = None,
+    solutions: bool = False,
+    pictures: Pictures | None = None,
+) -> str:
     """The sheet as printable Markdown (``solutions=True``: the worked solutions).
 
-    A per-student sheet gets one section per student. Figures are Markdown tables.
+    A per-student sheet gets one section per student, headed by the student's name and id;
+    each student's exercises are numbered from 1. Figures are Markdown tables; with
+    ``pictures`` also images (``figures/NAME.svg``, the files collected in ``pictures`` for
+    the caller to write beside the Markdown file).
 
     Example
     -------
@@ -224,15 +161,20 @@ def sheet_markdown(sheet: Sheet, *, lang: str | None = None, solutions: bool = F
     name = _sheet_name(sheet)
     head = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
     out = [f"# {md_inline(head)}", ""]
-    for student, exercises in _by_student(sheet):
+    one = sheet.meta.get("student")
+    if isinstance(one, str):  # one student's handout: the name on top, exercises from 1
+        out += [f"# {md_inline(student_heading(sheet, one, lg))}", ""]
+        groups: list[tuple[str | None, list[Exercise]]] = [(None, list(sheet.exercises))]
+    else:
+        groups = _by_student(sheet)
+    for student, exercises in groups:
         if student is not None:
-            who = tr(lg, de="Student/in", en="Student")
-            out += [f"# {who} {md_inline(printable(student))}", ""]
+            out += [f"# {md_inline(student_heading(sheet, student, lg))}", ""]
         for n, ex in enumerate(exercises, 1):
             if solutions:
                 k = get_kind(ex.kind)
                 st = k.statement(ex.params, lg)
-                figs = [figure_markdown(f, lg) for f in st.figures]
+                figs = [figure_markdown(f, lg, pictures) for f in st.figures]
                 out.append(
                     solution_markdown(
                         f"{n}. {_title(ex, lg)}",
@@ -244,7 +186,7 @@ def sheet_markdown(sheet: Sheet, *, lang: str | None = None, solutions: bool = F
                     )
                 )
             else:
-                out.append(exercise_markdown(ex, lg, n, sheet_name=name))
+                out.append(exercise_markdown(ex, lg, n, sheet_name=name, pictures=pictures))
     return "\n".join(out).rstrip("\n") + "\n"
 
 

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
+import base64
 import hashlib
 import html
 import json
 import re
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
-from fractions import Fraction
 from typing import Any
 
 from cgtutor.kinds import get_kind
@@ -21,17 +21,21 @@ from cgtutor.outputs.common import (
     expanded,
     identity_line,
     one_line,
-    plain_decimal,
     variant_code,
 )
-from cgtutor.outputs.feedback import (
-    choice_feedback,
-    component_wrongs,
-    right_feedback,
+from cgtutor.outputs.feedback import choice_feedback, right_feedback
+from cgtutor.outputs.figures import (
+    MASK_SYMBOLS,
+    Pictures,
+    figure_notes,
+    figure_rows,
+    mask_marked_symbols,
+    picture,
+    require_whole,
 )
 from cgtutor.outputs.latex import tex_math
-from cgtutor.outputs.markdown import MASK_SYMBOLS, _figure_rows, figure_notes, mask_marked_symbols
-from cgtutor.outputs.record import bands, component_text, is_numeric_text
+from cgtutor.outputs.lms import lms_answer_format, lms_field, numerical_field
+from cgtutor.records import replace
 from cgtutor.sheets.sheet import Exercise, Sheet
 
 #: Moodle: the mark of one question (a cloze question: of each embedded answer).
@@ -65,13 +69,22 @@ def _html_rgb(c: Sequence[Any]) -> str:
     return f"#{r:02x}{g:02x}{b:02x}"
 
 
-def figure_html(fig: Figure, lang: str) -> str:
+def figure_html(fig: Figure, lang: str, pictures: Pictures | None = None) -> str:
     """A figure as an HTML table (colours as cell backgrounds), rows labelled and noted as in
-    Markdown."""
-    header, rows = _figure_rows(fig, lang)
+    Markdown; with ``pictures``, its picture above the table as an image of the question's
+    own files (``@@PLUGINFILE@@/NAME.svg``; the SVG is added to ``pictures``)."""
+    header, rows = figure_rows(fig, lang)
     parts = []
     if fig.caption:
         parts.append(f"<p><strong>{html_line(fig.caption)}</strong></p>")
+    drawing = picture(fig, lang) if pictures is not None else None
+    if drawing is not None and pictures is not None:
+        alt = html.escape(one_line(fig.caption or "figure"), quote=True).replace("{", "&#123;")
+        parts.append(
+            f'<p><img src="@@PLUGINFILE@@/{pictures.add(drawing)}" alt="{alt}" '
+            f'width="{round(drawing.width)}" height="{round(drawing.height)}" '
+            'style="max-width:100%;height:auto"></p>'
+        )
     parts.append('<table border="1" style="border-collapse:collapse">')
     parts.append("<tr>" + "".join(f"<th>{html_line(h)}</th>" for h in header) + "</tr>")
     colors = fig.data.get("cells") if fig.type == "colors" else None
@@ -90,13 +103,16 @@ def figure_html(fig: Figure, lang: str) -> str:
     return "".join(parts)
 
 
-def statement_html(st: Statement, lang: str, identity: str = "") -> str:
-    """A statement as HTML: paragraphs, figures, the answer format in italics."""
+def statement_html(
+    st: Statement, lang: str, identity: str = "", pictures: Pictures | None = None
+) -> str:
+    """A statement as HTML: paragraphs, figures (with ``pictures``: also as images,
+    :func:`figure_html`), the answer format in italics."""
     parts = []
     if identity:
         parts.append(f"<p><small>{html_line(identity)}</small></p>")
     parts += [f"<p>{html_text(p)}</p>" for p in st.text.split("\n") if p.strip()]
-    parts += [figure_html(f, lang) for f in st.figures]
+    parts += [figure_html(f, lang, pictures) for f in st.figures]
     if st.answer_format:
         parts.append(f"<p><em>{html_text(st.answer_format)}</em></p>")
     return "".join(parts)
@@ -165,16 +181,29 @@ def _text_el(
     return el
 
 
-def _cloze_escape(text: str) -> str:
-    """Escape a cloze answer or feedback text (``}`` ``#`` ``~`` ``/`` ``"`` ``\\`` are
-    syntax)."""
-    return re.sub(r'([}#~/"\\])', r"\\\1", text)
+def cloze_escape(text: str) -> str:
+    r"""Plain text for a cloze answer or feedback, written so that Moodle's multianswer
+    parser gives it back: the parser decodes HTML character references, then removes the
+    backslash of ``\}`` and ``\#`` and no other (``qtype_multianswer_extract_question``),
+    and the stored feedback is shown as HTML. So the text is HTML-escaped twice (``<`` →
+    ``&amp;lt;``, stored as ``&lt;``), ``\`` becomes ``&amp;#92;`` (stored ``&#92;``, never
+    a backslash the parser could read), ``~`` and ``{`` character references (a ``~`` ends
+    an answer), and ``}`` is ``\}``: the only backslash written. A student never reads
+    ``(l − x)\/|l − x|``.
+
+    Example
+    -------
+    >>> cloze_escape("a/b ~ {x} #1 < \\")
+    'a/b &#126; &#123;x\\} #1 &amp;lt; &amp;#92;'
+    """
+    out = html.escape(clean_text(text), quote=False).replace("&", "&amp;")
+    out = out.replace("\\", "&amp;#92;").replace("~", "&#126;").replace("{", "&#123;")
+    return out.replace("}", "\\}")
 
 
 def _cloze_feedback(text: str) -> str:
-    """A feedback text inside a cloze field: HTML without quotes' entities (their ``#``
-    would need escaping), then the cloze escapes."""
-    return _cloze_escape(html.escape(one_line(text), quote=False))
+    """A feedback text inside a cloze field: on one line, :func:`cloze_escape`."""
+    return cloze_escape(one_line(text))
 
 
 def _question_common(
@@ -185,9 +214,13 @@ def _question_common(
     grade: int,
     cdata: _Cdata,
     idnumber: str,
+    pictures: Pictures | None = None,
 ) -> None:
     _text_el(q, "name", name)
-    _text_el(q, "questiontext", text_html, cdata, "html")
+    qt = _text_el(q, "questiontext", text_html, cdata, "html")
+    for fname, svg_text in (pictures.files if pictures is not None else {}).items():
+        f = ET.SubElement(qt, "file", {"name": fname, "path": "/", "encoding": "base64"})
+        f.text = base64.b64encode(svg_text.encode("utf-8")).decode("ascii")
     _text_el(q, "generalfeedback", feedback_html, cdata, "html")
     ET.SubElement(q, "defaultgrade").text = str(grade)
     ET.SubElement(q, "penalty").text = MOODLE_PENALTY
@@ -259,12 +292,15 @@ def _moodle_question(
     exp = k.expected(ex.params)
     wrong = k.misconceptions(ex.params)
     st = k.statement(ex.params, lang)
-    text = statement_html(st, lang, identity_line(ex, sheet_name, lang, with_student=False))
+    require_whole(st.figures, ex.id)
     feedback = solution_html(ex, lang)
     qname = _question_name(ex, lang)
+    pictures = Pictures()  # the figures' SVG files, embedded in the question
+    identity = identity_line(ex, sheet_name, lang, with_student=False)
     if exp.choices is not None:
+        text = statement_html(st, lang, identity, pictures)
         q = ET.SubElement(quiz, "question", {"type": "multichoice"})
-        _question_common(q, qname, text, feedback, MOODLE_DEFAULT_GRADE, cdata, idnumber)
+        _question_common(q, qname, text, feedback, MOODLE_DEFAULT_GRADE, cdata, idnumber, pictures)
         ET.SubElement(q, "single").text = "true"
         ET.SubElement(q, "shuffleanswers").text = "0"
         ET.SubElement(q, "answernumbering").text = "none"
@@ -278,16 +314,17 @@ def _moodle_question(
             fb = right_feedback(lang) if i == right else why.get(i, "")
             _text_el(a, "feedback", html_text(fb), None, "html")
         return
-    band = bands(exp)
-    if len(exp.values) == 1 and is_numeric_text(component_text(exp, 0, "en")):
+    text = statement_html(
+        replace(st, answer_format=lms_answer_format(exp, lang, st.answer_format)),
+        lang,
+        identity,
+        pictures,
+    )
+    if len(exp.values) == 1 and not exp.spellings(0, exp.values[0]):
         q = ET.SubElement(quiz, "question", {"type": "numerical"})
-        _question_common(q, qname, text, feedback, MOODLE_DEFAULT_GRADE, cdata, idnumber)
-        _answer_el(
-            q, "100", plain_decimal(exp.values[0]), right_feedback(lang), plain_decimal(band[0])
-        )
-        for w in component_wrongs(k, exp, wrong, 0, lang):
-            tol = plain_decimal(exp.tolerance.band(Fraction(w.value)))
-            _answer_el(q, "0", plain_decimal(w.value), w.feedback, tol)
+        _question_common(q, qname, text, feedback, MOODLE_DEFAULT_GRADE, cdata, idnumber, pictures)
+        for ans in numerical_field(k, exp, wrong, 0, lang).answers:
+            _answer_el(q, str(ans.fraction), ans.text, ans.feedback, ans.tolerance)
         ET.SubElement(q, "unitgradingtype").text = "0"
         ET.SubElement(q, "unitpenalty").text = "0.1000000"
         ET.SubElement(q, "showunits").text = "3"
@@ -300,30 +337,20 @@ def _moodle_question(
         )
     cloze_text = text + "<table>" + "".join(fields) + "</table>"
     q = ET.SubElement(quiz, "question", {"type": "cloze"})
-    _question_common(q, qname, cloze_text, feedback, len(exp.values), cdata, idnumber)
+    _question_common(q, qname, cloze_text, feedback, len(exp.values), cdata, idnumber, pictures)
 
 
 def cloze_field(
     kind: Kind, exp: Expected, wrong: Sequence[Misconception], i: int, lang: str
 ) -> str:
-    """The cloze field of component ``i``: ``{1:NUMERICAL:=value:tolerance#right~%0%…}`` with
-    each misconception's value at 0 % and its feedback (``SHORTANSWER`` for a word)."""
-    ok = _cloze_feedback(right_feedback(lang))
-    word = component_text(exp, i, lang)
-    wrongs = component_wrongs(kind, exp, wrong, i, lang)
-    if is_numeric_text(word):
-        band = exp.tolerance.band(Fraction(exp.values[i]))
-        parts = [f"={plain_decimal(exp.values[i])}:{plain_decimal(band)}#{ok}"]
-        for w in wrongs:
-            if not is_numeric_text(w.text):
-                continue  # e.g. 'border' where a number is asked: the field cannot hold it
-            tol = plain_decimal(exp.tolerance.band(Fraction(w.value)))
-            parts.append(f"%0%{plain_decimal(w.value)}:{tol}#{_cloze_feedback(w.feedback)}")
-        return "{1:NUMERICAL:" + "~".join(parts) + "}"
-    words = dict.fromkeys([word, component_text(exp, i, "en"), component_text(exp, i, "de")])
-    parts = [f"={_cloze_escape(html_line(w))}#{ok}" for w in words]
-    rights = {w.casefold() for w in words}
-    for w in wrongs:
-        if w.text.casefold() not in rights:
-            parts.append(f"%0%{_cloze_escape(html_line(w.text))}#{_cloze_feedback(w.feedback)}")
-    return "{1:SHORTANSWER:" + "~".join(parts) + "}"
+    """The cloze field of component ``i`` (:func:`cgtutor.outputs.lms.lms_field`):
+    ``{1:NUMERICAL:=value:tolerance#right~%0%value:tolerance#feedback…}`` with the values
+    rounded and the bands kept apart, or ``{1:SHORTANSWER:=word#right~…}`` with every
+    spelling the kind reads; each misconception's answer at 0 % with its feedback."""
+    field = lms_field(kind, exp, wrong, i, lang)
+    parts = []
+    for a in field.answers:
+        mark = "=" if a.fraction == 100 else f"%{a.fraction}%"
+        body = f"{a.text}:{a.tolerance}" if a.tolerance is not None else cloze_escape(a.text)
+        parts.append(f"{mark}{body}#{_cloze_feedback(a.feedback)}")
+    return "{1:" + field.type.upper() + ":" + "~".join(parts) + "}"

@@ -40,6 +40,7 @@ from cgtutor.fsutil import FileSet, inside, safe_stem
 from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import LANGS, tr
 from cgtutor.outputs.common import variant_code
+from cgtutor.outputs.figures import Pictures
 from cgtutor.outputs.markdown import sheet_markdown
 from cgtutor.outputs.record import answer_record
 from cgtutor.records import Record
@@ -228,8 +229,118 @@ def read_roster(path: str | Path, *, id_column: str | None = None) -> list[str]:
     return parse_roster(text, id_column=id_column, file=str(p))
 
 
-def student_stems(ids: Sequence[str]) -> dict[str, str]:
-    """A distinct, safe file stem for every student id.
+#: Headers a roster's display-name column may have (compared without case), when no
+#: ``name_column`` is given.
+NAME_COLUMNS = ("name", "display name", "display_name", "anzeigename")
+
+
+def roster_names(
+    text: str,
+    ids: Sequence[str],
+    *,
+    id_column: str | None = None,
+    name_column: str | None = None,
+    file: str = "roster",
+) -> list[str] | None:
+    """The display name of each student of ``ids`` (as :func:`parse_roster` read them from
+    ``text``), from the column ``name_column`` (header compared without case and spaces),
+    else the first column headed ``name`` (:data:`NAME_COLUMNS`), else None (no names).
+    A name is put on one line; an empty cell gives ``""`` (the handout shows the id).
+
+    Example
+    -------
+    >>> t = "name;student\nZoë Weiß;s1\nBen;s2\n"
+    >>> roster_names(t, parse_roster(t))
+    ['Zoë Weiß', 'Ben']
+    """
+    from cgtutor.outputs.common import one_line
+
+    text = text.removeprefix("\ufeff")
+    first = next((ln for ln in text.splitlines() if ln.strip()), "")
+    rows = [r for r in csv.reader(io.StringIO(text, newline=""), delimiter=_delimiter(first))
+            if any(c.strip() for c in r)]  # fmt: skip
+    header = [h.strip().removeprefix("\ufeff").casefold() for h in rows[0]]
+    if name_column is not None:
+        want = " ".join(name_column.split()).casefold()
+        if want not in header:
+            shown = ", ".join(repr(h.strip()) for h in rows[0])
+            raise RosterError(f"{file}: there is no column {name_column!r}; the columns are "
+                              f"{shown}.")  # fmt: skip
+        col = header.index(want)
+    else:
+        found = [header.index(h) for h in NAME_COLUMNS if h in header]
+        if not found:
+            return None
+        col = found[0]
+    id_col = (
+        header.index(id_column.strip().casefold())
+        if id_column is not None
+        else header.index(DEFAULT_ID_COLUMN)
+        if DEFAULT_ID_COLUMN in header
+        else 0
+    )
+    if col == id_col:
+        return None
+    names = {}
+    for row in rows[1:]:
+        sid = row[id_col].strip() if id_col < len(row) else ""
+        names[sid] = " ".join(one_line(row[col]).split()) if col < len(row) else ""
+    return [names.get(sid, "") for sid in ids]
+
+
+#: Letters a file name writes as ASCII (the rest by their decomposition: ë → e, ğ → g).
+_TRANSLIT = {"ß": "ss", "ẞ": "SS", "æ": "ae", "Æ": "AE", "ø": "o", "Ø": "O", "đ": "d",
+             "Đ": "D", "ł": "l", "Ł": "L", "œ": "oe", "Œ": "OE", "þ": "th", "Þ": "Th",
+             "ð": "d", "Ð": "D", "ı": "i"}  # fmt: skip
+
+
+def transliterate(text: str) -> str:
+    """Latin letters as ASCII for a file name: ``Zoë Weiß`` → ``Zoe Weiss``, ``Łukasz`` →
+    ``Lukasz``, ``Ayşe Şahin`` → ``Ayse Sahin`` (other characters as they are).
+
+    Example
+    -------
+    >>> transliterate("Zoë Weiß, Dvořák, Gündoğan")
+    'Zoe Weiss, Dvorak, Gundogan'
+    """
+    import unicodedata
+
+    out = []
+    for ch in text:
+        if ch in _TRANSLIT:
+            out.append(_TRANSLIT[ch])
+            continue
+        base = unicodedata.normalize("NFKD", ch)
+        stripped = "".join(c for c in base if not unicodedata.combining(c))
+        out.append(stripped if stripped.isascii() and stripped else ch)
+    return "".join(out)
+
+
+def read_roster_names(
+    path: str | Path,
+    ids: Sequence[str],
+    *,
+    id_column: str | None = None,
+    name_column: str | None = None,
+) -> list[str] | None:
+    """:func:`roster_names` of the roster file ``path`` (read as :func:`read_roster` reads
+    it)."""
+    from cgtutor.sheets.files import MAX_ROSTER_BYTES, UnreadableFileError, read_limited
+
+    p = Path(path)
+    try:
+        text = read_limited(p, MAX_ROSTER_BYTES, "roster").decode("utf-8-sig")
+    except (UnreadableFileError, UnicodeDecodeError):
+        return None  # read_roster has said why already
+    return roster_names(text, ids, id_column=id_column, name_column=name_column, file=str(p))
+
+
+def student_stems(
+    ids: Sequence[str], names: Mapping[str, str] | None = None
+) -> dict[str, str]:
+    """A distinct, safe file stem for every student id (from the student's display name in
+    ``names`` where there is one), its letters kept as ASCII (:func:`transliterate`:
+    ``Zoë Weiß`` → ``Zoe_Weiss``).
 
     ``fsutil.safe_stem`` cleans each id (hash suffix when it changed anything); stems are then
     made distinct ignoring case (case-insensitive file systems) by adding a longer hash of
@@ -243,7 +354,8 @@ def student_stems(ids: Sequence[str]) -> dict[str, str]:
     used: set[str] = set()
     out: dict[str, str] = {}
     for sid in ids:
-        stem = safe_stem(sid)
+        label = (names or {}).get(sid) or sid
+        stem = safe_stem("_".join(transliterate(label).split()))  # Zoë Weiß → Zoe_Weiss
         if stem.split(".")[0].upper() in _WINDOWS_RESERVED:
             stem = "_" + stem  # safe_stem never starts with "_": no other id gets this stem
         if stem.casefold() in used:
@@ -274,6 +386,7 @@ def build_sheet(
     title: str | None = None,
     students: Sequence[str] | None = None,
     secret: CourseSecret | None = None,
+    names: Sequence[str] | None = None,
 ) -> Sheet:
     """Generate a sheet of exercises ``KIND-1``, ``KIND-2``, … (docs/sheets.md).
 
@@ -281,7 +394,9 @@ def build_sheet(
     ``stable_seed(seed, id)``. With ``students`` the sheet is per-student: ``per_student =
     true``, ``students = [...]`` and seed-less sample entries (their parameters are those of
     ``stable_seed(seed, id)``); :func:`expand_variants` gives each student's variants.
-    The sheet records ``seed``, ``name`` and ``kinds`` either way.
+    The sheet records ``seed``, ``name`` and ``kinds`` either way; ``names`` (the roster's
+    display names, in the order of ``students``) are recorded as ``names`` and head each
+    student's handout.
 
     With a course ``secret`` every seed derives from it (:mod:`cgtutor.sheets.secret`): the
     sheet records ``secret_id`` (the secret's fingerprint, never the secret) and carries the
@@ -309,6 +424,10 @@ def build_sheet(
         student_stems(students)  # refuses ids that cannot get distinct file names
         meta["per_student"] = True
         meta["students"] = list(students)
+        if names is not None and any(n.strip() for n in names):
+            if len(names) != len(students):
+                raise CgtutorError("The roster's names and ids differ in number.")
+            meta["names"] = [str(n) for n in names]
     if secret is not None:
         meta["secret_id"] = secret.id
     sheet = Sheet(
@@ -367,7 +486,15 @@ def regenerate(sheet: Sheet, secret: CourseSecret | None = None) -> Sheet:
         title=sheet.title,
         students=students,
         secret=sheet_secret(sheet, secret),
+        names=_names_of(sheet, students),
     )
+
+
+def _names_of(sheet: Sheet, students: Sequence[str] | None) -> list[str] | None:
+    names = sheet.meta.get("names")
+    if students is None or not isinstance(names, list) or len(names) != len(students):
+        return None
+    return [n if isinstance(n, str) else "" for n in names]
 
 
 def verify_generated(sheet: Sheet, secret: CourseSecret | None = None) -> None:
@@ -417,7 +544,12 @@ def student_sheet(sheet: Sheet, student: str, secret: CourseSecret | None = None
         raise CgtutorError(f"The sheet has no variants for student {student!r}.")
     order = {ex.id: n for n, ex in enumerate(sheet.exercises)}
     exercises.sort(key=lambda e: order.get(e.id, len(order)))
-    meta = {"name": sheet_name(sheet), "student": student}
+    meta: dict[str, Any] = {"name": sheet_name(sheet), "student": student}
+    from cgtutor.outputs.common import student_names
+
+    display = student_names(sheet).get(student)
+    if display:
+        meta["student_name"] = display
     return Sheet(
         title=sheet.title, lang=sheet.lang, exercises=exercises, seed=sheet.seed, meta=meta
     )
@@ -529,11 +661,17 @@ def plan_outputs(
         # Handouts (codes only) next to the sheet; the per-student parameters, which solve
         # without any secret, are the instructor's record and go beside the key.
         folder, records = sp.parent / name, sol / name
-        stems = student_stems(students)
+        from cgtutor.outputs.common import student_names
+
+        stems = student_stems(students, student_names(sheet))
         for sid in students:
             sub = student_sheet(sheet, sid)
-            files[_inside(folder, stems[sid] + ".md")] = sheet_markdown(sub)
+            pictures = Pictures()
+            files[_inside(folder, stems[sid] + ".md")] = sheet_markdown(sub, pictures=pictures)
+            for fname, svg_text in pictures.files.items():  # the figures, beside the handouts
+                files[_inside(folder / "figures", fname)] = svg_text
             files[_inside(records, stems[sid] + ".toml")] = dump_sheet(sub)
+        files[_inside(folder, "index.csv")] = handout_index(sheet, stems)
     seen: set[str] = set()
     for p in files:
         key = str(p.resolve()).casefold()
@@ -548,6 +686,25 @@ def plan_outputs(
                     f"name ending in .toml (e.g. {folder.name}.toml)."
                 )
     return Outputs(files)
+
+
+def handout_index(sheet: Sheet, stems: Mapping[str, str]) -> str:
+    """``index.csv`` beside the handouts: per student (roster order) the id, the display name
+    and the handout's file name, so that a lecturer finds each student's file."""
+    from cgtutor.outputs.common import student_names
+
+    names = student_names(sheet)
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(["student", "name", "handout"])
+    for sid, stem in stems.items():
+        w.writerow([_csv_safe(sid), _csv_safe(names.get(sid, "")), stem + ".md"])
+    return out.getvalue()
+
+
+def _csv_safe(cell: str) -> str:
+    """A cell a spreadsheet shows as text (a leading ``= + - @`` would start a formula)."""
+    return "'" + cell if cell[:1] in ("=", "+", "-", "@", "\t", "\r") else cell
 
 
 def _inside(folder: Path, name: str) -> Path:

@@ -969,7 +969,13 @@ def scene_table(sc: Scene, lang: str, *, rows: Sequence[tuple[str, str]] = ()) -
             ])  # fmt: skip
     body.extend([a, b] for a, b in rows)
     header = [tr(lang, de="Größe", en="quantity"), tr(lang, de="Wert", en="value")]
-    return Figure("table", {"header": header, "rows": body},
+    scene = {  # also drawn: x, n, the lights and the observer (cgtutor.outputs.figures)
+        "point": [float(c) for c in sc.point],
+        "normal": [float(c) for c in sc.normal],
+        "lights": [[float(c) for c in light.position] for light in sc.lights],
+        "observer": None if sc.observer is None else [float(c) for c in sc.observer],
+    }
+    return Figure("table", {"header": header, "rows": body, "scene": scene},
                   tr(lang, de="Szene", en="Scene"))  # fmt: skip
 
 

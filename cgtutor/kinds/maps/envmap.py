@@ -106,6 +106,18 @@ class EnvmapExpected(Expected):
     face_at: int | None = None
     whole: tuple[int, ...] = ()
 
+    def spellings(self, i: int, value: Number) -> tuple[str, ...]:
+        if i != self.face_at or value not in em.FACE_CODES.values():
+            return ()
+        name = em.face_name(int(value))  # '+X' … '-Z'; also read: '−Z', 'px' … 'nz'
+        return (name, name.replace("-", "−"), ("p" if name[0] == "+" else "n") + name[1])
+
+    def word_note(self, lang: str) -> str:
+        if self.face_at is None:
+            return ""
+        faces = ", ".join(em.FACES[:-1]) + tr(lang, de=" oder ", en=" or ") + em.FACES[-1]
+        return tr(lang, de=f"die Seite als {faces}", en=f"the face as {faces}")
+
     def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
         places = self.tolerance.canonical_places()
         words: list[str] = []
@@ -887,7 +899,11 @@ def _cube_table(lang: str) -> Figure:
     rows = [[name, *_table_row(em.FACE_CODES[name])] for name in em.FACES]
     return Figure(
         "table",
-        {"header": [tr(lang, de="Seite", en="face"), "sc", "tc", "ma"], "rows": rows},
+        {
+            "header": [tr(lang, de="Seite", en="face"), "sc", "tc", "ma"],
+            "rows": rows,
+            "picture": "cube",  # also drawn as the unfolded cross
+        },
         caption=tr(
             lang,
             de="OpenGL-Tabelle der Cube-Map-Seiten (OpenGL 4.6, Tabelle 8.19)",

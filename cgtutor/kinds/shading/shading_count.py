@@ -436,6 +436,7 @@ class ShadingCountKind(Kind):
                 "mask": [[False] * w for _ in range(h)],
                 "marks": [list(m) for m in marks],
                 "origin": "bottom-left",  # rows are stored top first and labelled by y
+                "triangle": [[float(x), float(y)] for x, y in pts],  # drawn on the grid
             },
             caption=tr(
                 lang,

@@ -19,6 +19,19 @@ VALUE_MIN, VALUE_MAX = 0, 255
 BORDER_TEXT = {"de": "Rand", "en": "border"}
 
 
+#: Every spelling of the border colour's index the filtering kinds read (case-insensitive).
+BORDER_SPELLINGS = ("Rand", "border", "b", "r")
+
+
+def border_note(lang: str) -> str:
+    """The border word for a learning platform's statement."""
+    return (
+        "für die Randfarbe: Rand (oder b)"
+        if lang == "de"
+        else "border (or b) for the border colour"
+    )
+
+
 def index_text(i: int, lang: str) -> str:
     """A texel index, or the border word."""
     return BORDER_TEXT["de" if lang == "de" else "en"] if i == BORDER else str(i)

@@ -61,6 +61,8 @@ from cgtutor.kinds.base import (
 )
 from cgtutor.kinds.text import num, paren
 from cgtutor.kinds.texturing._filtering import (
+    BORDER_SPELLINGS,
+    border_note,
     clearly_distinct,
     index_text,
     texture_rows,
@@ -113,6 +115,12 @@ class FilterExpected(Expected):
     the border colour as a word), the rest numbers to the tolerance's places."""
 
     indices: int = 0
+
+    def spellings(self, i: int, value: Number) -> tuple[str, ...]:
+        return BORDER_SPELLINGS if i < self.indices and value == BORDER else ()
+
+    def word_note(self, lang: str) -> str:
+        return border_note(lang) if self.indices else ""  # whether or not the key has one
 
     def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
         places = self.tolerance.canonical_places()

@@ -512,7 +512,10 @@ def _channel_figure(channel: Sequence[Sequence[int]], lang: str) -> Figure:
             en=f"Level 0 ({n}×{n}), showing the top-left {k}×{k} texels; the whole texture "
             "is in the sheet (channel)",
         )
-    return Figure(type="grid", data={"cells": cells}, caption=caption)
+    data: dict[str, Any] = {"cells": cells, "picture": "pyramid"}
+    if n > FIGURE_CELLS:  # what a handout cannot show (cgtutor.outputs.figures refuses it)
+        data["truncated"] = {"size": [n, n], "shown": FIGURE_CELLS}
+    return Figure(type="grid", data=data, caption=caption)
 
 
 def _shape_text(n: int, levels: Sequence[int], lang: str) -> str:

@@ -396,6 +396,21 @@ class ColourExpected(Expected):
     """The key of a ``texels`` or ``draw`` question: palette indices, written as colour names
     (a ``draw`` answer in rows, top row first, separated by `` / ``)."""
 
+    def spellings(self, i: int, value: Number) -> tuple[str, ...]:
+        name = PALETTE_NAMES[int(value)]
+        return tuple(
+            dict.fromkeys(
+                [PALETTE[name][1], name, *(w for w, n in COLOUR_WORDS.items() if n == name)]
+            )
+        )
+
+    def word_note(self, lang: str) -> str:
+        return tr(
+            lang,
+            de="je Feld ein Farbname oder Farbkürzel (wie in der Legende)",
+            en="one colour name or code (as in the legend) per field",
+        )
+
     def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
         words = [colour_name(PALETTE_NAMES[int(v)], lang) for v in values]
         if not self.rows or sum(self.rows) != len(words):
@@ -467,6 +482,12 @@ def _expected(params: Mapping[str, Any]) -> Expected:
 
 class TexelExpected(Expected):
     """Texel indices (i, j) per point, the border colour written as a word."""
+
+    def spellings(self, i: int, value: Number) -> tuple[str, ...]:
+        return ("Rand", "border") if int(value) == BORDER else ()
+
+    def word_note(self, lang: str) -> str:
+        return tr(lang, de="für die Randfarbe: Rand", en="border for the border colour")
 
     def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
         word = "Rand" if lang == "de" else "border"

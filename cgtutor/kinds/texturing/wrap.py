@@ -55,6 +55,7 @@ from cgtutor.kinds.base import (
     tr,
 )
 from cgtutor.kinds.text import num
+from cgtutor.kinds.texturing._filtering import BORDER_SPELLINGS, border_note
 from cgtutor.math.texture import (
     BORDER,
     Filter,
@@ -113,6 +114,12 @@ class WrapExpected(Expected):
             out.append(" ".join(words[k : k + r]))
             k += r
         return "; ".join(out)
+
+    def spellings(self, i: int, value: Number) -> tuple[str, ...]:
+        return BORDER_SPELLINGS if int(value) == BORDER else ()
+
+    def word_note(self, lang: str) -> str:
+        return border_note(lang)  # whether or not the key has one: the note gives nothing away
 
 
 def index_text(i: int, lang: str) -> str:

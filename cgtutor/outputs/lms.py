@@ -1,0 +1,203 @@
+"""What Moodle XML and GIFT share: the answers a learning platform grades, written as Moodle
+reads them.
+
+- **Numbers** are plain decimals with a point (every Moodle reads ``0.666``; a Moodle whose
+  language uses a decimal point reads ``0,666`` as 666), rounded to the precision the key's
+  tolerance asks for (:func:`lms_places`): the right answer a student sees in review is
+  ``0.666``, never ``0.66564023547028``, and no wrong answer is a float's repr
+  (``4.800000000000001``). Each answer is offered with the key's band around the rounded
+  value; wrong answers that round to the same text are one answer (its feedback names every
+  mistake that gives it), one that rounds to the right answer is left out (the right answer
+  catches it), and the bands of the others are narrowed so that no two overlap: a rounded
+  mistake never gets another mistake's feedback.
+- **Words** (the border colour, a colour name, a cube-map face) are short answers accepting
+  every spelling the kind reads (:meth:`~cgtutor.kinds.base.Expected.spellings`).
+- **The answer format** of a statement is said for the fields a platform shows
+  (:func:`lms_answer_format`): one value per field, decimal point, the precision, the words,
+  and no promise the platform cannot keep (no fraction: Moodle's numerical field reads none).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from fractions import Fraction
+
+from cgtutor.answers import format_number
+from cgtutor.answers.limits import MAX_PLACES
+from cgtutor.answers.tolerance import Tolerance
+from cgtutor.kinds.base import Expected, Kind, Misconception, Number, tr
+from cgtutor.outputs.common import plain_decimal
+from cgtutor.outputs.feedback import component_wrongs, right_feedback, shared_feedback
+from cgtutor.records import Record
+
+
+class LmsAnswer(Record):
+    """One answer of a graded field: its text (a plain decimal or a word), its fraction
+    (100 or 0), the tolerance of a number (a plain decimal, else None), the misconception
+    codes that give it and the feedback."""
+
+    text: str
+    fraction: int
+    tolerance: str | None
+    codes: tuple[str, ...]
+    feedback: str
+
+
+class LmsField(Record):
+    """One graded field: ``numerical`` or ``shortanswer``, and its answers (the right ones
+    first)."""
+
+    type: str
+    answers: tuple[LmsAnswer, ...]
+
+
+def lms_places(tol: Tolerance, value: Number) -> int | None:
+    """The decimal places a platform's answer is written with: the fewest whose rounding
+    error the tolerance's band around ``value`` holds (``places(3)`` → 3), None for a band of
+    0 (an exact answer)."""
+    band = tol.band(Fraction(value))
+    if band <= 0:
+        return None
+    for p in range(MAX_PLACES + 1):
+        if Fraction(1, 2 * 10**p) <= band:
+            return p
+    return MAX_PLACES
+
+
+def lms_value(tol: Tolerance, value: Number) -> Fraction:
+    """``value`` rounded as :func:`lms_places` says (exact: a whole number stays whole)."""
+    p = lms_places(tol, value)
+    x = Fraction(value) if not isinstance(value, float) else Fraction(repr(value))
+    if p is None or x.denominator == 1:
+        return x
+    return Fraction(format_number(value, p, "en"))
+
+
+def lms_number(tol: Tolerance, value: Number) -> str:
+    """The text of :func:`lms_value`: ``0.666``, ``25``, ``-0.05`` (never an exponent)."""
+    p = lms_places(tol, value)
+    x = lms_value(tol, value)
+    if p is None or x.denominator == 1:
+        return plain_decimal(x)
+    return format_number(x, p, "en")
+
+
+def numerical_field(
+    kind: Kind, exp: Expected, wrong: Sequence[Misconception], i: int, lang: str
+) -> LmsField:
+    """The answers of component ``i`` as a number: the right one (rounded, the key's band),
+    then each mistake's rounded value that differs from it (see the module docstring)."""
+    tol = exp.tolerance
+    right = lms_value(tol, exp.values[i])
+    right_text = lms_number(tol, exp.values[i])
+    groups: dict[Fraction, tuple[str, list[str]]] = {}
+    for m in wrong:  # grouped by the value a student who makes the mistake and rounds types
+        if len(m.values) != len(exp.values) or exp.spellings(i, m.values[i]):
+            continue  # another shape; or a word where a number is asked (no field holds it)
+        v = lms_value(tol, m.values[i])
+        if v == right or tol.accepts_number(m.values[i], exp.values[i]):
+            continue  # the key's own answer: the right answer catches it, as in check
+        text, codes = groups.setdefault(v, (lms_number(tol, m.values[i]), []))
+        if m.code not in codes:
+            codes.append(m.code)
+    centres = list(groups)
+    out = [LmsAnswer(right_text, 100, plain_decimal(tol.band(right)), (), right_feedback(lang))]
+    for v in centres:
+        band = tol.band(v)
+        for other in centres:
+            if other != v:
+                band = min(band, abs(other - v) / 2)
+        text, codes = groups[v]
+        out.append(
+            LmsAnswer(
+                text, 0, plain_decimal(band), tuple(codes), shared_feedback(kind, codes, lang)
+            )
+        )
+    return LmsField("numerical", tuple(out))
+
+
+def shortanswer_field(
+    kind: Kind, exp: Expected, wrong: Sequence[Misconception], i: int, lang: str
+) -> LmsField:
+    """The answers of component ``i`` as a word: every spelling of the right value at 100 %,
+    then each mistake's word (or whole number) at 0 % with its feedback."""
+    out: list[LmsAnswer] = []
+    seen: set[str] = set()
+    ok = right_feedback(lang)
+    for s in exp.spellings(i, exp.values[i]):
+        if s.casefold() not in seen:
+            seen.add(s.casefold())
+            out.append(LmsAnswer(s, 100, None, (), ok))
+    for w in component_wrongs(kind, exp, wrong, i, lang):
+        words = exp.spellings(i, w.value)
+        if not words:
+            x = Fraction(w.value) if not isinstance(w.value, float) else None
+            if x is None or x.denominator != 1:
+                continue  # a fraction where a word is asked: nobody types it into this field
+            words = (str(x.numerator),)
+        fb = shared_feedback(kind, w.codes, lang)
+        for s in words:
+            if s.casefold() not in seen:
+                seen.add(s.casefold())
+                out.append(LmsAnswer(s, 0, None, w.codes, fb))
+    return LmsField("shortanswer", tuple(out))
+
+
+def lms_field(
+    kind: Kind, exp: Expected, wrong: Sequence[Misconception], i: int, lang: str
+) -> LmsField:
+    """The graded field of component ``i``: a word (short answer) or a number."""
+    if exp.spellings(i, exp.values[i]):
+        return shortanswer_field(kind, exp, wrong, i, lang)
+    return numerical_field(kind, exp, wrong, i, lang)
+
+
+#: A sentence boundary in an answer format ("… 1,500. Werte über 1 …"), not "z. B. 0,1".
+_SENTENCE = re.compile(r"(?<![\s(][A-Za-z])\.\s+(?=[A-ZÄÖÜ])")
+
+
+def lms_answer_format(exp: Expected, lang: str, kind_format: str = "") -> str:
+    """The answer format of a question whose fields a platform shows: one value per field,
+    numbers with a decimal point rounded as the key's tolerance says (an example written
+    so), the words the answer may hold (:meth:`~cgtutor.kinds.base.Expected.word_note`).
+    The sentences of the kind's own format after its first (``Werte über 1 nicht
+    abschneiden.``) are kept; its first sentence, written for a typed answer (separators,
+    decimal commas, fractions), is not."""
+    tol = exp.tolerance
+    numbers = [i for i, v in enumerate(exp.values) if not exp.spellings(i, v)]
+    one = len(exp.values) == 1
+    parts = []
+    if numbers:
+        first = exp.values[numbers[0]]
+        places = lms_places(tol, first)
+        if places is None or (places == 0 and tol.band(Fraction(first)) < 1):
+            parts.append(
+                tr(lang, de="eine ganze Zahl, exakt", en="a whole number, exactly")
+                if one
+                else tr(lang, de="ganze Zahlen, exakt", en="whole numbers, exactly")
+            )
+        else:
+            eg = format_number(Fraction(1, 4), places, "en") if places else "2"
+            how = _point_decimals(tol.describe(lang))
+            parts.append(
+                tr(
+                    lang,
+                    de=f"{'eine Zahl' if one else 'Zahlen'} mit Dezimalpunkt, {how}, z. B. {eg}",
+                    en=f"{'a number' if one else 'numbers'} with a decimal point, {how}, e.g. {eg}",
+                )
+            )
+    note = exp.word_note(lang)
+    if note:
+        parts.append(note)
+    if one:
+        head = tr(lang, de="Antwort: ", en="Answer: ")
+    else:
+        head = tr(lang, de="Antwort: je Feld ein Wert; ", en="Answer: one value per field; ")
+    rest = [_point_decimals(r) for r in _SENTENCE.split(kind_format.strip())[1:]]
+    return " ".join([head + "; ".join(parts) + ".", *rest]).strip()
+
+
+def _point_decimals(text: str) -> str:
+    """German decimal commas in a text as points (``±0,01`` → ``±0.01``)."""
+    return re.sub(r"(?<=\d),(?=\d)", ".", text)

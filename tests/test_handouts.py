@@ -1,0 +1,305 @@
+"""What a lecturer hands out unchanged (issue 23): Moodle questions read as Moodle's own
+parser reads them (the model in test_export.py), pictures from the one figure model, printed
+handouts that name each student, number from 1 and set every Latin-script name."""
+
+from __future__ import annotations
+
+import base64
+import re
+import shutil
+import subprocess
+import xml.etree.ElementTree as ET
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+from test_export import html_unescape, parse_cloze
+
+from cgtutor.kinds import KIND_MODULES, get_kind
+from cgtutor.kinds.base import Misconception
+from cgtutor.outputs import figures, gift, latex, lms, markdown, moodle
+from cgtutor.outputs import problemsets as ps
+from cgtutor.sheets.refs import shipped_sheet
+from cgtutor.sheets.sheet import Sheet, load_sheet, parse_sheet
+
+ROOT = Path(__file__).resolve().parents[1]
+PDFLATEX = shutil.which("pdflatex")
+#: The names of the issue: pdflatex sets each with T1 fonts and utf8 input.
+NAMES = ["Ayşe Şahin", "Łukasz Nowak", "Antonín Dvořák", "Elif Gündoğan", "Zoë Weiß"]
+#: Kinds whose statements have a picture (the figure model draws it).
+PICTURED = ["diffuse", "phong", "shading-count", "mipmap", "envmap", "texture-mapping"]
+
+
+def _questions(sheet: Sheet) -> list[ET.Element]:
+    root = ET.fromstring(moodle.moodle_xml(sheet).encode("utf-8"))
+    return [q for q in root if q.get("type") != "category"]
+
+
+def _sheets() -> list[Sheet]:
+    out = [shipped_sheet("slides"), shipped_sheet("texturen")]
+    out += [ps.build_sheet([ps.KindCount(k, 10)], 5, name="v", lang="de") for k in KIND_MODULES]
+    return out
+
+
+# ------------------------------------------------------------------------------------------
+# Moodle: as the statement says
+# ------------------------------------------------------------------------------------------
+
+
+def test_moodle_feedback_statements_and_faces_as_moodle_reads_them():
+    """Both shipped sheets and 10 variants of every kind: no feedback with a backslash
+    Moodle leaves in, every answer format states the decimal point (no decimal comma, no
+    fraction Moodle would not accept), envmap's face a word field accepting the faces the
+    statement names."""
+    faces_seen = 0
+    for sheet in _sheets():
+        for q in _questions(sheet):
+            qtext = q.findtext("questiontext/text")
+            fmt = " ".join(re.findall(r"<p><em>(.*?)</em></p>", qtext))
+            if q.get("type") != "multichoice":
+                assert not re.search(r"\d,\d", fmt), fmt  # Moodle reads 0,666 as 666
+                assert "Bruch" not in fmt and "fraction" not in fmt, fmt
+                assert "Dezimalpunkt" in fmt or "ganze Zahl" in fmt, fmt
+            if q.get("type") == "cloze":
+                fields = parse_cloze(qtext)
+                assert len(fields) == qtext.count("{1:")
+                for f in fields:
+                    for a in f["answers"]:
+                        assert "\\" not in a["feedback"], a["feedback"][:80]
+                        assert not re.search(r"\\[^}#]", a["raw_feedback"])
+                    if f["type"] == "SHORTANSWER" and "Seite als" in fmt:
+                        words = {a["text"] for a in f["answers"] if a["fraction"] == 100}
+                        if words & {"+X", "-X", "+Y", "-Y", "+Z", "-Z"}:
+                            faces_seen += 1
+            for a in q.findall("answer"):
+                assert "\\" not in (a.findtext("feedback/text") or "")
+                text = a.findtext("text") + (a.findtext("tolerance") or "")
+                assert not re.search(r"\d\.\d{10,}", text), text  # no float repr
+    assert faces_seen >= 5  # every cube-map variant asks its face as a word
+
+
+def test_envmap_face_is_a_word_every_spelling_of_it_graded_as_check_grades():
+    ex = next(
+        e
+        for e in ps.build_sheet([ps.KindCount("envmap", 10)], 5, name="v", lang="de").exercises
+        if get_kind("envmap").expected(e.params).face_at is not None
+    )
+    k = get_kind("envmap")
+    exp = k.expected(ex.params)
+    i = exp.face_at
+    field = lms.lms_field(k, exp, k.misconceptions(ex.params), i, "de")
+    assert field.type == "shortanswer"
+    rights = [a.text for a in field.answers if a.fraction == 100]
+    name = {1: "+X", -1: "-X", 2: "+Y", -2: "-Y", 3: "+Z", -3: "-Z"}[int(exp.values[i])]
+    assert rights[0] == name and name.replace("-", "−") in rights
+    canon = exp.canonical("de")
+    for w in rights:  # each spelling Moodle accepts is one check accepts
+        assert k.check(ex.params, canon.replace(name, w, 1)).correct, w
+
+
+def test_wrap_border_accepts_b_as_the_statement_says():
+    k = get_kind("wrap")
+    for seed in range(40):
+        from cgtutor.sheets.sheet import generate
+
+        ex = generate("wrap", seed, lang="de", ex_id="w")
+        exp = k.expected(ex.params)
+        idx = [j for j, v in enumerate(exp.values) if exp.spellings(j, v)]
+        if idx:
+            break
+    else:  # pragma: no cover - the generator always asks GL_CLAMP_TO_BORDER
+        pytest.fail("no border answer in 40 wrap variants")
+    field = lms.lms_field(k, exp, k.misconceptions(ex.params), idx[0], "de")
+    rights = {a.text.casefold() for a in field.answers if a.fraction == 100}
+    assert {"rand", "border", "b"} <= rights
+    assert "für die Randfarbe: Rand (oder b)" in lms.lms_answer_format(exp, "de")
+
+
+def test_mistakes_that_round_alike_share_one_answer_naming_both():
+    # slides#diffus, R: key 0.26666… (3 places: 0.267). Two mistakes 0.0008 apart, 0.5006
+    # and 0.5014, both round to 0.501: one answer 0.501 whose feedback names both (a band
+    # around each unrounded value would give the student of the second the first's).
+    ex = load_sheet(ROOT / "exercises" / "slides.toml", only="diffus").get("diffus")
+    k = get_kind("diffuse")
+    exp = k.expected(ex.params)
+    a, b, c = "light-not-normalized", "normal-not-normalized", "observer-in-diffuse"
+    wrong = [
+        Misconception(a, (Fraction(5006, 10000), Fraction(1), Fraction(1))),
+        Misconception(b, (Fraction(5014, 10000), Fraction(2), Fraction(2))),
+        Misconception(c, (Fraction(5004, 10000), Fraction(3), Fraction(3))),  # → 0.500
+    ]
+    field = lms.numerical_field(k, exp, wrong, 0, "en")
+    right, *others = field.answers
+    assert (right.text, right.tolerance) == ("0.267", "0.0005")
+    assert [(w.text, w.codes) for w in others] == [("0.501", (a, b)), ("0.5", (c,))]
+    # Moodle's first matching band: 0.501 typed (mistake a or b rounded) → the shared one
+    typed = {Fraction("0.501"): (a, b), Fraction("0.5"): (c,), Fraction("0.5014"): (a, b)}
+    for value, codes in typed.items():
+        hit = next(w for w in field.answers if abs(value - Fraction(w.text)) <= Fraction(w.tolerance))
+        assert hit.codes == codes
+
+
+def test_cloze_escape_writes_only_the_backslashes_moodle_removes():
+    # Moodle: html_entity_decode, then \} → } and \# → #; the feedback is shown as HTML
+    for text in ["L = (l − x)/|l − x|", 'a "b" ~ c {1:NUMERICAL:=1} #2 \\ \\} \\#', "x < y & z"]:
+        raw = moodle.cloze_escape(text)
+        assert re.findall(r"\\.", raw) == ["\\}"] * len(re.findall(r"\\.", raw))
+        assert "~" not in raw and "{" not in raw
+        stored = html_unescape(raw).replace("\\}", "}").replace("\\#", "#")
+        assert html_unescape(stored) == text  # what the browser shows
+
+
+def test_gift_statements_state_a_decimal_point():
+    for kind in ("lod", "texcoord", "mesh-count"):
+        sheet = ps.build_sheet([ps.KindCount(kind, 3)], 5, name="v", lang="de")
+        text = gift.gift(sheet)
+        for fmt in re.findall(r"<p><em>(.*?)</em></p>", text):
+            assert not re.search(r"\d,\d", fmt) and "Bruch" not in fmt, fmt
+
+
+# ------------------------------------------------------------------------------------------
+# pictures
+# ------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("kind", PICTURED)
+def test_moodle_xml_embeds_each_picture_as_a_file(kind):
+    sheet = ps.build_sheet([ps.KindCount(kind, 2)], 3, name="p", lang="de")
+    for q in _questions(sheet):
+        qt = q.find("questiontext")
+        files = {f.get("name"): f for f in qt.findall("file")}
+        assert files, f"{kind}: no picture file"
+        srcs = re.findall(r'src="@@PLUGINFILE@@/([^"]+)"', qt.findtext("text"))
+        assert set(srcs) == set(files)
+        for f in files.values():
+            assert f.get("encoding") == "base64" and f.get("path") == "/"
+            svg = ET.fromstring(base64.b64decode(f.text))
+            assert svg.tag == "{http://www.w3.org/2000/svg}svg"
+
+
+def test_markdown_links_the_pictures_it_collects():
+    sheet = ps.build_sheet([ps.KindCount(k, 1) for k in PICTURED], 3, name="p", lang="en")
+    pics = figures.Pictures()
+    text = markdown.sheet_markdown(sheet, pictures=pics)
+    linked = re.findall(r"!\[[^\]]*\]\(figures/(figure-[0-9a-f]{12}\.svg)\)", text)
+    assert linked and set(linked) == set(pics.files)
+    for svg in pics.files.values():
+        ET.fromstring(svg.encode("utf-8"))
+    assert "](figures/" not in markdown.sheet_markdown(sheet)  # no pictures: tables only
+
+
+def test_the_triangle_is_drawn_on_its_pixel_grid_with_the_centres():
+    from cgtutor.sheets.sheet import generate
+
+    ex = generate("shading-count", 2, lang="en", ex_id="s")
+    (fig,) = get_kind("shading-count").statement(ex.params, "en").figures
+    d = figures.picture(fig, "en")
+    assert d is not None
+    mask = fig.data["mask"]
+    dots = [s for s in d.shapes if isinstance(s, figures.Dot)]
+    (tri,) = [s for s in d.shapes if isinstance(s, figures.Poly)]
+    assert len(dots) == len(mask) * len(mask[0]) + 3  # every pixel centre, and the corners
+    assert len(tri.points) == 3
+
+
+# ------------------------------------------------------------------------------------------
+# printed handouts
+# ------------------------------------------------------------------------------------------
+
+
+def _roster_sheet(n: int = 30) -> Sheet:
+    ids = [f"s{k:02d}" for k in range(1, n + 1)]
+    names = (NAMES * n)[:n]
+    kinds = ["diffuse", "shading-count", "mipmap", "envmap", "texture-mapping", "lod"]
+    return ps.build_sheet(
+        [ps.KindCount(k, 1) for k in kinds], 7, name="w", lang="de", students=ids, names=names
+    )
+
+
+def test_latex_handouts_name_each_student_and_number_from_1():
+    sheet = _roster_sheet()
+    doc = latex.sheet_latex(sheet)
+    assert "U+" not in doc and "DeclareUnicodeCharacter{015F}" not in doc
+    sections = doc.split(r"\section*{")[1:]
+    assert len(sections) == 30
+    for k, sec in enumerate(sections):
+        assert sec.startswith(f"{NAMES[k % 5]} (s{k + 1:02d})}}")
+        nums = re.findall(r"\\subsection\*\{(\d+)\. ", sec)
+        assert nums == [str(i) for i in range(1, 7)]
+    assert r"\subsection{" not in doc  # no 0.1, 0.2 …
+    assert r"\ensuremath{C_{d-1}[2i,2j]}" in doc or "C_{d" not in doc
+    assert "r\\_\\allowbreak{}d" not in doc and "L\\_\\allowbreak{}a" not in doc
+
+
+@pytest.mark.skipif(PDFLATEX is None, reason="pdflatex is not installed")
+def test_latex_roster_of_30_compiles_with_every_name(tmp_path):
+    src = tmp_path / "r.tex"
+    src.write_text(latex.sheet_latex(_roster_sheet()), encoding="utf-8")
+    res = subprocess.run(
+        [PDFLATEX, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", src.name],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        errors="replace",
+        timeout=300,
+        check=False,
+    )
+    assert res.returncode == 0, res.stdout[-3000:]
+    log = (tmp_path / "r.log").read_text(errors="replace")
+    assert "Missing character" not in log
+    assert (tmp_path / "r.pdf").stat().st_size > 10_000
+
+
+def test_markdown_handout_formulas_read_as_written():
+    from cgtutor.sheets.sheet import generate
+
+    ex = generate("mipmap", 0, lang="de", ex_id="m")
+    text = markdown.sheet_markdown(Sheet(title="t", lang="de", exercises=[ex]))
+    assert "C_{d−1}[2i,2j]" in text and "C\\_{" not in text and "\\[2i" not in text
+
+
+def test_handout_files_keep_the_letters_and_an_index_maps_ids(tmp_path):
+    assert ps.transliterate("Zoë Weiß") == "Zoe Weiss"
+    sheet = _roster_sheet(5)
+    out = ps.plan_outputs(sheet, tmp_path / "w.toml", tmp_path / "sol")
+    names = {p.name for p in out.files if p.parent == tmp_path / "w"}
+    assert {"Ayse_Sahin.md", "Lukasz_Nowak.md", "Antonin_Dvorak.md", "Elif_Gundogan.md",
+            "Zoe_Weiss.md", "index.csv"} <= names  # fmt: skip
+    index = out.files[tmp_path / "w" / "index.csv"].splitlines()
+    assert index[0] == "student,name,handout" and index[5] == "s05,Zoë Weiß,Zoe_Weiss.md"
+    zoe = out.files[tmp_path / "w" / "Zoe_Weiss.md"]
+    assert zoe.splitlines()[2] == "# Zoë Weiß (s05)" and "## 1. " in zoe
+    assert any(p.parent.name == "figures" for p in out.files)  # pictures beside the handouts
+
+
+def test_roster_names_come_from_the_name_column():
+    text = "student;name;mail\ns1;Zoë Weiß;z@x\ns2;;b@x\n"
+    ids = ps.parse_roster(text)
+    assert ps.roster_names(text, ids) == ["Zoë Weiß", ""]
+    assert ps.roster_names(text, ids, name_column="mail") == ["z@x", "b@x"]
+    assert ps.roster_names("student\ns1\n", ["s1"]) is None
+    with pytest.raises(ps.RosterError, match="no column 'Name2'"):
+        ps.roster_names(text, ids, name_column="Name2")
+
+
+BIG_MIPMAP = """
+title = "t"
+lang = "de"
+[[exercise]]
+id = "big"
+kind = "mipmap"
+channel = [%s]
+""" % ", ".join("[" + ", ".join(str((r * 7 + c) % 256) for c in range(32)) + "]" for r in range(32))
+
+
+def test_a_mipmap_larger_than_a_handout_shows_is_refused_with_a_clear_message():
+    sheet = parse_sheet(BIG_MIPMAP)
+    for render in (
+        lambda: markdown.sheet_markdown(sheet),
+        lambda: latex.sheet_latex(sheet),
+        lambda: moodle.moodle_xml(sheet),
+        lambda: gift.gift(sheet),
+    ):
+        with pytest.raises(figures.FigureTooLargeError, match=r"'big'.*32×32.*16×16"):
+            render()
+    assert "Lösungsweg" in markdown.sheet_markdown(sheet, solutions=True)  # the key is fine
