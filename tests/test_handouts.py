@@ -59,7 +59,7 @@ def test_moodle_feedback_statements_and_faces_as_moodle_reads_them():
             if q.get("type") != "multichoice":
                 assert not re.search(r"\d,\d", fmt), fmt  # Moodle reads 0,666 as 666
                 assert "Bruch" not in fmt and "fraction" not in fmt, fmt
-                assert "Dezimalpunkt" in fmt or "ganze Zahl" in fmt, fmt
+                assert any(w in fmt for w in ("Dezimalpunkt", "ganze Zahl", "Farbnamen")), fmt
             if q.get("type") == "cloze":
                 fields = parse_cloze(qtext)
                 assert len(fields) == qtext.count("{1:")
@@ -116,7 +116,7 @@ def test_wrap_border_accepts_b_as_the_statement_says():
 
 
 def test_mistakes_that_round_alike_share_one_answer_naming_both():
-    # slides#diffus, R: key 0.26666… (3 places: 0.267). Two mistakes 0.0008 apart, 0.5006
+    # slides#diffus, R: key 0.66564… (3 places: 0.666). Two mistakes 0.0008 apart, 0.5006
     # and 0.5014, both round to 0.501: one answer 0.501 whose feedback names both (a band
     # around each unrounded value would give the student of the second the first's).
     ex = load_sheet(ROOT / "exercises" / "slides.toml", only="diffus").get("diffus")
@@ -130,8 +130,8 @@ def test_mistakes_that_round_alike_share_one_answer_naming_both():
     ]
     field = lms.numerical_field(k, exp, wrong, 0, "en")
     right, *others = field.answers
-    assert (right.text, right.tolerance) == ("0.267", "0.0005")
-    assert [(w.text, w.codes) for w in others] == [("0.501", (a, b)), ("0.5", (c,))]
+    assert (right.text, right.tolerance) == ("0.666", "0.0005")
+    assert [(w.text, w.codes) for w in others] == [("0.501", (a, b)), ("0.500", (c,))]
     # Moodle's first matching band: 0.501 typed (mistake a or b rounded) → the shared one
     typed = {Fraction("0.501"): (a, b), Fraction("0.5"): (c,), Fraction("0.5014"): (a, b)}
     for value, codes in typed.items():
@@ -164,17 +164,19 @@ def test_gift_statements_state_a_decimal_point():
 
 @pytest.mark.parametrize("kind", PICTURED)
 def test_moodle_xml_embeds_each_picture_as_a_file(kind):
-    sheet = ps.build_sheet([ps.KindCount(kind, 2)], 3, name="p", lang="de")
+    sheet = ps.build_sheet([ps.KindCount(kind, 4)], 3, name="p", lang="de")
+    pictured = 0
     for q in _questions(sheet):
         qt = q.find("questiontext")
         files = {f.get("name"): f for f in qt.findall("file")}
-        assert files, f"{kind}: no picture file"
+        pictured += bool(files)
         srcs = re.findall(r'src="@@PLUGINFILE@@/([^"]+)"', qt.findtext("text"))
         assert set(srcs) == set(files)
         for f in files.values():
             assert f.get("encoding") == "base64" and f.get("path") == "/"
             svg = ET.fromstring(base64.b64decode(f.text))
             assert svg.tag == "{http://www.w3.org/2000/svg}svg"
+    assert pictured >= 2, f"{kind}: no picture file"  # (a sphere-map envmap has no cube)
 
 
 def test_markdown_links_the_pictures_it_collects():

@@ -407,8 +407,8 @@ class ColourExpected(Expected):
     def word_note(self, lang: str) -> str:
         return tr(
             lang,
-            de="je Feld ein Farbname oder Farbkürzel (wie in der Legende)",
-            en="one colour name or code (as in the legend) per field",
+            de="Farbnamen oder Farbkürzel wie in der Legende",
+            en="colour names or codes as in the legend",
         )
 
     def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
