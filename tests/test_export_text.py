@@ -60,7 +60,9 @@ def tex_tables(tex: str) -> dict[str, dict[tuple[str, str], str]]:
     """Every LaTeX figure (``\\textbf{caption}`` then a ``tabular``): {(row, col): cell}."""
     out = {}
     for m in re.finditer(
-        r"\\textbf\{([^{}]*)\}\\\\\[2pt\]\n\{\\(?:small|scriptsize)\\setlength\{\\tabcolsep\}"
+        r"\\textbf\{([^{}]*)\}\\\\\[2pt\]\n"
+        r"(?:\\resizebox[^\n]*\n(?:[^\n]*\n)*?\\end\{tikzpicture\}\}\\\\\[4pt\]\n)?"  # its picture
+        r"\{\\(?:small|scriptsize)\\setlength\{\\tabcolsep\}"
         r"\{2pt\}\n\\begin\{tabular\}\{r\|c*\}\n(.*?)\\end\{tabular\}",
         tex,
         re.S,

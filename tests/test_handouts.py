@@ -135,7 +135,9 @@ def test_mistakes_that_round_alike_share_one_answer_naming_both():
     # Moodle's first matching band: 0.501 typed (mistake a or b rounded) → the shared one
     typed = {Fraction("0.501"): (a, b), Fraction("0.5"): (c,), Fraction("0.5014"): (a, b)}
     for value, codes in typed.items():
-        hit = next(w for w in field.answers if abs(value - Fraction(w.text)) <= Fraction(w.tolerance))
+        hit = next(
+            w for w in field.answers if abs(value - Fraction(w.text)) <= Fraction(w.tolerance)
+        )
         assert hit.codes == codes
 
 

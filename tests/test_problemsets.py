@@ -315,7 +315,7 @@ def test_sheet_with_nasty_roster_stays_inside_the_output_folder(tmp_path, run):
     outside_after = sorted(p for p in tmp_path.rglob("*") if out not in p.parents and p != out)
     assert outside_after == outside_before  # nothing appeared next to out/
     ids = [s.strip() for s in NASTY_IDS]
-    handouts = [p for p in files if p.parent == root / "w1"]
+    handouts = [p for p in files if p.parent == root / "w1" and p.name != "index.csv"]
     records = [p for p in files if p.parent == root / "solutions" / "w1"]
     assert len(handouts) == len(records) == len(ids)  # one .md and one .toml each
     assert all(p.suffix == ".md" for p in handouts) and all(p.suffix == ".toml" for p in records)
@@ -339,8 +339,9 @@ def test_handouts_and_records_are_kept_apart(tmp_path, run):
     out = tmp_path / "out"
     assert run(*_sheet_args(out, "--roster", str(roster))).exit_code == 0
     secret = read_secret(out / SECRET_FILE)
-    handouts = sorted(p.name for p in (out / "w1").iterdir())
+    handouts = sorted(p.name for p in (out / "w1").glob("*.md"))
     assert handouts == ["anna.md", "ben.md"]  # what students receive: codes only
+    assert (out / "w1" / "index.csv").is_file()  # which file is whose
     records = sorted(p.name for p in (out / "solutions" / "w1").iterdir())
     assert records == ["anna.toml", "ben.toml"]  # the instructor's record of the parameters
     for sid in ("anna", "ben"):

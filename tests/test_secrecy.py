@@ -65,9 +65,8 @@ def course(tmp_path_factory, run) -> dict[str, Path]:
 
 def student_facing(course: dict[str, Path]) -> dict[Path, str]:
     """What students receive: their handouts and the student-facing exports."""
-    files = sorted((course["sheet"].parent / "w2").iterdir()) + sorted(
-        (course["root"] / "handout").iterdir()
-    )
+    files = sorted(p for p in (course["sheet"].parent / "w2").rglob("*") if p.is_file())
+    files += sorted(p for p in (course["root"] / "handout").rglob("*") if p.is_file())
     return {p: p.read_text("utf-8") for p in files}
 
 
@@ -129,7 +128,7 @@ def test_every_code_solves_with_the_instructors_files_only(course, run, tmp_path
     # without the instructor's files: a code alone is no reference, a handout no sheet
     code = sorted(codes)[0]
     assert run("solve", code).exit_code == 2
-    handout = next((sheet.parent / "w2").iterdir())
+    handout = next(iter(sorted((sheet.parent / "w2").glob("*.md"))))
     assert run("solve", f"{handout}#{code}").exit_code == 2
     copy = tmp_path / "student" / "w2.toml"  # even a copy of the sheet without its secret
     copy.parent.mkdir()

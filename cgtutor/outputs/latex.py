@@ -233,16 +233,9 @@ def figure_latex(fig: Figure, lang: str) -> str:
         lines.append(r"\textbf{" + tex_inline(fig.caption) + r"}\\[2pt]")
     symbols: list[str] = []
     drawing = picture(fig, lang)
-    if drawing is not None:  # the picture (TikZ); a colour or pixel grid needs no table then
+    if drawing is not None:  # the picture (TikZ), above the table of the same data
         lines.append(r"\resizebox{\ifdim\width>\linewidth\linewidth\else\width\fi}{!}{"
-                     + tikz(drawing) + "}")  # fmt: skip
-        if fig.type in ("colors", "mask"):
-            notes = [tex_escape(n) for n in figure_notes(fig, lang)]
-            if notes:
-                lines.append(r"\\[2pt]{\small " + r"\\ ".join(notes) + "}")
-            lines.append(r"\end{center}")
-            return "\n".join(lines)
-        lines.append(r"\\[4pt]")
+                     + tikz(drawing) + r"}\\[4pt]")  # fmt: skip
     if fig.type in ("grid", "colors", "mask"):
         key = "mask" if fig.type == "mask" else "cells"
         cells = fig.data[key]

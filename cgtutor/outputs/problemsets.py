@@ -335,9 +335,7 @@ def read_roster_names(
     return roster_names(text, ids, id_column=id_column, name_column=name_column, file=str(p))
 
 
-def student_stems(
-    ids: Sequence[str], names: Mapping[str, str] | None = None
-) -> dict[str, str]:
+def student_stems(ids: Sequence[str], names: Mapping[str, str] | None = None) -> dict[str, str]:
     """A distinct, safe file stem for every student id (from the student's display name in
     ``names`` where there is one), its letters kept as ASCII (:func:`transliterate`:
     ``Zoë Weiß`` → ``Zoe_Weiss``).
@@ -661,9 +659,7 @@ def plan_outputs(
         # Handouts (codes only) next to the sheet; the per-student parameters, which solve
         # without any secret, are the instructor's record and go beside the key.
         folder, records = sp.parent / name, sol / name
-        from cgtutor.outputs.common import student_names
-
-        stems = student_stems(students, student_names(sheet))
+        stems = student_stems(students)
         for sid in students:
             sub = student_sheet(sheet, sid)
             pictures = Pictures()
