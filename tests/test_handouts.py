@@ -20,7 +20,7 @@ from cgtutor.kinds.base import Misconception
 from cgtutor.outputs import figures, gift, latex, lms, markdown, moodle
 from cgtutor.outputs import problemsets as ps
 from cgtutor.sheets.refs import shipped_sheet
-from cgtutor.sheets.sheet import Sheet, load_sheet, parse_sheet
+from cgtutor.sheets.sheet import Sheet, dump_sheet, load_sheet, parse_sheet
 
 ROOT = Path(__file__).resolve().parents[1]
 PDFLATEX = shutil.which("pdflatex")
@@ -149,6 +149,11 @@ def test_cloze_escape_writes_only_the_backslashes_moodle_removes():
         assert "~" not in raw and "{" not in raw
         stored = html_unescape(raw).replace("\\}", "}").replace("\\#", "#")
         assert html_unescape(stored) == text  # what the browser shows
+        answer = moodle.cloze_answer(text)  # a short answer: compared as plain text
+        assert html_unescape(answer).replace("\\}", "}").replace("\\#", "#") == text
+        parsed = parse_cloze("{1:SHORTANSWER:=" + answer + "#" + raw + "}")
+        assert parsed[0]["answers"][0]["text"] == text
+        assert html_unescape(parsed[0]["answers"][0]["feedback"]) == text
 
 
 def test_gift_statements_state_a_decimal_point():
@@ -264,14 +269,20 @@ def test_markdown_handout_formulas_read_as_written():
 
 def test_handout_files_keep_the_letters_and_an_index_maps_ids(tmp_path):
     assert ps.transliterate("Zoë Weiß") == "Zoe Weiss"
-    sheet = _roster_sheet(5)
+    # a roster whose ids are the names (the issue's): the files keep the letters
+    kinds = [ps.KindCount("diffuse", 1)]
+    sheet = ps.build_sheet(kinds, 7, name="w", lang="de", students=NAMES)
     out = ps.plan_outputs(sheet, tmp_path / "w.toml", tmp_path / "sol")
     names = {p.name for p in out.files if p.parent == tmp_path / "w"}
     assert {"Ayse_Sahin.md", "Lukasz_Nowak.md", "Antonin_Dvorak.md", "Elif_Gundogan.md",
             "Zoe_Weiss.md", "index.csv"} <= names  # fmt: skip
     index = out.files[tmp_path / "w" / "index.csv"].splitlines()
-    assert index[0] == "student,name,handout" and index[5] == "s05,Zoë Weiß,Zoe_Weiss.md"
-    zoe = out.files[tmp_path / "w" / "Zoe_Weiss.md"]
+    assert index[0] == "student,name,handout" and index[5] == "Zoë Weiß,,Zoe_Weiss.md"
+    # ids and a name column: the handout is named by the id, headed by the name
+    out = ps.plan_outputs(_roster_sheet(5), tmp_path / "two" / "w.toml", tmp_path / "sol")
+    index = out.files[tmp_path / "two" / "w" / "index.csv"].splitlines()
+    assert index[5] == "s05,Zoë Weiß,s05.md"
+    zoe = out.files[tmp_path / "two" / "w" / "s05.md"]
     assert zoe.splitlines()[2] == "# Zoë Weiß (s05)" and "## 1. " in zoe
     assert any(p.parent.name == "figures" for p in out.files)  # pictures beside the handouts
 
@@ -286,14 +297,17 @@ def test_roster_names_come_from_the_name_column():
         ps.roster_names(text, ids, name_column="Name2")
 
 
-BIG_MIPMAP = """
+_ROWS = ", ".join(
+    "[" + ", ".join(str((r * 7 + c) % 256) for c in range(32)) + "]" for r in range(32)
+)
+BIG_MIPMAP = f"""
 title = "t"
 lang = "de"
 [[exercise]]
 id = "big"
 kind = "mipmap"
-channel = [%s]
-""" % ", ".join("[" + ", ".join(str((r * 7 + c) % 256) for c in range(32)) + "]" for r in range(32))
+channel = [{_ROWS}]
+"""
 
 
 def test_a_mipmap_larger_than_a_handout_shows_is_refused_with_a_clear_message():
@@ -307,3 +321,46 @@ def test_a_mipmap_larger_than_a_handout_shows_is_refused_with_a_clear_message():
         with pytest.raises(figures.FigureTooLargeError, match=r"'big'.*32×32.*16×16"):
             render()
     assert "Lösungsweg" in markdown.sheet_markdown(sheet, solutions=True)  # the key is fine
+
+
+# ------------------------------------------------------------------------------------------
+# distinct variants within a roster
+# ------------------------------------------------------------------------------------------
+
+
+def test_no_two_students_of_a_roster_get_the_same_variant_where_the_space_allows():
+    import json
+
+    from cgtutor.sheets.variants import (
+        expand_variants,
+        find_code,
+        redraw_of,
+        resolve_variant,
+        variant_code,
+    )
+
+    ids = [f"s{i:03d}" for i in range(200)]
+    sheet = ps.build_sheet([ps.KindCount("mesh-count", 1)], 11, name="d", students=ids)
+    full = [e for e in expand_variants(sheet).exercises if e.id == "mesh-count-1"]
+    params = [json.dumps(e.params, sort_keys=True) for e in full]
+    assert len(set(params)) == 200  # every student their own numbers
+    redrawn = sheet.meta["redraws"]["mesh-count-1"]
+    assert len(redrawn) == 7  # without them 7 students share a variant (docs/sheets.md)
+    for sid in redrawn:  # grading, codes and records all find the redrawn variant
+        ex = resolve_variant(sheet, sid, "mesh-count-1")
+        assert redraw_of(sheet, sid, "mesh-count-1") == redrawn[sid]
+        assert ex.params == next(e for e in full if e.student == sid).params
+        assert find_code(sheet, variant_code(ex)) == (sid, "mesh-count-1")
+        assert ps.student_sheet(sheet, sid).get("mesh-count-1").params == ex.params
+    back = parse_sheet(dump_sheet(sheet))
+    assert back.meta["redraws"] == sheet.meta["redraws"]
+    ps.verify_generated(back)  # regenerating gives the same redraws
+    # a sheet written without redraws keeps its variants
+    plain = Sheet(
+        title=sheet.title,
+        lang=sheet.lang,
+        exercises=sheet.exercises,
+        seed=sheet.seed,
+        meta={k: v for k, v in sheet.meta.items() if k != "redraws"},
+    )
+    assert all(redraw_of(plain, sid, "mesh-count-1") == 0 for sid in ids)

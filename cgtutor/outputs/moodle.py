@@ -201,6 +201,21 @@ def cloze_escape(text: str) -> str:
     return out.replace("}", "\\}")
 
 
+def cloze_answer(text: str) -> str:
+    r"""Plain text for a cloze short answer (compared with what the student types, not shown
+    as HTML), written so that Moodle's parser gives it back: ``&`` ``~`` ``{`` ``\`` as
+    character references, ``}`` and ``#`` as ``\}`` and ``\#``.
+
+    Example
+    -------
+    >>> cloze_answer("a&b~{c}#")
+    'a&amp;b&#126;&#123;c\\}\\#'
+    """
+    out = clean_text(text).replace("&", "&amp;").replace("\\", "&#92;")
+    out = out.replace("~", "&#126;").replace("{", "&#123;")
+    return out.replace("}", "\\}").replace("#", "\\#").replace("&\\#", "&#")
+
+
 def _cloze_feedback(text: str) -> str:
     """A feedback text inside a cloze field: on one line, :func:`cloze_escape`."""
     return cloze_escape(one_line(text))
@@ -351,6 +366,6 @@ def cloze_field(
     parts = []
     for a in field.answers:
         mark = "=" if a.fraction == 100 else f"%{a.fraction}%"
-        body = f"{a.text}:{a.tolerance}" if a.tolerance is not None else cloze_escape(a.text)
+        body = f"{a.text}:{a.tolerance}" if a.tolerance is not None else cloze_answer(a.text)
         parts.append(f"{mark}{body}#{_cloze_feedback(a.feedback)}")
     return "{1:" + field.type.upper() + ":" + "~".join(parts) + "}"

@@ -35,6 +35,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from cgtutor import records
 from cgtutor.errors import CgtutorError, InputFileError, SheetError
 from cgtutor.fsutil import FileSet, inside, safe_stem
 from cgtutor.kinds import KIND_MODULES, get_kind
@@ -48,6 +49,7 @@ from cgtutor.sheets.secret import CourseSecret, with_secret
 from cgtutor.sheets.sheet import MAX_STUDENTS, Exercise, Sheet, dump_sheet, generate
 from cgtutor.sheets.variants import (
     derive_variant,
+    distinct_redraws,
     exercise_seed,
     expand_variants,
     is_per_student,
@@ -435,6 +437,10 @@ def build_sheet(
         seed=seed,
         meta=meta,
     )
+    if students is not None:  # no two students the same variant, where the kind allows it
+        redraws = distinct_redraws(sheet, secret)
+        if redraws:
+            sheet = records.replace(sheet, meta={**meta, "redraws": redraws})
     return with_secret(sheet, secret)
 
 

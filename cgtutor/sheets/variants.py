@@ -21,7 +21,9 @@ only with the secret).
 
 from __future__ import annotations
 
+import json
 import re
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
 from cgtutor import records
@@ -59,20 +61,68 @@ def exercise_seed(sheet_seed: int, ex_id: str, secret: CourseSecret | None = Non
 
 
 def variant_seed(
-    sheet_seed: int, student: str, ex_id: str, secret: CourseSecret | None = None
+    sheet_seed: int,
+    student: str,
+    ex_id: str,
+    secret: CourseSecret | None = None,
+    redraw: int = 0,
 ) -> int:
     """The seed of student ``student``'s variant of ``ex_id``:
     ``stable_seed(sheet_seed, student, ex_id)``, or with a course secret
-    ``HMAC-SHA256(secret, ["variant", sheet_seed, student, ex_id])`` (63 bits).
+    ``HMAC-SHA256(secret, ["variant", sheet_seed, student, ex_id])`` (63 bits); the
+    ``redraw``-th redraw (:func:`redraw_of`) adds ``redraw`` to the parts.
 
     Example
     -------
     >>> variant_seed(1, "anna", "mipmap-1") == stable_seed(1, "anna", "mipmap-1")
     True
     """
+    parts: tuple[object, ...] = (sheet_seed, student, ex_id) + ((redraw,) if redraw else ())
     if secret is not None:
-        return secret.derive("cgtutor-variant", sheet_seed, student, ex_id)
-    return stable_seed(sheet_seed, student, ex_id)
+        return secret.derive("cgtutor-variant", *parts)
+    return stable_seed(*parts)
+
+
+#: The most redraws of one student's variant (:func:`distinct_redraws`).
+MAX_REDRAWS = 50
+
+
+def redraw_of(sheet: Sheet, student: str, ex_id: str) -> int:
+    """How often student ``student``'s variant of ``ex_id`` was redrawn because an earlier
+    student of the roster had the same one: the sheet's ``redraws = { EXERCISE = { STUDENT =
+    N } }`` (written by :func:`distinct_redraws`), else 0."""
+    raw = sheet.meta.get("redraws")
+    per = raw.get(ex_id) if isinstance(raw, Mapping) else None
+    n = per.get(student) if isinstance(per, Mapping) else None
+    if isinstance(n, int) and not isinstance(n, bool) and 0 < n <= MAX_REDRAWS:
+        return n
+    return 0
+
+
+def distinct_redraws(sheet: Sheet, secret: CourseSecret | None = None) -> dict[str, dict[str, int]]:
+    """The redraws that give every student of a per-student sheet a variant of each
+    seed-less exercise no earlier student of the roster has (the same parameters), as far as
+    the kind's space of variants allows (at most :data:`MAX_REDRAWS` tries each; then the
+    repeat stays). Students are taken in roster order, so the result depends only on the
+    sheet: regenerating it gives the same redraws."""
+    if sheet.seed is None or not is_per_student(sheet):
+        return {}
+    out: dict[str, dict[str, int]] = {}
+    key = sheet_secret(sheet, secret)
+    samples = [e for e in sheet.exercises if e.student is None and e.seed is None]
+    for ex in samples:
+        seen: set[str] = set()
+        for sid in roster_of(sheet):
+            for n in range(MAX_REDRAWS + 1):
+                seed = variant_seed(sheet.seed, sid, ex.id, key, n)
+                params = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id).params
+                text = json.dumps(params, sort_keys=True, default=str)
+                if text not in seen or n == MAX_REDRAWS:
+                    break
+            seen.add(text)
+            if n:
+                out.setdefault(ex.id, {})[sid] = n
+    return out
 
 
 def seed_code(kind: str, seed: int) -> str:
@@ -190,7 +240,9 @@ def derive_variant(
     secret sheet: :func:`sheet_secret`), with ``student`` and ``variant = "KIND@SEED"`` set."""
     if sheet.seed is None:
         raise SheetError("has no seed to derive variants from", file=sheet.path, field="seed")
-    seed = variant_seed(sheet.seed, student, ex.id, sheet_secret(sheet, secret))
+    seed = variant_seed(
+        sheet.seed, student, ex.id, sheet_secret(sheet, secret), redraw_of(sheet, student, ex.id)
+    )
     g = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
     return records.replace(g, student=student, variant=f"{ex.kind}@{seed}")
 
@@ -291,7 +343,7 @@ def variant_codes(sheet: Sheet, secret: CourseSecret | None = None) -> dict[str,
         key = sheet_secret(sheet, secret)
         for sid in roster_of(sheet):
             for ex in samples:
-                seed = variant_seed(sheet.seed, sid, ex.id, key)
+                seed = variant_seed(sheet.seed, sid, ex.id, key, redraw_of(sheet, sid, ex.id))
                 add(seed_code(ex.kind, seed), sid, ex.id)
     return out
 
