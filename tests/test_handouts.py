@@ -82,11 +82,12 @@ def test_envmap_face_is_a_word_every_spelling_of_it_graded_as_check_grades():
     ex = next(
         e
         for e in ps.build_sheet([ps.KindCount("envmap", 10)], 5, name="v", lang="de").exercises
-        if get_kind("envmap").expected(e.params).face_at is not None
+        if "face" in (get_kind("envmap").expected(e.params).formats or ())
     )
     k = get_kind("envmap")
     exp = k.expected(ex.params)
-    i = exp.face_at
+    assert exp.formats is not None
+    i = exp.formats.index("face")
     field = lms.lms_field(k, exp, k.misconceptions(ex.params), i, "de")
     assert field.type == "shortanswer"
     rights = [a.text for a in field.answers if a.fraction == 100]

@@ -163,7 +163,8 @@ def test_text_that_is_not_unicode_is_refused_with_the_field(tmp_path, run):
     assert res.exit_code == 2, res.output
     assert "field 'title'" in res.stderr and "U+DCFF" in res.stderr
     _one_line(res)
-    assert sorted(p.name for p in tmp_path.iterdir() if p.name != "cgtutor.secret") == []
+    # refused before anything is written, the course secret included
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
     # and a TOML escape of a surrogate is refused at load with the place
     with pytest.raises(SheetError, match=r"s\.toml:1:"):
         parse_sheet('title = "\\udcff"\n[[exercise]]\nid = "a"\n' + MIPMAP, file="s.toml")
@@ -293,8 +294,8 @@ def test_deep_nesting_is_a_clear_error(tmp_path, run):
 
 @pytest.mark.parametrize(
     ("code", "reason"),
-    [(errno.ENOSPC, "No space left on device"), (errno.EROFS, "Read-only file system"),
-     (errno.EACCES, "Permission denied")],
+    [(errno.ENOSPC, "Kein Platz mehr auf dem Gerät"),
+     (errno.EROFS, "Das Dateisystem ist schreibgeschützt"), (errno.EACCES, "Keine Berechtigung")],
 )  # fmt: skip
 def test_operating_system_errors_are_one_line(code, reason, tmp_path, monkeypatch, run):
     # was: Internal error (OSError) … This is a bug in cgtutor; please report it at <no such site>
@@ -307,13 +308,16 @@ def test_operating_system_errors_are_one_line(code, reason, tmp_path, monkeypatc
     out = tmp_path / "n.toml"
     res = run("new", "mipmap", "--seed", "1", "-o", str(out))
     assert res.exit_code == 2, res.output
-    assert res.stderr == f"Error: {out}: {reason}\n"
+    assert res.stderr == f"Fehler: {out}: {reason}\n"
+    res = run("new", "mipmap", "--seed", "1", "-o", str(out), "--lang", "en")
+    assert res.stderr == f"Error: {out}: {os.strerror(code)}\n"
 
 
 def test_output_through_a_file_is_one_line(tmp_path, run):
     (tmp_path / "f").write_text("x", "utf-8")
     res = run("new", "mipmap", "--seed", "1", "-o", str(tmp_path / "f" / "n.toml"))
-    assert res.exit_code == 2 and "Error: " in res.stderr and "bug" not in res.stderr
+    assert res.exit_code == 2 and res.stderr.startswith(("Fehler: ", "Error: "))
+    assert "Fehler in cgtutor" not in res.stderr and "bug" not in res.stderr
     _one_line(res)
 
 
@@ -325,7 +329,7 @@ def test_a_full_standard_output_is_one_line(monkeypatch, run):
 
     monkeypatch.setattr(cgtutor.cli.exercise, "json_text", full)
     res = run("solve", "slides#mipmap", "--format", "json")
-    assert res.exit_code == 2 and res.stderr == "Error: No space left on device\n"
+    assert res.exit_code == 2 and res.stderr == "Fehler: Kein Platz mehr auf dem Gerät\n"
 
 
 def test_memory_error_is_one_line(monkeypatch, run):
@@ -337,6 +341,8 @@ def test_memory_error_is_one_line(monkeypatch, run):
     monkeypatch.setattr(cgtutor.sheets.refs, "resolve", exhausted)
     res = run("show", "slides#mipmap")
     assert res.exit_code == 2
+    assert res.stderr == "Fehler: Der Speicher reicht nicht für 'cgtutor show'.\n"
+    res = run("show", "slides#mipmap", "--lang", "en")
     assert res.stderr == "Error: out of memory while running 'cgtutor show'.\n"
 
 
@@ -350,7 +356,7 @@ def test_internal_error_names_no_invented_address(monkeypatch, run):
     res = run("show", "slides#mipmap")
     assert res.exit_code == 3
     assert "http" not in res.stderr and "\x1b" not in res.stderr
-    assert "This is a bug in cgtutor (run with --debug for the traceback)" in res.stderr
+    assert "Das ist ein Fehler in cgtutor (mit --debug zeigt cgtutor die Aufrufliste)" in res.stderr
     _one_line(res)
 
 
@@ -446,7 +452,7 @@ def test_practice_with_standard_input_closed_ends_cleanly():
     [
         ("cgtutor.outputs.problemsets.build_sheet", ("sheet", "--kind", "mipmap", "--seed", "1",
                                                      "-o", "{tmp}/w.toml")),
-        ("cgtutor.outputs.export.export_sheet", ("export", "{root}/exercises/slides.toml",
+        ("cgtutor.outputs.export.write_export", ("export", "{root}/exercises/slides.toml",
                                                  "--format", "gift")),
         ("cgtutor.sheets.refs.resolve", ("solve", "slides#mipmap")),
         ("cgtutor.sheets.sheet.load_sheet", ("solve", "{root}/exercises/slides.toml")),
@@ -467,5 +473,31 @@ def test_ctrl_c_is_one_line_and_status_130(target, args, tmp_path, monkeypatch, 
     root = Path(__file__).resolve().parents[1]
     res = run(*(a.format(tmp=tmp_path, root=root) for a in args))
     assert res.exit_code == 130, res.output
-    assert res.stderr == "Interrupted.\n"
+    assert res.stderr == "Unterbrochen.\n"
     assert res.stdout == ""
+
+
+def test_a_number_whose_solution_needs_more_than_60_digits_names_the_field(tmp_path):
+    """Issue 25: 1/6 + 2^-149 (46 digits over 46) as a light map's texel colour makes the
+    worked solution's products longer than 60 digits: the refusal names file, exercise and
+    field, not only "The number cannot be written with at most 60 digits."."""
+    from fractions import Fraction
+
+    x = Fraction(1, 6) + Fraction(1, 2**149)
+    sheet = tmp_path / "long.toml"
+    sheet.write_text(
+        'title = "t"\nlang = "en"\n[[exercise]]\nid = "lm"\nkind = "lightmap"\n'
+        f'texel = ["{x.numerator}/{x.denominator}", 0.6, 0.4]\n'
+        "lightmap = [[[1, 0.8, 0.6], [0.2, 0.4, 0.2]], [[0.6, 0.6, 1], [0, 0.2, 0.4]]]\n"
+        "st = [0.3, 0.6]\n",
+        encoding="utf-8",
+    )
+    with pytest.raises(SheetError) as err:
+        load_sheet(sheet)
+    e = err.value
+    assert (e.file, e.exercise, e.field) == (str(sheet), "lm", "texel[0]"), e
+    assert "at most 60 digits" in str(e)
+    # the same sheet with a short number loads
+    sheet.write_text(sheet.read_text(encoding="utf-8").replace(
+        f"{x.numerator}/{x.denominator}", "1/6"), encoding="utf-8")  # fmt: skip
+    assert load_sheet(sheet).exercises[0].id == "lm"

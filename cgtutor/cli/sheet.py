@@ -166,13 +166,25 @@ def sheet_cmd(
 
         seed = secrets.randbelow(10**9)
         click.echo(f"seed {seed}", err=True)
-    students = ps.read_roster(roster, id_column=id_column) if roster else None
+    notes: list[str] = []
+    students = ps.read_roster(roster, id_column=id_column, notices=notes) if roster else None
+    for note in notes:
+        click.echo(f"Note: {note}", err=True)
     names = (
         ps.read_roster_names(roster, students, id_column=id_column, name_column=name_column)
         if roster and students
         else None
     )
     name = safe_stem(Path(output).stem)
+    # before the work: the sheet, its key and worked solutions (every file of the set, the
+    # students' too, is checked again when it is written)
+    sol = Path(solutions_dir)
+    for p in (
+        Path(output),
+        sol / f"{name}.key.json",
+        *(sol / f"{name}.{lg}.md" for lg in dict.fromkeys(solution_langs or (lang,))),
+    ):
+        refuse_existing(p, force)  # fmt: skip
     secret, new_secret = None, False
     if not no_secret:
         from cgtutor.sheets.secret import plan_secret
@@ -188,20 +200,31 @@ def sheet_cmd(
         secret=secret,
         names=names,
     )
-    outputs = ps.plan_outputs(
-        sheet,
-        output,
-        solutions_dir,
-        solution_langs=list(dict.fromkeys(solution_langs)) or None,
-        student_files=not no_student_files,
+    langs = list(dict.fromkeys(solution_langs)) or None
+    paths = ps.plan_paths(
+        sheet, output, solutions_dir, solution_langs=langs, student_files=not no_student_files
     )
-    if secret is not None and new_secret and (force or not outputs.existing()):
+    from cgtutor.sheets.sheet import dump_sheet
+
+    dump_sheet(sheet)  # a text the sheet file cannot hold is refused before anything is written
+    if (
+        secret is not None
+        and new_secret
+        and (force or not any(p.exists() or p.is_symlink() for p in paths))
+    ):
         from cgtutor.sheets.secret import create_secret_file
 
         assert secret.path is not None
         Path(secret.path).parent.mkdir(parents=True, exist_ok=True)
         create_secret_file(secret.path, secret)  # before the sheet that needs it
-    written = ps.write_files(outputs, force=force)
+    written = ps.write_problem_set(
+        sheet,
+        output,
+        solutions_dir,
+        solution_langs=langs,
+        student_files=not no_student_files,
+        force=force,
+    )
     if secret is not None:
         state = "created" if new_secret else "used"
         click.echo(
@@ -271,37 +294,49 @@ def export_cmd(
         cgtutor export exercises/week1.toml --format latex --solutions -o week1-solutions.tex
         cgtutor export exercises/w2.toml --format moodle-xml -o w2.xml
     """
-    from cgtutor.fsutil import atomic_write
-    from cgtutor.outputs.export import export_sheet
+    from cgtutor.fsutil import AtomicOutput, atomic_write
+    from cgtutor.outputs.export import write_export
     from cgtutor.sheets.sheet import load_sheet
 
     if solutions and fmt not in ("markdown", "latex"):
         raise click.UsageError("--solutions applies to --format markdown and latex only.")
+    if output is not None:
+        refuse_existing(Path(output), force)  # before the work
     sheet = load_sheet(sheet_path)
     if secret_file is not None:
         from cgtutor.sheets.secret import read_secret, with_secret
 
         sheet = with_secret(sheet, read_secret(secret_file))
     pictures = None
-    if fmt == "markdown" and output is not None:  # the pictures beside it, in figures/
+    if (
+        fmt == "markdown"
+        and output is not None
+        and (Path(output).is_file() or not Path(output).exists())  # not beside a device node
+    ):  # the pictures beside it, in figures/
         from cgtutor.outputs.figures import Pictures
-        from cgtutor.outputs.markdown import sheet_markdown
 
         pictures = Pictures()
-        text = sheet_markdown(sheet, lang=lang, solutions=solutions, pictures=pictures)
-    else:
-        text = export_sheet(sheet, fmt, lang=lang, solutions=solutions)
     if output is None:
-        click.echo(text, nl=False)
+        # to a temporary file first: standard output gets the export whole or, on an error
+        # (a GiftError), nothing, as before; memory stays bounded either way
+        import tempfile
+
+        with tempfile.TemporaryFile("w+", encoding="utf-8", newline="") as spool:
+            write_export(sheet, fmt, spool, lang=lang, solutions=solutions)
+            spool.seek(0)
+            while chunk := spool.read(1 << 20):
+                click.echo(chunk, nl=False)
         return
     target = Path(output)
-    refuse_existing(target, force)
-    if pictures is not None and pictures.files:
-        from cgtutor.outputs.markdown import PICTURE_DIR
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with AtomicOutput(target, overwrite=force) as out:  # appears only when complete
+        write_export(sheet, fmt, out.file, lang=lang, solutions=solutions, pictures=pictures)
+        if pictures is not None and pictures.files:
+            from cgtutor.outputs.markdown import PICTURE_DIR
 
-        folder = target.parent / PICTURE_DIR
-        for name, svg_text in pictures.files.items():  # content-addressed: same name, same file
-            atomic_write(folder / name, svg_text)
-        click.echo(f"wrote {len(pictures.files)} pictures in {folder}", err=True)
-    atomic_write(target, text)
+            folder = target.parent / PICTURE_DIR
+            for pic, svg_text in pictures.files.items():  # content-addressed: same name, same file
+                atomic_write(folder / pic, svg_text)
+            click.echo(f"wrote {len(pictures.files)} pictures in {folder}", err=True)
+        out.commit()
     click.echo(f"wrote {target}", err=True)

@@ -2,20 +2,22 @@
 
 from __future__ import annotations
 
+import io
 import re
+import shutil
+import tempfile
 import unicodedata
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TextIO
 
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Figure, Solution, tr
 from cgtutor.outputs.common import (
-    _by_student,
     _lang_of,
     _sheet_name,
     _title,
+    by_student,
     clean_text,
-    expanded,
     identity_line,
     one_line,
     student_heading,
@@ -371,8 +373,17 @@ def exercise_latex(
 def latex_document(title: str, body: Sequence[str], lang: str) -> str:
     """A complete LaTeX document (pdflatex, standard packages only: vector fonts from
     ``lmodern``) around ``body``."""
-    babel = "ngerman" if lang == "de" else "english"
     text = "\n".join(body)
+    return latex_head(title, text, lang) + "\n" + text + "\n\\end{document}\n"
+
+
+def latex_head(title: str, chars: str, lang: str, *, tikz: bool | None = None) -> str:
+    """The preamble of :func:`latex_document` up to ``\\maketitle``: ``chars`` is the body's
+    text, or only the characters it uses (they decide the ``\\DeclareUnicodeCharacter``
+    lines); ``tikz``: whether the body draws a picture (None: whether ``chars`` does)."""
+    if tikz is None:
+        tikz = r"\begin{tikzpicture}" in chars
+    babel = "ngerman" if lang == "de" else "english"
     head = [
         r"\documentclass[11pt,a4paper]{article}",
         r"\usepackage[utf8]{inputenc}",
@@ -381,21 +392,21 @@ def latex_document(title: str, body: Sequence[str], lang: str) -> str:
         rf"\usepackage[{babel}]{{babel}}",
         r"\usepackage{amsmath,amssymb}",
         r"\usepackage{color}",
-        *([r"\usepackage{tikz}"] if r"\begin{tikzpicture}" in text else []),
+        *([r"\usepackage{tikz}"] if tikz else []),
         r"\usepackage{graphicx}",
         r"\usepackage[margin=2cm]{geometry}",
         r"\setlength{\parindent}{0pt}",
         r"\setlength{\parskip}{4pt}",
         r"\setlength{\emergencystretch}{3em}",
         r"\pagestyle{myheadings}",
-        *unicode_declarations(text + title),
+        *unicode_declarations(chars + title),
         rf"\title{{{tex_inline(title)}}}",
         r"\author{}",
         r"\date{}",
         r"\begin{document}",
         r"\maketitle",
     ]
-    return "\n".join(head) + "\n" + text + "\n\\end{document}\n"
+    return "\n".join(head)
 
 
 def sheet_latex(sheet: Sheet, *, lang: str | None = None, solutions: bool = False) -> str:
@@ -403,32 +414,58 @@ def sheet_latex(sheet: Sheet, *, lang: str | None = None, solutions: bool = Fals
 
     A per-student sheet gets one section per student, each starting on a new page.
     """
-    sheet = expanded(sheet)
+    buf = io.StringIO()
+    write_sheet_latex(sheet, buf, lang=lang, solutions=solutions)
+    return buf.getvalue()
+
+
+def write_sheet_latex(
+    sheet: Sheet, out: TextIO, *, lang: str | None = None, solutions: bool = False
+) -> None:
+    """:func:`sheet_latex` written to ``out`` in bounded memory: the body goes to a temporary
+    file one student at a time (the preamble declares the characters it uses, so it is
+    written last), then the document to ``out``."""
     lg = _lang_of(sheet, lang)
     name = _sheet_name(sheet)
-    body: list[str] = []
-    for n_group, (student, exercises) in enumerate(_by_student(sheet)):
-        if student is not None:
-            if n_group:
-                body.append(r"\clearpage")
-            who = tex_inline(student_heading(sheet, student, lg))
-            body.append(r"\section*{" + who + "}")  # the name on each student's handout
-            body.append(r"\markright{" + who + "}")  # and in the head of each page
-            if n_group and sheet.title:  # the title again on each later student's first page
-                body.append(r"\emph{" + tex_inline(sheet.title) + r"}\par")
-        for n, ex in enumerate(exercises, 1):  # each student's exercises from 1
-            if solutions:
-                k = get_kind(ex.kind)
-                st = k.statement(ex.params, lg)
-                figs = [figure_latex(f, lg) for f in st.figures]
-                title = f"{n}. {_title(ex, lg)}"
-                frag = solution_latex(title, st.text, k.explain(ex.params, lg), lg, figs)
-                body.append(frag)
-                body.append(r"{\footnotesize " + tex_inline(identity_line(ex, name, lg)) + "}")
-            else:
-                body.append(exercise_latex(ex, lg, n, sheet_name=name))
-    title = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
-    return latex_document(title or "cgtutor", body, lg)
+    chars: set[str] = set()
+    with tempfile.TemporaryFile("w+", encoding="utf-8", errors="surrogatepass",
+                                newline="") as spool:  # fmt: skip
+        first = True
+        tikz = False
+
+        def add(piece: str) -> None:
+            nonlocal first, tikz
+            if not first:
+                spool.write("\n")
+            first = False
+            spool.write(piece)
+            chars.update(piece)
+            tikz = tikz or r"\begin{tikzpicture}" in piece
+
+        for n_group, (student, exercises) in enumerate(by_student(sheet)):
+            if student is not None:
+                if n_group:
+                    add(r"\clearpage")
+                who = tex_inline(student_heading(sheet, student, lg))
+                add(r"\section*{" + who + "}")  # the name on each student's handout
+                add(r"\markright{" + who + "}")  # and in the head of each page
+                if n_group and sheet.title:  # the title again on each later student's first page
+                    add(r"\emph{" + tex_inline(sheet.title) + r"}\par")
+            for n, ex in enumerate(exercises, 1):  # each student's exercises from 1
+                if solutions:
+                    k = get_kind(ex.kind)
+                    st = k.statement(ex.params, lg)
+                    figs = [figure_latex(f, lg) for f in st.figures]
+                    sol = k.explain(ex.params, lg)
+                    add(solution_latex(f"{n}. {_title(ex, lg)}", st.text, sol, lg, figs))
+                    add(r"{\footnotesize " + tex_inline(identity_line(ex, name, lg)) + "}")
+                else:
+                    add(exercise_latex(ex, lg, n, sheet_name=name))
+        title = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
+        out.write(latex_head(title or "cgtutor", "".join(sorted(chars)), lg, tikz=tikz) + "\n")
+        spool.seek(0)
+        shutil.copyfileobj(spool, out)
+    out.write("\n\\end{document}\n")
 
 
 _TEX_ESCAPES = {

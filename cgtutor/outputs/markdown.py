@@ -2,20 +2,23 @@
 
 from __future__ import annotations
 
+import io
 import re
 from collections.abc import Sequence
+from typing import TextIO
 
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Figure, Solution, Step, tr
 from cgtutor.outputs.common import (
-    _by_student,
+    JoinedLines,
     _lang_of,
     _sheet_name,
     _title,
+    by_student,
     clean_text,
-    expanded,
     identity_line,
     one_line,
+    printable,
     student_heading,
 )
 from cgtutor.outputs.figures import (
@@ -156,38 +159,79 @@ def sheet_markdown(
     >>> "## 5." in sheet_markdown(shipped_sheet("slides"))
     True
     """
-    sheet = expanded(sheet)
+    buf = io.StringIO()
+    write_sheet_markdown(sheet, buf, lang=lang, solutions=solutions, pictures=pictures)
+    return buf.getvalue()
+
+
+def write_sheet_markdown(
+    sheet: Sheet,
+    out: TextIO,
+    *,
+    lang: str | None = None,
+    solutions: bool = False,
+    pictures: Pictures | None = None,
+) -> None:
+    """:func:`sheet_markdown` written to ``out`` one student at a time (bounded memory; the
+    pictures, content-addressed, are collected in ``pictures``)."""
     lg = _lang_of(sheet, lang)
     name = _sheet_name(sheet)
     head = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
-    out = [f"# {md_inline(head)}", ""]
+    w = JoinedLines(out)
+    w.add(f"# {md_inline(head)}")
+    w.add("")
     one = sheet.meta.get("student")
     if isinstance(one, str):  # one student's handout: the name on top, exercises from 1
-        out += [f"# {md_inline(student_heading(sheet, one, lg))}", ""]
-        groups: list[tuple[str | None, list[Exercise]]] = [(None, list(sheet.exercises))]
+        w.add(f"# {md_inline(student_heading(sheet, one, lg))}")
+        w.add("")
+        markdown_group(
+            w, None, list(sheet.exercises), lg, name, solutions=solutions, pictures=pictures
+        )
     else:
-        groups = _by_student(sheet)
-    for student, exercises in groups:
-        if student is not None:
-            out += [f"# {md_inline(student_heading(sheet, student, lg))}", ""]
-        for n, ex in enumerate(exercises, 1):
-            if solutions:
-                k = get_kind(ex.kind)
-                st = k.statement(ex.params, lg)
-                figs = [figure_markdown(f, lg, pictures) for f in st.figures]
-                out.append(
-                    solution_markdown(
-                        f"{n}. {_title(ex, lg)}",
-                        st.text,
-                        k.explain(ex.params, lg),
-                        lg,
-                        figs,
-                        identity=identity_line(ex, name, lg),
-                    )
+        for student, exercises in by_student(sheet):
+            markdown_group(
+                w, student, exercises, lg, name, solutions=solutions, pictures=pictures,
+                sheet=sheet,
+            )  # fmt: skip
+    w.close()
+
+
+def markdown_group(
+    w: JoinedLines,
+    student: str | None,
+    exercises: Sequence[Exercise],
+    lg: str,
+    name: str | None,
+    *,
+    solutions: bool,
+    pictures: Pictures | None = None,
+    sheet: Sheet | None = None,
+) -> None:
+    """One student's section of :func:`sheet_markdown` (the shared exercises: ``None``),
+    headed by the student's name and id (:func:`~cgtutor.outputs.common.student_heading`)."""
+    if student is not None:
+        if sheet is not None:
+            w.add(f"# {md_inline(student_heading(sheet, student, lg))}")
+        else:
+            w.add(f"# {tr(lg, de='Student/in', en='Student')} {md_inline(printable(student))}")
+        w.add("")
+    for n, ex in enumerate(exercises, 1):
+        if solutions:
+            k = get_kind(ex.kind)
+            st = k.statement(ex.params, lg)
+            figs = [figure_markdown(f, lg, pictures) for f in st.figures]
+            w.add(
+                solution_markdown(
+                    f"{n}. {_title(ex, lg)}",
+                    st.text,
+                    k.explain(ex.params, lg),
+                    lg,
+                    figs,
+                    identity=identity_line(ex, name, lg),
                 )
-            else:
-                out.append(exercise_markdown(ex, lg, n, sheet_name=name, pictures=pictures))
-    return "\n".join(out).rstrip("\n") + "\n"
+            )
+        else:
+            w.add(exercise_markdown(ex, lg, n, sheet_name=name, pictures=pictures))
 
 
 def _md_step(i: int, s: Step, lang: str) -> list[str]:

@@ -31,6 +31,7 @@ import csv
 import hashlib
 import io
 import json
+import unicodedata
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -42,7 +43,7 @@ from cgtutor.kinds import KIND_MODULES, get_kind
 from cgtutor.kinds.base import LANGS, tr
 from cgtutor.outputs.common import variant_code
 from cgtutor.outputs.figures import Pictures
-from cgtutor.outputs.markdown import sheet_markdown
+from cgtutor.outputs.markdown import PICTURE_DIR, md_inline, sheet_markdown
 from cgtutor.outputs.record import answer_record
 from cgtutor.records import Record
 from cgtutor.sheets.secret import CourseSecret, with_secret
@@ -53,6 +54,7 @@ from cgtutor.sheets.variants import (
     exercise_seed,
     expand_variants,
     is_per_student,
+    iter_by_student,
     roster_of,
     sheet_secret,
     students_of,
@@ -158,7 +160,9 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
 
     The id column is ``id_column`` (header compared without case and surrounding spaces),
     else the column headed ``student``, else the first column. A UTF-8 BOM and ``;`` or tab
-    separators are accepted. Ids are stripped of surrounding spaces; blank rows are skipped;
+    separators are accepted. Ids are stripped of surrounding spaces and put in Unicode NFC
+    form (composed letters; so ids that differ only in that are a duplicate); blank rows are
+    skipped;
     an empty id in a row with other cells, a duplicate id, an id longer than
     ``MAX_STUDENT_ID`` or a roster without students is a :class:`RosterError` naming the line.
 
@@ -192,8 +196,10 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
         col = names.index(DEFAULT_ID_COLUMN) if DEFAULT_ID_COLUMN in names else 0
     ids: list[str] = []
     where: dict[str, int] = {}
+    spelled: dict[str, str] = {}
     for n, row in body:
-        sid = row[col].strip() if col < len(row) else ""
+        # NFC: the same letters composed or decomposed (a Mac's NFD) are one id
+        sid = unicodedata.normalize("NFC", row[col].strip()) if col < len(row) else ""
         if not sid:
             raise RosterError(f"{file}: line {n}: the student id (column {col + 1}) is empty.")
         if len(sid) > MAX_STUDENT_ID:
@@ -201,10 +207,13 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
                 f"{file}: line {n}: the student id is longer than {MAX_STUDENT_ID} characters."
             )
         if sid in where:
+            form = (" (the same letters, written in another Unicode form)"
+                    if spelled[sid] != row[col].strip() else "")  # fmt: skip
             raise RosterError(
-                f"{file}: line {n}: the student id {sid!r} is already on line {where[sid]}."
+                f"{file}: line {n}: the student id {sid!r} is already on line {where[sid]}{form}."
             )
         where[sid] = n
+        spelled[sid] = row[col].strip()
         ids.append(sid)
     if not ids:
         raise RosterError(f"{file}: the roster has a header but no students.")
@@ -213,21 +222,28 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
     return ids
 
 
-def read_roster(path: str | Path, *, id_column: str | None = None) -> list[str]:
-    """The student ids of the roster file ``path`` (UTF-8, see :func:`parse_roster`)."""
-    from cgtutor.sheets.files import MAX_ROSTER_BYTES, UnreadableFileError, read_limited
+def read_roster(
+    path: str | Path, *, id_column: str | None = None, notices: list[str] | None = None
+) -> list[str]:
+    """The student ids of the roster file ``path`` (see :func:`parse_roster`), decoded as
+    answers files are (UTF-8 with or without a BOM, UTF-16 with a BOM, else Windows-1252:
+    :func:`cgtutor.sheets.files.decode_text`, which names the line of a byte that does not
+    decode); a note on the encoding is added to ``notices``."""
+    from cgtutor.sheets.files import (
+        MAX_ROSTER_BYTES,
+        UnreadableFileError,
+        decode_text,
+        read_limited,
+    )
 
     p = Path(path)
     try:  # a regular file of bounded size (never a pipe or a device), checked before reading
         raw = read_limited(p, MAX_ROSTER_BYTES, "roster")
+        text, note = decode_text(raw, str(p), "roster")
     except UnreadableFileError as e:
         raise RosterError(f"{p}: the roster {e.detail}.") from None
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise RosterError(
-            f"{p}: the roster is not UTF-8 (byte {e.start}); save it as CSV UTF-8."
-        ) from None
+    if note is not None and notices is not None:
+        notices.append(note)
     return parse_roster(text, id_column=id_column, file=str(p))
 
 
@@ -327,12 +343,17 @@ def read_roster_names(
 ) -> list[str] | None:
     """:func:`roster_names` of the roster file ``path`` (read as :func:`read_roster` reads
     it)."""
-    from cgtutor.sheets.files import MAX_ROSTER_BYTES, UnreadableFileError, read_limited
+    from cgtutor.sheets.files import (
+        MAX_ROSTER_BYTES,
+        UnreadableFileError,
+        decode_text,
+        read_limited,
+    )
 
     p = Path(path)
     try:
-        text = read_limited(p, MAX_ROSTER_BYTES, "roster").decode("utf-8-sig")
-    except (UnreadableFileError, UnicodeDecodeError):
+        text, _ = decode_text(read_limited(p, MAX_ROSTER_BYTES, "roster"), str(p), "roster")
+    except UnreadableFileError:
         return None  # read_roster has said why already
     return roster_names(text, ids, id_column=id_column, name_column=name_column, file=str(p))
 
@@ -529,7 +550,13 @@ def _ex_tuple(ex: Exercise) -> tuple[Any, ...]:
     return (ex.id, ex.kind, ex.seed, ex.student, ex.variant, json.dumps(ex.params, sort_keys=True))
 
 
-def student_sheet(sheet: Sheet, student: str, secret: CourseSecret | None = None) -> Sheet:
+def student_sheet(
+    sheet: Sheet,
+    student: str,
+    secret: CourseSecret | None = None,
+    *,
+    derived: Sequence[Exercise] | None = None,
+) -> Sheet:
     """The sheet of one student: the shared exercises and their own variants, as explicit
     entries (``id``, ``student``, ``variant``, ``seed``) in the order of the sheet.
 
@@ -538,10 +565,13 @@ def student_sheet(sheet: Sheet, student: str, secret: CourseSecret | None = None
     per_student = is_per_student(sheet)
     samples = [e for e in sheet.exercises if per_student and e.student is None and e.seed is None]
     shared = [e for e in sheet.exercises if e.student is None and all(e is not x for x in samples)]
-    derived: list[Exercise] = []
-    if samples and student in roster_of(sheet):  # the rule of expand_variants, one student
+    if derived is not None:  # the student's derived variants, already made by the caller
+        derived = list(derived)
+    elif samples and student in roster_of(sheet):  # the rule of expand_variants, one student
         key = sheet_secret(sheet, secret)
         derived = [derive_variant(sheet, ex, student, key) for ex in samples]
+    else:
+        derived = []
     explicit = [e for e in sheet.exercises if e.student == student]
     exercises = [*shared, *derived, *explicit]
     if not any(ex.student == student for ex in exercises):
@@ -594,6 +624,15 @@ def answer_key(
             shared[ex.id] = _key_entry(ex)
         else:
             per_student.setdefault(ex.student, {})[ex.id] = _key_entry(ex)
+    return _key_data(sheet, name, shared, per_student)
+
+
+def _key_data(
+    sheet: Sheet,
+    name: str | None,
+    shared: dict[str, Any],
+    per_student: dict[str, dict[str, Any]],
+) -> dict[str, Any]:
     return {
         "format": KEY_FORMAT,
         "sheet": name or sheet_name(sheet),
@@ -646,17 +685,7 @@ def plan_outputs(
         raise CgtutorError(f"{sheet_path} is not a file name for the sheet.")
     sol = Path(solutions_dir)
     files: dict[Path, str] = {}
-    header = (
-        f"Generated by cgtutor: cgtutor sheet --seed {sheet.seed} "
-        f"{' '.join('--kind ' + k for k in sheet.meta.get('kinds', []))}\n"
-        "Regenerate the key: cgtutor sheet --regenerate-key THIS_FILE"
-    )
-    if sheet.meta.get("secret_id"):
-        header += (
-            "\nIts variants derive from the course secret with this secret_id (cgtutor-secret"
-            "\nnext to this file or above it): keep both away from students."
-        )
-    files[sp] = dump_sheet(sheet, header=header)
+    files[sp] = dump_sheet(sheet, header=_sheet_header(sheet))
     files[_inside(sol, f"{name}.key.json")] = key_json(answer_key(sheet, name=name))
     for lg in solution_langs or (sheet.lang,):
         files[_inside(sol, f"{name}.{lg}.md")] = sheet_markdown(sheet, lang=lg, solutions=True)
@@ -671,23 +700,185 @@ def plan_outputs(
             pictures = Pictures()
             files[_inside(folder, stems[sid] + ".md")] = sheet_markdown(sub, pictures=pictures)
             for fname, svg_text in pictures.files.items():  # the figures, beside the handouts
-                files[_inside(folder / "figures", fname)] = svg_text
+                files[_inside(folder / PICTURE_DIR, fname)] = svg_text
             files[_inside(records, stems[sid] + ".toml")] = dump_sheet(sub)
         files[_inside(folder, "index.csv")] = handout_index(sheet, stems)
+    _check_clashes(files)
+    return Outputs(files)
+
+
+def _sheet_header(sheet: Sheet) -> str:
+    header = (
+        f"Generated by cgtutor: cgtutor sheet --seed {sheet.seed} "
+        f"{' '.join('--kind ' + k for k in sheet.meta.get('kinds', []))}\n"
+        "Regenerate the key: cgtutor sheet --regenerate-key THIS_FILE"
+    )
+    if sheet.meta.get("secret_id"):
+        header += (
+            "\nIts variants derive from the course secret with this secret_id (cgtutor-secret"
+            "\nnext to this file or above it): keep both away from students."
+        )
+    return header
+
+
+def plan_paths(
+    sheet: Sheet,
+    sheet_path: str | Path,
+    solutions_dir: str | Path,
+    *,
+    solution_langs: Sequence[str] | None = None,
+    student_files: bool = True,
+) -> list[Path]:
+    """The files of :func:`plan_outputs`, in its order, without building any of them (no
+    variant is derived): the sheet, the key, the worked solutions per language, then each
+    student's handout and record. Raises :class:`~cgtutor.errors.CgtutorError` as
+    :func:`plan_outputs` does for names that clash."""
+    sp = Path(sheet_path)
+    name = sheet_name(sheet, sp)
+    if sp.name in ("", ".", ".."):
+        raise CgtutorError(f"{sheet_path} is not a file name for the sheet.")
+    sol = Path(solutions_dir)
+    paths = [sp, _inside(sol, f"{name}.key.json")]
+    paths += [_inside(sol, f"{name}.{lg}.md") for lg in solution_langs or (sheet.lang,)]
+    students = students_of(sheet)
+    if student_files and students:
+        folder, records = sp.parent / name, sol / name
+        stems = student_stems(students)
+        for sid in students:
+            paths += [_inside(folder, stems[sid] + ".md"), _inside(records, stems[sid] + ".toml")]
+        paths.append(_inside(folder, "index.csv"))
+    _check_clashes(paths)
+    return paths
+
+
+def _check_clashes(paths: Iterable[Path]) -> None:
     seen: set[str] = set()
-    for p in files:
+    for p in paths:
         key = str(p.resolve()).casefold()
         if key in seen:  # pragma: no cover - stems are distinct by construction
             raise CgtutorError(f"Two outputs would be written to {p}.")
         seen.add(key)
-    for p in files:  # a name clash: a file planned where another needs its folder
+    for p in paths:  # a name clash: a file planned where another needs its folder
         for folder in p.resolve().parents:
             if str(folder).casefold() in seen:
                 raise CgtutorError(
                     f"{folder} would be both a file and the folder of {p}; give the sheet a "
                     f"name ending in .toml (e.g. {folder.name}.toml)."
                 )
-    return Outputs(files)
+
+
+def _refuse_existing(paths: Sequence[Path], force: bool) -> None:
+    if not force:
+        clash = [p for p in paths if p.exists() or p.is_symlink()]
+        if clash:
+            more = f" (and {len(clash) - 1} more)" if len(clash) > 1 else ""
+            raise CgtutorError(f"{clash[0]} exists{more}; use --force to overwrite.")
+    for p in paths:
+        if p.is_dir():
+            raise CgtutorError(f"{p} is a folder; cannot write the file there.")
+
+
+def write_problem_set(
+    sheet: Sheet,
+    sheet_path: str | Path,
+    solutions_dir: str | Path,
+    *,
+    solution_langs: Sequence[str] | None = None,
+    student_files: bool = True,
+    force: bool = False,
+) -> list[Path]:
+    """Write the files of :func:`plan_outputs` (the same bytes) as :func:`write_files` writes
+    them, all or none, but built one student at a time: each variant is derived once and
+    goes to the key, the worked solutions and the student's handout and record as it is
+    made, so memory does not grow with the roster. Returns the paths, in
+    :func:`plan_paths`' order."""
+    paths = plan_paths(
+        sheet, sheet_path, solutions_dir, solution_langs=solution_langs,
+        student_files=student_files,
+    )  # fmt: skip
+    roster = roster_of(sheet) if is_per_student(sheet) else []
+    if not roster or len(set(roster)) != len(roster):  # no roster (a small sheet), or a
+        # hand-made one that names a student twice: built whole, as plan_outputs builds it
+        return write_files(
+            plan_outputs(sheet, sheet_path, solutions_dir, solution_langs=solution_langs,
+                         student_files=student_files),
+            force=force,
+        )  # fmt: skip
+    _refuse_existing(paths, force)
+    from cgtutor.outputs.common import JoinedLines
+    from cgtutor.outputs.markdown import markdown_group
+
+    sp = Path(sheet_path)
+    name = sheet_name(sheet, sp)
+    langs = list(solution_langs or (sheet.lang,))
+    students = students_of(sheet)
+    stems = student_stems(students) if student_files and students else {}
+    folder, records = sp.parent / name, Path(solutions_dir) / name
+    own = {id(e) for e in sheet.exercises}
+    with FileSet(overwrite=force, follow_symlinks=True,
+                 exists_message="{path} exists; use --force to overwrite.") as fs:  # fmt: skip
+        key_file = fs.open(paths[1], make_parents=True)
+        mds = []
+        for lg, p in zip(langs, paths[2:], strict=False):
+            w = JoinedLines(fs.open(p, make_parents=True))
+            head = sheet.title + tr(lg, de=" — Lösungen", en=" — solutions")
+            w.add(f"# {md_inline(head)}")
+            w.add("")
+            mds.append((lg, w))
+        key_started = False
+        n_students = 0
+        done: set[str] = set()
+        drawn: set[str] = set()  # the pictures written so far (content-addressed names)
+
+        def handout(sub: Sheet, stem: str) -> None:
+            """A student's handout, its pictures beside it, and the instructor's record."""
+            pictures = Pictures()
+            fs.open(_inside(folder, stem + ".md"), make_parents=True).write(
+                sheet_markdown(sub, pictures=pictures)
+            )
+            for fname, svg_text in pictures.files.items():
+                if fname not in drawn:
+                    drawn.add(fname)
+                    fs.open(_inside(folder / PICTURE_DIR, fname), make_parents=True).write(svg_text)
+            fs.open(_inside(records, stem + ".toml"), make_parents=True).write(dump_sheet(sub))
+
+        def start_key(shared: dict[str, Any]) -> None:
+            text = key_json(_key_data(sheet, name, shared, {}))
+            tail = "{}\n}\n"
+            assert text.endswith(tail)
+            key_file.write(text[: -len(tail)])
+
+        for who, exercises in iter_by_student(sheet):
+            entries = {ex.id: _key_entry(ex) for ex in exercises}
+            if not key_started:
+                start_key(entries if who is None else {})
+                key_started = True
+            if who is not None:
+                item = json.dumps(entries, ensure_ascii=False, indent=2).replace("\n", "\n    ")
+                head = json.dumps(who, ensure_ascii=False)
+                key_file.write(("{\n    " if not n_students else ",\n    ") + f"{head}: {item}")
+                n_students += 1
+            for lg, w in mds:
+                markdown_group(w, who, exercises, lg, name, solutions=True, sheet=sheet)
+            if who is not None and who in stems:
+                done.add(who)
+                derived = [e for e in exercises if id(e) not in own]
+                handout(student_sheet(sheet, who, derived=derived), stems[who])
+        if not key_started:
+            start_key({})
+        key_file.write("\n  }\n}\n" if n_students else "{}\n}\n")
+        for _, w in mds:
+            w.close()
+        for sid in stems:  # a student without a group: student_sheet says why (or writes)
+            if sid not in done:
+                handout(student_sheet(sheet, sid), stems[sid])
+        if stems:
+            fs.open(_inside(folder, "index.csv"), make_parents=True).write(
+                handout_index(sheet, stems)
+            )
+        fs.open(sp, make_parents=True).write(dump_sheet(sheet, header=_sheet_header(sheet)))
+        fs.commit()
+    return paths
 
 
 def handout_index(sheet: Sheet, stems: Mapping[str, str]) -> str:

@@ -188,6 +188,66 @@ def _check_counts(data: Mapping[str, Any], raw: list[Any], file: str | None) -> 
         )
 
 
+#: A number of a sheet whose numerator or denominator has more digits than this may make a
+#: value of the worked solution too long to write (at most 60 digits): the solution is then
+#: worked once at load time, so that the refusal names the file, exercise and field.
+LONG_NUMBER_DIGITS = 15
+
+
+def _numbers(value: Any, path: str = "") -> list[tuple[str, Any]]:
+    """Every number (int, float, numeric string) in a validated parameter table, with its
+    field path (``s``, ``texture[0][1]``, ``reflectance.diffuse[2]``)."""
+    out: list[tuple[str, Any]] = []
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            out += _numbers(v, f"{path}.{k}" if path else str(k))
+    elif isinstance(value, list | tuple):
+        for i, v in enumerate(value):
+            out += _numbers(v, f"{path}[{i}]")
+    elif isinstance(value, int | float | str) and not isinstance(value, bool):
+        out.append((path, value))
+    return out
+
+
+def _digits(value: Any) -> int:
+    """Digits of the longer of numerator and denominator (0 for a non-number)."""
+    from fractions import Fraction
+
+    try:
+        x = Fraction(str(value)) if not isinstance(value, int) else Fraction(value)
+    except (ValueError, ZeroDivisionError):
+        return 0
+    return max(len(str(abs(x.numerator))), len(str(x.denominator)))
+
+
+def _check_writable(
+    kind: str, params: Mapping[str, Any], lang: str, file: str | None, ex_id: str
+) -> None:
+    """Refuse, naming the field, an exercise whose key, statement or worked solution needs a
+    number of more than 60 digits (only when some number of it is long: the check works the
+    solution, which the other exercises need not pay for)."""
+    nums = [(p, _digits(v)) for p, v in _numbers(params)]
+    long = [(d, p) for p, d in nums if d > LONG_NUMBER_DIGITS]
+    if not long:
+        return
+    k = get_kind(kind)
+    lg = lang if lang in LANGS else DEFAULT_LANG
+    try:
+        exp = k.expected(params)
+        exp.text_for(exp.values, lg)
+        k.statement(params, lg)
+        k.explain(params, lg)
+    except DomainError as e:
+        field = max(long)[1]
+        raise SheetError(
+            f"{e} A value worked from this number (the longest of the exercise, "
+            f"{max(long)[0]} digits) needs more; give it with fewer digits",
+            file=file,
+            exercise=ex_id,
+            field=field,
+        ) from None
+
+
 def _exercise_from_table(
     table: Any, n: int, lang: str, file: str | None, seen: set[str], only: str | None = None
 ) -> Exercise:
@@ -233,6 +293,7 @@ def _exercise_from_table(
         raise SheetError(e.detail, file=file, exercise=ex_id, field=e.field) from None
     except DomainError as e:  # a check below the fields' own: still name the place
         raise SheetError(str(e), file=file, exercise=ex_id) from None
+    _check_writable(kind, clean, lang, file, ex_id)
     return Exercise(
         id=ex_id,
         kind=kind,
@@ -247,19 +308,30 @@ def _exercise_from_table(
 def policy_of(sheet: Sheet) -> Policy:
     """How the sheet wants answers credited: its top-level ``imprecise_credit`` (a number
     from 0 to 1, default 0: the score of the right values to fewer places than asked;
-    docs/credit.md)."""
+    docs/credit.md) and ``repeated_answers`` (``"last"``, the default, ``"first"`` or
+    ``"best"``: which of several rows of one student for one exercise counts in ``grade``)."""
     raw = sheet.meta.get("imprecise_credit", 0)
     if isinstance(raw, bool) or not isinstance(raw, int | float) or not 0 <= raw <= 1:
         raise SheetError(
             f"must be a number from 0 to 1, got {raw!r}", file=sheet.path, field="imprecise_credit"
         )
-    return Policy(imprecise_credit=float(raw))
+    from cgtutor.kinds.base import REPEATED_ANSWERS
+
+    rep = sheet.meta.get("repeated_answers", "last")
+    if rep not in REPEATED_ANSWERS:
+        raise SheetError(
+            f"must be one of {', '.join(map(repr, REPEATED_ANSWERS))} (which row counts when a "
+            f"student answers an exercise in several rows), got {rep!r}",
+            file=sheet.path,
+            field="repeated_answers",
+        )
+    return Policy(imprecise_credit=float(raw), repeated_answers=rep)
 
 
 def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
     """Read and validate the sheet file ``path`` (a regular file of at most
     :data:`~cgtutor.sheets.files.MAX_SHEET_BYTES`, UTF-8); see :func:`parse_sheet`."""
-    from cgtutor.sheets.files import MAX_SHEET_BYTES, UnreadableFileError, read_limited
+    from cgtutor.sheets.files import MAX_SHEET_BYTES, UnreadableFileError, line_of, read_limited
 
     name = os.fspath(path)
     try:
@@ -269,7 +341,9 @@ def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
-        raise SheetError(f"is not UTF-8 (byte {e.start})", file=name) from None
+        line, col = line_of(raw, e.start)
+        raise SheetError(f"byte {col} of the line is not UTF-8 (0x{raw[e.start]:02x}); a TOML "
+                         "sheet is UTF-8: save it so", file=name, line=line) from None  # fmt: skip
     return parse_sheet(text, file=name, only=only)
 
 

@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Mapping
+import unicodedata
+from collections.abc import Iterator, Mapping
 from typing import TYPE_CHECKING, Any
 
 from cgtutor import records
@@ -391,6 +392,99 @@ def expand_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Sheet:
     return records.replace(sheet, exercises=out, meta=dict(sheet.meta))
 
 
+def _parts(
+    sheet: Sheet, secret: CourseSecret | None
+) -> tuple[list[Exercise], list[Exercise], list[Exercise], list[str], CourseSecret | None]:
+    """The shared, sample and explicit entries of a per-student sheet, its roster and its
+    secret (read once), as :func:`expand_variants` splits them."""
+    students = roster_of(sheet)
+    shared = [e for e in sheet.exercises if e.student is None and e.seed is not None]
+    samples = [e for e in sheet.exercises if e.student is None and e.seed is None]
+    explicit = [e for e in sheet.exercises if e.student is not None]
+    key = sheet_secret(sheet, secret) if samples and students else None
+    return shared, samples, explicit, students, key
+
+
+def iter_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Iterator[Exercise]:
+    """The exercises of :func:`expand_variants`, in its order, each variant derived only when
+    it is reached (a roster of thousands never sits in memory at once)."""
+    if not is_per_student(sheet):
+        yield from sheet.exercises
+        return
+    shared, samples, explicit, students, key = _parts(sheet, secret)
+    yield from shared
+    for sid in students:
+        for ex in samples:
+            yield derive_variant(sheet, ex, sid, key)
+    yield from explicit
+
+
+def iter_by_student(
+    sheet: Sheet, secret: CourseSecret | None = None
+) -> Iterator[tuple[str | None, list[Exercise]]]:
+    """The exercises of :func:`expand_variants` grouped by student (the shared ones first,
+    under ``None``), in order of first appearance: one student's variants at a time, derived
+    when the student is reached."""
+    if not is_per_student(sheet):
+        groups: dict[str | None, list[Exercise]] = {}
+        for ex in sheet.exercises:
+            groups.setdefault(ex.student, []).append(ex)
+        yield from groups.items()
+        return
+    shared, samples, explicit, students, key = _parts(sheet, secret)
+    own: dict[str, list[Exercise]] = {}
+    for ex in explicit:
+        assert ex.student is not None
+        own.setdefault(ex.student, []).append(ex)
+    times: dict[str, int] = {}
+    for sid in students:
+        times[sid] = times.get(sid, 0) + 1
+    order: list[str | None] = [None] if shared else []
+    order += list(dict.fromkeys([*(students if samples else []), *own]))
+    for who in order:
+        if who is None:
+            yield None, list(shared)
+            continue
+        derived = [
+            derive_variant(sheet, ex, who, key)
+            for _ in range(times.get(who, 0) if samples else 0)
+            for ex in samples
+        ]
+        yield who, derived + own.get(who, [])
+
+
+def iter_by_id(
+    sheet: Sheet, secret: CourseSecret | None = None
+) -> Iterator[tuple[str, Iterator[Exercise]]]:
+    """The exercises of :func:`expand_variants` grouped by exercise id (all variants of one
+    exercise together), in order of first appearance; each group's variants are derived one
+    at a time as the group is read (read each group before the next)."""
+    if not is_per_student(sheet):
+        groups: dict[str, list[Exercise]] = {}
+        for ex in sheet.exercises:
+            groups.setdefault(ex.id, []).append(ex)
+        for ref, exs in groups.items():
+            yield ref, iter(exs)
+        return
+    shared, samples, explicit, students, key = _parts(sheet, secret)
+    ids = [e.id for e in shared]
+    if students:
+        ids += [e.id for e in samples]
+    ids += [e.id for e in explicit]
+
+    def group(ref: str) -> Iterator[Exercise]:
+        yield from (e for e in shared if e.id == ref)
+        mine = [ex for ex in samples if ex.id == ref]
+        if mine:
+            for sid in students:
+                for ex in mine:
+                    yield derive_variant(sheet, ex, sid, key)
+        yield from (e for e in explicit if e.id == ref)
+
+    for ref in dict.fromkeys(ids):
+        yield ref, group(ref)
+
+
 class CodeIndex:
     """Reads the exercise column of an answers file where students wrote the code of their
     handout (``149311a9f884``, or ``w#149311a9f884``) instead of the exercise id.
@@ -430,3 +524,66 @@ class CodeIndex:
         if hit is None or (hit[0] is not None and hit[0] != student):
             return written
         return hit[1]
+
+
+class StudentIds:
+    """Student ids as an answers file writes them → the id the sheet knows: ids are compared
+    after Unicode NFC normalisation (a name typed on a Mac or copied from a PDF may come
+    decomposed, NFD: ``"Zoe\\u0308"`` for ``"Zoë"``), and a student of the sheet keeps the
+    sheet's own spelling (its variants derive from it). Spellings that were changed are
+    recorded in :attr:`respelled` (the id → the other spellings seen), for a note.
+
+    Example
+    -------
+    >>> from cgtutor.sheets.sheet import Sheet
+    >>> sheet = Sheet("w", "de", [], seed=1, meta={"per_student": True, "students": ["Zo\\xeb"]})
+    >>> ids = StudentIds(sheet)
+    >>> ascii(ids.canonical("Zoe\\u0308")), ascii(ids.respelled)
+    ("'Zo\\\\xeb'", "{'Zo\\\\xeb': ['Zoe\\\\u0308']}")
+    """
+
+    #: Spellings remembered (then the memo starts again; the result is the same).
+    MEMO_MAX = 100_000
+
+    def __init__(self, sheet: Sheet) -> None:
+        self.known: dict[str, str] = {}
+        for sid in students_of(sheet):
+            self.known.setdefault(unicodedata.normalize("NFC", sid), sid)
+        self._memo: dict[str, str] = {}
+        self.respelled: dict[str, list[str]] = {}
+        #: an ASCII id is its own canonical form (ASCII is NFC, and no id of the sheet is
+        #: spelled otherwise and normalises to ASCII): callers may skip :meth:`canonical`
+        self.ascii_same = all(k == v for k, v in self.known.items() if k.isascii())
+
+    def canonical(self, sid: str) -> str:
+        """The id ``sid`` counts as (``sid`` itself when it is ASCII and written as the sheet
+        writes it, the common case)."""
+        got = self._memo.get(sid)
+        if got is not None:
+            return got
+        if sid.isascii() and self.ascii_same:
+            got = sid
+        else:
+            nfc = unicodedata.normalize("NFC", sid)
+            got = self.known.get(nfc, nfc)
+            if got != sid:
+                seen = self.respelled.setdefault(got, [])
+                if sid not in seen and len(seen) < 10:
+                    seen.append(sid)
+        if len(self._memo) >= self.MEMO_MAX:
+            self._memo.clear()
+        self._memo[sid] = got
+        return got
+
+    def notices(self) -> list[str]:
+        """One note per id that was written in another Unicode form than the sheet's (or
+        than its NFC form), showing the forms as escapes (they look the same)."""
+        out = []
+        for sid, others in self.respelled.items():
+            forms = ", ".join(ascii(o) for o in others)
+            out.append(
+                f"the student id {sid!r} ({ascii(sid)}) was also written as {forms}: the same "
+                "letters in another Unicode form (composed or decomposed); counted as one "
+                "student (ids are compared after NFC normalisation)"
+            )
+        return out

@@ -52,8 +52,10 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, point_text
@@ -105,37 +107,37 @@ REQUIRED = frozenset({"lightmap-added", "lightmap-nearest", "no-half-texel", "te
 CORRECT = choice.CORRECT
 #: Option id -> (German, English) text. The right one first.
 OPTIONS: dict[str, tuple[str, str]] = {
+    # Options of like length and form (issue 21: the longest option must not be the key):
+    # each a claim and its reason, about 110 to 130 characters.
     CORRECT: (
-        "Das Glanzlicht bleibt an der Stelle stehen, die es für den Beobachter der "
-        "Vorberechnung hatte: der spekulare Anteil hängt von der Richtung E zum Beobachter "
-        "ab, die Light Map speichert aber nur einen Wert je Flächenpunkt.",
-        "The highlight stays where it was for the observer of the precomputation: the "
-        "specular term depends on the direction E to the observer, but the light map stores "
-        "only one value per surface point.",
+        "Das Glanzlicht bleibt, wo es vorberechnet wurde: der spekulare Anteil hängt von E "
+        "ab, die Light Map hat einen Wert je Punkt.",
+        "The highlight stays where it was when precomputed: the specular term depends on E, "
+        "but the light map holds one value per point.",
     ),
     "resolution-only": (
-        "Nur die geringe Auflösung der Light Map stört: mit genug Texeln würde das Glanzlicht "
+        "Nur die geringe Auflösung stört: mit genug Texeln würde das vorberechnete Glanzlicht "
         "dem Beobachter richtig folgen.",
-        "Only the light map's low resolution is a problem: with enough texels the highlight "
+        "Only the low resolution is a problem: with enough texels the precomputed highlight "
         "would follow the observer correctly.",
     ),
     "specular-view-independent": (
-        "Nichts: der spekulare Anteil hängt wie der diffuse nur von N und L ab, die Light Map "
-        "bleibt für jeden Beobachter richtig.",
-        "Nothing: like the diffuse term, the specular term depends only on N and L, so the "
-        "light map stays right for every observer.",
+        "Nichts: der spekulare Anteil hängt wie der diffuse nur von N und L ab, ein Wert je "
+        "Punkt bleibt also für jeden Beobachter richtig.",
+        "Nothing: like the diffuse term, the specular term depends only on N and L, so one "
+        "value per point stays right for every observer.",
     ),
     "interpolation-moves-highlight": (
-        "Nichts: weil die Light Map bilinear je Fragment abgetastet wird, wandert das "
-        "Glanzlicht mit dem Beobachter mit.",
+        "Nichts: weil die Light Map je Fragment bilinear abgetastet wird, wandert das "
+        "Glanzlicht mit der Richtung E des Beobachters mit.",
         "Nothing: since the light map is sampled bilinearly per fragment, the highlight moves "
-        "along with the observer.",
+        "along with the observer's direction E.",
     ),
     "diffuse-view-dependent": (
-        "Die ganze Light Map wird falsch, denn auch der diffuse Anteil ändert sich, wenn sich "
-        "der Beobachter bewegt.",
-        "The whole light map becomes wrong, since the diffuse term changes too when the "
-        "observer moves.",
+        "Die ganze Light Map wird falsch: nicht nur das Glanzlicht, auch der diffuse Anteil "
+        "ändert sich, wenn sich der Beobachter bewegt.",
+        "The whole light map becomes wrong: not only the highlight, the diffuse term too "
+        "changes when the observer moves.",
     ),
 }
 DEFAULT_OPTIONS = tuple(OPTIONS)
@@ -190,6 +192,36 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "Texelfarbe der Textur (Texelfarbe ⊙ Lichtwert).",
         "The colour shown is not the light value alone: the light map modulates the texture's "
         "texel colour (texel colour ⊙ light value).",
+    ),
+    "rows-from-top": (
+        "Die Zeilen der Light Map wurden in umgekehrter Reihenfolge gelesen: Zeile j = 0 liegt "
+        "bei t = 0 (in der Tabelle die erste Zeile, im Bild die unterste).",
+        "The light map's rows were read in reverse order: row j = 0 lies at t = 0 (the first "
+        "row of the table, the bottom row of the picture).",
+    ),
+    "light-averaged": (
+        "Der Lichtwert wurde zu einem Grauwert gemittelt; moduliert wird Kanal für Kanal: "
+        "R mit R, G mit G, B mit B (⊙).",
+        "The light value was averaged to one grey; the modulation goes channel by channel: "
+        "R with R, G with G, B with B (⊙).",
+    ),
+    "averaged-not-modulated": (
+        "Texelfarbe und Lichtwert wurden gemittelt (überblendet); eine Light Map moduliert: "
+        "beide werden komponentenweise multipliziert (⊙).",
+        "Texel colour and light value were averaged (blended); a light map modulates: the "
+        "two are multiplied component-wise (⊙).",
+    ),
+    "alpha-beta-swapped": (
+        "α und β sind vertauscht: α kommt aus s (u = s·w − ½) und gewichtet die Spalte i1, β "
+        "aus t und gewichtet die Zeile j1.",
+        "α and β are swapped: α comes from s (u = s·w − ½) and weights column i1, β from t "
+        "and weights row j1.",
+    ),
+    "plain-average": (
+        "Die vier Texel der Light Map wurden zu gleichen Teilen gemittelt; GL_LINEAR "
+        "gewichtet sie mit α und β nach der Lage des Punkts.",
+        "The light map's four texels were averaged in equal parts; GL_LINEAR weights them by "
+        "α and β, after where the point lies.",
     ),
     "resolution-only": (
         "Es liegt nicht an der Auflösung: auch eine Light Map mit beliebig vielen Texeln hält "
@@ -305,6 +337,29 @@ def _colour_mistakes(texel: Sequence[Fraction], light: Sequence[Fraction]
     ]
 
 
+def _finer_mistakes(params: Mapping[str, Any]) -> list[Misconception]:
+    """The mistakes named after :func:`_value_mistakes` (:func:`add_distinct`): the rows read
+    from the printed top, the light averaged over the channels, texel and light averaged, α
+    and β exchanged, the four texels averaged."""
+    texel, grid, s, t = _read(params)
+    key = bilinear_exact(grid, s, t, WRAP)
+    light = key.value
+    half = Fraction(1, 2)
+    grey = sum(light, Fraction(0)) / 3
+    out = [
+        ("rows-from-top", _whole(texel, _light(tuple(reversed(grid)), s, t))),
+        ("averaged-not-modulated",
+         (*light, *((a + b) / 2 for a, b in zip(texel, light, strict=True)))),
+        ("alpha-beta-swapped", _whole(texel, blend(grid, key.i0, key.i1, key.beta, key.j0,
+                                                   key.j1, key.alpha)[2])),
+        ("plain-average", _whole(texel, blend(grid, key.i0, key.i1, half, key.j0, key.j1,
+                                              half)[2])),
+    ]  # fmt: skip
+    if len(set(light)) > 1:
+        out.append(("light-averaged", (*light, *(c * grey for c in texel))))
+    return [Misconception(c, v) for c, v in out]
+
+
 def _whole(texel: Sequence[Fraction], light: Sequence[Fraction]) -> tuple[Fraction, ...]:
     return (*light, *modulate(texel, light))
 
@@ -346,7 +401,7 @@ def _json(x: Fraction) -> int | str:
 
 
 class LightmapKind(Kind):
-    """A texel colour modulated by a bilinearly sampled light map (docs/conventions.md §7)."""
+    """A texel colour modulated by a bilinearly sampled light map."""
 
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
         _gl_compare(params, lang, out)
@@ -360,7 +415,7 @@ class LightmapKind(Kind):
         for _ in range(MAX_TRIES):
             p = self._draw(rng)
             exp = self.expected(p)
-            wrong = self.misconceptions(p)
+            wrong = self.kept_apart(p)
             if not REQUIRED <= {m.code for m in wrong}:
                 continue
             nulls = self.null_answers(p)
@@ -486,7 +541,15 @@ class LightmapKind(Kind):
             exp = choice.expected(params["options"])
             return exp, tuple(choice.mistakes(params["options"]))
         exp = _value_expected(params)
-        return exp, tuple(keep_distinct(exp, _value_mistakes(params)))
+        kept = keep_distinct(exp, _value_mistakes(params))
+        return exp, tuple(add_distinct(exp, kept, _finer_mistakes(params)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
+        if params.get("question") == PHONG:
+            return self.misconceptions(params)
+        return keep_distinct(self.expected(params), _value_mistakes(params))
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -668,8 +731,8 @@ class LightmapKind(Kind):
                 decimal=point_text(modulate(texel, b.value), lang, places),
                 note=tr(
                     lang,
-                    de="Die Light Map wird multipliziert, nicht addiert (docs/conventions.md §7).",
-                    en="The light map multiplies, it is not added (docs/conventions.md §7).",
+                    de="Die Light Map wird multipliziert, nicht addiert.",
+                    en="The light map multiplies, it is not added.",
                 ),
             ),  # fmt: skip
         ]
@@ -679,26 +742,15 @@ class LightmapKind(Kind):
                                    for k in (0, 3)),
             answer_decimal=exp.canonical(lang),
             conventions=(tr(lang,
-                            de="GL_LINEAR mit u = s·w − ½ und GL_CLAMP_TO_EDGE "
-                            "(docs/conventions.md §5, §7).",
-                            en="GL_LINEAR with u = s·w − ½ and GL_CLAMP_TO_EDGE "
-                            "(docs/conventions.md §5, §7)."),),
+                            de="GL_LINEAR mit u = s·w − ½ und GL_CLAMP_TO_EDGE.",
+                            en="GL_LINEAR with u = s·w − ½ and GL_CLAMP_TO_EDGE."),),
         )  # fmt: skip
 
 
-def _clean(key: Expected, exp: Expected, mis: Sequence[Misconception]) -> list[Misconception]:
-    """Step mistakes that an answer can show: not the key, not what the step expects, not all
-    zeros (that is the shared null answer), the first of equal ones kept only once per code."""
-    out = []
-    for m in keep_distinct(key, mis):
-        if len(m.values) != len(exp.values) or all(v == 0 for v in m.values):
-            continue
-        if all(
-            exp.tolerance.accepts_number(x, y) for x, y in zip(m.values, exp.values, strict=True)
-        ):
-            continue
-        out.append(m)
-    return out
+def _clean(key: Expected, exp: Expected, mis: Sequence[Misconception]) -> tuple[Misconception, ...]:
+    """Step mistakes that an answer can show (:func:`~cgtutor.kinds.base.step_mistakes`; the
+    key and the step share the exercise's tolerance)."""
+    return step_mistakes(exp, key.values, [(m.code, m.values) for m in mis])
 
 
 def _rgb(value: Any, exercise: str | None, fld: str) -> list[int | str]:
@@ -739,7 +791,6 @@ def _phong_explain(params: Mapping[str, Any], lang: str) -> Solution:
                 en="N and L are fixed per surface point; E = normalize(e − x) "
                 "changes with the observer e.",
             ),  # fmt: skip
-            note=tr(lang, de="docs/conventions.md §1, §7", en="docs/conventions.md §1, §7"),
         ),
         Step(
             title=tr(lang, de="Was speichert die Light Map?", en="What does the light map store?"),

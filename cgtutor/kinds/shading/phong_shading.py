@@ -9,6 +9,9 @@ docs/conventions.md §1). Light and observer are directional (far away): the sam
 every point. With ``ask = "compare"`` the answer also gives the Gouraud colour at the same
 pixel (the same term evaluated at the vertices, the colours interpolated).
 
+The vertex normals may have any nonzero length (a mesh's float32 normals are not exactly unit):
+by default they are interpolated as given (a normal of length 2 weighs double), with
+``vertex_normals = "normalised"`` each is normalised first; the statement says which.
 Even with unit vertex normals the blend n is shorter than 1: leaving out the normalisation is
 a real mistake (docs/conventions.md §7). :mod:`cgtutor.math.interpolation` computes exactly;
 square roots are rounded once (correctly rounded floats), the answer is checked to 3 places.
@@ -17,7 +20,9 @@ Parameters::
 
     triangle = [[1, 1], [8, 2], [3, 7]]        # window coordinates (pixels, y up); exact
     pixel = [4, 3]                             # its centre must lie inside the triangle
-    normals = [["0.6", 0, "0.8"], [0, 0, 1], ["-2/3", "1/3", "2/3"]]  # unit vectors, exact
+    normals = [["0.6", 0, "0.8"], [0, 0, 2], ["-2/3", "1/3", "2/3"]]  # any nonzero length
+    vertex_normals = "as-given"                # optional: or "normalised" (each N_k/|N_k|
+                                               # first; then every length must be rational)
     light = [1, 2, 2]                          # direction to the light (every point)
     observer = [0, 0, 1]                       # direction to the observer (specular only)
     term = "diffuse"                           # or "specular"
@@ -31,6 +36,7 @@ Parameters::
 
 from __future__ import annotations
 
+import math
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
@@ -78,8 +84,11 @@ FIELDS = (
     "color",
     "face_normal",
     "ask",
+    "vertex_normals",
     "tolerance",
 )
+#: How the vertex normals enter the blend: as given, or each normalised first.
+VERTEX_NORMALS = ("as-given", "normalised")
 CHANNELS = sh.CHANNELS
 NAMES = sh.NAMES
 #: Generated corners lie in 0..GEN_MAX; doubled areas between these bounds.
@@ -124,6 +133,11 @@ NOT_NORMALIZED = "weights-not-normalized"
 NO_EXPONENT = sh.NO_EXPONENT
 SWAPPED = "phong-gouraud-swapped"
 GOURAUD_LIKE_PHONG = "gouraud-interpolates-normals"
+PIXEL_CORNER = "pixel-corner"
+AVERAGE_NORMAL = "average-of-normals"
+LIGHT_NOT_NORMALIZED = "light-not-normalized"
+REFLECT_PLUS = "reflect-plus"
+BLINN_FOR_PHONG = "blinn-for-phong"
 
 MESSAGES: dict[str, tuple[str, str]] = {
     NOT_RENORMALIZED: (
@@ -175,6 +189,32 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "Gouraud shading does not interpolate normals: it lights the three corners only and "
         "interpolates their colours, which is why it differs from Phong shading.",
     ),
+    PIXEL_CORNER: (
+        "Gerechnet wurde an der Ecke (i, j) des Pixels statt an seinem Mittelpunkt: Die "
+        "Gewichte gehören zum Mittelpunkt (i + ½, j + ½).",
+        "This was computed at the pixel's corner (i, j) instead of its centre: the weights "
+        "belong to the centre (i + ½, j + ½).",
+    ),
+    AVERAGE_NORMAL: (
+        "Das ist der Mittelwert der drei Normalen; er gilt nur im Schwerpunkt. Die Gewichte "
+        "hängen von der Lage des Pixels im Dreieck ab.",
+        "This is the mean of the three normals, which holds only at the centroid. The weights "
+        "depend on where the pixel lies in the triangle.",
+    ),
+    LIGHT_NOT_NORMALIZED: (
+        "Die Richtung zur Lichtquelle wurde nicht normiert. Auch L muss die Länge 1 haben: "
+        "L = l/|l|.",
+        "The direction to the light was not normalised. L must have length 1 as well: L = l/|l|.",
+    ),
+    REFLECT_PLUS: (
+        "Die ideal reflektierte Lichtrichtung wurde mit dem falschen Vorzeichen gebildet. "
+        "Richtig ist R = 2(N·L)N − L.",
+        "The reflected vector has the wrong sign. It is R = 2(N·L)N − L.",
+    ),
+    BLINN_FOR_PHONG: (
+        "Hier ist das Phong-Modell mit (R·E)^m gefragt, nicht Blinn-Phong mit der Halbrichtung H.",
+        "This asks for Phong's (R·E)^m, not Blinn-Phong's half vector H.",
+    ),
 }
 
 
@@ -199,7 +239,13 @@ class Solved:
         self.lam = ip.barycentric(self.tri[0], self.tri[1], self.tri[2], self.x)
         self.areas = ip.partial_areas(self.tri[0], self.tri[1], self.tri[2], self.x)
         self.light = sh.Lighting(params)
-        self.normals = self.light.normals
+        self.given_normals = self.light.normals
+        self.normalise_first = params.get("vertex_normals", "as-given") == "normalised"
+        self.normals = (
+            [sh.unit_exact(nk) for nk in self.given_normals]
+            if self.normalise_first
+            else self.given_normals
+        )
         self.term = params["term"]
         self.ask = params["ask"]
         self.tol = sh.tolerance_of(params)
@@ -272,6 +318,59 @@ def _mistakes(s: Solved) -> list[tuple[str, Sequence[Number]]]:
     return out
 
 
+def _lit_as(s: Solved, n: Sequence[Number], how: str) -> tuple[float, ...]:
+    """The asked term with the normal n (renormalised) lit with a mistake ``how``:
+    ``l-raw`` (L = l, not normalised), ``plus`` (R = 2(N·L)N + L), ``blinn`` ((N·H)^m)."""
+    N = [float(c) for c in ip.unit([Fraction(c) for c in n])]
+    lt = s.light
+    lf = [float(c) for c in lt.l]
+    ln = math.sqrt(sum(c * c for c in lf))
+    L = lf if how == "l-raw" else [c / ln for c in lf]
+    nl = sum(a * b for a, b in zip(N, L, strict=True))
+    if s.term == "diffuse":
+        return tuple(max(nl, 0.0) * float(k) for k in lt.kd)
+    E = [float(c) for c in ip.unit(list(lt.eye))]
+    if nl <= 0:
+        return (0.0, 0.0, 0.0)
+    if how == "blinn":
+        h = [a + b for a, b in zip(L, E, strict=True)]
+        hn = math.sqrt(sum(c * c for c in h))
+        cos = sum(a * b / hn for a, b in zip(N, h, strict=True))
+    else:
+        sign = 1.0 if how == "plus" else -1.0
+        R = [2 * nl * a + sign * b for a, b in zip(N, L, strict=True)]
+        cos = sum(a * b for a, b in zip(R, E, strict=True))
+    f = 0.0 if cos <= 0 else cos**lt.m
+    return tuple(f * float(k) for k in lt.ks)
+
+
+def _more(s: Solved) -> list[tuple[str, Sequence[Number]]]:
+    """Named mistakes beyond the generator's well-separated ones (issue 21); their answers
+    may coincide with another's or a null answer's (then grading lists every one): the
+    weights given to the wrong corners in any other order or not divided by the whole (which
+    the renormalisation hides at the pixel, not at the corners), the pixel corner (i, j) taken for
+    its centre, the normals averaged, L not normalised, R = 2(N·L)N + L, Blinn-Phong's
+    highlight; each made at the pixel and, for the comparison, at the corners too."""
+    out: list[tuple[str, Sequence[Number]]] = []
+
+    def weighted(w: Sequence[Number]) -> tuple[Number, ...]:
+        n = ip.combine(w, s.normals)
+        return s.answer(s.lit(n), ip.combine(w, s.vertex))
+
+    for perm in ((2, 0, 1), (1, 2, 0), (1, 0, 2), (0, 2, 1), (2, 1, 0)):
+        out.append((WRONG_VERTICES, weighted([s.lam[perm[k]] for k in range(3)])))
+    out.append((NOT_NORMALIZED, weighted([abs(a) for a in s.areas[1:]])))
+    corner = (s.x[0] - Fraction(1, 2), s.x[1] - Fraction(1, 2))
+    out.append((PIXEL_CORNER, weighted(ip.barycentric(s.tri[0], s.tri[1], s.tri[2], corner))))
+    out.append((AVERAGE_NORMAL, weighted([Fraction(1, 3)] * 3)))
+    hows = [(LIGHT_NOT_NORMALIZED, "l-raw")] if s.term == "diffuse" else [
+        (REFLECT_PLUS, "plus"), (BLINN_FOR_PHONG, "blinn")]  # fmt: skip
+    for code, how in hows:
+        g = ip.combine(s.lam, [_lit_as(s, nk, how) for nk in s.normals])
+        out.append((code, s.answer(_lit_as(s, s.n, how), g)))
+    return out
+
+
 def _unit_float_text(v: Sequence[Number], lang: str) -> str:
     return point_text(v, lang, sh.EXPLAIN_PLACES)
 
@@ -288,7 +387,7 @@ class PhongShadingKind(Kind):
             p = _draw(rng)
             if p is None:
                 continue
-            exp, wrong = self.solve(p)
+            exp, wrong = self.solve(p)[0], self.kept_apart(p)
             codes = {m.code for m in wrong}
             if not {NOT_RENORMALIZED, COLORS_INTERPOLATED, FACE_NORMAL_USED} <= codes:
                 continue
@@ -308,10 +407,27 @@ class PhongShadingKind(Kind):
         schema.no_unknown(params, FIELDS, exercise=exercise)
         tri, ij = sh.validate_geometry(params, exercise=exercise)
         out: dict[str, Any] = {"triangle": [sh.json_vec(p) for p in tri], "pixel": ij}
-        normals = sh.unit_normals(
+        given = sh.vertex_normals(
             schema.require(params, "normals", exercise=exercise), exercise=exercise
         )
-        out["normals"] = [sh.json_vec(n) for n in normals]
+        out["normals"] = [sh.json_vec(n) for n in given]
+        how = schema.choice(
+            params.get("vertex_normals", "as-given"), VERTEX_NORMALS, exercise=exercise,
+            field="vertex_normals",
+        )  # fmt: skip
+        normals = given
+        if how == "normalised":
+            out["vertex_normals"] = how
+            for k, nk in enumerate(given):
+                if not sh.has_rational_length(nk):
+                    raise SheetError(
+                        'with vertex_normals = "normalised" every vertex normal needs a '
+                        "rational length (e.g. [0, 0, 2] or [1, 2, 2]); or interpolate them "
+                        'as given (vertex_normals = "as-given")',
+                        exercise=exercise,
+                        field=f"normals[{k}]",
+                    )
+            normals = [sh.unit_exact(nk) for nk in given]
         term = schema.choice(params.get("term", "diffuse"), TERMS, exercise=exercise, field="term")
         light = schema.nonzero_vector(
             schema.require(params, "light", exercise=exercise), 3, exercise=exercise, field="light"
@@ -382,7 +498,22 @@ class PhongShadingKind(Kind):
             for m in sh.exact_kept(exp, _mistakes(s))
             if not any(sh.coincide(m.values, z.values, exp.tolerance) for z in nulls)
         ]  # a mistake that gives a null answer (no highlight at all) is left to that answer
-        return exp, tuple(kept)
+        # ... among the generator's mistakes; named beyond them (the separated ones again, so
+        # that near the key or at a null answer they are named too; issue 21)
+        more = sh.more_kept(exp, kept, [*_mistakes(s), *_more(s)])
+        return exp, (*kept, *more)
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart (the others may coincide with one of
+        them or a null answer: then grading lists every one)."""
+        s = solved(params)
+        exp = s.expected()
+        nulls = self.null_answers(params, exp)
+        return [
+            m
+            for m in sh.exact_kept(exp, _mistakes(s))
+            if not any(sh.coincide(m.values, z.values, exp.tolerance) for z in nulls)
+        ]
 
     def null_answers(
         self, params: Mapping[str, Any], exp: Expected | None = None
@@ -490,7 +621,7 @@ class PhongShadingKind(Kind):
         g_want = ip.combine(lam_g, s.vertex)
         exp = s.expected()
         want = s.answer(p_want, g_want)
-        ms = [(m.code, m.values) for m in self.misconceptions(params)]
+        ms = [(m.code, m.values) for m in self.kept_apart(params)]
         if s.ask == "compare":
             ms.append((SWAPPED, s.answer(g_want, p_want)))
         step(
@@ -557,9 +688,10 @@ class PhongShadingKind(Kind):
             f"{point_text(h.color, lang)}. For pixel ({i}, {j}) with centre {xc}, compute with "
             f"Phong shading {term_en}. {ask_en}",
         )
+        text += _vertex_normals_note(s, lang)
         rows = [
             [n, num(p[0], lang), num(p[1], lang), point_text(nv, lang)]
-            for n, p, nv in zip(NAMES, s.tri, s.normals)
+            for n, p, nv in zip(NAMES, s.tri, s.given_normals)
         ]
         fig = Figure(
             "table",
@@ -631,6 +763,7 @@ class PhongShadingKind(Kind):
                 ),
                 exact=sh.exact_vec(s.n, lang),
                 decimal=sh.dec_vec(s.n, lang),
+                note=_vertex_normals_note(s, lang).strip(),
             ),
             Step(
                 title=tr(lang, de="Normieren", en="Normalise"),
@@ -641,9 +774,17 @@ class PhongShadingKind(Kind):
                 note=tr(
                     lang,
                     de="Die Mischung von Einheitsvektoren ist kürzer als 1: ohne "
-                    "Normieren wäre die Beleuchtung zu dunkel (docs/conventions.md §7).",
+                    "Normieren wäre die Beleuchtung zu dunkel.",
                     en="A blend of unit vectors is shorter than 1: without normalising, the "
-                    "lighting would come out too dark (docs/conventions.md §7).",
+                    "lighting would come out too dark.",
+                )
+                if all(ip.dot(nk, nk) == 1 for nk in s.normals)
+                else tr(
+                    lang,
+                    de="Die Mischung hat nicht die Länge 1: ohne Normieren wäre die "
+                    "Beleuchtung falsch.",
+                    en="The blend does not have length 1: without normalising, the lighting "
+                    "would come out wrong.",
                 ),
             ),
         ]
@@ -670,8 +811,8 @@ class PhongShadingKind(Kind):
                     decimal=sh.dec_vec(s.phong, lang),
                     note=tr(
                         lang,
-                        de="Kein Glanzlicht für N·L ≤ 0 (OpenGL-Regel, docs/conventions.md §1).",
-                        en="No highlight for N·L ≤ 0 (OpenGL's rule, docs/conventions.md §1).",
+                        de="Kein Glanzlicht für N·L ≤ 0 (OpenGL-Regel).",
+                        en="No highlight for N·L ≤ 0 (OpenGL's rule).",
                     ),
                 )
             )
@@ -694,8 +835,13 @@ class PhongShadingKind(Kind):
                 )
             )
         places = exp.tolerance.canonical_places()
+        edge = sh.edge_note(s.lam, lang)
+        if edge:
+            steps.append(Step(title=tr(lang, de="Pixel auf einer Kante", en="Pixel on an edge"),
+                              note=edge))  # fmt: skip
         return Solution(
             steps=tuple(steps),
+            conventions=(edge,) if edge else (),
             answer_exact=sh.answer_text(exp.values, lang),
             answer_decimal=" ".join(
                 format_number(v, places if places is not None else 10, lang) for v in exp.values
@@ -757,6 +903,28 @@ KIND = PhongShadingKind(
     title_en="Phong shading: the interpolated normal at a pixel",
     messages=MESSAGES,
 )
+
+
+def _vertex_normals_note(s: Solved, lang: str) -> str:
+    """What the statement says about vertex normals that are not all unit (empty otherwise)."""
+    if all(ip.dot(nk, nk) == 1 for nk in s.given_normals):
+        return ""
+    if s.normalise_first:
+        return tr(
+            lang,
+            de=" Die Eck-Normalen haben nicht alle die Länge 1: jede wird zuerst normiert "
+            "(N_k/|N_k|), dann wird interpoliert.",
+            en=" The vertex normals are not all of length 1: each is normalised first "
+            "(N_k/|N_k|), then they are interpolated.",
+        )
+    return tr(
+        lang,
+        de=" Die Eck-Normalen haben nicht alle die Länge 1: sie werden so interpoliert, wie sie "
+        "gegeben sind (nicht vorher normiert), wie ein Vertex-Shader ohne normalize() sie "
+        "weitergibt.",
+        en=" The vertex normals are not all of length 1: they are interpolated as given (not "
+        "normalised first), as a vertex shader without normalize() passes them on.",
+    )
 
 
 def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None:

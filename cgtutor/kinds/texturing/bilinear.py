@@ -15,11 +15,13 @@ GL_CLAMP_TO_BORDER an index outside the texture is the border colour. Everything
 
 Parameters (JSON/TOML form, as :meth:`BilinearKind.validate` returns them)::
 
-    texture = [[10, 200], [90, 40]]   # H rows of W grey values 0..255, row 0 at t = 0; 1..8
+    texture = [[10, 200], [90, 40]]   # H rows of W values, row 0 at t = 0; 1..16 a side:
+                                      # grey values 0..255, or any exact numbers (float)
     s = "1.05"                         # exact (decimals are read as written)
     t = "-0.3"
     wrap = "GL_REPEAT"                 # one of the four modes of the slides (both axes)
-    border = 0                         # the border colour (GL_CLAMP_TO_BORDER; default 0)
+    border = 0                         # the border colour (GL_CLAMP_TO_BORDER; default 0),
+                                       # any number
     tolerance = { places = 2 }         # optional (default: 2 decimal places)
 
 The answer: ``i0 i1; j0 j1; α β; τ`` (``3 0; 1 2; 0,70 0,30; 123,45``); a texel index that is
@@ -41,8 +43,7 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.answers import Answer, Tolerance, fraction_text, parse_answer
-from cgtutor.answers.numbers import format_number
+from cgtutor.answers import Answer, Tolerance, fraction_text
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
@@ -55,20 +56,23 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
+    parse_with_words,
+    step_mistakes,
     tr,
 )
-from cgtutor.kinds.text import num, paren
+from cgtutor.kinds.text import index_text, num, paren
 from cgtutor.kinds.texturing._filtering import (
-    BORDER_SPELLINGS,
-    border_note,
+    MAX_FLOAT_VALUE,
     clearly_distinct,
-    index_text,
+    float32_text,
+    gpu_step,
+    is_8bit,
     texture_rows,
 )
 from cgtutor.kinds.texturing._filtering import given_values as _steps_given
-from cgtutor.kinds.texturing._filtering import step_mistakes as _step_mistakes
 from cgtutor.kinds.texturing._filtering import texture_figure as _texture_figure
 from cgtutor.math import filtering as flt
 from cgtutor.math.texture import BORDER, Wrap, wrap_coord_exact, wrap_index_exact
@@ -77,7 +81,7 @@ if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
 
 FIELDS = ("texture", "s", "t", "wrap", "border", "tolerance")
-MIN_SIZE, MAX_SIZE = 1, 8
+MIN_SIZE, MAX_SIZE = 1, 16
 VALUE_MIN, VALUE_MAX = 0, 255
 #: |s|, |t| allowed in sheets.
 MAX_COORD = 100
@@ -106,38 +110,10 @@ REQUIRED_EXTRA = {
 LABELS = ("i0", "i1", "j0", "j1", "α", "β", "τ")
 ROWS = (2, 2, 2, 1)
 PARTS = ((0, 1), (2, 3), (4,), (5,), (6,))
+#: The texel indices i0 i1 j0 j1 as whole numbers (the border as a word), α β τ as numbers.
+INDEX_FORMATS = ("index",) * 4
 
 _BORDER_RE = re.compile(r"(?<![\w.])(?:border|rand|b|r)(?![\w.])", re.IGNORECASE)
-
-
-class FilterExpected(Expected):
-    """A key whose first ``indices`` components are texel indices (written as whole numbers,
-    the border colour as a word), the rest numbers to the tolerance's places."""
-
-    indices: int = 0
-
-    def spellings(self, i: int, value: Number) -> tuple[str, ...]:
-        return BORDER_SPELLINGS if i < self.indices and value == BORDER else ()
-
-    def word_note(self, lang: str) -> str:
-        return border_note(lang) if self.indices else ""  # whether or not the key has one
-
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        places = self.tolerance.canonical_places()
-        words = [
-            index_text(int(v), lang)
-            if k < self.indices and Fraction(v).denominator == 1
-            else format_number(v, places, lang)
-            for k, v in enumerate(values)
-        ]
-        rows = self.rows
-        if not rows or len(rows) < 2:
-            return ("; " if lang == "de" else ", ").join(words)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
 
 
 # --------------------------------------------------------------------------------------------
@@ -145,16 +121,22 @@ class FilterExpected(Expected):
 # --------------------------------------------------------------------------------------------
 
 
+def _values_word(p: _P, lang: str) -> str:
+    """'grey values' for an 8-bit texture (whole numbers 0..255), else 'values'."""
+    grey = all(v.denominator == 1 and 0 <= v <= 255 for row in p.grid for v in row)
+    return tr(lang, de="Grauwerte" if grey else "Werte", en="grey values" if grey else "values")
+
+
 class _P:
     """The parameters, read once."""
 
     def __init__(self, params: Mapping[str, Any]) -> None:
-        self.grid = tuple(tuple(Fraction(int(v)) for v in row) for row in params["texture"])
+        self.grid = tuple(tuple(schema.exact(v) for v in row) for row in params["texture"])
         self.h, self.w = len(self.grid), len(self.grid[0])
         self.s = schema.exact(params["s"])
         self.t = schema.exact(params["t"])
         self.mode = Wrap(params["wrap"])
-        self.border = Fraction(int(params.get("border", 0)))
+        self.border = schema.exact(params.get("border", 0))
 
 
 def _axis(u: Fraction, n: int, mode: Wrap) -> tuple[int, int, Fraction]:
@@ -243,6 +225,52 @@ def _raw_mistakes(p: _P) -> list[tuple[str, tuple[Fraction, ...]]]:
     return out
 
 
+def _finer_mistakes(p: _P) -> list[Misconception]:
+    """The mistakes named after :func:`_raw_mistakes` (:func:`add_distinct`): the texture's
+    rows read from the printed table's top, the four texels averaged, GL_REPEAT clamped, the
+    border colour taken as 0, ⌊u⌋ of a negative u truncated toward zero."""
+    key = _key(p)
+    idx = tuple(int(v) for v in key[:4])
+    a, b = key[4], key[5]
+    out: list[Misconception] = []
+    if p.h > 1:
+        flipped = _P.__new__(_P)
+        flipped.__dict__.update(vars(p))
+        flipped.grid = tuple(reversed(p.grid))
+        out.append(Misconception("rows-from-top", (*key[:6], _blend(flipped, idx, a, b))))
+    half = Fraction(1, 2)
+    out.append(Misconception("plain-average", (*key[:6], _blend(p, idx, half, half))))
+    if p.mode is Wrap.REPEAT:
+        cidx = tuple(
+            wrap_index_exact(math.floor(u) + k, n, Wrap.CLAMP_TO_EDGE)
+            for u, n in zip(_uv(p), (p.w, p.h), strict=True)
+            for k in (0, 1)
+        )
+        out.append(
+            Misconception("clamp-for-repeat", (*map(Fraction, cidx), a, b, _blend(p, cidx, a, b)))
+        )
+    if p.mode is Wrap.CLAMP_TO_BORDER and p.border != 0:
+        black = _P.__new__(_P)
+        black.__dict__.update(vars(p))
+        black.border = Fraction(0)
+        out.append(Misconception("border-as-zero", (*key[:6], _blend(black, idx, a, b))))
+    u, v = _uv(p)
+    if u < 0 or v < 0:
+        tr_axes = []
+        for x, n in ((u, p.w), (v, p.h)):
+            f = math.trunc(x)
+            tr_axes.append((wrap_index_exact(f, n, p.mode), wrap_index_exact(f + 1, n, p.mode),
+                            abs(x - f)))  # fmt: skip
+        (ti0, ti1, ta), (tj0, tj1, tb) = tr_axes
+        tidx = (ti0, ti1, tj0, tj1)
+        out.append(
+            Misconception(
+                "negative-truncated", (*map(Fraction, tidx), ta, tb, _blend(p, tidx, ta, tb))
+            )
+        )
+    return out
+
+
 class BilinearKind(Kind):
     """GL_LINEAR on one level: the four texels, their weights and the value."""
 
@@ -279,7 +307,7 @@ class BilinearKind(Kind):
             if mode is Wrap.CLAMP_TO_BORDER:
                 params["border"] = rng.choice(GEN_BORDERS)
             exp = self.expected(params)
-            wrong = self.misconceptions(params)
+            wrong = self.kept_apart(params)
             need = REQUIRED_COMMON | {REQUIRED_EXTRA[mode]}
             if not {m.code for m in wrong} >= need:
                 continue
@@ -294,7 +322,8 @@ class BilinearKind(Kind):
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
         ex = exercise
         schema.no_unknown(params, FIELDS, exercise=ex)
-        texture = texture_rows(schema.require(params, "texture", exercise=ex), ex, MAX_SIZE)
+        texture = texture_rows(schema.require(params, "texture", exercise=ex), ex, MAX_SIZE,
+                               float_limit=MAX_FLOAT_VALUE)  # fmt: skip
         coords = {
             name: schema.number(
                 schema.require(params, name, exercise=ex), exercise=ex, field=name,
@@ -310,30 +339,36 @@ class BilinearKind(Kind):
             "wrap": str(mode),
         }
         if "border" in params or mode is Wrap.CLAMP_TO_BORDER:
-            out["border"] = schema.integer(
+            out["border"] = schema.to_json_number(schema.number(
                 params.get("border", 0), exercise=ex, field="border",
-                minimum=VALUE_MIN, maximum=VALUE_MAX,
-            )  # fmt: skip
+                minimum=-MAX_FLOAT_VALUE, maximum=MAX_FLOAT_VALUE,
+            ))  # fmt: skip
         if "tolerance" in params:
             out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=ex)
         return out
 
     # -- key and mistakes ---------------------------------------------------------------
-    def _expected(self, params: Mapping[str, Any], values: Sequence[Number]) -> FilterExpected:
-        return FilterExpected(
+    def _expected(self, params: Mapping[str, Any], values: Sequence[Number]) -> Expected:
+        return Expected(
             values=tuple(values),
             labels=LABELS,
             tolerance=schema.tolerance_of(params, DEFAULT_TOLERANCE),
             rows=ROWS,
             parts=PARTS,
-            indices=4,
+            formats=INDEX_FORMATS,
         )
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         p = _P(params)
         exp = self._expected(params, _key(p))
-        wrong = [Misconception(c, v) for c, v in _raw_mistakes(p)]
-        return exp, tuple(keep_distinct(exp, wrong))
+        wrong = keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(p)])
+        return exp, tuple(add_distinct(exp, wrong, _finer_mistakes(p)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
+        exp = self.expected(params)
+        return keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -347,22 +382,12 @@ class BilinearKind(Kind):
             out[6] = _blend(p, [int(v) for v in given[:4]], given[4], given[5])
         return out
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         """The answer grammar, with the words ``Rand``/``border`` (``b``, ``r``) read as the
         border colour's index −1."""
-        exp = exp or self.expected(params)
-        if not isinstance(text, str):
-            raise TypeError("an answer must be a str")
-        replaced = _BORDER_RE.sub("(-1)", text) if len(text) <= 10_000 else text
-        ans = parse_answer(replaced, expected_count=len(exp.values), lang=lang)
-        return Answer(values=ans.values, rows=ans.rows, text=text)
+        return parse_with_words(text, exp, lang, _BORDER_RE, "(-1)")
 
     # -- steps ----------------------------------------------------------------------------
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
@@ -382,16 +407,16 @@ class BilinearKind(Kind):
         st_uv = TutorStep(
             name="uv", title_de="u = s·W − ½ und v = t·H − ½",
             title_en="u = s·W − ½ and v = t·H − ½", expected=exp_uv, key=u_key,
-            mistakes=_step_mistakes(exp_uv, u_key, raw_uv),
+            mistakes=step_mistakes(exp_uv, u_key, raw_uv),
         )  # fmt: skip
         # ij
         ia = _axis(uv[0], p.w, p.mode)
         ja = _axis(uv[1], p.h, p.mode)
         ij_exp = tuple(Fraction(v) for v in (ia[0], ia[1], ja[0], ja[1]))
         ij_key = key[:4]
-        exp_ij = FilterExpected(
+        exp_ij = Expected(
             values=ij_exp, labels=LABELS[:4], tolerance=INDEX_TOLERANCE, rows=(2, 2),
-            integer=True, indices=4,
+            integer=True, formats=INDEX_FORMATS,
         )  # fmt: skip
         raw_ij: list[tuple[str, Sequence[Number]]] = []
         if p.mode is Wrap.CLAMP_TO_BORDER:
@@ -410,7 +435,7 @@ class BilinearKind(Kind):
             name="ij", title_de="Die vier Texel: i0, i1 (Spalten) und j0, j1 (Zeilen) nach dem "
             "Wrap-Modus", title_en="The four texels: i0, i1 (columns) and j0, j1 (rows) after "
             "the wrap mode", expected=exp_ij, key=ij_key,
-            mistakes=_step_mistakes(exp_ij, ij_key, raw_ij), after=("uv",),
+            mistakes=step_mistakes(exp_ij, ij_key, raw_ij), after=("uv",),
         )  # fmt: skip
         # ab
         ab_exp = (ia[2], ja[2])
@@ -424,7 +449,7 @@ class BilinearKind(Kind):
         ]  # fmt: skip
         st_ab = TutorStep(
             name="ab", title_de="Die Gewichte α und β", title_en="The weights α and β",
-            expected=exp_ab, key=ab_key, mistakes=_step_mistakes(exp_ab, ab_key, raw_ab),
+            expected=exp_ab, key=ab_key, mistakes=step_mistakes(exp_ab, ab_key, raw_ab),
             after=("uv",),
         )  # fmt: skip
         # tau
@@ -442,7 +467,7 @@ class BilinearKind(Kind):
         st_tau = TutorStep(
             name="tau", title_de="Der Wert τ: die vier Texel gewichtet gemischt",
             title_en="The value τ: the four texels blended by their weights",
-            expected=exp_tau, key=tau_key, mistakes=_step_mistakes(exp_tau, tau_key, raw_tau),
+            expected=exp_tau, key=tau_key, mistakes=step_mistakes(exp_tau, tau_key, raw_tau),
             after=("ij", "ab"),
         )  # fmt: skip
         # answer
@@ -452,7 +477,7 @@ class BilinearKind(Kind):
         raw_all = [(m.code, m.values) for m in self.misconceptions(params)]
         st_all = TutorStep(
             name="answer", title_de="Die ganze Antwort", title_en="The whole answer",
-            expected=exp_all, key=key, mistakes=_step_mistakes(exp_all, key, raw_all),
+            expected=exp_all, key=key, mistakes=step_mistakes(exp_all, key, raw_all),
             after=("ij", "ab", "tau"),
         )  # fmt: skip
         return (st_uv, st_ij, st_ab, st_tau, st_all)
@@ -469,16 +494,30 @@ class BilinearKind(Kind):
                 de=f" Die Randfarbe (GL_TEXTURE_BORDER_COLOR) ist {num(p.border, lang)}.",
                 en=f" The border colour (GL_TEXTURE_BORDER_COLOR) is {num(p.border, lang)}.",
             )
+        if p.mode is Wrap.MIRRORED_REPEAT:
+            # the index form is asked (OpenGL 4.6 §8.14.2): said, since mirroring s itself
+            # first gives other texels where ⌊s⌋ is odd
+            border = tr(
+                lang,
+                de=" Der Wrap-Modus wirkt wie in OpenGL auf die Texelindizes: erst u = s·W − ½, "
+                "i0 = ⌊u⌋, i1 = i0 + 1, dann werden i0 und i1 gespiegelt (nicht s vor dem "
+                "Filtern); ebenso in t.",
+                en=" As in OpenGL the wrap mode acts on the texel indices: first u = s·W − ½, "
+                "i0 = ⌊u⌋, i1 = i0 + 1, then i0 and i1 are mirrored (not s before filtering); "
+                "likewise in t.",
+            )
         text = tr(
             lang,
-            de=f"Eine Textur mit {p.w} × {p.h} Texeln (Grauwerte, Tabelle) wird mit GL_LINEAR "
+            de=f"Eine Textur mit {p.w} × {p.h} Texeln ({_values_word(p, 'de')}, Tabelle) wird mit "
+            "GL_LINEAR "
             f"(Vergrößerung, nur Stufe 0) an der Stelle (s; t) = ({num(p.s, lang)}; "
             f"{num(p.t, lang)}) gelesen, Wrap-Modus {mode} in s und t.{border} τ[i, j] ist das "
             "Texel in Spalte i (aus s) und Zeile j (aus t; Zeile 0 liegt bei t = 0). Geben Sie "
             "die vier beteiligten Texel an, also die Spalten i0, i1 und die Zeilen j0, j1 nach "
             "Anwendung des Wrap-Modus, die Gewichte α (von i1) und β (von j1) und den gefilterten "
             "Wert τ.",
-            en=f"A texture of {p.w} × {p.h} texels (grey values, table) is read with GL_LINEAR "
+            en=f"A texture of {p.w} × {p.h} texels ({_values_word(p, 'en')}, table) is read with "
+            "GL_LINEAR "
             f"(magnification, level 0 only) at (s, t) = ({num(p.s, lang)}, {num(p.t, lang)}), "
             f"wrap mode {mode} in s and t.{border} τ[i, j] is the texel in column i (from s) "
             "and row j (from t; row 0 lies at t = 0). Give the four texels involved, i.e. the "
@@ -563,10 +602,10 @@ class BilinearKind(Kind):
             lang,
             de="OpenGL 4.6 §8.14.2: der Wrap-Modus wirkt auf die Texelindizes (Indexraum-Form); "
             "bei GL_CLAMP_TO_BORDER liefert ein Index außerhalb die Randfarbe. Mesa rechnet "
-            "das auf Float-Texturen bitgenau so (docs/conventions.md §7).",
+            "dasselbe in float32.",
             en="OpenGL 4.6 §8.14.2: the wrap mode acts on the texel indices (index-space "
             "form); under GL_CLAMP_TO_BORDER an index outside gives the border colour. Mesa "
-            "computes exactly this on float textures (docs/conventions.md §7).",
+            "computes the same in float32.",
         )
         if p.mode is MIRRORED and (math.floor(p.s) % 2 or math.floor(p.t) % 2):
             conv += " " + tr(
@@ -584,12 +623,51 @@ class BilinearKind(Kind):
             [" ".join(exact_vals[0:2]), " ".join(exact_vals[2:4]), " ".join(exact_vals[4:6]),
              exact_vals[6]]
         )  # fmt: skip
+        shown = _gpu_step(p, Fraction(value), lang)
+        if shown is not None:
+            steps.append(shown)
         return Solution(
             steps=tuple(steps),
             answer_exact=exact_text,
             answer_decimal=exp.text_for(exp.values, lang),
             conventions=(conv,),
         )
+
+
+def _gpu_models(p: _P) -> tuple[Any, float | None, bool]:
+    """What Mesa llvmpipe shows (cgtutor.math.gpu): the R32F value, the R8 value (for an
+    8-bit texture, else None) and whether R8 takes the fixed-point path."""
+    from cgtutor.math import gpu
+
+    grid = [[float(v) for v in row] for row in p.grid]
+    s, t, b = float(p.s), float(p.t), float(p.border)
+    r32f = gpu.linear_float32(grid, s, t, p.mode, p.mode, b)
+    if not is_8bit(p.grid, p.border):
+        return r32f, None, False
+    r8 = gpu.linear_unorm8(grid, s, t, p.mode, p.mode, int(p.border))
+    return r32f, r8, gpu.fixed_point_path(p.mode, p.mode)
+
+
+def _gpu_step(p: _P, key: Fraction, lang: str) -> Step | None:
+    r32f, r8, fixed = _gpu_models(p)
+    return gpu_step(key, r32f, r8, fixed, lang)
+
+
+#: The key against the driver on an R8 texture: llvmpipe's 8-bit fixed point (weights in
+#: 1/256, the result rounded to 8 bits) is up to 1.5 units off (tests/test_gl_filtering.py).
+GL_U8_TOLERANCE = 2.5
+
+
+def _model_note(same: int, total: int, lang: str) -> str:
+    from cgtutor.math.gpu import MODEL_DRIVER
+
+    return tr(
+        lang,
+        de=f"Modell: cgtutor.math.gpu, Mesa llvmpipe nachgebildet ({MODEL_DRIVER}); es gleicht "
+        f"diesem Treiber in {same} von {total} Zeilen Bit für Bit.",
+        en=f"Model: cgtutor.math.gpu, after Mesa llvmpipe ({MODEL_DRIVER}); it equals this "
+        f"driver bit for bit in {same} of {total} rows.",
+    )
 
 
 def _wrap_note(mode: Wrap, lang: str) -> str:
@@ -678,6 +756,35 @@ KIND = BilinearKind(
             "The weights sit on the wrong texels: α belongs to i1 (the texel u approaches as α "
             "grows), 1 − α to i0; likewise β to j1.",
         ),
+        "rows-from-top": (
+            "Die Zeilen der Textur wurden von oben gezählt: In der Tabelle steht Zeile j = 0 "
+            "unten (bei t = 0), die oberste Zeile ist j = H − 1.",
+            "The texture's rows were counted from the top: in the table row j = 0 is at the "
+            "bottom (at t = 0), the top row is j = H − 1.",
+        ),
+        "plain-average": (
+            "Die vier Texel wurden zu gleichen Teilen gemittelt. GL_LINEAR gewichtet sie mit "
+            "(1 − α)(1 − β), α(1 − β), (1 − α)β und αβ.",
+            "The four texels were averaged in equal parts. GL_LINEAR weights them by "
+            "(1 − α)(1 − β), α(1 − β), (1 − α)β and αβ.",
+        ),
+        "clamp-for-repeat": (
+            "Die Indizes wurden am Rand festgehalten (GL_CLAMP_TO_EDGE); bei GL_REPEAT wird "
+            "modulo der Größe weitergezählt: Der Nachbar des letzten Texels ist Texel 0.",
+            "The indices were held at the edge (GL_CLAMP_TO_EDGE); under GL_REPEAT they count "
+            "on modulo the size: the neighbour of the last texel is texel 0.",
+        ),
+        "border-as-zero": (
+            "Für die Randfarbe wurde 0 genommen; GL_CLAMP_TO_BORDER liest die angegebene "
+            "Randfarbe.",
+            "The border colour was taken as 0; GL_CLAMP_TO_BORDER reads the given border colour.",
+        ),
+        "negative-truncated": (
+            "⌊u⌋ einer negativen Zahl wurde zur Null hin abgeschnitten: ⌊−0,3⌋ = −1, nicht 0; "
+            "α = u − ⌊u⌋ liegt immer in [0, 1).",
+            "⌊u⌋ of a negative number was cut toward zero: ⌊−0.3⌋ = −1, not 0; α = u − ⌊u⌋ "
+            "always lies in [0, 1).",
+        ),
     },
 )
 
@@ -706,8 +813,20 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
                                 "GL_NEAREST", **kw))[0]
     )  # fmt: skip
     key = float(exp.values[6])
-    out.rows.append(("τ (GL_LINEAR)", f"{key:.4f}", f"{got:.4f}",
+    r32f, r8, fixed = _gpu_models(p)
+    out.models[len(out.rows)] = float32_text(r32f, "en")
+    out.rows.append(("τ (GL_LINEAR, R32F)", f"{key:.4f}", float32_text(got, "en"),
                      abs(got - key) <= GL_VALUE_TOLERANCE))  # fmt: skip
+    same = [bool(np.float32(got) == r32f)]
+    if r8 is not None:
+        from cgtutor.gl.filtering import sample_mipmapped
+
+        g8 = float(sample_mipmapped([tex], [float(p.s)], [float(p.t)], 0.0, str(p.mode),
+                                    "GL_LINEAR", border=b, dtype="u1")[0])  # fmt: skip
+        out.models[len(out.rows)] = str(int(r8)) if fixed else f"{r8:.4f}"
+        out.rows.append(("τ (GL_LINEAR, R8)", f"{key:.4f}", f"{g8:.4f}",
+                         abs(g8 - key) <= GL_U8_TOLERANCE))  # fmt: skip
+        same.append(abs(g8 - r8) < 1e-3)
     p_near = _P(params)
     idx = [int(v) for v in exp.values[:4]]
     near_key = float(_nearest_value(p_near, idx, Fraction(exp.values[4]), Fraction(exp.values[5])))
@@ -724,3 +843,4 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
             "'nearest-not-linear' gives.",
         )
     )
+    out.notes.append(_model_note(sum(same), len(same), lang))

@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
@@ -72,12 +73,19 @@ from cgtutor.kinds.base import (
     Step,
     TutorStep,
     Verdict,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
     tr,
 )
-from cgtutor.kinds.text import num, point_text
-from cgtutor.math.texture import BORDER, Wrap, nearest_texel_exact
+from cgtutor.kinds.text import num, point_text, register_format
+from cgtutor.math.texture import (
+    BORDER,
+    Wrap,
+    nearest_texel_exact,
+    wrap_coord_exact,
+    wrap_index_exact,
+)
 from cgtutor.records import Record, replace
 
 FIELDS = ("texture", "uv", "wrap", "border", "size", "question", "candidates", "points")
@@ -369,6 +377,81 @@ def _raw_texel_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     return out
 
 
+# -- the finer mistakes (issue 21): named beside those above, they may give another's answer --
+
+#: How a finer mistake samples: (corners' uv, wrap mode, texel index rounded, s mirrored,
+#: pixel corners instead of centres).
+_Way = tuple[tuple[Pair, Pair, Pair, Pair], Wrap, bool, bool, bool]
+
+
+def _finer_ways(st: _Setup) -> list[tuple[str, _Way]]:
+    uv, w = st.uv, st.wrap
+    out: list[tuple[str, _Way]] = [
+        ("rotated", ((uv[3], uv[0], uv[1], uv[2]), w, False, False, False)),
+        ("texel-rounded", (uv, w, True, False, False)),
+        ("u-flipped", (uv, w, False, True, False)),
+        ("pixel-corner", (uv, w, False, False, True)),
+    ]
+    if w is Wrap.CLAMP_TO_EDGE:
+        out.append(("edge-as-border", (uv, Wrap.CLAMP_TO_BORDER, False, False, False)))
+    return out
+
+
+def _rounded_index(s: Fraction, n: int, wrap: Wrap) -> int:
+    """The texel index of s·n rounded instead of floored (mirrored modes: s mirrored first)."""
+    half = Fraction(1, 2)
+    if wrap in (Wrap.MIRRORED_REPEAT, Wrap.MIRROR_CLAMP_TO_EDGE):
+        return min(max(math.floor(wrap_coord_exact(s, wrap, n) * n + half), 0), n - 1)
+    return wrap_index_exact(math.floor(s * n + half), n, wrap)
+
+
+def _way_colour(st: _Setup, way: _Way, x: Fraction, y: Fraction) -> RGB:
+    uv, wrap, rounded, mirrored, _ = way
+    s, t = _uv_at(uv, x, y)
+    H, W = len(st.texture), len(st.texture[0])
+    index = _rounded_index if rounded else _index
+    i, j = index(s, W, wrap), index(t, H, wrap)
+    if i == BORDER or j == BORDER:
+        return st.border
+    return st.texture[H - 1 - j][W - 1 - i if mirrored else i]
+
+
+def _way_picture(st: _Setup, way: _Way) -> Picture:
+    if not way[4]:
+        xs, ys = _centres(st)
+    else:  # each pixel's top-left corner
+        cols, rows = st.size
+        xs = tuple(Fraction(c, cols) for c in range(cols))
+        ys = tuple(Fraction(rows - r, rows) for r in range(rows))
+    return tuple(tuple(_way_colour(st, way, x, y) for x in xs) for y in ys)
+
+
+def _finer_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
+    """The finer mistakes' answers: a draw question's picture, a texels question's colours,
+    or in a choice question the option whose picture the mistake draws (a mistake whose
+    picture is not shown cannot be chosen)."""
+    st = _setup(params)
+    question = params.get("question", "choice")
+    out: list[Misconception] = []
+    if question == "texels":
+        pts = _points(params)
+        for code, way in _finer_ways(st):
+            vals = tuple(Fraction(_colour_index(st, _way_colour(st, way, x, y))) for x, y in pts)
+            out.append(Misconception(code, vals))
+        return out
+    if question == "draw":
+        return [Misconception(c, _flat_picture(_way_picture(st, w))) for c, w in _finer_ways(st)]
+    pics = _mistake_pictures(st)
+    right = _picture(st, _Variant(st.uv, st.wrap))
+    shown = [right if c == CORRECT else pics.get(c) for c in params["candidates"]]
+    for code, way in _finer_ways(st):
+        pic = _way_picture(st, way)
+        for k, option in enumerate(shown):
+            if option == pic and params["candidates"][k] not in (CORRECT, code):
+                out.append(Misconception(code, (Fraction(k),)))
+    return out
+
+
 # --------------------------------------------------------------------------------------------
 # answers written as colour names
 # --------------------------------------------------------------------------------------------
@@ -392,34 +475,28 @@ def _label(c: RGB, lang: str) -> str:
     return PALETTE[name][3] if lang == "de" else PALETTE[name][2]
 
 
-class ColourExpected(Expected):
-    """The key of a ``texels`` or ``draw`` question: palette indices, written as colour names
-    (a ``draw`` answer in rows, top row first, separated by `` / ``)."""
+def _colour_text(v: Number, places: int | None, lang: str) -> str:
+    """A palette index written as its colour's name."""
+    return colour_name(PALETTE_NAMES[int(v)], lang)
 
-    def spellings(self, i: int, value: Number) -> tuple[str, ...]:
-        name = PALETTE_NAMES[int(value)]
-        return tuple(
-            dict.fromkeys(
-                [PALETTE[name][1], name, *(w for w, n in COLOUR_WORDS.items() if n == name)]
-            )
-        )
 
-    def word_note(self, lang: str) -> str:
-        return tr(
-            lang,
-            de="Farbnamen oder Farbkürzel wie in der Legende",
-            en="colour names or codes as in the legend",
-        )
+def _colour_words(v: Number) -> tuple[str, ...]:
+    """Every spelling of a palette colour the kind reads (names and codes of both languages)."""
+    name = PALETTE_NAMES[int(v)]
+    return tuple(
+        dict.fromkeys([PALETTE[name][1], name, *(w for w, n in COLOUR_WORDS.items() if n == name)])
+    )
 
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        words = [colour_name(PALETTE_NAMES[int(v)], lang) for v in values]
-        if not self.rows or sum(self.rows) != len(words):
-            return " ".join(words)
-        out, k = [], 0
-        for n in self.rows:
-            out.append(" ".join(words[k : k + n]))
-            k += n
-        return " / ".join(out)
+
+def _colour_note(lang: str) -> str:
+    return tr(
+        lang,
+        de="Farbnamen oder Farbkürzel wie in der Legende",
+        en="colour names or codes as in the legend",
+    )
+
+
+register_format("colour", _colour_text, _colour_words, _colour_note)
 
 
 def legend(pic: Picture, lang: str) -> str:
@@ -457,19 +534,29 @@ def _expected(params: Mapping[str, Any]) -> Expected:
         st = _setup(params)
         cols, rows = st.size
         pic = _picture(st, _Variant(st.uv, st.wrap))
-        return ColourExpected(
-            values=_flat_picture(pic),
+        values = _flat_picture(pic)
+        return Expected(
+            values=values,
             labels=tuple(f"[{r + 1},{c + 1}]" for r in range(rows) for c in range(cols)),
             tolerance=INTEGER_TOLERANCE,
             rows=tuple(cols for _ in range(rows)),
             integer=True,
+            formats=("colour",) * len(values),
+            layout="pictures",
         )
     if params.get("question", "choice") == "texels":
         st = _setup(params)
         pts = _points(params)
         vals = _texel_values(st, _Variant(st.uv, st.wrap), pts)
         labels = tuple(f"P{k + 1}" for k in range(len(pts)))
-        return ColourExpected(values=vals, labels=labels, tolerance=INTEGER_TOLERANCE, integer=True)
+        return Expected(
+            values=vals,
+            labels=labels,
+            tolerance=INTEGER_TOLERANCE,
+            integer=True,
+            formats=("colour",) * len(vals),
+            layout="pictures",
+        )
     cands = params["candidates"]
     return Expected(
         values=(Fraction(cands.index(CORRECT)),),
@@ -478,20 +565,6 @@ def _expected(params: Mapping[str, Any]) -> Expected:
         choices=tuple(LETTERS[: len(cands)]),
         integer=True,
     )
-
-
-class TexelExpected(Expected):
-    """Texel indices (i, j) per point, the border colour written as a word."""
-
-    def spellings(self, i: int, value: Number) -> tuple[str, ...]:
-        return ("Rand", "border") if int(value) == BORDER else ()
-
-    def word_note(self, lang: str) -> str:
-        return tr(lang, de="für die Randfarbe: Rand", en="border for the border colour")
-
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        word = "Rand" if lang == "de" else "border"
-        return " ".join(word if int(v) == BORDER else str(int(v)) for v in values)
 
 
 def _texel_index(st: _Setup, var: _Variant, s: Fraction, t: Fraction) -> tuple[int, int]:
@@ -579,7 +652,7 @@ class TextureMappingKind(Kind):
                 ]
                 draw["question"] = "draw"
                 draw["size"] = [du * W, dv * H]
-                exp, wrong_draw = self.compute(draw)
+                exp, wrong_draw = self._kept(draw)
                 if len(wrong_draw) >= MAX_WRONG and distinct_misconceptions(
                     exp, wrong_draw, self.null_answers(draw)
                 ):
@@ -768,7 +841,18 @@ class TextureMappingKind(Kind):
 
     # -- keys -----------------------------------------------------------------------------
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
-        """The key and the mistakes (memoised by :meth:`Kind.solve`)."""
+        """The key and the mistakes (memoised by :meth:`Kind.solve`): those the generator
+        keeps apart, then the finer ones (:func:`_finer_misconceptions`)."""
+        exp, kept = self._kept(params)
+        return exp, tuple(add_distinct(exp, kept, _finer_misconceptions(params)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones may coincide with them."""
+        return list(self._kept(params)[1])
+
+    @staticmethod
+    def _kept(params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         exp = _expected(params)
         if params.get("question", "choice") == "texels":
             return exp, tuple(keep_distinct(exp, _raw_texel_misconceptions(params)))
@@ -794,16 +878,11 @@ class TextureMappingKind(Kind):
             return []
         return super().null_answers(params)
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         if params.get("question", "choice") not in COLOUR_QUESTIONS:
-            return super().parse(params, text, exp=exp, lang=lang)
+            return super().read_answer(params, text, exp, lang)
         border = PALETTE_NAMES.index(params.get("border", DEFAULT_BORDER))
 
         def word(tok: str) -> int | None:
@@ -864,11 +943,14 @@ class TextureMappingKind(Kind):
         )
         own_st = _own(given, "st", key_st)
         key_tx = texels(right, key_st)
-        e_tx = TexelExpected(
-            values=texels(right, own_st),
+        own_tx = texels(right, own_st)
+        e_tx = Expected(
+            values=own_tx,
             labels=tuple(f"{c}(P{n + 1})" for n in range(k) for c in ("i", "j")),
             tolerance=INTEGER_TOLERANCE,
             integer=True,
+            formats=("index",) * len(own_tx),
+            layout="rows",
         )
         mis_st: list[Misconception] = []
         mis_tx: list[Misconception] = []
@@ -1229,6 +1311,28 @@ KIND = TextureMappingKind(
         "v-flipped": (
             "t wurde von oben gezählt: t = 0 ist die unterste Zeile der Textur, t = 1 die oberste.",
             "t was counted from the top: t = 0 is the texture's bottom row, t = 1 its top row.",
+        ),
+        "texel-rounded": (
+            "Der Texelindex wurde gerundet: GL_NEAREST nimmt das Texel, in dem s·w liegt, "
+            "also ⌊s·w⌋ (abgerundet).",
+            "The texel index was rounded: GL_NEAREST takes the texel that s·w falls in, i.e. "
+            "⌊s·w⌋ (rounded down).",
+        ),
+        "u-flipped": (
+            "s wurde von rechts gezählt (das Bild ist links-rechts gespiegelt): s = 0 ist die "
+            "linke Spalte der Textur.",
+            "s was counted from the right (the picture is mirrored left to right): s = 0 is "
+            "the texture's left column.",
+        ),
+        "pixel-corner": (
+            "Abgetastet wurde an den Ecken der Pixel; ein Pixel zeigt die Farbe an seiner Mitte.",
+            "The pixels were sampled at their corners; a pixel shows the colour at its centre.",
+        ),
+        "edge-as-border": (
+            "GL_CLAMP_TO_EDGE wiederholt außerhalb von [0, 1] das Randtexel der Textur; die "
+            "Randfarbe gibt es nur bei GL_CLAMP_TO_BORDER.",
+            "GL_CLAMP_TO_EDGE repeats the texture's edge texel outside [0, 1]; the border "
+            "colour belongs to GL_CLAMP_TO_BORDER only.",
         ),
     },
 )
