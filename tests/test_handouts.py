@@ -27,7 +27,16 @@ PDFLATEX = shutil.which("pdflatex")
 #: The names of the issue: pdflatex sets each with T1 fonts and utf8 input.
 NAMES = ["Ayşe Şahin", "Łukasz Nowak", "Antonín Dvořák", "Elif Gündoğan", "Zoë Weiß"]
 #: Kinds whose statements have a picture (the figure model draws it).
-PICTURED = ["diffuse", "phong", "shading-count", "mipmap", "envmap", "texture-mapping"]
+PICTURED = [
+    "diffuse",
+    "phong",
+    "shading-count",
+    "mipmap",
+    "envmap",
+    "texture-mapping",
+    "bilinear",
+    "trilinear",
+]
 
 
 def _questions(sheet: Sheet) -> list[ET.Element]:
@@ -187,11 +196,31 @@ def test_moodle_xml_embeds_each_picture_as_a_file(kind):
     assert pictured >= 2, f"{kind}: no picture file"  # (a sphere-map envmap has no cube)
 
 
+def test_grey_texture_is_drawn_cell_by_cell_with_the_tables_values():
+    from cgtutor.kinds.texturing._filtering import texture_figure
+
+    # τ[i, j]: row j = 0 is the bottom row; the picture, like the table, shows j = 1 on top
+    grid = [[Fraction(0), Fraction(255)], [Fraction(51), Fraction(1, 2)]]
+    d = figures.picture(texture_figure(grid, "de", "Textur"), "de")
+    assert d is not None
+    rects = [s for s in d.shapes if isinstance(s, figures.Rect)]
+    labels = [s.text for s in d.shapes if isinstance(s, figures.Label)]
+    # top row (j = 1): 51 → grey 0.2, 1/2 → 0.5/255; bottom row (j = 0): 0 black, 255 white
+    assert [r.fill for r in rects] == [
+        (0.2, 0.2, 0.2),
+        (1 / 510, 1 / 510, 1 / 510),
+        (0.0, 0.0, 0.0),
+        (1.0, 1.0, 1.0),
+    ]
+    assert rects[0].y < rects[2].y and rects[0].x < rects[1].x
+    assert {"51", "0,5", "0", "255", "1", "0"} <= set(labels)  # values, and j, i indices
+
+
 def test_markdown_links_the_pictures_it_collects():
     sheet = ps.build_sheet([ps.KindCount(k, 1) for k in PICTURED], 3, name="p", lang="en")
     pics = figures.Pictures()
     text = markdown.sheet_markdown(sheet, pictures=pics)
-    linked = re.findall(r"!\[[^\]]*\]\(figures/(figure-[0-9a-f]{12}\.svg)\)", text)
+    linked = re.findall(r"!\[(?:\\.|[^\]\\])*\]\(figures/(figure-[0-9a-f]{12}\.svg)\)", text)
     assert linked and set(linked) == set(pics.files)
     for svg in pics.files.values():
         ET.fromstring(svg.encode("utf-8"))

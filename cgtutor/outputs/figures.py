@@ -15,7 +15,10 @@ follows from the data alone:
   the smaller levels below it, each half the size;
 - ``table`` with ``data["scene"]``: the point x, its normal n, the lights and the observer in
   an oblique view;
-- ``table`` with ``data["picture"] == "cube"``: the cube map's six faces unfolded as a cross.
+- ``table`` with ``data["picture"] == "cube"``: the cube map's six faces unfolded as a cross;
+- ``table`` with ``data["picture"] == "texture"``: a grey-value texture (rows ``[j, τ…]``, top
+  row first, under a header ``[…, i…]``), each texel a grey cell labelled with its value as
+  the table writes it, column indices i above, row indices j to the left.
 
 A picture is drawn from the statement's own data and shows nothing the statement does not
 give (no answer, no marked result). Hand-written SVG: no picture library.
@@ -264,6 +267,8 @@ def picture(fig: Figure, lang: str) -> Drawing | None:
             return _scene(fig, lang)
         if fig.type == "table" and data.get("picture") == "cube":
             return _cube_cross(fig, lang)
+        if fig.type == "table" and data.get("picture") == "texture":
+            return _grey_texture(fig, lang)
     except (KeyError, TypeError, ValueError, IndexError):  # data a picture cannot be drawn from
         return None
     return None
@@ -320,6 +325,42 @@ def _colors(fig: Figure, lang: str) -> Drawing:
     height += 18 if legend else 0
     width = MARGIN + max(cols * CELL, 240 if legend else 0) + 8
     return Drawing(width, height + 4, tuple(shapes), fig.caption)
+
+
+def _grey_value(text: str) -> float:
+    """The number a table cell writes (``12,5``, ``-3``, ``1/3``; a decimal comma or point)."""
+    t = text.strip().replace("−", "-").replace(",", ".")
+    return float(Fraction(t))
+
+
+def _grey_texture(fig: Figure, lang: str) -> Drawing:
+    """A grey-value texture: the cells shaded by value (0 black … 255 white; a float texture
+    outside 0..255 by its own range), each labelled with the table's text of its value."""
+    header = [str(h) for h in fig.data["header"]]
+    rows = [[str(c) for c in r] for r in fig.data["rows"]]
+    values = [[_grey_value(c) for c in r[1:]] for r in rows]
+    flat = [v for r in values for v in r]
+    lo, hi = min(0.0, *flat), max(255.0, *flat)
+    cols = max(len(r) for r in values)
+    size = max(18.0, min(40.0, 448.0 / max(cols, 1)))
+    shapes: list[Shape] = []
+    for i, r in enumerate(rows):
+        y = MARGIN + i * size
+        shapes.append(Label(MARGIN - 6, y + size / 2 + 3, r[0], 8, "end"))
+        for j, text in enumerate(r[1:]):
+            g = (values[i][j] - lo) / (hi - lo)
+            fill = (g, g, g)
+            x = MARGIN + j * size
+            shapes.append(Rect(x, y, size, size, fill, GREY))
+            font = min(8.0, size / max(2.6, 0.62 * len(text)))
+            shapes.append(
+                Label(x + size / 2, y + size / 2 + 3, text, font, "middle", _text_colour(fill))
+            )
+    for j, h in enumerate(header[1 : cols + 1]):
+        shapes.append(Label(MARGIN + j * size + size / 2, MARGIN - 6, h, 8))
+    shapes.append(Label(MARGIN - 6, MARGIN - 6, header[0].replace(" ", ""), 7, "end"))
+    return Drawing(MARGIN + cols * size + 8, MARGIN + len(rows) * size + 8, tuple(shapes),
+                   fig.caption)  # fmt: skip
 
 
 def _pixel_grid(fig: Figure, lang: str) -> Drawing:

@@ -91,7 +91,7 @@ def figure_markdown(fig: Figure, lang: str, pictures: Pictures | None = None) ->
     if drawing is not None and pictures is not None:
         alt = md_inline(fig.caption or tr(lang, de="Abbildung", en="figure"))
         lines += [
-            f"![{alt.replace(']', chr(92) + ']')}]({PICTURE_DIR}/{pictures.add(drawing)})",
+            f"![{_bracket_escape(alt)}]({PICTURE_DIR}/{pictures.add(drawing)})",
             "",
         ]
     if fig.type == "colors" and fig.data.get("label") and fig.data.get("label") != fig.caption:
@@ -105,6 +105,12 @@ def figure_markdown(fig: Figure, lang: str, pictures: Pictures | None = None) ->
     if notes:
         lines += ["", "  \n".join(md_inline(n) for n in notes)]
     return "\n".join(lines) + "\n"
+
+
+def _bracket_escape(text: str) -> str:
+    """An image's alt text with every bracket escaped (md_inline leaves ``[2i,2j]`` as
+    written, but inside ``![…]`` a bracket would end the text or open a link)."""
+    return re.sub(r"\\.|[\[\]]", lambda m: m[0] if len(m[0]) == 2 else "\\" + m[0], text)
 
 
 def _answer_word(lang: str) -> str:

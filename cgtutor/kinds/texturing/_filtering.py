@@ -112,7 +112,8 @@ def texture_figure(grid: Sequence[Sequence[Fraction]], lang: str, caption: str) 
     w = len(grid[0])
     header = ["j \\ i", *(str(i) for i in range(w))]
     rows = [[str(j), *(num(v, lang) for v in grid[j])] for j in range(len(grid) - 1, -1, -1)]
-    return Figure("table", {"header": header, "rows": rows}, caption=caption)
+    # also drawn as grey cells labelled with the table's values (cgtutor.outputs.figures)
+    return Figure("table", {"header": header, "rows": rows, "picture": "texture"}, caption=caption)
 
 
 def given_values(given: Mapping[str, Sequence[Fraction]] | None, name: str,
