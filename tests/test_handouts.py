@@ -213,7 +213,7 @@ def test_grey_texture_is_drawn_cell_by_cell_with_the_tables_values():
         (1.0, 1.0, 1.0),
     ]
     assert rects[0].y < rects[2].y and rects[0].x < rects[1].x
-    assert {"51", "0,5", "0", "255", "1", "0"} <= set(labels)  # values, and j, i indices
+    assert {"51", "0,5", "0", "255", "1"} <= set(labels)  # values, and j, i indices
 
 
 def test_markdown_links_the_pictures_it_collects():
@@ -295,6 +295,21 @@ def test_markdown_handout_formulas_read_as_written():
     ex = generate("mipmap", 0, lang="de", ex_id="m")
     text = markdown.sheet_markdown(Sheet(title="t", lang="de", exercises=[ex]))
     assert "C_{d−1}[2i,2j]" in text and "C\\_{" not in text and "\\[2i" not in text
+
+
+def test_latex_formulas_are_math_not_code():
+    # written by hand: a symbol with its subscript in math, upright where it is a word
+    assert latex.tex_escape("L_spec + L_diff") == (
+        r"\ensuremath{L_{\mathrm{spec}}} + \ensuremath{L_{\mathrm{diff}}}"
+    )
+    assert latex.tex_escape("uv_ul") == r"\ensuremath{uv_{\mathrm{ul}}}"
+    assert latex.tex_escape("r_d") == r"\ensuremath{r_{d}}"
+    assert latex.tex_escape("GL_REPEAT") == r"GL\_\allowbreak{}REPEAT"  # a name stays text
+    for name in ("slides", "texturen"):
+        for solutions in (False, True):
+            text = latex.sheet_latex(shipped_sheet(name), solutions=solutions)
+            shown = re.findall(r"(?<![A-Za-z\\])(?:[A-Za-z]|uv|st)\\_\\allowbreak", text)
+            assert not shown, (name, solutions, shown[:3])
 
 
 def test_handout_files_keep_the_letters_and_an_index_maps_ids(tmp_path):

@@ -508,8 +508,10 @@ _TEX_UNICODE = {
 _TEX_MATHLIKE = re.compile(
     r"√(?P<root>\d+(?:[.,]\d+)?|[A-Za-z][A-Za-z0-9]*)"
     r"|\^(?P<exp>-?\d+(?:[.,]\d+)?|-?[A-Za-z][A-Za-z0-9]*|\{[-A-Za-z0-9.,]+\})"
-    # a one-letter symbol with a subscript (r_d, L_a, h_u, C_{d−1}[2i,2j]); never GL_REPEAT
-    r"|(?<![A-Za-z0-9_\\])(?P<base>[A-Za-z]'?)_(?P<sub>\{[-−+A-Za-z0-9 ]{1,20}\}|[A-Za-z0-9]{1,3})"
+    # a one-letter symbol (or uv, st) with a subscript (r_d, L_a, h_u, L_spec, uv_ul,
+    # C_{d−1}[2i,2j]); never GL_REPEAT
+    r"|(?<![A-Za-z0-9_\\])(?P<base>(?:[A-Za-z]|uv|st)'?)_"
+    r"(?P<sub>\{[-−+A-Za-z0-9 ]{1,20}\}|[A-Za-z0-9]{1,5})"
     r"(?P<index>\[[-−+A-Za-z0-9, ]{1,20}\])?(?![A-Za-z0-9_])"
 )
 
