@@ -497,6 +497,12 @@ _de(
     "Kopfzeile der Kennungsspalte der Liste (Vorgabe: „student“, sonst die erste).",
 )
 _de(
+    "Header of the roster's display-name column, printed on each handout (default: a column "
+    "headed 'name', else none).",
+    "Kopfzeile der Spalte mit den Anzeigenamen der Liste, auf jedes Aufgabenblatt gedruckt "
+    "(Vorgabe: eine Spalte „name“, sonst keine).",
+)
+_de(
     "Folder for NAME.key.json and the worked solutions NAME.LANG.md.",
     "Ordner für NAME.key.json und die Lösungswege NAME.LANG.md.",
 )
