@@ -267,7 +267,7 @@ def roster_names(
 
     Example
     -------
-    >>> t = "name;student\nZoë Weiß;s1\nBen;s2\n"
+    >>> t = "name;student\\nZoë Weiß;s1\\nBen;s2\\n"
     >>> roster_names(t, parse_roster(t))
     ['Zoë Weiß', 'Ben']
     """
