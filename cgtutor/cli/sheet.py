@@ -53,6 +53,12 @@ DEFAULT_SOLUTIONS_DIR = "solutions"
     help="Header of the roster's id column (default: 'student', else the first).",
 )
 @click.option(
+    "--name-column",
+    default=None,
+    help="Header of the roster's display-name column, printed on each handout (default: a "
+    "column headed 'name', else none).",
+)
+@click.option(
     "--solutions-dir",
     type=click.Path(file_okay=False),
     default=DEFAULT_SOLUTIONS_DIR,
@@ -99,6 +105,7 @@ def sheet_cmd(
     force: bool,
     roster: str | None,
     id_column: str | None,
+    name_column: str | None,
     solutions_dir: str,
     solution_langs: tuple[str, ...],
     no_student_files: bool,
@@ -163,6 +170,11 @@ def sheet_cmd(
     students = ps.read_roster(roster, id_column=id_column, notices=notes) if roster else None
     for note in notes:
         click.echo(f"Note: {note}", err=True)
+    names = (
+        ps.read_roster_names(roster, students, id_column=id_column, name_column=name_column)
+        if roster and students
+        else None
+    )
     name = safe_stem(Path(output).stem)
     # before the work: the sheet, its key and worked solutions (every file of the set, the
     # students' too, is checked again when it is written)
@@ -179,7 +191,14 @@ def sheet_cmd(
 
         secret, new_secret = plan_secret(output, secret_file)
     sheet = ps.build_sheet(
-        specs, seed, name=name, lang=lang, title=title, students=students, secret=secret
+        specs,
+        seed,
+        name=name,
+        lang=lang,
+        title=title,
+        students=students,
+        secret=secret,
+        names=names,
     )
     langs = list(dict.fromkeys(solution_langs)) or None
     paths = ps.plan_paths(
@@ -275,7 +294,7 @@ def export_cmd(
         cgtutor export exercises/week1.toml --format latex --solutions -o week1-solutions.tex
         cgtutor export exercises/w2.toml --format moodle-xml -o w2.xml
     """
-    from cgtutor.fsutil import AtomicOutput
+    from cgtutor.fsutil import AtomicOutput, atomic_write
     from cgtutor.outputs.export import write_export
     from cgtutor.sheets.sheet import load_sheet
 
@@ -288,6 +307,15 @@ def export_cmd(
         from cgtutor.sheets.secret import read_secret, with_secret
 
         sheet = with_secret(sheet, read_secret(secret_file))
+    pictures = None
+    if (
+        fmt == "markdown"
+        and output is not None
+        and (Path(output).is_file() or not Path(output).exists())  # not beside a device node
+    ):  # the pictures beside it, in figures/
+        from cgtutor.outputs.figures import Pictures
+
+        pictures = Pictures()
     if output is None:
         # to a temporary file first: standard output gets the export whole or, on an error
         # (a GiftError), nothing, as before; memory stays bounded either way
@@ -302,6 +330,13 @@ def export_cmd(
     target = Path(output)
     target.parent.mkdir(parents=True, exist_ok=True)
     with AtomicOutput(target, overwrite=force) as out:  # appears only when complete
-        write_export(sheet, fmt, out.file, lang=lang, solutions=solutions)
+        write_export(sheet, fmt, out.file, lang=lang, solutions=solutions, pictures=pictures)
+        if pictures is not None and pictures.files:
+            from cgtutor.outputs.markdown import PICTURE_DIR
+
+            folder = target.parent / PICTURE_DIR
+            for pic, svg_text in pictures.files.items():  # content-addressed: same name, same file
+                atomic_write(folder / pic, svg_text)
+            click.echo(f"wrote {len(pictures.files)} pictures in {folder}", err=True)
         out.commit()
     click.echo(f"wrote {target}", err=True)

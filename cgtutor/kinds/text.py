@@ -82,11 +82,67 @@ COMPONENT_FORMATS: dict[str, ComponentWriter] = {
 LAYOUTS = ("list", "rows", "pictures")
 
 
-def register_format(name: str, writer: ComponentWriter) -> None:
-    """Add a component format (a kind's words); a name is given once."""
+#: The words a student may write for a component's value (the ones keys write first: German,
+#: English), or ``()`` where the value is written as a number: value → words.
+ComponentWords = Callable[[Fraction | float | int], tuple[str, ...]]
+#: The phrase that tells a learning platform's student which words a format takes:
+#: language → phrase (e.g. "für die Randfarbe: Rand (oder b)").
+ComponentNote = Callable[[str], str]
+
+#: Every spelling of the border colour's index the filtering kinds read (case-insensitive).
+BORDER_SPELLINGS = ("Rand", "border", "b", "r")
+
+
+def _index_words(v: Fraction | float | int) -> tuple[str, ...]:
+    return BORDER_SPELLINGS if Fraction(v) == BORDER else ()
+
+
+def border_note(lang: str) -> str:
+    """The border word for a learning platform's statement."""
+    return (
+        "für die Randfarbe: Rand (oder b)"
+        if lang == "de"
+        else "border (or b) for the border colour"
+    )
+
+
+#: The words of the formats that have some (:func:`register_format`).
+COMPONENT_WORDS: dict[str, ComponentWords] = {"index": _index_words}
+#: The phrases saying those words (:data:`COMPONENT_WORDS`).
+COMPONENT_NOTES: dict[str, ComponentNote] = {"index": border_note}
+
+
+def register_format(
+    name: str,
+    writer: ComponentWriter,
+    words: ComponentWords | None = None,
+    note: ComponentNote | None = None,
+) -> None:
+    """Add a component format (a kind's words); a name is given once. ``words`` gives every
+    spelling of a value the kind reads (a learning platform's short-answer field accepts
+    exactly these, ignoring case: :mod:`cgtutor.outputs.lms`), ``note`` the phrase that says
+    them in a statement."""
     if COMPONENT_FORMATS.get(name, writer) is not writer:
         raise ValueError(f"the component format {name!r} exists already")
     COMPONENT_FORMATS[name] = writer
+    if words is not None:
+        COMPONENT_WORDS[name] = words
+    if note is not None:
+        COMPONENT_NOTES[name] = note
+
+
+def component_words(fmt: str, value: Fraction | float | int) -> tuple[str, ...]:
+    """The words of ``value`` in format ``fmt`` (:data:`COMPONENT_WORDS`; ``()``: a number)."""
+    words = COMPONENT_WORDS.get(fmt)
+    return () if words is None else words(value)
+
+
+def format_notes(formats: Sequence[str] | None, lang: str) -> str:
+    """The phrases of the word formats among ``formats``, each once, joined by ``; ``."""
+    notes = dict.fromkeys(
+        COMPONENT_NOTES[f](lang) for f in dict.fromkeys(formats or ()) if f in COMPONENT_NOTES
+    )
+    return "; ".join(n for n in notes if n)
 
 
 def _in_rows(words: Sequence[str], rows: Sequence[int]) -> list[str]:

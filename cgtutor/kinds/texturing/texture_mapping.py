@@ -480,7 +480,23 @@ def _colour_text(v: Number, places: int | None, lang: str) -> str:
     return colour_name(PALETTE_NAMES[int(v)], lang)
 
 
-register_format("colour", _colour_text)
+def _colour_words(v: Number) -> tuple[str, ...]:
+    """Every spelling of a palette colour the kind reads (names and codes of both languages)."""
+    name = PALETTE_NAMES[int(v)]
+    return tuple(
+        dict.fromkeys([PALETTE[name][1], name, *(w for w, n in COLOUR_WORDS.items() if n == name)])
+    )
+
+
+def _colour_note(lang: str) -> str:
+    return tr(
+        lang,
+        de="Farbnamen oder Farbkürzel wie in der Legende",
+        en="colour names or codes as in the legend",
+    )
+
+
+register_format("colour", _colour_text, _colour_words, _colour_note)
 
 
 def legend(pic: Picture, lang: str) -> str:
