@@ -178,7 +178,7 @@ def test_statements_and_solutions_in_both_languages():
         sol = KIND.explain(BASE, lang)
         assert KIND.check(BASE, sol.answer_decimal, lang).correct
         assert any("⊙" in s.formula for s in sol.steps)
-    assert "Light Map" in KIND.statement(BASE, "de").text
+    assert "Light-Map" in KIND.statement(BASE, "de").text
     assert "0,654" in KIND.explain(BASE, "de").answer_exact
 
 

@@ -175,7 +175,7 @@ def test_validation_names_the_field():
 
 def test_statement_and_solution(diffuse):
     de, en = K.statement(diffuse, "de"), K.statement(diffuse, "en")
-    assert "Phong Shading" in de.text and "diffusen" in de.text and "(0,5; 0,5)" in de.text
+    assert "Phong-Shading" in de.text and "diffusen" in de.text and "(0,5; 0,5)" in de.text
     assert "Phong shading" in en.text and "diffuse term" in en.text
     sol = K.explain(diffuse, "en")
     assert sol.steps[1].exact == "(0.075, 0.075, 0.95)"  # = (3/40, 3/40, 19/20)

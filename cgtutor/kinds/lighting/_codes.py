@@ -105,47 +105,47 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     OBSERVER_IN_DIFFUSE: (
         "Für den diffusen Anteil wurde die Richtung zum Beobachter statt der Richtung zum "
-        "Licht verwendet. Diffuse Reflexion hängt nur von N·L ab, nicht vom Beobachter.",
+        "Lichtquelle verwendet. Diffuse Reflexion hängt nur von N·L ab, nicht vom Beobachter.",
         "The direction to the observer was used for the diffuse term instead of the direction "
         "to the light. Diffuse reflection depends only on N·L, not on the observer.",
     ),
     COLOR_NOT_COMPONENTWISE: (
-        "Reflexionskoeffizient und Lichtfarbe wurden wie Vektoren skalar multipliziert. "
-        "Farben werden komponentenweise multipliziert (⊙): jeder Kanal R, G, B für sich.",
+        "Reflexionsgrad und Lichtfarbe wurden wie Vektoren skalar multipliziert. "
+        "Farben werden komponentenweise multipliziert (⊙): Jeder Kanal R, G, B für sich.",
         "Reflectance and light colour were combined by a dot product. Colours are multiplied "
         "component-wise (⊙): each channel R, G, B on its own.",
     ),
     VECTOR_REVERSED: (
-        "Der Lichtvektor zeigt in die falsche Richtung: L zeigt vom Punkt x zum Licht, "
-        "also L = l − x (nicht x − l).",
+        "Der Lichtvektor zeigt in die falsche Richtung: L zeigt vom Punkt x zur "
+        "Lichtquelle, also L = l − x (nicht x − l).",
         "The light vector points the wrong way: L points from the point x to the light, "
         "L = l − x (not x − l).",
     ),
     NO_CLAMP: (
-        "N·L ist hier negativ: das Licht liegt hinter der Fläche. Der diffuse Anteil ist dann "
+        "N·L ist hier negativ: Das Licht liegt hinter der Fläche. Der diffuse Anteil ist dann "
         "0 (max(N·L, 0)), er wird nie negativ.",
         "N·L is negative here: the light is behind the surface. The diffuse term is then 0 "
         "(max(N·L, 0)); it is never negative.",
     ),
     REFLECT_PLUS: (
-        "Der reflektierte Vektor wurde mit dem falschen Vorzeichen gebildet. Richtig ist "
+        "Die ideal reflektierte Lichtrichtung R wurde mit dem falschen Vorzeichen gebildet. Richtig ist "
         "R = 2(N·L)N − L.",
         "The reflected vector has the wrong sign. It is R = 2(N·L)N − L.",
     ),
     BLINN_FOR_PHONG: (
-        "Hier ist das Phong-Modell mit (R·E)^m gefragt, nicht Blinn-Phong mit dem Halbvektor H.",
+        "Hier ist das Phong-Modell mit (R·E)^m gefragt, nicht Blinn-Phong mit der Halbrichtung H.",
         "This asks for Phong's (R·E)^m, not Blinn-Phong's half vector H.",
     ),
     PHONG_FOR_BLINN: (
-        "Hier ist Blinn-Phong mit (N·H)^m und H = normalize(L + E) gefragt, nicht Phongs (R·E)^m.",
-        "This asks for Blinn-Phong's (N·H)^m with H = normalize(L + E), not Phong's (R·E)^m.",
+        "Hier ist Blinn-Phong mit (N·H)^m und H = (L + E)/|L + E| gefragt, nicht Phongs (R·E)^m.",
+        "This asks for Blinn-Phong's (N·H)^m with H = (L + E)/|L + E|, not Phong's (R·E)^m.",
     ),
     NO_EXPONENT: (
-        "Der Glanzexponent m wurde vergessen: der Kosinus wird mit m potenziert.",
+        "Der Glanzexponent m wurde vergessen: Der Kosinus wird mit m potenziert.",
         "The shininess exponent m was forgotten: the cosine is raised to the power m.",
     ),
     HALFWAY_NOT_NORMALIZED: (
-        "Der Halbvektor wurde nicht normiert: H = (L + E)/|L + E|.",
+        "Die Halbrichtung H wurde nicht normiert: H = (L + E)/|L + E|.",
         "The half vector was not normalised: H = (L + E)/|L + E|.",
     ),
     AMBIENT_PER_LIGHT: (
@@ -159,16 +159,16 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "The ambient term r_a ⊙ L_a is missing from the sum.",
     ),
     MISSING_SPECULAR: (
-        "Der spekulare Anteil fehlt in der Summe (auch ein reflektierter Vektor mit falschem "
-        "Vorzeichen, wie ihn GLSLs reflect(L, N) liefert, lässt ihn verschwinden: "
+        "Der spekulare Anteil fehlt in der Summe (auch eine reflektierte Richtung mit falschem "
+        "Vorzeichen, wie sie reflect(L, N) aus GLSL liefert, lässt ihn verschwinden: "
         "R = 2(N·L)N − L = reflect(−L, N)).",
         "The specular term is missing from the sum (a reflected vector of the wrong sign, as "
         "GLSL's reflect(L, N) gives, makes it vanish too: R = 2(N·L)N − L = reflect(−L, N)).",
     ),
     NO_HIGHLIGHT: (
-        "Die Antwort ist 0: kein Glanzlicht. Gefragt ist r_s ⊙ L_s · max(cos, 0)^m mit dem "
-        "spekularen Kosinus der Szene. Ein reflektierter Vektor mit falschem Vorzeichen "
-        "(GLSLs reflect(L, N) statt reflect(−L, N)) gibt genau diese 0.",
+        "Die Antwort ist 0: kein Glanzlicht. Gefragt ist r_s ⊙ L_s · max(cos γ, 0)^m mit dem "
+        "Kosinus des Glanzwinkels der Szene. Eine reflektierte Richtung mit falschem "
+        "Vorzeichen (reflect(L, N) aus GLSL statt reflect(−L, N)) gibt genau diese 0.",
         "The answer is 0: no highlight. The question asks r_s ⊙ L_s · max(cos, 0)^m with the "
         "scene's specular cosine. A reflected vector of the wrong sign (GLSL's reflect(L, N) "
         "instead of reflect(−L, N)) gives exactly this 0.",
@@ -179,20 +179,20 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "Only the first light was used. The diffuse and specular terms are summed over all lights.",
     ),
     LIGHT_COLOR_IGNORED: (
-        "Die Farbe der Lichtquelle fehlt: der Reflexionskoeffizient wird komponentenweise mit "
-        "der Lichtfarbe multipliziert (r ⊙ L), ein farbiges Licht ist nicht weiß.",
+        "Die Farbe der Lichtquelle fehlt: Der Reflexionsgrad wird komponentenweise mit "
+        "der Lichtfarbe multipliziert (r_d ⊙ L_d bzw. r_s ⊙ L_s), ein farbiges Licht ist nicht weiß.",
         "The light's colour is missing: the reflectance is multiplied component-wise by the "
-        "light's colour (r ⊙ L); a coloured light is not white.",
+        "light's colour (r_d ⊙ L_d or r_s ⊙ L_s); a coloured light is not white.",
     ),
     REFLECTANCE_FORGOTTEN: (
-        "Der Reflexionskoeffizient der Fläche fehlt: das Licht wird mit r ⊙ L gewichtet, "
-        "nicht mit der Lichtfarbe allein.",
-        "The surface's reflectance is missing: the light is weighted by r ⊙ L, not by the "
+        "Der Reflexionsgrad der Fläche fehlt: Das Licht wird mit r_d ⊙ L_d bzw. r_s ⊙ L_s "
+        "gewichtet, nicht mit der Lichtfarbe allein.",
+        "The surface's reflectance is missing: the light is weighted by r_d ⊙ L_d or r_s ⊙ L_s, not by the "
         "light's colour alone.",
     ),
     POSITION_AS_DIRECTION: (
-        "Die Position der Lichtquelle wurde als Richtung verwendet. Die Richtung zum Licht "
-        "geht vom Flächenpunkt aus: L = (l − x)/|l − x|.",
+        "Die Position der Lichtquelle wurde als Richtung verwendet. Die Richtung zur "
+        "Lichtquelle geht vom Flächenpunkt aus: L = (l − x)/|l − x|.",
         "The light's position was used as the direction. The direction to the light starts "
         "at the surface point: L = (l − x)/|l − x|.",
     ),
@@ -204,12 +204,12 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     ROUNDED_EARLY: (
         "Zwischenergebnisse (die Kosinus) wurden zu früh gerundet; der Fehler wächst durch "
-        "die weiteren Schritte. Mit vollen Stellen weiterrechnen und erst am Ende runden.",
+        "die weiteren Schritte. Rechnen Sie mit allen Stellen weiter und runden Sie erst am Ende.",
         "Intermediate values (the cosines) were rounded too early; the error grows in the "
         "later steps. Keep every digit and round only at the end.",
     ),
     GLSL_REFLECT_SIGN: (
-        "Der reflektierte Vektor zeigt in die falsche Richtung: GLSLs reflect(I, N) "
+        "Die ideal reflektierte Lichtrichtung R zeigt in die Gegenrichtung: reflect(I, N) aus GLSL "
         "erwartet den einfallenden Vektor I = −L; R = 2(N·L)N − L = reflect(−L, N).",
         "The reflected vector points the wrong way: GLSL's reflect(I, N) takes the incident "
         "vector I = −L; R = 2(N·L)N − L = reflect(−L, N).",

@@ -60,13 +60,13 @@ def scene_table(sc: Scene, lang: str, *, rows: Sequence[tuple[str, str]] = ()) -
         body.append([tr(lang, de="Beobachter (Auge)", en="observer (eye)"),
                      point_text(sc.observer, lang)])  # fmt: skip
     for j, light in enumerate(sc.lights, 1):
-        body.append([tr(lang, de=f"Licht {j}: Position", en=f"light {j}: position"),
+        body.append([tr(lang, de=f"Lichtquelle {j}: Position", en=f"light {j}: position"),
                      point_text(light.position, lang)])  # fmt: skip
-        body.append([tr(lang, de=f"Licht {j}: Farbe", en=f"light {j}: colour"),
+        body.append([tr(lang, de=f"Lichtquelle {j}: Farbe", en=f"light {j}: colour"),
                      point_text(light.color, lang)])  # fmt: skip
         if light.specular_color is not None:
             body.append([
-                tr(lang, de=f"Licht {j}: spekulare Farbe L_s", en=f"light {j}: specular L_s"),
+                tr(lang, de=f"Lichtquelle {j}: spekulare Farbe L_s", en=f"light {j}: specular L_s"),
                 point_text(light.specular_color, lang),
             ])  # fmt: skip
     body.extend([a, b] for a, b in rows)
@@ -97,19 +97,22 @@ def final_decimal(exp: Expected, lang: str) -> str:
 
 def model_name(model: SpecularModel, lang: str) -> str:
     if model is SpecularModel.PHONG:
-        return tr(lang, de="Phong, (R·E)^m mit R = 2(N·L)N − L",
+        return tr(lang, de="dem Phong-Modell, also mit (R·E)^m und R = 2(N·L)N − L",
                   en="Phong, (R·E)^m with R = 2(N·L)N − L")  # fmt: skip
-    return tr(lang, de="Blinn-Phong, (N·H)^m mit H = normalize(L + E)",
-              en="Blinn-Phong, (N·H)^m with H = normalize(L + E)")  # fmt: skip
+    return tr(lang, de="dem Blinn-Phong-Modell, also mit (N·H)^m und H = (L + E)/|L + E|",
+              en="Blinn-Phong, (N·H)^m with H = (L + E)/|L + E|")  # fmt: skip
 
 
 def luminance_note(lang: str) -> str:
     return tr(
         lang,
-        de="Die Ergebnisse sind Leuchtdichten, als Farben geschrieben: sie dürfen größer als 1 "
-        "sein und werden nur für die Anzeige auf [0, 1] abgeschnitten.",
+        de="Die Ergebnisse sind Leuchtdichten (als RGB-Farben angegeben). Sie dürfen größer als "
+        "1 sein und werden nur für die Anzeige auf [0; 1] abgeschnitten. Schreibweise: ⊙ ist die "
+        "komponentenweise Multiplikation (Folien: *), max(N·L, 0) die Fallunterscheidung der "
+        "Folien „falls N·L > 0, sonst 0“.",
         en="The results are luminances written as colours: they may exceed 1 and are clamped "
-        "to [0, 1] only for display.",
+        "to [0, 1] only for display. Notation: ⊙ is component-wise multiplication (slides: *), "
+        "max(N·L, 0) the slides' case distinction 'if N·L > 0, else 0'.",
     )
 
 
@@ -118,10 +121,10 @@ def backface_note(sc: Scene, j: int, lang: str) -> str:
     if sc.backface is Backface.OPENGL:
         return tr(
             lang,
-            de=f"Licht {j} liegt hinter der Fläche (N·L ≤ 0), der spekulare Kosinus ist aber "
-            "positiv. Verwendet wird die OpenGL-Konvention (OpenGL 2.1 §2.14.1): kein "
-            "Glanzlicht, wenn N·L ≤ 0. Die Folien verlangen nur R·E > 0 (backface = "
-            '"slides") und gäben hier ein Glanzlicht.',
+            de=f"Lichtquelle {j} liegt hinter der Fläche (N·L ≤ 0), der Kosinus des Glanzwinkels "
+            "ist aber positiv. Verwendet wird die OpenGL-Konvention (OpenGL 2.1 §2.14.1): kein "
+            "Glanzlicht, wenn N·L ≤ 0. Nach der Bedingung der Folien (nur R·E > 0) gäbe es hier "
+            "ein Glanzlicht.",
             en=f"Light {j} is behind the surface (N·L ≤ 0), but the specular cosine is "
             "positive. The OpenGL convention is used (OpenGL 2.1 §2.14.1): no highlight when "
             'N·L ≤ 0. The slides ask only R·E > 0 (backface = "slides") and would give a '
@@ -129,8 +132,8 @@ def backface_note(sc: Scene, j: int, lang: str) -> str:
         )
     return tr(
         lang,
-        de=f"Licht {j} liegt hinter der Fläche (N·L ≤ 0), der spekulare Kosinus ist aber "
-        "positiv. Verwendet wird die Konvention der Folien (nur R·E > 0 bzw. N·H > 0): es gibt "
+        de=f"Lichtquelle {j} liegt hinter der Fläche (N·L ≤ 0), der Kosinus des Glanzwinkels ist "
+        "aber positiv. Verwendet wird die Konvention der Folien (nur R·E > 0 bzw. N·H > 0): Es gibt "
         "ein Glanzlicht. OpenGL (2.1 §2.14.1) setzt es bei N·L ≤ 0 auf 0.",
         en=f"Light {j} is behind the surface (N·L ≤ 0), but the specular cosine is positive. "
         "The slides' convention is used (only R·E > 0 resp. N·H > 0): there is a highlight. "
@@ -143,13 +146,13 @@ def convention_sentence(sc: Scene, lang: str) -> str:
     if sc.backface is Backface.OPENGL:
         return tr(
             lang,
-            de="Konvention (OpenGL): liegt das Licht hinter der Fläche (N·L ≤ 0), gibt es kein "
+            de="Konvention (OpenGL): Liegt das Licht hinter der Fläche (N·L ≤ 0), gibt es kein "
             "Glanzlicht.",
             en="Convention (OpenGL): a light behind the surface (N·L ≤ 0) gives no highlight.",
         )
     return tr(
         lang,
-        de="Konvention (Folien): es zählt nur die Bedingung des spekularen Kosinus (> 0), auch "
+        de="Konvention (Folien): Es zählt nur die Bedingung an den Kosinus des Glanzwinkels (> 0), auch "
         "wenn das Licht hinter der Fläche liegt.",
         en="Convention (slides): only the specular cosine condition (> 0) counts, even when "
         "the light is behind the surface.",
@@ -344,7 +347,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
     tag = f"_{j}" if len(sc.lights) > 1 else ""
     steps = [
         Step(
-            title=tr(lang, de=f"Richtung zum Licht {j}", en=f"Direction to light {j}"),
+            title=tr(lang, de=f"Richtung zur Lichtquelle {j}", en=f"Direction to light {j}"),
             formula=f"L{tag} = (l{tag} − x)/|l{tag} − x|",
             formula_tex=rf"L{tag} = \frac{{l{tag} - x}}{{\lVert l{tag} - x \rVert}}",
             substitution=f"({point_text(light.position, lang)} − {point_text(sc.point, lang)})"
@@ -357,10 +360,10 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
         )
     ]
     facing_txt = (
-        tr(lang, de="N·L > 0: das Licht beleuchtet die Vorderseite.",
+        tr(lang, de="N·L > 0: Das Licht beleuchtet die Vorderseite.",
            en="N·L > 0: the light shines on the front side.")
         if lt.n_dot_l > 0
-        else tr(lang, de="N·L ≤ 0: das Licht liegt hinter der Fläche, der diffuse Anteil ist 0.",
+        else tr(lang, de="N·L ≤ 0: Das Licht liegt hinter der Fläche, der diffuse Anteil ist 0.",
                 en="N·L ≤ 0: the light is behind the surface; the diffuse term is 0.")
     )  # fmt: skip
     steps.append(
@@ -380,7 +383,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
     if sc.model is SpecularModel.PHONG and lt.R is not None:
         steps.append(
             Step(
-                title=tr(lang, de="Reflektierter Vektor R", en="Reflected vector R"),
+                title=tr(lang, de="Ideal reflektierte Lichtrichtung R", en="Reflected vector R"),
                 formula=f"R{tag} = 2(N·L{tag})N − L{tag}",
                 formula_tex=rf"R{tag} = 2(N \cdot L{tag})\,N - L{tag}",
                 substitution=f"2·{paren(sym_text(lt.n_dot_l))}·{sym_vec_text(ex.N, lang)} − "
@@ -398,12 +401,12 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
         if lt.H is None:
             steps.append(
                 Step(
-                    title=tr(lang, de="Halbvektor H", en="Half vector H"),
+                    title=tr(lang, de="Halbrichtung H", en="Half vector H"),
                     formula=f"H{tag} = (L{tag} + E)/|L{tag} + E|",
                     exact=tr(lang, de="undefiniert (L + E = 0)", en="undefined (L + E = 0)"),
                     note=tr(
                         lang,
-                        de="L und E zeigen genau entgegengesetzt: kein Glanzlicht.",
+                        de="L und E zeigen in genau entgegengesetzte Richtungen: kein Glanzlicht.",
                         en="L and E point exactly opposite: no highlight.",
                     ),
                 )  # fmt: skip
@@ -412,7 +415,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
         else:
             steps.append(
                 Step(
-                    title=tr(lang, de="Halbvektor H", en="Half vector H"),
+                    title=tr(lang, de="Halbrichtung H", en="Half vector H"),
                     formula=f"H{tag} = (L{tag} + E)/|L{tag} + E|",
                     formula_tex=rf"H{tag} = \frac{{L{tag} + E}}{{\lVert L{tag} + E \rVert}}",
                     substitution=f"({sym_vec_text(lt.L, lang)} + {sym_vec_text(ex.E, lang)})/|…|",
@@ -425,7 +428,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
         cos_name, cos_tex = f"N·H{tag}", rf"N \cdot H{tag}"
     steps.append(
         Step(
-            title=tr(lang, de=f"Spekularer Kosinus {cos_name}", en=f"Specular cosine {cos_name}"),
+            title=tr(lang, de=f"Kosinus des Glanzwinkels {cos_name}", en=f"Specular cosine {cos_name}"),
             formula=cos_name,
             formula_tex=cos_tex,
             substitution=sub,
@@ -464,8 +467,8 @@ def observer_steps(sc: Scene, ex: ExactScene, lang: str) -> list[Step]:
     return [
         Step(
             title=tr(lang, de="Richtung zum Beobachter", en="Direction to the observer"),
-            formula="E = (eye − x)/|eye − x|",
-            formula_tex=r"E = \frac{eye - x}{\lVert eye - x \rVert}",
+            formula="E = (e − x)/|e − x|",
+            formula_tex=r"E = \frac{e - x}{\lVert e - x \rVert}",
             substitution=f"({point_text(sc.observer, lang)} − {point_text(sc.point, lang)})"
             f"/|{sym_vec_text(ex.e, lang)}| = "
             f"{sym_vec_text(ex.e, lang)}/{paren(sym_text(ex.e_len))}",
@@ -488,7 +491,7 @@ def normal_step(sc: Scene, ex: ExactScene, lang: str) -> Step:
         decimal=sym_dec_vec(ex.N, lang),
         note=""
         if ex.n_len == 1
-        else tr(lang, de="n hat nicht Länge 1: erst normieren.",
+        else tr(lang, de="n hat nicht die Länge 1: Normieren Sie zuerst n.",
                 en="n does not have length 1: normalise it first."),
     )  # fmt: skip
 

@@ -535,14 +535,14 @@ def _light_steps(
     d = f"_{j}" if many else ""
     tagc = f",{j}" if many else ""
     sp_j = f" {j}" if many else ""
-    of_de = f" von Licht {j}" if many else ""
+    of_de = f" von Lichtquelle {j}" if many else ""
     of_en = f" of light {j}" if many else ""
     light = sc.lights[i]
     pos = xv(light.position)
     Ln, NLn = f"L{t}", f"NL{t}"
     ch.add(
         Ln,
-        f"Richtung zum Licht{sp_j}: L{d} = (l{d} − x)/|l{d} − x|",
+        f"Richtung zur Lichtquelle{sp_j}: L{d} = (l{d} − x)/|l{d} − x|",
         f"Direction to the light{sp_j}: L{d} = (l{d} − x)/|l{d} − x|",
         _xyz(f"L{d}"),
         lambda v: xv_unit(xv_sub(pos, x)),
@@ -605,7 +605,7 @@ def _light_steps(
         Rn, Cn = f"R{t}", f"RE{t}"
         ch.add(
             Rn,
-            f"Reflektierter Vektor R{d} = 2(N·L{d})N − L{d}",
+            f"Ideal reflektierte Lichtrichtung R{d} = 2(N·L{d})N − L{d}",
             f"Reflected vector R{d} = 2(N·L{d})N − L{d}",
             _xyz(f"R{d}"),
             lambda v: _reflected(v["N"], v[Ln], v[NLn][0]),
@@ -619,7 +619,7 @@ def _light_steps(
             ],  # fmt: skip
         )
         ch.add(
-            Cn, f"Spekularer Kosinus R{d}·E", f"Specular cosine R{d}·E", (f"R{d}·E",),
+            Cn, f"Kosinus des Glanzwinkels R{d}·E", f"Specular cosine R{d}·E", (f"R{d}·E",),
             lambda v: (xv_dot(v[Rn], v["E"]),),
             after=(Rn, "E"),
             mistakes=lambda v: [
@@ -630,7 +630,7 @@ def _light_steps(
         Hn, Cn = f"H{t}", f"NH{t}"
         ch.add(
             Hn,
-            f"Halbvektor H{d} = (L{d} + E)/|L{d} + E|",
+            f"Halbrichtung H{d} = (L{d} + E)/|L{d} + E|",
             f"Half vector H{d} = (L{d} + E)/|L{d} + E|",
             _xyz(f"H{d}"),
             lambda v: xv_unit(xv_add(v[Ln], v["E"])),
@@ -641,7 +641,7 @@ def _light_steps(
             ],
         )
         ch.add(
-            Cn, f"Spekularer Kosinus N·H{d}", f"Specular cosine N·H{d}", (f"N·H{d}",),
+            Cn, f"Kosinus N·H{d}", f"Specular cosine N·H{d}", (f"N·H{d}",),
             lambda v: (xv_dot(v["N"], v[Hn]),),
             after=("N", Hn),
             mistakes=lambda v: [

@@ -241,7 +241,7 @@ class DiffuseKind(Kind):
         j = sc.light
         many = len(sc.lights) > 1
         rd = lc.point_text(sc.r_d, lang)
-        light_de = f"der Lichtquelle {j}" if many else "der Lichtquelle"
+        light_de = f"Lichtquelle {j}" if many else "der Lichtquelle"
         light_en = f"light source {j}" if many else "the light source"
         if j == 0:
             light_de = "allen Lichtquellen zusammen (summiert)"
@@ -260,10 +260,10 @@ class DiffuseKind(Kind):
             de=f"Ein Flächenpunkt x = {lc.point_text(sc.point, lang)} mit der Normalen "
             f"n = {lc.point_text(sc.normal, lang)} wird von "
             f"{'Punktlichtquellen' if many else 'einer Punktlichtquelle'} beleuchtet "
-            f"(Positionen und Farben siehe Tabelle).{obs_de} Der diffuse "
-            f"Reflexionskoeffizient ist r_d = {rd}.\n"
-            f"Welche diffuse Farbe wird von {light_de} zum Beobachter reflektiert? "
-            "(Nur der diffuse Anteil des Phong-Modells.)",
+            f"({'Positionen und Farben' if many else 'Position und Farbe'} siehe Tabelle).{obs_de} "
+            f"Der diffuse Reflexionsgrad ist r_d = {rd}.\n"
+            f"Berechnen Sie die Leuchtdichte (als Farbe), die von {light_de} diffus zum "
+            "Beobachter reflektiert wird. (Nur der diffuse Anteil des Phong-Modells.)",
             en=f"A surface point x = {lc.point_text(sc.point, lang)} with normal "
             f"n = {lc.point_text(sc.normal, lang)} is lit by "
             f"{'point lights' if many else 'a point light'} (positions and colours in the "
@@ -299,7 +299,7 @@ class DiffuseKind(Kind):
             if lt.n_dot_l.is_negative:
                 behind_note = tr(
                     lang,
-                    de=f"N·L{tag} < 0: Licht {j} liegt hinter der Fläche und trägt 0 bei "
+                    de=f"N·L{tag} < 0: Lichtquelle {j} liegt hinter der Fläche und trägt 0 bei "
                     "(„sonst 0“).",
                     en=f"N·L{tag} < 0: light {j} is behind the surface and contributes 0.",
                 )
@@ -308,10 +308,13 @@ class DiffuseKind(Kind):
                     tr(lang, de="Diffuser Anteil, je Farbkanal", en="Diffuse term, per channel")
                     if len(asked) == 1
                     else tr(
-                        lang, de=f"Diffuser Anteil von Licht {j}", en=f"Diffuse term of light {j}"
+                        lang, de=f"Diffuser Anteil von Lichtquelle {j}",
+                        en=f"Diffuse term of light {j}",
                     ),
-                    f"L_diff{tag} = r_d ⊙ L_d{tag} · max(N·L{tag}, 0)",
-                    rf"L_{{diff{tag}}} = r_d \odot L_{{d{tag}}} \cdot \max(N \cdot L{tag}, 0)",
+                    f"L_diff{tag.replace('_', ',')} = r_d ⊙ L_d{tag.replace('_', ',')} · "
+                    f"max(N·L{tag}, 0)",
+                    rf"L_{{diff{tag.replace('_', ',')}}} = r_d \odot L_{{d{tag.replace('_', ',')}}} "
+                    rf"\cdot \max(N \cdot L{tag}, 0)",
                     f"{lc.point_text(sc.r_d, lang)} ⊙ {lc.point_text(light.color, lang)} · "
                     f"{lc.sym_text(clamp)}",
                     lt.diffuse,

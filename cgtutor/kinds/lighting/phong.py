@@ -91,6 +91,9 @@ STEP_CODES = (
     lc.HALFWAY_NOT_NORMALIZED,
     lc.NO_EXPONENT,
 )
+#: Numbers up to twelve are written out in German running text (dative: "von einer …").
+_DE_NUMBERS = ("null", "einer", "zwei", "drei", "vier", "fünf", "sechs", "sieben", "acht", "neun",
+               "zehn", "elf", "zwölf")  # fmt: skip
 #: Named beyond the generators' separated mistakes (issue 21): they may coincide with others.
 MORE_CODES = (
     lc.MISSING_DIFFUSE,
@@ -284,9 +287,9 @@ class PhongKind(Kind):
             cos_en = "N·H_j with H_j = (L_j + E)/|L_j + E|"
         return tr(
             lang,
-            de="Gebraucht werden der ambiente Anteil r_a ⊙ L_a (genau einmal) und für jede "
+            de="Benötigt werden der ambiente Anteil r_a ⊙ L_a (genau einmal) und für jede "
             "Lichtquelle j die Richtung L_j, der Kosinus N·L_j für den diffusen Anteil mit r_d "
-            f"und L_d,j sowie der spekulare Kosinus {cos_de}, mit m potenziert, mit r_s und "
+            f"und L_d,j sowie der Kosinus des Glanzwinkels {cos_de}, mit m potenziert, mit r_s und "
             "L_s,j; alle Anteile werden summiert.",
             en="What matters is the ambient term r_a ⊙ L_a (exactly once) and, for every light "
             "j, the direction L_j, the cosine N·L_j for the diffuse term with r_d and L_d,j, "
@@ -304,10 +307,11 @@ class PhongKind(Kind):
             lang,
             de=f"Ein Flächenpunkt x = {lc.point_text(sc.point, lang)} mit der Normalen "
             f"n = {lc.point_text(sc.normal, lang)} wird von "
-            f"{n} farbigen Punktlichtquelle{'n' if n > 1 else ''} und ambientem Licht "
+            f"{_DE_NUMBERS[n] if n < len(_DE_NUMBERS) else n} farbigen Punktlichtquelle{'n' if n > 1 else ''} "
+            "und ambientem Licht "
             f"L_a = {lc.point_text(sc.ambient_light, lang)} beleuchtet; der Beobachter befindet "
-            f"sich bei {lc.point_text(sc.observer, lang)}. Reflexionskoeffizienten, "
-            "Lichtpositionen und -farben stehen in der Tabelle.\n"
+            f"sich bei {lc.point_text(sc.observer, lang)}. Reflexionsgrade, "
+            "Positionen und Farben der Lichtquellen stehen in der Tabelle.\n"
             "Berechnen Sie die Farbe L_Phong im Punkt x nach dem Phong-Beleuchtungsmodell "
             "(ambienter + diffuser + spekularer Anteil, summiert über alle Lichtquellen); "
             f"Glanzlicht nach {lc.model_name(sc.model, lang)}, m = {m}.",
@@ -360,18 +364,21 @@ class PhongKind(Kind):
         )
         differ = lc.conventions_differ(sc)
         conventions: list[str] = []
-        cos = "R·E" if sc.model is SpecularModel.PHONG else "N·H"
-        cos_tex = r"R \cdot E" if sc.model is SpecularModel.PHONG else r"N \cdot H"
+        phong_model = sc.model is SpecularModel.PHONG
         for j in range(1, n + 1):
             lt = ex.lights[j - 1]
             light = sc.lights[j - 1]
             tag = f"_{j}" if n > 1 else ""
+            sub = f",{j}" if n > 1 else ""  # L_diff,1 and L_d,1 as in the sum's L_diff,j
+            cos = f"R{tag}·E" if phong_model else f"N·H{tag}"
+            cos_tex = rf"R{tag} \cdot E" if phong_model else rf"N \cdot H{tag}"
             steps += lc.light_steps(sc, ex, j, lang, with_specular=True)
             steps.append(
                 lc.channel_step(
-                    tr(lang, de=f"Diffuser Anteil von Licht {j}", en=f"Diffuse term of light {j}"),
-                    f"L_diff{tag} = r_d ⊙ L_d{tag} · max(N·L{tag}, 0)",
-                    rf"L_{{diff{tag}}} = r_d \odot L_{{d{tag}}} \cdot \max(N \cdot L{tag}, 0)",
+                    tr(lang, de=f"Diffuser Anteil von Lichtquelle {j}",
+                       en=f"Diffuse term of light {j}"),
+                    f"L_diff{sub} = r_d ⊙ L_d{sub} · max(N·L{tag}, 0)",
+                    rf"L_{{diff{sub}}} = r_d \odot L_{{d{sub}}} \cdot \max(N \cdot L{tag}, 0)",
                     f"{lc.point_text(sc.r_d, lang)} ⊙ {lc.point_text(light.color, lang)} · "
                     f"{lc.paren(lc.sym_text(sp.Max(lt.n_dot_l, 0)))}",
                     lt.diffuse,
@@ -386,11 +393,11 @@ class PhongKind(Kind):
                 lc.channel_step(
                     tr(
                         lang,
-                        de=f"Spekularer Anteil von Licht {j}",
+                        de=f"Spekularer Anteil von Lichtquelle {j}",
                         en=f"Specular term of light {j}",
                     ),
-                    f"L_spec{tag} = r_s ⊙ L_s{tag} · max({cos}{tag}, 0)^m",
-                    rf"L_{{spec{tag}}} = r_s \odot L_{{s{tag}}} \cdot \max({cos_tex}{tag}, 0)^m",
+                    f"L_spec{sub} = r_s ⊙ L_s{sub} · max({cos}, 0)^m",
+                    rf"L_{{spec{sub}}} = r_s \odot L_{{s{sub}}} \cdot \max({cos_tex}, 0)^m",
                     f"{lc.point_text(sc.r_s, lang)} ⊙ {lc.point_text(light.L_s, lang)} · "
                     f"{lc.paren(lc.sym_text(lt.spec))}",
                     lt.specular,

@@ -240,9 +240,10 @@ class SpecularKind(Kind):
         if sc.model is SpecularModel.PHONG:
             return tr(
                 lang,
-                de="Gebraucht werden die Richtungen zum Licht L und zum Beobachter E, der "
-                "reflektierte Vektor R = 2(N·L)N − L, sein Kosinus R·E mit dem Glanzexponenten "
-                "m sowie r_s und die spekulare Lichtfarbe L_s; N·L entscheidet, ob das Licht "
+                de="Benötigt werden die Richtungen zur Lichtquelle L und zum Beobachter E, die "
+                "ideal reflektierte Lichtrichtung R = 2(N·L)N − L, der Kosinus R·E, potenziert "
+                "mit dem Glanzexponenten m, sowie r_s und die spekulare Lichtfarbe L_s; N·L "
+                "entscheidet, ob das Licht "
                 "die Fläche überhaupt von vorn trifft.",
                 en="What matters is the directions to the light L and to the observer E, the "
                 "reflected vector R = 2(N·L)N − L, its cosine R·E with the shininess m, and r_s "
@@ -251,8 +252,9 @@ class SpecularKind(Kind):
             )
         return tr(
             lang,
-            de="Gebraucht werden die Richtungen zum Licht L und zum Beobachter E, der "
-            "Halbvektor H = (L + E)/|L + E|, sein Kosinus N·H mit dem Glanzexponenten m sowie "
+            de="Benötigt werden die Richtungen zur Lichtquelle L und zum Beobachter E, die "
+            "Halbrichtung H = (L + E)/|L + E|, der Kosinus N·H, potenziert mit dem "
+            "Glanzexponenten m, sowie "
             "r_s und die spekulare Lichtfarbe L_s; N·L entscheidet, ob das Licht die Fläche "
             "überhaupt von vorn trifft.",
             en="What matters is the directions to the light L and to the observer E, the half "
@@ -276,8 +278,9 @@ class SpecularKind(Kind):
             de=f"Ein Flächenpunkt x = {lc.point_text(sc.point, lang)} mit der Normalen "
             f"n = {lc.point_text(sc.normal, lang)} wird von "
             f"{'Punktlichtquellen' if many else 'einer Punktlichtquelle'} beleuchtet "
-            "(Positionen und Farben siehe Tabelle); der Beobachter befindet sich bei "
-            f"{lc.point_text(sc.observer, lang)}. Der spekulare Reflexionskoeffizient ist "
+            f"({'Positionen und Farben' if many else 'Position und Farbe'} siehe Tabelle); der "
+            f"Beobachter befindet sich bei {lc.point_text(sc.observer, lang)}. Der spekulare "
+            "Reflexionsgrad ist "
             f"r_s = {rs}, der Glanzexponent m = {m}.\n"
             f"Berechnen Sie den spekularen Anteil (Glanzlicht) {light_de} nach "
             f"{lc.model_name(sc.model, lang)}.",
@@ -309,8 +312,9 @@ class SpecularKind(Kind):
         steps: list[Step] = [lc.normal_step(sc, ex, lang)]
         steps += lc.observer_steps(sc, ex, lang)
         steps += lc.light_steps(sc, ex, j, lang, with_specular=True)
-        cos = "R·E" if sc.model is SpecularModel.PHONG else "N·H"
-        cos_tex = r"R \cdot E" if sc.model is SpecularModel.PHONG else r"N \cdot H"
+        cos = f"R{tag}·E" if sc.model is SpecularModel.PHONG else f"N·H{tag}"
+        cos_tex = rf"R{tag} \cdot E" if sc.model is SpecularModel.PHONG else rf"N \cdot H{tag}"
+        sub = tag.replace("_", ",")  # L_s,1 as in L_d,j
         conventions: tuple[str, ...] = ()
         note = lc.luminance_note(lang)
         if lc.conventions_differ(sc)[j - 1]:
@@ -320,8 +324,8 @@ class SpecularKind(Kind):
         steps.append(
             lc.channel_step(
                 tr(lang, de="Spekularer Anteil, je Farbkanal", en="Specular term, per channel"),
-                f"L_spec = r_s ⊙ L_s{tag} · max({cos}, 0)^m",
-                rf"L_{{spec}} = r_s \odot L_{{s{tag}}} \cdot \max({cos_tex}, 0)^m",
+                f"L_spec = r_s ⊙ L_s{sub} · max({cos}, 0)^m",
+                rf"L_{{spec}} = r_s \odot L_{{s{sub}}} \cdot \max({cos_tex}, 0)^m",
                 f"{lc.point_text(sc.r_s, lang)} ⊙ {lc.point_text(light.L_s, lang)} · "
                 f"{lc.paren(lc.sym_text(lt.spec))}",
                 lt.specular,

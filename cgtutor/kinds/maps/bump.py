@@ -121,31 +121,31 @@ OPTIONS: dict[str, tuple[str, str]] = {
     # Options of like length and form (issue 21: the longest option must not be the key):
     # each a claim and its reason, about 100 to 130 characters.
     CORRECT: (
-        "Gouraud Shading beleuchtet nur an den Eckpunkten, mit deren Normalen; die gestörten "
+        "Gouraud-Shading beleuchtet nur an den Eckpunkten, mit deren Normalen; die gestörten "
         "Normalen N' gibt es nur je Pixel.",
         "Gouraud shading lights only at the vertices, with their normals; the perturbed "
         "normals N' arise only per pixel.",
     ),
     "gouraud-interpolates-normals": (
-        "Gouraud Shading interpoliert die Normalen, normiert sie aber nicht, so dass die "
+        "Gouraud-Shading interpoliert die Normalen, normiert sie aber nicht, so dass die "
         "gestörten Normalen dort zu kurz werden.",
         "Gouraud shading interpolates the normals but does not normalise them, so the "
         "perturbed normals come out too short.",
     ),
     "bump-moves-vertices": (
-        "Bump Mapping verschiebt die Eckpunkte, Gouraud Shading rechnet aber weiter mit den "
+        "Bump-Mapping verschiebt die Eckpunkte, Gouraud-Shading rechnet aber weiter mit den "
         "ursprünglichen Positionen.",
         "Bump mapping moves the vertices, but Gouraud shading goes on computing with the "
         "original vertex positions.",
     ),
     "gouraud-no-textures": (
-        "Gouraud Shading kann überhaupt keine Texturen verwenden, also auch keine Höhenkarte "
+        "Gouraud-Shading kann überhaupt keine Texturen verwenden, also auch keine Höhenkarte "
         "für die Normalen.",
         "Gouraud shading cannot use textures at all, so it cannot use a height map for the "
         "normals either.",
     ),
     "bump-specular-only": (
-        "Bump Mapping ändert nur den spekularen Anteil, und Gouraud Shading lässt den "
+        "Bump-Mapping ändert nur den spekularen Anteil, und Gouraud-Shading lässt den "
         "spekularen Anteil ganz weg.",
         "Bump mapping changes only the specular term, and Gouraud shading leaves the specular "
         "term out entirely.",
@@ -154,8 +154,8 @@ OPTIONS: dict[str, tuple[str, str]] = {
 DEFAULT_OPTIONS = tuple(OPTIONS)
 #: The question's text (German, English); the options follow it.
 QUESTION = (
-    "Ein Dreiecksnetz trägt eine Bump Map (eine Höhenkarte, aus der die gestörte "
-    "Normale N' = normalize(N − h_u·T − h_v·B) gebildet wird). Warum zeigt Gouraud "
+    "Ein Dreiecksnetz trägt eine Bump-Map (eine Höhenkarte, aus der die gestörte "
+    "Normale N' = normalize(N − h_u·T − h_v·B) gebildet wird). Warum zeigt Gouraud-"
     "Shading die Beulen nicht?",
     "A triangle mesh carries a bump map (a height map from which the perturbed normal "
     "N' = normalize(N − h_u·T − h_v·B) is formed). Why does Gouraud shading not show the "
@@ -200,7 +200,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "one along v (row j, direction B).",
     ),
     "unperturbed-diffuse": (
-        "Der diffuse Anteil mit Bump Map wurde mit der ungestörten Normalen N berechnet; "
+        "Der diffuse Anteil mit Bump-Map wurde mit der ungestörten Normalen N berechnet; "
         "gerade dafür wird N' gebildet: max(N'·L, 0).",
         "The diffuse term with the bump map was computed with the unperturbed normal N; N' is "
         "formed exactly for it: max(N'·L, 0).",
@@ -228,13 +228,13 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "first), so h_v comes from the row after j.",
     ),
     "gouraud-interpolates-normals": (
-        "Normalen interpolieren (und normieren) ist Phong Shading. Gouraud Shading "
+        "Normalen interpolieren (und normieren) ist Phong-Shading. Gouraud-Shading "
         "interpoliert die an den Eckpunkten berechneten Farben.",
         "Interpolating (and normalising) normals is Phong shading. Gouraud shading "
         "interpolates the colours computed at the vertices.",
     ),
     "bump-moves-vertices": (
-        "Bump Mapping verschiebt keine Geometrie, es ändert nur die Normalen für die "
+        "Bump-Mapping verschiebt keine Geometrie, es ändert nur die Normalen für die "
         "Beleuchtung (Geometrie verschiebt Displacement Mapping).",
         "Bump mapping moves no geometry; it only changes the normals used for lighting "
         "(moving geometry is displacement mapping).",
@@ -246,7 +246,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "model is evaluated.",
     ),
     "bump-specular-only": (
-        "Die gestörte Normale ändert auch den diffusen Anteil (N'·L), und Gouraud Shading "
+        "Die gestörte Normale ändert auch den diffusen Anteil (N'·L), und Gouraud-Shading "
         "kann den spekularen Anteil an den Eckpunkten sehr wohl berechnen.",
         "The perturbed normal changes the diffuse term too (N'·L), and Gouraud shading can "
         "well compute the specular term at the vertices.",
@@ -633,12 +633,12 @@ class BumpKind(Kind):
         text = tr(
             lang,
             de=f"Eine ebene Fläche hat die Tangente T = {T}, die Bitangente B = {B} und die "
-            f"Normale N = T × B = {N}. Eine Bump Map enthält die Höhen h[i, j] auf einem Gitter "
+            f"Normale N = T × B = {N}. Eine Bump-Map enthält die Höhen h[i, j] auf einem Gitter "
             "(Tabelle; Spalte i entlang u, also T, Zeile j entlang v, also B; Gitterabstand 1).\n"
             f"Berechnen Sie am Gitterpunkt (i, j) = {ij} h_u und h_v mit {name_de} ({f_de}), "
             "die gestörte Normale N' = normalize(N − h_u·T − h_v·B) (Blinn) und den diffusen "
             f"Faktor max(N'·L, 0) für das Licht aus Richtung l = {point_text(st.l, lang)} "
-            "(L = l/|l|), zum Vergleich auch max(N·L, 0) ohne Bump Map.",
+            "(L = l/|l|), zum Vergleich auch max(N·L, 0) ohne Bump-Map.",
             en=f"A flat surface has the tangent T = {T}, the bitangent B = {B} and the normal "
             f"N = T × B = {N}. A bump map gives the heights h[i, j] on a grid (table; column i "
             "along u, i.e. T, row j along v, i.e. B; grid spacing 1).\n"
@@ -746,7 +746,7 @@ class BumpKind(Kind):
                 decimal=num(d, lang, places),
                 note=tr(
                     lang,
-                    de="Gouraud Shading könnte das nicht zeigen: N' gibt es nur je Pixel.",
+                    de="Gouraud-Shading könnte das nicht zeigen: N' gibt es nur je Pixel.",
                     en="Gouraud shading could not show this: N' exists per pixel only.",
                 ),
             ),  # fmt: skip
@@ -828,7 +828,7 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
             substitution=tr(
                 lang,
                 de="Je Pixel aus der Höhenkarte (h_u, h_v am Fragment). Nur "
-                "Beleuchtung je Pixel (Phong Shading) kann sie zeigen.",
+                "Beleuchtung je Pixel (Phong-Shading) kann sie zeigen.",
                 en="Per pixel, from the height map (h_u, h_v at the fragment). "
                 "Only per-pixel lighting (Phong shading) can show it.",
             ),
@@ -840,7 +840,7 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
 
 KIND = BumpKind(
     name="bump",
-    title_de="Bump Mapping: gestörte Normale und diffuser Anteil",
+    title_de="Bump-Mapping: gestörte Normale und diffuser Anteil",
     title_en="Bump mapping: the perturbed normal and the diffuse term",
     messages=MESSAGES,
 )

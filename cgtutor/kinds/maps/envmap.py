@@ -1012,7 +1012,7 @@ def _cube_table(lang: str) -> Figure:
 
 KIND = EnvmapKind(
     name="envmap",
-    title_de="Environment Mapping: Reflexionsvektor und Cube-Map",
+    title_de="Environment-Mapping: Reflexionsvektor und Cube-Map",
     title_en="Environment mapping: reflection vector and cube map",
     messages={
         "reflect-toward": (

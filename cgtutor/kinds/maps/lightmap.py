@@ -111,7 +111,7 @@ OPTIONS: dict[str, tuple[str, str]] = {
     # each a claim and its reason, about 110 to 130 characters.
     CORRECT: (
         "Das Glanzlicht bleibt, wo es vorberechnet wurde: der spekulare Anteil hängt von E "
-        "ab, die Light Map hat einen Wert je Punkt.",
+        "ab, die Light-Map hat einen Wert je Punkt.",
         "The highlight stays where it was when precomputed: the specular term depends on E, "
         "but the light map holds one value per point.",
     ),
@@ -128,13 +128,13 @@ OPTIONS: dict[str, tuple[str, str]] = {
         "value per point stays right for every observer.",
     ),
     "interpolation-moves-highlight": (
-        "Nichts: weil die Light Map je Fragment bilinear abgetastet wird, wandert das "
+        "Nichts: weil die Light-Map je Fragment bilinear abgetastet wird, wandert das "
         "Glanzlicht mit der Richtung E des Beobachters mit.",
         "Nothing: since the light map is sampled bilinearly per fragment, the highlight moves "
         "along with the observer's direction E.",
     ),
     "diffuse-view-dependent": (
-        "Die ganze Light Map wird falsch: nicht nur das Glanzlicht, auch der diffuse Anteil "
+        "Die ganze Light-Map wird falsch: nicht nur das Glanzlicht, auch der diffuse Anteil "
         "ändert sich, wenn sich der Beobachter bewegt.",
         "The whole light map becomes wrong: not only the highlight, the diffuse term too "
         "changes when the observer moves.",
@@ -143,7 +143,7 @@ OPTIONS: dict[str, tuple[str, str]] = {
 DEFAULT_OPTIONS = tuple(OPTIONS)
 #: The question's text (German, English); the options follow it.
 QUESTION = (
-    "Eine Light Map wird mit dem vollständigen Phong-Modell vorberechnet (ambient, "
+    "Eine Light-Map wird mit dem vollständigen Phong-Modell vorberechnet (ambient, "
     "diffus und spekular, für einen Beobachter an einer festen Position) und beim Zeichnen "
     "nur noch mit der Texelfarbe multipliziert. Was geschieht, wenn sich der Beobachter "
     "bewegt?",
@@ -154,13 +154,13 @@ QUESTION = (
 
 MESSAGES: dict[str, tuple[str, str]] = {
     "lightmap-added": (
-        "Der Lichtwert wurde zur Texelfarbe addiert. Eine Light Map moduliert die Farbe: "
+        "Der Lichtwert wurde zur Texelfarbe addiert. Eine Light-Map moduliert die Farbe: "
         "Texelfarbe und Lichtwert werden komponentenweise multipliziert (⊙).",
         "The light value was added to the texel colour. A light map modulates the colour: "
         "texel colour and light value are multiplied component-wise (⊙).",
     ),
     "lightmap-nearest": (
-        "Die Light Map wurde wie mit GL_NEAREST gelesen (ein einziges Texel). Gefragt ist "
+        "Die Light-Map wurde wie mit GL_NEAREST gelesen (ein einziges Texel). Gefragt ist "
         "GL_LINEAR: die vier nächsten Texel werden mit den Gewichten α und β gemischt.",
         "The light map was read as with GL_NEAREST (a single texel). GL_LINEAR is asked: the "
         "four nearest texels are blended with the weights α and β.",
@@ -188,13 +188,13 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "GL_CLAMP_TO_EDGE the indices are clamped to 0 … w − 1.",
     ),
     "texel-forgotten": (
-        "Die angezeigte Farbe ist nicht der Lichtwert allein: die Light Map moduliert die "
+        "Die angezeigte Farbe ist nicht der Lichtwert allein: die Light-Map moduliert die "
         "Texelfarbe der Textur (Texelfarbe ⊙ Lichtwert).",
         "The colour shown is not the light value alone: the light map modulates the texture's "
         "texel colour (texel colour ⊙ light value).",
     ),
     "rows-from-top": (
-        "Die Zeilen der Light Map wurden in umgekehrter Reihenfolge gelesen: Zeile j = 0 liegt "
+        "Die Zeilen der Light-Map wurden in umgekehrter Reihenfolge gelesen: Zeile j = 0 liegt "
         "bei t = 0 (in der Tabelle die erste Zeile, im Bild die unterste).",
         "The light map's rows were read in reverse order: row j = 0 lies at t = 0 (the first "
         "row of the table, the bottom row of the picture).",
@@ -206,7 +206,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "R with R, G with G, B with B (⊙).",
     ),
     "averaged-not-modulated": (
-        "Texelfarbe und Lichtwert wurden gemittelt (überblendet); eine Light Map moduliert: "
+        "Texelfarbe und Lichtwert wurden gemittelt (überblendet); eine Light-Map moduliert: "
         "beide werden komponentenweise multipliziert (⊙).",
         "Texel colour and light value were averaged (blended); a light map modulates: the "
         "two are multiplied component-wise (⊙).",
@@ -218,13 +218,13 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "and weights row j1.",
     ),
     "plain-average": (
-        "Die vier Texel der Light Map wurden zu gleichen Teilen gemittelt; GL_LINEAR "
+        "Die vier Texel der Light-Map wurden zu gleichen Teilen gemittelt; GL_LINEAR "
         "gewichtet sie mit α und β nach der Lage des Punkts.",
         "The light map's four texels were averaged in equal parts; GL_LINEAR weights them by "
         "α and β, after where the point lies.",
     ),
     "resolution-only": (
-        "Es liegt nicht an der Auflösung: auch eine Light Map mit beliebig vielen Texeln hält "
+        "Es liegt nicht an der Auflösung: auch eine Light-Map mit beliebig vielen Texeln hält "
         "je Flächenpunkt nur einen Wert, berechnet für einen einzigen Beobachter.",
         "It is not the resolution: a light map with any number of texels still holds one "
         "value per surface point, computed for a single observer.",
@@ -243,7 +243,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     "diffuse-view-dependent": (
         "Der diffuse Anteil r_d ⊙ L_d · (N·L) hängt nicht vom Beobachter ab; er bleibt in "
-        "der Light Map für jeden Beobachter richtig.",
+        "der Light-Map für jeden Beobachter richtig.",
         "The diffuse term r_d ⊙ L_d · (N·L) does not depend on the observer; it stays right "
         "in the light map for every observer.",
     ),
@@ -585,7 +585,7 @@ class LightmapKind(Kind):
         light_key = Expected(values=key.value, labels=LABELS[:3], tolerance=tol)
         light_mis = [Misconception(c, v) for c, v in _light_mistakes(grid, s, t, a, b)]
         steps.append(TutorStep(
-            name="light", title_de="Wert der Light Map (bilinear)",
+            name="light", title_de="Wert der Light-Map (bilinear)",
             title_en="The light map's value (bilinear)", expected=light_exp, key=key.value,
             mistakes=tuple(_clean(light_key, light_exp, light_mis)), after=("ab",),
         ))  # fmt: skip
@@ -618,12 +618,12 @@ class LightmapKind(Kind):
         text = tr(
             lang,
             de=f"An einem Fragment hat das Texel der Textur die Farbe c = "
-            f"{point_text(texel, lang)}. Die vorberechnete Beleuchtung liegt in einer Light Map "
+            f"{point_text(texel, lang)}. Die vorberechnete Beleuchtung liegt in einer Light-Map "
             f"mit nur {w}×{h} Texeln{base_de}; ihre Werte (RGB) stehen in der Tabelle. Texel "
             f"(i, j): Spalte i in s-Richtung, Zeile j in t-Richtung, Zeile j = 0 bei t = 0.\n"
-            f"Die Light Map wird an (s, t) = {point_text((s, t), lang)} mit GL_LINEAR und "
+            f"Die Light-Map wird an (s, t) = {point_text((s, t), lang)} mit GL_LINEAR und "
             "GL_CLAMP_TO_EDGE abgetastet und moduliert die Texelfarbe. Welchen Wert L liefert "
-            "die Light Map, und welche Farbe wird angezeigt?",
+            "die Light-Map, und welche Farbe wird angezeigt?",
             en=f"At a fragment the texture's texel has the colour c = "
             f"{point_text(texel, lang)}. The precomputed lighting is stored in a light map of "
             f"only {w}×{h} texels{base_en}; its values (RGB) are in the table. Texel (i, j): "
@@ -639,7 +639,7 @@ class LightmapKind(Kind):
                 "rows": [[f"j = {j}"] + [point_text(c, lang) for c in grid[j]] for j in range(h)],
             },
             caption=tr(
-                lang, de="Light Map (Zeile j = 0 zuerst)", en="Light map (row j = 0 first)"
+                lang, de="Light-Map (Zeile j = 0 zuerst)", en="Light map (row j = 0 first)"
             ),  # fmt: skip
         )
         pic = Figure(
@@ -648,12 +648,12 @@ class LightmapKind(Kind):
                 "cells": [
                     [[min(1.0, float(x)) for x in c] for c in grid[j]] for j in reversed(range(h))
                 ],  # fmt: skip
-                "label": tr(lang, de="Light Map", en="Light map"),
+                "label": tr(lang, de="Light-Map", en="Light map"),
                 "origin": "bottom-left",
             },
             caption=tr(
                 lang,
-                de="Light Map (oben: Zeile j = {0}; Werte über 1 hell gezeigt)",
+                de="Light-Map (oben: Zeile j = {0}; Werte über 1 hell gezeigt)",
                 en="Light map (top: row j = {0}; values above 1 shown bright)",
             ).format(h - 1),  # fmt: skip
         )
@@ -715,7 +715,7 @@ class LightmapKind(Kind):
             Step(
                 title=tr(
                     lang,
-                    de="Mischen entlang t: Wert der Light Map",
+                    de="Mischen entlang t: Wert der Light-Map",
                     en="Blend along t: the light map's value",
                 ),  # fmt: skip
                 formula="L = (1 − β)·τ_j0 + β·τ_j1",
@@ -731,7 +731,7 @@ class LightmapKind(Kind):
                 decimal=point_text(modulate(texel, b.value), lang, places),
                 note=tr(
                     lang,
-                    de="Die Light Map wird multipliziert, nicht addiert.",
+                    de="Die Light-Map wird multipliziert, nicht addiert.",
                     en="The light map multiplies, it is not added.",
                 ),
             ),  # fmt: skip
@@ -770,7 +770,7 @@ def _answer_format(exp: Expected, lang: str) -> str:
     ex2 = " ".join(format_number(Fraction(k, 8), places, lang) for k in (1, 2, 3))
     return tr(
         lang,
-        de=f"Antwort: sechs Zahlen, erst der Wert L der Light Map (R G B), dann nach ';' die "
+        de=f"Antwort: sechs Zahlen, erst der Wert L der Light-Map (R G B), dann nach ';' die "
         f"angezeigte Farbe (R G B), {exp.tolerance.describe('de')}, z. B. {ex}; {ex2}",
         en=f"Answer: six numbers, first the light map's value L (R G B), then after ';' the "
         f"colour shown (R G B), {exp.tolerance.describe('en')}, e.g. {ex}; {ex2}",
@@ -793,10 +793,10 @@ def _phong_explain(params: Mapping[str, Any], lang: str) -> Solution:
             ),  # fmt: skip
         ),
         Step(
-            title=tr(lang, de="Was speichert die Light Map?", en="What does the light map store?"),
+            title=tr(lang, de="Was speichert die Light-Map?", en="What does the light map store?"),
             formula=tr(
                 lang,
-                de="Light Map: ein Wert je Flächenpunkt, für einen Beobachter",
+                de="Light-Map: ein Wert je Flächenpunkt, für einen Beobachter",
                 en="Light map: one value per surface point, for one observer",
             ),
             substitution=tr(
@@ -816,7 +816,7 @@ def _phong_explain(params: Mapping[str, Any], lang: str) -> Solution:
 
 KIND = LightmapKind(
     name="lightmap",
-    title_de="Light Map: bilinear abgetastet und moduliert",
+    title_de="Light-Map: bilinear abgetastet und moduliert",
     title_en="Light map: sampled bilinearly and modulated",
     messages=MESSAGES,
 )

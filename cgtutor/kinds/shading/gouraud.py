@@ -146,7 +146,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "whole triangle, λ_a = A(x, b, c)/A(a, b, c).",
     ),
     NEAREST_VERTEX: (
-        "Das ist die Farbe der nächstgelegenen Ecke (wie beim Flat Shading). Gouraud Shading "
+        "Das ist die Farbe der nächstgelegenen Ecke (wie beim Flat Shading). Gouraud-Shading "
         "interpoliert die Farben aller drei Ecken über das Dreieck.",
         "This is the colour of the nearest corner (as in flat shading). Gouraud shading "
         "interpolates the colours of all three corners over the triangle.",
@@ -164,8 +164,8 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "weights depend on where the pixel lies in the triangle.",
     ),
     SEES_HIGHLIGHT: (
-        "Das ist die Farbe mit Phong Shading (interpolierte Normale, Beleuchtung am Pixel). "
-        "Gouraud Shading beleuchtet nur die Ecken und interpoliert deren Farben: ein "
+        "Das ist die Farbe mit Phong-Shading (interpolierte Normale, Beleuchtung am Pixel). "
+        "Gouraud-Shading beleuchtet nur die Ecken und interpoliert deren Farben: ein "
         "Glanzlicht, das keine Ecke sieht, fehlt.",
         "This is the Phong-shaded colour (interpolated normal, lighting at the pixel). Gouraud "
         "shading lights only the corners and interpolates their colours: a highlight that no "
@@ -179,7 +179,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     DIFFERENCE_REVERSED: (
         "Die Differenz hat das falsche Vorzeichen: gefragt ist Phong minus Gouraud, also wie "
-        "viel Gouraud Shading an Helligkeit fehlt.",
+        "viel Gouraud-Shading an Helligkeit fehlt.",
         "The difference has the wrong sign: Phong minus Gouraud is asked, i.e. how much "
         "brightness Gouraud shading misses.",
     ),
@@ -687,7 +687,7 @@ class GouraudKind(Kind):
         head = tr(
             lang,
             de=f"Ein Dreieck mit den Ecken {corners} (Fensterkoordinaten in Pixeln, y nach oben) "
-            f"wird mit Gouraud Shading gezeichnet.",
+            f"wird mit Gouraud-Shading gezeichnet.",
             en=f"A triangle with the corners {corners} (window coordinates in pixels, y up) is "
             "drawn with Gouraud shading.",
         )
@@ -737,20 +737,20 @@ class GouraudKind(Kind):
             ask = {
                 "color": tr(
                     lang,
-                    de="Welche Farbe gibt Gouraud Shading dem Pixel?",
+                    de="Welche Farbe gibt Gouraud-Shading dem Pixel?",
                     en="Which colour does Gouraud shading give the pixel?",
                 ),
                 "difference": tr(
                     lang,
-                    de="Wie groß ist dort die Differenz Phong Shading minus Gouraud Shading "
+                    de="Wie groß ist dort die Differenz Phong-Shading minus Gouraud-Shading "
                     "(je Kanal)?",
                     en="What is the difference Phong shading minus Gouraud shading there (per "
                     "channel)?",
                 ),
                 "both": tr(
                     lang,
-                    de="Geben Sie die Gouraud-Farbe des Pixels an und die Differenz Phong "
-                    "Shading minus Gouraud Shading dort (je Kanal).",
+                    de="Geben Sie die Gouraud-Farbe des Pixels an und die Differenz Phong-"
+                    "Shading minus Gouraud-Shading dort (je Kanal).",
                     en="Give the pixel's Gouraud colour and the difference Phong shading minus "
                     "Gouraud shading there (per channel).",
                 ),
@@ -769,7 +769,7 @@ class GouraudKind(Kind):
                     f"{point_text(h.r_s, lang)}, m = {h.m}, Lichtfarbe "
                     f"{point_text(h.color, lang)}. "
                     f"Betrachtet wird der Pixel ({i}; {j}) mit dem Mittelpunkt {xc}. {ask} "
-                    "(Phong Shading: die Normalen werden interpoliert und normiert, beleuchtet "
+                    "(Phong-Shading: die Normalen werden interpoliert und normiert, beleuchtet "
                     "wird "
                     "am Pixel; für den spekularen Anteil gilt die OpenGL-Regel: kein Glanzlicht "
                     "für N·L ≤ 0.)",
@@ -940,7 +940,7 @@ class GouraudKind(Kind):
             N = ip.unit(s.n)
             steps.append(
                 Step(
-                    title=tr(lang, de="Phong Shading am Pixel", en="Phong shading at the pixel"),
+                    title=tr(lang, de="Phong-Shading am Pixel", en="Phong shading at the pixel"),
                     formula="n = λ_a·N_a + λ_b·N_b + λ_c·N_c, N = n/|n|, "
                     "C_P = r_d ⊙ L · max(N·L, 0)"
                     " + r_s ⊙ L · max(R·E, 0)^m",
@@ -952,7 +952,7 @@ class GouraudKind(Kind):
                     note=tr(
                         lang,
                         de="Das Glanzlicht liegt im Innern des Dreiecks: keine Ecke sieht es, "
-                        "darum fehlt es bei Gouraud Shading.",
+                        "darum fehlt es bei Gouraud-Shading.",
                         en="The highlight lies inside the triangle: no corner sees it, so "
                         "Gouraud shading misses it.",
                     ),
@@ -1094,7 +1094,7 @@ def _draw_highlight(rng: random.Random) -> dict[str, Any] | None:
 
 KIND = GouraudKind(
     name="gouraud",
-    title_de="Gouraud Shading: Farbe an einem Pixel",
+    title_de="Gouraud-Shading: Farbe an einem Pixel",
     title_en="Gouraud shading: the colour at a pixel",
     messages=MESSAGES,
 )

@@ -409,9 +409,9 @@ class MeshCountKind(Kind):
 
         after = tuple(earlier)
         out.append(_step("flat", "Flat Shading", "flat shading", flat, kf, at(0), after))
-        out.append(_step("gouraud", "Gouraud Shading", "Gouraud shading", gouraud, kg, at(1),
+        out.append(_step("gouraud", "Gouraud-Shading", "Gouraud shading", gouraud, kg, at(1),
                          after))  # fmt: skip
-        out.append(_step("phong", "Phong Shading", "Phong shading", phong, kp, at(2), after))
+        out.append(_step("phong", "Phong-Shading", "Phong shading", phong, kp, at(2), after))
         exp = Expected(values=_f(flat, gouraud, phong), labels=LABELS,
                        tolerance=Tolerance.absolute(0), integer=True)  # fmt: skip
         out.append(
@@ -490,8 +490,8 @@ class MeshCountKind(Kind):
         text = tr(
             lang,
             de=f"{what} wird gezeichnet. {storage} {fragments} Wie oft wird das "
-            "Beleuchtungsmodell für das ganze Netz ausgewertet bei Flat Shading, bei Gouraud "
-            "Shading und bei Phong Shading? Zählen Sie bei Phong Shading jedes Fragment, das "
+            "Beleuchtungsmodell für das ganze Netz ausgewertet bei Flat Shading, bei Gouraud-"
+            "Shading und bei Phong-Shading? Zählen Sie bei Phong-Shading jedes Fragment, das "
             "beim Rastern entsteht.",
             en=f"{what} is drawn. {storage} {fragments} How often is the lighting model "
             "evaluated for the whole mesh with flat shading, with Gouraud shading and with "
@@ -579,7 +579,7 @@ class MeshCountKind(Kind):
         if m.shared:
             steps.append(
                 Step(
-                    title=tr(lang, de="Gouraud Shading", en="Gouraud shading"),
+                    title=tr(lang, de="Gouraud-Shading", en="Gouraud shading"),
                     formula=tr(
                         lang,
                         de="eine Auswertung pro (geteiltem) Eckpunkt",
@@ -598,7 +598,7 @@ class MeshCountKind(Kind):
         else:
             steps.append(
                 Step(
-                    title=tr(lang, de="Gouraud Shading", en="Gouraud shading"),
+                    title=tr(lang, de="Gouraud-Shading", en="Gouraud shading"),
                     formula=tr(
                         lang,
                         de="drei Auswertungen pro Dreieck (nichts wird geteilt)",
@@ -616,7 +616,7 @@ class MeshCountKind(Kind):
             )
         steps.append(
             Step(
-                title=tr(lang, de="Phong Shading", en="Phong shading"),
+                title=tr(lang, de="Phong-Shading", en="Phong shading"),
                 formula=tr(
                     lang,
                     de="eine Auswertung pro Fragment (die Normalen werden interpoliert)",
@@ -636,7 +636,7 @@ KIND = MeshCountKind(
     title_en="Lighting evaluations for a triangle mesh",
     messages={
         "gouraud-once": (
-            "Gouraud Shading wertet nicht einmal pro Dreieck aus, sondern an den Eckpunkten.",
+            "Gouraud-Shading wertet nicht einmal pro Dreieck aus, sondern an den Eckpunkten.",
             "Gouraud shading does not evaluate once per triangle but at the vertices.",
         ),
         "gouraud-three-per-triangle": (
@@ -651,17 +651,17 @@ KIND = MeshCountKind(
             "Here the triangles share no vertices: every triangle lights its own three corners.",
         ),
         "phong-per-vertex": (
-            "Phong Shading interpoliert die Normalen und wertet für jedes Fragment aus, nicht an "
+            "Phong-Shading interpoliert die Normalen und wertet für jedes Fragment aus, nicht an "
             "den Eckpunkten.",
             "Phong shading interpolates the normals and evaluates for every fragment, not at the "
             "vertices.",
         ),
         "phong-three": (
-            "Phong Shading wertet nicht dreimal pro Dreieck aus, sondern für jedes Fragment.",
+            "Phong-Shading wertet nicht dreimal pro Dreieck aus, sondern für jedes Fragment.",
             "Phong shading does not evaluate three times per triangle but for every fragment.",
         ),
         "phong-once": (
-            "Phong Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: es läuft "
+            "Phong-Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: es läuft "
             "für jedes Fragment.",
             "Phong shading does not mean evaluating the Phong model once per triangle: it runs "
             "for every fragment.",

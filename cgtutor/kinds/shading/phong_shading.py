@@ -147,19 +147,19 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "1, their blend is shorter than 1: form N = n/|n| before the lighting.",
     ),
     COLORS_INTERPOLATED: (
-        "Hier wurden die Farben der Ecken interpoliert: das ist Gouraud Shading. Phong Shading "
+        "Hier wurden die Farben der Ecken interpoliert: das ist Gouraud-Shading. Phong-Shading "
         "interpoliert die Normalen und beleuchtet an jedem Pixel.",
         "This interpolates the corners' colours: that is Gouraud shading. Phong shading "
         "interpolates the normals and lights every pixel.",
     ),
     FACE_NORMAL_USED: (
-        "Beleuchtet wurde mit der Flächennormale des Dreiecks (wie beim Flat Shading). Phong "
+        "Beleuchtet wurde mit der Flächennormale des Dreiecks (wie beim Flat Shading). Phong-"
         "Shading verwendet die aus den Eck-Normalen interpolierte Normale.",
         "The lighting used the triangle's face normal (as in flat shading). Phong shading uses "
         "the normal interpolated from the vertex normals.",
     ),
     NEAREST_NORMAL: (
-        "Das ist die Normale der nächstgelegenen Ecke. Phong Shading mischt die Normalen aller "
+        "Das ist die Normale der nächstgelegenen Ecke. Phong-Shading mischt die Normalen aller "
         "drei Ecken mit den baryzentrischen Gewichten des Pixels.",
         "This is the normal of the nearest corner. Phong shading blends the normals of all "
         "three corners with the pixel's barycentric weights.",
@@ -184,8 +184,8 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "the Gouraud colour (interpolated corner colours).",
     ),
     GOURAUD_LIKE_PHONG: (
-        "Gouraud Shading interpoliert keine Normalen: es beleuchtet nur die drei Ecken und "
-        "interpoliert deren Farben, darum unterscheidet es sich von Phong Shading.",
+        "Gouraud-Shading interpoliert keine Normalen: es beleuchtet nur die drei Ecken und "
+        "interpoliert deren Farben, darum unterscheidet es sich von Phong-Shading.",
         "Gouraud shading does not interpolate normals: it lights the three corners only and "
         "interpolates their colours, which is why it differs from Phong shading.",
     ),
@@ -662,9 +662,9 @@ class PhongShadingKind(Kind):
             eye_de = f", die zum Beobachter e = {point_text(h.e, lang)}"
             eye_en = f", to the observer e = {point_text(h.e, lang)}"
         ask_de = (
-            "Welchen Wert liefert Phong Shading dort?"
+            "Welchen Wert liefert Phong-Shading dort?"
             if s.ask == "term"
-            else "Geben Sie den Wert mit Phong Shading an und den mit Gouraud Shading "
+            else "Geben Sie den Wert mit Phong-Shading an und den mit Gouraud-Shading "
             "(derselbe Anteil an den Ecken ausgewertet, die Farben interpoliert)."
         )
         ask_en = (
@@ -680,7 +680,7 @@ class PhongShadingKind(Kind):
             f"Tabelle. Licht und Beobachter sind weit entfernt: die Richtung zum Licht ist "
             f"l = {point_text(h.l, lang)}{eye_de} (an jedem Punkt gleich, noch zu normieren), "
             f"Lichtfarbe {point_text(h.color, lang)}. Berechnen Sie für den Pixel ({i}; {j}) "
-            f"mit dem Mittelpunkt {xc} mit Phong Shading {term_de}. {ask_de}",
+            f"mit dem Mittelpunkt {xc} mit Phong-Shading {term_de}. {ask_de}",
             en=f"A triangle with the corners {corners} (window coordinates in pixels, y up; face "
             f"normal {point_text(s.face, lang)}) has the vertex normals of the table. Light and "
             f"observer are far away: the direction to the light is l = {point_text(h.l, lang)}"
@@ -821,7 +821,7 @@ class PhongShadingKind(Kind):
                 Step(
                     title=tr(
                         lang,
-                        de="Zum Vergleich: Gouraud Shading",
+                        de="Zum Vergleich: Gouraud-Shading",
                         en="For comparison: Gouraud shading",
                     ),
                     formula="C_k = Term(N_k) an jeder Ecke, C = λ_a·C_a + λ_b·C_b + λ_c·C_c"
@@ -899,7 +899,7 @@ def _draw(rng: random.Random) -> dict[str, Any] | None:
 
 KIND = PhongShadingKind(
     name="phong-shading",
-    title_de="Phong Shading: interpolierte Normale an einem Pixel",
+    title_de="Phong-Shading: interpolierte Normale an einem Pixel",
     title_en="Phong shading: the interpolated normal at a pixel",
     messages=MESSAGES,
 )

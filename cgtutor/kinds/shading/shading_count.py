@@ -375,7 +375,7 @@ class ShadingCountKind(Kind):
                 mistakes=pick(e_flat, [Misconception("swapped-gouraud-flat", (gouraud,))]),
             ),
             TutorStep(
-                name="gouraud", title_de="Gouraud Shading: Auswertungen pro Dreieck",
+                name="gouraud", title_de="Gouraud-Shading: Auswertungen pro Dreieck",
                 title_en="Gouraud shading: evaluations per triangle", expected=e_gouraud,
                 key=(gouraud,), mistakes=pick(e_gouraud, [Misconception("gouraud-once", (flat,))]),
             ),
@@ -389,7 +389,7 @@ class ShadingCountKind(Kind):
                 ),
             ),
             TutorStep(
-                name="phong", title_de="Phong Shading: Auswertungen (einmal pro bedecktem Pixel)",
+                name="phong", title_de="Phong-Shading: Auswertungen (einmal pro bedecktem Pixel)",
                 title_en="Phong shading: evaluations (once per covered pixel)", expected=e_phong,
                 key=(n,),
                 mistakes=pick(
@@ -419,8 +419,8 @@ class ShadingCountKind(Kind):
             de=(
                 f"Ein Dreieck mit den Ecken {corners} (Fensterkoordinaten in Pixeln, y nach oben) "
                 f"wird in einen Viewport von {w} × {h} Pixeln gerastert. Wie oft wird das "
-                "Beleuchtungsmodell ausgewertet bei Flat Shading, bei Gouraud Shading und bei "
-                "Phong Shading? Ein Pixel (i, j) ist bedeckt, wenn sein Mittelpunkt "
+                "Beleuchtungsmodell ausgewertet bei Flat Shading, bei Gouraud-Shading und bei "
+                "Phong-Shading? Ein Pixel (i, j) ist bedeckt, wenn sein Mittelpunkt "
                 "(i + ½, j + ½) im Dreieck liegt."
             ),
             en=(
@@ -509,7 +509,7 @@ class ShadingCountKind(Kind):
                 ),
             ),
             Step(
-                title=tr(lang, de="Gouraud Shading", en="Gouraud shading"),
+                title=tr(lang, de="Gouraud-Shading", en="Gouraud shading"),
                 formula=tr(
                     lang,
                     de="eine Auswertung pro Ecke, die Farben werden über das Dreieck interpoliert",
@@ -532,7 +532,7 @@ class ShadingCountKind(Kind):
         steps.append(
             Step(
                 title=tr(
-                    lang, de="Phong Shading: Kantenfunktionen", en="Phong shading: edge functions"
+                    lang, de="Phong-Shading: Kantenfunktionen", en="Phong shading: edge functions"
                 ),
                 formula=tr(
                     lang,
@@ -637,7 +637,7 @@ class ShadingCountKind(Kind):
         row_sum = " + ".join(str(i1 - i0 + 1) for _, i0, i1 in spans) or "0"
         steps.append(
             Step(
-                title=tr(lang, de="Phong Shading: Summe", en="Phong shading: total"),
+                title=tr(lang, de="Phong-Shading: Summe", en="Phong shading: total"),
                 substitution=row_sum if len(spans) <= MAX_ROW_STEPS else "",
                 exact=str(cov.count),
             )
@@ -808,7 +808,7 @@ KIND = ShadingCountKind(
     title_en="Lighting evaluations per triangle",
     messages={
         GENERAL_WORD: (
-            "Flat Shading einmal und Gouraud Shading dreimal gilt für jedes Dreieck, und "
+            "Flat Shading einmal und Gouraud-Shading dreimal gilt für jedes Dreieck, und "
             "„einmal pro bedecktem Pixel“ auch; gefragt ist die Zahl für dieses Dreieck: wie "
             "viele Pixelmittelpunkte es bedeckt. Ohne diese Zahl zeigt die Antwort keine "
             "Rechnung und bekommt keine Punkte.",
@@ -818,26 +818,26 @@ KIND = ShadingCountKind(
             "and earns no credit.",
         ),
         "gouraud-once": (
-            "Gouraud Shading wertet das Beleuchtungsmodell nicht einmal pro Dreieck aus, sondern "
+            "Gouraud-Shading wertet das Beleuchtungsmodell nicht einmal pro Dreieck aus, sondern "
             "an jeder Ecke; dazwischen werden die Farben interpoliert.",
             "Gouraud shading does not evaluate the lighting model once per triangle but at every "
             "vertex; the colours in between are interpolated.",
         ),
         "phong-three": (
-            "Phong Shading wertet nicht nur an den Ecken aus: die Normalen werden interpoliert und "
+            "Phong-Shading wertet nicht nur an den Ecken aus: die Normalen werden interpoliert und "
             "das Beleuchtungsmodell läuft für jeden bedeckten Pixel (jedes Fragment).",
             "Phong shading does not evaluate at the vertices only: the normals are interpolated "
             "and the lighting model runs for every covered pixel (fragment).",
         ),
         "phong-once": (
-            "Phong Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: es wird "
+            "Phong-Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: es wird "
             "für jeden bedeckten Pixel (jedes Fragment) ausgewertet.",
             "Phong shading does not mean evaluating the Phong model once per triangle: it is "
             "evaluated for every covered pixel (fragment).",
         ),
         "swapped-gouraud-flat": (
             "Flat und Gouraud sind vertauscht: Flat Shading wertet einmal pro Dreieck aus, "
-            "Gouraud Shading an jeder Ecke.",
+            "Gouraud-Shading an jeder Ecke.",
             "Flat and Gouraud are swapped: flat shading evaluates once per triangle, Gouraud "
             "shading at every vertex.",
         ),
@@ -848,7 +848,7 @@ KIND = ShadingCountKind(
             "bounding box.",
         ),
         "viewport-pixels": (
-            "Phong Shading wertet nicht für jeden Pixel des Viewports aus, sondern nur für die "
+            "Phong-Shading wertet nicht für jeden Pixel des Viewports aus, sondern nur für die "
             "Pixel, die das Dreieck bedeckt (deren Mittelpunkt im Dreieck liegt).",
             "Phong shading does not evaluate for every pixel of the viewport, only for the "
             "pixels the triangle covers (whose centre lies inside the triangle).",
