@@ -23,7 +23,10 @@ def german_texts(name: str, seed: int) -> Iterator[tuple[str, str]]:
     for f in st.figures:
         yield "figure caption", f.caption
         if f.type == "table":
-            for cell in [*f.data.get("header", ()), *(c for r in f.data.get("rows", ()) for c in r)]:
+            for cell in [
+                *f.data.get("header", ()),
+                *(c for r in f.data.get("rows", ()) for c in r),
+            ]:
                 if isinstance(cell, str):
                     yield "figure table", cell
     sol = k.explain(params, "de")

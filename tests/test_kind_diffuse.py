@@ -59,7 +59,7 @@ def test_slides_explanation_is_exact():
     assert [sp.simplify(v - w) for v, w in zip(values, SLIDES_EXACT, strict=True)] == [0, 0, 0]
     assert sol.answer_exact == "(12·√13/65; 9·√13/65; 3·√13/65)"
     titles = " ".join(s.title for s in sol.steps)
-    assert "Richtung zum Licht" in titles
+    assert "Richtung zur Lichtquelle" in titles
     nl = next(s for s in sol.steps if s.formula == "N·L")
     assert nl.exact == "3·√13/13" and nl.decimal == "0,8321"
     assert "Beobachter wird für den diffusen Anteil nicht gebraucht" in sol.steps[-1].note

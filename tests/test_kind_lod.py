@@ -183,7 +183,7 @@ def test_follow_through_after_a_wrong_rho():
     other = KIND.check(p, "4; 2; 2; 2; 3; 0", "de")
     assert other.code is None and other.score == pytest.approx(5 / 6)
     assert other.basis == ("wrong", FT, FT, FT, FT, FT)
-    assert "Folgerichtig aus Ihren eigenen früheren Werten" in other.feedback
+    assert "Als Folgefehler berücksichtigt" in other.feedback
     # a later part that does not follow from the student's own earlier values earns nothing:
     # λ = 1.68 gives NEAREST 2, not 1 (and the key's is 3)
     res = KIND.check(p, "3.2; 1.68; 1; 1; 2; 0.68", "en")

@@ -91,14 +91,14 @@ def test_backface_note_in_phong():
     for p in (gl, slides):
         sol = K.explain(p, "de")
         assert [
-            c for c in (*sol.conventions, *(s.note for s in sol.steps)) if "Licht 2" in c
+            c for c in (*sol.conventions, *(s.note for s in sol.steps)) if "Lichtquelle 2" in c
         ]  # said once
 
 
 def test_statements_de_en():
     p = K.validate(TWO)
     de, en = K.statement(p, "de"), K.statement(p, "en")
-    assert "2 farbigen Punktlichtquellen" in de.text and "L_a = (0,2; 0,2; 0,2)" in de.text
+    assert "von zwei farbigen Punktlichtquellen" in de.text and "L_a = (0,2; 0,2; 0,2)" in de.text
     assert "2 coloured point lights" in en.text
     rows = de.figures[0].data["rows"]
     assert ["Licht 2: Farbe", "(0; 1; 0)"] in rows

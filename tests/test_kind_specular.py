@@ -81,7 +81,7 @@ def test_blinn_by_hand(named):
     assert K.expected(p).values == pytest.approx([float(v) for v in exact], abs=BY_HAND_ABS)
     sol = K.explain(p, "de")
     assert sol.answer_exact == "(81/250; 81/500; 0)"
-    h = next(s for s in sol.steps if s.title == "Halbvektor H")
+    h = next(s for s in sol.steps if s.title == "Halbrichtung H")
     assert h.exact == "(0; √10/10; 3·√10/10)"
     mis = {m.code: m.values for m in K.misconceptions(p)}
     # phong-for-blinn: R = (0, −3/5, 4/5), R·E = 4/5, ^4 = 256/625

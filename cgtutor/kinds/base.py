@@ -146,7 +146,7 @@ IMPRECISE = "imprecise"
 #: Messages of the codes every kind shares (German, English).
 SHARED_MESSAGES: dict[str, tuple[str, str]] = {
     ALL_ZERO: (
-        "Eine Antwort aus lauter Nullen zeigt keine Rechnung; sie bekommt keine Punkte.",
+        "Eine Antwort aus lauter Nullen lässt keinen Rechenweg erkennen und erhält keine Punkte.",
         "An answer of all zeros shows no working; it earns no credit.",
     ),
     COPIED_INPUT: (
@@ -156,12 +156,12 @@ SHARED_MESSAGES: dict[str, tuple[str, str]] = {
         "follows from it.",
     ),
     CONSTANT: (
-        "Überall derselbe Wert zeigt keine Rechnung; diese Antwort bekommt keine Punkte.",
+        "Überall derselbe Wert lässt keinen Rechenweg erkennen; diese Antwort erhält keine Punkte.",
         "The same value everywhere shows no working; this answer earns no credit.",
     ),
     DEGENERATE: (
-        "Dieser Wert (eine 1, eine Einheitsmatrix) ändert nichts und zeigt keine Rechnung; "
-        "er bekommt keine Punkte, und was aus ihm folgt, auch nicht.",
+        "Dieser Wert (eine 1, eine Einheitsmatrix) ändert nichts und lässt keinen Rechenweg "
+        "erkennen; er erhält keine Punkte, und was aus ihm folgt, auch nicht.",
         "This value (a 1, an identity) changes nothing and shows no working; it earns no "
         "credit, and neither does what follows from it.",
     ),
@@ -694,7 +694,7 @@ class Kind:
                 return tr(lang, de="Ansatz: ", en="Start from: ") + (
                     f"{first.title}: {first.formula}."
                 )
-        return tr(lang, de="Der Weg: ", en="The way: ") + " → ".join(titles) + "."
+        return tr(lang, de="Lösungsweg: ", en="The way: ") + " → ".join(titles) + "."
 
     def hint_ladder(self, params: Mapping[str, Any], lang: str) -> list[list[str]]:
         """Hints that escalate, one list of lines per level: the idea, then the formulas,
@@ -958,7 +958,7 @@ def grade_values(
                 Verdict.INCORRECT, 0.0, fb, chosen[0], comps, tuple(chosen),
                 (_B_MISTAKE,),
             )  # fmt: skip
-        fb = tr(lang, de="Diese Wahl ist nicht richtig.", en="That choice is not right.")
+        fb = tr(lang, de="Diese Antwort trifft nicht zu.", en="That choice is not right.")
         return CheckResult(Verdict.INCORRECT, 0.0, fb, None, comps, (), (_B_WRONG,))
     if matched is not None:
         given_away, null_hits, hits = (
@@ -1033,15 +1033,16 @@ def grade_values(
     if ft:
         fb += " " + tr(
             lang,
-            de=f"Folgerichtig aus Ihren eigenen früheren Werten gerechnet und angerechnet: "
-            f"{', '.join(ft)}.",
+            de="Als Folgefehler berücksichtigt (mit Ihren eigenen Zwischenergebnissen richtig "
+            f"weitergerechnet) und angerechnet: {_de_list(ft)}.",
             en=f"Computed correctly from your own earlier values, and credited: {', '.join(ft)}.",
         )
     away = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_GIVEN_AWAY]
     if away and score < 1:
         fb += " " + tr(
             lang,
-            de=f"Ohne Punkte, weil schon eine Null-Antwort sie trifft: {', '.join(away)}.",
+            de=f"Für {_de_list(away)} gibt es keine Punkte: Diese Werte träfe auch eine Antwort "
+            "ohne Rechnung (etwa lauter Nullen).",
             en=f"No credit where a null answer is right too: {', '.join(away)}.",
         )
     verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
@@ -1177,9 +1178,10 @@ def grade_step(
         basis = tuple(_B_CORRECT if k else _B_FOLLOW_THROUGH for k in on_key)
         fb = tr(
             lang,
-            de="Folgerichtig: aus Ihren eigenen früheren Werten richtig gerechnet"
+            de="Als Folgefehler berücksichtigt: Mit Ihren eigenen Zwischenergebnissen"
             + (f" ({', '.join(used)})" if used else "")
-            + "; der Schritt zählt. Mit den richtigen Werten ergäbe sich ein anderer Wert.",
+            + " richtig weitergerechnet; der Schritt zählt. Mit den richtigen Werten ergäbe "
+            "sich ein anderer Wert.",
             en="Follow-through: computed correctly from your own earlier values"
             + (f" ({', '.join(used)})" if used else "")
             + "; the step counts. With the right values it would come out differently.",
@@ -1213,26 +1215,53 @@ def _not_right_text(n: int, bad: tuple[str, ...], tol: Tolerance, lang: str) -> 
     if n == 1:
         return tr(
             lang,
-            de=f"Der Wert ist nicht richtig ({tol.describe('de')} verlangt).",
+            de=f"Der Wert ist falsch (Genauigkeit: {tol.describe('de')}).",
             en=f"The value is not right ({tol.describe('en')} required).",
         )
     return tr(
         lang,
-        de=f"Nicht richtig: {', '.join(bad)} ({tol.describe('de')} verlangt).",
+        de=f"Falsch {'ist' if len(bad) == 1 else 'sind'} {_de_list(bad)} "
+        f"(Genauigkeit: {tol.describe('de')}).",
         en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
     )
+
+
+#: English words in component labels and their German forms (labels are built once, in English
+#: where a word is needed: ``colour R``; German feedback names them in German).
+_DE_LABEL_WORDS = (("colour ", "Farbe "),)
+#: A coordinate in a label, ``GL_REPEAT s=1.1``: German writes ``GL_REPEAT, s = 1,1``.
+_LABEL_COORD = re.compile(r" ([stuv])=(-?\d+(?:\.\d+)?)")
+
+
+def label_text(label: str, lang: str) -> str:
+    """A component label as a reader of ``lang`` reads it: German words and decimal commas."""
+    if lang != "de":
+        return label
+    for en, de in _DE_LABEL_WORDS:
+        label = label.replace(en, de)
+    return _LABEL_COORD.sub(lambda m: f", {m[1]} = {m[2].replace('.', ',')}", label)
+
+
+def _de_list(items: Sequence[str]) -> str:
+    """A German enumeration of labels: "R", "R und G", "R, G und B" (separated by "; " where
+    a label has a comma of its own: "GL_REPEAT, s = 1,1; GL_REPEAT, s = 2,5")."""
+    items = [label_text(x, "de") for x in items]
+    if len(items) <= 1:
+        return "".join(items)
+    sep = "; " if any("," in x for x in items) else ", "
+    return f"{sep.join(items[:-1])} und {items[-1]}"
 
 
 def _count_message(n: int, got: int, lang: str) -> str:
     if n == 1:
         return tr(
             lang,
-            de=f"Erwartet wird ein Wert, die Antwort hat {got}.",
+            de=f"Erwartet wird ein Wert, Ihre Antwort enthält {got}.",
             en=f"One value is expected, the answer has {got}.",
         )
     return tr(
         lang,
-        de=f"Erwartet werden {n} Werte, die Antwort hat {got}.",
+        de=f"Erwartet werden {n} Werte, Ihre Antwort enthält {got}.",
         en=f"{n} values are expected, the answer has {got}.",
     )
 
@@ -1316,13 +1345,14 @@ def _imprecise_feedback(rough: tuple[str, int], tol: Tolerance, lang: str) -> st
     if how == "short":
         return tr(
             lang,
-            de=f"Die Werte stimmen, sind aber zu grob angegeben: {tol.describe('de')} verlangt.",
+            de=f"Die Werte stimmen, sind aber zu ungenau angegeben (Genauigkeit: "
+            f"{tol.describe('de')}).",
             en=f"The values are right but given too coarsely: {tol.describe('en')} required.",
         )
     return tr(
         lang,
-        de=f"Die Werte sind abgeschnitten statt gerundet: {tol.describe('de')} verlangt, "
-        "gerundet wird zur nächsten Stelle.",
+        de="Die Werte wurden abgeschnitten statt gerundet. Verlangt ist eine Rundung zur "
+        f"nächsten Stelle (Genauigkeit: {tol.describe('de')}).",
         en=f"The values are cut off instead of rounded: {tol.describe('en')} required, "
         "rounded to the nearest.",
     )

@@ -128,8 +128,8 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "(max(N·L, 0)); it is never negative.",
     ),
     REFLECT_PLUS: (
-        "Die ideal reflektierte Lichtrichtung R wurde mit dem falschen Vorzeichen gebildet. Richtig ist "
-        "R = 2(N·L)N − L.",
+        "Die ideal reflektierte Lichtrichtung R wurde mit dem falschen Vorzeichen gebildet. "
+        "Richtig ist R = 2(N·L)N − L.",
         "The reflected vector has the wrong sign. It is R = 2(N·L)N − L.",
     ),
     BLINN_FOR_PHONG: (
@@ -180,15 +180,16 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     LIGHT_COLOR_IGNORED: (
         "Die Farbe der Lichtquelle fehlt: Der Reflexionsgrad wird komponentenweise mit "
-        "der Lichtfarbe multipliziert (r_d ⊙ L_d bzw. r_s ⊙ L_s), ein farbiges Licht ist nicht weiß.",
+        "der Lichtfarbe multipliziert (r_d ⊙ L_d bzw. r_s ⊙ L_s), ein farbiges Licht ist "
+        "nicht weiß.",
         "The light's colour is missing: the reflectance is multiplied component-wise by the "
         "light's colour (r_d ⊙ L_d or r_s ⊙ L_s); a coloured light is not white.",
     ),
     REFLECTANCE_FORGOTTEN: (
         "Der Reflexionsgrad der Fläche fehlt: Das Licht wird mit r_d ⊙ L_d bzw. r_s ⊙ L_s "
         "gewichtet, nicht mit der Lichtfarbe allein.",
-        "The surface's reflectance is missing: the light is weighted by r_d ⊙ L_d or r_s ⊙ L_s, not by the "
-        "light's colour alone.",
+        "The surface's reflectance is missing: the light is weighted by r_d ⊙ L_d or "
+        "r_s ⊙ L_s, not by the light's colour alone.",
     ),
     POSITION_AS_DIRECTION: (
         "Die Position der Lichtquelle wurde als Richtung verwendet. Die Richtung zur "

@@ -132,9 +132,9 @@ def backface_note(sc: Scene, j: int, lang: str) -> str:
         )
     return tr(
         lang,
-        de=f"Lichtquelle {j} liegt hinter der Fläche (N·L ≤ 0), der Kosinus des Glanzwinkels ist "
-        "aber positiv. Verwendet wird die Konvention der Folien (nur R·E > 0 bzw. N·H > 0): Es gibt "
-        "ein Glanzlicht. OpenGL (2.1 §2.14.1) setzt es bei N·L ≤ 0 auf 0.",
+        de=f"Lichtquelle {j} liegt hinter der Fläche (N·L ≤ 0), der Kosinus des Glanzwinkels "
+        "ist aber positiv. Verwendet wird die Konvention der Folien (nur R·E > 0 bzw. "
+        "N·H > 0): Es gibt ein Glanzlicht. OpenGL (2.1 §2.14.1) setzt es bei N·L ≤ 0 auf 0.",
         en=f"Light {j} is behind the surface (N·L ≤ 0), but the specular cosine is positive. "
         "The slides' convention is used (only R·E > 0 resp. N·H > 0): there is a highlight. "
         "OpenGL (2.1 §2.14.1) sets it to 0 when N·L ≤ 0.",
@@ -152,8 +152,8 @@ def convention_sentence(sc: Scene, lang: str) -> str:
         )
     return tr(
         lang,
-        de="Konvention (Folien): Es zählt nur die Bedingung an den Kosinus des Glanzwinkels (> 0), auch "
-        "wenn das Licht hinter der Fläche liegt.",
+        de="Konvention (Folien): Es zählt nur die Bedingung an den Kosinus des Glanzwinkels "
+        "(> 0), auch wenn das Licht hinter der Fläche liegt.",
         en="Convention (slides): only the specular cosine condition (> 0) counts, even when "
         "the light is behind the surface.",
     )
@@ -428,7 +428,9 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
         cos_name, cos_tex = f"N·H{tag}", rf"N \cdot H{tag}"
     steps.append(
         Step(
-            title=tr(lang, de=f"Kosinus des Glanzwinkels {cos_name}", en=f"Specular cosine {cos_name}"),
+            title=tr(
+                lang, de=f"Kosinus des Glanzwinkels {cos_name}", en=f"Specular cosine {cos_name}"
+            ),
             formula=cos_name,
             formula_tex=cos_tex,
             substitution=sub,

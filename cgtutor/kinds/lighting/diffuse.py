@@ -308,13 +308,14 @@ class DiffuseKind(Kind):
                     tr(lang, de="Diffuser Anteil, je Farbkanal", en="Diffuse term, per channel")
                     if len(asked) == 1
                     else tr(
-                        lang, de=f"Diffuser Anteil von Lichtquelle {j}",
+                        lang,
+                        de=f"Diffuser Anteil von Lichtquelle {j}",
                         en=f"Diffuse term of light {j}",
                     ),
                     f"L_diff{tag.replace('_', ',')} = r_d ⊙ L_d{tag.replace('_', ',')} · "
                     f"max(N·L{tag}, 0)",
-                    rf"L_{{diff{tag.replace('_', ',')}}} = r_d \odot L_{{d{tag.replace('_', ',')}}} "
-                    rf"\cdot \max(N \cdot L{tag}, 0)",
+                    rf"L_{{diff{tag.replace('_', ',')}}} = r_d \odot "
+                    rf"L_{{d{tag.replace('_', ',')}}} \cdot \max(N \cdot L{tag}, 0)",
                     f"{lc.point_text(sc.r_d, lang)} ⊙ {lc.point_text(light.color, lang)} · "
                     f"{lc.sym_text(clamp)}",
                     lt.diffuse,

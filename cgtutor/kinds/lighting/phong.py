@@ -307,8 +307,8 @@ class PhongKind(Kind):
             lang,
             de=f"Ein Flächenpunkt x = {lc.point_text(sc.point, lang)} mit der Normalen "
             f"n = {lc.point_text(sc.normal, lang)} wird von "
-            f"{_DE_NUMBERS[n] if n < len(_DE_NUMBERS) else n} farbigen Punktlichtquelle{'n' if n > 1 else ''} "
-            "und ambientem Licht "
+            f"{_DE_NUMBERS[n] if n < len(_DE_NUMBERS) else n} farbigen "
+            f"Punktlichtquelle{'n' if n > 1 else ''} und ambientem Licht "
             f"L_a = {lc.point_text(sc.ambient_light, lang)} beleuchtet; der Beobachter befindet "
             f"sich bei {lc.point_text(sc.observer, lang)}. Reflexionsgrade, "
             "Positionen und Farben der Lichtquellen stehen in der Tabelle.\n"
@@ -375,8 +375,11 @@ class PhongKind(Kind):
             steps += lc.light_steps(sc, ex, j, lang, with_specular=True)
             steps.append(
                 lc.channel_step(
-                    tr(lang, de=f"Diffuser Anteil von Lichtquelle {j}",
-                       en=f"Diffuse term of light {j}"),
+                    tr(
+                        lang,
+                        de=f"Diffuser Anteil von Lichtquelle {j}",
+                        en=f"Diffuse term of light {j}",
+                    ),
                     f"L_diff{sub} = r_d ⊙ L_d{sub} · max(N·L{tag}, 0)",
                     rf"L_{{diff{sub}}} = r_d \odot L_{{d{sub}}} \cdot \max(N \cdot L{tag}, 0)",
                     f"{lc.point_text(sc.r_d, lang)} ⊙ {lc.point_text(light.color, lang)} · "

@@ -567,7 +567,7 @@ class AtlasKind(Kind):
                 note=tr(
                     lang,
                     de="Das Texel liegt in der Teiltextur." if inside else
-                    "Das Texel liegt außerhalb der Teiltextur: der Wrap-Modus wirkt auf den "
+                    "Das Texel liegt außerhalb der Teiltextur: Der Wrap-Modus wirkt auf den "
                     "ganzen Atlas, nicht auf die Teiltextur (GL_REPEAT wiederholt sie nicht).",
                     en="The texel lies in the sub-texture." if inside else
                     "The texel lies outside the sub-texture: the wrap mode acts on the whole "
@@ -587,7 +587,7 @@ class AtlasKind(Kind):
                 note=tr(
                     lang,
                     de=f"GL_LINEAR liest ein Texel außerhalb der Teiltextur (Spalten {u0} bis "
-                    f"{u0 + w - 1}, Zeilen {v0} bis {v0 + h - 1}): die Nachbarn bluten ein."
+                    f"{u0 + w - 1}, Zeilen {v0} bis {v0 + h - 1}): Die Nachbarn bluten ein."
                     if bleed else "Alle vier Texel liegen in der Teiltextur.",
                     en=f"GL_LINEAR reads a texel outside the sub-texture (columns {u0} to "
                     f"{u0 + w - 1}, rows {v0} to {v0 + h - 1}): the neighbours bleed in."
@@ -665,7 +665,7 @@ KIND = AtlasKind(
             "The texel index is off by one: GL_NEAREST takes ⌊u'·W⌋, counted from 0.",
         ),
         "linear-no-half": (
-            "Bei GL_LINEAR fehlt die halbe Texelverschiebung: die Texelmitten liegen bei "
+            "Bei GL_LINEAR fehlt die halbe Texelverschiebung: Die Texelmitten liegen bei "
             "(i + ½)/W, also i₀ = ⌊u'·W − ½⌋.",
             "GL_LINEAR's half-texel shift is missing: texel centres lie at (i + ½)/W, so "
             "i₀ = ⌊u'·W − ½⌋.",
@@ -677,7 +677,7 @@ KIND = AtlasKind(
             "neighbouring texel (bleeding).",
         ),
         "repeat-in-subtexture": (
-            "Der Wrap-Modus wurde auf die Teiltextur angewandt: er wirkt auf die "
+            "Der Wrap-Modus wurde auf die Teiltextur angewandt: Er wirkt auf die "
             "Atlas-Koordinaten, GL_REPEAT wiederholt also den ganzen Atlas, nicht die "
             "Teiltextur.",
             "The wrap mode was applied to the sub-texture: it acts on the atlas coordinates, so "
@@ -690,7 +690,7 @@ KIND = AtlasKind(
             "which can reach past the sub-texture's border.",
         ),
         "alignment-ignored": (
-            "Nur der Rand (Padding) wurde berücksichtigt: die Blöcke der Stufe d beginnen bei "
+            "Nur der Rand (Padding) wurde berücksichtigt: Die Blöcke der Stufe d beginnen bei "
             "Vielfachen von 2^d, auf die Lage der Teiltextur kommt es also auch an.",
             "Only the padding was taken into account: the blocks of level d start at multiples "
             "of 2^d, so the sub-texture's position matters as well.",

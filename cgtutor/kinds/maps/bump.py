@@ -188,7 +188,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "h[i+1] − h[i] are asked.",
     ),
     "central-no-half": (
-        "Bei der zentralen Differenz fehlt der Faktor ½: die beiden Nachbarn liegen zwei "
+        "Bei der zentralen Differenz fehlt der Faktor ½: Die beiden Nachbarn liegen zwei "
         "Gitterabstände auseinander, h_u = (h[i+1] − h[i−1])/2.",
         "The central difference lacks the factor ½: the two neighbours are two grid steps "
         "apart, h_u = (h[i+1] − h[i−1])/2.",
@@ -716,7 +716,7 @@ class BumpKind(Kind):
                 exact=point_text(n, lang),
                 note=tr(
                     lang,
-                    de="Blinn: die Normale kippt gegen den Anstieg.",
+                    de="Blinn: Die Normale kippt gegen den Anstieg.",
                     en="Blinn: the normal tilts against the slope.",
                 ),
             ),  # fmt: skip

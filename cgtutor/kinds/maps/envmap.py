@@ -706,7 +706,7 @@ class EnvmapKind(Kind):
             if ex.size is not None:
                 text += tr(
                     lang,
-                    de=f" Jede Seite hat {ex.size}×{ex.size} Texel: welches Texel (i, j) = "
+                    de=f" Jede Seite hat {ex.size}×{ex.size} Texel: Welches Texel (i, j) = "
                     f"(min(⌊s·{ex.size}⌋, {ex.size - 1}), min(⌊t·{ex.size}⌋, {ex.size - 1})) "
                     "liest GL_NEAREST?",
                     en=f" Each face has {ex.size}×{ex.size} texels: which texel (i, j) = "
@@ -798,7 +798,7 @@ class EnvmapKind(Kind):
         if not exact_r and ex.cube:
             r_note += tr(
                 lang,
-                de=f" Seite und (s, t) hängen nur von der Richtung ab: sie folgen exakt aus "
+                de=f" Seite und (s, t) hängen nur von der Richtung ab: Sie folgen exakt aus "
                 f"d = {point_text(ex.d, lang)} = |E|·R (Hauptachse und Verhältnisse).",
                 en=f" The face and (s, t) depend on the direction only: they follow exactly from "
                 f"d = {point_text(ex.d, lang)} = |E|·R (the major axis and the ratios).",
@@ -819,7 +819,7 @@ class EnvmapKind(Kind):
                 decimal=dec(ne),
                 note=tr(
                     lang,
-                    de="Positiv: der Beobachter liegt vor der Fläche.",
+                    de="Positiv: Der Beobachter liegt vor der Fläche.",
                     en="Positive: the viewer is in front of the surface.",
                 ),
             ),
@@ -1024,11 +1024,11 @@ KIND = EnvmapKind(
             "turn R around.",
         ),
         "not-normalised": (
-            "N und E wurden nicht normiert: die Formel R = 2(N·E)N − E gilt für Einheitsvektoren.",
+            "N und E wurden nicht normiert: Die Formel R = 2(N·E)N − E gilt für Einheitsvektoren.",
             "N and E were not normalised: the formula R = 2(N·E)N − E holds for unit vectors.",
         ),
         "minor-axis": (
-            "Die Seite wurde nach der kleinsten Komponente gewählt: die Cube-Map nimmt die "
+            "Die Seite wurde nach der kleinsten Komponente gewählt: Die Cube-Map nimmt die "
             "Hauptachse, die Komponente mit dem größten Betrag.",
             "The face was chosen by the smallest component: the cube map takes the major axis, "
             "the component of largest magnitude.",
@@ -1046,7 +1046,7 @@ KIND = EnvmapKind(
             "R_y).",
         ),
         "sc-sign": (
-            "Das Vorzeichen von sc stimmt nicht: die Tabelle gibt für jede Seite an, welche "
+            "Das Vorzeichen von sc stimmt nicht: Die Tabelle gibt für jede Seite an, welche "
             "Komponente mit welchem Vorzeichen sc ist.",
             "The sign of sc is wrong: the table gives, for each face, which component with which "
             "sign is sc.",

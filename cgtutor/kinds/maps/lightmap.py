@@ -110,19 +110,19 @@ OPTIONS: dict[str, tuple[str, str]] = {
     # Options of like length and form (issue 21: the longest option must not be the key):
     # each a claim and its reason, about 110 to 130 characters.
     CORRECT: (
-        "Das Glanzlicht bleibt, wo es vorberechnet wurde: der spekulare Anteil hängt von E "
+        "Das Glanzlicht bleibt, wo es vorberechnet wurde: Der spekulare Anteil hängt von E "
         "ab, die Light-Map hat einen Wert je Punkt.",
         "The highlight stays where it was when precomputed: the specular term depends on E, "
         "but the light map holds one value per point.",
     ),
     "resolution-only": (
-        "Nur die geringe Auflösung stört: mit genug Texeln würde das vorberechnete Glanzlicht "
+        "Nur die geringe Auflösung stört: Mit genug Texeln würde das vorberechnete Glanzlicht "
         "dem Beobachter richtig folgen.",
         "Only the low resolution is a problem: with enough texels the precomputed highlight "
         "would follow the observer correctly.",
     ),
     "specular-view-independent": (
-        "Nichts: der spekulare Anteil hängt wie der diffuse nur von N und L ab, ein Wert je "
+        "Nichts: Der spekulare Anteil hängt wie der diffuse nur von N und L ab, ein Wert je "
         "Punkt bleibt also für jeden Beobachter richtig.",
         "Nothing: like the diffuse term, the specular term depends only on N and L, so one "
         "value per point stays right for every observer.",
@@ -161,12 +161,12 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     "lightmap-nearest": (
         "Die Light-Map wurde wie mit GL_NEAREST gelesen (ein einziges Texel). Gefragt ist "
-        "GL_LINEAR: die vier nächsten Texel werden mit den Gewichten α und β gemischt.",
+        "GL_LINEAR: Die vier nächsten Texel werden mit den Gewichten α und β gemischt.",
         "The light map was read as with GL_NEAREST (a single texel). GL_LINEAR is asked: the "
         "four nearest texels are blended with the weights α and β.",
     ),
     "no-half-texel": (
-        "Das halbe Texel fehlt: bei GL_LINEAR liegt die Texelmitte bei i + ½, also "
+        "Das halbe Texel fehlt: Bei GL_LINEAR liegt die Texelmitte bei i + ½, also "
         "u = s·w − ½ (ebenso v = t·h − ½), nicht u = s·w.",
         "The half texel is missing: under GL_LINEAR a texel's centre lies at i + ½, so "
         "u = s·w − ½ (likewise v = t·h − ½), not u = s·w.",
@@ -188,7 +188,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "GL_CLAMP_TO_EDGE the indices are clamped to 0 … w − 1.",
     ),
     "texel-forgotten": (
-        "Die angezeigte Farbe ist nicht der Lichtwert allein: die Light-Map moduliert die "
+        "Die angezeigte Farbe ist nicht der Lichtwert allein: Die Light-Map moduliert die "
         "Texelfarbe der Textur (Texelfarbe ⊙ Lichtwert).",
         "The colour shown is not the light value alone: the light map modulates the texture's "
         "texel colour (texel colour ⊙ light value).",
@@ -802,7 +802,7 @@ def _phong_explain(params: Mapping[str, Any], lang: str) -> Solution:
             substitution=tr(
                 lang,
                 de="Einen Wert je Flächenpunkt, berechnet für den einen Beobachter "
-                "der Vorberechnung: das Glanzlicht ist eingebrannt und bleibt "
+                "der Vorberechnung: Das Glanzlicht ist eingebrannt und bleibt "
                 "stehen. Ambient und diffus bleiben richtig.",
                 en="One value per surface point, computed for the one observer of "
                 "the precomputation: the highlight is baked in and stays put. "

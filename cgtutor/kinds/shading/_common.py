@@ -63,7 +63,7 @@ NICE_OFFSETS: tuple[tuple[int, int, int], ...] = (
 TENTHS = tuple(Fraction(k, 10) for k in range(1, 10))
 NO_EXPONENT = "no-exponent"
 NO_EXPONENT_MESSAGE = (
-    "Der Glanzexponent m wurde vergessen: der Kosinus wird mit m potenziert.",
+    "Der Glanzexponent m wurde vergessen: Der Kosinus wird mit m potenziert.",
     "The shininess exponent m was forgotten: the cosine is raised to the power m.",
 )
 

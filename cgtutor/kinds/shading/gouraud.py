@@ -120,19 +120,19 @@ PIXEL_CORNER = "pixel-corner"
 
 MESSAGES: dict[str, tuple[str, str]] = {
     SCANLINE_SWAPPED: (
-        "Die Gewichte entlang der Scanline sind vertauscht: das Ende, dem der Pixel näher "
+        "Die Gewichte entlang der Scanline sind vertauscht: Das Ende, dem der Pixel näher "
         "liegt, bekommt das größere Gewicht, t = (x − x_L)/(x_R − x_L) gehört zum rechten Ende.",
         "The weights along the scan line are swapped: the end nearer the pixel gets the larger "
         "weight; t = (x − x_L)/(x_R − x_L) belongs to the right end.",
     ),
     EDGE_SWAPPED: (
-        "Entlang der Kanten sind die Gewichte vertauscht: mit s = (y − p_y)/(q_y − p_y) ist "
+        "Entlang der Kanten sind die Gewichte vertauscht: Mit s = (y − p_y)/(q_y − p_y) ist "
         "die Farbe (1 − s)·C_p + s·C_q; die Ecke, der die Scanline näher liegt, zählt mehr.",
         "The weights along the edges are swapped: with s = (y − p_y)/(q_y − p_y) the colour "
         "is (1 − s)·C_p + s·C_q; the corner nearer the scan line counts more.",
     ),
     WRONG_EDGE_PAIR: (
-        "Ein Ende der Scanline liegt auf der falschen Kante: die Scanline schneidet die lange "
+        "Ein Ende der Scanline liegt auf der falschen Kante: Die Scanline schneidet die lange "
         "Kante (unterste bis oberste Ecke) und die kurze Kante, die ihre Höhe y überspannt; "
         "die mittlere Ecke ist hier kein Ende der Scanline.",
         "One end of the scan line lies on the wrong edge: the scan line crosses the long edge "
@@ -140,7 +140,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "corner is not an end of this scan line.",
     ),
     NOT_NORMALIZED: (
-        "Die Gewichte ergeben zusammen nicht 1: die Teilflächen müssen durch die Fläche des "
+        "Die Gewichte ergeben zusammen nicht 1: Die Teilflächen müssen durch die Fläche des "
         "ganzen Dreiecks geteilt werden, λ_a = A(x, b, c)/A(a, b, c).",
         "The weights do not add up to 1: the partial areas must be divided by the area of the "
         "whole triangle, λ_a = A(x, b, c)/A(a, b, c).",
@@ -165,7 +165,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     SEES_HIGHLIGHT: (
         "Das ist die Farbe mit Phong-Shading (interpolierte Normale, Beleuchtung am Pixel). "
-        "Gouraud-Shading beleuchtet nur die Ecken und interpoliert deren Farben: ein "
+        "Gouraud-Shading beleuchtet nur die Ecken und interpoliert deren Farben: Ein "
         "Glanzlicht, das keine Ecke sieht, fehlt.",
         "This is the Phong-shaded colour (interpolated normal, lighting at the pixel). Gouraud "
         "shading lights only the corners and interpolates their colours: a highlight that no "
@@ -762,14 +762,14 @@ class GouraudKind(Kind):
                     lang,
                     de=f"An den Ecken wird das Phong-Modell (diffus + spekular, ohne ambienten "
                     f"Anteil) mit den Eck-Normalen der Tabelle ausgewertet. Licht und Beobachter "
-                    f"sind weit entfernt: die Richtung zum Licht ist l = {point_text(h.l, lang)}, "
+                    f"sind weit entfernt: Die Richtung zum Licht ist l = {point_text(h.l, lang)}, "
                     f"die zum Beobachter e = {point_text(h.eye, lang)} (beide noch zu normieren, "
                     f"an "
                     f"jedem Punkt gleich). r_d = {point_text(h.r_d, lang)}, r_s = "
                     f"{point_text(h.r_s, lang)}, m = {h.m}, Lichtfarbe "
                     f"{point_text(h.color, lang)}. "
                     f"Betrachtet wird der Pixel ({i}; {j}) mit dem Mittelpunkt {xc}. {ask} "
-                    "(Phong-Shading: die Normalen werden interpoliert und normiert, beleuchtet "
+                    "(Phong-Shading: Die Normalen werden interpoliert und normiert, beleuchtet "
                     "wird "
                     "am Pixel; für den spekularen Anteil gilt die OpenGL-Regel: kein Glanzlicht "
                     "für N·L ≤ 0.)",
@@ -976,7 +976,7 @@ class GouraudKind(Kind):
             edge += tr(
                 lang,
                 de=" Die Scanline läuft hier entlang einer waagrechten Kante (oder nur durch "
-                "eine Ecke): die Interpolation entlang der Kanten hat keine zwei Enden, daher "
+                "eine Ecke): Die Interpolation entlang der Kanten hat keine zwei Enden, daher "
                 "die baryzentrischen Gewichte (sie geben dasselbe).",
                 en=" The scan line runs along a horizontal edge here (or through one corner "
                 "only): the interpolation along the edges has no two ends, so the barycentric "

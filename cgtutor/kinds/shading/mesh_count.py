@@ -82,7 +82,7 @@ MIN_SPHERE_TRIANGLES = 4
 SHAPES = ("sphere", "sphere_triangles", "mesh")
 FRAGMENTS = ("fragments_per_triangle", "covered_pixels")
 FIELDS = (*SHAPES, "shared", *FRAGMENTS, "tolerance")
-LABELS = ("flat", "Gouraud", "Phong")
+LABELS = ("Flat", "Gouraud", "Phong")
 
 
 class _Mesh(Record):
@@ -589,7 +589,7 @@ class MeshCountKind(Kind):
                     exact=str(gouraud),
                     note=tr(
                         lang,
-                        de=f"Nicht 3·T = {3 * m.triangles}: ein geteilter Eckpunkt wird nur "
+                        de=f"Nicht 3·T = {3 * m.triangles}: Ein geteilter Eckpunkt wird nur "
                         "einmal beleuchtet.",
                         en=f"Not 3·T = {3 * m.triangles}: a shared vertex is lit only once.",
                     ),
@@ -640,13 +640,13 @@ KIND = MeshCountKind(
             "Gouraud shading does not evaluate once per triangle but at the vertices.",
         ),
         "gouraud-three-per-triangle": (
-            "Die Dreiecke teilen sich ihre Eckpunkte: jeder Eckpunkt wird nur einmal beleuchtet, "
+            "Die Dreiecke teilen sich ihre Eckpunkte: Jeder Eckpunkt wird nur einmal beleuchtet, "
             "nicht einmal für jedes Dreieck, zu dem er gehört.",
             "The triangles share their vertices: each vertex is lit once, not once for every "
             "triangle it belongs to.",
         ),
         "gouraud-shared-assumed": (
-            "Hier teilen sich die Dreiecke keine Eckpunkte: jedes Dreieck beleuchtet seine drei "
+            "Hier teilen sich die Dreiecke keine Eckpunkte: Jedes Dreieck beleuchtet seine drei "
             "eigenen Ecken.",
             "Here the triangles share no vertices: every triangle lights its own three corners.",
         ),
@@ -661,7 +661,7 @@ KIND = MeshCountKind(
             "Phong shading does not evaluate three times per triangle but for every fragment.",
         ),
         "phong-once": (
-            "Phong-Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: es läuft "
+            "Phong-Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: Es läuft "
             "für jedes Fragment.",
             "Phong shading does not mean evaluating the Phong model once per triangle: it runs "
             "for every fragment.",
@@ -703,7 +703,7 @@ KIND = MeshCountKind(
             "count once per slice.",
         ),
         "triangles-caps-as-quads": (
-            "Die zwei Polkappen bestehen aus je s Dreiecken (Fächer), nicht aus Vierecken: eine "
+            "Die zwei Polkappen bestehen aus je s Dreiecken (Fächer), nicht aus Vierecken: Eine "
             "UV-Kugel hat 2·s·(r − 1) Dreiecke.",
             "The two polar caps are fans of s triangles each, not quads: a UV sphere has "
             "2·s·(r − 1) triangles.",

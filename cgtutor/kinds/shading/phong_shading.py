@@ -147,7 +147,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "1, their blend is shorter than 1: form N = n/|n| before the lighting.",
     ),
     COLORS_INTERPOLATED: (
-        "Hier wurden die Farben der Ecken interpoliert: das ist Gouraud-Shading. Phong-Shading "
+        "Hier wurden die Farben der Ecken interpoliert: Das ist Gouraud-Shading. Phong-Shading "
         "interpoliert die Normalen und beleuchtet an jedem Pixel.",
         "This interpolates the corners' colours: that is Gouraud shading. Phong shading "
         "interpolates the normals and lights every pixel.",
@@ -171,7 +171,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "place of a) and multiplies the normal of a.",
     ),
     NOT_NORMALIZED: (
-        "Die Gewichte ergeben zusammen nicht 1: die Teilflächen müssen durch die Fläche des "
+        "Die Gewichte ergeben zusammen nicht 1: Die Teilflächen müssen durch die Fläche des "
         "ganzen Dreiecks geteilt werden, λ_a = A(x, b, c)/A(a, b, c).",
         "The weights do not add up to 1: the partial areas must be divided by the area of the "
         "whole triangle, λ_a = A(x, b, c)/A(a, b, c).",
@@ -184,7 +184,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "the Gouraud colour (interpolated corner colours).",
     ),
     GOURAUD_LIKE_PHONG: (
-        "Gouraud-Shading interpoliert keine Normalen: es beleuchtet nur die drei Ecken und "
+        "Gouraud-Shading interpoliert keine Normalen: Es beleuchtet nur die drei Ecken und "
         "interpoliert deren Farben, darum unterscheidet es sich von Phong-Shading.",
         "Gouraud shading does not interpolate normals: it lights the three corners only and "
         "interpolates their colours, which is why it differs from Phong shading.",
@@ -677,7 +677,7 @@ class PhongShadingKind(Kind):
             lang,
             de=f"Ein Dreieck mit den Ecken {corners} (Fensterkoordinaten in Pixeln, y nach oben; "
             f"Flächennormale {point_text(s.face, lang)}) hat an den Ecken die Normalen der "
-            f"Tabelle. Licht und Beobachter sind weit entfernt: die Richtung zum Licht ist "
+            f"Tabelle. Licht und Beobachter sind weit entfernt: Die Richtung zum Licht ist "
             f"l = {point_text(h.l, lang)}{eye_de} (an jedem Punkt gleich, noch zu normieren), "
             f"Lichtfarbe {point_text(h.color, lang)}. Berechnen Sie für den Pixel ({i}; {j}) "
             f"mit dem Mittelpunkt {xc} mit Phong-Shading {term_de}. {ask_de}",
@@ -912,14 +912,14 @@ def _vertex_normals_note(s: Solved, lang: str) -> str:
     if s.normalise_first:
         return tr(
             lang,
-            de=" Die Eck-Normalen haben nicht alle die Länge 1: jede wird zuerst normiert "
+            de=" Die Eck-Normalen haben nicht alle die Länge 1: Jede wird zuerst normiert "
             "(N_k/|N_k|), dann wird interpoliert.",
             en=" The vertex normals are not all of length 1: each is normalised first "
             "(N_k/|N_k|), then they are interpolated.",
         )
     return tr(
         lang,
-        de=" Die Eck-Normalen haben nicht alle die Länge 1: sie werden so interpoliert, wie sie "
+        de=" Die Eck-Normalen haben nicht alle die Länge 1: Sie werden so interpoliert, wie sie "
         "gegeben sind (nicht vorher normiert), wie ein Vertex-Shader ohne normalize() sie "
         "weitergibt.",
         en=" The vertex normals are not all of length 1: they are interpolated as given (not "

@@ -85,7 +85,7 @@ SLIDES_TRIANGLE = ((1, 1), (12, 3), (4, 14))
 SLIDES_VIEWPORT = (16, 16)
 
 FIELDS = ("triangle", "viewport", "tolerance")
-LABELS = ("flat", "Gouraud", "Phong")
+LABELS = ("Flat", "Gouraud", "Phong")
 HALF = Fraction(1, 2)
 
 Point = tuple[Fraction, Fraction]
@@ -435,7 +435,7 @@ class ShadingCountKind(Kind):
                 lang,
                 de=(
                     "Liegt ein Mittelpunkt genau auf einer Kante, gilt die Top-Left-Regel (y nach "
-                    "oben, Ecken gegen den Uhrzeigersinn): er zählt nur auf einer linken Kante "
+                    "oben, Ecken gegen den Uhrzeigersinn): Er zählt nur auf einer linken Kante "
                     "(sie läuft nach unten) oder einer unteren Kante (waagrecht nach rechts)."
                 ),
                 en=(
@@ -824,13 +824,13 @@ KIND = ShadingCountKind(
             "vertex; the colours in between are interpolated.",
         ),
         "phong-three": (
-            "Phong-Shading wertet nicht nur an den Ecken aus: die Normalen werden interpoliert und "
+            "Phong-Shading wertet nicht nur an den Ecken aus: Die Normalen werden interpoliert und "
             "das Beleuchtungsmodell läuft für jeden bedeckten Pixel (jedes Fragment).",
             "Phong shading does not evaluate at the vertices only: the normals are interpolated "
             "and the lighting model runs for every covered pixel (fragment).",
         ),
         "phong-once": (
-            "Phong-Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: es wird "
+            "Phong-Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: Es wird "
             "für jeden bedeckten Pixel (jedes Fragment) ausgewertet.",
             "Phong shading does not mean evaluating the Phong model once per triangle: it is "
             "evaluated for every covered pixel (fragment).",
@@ -860,7 +860,7 @@ KIND = ShadingCountKind(
             "that lie inside the triangle.",
         ),
         "ties-counted-twice": (
-            "Ein Mittelpunkt genau auf einer Kante zählt nicht immer: nach der Top-Left-Regel nur "
+            "Ein Mittelpunkt genau auf einer Kante zählt nicht immer: Nach der Top-Left-Regel nur "
             "auf einer linken oder unteren Kante (sonst zählten zwei Nachbardreiecke ihn doppelt).",
             "A centre exactly on an edge does not always count: by the top-left rule only on a "
             "left or bottom edge (else two neighbouring triangles would both count it).",
@@ -932,7 +932,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         out.notes.append(
             tr(
                 lang,
-                de="Die Ecken liegen nicht auf dem 1/256-Raster: der Treiber rundet sie zuerst.",
+                de="Die Ecken liegen nicht auf dem 1/256-Raster: Der Treiber rundet sie zuerst.",
                 en="The corners are not on the 1/256 grid: the driver snaps them first.",
             )
         )
@@ -940,7 +940,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         out.notes.append(
             tr(
                 lang,
-                de="Das Dreieck ragt aus dem Viewport: der Treiber clippt es, die neuen Ecken "
+                de="Das Dreieck ragt aus dem Viewport: Der Treiber clippt es, die neuen Ecken "
                 "werden gerundet (bis 1/512 Pixel).",
                 en="The triangle leaves the viewport: the driver clips it and snaps the new "
                 "corners (up to 1/512 pixel).",

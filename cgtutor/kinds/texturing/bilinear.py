@@ -600,7 +600,7 @@ class BilinearKind(Kind):
         ]
         conv = tr(
             lang,
-            de="OpenGL 4.6 §8.14.2: der Wrap-Modus wirkt auf die Texelindizes (Indexraum-Form); "
+            de="OpenGL 4.6 §8.14.2: Der Wrap-Modus wirkt auf die Texelindizes (Indexraum-Form); "
             "bei GL_CLAMP_TO_BORDER liefert ein Index außerhalb die Randfarbe. Mesa rechnet "
             "dasselbe in float32.",
             en="OpenGL 4.6 §8.14.2: the wrap mode acts on the texel indices (index-space "
@@ -678,7 +678,7 @@ def _wrap_note(mode: Wrap, lang: str) -> str:
                                "GL_MIRRORED_REPEAT: every second copy mirrored, −1 becomes 0."),
         Wrap.CLAMP_TO_EDGE: ("GL_CLAMP_TO_EDGE: Indizes auf 0 … W − 1 begrenzt.",
                              "GL_CLAMP_TO_EDGE: indices clamped to 0 … W − 1."),
-        Wrap.CLAMP_TO_BORDER: ("GL_CLAMP_TO_BORDER: ein Index außerhalb liefert die Randfarbe.",
+        Wrap.CLAMP_TO_BORDER: ("GL_CLAMP_TO_BORDER: Ein Index außerhalb liefert die Randfarbe.",
                                "GL_CLAMP_TO_BORDER: an index outside gives the border colour."),
     }  # fmt: skip
     de, en = notes.get(mode, ("", ""))
@@ -726,7 +726,7 @@ KIND = BilinearKind(
         ),
         "wrap-coordinate": (
             "Der Wrap-Modus wurde auf die Koordinate s angewandt und die Indizes dann nur in "
-            "die Textur geschoben: er gilt für die beiden Texelindizes ⌊u⌋ und ⌊u⌋ + 1 (nach "
+            "die Textur geschoben: Er gilt für die beiden Texelindizes ⌊u⌋ und ⌊u⌋ + 1 (nach "
             "u = s·W − ½), jeden für sich.",
             "The wrap mode was applied to the coordinate s, and the indices then just pushed "
             "into the texture: it applies to the two texel indices ⌊u⌋ and ⌊u⌋ + 1 (after "
@@ -739,7 +739,7 @@ KIND = BilinearKind(
             "texture gives the border colour, not the edge texel.",
         ),
         "repeat-for-mirrored": (
-            "Bei GL_MIRRORED_REPEAT wurde wie bei GL_REPEAT gewickelt: jede zweite Kopie der "
+            "Bei GL_MIRRORED_REPEAT wurde wie bei GL_REPEAT gewickelt: Jede zweite Kopie der "
             "Textur ist gespiegelt, der Nachbar über die Kante ist also das gespiegelte Texel.",
             "GL_MIRRORED_REPEAT was wrapped like GL_REPEAT: every second copy of the texture is "
             "mirrored, so the neighbour across the edge is the mirrored texel.",

@@ -627,7 +627,7 @@ class LodKind(Kind):
                 decimal=num(rho_f, lang, places),
                 note=tr(
                     lang,
-                    de="Der größere Fußabdruck zählt: sonst flimmert die Textur (Aliasing) "
+                    de="Der größere Fußabdruck zählt: Sonst flimmert die Textur (Aliasing) "
                     "in der Richtung mit mehr Texeln pro Pixel.",
                     en="The larger footprint counts: otherwise the texture aliases in "
                     "the direction with more texels per pixel.",
@@ -742,7 +742,7 @@ KIND = LodKind(
             "fall on the rectangle, ρ > 1 and λ > 0 (minification).",
         ),
         "lambda-not-log": (
-            "Die Detailstufe ist der Logarithmus zur Basis 2 des Skalierungsfaktors: jede "
+            "Die Detailstufe ist der Logarithmus zur Basis 2 des Skalierungsfaktors: Jede "
             "Mip-Map-Stufe halbiert die Texelzahl je Richtung.",
             "The level of detail is the base-2 logarithm of the scale factor: each mip level "
             "halves the texels per direction.",
@@ -766,7 +766,7 @@ KIND = LodKind(
             "dropping the fractional part.",
         ),
         "weight-reversed": (
-            "Das Gewicht λ − ⌊λ⌋ gehört zur gröberen Stufe d₂, nicht zur feineren: bei λ knapp "
+            "Das Gewicht λ − ⌊λ⌋ gehört zur gröberen Stufe d₂, nicht zur feineren: Bei λ knapp "
             "über d₁ zählt fast nur Stufe d₁.",
             "The weight λ − ⌊λ⌋ belongs to the coarser level d₂, not the finer one: for λ just "
             "above d₁ almost only level d₁ counts.",

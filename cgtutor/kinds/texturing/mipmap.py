@@ -770,7 +770,7 @@ class MipmapKind(Kind):
         if bad:
             feedback += " " + tr(
                 lang,
-                de=f"Nicht richtig: {', '.join(bad)} ({tol.describe('de')} verlangt).",
+                de=f"Falsch: {', '.join(bad)} (Genauigkeit: {tol.describe('de')}).",
                 en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
             )
         verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
@@ -913,7 +913,7 @@ class MipmapKind(Kind):
         rule = tr(
             lang,
             de="Jedes Texel einer Stufe ist der Mittelwert des 2×2-Blocks der vorigen Stufe "
-            "(Stufe 0 ist die Textur): das Texel in Spalte i und Zeile j der Stufe d ist "
+            "(Stufe 0 ist die Textur): Das Texel in Spalte i und Zeile j der Stufe d ist "
             "¼ (C_{d−1}[2i,2j] + C_{d−1}[2i+1,2j] + C_{d−1}[2i,2j+1] + C_{d−1}[2i+1,2j+1]). "
             "Wie auf den Folien läuft der erste Index über die Breite (die Spalten), der zweite "
             "über die Zeilen; Zeile 0 ist oben.",
@@ -1044,12 +1044,12 @@ KIND = MipmapKind(
         ),
         "from-level-0": (
             "Jede Stufe wird aus der vorigen Stufe berechnet, nicht aus einer 2×2-Ecke von "
-            "Stufe 0: alle Texel des Blocks zählen.",
+            "Stufe 0: Alle Texel des Blocks zählen.",
             "Each level is built from the previous level, not from a 2×2 corner of level 0: "
             "every texel of the block counts.",
         ),
         "sum-not-average": (
-            "Die vier Texel werden nicht nur addiert: der Mittelwert teilt die Summe noch durch "
+            "Die vier Texel werden nicht nur addiert: Der Mittelwert teilt die Summe noch durch "
             "vier.",
             "The four texels are not just added: the average also divides the sum by four.",
         ),
@@ -1068,13 +1068,13 @@ KIND = MipmapKind(
             "the value of its top-left texel.",
         ),
         "other-rounding": (
-            "Gerundet wurde anders, als die Aufgabe verlangt: sie legt fest, ob zur nächsten "
+            "Gerundet wurde anders, als die Aufgabe verlangt: Sie legt fest, ob zur nächsten "
             "ganzen Zahl gerundet wird (die Hälfte aufwärts) oder stets abwärts.",
             "The rounding is not the one the exercise asks for: it says whether to round to "
             "the nearest whole number (halves up) or always down.",
         ),
         MISSING_LAST_LEVEL: (
-            "Die Antwort endet eine Stufe zu früh: die letzte gefragte Stufe fehlt (sind alle "
+            "Die Antwort endet eine Stufe zu früh: Die letzte gefragte Stufe fehlt (sind alle "
             "Stufen gefragt, ist das die kleinste, ein einzelnes Texel). Bewertet sind die "
             "angegebenen Stufen.",
             "The answer stops one level early: the last level asked is missing (when all "
@@ -1082,7 +1082,7 @@ KIND = MipmapKind(
             "graded.",
         ),
         "rounded-levels": (
-            "Die Zwischenstufen wurden gerundet. Die Folien rechnen exakt weiter: runden Sie "
+            "Die Zwischenstufen wurden gerundet. Die Folien rechnen exakt weiter: Runden Sie "
             "keine Stufe, bevor Sie die nächste berechnen.",
             "The intermediate levels were rounded. The slides keep exact values: do not round a "
             "level before computing the next one.",
@@ -1173,7 +1173,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         tr(
             lang,
             de='OpenGL überlässt den Filter von glGenerateMipmap der Implementierung ("a box '
-            'filter is recommended"): die 8-Bit-Stufen weichen vom Schlüssel ab; ihre Zeile '
+            'filter is recommended"): Die 8-Bit-Stufen weichen vom Schlüssel ab; ihre Zeile '
             "vergleicht das Rundungsmodell aus docs/conventions.md §6 mit dem Treiber.",
             en="OpenGL leaves glGenerateMipmap's filter to the implementation (\"a box filter is "
             'recommended"): the 8-bit levels differ from the key; their row holds the rounding '

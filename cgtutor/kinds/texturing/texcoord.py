@@ -393,7 +393,7 @@ class TexcoordKind(Kind):
         if any(w < 0 for w in lam):
             text += " " + tr(
                 lang,
-                de="Der Punkt liegt außerhalb des Dreiecks: die Texturkoordinaten werden "
+                de="Der Punkt liegt außerhalb des Dreiecks: Die Texturkoordinaten werden "
                 "extrapoliert (ein baryzentrisches Gewicht ist negativ).",
                 en="The point lies outside the triangle: the texture coordinates are "
                 "extrapolated (one barycentric weight is negative).",
@@ -536,7 +536,7 @@ KIND = TexcoordKind(
             "coordinates, v from the second.",
         ),
         "unnormalised-weights": (
-            "Die Teilflächen wurden nicht durch die Gesamtfläche A(a, b, c) geteilt: die "
+            "Die Teilflächen wurden nicht durch die Gesamtfläche A(a, b, c) geteilt: Die "
             "Gewichte müssen zusammen 1 ergeben.",
             "The partial areas were not divided by the total area A(a, b, c): the weights "
             "must add up to 1.",
@@ -588,7 +588,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         out.notes.append(
             tr(
                 lang,
-                de="Der Punkt liegt nicht im Innern: der Treiber erzeugt dort kein Fragment.",
+                de="Der Punkt liegt nicht im Innern: Der Treiber erzeugt dort kein Fragment.",
                 en="The point is not inside: the driver makes no fragment there.",
             )
         )

@@ -1009,7 +1009,7 @@ class TextureMappingKind(Kind):
         comps = res.components
         score = sum(comps) / len(comps) if comps else 0.0
         bad = [lbl for lbl, c in zip(st_.expected.labels, comps, strict=True) if not c]
-        fb = tr(lang, de=f"Nicht richtig: {', '.join(bad)}.", en=f"Not right: {', '.join(bad)}.")
+        fb = tr(lang, de=f"Falsch: {', '.join(bad)}.", en=f"Not right: {', '.join(bad)}.")
         return CheckResult(
             Verdict.PARTIAL if score > 0 else Verdict.INCORRECT, score, fb, None, comps, (),
             tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps),
@@ -1087,7 +1087,7 @@ class TextureMappingKind(Kind):
         letters = LETTERS[: len(cands)]
         text += " " + tr(
             lang,
-            de=f"Skizzieren Sie das texturierte Rechteck: welches der Bilder "
+            de=f"Skizzieren Sie das texturierte Rechteck: Welches der Bilder "
             f"{letters[0]}–{letters[-1]} zeigt es (abgetastet in den Mitten von {cols} × {rows} "
             "Pixeln)?",
             en=f"Sketch the textured rectangle: which of the pictures {letters[0]}–{letters[-1]} "
@@ -1227,7 +1227,7 @@ class TextureMappingKind(Kind):
 
 _WRAP_EFFECT: dict[Wrap, tuple[str, str]] = {
     Wrap.REPEAT: (
-        "s' = s − ⌊s⌋: die Textur wiederholt sich in jedem ganzzahligen Intervall.",
+        "s' = s − ⌊s⌋: Die Textur wiederholt sich in jedem ganzzahligen Intervall.",
         "s' = s − ⌊s⌋: the texture repeats in every unit interval.",
     ),
     Wrap.MIRRORED_REPEAT: (
@@ -1235,7 +1235,7 @@ _WRAP_EFFECT: dict[Wrap, tuple[str, str]] = {
         "Like GL_REPEAT, but every second repetition (⌊s⌋ odd) is mirrored.",
     ),
     Wrap.CLAMP_TO_EDGE: (
-        "Koordinaten außerhalb von [0, 1] werden begrenzt: das Randtexel wird gestreckt.",
+        "Koordinaten außerhalb von [0, 1] werden begrenzt: Das Randtexel wird gestreckt.",
         "Coordinates outside [0, 1] are clamped: the edge texel is stretched.",
     ),
     Wrap.CLAMP_TO_BORDER: (
@@ -1256,7 +1256,7 @@ KIND = TextureMappingKind(
     messages={
         ALL_ZERO: (
             "Überall Rot, eine Farbe, die weder in der Textur noch als Randfarbe vorkommt: "
-            "diese Antwort zeigt keine Rechnung; sie bekommt keine Punkte.",
+            "Diese Antwort lässt keinen Rechenweg erkennen und erhält keine Punkte.",
             "Red everywhere, a colour that is neither in the texture nor the border colour: "
             "this answer shows no working; it earns no credit.",
         ),
@@ -1273,7 +1273,7 @@ KIND = TextureMappingKind(
             "modes stretch the edge or show the border colour.",
         ),
         "mirrored-for-repeat": (
-            "Bei GL_REPEAT wird nicht gespiegelt: jede Wiederholung zeigt die Textur gleich herum.",
+            "Bei GL_REPEAT wird nicht gespiegelt: Jede Wiederholung zeigt die Textur gleich herum.",
             "GL_REPEAT does not mirror: every repetition shows the texture the same way round.",
         ),
         "repeat-for-mirrored": (
@@ -1287,7 +1287,7 @@ KIND = TextureMappingKind(
             "colour appears.",
         ),
         "rotated": (
-            "Die Texturkoordinaten gehören zu den falschen Ecken (um eine Ecke verdreht): die "
+            "Die Texturkoordinaten gehören zu den falschen Ecken (um eine Ecke verdreht): Die "
             "Liste beginnt unten links und läuft gegen den Uhrzeigersinn.",
             "The texture coordinates belong to the wrong corners (rotated by one): the list "
             "starts at the bottom left and runs counter-clockwise.",

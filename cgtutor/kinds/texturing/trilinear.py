@@ -506,7 +506,7 @@ class TrilinearKind(Kind):
             f"{_texel_filter(p)}-Werte v0 und v1 der beiden Stufen und das Ergebnis v an. "
             "Wird nur eine Stufe gelesen, ist "
             "d0 = d1 und f = 0; für λ ≤ 0 (Vergrößerung) liest der Vergrößerungsfilter "
-            "GL_LINEAR nur Stufe 0. Die Textur ist eine Float-Textur: alle Werte, auch die der "
+            "GL_LINEAR nur Stufe 0. Die Textur ist eine Float-Textur: Alle Werte, auch die der "
             "Stufen, sind exakt, nichts wird auf 8 Bit gerundet. τ[i, j]: Spalte i aus s, "
             "Zeile j aus t (Zeile 0 bei t = 0).",
             en=f"A texture of {p.n} × {p.n} texels ({p.values_word('en')}, table) has a "
@@ -747,13 +747,13 @@ KIND = TrilinearKind(
             "blends the two levels around λ.",
         ),
         "lambda-rounded": (
-            "λ wurde vor dem Mischen gerundet: die Nachkommastellen von λ sind genau das "
+            "λ wurde vor dem Mischen gerundet: Die Nachkommastellen von λ sind genau das "
             "Gewicht zwischen den beiden Stufen.",
             "λ was rounded before blending: the fractional part of λ is exactly the weight "
             "between the two levels.",
         ),
         "base-size-coords": (
-            "Auf der gröberen Stufe wurde mit der Breite von Stufe 0 gerechnet: jede Stufe "
+            "Auf der gröberen Stufe wurde mit der Breite von Stufe 0 gerechnet: Jede Stufe "
             "hat ihre eigene Größe w_d = n / 2^d, also u = s·w_d − ½.",
             "On the coarser level the width of level 0 was used: each level has its own size "
             "w_d = n / 2^d, so u = s·w_d − ½.",

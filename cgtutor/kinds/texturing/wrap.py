@@ -641,7 +641,7 @@ class WrapKind(Kind):
                     de="Gespiegelte Modi: Koordinatenraum-Regel (erst s spiegeln, dann ⌊s'·w⌋; "
                     "ARB_texture_mirrored_repeat, wie Mesa)."
                     + (
-                        " Sie entscheidet hier: die Indexraum-Formel der Vulkan-Spezifikation "
+                        " Sie entscheidet hier: Die Indexraum-Formel der Vulkan-Spezifikation "
                         "ergibt auf Texelgrenzen ein anderes Texel."
                         if decided
                         else ""
