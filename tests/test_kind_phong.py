@@ -101,7 +101,7 @@ def test_statements_de_en():
     assert "von zwei farbigen Punktlichtquellen" in de.text and "L_a = (0,2; 0,2; 0,2)" in de.text
     assert "2 coloured point lights" in en.text
     rows = de.figures[0].data["rows"]
-    assert ["Licht 2: Farbe", "(0; 1; 0)"] in rows
+    assert ["Lichtquelle 2: Farbe", "(0; 1; 0)"] in rows
     assert "3 Nachkommastellen" in de.answer_format
 
 
