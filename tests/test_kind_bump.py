@@ -162,7 +162,7 @@ def test_rotated_frame():
 def test_statements_and_solutions_in_both_languages():
     for lang in ("de", "en"):
         st = KIND.statement(BASE, lang)
-        assert "N' = normalize(N − h_u·T − h_v·B)" in st.text
+        assert "N' = n/|n|" in st.text and "n = N − h_u·T − h_v·B" in st.text
         sol = KIND.explain(BASE, lang)
         assert KIND.check(BASE, sol.answer_decimal, lang).correct
     de = KIND.explain(BASE, "de")

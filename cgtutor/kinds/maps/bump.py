@@ -121,14 +121,14 @@ OPTIONS: dict[str, tuple[str, str]] = {
     # Options of like length and form (issue 21: the longest option must not be the key):
     # each a claim and its reason, about 100 to 130 characters.
     CORRECT: (
-        "Gouraud-Shading beleuchtet nur an den Eckpunkten, mit deren Normalen; die gestörten "
+        "Gouraud-Shading beleuchtet nur an den Eckpunkten, mit deren Normalen; die perturbierten "
         "Normalen N' gibt es nur je Pixel.",
         "Gouraud shading lights only at the vertices, with their normals; the perturbed "
         "normals N' arise only per pixel.",
     ),
     "gouraud-interpolates-normals": (
         "Gouraud-Shading interpoliert die Normalen, normiert sie aber nicht, so dass die "
-        "gestörten Normalen dort zu kurz werden.",
+        "perturbierten Normalen dort zu kurz werden.",
         "Gouraud shading interpolates the normals but does not normalise them, so the "
         "perturbed normals come out too short.",
     ),
@@ -154,20 +154,20 @@ OPTIONS: dict[str, tuple[str, str]] = {
 DEFAULT_OPTIONS = tuple(OPTIONS)
 #: The question's text (German, English); the options follow it.
 QUESTION = (
-    "Ein Dreiecksnetz trägt eine Bump-Map (eine Höhenkarte, aus der die gestörte "
-    "Normale N' = normalize(N − h_u·T − h_v·B) gebildet wird). Warum zeigt Gouraud-"
-    "Shading die Beulen nicht?",
+    "Ein Dreiecksnetz trägt eine Bump-Map (eine Höhenkarte, aus der die perturbierte "
+    "Normale N' = n/|n| mit n = N − h_u·T − h_v·B gebildet wird). Warum zeigt "
+    "Gouraud-Shading die Unebenheiten nicht?",
     "A triangle mesh carries a bump map (a height map from which the perturbed normal "
-    "N' = normalize(N − h_u·T − h_v·B) is formed). Why does Gouraud shading not show the "
+    "N' = n/|n| with n = N − h_u·T − h_v·B is formed). Why does Gouraud shading not show the "
     "bumps?",
 )
 
 MESSAGES: dict[str, tuple[str, str]] = {
     "no-renormalize": (
-        "N − h_u·T − h_v·B wurde nicht normiert. Die gestörte Normale muss Länge 1 haben, "
-        "sonst ist N'·L kein Kosinus: N' = normalize(N − h_u·T − h_v·B).",
+        "N − h_u·T − h_v·B wurde nicht normiert. Die perturbierte Normale muss die Länge 1 "
+        "haben, sonst ist N'·L kein Kosinus: N' = n/|n| mit n = N − h_u·T − h_v·B.",
         "N − h_u·T − h_v·B was not normalised. The perturbed normal must have length 1, "
-        "otherwise N'·L is no cosine: N' = normalize(N − h_u·T − h_v·B).",
+        "otherwise N'·L is no cosine: N' = n/|n| with n = N − h_u·T − h_v·B.",
     ),
     "height-sign": (
         "Die Höhendifferenzen wurden in die falsche Richtung angebracht (N + h_u·T + h_v·B). "
@@ -176,13 +176,13 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "height rises along u the normal tilts towards −T: N − h_u·T − h_v·B.",
     ),
     "forward-not-central": (
-        "Es wurden Vorwärtsdifferenzen h[i+1] − h[i] genommen; verlangt sind zentrale "
+        "Es wurden Vorwärtsdifferenzen h[i+1] − h[i] gebildet; verlangt sind zentrale "
         "Differenzen (h[i+1] − h[i−1])/2.",
         "Forward differences h[i+1] − h[i] were taken; central differences "
         "(h[i+1] − h[i−1])/2 are asked.",
     ),
     "central-not-forward": (
-        "Es wurden zentrale Differenzen (h[i+1] − h[i−1])/2 genommen; verlangt sind "
+        "Es wurden zentrale Differenzen (h[i+1] − h[i−1])/2 gebildet; verlangt sind "
         "Vorwärtsdifferenzen h[i+1] − h[i].",
         "Central differences (h[i+1] − h[i−1])/2 were taken; forward differences "
         "h[i+1] − h[i] are asked.",
@@ -200,7 +200,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "one along v (row j, direction B).",
     ),
     "unperturbed-diffuse": (
-        "Der diffuse Anteil mit Bump-Map wurde mit der ungestörten Normalen N berechnet; "
+        "Der diffuse Anteil mit Bump-Map wurde mit der nicht perturbierten Normalen N berechnet; "
         "gerade dafür wird N' gebildet: max(N'·L, 0).",
         "The diffuse term with the bump map was computed with the unperturbed normal N; N' is "
         "formed exactly for it: max(N'·L, 0).",
@@ -235,7 +235,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     "bump-moves-vertices": (
         "Bump-Mapping verschiebt keine Geometrie, es ändert nur die Normalen für die "
-        "Beleuchtung (Geometrie verschiebt Displacement Mapping).",
+        "Beleuchtung. (Die Geometrie verschiebt erst das Displacement-Mapping.)",
         "Bump mapping moves no geometry; it only changes the normals used for lighting "
         "(moving geometry is displacement mapping).",
     ),
@@ -246,7 +246,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "model is evaluated.",
     ),
     "bump-specular-only": (
-        "Die gestörte Normale ändert auch den diffusen Anteil (N'·L), und Gouraud-Shading "
+        "Die perturbierte Normale ändert auch den diffusen Anteil (N'·L), und Gouraud-Shading "
         "kann den spekularen Anteil an den Eckpunkten sehr wohl berechnen.",
         "The perturbed normal changes the diffuse term too (N'·L), and Gouraud shading can "
         "well compute the specular term at the vertices.",
@@ -610,7 +610,7 @@ class BumpKind(Kind):
         full_exp = Expected(values=full_vals, labels=LABELS, tolerance=tol, rows=ROWS, parts=PARTS)
         mis = _whole_mistakes(st, dh if own_dh else None, Np if own_np else None)
         steps.append(TutorStep(
-            name="answer", title_de="Diffuse Anteile (ganze Antwort)",
+            name="answer", title_de="Diffuse Anteile (Gesamtergebnis)",
             title_en="The diffuse terms (the whole answer)", expected=full_exp, key=full_key,
             mistakes=tuple(_clean(full_key, full_exp, mis)), after=("dh", "Np"),
         ))  # fmt: skip
@@ -636,14 +636,14 @@ class BumpKind(Kind):
             f"Normale N = T × B = {N}. Eine Bump-Map enthält die Höhen h[i, j] auf einem Gitter "
             "(Tabelle; Spalte i entlang u, also T, Zeile j entlang v, also B; Gitterabstand 1).\n"
             f"Berechnen Sie am Gitterpunkt (i, j) = {ij} h_u und h_v mit {name_de} ({f_de}), "
-            "die gestörte Normale N' = normalize(N − h_u·T − h_v·B) (Blinn) und den diffusen "
-            f"Faktor max(N'·L, 0) für das Licht aus Richtung l = {point_text(st.l, lang)} "
+            "die perturbierte Normale N' = n/|n| mit n = N − h_u·T − h_v·B (Blinn) und den "
+            f"diffusen Faktor max(N'·L, 0) für das Licht aus Richtung l = {point_text(st.l, lang)} "
             "(L = l/|l|), zum Vergleich auch max(N·L, 0) ohne Bump-Map.",
             en=f"A flat surface has the tangent T = {T}, the bitangent B = {B} and the normal "
             f"N = T × B = {N}. A bump map gives the heights h[i, j] on a grid (table; column i "
             "along u, i.e. T, row j along v, i.e. B; grid spacing 1).\n"
             f"At the grid point (i, j) = {ij}, compute h_u and h_v by {name_en} ({f_en}), the "
-            "perturbed normal N' = normalize(N − h_u·T − h_v·B) (Blinn) and the diffuse factor "
+            "perturbed normal N' = n/|n| with n = N − h_u·T − h_v·B (Blinn) and the diffuse factor "
             f"max(N'·L, 0) for light from the direction l = {point_text(st.l, lang)} "
             "(L = l/|l|), and for comparison max(N·L, 0) without the bump map.",
         )
@@ -709,7 +709,9 @@ class BumpKind(Kind):
                 ),
             ),  # fmt: skip
             Step(
-                title=tr(lang, de="Gestörte Richtung", en="Perturbed direction"),
+                title=tr(
+                    lang, de="Unnormierte perturbierte Normale", en="Unnormalised perturbed normal"
+                ),
                 formula="n = N − h_u·T − h_v·B",
                 substitution=f"{point_text(st.N, lang)} − {paren(hu, lang)}·"
                 f"{point_text(st.T, lang)} − {paren(hv, lang)}·{point_text(st.B, lang)}",
@@ -759,10 +761,10 @@ class BumpKind(Kind):
         ])  # fmt: skip
         return Solution(steps=tuple(steps), answer_exact=exact, answer_decimal=exp.canonical(lang),
                         conventions=(tr(lang,
-                                        de="Blinns gestörte Normale N' = normalize(N − h_u·T − "
-                                        "h_v·B).",
-                                        en="Blinn's perturbed normal N' = normalize(N − h_u·T − "
-                                        "h_v·B)."),))  # fmt: skip
+                                        de="Blinns perturbierte Normale N' = n/|n| mit "
+                                        "n = N − h_u·T − h_v·B.",
+                                        en="Blinn's perturbed normal N' = n/|n| with "
+                                        "n = N − h_u·T − h_v·B."),))  # fmt: skip
 
 
 def _ratio_text(p: Fraction, q: Fraction, lang: str) -> str:
@@ -822,8 +824,8 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
             title=tr(lang, de="Wo entsteht N'?", en="Where does N' arise?"),
             formula=tr(
                 lang,
-                de="N' = normalize(N − h_u·T − h_v·B) je Pixel",
-                en="N' = normalize(N − h_u·T − h_v·B) per pixel",
+                de="N' = n/|n| mit n = N − h_u·T − h_v·B, je Pixel",
+                en="N' = n/|n| with n = N − h_u·T − h_v·B, per pixel",
             ),
             substitution=tr(
                 lang,
@@ -840,7 +842,7 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
 
 KIND = BumpKind(
     name="bump",
-    title_de="Bump-Mapping: gestörte Normale und diffuser Anteil",
+    title_de="Bump-Mapping: perturbierte Normale und diffuser Anteil",
     title_en="Bump mapping: the perturbed normal and the diffuse term",
     messages=MESSAGES,
 )

@@ -598,7 +598,7 @@ class LightmapKind(Kind):
         own = lg is not None or ab is not None
         mis = _value_mistakes(params, light if own else None, a, b)
         steps.append(TutorStep(
-            name="colour", title_de="Angezeigte Farbe (ganze Antwort)",
+            name="colour", title_de="Angezeigte Farbe (Gesamtergebnis)",
             title_en="The colour shown (the whole answer)", expected=full_exp,
             key=full_key.values, mistakes=tuple(_clean(full_key, full_exp, mis)),
             after=("ab", "light"),

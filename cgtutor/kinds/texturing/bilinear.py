@@ -476,7 +476,7 @@ class BilinearKind(Kind):
         exp_all = self._expected(params, whole)
         raw_all = [(m.code, m.values) for m in self.misconceptions(params)]
         st_all = TutorStep(
-            name="answer", title_de="Die ganze Antwort", title_en="The whole answer",
+            name="answer", title_de="Gesamtergebnis", title_en="The whole answer",
             expected=exp_all, key=key, mistakes=step_mistakes(exp_all, key, raw_all),
             after=("ij", "ab", "tau"),
         )  # fmt: skip

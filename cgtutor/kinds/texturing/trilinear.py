@@ -476,7 +476,7 @@ class TrilinearKind(Kind):
         exp_all = self._expected(params, whole)
         raw_all = [(m.code, m.values) for m in self.misconceptions(params)]
         out.append(TutorStep(
-            name="answer", title_de="Die Mischung v = v0 + f·(v1 − v0): die ganze Antwort",
+            name="answer", title_de="Die Mischung v = v0 + f·(v1 − v0): Gesamtergebnis",
             title_en="The blend v = v0 + f·(v1 − v0): the whole answer", expected=exp_all,
             key=key, mistakes=step_mistakes(exp_all, key, raw_all), after=("lev", "v0", "v1"),
         ))  # fmt: skip
