@@ -27,7 +27,7 @@ def test_slides_triangle_is_1_3_69():
     for text in ("1 3 69", "1, 3, 69", "1; 3; 69"):
         assert K.check(p, text, "en").verdict is Verdict.CORRECT
     exp = K.expected(p)
-    assert exp.integer and exp.labels == ("flat", "Gouraud", "Phong")
+    assert exp.integer and exp.labels == ("Flat", "Gouraud", "Phong")
     assert K.check(p, exp.canonical("de"), "de").correct
 
 

@@ -120,21 +120,22 @@ PIXEL_CORNER = "pixel-corner"
 
 MESSAGES: dict[str, tuple[str, str]] = {
     SCANLINE_SWAPPED: (
-        "Die Gewichte entlang der Scanline sind vertauscht: Das Ende, dem der Pixel näher "
+        "Die Gewichte entlang der Rasterzeile sind vertauscht: Das Ende, dem das Pixel näher "
         "liegt, bekommt das größere Gewicht, t = (x − x_L)/(x_R − x_L) gehört zum rechten Ende.",
         "The weights along the scan line are swapped: the end nearer the pixel gets the larger "
         "weight; t = (x − x_L)/(x_R − x_L) belongs to the right end.",
     ),
     EDGE_SWAPPED: (
         "Entlang der Kanten sind die Gewichte vertauscht: Mit s = (y − p_y)/(q_y − p_y) ist "
-        "die Farbe (1 − s)·C_p + s·C_q; die Ecke, der die Scanline näher liegt, zählt mehr.",
+        "die Farbe (1 − s)·C_p + s·C_q; die Ecke, der die Rasterzeile näher liegt, zählt mehr.",
         "The weights along the edges are swapped: with s = (y − p_y)/(q_y − p_y) the colour "
         "is (1 − s)·C_p + s·C_q; the corner nearer the scan line counts more.",
     ),
     WRONG_EDGE_PAIR: (
-        "Ein Ende der Scanline liegt auf der falschen Kante: Die Scanline schneidet die lange "
+        "Ein Ende der Rasterzeile liegt auf der falschen Kante: Die Rasterzeile schneidet die "
+        "lange "
         "Kante (unterste bis oberste Ecke) und die kurze Kante, die ihre Höhe y überspannt; "
-        "die mittlere Ecke ist hier kein Ende der Scanline.",
+        "die mittlere Ecke ist hier kein Ende der Rasterzeile.",
         "One end of the scan line lies on the wrong edge: the scan line crosses the long edge "
         "(lowest to highest corner) and the short edge that spans its height y; the middle "
         "corner is not an end of this scan line.",
@@ -185,7 +186,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     NORMAL_NOT_RENORMALIZED: (
         "Für die Phong-Farbe wurde die interpolierte Normale nicht normiert. Auch wenn die "
-        "Eck-Normalen Länge 1 haben, ist ihre Mischung kürzer: N = n/|n|.",
+        "Eckpunktnormalen die Länge 1 haben, ist ihre Mischung kürzer: N = n/|n|.",
         "For the Phong colour the interpolated normal was not normalised. Even when the vertex "
         "normals have length 1, their blend is shorter: N = n/|n|.",
     ),
@@ -537,7 +538,7 @@ class GouraudKind(Kind):
             assert scan is not None
             step(
                 "CL",
-                "Farbe am linken Ende der Scanline",
+                "Farbe am linken Ende der Rasterzeile",
                 "Colour at the scan line's left end",
                 scan.left.value,
                 scan.left.value,
@@ -546,7 +547,7 @@ class GouraudKind(Kind):
             )
             step(
                 "CR",
-                "Farbe am rechten Ende der Scanline",
+                "Farbe am rechten Ende der Rasterzeile",
                 "Colour at the scan line's right end",
                 scan.right.value,
                 scan.right.value,
@@ -555,7 +556,7 @@ class GouraudKind(Kind):
             )
             step(
                 "t",
-                "Gewicht t entlang der Scanline",
+                "Gewicht t entlang der Rasterzeile",
                 "Weight t along the scan line",
                 (scan.t,),
                 (scan.t,),
@@ -695,9 +696,10 @@ class GouraudKind(Kind):
             how = (
                 tr(
                     lang,
-                    de="entlang der beiden Kanten, die die Scanline des Pixels schneidet, bis zu "
+                    de="entlang der beiden Kanten, die die Rasterzeile (Scanline) des Pixels "
+                    "schneidet, bis zu "
                     "den "
-                    "Enden der Scanline, dann entlang der Scanline",
+                    "Enden der Rasterzeile, dann entlang der Rasterzeile",
                     en="along the two edges that the pixel's scan line crosses to the ends of the "
                     "scan line, then along the scan line",
                 )
@@ -709,7 +711,7 @@ class GouraudKind(Kind):
                 + " "
                 + tr(
                     lang,
-                    de=f"An den Ecken sind die Farben gegeben (Tabelle). Welche Farbe erhält der "
+                    de=f"An den Ecken sind die Farben gegeben (Tabelle). Welche Farbe erhält das "
                     f"Pixel ({i}; {j}) mit dem Mittelpunkt {xc}? Interpolieren Sie {how}.",
                     en=f"The colours at the corners are given (table). Which colour does pixel "
                     f"({i}, {j}) with centre {xc} get? Interpolate {how}.",
@@ -749,8 +751,8 @@ class GouraudKind(Kind):
                 ),
                 "both": tr(
                     lang,
-                    de="Geben Sie die Gouraud-Farbe des Pixels an und die Differenz Phong-"
-                    "Shading minus Gouraud-Shading dort (je Kanal).",
+                    de="Geben Sie die Gouraud-Farbe des Pixels sowie dort die Differenz "
+                    "Phong-Shading minus Gouraud-Shading (je Kanal) an.",
                     en="Give the pixel's Gouraud colour and the difference Phong shading minus "
                     "Gouraud shading there (per channel).",
                 ),
@@ -761,14 +763,16 @@ class GouraudKind(Kind):
                 + tr(
                     lang,
                     de=f"An den Ecken wird das Phong-Modell (diffus + spekular, ohne ambienten "
-                    f"Anteil) mit den Eck-Normalen der Tabelle ausgewertet. Licht und Beobachter "
-                    f"sind weit entfernt: Die Richtung zum Licht ist l = {point_text(h.l, lang)}, "
+                    "Anteil) mit den Eckpunktnormalen der Tabelle ausgewertet. Licht und "
+                    "Beobachter "
+                    "sind weit entfernt: Die Richtung zur Lichtquelle ist "
+                    f"l = {point_text(h.l, lang)}, "
                     f"die zum Beobachter e = {point_text(h.eye, lang)} (beide noch zu normieren, "
                     f"an "
                     f"jedem Punkt gleich). r_d = {point_text(h.r_d, lang)}, r_s = "
-                    f"{point_text(h.r_s, lang)}, m = {h.m}, Lichtfarbe "
+                    f"{point_text(h.r_s, lang)}, m = {h.m}, Lichtfarbe L_d = L_s = "
                     f"{point_text(h.color, lang)}. "
-                    f"Betrachtet wird der Pixel ({i}; {j}) mit dem Mittelpunkt {xc}. {ask} "
+                    f"Betrachtet wird das Pixel ({i}; {j}) mit dem Mittelpunkt {xc}. {ask} "
                     "(Phong-Shading: Die Normalen werden interpoliert und normiert, beleuchtet "
                     "wird "
                     "am Pixel; für den spekularen Anteil gilt die OpenGL-Regel: kein Glanzlicht "
@@ -801,7 +805,7 @@ class GouraudKind(Kind):
                     ],
                     "rows": rows,
                 },
-                caption=tr(lang, de="Ecken und Eck-Normalen", en="Corners and vertex normals"),
+                caption=tr(lang, de="Ecken und Eckpunktnormalen", en="Corners and vertex normals"),
             )
         n = len(exp.values)
         tol = exp.tolerance
@@ -834,7 +838,7 @@ class GouraudKind(Kind):
         x = s.x
         same = tr(
             lang,
-            de="Im Bildraum (w = 1) ist die Interpolation linear: Kanten und Scanline ergeben "
+            de="Im Bildraum (w = 1) ist die Interpolation linear: Kanten und Rasterzeile ergeben "
             "dasselbe wie die baryzentrischen Gewichte des Pixelmittelpunkts, und dasselbe "
             "rechnet OpenGL.",
             en="In the image plane (w = 1) the interpolation is linear: edges and scan line give "
@@ -874,7 +878,7 @@ class GouraudKind(Kind):
                     Step(
                         title=tr(
                             lang,
-                            de=f"Kante {p}{q} ({side}): Schnitt mit der Scanline "
+                            de=f"Kante {p}{q} ({side}): Schnitt mit der Rasterzeile "
                             f"y = {num(x[1], lang)}",
                             en=f"Edge {p}{q} ({side}): meets the scan line y = {num(x[1], lang)}",
                         ),
@@ -889,7 +893,7 @@ class GouraudKind(Kind):
                 )
             steps.append(
                 Step(
-                    title=tr(lang, de="Entlang der Scanline", en="Along the scan line"),
+                    title=tr(lang, de="Entlang der Rasterzeile", en="Along the scan line"),
                     formula="t = (x − x_L)/(x_R − x_L), C = (1 − t)·C_L + t·C_R",
                     substitution=f"t = ({num(x[0], lang)} − {num(scan.left.x, lang)})/"
                     f"({num(scan.right.x, lang)} − {num(scan.left.x, lang)}) = "
@@ -975,7 +979,7 @@ class GouraudKind(Kind):
         if s.scan_along_edge:
             edge += tr(
                 lang,
-                de=" Die Scanline läuft hier entlang einer waagrechten Kante (oder nur durch "
+                de=" Die Rasterzeile läuft hier entlang einer waagrechten Kante (oder nur durch "
                 "eine Ecke): Die Interpolation entlang der Kanten hat keine zwei Enden, daher "
                 "die baryzentrischen Gewichte (sie geben dasselbe).",
                 en=" The scan line runs along a horizontal edge here (or through one corner "
@@ -1156,7 +1160,7 @@ def _gl_compare(kind: GouraudKind, params: Mapping[str, Any], lang: str, out: GL
         tr(
             lang,
             de="Der Treiber interpoliert in float32 (glatte Interpolation, Pixelmittelpunkt); "
-            "8 Bit: auf ±1 von 255·Farbe gerundet.",
+            "8 Bit: 255·Farbe, gerundet, auf ±1 genau.",
             en="The driver interpolates in float32 (smooth interpolation at the pixel centre); "
             "8-bit: within ±1 of 255·colour.",
         )

@@ -490,8 +490,8 @@ class MeshCountKind(Kind):
         text = tr(
             lang,
             de=f"{what} wird gezeichnet. {storage} {fragments} Wie oft wird das "
-            "Beleuchtungsmodell für das ganze Netz ausgewertet bei Flat Shading, bei Gouraud-"
-            "Shading und bei Phong-Shading? Zählen Sie bei Phong-Shading jedes Fragment, das "
+            "Beleuchtungsmodell für das ganze Netz beim Flat Shading, beim Gouraud-Shading und "
+            "beim Phong-Shading ausgewertet? Zählen Sie bei Phong-Shading jedes Fragment, das "
             "beim Rastern entsteht.",
             en=f"{what} is drawn. {storage} {fragments} How often is the lighting model "
             "evaluated for the whole mesh with flat shading, with Gouraud shading and with "
@@ -661,8 +661,8 @@ KIND = MeshCountKind(
             "Phong shading does not evaluate three times per triangle but for every fragment.",
         ),
         "phong-once": (
-            "Phong-Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: Es läuft "
-            "für jedes Fragment.",
+            "Phong-Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: Es wird "
+            "für jedes Fragment ausgewertet.",
             "Phong shading does not mean evaluating the Phong model once per triangle: it runs "
             "for every fragment.",
         ),

@@ -141,7 +141,8 @@ BLINN_FOR_PHONG = "blinn-for-phong"
 
 MESSAGES: dict[str, tuple[str, str]] = {
     NOT_RENORMALIZED: (
-        "Die interpolierte Normale wurde nicht normiert. Auch wenn die Eck-Normalen Länge 1 "
+        "Die interpolierte Normale wurde nicht normiert. Auch wenn die Eckpunktnormalen die Länge "
+        "1 "
         "haben, ist ihre Mischung kürzer als 1: vor der Beleuchtung N = n/|n| bilden.",
         "The interpolated normal was not normalised. Even when the vertex normals have length "
         "1, their blend is shorter than 1: form N = n/|n| before the lighting.",
@@ -154,7 +155,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     FACE_NORMAL_USED: (
         "Beleuchtet wurde mit der Flächennormale des Dreiecks (wie beim Flat Shading). Phong-"
-        "Shading verwendet die aus den Eck-Normalen interpolierte Normale.",
+        "Shading verwendet die aus den Eckpunktnormalen interpolierte Normale.",
         "The lighting used the triangle's face normal (as in flat shading). Phong shading uses "
         "the normal interpolated from the vertex normals.",
     ),
@@ -646,17 +647,20 @@ class PhongShadingKind(Kind):
         xc = point_text(s.x, lang)
         r = h.r_d if s.term == "diffuse" else h.r_s
         if s.term == "diffuse":
-            term_de = f"den diffusen Anteil r_d ⊙ L · max(N·L, 0) mit r_d = {point_text(r, lang)}"
-            term_en = f"the diffuse term r_d ⊙ L · max(N·L, 0) with r_d = {point_text(r, lang)}"
+            term_de = (
+                "den diffusen Anteil r_d ⊙ L_d · max(N·L, 0); dabei ist "
+                f"r_d = {point_text(r, lang)}"
+            )
+            term_en = f"the diffuse term r_d ⊙ L_d · max(N·L, 0) with r_d = {point_text(r, lang)}"
             eye_de = eye_en = ""
         else:
             assert h.e is not None
             term_de = (
-                f"den spekularen Anteil r_s ⊙ L · max(R·E, 0)^m (Phong, R = 2(N·L)N − L; kein "
-                f"Glanzlicht für N·L ≤ 0) mit r_s = {point_text(r, lang)}, m = {h.m}"
+                f"den spekularen Anteil r_s ⊙ L_s · max(R·E, 0)^m (Phong, R = 2(N·L)N − L; kein "
+                f"Glanzlicht für N·L ≤ 0); dabei ist r_s = {point_text(r, lang)}, m = {h.m}"
             )
             term_en = (
-                f"the specular term r_s ⊙ L · max(R·E, 0)^m (Phong, R = 2(N·L)N − L; no "
+                f"the specular term r_s ⊙ L_s · max(R·E, 0)^m (Phong, R = 2(N·L)N − L; no "
                 f"highlight for N·L ≤ 0) with r_s = {point_text(r, lang)}, m = {h.m}"
             )
             eye_de = f", die zum Beobachter e = {point_text(h.e, lang)}"
@@ -664,7 +668,7 @@ class PhongShadingKind(Kind):
         ask_de = (
             "Welchen Wert liefert Phong-Shading dort?"
             if s.ask == "term"
-            else "Geben Sie den Wert mit Phong-Shading an und den mit Gouraud-Shading "
+            else "Geben Sie den Wert mit Phong-Shading und den mit Gouraud-Shading an "
             "(derselbe Anteil an den Ecken ausgewertet, die Farben interpoliert)."
         )
         ask_en = (
@@ -677,15 +681,17 @@ class PhongShadingKind(Kind):
             lang,
             de=f"Ein Dreieck mit den Ecken {corners} (Fensterkoordinaten in Pixeln, y nach oben; "
             f"Flächennormale {point_text(s.face, lang)}) hat an den Ecken die Normalen der "
-            f"Tabelle. Licht und Beobachter sind weit entfernt: Die Richtung zum Licht ist "
+            f"Tabelle. Licht und Beobachter sind weit entfernt: Die Richtung zur Lichtquelle ist "
             f"l = {point_text(h.l, lang)}{eye_de} (an jedem Punkt gleich, noch zu normieren), "
-            f"Lichtfarbe {point_text(h.color, lang)}. Berechnen Sie für den Pixel ({i}; {j}) "
-            f"mit dem Mittelpunkt {xc} mit Phong-Shading {term_de}. {ask_de}",
+            f"Lichtfarbe {'L_d' if s.term == 'diffuse' else 'L_s'} = "
+            f"{point_text(h.color, lang)}. Berechnen Sie mit Phong-Shading für das Pixel "
+            f"({i}; {j}) (Mittelpunkt {xc}) {term_de}. {ask_de}",
             en=f"A triangle with the corners {corners} (window coordinates in pixels, y up; face "
             f"normal {point_text(s.face, lang)}) has the vertex normals of the table. Light and "
             f"observer are far away: the direction to the light is l = {point_text(h.l, lang)}"
             f"{eye_en} (the same at every point, still to be normalised), light colour "
-            f"{point_text(h.color, lang)}. For pixel ({i}, {j}) with centre {xc}, compute with "
+            f"{'L_d' if s.term == 'diffuse' else 'L_s'} = {point_text(h.color, lang)}. For pixel "
+            f"({i}, {j}) with centre {xc}, compute with "
             f"Phong shading {term_en}. {ask_en}",
         )
         text += _vertex_normals_note(s, lang)
@@ -704,7 +710,7 @@ class PhongShadingKind(Kind):
                 ],
                 "rows": rows,
             },
-            caption=tr(lang, de="Ecken und Eck-Normalen", en="Corners and vertex normals"),
+            caption=tr(lang, de="Ecken und Eckpunktnormalen", en="Corners and vertex normals"),
         )
         tol = exp.tolerance
         n = len(exp.values)
@@ -750,7 +756,7 @@ class PhongShadingKind(Kind):
                 note=tr(
                     lang,
                     de="Dasselbe ergibt die Interpolation entlang der Kanten und der "
-                    "Scanline (im Bildraum ist sie linear).",
+                    "Rasterzeile (im Bildraum ist sie linear).",
                     en="Interpolating along the edges and the scan line gives the same (in "
                     "the image plane it is linear).",
                 ),
@@ -773,8 +779,8 @@ class PhongShadingKind(Kind):
                 decimal=_unit_float_text(s.N, lang),
                 note=tr(
                     lang,
-                    de="Die Mischung von Einheitsvektoren ist kürzer als 1: ohne "
-                    "Normieren wäre die Beleuchtung zu dunkel.",
+                    de="Eine interpolierte Normale aus Einheitsvektoren ist im Allgemeinen kürzer "
+                    "als 1: Ohne Normieren wäre die Beleuchtung zu dunkel.",
                     en="A blend of unit vectors is shorter than 1: without normalising, the "
                     "lighting would come out too dark.",
                 )
@@ -912,14 +918,15 @@ def _vertex_normals_note(s: Solved, lang: str) -> str:
     if s.normalise_first:
         return tr(
             lang,
-            de=" Die Eck-Normalen haben nicht alle die Länge 1: Jede wird zuerst normiert "
+            de=" Die Eckpunktnormalen haben nicht alle die Länge 1: Jede wird zuerst normiert "
             "(N_k/|N_k|), dann wird interpoliert.",
             en=" The vertex normals are not all of length 1: each is normalised first "
             "(N_k/|N_k|), then they are interpolated.",
         )
     return tr(
         lang,
-        de=" Die Eck-Normalen haben nicht alle die Länge 1: Sie werden so interpoliert, wie sie "
+        de=" Die Eckpunktnormalen haben nicht alle die Länge 1: Sie werden so interpoliert, wie "
+        "sie "
         "gegeben sind (nicht vorher normiert), wie ein Vertex-Shader ohne normalize() sie "
         "weitergibt.",
         en=" The vertex normals are not all of length 1: they are interpolated as given (not "

@@ -419,8 +419,8 @@ class ShadingCountKind(Kind):
             de=(
                 f"Ein Dreieck mit den Ecken {corners} (Fensterkoordinaten in Pixeln, y nach oben) "
                 f"wird in einen Viewport von {w} × {h} Pixeln gerastert. Wie oft wird das "
-                "Beleuchtungsmodell ausgewertet bei Flat Shading, bei Gouraud-Shading und bei "
-                "Phong-Shading? Ein Pixel (i, j) ist bedeckt, wenn sein Mittelpunkt "
+                "Beleuchtungsmodell beim Flat Shading, beim Gouraud-Shading und beim "
+                "Phong-Shading ausgewertet? Ein Pixel (i, j) ist bedeckt, wenn sein Mittelpunkt "
                 "(i + ½, j + ½) im Dreieck liegt."
             ),
             en=(
@@ -460,7 +460,7 @@ class ShadingCountKind(Kind):
             caption=tr(
                 lang,
                 de=(
-                    f"Viewport {w} × {h}, Pixel (0, 0) unten links; markiert: die Pixel, an "
+                    f"Viewport {w} × {h}, Pixel (0; 0) unten links; markiert: die Pixel, an "
                     "deren linker unterer Ecke (bzw. in denen) die Dreiecksecken liegen"
                 ),
                 en=(
@@ -500,8 +500,8 @@ class ShadingCountKind(Kind):
                 exact=str(FLAT_EVALUATIONS_PER_TRIANGLE),
                 note=tr(
                     lang,
-                    de="Die Folien sagen nur „einmal pro Polygon“. In OpenGL bekommt die Fläche "
-                    "die Farbe des provozierenden Eckpunkts, voreingestellt des letzten "
+                    de="Die Folien sagen nur „einmal pro Polygon“. In OpenGL erhält die Fläche "
+                    "die Farbe des „Provoking Vertex“, standardmäßig des letzten Eckpunkts "
                     "(GL_LAST_VERTEX_CONVENTION).",
                     en='The slides say only "once per polygon". In OpenGL the face gets the '
                     "colour of the provoking vertex, by default the last one "
@@ -553,7 +553,7 @@ class ShadingCountKind(Kind):
                 + "; ".join(edges),
                 note=tr(
                     lang,
-                    de="E = 0 (Mittelpunkt auf der Kante) entscheidet die Top-Left-Regel.",
+                    de="Bei E = 0 (Mittelpunkt auf der Kante) entscheidet die Top-Left-Regel.",
                     en="E = 0 (centre on the edge) is decided by the top-left rule.",
                 ),
             )
@@ -825,13 +825,13 @@ KIND = ShadingCountKind(
         ),
         "phong-three": (
             "Phong-Shading wertet nicht nur an den Ecken aus: Die Normalen werden interpoliert und "
-            "das Beleuchtungsmodell läuft für jeden bedeckten Pixel (jedes Fragment).",
+            "das Beleuchtungsmodell wird für jedes bedeckte Pixel (jedes Fragment) ausgewertet.",
             "Phong shading does not evaluate at the vertices only: the normals are interpolated "
             "and the lighting model runs for every covered pixel (fragment).",
         ),
         "phong-once": (
             "Phong-Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: Es wird "
-            "für jeden bedeckten Pixel (jedes Fragment) ausgewertet.",
+            "für jedes bedeckte Pixel (jedes Fragment) ausgewertet.",
             "Phong shading does not mean evaluating the Phong model once per triangle: it is "
             "evaluated for every covered pixel (fragment).",
         ),
@@ -848,7 +848,7 @@ KIND = ShadingCountKind(
             "bounding box.",
         ),
         "viewport-pixels": (
-            "Phong-Shading wertet nicht für jeden Pixel des Viewports aus, sondern nur für die "
+            "Phong-Shading wertet nicht für jedes Pixel des Viewports aus, sondern nur für die "
             "Pixel, die das Dreieck bedeckt (deren Mittelpunkt im Dreieck liegt).",
             "Phong shading does not evaluate for every pixel of the viewport, only for the "
             "pixels the triangle covers (whose centre lies inside the triangle).",
@@ -924,7 +924,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     )
     out.figures.append(
         Figure(
-            "mask", {"mask": mask_rows(key.mask)}, tr(lang, de="Antwortschlüssel", en="answer key")
+            "mask", {"mask": mask_rows(key.mask)}, tr(lang, de="Lösungsschlüssel", en="answer key")
         )
     )
     out.figures.append(Figure("mask", {"mask": mask_rows(gl)}, "OpenGL"))
@@ -940,8 +940,8 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         out.notes.append(
             tr(
                 lang,
-                de="Das Dreieck ragt aus dem Viewport: Der Treiber clippt es, die neuen Ecken "
-                "werden gerundet (bis 1/512 Pixel).",
+                de="Das Dreieck ragt aus dem Viewport: Der Treiber schneidet es am Viewport ab "
+                "(Clipping), die neuen Ecken werden gerundet (bis 1/512 Pixel).",
                 en="The triangle leaves the viewport: the driver clips it and snaps the new "
                 "corners (up to 1/512 pixel).",
             )

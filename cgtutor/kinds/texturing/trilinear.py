@@ -496,7 +496,7 @@ class TrilinearKind(Kind):
             de=f"Eine Textur mit {p.n} × {p.n} Texeln ({p.values_word('de')}, Tabelle) hat eine "
             "vollständige "
             "Mip-Map; jede Stufe entsteht aus der vorigen mit dem 2×2-Boxfilter der Folien "
-            "(Mittelwert von vier Texeln). Für einen Pixel wird die Textur mit "
+            "(Mittelwert von vier Texeln). Für ein Pixel wird die Textur mit "
             f"{p.filter} an "
             f"(s; t) = ({num(p.s, lang)}; {num(p.t, lang)}) gelesen, Wrap-Modus "
             f"{p.wrap_text()}.{border} "
