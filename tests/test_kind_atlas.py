@@ -117,7 +117,7 @@ def test_validation_names_the_field(change: dict, field: str) -> None:
 
 def test_statement_and_solution() -> None:
     de, en = K.statement(P, "de"), K.statement(P, "en")
-    assert "Textur-Atlas" in de.text and "Padding" in de.text and "atlas" in en.text
+    assert "Texturatlas" in de.text and "Padding" in de.text and "atlas" in en.text
     assert "i₀ i₁ j₀ j₁" in en.answer_format
     for lang in ("de", "en"):
         sol = K.explain(P, lang)

@@ -100,7 +100,7 @@ STEP_TITLES = {
     "nearest": ("Texel (i, j) bei GL_NEAREST", "Texel (i, j) under GL_NEAREST"),
     "linear": ("Spalten i₀, i₁ und Zeilen j₀, j₁ bei GL_LINEAR",
                "Columns i₀, i₁ and rows j₀, j₁ under GL_LINEAR"),
-    "mip": ("Saubere Mip-Map-Stufen D", "Clean mip levels D"),
+    "mip": ("Mip-Map-Stufen D ohne Einmischung", "Clean mip levels D"),
     "answer": ("Ergebnis", "Result"),
 }  # fmt: skip
 STEP_LABELS = {
@@ -475,9 +475,10 @@ class AtlasKind(Kind):
         uv = point_text(ex.uv, lang)
         text = tr(
             lang,
-            de=f"Ein Textur-Atlas ist {big_w}×{big_h} Texel groß. Eine Teiltextur von {w}×{h} "
+            de=f"Ein Texturatlas ist {big_w}×{big_h} Texel groß. Eine Teiltextur von {w}×{h} "
             f"Texeln beginnt bei Texel ({u0}; {v0}) (Spalte, Zeile). Der Sampler verwendet "
-            f"{ex.wrap}. Für die Texturkoordinaten (u, v) = {uv} der Teiltextur: Berechnen Sie "
+            f"{ex.wrap}. Gegeben sind die Texturkoordinaten (u, v) = {uv} bezüglich der "
+            "Teiltextur. Berechnen Sie "
             "die Atlas-Koordinaten (u', v'), das Texel (i, j) des Atlas, das GL_NEAREST liest, "
             "und die Spalten i₀, i₁ = i₀ + 1 und Zeilen j₀, j₁ = j₀ + 1, die GL_LINEAR mischt.",
             en=f"A texture atlas is {big_w}×{big_h} texels. A sub-texture of {w}×{h} texels "
@@ -491,8 +492,9 @@ class AtlasKind(Kind):
                 lang,
                 de=f"Um die Teiltextur liegt ein Rand (Padding) von {ex.padding} Texeln, die "
                 "zu ihr gehören (ihre Randtexel wiederholt). Die Mip-Map-Stufen entstehen mit dem "
-                "2×2-Boxfilter. Wie viele Stufen D, ab Stufe 0, enthalten in jedem Texel, das die "
-                "Teiltextur überdeckt, nur Texel der Teiltextur oder ihres Rands?",
+                "2×2-Boxfilter. Für wie viele Stufen D (ab Stufe 0 gezählt) enthält jedes Texel, "
+                "das die Teiltextur überdeckt, ausschließlich Texel der Teiltextur oder ihres "
+                "Rands?",
                 en=f"Around the sub-texture lies a padding of {ex.padding} texels that belong to "
                 "it (its edge texels repeated). The mip levels are built with the 2×2 box "
                 "filter. How many levels D, from level 0 on, hold in every texel that covers the "
@@ -587,7 +589,8 @@ class AtlasKind(Kind):
                 note=tr(
                     lang,
                     de=f"GL_LINEAR liest ein Texel außerhalb der Teiltextur (Spalten {u0} bis "
-                    f"{u0 + w - 1}, Zeilen {v0} bis {v0 + h - 1}): Die Nachbarn bluten ein."
+                    f"{u0 + w - 1}, Zeilen {v0} bis {v0 + h - 1}): Texel der Umgebung im Atlas "
+                    "werden eingemischt (Texture Bleeding)."
                     if bleed else "Alle vier Texel liegen in der Teiltextur.",
                     en=f"GL_LINEAR reads a texel outside the sub-texture (columns {u0} to "
                     f"{u0 + w - 1}, rows {v0} to {v0 + h - 1}): the neighbours bleed in."
@@ -606,7 +609,7 @@ class AtlasKind(Kind):
                 parts.append(
                     tr(lang, de=f"Stufe {d} (Blöcke {size}×{size}): ", en=f"level {d} "
                        f"(blocks {size}×{size}): ")
-                    + (tr(lang, de="sauber", en="clean") if ok else
+                    + (tr(lang, de="ohne Einmischung", en="clean") if ok else
                        tr(lang, de="mischt Nachbarn ein", en="mixes in neighbours"))
                 )  # fmt: skip
             steps.append(
@@ -614,8 +617,8 @@ class AtlasKind(Kind):
                     title=tr(lang, de=STEP_TITLES["mip"][0], en=STEP_TITLES["mip"][1]),
                     formula=tr(
                         lang,
-                        de="Stufe d sauber ⇔ jeder 2^d-Block über der Teiltextur liegt in "
-                        "[u₀ − p, u₀ + w + p) (und ebenso für v)",
+                        de="Stufe d ohne Einmischung ⇔ jeder 2^d-Block über der Teiltextur liegt "
+                        "in [u₀ − p; u₀ + w + p) (und ebenso für v)",
                         en="level d clean ⇔ every 2^d block over the sub-texture lies within "
                         "[u₀ − p, u₀ + w + p) (and likewise for v)",
                     ),
@@ -642,7 +645,7 @@ class AtlasKind(Kind):
 
 KIND = AtlasKind(
     name="atlas",
-    title_de="Textur-Atlas: Koordinaten, Texel und Übersprechen",
+    title_de="Texturatlas: Koordinaten, Texel und Texture Bleeding",
     title_en="Texture atlas: coordinates, texels and bleeding",
     messages={
         "no-offset": (
@@ -656,7 +659,7 @@ KIND = AtlasKind(
         ),
         "offset-not-divided": (
             "Der Versatz ist in Texeln angegeben und muss ebenfalls durch W (bzw. H) geteilt "
-            "werden; Atlas-Koordinaten liegen in [0, 1].",
+            "werden; Atlas-Koordinaten liegen in [0; 1].",
             "The offset is given in texels and must be divided by W (or H) as well; atlas "
             "coordinates lie in [0, 1].",
         ),
@@ -671,8 +674,8 @@ KIND = AtlasKind(
             "i₀ = ⌊u'·W − ½⌋.",
         ),
         "linear-inside": (
-            "GL_LINEAR weiß nichts von der Teiltextur: am Rand mischt es das Nachbartexel des "
-            "Atlas ein (Übersprechen, bleeding).",
+            "GL_LINEAR weiß nichts von der Teiltextur: Am Rand mischt es das Nachbartexel des "
+            "Atlas ein (Texture Bleeding).",
             "GL_LINEAR knows nothing of the sub-texture: at its border it blends in the atlas's "
             "neighbouring texel (bleeding).",
         ),
@@ -684,7 +687,7 @@ KIND = AtlasKind(
             "GL_REPEAT repeats the whole atlas, not the sub-texture.",
         ),
         "mip-all-clean": (
-            "Nicht jede Mip-Map-Stufe bleibt sauber: ein Texel der Stufe d mittelt einen "
+            "Nicht jede Mip-Map-Stufe bleibt ohne Einmischung: Ein Texel der Stufe d mittelt einen "
             "2^d×2^d-Block, der über den Rand der Teiltextur hinausreichen kann.",
             "Not every mip level stays clean: a texel of level d averages a 2^d×2^d block, "
             "which can reach past the sub-texture's border.",
@@ -713,7 +716,7 @@ KIND = AtlasKind(
             "reads: i = ⌊u'·W⌋ from the atlas coordinates, counted from the atlas's start.",
         ),
         "levels-after-base": (
-            "Stufe 0 fehlt in der Zählung: D zählt die sauberen Stufen ab Stufe 0 mit.",
+            "Stufe 0 fehlt in der Zählung: D zählt die Stufen ohne Einmischung ab Stufe 0 mit.",
             "Level 0 is missing from the count: D counts the clean levels from level 0 on.",
         ),
     },

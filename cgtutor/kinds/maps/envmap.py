@@ -886,7 +886,7 @@ class EnvmapKind(Kind):
                         title=tr(lang, de=STEP_TITLES["texel"][0], en=STEP_TITLES["texel"][1]),
                         formula="i = min(⌊s·n⌋, n − 1), j = min(⌊t·n⌋, n − 1)",
                         substitution=f"⌊{num(s, lang)}·{ex.size}⌋, ⌊{num(t, lang)}·{ex.size}⌋",
-                        exact=f"({int(i)}, {int(j)})",
+                        exact=point_text((int(i), int(j)), lang),
                         note=_clamp_note(ex, lang),
                     )
                 )
@@ -1012,8 +1012,8 @@ def _cube_table(lang: str) -> Figure:
 
 KIND = EnvmapKind(
     name="envmap",
-    title_de="Environment-Mapping: Reflexionsvektor und Cube-Map",
-    title_en="Environment mapping: reflection vector and cube map",
+    title_de="Environment-Mapping: Reflexionsvektor, Cube- und Sphere-Map",
+    title_en="Environment mapping: reflection vector, cube and sphere maps",
     messages={
         "reflect-toward": (
             "R zeigt in die falsche Richtung: gespiegelt wird der Vektor zum Beobachter an der "
@@ -1076,7 +1076,7 @@ KIND = EnvmapKind(
             "The factor 2 in front of the square root is missing in m.",
         ),
         "sphere-no-half": (
-            "Das + ½ fehlt: s und t liegen in [0, 1], R_x/m und R_y/m in [−½, ½].",
+            "Das + ½ fehlt: s und t liegen in [0; 1], R_x/m und R_y/m in [−½; ½].",
             "The + ½ is missing: s and t lie in [0, 1], R_x/m and R_y/m in [−½, ½].",
         ),
         "reflect-plus-e": (
@@ -1092,12 +1092,12 @@ KIND = EnvmapKind(
             "R_x reads the face −X).",
         ),
         "st-no-plus-one": (
-            "Das + 1 fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1, 1] auf [0, 1] ab, ebenso t.",
+            "Das + 1 fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1; 1] auf [0; 1] ab, ebenso t.",
             "The + 1 is missing: s = ½(sc/|ma| + 1) maps sc/|ma| from [−1, 1] to [0, 1], and "
             "likewise t.",
         ),
         "st-no-half": (
-            "Der Faktor ½ fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1, 1] auf [0, 1] ab, "
+            "Der Faktor ½ fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1; 1] auf [0; 1] ab, "
             "ebenso t.",
             "The factor ½ is missing: s = ½(sc/|ma| + 1) maps sc/|ma| from [−1, 1] to [0, 1], "
             "and likewise t.",
@@ -1154,8 +1154,9 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     out.notes.append(
         tr(
             lang,
-            de="s und t liest der Treiber mit GL_LINEAR aus einer Seite, deren Texel ihre eigene "
-            "Mitte speichern: bis auf float32-Rundung genau, außer im halben Randtexel.",
+            de="Der Treiber liest s und t mit GL_LINEAR aus einer Seite, deren Texel jeweils ihre "
+            "eigene Mittelpunktkoordinate speichern; das ist bis auf float32-Rundung genau "
+            "(außer im halben Randtexel).",
             en="The driver's s and t are read with GL_LINEAR from a face whose texels hold their "
             "own centres: exact to float32 rounding, except within half a texel of the edge.",
         )

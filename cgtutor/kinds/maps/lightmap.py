@@ -128,13 +128,13 @@ OPTIONS: dict[str, tuple[str, str]] = {
         "value per point stays right for every observer.",
     ),
     "interpolation-moves-highlight": (
-        "Nichts: weil die Light-Map je Fragment bilinear abgetastet wird, wandert das "
+        "Nichts: Weil die Light-Map je Fragment bilinear abgetastet wird, wandert das "
         "Glanzlicht mit der Richtung E des Beobachters mit.",
         "Nothing: since the light map is sampled bilinearly per fragment, the highlight moves "
         "along with the observer's direction E.",
     ),
     "diffuse-view-dependent": (
-        "Die ganze Light-Map wird falsch: nicht nur das Glanzlicht, auch der diffuse Anteil "
+        "Die ganze Light-Map wird falsch: Nicht nur das Glanzlicht, auch der diffuse Anteil "
         "ändert sich, wenn sich der Beobachter bewegt.",
         "The whole light map becomes wrong: not only the highlight, the diffuse term too "
         "changes when the observer moves.",
@@ -224,7 +224,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "α and β, after where the point lies.",
     ),
     "resolution-only": (
-        "Es liegt nicht an der Auflösung: auch eine Light-Map mit beliebig vielen Texeln hält "
+        "Es liegt nicht an der Auflösung: Auch eine Light-Map mit beliebig vielen Texeln speichert "
         "je Flächenpunkt nur einen Wert, berechnet für einen einzigen Beobachter.",
         "It is not the resolution: a light map with any number of texels still holds one "
         "value per surface point, computed for a single observer.",
@@ -692,8 +692,8 @@ class LightmapKind(Kind):
                 exact=f"{wname} = {num(wgt, lang)}",
                 note=tr(
                     lang,
-                    de="Texelmitten liegen bei i + ½ (OpenGL 4.6 §8.14.2).",
-                    en="Texel centres lie at i + ½ (OpenGL 4.6 §8.14.2).",
+                    de=f"Texelmitten liegen bei {idx} + ½ (OpenGL 4.6 §8.14.2).",
+                    en=f"Texel centres lie at {idx} + ½ (OpenGL 4.6 §8.14.2).",
                 ),  # fmt: skip
             )
 
@@ -803,7 +803,7 @@ def _phong_explain(params: Mapping[str, Any], lang: str) -> Solution:
                 lang,
                 de="Einen Wert je Flächenpunkt, berechnet für den einen Beobachter "
                 "der Vorberechnung: Das Glanzlicht ist eingebrannt und bleibt "
-                "stehen. Ambient und diffus bleiben richtig.",
+                "stehen. Der ambiente und der diffuse Anteil bleiben richtig.",
                 en="One value per surface point, computed for the one observer of "
                 "the precomputation: the highlight is baked in and stays put. "
                 "Ambient and diffuse stay right.",
@@ -840,7 +840,8 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         out.rows.append((f"L {c}", f"{float(k):.6f}", f"{float(g):.6f}", ok))
     out.notes.append(tr(
         lang,
-        de="Der Treiber rechnet in float32 (Koordinaten, Gewichte, Texel); der Schlüssel exakt.",
+        de="Der Treiber rechnet in float32 (Koordinaten, Gewichte, Texel); der Lösungsschlüssel "
+        "ist exakt.",
         en="The driver computes in float32 (coordinates, weights, texels); the key exactly.",
     ))  # fmt: skip
 

@@ -1235,11 +1235,11 @@ _WRAP_EFFECT: dict[Wrap, tuple[str, str]] = {
         "Like GL_REPEAT, but every second repetition (⌊s⌋ odd) is mirrored.",
     ),
     Wrap.CLAMP_TO_EDGE: (
-        "Koordinaten außerhalb von [0, 1] werden begrenzt: Das Randtexel wird gestreckt.",
+        "Koordinaten außerhalb von [0; 1] werden begrenzt: Das Randtexel wird gestreckt.",
         "Coordinates outside [0, 1] are clamped: the edge texel is stretched.",
     ),
     Wrap.CLAMP_TO_BORDER: (
-        "Außerhalb von [0, 1] erscheint die Randfarbe.",
+        "Außerhalb von [0; 1] erscheint die Randfarbe.",
         "Outside [0, 1] the border colour appears.",
     ),
     Wrap.MIRROR_CLAMP_TO_EDGE: (
@@ -1281,7 +1281,7 @@ KIND = TextureMappingKind(
             "Under GL_MIRRORED_REPEAT every second repetition is mirrored.",
         ),
         "clamp-to-border-as-edge": (
-            "GL_CLAMP_TO_BORDER streckt nicht das Randtexel: außerhalb von [0, 1] erscheint die "
+            "GL_CLAMP_TO_BORDER streckt nicht das Randtexel: Außerhalb von [0; 1] erscheint die "
             "Randfarbe.",
             "GL_CLAMP_TO_BORDER does not stretch the edge texel: outside [0, 1] the border "
             "colour appears.",
@@ -1313,7 +1313,7 @@ KIND = TextureMappingKind(
             "The pixels were sampled at their corners; a pixel shows the colour at its centre.",
         ),
         "edge-as-border": (
-            "GL_CLAMP_TO_EDGE wiederholt außerhalb von [0, 1] das Randtexel der Textur; die "
+            "GL_CLAMP_TO_EDGE wiederholt außerhalb von [0; 1] das Randtexel der Textur; die "
             "Randfarbe gibt es nur bei GL_CLAMP_TO_BORDER.",
             "GL_CLAMP_TO_EDGE repeats the texture's edge texel outside [0, 1]; the border "
             "colour belongs to GL_CLAMP_TO_BORDER only.",

@@ -724,7 +724,7 @@ _MODE_RULES: dict[Wrap, tuple[str, str, str, str]] = {
     Wrap.CLAMP_TO_EDGE: (
         "s' = clamp(s, 1/(2w), 1 − 1/(2w)) = clamp(s, {lo}, {hi}), i = ⌊s'·w⌋",
         "s' = clamp(s, 1/(2w), 1 − 1/(2w)) = clamp(s, {lo}, {hi}), i = ⌊s'·w⌋",
-        "Außerhalb von [0, 1] wird das Randtexel wiederholt.",
+        "Außerhalb von [0; 1] wird das Randtexel wiederholt.",
         "Outside [0, 1] the edge texel is repeated.",
     ),
     Wrap.CLAMP_TO_BORDER: (
@@ -806,7 +806,7 @@ KIND = WrapKind(
             "not exist: the index is clamped to 0 … w − 1, the last texel is w − 1.",
         ),
         "edge-as-border": (
-            "GL_CLAMP_TO_EDGE liest außerhalb von [0, 1] das Randtexel der Textur (letzten "
+            "GL_CLAMP_TO_EDGE liest außerhalb von [0; 1] das Randtexel der Textur (letzten "
             "Farbwert wiederholen), nicht die Randfarbe; die gibt es nur bei "
             "GL_CLAMP_TO_BORDER.",
             "GL_CLAMP_TO_EDGE reads the texture's edge texel outside [0, 1] (the last colour "
