@@ -509,7 +509,7 @@ class AtlasKind(Kind):
             eg += "; 3"
         fmt = tr(
             lang,
-            de=f"Antwort: {shape}, Zeilen durch ';' getrennt; u', v' exakt (als Bruch) oder "
+            de=f"Antwort: {shape}, Zeilen durch „;“ getrennt; u', v' exakt (als Bruch) oder "
             f"{desc}, die Indizes als ganze Zahlen, z. B. {eg}",
             en=f"Answer: {shape}, rows separated by ';'; u', v' exact (as fractions) or {desc}, "
             f"the indices as whole numbers, e.g. {eg}",

@@ -795,7 +795,7 @@ def _answer_format(exp: Expected, lang: str) -> str:
           f"{f(Fraction(3, 4), Fraction(2, 3))}")  # fmt: skip
     return tr(
         lang,
-        de="Antwort: sieben Zahlen in drei Gruppen, durch ';' getrennt: h_u h_v; N'x N'y N'z; "
+        de="Antwort: sieben Zahlen in drei Gruppen, durch „;“ getrennt: h_u h_v; N'x N'y N'z; "
         f"max(N'·L, 0) max(N·L, 0), {exp.tolerance.describe('de')}, z. B. {ex}",
         en="Answer: seven numbers in three groups separated by ';': h_u h_v; N'x N'y N'z; "
         f"max(N'·L, 0) max(N·L, 0), {exp.tolerance.describe('en')}, e.g. {ex}",

@@ -738,7 +738,7 @@ class EnvmapKind(Kind):
             eg_en = "e.g. 1/3 -2/3 0.67; -Y; 0.25 1/2" + ("; 1 2" if ex.size is not None else "")
             fmt = tr(
                 lang,
-                de=f"Antwort: {shape_de}, Zeilen durch ';' getrennt; die Seite als +X, -X, +Y, "
+                de=f"Antwort: {shape_de}, Zeilen durch „;“ getrennt; die Seite als +X, -X, +Y, "
                 f"-Y, +Z oder -Z; R, s und t exakt (als Bruch) oder {desc}"
                 + ("; i, j als ganze Zahlen" if ex.size is not None else "")
                 + f", {eg_de}",
@@ -750,7 +750,7 @@ class EnvmapKind(Kind):
         else:
             fmt = tr(
                 lang,
-                de=f"Antwort: R_x R_y R_z; m; s t, Zeilen durch ';' getrennt, exakt (als Bruch) "
+                de=f"Antwort: R_x R_y R_z; m; s t, Zeilen durch „;“ getrennt, exakt (als Bruch) "
                 f"oder {desc}, z. B. 1/3 -2/3 2/3; 2,58; 0,63 0,24",
                 en=f"Answer: R_x R_y R_z; m; s t, rows separated by ';', exact (as fractions) "
                 f"or {desc}, e.g. 1/3 -2/3 2/3; 2.58; 0.63 0.24",

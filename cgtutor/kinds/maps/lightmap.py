@@ -770,7 +770,7 @@ def _answer_format(exp: Expected, lang: str) -> str:
     ex2 = " ".join(format_number(Fraction(k, 8), places, lang) for k in (1, 2, 3))
     return tr(
         lang,
-        de=f"Antwort: sechs Zahlen, erst der Wert L der Light-Map (R G B), dann nach ';' die "
+        de=f"Antwort: sechs Zahlen, erst der Wert L der Light-Map (R G B), dann nach „;“ die "
         f"angezeigte Farbe (R G B), {exp.tolerance.describe('de')}, z. B. {ex}; {ex2}",
         en=f"Answer: six numbers, first the light map's value L (R G B), then after ';' the "
         f"colour shown (R G B), {exp.tolerance.describe('en')}, e.g. {ex}; {ex2}",

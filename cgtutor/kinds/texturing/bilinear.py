@@ -511,7 +511,8 @@ class BilinearKind(Kind):
             de=f"Eine Textur mit {p.w} × {p.h} Texeln ({_values_word(p, 'de')}, Tabelle) wird mit "
             "GL_LINEAR "
             f"(Vergrößerung, nur Stufe 0) an der Stelle (s; t) = ({num(p.s, lang)}; "
-            f"{num(p.t, lang)}) gelesen, Wrap-Modus {mode} in s und t.{border} τ[i, j] ist das "
+            f"{num(p.t, lang)}) gelesen, Wrap-Modus (Texturüberlauf) {mode} in s und t.{border} "
+            "τ[i, j] ist das "
             "Texel in Spalte i (aus s) und Zeile j (aus t; Zeile 0 liegt bei t = 0). Geben Sie "
             "die vier beteiligten Texel an, also die Spalten i0, i1 und die Zeilen j0, j1 nach "
             "Anwendung des Wrap-Modus, die Gewichte α (von i1) und β (von j1) und den gefilterten "
@@ -530,8 +531,8 @@ class BilinearKind(Kind):
                                 Fraction(12345, 100)], lang)  # fmt: skip
         fmt = tr(
             lang,
-            de="Antwort: i0 i1; j0 j1; α β; τ (Gruppen durch ';' getrennt), Indizes als ganze "
-            f"Zahlen, für die Randfarbe 'Rand', Gewichte und τ {exp.tolerance.describe('de')}, "
+            de="Antwort: i0 i1; j0 j1; α β; τ (Gruppen durch „;“ getrennt), Indizes als ganze "
+            f"Zahlen, für die Randfarbe „Rand“, Gewichte und τ {exp.tolerance.describe('de')}, "
             f"z. B. {example}",
             en="Answer: i0 i1; j0 j1; α β; τ (groups separated by ';'), indices as whole "
             f"numbers, 'border' for the border colour, weights and τ "

@@ -576,7 +576,7 @@ class LodKind(Kind):
             example = sep.join(parts)
         fmt = tr(
             lang,
-            de="Antwort: sechs Werte ρ; λ; d; d₁; d₂; w durch ';' getrennt, ρ, λ und w "
+            de="Antwort: sechs Werte ρ; λ; d; d₁; d₂; w durch „;“ getrennt, ρ, λ und w "
             f"{exp.tolerance.describe('de')} (ρ auch als Bruch), die Stufen d, d₁, d₂ als "
             f"ganze Zahlen, z. B. {example}",
             en="Answer: six values ρ, λ, d, d₁, d₂, w separated by ',', ρ, λ and w "

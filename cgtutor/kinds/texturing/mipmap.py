@@ -1172,8 +1172,8 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     out.notes.append(
         tr(
             lang,
-            de='OpenGL überlässt den Filter von glGenerateMipmap der Implementierung ("a box '
-            'filter is recommended"): Die 8-Bit-Stufen weichen vom Schlüssel ab; ihre Zeile '
+            de="OpenGL überlässt den Filter von glGenerateMipmap der Implementierung („a box "
+            "filter is recommended“): Die 8-Bit-Stufen weichen vom Lösungsschlüssel ab; ihre Zeile "
             "vergleicht das Rundungsmodell aus docs/conventions.md §6 mit dem Treiber.",
             en="OpenGL leaves glGenerateMipmap's filter to the implementation (\"a box filter is "
             'recommended"): the 8-bit levels differ from the key; their row holds the rounding '

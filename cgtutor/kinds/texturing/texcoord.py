@@ -620,7 +620,8 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     out.notes.append(
         tr(
             lang,
-            de="Der Treiber interpoliert in float32: Abweichungen in der 7. Stelle sind Rundung.",
+            de="Der Treiber interpoliert in float32: Abweichungen in der 7. Stelle sind "
+            "Rundungsfehler.",
             en="The driver interpolates in float32: differences in the 7th digit are rounding.",
         )
     )

@@ -1033,7 +1033,8 @@ class TextureMappingKind(Kind):
             lang,
             de=f"Ein Rechteck wird mit der abgebildeten Textur ({W} × {H} Texel; s läuft nach "
             f"rechts, t nach oben, die oberste Zeile liegt bei t = 1) texturiert. "
-            f"Texturkoordinaten (s; t) an den Ecken: {uv}. Wrap-Modus {st.wrap} für s und t, "
+            f"Texturkoordinaten (s; t) an den Ecken: {uv}. Wrap-Modus (Texturüberlauf) {st.wrap} "
+            "für s und t, "
             f"Filter GL_NEAREST{border}.",
             en=f"A rectangle is textured with the texture shown ({W} × {H} texels; s runs to "
             f"the right, t upwards, the top row lies at t = 1). Texture coordinates (s, t) at "
@@ -1077,7 +1078,7 @@ class TextureMappingKind(Kind):
             fmt = tr(
                 lang,
                 de=f"Antwort: {rows} Zeilen aus je {cols} Farbnamen oder Farbkürzeln (wie in "
-                "der Legende), Zeilen durch ; oder / getrennt, exakt, z. B. ro ro gn gn / bl bl "
+                "der Legende), Zeilen durch „;“ oder „/“ getrennt, z. B. ro ro gn gn / bl bl "
                 "ge ge",
                 en=f"Answer: {rows} rows of {cols} colour names or codes each (as in the "
                 "legend), rows separated by ; or /, exactly, e.g. re re gn gn / bl bl ye ye",
@@ -1100,7 +1101,7 @@ class TextureMappingKind(Kind):
             )
         fmt = tr(
             lang,
-            de=f"Antwort: ein Buchstabe {', '.join(letters)}",
+            de=f"Antwort: ein Buchstabe ({', '.join(letters[:-1])} oder {letters[-1]})",
             en=f"Answer: one letter {', '.join(letters)}",
         )
         return Statement(text=text, figures=tuple(figs), answer_format=fmt)
@@ -1127,8 +1128,8 @@ class TextureMappingKind(Kind):
                 ),
                 note=tr(
                     lang,
-                    de="Die unterste Textur-Zeile liegt bei t ∈ [0, 1/H), die oberste bei "
-                    "t ∈ [(H−1)/H, 1]; s zählt die Spalten von links.",
+                    de="Die unterste Texturzeile liegt bei t ∈ [0; 1/H), die oberste bei "
+                    "t ∈ [(H−1)/H; 1]; s zählt die Spalten von links.",
                     en="The bottom texture row lies at t ∈ [0, 1/H), the top row at "
                     "t ∈ [(H−1)/H, 1]; s counts columns from the left.",
                 ),
@@ -1273,7 +1274,8 @@ KIND = TextureMappingKind(
             "modes stretch the edge or show the border colour.",
         ),
         "mirrored-for-repeat": (
-            "Bei GL_REPEAT wird nicht gespiegelt: Jede Wiederholung zeigt die Textur gleich herum.",
+            "Bei GL_REPEAT wird nicht gespiegelt: Jede Wiederholung zeigt die Textur in derselben "
+            "Orientierung.",
             "GL_REPEAT does not mirror: every repetition shows the texture the same way round.",
         ),
         "repeat-for-mirrored": (

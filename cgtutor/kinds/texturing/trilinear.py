@@ -530,7 +530,7 @@ class TrilinearKind(Kind):
                                 Fraction(6789, 100), Fraction(10271, 100)], lang)  # fmt: skip
         fmt = tr(
             lang,
-            de="Antwort: d0 d1 f; v0 v1; v (Gruppen durch ';' getrennt), Stufen als ganze "
+            de="Antwort: d0 d1 f; v0 v1; v (Gruppen durch „;“ getrennt), Stufen als ganze "
             f"Zahlen, sonst {exp.tolerance.describe('de')}, z. B. {example}",
             en="Answer: d0 d1 f; v0 v1; v (groups separated by ';'), levels as whole numbers, "
             f"the rest {exp.tolerance.describe('en')}, e.g. {example}",

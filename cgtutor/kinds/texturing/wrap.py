@@ -569,7 +569,9 @@ class WrapKind(Kind):
         text = tr(
             lang,
             de=f"Eine Textur ist {w} Texel breit (Texel 0 bis {w - 1}). Welches Texel wählt "
-            f"GL_NEAREST für die Texturkoordinaten s = {cs} bei den Wrap-Modi {ms}?",
+            f"GL_NEAREST für die Texturkoordinaten s = {cs} bei den Wrap-Modi (Texturüberlauf) "
+            f"{ms}? (GL_REPEAT: periodisch wiederholen; GL_CLAMP_TO_EDGE: letzten Farbwert "
+            "wiederholen.)",
             en=f"A texture is {w} texels wide (texels 0 to {w - 1}). Which texel does "
             f"GL_NEAREST pick for the texture coordinates s = {cs} under the wrap modes {ms}?",
         )
@@ -585,7 +587,7 @@ class WrapKind(Kind):
         fmt = tr(
             lang,
             de=f"Antwort: eine Zeile je Modus in der Reihenfolge {ms}, je Koordinate ein "
-            "Texelindex; Zeilen durch ';' getrennt, für die Randfarbe 'Rand' (oder b), "
+            "Texelindex; Zeilen durch „;“ getrennt, für die Randfarbe „Rand“, "
             "exakt, z. B. 0 1 2; Rand 1 0",
             en=f"Answer: one row per mode in the order {ms}, one texel index per coordinate; "
             "rows separated by ';', 'border' (or b) for the border colour, exactly, "
