@@ -556,7 +556,8 @@ class BilinearKind(Kind):
                 exact=f"u = {num(u, lang)}{tr(lang, de='; ', en=', ')}v = {num(v, lang)}",
                 note=tr(
                     lang,
-                    de="Das −½ verschiebt auf die Texelmitten: Texel i hat seine Mitte bei "
+                    de="Das −½ verschiebt die Koordinate auf die Texelmitten: Texel i hat seine "
+                    "Mitte bei "
                     "u = i (OpenGL 4.6 §8.14.2).",
                     en="The −½ moves to the texel centres: texel i has its centre at u = i "
                     "(OpenGL 4.6 §8.14.2).",
@@ -611,8 +612,8 @@ class BilinearKind(Kind):
         if p.mode is MIRRORED and (math.floor(p.s) % 2 or math.floor(p.t) % 2):
             conv += " " + tr(
                 lang,
-                de="Hier ist ⌊s⌋ oder ⌊t⌋ ungerade: wer s erst spiegelt (Koordinatenraum), "
-                "erhält i0 und i1 vertauscht und 1 − α, aber denselben Wert τ.",
+                de="Hier ist ⌊s⌋ oder ⌊t⌋ ungerade: Spiegelt man zuerst s (Koordinatenraum-Regel), "
+                "sind i0 und i1 vertauscht und α wird zu 1 − α; der Wert τ bleibt gleich.",
                 en="Here ⌊s⌋ or ⌊t⌋ is odd: mirroring s first (coordinate space) swaps i0 and "
                 "i1 and gives 1 − α, but the same value τ.",
             )
@@ -727,8 +728,8 @@ KIND = BilinearKind(
         ),
         "wrap-coordinate": (
             "Der Wrap-Modus wurde auf die Koordinate s angewandt und die Indizes dann nur in "
-            "die Textur geschoben: Er gilt für die beiden Texelindizes ⌊u⌋ und ⌊u⌋ + 1 (nach "
-            "u = s·W − ½), jeden für sich.",
+            "die Textur geschoben: Er wird auf jeden der beiden Texelindizes ⌊u⌋ und ⌊u⌋ + 1 "
+            "(nach u = s·W − ½) einzeln angewandt.",
             "The wrap mode was applied to the coordinate s, and the indices then just pushed "
             "into the texture: it applies to the two texel indices ⌊u⌋ and ⌊u⌋ + 1 (after "
             "u = s·W − ½), each on its own.",
@@ -740,7 +741,8 @@ KIND = BilinearKind(
             "texture gives the border colour, not the edge texel.",
         ),
         "repeat-for-mirrored": (
-            "Bei GL_MIRRORED_REPEAT wurde wie bei GL_REPEAT gewickelt: Jede zweite Kopie der "
+            "Bei GL_MIRRORED_REPEAT wurde wie bei GL_REPEAT periodisch wiederholt: Jede zweite "
+            "Kopie der "
             "Textur ist gespiegelt, der Nachbar über die Kante ist also das gespiegelte Texel.",
             "GL_MIRRORED_REPEAT was wrapped like GL_REPEAT: every second copy of the texture is "
             "mirrored, so the neighbour across the edge is the mirrored texel.",
@@ -752,8 +754,8 @@ KIND = BilinearKind(
             "four texels by their weights.",
         ),
         "weights-reversed": (
-            "Die Gewichte sitzen auf den falschen Texeln: α gehört zu i1 (dem Texel, dem u "
-            "näher kommt, je größer α), 1 − α zu i0; ebenso β zu j1.",
+            "Die Gewichte sind den falschen Texeln zugeordnet: α gehört zu i1 (je größer α, "
+            "desto näher liegt u an i1), 1 − α zu i0; ebenso β zu j1.",
             "The weights sit on the wrong texels: α belongs to i1 (the texel u approaches as α "
             "grows), 1 − α to i0; likewise β to j1.",
         ),

@@ -627,7 +627,7 @@ class LodKind(Kind):
                 decimal=num(rho_f, lang, places),
                 note=tr(
                     lang,
-                    de="Der größere Fußabdruck zählt: Sonst flimmert die Textur (Aliasing) "
+                    de="Der größere Footprint zählt: Sonst flimmert die Textur (Aliasing) "
                     "in der Richtung mit mehr Texeln pro Pixel.",
                     en="The larger footprint counts: otherwise the texture aliases in "
                     "the direction with more texels per pixel.",
@@ -722,10 +722,14 @@ class LodKind(Kind):
              num(d2, lang),
              (f"log₂({fraction_text(rho_f)}) − {num(d1, lang)}" if d1 != d2 else "0")]
         )  # fmt: skip
+        # the levels d, d₁, d₂ are whole numbers: written without decimals (4,80; 2,26; 2; 2; 3)
+        decimal = canonical_text(exp.values, lang, places).split(sep)
+        if len(decimal) == 6:
+            decimal[2:5] = [num(d, lang), num(d1, lang), num(d2, lang)]
         return Solution(
             steps=tuple(steps),
             answer_exact=exact_text,
-            answer_decimal=canonical_text(exp.values, lang, places),
+            answer_decimal=sep.join(decimal),
             conventions=(convention,),
         )
 
@@ -749,7 +753,7 @@ KIND = LodKind(
         ),
         "repeat-ignored": (
             "Die Texturkoordinaten laufen über mehr (oder weniger) als eine Kopie der Textur: "
-            "die Texel pro Pixel hängen auch davon ab, wie oft sie sich wiederholt.",
+            "Die Texel pro Pixel hängen auch davon ab, wie oft sich die Textur wiederholt.",
             "The texture coordinates span more (or less) than one copy of the texture: the "
             "texels per pixel also depend on how often it repeats.",
         ),
@@ -829,9 +833,10 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     out.notes.append(
         tr(
             lang,
-            de="Jede Stufe der Textur hält ihre Nummer als Wert: gelesen wird also die Stufe "
+            de="Jede Stufe speichert als Wert ihre eigene Nummer: Gelesen wird also die Stufe "
             "(MIPMAP_NEAREST) bzw. d₁ + w (MIPMAP_LINEAR); λ liefert textureQueryLod. llvmpipe "
-            f"rechnet log₂ genähert (bis {MESA_LOD_TOLERANCE} neben log₂ ρ); der Schlüssel "
+            f"berechnet log₂ näherungsweise (bis {MESA_LOD_TOLERANCE} neben log₂ ρ); der "
+            "Lösungsschlüssel "
             "folgt der Formel der Spezifikation.",
             en="Each level of the texture holds its number as its value, so the lookup reads "
             "the level (MIPMAP_NEAREST) or d₁ + w (MIPMAP_LINEAR); textureQueryLod gives λ. "

@@ -530,9 +530,9 @@ def _channel_figure(channel: Sequence[Sequence[int]], lang: str) -> Figure:
         caption = tr(
             lang,
             de=f"Stufe 0 ({n}×{n}), gezeigt sind die oberen linken {k}×{k} Texel; die ganze "
-            "Textur steht im Aufgabenblatt (channel)",
+            "Textur steht im Aufgabenblatt",
             en=f"Level 0 ({n}×{n}), showing the top-left {k}×{k} texels; the whole texture "
-            "is in the sheet (channel)",
+            "is in the sheet",
         )
     return Figure(type="grid", data={"cells": cells}, caption=caption)
 
@@ -1036,7 +1036,7 @@ KIND = MipmapKind(
     title_en="Mip-map levels",
     messages={
         "gpu-8bit-rounding": (
-            "Das ist, was eine GPU mit 8-Bit-Texturen liefern kann (gerundete paarweise "
+            "Das entspricht dem, was eine GPU mit 8-Bit-Texturen liefert (gerundete paarweise "
             "Mischungen). Gefragt ist die Box-Formel der Folien: der exakte Mittelwert der vier "
             "Texel.",
             "That is what a GPU can give for an 8-bit texture (rounded pairwise blends). The "
