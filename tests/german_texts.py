@@ -51,7 +51,10 @@ def german_texts(name: str, seed: int) -> Iterator[tuple[str, str]]:
     answers += [exp.text_for(m.values, "de") for m in k.misconceptions(params)]
     answers += [exp.text_for(z.values, "de") for z in k.null_answers(params)]
     if exp.choices is None:
-        answers.append(exp.text_for([v + 7 for v in exp.values], "de"))
+        try:  # a wrong answer (a palette index + 7 may be no colour: then none)
+            answers.append(exp.text_for([v + 7 for v in exp.values], "de"))
+        except IndexError:
+            pass
         answers.append(" ".join(["1"] * (len(exp.values) + 1)))  # the wrong count
     for a in answers:
         yield "feedback", k.check(params, a, "de").feedback

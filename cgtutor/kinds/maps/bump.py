@@ -596,7 +596,7 @@ class BumpKind(Kind):
         if g is None:
             np_mis += [Misconception(c, st.normal(a, b)) for c, (a, b) in _dh_mistakes(st)]
         steps.append(TutorStep(
-            name="Np", title_de="Gestörte Normale N'", title_en="The perturbed normal N'",
+            name="Np", title_de="Perturbierte Normale N'", title_en="The perturbed normal N'",
             expected=np_exp, key=key_np, mistakes=tuple(_clean(key_np, np_exp, np_mis)),
             after=("dh",),
         ))  # fmt: skip

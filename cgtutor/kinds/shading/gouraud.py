@@ -857,7 +857,7 @@ class GouraudKind(Kind):
                             de=f"Phong-Modell an der Ecke {nm}",
                             en=f"Phong model at corner {nm}",
                         ),
-                        formula="C_k = r_d ⊙ L · max(N_k·L, 0) + r_s ⊙ L · max(R_k·E, 0)^m, "
+                        formula="C_k = r_d ⊙ L_d · max(N_k·L, 0) + r_s ⊙ L_s · max(R_k·E, 0)^m, "
                         "L = l/|l|, E = e/|e|, R = 2(N·L)N − L",
                         substitution=f"N_{nm} = {point_text(nv, lang)}: N·L {sh.eq(cos_d, lang)}, "
                         f"R·E {sh.eq(cos_s, lang)}",
@@ -946,8 +946,8 @@ class GouraudKind(Kind):
                 Step(
                     title=tr(lang, de="Phong-Shading am Pixel", en="Phong shading at the pixel"),
                     formula="n = λ_a·N_a + λ_b·N_b + λ_c·N_c, N = n/|n|, "
-                    "C_P = r_d ⊙ L · max(N·L, 0)"
-                    " + r_s ⊙ L · max(R·E, 0)^m",
+                    "C_P = r_d ⊙ L_d · max(N·L, 0)"
+                    " + r_s ⊙ L_s · max(R·E, 0)^m",
                     substitution=f"n = {sh.vec_text(s.n, lang)}, N ≈ {sh.dec_vec(N, lang)}, N·L "
                     f"{sh.eq(ip.diffuse_cosine(s.n, h.l).value(), lang)}, R·E "
                     f"{sh.eq(ip.specular_cosine(s.n, h.l, h.eye).value(), lang)}",

@@ -676,7 +676,8 @@ def _wrap_note(mode: Wrap, lang: str) -> str:
     notes = {
         Wrap.REPEAT: ("GL_REPEAT: Index modulo Breite, −1 wird zum letzten Texel.",
                       "GL_REPEAT: index modulo the width, −1 becomes the last texel."),
-        Wrap.MIRRORED_REPEAT: ("GL_MIRRORED_REPEAT: jede zweite Kopie gespiegelt, −1 wird zu 0.",
+        Wrap.MIRRORED_REPEAT: ("GL_MIRRORED_REPEAT: Jede zweite Kopie ist gespiegelt, −1 wird "
+                               "zu 0.",
                                "GL_MIRRORED_REPEAT: every second copy mirrored, −1 becomes 0."),
         Wrap.CLAMP_TO_EDGE: ("GL_CLAMP_TO_EDGE: Indizes auf 0 … W − 1 begrenzt.",
                              "GL_CLAMP_TO_EDGE: indices clamped to 0 … W − 1."),

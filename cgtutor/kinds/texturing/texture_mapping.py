@@ -1058,7 +1058,7 @@ class TextureMappingKind(Kind):
             )
             fmt = tr(
                 lang,
-                de="Antwort: je Punkt ein Farbname in der Reihenfolge P1, P2, …, exakt, "
+                de="Antwort: je Punkt ein Farbname in der Reihenfolge P1, P2, …, "
                 "z. B. rot blau gelb",
                 en="Answer: one colour name per point in the order P1, P2, …, exactly, "
                 "e.g. red blue yellow",
