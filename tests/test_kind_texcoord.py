@@ -48,7 +48,7 @@ def test_slides_exercise(slides):
     exacts = [s.exact for s in sol.steps]
     assert exacts[:4] == ["15/2", "1/5", "2/5", "2/5"]
     assert "λ_a = (3/2) / (15/2)" in sol.steps[1].substitution
-    assert sol.answer_exact == "3/5 2/5"
+    assert sol.answer_exact == "3/5; 2/5"  # as the decimal form: 0,60; 0,40
 
 
 def test_statements_exist(slides):

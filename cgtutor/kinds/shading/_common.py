@@ -293,7 +293,7 @@ def edge_note(lam: Sequence[Fraction], lang: str) -> str:
     return tr(
         lang,
         de="Der Mittelpunkt liegt auf einer Kante (ein Gewicht ist 0); nach der Top-Left-Regel "
-        "(docs/conventions.md §3) gehört das Pixel zu diesem Dreieck.",
+        "gehört das Pixel zu diesem Dreieck.",
         en="The centre lies on an edge (a weight is 0); by the top-left rule "
         "(docs/conventions.md §3) the pixel belongs to this triangle.",
     )

@@ -914,12 +914,12 @@ class MipmapKind(Kind):
             lang,
             de="Jedes Texel einer Stufe ist der Mittelwert des 2×2-Blocks der vorigen Stufe "
             "(Stufe 0 ist die Textur): Das Texel in Spalte i und Zeile j der Stufe d ist "
-            "¼ (C_{d−1}[2i,2j] + C_{d−1}[2i+1,2j] + C_{d−1}[2i,2j+1] + C_{d−1}[2i+1,2j+1]). "
+            "¼ (C_(d−1)[2i,2j] + C_(d−1)[2i+1,2j] + C_(d−1)[2i,2j+1] + C_(d−1)[2i+1,2j+1]). "
             "Wie auf den Folien läuft der erste Index über die Breite (die Spalten), der zweite "
             "über die Zeilen; Zeile 0 ist oben.",
             en="Each texel of a level is the average of a 2×2 block of the previous level "
             "(level 0 is the texture): the texel in column i and row j of level d is "
-            "¼ (C_{d−1}[2i,2j] + C_{d−1}[2i+1,2j] + C_{d−1}[2i,2j+1] + C_{d−1}[2i+1,2j+1]). "
+            "¼ (C_(d−1)[2i,2j] + C_(d−1)[2i+1,2j] + C_(d−1)[2i,2j+1] + C_(d−1)[2i+1,2j+1]). "
             "As on the slides, the first index runs over the width (the columns), the second "
             "over the rows; row 0 is the top one.",
         )

@@ -512,7 +512,7 @@ class TexcoordKind(Kind):
         exp = self.expected(params)
         return Solution(
             steps=tuple(steps),
-            answer_exact=f"{fraction_text(u)} {fraction_text(v)}",
+            answer_exact=f"{fraction_text(u)}{tr(lang, de='; ', en=' ')}{fraction_text(v)}",
             answer_decimal=exp.text_for(exp.values, lang),
             answer_tex=rf"(u, v) = \left({fraction_tex(u)}, {fraction_tex(v)}\right)",
         )
