@@ -95,12 +95,12 @@ EARLY_PLACES = 2
 MESSAGES: dict[str, tuple[str, str]] = {
     LIGHT_NOT_NORMALIZED: (
         "Der Lichtvektor L = Lichtposition − x wurde nicht normiert. Alle Vektoren im "
-        "Phong-Modell müssen Länge 1 haben: L = (l − x)/|l − x|.",
+        "Phong-Modell müssen die Länge 1 haben: L = (l − x)/|l − x|.",
         "The light vector L = light position − x was not normalised. Every vector in the "
         "Phong model must have length 1: L = (l − x)/|l − x|.",
     ),
     NORMAL_NOT_NORMALIZED: (
-        "Die Normale wurde nicht normiert. Auch N muss Länge 1 haben: N = n/|n|.",
+        "Die Normale wurde nicht normiert. Auch N muss die Länge 1 haben: N = n/|n|.",
         "The normal was not normalised. N must have length 1 as well: N = n/|n|.",
     ),
     OBSERVER_IN_DIFFUSE: (

@@ -141,9 +141,9 @@ BLINN_FOR_PHONG = "blinn-for-phong"
 
 MESSAGES: dict[str, tuple[str, str]] = {
     NOT_RENORMALIZED: (
-        "Die interpolierte Normale wurde nicht normiert. Auch wenn die Eckpunktnormalen die Länge "
-        "1 "
-        "haben, ist ihre Mischung kürzer als 1: vor der Beleuchtung N = n/|n| bilden.",
+        "Die interpolierte Normale wurde nicht normiert. Auch wenn die Eckpunktnormalen die "
+        "Länge 1 haben, ist ihre Mischung kürzer als 1: Bilden Sie vor der Beleuchtung "
+        "N = n/|n|.",
         "The interpolated normal was not normalised. Even when the vertex normals have length "
         "1, their blend is shorter than 1: form N = n/|n| before the lighting.",
     ),
