@@ -92,7 +92,7 @@ def gpu_step(key: Fraction, r32f: Any, r8: float | None, r8_fixed: bool, lang: s
     )
     note = tr(
         lang,
-        de=f"Der Schlüssel ist exakt. Eine GPU rechnet in float32 (8-Bit-Texturen teils in "
+        de=f"Der Lösungsschlüssel ist exakt. Eine GPU rechnet in float32 (8-Bit-Texturen teils in "
         f"Festkomma) und zeigt daher diesen Wert; das Modell (cgtutor.math.gpu) gleicht "
         f"{MODEL_DRIVER} Bit für Bit (tests/test_gl_filtering.py). Andere GPUs runden anders.",
         en=f"The key is exact. A GPU computes in float32 (8-bit textures partly in fixed point) "

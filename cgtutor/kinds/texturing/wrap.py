@@ -698,7 +698,8 @@ def _gpu_step(w: int, coords: Sequence[Fraction], modes: Sequence[Wrap], lang: s
         substitution="; ".join(rows),
         note=tr(
             lang,
-            de="Der Schlüssel rechnet mit dem exakten s. Eine GPU rundet s vorher auf float32 "
+            de="Der Lösungsschlüssel rechnet mit dem exakten s. Eine GPU rundet s vorher auf "
+            "float32 "
             "und liegt so neben einer Texelgrenze auf der anderen Seite; das Modell "
             f"(cgtutor.math.gpu) gleicht {MODEL_DRIVER} Bit für Bit "
             "(tests/test_gl_filtering.py).",
