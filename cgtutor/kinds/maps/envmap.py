@@ -719,7 +719,7 @@ class EnvmapKind(Kind):
             if ex.size is not None:
                 text += tr(
                     lang,
-                    de=f" Jede Seite hat {ex.size}×{ex.size} Texel: welches Texel (i, j) = "
+                    de=f" Jede Seite hat {ex.size}×{ex.size} Texel: Welches Texel (i, j) = "
                     f"(min(⌊s·{ex.size}⌋, {ex.size - 1}), min(⌊t·{ex.size}⌋, {ex.size - 1})) "
                     "liest GL_NEAREST?",
                     en=f" Each face has {ex.size}×{ex.size} texels: which texel (i, j) = "
@@ -751,7 +751,7 @@ class EnvmapKind(Kind):
             eg_en = "e.g. 1/3 -2/3 0.67; -Y; 0.25 1/2" + ("; 1 2" if ex.size is not None else "")
             fmt = tr(
                 lang,
-                de=f"Antwort: {shape_de}, Zeilen durch ';' getrennt; die Seite als +X, -X, +Y, "
+                de=f"Antwort: {shape_de}, Zeilen durch „;“ getrennt; die Seite als +X, -X, +Y, "
                 f"-Y, +Z oder -Z; R, s und t exakt (als Bruch) oder {desc}"
                 + ("; i, j als ganze Zahlen" if ex.size is not None else "")
                 + f", {eg_de}",
@@ -763,7 +763,7 @@ class EnvmapKind(Kind):
         else:
             fmt = tr(
                 lang,
-                de=f"Antwort: R_x R_y R_z; m; s t, Zeilen durch ';' getrennt, exakt (als Bruch) "
+                de=f"Antwort: R_x R_y R_z; m; s t, Zeilen durch „;“ getrennt, exakt (als Bruch) "
                 f"oder {desc}, z. B. 1/3 -2/3 2/3; 2,58; 0,63 0,24",
                 en=f"Answer: R_x R_y R_z; m; s t, rows separated by ';', exact (as fractions) "
                 f"or {desc}, e.g. 1/3 -2/3 2/3; 2.58; 0.63 0.24",
@@ -811,7 +811,7 @@ class EnvmapKind(Kind):
         if not exact_r and ex.cube:
             r_note += tr(
                 lang,
-                de=f" Seite und (s, t) hängen nur von der Richtung ab: sie folgen exakt aus "
+                de=f" Seite und (s, t) hängen nur von der Richtung ab: Sie folgen exakt aus "
                 f"d = {point_text(ex.d, lang)} = |E|·R (Hauptachse und Verhältnisse).",
                 en=f" The face and (s, t) depend on the direction only: they follow exactly from "
                 f"d = {point_text(ex.d, lang)} = |E|·R (the major axis and the ratios).",
@@ -832,7 +832,7 @@ class EnvmapKind(Kind):
                 decimal=dec(ne),
                 note=tr(
                     lang,
-                    de="Positiv: der Beobachter liegt vor der Fläche.",
+                    de="Positiv: Der Beobachter liegt vor der Fläche.",
                     en="Positive: the viewer is in front of the surface.",
                 ),
             ),
@@ -899,7 +899,7 @@ class EnvmapKind(Kind):
                         title=tr(lang, de=STEP_TITLES["texel"][0], en=STEP_TITLES["texel"][1]),
                         formula="i = min(⌊s·n⌋, n − 1), j = min(⌊t·n⌋, n − 1)",
                         substitution=f"⌊{num(s, lang)}·{ex.size}⌋, ⌊{num(t, lang)}·{ex.size}⌋",
-                        exact=f"({int(i)}, {int(j)})",
+                        exact=point_text((int(i), int(j)), lang),
                         note=_clamp_note(ex, lang),
                     )
                 )
@@ -1029,8 +1029,8 @@ def _cube_table(lang: str) -> Figure:
 
 KIND = EnvmapKind(
     name="envmap",
-    title_de="Environment Mapping: Reflexionsvektor und Cube-Map",
-    title_en="Environment mapping: reflection vector and cube map",
+    title_de="Environment-Mapping: Reflexionsvektor, Cube- und Sphere-Map",
+    title_en="Environment mapping: reflection vector, cube and sphere maps",
     messages={
         "reflect-toward": (
             "R zeigt in die falsche Richtung: gespiegelt wird der Vektor zum Beobachter an der "
@@ -1041,11 +1041,11 @@ KIND = EnvmapKind(
             "turn R around.",
         ),
         "not-normalised": (
-            "N und E wurden nicht normiert: die Formel R = 2(N·E)N − E gilt für Einheitsvektoren.",
+            "N und E wurden nicht normiert: Die Formel R = 2(N·E)N − E gilt für Einheitsvektoren.",
             "N and E were not normalised: the formula R = 2(N·E)N − E holds for unit vectors.",
         ),
         "minor-axis": (
-            "Die Seite wurde nach der kleinsten Komponente gewählt: die Cube-Map nimmt die "
+            "Die Seite wurde nach der kleinsten Komponente gewählt: Die Cube-Map nimmt die "
             "Hauptachse, die Komponente mit dem größten Betrag.",
             "The face was chosen by the smallest component: the cube map takes the major axis, "
             "the component of largest magnitude.",
@@ -1063,7 +1063,7 @@ KIND = EnvmapKind(
             "R_y).",
         ),
         "sc-sign": (
-            "Das Vorzeichen von sc stimmt nicht: die Tabelle gibt für jede Seite an, welche "
+            "Das Vorzeichen von sc stimmt nicht: Die Tabelle gibt für jede Seite an, welche "
             "Komponente mit welchem Vorzeichen sc ist.",
             "The sign of sc is wrong: the table gives, for each face, which component with which "
             "sign is sc.",
@@ -1093,7 +1093,7 @@ KIND = EnvmapKind(
             "The factor 2 in front of the square root is missing in m.",
         ),
         "sphere-no-half": (
-            "Das + ½ fehlt: s und t liegen in [0, 1], R_x/m und R_y/m in [−½, ½].",
+            "Das + ½ fehlt: s und t liegen in [0; 1], R_x/m und R_y/m in [−½; ½].",
             "The + ½ is missing: s and t lie in [0, 1], R_x/m and R_y/m in [−½, ½].",
         ),
         "reflect-plus-e": (
@@ -1109,12 +1109,12 @@ KIND = EnvmapKind(
             "R_x reads the face −X).",
         ),
         "st-no-plus-one": (
-            "Das + 1 fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1, 1] auf [0, 1] ab, ebenso t.",
+            "Das + 1 fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1; 1] auf [0; 1] ab, ebenso t.",
             "The + 1 is missing: s = ½(sc/|ma| + 1) maps sc/|ma| from [−1, 1] to [0, 1], and "
             "likewise t.",
         ),
         "st-no-half": (
-            "Der Faktor ½ fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1, 1] auf [0, 1] ab, "
+            "Der Faktor ½ fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1; 1] auf [0; 1] ab, "
             "ebenso t.",
             "The factor ½ is missing: s = ½(sc/|ma| + 1) maps sc/|ma| from [−1, 1] to [0, 1], "
             "and likewise t.",
@@ -1171,8 +1171,9 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     out.notes.append(
         tr(
             lang,
-            de="s und t liest der Treiber mit GL_LINEAR aus einer Seite, deren Texel ihre eigene "
-            "Mitte speichern: bis auf float32-Rundung genau, außer im halben Randtexel.",
+            de="Der Treiber liest s und t mit GL_LINEAR aus einer Seite, deren Texel jeweils ihre "
+            "eigene Mittelpunktkoordinate speichern; das ist bis auf float32-Rundung genau "
+            "(außer im halben Randtexel).",
             en="The driver's s and t are read with GL_LINEAR from a face whose texels hold their "
             "own centres: exact to float32 rounding, except within half a texel of the edge.",
         )

@@ -63,7 +63,7 @@ NICE_OFFSETS: tuple[tuple[int, int, int], ...] = (
 TENTHS = tuple(Fraction(k, 10) for k in range(1, 10))
 NO_EXPONENT = "no-exponent"
 NO_EXPONENT_MESSAGE = (
-    "Der Glanzexponent m wurde vergessen: der Kosinus wird mit m potenziert.",
+    "Der Glanzexponent m wurde vergessen: Der Kosinus wird mit m potenziert.",
     "The shininess exponent m was forgotten: the cosine is raised to the power m.",
 )
 
@@ -293,7 +293,7 @@ def edge_note(lam: Sequence[Fraction], lang: str) -> str:
     return tr(
         lang,
         de="Der Mittelpunkt liegt auf einer Kante (ein Gewicht ist 0); nach der Top-Left-Regel "
-        "(docs/conventions.md §3) gehört der Pixel zu diesem Dreieck.",
+        "gehört das Pixel zu diesem Dreieck.",
         en="The centre lies on an edge (a weight is 0); by the top-left rule "
         "(docs/conventions.md §3) the pixel belongs to this triangle.",
     )

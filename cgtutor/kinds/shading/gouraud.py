@@ -120,33 +120,34 @@ PIXEL_CORNER = "pixel-corner"
 
 MESSAGES: dict[str, tuple[str, str]] = {
     SCANLINE_SWAPPED: (
-        "Die Gewichte entlang der Scanline sind vertauscht: das Ende, dem der Pixel näher "
+        "Die Gewichte entlang der Rasterzeile sind vertauscht: Das Ende, dem das Pixel näher "
         "liegt, bekommt das größere Gewicht, t = (x − x_L)/(x_R − x_L) gehört zum rechten Ende.",
         "The weights along the scan line are swapped: the end nearer the pixel gets the larger "
         "weight; t = (x − x_L)/(x_R − x_L) belongs to the right end.",
     ),
     EDGE_SWAPPED: (
-        "Entlang der Kanten sind die Gewichte vertauscht: mit s = (y − p_y)/(q_y − p_y) ist "
-        "die Farbe (1 − s)·C_p + s·C_q; die Ecke, der die Scanline näher liegt, zählt mehr.",
+        "Entlang der Kanten sind die Gewichte vertauscht: Mit s = (y − p_y)/(q_y − p_y) ist "
+        "die Farbe (1 − s)·C_p + s·C_q; die Ecke, der die Rasterzeile näher liegt, zählt mehr.",
         "The weights along the edges are swapped: with s = (y − p_y)/(q_y − p_y) the colour "
         "is (1 − s)·C_p + s·C_q; the corner nearer the scan line counts more.",
     ),
     WRONG_EDGE_PAIR: (
-        "Ein Ende der Scanline liegt auf der falschen Kante: die Scanline schneidet die lange "
+        "Ein Ende der Rasterzeile liegt auf der falschen Kante: Die Rasterzeile schneidet die "
+        "lange "
         "Kante (unterste bis oberste Ecke) und die kurze Kante, die ihre Höhe y überspannt; "
-        "die mittlere Ecke ist hier kein Ende der Scanline.",
+        "die mittlere Ecke ist hier kein Ende der Rasterzeile.",
         "One end of the scan line lies on the wrong edge: the scan line crosses the long edge "
         "(lowest to highest corner) and the short edge that spans its height y; the middle "
         "corner is not an end of this scan line.",
     ),
     NOT_NORMALIZED: (
-        "Die Gewichte ergeben zusammen nicht 1: die Teilflächen müssen durch die Fläche des "
+        "Die Gewichte ergeben zusammen nicht 1: Die Teilflächen müssen durch die Fläche des "
         "ganzen Dreiecks geteilt werden, λ_a = A(x, b, c)/A(a, b, c).",
         "The weights do not add up to 1: the partial areas must be divided by the area of the "
         "whole triangle, λ_a = A(x, b, c)/A(a, b, c).",
     ),
     NEAREST_VERTEX: (
-        "Das ist die Farbe der nächstgelegenen Ecke (wie beim Flat Shading). Gouraud Shading "
+        "Das ist die Farbe der nächstgelegenen Ecke (wie beim Flat Shading). Gouraud-Shading "
         "interpoliert die Farben aller drei Ecken über das Dreieck.",
         "This is the colour of the nearest corner (as in flat shading). Gouraud shading "
         "interpolates the colours of all three corners over the triangle.",
@@ -164,8 +165,8 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "weights depend on where the pixel lies in the triangle.",
     ),
     SEES_HIGHLIGHT: (
-        "Das ist die Farbe mit Phong Shading (interpolierte Normale, Beleuchtung am Pixel). "
-        "Gouraud Shading beleuchtet nur die Ecken und interpoliert deren Farben: ein "
+        "Das ist die Farbe mit Phong-Shading (interpolierte Normale, Beleuchtung am Pixel). "
+        "Gouraud-Shading beleuchtet nur die Ecken und interpoliert deren Farben: Ein "
         "Glanzlicht, das keine Ecke sieht, fehlt.",
         "This is the Phong-shaded colour (interpolated normal, lighting at the pixel). Gouraud "
         "shading lights only the corners and interpolates their colours: a highlight that no "
@@ -179,13 +180,13 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     DIFFERENCE_REVERSED: (
         "Die Differenz hat das falsche Vorzeichen: gefragt ist Phong minus Gouraud, also wie "
-        "viel Gouraud Shading an Helligkeit fehlt.",
+        "viel Gouraud-Shading an Helligkeit fehlt.",
         "The difference has the wrong sign: Phong minus Gouraud is asked, i.e. how much "
         "brightness Gouraud shading misses.",
     ),
     NORMAL_NOT_RENORMALIZED: (
         "Für die Phong-Farbe wurde die interpolierte Normale nicht normiert. Auch wenn die "
-        "Eck-Normalen Länge 1 haben, ist ihre Mischung kürzer: N = n/|n|.",
+        "Eckpunktnormalen die Länge 1 haben, ist ihre Mischung kürzer: N = n/|n|.",
         "For the Phong colour the interpolated normal was not normalised. Even when the vertex "
         "normals have length 1, their blend is shorter: N = n/|n|.",
     ),
@@ -537,7 +538,7 @@ class GouraudKind(Kind):
             assert scan is not None
             step(
                 "CL",
-                "Farbe am linken Ende der Scanline",
+                "Farbe am linken Ende der Rasterzeile",
                 "Colour at the scan line's left end",
                 scan.left.value,
                 scan.left.value,
@@ -546,7 +547,7 @@ class GouraudKind(Kind):
             )
             step(
                 "CR",
-                "Farbe am rechten Ende der Scanline",
+                "Farbe am rechten Ende der Rasterzeile",
                 "Colour at the scan line's right end",
                 scan.right.value,
                 scan.right.value,
@@ -555,7 +556,7 @@ class GouraudKind(Kind):
             )
             step(
                 "t",
-                "Gewicht t entlang der Scanline",
+                "Gewicht t entlang der Rasterzeile",
                 "Weight t along the scan line",
                 (scan.t,),
                 (scan.t,),
@@ -687,7 +688,7 @@ class GouraudKind(Kind):
         head = tr(
             lang,
             de=f"Ein Dreieck mit den Ecken {corners} (Fensterkoordinaten in Pixeln, y nach oben) "
-            f"wird mit Gouraud Shading gezeichnet.",
+            f"wird mit Gouraud-Shading gezeichnet.",
             en=f"A triangle with the corners {corners} (window coordinates in pixels, y up) is "
             "drawn with Gouraud shading.",
         )
@@ -695,9 +696,10 @@ class GouraudKind(Kind):
             how = (
                 tr(
                     lang,
-                    de="entlang der beiden Kanten, die die Scanline des Pixels schneidet, bis zu "
+                    de="entlang der beiden Kanten, die die Rasterzeile (Scanline) des Pixels "
+                    "schneidet, bis zu "
                     "den "
-                    "Enden der Scanline, dann entlang der Scanline",
+                    "Enden der Rasterzeile, dann entlang der Rasterzeile",
                     en="along the two edges that the pixel's scan line crosses to the ends of the "
                     "scan line, then along the scan line",
                 )
@@ -709,7 +711,7 @@ class GouraudKind(Kind):
                 + " "
                 + tr(
                     lang,
-                    de=f"An den Ecken sind die Farben gegeben (Tabelle). Welche Farbe erhält der "
+                    de=f"An den Ecken sind die Farben gegeben (Tabelle). Welche Farbe erhält das "
                     f"Pixel ({i}; {j}) mit dem Mittelpunkt {xc}? Interpolieren Sie {how}.",
                     en=f"The colours at the corners are given (table). Which colour does pixel "
                     f"({i}, {j}) with centre {xc} get? Interpolate {how}.",
@@ -737,20 +739,20 @@ class GouraudKind(Kind):
             ask = {
                 "color": tr(
                     lang,
-                    de="Welche Farbe gibt Gouraud Shading dem Pixel?",
+                    de="Welche Farbe gibt Gouraud-Shading dem Pixel?",
                     en="Which colour does Gouraud shading give the pixel?",
                 ),
                 "difference": tr(
                     lang,
-                    de="Wie groß ist dort die Differenz Phong Shading minus Gouraud Shading "
+                    de="Wie groß ist dort die Differenz Phong-Shading minus Gouraud-Shading "
                     "(je Kanal)?",
                     en="What is the difference Phong shading minus Gouraud shading there (per "
                     "channel)?",
                 ),
                 "both": tr(
                     lang,
-                    de="Geben Sie die Gouraud-Farbe des Pixels an und die Differenz Phong "
-                    "Shading minus Gouraud Shading dort (je Kanal).",
+                    de="Geben Sie die Gouraud-Farbe des Pixels sowie dort die Differenz "
+                    "Phong-Shading minus Gouraud-Shading (je Kanal) an.",
                     en="Give the pixel's Gouraud colour and the difference Phong shading minus "
                     "Gouraud shading there (per channel).",
                 ),
@@ -761,15 +763,17 @@ class GouraudKind(Kind):
                 + tr(
                     lang,
                     de=f"An den Ecken wird das Phong-Modell (diffus + spekular, ohne ambienten "
-                    f"Anteil) mit den Eck-Normalen der Tabelle ausgewertet. Licht und Beobachter "
-                    f"sind weit entfernt: die Richtung zum Licht ist l = {point_text(h.l, lang)}, "
+                    "Anteil) mit den Eckpunktnormalen der Tabelle ausgewertet. Licht und "
+                    "Beobachter "
+                    "sind weit entfernt: Die Richtung zur Lichtquelle ist "
+                    f"l = {point_text(h.l, lang)}, "
                     f"die zum Beobachter e = {point_text(h.eye, lang)} (beide noch zu normieren, "
                     f"an "
                     f"jedem Punkt gleich). r_d = {point_text(h.r_d, lang)}, r_s = "
-                    f"{point_text(h.r_s, lang)}, m = {h.m}, Lichtfarbe "
+                    f"{point_text(h.r_s, lang)}, m = {h.m}, Lichtfarbe L_d = L_s = "
                     f"{point_text(h.color, lang)}. "
-                    f"Betrachtet wird der Pixel ({i}; {j}) mit dem Mittelpunkt {xc}. {ask} "
-                    "(Phong Shading: die Normalen werden interpoliert und normiert, beleuchtet "
+                    f"Betrachtet wird das Pixel ({i}; {j}) mit dem Mittelpunkt {xc}. {ask} "
+                    "(Phong-Shading: Die Normalen werden interpoliert und normiert, beleuchtet "
                     "wird "
                     "am Pixel; für den spekularen Anteil gilt die OpenGL-Regel: kein Glanzlicht "
                     "für N·L ≤ 0.)",
@@ -801,7 +805,7 @@ class GouraudKind(Kind):
                     ],
                     "rows": rows,
                 },
-                caption=tr(lang, de="Ecken und Eck-Normalen", en="Corners and vertex normals"),
+                caption=tr(lang, de="Ecken und Eckpunktnormalen", en="Corners and vertex normals"),
             )
         n = len(exp.values)
         tol = exp.tolerance
@@ -834,7 +838,7 @@ class GouraudKind(Kind):
         x = s.x
         same = tr(
             lang,
-            de="Im Bildraum (w = 1) ist die Interpolation linear: Kanten und Scanline ergeben "
+            de="Im Bildraum (w = 1) ist die Interpolation linear: Kanten und Rasterzeile ergeben "
             "dasselbe wie die baryzentrischen Gewichte des Pixelmittelpunkts, und dasselbe "
             "rechnet OpenGL.",
             en="In the image plane (w = 1) the interpolation is linear: edges and scan line give "
@@ -853,7 +857,7 @@ class GouraudKind(Kind):
                             de=f"Phong-Modell an der Ecke {nm}",
                             en=f"Phong model at corner {nm}",
                         ),
-                        formula="C_k = r_d ⊙ L · max(N_k·L, 0) + r_s ⊙ L · max(R_k·E, 0)^m, "
+                        formula="C_k = r_d ⊙ L_d · max(N_k·L, 0) + r_s ⊙ L_s · max(R_k·E, 0)^m, "
                         "L = l/|l|, E = e/|e|, R = 2(N·L)N − L",
                         substitution=f"N_{nm} = {point_text(nv, lang)}: N·L {sh.eq(cos_d, lang)}, "
                         f"R·E {sh.eq(cos_s, lang)}",
@@ -874,7 +878,7 @@ class GouraudKind(Kind):
                     Step(
                         title=tr(
                             lang,
-                            de=f"Kante {p}{q} ({side}): Schnitt mit der Scanline "
+                            de=f"Kante {p}{q} ({side}): Schnitt mit der Rasterzeile "
                             f"y = {num(x[1], lang)}",
                             en=f"Edge {p}{q} ({side}): meets the scan line y = {num(x[1], lang)}",
                         ),
@@ -889,7 +893,7 @@ class GouraudKind(Kind):
                 )
             steps.append(
                 Step(
-                    title=tr(lang, de="Entlang der Scanline", en="Along the scan line"),
+                    title=tr(lang, de="Entlang der Rasterzeile", en="Along the scan line"),
                     formula="t = (x − x_L)/(x_R − x_L), C = (1 − t)·C_L + t·C_R",
                     substitution=f"t = ({num(x[0], lang)} − {num(scan.left.x, lang)})/"
                     f"({num(scan.right.x, lang)} − {num(scan.left.x, lang)}) = "
@@ -940,10 +944,10 @@ class GouraudKind(Kind):
             N = ip.unit(s.n)
             steps.append(
                 Step(
-                    title=tr(lang, de="Phong Shading am Pixel", en="Phong shading at the pixel"),
+                    title=tr(lang, de="Phong-Shading am Pixel", en="Phong shading at the pixel"),
                     formula="n = λ_a·N_a + λ_b·N_b + λ_c·N_c, N = n/|n|, "
-                    "C_P = r_d ⊙ L · max(N·L, 0)"
-                    " + r_s ⊙ L · max(R·E, 0)^m",
+                    "C_P = r_d ⊙ L_d · max(N·L, 0)"
+                    " + r_s ⊙ L_s · max(R·E, 0)^m",
                     substitution=f"n = {sh.vec_text(s.n, lang)}, N ≈ {sh.dec_vec(N, lang)}, N·L "
                     f"{sh.eq(ip.diffuse_cosine(s.n, h.l).value(), lang)}, R·E "
                     f"{sh.eq(ip.specular_cosine(s.n, h.l, h.eye).value(), lang)}",
@@ -952,7 +956,7 @@ class GouraudKind(Kind):
                     note=tr(
                         lang,
                         de="Das Glanzlicht liegt im Innern des Dreiecks: keine Ecke sieht es, "
-                        "darum fehlt es bei Gouraud Shading.",
+                        "darum fehlt es bei Gouraud-Shading.",
                         en="The highlight lies inside the triangle: no corner sees it, so "
                         "Gouraud shading misses it.",
                     ),
@@ -975,8 +979,8 @@ class GouraudKind(Kind):
         if s.scan_along_edge:
             edge += tr(
                 lang,
-                de=" Die Scanline läuft hier entlang einer waagrechten Kante (oder nur durch "
-                "eine Ecke): die Interpolation entlang der Kanten hat keine zwei Enden, daher "
+                de=" Die Rasterzeile läuft hier entlang einer waagrechten Kante (oder nur durch "
+                "eine Ecke): Die Interpolation entlang der Kanten hat keine zwei Enden, daher "
                 "die baryzentrischen Gewichte (sie geben dasselbe).",
                 en=" The scan line runs along a horizontal edge here (or through one corner "
                 "only): the interpolation along the edges has no two ends, so the barycentric "
@@ -1094,7 +1098,7 @@ def _draw_highlight(rng: random.Random) -> dict[str, Any] | None:
 
 KIND = GouraudKind(
     name="gouraud",
-    title_de="Gouraud Shading: Farbe an einem Pixel",
+    title_de="Gouraud-Shading: Farbe an einem Pixel",
     title_en="Gouraud shading: the colour at a pixel",
     messages=MESSAGES,
 )
@@ -1156,7 +1160,7 @@ def _gl_compare(kind: GouraudKind, params: Mapping[str, Any], lang: str, out: GL
         tr(
             lang,
             de="Der Treiber interpoliert in float32 (glatte Interpolation, Pixelmittelpunkt); "
-            "8 Bit: auf ±1 von 255·Farbe gerundet.",
+            "8 Bit: 255·Farbe, gerundet, auf ±1 genau.",
             en="The driver interpolates in float32 (smooth interpolation at the pixel centre); "
             "8-bit: within ±1 of 255·colour.",
         )

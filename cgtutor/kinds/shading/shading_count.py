@@ -85,7 +85,7 @@ SLIDES_TRIANGLE = ((1, 1), (12, 3), (4, 14))
 SLIDES_VIEWPORT = (16, 16)
 
 FIELDS = ("triangle", "viewport", "tolerance")
-LABELS = ("flat", "Gouraud", "Phong")
+LABELS = ("Flat", "Gouraud", "Phong")
 HALF = Fraction(1, 2)
 
 Point = tuple[Fraction, Fraction]
@@ -375,7 +375,7 @@ class ShadingCountKind(Kind):
                 mistakes=pick(e_flat, [Misconception("swapped-gouraud-flat", (gouraud,))]),
             ),
             TutorStep(
-                name="gouraud", title_de="Gouraud Shading: Auswertungen pro Dreieck",
+                name="gouraud", title_de="Gouraud-Shading: Auswertungen pro Dreieck",
                 title_en="Gouraud shading: evaluations per triangle", expected=e_gouraud,
                 key=(gouraud,), mistakes=pick(e_gouraud, [Misconception("gouraud-once", (flat,))]),
             ),
@@ -389,7 +389,7 @@ class ShadingCountKind(Kind):
                 ),
             ),
             TutorStep(
-                name="phong", title_de="Phong Shading: Auswertungen (einmal pro bedecktem Pixel)",
+                name="phong", title_de="Phong-Shading: Auswertungen (einmal pro bedecktem Pixel)",
                 title_en="Phong shading: evaluations (once per covered pixel)", expected=e_phong,
                 key=(n,),
                 mistakes=pick(
@@ -419,8 +419,8 @@ class ShadingCountKind(Kind):
             de=(
                 f"Ein Dreieck mit den Ecken {corners} (Fensterkoordinaten in Pixeln, y nach oben) "
                 f"wird in einen Viewport von {w} × {h} Pixeln gerastert. Wie oft wird das "
-                "Beleuchtungsmodell ausgewertet bei Flat Shading, bei Gouraud Shading und bei "
-                "Phong Shading? Ein Pixel (i, j) ist bedeckt, wenn sein Mittelpunkt "
+                "Beleuchtungsmodell beim Flat Shading, beim Gouraud-Shading und beim "
+                "Phong-Shading ausgewertet? Ein Pixel (i, j) ist bedeckt, wenn sein Mittelpunkt "
                 "(i + ½, j + ½) im Dreieck liegt."
             ),
             en=(
@@ -435,7 +435,7 @@ class ShadingCountKind(Kind):
                 lang,
                 de=(
                     "Liegt ein Mittelpunkt genau auf einer Kante, gilt die Top-Left-Regel (y nach "
-                    "oben, Ecken gegen den Uhrzeigersinn): er zählt nur auf einer linken Kante "
+                    "oben, Ecken gegen den Uhrzeigersinn): Er zählt nur auf einer linken Kante "
                     "(sie läuft nach unten) oder einer unteren Kante (waagrecht nach rechts)."
                 ),
                 en=(
@@ -461,7 +461,7 @@ class ShadingCountKind(Kind):
             caption=tr(
                 lang,
                 de=(
-                    f"Viewport {w} × {h}, Pixel (0, 0) unten links; markiert: die Pixel, an "
+                    f"Viewport {w} × {h}, Pixel (0; 0) unten links; markiert: die Pixel, an "
                     "deren linker unterer Ecke (bzw. in denen) die Dreiecksecken liegen"
                 ),
                 en=(
@@ -501,8 +501,8 @@ class ShadingCountKind(Kind):
                 exact=str(FLAT_EVALUATIONS_PER_TRIANGLE),
                 note=tr(
                     lang,
-                    de="Die Folien sagen nur „einmal pro Polygon“. In OpenGL bekommt die Fläche "
-                    "die Farbe des provozierenden Eckpunkts, voreingestellt des letzten "
+                    de="Die Folien sagen nur „einmal pro Polygon“. In OpenGL erhält die Fläche "
+                    "die Farbe des „Provoking Vertex“, standardmäßig des letzten Eckpunkts "
                     "(GL_LAST_VERTEX_CONVENTION).",
                     en='The slides say only "once per polygon". In OpenGL the face gets the '
                     "colour of the provoking vertex, by default the last one "
@@ -510,7 +510,7 @@ class ShadingCountKind(Kind):
                 ),
             ),
             Step(
-                title=tr(lang, de="Gouraud Shading", en="Gouraud shading"),
+                title=tr(lang, de="Gouraud-Shading", en="Gouraud shading"),
                 formula=tr(
                     lang,
                     de="eine Auswertung pro Ecke, die Farben werden über das Dreieck interpoliert",
@@ -533,7 +533,7 @@ class ShadingCountKind(Kind):
         steps.append(
             Step(
                 title=tr(
-                    lang, de="Phong Shading: Kantenfunktionen", en="Phong shading: edge functions"
+                    lang, de="Phong-Shading: Kantenfunktionen", en="Phong shading: edge functions"
                 ),
                 formula=tr(
                     lang,
@@ -554,7 +554,7 @@ class ShadingCountKind(Kind):
                 + "; ".join(edges),
                 note=tr(
                     lang,
-                    de="E = 0 (Mittelpunkt auf der Kante) entscheidet die Top-Left-Regel.",
+                    de="Bei E = 0 (Mittelpunkt auf der Kante) entscheidet die Top-Left-Regel.",
                     en="E = 0 (centre on the edge) is decided by the top-left rule.",
                 ),
             )
@@ -638,7 +638,7 @@ class ShadingCountKind(Kind):
         row_sum = " + ".join(str(i1 - i0 + 1) for _, i0, i1 in spans) or "0"
         steps.append(
             Step(
-                title=tr(lang, de="Phong Shading: Summe", en="Phong shading: total"),
+                title=tr(lang, de="Phong-Shading: Summe", en="Phong shading: total"),
                 substitution=row_sum if len(spans) <= MAX_ROW_STEPS else "",
                 exact=str(cov.count),
             )
@@ -809,7 +809,7 @@ KIND = ShadingCountKind(
     title_en="Lighting evaluations per triangle",
     messages={
         GENERAL_WORD: (
-            "Flat Shading einmal und Gouraud Shading dreimal gilt für jedes Dreieck, und "
+            "Flat Shading einmal und Gouraud-Shading dreimal gilt für jedes Dreieck, und "
             "„einmal pro bedecktem Pixel“ auch; gefragt ist die Zahl für dieses Dreieck: wie "
             "viele Pixelmittelpunkte es bedeckt. Ohne diese Zahl zeigt die Antwort keine "
             "Rechnung und bekommt keine Punkte.",
@@ -819,26 +819,26 @@ KIND = ShadingCountKind(
             "and earns no credit.",
         ),
         "gouraud-once": (
-            "Gouraud Shading wertet das Beleuchtungsmodell nicht einmal pro Dreieck aus, sondern "
+            "Gouraud-Shading wertet das Beleuchtungsmodell nicht einmal pro Dreieck aus, sondern "
             "an jeder Ecke; dazwischen werden die Farben interpoliert.",
             "Gouraud shading does not evaluate the lighting model once per triangle but at every "
             "vertex; the colours in between are interpolated.",
         ),
         "phong-three": (
-            "Phong Shading wertet nicht nur an den Ecken aus: die Normalen werden interpoliert und "
-            "das Beleuchtungsmodell läuft für jeden bedeckten Pixel (jedes Fragment).",
+            "Phong-Shading wertet nicht nur an den Ecken aus: Die Normalen werden interpoliert und "
+            "das Beleuchtungsmodell wird für jedes bedeckte Pixel (jedes Fragment) ausgewertet.",
             "Phong shading does not evaluate at the vertices only: the normals are interpolated "
             "and the lighting model runs for every covered pixel (fragment).",
         ),
         "phong-once": (
-            "Phong Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: es wird "
-            "für jeden bedeckten Pixel (jedes Fragment) ausgewertet.",
+            "Phong-Shading heißt nicht, das Phong-Modell einmal pro Dreieck auszuwerten: Es wird "
+            "für jedes bedeckte Pixel (jedes Fragment) ausgewertet.",
             "Phong shading does not mean evaluating the Phong model once per triangle: it is "
             "evaluated for every covered pixel (fragment).",
         ),
         "swapped-gouraud-flat": (
             "Flat und Gouraud sind vertauscht: Flat Shading wertet einmal pro Dreieck aus, "
-            "Gouraud Shading an jeder Ecke.",
+            "Gouraud-Shading an jeder Ecke.",
             "Flat and Gouraud are swapped: flat shading evaluates once per triangle, Gouraud "
             "shading at every vertex.",
         ),
@@ -849,7 +849,7 @@ KIND = ShadingCountKind(
             "bounding box.",
         ),
         "viewport-pixels": (
-            "Phong Shading wertet nicht für jeden Pixel des Viewports aus, sondern nur für die "
+            "Phong-Shading wertet nicht für jedes Pixel des Viewports aus, sondern nur für die "
             "Pixel, die das Dreieck bedeckt (deren Mittelpunkt im Dreieck liegt).",
             "Phong shading does not evaluate for every pixel of the viewport, only for the "
             "pixels the triangle covers (whose centre lies inside the triangle).",
@@ -861,7 +861,7 @@ KIND = ShadingCountKind(
             "that lie inside the triangle.",
         ),
         "ties-counted-twice": (
-            "Ein Mittelpunkt genau auf einer Kante zählt nicht immer: nach der Top-Left-Regel nur "
+            "Ein Mittelpunkt genau auf einer Kante zählt nicht immer: Nach der Top-Left-Regel nur "
             "auf einer linken oder unteren Kante (sonst zählten zwei Nachbardreiecke ihn doppelt).",
             "A centre exactly on an edge does not always count: by the top-left rule only on a "
             "left or bottom edge (else two neighbouring triangles would both count it).",
@@ -925,7 +925,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     )
     out.figures.append(
         Figure(
-            "mask", {"mask": mask_rows(key.mask)}, tr(lang, de="Antwortschlüssel", en="answer key")
+            "mask", {"mask": mask_rows(key.mask)}, tr(lang, de="Lösungsschlüssel", en="answer key")
         )
     )
     out.figures.append(Figure("mask", {"mask": mask_rows(gl)}, "OpenGL"))
@@ -933,7 +933,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         out.notes.append(
             tr(
                 lang,
-                de="Die Ecken liegen nicht auf dem 1/256-Raster: der Treiber rundet sie zuerst.",
+                de="Die Ecken liegen nicht auf dem 1/256-Raster: Der Treiber rundet sie zuerst.",
                 en="The corners are not on the 1/256 grid: the driver snaps them first.",
             )
         )
@@ -941,8 +941,8 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         out.notes.append(
             tr(
                 lang,
-                de="Das Dreieck ragt aus dem Viewport: der Treiber clippt es, die neuen Ecken "
-                "werden gerundet (bis 1/512 Pixel).",
+                de="Das Dreieck ragt aus dem Viewport: Der Treiber schneidet es am Viewport ab "
+                "(Clipping), die neuen Ecken werden gerundet (bis 1/512 Pixel).",
                 en="The triangle leaves the viewport: the driver clips it and snaps the new "
                 "corners (up to 1/512 pixel).",
             )

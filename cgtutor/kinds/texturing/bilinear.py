@@ -476,7 +476,7 @@ class BilinearKind(Kind):
         exp_all = self._expected(params, whole)
         raw_all = [(m.code, m.values) for m in self.misconceptions(params)]
         st_all = TutorStep(
-            name="answer", title_de="Die ganze Antwort", title_en="The whole answer",
+            name="answer", title_de="Gesamtergebnis", title_en="The whole answer",
             expected=exp_all, key=key, mistakes=step_mistakes(exp_all, key, raw_all),
             after=("ij", "ab", "tau"),
         )  # fmt: skip
@@ -511,7 +511,8 @@ class BilinearKind(Kind):
             de=f"Eine Textur mit {p.w} × {p.h} Texeln ({_values_word(p, 'de')}, Tabelle) wird mit "
             "GL_LINEAR "
             f"(Vergrößerung, nur Stufe 0) an der Stelle (s; t) = ({num(p.s, lang)}; "
-            f"{num(p.t, lang)}) gelesen, Wrap-Modus {mode} in s und t.{border} τ[i, j] ist das "
+            f"{num(p.t, lang)}) gelesen, Wrap-Modus (Texturüberlauf) {mode} in s und t.{border} "
+            "τ[i, j] ist das "
             "Texel in Spalte i (aus s) und Zeile j (aus t; Zeile 0 liegt bei t = 0). Geben Sie "
             "die vier beteiligten Texel an, also die Spalten i0, i1 und die Zeilen j0, j1 nach "
             "Anwendung des Wrap-Modus, die Gewichte α (von i1) und β (von j1) und den gefilterten "
@@ -530,8 +531,8 @@ class BilinearKind(Kind):
                                 Fraction(12345, 100)], lang)  # fmt: skip
         fmt = tr(
             lang,
-            de="Antwort: i0 i1; j0 j1; α β; τ (Gruppen durch ';' getrennt), Indizes als ganze "
-            f"Zahlen, für die Randfarbe 'Rand', Gewichte und τ {exp.tolerance.describe('de')}, "
+            de="Antwort: i0 i1; j0 j1; α β; τ (Gruppen durch „;“ getrennt), Indizes als ganze "
+            f"Zahlen, für die Randfarbe „Rand“, Gewichte und τ {exp.tolerance.describe('de')}, "
             f"z. B. {example}",
             en="Answer: i0 i1; j0 j1; α β; τ (groups separated by ';'), indices as whole "
             f"numbers, 'border' for the border colour, weights and τ "
@@ -555,7 +556,8 @@ class BilinearKind(Kind):
                 exact=f"u = {num(u, lang)}{tr(lang, de='; ', en=', ')}v = {num(v, lang)}",
                 note=tr(
                     lang,
-                    de="Das −½ verschiebt auf die Texelmitten: Texel i hat seine Mitte bei "
+                    de="Das −½ verschiebt die Koordinate auf die Texelmitten: Texel i hat seine "
+                    "Mitte bei "
                     "u = i (OpenGL 4.6 §8.14.2).",
                     en="The −½ moves to the texel centres: texel i has its centre at u = i "
                     "(OpenGL 4.6 §8.14.2).",
@@ -600,7 +602,7 @@ class BilinearKind(Kind):
         ]
         conv = tr(
             lang,
-            de="OpenGL 4.6 §8.14.2: der Wrap-Modus wirkt auf die Texelindizes (Indexraum-Form); "
+            de="OpenGL 4.6 §8.14.2: Der Wrap-Modus wirkt auf die Texelindizes (Indexraum-Form); "
             "bei GL_CLAMP_TO_BORDER liefert ein Index außerhalb die Randfarbe. Mesa rechnet "
             "dasselbe in float32.",
             en="OpenGL 4.6 §8.14.2: the wrap mode acts on the texel indices (index-space "
@@ -610,8 +612,8 @@ class BilinearKind(Kind):
         if p.mode is MIRRORED and (math.floor(p.s) % 2 or math.floor(p.t) % 2):
             conv += " " + tr(
                 lang,
-                de="Hier ist ⌊s⌋ oder ⌊t⌋ ungerade: wer s erst spiegelt (Koordinatenraum), "
-                "erhält i0 und i1 vertauscht und 1 − α, aber denselben Wert τ.",
+                de="Hier ist ⌊s⌋ oder ⌊t⌋ ungerade: Spiegelt man zuerst s (Koordinatenraum-Regel), "
+                "sind i0 und i1 vertauscht und α wird zu 1 − α; der Wert τ bleibt gleich.",
                 en="Here ⌊s⌋ or ⌊t⌋ is odd: mirroring s first (coordinate space) swaps i0 and "
                 "i1 and gives 1 − α, but the same value τ.",
             )
@@ -674,11 +676,12 @@ def _wrap_note(mode: Wrap, lang: str) -> str:
     notes = {
         Wrap.REPEAT: ("GL_REPEAT: Index modulo Breite, −1 wird zum letzten Texel.",
                       "GL_REPEAT: index modulo the width, −1 becomes the last texel."),
-        Wrap.MIRRORED_REPEAT: ("GL_MIRRORED_REPEAT: jede zweite Kopie gespiegelt, −1 wird zu 0.",
+        Wrap.MIRRORED_REPEAT: ("GL_MIRRORED_REPEAT: Jede zweite Kopie ist gespiegelt, −1 wird "
+                               "zu 0.",
                                "GL_MIRRORED_REPEAT: every second copy mirrored, −1 becomes 0."),
         Wrap.CLAMP_TO_EDGE: ("GL_CLAMP_TO_EDGE: Indizes auf 0 … W − 1 begrenzt.",
                              "GL_CLAMP_TO_EDGE: indices clamped to 0 … W − 1."),
-        Wrap.CLAMP_TO_BORDER: ("GL_CLAMP_TO_BORDER: ein Index außerhalb liefert die Randfarbe.",
+        Wrap.CLAMP_TO_BORDER: ("GL_CLAMP_TO_BORDER: Ein Index außerhalb liefert die Randfarbe.",
                                "GL_CLAMP_TO_BORDER: an index outside gives the border colour."),
     }  # fmt: skip
     de, en = notes.get(mode, ("", ""))
@@ -726,8 +729,8 @@ KIND = BilinearKind(
         ),
         "wrap-coordinate": (
             "Der Wrap-Modus wurde auf die Koordinate s angewandt und die Indizes dann nur in "
-            "die Textur geschoben: er gilt für die beiden Texelindizes ⌊u⌋ und ⌊u⌋ + 1 (nach "
-            "u = s·W − ½), jeden für sich.",
+            "die Textur geschoben: Er wird auf jeden der beiden Texelindizes ⌊u⌋ und ⌊u⌋ + 1 "
+            "(nach u = s·W − ½) einzeln angewandt.",
             "The wrap mode was applied to the coordinate s, and the indices then just pushed "
             "into the texture: it applies to the two texel indices ⌊u⌋ and ⌊u⌋ + 1 (after "
             "u = s·W − ½), each on its own.",
@@ -739,7 +742,8 @@ KIND = BilinearKind(
             "texture gives the border colour, not the edge texel.",
         ),
         "repeat-for-mirrored": (
-            "Bei GL_MIRRORED_REPEAT wurde wie bei GL_REPEAT gewickelt: jede zweite Kopie der "
+            "Bei GL_MIRRORED_REPEAT wurde wie bei GL_REPEAT periodisch wiederholt: Jede zweite "
+            "Kopie der "
             "Textur ist gespiegelt, der Nachbar über die Kante ist also das gespiegelte Texel.",
             "GL_MIRRORED_REPEAT was wrapped like GL_REPEAT: every second copy of the texture is "
             "mirrored, so the neighbour across the edge is the mirrored texel.",
@@ -751,8 +755,8 @@ KIND = BilinearKind(
             "four texels by their weights.",
         ),
         "weights-reversed": (
-            "Die Gewichte sitzen auf den falschen Texeln: α gehört zu i1 (dem Texel, dem u "
-            "näher kommt, je größer α), 1 − α zu i0; ebenso β zu j1.",
+            "Die Gewichte sind den falschen Texeln zugeordnet: α gehört zu i1 (je größer α, "
+            "desto näher liegt u an i1), 1 − α zu i0; ebenso β zu j1.",
             "The weights sit on the wrong texels: α belongs to i1 (the texel u approaches as α "
             "grows), 1 − α to i0; likewise β to j1.",
         ),

@@ -576,7 +576,7 @@ class LodKind(Kind):
             example = sep.join(parts)
         fmt = tr(
             lang,
-            de="Antwort: sechs Werte ρ; λ; d; d₁; d₂; w durch ';' getrennt, ρ, λ und w "
+            de="Antwort: sechs Werte ρ; λ; d; d₁; d₂; w durch „;“ getrennt, ρ, λ und w "
             f"{exp.tolerance.describe('de')} (ρ auch als Bruch), die Stufen d, d₁, d₂ als "
             f"ganze Zahlen, z. B. {example}",
             en="Answer: six values ρ, λ, d, d₁, d₂, w separated by ',', ρ, λ and w "
@@ -627,7 +627,7 @@ class LodKind(Kind):
                 decimal=num(rho_f, lang, places),
                 note=tr(
                     lang,
-                    de="Der größere Fußabdruck zählt: sonst flimmert die Textur (Aliasing) "
+                    de="Der größere Footprint zählt: Sonst flimmert die Textur (Aliasing) "
                     "in der Richtung mit mehr Texeln pro Pixel.",
                     en="The larger footprint counts: otherwise the texture aliases in "
                     "the direction with more texels per pixel.",
@@ -722,10 +722,14 @@ class LodKind(Kind):
              num(d2, lang),
              (f"log₂({fraction_text(rho_f)}) − {num(d1, lang)}" if d1 != d2 else "0")]
         )  # fmt: skip
+        # the levels d, d₁, d₂ are whole numbers: written without decimals (4,80; 2,26; 2; 2; 3)
+        decimal = canonical_text(exp.values, lang, places).split(sep)
+        if len(decimal) == 6:
+            decimal[2:5] = [num(d, lang), num(d1, lang), num(d2, lang)]
         return Solution(
             steps=tuple(steps),
             answer_exact=exact_text,
-            answer_decimal=canonical_text(exp.values, lang, places),
+            answer_decimal=sep.join(decimal),
             conventions=(convention,),
         )
 
@@ -742,14 +746,14 @@ KIND = LodKind(
             "fall on the rectangle, ρ > 1 and λ > 0 (minification).",
         ),
         "lambda-not-log": (
-            "Die Detailstufe ist der Logarithmus zur Basis 2 des Skalierungsfaktors: jede "
+            "Die Detailstufe ist der Logarithmus zur Basis 2 des Skalierungsfaktors: Jede "
             "Mip-Map-Stufe halbiert die Texelzahl je Richtung.",
             "The level of detail is the base-2 logarithm of the scale factor: each mip level "
             "halves the texels per direction.",
         ),
         "repeat-ignored": (
             "Die Texturkoordinaten laufen über mehr (oder weniger) als eine Kopie der Textur: "
-            "die Texel pro Pixel hängen auch davon ab, wie oft sie sich wiederholt.",
+            "Die Texel pro Pixel hängen auch davon ab, wie oft sich die Textur wiederholt.",
             "The texture coordinates span more (or less) than one copy of the texture: the "
             "texels per pixel also depend on how often it repeats.",
         ),
@@ -766,7 +770,7 @@ KIND = LodKind(
             "dropping the fractional part.",
         ),
         "weight-reversed": (
-            "Das Gewicht λ − ⌊λ⌋ gehört zur gröberen Stufe d₂, nicht zur feineren: bei λ knapp "
+            "Das Gewicht λ − ⌊λ⌋ gehört zur gröberen Stufe d₂, nicht zur feineren: Bei λ knapp "
             "über d₁ zählt fast nur Stufe d₁.",
             "The weight λ − ⌊λ⌋ belongs to the coarser level d₂, not the finer one: for λ just "
             "above d₁ almost only level d₁ counts.",
@@ -829,9 +833,10 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     out.notes.append(
         tr(
             lang,
-            de="Jede Stufe der Textur hält ihre Nummer als Wert: gelesen wird also die Stufe "
+            de="Jede Stufe speichert als Wert ihre eigene Nummer: Gelesen wird also die Stufe "
             "(MIPMAP_NEAREST) bzw. d₁ + w (MIPMAP_LINEAR); λ liefert textureQueryLod. llvmpipe "
-            f"rechnet log₂ genähert (bis {MESA_LOD_TOLERANCE} neben log₂ ρ); der Schlüssel "
+            f"berechnet log₂ näherungsweise (bis {MESA_LOD_TOLERANCE} neben log₂ ρ); der "
+            "Lösungsschlüssel "
             "folgt der Formel der Spezifikation.",
             en="Each level of the texture holds its number as its value, so the lookup reads "
             "the level (MIPMAP_NEAREST) or d₁ + w (MIPMAP_LINEAR); textureQueryLod gives λ. "

@@ -530,9 +530,9 @@ def _channel_figure(channel: Sequence[Sequence[int]], lang: str) -> Figure:
         caption = tr(
             lang,
             de=f"Stufe 0 ({n}×{n}), gezeigt sind die oberen linken {k}×{k} Texel; die ganze "
-            "Textur steht im Aufgabenblatt (channel)",
+            "Textur steht im Aufgabenblatt",
             en=f"Level 0 ({n}×{n}), showing the top-left {k}×{k} texels; the whole texture "
-            "is in the sheet (channel)",
+            "is in the sheet",
         )
     data: dict[str, Any] = {"cells": cells, "picture": "pyramid"}
     if n > FIGURE_CELLS:  # what a handout cannot show (cgtutor.outputs.figures refuses it)
@@ -773,7 +773,7 @@ class MipmapKind(Kind):
         if bad:
             feedback += " " + tr(
                 lang,
-                de=f"Nicht richtig: {', '.join(bad)} ({tol.describe('de')} verlangt).",
+                de=f"Falsch: {', '.join(bad)} (Genauigkeit: {tol.describe('de')}).",
                 en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
             )
         verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
@@ -916,13 +916,13 @@ class MipmapKind(Kind):
         rule = tr(
             lang,
             de="Jedes Texel einer Stufe ist der Mittelwert des 2×2-Blocks der vorigen Stufe "
-            "(Stufe 0 ist die Textur): das Texel in Spalte i und Zeile j der Stufe d ist "
-            "¼ (C_{d−1}[2i,2j] + C_{d−1}[2i+1,2j] + C_{d−1}[2i,2j+1] + C_{d−1}[2i+1,2j+1]). "
+            "(Stufe 0 ist die Textur): Das Texel in Spalte i und Zeile j der Stufe d ist "
+            "¼ (C_(d−1)[2i,2j] + C_(d−1)[2i+1,2j] + C_(d−1)[2i,2j+1] + C_(d−1)[2i+1,2j+1]). "
             "Wie auf den Folien läuft der erste Index über die Breite (die Spalten), der zweite "
             "über die Zeilen; Zeile 0 ist oben.",
             en="Each texel of a level is the average of a 2×2 block of the previous level "
             "(level 0 is the texture): the texel in column i and row j of level d is "
-            "¼ (C_{d−1}[2i,2j] + C_{d−1}[2i+1,2j] + C_{d−1}[2i,2j+1] + C_{d−1}[2i+1,2j+1]). "
+            "¼ (C_(d−1)[2i,2j] + C_(d−1)[2i+1,2j] + C_(d−1)[2i,2j+1] + C_(d−1)[2i+1,2j+1]). "
             "As on the slides, the first index runs over the width (the columns), the second "
             "over the rows; row 0 is the top one.",
         )
@@ -1039,7 +1039,7 @@ KIND = MipmapKind(
     title_en="Mip-map levels",
     messages={
         "gpu-8bit-rounding": (
-            "Das ist, was eine GPU mit 8-Bit-Texturen liefern kann (gerundete paarweise "
+            "Das entspricht dem, was eine GPU mit 8-Bit-Texturen liefert (gerundete paarweise "
             "Mischungen). Gefragt ist die Box-Formel der Folien: der exakte Mittelwert der vier "
             "Texel.",
             "That is what a GPU can give for an 8-bit texture (rounded pairwise blends). The "
@@ -1047,12 +1047,12 @@ KIND = MipmapKind(
         ),
         "from-level-0": (
             "Jede Stufe wird aus der vorigen Stufe berechnet, nicht aus einer 2×2-Ecke von "
-            "Stufe 0: alle Texel des Blocks zählen.",
+            "Stufe 0: Alle Texel des Blocks zählen.",
             "Each level is built from the previous level, not from a 2×2 corner of level 0: "
             "every texel of the block counts.",
         ),
         "sum-not-average": (
-            "Die vier Texel werden nicht nur addiert: der Mittelwert teilt die Summe noch durch "
+            "Die vier Texel werden nicht nur addiert: Der Mittelwert teilt die Summe noch durch "
             "vier.",
             "The four texels are not just added: the average also divides the sum by four.",
         ),
@@ -1071,13 +1071,13 @@ KIND = MipmapKind(
             "the value of its top-left texel.",
         ),
         "other-rounding": (
-            "Gerundet wurde anders, als die Aufgabe verlangt: sie legt fest, ob zur nächsten "
+            "Gerundet wurde anders, als die Aufgabe verlangt: Sie legt fest, ob zur nächsten "
             "ganzen Zahl gerundet wird (die Hälfte aufwärts) oder stets abwärts.",
             "The rounding is not the one the exercise asks for: it says whether to round to "
             "the nearest whole number (halves up) or always down.",
         ),
         MISSING_LAST_LEVEL: (
-            "Die Antwort endet eine Stufe zu früh: die letzte gefragte Stufe fehlt (sind alle "
+            "Die Antwort endet eine Stufe zu früh: Die letzte gefragte Stufe fehlt (sind alle "
             "Stufen gefragt, ist das die kleinste, ein einzelnes Texel). Bewertet sind die "
             "angegebenen Stufen.",
             "The answer stops one level early: the last level asked is missing (when all "
@@ -1085,7 +1085,7 @@ KIND = MipmapKind(
             "graded.",
         ),
         "rounded-levels": (
-            "Die Zwischenstufen wurden gerundet. Die Folien rechnen exakt weiter: runden Sie "
+            "Die Zwischenstufen wurden gerundet. Die Folien rechnen exakt weiter: Runden Sie "
             "keine Stufe, bevor Sie die nächste berechnen.",
             "The intermediate levels were rounded. The slides keep exact values: do not round a "
             "level before computing the next one.",
@@ -1175,8 +1175,8 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     out.notes.append(
         tr(
             lang,
-            de='OpenGL überlässt den Filter von glGenerateMipmap der Implementierung ("a box '
-            'filter is recommended"): die 8-Bit-Stufen weichen vom Schlüssel ab; ihre Zeile '
+            de="OpenGL überlässt den Filter von glGenerateMipmap der Implementierung („a box "
+            "filter is recommended“): Die 8-Bit-Stufen weichen vom Lösungsschlüssel ab; ihre Zeile "
             "vergleicht das Rundungsmodell aus docs/conventions.md §6 mit dem Treiber.",
             en="OpenGL leaves glGenerateMipmap's filter to the implementation (\"a box filter is "
             'recommended"): the 8-bit levels differ from the key; their row holds the rounding '

@@ -1025,7 +1025,7 @@ class TextureMappingKind(Kind):
         comps = res.components
         score = sum(comps) / len(comps) if comps else 0.0
         bad = [lbl for lbl, c in zip(st_.expected.labels, comps, strict=True) if not c]
-        fb = tr(lang, de=f"Nicht richtig: {', '.join(bad)}.", en=f"Not right: {', '.join(bad)}.")
+        fb = tr(lang, de=f"Falsch: {', '.join(bad)}.", en=f"Not right: {', '.join(bad)}.")
         return CheckResult(
             Verdict.PARTIAL if score > 0 else Verdict.INCORRECT, score, fb, None, comps, (),
             tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps),
@@ -1049,7 +1049,8 @@ class TextureMappingKind(Kind):
             lang,
             de=f"Ein Rechteck wird mit der abgebildeten Textur ({W} × {H} Texel; s läuft nach "
             f"rechts, t nach oben, die oberste Zeile liegt bei t = 1) texturiert. "
-            f"Texturkoordinaten (s; t) an den Ecken: {uv}. Wrap-Modus {st.wrap} für s und t, "
+            f"Texturkoordinaten (s; t) an den Ecken: {uv}. Wrap-Modus (Texturüberlauf) {st.wrap} "
+            "für s und t, "
             f"Filter GL_NEAREST{border}.",
             en=f"A rectangle is textured with the texture shown ({W} × {H} texels; s runs to "
             f"the right, t upwards, the top row lies at t = 1). Texture coordinates (s, t) at "
@@ -1073,7 +1074,7 @@ class TextureMappingKind(Kind):
             )
             fmt = tr(
                 lang,
-                de="Antwort: je Punkt ein Farbname in der Reihenfolge P1, P2, …, exakt, "
+                de="Antwort: je Punkt ein Farbname in der Reihenfolge P1, P2, …, "
                 "z. B. rot blau gelb",
                 en="Answer: one colour name per point in the order P1, P2, …, exactly, "
                 "e.g. red blue yellow",
@@ -1093,7 +1094,7 @@ class TextureMappingKind(Kind):
             fmt = tr(
                 lang,
                 de=f"Antwort: {rows} Zeilen aus je {cols} Farbnamen oder Farbkürzeln (wie in "
-                "der Legende), Zeilen durch ; oder / getrennt, exakt, z. B. ro ro gn gn / bl bl "
+                "der Legende), Zeilen durch „;“ oder „/“ getrennt, z. B. ro ro gn gn / bl bl "
                 "ge ge",
                 en=f"Answer: {rows} rows of {cols} colour names or codes each (as in the "
                 "legend), rows separated by ; or /, exactly, e.g. re re gn gn / bl bl ye ye",
@@ -1103,7 +1104,7 @@ class TextureMappingKind(Kind):
         letters = LETTERS[: len(cands)]
         text += " " + tr(
             lang,
-            de=f"Skizzieren Sie das texturierte Rechteck: welches der Bilder "
+            de=f"Skizzieren Sie das texturierte Rechteck: Welches der Bilder "
             f"{letters[0]}–{letters[-1]} zeigt es (abgetastet in den Mitten von {cols} × {rows} "
             "Pixeln)?",
             en=f"Sketch the textured rectangle: which of the pictures {letters[0]}–{letters[-1]} "
@@ -1116,7 +1117,7 @@ class TextureMappingKind(Kind):
             )
         fmt = tr(
             lang,
-            de=f"Antwort: ein Buchstabe {', '.join(letters)}",
+            de=f"Antwort: ein Buchstabe ({', '.join(letters[:-1])} oder {letters[-1]})",
             en=f"Answer: one letter {', '.join(letters)}",
         )
         return Statement(text=text, figures=tuple(figs), answer_format=fmt)
@@ -1143,8 +1144,8 @@ class TextureMappingKind(Kind):
                 ),
                 note=tr(
                     lang,
-                    de="Die unterste Textur-Zeile liegt bei t ∈ [0, 1/H), die oberste bei "
-                    "t ∈ [(H−1)/H, 1]; s zählt die Spalten von links.",
+                    de="Die unterste Texturzeile liegt bei t ∈ [0; 1/H), die oberste bei "
+                    "t ∈ [(H−1)/H; 1]; s zählt die Spalten von links.",
                     en="The bottom texture row lies at t ∈ [0, 1/H), the top row at "
                     "t ∈ [(H−1)/H, 1]; s counts columns from the left.",
                 ),
@@ -1243,7 +1244,7 @@ class TextureMappingKind(Kind):
 
 _WRAP_EFFECT: dict[Wrap, tuple[str, str]] = {
     Wrap.REPEAT: (
-        "s' = s − ⌊s⌋: die Textur wiederholt sich in jedem ganzzahligen Intervall.",
+        "s' = s − ⌊s⌋: Die Textur wiederholt sich in jedem ganzzahligen Intervall.",
         "s' = s − ⌊s⌋: the texture repeats in every unit interval.",
     ),
     Wrap.MIRRORED_REPEAT: (
@@ -1251,11 +1252,11 @@ _WRAP_EFFECT: dict[Wrap, tuple[str, str]] = {
         "Like GL_REPEAT, but every second repetition (⌊s⌋ odd) is mirrored.",
     ),
     Wrap.CLAMP_TO_EDGE: (
-        "Koordinaten außerhalb von [0, 1] werden begrenzt: das Randtexel wird gestreckt.",
+        "Koordinaten außerhalb von [0; 1] werden begrenzt: Das Randtexel wird gestreckt.",
         "Coordinates outside [0, 1] are clamped: the edge texel is stretched.",
     ),
     Wrap.CLAMP_TO_BORDER: (
-        "Außerhalb von [0, 1] erscheint die Randfarbe.",
+        "Außerhalb von [0; 1] erscheint die Randfarbe.",
         "Outside [0, 1] the border colour appears.",
     ),
     Wrap.MIRROR_CLAMP_TO_EDGE: (
@@ -1272,7 +1273,7 @@ KIND = TextureMappingKind(
     messages={
         ALL_ZERO: (
             "Überall Rot, eine Farbe, die weder in der Textur noch als Randfarbe vorkommt: "
-            "diese Antwort zeigt keine Rechnung; sie bekommt keine Punkte.",
+            "Diese Antwort lässt keinen Rechenweg erkennen und erhält keine Punkte.",
             "Red everywhere, a colour that is neither in the texture nor the border colour: "
             "this answer shows no working; it earns no credit.",
         ),
@@ -1289,7 +1290,8 @@ KIND = TextureMappingKind(
             "modes stretch the edge or show the border colour.",
         ),
         "mirrored-for-repeat": (
-            "Bei GL_REPEAT wird nicht gespiegelt: jede Wiederholung zeigt die Textur gleich herum.",
+            "Bei GL_REPEAT wird nicht gespiegelt: Jede Wiederholung zeigt die Textur in derselben "
+            "Orientierung.",
             "GL_REPEAT does not mirror: every repetition shows the texture the same way round.",
         ),
         "repeat-for-mirrored": (
@@ -1297,13 +1299,13 @@ KIND = TextureMappingKind(
             "Under GL_MIRRORED_REPEAT every second repetition is mirrored.",
         ),
         "clamp-to-border-as-edge": (
-            "GL_CLAMP_TO_BORDER streckt nicht das Randtexel: außerhalb von [0, 1] erscheint die "
+            "GL_CLAMP_TO_BORDER streckt nicht das Randtexel: Außerhalb von [0; 1] erscheint die "
             "Randfarbe.",
             "GL_CLAMP_TO_BORDER does not stretch the edge texel: outside [0, 1] the border "
             "colour appears.",
         ),
         "rotated": (
-            "Die Texturkoordinaten gehören zu den falschen Ecken (um eine Ecke verdreht): die "
+            "Die Texturkoordinaten gehören zu den falschen Ecken (um eine Ecke verdreht): Die "
             "Liste beginnt unten links und läuft gegen den Uhrzeigersinn.",
             "The texture coordinates belong to the wrong corners (rotated by one): the list "
             "starts at the bottom left and runs counter-clockwise.",
@@ -1329,7 +1331,7 @@ KIND = TextureMappingKind(
             "The pixels were sampled at their corners; a pixel shows the colour at its centre.",
         ),
         "edge-as-border": (
-            "GL_CLAMP_TO_EDGE wiederholt außerhalb von [0, 1] das Randtexel der Textur; die "
+            "GL_CLAMP_TO_EDGE wiederholt außerhalb von [0; 1] das Randtexel der Textur; die "
             "Randfarbe gibt es nur bei GL_CLAMP_TO_BORDER.",
             "GL_CLAMP_TO_EDGE repeats the texture's edge texel outside [0, 1]; the border "
             "colour belongs to GL_CLAMP_TO_BORDER only.",

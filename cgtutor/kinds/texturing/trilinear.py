@@ -476,7 +476,7 @@ class TrilinearKind(Kind):
         exp_all = self._expected(params, whole)
         raw_all = [(m.code, m.values) for m in self.misconceptions(params)]
         out.append(TutorStep(
-            name="answer", title_de="Die Mischung v = v0 + f·(v1 − v0): die ganze Antwort",
+            name="answer", title_de="Die Mischung v = v0 + f·(v1 − v0): Gesamtergebnis",
             title_en="The blend v = v0 + f·(v1 − v0): the whole answer", expected=exp_all,
             key=key, mistakes=step_mistakes(exp_all, key, raw_all), after=("lev", "v0", "v1"),
         ))  # fmt: skip
@@ -496,7 +496,7 @@ class TrilinearKind(Kind):
             de=f"Eine Textur mit {p.n} × {p.n} Texeln ({p.values_word('de')}, Tabelle) hat eine "
             "vollständige "
             "Mip-Map; jede Stufe entsteht aus der vorigen mit dem 2×2-Boxfilter der Folien "
-            "(Mittelwert von vier Texeln). Für einen Pixel wird die Textur mit "
+            "(Mittelwert von vier Texeln). Für ein Pixel wird die Textur mit "
             f"{p.filter} an "
             f"(s; t) = ({num(p.s, lang)}; {num(p.t, lang)}) gelesen, Wrap-Modus "
             f"{p.wrap_text()}.{border} "
@@ -506,7 +506,7 @@ class TrilinearKind(Kind):
             f"{_texel_filter(p)}-Werte v0 und v1 der beiden Stufen und das Ergebnis v an. "
             "Wird nur eine Stufe gelesen, ist "
             "d0 = d1 und f = 0; für λ ≤ 0 (Vergrößerung) liest der Vergrößerungsfilter "
-            "GL_LINEAR nur Stufe 0. Die Textur ist eine Float-Textur: alle Werte, auch die der "
+            "GL_LINEAR nur Stufe 0. Die Textur ist eine Float-Textur: Alle Werte, auch die der "
             "Stufen, sind exakt, nichts wird auf 8 Bit gerundet. τ[i, j]: Spalte i aus s, "
             "Zeile j aus t (Zeile 0 bei t = 0).",
             en=f"A texture of {p.n} × {p.n} texels ({p.values_word('en')}, table) has a "
@@ -530,7 +530,7 @@ class TrilinearKind(Kind):
                                 Fraction(6789, 100), Fraction(10271, 100)], lang)  # fmt: skip
         fmt = tr(
             lang,
-            de="Antwort: d0 d1 f; v0 v1; v (Gruppen durch ';' getrennt), Stufen als ganze "
+            de="Antwort: d0 d1 f; v0 v1; v (Gruppen durch „;“ getrennt), Stufen als ganze "
             f"Zahlen, sonst {exp.tolerance.describe('de')}, z. B. {example}",
             en="Answer: d0 d1 f; v0 v1; v (groups separated by ';'), levels as whole numbers, "
             f"the rest {exp.tolerance.describe('en')}, e.g. {example}",
@@ -747,13 +747,13 @@ KIND = TrilinearKind(
             "blends the two levels around λ.",
         ),
         "lambda-rounded": (
-            "λ wurde vor dem Mischen gerundet: die Nachkommastellen von λ sind genau das "
+            "λ wurde vor dem Mischen gerundet: Die Nachkommastellen von λ sind genau das "
             "Gewicht zwischen den beiden Stufen.",
             "λ was rounded before blending: the fractional part of λ is exactly the weight "
             "between the two levels.",
         ),
         "base-size-coords": (
-            "Auf der gröberen Stufe wurde mit der Breite von Stufe 0 gerechnet: jede Stufe "
+            "Auf der gröberen Stufe wurde mit der Breite von Stufe 0 gerechnet: Jede Stufe "
             "hat ihre eigene Größe w_d = n / 2^d, also u = s·w_d − ½.",
             "On the coarser level the width of level 0 was used: each level has its own size "
             "w_d = n / 2^d, so u = s·w_d − ½.",

@@ -569,7 +569,9 @@ class WrapKind(Kind):
         text = tr(
             lang,
             de=f"Eine Textur ist {w} Texel breit (Texel 0 bis {w - 1}). Welches Texel wählt "
-            f"GL_NEAREST für die Texturkoordinaten s = {cs} bei den Wrap-Modi {ms}?",
+            f"GL_NEAREST für die Texturkoordinaten s = {cs} bei den Wrap-Modi (Texturüberlauf) "
+            f"{ms}? (GL_REPEAT: periodisch wiederholen; GL_CLAMP_TO_EDGE: letzten Farbwert "
+            "wiederholen.)",
             en=f"A texture is {w} texels wide (texels 0 to {w - 1}). Which texel does "
             f"GL_NEAREST pick for the texture coordinates s = {cs} under the wrap modes {ms}?",
         )
@@ -585,7 +587,7 @@ class WrapKind(Kind):
         fmt = tr(
             lang,
             de=f"Antwort: eine Zeile je Modus in der Reihenfolge {ms}, je Koordinate ein "
-            "Texelindex; Zeilen durch ';' getrennt, für die Randfarbe 'Rand' (oder b), "
+            "Texelindex; Zeilen durch „;“ getrennt, für die Randfarbe „Rand“, "
             "exakt, z. B. 0 1 2; Rand 1 0",
             en=f"Answer: one row per mode in the order {ms}, one texel index per coordinate; "
             "rows separated by ';', 'border' (or b) for the border colour, exactly, "
@@ -641,7 +643,7 @@ class WrapKind(Kind):
                     de="Gespiegelte Modi: Koordinatenraum-Regel (erst s spiegeln, dann ⌊s'·w⌋; "
                     "ARB_texture_mirrored_repeat, wie Mesa)."
                     + (
-                        " Sie entscheidet hier: die Indexraum-Formel der Vulkan-Spezifikation "
+                        " Sie entscheidet hier: Die Indexraum-Formel der Vulkan-Spezifikation "
                         "ergibt auf Texelgrenzen ein anderes Texel."
                         if decided
                         else ""
@@ -696,7 +698,8 @@ def _gpu_step(w: int, coords: Sequence[Fraction], modes: Sequence[Wrap], lang: s
         substitution="; ".join(rows),
         note=tr(
             lang,
-            de="Der Schlüssel rechnet mit dem exakten s. Eine GPU rundet s vorher auf float32 "
+            de="Der Lösungsschlüssel rechnet mit dem exakten s. Eine GPU rundet s vorher auf "
+            "float32 "
             "und liegt so neben einer Texelgrenze auf der anderen Seite; das Modell "
             f"(cgtutor.math.gpu) gleicht {MODEL_DRIVER} Bit für Bit "
             "(tests/test_gl_filtering.py).",
@@ -724,7 +727,7 @@ _MODE_RULES: dict[Wrap, tuple[str, str, str, str]] = {
     Wrap.CLAMP_TO_EDGE: (
         "s' = clamp(s, 1/(2w), 1 − 1/(2w)) = clamp(s, {lo}, {hi}), i = ⌊s'·w⌋",
         "s' = clamp(s, 1/(2w), 1 − 1/(2w)) = clamp(s, {lo}, {hi}), i = ⌊s'·w⌋",
-        "Außerhalb von [0, 1] wird das Randtexel wiederholt.",
+        "Außerhalb von [0; 1] wird das Randtexel wiederholt.",
         "Outside [0, 1] the edge texel is repeated.",
     ),
     Wrap.CLAMP_TO_BORDER: (
@@ -806,7 +809,7 @@ KIND = WrapKind(
             "not exist: the index is clamped to 0 … w − 1, the last texel is w − 1.",
         ),
         "edge-as-border": (
-            "GL_CLAMP_TO_EDGE liest außerhalb von [0, 1] das Randtexel der Textur (letzten "
+            "GL_CLAMP_TO_EDGE liest außerhalb von [0; 1] das Randtexel der Textur (letzten "
             "Farbwert wiederholen), nicht die Randfarbe; die gibt es nur bei "
             "GL_CLAMP_TO_BORDER.",
             "GL_CLAMP_TO_EDGE reads the texture's edge texel outside [0, 1] (the last colour "
