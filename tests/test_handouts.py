@@ -294,7 +294,7 @@ def test_markdown_handout_formulas_read_as_written():
 
     ex = generate("mipmap", 0, lang="de", ex_id="m")
     text = markdown.sheet_markdown(Sheet(title="t", lang="de", exercises=[ex]))
-    assert "C_{d−1}[2i,2j]" in text and "C\\_{" not in text and "\\[2i" not in text
+    assert "C_(d−1)[2i,2j]" in text and "C\\_(" not in text and "\\[2i" not in text
 
 
 def test_latex_formulas_are_math_not_code():
@@ -304,6 +304,7 @@ def test_latex_formulas_are_math_not_code():
     )
     assert latex.tex_escape("uv_ul") == r"\ensuremath{uv_{\mathrm{ul}}}"
     assert latex.tex_escape("r_d") == r"\ensuremath{r_{d}}"
+    assert latex.tex_escape("C_(d−1)[2i,2j]") == r"\ensuremath{C_{d-1}[2i,2j]}"
     assert latex.tex_escape("GL_REPEAT") == r"GL\_\allowbreak{}REPEAT"  # a name stays text
     for name in ("slides", "texturen"):
         for solutions in (False, True):

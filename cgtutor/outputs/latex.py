@@ -509,9 +509,9 @@ _TEX_MATHLIKE = re.compile(
     r"√(?P<root>\d+(?:[.,]\d+)?|[A-Za-z][A-Za-z0-9]*)"
     r"|\^(?P<exp>-?\d+(?:[.,]\d+)?|-?[A-Za-z][A-Za-z0-9]*|\{[-A-Za-z0-9.,]+\})"
     # a one-letter symbol (or uv, st) with a subscript (r_d, L_a, h_u, L_spec, uv_ul,
-    # C_{d−1}[2i,2j]); never GL_REPEAT
+    # C_{d−1}[2i,2j], C_(d−1)[2i,2j]); never GL_REPEAT
     r"|(?<![A-Za-z0-9_\\])(?P<base>(?:[A-Za-z]|uv|st)'?)_"
-    r"(?P<sub>\{[-−+A-Za-z0-9 ]{1,20}\}|[A-Za-z0-9]{1,5})"
+    r"(?P<sub>\{[-−+A-Za-z0-9 ]{1,20}\}|\([-−+A-Za-z0-9 ]{1,20}\)|[A-Za-z0-9]{1,5})"
     r"(?P<index>\[[-−+A-Za-z0-9, ]{1,20}\])?(?![A-Za-z0-9_])"
 )
 
@@ -547,7 +547,9 @@ def tex_escape(text: str) -> str:
             arg = m.group("root").replace(",", "{,}")
             out.append(r"\ensuremath{\sqrt{" + arg + "}}")
         elif m.group("base") is not None:
-            sub = m.group("sub").strip("{}").replace("−", "-")
+            sub = m.group("sub")
+            sub = sub[1:-1] if sub[0] in "{(" else sub  # the subscript's own brackets
+            sub = sub.replace("−", "-")
             if len(sub) > 1 and sub.isalpha():  # a word (s_max): upright
                 sub = rf"\mathrm{{{sub}}}"
             body = m.group("base") + "_{" + sub + "}"
