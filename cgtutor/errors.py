@@ -76,7 +76,11 @@ class AnswerFormatError(CgtutorError, ValueError):
 
 
 class SheetError(CgtutorError):
-    """An exercise sheet (TOML) that does not validate: names the file, exercise and field."""
+    """An exercise sheet (TOML) that does not validate: names the file, exercise and field.
+
+    ``message_de`` (or :meth:`with_german`) gives the German twin of ``message``; the place
+    is then named in German too ("Aufgabe „x“, Feld „y“: …").
+    """
 
     def __init__(
         self,
@@ -87,6 +91,7 @@ class SheetError(CgtutorError):
         field: str | None = None,
         line: int | None = None,
         column: int | None = None,
+        message_de: str | None = None,
     ):
         self.file = file
         self.exercise = exercise
@@ -94,17 +99,36 @@ class SheetError(CgtutorError):
         self.line = line
         self.column = column
         self.detail = message
+        self.detail_de: str | None = None
+        super().__init__(self.where("en") + message)
+        if message_de is not None:
+            self.with_german(message_de)
+
+    def where(self, lang: str) -> str:
+        """The place, as a prefix ending in ": " (empty when nothing is known)."""
         where = []
-        if file:
-            loc = file
-            if line is not None:
-                loc += f":{line}" + (f":{column}" if column is not None else "")
+        if self.file:
+            loc = self.file
+            if self.line is not None:
+                loc += f":{self.line}" + (f":{self.column}" if self.column is not None else "")
             where.append(loc)
-        if exercise:
-            where.append(f"exercise {exercise!r}")
-        if field:
-            where.append(f"field {field!r}")
-        super().__init__((", ".join(where) + ": " if where else "") + message)
+        if lang == "de":
+            if self.exercise:
+                where.append(f"Aufgabe „{self.exercise}“")
+            if self.field:
+                where.append(f"Feld „{self.field}“")
+        else:
+            if self.exercise:
+                where.append(f"exercise {self.exercise!r}")
+            if self.field:
+                where.append(f"field {self.field!r}")
+        return ", ".join(where) + ": " if where else ""
+
+    def with_german(self, message_de: str) -> SheetError:
+        """This error with the German twin of its detail (the place is named in German)."""
+        self.detail_de = message_de
+        self.message_de = self.where("de") + message_de
+        return self
 
 
 class InputFileError(CgtutorError):

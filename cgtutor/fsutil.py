@@ -41,6 +41,31 @@ MAX_STEM = 80
 NEW_FILE_MODE = 0o666
 #: What a :class:`FileSet` that may not overwrite says when a target exists (``{path}``).
 EXISTS_MESSAGE = "{path} exists; use --force to overwrite it."
+#: Its German twin.
+EXISTS_MESSAGE_DE = "{path} gibt es schon; mit --force wird die Datei überschrieben."
+
+#: The reasons of the operating system's common errors in German (errno → text); any other
+#: keeps the system's own (English) text.
+OS_REASONS_DE: dict[int, str] = {
+    errno.ENOSPC: "Kein Platz mehr auf dem Gerät",
+    errno.EROFS: "Das Dateisystem ist schreibgeschützt",
+    errno.EACCES: "Keine Berechtigung",
+    errno.EPERM: "Nicht erlaubt",
+    errno.ENOENT: "Datei oder Ordner nicht gefunden",
+    errno.EEXIST: "Gibt es schon",
+    errno.EISDIR: "Ist ein Ordner",
+    errno.ENOTDIR: "Ist kein Ordner",
+    errno.EDQUOT: "Das Kontingent ist erschöpft",
+    errno.EIO: "Ein-/Ausgabefehler",
+}
+
+
+def os_reason_de(err: OSError) -> str:
+    """The reason of an error of the operating system in German where it is a common one,
+    else the system's own text."""
+    if err.errno in OS_REASONS_DE:
+        return OS_REASONS_DE[err.errno]
+    return err.strerror or str(err)
 
 # link() is not supported on this file system (vfat, some FUSE file systems).
 _NO_LINK = {errno.EPERM, errno.EOPNOTSUPP, errno.ENOTSUP, errno.EMLINK, errno.ENOSYS}
@@ -68,10 +93,15 @@ def _output_error(path: Path | str, err: BaseException) -> BaseException:
     if isinstance(err, OutputError) or not isinstance(err, OSError):
         return err
     if err.errno == errno.ENOTDIR:
-        return OutputError(f"{path}: cannot write: a part of the path is a file, not a folder")
+        return OutputError(f"{path}: cannot write: a part of the path is a file, not a folder"
+                           ).with_german(f"{path}: kann nicht geschrieben werden: Ein Teil des "
+                                         "Pfads ist eine Datei, kein Ordner")  # fmt: skip
     if err.errno == errno.ENOENT and not os.path.isdir(Path(path).parent):
-        return OutputError(f"{path}: cannot write: the folder {Path(path).parent} does not exist")
-    return OutputError(f"{path}: cannot write: {_reason(err)}")
+        return OutputError(f"{path}: cannot write: the folder {Path(path).parent} does not exist"
+                           ).with_german(f"{path}: kann nicht geschrieben werden: Den Ordner "
+                                         f"{Path(path).parent} gibt es nicht")  # fmt: skip
+    return OutputError(f"{path}: cannot write: {_reason(err)}").with_german(
+        f"{path}: kann nicht geschrieben werden: {os_reason_de(err)}")  # fmt: skip
 
 
 class _RawOut(io.FileIO):
@@ -155,11 +185,13 @@ class FileSet:
         follow_symlinks: bool = True,
         errors: str = "strict",
         exists_message: str = EXISTS_MESSAGE,
+        exists_message_de: str | None = EXISTS_MESSAGE_DE,
     ):
         self.overwrite = overwrite
         self.follow_symlinks = follow_symlinks
         self.errors = errors
         self.exists_message = exists_message
+        self.exists_message_de = exists_message_de
         self.entries: list[_Entry] = []
         self.created: list[Path] = []  # folders made by open(), outermost first
         self.committed = False
@@ -186,7 +218,8 @@ class FileSet:
         kind = _existing_kind(p, target)  # (through a symlink: a device behind it is written)
         key = os.path.normcase(os.path.abspath(target))
         if any(os.path.normcase(os.path.abspath(e.target)) == key for e in self.entries):
-            raise OutputError(f"{p}: two outputs would be written to the same file")
+            raise OutputError(f"{p}: two outputs would be written to the same file").with_german(
+                f"{p}: Zwei Ausgaben würden in dieselbe Datei geschrieben")  # fmt: skip
         if kind == "stream":
             sfd = _open_stream(p, target)
             if sfd is not None:
@@ -210,7 +243,9 @@ class FileSet:
             os.unlink(name)
         except OSError as e:
             _close_fd(sfd)
-            raise OutputError(f"{p}: cannot make a temporary file: {_reason(e)}") from None
+            raise OutputError(f"{p}: cannot make a temporary file: {_reason(e)}").with_german(
+                f"{p}: Eine temporäre Datei lässt sich nicht anlegen: {os_reason_de(e)}"
+            ) from None  # fmt: skip
         raw = _RawOut(tfd, "w")
         raw.target = str(p)
         buf = io.BufferedWriter(raw)  # type: ignore[type-var]
@@ -223,7 +258,9 @@ class FileSet:
         d = folder
         while not os.path.isdir(d):
             if os.path.lexists(d):
-                raise OutputError(f"{shown}: cannot write: {d} is a file, not a folder")
+                raise OutputError(f"{shown}: cannot write: {d} is a file, not a folder"
+                                  ).with_german(f"{shown}: kann nicht geschrieben werden: {d} "
+                                                "ist eine Datei, kein Ordner")  # fmt: skip
             missing.append(d)
             if d.parent == d:
                 break
@@ -233,11 +270,15 @@ class FileSet:
                 os.mkdir(d)
             except FileExistsError:
                 if not os.path.isdir(d):
-                    raise OutputError(f"{shown}: cannot write: {d} is a file, not a folder") \
+                    raise OutputError(f"{shown}: cannot write: {d} is a file, not a folder"
+                                      ).with_german(f"{shown}: kann nicht geschrieben werden: "
+                                                    f"{d} ist eine Datei, kein Ordner") \
                         from None  # fmt: skip
                 continue
             except OSError as e:
-                raise OutputError(f"{shown}: cannot create the folder {d}: {_reason(e)}") \
+                raise OutputError(f"{shown}: cannot create the folder {d}: {_reason(e)}"
+                                  ).with_german(f"{shown}: Der Ordner {d} lässt sich nicht "
+                                                f"anlegen: {os_reason_de(e)}") \
                     from None  # fmt: skip
             self.created.append(d)
 
@@ -283,6 +324,12 @@ class FileSet:
                 _unlink(e.tmp)
                 e.tmp = None
 
+    def _exists(self, path: Path) -> OutputExistsError:
+        err = OutputExistsError(self.exists_message.format(path=path))
+        if self.exists_message_de:
+            err.with_german(self.exists_message_de.format(path=path))
+        return err
+
     def _link_new(self, e: _Entry) -> None:
         try:  # link(): fails with EEXIST when the name exists in any form
             if e.unnamed:
@@ -292,14 +339,14 @@ class FileSet:
                 os.link(e.tmp, e.target, follow_symlinks=False)
             return
         except FileExistsError:
-            raise OutputExistsError(self.exists_message.format(path=e.path)) from None
+            raise self._exists(e.path) from None
         except OSError as err:
             if err.errno not in _NO_LINK or e.unnamed:
                 raise
         # No hard links on this file system: check, then rename (not atomic; documented).
         assert e.tmp is not None
         if os.path.lexists(e.target):
-            raise OutputExistsError(self.exists_message.format(path=e.path))
+            raise self._exists(e.path)
         os.rename(e.tmp, e.target)
         e.tmp = None
 
@@ -377,8 +424,9 @@ def _existing_kind(shown: Path, target: Path) -> str:
     if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
         return "stream"
     if stat.S_ISDIR(mode):
-        raise OutputError(f"{shown} is a folder; cannot write the file there")
-    raise OutputError(f"{shown} is {_kind_of(mode)}; {_NOT_AN_OUTPUT}")
+        raise OutputError(f"{shown} is a folder; cannot write the file there").with_german(
+            f"{shown} ist ein Ordner; die Datei kann dort nicht geschrieben werden")
+    raise _not_an_output(shown, mode)
 
 
 def _open_stream(shown: Path, target: Path) -> int | None:
@@ -391,7 +439,9 @@ def _open_stream(shown: Path, target: Path) -> int | None:
     except OSError as e:
         if e.errno == errno.ENXIO:
             raise OutputError(f"{shown}: cannot write: a named pipe that nobody reads (start "
-                              "the reader first)") from None  # fmt: skip
+                              "the reader first)").with_german(
+                f"{shown}: kann nicht geschrieben werden: eine benannte Pipe, die niemand liest "
+                "(starten Sie zuerst den Leser)") from None  # fmt: skip
         raise _output_error(shown, e) from None
     try:
         mode = os.fstat(fd).st_mode
@@ -399,7 +449,7 @@ def _open_stream(shown: Path, target: Path) -> int | None:
             os.close(fd)
             return None
         if not (stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)):
-            raise OutputError(f"{shown} is {_kind_of(mode)}; {_NOT_AN_OUTPUT}")
+            raise _not_an_output(shown, mode)
         if getattr(os, "O_NONBLOCK", 0):
             os.set_blocking(fd, True)
     except BaseException:
@@ -421,7 +471,8 @@ def _copy_to_stream(e: _Entry) -> None:
                 n = os.write(e.stream, view)
                 view = view[n:]
     except BrokenPipeError:
-        raise OutputError(f"{e.path}: cannot write: the reader of the pipe has gone") from None
+        raise OutputError(f"{e.path}: cannot write: the reader of the pipe has gone").with_german(
+            f"{e.path}: kann nicht geschrieben werden: Der Leser der Pipe ist fort") from None
     except OSError as err:
         raise _output_error(e.path, err) from None
     finally:
@@ -467,44 +518,66 @@ def check_output(path: Path | str, *, overwrite: bool, make_parents: bool = Fals
         d = p.parent
         while d.parent != d and not os.path.lexists(d):
             d = d.parent
-        raise OutputError(f"{p}: cannot write: {d} is not a folder but a file") from None
+        raise _not_a_folder(p, d) from None
     except OSError as e:
         raise _output_error(p, e) from None
     mode = st.st_mode
     if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
         return
     if stat.S_ISDIR(mode):
-        raise OutputError(f"{p} is a folder; cannot write the file there")
+        raise OutputError(f"{p} is a folder; cannot write the file there").with_german(
+            f"{p} ist ein Ordner; die Datei kann dort nicht geschrieben werden")
     if not stat.S_ISREG(mode):
-        raise OutputError(f"{p} is {_kind_of(mode)}; {_NOT_AN_OUTPUT}")
+        raise _not_an_output(p, mode)
     if not overwrite:
-        raise OutputExistsError(EXISTS_MESSAGE.format(path=p))
+        raise _exists(p)
     folder = Path(os.path.realpath(p)).parent
     if not os.access(folder, os.W_OK | os.X_OK):
         raise OutputError(f"{p}: cannot write: the folder {folder} is not writable (the file "
-                          "is replaced as a whole)")  # fmt: skip
+                          "is replaced as a whole)").with_german(
+            f"{p}: kann nicht geschrieben werden: Der Ordner {folder} ist nicht beschreibbar "
+            "(die Datei wird als Ganzes ersetzt)")  # fmt: skip
+
+
+def _exists(p: Path) -> OutputExistsError:
+    err = OutputExistsError(EXISTS_MESSAGE.format(path=p))
+    err.with_german(EXISTS_MESSAGE_DE.format(path=p))
+    return err
+
+
+def _not_a_folder(p: Path, d: Path) -> CgtutorError:
+    return OutputError(f"{p}: cannot write: {d} is not a folder but a file").with_german(
+        f"{p}: kann nicht geschrieben werden: {d} ist kein Ordner, sondern eine Datei")
+
+
+def _not_an_output(p: Path, mode: int) -> CgtutorError:
+    return OutputError(f"{p} is {_kind_of(mode)}; {_NOT_AN_OUTPUT}").with_german(
+        f"{p} ist {_kind_of(mode, 'de')}; eine Ausgabe kann eine gewöhnliche Datei sein, ein "
+        "zeichenorientiertes Gerät wie /dev/null oder eine benannte Pipe")
 
 
 def _check_new(p: Path, *, overwrite: bool, make_parents: bool) -> None:
     if os.path.islink(p):  # a dangling symlink: its target would be created
         if not overwrite:
-            raise OutputExistsError(EXISTS_MESSAGE.format(path=p))
+            raise _exists(p)
         folder = Path(os.path.realpath(p)).parent
     else:
         folder = p.parent
     d = folder
     while not os.path.isdir(d):  # the nearest part that exists says what is wrong
         if os.path.lexists(d):
-            raise OutputError(f"{p}: cannot write: {d} is not a folder but a file")
+            raise _not_a_folder(p, d)
         if d.parent == d:
             break
         d = d.parent
     if d != folder:
         if not make_parents:
-            raise OutputError(f"{p}: the folder {folder} does not exist")
+            raise OutputError(f"{p}: the folder {folder} does not exist").with_german(
+                f"{p}: Den Ordner {folder} gibt es nicht")
         folder = d
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise OutputError(f"{p}: cannot write: the folder {folder} is not writable")
+        raise OutputError(f"{p}: cannot write: the folder {folder} is not writable").with_german(
+            f"{p}: kann nicht geschrieben werden: Der Ordner {folder} ist nicht beschreibbar")
 
 
 def _create_temp(target: Path) -> tuple[int, str | None]:
@@ -723,35 +796,58 @@ def open_regular(path: Path | str, *, max_bytes: int | None = None) -> BinaryIO:
     try:
         fd, st = open_input(p)
     except FileNotFoundError:
-        raise InputFileError(f"{p}: no such file") from None
+        raise InputFileError(f"{p}: no such file").with_german(
+            f"{p}: Diese Datei gibt es nicht") from None
     except IsADirectoryError:
-        raise InputFileError(f"{p}: not a regular file (a folder)") from None
+        raise InputFileError(f"{p}: not a regular file (a folder)").with_german(
+            f"{p}: keine gewöhnliche Datei (ein Ordner)") from None
     except OSError as e:
-        raise InputFileError(f"{p}: cannot be read: {_reason(e)}") from None
+        raise InputFileError(f"{p}: cannot be read: {_reason(e)}").with_german(
+            f"{p}: lässt sich nicht lesen: {os_reason_de(e)}") from None
     try:
         if not stat.S_ISREG(st.st_mode):
-            raise InputFileError(f"{p}: not a regular file ({_kind_of(st.st_mode)})")
+            raise InputFileError(f"{p}: not a regular file ({_kind_of(st.st_mode)})").with_german(
+                f"{p}: keine gewöhnliche Datei ({_kind_of(st.st_mode, 'de')})")
         if max_bytes is not None and st.st_size > max_bytes:
             raise InputFileError(f"{p}: the file is too large ({st.st_size:,} bytes; the limit "
-                                 f"is {max_bytes:,})")  # fmt: skip
+                                 f"is {max_bytes:,})").with_german(
+                f"{p}: Die Datei ist zu groß ({_de_int(st.st_size)} Byte; die Grenze liegt bei "
+                f"{_de_int(max_bytes)})")  # fmt: skip
         return open(ready(fd), "rb")  # noqa: SIM115 - the caller closes it
     except BaseException:
         os.close(fd)
         raise
 
 
-def _kind_of(mode: int) -> str:
+def _de_int(n: int) -> str:
+    """A whole number in German notation (digit groups from five digits on, DIN 5008)."""
+    return f"{n:,}".replace(",", "\u00a0") if abs(n) >= 10_000 else str(n)
+
+
+_KINDS_DE = {
+    "a folder": "ein Ordner",
+    "a named pipe": "eine benannte Pipe",
+    "a character device": "ein zeichenorientiertes Gerät",
+    "a block device": "ein blockorientiertes Gerät",
+    "a socket": "ein Socket",
+    "an unusual file": "eine ungewöhnliche Datei",
+}
+
+
+def _kind_of(mode: int, lang: str = "en") -> str:
     if stat.S_ISDIR(mode):
-        return "a folder"
-    if stat.S_ISFIFO(mode):
-        return "a named pipe"
-    if stat.S_ISCHR(mode):
-        return "a character device"
-    if stat.S_ISBLK(mode):
-        return "a block device"
-    if stat.S_ISSOCK(mode):
-        return "a socket"
-    return "an unusual file"
+        kind = "a folder"
+    elif stat.S_ISFIFO(mode):
+        kind = "a named pipe"
+    elif stat.S_ISCHR(mode):
+        kind = "a character device"
+    elif stat.S_ISBLK(mode):
+        kind = "a block device"
+    elif stat.S_ISSOCK(mode):
+        kind = "a socket"
+    else:
+        kind = "an unusual file"
+    return _KINDS_DE[kind] if lang == "de" else kind
 
 
 def safe_stem(ident: str) -> str:

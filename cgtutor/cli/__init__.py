@@ -10,7 +10,6 @@ sheet, a roster or an answer).
 
 from __future__ import annotations
 
-import errno
 import gc
 import os
 import sys
@@ -139,27 +138,13 @@ def _line(text: object) -> str:
     return line
 
 
-#: The reasons of the operating system's common errors in German (errno → text); any other
-#: keeps the system's own (English) text.
-OS_REASONS_DE: dict[int, str] = {
-    errno.ENOSPC: "Kein Platz mehr auf dem Gerät",
-    errno.EROFS: "Das Dateisystem ist schreibgeschützt",
-    errno.EACCES: "Keine Berechtigung",
-    errno.EPERM: "Nicht erlaubt",
-    errno.ENOENT: "Datei oder Ordner nicht gefunden",
-    errno.EEXIST: "Gibt es schon",
-    errno.EISDIR: "Ist ein Ordner",
-    errno.ENOTDIR: "Ist kein Ordner",
-    errno.EDQUOT: "Das Kontingent ist erschöpft",
-    errno.EIO: "Ein-/Ausgabefehler",
-}
-
-
 def _os_error(e: OSError, lang: str = "en") -> str:
     """``FILE: reason`` for an error of the operating system (the reason alone without a file)."""
     reason = e.strerror or str(e) or type(e).__name__
-    if lang == "de" and e.errno in OS_REASONS_DE:
-        reason = OS_REASONS_DE[e.errno]
+    if lang == "de":
+        from cgtutor.fsutil import os_reason_de
+
+        reason = os_reason_de(e)
     names = [n for n in (e.filename, e.filename2) if n is not None]
     if (
         isinstance(e, FileExistsError)

@@ -12,6 +12,8 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
+from cgtutor.cli import i18n
+
 from cgtutor.cli.options import (
     EXIT_CORRECT,
     EXIT_INCORRECT,
@@ -51,7 +53,9 @@ def _resolve_in(
     if student is None and secret_file is None:
         return resolve(ref, lang=lang)
     if "#" not in ref:
-        raise click.UsageError("--student and --secret need a FILE#ID (or FILE#CODE) reference.")
+        raise click.UsageError(i18n.tr(
+            de="--student und --secret brauchen einen Verweis DATEI#ID (oder DATEI#CODE).",
+            en="--student and --secret need a FILE#ID (or FILE#CODE) reference."))  # fmt: skip
     from cgtutor.sheets.secret import read_secret
 
     secret = read_secret(secret_file) if secret_file is not None else None
@@ -178,7 +182,7 @@ def new_cmd(
         from pathlib import Path
 
         _write_new(Path(output), dump_sheet(sheet), force)
-        click.echo(f"wrote {output}", err=True)
+        click.echo(i18n.tr(de=f"geschrieben: {output}", en=f"wrote {output}"), err=True)
     if as_json:
         _emit_json(
             {
@@ -272,7 +276,7 @@ def check_cmd(
     text = " ".join(answer)
     ex, sheet = _resolve_in(ref, lang, student, secret_file)
     if given and step is None:
-        raise click.UsageError("--given needs --step.")
+        raise click.UsageError(i18n.tr(de="--given braucht --step.", en="--given needs --step."))
     if step is not None:
         kind = get_kind(ex.kind)
         res = kind.check_step(ex.params, step, text, ex.lang, given=_given_steps(kind, ex, given))
@@ -313,11 +317,15 @@ def _given_steps(kind: Any, ex: Any, given: tuple[str, ...]) -> dict[str, list[A
             raise CgtutorError(
                 f"--given {item!r}: expected NAME=VALUES with NAME one of the steps "
                 f"{', '.join(steps)}."
+            ).with_german(
+                f"--given „{item}“: erwartet wird NAME=WERTE, NAME einer der Schritte "
+                f"{', '.join(steps)}."
             )
         try:
             parsed = kind.parse_step(ex.params, steps[name], values, lang=ex.lang)
         except AnswerFormatError as err:
-            raise CgtutorError(f"--given {name}: {err.localized(ex.lang)}") from None
+            raise CgtutorError(f"--given {name}: {err.localized('en')}").with_german(
+                f"--given {name}: {err.localized('de')}") from None
         out[name] = list(step_values(parsed.values))
     return out
 

@@ -10,6 +10,7 @@ from typing import Any
 
 import click
 
+from cgtutor.cli import i18n
 from cgtutor.cli.options import force_option, lang_option, secret_option
 from cgtutor.errors import CgtutorError
 
@@ -118,20 +119,26 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
         delimiter = {"\\t": "\t", "tab": "\t", "TAB": "\t"}.get(delimiter, delimiter)
         if len(delimiter) != 1 or delimiter in '"\r\n':
             raise CgtutorError(f"--delimiter must be one character other than a quote or a "
-                               f"newline, got {delimiter!r}")  # fmt: skip
+                               f"newline, got {delimiter!r}").with_german(
+                f"--delimiter muss ein Zeichen sein, weder Anführungszeichen noch "
+                f"Zeilenumbruch, nicht {delimiter!r}")  # fmt: skip
     if encoding is not None:
         import codecs
 
         try:
             info = codecs.lookup(encoding)
         except LookupError:
-            raise CgtutorError(f"--encoding: unknown encoding {encoding!r}") from None
+            raise CgtutorError(f"--encoding: unknown encoding {encoding!r}").with_german(
+                f"--encoding: unbekannte Zeichenkodierung {encoding!r}") from None
         if not getattr(info, "_is_text_encoding", True):  # rot13, zlib, base64, …
-            raise CgtutorError(f"--encoding: {encoding!r} is not a text encoding")
+            raise CgtutorError(f"--encoding: {encoding!r} is not a text encoding").with_german(
+                f"--encoding: {encoding!r} ist keine Zeichenkodierung für Text")
     if fmt is None:
         fmt = "json" if out is not None and out.suffix.lower() == ".json" else "csv"
     if csv_dialect is not None and fmt != "csv":
-        raise click.UsageError("--csv-dialect applies to a CSV report only (--format csv).")
+        raise click.UsageError(i18n.tr(
+            de="--csv-dialect gilt nur für einen CSV-Bericht (--format csv).",
+            en="--csv-dialect applies to a CSV report only (--format csv)."))  # fmt: skip
     if out is not None:
         _check_report_paths(answers, out, fmt, force)
     if str(sheet_path) in SHIPPED_SHEETS and not sheet_path.exists():
@@ -161,7 +168,7 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
         if bar is not None:
             bar.stop()
     for note in res.notices:
-        click.echo(f"Note: {note}", err=True)
+        click.echo(i18n.tr(de=f"Hinweis: {i18n.note_de(note)}", en=f"Note: {note}"), err=True)
     if summary:
         _print_summary(res, to_stdout=out is not None)
 
@@ -180,7 +187,8 @@ def _check_report_paths(answers: Path, out: Path, fmt: str, force: bool) -> None
         src = answers.resolve()
         for p in paths:
             if p.resolve() == src:
-                raise CgtutorError(f"{p}: the report would overwrite the answers file")
+                raise CgtutorError(f"{p}: the report would overwrite the answers file").with_german(
+                    f"{p}: Der Bericht würde die Antwortdatei überschreiben")
     for p in paths:
         check_output(p, overwrite=force)
 
@@ -214,18 +222,47 @@ def _print_summary(res: Any, *, to_stdout: bool) -> None:
 
     con = Console(file=sys.stdout if to_stdout else sys.stderr)
     # file names come from the command line: shown as written, never read as markup
-    t = Table(title=text(f"{res.answers}: {res.records:,} rows ({res.lines:,} lines) "
-                         f"against {res.sheet}"))  # fmt: skip
-    t.add_column("status")
-    t.add_column("rows", justify="right")
+    de = i18n.current() == "de"
+
+    def n(x: int) -> str:  # digit groups: 12,345 in English, 12 345 in German (DIN 5008)
+        return (f"{x:,}".replace(",", "\u00a0") if x >= 10_000 else str(x)) if de else f"{x:,}"
+
+    t = Table(title=text(i18n.tr(
+        de=f"{res.answers}: {n(res.records)} Zeilen ({n(res.lines)} Dateizeilen) gegen "
+        f"{res.sheet}",
+        en=f"{res.answers}: {res.records:,} rows ({res.lines:,} lines) against {res.sheet}",
+    )))  # fmt: skip
+    t.add_column(i18n.tr(de="Status", en="status"))
+    t.add_column(i18n.tr(de="Zeilen", en="rows"), justify="right")
     for k, v in res.status.items():
-        t.add_row(k, f"{v:,}")
+        t.add_row(STATUS_DE.get(k, k) if de else k, n(v))
     t.add_section()
     for k, v in res.verdicts.items():
-        t.add_row(f"  verdict {k}", f"{v:,}")
+        t.add_row(i18n.tr(de=f"  Urteil: {VERDICT_DE.get(k, k)}", en=f"  verdict {k}"), n(v))
     t.add_section()
-    t.add_row("students", f"{res.students:,}")
-    t.add_row("mean score (graded)", "—" if res.mean_score is None else f"{res.mean_score:.3f}")
+    t.add_row(i18n.tr(de="Studierende", en="students"), n(res.students))
+    mean = "—" if res.mean_score is None else f"{res.mean_score:.3f}"
+    t.add_row(i18n.tr(de="Mittelwert der Punkte (bewertet)", en="mean score (graded)"),
+              mean.replace(".", ",") if de else mean)  # fmt: skip
     con.print(t)
     for p in res.outputs:
-        con.print(text(f"wrote {p}"))
+        con.print(text(i18n.tr(de=f"geschrieben: {p}", en=f"wrote {p}")))
+
+
+#: The statuses of the report (stable codes in the files) as the German summary names them.
+STATUS_DE = {
+    "graded": "bewertet",
+    "unparseable": "nicht lesbar",
+    "unknown-exercise": "unbekannte Aufgabe",
+    "unknown-student": "unbekannte Person",
+    "malformed-row": "fehlerhafte Zeile",
+    "blank": "leer",
+}
+#: The verdicts (stable codes) as the German summary names them.
+VERDICT_DE = {
+    "correct": "richtig",
+    "partial": "teilweise richtig",
+    "imprecise": "zu ungenau",
+    "incorrect": "falsch",
+    "unparseable": "nicht lesbar",
+}

@@ -682,3 +682,38 @@ _de(
 _de("Smaller batches (under 30 s).", "Kleinere Stapel (unter 30 s).")
 _de("Print every figure as JSON.", "Jede Zahl als JSON ausgeben.")
 _de("Only these kernels (repeatable).", "Nur diese Kernel (wiederholbar).")
+
+
+# --- notes of the library (grade, sheet --roster) ------------------------------------------
+#: The library's notes (English, also in the JSON results) → German, as patterns.
+NOTES_DE: list[tuple[str, str]] = [
+    (
+        r"(?P<f>.+) is not UTF-8; read as Windows-1252 \(cp1252\)",
+        "{f} ist kein UTF-8; als Windows-1252 (cp1252) gelesen",
+    ),
+    (
+        r"(?P<f>.+) is UTF-8 with some bytes that are not; those rows are reported as "
+        r"malformed-row",
+        "{f} ist UTF-8 mit einigen Bytes, die es nicht sind; diese Zeilen erscheinen als "
+        "malformed-row im Bericht",
+    ),
+    (
+        r"the student id (?P<s>.+) \((?P<a>.+)\) was also written as (?P<o>.+): the same "
+        r"letters in another Unicode form \(composed or decomposed\); counted as one student "
+        r"\(ids are compared after NFC normalisation\)",
+        "die Kennung {s} ({a}) kommt auch als {o} vor: dieselben Buchstaben in einer anderen "
+        "Unicode-Form (zusammengesetzt oder zerlegt); als eine Person gezählt (Kennungen "
+        "werden nach NFC-Normalisierung verglichen)",
+    ),
+]
+
+
+def note_de(note: str) -> str:
+    """The German twin of a note of the library (the note itself when none is written)."""
+    import re
+
+    for pattern, german in NOTES_DE:
+        m = re.fullmatch(pattern, note, flags=re.S)
+        if m:
+            return german.format(**m.groupdict())
+    return note

@@ -180,11 +180,18 @@ def _plan(what: tuple[str, ...]) -> tuple[list[str], list[Any], Any, str | None]
                 f"{arg!r} is neither a kind ({', '.join(KIND_MODULES)}), a sheet file, a "
                 f"shipped sheet ({', '.join(SHIPPED_SHEETS)}) nor a reference (FILE#ID, "
                 "KIND@SEED)."
+            ).with_german(
+                f"„{arg}“ ist weder eine Aufgabenart ({', '.join(KIND_MODULES)}) noch eine "
+                f"Blattdatei, ein mitgeliefertes Blatt ({', '.join(SHIPPED_SHEETS)}) oder ein "
+                "Verweis (DATEI#ID, KIND@SEED)."
             )
         if is_per_student(sh):
             raise CgtutorError(
                 f"{arg}: a per-student sheet; practise your own variant with FILE#CODE (the "
                 "code on your sheet)."
+            ).with_german(
+                f"{arg}: ein Blatt je Person; üben Sie Ihre eigene Variante mit DATEI#CODE (dem "
+                "Code auf Ihrem Blatt)."
             )
         exercises.extend(_named(e, f"{arg}#{e.id}") for e in sh.exercises if e.student is None)
         sheet = sh

@@ -210,16 +210,22 @@ def verdict_word(verdict: Verdict, lang: str) -> str:
 
 def check_lines(res: CheckResult, lang: str) -> list[tuple[str, str | None, bool]]:
     """The lines a verdict is shown as: (text, colour or None, bold)."""
+    word = verdict_word(res.verdict, lang)
     lines: list[tuple[str, str | None, bool]] = [
         (
-            f"{verdict_word(res.verdict, lang)}  "
-            + tr(lang, de=f"Punkte {res.score:.2f}".replace(".", ","), en=f"score {res.score:.2f}"),
+            tr(
+                lang,
+                de=f"{word[0].upper()}{word[1:]} – {res.score:.2f} Punkte".replace(".", ","),
+                en=f"{word}  score {res.score:.2f}",
+            ),
             VERDICT_COLOR[res.verdict],
             True,
         ),
         (visible(res.feedback, keep="\n"), None, False),
     ]
-    if res.code and res.code != "format":
+    # The code is a stable identifier (in --json and the reports); the feedback above says
+    # the diagnosis in the reader's language, so a German line does not repeat it in English.
+    if res.code and res.code != "format" and lang != "de":
         lines.append((f"code: {res.code}", "bright_black", False))
     return lines
 

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import click
 
+from cgtutor.cli import i18n
+
 from cgtutor.cli.options import SEED, force_option, lang_option, refuse_existing, secret_option
 
 #: Folder for the key and the worked solutions (relative to the working directory).
@@ -127,12 +129,15 @@ def sheet_cmd(
     from cgtutor.sheets.sheet import load_sheet
 
     if no_secret and secret_file:
-        raise click.UsageError("--secret and --no-secret exclude each other.")
+        raise click.UsageError(i18n.tr(de="--secret und --no-secret schließen einander aus.",
+                                       en="--secret and --no-secret exclude each other."))
     if regen is not None:
         if kinds or roster or output or no_secret:
-            raise click.UsageError(
-                "--regenerate-key takes only the sheet (and --solutions-dir, --secret, --force)."
-            )
+            raise click.UsageError(i18n.tr(
+                de="--regenerate-key nimmt nur das Blatt (und --solutions-dir, --secret, "
+                "--force).",
+                en="--regenerate-key takes only the sheet (and --solutions-dir, --secret, "
+                "--force)."))  # fmt: skip
         from cgtutor.outputs.markdown import sheet_markdown
         from cgtutor.sheets.secret import read_secret, with_secret
 
@@ -149,20 +154,23 @@ def sheet_cmd(
                 sheet, lang=lg, solutions=True
             )
         written = ps.write_files(ps.Outputs(files), force=force)
-        click.echo(f"wrote {', '.join(str(p) for p in written)}", err=True)
+        shown = ", ".join(str(p) for p in written)
+        click.echo(i18n.tr(de=f"geschrieben: {shown}", en=f"wrote {shown}"), err=True)
         return
     if output is None:
-        raise click.UsageError("Give the sheet to write with -o exercises/NAME.toml.")
+        raise click.UsageError(i18n.tr(
+            de="Geben Sie das zu schreibende Blatt mit -o exercises/NAME.toml an.",
+            en="Give the sheet to write with -o exercises/NAME.toml."))  # fmt: skip
     specs = ps.parse_kind_specs(kinds)
     if seed is None:
         import secrets
 
         seed = secrets.randbelow(10**9)
-        click.echo(f"seed {seed}", err=True)
+        click.echo(i18n.tr(de=f"Startwert {seed}", en=f"seed {seed}"), err=True)
     notes: list[str] = []
     students = ps.read_roster(roster, id_column=id_column, notices=notes) if roster else None
     for note in notes:
-        click.echo(f"Note: {note}", err=True)
+        click.echo(i18n.tr(de=f"Hinweis: {i18n.note_de(note)}", en=f"Note: {note}"), err=True)
     name = safe_stem(Path(output).stem)
     # before the work: the sheet, its key and worked solutions (every file of the set, the
     # students' too, is checked again when it is written)
@@ -197,15 +205,17 @@ def sheet_cmd(
     written = ps.write_files(outputs, force=force)
     if secret is not None:
         state = "created" if new_secret else "used"
-        click.echo(
-            f"{state} the course secret {secret.path} (id {secret.id}); keep it private",
-            err=True,
-        )
-    click.echo(
-        f"wrote {len(written)} files: {output}, the key and the worked solutions in "
+        state_de = "angelegt" if new_secret else "verwendet"
+        click.echo(i18n.tr(
+            de=f"Kursgeheimnis {secret.path} {state_de} (ID {secret.id}); halten Sie es geheim",
+            en=f"{state} the course secret {secret.path} (id {secret.id}); keep it private",
+        ), err=True)  # fmt: skip
+    click.echo(i18n.tr(
+        de=f"{len(written)} Dateien geschrieben: {output}, den Lösungsschlüssel und die "
+        f"Lösungswege in {solutions_dir}",
+        en=f"wrote {len(written)} files: {output}, the key and the worked solutions in "
         f"{solutions_dir}",
-        err=True,
-    )
+    ), err=True)  # fmt: skip
     if students:
         where = (
             ""
@@ -214,7 +224,15 @@ def sheet_cmd(
             f"parameter records in {Path(solutions_dir) / name}"
         )
         n = len(students) * len(sheet.exercises)
-        click.echo(f"{len(students)} students, {n} variants{where}", err=True)
+        where_de = (
+            ""
+            if no_student_files
+            else f"; Handouts in {Path(output).parent / name}, "
+            f"Parameterprotokolle in {Path(solutions_dir) / name}"
+        )
+        click.echo(i18n.tr(de=f"{len(students)} Studierende, {n} Varianten{where_de}",
+                           en=f"{len(students)} students, {n} variants{where}"),
+                   err=True)  # fmt: skip
 
 
 @click.command("export")
@@ -269,7 +287,9 @@ def export_cmd(
     from cgtutor.sheets.sheet import load_sheet
 
     if solutions and fmt not in ("markdown", "latex"):
-        raise click.UsageError("--solutions applies to --format markdown and latex only.")
+        raise click.UsageError(i18n.tr(
+            de="--solutions gilt nur für --format markdown und latex.",
+            en="--solutions applies to --format markdown and latex only."))  # fmt: skip
     if output is not None:
         refuse_existing(Path(output), force)  # before the work
     sheet = load_sheet(sheet_path)
@@ -283,4 +303,4 @@ def export_cmd(
         return
     target = Path(output)
     atomic_write(target, text, overwrite=force)
-    click.echo(f"wrote {target}", err=True)
+    click.echo(i18n.tr(de=f"geschrieben: {target}", en=f"wrote {target}"), err=True)

@@ -18,7 +18,7 @@ from typing import IO, Any
 
 from cgtutor import records
 from cgtutor.errors import InputFileError
-from cgtutor.fsutil import open_regular
+from cgtutor.fsutil import open_regular, os_reason_de
 from cgtutor.grading.results import Result, Status
 
 __all__ = [
@@ -101,10 +101,13 @@ def _lookup(path: Path, encoding: str) -> str:
     try:
         info = codecs.lookup(encoding)
     except LookupError:
-        raise InputFileError(f"{path}: unknown encoding {encoding!r}") from None
+        raise InputFileError(f"{path}: unknown encoding {encoding!r}").with_german(
+            f"{path}: unbekannte Zeichenkodierung {encoding!r}") from None
     if not getattr(info, "_is_text_encoding", True):
         raise InputFileError(f"{path}: {encoding!r} is not a text encoding (it does not decode "
-                             "bytes to text)")  # fmt: skip
+                             "bytes to text)").with_german(
+            f"{path}: {encoding!r} ist keine Zeichenkodierung (sie macht aus Bytes keinen Text)"
+        )  # fmt: skip
     return info.name
 
 
@@ -171,7 +174,8 @@ def _detect(f: IO[bytes], path: Path, encoding: str | None) -> tuple[str, bool, 
             )
         clean = _decodes(f, "cp1252")
     except OSError as e:
-        raise InputFileError(f"{path}: cannot be read: {e.strerror or e}") from None
+        raise InputFileError(f"{path}: cannot be read: {e.strerror or e}").with_german(
+            f"{path}: lässt sich nicht lesen: {os_reason_de(e)}") from None
     return "cp1252", clean, f"{path.name} is not UTF-8; read as Windows-1252 (cp1252)"
 
 
@@ -313,6 +317,20 @@ def _reject_constant(name: str) -> Any:
     raise ValueError(f"{name} is not allowed")
 
 
+def _de_int(n: int) -> str:
+    """A whole number in German notation (digit groups from five digits on, DIN 5008)."""
+    return f"{n:,}".replace(",", "\u00a0") if abs(n) >= 10_000 else str(n)
+
+
+def _hint_de(hint: str) -> str:
+    """The German twin of the encoding hint of the header errors (empty stays empty)."""
+    if not hint:
+        return ""
+    enc = hint.split("as ", 1)[1].split(",", 1)[0]
+    return (f"; die Datei lässt sich nicht als {enc} lesen, die angegebene Kodierung: Ist sie "
+            "die richtige?")  # fmt: skip
+
+
 def _column_index(header: list[str], names: Sequence[str], path: Path, hint: str) -> list[int]:
     norm = [h.strip().casefold() for h in header]
     out = []
@@ -321,12 +339,19 @@ def _column_index(header: list[str], names: Sequence[str], path: Path, hint: str
         hits = [i for i, h in enumerate(norm) if h == want]
         if not hits:
             have = ", ".join(repr(h.strip()) for h in header) or "(nothing)"
+            have_de = ", ".join(f"„{h.strip()}“" for h in header) or "(nichts)"
             raise InputFileError(
                 f"{path}, line 1: the header has no column {name!r}; it has: {have} "
                 f"(use --student-column/--exercise-column/--answer-column to name them){hint}"
+            ).with_german(
+                f"{path}, Zeile 1: Die Kopfzeile hat keine Spalte „{name}“; sie hat: {have_de} "
+                "(mit --student-column/--exercise-column/--answer-column lassen sich die Spalten "
+                f"benennen){_hint_de(hint)}"
             )
         if len(hits) > 1:
-            raise InputFileError(f"{path}, line 1: the header has the column {name!r} twice")
+            raise InputFileError(f"{path}, line 1: the header has the column {name!r} twice"
+                                 ).with_german(f"{path}, Zeile 1: Die Kopfzeile hat die Spalte "
+                                               f"„{name}“ zweimal")  # fmt: skip
         out.append(hits[0])
     return out
 
@@ -371,7 +396,9 @@ class Reader:
             self.lines = self._lines()
             first = next(self.lines, "")
             if not first:
-                raise InputFileError(f"{path}: the file is empty; expected a header line")
+                raise InputFileError(f"{path}: the file is empty; expected a header line"
+                                     ).with_german(f"{path}: Die Datei ist leer; erwartet wird "
+                                                   "eine Kopfzeile")  # fmt: skip
             self.format, self.delimiter = detect_format(path, first, opts.delimiter)
             if self.format == "jsonl":
                 self.records: Iterator[Record] = self._jsonl(
@@ -381,7 +408,9 @@ class Reader:
                 if 1 in self.overlong:
                     total = self.overlong[1][1]
                     raise InputFileError(f"{path}, line 1: the header line is longer than "
-                                         f"{MAX_LINE:,} characters ({total:,})")  # fmt: skip
+                                         f"{MAX_LINE:,} characters ({total:,})").with_german(
+                        f"{path}, Zeile 1: Die Kopfzeile ist länger als {_de_int(MAX_LINE)} "
+                        f"Zeichen ({_de_int(total)})")  # fmt: skip
                 assert self.delimiter is not None
                 csv.field_size_limit(max(csv.field_size_limit(), CSV_FIELD_LIMIT))
                 self._rec[0] = 1  # the header is a record too (its first line not counted)
@@ -440,13 +469,18 @@ class Reader:
                         chars = len(line)
                 yield line
         except OSError as e:
-            raise InputFileError(f"{self.path}: cannot be read: {e.strerror or e}") from None
+            raise InputFileError(f"{self.path}: cannot be read: {e.strerror or e}").with_german(
+                f"{self.path}: lässt sich nicht lesen: {os_reason_de(e)}") from None
         except UnicodeError as e:  # a codec's own refusal, e.g. UTF-16 without a BOM
             hint = " (is the encoding given the right one?)" if self.given_encoding else ""
             # the decoder reads ahead: the bytes are in a line after the last one read
             where = "line 1" if self.n == 0 else f"after line {self.n:,}"
+            where_de = "Zeile 1" if self.n == 0 else f"nach Zeile {_de_int(self.n)}"
+            hint_de = " (ist die angegebene Kodierung die richtige?)" if hint else ""
             raise InputFileError(f"{self.path}, {where}: cannot be read as {self.encoding}: "
-                                 f"{e}{hint}") from None  # fmt: skip
+                                 f"{e}{hint}").with_german(
+                f"{self.path}, {where_de}: lässt sich nicht als {self.encoding} lesen: "
+                f"{e}{hint_de}") from None  # fmt: skip
 
     def _long(self, line: str, n: int, readline: Any, size: int, pending: list[str]) -> str:
         """``line`` (from ``readline(size)``) has more than MAX_LINE characters: the whole
@@ -571,19 +605,25 @@ class Reader:
         try:
             header = next(reader)
         except (csv.Error, StopIteration) as e:
-            raise InputFileError(f"{path}, line 1: the header cannot be read: {e}") from None
+            raise InputFileError(f"{path}, line 1: the header cannot be read: {e}").with_german(
+                f"{path}, Zeile 1: Die Kopfzeile lässt sich nicht lesen: {e}") from None
         if self.cut:
             raise InputFileError(f"{path}, line 1: the header record is longer than "
-                                 f"{MAX_RECORD:,} characters (an unclosed quote?)")  # fmt: skip
+                                 f"{MAX_RECORD:,} characters (an unclosed quote?)").with_german(
+                f"{path}, Zeile 1: Der Kopfdatensatz ist länger als {_de_int(MAX_RECORD)} "
+                "Zeichen (ein nicht geschlossenes Anführungszeichen?)")  # fmt: skip
         if not any(h.strip() for h in header):
-            raise InputFileError(f"{path}, line 1: the header line is empty")
+            raise InputFileError(f"{path}, line 1: the header line is empty").with_german(
+                f"{path}, Zeile 1: Die Kopfzeile ist leer")
         hint = ""
         if not clean and self.given_encoding:
             hint = (f"; the file does not decode as {enc}, the encoding given: is it the right "
                     "one?")  # fmt: skip
         if not clean and any(_SURROGATE.search(h) for h in header):
             raise InputFileError(f"{path}, line 1: the header is not valid "
-                                 f"{_display_encoding(enc)}{hint}")  # fmt: skip
+                                 f"{_display_encoding(enc)}{hint}").with_german(
+                f"{path}, Zeile 1: Die Kopfzeile ist kein gültiges {_display_encoding(enc)}"
+                f"{_hint_de(hint)}")  # fmt: skip
         si, ei, ai = _column_index(header, columns, path, hint)
         width = len(header)
         overlong = self.overlong

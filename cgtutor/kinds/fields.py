@@ -22,8 +22,9 @@ if TYPE_CHECKING:
 MAX_PARAM_MAGNITUDE = Fraction(10) ** 12
 
 
-def _err(msg: str, exercise: str | None, fld: str) -> SheetError:
-    return SheetError(msg, exercise=exercise, field=fld)
+def _err(msg: str, exercise: str | None, fld: str, de: str | None = None) -> SheetError:
+    """The error naming ``exercise`` and ``fld``: ``msg`` in English, ``de`` its German twin."""
+    return SheetError(msg, exercise=exercise, field=fld, message_de=de)
 
 
 #: Numbers already read (an int, float, str or Fraction value → its Fraction): kinds read
@@ -48,14 +49,21 @@ def exact(value: Any, *, exercise: str | None = None, field: str = "value") -> F
     return _exact(value, exercise=exercise, field=field)
 
 
+def _de_num(x: Fraction | int) -> str:
+    """A bound in German notation (decimal comma)."""
+    return str(x).replace(".", ",")
+
+
 def _exact(value: Any, *, exercise: str | None, field: str) -> Fraction:
     if isinstance(value, bool):
-        raise _err(f"expected a number, got {value!r}", exercise, field)
+        raise _err(f"expected a number, got {value!r}", exercise, field,
+                   f"erwartet wird eine Zahl, nicht {value!r}")  # fmt: skip
     if isinstance(value, int):
         out = Fraction(value)
     elif isinstance(value, float):
         if not math.isfinite(value):
-            raise _err(f"expected a finite number, got {value!r}", exercise, field)
+            raise _err(f"expected a finite number, got {value!r}", exercise, field,
+                       f"erwartet wird eine endliche Zahl, nicht {value!r}")  # fmt: skip
         out = Fraction(repr(value))
     elif isinstance(value, Fraction):
         out = value
@@ -65,24 +73,30 @@ def _exact(value: Any, *, exercise: str | None, field: str) -> Fraction:
         try:
             ans = parse_answer(value, expected_count=1)
         except AnswerFormatError as e:
-            raise _err(f"expected a number, {e}", exercise, field) from None
+            raise _err(f"expected a number, {e}", exercise, field,
+                       f"erwartet wird eine Zahl: {e.localized('de')}") from None  # fmt: skip
         if len(ans.values) != 1 or ans.values[0].exact is None:
-            raise _err(f"expected one rational number, got {value!r}", exercise, field)
+            raise _err(f"expected one rational number, got {value!r}", exercise, field,
+                       f"erwartet wird eine rationale Zahl, nicht {value!r}")  # fmt: skip
         out = ans.values[0].exact
     else:
-        raise _err(f"expected a number, got {type(value).__name__}", exercise, field)
+        raise _err(f"expected a number, got {type(value).__name__}", exercise, field,
+                   f"erwartet wird eine Zahl, nicht {type(value).__name__}")  # fmt: skip
     if abs(out) > MAX_PARAM_MAGNITUDE:
-        raise _err(f"the number {value!r} is too large (at most 1e12)", exercise, field)
+        raise _err(f"the number {value!r} is too large (at most 1e12)", exercise, field,
+                   f"die Zahl {value!r} ist zu groß (höchstens 10^12)")  # fmt: skip
     if out and abs(out) < 1 / MAX_PARAM_MAGNITUDE:  # 5e-324 or 1e-300: no answer writes it
         raise _err(f"the number {value!r} is too small (other than 0: at least 1e-12)",
-                   exercise, field)  # fmt: skip
+                   exercise, field,
+                   f"die Zahl {value!r} ist zu klein (außer 0: mindestens 10^-12)")  # fmt: skip
     from cgtutor.answers import format_number
 
     try:  # every number of a sheet is written back (keys, exports) and read by the grammar
         format_number(out, None)
     except DomainError:
         raise _err(f"the number {value!r} has too many digits to be written back",
-                   exercise, field) from None  # fmt: skip
+                   exercise, field, f"die Zahl {value!r} hat zu viele Stellen, um wieder "
+                   "geschrieben zu werden") from None  # fmt: skip
     return out
 
 
@@ -91,9 +105,11 @@ def vector(
 ) -> tuple[Fraction, ...]:
     """A list of exactly ``n`` numbers."""
     if not isinstance(value, Sequence) or isinstance(value, str):
-        raise _err(f"expected a list of {n} numbers, got {value!r}", exercise, field)
+        raise _err(f"expected a list of {n} numbers, got {value!r}", exercise, field,
+                   f"erwartet wird eine Liste aus {n} Zahlen, nicht {value!r}")  # fmt: skip
     if len(value) != n:
-        raise _err(f"expected {n} numbers, got {len(value)}", exercise, field)
+        raise _err(f"expected {n} numbers, got {len(value)}", exercise, field,
+                   f"erwartet werden {n} Zahlen, angegeben sind {len(value)}")  # fmt: skip
     return tuple(exact(v, exercise=exercise, field=f"{field}[{i}]") for i, v in enumerate(value))
 
 
@@ -102,7 +118,8 @@ def nonzero_vector(
 ) -> tuple[Fraction, ...]:
     v = vector(value, n, exercise=exercise, field=field)
     if all(c == 0 for c in v):
-        raise _err("must not be the zero vector", exercise, field)
+        raise _err("must not be the zero vector", exercise, field,
+                   "darf nicht der Nullvektor sein")  # fmt: skip
     return v
 
 
@@ -116,9 +133,11 @@ def number(
 ) -> Fraction:
     x = exact(value, exercise=exercise, field=field)
     if minimum is not None and x < minimum:
-        raise _err(f"must be at least {minimum}, got {value!r}", exercise, field)
+        raise _err(f"must be at least {minimum}, got {value!r}", exercise, field,
+                   f"muss mindestens {_de_num(minimum)} sein, nicht {value!r}")  # fmt: skip
     if maximum is not None and x > maximum:
-        raise _err(f"must be at most {maximum}, got {value!r}", exercise, field)
+        raise _err(f"must be at most {maximum}, got {value!r}", exercise, field,
+                   f"darf höchstens {_de_num(maximum)} sein, nicht {value!r}")  # fmt: skip
     return x
 
 
@@ -131,29 +150,34 @@ def integer(
     maximum: int | None = None,
 ) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
-        raise _err(f"expected a whole number, got {value!r}", exercise, field)
+        raise _err(f"expected a whole number, got {value!r}", exercise, field,
+                   f"erwartet wird eine ganze Zahl, nicht {value!r}")  # fmt: skip
     if minimum is not None and value < minimum:
-        raise _err(f"must be at least {minimum}, got {value}", exercise, field)
+        raise _err(f"must be at least {minimum}, got {value}", exercise, field,
+                   f"muss mindestens {minimum} sein, nicht {value}")  # fmt: skip
     if maximum is not None and value > maximum:
-        raise _err(f"must be at most {maximum}, got {value}", exercise, field)
+        raise _err(f"must be at most {maximum}, got {value}", exercise, field,
+                   f"darf höchstens {maximum} sein, nicht {value}")  # fmt: skip
     return value
 
 
 def choice(value: Any, options: Sequence[str], *, exercise: str | None = None, field: str) -> str:
     if not isinstance(value, str) or value not in options:
-        raise _err(f"expected one of {', '.join(options)}; got {value!r}", exercise, field)
+        raise _err(f"expected one of {', '.join(options)}; got {value!r}", exercise, field,
+                   f"erwartet wird einer der Werte {', '.join(options)}; nicht {value!r}")
     return value
 
 
 def table(value: Any, *, exercise: str | None = None, field: str) -> Mapping[str, Any]:
     if not isinstance(value, Mapping):
-        raise _err(f"expected a table, got {value!r}", exercise, field)
+        raise _err(f"expected a table, got {value!r}", exercise, field,
+                   f"erwartet wird eine Tabelle, nicht {value!r}")  # fmt: skip
     return value
 
 
 def require(params: Mapping[str, Any], name: str, *, exercise: str | None = None) -> Any:
     if name not in params:
-        raise _err("is missing", exercise, name)
+        raise _err("is missing", exercise, name, "fehlt")
     return params[name]
 
 
@@ -163,7 +187,8 @@ def no_unknown(
     """Unknown fields are errors: a typo must not silently change an exercise."""
     for key in params:
         if key not in allowed:
-            raise _err(f"unknown field; allowed: {', '.join(sorted(allowed))}", exercise, key)
+            raise _err(f"unknown field; allowed: {', '.join(sorted(allowed))}", exercise, key,
+                       f"unbekanntes Feld; erlaubt sind: {', '.join(sorted(allowed))}")
 
 
 def to_json_number(x: Fraction | int) -> int | str:
@@ -186,18 +211,21 @@ def tolerance_field(
     kinds = [str(k) for k in ToleranceKind]
     if len(tab) != 1:
         raise _err(f"expected exactly one of {', '.join(kinds)}, e.g. {{ places = 2 }}",
-                   exercise, "tolerance")  # fmt: skip
+                   exercise, "tolerance", f"erwartet wird genau eines von {', '.join(kinds)}, "
+                   "z. B. { places = 2 }")  # fmt: skip
     ((name, raw),) = tab.items()
     fld = f"tolerance.{name}"
     if name not in kinds:
-        raise _err(f"unknown tolerance; use one of {', '.join(kinds)}", exercise, fld)
+        raise _err(f"unknown tolerance; use one of {', '.join(kinds)}", exercise, fld,
+                   f"unbekannte Toleranz; möglich sind: {', '.join(kinds)}")  # fmt: skip
     if name in (ToleranceKind.PLACES, ToleranceKind.SIGNIFICANT):
         lo = 0 if name == ToleranceKind.PLACES else 1
         return {name: integer(raw, exercise=exercise, field=fld, minimum=lo, maximum=15)}
     x = number(raw, exercise=exercise, field=fld, minimum=0)
     if positive and x == 0:
         raise _err("must be greater than 0 (these answers are irrational in general)",
-                   exercise, fld)  # fmt: skip
+                   exercise, fld, "muss größer als 0 sein (diese Ergebnisse sind im "
+                   "Allgemeinen irrational)")  # fmt: skip
     return {name: to_json_number(x)}
 
 

@@ -587,12 +587,17 @@ def write_files(outputs: Outputs, *, force: bool = False) -> list[Path]:
         clash = outputs.existing()
         if clash:
             more = f" (and {len(clash) - 1} more)" if len(clash) > 1 else ""
-            raise CgtutorError(f"{clash[0]} exists{more}; use --force to overwrite.")
+            more_de = f" (und {len(clash) - 1} weitere)" if len(clash) > 1 else ""
+            raise CgtutorError(f"{clash[0]} exists{more}; use --force to overwrite.").with_german(
+                f"{clash[0]} gibt es schon{more_de}; mit --force wird überschrieben.")
     for p in outputs.files:
         if p.is_dir():
-            raise CgtutorError(f"{p} is a folder; cannot write the file there.")
+            raise CgtutorError(f"{p} is a folder; cannot write the file there.").with_german(
+                f"{p} ist ein Ordner; die Datei kann dort nicht geschrieben werden.")
     with FileSet(overwrite=force, follow_symlinks=True,
-                 exists_message="{path} exists; use --force to overwrite.") as fs:  # fmt: skip
+                 exists_message="{path} exists; use --force to overwrite.",
+                 exists_message_de="{path} gibt es schon; mit --force wird überschrieben.",
+                 ) as fs:  # fmt: skip
         for p, text in reversed(outputs.files.items()):
             fs.open(p, make_parents=True).write(text)
         fs.commit()

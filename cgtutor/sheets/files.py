@@ -27,26 +27,51 @@ class UnreadableFileError(InputFileError):
     """A file that cannot be read as asked; ``detail`` is the reason without the file name
     (callers that name the file their own way use it)."""
 
-    def __init__(self, path: str, detail: str):
+    def __init__(self, path: str, detail: str, detail_de: str | None = None):
         self.path = path
         self.detail = detail
+        self.detail_de = detail_de
         super().__init__(f"{path}: {detail}")
+        if detail_de is not None:
+            self.message_de = f"{path}: {detail_de}"
 
 
-def _what_it_is(mode: int) -> str:
+#: The files' names in German messages ("sheet" → "Blatt").
+WHAT_DE = {"sheet": "Blatt", "roster": "Teilnehmerliste", "answers": "Antwortdatei"}
+
+
+def _what_de(what: str) -> str:
+    return WHAT_DE.get(what, what)
+
+
+def _os_reason_de(e: OSError) -> str:
+    from cgtutor.fsutil import os_reason_de
+
+    return os_reason_de(e)
+
+
+def _what_it_is(mode: int, lang: str = "en") -> str:
+    de = lang == "de"
     if stat.S_ISDIR(mode):
-        return "a folder"
+        return "ein Ordner" if de else "a folder"
     if stat.S_ISFIFO(mode):
-        return "a named pipe"
+        return "eine benannte Pipe" if de else "a named pipe"
     if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
-        return "a device"
+        return "ein Gerät" if de else "a device"
     if stat.S_ISSOCK(mode):
-        return "a socket"
-    return "not a regular file"
+        return "ein Socket" if de else "a socket"
+    return "keine gewöhnliche Datei" if de else "not a regular file"
 
 
-def _size(n: int) -> str:
-    return f"{n / 2**20:.0f} MiB" if n % 2**20 == 0 else f"{n:,} bytes"
+def _size(n: int, lang: str = "en") -> str:
+    if n % 2**20 == 0:
+        return f"{n / 2**20:.0f} MiB"
+    return f"{_de_int(n)} Byte" if lang == "de" else f"{n:,} bytes"
+
+
+def _de_int(n: int) -> str:
+    """A whole number in German notation (digit groups from five digits on, DIN 5008)."""
+    return f"{n:,}".replace(",", "\u00a0") if abs(n) >= 10_000 else str(n)
 
 
 def read_limited(path: str | os.PathLike[str], limit: int, what: str) -> bytes:
@@ -61,15 +86,21 @@ def read_limited(path: str | os.PathLike[str], limit: int, what: str) -> bytes:
     try:
         fd, st = open_input(name)
     except OSError as e:
-        raise UnreadableFileError(name, f"cannot be read ({e.strerror or e})") from None
+        raise UnreadableFileError(name, f"cannot be read ({e.strerror or e})",
+                                  f"lässt sich nicht lesen ({_os_reason_de(e)})") from None
     try:
         if not stat.S_ISREG(st.st_mode):
             raise UnreadableFileError(
-                name, f"cannot be read: it is {_what_it_is(st.st_mode)}, not a {what} file"
+                name, f"cannot be read: it is {_what_it_is(st.st_mode)}, not a {what} file",
+                f"lässt sich nicht lesen: {_what_it_is(st.st_mode, 'de')}, keine Datei "
+                f"({_what_de(what)})",
             )
         most = f"a {what} may be at most {_size(limit)} ({limit:,} bytes)"
+        most_de = (f"höchstens {_size(limit, 'de')} ({_de_int(limit)} Byte) sind erlaubt "
+                   f"({_what_de(what)})")  # fmt: skip
         if st.st_size > limit:
-            raise UnreadableFileError(name, f"is too large: {st.st_size:,} bytes; {most}")
+            raise UnreadableFileError(name, f"is too large: {st.st_size:,} bytes; {most}",
+                                      f"ist zu groß: {_de_int(st.st_size)} Byte; {most_de}")
         ready(fd)
         chunks: list[bytes] = []
         left = limit + 1
@@ -80,10 +111,12 @@ def read_limited(path: str | os.PathLike[str], limit: int, what: str) -> bytes:
             chunks.append(chunk)
             left -= len(chunk)
         if left <= 0:  # it grew while it was read
-            raise UnreadableFileError(name, f"is too large: it grew while it was read; {most}")
+            raise UnreadableFileError(name, f"is too large: it grew while it was read; {most}",
+                                      f"ist zu groß: Sie wuchs beim Lesen; {most_de}")
         return b"".join(chunks)
     except OSError as e:
-        raise UnreadableFileError(name, f"cannot be read ({e.strerror or e})") from None
+        raise UnreadableFileError(name, f"cannot be read ({e.strerror or e})",
+                                  f"lässt sich nicht lesen ({_os_reason_de(e)})") from None
     finally:
         os.close(fd)
 
@@ -116,7 +149,9 @@ def decode_text(raw: bytes, name: str, what: str) -> tuple[str, str | None]:
             return raw.decode("utf-16"), None
         except UnicodeDecodeError as e:
             raise UnreadableFileError(name, f"is not valid UTF-16 (byte {e.start + 1} of the "
-                                      f"file); save the {what} as CSV UTF-8") from None  # fmt: skip
+                                      f"file); save the {what} as CSV UTF-8",
+                                      f"ist kein gültiges UTF-16 (Byte {e.start + 1} der Datei); "
+                                      "speichern Sie die Datei als CSV UTF-8") from None  # fmt: skip
     try:
         return raw.decode("utf-8-sig"), None
     except UnicodeDecodeError as e:
@@ -133,12 +168,16 @@ def decode_text(raw: bytes, name: str, what: str) -> tuple[str, str | None]:
     if utf8_line is not None:
         ln, col = line_of(raw, first_bad)
         raise UnreadableFileError(name, f"line {ln}: byte {col} is not UTF-8, though line "
-                                  f"{utf8_line} is; save the {what} as CSV UTF-8")  # fmt: skip
+                                  f"{utf8_line} is; save the {what} as CSV UTF-8",
+                                  f"Zeile {ln}: Byte {col} ist kein UTF-8, Zeile {utf8_line} "
+                                  "aber schon; speichern Sie die Datei als CSV UTF-8")  # fmt: skip
     try:
         text = raw.decode(CP1252)
     except UnicodeDecodeError as e:
         ln, col = line_of(raw, e.start)
         raise UnreadableFileError(name, f"line {ln}: byte {col} (0x{raw[e.start]:02x}) is "
                                   f"neither UTF-8 nor Windows-1252; save the {what} as CSV "
-                                  "UTF-8") from None  # fmt: skip
+                                  "UTF-8", f"Zeile {ln}: Byte {col} (0x{raw[e.start]:02x}) ist weder UTF-8 "
+                                  "noch Windows-1252; speichern Sie die Datei als CSV UTF-8"
+                                  ) from None  # fmt: skip
     return text, f"{os.path.basename(name)} is not UTF-8; read as Windows-1252 (cp1252)"

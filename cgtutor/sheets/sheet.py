@@ -76,7 +76,8 @@ class Sheet(Record):
             if ex.id == ex_id:
                 return ex
         known = ", ".join(e.id for e in self.exercises)
-        raise SheetError(f"has no exercise {ex_id!r}; it has: {known}", file=self.path)
+        raise SheetError(f"has no exercise {ex_id!r}; it has: {known}", file=self.path,
+                         message_de=f"enthält keine Aufgabe „{ex_id}“; vorhanden: {known}")
 
     def by_id(self) -> dict[str, Exercise]:
         return {e.id: e for e in self.exercises}
@@ -112,7 +113,8 @@ def parse_sheet(text: str, *, file: str | None = None, only: str | None = None) 
         data = tomllib.loads(text)
     except RecursionError:  # tomllib reads nested arrays and tables recursively
         raise SheetError(
-            "TOML syntax error: arrays or tables are nested too deeply", file=file
+            "TOML syntax error: arrays or tables are nested too deeply", file=file,
+            message_de="TOML-Syntaxfehler: Listen oder Tabellen sind zu tief verschachtelt",
         ) from None
     except tomllib.TOMLDecodeError as e:
         msg = str(e)
@@ -123,9 +125,11 @@ def parse_sheet(text: str, *, file: str | None = None, only: str | None = None) 
         if m:
             line, col = int(m.group(1)), int(m.group(2))
             msg = msg[: m.start()].strip()
-        raise SheetError(f"TOML syntax error: {msg}", file=file, line=line, column=col) from None
+        raise SheetError(f"TOML syntax error: {msg}", file=file, line=line, column=col,
+                         message_de=f"TOML-Syntaxfehler ({msg})") from None
     except ValueError:  # an integer of more than 4,300 digits (int()'s own limit)
-        raise SheetError("TOML syntax error: a number has too many digits", file=file) from None
+        raise SheetError("TOML syntax error: a number has too many digits", file=file,
+                         message_de="TOML-Syntaxfehler: Eine Zahl hat zu viele Stellen") from None
     return sheet_from_data(data, file=file, only=only)
 
 
@@ -137,18 +141,22 @@ def sheet_from_data(
     they are, but their ids and kinds are still checked."""
     title = data.get("title", "")
     if not isinstance(title, str):
-        raise SheetError("must be a string", file=file, field="title")
+        raise SheetError("must be a string", file=file, field="title",
+                         message_de="muss eine Zeichenkette sein")
     lang = data.get("lang", data.get("language", DEFAULT_LANG))
     if lang not in LANGS:
         raise SheetError(
-            f"must be one of {', '.join(LANGS)}, got {lang!r}", file=file, field="lang"
+            f"must be one of {', '.join(LANGS)}, got {lang!r}", file=file, field="lang",
+            message_de=f"muss einer der Werte {', '.join(LANGS)} sein, nicht {lang!r}",
         )
     seed = data.get("seed")
     if seed is not None and not _is_seed(seed):
-        raise SheetError(f"must be a whole number from 0 to {MAX_SEED}", file=file, field="seed")
+        raise SheetError(f"must be a whole number from 0 to {MAX_SEED}", file=file, field="seed",
+                         message_de=f"muss eine ganze Zahl von 0 bis {MAX_SEED} sein")
     raw = data.get("exercise", [])
     if not isinstance(raw, list) or not raw:
-        raise SheetError("has no [[exercise]] tables", file=file)
+        raise SheetError("has no [[exercise]] tables", file=file,
+                         message_de="enthält keine [[exercise]]-Tabellen")
     _check_counts(data, raw, file)
     exercises: list[Exercise] = []
     seen: set[str] = set()
@@ -158,6 +166,12 @@ def sheet_from_data(
         k: v for k, v in data.items() if k not in ("title", "lang", "language", "seed", "exercise")
     }
     return Sheet(title=title, lang=lang, exercises=exercises, path=file, seed=seed, meta=meta)
+
+
+def _de_int(n: int) -> str:
+    """A whole number in German notation: digit groups of three, with a no-break space from
+    five digits on (DIN 5008)."""
+    return f"{n:,}".replace(",", "\u00a0") if abs(n) >= 10_000 else str(n)
 
 
 def _is_seed(x: Any) -> bool:
@@ -172,12 +186,16 @@ def _check_counts(data: Mapping[str, Any], raw: list[Any], file: str | None) -> 
             f"has {len(raw) - personal:,} [[exercise]] tables; a sheet may have at most "
             f"{MAX_EXERCISES:,} (split it into several sheets)",
             file=file,
+            message_de=f"enthält {_de_int(len(raw) - personal)} [[exercise]]-Tabellen; ein Blatt "
+            f"darf höchstens {_de_int(MAX_EXERCISES)} haben (teilen Sie es auf mehrere Blätter auf)",
         )
     if personal > MAX_STUDENT_ENTRIES:
         raise SheetError(
             f"has {personal:,} per-student [[exercise]] tables (with 'student'); a sheet may "
             f"have at most {MAX_STUDENT_ENTRIES:,}",
             file=file,
+            message_de=f"enthält {_de_int(personal)} [[exercise]]-Tabellen je Person (mit "
+            f"„student“); ein Blatt darf höchstens {_de_int(MAX_STUDENT_ENTRIES)} haben",
         )
     students = data.get("students")
     if isinstance(students, list) and len(students) > MAX_STUDENTS:
@@ -185,6 +203,8 @@ def _check_counts(data: Mapping[str, Any], raw: list[Any], file: str | None) -> 
             f"lists {len(students):,} students; at most {MAX_STUDENTS:,} are allowed",
             file=file,
             field="students",
+            message_de=f"nennt {_de_int(len(students))} Studierende; erlaubt sind höchstens "
+            f"{_de_int(MAX_STUDENTS)}",
         )
 
 
@@ -193,11 +213,13 @@ def _exercise_from_table(
 ) -> Exercise:
     where = f"#{n}"
     if not isinstance(table, Mapping):
-        raise SheetError("must be a table", file=file, exercise=where)
+        raise SheetError("must be a table", file=file, exercise=where,
+                         message_de="muss eine Tabelle sein")
     ex_id = table.get("id")
     if not isinstance(ex_id, str) or not ex_id.strip():
         raise SheetError(
-            "is missing or not a non-empty string", file=file, exercise=where, field="id"
+            "is missing or not a non-empty string", file=file, exercise=where, field="id",
+            message_de="fehlt oder ist keine nichtleere Zeichenkette",
         )
     if "#" in ex_id or "\x00" in ex_id or len(ex_id) > 200:
         raise SheetError(
@@ -205,9 +227,11 @@ def _exercise_from_table(
             file=file,
             exercise=where,
             field="id",
+            message_de="darf weder „#“ noch NUL enthalten und höchstens 200 Zeichen lang sein",
         )
     if ex_id in seen:
-        raise SheetError("is used twice in this sheet", file=file, exercise=ex_id, field="id")
+        raise SheetError("is used twice in this sheet", file=file, exercise=ex_id, field="id",
+                         message_de="kommt in diesem Blatt zweimal vor")
     seen.add(ex_id)
     kind = table.get("kind")
     if kind not in KIND_MODULES:
@@ -216,12 +240,14 @@ def _exercise_from_table(
             file=file,
             exercise=ex_id,
             field="kind",
+            message_de=f"unbekannte Aufgabenart {kind!r}; bekannt sind: {', '.join(KIND_MODULES)}",
         )
     params = {k: v for k, v in table.items() if k not in RESERVED_KEYS}
     seed = table.get("seed")
     if seed is not None and not _is_seed(seed):
         raise SheetError(
-            f"must be a whole number from 0 to {MAX_SEED}", file=file, exercise=ex_id, field="seed"
+            f"must be a whole number from 0 to {MAX_SEED}", file=file, exercise=ex_id, field="seed",
+            message_de=f"muss eine ganze Zahl von 0 bis {MAX_SEED} sein",
         )
     student = table.get("student")
     variant = table.get("variant")
@@ -230,9 +256,10 @@ def _exercise_from_table(
     try:
         clean = get_kind(kind).validate(params, exercise=ex_id)
     except SheetError as e:
-        raise SheetError(e.detail, file=file, exercise=ex_id, field=e.field) from None
+        raise SheetError(e.detail, file=file, exercise=ex_id, field=e.field,
+                         message_de=e.detail_de) from None
     except DomainError as e:  # a check below the fields' own: still name the place
-        raise SheetError(str(e), file=file, exercise=ex_id) from None
+        raise SheetError(str(e), file=file, exercise=ex_id, message_de=e.message_de) from None
     return Exercise(
         id=ex_id,
         kind=kind,
@@ -251,7 +278,8 @@ def policy_of(sheet: Sheet) -> Policy:
     raw = sheet.meta.get("imprecise_credit", 0)
     if isinstance(raw, bool) or not isinstance(raw, int | float) or not 0 <= raw <= 1:
         raise SheetError(
-            f"must be a number from 0 to 1, got {raw!r}", file=sheet.path, field="imprecise_credit"
+            f"must be a number from 0 to 1, got {raw!r}", file=sheet.path, field="imprecise_credit",
+            message_de=f"muss eine Zahl von 0 bis 1 sein, nicht {raw!r}",
         )
     return Policy(imprecise_credit=float(raw))
 
@@ -265,13 +293,15 @@ def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:
     try:
         raw = read_limited(name, MAX_SHEET_BYTES, "sheet")
     except UnreadableFileError as e:
-        raise SheetError(e.detail, file=name) from None
+        raise SheetError(e.detail, file=name, message_de=e.detail_de) from None
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
         line, col = line_of(raw, e.start)
         raise SheetError(f"byte {col} of the line is not UTF-8 (0x{raw[e.start]:02x}); a TOML "
-                         "sheet is UTF-8: save it so", file=name, line=line) from None  # fmt: skip
+                         "sheet is UTF-8: save it so", file=name, line=line,
+                         message_de=f"Byte {col} der Zeile ist kein UTF-8 (0x{raw[e.start]:02x}); "
+                         "ein TOML-Blatt ist in UTF-8: Speichern Sie es so") from None  # fmt: skip
     return parse_sheet(text, file=name, only=only)
 
 
