@@ -67,6 +67,7 @@ def os_reason_de(err: OSError) -> str:
         return OS_REASONS_DE[err.errno]
     return err.strerror or str(err)
 
+
 # link() is not supported on this file system (vfat, some FUSE file systems).
 _NO_LINK = {errno.EPERM, errno.EOPNOTSUPP, errno.ENOTSUP, errno.EMLINK, errno.ENOSYS}
 
@@ -193,6 +194,7 @@ class FileSet:
         self.exists_message = exists_message
         self.exists_message_de = exists_message_de
         self.entries: list[_Entry] = []
+        self._keys: set[str] = set()  # the targets opened (a set: thousands of files)
         self.created: list[Path] = []  # folders made by open(), outermost first
         self.committed = False
 
@@ -217,12 +219,13 @@ class FileSet:
             self._make_parents(p, target.parent)
         kind = _existing_kind(p, target)  # (through a symlink: a device behind it is written)
         key = os.path.normcase(os.path.abspath(target))
-        if any(os.path.normcase(os.path.abspath(e.target)) == key for e in self.entries):
+        if key in self._keys:
             raise OutputError(f"{p}: two outputs would be written to the same file").with_german(
                 f"{p}: Zwei Ausgaben würden in dieselbe Datei geschrieben")  # fmt: skip
         if kind == "stream":
             sfd = _open_stream(p, target)
             if sfd is not None:
+                self._keys.add(key)
                 return self._add_stream(p, target, sfd)
         try:
             fd, tmp = _create_temp(target)
@@ -233,6 +236,7 @@ class FileSet:
         buf = io.BufferedWriter(raw)  # type: ignore[type-var]
         file = io.TextIOWrapper(buf, encoding="utf-8", errors=self.errors, newline="")
         self.entries.append(_Entry(p, target, file, tmp))
+        self._keys.add(key)
         return file
 
     def _add_stream(self, p: Path, target: Path, sfd: int) -> TextIO:
@@ -425,7 +429,8 @@ def _existing_kind(shown: Path, target: Path) -> str:
         return "stream"
     if stat.S_ISDIR(mode):
         raise OutputError(f"{shown} is a folder; cannot write the file there").with_german(
-            f"{shown} ist ein Ordner; die Datei kann dort nicht geschrieben werden")
+            f"{shown} ist ein Ordner; die Datei kann dort nicht geschrieben werden"
+        )
     raise _not_an_output(shown, mode)
 
 
@@ -472,7 +477,8 @@ def _copy_to_stream(e: _Entry) -> None:
                 view = view[n:]
     except BrokenPipeError:
         raise OutputError(f"{e.path}: cannot write: the reader of the pipe has gone").with_german(
-            f"{e.path}: kann nicht geschrieben werden: Der Leser der Pipe ist fort") from None
+            f"{e.path}: kann nicht geschrieben werden: Der Leser der Pipe ist fort"
+        ) from None
     except OSError as err:
         raise _output_error(e.path, err) from None
     finally:
@@ -526,7 +532,8 @@ def check_output(path: Path | str, *, overwrite: bool, make_parents: bool = Fals
         return
     if stat.S_ISDIR(mode):
         raise OutputError(f"{p} is a folder; cannot write the file there").with_german(
-            f"{p} ist ein Ordner; die Datei kann dort nicht geschrieben werden")
+            f"{p} ist ein Ordner; die Datei kann dort nicht geschrieben werden"
+        )
     if not stat.S_ISREG(mode):
         raise _not_an_output(p, mode)
     if not overwrite:
@@ -547,13 +554,15 @@ def _exists(p: Path) -> OutputExistsError:
 
 def _not_a_folder(p: Path, d: Path) -> CgtutorError:
     return OutputError(f"{p}: cannot write: {d} is not a folder but a file").with_german(
-        f"{p}: kann nicht geschrieben werden: {d} ist kein Ordner, sondern eine Datei")
+        f"{p}: kann nicht geschrieben werden: {d} ist kein Ordner, sondern eine Datei"
+    )
 
 
 def _not_an_output(p: Path, mode: int) -> CgtutorError:
     return OutputError(f"{p} is {_kind_of(mode)}; {_NOT_AN_OUTPUT}").with_german(
         f"{p} ist {_kind_of(mode, 'de')}; eine Ausgabe kann eine gewöhnliche Datei sein, ein "
-        "zeichenorientiertes Gerät wie /dev/null oder eine benannte Pipe")
+        "zeichenorientiertes Gerät wie /dev/null oder eine benannte Pipe"
+    )
 
 
 def _check_new(p: Path, *, overwrite: bool, make_parents: bool) -> None:
@@ -573,11 +582,13 @@ def _check_new(p: Path, *, overwrite: bool, make_parents: bool) -> None:
     if d != folder:
         if not make_parents:
             raise OutputError(f"{p}: the folder {folder} does not exist").with_german(
-                f"{p}: Den Ordner {folder} gibt es nicht")
+                f"{p}: Den Ordner {folder} gibt es nicht"
+            )
         folder = d
     if not os.access(folder, os.W_OK | os.X_OK):
         raise OutputError(f"{p}: cannot write: the folder {folder} is not writable").with_german(
-            f"{p}: kann nicht geschrieben werden: Der Ordner {folder} ist nicht beschreibbar")
+            f"{p}: kann nicht geschrieben werden: Der Ordner {folder} ist nicht beschreibbar"
+        )
 
 
 def _create_temp(target: Path) -> tuple[int, str | None]:
@@ -797,17 +808,21 @@ def open_regular(path: Path | str, *, max_bytes: int | None = None) -> BinaryIO:
         fd, st = open_input(p)
     except FileNotFoundError:
         raise InputFileError(f"{p}: no such file").with_german(
-            f"{p}: Diese Datei gibt es nicht") from None
+            f"{p}: Diese Datei gibt es nicht"
+        ) from None
     except IsADirectoryError:
         raise InputFileError(f"{p}: not a regular file (a folder)").with_german(
-            f"{p}: keine gewöhnliche Datei (ein Ordner)") from None
+            f"{p}: keine gewöhnliche Datei (ein Ordner)"
+        ) from None
     except OSError as e:
         raise InputFileError(f"{p}: cannot be read: {_reason(e)}").with_german(
-            f"{p}: lässt sich nicht lesen: {os_reason_de(e)}") from None
+            f"{p}: lässt sich nicht lesen: {os_reason_de(e)}"
+        ) from None
     try:
         if not stat.S_ISREG(st.st_mode):
             raise InputFileError(f"{p}: not a regular file ({_kind_of(st.st_mode)})").with_german(
-                f"{p}: keine gewöhnliche Datei ({_kind_of(st.st_mode, 'de')})")
+                f"{p}: keine gewöhnliche Datei ({_kind_of(st.st_mode, 'de')})"
+            )
         if max_bytes is not None and st.st_size > max_bytes:
             raise InputFileError(f"{p}: the file is too large ({st.st_size:,} bytes; the limit "
                                  f"is {max_bytes:,})").with_german(

@@ -84,6 +84,7 @@ def test_unknown_ref_is_one_line_exit_2(run):
     assert res.output.startswith("Error: unknown exercise kind 'nosuchkind';")
 
 
+@pytest.mark.usefixtures("english")
 def test_missing_sheet_file_is_one_line(run):
     res = run("show", "does/not/exist.toml#x")
     assert res.exit_code == 2
@@ -204,7 +205,13 @@ def test_cli_group_object_is_click():
             "diffus",
             [
                 "cgtutor.kinds.lighting",
+                "cgtutor.kinds.lighting._codes",
                 "cgtutor.kinds.lighting._common",
+                "cgtutor.kinds.lighting._explain",
+                "cgtutor.kinds.lighting._generate",
+                "cgtutor.kinds.lighting._key",
+                "cgtutor.kinds.lighting._scene",
+                "cgtutor.kinds.lighting._steps",
                 "cgtutor.kinds.lighting.diffuse",
             ],
         ),

@@ -152,6 +152,7 @@ def test_named_pipe_gets_the_report_and_stays_a_pipe(tmp_path: Path, run) -> Non
     assert sorted(os.listdir(tmp_path)) == ["a.csv", "report.csv"]
 
 
+@pytest.mark.usefixtures("english")
 def test_named_pipe_without_reader_is_refused_before_the_work(tmp_path: Path, run) -> None:
     fifo = tmp_path / "log.json"
     os.mkfifo(fifo)
@@ -178,6 +179,7 @@ def test_fileset_writes_nothing_to_a_pipe_when_not_committed(tmp_path: Path) -> 
     assert reader.result() == b"all of it\n"
 
 
+@pytest.mark.usefixtures("english")
 def test_symlink_to_a_file_is_written_through(tmp_path: Path, run) -> None:
     real = tmp_path / "real.md"
     real.write_text("old\n")
@@ -198,6 +200,7 @@ def test_symlink_to_a_file_is_written_through(tmp_path: Path, run) -> None:
     assert link.is_symlink() and real.read_text() == "new\n"
 
 
+@pytest.mark.usefixtures("english")
 def test_folder_and_socket_are_refused(tmp_path: Path, run) -> None:
     import socket
 
@@ -254,6 +257,7 @@ def test_check_output_rules(tmp_path: Path) -> None:
 # ---------------------------------------------------------------------------------------------
 # practice --log
 # ---------------------------------------------------------------------------------------------
+@pytest.mark.usefixtures("english")
 def test_practice_log_needs_force_and_is_checked_first(tmp_path: Path, run) -> None:
     grades = tmp_path / "noten.csv"
     grades.write_text("student,score\nanna,1\n")
@@ -343,6 +347,7 @@ def test_semicolon_formula_cells_inert_in_both_dialects(tmp_path: Path, run, dia
     assert rows[0]["answer"] == '1;\'=HYPERLINK("http://e.invalid")'
 
 
+@pytest.mark.usefixtures("english")
 def test_german_dialect_decimal_comma(tmp_path: Path, run) -> None:
     # mipmap: one right (1), one wrong (0), one unparseable (0): mean over n = 1/3, over
     # graded = 1/2; anna's best is 1, ben's 0 → the scores 1 and 0
@@ -383,9 +388,9 @@ def test_absent_roster_students_appear_with_zeros(tmp_path: Path) -> None:
     with open(tmp_path / "r.csv.students.csv", encoding="utf-8", newline="") as f:
         rows = list(csv.reader(f))
     assert rows[1:] == [
-        ["anna", "1", "0", "0", "0", "0", "1", "0", "0", "1", "0"],
-        ["bob", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0"],
-        ["carl", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0"],
+        ["anna", "1", "0", "0", "0", "0", "1", "0", "0", "1", "0", ""],
+        ["bob", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", ""],
+        ["carl", "0", "0", "0", "0", "0", "0", "0", "0", "0", "0", ""],
     ]
     assert s.students == 3
 
@@ -441,6 +446,7 @@ def test_roster_encodings_like_answers(tmp_path: Path) -> None:
         read_roster(p)
 
 
+@pytest.mark.usefixtures("english")
 def test_sheet_roster_in_cp1252_from_the_command_line(tmp_path: Path, run) -> None:
     roster = tmp_path / "students.csv"
     roster.write_bytes("student\nm\u00fcller\nanna\n".encode("cp1252"))
@@ -453,6 +459,7 @@ def test_sheet_roster_in_cp1252_from_the_command_line(tmp_path: Path, run) -> No
     assert list(sheet.meta["students"]) == ["m\u00fcller", "anna"]
 
 
+@pytest.mark.usefixtures("english")
 def test_sheet_decoding_error_names_line_and_byte(tmp_path: Path, run) -> None:
     p = tmp_path / "s.toml"
     p.write_bytes(b'title = "W"\nlang = "de"\n# W\xfcrfel\n')  # line 3, byte 4: 0xfc
@@ -460,6 +467,7 @@ def test_sheet_decoding_error_names_line_and_byte(tmp_path: Path, run) -> None:
     _one_line_error(res, "s.toml:3: byte 4 of the line is not UTF-8 (0xfc)")
 
 
+@pytest.mark.usefixtures("english")
 def test_sheet_checks_its_key_before_the_work(tmp_path: Path, run) -> None:
     sol = tmp_path / "sol"
     sol.mkdir()

@@ -98,6 +98,7 @@ def test_gouraud_keys_equal_mesa_smooth_interpolation() -> None:
             assert diff.max() <= U8_TOLERANCE, (seed, img8[j, i].tolist(), (255 * want).tolist())
         checked += 1
     assert checked == 120 and worst < GL_FLOAT_TOLERANCE
+    print(f"gouraud: 120 generated exercises, worst relative {worst:.1e} (RGBA32F)")
 
 
 def test_scanline_interpolation_equals_mesa_at_every_pixel() -> None:
@@ -126,6 +127,7 @@ def test_scanline_interpolation_equals_mesa_at_every_pixel() -> None:
 
 def test_phong_shading_keys_equal_a_fragment_shader() -> None:
     seen = {"diffuse": 0, "specular": 0}
+    worst = 0.0
     for seed in range(80):
         p = generate("phong-shading", seed).params
         s = phong_solved(p)
@@ -152,6 +154,8 @@ def test_phong_shading_keys_equal_a_fragment_shader() -> None:
                 want = float(key[c])
                 got = float(k[c]) * f
                 assert abs(got - want) <= PHONG_TOLERANCE * (1 + abs(want)), (seed, flag, c)
+                if flag:
+                    worst = max(worst, abs(got - want) / (1 + abs(want)))
             if flag:
                 img8 = render_phong(
                     placed.triangle,
@@ -176,6 +180,7 @@ def test_phong_shading_keys_equal_a_fragment_shader() -> None:
             assert abs(float(img[j, i, c]) - want) <= GL_FLOAT_TOLERANCE * (1 + abs(want))
         seen[s.term] += 1
     assert seen["diffuse"] > 10 and seen["specular"] > 10
+    print(f"phong-shading: 80 generated exercises, worst relative {worst:.1e} (with normalize())")
 
 
 def test_normalisation_matters_on_mesa() -> None:
@@ -190,3 +195,103 @@ def test_normalisation_matters_on_mesa() -> None:
             max(abs(float(a) - float(b)) for a, b in zip(s.phong, s.lit(s.n, renormalize=False))),
         )
     assert big > 0.01
+    print(f"phong-shading: leaving out normalize() changes a term by up to {big:.2f} on 40 "
+          "generated exercises")  # fmt: skip
+
+
+def test_phong_shading_normals_of_any_length_equal_a_fragment_shader() -> None:
+    """Issue 25: generated phong-shading exercises with each vertex normal scaled by a seeded
+    factor 1/2 … 3 (normals of length 2 among them), interpolated as given or normalised
+    first, against the fragment shader (which interpolates what the vertex stage passes)."""
+    import random
+
+    rng = random.Random(25)
+    worst, checked = 0.0, 0
+    for seed in range(60):
+        p = dict(generate("phong-shading", seed).params)
+        factors = [rng.choice(("1/2", 2, 3, "3/2")) for _ in range(3)]
+        p["normals"] = [
+            [ip.dot([F(c)], [F(f)]) for c in nk]
+            for nk, f in zip(p["normals"], factors, strict=True)
+        ]
+        p["normals"] = [[str(c) for c in nk] for nk in p["normals"]]
+        p["vertex_normals"] = "normalised" if seed % 2 else "as-given"
+        p = get_kind("phong-shading").validate(p)
+        s = phong_solved(p)
+        h = s.light
+        placed = place_triangle(s.tri, p["pixel"])
+        i, j = placed.pixel
+        img = render_phong(
+            placed.triangle, [[float(c) for c in n] for n in s.normals], placed.width,
+            placed.height, light=[float(c) for c in h.l],
+            eye=[float(c) for c in h.e] if h.e is not None else [0.0, 0.0, 1.0], term=s.term,
+            shininess=h.m,
+        )  # fmt: skip
+        k = h.kd if s.term == "diffuse" else h.ks
+        for c in range(3):
+            want = float(s.phong[c])
+            err = abs(float(k[c]) * float(img[j, i]) - want) / (1 + abs(want))
+            worst = max(worst, err)
+            assert err <= PHONG_TOLERANCE, (seed, p["normals"], c)
+        checked += 1
+    print(f"phong-shading, normals of any length: {checked} exercises, worst relative {worst:.1e}")
+    assert checked == 60
+
+
+def test_gouraud_edge_pixels_and_negative_colours_against_mesa() -> None:
+    """Issue 25: seeded triangles with corners on the half-pixel grid (so many centres lie on
+    edges) and vertex colours k/8 in −2 … 2: every pixel the kind accepts is one the driver
+    covers, every centre on an edge the kind refuses is one it does not cover, and the key
+    equals the float (RGBA32F) colour, negative values kept."""
+    import random
+
+    from cgtutor.errors import SheetError
+
+    rng = random.Random(2025)
+    accepted = refused = on_edge = 0
+    worst = 0.0
+    for _ in range(40):
+        tri = [[F(rng.randint(0, 24), 2), F(rng.randint(0, 24), 2)] for _ in range(3)]
+        if ip.edge_function(*tri) == 0:
+            continue
+        cols = [[F(rng.randint(-16, 16), 8) for _ in range(3)] for _ in range(3)]
+        img = render_gouraud([(float(x), float(y)) for x, y in tri],
+                             [[float(c) for c in v] for v in cols], 12, 12)  # fmt: skip
+        for j in range(12):
+            for i in range(12):
+                params = {"triangle": [[str(c) for c in p] for p in tri], "pixel": [i, j],
+                          "colors": [[str(c) for c in v] for v in cols]}  # fmt: skip
+                lam = ip.barycentric(*tri, (F(2 * i + 1, 2), F(2 * j + 1, 2)))
+                edge = any(w == 0 for w in lam) and all(w >= 0 for w in lam)
+                on_edge += edge
+                try:
+                    p = GOURAUD.validate(params)
+                except SheetError:
+                    assert img[j, i, 3] == 0, (tri, i, j)  # refused: no fragment there
+                    refused += edge
+                    continue
+                assert img[j, i, 3] == 1, (tri, i, j)
+                accepted += 1
+                want = [float(v) for v in GOURAUD.expected(p).values]
+                err = max(abs(float(g) - w) / (1 + abs(w)) for g, w in zip(img[j, i, :3], want))
+                worst = max(worst, err)
+                assert err <= GL_FLOAT_TOLERANCE, (tri, i, j, want, img[j, i].tolist())
+    print(
+        f"gouraud: {accepted} pixels accepted, {on_edge} centres on edges ({refused} refused "
+        f"by the top-left rule), worst relative {worst:.1e}"
+    )
+    assert on_edge > 50 and refused > 10
+
+
+def test_done_when_phong_shading_normals_of_length_2() -> None:
+    """Issue 25: a phong-shading triangle whose vertex normals have length 2, through
+    ``cgtutor gl`` (key, driver with and without normalize(), Gouraud)."""
+    from cgtutor.kinds.glcheck import compare
+
+    p = get_kind("phong-shading").validate({
+        "triangle": [[1, 1], [8, 2], [3, 7]], "pixel": [4, 3],
+        "normals": [["1.2", 0, "1.6"], [0, 0, 2], ["-4/3", "2/3", "4/3"]],
+        "light": [1, 2, 2], "term": "diffuse", "reflectance": {"diffuse": [0.8, 0.6, 0.2]},
+    })  # fmt: skip
+    out = compare("phong-shading", p, "en")
+    assert out.rows and out.agree, out.rows

@@ -96,6 +96,7 @@ def test_duplicate_ids_are_named():
         parse_sheet(text, file="s.toml")
 
 
+@pytest.mark.usefixtures("english")
 def test_bad_sheet_through_cli_is_one_line(tmp_path, run):
     bad = tmp_path / "bad.toml"
     bad.write_text(

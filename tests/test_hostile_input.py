@@ -163,7 +163,8 @@ def test_text_that_is_not_unicode_is_refused_with_the_field(tmp_path, run):
     assert res.exit_code == 2, res.output
     assert "field 'title'" in res.stderr and "U+DCFF" in res.stderr
     _one_line(res)
-    assert sorted(p.name for p in tmp_path.iterdir() if p.name != "cgtutor.secret") == []
+    # refused before anything is written, the course secret included
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
     # and a TOML escape of a surrogate is refused at load with the place
     with pytest.raises(SheetError, match=r"s\.toml:1:"):
         parse_sheet('title = "\\udcff"\n[[exercise]]\nid = "a"\n' + MIPMAP, file="s.toml")
@@ -210,6 +211,7 @@ def test_the_largest_shading_count_exercise_stays_small(tmp_path, run):
         assert time.perf_counter() - start < 10, args
 
 
+@pytest.mark.usefixtures("english")
 def test_a_large_sheet_is_refused_before_it_is_read(tmp_path, run):
     # was: a 33 MB sheet parsed for 188 s before anything refused it
     big = tmp_path / "big.toml"
@@ -233,6 +235,7 @@ def _run_cli_process(*args: str, timeout: float = 60) -> subprocess.CompletedPro
 
 
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="named pipes are POSIX")
+@pytest.mark.usefixtures("english")
 def test_pipes_and_devices_are_refused_without_reading(tmp_path):
     # was: `check /dev/zero#e 1` grew to 24 GB; a FIFO as sheet or roster hung forever
     fifo = tmp_path / "pipe.toml"
@@ -278,6 +281,7 @@ def test_too_many_exercises_are_refused_before_validation():
     assert time.perf_counter() - start < 10
 
 
+@pytest.mark.usefixtures("english")
 def test_deep_nesting_is_a_clear_error(tmp_path, run):
     # was: TOML nested 5,000 deep → RecursionError, exit 3
     p = _sheet(tmp_path, "x = " + "[" * 5000 + "]" * 5000 + "\n")
@@ -390,6 +394,7 @@ def test_seed_options_are_ascii_digits(seed, cmd, run):
          "reflectance = { diffuse = [1e-200, 1, 1] }", "reflectance.diffuse[0]"),
     ],
 )  # fmt: skip
+@pytest.mark.usefixtures("english")
 def test_numbers_that_cannot_be_written_back_are_refused_at_load(body, field, tmp_path, run):
     # was: every command failed with "The number cannot be written with at most 60 digits."
     p = _sheet(tmp_path, f'title = "t"\n[[exercise]]\nid = "e"\n{body}\n')
@@ -451,7 +456,7 @@ def test_practice_with_standard_input_closed_ends_cleanly():
     [
         ("cgtutor.outputs.problemsets.build_sheet", ("sheet", "--kind", "mipmap", "--seed", "1",
                                                      "-o", "{tmp}/w.toml")),
-        ("cgtutor.outputs.export.export_sheet", ("export", "{root}/exercises/slides.toml",
+        ("cgtutor.outputs.export.write_export", ("export", "{root}/exercises/slides.toml",
                                                  "--format", "gift")),
         ("cgtutor.sheets.refs.resolve", ("solve", "slides#mipmap")),
         ("cgtutor.sheets.sheet.load_sheet", ("solve", "{root}/exercises/slides.toml")),
@@ -474,3 +479,29 @@ def test_ctrl_c_is_one_line_and_status_130(target, args, tmp_path, monkeypatch, 
     assert res.exit_code == 130, res.output
     assert res.stderr == "Unterbrochen.\n"
     assert res.stdout == ""
+
+
+def test_a_number_whose_solution_needs_more_than_60_digits_names_the_field(tmp_path):
+    """Issue 25: 1/6 + 2^-149 (46 digits over 46) as a light map's texel colour makes the
+    worked solution's products longer than 60 digits: the refusal names file, exercise and
+    field, not only "The number cannot be written with at most 60 digits."."""
+    from fractions import Fraction
+
+    x = Fraction(1, 6) + Fraction(1, 2**149)
+    sheet = tmp_path / "long.toml"
+    sheet.write_text(
+        'title = "t"\nlang = "en"\n[[exercise]]\nid = "lm"\nkind = "lightmap"\n'
+        f'texel = ["{x.numerator}/{x.denominator}", 0.6, 0.4]\n'
+        "lightmap = [[[1, 0.8, 0.6], [0.2, 0.4, 0.2]], [[0.6, 0.6, 1], [0, 0.2, 0.4]]]\n"
+        "st = [0.3, 0.6]\n",
+        encoding="utf-8",
+    )
+    with pytest.raises(SheetError) as err:
+        load_sheet(sheet)
+    e = err.value
+    assert (e.file, e.exercise, e.field) == (str(sheet), "lm", "texel[0]"), e
+    assert "at most 60 digits" in str(e)
+    # the same sheet with a short number loads
+    sheet.write_text(sheet.read_text(encoding="utf-8").replace(
+        f"{x.numerator}/{x.denominator}", "1/6"), encoding="utf-8")  # fmt: skip
+    assert load_sheet(sheet).exercises[0].id == "lm"

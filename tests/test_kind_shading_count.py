@@ -83,13 +83,18 @@ def test_slides_misconceptions(text, code):
     assert "69" not in K.message(code, "de") + K.message(code, "en")
 
 
-def test_viewport_pixels_costs_the_phong_count_only():
-    # flat 1 and Gouraud 3 right, Phong 256 = 16·16 (every viewport pixel) instead of 69: 2/3
+def test_viewport_pixels_costs_the_phong_count():
+    # flat 1 and Gouraud 3 hold for every triangle (the null answer 1 3 0 gets them right:
+    # "given away", they earn nothing), Phong 256 = 16·16 (every viewport pixel) instead of
+    # 69: nothing of this triangle is right, 0
     res = K.check(K.validate(SLIDES), "1 3 256", "en")
-    assert res.code == "viewport-pixels" and res.verdict is Verdict.PARTIAL
-    assert res.basis == ("correct", "correct", "mistake")
-    assert res.score == pytest.approx(2 / 3)
+    assert res.code == "viewport-pixels" and res.verdict is Verdict.INCORRECT
+    assert res.basis == ("given-away", "given-away", "mistake")
+    assert res.score == 0
     assert "covers" in res.feedback and "256" not in res.feedback
+    # a mistake in Gouraud with the right count keeps the count's credit: 1 of 2 counted
+    res = K.check(K.validate(SLIDES), "1 1 69", "en")
+    assert res.code == "gouraud-once" and res.score == pytest.approx(1 / 2)
 
 
 def test_ties_counted_twice():
@@ -190,7 +195,7 @@ def test_explain_slides_triangle():
     assert any(
         "(2.5, 7.5) on c→a (left edge, runs downward): counted" in s.substitution for s in sol.steps
     )
-    assert sol.conventions and "Top-left rule" in sol.conventions[0]
+    assert any("Top-left rule" in c for c in (*sol.conventions, *(s.note for s in sol.steps)))
     de = K.explain(p, "de")
     assert any(s.title.startswith("Zeile j") for s in de.steps)
 
@@ -230,8 +235,9 @@ def test_generated_variants_look_like_the_slides():
         wrong = K.misconceptions(p)
         codes = {m.code for m in wrong}
         assert len(codes) >= 3 and "viewport-pixels" in codes
-        # every mistake gives its own answer, none the all-zero one
-        assert distinct_misconceptions(exp, wrong, K.null_answers(p)), seed
+        # every mistake the generator keeps apart gives its own answer, none the all-zero one
+        # (the others, issue 21, may coincide: then the candidates list them all)
+        assert distinct_misconceptions(exp, K.kept_apart(p), K.null_answers(p)), seed
         assert K.check(p, "0 0 0", "en").score == 0
         if "top-left" in K.statement(p, "en").text:
             with_ties += 1

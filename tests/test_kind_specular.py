@@ -74,7 +74,7 @@ def test_phong_misconceptions_by_hand():
         assert res.code == code and res.verdict is Verdict.INCORRECT  # fmt: skip
 
 
-def test_blinn_by_hand():
+def test_blinn_by_hand(named):
     p = K.validate(BLINN)
     exact = [sp.Rational(4, 10) * c * (3 / sp.sqrt(10)) ** 4 for c in (1, sp.Rational(1, 2), 0)]
     assert exact == [sp.Rational(81, 250), sp.Rational(81, 500), 0]
@@ -95,7 +95,7 @@ def test_blinn_by_hand():
     # light-not-normalized: H = normalize((0,3,4) + (0,0,1)) = (0,3,5)/√34, N·H = 5/√34
     assert mis["light-not-normalized"] == pytest.approx([0.4 * c * 625 / 1156 for c in (1, 0.5, 0)])
     for m in K.misconceptions(p):
-        assert K.check(p, K.expected(p).text_for(m.values, "de"), "de").code == m.code
+        named(K, p, m, "de")
 
 
 def test_normal_not_normalized():
@@ -129,10 +129,17 @@ def test_backface_conventions_named():
     assert K.expected(slides).values == pytest.approx((0.5, 0.5, 0.5))
     for p in (gl, slides):
         sol = K.explain(p, "en")
-        assert len(sol.conventions) == 1 and "behind the surface" in sol.conventions[0]
+        assert any(
+            "behind the surface" in c for c in (*sol.conventions, *(s.note for s in sol.steps))
+        )
         assert "Convention" in K.statement(p, "en").text
-    assert "OpenGL convention is used" in K.explain(gl, "en").conventions[0]
-    assert "slides' convention is used" in K.explain(slides, "en").conventions[0]
+
+    def said(p: dict) -> list[str]:
+        sol = K.explain(p, "en")
+        return [*sol.conventions, *(s.note for s in sol.steps)]
+
+    assert any("OpenGL convention is used" in c for c in said(gl))
+    assert any("slides' convention is used" in c for c in said(slides))
     assert K.explain(K.validate(PHONG), "en").conventions == ()
     assert "Convention" not in K.statement(K.validate(PHONG), "en").text
 

@@ -353,6 +353,7 @@ def test_handouts_and_records_are_kept_apart(tmp_path, run):
             assert variant_code(ex) in md and str(ex.seed) not in md and ex.variant not in md
 
 
+@pytest.mark.usefixtures("english")
 def test_existing_files_block_everything_without_force(tmp_path, run):
     out = tmp_path / "out"
     (out / "solutions").mkdir(parents=True)
@@ -394,6 +395,7 @@ def test_regenerated_key_equals_the_original(tmp_path, run):
     assert "differs from what the sheet's seed generates" in res.stderr
 
 
+@pytest.mark.usefixtures("english")
 def test_regenerate_key_of_a_hand_written_sheet(tmp_path, run):
     sheet = load_sheet(ROOT / "exercises" / "slides.toml")
     if not all(importlib.util.find_spec(KIND_MODULES[e.kind]) for e in sheet.exercises):

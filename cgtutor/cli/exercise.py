@@ -13,7 +13,6 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from cgtutor.cli import i18n
-
 from cgtutor.cli.options import (
     EXIT_CORRECT,
     EXIT_INCORRECT,
@@ -325,7 +324,8 @@ def _given_steps(kind: Any, ex: Any, given: tuple[str, ...]) -> dict[str, list[A
             parsed = kind.parse_step(ex.params, steps[name], values, lang=ex.lang)
         except AnswerFormatError as err:
             raise CgtutorError(f"--given {name}: {err.localized('en')}").with_german(
-                f"--given {name}: {err.localized('de')}") from None
+                f"--given {name}: {err.localized('de')}"
+            ) from None
         out[name] = list(step_values(parsed.values))
     return out
 

@@ -19,9 +19,13 @@ def gl_cmd(ref: str, lang: str | None) -> None:
     Example:
         cgtutor gl slides#schattierung
     """
+    import re
+
     from rich.table import Table
+    from rich.text import Text
 
     from cgtutor.cli import render
+    from cgtutor.i18n import german_numbers
     from cgtutor.kinds.base import tr
     from cgtutor.kinds.glcheck import compare
     from cgtutor.sheets.refs import resolve
@@ -31,11 +35,26 @@ def gl_cmd(ref: str, lang: str | None) -> None:
     con = render.make_console()
     con.print(render.text("OpenGL: ") + render.text(res.renderer, "bold"))  # no markup read
     table = Table(show_header=True, header_style="bold")
-    for h in ("", tr(ex.lang, de="Schlüssel", en="key"), "OpenGL", ""):
+    model = tr(ex.lang, de="Modell", en="model")
+    heads = ("", tr(ex.lang, de="Lösungsschlüssel", en="key"), *((model,) if res.models else ()),
+             "OpenGL", "")  # fmt: skip
+    for h in heads:
         table.add_column(h)
-    for what, key, gl, ok in res.rows:
+    # the kinds write the driver's numbers with English digits; a German table shows decimal
+    # commas and "; " between a tuple's numbers throughout, never "0,75 ≈ 0.750000"
+    de = ex.lang == "de"
+
+    def cell(s: str) -> Text:
+        if de:
+            s = re.sub(r"\bborder\b", "Rand", german_numbers(s))  # glcheck.texel_text
+        return render.text(s)
+
+    for k, (what, key, gl, ok) in enumerate(res.rows):
         mark = render.text("=", "green") if ok else render.text("≠", "red")
-        table.add_row(render.text(what), render.text(key), render.text(gl), mark)
+        cells = [cell(what), cell(key)]
+        if res.models:
+            cells.append(cell(res.models.get(k, "")))
+        table.add_row(*cells, cell(gl), mark)
     con.print(table)
     for fig in res.figures:
         render.figure(con, fig)

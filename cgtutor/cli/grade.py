@@ -129,10 +129,12 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
             info = codecs.lookup(encoding)
         except LookupError:
             raise CgtutorError(f"--encoding: unknown encoding {encoding!r}").with_german(
-                f"--encoding: unbekannte Zeichenkodierung {encoding!r}") from None
+                f"--encoding: unbekannte Zeichenkodierung {encoding!r}"
+            ) from None
         if not getattr(info, "_is_text_encoding", True):  # rot13, zlib, base64, …
             raise CgtutorError(f"--encoding: {encoding!r} is not a text encoding").with_german(
-                f"--encoding: {encoding!r} ist keine Zeichenkodierung für Text")
+                f"--encoding: {encoding!r} ist keine Zeichenkodierung für Text"
+            )
     if fmt is None:
         fmt = "json" if out is not None and out.suffix.lower() == ".json" else "csv"
     if csv_dialect is not None and fmt != "csv":
@@ -188,7 +190,8 @@ def _check_report_paths(answers: Path, out: Path, fmt: str, force: bool) -> None
         for p in paths:
             if p.resolve() == src:
                 raise CgtutorError(f"{p}: the report would overwrite the answers file").with_german(
-                    f"{p}: Der Bericht würde die Antwortdatei überschreiben")
+                    f"{p}: Der Bericht würde die Antwortdatei überschreiben"
+                )
     for p in paths:
         check_output(p, overwrite=force)
 

@@ -102,7 +102,8 @@ def _lookup(path: Path, encoding: str) -> str:
         info = codecs.lookup(encoding)
     except LookupError:
         raise InputFileError(f"{path}: unknown encoding {encoding!r}").with_german(
-            f"{path}: unbekannte Zeichenkodierung {encoding!r}") from None
+            f"{path}: unbekannte Zeichenkodierung {encoding!r}"
+        ) from None
     if not getattr(info, "_is_text_encoding", True):
         raise InputFileError(f"{path}: {encoding!r} is not a text encoding (it does not decode "
                              "bytes to text)").with_german(
@@ -175,7 +176,8 @@ def _detect(f: IO[bytes], path: Path, encoding: str | None) -> tuple[str, bool, 
         clean = _decodes(f, "cp1252")
     except OSError as e:
         raise InputFileError(f"{path}: cannot be read: {e.strerror or e}").with_german(
-            f"{path}: lässt sich nicht lesen: {os_reason_de(e)}") from None
+            f"{path}: lässt sich nicht lesen: {os_reason_de(e)}"
+        ) from None
     return "cp1252", clean, f"{path.name} is not UTF-8; read as Windows-1252 (cp1252)"
 
 
@@ -470,7 +472,8 @@ class Reader:
                 yield line
         except OSError as e:
             raise InputFileError(f"{self.path}: cannot be read: {e.strerror or e}").with_german(
-                f"{self.path}: lässt sich nicht lesen: {os_reason_de(e)}") from None
+                f"{self.path}: lässt sich nicht lesen: {os_reason_de(e)}"
+            ) from None
         except UnicodeError as e:  # a codec's own refusal, e.g. UTF-16 without a BOM
             hint = " (is the encoding given the right one?)" if self.given_encoding else ""
             # the decoder reads ahead: the bytes are in a line after the last one read
@@ -606,7 +609,8 @@ class Reader:
             header = next(reader)
         except (csv.Error, StopIteration) as e:
             raise InputFileError(f"{path}, line 1: the header cannot be read: {e}").with_german(
-                f"{path}, Zeile 1: Die Kopfzeile lässt sich nicht lesen: {e}") from None
+                f"{path}, Zeile 1: Die Kopfzeile lässt sich nicht lesen: {e}"
+            ) from None
         if self.cut:
             raise InputFileError(f"{path}, line 1: the header record is longer than "
                                  f"{MAX_RECORD:,} characters (an unclosed quote?)").with_german(
@@ -614,7 +618,8 @@ class Reader:
                 "Zeichen (ein nicht geschlossenes Anführungszeichen?)")  # fmt: skip
         if not any(h.strip() for h in header):
             raise InputFileError(f"{path}, line 1: the header line is empty").with_german(
-                f"{path}, Zeile 1: Die Kopfzeile ist leer")
+                f"{path}, Zeile 1: Die Kopfzeile ist leer"
+            )
         hint = ""
         if not clean and self.given_encoding:
             hint = (f"; the file does not decode as {enc}, the encoding given: is it the right "

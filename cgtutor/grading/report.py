@@ -57,7 +57,7 @@ ROW_COLUMNS = (
 #: records count 0 toward ``score``).
 STUDENT_COLUMNS = (
     "student", "rows", "graded", "correct", "partial", "incorrect", "unparseable",
-    "not_graded", "malformed", "exercises", "score",
+    "not_graded", "malformed", "exercises", "score", "repeated",
 )  # fmt: skip
 #: Per-exercise item analysis (``REPORT.items.csv``): ``n`` = graded + unparseable;
 #: ``mean_score`` counts the unparseable answers as 0, ``mean_graded`` leaves them out.
@@ -220,14 +220,21 @@ def report_files(report: Path | str, fmt: str = "csv") -> list[Path]:
 class Totals:
     """Counts while the rows stream by; per-student totals and the item analysis at the end.
 
-    Per row only one dict is touched: outcomes are counted per (student, exercise, result).
-    Students come in order of first appearance (then the roster's students without a row),
-    items in sheet order. Student ids count after NFC normalisation, in the sheet's spelling
+    Per row two dicts are touched: outcomes are counted per (student, exercise, result), and
+    per (student, exercise) the first, last and best score and the number of rows (which
+    one counts: the sheet's ``repeated_answers``, the last by default). Students come in
+    order of first appearance (then the roster's students without a row), items in sheet
+    order. Student ids count after NFC normalisation, in the sheet's spelling
     (:class:`~cgtutor.sheets.variants.StudentIds`).
     """
 
     def __init__(self, sheet: Sheet):
+        from cgtutor.sheets.sheet import policy_of
+
         self.sheet = sheet
+        self.repeated = policy_of(sheet).repeated_answers
+        #: (student, exercise) → [first, last, best score of the graded rows, rows, graded?]
+        self.answered: dict[tuple[str, str], list[Any]] = {}
         self.outcomes: dict[tuple[str, str, Result], int] = {}
         self.unattributed: dict[str, int] = {}
         #: malformed-row records with a student id: id → [count, len(outcomes) when first
@@ -236,10 +243,6 @@ class Totals:
         #: a code written in the exercise column counts for its exercise
         self.codes = CodeIndex(sheet)
         self.ids = StudentIds(sheet)
-
-    def notices(self) -> list[str]:
-        """Notes for the summary: ids written in more than one Unicode form."""
-        return self.ids.notices()
 
     def add(self, st: str, ex: str, res: Result) -> None:
         status = res[0]
@@ -261,6 +264,40 @@ class Totals:
             ex = self.codes.exercise_id(st, ex)
         k = (st, ex, res)
         self.outcomes[k] = self.outcomes.get(k, 0) + 1
+        if status == "graded" or status == "unparseable":
+            # an unreadable row is no submission (as in practice): it scores 0 only where
+            # the student has no graded row for the exercise
+            graded = status == "graded"
+            score = float(res[2]) if graded else 0.0
+            a = self.answered.get((st, ex))
+            if a is None:
+                self.answered[(st, ex)] = [score, score, score, 1, graded]
+            elif graded and not a[4]:
+                a[:] = [score, score, score, a[3] + 1, True]
+            else:
+                if graded:
+                    a[1] = score
+                    if score > a[2]:
+                        a[2] = score
+                a[3] += 1
+
+    def repeated_pairs(self) -> int:
+        """How many (student, exercise) pairs were answered in more than one row."""
+        return sum(1 for a in self.answered.values() if a[3] > 1)
+
+    def notices(self) -> list[str]:
+        """Notes for the summary: ids written in more than one Unicode form, and the warning
+        about repeated rows with the policy that decided."""
+        out = self.ids.notices()
+        n = self.repeated_pairs()
+        if not n:
+            return out
+        which = {"last": "the last row", "first": "the first row", "best": "the best row"}
+        return out + [
+            f"{n} time{'s' if n != 1 else ''} a student answered one exercise in several rows; "
+            f"counted: {which[self.repeated]} (sheet setting repeated_answers = "
+            f'"{self.repeated}"; the students file lists the rows per exercise).'
+        ]
 
     def status_counts(self) -> dict[str, int]:
         out = {s.value: 0 for s in Status}
@@ -287,10 +324,9 @@ class Totals:
         # rows, graded, correct, partial, incorrect, unparseable, not_graded, malformed
         stats: dict[str, list[int]] = {}
         order: dict[str, tuple[int, int]] = {}
-        best: dict[tuple[str, str], float] = {}
         # an imprecise answer (right values, too few places) counts with the partial ones
         col = {"correct": 2, "partial": 3, "imprecise": 3, "incorrect": 4}
-        for i, ((st, ex, res), n) in enumerate(self.outcomes.items()):
+        for i, ((st, _ex, res), n) in enumerate(self.outcomes.items()):
             row = stats.get(st)
             if row is None:
                 row = stats[st] = [0] * 8
@@ -304,10 +340,6 @@ class Totals:
                 row[5] += n
             else:
                 row[6] += n
-                continue
-            score = float(res[2])
-            if best.get((st, ex), -1.0) < score:
-                best[(st, ex)] = score
         listed = students_of(self.sheet)
         if self.malformed:
             roster = set(listed)
@@ -327,11 +359,15 @@ class Totals:
                 order[st] = (end + k, 2)
         total: dict[str, float] = {}
         count: dict[str, int] = {}
-        for (st, _), score in best.items():
-            total[st] = total.get(st, 0.0) + score
+        repeated: dict[str, list[str]] = {}
+        pick = {"first": 0, "last": 1, "best": 2}[self.repeated]
+        for (st, ex), a in self.answered.items():
+            total[st] = total.get(st, 0.0) + a[pick]
             count[st] = count.get(st, 0) + 1
+            if a[3] > 1:
+                repeated.setdefault(st, []).append(f"{ex}={int(a[3])}")
         return [[st, *(str(x) for x in stats[st]), str(count.get(st, 0)),
-                 fmt_score(total.get(st, 0.0))]
+                 fmt_score(total.get(st, 0.0)), "; ".join(repeated.get(st, ()))]
                 for st in sorted(stats, key=order.__getitem__)]  # fmt: skip
 
     def student_count(self) -> int:

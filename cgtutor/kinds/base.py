@@ -25,7 +25,10 @@ Parsing and checking are generic (:meth:`Kind.parse`, :meth:`Kind.check`) and dr
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+import functools
+import math
+import re
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -35,10 +38,10 @@ from cgtutor.answers import (
     Answer,
     Scalar,
     Tolerance,
-    canonical_text,
     parse_answer,
 )
 from cgtutor.errors import AnswerFormatError, CgtutorError
+from cgtutor.kinds.text import LAYOUTS, answer_text
 from cgtutor.records import Record
 
 if TYPE_CHECKING:
@@ -104,21 +107,39 @@ class Basis(StrEnum):
     WRONG = "wrong"
 
 
+#: The basis values as plain strings (an enum member's ``.value`` costs a lookup per use).
+_B_CORRECT = Basis.CORRECT.value
+_B_FOLLOW_THROUGH = Basis.FOLLOW_THROUGH.value
+_B_GIVEN_AWAY = Basis.GIVEN_AWAY.value
+_B_MISTAKE = Basis.MISTAKE.value
+_B_WRONG = Basis.WRONG.value
+
+
 class Policy(Record):
     """How a sheet wants answers credited (top-level keys of a sheet; defaults here).
 
     ``imprecise_credit`` is the score of an :attr:`Verdict.IMPRECISE` answer (the right values
-    to fewer places than asked), from 0 (the default) to 1.
+    to fewer places than asked), from 0 (the default) to 1. ``repeated_answers`` says which
+    row counts when ``grade`` reads several rows of one student for one exercise: ``"last"``
+    (the default, as a learning platform counts the last submission), ``"first"`` or
+    ``"best"``.
     """
 
     imprecise_credit: float = 0.0
+    repeated_answers: str = "last"
 
 
 DEFAULT_POLICY = Policy()
+#: The values of :attr:`Policy.repeated_answers`.
+REPEATED_ANSWERS = ("last", "first", "best")
 
 #: Codes of the answers that show no use of the asked computation (no credit, ever).
 ALL_ZERO = "all-zero"
 COPIED_INPUT = "copied-input"
+#: A degenerate value (a cosine of 1, an identity) where the key is not: no evidence.
+DEGENERATE = "degenerate"
+#: One constant written for every component (:func:`constant_answers`).
+CONSTANT = "constant"
 #: A right answer to fewer places than asked (or truncated instead of rounded).
 IMPRECISE = "imprecise"
 
@@ -134,6 +155,16 @@ SHARED_MESSAGES: dict[str, tuple[str, str]] = {
         "This answer is a value from the statement, copied unchanged; the question asks what "
         "follows from it.",
     ),
+    CONSTANT: (
+        "Überall derselbe Wert zeigt keine Rechnung; diese Antwort bekommt keine Punkte.",
+        "The same value everywhere shows no working; this answer earns no credit.",
+    ),
+    DEGENERATE: (
+        "Dieser Wert (eine 1, eine Einheitsmatrix) ändert nichts und zeigt keine Rechnung; "
+        "er bekommt keine Punkte, und was aus ihm folgt, auch nicht.",
+        "This value (a 1, an identity) changes nothing and shows no working; it earns no "
+        "credit, and neither does what follows from it.",
+    ),
 }
 
 
@@ -145,6 +176,11 @@ class Expected(Record):
     lengths when the answer is a matrix (or a list of levels); ``tolerance`` is the accepted
     precision (exact integers use :meth:`Tolerance.absolute` ``(0)``); ``choices`` is set for
     multiple-choice answers (then ``values`` holds the index of the right option).
+
+    The answer's written shape is data: ``formats`` names each component's format (a name
+    of :data:`cgtutor.kinds.text.COMPONENT_FORMATS`: ``number``, ``whole``, ``index``, a
+    kind's words; None or a shorter tuple: ``number`` for the rest) and ``layout`` how the
+    components are joined (:data:`cgtutor.kinds.text.LAYOUTS`).
     """
 
     values: tuple[Number, ...]
@@ -157,10 +193,14 @@ class Expected(Record):
     #: carries into the next (lod's ρ → λ → levels, a mip-map's levels) or parts belong
     #: together (wrap's rows). None: every component is a part of its own.
     parts: tuple[tuple[int, ...], ...] | None = None
+    formats: tuple[str, ...] | None = None
+    layout: str = "list"
 
     def __post_init__(self) -> None:
         if len(self.values) != len(self.labels):
             raise ValueError("Expected: values and labels differ in length")
+        if self.layout not in LAYOUTS:
+            raise ValueError(f"Expected: unknown layout {self.layout!r}")
 
     def part_of(self) -> tuple[int, ...]:
         """The part index of every component."""
@@ -182,7 +222,7 @@ class Expected(Record):
         if self.choices is not None:
             return self.choices[int(values[0])]
         places = self.tolerance.canonical_places()
-        return canonical_text(values, lang=lang, places=places, rows=self.rows)
+        return answer_text(values, self.formats, self.layout, self.rows, places, lang)
 
 
 class Misconception(Record):
@@ -262,6 +302,58 @@ class Step(Record):
     note: str = ""
 
 
+def _own_statement(t: str) -> bool:
+    """Whether ``t`` is an equation of its own (``|n|² = 1.1``, ``a = 1, b = 2``), not the
+    continuation of the one before (``1024·4/40 = 512/5``): it has an "=" with a named
+    quantity on its left, or several equations side by side."""
+    if "=" not in t:
+        return False
+    if _several(t):
+        return True
+    return any(ch.isalpha() for ch in t.split("=", 1)[0])
+
+
+def _several(t: str) -> bool:
+    """Whether ``t`` holds several equations side by side (``a = 1, b = 2``): split at the
+    commas and semicolons outside brackets, more than one part has an "="."""
+    depth = 0
+    parts = [""]
+    for ch in t:
+        if ch in "([{":
+            depth += 1
+        elif ch in ")]}":
+            depth -= 1
+        if depth == 0 and ch in ",;":
+            parts.append("")
+        else:
+            parts[-1] += ch
+    return sum("=" in p for p in parts) > 1
+
+
+def step_parts(step: Step, *, decimal: bool = True) -> list[str]:
+    """A worked step's formula, substitution and value as lines that never chain unrelated
+    equalities: a substitution that is an equation of its own is not prefixed with "=", and
+    the value after an equation of its own (or several) is introduced with "⇒", not "=".
+    ``decimal``: the exact value followed by its decimal (else the exact value alone)."""
+    out: list[str] = []
+    prev = ""
+    if step.formula:
+        out.append(step.formula)
+        prev = step.formula
+    if step.substitution:
+        own = _own_statement(step.substitution)
+        out.append(step.substitution if own or not prev else "= " + step.substitution)
+        prev = step.substitution if own or not prev else prev + " = " + step.substitution
+    value = step.exact or step.decimal
+    if value:
+        if decimal and step.exact and step.decimal and step.decimal != step.exact:
+            value = f"{step.exact}  ≈ {step.decimal}"
+        joiner = "≈ " if not step.exact else "= "
+        several = _several(prev) or (bool(step.substitution) and _own_statement(step.substitution))
+        out.append(("⇒ " if several else joiner) + value)
+    return out
+
+
 class Figure(Record):
     """Data for a picture; :mod:`cgtutor.cli.render` draws it.
 
@@ -292,6 +384,13 @@ class Solution(Record):
     answer_tex: str = ""
     conventions: tuple[str, ...] = ()
 
+    def __post_init__(self) -> None:
+        # a convention that a step's note already states is said once, in the step
+        notes = [s.note for s in self.steps if s.note]
+        kept = tuple(c for c in self.conventions if not any(c in n for n in notes))
+        if kept != self.conventions:
+            object.__setattr__(self, "conventions", kept)
+
 
 class TutorStep(Record):
     """One step of a solution that a student can be asked for (``practice --steps``,
@@ -312,6 +411,10 @@ class TutorStep(Record):
     key: tuple[Number, ...]
     mistakes: tuple[Misconception, ...] = ()
     after: tuple[str, ...] = ()
+    #: Values that show nothing of this step's method (a copied input, N' = N where a map
+    #: should tilt it), beside the degenerate ones every step has (:func:`degenerate`):
+    #: such a value scores 0 here and earns no follow-through for the later steps.
+    nulls: tuple[tuple[Number, ...], ...] = ()
 
     def title(self, lang: str) -> str:
         return tr(lang, de=self.title_de, en=self.title_en)
@@ -352,9 +455,23 @@ class Kind:
     #: Whether grading may read this kind's plain numeric answers with its fast reader
     #: (:mod:`cgtutor.grading.fast`) instead of :meth:`parse` (the verdict is still the
     #: kind's own :meth:`grade`). ``None``: decided from the class (True unless it overrides
-    #: :meth:`parse` or :meth:`check`). A kind that overrides them and still reads plain
-    #: numbers as the grammar does sets True.
+    #: :meth:`parse`, :meth:`read_answer` or :meth:`check`). A kind that overrides them and
+    #: still reads plain numbers as the grammar does sets True.
     FAST_PARSE: bool | None = None
+
+    #: Whether :meth:`grade` of a plain numeric answer (numbers only, no word) with the key's
+    #: number of values is the shared credit model alone (:func:`grade_values`), so that batch
+    #: grading may decide the matches of the key, the null answers and the mistakes with its
+    #: own bounds (:class:`Matched`). ``None``: True unless the class overrides :meth:`grade`.
+    SHARED_GRADE: bool | None = None
+
+    @property
+    def shared_grade(self) -> bool:
+        """True when plain numeric answers of the key's length are graded by
+        :func:`grade_values` alone (see SHARED_GRADE)."""
+        if self.SHARED_GRADE is not None:
+            return self.SHARED_GRADE
+        return type(self).grade is Kind.grade
 
     @property
     def fast_parse(self) -> bool:
@@ -364,7 +481,7 @@ class Kind:
             return False
         if self.FAST_PARSE is not None:
             return self.FAST_PARSE
-        return t.parse is Kind.parse
+        return t.parse is Kind.parse and t.read_answer is Kind.read_answer
 
     def solve(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         """The answer key and the named mistakes of ``params``, memoised on the parameters'
@@ -392,7 +509,7 @@ class Kind:
                 )
                 for i in range(n)
             )
-            return nulls, away
+            return (*nulls, *constant_answers(exp, nulls)), away
 
         memo = self.__dict__.setdefault("_nulls", {})
         return memoised(memo, params, build, self.SOLVE_CACHE)
@@ -401,6 +518,26 @@ class Kind:
         """The key and the distinct named mistakes, not memoised (kinds that implement it
         inherit :meth:`expected` and :meth:`misconceptions` through :meth:`solve`)."""
         raise NotImplementedError
+
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        """Optional: the key alone, ``compute(params)[0]`` without the mistakes, for a kind
+        whose mistakes cost more than its key (:meth:`key` uses it)."""
+        return self.expected(params)
+
+    def key(self, params: Mapping[str, Any]) -> Expected:
+        """The answer key, without computing the named mistakes where the kind can
+        (:meth:`compute_key`) and they are not known yet: checking a right answer needs
+        none of them (:meth:`check`)."""
+        if type(self).compute_key is Kind.compute_key:
+            return self.expected(params)
+        memo = self.__dict__.get("_solved")
+        if memo:
+            import json
+
+            hit = memo.get(json.dumps(params, sort_keys=True, default=str))
+            if hit is not None:
+                return hit[0]
+        return self.compute_key(params)
 
     # -- duties every kind implements -------------------------------------------------
     def generate(self, rng: random.Random) -> dict[str, Any]:
@@ -476,7 +613,7 @@ class Kind:
             raise UnknownStepError(
                 tr(
                     lang,
-                    de=f"Die Lösung hat keinen Schritt {name!r}; ihre Schritte: "
+                    de=f"Die Lösung hat keinen Schritt „{name}“; mögliche Schritte: "
                     f"{', '.join(by_name)}.",
                     en=f"The solution has no step {name!r}; its steps: {', '.join(by_name)}.",
                 )
@@ -486,7 +623,35 @@ class Kind:
             answer = self.parse_step(params, st, text, lang=lang)
         except AnswerFormatError as err:
             return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
-        return grade_step(self, st, answer.values, lang, given or {})
+        weak = self.unsupported_steps(params, given) if given else frozenset()
+        return grade_step(self, st, answer.values, lang, given or {}, weak)
+
+    def unsupported_steps(self, params: Mapping[str, Any], given: Given) -> frozenset[str]:
+        """The earlier steps whose given values are no evidence of their method, so that no
+        later step earns follow-through from them: a value off the key that is degenerate
+        (:func:`degenerate`: a zero vector, a zero cosine, an identity) or one of the step's
+        :attr:`TutorStep.nulls`, or a value that follows only from such a value."""
+        weak: set[str] = set()
+        for st in self.steps(params, given):
+            if st.name not in given:
+                continue
+            own = [Fraction(v) for v in given[st.name]]
+            tol = st.expected.tolerance
+            if len(own) != len(st.key):
+                weak.add(st.name)
+                continue
+            if all(tol.accepts_number(g, k) for g, k in zip(own, st.key, strict=True)):
+                continue
+            followed = all(
+                tol.accepts_number(g, e) for g, e in zip(own, st.expected.values, strict=True)
+            )
+            if (
+                degenerate(own, st.key, tol, integer=_integer(st.expected))
+                or any(_near_values(own, z, tol) for z in st.nulls)
+                or (followed and any(a in weak for a in st.after))
+            ):
+                weak.add(st.name)
+        return frozenset(weak)
 
     def snap_given(self, params: Mapping[str, Any], given: Given) -> dict[str, list[Fraction]]:
         """The student's earlier step values, each replaced by the exact value it stands for
@@ -502,9 +667,7 @@ class Kind:
             now = next(x for x in self.steps(params, out) if x.name == st.name)
             tol = now.expected.tolerance
             for target in (now.expected.values, now.key):
-                if len(own) == len(target) and all(
-                    tol.accepts_number(g, t) for g, t in zip(own, target, strict=True)
-                ):
+                if same_values(own, target, tol):
                     own = [Fraction(t) for t in target]
                     break
             out[st.name] = own
@@ -523,21 +686,33 @@ class Kind:
         """The first hint: which quantities matter, in the order they are computed (the
         steps' titles). Kinds may say more."""
         titles = [st.title(lang) for st in self.steps(params)]
-        return tr(lang, de="Der Weg: ", en="The way: ") + " → ".join(titles) + "."
+        if len(titles) <= 1:  # one step, the answer: the worked solution's steps say more
+            sol = self.explain(params, lang).steps
+            titles = list(dict.fromkeys(st.title for st in sol[:-1] or sol))
+            first = next((st for st in sol if st.formula), None)
+            if first is not None and len(titles) <= 1:
+                return tr(lang, de="Ansatz: ", en="Start from: ") + (
+                    f"{first.title}: {first.formula}."
+                )
+        return tr(lang, de="Vorgehen: ", en="The way: ") + " → ".join(titles) + "."
 
     def hint_ladder(self, params: Mapping[str, Any], lang: str) -> list[list[str]]:
         """Hints that escalate, one list of lines per level: the idea, then the formulas,
-        then the worked solution's steps one by one with this exercise's numbers."""
+        then the worked solution's steps one by one with this exercise's numbers, up to the
+        first that shows the answer, which is the last level: reaching it counts as seeing
+        the solution (the session says so at the start)."""
         levels = [[self.idea(params, lang)], self.hint(params, lang)]
-        for step in self.explain(params, lang).steps:
-            line = step.title
-            body = " = ".join(x for x in (step.formula, step.substitution) if x)
-            value = step.exact or step.decimal
-            if body:
-                line += f": {body}"
-            if value:
-                line += f" = {value}" if body else f": {value}"
+        sol = self.explain(params, lang)
+        exp = self.expected(params)
+        shown = {x for x in (sol.answer_exact, sol.answer_decimal, exp.canonical(lang)) if x}
+        for step in sol.steps:
+            parts = step_parts(step, decimal=False)
+            if not (step.formula or step.substitution) and parts:
+                parts = [parts[0][2:]]  # the value alone: "title: value"
+            line = f"{step.title}: " + " ".join(parts)
             levels.append([line] + ([step.note] if step.note else []))
+            if step.exact in shown or step.decimal in shown or any(a in line for a in shown):
+                break
         return levels
 
     def title(self, lang: str) -> str:
@@ -582,6 +757,14 @@ class Kind:
 
             idx = exp.choices.index(parse_choice(text, exp.choices))
             return Answer(values=(Scalar(float(idx), Fraction(idx)),), rows=None, text=text)
+        return self.read_answer(params, text, exp, lang)
+
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
+    ) -> Answer:
+        """A value answer (the key has no choices): the answer grammar. A kind whose answers
+        hold words (the border, a face, a colour) overrides this, not :meth:`parse`, so that
+        the value-or-choice switch stays in one place."""
         return parse_answer(text, expected_count=len(exp.values), lang=lang)
 
     def check(
@@ -594,8 +777,9 @@ class Kind:
         wrong: Sequence[Misconception] | None = None,
         policy: Policy = DEFAULT_POLICY,
     ) -> CheckResult:
-        """Check a student's text: parse it, compare per component, diagnose mistakes."""
-        exp = exp or self.expected(params)
+        """Check a student's text: parse it, compare per component, diagnose mistakes (the
+        mistakes are computed only for an answer that is not right)."""
+        exp = exp or self.key(params)
         try:
             answer = self.parse(params, text, exp=exp, lang=lang)
         except AnswerFormatError as err:
@@ -612,17 +796,59 @@ class Kind:
         wrong: Sequence[Misconception] | None = None,
         policy: Policy = DEFAULT_POLICY,
     ) -> CheckResult:
-        """Grade a parsed answer against the key (see :func:`grade_values`)."""
-        exp = exp or self.expected(params)
+        """Grade a parsed answer against the key (see :func:`grade_values`); the mistakes, when
+        not given, are computed when the credit model first asks for them."""
+        exp = exp or self.key(params)
         return grade_values(
             self,
             params,
             exp,
             answer.values,
             lang,
-            wrong if wrong is not None else self.misconceptions(params),
+            wrong if wrong is not None else _LazyMistakes(self, params),
             policy,
         )
+
+
+def parse_with_words(
+    text: str,
+    exp: Expected,
+    lang: str | None,
+    words: re.Pattern[str],
+    number: str | Callable[[re.Match[str]], str],
+) -> Answer:
+    """The answer grammar after each match of ``words`` is replaced by ``number`` (a text or a
+    function of the match: the border word as ``(-1)``, a face word as its code), the
+    student's text kept as written. A text over 10,000 characters is read as it is (the
+    grammar refuses it with its own message)."""
+    if not isinstance(text, str):
+        raise TypeError("an answer must be a str")
+    read = words.sub(number, text) if len(text) <= 10_000 else text
+    ans = parse_answer(read, expected_count=len(exp.values), lang=lang)
+    return Answer(values=ans.values, rows=ans.rows, text=text)
+
+
+class _LazyMistakes(Sequence[Misconception]):
+    """``kind.misconceptions(params)``, computed on first use (a right answer needs none)."""
+
+    def __init__(self, kind: Kind, params: Mapping[str, Any]) -> None:
+        self._kind = kind
+        self._params = params
+        self._list: list[Misconception] | None = None
+
+    def _get(self) -> list[Misconception]:
+        if self._list is None:
+            self._list = self._kind.misconceptions(self._params)
+        return self._list
+
+    def __len__(self) -> int:
+        return len(self._get())
+
+    def __getitem__(self, i: Any) -> Any:
+        return self._get()[i]
+
+    def __iter__(self) -> Iterator[Misconception]:
+        return iter(self._get())
 
 
 def _format_feedback(err: AnswerFormatError, lang: str) -> str:
@@ -636,6 +862,49 @@ def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Toleran
     )
 
 
+def same_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
+    """True when ``a`` and ``b`` have the same length and ``tol`` accepts every component of
+    ``a`` as the one of ``b`` (``b`` is the reference: a relative band is taken around it).
+    The one tolerance-aware equality of answer vectors (misconceptions, keys, null answers)."""
+    return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+
+def step_mistakes(
+    exp: Expected, key: Sequence[Number], raw: Iterable[tuple[str, Sequence[Number]]]
+) -> tuple[Misconception, ...]:
+    """A step's named mistakes that an answer can show, in order, their values as given.
+
+    Dropped: a candidate of another length than the step's answer, and one that the step's
+    tolerance accepts as the key, as the step's expected value (the student's own
+    follow-through value) or as all zeros. The last is decided with the tolerance, not
+    exactly: a mistake whose answer cannot be told from zeros to the asked precision is
+    never named (an answer of zeros is graded as all-zero first, :func:`grade_step`)."""
+    tol = exp.tolerance
+    n = len(exp.values)
+    out = []
+    for code, vals in raw:
+        vs = tuple(vals)
+        if len(vs) != n or same_values(vs, key, tol) or same_values(vs, exp.values, tol):
+            continue
+        if same_values(vs, [0] * n, tol):
+            continue
+        out.append(Misconception(code, vs))
+    return tuple(out)
+
+
+class Matched(Record):
+    """What :func:`grade_values` first decides about an answer, decided by a caller that has
+    the same tests faster (the batch grader's bounds, :mod:`cgtutor.grading.fast`): per
+    component whether the key accepts it, per component whether a null answer is right there
+    too (:meth:`Kind.null_evidence`), the null answers and the misconceptions whose every
+    value accepts the answer (as :func:`values_match` decides), in their order."""
+
+    comps: tuple[bool, ...]
+    given_away: tuple[bool, ...]
+    null_hits: list[Misconception]
+    hits: list[Misconception]
+
+
 def grade_values(
     kind: Kind,
     params: Mapping[str, Any],
@@ -644,6 +913,8 @@ def grade_values(
     lang: str,
     wrong: Sequence[Misconception],
     policy: Policy = DEFAULT_POLICY,
+    *,
+    matched: Matched | None = None,
 ) -> CheckResult:
     """The credit model every kind shares (docs/credit.md).
 
@@ -658,7 +929,8 @@ def grade_values(
        credit when it is right, or computed correctly from the student's own earlier part
        (:meth:`Kind.follow_through`), and no null answer gets it right as well.
 
-    A multiple-choice answer scores 1 or 0.
+    A multiple-choice answer scores 1 or 0. ``matched`` (numeric answers of the key's length
+    only) hands in the first decisions, made by the caller with the same tests.
     """
     n = len(exp.values)
     if len(given) != n:
@@ -666,30 +938,51 @@ def grade_values(
             Verdict.INCORRECT, 0.0, _count_message(n, len(given), lang), "wrong-count"
         )
     tol = exp.tolerance
-    comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    if matched is not None:
+        comps = matched.comps
+    else:
+        comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
     if all(comps):
         ok = tr(lang, de="Richtig.", en="Correct.")
-        basis = tuple(Basis.CORRECT.value for _ in comps)
+        basis = tuple(_B_CORRECT for _ in comps)
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, comps, (), basis)
     if exp.choices is not None:
-        for mis in wrong:
-            if values_match(given, mis.values, tol):
-                return CheckResult(
-                    Verdict.INCORRECT, 0.0, kind.message(mis.code, lang), mis.code, comps,
-                    (mis.code,), (Basis.MISTAKE.value,),
-                )  # fmt: skip
+        chosen = list(dict.fromkeys(m.code for m in wrong if values_match(given, m.values, tol)))
+        if chosen:
+            fb = (
+                kind.message(chosen[0], lang)
+                if len(chosen) == 1
+                else _several_mistakes(kind, chosen, lang)
+            )
+            return CheckResult(
+                Verdict.INCORRECT, 0.0, fb, chosen[0], comps, tuple(chosen),
+                (_B_MISTAKE,),
+            )  # fmt: skip
         fb = tr(lang, de="Diese Wahl ist nicht richtig.", en="That choice is not right.")
-        return CheckResult(Verdict.INCORRECT, 0.0, fb, None, comps, (), (Basis.WRONG.value,))
-    nulls, given_away = kind.null_evidence(params, exp)
-    null_hits = [z for z in nulls if values_match(given, z.values, tol)]
-    hits = [m for m in wrong if values_match(given, m.values, tol)]
+        return CheckResult(Verdict.INCORRECT, 0.0, fb, None, comps, (), (_B_WRONG,))
+    if matched is not None:
+        given_away, null_hits, hits = (
+            matched.given_away,
+            list(matched.null_hits),
+            list(matched.hits),
+        )
+    else:
+        nulls, given_away = kind.null_evidence(params, exp)
+        null_hits = [z for z in nulls if values_match(given, z.values, tol)]
+        hits = [m for m in wrong if values_match(given, m.values, tol)]
+    # a constant that a named mistake gives is named as that mistake, and scores 0
+    constant = any(z.code == CONSTANT for z in null_hits) or _one_constant(given, exp)
+    if hits:
+        null_hits = [z for z in null_hits if z.code != CONSTANT]
+    elif not null_hits and _one_constant(given, exp):
+        null_hits = [Misconception(CONSTANT, tuple(step_values(given)))]
     candidates = tuple(dict.fromkeys(m.code for m in (*null_hits, *hits)))
     if null_hits:
         code = null_hits[0].code
         fb = kind.message(code, lang)
         if hits:
-            fb += " " + _also_mistakes(kind, [m.code for m in hits], lang)
-        basis = tuple(Basis.GIVEN_AWAY.value if c else Basis.WRONG.value for c in comps)
+            fb += " " + _also_mistakes(kind, list(dict.fromkeys(m.code for m in hits)), lang)
+        basis = tuple(_B_GIVEN_AWAY if c else _B_WRONG for c in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, code, comps, candidates, basis)
     part = exp.part_of()
     if hits:
@@ -700,39 +993,43 @@ def grade_values(
             if not tol.accepts_number(m.values[i], exp.values[i])
         }
         basis = tuple(
-            Basis.MISTAKE.value
+            _B_MISTAKE
             if part[i] in changed
-            else (Basis.GIVEN_AWAY.value if given_away[i] else Basis.CORRECT.value)
+            else (_B_GIVEN_AWAY if given_away[i] else _B_CORRECT)
             if comps[i]
-            else Basis.WRONG.value
+            else _B_WRONG
             for i in range(n)
         )
-        score = credit_share(basis, given_away)
-        if len(hits) == 1:
-            fb = kind.message(hits[0].code, lang)
+        score = 0.0 if constant else credit_share(basis, given_away)
+        codes = list(dict.fromkeys(m.code for m in hits))  # one mistake may give it twice
+        if len(codes) == 1:
+            fb = kind.message(codes[0], lang)
         else:
-            fb = _several_mistakes(kind, [m.code for m in hits], lang)
+            fb = _several_mistakes(kind, codes, lang)
         verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
         return CheckResult(verdict, score, fb, hits[0].code, comps, candidates, basis)
     rough = _imprecise(exp, given, comps)
     if rough is not None:
-        basis = tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps)
+        basis = tuple(_B_CORRECT if c else _B_WRONG for c in comps)
         fb = _imprecise_feedback(rough, tol, lang)
         credit = float(policy.imprecise_credit)
         return CheckResult(Verdict.IMPRECISE, credit, fb, IMPRECISE, comps, (IMPRECISE,), basis)
     follow = _followed(kind, params, exp, given, comps)
+    # after a part that shows nothing (R = 0 0 0), a right later part is no evidence either
+    void = _void_part(exp, given, comps)
+    part = exp.part_of()
     basis = tuple(
-        (Basis.GIVEN_AWAY.value if given_away[i] else Basis.CORRECT.value)
+        (_B_GIVEN_AWAY if given_away[i] or (void is not None and part[i] > void) else _B_CORRECT)
         if comps[i]
-        else Basis.FOLLOW_THROUGH.value
+        else _B_FOLLOW_THROUGH
         if follow[i]
-        else Basis.WRONG.value
+        else _B_WRONG
         for i in range(n)
     )
     score = credit_share(basis, given_away)
-    bad = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.WRONG.value]
+    bad = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_WRONG]
     fb = _not_right(n, bad, tol, lang)
-    ft = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.FOLLOW_THROUGH.value]
+    ft = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_FOLLOW_THROUGH]
     if ft:
         fb += " " + tr(
             lang,
@@ -740,7 +1037,7 @@ def grade_values(
             f"{', '.join(ft)}.",
             en=f"Computed correctly from your own earlier values, and credited: {', '.join(ft)}.",
         )
-    away = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == Basis.GIVEN_AWAY.value]
+    away = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_GIVEN_AWAY]
     if away and score < 1:
         fb += " " + tr(
             lang,
@@ -756,12 +1053,92 @@ def step_values(given: Sequence[Scalar]) -> tuple[Fraction, ...]:
     return tuple(g.exact if g.exact is not None else Fraction(g.value) for g in given)
 
 
+#: The constants a guesser writes everywhere (0 is :data:`ALL_ZERO`).
+GUESSED_CONSTANTS = (Fraction(1), Fraction(2), Fraction(-1), Fraction(1, 2))
+
+
+def constant_answers(
+    exp: Expected, nulls: Sequence[Misconception] = ()
+) -> tuple[Misconception, ...]:
+    """One constant written for every component (1, 2, −1, ½), of an answer of several
+    values: null answers that are matched whole (score 0, code ``constant``), never the key.
+    They do not make a right component "given away" (a constant often hits an index or a
+    level): only the answer that is the constant everywhere shows nothing."""
+    n = len(exp.values)
+    if exp.choices is not None or n < 2:
+        return ()
+    tol = exp.tolerance
+    out = []
+    for c in GUESSED_CONSTANTS:
+        vals = (c,) * n
+        if _near_values(exp.values, vals, tol) or any(
+            _near_values(z.values, vals, tol) for z in nulls
+        ):
+            continue
+        out.append(Misconception(CONSTANT, vals))
+    return tuple(out)
+
+
+def _integer(exp: Expected) -> bool:
+    """Whether the answer is whole numbers (counts, indices): asked exactly, or flagged."""
+    return exp.integer or (exp.tolerance.kind == "absolute" and exp.tolerance.value == 0)
+
+
+def _one_constant(given: Sequence[Scalar], exp: Expected) -> bool:
+    """An answer of at least four values, all one number, where the key is not one number
+    (a mip-map filled with one value, its mean say): a null answer whatever the number."""
+    if len(given) < 4 or exp.choices is not None:
+        return False
+    first = given[0].value
+    if any(g.value != first for g in given):
+        return False
+    return not all(exp.tolerance.accepts_number(v, exp.values[0]) for v in exp.values)
+
+
+def _constant_part(values: Sequence[Number], key: Sequence[Number], tol: Tolerance) -> bool:
+    """A part of four or more values (a matrix, a mip-map level) written as one constant
+    where the key's part is not one: nothing follows from it. (Three equal values can be an
+    honest grey colour.)"""
+    if len(values) < 4 or any(v != values[0] for v in values):
+        return False
+    return not _near_values(key, [key[0]] * len(key), tol)
+
+
+def _near_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
+    return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+
+
+def degenerate(
+    values: Sequence[Number], key: Sequence[Number], tol: Tolerance, *, integer: bool = False
+) -> bool:
+    """True when ``values`` is a degenerate value that the key is not: all zeros (a zero
+    vector, a zero cosine), the single value 1 (a cosine of 1, a factor that changes
+    nothing; not for ``integer`` answers, counts and indices, where 1 is a value like any
+    other) or an identity matrix (4, 9, 16 values). Such a value shows no use of the
+    method; what follows from it earns no follow-through."""
+    n = len(values)
+    shapes: list[tuple[Number, ...]] = [(Fraction(0),) * n]
+    if n == 1 and not integer:
+        shapes.append((Fraction(1),))
+    k = math.isqrt(n)
+    if k >= 2 and k * k == n:
+        shapes.append(tuple(Fraction(int(i // k == i % k)) for i in range(n)))
+    return any(_near_values(values, z, tol) and not _near_values(key, z, tol) for z in shapes)
+
+
 def grade_step(
-    kind: Kind, st: TutorStep, given: Sequence[Scalar], lang: str, earlier: Given
+    kind: Kind,
+    st: TutorStep,
+    given: Sequence[Scalar],
+    lang: str,
+    earlier: Given,
+    weak: frozenset[str] = frozenset(),
 ) -> CheckResult:
     """Grade one step: right against the key; right from the student's own earlier values
-    (follow-through, full credit for the step, said so); a named mistake (0, its message);
-    all zeros (0); else the share of the right components."""
+    (follow-through, full credit for the step, said so) unless one of them is no evidence
+    (``weak``, :meth:`Kind.unsupported_steps`: then the step is measured against the key);
+    a degenerate value or a null answer of the step (0); a named mistake (0, its message);
+    else the share of the right components."""
     exp = st.expected
     n = len(exp.values)
     if len(given) != n:
@@ -771,13 +1148,33 @@ def grade_step(
     tol = exp.tolerance
     on_key = tuple(tol.accepts(g, t) for g, t in zip(given, st.key, strict=True))
     if all(on_key):
-        basis = tuple(Basis.CORRECT.value for _ in on_key)
+        basis = tuple(_B_CORRECT for _ in on_key)
         ok = tr(lang, de="Richtig.", en="Correct.")
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, on_key, (), basis)
-    comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    if any(a in weak for a in st.after):
+        comps = on_key  # built on a value that shows nothing: no follow-through
+    else:
+        comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
+    mine = step_values(given)
+    named = any(values_match(given, m.values, tol) for m in st.mistakes)
+    if (
+        exp.choices is None
+        and not named
+        and (
+            degenerate(mine, st.key, tol, integer=_integer(exp))
+            or any(_near_values(mine, z, tol) for z in st.nulls)
+        )
+    ):
+        basis = tuple(Basis.WRONG.value for _ in comps)
+        code = ALL_ZERO if all(g.value == 0 for g in given) else COPIED_INPUT
+        if code == COPIED_INPUT and not any(_near_values(mine, z, tol) for z in st.nulls):
+            code = DEGENERATE
+        return CheckResult(
+            Verdict.INCORRECT, 0.0, kind.message(code, lang), code, comps, (code,), basis
+        )
     if all(comps):
         used = [a for a in st.after if a in earlier]
-        basis = tuple(Basis.CORRECT.value if k else Basis.FOLLOW_THROUGH.value for k in on_key)
+        basis = tuple(_B_CORRECT if k else _B_FOLLOW_THROUGH for k in on_key)
         fb = tr(
             lang,
             de="Folgerichtig: aus Ihren eigenen früheren Werten richtig gerechnet"
@@ -788,12 +1185,6 @@ def grade_step(
             + "; the step counts. With the right values it would come out differently.",
         )
         return CheckResult(Verdict.CORRECT, 1.0, fb, None, comps, (), basis)
-    if exp.choices is None and all(g.value == 0 for g in given):
-        basis = tuple(Basis.WRONG.value for _ in comps)
-        return CheckResult(
-            Verdict.INCORRECT, 0.0, kind.message(ALL_ZERO, lang), ALL_ZERO, comps, (ALL_ZERO,),
-            basis,
-        )  # fmt: skip
     hits = [m for m in st.mistakes if values_match(given, m.values, tol)]
     if hits:
         codes = tuple(dict.fromkeys(m.code for m in hits))
@@ -802,9 +1193,9 @@ def grade_step(
             if len(codes) == 1
             else _several_mistakes(kind, list(codes), lang)
         )
-        basis = tuple(Basis.MISTAKE.value for _ in comps)
+        basis = tuple(_B_MISTAKE for _ in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, codes[0], comps, codes, basis)
-    basis = tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps)
+    basis = tuple(_B_CORRECT if c else _B_WRONG for c in comps)
     score = sum(comps) / n
     bad = [lbl for lbl, c in zip(exp.labels, comps, strict=True) if not c]
     fb = _not_right(n, bad, tol, lang)
@@ -814,6 +1205,11 @@ def grade_step(
 
 def _not_right(n: int, bad: Sequence[str], tol: Tolerance, lang: str) -> str:
     """The feedback on wrong values: the one value, or the components by their labels."""
+    return _not_right_text(n, tuple(bad), tol, lang)
+
+
+@functools.lru_cache(maxsize=1024)
+def _not_right_text(n: int, bad: tuple[str, ...], tol: Tolerance, lang: str) -> str:
     if n == 1:
         return tr(
             lang,
@@ -845,8 +1241,8 @@ def credit_share(basis: Sequence[str], given_away: Sequence[bool]) -> float:
     """Credited components over the components that count: a component that a null answer
     gets right too counts only when the student got it wrong (no credit, no penalty when
     right); every other component counts."""
-    good = (Basis.CORRECT.value, Basis.FOLLOW_THROUGH.value)
-    counted = sum(1 for b in basis if b != Basis.GIVEN_AWAY.value)
+    good = (_B_CORRECT, _B_FOLLOW_THROUGH)
+    counted = sum(1 for b in basis if b != _B_GIVEN_AWAY)
     if counted == 0:
         return 0.0
     return sum(1 for b in basis if b in good) / counted
@@ -855,15 +1251,16 @@ def credit_share(basis: Sequence[str], given_away: Sequence[bool]) -> float:
 def _several_mistakes(kind: Kind, codes: Sequence[str], lang: str) -> str:
     head = tr(
         lang,
-        de="Diese Antwort ergibt sich aus mehreren Fehlern; welcher es war, lässt sich an ihr "
-        "nicht erkennen:",
+        # each of several different mistakes gives it (not: several together; german-review 2.1)
+        de="Diese Antwort kann durch verschiedene Fehler entstehen; welcher vorliegt, lässt sich "
+        "an ihr nicht erkennen:",
         en="This answer is what several mistakes give; which one was made cannot be told from it:",
     )
     return head + " " + " ".join(f"({k + 1}) {kind.message(c, lang)}" for k, c in enumerate(codes))
 
 
 def _also_mistakes(kind: Kind, codes: Sequence[str], lang: str) -> str:
-    head = tr(lang, de="Sie ergibt sich auch aus:", en="It is also what this gives:")
+    head = tr(lang, de="Sie kann auch entstehen durch:", en="It is also what this gives:")
     return head + " " + " ".join(f"({k + 1}) {kind.message(c, lang)}" for k, c in enumerate(codes))
 
 
@@ -896,7 +1293,8 @@ def _imprecise(
             continue
         if g.exact is None:
             return None
-        p = _places_written(g.exact)
+        # the places as typed (0.500: 3); an expression's value where nothing was typed
+        p = g.places if g.places is not None else _places_written(g.exact)
         key = Fraction(t)
         if p is None:
             return None
@@ -930,6 +1328,26 @@ def _imprecise_feedback(rough: tuple[str, int], tol: Tolerance, lang: str) -> st
     )
 
 
+def _void_part(exp: Expected, given: Sequence[Scalar], comps: Sequence[bool]) -> int | None:
+    """The first part of an answer in parts (:attr:`Expected.parts`) that is wrong and shows
+    nothing, a part of several values: all zeros or an identity (:func:`degenerate`), or one
+    constant where the key's part is not. What comes after it builds on nothing: no
+    follow-through, and a right value there is no evidence (it does not count). None when
+    there is no such part."""
+    if exp.parts is None or exp.choices is not None or any(g.exact is None for g in given):
+        return None
+    tol = exp.tolerance
+    exact = [g.exact for g in given if g.exact is not None]
+    for k, idx in enumerate(exp.parts):
+        if len(idx) < 2 or all(comps[i] for i in idx):
+            continue  # a single value (a level 0, a face) can be an honest answer
+        mine = [exact[i] for i in idx]
+        key = [exp.values[i] for i in idx]
+        if degenerate(mine, key, tol, integer=True) or _constant_part(mine, key, tol):
+            return k
+    return None
+
+
 def _followed(
     kind: Kind, params: Mapping[str, Any], exp: Expected, given: Sequence[Scalar],
     comps: Sequence[bool],
@@ -938,6 +1356,10 @@ def _followed(
     n = len(exp.values)
     if all(comps) or exp.parts is None or any(g.exact is None for g in given):
         return tuple(False for _ in range(n))
+    part = exp.part_of()
+    first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
+    if all(comps[i] or part[i] == first_wrong for i in range(n)):
+        return tuple(False for _ in range(n))  # no wrong part after the first: none follows
     exact = [g.exact for g in given if g.exact is not None]
     want = kind.follow_through(params, exact)
     if want is None:
@@ -945,11 +1367,18 @@ def _followed(
     tol = exp.tolerance
     part = exp.part_of()
     first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
+    # A wrong part that is degenerate (all zeros, a 1, an identity) is no evidence: nothing
+    # after it earns follow-through (lod's ρ = 1, so λ = 0, so level 0).
+    void = _void_part(exp, given, comps)
     out = []
     for i in range(n):
         w = want[i]
         out.append(
-            not comps[i] and w is not None and part[i] != first_wrong and tol.accepts(given[i], w)
+            not comps[i]
+            and w is not None
+            and part[i] != first_wrong
+            and (void is None or part[i] < void)
+            and tol.accepts(given[i], w)
         )
     return tuple(out)
 
@@ -964,13 +1393,11 @@ def distinct_misconceptions(
     about the mistake (its answer would pass, or could not be told from another mistake).
     """
     tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
     seen: list[tuple[Number, ...]] = [z.values for z in nulls]
     for mis in wrong:
-        if same(mis.values, exp.values) or any(same(mis.values, o) for o in seen):
+        if same_values(mis.values, exp.values, tol) or any(
+            same_values(mis.values, o, tol) for o in seen
+        ):
             return False
         seen.append(mis.values)
     return True
@@ -980,12 +1407,33 @@ def keep_distinct(exp: Expected, wrong: Sequence[Misconception]) -> list[Misconc
     """The misconceptions, in order, without those whose answer the key's tolerance accepts
     as correct (such a mistake cannot be seen in an answer). Mistakes that give the same
     answer are all kept: grading names every one of them as a candidate."""
+    return [m for m in wrong if not same_values(m.values, exp.values, exp.tolerance)]
+
+
+def add_distinct(
+    exp: Expected, named: Sequence[Misconception], more: Sequence[Misconception]
+) -> list[Misconception]:
+    """``named`` (the mistakes a generator keeps apart from each other and from the null
+    answers, :meth:`Kind.kept_apart`) followed by the finer-grained mistakes of ``more`` that
+    an answer can show: not one that reads as the key (within twice its tolerance band, so
+    that written to the asked places it is not taken for the key), nor one that gives the
+    same answer as an earlier mistake of the same code. They may give another mistake's or a
+    null answer's answer: grading then names every one of them as a candidate and says that
+    several different mistakes give it (:func:`grade_values`). Generators keep judging their
+    variants by ``named`` alone, so the variants they draw stay the same."""
     tol = exp.tolerance
-    return [
-        m
-        for m in wrong
-        if not (
-            len(m.values) == len(exp.values)
-            and all(tol.accepts_number(x, y) for x, y in zip(m.values, exp.values, strict=True))
+
+    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
+        return len(a) == len(b) and all(
+            tol.accepts_number(x, y) or abs(Fraction(x) - Fraction(y)) <= 2 * tol.band(Fraction(y))
+            for x, y in zip(a, b, strict=True)
         )
-    ]
+
+    out = list(named)
+    for m in more:
+        if same(m.values, exp.values):
+            continue
+        if any(o.code == m.code and same(m.values, o.values) for o in out):
+            continue
+        out.append(m)
+    return out

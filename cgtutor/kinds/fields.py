@@ -163,8 +163,12 @@ def integer(
 
 def choice(value: Any, options: Sequence[str], *, exercise: str | None = None, field: str) -> str:
     if not isinstance(value, str) or value not in options:
-        raise _err(f"expected one of {', '.join(options)}; got {value!r}", exercise, field,
-                   f"erwartet wird einer der Werte {', '.join(options)}; nicht {value!r}")
+        raise _err(
+            f"expected one of {', '.join(options)}; got {value!r}",
+            exercise,
+            field,
+            f"erwartet wird einer der Werte {', '.join(options)}; nicht {value!r}",
+        )
     return value
 
 
@@ -187,8 +191,12 @@ def no_unknown(
     """Unknown fields are errors: a typo must not silently change an exercise."""
     for key in params:
         if key not in allowed:
-            raise _err(f"unknown field; allowed: {', '.join(sorted(allowed))}", exercise, key,
-                       f"unbekanntes Feld; erlaubt sind: {', '.join(sorted(allowed))}")
+            raise _err(
+                f"unknown field; allowed: {', '.join(sorted(allowed))}",
+                exercise,
+                key,
+                f"unbekanntes Feld; erlaubt sind: {', '.join(sorted(allowed))}",
+            )
 
 
 def to_json_number(x: Fraction | int) -> int | str:

@@ -86,12 +86,16 @@ def read_limited(path: str | os.PathLike[str], limit: int, what: str) -> bytes:
     try:
         fd, st = open_input(name)
     except OSError as e:
-        raise UnreadableFileError(name, f"cannot be read ({e.strerror or e})",
-                                  f"lässt sich nicht lesen ({_os_reason_de(e)})") from None
+        raise UnreadableFileError(
+            name,
+            f"cannot be read ({e.strerror or e})",
+            f"lässt sich nicht lesen ({_os_reason_de(e)})",
+        ) from None
     try:
         if not stat.S_ISREG(st.st_mode):
             raise UnreadableFileError(
-                name, f"cannot be read: it is {_what_it_is(st.st_mode)}, not a {what} file",
+                name,
+                f"cannot be read: it is {_what_it_is(st.st_mode)}, not a {what} file",
                 f"lässt sich nicht lesen: {_what_it_is(st.st_mode, 'de')}, keine Datei "
                 f"({_what_de(what)})",
             )
@@ -99,8 +103,11 @@ def read_limited(path: str | os.PathLike[str], limit: int, what: str) -> bytes:
         most_de = (f"höchstens {_size(limit, 'de')} ({_de_int(limit)} Byte) sind erlaubt "
                    f"({_what_de(what)})")  # fmt: skip
         if st.st_size > limit:
-            raise UnreadableFileError(name, f"is too large: {st.st_size:,} bytes; {most}",
-                                      f"ist zu groß: {_de_int(st.st_size)} Byte; {most_de}")
+            raise UnreadableFileError(
+                name,
+                f"is too large: {st.st_size:,} bytes; {most}",
+                f"ist zu groß: {_de_int(st.st_size)} Byte; {most_de}",
+            )
         ready(fd)
         chunks: list[bytes] = []
         left = limit + 1
@@ -111,12 +118,18 @@ def read_limited(path: str | os.PathLike[str], limit: int, what: str) -> bytes:
             chunks.append(chunk)
             left -= len(chunk)
         if left <= 0:  # it grew while it was read
-            raise UnreadableFileError(name, f"is too large: it grew while it was read; {most}",
-                                      f"ist zu groß: Sie wuchs beim Lesen; {most_de}")
+            raise UnreadableFileError(
+                name,
+                f"is too large: it grew while it was read; {most}",
+                f"ist zu groß: Sie wuchs beim Lesen; {most_de}",
+            )
         return b"".join(chunks)
     except OSError as e:
-        raise UnreadableFileError(name, f"cannot be read ({e.strerror or e})",
-                                  f"lässt sich nicht lesen ({_os_reason_de(e)})") from None
+        raise UnreadableFileError(
+            name,
+            f"cannot be read ({e.strerror or e})",
+            f"lässt sich nicht lesen ({_os_reason_de(e)})",
+        ) from None
     finally:
         os.close(fd)
 
@@ -148,10 +161,13 @@ def decode_text(raw: bytes, name: str, what: str) -> tuple[str, str | None]:
         try:
             return raw.decode("utf-16"), None
         except UnicodeDecodeError as e:
-            raise UnreadableFileError(name, f"is not valid UTF-16 (byte {e.start + 1} of the "
-                                      f"file); save the {what} as CSV UTF-8",
-                                      f"ist kein gültiges UTF-16 (Byte {e.start + 1} der Datei); "
-                                      "speichern Sie die Datei als CSV UTF-8") from None  # fmt: skip
+            raise UnreadableFileError(
+                name,
+                f"is not valid UTF-16 (byte {e.start + 1} of the file); save the {what} as CSV "
+                "UTF-8",
+                f"ist kein gültiges UTF-16 (Byte {e.start + 1} der Datei); speichern Sie die "
+                "Datei als CSV UTF-8",
+            ) from None
     try:
         return raw.decode("utf-8-sig"), None
     except UnicodeDecodeError as e:
@@ -175,9 +191,11 @@ def decode_text(raw: bytes, name: str, what: str) -> tuple[str, str | None]:
         text = raw.decode(CP1252)
     except UnicodeDecodeError as e:
         ln, col = line_of(raw, e.start)
-        raise UnreadableFileError(name, f"line {ln}: byte {col} (0x{raw[e.start]:02x}) is "
-                                  f"neither UTF-8 nor Windows-1252; save the {what} as CSV "
-                                  "UTF-8", f"Zeile {ln}: Byte {col} (0x{raw[e.start]:02x}) ist weder UTF-8 "
-                                  "noch Windows-1252; speichern Sie die Datei als CSV UTF-8"
-                                  ) from None  # fmt: skip
+        raise UnreadableFileError(
+            name,
+            f"line {ln}: byte {col} (0x{raw[e.start]:02x}) is neither UTF-8 nor Windows-1252; "
+            f"save the {what} as CSV UTF-8",
+            f"Zeile {ln}: Byte {col} (0x{raw[e.start]:02x}) ist weder UTF-8 noch Windows-1252; "
+            "speichern Sie die Datei als CSV UTF-8",
+        ) from None
     return text, f"{os.path.basename(name)} is not UTF-8; read as Windows-1252 (cp1252)"

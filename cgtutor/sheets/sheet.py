@@ -76,8 +76,11 @@ class Sheet(Record):
             if ex.id == ex_id:
                 return ex
         known = ", ".join(e.id for e in self.exercises)
-        raise SheetError(f"has no exercise {ex_id!r}; it has: {known}", file=self.path,
-                         message_de=f"enthält keine Aufgabe „{ex_id}“; vorhanden: {known}")
+        raise SheetError(
+            f"has no exercise {ex_id!r}; it has: {known}",
+            file=self.path,
+            message_de=f"enthält keine Aufgabe „{ex_id}“; vorhanden: {known}",
+        )
 
     def by_id(self) -> dict[str, Exercise]:
         return {e.id: e for e in self.exercises}
@@ -113,7 +116,8 @@ def parse_sheet(text: str, *, file: str | None = None, only: str | None = None) 
         data = tomllib.loads(text)
     except RecursionError:  # tomllib reads nested arrays and tables recursively
         raise SheetError(
-            "TOML syntax error: arrays or tables are nested too deeply", file=file,
+            "TOML syntax error: arrays or tables are nested too deeply",
+            file=file,
             message_de="TOML-Syntaxfehler: Listen oder Tabellen sind zu tief verschachtelt",
         ) from None
     except tomllib.TOMLDecodeError as e:
@@ -125,11 +129,19 @@ def parse_sheet(text: str, *, file: str | None = None, only: str | None = None) 
         if m:
             line, col = int(m.group(1)), int(m.group(2))
             msg = msg[: m.start()].strip()
-        raise SheetError(f"TOML syntax error: {msg}", file=file, line=line, column=col,
-                         message_de=f"TOML-Syntaxfehler ({msg})") from None
+        raise SheetError(
+            f"TOML syntax error: {msg}",
+            file=file,
+            line=line,
+            column=col,
+            message_de=f"TOML-Syntaxfehler ({msg})",
+        ) from None
     except ValueError:  # an integer of more than 4,300 digits (int()'s own limit)
-        raise SheetError("TOML syntax error: a number has too many digits", file=file,
-                         message_de="TOML-Syntaxfehler: Eine Zahl hat zu viele Stellen") from None
+        raise SheetError(
+            "TOML syntax error: a number has too many digits",
+            file=file,
+            message_de="TOML-Syntaxfehler: Eine Zahl hat zu viele Stellen",
+        ) from None
     return sheet_from_data(data, file=file, only=only)
 
 
@@ -141,22 +153,32 @@ def sheet_from_data(
     they are, but their ids and kinds are still checked."""
     title = data.get("title", "")
     if not isinstance(title, str):
-        raise SheetError("must be a string", file=file, field="title",
-                         message_de="muss eine Zeichenkette sein")
+        raise SheetError(
+            "must be a string", file=file, field="title", message_de="muss eine Zeichenkette sein"
+        )
     lang = data.get("lang", data.get("language", DEFAULT_LANG))
     if lang not in LANGS:
         raise SheetError(
-            f"must be one of {', '.join(LANGS)}, got {lang!r}", file=file, field="lang",
+            f"must be one of {', '.join(LANGS)}, got {lang!r}",
+            file=file,
+            field="lang",
             message_de=f"muss einer der Werte {', '.join(LANGS)} sein, nicht {lang!r}",
         )
     seed = data.get("seed")
     if seed is not None and not _is_seed(seed):
-        raise SheetError(f"must be a whole number from 0 to {MAX_SEED}", file=file, field="seed",
-                         message_de=f"muss eine ganze Zahl von 0 bis {MAX_SEED} sein")
+        raise SheetError(
+            f"must be a whole number from 0 to {MAX_SEED}",
+            file=file,
+            field="seed",
+            message_de=f"muss eine ganze Zahl von 0 bis {MAX_SEED} sein",
+        )
     raw = data.get("exercise", [])
     if not isinstance(raw, list) or not raw:
-        raise SheetError("has no [[exercise]] tables", file=file,
-                         message_de="enthält keine [[exercise]]-Tabellen")
+        raise SheetError(
+            "has no [[exercise]] tables",
+            file=file,
+            message_de="enthält keine [[exercise]]-Tabellen",
+        )
     _check_counts(data, raw, file)
     exercises: list[Exercise] = []
     seen: set[str] = set()
@@ -186,8 +208,9 @@ def _check_counts(data: Mapping[str, Any], raw: list[Any], file: str | None) -> 
             f"has {len(raw) - personal:,} [[exercise]] tables; a sheet may have at most "
             f"{MAX_EXERCISES:,} (split it into several sheets)",
             file=file,
-            message_de=f"enthält {_de_int(len(raw) - personal)} [[exercise]]-Tabellen; ein Blatt "
-            f"darf höchstens {_de_int(MAX_EXERCISES)} haben (teilen Sie es auf mehrere Blätter auf)",
+            message_de=f"enthält {_de_int(len(raw) - personal)} [[exercise]]-Tabellen; ein "
+            f"Blatt darf höchstens {_de_int(MAX_EXERCISES)} haben (teilen Sie es auf mehrere "
+            "Blätter auf)",
         )
     if personal > MAX_STUDENT_ENTRIES:
         raise SheetError(
@@ -208,17 +231,81 @@ def _check_counts(data: Mapping[str, Any], raw: list[Any], file: str | None) -> 
         )
 
 
+#: A number of a sheet whose numerator or denominator has more digits than this may make a
+#: value of the worked solution too long to write (at most 60 digits): the solution is then
+#: worked once at load time, so that the refusal names the file, exercise and field.
+LONG_NUMBER_DIGITS = 15
+
+
+def _numbers(value: Any, path: str = "") -> list[tuple[str, Any]]:
+    """Every number (int, float, numeric string) in a validated parameter table, with its
+    field path (``s``, ``texture[0][1]``, ``reflectance.diffuse[2]``)."""
+    out: list[tuple[str, Any]] = []
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            out += _numbers(v, f"{path}.{k}" if path else str(k))
+    elif isinstance(value, list | tuple):
+        for i, v in enumerate(value):
+            out += _numbers(v, f"{path}[{i}]")
+    elif isinstance(value, int | float | str) and not isinstance(value, bool):
+        out.append((path, value))
+    return out
+
+
+def _digits(value: Any) -> int:
+    """Digits of the longer of numerator and denominator (0 for a non-number)."""
+    from fractions import Fraction
+
+    try:
+        x = Fraction(str(value)) if not isinstance(value, int) else Fraction(value)
+    except (ValueError, ZeroDivisionError):
+        return 0
+    return max(len(str(abs(x.numerator))), len(str(x.denominator)))
+
+
+def _check_writable(
+    kind: str, params: Mapping[str, Any], lang: str, file: str | None, ex_id: str
+) -> None:
+    """Refuse, naming the field, an exercise whose key, statement or worked solution needs a
+    number of more than 60 digits (only when some number of it is long: the check works the
+    solution, which the other exercises need not pay for)."""
+    nums = [(p, _digits(v)) for p, v in _numbers(params)]
+    long = [(d, p) for p, d in nums if d > LONG_NUMBER_DIGITS]
+    if not long:
+        return
+    k = get_kind(kind)
+    lg = lang if lang in LANGS else DEFAULT_LANG
+    try:
+        exp = k.expected(params)
+        exp.text_for(exp.values, lg)
+        k.statement(params, lg)
+        k.explain(params, lg)
+    except DomainError as e:
+        field = max(long)[1]
+        raise SheetError(
+            f"{e} A value worked from this number (the longest of the exercise, "
+            f"{max(long)[0]} digits) needs more; give it with fewer digits",
+            file=file,
+            exercise=ex_id,
+            field=field,
+        ) from None
+
+
 def _exercise_from_table(
     table: Any, n: int, lang: str, file: str | None, seen: set[str], only: str | None = None
 ) -> Exercise:
     where = f"#{n}"
     if not isinstance(table, Mapping):
-        raise SheetError("must be a table", file=file, exercise=where,
-                         message_de="muss eine Tabelle sein")
+        raise SheetError(
+            "must be a table", file=file, exercise=where, message_de="muss eine Tabelle sein"
+        )
     ex_id = table.get("id")
     if not isinstance(ex_id, str) or not ex_id.strip():
         raise SheetError(
-            "is missing or not a non-empty string", file=file, exercise=where, field="id",
+            "is missing or not a non-empty string",
+            file=file,
+            exercise=where,
+            field="id",
             message_de="fehlt oder ist keine nichtleere Zeichenkette",
         )
     if "#" in ex_id or "\x00" in ex_id or len(ex_id) > 200:
@@ -230,8 +317,13 @@ def _exercise_from_table(
             message_de="darf weder „#“ noch NUL enthalten und höchstens 200 Zeichen lang sein",
         )
     if ex_id in seen:
-        raise SheetError("is used twice in this sheet", file=file, exercise=ex_id, field="id",
-                         message_de="kommt in diesem Blatt zweimal vor")
+        raise SheetError(
+            "is used twice in this sheet",
+            file=file,
+            exercise=ex_id,
+            field="id",
+            message_de="kommt in diesem Blatt zweimal vor",
+        )
     seen.add(ex_id)
     kind = table.get("kind")
     if kind not in KIND_MODULES:
@@ -246,7 +338,10 @@ def _exercise_from_table(
     seed = table.get("seed")
     if seed is not None and not _is_seed(seed):
         raise SheetError(
-            f"must be a whole number from 0 to {MAX_SEED}", file=file, exercise=ex_id, field="seed",
+            f"must be a whole number from 0 to {MAX_SEED}",
+            file=file,
+            exercise=ex_id,
+            field="seed",
             message_de=f"muss eine ganze Zahl von 0 bis {MAX_SEED} sein",
         )
     student = table.get("student")
@@ -256,10 +351,12 @@ def _exercise_from_table(
     try:
         clean = get_kind(kind).validate(params, exercise=ex_id)
     except SheetError as e:
-        raise SheetError(e.detail, file=file, exercise=ex_id, field=e.field,
-                         message_de=e.detail_de) from None
+        raise SheetError(
+            e.detail, file=file, exercise=ex_id, field=e.field, message_de=e.detail_de
+        ) from None
     except DomainError as e:  # a check below the fields' own: still name the place
         raise SheetError(str(e), file=file, exercise=ex_id, message_de=e.message_de) from None
+    _check_writable(kind, clean, lang, file, ex_id)
     return Exercise(
         id=ex_id,
         kind=kind,
@@ -274,14 +371,27 @@ def _exercise_from_table(
 def policy_of(sheet: Sheet) -> Policy:
     """How the sheet wants answers credited: its top-level ``imprecise_credit`` (a number
     from 0 to 1, default 0: the score of the right values to fewer places than asked;
-    docs/credit.md)."""
+    docs/credit.md) and ``repeated_answers`` (``"last"``, the default, ``"first"`` or
+    ``"best"``: which of several rows of one student for one exercise counts in ``grade``)."""
     raw = sheet.meta.get("imprecise_credit", 0)
     if isinstance(raw, bool) or not isinstance(raw, int | float) or not 0 <= raw <= 1:
         raise SheetError(
-            f"must be a number from 0 to 1, got {raw!r}", file=sheet.path, field="imprecise_credit",
+            f"must be a number from 0 to 1, got {raw!r}",
+            file=sheet.path,
+            field="imprecise_credit",
             message_de=f"muss eine Zahl von 0 bis 1 sein, nicht {raw!r}",
         )
-    return Policy(imprecise_credit=float(raw))
+    from cgtutor.kinds.base import REPEATED_ANSWERS
+
+    rep = sheet.meta.get("repeated_answers", "last")
+    if rep not in REPEATED_ANSWERS:
+        raise SheetError(
+            f"must be one of {', '.join(map(repr, REPEATED_ANSWERS))} (which row counts when a "
+            f"student answers an exercise in several rows), got {rep!r}",
+            file=sheet.path,
+            field="repeated_answers",
+        )
+    return Policy(imprecise_credit=float(raw), repeated_answers=rep)
 
 
 def load_sheet(path: str | Path, *, only: str | None = None) -> Sheet:

@@ -56,8 +56,10 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, paren, point_text
@@ -116,35 +118,37 @@ REQUIRED = frozenset({"no-renormalize", "height-sign", "unperturbed-diffuse"})
 # -- the Gouraud question --------------------------------------------------------------------
 CORRECT = choice.CORRECT
 OPTIONS: dict[str, tuple[str, str]] = {
+    # Options of like length and form (issue 21: the longest option must not be the key):
+    # each a claim and its reason, about 100 to 130 characters.
     CORRECT: (
-        "Gouraud Shading wertet das Beleuchtungsmodell nur an den Eckpunkten aus, mit deren "
-        "Normalen, und interpoliert die Farben. Die gestörten Normalen N' entstehen aber erst "
-        "je Pixel aus der Höhenkarte; sie gehen in keine Beleuchtungsrechnung ein.",
-        "Gouraud shading evaluates the lighting model only at the vertices, with their "
-        "normals, and interpolates the colours. The perturbed normals N' arise per pixel from "
-        "the height map; they never enter a lighting computation.",
+        "Gouraud Shading beleuchtet nur an den Eckpunkten, mit deren Normalen; die gestörten "
+        "Normalen N' gibt es nur je Pixel.",
+        "Gouraud shading lights only at the vertices, with their normals; the perturbed "
+        "normals N' arise only per pixel.",
     ),
     "gouraud-interpolates-normals": (
         "Gouraud Shading interpoliert die Normalen, normiert sie aber nicht, so dass die "
-        "gestörten Normalen zu kurz werden.",
+        "gestörten Normalen dort zu kurz werden.",
         "Gouraud shading interpolates the normals but does not normalise them, so the "
         "perturbed normals come out too short.",
     ),
     "bump-moves-vertices": (
-        "Bump Mapping verschiebt die Eckpunkte, Gouraud Shading rechnet aber mit den "
+        "Bump Mapping verschiebt die Eckpunkte, Gouraud Shading rechnet aber weiter mit den "
         "ursprünglichen Positionen.",
-        "Bump mapping moves the vertices, but Gouraud shading computes with the original "
-        "positions.",
+        "Bump mapping moves the vertices, but Gouraud shading goes on computing with the "
+        "original vertex positions.",
     ),
     "gouraud-no-textures": (
-        "Gouraud Shading kann überhaupt keine Texturen verwenden, also auch keine Höhenkarte.",
-        "Gouraud shading cannot use textures at all, so no height map either.",
+        "Gouraud Shading kann überhaupt keine Texturen verwenden, also auch keine Höhenkarte "
+        "für die Normalen.",
+        "Gouraud shading cannot use textures at all, so it cannot use a height map for the "
+        "normals either.",
     ),
     "bump-specular-only": (
         "Bump Mapping ändert nur den spekularen Anteil, und Gouraud Shading lässt den "
-        "spekularen Anteil weg.",
+        "spekularen Anteil ganz weg.",
         "Bump mapping changes only the specular term, and Gouraud shading leaves the specular "
-        "term out.",
+        "term out entirely.",
     ),
 }
 DEFAULT_OPTIONS = tuple(OPTIONS)
@@ -204,6 +208,24 @@ MESSAGES: dict[str, tuple[str, str]] = {
     "light-not-normalized": (
         "Die Lichtrichtung l wurde nicht normiert. Im Kosinus steht L = l/|l| mit Länge 1.",
         "The light direction l was not normalised. The cosine takes L = l/|l| of length 1.",
+    ),
+    "backward-differences": (
+        "Das sind Rückwärtsdifferenzen h(i) − h(i − 1); verlangt sind Vorwärtsdifferenzen: "
+        "h_u = h(i + 1, j) − h(i, j), h_v = h(i, j + 1) − h(i, j).",
+        "These are backward differences h(i) − h(i − 1); forward differences are asked: "
+        "h_u = h(i + 1, j) − h(i, j), h_v = h(i, j + 1) − h(i, j).",
+    ),
+    "grid-transposed": (
+        "Zeile und Spalte des Höhenfelds sind vertauscht: h[j][i] steht in Zeile j (entlang "
+        "v) und Spalte i (entlang u).",
+        "Row and column of the height grid are exchanged: h[j][i] is in row j (along v) and "
+        "column i (along u).",
+    ),
+    "v-direction-reversed": (
+        "v läuft hier in die falsche Richtung: Zeile j + 1 liegt in Richtung +v (die Zeilen "
+        "stehen mit Zeile 0 zuerst), also h_v aus der Zeile nach j.",
+        "v runs the wrong way here: row j + 1 lies towards +v (the rows are listed row 0 "
+        "first), so h_v comes from the row after j.",
     ),
     "gouraud-interpolates-normals": (
         "Normalen interpolieren (und normieren) ist Phong Shading. Gouraud Shading "
@@ -342,6 +364,26 @@ def _whole_mistakes(st: _Setup, dh: tuple[Fraction, Fraction] | None = None,
     return out
 
 
+def _finer_mistakes(st: _Setup) -> list[Misconception]:
+    """The mistakes named after :func:`_whole_mistakes` (:func:`add_distinct`): backward
+    differences for forward ones, the grid read transposed, v running against the rows."""
+    h, i, j = st.heights, st.i, st.j
+    rows = len(h)
+    out: list[tuple[str, tuple[Fraction, Fraction]]] = []
+    if st.scheme is Differences.FORWARD and i >= 1 and j >= 1:
+        out.append(("backward-differences", (h[j][i] - h[j][i - 1], h[j][i] - h[j - 1][i])))
+    others = (
+        ("grid-transposed", tuple(zip(*h, strict=True)), i, j),
+        ("v-direction-reversed", tuple(reversed(h)), i, rows - 1 - j),
+    )
+    for code, grid, ii, jj in others:
+        try:
+            out.append((code, height_differences(grid, ii, jj, st.scheme)))
+        except (DomainError, IndexError):
+            continue
+    return [Misconception(c, _key_values(st, a, b)) for c, (a, b) in out]
+
+
 def _value_expected(params: Mapping[str, Any]) -> Expected:
     st = _Setup(params)
     return Expected(values=_key_values(st, *st.dh()), labels=LABELS, tolerance=st.tol,
@@ -366,15 +408,9 @@ def _separated(exp: Expected, answers: Sequence[Sequence[Number]]) -> bool:
 
 def _clean(
     key: Sequence[Number], exp: Expected, mis: Sequence[Misconception]
-) -> list[Misconception]:
-    """Step mistakes an answer can show: not the key, not what the step expects, not all zeros."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return [m for m in mis if len(m.values) == len(exp.values) and not same(m.values, key)
-            and not same(m.values, exp.values) and not all(v == 0 for v in m.values)]  # fmt: skip
+) -> tuple[Misconception, ...]:
+    """Step mistakes an answer can show (:func:`~cgtutor.kinds.base.step_mistakes`)."""
+    return step_mistakes(exp, key, [(m.code, m.values) for m in mis])
 
 
 def _json(x: Fraction) -> int | str:
@@ -387,7 +423,7 @@ def _json(x: Fraction) -> int | str:
 
 
 class BumpKind(Kind):
-    """Blinn's perturbed normal and its diffuse term (docs/conventions.md §7)."""
+    """Blinn's perturbed normal and its diffuse term."""
 
     def generate(self, rng: random.Random) -> dict[str, Any]:
         if rng.randint(1, GEN_CHOICE_ONE_IN) == 1:
@@ -405,7 +441,7 @@ class BumpKind(Kind):
             exp = self.expected(p)
             if not MIN_DIFFUSE <= float(exp.values[5]) or float(exp.values[6]) >= 1:
                 continue
-            wrong = self.misconceptions(p)
+            wrong = self.kept_apart(p)
             if not REQUIRED <= {m.code for m in wrong}:
                 continue
             nulls = self.null_answers(p)
@@ -518,7 +554,16 @@ class BumpKind(Kind):
             exp = choice.expected(params["options"])
             return exp, tuple(choice.mistakes(params["options"]))
         exp = _value_expected(params)
-        return exp, tuple(keep_distinct(exp, _whole_mistakes(_Setup(params))))
+        st = _Setup(params)
+        kept = keep_distinct(exp, _whole_mistakes(st))
+        return exp, tuple(add_distinct(exp, kept, _finer_mistakes(st)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
+        if params.get("question") == GOURAUD:
+            return self.misconceptions(params)
+        return keep_distinct(self.expected(params), _whole_mistakes(_Setup(params)))
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -671,8 +716,8 @@ class BumpKind(Kind):
                 exact=point_text(n, lang),
                 note=tr(
                     lang,
-                    de="Blinn: die Normale kippt gegen den Anstieg (docs/conventions.md §7).",
-                    en="Blinn: the normal tilts against the slope (docs/conventions.md §7).",
+                    de="Blinn: die Normale kippt gegen den Anstieg.",
+                    en="Blinn: the normal tilts against the slope.",
                 ),
             ),  # fmt: skip
             Step(
@@ -715,9 +760,9 @@ class BumpKind(Kind):
         return Solution(steps=tuple(steps), answer_exact=exact, answer_decimal=exp.canonical(lang),
                         conventions=(tr(lang,
                                         de="Blinns gestörte Normale N' = normalize(N − h_u·T − "
-                                        "h_v·B) (docs/conventions.md §7).",
+                                        "h_v·B).",
                                         en="Blinn's perturbed normal N' = normalize(N − h_u·T − "
-                                        "h_v·B) (docs/conventions.md §7)."),))  # fmt: skip
+                                        "h_v·B)."),))  # fmt: skip
 
 
 def _ratio_text(p: Fraction, q: Fraction, lang: str) -> str:
@@ -768,9 +813,9 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
             substitution=tr(
                 lang,
                 de="Gouraud: an den Eckpunkten, mit den Normalen der Eckpunkte; "
-                "dazwischen werden Farben interpoliert (docs/conventions.md §2).",
+                "dazwischen werden Farben interpoliert.",
                 en="Gouraud: at the vertices, with the vertices' normals; in "
-                "between, colours are interpolated (docs/conventions.md §2).",
+                "between, colours are interpolated.",
             ),
         ),  # fmt: skip
         Step(
@@ -788,7 +833,6 @@ def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
                 "Only per-pixel lighting (Phong shading) can show it.",
             ),
             exact=letter,
-            note=tr(lang, de="docs/conventions.md §7", en="docs/conventions.md §7"),
         ),  # fmt: skip
     )
     return Solution(steps=steps, answer_exact=letter, answer_decimal=letter)

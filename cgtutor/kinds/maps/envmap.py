@@ -12,10 +12,12 @@ s = R_x/m + ½, t = R_y/m + ½ with m = 2·√(R_x² + R_y² + (R_z + 1)²).
 
 Parameters (JSON/TOML form, as :meth:`EnvmapKind.validate` returns them)::
 
-    normal = [0, 0, 1]       # N, any nonzero vector of rational length (normalised here)
-    eye    = [2, 3, 6]       # E, from the surface point to the eye, rational length, N·E > 0
+    normal = [0, 1, 1]       # N, any nonzero vector (normalised here)
+    eye    = [1, 2, 3]       # E, from the surface point to the eye, any length, N·E > 0
     map    = "cube"          # optional: "cube" (default) or "sphere"
     size   = 8               # optional, cube only: the face is size × size texels; asks the texel
+    wrap   = "GL_REPEAT"     # optional, cube only: the wrap mode set (Mesa clamps to the edge
+                             # on cube maps whatever it is; the statement says so)
     tolerance = { places = 2 }   # optional (default: 2 decimal places)
 
 The answer, in rows: ``R_x R_y R_z; face; s t`` and ``; i j`` when ``size`` is given (cube), or
@@ -24,6 +26,11 @@ The answer, in rows: ``R_x R_y R_z; face; s t`` and ``; i j`` when ``size`` is g
 axis number (+X = 1, −X = −1, … −Z = −3, :data:`cgtutor.math.envmap.FACE_CODES`). The parts build
 on each other (R → face → (s, t) → texel; R → m → (s, t)): a part computed correctly from the
 student's own earlier part earns its credit (:meth:`EnvmapKind.follow_through`).
+
+N and E may have any length. R = d/|E| with the rational direction d = 2(N·E)/|N|²·N − E, so
+the face, (s, t) and the texel come from d exactly (the major axis and the ratios decide); R and
+N̂·Ê are exact where |E| and |N| are rational, else correctly rounded floats, and the sphere
+map's m, s, t are correctly rounded floats where they are irrational.
 """
 
 from __future__ import annotations
@@ -34,8 +41,8 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from cgtutor.answers import Answer, Tolerance, format_number, fraction_text, parse_answer
-from cgtutor.errors import DomainError, SheetError
+from cgtutor.answers import Answer, Tolerance, format_number, fraction_text
+from cgtutor.errors import AnswerFormatError, DomainError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
@@ -48,17 +55,21 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
+    parse_with_words,
+    step_mistakes,
     tr,
 )
-from cgtutor.kinds.text import num, point_text
+from cgtutor.kinds.text import num, point_text, register_format
 from cgtutor.math import envmap as em
+from cgtutor.math.texture import Wrap
 
 if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
 
-FIELDS = ("normal", "eye", "map", "size", "tolerance")
+FIELDS = ("normal", "eye", "map", "size", "wrap", "tolerance")
 MAPS = ("cube", "sphere")
 #: Largest |component| of N and E in a sheet.
 MAX_COMPONENT = 1000
@@ -95,34 +106,25 @@ ST_CUBE_MISTAKES = ("st-swapped", "sc-sign", "tc-sign", "ma-not-abs")
 TEXEL_MISTAKES = ("texel-round",)
 M_MISTAKES = ("sphere-no-plus-one", "sphere-no-factor-2")
 ST_SPHERE_MISTAKES = ("st-swapped", "sphere-no-half")
+#: Named beyond those (issue 21): they may give another mistake's answer (then grading names
+#: every one), so the generator does not judge its variants by them.
+R_FINER = ("reflect-plus-e",)
+FACE_FINER = ("face-sign",)
+ST_CUBE_FINER = ("st-no-plus-one", "st-no-half")
 
 Vec = tuple[Fraction, Fraction, Fraction]
 
 
-class EnvmapExpected(Expected):
-    """The key of an envmap exercise: the face component (``face_at``) is written as a word,
-    whole-number components (``whole``) without decimals."""
+def _face_text(v: Number, places: int | None, lang: str) -> str:
+    """The cube face component: a face code (±1, ±2, ±3) as its word (``+X`` … ``-Z``), any
+    other value as a number (whole numbers without decimals)."""
+    if v in em.FACE_CODES.values():
+        return em.face_name(int(v))
+    x = Fraction(v)
+    return format_number(x, None if x.denominator == 1 else places, lang)
 
-    face_at: int | None = None
-    whole: tuple[int, ...] = ()
 
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        places = self.tolerance.canonical_places()
-        words: list[str] = []
-        for i, v in enumerate(values):
-            if i == self.face_at and v in em.FACE_CODES.values():
-                words.append(em.face_name(int(v)))
-            elif i == self.face_at or i in self.whole:
-                x = Fraction(v)
-                words.append(format_number(x, None if x.denominator == 1 else places, lang))
-            else:
-                words.append(format_number(v, places, lang))
-        rows = self.rows or (len(words),)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
+register_format("face", _face_text)
 
 
 # --------------------------------------------------------------------------------------------
@@ -131,14 +133,29 @@ class EnvmapExpected(Expected):
 
 
 class _Ex:
-    """The parsed parameters."""
+    """The parsed parameters; N̂, Ê, N̂·Ê and R exact where the lengths are rational, else
+    correctly rounded floats; ``r_exact`` the R the later steps use: R itself when exact, else
+    (cube) the rational direction d = |E|·R, which gives the same face and (s, t), or (sphere)
+    R to 40 digits."""
 
     def __init__(self, params: Mapping[str, Any]) -> None:
         self.n_raw: Vec = tuple(schema.exact(x) for x in params["normal"])  # type: ignore[assignment]
         self.e_raw: Vec = tuple(schema.exact(x) for x in params["eye"])  # type: ignore[assignment]
-        self.n = em.unit(self.n_raw)
-        self.e = em.unit(self.e_raw)
+        self.n2 = em.dot(self.n_raw, self.n_raw)
+        self.e2 = em.dot(self.e_raw, self.e_raw)
+        self.n: tuple[Number, ...] = tuple(em.surd_quotient(c, self.n2) for c in self.n_raw)
+        self.e: tuple[Number, ...] = tuple(em.surd_quotient(c, self.e2) for c in self.e_raw)
+        self.ne: Number = em.surd_quotient(em.dot(self.n_raw, self.e_raw), self.n2 * self.e2)
+        self.d = em.reflect_direction(self.n_raw, self.e_raw)
+        self.r: tuple[Number, ...] = em.reflected(self.n_raw, self.e_raw)
         self.map = str(params.get("map", "cube"))
+        self.wrap: str | None = params.get("wrap")
+        if em.rational_sqrt(self.e2) is not None:
+            self.r_exact: Vec = tuple(Fraction(c) for c in self.r)  # type: ignore[assignment]
+        elif self.map == "cube":
+            self.r_exact = self.d
+        else:
+            self.r_exact = em.unit_approx(self.d)
         self.size: int | None = int(params["size"]) if params.get("size") is not None else None
         self.tol = schema.tolerance_of(params, DEFAULT_TOLERANCE)
 
@@ -147,20 +164,43 @@ class _Ex:
         return self.map == "cube"
 
 
-def _ne(ex: _Ex, code: str | None = None) -> Fraction:
+def _ne(ex: _Ex, code: str | None = None) -> Number:
     if code == "not-normalised":
         return em.dot(ex.n_raw, ex.e_raw)
-    return em.dot(ex.n, ex.e)
+    return ex.ne
 
 
-def _r(ex: _Ex, ne: Fraction, code: str | None = None) -> Vec:
+def _r(ex: _Ex, ne: Number, code: str | None = None) -> tuple[Number, ...]:
+    """R as the answer writes it (from N̂·Ê = ne)."""
     if code == "not-normalised":
         k = 2 * em.dot(ex.n_raw, ex.e_raw)
-        return tuple(k * a - b for a, b in zip(ex.n_raw, ex.e_raw, strict=True))  # type: ignore[return-value]
-    r = tuple(2 * ne * a - b for a, b in zip(ex.n, ex.e, strict=True))
+        return tuple(k * a - b for a, b in zip(ex.n_raw, ex.e_raw, strict=True))
+    if code == "reflect-plus-e":
+        if all(isinstance(c, Fraction) for c in (ne, *ex.n, *ex.e)):
+            return tuple(
+                2 * Fraction(ne) * Fraction(a) + Fraction(b)
+                for a, b in zip(ex.n, ex.e, strict=True)
+            )
+        return tuple(2 * float(ne) * float(a) + float(b) for a, b in zip(ex.n, ex.e, strict=True))
+    if ne == ex.ne:
+        r = ex.r
+    elif all(isinstance(c, Fraction) for c in (*ex.n, *ex.e)):
+        r = tuple(
+            2 * Fraction(ne) * Fraction(a) - Fraction(b) for a, b in zip(ex.n, ex.e, strict=True)
+        )
+    else:
+        r = tuple(2 * float(ne) * float(a) - float(b) for a, b in zip(ex.n, ex.e, strict=True))
     if code == "reflect-toward":
-        return tuple(-c for c in r)  # type: ignore[return-value]
-    return r  # type: ignore[return-value]
+        return tuple(-c for c in r)
+    return r
+
+
+def _r_used(ex: _Ex, ne: Number, code: str | None = None) -> Vec:
+    """The exact R (or a positive multiple of it, for the cube) the later steps use."""
+    if code != "not-normalised" and ne == ex.ne:
+        r = ex.r_exact
+        return tuple(-c for c in r) if code == "reflect-toward" else r  # type: ignore[return-value]
+    return tuple(Fraction(c) for c in _r(ex, ne, code))  # type: ignore[return-value]
 
 
 def _tied(r: Sequence[Fraction]) -> list[int]:
@@ -181,6 +221,8 @@ def _face(r: Sequence[Fraction], code: str | None = None) -> int | None:
             return None
         i = axes[0]
         return (i + 1) * (1 if r[i] > 0 else -1)
+    if code == "face-sign":
+        return -em.major_axis(r)
     if code == "tie-rule":
         tied = _tied(r)
         if len(tied) < 2:
@@ -206,6 +248,10 @@ def _st_cube(
         return (s, 1 - t)
     if code == "ma-not-abs":
         return ((sc / ma + 1) / 2, (tc / ma + 1) / 2)
+    if code == "st-no-plus-one":
+        return (sc / abs(ma) / 2, tc / abs(ma) / 2)
+    if code == "st-no-half":
+        return (sc / abs(ma) + 1, tc / abs(ma) + 1)
     return (s, t)
 
 
@@ -285,15 +331,18 @@ class _Plan:
         ne = _ne(ex, at("NE", NE_MISTAKES))
         self.values["NE"] = (ne,)
         self.wrong["NE"] = [(c, (_ne(ex, c),)) for c in NE_MISTAKES]
-        ne_u = Fraction(used("NE", 1)[0])
-        r = _r(ex, ne_u, at("R", R_MISTAKES))
+        ne_u = used("NE", 1)[0]
+        r = _r(ex, ne_u, at("R", R_MISTAKES + R_FINER))
         self.values["R"] = r
         self.wrong["R"] = [(c, _r(ex, ne_u, c)) for c in R_MISTAKES]
-        r_u = tuple(Fraction(x) for x in used("R", 3))
-        if all(c == 0 for c in r_u):
-            r_u = r
+        g_r = g.get("R")
+        if g_r is not None and len(g_r) == 3 and any(c != 0 for c in g_r):
+            r_u: Vec = tuple(g_r)  # type: ignore[assignment]
+        else:
+            r_u = _r_used(ex, ne_u, at("R", R_MISTAKES + R_FINER))
+        self.r_used = r_u
         if ex.cube:
-            face = _face(r_u, at("face", FACE_MISTAKES))
+            face = _face(r_u, at("face", FACE_MISTAKES + FACE_FINER))
             if face is None:
                 self.ok = False
                 return
@@ -305,7 +354,7 @@ class _Plan:
             f_u = int(f_g[0]) if f_g and len(f_g) == 1 and _valid_face(f_g[0]) else face
             if r_u[abs(f_u) - 1] == 0:
                 f_u = face
-            st = _st_cube(r_u, f_u, at("st", ST_CUBE_MISTAKES))
+            st = _st_cube(r_u, f_u, at("st", ST_CUBE_MISTAKES + ST_CUBE_FINER))
             if st is None:
                 self.ok = False
                 return
@@ -375,41 +424,47 @@ STEP_AFTER = {
 }
 
 
-def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> EnvmapExpected:
+def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Expected:
+    """The key of the steps ``names``: the face code written as a word, the texel indices as
+    whole numbers, a row per step."""
     labels: list[str] = []
     rows: list[int] = []
-    face_at: int | None = None
-    whole: list[int] = []
+    formats: list[str] = []
     for name in names:
+        n = len(STEP_LABELS[name])
         if name == "face":
-            face_at = len(labels)
-        if name == "texel":
-            whole.extend((len(labels), len(labels) + 1))
+            formats.extend(["face"] + ["number"] * (n - 1))
+        elif name == "texel":
+            formats.extend(["whole", "whole"] + ["number"] * (n - 2))
+        else:
+            formats.extend(["number"] * n)
         labels.extend(STEP_LABELS[name])
-        rows.append(len(STEP_LABELS[name]))
+        rows.append(n)
     k, parts = 0, []
     for r in rows:
         parts.append(tuple(range(k, k + r)))
         k += r
-    return EnvmapExpected(
+    return Expected(
         values=tuple(values),
         labels=tuple(labels),
         tolerance=ex.tol,
         rows=tuple(rows) if len(rows) >= 2 else None,
         parts=tuple(parts) if len(parts) >= 2 else None,
-        face_at=face_at,
-        whole=tuple(whole),
+        formats=tuple(formats),
+        layout="rows",
     )
 
 
-def _raw_misconceptions(ex: _Ex) -> list[Misconception]:
-    codes = [*R_MISTAKES]
-    if ex.cube:
-        codes += [*FACE_MISTAKES, *ST_CUBE_MISTAKES]
+def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
+    """The mistakes the generator keeps apart, or (``finer``) those named beyond them."""
+    if finer:
+        codes = [*R_FINER, *FACE_FINER, *ST_CUBE_FINER] if ex.cube else [*R_FINER]
+    elif ex.cube:
+        codes = [*R_MISTAKES, *FACE_MISTAKES, *ST_CUBE_MISTAKES]
         if ex.size is not None:
             codes += TEXEL_MISTAKES
     else:
-        codes += [*M_MISTAKES, *ST_SPHERE_MISTAKES]
+        codes = [*R_MISTAKES, *M_MISTAKES, *ST_SPHERE_MISTAKES]
     out = []
     for c in codes:
         plan = _Plan(ex, code=c)
@@ -471,7 +526,8 @@ class EnvmapKind(Kind):
                     if (s * size).denominator == 1 or (t * size).denominator == 1:
                         continue
                     params["size"] = size
-            exp, wrong = self.compute(params)
+            exp = self.expected(params)
+            wrong = self.kept_apart(params)
             required = REQUIRED_SPHERE if sphere else REQUIRED_CUBE
             if not required <= {m.code for m in wrong}:
                 continue
@@ -490,13 +546,6 @@ class EnvmapKind(Kind):
             if any(abs(c) > MAX_COMPONENT for c in v):
                 raise SheetError(
                     f"components must lie within ±{MAX_COMPONENT}", exercise=exercise, field=name
-                )
-            if em.rational_sqrt(em.dot(v, v)) is None:
-                raise SheetError(
-                    "the vector must have a rational length (e.g. (0, 0, 1), (3, 4, 0) of "
-                    "length 5 or (2, 3, 6) of length 7), so that R is exact",
-                    exercise=exercise,
-                    field=name,
                 )
             vecs[name] = v
         if em.dot(vecs["normal"], vecs["eye"]) <= 0:
@@ -520,45 +569,52 @@ class EnvmapKind(Kind):
             out["size"] = schema.integer(
                 params["size"], exercise=exercise, field="size", minimum=MIN_SIZE, maximum=MAX_SIZE
             )
-        if params.get("tolerance") is not None:
-            out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=exercise)
-        r = em.reflect(vecs["normal"], vecs["eye"])
-        if kind == "sphere" and r[2] == -1:
+        if params.get("wrap") is not None:
+            if kind != "cube":
+                raise SheetError(
+                    'a wrap mode is set only for map = "cube"', exercise=exercise, field="wrap"
+                )
+            try:
+                out["wrap"] = str(Wrap.parse(params["wrap"]))
+            except (AnswerFormatError, DomainError) as e:
+                raise SheetError(str(e), exercise=exercise, field="wrap") from None
+        r = em.reflect_direction(vecs["normal"], vecs["eye"])
+        if kind == "sphere" and r[0] == r[1] == 0 and r[2] < 0:
             raise SheetError(
                 "R = (0, 0, −1) has no sphere-map coordinates (m = 0)", exercise=exercise,
                 field="eye",
             )  # fmt: skip
+        if params.get("tolerance") is not None:
+            ex = _Ex(out)
+            irrational = any(isinstance(v, float) for v in _Plan(ex).answer(ex))
+            out["tolerance"] = schema.tolerance_field(
+                params["tolerance"], exercise=exercise, positive=irrational
+            )
         return out
 
-    def compute(
-        self, params: Mapping[str, Any]
-    ) -> tuple[EnvmapExpected, tuple[Misconception, ...]]:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         ex = _Ex(params)
         plan = _Plan(ex)
         exp = _expected_of(ex, _answer_steps(ex), plan.answer(ex))
-        return exp, tuple(keep_distinct(exp, _raw_misconceptions(ex)))
+        kept = keep_distinct(exp, _raw_misconceptions(ex))
+        return exp, tuple(add_distinct(exp, kept, _raw_misconceptions(ex, finer=True)))
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (R_FINER, FACE_FINER, ST_CUBE_FINER) may coincide with them."""
+        return keep_distinct(self.expected(params), _raw_misconceptions(_Ex(params)))
+
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         """The number grammar, after each face word (``+X`` … ``-Z``, ``px`` … ``nz``) is read
         as its code (±1, ±2, ±3)."""
-        exp = exp or self.expected(params)
-        if not isinstance(text, str):
-            raise TypeError("an answer must be a str")
 
         def code(m: re.Match[str]) -> str:
             word = (m.group(1) or m.group(3)) + (m.group(2) or m.group(4))
             return f" {em.face_code(word)} "
 
-        read = FACE_WORD.sub(code, text) if len(text) <= 10_000 else text
-        ans = parse_answer(read, expected_count=len(exp.values), lang=lang)
-        return Answer(values=ans.values, rows=ans.rows, text=text)
+        return parse_with_words(text, exp, lang, FACE_WORD, code)
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -603,14 +659,14 @@ class EnvmapKind(Kind):
                     title_en=STEP_TITLES[name][1],
                     expected=exp,
                     key=key,
-                    mistakes=_step_mistakes(exp, key, plan.wrong.get(name, [])),
+                    mistakes=step_mistakes(exp, key, plan.wrong.get(name, [])),
                     after=("R", "m") if name == "st" and not ex.cube else STEP_AFTER[name],
                 )
             )
         full, wrong = self.solve(params)
         whole = plan.answer(ex)
         exp = _expected_of(ex, _answer_steps(ex), whole)
-        final = _step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
+        final = step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
         out.append(
             TutorStep(
                 name="answer", title_de=STEP_TITLES["answer"][0], title_en=STEP_TITLES["answer"][1],
@@ -637,20 +693,33 @@ class EnvmapKind(Kind):
         if ex.cube:
             text += tr(
                 lang,
-                de=", die Seite der Cube-Map, die R auswählt (Hauptachse; bei Gleichstand gilt "
-                "Mesas Regel: z vor x vor y), und die Texturkoordinaten (s, t) auf dieser Seite, "
+                de=", die Seite der Cube-Map, die R auswählt (Hauptachse; bei gleich großen "
+                "Beträgen gilt Mesas Regel: z, wenn |z| ≥ |x| und |z| ≥ |y|, sonst x nur bei "
+                "|x| > |y|, sonst y; |x| = |y| ergibt also ±Y), und die Texturkoordinaten (s, t) "
+                "auf dieser Seite, "
                 "s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1) nach der Tabelle.",
-                en=", the cube-map face R selects (major axis; on a tie Mesa's rule: z before x "
-                "before y), and the texture coordinates (s, t) on that face, "
+                en=", the cube-map face R selects (major axis; when magnitudes tie, Mesa's rule: "
+                "z if |z| ≥ |x| and |z| ≥ |y|, else x only if |x| > |y|, else y; so |x| = |y| "
+                "gives ±Y), and the texture coordinates (s, t) on that face, "
                 "s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1) by the table.",
             )
             if ex.size is not None:
                 text += tr(
                     lang,
                     de=f" Jede Seite hat {ex.size}×{ex.size} Texel: welches Texel (i, j) = "
-                    f"(⌊s·{ex.size}⌋, ⌊t·{ex.size}⌋) liest GL_NEAREST?",
+                    f"(min(⌊s·{ex.size}⌋, {ex.size - 1}), min(⌊t·{ex.size}⌋, {ex.size - 1})) "
+                    "liest GL_NEAREST?",
                     en=f" Each face has {ex.size}×{ex.size} texels: which texel (i, j) = "
-                    f"(⌊s·{ex.size}⌋, ⌊t·{ex.size}⌋) does GL_NEAREST read?",
+                    f"(min(⌊s·{ex.size}⌋, {ex.size - 1}), min(⌊t·{ex.size}⌋, {ex.size - 1})) "
+                    "does GL_NEAREST read?",
+                )
+            if ex.wrap is not None:
+                text += tr(
+                    lang,
+                    de=f" Eingestellt ist der Wrap-Modus {ex.wrap}; Mesa begrenzt bei Cube-Maps "
+                    "aber immer auf den Rand (GL_CLAMP_TO_EDGE), gleich welcher Modus gilt.",
+                    en=f" The wrap mode set is {ex.wrap}; Mesa, however, clamps to the edge on "
+                    "cube maps (GL_CLAMP_TO_EDGE) whatever the mode.",
                 )
             figures.append(_cube_table(lang))
         else:
@@ -670,9 +739,13 @@ class EnvmapKind(Kind):
             fmt = tr(
                 lang,
                 de=f"Antwort: {shape_de}, Zeilen durch ';' getrennt; die Seite als +X, -X, +Y, "
-                f"-Y, +Z oder -Z; Zahlen exakt (als Bruch) oder {desc}, {eg_de}",
+                f"-Y, +Z oder -Z; R, s und t exakt (als Bruch) oder {desc}"
+                + ("; i, j als ganze Zahlen" if ex.size is not None else "")
+                + f", {eg_de}",
                 en=f"Answer: {shape_en}, rows separated by ';'; the face as +X, -X, +Y, -Y, +Z "
-                f"or -Z; numbers exact (as fractions) or {desc}, {eg_en}",
+                f"or -Z; R, s and t exact (as fractions) or {desc}"
+                + ("; i, j as whole numbers" if ex.size is not None else "")
+                + f", {eg_en}",
             )
         else:
             fmt = tr(
@@ -687,32 +760,62 @@ class EnvmapKind(Kind):
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         ex = _Ex(params)
         plan = _Plan(ex)
-        r = tuple(Fraction(c) for c in plan.values["R"])
+        r = ex.r_exact
+        rv = plan.values["R"]
         ne = plan.values["NE"][0]
         places = ex.tol.canonical_places()
+        exact_units = all(isinstance(c, Fraction) for c in (*ex.n, *ex.e))
+        exact_r = all(isinstance(c, Fraction) for c in rv)
 
         def vec(v: Sequence[Number]) -> str:
-            return point_text([Fraction(c) for c in v], lang)
+            if all(isinstance(c, Fraction | int) for c in v):
+                return point_text([Fraction(c) for c in v], lang)
+            return point_text([float(c) for c in v], lang, 4)
 
         def dec(x: Number) -> str:
             return format_number(x, places if places is not None else 4, lang)
 
+        len_n, len_e = _length_text(ex.n2, lang), _length_text(ex.e2, lang)
+        ne_raw = em.dot(ex.n_raw, ex.e_raw)
+        if exact_units:
+            ne_sub = " + ".join(
+                f"{_factor(a, lang)}·{_factor(b, lang)}" for a, b in zip(ex.n, ex.e, strict=True)
+            )
+            r_formula, r_sub = "R = 2(N̂·Ê)N̂ − Ê", f"2·{_factor(ne, lang)}·{vec(ex.n)} − {vec(ex.e)}"
+        else:
+            ne_sub = f"N·E/(|N|·|E|) = {num(ne_raw, lang)}/({len_n}·{len_e})"
+            r_formula = "R = 2(N̂·Ê)N̂ − Ê = (2(N·E)/|N|²·N − E)/|E|"
+            r_sub = (
+                f"(2·{_factor(ne_raw, lang)}/{_factor(ex.n2, lang)}·{point_text(ex.n_raw, lang)}"
+                " "
+                f"− {point_text(ex.e_raw, lang)})/{len_e} = {point_text(ex.d, lang)}/{len_e}"
+            )
+        r_note = tr(
+            lang,
+            de="E zeigt zum Beobachter; R zeigt von der Fläche weg (GLSL: reflect(−E, N)).",
+            en="E points to the viewer; R points away from the surface (GLSL: reflect(−E, N)).",
+        )
+        if not exact_r and ex.cube:
+            r_note += tr(
+                lang,
+                de=f" Seite und (s, t) hängen nur von der Richtung ab: sie folgen exakt aus "
+                f"d = {point_text(ex.d, lang)} = |E|·R (Hauptachse und Verhältnisse).",
+                en=f" The face and (s, t) depend on the direction only: they follow exactly from "
+                f"d = {point_text(ex.d, lang)} = |E|·R (the major axis and the ratios).",
+            )
         steps = [
             Step(
                 title=tr(lang, de="Normieren", en="Normalise"),
                 formula="N̂ = N/|N|, Ê = E/|E|",
-                substitution=f"|N| = {num(_length(ex.n_raw), lang)}, "
-                f"|E| = {num(_length(ex.e_raw), lang)}",
-                exact=f"N̂ = {vec(ex.n)}, Ê = {vec(ex.e)}",
+                substitution=f"|N| = {len_n}, |E| = {len_e}",
+                exact=f"N̂ = {vec(ex.n)}, Ê = {vec(ex.e)}" if exact_units else "",
+                decimal="" if exact_units else f"{vec(ex.n)}, {vec(ex.e)}",
             ),
             Step(
                 title=tr(lang, de=STEP_TITLES["NE"][0], en=STEP_TITLES["NE"][1]),
                 formula="N̂·Ê = N̂_x·Ê_x + N̂_y·Ê_y + N̂_z·Ê_z",
-                substitution=" + ".join(
-                    f"{_factor(a, lang)}·{_factor(b, lang)}"
-                    for a, b in zip(ex.n, ex.e, strict=True)
-                ),
-                exact=fraction_text(Fraction(ne)),
+                substitution=ne_sub,
+                exact=fraction_text(ne) if isinstance(ne, Fraction) else "",
                 decimal=dec(ne),
                 note=tr(
                     lang,
@@ -722,16 +825,12 @@ class EnvmapKind(Kind):
             ),
             Step(
                 title=tr(lang, de=STEP_TITLES["R"][0], en=STEP_TITLES["R"][1]),
-                formula="R = 2(N̂·Ê)N̂ − Ê",
+                formula=r_formula,
                 formula_tex=r"R = 2(\hat N\cdot\hat E)\hat N - \hat E",
-                substitution=f"2·{_factor(ne, lang)}·{vec(ex.n)} − {vec(ex.e)}",
-                exact=vec(r),
-                note=tr(
-                    lang,
-                    de="E zeigt zum Beobachter; R zeigt von der Fläche weg (GLSL: reflect(−E, N)).",
-                    en="E points to the viewer; R points away from the surface (GLSL: "
-                    "reflect(−E, N)).",
-                ),
+                substitution=r_sub,
+                exact=vec(rv) if exact_r else "",
+                decimal="" if exact_r else vec(rv),
+                note=r_note,
             ),
         ]
         conventions: list[str] = []
@@ -742,10 +841,12 @@ class EnvmapKind(Kind):
             if len(tied) > 1:
                 note = tr(
                     lang,
-                    de="Gleichstand der Beträge: nach Mesas Regel (z vor x vor y) entscheidet "
-                    "hier die Regel der Implementierung; OpenGL legt sie nicht fest.",
-                    en="The magnitudes tie: Mesa's rule (z before x before y) decides here; "
-                    "OpenGL leaves it to the implementation.",
+                    de="Gleich große Beträge: OpenGL überlässt die Wahl der Implementierung; "
+                    "Mesas Regel entscheidet (z, wenn |z| ≥ |x| und |z| ≥ |y|, sonst x nur bei "
+                    "|x| > |y|, sonst y).",
+                    en="The magnitudes tie: OpenGL leaves the choice to the implementation; "
+                    "Mesa's rule decides (z if |z| ≥ |x| and |z| ≥ |y|, else x only if "
+                    "|x| > |y|, else y).",
                 )
                 conventions.append(note)
             steps.append(
@@ -753,7 +854,7 @@ class EnvmapKind(Kind):
                     title=tr(lang, de=STEP_TITLES["face"][0], en=STEP_TITLES["face"][1]),
                     formula="max(|R_x|, |R_y|, |R_z|), " + tr(lang, de="Vorzeichen", en="sign"),
                     substitution=", ".join(
-                        f"|R_{a}| = {num(abs(Fraction(c)), lang)}"
+                        f"|{'R' if exact_r else 'd'}_{a}| = {num(abs(Fraction(c)), lang)}"
                         for a, c in zip("xyz", r, strict=True)
                     ),
                     exact=em.face_name(face),
@@ -769,7 +870,8 @@ class EnvmapKind(Kind):
                     "s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1)",
                     formula_tex=r"s=\tfrac12\left(\frac{s_c}{|m_a|}+1\right),\ "
                     r"t=\tfrac12\left(\frac{t_c}{|m_a|}+1\right)",
-                    substitution=f"sc = {num(sc, lang)}, tc = {num(tc, lang)}, "
+                    substitution=("" if exact_r else tr(lang, de="mit d: ", en="with d: "))
+                    + f"sc = {num(sc, lang)}, tc = {num(tc, lang)}, "
                     f"ma = {num(ma, lang)}; "
                     f"s = ½({_factor(sc, lang)}/{_factor(abs(ma), lang)} + 1), "
                     f"t = ½({_factor(tc, lang)}/{_factor(abs(ma), lang)} + 1)",
@@ -785,12 +887,7 @@ class EnvmapKind(Kind):
                         formula="i = min(⌊s·n⌋, n − 1), j = min(⌊t·n⌋, n − 1)",
                         substitution=f"⌊{num(s, lang)}·{ex.size}⌋, ⌊{num(t, lang)}·{ex.size}⌋",
                         exact=f"({int(i)}, {int(j)})",
-                        note=tr(
-                            lang,
-                            de="Mesa begrenzt bei Cube-Maps immer auf den Rand "
-                            "(GL_CLAMP_TO_EDGE), gleich welcher Wrap-Modus eingestellt ist.",
-                            en="Mesa clamps to the edge on cube maps whatever the wrap mode.",
-                        ),
+                        note=_clamp_note(ex, lang),
                     )
                 )
         else:
@@ -802,7 +899,10 @@ class EnvmapKind(Kind):
                     formula="m = 2·√(R_x² + R_y² + (R_z + 1)²)",
                     formula_tex=r"m = 2\sqrt{R_x^2+R_y^2+(R_z+1)^2}",
                     substitution=f"2·√({num(Fraction(r[0]) ** 2, lang)} + "
-                    f"{num(Fraction(r[1]) ** 2, lang)} + {num((Fraction(r[2]) + 1) ** 2, lang)})",
+                    f"{num(Fraction(r[1]) ** 2, lang)} + {num((Fraction(r[2]) + 1) ** 2, lang)})"
+                    if exact_r
+                    else f"2·√({dec(float(rv[0]) ** 2)} + {dec(float(rv[1]) ** 2)} + "
+                    f"{dec((float(rv[2]) + 1) ** 2)})",
                     exact=fraction_text(m) if isinstance(m, Fraction) else "",
                     decimal=dec(m),
                 )
@@ -812,8 +912,8 @@ class EnvmapKind(Kind):
                     title=tr(lang, de=STEP_TITLES["st"][0], en=STEP_TITLES["st"][1]),
                     formula="s = R_x/m + ½, t = R_y/m + ½",
                     formula_tex=r"s=\frac{R_x}{m}+\tfrac12,\ t=\frac{R_y}{m}+\tfrac12",
-                    substitution=f"s = {_factor(r[0], lang)}/{_factor(m, lang)} + ½, "
-                    f"t = {_factor(r[1], lang)}/{_factor(m, lang)} + ½",
+                    substitution=f"s = {_factor(rv[0], lang)}/{_factor(m, lang)} + ½, "
+                    f"t = {_factor(rv[1], lang)}/{_factor(m, lang)} + ½",
                     exact=(
                         f"s = {fraction_text(sx)}, t = {fraction_text(tx)}"
                         if isinstance(sx, Fraction) and isinstance(tx, Fraction)
@@ -829,11 +929,11 @@ class EnvmapKind(Kind):
                 )
             )
         exp = self.expected(params)
-        assert isinstance(exp, EnvmapExpected)
         exact_vals = exp.values
         exact_text = "; ".join(
             " ".join(
-                em.face_name(int(v)) if i == exp.face_at else fraction_text(Fraction(v))
+                em.face_name(int(v)) if exp.formats and exp.formats[i] == "face"
+                else fraction_text(Fraction(v))
                 if isinstance(v, Fraction) else dec(v)
                 for i, v in enumerate(exact_vals)
                 if i in idx
@@ -850,7 +950,7 @@ class EnvmapKind(Kind):
 
 def _unit_note(ex: _Ex, lang: str) -> str:
     """Which of N and E the statement gives unnormalised."""
-    n_raw, e_raw = ex.n != ex.n_raw, ex.e != ex.e_raw
+    n_raw, e_raw = ex.n2 != 1, ex.e2 != 1
     if n_raw and e_raw:
         return tr(lang, de=" (beide noch nicht normiert)", en=" (neither normalised yet)")
     if n_raw:
@@ -867,10 +967,24 @@ def _factor(x: Number, lang: str) -> str:
     return f"({t})" if "/" in t or t.startswith("-") else t
 
 
-def _length(v: Sequence[Fraction]) -> Fraction:
-    out = em.rational_sqrt(em.dot(v, v))
-    assert out is not None
-    return out
+def _length_text(q: Fraction, lang: str) -> str:
+    """√q as text: the rational root, else ``√q``."""
+    root = em.rational_sqrt(q)
+    if root is not None:
+        return num(root, lang)
+    t = num(q, lang)
+    return f"√{t}" if "/" not in t else f"√({t})"
+
+
+def _clamp_note(ex: _Ex, lang: str) -> str:
+    """Mesa clamps on cube maps whatever the wrap mode (the sheet's mode named)."""
+    mode = f" ({ex.wrap})" if ex.wrap else ""
+    return tr(
+        lang,
+        de="Mesa begrenzt bei Cube-Maps immer auf den Rand (GL_CLAMP_TO_EDGE), gleich welcher "
+        f"Wrap-Modus eingestellt ist{mode}.",
+        en=f"Mesa clamps to the edge on cube maps whatever the wrap mode{mode}.",
+    )
 
 
 def _table_row(face: int) -> tuple[str, str, str]:
@@ -893,25 +1007,6 @@ def _cube_table(lang: str) -> Figure:
             de="OpenGL-Tabelle der Cube-Map-Seiten (OpenGL 4.6, Tabelle 8.19)",
             en="OpenGL's table of cube-map faces (OpenGL 4.6, Table 8.19)",
         ),
-    )
-
-
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    """A step's mistakes an answer can show: off the key and off the student's own
-    follow-through value, and not all zeros (an all-zero answer is named as such first)."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(values))
-        for code, values in wrong
-        if not same(values, key)
-        and not same(values, exp.values)
-        and not same(values, [0] * len(values))
     )
 
 
@@ -984,6 +1079,29 @@ KIND = EnvmapKind(
             "Das + ½ fehlt: s und t liegen in [0, 1], R_x/m und R_y/m in [−½, ½].",
             "The + ½ is missing: s and t lie in [0, 1], R_x/m and R_y/m in [−½, ½].",
         ),
+        "reflect-plus-e": (
+            "In R = 2(N·E)N − E wird E abgezogen, nicht addiert: Mit + E ist R nicht E an der "
+            "Normalen gespiegelt, sondern liegt auf der Seite von E und ist länger als 1.",
+            "In R = 2(N·E)N − E, E is subtracted, not added: with + E, R is not E mirrored "
+            "about the normal but lies on E's side and is longer than 1.",
+        ),
+        "face-sign": (
+            "Die Seite hat das falsche Vorzeichen: Sie folgt dem Vorzeichen der Hauptachse von "
+            "R (ein negatives R_x liest die Seite −X).",
+            "The face has the wrong sign: it follows the sign of R's major axis (a negative "
+            "R_x reads the face −X).",
+        ),
+        "st-no-plus-one": (
+            "Das + 1 fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1, 1] auf [0, 1] ab, ebenso t.",
+            "The + 1 is missing: s = ½(sc/|ma| + 1) maps sc/|ma| from [−1, 1] to [0, 1], and "
+            "likewise t.",
+        ),
+        "st-no-half": (
+            "Der Faktor ½ fehlt: s = ½(sc/|ma| + 1) bildet sc/|ma| aus [−1, 1] auf [0, 1] ab, "
+            "ebenso t.",
+            "The factor ½ is missing: s = ½(sc/|ma| + 1) maps sc/|ma| from [−1, 1] to [0, 1], "
+            "and likewise t.",
+        ),
     },
 )
 
@@ -1000,7 +1118,12 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     got = reflect_on_gpu([[float(c) for c in ex.n]], [[float(c) for c in ex.e]])[0]
     for name, key, val in zip(("R_x", "R_y", "R_z"), r, got, strict=True):
         ok = abs(float(key) - float(val)) <= 1e-5
-        out.rows.append((name, f"{num(key, lang)} ≈ {float(key):.6f}", f"{float(val):.6f}", ok))
+        text = (
+            f"{float(key):.6f}"
+            if isinstance(key, float)
+            else f"{num(key, lang)} ≈ {float(key):.6f}"
+        )
+        out.rows.append((name, text, f"{float(val):.6f}", ok))
     if not ex.cube:
         out.notes.append(
             tr(
@@ -1014,7 +1137,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         return
     direction = [[float(c) for c in r]]
     n = ex.size or 1
-    face, i, j = sample_cube_faces(direction, n)[0]
+    face, i, j = sample_cube_faces(direction, n, ex.wrap or "GL_CLAMP_TO_EDGE")[0]
     key_face = int(plan.values["face"][0])
     out.rows.append(
         (tr(lang, de="Seite", en="face"), em.face_name(key_face),

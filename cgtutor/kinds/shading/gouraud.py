@@ -10,8 +10,10 @@ and the same as what Mesa's smooth interpolation gives (tests/test_gl_shading.py
 Two variants. **Colours** given at the vertices (the answer is exact)::
 
     triangle = [[1, 1], [7, 2], [3, 6]]       # window coordinates (pixels, y up); exact
-    pixel = [3, 3]                            # its centre (3.5, 3.5) must lie inside
-    colors = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    pixel = [3, 3]                            # its centre (3.5, 3.5) must lie inside, or
+                                              # on an edge the top-left rule gives it
+    colors = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]  # components −1000 … 1000: a float target
+                                              # keeps negative values (an 8-bit one clamps)
     method = "scanline"                       # or "barycentric": the way the solution goes
     tolerance = { places = 3 }                # optional (default: 3 places)
 
@@ -43,7 +45,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import format_number, fraction_text
-from cgtutor.errors import SheetError
+from cgtutor.errors import DomainError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
@@ -114,6 +116,7 @@ SEES_HIGHLIGHT = "gouraud-sees-highlight"
 VERTEX_SPECULAR_MISSING = "vertex-specular-missing"
 DIFFERENCE_REVERSED = "difference-reversed"
 NORMAL_NOT_RENORMALIZED = "normal-not-renormalized"
+PIXEL_CORNER = "pixel-corner"
 
 MESSAGES: dict[str, tuple[str, str]] = {
     SCANLINE_SWAPPED: (
@@ -186,6 +189,12 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "For the Phong colour the interpolated normal was not normalised. Even when the vertex "
         "normals have length 1, their blend is shorter: N = n/|n|.",
     ),
+    PIXEL_CORNER: (
+        "Gerechnet wurde an der Ecke (i, j) des Pixels statt an seinem Mittelpunkt: Die Farbe "
+        "eines Pixels gilt für den Mittelpunkt (i + ½, j + ½).",
+        "This was computed at the pixel's corner (i, j) instead of its centre: a pixel's "
+        "colour holds at its centre (i + ½, j + ½).",
+    ),
 }
 
 
@@ -219,12 +228,16 @@ class Solved:
         self.highlight = sh.Lighting(params) if _is_highlight(params) else None
         self.ask = params.get("ask", "color")
         self.method = params.get("method", "barycentric")
+        self.scan_along_edge = False
         self.tol = sh.tolerance_of(params)
         if self.highlight is None:
             self.colors: list[tuple[Number, ...]] = [tuple(c) for c in sh.vecs(params["colors"])]
-            self.scan: ip.ScanlineResult | None = ip.scanline_interpolate(
-                self.tri, self.colors, self.x
-            )
+            self.scan: ip.ScanlineResult | None = None
+            try:
+                self.scan = ip.scanline_interpolate(self.tri, self.colors, self.x)
+            except DomainError:  # the centre on a horizontal edge (or the lowest/highest
+                self.scan_along_edge = True  # corner): the scan line touches only that edge
+                self.method = "barycentric"
         else:
             h = self.highlight
             self.colors = [h.colour(n) for n in h.normals]
@@ -262,18 +275,18 @@ class Solved:
 def _plain_mistakes(s: Solved) -> list[tuple[str, Sequence[Number]]]:
     out: list[tuple[str, Sequence[Number]]] = []
     scan = s.scan
-    assert scan is not None
-    out.append(
-        (
-            SCANLINE_SWAPPED,
-            sh.add(sh.scale(scan.t, scan.left.value), sh.scale(1 - scan.t, scan.right.value)),
+    if scan is not None:  # None: the scan line runs along a horizontal edge
+        out.append(
+            (
+                SCANLINE_SWAPPED,
+                sh.add(sh.scale(scan.t, scan.left.value), sh.scale(1 - scan.t, scan.right.value)),
+            )
         )
-    )
-    lv, rv = _swapped_edge(s, scan.left), _swapped_edge(s, scan.right)
-    out.append((EDGE_SWAPPED, sh.add(sh.scale(1 - scan.t, lv), sh.scale(scan.t, rv))))
-    wrong = _wrong_pair(s)
-    if wrong is not None:
-        out.append((WRONG_EDGE_PAIR, wrong))
+        lv, rv = _swapped_edge(s, scan.left), _swapped_edge(s, scan.right)
+        out.append((EDGE_SWAPPED, sh.add(sh.scale(1 - scan.t, lv), sh.scale(scan.t, rv))))
+        wrong = _wrong_pair(s)
+        if wrong is not None:
+            out.append((WRONG_EDGE_PAIR, wrong))
     out.append((NOT_NORMALIZED, ip.combine([abs(a) for a in s.areas[1:]], s.colors)))
     near = sh.nearest(s.tri, s.x)
     if near is not None:
@@ -332,6 +345,30 @@ def _highlight_mistakes(s: Solved) -> list[tuple[str, Sequence[Number]]]:
     return out
 
 
+def _more(s: Solved) -> list[tuple[str, Sequence[Number]]]:
+    """Named mistakes beyond the generator's well-separated ones (issue 21); their answers
+    may coincide with another's or a null answer's (then grading lists every one): the
+    weights given to the wrong corners in any other order, the pixel corner (i, j) taken for
+    its centre, and, for the difference alone, the interpolated normals (a zero difference)."""
+    p = s.phong if s.highlight is not None else None
+    out: list[tuple[str, Sequence[Number]]] = []
+    for perm in ((1, 2, 0), (1, 0, 2), (0, 2, 1), (2, 1, 0)):
+        g = ip.combine([s.lam[perm[k]] for k in range(3)], s.colors)
+        out.append((WRONG_VERTICES, s.answer(g, p)))
+    i, j = s.x[0] - Fraction(1, 2), s.x[1] - Fraction(1, 2)
+    lam = ip.barycentric(s.tri[0], s.tri[1], s.tri[2], (i, j))
+    g = ip.combine(lam, s.colors)
+    if s.highlight is not None:
+        out.append(
+            (PIXEL_CORNER, s.answer(g, s.highlight.colour(ip.combine(lam, s.highlight.normals))))
+        )
+        if s.ask == "difference":
+            out.append((SEES_HIGHLIGHT, s.answer(s.phong, s.phong)))
+    else:
+        out.append((PIXEL_CORNER, g))
+    return out
+
+
 # -- validation ------------------------------------------------------------------------------
 
 
@@ -349,7 +386,7 @@ class GouraudKind(Kind):
             p = draw(rng)
             if p is None:
                 continue
-            exp, wrong = self.solve(p)
+            exp, wrong = self.solve(p)[0], self.kept_apart(p)
             raw = [m.code for m in wrong]
             core = {NEAREST_VERTEX, NOT_NORMALIZED}
             if not highlight:
@@ -393,7 +430,7 @@ class GouraudKind(Kind):
                     "expected three colours [r, g, b]", exercise=exercise, field="colors"
                 )
             out["colors"] = [
-                sh.json_vec(sh.rgb(c, exercise=exercise, field=f"colors[{k}]"))
+                sh.json_vec(sh.rgb(c, exercise=exercise, field=f"colors[{k}]", signed=True))
                 for k, c in enumerate(raw)
             ]
             out["method"] = schema.choice(
@@ -446,7 +483,17 @@ class GouraudKind(Kind):
         s = solved(params)
         exp = s.expected()
         cands = _highlight_mistakes(s) if s.highlight is not None else _plain_mistakes(s)
-        return exp, tuple(sh.exact_kept(exp, cands))
+        kept = sh.exact_kept(exp, cands)
+        # the separated candidates again: near the key too they are named, not "imprecise"
+        return exp, (*kept, *sh.more_kept(exp, kept, [*cands, *_more(s)]))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart (the others may coincide with one of
+        them or a null answer: then grading lists every one)."""
+        s = solved(params)
+        exp = s.expected()
+        cands = _highlight_mistakes(s) if s.highlight is not None else _plain_mistakes(s)
+        return sh.exact_kept(exp, cands)
 
     # -- steps --------------------------------------------------------------------------------
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
@@ -484,7 +531,7 @@ class GouraudKind(Kind):
             return tuple(v) if v is not None and len(v) == len(right) else tuple(right)
 
         exp = s.expected()
-        wrong = dict((m.code, m.values) for m in self.misconceptions(params))
+        wrong = dict((m.code, m.values) for m in self.kept_apart(params))
         if s.highlight is None and s.method == "scanline":
             scan = s.scan
             assert scan is not None
@@ -789,10 +836,9 @@ class GouraudKind(Kind):
             lang,
             de="Im Bildraum (w = 1) ist die Interpolation linear: Kanten und Scanline ergeben "
             "dasselbe wie die baryzentrischen Gewichte des Pixelmittelpunkts, und dasselbe "
-            "rechnet OpenGL (docs/conventions.md §7).",
+            "rechnet OpenGL.",
             en="In the image plane (w = 1) the interpolation is linear: edges and scan line give "
-            "the same as the pixel centre's barycentric weights, and OpenGL computes the same "
-            "(docs/conventions.md §7).",
+            "the same as the pixel centre's barycentric weights, and OpenGL computes the same.",
         )
         if s.highlight is not None:
             h = s.highlight
@@ -925,8 +971,23 @@ class GouraudKind(Kind):
                     )
                 )
         places = exp.tolerance.canonical_places()
+        edge = sh.edge_note(s.lam, lang)
+        if s.scan_along_edge:
+            edge += tr(
+                lang,
+                de=" Die Scanline läuft hier entlang einer waagrechten Kante (oder nur durch "
+                "eine Ecke): die Interpolation entlang der Kanten hat keine zwei Enden, daher "
+                "die baryzentrischen Gewichte (sie geben dasselbe).",
+                en=" The scan line runs along a horizontal edge here (or through one corner "
+                "only): the interpolation along the edges has no two ends, so the barycentric "
+                "weights are used (they give the same).",
+            )
+        if edge:
+            steps.append(Step(title=tr(lang, de="Pixel auf einer Kante", en="Pixel on an edge"),
+                              note=edge))  # fmt: skip
         return Solution(
             steps=tuple(steps),
+            conventions=(edge,) if edge else (),
             answer_exact=sh.answer_text(exp.values, lang),
             answer_decimal=" ".join(
                 format_number(v, places if places is not None else 10, lang) for v in exp.values

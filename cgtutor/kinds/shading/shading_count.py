@@ -12,14 +12,15 @@ Parameters (a sheet table or a generated variant)::
     tolerance = { ... }                     # optional, ignored: the answer is three integers
 
 The general answer. The slides ask "how often per triangle?" and answer "1, 3, once per covered
-pixel". That answer is accepted for every triangle, in either language and any case:
-``1 3 Pixel``, ``1 3 pixels``, ``1, 3, einmal pro bedecktem Pixel``, ``1 3 once per pixel``,
-``1 3 Fragmente``. It is credited in full (verdict correct, score 1, as if the count were
-written): it is the slides' own answer, and "once per covered pixel" is right whatever the
-count. The feedback says that the concrete count is the number of covered pixel centres (in
-the worked solution), without giving it. A word after a number is read as its unit
-(``1 3 12 Pixel`` is ``1 3 12``). In the steps (``practice --steps``) the word is accepted at the
-steps ``phong`` and ``answer``, not at ``pixels``, which asks for the count.
+pixel". That answer is read in either language and any case: ``1 3 Pixel``, ``1 3 pixels``,
+``1, 3, einmal pro bedecktem Pixel``, ``1 3 once per pixel``, ``1 3 Fragmente``; but the
+statement asks for the count of a drawn triangle, and the word is right for every triangle,
+as are 1 and 3: it scores 0 (code ``general-word``, its feedback says that the count is
+asked, without giving it). For the same reason 1 and 3 earn no credit of their own (the null
+answer ``1 3 0`` makes them "given away"): only the count of this triangle does. A word after
+a number is read as its unit (``1 3 12 Pixel`` is ``1 3 12``). In the steps (``practice
+--steps``) the word is read at the steps ``phong`` and ``answer`` (and scores 0 there), at
+``pixels`` it is refused as unreadable.
 
 Steps (:meth:`ShadingCountKind.steps`): ``flat`` (1), ``gouraud`` (3), ``pixels`` (the covered
 pixel centres, counted), ``phong`` (= the student's own count, follow-through), ``answer``
@@ -51,6 +52,7 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    Verdict,
     distinct_misconceptions,
     keep_distinct,
     tr,
@@ -200,7 +202,7 @@ class ShadingCountKind(Kind):
             if want_ties and not any(cov.mask[j, i] for i, j in ties):
                 continue  # the tie rule must decide at least one pixel in its favour
             exp = self.expected(params)
-            wrong = self.misconceptions(params)
+            wrong = _misconceptions(params)
             if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
                 continue
             return params
@@ -262,22 +264,23 @@ class ShadingCountKind(Kind):
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        core = _misconceptions(params)
+        return [*core, *_more(params, self.expected(params), core)]
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart (the others may coincide with one of
+        them or a null answer: then grading lists every one)."""
         return _misconceptions(params)
 
     # -- the general answer ("1 3 Pixel") -------------------------------------------------
     FAST_PARSE = True  # plain numbers are read by the grammar; only the word is the kind's
+    SHARED_GRADE = True  # the word alone adds a note (grade); plain numbers get the shared model
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         """The grammar's numbers, or the slides' general answer ``1 3 Pixel`` (the word
         stands for the Phong count, so it is read as the key's count)."""
-        exp = exp or self.expected(params)
         general = Fraction(exp.values[-1]) if len(exp.values) == len(LABELS) else None
         return _parse(text, exp, lang, general)
 
@@ -298,18 +301,35 @@ class ShadingCountKind(Kind):
         policy: Policy = DEFAULT_POLICY,
     ) -> CheckResult:
         res = super().grade(params, answer, lang, exp=exp, wrong=wrong, policy=policy)
-        if not res.correct or not is_general(answer.text):
+        if not is_general(answer.text):
             return res
-        note = tr(
-            lang,
-            de="Die allgemeine Antwort der Folien („einmal pro bedecktem Pixel“) wird voll "
-            "angerechnet. Für dieses Dreieck ist das die Zahl der Pixel, deren Mittelpunkt im "
-            "Dreieck liegt (siehe Lösungsweg).",
-            en='The slides\' general answer ("once per covered pixel") earns full credit. For '
-            "this triangle it is the number of pixels whose centre lies inside the triangle "
-            "(see the worked solution).",
-        )
-        return replace(res, feedback=f"{res.feedback} {note}")
+        # the word stands in for the count: nothing of this triangle was computed
+        if res.code is not None and res.code in self.messages and res.code != GENERAL_WORD:
+            return replace(res, verdict=Verdict.INCORRECT, score=0.0)  # a named mistake too
+        return _general_verdict(len(LABELS), lang)
+
+    def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """All zeros, and the counts that hold for every triangle, 1 and 3, with no count
+        for Phong shading (the general answer's numbers): flat and Gouraud earn no credit of
+        their own, only the count of this triangle does."""
+        out = super().null_answers(params)
+        if self.expected(params).values[-1] != 0:
+            out.append(Misconception(GENERAL_WORD, (Fraction(1), Fraction(3), Fraction(0))))
+        return out
+
+    def check_step(
+        self,
+        params: Mapping[str, Any],
+        name: str,
+        text: str,
+        lang: str = "de",
+        *,
+        given: Given | None = None,
+    ) -> CheckResult:
+        if name in GENERAL_STEPS and is_general(text):
+            n = len(LABELS) if name == "answer" else 1
+            return _general_verdict(n, lang)
+        return super().check_step(params, name, text, lang, given=given)
 
     # -- steps ------------------------------------------------------------------------------
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
@@ -664,6 +684,56 @@ def _misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     return out
 
 
+def _tie_count(pts: Sequence[Point], width: int, height: int, keep: Any) -> int:
+    """The centres on an edge that a tie rule keeps: ``keep(dx, dy)`` of every
+    counter-clockwise edge (y up) the centre lies on."""
+    order = _ccw_order(pts)
+    ccw = [pts[k] for k in order]
+    n = 0
+    for i, j in _ties(pts, width, height):
+        c = (i + HALF, j + HALF)
+        on = [
+            (ccw[(k + 1) % 3][0] - ccw[k][0], ccw[(k + 1) % 3][1] - ccw[k][1])
+            for k in range(3)
+            if _cross(ccw[k], ccw[(k + 1) % 3], c) == 0
+        ]
+        n += all(keep(dx, dy) for dx, dy in on)
+    return n
+
+
+def _more(
+    params: Mapping[str, Any], exp: Expected, core: Sequence[Misconception]
+) -> list[Misconception]:
+    """Named mistakes beyond the generator's distinct ones (issue 21); their answers may
+    coincide with another mistake's (then grading lists both): flat counted at the vertices,
+    Gouraud per pixel, the pixel corner (i, j) tested instead of its centre, the top-left rule
+    taken literally in window coordinates (y up: top and left edges kept, where it keeps the
+    bottom and left ones)."""
+    w, h = params["viewport"]
+    pts = _points(params)
+    cov = coverage(pts, w, h)
+    flat = Fraction(FLAT_EVALUATIONS_PER_TRIANGLE)
+    gouraud = Fraction(GOURAUD_EVALUATIONS_PER_TRIANGLE)
+    n = Fraction(cov.count)
+    shifted = [(x + HALF, y + HALF) for x, y in pts]  # centres of the shifted = corners
+    corners = Fraction(coverage(shifted, w, h).count)
+    ties = _ties(pts, w, h)
+    kept = sum(1 for i, j in ties if cov.mask[j, i])
+    top = _tie_count(pts, w, h, lambda dx, dy: dy < 0 or (dy == 0 and dx < 0))
+    cands = [
+        Misconception("flat-per-vertex", (gouraud, gouraud, n)),
+        Misconception("gouraud-per-pixel", (flat, n, n)),
+        Misconception("corner-sampled", (flat, gouraud, corners)),
+        Misconception("top-edge-kept", (flat, gouraud, n - kept + top)),
+    ]
+    return [
+        m
+        for m in cands
+        if m.values != exp.values and not any(o.code == m.code and o.values == m.values
+                                              for o in core)
+    ]  # fmt: skip
+
+
 def is_general(text: str) -> bool:
     """Whether ``text`` ends in the slides' general answer for Phong shading (a word, not a
     number: ``1 3 Pixel``); ``1 3 12 Pixel`` is not (the word is the count's unit)."""
@@ -713,6 +783,19 @@ def _parse(text: str, exp: Expected, lang: str | None, general: Fraction | None)
     )
 
 
+#: The slides' general answer where the count is asked, or 1 and 3 alone: no evidence.
+GENERAL_WORD = "general-word"
+
+
+def _general_verdict(n: int, lang: str) -> CheckResult:
+    """The verdict on the general answer ("once per covered pixel") where the statement asks
+    for the count: read, and 0 (the word is right for every triangle; the count is asked)."""
+    comps = (True, True, False)[-n:] if n <= 3 else (False,) * n
+    basis = tuple("given-away" if c else "wrong" for c in comps)
+    msg = KIND.message(GENERAL_WORD, lang)
+    return CheckResult(Verdict.INCORRECT, 0.0, msg, GENERAL_WORD, comps, (GENERAL_WORD,), basis)
+
+
 def _given_one(given: Given, name: str, default: Fraction) -> Fraction:
     """The student's own single value of step ``name``, else ``default``."""
     vals = given.get(name)
@@ -724,6 +807,16 @@ KIND = ShadingCountKind(
     title_de="Auswertungen des Beleuchtungsmodells pro Dreieck",
     title_en="Lighting evaluations per triangle",
     messages={
+        GENERAL_WORD: (
+            "Flat Shading einmal und Gouraud Shading dreimal gilt für jedes Dreieck, und "
+            "„einmal pro bedecktem Pixel“ auch; gefragt ist die Zahl für dieses Dreieck: wie "
+            "viele Pixelmittelpunkte es bedeckt. Ohne diese Zahl zeigt die Antwort keine "
+            "Rechnung und bekommt keine Punkte.",
+            "Once for flat and three times for Gouraud shading hold for every triangle, and so "
+            'does "once per covered pixel"; the question asks for the count of this triangle: '
+            "how many pixel centres it covers. Without that count the answer shows no working "
+            "and earns no credit.",
+        ),
         "gouraud-once": (
             "Gouraud Shading wertet das Beleuchtungsmodell nicht einmal pro Dreieck aus, sondern "
             "an jeder Ecke; dazwischen werden die Farben interpoliert.",
@@ -771,6 +864,32 @@ KIND = ShadingCountKind(
             "auf einer linken oder unteren Kante (sonst zählten zwei Nachbardreiecke ihn doppelt).",
             "A centre exactly on an edge does not always count: by the top-left rule only on a "
             "left or bottom edge (else two neighbouring triangles would both count it).",
+        ),
+        "flat-per-vertex": (
+            "Flat Shading wertet das Beleuchtungsmodell einmal pro Dreieck aus, nicht an jeder "
+            "Ecke: Das ganze Dreieck erhält eine Farbe.",
+            "Flat shading evaluates the lighting model once per triangle, not at every vertex: "
+            "the whole triangle gets one colour.",
+        ),
+        "gouraud-per-pixel": (
+            "Gouraud-Shading wertet das Beleuchtungsmodell nur an den drei Ecken aus; an den "
+            "Pixeln werden die Farben nur interpoliert, nicht neu berechnet.",
+            "Gouraud shading evaluates the lighting model at the three vertices only; at the "
+            "pixels the colours are only interpolated, not computed anew.",
+        ),
+        "corner-sampled": (
+            "Getestet wurde die Ecke (i, j) des Pixels statt seines Mittelpunkts. Ein Pixel "
+            "gilt als bedeckt, wenn sein Mittelpunkt (i + ½, j + ½) im Dreieck liegt.",
+            "The pixel's corner (i, j) was tested instead of its centre. A pixel is covered "
+            "when its centre (i + ½, j + ½) lies inside the triangle.",
+        ),
+        "top-edge-kept": (
+            "Auf einer waagrechten Kante zählt ein Mittelpunkt nur, wenn es die untere Kante "
+            "ist: Die Top-Left-Regel ist für eine nach unten zeigende y-Achse formuliert; in "
+            "Fensterkoordinaten (y nach oben) behält sie linke und untere Kanten.",
+            "On a horizontal edge a centre counts only when it is the bottom edge: the top-left "
+            "rule is stated for y pointing down; in window coordinates (y up) it keeps left and "
+            "bottom edges.",
         ),
         "ties-excluded": (
             "Ein Mittelpunkt genau auf einer linken oder unteren Kante gehört nach der "

@@ -58,8 +58,10 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, point_text
@@ -202,31 +204,31 @@ def _solve(key: _Key) -> tuple[tuple[Number, ...], tuple[tuple[str, tuple[Number
     return right, tuple(wrong)
 
 
+def _finer(key: _Key) -> list[Misconception]:
+    """The mistakes named after those of :func:`_solve` (:func:`add_distinct`): another
+    logarithm for log₂, and ρ from another length (the two screen axes' derivatives combined,
+    the root forgotten, the footprint's area)."""
+    w, h, px, py, s, t = key
+    q = _last_level(w, h)
+    rx, ry = Fraction(w) * s / px, Fraction(h) * t / py
+    rho = max(rx, ry)
+    mixed = math.sqrt(float(rx * rx + ry * ry))
+    area = math.sqrt(float(rx * ry))
+    out = [
+        ("lambda-ln", _answer_from_lambda(rho, math.log(rho), q)),
+        ("lambda-log10", _answer_from_lambda(rho, math.log10(rho), q)),
+        ("rho-axes-mixed", _answer_from_lambda(mixed, math.log2(mixed), q)),
+        ("lambda-of-rho-squared", _answer_from_lambda(rho * rho, 2 * _log2(rho), q)),
+        ("rho-from-area", _answer_from_lambda(area, math.log2(area), q)),
+    ]
+    return [Misconception(code, values) for code, values in out]
+
+
 def _good_generated(rho: Fraction, q: int) -> bool:
     lam = _log2(rho)
     frac = lam - math.floor(lam)
     m = GEN_FRACTION_MARGIN
     return GEN_LAMBDA_MIN < lam < q - 1 and m < frac < 1 - m and abs(frac - 0.5) > m
-
-
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    """A step's named mistakes that an answer can show: not within the tolerance of the key
-    or of the student's own follow-through value, and not all zeros to the asked precision (an
-    answer written as all zeros is named as such first)."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(values))
-        for code, values in wrong
-        if not same(values, key)
-        and not same(values, exp.values)
-        and not same(values, [0] * len(values))
-    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -293,7 +295,7 @@ class LodKind(Kind):
                 continue
             params = {"texture": [n, n], "quad": [px, py], "repeat": [s, t]}
             exp = self.expected(params)
-            wrong = self.misconceptions(params)
+            wrong = self.kept_apart(params)
             nulls = self.null_answers(params)
             required = REQUIRED_MAGNIFY if magnify else REQUIRED_MINIFY
             if (s, t) != (1, 1):
@@ -367,6 +369,11 @@ class LodKind(Kind):
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
+        return add_distinct(self.expected(params), self.kept_apart(params), _finer(_key(params)))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer`) may coincide with them."""
         _, wrong = _solve(_key(params))
         exp = self.expected(params)
         return keep_distinct(exp, [Misconception(code, values) for code, values in wrong])
@@ -458,7 +465,7 @@ class LodKind(Kind):
             out.append(
                 TutorStep(
                     name=name, title_de=de, title_en=en, expected=exp, key=kv,
-                    mistakes=_step_mistakes(exp, kv, mistakes), after=after,
+                    mistakes=step_mistakes(exp, kv, mistakes), after=after,
                 )
             )  # fmt: skip
         full = self.expected(params)
@@ -481,7 +488,7 @@ class LodKind(Kind):
             TutorStep(
                 name="answer", title_de="Ergebnis: ρ; λ; d; d₁; d₂; w",
                 title_en="Result: ρ, λ, d, d₁, d₂, w", expected=exp, key=right,
-                mistakes=_step_mistakes(exp, right, final),
+                mistakes=step_mistakes(exp, right, final),
                 after=("rho", "lam", "d", "d12", "w"),
             )
         )  # fmt: skip
@@ -561,12 +568,20 @@ class LodKind(Kind):
             caption=tr(lang, de="Gegeben", en="Given"),
         )  # fmt: skip
         example = exp.text_for([Fraction(5, 2), 1.32, 1, 1, 2, 0.32], lang)
+        # the levels are whole numbers: written so in the example (2.50, 1.32, 1, 1, 2, 0.32)
+        sep = "; " if lang == "de" else ", "
+        parts = example.split(sep)
+        if len(parts) == 6:
+            parts[2:5] = ["1", "1", "2"]
+            example = sep.join(parts)
         fmt = tr(
             lang,
-            de="Antwort: sechs Werte ρ; λ; d; d₁; d₂; w durch ';' getrennt, "
-            f"{exp.tolerance.describe('de')} (ρ auch als Bruch), z. B. {example}",
-            en="Answer: six values ρ, λ, d, d₁, d₂, w separated by ',', "
-            f"{exp.tolerance.describe('en')} (ρ also as a fraction), e.g. {example}",
+            de="Antwort: sechs Werte ρ; λ; d; d₁; d₂; w durch ';' getrennt, ρ, λ und w "
+            f"{exp.tolerance.describe('de')} (ρ auch als Bruch), die Stufen d, d₁, d₂ als "
+            f"ganze Zahlen, z. B. {example}",
+            en="Answer: six values ρ, λ, d, d₁, d₂, w separated by ',', ρ, λ and w "
+            f"{exp.tolerance.describe('en')} (ρ also as a fraction), the levels d, d₁, d₂ as "
+            f"whole numbers, e.g. {example}",
         )
         return Statement(text=text, figures=(figure,), answer_format=fmt)
 
@@ -755,6 +770,40 @@ KIND = LodKind(
             "über d₁ zählt fast nur Stufe d₁.",
             "The weight λ − ⌊λ⌋ belongs to the coarser level d₂, not the finer one: for λ just "
             "above d₁ almost only level d₁ counts.",
+        ),
+        "lambda-ln": (
+            "λ ist hier der natürliche Logarithmus ln ρ; die Mip-Map-Stufen halbieren die "
+            "Auflösung, daher λ = log₂ ρ (= ln ρ / ln 2).",
+            "λ here is the natural logarithm ln ρ; the mip levels halve the resolution, so "
+            "λ = log₂ ρ (= ln ρ / ln 2).",
+        ),
+        "lambda-log10": (
+            "λ ist hier der Zehnerlogarithmus log₁₀ ρ; die Mip-Map-Stufen halbieren die "
+            "Auflösung, daher λ = log₂ ρ (= log₁₀ ρ / log₁₀ 2).",
+            "λ here is the base-10 logarithm log₁₀ ρ; the mip levels halve the resolution, so "
+            "λ = log₂ ρ (= log₁₀ ρ / log₁₀ 2).",
+        ),
+        "rho-axes-mixed": (
+            "In ρ stecken hier Ableitungen beider Bildschirmrichtungen in einer Länge "
+            "(∂u/∂x mit ∂v/∂y). Jede Länge gehört zu einer Richtung: √((∂u/∂x)² + (∂v/∂x)²) "
+            "für x, √((∂u/∂y)² + (∂v/∂y)²) für y; ρ ist die größere.",
+            "Here ρ combines derivatives of both screen directions in one length (∂u/∂x with "
+            "∂v/∂y). Each length belongs to one direction: √((∂u/∂x)² + (∂v/∂x)²) for x, "
+            "√((∂u/∂y)² + (∂v/∂y)²) for y; ρ is the larger.",
+        ),
+        "lambda-of-rho-squared": (
+            "Hier fehlt die Wurzel der Länge: λ wurde aus ρ² statt aus ρ berechnet und ist "
+            "doppelt so groß.",
+            "The length's square root is missing: λ was computed from ρ² instead of ρ and is "
+            "twice as large.",
+        ),
+        "rho-from-area": (
+            "ρ ist hier die Wurzel aus der Fläche des Footprints (beide Richtungen "
+            "gemittelt). OpenGL nimmt die größere der beiden Längen: ρ = max(…), sonst wird "
+            "in der gestreckten Richtung unterabgetastet.",
+            "Here ρ is the square root of the footprint's area (both directions averaged). "
+            "OpenGL takes the larger of the two lengths: ρ = max(…); otherwise the stretched "
+            "direction is undersampled.",
         ),
     },
 )

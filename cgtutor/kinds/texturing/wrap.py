@@ -50,11 +50,13 @@ from cgtutor.kinds.base import (
     Statement,
     Step,
     TutorStep,
+    add_distinct,
     distinct_misconceptions,
     keep_distinct,
+    step_mistakes,
     tr,
 )
-from cgtutor.kinds.text import num
+from cgtutor.kinds.text import index_text, num
 from cgtutor.math.texture import (
     BORDER,
     Filter,
@@ -90,7 +92,6 @@ INTEGER_TOLERANCE = Tolerance.absolute(0)
 
 #: Words accepted for "the border colour" (case-insensitive), and the ones written.
 BORDER_WORDS = frozenset({"border", "b", "rand", "r"})
-BORDER_TEXT = {"de": "Rand", "en": "border"}
 
 #: Answer tokens: everything between separators (whitespace, ',', ';', '/', brackets).
 
@@ -98,25 +99,14 @@ if TYPE_CHECKING:
     from cgtutor.kinds.glcheck import GLComparison
 
 
+def _index_expected(**fields: Any) -> Expected:
+    """The key of a wrap exercise (or step): texel indices, BORDER (−1) written as a word,
+    a row per mode."""
+    return Expected(formats=("index",) * len(fields["values"]), layout="rows", **fields)
+
+
 def _border_word(tok: str) -> int | None:
     return BORDER if tok in BORDER_WORDS else None
-
-
-class WrapExpected(Expected):
-    """The key of a wrap exercise: texel indices, BORDER (−1) written as a word."""
-
-    def text_for(self, values: Sequence[Number], lang: str = "en") -> str:
-        words = [index_text(int(v), lang) for v in values]
-        rows = self.rows or (len(words),)
-        out, k = [], 0
-        for r in rows:
-            out.append(" ".join(words[k : k + r]))
-            k += r
-        return "; ".join(out)
-
-
-def index_text(i: int, lang: str) -> str:
-    return BORDER_TEXT["de" if lang == "de" else "en"] if i == BORDER else str(i)
 
 
 # --------------------------------------------------------------------------------------------
@@ -206,14 +196,90 @@ def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     return out
 
 
-def _expected(params: Mapping[str, Any]) -> WrapExpected:
+def _rounded_texel(s: Fraction, w: int, mode: Wrap) -> int:
+    """The 'rounded-not-floored' mistake: s·w rounded half up (after mirroring)."""
+    half = Fraction(1, 2)
+    if mode in MIRRORED_MODES:
+        return min(max(math.floor(wrap_coord_exact(s, mode, w) * w + half), 0), w - 1)
+    return wrap_index_exact(math.floor(s * w + half), w, mode)
+
+
+def _truncated_texel(s: Fraction, w: int, mode: Wrap) -> int:
+    """The 'truncated-toward-zero' mistake: s·w cut toward zero (a C cast)."""
+    if mode in MIRRORED_MODES:
+        return nearest_texel_exact(s, w, mode)
+    return wrap_index_exact(math.trunc(s * w), w, mode)
+
+
+def _finer_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
+    """The mistakes named after :func:`_raw_misconceptions` (:func:`add_distinct`): the index
+    rounded or truncated, the clamp to w, indices from 1, modes taken for one another, the
+    mirror's parity swapped."""
+    w, coords, modes = _read(params)
+
+    def rows(
+        rule: Callable[[Fraction, int, Wrap], int], applies: Callable[[Wrap], bool] = lambda m: True
+    ) -> tuple[Fraction, ...]:
+        return tuple(Fraction(v) for v in _rows(w, coords, modes, rule, applies))
+
+    def as_mode(mode: Wrap) -> Callable[[Fraction, int, Wrap], int]:
+        return lambda s, n, m: nearest_texel_exact(s, n, mode)
+
+    key = rows(nearest_texel_exact)
+    out = [
+        Misconception("rounded-not-floored", rows(_rounded_texel)),
+        Misconception("truncated-toward-zero", rows(_truncated_texel)),
+        Misconception("one-based", tuple(v if v == BORDER else v + 1 for v in key)),
+    ]
+    if Wrap.CLAMP_TO_EDGE in modes:
+        out.append(
+            Misconception(
+                "clamp-to-width",
+                rows(
+                    lambda s, n, m: math.floor(min(max(s, Fraction(0)), Fraction(1)) * n),
+                    lambda m: m is Wrap.CLAMP_TO_EDGE,
+                ),  # fmt: skip
+            )
+        )
+        out.append(
+            Misconception(
+                "edge-as-border",
+                rows(as_mode(Wrap.CLAMP_TO_BORDER), lambda m: m is Wrap.CLAMP_TO_EDGE),
+            )
+        )
+    if Wrap.MIRRORED_REPEAT in modes:
+        out.append(
+            Misconception(
+                "mirror-parity",
+                rows(
+                    lambda s, n, m: nearest_texel_exact(s + 1, n, Wrap.MIRRORED_REPEAT),
+                    lambda m: m is Wrap.MIRRORED_REPEAT,
+                ),  # fmt: skip
+            )
+        )
+    if Wrap.REPEAT in modes:
+        out.append(
+            Misconception(
+                "clamp-for-repeat", rows(as_mode(Wrap.CLAMP_TO_EDGE), lambda m: m is Wrap.REPEAT)
+            )
+        )
+        out.append(
+            Misconception(
+                "mirrored-for-repeat",
+                rows(as_mode(Wrap.MIRRORED_REPEAT), lambda m: m is Wrap.REPEAT),
+            )
+        )
+    return out
+
+
+def _expected(params: Mapping[str, Any]) -> Expected:
     w, coords, modes = _read(params)
     values = tuple(Fraction(nearest_texel_exact(s, w, m)) for m in modes for s in coords)
     labels = tuple(f"{m} s={num(s, 'en')}" for m in modes for s in coords)
     rows = (len(coords),) * len(modes) if len(modes) >= 2 else None
     n = len(coords)
     parts = tuple(tuple(range(k * n, (k + 1) * n)) for k in range(len(modes)))
-    return WrapExpected(
+    return _index_expected(
         values=values,
         labels=labels,
         tolerance=INTEGER_TOLERANCE,
@@ -247,23 +313,9 @@ def _ceil_of(sp: Fraction, w: int, m: Wrap) -> int:
     return min(max(math.ceil(sp * w), 0), w - 1)
 
 
-def _step_mistakes(
-    exp: Expected, key: Sequence[Number], wrong: Sequence[tuple[str, Sequence[Number]]]
-) -> tuple[Misconception, ...]:
-    """A step's named mistakes that an answer can show: not the key, not the student's own
-    follow-through value, not all zeros (an all-zero answer is named as such first)."""
-    tol = exp.tolerance
-
-    def same(a: Sequence[Number], b: Sequence[Number]) -> bool:
-        return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
-
-    return tuple(
-        Misconception(code, tuple(Fraction(v) for v in values))
-        for code, values in wrong
-        if not same(values, key)
-        and not same(values, exp.values)
-        and not same(values, [0] * len(values))
-    )
+def _exact(wrong: Sequence[tuple[str, Sequence[Number]]]) -> list[tuple[str, tuple[Fraction, ...]]]:
+    """The candidates with their values as Fractions (texel indices are computed as ints)."""
+    return [(code, tuple(Fraction(v) for v in values)) for code, values in wrong]
 
 
 def _mode_name(m: Wrap) -> str:
@@ -302,7 +354,7 @@ class WrapKind(Kind):
                 "modes": [str(m) for m in DEFAULT_MODES],
             }
             exp = self.expected(params)
-            wrong = self.misconceptions(params)
+            wrong = self.kept_apart(params)
             if {m.code for m in wrong} != REQUIRED_CODES:
                 continue
             if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
@@ -365,22 +417,23 @@ class WrapKind(Kind):
             )
         return {"width": w, "coords": [schema.to_json_number(s) for s in coords], "modes": modes}
 
-    def compute(self, params: Mapping[str, Any]) -> tuple[WrapExpected, tuple[Misconception, ...]]:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         """The key and the distinct mistakes (memoised by :meth:`Kind.solve`)."""
         exp = _expected(params)
         wrong = [
             Misconception(m.code, tuple(Fraction(v) for v in m.values))
             for m in _raw_misconceptions(params)
         ]
-        return exp, tuple(keep_distinct(exp, wrong))
+        more = _finer_misconceptions(params)
+        return exp, tuple(add_distinct(exp, keep_distinct(exp, wrong), more))
 
-    def parse(
-        self,
-        params: Mapping[str, Any],
-        text: str,
-        *,
-        exp: Expected | None = None,
-        lang: str | None = None,
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other and from the null
+        answers; the finer ones (:func:`_finer_misconceptions`) may coincide with them."""
+        return keep_distinct(self.expected(params), _raw_misconceptions(params))
+
+    def read_answer(
+        self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         return parse_tokens(text, _border_word)
 
@@ -436,7 +489,7 @@ class WrapKind(Kind):
                         title_en=f"{name}: the wrapped coordinate s' of each s",
                         expected=sp_exp,
                         key=right_sp,
-                        mistakes=_step_mistakes(sp_exp, right_sp, sp_wrong),
+                        mistakes=step_mistakes(sp_exp, right_sp, _exact(sp_wrong)),
                     )
                 )
                 own = g.get(f"{sid}_s")
@@ -453,7 +506,7 @@ class WrapKind(Kind):
                          tuple(nearest_texel_index_space_exact(s, w, m) for s in coords))
                     )  # fmt: skip
                 after = (f"{sid}_s",)
-            idx_exp = WrapExpected(
+            idx_exp = _index_expected(
                 values=idx_e,
                 labels=tuple(f"{name} s={num(s, 'en')}" for s in coords),
                 tolerance=tol,
@@ -467,11 +520,11 @@ class WrapKind(Kind):
                     title_en=f"{name}: the texel (or the border) of each s",
                     expected=idx_exp,
                     key=right_idx,
-                    mistakes=_step_mistakes(idx_exp, right_idx, idx_wrong),
+                    mistakes=step_mistakes(idx_exp, right_idx, _exact(idx_wrong)),
                     after=after,
                 )
             )
-        exp = WrapExpected(
+        exp = _index_expected(
             values=tuple(whole), labels=full.labels, tolerance=tol, rows=full.rows,
             integer=True, parts=full.parts,
         )  # fmt: skip
@@ -490,7 +543,7 @@ class WrapKind(Kind):
                 title_en="Result: one row per mode",
                 expected=exp,
                 key=full.values,
-                mistakes=_step_mistakes(exp, full.values, final),
+                mistakes=step_mistakes(exp, full.values, _exact(final)),
                 after=tuple(st.name for st in out if st.name.endswith("_i")),
             )
         )
@@ -603,6 +656,9 @@ class WrapKind(Kind):
                     ),
                 )
             )
+        shown = _gpu_step(w, coords, modes, lang)
+        if shown is not None:
+            steps.append(shown)
         exp = self.expected(params)
         text = exp.text_for(exp.values, lang)
         return Solution(
@@ -611,6 +667,44 @@ class WrapKind(Kind):
             answer_decimal=text,
             conventions=tuple(conventions),
         )
+
+
+def _gpu_step(w: int, coords: Sequence[Fraction], modes: Sequence[Wrap], lang: str) -> Step | None:
+    """What a GPU shows where float32 picks another texel than the exact key (s rounded to
+    float32 next to a texel boundary): the model of cgtutor.math.gpu (Mesa llvmpipe); None where
+    it agrees everywhere."""
+    from cgtutor.math.gpu import MODEL_DRIVER, nearest_texel_float32
+
+    rows = []
+    for m in modes:
+        if m not in (Wrap.REPEAT, Wrap.MIRRORED_REPEAT, Wrap.CLAMP_TO_EDGE, Wrap.CLAMP_TO_BORDER):
+            continue
+        for sv in coords:
+            key = nearest_texel_exact(sv, w, m)
+            gpu = nearest_texel_float32(float(sv), w, m)
+            if gpu != key:
+                word = tr(lang, de="Schlüssel", en="key")
+                rows.append(
+                    f"{m}, s = {num(sv, lang)}: {index_text(gpu, lang)} "
+                    f"({word} {index_text(key, lang)})"
+                )
+    if not rows:
+        return None
+    return Step(
+        title=tr(lang, de="Was eine GPU zeigt (Modell)", en="What a GPU shows (model)"),
+        formula=tr(lang, de="i = ⌊s·w⌋ mit s in float32", en="i = ⌊s·w⌋ with s in float32"),
+        substitution="; ".join(rows),
+        note=tr(
+            lang,
+            de="Der Schlüssel rechnet mit dem exakten s. Eine GPU rundet s vorher auf float32 "
+            "und liegt so neben einer Texelgrenze auf der anderen Seite; das Modell "
+            f"(cgtutor.math.gpu) gleicht {MODEL_DRIVER} Bit für Bit "
+            "(tests/test_gl_filtering.py).",
+            en="The key uses the exact s. A GPU rounds s to float32 first and so lands on the "
+            "other side of a texel boundary next to it; the model (cgtutor.math.gpu) equals "
+            f"{MODEL_DRIVER} bit for bit (tests/test_gl_filtering.py).",
+        ),
+    )
 
 
 #: Per mode: (formula de, formula en, note de, note en); {lo}/{hi} are the clamp bounds.
@@ -689,6 +783,54 @@ KIND = WrapKind(
             "On a texel boundary ⌊s·w⌋ was taken first and the index mirrored; here the "
             "coordinate-space rule applies: mirror s first, then ⌊s'·w⌋.",
         ),
+        "rounded-not-floored": (
+            "Der Texelindex wurde gerundet; GL_NEAREST nimmt das Texel, in dem s·w liegt: "
+            "⌊s·w⌋ (abgerundet, auch bei ,5 und mehr).",
+            "The texel index was rounded; GL_NEAREST takes the texel that s·w falls in: "
+            "⌊s·w⌋ (rounded down, also from .5 on).",
+        ),
+        "truncated-toward-zero": (
+            "s·w wurde zur Null hin abgeschnitten; für negative Werte ist ⌊s·w⌋ die nächstkleinere "
+            "ganze Zahl: ⌊−1,2⌋ = −2, nicht −1.",
+            "s·w was cut toward zero; for negative values ⌊s·w⌋ is the next smaller integer: "
+            "⌊−1.2⌋ = −2, not −1.",
+        ),
+        "one-based": (
+            "Die Texel wurden ab 1 gezählt; die Indizes laufen von 0 bis w − 1.",
+            "The texels were counted from 1; the indices run from 0 to w − 1.",
+        ),
+        "clamp-to-width": (
+            "Bei GL_CLAMP_TO_EDGE ergibt s = 1 (oder mehr) mit ⌊s·w⌋ den Index w, den es nicht "
+            "gibt: Der Index wird auf 0 … w − 1 begrenzt, das letzte Texel ist w − 1.",
+            "Under GL_CLAMP_TO_EDGE, s = 1 (or more) with ⌊s·w⌋ gives the index w, which does "
+            "not exist: the index is clamped to 0 … w − 1, the last texel is w − 1.",
+        ),
+        "edge-as-border": (
+            "GL_CLAMP_TO_EDGE liest außerhalb von [0, 1] das Randtexel der Textur (letzten "
+            "Farbwert wiederholen), nicht die Randfarbe; die gibt es nur bei "
+            "GL_CLAMP_TO_BORDER.",
+            "GL_CLAMP_TO_EDGE reads the texture's edge texel outside [0, 1] (the last colour "
+            "repeated), not the border colour; that belongs to GL_CLAMP_TO_BORDER only.",
+        ),
+        "mirror-parity": (
+            "Bei GL_MIRRORED_REPEAT wurden die falschen Perioden gespiegelt: [0, 1) bleibt, "
+            "wie es ist, [1, 2) wird gespiegelt, [2, 3) wieder nicht, usw. (gespiegelt, wo ⌊s⌋ "
+            "ungerade ist).",
+            "Under GL_MIRRORED_REPEAT the wrong periods were mirrored: [0, 1) stays as it is, "
+            "[1, 2) is mirrored, [2, 3) is not, and so on (mirrored where ⌊s⌋ is odd).",
+        ),
+        "clamp-for-repeat": (
+            "Bei GL_REPEAT wurde am Rand festgehalten (wie GL_CLAMP_TO_EDGE); GL_REPEAT "
+            "wiederholt die Textur periodisch: Index ⌊s·w⌋ modulo w.",
+            "Under GL_REPEAT the index was held at the edge (as GL_CLAMP_TO_EDGE); GL_REPEAT "
+            "repeats the texture periodically: index ⌊s·w⌋ modulo w.",
+        ),
+        "mirrored-for-repeat": (
+            "Bei GL_REPEAT wurde gespiegelt (wie GL_MIRRORED_REPEAT); GL_REPEAT wiederholt die "
+            "Textur ohne Spiegelung: Index ⌊s·w⌋ modulo w.",
+            "Under GL_REPEAT the texture was mirrored (as GL_MIRRORED_REPEAT); GL_REPEAT "
+            "repeats it without mirroring: index ⌊s·w⌋ modulo w.",
+        ),
     },
 )
 
@@ -719,6 +861,11 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
         for sv, g in zip(coords, np.ravel(got), strict=True):
             key = nearest_texel_exact(sv, w, Wrap(mode))
             gl_idx = int(round(float(g)))
+            if Wrap(mode) in (Wrap.REPEAT, Wrap.MIRRORED_REPEAT, Wrap.CLAMP_TO_EDGE,
+                              Wrap.CLAMP_TO_BORDER):  # fmt: skip
+                from cgtutor.math.gpu import nearest_texel_float32
+
+                out.models[len(out.rows)] = texel_text(nearest_texel_float32(float(sv), w, mode))
             out.rows.append(
                 (
                     f"{mode} s={float(sv):g}",
