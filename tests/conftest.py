@@ -10,7 +10,7 @@ not a package).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -126,7 +126,13 @@ def named() -> Callable[..., Any]:
 
 
 @pytest.fixture
-def english(monkeypatch: pytest.MonkeyPatch) -> None:
+def english(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
     """The frame and the exercises in English (``CGTUTOR_LANG=en``), for a test that states
-    an English message; German, the default, is tested in tests/test_i18n.py."""
+    an English message; German, the default, is tested in tests/test_i18n.py. (``main``
+    reads the variable; a command invoked through click directly reads the frame's state.)"""
+    from cgtutor.cli import i18n
+
     monkeypatch.setenv("CGTUTOR_LANG", "en")
+    i18n.install("en", "en")
+    yield
+    i18n.install("de", None)

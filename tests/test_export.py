@@ -677,6 +677,7 @@ def test_slides_latex_compiles(tmp_path):
 # ------------------------------------------------------------------------------------------
 
 
+@pytest.mark.usefixtures("english")
 def test_export_command_writes_refuses_and_prints(tmp_path, run):
     kind = AVAILABLE[0]
     sheet_path = tmp_path / "w1.toml"

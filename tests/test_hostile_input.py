@@ -364,6 +364,7 @@ def test_internal_error_names_no_invented_address(monkeypatch, run):
 
 
 @pytest.mark.parametrize("ref", ["mipmap@²", "mipmap@٣", "mipmap@１", "mipmap@-1"])
+@pytest.mark.usefixtures("english")
 def test_seeds_are_ascii_digits(ref, run):
     # was: `check mipmap@²` → Internal error (ValueError); `mipmap@٣` was accepted as seed 3
     res = run("check", ref, "1")

@@ -369,6 +369,7 @@ def test_existing_files_block_everything_without_force(tmp_path, run):
     assert (out / "w1.toml").is_file()
 
 
+@pytest.mark.usefixtures("english")
 def test_regenerated_key_equals_the_original(tmp_path, run):
     roster = write_roster(tmp_path / "r.csv", ["anna", "ben", "../x"])
     out = tmp_path / "out"
@@ -420,6 +421,7 @@ def test_regenerate_key_of_a_hand_written_sheet(tmp_path, run):
     assert res.exit_code == 2 and "use --force" in res.stderr
 
 
+@pytest.mark.usefixtures("english")
 def test_usage_errors_exit_2(tmp_path, run):
     res = run("sheet", "--kind", CHEAP[0], "--seed", "1")
     assert res.exit_code == 2 and "-o exercises/NAME.toml" in res.stderr

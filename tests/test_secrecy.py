@@ -110,6 +110,7 @@ def test_student_facing_outputs_carry_no_seed_and_no_public_reference(course):
         assert set(CODE.findall(t)) <= codes, p
 
 
+@pytest.mark.usefixtures("english")
 def test_every_code_solves_with_the_instructors_files_only(course, run, tmp_path):
     sheet = course["sheet"]
     codes = set()
@@ -145,6 +146,7 @@ def test_every_code_solves_with_the_instructors_files_only(course, run, tmp_path
     assert res.exit_code == 0 and json.loads(res.stdout)[0]["seed"] == by_code[code].seed
 
 
+@pytest.mark.usefixtures("english")
 def test_check_and_grade_work_for_whoever_holds_the_secret(course, run, tmp_path):
     sheet = course["sheet"]
     v = next(x for x in instructor_variants(course) if x.student == "bob" and x.kind == "wrap")
@@ -176,6 +178,7 @@ def test_check_and_grade_work_for_whoever_holds_the_secret(course, run, tmp_path
     assert res.exit_code == 2 and "course secret" in res.stderr
 
 
+@pytest.mark.usefixtures("english")
 def test_regenerating_the_key_needs_the_secret(course, run, tmp_path):
     sheet = course["sheet"]
     res = run("sheet", "--regenerate-key", str(sheet), "--solutions-dir", str(tmp_path / "a"))

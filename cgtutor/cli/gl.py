@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import click
 
 from cgtutor.cli.options import lang_option
@@ -27,11 +29,10 @@ def gl_cmd(ref: str, lang: str | None) -> None:
     from cgtutor.cli import render
     from cgtutor.i18n import german_numbers
     from cgtutor.kinds.base import tr
-    from cgtutor.kinds.glcheck import compare
     from cgtutor.sheets.refs import resolve
 
     ex, _ = resolve(ref, lang=lang)
-    res = compare(ex.kind, ex.params, ex.lang)
+    res = _compare(ex.kind, ex.params, ex.lang)
     con = render.make_console()
     con.print(render.text("OpenGL: ") + render.text(res.renderer, "bold"))  # no markup read
     table = Table(show_header=True, header_style="bold")
@@ -60,3 +61,28 @@ def gl_cmd(ref: str, lang: str | None) -> None:
         render.figure(con, fig)
     for note in res.notes:
         con.print(render.text(note, "italic"))
+
+
+def _compare(kind: str, params: Any, lang: str) -> Any:
+    """:func:`cgtutor.kinds.glcheck.compare`, its two refusals with their German twins."""
+    from cgtutor.errors import CgtutorError
+    from cgtutor.gl.core import INSTALL_HINT, GLUnavailableError
+    from cgtutor.kinds import get_kind
+    from cgtutor.kinds.glcheck import compare, has_gl_picture, supported_kinds
+
+    if not has_gl_picture(get_kind(kind)):
+        raise CgtutorError(
+            f"'cgtutor gl' shows kinds {', '.join(supported_kinds())}; {kind!r} has no GPU picture"
+        ).with_german(
+            f"„cgtutor gl“ zeigt die Aufgabenarten {', '.join(supported_kinds())}; „{kind}“ hat "
+            "kein GPU-Bild"
+        )
+    try:
+        return compare(kind, params, lang)
+    except GLUnavailableError as e:
+        if str(e) == INSTALL_HINT:
+            e.with_german("moderngl ist nicht installiert: pip install 'cgtutor[gl]' (und "
+                          ".ci/install-gl ausführen).")  # fmt: skip
+        elif not e.message_de:
+            e.with_german(f"OpenGL ist hier nicht verfügbar; der Treiber meldet: {e}")
+        raise

@@ -701,11 +701,25 @@ NOTES_DE: list[tuple[str, str]] = [
         r"the student id (?P<s>.+) \((?P<a>.+)\) was also written as (?P<o>.+): the same "
         r"letters in another Unicode form \(composed or decomposed\); counted as one student "
         r"\(ids are compared after NFC normalisation\)",
-        "die Kennung {s} ({a}) kommt auch als {o} vor: dieselben Buchstaben in einer anderen "
+        "Die Kennung {s} ({a}) kommt auch als {o} vor: dieselben Buchstaben in einer anderen "
         "Unicode-Form (zusammengesetzt oder zerlegt); als eine Person gezählt (Kennungen "
         "werden nach NFC-Normalisierung verglichen)",
     ),
+    (
+        r"(?P<n>\d+) times? a student answered one exercise in several rows; counted: the "
+        r"(?P<w>last|first|best) row \(sheet setting repeated_answers = \"(?P<r>[a-z]+)\"; the "
+        r"students file lists the rows per exercise\)\.",
+        "{n_de} hat jemand eine Aufgabe in mehreren Zeilen beantwortet; gezählt wurde {w_de} "
+        "(Einstellung des Blatts: repeated_answers = „{r}“; die Datei der Studierenden führt die "
+        "Zeilen je Aufgabe auf).",
+    ),
 ]
+
+#: Words the patterns above fill in: the German of a captured group (``n`` → ``n_de``).
+_NOTE_WORDS: dict[str, Any] = {
+    "w": {"last": "die letzte Zeile", "first": "die erste Zeile", "best": "die beste Zeile"}.get,
+    "n": lambda n: "Einmal" if n == "1" else f"{n}-mal",
+}
 
 
 def note_de(note: str) -> str:
@@ -715,5 +729,7 @@ def note_de(note: str) -> str:
     for pattern, german in NOTES_DE:
         m = re.fullmatch(pattern, note, flags=re.S)
         if m:
-            return german.format(**m.groupdict())
+            groups = m.groupdict()
+            extra = {f"{k}_de": f(groups[k]) for k, f in _NOTE_WORDS.items() if k in groups}
+            return german.format(**groups, **extra)
     return note

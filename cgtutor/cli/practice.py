@@ -134,7 +134,7 @@ class RichTerminal:
                         self.t("Versuche", "Attempts"),
                         self.t("Hinweise", "Hints"),
                         self.t("Punkte", "Score"),
-                        "",
+                        self.t("Modus", "Mode"),
                     ][: len(rows[0])],
                     rows,
                 ),

@@ -29,7 +29,7 @@ from cgtutor.grading.report import (
     side_tables,
     write_csv_table,
 )
-from cgtutor.grading.results import Result
+from cgtutor.grading.results import Result, Status
 from cgtutor.sheets.sheet import Sheet
 
 __all__ = ["CHUNK_ROWS", "IN_FLIGHT_PER_JOB", "grade_file"]
@@ -121,8 +121,11 @@ def grade_file(
                 raise
             except OSError as e:
                 name = getattr(stream, "name", "the output")
+                from cgtutor.fsutil import os_reason_de
+
                 raise OutputError(f"{name}: cannot write the report: {e.strerror or e}") \
-                    from None  # fmt: skip
+                    .with_german(f"{name}: Der Bericht kann nicht geschrieben werden: "
+                                 f"{os_reason_de(e)}") from None  # fmt: skip
         outp = Path(out)
         paths = report_files(outp, opts.format)
         with FileSet(overwrite=overwrite, follow_symlinks=True, errors=REPORT_ERRORS) as fs:
@@ -169,11 +172,26 @@ def _grade_to(
     return summary
 
 
+def _german_malformed(records: Iterator[Record]) -> Iterator[Record]:
+    """``records`` with the message of a ``malformed-row`` in German
+    (:func:`~cgtutor.grading.reader.malformed_de`); the status stays the stable code."""
+    from cgtutor.grading.reader import malformed_de
+
+    malformed = Status.MALFORMED.value
+    for rec in records:
+        res = rec[4]
+        if res is not None and res[0] == malformed:
+            rec = (*rec[:4], (*res[:4], malformed_de(res[4])))
+        yield rec
+
+
 def _run(
     records: Iterator[Record], grader: Grader, writer: CsvRows | JsonRows, totals: Totals,
     opts: GradeOptions, sheet: Sheet, reader: Reader,
     progress: Callable[[int, int], None] | None,
 ) -> dict[str, int]:  # fmt: skip
+    if grader.lang == "de":  # the report's feedback column in the report's language
+        records = _german_malformed(records)
     writerow = writer.writerow
     # A CSV report's cells are checked for formulas here (row_risky, then csv_cell); the
     # JSON report is verbatim.
@@ -258,7 +276,11 @@ def _start_pool(ctx: Any, jobs: int, sheet: Sheet, lang: str | None) -> Iterator
     except OSError as e:
         if block:
             signal.pthread_sigmask(signal.SIG_SETMASK, old)
-        raise CgtutorError(f"cannot start {jobs} worker processes: {e.strerror or e}") from None
+        from cgtutor.fsutil import os_reason_de
+
+        raise CgtutorError(f"cannot start {jobs} worker processes: {e.strerror or e}").with_german(
+            f"{jobs} Arbeitsprozesse lassen sich nicht starten: {os_reason_de(e)}"
+        ) from None
     try:
         if block:
             signal.pthread_sigmask(signal.SIG_SETMASK, old)

@@ -12,7 +12,7 @@ import itertools
 import json
 import os
 import re
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import IO, Any
 
@@ -737,3 +737,93 @@ class Reader:
                                       bad_msg)  # fmt: skip
                 continue
             yield self._check_fields(n, vals[0], vals[1], vals[2])
+
+
+# -- the German of a malformed row's message (the report's feedback column) -----------------
+_FIELD_DE = {"student": "Studierenden-ID", "exercise": "Aufgabe", "answer": "Antwort",
+             "line": "Zeile"}  # fmt: skip
+
+
+def _n_de(text: str) -> str:
+    """A number as the English message wrote it (``12,345``) in German (``12 345``)."""
+    digits = text.replace(",", "")
+    return f"{int(digits):,}".replace(",", "\u00a0") if int(digits) >= 10_000 else digits
+
+
+_MALFORMED_DE: list[tuple[str, Callable[[re.Match[str]], str]]] = [
+    (r"no student", lambda m: "keine Studierenden-ID"),
+    (r"no exercise", lambda m: "keine Aufgabe"),
+    (r"not (?P<e>[\w-]+)", lambda m: f"kein {m['e']}"),
+    (r"not a JSON object", lambda m: "kein JSON-Objekt"),
+    (r"not JSON \((?P<e>.*)\)", lambda m: f"kein JSON ({m['e']})"),
+    (r"no '(?P<k>[^']*)' field", lambda m: f"kein Feld „{m['k']}“"),
+    (
+        r"the '(?P<k>[^']*)' field must be a string or a number",
+        lambda m: f"Das Feld „{m['k']}“ muss eine Zeichenkette oder eine Zahl sein",
+    ),
+    (
+        r"(?P<n>\d+) fields, the header has (?P<w>\d+)(?P<h> \(an unquoted delimiter or decimal "
+        r"comma in a field\?\))?",
+        lambda m: (
+            f"{m['n']} Felder, die Kopfzeile hat {m['w']}"
+            + (
+                " (ein Trennzeichen oder Dezimalkomma ohne Anführungszeichen in einem Feld?)"
+                if m["h"]
+                else ""
+            )
+        ),
+    ),
+    (
+        r"line (?P<n>[\d,]+) is longer than (?P<max>[\d,]+) characters \((?P<t>[\d,]+)\); it was "
+        r"skipped",
+        lambda m: (
+            f"Zeile {_n_de(m['n'])} ist länger als {_n_de(m['max'])} Zeichen "
+            f"({_n_de(m['t'])}); sie wurde übersprungen"
+        ),
+    ),
+    (
+        r"the (?P<f>student|exercise|answer) is longer than (?P<max>[\d,]+) characters "
+        r"\((?P<t>[\d,]+)\); the report keeps the first (?P<k>[\d,]+)",
+        lambda m: (
+            f"{_FIELD_DE[m['f']]} ist länger als {_n_de(m['max'])} Zeichen ({_n_de(m['t'])});"
+            f" der Bericht behält die ersten {_n_de(m['k'])}"
+        ),
+    ),
+    (
+        r"the record is longer than (?P<max>[\d,]+) characters \(lines (?P<a>[\d,]+) to "
+        r"(?P<b>[\d,]+): a quoted field with newlines, or an unclosed quote\); it was skipped",
+        lambda m: (
+            f"Der Datensatz ist länger als {_n_de(m['max'])} Zeichen (Zeilen {_n_de(m['a'])} "
+            f"bis {_n_de(m['b'])}: ein Feld in Anführungszeichen mit Zeilenumbrüchen oder ein "
+            "nicht geschlossenes Anführungszeichen); er wurde übersprungen"
+        ),
+    ),
+    (
+        r"the (?P<f>student|exercise|answer|line) holds a lone surrogate \((?P<h>.*)\), which is "
+        r"not text and cannot be written as UTF-8",
+        lambda m: (
+            f"{_FIELD_DE[m['f']]} enthält ein einzelnes Surrogat ({m['h']}), das kein Text "
+            "ist und sich nicht als UTF-8 schreiben lässt"
+        ),
+    ),
+]
+
+
+def malformed_de(message: str) -> str:
+    """The German of a ``malformed-row`` message (the report's feedback column in a German
+    report), or the message itself when it has no German twin (a CSV parser's own text).
+
+    >>> malformed_de("malformed row: no student")
+    'fehlerhafte Zeile: keine Studierenden-ID'
+    >>> malformed_de("malformed row: 4 fields, the header has 3")
+    'fehlerhafte Zeile: 4 Felder, die Kopfzeile hat 3'
+    """
+    head = "malformed row: "
+    if not message.startswith(head):
+        return message
+    rest = message[len(head) :]
+    for pattern, german in _MALFORMED_DE:
+        m = re.fullmatch(pattern, rest, flags=re.S)
+        if m:
+            return "fehlerhafte Zeile: " + german(m)
+    return message

@@ -611,12 +611,9 @@ class Kind:
         by_name = {st.name: st for st in self.steps(params, given)}
         if name not in by_name:
             raise UnknownStepError(
-                tr(
-                    lang,
-                    de=f"Die Lösung hat keinen Schritt „{name}“; mögliche Schritte: "
-                    f"{', '.join(by_name)}.",
-                    en=f"The solution has no step {name!r}; its steps: {', '.join(by_name)}.",
-                )
+                f"The solution has no step {name!r}; its steps: {', '.join(by_name)}."
+            ).with_german(
+                f"Die Lösung hat keinen Schritt „{name}“; mögliche Schritte: {', '.join(by_name)}."
             )
         st = by_name[name]
         try:

@@ -40,7 +40,7 @@ def identity_line(
     if sheet_name:
         parts.append(tr(lang, de=f"Blatt {sheet_name}", en=f"Sheet {sheet_name}"))
     if ex.student is not None and with_student:
-        parts.append(tr(lang, de="Student/in ", en="Student ") + printable(ex.student))
+        parts.append(tr(lang, de="Studierenden-ID ", en="Student ") + printable(ex.student))
     parts.append(tr(lang, de=f"Aufgabe {ex.id}", en=f"Exercise {ex.id}"))
     parts.append("Code " + variant_code(ex))
     return " · ".join(parts)

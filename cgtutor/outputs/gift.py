@@ -147,6 +147,11 @@ def _answer_block(
             f"GIFT cannot carry exercise {one_line(ex.id)!r}: it asks for {len(exp.values)} "
             "values, and GIFT has no question with several fields (and no named mistake gives "
             "a whole answer to choose from); export the sheet with --format moodle-xml"
+        ).with_german(
+            f"GIFT kann die Aufgabe „{one_line(ex.id)}“ nicht aufnehmen: Sie verlangt "
+            f"{len(exp.values)} Werte, und GIFT hat keine Frage mit mehreren Feldern (und kein "
+            "benannter Fehler ergibt eine ganze Antwort zur Auswahl); exportieren Sie das Blatt "
+            "mit --format moodle-xml"
         )
     entries = [(exp.canonical(lang), f"={_g(exp.canonical(lang))}#{ok}")]
     entries += [(w.text, f"~{_g(w.text)}#{_fb(w.feedback)}") for w in options]

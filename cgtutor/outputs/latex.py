@@ -353,7 +353,7 @@ def write_sheet_latex(
                     add(r"\clearpage")
                 add(
                     r"\section*{"
-                    + tr(lg, de="Student/in ", en="Student ")
+                    + tr(lg, de="Studierenden-ID ", en="Student ")
                     + tex_inline(printable(student))
                     + "}"
                 )

@@ -251,7 +251,7 @@ def markdown_group(
 ) -> None:
     """One student's section of :func:`sheet_markdown` (the shared exercises: ``None``)."""
     if student is not None:
-        who = tr(lg, de="Student/in", en="Student")
+        who = tr(lg, de="Studierenden-ID", en="Student")
         w.add(f"# {who} {md_inline(printable(student))}")
         w.add("")
     for n, ex in enumerate(exercises, 1):

@@ -110,6 +110,9 @@ def parse_kind_spec(text: str) -> KindCount:
         raise CgtutorError(
             f"Unknown exercise kind {kind!r} in --kind {text!r}; known kinds: "
             f"{', '.join(KIND_MODULES)}."
+        ).with_german(
+            f"Eine Aufgabenart „{kind}“ (in --kind „{text}“) gibt es nicht; bekannt sind: "
+            f"{', '.join(KIND_MODULES)}."
         )
     if not sep:
         return KindCount(kind, 1)
@@ -117,6 +120,8 @@ def parse_kind_spec(text: str) -> KindCount:
     if not count_text.isdigit() or not 1 <= int(count_text) <= MAX_COUNT:
         raise CgtutorError(
             f"The count in --kind {text!r} must be a whole number from 1 to {MAX_COUNT}."
+        ).with_german(
+            f"Die Anzahl in --kind „{text}“ muss eine ganze Zahl von 1 bis {MAX_COUNT} sein."
         )
     return KindCount(kind, int(count_text))
 
@@ -125,7 +130,9 @@ def parse_kind_specs(texts: Iterable[str]) -> list[KindCount]:
     """Read several ``--kind`` values; each may also be a comma-separated list."""
     out = [parse_kind_spec(part) for t in texts for part in t.split(",") if part.strip()]
     if not out:
-        raise CgtutorError("Name at least one exercise kind with --kind KIND[:COUNT].")
+        raise CgtutorError("Name at least one exercise kind with --kind KIND[:COUNT].").with_german(
+            "Nennen Sie mit --kind ART[:ANZAHL] mindestens eine Aufgabenart."
+        )
     return out
 
 
@@ -172,11 +179,15 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
     lines = text.splitlines()
     first = next((ln for ln in lines if ln.strip()), "")
     if not first:
-        raise RosterError(f"{file}: the roster is empty.")
+        raise RosterError(f"{file}: the roster is empty.").with_german(
+            f"{file}: Die Teilnehmerliste ist leer."
+        )
     try:
         rows = list(csv.reader(io.StringIO(text, newline=""), delimiter=_delimiter(first)))
     except csv.Error as e:
-        raise RosterError(f"{file}: the roster is not valid CSV ({e}).") from None
+        raise RosterError(f"{file}: the roster is not valid CSV ({e}).").with_german(
+            f"{file}: Die Teilnehmerliste ist kein gültiges CSV ({e})."
+        ) from None
     numbered = [(n, row) for n, row in enumerate(rows, 1) if any(c.strip() for c in row)]
     (header_line, header), body = numbered[0], numbered[1:]
     names = [h.strip().removeprefix("\ufeff").casefold() for h in header]
@@ -184,9 +195,13 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
         want = id_column.strip().casefold()
         if want not in names:
             shown = ", ".join(repr(h.strip()) for h in header)
+            shown_de = ", ".join(f"„{h.strip()}“" for h in header)
             raise RosterError(
                 f"{file}: line {header_line}: there is no column {id_column!r}; "
                 f"the columns are {shown}."
+            ).with_german(
+                f"{file}: Zeile {header_line}: Eine Spalte „{id_column}“ gibt es nicht; "
+                f"die Spalten sind {shown_de}."
             )
         col = names.index(want)
     else:
@@ -198,24 +213,37 @@ def parse_roster(text: str, *, id_column: str | None = None, file: str = "roster
         # NFC: the same letters composed or decomposed (a Mac's NFD) are one id
         sid = unicodedata.normalize("NFC", row[col].strip()) if col < len(row) else ""
         if not sid:
-            raise RosterError(f"{file}: line {n}: the student id (column {col + 1}) is empty.")
+            raise RosterError(
+                f"{file}: line {n}: the student id (column {col + 1}) is empty."
+            ).with_german(f"{file}: Zeile {n}: Die Studierenden-ID (Spalte {col + 1}) ist leer.")
         if len(sid) > MAX_STUDENT_ID:
             raise RosterError(
                 f"{file}: line {n}: the student id is longer than {MAX_STUDENT_ID} characters."
+            ).with_german(
+                f"{file}: Zeile {n}: Die Studierenden-ID ist länger als {MAX_STUDENT_ID} Zeichen."
             )
         if sid in where:
             form = (" (the same letters, written in another Unicode form)"
                     if spelled[sid] != row[col].strip() else "")  # fmt: skip
+            form_de = (" (dieselben Buchstaben, in einer anderen Unicode-Form geschrieben)"
+                       if form else "")  # fmt: skip
             raise RosterError(
                 f"{file}: line {n}: the student id {sid!r} is already on line {where[sid]}{form}."
+            ).with_german(
+                f"{file}: Zeile {n}: Die Studierenden-ID „{sid}“ steht schon in Zeile "
+                f"{where[sid]}{form_de}."
             )
         where[sid] = n
         spelled[sid] = row[col].strip()
         ids.append(sid)
     if not ids:
-        raise RosterError(f"{file}: the roster has a header but no students.")
+        raise RosterError(f"{file}: the roster has a header but no students.").with_german(
+            f"{file}: Die Teilnehmerliste hat eine Kopfzeile, aber keine Studierenden."
+        )
     if len(ids) > MAX_STUDENTS:
-        raise RosterError(f"{file}: the roster has more than {MAX_STUDENTS} students.")
+        raise RosterError(f"{file}: the roster has more than {MAX_STUDENTS} students.").with_german(
+            f"{file}: Die Teilnehmerliste hat mehr als {MAX_STUDENTS} Studierende."
+        )
     return ids
 
 
@@ -238,7 +266,9 @@ def read_roster(
         raw = read_limited(p, MAX_ROSTER_BYTES, "roster")
         text, note = decode_text(raw, str(p), "roster")
     except UnreadableFileError as e:
-        raise RosterError(f"{p}: the roster {e.detail}.") from None
+        raise RosterError(f"{p}: the roster {e.detail}.").with_german(
+            f"{p}: Die Teilnehmerliste {e.detail_de or e.detail}."
+        ) from None
     if note is not None and notices is not None:
         notices.append(note)
     return parse_roster(text, id_column=id_column, file=str(p))
@@ -266,7 +296,9 @@ def student_stems(ids: Sequence[str]) -> dict[str, str]:
             digest = hashlib.sha256(sid.encode("utf-8", "surrogatepass")).hexdigest()
             stem = f"{stem}-{digest[:16]}"
         if stem.casefold() in used:
-            raise RosterError(f"two student ids give the same file name {stem!r}.")
+            raise RosterError(f"two student ids give the same file name {stem!r}.").with_german(
+                f"Zwei Studierenden-IDs ergeben denselben Dateinamen „{stem}“."
+            )
         used.add(stem.casefold())
         out[sid] = stem
     return out
@@ -310,7 +342,9 @@ def build_sheet(
     (['mipmap-1', 'mipmap-2'], ['mipmap:2'])
     """
     if lang not in LANGS:
-        raise CgtutorError(f"The language must be one of {', '.join(LANGS)}.")
+        raise CgtutorError(f"The language must be one of {', '.join(LANGS)}.").with_german(
+            f"Die Sprache muss eine von {', '.join(LANGS)} sein."
+        )
     ids = exercise_ids(specs)
     for _, kind in ids:
         _require_kind(kind)
@@ -343,6 +377,8 @@ def _require_kind(kind: str) -> None:
     except ModuleNotFoundError:
         raise CgtutorError(
             f"The exercise kind {kind!r} is not available in this installation."
+        ).with_german(
+            f"Die Aufgabenart „{kind}“ ist in dieser Installation nicht verfügbar."
         ) from None
 
 
@@ -369,11 +405,19 @@ def regenerate(sheet: Sheet, secret: CourseSecret | None = None) -> Sheet:
     """
     if not is_generated(sheet) or sheet.seed is None:
         raise SheetError(
-            "was not generated by 'cgtutor sheet' (no seed and kinds recorded)", file=sheet.path
+            "was not generated by 'cgtutor sheet' (no seed and kinds recorded)",
+            file=sheet.path,
+            message_de="wurde nicht mit „cgtutor sheet“ erzeugt (kein Startwert und keine "
+            "Aufgabenarten vermerkt)",
         )
     kinds = sheet.meta["kinds"]
     if not all(isinstance(k, str) for k in kinds):
-        raise SheetError("must be a list of strings KIND:COUNT", file=sheet.path, field="kinds")
+        raise SheetError(
+            "must be a list of strings KIND:COUNT",
+            file=sheet.path,
+            field="kinds",
+            message_de="muss eine Liste von Zeichenketten ART:ANZAHL sein",
+        )
     students = roster_of(sheet) if is_per_student(sheet) else None
     return build_sheet(
         parse_kind_specs(kinds),
@@ -399,6 +443,8 @@ def verify_generated(sheet: Sheet, secret: CourseSecret | None = None) -> None:
         raise SheetError(
             f"has {len(have)} exercises, but its seed, kinds and students give {len(want)}",
             file=sheet.path,
+            message_de=f"hat {len(have)} Aufgaben, aber Startwert, Aufgabenarten und "
+            f"Studierende ergeben {len(want)}",
         )
     for h, w in zip(have, want, strict=True):
         if h != w:
@@ -407,6 +453,8 @@ def verify_generated(sheet: Sheet, secret: CourseSecret | None = None) -> None:
                 "another cgtutor version)",
                 file=sheet.path,
                 exercise=h[0],
+                message_de="weicht von dem ab, was der Startwert des Blatts erzeugt (von Hand "
+                "geändert oder mit einer anderen Version von cgtutor erzeugt)",
             )
 
 
@@ -439,7 +487,9 @@ def student_sheet(
     explicit = [e for e in sheet.exercises if e.student == student]
     exercises = [*shared, *derived, *explicit]
     if not any(ex.student == student for ex in exercises):
-        raise CgtutorError(f"The sheet has no variants for student {student!r}.")
+        raise CgtutorError(f"The sheet has no variants for student {student!r}.").with_german(
+            f"Das Blatt hat keine Varianten für „{student}“."
+        )
     order = {ex.id: n for n, ex in enumerate(sheet.exercises)}
     exercises.sort(key=lambda e: order.get(e.id, len(order)))
     meta = {"name": sheet_name(sheet), "student": student}
@@ -541,7 +591,9 @@ def plan_outputs(
     sp = Path(sheet_path)
     name = sheet_name(sheet, sp)
     if sp.name in ("", ".", ".."):
-        raise CgtutorError(f"{sheet_path} is not a file name for the sheet.")
+        raise CgtutorError(f"{sheet_path} is not a file name for the sheet.").with_german(
+            f"{sheet_path} ist kein Dateiname für das Blatt."
+        )
     sol = Path(solutions_dir)
     files: dict[Path, str] = {}
     files[sp] = dump_sheet(sheet, header=_sheet_header(sheet))
@@ -591,7 +643,9 @@ def plan_paths(
     sp = Path(sheet_path)
     name = sheet_name(sheet, sp)
     if sp.name in ("", ".", ".."):
-        raise CgtutorError(f"{sheet_path} is not a file name for the sheet.")
+        raise CgtutorError(f"{sheet_path} is not a file name for the sheet.").with_german(
+            f"{sheet_path} ist kein Dateiname für das Blatt."
+        )
     sol = Path(solutions_dir)
     paths = [sp, _inside(sol, f"{name}.key.json")]
     paths += [_inside(sol, f"{name}.{lg}.md") for lg in solution_langs or (sheet.lang,)]
@@ -610,7 +664,9 @@ def _check_clashes(paths: Iterable[Path]) -> None:
     for p in paths:
         key = str(p.resolve()).casefold()
         if key in seen:  # pragma: no cover - stems are distinct by construction
-            raise CgtutorError(f"Two outputs would be written to {p}.")
+            raise CgtutorError(f"Two outputs would be written to {p}.").with_german(
+                f"Zwei Ausgaben würden nach {p} geschrieben."
+            )
         seen.add(key)
     for p in paths:  # a name clash: a file planned where another needs its folder
         for folder in p.resolve().parents:
@@ -618,6 +674,9 @@ def _check_clashes(paths: Iterable[Path]) -> None:
                 raise CgtutorError(
                     f"{folder} would be both a file and the folder of {p}; give the sheet a "
                     f"name ending in .toml (e.g. {folder.name}.toml)."
+                ).with_german(
+                    f"{folder} wäre zugleich eine Datei und der Ordner von {p}; geben Sie dem "
+                    f"Blatt einen Namen, der auf .toml endet (z. B. {folder.name}.toml)."
                 )
 
 
@@ -626,10 +685,15 @@ def _refuse_existing(paths: Sequence[Path], force: bool) -> None:
         clash = [p for p in paths if p.exists() or p.is_symlink()]
         if clash:
             more = f" (and {len(clash) - 1} more)" if len(clash) > 1 else ""
-            raise CgtutorError(f"{clash[0]} exists{more}; use --force to overwrite.")
+            more_de = f" (und {len(clash) - 1} weitere)" if len(clash) > 1 else ""
+            raise CgtutorError(f"{clash[0]} exists{more}; use --force to overwrite.").with_german(
+                f"{clash[0]} gibt es schon{more_de}; mit --force wird überschrieben."
+            )
     for p in paths:
         if p.is_dir():
-            raise CgtutorError(f"{p} is a folder; cannot write the file there.")
+            raise CgtutorError(f"{p} is a folder; cannot write the file there.").with_german(
+                f"{p} ist ein Ordner; dorthin lässt sich die Datei nicht schreiben."
+            )
 
 
 def write_problem_set(
@@ -734,7 +798,9 @@ def _inside(folder: Path, name: str) -> Path:
     try:
         return inside(folder, name)
     except ValueError as e:
-        raise CgtutorError(f"Refusing to write a file outside {folder}: {name!r}.") from e
+        raise CgtutorError(f"Refusing to write a file outside {folder}: {name!r}.").with_german(
+            f"Eine Datei außerhalb von {folder} wird nicht geschrieben: „{name}“."
+        ) from e
 
 
 def write_files(outputs: Outputs, *, force: bool = False) -> list[Path]:
@@ -758,8 +824,10 @@ def write_files(outputs: Outputs, *, force: bool = False) -> list[Path]:
             )
     for p in outputs.files:
         if p.is_dir():
-            raise CgtutorError(f"{p} is a folder; cannot write the file there.").with_german(
-                f"{p} ist ein Ordner; die Datei kann dort nicht geschrieben werden."
+            raise (
+                CgtutorError(f"{p} is a folder; cannot write the file there.")
+                .with_german(f"{p} ist ein Ordner; dorthin lässt sich die Datei nicht schreiben.")
+                .with_german(f"{p} ist ein Ordner; die Datei kann dort nicht geschrieben werden.")
             )
     with FileSet(overwrite=force, follow_symlinks=True,
                  exists_message="{path} exists; use --force to overwrite.",

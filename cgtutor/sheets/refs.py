@@ -47,7 +47,9 @@ def resolve(
         # ASCII digits only, as in answers: str.isdigit() and int() also take '²' and '٣'
         ascii_digits = seed_text.isascii() and seed_text.isdigit()
         if not ascii_digits or len(seed_text) > 19 or int(seed_text) > MAX_SEED:
-            raise RefError(f"{ref!r}: the seed must be a whole number from 0 to {MAX_SEED}")
+            raise RefError(
+                f"{ref!r}: the seed must be a whole number from 0 to {MAX_SEED}"
+            ).with_german(f"„{ref}“: Der Startwert muss eine ganze Zahl von 0 bis {MAX_SEED} sein")
         return generate(kind, int(seed_text), lang=lang or DEFAULT_LANG), None
     if "#" in ref:
         src, _, ex_id = ref.rpartition("#")
@@ -66,6 +68,9 @@ def resolve(
     raise RefError(
         f"{ref!r} is not an exercise reference: use FILE#ID, KIND@SEED or slides#ID "
         f"(kinds: {', '.join(KIND_MODULES)})"
+    ).with_german(
+        f"„{ref}“ ist keine Aufgabenangabe: Schreiben Sie DATEI#ID, ART@STARTWERT oder slides#ID "
+        f"(Aufgabenarten: {', '.join(KIND_MODULES)})"
     )
 
 

@@ -23,6 +23,7 @@ import os
 from typing import Any
 
 from cgtutor.errors import CgtutorError
+from cgtutor.fsutil import os_reason_de
 from cgtutor.records import replace
 from cgtutor.sheets.sheet import Sheet
 
@@ -67,7 +68,9 @@ class CourseSecret:
 
     def __init__(self, key: bytes, path: str | None = None) -> None:
         if len(key) < MIN_SECRET_BYTES:
-            raise SecretError(f"a course secret needs at least {MIN_SECRET_BYTES} bytes")
+            raise SecretError(
+                f"a course secret needs at least {MIN_SECRET_BYTES} bytes"
+            ).with_german(f"Ein Kursgeheimnis braucht mindestens {MIN_SECRET_BYTES} Bytes")
         self._key = bytes(key)
         self.path = path
 
@@ -157,19 +160,26 @@ def parse_secret(text: str, *, file: str | None = None) -> CourseSecret:
     import tomllib
 
     where = file or "the secret"
+    where_de = file or "Das Geheimnis"
+    not_secret = SecretError(f'{where}: not a cgtutor secret file (expected secret = "…")')
+    not_secret.with_german(f"{where_de}: keine Geheimnisdatei von cgtutor (erwartet: secret = „…“)")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError:
-        raise SecretError(f'{where}: not a cgtutor secret file (expected secret = "…")') from None
+        raise not_secret from None
     raw = data.get("secret")
     if not isinstance(raw, str):
-        raise SecretError(f'{where}: not a cgtutor secret file (expected secret = "…")')
+        raise not_secret
     try:
         key = bytes.fromhex(raw)
     except ValueError:
-        raise SecretError(f"{where}: the secret must be hexadecimal digits") from None
+        raise SecretError(f"{where}: the secret must be hexadecimal digits").with_german(
+            f"{where_de}: Das Geheimnis muss aus Hexadezimalziffern bestehen"
+        ) from None
     if len(key) < MIN_SECRET_BYTES:
-        raise SecretError(f"{where}: the secret is shorter than {2 * MIN_SECRET_BYTES} digits")
+        raise SecretError(
+            f"{where}: the secret is shorter than {2 * MIN_SECRET_BYTES} digits"
+        ).with_german(f"{where_de}: Das Geheimnis ist kürzer als {2 * MIN_SECRET_BYTES} Ziffern")
     return CourseSecret(key, file)
 
 
@@ -179,15 +189,22 @@ def _check_private(fd: int, name: str) -> None:
 
     st = os.fstat(fd)
     if not stat.S_ISREG(st.st_mode):
-        raise SecretError(f"{name}: a course secret must be a regular file")
+        raise SecretError(f"{name}: a course secret must be a regular file").with_german(
+            f"{name}: Ein Kursgeheimnis muss eine gewöhnliche Datei sein"
+        )
     if os.name != "posix":  # pragma: no cover - Windows has no such mode bits
         return
     if hasattr(os, "getuid") and st.st_uid != os.getuid():
-        raise SecretError(f"{name}: the course secret belongs to another user; refusing it")
+        raise SecretError(
+            f"{name}: the course secret belongs to another user; refusing it"
+        ).with_german(f"{name}: Das Kursgeheimnis gehört einem anderen Benutzer; abgelehnt")
     if st.st_mode & 0o077:
         raise SecretError(
             f"{name}: the course secret is readable by others; make it private with "
             f"'chmod 600 {name}'"
+        ).with_german(
+            f"{name}: Das Kursgeheimnis ist für andere lesbar; machen Sie es mit "
+            f"„chmod 600 {name}“ privat"
         )
 
 
@@ -198,18 +215,24 @@ def read_secret(path: str | os.PathLike[str]) -> CourseSecret:
     try:
         fd = os.open(name, flags)
     except OSError as e:
-        raise SecretError(f"{name}: the course secret cannot be read ({e.strerror})") from None
+        raise SecretError(f"{name}: the course secret cannot be read ({e.strerror})").with_german(
+            f"{name}: Das Kursgeheimnis lässt sich nicht lesen ({os_reason_de(e)})"
+        ) from None
     try:
         _check_private(fd, name)
         raw = os.read(fd, MAX_SECRET_FILE + 1)
     finally:
         os.close(fd)
     if len(raw) > MAX_SECRET_FILE:
-        raise SecretError(f"{name}: not a cgtutor secret file (too long)")
+        raise SecretError(f"{name}: not a cgtutor secret file (too long)").with_german(
+            f"{name}: keine Geheimnisdatei von cgtutor (zu lang)"
+        )
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
-        raise SecretError(f"{name}: not a cgtutor secret file (not UTF-8)") from None
+        raise SecretError(f"{name}: not a cgtutor secret file (not UTF-8)").with_german(
+            f"{name}: keine Geheimnisdatei von cgtutor (kein UTF-8)"
+        ) from None
     return parse_secret(text, file=name)
 
 
@@ -229,9 +252,15 @@ def create_secret_file(
     try:
         fd = os.open(name, flags, 0o600)
     except FileExistsError:
-        raise SecretError(f"{name} exists already; it was not replaced") from None
+        raise SecretError(f"{name} exists already; it was not replaced").with_german(
+            f"{name} gibt es schon; die Datei wurde nicht ersetzt"
+        ) from None
     except OSError as e:
-        raise SecretError(f"{name}: the course secret cannot be created ({e.strerror})") from None
+        raise SecretError(
+            f"{name}: the course secret cannot be created ({e.strerror})"
+        ).with_german(
+            f"{name}: Das Kursgeheimnis lässt sich nicht anlegen ({os_reason_de(e)})"
+        ) from None
     try:
         if hasattr(os, "fchmod"):
             os.fchmod(fd, 0o600)  # whatever the umask: private

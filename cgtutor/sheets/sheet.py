@@ -288,6 +288,9 @@ def _check_writable(
             file=file,
             exercise=ex_id,
             field=field,
+            message_de=f"{e.localized('de')} Ein aus dieser Zahl berechneter Wert (der "
+            f"längsten der Aufgabe, {max(long)[0]} Ziffern) braucht mehr Stellen; geben Sie "
+            "sie mit weniger Ziffern an",
         ) from None
 
 
@@ -388,6 +391,9 @@ def policy_of(sheet: Sheet) -> Policy:
         raise SheetError(
             f"must be one of {', '.join(map(repr, REPEATED_ANSWERS))} (which row counts when a "
             f"student answers an exercise in several rows), got {rep!r}",
+            message_de=f"muss einer der Werte {', '.join(f'„{r}“' for r in REPEATED_ANSWERS)} "
+            "sein (welche Zeile zählt, wenn jemand eine Aufgabe in mehreren Zeilen beantwortet), "
+            f"nicht {rep!r}",
             file=sheet.path,
             field="repeated_answers",
         )

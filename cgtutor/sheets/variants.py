@@ -138,14 +138,22 @@ def sheet_secret(sheet: Sheet, secret: CourseSecret | None = None) -> CourseSecr
     found = secret or sec.attached_secret(sheet) or sec.find_secret(sheet.path)
     if found is None:
         where = f" next to {sheet.path} or above it" if sheet.path else ""
+        where_de = f" neben {sheet.path} oder darüber" if sheet.path else ""
         raise SecretRequiredError(
             f"{sheet.path or 'the sheet'}: its variants derive from a course secret (id "
             f"{want}), and no {sec.SECRET_FILE} was found{where}; give it with --secret FILE"
+        ).with_german(
+            f"{sheet.path or 'Das Blatt'}: Seine Varianten werden aus einem Kursgeheimnis "
+            f"abgeleitet (ID {want}), und{where_de} wurde keine Datei {sec.SECRET_FILE} "
+            "gefunden; geben Sie sie mit --secret DATEI an"
         )
     if found.id != want:
         raise sec.SecretError(
             f"{found.path or 'the secret given'} is not the course secret of "
             f"{sheet.path or 'the sheet'} (its id is {found.id}, the sheet needs {want})"
+        ).with_german(
+            f"{found.path or 'Das angegebene Geheimnis'} ist nicht das Kursgeheimnis von "
+            f"{sheet.path or 'diesem Blatt'} (seine ID ist {found.id}, das Blatt braucht {want})"
         )
     return found
 
@@ -171,7 +179,10 @@ def roster_of(sheet: Sheet) -> list[str]:
     students = _listed(sheet)
     if students is None:
         raise SheetError(
-            "must be a list of strings (the roster's ids)", file=sheet.path, field="students"
+            "must be a list of strings (the roster's ids)",
+            file=sheet.path,
+            field="students",
+            message_de="muss eine Liste von Zeichenketten sein (die IDs der Teilnehmerliste)",
         )
     return students
 
@@ -191,7 +202,12 @@ def derive_variant(
     ``generate(kind, variant_seed(sheet.seed, student, ex.id, secret))`` (the secret of a
     secret sheet: :func:`sheet_secret`), with ``student`` and ``variant = "KIND@SEED"`` set."""
     if sheet.seed is None:
-        raise SheetError("has no seed to derive variants from", file=sheet.path, field="seed")
+        raise SheetError(
+            "has no seed to derive variants from",
+            file=sheet.path,
+            field="seed",
+            message_de="fehlt: Ohne Startwert lassen sich keine Varianten ableiten",
+        )
     seed = variant_seed(sheet.seed, student, ex.id, sheet_secret(sheet, secret))
     g = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
     return records.replace(g, student=student, variant=f"{ex.kind}@{seed}")
@@ -241,12 +257,18 @@ def resolve_variant(
         if is_per_student(sheet) and shared.seed is None:
             roster = _listed(sheet)
             if roster is not None and student not in roster:
-                raise UnknownStudentError(f"student {student!r} is not on the sheet's roster")
+                raise UnknownStudentError(
+                    f"student {student!r} is not on the sheet's roster"
+                ).with_german(f"„{student}“ steht nicht in der Teilnehmerliste des Blatts")
             return derive_variant(sheet, shared, student, secret)
         return shared
     if others:
-        raise UnknownStudentError(f"the sheet has no variant of {exercise_id!r} for {student!r}")
-    raise UnknownExerciseError(f"the sheet has no exercise {exercise_id!r}")
+        raise UnknownStudentError(
+            f"the sheet has no variant of {exercise_id!r} for {student!r}"
+        ).with_german(f"Das Blatt hat keine Variante von „{exercise_id}“ für „{student}“")
+    raise UnknownExerciseError(f"the sheet has no exercise {exercise_id!r}").with_german(
+        f"Das Blatt enthält keine Aufgabe „{exercise_id}“"
+    )
 
 
 def resolve_code(sheet: Sheet, code: str, secret: CourseSecret | None = None) -> Exercise:
@@ -262,7 +284,9 @@ def resolve_code(sheet: Sheet, code: str, secret: CourseSecret | None = None) ->
     """
     found = find_code(sheet, code, secret) if looks_like_code(code) else None
     if found is None:
-        raise UnknownExerciseError(f"no variant of the sheet has the code {code.strip()!r}")
+        raise UnknownExerciseError(
+            f"no variant of the sheet has the code {code.strip()!r}"
+        ).with_german(f"Keine Variante des Blatts hat den Code „{code.strip()}“")
     student, ex_id = found
     if student is None:
         return next(e for e in sheet.exercises if e.id == ex_id and e.student is None)
@@ -315,6 +339,9 @@ def find_code(
         raise CgtutorError(
             f"the code {want} names several variants ({names}); give the exercise id and "
             "--student instead"
+        ).with_german(
+            f"Der Code {want} bezeichnet mehrere Varianten ({names}); geben Sie stattdessen die "
+            "ID der Aufgabe und --student an"
         )
     return pairs[0] if pairs else None
 

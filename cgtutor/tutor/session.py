@@ -230,7 +230,8 @@ def settings_of(sheet: Any, **given: Any) -> Settings:
     raw = sheet.meta.get("practice", {}) if sheet is not None else {}
     if not isinstance(raw, dict):
         raise SheetError("must be a table, e.g. practice = { attempts = 3 }", file=sheet.path,
-                         field="practice")  # fmt: skip
+                         field="practice", message_de="muss eine Tabelle sein, z. B. "
+                         "practice = { attempts = 3 }")  # fmt: skip
     values: dict[str, Any] = {}
     for key, v in raw.items():
         if key == "attempts" and isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 20:
@@ -242,6 +243,8 @@ def settings_of(sheet: Any, **given: Any) -> Settings:
             raise SheetError(
                 "expected attempts (a whole number from 1 to 20), penalty and hint_cost "
                 f"(numbers from 0 to 1); got {key} = {v!r}",
+                message_de="erwartet werden attempts (eine ganze Zahl von 1 bis 20), penalty "
+                f"und hint_cost (Zahlen von 0 bis 1), nicht {key} = {v!r}",
                 file=sheet.path,
                 field=f"practice.{key}",
             )
@@ -284,7 +287,7 @@ class Session:
                 "Keys: h hint · s solution · x step by step · n another variant · q quit",
             ),
             self.t(
-                "Auch als Wort: hilfe, lösung, schritte, neu, ende.",
+                "Auch als Wort möglich: hilfe, lösung, schritte, neu, ende.",
                 "Also as words: hint, solution, steps, new, quit.",
             ),
             self.t(
@@ -553,8 +556,8 @@ class Session:
                         given[step.name] = last_values
                         self.term.say(
                             self.t(
-                                "Weiter mit Ihrem Wert; die nächsten Schritte werden an ihm "
-                                "gemessen.",
+                                "Es geht mit Ihrem Wert weiter; die folgenden Schritte werden "
+                                "auf dieser Grundlage bewertet.",
                                 "Going on with your value; the next steps are measured against it.",
                             )
                         )
@@ -638,7 +641,8 @@ class Session:
             log.solved = log.solved or reached
         self.term.say(
             self.t(
-                f"Schritte: {score_text(log.best, 'de')} von 1 angerechnet (Mittel der Schritte).",
+                f"Schritte: {score_text(log.best, 'de')} von 1 Punkt angerechnet (Mittelwert über "
+                "alle Schritte).",
                 f"Steps: {score_text(log.best, 'en')} of 1 credited (the mean of the steps).",
             )
         )
