@@ -78,7 +78,7 @@ def test_check_unparseable_exits_2_with_message(run):
 def test_unknown_ref_is_one_line_exit_2(run):
     res = run("check", "nosuchkind@1", "1")
     assert res.exit_code == 2
-    assert res.output.startswith("Fehler: Eine Aufgabenart 'nosuchkind' gibt es nicht;")
+    assert res.output.startswith("Fehler: Eine Aufgabenart „nosuchkind“ gibt es nicht;")
     assert "Traceback" not in res.output
     res = run("check", "nosuchkind@1", "1", "--lang", "en")
     assert res.output.startswith("Error: unknown exercise kind 'nosuchkind';")

@@ -246,7 +246,7 @@ def test_every_cloze_field_carries_the_misconceptions_with_feedback():
         assert all(a["fraction"] == 0 for a in field["answers"][1:])
         assert len(field["answers"]) > 1
         assert seen <= {feedback.shared_feedback(k, [c], "de") for c in codes} | {
-            f for f in seen if "verschiedenen Fehlern" in f
+            f for f in seen if "verschiedene Fehler entstehen" in f
         }
     assert "{1:NUMERICAL:=0.6656" in q.findtext("questiontext/text")
 
@@ -264,9 +264,7 @@ def test_a_value_two_misconceptions_share_names_both():
         (w,) = feedback.component_wrongs(k, exp, wrong, 0, lang)
         assert w.codes == (a, b)
         assert k.message(a, lang) in w.feedback and k.message(b, lang) in w.feedback
-        assert ("2 verschiedenen Fehlern" if lang == "de" else "2 different mistakes") in (
-            w.feedback
-        )
+        assert ("2 verschiedene Fehler" if lang == "de" else "2 different mistakes") in (w.feedback)
         field = moodle.cloze_field(k, exp, wrong, 0, lang)
         (parsed,) = parse_cloze(field)
         assert [x["fraction"] for x in parsed["answers"]] == [100, 0]  # one answer for both

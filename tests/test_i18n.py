@@ -64,7 +64,7 @@ def test_an_unknown_kind_is_named_in_the_language(run, monkeypatch):
     monkeypatch.delenv("CGTUTOR_LANG", raising=False)
     de = run("check", "nix@1", "1")
     assert de.exit_code == 2
-    assert de.stderr.startswith("Fehler: Eine Aufgabenart 'nix' gibt es nicht; bekannt sind: ")
+    assert de.stderr.startswith("Fehler: Eine Aufgabenart „nix“ gibt es nicht; bekannt sind: ")
     en = run("check", "nix@1", "1", "--lang", "en")
     assert en.stderr.startswith("Error: unknown exercise kind 'nix'; known kinds: ")
 

@@ -185,7 +185,7 @@ def test_hint_ladder_ends_at_the_answer_and_starts_with_substance(name):
             ladder = k.hint_ladder(p, lang)
             key = k.expected(p).canonical(lang)
             first = ladder[0][0]
-            assert first not in ("Vorgehen: Ergebnis.", "The way: Result."), (name, first)
+            assert first not in ("Der Weg: Ergebnis.", "The way: Result."), (name, first)
             assert len(first) > 25, (name, first)
             if k.expected(p).choices is not None:
                 continue  # the key is a letter: the worked steps name no letter before the end

@@ -86,7 +86,11 @@ class SeedType(click.ParamType):
         else:
             text = str(value).strip()
         if not (text.isascii() and text.isdigit()) or len(text) > 19 or int(text) > self.MAX:
-            self.fail(f"{value!r} is not a whole number from 0 to {self.MAX}", param, ctx)
+            from cgtutor.cli import i18n
+
+            self.fail(i18n.tr(de=f"„{value}“ ist keine ganze Zahl von 0 bis {self.MAX}",
+                              en=f"{value!r} is not a whole number from 0 to {self.MAX}"),
+                      param, ctx)  # fmt: skip
         return int(text)
 
 

@@ -50,7 +50,7 @@ def get_kind(name: str) -> Kind:
         raise UnknownKindError(
             f"unknown exercise kind {name!r}; known kinds: {', '.join(KIND_MODULES)}"
         ).with_german(
-            f"Eine Aufgabenart {name!r} gibt es nicht; bekannt sind: {', '.join(KIND_MODULES)}"
+            f"Eine Aufgabenart „{name}“ gibt es nicht; bekannt sind: {', '.join(KIND_MODULES)}"
         ) from None
     kind: Kind = importlib.import_module(path).KIND
     return kind

@@ -691,7 +691,7 @@ class Kind:
                 return tr(lang, de="Ansatz: ", en="Start from: ") + (
                     f"{first.title}: {first.formula}."
                 )
-        return tr(lang, de="Vorgehen: ", en="The way: ") + " → ".join(titles) + "."
+        return tr(lang, de="Der Weg: ", en="The way: ") + " → ".join(titles) + "."
 
     def hint_ladder(self, params: Mapping[str, Any], lang: str) -> list[list[str]]:
         """Hints that escalate, one list of lines per level: the idea, then the formulas,

@@ -40,7 +40,7 @@ def shared_feedback(kind: Kind, codes: Sequence[str], lang: str) -> str:
         return msgs[0]
     head = tr(
         lang,
-        de=f"Diese Antwort ergibt sich aus {len(msgs)} verschiedenen Fehlern:",
+        de=f"Diese Antwort kann durch {len(msgs)} verschiedene Fehler entstehen:",
         en=f"This answer comes from {len(msgs)} different mistakes:",
     )
     return head + " " + " ".join(f"({n}) {m}" for n, m in enumerate(msgs, 1))

@@ -335,7 +335,7 @@ def _exercise_from_table(
             file=file,
             exercise=ex_id,
             field="kind",
-            message_de=f"unbekannte Aufgabenart {kind!r}; bekannt sind: {', '.join(KIND_MODULES)}",
+            message_de=f"unbekannte Aufgabenart „{kind}“; bekannt sind: {', '.join(KIND_MODULES)}",
         )
     params = {k: v for k, v in table.items() if k not in RESERVED_KEYS}
     seed = table.get("seed")
