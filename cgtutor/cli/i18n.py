@@ -291,7 +291,8 @@ _de(
     """,
     """Die Aufgabenstellung einer Aufgabe zeigen, mit Bildern, wo sie helfen.
 
-    REF ist DATEI#ID, KIND@SEED oder eine mitgelieferte Aufgabe wie slides#mipmap.
+    REF ist DATEI#ID, ART@STARTWERT (z. B. mipmap@3) oder eine
+    mitgelieferte Aufgabe wie slides#mipmap.
 
     \b
     Beispiel:
@@ -384,7 +385,7 @@ _de(
     WHAT sind Aufgabenarten (erzeugte Varianten, ohne Angabe alle Arten), ein Blatt (eine
     DATEI oder ein mitgeliefertes Blatt wie slides: alle seine Aufgaben, mit den
     Übungseinstellungen des Blatts) oder Aufgabenverweise (DATEI#ID, slides#mipmap,
-    KIND@SEED). Über die Standardeingabe ist jede Zeile eine Eingabe (eine Sitzung lässt sich
+    ART@STARTWERT). Über die Standardeingabe ist jede Zeile eine Eingabe (eine Sitzung lässt sich
     wiederholen).
 
     \b

@@ -183,7 +183,7 @@ def _plan(what: tuple[str, ...]) -> tuple[list[str], list[Any], Any, str | None]
             ).with_german(
                 f"„{arg}“ ist weder eine Aufgabenart ({', '.join(KIND_MODULES)}) noch eine "
                 f"Blattdatei, ein mitgeliefertes Blatt ({', '.join(SHIPPED_SHEETS)}) oder ein "
-                "Verweis (DATEI#ID, KIND@SEED)."
+                "Verweis (DATEI#ID, ART@STARTWERT)."
             )
         if is_per_student(sh):
             raise CgtutorError(
