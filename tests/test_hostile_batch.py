@@ -48,7 +48,7 @@ from cgtutor.sheets.sheet import Sheet, dump_sheet, generate, load_sheet
 ROOT = Path(__file__).resolve().parents[1]
 SLIDES = ROOT / "exercises" / "slides.toml"
 MIPMAP_OK = "158 133; 113 108; 128"
-ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
+ENV = {**os.environ, "PYTHONPATH": str(ROOT), "CGTUTOR_LANG": "en"}  # English messages stated
 
 
 def _rows(path: Path) -> list[dict[str, str]]:
@@ -155,6 +155,7 @@ def test_quoted_field_of_ten_million_newlines_is_one_row(tmp_path: Path) -> None
     print(f"\n10**7 newlines in one quoted field: {took:.1f} s")
 
 
+@pytest.mark.usefixtures("english")
 def test_records_of_many_short_lines_are_bounded(tmp_path: Path) -> None:
     """A record that goes on through ``","`` lines (many small fields, each closed and the
     next opened) is stopped at MAX_RECORD too; an unclosed quote takes the rest of the file
@@ -169,7 +170,7 @@ def test_records_of_many_short_lines_are_bounded(tmp_path: Path) -> None:
     assert [(r["student"], r["status"]) for r in rows] == [
         ("a", "malformed-row"), ("b", "graded"), ("c", "unparseable"),
     ]  # fmt: skip
-    assert "lines 2 to 600,003" in rows[0]["feedback"]
+    assert "Zeilen 2 bis 600\u00a0003" in rows[0]["feedback"]  # a German sheet: German feedback
     assert s.records == 3 and rows[1]["line"] == "600004"
     assert rows[2]["answer"] == "open\nd,mipmap,1\n"  # the unclosed quote took the rest
 
@@ -204,6 +205,7 @@ def test_record_ends_match_the_csv_module(text: str) -> None:
     assert got == want
 
 
+@pytest.mark.usefixtures("english")
 def test_line_limit_edges(tmp_path: Path) -> None:
     sheet = shipped_sheet("slides")
     # a last line of exactly MAX_LINE characters, no line end: within the limit
@@ -211,8 +213,9 @@ def test_line_limit_edges(tmp_path: Path) -> None:
     src.write_text("student,exercise,answer\r\na,mipmap," + "9" * (MAX_LINE - 9), "ascii")
     grade_file(src, sheet, tmp_path / "r1.csv")
     (row,) = _rows(tmp_path / "r1.csv")
-    assert row["status"] == "malformed-row" and "the answer is longer than 100,000" in row[
-        "feedback"]  # fmt: skip
+    # the sheet is German, so is its report's feedback (the status stays a code)
+    assert row["status"] == "malformed-row" and row["feedback"].startswith(
+        "fehlerhafte Zeile: Die Antwort ist länger als 100\u00a0000 Zeichen")  # fmt: skip
     # CRLF lines at and around the limit: no phantom record, line numbers right
     src = tmp_path / "crlf.csv"
     lines = [
@@ -367,6 +370,7 @@ def test_failure_before_commit_leaves_the_old_set(tmp_path: Path, monkeypatch) -
     assert _set(out) == old and _files(tmp_path) == ["a.csv", *sorted(old)]
 
 
+@pytest.mark.usefixtures("english")
 def test_without_force_nothing_is_replaced(tmp_path: Path, run) -> None:
     src = tmp_path / "a.csv"
     _answers(src, 10)
@@ -395,6 +399,7 @@ def test_without_force_nothing_is_replaced(tmp_path: Path, run) -> None:
     assert out.read_text("utf-8") == "the other run's report\n"
 
 
+@pytest.mark.usefixtures("english")
 def test_two_runs_started_together_one_wins_whole(tmp_path: Path) -> None:
     src = tmp_path / "a.csv"
     _answers(src, 40_000)
@@ -462,6 +467,7 @@ def test_filesets_put_in_place_together_or_not_at_all(tmp_path: Path, monkeypatc
     assert _files(tmp_path) == ["a.txt", "c.txt", "sub"] and a.read_text() == "a"
 
 
+@pytest.mark.usefixtures("english")
 def test_sheet_files_are_one_set(tmp_path: Path, run, monkeypatch) -> None:
     monkeypatch.chdir(tmp_path)
     (tmp_path / "r.csv").write_text("student\nanna\nben\n", encoding="utf-8")
@@ -522,7 +528,7 @@ def test_ctrl_c_with_jobs_is_clean(tmp_path: Path) -> None:
         text = err.decode()
         assert proc.returncode == 130, text
         # one line ("Abgebrochen." from click's Abort, or "Unterbrochen." before click ran)
-        assert text.strip() in ("Abgebrochen.", "Unterbrochen.") and "Traceback" not in text
+        assert text.strip() in ("Aborted.", "Interrupted.") and "Traceback" not in text
         assert _files(tmp_path) == ["a.csv"]
 
 
@@ -612,6 +618,7 @@ def _fault_trials(tmp_path: Path, rows: int, kills: int, disk_faults: int) -> No
     )
 
 
+@pytest.mark.usefixtures("english")
 def test_fault_injection_keeps_old_or_new_set(tmp_path: Path) -> None:
     _fault_trials(tmp_path, 60_000, kills=8, disk_faults=4)
 
@@ -694,6 +701,7 @@ def test_answer_cache_memory_with_long_distinct_answers() -> None:
     assert peak_mb < 250, peak_mb
 
 
+@pytest.mark.usefixtures("english")
 def test_answers_file_must_be_a_regular_file_under_the_limit(tmp_path: Path, run,
                                                              monkeypatch) -> None:  # fmt: skip
     fifo = tmp_path / "fifo.csv"
@@ -714,6 +722,7 @@ def test_answers_file_must_be_a_regular_file_under_the_limit(tmp_path: Path, run
         grade_file(tmp_path, shipped_sheet("slides"), None)
 
 
+@pytest.mark.usefixtures("english")
 def test_os_errors_are_one_line_naming_the_file(tmp_path: Path, run, monkeypatch) -> None:
     src = tmp_path / "a.csv"
     _answers(src, 100)

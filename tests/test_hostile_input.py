@@ -374,6 +374,7 @@ def test_seeds_are_ascii_digits(ref, run):
 
 @pytest.mark.parametrize("seed", ["٣", "１", "+7", "7_0", "-1", "9223372036854775808", "0x1"])
 @pytest.mark.parametrize("cmd", ["new", "practice", "sheet"])
+@pytest.mark.usefixtures("english")
 def test_seed_options_are_ascii_digits(seed, cmd, run):
     # was: `cgtutor new mipmap --seed ٣` made mipmap@3 (click's int() takes Unicode digits)
     args = {"new": ("new", "mipmap"), "practice": ("practice", "mipmap"),

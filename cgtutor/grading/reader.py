@@ -740,8 +740,12 @@ class Reader:
 
 
 # -- the German of a malformed row's message (the report's feedback column) -----------------
-_FIELD_DE = {"student": "Studierenden-ID", "exercise": "Aufgabe", "answer": "Antwort",
-             "line": "Zeile"}  # fmt: skip
+_FIELD_DE = {
+    "student": "Die Studierenden-ID",
+    "exercise": "Die Aufgabe",
+    "answer": "Die Antwort",
+    "line": "Die Zeile",
+}
 
 
 def _n_de(text: str) -> str:
