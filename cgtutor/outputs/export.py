@@ -34,9 +34,12 @@ from __future__ import annotations
 
 import io
 from enum import StrEnum
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from cgtutor.sheets.sheet import Sheet
+
+if TYPE_CHECKING:  # pragma: no cover
+    from cgtutor.outputs.figures import Pictures
 
 
 class ExportFormat(StrEnum):
@@ -87,18 +90,22 @@ def write_export(
     *,
     lang: str | None = None,
     solutions: bool = False,
+    pictures: Pictures | None = None,
 ) -> None:
     """:func:`export_sheet` written to ``out`` as it is made: one student (Markdown, LaTeX)
     or one question (Moodle XML, GIFT, JSON) at a time, each variant derived once when it is
     reached, so memory does not grow with the roster. Only the format's own module is
     imported, and worked solutions are built only where the format shows them (Markdown and
     LaTeX with ``solutions``, Moodle XML and GIFT as the general feedback). On an error what
-    was written is incomplete: write to a file that is discarded then."""
+    was written is incomplete: write to a file that is discarded then. With ``pictures``
+    (Markdown only), the figures are images too, their files collected there for the caller
+    to write beside the output (:data:`cgtutor.outputs.markdown.PICTURE_DIR`); Moodle XML
+    embeds its pictures, LaTeX draws them with TikZ."""
     f = ExportFormat(fmt)
     if f is ExportFormat.MARKDOWN:
         from cgtutor.outputs.markdown import write_sheet_markdown
 
-        write_sheet_markdown(sheet, out, lang=lang, solutions=solutions)
+        write_sheet_markdown(sheet, out, lang=lang, solutions=solutions, pictures=pictures)
     elif f is ExportFormat.LATEX:
         from cgtutor.outputs.latex import write_sheet_latex
 
