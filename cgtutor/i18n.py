@@ -9,6 +9,7 @@ JSON and reports whatever the language.
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Mapping, Sequence
 
 LANGS = ("de", "en")
@@ -58,3 +59,21 @@ def frame_lang(args: Sequence[str], environ: Mapping[str, str] | None = None) ->
     'de'
     """
     return arg_lang(args) or env_lang(environ) or DEFAULT_LANG
+
+
+#: A comma between two numbers (a tuple separator in English digits), and a decimal point.
+_TUPLE_COMMA = re.compile(r"(?<=[\d)\]]),\s+(?=[-−+]?[\d(\[])")
+_DECIMAL_POINT = re.compile(r"(?<=\d)\.(?=\d)")
+
+
+def german_numbers(text: str) -> str:
+    """``text`` with German number punctuation, for a cell of the frame that was written with
+    English digits (the ``gl`` comparison): a comma between two numbers becomes ``; `` (the
+    tuple separator once commas are decimal), then a decimal point between digits a comma.
+
+    >>> german_numbers("0,75 ≈ 0.750000"), german_numbers("(24, 47)"), german_numbers("71.6000")
+    ('0,75 ≈ 0,750000', '(24; 47)', '71,6000')
+    >>> german_numbers("(i, j)"), german_numbers("GL_REPEAT s=-2.3"), german_numbers("1, -0.5")
+    ('(i, j)', 'GL_REPEAT s=-2,3', '1; -0,5')
+    """
+    return _DECIMAL_POINT.sub(",", _TUPLE_COMMA.sub("; ", text))

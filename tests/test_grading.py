@@ -471,6 +471,7 @@ def test_per_student_sheet_grading(tmp_path: Path) -> None:
 
 
 # -- CLI --------------------------------------------------------------------------------------
+@pytest.mark.usefixtures("english")
 def test_cli_exit_codes_and_messages(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     src = tmp_path / "a.csv"
     src.write_text(f'student,exercise,answer\nanna,mipmap,"{MIPMAP_OK}"\nben,mipmap,zzz\n',

@@ -211,6 +211,7 @@ def test_the_largest_shading_count_exercise_stays_small(tmp_path, run):
         assert time.perf_counter() - start < 10, args
 
 
+@pytest.mark.usefixtures("english")
 def test_a_large_sheet_is_refused_before_it_is_read(tmp_path, run):
     # was: a 33 MB sheet parsed for 188 s before anything refused it
     big = tmp_path / "big.toml"
@@ -234,6 +235,7 @@ def _run_cli_process(*args: str, timeout: float = 60) -> subprocess.CompletedPro
 
 
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="named pipes are POSIX")
+@pytest.mark.usefixtures("english")
 def test_pipes_and_devices_are_refused_without_reading(tmp_path):
     # was: `check /dev/zero#e 1` grew to 24 GB; a FIFO as sheet or roster hung forever
     fifo = tmp_path / "pipe.toml"
@@ -279,6 +281,7 @@ def test_too_many_exercises_are_refused_before_validation():
     assert time.perf_counter() - start < 10
 
 
+@pytest.mark.usefixtures("english")
 def test_deep_nesting_is_a_clear_error(tmp_path, run):
     # was: TOML nested 5,000 deep → RecursionError, exit 3
     p = _sheet(tmp_path, "x = " + "[" * 5000 + "]" * 5000 + "\n")
@@ -361,6 +364,7 @@ def test_internal_error_names_no_invented_address(monkeypatch, run):
 
 
 @pytest.mark.parametrize("ref", ["mipmap@²", "mipmap@٣", "mipmap@１", "mipmap@-1"])
+@pytest.mark.usefixtures("english")
 def test_seeds_are_ascii_digits(ref, run):
     # was: `check mipmap@²` → Internal error (ValueError); `mipmap@٣` was accepted as seed 3
     res = run("check", ref, "1")
@@ -370,6 +374,7 @@ def test_seeds_are_ascii_digits(ref, run):
 
 @pytest.mark.parametrize("seed", ["٣", "１", "+7", "7_0", "-1", "9223372036854775808", "0x1"])
 @pytest.mark.parametrize("cmd", ["new", "practice", "sheet"])
+@pytest.mark.usefixtures("english")
 def test_seed_options_are_ascii_digits(seed, cmd, run):
     # was: `cgtutor new mipmap --seed ٣` made mipmap@3 (click's int() takes Unicode digits)
     args = {"new": ("new", "mipmap"), "practice": ("practice", "mipmap"),
@@ -391,6 +396,7 @@ def test_seed_options_are_ascii_digits(seed, cmd, run):
          "reflectance = { diffuse = [1e-200, 1, 1] }", "reflectance.diffuse[0]"),
     ],
 )  # fmt: skip
+@pytest.mark.usefixtures("english")
 def test_numbers_that_cannot_be_written_back_are_refused_at_load(body, field, tmp_path, run):
     # was: every command failed with "The number cannot be written with at most 60 digits."
     p = _sheet(tmp_path, f'title = "t"\n[[exercise]]\nid = "e"\n{body}\n')

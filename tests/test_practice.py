@@ -297,6 +297,7 @@ def test_a_real_ctrl_c_ends_practice_with_the_score_on_its_own_line():
     assert not any(line.startswith("Antwort") and "Punkte" in line for line in lines)
 
 
+@pytest.mark.usefixtures("english")
 def test_practice_a_shipped_sheet_with_its_own_settings(run, tmp_path):
     res = run("practice", "slides", "--lang", "en", "--json", input="q\n")
     assert res.exit_code == 0, res.stderr

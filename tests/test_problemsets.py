@@ -354,6 +354,7 @@ def test_handouts_and_records_are_kept_apart(tmp_path, run):
             assert variant_code(ex) in md and str(ex.seed) not in md and ex.variant not in md
 
 
+@pytest.mark.usefixtures("english")
 def test_existing_files_block_everything_without_force(tmp_path, run):
     out = tmp_path / "out"
     (out / "solutions").mkdir(parents=True)
@@ -369,6 +370,7 @@ def test_existing_files_block_everything_without_force(tmp_path, run):
     assert (out / "w1.toml").is_file()
 
 
+@pytest.mark.usefixtures("english")
 def test_regenerated_key_equals_the_original(tmp_path, run):
     roster = write_roster(tmp_path / "r.csv", ["anna", "ben", "../x"])
     out = tmp_path / "out"
@@ -395,6 +397,7 @@ def test_regenerated_key_equals_the_original(tmp_path, run):
     assert "differs from what the sheet's seed generates" in res.stderr
 
 
+@pytest.mark.usefixtures("english")
 def test_regenerate_key_of_a_hand_written_sheet(tmp_path, run):
     sheet = load_sheet(ROOT / "exercises" / "slides.toml")
     if not all(importlib.util.find_spec(KIND_MODULES[e.kind]) for e in sheet.exercises):
@@ -419,6 +422,7 @@ def test_regenerate_key_of_a_hand_written_sheet(tmp_path, run):
     assert res.exit_code == 2 and "use --force" in res.stderr
 
 
+@pytest.mark.usefixtures("english")
 def test_usage_errors_exit_2(tmp_path, run):
     res = run("sheet", "--kind", CHEAP[0], "--seed", "1")
     assert res.exit_code == 2 and "-o exercises/NAME.toml" in res.stderr

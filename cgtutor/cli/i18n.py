@@ -291,7 +291,8 @@ _de(
     """,
     """Die Aufgabenstellung einer Aufgabe zeigen, mit Bildern, wo sie helfen.
 
-    REF ist DATEI#ID, KIND@SEED oder eine mitgelieferte Aufgabe wie slides#mipmap.
+    REF ist DATEI#ID, ART@STARTWERT (z. B. mipmap@3) oder eine
+    mitgelieferte Aufgabe wie slides#mipmap.
 
     \b
     Beispiel:
@@ -384,7 +385,7 @@ _de(
     WHAT sind Aufgabenarten (erzeugte Varianten, ohne Angabe alle Arten), ein Blatt (eine
     DATEI oder ein mitgeliefertes Blatt wie slides: alle seine Aufgaben, mit den
     Übungseinstellungen des Blatts) oder Aufgabenverweise (DATEI#ID, slides#mipmap,
-    KIND@SEED). Über die Standardeingabe ist jede Zeile eine Eingabe (eine Sitzung lässt sich
+    ART@STARTWERT). Über die Standardeingabe ist jede Zeile eine Eingabe (eine Sitzung lässt sich
     wiederholen).
 
     \b
@@ -688,3 +689,54 @@ _de(
 _de("Smaller batches (under 30 s).", "Kleinere Stapel (unter 30 s).")
 _de("Print every figure as JSON.", "Jede Zahl als JSON ausgeben.")
 _de("Only these kernels (repeatable).", "Nur diese Kernel (wiederholbar).")
+
+
+# --- notes of the library (grade, sheet --roster) ------------------------------------------
+#: The library's notes (English, also in the JSON results) → German, as patterns.
+NOTES_DE: list[tuple[str, str]] = [
+    (
+        r"(?P<f>.+) is not UTF-8; read as Windows-1252 \(cp1252\)",
+        "{f} ist kein UTF-8; als Windows-1252 (cp1252) gelesen",
+    ),
+    (
+        r"(?P<f>.+) is UTF-8 with some bytes that are not; those rows are reported as "
+        r"malformed-row",
+        "{f} ist UTF-8 mit einigen Bytes, die es nicht sind; diese Zeilen erscheinen als "
+        "malformed-row im Bericht",
+    ),
+    (
+        r"the student id (?P<s>.+) \((?P<a>.+)\) was also written as (?P<o>.+): the same "
+        r"letters in another Unicode form \(composed or decomposed\); counted as one student "
+        r"\(ids are compared after NFC normalisation\)",
+        "Die Kennung {s} ({a}) kommt auch als {o} vor: dieselben Buchstaben in einer anderen "
+        "Unicode-Form (zusammengesetzt oder zerlegt); als eine Person gezählt (Kennungen "
+        "werden nach NFC-Normalisierung verglichen)",
+    ),
+    (
+        r"(?P<n>\d+) times? a student answered one exercise in several rows; counted: the "
+        r"(?P<w>last|first|best) row \(sheet setting repeated_answers = \"(?P<r>[a-z]+)\"; the "
+        r"students file lists the rows per exercise\)\.",
+        "{n_de} hat jemand eine Aufgabe in mehreren Zeilen beantwortet; gezählt wurde {w_de} "
+        "(Einstellung des Blatts: repeated_answers = „{r}“; die Datei der Studierenden führt die "
+        "Zeilen je Aufgabe auf).",
+    ),
+]
+
+#: Words the patterns above fill in: the German of a captured group (``n`` → ``n_de``).
+_NOTE_WORDS: dict[str, Any] = {
+    "w": {"last": "die letzte Zeile", "first": "die erste Zeile", "best": "die beste Zeile"}.get,
+    "n": lambda n: "Einmal" if n == "1" else f"{n}-mal",
+}
+
+
+def note_de(note: str) -> str:
+    """The German twin of a note of the library (the note itself when none is written)."""
+    import re
+
+    for pattern, german in NOTES_DE:
+        m = re.fullmatch(pattern, note, flags=re.S)
+        if m:
+            groups = m.groupdict()
+            extra = {f"{k}_de": f(groups[k]) for k, f in _NOTE_WORDS.items() if k in groups}
+            return german.format(**groups, **extra)
+    return note

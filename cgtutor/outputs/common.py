@@ -40,7 +40,7 @@ def identity_line(
     if sheet_name:
         parts.append(tr(lang, de=f"Blatt {sheet_name}", en=f"Sheet {sheet_name}"))
     if ex.student is not None and with_student:
-        parts.append(tr(lang, de="Student/in ", en="Student ") + printable(ex.student))
+        parts.append(tr(lang, de="Studierenden-ID ", en="Student ") + printable(ex.student))
     parts.append(tr(lang, de=f"Aufgabe {ex.id}", en=f"Exercise {ex.id}"))
     parts.append("Code " + variant_code(ex))
     return " · ".join(parts)
@@ -143,11 +143,11 @@ def student_names(sheet: Sheet) -> dict[str, str]:
 
 def student_heading(sheet: Sheet, student: str, lang: str) -> str:
     """The heading of a student's handout: the display name and the id (``Zoë Weiß
-    (s102)``), or ``Student/in s102`` without a name."""
+    (s102)``), or ``Studierenden-ID s102`` without a name."""
     name = student_names(sheet).get(student)
     if name is not None and name.strip() != student:
         return f"{printable(name.strip())} ({printable(student)})"
-    return tr(lang, de="Student/in ", en="Student ") + printable(student)
+    return tr(lang, de="Studierenden-ID ", en="Student ") + printable(student)
 
 
 def _lang_of(sheet: Sheet, lang: str | None) -> str:

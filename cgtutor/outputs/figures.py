@@ -176,6 +176,12 @@ def require_whole(figures: Sequence[Figure], exercise: str) -> None:
                 f"handout or a learning platform shows ({k}×{k}), so a student could not solve "
                 f"it from what they receive. Use a texture of at most {k}×{k} texels for "
                 "handouts; the terminal ('cgtutor practice', 'cgtutor solve') takes any size."
+            ).with_german(
+                f"Aufgabe „{one_line(exercise)}“: Die Textur hat {w}×{h} Texel, mehr als ein "
+                f"Aufgabenblatt oder eine Lernplattform zeigt ({k}×{k}); aus dem, was sie "
+                f"erhalten, könnten Studierende sie nicht lösen. Verwenden Sie für Aufgabenblätter "
+                f"eine Textur von höchstens {k}×{k} Texeln; im Terminal („cgtutor practice“, "
+                "„cgtutor solve“) ist jede Größe möglich."
             )
 
 

@@ -219,7 +219,7 @@ def markdown_group(
         if sheet is not None:
             w.add(f"# {md_inline(student_heading(sheet, student, lg))}")
         else:
-            w.add(f"# {tr(lg, de='Student/in', en='Student')} {md_inline(printable(student))}")
+            w.add(f"# {tr(lg, de='Studierenden-ID', en='Student')} {md_inline(printable(student))}")
         w.add("")
     for n, ex in enumerate(exercises, 1):
         if solutions:
