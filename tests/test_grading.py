@@ -463,10 +463,10 @@ def test_per_student_sheet_grading(tmp_path: Path) -> None:
                    f"zoe,mip,1\n", encoding="utf-8")  # fmt: skip
     s = grade_file(src, sheet, tmp_path / "r.csv")
     rows = _rows(tmp_path / "r.csv")
-    # ben has another variant: anna's level 1 is wrong for it, and anna's level 2, computed
-    # correctly from that level 1, earns its follow-through credit (1 of 5)
-    assert [r["verdict"] for r in rows[:2]] == ["correct", "partial"]
-    assert rows[1]["score"] == "0.2"
+    # ben has another variant and copies anna's key: her level 1 is no slip of ben's (another
+    # variant's value), so her level 2, computed from it, earns no follow-through (issue 21)
+    assert [r["verdict"] for r in rows[:2]] == ["correct", "incorrect"]
+    assert rows[1]["score"] == "0"
     assert rows[2]["status"] == "unknown-student" and s.status["unknown-student"] == 1
 
 

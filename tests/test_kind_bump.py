@@ -88,14 +88,17 @@ def test_mistakes_are_named_when_answered():
 
 
 def test_follow_through_from_own_differences():
-    # wrong h_u, h_v = (0.4, 0); N' = (−0.4, 0, 1)/√1.16 and its cosine from them: credited
-    r = math.sqrt(1.16)
-    np_ = [-0.4 / r, 0.0, 1 / r]
-    dprime = (-0.8 + 2) / (3 * r)
-    text = f"0.4 0; {np_[0]:.3f} 0 {np_[2]:.3f}; {dprime:.3f} 0.667"
+    # wrong h_u, right h_v: (0.4, 0.15) for (0.2, 0.15), a slip in one difference (evidence
+    # of the method, issue 21); N' = (−0.4, −0.15, 1)/√1.1825 and its cosine with
+    # L = (2, 1, 2)/3, (−0.8 − 0.15 + 2)/(3·√1.1825), from them: credited
+    r = math.sqrt(1.1825)
+    np_ = [-0.4 / r, -0.15 / r, 1 / r]
+    dprime = (-0.8 - 0.15 + 2) / (3 * r)
+    text = f"0.4 0.15; {np_[0]:.3f} {np_[1]:.3f} {np_[2]:.3f}; {dprime:.3f} 0.667"
     res = KIND.check(BASE, text, "en")
-    assert res.basis[2:6] == ("follow-through",) * 4 and res.basis[6] == "correct"
-    assert res.score == pytest.approx(5 / 7)
+    assert res.basis[1] == "correct" and res.basis[2:6] == ("follow-through",) * 4
+    assert res.basis[6] == "correct"
+    assert res.score == pytest.approx(6 / 7)
 
 
 def test_steps():

@@ -179,10 +179,16 @@ def test_follow_through_after_a_wrong_rho():
     res = KIND.check(p, "3.2; 1.68; 2; 1; 2; 0.68", "de")
     assert res.code == "repeat-ignored" and res.verdict is Verdict.INCORRECT
     assert res.score == 0 and res.basis == (MISTAKE,) * 6
-    # a wrong ρ that no named mistake gives: ρ = 4 (λ = 2, ⌈2.5⌉ − 1 = 2, 2 and 3, w = 0)
+    # a wrong ρ that no named mistake gives and far from the key (4 for 9.6, not a slip:
+    # another variant's ρ, say): nothing follows from it (issue 21), λ = 2 … earn nothing
     other = KIND.check(p, "4; 2; 2; 2; 3; 0", "de")
+    assert other.code is None and other.score == 0
+    assert other.basis == ("wrong",) * 6
+    # a slip in ρ (9 for 9.6, 6 % off): λ = log2 9 = 3.17, NEAREST ⌈3.67⌉ − 1 = 3, LINEAR 3
+    # and 4 (the key's levels too), w = 0.17: λ and w follow, the levels are right: 5/6
+    other = KIND.check(p, "9; 3.17; 3; 3; 4; 0.17", "de")
     assert other.code is None and other.score == pytest.approx(5 / 6)
-    assert other.basis == ("wrong", FT, FT, FT, FT, FT)
+    assert other.basis == ("wrong", FT, "correct", "correct", "correct", FT)
     assert "Folgerichtig aus Ihren eigenen früheren Werten" in other.feedback
     # a later part that does not follow from the student's own earlier values earns nothing:
     # λ = 1.68 gives NEAREST 2, not 1 (and the key's is 3)

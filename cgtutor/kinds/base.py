@@ -1014,9 +1014,12 @@ def grade_values(
         fb = _imprecise_feedback(rough, tol, lang)
         credit = float(policy.imprecise_credit)
         return CheckResult(Verdict.IMPRECISE, credit, fb, IMPRECISE, comps, (IMPRECISE,), basis)
-    follow = _followed(kind, params, exp, given, comps)
-    # after a part that shows nothing (R = 0 0 0), a right later part is no evidence either
+    follow, unfounded = _followed(kind, params, exp, given, comps, wrong)
+    # after a part that shows nothing (R = 0 0 0), or one that is no slip of the method (a
+    # neighbouring variant's value), a right later part is no evidence either
     void = _void_part(exp, given, comps)
+    if unfounded is not None:
+        void = unfounded if void is None else min(void, unfounded)
     part = exp.part_of()
     basis = tuple(
         (_B_GIVEN_AWAY if given_away[i] or (void is not None and part[i] > void) else _B_CORRECT)
@@ -1348,22 +1351,55 @@ def _void_part(exp: Expected, given: Sequence[Scalar], comps: Sequence[bool]) ->
     return None
 
 
+#: How far (relative to the key) an earlier value may be off and still be a slip in the
+#: method, from which later parts earn follow-through.
+SLIP = Fraction(1, 10)
+
+
+def a_slip(
+    own: Sequence[Number], key: Sequence[Number], tol: Tolerance,
+    mistakes: Sequence[Sequence[Number]] = (),
+) -> bool:  # fmt: skip
+    """True when a wrong earlier value is evidence of the method, so that what follows from
+    it can earn follow-through: a named mistake's value there, at least half of its
+    components right (one slip in a level of a mip-map), or every component near the key's:
+    within :data:`SLIP` of it (an arithmetic or rounding slip), or one off a whole number
+    (a level or an index off by one). Another variant's value (a neighbouring seed's key
+    copied) is none of these."""
+    if any(_near_values(own, m, tol) for m in mistakes):
+        return True
+    right = sum(tol.accepts_number(g, k) for g, k in zip(own, key, strict=True))
+    if right and 2 * right >= len(own):
+        return True
+
+    def near(g: Number, k: Number) -> bool:
+        g, k = Fraction(g), Fraction(k)
+        if k.denominator == 1 and g.denominator == 1 and abs(g - k) <= 1:
+            return True
+        return abs(g - k) <= SLIP * abs(k)
+
+    return all(near(g, k) for g, k in zip(own, key, strict=True))
+
+
 def _followed(
     kind: Kind, params: Mapping[str, Any], exp: Expected, given: Sequence[Scalar],
-    comps: Sequence[bool],
-) -> tuple[bool, ...]:  # fmt: skip
-    """Which wrong components follow correctly from the student's own earlier parts."""
+    comps: Sequence[bool], wrong: Sequence[Misconception] = (),
+) -> tuple[tuple[bool, ...], int | None]:  # fmt: skip
+    """Which wrong components follow correctly from the student's own earlier parts. A
+    wrong part that does not follow and is no slip of the method (:func:`a_slip`) is no
+    evidence: nothing after it follows. Returns the flags and that part's index (None when
+    every wrong part is founded)."""
     n = len(exp.values)
     if all(comps) or exp.parts is None or any(g.exact is None for g in given):
-        return tuple(False for _ in range(n))
+        return tuple(False for _ in range(n)), None
     part = exp.part_of()
     first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
     if all(comps[i] or part[i] == first_wrong for i in range(n)):
-        return tuple(False for _ in range(n))  # no wrong part after the first: none follows
+        return tuple(False for _ in range(n)), None  # no wrong part after the first: none follows
     exact = [g.exact for g in given if g.exact is not None]
     want = kind.follow_through(params, exact)
     if want is None:
-        return tuple(False for _ in range(n))
+        return tuple(False for _ in range(n)), None
     tol = exp.tolerance
     part = exp.part_of()
     first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
@@ -1380,7 +1416,17 @@ def _followed(
             and (void is None or part[i] < void)
             and tol.accepts(given[i], w)
         )
-    return tuple(out)
+    assert exp.parts is not None
+    for k, idx in enumerate(exp.parts):
+        if all(comps[i] or out[i] for i in idx):
+            continue  # right, or followed from what came before
+        mine = [exact[i] for i in idx]
+        key = [exp.values[i] for i in idx]
+        named = [[m.values[i] for i in idx] for m in wrong if len(m.values) == n]
+        if not a_slip(mine, key, tol, named):
+            # an unfounded part: nothing after it follows
+            return tuple(o and part[i] <= k for i, o in enumerate(out)), k
+    return tuple(out), None
 
 
 def distinct_misconceptions(
