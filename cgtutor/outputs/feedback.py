@@ -11,8 +11,8 @@ whose feedback names both.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
-from fractions import Fraction
 
 from cgtutor.kinds.base import Expected, Kind, Misconception, Number, tr
 from cgtutor.records import Record, replace
@@ -80,23 +80,94 @@ def component_wrongs(
 def whole_wrongs(
     kind: Kind, exp: Expected, wrong: Sequence[Misconception], lang: str
 ) -> list[WrongAnswer]:
-    """The wrong whole answers to offer (a multiple-choice question of whole answers): each
-    misconception's answer text, unless it reads as the right one; one per distinct text."""
+    """The wrong whole answers to offer (a multiple-choice question of whole answers), chosen
+    so that no per-component majority gives the key away (:func:`choice_distractors`)."""
+    return [w for w, _ in choice_distractors(kind, exp, wrong, lang)]
+
+
+def choice_distractors(
+    kind: Kind, exp: Expected, wrong: Sequence[Misconception], lang: str
+) -> list[tuple[WrongAnswer, tuple[Number, ...]]]:
+    """The wrong whole answers of a multiple-choice question built from the named mistakes,
+    with their values, one per distinct text (none that reads as the key).
+
+    Most mistakes change one part of the answer only, so among the key and all of them the
+    key holds the most common value of every component: taking each component's majority
+    would find it. So the set is chosen to be symmetric: two mistakes A and B that change
+    different components, and A and B made together (the key, A, B, A+B: every component
+    has each of its two values twice, no option stands out). Without such a pair the
+    mistakes are offered as they are when the key does not stand out
+    (:func:`stands_out`): the most of them (up to :data:`MAX_DISTRACTORS`) for which
+    it does not, else one mistake only (two options, a coin toss)."""
     right = exp.canonical(lang)
+    tol = exp.tolerance
+    n = len(exp.values)
     groups: dict[str, list[str]] = {}
-    values: dict[str, Number] = {}
+    values: dict[str, tuple[Number, ...]] = {}
     for m in wrong:
-        if len(m.values) != len(exp.values):
+        if len(m.values) != n:
             continue
         text = exp.text_for(m.values, lang)
         if text == right:
             continue
         groups.setdefault(text, []).append(m.code)
-        values.setdefault(text, m.values[0] if m.values else Fraction(0))
-    return [
-        WrongAnswer(values[t], t, tuple(c), shared_feedback(kind, c, lang))
+        values.setdefault(text, tuple(m.values))
+    plain = [
+        (WrongAnswer(values[t][0], t, tuple(c), shared_feedback(kind, c, lang)), values[t])
         for t, c in groups.items()
     ]
+    if len(plain) < 2:
+        return plain
+    support = [
+        frozenset(i for i in range(n) if not tol.accepts_number(v[i], exp.values[i]))
+        for _, v in plain
+    ]
+    for a in range(len(plain)):
+        for b in range(a + 1, len(plain)):
+            if support[a] & support[b]:
+                continue
+            both = tuple(plain[b][1][i] if i in support[b] else plain[a][1][i] for i in range(n))
+            text = exp.text_for(both, lang)
+            if text in groups or text == right:
+                continue
+            codes = (*plain[a][0].codes, *plain[b][0].codes)
+            fb = tr(
+                lang,
+                de="Diese Antwort vereint zwei Fehler:",
+                en="This answer makes two mistakes at once:",
+            )
+            fb += f" (1) {plain[a][0].feedback} (2) {plain[b][0].feedback}"
+            return [plain[a], plain[b], (WrongAnswer(both[0], text, codes, fb), both)]
+    for size in range(min(len(plain), MAX_DISTRACTORS), 1, -1):
+        for pick in itertools.combinations(plain, size):
+            if not stands_out(exp, [v for _, v in pick]):
+                return list(pick)
+    return plain[:1]
+
+
+#: The most wrong answers offered beside the key when they are the mistakes as they are.
+MAX_DISTRACTORS = 4
+
+
+def stands_out(exp: Expected, others: Sequence[Sequence[Number]]) -> bool:
+    """True unless every option (the key and ``others``) holds a most common value in as
+    many components as every other: then no strategy that counts the components' values
+    (take the majority, or the minority) tells the key from the rest."""
+    options = [tuple(exp.values), *(tuple(o) for o in others)]
+    return len(set(majority_scores(exp, options))) > 1
+
+
+def majority_scores(exp: Expected, options: Sequence[Sequence[Number]]) -> list[int]:
+    """Per option, the number of components where it holds a most common value (ties: every
+    tied value is a most common one), values compared within the key's tolerance."""
+    tol = exp.tolerance
+    out = [0] * len(options)
+    for i in range(len(exp.values)):
+        counts = [sum(tol.accepts_number(o[i], q[i]) for q in options) for o in options]
+        top = max(counts)
+        for j, c in enumerate(counts):
+            out[j] += c == top
+    return out
 
 
 def choice_feedback(
