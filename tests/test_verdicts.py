@@ -214,6 +214,8 @@ def _null_strategies(k, p):
     out = [("all-zero", [Fraction(0)] * n)]
     out += [(f"constant {c}", [c] * n) for c in GUESSED_CONSTANTS]
     out += [(z.code, list(z.values)) for z in k.null_answers(p)]
+    # the kinds' own (bump's map ignored, a draw question's texture copied, constants)
+    out += [(z.code, list(z.values)) for z in k.null_evidence(p, exp)[0]]
     return exp, out
 
 
@@ -476,3 +478,75 @@ def test_the_keys_position_is_spread_over_the_letters():
                 pos[int(exp.values[0])] = pos.get(int(exp.values[0]), 0) + 1
         n = sum(pos.values())
         assert len(pos) == 5 and min(pos.values()) >= 0.08 * n, (name, pos)
+
+
+def test_a_neighbouring_variants_key_earns_no_follow_through():
+    """lod: the key of seed + 1 copied used to earn 0.75 on average (its later parts follow
+    from its own ρ). Another variant's ρ is no slip of this one's (not within 10 %, no named
+    mistake), so nothing follows from it; only a value right by coincidence can count."""
+    k = get_kind("lod")
+    total = 0.0
+    for seed in range(100):
+        p = generate("lod", seed).params
+        exp = k.expected(p)
+        other = k.expected(generate("lod", seed + 1).params)
+        res = k.check(p, exp.text_for(other.values, "en"), "en")
+        if res.correct:
+            continue
+        assert "follow-through" not in res.basis, (seed, res)
+        total += res.score
+    assert total / 100 < 0.02
+
+
+def test_bump_map_ignored_and_a_copied_texture_score_nothing():
+    """bump: h = 0, N' = N, both cosines the flat one (the map ignored); texture-mapping
+    draw: the texture copied into the grid. Both 0 on every variant (issue 21: 97 % / 0.69
+    and 67 % / 0.56 before)."""
+    k = get_kind("bump")
+    for seed in range(150):
+        p = generate("bump", seed).params
+        exp = k.expected(p)
+        if exp.choices is not None:
+            continue
+        flat = exp.values[6]
+        vals = [0, 0, 0, 0, 1, flat, flat]
+        assert k.check(p, exp.text_for([Fraction(v) for v in vals], "en"), "en").score == 0
+    k = get_kind("texture-mapping")
+    for seed in range(300):
+        p = generate("texture-mapping", seed).params
+        if p.get("question") != "draw":
+            continue
+        exp = k.expected(p)
+        tex, n, m = p["texture"], len(exp.rows), exp.rows[0]
+        grid = [[tex[i * len(tex) // n][j * len(tex[0]) // m] for j in range(m)] for i in range(n)]
+        res = k.check(p, " / ".join(" ".join(r) for r in grid), "en")
+        assert res.correct or res.score == 0, (seed, res)
+
+
+@pytest.mark.parametrize("name", kind_names())
+def test_gift_options_give_no_per_component_majority(name):
+    """GIFT carries an answer of several values as one multiple-choice question; taking the
+    most common value of each component used to find the key (wrap 30/30, atlas 29/30).
+    Every option now holds as many most common values as every other."""
+    from cgtutor.outputs.feedback import choice_distractors, majority_scores
+
+    k = get_kind(name)
+    for seed in range(0, 200, 10):
+        p = generate(name, seed).params
+        exp = k.expected(p)
+        if exp.choices is not None or len(exp.values) < 2:
+            continue
+        others = [v for _, v in choice_distractors(k, exp, k.misconceptions(p), "en")]
+        scores = majority_scores(exp, [tuple(exp.values), *others])
+        assert len(set(scores)) == 1, (name, seed, scores)
+
+
+def test_majority_scores_by_hand():
+    """Key (1, 2), mistakes (5, 2) and (1, 7): the key holds both majorities (score 2, the
+    others 1); with (5, 7), both mistakes at once, every option holds both (2, 2, 2, 2)."""
+    from cgtutor.outputs.feedback import majority_scores
+
+    exp = get_kind("texcoord").expected(generate("texcoord", 0).params)
+    exp = type(exp)(values=(Fraction(1), Fraction(2)), labels=("a", "b"))
+    assert majority_scores(exp, [(1, 2), (5, 2), (1, 7)]) == [2, 1, 1]
+    assert majority_scores(exp, [(1, 2), (5, 2), (1, 7), (5, 7)]) == [2, 2, 2, 2]

@@ -46,6 +46,7 @@ from cgtutor.errors import DomainError, SheetError
 from cgtutor.kinds import choice
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
+    COPIED_INPUT,
     Expected,
     Figure,
     Given,
@@ -557,6 +558,20 @@ class BumpKind(Kind):
         st = _Setup(params)
         kept = keep_distinct(exp, _whole_mistakes(st))
         return exp, tuple(add_distinct(exp, kept, _finer_mistakes(st)))
+
+    def null_evidence(
+        self, params: Mapping[str, Any], exp: Expected
+    ) -> tuple[tuple[Misconception, ...], tuple[bool, ...]]:
+        """The null answers, and the bump map ignored (h = 0, so N' = N and both cosines are
+        the flat one: the statement's normal copied, issue 21). An answer that is it scores
+        0, even where a named mistake gives it too (then both are named); the flat cosine
+        alone, which needs no map, keeps its own credit (not "given away")."""
+        nulls, away = super().null_evidence(params, exp)
+        if params.get("question") == GOURAUD:
+            return nulls, away
+        zero = Fraction(0)
+        ignored = Misconception(COPIED_INPUT, _key_values(_Setup(params), zero, zero))
+        return (*nulls, ignored), away
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null

@@ -59,6 +59,7 @@ from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     ALL_ZERO,
+    COPIED_INPUT,
     SHARED_MESSAGES,
     Basis,
     CheckResult,
@@ -861,6 +862,30 @@ class TextureMappingKind(Kind):
         if red == st.border or any(red in row for row in st.texture):
             return []
         return super().null_answers(params)
+
+    def null_evidence(
+        self, params: Mapping[str, Any], exp: Expected
+    ) -> tuple[tuple[Misconception, ...], tuple[bool, ...]]:
+        """The null answers, and for a draw question the texture copied into the grid
+        (scaled to it, as drawn and upside down): no sampling shown (issue 21). Such an
+        answer scores 0; a cell it gets right keeps its credit in other answers."""
+        nulls, away = super().null_evidence(params, exp)
+        if params.get("question") != "draw" or exp.rows is None:
+            return nulls, away
+        tex = params["texture"]
+        if not all(isinstance(c, str) and c in PALETTE_NAMES for row in tex for c in row):
+            return nulls, away
+        rows, cols = len(exp.rows), exp.rows[0]
+        copies = []
+        for t in (tex, tex[::-1]):
+            grid = tuple(
+                Fraction(PALETTE_NAMES.index(t[i * len(t) // rows][j * len(t[0]) // cols]))
+                for i in range(rows)
+                for j in range(cols)
+            )
+            if len(grid) == len(exp.values) and grid != tuple(exp.values):
+                copies.append(Misconception(COPIED_INPUT, grid))
+        return (*nulls, *copies), away
 
     def read_answer(
         self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
