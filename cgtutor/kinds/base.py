@@ -41,7 +41,7 @@ from cgtutor.answers import (
     parse_answer,
 )
 from cgtutor.errors import AnswerFormatError, CgtutorError
-from cgtutor.kinds.text import LAYOUTS, answer_text
+from cgtutor.kinds.text import LAYOUTS, answer_text, component_words, format_notes
 from cgtutor.records import Record
 
 if TYPE_CHECKING:
@@ -223,6 +223,21 @@ class Expected(Record):
             return self.choices[int(values[0])]
         places = self.tolerance.canonical_places()
         return answer_text(values, self.formats, self.layout, self.rows, places, lang)
+
+    def spellings(self, i: int, value: Number) -> tuple[str, ...]:
+        """The words a student may write for ``value`` as component ``i`` (the ones keys
+        write first: German, English), or ``()`` where it is written as a number: its
+        format's words (:func:`cgtutor.kinds.text.component_words`). A learning platform's
+        short-answer field accepts exactly these, ignoring case (:mod:`cgtutor.outputs.lms`);
+        each is one that the kind's parser reads."""
+        fmts = self.formats or ()
+        return component_words(fmts[i], value) if i < len(fmts) else ()
+
+    def word_note(self, lang: str) -> str:
+        """The words this answer may hold, said in a phrase for a learning platform's
+        statement (``''``: numbers only), whether or not the key holds one (the note gives
+        nothing away): e.g. "für die Randfarbe: Rand (oder b)"."""
+        return format_notes(self.formats, lang)
 
 
 class Misconception(Record):

@@ -124,7 +124,20 @@ def _face_text(v: Number, places: int | None, lang: str) -> str:
     return format_number(x, None if x.denominator == 1 else places, lang)
 
 
-register_format("face", _face_text)
+def _face_words(v: Number) -> tuple[str, ...]:
+    """Every spelling of a face the kind reads: ``+X`` … ``-Z``, ``−Z``, ``px`` … ``nz``."""
+    if v not in em.FACE_CODES.values():
+        return ()
+    name = em.face_name(int(v))
+    return (name, name.replace("-", "−"), ("p" if name[0] == "+" else "n") + name[1])
+
+
+def _face_note(lang: str) -> str:
+    faces = ", ".join(em.FACES[:-1]) + tr(lang, de=" oder ", en=" or ") + em.FACES[-1]
+    return tr(lang, de=f"die Seite als {faces}", en=f"the face as {faces}")
+
+
+register_format("face", _face_text, _face_words, _face_note)
 
 
 # --------------------------------------------------------------------------------------------
@@ -1001,7 +1014,11 @@ def _cube_table(lang: str) -> Figure:
     rows = [[name, *_table_row(em.FACE_CODES[name])] for name in em.FACES]
     return Figure(
         "table",
-        {"header": [tr(lang, de="Seite", en="face"), "sc", "tc", "ma"], "rows": rows},
+        {
+            "header": [tr(lang, de="Seite", en="face"), "sc", "tc", "ma"],
+            "rows": rows,
+            "picture": "cube",  # also drawn as the unfolded cross
+        },
         caption=tr(
             lang,
             de="OpenGL-Tabelle der Cube-Map-Seiten (OpenGL 4.6, Tabelle 8.19)",
