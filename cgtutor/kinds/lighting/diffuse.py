@@ -22,17 +22,8 @@ import random
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from cgtutor.kinds.base import (
-    Expected,
-    Given,
-    Kind,
-    Misconception,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    tr,
-)
+from cgtutor.kinds import base as kb
+from cgtutor.kinds.base import Expected, Given, Kind, Misconception, Solution, Statement, Step, tr
 from cgtutor.kinds.lighting import _common as lc
 
 FIELDS = lc.SceneFields(
@@ -216,7 +207,9 @@ class DiffuseKind(Kind):
             cands += [(lc.WRONG_LIGHT, t) for k, t in enumerate(terms) if k != sc.light - 1]
         return cands
 
-    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+    def steps(
+        self, params: Mapping[str, Any], given: Given | None = None
+    ) -> tuple[kb.TutorStep, ...]:
         """N (when n is not of length 1), then per asked light L_j, N·L_j and the diffuse
         term; with ``light = "all"`` the sum over the lights last."""
         return lc.steps_of(self, params, given, diffuse=True, specular=False, ambient=False)

@@ -27,17 +27,8 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import Any
 
-from cgtutor.kinds.base import (
-    Expected,
-    Given,
-    Kind,
-    Misconception,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    tr,
-)
+from cgtutor.kinds import base as kb
+from cgtutor.kinds.base import Expected, Given, Kind, Misconception, Solution, Statement, Step, tr
 from cgtutor.kinds.lighting import _common as lc
 from cgtutor.math.lighting import SpecularModel
 
@@ -269,7 +260,9 @@ class PhongKind(Kind):
         ambient = Misconception(lc.AMBIENT_ONLY, lc.mistaken_terms(sc).ambient)
         return [*super().null_answers(params), *lc.copied_inputs(sc), ambient]
 
-    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+    def steps(
+        self, params: Mapping[str, Any], given: Given | None = None
+    ) -> tuple[kb.TutorStep, ...]:
         """N (when n is not of length 1), E, then per light L_j, N·L_j, the diffuse term,
         R_j or H_j, the specular cosine and term; the ambient term and the sum last."""
         return lc.steps_of(self, params, given, diffuse=True, specular=True, ambient=True)

@@ -26,17 +26,8 @@ import random
 from collections.abc import Mapping
 from typing import Any
 
-from cgtutor.kinds.base import (
-    Expected,
-    Given,
-    Kind,
-    Misconception,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    tr,
-)
+from cgtutor.kinds import base as kb
+from cgtutor.kinds.base import Expected, Given, Kind, Misconception, Solution, Statement, Step, tr
 from cgtutor.kinds.lighting import _common as lc
 from cgtutor.math.lighting import Backface, SpecularModel
 from cgtutor.records import replace
@@ -230,7 +221,9 @@ class SpecularKind(Kind):
         zero = Misconception(lc.NO_HIGHLIGHT, (0.0, 0.0, 0.0))
         return [zero, *lc.copied_inputs(lc.scene_of(params))]
 
-    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+    def steps(
+        self, params: Mapping[str, Any], given: Given | None = None
+    ) -> tuple[kb.TutorStep, ...]:
         """N (when n is not of length 1), E, L_j, N·L_j, R_j (Phong) or H_j (Blinn-Phong),
         the specular cosine, and the specular term (the answer)."""
         return lc.steps_of(self, params, given, diffuse=False, specular=True, ambient=False)

@@ -36,24 +36,9 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Tolerance, format_number, fraction_text
 from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    step_mistakes,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import num, paren, point_text
 from cgtutor.math import atlas as am
 from cgtutor.math.texture import Wrap, wrap_coord_exact, wrap_index_exact
@@ -291,7 +276,7 @@ def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
     return out
 
 
-class AtlasKind(Kind):
+class AtlasKind(kb.Kind):
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
         _gl_compare(params, lang, out)
 
@@ -350,7 +335,7 @@ class AtlasKind(Kind):
                 continue
             if ask_mip and not {"mip-all-clean"} <= codes:
                 continue
-            if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
+            if not kb.distinct_misconceptions(exp, wrong, self.null_answers(params)):
                 continue
             return params
         return {  # pragma: no cover
@@ -419,14 +404,14 @@ class AtlasKind(Kind):
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         ex = _Ex(params)
         exp = _expected_of(ex, ex.names(), _Plan(ex).answer(ex))
-        kept = keep_distinct(exp, _raw_misconceptions(ex))
-        return exp, tuple(add_distinct(exp, kept, _raw_misconceptions(ex, finer=True)))
+        kept = kb.keep_distinct(exp, _raw_misconceptions(ex))
+        return exp, tuple(kb.add_distinct(exp, kept, _raw_misconceptions(ex, finer=True)))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (UV_FINER, NEAREST_FINER, LINEAR_FINER, MIP_FINER) may
         coincide with them."""
-        return keep_distinct(self.expected(params), _raw_misconceptions(_Ex(params)))
+        return kb.keep_distinct(self.expected(params), _raw_misconceptions(_Ex(params)))
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -453,13 +438,13 @@ class AtlasKind(Kind):
             out.append(
                 TutorStep(
                     name=name, title_de=STEP_TITLES[name][0], title_en=STEP_TITLES[name][1],
-                    expected=exp, key=key, mistakes=step_mistakes(exp, key, plan.wrong[name]),
+                    expected=exp, key=key, mistakes=kb.step_mistakes(exp, key, plan.wrong[name]),
                     after=STEP_AFTER[name],
                 )
             )  # fmt: skip
         full, wrong = self.solve(params)
         exp = _expected_of(ex, ex.names(), plan.answer(ex))
-        final = step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
+        final = kb.step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
         out.append(
             TutorStep(
                 name="answer", title_de=STEP_TITLES["answer"][0], title_en=STEP_TITLES["answer"][1],
@@ -469,7 +454,7 @@ class AtlasKind(Kind):
         return tuple(out)
 
     # -- texts ------------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         ex = _Ex(params)
         (big_w, big_h), (u0, v0), (w, h) = ex.big, ex.off, ex.size
         uv = point_text(ex.uv, lang)
@@ -512,7 +497,7 @@ class AtlasKind(Kind):
             en=f"Answer: {shape}, rows separated by ';'; u', v' exact (as fractions) or {desc}, "
             f"the indices as whole numbers, e.g. {eg}",
         )
-        fig = Figure(
+        fig = kb.Figure(
             "table",
             {
                 "header": ["", "W/H", tr(lang, de="Versatz", en="offset"),
@@ -524,7 +509,7 @@ class AtlasKind(Kind):
             },
             caption=tr(lang, de="Atlas und Teiltextur", en="Atlas and sub-texture"),
         )  # fmt: skip
-        return Statement(text=text, figures=(fig,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(fig,), answer_format=fmt)
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         ex = _Ex(params)

@@ -43,25 +43,10 @@ from typing import Any
 
 from cgtutor.answers import Tolerance
 from cgtutor.errors import DomainError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import choice
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    step_mistakes,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import num, paren, point_text
 from cgtutor.math.maps import (
     Differences,
@@ -410,7 +395,7 @@ def _clean(
     key: Sequence[Number], exp: Expected, mis: Sequence[Misconception]
 ) -> tuple[Misconception, ...]:
     """Step mistakes an answer can show (:func:`~cgtutor.kinds.base.step_mistakes`)."""
-    return step_mistakes(exp, key, [(m.code, m.values) for m in mis])
+    return kb.step_mistakes(exp, key, [(m.code, m.values) for m in mis])
 
 
 def _json(x: Fraction) -> int | str:
@@ -422,7 +407,7 @@ def _json(x: Fraction) -> int | str:
 # --------------------------------------------------------------------------------------------
 
 
-class BumpKind(Kind):
+class BumpKind(kb.Kind):
     """Blinn's perturbed normal and its diffuse term."""
 
     def generate(self, rng: random.Random) -> dict[str, Any]:
@@ -445,7 +430,7 @@ class BumpKind(Kind):
             if not REQUIRED <= {m.code for m in wrong}:
                 continue
             nulls = self.null_answers(p)
-            if not distinct_misconceptions(exp, wrong, nulls):
+            if not kb.distinct_misconceptions(exp, wrong, nulls):
                 continue
             if not _separated(exp, [m.values for m in (*nulls, *wrong)]):
                 continue
@@ -555,15 +540,15 @@ class BumpKind(Kind):
             return exp, tuple(choice.mistakes(params["options"]))
         exp = _value_expected(params)
         st = _Setup(params)
-        kept = keep_distinct(exp, _whole_mistakes(st))
-        return exp, tuple(add_distinct(exp, kept, _finer_mistakes(st)))
+        kept = kb.keep_distinct(exp, _whole_mistakes(st))
+        return exp, tuple(kb.add_distinct(exp, kept, _finer_mistakes(st)))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
         if params.get("question") == GOURAUD:
             return self.misconceptions(params)
-        return keep_distinct(self.expected(params), _whole_mistakes(_Setup(params)))
+        return kb.keep_distinct(self.expected(params), _whole_mistakes(_Setup(params)))
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -617,7 +602,7 @@ class BumpKind(Kind):
         return tuple(steps)
 
     # -- texts ----------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         if params.get("question") == GOURAUD:
             return choice.statement(QUESTION, params["options"], OPTIONS, lang)
         st = _Setup(params)
@@ -648,7 +633,7 @@ class BumpKind(Kind):
             "(L = l/|l|), and for comparison max(N·L, 0) without the bump map.",
         )
         w = len(st.heights[0])
-        table = Figure(
+        table = kb.Figure(
             "table",
             {
                 "header": ["j \\ i"] + [f"i = {i}" for i in range(w)],
@@ -662,7 +647,7 @@ class BumpKind(Kind):
                 en="Heights h[i, j] (row j = 0 first)",
             ),  # fmt: skip
         )
-        return Statement(text=text, figures=(table,), answer_format=_answer_format(exp, lang))
+        return kb.Statement(text=text, figures=(table,), answer_format=_answer_format(exp, lang))
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         if params.get("question") == GOURAUD:

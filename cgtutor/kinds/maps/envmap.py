@@ -43,25 +43,9 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Answer, Tolerance, format_number, fraction_text
 from cgtutor.errors import AnswerFormatError, DomainError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    parse_with_words,
-    step_mistakes,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Figure, Given, Misconception, Number, Step, TutorStep, tr
 from cgtutor.kinds.text import num, point_text, register_format
 from cgtutor.math import envmap as em
 from cgtutor.math.texture import Wrap
@@ -488,7 +472,7 @@ def _no_ties(r: Sequence[Fraction]) -> bool:
     return len(_tied(r)) == 1
 
 
-class EnvmapKind(Kind):
+class EnvmapKind(kb.Kind):
     FAST_PARSE = False
 
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
@@ -531,7 +515,7 @@ class EnvmapKind(Kind):
             required = REQUIRED_SPHERE if sphere else REQUIRED_CUBE
             if not required <= {m.code for m in wrong}:
                 continue
-            if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
+            if not kb.distinct_misconceptions(exp, wrong, self.null_answers(params)):
                 continue
             return params
         return {"normal": [0, 0, 1], "eye": [2, 3, 6], "map": "cube", "size": 8}  # pragma: no cover
@@ -596,13 +580,13 @@ class EnvmapKind(Kind):
         ex = _Ex(params)
         plan = _Plan(ex)
         exp = _expected_of(ex, _answer_steps(ex), plan.answer(ex))
-        kept = keep_distinct(exp, _raw_misconceptions(ex))
-        return exp, tuple(add_distinct(exp, kept, _raw_misconceptions(ex, finer=True)))
+        kept = kb.keep_distinct(exp, _raw_misconceptions(ex))
+        return exp, tuple(kb.add_distinct(exp, kept, _raw_misconceptions(ex, finer=True)))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (R_FINER, FACE_FINER, ST_CUBE_FINER) may coincide with them."""
-        return keep_distinct(self.expected(params), _raw_misconceptions(_Ex(params)))
+        return kb.keep_distinct(self.expected(params), _raw_misconceptions(_Ex(params)))
 
     def read_answer(
         self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
@@ -614,7 +598,7 @@ class EnvmapKind(Kind):
             word = (m.group(1) or m.group(3)) + (m.group(2) or m.group(4))
             return f" {em.face_code(word)} "
 
-        return parse_with_words(text, exp, lang, FACE_WORD, code)
+        return kb.parse_with_words(text, exp, lang, FACE_WORD, code)
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -659,14 +643,14 @@ class EnvmapKind(Kind):
                     title_en=STEP_TITLES[name][1],
                     expected=exp,
                     key=key,
-                    mistakes=step_mistakes(exp, key, plan.wrong.get(name, [])),
+                    mistakes=kb.step_mistakes(exp, key, plan.wrong.get(name, [])),
                     after=("R", "m") if name == "st" and not ex.cube else STEP_AFTER[name],
                 )
             )
         full, wrong = self.solve(params)
         whole = plan.answer(ex)
         exp = _expected_of(ex, _answer_steps(ex), whole)
-        final = step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
+        final = kb.step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])
         out.append(
             TutorStep(
                 name="answer", title_de=STEP_TITLES["answer"][0], title_en=STEP_TITLES["answer"][1],
@@ -676,7 +660,7 @@ class EnvmapKind(Kind):
         return tuple(out)
 
     # -- texts ------------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         ex = _Ex(params)
         n, e = point_text(ex.n_raw, lang), point_text(ex.e_raw, lang)
         unit_note = _unit_note(ex, lang)
@@ -755,9 +739,9 @@ class EnvmapKind(Kind):
                 en=f"Answer: R_x R_y R_z; m; s t, rows separated by ';', exact (as fractions) "
                 f"or {desc}, e.g. 1/3 -2/3 2/3; 2.58; 0.63 0.24",
             )
-        return Statement(text=text, figures=tuple(figures), answer_format=fmt)
+        return kb.Statement(text=text, figures=tuple(figures), answer_format=fmt)
 
-    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+    def explain(self, params: Mapping[str, Any], lang: str) -> kb.Solution:
         ex = _Ex(params)
         plan = _Plan(ex)
         r = ex.r_exact
@@ -940,7 +924,7 @@ class EnvmapKind(Kind):
             )
             for idx in (exp.parts or (tuple(range(len(exact_vals))),))
         )  # fmt: skip
-        return Solution(
+        return kb.Solution(
             steps=tuple(steps),
             answer_exact=exact_text,
             answer_decimal=exp.text_for(exp.values, lang),

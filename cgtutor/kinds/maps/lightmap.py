@@ -39,25 +39,10 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Tolerance
 from cgtutor.errors import SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import choice
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    step_mistakes,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math.maps import bilinear_exact, blend, modulate, nearest_exact
 from cgtutor.math.texture import Wrap
@@ -400,7 +385,7 @@ def _json(x: Fraction) -> int | str:
     return schema.to_json_number(x)
 
 
-class LightmapKind(Kind):
+class LightmapKind(kb.Kind):
     """A texel colour modulated by a bilinearly sampled light map."""
 
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
@@ -419,7 +404,7 @@ class LightmapKind(Kind):
             if not REQUIRED <= {m.code for m in wrong}:
                 continue
             nulls = self.null_answers(p)
-            if not distinct_misconceptions(exp, wrong, nulls):
+            if not kb.distinct_misconceptions(exp, wrong, nulls):
                 continue
             if not _separated(exp, [m.values for m in (*nulls, *wrong)]):
                 continue
@@ -541,15 +526,15 @@ class LightmapKind(Kind):
             exp = choice.expected(params["options"])
             return exp, tuple(choice.mistakes(params["options"]))
         exp = _value_expected(params)
-        kept = keep_distinct(exp, _value_mistakes(params))
-        return exp, tuple(add_distinct(exp, kept, _finer_mistakes(params)))
+        kept = kb.keep_distinct(exp, _value_mistakes(params))
+        return exp, tuple(kb.add_distinct(exp, kept, _finer_mistakes(params)))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
         if params.get("question") == PHONG:
             return self.misconceptions(params)
-        return keep_distinct(self.expected(params), _value_mistakes(params))
+        return kb.keep_distinct(self.expected(params), _value_mistakes(params))
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -606,7 +591,7 @@ class LightmapKind(Kind):
         return tuple(steps)
 
     # -- texts ----------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         if params.get("question") == PHONG:
             return choice.statement(QUESTION, params["options"], OPTIONS, lang)
         texel, grid, s, t = _read(params)
@@ -632,7 +617,7 @@ class LightmapKind(Kind):
             "and GL_CLAMP_TO_EDGE and modulates the texel colour. Which value L does the light "
             "map give, and which colour is shown?",
         )
-        table = Figure(
+        table = kb.Figure(
             "table",
             {
                 "header": ["j \\ i"] + [f"i = {i}" for i in range(w)],
@@ -642,7 +627,7 @@ class LightmapKind(Kind):
                 lang, de="Light Map (Zeile j = 0 zuerst)", en="Light map (row j = 0 first)"
             ),  # fmt: skip
         )
-        pic = Figure(
+        pic = kb.Figure(
             "colors",
             {
                 "cells": [
@@ -657,7 +642,9 @@ class LightmapKind(Kind):
                 en="Light map (top: row j = {0}; values above 1 shown bright)",
             ).format(h - 1),  # fmt: skip
         )
-        return Statement(text=text, figures=(table, pic), answer_format=_answer_format(exp, lang))
+        return kb.Statement(
+            text=text, figures=(table, pic), answer_format=_answer_format(exp, lang)
+        )
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         if params.get("question") == PHONG:
@@ -750,7 +737,7 @@ class LightmapKind(Kind):
 def _clean(key: Expected, exp: Expected, mis: Sequence[Misconception]) -> tuple[Misconception, ...]:
     """Step mistakes that an answer can show (:func:`~cgtutor.kinds.base.step_mistakes`; the
     key and the step share the exercise's tolerance)."""
-    return step_mistakes(exp, key.values, [(m.code, m.values) for m in mis])
+    return kb.step_mistakes(exp, key.values, [(m.code, m.values) for m in mis])
 
 
 def _rgb(value: Any, exercise: str | None, fld: str) -> list[int | str]:

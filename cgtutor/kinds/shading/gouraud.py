@@ -46,22 +46,9 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import format_number, fraction_text
 from cgtutor.errors import DomainError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    keep_distinct,
-    memoised,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Figure, Given, Misconception, Number, Step, TutorStep, tr
 from cgtutor.kinds.shading import _common as sh
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import interpolation as ip
@@ -208,7 +195,7 @@ def _is_highlight(params: Mapping[str, Any]) -> bool:
 def solved(params: Mapping[str, Any]) -> Solved:
     """:class:`Solved` for params, memoised on their canonical JSON text (the generator,
     the key, the null answers and the steps all ask for it)."""
-    solved_: Solved = memoised(_SOLVED, params, Solved, SOLVED_CACHE)
+    solved_: Solved = kb.memoised(_SOLVED, params, Solved, SOLVED_CACHE)
     return solved_
 
 
@@ -372,7 +359,7 @@ def _more(s: Solved) -> list[tuple[str, Sequence[Number]]]:
 # -- validation ------------------------------------------------------------------------------
 
 
-class GouraudKind(Kind):
+class GouraudKind(kb.Kind):
     """The Gouraud colour at a pixel; optionally the highlight Gouraud misses."""
 
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
@@ -513,7 +500,7 @@ class GouraudKind(Kind):
             after: Sequence[str] = (),
         ) -> None:
             exp = Expected(values=tuple(want), labels=tuple(labels), tolerance=tol)
-            kept = keep_distinct(exp, sh.exact_kept(exp, mistakes))
+            kept = kb.keep_distinct(exp, sh.exact_kept(exp, mistakes))
             out.append(
                 TutorStep(
                     name=name,
@@ -678,7 +665,7 @@ class GouraudKind(Kind):
         return tuple(out)
 
     # -- statement ---------------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         s = solved(params)
         exp = self.expected(params)
         corners = ", ".join(f"{n} = {point_text(p, lang)}" for n, p in zip(NAMES, s.tri))
@@ -823,10 +810,10 @@ class GouraudKind(Kind):
             en=f"Answer: {what}, separated by spaces, exact (as fractions) or "
             f"{tol.describe('en')}, e.g. {example}",
         )
-        return Statement(text=text, figures=(fig,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(fig,), answer_format=fmt)
 
     # -- worked solution --------------------------------------------------------------------------
-    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+    def explain(self, params: Mapping[str, Any], lang: str) -> kb.Solution:
         s = solved(params)
         exp = self.expected(params)
         steps: list[Step] = []
@@ -985,7 +972,7 @@ class GouraudKind(Kind):
         if edge:
             steps.append(Step(title=tr(lang, de="Pixel auf einer Kante", en="Pixel on an edge"),
                               note=edge))  # fmt: skip
-        return Solution(
+        return kb.Solution(
             steps=tuple(steps),
             conventions=(edge,) if edge else (),
             answer_exact=sh.answer_text(exp.values, lang),

@@ -38,21 +38,9 @@ from typing import Any
 
 from cgtutor.answers import Tolerance
 from cgtutor.errors import DomainError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    COPIED_INPUT,
-    Expected,
-    Given,
-    Kind,
-    Misconception,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    distinct_misconceptions,
-    keep_distinct,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Given, Kind, Misconception, Solution, Step, TutorStep, tr
 from cgtutor.math.shading import (
     GOURAUD_EVALUATIONS_PER_TRIANGLE,
     Shading,
@@ -178,7 +166,7 @@ def _step(
                    integer=True)  # fmt: skip
     return TutorStep(
         name=name, title_de=title_de, title_en=title_en, expected=exp, key=_f(key),
-        mistakes=tuple(_nonzero(keep_distinct(exp, mistakes or []))), after=after,
+        mistakes=tuple(_nonzero(kb.keep_distinct(exp, mistakes or []))), after=after,
     )  # fmt: skip
 
 
@@ -256,7 +244,7 @@ class MeshCountKind(Kind):
             exp = self.expected(params)
             if set(exp.values) & set(_inputs(params)):
                 continue
-            if distinct_misconceptions(exp, self.kept_apart(params), self.null_answers(params)):
+            if kb.distinct_misconceptions(exp, self.kept_apart(params), self.null_answers(params)):
                 return params
         return {"sphere": {"slices": 16, "rings": 9}, "shared": True,
                 "fragments_per_triangle": 40}  # fmt: skip
@@ -418,7 +406,7 @@ class MeshCountKind(Kind):
             TutorStep(
                 name="answer", title_de="Ergebnis: Flat, Gouraud, Phong",
                 title_en="result: flat, Gouraud, Phong", expected=exp, key=_f(kf, kg, kp),
-                mistakes=tuple(_nonzero(keep_distinct(exp, mis))), after=after,
+                mistakes=tuple(_nonzero(kb.keep_distinct(exp, mis))), after=after,
             )
         )  # fmt: skip
         return tuple(out)
@@ -429,10 +417,10 @@ class MeshCountKind(Kind):
         out = super().null_answers(params)
         copied = _f(*_inputs(params))
         if len(copied) == len(LABELS) and copied != _f(*_answer(_mesh(params))):
-            out.append(Misconception(COPIED_INPUT, copied))
+            out.append(Misconception(kb.COPIED_INPUT, copied))
         return out
 
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         m = _mesh(params)
         if "mesh" in params:
             what = tr(
@@ -506,7 +494,7 @@ class MeshCountKind(Kind):
             en="Answer: three whole numbers flat Gouraud Phong, separated by spaces, "
             f"{exact_words}, e.g. 7 8 9",
         )
-        return Statement(text=text, answer_format=fmt)
+        return kb.Statement(text=text, answer_format=fmt)
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         m = _mesh(params)

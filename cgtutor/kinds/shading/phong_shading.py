@@ -44,23 +44,9 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import format_number, fraction_text
 from cgtutor.errors import SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    COPIED_INPUT,
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    keep_distinct,
-    memoised,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.shading import _common as sh
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import interpolation as ip
@@ -221,7 +207,7 @@ MESSAGES: dict[str, tuple[str, str]] = {
 def solved(params: Mapping[str, Any]) -> Solved:
     """:class:`Solved` for params, memoised on their canonical JSON text (the generator,
     the key, the null answers and the steps all ask for it)."""
-    solved_: Solved = memoised(_SOLVED, params, Solved, SOLVED_CACHE)
+    solved_: Solved = kb.memoised(_SOLVED, params, Solved, SOLVED_CACHE)
     return solved_
 
 
@@ -375,7 +361,7 @@ def _unit_float_text(v: Sequence[Number], lang: str) -> str:
     return point_text(v, lang, sh.EXPLAIN_PLACES)
 
 
-class PhongShadingKind(Kind):
+class PhongShadingKind(kb.Kind):
     """The interpolated normal at a pixel, its normalisation, the lighting with it."""
 
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
@@ -527,7 +513,7 @@ class PhongShadingKind(Kind):
         for v in dict.fromkeys((refl, tuple(k))):
             vals = v if n == 3 else (*v, *v)
             if all(z.values != vals for z in out):
-                out.append(Misconception(COPIED_INPUT, vals))
+                out.append(Misconception(kb.COPIED_INPUT, vals))
         return out
 
     # -- steps ---------------------------------------------------------------------------------
@@ -551,7 +537,7 @@ class PhongShadingKind(Kind):
             after: Sequence[str] = (),
         ) -> None:
             exp = Expected(values=tuple(want), labels=tuple(labels), tolerance=s.tol)
-            kept = keep_distinct(exp, sh.exact_kept(exp, mistakes))
+            kept = kb.keep_distinct(exp, sh.exact_kept(exp, mistakes))
             out.append(
                 TutorStep(
                     name=name,
@@ -637,7 +623,7 @@ class PhongShadingKind(Kind):
         return tuple(out)
 
     # -- statement ---------------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         s = solved(params)
         exp = s.expected()
         h = s.light
@@ -693,7 +679,7 @@ class PhongShadingKind(Kind):
             [n, num(p[0], lang), num(p[1], lang), point_text(nv, lang)]
             for n, p, nv in zip(NAMES, s.tri, s.given_normals)
         ]
-        fig = Figure(
+        fig = kb.Figure(
             "table",
             {
                 "header": [
@@ -726,7 +712,7 @@ class PhongShadingKind(Kind):
             en=f"Answer: {what}, separated by spaces, {tol.describe('en')}, e.g. {example}. "
             "Do not clamp values above 1.",
         )
-        return Statement(text=text, figures=(fig,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(fig,), answer_format=fmt)
 
     # -- worked solution --------------------------------------------------------------------------
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:

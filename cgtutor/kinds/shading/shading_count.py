@@ -38,25 +38,9 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Answer, Scalar, Tolerance, parse_answer
 from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    DEFAULT_POLICY,
-    CheckResult,
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Policy,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    Verdict,
-    distinct_misconceptions,
-    keep_distinct,
-    tr,
-)
+from cgtutor.kinds.base import CheckResult, Expected, Figure, Misconception, Step, TutorStep, tr
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math.shading import (
     FLAT_EVALUATIONS_PER_TRIANGLE,
@@ -176,7 +160,7 @@ def _edge_side(dx: Fraction, dy: Fraction, lang: str) -> str:
     return tr(lang, de="obere Kante, nach links", en="top edge, to the left")
 
 
-class ShadingCountKind(Kind):
+class ShadingCountKind(kb.Kind):
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
         _gl_compare(params, lang, out)
 
@@ -203,7 +187,7 @@ class ShadingCountKind(Kind):
                 continue  # the tie rule must decide at least one pixel in its favour
             exp = self.expected(params)
             wrong = _misconceptions(params)
-            if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
+            if not kb.distinct_misconceptions(exp, wrong, self.null_answers(params)):
                 continue
             return params
         return {"triangle": [list(p) for p in SLIDES_TRIANGLE], "viewport": list(SLIDES_VIEWPORT)}
@@ -298,14 +282,14 @@ class ShadingCountKind(Kind):
         *,
         exp: Expected | None = None,
         wrong: Sequence[Misconception] | None = None,
-        policy: Policy = DEFAULT_POLICY,
+        policy: kb.Policy = kb.DEFAULT_POLICY,
     ) -> CheckResult:
         res = super().grade(params, answer, lang, exp=exp, wrong=wrong, policy=policy)
         if not is_general(answer.text):
             return res
         # the word stands in for the count: nothing of this triangle was computed
         if res.code is not None and res.code in self.messages and res.code != GENERAL_WORD:
-            return replace(res, verdict=Verdict.INCORRECT, score=0.0)  # a named mistake too
+            return replace(res, verdict=kb.Verdict.INCORRECT, score=0.0)  # a named mistake too
         return _general_verdict(len(LABELS), lang)
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
@@ -324,7 +308,7 @@ class ShadingCountKind(Kind):
         text: str,
         lang: str = "de",
         *,
-        given: Given | None = None,
+        given: kb.Given | None = None,
     ) -> CheckResult:
         if name in GENERAL_STEPS and is_general(text):
             n = len(LABELS) if name == "answer" else 1
@@ -332,7 +316,9 @@ class ShadingCountKind(Kind):
         return super().check_step(params, name, text, lang, given=given)
 
     # -- steps ------------------------------------------------------------------------------
-    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+    def steps(
+        self, params: Mapping[str, Any], given: kb.Given | None = None
+    ) -> tuple[TutorStep, ...]:
         """flat → gouraud → pixels (the covered centres) → phong (= the student's count) →
         answer (the three counts; Phong follows the student's own count)."""
         given = given or {}
@@ -352,7 +338,7 @@ class ShadingCountKind(Kind):
             )
 
         def pick(e: Expected, ms: Sequence[Misconception]) -> tuple[Misconception, ...]:
-            kept = keep_distinct(e, ms)
+            kept = kb.keep_distinct(e, ms)
             return tuple(m for m in kept if any(v != 0 for v in m.values))
 
         pixel_codes = ("bbox-pixels", "viewport-pixels", "area-as-pixels", "ties-counted-twice",
@@ -409,7 +395,7 @@ class ShadingCountKind(Kind):
         )  # fmt: skip
 
     # -- statement --------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         w, h = params["viewport"]
         pts = _points(params)
         names = ("a", "b", "c")
@@ -480,10 +466,10 @@ class ShadingCountKind(Kind):
                 f"{Tolerance.absolute(0).describe('en')}, e.g. 7 8 9"
             ),
         )
-        return Statement(text=text, figures=(fig,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(fig,), answer_format=fmt)
 
     # -- worked solution --------------------------------------------------------------------
-    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+    def explain(self, params: Mapping[str, Any], lang: str) -> kb.Solution:
         w, h = params["viewport"]
         pts = _points(params)
         cov = coverage(pts, w, h)
@@ -643,7 +629,7 @@ class ShadingCountKind(Kind):
             )
         )
         answer = f"{FLAT_EVALUATIONS_PER_TRIANGLE} {GOURAUD_EVALUATIONS_PER_TRIANGLE} {cov.count}"
-        return Solution(
+        return kb.Solution(
             steps=tuple(steps),
             answer_exact=answer,
             answer_decimal=answer,
@@ -793,10 +779,10 @@ def _general_verdict(n: int, lang: str) -> CheckResult:
     comps = (True, True, False)[-n:] if n <= 3 else (False,) * n
     basis = tuple("given-away" if c else "wrong" for c in comps)
     msg = KIND.message(GENERAL_WORD, lang)
-    return CheckResult(Verdict.INCORRECT, 0.0, msg, GENERAL_WORD, comps, (GENERAL_WORD,), basis)
+    return CheckResult(kb.Verdict.INCORRECT, 0.0, msg, GENERAL_WORD, comps, (GENERAL_WORD,), basis)
 
 
-def _given_one(given: Given, name: str, default: Fraction) -> Fraction:
+def _given_one(given: kb.Given, name: str, default: Fraction) -> Fraction:
     """The student's own single value of step ``name``, else ``default``."""
     vals = given.get(name)
     return Fraction(vals[0]) if vals is not None and len(vals) == 1 else default

@@ -45,24 +45,9 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Answer, Tolerance, fraction_text
 from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    Expected,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    parse_with_words,
-    step_mistakes,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Misconception, Number, Step, TutorStep, step_mistakes, tr
 from cgtutor.kinds.text import index_text, num, paren
 from cgtutor.kinds.texturing._filtering import (
     MAX_FLOAT_VALUE,
@@ -271,7 +256,7 @@ def _finer_mistakes(p: _P) -> list[Misconception]:
     return out
 
 
-class BilinearKind(Kind):
+class BilinearKind(kb.Kind):
     """GL_LINEAR on one level: the four texels, their weights and the value."""
 
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
@@ -312,7 +297,7 @@ class BilinearKind(Kind):
             if not {m.code for m in wrong} >= need:
                 continue
             nulls = self.null_answers(params)
-            if not distinct_misconceptions(exp, wrong, nulls):
+            if not kb.distinct_misconceptions(exp, wrong, nulls):
                 continue
             if not clearly_distinct(exp, [m.values for m in (*wrong, *nulls)]):
                 continue
@@ -361,14 +346,14 @@ class BilinearKind(Kind):
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         p = _P(params)
         exp = self._expected(params, _key(p))
-        wrong = keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(p)])
-        return exp, tuple(add_distinct(exp, wrong, _finer_mistakes(p)))
+        wrong = kb.keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(p)])
+        return exp, tuple(kb.add_distinct(exp, wrong, _finer_mistakes(p)))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
         exp = self.expected(params)
-        return keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
+        return kb.keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -387,10 +372,12 @@ class BilinearKind(Kind):
     ) -> Answer:
         """The answer grammar, with the words ``Rand``/``border`` (``b``, ``r``) read as the
         border colour's index −1."""
-        return parse_with_words(text, exp, lang, _BORDER_RE, "(-1)")
+        return kb.parse_with_words(text, exp, lang, _BORDER_RE, "(-1)")
 
     # -- steps ----------------------------------------------------------------------------
-    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+    def steps(
+        self, params: Mapping[str, Any], given: kb.Given | None = None
+    ) -> tuple[TutorStep, ...]:
         p = _P(params)
         tol = schema.tolerance_of(params, DEFAULT_TOLERANCE)
         key = _key(p)
@@ -483,7 +470,7 @@ class BilinearKind(Kind):
         return (st_uv, st_ij, st_ab, st_tau, st_all)
 
     # -- texts ----------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         p = _P(params)
         exp = self.expected(params)
         mode = str(p.mode)
@@ -537,9 +524,9 @@ class BilinearKind(Kind):
             f"numbers, 'border' for the border colour, weights and τ "
             f"{exp.tolerance.describe('en')}, e.g. {example}",
         )
-        return Statement(text=text, figures=(fig,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(fig,), answer_format=fmt)
 
-    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+    def explain(self, params: Mapping[str, Any], lang: str) -> kb.Solution:
         p = _P(params)
         exp = self.expected(params)
         places = exp.tolerance.canonical_places()
@@ -626,7 +613,7 @@ class BilinearKind(Kind):
         shown = _gpu_step(p, Fraction(value), lang)
         if shown is not None:
             steps.append(shown)
-        return Solution(
+        return kb.Solution(
             steps=tuple(steps),
             answer_exact=exact_text,
             answer_decimal=exp.text_for(exp.values, lang),

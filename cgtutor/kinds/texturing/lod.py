@@ -45,25 +45,9 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Tolerance, canonical_text, fraction_tex, fraction_text
 from cgtutor.errors import SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    COPIED_INPUT,
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    step_mistakes,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import mipmap as mm
 
@@ -260,7 +244,7 @@ def _nearest_substitution(rho: Fraction, lam: Number, q: int, lang: str, places:
 LABELS = ("ρ", "λ", "d (MIPMAP_NEAREST)", "d1 (MIPMAP_LINEAR)", "d2 (MIPMAP_LINEAR)", "w")
 
 
-class LodKind(Kind):
+class LodKind(kb.Kind):
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
         _gl_compare(params, lang, out)
 
@@ -302,7 +286,7 @@ class LodKind(Kind):
                 required = required | {"repeat-ignored"}
             if not {m.code for m in wrong} >= required:
                 continue
-            if not distinct_misconceptions(exp, wrong, nulls):
+            if not kb.distinct_misconceptions(exp, wrong, nulls):
                 continue
             tol = exp.tolerance
             if any(
@@ -369,20 +353,20 @@ class LodKind(Kind):
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
-        return add_distinct(self.expected(params), self.kept_apart(params), _finer(_key(params)))
+        return kb.add_distinct(self.expected(params), self.kept_apart(params), _finer(_key(params)))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (:func:`_finer`) may coincide with them."""
         _, wrong = _solve(_key(params))
         exp = self.expected(params)
-        return keep_distinct(exp, [Misconception(code, values) for code, values in wrong])
+        return kb.keep_distinct(exp, [Misconception(code, values) for code, values in wrong])
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         """All zeros, and the statement's six numbers W, H, Px, Py, S, T copied in order."""
         w, h, px, py, s, t = _key(params)
         copied = tuple(Fraction(v) for v in (w, h, px, py, s, t))
-        return [*super().null_answers(params), Misconception(COPIED_INPUT, copied)]
+        return [*super().null_answers(params), Misconception(kb.COPIED_INPUT, copied)]
 
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
         """The answer's parts (:data:`PARTS`) as steps ``rho``, ``lam``, ``d``, ``d12``,
@@ -465,7 +449,7 @@ class LodKind(Kind):
             out.append(
                 TutorStep(
                     name=name, title_de=de, title_en=en, expected=exp, key=kv,
-                    mistakes=step_mistakes(exp, kv, mistakes), after=after,
+                    mistakes=kb.step_mistakes(exp, kv, mistakes), after=after,
                 )
             )  # fmt: skip
         full = self.expected(params)
@@ -488,7 +472,7 @@ class LodKind(Kind):
             TutorStep(
                 name="answer", title_de="Ergebnis: ρ; λ; d; d₁; d₂; w",
                 title_en="Result: ρ, λ, d, d₁, d₂, w", expected=exp, key=right,
-                mistakes=step_mistakes(exp, right, final),
+                mistakes=kb.step_mistakes(exp, right, final),
                 after=("rho", "lam", "d", "d12", "w"),
             )
         )  # fmt: skip
@@ -525,7 +509,7 @@ class LodKind(Kind):
             out[5] = min(max(weight, lam - band - d1), lam + band - d1)
         return out
 
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         w, h, px, py, s, t = _key(params)
         exp = self.expected(params)
         corner = point_text((s, t), lang)
@@ -561,7 +545,7 @@ class LodKind(Kind):
                 f"{point_text((0, 0), lang)} … {corner}",
             ],
         ]
-        figure = Figure(
+        figure = kb.Figure(
             "table",
             {"header": [tr(lang, de="Größe", en="quantity"), tr(lang, de="Wert", en="value")],
              "rows": rows},
@@ -583,7 +567,7 @@ class LodKind(Kind):
             f"{exp.tolerance.describe('en')} (ρ also as a fraction), the levels d, d₁, d₂ as "
             f"whole numbers, e.g. {example}",
         )
-        return Statement(text=text, figures=(figure,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(figure,), answer_format=fmt)
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         w, h, px, py, s, t = _key(params)

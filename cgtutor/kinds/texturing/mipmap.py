@@ -51,31 +51,9 @@ from cgtutor.answers import (
     fraction_text,
 )
 from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    DEFAULT_LANG,
-    DEFAULT_POLICY,
-    Basis,
-    CheckResult,
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Policy,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    Verdict,
-    add_distinct,
-    credit_share,
-    distinct_misconceptions,
-    same_values,
-    step_mistakes,
-    tr,
-)
+from cgtutor.kinds.base import Basis, CheckResult, Expected, Misconception, Step, TutorStep, tr
 from cgtutor.kinds.text import num
 from cgtutor.math import mipmap as mm
 
@@ -515,7 +493,7 @@ def _word(levels: Sequence[int], lang: str) -> str:
     return tr(lang, de="Stufe" if one else "Stufen", en="level" if one else "levels")
 
 
-def _channel_figure(channel: Sequence[Sequence[int]], lang: str) -> Figure:
+def _channel_figure(channel: Sequence[Sequence[int]], lang: str) -> kb.Figure:
     """Level 0 as a grid; a channel wider than FIGURE_CELLS shows its top-left
     FIGURE_CELLS × FIGURE_CELLS texels (row and column numbers stay those of the texture),
     an ellipsis column and row, and a caption that says so."""
@@ -534,7 +512,7 @@ def _channel_figure(channel: Sequence[Sequence[int]], lang: str) -> Figure:
             en=f"Level 0 ({n}×{n}), showing the top-left {k}×{k} texels; the whole texture "
             "is in the sheet (channel)",
         )
-    return Figure(type="grid", data={"cells": cells}, caption=caption)
+    return kb.Figure(type="grid", data={"cells": cells}, caption=caption)
 
 
 def _shape_text(n: int, levels: Sequence[int], lang: str) -> str:
@@ -597,7 +575,7 @@ def _level_summary(d: int, grid: Grid, rounding: str, lang: str) -> Step:
     )
 
 
-class MipmapKind(Kind):
+class MipmapKind(kb.Kind):
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
         _gl_compare(params, lang, out)
 
@@ -636,7 +614,9 @@ class MipmapKind(Kind):
             wrong = self.kept_apart(params)
             codes = {m.code for m in wrong}
             required = REQUIRED_CODES if rounding == mm.Rounding.EXACT else REQUIRED_ROUNDED
-            if codes >= required and distinct_misconceptions(exp, wrong, self.null_answers(params)):
+            if codes >= required and kb.distinct_misconceptions(
+                exp, wrong, self.null_answers(params)
+            ):
                 return params
         return params  # pragma: no cover - 200 rejections in a row do not happen
 
@@ -688,7 +668,7 @@ class MipmapKind(Kind):
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
         exp = self.expected(params)
-        return add_distinct(exp, self.kept_apart(params), _finer_mistakes(_key(params)))
+        return kb.add_distinct(exp, self.kept_apart(params), _finer_mistakes(_key(params)))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
@@ -697,13 +677,13 @@ class MipmapKind(Kind):
         tol = exp.tolerance
         out: list[Misconception] = []
         for code, values in _solve(_key(params))[1]:
-            if not same_values(values, exp.values, tol):
+            if not kb.same_values(values, exp.values, tol):
                 out.append(Misconception(code, values))
         return out
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
-    ) -> Sequence[Number | None] | None:
+    ) -> Sequence[kb.Number | None] | None:
         """Level d from the student's own level d − 1 (where both are asked): the 2×2 box
         averages of their values, rounded by the exercise's rule."""
         channel, levels, rounding = _key(params)
@@ -711,7 +691,7 @@ class MipmapKind(Kind):
         sizes = [n >> d for d in levels]
         if len(given) != sum(m * m for m in sizes):
             return None
-        out: list[Number | None] = []
+        out: list[kb.Number | None] = []
         start = 0
         prev: list[list[Fraction]] | None = None
         for k, (d, m) in enumerate(zip(levels, sizes, strict=True)):
@@ -739,11 +719,11 @@ class MipmapKind(Kind):
         self,
         params: Mapping[str, Any],
         answer: Answer,
-        lang: str = DEFAULT_LANG,
+        lang: str = kb.DEFAULT_LANG,
         *,
         exp: Expected | None = None,
         wrong: Sequence[Misconception] | None = None,
-        policy: Policy = DEFAULT_POLICY,
+        policy: kb.Policy = kb.DEFAULT_POLICY,
     ) -> CheckResult:
         """The shared credit model, and one named wrong count: all asked levels but the last
         ("missing-last-level"), graded on the levels given (their right values over all
@@ -764,7 +744,7 @@ class MipmapKind(Kind):
             (Basis.GIVEN_AWAY if away[i] else Basis.CORRECT).value if c else Basis.WRONG.value
             for i, c in enumerate(comps)
         )
-        score = credit_share(basis, away)  # the shared rule for values a null answer gets right
+        score = kb.credit_share(basis, away)  # the shared rule for values a null answer gets right
         feedback = self.message(MISSING_LAST_LEVEL, lang)
         bad = [lbl for lbl, c in zip(exp.labels[: len(given)], comps, strict=False) if not c]
         if bad:
@@ -773,13 +753,15 @@ class MipmapKind(Kind):
                 de=f"Nicht richtig: {', '.join(bad)} ({tol.describe('de')} verlangt).",
                 en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
             )
-        verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
+        verdict = kb.Verdict.PARTIAL if score > 0 else kb.Verdict.INCORRECT
         return CheckResult(
             verdict, score, feedback, MISSING_LAST_LEVEL, comps, (MISSING_LAST_LEVEL,), basis
         )
 
     # -- steps ----------------------------------------------------------------------------
-    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+    def steps(
+        self, params: Mapping[str, Any], given: kb.Given | None = None
+    ) -> tuple[TutorStep, ...]:
         """Level after level as the worked solution computes them: ``L1`` (the 2×2 box
         averages of level 0, rounded by the exercise's rule where it has one), then ``L2``
         from the student's own ``L1`` where given (follow-through), … down to the last level
@@ -823,7 +805,7 @@ class MipmapKind(Kind):
                     title_en=f"Level {d} ({m}×{m}) from level {d - 1}",
                     expected=exp,
                     key=key,
-                    mistakes=step_mistakes(exp, key, _level_mistakes(prev, pyr[0], d, rounding)),
+                    mistakes=kb.step_mistakes(exp, key, _level_mistakes(prev, pyr[0], d, rounding)),
                     after=(f"L{d - 1}",) if d > d0 else (),
                 )
             )
@@ -851,7 +833,7 @@ class MipmapKind(Kind):
                 title_en=f"Result: {_word(levels, 'en')} {_levels_text(levels, 'en')}",
                 expected=exp,
                 key=full.values,
-                mistakes=step_mistakes(exp, full.values, final),
+                mistakes=kb.step_mistakes(exp, full.values, final),
                 after=tuple(f"L{d}" for d in levels),
             )
         )
@@ -862,9 +844,9 @@ class MipmapKind(Kind):
         params: Mapping[str, Any],
         name: str,
         text: str,
-        lang: str = DEFAULT_LANG,
+        lang: str = kb.DEFAULT_LANG,
         *,
-        given: Given | None = None,
+        given: kb.Given | None = None,
     ) -> CheckResult:
         """As :meth:`Kind.check_step`; at the final step an answer that leaves out the last
         level asked is named ("missing-last-level") and graded on the levels it gives, as
@@ -883,7 +865,7 @@ class MipmapKind(Kind):
         return super().check_step(params, name, text, lang, given=given)
 
     # -- texts ----------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         channel, levels, rounding = _key(params)
         n = len(channel)
         exp = self.expected(params)
@@ -944,9 +926,9 @@ class MipmapKind(Kind):
             "first, each row i = 0, 1, …), level after level; rows separated by ';', ' / ' or "
             f"line breaks, {exp.tolerance.describe('en')}, in this shape: {example}",
         )
-        return Statement(text=" ".join(parts), figures=(figure,), answer_format=fmt)
+        return kb.Statement(text=" ".join(parts), figures=(figure,), answer_format=fmt)
 
-    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+    def explain(self, params: Mapping[str, Any], lang: str) -> kb.Solution:
         channel_i, levels, rounding = _key(params)
         pyr, _ = _solve((channel_i, levels, rounding))
         exp = self.expected(params)
@@ -1022,7 +1004,7 @@ class MipmapKind(Kind):
             Step(title=tr(lang, de="Konvention", en="Convention"), note=f"{key_note} {gl_note}")
         )
         places = exp.tolerance.canonical_places()
-        return Solution(
+        return kb.Solution(
             steps=tuple(steps),
             answer_exact=_exact_text(exp.values, exp.rows, lang),
             answer_decimal=canonical_text(exp.values, lang, places, rows=exp.rows),

@@ -33,23 +33,9 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import DEFAULT_TOLERANCE, Tolerance, format_number, fraction_tex, fraction_text
 from cgtutor.errors import DegenerateTriangleError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    COPIED_INPUT,
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Misconception, Solution, Step, TutorStep, keep_distinct, tr
 from cgtutor.kinds.text import num, paren, point_text
 from cgtutor.math.texture import texcoord_at
 
@@ -221,7 +207,7 @@ def _all_misconceptions(
     exp: Expected, params: Mapping[str, Any], lam_own: Sequence[Fraction] | None = None
 ) -> list[Misconception]:
     named = keep_distinct(exp, _raw_misconceptions(params, lam_own))
-    return add_distinct(exp, named, _finer_misconceptions(params, lam_own))
+    return kb.add_distinct(exp, named, _finer_misconceptions(params, lam_own))
 
 
 def _nonzero(ms: Sequence[Misconception]) -> list[Misconception]:
@@ -234,7 +220,7 @@ def _nonzero(ms: Sequence[Misconception]) -> list[Misconception]:
 # --------------------------------------------------------------------------------------------
 
 
-class TexcoordKind(Kind):
+class TexcoordKind(kb.Kind):
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
         _gl_compare(params, lang, out)
 
@@ -275,7 +261,7 @@ class TexcoordKind(Kind):
                 continue
             exp = self.expected(params)
             nulls = self.null_answers(params)
-            if not distinct_misconceptions(exp, _raw_misconceptions(params), nulls):
+            if not kb.distinct_misconceptions(exp, _raw_misconceptions(params), nulls):
                 continue
             if any(z.values[i] == exp.values[i] for z in nulls for i in range(2)):
                 continue  # no null answer gets u or v right: each earns its credit
@@ -339,7 +325,9 @@ class TexcoordKind(Kind):
         _, uv = _solve(params)
         return Expected(values=uv, labels=("u", "v"), tolerance=tolerance_of(params))
 
-    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+    def steps(
+        self, params: Mapping[str, Any], given: kb.Given | None = None
+    ) -> tuple[TutorStep, ...]:
         """``lam`` (λ_a, λ_b, λ_c), then ``uv`` = Σ λ_k·uv_k from the student's own λ."""
         tri, uv, x = _read(params)
         lam, key_uv = _solve(params)
@@ -372,10 +360,10 @@ class TexcoordKind(Kind):
         for pair in (*uv, x):
             if pair not in seen:
                 seen.add(pair)
-                out.append(Misconception(COPIED_INPUT, pair))
+                out.append(Misconception(kb.COPIED_INPUT, pair))
         return out
 
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         tri, uv, x = _read(params)
         lam, _ = _solve(params)
         names = ("a", "b", "c")
@@ -398,7 +386,7 @@ class TexcoordKind(Kind):
                 en="The point lies outside the triangle: the texture coordinates are "
                 "extrapolated (one barycentric weight is negative).",
             )
-        table = Figure(
+        table = kb.Figure(
             "table",
             {
                 "header": [tr(lang, de="Punkt", en="point"), "x", "y", "u", "v"],
@@ -419,7 +407,7 @@ class TexcoordKind(Kind):
             de=f"Antwort: zwei Zahlen u v, exakt (als Bruch) oder {tol.describe('de')}, {example}",
             en=f"Answer: two numbers u v, exact (as fractions) or {tol.describe('en')}, {example}",
         )
-        return Statement(text=text, figures=(table,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(table,), answer_format=fmt)
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         tri, uv, x = _read(params)

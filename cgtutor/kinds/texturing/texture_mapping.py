@@ -56,28 +56,9 @@ from typing import Any
 from cgtutor.answers import Answer, Tolerance, parse_answer
 from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    ALL_ZERO,
-    SHARED_MESSAGES,
-    Basis,
-    CheckResult,
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    Verdict,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    tr,
-)
+from cgtutor.kinds.base import ALL_ZERO, Expected, Misconception, Step, TutorStep, keep_distinct, tr
 from cgtutor.kinds.text import num, point_text, register_format
 from cgtutor.math.texture import (
     BORDER,
@@ -475,7 +456,7 @@ def _label(c: RGB, lang: str) -> str:
     return PALETTE[name][3] if lang == "de" else PALETTE[name][2]
 
 
-def _colour_text(v: Number, places: int | None, lang: str) -> str:
+def _colour_text(v: kb.Number, places: int | None, lang: str) -> str:
     """A palette index written as its colour's name."""
     return colour_name(PALETTE_NAMES[int(v)], lang)
 
@@ -495,13 +476,13 @@ def legend(pic: Picture, lang: str) -> str:
     return ", ".join(f"{_label(PALETTE[n][0], lang)} = {colour_name(n, lang)}" for n in seen)
 
 
-def _colour_figure(pic: Picture, lang: str, caption: str) -> Figure:
+def _colour_figure(pic: Picture, lang: str, caption: str) -> kb.Figure:
     """A picture of colours, each cell labelled with its code; the caption carries the
     legend, so every output (terminal, Markdown, LaTeX, Moodle) shows it, in colour or not."""
     key = legend(pic, lang)
     if key:
         caption = f"{caption} ({key})"
-    return Figure(
+    return kb.Figure(
         "colors",
         {
             "cells": [[[float(x) for x in c] for c in row] for row in pic],
@@ -559,7 +540,7 @@ def _texel_index(st: _Setup, var: _Variant, s: Fraction, t: Fraction) -> tuple[i
     return i, len(st.texture) - 1 - r
 
 
-def _own(given: Given, name: str, default: tuple[Fraction, ...]) -> tuple[Fraction, ...]:
+def _own(given: kb.Given, name: str, default: tuple[Fraction, ...]) -> tuple[Fraction, ...]:
     vals = given.get(name)
     if vals is None or len(vals) != len(default):
         return default
@@ -576,7 +557,7 @@ def _nonzero(ms: Sequence[Misconception]) -> list[Misconception]:
 # --------------------------------------------------------------------------------------------
 
 
-class TextureMappingKind(Kind):
+class TextureMappingKind(kb.Kind):
     def generate(self, rng: random.Random) -> dict[str, Any]:
         for _ in range(MAX_TRIES):
             H, W = rng.choice(GEN_SHAPES)
@@ -615,7 +596,7 @@ class TextureMappingKind(Kind):
                     continue
                 exp = self.expected(params)
                 nulls = self.null_answers(params)
-                if not distinct_misconceptions(exp, _raw_texel_misconceptions(params), nulls):
+                if not kb.distinct_misconceptions(exp, _raw_texel_misconceptions(params), nulls):
                     continue
                 return params
             params["question"] = "choice"
@@ -637,7 +618,7 @@ class TextureMappingKind(Kind):
                 draw["question"] = "draw"
                 draw["size"] = [du * W, dv * H]
                 exp, wrong_draw = self._kept(draw)
-                if len(wrong_draw) >= MAX_WRONG and distinct_misconceptions(
+                if len(wrong_draw) >= MAX_WRONG and kb.distinct_misconceptions(
                     exp, wrong_draw, self.null_answers(draw)
                 ):
                     return draw
@@ -828,7 +809,7 @@ class TextureMappingKind(Kind):
         """The key and the mistakes (memoised by :meth:`Kind.solve`): those the generator
         keeps apart, then the finer ones (:func:`_finer_misconceptions`)."""
         exp, kept = self._kept(params)
-        return exp, tuple(add_distinct(exp, kept, _finer_misconceptions(params)))
+        return exp, tuple(kb.add_distinct(exp, kept, _finer_misconceptions(params)))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
@@ -895,7 +876,9 @@ class TextureMappingKind(Kind):
         return self.parse(params, text, exp=st.expected, lang=lang)
 
     # -- steps ----------------------------------------------------------------------------
-    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+    def steps(
+        self, params: Mapping[str, Any], given: kb.Given | None = None
+    ) -> tuple[TutorStep, ...]:
         """A ``texels`` question as its worked solution computes it: ``st``, the texture
         coordinates (s, t) of every point; ``texel``, the texel indices (i, j) there (j from
         the bottom, as the texture's rows are labelled; ``Rand`` for the border colour) from the
@@ -992,8 +975,8 @@ class TextureMappingKind(Kind):
         text: str,
         lang: str = "de",
         *,
-        given: Given | None = None,
-    ) -> CheckResult:
+        given: kb.Given | None = None,
+    ) -> kb.CheckResult:
         """As :meth:`Kind.check_step`; an all-zero answer gets the message that fits it: for
         numbers (s, t, texel indices) the shared one, for colours "red everywhere" only where
         red is no colour of the picture (else it is graded like any other answer)."""
@@ -1001,7 +984,7 @@ class TextureMappingKind(Kind):
         if res.code != ALL_ZERO:
             return res
         if name in ("st", "texel"):
-            de, en = SHARED_MESSAGES[ALL_ZERO]
+            de, en = kb.SHARED_MESSAGES[ALL_ZERO]
             return replace(res, feedback=tr(lang, de=de, en=en))
         if self.null_answers(params):
             return res
@@ -1010,9 +993,9 @@ class TextureMappingKind(Kind):
         score = sum(comps) / len(comps) if comps else 0.0
         bad = [lbl for lbl, c in zip(st_.expected.labels, comps, strict=True) if not c]
         fb = tr(lang, de=f"Nicht richtig: {', '.join(bad)}.", en=f"Not right: {', '.join(bad)}.")
-        return CheckResult(
-            Verdict.PARTIAL if score > 0 else Verdict.INCORRECT, score, fb, None, comps, (),
-            tuple(Basis.CORRECT.value if c else Basis.WRONG.value for c in comps),
+        return kb.CheckResult(
+            kb.Verdict.PARTIAL if score > 0 else kb.Verdict.INCORRECT, score, fb, None, comps, (),
+            tuple(kb.Basis.CORRECT.value if c else kb.Basis.WRONG.value for c in comps),
         )  # fmt: skip
 
     # -- texts ----------------------------------------------------------------------------
@@ -1040,7 +1023,7 @@ class TextureMappingKind(Kind):
             f"the corners: {uv}. Wrap mode {st.wrap} for s and t, filter GL_NEAREST{border}.",
         )
 
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         st = _setup(params)
         text = self._setting_text(st, lang)
         figs = [_colour_figure(st.texture, lang, tr(lang, de="Textur", en="Texture"))]
@@ -1062,7 +1045,7 @@ class TextureMappingKind(Kind):
                 en="Answer: one colour name per point in the order P1, P2, …, exactly, "
                 "e.g. red blue yellow",
             )
-            return Statement(text=text, figures=tuple(figs), answer_format=fmt)
+            return kb.Statement(text=text, figures=tuple(figs), answer_format=fmt)
         if params.get("question", "choice") == "draw":
             text += " " + tr(
                 lang,
@@ -1082,7 +1065,7 @@ class TextureMappingKind(Kind):
                 en=f"Answer: {rows} rows of {cols} colour names or codes each (as in the "
                 "legend), rows separated by ; or /, exactly, e.g. re re gn gn / bl bl ye ye",
             )
-            return Statement(text=text, figures=tuple(figs), answer_format=fmt)
+            return kb.Statement(text=text, figures=tuple(figs), answer_format=fmt)
         cands = params["candidates"]
         letters = LETTERS[: len(cands)]
         text += " " + tr(
@@ -1103,7 +1086,7 @@ class TextureMappingKind(Kind):
             de=f"Antwort: ein Buchstabe {', '.join(letters)}",
             en=f"Answer: one letter {', '.join(letters)}",
         )
-        return Statement(text=text, figures=tuple(figs), answer_format=fmt)
+        return kb.Statement(text=text, figures=tuple(figs), answer_format=fmt)
 
     @staticmethod
     def _candidate_pictures(params: Mapping[str, Any]) -> list[Picture]:
@@ -1112,7 +1095,7 @@ class TextureMappingKind(Kind):
         wrong = _mistake_pictures(st)
         return [right if c == CORRECT else wrong[c] for c in params["candidates"]]
 
-    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+    def explain(self, params: Mapping[str, Any], lang: str) -> kb.Solution:
         st = _setup(params)
         H, W = len(st.texture), len(st.texture[0])
         corners = CORNERS_DE if lang == "de" else CORNERS
@@ -1220,7 +1203,7 @@ class TextureMappingKind(Kind):
                     "Mesa does.",
                 ),
             )
-        return Solution(
+        return kb.Solution(
             steps=tuple(steps), answer_exact=answer, answer_decimal=answer, conventions=conventions
         )
 

@@ -50,23 +50,9 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Tolerance, fraction_text
 from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    Expected,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    step_mistakes,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Misconception, Number, Step, TutorStep, step_mistakes, tr
 from cgtutor.kinds.text import index_text, num, paren
 from cgtutor.kinds.texturing._filtering import (
     MAX_FLOAT_VALUE,
@@ -294,7 +280,7 @@ def _level_ok(p: _P, d: Fraction) -> bool:
     return d.denominator == 1 and 0 <= d <= p.q
 
 
-class TrilinearKind(Kind):
+class TrilinearKind(kb.Kind):
     """GL_LINEAR_MIPMAP_LINEAR: two levels, each bilinear, blended by frac(λ)."""
 
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
@@ -330,7 +316,7 @@ class TrilinearKind(Kind):
             if not {m.code for m in wrong} >= REQUIRED_CODES:
                 continue
             nulls = self.null_answers(params)
-            if not distinct_misconceptions(exp, wrong, nulls):
+            if not kb.distinct_misconceptions(exp, wrong, nulls):
                 continue
             if not clearly_distinct(exp, [m.values for m in (*wrong, *nulls)]):
                 continue
@@ -405,14 +391,14 @@ class TrilinearKind(Kind):
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         p = _P(params)
         exp = self._expected(params, _answer(p, p.lam))
-        wrong = keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(p)])
-        return exp, tuple(add_distinct(exp, wrong, _finer_mistakes(p)))
+        wrong = kb.keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(p)])
+        return exp, tuple(kb.add_distinct(exp, wrong, _finer_mistakes(p)))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
         exp = self.expected(params)
-        return keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
+        return kb.keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -430,7 +416,9 @@ class TrilinearKind(Kind):
         return out
 
     # -- steps ----------------------------------------------------------------------------
-    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+    def steps(
+        self, params: Mapping[str, Any], given: kb.Given | None = None
+    ) -> tuple[TutorStep, ...]:
         p = _P(params)
         tol = schema.tolerance_of(params, DEFAULT_TOLERANCE)
         key = _answer(p, p.lam)
@@ -483,7 +471,7 @@ class TrilinearKind(Kind):
         return tuple(out)
 
     # -- texts ----------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         p = _P(params)
         exp = self.expected(params)
         rho = 2.0 ** float(p.lam)
@@ -535,9 +523,9 @@ class TrilinearKind(Kind):
             en="Answer: d0 d1 f; v0 v1; v (groups separated by ';'), levels as whole numbers, "
             f"the rest {exp.tolerance.describe('en')}, e.g. {example}",
         )
-        return Statement(text=text, figures=(fig,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(fig,), answer_format=fmt)
 
-    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+    def explain(self, params: Mapping[str, Any], lang: str) -> kb.Solution:
         p = _P(params)
         exp = self.expected(params)
         places = exp.tolerance.canonical_places()
@@ -658,7 +646,7 @@ class TrilinearKind(Kind):
         shown = None if model is None else gpu_step(Fraction(v), model, None, False, lang)
         if shown is not None:
             steps.insert(len(steps) - 1, shown)  # before the convention
-        return Solution(
+        return kb.Solution(
             steps=tuple(steps),
             answer_exact=exact_text,
             answer_decimal=exp.text_for(exp.values, lang),

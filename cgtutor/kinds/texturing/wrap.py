@@ -38,24 +38,9 @@ from typing import TYPE_CHECKING, Any
 from cgtutor.answers import Answer, Tolerance, parse_answer
 from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    step_mistakes,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Misconception, Solution, Step, TutorStep, step_mistakes, tr
 from cgtutor.kinds.text import index_text, num
 from cgtutor.math.texture import (
     BORDER,
@@ -313,7 +298,9 @@ def _ceil_of(sp: Fraction, w: int, m: Wrap) -> int:
     return min(max(math.ceil(sp * w), 0), w - 1)
 
 
-def _exact(wrong: Sequence[tuple[str, Sequence[Number]]]) -> list[tuple[str, tuple[Fraction, ...]]]:
+def _exact(
+    wrong: Sequence[tuple[str, Sequence[kb.Number]]],
+) -> list[tuple[str, tuple[Fraction, ...]]]:
     """The candidates with their values as Fractions (texel indices are computed as ints)."""
     return [(code, tuple(Fraction(v) for v in values)) for code, values in wrong]
 
@@ -327,7 +314,7 @@ def _mode_name(m: Wrap) -> str:
 # --------------------------------------------------------------------------------------------
 
 
-class WrapKind(Kind):
+class WrapKind(kb.Kind):
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
         _gl_compare(params, lang, out)
 
@@ -357,7 +344,7 @@ class WrapKind(Kind):
             wrong = self.kept_apart(params)
             if {m.code for m in wrong} != REQUIRED_CODES:
                 continue
-            if not distinct_misconceptions(exp, wrong, self.null_answers(params)):
+            if not kb.distinct_misconceptions(exp, wrong, self.null_answers(params)):
                 continue
             return params
         return {
@@ -425,19 +412,21 @@ class WrapKind(Kind):
             for m in _raw_misconceptions(params)
         ]
         more = _finer_misconceptions(params)
-        return exp, tuple(add_distinct(exp, keep_distinct(exp, wrong), more))
+        return exp, tuple(kb.add_distinct(exp, kb.keep_distinct(exp, wrong), more))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (:func:`_finer_misconceptions`) may coincide with them."""
-        return keep_distinct(self.expected(params), _raw_misconceptions(params))
+        return kb.keep_distinct(self.expected(params), _raw_misconceptions(params))
 
     def read_answer(
         self, params: Mapping[str, Any], text: str, exp: Expected, lang: str | None
     ) -> Answer:
         return parse_tokens(text, _border_word)
 
-    def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:
+    def steps(
+        self, params: Mapping[str, Any], given: kb.Given | None = None
+    ) -> tuple[TutorStep, ...]:
         """The worked solution's order: per mode (in the order of ``modes``) the wrapped
         coordinates s' of every asked s (step ``MODE_s``, e.g. ``repeat_s``; exact values),
         then their texels ⌊s'·w⌋ (``MODE_i``, computed from the student's own s' where given);
@@ -558,7 +547,7 @@ class WrapKind(Kind):
             return parse_answer(text, expected_count=len(st.expected.values), lang=lang)
         return self.parse(params, text, exp=st.expected, lang=lang)
 
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         w, coords, modes = _read(params)
         cs = (
             ", ".join(num(s, lang) for s in coords)
@@ -573,7 +562,7 @@ class WrapKind(Kind):
             en=f"A texture is {w} texels wide (texels 0 to {w - 1}). Which texel does "
             f"GL_NEAREST pick for the texture coordinates s = {cs} under the wrap modes {ms}?",
         )
-        table = Figure(
+        table = kb.Figure(
             "table",
             {
                 "header": [tr(lang, de="Modus", en="mode")]
@@ -591,7 +580,7 @@ class WrapKind(Kind):
             "rows separated by ';', 'border' (or b) for the border colour, exactly, "
             "e.g. 0 1 2; border 1 0",
         )
-        return Statement(text=text, figures=(table,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(table,), answer_format=fmt)
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         w, coords, modes = _read(params)
