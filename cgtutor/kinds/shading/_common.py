@@ -13,12 +13,20 @@ import math
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import Any, ClassVar, Self
 
 from cgtutor.answers import Tolerance, format_number, fraction_text
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import Expected, Misconception, Number, tr
+from cgtutor.kinds.base import (
+    Expected,
+    Misconception,
+    Number,
+    TutorStep,
+    keep_distinct,
+    memoised,
+    tr,
+)
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import interpolation as ip
 
@@ -146,6 +154,32 @@ def sub(a: Sequence[Number], b: Sequence[Number]) -> tuple[Number, ...]:
 
 def scale(k: Number, a: Sequence[Number]) -> tuple[Number, ...]:
     return tuple(k * x for x in a)
+
+
+class AtPixel:
+    """The pixel centre x in the triangle and its barycentric weights and partial areas:
+    where the key of every interpolating kind starts. A kind's ``Solved`` extends it;
+    :meth:`of` memoises one per parameter set (on their canonical JSON text: the generator,
+    the key, the null answers and the steps all ask for it)."""
+
+    #: Entries of the memo of :meth:`of` (least recently used out first).
+    CACHE = 1024
+    _memo: ClassVar[dict[str, Any]] = {}
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        cls._memo = {}  # one memo per kind
+
+    def __init__(self, params: Mapping[str, Any]) -> None:
+        self.tri = triangle_of(params)
+        self.x = centre_of(params)
+        self.lam = ip.barycentric(self.tri[0], self.tri[1], self.tri[2], self.x)
+        self.areas = ip.partial_areas(self.tri[0], self.tri[1], self.tri[2], self.x)
+
+    @classmethod
+    def of(cls, params: Mapping[str, Any]) -> Self:
+        solved: Self = memoised(cls._memo, params, cls, cls.CACHE)
+        return solved
 
 
 class Lighting:
@@ -439,6 +473,36 @@ def more_kept(
             continue  # the same mistake's answer again
         out.append(Misconception(code, v))
     return out[len(kept) :]
+
+
+def add_step(
+    out: list[TutorStep],
+    tol: Tolerance,
+    name: str,
+    de: str,
+    en: str,
+    key: Sequence[Number],
+    want: Sequence[Number],
+    labels: Sequence[str],
+    mistakes: Sequence[tuple[str, Sequence[Number]]],
+    after: Sequence[str] = (),
+) -> None:
+    """Append the tutor step ``name`` (titles ``de``/``en``): the student is checked against
+    ``want`` (their own earlier values carried forward), the key is ``key``, and the named
+    ``mistakes`` are kept where they stay exact and distinct."""
+    exp = Expected(values=tuple(want), labels=tuple(labels), tolerance=tol)
+    kept = keep_distinct(exp, exact_kept(exp, mistakes))
+    out.append(
+        TutorStep(
+            name=name,
+            title_de=de,
+            title_en=en,
+            expected=exp,
+            key=tuple(key),
+            mistakes=tuple(kept),
+            after=tuple(after),
+        )
+    )
 
 
 def inside_pixels(tri: Sequence[Pair]) -> list[list[int]]:

@@ -40,6 +40,7 @@ import math
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
+from functools import partial
 from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import format_number, fraction_text
@@ -205,25 +206,15 @@ MESSAGES: dict[str, tuple[str, str]] = {
 
 
 def solved(params: Mapping[str, Any]) -> Solved:
-    """:class:`Solved` for params, memoised on their canonical JSON text (the generator,
-    the key, the null answers and the steps all ask for it)."""
-    solved_: Solved = kb.memoised(_SOLVED, params, Solved, SOLVED_CACHE)
-    return solved_
+    """:class:`Solved` for params, memoised (:meth:`~sh.AtPixel.of`)."""
+    return Solved.of(params)
 
 
-#: Entries of the memo of :func:`solved` (least recently used out first).
-SOLVED_CACHE = 1024
-_SOLVED: dict[str, Solved] = {}
-
-
-class Solved:
+class Solved(sh.AtPixel):
     """The key's computation, once per parameter set."""
 
     def __init__(self, params: Mapping[str, Any]) -> None:
-        self.tri = sh.triangle_of(params)
-        self.x = sh.centre_of(params)
-        self.lam = ip.barycentric(self.tri[0], self.tri[1], self.tri[2], self.x)
-        self.areas = ip.partial_areas(self.tri[0], self.tri[1], self.tri[2], self.x)
+        super().__init__(params)
         self.light = sh.Lighting(params)
         self.given_normals = self.light.normals
         self.normalise_first = params.get("vertex_normals", "as-given") == "normalised"
@@ -526,29 +517,7 @@ class PhongShadingKind(kb.Kind):
             v = g.get(name)
             return tuple(v) if v is not None and len(v) == len(right) else tuple(right)
 
-        def step(
-            name: str,
-            de: str,
-            en: str,
-            key: Sequence[Number],
-            want: Sequence[Number],
-            labels: Sequence[str],
-            mistakes: Sequence[tuple[str, Sequence[Number]]],
-            after: Sequence[str] = (),
-        ) -> None:
-            exp = Expected(values=tuple(want), labels=tuple(labels), tolerance=s.tol)
-            kept = kb.keep_distinct(exp, sh.exact_kept(exp, mistakes))
-            out.append(
-                TutorStep(
-                    name=name,
-                    title_de=de,
-                    title_en=en,
-                    expected=exp,
-                    key=tuple(key),
-                    mistakes=tuple(kept),
-                    after=tuple(after),
-                )
-            )
+        step = partial(sh.add_step, out, s.tol)
 
         areas = tuple(abs(a) for a in s.areas[1:])
         step(
