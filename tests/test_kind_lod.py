@@ -4,6 +4,7 @@ OpenGL 4.6 §8.14.3 for the levels). Expected values are worked by hand below, �
 from __future__ import annotations
 
 import math
+import os
 from fractions import Fraction
 
 import pytest
@@ -17,7 +18,9 @@ from cgtutor.kinds.texturing.lod import GEN_FRACTION_MARGIN, KIND
 from cgtutor.math import mipmap as mm
 from cgtutor.sheets.sheet import generate
 
-GEN_SEEDS = range(1000)
+#: The generator's shares over these seeds (the full depth: 1,000; the quick depth: 250, the
+#: same bounds).
+GEN_SEEDS = range(1000 if os.environ.get("CGTUTOR_TEST_DEPTH") == "full" else 250)
 
 # 256×256 texels on 100×192 pixels, coordinates up to (2, 3):
 #   ∂u/∂x = 256·2/100 = 512/100 = 128/25 = 5.12,  ∂v/∂y = 256·3/192 = 768/192 = 4

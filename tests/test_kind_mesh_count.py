@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from cgtutor.errors import SheetError
@@ -12,7 +14,9 @@ from cgtutor.sheets.sheet import generate
 K = get_kind("mesh-count")
 SLIDES_256 = {"sphere_triangles": 256, "covered_pixels": 12000}
 UV_16_9 = {"sphere": {"slices": 16, "rings": 9}, "covered_pixels": 12000}
-GEN_SEEDS = range(1000)
+#: The generator's shares over these seeds (the full depth: 1,000; the quick depth: 250, the
+#: same bounds).
+GEN_SEEDS = range(1000 if os.environ.get("CGTUTOR_TEST_DEPTH") == "full" else 250)
 
 
 def _key(params):

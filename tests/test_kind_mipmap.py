@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from fractions import Fraction
 
 import pytest
@@ -13,7 +14,9 @@ from cgtutor.kinds.texturing.mipmap import KIND
 from cgtutor.math import mipmap as mm
 from cgtutor.sheets.sheet import generate
 
-GEN_SEEDS = range(1000)
+#: The generator's shares over these seeds (the full depth: 1,000; the quick depth: 250, the
+#: same bounds).
+GEN_SEEDS = range(1000 if os.environ.get("CGTUTOR_TEST_DEPTH") == "full" else 250)
 
 SLIDES = [
     [159, 160, 133, 133],

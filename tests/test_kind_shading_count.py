@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from cgtutor.errors import SheetError
@@ -9,7 +11,9 @@ from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Verdict, distinct_misconceptions
 from cgtutor.sheets.sheet import generate
 
-GEN_SEEDS = range(1000)
+#: The generator's shares over these seeds (the full depth: 1,000; the quick depth: 250, the
+#: same bounds).
+GEN_SEEDS = range(1000 if os.environ.get("CGTUTOR_TEST_DEPTH") == "full" else 250)
 
 K = get_kind("shading-count")
 SLIDES = {"triangle": [[1, 1], [12, 3], [4, 14]], "viewport": [16, 16]}

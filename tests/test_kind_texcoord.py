@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import tomllib
 from fractions import Fraction
 from pathlib import Path
@@ -14,7 +15,9 @@ from cgtutor.kinds.base import Verdict, distinct_misconceptions
 from cgtutor.kinds.texturing.texcoord import KIND
 from cgtutor.sheets.sheet import generate
 
-GEN_SEEDS = range(1000)
+#: The generator's shares over these seeds (the full depth: 1,000; the quick depth: 250, the
+#: same bounds).
+GEN_SEEDS = range(1000 if os.environ.get("CGTUTOR_TEST_DEPTH") == "full" else 250)
 
 SLIDES = Path(__file__).resolve().parents[1] / "exercises" / "slides.toml"
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from fractions import Fraction
 
 import pytest
@@ -11,7 +12,9 @@ from cgtutor.kinds.base import Verdict, distinct_misconceptions
 from cgtutor.kinds.texturing.wrap import KIND
 from cgtutor.sheets.sheet import generate
 
-GEN_SEEDS = range(1000)
+#: The generator's shares over these seeds (the full depth: 1,000; the quick depth: 250, the
+#: same bounds).
+GEN_SEEDS = range(1000 if os.environ.get("CGTUTOR_TEST_DEPTH") == "full" else 250)
 
 B = -1  # the border colour in the answer key
 
