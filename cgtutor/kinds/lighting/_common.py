@@ -136,6 +136,7 @@ from cgtutor.kinds.lighting._generate import nice_offset_on_side as nice_offset_
 from cgtutor.kinds.lighting._generate import offset as offset
 from cgtutor.kinds.lighting._generate import one_decimal_rgb as one_decimal_rgb
 from cgtutor.kinds.lighting._key import MAX_GENERATED_EXACT as MAX_GENERATED_EXACT
+from cgtutor.kinds.lighting._key import SceneKind as SceneKind
 from cgtutor.kinds.lighting._key import Terms as Terms
 from cgtutor.kinds.lighting._key import behind as behind
 from cgtutor.kinds.lighting._key import clamped_to_one as clamped_to_one

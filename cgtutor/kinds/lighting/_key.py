@@ -7,14 +7,15 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from cgtutor.answers import Tolerance, fraction_text
 from cgtutor.kinds.base import (
     COPIED_INPUT,
     Expected,
+    Kind,
     Misconception,
     Number,
 )
@@ -64,7 +65,9 @@ from cgtutor.kinds.lighting._generate import (
 from cgtutor.kinds.lighting._scene import (
     ZERO,
     Scene,
+    SceneFields,
     _vec3,
+    validate_scene,
 )
 
 # --------------------------------------------------------------------------------------------
@@ -492,3 +495,42 @@ def total(t: Terms, lights: Sequence[int] | None = None) -> FVec:
         for c in range(3):
             acc[c] += t.diffuse[j][c] + t.specular[j][c]
     return (acc[0], acc[1], acc[2])
+
+
+class SceneKind(Kind):
+    """The duties the lighting kinds share: the sheet's table validated by the kind's
+    :attr:`FIELDS`; the key from :meth:`_key`; the well-separated named mistakes (the
+    generator judges its variants by them) from :meth:`_cands`, and beyond them the mistakes
+    of :meth:`_more`, which may coincide with one of them (tests/test_kinds_meta.py)."""
+
+    FIELDS: ClassVar[SceneFields]
+
+    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
+        return validate_scene(params, self.FIELDS, exercise=exercise)
+
+    def _key(self, params: Mapping[str, Any]) -> Expected:
+        raise NotImplementedError
+
+    def _cands(self, params: Mapping[str, Any]) -> list[tuple[str, FVec]]:
+        raise NotImplementedError
+
+    def _more(self, params: Mapping[str, Any]) -> list[tuple[str, FVec]]:
+        raise NotImplementedError
+
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        exp = self._key(params)
+        kept = self._mistakes(params)
+        more = [*self._cands(params), *self._more(params)]  # the first near the key too
+        return exp, (*kept, *more_misconceptions(exp, kept, more))
+
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        return self._key(params)
+
+    def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The well-separated named mistakes (the generator judges its variants by them)."""
+        return separated_misconceptions(self._key(params), self._cands(params))
+
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes kept apart from each other and from the null answers (the
+        others may coincide with one of them: tests/test_kinds_meta.py)."""
+        return self._mistakes(params)

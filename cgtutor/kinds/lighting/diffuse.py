@@ -23,7 +23,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from cgtutor.kinds import base as kb
-from cgtutor.kinds.base import Expected, Given, Kind, Misconception, Solution, Statement, Step, tr
+from cgtutor.kinds.base import Expected, Given, Misconception, Solution, Statement, Step, tr
 from cgtutor.kinds.lighting import _common as lc
 
 FIELDS = lc.SceneFields(
@@ -111,7 +111,9 @@ def _draw(rng: random.Random) -> dict[str, Any] | None:
     return p
 
 
-class DiffuseKind(Kind):
+class DiffuseKind(lc.SceneKind):
+    FIELDS = FIELDS
+
     def generate(self, rng: random.Random) -> dict[str, Any]:
         def accept(p: dict[str, Any]) -> bool:
             sc = lc.scene_of(p)
@@ -128,18 +130,9 @@ class DiffuseKind(Kind):
 
         return lc.generate_until(rng, _draw, accept, "diffuse")
 
-    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
-        return lc.validate_scene(params, FIELDS, exercise=exercise)
-
     def _key(self, params: Mapping[str, Any]) -> Expected:
         sc = lc.scene_of(params)
         return lc.expected_rgb(lc.summed(lc.key_terms(sc).diffuse, sc.asked_lights), sc.tolerance)
-
-    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
-        exp = self._key(params)
-        kept = self._mistakes(params)
-        more = [*self._cands(params), *self._more(params)]  # the first near the key too
-        return exp, (*kept, *lc.more_misconceptions(exp, kept, more))
 
     def _more(self, params: Mapping[str, Any]) -> list[tuple[str, lc.FVec]]:
         """Mistakes named although their answer may equal another's (then the feedback says
@@ -159,20 +152,8 @@ class DiffuseKind(Kind):
             out.append((lc.NOTHING_NORMALIZED, both))
         return out
 
-    def compute_key(self, params: Mapping[str, Any]) -> Expected:
-        return self._key(params)
-
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         return [*super().null_answers(params), *lc.copied_inputs(lc.scene_of(params))]
-
-    def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
-        """The well-separated named mistakes (the generator judges its variants by them)."""
-        return lc.separated_misconceptions(self._key(params), self._cands(params))
-
-    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
-        """The named mistakes kept apart from each other and from the null answers (the
-        others may coincide with one of them: tests/test_kinds_meta.py)."""
-        return self._mistakes(params)
 
     def _cands(self, params: Mapping[str, Any]) -> list[tuple[str, lc.FVec]]:
         sc = lc.scene_of(params)

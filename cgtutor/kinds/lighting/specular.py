@@ -27,7 +27,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from cgtutor.kinds import base as kb
-from cgtutor.kinds.base import Expected, Given, Kind, Misconception, Solution, Statement, Step, tr
+from cgtutor.kinds.base import Expected, Given, Misconception, Solution, Statement, Step, tr
 from cgtutor.kinds.lighting import _common as lc
 from cgtutor.math.lighting import Backface, SpecularModel
 from cgtutor.records import replace
@@ -117,7 +117,9 @@ def _draw(rng: random.Random, blinn: bool) -> dict[str, Any] | None:
     return p
 
 
-class SpecularKind(Kind):
+class SpecularKind(lc.SceneKind):
+    FIELDS = FIELDS
+
     def generate(self, rng: random.Random) -> dict[str, Any]:
         def accept(p: dict[str, Any]) -> bool:
             sc = lc.scene_of(p)
@@ -137,18 +139,9 @@ class SpecularKind(Kind):
         blinn = rng.randint(0, 2) == 0  # one in three exercises is Blinn-Phong
         return lc.generate_until(rng, lambda r: _draw(r, blinn), accept, "specular")
 
-    def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
-        return lc.validate_scene(params, FIELDS, exercise=exercise)
-
     def _key(self, params: Mapping[str, Any]) -> Expected:
         sc = lc.scene_of(params)
         return lc.expected_rgb(lc.key_terms(sc).specular[sc.light - 1], sc.tolerance)
-
-    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
-        exp = self._key(params)
-        kept = self._mistakes(params)
-        more = [*self._cands(params), *self._more(params)]  # the first near the key too
-        return exp, (*kept, *lc.more_misconceptions(exp, kept, more))
 
     def _more(self, params: Mapping[str, Any]) -> list[tuple[str, lc.FVec]]:
         """Mistakes named although their answer may equal another's or a null answer's (then
@@ -177,18 +170,6 @@ class SpecularKind(Kind):
         if sc.model is SpecularModel.PHONG:
             out.append((lc.GLSL_REFLECT_SIGN, made(lc.GLSL_REFLECT_SIGN)))
         return out
-
-    def compute_key(self, params: Mapping[str, Any]) -> Expected:
-        return self._key(params)
-
-    def _mistakes(self, params: Mapping[str, Any]) -> list[Misconception]:
-        """The well-separated named mistakes (the generator judges its variants by them)."""
-        return lc.separated_misconceptions(self._key(params), self._cands(params))
-
-    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
-        """The named mistakes kept apart from each other and from the null answers (the
-        others may coincide with one of them: tests/test_kinds_meta.py)."""
-        return self._mistakes(params)
 
     def _cands(self, params: Mapping[str, Any]) -> list[tuple[str, lc.FVec]]:
         sc = lc.scene_of(params)
