@@ -172,6 +172,11 @@ def test_round_trip_over_seeds(name, named):
         assert not lost, f"only seeds past {QUICK_SEEDS} name {sorted(lost)}"
 
 
+#: The lighting generators' shares and forms over these seeds (the quick depth: 250, the same
+#: bounds).
+LIGHTING_SEEDS = VOLUME_SEEDS if FULL else range(250)
+
+
 @pytest.mark.slow
 def test_lighting_variants_stress_what_the_slides_stress():
     """A share of the diffuse and phong variants has a light behind the surface; no variant
@@ -183,7 +188,7 @@ def test_lighting_variants_stress_what_the_slides_stress():
 
     behind = {"diffuse": 0, "phong": 0}
     for name in ("diffuse", "specular", "phong"):
-        for seed in VOLUME_SEEDS:
+        for seed in LIGHTING_SEEDS:
             sc = lc.scene_of(generate(name, seed).params)
             assert not lc.cosine_is_one(sc), (name, seed)
             if name in behind:
@@ -194,7 +199,7 @@ def test_lighting_variants_stress_what_the_slides_stress():
                                            lights=every)  # fmt: skip
                 assert exact is not None, (name, seed)
                 assert max(len(fraction_text(v)) for v in exact) <= lc.MAX_GENERATED_EXACT
-    n = len(VOLUME_SEEDS)
+    n = len(LIGHTING_SEEDS)
     assert behind["diffuse"] >= n // 10 and behind["phong"] >= n // 10, behind
 
 
