@@ -43,24 +43,18 @@ from typing import Any
 
 from cgtutor.answers import Tolerance
 from cgtutor.errors import DomainError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import choice
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     COPIED_INPUT,
     Expected,
-    Figure,
     Given,
-    Kind,
     Misconception,
     Number,
     Solution,
-    Statement,
     Step,
     TutorStep,
-    add_distinct,
-    distinct_misconceptions,
-    keep_distinct,
-    step_mistakes,
     tr,
 )
 from cgtutor.kinds.text import num, paren, point_text
@@ -411,7 +405,7 @@ def _clean(
     key: Sequence[Number], exp: Expected, mis: Sequence[Misconception]
 ) -> tuple[Misconception, ...]:
     """Step mistakes an answer can show (:func:`~cgtutor.kinds.base.step_mistakes`)."""
-    return step_mistakes(exp, key, [(m.code, m.values) for m in mis])
+    return kb.step_mistakes(exp, key, [(m.code, m.values) for m in mis])
 
 
 def _json(x: Fraction) -> int | str:
@@ -423,7 +417,7 @@ def _json(x: Fraction) -> int | str:
 # --------------------------------------------------------------------------------------------
 
 
-class BumpKind(Kind):
+class BumpKind(kb.Kind):
     """Blinn's perturbed normal and its diffuse term."""
 
     def generate(self, rng: random.Random) -> dict[str, Any]:
@@ -446,7 +440,7 @@ class BumpKind(Kind):
             if not REQUIRED <= {m.code for m in wrong}:
                 continue
             nulls = self.null_answers(p)
-            if not distinct_misconceptions(exp, wrong, nulls):
+            if not kb.distinct_misconceptions(exp, wrong, nulls):
                 continue
             if not _separated(exp, [m.values for m in (*nulls, *wrong)]):
                 continue
@@ -556,8 +550,8 @@ class BumpKind(Kind):
             return exp, tuple(choice.mistakes(params["options"]))
         exp = _value_expected(params)
         st = _Setup(params)
-        kept = keep_distinct(exp, _whole_mistakes(st))
-        return exp, tuple(add_distinct(exp, kept, _finer_mistakes(st)))
+        kept = kb.keep_distinct(exp, _whole_mistakes(st))
+        return exp, tuple(kb.add_distinct(exp, kept, _finer_mistakes(st)))
 
     def null_evidence(
         self, params: Mapping[str, Any], exp: Expected
@@ -578,7 +572,7 @@ class BumpKind(Kind):
         answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
         if params.get("question") == GOURAUD:
             return self.misconceptions(params)
-        return keep_distinct(self.expected(params), _whole_mistakes(_Setup(params)))
+        return kb.keep_distinct(self.expected(params), _whole_mistakes(_Setup(params)))
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
@@ -632,7 +626,7 @@ class BumpKind(Kind):
         return tuple(steps)
 
     # -- texts ----------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         if params.get("question") == GOURAUD:
             return choice.statement(QUESTION, params["options"], OPTIONS, lang)
         st = _Setup(params)
@@ -663,7 +657,7 @@ class BumpKind(Kind):
             "(L = l/|l|), and for comparison max(N·L, 0) without the bump map.",
         )
         w = len(st.heights[0])
-        table = Figure(
+        table = kb.Figure(
             "table",
             {
                 "header": ["j \\ i"] + [f"i = {i}" for i in range(w)],
@@ -677,7 +671,7 @@ class BumpKind(Kind):
                 en="Heights h[i, j] (row j = 0 first)",
             ),  # fmt: skip
         )
-        return Statement(text=text, figures=(table,), answer_format=_answer_format(exp, lang))
+        return kb.Statement(text=text, figures=(table,), answer_format=_answer_format(exp, lang))
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         if params.get("question") == GOURAUD:

@@ -42,26 +42,14 @@ from __future__ import annotations
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
+from functools import partial
 from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import format_number, fraction_text
 from cgtutor.errors import DomainError, SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    keep_distinct,
-    memoised,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Figure, Given, Misconception, Number, Step, TutorStep, tr
 from cgtutor.kinds.shading import _common as sh
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import interpolation as ip
@@ -207,25 +195,15 @@ def _is_highlight(params: Mapping[str, Any]) -> bool:
 
 
 def solved(params: Mapping[str, Any]) -> Solved:
-    """:class:`Solved` for params, memoised on their canonical JSON text (the generator,
-    the key, the null answers and the steps all ask for it)."""
-    solved_: Solved = memoised(_SOLVED, params, Solved, SOLVED_CACHE)
-    return solved_
+    """:class:`Solved` for params, memoised (:meth:`~sh.AtPixel.of`)."""
+    return Solved.of(params)
 
 
-#: Entries of the memo of :func:`solved` (least recently used out first).
-SOLVED_CACHE = 1024
-_SOLVED: dict[str, Solved] = {}
-
-
-class Solved:
+class Solved(sh.AtPixel):
     """Everything the key, the mistakes, the steps and the solution need, computed once."""
 
     def __init__(self, params: Mapping[str, Any]) -> None:
-        self.tri = sh.triangle_of(params)
-        self.x = sh.centre_of(params)
-        self.lam = ip.barycentric(self.tri[0], self.tri[1], self.tri[2], self.x)
-        self.areas = ip.partial_areas(self.tri[0], self.tri[1], self.tri[2], self.x)
+        super().__init__(params)
         self.highlight = sh.Lighting(params) if _is_highlight(params) else None
         self.ask = params.get("ask", "color")
         self.method = params.get("method", "barycentric")
@@ -373,7 +351,7 @@ def _more(s: Solved) -> list[tuple[str, Sequence[Number]]]:
 # -- validation ------------------------------------------------------------------------------
 
 
-class GouraudKind(Kind):
+class GouraudKind(kb.Kind):
     """The Gouraud colour at a pixel; optionally the highlight Gouraud misses."""
 
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
@@ -503,29 +481,7 @@ class GouraudKind(Kind):
         tol = s.tol
         out: list[TutorStep] = []
 
-        def step(
-            name: str,
-            de: str,
-            en: str,
-            key: Sequence[Number],
-            want: Sequence[Number],
-            labels: Sequence[str],
-            mistakes: Sequence[tuple[str, Sequence[Number]]],
-            after: Sequence[str] = (),
-        ) -> None:
-            exp = Expected(values=tuple(want), labels=tuple(labels), tolerance=tol)
-            kept = keep_distinct(exp, sh.exact_kept(exp, mistakes))
-            out.append(
-                TutorStep(
-                    name=name,
-                    title_de=de,
-                    title_en=en,
-                    expected=exp,
-                    key=tuple(key),
-                    mistakes=tuple(kept),
-                    after=tuple(after),
-                )
-            )
+        step = partial(sh.add_step, out, tol)
 
         def mine(name: str, right: Sequence[Number]) -> tuple[Number, ...]:
             v = g.get(name)
@@ -679,7 +635,7 @@ class GouraudKind(Kind):
         return tuple(out)
 
     # -- statement ---------------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         s = solved(params)
         exp = self.expected(params)
         corners = ", ".join(f"{n} = {point_text(p, lang)}" for n, p in zip(NAMES, s.tri))
@@ -827,10 +783,10 @@ class GouraudKind(Kind):
             en=f"Answer: {what}, separated by spaces, exact (as fractions) or "
             f"{tol.describe('en')}, e.g. {example}",
         )
-        return Statement(text=text, figures=(fig,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(fig,), answer_format=fmt)
 
     # -- worked solution --------------------------------------------------------------------------
-    def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
+    def explain(self, params: Mapping[str, Any], lang: str) -> kb.Solution:
         s = solved(params)
         exp = self.expected(params)
         steps: list[Step] = []
@@ -989,7 +945,7 @@ class GouraudKind(Kind):
         if edge:
             steps.append(Step(title=tr(lang, de="Pixel auf einer Kante", en="Pixel on an edge"),
                               note=edge))  # fmt: skip
-        return Solution(
+        return kb.Solution(
             steps=tuple(steps),
             conventions=(edge,) if edge else (),
             answer_exact=sh.answer_text(exp.values, lang),

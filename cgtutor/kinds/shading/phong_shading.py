@@ -40,27 +40,14 @@ import math
 import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
+from functools import partial
 from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import format_number, fraction_text
 from cgtutor.errors import SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import (
-    COPIED_INPUT,
-    Expected,
-    Figure,
-    Given,
-    Kind,
-    Misconception,
-    Number,
-    Solution,
-    Statement,
-    Step,
-    TutorStep,
-    keep_distinct,
-    memoised,
-    tr,
-)
+from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.shading import _common as sh
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import interpolation as ip
@@ -220,25 +207,15 @@ MESSAGES: dict[str, tuple[str, str]] = {
 
 
 def solved(params: Mapping[str, Any]) -> Solved:
-    """:class:`Solved` for params, memoised on their canonical JSON text (the generator,
-    the key, the null answers and the steps all ask for it)."""
-    solved_: Solved = memoised(_SOLVED, params, Solved, SOLVED_CACHE)
-    return solved_
+    """:class:`Solved` for params, memoised (:meth:`~sh.AtPixel.of`)."""
+    return Solved.of(params)
 
 
-#: Entries of the memo of :func:`solved` (least recently used out first).
-SOLVED_CACHE = 1024
-_SOLVED: dict[str, Solved] = {}
-
-
-class Solved:
+class Solved(sh.AtPixel):
     """The key's computation, once per parameter set."""
 
     def __init__(self, params: Mapping[str, Any]) -> None:
-        self.tri = sh.triangle_of(params)
-        self.x = sh.centre_of(params)
-        self.lam = ip.barycentric(self.tri[0], self.tri[1], self.tri[2], self.x)
-        self.areas = ip.partial_areas(self.tri[0], self.tri[1], self.tri[2], self.x)
+        super().__init__(params)
         self.light = sh.Lighting(params)
         self.given_normals = self.light.normals
         self.normalise_first = params.get("vertex_normals", "as-given") == "normalised"
@@ -376,7 +353,7 @@ def _unit_float_text(v: Sequence[Number], lang: str) -> str:
     return point_text(v, lang, sh.EXPLAIN_PLACES)
 
 
-class PhongShadingKind(Kind):
+class PhongShadingKind(kb.Kind):
     """The interpolated normal at a pixel, its normalisation, the lighting with it."""
 
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
@@ -528,7 +505,7 @@ class PhongShadingKind(Kind):
         for v in dict.fromkeys((refl, tuple(k))):
             vals = v if n == 3 else (*v, *v)
             if all(z.values != vals for z in out):
-                out.append(Misconception(COPIED_INPUT, vals))
+                out.append(Misconception(kb.COPIED_INPUT, vals))
         return out
 
     # -- steps ---------------------------------------------------------------------------------
@@ -541,29 +518,7 @@ class PhongShadingKind(Kind):
             v = g.get(name)
             return tuple(v) if v is not None and len(v) == len(right) else tuple(right)
 
-        def step(
-            name: str,
-            de: str,
-            en: str,
-            key: Sequence[Number],
-            want: Sequence[Number],
-            labels: Sequence[str],
-            mistakes: Sequence[tuple[str, Sequence[Number]]],
-            after: Sequence[str] = (),
-        ) -> None:
-            exp = Expected(values=tuple(want), labels=tuple(labels), tolerance=s.tol)
-            kept = keep_distinct(exp, sh.exact_kept(exp, mistakes))
-            out.append(
-                TutorStep(
-                    name=name,
-                    title_de=de,
-                    title_en=en,
-                    expected=exp,
-                    key=tuple(key),
-                    mistakes=tuple(kept),
-                    after=tuple(after),
-                )
-            )
+        step = partial(sh.add_step, out, s.tol)
 
         areas = tuple(abs(a) for a in s.areas[1:])
         step(
@@ -638,7 +593,7 @@ class PhongShadingKind(Kind):
         return tuple(out)
 
     # -- statement ---------------------------------------------------------------------------------
-    def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
+    def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         s = solved(params)
         exp = s.expected()
         h = s.light
@@ -699,7 +654,7 @@ class PhongShadingKind(Kind):
             [n, num(p[0], lang), num(p[1], lang), point_text(nv, lang)]
             for n, p, nv in zip(NAMES, s.tri, s.given_normals)
         ]
-        fig = Figure(
+        fig = kb.Figure(
             "table",
             {
                 "header": [
@@ -732,7 +687,7 @@ class PhongShadingKind(Kind):
             en=f"Answer: {what}, separated by spaces, {tol.describe('en')}, e.g. {example}. "
             "Do not clamp values above 1.",
         )
-        return Statement(text=text, figures=(fig,), answer_format=fmt)
+        return kb.Statement(text=text, figures=(fig,), answer_format=fmt)
 
     # -- worked solution --------------------------------------------------------------------------
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
