@@ -98,3 +98,15 @@ def test_readme_practice_transcripts_replay(case: int, run, monkeypatch) -> None
             at += 1
         assert at < len(out), f"README line not in the output (in order): {line!r}"
         at += 1
+
+
+def test_the_architecture_names_every_module_and_only_real_ones() -> None:
+    """docs/architecture.md's layout table names every module of the package by its path
+    (``kinds/lighting/_codes.py``), and every path it names is a module."""
+    text = (ROOT / "docs" / "architecture.md").read_text(encoding="utf-8")
+    layout = text[text.index("## Layout") : text.index("Beside the package:")]
+    named = set(re.findall(r"`((?:[a-z0-9_]+/)*[a-z0-9_]+\.py)`", layout))
+    modules = {str(p.relative_to(ROOT / "cgtutor")) for p in (ROOT / "cgtutor").rglob("*.py")}
+    missing = sorted(m for m in modules if m not in named and not m.endswith("/__init__.py"))
+    assert not missing, f"docs/architecture.md does not name: {missing}"
+    assert named <= modules, f"docs/architecture.md names no such module: {sorted(named - modules)}"
