@@ -107,8 +107,13 @@ def check_named(kind: Any, params: Any, mis: Any, lang: str = "en") -> Any:
     text = exp.text_for(mis.values, lang)
     given = kind.parse(params, text, exp=exp, lang=lang).values
     tol = exp.tolerance
-    nulls = [z.code for z in kind.null_answers(params) if values_match(given, z.values, tol)]
+    # the null answers as grading reads them (null_evidence: a kind may add its own, such as
+    # a draw question's texture copied)
+    evidence = kind.null_evidence(params, exp)[0]
+    nulls = [z.code for z in evidence if values_match(given, z.values, tol)]
     hits = [m.code for m in kind.misconceptions(params) if values_match(given, m.values, tol)]
+    if hits:  # a constant that a named mistake gives is named as that mistake (grade_values)
+        nulls = [c for c in nulls if c != "constant"]
     res = kind.check(params, text, lang)
     assert res.verdict is not Verdict.CORRECT, (mis, res)
     assert mis.code in hits, (mis, text, hits)

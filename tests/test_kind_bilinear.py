@@ -200,10 +200,15 @@ def test_steps_follow_through_by_hand():
 
 
 def test_whole_answer_value_follows_own_weights():
-    # α = 0.5 instead of 0.6 (wrong), τ computed from it (69, above): τ earns follow-through
-    res = KIND.check(REPEAT, "1 0; 0 1; 0.5 0.9; 69", "en")
+    # a slip: α = 0.55 instead of 0.6 (8 % off), τ computed from it by hand:
+    # 0.45·0.1·200 + 0.55·0.1·10 + 0.45·0.9·40 + 0.55·0.9·90 = 70.3: τ earns follow-through
+    res = KIND.check(REPEAT, "1 0; 0 1; 0.55 0.9; 70.3", "en")
     assert res.verdict is Verdict.PARTIAL
     assert res.basis[6] == "follow-through"
+    # α = 0.5 (the midpoint guessed, 17 % off, no named mistake): τ = 69 from it is no
+    # evidence (issue 21: follow-through only from a slip of the method)
+    res = KIND.check(REPEAT, "1 0; 0 1; 0.5 0.9; 69", "en")
+    assert res.basis[6] == "wrong"
 
 
 def test_sixteen_texels_a_side_float_values_and_any_border():

@@ -80,10 +80,16 @@ def test_edge_clamps():
 
 
 def test_follow_through_colour_from_own_light():
-    # a wrong light value, the colour computed correctly from it: the colour part earns credit
-    res = KIND.check(BASE, "0.5 0.5 0.5; 0.4 0.3 0.2", "en")
+    # a slip in the light value (0.6 0.6 0.8 for 0.654 0.62 0.826, each within 10 %), the
+    # colour computed correctly from it (c = 0.8 0.6 0.4, so 0.48 0.36 0.32): the colour part
+    # earns follow-through (issue 21: follow-through from evidence of the method)
+    res = KIND.check(BASE, "0.6 0.6 0.8; 0.48 0.36 0.32", "en")
     assert res.score == pytest.approx(0.5)
     assert res.basis[3:] == ("follow-through",) * 3
+    # a guessed constant light (0.5 everywhere: no slip, no named mistake) founds nothing,
+    # though the colour is c ⊙ 0.5
+    res = KIND.check(BASE, "0.5 0.5 0.5; 0.4 0.3 0.2", "en")
+    assert res.score == 0 and "follow-through" not in res.basis
 
 
 def test_steps_and_follow_through():

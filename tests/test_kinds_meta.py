@@ -156,7 +156,9 @@ def test_round_trip_over_seeds(name, named):
                 for i in range(len(exp.values))
                 if not exp.tolerance.accepts_number(m.values[i], exp.values[i])
             }
-            null_hit = any(values_match(given, z.values, exp.tolerance) for z in nulls)
+            # a null answer as grading reads them (a kind may add its own: a copied texture)
+            evidence = k.null_evidence(ex.params, exp)[0]
+            null_hit = any(values_match(given, z.values, exp.tolerance) for z in evidence)
             want = 0.0 if null_hit else _credit_without(exp, nulls, changed, given)
             assert res.score == pytest.approx(want), (seed, mis, res)
             assert res.score < 1
