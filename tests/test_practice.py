@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from fractions import Fraction
 
 import pytest
 
@@ -199,7 +200,9 @@ def test_steps_follow_through_in_a_session():
     chain = kind.steps(ex.params)
     assert [st.name for st in chain][:2] == ["rho", "lam"]
     first = chain[0]
-    wrong = [v * 2 + 1 for v in first.key]
+    # a wrong ρ that is evidence of the method (issue 21): the smaller footprint
+    # 1·1024/100 = 10.24 (min-footprint) instead of max(4·1024/40, 10.24) = 102.4, by hand
+    wrong = [Fraction(256, 25)]
     given = {first.name: wrong}
     second = kind.steps(ex.params, given)[1]
     assert second.after and first.name in second.after
@@ -223,14 +226,21 @@ def test_settings_refuse_nonsense():
 
 def test_check_one_step_with_the_students_own_earlier_value(run):
     """lod@3 (1024² texture, 40 × 100 pixels, coordinates up to (4, 1)): by hand
-    ρ = max(4·1024/40, 1·1024/100) = 102.4. With the student's own wrong ρ = 4, λ = log₂ 4 = 2
-    is follow-through; the same λ alone is wrong (log₂ 102.4 ≈ 6.68)."""
-    res = run("check", "lod@3", "--step", "lam", "2", "--given", "rho=4", "--lang", "en", "--json")
+    ρ = max(4·1024/40, 1·1024/100) = 102.4. With the student's own wrong ρ = 10.24 (the
+    smaller footprint, a named mistake: evidence, issue 21), λ = log₂ 10.24 = 10 − log₂ 100
+    ≈ 3.36 is follow-through; the same λ alone is wrong (log₂ 102.4 ≈ 6.68). ρ = 4 is no
+    slip (96 % off, no named mistake): λ = log₂ 4 = 2 from it earns nothing."""
+    res = run(
+        "check", "lod@3", "--step", "lam", "3.36", "--given", "rho=10.24", "--lang", "en",
+        "--json",
+    )  # fmt: skip
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     assert data["step"] == "lam" and data["basis"] == ["follow-through"]
-    res = run("check", "lod@3", "--step", "lam", "2", "--lang", "en")
+    res = run("check", "lod@3", "--step", "lam", "3.36", "--lang", "en")
     assert res.exit_code == 1
+    res = run("check", "lod@3", "--step", "lam", "2", "--given", "rho=4", "--lang", "en")
+    assert res.exit_code == 1  # credited as follow-through before issue 21
     res = run("check", "lod@3", "--step", "lam", f"{math.log2(102.4):.2f}", "--lang", "en")
     assert res.exit_code == 0, res.output
     res = run("check", "lod@3", "--step", "nope", "2", "--lang", "en")
@@ -240,7 +250,7 @@ def test_check_one_step_with_the_students_own_earlier_value(run):
 def test_practice_steps_on_piped_input_shows_follow_through(run):
     res = run(
         "practice", "lod", "--seed", "3", "--steps", "--lang", "en", "--json",
-        input="4\nw\n2\nq\n",
+        input="10.24\nw\n3.36\nq\n",  # ρ from the smaller footprint, λ = log₂ 10.24
     )  # fmt: skip
     assert res.exit_code == 0, res.stderr
     log = json.loads(res.stdout)
@@ -338,3 +348,27 @@ def test_steps_session_for_every_kind(name):
     assert [s.name for s in steps] == [st.name for st in kind.steps(ex.params)]
     assert all(len(s.attempts) == 1 and s.attempts[0].verdict == "correct" for s in steps)
     assert log.exercises[0].score == 1.0 and log.exercises[0].solved
+
+
+def test_steps_a_right_zero_that_shows_nothing_counts_neither_way():
+    """diffuse@0 has two lights, the second behind the surface: its term diff2 is 0 0 0 (the
+    key), so all zeros gets it right without any working (issue 21). Zeros then ``w`` at every
+    step: every other step's zeros are a degenerate value (0), diff2's right zeros count
+    neither way, so the mean over the 6 counted steps is 0 (it was 1/7 before). Every step
+    answered with its key: 6 of 6 counted steps, 1."""
+    kind = get_kind("diffuse")
+    chain = kind.steps(generate("diffuse", 0).params)
+    assert [st.name for st in chain] == ["L1", "NL1", "diff1", "L2", "NL2", "diff2", "sum"]
+    assert chain[5].key == (0, 0, 0) and all(any(v != 0 for v in st.key) for st in chain[:5])
+    lines = []
+    for st in chain:
+        lines.append(" ".join("0" for _ in st.key))
+        if st.name != "diff2":
+            lines.append("w")
+    log = Session(Scripted(lines), [("diffuse", 0)], lang="en", settings=Settings(steps=True)).run()
+    ex = log.exercises[0]
+    assert ex.steps[5].attempts[0].basis == ("given-away",) * 3
+    assert ex.best == 0.0
+    keys = [st.expected.text_for(st.key, "en") for st in chain]
+    log = Session(Scripted(keys), [("diffuse", 0)], lang="en", settings=Settings(steps=True)).run()
+    assert log.exercises[0].best == 1.0

@@ -146,12 +146,18 @@ def test_mesh_steps_of_a_uv_sphere():
 
 def test_mesh_follow_through_from_own_triangles():
     p = MC.validate(SPHERE)
-    mine = {"T": [Fraction(288)], "V": [Fraction(130)]}  # T taken as 2·16·9 = 288
-    res = MC.check_step(p, "flat", "288", "en", given=mine)
+    # follow-through needs evidence (issue 21): T = 240 against the key 2·16·8 = 256 is a
+    # slip (6.25 % off, within 10 %); by hand flat = T = 240, phong = 40·240 = 9600
+    mine = {"T": [Fraction(240)], "V": [Fraction(130)]}
+    res = MC.check_step(p, "flat", "240", "en", given=mine)
     assert res.correct and res.basis == ("follow-through",)
-    assert MC.check_step(p, "phong", "11520", "en", given=mine).correct  # 40·288
-    res = MC.check_step(p, "answer", "288 130 11520", "en", given=mine)
+    assert MC.check_step(p, "phong", "9600", "en", given=mine).correct  # 40·240
+    res = MC.check_step(p, "answer", "240 130 9600", "en", given=mine)
     assert res.correct and res.basis == ("follow-through", "correct", "follow-through")
+    # T = 288 (2·16·9) is 12.5 % off 256 and no named mistake: no evidence, so flat = 288 is
+    # measured against the key 256 (before issue 21 it was credited as follow-through)
+    weak = {"T": [Fraction(288)], "V": [Fraction(130)]}
+    assert MC.check_step(p, "flat", "288", "en", given=weak).score == 0.0
 
 
 def test_mesh_steps_of_given_counts_and_closed_sphere():
@@ -183,11 +189,16 @@ def test_texcoord_steps():
 
 def test_texcoord_follow_through_from_own_weights():
     p = TC.validate(_sheet_item("texturkoordinaten"))
-    mine = {"lam": [Fraction(1, 3), Fraction(1, 3), Fraction(1, 3)]}
-    # uv = 1/3·(0,0) + 1/3·(1,0) + 1/3·(½,1) = (1/2, 1/3)
-    res = TC.check_step(p, "uv", "0.5 0.33", "de", given=mine)
+    # follow-through needs evidence (issue 21): λ = (1/5, 2/5, 1/2) has two of three
+    # weights right (a slip); by hand uv = 1/5·(0,0) + 2/5·(1,0) + 1/2·(½,1) = (13/20, 1/2)
+    mine = {"lam": [Fraction(1, 5), Fraction(2, 5), Fraction(1, 2)]}
+    res = TC.check_step(p, "uv", "0.65 0.5", "de", given=mine)
     assert res.correct and res.basis == ("follow-through", "follow-through")
-    assert TC.check_step(p, "uv", "1/3 1/2", "de", given=mine).code == "uv-swapped"
+    assert TC.check_step(p, "uv", "1/2 13/20", "de", given=mine).code == "uv-swapped"
+    # λ = (1/3, 1/3, 1/3), equal weights, is no slip of (1/5, 2/5, 2/5): no evidence, so
+    # uv = (1/2, 1/3) from it is measured against the key (3/5, 2/5): 0 (credited before)
+    weak = {"lam": [Fraction(1, 3), Fraction(1, 3), Fraction(1, 3)]}
+    assert TC.check_step(p, "uv", "0.5 0.33", "de", given=weak).score == 0.0
 
 
 # -- texture-mapping: codes and legends --------------------------------------------------------

@@ -146,14 +146,39 @@ def test_diffuse_colour_light_behind_and_sum():
     assert_mistake(DIFFUSE, p, "diff1", "0.666 0.499 0.166", "light-color-ignored")
     # light 2 not clamped: (0.8, 0.6, 0.2)·(−3/√13)
     assert_mistake(DIFFUSE, p, "diff2", "-0.666 -0.499 -0.166", "no-clamp")
-    # the sum from the student's own per-light terms
-    assert_follow_through(
-        DIFFUSE,
-        p,
-        "sum",
-        "0.6 0.5 0.5",
-        {"diff1": fr("0.5", "0.5", "0.5"), "diff2": fr("0.1", 0, 0)},
-    )
+    # the sum from the student's own per-light terms, each a slip of the method (issue 21:
+    # follow-through needs evidence): diff1 = (0.7, 0.25, 0) has two of three components
+    # right and 0.7 within 10 % of 0.666; diff2 = (0.1, 0, 0) two of three right. By hand:
+    # (0.7 + 0.1, 0.25 + 0, 0 + 0) = (0.8, 0.25, 0)
+    slips = {"diff1": fr("0.7", "0.25", 0), "diff2": fr("0.1", 0, 0)}
+    assert_follow_through(DIFFUSE, p, "sum", "0.8 0.25 0", slips)
+    # diff1 = (0.5, 0.5, 0.5) is no slip (0.5 is 25 % off 0.666 and 100 % off 0.25, 0.5 ≠ 0):
+    # no evidence, so the sum 0.5 + 0.1 = 0.6, 0.5, 0.5 built on it is measured against the
+    # key (0.666, 0.250, 0): every component wrong, 0 (before issue 21 it was credited)
+    weak = {"diff1": fr("0.5", "0.5", "0.5"), "diff2": fr("0.1", 0, 0)}
+    res = DIFFUSE.check_step(p, "sum", "0.6 0.5 0.5", "en", given=weak)
+    assert res.score == 0.0 and "follow-through" not in res.basis
+
+
+def test_a_step_whose_key_a_null_answer_gives_counts_neither_way():
+    """Light 2 of the two-light table above is behind the surface: its term diff2 is
+    (0, 0, 0), by hand max(0, −3/√13)·(0.8, 0.6, 0.2). The answer 0 0 0 is right but shows
+    nothing (all zeros is a null answer): score 0, every component given away (issue 21);
+    the session leaves such a step out of the mean."""
+    table = slides_table()
+    table["lights"] = [
+        {"position": [6, 1, 6], "color": [1, 0.5, 0]},
+        {"position": [6, 1, -6], "color": [1, 1, 1]},
+    ]
+    table["light"] = "all"
+    p = DIFFUSE.validate(table)
+    res = DIFFUSE.check_step(p, "diff2", "0 0 0", "en")
+    assert res.correct and res.score == 0.0
+    assert res.basis == ("given-away",) * 3
+    # light 1's term is (0.666, 0.250, 0): R right, G wrong, B's right 0 is what all zeros
+    # gives too, so it counts neither way: 1 right of the 2 counted components
+    res = DIFFUSE.check_step(p, "diff1", "0.666 0.9 0", "en")
+    assert res.score == 0.5 and res.basis == ("correct", "wrong", "given-away")
 
 
 def test_diffuse_one_of_several_lights():

@@ -223,11 +223,18 @@ def test_lod_follow_through():
     res = LOD.check_step(p, "lam", "2.00", "en", given={"rho": [F(4)]})
     assert res.correct and res.basis == ("follow-through",)
     assert not LOD.check_step(p, "lam", "2.00", "en").correct
-    # λ = 2.7 (wrong): d = ⌈3.2⌉ − 1 = 3; w = 2.7 − 2 = 0.70
-    res = LOD.check_step(p, "d", "3", "en", given={"rho": [F(16, 3)], "lam": [F(27, 10)]})
+    # λ = 2.6 (wrong, a slip: 7.7 % off log₂(16/3) = 2.415, within 10 %, issue 21):
+    # d = ⌈3.1⌉ − 1 = 3; w = 2.6 − 2 = 0.60
+    res = LOD.check_step(p, "d", "3", "en", given={"rho": [F(16, 3)], "lam": [F(26, 10)]})
     assert res.correct and res.basis == ("follow-through",)
+    res = LOD.check_step(p, "w", "0.60", "en", given={"lam": [F(26, 10)], "d12": [F(2), F(3)]})
+    assert res.correct and res.basis == ("follow-through",)
+    # λ = 2.7 is 11.8 % off 2.415 and no named mistake: no evidence, so d = 3 and w = 0.70
+    # from it are measured against the key (d = 2, w = 0.42): 0 (credited before issue 21)
+    weak = {"rho": [F(16, 3)], "lam": [F(27, 10)]}
+    assert LOD.check_step(p, "d", "3", "en", given=weak).score == 0.0
     res = LOD.check_step(p, "w", "0.70", "en", given={"lam": [F(27, 10)], "d12": [F(2), F(3)]})
-    assert res.correct and res.basis == ("follow-through",)
+    assert res.score == 0.0
 
 
 # --------------------------------------------------------------------------------------------

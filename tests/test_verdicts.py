@@ -84,9 +84,14 @@ def test_no_follow_through_from_a_zero_or_unit_cosine():
     assert k.check_step(p, "diff", "0 0 0", "en", given={"NL": [Fraction(0)]}).score == 0
     res = k.check_step(p, "diff", "0.4 0.6 0.7", "en", given={"NL": [Fraction(1)]})
     assert res.score == 0 and res.verdict is not Verdict.CORRECT
-    # a wrong but real cosine still carries: N·L = 1/2 gives r_d/2 = (0.2, 0.3, 0.35)
-    res = k.check_step(p, "diff", "0.200 0.300 0.350", "en", given={"NL": [Fraction(1, 2)]})
+    # a wrong cosine that is a slip still carries (issue 21: follow-through needs evidence):
+    # N·L = 0.7 is 7.4 % off 2/√7 ≈ 0.756, within 10 %; by hand r_d·0.7 = (0.28, 0.42, 0.49)
+    res = k.check_step(p, "diff", "0.280 0.420 0.490", "en", given={"NL": [Fraction(7, 10)]})
     assert res.correct and "follow-through" in res.basis
+    # N·L = 1/2 is 34 % off and no named mistake: no evidence, so r_d/2 = (0.2, 0.3, 0.35)
+    # is measured against the key r_d·2/√7 ≈ (0.302, 0.454, 0.529): 0 (credited before)
+    res = k.check_step(p, "diff", "0.200 0.300 0.350", "en", given={"NL": [Fraction(1, 2)]})
+    assert res.score == 0 and "follow-through" not in res.basis
 
 
 def test_the_cli_example_of_the_issue(run):
@@ -156,11 +161,14 @@ def test_steps_after_failed_attempts_carry_the_penalty():
 
 def test_solved_means_the_key_was_reached():
     """lod@3: a wrong ρ, then every later step computed from it: credited as follow-through,
-    but the key is not reached, so the exercise is not solved."""
+    but the key is not reached, so the exercise is not solved. The wrong ρ is evidence of
+    the method (issue 21): the smaller footprint 1·1024/100 = 10.24 (min-footprint) instead
+    of max(4·1024/40, 10.24) = 102.4, by hand."""
     kind = get_kind("lod")
     p = generate("lod", 3).params
     first = kind.steps(p)[0]
-    wrong = [v * 2 + 1 for v in first.key]
+    assert first.key == (Fraction(512, 5),)
+    wrong = [Fraction(256, 25)]
     given = {first.name: wrong}
     lines = [first.expected.text_for(wrong, "en")]  # one attempt: the value carries on
     for st in kind.steps(p, given)[1:]:

@@ -644,6 +644,7 @@ class Kind:
         (:func:`degenerate`: a zero vector, a zero cosine, an identity) or one of the step's
         :attr:`TutorStep.nulls`, or a value that follows only from such a value."""
         weak: set[str] = set()
+        right_chain = {st.name: st for st in self.steps(params)}
         for st in self.steps(params, given):
             if st.name not in given:
                 continue
@@ -652,15 +653,20 @@ class Kind:
             if len(own) != len(st.key):
                 weak.add(st.name)
                 continue
-            if all(tol.accepts_number(g, k) for g, k in zip(own, st.key, strict=True)):
+            on_key = [tol.accepts_number(g, k) for g, k in zip(own, st.key, strict=True)]
+            if all(on_key):
                 continue
-            followed = all(
-                tol.accepts_number(g, e) for g, e in zip(own, st.expected.values, strict=True)
-            )
+            founded = not any(a in weak for a in st.after)
+            ok = [
+                k or (founded and tol.accepts_number(g, e))
+                for k, g, e in zip(on_key, own, st.expected.values, strict=True)
+            ]
+            right = right_chain.get(st.name)
+            named = [m.values for m in (*st.mistakes, *(right.mistakes if right else ()))]
             if (
                 degenerate(own, st.key, tol, integer=_integer(st.expected))
                 or any(_near_values(own, z, tol) for z in st.nulls)
-                or (followed and any(a in weak for a in st.after))
+                or not founds(own, st.key, ok, tol, named)
             ):
                 weak.add(st.name)
         return frozenset(weak)
@@ -1163,7 +1169,14 @@ def grade_step(
         )
     tol = exp.tolerance
     on_key = tuple(tol.accepts(g, t) for g, t in zip(given, st.key, strict=True))
+    mine = step_values(given)
+    null = step_null_parts(st, mine)
     if all(on_key):
+        if all(null):  # the key is what a null answer gives: it shows nothing
+            basis = tuple(_B_GIVEN_AWAY for _ in on_key)
+            return CheckResult(
+                Verdict.CORRECT, 0.0, _given_away_step(lang), None, on_key, (), basis
+            )
         basis = tuple(_B_CORRECT for _ in on_key)
         ok = tr(lang, de="Richtig.", en="Correct.")
         return CheckResult(Verdict.CORRECT, 1.0, ok, None, on_key, (), basis)
@@ -1171,7 +1184,6 @@ def grade_step(
         comps = on_key  # built on a value that shows nothing: no follow-through
     else:
         comps = tuple(tol.accepts(g, t) for g, t in zip(given, exp.values, strict=True))
-    mine = step_values(given)
     named = any(values_match(given, m.values, tol) for m in st.mistakes)
     if (
         exp.choices is None
@@ -1212,12 +1224,50 @@ def grade_step(
         )
         basis = tuple(_B_MISTAKE for _ in comps)
         return CheckResult(Verdict.INCORRECT, 0.0, fb, codes[0], comps, codes, basis)
-    basis = tuple(_B_CORRECT if c else _B_WRONG for c in comps)
-    score = sum(comps) / n
+    # a right component that a null answer (zeros, a copied input) gets right too counts
+    # neither way, as in a whole answer (credit_share)
+    away = tuple(c and z for c, z in zip(comps, null, strict=True))
+    basis = tuple(
+        _B_GIVEN_AWAY if a else _B_CORRECT if c else _B_WRONG
+        for a, c in zip(away, comps, strict=True)
+    )
+    score = credit_share(basis, away)
     bad = [lbl for lbl, c in zip(exp.labels, comps, strict=True) if not c]
     fb = _not_right(n, bad, tol, lang)
     verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
     return CheckResult(verdict, score, fb, None, comps, (), basis)
+
+
+def step_null_parts(st: TutorStep, values: Sequence[Number]) -> tuple[bool, ...]:
+    """Per component of a step's answer ``values``, whether a null answer gives that value
+    there too: zero (the answer all zeros), or the value of one of the step's
+    :attr:`TutorStep.nulls` (a copied input). Where the key is a degenerate value as a whole
+    (a cosine of 1, an identity), every component. Such a component, right, shows nothing:
+    it counts neither way (as a given-away component of a whole answer)."""
+    exp = st.expected
+    tol = exp.tolerance
+    n = len(values)
+    if exp.choices is not None or n != len(st.key):
+        return tuple(False for _ in values)
+    if degenerate(values, [Fraction(7, 3)] * n, tol, integer=_integer(exp)):
+        return tuple(True for _ in values)  # all zeros, a 1, an identity
+    out = []
+    for i, v in enumerate(values):
+        out.append(
+            tol.accepts_number(v, 0)
+            or any(len(z) == n and tol.accepts_number(v, z[i]) for z in st.nulls)
+        )
+    return tuple(out)
+
+
+def _given_away_step(lang: str) -> str:
+    return tr(
+        lang,
+        de="Richtig, aber diesen Wert träfe auch eine Antwort ohne Rechnung (lauter Nullen, "
+        "ein abgeschriebener Wert): Der Schritt zählt weder für noch gegen Sie.",
+        en="Right, but an answer without any working (all zeros, a copied value) gives it "
+        "too: the step counts neither way.",
+    )
 
 
 def _not_right(n: int, bad: Sequence[str], tol: Tolerance, lang: str) -> str:
@@ -1423,6 +1473,19 @@ def a_slip(
     return all(near(g, k) for g, k in zip(own, key, strict=True))
 
 
+def founds(
+    own: Sequence[Number], key: Sequence[Number], ok: Sequence[bool], tol: Tolerance,
+    mistakes: Sequence[Sequence[Number]] = (),
+) -> bool:  # fmt: skip
+    """The evidence rule, one for a whole answer's parts (:func:`_followed`) and for the
+    steps (:meth:`Kind.unsupported_steps`): an earlier value ``own`` founds follow-through
+    for what comes after it only when every component is right or computed correctly from
+    the student's own founded earlier values (``ok``), or the value is a slip of the method
+    (:func:`a_slip`: a named mistake's value, at least half of it right, within
+    :data:`SLIP` of the key, or one off a whole number)."""
+    return all(ok) or a_slip(own, key, tol, mistakes)
+
+
 def _followed(
     kind: Kind, params: Mapping[str, Any], exp: Expected, given: Sequence[Scalar],
     comps: Sequence[bool], wrong: Sequence[Misconception] = (),
@@ -1465,7 +1528,7 @@ def _followed(
         mine = [exact[i] for i in idx]
         key = [exp.values[i] for i in idx]
         named = [[m.values[i] for i in idx] for m in wrong if len(m.values) == n]
-        if not a_slip(mine, key, tol, named):
+        if not founds(mine, key, [comps[i] or out[i] for i in idx], tol, named):
             # an unfounded part: nothing after it follows
             return tuple(o and part[i] <= k for i, o in enumerate(out)), k
     return tuple(out), None

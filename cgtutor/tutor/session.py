@@ -625,11 +625,14 @@ class Session:
         self._close_steps(log, counted, total)
 
     def _close_steps(self, log: ExerciseLog, counted: bool, total: int) -> None:
-        """The steps' mean over every step of the chain (a step not reached counts 0)."""
+        """The steps' mean over every step of the chain (a step not reached counts 0). A
+        step answered right with a value that a null answer gives too (its key is 0, say)
+        counts neither way: it is left out of the mean."""
         log.finished = True
         if not counted or not log.steps:
             return
-        mean = sum(s.score for s in log.steps) / max(total, 1)
+        void = sum(1 for s in log.steps if _given_away(s))
+        mean = sum(s.score for s in log.steps) / max(total - void, 1)
         cost = self.settings.hint_cost * len(log.hints)
         log.best = max(log.best, max(0.0, mean - cost))
         if log.steps and log.steps[-1].attempts and log.steps[-1].score > 0:
@@ -664,6 +667,19 @@ def _parsed(
         return list(_step_values(kind.parse_step(ex.params, step, text, lang=lang).values))
     except AnswerFormatError:
         return None
+
+
+def _given_away(slog: StepLog) -> bool:
+    """The step was closed with a right value that shows nothing (every component
+    given away): it counts neither way."""
+    if not slog.attempts:
+        return False
+    last = slog.attempts[-1]
+    return (
+        last.verdict == str(Verdict.CORRECT)
+        and bool(last.basis)
+        and all(b == Basis.GIVEN_AWAY.value for b in last.basis)
+    )
 
 
 def _count_de(step: TutorStep) -> str:
