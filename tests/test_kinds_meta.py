@@ -288,11 +288,20 @@ def test_steps_over_seeds(name):
 
 
 def _perturb(st):
-    """A wrong value for step ``st``: every component moved well outside its tolerance."""
+    """A wrong value for step ``st`` that is still a slip of the method, so that it founds
+    follow-through (issue 21, :func:`cgtutor.kinds.base.a_slip`): a whole number one off;
+    of several values the first half moved well outside the tolerance, the rest right; a
+    single value 5 % off (within the 10 % of a slip)."""
+    n = len(st.key)
     out = []
-    for v in st.key:
+    for i, v in enumerate(st.key):
         f = Fraction(v)
-        out.append(f + 1 if st.expected.integer else f + Fraction(1, 2) + abs(f) / 3)
+        if st.expected.integer:
+            out.append(f + 1)
+        elif n == 1:
+            out.append(f * Fraction(21, 20))
+        else:
+            out.append(f + Fraction(1, 2) + abs(f) / 3 if i < n // 2 else f)
     return out
 
 
