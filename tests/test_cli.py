@@ -207,11 +207,9 @@ def test_cli_group_object_is_click():
                 "cgtutor.kinds.lighting",
                 "cgtutor.kinds.lighting._codes",
                 "cgtutor.kinds.lighting._common",
-                "cgtutor.kinds.lighting._explain",
                 "cgtutor.kinds.lighting._generate",
                 "cgtutor.kinds.lighting._key",
                 "cgtutor.kinds.lighting._scene",
-                "cgtutor.kinds.lighting._steps",
                 "cgtutor.kinds.lighting.diffuse",
             ],
         ),
@@ -248,6 +246,70 @@ def test_check_imports_only_what_it_needs(ex_id, kind_modules):
     )
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
+
+
+@pytest.mark.parametrize("kind", ["diffuse", "specular", "phong"])
+@pytest.mark.parametrize("answer", ["key", "mistake", "wrong"])
+def test_check_of_a_lighting_kind_imports_no_worked_solution(kind, answer):
+    # The worked solution (_explain) and the tutor steps (_steps) are re-exported lazily by
+    # _common: a check, right or wrong (the mistakes are computed then), loads neither, nor
+    # the texture mathematics, nor the variant codes.
+    import subprocess
+    import sys
+
+    from cgtutor.kinds import get_kind
+    from cgtutor.sheets.refs import resolve
+
+    ex = resolve(f"{kind}@7")[0]
+    k = get_kind(ex.kind)
+    exp = k.expected(ex.params)
+    mistakes = k.misconceptions(ex.params)
+    assert mistakes, "a generated variant names mistakes"
+    text = {
+        "key": exp.canonical("de"),
+        "mistake": " ".join(str(float(v)) for v in mistakes[0].values),
+        "wrong": " ".join(str(float(v) + 0.5) for v in exp.values),
+    }[answer]
+    code = (
+        "import sys\n"
+        "from cgtutor.cli import main\n"
+        "try:\n"
+        f"    main(['check', '{kind}@7', {text!r}])\n"
+        "except SystemExit as e:\n"
+        f"    assert e.code == {0 if answer == 'key' else 1}, e.code\n"
+        "mods = set(sys.modules)\n"
+        "lazy = {'cgtutor.kinds.lighting._explain', 'cgtutor.kinds.lighting._steps'}\n"
+        "assert 'cgtutor.kinds.lighting._key' in mods\n"
+        "assert not lazy & mods, sorted(lazy & mods)\n"
+        "assert 'cgtutor.math.texture' not in mods and 'cgtutor.sheets.variants' not in mods\n"
+    )
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+
+
+def test_lazy_reexports_are_the_modules_names():
+    # Every lazily re-exported name of the lighting kinds' _common is the object of its
+    # module (and the kinds' worked solutions still find them).
+    import importlib
+
+    from cgtutor.kinds.lighting import _common as lc
+
+    assert lc.LAZY
+    for name, module in lc.LAZY.items():
+        assert getattr(lc, name) is getattr(importlib.import_module(module), name), name
+    with pytest.raises(AttributeError):
+        lc.no_such_name  # noqa: B018
+
+
+def test_constants_kept_apart_for_start_up_agree():
+    # kinds.text and sheets.refs keep copies of a constant so that `check` does not import
+    # the module that owns it.
+    from cgtutor.kinds import text
+    from cgtutor.math import texture
+    from cgtutor.sheets import refs, variants
+
+    assert text.BORDER == texture.BORDER
+    assert refs.CODE_LENGTH == variants.VARIANT_CODE_LENGTH
 
 
 def _entry_state(*args: str, env_extra: dict[str, str] | None = None) -> tuple[int, str]:

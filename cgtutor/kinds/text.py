@@ -14,7 +14,6 @@ from collections.abc import Callable, Sequence
 from fractions import Fraction
 
 from cgtutor.answers import canonical_text, format_number
-from cgtutor.math.texture import BORDER
 
 
 def num(x: Fraction | float | int, lang: str, places: int | None = None) -> str:
@@ -37,6 +36,10 @@ def point_text(p: Sequence[Fraction | float | int], lang: str, places: int | Non
 
 # -- the answer's shape ----------------------------------------------------------------------
 
+#: The border colour's index, :data:`cgtutor.math.texture.BORDER` (tests/test_cli.py holds them
+#: equal): not imported from there, so that a kind without textures (``check slides#diffus``)
+#: does not load the texture mathematics at start-up.
+BORDER = -1
 #: The word written for the border colour's index (BORDER, −1) in keys.
 BORDER_TEXT = {"de": "Rand", "en": "border"}
 

@@ -15,6 +15,9 @@ if TYPE_CHECKING:
 
 #: Sheets that ship with cgtutor, addressable as ``NAME#ID`` (e.g. ``slides#mipmap``).
 SHIPPED_SHEETS = ("slides", "texturen")
+#: The length of a variant code, :data:`cgtutor.sheets.variants.VARIANT_CODE_LENGTH` (a test
+#: holds them equal): an id of another length is no code, and variants is not loaded for it.
+CODE_LENGTH = 12
 
 
 def shipped_sheet(name: str, *, only: str | None = None) -> Sheet:
@@ -82,6 +85,8 @@ def _load(src: str) -> Sheet:
 
 def _is_code_ref(src: str, ex_id: str) -> bool:
     """``FILE#CODE``: the part after ``#`` is written like a code and is no exercise id."""
+    if len(ex_id.strip()) != CODE_LENGTH:  # an id such as "diffus": no need to load variants
+        return False
     from cgtutor.sheets.variants import looks_like_code
 
     if not looks_like_code(ex_id):

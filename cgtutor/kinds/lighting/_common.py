@@ -1,6 +1,8 @@
 """Shared machinery of the lighting kinds ``diffuse``, ``specular`` and ``phong``: the one name
 the kinds import (``from cgtutor.kinds.lighting import _common as lc``), re-exporting the
-modules beside it, split by responsibility:
+modules beside it, split by responsibility. The worked solution's and the tutor steps' names
+(``_explain``, ``_steps``) are re-exported lazily (:data:`LAZY`, the module's ``__getattr__``):
+a ``check`` needs neither, and they are a third of the lighting kinds' code.
 
 * :mod:`~cgtutor.kinds.lighting._codes`: precision and limits, misconception codes, messages;
 * :mod:`~cgtutor.kinds.lighting._scene`: scenes, their fields, validation and reading;
@@ -36,6 +38,8 @@ One shape for the three kinds (docs/conventions.md §1):
 """
 
 from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.kinds.lighting._codes import ALL_LIGHTS_SUMMED as ALL_LIGHTS_SUMMED
 from cgtutor.kinds.lighting._codes import AMBIENT_ONLY as AMBIENT_ONLY
@@ -93,32 +97,6 @@ from cgtutor.kinds.lighting._codes import VECTOR_REVERSED as VECTOR_REVERSED
 from cgtutor.kinds.lighting._codes import WRONG_LIGHT as WRONG_LIGHT
 from cgtutor.kinds.lighting._codes import FVec as FVec
 from cgtutor.kinds.lighting._codes import Vec as Vec
-from cgtutor.kinds.lighting._explain import ExactLight as ExactLight
-from cgtutor.kinds.lighting._explain import ExactScene as ExactScene
-from cgtutor.kinds.lighting._explain import answer_format as answer_format
-from cgtutor.kinds.lighting._explain import backface_note as backface_note
-from cgtutor.kinds.lighting._explain import channel_step as channel_step
-from cgtutor.kinds.lighting._explain import convention_sentence as convention_sentence
-from cgtutor.kinds.lighting._explain import dec as dec
-from cgtutor.kinds.lighting._explain import dec_vec as dec_vec
-from cgtutor.kinds.lighting._explain import exact_scene as exact_scene
-from cgtutor.kinds.lighting._explain import exact_sum as exact_sum
-from cgtutor.kinds.lighting._explain import expandable as expandable
-from cgtutor.kinds.lighting._explain import final_decimal as final_decimal
-from cgtutor.kinds.lighting._explain import light_steps as light_steps
-from cgtutor.kinds.lighting._explain import luminance_note as luminance_note
-from cgtutor.kinds.lighting._explain import model_name as model_name
-from cgtutor.kinds.lighting._explain import normal_step as normal_step
-from cgtutor.kinds.lighting._explain import observer_steps as observer_steps
-from cgtutor.kinds.lighting._explain import paren as paren
-from cgtutor.kinds.lighting._explain import scene_table as scene_table
-from cgtutor.kinds.lighting._explain import simpler as simpler
-from cgtutor.kinds.lighting._explain import sym_dec_vec as sym_dec_vec
-from cgtutor.kinds.lighting._explain import sym_float as sym_float
-from cgtutor.kinds.lighting._explain import sym_tex as sym_tex
-from cgtutor.kinds.lighting._explain import sym_text as sym_text
-from cgtutor.kinds.lighting._explain import sym_vec_tex as sym_vec_tex
-from cgtutor.kinds.lighting._explain import sym_vec_text as sym_vec_text
 from cgtutor.kinds.lighting._generate import COLORS as COLORS
 from cgtutor.kinds.lighting._generate import NICE_OFFSETS as NICE_OFFSETS
 from cgtutor.kinds.lighting._generate import NORMALS as NORMALS
@@ -163,28 +141,124 @@ from cgtutor.kinds.lighting._scene import SceneFields as SceneFields
 from cgtutor.kinds.lighting._scene import _vec3 as _vec3
 from cgtutor.kinds.lighting._scene import scene_of as scene_of
 from cgtutor.kinds.lighting._scene import validate_scene as validate_scene
-from cgtutor.kinds.lighting._steps import MAX_STEP_BITS as MAX_STEP_BITS
-from cgtutor.kinds.lighting._steps import MAX_STEP_MAGNITUDE as MAX_STEP_MAGNITUDE
-from cgtutor.kinds.lighting._steps import STEP_DIGITS as STEP_DIGITS
-from cgtutor.kinds.lighting._steps import Mistakes as Mistakes
-from cgtutor.kinds.lighting._steps import Values as Values
-from cgtutor.kinds.lighting._steps import X as X
-from cgtutor.kinds.lighting._steps import XVec as XVec
-from cgtutor.kinds.lighting._steps import steps_of as steps_of
-from cgtutor.kinds.lighting._steps import tutor_steps as tutor_steps
-from cgtutor.kinds.lighting._steps import x_div as x_div
-from cgtutor.kinds.lighting._steps import x_mul as x_mul
-from cgtutor.kinds.lighting._steps import x_neg as x_neg
-from cgtutor.kinds.lighting._steps import x_out as x_out
-from cgtutor.kinds.lighting._steps import x_pow as x_pow
-from cgtutor.kinds.lighting._steps import x_round as x_round
-from cgtutor.kinds.lighting._steps import x_sqrt as x_sqrt
-from cgtutor.kinds.lighting._steps import x_sum as x_sum
-from cgtutor.kinds.lighting._steps import xv as xv
-from cgtutor.kinds.lighting._steps import xv_add as xv_add
-from cgtutor.kinds.lighting._steps import xv_dot as xv_dot
-from cgtutor.kinds.lighting._steps import xv_scale as xv_scale
-from cgtutor.kinds.lighting._steps import xv_sub as xv_sub
-from cgtutor.kinds.lighting._steps import xv_unit as xv_unit
 from cgtutor.kinds.text import num as num
 from cgtutor.kinds.text import point_text as point_text
+
+if TYPE_CHECKING:  # pragma: no cover - for the type checker; at run time see __getattr__
+    from cgtutor.kinds.lighting._explain import ExactLight as ExactLight
+    from cgtutor.kinds.lighting._explain import ExactScene as ExactScene
+    from cgtutor.kinds.lighting._explain import answer_format as answer_format
+    from cgtutor.kinds.lighting._explain import backface_note as backface_note
+    from cgtutor.kinds.lighting._explain import channel_step as channel_step
+    from cgtutor.kinds.lighting._explain import convention_sentence as convention_sentence
+    from cgtutor.kinds.lighting._explain import dec as dec
+    from cgtutor.kinds.lighting._explain import dec_vec as dec_vec
+    from cgtutor.kinds.lighting._explain import exact_scene as exact_scene
+    from cgtutor.kinds.lighting._explain import exact_sum as exact_sum
+    from cgtutor.kinds.lighting._explain import expandable as expandable
+    from cgtutor.kinds.lighting._explain import final_decimal as final_decimal
+    from cgtutor.kinds.lighting._explain import light_steps as light_steps
+    from cgtutor.kinds.lighting._explain import luminance_note as luminance_note
+    from cgtutor.kinds.lighting._explain import model_name as model_name
+    from cgtutor.kinds.lighting._explain import normal_step as normal_step
+    from cgtutor.kinds.lighting._explain import observer_steps as observer_steps
+    from cgtutor.kinds.lighting._explain import paren as paren
+    from cgtutor.kinds.lighting._explain import scene_table as scene_table
+    from cgtutor.kinds.lighting._explain import simpler as simpler
+    from cgtutor.kinds.lighting._explain import sym_dec_vec as sym_dec_vec
+    from cgtutor.kinds.lighting._explain import sym_float as sym_float
+    from cgtutor.kinds.lighting._explain import sym_tex as sym_tex
+    from cgtutor.kinds.lighting._explain import sym_text as sym_text
+    from cgtutor.kinds.lighting._explain import sym_vec_tex as sym_vec_tex
+    from cgtutor.kinds.lighting._explain import sym_vec_text as sym_vec_text
+    from cgtutor.kinds.lighting._steps import MAX_STEP_BITS as MAX_STEP_BITS
+    from cgtutor.kinds.lighting._steps import MAX_STEP_MAGNITUDE as MAX_STEP_MAGNITUDE
+    from cgtutor.kinds.lighting._steps import STEP_DIGITS as STEP_DIGITS
+    from cgtutor.kinds.lighting._steps import Mistakes as Mistakes
+    from cgtutor.kinds.lighting._steps import Values as Values
+    from cgtutor.kinds.lighting._steps import X as X
+    from cgtutor.kinds.lighting._steps import XVec as XVec
+    from cgtutor.kinds.lighting._steps import steps_of as steps_of
+    from cgtutor.kinds.lighting._steps import tutor_steps as tutor_steps
+    from cgtutor.kinds.lighting._steps import x_div as x_div
+    from cgtutor.kinds.lighting._steps import x_mul as x_mul
+    from cgtutor.kinds.lighting._steps import x_neg as x_neg
+    from cgtutor.kinds.lighting._steps import x_out as x_out
+    from cgtutor.kinds.lighting._steps import x_pow as x_pow
+    from cgtutor.kinds.lighting._steps import x_round as x_round
+    from cgtutor.kinds.lighting._steps import x_sqrt as x_sqrt
+    from cgtutor.kinds.lighting._steps import x_sum as x_sum
+    from cgtutor.kinds.lighting._steps import xv as xv
+    from cgtutor.kinds.lighting._steps import xv_add as xv_add
+    from cgtutor.kinds.lighting._steps import xv_dot as xv_dot
+    from cgtutor.kinds.lighting._steps import xv_scale as xv_scale
+    from cgtutor.kinds.lighting._steps import xv_sub as xv_sub
+    from cgtutor.kinds.lighting._steps import xv_unit as xv_unit
+
+#: The worked solution's and the tutor steps' names, imported on first use (a ``check``
+#: needs neither): name -> module.
+LAZY: dict[str, str] = {
+    "ExactLight": "cgtutor.kinds.lighting._explain",
+    "ExactScene": "cgtutor.kinds.lighting._explain",
+    "answer_format": "cgtutor.kinds.lighting._explain",
+    "backface_note": "cgtutor.kinds.lighting._explain",
+    "channel_step": "cgtutor.kinds.lighting._explain",
+    "convention_sentence": "cgtutor.kinds.lighting._explain",
+    "dec": "cgtutor.kinds.lighting._explain",
+    "dec_vec": "cgtutor.kinds.lighting._explain",
+    "exact_scene": "cgtutor.kinds.lighting._explain",
+    "exact_sum": "cgtutor.kinds.lighting._explain",
+    "expandable": "cgtutor.kinds.lighting._explain",
+    "final_decimal": "cgtutor.kinds.lighting._explain",
+    "light_steps": "cgtutor.kinds.lighting._explain",
+    "luminance_note": "cgtutor.kinds.lighting._explain",
+    "model_name": "cgtutor.kinds.lighting._explain",
+    "normal_step": "cgtutor.kinds.lighting._explain",
+    "observer_steps": "cgtutor.kinds.lighting._explain",
+    "paren": "cgtutor.kinds.lighting._explain",
+    "scene_table": "cgtutor.kinds.lighting._explain",
+    "simpler": "cgtutor.kinds.lighting._explain",
+    "sym_dec_vec": "cgtutor.kinds.lighting._explain",
+    "sym_float": "cgtutor.kinds.lighting._explain",
+    "sym_tex": "cgtutor.kinds.lighting._explain",
+    "sym_text": "cgtutor.kinds.lighting._explain",
+    "sym_vec_tex": "cgtutor.kinds.lighting._explain",
+    "sym_vec_text": "cgtutor.kinds.lighting._explain",
+    "MAX_STEP_BITS": "cgtutor.kinds.lighting._steps",
+    "MAX_STEP_MAGNITUDE": "cgtutor.kinds.lighting._steps",
+    "STEP_DIGITS": "cgtutor.kinds.lighting._steps",
+    "Mistakes": "cgtutor.kinds.lighting._steps",
+    "Values": "cgtutor.kinds.lighting._steps",
+    "X": "cgtutor.kinds.lighting._steps",
+    "XVec": "cgtutor.kinds.lighting._steps",
+    "steps_of": "cgtutor.kinds.lighting._steps",
+    "tutor_steps": "cgtutor.kinds.lighting._steps",
+    "x_div": "cgtutor.kinds.lighting._steps",
+    "x_mul": "cgtutor.kinds.lighting._steps",
+    "x_neg": "cgtutor.kinds.lighting._steps",
+    "x_out": "cgtutor.kinds.lighting._steps",
+    "x_pow": "cgtutor.kinds.lighting._steps",
+    "x_round": "cgtutor.kinds.lighting._steps",
+    "x_sqrt": "cgtutor.kinds.lighting._steps",
+    "x_sum": "cgtutor.kinds.lighting._steps",
+    "xv": "cgtutor.kinds.lighting._steps",
+    "xv_add": "cgtutor.kinds.lighting._steps",
+    "xv_dot": "cgtutor.kinds.lighting._steps",
+    "xv_scale": "cgtutor.kinds.lighting._steps",
+    "xv_sub": "cgtutor.kinds.lighting._steps",
+    "xv_unit": "cgtutor.kinds.lighting._steps",
+}
+
+if not TYPE_CHECKING:  # (the type checker sees the imports above, and flags a name not there)
+
+    def __getattr__(name: str) -> Any:
+        """A lazily re-exported name (:data:`LAZY`), imported and then kept in this module."""
+        try:
+            module = LAZY[name]
+        except KeyError:
+            raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+        import importlib
+
+        value = getattr(importlib.import_module(module), name)
+        globals()[name] = value
+        return value
