@@ -243,6 +243,10 @@ def test_check_imports_only_what_it_needs(ex_id, kind_modules):
         f"assert kinds == {kind_modules!r}, kinds\n"
         "assert 'sympy' not in mods and 'rich.console' not in mods, 'heavy import'\n"
         "assert 'dataclasses' not in mods, 'records on the start-up path are cgtutor.records'\n"
+        "assert 'cgtutor.sheets.variants' not in mods, 'an exercise id is no variant code'\n"
+        # random only where the check itself draws (the texture-mapping kind shuffles the
+        # choices of a sheet that does not list them); the rest import it for annotations only
+        f"assert {ex_id == 'rechteck'} or 'random' not in mods, 'random at start-up'\n"
     )
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr

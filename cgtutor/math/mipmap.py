@@ -22,19 +22,21 @@ Conventions
 from __future__ import annotations
 
 import math
-import random
 from collections.abc import Sequence
 from decimal import Decimal
 from enum import StrEnum
 from fractions import Fraction
 from numbers import Rational
-from typing import TypeAlias, TypeVar, overload
+from typing import TYPE_CHECKING, TypeAlias, TypeVar, overload
 
 import numpy as np
 import numpy.typing as npt
 
 from cgtutor.errors import DomainError
 from cgtutor.records import Record
+
+if TYPE_CHECKING:
+    import random
 
 __all__ = [
     "DEFAULT_MAX_LOD",
@@ -514,10 +516,13 @@ def make_integral_channel(
 
     Examples
     --------
+    >>> import random
     >>> ch = make_integral_channel(random.Random(7), 4)
     >>> integral_levels(ch), all(0 <= v <= 255 for row in ch for v in row)
     (True, True)
     """
+    import random  # (only the generators draw: `check` does not load random)
+
     if not isinstance(rng, random.Random):
         raise TypeError(f"rng must be a random.Random instance, got {type(rng).__name__}.")
     size = _check_size(n, "size n")

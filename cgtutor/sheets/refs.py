@@ -85,8 +85,9 @@ def _load(src: str) -> Sheet:
 
 def _is_code_ref(src: str, ex_id: str) -> bool:
     """``FILE#CODE``: the part after ``#`` is written like a code and is no exercise id."""
-    if len(ex_id.strip()) != CODE_LENGTH:  # an id such as "diffus": no need to load variants
-        return False
+    code = ex_id.strip()
+    if len(code) != CODE_LENGTH or not all(c in "0123456789abcdefABCDEF" for c in code):
+        return False  # an id such as "diffus": no need to load the variants
     from cgtutor.sheets.variants import looks_like_code
 
     if not looks_like_code(ex_id):

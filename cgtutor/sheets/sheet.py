@@ -9,7 +9,6 @@ reproducible: a variant's seed derives from a stable hash (SHA-256), never from 
 from __future__ import annotations
 
 import os
-import random
 import tomllib
 from collections.abc import Mapping
 from types import MappingProxyType
@@ -22,6 +21,7 @@ from cgtutor.kinds.base import DEFAULT_LANG, LANGS, Policy
 from cgtutor.records import Record
 
 if TYPE_CHECKING:  # pathlib costs ~3 ms at start-up; os.path does the job here
+    import random
     from pathlib import Path
 
 #: The largest seed accepted on the command line and in sheets.
@@ -97,6 +97,8 @@ def stable_seed(*parts: object) -> int:
 
 def rng_for(kind: str, seed: int) -> random.Random:
     """The random generator for exercise ``kind@seed``."""
+    import random  # only drawing a variant needs it, not checking a sheet's exercise
+
     return random.Random(stable_seed("cgtutor-exercise", kind, seed))
 
 

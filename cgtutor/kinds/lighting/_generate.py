@@ -5,13 +5,12 @@ one-decimal reflectances) from a :class:`random.Random`.
 from __future__ import annotations
 
 import math
-import random
 from collections.abc import Callable, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-if TYPE_CHECKING:  # pragma: no cover
-    pass
+if TYPE_CHECKING:  # pragma: no cover - annotations only: `check` never draws
+    import random
 from cgtutor.kinds.lighting._codes import (
     GENERATE_TRIES,
     Vec,

@@ -18,13 +18,15 @@ Sheet fields (the slides' exercise 1, ``slides#diffus``)::
 
 from __future__ import annotations
 
-import random
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.kinds import base as kb
 from cgtutor.kinds.base import Expected, Given, Misconception, Solution, Statement, Step, tr
 from cgtutor.kinds.lighting import _common as lc
+
+if TYPE_CHECKING:  # annotations only: `check` never draws a variant
+    import random
 
 FIELDS = lc.SceneFields(
     reflectance=("diffuse",),

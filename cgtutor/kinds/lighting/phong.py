@@ -22,15 +22,17 @@ Sheet fields::
 
 from __future__ import annotations
 
-import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.kinds import base as kb
 from cgtutor.kinds.base import Expected, Given, Misconception, Solution, Statement, Step, tr
 from cgtutor.kinds.lighting import _common as lc
 from cgtutor.math.lighting import SpecularModel
+
+if TYPE_CHECKING:  # annotations only: `check` never draws a variant
+    import random
 
 FIELDS = lc.SceneFields(
     reflectance=("ambient", "diffuse", "specular"),

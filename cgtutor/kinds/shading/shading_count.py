@@ -30,7 +30,6 @@ pixel centres, counted), ``phong`` (= the student's own count, follow-through), 
 from __future__ import annotations
 
 import math
-import random
 import re
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
@@ -86,6 +85,8 @@ _GENERAL = re.compile(
 GENERAL_STEPS = ("phong", "answer")
 
 if TYPE_CHECKING:
+    import random
+
     from cgtutor.kinds.glcheck import GLComparison
 
 

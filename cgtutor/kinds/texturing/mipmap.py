@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import functools
 import math
-import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -148,6 +147,8 @@ _ROUNDED_WORD = {
 _Key = tuple[tuple[tuple[int, ...], ...], tuple[int, ...], str]
 
 if TYPE_CHECKING:
+    import random
+
     from cgtutor.answers import Answer
     from cgtutor.kinds.glcheck import GLComparison
 

@@ -26,7 +26,6 @@ bounding-box mistakes.
 
 from __future__ import annotations
 
-import random
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -63,6 +62,8 @@ Pair = tuple[Fraction, Fraction]
 # --------------------------------------------------------------------------------------------
 
 if TYPE_CHECKING:
+    import random
+
     from cgtutor.kinds.glcheck import GLComparison
 
 
