@@ -240,8 +240,39 @@ def test_check_path_does_not_import_sympy():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-#: Seeds of the step meta-test (every kind's solution as named steps, practice --steps).
+#: Seeds of the step meta-test in the full depth (every kind's solution as named steps,
+#: practice --steps).
 STEP_SEEDS = range(0, 1000, 10)
+#: The quick depth's step seeds per kind: seed 0 and a few of STEP_SEEDS chosen so that every
+#: step and every (step, step mistake code) pair that any of STEP_SEEDS reaches occurs (a
+#: greedy cover); the full depth's step test checks that these reach all that STEP_SEEDS do.
+QUICK_STEP_SEEDS: dict[str, tuple[int, ...]] = {
+    "diffuse": (0, 20, 60, 100, 110, 250, 870),
+    "specular": (0, 10, 50),
+    "phong": (0, 360, 660, 680),
+    "shading-count": (0, 280),
+    "mesh-count": (0, 10),
+    "texture-mapping": (0, 40, 80, 180, 450, 500),
+    "texcoord": (0, 20),
+    "wrap": (0,),
+    "mipmap": (0, 600),
+    "lod": (0,),
+    "gouraud": (0, 20, 80, 150),
+    "phong-shading": (0, 100),
+    "bilinear": (0, 20, 180),
+    "trilinear": (0, 20),
+    "lightmap": (0, 60),
+    "bump": (0, 10, 140),
+    "envmap": (0, 40),
+    "atlas": (0, 30),
+}
+
+
+def test_quick_step_seeds_name_every_kind():
+    """Every kind has its quick step seeds, all of them among the full depth's."""
+    assert set(QUICK_STEP_SEEDS) == set(kind_names())
+    for name, seeds in QUICK_STEP_SEEDS.items():
+        assert seeds and set(seeds) <= set(STEP_SEEDS), name
 
 
 def _same(exp, a, b):
@@ -250,19 +281,25 @@ def _same(exp, a, b):
     )
 
 
+@pytest.mark.volume
 @pytest.mark.parametrize("name", kind_names())
 def test_steps_over_seeds(name):
-    """Every kind's steps: named in ASCII, titled in both languages, ending in the whole
-    answer; the key of each step checks as correct in both languages; given the right earlier
-    values a step expects its key; each step mistake is named at its step, not correct; a
-    step only builds on earlier ones."""
+    """Every kind's steps, over the depth's step seeds (QUICK_STEP_SEEDS, or STEP_SEEDS in the
+    full depth): named in ASCII, titled in both languages, ending in the whole answer; the key
+    of each step checks as correct in both languages; given the right earlier values a step
+    expects its key; each step mistake is named at its step, not correct; a step only builds
+    on earlier ones. The full depth also checks that the quick seeds lose no path: every step
+    and (step, mistake code) pair that STEP_SEEDS reach, the quick seeds reach too."""
     from cgtutor.kinds.base import SHARED_MESSAGES
 
     k = get_kind(name)
-    for seed in STEP_SEEDS:
+    reached: dict[int, set[tuple[str, str]]] = {}
+    for seed in STEP_SEEDS if FULL else QUICK_STEP_SEEDS[name]:
         ex = generate(name, seed)
         steps = k.steps(ex.params)
         names = [st.name for st in steps]
+        reached[seed] = {("step", n) for n in names}
+        reached[seed] |= {(st.name, m.code) for st in steps for m in st.mistakes}
         assert steps and len(set(names)) == len(names), (seed, names)
         exp = k.expected(ex.params)
         last = steps[-1]
@@ -285,6 +322,11 @@ def test_steps_over_seeds(name):
                 text = st.expected.text_for(m.values, "en")
                 res = k.check_step(ex.params, st.name, text, "en")
                 assert not res.correct and m.code in res.candidates, (seed, st.name, m, res)
+    if FULL:
+        quick = set().union(*(reached[s] for s in QUICK_STEP_SEEDS[name]))
+        lost = {p: min(s for s in reached if p in reached[s])
+                for p in set().union(*reached.values()) - quick}  # fmt: skip
+        assert not lost, f"{name}: the quick step seeds miss (path: first seed) {lost}"
 
 
 def _perturb(st):
