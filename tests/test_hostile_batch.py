@@ -49,6 +49,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SLIDES = ROOT / "exercises" / "slides.toml"
 MIPMAP_OK = "158 133; 113 108; 128"
 ENV = {**os.environ, "PYTHONPATH": str(ROOT), "CGTUTOR_LANG": "en"}  # English messages stated
+FULL = os.environ.get("CGTUTOR_TEST_DEPTH") == "full"
 
 
 def _rows(path: Path) -> list[dict[str, str]]:
@@ -582,8 +583,11 @@ def _fault_trials(tmp_path: Path, rows: int, kills: int, disk_faults: int) -> No
     out = work / "r.csv"
     rng = random.Random(rows)
     outcomes = {"old": 0, "new": 0}
-    # kill times over the whole run, its start-up and its end (the commit) included
-    faults = [("kill", rng.uniform(0.0, full_run * 1.2)) for _ in range(kills)]
+    # kill times over the whole run, its start-up and its end (the commit) included: one at a
+    # random time in each of ``kills`` equal slices of 1.2 times the run, so that every phase
+    # of a short run is hit too
+    span = full_run * 1.2 / kills
+    faults = [("kill", rng.uniform(i * span, (i + 1) * span)) for i in range(kills)]
     faults += [("enospc", rng.randrange(total)) for _ in range(disk_faults)]
     faults += [("fsync", k) for k in (1, 2, 3)] + [("replace", k) for k in (1, 2, 3)]
     faults += [("link", k) for k in (1, 2, 3)]  # the backups taken before replacing
@@ -620,7 +624,8 @@ def _fault_trials(tmp_path: Path, rows: int, kills: int, disk_faults: int) -> No
 
 @pytest.mark.usefixtures("english")
 def test_fault_injection_keeps_old_or_new_set(tmp_path: Path) -> None:
-    _fault_trials(tmp_path, 60_000, kills=8, disk_faults=4)
+    """20,000 rows in the quick depth (60,000 in the full depth, which also runs 1M rows)."""
+    _fault_trials(tmp_path, 60_000 if FULL else 20_000, kills=8, disk_faults=4)
 
 
 @pytest.mark.full  # 1M rows
@@ -678,26 +683,50 @@ def test_answer_cache_is_bounded_in_bytes(monkeypatch) -> None:
     assert ANSWER_CACHE_BYTES == 64 * 1024 * 1024
 
 
-def test_answer_cache_memory_with_long_distinct_answers() -> None:
-    """8,000 distinct 99,000-character answers (they peaked at 812 MB): the peak stays near
-    the cache's 64 MiB."""
+def _cache_peak(answers: int, cache_mib: int | None = None) -> tuple[float, float]:
+    """Grade ``answers`` distinct 99,000-character answers in a child process, with the
+    answer cache bounded at ``cache_mib`` MiB (None: the shipped ANSWER_CACHE_BYTES); return
+    the child's peak resident memory (VmHWM) in MB before the loop and after it."""
     code = (
+        "from cgtutor.grading import grader\n"
         "from cgtutor.grading.grader import Grader\n"
         "from cgtutor.sheets.refs import shipped_sheet\n"
-        "g = Grader(shipped_sheet('slides'), lang='en')\n"
-        "for i in range(8000):\n"
+        "def hwm():\n"
+        "    st = open('/proc/self/status').read().splitlines()\n"
+        "    return [ln for ln in st if ln.startswith('VmHWM')][0].split()[1]\n"
+        + (f"grader.ANSWER_CACHE_BYTES = {cache_mib} * 1024 * 1024\n" if cache_mib else "")
+        + "g = Grader(shipped_sheet('slides'), lang='en')\n"
+        "g.grade('s', 'mipmap', '1')\n"
+        "base = hwm()\n"
+        f"for i in range({answers}):\n"
         "    g.grade('s', 'mipmap', f'{i:08d}' + '7' * 98_992)\n"
-        "print([ln for ln in open('/proc/self/status') if ln.startswith('VmHWM')][0].split()[1])\n"
+        "print(base, hwm())\n"
     )
     t = time.perf_counter()
     proc = subprocess.run([sys.executable, "-c", code], env=ENV, capture_output=True,
                           text=True, timeout=300)  # fmt: skip
     assert proc.returncode == 0, proc.stderr
-    peak_mb = int(proc.stdout.split()[-1]) / 1024
+    base_mb, peak_mb = (int(x) / 1024 for x in proc.stdout.split()[-2:])
     print(
-        f"\n8,000 answers of 99,000 characters: peak {peak_mb:.0f} MB, "
-        f"{time.perf_counter() - t:.1f} s"
+        f"\n{answers:,} answers of 99,000 characters, cache {cache_mib or 'shipped'} MiB: "
+        f"peak {peak_mb:.0f} MB (before {base_mb:.0f} MB), {time.perf_counter() - t:.1f} s"
     )
+    return base_mb, peak_mb
+
+
+def test_answer_cache_memory_with_long_distinct_answers() -> None:
+    """The quick depth's size: 1,000 distinct 99,000-character answers (99 MB, which an
+    unbounded cache keeps: it grew by 93 MB) through a cache bounded at 8 MiB: the peak grows
+    by less than four times the bound (it grows by about 7 MB)."""
+    base_mb, peak_mb = _cache_peak(1000, cache_mib=8)
+    assert peak_mb - base_mb < 4 * 8 * 1.048576, (base_mb, peak_mb)
+
+
+@pytest.mark.full  # 8,000 answers, 792 MB
+def test_answer_cache_memory_with_many_long_distinct_answers() -> None:
+    """8,000 distinct 99,000-character answers (they peaked at 812 MB): the peak stays near
+    the cache's 64 MiB."""
+    _, peak_mb = _cache_peak(8000)
     assert peak_mb < 250, peak_mb
 
 
