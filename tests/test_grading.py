@@ -519,15 +519,35 @@ def test_cli_exit_codes_and_messages(tmp_path: Path, capsys: pytest.CaptureFixtu
 
 # -- a real process killed mid-run ------------------------------------------------------------
 def test_sigkill_leaves_no_partial_report(tmp_path: Path) -> None:
+    """Killed while the report is half written (its temporary file, named or unnamed, has
+    bytes in it): no report and no temporary file is left, and the same run then completes."""
     src = tmp_path / "big.csv"
-    _big_file(src, 600_000)
+    rows = 100_000
+    _big_file(src, rows)
     out = tmp_path / "report.csv"
     cmd = [sys.executable, "-m", "cgtutor", "grade", str(src), "--sheet", str(SLIDES),
            "--out", str(out), "--no-summary"]  # fmt: skip
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.Popen(cmd, env=env, cwd=tmp_path)
-    time.sleep(1.2)  # started: importing, reading, grading (the whole run takes seconds)
+
+    def report_bytes() -> int:
+        """The bytes in the child's open files under tmp_path other than the input."""
+        fds = Path(f"/proc/{proc.pid}/fd")
+        n = 0
+        for fd in list(fds.iterdir()) if fds.exists() else []:
+            try:
+                target = os.readlink(fd)
+                if target.startswith(str(tmp_path)) and target != str(src):
+                    n += os.stat(fd).st_size
+            except OSError:
+                pass  # closed meanwhile
+        return n
+
+    deadline = time.monotonic() + 60
+    while report_bytes() == 0 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.002)
     assert proc.poll() is None, "the run ended before it could be killed"
+    assert report_bytes() > 0, "no report was being written"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert proc.returncode == -signal.SIGKILL
@@ -537,7 +557,7 @@ def test_sigkill_leaves_no_partial_report(tmp_path: Path) -> None:
                           timeout=120)  # fmt: skip
     assert done.returncode == 0, done.stderr
     with open(out, encoding="utf-8", newline="") as f:
-        assert sum(1 for _ in csv.reader(f)) == 600_001
+        assert sum(1 for _ in csv.reader(f)) == rows + 1
 
 
 @settings(deadline=None, max_examples=80)
