@@ -107,10 +107,19 @@ def test_steps():
     assert KIND.check_step(BASE, "dh", "0.2 0.15", "en").correct
     assert KIND.check_step(BASE, "dh", "0.3 0.2", "en").code == "forward-not-central"
     assert KIND.check_step(BASE, "Np", "-0.2 -0.15 1", "en").code == "no-renormalize"
+    # follow-through from a slip (h_u wrong, h_v right: evidence of the method), as in a
+    # whole answer: N' = (−0.4, −0.15, 1)/√1.1825
+    given = {"dh": [F(2, 5), F(3, 20)]}
+    r = math.sqrt(1.1825)
+    text = f"{-0.4 / r:.3f} {-0.15 / r:.3f} {1 / r:.3f}"
+    res = KIND.check_step(BASE, "Np", text, "en", given=given)
+    assert res.correct and "follow-through" in res.basis
+    # from (0.4, 0), nothing of it right and far from the key, no evidence: N' from it
+    # (−0.4, 0, 1)/√1.16 earns nothing (issue 21)
     given = {"dh": [F(2, 5), F(0)]}
     r = math.sqrt(1.16)
     res = KIND.check_step(BASE, "Np", f"{-0.4 / r:.3f} 0 {1 / r:.3f}", "en", given=given)
-    assert res.correct and "follow-through" in res.basis
+    assert not res.correct and res.score == 0
 
 
 def test_gouraud_question():
