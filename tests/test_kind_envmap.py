@@ -130,16 +130,20 @@ def test_steps_and_follow_through() -> None:
     assert K.check_step(CUBE, "NE", "6/7", "en").correct
     # unnormalised N·E = 6 is named at its step
     assert K.check_step(CUBE, "NE", "6", "en").code == "not-normalised"
-    # with the student's own N·E = 1/2: R = (0, 0, 1) − (2, 3, 6)/7 = (−2/7, −3/7, 1/7)
-    res = K.check_step(CUBE, "R", "-2/7 -3/7 1/7", "en", given={"NE": [F(1, 2)]})
+    # with the student's own N·E = 4/5 (a slip: 1/15 of the key 6/7 off):
+    # R = 2·(4/5)·(0, 0, 1) − (2, 3, 6)/7 = (−2/7, −3/7, 8/5 − 6/7) = (−2/7, −3/7, 26/35)
+    res = K.check_step(CUBE, "R", "-2/7 -3/7 26/35", "en", given={"NE": [F(4, 5)]})
     assert res.correct and "follow-through" in res.basis
     assert K.check_step(CUBE, "face", "-X", "en").code == "minor-axis"
-    # from the student's own R (2/7, 3/7, −6/7) the face is −Z
-    res = K.check_step(CUBE, "face", "-Z", "en", given={"R": [F(2, 7), F(3, 7), F(-6, 7)]})
+    # from the student's own R (−2/7, −3/7, −6/7) (a sign slip in R_z, two of three right)
+    # the major axis is still z, now negative: the face is −Z
+    res = K.check_step(CUBE, "face", "-Z", "en", given={"R": [F(-2, 7), F(-3, 7), F(-6, 7)]})
     assert res.correct and res.basis == ("follow-through",)
-    # from the student's own s, t = (0.5, 0.5): texel (⌊2.5⌋, ⌊2.5⌋) = (2, 2)
-    res = K.check_step(CUBE, "texel", "2 2", "en", given={"st": [F(1, 2), F(1, 2)]})
-    assert res.correct
+    # from the student's own s, t = (1/3, 1/2) (s right, t a slip): texel (⌊5/3⌋, ⌊2.5⌋) = (1, 2)
+    res = K.check_step(CUBE, "texel", "1 2", "en", given={"st": [F(1, 3), F(1, 2)]})
+    assert res.correct and "follow-through" in res.basis
+    # from s, t = (1/2, 1/2), nothing of it right and t 1/3 off: no evidence, no follow-through
+    assert not K.check_step(CUBE, "texel", "2 2", "en", given={"st": [F(1, 2), F(1, 2)]}).correct
     assert [st.name for st in K.steps(SPHERE)] == ["NE", "R", "m", "st", "answer"]
 
 

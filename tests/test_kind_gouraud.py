@@ -97,12 +97,17 @@ def test_steps_scanline_with_follow_through(plain):
     assert K.check_step(plain, "t", "13/27", "en").correct
     res = K.check_step(plain, "t", "14/27", "en")
     assert res.code == "scanline-weights-swapped"
-    # a wrong left end (0.4, 0.4, 0.8), then the right scan-line blend of it:
-    # 14/27·(0.4, 0.4, 0.8) + 13/27·(0.75, 0.35, 0.4) = (15.35, 10.15, 16.4)/27
-    given = {"CL": [F(2, 5), F(2, 5), F(4, 5)]}
-    text = " ".join(f"{v:.4f}" for v in (15.35 / 27, 10.15 / 27, 16.4 / 27))
+    # a slip in the left end (0.4, 0.45, 0.8) (each within 7 % of (0.375, 0.4625, 0.775)),
+    # then the right scan-line blend of it:
+    # 14/27·(0.4, 0.45, 0.8) + 13/27·(0.75, 0.35, 0.4) = (15.35, 10.85, 16.4)/27
+    given = {"CL": [F(2, 5), F(9, 20), F(4, 5)]}
+    text = " ".join(f"{v:.4f}" for v in (15.35 / 27, 10.85 / 27, 16.4 / 27))
     res = K.check_step(plain, "answer", text, "en", given=given)
     assert res.correct and "follow" in res.feedback.lower()
+    # a left end with nothing right and G 14 % off (0.4, 0.4, 0.8) is no evidence
+    given = {"CL": [F(2, 5), F(2, 5), F(4, 5)]}
+    text = " ".join(f"{v:.4f}" for v in (15.35 / 27, 10.15 / 27, 16.4 / 27))
+    assert not K.check_step(plain, "answer", text, "en", given=given).correct
 
 
 def test_barycentric_method_steps():

@@ -99,17 +99,23 @@ def test_steps_and_follow_through():
     assert KIND.check_step(BASE, "ab", "0.1 0.7", "en").correct
     res = KIND.check_step(BASE, "ab", "0.6 0.2", "en")
     assert res.code == "no-half-texel"
-    # wrong weights α = β = ½, light blended correctly from them: follow-through
-    given = {"ab": [F(1, 2), F(1, 2)]}
+    # α right, β = ½ a slip (half of the weights right), the light blended correctly from
+    # them: rows (.92, .76, .56) and (.54, .56, .94) (test_key_by_hand), ½ each = (.73, .66, .75)
+    given = {"ab": [F(1, 10), F(1, 2)]}
     st = KIND.steps(BASE, given)[1]
-    assert st.expected.values == d("0.45", "0.5", "0.55")  # the four texels' mean, by hand
-    res = KIND.check_step(BASE, "light", "0.45 0.5 0.55", "en", given=given)
+    assert st.expected.values == d("0.73", "0.66", "0.75")
+    res = KIND.check_step(BASE, "light", "0.73 0.66 0.75", "en", given=given)
     assert res.correct and "follow-through" in res.basis
-    # the colour from the student's own light value
-    given2 = {"ab": [F(1, 2), F(1, 2)], "light": [F(1, 2), F(1, 2), F(1, 2)]}
-    res = KIND.check_step(BASE, "colour", "0.5 0.5 0.5; 0.4 0.3 0.2", "en", given=given2)
+    # α = β = ½ (nothing right, far from the key): no evidence, no follow-through
+    bad = {"ab": [F(1, 2), F(1, 2)]}
+    assert not KIND.check_step(BASE, "light", "0.45 0.5 0.55", "en", given=bad).correct
+    # the colour from the student's own light value (0.7, 0.6, 0.8), a slip of (.654, .62, .826):
+    # (0.8, 0.6, 0.4) ⊙ (0.7, 0.6, 0.8) = (0.56, 0.36, 0.32)
+    given2 = {"ab": [F(1, 10), F(1, 2)], "light": [F(7, 10), F(3, 5), F(4, 5)]}
+    res = KIND.check_step(BASE, "colour", "0.7 0.6 0.8; 0.56 0.36 0.32", "en", given=given2)
     assert res.correct
-    res = KIND.check_step(BASE, "colour", "0.5 0.5 0.5; 1.3 1.1 0.9", "en", given=given2)
+    # added instead of multiplied: (0.8 + 0.7, 0.6 + 0.6, 0.4 + 0.8) = (1.5, 1.2, 1.2)
+    res = KIND.check_step(BASE, "colour", "0.7 0.6 0.8; 1.5 1.2 1.2", "en", given=given2)
     assert res.code == "lightmap-added"
 
 

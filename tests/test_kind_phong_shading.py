@@ -75,12 +75,18 @@ def test_diffuse_steps_and_follow_through(diffuse):
     # the interpolated normal given as N: the named mistake at that step
     res = K.check_step(diffuse, "N", "0.075 0.075 0.95", "en")
     assert res.code == "normal-not-renormalized"
-    # a wrong n = (0.1, 0.1, 0.9) normalised correctly: (1, 1, 9)/√83 — follow-through
-    given = {"n": [F(1, 10), F(1, 10), F(9, 10)]}
-    r = math.sqrt(83)
-    text = f"{1 / r:.3f} {1 / r:.3f} {9 / r:.3f}"
+    # a slip in n = (0.075, 0.075, 0.9) (two of three right) normalised correctly:
+    # (3, 3, 36)/40 ∝ (1, 1, 12), so N = (1, 1, 12)/√146 — follow-through
+    given = {"n": [F(3, 40), F(3, 40), F(9, 10)]}
+    r = math.sqrt(146)
+    text = f"{1 / r:.3f} {1 / r:.3f} {12 / r:.3f}"
     res = K.check_step(diffuse, "N", text, "en", given=given)
     assert res.correct and res.basis == ("follow-through",) * 3
+    # from n = (0.1, 0.1, 0.9) (nothing right, a third off): no evidence, no follow-through
+    r = math.sqrt(83)
+    text = f"{1 / r:.3f} {1 / r:.3f} {9 / r:.3f}"
+    bad = {"n": [F(1, 10), F(1, 10), F(9, 10)]}
+    assert not K.check_step(diffuse, "N", text, "en", given=bad).correct
 
 
 # The same triangle with the Phong highlight: e = (0,−3,4), m = 2, r_s = 0.5.
