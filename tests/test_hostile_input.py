@@ -161,8 +161,11 @@ def test_text_that_is_not_unicode_is_refused_with_the_field(tmp_path, run):
     res = run("sheet", "--kind", "mipmap", "--seed", "1", "--title", "a\udcffb",
               "-o", str(tmp_path / "w.toml"), "--solutions-dir", str(tmp_path / "sol"))  # fmt: skip
     assert res.exit_code == 2, res.output
-    assert "field 'title'" in res.stderr and "U+DCFF" in res.stderr
+    assert "Feld „title“" in res.stderr and "U+DCFF, ein einzelnes Surrogat" in res.stderr
     _one_line(res)
+    en = run("sheet", "--kind", "mipmap", "--seed", "1", "--title", "a\udcffb", "--lang", "en",
+             "-o", str(tmp_path / "w.toml"), "--solutions-dir", str(tmp_path / "sol"))  # fmt: skip
+    assert "field 'title'" in en.stderr and "U+DCFF, a lone surrogate" in en.stderr
     # refused before anything is written, the course secret included
     assert sorted(p.name for p in tmp_path.iterdir()) == []
     # and a TOML escape of a surrogate is refused at load with the place

@@ -32,12 +32,22 @@ def validate_options(
     ``"correct"`` and at least :data:`MIN_WRONG_OPTIONS` others, at most ``len(LETTERS)``."""
     raw = params.get("options", list(known))
     if not isinstance(raw, Sequence) or isinstance(raw, str):
-        raise SheetError("expected a list of option names", exercise=exercise, field="options")
+        raise SheetError(
+            "expected a list of option names",
+            exercise=exercise,
+            field="options",
+            message_de="erwartet wird eine Liste von Namen der Antwortmöglichkeiten",
+        )
     out: list[str] = []
     for k, o in enumerate(raw):
         schema.choice(o, tuple(known), exercise=exercise, field=f"options[{k}]")
         if o in out:
-            raise SheetError(f"{o} is listed twice", exercise=exercise, field="options")
+            raise SheetError(
+                f"{o} is listed twice",
+                exercise=exercise,
+                field="options",
+                message_de=f"„{o}“ steht zweimal in der Liste",
+            )
         out.append(o)
     if CORRECT not in out or len(out) - 1 < MIN_WRONG_OPTIONS or len(out) > len(LETTERS):
         raise SheetError(
@@ -45,6 +55,8 @@ def validate_options(
             f"{len(LETTERS)} in all)",
             exercise=exercise,
             field="options",
+            message_de=f"die Antwortmöglichkeiten brauchen „{CORRECT}“ und mindestens "
+            f"{MIN_WRONG_OPTIONS} weitere (höchstens {len(LETTERS)} insgesamt)",
         )
     return out
 

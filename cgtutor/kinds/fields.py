@@ -54,16 +54,38 @@ def _de_num(x: Fraction | int) -> str:
     return str(x).replace(".", ",")
 
 
+def quote(value: Any) -> str:
+    """A value of a sheet as a German message quotes it: „…“ around a string as written, around
+    a truth value as TOML writes it, around anything else as Python writes it (the English
+    messages write ``{value!r}``).
+
+    >>> quote("GL_CLAMP"), quote([1, 2]), quote(True)
+    ('„GL_CLAMP“', '„[1, 2]“', '„true“')
+    """
+    if isinstance(value, bool):
+        return "„true“" if value else "„false“"
+    return f"„{value if isinstance(value, str) else repr(value)}“"
+
+
+def de_int(n: int) -> str:
+    """A whole number in German notation (digit groups from five digits on, DIN 5008).
+
+    >>> de_int(1234), de_int(12345)
+    ('1234', '12\u00a0345')
+    """
+    return f"{n:,}".replace(",", "\u00a0") if abs(n) >= 10_000 else str(n)
+
+
 def _exact(value: Any, *, exercise: str | None, field: str) -> Fraction:
     if isinstance(value, bool):
         raise _err(f"expected a number, got {value!r}", exercise, field,
-                   f"erwartet wird eine Zahl, nicht {value!r}")  # fmt: skip
+                   f"erwartet wird eine Zahl, nicht {quote(value)}")  # fmt: skip
     if isinstance(value, int):
         out = Fraction(value)
     elif isinstance(value, float):
         if not math.isfinite(value):
             raise _err(f"expected a finite number, got {value!r}", exercise, field,
-                       f"erwartet wird eine endliche Zahl, nicht {value!r}")  # fmt: skip
+                       f"erwartet wird eine endliche Zahl, nicht {quote(value)}")  # fmt: skip
         out = Fraction(repr(value))
     elif isinstance(value, Fraction):
         out = value
@@ -77,25 +99,32 @@ def _exact(value: Any, *, exercise: str | None, field: str) -> Fraction:
                        f"erwartet wird eine Zahl: {e.localized('de')}") from None  # fmt: skip
         if len(ans.values) != 1 or ans.values[0].exact is None:
             raise _err(f"expected one rational number, got {value!r}", exercise, field,
-                       f"erwartet wird eine rationale Zahl, nicht {value!r}")  # fmt: skip
+                       f"erwartet wird eine rationale Zahl, nicht {quote(value)}")  # fmt: skip
         out = ans.values[0].exact
     else:
-        raise _err(f"expected a number, got {type(value).__name__}", exercise, field,
-                   f"erwartet wird eine Zahl, nicht {type(value).__name__}")  # fmt: skip
+        raise _err(
+            f"expected a number, got {type(value).__name__}",
+            exercise,
+            field,
+            f"erwartet wird eine Zahl, nicht ein Wert vom Typ „{type(value).__name__}“",
+        )
     if abs(out) > MAX_PARAM_MAGNITUDE:
         raise _err(f"the number {value!r} is too large (at most 1e12)", exercise, field,
-                   f"die Zahl {value!r} ist zu groß (höchstens 10^12)")  # fmt: skip
+                   f"die Zahl {quote(value)} ist zu groß (höchstens 10^12)")  # fmt: skip
     if out and abs(out) < 1 / MAX_PARAM_MAGNITUDE:  # 5e-324 or 1e-300: no answer writes it
-        raise _err(f"the number {value!r} is too small (other than 0: at least 1e-12)",
-                   exercise, field,
-                   f"die Zahl {value!r} ist zu klein (außer 0: mindestens 10^-12)")  # fmt: skip
+        raise _err(
+            f"the number {value!r} is too small (other than 0: at least 1e-12)",
+            exercise,
+            field,
+            f"die Zahl {quote(value)} ist zu klein (außer 0: mindestens 10^-12)",
+        )
     from cgtutor.answers import format_number
 
     try:  # every number of a sheet is written back (keys, exports) and read by the grammar
         format_number(out, None)
     except DomainError:
         raise _err(f"the number {value!r} has too many digits to be written back",
-                   exercise, field, f"die Zahl {value!r} hat zu viele Stellen, um wieder "
+                   exercise, field, f"die Zahl {quote(value)} hat zu viele Stellen, um wieder "
                    "geschrieben zu werden") from None  # fmt: skip
     return out
 
@@ -106,7 +135,7 @@ def vector(
     """A list of exactly ``n`` numbers."""
     if not isinstance(value, Sequence) or isinstance(value, str):
         raise _err(f"expected a list of {n} numbers, got {value!r}", exercise, field,
-                   f"erwartet wird eine Liste aus {n} Zahlen, nicht {value!r}")  # fmt: skip
+                   f"erwartet wird eine Liste aus {n} Zahlen, nicht {quote(value)}")  # fmt: skip
     if len(value) != n:
         raise _err(f"expected {n} numbers, got {len(value)}", exercise, field,
                    f"erwartet werden {n} Zahlen, angegeben sind {len(value)}")  # fmt: skip
@@ -134,10 +163,10 @@ def number(
     x = exact(value, exercise=exercise, field=field)
     if minimum is not None and x < minimum:
         raise _err(f"must be at least {minimum}, got {value!r}", exercise, field,
-                   f"muss mindestens {_de_num(minimum)} sein, nicht {value!r}")  # fmt: skip
+                   f"muss mindestens {_de_num(minimum)} sein, nicht {quote(value)}")  # fmt: skip
     if maximum is not None and x > maximum:
         raise _err(f"must be at most {maximum}, got {value!r}", exercise, field,
-                   f"darf höchstens {_de_num(maximum)} sein, nicht {value!r}")  # fmt: skip
+                   f"darf höchstens {_de_num(maximum)} sein, nicht {quote(value)}")  # fmt: skip
     return x
 
 
@@ -151,7 +180,7 @@ def integer(
 ) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
         raise _err(f"expected a whole number, got {value!r}", exercise, field,
-                   f"erwartet wird eine ganze Zahl, nicht {value!r}")  # fmt: skip
+                   f"erwartet wird eine ganze Zahl, nicht {quote(value)}")  # fmt: skip
     if minimum is not None and value < minimum:
         raise _err(f"must be at least {minimum}, got {value}", exercise, field,
                    f"muss mindestens {minimum} sein, nicht {value}")  # fmt: skip
@@ -167,7 +196,7 @@ def choice(value: Any, options: Sequence[str], *, exercise: str | None = None, f
             f"expected one of {', '.join(options)}; got {value!r}",
             exercise,
             field,
-            f"erwartet wird einer der Werte {', '.join(options)}; nicht {value!r}",
+            f"erwartet wird einer der Werte {', '.join(options)}; angegeben ist {quote(value)}",
         )
     return value
 
@@ -175,7 +204,7 @@ def choice(value: Any, options: Sequence[str], *, exercise: str | None = None, f
 def table(value: Any, *, exercise: str | None = None, field: str) -> Mapping[str, Any]:
     if not isinstance(value, Mapping):
         raise _err(f"expected a table, got {value!r}", exercise, field,
-                   f"erwartet wird eine Tabelle, nicht {value!r}")  # fmt: skip
+                   f"erwartet wird eine Tabelle, nicht {quote(value)}")  # fmt: skip
     return value
 
 

@@ -215,11 +215,16 @@ def mesh_evaluations(
     n_vertices = _count(vertices, "number of vertices")
     pixels = None if covered_pixels is None else _count(covered_pixels, "number of covered pixels")
     if n_triangles == 0 and n_vertices != 0:
-        raise DomainError(f"A mesh without triangles uses no vertices, not {n_vertices}.")
+        raise DomainError(
+            f"A mesh without triangles uses no vertices, not {n_vertices}."
+        ).with_german(f"Ein Netz ohne Dreiecke hat keine Eckpunkte, nicht {n_vertices}.")
     if n_triangles > 0 and not (TRIANGLE_VERTICES <= n_vertices <= TRIANGLE_VERTICES * n_triangles):
         raise DomainError(
             f"A mesh of {n_triangles} triangles uses between {TRIANGLE_VERTICES} and "
             f"{TRIANGLE_VERTICES * n_triangles} distinct vertices, not {n_vertices}."
+        ).with_german(
+            f"Ein Netz aus {n_triangles} Dreiecken hat zwischen {TRIANGLE_VERTICES} und "
+            f"{TRIANGLE_VERTICES * n_triangles} verschiedene Eckpunkte, nicht {n_vertices}."
         )
     if method is Shading.FLAT:
         return n_triangles * FLAT_EVALUATIONS_PER_TRIANGLE

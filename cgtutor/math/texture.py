@@ -143,7 +143,9 @@ class Wrap(StrEnum):
             return text
         if not isinstance(text, str):
             raise AnswerFormatError(
-                f"A wrap mode must be given as text such as 'GL_REPEAT', not {text!r}."
+                f"A wrap mode must be given as text such as 'GL_REPEAT', not {text!r}.",
+                message_de=f"Ein Wrap-Modus wird als Text wie „GL_REPEAT“ angegeben, nicht als "
+                f"„{text!r}“.",
             )
         key = text.strip().upper().replace("-", "_").replace(" ", "_")
         if key == "GL_CLAMP":
@@ -151,6 +153,9 @@ class Wrap(StrEnum):
                 "GL_CLAMP is a legacy mode (removed from core OpenGL 3.1) and is not supported; "
                 "use GL_CLAMP_TO_EDGE or GL_CLAMP_TO_BORDER.",
                 text=text,
+                message_de="GL_CLAMP ist ein veralteter Modus (seit OpenGL 3.1 nicht mehr im "
+                "Kern) und wird nicht unterstützt; verwenden Sie GL_CLAMP_TO_EDGE oder "
+                "GL_CLAMP_TO_BORDER.",
             )
         for prefix in ("VK_SAMPLER_ADDRESS_MODE_", "GL_"):
             if key.startswith(prefix):
@@ -163,6 +168,9 @@ class Wrap(StrEnum):
                 f"{text!r} is not a wrap mode; use one of {names} (or a short name such as "
                 "'repeat', 'mirrored_repeat', 'clamp', 'border', 'mirror_clamp').",
                 text=text,
+                message_de=f"„{text}“ ist kein Wrap-Modus; verwenden Sie einen der Werte {names} "
+                "(oder einen Kurznamen wie „repeat“, „mirrored_repeat“, „clamp“, „border“, "
+                "„mirror_clamp“).",
             )
         return member
 
@@ -218,7 +226,9 @@ class Filter(StrEnum):
             return text
         if not isinstance(text, str):
             raise AnswerFormatError(
-                f"A filter must be given as text such as 'GL_LINEAR', not {text!r}."
+                f"A filter must be given as text such as 'GL_LINEAR', not {text!r}.",
+                message_de=f"Ein Filter wird als Text wie „GL_LINEAR“ angegeben, nicht als "
+                f"„{text!r}“.",
             )
         key = text.strip().upper().replace("-", "_").replace(" ", "_")
         if key.startswith("GL_"):
@@ -227,7 +237,10 @@ class Filter(StrEnum):
                   "BILINEAR": cls.LINEAR}.get(key)  # fmt: skip
         if member is None:
             raise AnswerFormatError(
-                f"{text!r} is not a texture filter; use GL_NEAREST or GL_LINEAR.", text=text
+                f"{text!r} is not a texture filter; use GL_NEAREST or GL_LINEAR.",
+                text=text,
+                message_de=f"„{text}“ ist kein Texturfilter; verwenden Sie GL_NEAREST oder "
+                "GL_LINEAR.",
             )
         return member
 

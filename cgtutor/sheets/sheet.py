@@ -432,6 +432,10 @@ class _NotTextError(ValueError):
             f"contains U+{ord(ch):04X}, a lone surrogate (a byte that is not UTF-8, e.g. "
             "from the command line), which cannot be written to a sheet"
         )
+        self.message_de = (
+            f"enthält U+{ord(ch):04X}, ein einzelnes Surrogat (ein Byte, das kein UTF-8 ist, "
+            "z. B. von der Kommandozeile), das sich nicht in ein Blatt schreiben lässt"
+        )
 
 
 #: The short escapes of TOML basic strings.
@@ -497,7 +501,7 @@ def _toml_line(key: str, value: Any, exercise: str | None = None) -> str:
     try:
         return f"{_toml_key(key)} = {_toml_value(value)}"
     except _NotTextError as e:
-        raise SheetError(str(e), exercise=exercise, field=key) from None
+        raise SheetError(str(e), exercise=exercise, field=key, message_de=e.message_de) from None
 
 
 def dump_sheet(sheet: Sheet, *, header: str = "") -> str:

@@ -118,12 +118,15 @@ def _rgb(value: Any, exercise: str | None, fld: str) -> Vec:
                 f"colours and reflectances must not be negative, got {value!r}",
                 exercise=exercise,
                 field=f"{fld}[{i}]",
+                message_de="Farben und Reflexionsgrade dürfen nicht negativ sein; angegeben: "
+                f"{schema.quote(value)}",
             )
         if c > MAX_COLOR:
             raise SheetError(
                 f"must be at most {MAX_COLOR}, got {value!r}",
                 exercise=exercise,
                 field=f"{fld}[{i}]",
+                message_de=f"darf höchstens {MAX_COLOR} sein, nicht {schema.quote(value)}",
             )
     return _vec3(v)
 
@@ -139,7 +142,11 @@ def validate_scene(
     range.
     """
     if not isinstance(params, Mapping):
-        raise SheetError("the exercise must be a table", exercise=exercise)
+        raise SheetError(
+            "the exercise must be a table",
+            exercise=exercise,
+            message_de="die Aufgabe muss eine Tabelle sein",
+        )
     schema.no_unknown(params, fields.allowed(), exercise=exercise)
     out: dict[str, Any] = {}
     point = _vec3(schema.vector(schema.require(params, "point", exercise=exercise), 3,
@@ -158,6 +165,8 @@ def validate_scene(
                 "undefined",
                 exercise=exercise,
                 field="observer",
+                message_de="der Beobachter steht im Flächenpunkt, die Richtung zum Beobachter "
+                "ist also nicht definiert",
             )
         out["observer"] = _json_vec(obs)
     raw_lights = schema.require(params, "lights", exercise=exercise)
@@ -167,12 +176,16 @@ def validate_scene(
             "color = [1, 1, 1] }]",
             exercise=exercise,
             field="lights",
+            message_de="erwartet wird eine nichtleere Liste von Lichtquellen, z. B. "
+            "„[{ position = [6, 1, 6], color = [1, 1, 1] }]“",
         )
     if len(raw_lights) > fields.max_lights:
         raise SheetError(
             f"at most {fields.max_lights} lights, got {len(raw_lights)}",
             exercise=exercise,
             field="lights",
+            message_de=f"höchstens {fields.max_lights} Lichtquellen, angegeben sind "
+            f"{len(raw_lights)}",
         )
     lights_out = []
     light_keys = ("position", "color", "specular") if fields.specular else ("position", "color")
@@ -185,17 +198,24 @@ def validate_scene(
                     f"unknown field; allowed: {', '.join(light_keys)}",
                     exercise=exercise,
                     field=f"{fld}.{key}",
+                    message_de=f"unbekanntes Feld; erlaubt sind: {', '.join(light_keys)}",
                 )
         if "position" not in tab:
-            raise SheetError("is missing", exercise=exercise, field=f"{fld}.position")
+            raise SheetError(
+                "is missing", exercise=exercise, field=f"{fld}.position", message_de="fehlt"
+            )
         if "color" not in tab:
-            raise SheetError("is missing", exercise=exercise, field=f"{fld}.color")
+            raise SheetError(
+                "is missing", exercise=exercise, field=f"{fld}.color", message_de="fehlt"
+            )
         pos = _vec3(schema.vector(tab["position"], 3, exercise=exercise, field=f"{fld}.position"))
         if pos == point:
             raise SheetError(
                 "the light is at the surface point, so the direction to the light is undefined",
                 exercise=exercise,
                 field=f"{fld}.position",
+                message_de="die Lichtquelle steht im Flächenpunkt, die Richtung zur Lichtquelle "
+                "ist also nicht definiert",
             )
         entry: dict[str, Any] = {
             "position": _json_vec(pos),
@@ -216,11 +236,14 @@ def validate_scene(
                 f"unknown field; allowed: {', '.join(fields.reflectance)}",
                 exercise=exercise,
                 field=f"reflectance.{key}",
+                message_de=f"unbekanntes Feld; erlaubt sind: {', '.join(fields.reflectance)}",
             )
     refl_out = {}
     for key in fields.reflectance:
         if key not in refl:
-            raise SheetError("is missing", exercise=exercise, field=f"reflectance.{key}")
+            raise SheetError(
+                "is missing", exercise=exercise, field=f"reflectance.{key}", message_de="fehlt"
+            )
         refl_out[key] = _json_vec(_rgb(refl[key], exercise, f"reflectance.{key}"))
     out["reflectance"] = refl_out
     if fields.ambient_light:

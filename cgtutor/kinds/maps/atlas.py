@@ -349,8 +349,12 @@ class AtlasKind(kb.Kind):
         def ints(name: str, lo: int) -> list[int]:
             raw = schema.require(params, name, exercise=exercise)
             if not isinstance(raw, Sequence) or isinstance(raw, str) or len(raw) != 2:
-                raise SheetError("expected a list of two whole numbers", exercise=exercise,
-                                 field=name)  # fmt: skip
+                raise SheetError(
+                    "expected a list of two whole numbers",
+                    exercise=exercise,
+                    field=name,
+                    message_de="erwartet wird eine Liste aus zwei ganzen Zahlen",
+                )
             return [
                 schema.integer(v, exercise=exercise, field=f"{name}[{i}]", minimum=lo,
                                maximum=MAX_ATLAS)
@@ -364,21 +368,33 @@ class AtlasKind(kb.Kind):
                     f"the sub-texture reaches past the atlas (offset + size > {big[a]})",
                     exercise=exercise,
                     field=f"size[{a}]",
+                    message_de="die Teiltextur reicht über den Texturatlas hinaus (Versatz + "
+                    f"Größe > {big[a]})",
                 )
         uv = schema.vector(schema.require(params, "uv", exercise=exercise), 2, exercise=exercise,
                            field="uv")  # fmt: skip
         if any(abs(c) > MAX_UV for c in uv):
-            raise SheetError(f"u and v must lie within ±{MAX_UV}", exercise=exercise, field="uv")
+            raise SheetError(
+                f"u and v must lie within ±{MAX_UV}",
+                exercise=exercise,
+                field="uv",
+                message_de=f"u und v müssen im Bereich ±{MAX_UV} liegen",
+            )
         try:
             wrap = Wrap.parse(params.get("wrap", str(DEFAULT_WRAP)))
         except AnswerFormatError as e:
-            raise SheetError(str(e), exercise=exercise, field="wrap") from None
+            raise SheetError(
+                str(e), exercise=exercise, field="wrap", message_de=e.message_de
+            ) from None
         if wrap not in WRAPS:
             raise SheetError(
                 f"the wrap mode must be one of {', '.join(str(w) for w in WRAPS)} (a border "
                 "colour has no texel index)",
                 exercise=exercise,
                 field="wrap",
+                message_de="der Wrap-Modus muss einer der Werte "
+                f"{', '.join(str(w) for w in WRAPS)} sein (eine Randfarbe hat keinen "
+                "Texelindex)",
             )
         out: dict[str, Any] = {
             "atlas": big,
@@ -395,7 +411,8 @@ class AtlasKind(kb.Kind):
                     raise SheetError(
                         "mip-mapped atlas sides must be powers of two", exercise=exercise,
                         field="atlas",
-                    )  # fmt: skip
+                        message_de="die Seiten eines Texturatlas mit Mip-Maps müssen "
+                        "Zweierpotenzen sein",)  # fmt: skip
             out["padding"] = pad
         if params.get("tolerance") is not None:
             out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=exercise)

@@ -478,7 +478,9 @@ class BumpKind(kb.Kind):
         q = params.get("question", VALUE)
         if q not in QUESTIONS:
             raise SheetError(f"expected one of {', '.join(QUESTIONS)}; got {q!r}",
-                             exercise=exercise, field="question")  # fmt: skip
+                             exercise=exercise, field="question",
+                             message_de=f"erwartet wird einer der Werte {', '.join(QUESTIONS)}; "
+                             f"angegeben ist {schema.quote(q)}")  # fmt: skip
         if q == GOURAUD:
             schema.no_unknown(params, CHOICE_FIELDS, exercise=exercise)
             return {
@@ -490,17 +492,23 @@ class BumpKind(kb.Kind):
         if (not isinstance(raw, Sequence) or isinstance(raw, str)
                 or not MIN_GRID <= len(raw) <= MAX_GRID):  # fmt: skip
             raise SheetError(f"expected a list of {MIN_GRID} to {MAX_GRID} rows (row j = 0 first)",
-                             exercise=exercise, field="heights")  # fmt: skip
+                             exercise=exercise, field="heights",
+                             message_de=f"erwartet wird eine Liste aus {MIN_GRID} bis {MAX_GRID} "
+                             "Zeilen (Zeile j = 0 zuerst)")  # fmt: skip
         heights: list[list[int | str]] = []
         for j, row in enumerate(raw):
             fld = f"heights[{j}]"
             if (not isinstance(row, Sequence) or isinstance(row, str)
                     or not MIN_GRID <= len(row) <= MAX_GRID):  # fmt: skip
                 raise SheetError(f"expected a row of {MIN_GRID} to {MAX_GRID} heights",
-                                 exercise=exercise, field=fld)  # fmt: skip
+                                 exercise=exercise, field=fld,
+                                 message_de=f"erwartet wird eine Zeile aus {MIN_GRID} bis "
+                                 f"{MAX_GRID} Höhenwerten")  # fmt: skip
             if heights and len(row) != len(heights[0]):
                 raise SheetError("every row must have as many heights as row 0",
-                                 exercise=exercise, field=fld)  # fmt: skip
+                                 exercise=exercise, field=fld,
+                                 message_de="jede Zeile muss so viele Höhenwerte haben wie "
+                                 "Zeile 0")  # fmt: skip
             heights.append([
                 _json(schema.number(v, exercise=exercise, field=f"{fld}[{i}]",
                                     minimum=-MAX_HEIGHT, maximum=MAX_HEIGHT))
@@ -511,7 +519,12 @@ class BumpKind(kb.Kind):
         schema.choice(scheme, [str(d) for d in Differences], exercise=exercise, field="differences")
         at = schema.require(params, "at", exercise=exercise)
         if not isinstance(at, Sequence) or isinstance(at, str) or len(at) != 2:
-            raise SheetError("expected the grid point [i, j]", exercise=exercise, field="at")
+            raise SheetError(
+                "expected the grid point [i, j]",
+                exercise=exercise,
+                field="at",
+                message_de="erwartet wird der Gitterpunkt [i, j]",
+            )
         lo = 1 if scheme == Differences.CENTRAL else 0
         i = schema.integer(at[0], exercise=exercise, field="at[0]", minimum=lo, maximum=w - 2)
         j = schema.integer(at[1], exercise=exercise, field="at[1]", minimum=lo, maximum=h - 2)
@@ -524,11 +537,19 @@ class BumpKind(kb.Kind):
                               field="bitangent")  # fmt: skip
             for name, v in (("tangent", T), ("bitangent", B)):
                 if dot_exact(v, v) != 1:
-                    raise SheetError("must be a unit vector (length exactly 1)",
-                                     exercise=exercise, field=name)  # fmt: skip
+                    raise SheetError(
+                        "must be a unit vector (length exactly 1)",
+                        exercise=exercise,
+                        field=name,
+                        message_de="muss ein Einheitsvektor sein (Länge genau 1)",
+                    )
             if dot_exact(T, B) != 0:
-                raise SheetError("must be orthogonal to the tangent (T·B = 0)",
-                                 exercise=exercise, field="bitangent")  # fmt: skip
+                raise SheetError(
+                    "must be orthogonal to the tangent (T·B = 0)",
+                    exercise=exercise,
+                    field="bitangent",
+                    message_de="muss orthogonal zur Tangente sein (T·B = 0)",
+                )
             if (T, B) != (DEFAULT_T, DEFAULT_B):
                 out["tangent"] = [_json(c) for c in T]
                 out["bitangent"] = [_json(c) for c in B]
@@ -537,7 +558,8 @@ class BumpKind(kb.Kind):
         for k, c in enumerate(light):
             if abs(c) > MAX_LIGHT:
                 raise SheetError(f"must lie within ±{MAX_LIGHT}", exercise=exercise,
-                                 field=f"light[{k}]")  # fmt: skip
+                                 field=f"light[{k}]",
+                                 message_de=f"muss im Bereich ±{MAX_LIGHT} liegen")  # fmt: skip
         out["light"] = [_json(c) for c in light]
         if "tolerance" in params:
             out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=exercise,

@@ -542,7 +542,10 @@ class EnvmapKind(kb.Kind):
             )
             if any(abs(c) > MAX_COMPONENT for c in v):
                 raise SheetError(
-                    f"components must lie within ±{MAX_COMPONENT}", exercise=exercise, field=name
+                    f"components must lie within ±{MAX_COMPONENT}",
+                    exercise=exercise,
+                    field=name,
+                    message_de=f"die Komponenten müssen im Bereich ±{MAX_COMPONENT} liegen",
                 )
             vecs[name] = v
         if em.dot(vecs["normal"], vecs["eye"]) <= 0:
@@ -550,6 +553,7 @@ class EnvmapKind(kb.Kind):
                 "the eye lies behind the surface or in its plane (N·E ≤ 0)",
                 exercise=exercise,
                 field="eye",
+                message_de="der Beobachter liegt hinter der Fläche oder in ihrer Ebene (N·E ≤ 0)",
             )
         kind = params.get("map", "cube")
         schema.choice(kind, MAPS, exercise=exercise, field="map")
@@ -561,7 +565,10 @@ class EnvmapKind(kb.Kind):
         if params.get("size") is not None:
             if kind != "cube":
                 raise SheetError(
-                    'a face size is asked only for map = "cube"', exercise=exercise, field="size"
+                    'a face size is asked only for map = "cube"',
+                    exercise=exercise,
+                    field="size",
+                    message_de="nach einer Seitengröße wird nur bei map = „cube“ gefragt",
                 )
             out["size"] = schema.integer(
                 params["size"], exercise=exercise, field="size", minimum=MIN_SIZE, maximum=MAX_SIZE
@@ -569,18 +576,23 @@ class EnvmapKind(kb.Kind):
         if params.get("wrap") is not None:
             if kind != "cube":
                 raise SheetError(
-                    'a wrap mode is set only for map = "cube"', exercise=exercise, field="wrap"
+                    'a wrap mode is set only for map = "cube"',
+                    exercise=exercise,
+                    field="wrap",
+                    message_de="einen Wrap-Modus gibt es nur bei map = „cube“",
                 )
             try:
                 out["wrap"] = str(Wrap.parse(params["wrap"]))
             except (AnswerFormatError, DomainError) as e:
-                raise SheetError(str(e), exercise=exercise, field="wrap") from None
+                raise SheetError(
+                    str(e), exercise=exercise, field="wrap", message_de=e.message_de
+                ) from None
         r = em.reflect_direction(vecs["normal"], vecs["eye"])
         if kind == "sphere" and r[0] == r[1] == 0 and r[2] < 0:
             raise SheetError(
                 "R = (0, 0, −1) has no sphere-map coordinates (m = 0)", exercise=exercise,
                 field="eye",
-            )  # fmt: skip
+                message_de="R = (0; 0; −1) hat keine Sphere-Map-Koordinaten (m = 0)",)  # fmt: skip
         if params.get("tolerance") is not None:
             ex = _Ex(out)
             irrational = any(isinstance(v, float) for v in _Plan(ex).answer(ex))

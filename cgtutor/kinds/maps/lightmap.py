@@ -462,7 +462,9 @@ class LightmapKind(kb.Kind):
         q = params.get("question", VALUE)
         if q not in QUESTIONS:
             raise SheetError(f"expected one of {', '.join(QUESTIONS)}; got {q!r}",
-                             exercise=exercise, field="question")  # fmt: skip
+                             exercise=exercise, field="question",
+                             message_de=f"erwartet wird einer der Werte {', '.join(QUESTIONS)}; "
+                             f"angegeben ist {schema.quote(q)}")  # fmt: skip
         if q == PHONG:
             schema.no_unknown(params, PHONG_FIELDS, exercise=exercise)
             return {
@@ -475,7 +477,9 @@ class LightmapKind(kb.Kind):
         if (not isinstance(raw, Sequence) or isinstance(raw, str)
                 or not 1 <= len(raw) <= MAX_MAP):  # fmt: skip
             raise SheetError(f"expected a list of 1 to {MAX_MAP} rows (row j = 0 first)",
-                             exercise=exercise, field="lightmap")  # fmt: skip
+                             exercise=exercise, field="lightmap",
+                             message_de=f"erwartet wird eine Liste aus 1 bis {MAX_MAP} Zeilen "
+                             "(Zeile j = 0 zuerst)")  # fmt: skip
         rows: list[list[list[int | str]]] = []
         for j, row in enumerate(raw):
             fld = f"lightmap[{j}]"
@@ -485,10 +489,16 @@ class LightmapKind(kb.Kind):
                 or not 1 <= len(row) <= MAX_MAP
             ):
                 raise SheetError(f"expected a row of 1 to {MAX_MAP} light values",
-                                 exercise=exercise, field=fld)  # fmt: skip
+                                 exercise=exercise, field=fld,
+                                 message_de=f"erwartet wird eine Zeile aus 1 bis {MAX_MAP} "
+                                 "Lichtwerten")  # fmt: skip
             if rows and len(row) != len(rows[0]):
-                raise SheetError("every row must have as many texels as row 0",
-                                 exercise=exercise, field=fld)  # fmt: skip
+                raise SheetError(
+                    "every row must have as many texels as row 0",
+                    exercise=exercise,
+                    field=fld,
+                    message_de="jede Zeile muss so viele Texel haben wie Zeile 0",
+                )
             out_row = []
             for i, c in enumerate(row):
                 f = f"{fld}[{i}]"
@@ -503,14 +513,16 @@ class LightmapKind(kb.Kind):
         for k, c in enumerate(st):
             if abs(c) > MAX_COORD:
                 raise SheetError(f"must lie within ±{MAX_COORD}", exercise=exercise,
-                                 field=f"st[{k}]")  # fmt: skip
+                                 field=f"st[{k}]",
+                                 message_de=f"muss im Bereich ±{MAX_COORD} liegen")  # fmt: skip
         out: dict[str, Any] = {"question": VALUE, "texel": texel, "lightmap": rows,
                                "st": [_json(c) for c in st]}  # fmt: skip
         if "base_size" in params:
             bs = params["base_size"]
             if not isinstance(bs, Sequence) or isinstance(bs, str) or len(bs) != 2:
                 raise SheetError("expected [width, height] in texels", exercise=exercise,
-                                 field="base_size")  # fmt: skip
+                                 field="base_size",
+                                 message_de="erwartet wird [Breite, Höhe] in Texeln")  # fmt: skip
             out["base_size"] = [
                 schema.integer(v, exercise=exercise, field=f"base_size[{k}]", minimum=1,
                                maximum=MAX_BASE)
@@ -745,7 +757,8 @@ def _rgb(value: Any, exercise: str | None, fld: str) -> list[int | str]:
     for k, c in enumerate(v):
         if not 0 <= c <= MAX_COLOR:
             raise SheetError(f"must lie in [0, {MAX_COLOR}]", exercise=exercise,
-                             field=f"{fld}[{k}]")  # fmt: skip
+                             field=f"{fld}[{k}]",
+                             message_de=f"muss in [0; {MAX_COLOR}] liegen")  # fmt: skip
     return [_json(c) for c in v]
 
 

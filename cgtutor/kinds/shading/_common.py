@@ -231,7 +231,10 @@ def rotated(lam: Sequence[Number], colors: Sequence[Sequence[Number]], shift: in
 def pairs3(value: Any, *, exercise: str | None, field: str) -> list[Pair]:
     if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 3:
         raise SheetError(
-            f"expected three pairs [x, y], got {value!r}", exercise=exercise, field=field
+            f"expected three pairs [x, y], got {value!r}",
+            exercise=exercise,
+            field=field,
+            message_de=f"erwartet werden drei Paare [x, y], nicht {schema.quote(value)}",
         )
     out = []
     for k, p in enumerate(value):
@@ -241,6 +244,7 @@ def pairs3(value: Any, *, exercise: str | None, field: str) -> list[Pair]:
                 f"coordinates must lie within ±{MAX_COORD}",
                 exercise=exercise,
                 field=f"{field}[{k}]",
+                message_de=f"Koordinaten müssen im Bereich ±{MAX_COORD} liegen",
             )
         out.append((x, y))
     return out
@@ -259,6 +263,7 @@ def rgb(
                 f"colour components lie in {num(lo, 'en')}..{MAX_COLOR}",
                 exercise=exercise,
                 field=f"{field}[{k}]",
+                message_de=f"Farbkomponenten liegen zwischen {num(lo, 'de')} und {MAX_COLOR}",
             )
     return v
 
@@ -279,10 +284,17 @@ def validate_geometry(
             "the corners lie on one line: the triangle has no area",
             exercise=exercise,
             field="triangle",
+            message_de="die Eckpunkte liegen auf einer Geraden: Das Dreieck hat keinen "
+            "Flächeninhalt",
         )
     px = schema.require(params, "pixel", exercise=exercise)
     if not isinstance(px, Sequence) or isinstance(px, str) or len(px) != 2:
-        raise SheetError(f"expected a pixel [i, j], got {px!r}", exercise=exercise, field="pixel")
+        raise SheetError(
+            f"expected a pixel [i, j], got {px!r}",
+            exercise=exercise,
+            field="pixel",
+            message_de=f"erwartet wird ein Pixel [i, j], nicht {schema.quote(px)}",
+        )
     ij = [
         schema.integer(
             v, exercise=exercise, field=f"pixel[{k}]", minimum=-MAX_COORD, maximum=MAX_COORD
@@ -297,6 +309,8 @@ def validate_geometry(
             "triangle: the driver makes no fragment there",
             exercise=exercise,
             field="pixel",
+            message_de=f"die Pixelmitte ({num(x[0], 'de')}; {num(x[1], 'de')}) liegt außerhalb "
+            "des Dreiecks: Der Treiber erzeugt dort kein Fragment",
         )
     if any(w == 0 for w in lam) and not on_edge_covered(tri, ij):
         raise SheetError(
@@ -305,6 +319,9 @@ def validate_geometry(
             "this triangle makes no fragment there",
             exercise=exercise,
             field="pixel",
+            message_de=f"die Pixelmitte ({num(x[0], 'de')}; {num(x[1], 'de')}) liegt auf einer "
+            "Kante, die die Top-Left-Regel dem Nachbardreieck zuteilt "
+            "(docs/conventions.md §3): Dieses Dreieck erzeugt dort kein Fragment",
         )
     return tri, ij
 
@@ -335,7 +352,12 @@ def edge_note(lam: Sequence[Fraction], lang: str) -> str:
 
 def unit_normals(value: Any, *, exercise: str | None) -> list[tuple[Fraction, ...]]:
     if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 3:
-        raise SheetError("expected three vertex normals", exercise=exercise, field="normals")
+        raise SheetError(
+            "expected three vertex normals",
+            exercise=exercise,
+            field="normals",
+            message_de="erwartet werden drei Eckpunktnormalen",
+        )
     out = []
     for k, v in enumerate(value):
         n = schema.vector(v, 3, exercise=exercise, field=f"normals[{k}]")
@@ -345,6 +367,9 @@ def unit_normals(value: Any, *, exercise: str | None) -> list[tuple[Fraction, ..
                 '["2/3", "1/3", "2/3"]): a mesh stores its normals normalised',
                 exercise=exercise,
                 field=f"normals[{k}]",
+                message_de="eine Eckpunktnormale muss ein Einheitsvektor sein, exakt angegeben "
+                '(z. B. „[0.6, 0, 0.8]“ oder „["2/3", "1/3", "2/3"]“): Ein Netz '
+                "speichert seine Normalen normiert",
             )
         out.append(n)
     return out
@@ -354,7 +379,12 @@ def vertex_normals(value: Any, *, exercise: str | None) -> list[tuple[Fraction, 
     """Three vertex normals of any nonzero length (a mesh's float32 normals are not exactly
     unit): SheetError names ``normals[k]``."""
     if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 3:
-        raise SheetError("expected three vertex normals", exercise=exercise, field="normals")
+        raise SheetError(
+            "expected three vertex normals",
+            exercise=exercise,
+            field="normals",
+            message_de="erwartet werden drei Eckpunktnormalen",
+        )
     return [
         schema.nonzero_vector(v, 3, exercise=exercise, field=f"normals[{k}]")
         for k, v in enumerate(value)

@@ -396,6 +396,8 @@ class GouraudKind(kb.Kind):
                 "give either colors (at the vertices) or normals (the highlight variant), not both",
                 exercise=exercise,
                 field="colors",
+                message_de="Geben Sie entweder „colors“ (Farben an den Eckpunkten) oder "
+                "„normals“ (die Variante mit Glanzlicht) an, nicht beides",
             )
         schema.no_unknown(
             params, HIGHLIGHT_FIELDS if highlight else COLOR_FIELDS, exercise=exercise
@@ -406,7 +408,10 @@ class GouraudKind(kb.Kind):
             raw = schema.require(params, "colors", exercise=exercise)
             if not isinstance(raw, Sequence) or isinstance(raw, str) or len(raw) != 3:
                 raise SheetError(
-                    "expected three colours [r, g, b]", exercise=exercise, field="colors"
+                    "expected three colours [r, g, b]",
+                    exercise=exercise,
+                    field="colors",
+                    message_de="erwartet werden drei Farben [r, g, b]",
                 )
             out["colors"] = [
                 sh.json_vec(sh.rgb(c, exercise=exercise, field=f"colors[{k}]", signed=True))

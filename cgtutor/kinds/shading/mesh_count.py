@@ -260,12 +260,16 @@ class MeshCountKind(Kind):
                 "or mesh = { triangles, vertices }",
                 exercise=exercise,
                 field="sphere",
+                message_de="fehlt: Geben Sie das Netz als „sphere = { slices, rings }“, "
+                "„sphere_triangles = N“ oder „mesh = { triangles, vertices }“ an",
             )
         if len(given) > 1:
             raise SheetError(
                 f"cannot be given together with {given[0]!r}: use only one of " + ", ".join(SHAPES),
                 exercise=exercise,
                 field=given[1],
+                message_de=f"kann nicht zusammen mit „{given[0]}“ angegeben werden: Verwenden "
+                "Sie nur eines von " + ", ".join(SHAPES),
             )
         out: dict[str, Any] = {}
         shape = given[0]
@@ -273,7 +277,7 @@ class MeshCountKind(Kind):
         def count(table: Mapping[str, Any], key: str, minimum: int) -> int:
             fld = f"{shape}.{key}"
             if key not in table:
-                raise SheetError("is missing", exercise=exercise, field=fld)
+                raise SheetError("is missing", exercise=exercise, field=fld, message_de="fehlt")
             return schema.integer(table[key], exercise=exercise, field=fld, minimum=minimum,
                                   maximum=MAX_COUNT)  # fmt: skip
 
@@ -292,6 +296,8 @@ class MeshCountKind(Kind):
                     f"a closed triangle mesh has an even number of triangles (3T = 2E), not {n}",
                     exercise=exercise,
                     field="sphere_triangles",
+                    message_de="ein geschlossenes Dreiecksnetz hat eine gerade Anzahl Dreiecke "
+                    f"(3T = 2E), nicht {n}",
                 )
             out["sphere_triangles"] = n
         else:
@@ -302,12 +308,17 @@ class MeshCountKind(Kind):
             try:
                 mesh_evaluations(Shading.FLAT, triangles=t, vertices=v)
             except DomainError as e:
-                raise SheetError(str(e), exercise=exercise, field="mesh.vertices") from None
+                raise SheetError(
+                    str(e), exercise=exercise, field="mesh.vertices", message_de=e.message_de
+                ) from None
             out["mesh"] = {"triangles": t, "vertices": v}
         shared = params.get("shared", True)
         if not isinstance(shared, bool):
             raise SheetError(
-                f"expected true or false, got {shared!r}", exercise=exercise, field="shared"
+                f"expected true or false, got {shared!r}",
+                exercise=exercise,
+                field="shared",
+                message_de=f"erwartet wird true oder false, nicht {schema.quote(shared)}",
             )
         out["shared"] = shared
         frag = [k for k in FRAGMENTS if k in params]
@@ -317,6 +328,9 @@ class MeshCountKind(Kind):
                 "average) or covered_pixels = N (the fragments of all triangles)",
                 exercise=exercise,
                 field="fragments_per_triangle",
+                message_de="fehlt: Geben Sie „fragments_per_triangle = N“ (Fragmente je Dreieck "
+                "im Mittel) oder „covered_pixels = N“ (die Fragmente aller Dreiecke) "
+                "an",
             )
         if len(frag) > 1:
             raise SheetError(
@@ -324,6 +338,8 @@ class MeshCountKind(Kind):
                 + ", ".join(FRAGMENTS),
                 exercise=exercise,
                 field=frag[1],
+                message_de=f"kann nicht zusammen mit „{frag[0]}“ angegeben werden: Verwenden Sie "
+                "nur eines von " + ", ".join(FRAGMENTS),
             )
         key = frag[0]
         out[key] = schema.integer(

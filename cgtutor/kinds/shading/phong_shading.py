@@ -404,6 +404,10 @@ class PhongShadingKind(kb.Kind):
                         'as given (vertex_normals = "as-given")',
                         exercise=exercise,
                         field=f"normals[{k}]",
+                        message_de="mit vertex_normals = „normalised“ braucht jede "
+                        "Eckpunktnormale eine rationale Länge (z. B. „[0, 0, 2]“ "
+                        "oder „[1, 2, 2]“); oder interpolieren Sie sie wie angegeben "
+                        "(vertex_normals = „as-given“)",
                     )
             normals = [sh.unit_exact(nk) for nk in given]
         term = schema.choice(params.get("term", "diffuse"), TERMS, exercise=exercise, field="term")
@@ -445,7 +449,10 @@ class PhongShadingKind(kb.Kind):
             )
         elif "shininess" in params:
             raise SheetError(
-                "only the specular term has a shininess", exercise=exercise, field="shininess"
+                "only the specular term has a shininess",
+                exercise=exercise,
+                field="shininess",
+                message_de="nur der spekulare Term hat einen Glanzexponenten",
             )
         out["color"] = sh.json_vec(
             sh.rgb(params.get("color", [1, 1, 1]), exercise=exercise, field="color")
@@ -463,6 +470,8 @@ class PhongShadingKind(kb.Kind):
                 "the interpolated normal at the pixel is the zero vector: it has no direction",
                 exercise=exercise,
                 field="normals",
+                message_de="die interpolierte Normale im Pixel ist der Nullvektor: Sie hat "
+                "keine Richtung",
             )
         return out
 

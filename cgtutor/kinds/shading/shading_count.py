@@ -204,6 +204,7 @@ class ShadingCountKind(kb.Kind):
                 f"expected [width, height] in pixels, got {vp!r}",
                 exercise=exercise,
                 field="viewport",
+                message_de=f"erwartet wird [Breite, Höhe] in Pixeln, nicht {schema.quote(vp)}",
             )
         w, h = (
             schema.integer(
@@ -217,6 +218,8 @@ class ShadingCountKind(kb.Kind):
                 f"expected three vertices [[x, y], [x, y], [x, y]], got {raw!r}",
                 exercise=exercise,
                 field="triangle",
+                message_de="erwartet werden drei Eckpunkte [[x, y], [x, y], [x, y]], nicht "
+                f"{schema.quote(raw)}",
             )
         vecs = [
             schema.vector(p, 2, exercise=exercise, field=f"triangle[{k}]")
@@ -228,6 +231,8 @@ class ShadingCountKind(kb.Kind):
                 "the three vertices lie on one line: a triangle of zero area covers no pixel",
                 exercise=exercise,
                 field="triangle",
+                message_de="die drei Eckpunkte liegen auf einer Geraden: Ein Dreieck ohne "
+                "Flächeninhalt bedeckt kein Pixel",
             )
         return {
             "triangle": [[schema.to_json_number(c) for c in p] for p in pts],

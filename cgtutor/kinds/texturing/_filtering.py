@@ -27,14 +27,23 @@ def texture_rows(
     fld = "texture"
     if not isinstance(value, Sequence) or isinstance(value, str) or not value:
         raise SheetError("expected a list of rows of grey values (integers 0..255)",
-                         exercise=ex, field=fld)  # fmt: skip
+                         exercise=ex, field=fld,
+                         message_de="erwartet wird eine Liste von Zeilen aus Grauwerten (ganze "
+                         "Zahlen von 0 bis 255)")  # fmt: skip
     rows: list[list[Any]] = []
     for r, row in enumerate(value):
         if not isinstance(row, Sequence) or isinstance(row, str) or not row:
-            raise SheetError(f"row {r} is not a list of grey values", exercise=ex, field=fld)
+            raise SheetError(
+                f"row {r} is not a list of grey values",
+                exercise=ex,
+                field=fld,
+                message_de=f"Zeile {r} ist keine Liste von Grauwerten",
+            )
         if rows and len(row) != len(rows[0]):
             raise SheetError(f"row {r} has {len(row)} values but row 0 has {len(rows[0])}",
-                             exercise=ex, field=fld)  # fmt: skip
+                             exercise=ex, field=fld,
+                             message_de=f"Zeile {r} hat {len(row)} Werte, Zeile 0 aber "
+                             f"{len(rows[0])}")  # fmt: skip
         if float_limit is not None:
             rows.append([
                 schema.to_json_number(schema.number(
@@ -50,8 +59,12 @@ def texture_rows(
             for c, v in enumerate(row)
         ])  # fmt: skip
     if not (len(rows) <= max_size and len(rows[0]) <= max_size):
-        raise SheetError(f"the texture must have 1 to {max_size} rows and columns",
-                         exercise=ex, field=fld)  # fmt: skip
+        raise SheetError(
+            f"the texture must have 1 to {max_size} rows and columns",
+            exercise=ex,
+            field=fld,
+            message_de=f"die Textur muss 1 bis {max_size} Zeilen und Spalten haben",
+        )
     return rows
 
 

@@ -690,10 +690,14 @@ def _mode(value: Any, ex: str | None) -> Wrap:
     try:
         mode = Wrap.parse(value)
     except AnswerFormatError as e:
-        raise SheetError(str(e), exercise=ex, field="wrap") from None
+        raise SheetError(str(e), exercise=ex, field="wrap", message_de=e.message_de) from None
     if mode not in MODES:
-        raise SheetError("use one of " + ", ".join(str(m) for m in MODES), exercise=ex,
-                         field="wrap")  # fmt: skip
+        raise SheetError(
+            "use one of " + ", ".join(str(m) for m in MODES),
+            exercise=ex,
+            field="wrap",
+            message_de="erwartet wird einer der Werte " + ", ".join(str(m) for m in MODES),
+        )
     return mode
 
 

@@ -303,7 +303,12 @@ class LodKind(kb.Kind):
         schema.no_unknown(params, FIELDS, exercise=ex)
         tex = schema.require(params, "texture", exercise=ex)
         if not isinstance(tex, Sequence) or isinstance(tex, str) or len(tex) != 2:
-            raise SheetError("expected [width, height] in texels", exercise=ex, field="texture")
+            raise SheetError(
+                "expected [width, height] in texels",
+                exercise=ex,
+                field="texture",
+                message_de="erwartet wird [Breite, Höhe] in Texeln",
+            )
         size = [
             schema.integer(v, exercise=ex, field=f"texture[{i}]", minimum=1, maximum=MAX_TEXELS)
             for i, v in enumerate(tex)
@@ -314,10 +319,16 @@ class LodKind(kb.Kind):
                     f"{v} is not a power of two; mip-maps need sides 2^k",
                     exercise=ex,
                     field=f"texture[{i}]",
+                    message_de=f"{v} ist keine Zweierpotenz; Mip-Maps brauchen Seiten 2^k",
                 )
         quad = schema.require(params, "quad", exercise=ex)
         if not isinstance(quad, Sequence) or isinstance(quad, str) or len(quad) != 2:
-            raise SheetError("expected [width, height] in pixels", exercise=ex, field="quad")
+            raise SheetError(
+                "expected [width, height] in pixels",
+                exercise=ex,
+                field="quad",
+                message_de="erwartet wird [Breite, Höhe] in Pixeln",
+            )
         pixels = [
             schema.integer(v, exercise=ex, field=f"quad[{i}]", minimum=1, maximum=MAX_PIXELS)
             for i, v in enumerate(quad)
@@ -330,6 +341,8 @@ class LodKind(kb.Kind):
                     f"the texture coordinate {fraction_text(c)} is outside 1/64 … 1024",
                     exercise=ex,
                     field=f"repeat[{i}]",
+                    message_de=f"die Texturkoordinate {fraction_text(c)} liegt außerhalb von "
+                    "1/64 … 1024",
                 )
         out: dict[str, Any] = {
             "texture": size,

@@ -390,17 +390,26 @@ def _channel(value: Any, exercise: str | None) -> list[list[int]]:
             "expected a list of rows of texel values (integers 0..255)",
             exercise=exercise,
             field=fld,
+            message_de="erwartet wird eine Liste von Zeilen aus Texelwerten (ganze Zahlen von 0 "
+            "bis 255)",
         )
     rows: list[list[int]] = []
     for r, row in enumerate(value):
         if not isinstance(row, Sequence) or isinstance(row, str):
-            raise SheetError(f"row {r} is not a list of texel values", exercise=exercise, field=fld)
+            raise SheetError(
+                f"row {r} is not a list of texel values",
+                exercise=exercise,
+                field=fld,
+                message_de=f"Zeile {r} ist keine Liste von Texelwerten",
+            )
         if rows and len(row) != len(rows[0]):
             raise SheetError(
                 f"row {r} has {len(row)} values but row 0 has {len(rows[0])}; every row must "
                 "have the same length",
                 exercise=exercise,
                 field=fld,
+                message_de=f"Zeile {r} hat {len(row)} Werte, Zeile 0 aber {len(rows[0])}; jede "
+                "Zeile muss gleich lang sein",
             )
         rows.append(
             [
@@ -421,6 +430,8 @@ def _channel(value: Any, exercise: str | None) -> list[list[int]]:
             "texture",
             exercise=exercise,
             field=fld,
+            message_de=f"der Kanal hat {h} Zeilen aus je {w} Werten; eine Mip-Map-Aufgabe "
+            "braucht eine quadratische n×n-Textur",
         )
     if h & (h - 1):
         raise SheetError(
@@ -428,6 +439,8 @@ def _channel(value: Any, exercise: str | None) -> list[list[int]]:
             f"(2, 4, 8, …, {MAX_SIZE})",
             exercise=exercise,
             field=fld,
+            message_de=f"die Größe {h}×{h} ist keine Zweierpotenz; die Mip-Maps der Folien "
+            f"brauchen n = 2^k (also 2, 4, 8, … bis {MAX_SIZE})",
         )
     if not MIN_SIZE <= h <= MAX_SIZE:
         raise SheetError(
@@ -435,6 +448,8 @@ def _channel(value: Any, exercise: str | None) -> list[list[int]]:
             f"{MIN_SIZE} ≤ n ≤ {MAX_SIZE}",
             exercise=exercise,
             field=fld,
+            message_de=f"die Größe {h}×{h} ist nicht erlaubt: Eine Mip-Map-Aufgabe braucht n = "
+            f"2^k mit {MIN_SIZE} ≤ n ≤ {MAX_SIZE}",
         )
     return rows
 
@@ -448,13 +463,19 @@ def _levels(value: Any, n: int, exercise: str | None) -> list[int]:
             f"expected a non-empty list of level numbers from 1 to {last}",
             exercise=exercise,
             field="levels",
+            message_de=f"erwartet wird eine nichtleere Liste von Stufennummern von 1 bis {last}",
         )
     out = [
         schema.integer(v, exercise=exercise, field=f"levels[{i}]", minimum=1, maximum=last)
         for i, v in enumerate(value)
     ]
     if len(set(out)) != len(out):
-        raise SheetError("a level is listed twice", exercise=exercise, field="levels")
+        raise SheetError(
+            "a level is listed twice",
+            exercise=exercise,
+            field="levels",
+            message_de="eine Stufe steht zweimal in der Liste",
+        )
     count = sum((n >> d) ** 2 for d in out)
     if count > MAX_ANSWER_VALUES:
         raise SheetError(
@@ -463,6 +484,10 @@ def _levels(value: Any, n: int, exercise: str | None) -> list[int]:
             f"values, e.g. levels = {_default_levels(n)})",
             exercise=exercise,
             field="levels",
+            message_de=f"die gefragten Stufen enthalten zusammen {schema.de_int(count)} Werte; "
+            f"eine Antwort darf höchstens {MAX_ANSWER_VALUES} enthalten (fragen Sie "
+            f"kleinere Stufen: Stufe d von {n}×{n} hat (n/2^d)² Werte, z. B. levels = "
+            f"{_default_levels(n)})",
         )
     return sorted(out)
 

@@ -88,14 +88,21 @@ def _pairs(
 ) -> tuple[Pair, ...]:
     if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != n:
         raise SheetError(
-            f"expected a list of {n} pairs [x, y], got {value!r}", exercise=exercise, field=field
+            f"expected a list of {n} pairs [x, y], got {value!r}",
+            exercise=exercise,
+            field=field,
+            message_de=f"erwartet wird eine Liste aus {n} Paaren [x, y], nicht "
+            f"{schema.quote(value)}",
         )
     out = []
     for i, p in enumerate(value):
         x, y = schema.vector(p, 2, exercise=exercise, field=f"{field}[{i}]")
         if abs(x) > limit or abs(y) > limit:
             raise SheetError(
-                f"coordinates must lie within ±{limit}", exercise=exercise, field=f"{field}[{i}]"
+                f"coordinates must lie within ±{limit}",
+                exercise=exercise,
+                field=f"{field}[{i}]",
+                message_de=f"Koordinaten müssen im Bereich ±{limit} liegen",
             )
         out.append((x, y))
     return tuple(out)
@@ -290,7 +297,10 @@ class TexcoordKind(kb.Kind):
         )
         if any(abs(c) > MAX_COORD for c in x):
             raise SheetError(
-                f"coordinates must lie within ±{MAX_COORD}", exercise=exercise, field="point"
+                f"coordinates must lie within ±{MAX_COORD}",
+                exercise=exercise,
+                field="point",
+                message_de=f"Koordinaten müssen im Bereich ±{MAX_COORD} liegen",
             )
         if signed_area(*tri) == 0:
             raise SheetError(
@@ -298,6 +308,8 @@ class TexcoordKind(kb.Kind):
                 "barycentric coordinates",
                 exercise=exercise,
                 field="triangle",
+                message_de="das Dreieck ist entartet (seine Eckpunkte liegen auf einer Geraden) "
+                "und hat daher keine baryzentrischen Koordinaten",
             )
         out: dict[str, Any] = {
             "triangle": [[schema.to_json_number(c) for c in p] for p in tri],
@@ -309,7 +321,9 @@ class TexcoordKind(kb.Kind):
         try:
             _solve(out)
         except DegenerateTriangleError as e:  # pragma: no cover - caught above
-            raise SheetError(str(e), exercise=exercise, field="triangle") from None
+            raise SheetError(
+                str(e), exercise=exercise, field="triangle", message_de=e.message_de
+            ) from None
         return out
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:

@@ -183,11 +183,19 @@ def _colour(value: Any, *, exercise: str | None, field: str) -> str | list[int |
                 "or an RGB triple [r, g, b] in 0..1",
                 exercise=exercise,
                 field=field,
+                message_de=f"unbekannte Farbe {schema.quote(value)}; verwenden Sie einen der "
+                f"Namen {', '.join(PALETTE_NAMES)} oder ein RGB-Tripel [r, g, b] mit "
+                "Komponenten in [0; 1]",
             )
         return key
     rgb = schema.vector(value, 3, exercise=exercise, field=field)
     if any(not 0 <= c <= 1 for c in rgb):
-        raise SheetError("RGB components must lie in 0..1", exercise=exercise, field=field)
+        raise SheetError(
+            "RGB components must lie in 0..1",
+            exercise=exercise,
+            field=field,
+            message_de="RGB-Komponenten müssen in [0; 1] liegen",
+        )
     r, g, b = rgb
     name = _BY_RGB.get((r, g, b))
     return name if name is not None else [schema.to_json_number(c) for c in rgb]
@@ -686,6 +694,8 @@ class TextureMappingKind(kb.Kind):
                 f"expected 1 to {MAX_TEX} rows of colours, top row first",
                 exercise=ex,
                 field="texture",
+                message_de=f"erwartet werden 1 bis {MAX_TEX} Zeilen aus Farben, die oberste "
+                "Zeile zuerst",
             )
         widths = {len(r) for r in raw}
         if len(widths) != 1 or not 1 <= widths.pop() <= MAX_TEX:
@@ -693,6 +703,7 @@ class TextureMappingKind(kb.Kind):
                 f"every row must have the same number (1 to {MAX_TEX}) of colours",
                 exercise=ex,
                 field="texture",
+                message_de=f"jede Zeile muss gleich viele Farben haben (1 bis {MAX_TEX})",
             )
         texture = [
             [_colour(c, exercise=ex, field=f"texture[{r}][{k}]") for k, c in enumerate(row)]
@@ -704,11 +715,16 @@ class TextureMappingKind(kb.Kind):
                 "expected 4 pairs [u, v]: bottom-left, bottom-right, top-right, top-left",
                 exercise=ex,
                 field="uv",
+                message_de="erwartet werden 4 Paare [u, v]: unten links, unten rechts, oben "
+                "rechts, oben links",
             )
         uvs = [schema.vector(p, 2, exercise=ex, field=f"uv[{i}]") for i, p in enumerate(uv_raw)]
         if any(abs(c) > MAX_UV for p in uvs for c in p):
             raise SheetError(
-                f"texture coordinates must lie within ±{MAX_UV}", exercise=ex, field="uv"
+                f"texture coordinates must lie within ±{MAX_UV}",
+                exercise=ex,
+                field="uv",
+                message_de=f"Texturkoordinaten müssen im Bereich ±{MAX_UV} liegen",
             )
         bl, br, tr_, tl = uvs
         if any(bl[k] + tr_[k] != br[k] + tl[k] for k in range(2)):
@@ -718,15 +734,24 @@ class TextureMappingKind(kb.Kind):
                 "is drawn as two triangles, so otherwise the picture depends on the diagonal",
                 exercise=ex,
                 field="uv",
+                message_de="die Texturkoordinaten der Ecken müssen ein Parallelogramm bilden "
+                "(uv unten links + uv oben rechts = uv unten rechts + uv oben "
+                "links): Das Rechteck wird als zwei Dreiecke gezeichnet, sonst hinge "
+                "das Bild von der Diagonale ab",
             )
         try:
             wrap = str(Wrap.parse(schema.require(params, "wrap", exercise=ex)))
         except AnswerFormatError as e:
-            raise SheetError(str(e), exercise=ex, field="wrap") from None
+            raise SheetError(str(e), exercise=ex, field="wrap", message_de=e.message_de) from None
         border = _colour(params.get("border", DEFAULT_BORDER), exercise=ex, field="border")
         size_raw = params.get("size", list(DEFAULT_SIZE))
         if not isinstance(size_raw, Sequence) or isinstance(size_raw, str) or len(size_raw) != 2:
-            raise SheetError("expected [columns, rows]", exercise=ex, field="size")
+            raise SheetError(
+                "expected [columns, rows]",
+                exercise=ex,
+                field="size",
+                message_de="erwartet wird [Spalten, Zeilen]",
+            )
         size = [
             schema.integer(v, exercise=ex, field=f"size[{i}]", minimum=1, maximum=MAX_SIZE)
             for i, v in enumerate(size_raw)
@@ -744,7 +769,12 @@ class TextureMappingKind(kb.Kind):
         }
         if question in COLOUR_QUESTIONS:
             if "candidates" in params:
-                raise SheetError('only for question = "choice"', exercise=ex, field="candidates")
+                raise SheetError(
+                    'only for question = "choice"',
+                    exercise=ex,
+                    field="candidates",
+                    message_de="nur bei question = „choice“",
+                )
             named = all(isinstance(c, str) for row in texture for c in row)
             if not named or not isinstance(border, str):
                 raise SheetError(
@@ -752,10 +782,17 @@ class TextureMappingKind(kb.Kind):
                     "texture and the border",
                     exercise=ex,
                     field="question",
+                    message_de=f"question = „{question}“ braucht Palettenfarben (Namen) in der "
+                    "Textur und als Randfarbe",
                 )
         if question == "draw":
             if "points" in params:
-                raise SheetError('only for question = "texels"', exercise=ex, field="points")
+                raise SheetError(
+                    'only for question = "texels"',
+                    exercise=ex,
+                    field="points",
+                    message_de="nur bei question = „texels“",
+                )
             return out
         if question == "texels":
             pts_raw = schema.require(params, "points", exercise=ex)
@@ -765,7 +802,10 @@ class TextureMappingKind(kb.Kind):
                 or not 1 <= len(pts_raw) <= MAX_POINTS
             ):
                 raise SheetError(
-                    f"expected 1 to {MAX_POINTS} points [x, y]", exercise=ex, field="points"
+                    f"expected 1 to {MAX_POINTS} points [x, y]",
+                    exercise=ex,
+                    field="points",
+                    message_de=f"erwartet werden 1 bis {MAX_POINTS} Punkte [x, y]",
                 )
             pts = []
             for i, p in enumerate(pts_raw):
@@ -775,12 +815,18 @@ class TextureMappingKind(kb.Kind):
                         "points lie in the rectangle: 0 ≤ x, y ≤ 1",
                         exercise=ex,
                         field=f"points[{i}]",
+                        message_de="die Punkte müssen im Rechteck liegen: 0 ≤ x, y ≤ 1",
                     )
                 pts.append([schema.to_json_number(x), schema.to_json_number(y)])
             out["points"] = pts
             return out
         if "points" in params:
-            raise SheetError('only for question = "texels"', exercise=ex, field="points")
+            raise SheetError(
+                'only for question = "texels"',
+                exercise=ex,
+                field="points",
+                message_de="nur bei question = „texels“",
+            )
         out["candidates"] = self._candidates(out, params.get("candidates"), ex)
         return out
 
@@ -801,6 +847,7 @@ class TextureMappingKind(kb.Kind):
                     f"expected a list of codes from {', '.join(allowed)}",
                     exercise=ex,
                     field="candidates",
+                    message_de=f"erwartet wird eine Liste von Codes aus {', '.join(allowed)}",
                 )
             for i, c in enumerate(raw):
                 if c not in allowed:
@@ -808,16 +855,23 @@ class TextureMappingKind(kb.Kind):
                         f"unknown candidate {c!r} for {st.wrap}; use {', '.join(allowed)}",
                         exercise=ex,
                         field=f"candidates[{i}]",
+                        message_de=f"unbekannter Kandidat {schema.quote(c)} für {st.wrap}; "
+                        f"möglich sind: {', '.join(allowed)}",
                     )
             if len(set(raw)) != len(raw) or raw.count(CORRECT) != 1:
                 raise SheetError(
                     'each code at most once, and "correct" exactly once',
                     exercise=ex,
                     field="candidates",
+                    message_de="jeder Code darf höchstens einmal vorkommen und „correct“ genau "
+                    "einmal",
                 )
             if len(raw) > len(LETTERS):
                 raise SheetError(
-                    f"at most {len(LETTERS)} candidates", exercise=ex, field="candidates"
+                    f"at most {len(LETTERS)} candidates",
+                    exercise=ex,
+                    field="candidates",
+                    message_de=f"höchstens {len(LETTERS)} Kandidaten",
                 )
             # drop candidates that look exactly like the right picture or an earlier one
             listed = _distinct_pictures(st, raw)
@@ -827,6 +881,8 @@ class TextureMappingKind(kb.Kind):
                 "no listed mistake gives a picture different from the right one; change uv or wrap",
                 exercise=ex,
                 field="candidates" if raw is not None else "uv",
+                message_de="kein aufgeführter Fehler ergibt ein anderes Bild als das richtige; "
+                "ändern Sie „uv“ oder „wrap“",
             )
         return order
 

@@ -342,10 +342,14 @@ class TrilinearKind(kb.Kind):
             try:
                 mode = Wrap.parse(raw)
             except AnswerFormatError as e:
-                raise SheetError(str(e), exercise=ex, field=name) from None
+                raise SheetError(str(e), exercise=ex, field=name, message_de=e.message_de) from None
             if mode not in MODES:
-                raise SheetError("use one of " + ", ".join(str(m) for m in MODES), exercise=ex,
-                                 field=name)  # fmt: skip
+                raise SheetError(
+                    "use one of " + ", ".join(str(m) for m in MODES),
+                    exercise=ex,
+                    field=name,
+                    message_de="erwartet wird einer der Werte " + ", ".join(str(m) for m in MODES),
+                )
             modes[name] = mode
         ms = modes.get("wrap_s", modes["wrap"])
         mt = modes.get("wrap_t", modes["wrap"])
@@ -371,6 +375,9 @@ class TrilinearKind(kb.Kind):
                     "takes the lower level, Mesa rounds to the even one; choose λ off k + ½",
                     exercise=ex,
                     field="lod",
+                    message_de=f"λ = {num(lam, 'de')} liegt unter {fil} genau zwischen zwei "
+                    "Stufen: OpenGL nimmt die untere Stufe, Mesa rundet zur geraden; "
+                    "wählen Sie λ abseits von k + ½",
                 )
         if "border" in params or Wrap.CLAMP_TO_BORDER in (ms, mt):
             out["border"] = schema.to_json_number(schema.number(
@@ -713,6 +720,8 @@ def _texture(value: Any, ex: str | None) -> list[list[int | str]]:
             f"n = 2^k from {MIN_SIZE} to {MAX_SIZE}",
             exercise=ex,
             field="texture",
+            message_de=f"die Textur ist {len(rows[0])}×{n}; eine Mip-Map braucht eine "
+            f"quadratische n×n-Textur mit n = 2^k von {MIN_SIZE} bis {MAX_SIZE}",
         )
     return rows
 

@@ -368,6 +368,7 @@ class WrapKind(kb.Kind):
                 f"expected a list of 1 to {MAX_COORDS} coordinates s",
                 exercise=exercise,
                 field="coords",
+                message_de=f"erwartet wird eine Liste aus 1 bis {MAX_COORDS} Koordinaten s",
             )
         coords = [
             schema.number(
@@ -383,24 +384,37 @@ class WrapKind(kb.Kind):
                 'expected a list of wrap modes such as "GL_REPEAT"',
                 exercise=exercise,
                 field="modes",
+                message_de="erwartet wird eine Liste von Wrap-Modi wie „GL_REPEAT“",
             )
         modes: list[str] = []
         for i, m in enumerate(modes_raw):
             try:
                 mode = str(Wrap.parse(m))
             except AnswerFormatError as e:
-                raise SheetError(str(e), exercise=exercise, field=f"modes[{i}]") from None
+                raise SheetError(
+                    str(e), exercise=exercise, field=f"modes[{i}]", message_de=e.message_de
+                ) from None
             if mode in modes:
-                raise SheetError(f"{mode} is listed twice", exercise=exercise, field="modes")
+                raise SheetError(
+                    f"{mode} is listed twice",
+                    exercise=exercise,
+                    field="modes",
+                    message_de=f"{mode} steht zweimal in der Liste",
+                )
             modes.append(mode)
         flt = params.get("filter", str(Filter.NEAREST))
         try:
             f = Filter.parse(flt)
         except AnswerFormatError as e:
-            raise SheetError(str(e), exercise=exercise, field="filter") from None
+            raise SheetError(
+                str(e), exercise=exercise, field="filter", message_de=e.message_de
+            ) from None
         if f is not Filter.NEAREST:
             raise SheetError(
-                "only GL_NEAREST is asked in this exercise kind", exercise=exercise, field="filter"
+                "only GL_NEAREST is asked in this exercise kind",
+                exercise=exercise,
+                field="filter",
+                message_de="in dieser Aufgabenart wird nur GL_NEAREST gefragt",
             )
         return {"width": w, "coords": [schema.to_json_number(s) for s in coords], "modes": modes}
 
