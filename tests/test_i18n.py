@@ -3,6 +3,8 @@ German by default and English with ``--lang en`` or ``CGTUTOR_LANG=en`` (issue 2
 
 from __future__ import annotations
 
+import re
+
 import click
 import pytest
 
@@ -31,6 +33,36 @@ def test_every_help_text_has_a_german_twin(name, cmd):
     assert not missing, f"cgtutor {name}: no German in cgtutor/cli/i18n.py for {missing}"
 
 
+@pytest.mark.parametrize(
+    ("name", "cmd"), _commands(), ids=lambda x: x if isinstance(x, str) else ""
+)
+def test_every_placeholder_has_a_german_twin(name, cmd):
+    saved = cmd.__dict__.get("_cgtutor_english")  # localized: the English ones are kept
+    english = saved["metavars"] if saved else [i18n.english_metavar(p) for p in cmd.params]
+    shown = [m for m in english if m is not None]
+    assert shown or name in ("", "list", "bench"), name  # the commands take placeholders
+    missing = [m for m in shown if m not in i18n.METAVARS_DE]
+    assert not missing, f"cgtutor {name}: no German in METAVARS_DE for {missing}"
+
+
+#: English placeholders that are no German words: none of them is left in a German help.
+ENGLISH_PLACEHOLDERS = re.compile(
+    r"\b(REF|ANSWERS?|KIND|SHEET|FILE|WHAT|REPORT|VALUES|COUNT|SEED|INTEGER|FLOAT|"
+    r"DIRECTORY|PATH|OPTIONS|COMMAND|ARGS)\b"
+)
+
+
+def test_no_english_placeholder_in_a_german_help(run, monkeypatch):
+    monkeypatch.delenv("CGTUTOR_LANG", raising=False)
+    assert ENGLISH_PLACEHOLDERS.search("Usage: cgtutor check [OPTIONS] REF ANSWER...")
+    for name, _ in _commands():
+        args = [name, "--help"] if name else ["--help"]
+        de = run(*args).output
+        assert not ENGLISH_PLACEHOLDERS.findall(de.replace("cgtutor-secret", "")), (name, de)
+        en = run(*args, "--lang", "en").output
+        assert en.startswith(f"Usage: cgtutor {name}".rstrip() + " [OPTIONS]"), (name, en)
+
+
 def test_help_is_german_by_default_and_english_on_request(run, monkeypatch):
     monkeypatch.delenv("CGTUTOR_LANG", raising=False)
     de = run("--help")
@@ -48,13 +80,20 @@ def test_help_is_german_by_default_and_english_on_request(run, monkeypatch):
 def test_check_help_and_click_errors_follow_the_language(run, monkeypatch):
     monkeypatch.delenv("CGTUTOR_LANG", raising=False)
     de = run("check", "--help")
-    assert "Die Antwort ANSWER zur Aufgabe REF prüfen." in de.output
+    assert de.output.startswith("Aufruf: cgtutor check [OPTIONEN] AUFGABE ANTWORT...\n")
+    assert "Die Antwort ANTWORT zur Aufgabe AUFGABE prüfen." in de.output
     assert "Das Urteil als JSON ausgeben." in de.output
+    for option in ("--step SCHRITT ", "--given SCHRITT=WERTE ", "--secret DATEI "):
+        assert option in de.output, option
     en = run("check", "--help", "--lang", "en")
+    assert en.output.startswith("Usage: cgtutor check [OPTIONS] REF ANSWER...\n")
     assert "Check ANSWER to the exercise REF." in en.output
+    for option in ("--step NAME ", "--given NAME=VALUES ", "--secret FILE "):
+        assert option in en.output, option
+    assert run("check", "--help").output == de.output  # after English, German again
     missing = run("check")
     assert missing.exit_code == 2
-    assert missing.stderr.splitlines()[-1] == "Fehler: Es fehlt das Argument 'REF'."
+    assert missing.stderr.splitlines()[-1] == "Fehler: Es fehlt das Argument 'AUFGABE'."
     assert "Hilfe: 'cgtutor check --help'." in missing.stderr
     monkeypatch.setenv("CGTUTOR_LANG", "en")
     assert run("check").stderr.splitlines()[-1] == "Error: Missing argument 'REF'."

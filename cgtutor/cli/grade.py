@@ -29,6 +29,7 @@ def _jobs(n: int) -> int:
     "sheet_path",
     required=True,
     type=click.Path(path_type=Path),
+    metavar="SHEET",
     help="The exercise sheet (TOML) the answers belong to, or a shipped one (slides).",
 )
 @click.option(

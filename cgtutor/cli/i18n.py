@@ -178,6 +178,7 @@ def localize(cmd: click.Command) -> click.Command:
         originals["help"] = cmd.help
         originals["short_help"] = cmd.short_help
         originals["params"] = [getattr(p, "help", None) for p in cmd.params]
+        originals["metavars"] = [english_metavar(p) for p in cmd.params]
     de = _lang == "de"
     if getattr(cmd, "_help_option", None) is not None:
         cmd._help_option = None  # click keeps the --help option, with its text, once made
@@ -189,7 +190,61 @@ def localize(cmd: click.Command) -> click.Command:
     for p, text in zip(cmd.params, originals["params"], strict=True):
         if isinstance(p, click.Option):
             p.help = german_help(text) if de else text
+    for p, metavar in zip(cmd.params, originals["metavars"], strict=True):
+        if metavar is not None:
+            p.metavar = METAVARS_DE.get(metavar, metavar) if de else metavar
     return cmd
+
+
+#: The placeholders of the usage lines and option lists (click's metavariables), English →
+#: German; the German help texts name them so.
+METAVARS_DE: dict[str, str] = {
+    "REF": "AUFGABE",
+    "ANSWER...": "ANTWORT...",
+    "KIND": "ART",
+    "ANSWERS": "ANTWORTEN",
+    "SHEET": "BLATT",
+    "[KIND|SHEET|REF]...": "[ART|BLATT|AUFGABE]...",
+    "KIND[:COUNT]": "ART[:ANZAHL]",
+    "NAME": "SCHRITT",
+    "NAME=VALUES": "SCHRITT=WERTE",
+    "ID": "ID",
+    "FILE": "DATEI",
+    "DIRECTORY": "ORDNER",
+    "PATH": "PFAD",
+    "FILENAME": "DATEINAME",
+    "INTEGER": "GANZZAHL",
+    "INTEGER RANGE": "GANZZAHL",
+    "FLOAT": "ZAHL",
+    "FLOAT RANGE": "ZAHL",
+    "TEXT": "TEXT",
+    "SEED": "STARTWERT",
+}
+
+
+def english_metavar(p: click.Parameter) -> str | None:
+    """The placeholder click shows for ``p`` in English (None where it shows none or lists
+    the choices): its ``metavar``, else an argument's name, else the type's English name.
+    Computed here, not by click, because click names a path type in the language that was
+    active when the command was built."""
+    if p.metavar is not None:
+        return p.metavar
+    if isinstance(p, click.Option) and (p.is_flag or p.count):
+        return None
+    if isinstance(p.type, click.Choice):
+        return None
+    if isinstance(p, click.Argument):
+        var = p.name.upper() if p.name else "ARG"
+        if not p.required:
+            var = f"[{var}]"
+    elif isinstance(p.type, click.Path):
+        t = p.type
+        var = "FILE" if not t.dir_okay else "DIRECTORY" if not t.file_okay else "PATH"
+    elif isinstance(p.type, click.File):
+        var = "FILENAME"
+    else:
+        var = p.type.name.upper()
+    return var + ("..." if p.nargs != 1 else "")
 
 
 #: The frame's help texts, German, keyed by :func:`key` of the English text.
@@ -264,7 +319,7 @@ _de(
     Example:
         cgtutor new diffuse --seed 7 --lang en
     """,
-    """Eine neue Aufgabe der Art KIND erzeugen.
+    """Eine neue Aufgabe der Art ART erzeugen.
 
     \b
     Beispiel:
@@ -291,7 +346,7 @@ _de(
     """,
     """Die Aufgabenstellung einer Aufgabe zeigen, mit Bildern, wo sie helfen.
 
-    REF ist DATEI#ID, ART@STARTWERT (z. B. mipmap@3) oder eine
+    AUFGABE ist DATEI#ID, ART@STARTWERT (z. B. mipmap@3) oder eine
     mitgelieferte Aufgabe wie slides#mipmap.
 
     \b
@@ -312,9 +367,9 @@ _de(
     Example:
         cgtutor check slides#mipmap "158 133 / 113 108 / 128"
     """,
-    """Die Antwort ANSWER zur Aufgabe REF prüfen.
+    """Die Antwort ANTWORT zur Aufgabe AUFGABE prüfen.
 
-    ANSWER darf in Anführungszeichen stehen oder nicht; mehrere Wörter werden mit Leerzeichen
+    ANTWORT darf in Anführungszeichen stehen oder nicht; mehrere Wörter werden mit Leerzeichen
     verbunden, und eine Antwort, die mit einem Minuszeichen beginnt (-0,5), ist eine Antwort,
     keine Option.
     Exit-Status: 0 richtig, 1 falsch oder teilweise richtig, 2 nicht lesbar oder falscher
@@ -328,7 +383,7 @@ _de(
 _de("Print the verdict as JSON.", "Das Urteil als JSON ausgeben.")
 _de(
     "Check ANSWER as one step of the solution (practice --steps asks them in order).",
-    "ANSWER als einen Schritt der Lösung prüfen (practice --steps fragt sie der Reihe nach).",
+    "ANTWORT als einen Schritt der Lösung prüfen (practice --steps fragt sie der Reihe nach).",
 )
 _de(
     "With --step: the student's own value of an earlier step (repeatable); the step is "
@@ -348,7 +403,7 @@ _de(
         cgtutor solve slides#diffus --format markdown
         cgtutor solve exercises/w2.toml#phong-1 --student anna
     """,
-    """Den Lösungsweg von REF zeigen, oder den jeder Aufgabe eines Blatts DATEI.
+    """Den Lösungsweg von AUFGABE zeigen, oder den jeder Aufgabe eines Blatts DATEI.
 
     Die Variante eines Blatts je Studierende: DATEI#ID --student S, oder DATEI#CODE mit dem
     Code, der auf dem Blatt der Person steht; ein geheimes Blatt braucht sein Kursgeheimnis
@@ -382,7 +437,7 @@ _de(
     Stufe um Stufe mehr verraten, 'x' Schritt für Schritt, 's' für die Lösung, 'n' eine andere
     Variante, 'q' zum Beenden.
 
-    WHAT sind Aufgabenarten (erzeugte Varianten, ohne Angabe alle Arten), ein Blatt (eine
+    Geübt werden Aufgabenarten (erzeugte Varianten, ohne Angabe alle Arten), ein Blatt (eine
     DATEI oder ein mitgeliefertes Blatt wie slides: alle seine Aufgaben, mit den
     Übungseinstellungen des Blatts) oder Aufgabenverweise (DATEI#ID, slides#mipmap,
     ART@STARTWERT). Über die Standardeingabe ist jede Zeile eine Eingabe (eine Sitzung lässt sich
@@ -458,9 +513,9 @@ _de(
     """,
     """Ein Blatt erzeugter Aufgaben schreiben, mit Lösungsschlüssel und Lösungswegen.
 
-    Die Aufgaben heißen KIND-1, KIND-2, …; jede hält ihren Startwert fest. Mit --roster
-    bekommt jede Person eine Variante jeder Aufgabe, dazu NAME/STUDENT.md neben dem Blatt
-    (das Handout: Codes, keine Startwerte) und NAME/STUDENT.toml im Lösungsordner (die
+    Die Aufgaben heißen ART-1, ART-2, …; jede hält ihren Startwert fest. Mit --roster
+    bekommt jede Person eine Variante jeder Aufgabe, dazu NAME/ID.md neben dem Blatt
+    (das Handout: Codes, keine Startwerte) und NAME/ID.toml im Lösungsordner (die
     Unterlage der Lehrenden). Die Varianten leiten sich aus einem Kursgeheimnis ab
     (HMAC-SHA256; cgtutor-secret, wird nie ausgegeben); geben Sie nur die .md-Dateien und die
     Exporte ohne --solutions aus.
@@ -513,11 +568,11 @@ _de(
 )
 _de(
     "With --roster: do not write NAME/STUDENT.md and .toml per student.",
-    "Mit --roster: NAME/STUDENT.md und .toml je Person nicht schreiben.",
+    "Mit --roster: NAME/ID.md und .toml je Person nicht schreiben.",
 )
 _de(
     "Rebuild SHEET's answer key from the sheet alone (checks the variants).",
-    "Den Lösungsschlüssel von SHEET allein aus dem Blatt neu bauen (prüft die Varianten).",
+    "Den Lösungsschlüssel von BLATT allein aus dem Blatt neu bauen (prüft die Varianten).",
 )
 _de(
     "The course secret the variants derive from (default: cgtutor-secret next to the sheet "
@@ -545,7 +600,7 @@ _de(
         cgtutor export exercises/week1.toml --format latex --solutions -o week1-solutions.tex
         cgtutor export exercises/w2.toml --format moodle-xml -o w2.xml
     """,
-    """SHEET als Markdown, LaTeX, Moodle-XML, GIFT oder JSON exportieren.
+    """BLATT als Markdown, LaTeX, Moodle-XML, GIFT oder JSON exportieren.
 
     Moodle-XML: eine Kategorie je Aufgabe, eine Frage je Variante (numerisch, Lückentext
     (Cloze) für mehrere Werte, Multiple Choice), jede falsche Antwort ein benannter Fehler mit
@@ -584,11 +639,11 @@ _de(
     Example:
         cgtutor grade answers.csv --sheet exercises/slides.toml --out report.csv
     """,
-    """Eine Datei mit Antworten (CSV, TSV oder JSON Lines) gegen SHEET bewerten.
+    """Eine Datei mit Antworten (CSV, TSV oder JSON Lines) gegen BLATT bewerten.
 
     Spalten student, exercise, answer (Namen einstellbar). Jede Eingabezeile steht im Bericht
     mit einem Status (graded, unparseable, unknown-exercise, unknown-student, malformed-row,
-    blank). Ein CSV-Bericht bekommt REPORT.students.csv und REPORT.items.csv daneben.
+    blank). Ein CSV-Bericht bekommt BERICHT.students.csv und BERICHT.items.csv daneben.
     Exit-Status 0, wenn der Lauf vollständig war, 2, wenn er nicht ausgeführt werden konnte.
 
     \b
@@ -617,7 +672,7 @@ _de(
 _de("Header name (JSON key) of the answer.", "Spaltenname (JSON-Schlüssel) der Antwort.")
 _de(
     "Encoding of ANSWERS (default: UTF-8, else Windows-1252, detected per file).",
-    "Zeichenkodierung von ANSWERS (Vorgabe: UTF-8, sonst Windows-1252, je Datei erkannt).",
+    "Zeichenkodierung von ANTWORTEN (Vorgabe: UTF-8, sonst Windows-1252, je Datei erkannt).",
 )
 _de(
     "CSV delimiter (default: detected from the header line; \\t for a tab).",
@@ -651,7 +706,7 @@ _de(
     Example:
         cgtutor gl slides#schattierung
     """,
-    """REF mit dem lokalen OpenGL (Mesa llvmpipe) rendern und neben dem Lösungsschlüssel
+    """AUFGABE mit dem lokalen OpenGL (Mesa llvmpipe) rendern und neben dem Lösungsschlüssel
     zeigen.
 
     Braucht das optionale Extra: pip install 'cgtutor[gl]' (und Mesas EGL-Treiber).
