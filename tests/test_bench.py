@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import io
 import json
 import math
+import re
 from typing import Any
 
 from click.testing import CliRunner
@@ -12,7 +14,7 @@ from cgtutor.bench import kernels
 from cgtutor.bench.report import headline_error, pareto
 from cgtutor.bench.startup import startup_commands
 from cgtutor.cli import cli
-from cgtutor.cli.bench import plot
+from cgtutor.cli.bench import _scene_tables, plot
 
 
 def _numbers(x: Any) -> list[float]:
@@ -66,6 +68,27 @@ def test_quick_json_has_every_kernel_and_method() -> None:
     )
     text = plot(report, "stress")
     assert "Pareto" in text and "1 diffuse" in text
+    # the scene, batched and start-up tables in both languages (issue 24)
+    de, en = _rendered(_scene_tables(report, "de")), _rendered(_scene_tables(report, "en"))
+    for title in ("Auslassen, was eine Szene nicht braucht", "Phong-Modell im Stapel",
+                  "Start der Befehle (Unterprozess", "Verhältnis zum bloßen Import",
+                  "bloßer Import numpy"):  # fmt: skip
+        assert title in de and title not in en, title
+    for title in ("Skip what a scene does not need", "Full Phong, batched", "Start-up",
+                  "ratio to bare import", "bare import numpy"):  # fmt: skip
+        assert title in en and title not in de, title
+    ratio = report["batched"]["runs"][0]["ratio"]
+    assert f"{ratio:.2f}".replace(".", ",") + " (Ziel ≤ " in de  # a decimal comma in German
+    assert f"{ratio:.2f} (target ≤ " in en
+
+
+def _rendered(tables: list[Any]) -> str:
+    from rich.console import Console
+
+    console = Console(width=400, record=True, file=io.StringIO())
+    for t in tables:
+        console.print(t)
+    return console.export_text()
 
 
 def test_kernel_option_limits_the_run() -> None:
@@ -90,12 +113,45 @@ def test_kernel_option_limits_the_run() -> None:
     assert "startup" not in report and "scenes" not in report
 
 
+SMALL = ("bench", "--kernel", "texel", "--items", "16", "--subsample", "4", "--repeats", "1")
+
+
 def test_table_output_renders() -> None:
-    res = CliRunner().invoke(
-        cli, ["bench", "--kernel", "texel", "--items", "16", "--subsample", "4", "--repeats", "1"]
-    )
+    res = CliRunner().invoke(cli, [*SMALL, "--lang", "en"])
     assert res.exit_code == 0, res.output
     assert "texel" in res.output and "time per item against error" in res.output
+
+
+def test_bench_is_german_by_default_and_english_on_request(run, monkeypatch) -> None:
+    monkeypatch.delenv("CGTUTOR_LANG", raising=False)
+    monkeypatch.setenv("COLUMNS", "300")  # every header in full
+    de = run(*SMALL)
+    assert de.exit_code == 0, de.output
+    assert de.stderr == "… Kernel texel, Eingaben typisch\n… Kernel texel, Eingaben Stresstest\n"
+    for text in ("Verfahren", "Umsetzung", "Genauigkeit und Laufzeit (Zeit je Element; Fehler",
+                 "Zeit/Element", "abgelehnt", "Zeit je Element gegen Fehler, Eingaben typisch",
+                 "Zeit je Element gegen Fehler, Eingaben Stresstest", "GROSSBUCHSTABE = auf der",
+                 "Elemente", "falsch", "insgesamt ",
+                 "texture.nearest_texel_exact (Dezimaltext)"):  # fmt: skip
+        assert text in de.stdout, text
+    for word in ("Methods", "Accuracy and speed", "time per item", "items", "wrong", "total",
+                 "CAPITAL", "refused", "decimal text"):  # fmt: skip
+        assert word not in de.stdout, word
+    assert re.search(r"\d,\d+ [µm]?s", de.stdout)  # times with a decimal comma
+    assert not re.search(r"\d\.\d+ [µm]?s", de.stdout)
+    en = run(*SMALL, "--lang", "en")
+    assert en.exit_code == 0, en.output
+    assert en.stderr == "… texel / typical\n… texel / stress\n"
+    for text in ("Methods", "Accuracy and speed (time per item; error against the exact result)",
+                 "time per item against error, typical inputs", "CAPITAL", "items",
+                 "total "):  # fmt: skip
+        assert text in en.stdout, text
+    assert "Verfahren" not in en.stdout and "insgesamt" not in en.stdout
+    monkeypatch.setenv("CGTUTOR_LANG", "en")
+    assert run(*SMALL).stderr == en.stderr
+    assert run("bench", "--help").output.startswith("Usage: cgtutor bench [OPTIONS]")
+    monkeypatch.delenv("CGTUTOR_LANG")
+    assert "Jeden Kernel und jedes Verfahren messen" in run("bench", "--help").output
 
 
 def test_pareto_and_headline() -> None:

@@ -124,9 +124,9 @@ def test_the_variable_sets_the_exercise_language_too(run, monkeypatch):
 #: and the exports' frame words (the exercises' own texts live in cgtutor/kinds/).
 FRAME = ["cgtutor/cli", "cgtutor/grading", "cgtutor/sheets", "cgtutor/tutor", "cgtutor/outputs",
          "cgtutor/errors.py", "cgtutor/fsutil.py", "cgtutor/i18n.py"]  # fmt: skip
-#: Files whose person-facing literals stay English, and why: ``cgtutor bench`` measures
-#: kernels for the developers (its tables quote function names; docs/performance.md).
-ENGLISH_ONLY = {"cgtutor/cli/bench.py"}
+#: Files whose person-facing literals stay English, and why (none now: ``cgtutor bench``
+#: draws its tables in the frame's language too, quoting the functions it measures).
+ENGLISH_ONLY: set[str] = set()
 
 
 def _error_classes() -> set[str]:

@@ -1,7 +1,10 @@
 """``cgtutor bench``: accuracy and speed of every kernel and method (issue 5).
 
 The measuring is in :mod:`cgtutor.bench` (the report is built by :mod:`cgtutor.bench.report`);
-this module parses options and draws the tables and the time-against-error plot with rich.
+this module parses options and draws the tables and the time-against-error plot with rich, in
+the frame's language (German by default, issue 24): titles, headers, progress and the words of
+the cells; the kernels', families' and methods' names and the functions measured stay as the
+JSON report names them (identifiers), numbers get decimal commas in German.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import click
 from cgtutor.bench.kernels import FAMILIES, KERNELS
 from cgtutor.bench.report import headline_error, pareto, run_bench
 from cgtutor.cli.options import FRAME_LANG_HELP, lang_option
+from cgtutor.i18n import german_numbers
 
 PLOT_ROWS = 14
 PLOT_COLS = 64
@@ -27,86 +31,140 @@ METHOD_LETTER = {
 }
 
 
-def _g(x: Any, digits: int = 2) -> str:
+def _tr(lang: str, de: str, en: str) -> str:
+    """``de`` in a German report, else ``en``."""
+    return de if lang == "de" else en
+
+
+def _num(text: str, lang: str) -> str:
+    """A cell of figures with German number punctuation in German (``1.5e-16`` → ``1,5e-16``)."""
+    return german_numbers(text) if lang == "de" else text
+
+
+def _g(x: Any, digits: int = 2, lang: str = "en") -> str:
     if x is None:
         return "–"
     if isinstance(x, bool):
-        return "yes" if x else "no"
+        return _tr(lang, "ja", "yes") if x else _tr(lang, "nein", "no")
     if isinstance(x, int):
         return str(x)
     if x == 0:
         return "0"
-    return f"{x:.{digits}g}" if abs(x) < 1e4 and abs(x) >= 1e-3 else f"{x:.{digits}e}"
+    text = f"{x:.{digits}g}" if abs(x) < 1e4 and abs(x) >= 1e-3 else f"{x:.{digits}e}"
+    return _num(text, lang)
 
 
-def _time(s: float | None) -> str:
+def _time(s: float | None, lang: str = "en") -> str:
     if s is None:
         return "–"
     for unit, f in (("s", 1.0), ("ms", 1e-3), ("µs", 1e-6), ("ns", 1e-9)):
         if s >= f:
-            return f"{s / f:.3g} {unit}"
-    return f"{s / 1e-9:.3g} ns"
+            return _num(f"{s / f:.3g} {unit}", lang)
+    return _num(f"{s / 1e-9:.3g} ns", lang)
 
 
-def _error_cells(r: dict[str, Any]) -> list[str]:
+def _error_cells(r: dict[str, Any], lang: str = "en") -> list[str]:
     if "wrong_items" in r:
         frac = r["wrong_fraction"]
         extra = ""
         if "wrong_items_vs_rounded_input" in r:
-            extra = f" ({r['wrong_items_vs_rounded_input']} vs own float input)"
-        wrong = f"{r['wrong_items']}/{r['compared']} items{extra}"
+            n = r["wrong_items_vs_rounded_input"]
+            extra = _tr(
+                lang, f" ({n} gegen die eigene float-Eingabe)", f" ({n} vs own float input)"
+            )
+        wrong = f"{r['wrong_items']}/{r['compared']} {_tr(lang, 'Elemente', 'items')}{extra}"
         if r.get("elements", 0) > r["compared"]:
             wrong += f", {r['wrong_elements']}/{r['elements']} px"
-        return [wrong, _g(frac), "", ""]
+        return [wrong, _g(frac, lang=lang), "", ""]
     nonfinite = f" +{r['nonfinite']} NaN/inf" if r.get("nonfinite") else ""
     return [
-        f"{_g(r.get('abs_max'))} / {_g(r.get('abs_median'))}{nonfinite}",
-        f"{_g(r.get('rel_max'))} / {_g(r.get('rel_median'))}",
-        f"{_g(r.get('ulp_max'))} / {_g(r.get('ulp_median'))}",
+        f"{_g(r.get('abs_max'), lang=lang)} / {_g(r.get('abs_median'), lang=lang)}{nonfinite}",
+        f"{_g(r.get('rel_max'), lang=lang)} / {_g(r.get('rel_median'), lang=lang)}",
+        f"{_g(r.get('ulp_max'), lang=lang)} / {_g(r.get('ulp_median'), lang=lang)}",
         r.get("ulp_of", ""),
     ]
 
 
-def _results_table(report: dict[str, Any]) -> Any:
+#: The results table's columns: (English, German, right-justified).
+RESULT_COLUMNS = (
+    ("kernel", "Kernel", False),
+    ("family", "Eingaben", False),
+    ("method", "Verfahren", False),
+    ("time/item", "Zeit/Element", True),
+    ("×robust", "×robust", True),
+    ("refused", "abgelehnt", True),
+    ("abs err max/med", "abs. Fehler max/Median", False),
+    ("rel err max/med", "rel. Fehler max/Median", False),
+    ("ulps max/med", "ULPs max/Median", False),
+)
+#: The input families in German (the report's names are identifiers).
+FAMILY_DE = {"typical": "typisch", "stress": "Stresstest"}
+#: The words in the methods' descriptions (the rest quotes functions and formulas).
+LABEL_DE = {
+    "Fraction + 40-digit sqrt": "Fraction + sqrt auf 40 Stellen",
+    "Fraction + 40-digit sqrt/ln/exp": "Fraction + sqrt/ln/exp auf 40 Stellen",
+    "texture.nearest_texel_exact (decimal text)": "texture.nearest_texel_exact (Dezimaltext)",
+    "s − ⌊s⌋ then ⌊s'·w⌋": "s − ⌊s⌋, dann ⌊s'·w⌋",
+    "numpy one-liner, float32": "numpy-Einzeiler, float32",
+    "edge form, float32": "Kantenform, float32",
+    "texture.barycentric (edge form)": "texture.barycentric (Kantenform)",
+    "same, float32": "dasselbe, float32",
+    "u = s·w − ½, index wrap": "u = s·w − ½, Wrap der Indizes",
+    "sum of 4 slices / 4": "Summe von 4 Teilfeldern / 4",
+    "Fraction edge functions per pixel": "Kantenfunktionen in Fractions je Pixel",
+    "float32 edge functions": "Kantenfunktionen in float32",
+    "shading.coverage (integer)": "shading.coverage (ganzzahlig)",
+}
+
+
+def _family(name: str, lang: str) -> str:
+    return FAMILY_DE.get(name, name) if lang == "de" else name
+
+
+def _results_table(report: dict[str, Any], lang: str = "en") -> Any:
     from rich.table import Table
 
-    t = Table(title="Accuracy and speed (time per item; error against the exact result)")
-    for col in ("kernel", "family", "method", "time/item", "×robust", "refused",
-                "abs err max/med", "rel err max/med", "ulps max/med"):  # fmt: skip
-        t.add_column(col, justify="right" if col in ("time/item", "×robust", "refused") else "left")
+    t = Table(title=_tr(lang, "Genauigkeit und Laufzeit (Zeit je Element; Fehler gegen das "
+                              "exakte Ergebnis)",
+                        "Accuracy and speed (time per item; error against the exact "
+                        "result)"))  # fmt: skip
+    for en, de, right in RESULT_COLUMNS:
+        t.add_column(_tr(lang, de, en), justify="right" if right else "left")
     last = None
     for r in report["results"]:
         if last is not None and r["kernel"] != last:
             t.add_section()
         last = r["kernel"]
-        cells = _error_cells(r)
+        cells = _error_cells(r, lang)
         if "wrong_items" in r:
-            cells = [cells[0], f"wrong {cells[1]}", ""]
+            cells = [cells[0], f"{_tr(lang, 'falsch', 'wrong')} {cells[1]}", ""]
         else:
             cells = [cells[0], cells[1], f"{cells[2]} ({cells[3]})"]
         t.add_row(
-            r["kernel"], r["family"], r["method"], _time(r["seconds_per_item"]),
-            _g(r.get("time_vs_robust")), str(r.get("refused", 0)), *cells,
+            r["kernel"], _family(r["family"], lang), r["method"],
+            _time(r["seconds_per_item"], lang), _g(r.get("time_vs_robust"), lang=lang),
+            str(r.get("refused", 0)), *cells,
         )  # fmt: skip
     return t
 
 
-def _methods_table(report: dict[str, Any]) -> Any:
+def _methods_table(report: dict[str, Any], lang: str = "en") -> Any:
     from rich.table import Table
 
-    t = Table(title="Methods")
-    t.add_column("kernel")
-    t.add_column("method")
-    t.add_column("what")
+    t = Table(title=_tr(lang, "Verfahren", "Methods"))
+    t.add_column("Kernel" if lang == "de" else "kernel")
+    t.add_column(_tr(lang, "Verfahren", "method"))
+    t.add_column(_tr(lang, "Umsetzung", "what"))
     seen = set()
     for r in report["results"]:
         if (r["kernel"], r["method"]) not in seen:
             seen.add((r["kernel"], r["method"]))
-            t.add_row(r["kernel"], r["method"], r["label"])
+            label = LABEL_DE.get(r["label"], r["label"]) if lang == "de" else r["label"]
+            t.add_row(r["kernel"], r["method"], label)
     return t
 
 
-def plot(report: dict[str, Any], family: str) -> str:
+def plot(report: dict[str, Any], family: str, lang: str = "en") -> str:
     """A log-log scatter of time per item (x) against error (y) in text characters.
 
     Each point is the kernel's digit and the method's letter (e exact, r robust, t textbook,
@@ -142,86 +200,152 @@ def plot(report: dict[str, Any], family: str) -> str:
         grid[y][x] = glyph[0]
         grid[y][x + 1] = glyph[1]
     labels = {0: "NaN/inf", 1: f"1e{e_hi:.0f}", PLOT_ROWS - 2: f"1e{e_lo:.0f}", PLOT_ROWS - 1: "0"}
-    lines = [f"time per item against error, {family} inputs (log-log)"]
+    lines = [_tr(lang, f"Zeit je Element gegen Fehler, Eingaben {_family(family, lang)} (log-log)",
+                 f"time per item against error, {family} inputs (log-log)")]  # fmt: skip
     for y, row in enumerate(grid):
         lines.append(f"{labels.get(y, ''):>8} |" + "".join(row))
     lines.append(" " * 9 + "+" + "-" * PLOT_COLS)
     lines.append(
-        " " * 10 + f"{_time(10**t_lo):<{PLOT_COLS // 2}}{_time(10**t_hi):>{PLOT_COLS // 2}}"
+        " " * 10
+        + f"{_time(10**t_lo, lang):<{PLOT_COLS // 2}}{_time(10**t_hi, lang):>{PLOT_COLS // 2}}"
     )
-    lines.append("  kernels: " + ", ".join(f"{i + 1} {k}" for i, k in enumerate(kernels)))
-    lines.append("  methods: e exact, r float64 robust, t float64 textbook, f float32, m uint8 "
-                 "(Mesa); CAPITAL = on the kernel's Pareto front")  # fmt: skip
-    lines.append("  error: wrong fraction (discrete) or max normwise relative error")
+    lines.append(_tr(lang, "  Kernel: ", "  kernels: ")
+                 + ", ".join(f"{i + 1} {k}" for i, k in enumerate(kernels)))  # fmt: skip
+    lines.append(_tr(lang, "  Verfahren: e exakt, r float64 robust, t float64 nach Lehrbuch, "
+                           "f float32, m uint8 (Mesa); GROSSBUCHSTABE = auf der Pareto-Front "
+                           "des Kernels",
+                     "  methods: e exact, r float64 robust, t float64 textbook, f float32, m uint8 "
+                     "(Mesa); CAPITAL = on the kernel's Pareto front"))  # fmt: skip
+    lines.append(_tr(lang, "  Fehler: Anteil falscher Ergebnisse (diskret) oder größter "
+                           "normweiser relativer Fehler",
+                     "  error: wrong fraction (discrete) or max normwise relative "
+                     "error"))  # fmt: skip
     return "\n".join(lines)
 
 
-def _scene_tables(report: dict[str, Any]) -> list[Any]:
+def _scene_tables(report: dict[str, Any], lang: str = "en") -> list[Any]:
     from rich.table import Table
+
+    def tr(de: str, en: str) -> str:
+        return _tr(lang, de, en)
+
+    def tm(x: float | None) -> str:
+        return _time(x, lang)
+
+    def g(x: Any, digits: int = 2) -> str:
+        return _g(x, digits, lang)
 
     out = []
     sc = report.get("scenes")
     if sc:
-        t = Table(title="Skip what a scene does not need")
-        for c in ("case", "fast", "slow", "ratio", "note"):
+        t = Table(title=tr("Auslassen, was eine Szene nicht braucht",
+                           "Skip what a scene does not need"))  # fmt: skip
+        for c in (tr("Fall", "case"), tr("schnell", "fast"), tr("langsam", "slow"),
+                  tr("Verhältnis", "ratio"), tr("Anmerkung", "note")):  # fmt: skip
             t.add_column(c)
         ls = sc["lighting_skip"]
-        t.add_row(f"phong {ls['points']} points × {ls['lights']} lights, {ls['facing_away']} away",
-                  f"skip {_time(ls['seconds_skip'])}", f"no skip {_time(ls['seconds_no_skip'])}",
-                  _g(ls["ratio"], 3), f"target ≥ {ls['target_ratio']}; array_equal: "
-                  f"{ls['array_equal']}")  # fmt: skip
+        t.add_row(tr(f"phong {ls['points']} Punkte × {ls['lights']} Lichtquellen, "
+                     f"{ls['facing_away']} abgewandt",
+                     f"phong {ls['points']} points × {ls['lights']} lights, "
+                     f"{ls['facing_away']} away"),
+                  tr(f"auslassen {tm(ls['seconds_skip'])}", f"skip {tm(ls['seconds_skip'])}"),
+                  tr(f"nicht auslassen {tm(ls['seconds_no_skip'])}",
+                     f"no skip {tm(ls['seconds_no_skip'])}"),
+                  g(ls["ratio"], 3),
+                  tr(f"Ziel ≥ {_num(str(ls['target_ratio']), lang)}; array_equal: "
+                     f"{ls['array_equal']}",
+                     f"target ≥ {ls['target_ratio']}; array_equal: "
+                     f"{ls['array_equal']}"))  # fmt: skip
         z = sc["zero_terms"]
-        t.add_row("r_s = 0 vs r_s ≠ 0", _time(z["seconds_r_s_zero"]),
-                  _time(z["seconds_r_s_nonzero"]), _g(z["ratio_r_s"], 3), "")  # fmt: skip
-        t.add_row("light colours 0 vs ≠ 0", _time(z["seconds_colours_zero"]),
-                  _time(z["seconds_colours_nonzero"]), _g(z["ratio_colours"], 3),
-                  f"all zero: {_time(z['seconds_all_zero'])}")  # fmt: skip
+        t.add_row("r_s = 0 vs r_s ≠ 0", tm(z["seconds_r_s_zero"]),
+                  tm(z["seconds_r_s_nonzero"]), g(z["ratio_r_s"], 3), "")  # fmt: skip
+        t.add_row(tr("Lichtfarben 0 vs ≠ 0", "light colours 0 vs ≠ 0"),
+                  tm(z["seconds_colours_zero"]), tm(z["seconds_colours_nonzero"]),
+                  g(z["ratio_colours"], 3),
+                  tr(f"alle null: {tm(z['seconds_all_zero'])}",
+                     f"all zero: {tm(z['seconds_all_zero'])}"))  # fmt: skip
         m = sc["mipmap_levels"]
-        t.add_row(f"pyramid_float {m['float_size']}², max_level=1 vs all",
-                  _time(m["float_seconds_level1"]), _time(m["float_seconds_all"]),
-                  _g(m["float_ratio"], 3), "")  # fmt: skip
-        t.add_row(f"pyramid (exact) {m['exact_size']}², max_level=1 vs all",
-                  _time(m["exact_seconds_level1"]), _time(m["exact_seconds_all"]),
-                  _g(m["exact_ratio"], 3), "")  # fmt: skip
+        t.add_row(tr(f"pyramid_float {m['float_size']}², max_level=1 vs alle",
+                     f"pyramid_float {m['float_size']}², max_level=1 vs all"),
+                  tm(m["float_seconds_level1"]), tm(m["float_seconds_all"]),
+                  g(m["float_ratio"], 3), "")  # fmt: skip
+        t.add_row(tr(f"pyramid (exakt) {m['exact_size']}², max_level=1 vs alle",
+                     f"pyramid (exact) {m['exact_size']}², max_level=1 vs all"),
+                  tm(m["exact_seconds_level1"]), tm(m["exact_seconds_all"]),
+                  g(m["exact_ratio"], 3), "")  # fmt: skip
         c = sc["coverage_bbox"]
         t.add_row(f"coverage {c['viewport']}²: {c['small_pixels']} px vs {c['large_pixels']} px",
-                  _time(c["seconds_small"]), _time(c["seconds_large"]), _g(c["ratio"], 3),
-                  f"coverage_float: {_time(c['float_seconds_small'])} vs "
-                  f"{_time(c['float_seconds_large'])}")  # fmt: skip
+                  tm(c["seconds_small"]), tm(c["seconds_large"]), g(c["ratio"], 3),
+                  f"coverage_float: {tm(c['float_seconds_small'])} vs "
+                  f"{tm(c['float_seconds_large'])}")  # fmt: skip
         out.append(t)
     b = report.get("batched")
     if b:
-        t = Table(title=f"Full Phong, batched: lighting.phong vs {b['baseline']}")
-        for c in ("points × lights", "phong", "numpy", "ratio", "max |difference|"):
+        t = Table(title=tr(f"Phong-Modell im Stapel: lighting.phong vs {b['baseline']}",
+                           f"Full Phong, batched: lighting.phong vs {b['baseline']}"))  # fmt: skip
+        for c in (tr("Punkte × Lichtquellen", "points × lights"), "phong", "numpy",
+                  tr("Verhältnis", "ratio"),
+                  tr("max. |Differenz|", "max |difference|")):  # fmt: skip
             t.add_column(c)
         for r in b["runs"]:
-            t.add_row(f"{r['points']} × {r['lights']}", _time(r["seconds_phong"]),
-                      _time(r["seconds_numpy"]), f"{r['ratio']:.2f} (target ≤ {b['target_ratio']})",
-                      _g(r["max_abs_difference"]))  # fmt: skip
+            ratio = _num(f"{r['ratio']:.2f}", lang)
+            target = _num(str(b["target_ratio"]), lang)
+            t.add_row(f"{r['points']} × {r['lights']}", tm(r["seconds_phong"]),
+                      tm(r["seconds_numpy"]), tr(f"{ratio} (Ziel ≤ {target})",
+                                                 f"{ratio} (target ≤ {target})"),
+                      g(r["max_abs_difference"]))  # fmt: skip
         out.append(t)
     s = report.get("startup")
     if s:
-        verdict = "met" if s["check_meets_target"] else "MISSED"
-        t = Table(title=f"Start-up (subprocess, best of {s['runs']}); target: every check within "
-                  f"{s['target_ratio']}× of the bare import: {verdict} (slowest: "
-                  f"{s['check_worst']}, {s['check_worst_ratio']:.2f}×)")  # fmt: skip
-        for c in ("command", "time", "ratio to bare import", "exit code"):
+        met = s["check_meets_target"]
+        verdict = tr("erreicht", "met") if met else tr("VERFEHLT", "MISSED")
+        target = _num(str(s["target_ratio"]), lang)
+        worst = _num(f"{s['check_worst_ratio']:.2f}", lang)
+        t = Table(title=tr(f"Start der Befehle (Unterprozess, bestes von {s['runs']}); Ziel: jedes "
+                           f"check innerhalb von {target}× des bloßen Imports: {verdict} "
+                           f"(am langsamsten: {s['check_worst']}, {worst}×)",
+                           f"Start-up (subprocess, best of {s['runs']}); target: every check "
+                           f"within {target}× of the bare import: {verdict} (slowest: "
+                           f"{s['check_worst']}, {worst}×)"))  # fmt: skip
+        for c in (tr("Befehl", "command"), tr("Zeit", "time"),
+                  tr("Verhältnis zum bloßen Import", "ratio to bare import"),
+                  tr("Exit-Status", "exit code")):  # fmt: skip
             t.add_column(c)
         for name, v in s["commands"].items():
-            t.add_row(name, _time(v["seconds"]), f"{v['ratio_to_bare']:.2f}", str(v["exit_code"]))
+            if lang == "de" and name.startswith("bare import"):
+                name = "bloßer Import" + name.removeprefix("bare import")
+            t.add_row(name, tm(v["seconds"]), _num(f"{v['ratio_to_bare']:.2f}", lang),
+                      str(v["exit_code"]))  # fmt: skip
         out.append(t)
         if s.get("check_imports"):
             ci = s["check_imports"]
-            total = _time(ci["extra_self_seconds_total"])
-            t = Table(title="What `cgtutor check` imports beyond numpy, click, rich (self times, "
-                      f"python -X importtime): {total} in all")  # fmt: skip
-            t.add_column("module or package")
-            t.add_column("self time")
-            t.add_column("modules")
+            total = tm(ci["extra_self_seconds_total"])
+            t = Table(title=tr("Was `cgtutor check` über numpy, click und rich hinaus importiert "
+                               f"(Eigenzeiten, python -X importtime): {total} insgesamt",
+                               "What `cgtutor check` imports beyond numpy, click, rich (self "
+                               f"times, python -X importtime): {total} in all"))  # fmt: skip
+            t.add_column(tr("Modul oder Paket", "module or package"))
+            t.add_column(tr("Eigenzeit", "self time"))
+            t.add_column(tr("Module", "modules"))
             for r in ci["extra_modules"]:
-                t.add_row(r["module"], _time(r["self_s"]), str(r["modules"]))
+                t.add_row(r["module"], tm(r["self_s"]), str(r["modules"]))
             out.append(t)
     return out
+
+
+#: The steps :func:`cgtutor.bench.report.run_bench` reports, in German (a kernel's step is
+#: "KERNEL / FAMILY").
+PROGRESS_DE = {"scenes": "Szenen", "batched": "Phong im Stapel", "start-up": "Start der Befehle"}
+
+
+def _progress(msg: str, lang: str) -> str:
+    """A progress line of the benchmark in ``lang``."""
+    if lang != "de":
+        return msg
+    if msg in PROGRESS_DE:
+        return PROGRESS_DE[msg]
+    kernel, _, family = msg.partition(" / ")
+    return f"Kernel {kernel}, Eingaben {_family(family, lang)}" if family else msg
 
 
 @click.command("bench")
@@ -252,9 +376,13 @@ def bench_cmd(
     """
     import sys
 
+    from cgtutor.cli import i18n
+
+    lang = lang or i18n.current()
+
     def progress(msg: str) -> None:
         if not as_json:
-            click.echo(f"… {msg}", err=True)
+            click.echo(f"… {_progress(msg, lang)}", err=True)
 
     report = run_bench(
         quick=quick, kernels=list(kernels) or None, items=items, subsample=subsample,
@@ -267,10 +395,11 @@ def bench_cmd(
     from rich.console import Console
 
     console = Console(file=sys.stdout)
-    console.print(_methods_table(report))
-    console.print(_results_table(report))
+    console.print(_methods_table(report, lang))
+    console.print(_results_table(report, lang))
     for fam in FAMILIES:
-        console.print(plot(report, fam), highlight=False, markup=False)
-    for t in _scene_tables(report):
+        console.print(plot(report, fam, lang), highlight=False, markup=False)
+    for t in _scene_tables(report, lang):
         console.print(t)
-    console.print(f"total {report['meta']['seconds_total']:.1f} s", highlight=False)
+    total = _num(f"{report['meta']['seconds_total']:.1f} s", lang)
+    console.print(_tr(lang, f"insgesamt {total}", f"total {total}"), highlight=False)
