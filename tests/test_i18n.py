@@ -120,10 +120,10 @@ def test_the_variable_sets_the_exercise_language_too(run, monkeypatch):
 
 
 # --- every frame message has a German twin ------------------------------------------------
-#: The frame: the command line, the errors, the files written, grading, sheets, the tutor
-#: and the exports' frame words (the exercises' own texts live in cgtutor/kinds/).
+#: The frame: the command line, the errors, the files written, grading, sheets, the tutor,
+#: the exports' frame words and the kinds' errors (their sheet errors: test_sheet_errors_de.py).
 FRAME = ["cgtutor/cli", "cgtutor/grading", "cgtutor/sheets", "cgtutor/tutor", "cgtutor/outputs",
-         "cgtutor/errors.py", "cgtutor/fsutil.py", "cgtutor/i18n.py"]  # fmt: skip
+         "cgtutor/kinds", "cgtutor/errors.py", "cgtutor/fsutil.py", "cgtutor/i18n.py"]  # fmt: skip
 #: Files whose person-facing literals stay English, and why (none now: ``cgtutor bench``
 #: draws its tables in the frame's language too, quoting the functions it measures).
 ENGLISH_ONLY: set[str] = set()

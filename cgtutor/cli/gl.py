@@ -64,19 +64,11 @@ def gl_cmd(ref: str, lang: str | None) -> None:
 
 
 def _compare(kind: str, params: Any, lang: str) -> Any:
-    """:func:`cgtutor.kinds.glcheck.compare`, its two refusals with their German twins."""
-    from cgtutor.errors import CgtutorError
+    """:func:`cgtutor.kinds.glcheck.compare` (a kind without a GPU picture is refused there, in
+    both languages), an unavailable OpenGL with its German twin."""
     from cgtutor.gl.core import INSTALL_HINT, GLUnavailableError
-    from cgtutor.kinds import get_kind
-    from cgtutor.kinds.glcheck import compare, has_gl_picture, supported_kinds
+    from cgtutor.kinds.glcheck import compare
 
-    if not has_gl_picture(get_kind(kind)):
-        raise CgtutorError(
-            f"'cgtutor gl' shows kinds {', '.join(supported_kinds())}; {kind!r} has no GPU picture"
-        ).with_german(
-            f"„cgtutor gl“ zeigt die Aufgabenarten {', '.join(supported_kinds())}; „{kind}“ hat "
-            "kein GPU-Bild"
-        )
     try:
         return compare(kind, params, lang)
     except GLUnavailableError as e:

@@ -80,6 +80,9 @@ def compare(kind: str, params: Mapping[str, Any], lang: str = "de") -> GLCompari
     if not has_gl_picture(k):
         raise CgtutorError(
             f"'cgtutor gl' shows kinds {', '.join(supported_kinds())}; {kind!r} has no GPU picture"
+        ).with_german(
+            f"„cgtutor gl“ zeigt die Aufgabenarten {', '.join(supported_kinds())}; „{kind}“ hat "
+            "kein GPU-Bild"
         )
     from cgtutor.gl.render import GLUnavailableError, gl_available, gl_renderer
 
