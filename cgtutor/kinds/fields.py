@@ -106,7 +106,7 @@ def _exact(value: Any, *, exercise: str | None, field: str) -> Fraction:
             f"expected a number, got {type(value).__name__}",
             exercise,
             field,
-            f"erwartet wird eine Zahl, nicht ein Wert vom Typ „{type(value).__name__}“",
+            f"erwartet wird eine Zahl, kein Wert vom Typ „{type(value).__name__}“",
         )
     if abs(out) > MAX_PARAM_MAGNITUDE:
         raise _err(f"the number {value!r} is too large (at most 1e12)", exercise, field,

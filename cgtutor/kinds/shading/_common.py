@@ -263,7 +263,8 @@ def rgb(
                 f"colour components lie in {num(lo, 'en')}..{MAX_COLOR}",
                 exercise=exercise,
                 field=f"{field}[{k}]",
-                message_de=f"Farbkomponenten liegen zwischen {num(lo, 'de')} und {MAX_COLOR}",
+                message_de=f"Farbkomponenten müssen zwischen {num(lo, 'de')} und {MAX_COLOR} "
+                "liegen",
             )
     return v
 

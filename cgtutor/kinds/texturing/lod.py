@@ -341,8 +341,8 @@ class LodKind(kb.Kind):
                     f"the texture coordinate {fraction_text(c)} is outside 1/64 … 1024",
                     exercise=ex,
                     field=f"repeat[{i}]",
-                    message_de=f"die Texturkoordinate {fraction_text(c)} liegt außerhalb von "
-                    "1/64 … 1024",
+                    message_de=f"die Texturkoordinate {fraction_text(c)} liegt außerhalb "
+                    "des Bereichs 1/64 … 1024",
                 )
         out: dict[str, Any] = {
             "texture": size,

@@ -376,7 +376,7 @@ class TrilinearKind(kb.Kind):
                     exercise=ex,
                     field="lod",
                     message_de=f"λ = {num(lam, 'de')} liegt unter {fil} genau zwischen zwei "
-                    "Stufen: OpenGL nimmt die untere Stufe, Mesa rundet zur geraden; "
+                    "Stufen: OpenGL nimmt die untere Stufe, Mesa rundet zur geraden Stufe; "
                     "wählen Sie λ abseits von k + ½",
                 )
         if "border" in params or Wrap.CLAMP_TO_BORDER in (ms, mt):
