@@ -125,6 +125,22 @@ def check_named(kind: Any, params: Any, mis: Any, lang: str = "en") -> Any:
 
 
 @pytest.fixture(scope="session")
+def pdflatex() -> str:
+    """The path of ``pdflatex``, for the tests that compile the LaTeX exports (marker
+    ``tex``). Where it is not installed they skip; with ``CI=true`` they fail instead, since
+    .ci/run installs TeX Live (``.ci/install-tex``) for them and a skip would prove nothing."""
+    import os
+    import shutil
+
+    path = shutil.which("pdflatex")
+    if path is None:
+        if os.environ.get("CI") == "true":
+            pytest.fail("pdflatex is not installed (CI=true: run .ci/install-tex first)")
+        pytest.skip("pdflatex is not installed (.ci/install-tex installs it)")
+    return path
+
+
+@pytest.fixture(scope="session")
 def named() -> Callable[..., Any]:
     """:func:`check_named`: ``named(KIND, params, misconception)``."""
     return check_named

@@ -381,17 +381,15 @@ def test_console_script_and_module_run_entry():
     assert p.returncode == 0 and "Richtig." in p.stdout, p.stderr
 
 
-def test_solve_latex_compiles_where_pdflatex_exists(tmp_path, run):
-    import shutil
+@pytest.mark.tex
+def test_solve_latex_compiles(tmp_path, run, pdflatex):
     import subprocess
 
-    if shutil.which("pdflatex") is None:
-        pytest.skip("pdflatex is not installed")
     res = run("solve", str(ROOT / "exercises" / "slides.toml"), "--format", "latex")
     assert res.exit_code == 0
     (tmp_path / "s.tex").write_text(res.stdout, encoding="utf-8")
     proc = subprocess.run(
-        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "s.tex"],
+        [pdflatex, "-interaction=nonstopmode", "-halt-on-error", "s.tex"],
         cwd=tmp_path, capture_output=True, text=True, timeout=120,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stdout[-2000:]

@@ -9,7 +9,6 @@ import itertools
 import json
 import math
 import re
-import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 from fractions import Fraction
@@ -29,7 +28,6 @@ from cgtutor.sheets.variants import expand_variants
 ROOT = Path(__file__).resolve().parents[1]
 AVAILABLE = [k for k, mod in KIND_MODULES.items() if importlib.util.find_spec(mod) is not None]
 STUDENTS = ["anna", "b/c", "Zoë"]
-PDFLATEX = shutil.which("pdflatex")
 #: Relative agreement of a number written to text and read back (repr round-trips exactly;
 #: this only absorbs the decimal text of an exact fraction).
 REL = 1e-12
@@ -704,11 +702,13 @@ def test_unicode_declarations_cover_known_symbols():
     assert "{2295}" in text  # an unknown symbol still gets a (visible) replacement
 
 
-def _pdflatex(tmp_path: Path, name: str, doc: str) -> subprocess.CompletedProcess[str]:
+def _pdflatex(
+    pdflatex: str, tmp_path: Path, name: str, doc: str
+) -> subprocess.CompletedProcess[str]:
     src = tmp_path / f"{name}.tex"
     src.write_text(doc, encoding="utf-8")
     return subprocess.run(
-        [PDFLATEX, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", src.name],
+        [pdflatex, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", src.name],
         cwd=tmp_path,
         capture_output=True,
         text=True,
@@ -718,22 +718,23 @@ def _pdflatex(tmp_path: Path, name: str, doc: str) -> subprocess.CompletedProces
     )
 
 
-@pytest.mark.skipif(PDFLATEX is None, reason="pdflatex is not installed")
+@pytest.mark.tex
 @pytest.mark.parametrize("kind", AVAILABLE)
-def test_latex_compiles(tmp_path, kind):
+def test_latex_compiles(tmp_path, kind, pdflatex):
     for n, doc in enumerate(latex_docs(kind)):
-        res = _pdflatex(tmp_path, f"doc{n}", doc)
+        res = _pdflatex(pdflatex, tmp_path, f"doc{n}", doc)
         assert res.returncode == 0, res.stdout[-3000:]
         assert (tmp_path / f"doc{n}.pdf").stat().st_size > 1000
 
 
-@pytest.mark.skipif(PDFLATEX is None, reason="pdflatex is not installed")
-def test_slides_latex_compiles(tmp_path):
+@pytest.mark.tex
+def test_slides_latex_compiles(tmp_path, pdflatex):
     sheet = load_sheet(ROOT / "exercises" / "slides.toml")
     if not all(importlib.util.find_spec(KIND_MODULES[e.kind]) for e in sheet.exercises):
         pytest.skip("a kind of the slides is not written yet")
     for sol in (False, True):
-        res = _pdflatex(tmp_path, f"slides{int(sol)}", latex.sheet_latex(sheet, solutions=sol))
+        doc = latex.sheet_latex(sheet, solutions=sol)
+        res = _pdflatex(pdflatex, tmp_path, f"slides{int(sol)}", doc)
         assert res.returncode == 0, res.stdout[-3000:]
 
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 import importlib.util
 import math
 import re
-import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -23,7 +22,6 @@ from cgtutor.sheets.variants import expand_variants
 
 ROOT = Path(__file__).resolve().parents[1]
 AVAILABLE = [k for k, mod in KIND_MODULES.items() if importlib.util.find_spec(mod) is not None]
-PDFLATEX = shutil.which("pdflatex")
 
 
 def one(ex_id: str, lang: str = "en") -> Sheet:
@@ -253,16 +251,22 @@ def test_latex_keeps_hostile_text_in_its_argument(tmp_path, text):
             assert doc.count(r"\end{document}") == 1 and "\x07" not in doc
             for m in re.finditer(r"\\(?:sub)?section\*?\{(.*)", doc):
                 assert "\n" not in m.group(1)  # the heading's argument is on one line
-            if PDFLATEX:
-                src = tmp_path / "h.tex"
-                src.write_text(doc, encoding="utf-8")
-                res = subprocess.run(
-                    [PDFLATEX, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape",
-                     src.name],
-                    cwd=tmp_path, capture_output=True, text=True, errors="replace", timeout=120,
-                    check=False,
-                )  # fmt: skip
-                assert res.returncode == 0, res.stdout[-2000:]
+
+
+@pytest.mark.tex
+@pytest.mark.parametrize("text", HOSTILE)
+def test_latex_with_hostile_text_compiles(tmp_path, text, pdflatex):
+    for sheet in (hostile_sheet(text), hostile_roster_sheet(text)):
+        for solutions in (False, True):
+            src = tmp_path / "h.tex"
+            src.write_text(latex.sheet_latex(sheet, solutions=solutions), encoding="utf-8")
+            res = subprocess.run(
+                [pdflatex, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape",
+                 src.name],
+                cwd=tmp_path, capture_output=True, text=True, errors="replace", timeout=120,
+                check=False,
+            )  # fmt: skip
+            assert res.returncode == 0, res.stdout[-2000:]
 
 
 @pytest.mark.parametrize("text", HOSTILE)
@@ -311,8 +315,8 @@ def test_long_mode_lists_may_break():
     assert r"GL\_\allowbreak{}MIRRORED\_\allowbreak{}REPEAT" in doc
 
 
-@pytest.mark.skipif(PDFLATEX is None, reason="pdflatex is not installed")
-def test_no_line_runs_into_the_margin(tmp_path):
+@pytest.mark.tex
+def test_no_line_runs_into_the_margin(tmp_path, pdflatex):
     kinds = [ps.KindCount(k, 6) for k in AVAILABLE]
     for lang in ("de", "en"):
         sheet = ps.build_sheet(kinds, 22, name="w", lang=lang)
@@ -320,7 +324,7 @@ def test_no_line_runs_into_the_margin(tmp_path):
             src = tmp_path / f"m{lang}{int(solutions)}.tex"
             src.write_text(latex.sheet_latex(sheet, solutions=solutions), encoding="utf-8")
             res = subprocess.run(
-                [PDFLATEX, "-interaction=nonstopmode", "-halt-on-error", src.name],
+                [pdflatex, "-interaction=nonstopmode", "-halt-on-error", src.name],
                 cwd=tmp_path, capture_output=True, text=True, errors="replace", timeout=300,
                 check=False,
             )  # fmt: skip

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import base64
 import re
-import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 from fractions import Fraction
@@ -23,7 +22,6 @@ from cgtutor.sheets.refs import shipped_sheet
 from cgtutor.sheets.sheet import Sheet, dump_sheet, load_sheet, parse_sheet
 
 ROOT = Path(__file__).resolve().parents[1]
-PDFLATEX = shutil.which("pdflatex")
 #: The names of the issue: pdflatex sets each with T1 fonts and utf8 input.
 NAMES = ["Ayşe Şahin", "Łukasz Nowak", "Antonín Dvořák", "Elif Gündoğan", "Zoë Weiß"]
 #: Kinds whose statements have a picture (the figure model draws it).
@@ -270,12 +268,12 @@ def test_latex_handouts_name_each_student_and_number_from_1():
     assert "r\\_\\allowbreak{}d" not in doc and "L\\_\\allowbreak{}a" not in doc
 
 
-@pytest.mark.skipif(PDFLATEX is None, reason="pdflatex is not installed")
-def test_latex_roster_of_30_compiles_with_every_name(tmp_path):
+@pytest.mark.tex
+def test_latex_roster_of_30_compiles_with_every_name(tmp_path, pdflatex):
     src = tmp_path / "r.tex"
     src.write_text(latex.sheet_latex(_roster_sheet()), encoding="utf-8")
     res = subprocess.run(
-        [PDFLATEX, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", src.name],
+        [pdflatex, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", src.name],
         cwd=tmp_path,
         capture_output=True,
         text=True,
