@@ -145,10 +145,13 @@ def test_practice_hint_shows_the_method_not_the_answer(run):
     assert res.exit_code == 0
     assert res.output.index("Hint 1/") < res.output.index("Hint 2/")
     # the slide formula C_d[i,j] = ¼ (C[2i,2j] + C[2i+1,2j] + C[2i,2j+1] + C[2i+1,2j+1]) of the
-    # first texel (i the column), then the answer format
-    assert "C1[0,0] = ¼ (C0[0,0] + C0[1,0] + C0[0,1] + C0[1,1])" in res.output
-    assert "Score: 0.00 of 0" in res.output
+    # first texel written (i the column; the top row first, j = 0 the bottom row: for an n×n
+    # texture level 1's top-left texel is C1[0, n/2 − 1], from rows n − 2 and n − 1)
     ex = generate("mipmap", 1, lang="en")
+    n = len(ex.params["channel"])
+    m, a, b = n // 2 - 1, n - 2, n - 1
+    assert f"C1[0,{m}] = ¼ (C0[0,{a}] + C0[1,{a}] + C0[0,{b}] + C0[1,{b}])" in res.output
+    assert "Score: 0.00 of 0" in res.output
     key = get_kind("mipmap").expected(ex.params).canonical("en")
     assert key not in res.output
 
@@ -170,10 +173,11 @@ def test_hint_of_every_kind_has_formulas_and_no_key():
 
 
 def test_worked_solutions_show_the_statements_figures(run):
-    # the slides' 4×4 red channel (its rows) and the four candidate pictures of the rectangle
+    # the slides' 4×4 red channel (its rows, the top row first, labelled j = 3 … 0) and the
+    # four candidate pictures of the rectangle
     md = run("solve", "slides#mipmap", "--format", "markdown", "--lang", "en").stdout
-    assert "| 0 | 159 | 160 | 133 | 133 |" in md and "| 3 | 116 | 113 | 208 | 109 |" in md
-    assert md.index("| 0 | 159") < md.index("**Worked solution**")
+    assert "| 3 | 159 | 160 | 133 | 133 |" in md and "| 0 | 116 | 113 | 208 | 109 |" in md
+    assert md.index("| 3 | 159") < md.index("**Worked solution**")
     md = run("solve", "slides#rechteck", "--format", "markdown", "--lang", "en").stdout
     assert all(f"**Picture {c} (" in md for c in "ABCD")  # each with its legend
     assert "re = red" in md

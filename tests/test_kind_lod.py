@@ -51,7 +51,8 @@ def test_example_by_hand():
     assert lam == pytest.approx(_lam(128, 25), abs=LAMBDA_ABS)
     assert (d, d1, d2) == (2, 2, 3)
     assert w == pytest.approx(_lam(128, 25) - 2, abs=LAMBDA_ABS)
-    assert exp.canonical("de") == "5,12; 2,36; 2,00; 2,00; 3,00; 0,36"
+    # the levels are whole numbers (never written to decimal places), ρ, λ, w to 2 places
+    assert exp.canonical("de") == "5,12; 2,36; 2; 2; 3; 0,36"
     for text in ("5,12; 2,36; 2; 2; 3; 0,36", "128/25, 2.36, 2, 2, 3, 0.36"):
         lang = "de" if ";" in text else "en"
         assert KIND.check(EXAMPLE, text, lang).verdict is Verdict.CORRECT, text

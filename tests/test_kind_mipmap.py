@@ -61,9 +61,10 @@ def test_slides_key(slides):
     assert exp.rows == (2, 2, 1)
     assert exp.integer
     assert exp.tolerance.describe("en") == "exactly"
-    # C[i,j]: i the column, j the row (the slides' convention), written row by row:
-    # 158 = C1[0,0], 133 = C1[1,0] (column 1 of the top row), 113 = C1[0,1], 108 = C1[1,1]
-    assert exp.labels == ("C1[0,0]", "C1[1,0]", "C1[0,1]", "C1[1,1]", "C2[0,0]")
+    # C[i,j]: i the column, j the row, j = 0 the bottom row (the one row convention), written
+    # row by row, the top row first: 158 = C1[0,1], 133 = C1[1,1] (column 1 of the top row),
+    # 113 = C1[0,0], 108 = C1[1,0]
+    assert exp.labels == ("C1[0,1]", "C1[1,1]", "C1[0,0]", "C1[1,0]", "C2[0,0]")
     assert exp.parts == ((0, 1, 2, 3), (4,))
     assert exp.canonical("en") == "158 133; 113 108; 128"
 
@@ -115,7 +116,7 @@ def test_missing_last_level(slides):
     # one given value wrong as well: 3/5, and the feedback names it
     res = KIND.check(slides, "158 133 / 113 100", "en")
     assert res.code == "missing-last-level" and res.score == pytest.approx(3 / 5)
-    assert "Not right: C1[1,1]" in res.feedback
+    assert "Not right: C1[1,0]" in res.feedback  # the bottom row's second texel (j = 0)
     # a single asked level cannot be "all levels but the last"
     only1 = KIND.validate({"channel": SLIDES, "levels": [1]})
     assert KIND.check(only1, "158 133", "en").code == "wrong-count"
@@ -197,8 +198,9 @@ def test_slides_misconceptions(slides):
     assert codes["sum-not-average"] == (632, 532, 452, 432, 2048)
     # level 1 written column by column: 158 113 / 133 108
     assert codes["transposed"] == (158, 113, 133, 108, 128)
-    # the top-left texel of each block picked, not averaged: C0[0,0] = 159, C0[2,0] = 133,
-    # C0[0,2] = 110, C0[2,2] = 8; level 2: the top-left of the top-left, 159
+    # the top-left texel of each block picked, not averaged: C0[0,3] = 159, C0[2,3] = 133,
+    # C0[0,1] = 110, C0[2,1] = 8 (j = 0 the bottom row); level 2: the top-left of the
+    # top-left, 159
     assert codes["top-left-texel"] == (159, 133, 110, 8, 159)
     # the exact levels are integers, so rounding them changes nothing: not listed
     assert "rounded-levels" not in codes
@@ -233,7 +235,7 @@ def test_each_mistake_costs_the_levels_it_changes(slides, code, score):
 
 
 def test_follow_through_from_the_students_own_level():
-    # exact: C1[1,1] = 107 instead of 108; level 2 from the student's own level 1:
+    # exact: C1[1,0] = 107 instead of 108; level 2 from the student's own level 1:
     # (158 + 133 + 113 + 107)/4 = 511/4 = 127.75 — credited: 4 of 5
     p = KIND.validate({"channel": SLIDES})
     res = KIND.check(p, "158 133 / 113 107 / 127.75", "en")
@@ -354,7 +356,8 @@ def test_statements(slides):
     rounded = KIND.statement(KIND.validate({"channel": SLIDES, "rounding": "floor"}), "en")
     assert "Round every level down" in rounded.text
     # the index convention of the slides is stated, and the answer's order
-    assert "column i and row j" in en.text and "row 0 is the top one" in en.text
+    assert "column i and row j" in en.text and "row j = 0 lies at the bottom" in en.text
+    assert fig.data["origin"] == "bottom-left"  # its rows labelled 3, 2, 1, 0
     assert "Spalte i und Zeile j" in de.text and "oberste Zeile zuerst" in de.answer_format
 
 
@@ -362,18 +365,20 @@ def test_explain_slides(slides):
     sol = KIND.explain(slides, "en")
     first = sol.steps[0]
     # the slides' formula C1[i,j] = ¼ (C0[2i,2j] + C0[2i+1,2j] + C0[2i,2j+1] + C0[2i+1,2j+1]),
-    # i the column: C0[1,0] is the top row's second texel (160), C0[0,1] the second row's first
-    assert first.formula == "C1[0,0] = ¼ (C0[0,0] + C0[1,0] + C0[0,1] + C0[1,1])"
-    assert first.substitution == "¼ (159 + 160 + 157 + 156) = 632/4"
+    # i the column, j = 0 the bottom row: the top-left texel of level 1 is C1[0,1], from rows
+    # j = 2 (157 156, the second row written) and j = 3 (159 160, the top row)
+    assert first.formula == "C1[0,1] = ¼ (C0[0,2] + C0[1,2] + C0[0,3] + C0[1,3])"
+    assert first.substitution == "¼ (157 + 156 + 159 + 160) = 632/4"
     assert first.exact == "158"
-    # C1[1,0]: column 1 of the top row, the top-right block (all 133)
-    assert sol.steps[1].formula == "C1[1,0] = ¼ (C0[2,0] + C0[3,0] + C0[2,1] + C0[3,1])"
+    # C1[1,1]: column 1 of the top row, the top-right block (all 133)
+    assert sol.steps[1].formula == "C1[1,1] = ¼ (C0[2,2] + C0[3,2] + C0[2,3] + C0[3,3])"
     assert sol.steps[1].substitution == "¼ (133 + 133 + 133 + 133) = 532/4"
-    # C1[0,1]: the bottom-left block 110 113 / 116 113
-    assert sol.steps[2].formula == "C1[0,1] = ¼ (C0[0,2] + C0[1,2] + C0[0,3] + C0[1,3])"
-    assert sol.steps[2].substitution == "¼ (110 + 113 + 116 + 113) = 452/4"
+    # C1[0,0]: the bottom-left block, rows j = 0 (116 113) and j = 1 (110 113)
+    assert sol.steps[2].formula == "C1[0,0] = ¼ (C0[0,0] + C0[1,0] + C0[0,1] + C0[1,1])"
+    assert sol.steps[2].substitution == "¼ (116 + 113 + 110 + 113) = 452/4"
     level2 = sol.steps[4]
-    assert level2.substitution == "¼ (158 + 133 + 113 + 108) = 512/4" and level2.exact == "128"
+    # C2[0,0] = ¼ (C1[0,0] + C1[1,0] + C1[0,1] + C1[1,1]): the bottom row of level 1 first
+    assert level2.substitution == "¼ (113 + 108 + 158 + 133) = 512/4" and level2.exact == "128"
     assert sol.answer_exact == "158 133; 113 108; 128"
     # said once: in the convention step's note (not again among the conventions, issue 21)
     said = [*sol.conventions, *(s.note for s in sol.steps)]
@@ -381,7 +386,7 @@ def test_explain_slides(slides):
     assert len([c for c in said if "box filter is recommended" in c]) == 1
     assert KIND.check(slides, sol.answer_decimal, "en").verdict is Verdict.CORRECT
     de = KIND.explain(slides, "de")
-    assert de.steps[0].title == "Stufe 1, Texel [0,0]"
+    assert de.steps[0].title == "Stufe 1, Texel [0,1]"  # the top-left texel: j = 1
 
 
 def test_explain_fractional():

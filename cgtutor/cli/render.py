@@ -60,31 +60,53 @@ def figure(console: Console, fig: Figure) -> None:
     from rich.table import Table
     from rich.text import Text
 
+    from cgtutor.outputs.figures import row_labels
+
     if fig.caption:
         console.print(text(fig.caption, "bold"))
+    # grids: the top row first, each row labelled with its index (0 at the bottom for a
+    # statement's grid, cgtutor.kinds.base.rows_convention), the column indices above
     if fig.type == "grid":
         rows = fig.data["cells"]
         width = max((len(_cell(v)) for row in rows for v in row), default=1)
-        for row in rows:
-            console.print(text(" ".join(_cell(v).rjust(width) for v in row)))
+        names = row_labels(fig, len(rows))
+        pad = max((len(n) for n in names), default=1)
+        cols = max((len(r) for r in rows), default=0)
+        width = max(width, len(str(cols - 1)))
+        console.print(text(" " * pad + " │ " + " ".join(str(i).rjust(width) for i in range(cols)),
+                           "dim"))  # fmt: skip
+        for name, row in zip(names, rows, strict=True):
+            console.print(
+                text(name.rjust(pad) + " │ " + " ".join(_cell(v).rjust(width) for v in row))
+            )
     elif fig.type == "colors":
         labels = fig.data.get("labels")
-        for r, row in enumerate(fig.data["cells"]):
-            line = Text()
+        cells = fig.data["cells"]
+        names = row_labels(fig, len(cells))
+        pad = max((len(n) for n in names), default=1)
+        cols = max((len(r) for r in cells), default=0)
+        console.print(text(" " * pad + " │" + "".join(f"{i % 10:<2}" for i in range(cols)), "dim"))
+        for r, row in enumerate(cells):
+            line = Text(visible(names[r].rjust(pad)) + " │", style="dim")
             for c, col in enumerate(row):
                 lab = labels[r][c] if labels else "  "
                 line.append(visible(f"{lab:^2}"[:2]) if labels else "  ", style=f"on {_rgb(col)}")
             console.print(line)
     elif fig.type == "mask":
         marks = {tuple(m) for m in fig.data.get("marks", ())}
-        for r, row in enumerate(fig.data["mask"]):
-            line = Text()
+        mask = fig.data["mask"]
+        names = row_labels(fig, len(mask))
+        pad = max((len(n) for n in names), default=1)
+        for r, row in enumerate(mask):
+            line = Text(visible(names[r].rjust(pad)) + " │ ", style="dim")
             for c, v in enumerate(row):
                 marked = (r, c) in marks
                 ch = "◆" if marked else ("■" if v else "·")
                 style = "bold yellow" if marked else ("green" if v else "dim")
                 line.append(ch + " ", style=style)
             console.print(line)
+        cols = max((len(r) for r in mask), default=0)
+        console.print(text(" " * pad + " └ " + " ".join(str(i % 10) for i in range(cols)), "dim"))
     elif fig.type == "table":
         t = Table(show_header=True, header_style="bold")
         for h in fig.data["header"]:

@@ -38,6 +38,7 @@ from cgtutor.answers import (
     Answer,
     Scalar,
     Tolerance,
+    ToleranceKind,
     parse_answer,
 )
 from cgtutor.errors import AnswerFormatError, CgtutorError
@@ -233,6 +234,16 @@ class Expected(Record):
         fmts = self.formats or ()
         return component_words(fmts[i], value) if i < len(fmts) else ()
 
+    def is_whole(self, i: int) -> bool:
+        """Whether component ``i`` is a whole number (or a word) by the answer's spec: an
+        integer key, a multiple choice, or a component format other than ``number``
+        (``whole``, ``index``, a kind's words). Such a component is never asked to decimal
+        places: statements say "als ganze Zahl" / "as a whole number"."""
+        if self.integer or self.choices is not None:
+            return True
+        fmts = self.formats or ()
+        return i < len(fmts) and fmts[i] != "number"
+
     def word_note(self, lang: str) -> str:
         """The words this answer may hold, said in a phrase for a learning platform's
         statement (``''``: numbers only), whether or not the key holds one (the note gives
@@ -369,6 +380,36 @@ def step_parts(step: Step, *, decimal: bool = True) -> list[str]:
     return out
 
 
+def counted(n: int, one: str, many: str) -> str:
+    """``n`` and its noun in the right number: ``1 step``, ``2 steps`` (``1 Zeile``,
+    ``2 Zeilen``); never "(1 steps)"."""
+    return f"{n} {one if n == 1 else many}"
+
+
+def rows_convention(lang: str, axis: str | None = "t") -> str:
+    """The one row convention of every figure that shows a grid (texels, pixels, heights;
+    figure types ``grid``, ``colors``, ``mask`` and the tables of texels), said in the same
+    words in every statement that shows one (tests/test_rows.py holds them to it): the top
+    row first, as the slides draw it, each row labelled with its index j, j = 0 the bottom
+    row (OpenGL's order: at t = 0, or y = 0 for pixels). ``axis``: the coordinate that is 0
+    on the bottom row (None: none named)."""
+    at_de = f" (bei {axis} = 0)" if axis else ""
+    at_en = f" (at {axis} = 0)" if axis else ""
+    return tr(
+        lang,
+        de="Tabellen und Bilder zeigen die oberste Zeile zuerst (wie auf den Folien), links "
+        f"neben jeder Zeile ihren Index j; Zeile j = 0 liegt unten{at_de}.",
+        en="Tables and pictures show the top row first (as the slides draw them), each row's "
+        f"index j at its left; row j = 0 lies at the bottom{at_en}.",
+    )
+
+
+def rows_answer(lang: str) -> str:
+    """The order of an answer written row by row (a mip-map level, a drawn picture), in
+    the same words everywhere: as the figures show them, the top row first."""
+    return tr(lang, de="oberste Zeile zuerst", en="top row first")
+
+
 class Figure(Record):
     """Data for a picture; :mod:`cgtutor.cli.render` draws it.
 
@@ -377,6 +418,11 @@ class Figure(Record):
     optional ``data["label"]``), ``"mask"`` (``data["mask"]``: rows of bools, top row first,
     optional ``data["marks"]``: list of (row, col) cells to highlight), ``"table"``
     (``data["header"]``, ``data["rows"]``).
+
+    Rows (one convention for every grid, :func:`rows_convention`): stored and shown top row
+    first; a statement's grid has ``data["origin"] == "bottom-left"``, so that every view
+    labels each row with its index j counted from the bottom (a table of texels writes the
+    label in its first column, the top row's j = H − 1 first).
     """
 
     type: str
@@ -1049,7 +1095,7 @@ def grade_values(
     )
     score = credit_share(basis, given_away)
     bad = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_WRONG]
-    fb = _not_right(n, bad, tol, lang)
+    fb = _not_right(n, bad, tol, lang, _whole_labels(exp))
     ft = [lbl for lbl, b in zip(exp.labels, basis, strict=True) if b == _B_FOLLOW_THROUGH]
     if ft:
         fb += " " + tr(
@@ -1233,7 +1279,7 @@ def grade_step(
     )
     score = credit_share(basis, away)
     bad = [lbl for lbl, c in zip(exp.labels, comps, strict=True) if not c]
-    fb = _not_right(n, bad, tol, lang)
+    fb = _not_right(n, bad, tol, lang, _whole_labels(exp))
     verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
     return CheckResult(verdict, score, fb, None, comps, (), basis)
 
@@ -1270,24 +1316,55 @@ def _given_away_step(lang: str) -> str:
     )
 
 
-def _not_right(n: int, bad: Sequence[str], tol: Tolerance, lang: str) -> str:
-    """The feedback on wrong values: the one value, or the components by their labels."""
-    return _not_right_text(n, tuple(bad), tol, lang)
+def _not_right(
+    n: int, bad: Sequence[str], tol: Tolerance, lang: str, whole: Sequence[str] = ()
+) -> str:
+    """The feedback on wrong values: the one value, or the components by their labels.
+    ``whole``: the labels among ``bad`` that are whole numbers by the answer's spec
+    (:meth:`Expected.is_whole`), whose precision is never said in decimal places."""
+    if tol.kind is ToleranceKind.ABSOLUTE and tol.value == 0:
+        whole = ()  # "exakt" fits whole numbers too
+    return _not_right_text(n, tuple(bad), tol, lang, tuple(w for w in whole if w in bad))
+
+
+def _whole_labels(exp: Expected) -> tuple[str, ...]:
+    """The labels of the components that are whole numbers by the answer's spec."""
+    return tuple(lbl for i, lbl in enumerate(exp.labels) if exp.is_whole(i))
 
 
 @functools.lru_cache(maxsize=1024)
-def _not_right_text(n: int, bad: tuple[str, ...], tol: Tolerance, lang: str) -> str:
+def _not_right_text(
+    n: int, bad: tuple[str, ...], tol: Tolerance, lang: str, whole: tuple[str, ...] = ()
+) -> str:
+    rest = [b for b in bad if b not in whole]
     if n == 1:
+        if whole:
+            return tr(
+                lang,
+                de="Der Wert ist falsch (gefragt ist eine ganze Zahl).",
+                en="The value is not right (a whole number is asked).",
+            )
         return tr(
             lang,
             de=f"Der Wert ist falsch (Genauigkeit: {tol.describe('de')}).",
             en=f"The value is not right ({tol.describe('en')} required).",
         )
+    if whole:
+        one = len(whole) == 1
+        de_w = f"{_de_list(list(whole))} als ganze {'Zahl' if one else 'Zahlen'}"
+        en_w = f"{', '.join(whole)} as {'a whole number' if one else 'whole numbers'}"
+        if rest:
+            de_how = f"Genauigkeit: {tol.describe('de')}; {de_w}"
+            en_how = f"{tol.describe('en')} required; {en_w}"
+        else:
+            de_how = "gefragt ist eine ganze Zahl" if one else "gefragt sind ganze Zahlen"
+            en_how = "a whole number is asked" if one else "whole numbers are asked"
+    else:
+        de_how, en_how = f"Genauigkeit: {tol.describe('de')}", f"{tol.describe('en')} required"
     return tr(
         lang,
-        de=f"Falsch {'ist' if len(bad) == 1 else 'sind'} {_de_list(bad)} "
-        f"(Genauigkeit: {tol.describe('de')}).",
-        en=f"Not right: {', '.join(bad)} ({tol.describe('en')} required).",
+        de=f"Falsch {'ist' if len(bad) == 1 else 'sind'} {_de_list(bad)} ({de_how}).",
+        en=f"Not right: {', '.join(bad)} ({en_how}).",
     )
 
 

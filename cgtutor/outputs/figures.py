@@ -11,8 +11,8 @@ follows from the data alone:
   colours' codes;
 - ``mask`` with ``data["triangle"]``: the triangle on its pixel grid, each pixel's centre a
   dot, pixel (0, 0) at the bottom left (marked pixels shaded);
-- ``grid`` with ``data["picture"] == "pyramid"``: a mip-map's level 0 (its grey values) and
-  the smaller levels below it, each half the size;
+- ``grid`` with ``data["picture"] == "pyramid"``: a mip-map's level 0 (its grey values, its
+  rows labelled with their index j) and the smaller levels beside it, each half the size;
 - ``table`` with ``data["scene"]``: the point x, its normal n, the lights and the observer in
   an oblique view;
 - ``table`` with ``data["picture"] == "cube"``: the cube map's six faces unfolded as a cross;
@@ -71,7 +71,13 @@ def bottom_up(fig: Figure) -> bool:
 
 def row_labels(fig: Figure, n_rows: int) -> list[str]:
     """The label of each stored row (top row first): its index from the top, or for a
-    :func:`bottom_up` figure its y (or t) index, 0 at the bottom."""
+    :func:`bottom_up` figure its y (or t) index, 0 at the bottom. A figure that shows the top
+    rows of a larger grid (``data["truncated"]``: its ``size`` and the rows ``shown``) labels
+    them by the grid's own indices and the row after them "…"."""
+    cut = fig.data.get("truncated")
+    if isinstance(cut, Mapping) and bottom_up(fig):
+        total, shown = int(cut["size"][1]), int(cut["shown"])
+        return [str(total - 1 - i) if i < shown else "…" for i in range(n_rows)]
     if bottom_up(fig):
         return [str(n_rows - 1 - i) for i in range(n_rows)]
     return [str(i) for i in range(n_rows)]
@@ -417,6 +423,9 @@ def _pyramid(fig: Figure, lang: str) -> Drawing:
     shapes: list[Shape] = []
     x = MARGIN
     level, m = 0, n
+    names = row_labels(fig, n)
+    for i in range(n):  # level 0's rows labelled with their index j (0 at the bottom)
+        shapes.append(Label(MARGIN - 6, MARGIN + i * size + size / 2 + 3, names[i], 8, "end"))
     while m >= 1:
         s = size  # every level's texels drawn the same size: the pyramid shrinks by halves
         for i in range(m):

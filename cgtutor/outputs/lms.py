@@ -166,16 +166,26 @@ def lms_answer_format(exp: Expected, lang: str, kind_format: str = "") -> str:
     decimal commas, fractions), is not."""
     tol = exp.tolerance
     numbers = [i for i, v in enumerate(exp.values) if not exp.spellings(i, v)]
+    # the whole numbers by the answer's spec (levels, texel indices) are never asked to
+    # decimal places; the others say the key's precision
+    decimals = [i for i in numbers if not exp.is_whole(i)]
+    wholes = [i for i in numbers if exp.is_whole(i)]
     one = len(exp.values) == 1
     parts = []
     if numbers:
-        first = exp.values[numbers[0]]
+        first = exp.values[(decimals or numbers)[0]]
         places = lms_places(tol, first)
         if places is None or (places == 0 and tol.band(Fraction(first)) < 1):
             parts.append(
                 tr(lang, de="eine ganze Zahl, exakt", en="a whole number, exactly")
                 if one
                 else tr(lang, de="ganze Zahlen, exakt", en="whole numbers, exactly")
+            )
+        elif not decimals:
+            parts.append(
+                tr(lang, de="eine ganze Zahl", en="a whole number")
+                if one
+                else tr(lang, de="ganze Zahlen", en="whole numbers")
             )
         else:
             eg = format_number(Fraction(1, 4), places, "en") if places else "2"
@@ -187,6 +197,12 @@ def lms_answer_format(exp: Expected, lang: str, kind_format: str = "") -> str:
                     en=f"{'a number' if one else 'numbers'} with a decimal point, {how}, e.g. {eg}",
                 )
             )
+            if wholes:
+                names = ", ".join(exp.labels[i] for i in wholes)
+                single = len(wholes) == 1
+                de_n = "eine ganze Zahl" if single else "ganze Zahlen"
+                en_n = "a whole number" if single else "whole numbers"
+                parts.append(tr(lang, de=f"{names} als {de_n}", en=f"{names} as {en_n}"))
     note = exp.word_note(lang)
     if note:
         parts.append(note)

@@ -217,10 +217,10 @@ MESSAGES: dict[str, tuple[str, str]] = {
         "column i (along u).",
     ),
     "v-direction-reversed": (
-        "v läuft hier in die falsche Richtung: Zeile j + 1 liegt in Richtung +v (die Zeilen "
-        "stehen mit Zeile 0 zuerst), also h_v aus der Zeile nach j.",
-        "v runs the wrong way here: row j + 1 lies towards +v (the rows are listed row 0 "
-        "first), so h_v comes from the row after j.",
+        "v läuft hier in die falsche Richtung: Zeile j + 1 liegt in Richtung +v (in der "
+        "Tabelle über Zeile j, die oberste Zeile steht zuerst), also h_v aus der Zeile j + 1.",
+        "v runs the wrong way here: row j + 1 lies towards +v (in the table above row j, the "
+        "top row comes first), so h_v comes from row j + 1.",
     ),
     "gouraud-interpolates-normals": (
         "Normalen interpolieren (und normieren) ist Phong-Shading. Gouraud-Shading "
@@ -643,14 +643,16 @@ class BumpKind(kb.Kind):
             lang,
             de=f"Eine ebene Fläche hat die Tangente T = {T}, die Bitangente B = {B} und die "
             f"Normale N = T × B = {N}. Eine Bump-Map enthält die Höhen h[i, j] auf einem Gitter "
-            "(Tabelle; Spalte i entlang u, also T, Zeile j entlang v, also B; Gitterabstand 1).\n"
+            "(Tabelle; Spalte i entlang u, also T, Zeile j entlang v, also B; Gitterabstand 1). "
+            f"{kb.rows_convention('de', 'v')}\n"
             f"Berechnen Sie am Gitterpunkt (i, j) = {ij} h_u und h_v mit {name_de} ({f_de}), "
             "die perturbierte Normale N' = n/|n| mit n = N − h_u·T − h_v·B (Blinn) und den "
             f"diffusen Faktor max(N'·L, 0) für das Licht aus Richtung l = {point_text(st.l, lang)} "
             "(L = l/|l|), zum Vergleich auch max(N·L, 0) ohne Bump-Map.",
             en=f"A flat surface has the tangent T = {T}, the bitangent B = {B} and the normal "
             f"N = T × B = {N}. A bump map gives the heights h[i, j] on a grid (table; column i "
-            "along u, i.e. T, row j along v, i.e. B; grid spacing 1).\n"
+            "along u, i.e. T, row j along v, i.e. B; grid spacing 1). "
+            f"{kb.rows_convention('en', 'v')}\n"
             f"At the grid point (i, j) = {ij}, compute h_u and h_v by {name_en} ({f_en}), the "
             "perturbed normal N' = n/|n| with n = N − h_u·T − h_v·B (Blinn) and the diffuse factor "
             f"max(N'·L, 0) for light from the direction l = {point_text(st.l, lang)} "
@@ -660,16 +662,14 @@ class BumpKind(kb.Kind):
         table = kb.Figure(
             "table",
             {
-                "header": ["j \\ i"] + [f"i = {i}" for i in range(w)],
-                "rows": [
-                    [f"j = {j}"] + [num(v, lang) for v in row] for j, row in enumerate(st.heights)
-                ],  # fmt: skip
+                "header": ["j \\ i"] + [str(i) for i in range(w)],
+                "rows": [  # the top row first, each labelled with its j (rows_convention)
+                    [str(j)] + [num(v, lang) for v in st.heights[j]]
+                    for j in reversed(range(len(st.heights)))
+                ],
+                "origin": "bottom-left",
             },
-            caption=tr(
-                lang,
-                de="Höhen h[i, j] (Zeile j = 0 zuerst)",
-                en="Heights h[i, j] (row j = 0 first)",
-            ),  # fmt: skip
+            caption=tr(lang, de="Höhen h[i, j]", en="Heights h[i, j]"),
         )
         return kb.Statement(text=text, figures=(table,), answer_format=_answer_format(exp, lang))
 

@@ -180,9 +180,9 @@ MESSAGES: dict[str, tuple[str, str]] = {
     ),
     "rows-from-top": (
         "Die Zeilen der Light-Map wurden in umgekehrter Reihenfolge gelesen: Zeile j = 0 liegt "
-        "bei t = 0 (in der Tabelle die erste Zeile, im Bild die unterste).",
-        "The light map's rows were read in reverse order: row j = 0 lies at t = 0 (the first "
-        "row of the table, the bottom row of the picture).",
+        "bei t = 0 (in Tabelle und Bild die unterste, die oberste Zeile steht zuerst).",
+        "The light map's rows were read in reverse order: row j = 0 lies at t = 0 (the bottom "
+        "row of the table and the picture, whose top row comes first).",
     ),
     "light-averaged": (
         "Der Lichtwert wurde zu einem Grauwert gemittelt; moduliert wird Kanal für Kanal: "
@@ -605,14 +605,15 @@ class LightmapKind(kb.Kind):
             de=f"An einem Fragment hat das Texel der Textur die Farbe c = "
             f"{point_text(texel, lang)}. Die vorberechnete Beleuchtung liegt in einer Light-Map "
             f"mit nur {w}×{h} Texeln{base_de}; ihre Werte (RGB) stehen in der Tabelle. Texel "
-            f"(i, j): Spalte i in s-Richtung, Zeile j in t-Richtung, Zeile j = 0 bei t = 0.\n"
+            f"(i, j): Spalte i in s-Richtung, Zeile j in t-Richtung. "
+            f"{kb.rows_convention('de')}\n"
             f"Die Light-Map wird an (s, t) = {point_text((s, t), lang)} mit GL_LINEAR und "
             "GL_CLAMP_TO_EDGE abgetastet und moduliert die Texelfarbe. Welchen Wert L liefert "
             "die Light-Map, und welche Farbe wird angezeigt?",
             en=f"At a fragment the texture's texel has the colour c = "
             f"{point_text(texel, lang)}. The precomputed lighting is stored in a light map of "
             f"only {w}×{h} texels{base_en}; its values (RGB) are in the table. Texel (i, j): "
-            f"column i along s, row j along t, row j = 0 at t = 0.\n"
+            f"column i along s, row j along t. {kb.rows_convention('en')}\n"
             f"The light map is sampled at (s, t) = {point_text((s, t), lang)} with GL_LINEAR "
             "and GL_CLAMP_TO_EDGE and modulates the texel colour. Which value L does the light "
             "map give, and which colour is shown?",
@@ -620,12 +621,13 @@ class LightmapKind(kb.Kind):
         table = kb.Figure(
             "table",
             {
-                "header": ["j \\ i"] + [f"i = {i}" for i in range(w)],
-                "rows": [[f"j = {j}"] + [point_text(c, lang) for c in grid[j]] for j in range(h)],
+                "header": ["j \\ i"] + [str(i) for i in range(w)],
+                "rows": [  # the top row first, each labelled with its j (rows_convention)
+                    [str(j)] + [point_text(c, lang) for c in grid[j]] for j in reversed(range(h))
+                ],
+                "origin": "bottom-left",
             },
-            caption=tr(
-                lang, de="Light-Map (Zeile j = 0 zuerst)", en="Light map (row j = 0 first)"
-            ),  # fmt: skip
+            caption=tr(lang, de="Light-Map", en="Light map"),
         )
         pic = kb.Figure(
             "colors",
@@ -638,9 +640,9 @@ class LightmapKind(kb.Kind):
             },
             caption=tr(
                 lang,
-                de="Light-Map (oben: Zeile j = {0}; Werte über 1 hell gezeigt)",
-                en="Light map (top: row j = {0}; values above 1 shown bright)",
-            ).format(h - 1),  # fmt: skip
+                de="Light-Map als Bild (Werte über 1 hell gezeigt)",
+                en="Light map as a picture (values above 1 shown bright)",
+            ),
         )
         return kb.Statement(
             text=text, figures=(table, pic), answer_format=_answer_format(exp, lang)

@@ -408,13 +408,14 @@ class ShadingCountKind(kb.Kind):
                 f"wird in einen Viewport von {w} × {h} Pixeln gerastert. Wie oft wird das "
                 "Beleuchtungsmodell beim Flat Shading, beim Gouraud-Shading und beim "
                 "Phong-Shading ausgewertet? Ein Pixel (i, j) ist bedeckt, wenn sein Mittelpunkt "
-                "(i + ½, j + ½) im Dreieck liegt."
+                f"(i + ½, j + ½) im Dreieck liegt. {kb.rows_convention('de', 'y')}"
             ),
             en=(
                 f"A triangle with the vertices {corners} (window coordinates in pixels, y up) is "
                 f"rasterized into a viewport of {w} × {h} pixels. How often is the lighting model "
                 "evaluated with flat shading, with Gouraud shading and with Phong shading? A pixel "
-                "(i, j) is covered when its centre (i + ½, j + ½) lies inside the triangle."
+                "(i, j) is covered when its centre (i + ½, j + ½) lies inside the triangle. "
+                f"{kb.rows_convention('en', 'y')}"
             ),
         )
         if _ties(pts, w, h):
@@ -572,8 +573,10 @@ class ShadingCountKind(kb.Kind):
                     title=tr(lang, de="Zeilen zählen", en="count the rows"),
                     substitution=tr(
                         lang,
-                        de=f"{len(spans)} Zeilen j = {spans[0][0]} … {spans[-1][0]}",
-                        en=f"{len(spans)} rows j = {spans[0][0]} … {spans[-1][0]}",
+                        de=f"{kb.counted(len(spans), 'Zeile', 'Zeilen')} j = {spans[0][0]} … "
+                        f"{spans[-1][0]}",
+                        en=f"{kb.counted(len(spans), 'row', 'rows')} j = {spans[0][0]} … "
+                        f"{spans[-1][0]}",
                     ),
                     exact=str(cov.count),
                 )
@@ -912,10 +915,12 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     )
     out.figures.append(
         Figure(
-            "mask", {"mask": mask_rows(key.mask)}, tr(lang, de="Lösungsschlüssel", en="answer key")
+            "mask",
+            {"mask": mask_rows(key.mask), "origin": "bottom-left"},
+            tr(lang, de="Lösungsschlüssel", en="answer key"),
         )
     )
-    out.figures.append(Figure("mask", {"mask": mask_rows(gl)}, "OpenGL"))
+    out.figures.append(Figure("mask", {"mask": mask_rows(gl), "origin": "bottom-left"}, "OpenGL"))
     if any((c * SUBPIXEL).denominator != 1 for v in tri for c in v):
         out.notes.append(
             tr(

@@ -108,12 +108,14 @@ def gpu_step(key: Fraction, r32f: Any, r8: float | None, r8_fixed: bool, lang: s
 
 
 def texture_figure(grid: Sequence[Sequence[Fraction]], lang: str, caption: str) -> Figure:
-    """The texels as a table, top row j = H − 1 (t grows upward, as in OpenGL)."""
+    """The texels as a table, top row j = H − 1 first, each row labelled with its j (t grows
+    upward, as in OpenGL; the one row convention, :func:`cgtutor.kinds.base.rows_convention`)."""
     w = len(grid[0])
     header = ["j \\ i", *(str(i) for i in range(w))]
     rows = [[str(j), *(num(v, lang) for v in grid[j])] for j in range(len(grid) - 1, -1, -1)]
     # also drawn as grey cells labelled with the table's values (cgtutor.outputs.figures)
-    return Figure("table", {"header": header, "rows": rows, "picture": "texture"}, caption=caption)
+    data = {"header": header, "rows": rows, "picture": "texture", "origin": "bottom-left"}
+    return Figure("table", data, caption=caption)
 
 
 def given_values(given: Mapping[str, Sequence[Fraction]] | None, name: str,

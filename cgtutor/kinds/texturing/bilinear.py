@@ -500,7 +500,8 @@ class BilinearKind(kb.Kind):
             f"(Vergrößerung, nur Stufe 0) an der Stelle (s; t) = ({num(p.s, lang)}; "
             f"{num(p.t, lang)}) gelesen, Wrap-Modus (Texturüberlauf) {mode} in s und t.{border} "
             "τ[i, j] ist das "
-            "Texel in Spalte i (aus s) und Zeile j (aus t; Zeile 0 liegt bei t = 0). Geben Sie "
+            "Texel in Spalte i (aus s) und Zeile j (aus t). "
+            f"{kb.rows_convention('de')} Geben Sie "
             "die vier beteiligten Texel an, also die Spalten i0, i1 und die Zeilen j0, j1 nach "
             "Anwendung des Wrap-Modus, die Gewichte α (von i1) und β (von j1) und den gefilterten "
             "Wert τ.",
@@ -508,7 +509,8 @@ class BilinearKind(kb.Kind):
             "GL_LINEAR "
             f"(magnification, level 0 only) at (s, t) = ({num(p.s, lang)}, {num(p.t, lang)}), "
             f"wrap mode {mode} in s and t.{border} τ[i, j] is the texel in column i (from s) "
-            "and row j (from t; row 0 lies at t = 0). Give the four texels involved, i.e. the "
+            f"and row j (from t). {kb.rows_convention('en')} Give the four texels involved, "
+            "i.e. the "
             "columns i0, i1 and the rows j0, j1 after the wrap mode, the weights α (of i1) and "
             "β (of j1), and the filtered value τ.",
         )

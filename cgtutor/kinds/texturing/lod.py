@@ -242,6 +242,9 @@ def _nearest_substitution(rho: Fraction, lam: Number, q: int, lang: str, places:
 
 
 LABELS = ("ρ", "λ", "d (MIPMAP_NEAREST)", "d1 (MIPMAP_LINEAR)", "d2 (MIPMAP_LINEAR)", "w")
+#: How each component is written: the mip levels d, d₁, d₂ are whole numbers (never asked to
+#: decimal places), ρ, λ and w numbers to the key's places.
+FORMATS = ("number", "number", "whole", "whole", "whole", "number")
 
 
 class LodKind(kb.Kind):
@@ -350,6 +353,7 @@ class LodKind(kb.Kind):
             labels=LABELS,
             tolerance=schema.tolerance_of(params, DEFAULT_TOLERANCE),
             parts=PARTS,
+            formats=FORMATS,
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
@@ -443,7 +447,8 @@ class LodKind(kb.Kind):
         out: list[TutorStep] = []
         whole: list[Number] = []
         for name, de, en, idx, values, mistakes, after in plan:
-            exp = Expected(values=values, labels=tuple(LABELS[i] for i in idx), tolerance=tol)
+            exp = Expected(values=values, labels=tuple(LABELS[i] for i in idx), tolerance=tol,
+                           formats=tuple(FORMATS[i] for i in idx))  # fmt: skip
             kv = tuple(right[i] for i in idx)
             whole.extend(values)
             out.append(
@@ -453,7 +458,8 @@ class LodKind(kb.Kind):
                 )
             )  # fmt: skip
         full = self.expected(params)
-        exp = Expected(values=tuple(whole), labels=full.labels, tolerance=tol, parts=full.parts)
+        exp = Expected(values=tuple(whole), labels=full.labels, tolerance=tol, parts=full.parts,
+                       formats=FORMATS)  # fmt: skip
         part = full.part_of()
         final: list[tuple[str, tuple[Number, ...]]] = []
         for m in self.misconceptions(params):

@@ -15,9 +15,12 @@ Parameters (JSON/TOML form, as :meth:`MipmapKind.validate` returns them)::
 
 The answer is every asked level's texels row by row (top row first), level after level
 (``158 133; 113 108; 128``, one value per line, or ``158 133 / 113 108 / 128``). As on the
-slides, C_d[i,j] is the texel in column i (i runs over the width) and row j (j = 0 the top
-row); the labels of the key follow that. Each level is a part of the answer: a level computed
-correctly from the student's own previous level earns its credit
+slides, C_d[i,j] is the texel in column i (i runs over the width) and row j; as in every
+figure of a grid (:func:`cgtutor.kinds.base.rows_convention`) the figure shows the top row
+first, each row labelled with its j, and j = 0 is the bottom row (OpenGL's order, as in
+``trilinear``); the labels of the key follow that (the first value written is
+C_d[0, m − 1]). The box formula is the same either way round. Each level is a part of the
+answer: a level computed correctly from the student's own previous level earns its credit
 (:meth:`MipmapKind.follow_through`).
 An answer that leaves out the last level asked is named ("missing-last-level") and graded on
 the levels it gives (:meth:`MipmapKind.grade`).
@@ -513,10 +516,17 @@ def _channel_figure(channel: Sequence[Sequence[int]], lang: str) -> kb.Figure:
             en=f"Level 0 ({n}×{n}), showing the top-left {k}×{k} texels; the whole texture "
             "is in the sheet",
         )
-    data: dict[str, Any] = {"cells": cells, "picture": "pyramid"}
+    data: dict[str, Any] = {"cells": cells, "picture": "pyramid", "origin": "bottom-left"}
     if n > FIGURE_CELLS:  # what a handout cannot show (cgtutor.outputs.figures refuses it)
         data["truncated"] = {"size": [n, n], "shown": FIGURE_CELLS}
     return kb.Figure(type="grid", data=data, caption=caption)
+
+
+def _labels(d: int, m: int) -> tuple[str, ...]:
+    """The labels of level ``d`` (m × m) in the order the answer writes its values: row by
+    row, the top row (j = m − 1) first, i ascending in each row; j = 0 is the bottom row
+    (:func:`cgtutor.kinds.base.rows_convention`)."""
+    return tuple(f"C{d}[{i},{j}]" for j in reversed(range(m)) for i in range(m))
 
 
 def _shape_text(n: int, levels: Sequence[int], lang: str) -> str:
@@ -645,10 +655,9 @@ class MipmapKind(kb.Kind):
         pyr, _ = _solve(key)
         levels = key[1]
         values = _flatten([pyr[d] for d in levels])
-        # C_d[i,j]: i the column, j the row (the slides' convention); values row by row
-        labels = tuple(
-            f"C{d}[{i},{j}]" for d in levels for j in range(len(pyr[d])) for i in range(len(pyr[d]))
-        )
+        # C_d[i,j]: i the column, j the row, j = 0 the bottom row (rows_convention); values
+        # row by row, the top row (j = m − 1) first
+        labels = tuple(label for d in levels for label in _labels(d, len(pyr[d])))
         rows = tuple(len(pyr[d]) for d in levels for _ in pyr[d])
         parts: list[tuple[int, ...]] = []
         start = 0
@@ -797,7 +806,7 @@ class MipmapKind(kb.Kind):
             key = _flatten([pyr[d]])
             exp = Expected(
                 values=values,
-                labels=tuple(f"C{d}[{i},{j}]" for j in range(m) for i in range(m)),
+                labels=_labels(d, m),
                 tolerance=tol,
                 rows=(m,) * m if m >= 2 else None,
                 integer=all(v.denominator == 1 for v in values),
@@ -902,12 +911,12 @@ class MipmapKind(kb.Kind):
             "(Stufe 0 ist die Textur): Das Texel in Spalte i und Zeile j der Stufe d ist "
             "¼ (C_(d−1)[2i,2j] + C_(d−1)[2i+1,2j] + C_(d−1)[2i,2j+1] + C_(d−1)[2i+1,2j+1]). "
             "Wie auf den Folien läuft der erste Index über die Breite (die Spalten), der zweite "
-            "über die Zeilen; Zeile 0 ist oben.",
+            f"über die Zeilen. {kb.rows_convention('de', None)}",
             en="Each texel of a level is the average of a 2×2 block of the previous level "
             "(level 0 is the texture): the texel in column i and row j of level d is "
             "¼ (C_(d−1)[2i,2j] + C_(d−1)[2i+1,2j] + C_(d−1)[2i,2j+1] + C_(d−1)[2i+1,2j+1]). "
             "As on the slides, the first index runs over the width (the columns), the second "
-            "over the rows; row 0 is the top one.",
+            f"over the rows. {kb.rows_convention('en', None)}",
         )
         parts = [ask, rule]
         if rounding in _ROUNDING_TEXT:
@@ -923,11 +932,11 @@ class MipmapKind(kb.Kind):
         fmt = tr(
             lang,
             de=f"Antwort: die Werte der {asked} zeilenweise "
-            "(oberste Zeile zuerst, in jeder Zeile i = 0, 1, …), Stufe für Stufe; Zeilen durch "
+            f"({kb.rows_answer('de')}, in jeder Zeile i = 0, 1, …), Stufe für Stufe; Zeilen durch "
             f"„;“, „ / “ oder Zeilenumbruch getrennt, {exp.tolerance.describe('de')}, in dieser "
             f"Form: {example}",
-            en=f"Answer: the values of {asked} row by row (top row "
-            "first, each row i = 0, 1, …), level after level; rows separated by ';', ' / ' or "
+            en=f"Answer: the values of {asked} row by row ({kb.rows_answer('en')}, "
+            "each row i = 0, 1, …), level after level; rows separated by ';', ' / ' or "
             f"line breaks, {exp.tolerance.describe('en')}, in this shape: {example}",
         )
         return kb.Statement(text=" ".join(parts), figures=(figure,), answer_format=fmt)
@@ -941,15 +950,17 @@ class MipmapKind(kb.Kind):
         for d in range(1, max(levels) + 1):
             prev = pyr[d - 1]
             side = len(pyr[d])
-            for j in range(side):  # row j (j = 0 the top row)
+            for row in range(side):  # the stored rows, the top one first (as the answer)
+                j = side - 1 - row  # its index: j = 0 the bottom row (rows_convention)
                 for i in range(side):  # column i (across the width)
-                    if side > EXPLAIN_SIDE and (i, j) != (0, 0):
+                    if side > EXPLAIN_SIDE and (i, row) != (0, 0):
                         continue  # a large level: its first texel, then a summary
                     # the slide formula's four texels C[2i,2j], C[2i+1,2j], C[2i,2j+1],
-                    # C[2i+1,2j+1] as (column, row), and where they stand: (row, column)
+                    # C[2i+1,2j+1] as (column, row j), and where they are stored: (stored
+                    # row, column), row j of the previous level stored 2·side − 1 − j
                     cols_rows = [(2 * i, 2 * j), (2 * i + 1, 2 * j), (2 * i, 2 * j + 1),
                                  (2 * i + 1, 2 * j + 1)]  # fmt: skip
-                    idx = [(r, c) for c, r in cols_rows]
+                    idx = [(2 * side - 1 - r, c) for c, r in cols_rows]
                     terms = [prev[r][c] for r, c in idx]
                     total = sum(terms, start=Fraction(0))
                     value = total / 4
@@ -959,9 +970,9 @@ class MipmapKind(kb.Kind):
                     nums = " + ".join(num(t, lang) for t in terms)
                     nums_tex = " + ".join(num(t, lang) for t in terms)
                     note = ""
-                    if rounded and pyr[d][j][i] != value:
+                    if rounded and pyr[d][row][i] != value:
                         de_word, en_word = _ROUNDED_WORD[mm.Rounding(rounding)]
-                        shown = num(pyr[d][j][i], lang)
+                        shown = num(pyr[d][row][i], lang)
                         note = tr(lang, de=f"{de_word}: {shown}", en=f"{en_word}: {shown}")
                     exact_txt = fraction_text(value)
                     exact_tex = fraction_tex(value)

@@ -1066,11 +1066,13 @@ class TextureMappingKind(kb.Kind):
             lang,
             de=f"Ein Rechteck wird mit der abgebildeten Textur ({W} × {H} Texel; s läuft nach "
             f"rechts, t nach oben, die oberste Zeile liegt bei t = 1) texturiert. "
+            f"{kb.rows_convention('de')} "
             f"Texturkoordinaten (s; t) an den Ecken: {uv}. Wrap-Modus (Texturüberlauf) {st.wrap} "
             "für s und t, "
             f"Filter GL_NEAREST{border}.",
             en=f"A rectangle is textured with the texture shown ({W} × {H} texels; s runs to "
-            f"the right, t upwards, the top row lies at t = 1). Texture coordinates (s, t) at "
+            f"the right, t upwards, the top row lies at t = 1). {kb.rows_convention('en')} "
+            "Texture coordinates (s, t) at "
             f"the corners: {uv}. Wrap mode {st.wrap} for s and t, filter GL_NEAREST{border}.",
         )
 
@@ -1101,20 +1103,27 @@ class TextureMappingKind(kb.Kind):
             text += " " + tr(
                 lang,
                 de=f"Skizzieren Sie das texturierte Rechteck: welche Farbe zeigt es in den "
-                f"Mitten von {cols} × {rows} Pixeln ({cols} Spalten, {rows} Zeilen)? Schreiben "
+                f"Mitten von {cols} × {rows} Pixeln ({kb.counted(cols, 'Spalte', 'Spalten')}, "
+                f"{kb.counted(rows, 'Zeile', 'Zeilen')})? Schreiben "
                 "Sie die Farben Zeile für Zeile, die oberste Pixelzeile zuerst, jede Zeile von "
                 "links nach rechts.",
                 en=f"Sketch the textured rectangle: which colour does it show at the centres of "
-                f"{cols} × {rows} pixels ({cols} columns, {rows} rows)? Write the colours row by "
+                f"{cols} × {rows} pixels ({kb.counted(cols, 'column', 'columns')}, "
+                f"{kb.counted(rows, 'row', 'rows')})? Write the colours row by "
                 "row, the top pixel row first, each row from left to right.",
             )
             fmt = tr(
                 lang,
-                de=f"Antwort: {rows} Zeilen aus je {cols} Farbnamen oder Farbkürzeln (wie in "
-                "der Legende), Zeilen durch „;“ oder „/“ getrennt, z. B. ro ro gn gn / bl bl "
-                "ge ge",
-                en=f"Answer: {rows} rows of {cols} colour names or codes each (as in the "
-                "legend), rows separated by ; or /, exactly, e.g. re re gn gn / bl bl ye ye",
+                de=f"Antwort: {kb.counted(rows, 'Zeile', 'Zeilen')} aus je "
+                f"{kb.counted(cols, 'Farbname oder Farbkürzel', 'Farbnamen oder Farbkürzeln')} "
+                "(wie in "
+                f"der Legende), {kb.rows_answer('de')}, Zeilen durch „;“ oder „/“ getrennt, "
+                "z. B. ro ro gn gn / bl bl ge ge",
+                en=f"Answer: {kb.counted(rows, 'row', 'rows')} of "
+                f"{kb.counted(cols, 'colour name or code', 'colour names or codes')} each "
+                "(as in the "
+                f"legend), {kb.rows_answer('en')}, rows separated by ; or /, exactly, "
+                "e.g. re re gn gn / bl bl ye ye",
             )
             return kb.Statement(text=text, figures=tuple(figs), answer_format=fmt)
         cands = params["candidates"]

@@ -496,7 +496,7 @@ class TrilinearKind(kb.Kind):
             "d0 = d1 und f = 0; für λ ≤ 0 (Vergrößerung) liest der Vergrößerungsfilter "
             "GL_LINEAR nur Stufe 0. Die Textur ist eine Float-Textur: Alle Werte, auch die der "
             "Stufen, sind exakt, nichts wird auf 8 Bit gerundet. τ[i, j]: Spalte i aus s, "
-            "Zeile j aus t (Zeile 0 bei t = 0).",
+            f"Zeile j aus t. {kb.rows_convention('de')}",
             en=f"A texture of {p.n} × {p.n} texels ({p.values_word('en')}, table) has a "
             "complete mip-map; "
             "each level is made from the previous one with the slides' 2×2 box filter (the "
@@ -510,7 +510,7 @@ class TrilinearKind(kb.Kind):
             "(magnification) the magnification filter GL_LINEAR reads level 0 only. The "
             "texture is a float texture: every value, those of the levels too, is exact, "
             "nothing is rounded to 8 bits. τ[i, j]: column i "
-            "from s, row j from t (row 0 at t = 0).",
+            f"from s, row j from t. {kb.rows_convention('en')}",
         )
         text += _filter_rule(p, lang)
         fig = texture_figure(p.grid, lang, tr(lang, de="Stufe 0", en="Level 0"))

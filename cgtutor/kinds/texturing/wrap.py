@@ -561,7 +561,8 @@ class WrapKind(kb.Kind):
             f"GL_NEAREST für die Texturkoordinaten s = {cs} bei den Wrap-Modi (Texturüberlauf) "
             f"{ms}? (GL_REPEAT: periodisch wiederholen; GL_CLAMP_TO_EDGE: letzten Farbwert "
             "wiederholen.)",
-            en=f"A texture is {w} texels wide (texels 0 to {w - 1}). Which texel does "
+            en=f"A texture is {kb.counted(w, 'texel', 'texels')} wide (texels 0 to {w - 1}). "
+            "Which texel does "
             f"GL_NEAREST pick for the texture coordinates s = {cs} under the wrap modes {ms}?",
         )
         table = kb.Figure(
