@@ -73,8 +73,10 @@ def figure(console: Console, fig: Figure) -> None:
         pad = max((len(n) for n in names), default=1)
         cols = max((len(r) for r in rows), default=0)
         width = max(width, len(str(cols - 1)))
-        console.print(text(" " * pad + " │ " + " ".join(str(i).rjust(width) for i in range(cols)),
-                           "dim"))  # fmt: skip
+        heads = [str(i) for i in range(cols)]
+        if fig.data.get("truncated") and heads:
+            heads[-1] = "…"  # the ellipsis column of a texture shown in part
+        console.print(text(" " * pad + " │ " + " ".join(h.rjust(width) for h in heads), "dim"))
         for name, row in zip(names, rows, strict=True):
             console.print(
                 text(name.rjust(pad) + " │ " + " ".join(_cell(v).rjust(width) for v in row))
