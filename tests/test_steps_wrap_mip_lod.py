@@ -237,6 +237,15 @@ def test_lod_follow_through():
     assert res.score == 0.0
 
 
+def test_lod_level_one_is_a_level_not_a_degenerate_value():
+    # d = 1 where the key is 2 (a level off by one) is wrong, but not "a 1 that changes
+    # nothing": a mip level is a whole number, and 1 is a level like any other
+    res = LOD.check_step(_lod(), "d", "1", "en")
+    assert not res.correct and res.code != "degenerate"
+    assert "identity" not in res.feedback and "whole number" in res.feedback
+    assert LOD.check_step(_lod(), "d", "2", "en").correct
+
+
 # --------------------------------------------------------------------------------------------
 # wrap: docs/conventions.md §5's table (w = 4, s = 1.3, −0.2, 2.9, −1.1)
 # --------------------------------------------------------------------------------------------

@@ -1148,8 +1148,11 @@ def constant_answers(
 
 
 def _integer(exp: Expected) -> bool:
-    """Whether the answer is whole numbers (counts, indices): asked exactly, or flagged."""
-    return exp.integer or (exp.tolerance.kind == "absolute" and exp.tolerance.value == 0)
+    """Whether the answer is whole numbers (counts, indices, mip levels): asked exactly,
+    flagged, or whole in every component by the answer's spec (:meth:`Expected.is_whole`)."""
+    if exp.integer or (exp.tolerance.kind == "absolute" and exp.tolerance.value == 0):
+        return True
+    return bool(exp.values) and all(exp.is_whole(i) for i in range(len(exp.values)))
 
 
 def _one_constant(given: Sequence[Scalar], exp: Expected) -> bool:
