@@ -929,13 +929,13 @@ def test_german_feedback_end_to_end() -> None:
     wrap = get_kind("wrap")
     wparams = generate("wrap", 1).params
     assert wrap.check(wparams, "rand foo", "de").feedback == (
-        "Die Antwort ist nicht lesbar: bei Zeichen 6: 'foo' ist kein Texelindex und nicht das "
-        "Wort 'Rand' (oder 'border')."
+        "Die Antwort ist nicht lesbar: bei Zeichen 6: „foo“ ist kein Texelindex und nicht das "
+        "Wort „Rand“ (oder „border“)."
     )
     assert wrap.check(wparams, "rand foo", "en").feedback == (
         "The answer could not be read: at character 6: 'foo' is not a texel index or the word "
         "'border'."
     )
     nested = wrap.check(wparams, "1 9**9**9", "de").feedback
-    assert nested.startswith("Die Antwort ist nicht lesbar: bei Zeichen 3: '9**9**9': bei ")
+    assert nested.startswith("Die Antwort ist nicht lesbar: bei Zeichen 3: „9**9**9“: bei ")
     assert "at character" not in nested and "Potenzen" in nested

@@ -73,19 +73,11 @@ def _plain(text: str) -> str:
     return re.sub(r"„[^“]*“", "„…“", text)
 
 
-#: The answer parser's messages (cgtutor/answers) are the frame's (issue 24's other half): their
-#: quotation of the input is not held here.
-PARSER = "Die Antwort ist nicht lesbar"
-QUOTES = "„…“, not ASCII quotes around a literal"
-
-
 def violations(text: str) -> list[str]:
+    """The rules ``text`` breaks (the answer parser's messages included: they quote the
+    student's input as „…“ too)."""
     t = _plain(text)
-    return [
-        name
-        for name, pat, _ in RULES
-        if pat.search(t) and not (name == QUOTES and t.startswith(PARSER))
-    ]
+    return [name for name, pat, _ in RULES if pat.search(t)]
 
 
 @pytest.mark.parametrize("rule", RULES, ids=[r[0] for r in RULES])

@@ -347,7 +347,7 @@ def test_memory_error_is_one_line(monkeypatch, run):
     monkeypatch.setattr(cgtutor.sheets.refs, "resolve", exhausted)
     res = run("show", "slides#mipmap")
     assert res.exit_code == 2
-    assert res.stderr == "Fehler: Der Speicher reicht nicht für 'cgtutor show'.\n"
+    assert res.stderr == "Fehler: Der Speicher reicht nicht für „cgtutor show“.\n"
     res = run("show", "slides#mipmap", "--lang", "en")
     assert res.stderr == "Error: out of memory while running 'cgtutor show'.\n"
 

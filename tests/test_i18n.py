@@ -93,8 +93,8 @@ def test_check_help_and_click_errors_follow_the_language(run, monkeypatch):
     assert run("check", "--help").output == de.output  # after English, German again
     missing = run("check")
     assert missing.exit_code == 2
-    assert missing.stderr.splitlines()[-1] == "Fehler: Es fehlt das Argument 'AUFGABE'."
-    assert "Hilfe: 'cgtutor check --help'." in missing.stderr
+    assert missing.stderr.splitlines()[-1] == "Fehler: Es fehlt das Argument „AUFGABE“."
+    assert "Hilfe: „cgtutor check --help“." in missing.stderr
     monkeypatch.setenv("CGTUTOR_LANG", "en")
     assert run("check").stderr.splitlines()[-1] == "Error: Missing argument 'REF'."
 

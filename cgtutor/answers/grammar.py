@@ -136,7 +136,8 @@ def _char_label(ch: str, lang: Language = Language.EN) -> str:
         unnamed = _UNNAMED[lang]
         name = unnamed.get(cat, unnamed[""])
     if 0x20 < cp < 0x7F:
-        return f"'{ch}' (U+{cp:04X} {name})"
+        shown = f"„{ch}“" if lang is Language.DE else f"'{ch}'"
+        return f"{shown} (U+{cp:04X} {name})"
     return f"U+{cp:04X} {name}"
 
 
@@ -419,7 +420,7 @@ def _tokenize(text: str, decimal_comma: bool) -> list[_Tok]:
                     "+ - * / ^, parentheses, sqrt and pi",
                     i,
                     text,
-                    de=f"das Wort '{shown}' ist nicht erlaubt; eine Antwort besteht aus Zahlen, "
+                    de=f"das Wort „{shown}“ ist nicht erlaubt; eine Antwort besteht aus Zahlen, "
                     "+ - * / ^, Klammern, sqrt und pi",
                 )
             i = j
@@ -526,7 +527,7 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
                     "a number cannot use both '.' and ',' as decimal separators",
                     i,
                     text,
-                    de="eine Zahl kann nicht '.' und ',' zugleich als Dezimaltrennzeichen "
+                    de="eine Zahl kann nicht „.“ und „,“ zugleich als Dezimaltrennzeichen "
                     "verwenden",
                 )
             if sep == ",":
@@ -549,7 +550,7 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
             "expected digits before or after '.'",
             start,
             text,
-            de="vor oder nach '.' werden Ziffern erwartet",
+            de="vor oder nach „.“ werden Ziffern erwartet",
         )
     exponent = 0
     if i < n and text[i] in "eE":
@@ -566,7 +567,7 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
                 f"expected the digits of an exponent after '{text[i]}' (like 1e-3)",
                 i,
                 text,
-                de=f"nach '{text[i]}' werden die Ziffern eines Exponenten erwartet (wie in 1e-3)",
+                de=f"nach „{text[i]}“ werden die Ziffern eines Exponenten erwartet (wie in 1e-3)",
             )
         exp_text = text[exp_start:j]
         exponent = int(exp_text)
@@ -586,7 +587,7 @@ def _scan_number(text: str, i: int, decimal_comma: bool) -> tuple[_Tok, int]:
         i = j
     if i < n and text[i] == ".":
         raise _fail(
-            "unexpected '.' after a number", i, text, de="unerwarteter Punkt '.' nach einer Zahl"
+            "unexpected '.' after a number", i, text, de="unerwarteter Punkt „.“ nach einer Zahl"
         )
     mantissa = int(int_digits + frac_digits) if (int_digits + frac_digits) else 0
     scale = exponent - len(frac_digits)
@@ -777,14 +778,14 @@ class _Parser:
                     raise self.fail(
                         f"'{opener.text}' at character {opener.pos + 1} is never closed",
                         tok.pos,
-                        de=f"'{opener.text}' bei Zeichen {opener.pos + 1} wird nie geschlossen",
+                        de=f"„{opener.text}“ bei Zeichen {opener.pos + 1} wird nie geschlossen",
                     )
                 if tok.kind is closer and not rows and not row:
                     pair = f"{opener.text if opener else ''}{tok.text}"
                     raise self.fail(
                         f"empty '{pair}': expected a number",
                         tok.pos,
-                        de=f"leeres '{pair}': erwartet wird eine Zahl",
+                        de=f"leeres „{pair}“: erwartet wird eine Zahl",
                     )
                 raise self.expected_number(tok)
             row.append(self.expr())
@@ -813,7 +814,7 @@ class _Parser:
                     raise self.fail(
                         f"'{opener.text}' at character {opener.pos + 1} is never closed",
                         tok.pos,
-                        de=f"'{opener.text}' bei Zeichen {opener.pos + 1} wird nie geschlossen",
+                        de=f"„{opener.text}“ bei Zeichen {opener.pos + 1} wird nie geschlossen",
                     )
                 raise self.fail(
                     "unexpected end of the answer", tok.pos, de="unerwartetes Ende der Antwort"
@@ -830,7 +831,7 @@ class _Parser:
                     f"expected '{want}' to close "
                     f"'{opener.text}' at character {opener.pos + 1}, found {tok.describe()}",
                     tok.pos,
-                    de=f"erwartet wird '{want}', um '{opener.text}' bei Zeichen {opener.pos + 1} "
+                    de=f"erwartet wird „{want}“, um „{opener.text}“ bei Zeichen {opener.pos + 1} "
                     f"zu schließen, stattdessen steht hier {tok.de()}",
                 )
             else:
@@ -1050,7 +1051,7 @@ class _Parser:
                 raise self.fail(
                     f"expected '(' after '{tok.text}' (write sqrt(2)), found {opener.describe()}",
                     opener.pos,
-                    de=f"nach '{tok.text}' wird '(' erwartet (schreiben Sie sqrt(2)), "
+                    de=f"nach „{tok.text}“ wird „(“ erwartet (schreiben Sie sqrt(2)), "
                     f"stattdessen folgt {opener.de()}",
                 )
             inner = self.atom()  # the parentheses count towards MAX_DEPTH
@@ -1212,22 +1213,22 @@ def _thousands_refusal(m: re.Match[str], text: str) -> AnswerFormatError:
     head, _, tail = shown.partition(",")
     if "," in tail or "." in tail:
         en = f"'{shown}' looks like {plain} written with thousands separators; write {plain}"
-        de = f"'{shown}' sieht wie {plain} mit Tausendertrennzeichen aus; schreiben Sie {plain}"
+        de = f"„{shown}“ sieht wie {plain} mit Tausendertrennzeichen aus; schreiben Sie {plain}"
     else:
         en = (
             f"'{shown}' could be {plain} with a thousands separator or the decimal number "
             f"{head}.{tail}; write {plain} or {head}.{tail}"
         )
         de = (
-            f"'{shown}' kann {plain} mit Tausendertrennzeichen oder die Dezimalzahl {head},{tail} "
+            f"„{shown}“ kann {plain} mit Tausendertrennzeichen oder die Dezimalzahl {head},{tail} "
             f"bedeuten; schreiben Sie {plain} oder {head}.{tail}"
         )
     return _fail(
         f"{en} (thousands separators are not read), or separate values with ', ' (comma and space)",
         m.start() + len(head),
         text,
-        de=f"{de} (Tausendertrennzeichen werden nicht gelesen), oder trennen Sie Werte mit '; ' "
-        "oder ', ' (Komma und Leerzeichen)",
+        de=f"{de} (Tausendertrennzeichen werden nicht gelesen), oder trennen Sie Werte mit „; “ "
+        "oder „, “ (Komma und Leerzeichen)",
     )
 
 
@@ -1311,7 +1312,7 @@ def _german_point_refusal(m: re.Match[str], text: str) -> AnswerFormatError:
             f"{number} or {spaced}"
         )
         de = (
-            f"'{shown}' sieht wie {number} mit Tausenderpunkten aus; schreiben Sie {number} "
+            f"„{shown}“ sieht wie {number} mit Tausenderpunkten aus; schreiben Sie {number} "
             f"oder {spaced}"
         )
     else:
@@ -1322,7 +1323,7 @@ def _german_point_refusal(m: re.Match[str], text: str) -> AnswerFormatError:
             f"number, {head},{dec} for the decimal number"
         )
         de = (
-            f"'{shown}' kann die ganze Zahl {digits} mit Tausenderpunkt oder die Dezimalzahl "
+            f"„{shown}“ kann die ganze Zahl {digits} mit Tausenderpunkt oder die Dezimalzahl "
             f"{head},{dec} bedeuten; schreiben Sie {digits} oder {_spaced(digits)} für die "
             f"ganze Zahl, {head},{dec} für die Dezimalzahl"
         )
@@ -1584,9 +1585,9 @@ def _read(
                     "', ' (comma and space)",
                     m_.end(1),
                     norm,
-                    de=f"'{a},{b}' kann eine Zahl mit Dezimalkomma oder zwei Werte ({a} und {b}) "
+                    de=f"„{a},{b}“ kann eine Zahl mit Dezimalkomma oder zwei Werte ({a} und {b}) "
                     f"bedeuten; {point_de}trennen Sie Werte mit "
-                    "'; ' oder ', ' (Komma und Leerzeichen)",
+                    "„; “ oder „, “ (Komma und Leerzeichen)",
                 )
             mode = guess
     else:

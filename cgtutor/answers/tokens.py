@@ -23,7 +23,7 @@ def parse_tokens(
     *,
     numbers: bool = True,
     unknown: str = "a texel index or the word 'border'",
-    unknown_de: str = "kein Texelindex und nicht das Wort 'Rand' (oder 'border')",
+    unknown_de: str = "kein Texelindex und nicht das Wort „Rand“ (oder „border“)",
 ) -> Answer:
     """Read an answer of whitespace/comma/semicolon-separated tokens.
 
@@ -61,7 +61,7 @@ def parse_tokens(
                 f"{at}: '{shown}' is not {unknown}.",
                 m.start(),
                 text,
-                message_de=f"{bei}: '{shown}' ist {unknown_de}.",
+                message_de=f"{bei}: „{shown}“ ist {unknown_de}.",
             )
         try:
             ans = parse_answer(tok, decimal_comma=False, expected_count=1)
@@ -70,7 +70,7 @@ def parse_tokens(
                 f"{at}: '{shown}': {e}",
                 m.start(),
                 text,
-                message_de=f"{bei}: '{shown}': {e.localized('de')}",
+                message_de=f"{bei}: „{shown}“: {e.localized('de')}",
             ) from None
         ex = ans.values[0].exact if len(ans.values) == 1 else None
         if ex is None or ex.denominator != 1:
@@ -78,8 +78,8 @@ def parse_tokens(
                 f"{at}: '{shown}' is not a whole number (a texel index) or the word 'border'.",
                 m.start(),
                 text,
-                message_de=f"{bei}: '{shown}' ist weder eine ganze Zahl (ein Texelindex) noch "
-                "das Wort 'Rand' (oder 'border').",
+                message_de=f"{bei}: „{shown}“ ist weder eine ganze Zahl (ein Texelindex) noch "
+                "das Wort „Rand“ (oder „border“).",
             )
         values.append(Scalar(float(ex), ex))
     if not values:

@@ -206,6 +206,9 @@ def main(argv: list[str] | None = None) -> None:
         click.echo(i18n.tr(de="Abgebrochen.", en="Aborted."), err=True)
         sys.exit(130)
     except click.ClickException as e:
+        if lang == "de":  # click quotes names and values as 'x' (repr): German writes „x“
+            english = e.format_message
+            e.format_message = lambda: i18n.german_quotes(english())  # type: ignore[method-assign]
         e.show()
         sys.exit(EXIT_USAGE)
     except CgtutorError as e:
@@ -225,7 +228,7 @@ def main(argv: list[str] | None = None) -> None:
         if debug:
             raise
         what = _line(command_name(args) or "cgtutor")
-        _error(i18n.tr(de=f"Der Speicher reicht nicht für 'cgtutor {what}'.",
+        _error(i18n.tr(de=f"Der Speicher reicht nicht für „cgtutor {what}“.",
                        en=f"out of memory while running 'cgtutor {what}'."), lang)  # fmt: skip
         sys.exit(EXIT_USAGE)
     except Exception as e:  # the last line of defence: never a traceback without --debug

@@ -123,7 +123,7 @@ def list_cmd(lang: str | None) -> None:
         sheet = shipped_sheet(sheet_name)
         head = tr(
             lg,
-            de=f"Mitgeliefertes Blatt '{sheet_name}': {visible(sheet.title)}",
+            de=f"Mitgeliefertes Blatt „{sheet_name}“: {visible(sheet.title)}",
             en=f"Shipped sheet '{sheet_name}': {visible(sheet.title)}",
         )
         click.echo("")

@@ -11,6 +11,7 @@ are answered from :data:`CLICK_DE`.
 from __future__ import annotations
 
 import inspect
+import re
 from typing import Any
 
 import click
@@ -52,37 +53,37 @@ CLICK_DE: dict[str, str] = {
     "Show the version and exit.": "Die Version zeigen und beenden.",
     "%(prog)s, version %(version)s": "%(prog)s, Version %(version)s",
     "Error: {message}": "Fehler: {message}",
-    "Try '{command} {option}' for help.": "Hilfe: '{command} {option}'.",
+    "Try '{command} {option}' for help.": "Hilfe: „{command} {option}“.",
     "Missing argument": "Es fehlt das Argument",
     "Missing option": "Es fehlt die Option",
     "Missing parameter": "Es fehlt der Parameter",
     "Missing parameter: {param_name}": "Es fehlt: {param_name}",
     "Missing {param_type}": "Es fehlt: {param_type}",
-    "Missing argument '{name}'.": "Das Argument '{name}' fehlt.",
-    "Missing option '{name}'.": "Die Option '{name}' fehlt.",
+    "Missing argument '{name}'.": "Das Argument „{name}“ fehlt.",
+    "Missing option '{name}'.": "Die Option „{name}“ fehlt.",
     "Missing command.": "Der Befehl fehlt.",
-    "No such command {name!r}.": "Einen Befehl {name!r} gibt es nicht.",
+    "No such command {name!r}.": "Einen Befehl „{name}“ gibt es nicht.",
     "No such option: {name}": "Eine Option {name} gibt es nicht.",
-    "No such option {name!r}.": "Eine Option {name!r} gibt es nicht.",
-    "Option {name!r} does not take a value.": "Die Option {name!r} nimmt keinen Wert.",
-    "Option {name!r} requires an argument.": "Die Option {name!r} braucht einen Wert.",
-    "Option {name!r} requires {nargs} arguments.": "Die Option {name!r} braucht {nargs} Werte.",
-    "Argument {name!r} takes {nargs} values.": "Das Argument {name!r} nimmt {nargs} Werte.",
+    "No such option {name!r}.": "Eine Option „{name}“ gibt es nicht.",
+    "Option {name!r} does not take a value.": "Die Option „{name}“ nimmt keinen Wert.",
+    "Option {name!r} requires an argument.": "Die Option „{name}“ braucht einen Wert.",
+    "Option {name!r} requires {nargs} arguments.": "Die Option „{name}“ braucht {nargs} Werte.",
+    "Argument {name!r} takes {nargs} values.": "Das Argument „{name}“ nimmt {nargs} Werte.",
     "Invalid value for {param_hint}: {message}": "Ungültiger Wert für {param_hint}: {message}",
     "Invalid value: {message}": "Ungültiger Wert: {message}",
     "Got unexpected extra argument ({args})": "Unerwartetes zusätzliches Argument ({args})",
     "Got unexpected extra arguments ({args})": "Unerwartete zusätzliche Argumente ({args})",
-    "{value!r} is not {choice}.": "{value!r} ist nicht {choice}.",
-    "{value!r} is not one of {choices}.": "{value!r} ist keiner der Werte {choices}.",
-    "{value!r} is not a valid {number_type}.": "{value!r} ist keine gültige Zahl ({number_type}).",
+    "{value!r} is not {choice}.": "„{value}“ ist nicht {choice}.",
+    "{value!r} is not one of {choices}.": "„{value}“ ist keiner der Werte {choices}.",
+    "{value!r} is not a valid {number_type}.": "„{value}“ ist keine gültige Zahl ({number_type}).",
     "{value} is not in the range {range}.": "{value} liegt nicht im Bereich {range}.",
-    "{value!r} is not a valid boolean.": "{value!r} ist kein gültiger Wahrheitswert.",
-    "{name} {filename!r} does not exist.": "{name} {filename!r} gibt es nicht.",
-    "{name} {filename!r} is a file.": "{name} {filename!r} ist eine Datei.",
-    "{name} {filename!r} is a directory.": "{name} {filename!r} ist ein Ordner.",
-    "{name} {filename!r} is not readable.": "{name} {filename!r} ist nicht lesbar.",
-    "{name} {filename!r} is not writable.": "{name} {filename!r} ist nicht beschreibbar.",
-    "Could not open file {filename!r}: {message}": "Die Datei {filename!r} lässt sich nicht "
+    "{value!r} is not a valid boolean.": "„{value}“ ist kein gültiger Wahrheitswert.",
+    "{name} {filename!r} does not exist.": "{name} „{filename}“ gibt es nicht.",
+    "{name} {filename!r} is a file.": "{name} „{filename}“ ist eine Datei.",
+    "{name} {filename!r} is a directory.": "{name} „{filename}“ ist ein Ordner.",
+    "{name} {filename!r} is not readable.": "{name} „{filename}“ ist nicht lesbar.",
+    "{name} {filename!r} is not writable.": "{name} „{filename}“ ist nicht beschreibbar.",
+    "Could not open file {filename!r}: {message}": "Die Datei „{filename}“ lässt sich nicht "
     "öffnen: {message}",
     "file": "Datei",
     "directory": "Ordner",
@@ -160,6 +161,16 @@ def install(lang: str, asked: str | None = None) -> None:
             mod._ = _gettext  # type: ignore[attr-defined]
         if hasattr(mod, "ngettext"):
             mod.ngettext = _ngettext  # type: ignore[attr-defined]
+
+
+#: A name or value that click quotes as 'x' (its parameter hints, repr of a value).
+_CLICK_QUOTED = re.compile(r"'([^'\n]{1,80})'")
+
+
+def german_quotes(message: str) -> str:
+    """A click message in German quotation marks: ``'AUFGABE'`` → ``„AUFGABE“`` (click
+    writes its parameter hints with ASCII quotes whatever the translation says)."""
+    return _CLICK_QUOTED.sub(lambda m: f"„{m.group(1)}“", message)
 
 
 def german_help(text: str | None) -> str | None:

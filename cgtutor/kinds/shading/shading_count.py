@@ -767,7 +767,7 @@ def _parse(text: str, exp: Expected, lang: str | None, general: Fraction | None)
             f"'{word}' stands for a count here: write the number of covered pixels.",
             m.start(),
             text,
-            message_de=f"'{word}' steht hier für eine Anzahl: schreiben Sie die Zahl der "
+            message_de=f"„{word}“ steht hier für eine Anzahl: schreiben Sie die Zahl der "
             "bedeckten Pixel.",
         )
     raise AnswerFormatError(
@@ -775,7 +775,7 @@ def _parse(text: str, exp: Expected, lang: str | None, general: Fraction | None)
         m.start(),
         text,
         message_de=f"Erwartet werden {n} Werte: {', '.join(exp.labels)} (der letzte darf das "
-        "Wort 'Pixel' sein).",
+        "Wort „Pixel“ sein).",
     )
 
 
