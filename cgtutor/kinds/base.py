@@ -1588,3 +1588,84 @@ def add_distinct(
             continue
         out.append(m)
     return out
+
+
+#: When a generator takes two answer vectors for one (each kind's margin around the key's
+#: tolerance, wider than it so that a mistake written to the asked places stays apart).
+Coincide = Callable[[Sequence[Number], Sequence[Number], Tolerance], bool]
+#: A candidate mistake's values as kept (floats, say), or None to drop the candidate.
+Reader = Callable[[Sequence[Number]], "tuple[Number, ...] | None"]
+
+
+def _exact_round(x: Number, places: int) -> Fraction:
+    return Fraction(round(Fraction(x), places))
+
+
+def separated_mistakes(
+    exp: Expected,
+    candidates: Iterable[tuple[str, Sequence[Number]]],
+    coincide: Coincide,
+    read: Reader = tuple,
+) -> list[Misconception]:
+    """The candidates (code, values) whose answers ``coincide`` neither with the key nor with
+    an earlier kept answer of the same code (the same mistake reached twice), in order.
+    ``read`` gives the values kept; a candidate it drops, or of another length than the key,
+    is left out. The generators keep their variants' mistakes apart with these."""
+    tol = exp.tolerance
+    kept: list[Misconception] = []
+    for code, vals in candidates:
+        v = read(vals)
+        if v is None or len(v) != len(exp.values) or coincide(v, exp.values, tol):
+            continue
+        if any(k.code == code and coincide(v, k.values, tol) for k in kept):
+            continue
+        kept.append(Misconception(code, v))
+    return kept
+
+
+def more_mistakes(
+    exp: Expected,
+    kept: Sequence[Misconception],
+    candidates: Iterable[tuple[str, Sequence[Number]]],
+    read: Reader = tuple,
+    rounded: Callable[[Number, int], Fraction] = _exact_round,
+) -> list[Misconception]:
+    """Named mistakes beyond the generators' separated ones (``kept``, issue 21): each
+    candidate whose answer the key's tolerance does not accept, nor its value written to the
+    asked places (``rounded``), and that no kept mistake of the same code gives already.
+    They may coincide with another mistake or a null answer: grading then lists every one as
+    a candidate (:func:`grade_values`). ``read`` as in :func:`separated_mistakes`."""
+    tol = exp.tolerance
+    places = tol.canonical_places()
+    out = list(kept)
+    for code, vals in candidates:
+        v = read(vals)
+        if v is None or len(v) != len(exp.values) or same_values(v, exp.values, tol):
+            continue
+        if places is not None and all(
+            tol.accepts_number(rounded(a, places), b) for a, b in zip(v, exp.values, strict=True)
+        ):
+            continue  # written to the asked places it reads as the key
+        if any(k.code == code and same_values(v, k.values, tol) for k in out):
+            continue  # the same mistake's answer again
+        out.append(Misconception(code, v))
+    return out[len(kept) :]
+
+
+def well_separated(
+    exp: Expected,
+    wrong: Sequence[Misconception],
+    nulls: Sequence[Misconception],
+    coincide: Coincide,
+) -> bool:
+    """For generators: no null answer ``coincide``s with the key, and every mistake's answer
+    with no null answer and no other mistake's (so that grading can name it for sure)."""
+    tol = exp.tolerance
+    if any(coincide(z.values, exp.values, tol) for z in nulls):
+        return False
+    for i, m in enumerate(wrong):
+        if any(coincide(m.values, z.values, tol) for z in nulls):
+            return False
+        if any(coincide(m.values, o.values, tol) for o in wrong[i + 1 :]):
+            return False
+    return True

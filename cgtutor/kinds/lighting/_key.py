@@ -18,7 +18,10 @@ from cgtutor.kinds.base import (
     Kind,
     Misconception,
     Number,
+    more_mistakes,
+    separated_mistakes,
 )
+from cgtutor.kinds.base import well_separated as kb_well_separated
 from cgtutor.math import lighting
 from cgtutor.math.lighting import Backface, SpecularModel
 from cgtutor.math.rational import rational_sqrt
@@ -294,24 +297,27 @@ def _coincide(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
     return True
 
 
+def _finite(vals: Sequence[Number]) -> tuple[float, ...] | None:
+    """The values as floats, or None when one is not finite or exceeds
+    :data:`MAX_MISCONCEPTION_MAGNITUDE`."""
+    v = tuple(float(c) for c in vals)
+    if not all(math.isfinite(c) and abs(c) <= MAX_MISCONCEPTION_MAGNITUDE for c in v):
+        return None
+    return v
+
+
 def separated_misconceptions(
     exp: Expected, candidates: Iterable[tuple[str, Sequence[float]]]
 ) -> list[Misconception]:
-    """The candidates whose answers differ from the key and from every earlier kept one by
-    more than :data:`SEPARATION_FACTOR` tolerance half-widths in some component; the others
-    are dropped (they would teach nothing, or could not be told apart). Values that are not
-    finite or exceed :data:`MAX_MISCONCEPTION_MAGNITUDE` are dropped too."""
-    kept: list[Misconception] = []
-    for code, vals in candidates:
-        v = tuple(float(c) for c in vals)
-        if not all(math.isfinite(c) and abs(c) <= MAX_MISCONCEPTION_MAGNITUDE for c in v):
-            continue
-        if _coincide(v, exp.values, exp.tolerance):
-            continue
-        if any(k.code == code and _coincide(v, k.values, exp.tolerance) for k in kept):
-            continue  # the same mistake reached twice (the same answer)
-        kept.append(Misconception(code, v))
-    return kept
+    """The candidates whose answers differ from the key and from every earlier kept one of
+    the same code by more than :data:`SEPARATION_FACTOR` tolerance half-widths in some
+    component (:func:`~cgtutor.kinds.base.separated_mistakes`); values that are not finite or
+    exceed :data:`MAX_MISCONCEPTION_MAGNITUDE` are dropped too."""
+    return separated_mistakes(exp, candidates, _coincide, read=_finite)
+
+
+def _float_round(x: Number, places: int) -> Fraction:
+    return Fraction(round(float(x), places))
 
 
 def more_misconceptions(
@@ -319,53 +325,17 @@ def more_misconceptions(
     kept: Sequence[Misconception],
     candidates: Iterable[tuple[str, Sequence[float]]],
 ) -> list[Misconception]:
-    """Named mistakes beyond the generators' well-separated ones (issue 21): each candidate
-    whose answer the key's tolerance does not accept and that no kept mistake of the same
-    code gives already. They may coincide with each other, with a kept mistake or a null
-    answer: grading then lists every one as a candidate and says that several different
-    mistakes give this answer (:func:`cgtutor.kinds.base.grade_values`). Generators keep
-    judging their variants by the separated mistakes alone."""
-    tol = exp.tolerance
-    places = tol.canonical_places()
-    out = list(kept)
-    for code, vals in candidates:
-        v = tuple(float(c) for c in vals)
-        if len(v) != len(exp.values) or not all(
-            math.isfinite(c) and abs(c) <= MAX_MISCONCEPTION_MAGNITUDE for c in v
-        ):
-            continue
-        if all(tol.accepts_number(a, b) for a, b in zip(v, exp.values, strict=True)):
-            continue
-        if places is not None and all(
-            tol.accepts_number(Fraction(round(a, places)), b)
-            for a, b in zip(v, exp.values, strict=True)
-        ):
-            continue  # written to the asked places it reads as the key
-        if any(
-            k.code == code
-            and all(tol.accepts_number(a, b) for a, b in zip(v, k.values, strict=True))
-            for k in out
-        ):
-            continue  # the same mistake's answer again
-        out.append(Misconception(code, v))
-    return out[len(kept) :]
+    """Named mistakes beyond the generators' well-separated ones (issue 21,
+    :func:`~cgtutor.kinds.base.more_mistakes`), as floats."""
+    return more_mistakes(exp, kept, candidates, read=_finite, rounded=_float_round)
 
 
 def well_separated(
     exp: Expected, wrong: Sequence[Misconception], nulls: Sequence[Misconception]
 ) -> bool:
-    """For generators: every mistake's answer is more than :data:`SEPARATION_FACTOR`
-    half-widths away from every other mistake's and from every null answer (so grading can
-    name it for sure), and no null answer is near the key."""
-    tol = exp.tolerance
-    if any(_coincide(z.values, exp.values, tol) for z in nulls):
-        return False
-    for i, m in enumerate(wrong):
-        if any(_coincide(m.values, z.values, tol) for z in nulls):
-            return False
-        if any(_coincide(m.values, o.values, tol) for o in wrong[i + 1 :]):
-            return False
-    return True
+    """For generators: :func:`~cgtutor.kinds.base.well_separated` with
+    :data:`SEPARATION_FACTOR` half-widths."""
+    return kb_well_separated(exp, wrong, nulls, _coincide)
 
 
 def scene_vectors(sc: Scene) -> list[Vec]:

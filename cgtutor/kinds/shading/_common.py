@@ -17,6 +17,7 @@ from typing import Any, ClassVar, Self
 
 from cgtutor.answers import Tolerance, format_number, fraction_text
 from cgtutor.errors import SheetError
+from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import (
     Expected,
@@ -95,17 +96,9 @@ def tenths_rgb(rng: random.Random, *, gray: bool = False, coloured: bool = False
 def well_separated(
     exp: Expected, wrong: Sequence[Misconception], nulls: Sequence[Misconception]
 ) -> bool:
-    """For generators: no null answer near the key, and every mistake's answer more than
-    SEPARATION_FACTOR half-widths from every null answer and every other mistake."""
-    tol = exp.tolerance
-    if any(coincide(z.values, exp.values, tol) for z in nulls):
-        return False
-    for i, m in enumerate(wrong):
-        if any(coincide(m.values, z.values, tol) for z in nulls):
-            return False
-        if any(coincide(m.values, o.values, tol) for o in wrong[i + 1 :]):
-            return False
-    return True
+    """For generators: :func:`~cgtutor.kinds.base.well_separated` with SEPARATION_FACTOR
+    half-widths (:func:`coincide`)."""
+    return kb.well_separated(exp, wrong, nulls, coincide)
 
 
 def exact(x: Any) -> Fraction:
@@ -430,16 +423,9 @@ def coincide(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
 
 def exact_kept(exp: Expected, cands: Sequence[tuple[str, Sequence[Number]]]) -> list[Misconception]:
     """The candidates that differ from the key (and from an earlier answer of the same code)
-    by more than the separation margin, their values kept exact where they are."""
-    kept: list[Misconception] = []
-    for code, vals in cands:
-        v = tuple(vals)
-        if len(v) != len(exp.values) or coincide(v, exp.values, exp.tolerance):
-            continue
-        if any(k.code == code and coincide(v, k.values, exp.tolerance) for k in kept):
-            continue
-        kept.append(Misconception(code, v))
-    return kept
+    by more than the separation margin, their values kept exact where they are
+    (:func:`~cgtutor.kinds.base.separated_mistakes`)."""
+    return kb.separated_mistakes(exp, cands, coincide)
 
 
 def more_kept(
@@ -447,32 +433,9 @@ def more_kept(
     kept: Sequence[Misconception],
     cands: Sequence[tuple[str, Sequence[Number]]],
 ) -> list[Misconception]:
-    """Named mistakes beyond the generators' well-separated ones (issue 21): each candidate
-    that the key's tolerance does not accept (nor its value written to the asked places) and
-    that no kept mistake of the same code gives already. They may coincide with another
-    mistake or a null answer: grading then lists every one as a candidate."""
-    tol = exp.tolerance
-    places = tol.canonical_places()
-    out = list(kept)
-    for code, vals in cands:
-        v = tuple(vals)
-        if len(v) != len(exp.values):
-            continue
-        if all(tol.accepts_number(a, b) for a, b in zip(v, exp.values, strict=True)):
-            continue
-        if places is not None and all(
-            tol.accepts_number(Fraction(round(Fraction(a), places)), b)
-            for a, b in zip(v, exp.values, strict=True)
-        ):
-            continue  # written to the asked places it reads as the key
-        if any(
-            k.code == code
-            and all(tol.accepts_number(a, b) for a, b in zip(v, k.values, strict=True))
-            for k in out
-        ):
-            continue  # the same mistake's answer again
-        out.append(Misconception(code, v))
-    return out[len(kept) :]
+    """Named mistakes beyond the generators' well-separated ones (issue 21,
+    :func:`~cgtutor.kinds.base.more_mistakes`), their values kept exact where they are."""
+    return kb.more_mistakes(exp, kept, cands)
 
 
 def add_step(
