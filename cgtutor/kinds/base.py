@@ -567,6 +567,27 @@ class Kind:
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
         return list(self.solve(params)[1])
 
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other, from the key and
+        from the null answers (issue 21: the finer ones may coincide with them)."""
+        raise NotImplementedError
+
+    def teaching(
+        self, params: Mapping[str, Any], required: Iterable[str] = ()
+    ) -> tuple[Expected, list[Misconception], list[Misconception]] | None:
+        """For generators: the key, the kept-apart mistakes and the null answers of the drawn
+        variant ``params`` when it teaches: every ``required`` code is among its kept-apart
+        mistakes, and they are told apart (:func:`distinct_misconceptions`). Else None, and
+        the generator draws again."""
+        exp = self.expected(params)
+        wrong = self.kept_apart(params)
+        if not {m.code for m in wrong} >= set(required):
+            return None
+        nulls = self.null_answers(params)
+        if not distinct_misconceptions(exp, wrong, nulls):
+            return None
+        return exp, wrong, nulls
+
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         raise NotImplementedError
 

@@ -328,16 +328,13 @@ class AtlasKind(kb.Kind):
             if any((c * b).denominator == 1 or (c * b - Fraction(1, 2)).denominator == 1
                    for c, b in zip(coords, ex.big, strict=True)):  # fmt: skip
                 continue
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            codes = {m.code for m in wrong}
-            if not REQUIRED <= codes or (outside and "repeat-in-subtexture" not in codes):
-                continue
-            if ask_mip and not {"mip-all-clean"} <= codes:
-                continue
-            if not kb.distinct_misconceptions(exp, wrong, self.null_answers(params)):
-                continue
-            return params
+            required = set(REQUIRED)
+            if outside:
+                required.add("repeat-in-subtexture")
+            if ask_mip:
+                required.add("mip-all-clean")
+            if self.teaching(params, required):
+                return params
         return {  # pragma: no cover
             "atlas": [256, 256], "offset": [64, 128], "size": [32, 32], "uv": ["0.01", "0.5"],
             "wrap": str(DEFAULT_WRAP), "padding": 2,

@@ -436,12 +436,10 @@ class BumpKind(kb.Kind):
             exp = self.expected(p)
             if not MIN_DIFFUSE <= float(exp.values[5]) or float(exp.values[6]) >= 1:
                 continue
-            wrong = self.kept_apart(p)
-            if not REQUIRED <= {m.code for m in wrong}:
+            drawn = self.teaching(p, REQUIRED)
+            if drawn is None:
                 continue
-            nulls = self.null_answers(p)
-            if not kb.distinct_misconceptions(exp, wrong, nulls):
-                continue
+            _, wrong, nulls = drawn
             if not _separated(exp, [m.values for m in (*nulls, *wrong)]):
                 continue
             if not all(_separated(s.expected, [m.values for m in s.mistakes])

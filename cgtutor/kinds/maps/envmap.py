@@ -523,14 +523,8 @@ class EnvmapKind(kb.Kind):
                     if (s * size).denominator == 1 or (t * size).denominator == 1:
                         continue
                     params["size"] = size
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            required = REQUIRED_SPHERE if sphere else REQUIRED_CUBE
-            if not required <= {m.code for m in wrong}:
-                continue
-            if not kb.distinct_misconceptions(exp, wrong, self.null_answers(params)):
-                continue
-            return params
+            if self.teaching(params, REQUIRED_SPHERE if sphere else REQUIRED_CUBE):
+                return params
         return {"normal": [0, 0, 1], "eye": [2, 3, 6], "map": "cube", "size": 8}  # pragma: no cover
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:

@@ -399,13 +399,10 @@ class LightmapKind(kb.Kind):
             return {"question": PHONG, "options": opts}
         for _ in range(MAX_TRIES):
             p = self._draw(rng)
-            exp = self.expected(p)
-            wrong = self.kept_apart(p)
-            if not REQUIRED <= {m.code for m in wrong}:
+            drawn = self.teaching(p, REQUIRED)
+            if drawn is None:
                 continue
-            nulls = self.null_answers(p)
-            if not kb.distinct_misconceptions(exp, wrong, nulls):
-                continue
+            exp, wrong, nulls = drawn
             if not _separated(exp, [m.values for m in (*nulls, *wrong)]):
                 continue
             if not self._steps_separated(p):

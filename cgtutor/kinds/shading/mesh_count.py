@@ -244,7 +244,7 @@ class MeshCountKind(Kind):
             exp = self.expected(params)
             if set(exp.values) & set(_inputs(params)):
                 continue
-            if kb.distinct_misconceptions(exp, self.kept_apart(params), self.null_answers(params)):
+            if self.teaching(params):
                 return params
         return {"sphere": {"slices": 16, "rings": 9}, "shared": True,
                 "fragments_per_triangle": 40}  # fmt: skip

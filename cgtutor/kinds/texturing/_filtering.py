@@ -4,14 +4,17 @@ and the named mistakes of a tutor step."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds.base import Expected, Figure, Number, Step, tr
 from cgtutor.kinds.text import num
+
+if TYPE_CHECKING:
+    from cgtutor.kinds.base import Kind
 
 VALUE_MIN, VALUE_MAX = 0, 255
 #: Largest magnitude of a texel value or border colour of a float texture.
@@ -140,3 +143,14 @@ def clearly_distinct(exp: Expected, answers: Sequence[Sequence[Number]]) -> bool
             ):
                 return False
     return True
+
+
+def teaches(kind: Kind, params: Mapping[str, Any], required: Iterable[str]) -> bool:
+    """For the filtering kinds' generators: the drawn variant teaches every ``required``
+    mistake (:meth:`~cgtutor.kinds.base.Kind.teaching`), and the key, its mistakes and the
+    null answers are :func:`clearly_distinct`."""
+    drawn = kind.teaching(params, required)
+    if drawn is None:
+        return False
+    exp, wrong, nulls = drawn
+    return clearly_distinct(exp, [m.values for m in (*wrong, *nulls)])

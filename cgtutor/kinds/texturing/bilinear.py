@@ -51,10 +51,10 @@ from cgtutor.kinds.base import Expected, Misconception, Number, Step, TutorStep,
 from cgtutor.kinds.text import index_text, num, paren
 from cgtutor.kinds.texturing._filtering import (
     MAX_FLOAT_VALUE,
-    clearly_distinct,
     float32_text,
     gpu_step,
     is_8bit,
+    teaches,
     texture_rows,
 )
 from cgtutor.kinds.texturing._filtering import given_values as _steps_given
@@ -291,17 +291,8 @@ class BilinearKind(kb.Kind):
             }
             if mode is Wrap.CLAMP_TO_BORDER:
                 params["border"] = rng.choice(GEN_BORDERS)
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            need = REQUIRED_COMMON | {REQUIRED_EXTRA[mode]}
-            if not {m.code for m in wrong} >= need:
-                continue
-            nulls = self.null_answers(params)
-            if not kb.distinct_misconceptions(exp, wrong, nulls):
-                continue
-            if not clearly_distinct(exp, [m.values for m in (*wrong, *nulls)]):
-                continue
-            return params
+            if teaches(self, params, REQUIRED_COMMON | {REQUIRED_EXTRA[mode]}):
+                return params
         return params  # pragma: no cover - 400 rejections in a row do not happen
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:

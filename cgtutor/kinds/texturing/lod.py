@@ -278,16 +278,13 @@ class LodKind(kb.Kind):
             elif not _good_generated(rho, q):
                 continue
             params = {"texture": [n, n], "quad": [px, py], "repeat": [s, t]}
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            nulls = self.null_answers(params)
             required = REQUIRED_MAGNIFY if magnify else REQUIRED_MINIFY
             if (s, t) != (1, 1):
                 required = required | {"repeat-ignored"}
-            if not {m.code for m in wrong} >= required:
+            drawn = self.teaching(params, required)
+            if drawn is None:
                 continue
-            if not kb.distinct_misconceptions(exp, wrong, nulls):
-                continue
+            exp, _, nulls = drawn
             tol = exp.tolerance
             if any(
                 v != 0 and tol.accepts_number(z.values[i], v)

@@ -614,13 +614,8 @@ class MipmapKind(kb.Kind):
                 and _fractions_in_first_level(params) < GEN_MIN_FRACTIONS
             ):
                 continue
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            codes = {m.code for m in wrong}
             required = REQUIRED_CODES if rounding == mm.Rounding.EXACT else REQUIRED_ROUNDED
-            if codes >= required and kb.distinct_misconceptions(
-                exp, wrong, self.null_answers(params)
-            ):
+            if self.teaching(params, required):
                 return params
         return params  # pragma: no cover - 200 rejections in a row do not happen
 

@@ -56,10 +56,10 @@ from cgtutor.kinds.base import Expected, Misconception, Number, Step, TutorStep,
 from cgtutor.kinds.text import index_text, num, paren
 from cgtutor.kinds.texturing._filtering import (
     MAX_FLOAT_VALUE,
-    clearly_distinct,
     float32_text,
     given_values,
     gpu_step,
+    teaches,
     texture_figure,
     texture_rows,
 )
@@ -311,16 +311,8 @@ class TrilinearKind(kb.Kind):
                 "lod": schema.to_json_number(lam),
                 "wrap": str(mode),
             }
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            if not {m.code for m in wrong} >= REQUIRED_CODES:
-                continue
-            nulls = self.null_answers(params)
-            if not kb.distinct_misconceptions(exp, wrong, nulls):
-                continue
-            if not clearly_distinct(exp, [m.values for m in (*wrong, *nulls)]):
-                continue
-            return params
+            if teaches(self, params, REQUIRED_CODES):
+                return params
         return params  # pragma: no cover - 400 rejections in a row do not happen
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
