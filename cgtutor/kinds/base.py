@@ -42,7 +42,7 @@ from cgtutor.answers import (
 )
 from cgtutor.errors import AnswerFormatError, CgtutorError
 from cgtutor.kinds.text import LAYOUTS, answer_text, component_words, format_notes
-from cgtutor.records import Record
+from cgtutor.records import Record, replace
 
 if TYPE_CHECKING:
     import random
@@ -238,6 +238,38 @@ class Expected(Record):
         statement (``''``: numbers only), whether or not the key holds one (the note gives
         nothing away): e.g. "für die Randfarbe: Rand (oder b)"."""
         return format_notes(self.formats, lang)
+
+
+def consecutive_parts(sizes: Iterable[int]) -> tuple[tuple[int, ...], ...]:
+    """The parts of an answer made of consecutive blocks of ``sizes`` components (a row, a
+    level, a step each): the component indices of each block, in order."""
+    out: list[tuple[int, ...]] = []
+    k = 0
+    for n in sizes:
+        out.append(tuple(range(k, k + n)))
+        k += n
+    return tuple(out)
+
+
+def rows_expected(
+    values: Sequence[Number],
+    rows: Sequence[Sequence[str]],
+    tolerance: Tolerance,
+    formats: Sequence[str],
+) -> Expected:
+    """The key of an answer written a row per step (``rows``: each step's labels), each row
+    a part of its own (a mistake in one carries into the next); a single row is a plain
+    list (no rows, no parts)."""
+    sizes = tuple(len(r) for r in rows)
+    return Expected(
+        values=tuple(values),
+        labels=tuple(label for r in rows for label in r),
+        tolerance=tolerance,
+        rows=sizes if len(sizes) >= 2 else None,
+        parts=consecutive_parts(sizes) if len(sizes) >= 2 else None,
+        formats=tuple(formats),
+        layout="rows",
+    )
 
 
 class Misconception(Record):
@@ -573,18 +605,24 @@ class Kind:
         raise NotImplementedError
 
     def teaching(
-        self, params: Mapping[str, Any], required: Iterable[str] = ()
+        self,
+        params: Mapping[str, Any],
+        required: Iterable[str] = (),
+        apart: Coincide | None = None,
     ) -> tuple[Expected, list[Misconception], list[Misconception]] | None:
         """For generators: the key, the kept-apart mistakes and the null answers of the drawn
         variant ``params`` when it teaches: every ``required`` code is among its kept-apart
-        mistakes, and they are told apart (:func:`distinct_misconceptions`). Else None, and
-        the generator draws again."""
+        mistakes, and they are told apart (:func:`distinct_misconceptions`; with ``apart``,
+        also the key, the null answers and the mistakes pairwise, :func:`all_apart`). Else
+        None, and the generator draws again."""
         exp = self.expected(params)
         wrong = self.kept_apart(params)
         if not {m.code for m in wrong} >= set(required):
             return None
         nulls = self.null_answers(params)
         if not distinct_misconceptions(exp, wrong, nulls):
+            return None
+        if apart is not None and not all_apart(exp, [m.values for m in (*nulls, *wrong)], apart):
             return None
         return exp, wrong, nulls
 
@@ -929,6 +967,53 @@ def step_mistakes(
             continue
         out.append(Misconception(code, vs))
     return tuple(out)
+
+
+def carried_mistakes(
+    full: Expected,
+    own: Sequence[Number],
+    mistakes: Iterable[Misconception],
+    same: Callable[[Number, Number], bool],
+) -> list[tuple[str, tuple[Number, ...]]]:
+    """The final step's named mistakes where the steps before it are the answer's parts:
+    each mistake's values in the parts (:attr:`Expected.parts` of the key ``full``) where it
+    differs from the key (a component not ``same`` as the key's), the student's ``own``
+    values of the part steps in the others (what they carry forward)."""
+    part = full.part_of()
+    out = []
+    for mis in mistakes:
+        changed = {
+            part[i] for i, (a, b) in enumerate(zip(mis.values, full.values, strict=False))
+            if not same(a, b)
+        }  # fmt: skip
+        out.append(
+            (mis.code, tuple(v if part[i] in changed else own[i] for i, v in enumerate(mis.values)))
+        )
+    return out
+
+
+def answer_step(
+    full: Expected,
+    own: Sequence[Number],
+    mistakes: Iterable[tuple[str, Sequence[Number]]],
+    *,
+    title_de: str,
+    title_en: str,
+    after: tuple[str, ...],
+) -> TutorStep:
+    """The final tutor step ``answer`` after the part steps: the key ``full`` written with the
+    student's ``own`` values of those steps expected, and the ``mistakes`` an answer can
+    show (:func:`step_mistakes`, :func:`carried_mistakes`)."""
+    exp = replace(full, values=tuple(own))
+    return TutorStep(
+        name="answer",
+        title_de=title_de,
+        title_en=title_en,
+        expected=exp,
+        key=full.values,
+        mistakes=step_mistakes(exp, full.values, mistakes),
+        after=after,
+    )
 
 
 class Matched(Record):
@@ -1689,4 +1774,15 @@ def well_separated(
             return False
         if any(coincide(m.values, o.values, tol) for o in wrong[i + 1 :]):
             return False
+    return True
+
+
+def all_apart(exp: Expected, answers: Iterable[Sequence[Number]], coincide: Coincide) -> bool:
+    """For generators: the key and the ``answers`` pairwise apart (no answer ``coincide``s
+    with the key or with an answer before it)."""
+    seen: list[Sequence[Number]] = [exp.values]
+    for a in answers:
+        if any(coincide(a, o, exp.tolerance) for o in seen):
+            return False
+        seen.append(a)
     return True

@@ -2,6 +2,9 @@
 highlight", the bump map's "why Gouraud cannot show it"): named options, one of them
 ``"correct"``, every other one a named misconception whose message is the option's feedback.
 
+A kind gives the question, its options' texts and the worked solution's reasoning as data
+(German, English pairs); :func:`statement` and :func:`explain` write them.
+
 Sheet form: ``options = ["correct", "resolution-only", …]`` (the order is the letters A, B, …;
 ``"correct"`` and at least :data:`MIN_WRONG_OPTIONS` others).
 """
@@ -10,12 +13,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor.answers import Tolerance
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import Expected, Misconception, Statement, tr
+from cgtutor.kinds.base import Expected, Misconception, Solution, Statement, Step, tr
+
+if TYPE_CHECKING:
+    import random
 
 #: The option that is right.
 CORRECT = "correct"
@@ -23,6 +29,40 @@ CORRECT = "correct"
 LETTERS = "ABCDEFGH"
 #: At least this many wrong options.
 MIN_WRONG_OPTIONS = 3
+#: The fields of a sheet's choice question.
+FIELDS = ("question", "options")
+
+
+def question_of(
+    params: Mapping[str, Any], questions: Sequence[str], *, exercise: str | None
+) -> str:
+    """Which of a kind's ``questions`` the sheet asks (the first, its value question, by
+    default)."""
+    q = params.get("question", questions[0])
+    if q not in questions:
+        raise SheetError(f"expected one of {', '.join(questions)}; got {q!r}",
+                         exercise=exercise, field="question")  # fmt: skip
+    return str(q)
+
+
+def validate(
+    params: Mapping[str, Any], question: str, known: Sequence[str], *, exercise: str | None
+) -> dict[str, Any]:
+    """The sheet's choice question ``question`` with its options (:func:`validate_options`)."""
+    schema.no_unknown(params, FIELDS, exercise=exercise)
+    return {"question": question, "options": validate_options(params, known, exercise=exercise)}
+
+
+def draw(rng: random.Random, question: str, known: Sequence[str]) -> dict[str, Any]:
+    """A generated choice question: the ``known`` options shuffled."""
+    opts = list(known)
+    rng.shuffle(opts)
+    return {"question": question, "options": opts}
+
+
+def solve(options: Sequence[str]) -> tuple[Expected, tuple[Misconception, ...]]:
+    """The key and the mistakes (every wrong option) of the question."""
+    return expected(options), tuple(mistakes(options))
 
 
 def validate_options(
@@ -84,3 +124,29 @@ def statement(
         en=f"Answer: one letter ({letters}), e.g. B",
     )
     return Statement(text=text, answer_format=fmt)
+
+
+#: A text in German and English, or one text for both (a formula).
+Text = tuple[str, str] | str
+#: One step of a question's worked solution: its title, the formula, the reasoning.
+Reasoning = tuple[tuple[str, str], Text, tuple[str, str]]
+
+
+def _text(t: Text, lang: str) -> str:
+    return t if isinstance(t, str) else tr(lang, de=t[0], en=t[1])
+
+
+def explain(reasoning: Sequence[Reasoning], options: Sequence[str], lang: str) -> Solution:
+    """The worked solution: a step per ``reasoning`` entry (title, formula, reasoning), the
+    last one giving the right option's letter, which is also the answer."""
+    letter_ = letter(options)
+    steps = tuple(
+        Step(
+            title=_text(title, lang),
+            formula=_text(formula, lang),
+            substitution=_text(why, lang),
+            exact=letter_ if k == len(reasoning) - 1 else "",
+        )
+        for k, (title, formula, why) in enumerate(reasoning)
+    )
+    return Solution(steps=steps, answer_exact=letter_, answer_decimal=letter_)

@@ -113,6 +113,15 @@ def vector(
     return tuple(exact(v, exercise=exercise, field=f"{field}[{i}]") for i, v in enumerate(value))
 
 
+def within(
+    values: Sequence[Fraction], limit: Fraction | int, *, exercise: str | None, field: str
+) -> None:
+    """Raise unless every component of ``values`` (the list ``field``) lies within ±``limit``."""
+    for k, c in enumerate(values):
+        if abs(c) > limit:
+            raise _err(f"must lie within ±{limit}", exercise, f"{field}[{k}]")
+
+
 def nonzero_vector(
     value: Any, n: int = 3, *, exercise: str | None = None, field: str = "vector"
 ) -> tuple[Fraction, ...]:
@@ -121,6 +130,24 @@ def nonzero_vector(
         raise _err("must not be the zero vector", exercise, field,
                    "darf nicht der Nullvektor sein")  # fmt: skip
     return v
+
+
+def _within(
+    x: Fraction | int,
+    value: Any,
+    minimum: Fraction | int | None,
+    maximum: Fraction | int | None,
+    exercise: str | None,
+    field: str,
+) -> None:
+    """Raise unless ``minimum`` ≤ ``x`` ≤ ``maximum`` (None: no bound); ``value`` is what the
+    sheet wrote."""
+    if minimum is not None and x < minimum:
+        raise _err(f"must be at least {minimum}, got {value!r}", exercise, field,
+                   f"muss mindestens {_de_num(minimum)} sein, nicht {value!r}")  # fmt: skip
+    if maximum is not None and x > maximum:
+        raise _err(f"must be at most {maximum}, got {value!r}", exercise, field,
+                   f"darf höchstens {_de_num(maximum)} sein, nicht {value!r}")  # fmt: skip
 
 
 def number(
@@ -132,12 +159,7 @@ def number(
     maximum: Fraction | int | None = None,
 ) -> Fraction:
     x = exact(value, exercise=exercise, field=field)
-    if minimum is not None and x < minimum:
-        raise _err(f"must be at least {minimum}, got {value!r}", exercise, field,
-                   f"muss mindestens {_de_num(minimum)} sein, nicht {value!r}")  # fmt: skip
-    if maximum is not None and x > maximum:
-        raise _err(f"must be at most {maximum}, got {value!r}", exercise, field,
-                   f"darf höchstens {_de_num(maximum)} sein, nicht {value!r}")  # fmt: skip
+    _within(x, value, minimum, maximum, exercise, field)
     return x
 
 
@@ -152,12 +174,7 @@ def integer(
     if isinstance(value, bool) or not isinstance(value, int):
         raise _err(f"expected a whole number, got {value!r}", exercise, field,
                    f"erwartet wird eine ganze Zahl, nicht {value!r}")  # fmt: skip
-    if minimum is not None and value < minimum:
-        raise _err(f"must be at least {minimum}, got {value}", exercise, field,
-                   f"muss mindestens {minimum} sein, nicht {value}")  # fmt: skip
-    if maximum is not None and value > maximum:
-        raise _err(f"must be at most {maximum}, got {value}", exercise, field,
-                   f"darf höchstens {maximum} sein, nicht {value}")  # fmt: skip
+    _within(value, value, minimum, maximum, exercise, field)
     return value
 
 

@@ -238,24 +238,9 @@ def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Exp
     """The key of the steps ``names``: (u, v) to the places, texel indices and levels as whole
     numbers, a row per step."""
     n_uv = 2 if names[0] == "uv" else 0
-    labels: list[str] = []
-    rows: list[int] = []
-    for n in names:
-        labels.extend(STEP_LABELS[n])
-        rows.append(len(STEP_LABELS[n]))
-    k, parts = 0, []
-    for r in rows:
-        parts.append(tuple(range(k, k + r)))
-        k += r
-    return Expected(
-        values=tuple(values),
-        labels=tuple(labels),
-        tolerance=ex.tol,
-        rows=tuple(rows) if len(rows) >= 2 else None,
-        parts=tuple(parts) if len(parts) >= 2 else None,
-        formats=("number",) * n_uv + ("whole",) * (len(labels) - n_uv),
-        layout="rows",
-    )
+    rows = [STEP_LABELS[n] for n in names]
+    n_whole = sum(map(len, rows)) - n_uv
+    return kb.rows_expected(values, rows, ex.tol, ("number",) * n_uv + ("whole",) * n_whole)
 
 
 def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:

@@ -73,7 +73,6 @@ VALUE, GOURAUD = "value", "gouraud"
 QUESTIONS = (VALUE, GOURAUD)
 VALUE_FIELDS = ("question", "heights", "at", "differences", "tangent", "bitangent", "light",
                 "tolerance")  # fmt: skip
-CHOICE_FIELDS = ("question", "options")
 MIN_GRID, MAX_GRID = 2, 8
 MAX_HEIGHT = Fraction(1000)
 MAX_LIGHT = Fraction(1000)
@@ -111,11 +110,10 @@ MAX_TRIES = 400
 REQUIRED = frozenset({"no-renormalize", "height-sign", "unperturbed-diffuse"})
 
 # -- the Gouraud question --------------------------------------------------------------------
-CORRECT = choice.CORRECT
 OPTIONS: dict[str, tuple[str, str]] = {
     # Options of like length and form (issue 21: the longest option must not be the key):
     # each a claim and its reason, about 100 to 130 characters.
-    CORRECT: (
+    choice.CORRECT: (
         "Gouraud-Shading beleuchtet nur an den Eckpunkten, mit deren Normalen; die perturbierten "
         "Normalen N' gibt es nur je Pixel.",
         "Gouraud shading lights only at the vertices, with their normals; the perturbed "
@@ -155,6 +153,36 @@ QUESTION = (
     "A triangle mesh carries a bump map (a height map from which the perturbed normal "
     "N' = n/|n| with n = N − h_u·T − h_v·B is formed). Why does Gouraud shading not show the "
     "bumps?",
+)
+
+#: The worked solution of the question: title, formula, reasoning (German, English).
+REASONING: tuple[choice.Reasoning, ...] = (
+    (
+        ("Wo wird beleuchtet?", "Where is the lighting evaluated?"),
+        (
+            "Gouraud: Farbe je Eckpunkt, dann Farben interpolieren",
+            "Gouraud: a colour per vertex, then interpolate the colours",
+        ),
+        (
+            "Gouraud: an den Eckpunkten, mit den Normalen der Eckpunkte; "
+            "dazwischen werden Farben interpoliert.",
+            "Gouraud: at the vertices, with the vertices' normals; in "
+            "between, colours are interpolated.",
+        ),
+    ),
+    (
+        ("Wo entsteht N'?", "Where does N' arise?"),
+        (
+            "N' = n/|n| mit n = N − h_u·T − h_v·B, je Pixel",
+            "N' = n/|n| with n = N − h_u·T − h_v·B, per pixel",
+        ),
+        (
+            "Je Pixel aus der Höhenkarte (h_u, h_v am Fragment). Nur "
+            "Beleuchtung je Pixel (Phong-Shading) kann sie zeigen.",
+            "Per pixel, from the height map (h_u, h_v at the fragment). "
+            "Only per-pixel lighting (Phong shading) can show it.",
+        ),
+    ),
 )
 
 MESSAGES: dict[str, tuple[str, str]] = {
@@ -393,12 +421,8 @@ def _coincide(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
 
 
 def _separated(exp: Expected, answers: Sequence[Sequence[Number]]) -> bool:
-    seen: list[Sequence[Number]] = [exp.values]
-    for a in answers:
-        if any(_coincide(a, o, exp.tolerance) for o in seen):
-            return False
-        seen.append(a)
-    return True
+    """The key and the given answers pairwise apart by more than SEPARATION half-widths."""
+    return kb.all_apart(exp, answers, _coincide)
 
 
 def _clean(
@@ -422,9 +446,7 @@ class BumpKind(kb.Kind):
 
     def generate(self, rng: random.Random) -> dict[str, Any]:
         if rng.randint(1, GEN_CHOICE_ONE_IN) == 1:
-            opts = list(DEFAULT_OPTIONS)
-            rng.shuffle(opts)
-            return {"question": GOURAUD, "options": opts}
+            return choice.draw(rng, GOURAUD, DEFAULT_OPTIONS)
         for _ in range(MAX_TRIES):
             p = self._draw(rng)
             if p is None:
@@ -436,11 +458,7 @@ class BumpKind(kb.Kind):
             exp = self.expected(p)
             if not MIN_DIFFUSE <= float(exp.values[5]) or float(exp.values[6]) >= 1:
                 continue
-            drawn = self.teaching(p, REQUIRED)
-            if drawn is None:
-                continue
-            _, wrong, nulls = drawn
-            if not _separated(exp, [m.values for m in (*nulls, *wrong)]):
+            if self.teaching(p, REQUIRED, apart=_coincide) is None:
                 continue
             if not all(_separated(s.expected, [m.values for m in s.mistakes])
                        for s in self.steps(p)):  # fmt: skip
@@ -473,16 +491,8 @@ class BumpKind(kb.Kind):
         return p
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
-        q = params.get("question", VALUE)
-        if q not in QUESTIONS:
-            raise SheetError(f"expected one of {', '.join(QUESTIONS)}; got {q!r}",
-                             exercise=exercise, field="question")  # fmt: skip
-        if q == GOURAUD:
-            schema.no_unknown(params, CHOICE_FIELDS, exercise=exercise)
-            return {
-                "question": GOURAUD,
-                "options": choice.validate_options(params, DEFAULT_OPTIONS, exercise=exercise),
-            }
+        if choice.question_of(params, QUESTIONS, exercise=exercise) == GOURAUD:
+            return choice.validate(params, GOURAUD, DEFAULT_OPTIONS, exercise=exercise)
         schema.no_unknown(params, VALUE_FIELDS, exercise=exercise)
         raw = schema.require(params, "heights", exercise=exercise)
         if (not isinstance(raw, Sequence) or isinstance(raw, str)
@@ -532,10 +542,7 @@ class BumpKind(kb.Kind):
                 out["bitangent"] = [_json(c) for c in B]
         light = schema.nonzero_vector(schema.require(params, "light", exercise=exercise), 3,
                                       exercise=exercise, field="light")  # fmt: skip
-        for k, c in enumerate(light):
-            if abs(c) > MAX_LIGHT:
-                raise SheetError(f"must lie within ±{MAX_LIGHT}", exercise=exercise,
-                                 field=f"light[{k}]")  # fmt: skip
+        schema.within(light, MAX_LIGHT, exercise=exercise, field="light")
         out["light"] = [_json(c) for c in light]
         if "tolerance" in params:
             out["tolerance"] = schema.tolerance_field(params["tolerance"], exercise=exercise,
@@ -544,8 +551,7 @@ class BumpKind(kb.Kind):
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         if params.get("question") == GOURAUD:
-            exp = choice.expected(params["options"])
-            return exp, tuple(choice.mistakes(params["options"]))
+            return choice.solve(params["options"])
         exp = _value_expected(params)
         st = _Setup(params)
         kept = kb.keep_distinct(exp, _whole_mistakes(st))
@@ -673,7 +679,7 @@ class BumpKind(kb.Kind):
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         if params.get("question") == GOURAUD:
-            return _choice_explain(params, lang)
+            return choice.explain(REASONING, params["options"], lang)
         st = _Setup(params)
         exp = self.expected(params)
         places = exp.tolerance.canonical_places()
@@ -807,44 +813,6 @@ def _answer_format(exp: Expected, lang: str) -> str:
         en="Answer: seven numbers in three groups separated by ';': h_u h_v; N'x N'y N'z; "
         f"max(N'·L, 0) max(N·L, 0), {exp.tolerance.describe('en')}, e.g. {ex}",
     )
-
-
-def _choice_explain(params: Mapping[str, Any], lang: str) -> Solution:
-    letter = choice.letter(params["options"])
-    steps = (
-        Step(
-            title=tr(lang, de="Wo wird beleuchtet?", en="Where is the lighting evaluated?"),
-            formula=tr(
-                lang,
-                de="Gouraud: Farbe je Eckpunkt, dann Farben interpolieren",
-                en="Gouraud: a colour per vertex, then interpolate the colours",
-            ),
-            substitution=tr(
-                lang,
-                de="Gouraud: an den Eckpunkten, mit den Normalen der Eckpunkte; "
-                "dazwischen werden Farben interpoliert.",
-                en="Gouraud: at the vertices, with the vertices' normals; in "
-                "between, colours are interpolated.",
-            ),
-        ),  # fmt: skip
-        Step(
-            title=tr(lang, de="Wo entsteht N'?", en="Where does N' arise?"),
-            formula=tr(
-                lang,
-                de="N' = n/|n| mit n = N − h_u·T − h_v·B, je Pixel",
-                en="N' = n/|n| with n = N − h_u·T − h_v·B, per pixel",
-            ),
-            substitution=tr(
-                lang,
-                de="Je Pixel aus der Höhenkarte (h_u, h_v am Fragment). Nur "
-                "Beleuchtung je Pixel (Phong-Shading) kann sie zeigen.",
-                en="Per pixel, from the height map (h_u, h_v at the fragment). "
-                "Only per-pixel lighting (Phong shading) can show it.",
-            ),
-            exact=letter,
-        ),  # fmt: skip
-    )
-    return Solution(steps=steps, answer_exact=letter, answer_decimal=letter)
 
 
 KIND = BumpKind(

@@ -424,8 +424,6 @@ STEP_AFTER = {
 def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Expected:
     """The key of the steps ``names``: the face code written as a word, the texel indices as
     whole numbers, a row per step."""
-    labels: list[str] = []
-    rows: list[int] = []
     formats: list[str] = []
     for name in names:
         n = len(STEP_LABELS[name])
@@ -435,21 +433,7 @@ def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Exp
             formats.extend(["whole", "whole"] + ["number"] * (n - 2))
         else:
             formats.extend(["number"] * n)
-        labels.extend(STEP_LABELS[name])
-        rows.append(n)
-    k, parts = 0, []
-    for r in rows:
-        parts.append(tuple(range(k, k + r)))
-        k += r
-    return Expected(
-        values=tuple(values),
-        labels=tuple(labels),
-        tolerance=ex.tol,
-        rows=tuple(rows) if len(rows) >= 2 else None,
-        parts=tuple(parts) if len(parts) >= 2 else None,
-        formats=tuple(formats),
-        layout="rows",
-    )
+    return kb.rows_expected(values, [STEP_LABELS[n] for n in names], ex.tol, formats)
 
 
 def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:

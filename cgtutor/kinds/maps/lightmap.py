@@ -53,7 +53,6 @@ if TYPE_CHECKING:
 VALUE, PHONG = "value", "phong"
 QUESTIONS = (VALUE, PHONG)
 VALUE_FIELDS = ("question", "texel", "lightmap", "st", "base_size", "tolerance")
-PHONG_FIELDS = ("question", "options")
 #: Light-map size a sheet may give (texels per side), and the bounds of its numbers.
 MAX_MAP = 8
 MAX_COLOR = Fraction(100)
@@ -89,12 +88,11 @@ MAX_TRIES = 300
 REQUIRED = frozenset({"lightmap-added", "lightmap-nearest", "no-half-texel", "texel-forgotten"})
 
 # -- the Phong question ----------------------------------------------------------------------
-CORRECT = choice.CORRECT
 #: Option id -> (German, English) text. The right one first.
 OPTIONS: dict[str, tuple[str, str]] = {
     # Options of like length and form (issue 21: the longest option must not be the key):
     # each a claim and its reason, about 110 to 130 characters.
-    CORRECT: (
+    choice.CORRECT: (
         "Das Glanzlicht bleibt, wo es vorberechnet wurde: Der spekulare Anteil hängt von E "
         "ab, die Light-Map hat einen Wert je Punkt.",
         "The highlight stays where it was when precomputed: the specular term depends on E, "
@@ -135,6 +133,35 @@ QUESTION = (
     "A light map is precomputed with the full Phong model (ambient, diffuse and "
     "specular, for an observer at a fixed position) and when drawing only multiplied by "
     "the texel colour. What happens when the observer moves?",
+)
+
+#: The worked solution of the question: title, formula, reasoning (German, English).
+REASONING: tuple[choice.Reasoning, ...] = (
+    (
+        ("Was hängt vom Beobachter ab?", "What depends on the observer?"),
+        "L_diff = r_d ⊙ L_d · (N·L);  L_spec = r_s ⊙ L_s · (R·E)^m",
+        (
+            "N und L sind je Flächenpunkt fest; E = normalize(e − x) ändert "
+            "sich mit dem Beobachter e.",
+            "N and L are fixed per surface point; E = normalize(e − x) "
+            "changes with the observer e.",
+        ),
+    ),
+    (
+        ("Was speichert die Light-Map?", "What does the light map store?"),
+        (
+            "Light-Map: ein Wert je Flächenpunkt, für einen Beobachter",
+            "Light map: one value per surface point, for one observer",
+        ),
+        (
+            "Einen Wert je Flächenpunkt, berechnet für den einen Beobachter "
+            "der Vorberechnung: Das Glanzlicht ist eingebrannt und bleibt "
+            "stehen. Der ambiente und der diffuse Anteil bleiben richtig.",
+            "One value per surface point, computed for the one observer of "
+            "the precomputation: the highlight is baked in and stays put. "
+            "Ambient and diffuse stay right.",
+        ),
+    ),
 )
 
 MESSAGES: dict[str, tuple[str, str]] = {
@@ -267,12 +294,7 @@ def _coincide(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
 
 def _separated(exp: Expected, answers: Sequence[Sequence[Number]]) -> bool:
     """The key and the given answers pairwise apart by more than SEPARATION half-widths."""
-    seen: list[Sequence[Number]] = [exp.values]
-    for a in answers:
-        if any(_coincide(a, o, exp.tolerance) for o in seen):
-            return False
-        seen.append(a)
-    return True
+    return kb.all_apart(exp, answers, _coincide)
 
 
 # --------------------------------------------------------------------------------------------
@@ -394,16 +416,10 @@ class LightmapKind(kb.Kind):
     # -- generate / validate ------------------------------------------------------------
     def generate(self, rng: random.Random) -> dict[str, Any]:
         if rng.randint(1, GEN_PHONG_ONE_IN) == 1:
-            opts = list(DEFAULT_OPTIONS)
-            rng.shuffle(opts)
-            return {"question": PHONG, "options": opts}
+            return choice.draw(rng, PHONG, DEFAULT_OPTIONS)
         for _ in range(MAX_TRIES):
             p = self._draw(rng)
-            drawn = self.teaching(p, REQUIRED)
-            if drawn is None:
-                continue
-            exp, wrong, nulls = drawn
-            if not _separated(exp, [m.values for m in (*nulls, *wrong)]):
+            if self.teaching(p, REQUIRED, apart=_coincide) is None:
                 continue
             if not self._steps_separated(p):
                 continue
@@ -456,16 +472,8 @@ class LightmapKind(kb.Kind):
         return True
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
-        q = params.get("question", VALUE)
-        if q not in QUESTIONS:
-            raise SheetError(f"expected one of {', '.join(QUESTIONS)}; got {q!r}",
-                             exercise=exercise, field="question")  # fmt: skip
-        if q == PHONG:
-            schema.no_unknown(params, PHONG_FIELDS, exercise=exercise)
-            return {
-                "question": PHONG,
-                "options": choice.validate_options(params, DEFAULT_OPTIONS, exercise=exercise),
-            }
+        if choice.question_of(params, QUESTIONS, exercise=exercise) == PHONG:
+            return choice.validate(params, PHONG, DEFAULT_OPTIONS, exercise=exercise)
         schema.no_unknown(params, VALUE_FIELDS, exercise=exercise)
         texel = _rgb(schema.require(params, "texel", exercise=exercise), exercise, "texel")
         raw = schema.require(params, "lightmap", exercise=exercise)
@@ -497,10 +505,7 @@ class LightmapKind(kb.Kind):
             rows.append(out_row)
         st = schema.vector(schema.require(params, "st", exercise=exercise), 2,
                            exercise=exercise, field="st")  # fmt: skip
-        for k, c in enumerate(st):
-            if abs(c) > MAX_COORD:
-                raise SheetError(f"must lie within ±{MAX_COORD}", exercise=exercise,
-                                 field=f"st[{k}]")  # fmt: skip
+        schema.within(st, MAX_COORD, exercise=exercise, field="st")
         out: dict[str, Any] = {"question": VALUE, "texel": texel, "lightmap": rows,
                                "st": [_json(c) for c in st]}  # fmt: skip
         if "base_size" in params:
@@ -520,8 +525,7 @@ class LightmapKind(kb.Kind):
     # -- the key --------------------------------------------------------------------------
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         if params.get("question") == PHONG:
-            exp = choice.expected(params["options"])
-            return exp, tuple(choice.mistakes(params["options"]))
+            return choice.solve(params["options"])
         exp = _value_expected(params)
         kept = kb.keep_distinct(exp, _value_mistakes(params))
         return exp, tuple(kb.add_distinct(exp, kept, _finer_mistakes(params)))
@@ -645,7 +649,7 @@ class LightmapKind(kb.Kind):
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         if params.get("question") == PHONG:
-            return _phong_explain(params, lang)
+            return choice.explain(REASONING, params["options"], lang)
         texel, grid, s, t = _read(params)
         w, h = _size(grid)
         b = bilinear_exact(grid, s, t, WRAP)
@@ -759,43 +763,6 @@ def _answer_format(exp: Expected, lang: str) -> str:
         en=f"Answer: six numbers, first the light map's value L (R G B), then after ';' the "
         f"colour shown (R G B), {exp.tolerance.describe('en')}, e.g. {ex}; {ex2}",
     )
-
-
-def _phong_explain(params: Mapping[str, Any], lang: str) -> Solution:
-    opts = params["options"]
-    letter = choice.letter(opts)
-    steps = (
-        Step(
-            title=tr(lang, de="Was hängt vom Beobachter ab?", en="What depends on the observer?"),
-            formula="L_diff = r_d ⊙ L_d · (N·L);  L_spec = r_s ⊙ L_s · (R·E)^m",
-            substitution=tr(
-                lang,
-                de="N und L sind je Flächenpunkt fest; E = normalize(e − x) ändert "
-                "sich mit dem Beobachter e.",
-                en="N and L are fixed per surface point; E = normalize(e − x) "
-                "changes with the observer e.",
-            ),  # fmt: skip
-        ),
-        Step(
-            title=tr(lang, de="Was speichert die Light-Map?", en="What does the light map store?"),
-            formula=tr(
-                lang,
-                de="Light-Map: ein Wert je Flächenpunkt, für einen Beobachter",
-                en="Light map: one value per surface point, for one observer",
-            ),
-            substitution=tr(
-                lang,
-                de="Einen Wert je Flächenpunkt, berechnet für den einen Beobachter "
-                "der Vorberechnung: Das Glanzlicht ist eingebrannt und bleibt "
-                "stehen. Der ambiente und der diffuse Anteil bleiben richtig.",
-                en="One value per surface point, computed for the one observer of "
-                "the precomputation: the highlight is baked in and stays put. "
-                "Ambient and diffuse stay right.",
-            ),  # fmt: skip
-            exact=letter,
-        ),
-    )
-    return Solution(steps=steps, answer_exact=letter, answer_decimal=letter)
 
 
 KIND = LightmapKind(

@@ -450,26 +450,11 @@ class LodKind(kb.Kind):
                 )
             )  # fmt: skip
         full = self.expected(params)
-        exp = Expected(values=tuple(whole), labels=full.labels, tolerance=tol, parts=full.parts)
-        part = full.part_of()
-        final: list[tuple[str, tuple[Number, ...]]] = []
-        for m in self.misconceptions(params):
-            changed = {
-                part[i] for i in range(len(right)) if not tol.accepts_number(m.values[i], right[i])
-            }
-            final.append(
-                (
-                    m.code,
-                    tuple(
-                        m.values[i] if part[i] in changed else whole[i] for i in range(len(right))
-                    ),
-                )
-            )
+        final = kb.carried_mistakes(full, whole, self.misconceptions(params), tol.accepts_number)
         out.append(
-            TutorStep(
-                name="answer", title_de="Ergebnis: ρ; λ; d; d₁; d₂; w",
-                title_en="Result: ρ, λ, d, d₁, d₂, w", expected=exp, key=right,
-                mistakes=kb.step_mistakes(exp, right, final),
+            kb.answer_step(
+                full, whole, final,
+                title_de="Ergebnis: ρ; λ; d; d₁; d₂; w", title_en="Result: ρ, λ, d, d₁, d₂, w",
                 after=("rho", "lam", "d", "d12", "w"),
             )
         )  # fmt: skip

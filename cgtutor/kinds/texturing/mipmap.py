@@ -645,12 +645,7 @@ class MipmapKind(kb.Kind):
             f"C{d}[{i},{j}]" for d in levels for j in range(len(pyr[d])) for i in range(len(pyr[d]))
         )
         rows = tuple(len(pyr[d]) for d in levels for _ in pyr[d])
-        parts: list[tuple[int, ...]] = []
-        start = 0
-        for d in levels:
-            size = len(pyr[d]) ** 2
-            parts.append(tuple(range(start, start + size)))
-            start += size
+        parts = kb.consecutive_parts(len(pyr[d]) ** 2 for d in levels)
         integer = all(v.denominator == 1 for v in values)
         if "tolerance" in params:
             tol = schema.tolerance_of(params, FRACTIONAL_TOLERANCE)
@@ -662,7 +657,7 @@ class MipmapKind(kb.Kind):
             tolerance=tol,
             rows=rows if len(rows) >= 2 else None,
             integer=integer,
-            parts=tuple(parts),
+            parts=parts,
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
@@ -809,33 +804,15 @@ class MipmapKind(kb.Kind):
                 )
             )
         whole = tuple(v for d in levels for v in expects[d])
-        exp = Expected(
-            values=whole, labels=full.labels, tolerance=tol, rows=full.rows,
-            integer=full.integer, parts=full.parts,
-        )  # fmt: skip
-        part = full.part_of()
-        final = []
-        for mis in self.misconceptions(params):
-            changed = {
-                part[i]
-                for i, (a, b) in enumerate(zip(mis.values, full.values, strict=True))
-                if not tol.accepts_number(a, b)
-            }
-            final.append(
-                (mis.code,
-                 tuple(v if part[i] in changed else whole[i] for i, v in enumerate(mis.values)))
-            )  # fmt: skip
+        final = kb.carried_mistakes(full, whole, self.misconceptions(params), tol.accepts_number)
         out.append(
-            TutorStep(
-                name="answer",
+            kb.answer_step(
+                full, whole, final,
                 title_de=f"Ergebnis: {_word(levels, 'de')} {_levels_text(levels, 'de')}",
                 title_en=f"Result: {_word(levels, 'en')} {_levels_text(levels, 'en')}",
-                expected=exp,
-                key=full.values,
-                mistakes=kb.step_mistakes(exp, full.values, final),
                 after=tuple(f"L{d}" for d in levels),
             )
-        )
+        )  # fmt: skip
         return tuple(out)
 
     def check_step(

@@ -30,6 +30,7 @@ s'); GL_CLAMP_TO_BORDER has only ``clamp_to_border_i``; last the whole answer (`
 from __future__ import annotations
 
 import math
+import operator
 import random
 from collections.abc import Callable, Mapping, Sequence
 from fractions import Fraction
@@ -262,8 +263,7 @@ def _expected(params: Mapping[str, Any]) -> Expected:
     values = tuple(Fraction(nearest_texel_exact(s, w, m)) for m in modes for s in coords)
     labels = tuple(f"{m} s={num(s, 'en')}" for m in modes for s in coords)
     rows = (len(coords),) * len(modes) if len(modes) >= 2 else None
-    n = len(coords)
-    parts = tuple(tuple(range(k * n, (k + 1) * n)) for k in range(len(modes)))
+    parts = kb.consecutive_parts([len(coords)] * len(modes))
     return _index_expected(
         values=values,
         labels=labels,
@@ -513,29 +513,15 @@ class WrapKind(kb.Kind):
                     after=after,
                 )
             )
-        exp = _index_expected(
-            values=tuple(whole), labels=full.labels, tolerance=tol, rows=full.rows,
-            integer=True, parts=full.parts,
-        )  # fmt: skip
-        part = full.part_of()
-        final = []
-        for mis in self.misconceptions(params):
-            changed = {part[i] for i, (a, b) in enumerate(zip(mis.values, full.values)) if a != b}
-            final.append(
-                (mis.code,
-                 tuple(v if part[i] in changed else whole[i] for i, v in enumerate(mis.values)))
-            )  # fmt: skip
+        final = kb.carried_mistakes(full, whole, self.misconceptions(params), operator.eq)
         out.append(
-            TutorStep(
-                name="answer",
+            kb.answer_step(
+                full, whole, _exact(final),
                 title_de="Ergebnis: eine Zeile je Modus",
                 title_en="Result: one row per mode",
-                expected=exp,
-                key=full.values,
-                mistakes=step_mistakes(exp, full.values, _exact(final)),
                 after=tuple(st.name for st in out if st.name.endswith("_i")),
             )
-        )
+        )  # fmt: skip
         return tuple(out)
 
     def parse_step(
