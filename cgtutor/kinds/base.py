@@ -969,6 +969,42 @@ def step_mistakes(
     return tuple(out)
 
 
+def tutor_step(
+    name: str,
+    title: tuple[str, str],
+    exp: Expected,
+    key: tuple[Number, ...],
+    candidates: Iterable[tuple[str, Sequence[Number]]],
+    after: tuple[str, ...] = (),
+) -> TutorStep:
+    """A tutor step (``title`` in German, English) expecting ``exp`` (from the student's own
+    earlier values), the key ``key``, and the named mistakes among ``candidates`` that an
+    answer can show (:func:`step_mistakes`)."""
+    return TutorStep(
+        name=name, title_de=title[0], title_en=title[1], expected=exp, key=key,
+        mistakes=step_mistakes(exp, key, candidates), after=after,
+    )  # fmt: skip
+
+
+def whole_step(
+    name: str,
+    title: tuple[str, str],
+    exp: Expected,
+    key: tuple[Number, ...],
+    mistakes: Sequence[Misconception],
+    after: tuple[str, ...] = (),
+) -> TutorStep:
+    """A tutor step (``title`` in German, English) whose named ``mistakes`` are given as this
+    step's answers: those an answer can show are kept, not the ones read as its expected
+    value (:func:`keep_distinct`) nor all zeros (an all-zero answer is graded as such first,
+    :func:`grade_step`)."""
+    shown = tuple(m for m in keep_distinct(exp, mistakes) if any(v != 0 for v in m.values))
+    return TutorStep(
+        name=name, title_de=title[0], title_en=title[1], expected=exp, key=key, mistakes=shown,
+        after=after,
+    )  # fmt: skip
+
+
 def carried_mistakes(
     full: Expected,
     own: Sequence[Number],
@@ -1004,16 +1040,10 @@ def answer_step(
     """The final tutor step ``answer`` after the part steps: the key ``full`` written with the
     student's ``own`` values of those steps expected, and the ``mistakes`` an answer can
     show (:func:`step_mistakes`, :func:`carried_mistakes`)."""
-    exp = replace(full, values=tuple(own))
-    return TutorStep(
-        name="answer",
-        title_de=title_de,
-        title_en=title_en,
-        expected=exp,
-        key=full.values,
-        mistakes=step_mistakes(exp, full.values, mistakes),
-        after=after,
-    )
+    return tutor_step(
+        "answer", (title_de, title_en), replace(full, values=tuple(own)), full.values, mistakes,
+        after,
+    )  # fmt: skip
 
 
 class Matched(Record):

@@ -122,6 +122,22 @@ def within(
             raise _err(f"must lie within ±{limit}", exercise, f"{field}[{k}]")
 
 
+def pairs(
+    value: Any, n: int, limit: Fraction | int, *, exercise: str | None, field: str, what: str
+) -> list[tuple[Fraction, Fraction]]:
+    """A list of ``n`` points [x, y] (``what`` says so in the error) with coordinates within
+    ±``limit``."""
+    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != n:
+        raise _err(f"expected {what}, got {value!r}", exercise, field)
+    out = []
+    for k, p in enumerate(value):
+        x, y = vector(p, 2, exercise=exercise, field=f"{field}[{k}]")
+        if abs(x) > limit or abs(y) > limit:
+            raise _err(f"coordinates must lie within ±{limit}", exercise, f"{field}[{k}]")
+        out.append((x, y))
+    return out
+
+
 def nonzero_vector(
     value: Any, n: int = 3, *, exercise: str | None = None, field: str = "vector"
 ) -> tuple[Fraction, ...]:

@@ -225,6 +225,21 @@ def sym_dec_vec(v: Sequence[sympy.Expr], lang: str) -> str:
     return dec_vec([sym_float(c) for c in v], lang)
 
 
+def scalar_value(e: sympy.Expr, lang: str) -> dict[str, str]:
+    """A step's value fields (:class:`~cgtutor.kinds.base.Step`) for the exact scalar ``e``:
+    exact, in LaTeX, and as a decimal."""
+    return {"exact": sym_text(e), "exact_tex": sym_tex(e), "decimal": dec(sym_float(e), lang)}
+
+
+def vector_value(v: Sequence[sympy.Expr], lang: str) -> dict[str, str]:
+    """A step's value fields for the exact vector ``v``."""
+    return {
+        "exact": sym_vec_text(v, lang),
+        "exact_tex": sym_vec_tex(v),
+        "decimal": sym_dec_vec(v, lang),
+    }
+
+
 class ExactLight(Record):
     d: tuple[Any, ...]  # l − x
     length: Any  # |l − x|
@@ -362,9 +377,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
             f"/|{sym_vec_text(lt.d, lang)}| = "
             f"{sym_vec_text(lt.d, lang)}/{paren(sym_text(lt.length))}",
             substitution_tex=rf"\frac{{{sym_vec_tex(lt.d)}}}{{{sym_tex(lt.length)}}}",
-            exact=sym_vec_text(lt.L, lang),
-            exact_tex=sym_vec_tex(lt.L),
-            decimal=sym_dec_vec(lt.L, lang),
+            **vector_value(lt.L, lang),
         )
     ]
     facing_txt = (
@@ -380,9 +393,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
             formula=f"N·L{tag}",
             formula_tex=rf"N \cdot L{tag}",
             substitution=f"{sym_vec_text(ex.N, lang)} · {sym_vec_text(lt.L, lang)}",
-            exact=sym_text(lt.n_dot_l),
-            exact_tex=sym_tex(lt.n_dot_l),
-            decimal=dec(sym_float(lt.n_dot_l), lang),
+            **scalar_value(lt.n_dot_l, lang),
             note=facing_txt,
         )
     )
@@ -396,9 +407,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
                 formula_tex=rf"R{tag} = 2(N \cdot L{tag})\,N - L{tag}",
                 substitution=f"2·{paren(sym_text(lt.n_dot_l))}·{sym_vec_text(ex.N, lang)} − "
                 f"{sym_vec_text(lt.L, lang)}",
-                exact=sym_vec_text(lt.R, lang),
-                exact_tex=sym_vec_tex(lt.R),
-                decimal=sym_dec_vec(lt.R, lang),
+                **vector_value(lt.R, lang),
             )
         )
         cos_name, cos_tex = f"R{tag}·E", rf"R{tag} \cdot E"
@@ -427,9 +436,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
                     formula=f"H{tag} = (L{tag} + E)/|L{tag} + E|",
                     formula_tex=rf"H{tag} = \frac{{L{tag} + E}}{{\lVert L{tag} + E \rVert}}",
                     substitution=f"({sym_vec_text(lt.L, lang)} + {sym_vec_text(ex.E, lang)})/|…|",
-                    exact=sym_vec_text(lt.H, lang),
-                    exact_tex=sym_vec_tex(lt.H),
-                    decimal=sym_dec_vec(lt.H, lang),
+                    **vector_value(lt.H, lang),
                 )
             )
             sub = f"{sym_vec_text(ex.N, lang)} · {sym_vec_text(lt.H, lang)}"
@@ -442,9 +449,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
             formula=cos_name,
             formula_tex=cos_tex,
             substitution=sub,
-            exact=sym_text(lt.cosine),
-            exact_tex=sym_tex(lt.cosine),
-            decimal=dec(sym_float(lt.cosine), lang),
+            **scalar_value(lt.cosine, lang),
         )
     )
     m = sc.shininess
@@ -462,9 +467,7 @@ def light_steps(sc: Scene, ex: ExactScene, j: int, lang: str, *, with_specular: 
             formula=f"max({cos_name}, 0)^m",
             formula_tex=rf"\max({cos_tex}, 0)^{{m}}",
             substitution=f"max({sym_text(lt.cosine)}, 0)^{num(m, lang)}",
-            exact=sym_text(lt.spec),
-            exact_tex=sym_tex(lt.spec),
-            decimal=dec(sym_float(lt.spec), lang),
+            **scalar_value(lt.spec, lang),
             note=note,
         )
     )
@@ -483,9 +486,7 @@ def observer_steps(sc: Scene, ex: ExactScene, lang: str) -> list[Step]:
             f"/|{sym_vec_text(ex.e, lang)}| = "
             f"{sym_vec_text(ex.e, lang)}/{paren(sym_text(ex.e_len))}",
             substitution_tex=rf"\frac{{{sym_vec_tex(ex.e)}}}{{{sym_tex(ex.e_len)}}}",
-            exact=sym_vec_text(ex.E, lang),
-            exact_tex=sym_vec_tex(ex.E),
-            decimal=sym_dec_vec(ex.E, lang),
+            **vector_value(ex.E, lang),
         )
     ]
 
@@ -496,9 +497,7 @@ def normal_step(sc: Scene, ex: ExactScene, lang: str) -> Step:
         formula="N = n/|n|",
         formula_tex=r"N = \frac{n}{\lVert n \rVert}",
         substitution=f"{point_text(sc.normal, lang)}/{paren(sym_text(ex.n_len))}",
-        exact=sym_vec_text(ex.N, lang),
-        exact_tex=sym_vec_tex(ex.N),
-        decimal=sym_dec_vec(ex.N, lang),
+        **vector_value(ex.N, lang),
         note=""
         if ex.n_len == 1
         else tr(lang, de="n hat nicht die Länge 1: Normieren Sie zuerst n.",
@@ -520,8 +519,6 @@ def channel_step(
         formula=formula,
         formula_tex=formula_tex,
         substitution=substitution,
-        exact=sym_vec_text(values, lang),
-        exact_tex=sym_vec_tex(values),
-        decimal=sym_dec_vec(values, lang),
+        **vector_value(values, lang),
         note=note,
     )

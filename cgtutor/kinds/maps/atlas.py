@@ -417,13 +417,8 @@ class AtlasKind(kb.Kind):
         for name in ex.names():
             exp = _expected_of(ex, (name,), plan.values[name])
             key = right.values[name]
-            out.append(
-                TutorStep(
-                    name=name, title_de=STEP_TITLES[name][0], title_en=STEP_TITLES[name][1],
-                    expected=exp, key=key, mistakes=kb.step_mistakes(exp, key, plan.wrong[name]),
-                    after=STEP_AFTER[name],
-                )
-            )  # fmt: skip
+            cands = plan.wrong[name]
+            out.append(kb.tutor_step(name, STEP_TITLES[name], exp, key, cands, STEP_AFTER[name]))
         full, wrong = self.solve(params)
         exp = _expected_of(ex, ex.names(), plan.answer(ex))
         final = kb.step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])

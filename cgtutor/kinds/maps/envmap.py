@@ -627,17 +627,9 @@ class EnvmapKind(kb.Kind):
         for name in names:
             exp = _expected_of(ex, (name,), plan.values[name])
             key = right.values[name]
-            out.append(
-                TutorStep(
-                    name=name,
-                    title_de=STEP_TITLES[name][0],
-                    title_en=STEP_TITLES[name][1],
-                    expected=exp,
-                    key=key,
-                    mistakes=kb.step_mistakes(exp, key, plan.wrong.get(name, [])),
-                    after=("R", "m") if name == "st" and not ex.cube else STEP_AFTER[name],
-                )
-            )
+            after = ("R", "m") if name == "st" and not ex.cube else STEP_AFTER[name]
+            cands = plan.wrong.get(name, [])
+            out.append(kb.tutor_step(name, STEP_TITLES[name], exp, key, cands, after))
         full, wrong = self.solve(params)
         whole = plan.answer(ex)
         exp = _expected_of(ex, _answer_steps(ex), whole)

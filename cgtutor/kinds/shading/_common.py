@@ -222,21 +222,8 @@ def rotated(lam: Sequence[Number], colors: Sequence[Sequence[Number]], shift: in
 
 
 def pairs3(value: Any, *, exercise: str | None, field: str) -> list[Pair]:
-    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 3:
-        raise SheetError(
-            f"expected three pairs [x, y], got {value!r}", exercise=exercise, field=field
-        )
-    out = []
-    for k, p in enumerate(value):
-        x, y = schema.vector(p, 2, exercise=exercise, field=f"{field}[{k}]")
-        if abs(x) > MAX_COORD or abs(y) > MAX_COORD:
-            raise SheetError(
-                f"coordinates must lie within ±{MAX_COORD}",
-                exercise=exercise,
-                field=f"{field}[{k}]",
-            )
-        out.append((x, y))
-    return out
+    return schema.pairs(value, 3, MAX_COORD, exercise=exercise, field=field,
+                        what="three pairs [x, y]")  # fmt: skip
 
 
 def rgb(

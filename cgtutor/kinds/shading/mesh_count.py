@@ -154,20 +154,13 @@ def _counts(m: _Mesh) -> tuple[int, int, int]:
     return m.triangles, gouraud, m.pixels
 
 
-def _nonzero(ms: list[Misconception]) -> list[Misconception]:
-    return [x for x in ms if any(v != 0 for v in x.values)]
-
-
 def _step(
     name: str, title_de: str, title_en: str, value: int, key: int,
     mistakes: list[Misconception] | None = None, after: tuple[str, ...] = (),
 ) -> TutorStep:  # fmt: skip
     exp = Expected(values=_f(value), labels=(name,), tolerance=Tolerance.absolute(0),
                    integer=True)  # fmt: skip
-    return TutorStep(
-        name=name, title_de=title_de, title_en=title_en, expected=exp, key=_f(key),
-        mistakes=tuple(_nonzero(kb.keep_distinct(exp, mistakes or []))), after=after,
-    )  # fmt: skip
+    return kb.whole_step(name, (title_de, title_en), exp, _f(key), mistakes or [], after)
 
 
 def _misconceptions(m: _Mesh) -> list[Misconception]:
@@ -402,13 +395,8 @@ class MeshCountKind(Kind):
         out.append(_step("phong", "Phong-Shading", "Phong shading", phong, kp, at(2), after))
         exp = Expected(values=_f(flat, gouraud, phong), labels=LABELS,
                        tolerance=Tolerance.absolute(0), integer=True)  # fmt: skip
-        out.append(
-            TutorStep(
-                name="answer", title_de="Ergebnis: Flat, Gouraud, Phong",
-                title_en="result: flat, Gouraud, Phong", expected=exp, key=_f(kf, kg, kp),
-                mistakes=tuple(_nonzero(kb.keep_distinct(exp, mis))), after=after,
-            )
-        )  # fmt: skip
+        title = ("Ergebnis: Flat, Gouraud, Phong", "result: flat, Gouraud, Phong")
+        out.append(kb.whole_step("answer", title, exp, _f(kf, kg, kp), mis, after))
         return tuple(out)
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:

@@ -443,12 +443,7 @@ class LodKind(kb.Kind):
             exp = Expected(values=values, labels=tuple(LABELS[i] for i in idx), tolerance=tol)
             kv = tuple(right[i] for i in idx)
             whole.extend(values)
-            out.append(
-                TutorStep(
-                    name=name, title_de=de, title_en=en, expected=exp, key=kv,
-                    mistakes=kb.step_mistakes(exp, kv, mistakes), after=after,
-                )
-            )  # fmt: skip
+            out.append(kb.tutor_step(name, (de, en), exp, kv, mistakes, after))
         full = self.expected(params)
         final = kb.carried_mistakes(full, whole, self.misconceptions(params), tol.accepts_number)
         out.append(

@@ -792,17 +792,11 @@ class MipmapKind(kb.Kind):
                 rows=(m,) * m if m >= 2 else None,
                 integer=all(v.denominator == 1 for v in values),
             )
-            out.append(
-                TutorStep(
-                    name=f"L{d}",
-                    title_de=f"Stufe {d} ({m}×{m}) aus Stufe {d - 1}",
-                    title_en=f"Level {d} ({m}×{m}) from level {d - 1}",
-                    expected=exp,
-                    key=key,
-                    mistakes=kb.step_mistakes(exp, key, _level_mistakes(prev, pyr[0], d, rounding)),
-                    after=(f"L{d - 1}",) if d > d0 else (),
-                )
-            )
+            title = (f"Stufe {d} ({m}×{m}) aus Stufe {d - 1}",
+                     f"Level {d} ({m}×{m}) from level {d - 1}")  # fmt: skip
+            wrong = _level_mistakes(prev, pyr[0], d, rounding)
+            after = (f"L{d - 1}",) if d > d0 else ()
+            out.append(kb.tutor_step(f"L{d}", title, exp, key, wrong, after))
         whole = tuple(v for d in levels for v in expects[d])
         final = kb.carried_mistakes(full, whole, self.misconceptions(params), tol.accepts_number)
         out.append(

@@ -86,19 +86,8 @@ def _quotient_part(x: Fraction) -> str:
 def _pairs(
     value: Any, n: int, *, exercise: str | None, field: str, limit: int = MAX_COORD
 ) -> tuple[Pair, ...]:
-    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != n:
-        raise SheetError(
-            f"expected a list of {n} pairs [x, y], got {value!r}", exercise=exercise, field=field
-        )
-    out = []
-    for i, p in enumerate(value):
-        x, y = schema.vector(p, 2, exercise=exercise, field=f"{field}[{i}]")
-        if abs(x) > limit or abs(y) > limit:
-            raise SheetError(
-                f"coordinates must lie within ±{limit}", exercise=exercise, field=f"{field}[{i}]"
-            )
-        out.append((x, y))
-    return tuple(out)
+    return tuple(schema.pairs(value, n, limit, exercise=exercise, field=field,
+                              what=f"a list of {n} pairs [x, y]"))  # fmt: skip
 
 
 # --------------------------------------------------------------------------------------------
@@ -209,11 +198,6 @@ def _all_misconceptions(
 ) -> list[Misconception]:
     named = keep_distinct(exp, _raw_misconceptions(params, lam_own))
     return kb.add_distinct(exp, named, _finer_misconceptions(params, lam_own))
-
-
-def _nonzero(ms: Sequence[Misconception]) -> list[Misconception]:
-    """Without all-zero answers (a step grades those as "no working" first)."""
-    return [m for m in ms if any(v != 0 for v in m.values)]
 
 
 # --------------------------------------------------------------------------------------------
@@ -340,18 +324,13 @@ class TexcoordKind(kb.Kind):
         lam_own = tuple(Fraction(w) for w in own) if own is not None and len(own) == 3 else lam
         e_uv = Expected(values=_combine(lam_own, uv), labels=("u", "v"), tolerance=tol)
         wrong = _all_misconceptions(e_uv, params, lam_own)
+        t_lam = ("Baryzentrische Koordinaten λ_a, λ_b, λ_c von x",
+                 "barycentric coordinates λ_a, λ_b, λ_c of x")  # fmt: skip
+        t_uv = ("Texturkoordinaten (u, v) = Σ λ_k·uv_k", "texture coordinates (u, v) = Σ λ_k·uv_k")
         return (
-            TutorStep(
-                name="lam", title_de="Baryzentrische Koordinaten λ_a, λ_b, λ_c von x",
-                title_en="barycentric coordinates λ_a, λ_b, λ_c of x", expected=e_lam, key=lam,
-                mistakes=tuple(_nonzero(keep_distinct(e_lam, unnorm))),
-            ),
-            TutorStep(
-                name="uv", title_de="Texturkoordinaten (u, v) = Σ λ_k·uv_k",
-                title_en="texture coordinates (u, v) = Σ λ_k·uv_k", expected=e_uv, key=key_uv,
-                mistakes=tuple(_nonzero(keep_distinct(e_uv, wrong))), after=("lam",),
-            ),
-        )  # fmt: skip
+            kb.whole_step("lam", t_lam, e_lam, lam, unnorm),
+            kb.whole_step("uv", t_uv, e_uv, key_uv, wrong, after=("lam",)),
+        )
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         """All zeros, each corner's uv and the point x, copied from the statement."""

@@ -573,11 +573,6 @@ def _own(given: kb.Given, name: str, default: tuple[Fraction, ...]) -> tuple[Fra
     return tuple(Fraction(v) for v in vals)
 
 
-def _nonzero(ms: Sequence[Misconception]) -> list[Misconception]:
-    """Without all-zero answers (a step grades those as "no working" first)."""
-    return [m for m in ms if any(v != 0 for v in m.values)]
-
-
 # --------------------------------------------------------------------------------------------
 # the kind
 # --------------------------------------------------------------------------------------------
@@ -998,25 +993,16 @@ class TextureMappingKind(kb.Kind):
             else:  # no texel of the texture: nothing follows from it
                 colours.append(Fraction(exp.values[n]))
         e_ans = replace(exp, values=tuple(colours))
+        t_st = ("Texturkoordinaten (s; t) der Punkte", "texture coordinates (s, t) of the points")
+        t_tx = ("Texel (i; j) der Punkte (GL_NEAREST, Wrap-Modus)",
+                "texels (i, j) of the points (GL_NEAREST, wrap mode)")  # fmt: skip
+        t_ans = ("Farben an den Punkten", "colours at the points")
+        wrong = self.misconceptions(params)
         return (
-            TutorStep(
-                name="st", title_de="Texturkoordinaten (s; t) der Punkte",
-                title_en="texture coordinates (s, t) of the points", expected=e_st, key=key_st,
-                mistakes=tuple(_nonzero(keep_distinct(e_st, mis_st))),
-            ),
-            TutorStep(
-                name="texel", title_de="Texel (i; j) der Punkte (GL_NEAREST, Wrap-Modus)",
-                title_en="texels (i, j) of the points (GL_NEAREST, wrap mode)", expected=e_tx,
-                key=key_tx, mistakes=tuple(_nonzero(keep_distinct(e_tx, mis_tx))),
-                after=("st",),
-            ),
-            TutorStep(
-                name="answer", title_de="Farben an den Punkten", title_en="colours at the points",
-                expected=e_ans, key=exp.values,
-                mistakes=tuple(_nonzero(keep_distinct(e_ans, self.misconceptions(params)))),
-                after=("texel",),
-            ),
-        )  # fmt: skip
+            kb.whole_step("st", t_st, e_st, key_st, mis_st),
+            kb.whole_step("texel", t_tx, e_tx, key_tx, mis_tx, after=("st",)),
+            kb.whole_step("answer", t_ans, e_ans, exp.values, wrong, after=("texel",)),
+        )
 
     def check_step(
         self,

@@ -41,7 +41,7 @@ from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import Expected, Misconception, Solution, Step, TutorStep, step_mistakes, tr
+from cgtutor.kinds.base import Expected, Misconception, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import index_text, num
 from cgtutor.math.texture import (
     BORDER,
@@ -133,53 +133,32 @@ def _rows(
     )
 
 
+Rule = Callable[[Fraction, int, Wrap], int]
+
+
+def _as_mode(other: Wrap) -> Rule:
+    """The mistake of reading with the mode ``other``."""
+    return lambda s, n, m: nearest_texel_exact(s, n, other)
+
+
+#: The named mistakes: code, the texel the mistake gives, the modes it is made under (the
+#: right texel under the others); a mistake is named where one of its modes is asked.
+RAW_MISTAKES: tuple[tuple[str, Rule, Callable[[Wrap], bool]], ...] = (
+    ("repeat-for-mirrored", _as_mode(Wrap.REPEAT), lambda m: m is Wrap.MIRRORED_REPEAT),
+    ("clamp-to-border-as-edge", _as_mode(Wrap.CLAMP_TO_EDGE), lambda m: m is Wrap.CLAMP_TO_BORDER),
+    ("ceil-not-floor", _ceil_texel, lambda m: True),
+    ("negative-mod", _negative_mod_texel, lambda m: m is Wrap.REPEAT),
+    ("index-space-mirror", nearest_texel_index_space_exact, lambda m: m in MIRRORED_MODES),
+)  # fmt: skip
+
+
 def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     w, coords, modes = _read(params)
-    out: list[Misconception] = []
-    if Wrap.MIRRORED_REPEAT in modes:
-        out.append(
-            Misconception(
-                "repeat-for-mirrored",
-                _rows(
-                    w,
-                    coords,
-                    modes,
-                    lambda s, n, m: nearest_texel_exact(s, n, Wrap.REPEAT),
-                    lambda m: m is Wrap.MIRRORED_REPEAT,
-                ),
-            )
-        )
-    if Wrap.CLAMP_TO_BORDER in modes:
-        out.append(
-            Misconception(
-                "clamp-to-border-as-edge",
-                _rows(
-                    w,
-                    coords,
-                    modes,
-                    lambda s, n, m: nearest_texel_exact(s, n, Wrap.CLAMP_TO_EDGE),
-                    lambda m: m is Wrap.CLAMP_TO_BORDER,
-                ),
-            )
-        )
-    out.append(Misconception("ceil-not-floor", _rows(w, coords, modes, _ceil_texel)))
-    if Wrap.REPEAT in modes:
-        out.append(
-            Misconception(
-                "negative-mod",
-                _rows(w, coords, modes, _negative_mod_texel, lambda m: m is Wrap.REPEAT),
-            )
-        )
-    if any(m in MIRRORED_MODES for m in modes):
-        out.append(
-            Misconception(
-                "index-space-mirror",
-                _rows(
-                    w, coords, modes, nearest_texel_index_space_exact, lambda m: m in MIRRORED_MODES
-                ),
-            )
-        )
-    return out
+    return [
+        Misconception(code, _rows(w, coords, modes, rule, applies))
+        for code, rule, applies in RAW_MISTAKES
+        if any(applies(m) for m in modes)
+    ]
 
 
 def _rounded_texel(s: Fraction, w: int, mode: Wrap) -> int:
@@ -471,16 +450,9 @@ class WrapKind(kb.Kind):
                     labels=tuple(f"{name} s={num(s, 'en')}: s'" for s in coords),
                     tolerance=tol,
                 )
-                out.append(
-                    TutorStep(
-                        name=f"{sid}_s",
-                        title_de=f"{name}: die umgerechnete Koordinate s' je s",
-                        title_en=f"{name}: the wrapped coordinate s' of each s",
-                        expected=sp_exp,
-                        key=right_sp,
-                        mistakes=step_mistakes(sp_exp, right_sp, _exact(sp_wrong)),
-                    )
-                )
+                title = (f"{name}: die umgerechnete Koordinate s' je s",
+                         f"{name}: the wrapped coordinate s' of each s")  # fmt: skip
+                out.append(kb.tutor_step(f"{sid}_s", title, sp_exp, right_sp, _exact(sp_wrong)))
                 own = g.get(f"{sid}_s")
                 sp = (
                     tuple(Fraction(v) for v in own)
@@ -502,16 +474,10 @@ class WrapKind(kb.Kind):
                 integer=True,
             )
             whole.extend(idx_e)
+            title = (f"{name}: das Texel (oder der Rand) je s",
+                     f"{name}: the texel (or the border) of each s")  # fmt: skip
             out.append(
-                TutorStep(
-                    name=f"{sid}_i",
-                    title_de=f"{name}: das Texel (oder der Rand) je s",
-                    title_en=f"{name}: the texel (or the border) of each s",
-                    expected=idx_exp,
-                    key=right_idx,
-                    mistakes=step_mistakes(idx_exp, right_idx, _exact(idx_wrong)),
-                    after=after,
-                )
+                kb.tutor_step(f"{sid}_i", title, idx_exp, right_idx, _exact(idx_wrong), after)
             )
         final = kb.carried_mistakes(full, whole, self.misconceptions(params), operator.eq)
         out.append(
