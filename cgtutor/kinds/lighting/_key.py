@@ -18,10 +18,9 @@ from cgtutor.kinds.base import (
     Kind,
     Misconception,
     Number,
-    more_mistakes,
-    separated_mistakes,
 )
-from cgtutor.kinds.base import well_separated as kb_well_separated
+from cgtutor.kinds.kit import more_mistakes, separated_mistakes
+from cgtutor.kinds.kit import well_separated as kb_well_separated
 from cgtutor.math import lighting
 from cgtutor.math.lighting import Backface, SpecularModel
 from cgtutor.math.rational import rational_sqrt

@@ -38,6 +38,7 @@ from cgtutor.answers import Tolerance, format_number, fraction_text
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import num, paren, point_text
 from cgtutor.math import atlas as am
@@ -240,7 +241,7 @@ def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Exp
     n_uv = 2 if names[0] == "uv" else 0
     rows = [STEP_LABELS[n] for n in names]
     n_whole = sum(map(len, rows)) - n_uv
-    return kb.rows_expected(values, rows, ex.tol, ("number",) * n_uv + ("whole",) * n_whole)
+    return kit.rows_expected(values, rows, ex.tol, ("number",) * n_uv + ("whole",) * n_whole)
 
 
 def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
@@ -418,7 +419,7 @@ class AtlasKind(kb.Kind):
             exp = _expected_of(ex, (name,), plan.values[name])
             key = right.values[name]
             cands = plan.wrong[name]
-            out.append(kb.tutor_step(name, STEP_TITLES[name], exp, key, cands, STEP_AFTER[name]))
+            out.append(kit.tutor_step(name, STEP_TITLES[name], exp, key, cands, STEP_AFTER[name]))
         full, wrong = self.solve(params)
         exp = _expected_of(ex, ex.names(), plan.answer(ex))
         final = kb.step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])

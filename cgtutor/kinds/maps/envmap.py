@@ -45,6 +45,7 @@ from cgtutor.answers import Answer, Tolerance, format_number, fraction_text
 from cgtutor.errors import AnswerFormatError, DomainError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Expected, Figure, Given, Misconception, Number, Step, TutorStep, tr
 from cgtutor.kinds.text import num, point_text, register_format
 from cgtutor.math import envmap as em
@@ -433,7 +434,7 @@ def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Exp
             formats.extend(["whole", "whole"] + ["number"] * (n - 2))
         else:
             formats.extend(["number"] * n)
-    return kb.rows_expected(values, [STEP_LABELS[n] for n in names], ex.tol, formats)
+    return kit.rows_expected(values, [STEP_LABELS[n] for n in names], ex.tol, formats)
 
 
 def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
@@ -629,7 +630,7 @@ class EnvmapKind(kb.Kind):
             key = right.values[name]
             after = ("R", "m") if name == "st" and not ex.cube else STEP_AFTER[name]
             cands = plan.wrong.get(name, [])
-            out.append(kb.tutor_step(name, STEP_TITLES[name], exp, key, cands, after))
+            out.append(kit.tutor_step(name, STEP_TITLES[name], exp, key, cands, after))
         full, wrong = self.solve(params)
         whole = plan.answer(ex)
         exp = _expected_of(ex, _answer_steps(ex), whole)

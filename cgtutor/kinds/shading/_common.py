@@ -17,8 +17,8 @@ from typing import Any, ClassVar, Self
 
 from cgtutor.answers import Tolerance, format_number, fraction_text
 from cgtutor.errors import SheetError
-from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import (
     Expected,
     Misconception,
@@ -98,7 +98,7 @@ def well_separated(
 ) -> bool:
     """For generators: :func:`~cgtutor.kinds.base.well_separated` with SEPARATION_FACTOR
     half-widths (:func:`coincide`)."""
-    return kb.well_separated(exp, wrong, nulls, coincide)
+    return kit.well_separated(exp, wrong, nulls, coincide)
 
 
 def exact(x: Any) -> Fraction:
@@ -412,7 +412,7 @@ def exact_kept(exp: Expected, cands: Sequence[tuple[str, Sequence[Number]]]) -> 
     """The candidates that differ from the key (and from an earlier answer of the same code)
     by more than the separation margin, their values kept exact where they are
     (:func:`~cgtutor.kinds.base.separated_mistakes`)."""
-    return kb.separated_mistakes(exp, cands, coincide)
+    return kit.separated_mistakes(exp, cands, coincide)
 
 
 def more_kept(
@@ -422,7 +422,7 @@ def more_kept(
 ) -> list[Misconception]:
     """Named mistakes beyond the generators' well-separated ones (issue 21,
     :func:`~cgtutor.kinds.base.more_mistakes`), their values kept exact where they are."""
-    return kb.more_mistakes(exp, kept, cands)
+    return kit.more_mistakes(exp, kept, cands)
 
 
 def add_step(

@@ -40,6 +40,7 @@ from cgtutor.answers import Tolerance
 from cgtutor.errors import DomainError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Expected, Given, Kind, Misconception, Solution, Step, TutorStep, tr
 from cgtutor.math.shading import (
     GOURAUD_EVALUATIONS_PER_TRIANGLE,
@@ -160,7 +161,7 @@ def _step(
 ) -> TutorStep:  # fmt: skip
     exp = Expected(values=_f(value), labels=(name,), tolerance=Tolerance.absolute(0),
                    integer=True)  # fmt: skip
-    return kb.whole_step(name, (title_de, title_en), exp, _f(key), mistakes or [], after)
+    return kit.whole_step(name, (title_de, title_en), exp, _f(key), mistakes or [], after)
 
 
 def _misconceptions(m: _Mesh) -> list[Misconception]:
@@ -396,7 +397,7 @@ class MeshCountKind(Kind):
         exp = Expected(values=_f(flat, gouraud, phong), labels=LABELS,
                        tolerance=Tolerance.absolute(0), integer=True)  # fmt: skip
         title = ("Ergebnis: Flat, Gouraud, Phong", "result: flat, Gouraud, Phong")
-        out.append(kb.whole_step("answer", title, exp, _f(kf, kg, kp), mis, after))
+        out.append(kit.whole_step("answer", title, exp, _f(kf, kg, kp), mis, after))
         return tuple(out)
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:

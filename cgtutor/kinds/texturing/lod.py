@@ -47,6 +47,7 @@ from cgtutor.answers import Tolerance, canonical_text, fraction_tex, fraction_te
 from cgtutor.errors import SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import mipmap as mm
@@ -443,11 +444,11 @@ class LodKind(kb.Kind):
             exp = Expected(values=values, labels=tuple(LABELS[i] for i in idx), tolerance=tol)
             kv = tuple(right[i] for i in idx)
             whole.extend(values)
-            out.append(kb.tutor_step(name, (de, en), exp, kv, mistakes, after))
+            out.append(kit.tutor_step(name, (de, en), exp, kv, mistakes, after))
         full = self.expected(params)
-        final = kb.carried_mistakes(full, whole, self.misconceptions(params), tol.accepts_number)
+        final = kit.carried_mistakes(full, whole, self.misconceptions(params), tol.accepts_number)
         out.append(
-            kb.answer_step(
+            kit.answer_step(
                 full, whole, final,
                 title_de="Ergebnis: ρ; λ; d; d₁; d₂; w", title_en="Result: ρ, λ, d, d₁, d₂, w",
                 after=("rho", "lam", "d", "d12", "w"),

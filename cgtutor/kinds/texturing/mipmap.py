@@ -52,6 +52,7 @@ from cgtutor.answers import (
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Basis, CheckResult, Expected, Misconception, Step, TutorStep, tr
 from cgtutor.kinds.text import num
 from cgtutor.math import mipmap as mm
@@ -645,7 +646,7 @@ class MipmapKind(kb.Kind):
             f"C{d}[{i},{j}]" for d in levels for j in range(len(pyr[d])) for i in range(len(pyr[d]))
         )
         rows = tuple(len(pyr[d]) for d in levels for _ in pyr[d])
-        parts = kb.consecutive_parts(len(pyr[d]) ** 2 for d in levels)
+        parts = kit.consecutive_parts(len(pyr[d]) ** 2 for d in levels)
         integer = all(v.denominator == 1 for v in values)
         if "tolerance" in params:
             tol = schema.tolerance_of(params, FRACTIONAL_TOLERANCE)
@@ -796,11 +797,11 @@ class MipmapKind(kb.Kind):
                      f"Level {d} ({m}×{m}) from level {d - 1}")  # fmt: skip
             wrong = _level_mistakes(prev, pyr[0], d, rounding)
             after = (f"L{d - 1}",) if d > d0 else ()
-            out.append(kb.tutor_step(f"L{d}", title, exp, key, wrong, after))
+            out.append(kit.tutor_step(f"L{d}", title, exp, key, wrong, after))
         whole = tuple(v for d in levels for v in expects[d])
-        final = kb.carried_mistakes(full, whole, self.misconceptions(params), tol.accepts_number)
+        final = kit.carried_mistakes(full, whole, self.misconceptions(params), tol.accepts_number)
         out.append(
-            kb.answer_step(
+            kit.answer_step(
                 full, whole, final,
                 title_de=f"Ergebnis: {_word(levels, 'de')} {_levels_text(levels, 'de')}",
                 title_en=f"Result: {_word(levels, 'en')} {_levels_text(levels, 'en')}",

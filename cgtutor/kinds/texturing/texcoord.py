@@ -34,6 +34,7 @@ from cgtutor.answers import DEFAULT_TOLERANCE, Tolerance, format_number, fractio
 from cgtutor.errors import DegenerateTriangleError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Expected, Misconception, Solution, Step, TutorStep, keep_distinct, tr
 from cgtutor.kinds.text import num, paren, point_text
 from cgtutor.math.texture import texcoord_at
@@ -328,8 +329,8 @@ class TexcoordKind(kb.Kind):
                  "barycentric coordinates λ_a, λ_b, λ_c of x")  # fmt: skip
         t_uv = ("Texturkoordinaten (u, v) = Σ λ_k·uv_k", "texture coordinates (u, v) = Σ λ_k·uv_k")
         return (
-            kb.whole_step("lam", t_lam, e_lam, lam, unnorm),
-            kb.whole_step("uv", t_uv, e_uv, key_uv, wrong, after=("lam",)),
+            kit.whole_step("lam", t_lam, e_lam, lam, unnorm),
+            kit.whole_step("uv", t_uv, e_uv, key_uv, wrong, after=("lam",)),
         )
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:

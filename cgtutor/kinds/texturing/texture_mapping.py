@@ -58,6 +58,7 @@ from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import (
     ALL_ZERO,
     COPIED_INPUT,
@@ -999,9 +1000,9 @@ class TextureMappingKind(kb.Kind):
         t_ans = ("Farben an den Punkten", "colours at the points")
         wrong = self.misconceptions(params)
         return (
-            kb.whole_step("st", t_st, e_st, key_st, mis_st),
-            kb.whole_step("texel", t_tx, e_tx, key_tx, mis_tx, after=("st",)),
-            kb.whole_step("answer", t_ans, e_ans, exp.values, wrong, after=("texel",)),
+            kit.whole_step("st", t_st, e_st, key_st, mis_st),
+            kit.whole_step("texel", t_tx, e_tx, key_tx, mis_tx, after=("st",)),
+            kit.whole_step("answer", t_ans, e_ans, exp.values, wrong, after=("texel",)),
         )
 
     def check_step(

@@ -41,6 +41,7 @@ from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Expected, Misconception, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import index_text, num
 from cgtutor.math.texture import (
@@ -242,7 +243,7 @@ def _expected(params: Mapping[str, Any]) -> Expected:
     values = tuple(Fraction(nearest_texel_exact(s, w, m)) for m in modes for s in coords)
     labels = tuple(f"{m} s={num(s, 'en')}" for m in modes for s in coords)
     rows = (len(coords),) * len(modes) if len(modes) >= 2 else None
-    parts = kb.consecutive_parts([len(coords)] * len(modes))
+    parts = kit.consecutive_parts([len(coords)] * len(modes))
     return _index_expected(
         values=values,
         labels=labels,
@@ -452,7 +453,7 @@ class WrapKind(kb.Kind):
                 )
                 title = (f"{name}: die umgerechnete Koordinate s' je s",
                          f"{name}: the wrapped coordinate s' of each s")  # fmt: skip
-                out.append(kb.tutor_step(f"{sid}_s", title, sp_exp, right_sp, _exact(sp_wrong)))
+                out.append(kit.tutor_step(f"{sid}_s", title, sp_exp, right_sp, _exact(sp_wrong)))
                 own = g.get(f"{sid}_s")
                 sp = (
                     tuple(Fraction(v) for v in own)
@@ -477,11 +478,11 @@ class WrapKind(kb.Kind):
             title = (f"{name}: das Texel (oder der Rand) je s",
                      f"{name}: the texel (or the border) of each s")  # fmt: skip
             out.append(
-                kb.tutor_step(f"{sid}_i", title, idx_exp, right_idx, _exact(idx_wrong), after)
+                kit.tutor_step(f"{sid}_i", title, idx_exp, right_idx, _exact(idx_wrong), after)
             )
-        final = kb.carried_mistakes(full, whole, self.misconceptions(params), operator.eq)
+        final = kit.carried_mistakes(full, whole, self.misconceptions(params), operator.eq)
         out.append(
-            kb.answer_step(
+            kit.answer_step(
                 full, whole, _exact(final),
                 title_de="Ergebnis: eine Zeile je Modus",
                 title_en="Result: one row per mode",
