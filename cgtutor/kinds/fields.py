@@ -148,7 +148,7 @@ def nonzero_vector(
     return v
 
 
-def _within(
+def _in_bounds(
     x: Fraction | int,
     value: Any,
     minimum: Fraction | int | None,
@@ -175,7 +175,7 @@ def number(
     maximum: Fraction | int | None = None,
 ) -> Fraction:
     x = exact(value, exercise=exercise, field=field)
-    _within(x, value, minimum, maximum, exercise, field)
+    _in_bounds(x, value, minimum, maximum, exercise, field)
     return x
 
 
@@ -190,7 +190,7 @@ def integer(
     if isinstance(value, bool) or not isinstance(value, int):
         raise _err(f"expected a whole number, got {value!r}", exercise, field,
                    f"erwartet wird eine ganze Zahl, nicht {value!r}")  # fmt: skip
-    _within(value, value, minimum, maximum, exercise, field)
+    _in_bounds(value, value, minimum, maximum, exercise, field)
     return value
 
 

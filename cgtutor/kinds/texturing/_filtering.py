@@ -154,3 +154,17 @@ def teaches(kind: Kind, params: Mapping[str, Any], required: Iterable[str]) -> b
         return False
     exp, wrong, nulls = drawn
     return clearly_distinct(exp, [m.values for m in (*wrong, *nulls)])
+
+
+def model_note(same: int, total: int, lang: str) -> str:
+    """The note under a GPU comparison: how many of its rows the driver model of
+    :mod:`cgtutor.math.gpu` equals bit for bit."""
+    from cgtutor.math.gpu import MODEL_DRIVER
+
+    return tr(
+        lang,
+        de=f"Modell: cgtutor.math.gpu, Mesa llvmpipe nachgebildet ({MODEL_DRIVER}); es gleicht "
+        f"diesem Treiber in {same} von {total} Zeilen Bit für Bit.",
+        en=f"Model: cgtutor.math.gpu, after Mesa llvmpipe ({MODEL_DRIVER}); it equals this "
+        f"driver bit for bit in {same} of {total} rows.",
+    )

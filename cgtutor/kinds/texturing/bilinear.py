@@ -54,6 +54,7 @@ from cgtutor.kinds.texturing._filtering import (
     float32_text,
     gpu_step,
     is_8bit,
+    model_note,
     teaches,
     texture_rows,
 )
@@ -638,18 +639,6 @@ def _gpu_step(p: _P, key: Fraction, lang: str) -> Step | None:
 GL_U8_TOLERANCE = 2.5
 
 
-def _model_note(same: int, total: int, lang: str) -> str:
-    from cgtutor.math.gpu import MODEL_DRIVER
-
-    return tr(
-        lang,
-        de=f"Modell: cgtutor.math.gpu, Mesa llvmpipe nachgebildet ({MODEL_DRIVER}); es gleicht "
-        f"diesem Treiber in {same} von {total} Zeilen Bit für Bit.",
-        en=f"Model: cgtutor.math.gpu, after Mesa llvmpipe ({MODEL_DRIVER}); it equals this "
-        f"driver bit for bit in {same} of {total} rows.",
-    )
-
-
 def _wrap_note(mode: Wrap, lang: str) -> str:
     notes = {
         Wrap.REPEAT: ("GL_REPEAT: Index modulo Breite, −1 wird zum letzten Texel.",
@@ -825,4 +814,4 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
             "'nearest-not-linear' gives.",
         )
     )
-    out.notes.append(_model_note(sum(same), len(same), lang))
+    out.notes.append(model_note(sum(same), len(same), lang))

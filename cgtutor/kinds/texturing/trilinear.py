@@ -59,6 +59,7 @@ from cgtutor.kinds.texturing._filtering import (
     float32_text,
     given_values,
     gpu_step,
+    model_note,
     teaches,
     texture_figure,
     texture_rows,
@@ -817,9 +818,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
                             f"(λ = {d})"), f"{kd:.4f}", f"{gd:.4f}",
                          abs(gd - kd) <= GL_VALUE_TOLERANCE))  # fmt: skip
     if model is not None:
-        from cgtutor.kinds.texturing.bilinear import _model_note
-
-        out.notes.append(_model_note(int(bool(model == got[0])), 1, lang))
+        out.notes.append(model_note(int(bool(model == got[0])), 1, lang))
     out.notes.append(
         tr(
             lang,
