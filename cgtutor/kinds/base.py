@@ -613,6 +613,33 @@ class Kind:
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
         return list(self.solve(params)[1])
 
+    def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
+        """The named mistakes the generator keeps apart from each other, from the key and
+        from the null answers (issue 21: the finer ones may coincide with them)."""
+        raise NotImplementedError
+
+    def teaching(
+        self,
+        params: Mapping[str, Any],
+        required: Iterable[str] = (),
+        apart: Coincide | None = None,
+    ) -> tuple[Expected, list[Misconception], list[Misconception]] | None:
+        """For generators: the key, the kept-apart mistakes and the null answers of the drawn
+        variant ``params`` when it teaches: every ``required`` code is among its kept-apart
+        mistakes, and they are told apart (:func:`distinct_misconceptions`; with ``apart``,
+        also the key, the null answers and the mistakes pairwise, :func:`all_apart`). Else
+        None, and the generator draws again."""
+        exp = self.expected(params)
+        wrong = self.kept_apart(params)
+        if not {m.code for m in wrong} >= set(required):
+            return None
+        nulls = self.null_answers(params)
+        if not distinct_misconceptions(exp, wrong, nulls):
+            return None
+        if apart is not None and not all_apart(exp, [m.values for m in (*nulls, *wrong)], apart):
+            return None
+        return exp, wrong, nulls
+
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         raise NotImplementedError
 
@@ -1668,3 +1695,19 @@ def add_distinct(
             continue
         out.append(m)
     return out
+
+
+#: When a generator takes two answer vectors for one (each kind's margin around the key's
+#: tolerance, wider than it so that a mistake written to the asked places stays apart).
+Coincide = Callable[[Sequence[Number], Sequence[Number], Tolerance], bool]
+
+
+def all_apart(exp: Expected, answers: Iterable[Sequence[Number]], coincide: Coincide) -> bool:
+    """For generators: the key and the ``answers`` pairwise apart (no answer ``coincide``s
+    with the key or with an answer before it)."""
+    seen: list[Sequence[Number]] = [exp.values]
+    for a in answers:
+        if any(coincide(a, o, exp.tolerance) for o in seen):
+            return False
+        seen.append(a)
+    return True

@@ -142,6 +142,36 @@ def vector(
     return tuple(exact(v, exercise=exercise, field=f"{field}[{i}]") for i, v in enumerate(value))
 
 
+def within(
+    values: Sequence[Fraction], limit: Fraction | int, *, exercise: str | None, field: str
+) -> None:
+    """Raise unless every component of ``values`` (the list ``field``) lies within ±``limit``."""
+    for k, c in enumerate(values):
+        if abs(c) > limit:
+            raise _err(f"must lie within ±{limit}", exercise, f"{field}[{k}]",
+                       f"muss im Bereich ±{limit} liegen")  # fmt: skip
+
+
+def pairs(
+    value: Any, n: int, limit: Fraction | int, *, exercise: str | None, field: str, what: str,
+    what_de: str,
+) -> list[tuple[Fraction, Fraction]]:  # fmt: skip
+    """A list of ``n`` points [x, y] with coordinates within ±``limit``; ``what`` names the
+    list in the English error ("expected WHAT"), ``what_de`` is the German one's opening
+    ("erwartet werden drei Paare [x, y]")."""
+    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != n:
+        raise _err(f"expected {what}, got {value!r}", exercise, field,
+                   f"{what_de}, nicht {quote(value)}")  # fmt: skip
+    out = []
+    for k, p in enumerate(value):
+        x, y = vector(p, 2, exercise=exercise, field=f"{field}[{k}]")
+        if abs(x) > limit or abs(y) > limit:
+            raise _err(f"coordinates must lie within ±{limit}", exercise, f"{field}[{k}]",
+                       f"Koordinaten müssen im Bereich ±{limit} liegen")  # fmt: skip
+        out.append((x, y))
+    return out
+
+
 def nonzero_vector(
     value: Any, n: int = 3, *, exercise: str | None = None, field: str = "vector"
 ) -> tuple[Fraction, ...]:
@@ -150,6 +180,24 @@ def nonzero_vector(
         raise _err("must not be the zero vector", exercise, field,
                    "darf nicht der Nullvektor sein")  # fmt: skip
     return v
+
+
+def _in_bounds(
+    x: Fraction | int,
+    value: Any,
+    minimum: Fraction | int | None,
+    maximum: Fraction | int | None,
+    exercise: str | None,
+    field: str,
+) -> None:
+    """Raise unless ``minimum`` ≤ ``x`` ≤ ``maximum`` (None: no bound); ``value`` is what the
+    sheet wrote."""
+    if minimum is not None and x < minimum:
+        raise _err(f"must be at least {minimum}, got {value!r}", exercise, field,
+                   f"muss mindestens {_de_num(minimum)} sein, nicht {quote(value)}")  # fmt: skip
+    if maximum is not None and x > maximum:
+        raise _err(f"must be at most {maximum}, got {value!r}", exercise, field,
+                   f"darf höchstens {_de_num(maximum)} sein, nicht {quote(value)}")  # fmt: skip
 
 
 def number(
@@ -161,12 +209,7 @@ def number(
     maximum: Fraction | int | None = None,
 ) -> Fraction:
     x = exact(value, exercise=exercise, field=field)
-    if minimum is not None and x < minimum:
-        raise _err(f"must be at least {minimum}, got {value!r}", exercise, field,
-                   f"muss mindestens {_de_num(minimum)} sein, nicht {quote(value)}")  # fmt: skip
-    if maximum is not None and x > maximum:
-        raise _err(f"must be at most {maximum}, got {value!r}", exercise, field,
-                   f"darf höchstens {_de_num(maximum)} sein, nicht {quote(value)}")  # fmt: skip
+    _in_bounds(x, value, minimum, maximum, exercise, field)
     return x
 
 
@@ -181,12 +224,7 @@ def integer(
     if isinstance(value, bool) or not isinstance(value, int):
         raise _err(f"expected a whole number, got {value!r}", exercise, field,
                    f"erwartet wird eine ganze Zahl, nicht {quote(value)}")  # fmt: skip
-    if minimum is not None and value < minimum:
-        raise _err(f"must be at least {minimum}, got {value}", exercise, field,
-                   f"muss mindestens {minimum} sein, nicht {value}")  # fmt: skip
-    if maximum is not None and value > maximum:
-        raise _err(f"must be at most {maximum}, got {value}", exercise, field,
-                   f"darf höchstens {maximum} sein, nicht {value}")  # fmt: skip
+    _in_bounds(value, value, minimum, maximum, exercise, field)
     return value
 
 

@@ -38,6 +38,7 @@ from cgtutor.answers import Tolerance, format_number, fraction_text
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import num, paren, point_text
 from cgtutor.math import atlas as am
@@ -238,24 +239,9 @@ def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Exp
     """The key of the steps ``names``: (u, v) to the places, texel indices and levels as whole
     numbers, a row per step."""
     n_uv = 2 if names[0] == "uv" else 0
-    labels: list[str] = []
-    rows: list[int] = []
-    for n in names:
-        labels.extend(STEP_LABELS[n])
-        rows.append(len(STEP_LABELS[n]))
-    k, parts = 0, []
-    for r in rows:
-        parts.append(tuple(range(k, k + r)))
-        k += r
-    return Expected(
-        values=tuple(values),
-        labels=tuple(labels),
-        tolerance=ex.tol,
-        rows=tuple(rows) if len(rows) >= 2 else None,
-        parts=tuple(parts) if len(parts) >= 2 else None,
-        formats=("number",) * n_uv + ("whole",) * (len(labels) - n_uv),
-        layout="rows",
-    )
+    rows = [STEP_LABELS[n] for n in names]
+    n_whole = sum(map(len, rows)) - n_uv
+    return kit.rows_expected(values, rows, ex.tol, ("number",) * n_uv + ("whole",) * n_whole)
 
 
 def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
@@ -328,16 +314,13 @@ class AtlasKind(kb.Kind):
             if any((c * b).denominator == 1 or (c * b - Fraction(1, 2)).denominator == 1
                    for c, b in zip(coords, ex.big, strict=True)):  # fmt: skip
                 continue
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            codes = {m.code for m in wrong}
-            if not REQUIRED <= codes or (outside and "repeat-in-subtexture" not in codes):
-                continue
-            if ask_mip and not {"mip-all-clean"} <= codes:
-                continue
-            if not kb.distinct_misconceptions(exp, wrong, self.null_answers(params)):
-                continue
-            return params
+            required = set(REQUIRED)
+            if outside:
+                required.add("repeat-in-subtexture")
+            if ask_mip:
+                required.add("mip-all-clean")
+            if self.teaching(params, required):
+                return params
         return {  # pragma: no cover
             "atlas": [256, 256], "offset": [64, 128], "size": [32, 32], "uv": ["0.01", "0.5"],
             "wrap": str(DEFAULT_WRAP), "padding": 2,
@@ -452,13 +435,8 @@ class AtlasKind(kb.Kind):
         for name in ex.names():
             exp = _expected_of(ex, (name,), plan.values[name])
             key = right.values[name]
-            out.append(
-                TutorStep(
-                    name=name, title_de=STEP_TITLES[name][0], title_en=STEP_TITLES[name][1],
-                    expected=exp, key=key, mistakes=kb.step_mistakes(exp, key, plan.wrong[name]),
-                    after=STEP_AFTER[name],
-                )
-            )  # fmt: skip
+            cands = plan.wrong[name]
+            out.append(kit.tutor_step(name, STEP_TITLES[name], exp, key, cands, STEP_AFTER[name]))
         full, wrong = self.solve(params)
         exp = _expected_of(ex, ex.names(), plan.answer(ex))
         final = kb.step_mistakes(exp, full.values, [(m.code, m.values) for m in wrong])

@@ -45,6 +45,7 @@ from cgtutor.answers import Answer, Tolerance, format_number, fraction_text
 from cgtutor.errors import AnswerFormatError, DomainError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Expected, Figure, Given, Misconception, Number, Step, TutorStep, tr
 from cgtutor.kinds.text import num, point_text, register_format
 from cgtutor.math import envmap as em
@@ -424,8 +425,6 @@ STEP_AFTER = {
 def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Expected:
     """The key of the steps ``names``: the face code written as a word, the texel indices as
     whole numbers, a row per step."""
-    labels: list[str] = []
-    rows: list[int] = []
     formats: list[str] = []
     for name in names:
         n = len(STEP_LABELS[name])
@@ -435,21 +434,7 @@ def _expected_of(ex: _Ex, names: Sequence[str], values: Sequence[Number]) -> Exp
             formats.extend(["whole", "whole"] + ["number"] * (n - 2))
         else:
             formats.extend(["number"] * n)
-        labels.extend(STEP_LABELS[name])
-        rows.append(n)
-    k, parts = 0, []
-    for r in rows:
-        parts.append(tuple(range(k, k + r)))
-        k += r
-    return Expected(
-        values=tuple(values),
-        labels=tuple(labels),
-        tolerance=ex.tol,
-        rows=tuple(rows) if len(rows) >= 2 else None,
-        parts=tuple(parts) if len(parts) >= 2 else None,
-        formats=tuple(formats),
-        layout="rows",
-    )
+    return kit.rows_expected(values, [STEP_LABELS[n] for n in names], ex.tol, formats)
 
 
 def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
@@ -523,14 +508,8 @@ class EnvmapKind(kb.Kind):
                     if (s * size).denominator == 1 or (t * size).denominator == 1:
                         continue
                     params["size"] = size
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            required = REQUIRED_SPHERE if sphere else REQUIRED_CUBE
-            if not required <= {m.code for m in wrong}:
-                continue
-            if not kb.distinct_misconceptions(exp, wrong, self.null_answers(params)):
-                continue
-            return params
+            if self.teaching(params, REQUIRED_SPHERE if sphere else REQUIRED_CUBE):
+                return params
         return {"normal": [0, 0, 1], "eye": [2, 3, 6], "map": "cube", "size": 8}  # pragma: no cover
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
@@ -661,17 +640,9 @@ class EnvmapKind(kb.Kind):
         for name in names:
             exp = _expected_of(ex, (name,), plan.values[name])
             key = right.values[name]
-            out.append(
-                TutorStep(
-                    name=name,
-                    title_de=STEP_TITLES[name][0],
-                    title_en=STEP_TITLES[name][1],
-                    expected=exp,
-                    key=key,
-                    mistakes=kb.step_mistakes(exp, key, plan.wrong.get(name, [])),
-                    after=("R", "m") if name == "st" and not ex.cube else STEP_AFTER[name],
-                )
-            )
+            after = ("R", "m") if name == "st" and not ex.cube else STEP_AFTER[name]
+            cands = plan.wrong.get(name, [])
+            out.append(kit.tutor_step(name, STEP_TITLES[name], exp, key, cands, after))
         full, wrong = self.solve(params)
         whole = plan.answer(ex)
         exp = _expected_of(ex, _answer_steps(ex), whole)

@@ -40,6 +40,7 @@ from cgtutor.answers import Tolerance
 from cgtutor.errors import DomainError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Expected, Given, Kind, Misconception, Solution, Step, TutorStep, tr
 from cgtutor.math.shading import (
     GOURAUD_EVALUATIONS_PER_TRIANGLE,
@@ -154,20 +155,13 @@ def _counts(m: _Mesh) -> tuple[int, int, int]:
     return m.triangles, gouraud, m.pixels
 
 
-def _nonzero(ms: list[Misconception]) -> list[Misconception]:
-    return [x for x in ms if any(v != 0 for v in x.values)]
-
-
 def _step(
     name: str, title_de: str, title_en: str, value: int, key: int,
     mistakes: list[Misconception] | None = None, after: tuple[str, ...] = (),
 ) -> TutorStep:  # fmt: skip
     exp = Expected(values=_f(value), labels=(name,), tolerance=Tolerance.absolute(0),
                    integer=True)  # fmt: skip
-    return TutorStep(
-        name=name, title_de=title_de, title_en=title_en, expected=exp, key=_f(key),
-        mistakes=tuple(_nonzero(kb.keep_distinct(exp, mistakes or []))), after=after,
-    )  # fmt: skip
+    return kit.whole_step(name, (title_de, title_en), exp, _f(key), mistakes or [], after)
 
 
 def _misconceptions(m: _Mesh) -> list[Misconception]:
@@ -244,7 +238,7 @@ class MeshCountKind(Kind):
             exp = self.expected(params)
             if set(exp.values) & set(_inputs(params)):
                 continue
-            if kb.distinct_misconceptions(exp, self.kept_apart(params), self.null_answers(params)):
+            if self.teaching(params):
                 return params
         return {"sphere": {"slices": 16, "rings": 9}, "shared": True,
                 "fragments_per_triangle": 40}  # fmt: skip
@@ -418,13 +412,8 @@ class MeshCountKind(Kind):
         out.append(_step("phong", "Phong-Shading", "Phong shading", phong, kp, at(2), after))
         exp = Expected(values=_f(flat, gouraud, phong), labels=LABELS,
                        tolerance=Tolerance.absolute(0), integer=True)  # fmt: skip
-        out.append(
-            TutorStep(
-                name="answer", title_de="Ergebnis: Flat, Gouraud, Phong",
-                title_en="result: flat, Gouraud, Phong", expected=exp, key=_f(kf, kg, kp),
-                mistakes=tuple(_nonzero(kb.keep_distinct(exp, mis))), after=after,
-            )
-        )  # fmt: skip
+        title = ("Ergebnis: Flat, Gouraud, Phong", "result: flat, Gouraud, Phong")
+        out.append(kit.whole_step("answer", title, exp, _f(kf, kg, kp), mis, after))
         return tuple(out)
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:

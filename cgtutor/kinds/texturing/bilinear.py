@@ -51,10 +51,11 @@ from cgtutor.kinds.base import Expected, Misconception, Number, Step, TutorStep,
 from cgtutor.kinds.text import index_text, num, paren
 from cgtutor.kinds.texturing._filtering import (
     MAX_FLOAT_VALUE,
-    clearly_distinct,
     float32_text,
     gpu_step,
     is_8bit,
+    model_note,
+    teaches,
     texture_rows,
 )
 from cgtutor.kinds.texturing._filtering import given_values as _steps_given
@@ -291,17 +292,8 @@ class BilinearKind(kb.Kind):
             }
             if mode is Wrap.CLAMP_TO_BORDER:
                 params["border"] = rng.choice(GEN_BORDERS)
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            need = REQUIRED_COMMON | {REQUIRED_EXTRA[mode]}
-            if not {m.code for m in wrong} >= need:
-                continue
-            nulls = self.null_answers(params)
-            if not kb.distinct_misconceptions(exp, wrong, nulls):
-                continue
-            if not clearly_distinct(exp, [m.values for m in (*wrong, *nulls)]):
-                continue
-            return params
+            if teaches(self, params, REQUIRED_COMMON | {REQUIRED_EXTRA[mode]}):
+                return params
         return params  # pragma: no cover - 400 rejections in a row do not happen
 
     def validate(self, params: Mapping[str, Any], *, exercise: str | None = None) -> dict[str, Any]:
@@ -649,18 +641,6 @@ def _gpu_step(p: _P, key: Fraction, lang: str) -> Step | None:
 GL_U8_TOLERANCE = 2.5
 
 
-def _model_note(same: int, total: int, lang: str) -> str:
-    from cgtutor.math.gpu import MODEL_DRIVER
-
-    return tr(
-        lang,
-        de=f"Modell: cgtutor.math.gpu, Mesa llvmpipe nachgebildet ({MODEL_DRIVER}); es gleicht "
-        f"diesem Treiber in {same} von {total} Zeilen Bit für Bit.",
-        en=f"Model: cgtutor.math.gpu, after Mesa llvmpipe ({MODEL_DRIVER}); it equals this "
-        f"driver bit for bit in {same} of {total} rows.",
-    )
-
-
 def _wrap_note(mode: Wrap, lang: str) -> str:
     notes = {
         Wrap.REPEAT: ("GL_REPEAT: Index modulo Breite, −1 wird zum letzten Texel.",
@@ -840,4 +820,4 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
             "'nearest-not-linear' gives.",
         )
     )
-    out.notes.append(_model_note(sum(same), len(same), lang))
+    out.notes.append(model_note(sum(same), len(same), lang))

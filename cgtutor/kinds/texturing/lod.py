@@ -47,6 +47,7 @@ from cgtutor.answers import Tolerance, canonical_text, fraction_tex, fraction_te
 from cgtutor.errors import SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import mipmap as mm
@@ -281,16 +282,13 @@ class LodKind(kb.Kind):
             elif not _good_generated(rho, q):
                 continue
             params = {"texture": [n, n], "quad": [px, py], "repeat": [s, t]}
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            nulls = self.null_answers(params)
             required = REQUIRED_MAGNIFY if magnify else REQUIRED_MINIFY
             if (s, t) != (1, 1):
                 required = required | {"repeat-ignored"}
-            if not {m.code for m in wrong} >= required:
+            drawn = self.teaching(params, required)
+            if drawn is None:
                 continue
-            if not kb.distinct_misconceptions(exp, wrong, nulls):
-                continue
+            exp, _, nulls = drawn
             tol = exp.tolerance
             if any(
                 v != 0 and tol.accepts_number(z.values[i], v)
@@ -464,34 +462,13 @@ class LodKind(kb.Kind):
                            formats=tuple(FORMATS[i] for i in idx))  # fmt: skip
             kv = tuple(right[i] for i in idx)
             whole.extend(values)
-            out.append(
-                TutorStep(
-                    name=name, title_de=de, title_en=en, expected=exp, key=kv,
-                    mistakes=kb.step_mistakes(exp, kv, mistakes), after=after,
-                )
-            )  # fmt: skip
+            out.append(kit.tutor_step(name, (de, en), exp, kv, mistakes, after))
         full = self.expected(params)
-        exp = Expected(values=tuple(whole), labels=full.labels, tolerance=tol, parts=full.parts,
-                       formats=FORMATS)  # fmt: skip
-        part = full.part_of()
-        final: list[tuple[str, tuple[Number, ...]]] = []
-        for m in self.misconceptions(params):
-            changed = {
-                part[i] for i in range(len(right)) if not tol.accepts_number(m.values[i], right[i])
-            }
-            final.append(
-                (
-                    m.code,
-                    tuple(
-                        m.values[i] if part[i] in changed else whole[i] for i in range(len(right))
-                    ),
-                )
-            )
+        final = kit.carried_mistakes(full, whole, self.misconceptions(params), tol.accepts_number)
         out.append(
-            TutorStep(
-                name="answer", title_de="Ergebnis: ρ; λ; d; d₁; d₂; w",
-                title_en="Result: ρ, λ, d, d₁, d₂, w", expected=exp, key=right,
-                mistakes=kb.step_mistakes(exp, right, final),
+            kit.answer_step(
+                full, whole, final,
+                title_de="Ergebnis: ρ; λ; d; d₁; d₂; w", title_en="Result: ρ, λ, d, d₁, d₂, w",
                 after=("rho", "lam", "d", "d12", "w"),
             )
         )  # fmt: skip

@@ -55,6 +55,7 @@ from cgtutor.answers import (
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds import kit
 from cgtutor.kinds.base import Basis, CheckResult, Expected, Misconception, Step, TutorStep, tr
 from cgtutor.kinds.text import num
 from cgtutor.math import mipmap as mm
@@ -649,13 +650,8 @@ class MipmapKind(kb.Kind):
                 and _fractions_in_first_level(params) < GEN_MIN_FRACTIONS
             ):
                 continue
-            exp = self.expected(params)
-            wrong = self.kept_apart(params)
-            codes = {m.code for m in wrong}
             required = REQUIRED_CODES if rounding == mm.Rounding.EXACT else REQUIRED_ROUNDED
-            if codes >= required and kb.distinct_misconceptions(
-                exp, wrong, self.null_answers(params)
-            ):
+            if self.teaching(params, required):
                 return params
         return params  # pragma: no cover - 200 rejections in a row do not happen
 
@@ -684,12 +680,7 @@ class MipmapKind(kb.Kind):
         # row by row, the top row (j = m − 1) first
         labels = tuple(label for d in levels for label in _labels(d, len(pyr[d])))
         rows = tuple(len(pyr[d]) for d in levels for _ in pyr[d])
-        parts: list[tuple[int, ...]] = []
-        start = 0
-        for d in levels:
-            size = len(pyr[d]) ** 2
-            parts.append(tuple(range(start, start + size)))
-            start += size
+        parts = kit.consecutive_parts(len(pyr[d]) ** 2 for d in levels)
         integer = all(v.denominator == 1 for v in values)
         if "tolerance" in params:
             tol = schema.tolerance_of(params, FRACTIONAL_TOLERANCE)
@@ -701,7 +692,7 @@ class MipmapKind(kb.Kind):
             tolerance=tol,
             rows=rows if len(rows) >= 2 else None,
             integer=integer,
-            parts=tuple(parts),
+            parts=parts,
         )
 
     def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
@@ -836,45 +827,21 @@ class MipmapKind(kb.Kind):
                 rows=(m,) * m if m >= 2 else None,
                 integer=all(v.denominator == 1 for v in values),
             )
-            out.append(
-                TutorStep(
-                    name=f"L{d}",
-                    title_de=f"Stufe {d} ({m}×{m}) aus Stufe {d - 1}",
-                    title_en=f"Level {d} ({m}×{m}) from level {d - 1}",
-                    expected=exp,
-                    key=key,
-                    mistakes=kb.step_mistakes(exp, key, _level_mistakes(prev, pyr[0], d, rounding)),
-                    after=(f"L{d - 1}",) if d > d0 else (),
-                )
-            )
+            title = (f"Stufe {d} ({m}×{m}) aus Stufe {d - 1}",
+                     f"Level {d} ({m}×{m}) from level {d - 1}")  # fmt: skip
+            wrong = _level_mistakes(prev, pyr[0], d, rounding)
+            after = (f"L{d - 1}",) if d > d0 else ()
+            out.append(kit.tutor_step(f"L{d}", title, exp, key, wrong, after))
         whole = tuple(v for d in levels for v in expects[d])
-        exp = Expected(
-            values=whole, labels=full.labels, tolerance=tol, rows=full.rows,
-            integer=full.integer, parts=full.parts,
-        )  # fmt: skip
-        part = full.part_of()
-        final = []
-        for mis in self.misconceptions(params):
-            changed = {
-                part[i]
-                for i, (a, b) in enumerate(zip(mis.values, full.values, strict=True))
-                if not tol.accepts_number(a, b)
-            }
-            final.append(
-                (mis.code,
-                 tuple(v if part[i] in changed else whole[i] for i, v in enumerate(mis.values)))
-            )  # fmt: skip
+        final = kit.carried_mistakes(full, whole, self.misconceptions(params), tol.accepts_number)
         out.append(
-            TutorStep(
-                name="answer",
+            kit.answer_step(
+                full, whole, final,
                 title_de=f"Ergebnis: {_word(levels, 'de')} {_levels_text(levels, 'de')}",
                 title_en=f"Result: {_word(levels, 'en')} {_levels_text(levels, 'en')}",
-                expected=exp,
-                key=full.values,
-                mistakes=kb.step_mistakes(exp, full.values, final),
                 after=tuple(f"L{d}" for d in levels),
             )
-        )
+        )  # fmt: skip
         return tuple(out)
 
     def check_step(

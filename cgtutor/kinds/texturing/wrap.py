@@ -30,6 +30,7 @@ s'); GL_CLAMP_TO_BORDER has only ``clamp_to_border_i``; last the whole answer (`
 from __future__ import annotations
 
 import math
+import operator
 import random
 from collections.abc import Callable, Mapping, Sequence
 from fractions import Fraction
@@ -40,7 +41,8 @@ from cgtutor.answers.tokens import parse_tokens
 from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import Expected, Misconception, Solution, Step, TutorStep, step_mistakes, tr
+from cgtutor.kinds import kit
+from cgtutor.kinds.base import Expected, Misconception, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import index_text, num
 from cgtutor.math.texture import (
     BORDER,
@@ -132,53 +134,32 @@ def _rows(
     )
 
 
+Rule = Callable[[Fraction, int, Wrap], int]
+
+
+def _as_mode(other: Wrap) -> Rule:
+    """The mistake of reading with the mode ``other``."""
+    return lambda s, n, m: nearest_texel_exact(s, n, other)
+
+
+#: The named mistakes: code, the texel the mistake gives, the modes it is made under (the
+#: right texel under the others); a mistake is named where one of its modes is asked.
+RAW_MISTAKES: tuple[tuple[str, Rule, Callable[[Wrap], bool]], ...] = (
+    ("repeat-for-mirrored", _as_mode(Wrap.REPEAT), lambda m: m is Wrap.MIRRORED_REPEAT),
+    ("clamp-to-border-as-edge", _as_mode(Wrap.CLAMP_TO_EDGE), lambda m: m is Wrap.CLAMP_TO_BORDER),
+    ("ceil-not-floor", _ceil_texel, lambda m: True),
+    ("negative-mod", _negative_mod_texel, lambda m: m is Wrap.REPEAT),
+    ("index-space-mirror", nearest_texel_index_space_exact, lambda m: m in MIRRORED_MODES),
+)  # fmt: skip
+
+
 def _raw_misconceptions(params: Mapping[str, Any]) -> list[Misconception]:
     w, coords, modes = _read(params)
-    out: list[Misconception] = []
-    if Wrap.MIRRORED_REPEAT in modes:
-        out.append(
-            Misconception(
-                "repeat-for-mirrored",
-                _rows(
-                    w,
-                    coords,
-                    modes,
-                    lambda s, n, m: nearest_texel_exact(s, n, Wrap.REPEAT),
-                    lambda m: m is Wrap.MIRRORED_REPEAT,
-                ),
-            )
-        )
-    if Wrap.CLAMP_TO_BORDER in modes:
-        out.append(
-            Misconception(
-                "clamp-to-border-as-edge",
-                _rows(
-                    w,
-                    coords,
-                    modes,
-                    lambda s, n, m: nearest_texel_exact(s, n, Wrap.CLAMP_TO_EDGE),
-                    lambda m: m is Wrap.CLAMP_TO_BORDER,
-                ),
-            )
-        )
-    out.append(Misconception("ceil-not-floor", _rows(w, coords, modes, _ceil_texel)))
-    if Wrap.REPEAT in modes:
-        out.append(
-            Misconception(
-                "negative-mod",
-                _rows(w, coords, modes, _negative_mod_texel, lambda m: m is Wrap.REPEAT),
-            )
-        )
-    if any(m in MIRRORED_MODES for m in modes):
-        out.append(
-            Misconception(
-                "index-space-mirror",
-                _rows(
-                    w, coords, modes, nearest_texel_index_space_exact, lambda m: m in MIRRORED_MODES
-                ),
-            )
-        )
-    return out
+    return [
+        Misconception(code, _rows(w, coords, modes, rule, applies))
+        for code, rule, applies in RAW_MISTAKES
+        if any(applies(m) for m in modes)
+    ]
 
 
 def _rounded_texel(s: Fraction, w: int, mode: Wrap) -> int:
@@ -262,8 +243,7 @@ def _expected(params: Mapping[str, Any]) -> Expected:
     values = tuple(Fraction(nearest_texel_exact(s, w, m)) for m in modes for s in coords)
     labels = tuple(f"{m} s={num(s, 'en')}" for m in modes for s in coords)
     rows = (len(coords),) * len(modes) if len(modes) >= 2 else None
-    n = len(coords)
-    parts = tuple(tuple(range(k * n, (k + 1) * n)) for k in range(len(modes)))
+    parts = kit.consecutive_parts([len(coords)] * len(modes))
     return _index_expected(
         values=values,
         labels=labels,
@@ -485,16 +465,9 @@ class WrapKind(kb.Kind):
                     labels=tuple(f"{name} s={num(s, 'en')}: s'" for s in coords),
                     tolerance=tol,
                 )
-                out.append(
-                    TutorStep(
-                        name=f"{sid}_s",
-                        title_de=f"{name}: die umgerechnete Koordinate s' je s",
-                        title_en=f"{name}: the wrapped coordinate s' of each s",
-                        expected=sp_exp,
-                        key=right_sp,
-                        mistakes=step_mistakes(sp_exp, right_sp, _exact(sp_wrong)),
-                    )
-                )
+                title = (f"{name}: die umgerechnete Koordinate s' je s",
+                         f"{name}: the wrapped coordinate s' of each s")  # fmt: skip
+                out.append(kit.tutor_step(f"{sid}_s", title, sp_exp, right_sp, _exact(sp_wrong)))
                 own = g.get(f"{sid}_s")
                 sp = (
                     tuple(Fraction(v) for v in own)
@@ -516,40 +489,20 @@ class WrapKind(kb.Kind):
                 integer=True,
             )
             whole.extend(idx_e)
+            title = (f"{name}: das Texel (oder der Rand) je s",
+                     f"{name}: the texel (or the border) of each s")  # fmt: skip
             out.append(
-                TutorStep(
-                    name=f"{sid}_i",
-                    title_de=f"{name}: das Texel (oder der Rand) je s",
-                    title_en=f"{name}: the texel (or the border) of each s",
-                    expected=idx_exp,
-                    key=right_idx,
-                    mistakes=step_mistakes(idx_exp, right_idx, _exact(idx_wrong)),
-                    after=after,
-                )
+                kit.tutor_step(f"{sid}_i", title, idx_exp, right_idx, _exact(idx_wrong), after)
             )
-        exp = _index_expected(
-            values=tuple(whole), labels=full.labels, tolerance=tol, rows=full.rows,
-            integer=True, parts=full.parts,
-        )  # fmt: skip
-        part = full.part_of()
-        final = []
-        for mis in self.misconceptions(params):
-            changed = {part[i] for i, (a, b) in enumerate(zip(mis.values, full.values)) if a != b}
-            final.append(
-                (mis.code,
-                 tuple(v if part[i] in changed else whole[i] for i, v in enumerate(mis.values)))
-            )  # fmt: skip
+        final = kit.carried_mistakes(full, whole, self.misconceptions(params), operator.eq)
         out.append(
-            TutorStep(
-                name="answer",
+            kit.answer_step(
+                full, whole, _exact(final),
                 title_de="Ergebnis: eine Zeile je Modus",
                 title_en="Result: one row per mode",
-                expected=exp,
-                key=full.values,
-                mistakes=step_mistakes(exp, full.values, _exact(final)),
                 after=tuple(st.name for st in out if st.name.endswith("_i")),
             )
-        )
+        )  # fmt: skip
         return tuple(out)
 
     def parse_step(
