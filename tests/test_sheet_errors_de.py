@@ -13,9 +13,11 @@ import pytest
 from test_german_glossary import violations
 
 ROOT = Path(__file__).resolve().parent.parent
-#: The calls that build a sheet error: the class, and the validators' helper in kinds/fields.py
-#: (``_err(msg, exercise, field, de)``).
-BUILDERS = {"SheetError", "_err"}
+#: The calls that build a sheet error: the class, and the validators' helpers in
+#: kinds/fields.py (``_err(msg, exercise, field, de)``, ``sized(value, n, msg, de, …)``).
+BUILDERS = {"SheetError", "_err", "sized"}
+#: Where a builder takes its German twin by position.
+GERMAN_POSITION = {"_err": 3, "sized": 3}
 #: Words of an English sentence (not of a field name or a GL constant): a German message has
 #: none of them outside its quotations.
 ENGLISH = re.compile(
@@ -33,8 +35,9 @@ def _german_arg(call: ast.Call) -> ast.expr | None:
     for k in call.keywords:
         if k.arg in ("message_de", "de"):
             return k.value
-    if _name(call.func) == "_err" and len(call.args) >= 4:
-        return call.args[3]
+    at = GERMAN_POSITION.get(_name(call.func) or "")
+    if at is not None and len(call.args) > at:
+        return call.args[at]
     return None
 
 
@@ -78,8 +81,10 @@ def test_the_scan_finds_a_sheet_error_without_german():
         "raise SheetError('is missing', field='x', message_de='fehlt')\n"
         "raise SheetError('is missing', field='x').with_german('fehlt')\n"
         "raise _err('is missing', e, 'x', 'fehlt')\n"
+        "schema.sized(v, 2, 'expected two', exercise=e, field='x')\n"
+        "schema.sized(v, 2, 'expected two', 'erwartet werden zwei', exercise=e, field='x')\n"
     )
-    assert [b.split(":")[1] for b in untwinned(source)] == ["1", "2", "3"]
+    assert [b.split(":")[1] for b in untwinned(source)] == ["1", "2", "3", "7"]
 
 
 def test_every_sheet_error_has_a_german_twin():

@@ -9,7 +9,7 @@ the person wrote (``Fraction(repr(x))`` — the shortest repr round-trips), stri
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
@@ -127,6 +127,48 @@ def _exact(value: Any, *, exercise: str | None, field: str) -> Fraction:
                    exercise, field, f"die Zahl {quote(value)} hat zu viele Stellen, um wieder "
                    "geschrieben zu werden") from None  # fmt: skip
     return out
+
+
+def bounded(
+    values: Iterable[Fraction], limit: Fraction | int, what: str, what_de: str, *,
+    exercise: str | None, field: str,
+) -> None:  # fmt: skip
+    """Raise unless every value lies within ±``limit``: "WHAT must lie within ±limit" /
+    "WHAT_DE müssen im Bereich ±limit liegen" (``what``: the values in the plural)."""
+    if any(abs(c) > limit for c in values):
+        raise _err(f"{what} must lie within ±{limit}", exercise, field,
+                   f"{what_de} müssen im Bereich ±{limit} liegen")  # fmt: skip
+
+
+def grid_rows(
+    value: Sequence[Any], what: str, what_de: str, *, exercise: str | None, field: str,
+    nonempty: bool = False,
+) -> list[Sequence[Any]]:  # fmt: skip
+    """The rows of a grid (a texture, a channel): each a list (``nonempty``: of at least one
+    value), all as long as row 0; ``what`` / ``what_de`` name the values in the errors
+    ("grey values" / "Grauwerten")."""
+    rows: list[Sequence[Any]] = []
+    for r, row in enumerate(value):
+        if not isinstance(row, Sequence) or isinstance(row, str) or (nonempty and not row):
+            raise _err(f"row {r} is not a list of {what}", exercise, field,
+                       f"Zeile {r} ist keine Liste von {what_de}")  # fmt: skip
+        if rows and len(row) != len(rows[0]):
+            raise _err(f"row {r} has {len(row)} values but row 0 has {len(rows[0])}; every row "
+                       "must have the same length", exercise, field,
+                       f"Zeile {r} hat {len(row)} Werte, Zeile 0 aber {len(rows[0])}; jede Zeile "
+                       "muss gleich lang sein")  # fmt: skip
+        rows.append(row)
+    return rows
+
+
+def sized(
+    value: Any, n: int, message: str, message_de: str, *, exercise: str | None, field: str
+) -> Sequence[Any]:
+    """``value`` when it is a list of exactly ``n`` items (of any kind: pairs, colours, …);
+    else the sheet error ``message`` (English) / ``message_de`` (German) naming ``field``."""
+    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != n:
+        raise _err(message, exercise, field, message_de)
+    return value
 
 
 def vector(

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
 from fractions import Fraction
+from typing import Any
 
 from cgtutor.answers import Tolerance
 from cgtutor.kinds.base import (
@@ -139,6 +140,19 @@ def answer_step(
         "answer", (title_de, title_en), replace(full, values=tuple(own)), full.values, mistakes,
         after,
     )  # fmt: skip
+
+
+def planned_mistakes(
+    codes: Iterable[str], plan: Callable[[str], Any], ex: Any
+) -> list[Misconception]:
+    """The mistakes ``codes`` as a kind's plan computes them (``plan(code)``: ``.ok`` when the
+    mistake can be made in the exercise ``ex``, ``.answer(ex)`` its values), in order."""
+    out = []
+    for c in codes:
+        p = plan(c)
+        if p.ok:
+            out.append(Misconception(c, p.answer(ex)))
+    return out
 
 
 #: A candidate mistake's values as kept (floats, say), or None to drop the candidate.

@@ -254,12 +254,7 @@ def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
         codes = [*UV_MISTAKES, *NEAREST_MISTAKES, *LINEAR_MISTAKES]
         if ex.padding is not None:
             codes += MIP_MISTAKES
-    out = []
-    for c in codes:
-        plan = _Plan(ex, code=c)
-        if plan.ok:
-            out.append(Misconception(c, plan.answer(ex)))
-    return out
+    return kit.planned_mistakes(codes, lambda c: _Plan(ex, code=c), ex)
 
 
 class AtlasKind(kb.Kind):
@@ -331,13 +326,9 @@ class AtlasKind(kb.Kind):
 
         def ints(name: str, lo: int) -> list[int]:
             raw = schema.require(params, name, exercise=exercise)
-            if not isinstance(raw, Sequence) or isinstance(raw, str) or len(raw) != 2:
-                raise SheetError(
-                    "expected a list of two whole numbers",
-                    exercise=exercise,
-                    field=name,
-                    message_de="erwartet wird eine Liste aus zwei ganzen Zahlen",
-                )
+            schema.sized(raw, 2, "expected a list of two whole numbers",
+                         "erwartet wird eine Liste aus zwei ganzen Zahlen",
+                         exercise=exercise, field=name)  # fmt: skip
             return [
                 schema.integer(v, exercise=exercise, field=f"{name}[{i}]", minimum=lo,
                                maximum=MAX_ATLAS)
@@ -356,13 +347,7 @@ class AtlasKind(kb.Kind):
                 )
         uv = schema.vector(schema.require(params, "uv", exercise=exercise), 2, exercise=exercise,
                            field="uv")  # fmt: skip
-        if any(abs(c) > MAX_UV for c in uv):
-            raise SheetError(
-                f"u and v must lie within ±{MAX_UV}",
-                exercise=exercise,
-                field="uv",
-                message_de=f"u und v müssen im Bereich ±{MAX_UV} liegen",
-            )
+        schema.bounded(uv, MAX_UV, "u and v", "u und v", exercise=exercise, field="uv")
         try:
             wrap = Wrap.parse(params.get("wrap", str(DEFAULT_WRAP)))
         except AnswerFormatError as e:

@@ -524,13 +524,9 @@ class BumpKind(kb.Kind):
         scheme = params.get("differences", str(Differences.CENTRAL))
         schema.choice(scheme, [str(d) for d in Differences], exercise=exercise, field="differences")
         at = schema.require(params, "at", exercise=exercise)
-        if not isinstance(at, Sequence) or isinstance(at, str) or len(at) != 2:
-            raise SheetError(
-                "expected the grid point [i, j]",
-                exercise=exercise,
-                field="at",
-                message_de="erwartet wird der Gitterpunkt [i, j]",
-            )
+        schema.sized(at, 2, "expected the grid point [i, j]",
+                     "erwartet wird der Gitterpunkt [i, j]",
+                     exercise=exercise, field="at")  # fmt: skip
         lo = 1 if scheme == Differences.CENTRAL else 0
         i = schema.integer(at[0], exercise=exercise, field="at[0]", minimum=lo, maximum=w - 2)
         j = schema.integer(at[1], exercise=exercise, field="at[1]", minimum=lo, maximum=h - 2)

@@ -447,12 +447,7 @@ def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
             codes += TEXEL_MISTAKES
     else:
         codes = [*R_MISTAKES, *M_MISTAKES, *ST_SPHERE_MISTAKES]
-    out = []
-    for c in codes:
-        plan = _Plan(ex, code=c)
-        if plan.ok:
-            out.append(Misconception(c, plan.answer(ex)))
-    return out
+    return kit.planned_mistakes(codes, lambda c: _Plan(ex, code=c), ex)
 
 
 # --------------------------------------------------------------------------------------------
@@ -519,13 +514,8 @@ class EnvmapKind(kb.Kind):
             v = schema.nonzero_vector(
                 schema.require(params, name, exercise=exercise), 3, exercise=exercise, field=name
             )
-            if any(abs(c) > MAX_COMPONENT for c in v):
-                raise SheetError(
-                    f"components must lie within ±{MAX_COMPONENT}",
-                    exercise=exercise,
-                    field=name,
-                    message_de=f"die Komponenten müssen im Bereich ±{MAX_COMPONENT} liegen",
-                )
+            schema.bounded(v, MAX_COMPONENT, "components", "die Komponenten", exercise=exercise,
+                           field=name)  # fmt: skip
             vecs[name] = v
         if em.dot(vecs["normal"], vecs["eye"]) <= 0:
             raise SheetError(

@@ -21,6 +21,7 @@ from cgtutor.kinds import fields as schema
 from cgtutor.kinds import kit
 from cgtutor.kinds.base import (
     Expected,
+    Figure,
     Misconception,
     Number,
     TutorStep,
@@ -48,6 +49,40 @@ EXPLAIN_PLACES = 4
 MAX_EXACT_TEXT = 24
 CHANNELS = ("R", "G", "B")
 NAMES = ("a", "b", "c")
+
+
+def corner_table(
+    tri: Sequence[Sequence[Number]], values: Sequence[Sequence[Number]], lang: str,
+    header: tuple[str, str], caption: tuple[str, str],
+) -> Figure:  # fmt: skip
+    """The statement's table of the triangle's corners a, b, c: x, y and a vector at each
+    (a colour, a normal); ``header`` names that column and ``caption`` the table, in German
+    and English."""
+    rows = [
+        [n, num(p[0], lang), num(p[1], lang), point_text(v, lang)]
+        for n, p, v in zip(NAMES, tri, values)
+    ]
+    head = [tr(lang, de="Ecke", en="corner"), "x", "y", tr(lang, de=header[0], en=header[1])]
+    return Figure("table", {"header": head, "rows": rows},
+                  caption=tr(lang, de=caption[0], en=caption[1]))  # fmt: skip
+
+
+#: The corner table's column and caption for vertex normals (gouraud's highlight, phong-shading).
+NORMALS_TABLE = (
+    ("Normale", "normal"),
+    ("Ecken und Eckpunktnormalen", "Corners and vertex normals"),
+)
+
+
+def rgb_example(tol: Tolerance, n: int, lang: str) -> str:
+    """The example answer of an answer format of ``n`` colour values (0.1 0.25 1.5, …),
+    written as ``tol`` asks."""
+    return " ".join(
+        format_number(v, tol.canonical_places(), lang)
+        for v in (Fraction(1, 10), Fraction(1, 4), Fraction(3, 2)) * (n // 3)
+    )
+
+
 #: Two answers "coincide" when every component is within this many tolerance half-widths
 #: (as in the lighting kinds: more than 2 keeps a mistake written to the key's precision apart
 #: from the key and from every other mistake).
@@ -266,13 +301,9 @@ def validate_geometry(
             "Flächeninhalt",
         )
     px = schema.require(params, "pixel", exercise=exercise)
-    if not isinstance(px, Sequence) or isinstance(px, str) or len(px) != 2:
-        raise SheetError(
-            f"expected a pixel [i, j], got {px!r}",
-            exercise=exercise,
-            field="pixel",
-            message_de=f"erwartet wird ein Pixel [i, j], nicht {schema.quote(px)}",
-        )
+    schema.sized(px, 2, f"expected a pixel [i, j], got {px!r}",
+                 f"erwartet wird ein Pixel [i, j], nicht {schema.quote(px)}",
+                 exercise=exercise, field="pixel")  # fmt: skip
     ij = [
         schema.integer(
             v, exercise=exercise, field=f"pixel[{k}]", minimum=-MAX_COORD, maximum=MAX_COORD
@@ -329,13 +360,8 @@ def edge_note(lam: Sequence[Fraction], lang: str) -> str:
 
 
 def unit_normals(value: Any, *, exercise: str | None) -> list[tuple[Fraction, ...]]:
-    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 3:
-        raise SheetError(
-            "expected three vertex normals",
-            exercise=exercise,
-            field="normals",
-            message_de="erwartet werden drei Eckpunktnormalen",
-        )
+    schema.sized(value, 3, "expected three vertex normals", "erwartet werden drei Eckpunktnormalen",
+                 exercise=exercise, field="normals")  # fmt: skip
     out = []
     for k, v in enumerate(value):
         n = schema.vector(v, 3, exercise=exercise, field=f"normals[{k}]")
@@ -356,13 +382,8 @@ def unit_normals(value: Any, *, exercise: str | None) -> list[tuple[Fraction, ..
 def vertex_normals(value: Any, *, exercise: str | None) -> list[tuple[Fraction, ...]]:
     """Three vertex normals of any nonzero length (a mesh's float32 normals are not exactly
     unit): SheetError names ``normals[k]``."""
-    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 3:
-        raise SheetError(
-            "expected three vertex normals",
-            exercise=exercise,
-            field="normals",
-            message_de="erwartet werden drei Eckpunktnormalen",
-        )
+    schema.sized(value, 3, "expected three vertex normals", "erwartet werden drei Eckpunktnormalen",
+                 exercise=exercise, field="normals")  # fmt: skip
     return [
         schema.nonzero_vector(v, 3, exercise=exercise, field=f"normals[{k}]")
         for k, v in enumerate(value)

@@ -49,7 +49,7 @@ from cgtutor.answers import format_number, fraction_text
 from cgtutor.errors import DomainError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
-from cgtutor.kinds.base import Expected, Figure, Given, Misconception, Number, Step, TutorStep, tr
+from cgtutor.kinds.base import Expected, Given, Misconception, Number, Step, TutorStep, tr
 from cgtutor.kinds.shading import _common as sh
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import interpolation as ip
@@ -406,13 +406,9 @@ class GouraudKind(kb.Kind):
         out: dict[str, Any] = {"triangle": [sh.json_vec(p) for p in tri], "pixel": ij}
         if not highlight:
             raw = schema.require(params, "colors", exercise=exercise)
-            if not isinstance(raw, Sequence) or isinstance(raw, str) or len(raw) != 3:
-                raise SheetError(
-                    "expected three colours [r, g, b]",
-                    exercise=exercise,
-                    field="colors",
-                    message_de="erwartet werden drei Farben [r, g, b]",
-                )
+            schema.sized(raw, 3, "expected three colours [r, g, b]",
+                         "erwartet werden drei Farben [r, g, b]",
+                         exercise=exercise, field="colors")  # fmt: skip
             out["colors"] = [
                 sh.json_vec(sh.rgb(c, exercise=exercise, field=f"colors[{k}]", signed=True))
                 for k, c in enumerate(raw)
@@ -581,29 +577,12 @@ class GouraudKind(kb.Kind):
             g_ms.append(
                 (AVERAGE, sh.scale(Fraction(1, 3), sh.add(sh.add(colors[0], colors[1]), colors[2])))
             )
-            step(
-                "answer",
-                "Farbe am Pixel",
-                "Colour at the pixel",
-                exp.values,
-                g_want,
-                exp.labels,
-                g_ms,
-                after,
-            )
-            return tuple(out)
-        g_ms.append((SEES_HIGHLIGHT, s.phong))
-        if s.ask == "color":
-            step(
-                "answer",
-                "Gouraud-Farbe am Pixel",
-                "Gouraud colour at the pixel",
-                exp.values,
-                g_want,
-                exp.labels,
-                g_ms,
-                after,
-            )
+        else:
+            g_ms.append((SEES_HIGHLIGHT, s.phong))
+        if s.highlight is None or s.ask == "color":  # the colour is the whole answer
+            de, en = (("Farbe am Pixel", "Colour at the pixel") if s.highlight is None
+                      else ("Gouraud-Farbe am Pixel", "Gouraud colour at the pixel"))  # fmt: skip
+            step("answer", de, en, exp.values, g_want, exp.labels, g_ms, after)
             return tuple(out)
         step(
             "G",
@@ -678,23 +657,8 @@ class GouraudKind(kb.Kind):
                     f"({i}, {j}) with centre {xc} get? Interpolate {how}.",
                 )
             )
-            rows = [
-                [n, num(p[0], lang), num(p[1], lang), point_text(c, lang)]
-                for n, p, c in zip(NAMES, s.tri, s.colors)
-            ]
-            fig = Figure(
-                "table",
-                {
-                    "header": [
-                        tr(lang, de="Ecke", en="corner"),
-                        "x",
-                        "y",
-                        tr(lang, de="Farbe (R, G, B)", en="colour (R, G, B)"),
-                    ],
-                    "rows": rows,
-                },
-                caption=tr(lang, de="Ecken und Farben", en="Corners and colours"),
-            )
+            fig = sh.corner_table(s.tri, s.colors, lang, ("Farbe (R, G, B)", "colour (R, G, B)"),
+                                  ("Ecken und Farben", "Corners and colours"))  # fmt: skip
         else:
             h = s.highlight
             ask = {
@@ -751,29 +715,10 @@ class GouraudKind(kb.Kind):
                     "no highlight for N·L ≤ 0.)",
                 )
             )
-            rows = [
-                [n, num(p[0], lang), num(p[1], lang), point_text(nv, lang)]
-                for n, p, nv in zip(NAMES, s.tri, h.normals)
-            ]
-            fig = Figure(
-                "table",
-                {
-                    "header": [
-                        tr(lang, de="Ecke", en="corner"),
-                        "x",
-                        "y",
-                        tr(lang, de="Normale", en="normal"),
-                    ],
-                    "rows": rows,
-                },
-                caption=tr(lang, de="Ecken und Eckpunktnormalen", en="Corners and vertex normals"),
-            )
+            fig = sh.corner_table(s.tri, h.normals, lang, *sh.NORMALS_TABLE)
         n = len(exp.values)
         tol = exp.tolerance
-        example = " ".join(
-            format_number(v, tol.canonical_places(), lang)
-            for v in (Fraction(1, 10), Fraction(1, 4), Fraction(3, 2)) * (n // 3)
-        )
+        example = sh.rgb_example(tol, n, lang)
         what = tr(lang, de="drei Zahlen R G B", en="three numbers R G B")
         if n == 6:
             what = tr(

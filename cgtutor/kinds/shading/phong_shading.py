@@ -659,29 +659,10 @@ class PhongShadingKind(kb.Kind):
             f"Phong shading {term_en}. {ask_en}",
         )
         text += _vertex_normals_note(s, lang)
-        rows = [
-            [n, num(p[0], lang), num(p[1], lang), point_text(nv, lang)]
-            for n, p, nv in zip(NAMES, s.tri, s.given_normals)
-        ]
-        fig = kb.Figure(
-            "table",
-            {
-                "header": [
-                    tr(lang, de="Ecke", en="corner"),
-                    "x",
-                    "y",
-                    tr(lang, de="Normale", en="normal"),
-                ],
-                "rows": rows,
-            },
-            caption=tr(lang, de="Ecken und Eckpunktnormalen", en="Corners and vertex normals"),
-        )
+        fig = sh.corner_table(s.tri, s.given_normals, lang, *sh.NORMALS_TABLE)
         tol = exp.tolerance
         n = len(exp.values)
-        example = " ".join(
-            format_number(v, tol.canonical_places(), lang)
-            for v in (Fraction(1, 10), Fraction(1, 4), Fraction(3, 2)) * (n // 3)
-        )
+        example = sh.rgb_example(tol, n, lang)
         what = tr(lang, de="drei Zahlen R G B", en="three numbers R G B")
         if n == 6:
             what = tr(

@@ -199,13 +199,9 @@ class ShadingCountKind(kb.Kind):
         if "tolerance" in params:  # accepted for uniformity, unused: counts are exact
             schema.table(params["tolerance"], exercise=exercise, field="tolerance")
         vp = schema.require(params, "viewport", exercise=exercise)
-        if not isinstance(vp, Sequence) or isinstance(vp, str) or len(vp) != 2:
-            raise SheetError(
-                f"expected [width, height] in pixels, got {vp!r}",
-                exercise=exercise,
-                field="viewport",
-                message_de=f"erwartet wird [Breite, Höhe] in Pixeln, nicht {schema.quote(vp)}",
-            )
+        schema.sized(vp, 2, f"expected [width, height] in pixels, got {vp!r}",
+                     f"erwartet wird [Breite, Höhe] in Pixeln, nicht {schema.quote(vp)}",
+                     exercise=exercise, field="viewport")  # fmt: skip
         w, h = (
             schema.integer(
                 v, exercise=exercise, field=f"viewport[{k}]", minimum=1, maximum=MAX_VIEWPORT
@@ -213,14 +209,9 @@ class ShadingCountKind(kb.Kind):
             for k, v in enumerate(vp)
         )
         raw = schema.require(params, "triangle", exercise=exercise)
-        if not isinstance(raw, Sequence) or isinstance(raw, str) or len(raw) != 3:
-            raise SheetError(
-                f"expected three vertices [[x, y], [x, y], [x, y]], got {raw!r}",
-                exercise=exercise,
-                field="triangle",
-                message_de="erwartet werden drei Eckpunkte [[x, y], [x, y], [x, y]], nicht "
-                f"{schema.quote(raw)}",
-            )
+        schema.sized(raw, 3, f"expected three vertices [[x, y], [x, y], [x, y]], got {raw!r}",
+                     "erwartet werden drei Eckpunkte [[x, y], [x, y], [x, y]], nicht "
+                     f"{schema.quote(raw)}", exercise=exercise, field="triangle")  # fmt: skip
         vecs = [
             schema.vector(p, 2, exercise=exercise, field=f"triangle[{k}]")
             for k, p in enumerate(raw)

@@ -34,19 +34,9 @@ def texture_rows(
                          message_de="erwartet wird eine Liste von Zeilen aus Grauwerten (ganze "
                          "Zahlen von 0 bis 255)")  # fmt: skip
     rows: list[list[Any]] = []
-    for r, row in enumerate(value):
-        if not isinstance(row, Sequence) or isinstance(row, str) or not row:
-            raise SheetError(
-                f"row {r} is not a list of grey values",
-                exercise=ex,
-                field=fld,
-                message_de=f"Zeile {r} ist keine Liste von Grauwerten",
-            )
-        if rows and len(row) != len(rows[0]):
-            raise SheetError(f"row {r} has {len(row)} values but row 0 has {len(rows[0])}",
-                             exercise=ex, field=fld,
-                             message_de=f"Zeile {r} hat {len(row)} Werte, Zeile 0 aber "
-                             f"{len(rows[0])}")  # fmt: skip
+    grid = schema.grid_rows(value, "grey values", "Grauwerten", exercise=ex, field=fld,
+                            nonempty=True)  # fmt: skip
+    for r, row in enumerate(grid):
         if float_limit is not None:
             rows.append([
                 schema.to_json_number(schema.number(

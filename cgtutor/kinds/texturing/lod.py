@@ -303,13 +303,9 @@ class LodKind(kb.Kind):
         ex = exercise
         schema.no_unknown(params, FIELDS, exercise=ex)
         tex = schema.require(params, "texture", exercise=ex)
-        if not isinstance(tex, Sequence) or isinstance(tex, str) or len(tex) != 2:
-            raise SheetError(
-                "expected [width, height] in texels",
-                exercise=ex,
-                field="texture",
-                message_de="erwartet wird [Breite, Höhe] in Texeln",
-            )
+        schema.sized(tex, 2, "expected [width, height] in texels",
+                     "erwartet wird [Breite, Höhe] in Texeln",
+                     exercise=ex, field="texture")  # fmt: skip
         size = [
             schema.integer(v, exercise=ex, field=f"texture[{i}]", minimum=1, maximum=MAX_TEXELS)
             for i, v in enumerate(tex)
@@ -323,13 +319,9 @@ class LodKind(kb.Kind):
                     message_de=f"{v} ist keine Zweierpotenz; Mip-Maps brauchen Seiten 2^k",
                 )
         quad = schema.require(params, "quad", exercise=ex)
-        if not isinstance(quad, Sequence) or isinstance(quad, str) or len(quad) != 2:
-            raise SheetError(
-                "expected [width, height] in pixels",
-                exercise=ex,
-                field="quad",
-                message_de="erwartet wird [Breite, Höhe] in Pixeln",
-            )
+        schema.sized(quad, 2, "expected [width, height] in pixels",
+                     "erwartet wird [Breite, Höhe] in Pixeln",
+                     exercise=ex, field="quad")  # fmt: skip
         pixels = [
             schema.integer(v, exercise=ex, field=f"quad[{i}]", minimum=1, maximum=MAX_PIXELS)
             for i, v in enumerate(quad)

@@ -398,23 +398,8 @@ def _channel(value: Any, exercise: str | None) -> list[list[int]]:
             "bis 255)",
         )
     rows: list[list[int]] = []
-    for r, row in enumerate(value):
-        if not isinstance(row, Sequence) or isinstance(row, str):
-            raise SheetError(
-                f"row {r} is not a list of texel values",
-                exercise=exercise,
-                field=fld,
-                message_de=f"Zeile {r} ist keine Liste von Texelwerten",
-            )
-        if rows and len(row) != len(rows[0]):
-            raise SheetError(
-                f"row {r} has {len(row)} values but row 0 has {len(rows[0])}; every row must "
-                "have the same length",
-                exercise=exercise,
-                field=fld,
-                message_de=f"Zeile {r} hat {len(row)} Werte, Zeile 0 aber {len(rows[0])}; jede "
-                "Zeile muss gleich lang sein",
-            )
+    grid = schema.grid_rows(value, "texel values", "Texelwerten", exercise=exercise, field=fld)
+    for r, row in enumerate(grid):
         rows.append(
             [
                 schema.integer(

@@ -274,13 +274,7 @@ class TexcoordKind(kb.Kind):
         x = schema.vector(
             schema.require(params, "point", exercise=exercise), 2, exercise=exercise, field="point"
         )
-        if any(abs(c) > MAX_COORD for c in x):
-            raise SheetError(
-                f"coordinates must lie within ±{MAX_COORD}",
-                exercise=exercise,
-                field="point",
-                message_de=f"Koordinaten müssen im Bereich ±{MAX_COORD} liegen",
-            )
+        schema.bounded(x, MAX_COORD, "coordinates", "Koordinaten", exercise=exercise, field="point")
         if signed_area(*tri) == 0:
             raise SheetError(
                 "the triangle is degenerate (its corners are collinear), so it has no "

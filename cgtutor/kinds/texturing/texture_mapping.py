@@ -706,22 +706,13 @@ class TextureMappingKind(kb.Kind):
             for r, row in enumerate(raw)
         ]
         uv_raw = schema.require(params, "uv", exercise=ex)
-        if not isinstance(uv_raw, Sequence) or isinstance(uv_raw, str) or len(uv_raw) != 4:
-            raise SheetError(
-                "expected 4 pairs [u, v]: bottom-left, bottom-right, top-right, top-left",
-                exercise=ex,
-                field="uv",
-                message_de="erwartet werden 4 Paare [u, v]: unten links, unten rechts, oben "
-                "rechts, oben links",
-            )
+        schema.sized(uv_raw, 4,
+                     "expected 4 pairs [u, v]: bottom-left, bottom-right, top-right, top-left",
+                     "erwartet werden 4 Paare [u, v]: unten links, unten rechts, oben "
+                     "rechts, oben links", exercise=ex, field="uv")  # fmt: skip
         uvs = [schema.vector(p, 2, exercise=ex, field=f"uv[{i}]") for i, p in enumerate(uv_raw)]
-        if any(abs(c) > MAX_UV for p in uvs for c in p):
-            raise SheetError(
-                f"texture coordinates must lie within ±{MAX_UV}",
-                exercise=ex,
-                field="uv",
-                message_de=f"Texturkoordinaten müssen im Bereich ±{MAX_UV} liegen",
-            )
+        schema.bounded((c for p in uvs for c in p), MAX_UV, "texture coordinates",
+                       "Texturkoordinaten", exercise=ex, field="uv")  # fmt: skip
         bl, br, tr_, tl = uvs
         if any(bl[k] + tr_[k] != br[k] + tl[k] for k in range(2)):
             raise SheetError(
@@ -741,13 +732,8 @@ class TextureMappingKind(kb.Kind):
             raise SheetError(str(e), exercise=ex, field="wrap", message_de=e.message_de) from None
         border = _colour(params.get("border", DEFAULT_BORDER), exercise=ex, field="border")
         size_raw = params.get("size", list(DEFAULT_SIZE))
-        if not isinstance(size_raw, Sequence) or isinstance(size_raw, str) or len(size_raw) != 2:
-            raise SheetError(
-                "expected [columns, rows]",
-                exercise=ex,
-                field="size",
-                message_de="erwartet wird [Spalten, Zeilen]",
-            )
+        schema.sized(size_raw, 2, "expected [columns, rows]", "erwartet wird [Spalten, Zeilen]",
+                     exercise=ex, field="size")  # fmt: skip
         size = [
             schema.integer(v, exercise=ex, field=f"size[{i}]", minimum=1, maximum=MAX_SIZE)
             for i, v in enumerate(size_raw)
@@ -781,14 +767,14 @@ class TextureMappingKind(kb.Kind):
                     message_de=f"question = „{question}“ braucht Palettenfarben (Namen) in der "
                     "Textur und als Randfarbe",
                 )
+        if "points" in params and question != "texels":
+            raise SheetError(
+                'only for question = "texels"',
+                exercise=ex,
+                field="points",
+                message_de="nur bei question = „texels“",
+            )
         if question == "draw":
-            if "points" in params:
-                raise SheetError(
-                    'only for question = "texels"',
-                    exercise=ex,
-                    field="points",
-                    message_de="nur bei question = „texels“",
-                )
             return out
         if question == "texels":
             pts_raw = schema.require(params, "points", exercise=ex)
@@ -816,13 +802,6 @@ class TextureMappingKind(kb.Kind):
                 pts.append([schema.to_json_number(x), schema.to_json_number(y)])
             out["points"] = pts
             return out
-        if "points" in params:
-            raise SheetError(
-                'only for question = "texels"',
-                exercise=ex,
-                field="points",
-                message_de="nur bei question = „texels“",
-            )
         out["candidates"] = self._candidates(out, params.get("candidates"), ex)
         return out
 
