@@ -169,3 +169,16 @@ def test_decimal_text_is_exact() -> None:
     assert kernels._decimal_text(Fraction(-1, 8)) == "-0.125"
     assert kernels._decimal_text(Fraction(10**12) + Fraction(3, 4)) == "1000000000000.75"
     assert Fraction(kernels._exact_text(Fraction(1, 3))) == Fraction(1, 3)
+
+
+def test_counts_have_german_digit_groups() -> None:
+    from cgtutor.cli import bench as cli_bench
+
+    r = {"wrong_items": 12, "compared": 20000, "wrong_fraction": 0.0006,
+         "elements": 8265682, "wrong_elements": 12345}  # fmt: skip
+    nb = "\u00a0"  # DIN 5008: groups of three from five digits on, a no-break space between
+    de = cli_bench._error_cells(r, "de")[0]
+    assert de == f"12/20{nb}000 Elemente, 12{nb}345/8{nb}265{nb}682 px"
+    assert cli_bench._error_cells(r, "en")[0] == "12/20000 items, 12345/8265682 px"
+    assert cli_bench._g(1234, lang="de") == "1234"
+    assert cli_bench._g(54321, lang="de") == f"54{nb}321"

@@ -41,13 +41,20 @@ def _num(text: str, lang: str) -> str:
     return german_numbers(text) if lang == "de" else text
 
 
+def _i(n: int, lang: str = "en") -> str:
+    """A count: in German with digit groups from five digits on (``8 265 682``, DIN 5008)."""
+    from cgtutor.kinds.fields import de_int
+
+    return de_int(n) if lang == "de" else str(n)
+
+
 def _g(x: Any, digits: int = 2, lang: str = "en") -> str:
     if x is None:
         return "–"
     if isinstance(x, bool):
         return _tr(lang, "ja", "yes") if x else _tr(lang, "nein", "no")
     if isinstance(x, int):
-        return str(x)
+        return _i(x, lang)
     if x == 0:
         return "0"
     text = f"{x:.{digits}g}" if abs(x) < 1e4 and abs(x) >= 1e-3 else f"{x:.{digits}e}"
@@ -70,11 +77,16 @@ def _error_cells(r: dict[str, Any], lang: str = "en") -> list[str]:
         if "wrong_items_vs_rounded_input" in r:
             n = r["wrong_items_vs_rounded_input"]
             extra = _tr(
-                lang, f" ({n} gegen die eigene float-Eingabe)", f" ({n} vs own float input)"
+                lang,
+                f" ({_i(n, lang)} gegen die eigene float-Eingabe)",
+                f" ({n} vs own float input)",
             )
-        wrong = f"{r['wrong_items']}/{r['compared']} {_tr(lang, 'Elemente', 'items')}{extra}"
+        wrong = (
+            f"{_i(r['wrong_items'], lang)}/{_i(r['compared'], lang)} "
+            f"{_tr(lang, 'Elemente', 'items')}{extra}"
+        )
         if r.get("elements", 0) > r["compared"]:
-            wrong += f", {r['wrong_elements']}/{r['elements']} px"
+            wrong += f", {_i(r['wrong_elements'], lang)}/{_i(r['elements'], lang)} px"
         return [wrong, _g(frac, lang=lang), "", ""]
     nonfinite = f" +{r['nonfinite']} NaN/inf" if r.get("nonfinite") else ""
     return [
@@ -274,7 +286,8 @@ def _scene_tables(report: dict[str, Any], lang: str = "en") -> list[Any]:
                   tm(m["exact_seconds_level1"]), tm(m["exact_seconds_all"]),
                   g(m["exact_ratio"], 3), "")  # fmt: skip
         c = sc["coverage_bbox"]
-        t.add_row(f"coverage {c['viewport']}²: {c['small_pixels']} px vs {c['large_pixels']} px",
+        t.add_row(f"coverage {c['viewport']}²: {_i(c['small_pixels'], lang)} px vs "
+                  f"{_i(c['large_pixels'], lang)} px",
                   tm(c["seconds_small"]), tm(c["seconds_large"]), g(c["ratio"], 3),
                   f"coverage_float: {tm(c['float_seconds_small'])} vs "
                   f"{tm(c['float_seconds_large'])}")  # fmt: skip
