@@ -549,6 +549,53 @@ def test_gift_options_give_no_per_component_majority(name):
         assert len(set(scores)) == 1, (name, seed, scores)
 
 
+@pytest.mark.parametrize("name", kind_names())
+def test_choice_distractors_pick_what_the_plain_search_picks(name):
+    """choice_distractors remembers its comparisons by index; the pick is the one the plain
+    search finds: the first combination, largest first, for which the key does not stand out
+    (stands_out, recomputed from scratch for every combination)."""
+    import itertools
+
+    from cgtutor.outputs.feedback import MAX_DISTRACTORS, choice_distractors, stands_out
+
+    k = get_kind(name)
+    for seed in range(0, 60, 6):
+        p = generate(name, seed).params
+        exp = k.expected(p)
+        if exp.choices is not None or len(exp.values) < 2:
+            continue
+        got = choice_distractors(k, exp, k.misconceptions(p), "en")
+        plain = _plain_distractors(k, exp, k.misconceptions(p))
+        if len(plain) < 2 or _has_disjoint_pair(exp, plain):
+            continue  # the symmetric pair, or nothing to choose: not this search
+        want = next(
+            (list(pick)
+             for size in range(min(len(plain), MAX_DISTRACTORS), 1, -1)
+             for pick in itertools.combinations(plain, size)
+             if not stands_out(exp, list(pick))),
+            plain[:1],
+        )  # fmt: skip
+        assert [v for _, v in got] == want, (name, seed)
+
+
+def _plain_distractors(k, exp, wrong):
+    right, seen, out = exp.canonical("en"), set(), []
+    for m in wrong:
+        text = exp.text_for(m.values, "en")
+        if len(m.values) == len(exp.values) and text != right and text not in seen:
+            seen.add(text)
+            out.append(tuple(m.values))
+    return out
+
+
+def _has_disjoint_pair(exp, plain):
+    tol, n = exp.tolerance, len(exp.values)
+    support = [frozenset(i for i in range(n) if not tol.accepts_number(v[i], exp.values[i]))
+               for v in plain]  # fmt: skip
+    return any(not (support[a] & support[b])
+               for a in range(len(plain)) for b in range(a + 1, len(plain)))  # fmt: skip
+
+
 def test_majority_scores_by_hand():
     """Key (1, 2), mistakes (5, 2) and (1, 7): the key holds both majorities (score 2, the
     others 1); with (5, 7), both mistakes at once, every option holds both (2, 2, 2, 2)."""

@@ -138,10 +138,28 @@ def choice_distractors(
             )
             fb += f" (1) {plain[a][0].feedback} (2) {plain[b][0].feedback}"
             return [plain[a], plain[b], (WrongAnswer(both[0], text, codes, fb), both)]
+    # stands_out(exp, pick) for every pick, its comparisons remembered by index: the
+    # combinations share most of them
+    options = [tuple(exp.values), *(v for _, v in plain)]
+    seen: dict[tuple[int, int, int], bool] = {}
+
+    def same(i: int, a: int, b: int) -> bool:
+        got = seen.get((i, a, b))
+        if got is None:
+            got = seen[(i, a, b)] = tol.accepts_number(options[a][i], options[b][i])
+        return got
+
     for size in range(min(len(plain), MAX_DISTRACTORS), 1, -1):
-        for pick in itertools.combinations(plain, size):
-            if not stands_out(exp, [v for _, v in pick]):
-                return list(pick)
+        for pick in itertools.combinations(range(1, len(options)), size):
+            idx = (0, *pick)
+            scores = [0] * len(idx)
+            for i in range(n):
+                counts = [sum(same(i, a, b) for b in idx) for a in idx]
+                top = max(counts)
+                for j, c in enumerate(counts):
+                    scores[j] += c == top
+            if len(set(scores)) == 1:  # the key does not stand out (stands_out)
+                return [plain[k - 1] for k in pick]
     return plain[:1]
 
 
