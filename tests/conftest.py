@@ -125,19 +125,33 @@ def check_named(kind: Any, params: Any, mis: Any, lang: str = "en") -> Any:
 
 
 @pytest.fixture(scope="session")
-def pdflatex() -> str:
-    """The path of ``pdflatex``, for the tests that compile the LaTeX exports (marker
-    ``tex``). Where it is not installed they skip; with ``CI=true`` they fail instead, since
-    .ci/run installs TeX Live (``.ci/install-tex``) for them and a skip would prove nothing."""
+def pdflatex() -> Callable[..., Any]:
+    """``pdflatex(folder, name, doc, timeout=120)``: writes ``doc`` to ``folder/name.tex`` and
+    compiles it there (no shell escape, stopping at the first error), returning the finished
+    process; the log and PDF are ``folder/name.log`` and ``.pdf``. For the tests that compile
+    the LaTeX exports (marker ``tex``). Where pdflatex is not installed they skip; with
+    ``CI=true`` they fail instead, since .ci/run installs TeX Live (``.ci/install-tex``) for
+    them and a skip would prove nothing."""
     import os
     import shutil
+    import subprocess
+    from pathlib import Path
 
     path = shutil.which("pdflatex")
     if path is None:
         if os.environ.get("CI") == "true":
             pytest.fail("pdflatex is not installed (CI=true: run .ci/install-tex first)")
         pytest.skip("pdflatex is not installed (.ci/install-tex installs it)")
-    return path
+
+    def compile_tex(
+        folder: Path, name: str, doc: str, timeout: int = 120
+    ) -> subprocess.CompletedProcess[str]:
+        (folder / f"{name}.tex").write_text(doc, encoding="utf-8")
+        cmd = [path, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", name]
+        return subprocess.run(cmd, cwd=folder, capture_output=True, text=True, errors="replace",
+                              timeout=timeout, check=False)  # fmt: skip
+
+    return compile_tex
 
 
 @pytest.fixture(scope="session")

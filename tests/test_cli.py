@@ -388,13 +388,7 @@ def test_console_script_and_module_run_entry():
 
 @pytest.mark.tex
 def test_solve_latex_compiles(tmp_path, run, pdflatex):
-    import subprocess
-
     res = run("solve", str(ROOT / "exercises" / "slides.toml"), "--format", "latex")
     assert res.exit_code == 0
-    (tmp_path / "s.tex").write_text(res.stdout, encoding="utf-8")
-    proc = subprocess.run(
-        [pdflatex, "-interaction=nonstopmode", "-halt-on-error", "s.tex"],
-        cwd=tmp_path, capture_output=True, text=True, timeout=120,
-    )  # fmt: skip
+    proc = pdflatex(tmp_path, "s", res.stdout)
     assert proc.returncode == 0, proc.stdout[-2000:]

@@ -9,7 +9,6 @@ import itertools
 import json
 import math
 import re
-import subprocess
 import xml.etree.ElementTree as ET
 from fractions import Fraction
 from pathlib import Path
@@ -702,27 +701,11 @@ def test_unicode_declarations_cover_known_symbols():
     assert "{2295}" in text  # an unknown symbol still gets a (visible) replacement
 
 
-def _pdflatex(
-    pdflatex: str, tmp_path: Path, name: str, doc: str
-) -> subprocess.CompletedProcess[str]:
-    src = tmp_path / f"{name}.tex"
-    src.write_text(doc, encoding="utf-8")
-    return subprocess.run(
-        [pdflatex, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", src.name],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        errors="replace",
-        timeout=120,
-        check=False,
-    )
-
-
 @pytest.mark.tex
 @pytest.mark.parametrize("kind", AVAILABLE)
 def test_latex_compiles(tmp_path, kind, pdflatex):
     for n, doc in enumerate(latex_docs(kind)):
-        res = _pdflatex(pdflatex, tmp_path, f"doc{n}", doc)
+        res = pdflatex(tmp_path, f"doc{n}", doc)
         assert res.returncode == 0, res.stdout[-3000:]
         assert (tmp_path / f"doc{n}.pdf").stat().st_size > 1000
 
@@ -734,7 +717,7 @@ def test_slides_latex_compiles(tmp_path, pdflatex):
         pytest.skip("a kind of the slides is not written yet")
     for sol in (False, True):
         doc = latex.sheet_latex(sheet, solutions=sol)
-        res = _pdflatex(pdflatex, tmp_path, f"slides{int(sol)}", doc)
+        res = pdflatex(tmp_path, f"slides{int(sol)}", doc)
         assert res.returncode == 0, res.stdout[-3000:]
 
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 import importlib.util
 import math
 import re
-import subprocess
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -258,14 +257,7 @@ def test_latex_keeps_hostile_text_in_its_argument(tmp_path, text):
 def test_latex_with_hostile_text_compiles(tmp_path, text, pdflatex):
     for sheet in (hostile_sheet(text), hostile_roster_sheet(text)):
         for solutions in (False, True):
-            src = tmp_path / "h.tex"
-            src.write_text(latex.sheet_latex(sheet, solutions=solutions), encoding="utf-8")
-            res = subprocess.run(
-                [pdflatex, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape",
-                 src.name],
-                cwd=tmp_path, capture_output=True, text=True, errors="replace", timeout=120,
-                check=False,
-            )  # fmt: skip
+            res = pdflatex(tmp_path, "h", latex.sheet_latex(sheet, solutions=solutions))
             assert res.returncode == 0, res.stdout[-2000:]
 
 
@@ -321,15 +313,11 @@ def test_no_line_runs_into_the_margin(tmp_path, pdflatex):
     for lang in ("de", "en"):
         sheet = ps.build_sheet(kinds, 22, name="w", lang=lang)
         for solutions in (False, True):
-            src = tmp_path / f"m{lang}{int(solutions)}.tex"
-            src.write_text(latex.sheet_latex(sheet, solutions=solutions), encoding="utf-8")
-            res = subprocess.run(
-                [pdflatex, "-interaction=nonstopmode", "-halt-on-error", src.name],
-                cwd=tmp_path, capture_output=True, text=True, errors="replace", timeout=300,
-                check=False,
-            )  # fmt: skip
+            name = f"m{lang}{int(solutions)}"
+            doc = latex.sheet_latex(sheet, solutions=solutions)
+            res = pdflatex(tmp_path, name, doc, timeout=300)
             assert res.returncode == 0, res.stdout[-2000:]
-            log = src.with_suffix(".log").read_text(errors="replace")
+            log = (tmp_path / f"{name}.log").read_text(errors="replace")
             over = [float(x) for x in re.findall(r"Overfull \\hbox \(([\d.]+)pt too wide", log)]
             assert all(x < 3 for x in over), over
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import base64
 import re
-import subprocess
 import xml.etree.ElementTree as ET
 from fractions import Fraction
 from pathlib import Path
@@ -270,17 +269,7 @@ def test_latex_handouts_name_each_student_and_number_from_1():
 
 @pytest.mark.tex
 def test_latex_roster_of_30_compiles_with_every_name(tmp_path, pdflatex):
-    src = tmp_path / "r.tex"
-    src.write_text(latex.sheet_latex(_roster_sheet()), encoding="utf-8")
-    res = subprocess.run(
-        [pdflatex, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape", src.name],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        errors="replace",
-        timeout=300,
-        check=False,
-    )
+    res = pdflatex(tmp_path, "r", latex.sheet_latex(_roster_sheet()), timeout=300)
     assert res.returncode == 0, res.stdout[-3000:]
     log = (tmp_path / "r.log").read_text(errors="replace")
     assert "Missing character" not in log

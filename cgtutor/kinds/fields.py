@@ -162,11 +162,16 @@ def grid_rows(
 
 
 def sized(
-    value: Any, n: int, message: str, message_de: str, *, exercise: str | None, field: str
-) -> Sequence[Any]:
+    value: Any, n: int, message: str, message_de: str, *, exercise: str | None, field: str,
+    show: bool = False,
+) -> Sequence[Any]:  # fmt: skip
     """``value`` when it is a list of exactly ``n`` items (of any kind: pairs, colours, …);
-    else the sheet error ``message`` (English) / ``message_de`` (German) naming ``field``."""
+    else the sheet error ``message`` (English) / ``message_de`` (German) naming ``field``,
+    with ``show`` followed by what the sheet wrote (", got …" / ", nicht „…“"): the value is
+    written only when the error is raised."""
     if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != n:
+        if show:
+            message, message_de = f"{message}, got {value!r}", f"{message_de}, nicht {quote(value)}"
         raise _err(message, exercise, field, message_de)
     return value
 

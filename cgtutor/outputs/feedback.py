@@ -12,7 +12,7 @@ whose feedback names both.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from cgtutor.kinds.base import Expected, Kind, Misconception, Number, tr
 from cgtutor.records import Record, replace
@@ -149,15 +149,16 @@ def choice_distractors(
             got = seen[(i, a, b)] = tol.accepts_number(options[a][i], options[b][i])
         return got
 
+    def among(idx: tuple[int, ...]) -> Callable[[int, int, int], bool]:
+        def same_in(i: int, a: int, b: int) -> bool:
+            return same(i, idx[a], idx[b])
+
+        return same_in
+
     for size in range(min(len(plain), MAX_DISTRACTORS), 1, -1):
         for pick in itertools.combinations(range(1, len(options)), size):
             idx = (0, *pick)
-            scores = [0] * len(idx)
-            for i in range(n):
-                counts = [sum(same(i, a, b) for b in idx) for a in idx]
-                top = max(counts)
-                for j, c in enumerate(counts):
-                    scores[j] += c == top
+            scores = majority_scores(exp, [options[k] for k in idx], among(idx))
             if len(set(scores)) == 1:  # the key does not stand out (stands_out)
                 return [plain[k - 1] for k in pick]
     return plain[:1]
@@ -175,13 +176,24 @@ def stands_out(exp: Expected, others: Sequence[Sequence[Number]]) -> bool:
     return len(set(majority_scores(exp, options))) > 1
 
 
-def majority_scores(exp: Expected, options: Sequence[Sequence[Number]]) -> list[int]:
+def majority_scores(
+    exp: Expected, options: Sequence[Sequence[Number]],
+    same: Callable[[int, int, int], bool] | None = None,
+) -> list[int]:  # fmt: skip
     """Per option, the number of components where it holds a most common value (ties: every
-    tied value is a most common one), values compared within the key's tolerance."""
-    tol = exp.tolerance
+    tied value is a most common one), values compared within the key's tolerance: ``same(i,
+    a, b)`` decides whether option ``a`` holds option ``b``'s value in component ``i`` (given
+    when the caller remembers the decisions)."""
+    if same is None:
+        accepts = exp.tolerance.accepts_number
+
+        def same(i: int, a: int, b: int) -> bool:
+            return accepts(options[a][i], options[b][i])
+
+    k = range(len(options))
     out = [0] * len(options)
     for i in range(len(exp.values)):
-        counts = [sum(tol.accepts_number(o[i], q[i]) for q in options) for o in options]
+        counts = [sum(same(i, a, b) for b in k) for a in k]
         top = max(counts)
         for j, c in enumerate(counts):
             out[j] += c == top

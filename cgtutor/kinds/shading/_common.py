@@ -301,9 +301,8 @@ def validate_geometry(
             "Flächeninhalt",
         )
     px = schema.require(params, "pixel", exercise=exercise)
-    schema.sized(px, 2, f"expected a pixel [i, j], got {px!r}",
-                 f"erwartet wird ein Pixel [i, j], nicht {schema.quote(px)}",
-                 exercise=exercise, field="pixel")  # fmt: skip
+    schema.sized(px, 2, "expected a pixel [i, j]", "erwartet wird ein Pixel [i, j]",
+                 exercise=exercise, field="pixel", show=True)  # fmt: skip
     ij = [
         schema.integer(
             v, exercise=exercise, field=f"pixel[{k}]", minimum=-MAX_COORD, maximum=MAX_COORD

@@ -199,9 +199,9 @@ class ShadingCountKind(kb.Kind):
         if "tolerance" in params:  # accepted for uniformity, unused: counts are exact
             schema.table(params["tolerance"], exercise=exercise, field="tolerance")
         vp = schema.require(params, "viewport", exercise=exercise)
-        schema.sized(vp, 2, f"expected [width, height] in pixels, got {vp!r}",
-                     f"erwartet wird [Breite, Höhe] in Pixeln, nicht {schema.quote(vp)}",
-                     exercise=exercise, field="viewport")  # fmt: skip
+        schema.sized(vp, 2, "expected [width, height] in pixels",
+                     "erwartet wird [Breite, Höhe] in Pixeln", exercise=exercise, field="viewport",
+                     show=True)  # fmt: skip
         w, h = (
             schema.integer(
                 v, exercise=exercise, field=f"viewport[{k}]", minimum=1, maximum=MAX_VIEWPORT
@@ -209,9 +209,9 @@ class ShadingCountKind(kb.Kind):
             for k, v in enumerate(vp)
         )
         raw = schema.require(params, "triangle", exercise=exercise)
-        schema.sized(raw, 3, f"expected three vertices [[x, y], [x, y], [x, y]], got {raw!r}",
-                     "erwartet werden drei Eckpunkte [[x, y], [x, y], [x, y]], nicht "
-                     f"{schema.quote(raw)}", exercise=exercise, field="triangle")  # fmt: skip
+        schema.sized(raw, 3, "expected three vertices [[x, y], [x, y], [x, y]]",
+                     "erwartet werden drei Eckpunkte [[x, y], [x, y], [x, y]]", exercise=exercise,
+                     field="triangle", show=True)  # fmt: skip
         vecs = [
             schema.vector(p, 2, exercise=exercise, field=f"triangle[{k}]")
             for k, p in enumerate(raw)
