@@ -38,3 +38,28 @@ def test_fast_decision_agrees_with_exact_near_the_edge(tol, e, sign, wiggle):
     assert tol.accepts(g, e) == exact_accepts(tol, g, e, inexact=False)
     gf, ef = float(g), float(e)
     assert tol.accepts(gf, ef) == exact_accepts(tol, Fraction(gf), Fraction(ef), inexact=True)
+
+
+@given(
+    st.sampled_from(TOLERANCES),
+    st.integers(-(10**400), 10**400),
+    st.integers(-3, 3),
+)
+def test_whole_and_huge_numbers_agree_with_exact(tol, e, sign):
+    # ints and Fractions past the float range (the float shortcut must step aside there)
+    g = Fraction(e) + sign * tol.band(Fraction(e))
+    assert tol.accepts(g, e) == exact_accepts(tol, g, Fraction(e), inexact=False)
+    assert tol.accepts(int(g), e) == exact_accepts(tol, Fraction(int(g)), Fraction(e), False)
+    tiny = Fraction(1, 10**350)
+    assert tol.accepts(g + tiny, Fraction(e)) == exact_accepts(tol, g + tiny, Fraction(e), False)
+
+
+@given(st.integers(-(10**9) + 1, 10**9 - 1), st.sampled_from(["", "+", "0"]))
+def test_whole_tokens_read_as_the_grammar_reads_them(n, prefix):
+    from cgtutor.answers import parse_answer
+    from cgtutor.answers.tokens import parse_tokens
+
+    tok = (prefix + str(n)) if n >= 0 else str(n)
+    (got,) = parse_tokens(tok, lambda w: None).values
+    (want,) = parse_answer(tok, decimal_comma=False, expected_count=1).values
+    assert (got.value, got.exact) == (want.value, want.exact)

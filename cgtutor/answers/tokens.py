@@ -15,6 +15,8 @@ from cgtutor.errors import AnswerFormatError
 
 _TOKEN = re.compile(r"[^\s,;/\[\]()]+")
 _ROW_SPLIT = re.compile(r"[;\n]|\s/\s")
+#: A short whole number in ASCII digits: what the grammar reads as itself (its limits are far)
+_SHORT_INT = re.compile(r"[+-]?[0-9]{1,9}")
 
 
 def parse_tokens(
@@ -56,6 +58,10 @@ def parse_tokens(
             continue
         at, bei = f"at character {m.start() + 1}", f"bei Zeichen {m.start() + 1}"
         shown = visible(tok[:20])  # echoed: a control character is written as an escape
+        if numbers and _SHORT_INT.fullmatch(tok):
+            q = Fraction(int(tok))
+            values.append(Scalar(float(q), q))
+            continue
         if not numbers or tok.isalpha():
             raise AnswerFormatError(
                 f"{at}: '{shown}' is not {unknown}.",

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from enum import StrEnum
 from fractions import Fraction
+from typing import ClassVar
 
 from cgtutor.answers.limits import FLOAT_SLACK_RELATIVE, MAX_PLACES
 from cgtutor.answers.numbers import _exact_of, _floor_log10, _plain_decimal
@@ -15,6 +16,16 @@ from cgtutor.records import Record
 # --------------------------------------------------------------------------------------------
 # Tolerances
 # --------------------------------------------------------------------------------------------
+
+
+def _to_float(x: object) -> float:
+    """``float(x)``, quicker for the usual types: int / int is correctly rounded, as float()
+    of a Fraction is (and raises OverflowError past the float range, as it does)."""
+    if type(x) is float:
+        return x
+    if type(x) is Fraction:
+        return x.numerator / x.denominator
+    return float(x)  # type: ignore[arg-type]  # an int, or what float() refuses
 
 
 class ToleranceKind(StrEnum):
@@ -47,6 +58,10 @@ class Tolerance(Record):
 
     kind: ToleranceKind
     value: Fraction
+    #: Set per instance in ``__post_init__`` (the float decision's band for places and
+    #: absolute tolerances, the factor of a relative one); not fields.
+    _fband: ClassVar[float | None] = None
+    _frel: ClassVar[float | None] = None
 
     def __post_init__(self) -> None:
         kind = ToleranceKind(self.kind)
@@ -60,6 +75,16 @@ class Tolerance(Record):
                 raise DomainError("At least one significant figure is needed.")
         object.__setattr__(self, "kind", kind)
         object.__setattr__(self, "value", value)
+        # the float decision's constants, computed once (not fields: equality and hashing
+        # still compare kind and value only)
+        if kind is ToleranceKind.PLACES:
+            fband: float | None = 0.5 * 10.0 ** -int(value)
+        elif kind is ToleranceKind.ABSOLUTE:
+            fband = float(value)
+        else:
+            fband = None
+        object.__setattr__(self, "_fband", fband)
+        object.__setattr__(self, "_frel", float(value) if kind is ToleranceKind.RELATIVE else None)
 
     @classmethod
     def places(cls, n: int) -> Tolerance:
@@ -107,13 +132,13 @@ class Tolerance(Record):
         if quick is not None:
             return quick
         exact_e = not isinstance(expected, float)
-        e = _exact_of(expected, "An expected value")
+        e = expected if type(expected) is Fraction else _exact_of(expected, "An expected value")
         if isinstance(given, Scalar):
             exact_g = given.exact is not None
             g = given.exact if given.exact is not None else _exact_of(given.value, "An answer")
         else:
             exact_g = not isinstance(given, float)
-            g = _exact_of(given, "An answer")
+            g = given if type(given) is Fraction else _exact_of(given, "An answer")
         band = self.band(e)
         if not (exact_e and exact_g):
             band += FLOAT_SLACK_RELATIVE * max(abs(e), abs(g))
@@ -126,22 +151,18 @@ class Tolerance(Record):
         more than a relative 1e-9 (plus 1e-12 of the magnitudes) away from the band's edge,
         far beyond any rounding of the floats involved; None near the edge, where the exact
         comparison decides."""
-        k = self.kind
-        if k is ToleranceKind.SIGNIFICANT:
+        band, rel = self._fband, self._frel
+        if band is None and rel is None:  # significant figures: the exact test
             return None
         g = given.value if isinstance(given, Scalar) else given
         try:
-            gf, ef = float(g), float(expected)
+            gf, ef = _to_float(g), _to_float(expected)
         except (OverflowError, TypeError, ValueError):
             return None
         if not (math.isfinite(gf) and math.isfinite(ef)):
             return None
-        if k is ToleranceKind.PLACES:
-            band = 0.5 * 10.0 ** -int(self.value)
-        elif k is ToleranceKind.ABSOLUTE:
-            band = float(self.value)
-        else:
-            band = float(self.value) * abs(ef)
+        if band is None:
+            band = (rel or 0.0) * abs(ef)
         d = abs(gf - ef)
         margin = 1e-9 * band + 1e-12 * max(abs(gf), abs(ef))
         if d > band + margin:
