@@ -54,6 +54,18 @@ def pytest_configure(config: pytest.Config) -> None:
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    # The volume tests of one kind run in one worker under ``-n 2 --dist loadgroup`` (the
+    # full depth's command): they sweep the same 1,000 seeds, drawn once (tests/generated.py).
+    from cgtutor.kinds import kind_names
+
+    kinds = set(kind_names())
+    for item in items:
+        if "full" in item.keywords or "volume" in item.keywords:
+            spec = getattr(item, "callspec", None)
+            params = spec.params if spec is not None else {}
+            kind = next((v for v in params.values() if isinstance(v, str) and v in kinds), None)
+            if kind is not None:
+                item.add_marker(pytest.mark.xdist_group(f"kind-{kind}"))
     if test_depth(config) == "full":
         return
     skip = pytest.mark.skip(reason="heavy volume: runs with --depth full (.ci/run does)")

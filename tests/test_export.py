@@ -519,7 +519,7 @@ def test_gift_parses_back_to_the_key(kind, which):
 
 
 def variants_sheet(kind: str, n: int, lang: str = "de") -> Sheet:
-    from cgtutor.sheets.sheet import generate
+    from generated import generate  # one generation per (kind, seed) in this process
 
     exercises = [generate(kind, seed, lang=lang, ex_id=f"{kind}-{seed}") for seed in range(n)]
     return Sheet(title=f"{n} {kind}", lang=lang, exercises=exercises, meta={"name": "v"})

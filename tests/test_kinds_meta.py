@@ -10,7 +10,6 @@ agrees with the key.
 
 from __future__ import annotations
 
-import functools
 import json
 import os
 import subprocess
@@ -18,10 +17,10 @@ import sys
 from fractions import Fraction
 
 import pytest
+from generated import generate
 
 from cgtutor.kinds import get_kind, kind_names
 from cgtutor.kinds.base import Verdict, distinct_misconceptions, values_match
-from cgtutor.sheets.sheet import generate as _generate
 
 FULL = os.environ.get("CGTUTOR_TEST_DEPTH") == "full"
 #: The full depth's volume: 1,000 seeds per kind.
@@ -31,8 +30,6 @@ VOLUME_SEEDS = range(1000)
 #: these 40 reach every code the 1,000 do.
 QUICK_SEEDS = range(40)
 ROUND_TRIP_SEEDS = VOLUME_SEEDS if FULL else QUICK_SEEDS
-#: One generation per (kind, seed) for all the tests of this module (generators are pure).
-generate = functools.cache(_generate)
 EXPLAIN_SEEDS = range(0, 1000, 50)
 
 

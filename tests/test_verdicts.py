@@ -10,6 +10,7 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
+from generated import generate as generated
 
 from cgtutor.answers import parse_answer
 from cgtutor.kinds import get_kind, kind_names
@@ -232,7 +233,7 @@ def _sweep(names, seeds):
     for name in names:
         k = get_kind(name)
         for seed in seeds:
-            p = generate(name, seed).params
+            p = generated(name, seed).params  # shared with the round trip and GIFT sweeps
             exp, cat = _null_strategies(k, p)
             if exp.choices is not None:
                 scores = [k.check(p, c, "en").score for c in exp.choices]
@@ -551,7 +552,7 @@ def test_gift_options_give_no_per_component_majority(name):
 
 @pytest.mark.parametrize("name", kind_names())
 def test_choice_distractors_pick_what_the_plain_search_picks(name):
-    """choice_distractors remembers its comparisons by index; the pick is the one the plain
+    """choice_distractors scores every pick of a size at once (numpy); the pick is the one the plain
     search finds: the first combination, largest first, for which the key does not stand out
     (stands_out, recomputed from scratch for every combination)."""
     import itertools

@@ -138,29 +138,28 @@ def choice_distractors(
             )
             fb += f" (1) {plain[a][0].feedback} (2) {plain[b][0].feedback}"
             return [plain[a], plain[b], (WrongAnswer(both[0], text, codes, fb), both)]
-    # stands_out(exp, pick) for every pick, its comparisons remembered by index: the
-    # combinations share most of them
+    # stands_out(exp, pick) for every pick at once: the comparisons of every two options
+    # in every component are made once, and each size's picks are scored together
+    import numpy as np
+
     options = [tuple(exp.values), *(v for _, v in plain)]
-    seen: dict[tuple[int, int, int], bool] = {}
-
-    def same(i: int, a: int, b: int) -> bool:
-        got = seen.get((i, a, b))
-        if got is None:
-            got = seen[(i, a, b)] = tol.accepts_number(options[a][i], options[b][i])
-        return got
-
-    def among(idx: tuple[int, ...]) -> Callable[[int, int, int], bool]:
-        def same_in(i: int, a: int, b: int) -> bool:
-            return same(i, idx[a], idx[b])
-
-        return same_in
-
+    m = len(options)
+    accepts = tol.accepts_number  # not symmetric (a relative band is the second value's)
+    eq = np.array(
+        [[[accepts(oa[i], ob[i]) for ob in options] for oa in options] for i in range(n)],
+        dtype=bool,
+    ).reshape(n, m, m)
     for size in range(min(len(plain), MAX_DISTRACTORS), 1, -1):
-        for pick in itertools.combinations(range(1, len(options)), size):
-            idx = (0, *pick)
-            scores = majority_scores(exp, [options[k] for k in idx], among(idx))
-            if len(set(scores)) == 1:  # the key does not stand out (stands_out)
-                return [plain[k - 1] for k in pick]
+        picks = np.array(list(itertools.combinations(range(1, m), size)), dtype=np.intp)
+        idx = np.concatenate([np.zeros((len(picks), 1), dtype=np.intp), picks], axis=1)
+        # counts[i, p, a]: how many options of pick p hold option a's value in component i
+        counts = eq[:, idx[:, :, None], idx[:, None, :]].sum(axis=3)
+        top = counts.max(axis=2, keepdims=True)
+        scores = (counts == top).sum(axis=0)  # per pick and option: majority_scores
+        level = (scores == scores[:, :1]).all(axis=1)  # the key does not stand out
+        if level.any():
+            first = int(np.argmax(level))  # the first pick in combinations' order
+            return [plain[int(k) - 1] for k in picks[first]]
     return plain[:1]
 
 

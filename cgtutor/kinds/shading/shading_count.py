@@ -231,7 +231,12 @@ class ShadingCountKind(kb.Kind):
         }
 
     # -- answer key and mistakes ------------------------------------------------------------
-    def expected(self, params: Mapping[str, Any]) -> Expected:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        exp = self.compute_key(params)
+        core = _misconceptions(params)
+        return exp, (*core, *_more(params, exp, core))
+
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
         n = _cov(params).count
         return Expected(
             values=(
@@ -243,10 +248,6 @@ class ShadingCountKind(kb.Kind):
             tolerance=Tolerance.absolute(0),
             integer=True,
         )
-
-    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
-        core = _misconceptions(params)
-        return [*core, *_more(params, self.expected(params), core)]
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart (the others may coincide with one of
