@@ -51,6 +51,25 @@ def pytest_configure(config: pytest.Config) -> None:
 
     # Test modules read the depth at import (to size their seed sets): CGTUTOR_TEST_DEPTH.
     os.environ["CGTUTOR_TEST_DEPTH"] = test_depth(config)
+    # xdist's loadgroup would hand out the groups with the most tests first, and a long
+    # test of its own (the million rows) last: keep the order _FIRST gives instead
+    if hasattr(config.option, "loadscopereorder"):
+        config.option.loadscopereorder = False
+
+
+#: The full depth's longest tests (about 2 minutes down to 20 s each on the 2-core machine),
+#: run first; a kind's group follows its first test. The rest keep their order.
+_FIRST = {
+    name: rank
+    for rank, name in enumerate(
+        (
+            "test_fault_injection_over_a_million_rows",
+            "test_gift_of_1000_variants_per_kind_parses",
+            "test_targets_on_200_seeds",
+            "test_answer_cache_memory_with_many_long_distinct_answers",
+        )
+    )
+}
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
@@ -67,6 +86,9 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
             if kind is not None:
                 item.add_marker(pytest.mark.xdist_group(f"kind-{kind}"))
     if test_depth(config) == "full":
+        # the longest first, so that no worker is left alone with one at the end: xdist hands
+        # out tests (and groups) in this order
+        items.sort(key=lambda item: _FIRST.get(getattr(item, "originalname", ""), len(_FIRST)))
         return
     skip = pytest.mark.skip(reason="heavy volume: runs with --depth full (.ci/run does)")
     for item in items:

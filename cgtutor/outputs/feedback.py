@@ -143,14 +143,14 @@ def choice_distractors(
     import numpy as np
 
     options = [tuple(exp.values), *(v for _, v in plain)]
-    m = len(options)
+    count = len(options)
     accepts = tol.accepts_number  # not symmetric (a relative band is the second value's)
     eq = np.array(
         [[[accepts(oa[i], ob[i]) for ob in options] for oa in options] for i in range(n)],
         dtype=bool,
-    ).reshape(n, m, m)
+    ).reshape(n, count, count)
     for size in range(min(len(plain), MAX_DISTRACTORS), 1, -1):
-        picks = np.array(list(itertools.combinations(range(1, m), size)), dtype=np.intp)
+        picks = np.array(list(itertools.combinations(range(1, count), size)), dtype=np.intp)
         idx = np.concatenate([np.zeros((len(picks), 1), dtype=np.intp), picks], axis=1)
         # counts[i, p, a]: how many options of pick p hold option a's value in component i
         counts = eq[:, idx[:, :, None], idx[:, None, :]].sum(axis=3)
