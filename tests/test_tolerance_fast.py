@@ -1,5 +1,7 @@
-"""Tolerance.accepts lets floats decide far from the band's edge: it must agree with the exact
-comparison everywhere (held against Fractions on values chosen near the edge)."""
+"""The fast paths of the number core, held against the rules written out with Fractions:
+Tolerance.accepts lets floats decide far from the band's edge (it must agree with the exact
+comparison everywhere, on values chosen near the edge, whole and past the float range),
+parse_tokens reads short whole numbers itself, format_number rounds with integers."""
 
 from __future__ import annotations
 
@@ -63,3 +65,20 @@ def test_whole_tokens_read_as_the_grammar_reads_them(n, prefix):
     (got,) = parse_tokens(tok, lambda w: None).values
     (want,) = parse_answer(tok, decimal_comma=False, expected_count=1).values
     assert (got.value, got.exact) == (want.value, want.exact)
+
+
+@given(
+    st.fractions(max_denominator=10**9) | st.integers(-(10**30), 10**30).map(Fraction),
+    st.integers(0, 12),
+    st.sampled_from(["de", "en"]),
+)
+def test_format_number_rounds_half_away_from_zero(x, places, lang):
+    # the rule written out with Fractions: |x|·10^p, rounded half up, the sign in front
+    from cgtutor.answers import format_number
+
+    scaled = abs(x) * 10**places
+    n = int(scaled) + (scaled - int(scaled) >= Fraction(1, 2))
+    digits = str(n).rjust(places + 1, "0")
+    body = digits if places == 0 else f"{digits[:-places]}.{digits[-places:]}"
+    want = ("-" if x < 0 and n else "") + (body.replace(".", ",") if lang == "de" else body)
+    assert format_number(x, places, lang) == want

@@ -34,20 +34,27 @@ def _plain_decimal(x: Fraction, lang: Language) -> str:
     return _fixed(x, max(0, 12 - _floor_log10(abs(x)) - 1), lang) if x else "0"
 
 
+#: 10**k for the places a number is written to (0 … MAX_DIGITS)
+_POW10 = tuple(10**k for k in range(MAX_DIGITS + 2))
+
+
 def _fixed(x: Fraction, places: int, lang: Language) -> str:
     """Round half away from zero to ``places`` places and write with the language's comma."""
-    scaled = abs(x) * 10**places
-    n = int(scaled)
-    if scaled - n >= Fraction(1, 2):
+    num, den = x.numerator, x.denominator
+    p10 = _POW10[places] if places < len(_POW10) else 10**places
+    n, r = divmod(abs(num) * p10, den)
+    if 2 * r >= den:
         n += 1
     digits = str(n).rjust(places + 1, "0")
     body = digits if places == 0 else digits[:-places] + "." + digits[-places:]
     if lang is Language.DE:
         body = body.replace(".", ",")
-    return ("-" if x < 0 and n else "") + body
+    return ("-" if num < 0 and n else "") + body
 
 
 def _number_exact(x: Scalar | float | Fraction | int) -> Fraction:
+    if type(x) is Fraction:
+        return x
     if isinstance(x, Scalar):
         if x.exact is not None:
             return x.exact
@@ -82,25 +89,28 @@ def format_number(
     >>> format_number(Fraction(1, 3), None)
     '1/3'
     """
-    lg = _lang(lang)
+    lg = lang if type(lang) is Language else _lang(lang)
     v = _number_exact(x)
-    too_long = DomainError(f"The number cannot be written with at most {MAX_DIGITS} digits.")
-    limit = 10**MAX_DIGITS
+    limit = _POW10[MAX_DIGITS]
     if places is None:
         if not is_terminating(v):
             if abs(v.numerator) >= limit or v.denominator >= limit:
-                raise too_long
+                raise _too_long()
             return f"{v.numerator}/{v.denominator}"
         places = 0
         while (v * 10**places).denominator != 1:
             places += 1
             if places > MAX_DIGITS:
-                raise too_long
+                raise _too_long()
     elif not isinstance(places, int) or not 0 <= places <= MAX_DIGITS:
         raise DomainError(f"Decimal places must be a whole number from 0 to {MAX_DIGITS}.")
-    if abs(v) * 10**places >= limit:
-        raise too_long
+    if abs(v.numerator) * _POW10[places] >= limit * v.denominator:  # |v|·10^places ≥ limit
+        raise _too_long()
     return _fixed(v, places, lg)
+
+
+def _too_long() -> DomainError:
+    return DomainError(f"The number cannot be written with at most {MAX_DIGITS} digits.")
 
 
 def fraction_text(x: Fraction | int) -> str:
