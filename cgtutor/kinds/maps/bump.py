@@ -583,7 +583,12 @@ class BumpKind(kb.Kind):
         if params.get("question") == GOURAUD:
             return nulls, away
         zero = Fraction(0)
-        ignored = Misconception(COPIED_INPUT, _key_values(_Setup(params), zero, zero))
+
+        def build(p: Mapping[str, Any]) -> Misconception:
+            return Misconception(COPIED_INPUT, _key_values(_Setup(p), zero, zero))
+
+        ignored = kb.memoised(self.__dict__.setdefault("_ignored", {}), params, build,
+                              self.SOLVE_CACHE)  # fmt: skip
         return (*nulls, ignored), away
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:

@@ -345,18 +345,18 @@ class MeshCountKind(Kind):
         )
         return out
 
-    def expected(self, params: Mapping[str, Any]) -> Expected:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        m = _mesh(params)
+        core = _misconceptions(m)
+        return self.compute_key(params), (*core, *(x for x in _more(m) if x not in core))
+
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
         return Expected(
             values=_f(*_answer(_mesh(params))),
             labels=LABELS,
             tolerance=Tolerance.absolute(0),
             integer=True,
         )
-
-    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
-        m = _mesh(params)
-        core = _misconceptions(m)
-        return [*core, *(x for x in _more(m) if x not in core)]
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart (the others may coincide with one of

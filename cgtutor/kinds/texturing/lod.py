@@ -248,6 +248,12 @@ LABELS = ("ρ", "λ", "d (MIPMAP_NEAREST)", "d1 (MIPMAP_LINEAR)", "d2 (MIPMAP_LI
 FORMATS = ("number", "number", "whole", "whole", "whole", "number")
 
 
+def _named(params: Mapping[str, Any]) -> list[Misconception]:
+    """The mistakes of :func:`_solve`, before those that read as the key are left out."""
+    _, wrong = _solve(_key(params))
+    return [Misconception(code, values) for code, values in wrong]
+
+
 class LodKind(kb.Kind):
     def gl_compare(self, params: Mapping[str, Any], lang: str, out: GLComparison) -> None:
         _gl_compare(params, lang, out)
@@ -349,7 +355,12 @@ class LodKind(kb.Kind):
         return out
 
     # -- key and mistakes ---------------------------------------------------------------
-    def expected(self, params: Mapping[str, Any]) -> Expected:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        exp = self.compute_key(params)
+        named = kb.keep_distinct(exp, _named(params))
+        return exp, tuple(kb.add_distinct(exp, named, _finer(_key(params))))
+
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
         values, _ = _solve(_key(params))
         return Expected(
             values=values,
@@ -359,15 +370,10 @@ class LodKind(kb.Kind):
             formats=FORMATS,
         )
 
-    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
-        return kb.add_distinct(self.expected(params), self.kept_apart(params), _finer(_key(params)))
-
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (:func:`_finer`) may coincide with them."""
-        _, wrong = _solve(_key(params))
-        exp = self.expected(params)
-        return kb.keep_distinct(exp, [Misconception(code, values) for code, values in wrong])
+        return kb.keep_distinct(self.expected(params), _named(params))
 
     def null_answers(self, params: Mapping[str, Any]) -> list[Misconception]:
         """All zeros, and the statement's six numbers W, H, Px, Py, S, T copied in order."""

@@ -656,7 +656,12 @@ class MipmapKind(kb.Kind):
         return out
 
     # -- key and mistakes ---------------------------------------------------------------
-    def expected(self, params: Mapping[str, Any]) -> Expected:
+    def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
+        exp = self.compute_key(params)
+        named = self._kept_apart(params, exp)
+        return exp, tuple(kb.add_distinct(exp, named, _finer_mistakes(_key(params))))
+
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
         key = _key(params)
         pyr, _ = _solve(key)
         levels = key[1]
@@ -680,14 +685,12 @@ class MipmapKind(kb.Kind):
             parts=parts,
         )
 
-    def misconceptions(self, params: Mapping[str, Any]) -> list[Misconception]:
-        exp = self.expected(params)
-        return kb.add_distinct(exp, self.kept_apart(params), _finer_mistakes(_key(params)))
-
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
-        exp = self.expected(params)
+        return self._kept_apart(params, self.expected(params))
+
+    def _kept_apart(self, params: Mapping[str, Any], exp: Expected) -> list[Misconception]:
         tol = exp.tolerance
         out: list[Misconception] = []
         for code, values in _solve(_key(params))[1]:
