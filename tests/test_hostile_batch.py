@@ -564,7 +564,9 @@ main(sys.argv[1:])
 """
 
 
-def _fault_trials(tmp_path: Path, rows: int, kills: int, disk_faults: int) -> None:
+def _fault_trials(
+    tmp_path: Path, rows: int, kills: int, disk_faults: int, *, commit_faults: bool = True
+) -> None:
     src = tmp_path / "answers.csv"
     t = time.perf_counter()
     _answers(src, rows)
@@ -589,8 +591,9 @@ def _fault_trials(tmp_path: Path, rows: int, kills: int, disk_faults: int) -> No
     span = full_run * 1.2 / kills
     faults = [("kill", rng.uniform(i * span, (i + 1) * span)) for i in range(kills)]
     faults += [("enospc", rng.randrange(total)) for _ in range(disk_faults)]
-    faults += [("fsync", k) for k in (1, 2, 3)] + [("replace", k) for k in (1, 2, 3)]
-    faults += [("link", k) for k in (1, 2, 3)]  # the backups taken before replacing
+    if commit_faults:
+        faults += [("fsync", k) for k in (1, 2, 3)] + [("replace", k) for k in (1, 2, 3)]
+        faults += [("link", k) for k in (1, 2, 3)]  # the backups taken before replacing
     for kind, arg in faults:
         old = _old_set(out)
         env = {**ENV, "FAULT": f"{kind}:{int(arg)}" if kind != "kill" else "none:0"}
@@ -610,7 +613,7 @@ def _fault_trials(tmp_path: Path, rows: int, kills: int, disk_faults: int) -> No
             assert "r.csv" in text and "No space left on device" in text, text
         outcomes[state] += 1
     # without --force and no old set: nothing, or the whole new set
-    for k in (1, 2, 3):
+    for k in (1, 2, 3) if commit_faults else ():
         for name in _files(work):
             (work / name).unlink()
         proc = subprocess.run([*cmd, "-o", str(out)], env={**ENV, "FAULT": f"link:{k}"},
@@ -630,7 +633,12 @@ def test_fault_injection_keeps_old_or_new_set(tmp_path: Path) -> None:
 
 @pytest.mark.full  # 1M rows
 def test_fault_injection_over_a_million_rows(tmp_path: Path) -> None:
-    _fault_trials(tmp_path, 1_000_000, kills=6, disk_faults=3)
+    """The faults whose moment depends on the size: kills spread over the whole run and a
+    full disk at random rows. The faults at the commit (fsync, replace and link of each of
+    the set's three files, and without --force) come after all the rows are graded and do
+    not depend on how many there were: the test above makes them, in the same full depth,
+    at 60,000 rows (each would cost a whole million-row run here)."""
+    _fault_trials(tmp_path, 1_000_000, kills=6, disk_faults=3, commit_faults=False)
 
 
 # ---------------------------------------------------------------------------------------------
