@@ -19,7 +19,13 @@ from cgtutor.kinds import KIND_MODULES
 from cgtutor.outputs import problemsets as ps
 from cgtutor.sheets.secret import SECRET_FILE, read_secret
 from cgtutor.sheets.sheet import generate, load_sheet, parse_sheet, stable_seed
-from cgtutor.sheets.variants import exercise_seed, expand_variants, variant_code, variant_seed
+from cgtutor.sheets.variants import (
+    exercise_seed,
+    expand_variants,
+    redraw_of,
+    variant_code,
+    variant_seed,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The kinds whose module exists (others are being written in parallel).
@@ -323,13 +329,18 @@ def test_sheet_with_nasty_roster_stays_inside_the_output_folder(tmp_path, run):
     assert all(p.suffix == ".md" for p in handouts) and all(p.suffix == ".toml" for p in records)
     secret = read_secret(out / SECRET_FILE)
     # each student's TOML is a valid sheet holding exactly that student's variants
+    # (a student whose variant an earlier student of the roster already has gets it redrawn:
+    # the sheet records how often, and the seed says the same; with a fresh course secret
+    # each run, whether a cheap kind repeats among 24 students is chance)
+    main_sheet = load_sheet(out / "w1.toml")
     seen = set()
     for p in records:
         sub = load_sheet(p)
         (sid,) = {e.student for e in sub.exercises}
         seen.add(sid)
         for ex in sub.exercises:
-            assert ex.seed == variant_seed(42, sid, ex.id, secret)
+            n = redraw_of(main_sheet, sid, ex.id)
+            assert ex.seed == variant_seed(42, sid, ex.id, secret, n), (sid, ex.id, n)
         md = (root / "w1" / p.with_suffix(".md").name).read_text("utf-8")
         assert all(variant_code(ex) in md for ex in sub.exercises)  # identity shown
         assert not any(ex.variant in md for ex in sub.exercises)  # but no KIND@SEED
@@ -346,11 +357,13 @@ def test_handouts_and_records_are_kept_apart(tmp_path, run):
     assert (out / "w1" / "index.csv").is_file()  # which file is whose
     records = sorted(p.name for p in (out / "solutions" / "w1").iterdir())
     assert records == ["anna.toml", "ben.toml"]  # the instructor's record of the parameters
+    main_sheet = load_sheet(out / "w1.toml")
     for sid in ("anna", "ben"):
         sub = load_sheet(out / "solutions" / "w1" / f"{sid}.toml")
         md = (out / "w1" / f"{sid}.md").read_text("utf-8")
         for ex in sub.exercises:
-            assert ex.seed == variant_seed(42, sid, ex.id, secret)
+            n = redraw_of(main_sheet, sid, ex.id)  # ben's is redrawn if anna has it already
+            assert ex.seed == variant_seed(42, sid, ex.id, secret, n)
             assert variant_code(ex) in md and str(ex.seed) not in md and ex.variant not in md
 
 
