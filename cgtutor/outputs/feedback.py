@@ -12,7 +12,7 @@ whose feedback names both.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 from cgtutor.kinds.base import Expected, Kind, Misconception, Number, tr
 from cgtutor.records import Record, replace
@@ -175,19 +175,15 @@ def stands_out(exp: Expected, others: Sequence[Sequence[Number]]) -> bool:
     return len(set(majority_scores(exp, options))) > 1
 
 
-def majority_scores(
-    exp: Expected, options: Sequence[Sequence[Number]],
-    same: Callable[[int, int, int], bool] | None = None,
-) -> list[int]:  # fmt: skip
+def majority_scores(exp: Expected, options: Sequence[Sequence[Number]]) -> list[int]:
     """Per option, the number of components where it holds a most common value (ties: every
-    tied value is a most common one), values compared within the key's tolerance: ``same(i,
-    a, b)`` decides whether option ``a`` holds option ``b``'s value in component ``i`` (given
-    when the caller remembers the decisions)."""
-    if same is None:
-        accepts = exp.tolerance.accepts_number
+    tied value is a most common one), values compared within the key's tolerance (option
+    ``a`` holds option ``b``'s value in component ``i`` when the tolerance accepts ``a``'s
+    as ``b``'s). :func:`choice_distractors` computes the same with numpy for many picks."""
+    accepts = exp.tolerance.accepts_number
 
-        def same(i: int, a: int, b: int) -> bool:
-            return accepts(options[a][i], options[b][i])
+    def same(i: int, a: int, b: int) -> bool:
+        return accepts(options[a][i], options[b][i])
 
     k = range(len(options))
     out = [0] * len(options)
