@@ -540,11 +540,7 @@ def test_gift_options_give_no_per_component_majority(name):
     from cgtutor.outputs.feedback import choice_distractors, majority_scores
 
     k = get_kind(name)
-    for seed in range(0, 200, 10):
-        p = generate(name, seed).params
-        exp = k.expected(p)
-        if exp.choices is not None or len(exp.values) < 2:
-            continue
+    for seed, p, exp in _several_values(name, range(0, 200, 10)):
         others = [v for _, v in choice_distractors(k, exp, k.misconceptions(p), "en")]
         scores = majority_scores(exp, [tuple(exp.values), *others])
         assert len(set(scores)) == 1, (name, seed, scores)
@@ -560,11 +556,7 @@ def test_choice_distractors_pick_what_the_plain_search_picks(name):
     from cgtutor.outputs.feedback import MAX_DISTRACTORS, choice_distractors, stands_out
 
     k = get_kind(name)
-    for seed in range(0, 60, 6):
-        p = generate(name, seed).params
-        exp = k.expected(p)
-        if exp.choices is not None or len(exp.values) < 2:
-            continue
+    for seed, p, exp in _several_values(name, range(0, 60, 6)):
         got = choice_distractors(k, exp, k.misconceptions(p), "en")
         plain = _plain_distractors(k, exp, k.misconceptions(p))
         if len(plain) < 2 or _has_disjoint_pair(exp, plain):
@@ -577,6 +569,16 @@ def test_choice_distractors_pick_what_the_plain_search_picks(name):
             plain[:1],
         )  # fmt: skip
         assert [v for _, v in got] == want, (name, seed)
+
+
+def _several_values(name, seeds):
+    """(seed, params, key) of the variants whose answer is several values (no choice)."""
+    k = get_kind(name)
+    for seed in seeds:
+        p = generate(name, seed).params
+        exp = k.expected(p)
+        if exp.choices is None and len(exp.values) >= 2:
+            yield seed, p, exp
 
 
 def _plain_distractors(k, exp, wrong):
