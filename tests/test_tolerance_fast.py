@@ -82,3 +82,34 @@ def test_format_number_rounds_half_away_from_zero(x, places, lang):
     body = digits if places == 0 else f"{digits[:-places]}.{digits[-places:]}"
     want = ("-" if x < 0 and n else "") + (body.replace(".", ",") if lang == "de" else body)
     assert format_number(x, places, lang) == want
+
+
+_EXACT_NUMBERS = st.one_of(
+    st.integers(-(10**30), 10**30),
+    st.fractions(max_denominator=10**12),
+    st.floats(allow_nan=False, allow_infinity=False, width=64),
+)
+
+
+@given(st.integers(1, 4).flatmap(lambda n: st.tuples(*[st.lists(_EXACT_NUMBERS, min_size=n,
+       max_size=n)] * 2)))  # fmt: skip
+def test_dot_sums_on_integers_as_fractions_do(ab):
+    # cgtutor.math.interpolation.dot reduces once at the end; the value is the exact sum
+    from cgtutor.math.interpolation import dot
+
+    a, b = ab
+    want = sum((Fraction(x) * Fraction(y) for x, y in zip(a, b)), Fraction(0))
+    got = dot(a, b)
+    assert type(got) is Fraction and got == want
+
+
+@given(
+    st.lists(st.fractions(max_denominator=1000), min_size=3, max_size=3),
+    st.lists(st.lists(_EXACT_NUMBERS, min_size=3, max_size=3), min_size=3, max_size=3),
+)
+def test_combine_is_the_exact_weighted_sum(w, vs):
+    from cgtutor.math.interpolation import combine
+
+    want = tuple(sum((wk * Fraction(v[i]) if not isinstance(v[i], float) else wk * v[i]
+                      for wk, v in zip(w, vs)), Fraction(0)) for i in range(3))  # fmt: skip
+    assert combine(w, vs) == want

@@ -128,9 +128,23 @@ class Tolerance(Record):
 
         Raises DomainError for a non-finite ``expected`` (an answer-key bug).
         """
-        quick = self._float_decision(given, expected)
-        if quick is not None:
-            return quick
+        fband, frel = self._fband, self._frel
+        if fband is not None or frel is not None:  # the float decision, inlined (a hot path)
+            g = given.value if isinstance(given, Scalar) else given
+            try:
+                gf = g if type(g) is float else _to_float(g)
+                ef = expected if type(expected) is float else _to_float(expected)
+            except (OverflowError, TypeError, ValueError):
+                gf = ef = math.inf
+            if gf - gf == 0 and ef - ef == 0:  # both finite
+                if fband is None:
+                    fband = (frel or 0.0) * abs(ef)
+                d = abs(gf - ef)
+                margin = 1e-9 * fband + 1e-12 * max(abs(gf), abs(ef))
+                if d > fband + margin:
+                    return False
+                if d < fband - margin:
+                    return True
         exact_e = not isinstance(expected, float)
         e = expected if type(expected) is Fraction else _exact_of(expected, "An expected value")
         if isinstance(given, Scalar):

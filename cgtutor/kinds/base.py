@@ -948,16 +948,26 @@ def _format_feedback(err: AnswerFormatError, lang: str) -> str:
 
 
 def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Tolerance) -> bool:
-    return len(given) == len(target) and all(
-        tol.accepts(g, t) for g, t in zip(given, target, strict=True)
-    )
+    if len(given) != len(target):
+        return False
+    accepts = tol.accepts
+    for g, t in zip(given, target):
+        if not accepts(g, t):
+            return False
+    return True
 
 
 def same_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
     """True when ``a`` and ``b`` have the same length and ``tol`` accepts every component of
     ``a`` as the one of ``b`` (``b`` is the reference: a relative band is taken around it).
     The one tolerance-aware equality of answer vectors (misconceptions, keys, null answers)."""
-    return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+    if len(a) != len(b):
+        return False
+    accepts = tol.accepts
+    for x, y in zip(a, b):
+        if not accepts(x, y):
+            return False
+    return True
 
 
 def step_mistakes(
@@ -1203,7 +1213,13 @@ def _constant_part(values: Sequence[Number], key: Sequence[Number], tol: Toleran
 
 
 def _near_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
-    return len(a) == len(b) and all(tol.accepts_number(x, y) for x, y in zip(a, b, strict=True))
+    if len(a) != len(b):
+        return False
+    accepts = tol.accepts
+    for x, y in zip(a, b):
+        if not accepts(x, y):
+            return False
+    return True
 
 
 def degenerate(

@@ -103,9 +103,20 @@ def barycentric(a: Pair, b: Pair, c: Pair, x: Pair) -> tuple[Fraction, Fraction,
 def combine(weights: Sequence[Number], values: Sequence[Sequence[Number]]) -> tuple[Number, ...]:
     """Σ_k w_k · v_k, component by component (exact for Fractions)."""
     n = len(values[0])
-    return tuple(
-        sum((w * v[i] for w, v in zip(weights, values, strict=True)), Fraction(0)) for i in range(n)
-    )
+    if len(weights) != len(values):
+        raise ValueError("combine() needs one weight per value")
+    if all(type(w) in _EXACT for w in weights) and all(
+        type(c) in _EXACT for v in values for c in v
+    ):
+        ws = [_exact(x) for x in weights]
+        return tuple(_sum_of_products(ws, [_exact(v[i]) for v in values]) for i in range(n))
+    out = []
+    for i in range(n):
+        acc: Number = Fraction(0)
+        for w, v in zip(weights, values):
+            acc = acc + w * v[i]
+        out.append(acc)
+    return tuple(out)
 
 
 # -- the slides' scan-line interpolation --------------------------------------------------------
@@ -236,9 +247,32 @@ class Surd(Record):
         return self.coef > 0 and self.rad > 0
 
 
+_EXACT = (int, Fraction)
+
+
+def _exact(x: Fraction | float | int) -> Fraction | int:
+    """x itself when it is exact, else its exact value (a float's binary value)."""
+    return x if type(x) is int or type(x) is Fraction else Fraction(x)
+
+
+def _sum_of_products(a: Sequence[Fraction | int], b: Sequence[Fraction | int]) -> Fraction:
+    """Σ a_i·b_i for exact numbers, on integers: one common denominator and one reduction at
+    the end, where Fraction arithmetic would reduce after every product and every sum."""
+    num, den = 0, 1
+    for x, y in zip(a, b):
+        pn, pd = x.numerator * y.numerator, x.denominator * y.denominator
+        if pd == den:
+            num += pn
+        else:
+            num, den = num * pd + pn * den, den * pd
+    return Fraction(num, den)
+
+
 def dot(a: Vec, b: Vec) -> Fraction:
-    """a·b, exactly."""
-    return sum((Fraction(x) * Fraction(y) for x, y in zip(a, b, strict=True)), Fraction(0))
+    """a·b, exactly (a float is taken at its exact value)."""
+    if len(a) != len(b):
+        raise ValueError("dot() needs two vectors of one length")
+    return _sum_of_products([_exact(x) for x in a], [_exact(y) for y in b])
 
 
 def _nonzero(v: Vec, what: str) -> Fraction:
