@@ -113,3 +113,34 @@ def test_combine_is_the_exact_weighted_sum(w, vs):
     want = tuple(sum((wk * Fraction(v[i]) if not isinstance(v[i], float) else wk * v[i]
                       for wk, v in zip(w, vs)), Fraction(0)) for i in range(3))  # fmt: skip
     assert combine(w, vs) == want
+
+
+@given(st.integers(-(10**20), 10**20), st.integers(0, 70), st.integers(0, 70),
+       st.sampled_from([1, 1, 3, 7, 9]))  # fmt: skip
+def test_exact_text_takes_the_places_the_denominator_needs(n, a, b, other):
+    # format_number(x, None) writes a terminating fraction in full: the fewest places p with
+    # x·10^p whole (max of the powers of 2 and 5 in the denominator), past MAX_DIGITS refused
+    from cgtutor.answers import format_number, is_terminating
+    from cgtutor.answers.limits import MAX_DIGITS
+    from cgtutor.errors import DomainError
+
+    x = Fraction(n, 2**a * 5**b * other)
+    q = x.denominator
+    while q % 2 == 0:
+        q //= 2
+    while q % 5 == 0:
+        q //= 5
+    assert is_terminating(x) == (q == 1)
+    try:
+        text = format_number(x, None, "en")
+    except DomainError:
+        text = None
+    if q != 1:
+        assert text == f"{x.numerator}/{x.denominator}" or text is None
+        return
+    p = next(p for p in range(200) if (x * 10**p).denominator == 1)
+    if p > MAX_DIGITS or abs(x) * 10**p >= 10**MAX_DIGITS:
+        assert text is None
+        return
+    assert text is not None and Fraction(text) == x
+    assert len(text.split(".")[1]) == p if p else "." not in text

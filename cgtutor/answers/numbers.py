@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from fractions import Fraction
@@ -17,19 +18,25 @@ from cgtutor.errors import DomainError
 
 def is_terminating(x: Fraction) -> bool:
     """True when ``x`` has a finite decimal expansion (denominator 2^a·5^b)."""
-    q = x.denominator
-    for p in (2, 5):
-        while q % p == 0:
-            q //= p
-    return q == 1
+    return _decimal_places(x.denominator) is not None
+
+
+def _decimal_places(q: int) -> int | None:
+    """The places a fraction with the reduced denominator q = 2^a·5^b needs written out in
+    full (max(a, b)); None when q has another prime factor (no finite expansion)."""
+    a = (q & -q).bit_length() - 1  # the power of 2 in q
+    q >>= a
+    b = 0
+    while q % 5 == 0:
+        q //= 5
+        b += 1
+    return max(a, b) if q == 1 else None
 
 
 def _plain_decimal(x: Fraction, lang: Language) -> str:
     """A terminating fraction written out in full (else 12 significant digits)."""
-    if is_terminating(x):
-        places = 0
-        while (x * 10**places).denominator != 1:
-            places += 1
+    places = _decimal_places(x.denominator)
+    if places is not None:
         return _fixed(x, places, lang)
     return _fixed(x, max(0, 12 - _floor_log10(abs(x)) - 1), lang) if x else "0"
 
@@ -89,24 +96,37 @@ def format_number(
     >>> format_number(Fraction(1, 3), None)
     '1/3'
     """
+    t = type(x)
+    if t is float or t is int or t is Fraction:
+        return _format_plain(x, places, lang)
+    return _format(x, places, lang)
+
+
+def _format(x: Scalar | float | Fraction | int, places: int | None, lang: Language | str) -> str:
     lg = lang if type(lang) is Language else _lang(lang)
     v = _number_exact(x)
     limit = _POW10[MAX_DIGITS]
     if places is None:
-        if not is_terminating(v):
+        exact_places = _decimal_places(v.denominator)
+        if exact_places is None:
             if abs(v.numerator) >= limit or v.denominator >= limit:
                 raise _too_long()
             return f"{v.numerator}/{v.denominator}"
-        places = 0
-        while (v * 10**places).denominator != 1:
-            places += 1
-            if places > MAX_DIGITS:
-                raise _too_long()
+        if exact_places > MAX_DIGITS:
+            raise _too_long()
+        places = exact_places
     elif not isinstance(places, int) or not 0 <= places <= MAX_DIGITS:
         raise DomainError(f"Decimal places must be a whole number from 0 to {MAX_DIGITS}.")
     if abs(v.numerator) * _POW10[places] >= limit * v.denominator:  # |v|·10^places ≥ limit
         raise _too_long()
     return _fixed(v, places, lg)
+
+
+# The same numbers are written again and again (a figure's cells, a table's colours, the
+# answer formats of every variant): the texts of recent plain numbers are kept. ``typed``
+# keeps a float apart from a Fraction of the same binary value (they are written differently:
+# a float as its shortest repr); the cache is bounded.
+_format_plain = functools.lru_cache(maxsize=16384, typed=True)(_format)
 
 
 def _too_long() -> DomainError:

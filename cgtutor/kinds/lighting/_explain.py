@@ -4,6 +4,7 @@ languages, notes, and the sympy steps (sympy imported inside, never at import ti
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -170,18 +171,40 @@ def convention_sentence(sc: Scene, lang: str) -> str:
 # --------------------------------------------------------------------------------------------
 
 
+# A worked solution prints each exact value several times (its text, its LaTeX, its length
+# when choosing the simpler form); sympy's printers are most of its cost, so the printed forms
+# of recent values are kept (bounded: a few thousand small expressions).
+@functools.lru_cache(maxsize=4096)
+def _sstr(e: sympy.Expr) -> str:
+    import sympy as sp
+
+    return str(sp.sstr(e))
+
+
+@functools.lru_cache(maxsize=4096)
+def _latex(e: sympy.Expr) -> str:
+    import sympy as sp
+
+    return str(sp.latex(e))
+
+
+@functools.lru_cache(maxsize=4096)
+def sym_float(e: sympy.Expr) -> float:
+    import sympy as sp
+
+    return float(sp.N(e, 30))
+
+
 def sym_text(e: sympy.Expr, lang: str = "en") -> str:
     """Unicode text of an exact value: 3·√13/13, 2/5. A value whose exact form is longer
     than :data:`MAX_EXACT_TEXT` characters (nested roots from a half vector, say) is written
     as a 10-place decimal ``≈ 0.1234567890`` instead."""
     import re
 
-    import sympy as sp
-
     if e.is_Rational and max(abs(int(e.p)), int(e.q)).bit_length() > MAX_EXACT_BITS:
         return "≈ " + format_number(sym_float(e), LONG_DECIMAL_PLACES, lang)
     try:
-        s = sp.sstr(e)
+        s = _sstr(e)
     except ValueError:  # integers beyond Python's str limit
         return "≈ " + format_number(sym_float(e), LONG_DECIMAL_PLACES, lang)
     s = re.sub(r"sqrt\((\d+)\)", r"√\1", s)
@@ -203,22 +226,14 @@ def sym_vec_text(v: Sequence[sympy.Expr], lang: str) -> str:
 
 def sym_tex(e: sympy.Expr) -> str:
     """LaTeX of an exact value (a decimal where the exact form is too long, see sym_text)."""
-    import sympy as sp
-
     t = sym_text(e)
     if t.startswith("≈"):
         return r"\approx " + t[2:]
-    return str(sp.latex(e))
+    return _latex(e)
 
 
 def sym_vec_tex(v: Sequence[sympy.Expr]) -> str:
     return r"\left(" + ", ".join(sym_tex(c) for c in v) + r"\right)"
-
-
-def sym_float(e: sympy.Expr) -> float:
-    import sympy as sp
-
-    return float(sp.N(e, 30))
 
 
 def sym_dec_vec(v: Sequence[sympy.Expr], lang: str) -> str:
@@ -277,7 +292,7 @@ def simpler(e: Any) -> Any:
         return e
     try:
         out = sp.radsimp(sp.expand(e))
-        return out if len(sp.sstr(out)) <= len(sp.sstr(e)) else e
+        return out if len(_sstr(out)) <= len(_sstr(e)) else e
     except ValueError:  # a rational too long to print: keep it, sym_text writes a decimal
         return e
 
