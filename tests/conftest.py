@@ -57,8 +57,9 @@ def pytest_configure(config: pytest.Config) -> None:
         config.option.loadscopereorder = False
 
 
-#: The full depth's longest tests (about 2 minutes down to 20 s each on the 2-core machine),
-#: run first; a kind's group follows its first test. The rest keep their order.
+#: The longest tests (the full depth's: about a minute down to 10 s each on the 2-core
+#: machine; then the pdflatex compiles of many documents, 10–30 s), run first; a kind's group
+#: follows its first test. The rest keep their order.
 _FIRST = {
     name: rank
     for rank, name in enumerate(
@@ -67,6 +68,8 @@ _FIRST = {
             "test_gift_of_1000_variants_per_kind_parses",
             "test_targets_on_200_seeds",
             "test_answer_cache_memory_with_many_long_distinct_answers",
+            "test_latex_roster_of_30_compiles_with_every_name",
+            "test_no_line_runs_into_the_margin",
         )
     )
 }
@@ -85,10 +88,10 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
             kind = next((v for v in params.values() if isinstance(v, str) and v in kinds), None)
             if kind is not None:
                 item.add_marker(pytest.mark.xdist_group(f"kind-{kind}"))
+    # the longest first, so that no worker is left alone with one at the end: xdist hands
+    # out tests (and groups) in this order
+    items.sort(key=lambda item: _FIRST.get(getattr(item, "originalname", ""), len(_FIRST)))
     if test_depth(config) == "full":
-        # the longest first, so that no worker is left alone with one at the end: xdist hands
-        # out tests (and groups) in this order
-        items.sort(key=lambda item: _FIRST.get(getattr(item, "originalname", ""), len(_FIRST)))
         return
     skip = pytest.mark.skip(reason="heavy volume: runs with --depth full (.ci/run does)")
     for item in items:

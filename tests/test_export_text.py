@@ -308,18 +308,19 @@ def test_long_mode_lists_may_break():
 
 
 @pytest.mark.tex
-def test_no_line_runs_into_the_margin(tmp_path, pdflatex):
+@pytest.mark.parametrize("solutions", [False, True])
+@pytest.mark.parametrize("lang", ["de", "en"])
+def test_no_line_runs_into_the_margin(tmp_path, pdflatex, lang, solutions):
+    # one document per language and form (four compiles that two workers share)
     kinds = [ps.KindCount(k, 6) for k in AVAILABLE]
-    for lang in ("de", "en"):
-        sheet = ps.build_sheet(kinds, 22, name="w", lang=lang)
-        for solutions in (False, True):
-            name = f"m{lang}{int(solutions)}"
-            doc = latex.sheet_latex(sheet, solutions=solutions)
-            res = pdflatex(tmp_path, name, doc, timeout=300)
-            assert res.returncode == 0, res.stdout[-2000:]
-            log = (tmp_path / f"{name}.log").read_text(errors="replace")
-            over = [float(x) for x in re.findall(r"Overfull \\hbox \(([\d.]+)pt too wide", log)]
-            assert all(x < 3 for x in over), over
+    sheet = ps.build_sheet(kinds, 22, name="w", lang=lang)
+    name = f"m{lang}{int(solutions)}"
+    doc = latex.sheet_latex(sheet, solutions=solutions)
+    res = pdflatex(tmp_path, name, doc, timeout=300)
+    assert res.returncode == 0, res.stdout[-2000:]
+    log = (tmp_path / f"{name}.log").read_text(errors="replace")
+    over = [float(x) for x in re.findall(r"Overfull \\hbox \(([\d.]+)pt too wide", log)]
+    assert all(x < 3 for x in over), over
 
 
 @pytest.mark.parametrize("kind", AVAILABLE)
