@@ -693,3 +693,15 @@ def test_exact_twins_by_hand():
     # floats are taken at their exact binary value, never through text
     assert exact_number(0.1) == sympy.Rational(3602879701896397, 36028797018963968)
     assert exact_number(Decimal("0.1")) == sympy.Rational(1, 10)
+
+
+@given(st.fractions(max_denominator=10**6).filter(lambda q: q != 0), st.integers(2, 10**7))
+def test_a_rational_surd_is_its_own_simpler_form(q, n):
+    # the worked solution skips radsimp(expand(e)) for q·√n (_explain._rational_surd): that
+    # form is what sympy gives back anyway
+    from cgtutor.kinds.lighting._explain import _rational_surd
+
+    e = sympy.Rational(q.numerator, q.denominator) * sympy.sqrt(n)
+    full = sympy.radsimp(sympy.expand(e))
+    assert full == e and sympy.sstr(full) == sympy.sstr(e)
+    assert _rational_surd(e) == (isinstance(e, sympy.Mul) or isinstance(e, sympy.Pow))
