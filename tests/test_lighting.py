@@ -697,11 +697,15 @@ def test_exact_twins_by_hand():
 
 @given(st.fractions(max_denominator=10**6).filter(lambda q: q != 0), st.integers(2, 10**7))
 def test_a_rational_surd_is_its_own_simpler_form(q, n):
-    # the worked solution skips radsimp(expand(e)) for q·√n (_explain._rational_surd): that
-    # form is what sympy gives back anyway
-    from cgtutor.kinds.lighting._explain import _rational_surd
+    # the worked solution skips radsimp(expand(e)) for q·√n (exact.rational_surd): that form
+    # is what sympy gives back anyway; its sign and finiteness are read from its shape
+    from cgtutor.math.exact import _sign, exact_number, rational_surd
 
     e = sympy.Rational(q.numerator, q.denominator) * sympy.sqrt(n)
     full = sympy.radsimp(sympy.expand(e))
     assert full == e and sympy.sstr(full) == sympy.sstr(e)
-    assert _rational_surd(e) == (isinstance(e, sympy.Mul) or isinstance(e, sympy.Pow))
+    assert rational_surd(e)
+    assert _sign(e) == (1 if q > 0 else -1) == (1 if e.is_positive else -1)
+    assert rational_surd(sympy.sqrt(n)) and _sign(sympy.sqrt(n)) == 1
+    assert exact_number(e) is e
+    assert not rational_surd(sympy.sqrt(2) + 1) and not rational_surd(sympy.sqrt(sympy.sqrt(2) + 1))

@@ -97,6 +97,8 @@ def exact_number(x: Any, name: str = "value") -> sympy.Expr:
     if isinstance(x, bool):
         raise DomainError(f"{name} must be a number, not the truth value {x!r}.")
     if isinstance(x, sympy.Basic):
+        if rational_surd(x):  # real and finite by its shape: no assumptions to query
+            return x
         if not (x.is_number and x.is_extended_real and x.is_finite):
             raise DomainError(f"{name} must be a finite real number; got {x}.")
         return x
@@ -118,6 +120,35 @@ def exact_number(x: Any, name: str = "value") -> sympy.Expr:
     raise DomainError(f"{name} must be a number; got {x!r} of type {type(x).__name__}.")
 
 
+def rational_surd(e: Any) -> bool:
+    """Whether e is a rational, √n or q·√n (q rational, n a whole number): a real, finite
+    value whose sign is its coefficient's, and which sympy already writes in its simplest
+    form (the radical in the numerator). Decided from the expression's shape alone, without
+    sympy's assumptions (the common values of a lighting scene: components of unit vectors,
+    cosines)."""
+    if getattr(e, "is_Rational", False):
+        return True
+    if _is_root(e):
+        return True
+    if not isinstance(e, sympy.Mul) or len(e.args) != 2:
+        return False
+    a, b = e.args
+    return bool(a.is_Rational) and _is_root(b)
+
+
+def _is_root(a: Any) -> bool:
+    return isinstance(a, sympy.Pow) and a.exp == sympy.S.Half and bool(a.base.is_Integer)
+
+
+def _surd_sign(e: Any) -> int:
+    """The sign of a :func:`rational_surd`."""
+    if e.is_Rational:
+        return (e.p > 0) - (e.p < 0)
+    if isinstance(e, sympy.Pow):
+        return 1 if e.base.p > 0 else 0  # √n, n > 0 (sympy evaluates √0 to 0)
+    return (e.args[0].p > 0) - (e.args[0].p < 0)
+
+
 def _vec(v: Any, name: str, n: int = 3) -> ExactVector:
     if isinstance(v, str | bytes):
         raise DomainError(f"{name} must be a sequence of {n} numbers, not the text {v!r}.")
@@ -132,6 +163,8 @@ def _vec(v: Any, name: str, n: int = 3) -> ExactVector:
 
 def _sign(e: sympy.Expr) -> int:
     """Exact sign (−1, 0, 1) of a real number expression."""
+    if rational_surd(e):
+        return _surd_sign(e)
     e = sympy.expand(e)
     if e.is_zero:
         return 0

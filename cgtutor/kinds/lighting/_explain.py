@@ -284,29 +284,15 @@ def expandable(sc: Scene) -> bool:
     return sc.shininess.denominator == 1 and sc.shininess <= MAX_EXPAND_POWER
 
 
-def _rational_surd(e: Any) -> bool:
-    """Whether e is √n or q·√n (q rational, n a whole number): sympy writes such a value
-    with its radical in the numerator already, so expand and radsimp give it back."""
-    import sympy as sp
-
-    def root(a: Any) -> bool:
-        return isinstance(a, sp.Pow) and a.exp == sp.S.Half and bool(a.base.is_Integer)
-
-    if root(e):
-        return True
-    if not isinstance(e, sp.Mul) or len(e.args) != 2:
-        return False
-    a, b = e.args
-    return bool(a.is_Rational) and root(b)
-
-
 def simpler(e: Any) -> Any:
     """``radsimp(expand(e))`` where that is shorter (and printable), else ``e``."""
     import sympy as sp
 
     if getattr(e, "is_Rational", False):  # already simplest (0, 1, p/q): radsimp gives it back
         return e
-    if _rational_surd(e):  # q·√n: sympy keeps it simplest (tests/test_lighting.py)
+    from cgtutor.math.exact import rational_surd
+
+    if rational_surd(e):  # q·√n: sympy keeps it simplest (tests/test_lighting.py)
         return e
     try:
         out = sp.radsimp(sp.expand(e))
