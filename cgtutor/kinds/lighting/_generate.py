@@ -9,6 +9,8 @@ from collections.abc import Callable, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
+from cgtutor.math.interpolation import dot
+
 if TYPE_CHECKING:  # pragma: no cover - annotations only: `check` never draws
     import random
 from cgtutor.kinds.lighting._codes import (
@@ -93,8 +95,8 @@ def offset(rng: random.Random) -> tuple[int, int, int]:
     return (rng.randint(-5, 6), rng.randint(-5, 6), rng.randint(-5, 6))
 
 
-def frac_dot(a: Sequence[Fraction | int], b: Sequence[Fraction | int]) -> Fraction:
-    return sum((Fraction(x) * Fraction(y) for x, y in zip(a, b, strict=True)), Fraction(0))
+#: a·b exactly: the number core's one dot product
+frac_dot = dot
 
 
 def mirror_offset(n: Sequence[int], d: Sequence[int]) -> tuple[Fraction, Fraction, Fraction]:

@@ -112,8 +112,8 @@ NO_EXPONENT_MESSAGE = (
 )
 
 
-def frac_dot(a: Sequence[Number | int], b: Sequence[Number | int]) -> Fraction:
-    return sum((Fraction(x) * Fraction(y) for x, y in zip(a, b, strict=True)), Fraction(0))
+#: a·b exactly (floats at their exact value): the number core's one dot product
+frac_dot = ip.dot
 
 
 def tenths_rgb(rng: random.Random, *, gray: bool = False, coloured: bool = False) -> tuple:
