@@ -144,3 +144,13 @@ def test_exact_text_takes_the_places_the_denominator_needs(n, a, b, other):
         return
     assert text is not None and Fraction(text) == x
     assert len(text.split(".")[1]) == p if p else "." not in text
+
+
+@given(st.lists(st.fractions(max_denominator=10**6), min_size=5, max_size=5))
+def test_affine_uv_is_the_fraction_formula(v):
+    # texture_mapping._affine (every pixel of every sampled picture) on integers
+    from cgtutor.kinds.texturing.texture_mapping import _affine
+
+    a, b, t, x, y = v
+    got = _affine(a, b, t, x, y)
+    assert type(got) is Fraction and got == a + x * (b - a) + y * (t - a)

@@ -257,6 +257,13 @@ class Solved(sh.AtPixel):
         f = c if self.term == "diffuse" else c**self.light.m
         return tuple(kk * f for kk in k)
 
+    def mistakes(self) -> list[tuple[str, Sequence[Number]]]:
+        """:func:`_mistakes`, once."""
+        got = self.__dict__.get("_mistakes")
+        if got is None:
+            got = self.__dict__["_mistakes"] = _mistakes(self)
+        return list(got)
+
     def answer(self, p: Sequence[Number], g: Sequence[Number]) -> tuple[Number, ...]:
         return tuple(p) if self.ask == "term" else (*p, *g)
 
@@ -479,28 +486,28 @@ class PhongShadingKind(kb.Kind):
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         s = solved(params)
         exp = s.expected()
-        nulls = self.null_answers(params, exp)
-        kept = [
-            m
-            for m in sh.exact_kept(exp, _mistakes(s))
-            if not any(sh.coincide(m.values, z.values, exp.tolerance) for z in nulls)
-        ]  # a mistake that gives a null answer (no highlight at all) is left to that answer
+        kept = self.kept_apart(params)
         # ... among the generator's mistakes; named beyond them (the separated ones again, so
         # that near the key or at a null answer they are named too; issue 21)
-        more = sh.more_kept(exp, kept, [*_mistakes(s), *_more(s)])
+        more = sh.more_kept(exp, kept, [*s.mistakes(), *_more(s)])
         return exp, (*kept, *more)
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart (the others may coincide with one of
-        them or a null answer: then grading lists every one)."""
+        them or a null answer: then grading lists every one); once per parameter set (on the
+        memoised :class:`Solved`: the generator asks for them, then for the key)."""
         s = solved(params)
-        exp = s.expected()
-        nulls = self.null_answers(params, exp)
-        return [
-            m
-            for m in sh.exact_kept(exp, _mistakes(s))
-            if not any(sh.coincide(m.values, z.values, exp.tolerance) for z in nulls)
-        ]
+        kept = s.__dict__.get("_kept")
+        if kept is None:
+            exp = s.expected()
+            nulls = self.null_answers(params, exp)
+            kept = tuple(
+                m
+                for m in sh.exact_kept(exp, s.mistakes())
+                if not any(sh.coincide(m.values, z.values, exp.tolerance) for z in nulls)
+            )  # a mistake that gives a null answer (no highlight at all) is left to that answer
+            s.__dict__["_kept"] = kept
+        return list(kept)
 
     def null_answers(
         self, params: Mapping[str, Any], exp: Expected | None = None

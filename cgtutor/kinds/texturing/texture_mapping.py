@@ -245,10 +245,20 @@ class _Variant(Record):
 def _uv_at(uv: Sequence[Pair], x: Fraction, y: Fraction) -> Pair:
     """Affine uv across the rectangle: uv_bl + x·(uv_br − uv_bl) + y·(uv_tl − uv_bl)."""
     bl, br, _, tl = uv
-    return (
-        bl[0] + x * (br[0] - bl[0]) + y * (tl[0] - bl[0]),
-        bl[1] + x * (br[1] - bl[1]) + y * (tl[1] - bl[1]),
-    )
+    return _affine(bl[0], br[0], tl[0], x, y), _affine(bl[1], br[1], tl[1], x, y)
+
+
+def _affine(a: Fraction, b: Fraction, t: Fraction, x: Fraction, y: Fraction) -> Fraction:
+    """a + x·(b − a) + y·(t − a), exactly, on integers (one common denominator, one
+    reduction: a picture asks for this at every pixel of every way of sampling it)."""
+    an, ad = a.numerator, a.denominator
+    bn, bd = b.numerator, b.denominator
+    tn, td = t.numerator, t.denominator
+    xn, xd = x.numerator, x.denominator
+    yn, yd = y.numerator, y.denominator
+    xb, yt = xd * bd, yd * td
+    num = an * xb * yt + xn * (bn * ad - an * bd) * yt + yn * (tn * ad - an * td) * xb
+    return Fraction(num, ad * xb * yt)
 
 
 @functools.lru_cache(maxsize=4 * CACHE_SIZE)
