@@ -37,6 +37,8 @@ from typing import Any, ClassVar, TypeVar, dataclass_transform
 R = TypeVar("R", bound="Record")
 
 _MUTABLE_DEFAULTS = (list, dict, set, bytearray)
+#: Where a record keeps its hash once computed (not a field: a name no field may take).
+_HASH = "_record_hash"
 
 
 class FrozenRecordError(AttributeError):
@@ -74,6 +76,8 @@ class Record:
                     f"{cls.__name__}: field {name!r} has no default, an earlier one has"
                 )
             seen_default = seen_default or has_default
+        if _HASH in fields:
+            raise TypeError(f"{cls.__name__}: {_HASH!r} is reserved")
         cls._fields = tuple(fields)
         cls._field_set = frozenset(fields)
         cls._required = frozenset(n for n in fields if not hasattr(cls, n))
@@ -110,7 +114,19 @@ class Record:
         return self._values() == other._values()
 
     def __hash__(self) -> int:
-        return hash(self._values())
+        # kept after the first time (a record is immutable, and one such as a lighting scene
+        # keys caches on every call: its hash of many Fractions was much of their cost); not
+        # pickled, since str hashes differ between processes (see __getstate__)
+        d = self.__dict__
+        h = d.get(_HASH)
+        if h is None:
+            h = d[_HASH] = hash(self._values())
+        return h
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state.pop(_HASH, None)
+        return state
 
     def __repr__(self) -> str:
         inner = ", ".join(f"{n}={getattr(self, n)!r}" for n in self._fields)

@@ -5,7 +5,10 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import os
 import pickle
+import subprocess
+import sys
 from fractions import Fraction
 from typing import ClassVar
 
@@ -104,6 +107,26 @@ def test_pickle_and_copy_round_trip():
         assert clone == t and type(clone) is Triple
     c = pickle.loads(pickle.dumps(Checked(Fraction(1, 3))))
     assert c.n == Fraction(1, 3)
+
+
+def test_the_kept_hash_is_the_values_hash_and_never_pickled():
+    t = Triple(1, "q", (2, 3))
+    assert hash(t) == hash((1, "q", (2, 3))) == hash(t)  # computed once, then kept
+    state = pickle.dumps(t)
+    assert b"_record_hash" not in state and b"_record_hash" not in pickle.dumps(copy.copy(t))
+    # in a process with another str hash (PYTHONHASHSEED) a kept hash would be wrong there
+    code = (
+        "import pickle, sys; sys.path.insert(0, 'tests'); "
+        "import test_records as m; t = pickle.loads(sys.stdin.buffer.read()); "
+        "print(hash(t) == hash((1, 'q', (2, 3))) and {t: 1}[m.Triple(1, 'q', (2, 3))] == 1)"
+    )
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env = {**os.environ, "PYTHONHASHSEED": "12345"}
+    out = subprocess.run(
+        [sys.executable, "-c", code], input=state, capture_output=True, env=env, cwd=root
+    )  # no check=: the assertion shows stderr
+    assert out.stdout.strip() == b"True", out.stderr
+    assert replace(t, b="z") != t and hash(replace(t, b="z")) == hash((1, "z", (2, 3)))
 
 
 def test_class_definition_errors():
