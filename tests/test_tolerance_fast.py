@@ -154,3 +154,28 @@ def test_affine_uv_is_the_fraction_formula(v):
     a, b, t, x, y = v
     got = _affine(a, b, t, x, y)
     assert type(got) is Fraction and got == a + x * (b - a) + y * (t - a)
+
+
+@given(
+    st.lists(st.fractions(max_denominator=1000), min_size=4, max_size=4),
+    st.integers(-3, 4), st.integers(-3, 4), st.fractions(0, 1, max_denominator=64),
+    st.fractions(0, 1, max_denominator=64),
+)  # fmt: skip
+def test_blend_exact_is_the_fraction_formula(texels, i0, j0, a, b):
+    # filtering.blend_exact sums on integers; with the border for indices off the grid
+    from cgtutor.math.filtering import blend_exact
+    from cgtutor.math.texture import BORDER
+
+    grid = [texels[:2], texels[2:]]
+    border = Fraction(3, 7)
+    i0 = BORDER if i0 < 0 else i0 % 2
+    j0 = BORDER if j0 < 0 else j0 % 2
+    i1, j1 = 1, 0
+
+    def t(i, j):
+        return border if BORDER in (i, j) else grid[j][i]
+
+    want = (1 - a) * (1 - b) * t(i0, j0) + a * (1 - b) * t(i1, j0) + (1 - a) * b * t(
+        i0, j1) + a * b * t(i1, j1)  # fmt: skip
+    got = blend_exact(grid, i0, i1, j0, j1, a, b, border)
+    assert type(got) is Fraction and got == want

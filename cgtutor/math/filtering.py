@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cgtutor.errors import DomainError
+from cgtutor.math.rational import sum_of_products
 from cgtutor.math.texture import (
     BORDER,
     LINEAR_TEXEL_OFFSET,
@@ -146,6 +147,10 @@ def blend_exact(
     """
     t = lambda i, j: texel_exact(grid, i, j, border)  # noqa: E731
     a, b = Fraction(alpha), Fraction(beta)
+    texels = (t(i0, j0), t(i1, j0), t(i0, j1), t(i1, j1))
+    if all(type(c) is int or type(c) is Fraction for c in texels):  # on integers, one reduction
+        weights = ((1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b)
+        return sum_of_products(weights, texels)
     return Fraction(
         (1 - a) * (1 - b) * t(i0, j0) + a * (1 - b) * t(i1, j0)
         + (1 - a) * b * t(i0, j1) + a * b * t(i1, j1)

@@ -38,7 +38,7 @@ from collections.abc import Sequence
 from fractions import Fraction
 
 from cgtutor.errors import DegenerateTriangleError, DomainError, ZeroVectorError
-from cgtutor.math.rational import rational_sqrt
+from cgtutor.math.rational import rational_sqrt, sum_of_products
 from cgtutor.records import Record
 
 __all__ = [
@@ -109,7 +109,7 @@ def combine(weights: Sequence[Number], values: Sequence[Sequence[Number]]) -> tu
         type(c) in _EXACT for v in values for c in v
     ):
         ws = [_exact(x) for x in weights]
-        return tuple(_sum_of_products(ws, [_exact(v[i]) for v in values]) for i in range(n))
+        return tuple(sum_of_products(ws, [_exact(v[i]) for v in values]) for i in range(n))
     out = []
     for i in range(n):
         acc: Number = Fraction(0)
@@ -255,24 +255,11 @@ def _exact(x: Fraction | float | int) -> Fraction | int:
     return x if type(x) is int or type(x) is Fraction else Fraction(x)
 
 
-def _sum_of_products(a: Sequence[Fraction | int], b: Sequence[Fraction | int]) -> Fraction:
-    """Σ a_i·b_i for exact numbers, on integers: one common denominator and one reduction at
-    the end, where Fraction arithmetic would reduce after every product and every sum."""
-    num, den = 0, 1
-    for x, y in zip(a, b):
-        pn, pd = x.numerator * y.numerator, x.denominator * y.denominator
-        if pd == den:
-            num += pn
-        else:
-            num, den = num * pd + pn * den, den * pd
-    return Fraction(num, den)
-
-
 def dot(a: Vec, b: Vec) -> Fraction:
     """a·b, exactly (a float is taken at its exact value)."""
     if len(a) != len(b):
         raise ValueError("dot() needs two vectors of one length")
-    return _sum_of_products([_exact(x) for x in a], [_exact(y) for y in b])
+    return sum_of_products([_exact(x) for x in a], [_exact(y) for y in b])
 
 
 def _nonzero(v: Vec, what: str) -> Fraction:

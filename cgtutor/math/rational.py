@@ -1,4 +1,5 @@
-"""Exact square roots of rationals: the one rule that the math modules and the kinds share.
+"""Exact square roots of rationals, and exact sums of products on integers: the rules that the
+math modules and the kinds share.
 
 A square root is rational only when numerator and denominator (in lowest terms) are both
 perfect squares; :func:`rational_sqrt` tests that with integer square roots, exactly.
@@ -12,9 +13,10 @@ negative radicand is an error (it cannot occur in their formula) say so themselv
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from fractions import Fraction
 
-__all__ = ["rational_sqrt"]
+__all__ = ["rational_sqrt", "sum_of_products"]
 
 
 def rational_sqrt(q: Fraction | int) -> Fraction | None:
@@ -28,3 +30,16 @@ def rational_sqrt(q: Fraction | int) -> Fraction | None:
         return None
     a, b = math.isqrt(q.numerator), math.isqrt(q.denominator)
     return Fraction(a, b) if a * a == q.numerator and b * b == q.denominator else None
+
+
+def sum_of_products(a: Sequence[Fraction | int], b: Sequence[Fraction | int]) -> Fraction:
+    """Σ a_i·b_i for exact numbers, on integers: one common denominator and one reduction at
+    the end, where Fraction arithmetic would reduce after every product and every sum."""
+    num, den = 0, 1
+    for x, y in zip(a, b):
+        pn, pd = x.numerator * y.numerator, x.denominator * y.denominator
+        if pd == den:
+            num += pn
+        else:
+            num, den = num * pd + pn * den, den * pd
+    return Fraction(num, den)
