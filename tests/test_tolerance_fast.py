@@ -179,3 +179,22 @@ def test_blend_exact_is_the_fraction_formula(texels, i0, j0, a, b):
         i0, j1) + a * b * t(i1, j1)  # fmt: skip
     got = blend_exact(grid, i0, i1, j0, j1, a, b, border)
     assert type(got) is Fraction and got == want
+
+
+@given(
+    st.sampled_from(TOLERANCES),
+    st.integers(-50, 50),
+    st.sampled_from([0, 1, -1, Fraction(1, 10**9), Fraction(1, 3)]),
+    st.booleans(),
+)
+def test_an_answer_scalar_is_judged_as_its_exact_value(tol, e, delta, as_int):
+    # a parsed answer (Scalar with its exact value) against a whole key: the shortcut for an
+    # exact tolerance of 0 and the float decision agree with the rule
+    from cgtutor.answers.values import Scalar
+
+    g = Fraction(e) + delta
+    key = e if as_int else Fraction(e)
+    s = Scalar(float(g), g)
+    assert tol.accepts(s, key) == exact_accepts(tol, g, Fraction(e), inexact=False)
+    inexact = Scalar(float(g), None)  # no exact value (an irrational expression)
+    assert tol.accepts(inexact, key) == exact_accepts(tol, Fraction(float(g)), Fraction(e), True)

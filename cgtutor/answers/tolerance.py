@@ -129,6 +129,11 @@ class Tolerance(Record):
         Raises DomainError for a non-finite ``expected`` (an answer-key bug).
         """
         fband, frel = self._fband, self._frel
+        if fband == 0.0:  # exactly equal (indices, counts): two exact values decide by ==
+            x = given.exact if isinstance(given, Scalar) else given
+            tx, te = type(x), type(expected)
+            if (tx is int or tx is Fraction) and (te is int or te is Fraction):
+                return x == expected
         if fband is not None or frel is not None:  # the float decision, inlined (a hot path)
             g = given.value if isinstance(given, Scalar) else given
             try:
