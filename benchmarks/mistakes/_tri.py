@@ -91,11 +91,15 @@ def covered(t: Sequence[P], w: int, h: int, *, offset: Fraction = HALF, ties: st
     a, b, c = t
     if cross(a, b, c) < 0:
         a, b, c = a, c, b
+    # on integers: every coordinate times one common denominator D > 0 (signs unchanged)
+    D = math.lcm(*(Fraction(v).denominator for v in (*a, *b, *c, offset)))
+    a, b, c = ((int(p[0] * D), int(p[1] * D)) for p in (a, b, c))
+    off = int(offset * D)
     edges = ((a, b), (b, c), (c, a))
     n = 0
     for j in range(h):
         for i in range(w):
-            pt = (i + offset, j + offset)
+            pt = (i * D + off, j * D + off)
             ok = True
             for p, q in edges:
                 e = cross(p, q, pt)
