@@ -103,9 +103,16 @@ def test_dot_sums_on_integers_as_fractions_do(ab):
     assert type(got) is Fraction and got == want
 
 
+_MODEST_NUMBERS = st.one_of(
+    st.integers(-(10**30), 10**30),
+    st.fractions(max_denominator=10**12),
+    st.floats(-1e12, 1e12, allow_nan=False),  # a float sum that overflows is nan either way
+)
+
+
 @given(
     st.lists(st.fractions(max_denominator=1000), min_size=3, max_size=3),
-    st.lists(st.lists(_EXACT_NUMBERS, min_size=3, max_size=3), min_size=3, max_size=3),
+    st.lists(st.lists(_MODEST_NUMBERS, min_size=3, max_size=3), min_size=3, max_size=3),
 )
 def test_combine_is_the_exact_weighted_sum(w, vs):
     from cgtutor.math.interpolation import combine

@@ -134,7 +134,11 @@ class Tolerance(Record):
             tx, te = type(x), type(expected)
             if (tx is int or tx is Fraction) and (te is int or te is Fraction):
                 return x == expected
-        if fband is not None or frel is not None:  # the float decision, inlined (a hot path)
+        # The float decision (inlined: a hot path): the verdict when floats decide it for
+        # sure, the distance more than a relative 1e-9 (plus 1e-12 of the magnitudes) away
+        # from the band's edge, far beyond any rounding of the floats involved; near the
+        # edge, and for significant figures, the exact comparison below decides.
+        if fband is not None or frel is not None:
             g = given.value if isinstance(given, Scalar) else given
             try:
                 gf = g if type(g) is float else _to_float(g)
@@ -162,33 +166,6 @@ class Tolerance(Record):
         if not (exact_e and exact_g):
             band += FLOAT_SLACK_RELATIVE * max(abs(e), abs(g))
         return abs(g - e) <= band
-
-    def _float_decision(
-        self, given: Scalar | float | Fraction | int, expected: float | Fraction | int
-    ) -> bool | None:
-        """The verdict of :meth:`accepts` when floats decide it for sure: the distance is
-        more than a relative 1e-9 (plus 1e-12 of the magnitudes) away from the band's edge,
-        far beyond any rounding of the floats involved; None near the edge, where the exact
-        comparison decides."""
-        band, rel = self._fband, self._frel
-        if band is None and rel is None:  # significant figures: the exact test
-            return None
-        g = given.value if isinstance(given, Scalar) else given
-        try:
-            gf, ef = _to_float(g), _to_float(expected)
-        except (OverflowError, TypeError, ValueError):
-            return None
-        if not (math.isfinite(gf) and math.isfinite(ef)):
-            return None
-        if band is None:
-            band = (rel or 0.0) * abs(ef)
-        d = abs(gf - ef)
-        margin = 1e-9 * band + 1e-12 * max(abs(gf), abs(ef))
-        if d > band + margin:
-            return False
-        if d < band - margin:
-            return True
-        return None
 
     def accepts_number(
         self, given: float | Fraction | int, expected: float | Fraction | int
