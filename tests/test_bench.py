@@ -182,3 +182,19 @@ def test_counts_have_german_digit_groups() -> None:
     assert cli_bench._error_cells(r, "en")[0] == "12/20000 items, 12345/8265682 px"
     assert cli_bench._g(1234, lang="de") == "1234"
     assert cli_bench._g(54321, lang="de") == f"54{nb}321"
+
+
+def test_the_variant_cost_benchmark_measures_each_duty():
+    # benchmarks/variant_cost.py (docs/performance.md): one kind, two seeds
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "benchmarks" / "variant_cost.py"
+    spec = importlib.util.spec_from_file_location("variant_cost", path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    got = mod.measure("mesh-count", 2)
+    assert set(got) == {"generate", "explain", "gift"}
+    assert all(math.isfinite(v) and v >= 0 for v in got.values())
+    assert got["gift"] > 0  # a GIFT question is never free
