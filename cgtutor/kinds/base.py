@@ -948,11 +948,17 @@ def _format_feedback(err: AnswerFormatError, lang: str) -> str:
 
 
 def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Tolerance) -> bool:
-    if len(given) != len(target):
+    """True when ``given`` has ``target``'s length and ``tol`` accepts every component."""
+    return _all_accepted(given, target, tol)
+
+
+def _all_accepted(a: Sequence[Any], b: Sequence[Any], tol: Tolerance) -> bool:
+    """The one loop of the tolerance-aware equalities below (a hot path: no generator)."""
+    if len(a) != len(b):
         return False
     accepts = tol.accepts
-    for g, t in zip(given, target):
-        if not accepts(g, t):
+    for x, y in zip(a, b):
+        if not accepts(x, y):
             return False
     return True
 
@@ -961,13 +967,7 @@ def same_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> boo
     """True when ``a`` and ``b`` have the same length and ``tol`` accepts every component of
     ``a`` as the one of ``b`` (``b`` is the reference: a relative band is taken around it).
     The one tolerance-aware equality of answer vectors (misconceptions, keys, null answers)."""
-    if len(a) != len(b):
-        return False
-    accepts = tol.accepts
-    for x, y in zip(a, b):
-        if not accepts(x, y):
-            return False
-    return True
+    return _all_accepted(a, b, tol)
 
 
 def step_mistakes(
@@ -1213,13 +1213,7 @@ def _constant_part(values: Sequence[Number], key: Sequence[Number], tol: Toleran
 
 
 def _near_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
-    if len(a) != len(b):
-        return False
-    accepts = tol.accepts
-    for x, y in zip(a, b):
-        if not accepts(x, y):
-            return False
-    return True
+    return _all_accepted(a, b, tol)
 
 
 def degenerate(
