@@ -738,7 +738,7 @@ class Kind:
             named = [m.values for m in (*st.mistakes, *(right.mistakes if right else ()))]
             if (
                 degenerate(own, st.key, tol, integer=_integer(st.expected))
-                or any(_near_values(own, z, tol) for z in st.nulls)
+                or any(same_values(own, z, tol) for z in st.nulls)
                 or not founds(own, st.key, ok, tol, named)
             ):
                 weak.add(st.name)
@@ -953,7 +953,7 @@ def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Toleran
 
 
 def _all_accepted(a: Sequence[Any], b: Sequence[Any], tol: Tolerance) -> bool:
-    """The one loop of the tolerance-aware equalities below (a hot path: no generator)."""
+    """The one loop of the tolerance-aware equalities (a hot path: no generator)."""
     if len(a) != len(b):
         return False
     accepts = tol.accepts
@@ -1176,8 +1176,8 @@ def constant_answers(
     out = []
     for c in GUESSED_CONSTANTS:
         vals = (c,) * n
-        if _near_values(exp.values, vals, tol) or any(
-            _near_values(z.values, vals, tol) for z in nulls
+        if same_values(exp.values, vals, tol) or any(
+            same_values(z.values, vals, tol) for z in nulls
         ):
             continue
         out.append(Misconception(CONSTANT, vals))
@@ -1209,11 +1209,7 @@ def _constant_part(values: Sequence[Number], key: Sequence[Number], tol: Toleran
     honest grey colour.)"""
     if len(values) < 4 or any(v != values[0] for v in values):
         return False
-    return not _near_values(key, [key[0]] * len(key), tol)
-
-
-def _near_values(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
-    return _all_accepted(a, b, tol)
+    return not same_values(key, [key[0]] * len(key), tol)
 
 
 def degenerate(
@@ -1231,7 +1227,7 @@ def degenerate(
     k = math.isqrt(n)
     if k >= 2 and k * k == n:
         shapes.append(tuple(Fraction(int(i // k == i % k)) for i in range(n)))
-    return any(_near_values(values, z, tol) and not _near_values(key, z, tol) for z in shapes)
+    return any(same_values(values, z, tol) and not same_values(key, z, tol) for z in shapes)
 
 
 def grade_step(
@@ -1276,12 +1272,12 @@ def grade_step(
         and not named
         and (
             degenerate(mine, st.key, tol, integer=_integer(exp))
-            or any(_near_values(mine, z, tol) for z in st.nulls)
+            or any(same_values(mine, z, tol) for z in st.nulls)
         )
     ):
         basis = tuple(Basis.WRONG.value for _ in comps)
         code = ALL_ZERO if all(g.value == 0 for g in given) else COPIED_INPUT
-        if code == COPIED_INPUT and not any(_near_values(mine, z, tol) for z in st.nulls):
+        if code == COPIED_INPUT and not any(same_values(mine, z, tol) for z in st.nulls):
             code = DEGENERATE
         return CheckResult(
             Verdict.INCORRECT, 0.0, kind.message(code, lang), code, comps, (code,), basis
@@ -1575,7 +1571,7 @@ def a_slip(
     within :data:`SLIP` of it (an arithmetic or rounding slip), or one off a whole number
     (a level or an index off by one). Another variant's value (a neighbouring seed's key
     copied) is none of these."""
-    if any(_near_values(own, m, tol) for m in mistakes):
+    if any(same_values(own, m, tol) for m in mistakes):
         return True
     right = sum(tol.accepts_number(g, k) for g, k in zip(own, key, strict=True))
     if right and 2 * right >= len(own):

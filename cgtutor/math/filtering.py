@@ -151,10 +151,8 @@ def blend_exact(
     if all(type(c) is int or type(c) is Fraction for c in texels):  # on integers, one reduction
         weights = ((1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b)
         return sum_of_products(weights, texels)
-    return Fraction(
-        (1 - a) * (1 - b) * t(i0, j0) + a * (1 - b) * t(i1, j0)
-        + (1 - a) * b * t(i0, j1) + a * b * t(i1, j1)
-    )  # fmt: skip
+    c00, c10, c01, c11 = texels
+    return Fraction((1 - a) * (1 - b) * c00 + a * (1 - b) * c10 + (1 - a) * b * c01 + a * b * c11)
 
 
 def bilinear_exact(

@@ -36,6 +36,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from fractions import Fraction
+from typing import cast
 
 from cgtutor.errors import DegenerateTriangleError, DomainError, ZeroVectorError
 from cgtutor.math.rational import rational_sqrt, sum_of_products
@@ -108,8 +109,9 @@ def combine(weights: Sequence[Number], values: Sequence[Sequence[Number]]) -> tu
     if all(type(w) in _EXACT for w in weights) and all(
         type(c) in _EXACT for v in values for c in v
     ):
-        ws = [_exact(x) for x in weights]
-        return tuple(sum_of_products(ws, [_exact(v[i]) for v in values]) for i in range(n))
+        exact = cast("Sequence[Sequence[Fraction | int]]", values)
+        ws = cast("Sequence[Fraction | int]", weights)
+        return tuple(sum_of_products(ws, [v[i] for v in exact]) for i in range(n))
     out = []
     for i in range(n):
         acc: Number = Fraction(0)
@@ -252,7 +254,7 @@ _EXACT = (int, Fraction)
 
 def _exact(x: Fraction | float | int) -> Fraction | int:
     """x itself when it is exact, else its exact value (a float's binary value)."""
-    return x if type(x) is int or type(x) is Fraction else Fraction(x)
+    return x if type(x) in _EXACT else Fraction(x)  # type: ignore[return-value]
 
 
 def dot(a: Vec, b: Vec) -> Fraction:
