@@ -397,3 +397,28 @@ def test_no_two_students_of_a_roster_get_the_same_variant_where_the_space_allows
         meta={k: v for k, v in sheet.meta.items() if k != "redraws"},
     )
     assert all(redraw_of(plain, sid, "mesh-count-1") == 0 for sid in ids)
+
+
+def test_the_redraws_found_while_the_files_are_written_are_the_sheets_redraws(tmp_path):
+    """``cgtutor sheet`` draws each variant once: the redraws are found while the files are
+    written (``write_problem_set(distinct=True)``), and every file has the bytes of the sheet
+    whose redraws were found first (``build_sheet``, then ``plan_outputs``)."""
+    ids = [f"s{i:03d}" for i in range(60)]
+    specs = [ps.KindCount("mesh-count", 2), ps.KindCount("mipmap", 1)]
+    first = ps.build_sheet(specs, 11, name="d", students=ids)
+    assert first.meta["redraws"]  # the roster is large enough for repeats
+    planned = ps.plan_outputs(first, tmp_path / "a" / "d.toml", tmp_path / "a" / "sol")
+    late = ps.build_sheet(specs, 11, name="d", students=ids, redraws=False)
+    assert "redraws" not in late.meta
+    written = ps.write_problem_set(
+        late, tmp_path / "b" / "d.toml", tmp_path / "b" / "sol", distinct=True
+    )
+    assert set(written) <= {tmp_path / "b" / q.relative_to(tmp_path / "a") for q in planned.files}
+    made = {q.relative_to(tmp_path / "b") for q in (tmp_path / "b").rglob("*") if q.is_file()}
+    assert made == {q.relative_to(tmp_path / "a") for q in planned.files} | {Path("d.toml")}
+    for path, text in planned.files.items():
+        other = tmp_path / "b" / path.relative_to(tmp_path / "a")
+        assert other.read_text(encoding="utf-8") == text, other
+    back = load_sheet(tmp_path / "b" / "d.toml")
+    assert back.meta["redraws"] == first.meta["redraws"]
+    assert list(back.meta["redraws"]) == list(first.meta["redraws"])  # the same order

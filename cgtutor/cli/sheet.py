@@ -210,6 +210,7 @@ def sheet_cmd(
         students=students,
         secret=secret,
         names=names,
+        redraws=False,  # found while the files are written: every variant is drawn once
     )
     langs = list(dict.fromkeys(solution_langs)) or None
     paths = ps.plan_paths(
@@ -235,6 +236,7 @@ def sheet_cmd(
         solution_langs=langs,
         student_files=not no_student_files,
         force=force,
+        distinct=True,
     )
     if secret is not None:
         state = "created" if new_secret else "used"

@@ -443,6 +443,7 @@ def build_sheet(
     students: Sequence[str] | None = None,
     secret: CourseSecret | None = None,
     names: Sequence[str] | None = None,
+    redraws: bool = True,
 ) -> Sheet:
     """Generate a sheet of exercises ``KIND-1``, ``KIND-2``, … (docs/sheets.md).
 
@@ -457,6 +458,11 @@ def build_sheet(
     With a course ``secret`` every seed derives from it (:mod:`cgtutor.sheets.secret`): the
     sheet records ``secret_id`` (the secret's fingerprint, never the secret) and carries the
     secret for what is built from it (keys, exports, student files).
+
+    A per-student sheet records the ``redraws`` that keep the students' variants apart
+    (:func:`~cgtutor.sheets.variants.distinct_redraws`, which draws every variant); with
+    ``redraws=False`` they are left out, for :func:`write_problem_set` ``(distinct=True)``
+    to find while it draws the variants for the files.
 
     Example
     -------
@@ -497,11 +503,18 @@ def build_sheet(
         seed=seed,
         meta=meta,
     )
-    if students is not None:  # no two students the same variant, where the kind allows it
-        redraws = distinct_redraws(sheet, secret)
-        if redraws:
-            sheet = records.replace(sheet, meta={**meta, "redraws": redraws})
-    return with_secret(sheet, secret)
+    sheet = with_secret(sheet, secret)
+    if students is not None and redraws:  # no two students the same variant, where the
+        sheet = with_redraws(sheet, distinct_redraws(sheet, secret))  # kind allows it
+    return sheet
+
+
+def with_redraws(sheet: Sheet, redraws: Mapping[str, Mapping[str, int]]) -> Sheet:
+    """The sheet with its ``redraws`` (none recorded when there are none), its secret kept."""
+    meta = {k: v for k, v in sheet.meta.items() if k != "redraws"}
+    if redraws:
+        meta["redraws"] = {k: dict(v) for k, v in redraws.items()}
+    return records.replace(sheet, meta=meta)
 
 
 def _require_kind(kind: str) -> None:
@@ -855,12 +868,18 @@ def write_problem_set(
     solution_langs: Sequence[str] | None = None,
     student_files: bool = True,
     force: bool = False,
+    distinct: bool = False,
 ) -> list[Path]:
     """Write the files of :func:`plan_outputs` (the same bytes) as :func:`write_files` writes
     them, all or none, but built one student at a time: each variant is derived once and
     goes to the key, the worked solutions and the student's handout and record as it is
     made, so memory does not grow with the roster. Returns the paths, in
-    :func:`plan_paths`' order."""
+    :func:`plan_paths`' order.
+
+    ``distinct``: the sheet is one of :func:`build_sheet` ``(redraws=False)``; its variants
+    are drawn apart as they are made (:func:`~cgtutor.sheets.variants.iter_by_student`
+    with ``redraws``) and the sheet file records the redraws found, the same bytes as
+    :func:`build_sheet` with its redraws gives."""
     paths = plan_paths(
         sheet, sheet_path, solutions_dir, solution_langs=solution_langs,
         student_files=student_files,
@@ -868,6 +887,8 @@ def write_problem_set(
     roster = roster_of(sheet) if is_per_student(sheet) else []
     if not roster or len(set(roster)) != len(roster):  # no roster (a small sheet), or a
         # hand-made one that names a student twice: built whole, as plan_outputs builds it
+        if distinct and roster:
+            sheet = with_redraws(sheet, distinct_redraws(sheet))
         return write_files(
             plan_outputs(sheet, sheet_path, solutions_dir, solution_langs=solution_langs,
                          student_files=student_files),
@@ -917,7 +938,8 @@ def write_problem_set(
             assert text.endswith(tail)
             key_file.write(text[: -len(tail)])
 
-        for who, exercises in iter_by_student(sheet):
+        redraws: dict[str, dict[str, int]] | None = {} if distinct else None
+        for who, exercises in iter_by_student(sheet, redraws=redraws):
             entries = {ex.id: _key_entry(ex) for ex in exercises}
             if not key_started:
                 start_key(entries if who is None else {})
@@ -945,6 +967,8 @@ def write_problem_set(
             fs.open(_inside(folder, "index.csv"), make_parents=True).write(
                 handout_index(sheet, stems)
             )
+        if redraws is not None:
+            sheet = with_redraws(sheet, redraws)
         fs.open(sp, make_parents=True).write(dump_sheet(sheet, header=_sheet_header(sheet)))
         fs.commit()
     return paths

@@ -114,16 +114,34 @@ def distinct_redraws(sheet: Sheet, secret: CourseSecret | None = None) -> dict[s
     for ex in samples:
         seen: set[str] = set()
         for sid in roster_of(sheet):
-            for n in range(MAX_REDRAWS + 1):
-                seed = variant_seed(sheet.seed, sid, ex.id, key, n)
-                params = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id).params
-                text = json.dumps(params, sort_keys=True, default=str)
-                if text not in seen or n == MAX_REDRAWS:
-                    break
-            seen.add(text)
-            if n:
-                out.setdefault(ex.id, {})[sid] = n
+            distinct_variant(sheet, ex, sid, key, seen, out)
     return out
+
+
+def distinct_variant(
+    sheet: Sheet,
+    ex: Exercise,
+    student: str,
+    key: CourseSecret | None,
+    seen: set[str],
+    redraws: dict[str, dict[str, int]],
+) -> Exercise:
+    """Student ``student``'s variant of the sample ``ex`` by the rule of
+    :func:`distinct_redraws`: redrawn while an earlier student has its parameters (``seen``,
+    the JSON texts of the earlier students' variants of ``ex``; the new one is added), the
+    redraw recorded in ``redraws``. The variant is what :func:`derive_variant` gives once the
+    redraws are in the sheet."""
+    assert sheet.seed is not None
+    for n in range(MAX_REDRAWS + 1):
+        seed = variant_seed(sheet.seed, student, ex.id, key, n)
+        g = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
+        text = json.dumps(g.params, sort_keys=True, default=str)
+        if text not in seen or n == MAX_REDRAWS:
+            break
+    seen.add(text)
+    if n:
+        redraws.setdefault(ex.id, {})[student] = n
+    return records.replace(g, student=student, variant=f"{ex.kind}@{seed}")
 
 
 def seed_code(kind: str, seed: int) -> str:
@@ -447,11 +465,21 @@ def iter_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Iterator[
 
 
 def iter_by_student(
-    sheet: Sheet, secret: CourseSecret | None = None
+    sheet: Sheet,
+    secret: CourseSecret | None = None,
+    *,
+    redraws: dict[str, dict[str, int]] | None = None,
 ) -> Iterator[tuple[str | None, list[Exercise]]]:
     """The exercises of :func:`expand_variants` grouped by student (the shared ones first,
     under ``None``), in order of first appearance: one student's variants at a time, derived
-    when the student is reached."""
+    when the student is reached.
+
+    With ``redraws`` (an empty dict, filled as the students are reached) the sheet's own
+    ``redraws`` are not read: each variant is drawn distinct from the earlier students' as
+    :func:`distinct_redraws` draws it (:func:`distinct_variant`), so a new sheet's variants
+    are made once, not once for the redraws and again for the files. Once the last group is
+    read, ``redraws`` holds what :func:`distinct_redraws` gives (in its order, exercise by
+    exercise) for a roster that names no student twice."""
     if not is_per_student(sheet):
         groups: dict[str | None, list[Exercise]] = {}
         for ex in sheet.exercises:
@@ -468,16 +496,22 @@ def iter_by_student(
         times[sid] = times.get(sid, 0) + 1
     order: list[str | None] = [None] if shared else []
     order += list(dict.fromkeys([*(students if samples else []), *own]))
+    seen: dict[str, set[str]] = {ex.id: set() for ex in samples}
+    found: dict[str, dict[str, int]] = {}
     for who in order:
         if who is None:
             yield None, list(shared)
             continue
         derived = [
             derive_variant(sheet, ex, who, key)
+            if redraws is None
+            else distinct_variant(sheet, ex, who, key, seen[ex.id], found)
             for _ in range(times.get(who, 0) if samples else 0)
             for ex in samples
         ]
         yield who, derived + own.get(who, [])
+    if redraws is not None:  # in distinct_redraws' order: exercise by exercise
+        redraws.update((ex.id, found[ex.id]) for ex in samples if ex.id in found)
 
 
 def iter_by_id(
