@@ -11,6 +11,8 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from test_export import html_unescape, parse_cloze
 
 from cgtutor.kinds import KIND_MODULES, get_kind
@@ -120,6 +122,25 @@ def test_wrap_border_accepts_b_as_the_statement_says():
     rights = {a.text.casefold() for a in field.answers if a.fraction == 100}
     assert {"rand", "border", "b"} <= rights
     assert "für die Randfarbe: Rand (oder b)" in lms.lms_answer_format(exp, "de")
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.integers(0, 3000), min_size=1, max_size=12))
+def test_a_wrong_answers_band_reaches_half_way_to_the_nearest_other(thousandths):
+    """Each wrong answer's band is the key's, narrowed to half the distance to the nearest
+    other wrong answer: the rule written for every pair (numerical_field takes neighbours)."""
+    ex = load_sheet(ROOT / "exercises" / "slides.toml", only="diffus").get("diffus")
+    k = get_kind("diffuse")
+    exp = k.expected(ex.params)
+    wrong = [
+        Misconception("light-not-normalized", (Fraction(t, 1000), Fraction(1), Fraction(1)))
+        for t in thousandths
+    ]
+    _, *others = lms.numerical_field(k, exp, wrong, 0, "en").answers
+    centres = [Fraction(w.text) for w in others]
+    for w, v in zip(others, centres, strict=True):
+        want = min([exp.tolerance.band(v), *(abs(o - v) / 2 for o in centres if o != v)])
+        assert Fraction(w.tolerance) == want
 
 
 def test_mistakes_that_round_alike_share_one_answer_naming_both():

@@ -59,28 +59,31 @@ def lms_places(tol: Tolerance, value: Number) -> int | None:
     band = tol.band(Fraction(value))
     if band <= 0:
         return None
+    n, d = band.numerator, band.denominator
     for p in range(MAX_PLACES + 1):
-        if Fraction(1, 2 * 10**p) <= band:
+        if d <= 2 * 10**p * n:  # 1 / (2 · 10^p) ≤ n / d, in integers
             return p
     return MAX_PLACES
 
 
-def lms_value(tol: Tolerance, value: Number) -> Fraction:
-    """``value`` rounded as :func:`lms_places` says (exact: a whole number stays whole)."""
+def _lms(tol: Tolerance, value: Number) -> tuple[Fraction, str]:
+    """:func:`lms_value` and :func:`lms_number` of ``value``, its places found once."""
     p = lms_places(tol, value)
     x = Fraction(value) if not isinstance(value, float) else Fraction(repr(value))
     if p is None or x.denominator == 1:
-        return x
-    return Fraction(format_number(value, p, "en"))
+        return x, plain_decimal(x)
+    r = Fraction(format_number(value, p, "en"))
+    return r, plain_decimal(r) if r.denominator == 1 else format_number(r, p, "en")
+
+
+def lms_value(tol: Tolerance, value: Number) -> Fraction:
+    """``value`` rounded as :func:`lms_places` says (exact: a whole number stays whole)."""
+    return _lms(tol, value)[0]
 
 
 def lms_number(tol: Tolerance, value: Number) -> str:
     """The text of :func:`lms_value`: ``0.666``, ``25``, ``-0.05`` (never an exponent)."""
-    p = lms_places(tol, value)
-    x = lms_value(tol, value)
-    if p is None or x.denominator == 1:
-        return plain_decimal(x)
-    return format_number(x, p, "en")
+    return _lms(tol, value)[1]
 
 
 def numerical_field(
@@ -89,29 +92,30 @@ def numerical_field(
     """The answers of component ``i`` as a number: the right one (rounded, the key's band),
     then each mistake's rounded value that differs from it (see the module docstring)."""
     tol = exp.tolerance
-    right = lms_value(tol, exp.values[i])
-    right_text = lms_number(tol, exp.values[i])
+    right, right_text = _lms(tol, exp.values[i])
     groups: dict[Fraction, tuple[str, list[str]]] = {}
     for m in wrong:  # grouped by the value a student who makes the mistake and rounds types
         if len(m.values) != len(exp.values) or exp.spellings(i, m.values[i]):
             continue  # another shape; or a word where a number is asked (no field holds it)
-        v = lms_value(tol, m.values[i])
+        v, v_text = _lms(tol, m.values[i])
         if v == right or tol.accepts_number(m.values[i], exp.values[i]):
             continue  # the key's own answer: the right answer catches it, as in check
-        text, codes = groups.setdefault(v, (lms_number(tol, m.values[i]), []))
+        text, codes = groups.setdefault(v, (v_text, []))
         if m.code not in codes:
             codes.append(m.code)
-    centres = list(groups)
+    # each wrong answer's band: the key's, narrowed to half the distance to the nearest other
+    # wrong answer (a neighbour in order of size)
+    bands = {v: tol.band(v) for v in groups}
+    ordered = sorted(groups)
+    for a, b in zip(ordered, ordered[1:]):
+        half = (b - a) / 2
+        bands[a] = min(bands[a], half)
+        bands[b] = min(bands[b], half)
     out = [LmsAnswer(right_text, 100, plain_decimal(tol.band(right)), (), right_feedback(lang))]
-    for v in centres:
-        band = tol.band(v)
-        for other in centres:
-            if other != v:
-                band = min(band, abs(other - v) / 2)
-        text, codes = groups[v]
+    for v, (text, codes) in groups.items():
         out.append(
             LmsAnswer(
-                text, 0, plain_decimal(band), tuple(codes), shared_feedback(kind, codes, lang)
+                text, 0, plain_decimal(bands[v]), tuple(codes), shared_feedback(kind, codes, lang)
             )
         )
     return LmsField("numerical", tuple(out))
