@@ -309,9 +309,12 @@ def _valid_face(v: Fraction) -> bool:
 
 class _Plan:
     """The chain of a solution: each step's value from the earlier values used (the
-    student's own where given, else the right ones), and the mistakes' values there."""
+    student's own where given, else the right ones), and (``mistakes``) the mistakes' values
+    there."""
 
-    def __init__(self, ex: _Ex, given: Given | None = None, code: str | None = None) -> None:
+    def __init__(
+        self, ex: _Ex, given: Given | None = None, code: str | None = None, mistakes: bool = True
+    ) -> None:
         g = {k: [Fraction(x) for x in v] for k, v in (given or {}).items()}
         self.values: dict[str, tuple[Number, ...]] = {}
         self.wrong: dict[str, list[tuple[str, tuple[Number, ...]]]] = {}
@@ -328,11 +331,13 @@ class _Plan:
 
         ne = _ne(ex, at("NE", NE_MISTAKES))
         self.values["NE"] = (ne,)
-        self.wrong["NE"] = [(c, (_ne(ex, c),)) for c in NE_MISTAKES]
+        if mistakes:
+            self.wrong["NE"] = [(c, (_ne(ex, c),)) for c in NE_MISTAKES]
         ne_u = used("NE", 1)[0]
         r = _r(ex, ne_u, at("R", R_MISTAKES + R_FINER))
         self.values["R"] = r
-        self.wrong["R"] = [(c, _r(ex, ne_u, c)) for c in R_MISTAKES]
+        if mistakes:
+            self.wrong["R"] = [(c, _r(ex, ne_u, c)) for c in R_MISTAKES]
         g_r = g.get("R")
         if g_r is not None and len(g_r) == 3 and any(c != 0 for c in g_r):
             r_u: Vec = tuple(g_r)  # type: ignore[assignment]
@@ -345,9 +350,10 @@ class _Plan:
                 self.ok = False
                 return
             self.values["face"] = (Fraction(face),)
-            self.wrong["face"] = [
-                (c, (Fraction(f),)) for c in FACE_MISTAKES if (f := _face(r_u, c)) is not None
-            ]
+            if mistakes:
+                self.wrong["face"] = [
+                    (c, (Fraction(f),)) for c in FACE_MISTAKES if (f := _face(r_u, c)) is not None
+                ]
             f_g = g.get("face")
             f_u = int(f_g[0]) if f_g and len(f_g) == 1 and _valid_face(f_g[0]) else face
             if r_u[abs(f_u) - 1] == 0:
@@ -357,20 +363,23 @@ class _Plan:
                 self.ok = False
                 return
             self.values["st"] = st
-            self.wrong["st"] = [
-                (c, v) for c in ST_CUBE_MISTAKES if (v := _st_cube(r_u, f_u, c)) is not None
-            ]
+            if mistakes:
+                self.wrong["st"] = [
+                    (c, v) for c in ST_CUBE_MISTAKES if (v := _st_cube(r_u, f_u, c)) is not None
+                ]
             if ex.size is not None:
                 st_u = used("st", 2)
                 self.values["texel"] = _texel(st_u, ex.size, at("texel", TEXEL_MISTAKES))
-                self.wrong["texel"] = [(c, _texel(st_u, ex.size, c)) for c in TEXEL_MISTAKES]
+                if mistakes:
+                    self.wrong["texel"] = [(c, _texel(st_u, ex.size, c)) for c in TEXEL_MISTAKES]
         else:
             m = _m(r_u, at("m", M_MISTAKES))
             if m is None:
                 self.ok = False
                 return
             self.values["m"] = (m,)
-            self.wrong["m"] = [(c, (mv,)) for c in M_MISTAKES if (mv := _m(r_u, c)) is not None]
+            if mistakes:
+                self.wrong["m"] = [(c, (mv,)) for c in M_MISTAKES if (mv := _m(r_u, c)) is not None]
             m_u = used("m", 1)[0]
             if m_u == 0:
                 m_u = m
@@ -379,9 +388,12 @@ class _Plan:
                 self.ok = False
                 return
             self.values["st"] = st_s
-            self.wrong["st"] = [
-                (c, sv) for c in ST_SPHERE_MISTAKES if (sv := _st_sphere(r_u, m_u, c)) is not None
-            ]
+            if mistakes:
+                self.wrong["st"] = [
+                    (c, sv)
+                    for c in ST_SPHERE_MISTAKES
+                    if (sv := _st_sphere(r_u, m_u, c)) is not None
+                ]
 
     def answer(self, ex: _Ex) -> tuple[Number, ...]:
         names = _answer_steps(ex)
@@ -447,7 +459,7 @@ def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
             codes += TEXEL_MISTAKES
     else:
         codes = [*R_MISTAKES, *M_MISTAKES, *ST_SPHERE_MISTAKES]
-    return kit.planned_mistakes(codes, lambda c: _Plan(ex, code=c), ex)
+    return kit.planned_mistakes(codes, lambda c: _Plan(ex, code=c, mistakes=False), ex)
 
 
 # --------------------------------------------------------------------------------------------
@@ -564,7 +576,7 @@ class EnvmapKind(kb.Kind):
                 message_de="R = (0; 0; −1) hat keine Sphere-Map-Koordinaten (m = 0)",)  # fmt: skip
         if params.get("tolerance") is not None:
             ex = _Ex(out)
-            irrational = any(isinstance(v, float) for v in _Plan(ex).answer(ex))
+            irrational = any(isinstance(v, float) for v in _Plan(ex, mistakes=False).answer(ex))
             out["tolerance"] = schema.tolerance_field(
                 params["tolerance"], exercise=exercise, positive=irrational
             )
@@ -572,7 +584,7 @@ class EnvmapKind(kb.Kind):
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         ex = _Ex(params)
-        plan = _Plan(ex)
+        plan = _Plan(ex, mistakes=False)
         exp = _expected_of(ex, _answer_steps(ex), plan.answer(ex))
         kept = kb.keep_distinct(exp, _raw_misconceptions(ex))
         return exp, tuple(kb.add_distinct(exp, kept, _raw_misconceptions(ex, finer=True)))
@@ -607,7 +619,7 @@ class EnvmapKind(kb.Kind):
             size = len(STEP_LABELS[n])
             own[n] = list(given[k : k + size])
             k += size
-        plan = _Plan(ex, own)
+        plan = _Plan(ex, own, mistakes=False)
         if not plan.ok:
             return None
         out: list[Number | None] = [None, None, None]
@@ -729,7 +741,7 @@ class EnvmapKind(kb.Kind):
 
     def explain(self, params: Mapping[str, Any], lang: str) -> kb.Solution:
         ex = _Ex(params)
-        plan = _Plan(ex)
+        plan = _Plan(ex, mistakes=False)
         r = ex.r_exact
         rv = plan.values["R"]
         ne = plan.values["NE"][0]
@@ -1087,7 +1099,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     from cgtutor.gl.envmap import reflect_on_gpu, sample_cube_faces, sample_cube_st
 
     ex = _Ex(params)
-    plan = _Plan(ex)
+    plan = _Plan(ex, mistakes=False)
     r = plan.values["R"]
     got = reflect_on_gpu([[float(c) for c in ex.n]], [[float(c) for c in ex.e]])[0]
     for name, key, val in zip(("R_x", "R_y", "R_z"), r, got, strict=True):
