@@ -629,10 +629,10 @@ class Kind:
         mistakes, and they are told apart (:func:`distinct_misconceptions`; with ``apart``,
         also the key, the null answers and the mistakes pairwise, :func:`all_apart`). Else
         None, and the generator draws again."""
-        exp = self.expected(params)
-        wrong = self.kept_apart(params)
+        wrong = self.kept_apart(params)  # first: most rejected draws lack a required one
         if not {m.code for m in wrong} >= set(required):
             return None
+        exp = self.expected(params)
         nulls = self.null_answers(params)
         if not distinct_misconceptions(exp, wrong, nulls):
             return None

@@ -341,10 +341,14 @@ class BilinearKind(kb.Kind):
         wrong = kb.keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(p)])
         return exp, tuple(kb.add_distinct(exp, wrong, _finer_mistakes(p)))
 
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        return self._expected(params, _key(_P(params)))
+
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
-        answers; the finer ones (:func:`_finer_mistakes`) may coincide with them."""
-        exp = self.expected(params)
+        answers; the finer ones (:func:`_finer_mistakes`) may coincide with them. The key
+        alone is needed (:meth:`key`): a drawn variant is mostly rejected here."""
+        exp = self.key(params)
         return kb.keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
 
     def follow_through(
