@@ -118,6 +118,11 @@ class _RawOut(io.FileIO):
             raise _output_error(self.target, e) from None
 
 
+#: The temporary files :meth:`FileSet.write` leaves open (unnamed, so that nothing is left
+#: behind); beyond them each is synced, named and closed as it is written.
+MAX_OPEN = 200
+
+
 class _Entry:
     __slots__ = ("path", "target", "file", "tmp", "unnamed", "stream")
 
@@ -167,6 +172,12 @@ class FileSet:
     :meth:`commit` (an error, Ctrl-C) discards every temporary file and the folders
     :meth:`open` created. Errors of the file system are :class:`OutputError` naming the file.
 
+    A set may hold thousands of files (a course's handouts), more than a process may keep
+    open (often 1,024, on macOS 256): a file given whole to :meth:`write` is synced and
+    closed at once when :data:`MAX_OPEN` temporary files are open already, an unnamed one
+    first given its hidden name (``.NAME.*.tmp``, which only a SIGKILL before the commit
+    leaves behind).
+
     Example
     -------
     >>> import tempfile, pathlib
@@ -197,6 +208,7 @@ class FileSet:
         self._keys: set[str] = set()  # the targets opened (a set: thousands of files)
         self.created: list[Path] = []  # folders made by open(), outermost first
         self.committed = False
+        self._open = 0  # files of write() left open
 
     def __enter__(self) -> FileSet:
         return self
@@ -238,6 +250,28 @@ class FileSet:
         self.entries.append(_Entry(p, target, file, tmp))
         self._keys.add(key)
         return file
+
+    def write(self, path: Path | str, text: str, *, make_parents: bool = False) -> None:
+        """:meth:`open` ``path`` and write the whole ``text``; beyond :data:`MAX_OPEN` open
+        temporary files the file is synced and closed at once (see the class)."""
+        file = self.open(path, make_parents=make_parents)
+        file.write(text)
+        e = self.entries[-1]
+        if e.stream is not None:
+            return
+        self._open += 1
+        if self._open <= MAX_OPEN:
+            return
+        try:
+            file.flush()
+            os.fsync(file.fileno())
+            if e.unnamed:
+                e.tmp = _link_unnamed(file.fileno(), e.target)
+                e.unnamed = False
+        except OSError as err:
+            raise _output_error(e.path, err) from None
+        _close_quietly(file)
+        self._open -= 1
 
     def _add_stream(self, p: Path, target: Path, sfd: int) -> TextIO:
         import tempfile
@@ -294,6 +328,8 @@ class FileSet:
         streams = [e for e in self.entries if e.stream is not None]
         entries = [e for e in self.entries if e.stream is None]
         for e in entries:
+            if e.file.closed:
+                continue  # synced when it was closed (write)
             try:
                 e.file.flush()
                 os.fsync(e.file.fileno())

@@ -476,3 +476,51 @@ def test_sheet_checks_its_key_before_the_work(tmp_path: Path, run) -> None:
               "--no-secret", "--solutions-dir", str(sol))  # fmt: skip
     _one_line_error(res, "w.key.json exists; use --force")
     assert not (tmp_path / "w.toml").exists() and (sol / "w.key.json").read_text() == "{}"
+
+
+@pytest.mark.parametrize("overwrite", [False, True])
+def test_a_fileset_of_more_files_than_it_keeps_open(tmp_path: Path, monkeypatch, overwrite) -> None:
+    """Beyond MAX_OPEN open temporary files, write() syncs, names and closes each file: the
+    set still appears whole on commit, and nothing of it on discard (no temporary left)."""
+    import cgtutor.fsutil as fsutil
+
+    monkeypatch.setattr(fsutil, "MAX_OPEN", 2)
+    (tmp_path / "f3.txt").write_text("old\n", encoding="utf-8")
+    with FileSet(overwrite=overwrite) as fs:
+        for n in range(6):
+            fs.write(tmp_path / "sub" / f"f{n}.txt", f"{n}\n", make_parents=True)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f3.txt"]  # discarded: nothing new
+    if not overwrite:
+        (tmp_path / "f3.txt").unlink()
+    with FileSet(overwrite=overwrite) as fs:
+        for n in range(6):
+            fs.write(tmp_path / f"f{n}.txt", f"{n}\n")
+        closed = [e.file.closed for e in fs.entries]
+        fs.commit()
+    assert closed == [False, False, True, True, True, True]
+    assert [(tmp_path / f"f{n}.txt").read_text(encoding="utf-8") for n in range(6)] == [
+        f"{n}\n" for n in range(6)
+    ]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"f{n}.txt" for n in range(6)]
+
+
+def test_a_roster_sheet_needs_fewer_open_files_than_it_writes(tmp_path: Path) -> None:
+    """A course writes a handout, a record and pictures per student: more files than a
+    process may have open (often 1,024). Under a limit of 256 descriptors, 150 students."""
+    import subprocess
+    import sys
+
+    roster = tmp_path / "r.csv"
+    roster.write_text("student\n" + "".join(f"s{n:03d}\n" for n in range(150)), encoding="utf-8")
+    code = (
+        "import resource, sys; resource.setrlimit(resource.RLIMIT_NOFILE, (256, 256)); "
+        "from cgtutor.cli import main; sys.argv = ['cgtutor'] + sys.argv[1:]; main()"
+    )
+    cmd = [sys.executable, "-c", code, "sheet", "--kind", "mipmap", "--kind", "mesh-count",
+           "--roster", str(roster), "--seed", "3", "-o", str(tmp_path / "c" / "c.toml"),
+           "--solutions-dir", str(tmp_path / "sol"), "--no-secret"]  # fmt: skip
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    files = [q for q in tmp_path.rglob("*") if q.is_file()]
+    assert len(files) > 256 + 150
+    assert not [q for q in files if q.name.endswith(".tmp")]

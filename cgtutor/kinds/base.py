@@ -31,7 +31,7 @@ import re
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from enum import StrEnum
 from fractions import Fraction
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from cgtutor.answers import (
     DEFAULT_TOLERANCE,
@@ -72,11 +72,46 @@ def memoised(
     key = json.dumps(params, sort_keys=True, default=str)
     hit = memo.pop(key, None)
     if hit is None:
+        if not memo:
+            _MEMOS.setdefault(id(memo), memo)  # for forget_variants
         hit = build(json.loads(key))
         if len(memo) >= size:
             del memo[next(iter(memo))]
     memo[key] = hit  # (re)inserted last
     return hit
+
+
+_T = TypeVar("_T")
+#: The memos of :func:`memoised` (by id; they live as long as their kinds and classes) and
+#: the caches of :func:`variant_cache`: what :func:`forget_variants` clears.
+_MEMOS: dict[int, dict[str, Any]] = {}
+_CACHES: list[Callable[[], None]] = []
+
+
+def variant_cache(
+    maxsize: int,
+) -> Callable[[Callable[..., _T]], functools._lru_cache_wrapper[_T]]:
+    """``functools.lru_cache(maxsize)`` for work on one variant's parameters, which
+    :func:`forget_variants` clears."""
+
+    def wrap(fn: Callable[..., _T]) -> functools._lru_cache_wrapper[_T]:
+        cached = functools.lru_cache(maxsize=maxsize)(fn)
+        _CACHES.append(cached.cache_clear)
+        return cached
+
+    return wrap
+
+
+def forget_variants() -> None:
+    """Forget what the kinds remember of the variants seen so far (the memos of the keys,
+    mistakes, null answers and shared computations). The memos make a variant that is asked
+    about again cheap (checking one answer asks for the key and every mistake); a writer
+    that reaches each variant of a course once calls this between variants, so that its
+    memory does not grow with the roster. Only speed changes, never a result."""
+    for memo in _MEMOS.values():
+        memo.clear()
+    for clear in _CACHES:
+        clear()
 
 
 def tr(lang: str, *, de: str, en: str) -> str:

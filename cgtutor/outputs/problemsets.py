@@ -923,14 +923,13 @@ def write_problem_set(
         def handout(sub: Sheet, stem: str) -> None:
             """A student's handout, its pictures beside it, and the instructor's record."""
             pictures = Pictures()
-            fs.open(_inside(folder, stem + ".md"), make_parents=True).write(
-                sheet_markdown(sub, pictures=pictures)
-            )
+            fs.write(_inside(folder, stem + ".md"), sheet_markdown(sub, pictures=pictures),
+                     make_parents=True)  # fmt: skip
             for fname, svg_text in pictures.files.items():
                 if fname not in drawn:
                     drawn.add(fname)
-                    fs.open(_inside(folder / PICTURE_DIR, fname), make_parents=True).write(svg_text)
-            fs.open(_inside(records, stem + ".toml"), make_parents=True).write(dump_sheet(sub))
+                    fs.write(_inside(folder / PICTURE_DIR, fname), svg_text, make_parents=True)
+            fs.write(_inside(records, stem + ".toml"), dump_sheet(sub), make_parents=True)
 
         def start_key(shared: dict[str, Any]) -> None:
             text = key_json(_key_data(sheet, name, shared, {}))
@@ -1033,7 +1032,7 @@ def write_files(outputs: Outputs, *, force: bool = False) -> list[Path]:
                  exists_message_de="{path} gibt es schon; mit --force wird überschrieben.",
                  ) as fs:  # fmt: skip
         for p, text in reversed(outputs.files.items()):
-            fs.open(p, make_parents=True).write(text)
+            fs.write(p, text, make_parents=True)
         fs.commit()
     return list(outputs.files)
 

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 
 from cgtutor import records
 from cgtutor.errors import CgtutorError, SheetError
+from cgtutor.kinds.base import forget_variants
 from cgtutor.sheets.sheet import Exercise, Sheet, generate, stable_seed
 
 if TYPE_CHECKING:
@@ -84,6 +85,9 @@ def variant_seed(
     return stable_seed(*parts)
 
 
+#: :func:`iter_by_id` forgets what the kinds remember of the variants it derived
+#: (:func:`~cgtutor.kinds.base.forget_variants`) every this many students.
+FORGET_EVERY = 16
 #: The most redraws of one student's variant (:func:`distinct_redraws`).
 MAX_REDRAWS = 50
 
@@ -459,6 +463,7 @@ def iter_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Iterator[
     shared, samples, explicit, students, key = _parts(sheet, secret)
     yield from shared
     for sid in students:
+        forget_variants()  # the last student's variants are written: memory stays bounded
         for ex in samples:
             yield derive_variant(sheet, ex, sid, key)
     yield from explicit
@@ -502,6 +507,7 @@ def iter_by_student(
         if who is None:
             yield None, list(shared)
             continue
+        forget_variants()  # the group before is written: memory does not grow with the roster
         derived = [
             derive_variant(sheet, ex, who, key)
             if redraws is None
@@ -537,7 +543,9 @@ def iter_by_id(
         yield from (e for e in shared if e.id == ref)
         mine = [ex for ex in samples if ex.id == ref]
         if mine:
-            for sid in students:
+            for n, sid in enumerate(students):
+                if n % FORGET_EVERY == 0:
+                    forget_variants()  # those before are written: memory stays bounded
                 for ex in mine:
                     yield derive_variant(sheet, ex, sid, key)
         yield from (e for e in explicit if e.id == ref)

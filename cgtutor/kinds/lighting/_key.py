@@ -5,7 +5,6 @@ and which mistakes and null answers grading can tell apart.
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
@@ -18,6 +17,7 @@ from cgtutor.kinds.base import (
     Kind,
     Misconception,
     Number,
+    variant_cache,
 )
 from cgtutor.kinds.kit import more_mistakes, separated_mistakes
 from cgtutor.kinds.kit import well_separated as kb_well_separated
@@ -97,7 +97,7 @@ class Terms(Record):
     specular: tuple[FVec, ...]
 
 
-@functools.lru_cache(maxsize=CACHE_SIZE)
+@variant_cache(CACHE_SIZE)
 def key_terms(sc: Scene) -> Terms:
     """The answer key's terms: :func:`cgtutor.math.lighting.phong_terms` (float64, robust)."""
     t = lighting.phong_terms(
@@ -166,7 +166,7 @@ def mistaken_terms(sc: Scene, mistakes: Iterable[str] = ()) -> Terms:
     return _mistaken_terms(sc, frozenset(mistakes))
 
 
-@functools.lru_cache(maxsize=CACHE_SIZE)
+@variant_cache(CACHE_SIZE)
 def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
     """The model's terms in plain floats, making the named mistakes (misconception codes).
 

@@ -4,7 +4,6 @@ checked field by field (:func:`validate_scene`) and read (:func:`scene_of`).
 
 from __future__ import annotations
 
-import functools
 import json
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
@@ -13,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 from cgtutor.answers import Tolerance
 from cgtutor.errors import SheetError
 from cgtutor.kinds import fields as schema
+from cgtutor.kinds.base import variant_cache
 from cgtutor.math.lighting import Backface, SpecularModel
 from cgtutor.records import Record
 
@@ -293,7 +293,7 @@ def scene_of(params: Mapping[str, Any]) -> Scene:
     return _scene_cached(key)
 
 
-@functools.lru_cache(maxsize=CACHE_SIZE)
+@variant_cache(CACHE_SIZE)
 def _scene_cached(key: str) -> Scene:
     return _scene_of(json.loads(key))
 

@@ -6,7 +6,6 @@ N, E, L_j, N·L_j, the terms, the sum, each from the student's own earlier value
 from __future__ import annotations
 
 import decimal
-import functools
 import json
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -21,6 +20,7 @@ from cgtutor.kinds.base import (
     Number,
     TutorStep,
     keep_distinct,
+    variant_cache,
 )
 from cgtutor.math import lighting
 from cgtutor.math.lighting import Backface, SpecularModel
@@ -414,7 +414,7 @@ def steps_of(
     return _steps_memo(kind, pkey, gkey, diffuse, specular, ambient)
 
 
-@functools.lru_cache(maxsize=CACHE_SIZE)
+@variant_cache(CACHE_SIZE)
 def _steps_memo(
     kind: Any, pkey: str, gkey: tuple[tuple[str, tuple[Fraction, ...]], ...],
     diffuse: bool, specular: bool, ambient: bool,

@@ -40,7 +40,6 @@ values. Generated variants stay 4×4 and 8×8.
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
@@ -56,7 +55,16 @@ from cgtutor.errors import AnswerFormatError, SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds import kit
-from cgtutor.kinds.base import Basis, CheckResult, Expected, Misconception, Step, TutorStep, tr
+from cgtutor.kinds.base import (
+    Basis,
+    CheckResult,
+    Expected,
+    Misconception,
+    Step,
+    TutorStep,
+    tr,
+    variant_cache,
+)
 from cgtutor.kinds.text import num
 from cgtutor.math import mipmap as mm
 
@@ -245,7 +253,7 @@ def _sum_levels(channel: Sequence[Sequence[int]], top: int) -> list[Grid]:
     return [tuple(tuple(Fraction(v) for v in row) for row in g) for g in out]
 
 
-@functools.lru_cache(maxsize=512)
+@variant_cache(512)
 def _solve(key: _Key) -> tuple[list[Grid], tuple[tuple[str, tuple[Fraction, ...]], ...]]:
     """The pyramid under the sheet's rounding (levels 0 … max asked) and every mistake's
     answer (before filtering out those that coincide with the key)."""

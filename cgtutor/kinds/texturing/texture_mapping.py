@@ -45,7 +45,6 @@ nearest_texel_exact` per axis (coordinate-space rule for mirrored modes).
 
 from __future__ import annotations
 
-import functools
 import json
 import math
 import random
@@ -69,6 +68,7 @@ from cgtutor.kinds.base import (
     TutorStep,
     keep_distinct,
     tr,
+    variant_cache,
 )
 from cgtutor.kinds.text import num, point_text, register_format
 from cgtutor.math.texture import (
@@ -261,7 +261,7 @@ def _affine(a: Fraction, b: Fraction, t: Fraction, x: Fraction, y: Fraction) -> 
     return Fraction(num, ad * xb * yt)
 
 
-@functools.lru_cache(maxsize=4 * CACHE_SIZE)
+@variant_cache(4 * CACHE_SIZE)
 def _index(s: Fraction, n: int, wrap: Wrap) -> int:
     return nearest_texel_exact(s, n, wrap)
 
@@ -289,7 +289,7 @@ def _centres(st: _Setup) -> tuple[tuple[Fraction, ...], tuple[Fraction, ...]]:
     return xs, ys
 
 
-@functools.lru_cache(maxsize=CACHE_SIZE)
+@variant_cache(CACHE_SIZE)
 def _picture(st: _Setup, var: _Variant) -> Picture:
     xs, ys = _centres(st)
     return tuple(tuple(_colour_at(st, var, x, y) for x in xs) for y in ys)
@@ -318,7 +318,7 @@ def _mistakes(st: _Setup) -> list[tuple[str, list[_Variant]]]:
     return out
 
 
-@functools.lru_cache(maxsize=CACHE_SIZE)
+@variant_cache(CACHE_SIZE)
 def _mistake_pictures_cached(st: _Setup) -> tuple[tuple[str, Picture], ...]:
     right = _picture(st, _Variant(st.uv, st.wrap))
     out = []
