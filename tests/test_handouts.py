@@ -443,3 +443,25 @@ def test_the_redraws_found_while_the_files_are_written_are_the_sheets_redraws(tm
     back = load_sheet(tmp_path / "b" / "d.toml")
     assert back.meta["redraws"] == first.meta["redraws"]
     assert list(back.meta["redraws"]) == list(first.meta["redraws"])  # the same order
+
+
+def test_writers_forget_the_variants_they_wrote_and_write_the_same(monkeypatch):
+    """The streaming writers forget what the kinds remember of the variants already written
+    (``forget_variants``), so that memory does not grow with the roster; the output is the
+    same whether they forget after every student or never."""
+    from cgtutor.kinds import base
+    from cgtutor.outputs.export import export_sheet
+    from cgtutor.sheets import variants
+
+    ids = [f"s{i:02d}" for i in range(24)]
+    specs = [ps.KindCount("mipmap", 1), ps.KindCount("wrap", 1), ps.KindCount("texcoord", 1)]
+    sheet = ps.build_sheet(specs, 5, name="m", students=ids)
+    monkeypatch.setattr(variants, "FORGET_EVERY", 10**6)
+    base.forget_variants()
+    kept = export_sheet(sheet, "moodle-xml")
+    most = max(len(m) for m in base._MEMOS.values())
+    assert most >= len(ids)  # without forgetting, every variant is remembered
+    monkeypatch.setattr(variants, "FORGET_EVERY", 1)
+    base.forget_variants()
+    assert export_sheet(sheet, "moodle-xml") == kept
+    assert max(len(m) for m in base._MEMOS.values()) <= 2  # one student's variant a kind
