@@ -173,7 +173,7 @@ class FileSet:
     :meth:`open` created. Errors of the file system are :class:`OutputError` naming the file.
 
     A set may hold thousands of files (a course's handouts), more than a process may keep
-    open (often 1,024, on macOS 256): a file given whole to :meth:`write` is synced and
+    open (often 1,024 or fewer): a file given whole to :meth:`write` is synced and
     closed at once when :data:`MAX_OPEN` temporary files are open already, an unnamed one
     first given its hidden name (``.NAME.*.tmp``, which only a SIGKILL before the commit
     leaves behind).

@@ -4,6 +4,7 @@ languages, notes, and the sympy steps (sympy imported inside, never at import ti
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
@@ -14,7 +15,6 @@ from cgtutor.kinds.base import (
     Figure,
     Step,
     tr,
-    variant_cache,
 )
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math.lighting import Backface, SpecularModel
@@ -174,21 +174,21 @@ def convention_sentence(sc: Scene, lang: str) -> str:
 # A worked solution prints each exact value several times (its text, its LaTeX, its length
 # when choosing the simpler form); sympy's printers are most of its cost, so the printed forms
 # of recent values are kept (bounded: a few thousand small expressions).
-@variant_cache(4096)
+@functools.lru_cache(maxsize=4096)  # texts of values, shared by variants
 def _sstr(e: sympy.Expr) -> str:
     import sympy as sp
 
     return str(sp.sstr(e))
 
 
-@variant_cache(4096)
+@functools.lru_cache(maxsize=4096)
 def _latex(e: sympy.Expr) -> str:
     import sympy as sp
 
     return str(sp.latex(e))
 
 
-@variant_cache(4096)
+@functools.lru_cache(maxsize=4096)
 def sym_float(e: sympy.Expr) -> float:
     import sympy as sp
 
