@@ -85,7 +85,8 @@ def variant_seed(
     return stable_seed(*parts)
 
 
-#: :func:`iter_by_id` forgets what the kinds remember of the variants it derived
+#: The writers' iterators (:func:`iter_variants`, :func:`iter_by_student`, :func:`iter_by_id`)
+#: forget what the kinds remember of the variants derived
 #: (:func:`~cgtutor.kinds.base.forget_variants`) every this many students.
 FORGET_EVERY = 16
 #: The most redraws of one student's variant (:func:`distinct_redraws`).
@@ -462,8 +463,9 @@ def iter_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Iterator[
         return
     shared, samples, explicit, students, key = _parts(sheet, secret)
     yield from shared
-    for sid in students:
-        forget_variants()  # the last student's variants are written: memory stays bounded
+    for n, sid in enumerate(students):
+        if n % FORGET_EVERY == 0:
+            forget_variants()  # those before are written: memory stays bounded
         for ex in samples:
             yield derive_variant(sheet, ex, sid, key)
     yield from explicit
@@ -503,11 +505,12 @@ def iter_by_student(
     order += list(dict.fromkeys([*(students if samples else []), *own]))
     seen: dict[str, set[str]] = {ex.id: set() for ex in samples}
     found: dict[str, dict[str, int]] = {}
-    for who in order:
+    for n, who in enumerate(order):
         if who is None:
             yield None, list(shared)
             continue
-        forget_variants()  # the group before is written: memory does not grow with the roster
+        if n % FORGET_EVERY == 0:
+            forget_variants()  # those before are written: memory does not grow with the roster
         derived = [
             derive_variant(sheet, ex, who, key)
             if redraws is None

@@ -45,6 +45,7 @@ nearest_texel_exact` per axis (coordinate-space rule for mirrored modes).
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import random
@@ -261,7 +262,7 @@ def _affine(a: Fraction, b: Fraction, t: Fraction, x: Fraction, y: Fraction) -> 
     return Fraction(num, ad * xb * yt)
 
 
-@variant_cache(4 * CACHE_SIZE)
+@functools.lru_cache(maxsize=4 * CACHE_SIZE)  # of no one variant
 def _index(s: Fraction, n: int, wrap: Wrap) -> int:
     return nearest_texel_exact(s, n, wrap)
 
