@@ -47,17 +47,7 @@ from cgtutor.errors import SheetError
 from cgtutor.kinds import base as kb
 from cgtutor.kinds import fields as schema
 from cgtutor.kinds import kit
-from cgtutor.kinds.base import (
-    Expected,
-    Given,
-    Misconception,
-    Number,
-    Solution,
-    Step,
-    TutorStep,
-    tr,
-    variant_cache,
-)
+from cgtutor.kinds.base import Expected, Given, Misconception, Number, Solution, Step, TutorStep, tr
 from cgtutor.kinds.text import num, point_text
 from cgtutor.math import mipmap as mm
 
@@ -174,7 +164,7 @@ def _answer_from_lambda(rho: Number, lam: float, q: int) -> tuple[Number, ...]:
             lin.weight)  # fmt: skip
 
 
-@variant_cache(512)
+@kb.variant_cache(512)
 def _solve(key: _Key) -> tuple[tuple[Number, ...], tuple[tuple[str, tuple[Number, ...]], ...]]:
     """The key and every mistake's answer (before the distinctness filter)."""
     w, h, px, py, s, t = key
