@@ -30,7 +30,7 @@ from cgtutor.grading.grader import Grader
 from cgtutor.grading.reader import KEEP_CHARS, MAX_FIELD, GradeOptions
 from cgtutor.grading.report import ROW_COLUMNS, CsvRows
 from cgtutor.grading.results import fmt_score
-from cgtutor.kinds import get_kind
+from cgtutor.kinds import get_kind, kind_names
 from cgtutor.kinds.base import Verdict
 from cgtutor.records import replace
 from cgtutor.sheets.refs import shipped_sheet
@@ -612,3 +612,97 @@ def test_a_right_answer_computes_no_mistakes(kind_name: str, monkeypatch: Any) -
     monkeypatch.undo()
     wrong = k.check(ex.params, "0; " * (len(k.expected(ex.params).values) - 1) + "7", "de")
     assert wrong.verdict is not Verdict.CORRECT
+
+
+_TOLS = hs.sampled_from(
+    [("places", 0), ("places", 2), ("places", 6), ("absolute", Fraction(0)),
+     ("absolute", Fraction(1, 20)), ("relative", Fraction(1, 100)), ("significant", 3)]
+)  # fmt: skip
+
+
+@settings(deadline=None, max_examples=400)
+@given(
+    _TOLS,
+    hs.fractions(max_denominator=10**6).filter(lambda q: abs(q) < 10**9)
+    | hs.sampled_from([Fraction(1, 10**12), Fraction(10**14, 3), Fraction(0)]),
+    hs.booleans(),
+    hs.integers(-3, 3),
+    hs.sampled_from([Fraction(0), Fraction(1, 10**15), Fraction(-1, 10**15), Fraction(1, 7)]),
+    hs.booleans(),
+)
+def test_float_interval_holds_every_accepted_value(
+    tol_spec: tuple[str, Any], target: Fraction, as_float: bool, k: int, nudge: Fraction,
+    root: bool,
+) -> None:  # fmt: skip
+    """The grader's quick pre-test (:func:`float_interval`) turns away no value that the
+    exact bound accepts: values at the band's edges, just past them, irrational ones."""
+    from cgtutor.answers import Scalar, Tolerance
+    from cgtutor.grading.fast import accepts_value, bound, float_interval
+    from cgtutor.kinds.base import Expected
+
+    tol = getattr(Tolerance, tol_spec[0])(tol_spec[1])
+    key: Any = float(target) if as_float else target
+    exp = Expected(values=(key,), labels=("x",), tolerance=tol)
+    band = tol.band(Fraction(key))
+    q = Fraction(key) + band * k / 2 + nudge * band
+    lo, hi = float_interval(key, exp)
+    if root:  # an irrational answer: only its float is known
+        v: Any = (None, None, Scalar(float(q) * (1 + 2.0**-50)))
+    else:
+        v = (q.numerator, q.denominator, Scalar(float(q), q))
+    if accepts_value(bound(key, exp), v, exp):
+        assert lo <= v[2].value <= hi
+
+
+def _numeric_kinds() -> list[str]:
+    out = []
+    for name in sorted(kind_names()):
+        k = get_kind(name)
+        if k.fast_parse and k.expected(generate(name, 1).params).choices is None:
+            out.append(name)
+    return out
+
+
+@settings(deadline=None, max_examples=250)
+@given(hs.sampled_from(_numeric_kinds()), hs.integers(0, 40), hs.data())
+def test_grader_equals_kind_check_on_diverse_answers(
+    kind_name: str, seed: int, data: hs.DataObject
+) -> None:
+    """Answers of every shape a class writes (the key, a mistake's or a null answer's values
+    with some parts changed, random decimals, fractions and roots, German and English), to
+    every numeric kind: the batch grader, warmed by other answers first, decides exactly as
+    the kind's own check, feedback included."""
+    ex = generate(kind_name, seed)
+    k = get_kind(kind_name)
+    exp = k.expected(ex.params)
+    wrong = k.misconceptions(ex.params)
+    nulls, _ = k.null_evidence(ex.params, exp)
+    lang = data.draw(hs.sampled_from(["de", "en"]))
+    n = len(exp.values)
+    bases = [exp.values, *(m.values for m in wrong), *(z.values for z in nulls)]
+    vals = list(data.draw(hs.sampled_from([b for b in bases if len(b) == n])))
+    parts = []
+    for v in vals:
+        how = data.draw(hs.sampled_from(["same", "same", "dec", "frac", "root", "int", "near"]))
+        q = Fraction(v)
+        if how == "same":
+            t = f"{float(q):.{data.draw(hs.integers(0, 6))}f}"
+        elif how == "dec":
+            x = data.draw(hs.floats(-2, 2 * abs(float(q)) + 2))
+            t = f"{x:.{data.draw(hs.integers(0, 4))}f}"
+        elif how == "frac":
+            t = f"{data.draw(hs.integers(-40, 400))}/{data.draw(hs.integers(1, 40))}"
+        elif how == "root":
+            t = data.draw(hs.sampled_from(["√2/2", "2√3", "-√5/7", "√4", "3√11"]))
+        elif how == "int":
+            t = str(data.draw(hs.integers(-20, 300)))
+        else:  # the value to more places, or cut off (truncated) instead of rounded
+            t = str(float(q))[: data.draw(hs.integers(3, 8))]
+        parts.append(t.replace(".", ",") if lang == "de" else t)
+    text = ("; " if lang == "de" else data.draw(hs.sampled_from(["; ", ", ", " "]))).join(parts)
+    g = Grader(Sheet(title="t", lang=lang, exercises=[ex]), lang=lang)
+    for other in ("0; " * (n - 1) + "0", exp.canonical(lang), "7; " * (n - 1) + "7"):
+        g.grade("s", ex.id, other)
+    got = g.grade("s", ex.id, text)
+    ref = k.check(ex.params, text, lang, exp=exp, wrong=wrong)
+    assert got[1:] == (str(ref.verdict), fmt_score(ref.score), ref.code or "", ref.feedback)

@@ -5,6 +5,7 @@ exact :meth:`~cgtutor.answers.Tolerance.accepts`)."""
 
 from __future__ import annotations
 
+import math
 import re
 from fractions import Fraction
 from typing import Any
@@ -24,6 +25,7 @@ __all__ = [
     "fast_capable",
     "fast_scalars",
     "fast_values",
+    "float_interval",
 ]
 
 _TIGHT_COMMA = re.compile(r"[0-9],[0-9]")
@@ -269,3 +271,37 @@ def accepts_value(b: Bound, v: FastValue, exp: Expected) -> bool:
     if d > rhs + m:
         return False
     return exp.tolerance.accepts(sc, b[3])
+
+
+#: How far :func:`float_interval` widens a bound: relatively, and absolutely (far beyond the
+#: float slack of :meth:`~cgtutor.answers.Tolerance.accepts`, 2**-45 of the magnitudes).
+_WIDEN = 2.0**-20
+_WIDEN_ABS = 2.0**-40
+
+
+def float_interval(target: Any, exp: Expected) -> tuple[float, float]:
+    """A float interval that holds every answer value the bound of ``target`` accepts
+    (:func:`accepts_value`), rational or not: a quick pre-test, never a verdict. A value
+    outside it is surely refused; one inside is decided by :func:`accepts_value`.
+
+    Why it holds: float rounding is monotone, so a rational within the exact bound rounds
+    into the rounded bound; an irrational answer's float is accepted within the band plus a
+    slack of 2**-45 of the larger magnitude, which for any accepted value is at most
+    2**-45 · (2·|target| + 2·band + 1), far inside the widening.
+
+    Example
+    -------
+    >>> from cgtutor.kinds.base import Expected
+    >>> from cgtutor.answers import Tolerance
+    >>> exp = Expected(values=(Fraction(1, 4),), labels=("x",), tolerance=Tolerance.places(2))
+    >>> lo, hi = float_interval(Fraction(1, 4), exp)
+    >>> lo < 0.245 < 0.255 < hi < 0.2551
+    True
+    """
+    try:
+        e = float(target)
+        b = float(exp.tolerance.band(Fraction(target)))
+    except OverflowError:
+        return -math.inf, math.inf
+    w = b * (1 + _WIDEN) + _WIDEN * (abs(e) + b) + _WIDEN_ABS
+    return e - w, e + w

@@ -9,7 +9,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from cgtutor.answers import Answer
-from cgtutor.grading.fast import Bound, accepts_value, bound, fast_capable, fast_scalars
+from cgtutor.grading.fast import (
+    Bound,
+    accepts_value,
+    bound,
+    fast_capable,
+    fast_scalars,
+    float_interval,
+)
 from cgtutor.grading.results import Result, Status, fmt_score
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import (
@@ -46,6 +53,10 @@ _ENTRY_BYTES = 200
 #: Cached prepared variants (keys, misconceptions, bounds); emptied when it holds more.
 VARIANT_CACHE_MAX = 20_000
 
+#: A null answer or a named mistake as the fast path tests it: the values' bounds, and the
+#: float interval holding every answer value its first bound accepts (:func:`float_interval`).
+Candidate = tuple[Misconception, list[Bound], float, float]
+
 
 @dataclass
 class _Prepared:
@@ -62,9 +73,9 @@ class _Prepared:
     #: for a kind graded by the shared credit model alone (:func:`grade_values`): the null
     #: answers with the bounds of their values, whether a null answer gets each component
     #: right, and the misconceptions with their bounds (those of the key's length)
-    nulls: list[tuple[Misconception, list[Bound]]] | None = None
+    nulls: list[Candidate] | None = None
     given_away: tuple[bool, ...] = ()
-    mistakes: list[tuple[Misconception, list[Bound]]] = field(default_factory=list)
+    mistakes: list[Candidate] = field(default_factory=list)
 
 
 def _prepare(ex: Exercise, lang: str) -> _Prepared:
@@ -78,18 +89,23 @@ def _prepare(ex: Exercise, lang: str) -> _Prepared:
     if fast and kind.shared_grade:
         n = len(exp.values)
         nulls, prep.given_away = kind.null_evidence(ex.params, exp)
-        prep.nulls = [(z, [bound(v, exp) for v in z.values]) for z in nulls if len(z.values) == n]
-        prep.mistakes = [(m, [bound(v, exp) for v in m.values]) for m in wrong
-                         if len(m.values) == n]  # fmt: skip
+        prep.nulls = [_candidate(z, exp) for z in nulls if len(z.values) == n]
+        prep.mistakes = [_candidate(m, exp) for m in wrong if len(m.values) == n]
     return prep
 
 
-def _hits(
-    cands: list[tuple[Misconception, list[Bound]]], vals: list[Any], exp: Expected
-) -> list[Misconception]:
-    """The candidates whose every value accepts the answer's (as ``values_match`` decides)."""
-    return [m for m, bs in cands
-            if all(accepts_value(b, v, exp) for b, v in zip(bs, vals))]  # fmt: skip
+def _candidate(m: Misconception, exp: Expected) -> Candidate:
+    lo, hi = float_interval(m.values[0], exp)
+    return (m, [bound(v, exp) for v in m.values], lo, hi)
+
+
+def _hits(cands: list[Candidate], vals: list[Any], exp: Expected) -> list[Misconception]:
+    """The candidates whose every value accepts the answer's (as ``values_match`` decides).
+    The float interval of the first value turns most of them away before any exact test."""
+    x = vals[0][2].value
+    return [m for m, bs, lo, hi in cands
+            if lo <= x <= hi
+            and all(accepts_value(b, v, exp) for b, v in zip(bs, vals))]  # fmt: skip
 
 
 class Grader:
