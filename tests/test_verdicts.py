@@ -11,6 +11,8 @@ from pathlib import Path
 
 import pytest
 from generated import generate as generated
+from hypothesis import given, settings
+from hypothesis import strategies as hs
 
 from cgtutor.answers import parse_answer
 from cgtutor.kinds import get_kind, kind_names
@@ -608,3 +610,42 @@ def test_majority_scores_by_hand():
     exp = type(exp)(values=(Fraction(1), Fraction(2)), labels=("a", "b"))
     assert majority_scores(exp, [(1, 2), (5, 2), (1, 7)]) == [2, 1, 1]
     assert majority_scores(exp, [(1, 2), (5, 2), (1, 7), (5, 7)]) == [2, 2, 2, 2]
+
+
+@settings(deadline=None, max_examples=400)
+@given(
+    hs.fractions(max_denominator=10**5).filter(lambda q: abs(q) < 10**7),
+    hs.integers(1, 6),
+    hs.integers(0, 8),
+    hs.sampled_from(["round", "cut", "off"]),
+    hs.integers(-3, 3),
+)
+def test_imprecise_decides_as_the_exact_rule(
+    key: Fraction, asked: int, places: int, how: str, k: int
+) -> None:
+    """A value written to ``places`` places against a key asked to ``asked`` places is "short"
+    (the key to fewer places: within half a unit of them), "truncated" (cut off: within one
+    unit, not above the key in size) or neither, as exact arithmetic decides; the quick float
+    screen in :func:`_imprecise` never changes that."""
+    from cgtutor.answers import Scalar, Tolerance
+    from cgtutor.kinds.base import Expected, _imprecise
+
+    unit = Fraction(1, 10**places)
+    if how == "round":
+        g = Fraction(round(key / unit)) * unit
+    elif how == "cut":
+        g = Fraction(int(key / unit)) * unit
+    else:
+        g = Fraction(round(key / unit)) * unit + k * unit / 2
+    exp = Expected(values=(key,), labels=("x",), tolerance=Tolerance.places(asked))
+    comp = exp.tolerance.accepts(Scalar(float(g), g, places), key)
+    got = _imprecise(exp, (Scalar(float(g), g, places),), (comp,))
+    if comp:
+        want = None
+    elif places < asked and abs(g - key) <= unit / 2:
+        want = ("short", places)
+    elif places >= asked and 0 < abs(g - key) < unit and abs(g) <= abs(key):
+        want = ("truncated", asked)
+    else:
+        want = None
+    assert got == want

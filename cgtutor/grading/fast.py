@@ -211,8 +211,8 @@ def fast_scalars(text: str, n: int, lang: str | None = None) -> list[FastValue] 
             else:
                 places = len(t) - i - 1  # as typed: 0.500 has 3
                 num, den = int(t[:i] + t[i + 1 :]), POW10[places]
-        q = Fraction(num, den)
-        out.append((num, den, Scalar(float(q) if q else 0.0, q, places)))
+        # int / int is correctly rounded, as float() of the Fraction is
+        out.append((num, den, Scalar(num / den if num else 0.0, Fraction(num, den), places)))
     return out
 
 

@@ -76,6 +76,8 @@ class _Prepared:
     nulls: list[Candidate] | None = None
     given_away: tuple[bool, ...] = ()
     mistakes: list[Candidate] = field(default_factory=list)
+    #: the verdicts worded so far, by what the values decided (``grade_values``'s ``memo``)
+    verdicts: dict[Any, Any] = field(default_factory=dict)
 
 
 def _prepare(ex: Exercise, lang: str) -> _Prepared:
@@ -212,12 +214,16 @@ class Grader:
         if hit is not None:
             self.stats["cached"] += 1
             return hit
+        worded = len(prep.verdicts)
         res = self._grade_new(prep, answer)
         size = _ENTRY_BYTES + sys.getsizeof(answer) + sys.getsizeof(res[4])
+        if len(prep.verdicts) > worded:  # a new verdict kept too (its text is the result's)
+            size += _ENTRY_BYTES
         if self._cached >= ANSWER_CACHE_MAX or self._cached_bytes + size > ANSWER_CACHE_BYTES:
             for v in self._variants.values():
                 if not isinstance(v, tuple):
                     v.answers.clear()
+                    v.verdicts.clear()
             self._cached = self._cached_bytes = 0
         prep.answers[answer] = res
         self._cached += 1
@@ -248,7 +254,8 @@ class Grader:
                     matched = Matched(comps, prep.given_away, _hits(prep.nulls, vals, exp),
                                       _hits(prep.mistakes, vals, exp))  # fmt: skip
                     full = grade_values(prep.kind, prep.params, exp, given, prep.lang,
-                                        prep.wrong, self.policy, matched=matched)  # fmt: skip
+                                        prep.wrong, self.policy, matched=matched,
+                                        memo=prep.verdicts)  # fmt: skip
                     self.stats["fast"] += 1
                 else:
                     answer = Answer(given, None, text)

@@ -1040,6 +1040,17 @@ class Matched(Record):
     null_hits: list[Misconception]
     hits: list[Misconception]
 
+    def __init__(
+        self, comps: tuple[bool, ...], given_away: tuple[bool, ...],
+        null_hits: list[Misconception], hits: list[Misconception],
+    ) -> None:  # fmt: skip
+        # Written out (one per answer the batch grader reads fast), as Scalar's is.
+        d = self.__dict__
+        d["comps"] = comps
+        d["given_away"] = given_away
+        d["null_hits"] = null_hits
+        d["hits"] = hits
+
 
 def grade_values(
     kind: Kind,
@@ -1051,6 +1062,7 @@ def grade_values(
     policy: Policy = DEFAULT_POLICY,
     *,
     matched: Matched | None = None,
+    memo: dict[Any, CheckResult] | None = None,
 ) -> CheckResult:
     """The credit model every kind shares (docs/credit.md).
 
@@ -1067,6 +1079,13 @@ def grade_values(
 
     A multiple-choice answer scores 1 or 0. ``matched`` (numeric answers of the key's length
     only) hands in the first decisions, made by the caller with the same tests.
+
+    The values decide a few things (which components are right, which null answers and
+    mistakes they match, whether they are the key rounded too coarsely, what follows from
+    the earlier parts); the verdict is a function of those alone (:func:`_verdict`), so a
+    caller grading many answers to one variant passes a ``memo`` (a dict it keeps for that
+    variant, with the same ``kind``, ``exp``, ``lang`` and ``policy``) and each outcome is
+    worded once.
     """
     n = len(exp.values)
     if len(given) != n:
@@ -1107,14 +1126,50 @@ def grade_values(
         null_hits = [z for z in nulls if values_match(given, z.values, tol)]
         hits = [m for m in wrong if values_match(given, m.values, tol)]
     # a constant that a named mistake gives is named as that mistake, and scores 0
-    constant = any(z.code == CONSTANT for z in null_hits) or _one_constant(given, exp)
+    one = _one_constant(given, exp)
+    constant = one or any(z.code == CONSTANT for z in null_hits)
     if hits:
         null_hits = [z for z in null_hits if z.code != CONSTANT]
-    elif not null_hits and _one_constant(given, exp):
+    elif not null_hits and one:
         null_hits = [Misconception(CONSTANT, tuple(step_values(given)))]
-    candidates = tuple(dict.fromkeys(m.code for m in (*null_hits, *hits)))
-    if null_hits:
-        code = null_hits[0].code
+    rough: tuple[str, int] | None = None
+    follow: tuple[bool, ...] | None = None
+    void: int | None = None
+    if not null_hits and not hits:
+        rough = _imprecise(exp, given, comps)
+        if rough is None:
+            follow, unfounded = _followed(kind, params, exp, given, comps, wrong)
+            # after a part that shows nothing (R = 0 0 0), or one that is no slip of the
+            # method (a neighbouring variant's value), a right later part is no evidence
+            void = _void_part(exp, given, comps)
+            if unfounded is not None:
+                void = unfounded if void is None else min(void, unfounded)
+    null_codes = tuple(z.code for z in null_hits)
+    if memo is None:
+        return _verdict(kind, exp, lang, policy, comps, given_away, null_codes, tuple(hits),
+                        constant, rough, follow, void)  # fmt: skip
+    key = (comps, given_away, null_codes, tuple(hits), constant, rough, follow, void)
+    got = memo.get(key)
+    if got is None:
+        got = memo[key] = _verdict(kind, exp, lang, policy, *key)
+    return got
+
+
+def _verdict(
+    kind: Kind, exp: Expected, lang: str, policy: Policy, comps: tuple[bool, ...],
+    given_away: tuple[bool, ...], nulls: tuple[str, ...], hits: tuple[Misconception, ...],
+    constant: bool, rough: tuple[str, int] | None, follow: tuple[bool, ...] | None,
+    void: int | None,
+) -> CheckResult:  # fmt: skip
+    """The verdict of :func:`grade_values` on what the values decided: the right components,
+    whether a null answer gives each away, the codes of the null answers matched, the
+    mistakes matched, whether the answer is one constant, how it is imprecise, what follows
+    from the earlier parts (None: not asked) and the first part after which nothing counts."""
+    n = len(exp.values)
+    tol = exp.tolerance
+    candidates = tuple(dict.fromkeys((*nulls, *(m.code for m in hits))))
+    if nulls:
+        code = nulls[0]
         fb = kind.message(code, lang)
         if hits:
             fb += " " + _also_mistakes(kind, list(dict.fromkeys(m.code for m in hits)), lang)
@@ -1144,18 +1199,12 @@ def grade_values(
             fb = _several_mistakes(kind, codes, lang)
         verdict = Verdict.PARTIAL if score > 0 else Verdict.INCORRECT
         return CheckResult(verdict, score, fb, hits[0].code, comps, candidates, basis)
-    rough = _imprecise(exp, given, comps)
     if rough is not None:
         basis = tuple(_B_CORRECT if c else _B_WRONG for c in comps)
         fb = _imprecise_feedback(rough, tol, lang)
         credit = float(policy.imprecise_credit)
         return CheckResult(Verdict.IMPRECISE, credit, fb, IMPRECISE, comps, (IMPRECISE,), basis)
-    follow, unfounded = _followed(kind, params, exp, given, comps, wrong)
-    # after a part that shows nothing (R = 0 0 0), or one that is no slip of the method (a
-    # neighbouring variant's value), a right later part is no evidence either
-    void = _void_part(exp, given, comps)
-    if unfounded is not None:
-        void = unfounded if void is None else min(void, unfounded)
+    assert follow is not None
     part = exp.part_of()
     basis = tuple(
         (_B_GIVEN_AWAY if given_away[i] or (void is not None and part[i] > void) else _B_CORRECT)
@@ -1537,9 +1586,17 @@ def _imprecise(
             return None
         # the places as typed (0.500: 3); an expression's value where nothing was typed
         p = g.places if g.places is not None else _places_written(g.exact)
-        key = Fraction(t)
         if p is None:
             return None
+        # farther from the key than one unit of those places (by floats, far beyond their
+        # rounding): neither short nor truncated, and no exact arithmetic is needed
+        try:
+            kf = float(t)
+        except OverflowError:  # beyond the floats: the exact test below decides
+            kf = math.nan
+        if abs(g.value - kf) > 1.5 * 10.0**-p + 1e-12 * (abs(g.value) + abs(kf)):
+            return None
+        key = Fraction(t)
         unit = Fraction(1, 10**p)
         if p < asked and abs(g.exact - key) <= unit / 2:
             how.add("short")
