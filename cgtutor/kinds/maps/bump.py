@@ -604,7 +604,9 @@ class BumpKind(kb.Kind):
         """N' from the student's own h_u, h_v; max(N'·L, 0) from their own N'."""
         if params.get("question") == GOURAUD or len(given) != len(LABELS):
             return None
-        st = _Setup(params)
+        # the exercise read once for the variant (grading asks for every answer)
+        st = kb.memoised(self.__dict__.setdefault("_setups", {}), params, _Setup,
+                         self.SOLVE_CACHE)  # fmt: skip
         hu, hv = given[0], given[1]
         return (None, None, *st.normal(hu, hv), st.cosine(tuple(given[2:5])), None)
 

@@ -403,10 +403,11 @@ class TrilinearKind(kb.Kind):
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
     ) -> Sequence[Number | None] | None:
-        """v0 and v1 on the student's own levels; v from the student's own f, v0, v1."""
+        """v0 and v1 on the student's own levels; v from the student's own f, v0, v1 (the
+        texture's levels built once for the variant: grading asks for every answer)."""
         if len(given) != len(LABELS):
             return None
-        p = _P(params)
+        p = kb.memoised(self.__dict__.setdefault("_setups", {}), params, _P, self.SOLVE_CACHE)
         d0, d1, f, v0, v1, _ = given
         out: list[Number | None] = [None, None, None, None, None, v0 + f * (v1 - v0)]
         if _level_ok(p, d0):
