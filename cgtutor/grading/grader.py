@@ -3,6 +3,7 @@ prepared variants and the answers cached (the fast path first, the kind's own ``
 
 from __future__ import annotations
 
+import bisect
 import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -73,9 +74,9 @@ class _Prepared:
     #: for a kind graded by the shared credit model alone (:func:`grade_values`): the null
     #: answers with the bounds of their values, whether a null answer gets each component
     #: right, and the misconceptions with their bounds (those of the key's length)
-    nulls: list[Candidate] | None = None
+    nulls: Candidates | None = None
     given_away: tuple[bool, ...] = ()
-    mistakes: list[Candidate] = field(default_factory=list)
+    mistakes: Candidates = field(default_factory=lambda: Candidates([]))
     #: the verdicts worded so far, by what the values decided (``grade_values``'s ``memo``)
     verdicts: dict[Any, Any] = field(default_factory=dict)
 
@@ -91,8 +92,8 @@ def _prepare(ex: Exercise, lang: str) -> _Prepared:
     if fast and kind.shared_grade:
         n = len(exp.values)
         nulls, prep.given_away = kind.null_evidence(ex.params, exp)
-        prep.nulls = [_candidate(z, exp) for z in nulls if len(z.values) == n]
-        prep.mistakes = [_candidate(m, exp) for m in wrong if len(m.values) == n]
+        prep.nulls = Candidates([_candidate(z, exp) for z in nulls if len(z.values) == n])
+        prep.mistakes = Candidates([_candidate(m, exp) for m in wrong if len(m.values) == n])
     return prep
 
 
@@ -101,13 +102,38 @@ def _candidate(m: Misconception, exp: Expected) -> Candidate:
     return (m, [bound(v, exp) for v in m.values], lo, hi)
 
 
-def _hits(cands: list[Candidate], vals: list[Any], exp: Expected) -> list[Misconception]:
-    """The candidates whose every value accepts the answer's (as ``values_match`` decides).
-    The float interval of the first value turns most of them away before any exact test."""
-    x = vals[0][2].value
-    return [m for m, bs, lo, hi in cands
-            if lo <= x <= hi
-            and all(accepts_value(b, v, exp) for b, v in zip(bs, vals))]  # fmt: skip
+class Candidates:
+    """Null answers or named mistakes as the fast path tests them, ordered by the low end of
+    their first value's float interval (:func:`float_interval`), so that the few whose
+    interval can hold an answer's first value are found by bisection, not by testing all."""
+
+    __slots__ = ("_items", "_los", "_width")
+
+    def __init__(self, cands: list[Candidate]) -> None:
+        order = sorted(range(len(cands)), key=lambda i: cands[i][2])
+        self._items = [(i, *cands[i]) for i in order]
+        self._los = [cands[i][2] for i in order]
+        # every interval is at most this wide (widened past the float rounding of x - width)
+        width = max((hi - lo for _, _, lo, hi in cands), default=0.0)
+        self._width = width * (1 + 2.0**-20) + 2.0**-60
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def hits(self, vals: list[Any], exp: Expected) -> list[Misconception]:
+        """The candidates whose every value accepts the answer's (as ``values_match``
+        decides), in their order."""
+        x = vals[0][2].value
+        los = self._los
+        a = bisect.bisect_left(los, x - self._width)
+        b = bisect.bisect_right(los, x)
+        if a == b:
+            return []
+        found = [(i, m) for i, m, bs, _, hi in self._items[a:b]
+                 if x <= hi
+                 and all(accepts_value(bd, v, exp) for bd, v in zip(bs, vals))]  # fmt: skip
+        found.sort(key=lambda f: f[0])
+        return [m for _, m in found]
 
 
 class Grader:
@@ -251,8 +277,8 @@ class Grader:
                         return hit
                 given = tuple(v[2] for v in vals)
                 if prep.nulls is not None:
-                    matched = Matched(comps, prep.given_away, _hits(prep.nulls, vals, exp),
-                                      _hits(prep.mistakes, vals, exp))  # fmt: skip
+                    matched = Matched(comps, prep.given_away, prep.nulls.hits(vals, exp),
+                                      prep.mistakes.hits(vals, exp))  # fmt: skip
                     full = grade_values(prep.kind, prep.params, exp, given, prep.lang,
                                         prep.wrong, self.policy, matched=matched,
                                         memo=prep.verdicts)  # fmt: skip

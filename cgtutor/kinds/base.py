@@ -1126,7 +1126,7 @@ def grade_values(
         null_hits = [z for z in nulls if values_match(given, z.values, tol)]
         hits = [m for m in wrong if values_match(given, m.values, tol)]
     # a constant that a named mistake gives is named as that mistake, and scores 0
-    one = _one_constant(given, exp)
+    one = n >= 4 and _one_constant(given, exp)
     constant = one or any(z.code == CONSTANT for z in null_hits)
     if hits:
         null_hits = [z for z in null_hits if z.code != CONSTANT]
@@ -1137,7 +1137,9 @@ def grade_values(
     void: int | None = None
     if not null_hits and not hits:
         rough = _imprecise(exp, given, comps)
-        if rough is None:
+        if rough is None and exp.parts is None:  # every component a part of its own
+            follow = tuple(False for _ in comps)
+        elif rough is None:
             follow, unfounded = _followed(kind, params, exp, given, comps, wrong)
             # after a part that shows nothing (R = 0 0 0), or one that is no slip of the
             # method (a neighbouring variant's value), a right later part is no evidence
