@@ -225,6 +225,21 @@ def test_fast_scalars_examples() -> None:
     assert fast_scalars("√4", 1) is not None and fast_scalars("√4", 1)[0][2].exact == 2
 
 
+def test_fast_scalars_keep_a_bounded_number_of_values() -> None:
+    """The values read are kept by their text (read again, the same scalars, places and
+    refusals), and no more than TOKEN_CACHE of them."""
+    from cgtutor.grading import fast
+
+    first = fast_scalars("0,500; 3/4; 2√3", 3, "de")
+    again = fast_scalars("0,500; 3/4; 2√3", 3, "de")
+    assert first == again and first is not None and first[0][2].places == 3
+    assert fast_scalars("1/0", 1) is None and fast_scalars("1/0", 1) is None
+    for i in range(fast.TOKEN_CACHE + 50):
+        assert fast_scalars(f"{i}/7", 1) is not None
+    assert len(fast._tokens) <= fast.TOKEN_CACHE
+    assert fast_scalars("12/7", 1) == [(12, 7, parse_answer("12/7").values[0])]
+
+
 # -- a file with every kind of row ------------------------------------------------------------
 def _every_row_file(path: Path) -> tuple[int, dict[str, int]]:
     mis_text, _ = _mipmap_misconception()

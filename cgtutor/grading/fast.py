@@ -16,7 +16,7 @@ from cgtutor.kinds.base import Expected, Kind
 __all__ = [
     "FLOAT_MARGIN",
     "POW10",
-    "ROOT_CACHE",
+    "TOKEN_CACHE",
     "Bound",
     "FastValue",
     "accepts",
@@ -57,10 +57,12 @@ _VFULL_DOT = re.compile(rf"[ \t]*{_VAL_DOT}(?:{_SEP_DOT}{_VAL_DOT})*[ \t]*\Z")
 _VFULL_COMMA = re.compile(rf"[ \t]*{_VAL_COMMA}(?:{_SEP_COMMA}{_VAL_COMMA})*[ \t]*\Z")
 _VTOK_DOT = re.compile(_VAL_DOT)
 _VTOK_COMMA = re.compile(_VAL_COMMA)
-#: Roots read by the grammar and kept (their float is the grammar's own: 50 digits, rounded
-#: once); the oldest is dropped beyond this many, so memory stays bounded.
-ROOT_CACHE = 4096
-_roots: dict[str, Scalar | None] = {}
+#: Values read and kept, by their text: roots (read by the grammar, so their float is its
+#: own: 50 digits, rounded once), fractions and decimals. A token's value does not depend on
+#: what surrounds it, and a class writes the same numbers again and again; the oldest is
+#: dropped beyond this many, so memory stays bounded.
+TOKEN_CACHE = 4096
+_tokens: dict[str, FastValue | None] = {}
 #: ``10**k`` for the decimal places a fast value can have.
 POW10 = tuple(10**k for k in range(16))
 #: Relative safety margin of the float test for float keys (far above float64 rounding).
@@ -138,22 +140,16 @@ def _pre_screen(text: str, lang: str | None) -> bool:
 
 
 def _root(tok: str, lang: str | None) -> Scalar | None:
-    """The grammar's value of one root token (None when it refuses it: a division by 0)."""
-    hit = _roots.get(tok, False)
-    if hit is not False:
-        return hit  # type: ignore[return-value]
+    """The grammar's value of one root token (None when it refuses it: a division by 0);
+    its float is the grammar's own (50 digits, rounded once)."""
     from cgtutor.answers import parse_answer
     from cgtutor.errors import AnswerFormatError
 
     try:
         ans = parse_answer(tok, expected_count=1, lang=lang)
-        got: Scalar | None = ans.values[0] if len(ans.values) == 1 else None
     except AnswerFormatError:
-        got = None
-    if len(_roots) >= ROOT_CACHE:
-        del _roots[next(iter(_roots))]
-    _roots[tok] = got
-    return got
+        return None
+    return ans.values[0] if len(ans.values) == 1 else None
 
 
 def fast_scalars(text: str, n: int, lang: str | None = None) -> list[FastValue] | None:
@@ -186,34 +182,50 @@ def fast_scalars(text: str, n: int, lang: str | None = None) -> list[FastValue] 
         return None
     out: list[FastValue] = []
     for t in toks:
-        if "√" in t:
-            sc = _root(t, lang)
-            if sc is None:
-                return None
-            if sc.exact is not None:
-                out.append((sc.exact.numerator, sc.exact.denominator, sc))
-            else:
-                out.append((None, None, sc))
+        hit = _tokens.get(t, False)
+        if hit is None:
+            return None  # a division by zero: the grammar says so
+        if hit is not False:
+            out.append(hit)  # type: ignore[arg-type]
             continue
-        i = t.find("/")
-        if i >= 0:
-            den = int(t[i + 1 :])
-            if den == 0:
-                return None  # a division by zero: the grammar says so
-            num = int(t[:i])
-            places: int | None = None  # an expression states no precision
-        else:
-            i = t.find(".")
-            if i < 0:
-                i = t.find(",")
-            if i < 0:
-                num, den, places = int(t), 1, 0
-            else:
-                places = len(t) - i - 1  # as typed: 0.500 has 3
-                num, den = int(t[:i] + t[i + 1 :]), POW10[places]
-        # int / int is correctly rounded, as float() of the Fraction is
-        out.append((num, den, Scalar(num / den if num else 0.0, Fraction(num, den), places)))
+        got = _token(t, lang)
+        if len(_tokens) >= TOKEN_CACHE:
+            del _tokens[next(iter(_tokens))]
+        _tokens[t] = got
+        if got is None:
+            return None
+        out.append(got)
     return out
+
+
+def _token(t: str, lang: str | None) -> FastValue | None:
+    """One token's value (a root, a fraction or a decimal), None when the grammar refuses it
+    (a division by zero)."""
+    if "√" in t:
+        sc = _root(t, lang)
+        if sc is None:
+            return None
+        if sc.exact is not None:
+            return (sc.exact.numerator, sc.exact.denominator, sc)
+        return (None, None, sc)
+    i = t.find("/")
+    if i >= 0:
+        den = int(t[i + 1 :])
+        if den == 0:
+            return None  # a division by zero: the grammar says so
+        num = int(t[:i])
+        places: int | None = None  # an expression states no precision
+    else:
+        i = t.find(".")
+        if i < 0:
+            i = t.find(",")
+        if i < 0:
+            num, den, places = int(t), 1, 0
+        else:
+            places = len(t) - i - 1  # as typed: 0.500 has 3
+            num, den = int(t[:i] + t[i + 1 :]), POW10[places]
+    # int / int is correctly rounded, as float() of the Fraction is
+    return (num, den, Scalar(num / den if num else 0.0, Fraction(num, den), places))
 
 
 #: A comparison bound: (True, lo_num, lo_den, hi_num, hi_den, target) for an exact target, or
