@@ -204,10 +204,12 @@ def _mip(ex: _Ex, code: str | None = None) -> tuple[Fraction, ...]:
 
 
 class _Plan:
-    """Each step's value from the earlier values used (the student's own where given), and the
-    mistakes' values at each step."""
+    """Each step's value from the earlier values used (the student's own where given), and
+    (``mistakes``) the mistakes' values at each step."""
 
-    def __init__(self, ex: _Ex, given: Given | None = None, code: str | None = None) -> None:
+    def __init__(
+        self, ex: _Ex, given: Given | None = None, code: str | None = None, mistakes: bool = True
+    ) -> None:
         g = {k: [Fraction(x) for x in v] for k, v in (given or {}).items()}
         self.values: dict[str, tuple[Fraction, ...]] = {}
         self.wrong: dict[str, list[tuple[str, tuple[Fraction, ...]]]] = {}
@@ -217,19 +219,25 @@ class _Plan:
             self.ok = False
             return
         self.values["uv"] = uv
-        self.wrong["uv"] = [(c, v) for c in UV_MISTAKES if (v := _uv(ex, c)) is not None]
+        if mistakes:
+            self.wrong["uv"] = [(c, v) for c in UV_MISTAKES if (v := _uv(ex, c)) is not None]
         own = g.get("uv")
         uv_u = tuple(own) if own is not None and len(own) == 2 else uv
         near = code if code in NEAREST_MISTAKES + NEAREST_FINER else None
         self.values["nearest"] = _nearest(ex, uv_u, near)
-        self.wrong["nearest"] = [(c, _nearest(ex, uv_u, c)) for c in NEAREST_MISTAKES]
+        if mistakes:
+            self.wrong["nearest"] = [(c, _nearest(ex, uv_u, c)) for c in NEAREST_MISTAKES]
         lin = _linear(ex, uv_u, code if code in LINEAR_MISTAKES + LINEAR_FINER else None)
         assert lin is not None
         self.values["linear"] = lin
-        self.wrong["linear"] = [(c, lv) for c in LINEAR_MISTAKES if (lv := _linear(ex, uv_u, c))]
+        if mistakes:
+            self.wrong["linear"] = [
+                (c, lv) for c in LINEAR_MISTAKES if (lv := _linear(ex, uv_u, c))
+            ]
         if ex.padding is not None:
             self.values["mip"] = _mip(ex, code if code in MIP_MISTAKES + MIP_FINER else None)
-            self.wrong["mip"] = [(c, _mip(ex, c)) for c in MIP_MISTAKES]
+            if mistakes:
+                self.wrong["mip"] = [(c, _mip(ex, c)) for c in MIP_MISTAKES]
 
     def answer(self, ex: _Ex) -> tuple[Fraction, ...]:
         return tuple(v for n in ex.names() for v in self.values[n])
@@ -254,7 +262,7 @@ def _raw_misconceptions(ex: _Ex, finer: bool = False) -> list[Misconception]:
         codes = [*UV_MISTAKES, *NEAREST_MISTAKES, *LINEAR_MISTAKES]
         if ex.padding is not None:
             codes += MIP_MISTAKES
-    return kit.planned_mistakes(codes, lambda c: _Plan(ex, code=c), ex)
+    return kit.planned_mistakes(codes, lambda c: _Plan(ex, code=c, mistakes=False), ex)
 
 
 class AtlasKind(kb.Kind):
@@ -388,7 +396,7 @@ class AtlasKind(kb.Kind):
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         ex = _Ex(params)
-        exp = _expected_of(ex, ex.names(), _Plan(ex).answer(ex))
+        exp = _expected_of(ex, ex.names(), _Plan(ex, mistakes=False).answer(ex))
         kept = kb.keep_distinct(exp, _raw_misconceptions(ex))
         return exp, tuple(kb.add_distinct(exp, kept, _raw_misconceptions(ex, finer=True)))
 
@@ -403,7 +411,7 @@ class AtlasKind(kb.Kind):
     ) -> Sequence[Number | None] | None:
         """The texels from the student's own u', v' (the padding question stands alone)."""
         ex = _Ex(params)
-        plan = _Plan(ex, {"uv": list(given[:2])})
+        plan = _Plan(ex, {"uv": list(given[:2])}, mistakes=False)
         out: list[Number | None] = [None, None, *plan.values["nearest"], *plan.values["linear"]]
         if ex.padding is not None:
             out.append(None)
@@ -495,7 +503,7 @@ class AtlasKind(kb.Kind):
 
     def explain(self, params: Mapping[str, Any], lang: str) -> Solution:
         ex = _Ex(params)
-        plan = _Plan(ex)
+        plan = _Plan(ex, mistakes=False)
         places = ex.tol.canonical_places()
         (big_w, big_h), (u0, v0), (w, h) = ex.big, ex.off, ex.size
         u1, v1 = plan.values["uv"]
@@ -698,7 +706,7 @@ def _gl_compare(params: Mapping[str, Any], lang: str, out: GLComparison) -> None
     from cgtutor.math.texture import linear_texels_exact
 
     ex = _Ex(params)
-    plan = _Plan(ex)
+    plan = _Plan(ex, mistakes=False)
     uv = plan.values["uv"]
     for a, name in ((0, "i"), (1, "j")):
         big = ex.big[a]
