@@ -7,6 +7,7 @@ Usage::
     python benchmarks/grade_bench.py --quick    # 100,000 rows
     python benchmarks/grade_bench.py --rows 300000 --jobs 1 --jobs 2 --students 300
     python benchmarks/grade_bench.py --diverse 3600   # diverse answers against parse_expr
+    python benchmarks/grade_bench.py --diverse 2000 --block 100   # alternating in blocks
     python benchmarks/grade_bench.py --memory 160000  # RSS on distinct long answers
 
 It builds, in a temporary folder, a sheet with one shared exercise of every kind that loads
@@ -31,9 +32,12 @@ is graded by a :class:`~cgtutor.grading.grader.Grader` whose variants are prepar
 (as they are after the first rows of a real run), and, interleaved with it answer by answer (not
 after it, so both see the same machine), its components are read by sympy's ``parse_expr``
 alone (no verdict: the cost of reading them only; ``√b`` written ``sqrt(b)``, a decimal comma
-as a point). It prints the median and mean time per answer of both and their ratios, in this
-thread's CPU time (what other processes on a shared machine disturb least) and in wall time,
-and how many answers the fast path decided.
+as a point). With ``--block K`` the two alternate in blocks of K answers instead: each then
+runs on what it left in the CPU's caches, as a batch of answers does (answer by answer, each
+starts after the other's work, which costs the grader about 1.7 times its time here). It
+prints the median and mean time per answer of both and their ratios, in this thread's CPU
+time (what other processes on a shared machine disturb least) and in wall time, and how many
+answers the fast path decided.
 """
 
 from __future__ import annotations
@@ -310,7 +314,7 @@ def diverse_answers(sheet: Sheet, n: int, seed: int = 22) -> list[tuple[str, str
     return out
 
 
-def bench_diverse(sheet_path: Path, n: int) -> None:
+def bench_diverse(sheet_path: Path, n: int, block: int = 1) -> None:
     import statistics
 
     import sympy  # noqa: F401  (import time is not counted)
@@ -327,22 +331,25 @@ def bench_diverse(sheet_path: Path, n: int) -> None:
     t_parse: list[int] = []
     c_grade: list[int] = []
     c_parse: list[int] = []
-    for st, ex, text, sym in answers:  # interleaved, answer by answer
-        c0, t0 = cpu(), pc()
-        grader.grade(st, ex, text)
-        c1, t1 = cpu(), pc()
-        for p in sym.split():
-            parse_expr(p, evaluate=True)
-        c2, t2 = cpu(), pc()
-        t_grade.append(t1 - t0)
-        t_parse.append(t2 - t1)
-        c_grade.append(c1 - c0)
-        c_parse.append(c2 - c1)
+    for k in range(0, n, block):  # interleaved: answer by answer, or block by block
+        chunk = answers[k : k + block]
+        for st, ex, text, _ in chunk:
+            c0, t0 = cpu(), pc()
+            grader.grade(st, ex, text)
+            c_grade.append(cpu() - c0)
+            t_grade.append(pc() - t0)
+        for *_, sym in chunk:
+            c0, t0 = cpu(), pc()
+            for p in sym.split():
+                parse_expr(p, evaluate=True)
+            c_parse.append(cpu() - c0)
+            t_parse.append(pc() - t0)
     fast = grader.stats["fast"] - stats0["fast"]
     full = grader.stats["full"] - stats0["full"]
+    how = "answer by answer" if block == 1 else f"in blocks of {block} answers"
     print(f"diverse answers: {n:,} distinct answers to {len({a[1] for a in answers})} numeric "
           f"exercises (e.g. {answers[0][2]!r}, {answers[1][2]!r}, {answers[2][2]!r}); "
-          f"fast path {fast:,}, full grammar {full:,}")  # fmt: skip
+          f"fast path {fast:,}, full grammar {full:,}; interleaved {how}")  # fmt: skip
     # CPU time of this thread is what a shared machine leaves least disturbed (a wall-clock
     # figure also holds the time slices other processes took); both are printed.
     for what, tg, tp in (("CPU time", c_grade, c_parse), ("wall time", t_grade, t_parse)):
@@ -417,6 +424,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--keep", type=Path, default=None, help="folder to keep the files in")
     ap.add_argument("--diverse", type=int, default=0, metavar="N",
                     help="only the diverse-answers benchmark, with N answers")  # fmt: skip
+    ap.add_argument("--block", type=int, default=1, metavar="K",
+                    help="with --diverse: alternate blocks of K answers (default 1: answer by "
+                    "answer, each right after the other's work)")  # fmt: skip
     ap.add_argument("--memory", type=int, default=0, metavar="N",
                     help="only the memory run: N distinct long answers to one Grader")  # fmt: skip
     args = ap.parse_args(argv)
@@ -427,7 +437,7 @@ def main(argv: list[str] | None = None) -> None:
     print(f"folder: {folder}")
     sheet = build_sheet(folder, args.students)
     if args.diverse:
-        bench_diverse(sheet, args.diverse)
+        bench_diverse(sheet, args.diverse, max(1, args.block))
         return
     if args.memory:
         bench_memory(sheet, args.memory)
