@@ -1140,10 +1140,10 @@ def grade_values(
         if rough is None and exp.parts is None:  # every component a part of its own
             follow = tuple(False for _ in comps)
         elif rough is None:
-            follow, unfounded = _followed(kind, params, exp, given, comps, wrong)
             # after a part that shows nothing (R = 0 0 0), or one that is no slip of the
             # method (a neighbouring variant's value), a right later part is no evidence
             void = _void_part(exp, given, comps)
+            follow, unfounded = _followed(kind, params, exp, given, comps, wrong, void)
             if unfounded is not None:
                 void = unfounded if void is None else min(void, unfounded)
     null_codes = tuple(z.code for z in null_hits)
@@ -1306,14 +1306,23 @@ def degenerate(
     nothing; not for ``integer`` answers, counts and indices, where 1 is a value like any
     other) or an identity matrix (4, 9, 16 values). Such a value shows no use of the
     method; what follows from it earns no follow-through."""
-    n = len(values)
-    shapes: list[tuple[Number, ...]] = [(Fraction(0),) * n]
+    return any(
+        same_values(values, z, tol) and not same_values(key, z, tol)
+        for z in _degenerate_shapes(len(values), integer)
+    )
+
+
+@functools.lru_cache(maxsize=64)
+def _degenerate_shapes(n: int, integer: bool) -> tuple[tuple[Fraction, ...], ...]:
+    """The degenerate values of ``n`` components :func:`degenerate` knows: all zeros, the
+    single value 1 (not for ``integer`` answers), an identity matrix."""
+    shapes: list[tuple[Fraction, ...]] = [(Fraction(0),) * n]
     if n == 1 and not integer:
         shapes.append((Fraction(1),))
     k = math.isqrt(n)
     if k >= 2 and k * k == n:
         shapes.append(tuple(Fraction(int(i // k == i % k)) for i in range(n)))
-    return any(same_values(values, z, tol) and not same_values(key, z, tol) for z in shapes)
+    return tuple(shapes)
 
 
 def grade_step(
@@ -1695,12 +1704,13 @@ def founds(
 
 def _followed(
     kind: Kind, params: Mapping[str, Any], exp: Expected, given: Sequence[Scalar],
-    comps: Sequence[bool], wrong: Sequence[Misconception] = (),
+    comps: Sequence[bool], wrong: Sequence[Misconception] = (), void: int | None = None,
 ) -> tuple[tuple[bool, ...], int | None]:  # fmt: skip
     """Which wrong components follow correctly from the student's own earlier parts. A
     wrong part that does not follow and is no slip of the method (:func:`a_slip`) is no
     evidence: nothing after it follows. Returns the flags and that part's index (None when
-    every wrong part is founded)."""
+    every wrong part is founded). ``void``: the answer's :func:`_void_part`, as the caller
+    found it."""
     n = len(exp.values)
     if all(comps) or exp.parts is None or any(g.exact is None for g in given):
         return tuple(False for _ in range(n)), None
@@ -1713,11 +1723,8 @@ def _followed(
     if want is None:
         return tuple(False for _ in range(n)), None
     tol = exp.tolerance
-    part = exp.part_of()
-    first_wrong = min((part[i] for i in range(n) if not comps[i]), default=None)
     # A wrong part that is degenerate (all zeros, a 1, an identity) is no evidence: nothing
-    # after it earns follow-through (lod's ρ = 1, so λ = 0, so level 0).
-    void = _void_part(exp, given, comps)
+    # after it earns follow-through (lod's ρ = 1, so λ = 0, so level 0): ``void``.
     out = []
     for i in range(n):
         w = want[i]
