@@ -721,3 +721,35 @@ def test_grader_equals_kind_check_on_diverse_answers(
     got = g.grade("s", ex.id, text)
     ref = k.check(ex.params, text, lang, exp=exp, wrong=wrong)
     assert got[1:] == (str(ref.verdict), fmt_score(ref.score), ref.code or "", ref.feedback)
+
+
+@settings(deadline=None, max_examples=150)
+@given(hs.sampled_from(_numeric_kinds()), hs.integers(0, 40), hs.data())
+def test_candidates_find_what_testing_every_one_finds(
+    kind_name: str, seed: int, data: hs.DataObject
+) -> None:
+    """The grader's index of null answers and mistakes (:class:`Candidates`, by bisection on
+    their first value's interval) finds exactly the candidates, in their order, that testing
+    every one with its bounds finds, for values at, near and beside theirs."""
+    from cgtutor.grading.fast import accepts_value, bound, fast_scalars
+    from cgtutor.grading.grader import Candidates, _candidate
+
+    ex = generate(kind_name, seed)
+    k = get_kind(kind_name)
+    exp = k.expected(ex.params)
+    n = len(exp.values)
+    nulls, _ = k.null_evidence(ex.params, exp)
+    cands = [
+        _candidate(m, exp) for m in (*nulls, *k.misconceptions(ex.params)) if len(m.values) == n
+    ]
+    if not cands:
+        return
+    base = data.draw(hs.sampled_from([c[0].values for c in cands]))
+    band = exp.tolerance.band(Fraction(base[0]))
+    first = Fraction(base[0]) + data.draw(hs.sampled_from([0, 1, -1, 2])) * band
+    text = "; ".join(f"{float(v):.9f}" for v in (first, *base[1:]))
+    vals = fast_scalars(text, n, "en")
+    assert vals is not None
+    want = [m for m, bs, _, _ in cands if all(accepts_value(b, v, exp) for b, v in zip(bs, vals))]
+    assert Candidates(cands).hits(vals, exp) == want
+    assert [bound(v, exp) for v in cands[0][0].values] == cands[0][1]
