@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 from pathlib import Path
+from typing import Any
 
 import pytest
 from generated import generate as generated
@@ -649,3 +650,38 @@ def test_imprecise_decides_as_the_exact_rule(
     else:
         want = None
     assert got == want
+
+
+@settings(deadline=None, max_examples=300)
+@given(
+    hs.sampled_from(
+        [
+            ("places", 2),
+            ("places", 0),
+            ("absolute", Fraction(1, 20)),
+            ("absolute", Fraction(0)),
+            ("relative", Fraction(1, 100)),
+        ]
+    ),  # fmt: skip
+    hs.lists(
+        hs.fractions(max_denominator=1000).filter(lambda q: abs(q) < 10**6), min_size=1, max_size=3
+    ),  # fmt: skip
+    hs.lists(hs.tuples(hs.integers(-3, 3), hs.booleans()), min_size=1, max_size=6),
+)
+def test_a_mistake_decides_as_testing_every_one(
+    tol_spec: tuple[str, Any], own: list[Fraction], offsets: list[tuple[int, bool]]
+) -> None:
+    """Whether a part is one of the named mistakes' values: the float screen of
+    ``_a_mistake`` decides as testing every mistake with :func:`same_values` does (values at
+    the band's edges, just past them, float mistakes)."""
+    from cgtutor.answers import Tolerance
+    from cgtutor.kinds.base import _a_mistake, same_values
+
+    tol = getattr(Tolerance, tol_spec[0])(tol_spec[1])
+    mistakes: list[tuple[Any, ...]] = []
+    for k, as_float in offsets:
+        band = tol.band(own[0])
+        first: Any = own[0] + band * k / 2
+        mistakes.append((float(first) if as_float else first, *own[1:]))
+    want = any(same_values(own, m, tol) for m in mistakes)
+    assert _a_mistake(own, mistakes, tol) == want

@@ -1674,7 +1674,7 @@ def a_slip(
     within :data:`SLIP` of it (an arithmetic or rounding slip), or one off a whole number
     (a level or an index off by one). Another variant's value (a neighbouring seed's key
     copied) is none of these."""
-    if any(same_values(own, m, tol) for m in mistakes):
+    if mistakes and _a_mistake(own, mistakes, tol):
         return True
     right = sum(tol.accepts_number(g, k) for g, k in zip(own, key, strict=True))
     if right and 2 * right >= len(own):
@@ -1687,6 +1687,36 @@ def a_slip(
         return abs(g - k) <= SLIP * abs(k)
 
     return all(near(g, k) for g, k in zip(own, key, strict=True))
+
+
+def _a_mistake(own: Sequence[Number], mistakes: Sequence[Sequence[Number]], tol: Tolerance) -> bool:
+    """Whether ``own`` is one of the ``mistakes`` (:func:`same_values`). Where the band does
+    not depend on the value (decimal places, an absolute tolerance), a float test of the
+    first component, far wider than its rounding and the float slack, turns most of them
+    away first."""
+    band = _constant_band(tol)
+    if band is None:
+        return any(same_values(own, m, tol) for m in mistakes)
+    try:
+        o = float(own[0])
+        for m in mistakes:
+            x = float(m[0])
+            if abs(o - x) <= band + 2.0**-30 * (abs(o) + abs(x) + band) and same_values(
+                own, m, tol
+            ):
+                return True
+    except OverflowError:  # beyond the floats: the exact test alone
+        return any(same_values(own, m, tol) for m in mistakes)
+    return False
+
+
+@functools.lru_cache(maxsize=64)
+def _constant_band(tol: Tolerance) -> float | None:
+    """The band of ``tol`` as a float where it is the same for every value (decimal places,
+    an absolute tolerance), else None."""
+    if tol.kind in (ToleranceKind.PLACES, ToleranceKind.ABSOLUTE):
+        return float(tol.band(Fraction(0)))
+    return None
 
 
 def founds(
