@@ -21,6 +21,7 @@ __all__ = [
     "FastValue",
     "accepts",
     "accepts_value",
+    "accepts_values",
     "bound",
     "fast_capable",
     "fast_scalars",
@@ -262,6 +263,19 @@ def accepts(b: Bound, v: tuple[int, int, str], exp: Expected) -> bool:
     if d > rhs + m:
         return False
     return exp.tolerance.accepts(Scalar(g, Fraction(N, POW10[k])), b[3])
+
+
+def accepts_values(bounds: list[Bound], vals: list[FastValue], exp: Expected) -> tuple[bool, ...]:
+    """:func:`accepts_value` of each value against its bound, in one loop (the rational
+    value against an exact bound, the usual case, decided here in integers)."""
+    out = []
+    for b, v in zip(bounds, vals):
+        N, D = v[0], v[1]
+        if b[0] and N is not None and D is not None:
+            out.append(b[1] * D <= N * b[2] and N * b[4] <= b[3] * D)
+        else:
+            out.append(accepts_value(b, v, exp))
+    return tuple(out)
 
 
 def accepts_value(b: Bound, v: FastValue, exp: Expected) -> bool:

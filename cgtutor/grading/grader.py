@@ -13,6 +13,7 @@ from cgtutor.answers import Answer
 from cgtutor.grading.fast import (
     Bound,
     accepts_value,
+    accepts_values,
     bound,
     fast_capable,
     fast_scalars,
@@ -77,8 +78,10 @@ class _Prepared:
     nulls: Candidates | None = None
     given_away: tuple[bool, ...] = ()
     mistakes: Candidates = field(default_factory=lambda: Candidates([]))
-    #: the verdicts worded so far, by what the values decided (``grade_values``'s ``memo``)
+    #: the verdicts worded so far, by what the values decided (``grade_values``'s ``memo``),
+    #: and their report rows, by the verdict's identity (the verdict kept beside its row)
     verdicts: dict[Any, Any] = field(default_factory=dict)
+    rows: dict[int, tuple[Any, Result]] = field(default_factory=dict)
 
 
 def _prepare(ex: Exercise, lang: str) -> _Prepared:
@@ -243,13 +246,14 @@ class Grader:
         worded = len(prep.verdicts)
         res = self._grade_new(prep, answer)
         size = _ENTRY_BYTES + sys.getsizeof(answer) + sys.getsizeof(res[4])
-        if len(prep.verdicts) > worded:  # a new verdict kept too (its text is the result's)
-            size += _ENTRY_BYTES
+        if len(prep.verdicts) > worded:  # a new verdict and its row kept too (same texts)
+            size += 2 * _ENTRY_BYTES
         if self._cached >= ANSWER_CACHE_MAX or self._cached_bytes + size > ANSWER_CACHE_BYTES:
             for v in self._variants.values():
                 if not isinstance(v, tuple):
                     v.answers.clear()
                     v.verdicts.clear()
+                    v.rows.clear()
             self._cached = self._cached_bytes = 0
         prep.answers[answer] = res
         self._cached += 1
@@ -268,7 +272,7 @@ class Grader:
             exp = prep.exp
             vals = fast_scalars(text, len(exp.values), prep.lang)
             if vals is not None:
-                comps = tuple(accepts_value(b, v, exp) for b, v in zip(prep.exp_bounds, vals))
+                comps = accepts_values(prep.exp_bounds, vals, exp)
                 right = all(comps)
                 if right:
                     hit = self._correct.get(prep.fb_key)
@@ -283,6 +287,13 @@ class Grader:
                                         prep.wrong, self.policy, matched=matched,
                                         memo=prep.verdicts)  # fmt: skip
                     self.stats["fast"] += 1
+                    row = prep.rows.get(id(full))
+                    if row is not None and row[0] is full:  # a verdict worded before
+                        return row[1]
+                    if not right:
+                        res = self._result(full)
+                        prep.rows[id(full)] = (full, res)
+                        return res
                 else:
                     answer = Answer(given, None, text)
                     full = prep.kind.grade(prep.params, answer, prep.lang, exp=exp,
