@@ -133,6 +133,8 @@ class _P:
         self.border = schema.exact(params.get("border", 0))
         self.levels = flt.box_levels_exact(self.grid)
         self.q = len(self.levels) - 1
+        #: :func:`_bil` of each level asked so far (the sampling point is the exercise's)
+        self.sampled: dict[int, Fraction] = {}
 
     @property
     def nearest_texels(self) -> bool:
@@ -166,10 +168,11 @@ def _nearest(p: _P, d: int) -> Fraction:
 
 def _bil(p: _P, d: int) -> Fraction:
     """Level d with the min filter's texel filter (GL_LINEAR or GL_NEAREST); λ ≤ 0 magnifies
-    with GL_LINEAR."""
-    if p.nearest_texels and p.lam > 0:
-        return _nearest(p, d)
-    return _linear(p, d)
+    with GL_LINEAR. Kept per level in ``p.sampled``."""
+    got = p.sampled.get(d)
+    if got is None:
+        got = p.sampled[d] = _nearest(p, d) if p.nearest_texels and p.lam > 0 else _linear(p, d)
+    return got
 
 
 def _bil_corner(p: _P, d: int) -> Fraction:
@@ -242,6 +245,7 @@ def _variant(p: _P, levels: Sequence[Sequence[Sequence[Fraction]]]) -> _P:
     out = _P.__new__(_P)
     out.__dict__.update(vars(p))
     out.levels = [tuple(tuple(row) for row in lv) for lv in levels]
+    out.sampled = {}  # its own levels, its own samples
     return out
 
 
