@@ -16,6 +16,7 @@ from cgtutor.kinds.base import Expected, Kind
 __all__ = [
     "FLOAT_MARGIN",
     "POW10",
+    "ROOT_CACHE",
     "TOKEN_CACHE",
     "Bound",
     "FastValue",
@@ -58,11 +59,15 @@ _VFULL_DOT = re.compile(rf"[ \t]*{_VAL_DOT}(?:{_SEP_DOT}{_VAL_DOT})*[ \t]*\Z")
 _VFULL_COMMA = re.compile(rf"[ \t]*{_VAL_COMMA}(?:{_SEP_COMMA}{_VAL_COMMA})*[ \t]*\Z")
 _VTOK_DOT = re.compile(_VAL_DOT)
 _VTOK_COMMA = re.compile(_VAL_COMMA)
-#: Values read and kept, by their text: roots (read by the grammar, so their float is its
-#: own: 50 digits, rounded once), fractions and decimals. A token's value does not depend on
-#: what surrounds it, and a class writes the same numbers again and again; the oldest is
-#: dropped beyond this many, so memory stays bounded.
-TOKEN_CACHE = 4096
+#: Roots read by the grammar and kept (their float is the grammar's own: 50 digits, rounded
+#: once); the oldest is dropped beyond this many, so memory stays bounded.
+ROOT_CACHE = 4096
+_roots: dict[str, Scalar | None] = {}
+#: Values read and kept, by their text (roots, fractions, decimals): a token's value does not
+#: depend on what surrounds it, and a class writes the same numbers again and again. The
+#: cache is emptied when it holds this many (dropping the oldest one by one would cost a
+#: scan of the dict each time), so memory stays bounded; the roots stay in theirs.
+TOKEN_CACHE = 16384
 _tokens: dict[str, FastValue | None] = {}
 #: ``10**k`` for the decimal places a fast value can have.
 POW10 = tuple(10**k for k in range(16))
@@ -141,16 +146,22 @@ def _pre_screen(text: str, lang: str | None) -> bool:
 
 
 def _root(tok: str, lang: str | None) -> Scalar | None:
-    """The grammar's value of one root token (None when it refuses it: a division by 0);
-    its float is the grammar's own (50 digits, rounded once)."""
+    """The grammar's value of one root token (None when it refuses it: a division by 0)."""
+    hit = _roots.get(tok, False)
+    if hit is not False:
+        return hit  # type: ignore[return-value]
     from cgtutor.answers import parse_answer
     from cgtutor.errors import AnswerFormatError
 
     try:
         ans = parse_answer(tok, expected_count=1, lang=lang)
+        got: Scalar | None = ans.values[0] if len(ans.values) == 1 else None
     except AnswerFormatError:
-        return None
-    return ans.values[0] if len(ans.values) == 1 else None
+        got = None
+    if len(_roots) >= ROOT_CACHE:
+        del _roots[next(iter(_roots))]
+    _roots[tok] = got
+    return got
 
 
 def fast_scalars(text: str, n: int, lang: str | None = None) -> list[FastValue] | None:
@@ -191,7 +202,7 @@ def fast_scalars(text: str, n: int, lang: str | None = None) -> list[FastValue] 
             continue
         got = _token(t, lang)
         if len(_tokens) >= TOKEN_CACHE:
-            del _tokens[next(iter(_tokens))]
+            _tokens.clear()
         _tokens[t] = got
         if got is None:
             return None
