@@ -540,8 +540,18 @@ def _cube_cross(fig: Figure, lang: str) -> Drawing:
 
 
 def _svg_rgb(c: RGB) -> str:
+    try:
+        return _RGB_TEXT[tuple(c)]  # a texture's picture repeats its few colours
+    except KeyError:
+        pass
     r, g, b = (max(0, min(255, round(x * 255))) for x in c)
-    return f"#{r:02x}{g:02x}{b:02x}"
+    if len(_RGB_TEXT) >= 4096:
+        _RGB_TEXT.clear()
+    text = _RGB_TEXT[tuple(c)] = f"#{r:02x}{g:02x}{b:02x}"
+    return text
+
+
+_RGB_TEXT: dict[tuple[float, ...], str] = {}
 
 
 def _f(x: float) -> str:
@@ -606,7 +616,11 @@ def svg(d: Drawing) -> str:
 def svg_name(d: Drawing) -> str:
     """A file name for the drawing's SVG, the same for the same picture:
     ``figure-<12 hex digits of its SHA-256>.svg``."""
-    return "figure-" + hashlib.sha256(svg(d).encode("utf-8")).hexdigest()[:12] + ".svg"
+    return _svg_file_name(svg(d))
+
+
+def _svg_file_name(text: str) -> str:
+    return "figure-" + hashlib.sha256(text.encode("utf-8")).hexdigest()[:12] + ".svg"
 
 
 class Pictures:
@@ -617,6 +631,7 @@ class Pictures:
         self.files: dict[str, str] = {}
 
     def add(self, d: Drawing) -> str:
-        name = svg_name(d)
-        self.files.setdefault(name, svg(d))
+        text = svg(d)
+        name = _svg_file_name(text)
+        self.files.setdefault(name, text)
         return name
