@@ -1143,7 +1143,7 @@ def grade_values(
             # after a part that shows nothing (R = 0 0 0), or one that is no slip of the
             # method (a neighbouring variant's value), a right later part is no evidence
             void = _void_part(exp, given, comps)
-            follow, unfounded = _followed(kind, params, exp, given, comps, wrong, void)
+            follow, unfounded = _followed(kind, params, exp, given, comps, wrong, void=void)
             if unfounded is not None:
                 void = unfounded if void is None else min(void, unfounded)
     null_codes = tuple(z.code for z in null_hits)
@@ -1734,7 +1734,7 @@ def founds(
 
 def _followed(
     kind: Kind, params: Mapping[str, Any], exp: Expected, given: Sequence[Scalar],
-    comps: Sequence[bool], wrong: Sequence[Misconception] = (), void: int | None = None,
+    comps: Sequence[bool], wrong: Sequence[Misconception] = (), *, void: int | None,
 ) -> tuple[tuple[bool, ...], int | None]:  # fmt: skip
     """Which wrong components follow correctly from the student's own earlier parts. A
     wrong part that does not follow and is no slip of the method (:func:`a_slip`) is no
