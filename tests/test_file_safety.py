@@ -58,26 +58,41 @@ class _PipeReader:
     def __init__(self, fifo: Path):
         self.fd = os.open(fifo, os.O_RDONLY | os.O_NONBLOCK)
         self.chunks: list[bytes] = []
+        self.error: BaseException | None = None
         self.stop = threading.Event()
         self.t = threading.Thread(target=self._read, daemon=True)
         self.t.start()
 
-    def _read(self) -> None:
+    def _drain(self) -> bool:
+        """Read what the pipe holds now; False when it is empty."""
+        got = False
         while True:
             try:
                 chunk = os.read(self.fd, 1 << 16)
             except BlockingIOError:  # a writer, no data yet
-                chunk = b""
-            if chunk:
-                self.chunks.append(chunk)
-                continue
-            if self.stop.is_set():
-                return
-            time.sleep(0.01)
+                return got
+            if not chunk:
+                return got
+            self.chunks.append(chunk)
+            got = True
+
+    def _read(self) -> None:
+        try:
+            while True:
+                if self._drain():
+                    continue
+                if self.stop.is_set():
+                    return
+                time.sleep(0.01)
+        except BaseException as e:  # shown by result(), not lost with the thread
+            self.error = e
 
     def result(self) -> bytes:
         self.stop.set()
         self.t.join(10)
+        assert not self.t.is_alive(), "the pipe's reader did not stop"
+        assert self.error is None, repr(self.error)
+        self._drain()  # whatever came after the thread's last read
         os.close(self.fd)
         return b"".join(self.chunks)
 
@@ -147,7 +162,7 @@ def test_named_pipe_gets_the_report_and_stays_a_pipe(tmp_path: Path, run) -> Non
     text = reader.result().decode("utf-8")
     rows = list(csv.DictReader(text.splitlines()))
     assert [(r["student"], r["verdict"]) for r in rows] == [("s1", "correct"),
-                                                            ("s2", "incorrect")]  # fmt: skip
+                                                            ("s2", "incorrect")], text  # fmt: skip
     assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
     assert sorted(os.listdir(tmp_path)) == ["a.csv", "report.csv"]
 
