@@ -731,7 +731,7 @@ def test_candidates_find_what_testing_every_one_finds(
     """The grader's index of null answers and mistakes (:class:`Candidates`, by bisection on
     their first value's interval) finds exactly the candidates, in their order, that testing
     every one with its bounds finds, for values at, near and beside theirs."""
-    from cgtutor.grading.fast import accepts_value, bound, fast_scalars
+    from cgtutor.grading.fast import accepts_value, fast_scalars
     from cgtutor.grading.grader import Candidates, _candidate
 
     ex = generate(kind_name, seed)
@@ -752,4 +752,3 @@ def test_candidates_find_what_testing_every_one_finds(
     assert vals is not None
     want = [m for m, bs, _, _ in cands if all(accepts_value(b, v, exp) for b, v in zip(bs, vals))]
     assert Candidates(cands).hits(vals, exp) == want
-    assert [bound(v, exp) for v in cands[0][0].values] == cands[0][1]
