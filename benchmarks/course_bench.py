@@ -15,6 +15,9 @@ offers (Markdown and LaTeX also with ``--solutions``). Each command runs under a
 process of its own, so ``resource.getrusage(RUSAGE_CHILDREN).ru_maxrss`` is that command's
 peak resident memory. ``--repeat N`` runs every command N times and prints the best wall time
 (the machine is shared: the fastest run is the least disturbed one) and the largest peak.
+``--jobs N`` passes ``--jobs N`` to every command: the CPU time printed is then that of every
+process of the command (its workers are waited for), and the peak RSS that of its largest
+process (``ru_maxrss`` of the children is the largest child's, not a sum).
 
 The default kinds are ten of the eighteen, from every part of the lecture (lighting, shading,
 texturing, maps); ``--kind`` chooses others. A kind whose exercises GIFT cannot carry (several
@@ -107,6 +110,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=1, help="runs per command (best wall)")
     ap.add_argument("--only", action="append", help="run only these commands (sheet, FORMAT)")
     ap.add_argument("--keep", type=Path, default=None, help="folder to keep the files in")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="--jobs of every command (worker processes; 0: one per CPU)")  # fmt: skip
     args = ap.parse_args(argv)
     kinds = args.kinds or list(DEFAULT_KINDS)
     folder = args.keep or Path(tempfile.mkdtemp(prefix="course-bench-"))
@@ -120,18 +125,19 @@ def main(argv: list[str] | None = None) -> int:
     sheet = folder / "course" / "course.toml"
     sheet_cmd = [*py, "sheet", *(a for k in kinds for a in ("--kind", k)), "--roster",
                  str(roster), "--seed", "22", "-o", str(sheet), "--solutions-dir",
-                 str(folder / "solutions"), "--force"]  # fmt: skip
+                 str(folder / "solutions"), "--force", "--jobs", str(args.jobs)]  # fmt: skip
     commands: list[tuple[str, list[str], Path | None]] = [("sheet", sheet_cmd, None)]
     for fmt, extra, suffix in EXPORTS:
         target = folder / f"export{suffix}"
         name = " ".join([fmt, *extra])
         commands.append((name, [*py, "export", str(sheet), "--format", fmt, *extra, "-o",
-                                str(target), "--force"], target))  # fmt: skip
+                                str(target), "--force", "--jobs", str(args.jobs)],
+                         target))  # fmt: skip
     print(f"machine: {machine()}")
     print(f"folder: {folder}")
     n = args.students * len(kinds)
     print(f"{args.students:,} students × {len(kinds)} kinds ({', '.join(kinds)}) = {n:,} "
-          f"variants; best of {args.repeat} run(s) each")  # fmt: skip
+          f"variants; best of {args.repeat} run(s) each; --jobs {args.jobs}")  # fmt: skip
     ok = True
     for name, cmd, target in commands:
         if args.only and name.split()[0] not in args.only and name not in args.only:

@@ -2,7 +2,7 @@
 
 Layers, lowest first; a module may import its own layer and the layers below it:
 
-    base (cgtutor itself, errors, records, fsutil) < math, gl < answers < kinds < sheets
+    base (cgtutor itself, errors, records, fsutil, workers) < math, gl < answers < kinds < sheets
     < outputs < grading, tutor < bench < cli (and __main__, the ``python -m cgtutor`` entry)
 
 Every import counts for the layers, also one inside a function or under ``TYPE_CHECKING``.
@@ -31,6 +31,7 @@ LAYERS: dict[str, int] = {
     "cgtutor.i18n": 0,
     "cgtutor.records": 0,
     "cgtutor.fsutil": 0,
+    "cgtutor.workers": 0,
     "cgtutor.math": 1,
     "cgtutor.gl": 1,
     "cgtutor.answers": 2,

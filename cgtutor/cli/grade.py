@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -11,15 +10,8 @@ from typing import Any
 import click
 
 from cgtutor.cli import i18n
-from cgtutor.cli.options import force_option, lang_option, secret_option
+from cgtutor.cli.options import force_option, jobs_option, lang_option, secret_option
 from cgtutor.errors import CgtutorError
-
-#: ``--jobs 0`` means one worker per CPU.
-AUTO_JOBS = 0
-
-
-def _jobs(n: int) -> int:
-    return max(1, os.cpu_count() or 1) if n == AUTO_JOBS else n
 
 
 @click.command("grade")
@@ -46,14 +38,7 @@ def _jobs(n: int) -> int:
     default=None,
     help="Report format (default: json for a .json report, else csv).",
 )
-@click.option(
-    "--jobs",
-    "-j",
-    type=click.IntRange(0, 64),
-    default=1,
-    show_default=True,
-    help="Worker processes (0: one per CPU).",
-)
+@jobs_option()
 @click.option(
     "--student-column",
     default="student",
@@ -156,7 +141,7 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
         sheet = with_secret(sheet, sheet_secret(sheet, given) or given)  # found once, up front
     opts = GradeOptions(
         columns=(student_column, exercise_column, answer_column), encoding=encoding,
-        delimiter=delimiter, lang=lang, format=fmt, jobs=_jobs(jobs),
+        delimiter=delimiter, lang=lang, format=fmt, jobs=jobs,
         csv_dialect=csv_dialect or "en",
     )  # fmt: skip
     err = sys.stderr

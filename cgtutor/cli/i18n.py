@@ -675,6 +675,10 @@ _de(
     "Berichtsformat (Vorgabe: json für einen .json-Bericht, sonst csv).",
 )
 _de("Worker processes (0: one per CPU).", "Arbeitsprozesse (0: einer je CPU).")
+_de(
+    "Worker processes that draw the variants of a roster (0: one per CPU).",
+    "Arbeitsprozesse, die die Varianten einer Teilnehmerliste erzeugen (0: einer je CPU).",
+)
 _de("Header name (JSON key) of the student id.", "Spaltenname (JSON-Schlüssel) der Kennung.")
 _de(
     "Header name (JSON key) of the exercise id.",

@@ -1,4 +1,5 @@
-"""Options and checks the commands share: ``--lang``, ``--force`` and the existing-file rule."""
+"""Options and checks the commands share: ``--lang``, ``--force``, ``--jobs`` and the
+existing-file rule."""
 
 from __future__ import annotations
 
@@ -56,6 +57,22 @@ def refuse_existing(path: Path | str, force: bool, *, make_parents: bool = True)
     from cgtutor.fsutil import check_output
 
     check_output(path, overwrite=force, make_parents=make_parents)
+
+
+def jobs_option(help: str = "Worker processes (0: one per CPU).") -> Callable[[Any], Any]:
+    """The ``--jobs N`` (``-j``) option of the batch commands: worker processes, default 1,
+    ``0`` for one per CPU (:func:`cgtutor.workers.cpu_jobs`); the output is the same with
+    any number."""
+
+    def workers(ctx: click.Context, param: click.Parameter, value: int) -> int:
+        from cgtutor.workers import cpu_jobs
+
+        return cpu_jobs(value)
+
+    return click.option(
+        "--jobs", "-j", type=click.IntRange(0, 64), default=1, show_default=True,
+        callback=workers, help=help,
+    )  # fmt: skip
 
 
 SECRET_HELP = "The sheet's course secret (default: cgtutor-secret next to the sheet or above it)."

@@ -12,10 +12,19 @@ from pathlib import Path
 import click
 
 from cgtutor.cli import i18n
-from cgtutor.cli.options import SEED, force_option, lang_option, refuse_existing, secret_option
+from cgtutor.cli.options import (
+    SEED,
+    force_option,
+    jobs_option,
+    lang_option,
+    refuse_existing,
+    secret_option,
+)
 
 #: Folder for the key and the worked solutions (relative to the working directory).
 DEFAULT_SOLUTIONS_DIR = "solutions"
+#: ``--jobs`` of ``sheet`` and ``export``: the files are the same with any number.
+JOBS_HELP = "Worker processes that draw the variants of a roster (0: one per CPU)."
 
 
 @click.command("sheet")
@@ -97,6 +106,7 @@ DEFAULT_SOLUTIONS_DIR = "solutions"
     help="A public sheet: seeds from the sheet's seed alone (anyone with the sheet can "
     "rebuild it).",
 )
+@jobs_option(JOBS_HELP)
 def sheet_cmd(
     kinds: tuple[str, ...],
     seed: int | None,
@@ -113,6 +123,7 @@ def sheet_cmd(
     regen: str | None,
     secret_file: str | None,
     no_secret: bool,
+    jobs: int,
 ) -> None:
     """Write a sheet of generated exercises, its answer key and its worked solutions.
 
@@ -133,6 +144,9 @@ def sheet_cmd(
     from cgtutor.fsutil import safe_stem
     from cgtutor.outputs import problemsets as ps
     from cgtutor.sheets.sheet import load_sheet
+    from cgtutor.sheets.variants import derived_in_workers
+
+    click.get_current_context().with_resource(derived_in_workers(jobs))
 
     if no_secret and secret_file:
         raise click.UsageError(
@@ -294,6 +308,7 @@ def sheet_cmd(
 @lang_option("Language (default: the sheet's).")
 @force_option()
 @secret_option()
+@jobs_option(JOBS_HELP)
 def export_cmd(
     sheet_path: str,
     fmt: str,
@@ -302,6 +317,7 @@ def export_cmd(
     lang: str | None,
     force: bool,
     secret_file: str | None,
+    jobs: int,
 ) -> None:
     """Export SHEET as Markdown, LaTeX, Moodle XML, GIFT or JSON.
 
@@ -320,6 +336,9 @@ def export_cmd(
     from cgtutor.fsutil import AtomicOutput, atomic_write
     from cgtutor.outputs.export import write_export
     from cgtutor.sheets.sheet import load_sheet
+    from cgtutor.sheets.variants import derived_in_workers
+
+    click.get_current_context().with_resource(derived_in_workers(jobs))
 
     if solutions and fmt not in ("markdown", "latex"):
         raise click.UsageError(i18n.tr(

@@ -8,7 +8,6 @@ import itertools
 import os
 from collections import deque
 from collections.abc import Callable, Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import IO, Any
 
@@ -31,6 +30,7 @@ from cgtutor.grading.report import (
 )
 from cgtutor.grading.results import Result, Status
 from cgtutor.sheets.sheet import Sheet
+from cgtutor.workers import ignore_sigint, start_pool
 
 __all__ = ["CHUNK_ROWS", "IN_FLIGHT_PER_JOB", "grade_file"]
 
@@ -45,13 +45,7 @@ _WORKER: Grader | None = None
 
 
 def _worker_init(sheet: Sheet, lang: str | None) -> None:
-    import signal
-
-    # Ctrl-C is the parent's to handle (it ends the pool): a worker that died of it could
-    # hold a lock of the pool's queues, and its traceback would reach the terminal.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    if hasattr(signal, "pthread_sigmask"):
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    ignore_sigint()
     global _WORKER
     _WORKER = Grader(sheet, lang=lang)
 
@@ -217,14 +211,8 @@ def _run(
         if progress is not None:
             progress(reader.size, reader.size)
         return dict(grader.stats)
-    import multiprocessing as mp
-    import threading
-
-    method = "fork" if "fork" in mp.get_all_start_methods() and threading.active_count() == 1 \
-        else "spawn"  # fmt: skip
-    ctx = mp.get_context(method)
     stats: dict[int, dict[str, int]] = {}
-    with _start_pool(ctx, opts.jobs, sheet, opts.lang) as pool:
+    with start_pool(opts.jobs, _worker_init, (sheet, opts.lang)) as pool:
         pending: deque[tuple[list[Record], Any]] = deque()
         limit = opts.jobs * IN_FLIGHT_PER_JOB
 
@@ -259,31 +247,3 @@ def _run(
         for k, v in s.items():
             total[k] = total.get(k, 0) + v
     return total
-
-
-@contextmanager
-def _start_pool(ctx: Any, jobs: int, sheet: Sheet, lang: str | None) -> Iterator[Any]:
-    """The worker pool (ended with ``terminate`` on leaving the block, as ``with Pool``
-    does), started with SIGINT blocked so that no worker can get a Ctrl-C before it ignores
-    it (:func:`_worker_init`); a Ctrl-C meanwhile reaches the parent once the pool is in
-    the block, which ends it and exits cleanly."""
-    import signal
-
-    block = hasattr(signal, "pthread_sigmask")
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT}) if block else set()
-    try:
-        pool = ctx.Pool(jobs, initializer=_worker_init, initargs=(sheet, lang))
-    except OSError as e:
-        if block:
-            signal.pthread_sigmask(signal.SIG_SETMASK, old)
-        from cgtutor.fsutil import os_reason_de
-
-        raise CgtutorError(f"cannot start {jobs} worker processes: {e.strerror or e}").with_german(
-            f"{jobs} Arbeitsprozesse lassen sich nicht starten: {os_reason_de(e)}"
-        ) from None
-    try:
-        if block:
-            signal.pthread_sigmask(signal.SIG_SETMASK, old)
-        yield pool
-    finally:
-        pool.terminate()

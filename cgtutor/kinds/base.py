@@ -587,6 +587,23 @@ class Kind:
         memo = self.__dict__.setdefault("_solved", {})
         return memoised(memo, params, self.compute, self.SOLVE_CACHE)
 
+    def solved_memo(self, params: Mapping[str, Any]) -> Any:
+        """What :meth:`solve` remembers of ``params`` (None when nothing): a worker process
+        that drew the variant hands it to the writer with the variant
+        (:meth:`remember_solved`), which would otherwise compute it again."""
+        memo = self.__dict__.get("_solved")
+        if not memo:
+            return None
+        import json
+
+        return memo.get(json.dumps(params, sort_keys=True, default=str))
+
+    def remember_solved(self, params: Mapping[str, Any], solved: Any) -> None:
+        """Remember ``solved`` (a worker's :meth:`solved_memo`) as :meth:`solve` of
+        ``params``, by :meth:`solve`'s memo rule."""
+        memo = self.__dict__.setdefault("_solved", {})
+        memoised(memo, params, lambda _: solved, self.SOLVE_CACHE)
+
     def null_evidence(
         self, params: Mapping[str, Any], exp: Expected
     ) -> tuple[tuple[Misconception, ...], tuple[bool, ...]]:

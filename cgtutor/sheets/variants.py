@@ -24,7 +24,9 @@ from __future__ import annotations
 import json
 import re
 import unicodedata
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
+from contextlib import contextmanager
+from contextvars import ContextVar
 from typing import TYPE_CHECKING, Any
 
 from cgtutor import records
@@ -130,22 +132,34 @@ def distinct_variant(
     key: CourseSecret | None,
     seen: set[str],
     redraws: dict[str, dict[str, int]],
+    *,
+    first: Exercise | None = None,
 ) -> Exercise:
     """Student ``student``'s variant of the sample ``ex`` by the rule of
     :func:`distinct_redraws`: redrawn while an earlier student has its parameters (``seen``,
     the JSON texts of the earlier students' variants of ``ex``; the new one is added), the
     redraw recorded in ``redraws``. The variant is what :func:`derive_variant` gives once the
-    redraws are in the sheet."""
+    redraws are in the sheet. ``first``: the first draw (redraw 0), when it is made already."""
     assert sheet.seed is not None
     for n in range(MAX_REDRAWS + 1):
-        seed = variant_seed(sheet.seed, student, ex.id, key, n)
-        g = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
+        g = first if n == 0 and first is not None else _variant(sheet, ex, student, key, n)
         text = json.dumps(g.params, sort_keys=True, default=str)
         if text not in seen or n == MAX_REDRAWS:
             break
     seen.add(text)
     if n:
         redraws.setdefault(ex.id, {})[student] = n
+    return g
+
+
+def _variant(
+    sheet: Sheet, ex: Exercise, student: str, key: CourseSecret | None, redraw: int
+) -> Exercise:
+    """The ``redraw``-th draw of student ``student``'s variant of the sample ``ex`` (``key``:
+    the sheet's secret, :func:`sheet_secret`)."""
+    assert sheet.seed is not None
+    seed = variant_seed(sheet.seed, student, ex.id, key, redraw)
+    g = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
     return records.replace(g, student=student, variant=f"{ex.kind}@{seed}")
 
 
@@ -280,11 +294,9 @@ def derive_variant(
             field="seed",
             message_de="fehlt: Ohne Startwert lassen sich keine Varianten ableiten",
         )
-    seed = variant_seed(
-        sheet.seed, student, ex.id, sheet_secret(sheet, secret), redraw_of(sheet, student, ex.id)
+    return _variant(
+        sheet, ex, student, sheet_secret(sheet, secret), redraw_of(sheet, student, ex.id)
     )
-    g = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
-    return records.replace(g, student=student, variant=f"{ex.kind}@{seed}")
 
 
 def resolve_variant(
@@ -455,6 +467,115 @@ def _parts(
     return shared, samples, explicit, students, key
 
 
+#: With :func:`derived_in_workers`: draws per work unit of a worker (about three students of
+#: ten exercises), work units in flight per worker (bounds memory), and the fewest students
+#: for which workers are started (for fewer, starting them costs more than they save).
+CHUNK_DRAWS = 32
+IN_FLIGHT_PER_JOB = 3
+MIN_PARALLEL_STUDENTS = 32
+
+_JOBS: ContextVar[int] = ContextVar("cgtutor_variant_jobs", default=1)
+
+
+@contextmanager
+def derived_in_workers(jobs: int) -> Iterator[None]:
+    """Within the block, the writers' iterators (:func:`iter_variants`,
+    :func:`iter_by_student`, :func:`iter_by_id`) draw the variants of a roster of at least
+    :data:`MIN_PARALLEL_STUDENTS` students in ``jobs`` worker processes
+    (:mod:`cgtutor.workers`; ``sheet`` and ``export`` with ``--jobs``), ahead of the writer
+    and in its order, so that each variant is drawn on another core while the writer writes.
+    The variants are the same, and so are the files written from them."""
+    token = _JOBS.set(jobs)
+    try:
+        yield
+    finally:
+        _JOBS.reset(token)
+
+
+# Worker-process state with jobs > 1: the sheet and its secret.
+_WORKER: tuple[Sheet, CourseSecret | None] | None = None
+
+
+def _worker_init(sheet: Sheet, key: CourseSecret | None) -> None:
+    from cgtutor.workers import ignore_sigint
+
+    ignore_sigint()
+    global _WORKER
+    _WORKER = (sheet, key)
+
+
+def _worker_draw(tasks: list[tuple[int, str, int]]) -> list[tuple[Exercise, Any]]:
+    """The variants of ``tasks`` (index of the sample in the sheet, student, redraw), each
+    with what its kind remembers of it (:meth:`~cgtutor.kinds.base.Kind.solved_memo`: the
+    key and mistakes its generator computed, which the writer would compute again)."""
+    from cgtutor.kinds import get_kind
+
+    assert _WORKER is not None
+    sheet, key = _WORKER
+    out = []
+    for i, student, redraw in tasks:
+        g = _variant(sheet, sheet.exercises[i], student, key, redraw)
+        out.append((g, get_kind(g.kind).solved_memo(g.params)))
+    forget_variants()
+    return out
+
+
+class _Drawer:
+    """Draws the variants the writers' iterators ask for: one at a time when asked, or, in
+    :func:`derived_in_workers` and for a roster of ``students`` large enough, in worker
+    processes ahead of the asking, in order (:meth:`draws`). :meth:`close` ends the
+    workers."""
+
+    def __init__(self, sheet: Sheet, key: CourseSecret | None, students: int) -> None:
+        self.sheet, self.key = sheet, key
+        jobs = _JOBS.get()
+        self.jobs = jobs if jobs > 1 and students >= MIN_PARALLEL_STUDENTS else 1
+        self._pool: Any = None
+        self._ended: Any = None
+
+    def draws(self, tasks: Iterable[tuple[Exercise, str, int]]) -> Iterator[Exercise]:
+        """:func:`_variant` of each task (a sample of the sheet, student, redraw), in order."""
+        sheet, key = self.sheet, self.key
+        if self.jobs == 1:
+            for ex, student, redraw in tasks:
+                yield _variant(sheet, ex, student, key, redraw)
+            return
+        import itertools
+        from collections import deque
+
+        from cgtutor.kinds import get_kind
+
+        pool = self._start()
+        where = {id(e): i for i, e in enumerate(sheet.exercises)}
+        it = iter(tasks)
+        pending: deque[Any] = deque()
+        while True:
+            while len(pending) < self.jobs * IN_FLIGHT_PER_JOB:
+                chunk = [(where[id(e)], s, n) for e, s, n in itertools.islice(it, CHUNK_DRAWS)]
+                if not chunk:
+                    break
+                pending.append(pool.apply_async(_worker_draw, (chunk,)))
+            if not pending:
+                return
+            for g, solved in pending.popleft().get():
+                if solved is not None:  # here, not on arrival: after the reader's forgetting
+                    get_kind(g.kind).remember_solved(g.params, solved)
+                yield g
+
+    def _start(self) -> Any:
+        if self._pool is None:
+            from cgtutor.workers import start_pool
+
+            self._ended = start_pool(self.jobs, _worker_init, (self.sheet, self.key))
+            self._pool = self._ended.__enter__()
+        return self._pool
+
+    def close(self) -> None:
+        if self._ended is not None:
+            ended, self._ended, self._pool = self._ended, None, None
+            ended.__exit__(None, None, None)
+
+
 def iter_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Iterator[Exercise]:
     """The exercises of :func:`expand_variants`, in its order, each variant derived only when
     it is reached (a roster of thousands never sits in memory at once)."""
@@ -463,11 +584,18 @@ def iter_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Iterator[
         return
     shared, samples, explicit, students, key = _parts(sheet, secret)
     yield from shared
-    for n, sid in enumerate(students):
-        if n % FORGET_EVERY == 0:
-            forget_variants()  # those before are written: memory stays bounded
-        for ex in samples:
-            yield derive_variant(sheet, ex, sid, key)
+    drawer = _Drawer(sheet, key, len(students) if samples else 0)
+    try:
+        drawn = drawer.draws(
+            (ex, sid, redraw_of(sheet, sid, ex.id)) for sid in students for ex in samples
+        )
+        for n, _sid in enumerate(students):
+            if n % FORGET_EVERY == 0:
+                forget_variants()  # those before are written: memory stays bounded
+            for _ in samples:
+                yield next(drawn)
+    finally:
+        drawer.close()
     yield from explicit
 
 
@@ -505,20 +633,31 @@ def iter_by_student(
     order += list(dict.fromkeys([*(students if samples else []), *own]))
     seen: dict[str, set[str]] = {ex.id: set() for ex in samples}
     found: dict[str, dict[str, int]] = {}
-    for n, who in enumerate(order):
-        if who is None:
-            yield None, list(shared)
-            continue
-        if n % FORGET_EVERY == 0:
-            forget_variants()  # those before are written: memory does not grow with the roster
-        derived = [
-            derive_variant(sheet, ex, who, key)
-            if redraws is None
-            else distinct_variant(sheet, ex, who, key, seen[ex.id], found)
+    drawer = _Drawer(sheet, key, len(students) if samples else 0)
+    try:
+        drawn = drawer.draws(
+            (ex, who, 0 if redraws is not None else redraw_of(sheet, who, ex.id))
+            for who in order
+            if who is not None
             for _ in range(times.get(who, 0) if samples else 0)
             for ex in samples
-        ]
-        yield who, derived + own.get(who, [])
+        )
+        for n, who in enumerate(order):
+            if who is None:
+                yield None, list(shared)
+                continue
+            if n % FORGET_EVERY == 0:
+                forget_variants()  # those before are written: memory does not grow
+            derived = [
+                next(drawn)
+                if redraws is None
+                else distinct_variant(sheet, ex, who, key, seen[ex.id], found, first=next(drawn))
+                for _ in range(times.get(who, 0) if samples else 0)
+                for ex in samples
+            ]
+            yield who, derived + own.get(who, [])
+    finally:
+        drawer.close()
     if redraws is not None:  # in distinct_redraws' order: exercise by exercise
         redraws.update((ex.id, found[ex.id]) for ex in samples if ex.id in found)
 
@@ -541,20 +680,27 @@ def iter_by_id(
     if students:
         ids += [e.id for e in samples]
     ids += [e.id for e in explicit]
+    drawer = _Drawer(sheet, key, len(students) if samples else 0)
 
     def group(ref: str) -> Iterator[Exercise]:
         yield from (e for e in shared if e.id == ref)
         mine = [ex for ex in samples if ex.id == ref]
         if mine:
-            for n, sid in enumerate(students):
+            drawn = drawer.draws(
+                (ex, sid, redraw_of(sheet, sid, ex.id)) for sid in students for ex in mine
+            )
+            for n, _sid in enumerate(students):
                 if n % FORGET_EVERY == 0:
                     forget_variants()  # those before are written: memory stays bounded
-                for ex in mine:
-                    yield derive_variant(sheet, ex, sid, key)
+                for _ in mine:
+                    yield next(drawn)
         yield from (e for e in explicit if e.id == ref)
 
-    for ref in dict.fromkeys(ids):
-        yield ref, group(ref)
+    try:
+        for ref in dict.fromkeys(ids):
+            yield ref, group(ref)
+    finally:
+        drawer.close()
 
 
 class CodeIndex:
