@@ -54,8 +54,14 @@ def start_pool(
     parent once the pool is in the block, which ends it and exits cleanly."""
     import multiprocessing as mp
     import signal
+    import sys
 
     ctx = mp.get_context("fork" if can_fork() else "spawn")
+    for stream in (sys.stdout, sys.stderr):  # a forked worker flushes its copies on exit:
+        try:  # what this process had not written yet would be written twice
+            stream.flush()
+        except (AttributeError, OSError, ValueError):
+            pass
     block = hasattr(signal, "pthread_sigmask")
     old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT}) if block else set()
     try:

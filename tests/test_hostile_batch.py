@@ -533,6 +533,36 @@ def test_ctrl_c_with_jobs_is_clean(tmp_path: Path) -> None:
         assert _files(tmp_path) == ["a.csv"]
 
 
+def test_ctrl_c_while_sheet_draws_in_workers_is_clean(tmp_path: Path) -> None:
+    """A real SIGINT to the process group while ``sheet --jobs 2`` draws a roster's variants
+    in its workers: exit 130, one line, no traceback, nothing written, never a hang."""
+    roster = tmp_path / "r.csv"
+    roster.write_text("student\n" + "".join(f"s{i:04d}\n" for i in range(400)), encoding="utf-8")
+    rng = random.Random(22)
+    for trial in range(3):
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "cgtutor", "sheet", "--kind", "phong", "--kind", "texcoord",
+             "--roster", str(roster), "--seed", "5", "--no-secret", "-o",
+             str(tmp_path / "out" / "c.toml"), "--solutions-dir", str(tmp_path / "sol"),
+             "--jobs", "2"],
+            env=ENV, stderr=subprocess.PIPE, start_new_session=True,
+            preexec_fn=_sigint_default,
+        )  # fmt: skip
+        time.sleep(rng.uniform(0.8, 2.0))
+        assert proc.poll() is None, "the run ended before the interrupt"
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            _, err = proc.communicate(timeout=60)
+        except subprocess.TimeoutExpired:  # pragma: no cover - the bug
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+            pytest.fail("sheet --jobs 2 hung after Ctrl-C")
+        text = err.decode()
+        assert proc.returncode == 130, text
+        assert text.strip() in ("Aborted.", "Interrupted.") and "Traceback" not in text
+        assert _files(tmp_path) == ["r.csv"], trial  # the file set was discarded whole
+
+
 # ---------------------------------------------------------------------------------------------
 # fault injection: a kill or a full disk anywhere leaves the whole old set or the whole new one
 # ---------------------------------------------------------------------------------------------

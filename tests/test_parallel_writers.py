@@ -59,8 +59,30 @@ def test_an_export_drawn_in_workers_is_the_same(course, fmt, solutions, handed_o
     with variants.derived_in_workers(2):
         drawn = _export(course, fmt, solutions)
     assert drawn == alone
-    # the workers drew every variant (and handed its key over), none was drawn here
-    assert len(handed_over) == len(IDS) * len(SPECS)
+    # the workers drew every variant (and handed its key over) but the first group's, drawn
+    # here before they are forked (a student's variants, or one variant)
+    first = len(SPECS) if fmt in ("markdown", "latex") else 1
+    assert len(handed_over) == len(IDS) * len(SPECS) - first
+
+
+def test_markdown_pictures_drawn_in_workers_are_the_same(course, handed_over):
+    """The pictures a Markdown export links to come back from the workers with the text that
+    links to them, in the same order."""
+    import io
+
+    from cgtutor.outputs.figures import Pictures
+    from cgtutor.outputs.markdown import write_sheet_markdown
+
+    made = []
+    for jobs in (1, 2):
+        forget_variants()
+        out, pictures = io.StringIO(), Pictures()
+        with variants.derived_in_workers(jobs):
+            write_sheet_markdown(course, out, pictures=pictures)
+        made.append((out.getvalue(), list(pictures.files.items())))
+    assert made[0] == made[1]
+    assert made[0][1]  # wrap's pictures
+    assert len(handed_over) == (len(IDS) - 1) * len(SPECS)
 
 
 def test_a_short_roster_is_drawn_here(handed_over):
@@ -103,7 +125,7 @@ def test_sheet_with_jobs_writes_the_same_files_and_redraws(tmp_path, jobs, hande
     late = ps.build_sheet(specs, 11, name="d", students=ids, redraws=False)
     with variants.derived_in_workers(jobs):
         ps.write_problem_set(late, tmp_path / "b" / "d.toml", tmp_path / "b" / "sol", distinct=True)
-    assert len(handed_over) == (0 if jobs == 1 else len(ids) * 3)
+    assert len(handed_over) == (0 if jobs == 1 else (len(ids) - 1) * 3)
     for path, text in planned.files.items():
         other = tmp_path / "b" / path.relative_to(tmp_path / "a")
         assert other.read_text(encoding="utf-8") == text, other
@@ -144,3 +166,22 @@ def test_a_worker_hands_over_the_key_it_computed():
     assert k.solve(ex.params) is solved
     forget_variants()  # and forgetting forgets it
     assert k.solved_memo(ex.params) is None
+
+
+def test_an_error_in_a_worker_reaches_the_writer_as_it_would_here(course, monkeypatch):
+    """A variant the format cannot carry stops the export with its message, whether it was
+    rendered here or in a worker (which inherits the patched renderer: it is forked)."""
+    from cgtutor.outputs import gift
+
+    keep = gift._gift_questions
+
+    def refusing(ex, lang, sheet_name):
+        if ex.student == "s020" and ex.kind == "wrap":
+            raise gift.GiftError(f"cannot carry {ex.variant}")
+        return keep(ex, lang, sheet_name)
+
+    monkeypatch.setattr(gift, "_gift_questions", refusing)
+    alone = _export(course, "gift")
+    assert alone.startswith("error: cannot carry wrap@")
+    with variants.derived_in_workers(2):
+        assert _export(course, "gift") == alone

@@ -5,20 +5,30 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from fractions import Fraction
-from typing import TextIO
+from typing import TextIO, TypeVar
 
 from cgtutor.answers import is_terminating
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Number, tr
 from cgtutor.sheets.sheet import Exercise, Sheet
 from cgtutor.sheets.variants import VARIANT_CODE_LENGTH as _VARIANT_CODE_LENGTH
-from cgtutor.sheets.variants import expand_variants, iter_by_id, iter_by_student, iter_variants
+from cgtutor.sheets.variants import (
+    expand_variants,
+    iter_by_id,
+    iter_by_student,
+    iter_variants,
+    rendered_by_id,
+    rendered_by_student,
+    rendered_variants,
+)
 from cgtutor.sheets.variants import variant_code as variant_code  # derived there, once
 
 #: Length of the variant code printed on every exercise (hex digits).
 VARIANT_CODE_LENGTH = _VARIANT_CODE_LENGTH
+
+_T = TypeVar("_T")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -181,10 +191,34 @@ def by_student(sheet: Sheet) -> Iterator[tuple[str | None, list[Exercise]]]:
     return iter_by_student(sheet)
 
 
+def rendered_students(
+    sheet: Sheet, render: Callable[[Sheet, str | None, list[Exercise], list[Exercise]], _T]
+) -> Iterator[tuple[str | None, list[Exercise], _T]]:
+    """:func:`by_student`, each group with ``render(sheet, student, drawn, fixed)``, done in the
+    worker that drew the group where there are workers
+    (:func:`~cgtutor.sheets.variants.rendered_by_student`)."""
+    return rendered_by_student(sheet, render)
+
+
 def by_id(sheet: Sheet) -> Iterator[tuple[str, Iterator[Exercise]]]:
     """:func:`_by_id` of :func:`expanded`, one exercise at a time, its variants derived one
     by one (:func:`~cgtutor.sheets.variants.iter_by_id`)."""
     return iter_by_id(sheet)
+
+
+def rendered(sheet: Sheet, render: Callable[[Exercise, int], _T]) -> Iterator[tuple[Exercise, _T]]:
+    """:func:`variants`, each with ``render(exercise, position)``, done in the worker that drew
+    the variant where there are workers
+    (:func:`~cgtutor.sheets.variants.rendered_variants`)."""
+    return rendered_variants(sheet, render)
+
+
+def rendered_groups(
+    sheet: Sheet, render: Callable[[Exercise, int], _T]
+) -> Iterator[tuple[str, Iterator[tuple[Exercise, _T]]]]:
+    """:func:`by_id`, each exercise with ``render(exercise, position in its group)``
+    (:func:`~cgtutor.sheets.variants.rendered_by_id`)."""
+    return rendered_by_id(sheet, render)
 
 
 def variants(sheet: Sheet) -> Iterator[Exercise]:

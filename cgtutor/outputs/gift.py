@@ -19,6 +19,7 @@ draw from the exercise's category may give anyone any variant.
 
 from __future__ import annotations
 
+import functools
 import html
 import io
 import re
@@ -31,9 +32,9 @@ from cgtutor.kinds.base import Expected, Kind, Misconception, tr
 from cgtutor.outputs.common import (
     _lang_of,
     _sheet_name,
-    by_id,
     identity_line,
     one_line,
+    rendered_groups,
 )
 from cgtutor.outputs.feedback import (
     choice_feedback,
@@ -92,12 +93,18 @@ def write_gift(sheet: Sheet, out: TextIO, *, lang: str | None = None) -> None:
     lg = _lang_of(sheet, lang)
     name = _sheet_name(sheet)
     out.write(f"// {' '.join(one_line(sheet.title).split())} (cgtutor)")
-    for ref, variants in by_id(sheet):
+    questions = functools.partial(_gift_text, lg, name)
+    for ref, variants in rendered_groups(sheet, questions):
         out.write(f"\n\n$CATEGORY: {moodle_category(sheet, ref)}")
-        for ex in variants:
-            for block in _gift_questions(ex, lg, name):
-                out.write("\n\n" + block)
+        for _ex, text in variants:
+            out.write(text)
     out.write("\n")
+
+
+def _gift_text(lang: str, sheet_name: str | None, ex: Exercise, _n: int) -> str:
+    """The questions of ``ex`` as :func:`write_gift` writes them (in the worker that drew the
+    variant where there are workers)."""
+    return "".join("\n\n" + block for block in _gift_questions(ex, lang, sheet_name))
 
 
 def _gift_questions(ex: Exercise, lang: str, sheet_name: str | None) -> Iterable[str]:

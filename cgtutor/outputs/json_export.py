@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import functools
 import io
 import json
 from typing import Any, TextIO
 
 from cgtutor.kinds import get_kind
 from cgtutor.kinds.base import Figure
-from cgtutor.outputs.common import _lang_of, variant_code, variants
+from cgtutor.outputs.common import _lang_of, rendered, variant_code, variants
 from cgtutor.outputs.record import answer_record
 from cgtutor.sheets.sheet import Exercise, Sheet
 
@@ -60,6 +61,13 @@ def _exercise_json(ex: Exercise, lg: str) -> dict[str, Any]:
     }
 
 
+def _exercise_item(lg: str, ex: Exercise, _n: int) -> str:
+    """An exercise of :func:`write_sheet_json`, indented as an item of its list (in the worker
+    that drew the variant where there are workers)."""
+    item = json.dumps(_exercise_json(ex, lg), ensure_ascii=False, indent=2)
+    return item.replace("\n", "\n    ")
+
+
 def sheet_json_data(sheet: Sheet, *, lang: str | None = None) -> dict[str, Any]:
     """The JSON export as data: the sheet, and per exercise its statement and answer key."""
     lg = _lang_of(sheet, lang)
@@ -88,9 +96,8 @@ def write_sheet_json(sheet: Sheet, out: TextIO, *, lang: str | None = None) -> N
     assert text.endswith(tail)
     out.write(text[: -len(tail)])
     first = True
-    for ex in variants(sheet):
-        item = json.dumps(_exercise_json(ex, lg), ensure_ascii=False, indent=2)
-        out.write(("[\n    " if first else ",\n    ") + item.replace("\n", "\n    "))
+    for _ex, item in rendered(sheet, functools.partial(_exercise_item, lg)):
+        out.write(("[\n    " if first else ",\n    ") + item)
         first = False
     out.write(tail if first else "\n  ]\n}")
     out.write("\n")

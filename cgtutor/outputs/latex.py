@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import io
 import re
 import shutil
@@ -16,10 +17,10 @@ from cgtutor.outputs.common import (
     _lang_of,
     _sheet_name,
     _title,
-    by_student,
     clean_text,
     identity_line,
     one_line,
+    rendered_students,
     student_heading,
 )
 from cgtutor.outputs.figures import (
@@ -442,7 +443,8 @@ def write_sheet_latex(
             chars.update(piece)
             tikz = tikz or r"\begin{tikzpicture}" in piece
 
-        for n_group, (student, exercises) in enumerate(by_student(sheet)):
+        render = functools.partial(_latex_pieces, lg, name, solutions)
+        for n_group, (student, _exs, pieces) in enumerate(rendered_students(sheet, render)):
             if student is not None:
                 if n_group:
                     add(r"\clearpage")
@@ -451,21 +453,39 @@ def write_sheet_latex(
                 add(r"\markright{" + who + "}")  # and in the head of each page
                 if n_group and sheet.title:  # the title again on each later student's first page
                     add(r"\emph{" + tex_inline(sheet.title) + r"}\par")
-            for n, ex in enumerate(exercises, 1):  # each student's exercises from 1
-                if solutions:
-                    k = get_kind(ex.kind)
-                    st = k.statement(ex.params, lg)
-                    figs = [figure_latex(f, lg) for f in st.figures]
-                    sol = k.explain(ex.params, lg)
-                    add(solution_latex(f"{n}. {_title(ex, lg)}", st.text, sol, lg, figs))
-                    add(r"{\footnotesize " + tex_inline(identity_line(ex, name, lg)) + "}")
-                else:
-                    add(exercise_latex(ex, lg, n, sheet_name=name))
+            for piece in pieces:
+                add(piece)
         title = sheet.title + (tr(lg, de=" — Lösungen", en=" — solutions") if solutions else "")
         out.write(latex_head(title or "cgtutor", "".join(sorted(chars)), lg, tikz=tikz) + "\n")
         spool.seek(0)
         shutil.copyfileobj(spool, out)
     out.write("\n\\end{document}\n")
+
+
+def _latex_pieces(
+    lg: str,
+    name: str | None,
+    solutions: bool,
+    sheet: Sheet,
+    who: str | None,
+    drawn: list[Exercise],
+    fixed: list[Exercise],
+) -> list[str]:
+    """A student's exercises (or their worked solutions) as pieces of
+    :func:`write_sheet_latex`, each student's exercises from 1 (in the worker that drew them
+    where there are workers)."""
+    out = []
+    for n, ex in enumerate([*drawn, *fixed], 1):
+        if solutions:
+            k = get_kind(ex.kind)
+            st = k.statement(ex.params, lg)
+            figs = [figure_latex(f, lg) for f in st.figures]
+            sol = k.explain(ex.params, lg)
+            out.append(solution_latex(f"{n}. {_title(ex, lg)}", st.text, sol, lg, figs))
+            out.append(r"{\footnotesize " + tex_inline(identity_line(ex, name, lg)) + "}")
+        else:
+            out.append(exercise_latex(ex, lg, n, sheet_name=name))
+    return out
 
 
 _TEX_ESCAPES = {

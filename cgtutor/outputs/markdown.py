@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import io
 import re
 from collections.abc import Sequence
@@ -14,11 +15,11 @@ from cgtutor.outputs.common import (
     _lang_of,
     _sheet_name,
     _title,
-    by_student,
     clean_text,
     identity_line,
     one_line,
     printable,
+    rendered_students,
     student_heading,
 )
 from cgtutor.outputs.figures import (
@@ -194,11 +195,14 @@ def write_sheet_markdown(
             w, None, list(sheet.exercises), lg, name, solutions=solutions, pictures=pictures
         )
     else:
-        for student, exercises in by_student(sheet):
-            markdown_group(
-                w, student, exercises, lg, name, solutions=solutions, pictures=pictures,
-                sheet=sheet,
-            )  # fmt: skip
+        render = functools.partial(_markdown_pieces, lg, name, solutions, pictures is not None)
+        for student, _exercises, (pieces, files) in rendered_students(sheet, render):
+            markdown_head(w, student, lg, sheet)
+            for piece in pieces:
+                w.add(piece)
+            if pictures is not None and files:
+                for fname, svg_text in files.items():  # content-addressed: the first stays
+                    pictures.files.setdefault(fname, svg_text)
     w.close()
 
 
@@ -215,18 +219,38 @@ def markdown_group(
 ) -> None:
     """One student's section of :func:`sheet_markdown` (the shared exercises: ``None``),
     headed by the student's name and id (:func:`~cgtutor.outputs.common.student_heading`)."""
+    markdown_head(w, student, lg, sheet)
+    for piece in markdown_pieces(exercises, lg, name, solutions=solutions, pictures=pictures):
+        w.add(piece)
+
+
+def markdown_head(w: JoinedLines, student: str | None, lg: str, sheet: Sheet | None) -> None:
+    """The heading of a student's section (none for the shared exercises, ``None``)."""
     if student is not None:
         if sheet is not None:
             w.add(f"# {md_inline(student_heading(sheet, student, lg))}")
         else:
             w.add(f"# {tr(lg, de='Studierenden-ID', en='Student')} {md_inline(printable(student))}")
         w.add("")
+
+
+def markdown_pieces(
+    exercises: Sequence[Exercise],
+    lg: str,
+    name: str | None,
+    *,
+    solutions: bool,
+    pictures: Pictures | None = None,
+) -> list[str]:
+    """The exercises of a section of :func:`sheet_markdown` (or their worked solutions),
+    numbered from 1, each a piece for :class:`~cgtutor.outputs.common.JoinedLines`."""
+    out = []
     for n, ex in enumerate(exercises, 1):
         if solutions:
             k = get_kind(ex.kind)
             st = k.statement(ex.params, lg)
             figs = [figure_markdown(f, lg, pictures) for f in st.figures]
-            w.add(
+            out.append(
                 solution_markdown(
                     f"{n}. {_title(ex, lg)}",
                     st.text,
@@ -237,7 +261,25 @@ def markdown_group(
                 )
             )
         else:
-            w.add(exercise_markdown(ex, lg, n, sheet_name=name, pictures=pictures))
+            out.append(exercise_markdown(ex, lg, n, sheet_name=name, pictures=pictures))
+    return out
+
+
+def _markdown_pieces(
+    lg: str,
+    name: str | None,
+    solutions: bool,
+    with_pictures: bool,
+    sheet: Sheet,
+    who: str | None,
+    drawn: list[Exercise],
+    fixed: list[Exercise],
+) -> tuple[list[str], dict[str, str] | None]:
+    """A student's :func:`markdown_pieces` and the picture files they link to (with
+    ``with_pictures``), as :func:`write_sheet_markdown` renders them in a worker."""
+    pictures = Pictures() if with_pictures else None
+    pieces = markdown_pieces([*drawn, *fixed], lg, name, solutions=solutions, pictures=pictures)
+    return pieces, (pictures.files if pictures is not None else None)
 
 
 def _md_step(i: int, s: Step, lang: str) -> list[str]:

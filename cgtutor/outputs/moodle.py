@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import base64
+import functools
 import hashlib
 import html
 import io
@@ -17,10 +18,10 @@ from cgtutor.kinds.base import Expected, Figure, Kind, Misconception, Statement,
 from cgtutor.outputs.common import (
     _lang_of,
     _sheet_name,
-    by_id,
     clean_text,
     identity_line,
     one_line,
+    rendered_groups,
     variant_code,
 )
 from cgtutor.outputs.feedback import choice_feedback, right_feedback
@@ -156,8 +157,8 @@ class _Cdata:
     """Placeholders for CDATA sections: ElementTree cannot write CDATA, so texts are stored
     under unique tokens and substituted after serialisation (``]]>`` inside is split)."""
 
-    def __init__(self, salt: str):
-        self.nonce = hashlib.sha256(salt.encode("utf-8", "surrogatepass")).hexdigest()[:16]
+    def __init__(self, salt: str = "", *, nonce: str | None = None):
+        self.nonce = nonce or hashlib.sha256(salt.encode("utf-8", "surrogatepass")).hexdigest()[:16]
         self.texts: list[str] = []
 
     def token(self, text: str) -> str:
@@ -274,41 +275,59 @@ def moodle_xml(sheet: Sheet, *, lang: str | None = None) -> str:
 
 def write_moodle_xml(sheet: Sheet, out: TextIO, *, lang: str | None = None) -> None:
     """:func:`moodle_xml` written to ``out`` one question at a time (bounded memory): each
-    question is built, indented and serialised on its own, exactly as the whole quiz's
+    question is built, indented and serialised on its own (:func:`_question_text`, in the
+    worker that drew the variant where there are workers), exactly as the whole quiz's
     ``ET.indent`` and ``ET.tostring`` would write it."""
     lg = _lang_of(sheet, lang)
     name = _sheet_name(sheet)
-    cdata = _Cdata(
+    nonce = _Cdata(
         json.dumps(
             [sheet.title, [e.to_table() for e in sheet.exercises]], sort_keys=True, default=str
         )
-    )
+    ).nonce
     out.write('<?xml version="1.0" encoding="UTF-8"?>\n')
     opened = False
 
-    def emit(holder: ET.Element) -> None:
+    def emit(text: str) -> None:
         nonlocal opened
-        for q in holder:
-            ET.indent(q, level=1)  # as ET.indent(quiz) indents a question
-            body = ET.tostring(q, encoding="unicode")
-            for t in cdata.texts:
-                if f"@@cdata-{cdata.nonce}-" in t:  # pragma: no cover - a text with the token
-                    raise ValueError("a text contains the CDATA placeholder")
-            out.write(("" if opened else "<quiz>") + "\n  " + cdata.fill(body))
-            cdata.texts.clear()
-            opened = True
+        out.write(("" if opened else "<quiz>") + "\n  " + text)
+        opened = True
 
-    for ref, variants in by_id(sheet):
+    question = functools.partial(_question_text, lg, name, nonce)
+    for ref, variants in rendered_groups(sheet, question):
         holder = ET.Element("quiz")
         cat = ET.SubElement(holder, "question", {"type": "category"})
         _text_el(cat, "category", moodle_category(sheet, ref))
         _text_el(cat, "info", "", None, "html")
-        emit(holder)
-        for n, ex in enumerate(variants, 1):
-            holder = ET.Element("quiz")
-            _moodle_question(holder, ex, lg, name, cdata, f"{one_line(ref)}:{n}:{variant_code(ex)}")
-            emit(holder)
+        emit(_serialised(holder, _Cdata(nonce=nonce)))
+        for _ex, text in variants:
+            emit(text)
     out.write("\n</quiz>\n" if opened else "<quiz />\n")
+
+
+def _question_text(lang: str, sheet_name: str | None, nonce: str, ex: Exercise, n: int) -> str:
+    """The question of ``ex``, the ``n``-th of its category, as :func:`write_moodle_xml`
+    writes it (``nonce``: the quiz's CDATA placeholders)."""
+    holder, cdata = ET.Element("quiz"), _Cdata(nonce=nonce)
+    _moodle_question(
+        holder, ex, lang, sheet_name, cdata, f"{one_line(ex.id)}:{n}:{variant_code(ex)}"
+    )
+    return _serialised(holder, cdata)
+
+
+def _serialised(holder: ET.Element, cdata: _Cdata) -> str:
+    """The questions in ``holder``, each indented and serialised as the whole quiz's
+    ``ET.indent`` and ``ET.tostring`` would write it, its CDATA filled in."""
+    pieces = []
+    for q in holder:
+        ET.indent(q, level=1)  # as ET.indent(quiz) indents a question
+        body = ET.tostring(q, encoding="unicode")
+        for t in cdata.texts:
+            if f"@@cdata-{cdata.nonce}-" in t:  # pragma: no cover - a text with the token
+                raise ValueError("a text contains the CDATA placeholder")
+        pieces.append(cdata.fill(body))
+        cdata.texts.clear()
+    return "\n  ".join(pieces)
 
 
 def _answer_el(

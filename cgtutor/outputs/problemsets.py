@@ -28,6 +28,7 @@ before writing any (``force`` to overwrite).
 from __future__ import annotations
 
 import csv
+import functools
 import hashlib
 import io
 import json
@@ -54,7 +55,7 @@ from cgtutor.sheets.variants import (
     exercise_seed,
     expand_variants,
     is_per_student,
-    iter_by_student,
+    rendered_by_student,
     roster_of,
     sheet_secret,
     students_of,
@@ -896,7 +897,7 @@ def write_problem_set(
         )  # fmt: skip
     _refuse_existing(paths, force)
     from cgtutor.outputs.common import JoinedLines
-    from cgtutor.outputs.markdown import markdown_group
+    from cgtutor.outputs.markdown import markdown_head
 
     sp = Path(sheet_path)
     name = sheet_name(sheet, sp)
@@ -904,7 +905,6 @@ def write_problem_set(
     students = students_of(sheet)
     stems = student_stems(students) if student_files and students else {}
     folder, records = sp.parent / name, Path(solutions_dir) / name
-    own = {id(e) for e in sheet.exercises}
     with FileSet(overwrite=force, follow_symlinks=True,
                  exists_message="{path} exists; use --force to overwrite.") as fs:  # fmt: skip
         key_file = fs.open(paths[1], make_parents=True)
@@ -920,16 +920,16 @@ def write_problem_set(
         done: set[str] = set()
         drawn: set[str] = set()  # the pictures written so far (content-addressed names)
 
-        def handout(sub: Sheet, stem: str) -> None:
-            """A student's handout, its pictures beside it, and the instructor's record."""
-            pictures = Pictures()
-            fs.write(_inside(folder, stem + ".md"), sheet_markdown(sub, pictures=pictures),
-                     make_parents=True)  # fmt: skip
-            for fname, svg_text in pictures.files.items():
+        def handout(texts: tuple[str, dict[str, str], str], stem: str) -> None:
+            """A student's handout, its pictures beside it, and the instructor's record
+            (:func:`_handout_texts`)."""
+            text, pictures, record = texts
+            fs.write(_inside(folder, stem + ".md"), text, make_parents=True)
+            for fname, svg_text in pictures.items():
                 if fname not in drawn:
                     drawn.add(fname)
                     fs.write(_inside(folder / PICTURE_DIR, fname), svg_text, make_parents=True)
-            fs.write(_inside(records, stem + ".toml"), dump_sheet(sub), make_parents=True)
+            fs.write(_inside(records, stem + ".toml"), record, make_parents=True)
 
         def start_key(shared: dict[str, Any]) -> None:
             text = key_json(_key_data(sheet, name, shared, {}))
@@ -938,8 +938,9 @@ def write_problem_set(
             key_file.write(text[: -len(tail)])
 
         redraws: dict[str, dict[str, int]] | None = {} if distinct else None
-        for who, exercises in iter_by_student(sheet, redraws=redraws):
-            entries = {ex.id: _key_entry(ex) for ex in exercises}
+        render = functools.partial(_student_outputs, name, tuple(langs), frozenset(stems))
+        for who, _exs, made in rendered_by_student(sheet, render, redraws=redraws):
+            entries, solved, texts = made
             if not key_started:
                 start_key(entries if who is None else {})
                 key_started = True
@@ -948,12 +949,13 @@ def write_problem_set(
                 head = json.dumps(who, ensure_ascii=False)
                 key_file.write(("{\n    " if not n_students else ",\n    ") + f"{head}: {item}")
                 n_students += 1
-            for lg, w in mds:
-                markdown_group(w, who, exercises, lg, name, solutions=True, sheet=sheet)
-            if who is not None and who in stems:
+            for (lg, w), pieces in zip(mds, solved, strict=True):
+                markdown_head(w, who, lg, sheet)
+                for piece in pieces:
+                    w.add(piece)
+            if texts is not None and who is not None:
                 done.add(who)
-                derived = [e for e in exercises if id(e) not in own]
-                handout(student_sheet(sheet, who, derived=derived), stems[who])
+                handout(texts, stems[who])
         if not key_started:
             start_key({})
         key_file.write("\n  }\n}\n" if n_students else "{}\n}\n")
@@ -961,7 +963,7 @@ def write_problem_set(
             w.close()
         for sid in stems:  # a student without a group: student_sheet says why (or writes)
             if sid not in done:
-                handout(student_sheet(sheet, sid), stems[sid])
+                handout(_handout_texts(student_sheet(sheet, sid)), stems[sid])
         if stems:
             fs.open(_inside(folder, "index.csv"), make_parents=True).write(
                 handout_index(sheet, stems)
@@ -971,6 +973,35 @@ def write_problem_set(
         fs.open(sp, make_parents=True).write(dump_sheet(sheet, header=_sheet_header(sheet)))
         fs.commit()
     return paths
+
+
+def _student_outputs(
+    name: str,
+    langs: tuple[str, ...],
+    with_handout: frozenset[str],
+    sheet: Sheet,
+    who: str | None,
+    drawn: list[Exercise],
+    fixed: list[Exercise],
+) -> tuple[dict[str, Any], list[list[str]], tuple[str, dict[str, str], str] | None]:
+    """What :func:`write_problem_set` writes of one student's group (in the worker that drew
+    it where there are workers): the key's entries, the worked solutions' pieces per
+    language, and for a student in ``with_handout`` the handout's texts."""
+    from cgtutor.outputs.markdown import markdown_pieces
+
+    exercises = [*drawn, *fixed]
+    entries = {ex.id: _key_entry(ex) for ex in exercises}
+    solved = [markdown_pieces(exercises, lg, name, solutions=True) for lg in langs]
+    texts = None
+    if who is not None and who in with_handout:
+        texts = _handout_texts(student_sheet(sheet, who, derived=drawn))
+    return entries, solved, texts
+
+
+def _handout_texts(sub: Sheet) -> tuple[str, dict[str, str], str]:
+    """A student's handout, its pictures (file name → SVG) and the instructor's record."""
+    pictures = Pictures()
+    return sheet_markdown(sub, pictures=pictures), pictures.files, dump_sheet(sub)
 
 
 def handout_index(sheet: Sheet, stems: Mapping[str, str]) -> str:

@@ -21,13 +21,14 @@ only with the secret).
 
 from __future__ import annotations
 
+import functools
 import json
 import re
 import unicodedata
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from contextvars import ContextVar
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from cgtutor import records
 from cgtutor.errors import CgtutorError, SheetError
@@ -474,6 +475,16 @@ CHUNK_DRAWS = 32
 IN_FLIGHT_PER_JOB = 3
 MIN_PARALLEL_STUDENTS = 32
 
+#: A writer's work on one exercise and its position (see :func:`rendered_variants`).
+Render = Callable[[Exercise, Any], Any]
+#: One draw of a variant: a sample of the sheet, the student, the redraw.
+Draw = tuple[Exercise, str, int]
+#: A writer's work on a group of variants drawn together: ``(sheet, variants, tag)``.
+GroupRender = Callable[[Sheet, list[Exercise], Any], Any]
+#: A writer's work on one student's exercises (see :func:`rendered_by_student`).
+StudentRender = Callable[[Sheet, Any, list[Exercise], list[Exercise]], Any]
+_T = TypeVar("_T")
+
 _JOBS: ContextVar[int] = ContextVar("cgtutor_variant_jobs", default=1)
 
 
@@ -494,6 +505,7 @@ def derived_in_workers(jobs: int) -> Iterator[None]:
 
 # Worker-process state with jobs > 1: the sheet and its secret.
 _WORKER: tuple[Sheet, CourseSecret | None] | None = None
+_WORKER_DRAWN = 0
 
 
 def _worker_init(sheet: Sheet, key: CourseSecret | None) -> None:
@@ -504,26 +516,34 @@ def _worker_init(sheet: Sheet, key: CourseSecret | None) -> None:
     _WORKER = (sheet, key)
 
 
-def _worker_draw(tasks: list[tuple[int, str, int]]) -> list[tuple[Exercise, Any]]:
-    """The variants of ``tasks`` (index of the sample in the sheet, student, redraw), each
-    with what its kind remembers of it (:meth:`~cgtutor.kinds.base.Kind.solved_memo`: the
-    key and mistakes its generator computed, which the writer would compute again)."""
+def _worker_draw(
+    tasks: list[tuple[list[tuple[int, str, int]], Any]], render: GroupRender | None
+) -> list[tuple[list[Exercise], list[Any], Any]]:
+    """The variants of each group of ``tasks`` (its draws: index of the sample in the sheet,
+    student, redraw; and its tag), with what their kinds remember of them
+    (:meth:`~cgtutor.kinds.base.Kind.solved_memo`: the key and mistakes their generators
+    computed, which the writer would compute again) and ``render(sheet, variants, tag)``."""
     from cgtutor.kinds import get_kind
 
+    global _WORKER_DRAWN
     assert _WORKER is not None
     sheet, key = _WORKER
     out = []
-    for i, student, redraw in tasks:
-        g = _variant(sheet, sheet.exercises[i], student, key, redraw)
-        out.append((g, get_kind(g.kind).solved_memo(g.params)))
-    forget_variants()
+    for draws, tag in tasks:
+        gs = [_variant(sheet, sheet.exercises[i], s, key, n) for i, s, n in draws]
+        made = render(sheet, gs, tag) if render is not None else None
+        out.append((gs, [get_kind(g.kind).solved_memo(g.params) for g in gs], made))
+        _WORKER_DRAWN += len(gs)
+    if _WORKER_DRAWN >= FORGET_EVERY * max(1, sum(e.seed is None for e in sheet.exercises)):
+        forget_variants()  # as often as the writer forgets: memory stays bounded
+        _WORKER_DRAWN = 0
     return out
 
 
 class _Drawer:
-    """Draws the variants the writers' iterators ask for: one at a time when asked, or, in
-    :func:`derived_in_workers` and for a roster of ``students`` large enough, in worker
-    processes ahead of the asking, in order (:meth:`draws`). :meth:`close` ends the
+    """Draws the variants the writers' iterators ask for: one group at a time when asked,
+    or, in :func:`derived_in_workers` and for a roster of ``students`` large enough, in
+    worker processes ahead of the asking, in order (:meth:`draws`). :meth:`close` ends the
     workers."""
 
     def __init__(self, sheet: Sheet, key: CourseSecret | None, students: int) -> None:
@@ -533,34 +553,50 @@ class _Drawer:
         self._pool: Any = None
         self._ended: Any = None
 
-    def draws(self, tasks: Iterable[tuple[Exercise, str, int]]) -> Iterator[Exercise]:
-        """:func:`_variant` of each task (a sample of the sheet, student, redraw), in order."""
+    def draws(
+        self, groups: Iterable[tuple[list[Draw], Any]], render: GroupRender | None = None
+    ) -> Iterator[tuple[list[Exercise], Any]]:
+        """:func:`_variant` of each draw of each group (its draws and a tag), group by group
+        in order, with ``render(sheet, variants, tag)`` (None without ``render``): the
+        writer's own work on them, done in the worker that drew them."""
         sheet, key = self.sheet, self.key
         if self.jobs == 1:
-            for ex, student, redraw in tasks:
-                yield _variant(sheet, ex, student, key, redraw)
+            for draws, tag in groups:
+                gs = [_variant(sheet, ex, student, key, redraw) for ex, student, redraw in draws]
+                yield gs, (render(sheet, gs, tag) if render is not None else None)
             return
-        import itertools
         from collections import deque
 
         from cgtutor.kinds import get_kind
 
+        it = iter(groups)
+        if self._pool is None:  # the first group here: the workers, forked after it, start
+            for draws, tag in it:  # with what it imported and set up (sympy, say)
+                gs = [_variant(sheet, ex, student, key, redraw) for ex, student, redraw in draws]
+                yield gs, (render(sheet, gs, tag) if render is not None else None)
+                break
         pool = self._start()
         where = {id(e): i for i, e in enumerate(sheet.exercises)}
-        it = iter(tasks)
         pending: deque[Any] = deque()
         while True:
             while len(pending) < self.jobs * IN_FLIGHT_PER_JOB:
-                chunk = [(where[id(e)], s, n) for e, s, n in itertools.islice(it, CHUNK_DRAWS)]
+                chunk: list[tuple[list[tuple[int, str, int]], Any]] = []
+                size = 0
+                for draws, tag in it:
+                    chunk.append(([(where[id(e)], s, n) for e, s, n in draws], tag))
+                    size += len(draws)
+                    if size >= CHUNK_DRAWS:
+                        break
                 if not chunk:
                     break
-                pending.append(pool.apply_async(_worker_draw, (chunk,)))
+                pending.append(pool.apply_async(_worker_draw, (chunk, render)))
             if not pending:
                 return
-            for g, solved in pending.popleft().get():
-                if solved is not None:  # here, not on arrival: after the reader's forgetting
-                    get_kind(g.kind).remember_solved(g.params, solved)
-                yield g
+            for gs, solved, made in pending.popleft().get():
+                for g, memo in zip(gs, solved, strict=True):
+                    if memo is not None:  # here, not on arrival: after the reader's forgetting
+                        get_kind(g.kind).remember_solved(g.params, memo)
+                yield gs, made
 
     def _start(self) -> Any:
         if self._pool is None:
@@ -579,24 +615,69 @@ class _Drawer:
 def iter_variants(sheet: Sheet, secret: CourseSecret | None = None) -> Iterator[Exercise]:
     """The exercises of :func:`expand_variants`, in its order, each variant derived only when
     it is reached (a roster of thousands never sits in memory at once)."""
+    return (ex for ex, _ in _variants(sheet, secret, None))
+
+
+def rendered_variants(
+    sheet: Sheet, render: Callable[[Exercise, int], _T], secret: CourseSecret | None = None
+) -> Iterator[tuple[Exercise, _T]]:
+    """:func:`iter_variants`, each exercise with ``render(exercise, position)`` (position: 1
+    for the first exercise): a writer's own work on each exercise, done in the worker that
+    drew the variant in :func:`derived_in_workers` (``render`` is then pickled: a function of
+    a module, or a ``functools.partial`` of one), else here."""
+    return _variants(sheet, secret, render)
+
+
+def _made(render: Render | None, ex: Exercise, tag: int) -> Any:
+    return render(ex, tag) if render is not None else None
+
+
+def _each(render: Render | None) -> GroupRender | None:
+    """``render`` of single exercises as the render of a group of one draw."""
+    return functools.partial(_one, render) if render is not None else None
+
+
+def _one(render: Render, sheet: Sheet, gs: list[Exercise], tag: Any) -> Any:
+    return render(gs[0], tag)
+
+
+def _student(render: StudentRender, sheet: Sheet, gs: list[Exercise], tag: Any) -> Any:
+    who, fixed = tag
+    return render(sheet, who, gs, fixed)
+
+
+def _variants(
+    sheet: Sheet, secret: CourseSecret | None, render: Render | None
+) -> Iterator[tuple[Exercise, Any]]:
     if not is_per_student(sheet):
-        yield from sheet.exercises
+        for n, ex in enumerate(sheet.exercises, 1):
+            yield ex, _made(render, ex, n)
         return
     shared, samples, explicit, students, key = _parts(sheet, secret)
-    yield from shared
+    for n, ex in enumerate(shared, 1):
+        yield ex, _made(render, ex, n)
+    at = len(shared) + 1
     drawer = _Drawer(sheet, key, len(students) if samples else 0)
     try:
         drawn = drawer.draws(
-            (ex, sid, redraw_of(sheet, sid, ex.id)) for sid in students for ex in samples
+            (
+                ([(ex, sid, redraw_of(sheet, sid, ex.id))], at + i * len(samples) + j)
+                for i, sid in enumerate(students)
+                for j, ex in enumerate(samples)
+            ),
+            _each(render),
         )
         for n, _sid in enumerate(students):
             if n % FORGET_EVERY == 0:
                 forget_variants()  # those before are written: memory stays bounded
             for _ in samples:
-                yield next(drawn)
+                gs, made = next(drawn)
+                yield gs[0], made
     finally:
         drawer.close()
-    yield from explicit
+    at += len(students) * len(samples)
+    for n, ex in enumerate(explicit, at):
+        yield ex, _made(render, ex, n)
 
 
 def iter_by_student(
@@ -615,11 +696,38 @@ def iter_by_student(
     are made once, not once for the redraws and again for the files. Once the last group is
     read, ``redraws`` holds what :func:`distinct_redraws` gives (in its order, exercise by
     exercise) for a roster that names no student twice."""
+    for who, exercises, _ in _by_student(sheet, secret, None, redraws):
+        yield who, exercises
+
+
+def rendered_by_student(
+    sheet: Sheet,
+    render: Callable[[Sheet, str | None, list[Exercise], list[Exercise]], _T],
+    secret: CourseSecret | None = None,
+    *,
+    redraws: dict[str, dict[str, int]] | None = None,
+) -> Iterator[tuple[str | None, list[Exercise], _T]]:
+    """:func:`iter_by_student`, each group with ``render(sheet, student, drawn, fixed)``: the
+    student's variants drawn for the sheet's samples and the sheet's own entries in the group
+    (``drawn + fixed`` is the group; the shared group's student is None), done in the worker
+    that drew the group in :func:`derived_in_workers`, else here, as
+    :func:`rendered_variants` renders. A group whose variant was redrawn here (``redraws``)
+    is rendered here again."""
+    return _by_student(sheet, secret, render, redraws)
+
+
+def _by_student(
+    sheet: Sheet,
+    secret: CourseSecret | None,
+    render: StudentRender | None,
+    redraws: dict[str, dict[str, int]] | None,
+) -> Iterator[tuple[str | None, list[Exercise], Any]]:
     if not is_per_student(sheet):
         groups: dict[str | None, list[Exercise]] = {}
         for ex in sheet.exercises:
             groups.setdefault(ex.student, []).append(ex)
-        yield from groups.items()
+        for who, exs in groups.items():
+            yield who, exs, (render(sheet, who, [], exs) if render is not None else None)
         return
     shared, samples, explicit, students, key = _parts(sheet, secret)
     own: dict[str, list[Exercise]] = {}
@@ -634,32 +742,56 @@ def iter_by_student(
     seen: dict[str, set[str]] = {ex.id: set() for ex in samples}
     found: dict[str, dict[str, int]] = {}
     drawer = _Drawer(sheet, key, len(students) if samples else 0)
+    ahead = render if drawer.jobs > 1 else None  # here: rendered once the group is final
     try:
         drawn = drawer.draws(
-            (ex, who, 0 if redraws is not None else redraw_of(sheet, who, ex.id))
-            for who in order
-            if who is not None
-            for _ in range(times.get(who, 0) if samples else 0)
-            for ex in samples
+            (
+                (
+                    [
+                        (ex, who, 0 if redraws is not None else redraw_of(sheet, who, ex.id))
+                        for _ in range(times.get(who, 0) if samples else 0)
+                        for ex in samples
+                    ],
+                    (who, own.get(who, [])),
+                )
+                for who in order
+                if who is not None
+            ),
+            functools.partial(_student, ahead) if ahead is not None else None,
         )
         for n, who in enumerate(order):
             if who is None:
-                yield None, list(shared)
+                yield None, list(shared), _made_group(render, sheet, None, [], list(shared))
                 continue
             if n % FORGET_EVERY == 0:
                 forget_variants()  # those before are written: memory does not grow
-            derived = [
-                next(drawn)
-                if redraws is None
-                else distinct_variant(sheet, ex, who, key, seen[ex.id], found, first=next(drawn))
-                for _ in range(times.get(who, 0) if samples else 0)
-                for ex in samples
-            ]
-            yield who, derived + own.get(who, [])
+            gs, made = next(drawn)
+            derived = gs
+            if redraws is not None:
+                derived = [
+                    distinct_variant(sheet, ex, who, key, seen[ex.id], found, first=g)
+                    for g, ex in zip(
+                        gs, [ex for _ in range(times.get(who, 0)) for ex in samples], strict=True
+                    )
+                ]
+            fixed = own.get(who, [])
+            if ahead is None or any(d is not g for d, g in zip(derived, gs, strict=True)):
+                made = _made_group(render, sheet, who, derived, fixed)
+            yield who, derived + fixed, made
     finally:
         drawer.close()
     if redraws is not None:  # in distinct_redraws' order: exercise by exercise
         redraws.update((ex.id, found[ex.id]) for ex in samples if ex.id in found)
+
+
+def _made_group(
+    render: StudentRender | None,
+    sheet: Sheet,
+    who: str | None,
+    drawn: list[Exercise],
+    fixed: list[Exercise],
+) -> Any:
+    return render(sheet, who, drawn, fixed) if render is not None else None
 
 
 def iter_by_id(
@@ -668,12 +800,27 @@ def iter_by_id(
     """The exercises of :func:`expand_variants` grouped by exercise id (all variants of one
     exercise together), in order of first appearance; each group's variants are derived one
     at a time as the group is read (read each group before the next)."""
+    for ref, group in _by_id(sheet, secret, None):
+        yield ref, (ex for ex, _ in group)
+
+
+def rendered_by_id(
+    sheet: Sheet, render: Callable[[Exercise, int], _T], secret: CourseSecret | None = None
+) -> Iterator[tuple[str, Iterator[tuple[Exercise, _T]]]]:
+    """:func:`iter_by_id`, each exercise with ``render(exercise, position)`` (position: 1 for
+    the first exercise of its group), as :func:`rendered_variants` renders."""
+    return _by_id(sheet, secret, render)
+
+
+def _by_id(
+    sheet: Sheet, secret: CourseSecret | None, render: Render | None
+) -> Iterator[tuple[str, Iterator[tuple[Exercise, Any]]]]:
     if not is_per_student(sheet):
         groups: dict[str, list[Exercise]] = {}
         for ex in sheet.exercises:
             groups.setdefault(ex.id, []).append(ex)
         for ref, exs in groups.items():
-            yield ref, iter(exs)
+            yield ref, ((ex, _made(render, ex, n)) for n, ex in enumerate(exs, 1))
         return
     shared, samples, explicit, students, key = _parts(sheet, secret)
     ids = [e.id for e in shared]
@@ -682,19 +829,30 @@ def iter_by_id(
     ids += [e.id for e in explicit]
     drawer = _Drawer(sheet, key, len(students) if samples else 0)
 
-    def group(ref: str) -> Iterator[Exercise]:
-        yield from (e for e in shared if e.id == ref)
+    def group(ref: str) -> Iterator[tuple[Exercise, Any]]:
+        first = [e for e in shared if e.id == ref]
+        for n, ex in enumerate(first, 1):
+            yield ex, _made(render, ex, n)
+        at = len(first) + 1
         mine = [ex for ex in samples if ex.id == ref]
         if mine:
             drawn = drawer.draws(
-                (ex, sid, redraw_of(sheet, sid, ex.id)) for sid in students for ex in mine
+                (
+                    ([(ex, sid, redraw_of(sheet, sid, ex.id))], at + i * len(mine) + j)
+                    for i, sid in enumerate(students)
+                    for j, ex in enumerate(mine)
+                ),
+                _each(render),
             )
             for n, _sid in enumerate(students):
                 if n % FORGET_EVERY == 0:
                     forget_variants()  # those before are written: memory stays bounded
                 for _ in mine:
-                    yield next(drawn)
-        yield from (e for e in explicit if e.id == ref)
+                    gs, made = next(drawn)
+                    yield gs[0], made
+            at += len(students) * len(mine)
+        for n, ex in enumerate((e for e in explicit if e.id == ref), at):
+            yield ex, _made(render, ex, n)
 
     try:
         for ref in dict.fromkeys(ids):
