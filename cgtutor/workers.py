@@ -52,6 +52,7 @@ def start_pool(
     Pool`` does), started with SIGINT blocked so that no worker can get a Ctrl-C before it
     ignores it (``initializer`` calls :func:`ignore_sigint`); a Ctrl-C meanwhile reaches the
     parent once the pool is in the block, which ends it and exits cleanly."""
+    import gc
     import multiprocessing as mp
     import signal
     import sys
@@ -62,8 +63,14 @@ def start_pool(
             stream.flush()
         except (AttributeError, OSError, ValueError):
             pass
+    # Python's advice for a fork without exec (gc.freeze): what this process holds is left
+    # out of the workers' collections, which would otherwise walk all of it (and copy every
+    # page they touch); this process unfreezes once they are forked
+    freeze = ctx.get_start_method() == "fork"
     block = hasattr(signal, "pthread_sigmask")
     old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT}) if block else set()
+    if freeze:
+        gc.freeze()
     try:
         pool = ctx.Pool(jobs, initializer=initializer, initargs=initargs)
     except OSError as e:
@@ -74,6 +81,9 @@ def start_pool(
         raise CgtutorError(f"cannot start {jobs} worker processes: {e.strerror or e}").with_german(
             f"{jobs} Arbeitsprozesse lassen sich nicht starten: {os_reason_de(e)}"
         ) from None
+    finally:
+        if freeze:
+            gc.unfreeze()
     try:
         if block:
             signal.pthread_sigmask(signal.SIG_SETMASK, old)
