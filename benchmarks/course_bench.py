@@ -15,9 +15,10 @@ offers (Markdown and LaTeX also with ``--solutions``). Each command runs under a
 process of its own, so ``resource.getrusage(RUSAGE_CHILDREN).ru_maxrss`` is that command's
 peak resident memory. ``--repeat N`` runs every command N times and prints the best wall time
 (the machine is shared: the fastest run is the least disturbed one) and the largest peak.
-``--jobs N`` passes ``--jobs N`` to every command: the CPU time printed is then that of every
-process of the command (its workers are waited for), and the peak RSS that of its largest
-process (``ru_maxrss`` of the children is the largest child's, not a sum).
+``--jobs N`` passes ``--jobs N`` to every command (repeated, ``--jobs 1 --jobs 2``: each command
+runs with each in turn, and the speed-up over the first is printed): the CPU time printed is
+then that of every process of the command (its workers are waited for), and the peak RSS that
+of its largest process (``ru_maxrss`` of the children is the largest child's, not a sum).
 
 The default kinds are ten of the eighteen, from every part of the lecture (lighting, shading,
 texturing, maps); ``--kind`` chooses others. A kind whose exercises GIFT cannot carry (several
@@ -110,10 +111,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=1, help="runs per command (best wall)")
     ap.add_argument("--only", action="append", help="run only these commands (sheet, FORMAT)")
     ap.add_argument("--keep", type=Path, default=None, help="folder to keep the files in")
-    ap.add_argument("--jobs", type=int, default=1,
-                    help="--jobs of every command (worker processes; 0: one per CPU)")  # fmt: skip
+    ap.add_argument("--jobs", type=int, action="append",
+                    help="--jobs of every command (worker processes; 0: one per CPU); "
+                    "repeatable: each command runs with each, in turn (default: 1)")  # fmt: skip
     args = ap.parse_args(argv)
     kinds = args.kinds or list(DEFAULT_KINDS)
+    jobs = args.jobs or [1]
     folder = args.keep or Path(tempfile.mkdtemp(prefix="course-bench-"))
     folder.mkdir(parents=True, exist_ok=True)
     roster = folder / "students.csv"
@@ -125,47 +128,51 @@ def main(argv: list[str] | None = None) -> int:
     sheet = folder / "course" / "course.toml"
     sheet_cmd = [*py, "sheet", *(a for k in kinds for a in ("--kind", k)), "--roster",
                  str(roster), "--seed", "22", "-o", str(sheet), "--solutions-dir",
-                 str(folder / "solutions"), "--force", "--jobs", str(args.jobs)]  # fmt: skip
+                 str(folder / "solutions"), "--force"]  # fmt: skip
     commands: list[tuple[str, list[str], Path | None]] = [("sheet", sheet_cmd, None)]
     for fmt, extra, suffix in EXPORTS:
         target = folder / f"export{suffix}"
         name = " ".join([fmt, *extra])
         commands.append((name, [*py, "export", str(sheet), "--format", fmt, *extra, "-o",
-                                str(target), "--force", "--jobs", str(args.jobs)],
-                         target))  # fmt: skip
+                                str(target), "--force"], target))  # fmt: skip
     print(f"machine: {machine()}")
     print(f"folder: {folder}")
     n = args.students * len(kinds)
     print(f"{args.students:,} students × {len(kinds)} kinds ({', '.join(kinds)}) = {n:,} "
-          f"variants; best of {args.repeat} run(s) each; --jobs {args.jobs}")  # fmt: skip
+          f"variants; best of {args.repeat} run(s) each; --jobs "
+          f"{', '.join(map(str, jobs))}{' in turn' if len(jobs) > 1 else ''}")  # fmt: skip
     ok = True
     for name, cmd, target in commands:
         if args.only and name.split()[0] not in args.only and name not in args.only:
             continue
-        runs = [run(cmd, ROOT) for _ in range(args.repeat)]
-        failed = [r for r in runs if r["rc"] != 0]
-        if failed:
-            print(f"{name:22s} FAILED (exit {failed[0]['rc']}): {failed[0]['err'].strip()}")
-            ok = False
-            if name == "sheet":
-                return 1
-            continue
-        wall = min(r["wall"] for r in runs)
-        mb = max(r["maxrss_kb"] for r in runs) / 1024
-        size = ""
-        if target is not None and target.exists():
-            size = f", {target.stat().st_size / 1e6:.1f} MB written"
-        elif name == "sheet":
-            total = sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
-            size = f", {total / 1e6:.1f} MB in the folder"
-        within = wall <= TARGET_SECONDS and mb <= TARGET_MB
-        ok &= within
-        walls = "/".join(f"{r['wall']:.1f}" for r in runs)
-        cpu = min(r["cpu"] for r in runs)
-        print(f"{name:22s} {wall:6.2f} s wall (runs {walls} s), {cpu:6.2f} s CPU, "
-              f"peak RSS {mb:5.0f} MB"
-              f"{size}  {'ok' if within else 'ABOVE'} (≤ {TARGET_SECONDS:.0f} s, "
-              f"≤ {TARGET_MB:.0f} MB)")  # fmt: skip
+        first_wall = None
+        for j in jobs:
+            runs = [run([*cmd, "--jobs", str(j)], ROOT) for _ in range(args.repeat)]
+            failed = [r for r in runs if r["rc"] != 0]
+            if failed:
+                print(f"{name:22s} FAILED (exit {failed[0]['rc']}): {failed[0]['err'].strip()}")
+                ok = False
+                if name == "sheet":
+                    return 1
+                continue
+            wall = min(r["wall"] for r in runs)
+            mb = max(r["maxrss_kb"] for r in runs) / 1024
+            size = ""
+            if target is not None and target.exists():
+                size = f", {target.stat().st_size / 1e6:.1f} MB written"
+            elif name == "sheet":
+                total = sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
+                size = f", {total / 1e6:.1f} MB in the folder"
+            within = wall <= TARGET_SECONDS and mb <= TARGET_MB
+            ok &= within
+            walls = "/".join(f"{r['wall']:.1f}" for r in runs)
+            cpu = min(r["cpu"] for r in runs)
+            first_wall = first_wall or wall
+            gain = f", {first_wall / wall:.2f}× --jobs {jobs[0]}" if j != jobs[0] else ""
+            label = f"{name} -j{j}" if len(jobs) > 1 else name
+            print(f"{label:26s} {wall:6.2f} s wall (runs {walls} s), {cpu:6.2f} s CPU, "
+                  f"peak RSS {mb:5.0f} MB{size}{gain}  {'ok' if within else 'ABOVE'} "
+                  f"(≤ {TARGET_SECONDS:.0f} s, ≤ {TARGET_MB:.0f} MB)")  # fmt: skip
     if args.keep is None:
         shutil.rmtree(folder, ignore_errors=True)
     return 0 if ok else 1
