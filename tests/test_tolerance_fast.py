@@ -205,3 +205,15 @@ def test_an_answer_scalar_is_judged_as_its_exact_value(tol, e, delta, as_int):
     assert tol.accepts(s, key) == exact_accepts(tol, g, Fraction(e), inexact=False)
     inexact = Scalar(float(g), None)  # no exact value (an irrational expression)
     assert tol.accepts(inexact, key) == exact_accepts(tol, Fraction(float(g)), Fraction(e), True)
+
+
+@given(
+    st.sampled_from(
+        [*TOLERANCES, Tolerance.significant(3), Tolerance.relative("0.05"), Tolerance.places(12)]
+    ),
+    st.floats(allow_nan=False, allow_infinity=False, min_value=-1e300, max_value=1e300),
+)
+def test_float_band_is_the_exact_band_as_a_float(tol, x):
+    """The generators' float margin (``float_band``) is bit for bit the exact band's float:
+    a generator that used it would otherwise draw other variants from the same seeds."""
+    assert tol.float_band(x) == float(tol.band(Fraction(x)))

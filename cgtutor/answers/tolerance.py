@@ -62,6 +62,7 @@ class Tolerance(Record):
     #: absolute tolerances, the factor of a relative one); not fields.
     _fband: ClassVar[float | None] = None
     _frel: ClassVar[float | None] = None
+    _xband: ClassVar[float | None] = None
 
     def __post_init__(self) -> None:
         kind = ToleranceKind(self.kind)
@@ -85,6 +86,9 @@ class Tolerance(Record):
             fband = None
         object.__setattr__(self, "_fband", fband)
         object.__setattr__(self, "_frel", float(value) if kind is ToleranceKind.RELATIVE else None)
+        # the band as float(band(...)) gives it, where it does not depend on the value
+        xband = float(self.band(Fraction(0))) if fband is not None else None
+        object.__setattr__(self, "_xband", xband)
 
     @classmethod
     def places(cls, n: int) -> Tolerance:
@@ -120,6 +124,13 @@ class Tolerance(Record):
             return Fraction(0)
         e = _floor_log10(a)
         return Fraction(1, 2) * Fraction(10) ** (e - int(v) + 1)
+
+    def float_band(self, expected: float) -> float:
+        """``float(self.band(Fraction(expected)))``, the same float, without the fractions
+        where the band does not depend on the value (places, absolute): for generators that
+        compare many answers by float margins."""
+        xband = self._xband
+        return xband if xband is not None else float(self.band(Fraction(expected)))
 
     def accepts(
         self, given: Scalar | float | Fraction | int, expected: float | Fraction | int

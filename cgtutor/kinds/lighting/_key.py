@@ -289,7 +289,7 @@ def _coincide(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
     """All components within SEPARATION_FACTOR half-widths (floats suffice for a margin)."""
     for x, y in zip(a, b, strict=True):
         fx, fy = float(x), float(y)
-        band = float(tol.band(Fraction(fy))) * SEPARATION_FACTOR
+        band = tol.float_band(fy) * SEPARATION_FACTOR
         band += lighting.EPS * 64 * max(abs(fx), abs(fy))
         if abs(fx - fy) > band:
             return False

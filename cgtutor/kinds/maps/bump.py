@@ -415,7 +415,7 @@ def _value_expected(params: Mapping[str, Any]) -> Expected:
 
 def _coincide(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
     return len(a) == len(b) and all(
-        abs(float(x) - float(y)) <= SEPARATION * float(tol.band(Fraction(float(y))))
+        abs(float(x) - float(y)) <= SEPARATION * tol.float_band(float(y))
         for x, y in zip(a, b, strict=True)
     )
 

@@ -450,7 +450,7 @@ def dec_vec(v: Sequence[Number], lang: str) -> str:
 def coincide(a: Sequence[Number], b: Sequence[Number], tol: Tolerance) -> bool:
     """Every component within SEPARATION_FACTOR half-widths of the tolerance."""
     for x, y in zip(a, b, strict=True):
-        band = float(tol.band(Fraction(float(y)))) * SEPARATION_FACTOR
+        band = tol.float_band(float(y)) * SEPARATION_FACTOR
         if abs(float(x) - float(y)) > band + 1e-12 * max(abs(float(x)), abs(float(y))):
             return False
     return True
