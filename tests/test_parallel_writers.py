@@ -172,7 +172,10 @@ def test_an_error_in_a_worker_reaches_the_writer_as_it_would_here(course, monkey
     """A variant the format cannot carry stops the export with its message, whether it was
     rendered here or in a worker (which inherits the patched renderer: it is forked)."""
     from cgtutor.outputs import gift
+    from cgtutor.workers import can_fork
 
+    if not can_fork():  # pragma: no cover - a spawned worker would not see the patch
+        pytest.skip("the workers are spawned here, not forked")
     keep = gift._gift_questions
 
     def refusing(ex, lang, sheet_name):
