@@ -502,6 +502,30 @@ def _sigint_default() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+def _interrupted(args: list[str], delay: float) -> str:
+    """Run ``cgtutor ARGS``, send SIGINT to its process group (what Ctrl-C sends) after
+    ``delay`` seconds, and assert a clean end: exit 130, one line, no traceback, never a hang.
+    Returns what it printed."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cgtutor", *args], env=ENV, stderr=subprocess.PIPE,
+        start_new_session=True, preexec_fn=_sigint_default,
+    )  # fmt: skip
+    time.sleep(delay)
+    assert proc.poll() is None, "the run ended before the interrupt"
+    os.killpg(proc.pid, signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=60)
+    except subprocess.TimeoutExpired:  # pragma: no cover - the bug
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        pytest.fail(f"cgtutor {args[0]} hung after Ctrl-C")
+    text = err.decode()
+    assert proc.returncode == 130, text
+    # one line ("Abgebrochen." from click's Abort, or "Unterbrochen." before click ran)
+    assert text.strip() in ("Aborted.", "Interrupted.") and "Traceback" not in text
+    return text
+
+
 def test_ctrl_c_with_jobs_is_clean(tmp_path: Path) -> None:
     """A real SIGINT to the process group (what Ctrl-C sends) while ``--jobs 2`` runs: exit
     130, one line, no traceback, no report; never a hang (it hung in 2 of 8 tries, and
@@ -511,25 +535,8 @@ def test_ctrl_c_with_jobs_is_clean(tmp_path: Path) -> None:
     rng = random.Random(16)
     for trial in range(4):
         out = tmp_path / f"r{trial}.csv"
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "cgtutor", "grade", str(src), "--sheet", str(SLIDES), "-o",
-             str(out), "--jobs", "2", "--no-summary"],
-            env=ENV, stderr=subprocess.PIPE, start_new_session=True,
-            preexec_fn=_sigint_default,
-        )  # fmt: skip
-        time.sleep(rng.uniform(0.2, 2.5))
-        assert proc.poll() is None, "the run ended before the interrupt"
-        os.killpg(proc.pid, signal.SIGINT)
-        try:
-            _, err = proc.communicate(timeout=60)
-        except subprocess.TimeoutExpired:  # pragma: no cover - the bug
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
-            pytest.fail("grade --jobs 2 hung after Ctrl-C")
-        text = err.decode()
-        assert proc.returncode == 130, text
-        # one line ("Abgebrochen." from click's Abort, or "Unterbrochen." before click ran)
-        assert text.strip() in ("Aborted.", "Interrupted.") and "Traceback" not in text
+        _interrupted(["grade", str(src), "--sheet", str(SLIDES), "-o", str(out), "--jobs", "2",
+                      "--no-summary"], rng.uniform(0.2, 2.5))  # fmt: skip
         assert _files(tmp_path) == ["a.csv"]
 
 
@@ -540,26 +547,10 @@ def test_ctrl_c_while_sheet_draws_in_workers_is_clean(tmp_path: Path) -> None:
     roster.write_text("student\n" + "".join(f"s{i:04d}\n" for i in range(400)), encoding="utf-8")
     rng = random.Random(22)
     for trial in range(3):
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "cgtutor", "sheet", "--kind", "phong", "--kind", "texcoord",
-             "--roster", str(roster), "--seed", "5", "--no-secret", "-o",
-             str(tmp_path / "out" / "c.toml"), "--solutions-dir", str(tmp_path / "sol"),
-             "--jobs", "2"],
-            env=ENV, stderr=subprocess.PIPE, start_new_session=True,
-            preexec_fn=_sigint_default,
-        )  # fmt: skip
-        time.sleep(rng.uniform(0.8, 2.0))
-        assert proc.poll() is None, "the run ended before the interrupt"
-        os.killpg(proc.pid, signal.SIGINT)
-        try:
-            _, err = proc.communicate(timeout=60)
-        except subprocess.TimeoutExpired:  # pragma: no cover - the bug
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
-            pytest.fail("sheet --jobs 2 hung after Ctrl-C")
-        text = err.decode()
-        assert proc.returncode == 130, text
-        assert text.strip() in ("Aborted.", "Interrupted.") and "Traceback" not in text
+        _interrupted(["sheet", "--kind", "phong", "--kind", "texcoord", "--roster", str(roster),
+                      "--seed", "5", "--no-secret", "-o", str(tmp_path / "out" / "c.toml"),
+                      "--solutions-dir", str(tmp_path / "sol"), "--jobs", "2"],
+                     rng.uniform(0.8, 2.0))  # fmt: skip
         assert _files(tmp_path) == ["r.csv"], trial  # the file set was discarded whole
 
 

@@ -25,7 +25,7 @@ import functools
 import json
 import re
 import unicodedata
-from collections.abc import Callable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from contextvars import ContextVar
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -659,20 +659,7 @@ def _variants(
     at = len(shared) + 1
     drawer = _Drawer(sheet, key, len(students) if samples else 0)
     try:
-        drawn = drawer.draws(
-            (
-                ([(ex, sid, redraw_of(sheet, sid, ex.id))], at + i * len(samples) + j)
-                for i, sid in enumerate(students)
-                for j, ex in enumerate(samples)
-            ),
-            _each(render),
-        )
-        for n, _sid in enumerate(students):
-            if n % FORGET_EVERY == 0:
-                forget_variants()  # those before are written: memory stays bounded
-            for _ in samples:
-                gs, made = next(drawn)
-                yield gs[0], made
+        yield from _each_drawn(drawer, students, samples, at, render)
     finally:
         drawer.close()
     at += len(students) * len(samples)
@@ -812,6 +799,34 @@ def rendered_by_id(
     return _by_id(sheet, secret, render)
 
 
+def _each_drawn(
+    drawer: _Drawer,
+    students: Sequence[str],
+    samples: Sequence[Exercise],
+    at: int,
+    render: Render | None,
+) -> Iterator[tuple[Exercise, Any]]:
+    """Every student's variant of each of ``samples``, student by student, each with
+    ``render(variant, position)`` (positions from ``at``); what the kinds remember is
+    forgotten every :data:`FORGET_EVERY` students (those before are written: memory stays
+    bounded)."""
+    sheet = drawer.sheet
+    drawn = drawer.draws(
+        (
+            ([(ex, sid, redraw_of(sheet, sid, ex.id))], at + i * len(samples) + j)
+            for i, sid in enumerate(students)
+            for j, ex in enumerate(samples)
+        ),
+        _each(render),
+    )
+    for n, _sid in enumerate(students):
+        if n % FORGET_EVERY == 0:
+            forget_variants()
+        for _ in samples:
+            gs, made = next(drawn)
+            yield gs[0], made
+
+
 def _by_id(
     sheet: Sheet, secret: CourseSecret | None, render: Render | None
 ) -> Iterator[tuple[str, Iterator[tuple[Exercise, Any]]]]:
@@ -836,20 +851,7 @@ def _by_id(
         at = len(first) + 1
         mine = [ex for ex in samples if ex.id == ref]
         if mine:
-            drawn = drawer.draws(
-                (
-                    ([(ex, sid, redraw_of(sheet, sid, ex.id))], at + i * len(mine) + j)
-                    for i, sid in enumerate(students)
-                    for j, ex in enumerate(mine)
-                ),
-                _each(render),
-            )
-            for n, _sid in enumerate(students):
-                if n % FORGET_EVERY == 0:
-                    forget_variants()  # those before are written: memory stays bounded
-                for _ in mine:
-                    gs, made = next(drawn)
-                    yield gs[0], made
+            yield from _each_drawn(drawer, students, mine, at, render)
             at += len(students) * len(mine)
         for n, ex in enumerate((e for e in explicit if e.id == ref), at):
             yield ex, _made(render, ex, n)
