@@ -125,6 +125,12 @@ class Tolerance(Record):
         e = _floor_log10(a)
         return Fraction(1, 2) * Fraction(10) ** (e - int(v) + 1)
 
+    @property
+    def fixed_band(self) -> float | None:
+        """``float(self.band(...))`` where the band does not depend on the value (places,
+        absolute), else None."""
+        return self._xband
+
     def float_band(self, expected: float) -> float:
         """``float(self.band(Fraction(expected)))``, the same float, without the fractions
         where the band does not depend on the value (places, absolute): for generators that

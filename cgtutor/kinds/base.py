@@ -1711,7 +1711,7 @@ def _a_mistake(own: Sequence[Number], mistakes: Sequence[Sequence[Number]], tol:
     not depend on the value (decimal places, an absolute tolerance), a float test of the
     first component, far wider than its rounding and the float slack, turns most of them
     away first."""
-    band = _constant_band(tol)
+    band = tol.fixed_band
     if band is None:
         return any(same_values(own, m, tol) for m in mistakes)
     try:
@@ -1725,15 +1725,6 @@ def _a_mistake(own: Sequence[Number], mistakes: Sequence[Sequence[Number]], tol:
     except OverflowError:  # beyond the floats: the exact test alone
         return any(same_values(own, m, tol) for m in mistakes)
     return False
-
-
-@functools.lru_cache(maxsize=64)
-def _constant_band(tol: Tolerance) -> float | None:
-    """The band of ``tol`` as a float where it is the same for every value (decimal places,
-    an absolute tolerance), else None."""
-    if tol.kind in (ToleranceKind.PLACES, ToleranceKind.ABSOLUTE):
-        return float(tol.band(Fraction(0)))
-    return None
 
 
 def founds(

@@ -16,8 +16,6 @@ from cgtutor.sheets.sheet import Exercise, Sheet
 from cgtutor.sheets.variants import VARIANT_CODE_LENGTH as _VARIANT_CODE_LENGTH
 from cgtutor.sheets.variants import (
     expand_variants,
-    iter_by_id,
-    iter_by_student,
     iter_variants,
     rendered_by_id,
     rendered_by_student,
@@ -169,41 +167,13 @@ def _sheet_name(sheet: Sheet) -> str | None:
     return name if isinstance(name, str) else None
 
 
-def _by_student(sheet: Sheet) -> list[tuple[str | None, list[Exercise]]]:
-    """Exercises grouped by student (shared exercises first, under ``None``), in order."""
-    groups: dict[str | None, list[Exercise]] = {}
-    for ex in sheet.exercises:
-        groups.setdefault(ex.student, []).append(ex)
-    return list(groups.items())
-
-
-def _by_id(sheet: Sheet) -> list[tuple[str, list[Exercise]]]:
-    """Exercises grouped by exercise id (all variants of one exercise together)."""
-    groups: dict[str, list[Exercise]] = {}
-    for ex in sheet.exercises:
-        groups.setdefault(ex.id, []).append(ex)
-    return list(groups.items())
-
-
-def by_student(sheet: Sheet) -> Iterator[tuple[str | None, list[Exercise]]]:
-    """:func:`_by_student` of :func:`expanded`, one student at a time (each student's
-    variants derived when reached: :func:`~cgtutor.sheets.variants.iter_by_student`)."""
-    return iter_by_student(sheet)
-
-
 def rendered_students(
     sheet: Sheet, render: Callable[[Sheet, str | None, list[Exercise], list[Exercise]], _T]
 ) -> Iterator[tuple[str | None, list[Exercise], _T]]:
-    """:func:`by_student`, each group with ``render(sheet, student, drawn, fixed)``, done in the
-    worker that drew the group where there are workers
-    (:func:`~cgtutor.sheets.variants.rendered_by_student`)."""
+    """The exercises of :func:`expanded` grouped by student, one student at a time, each group
+    with ``render(sheet, student, drawn, fixed)``, done in the worker that drew the group
+    where there are workers (:func:`~cgtutor.sheets.variants.rendered_by_student`)."""
     return rendered_by_student(sheet, render)
-
-
-def by_id(sheet: Sheet) -> Iterator[tuple[str, Iterator[Exercise]]]:
-    """:func:`_by_id` of :func:`expanded`, one exercise at a time, its variants derived one
-    by one (:func:`~cgtutor.sheets.variants.iter_by_id`)."""
-    return iter_by_id(sheet)
 
 
 def rendered(sheet: Sheet, render: Callable[[Exercise, int], _T]) -> Iterator[tuple[Exercise, _T]]:
@@ -216,7 +186,8 @@ def rendered(sheet: Sheet, render: Callable[[Exercise, int], _T]) -> Iterator[tu
 def rendered_groups(
     sheet: Sheet, render: Callable[[Exercise, int], _T]
 ) -> Iterator[tuple[str, Iterator[tuple[Exercise, _T]]]]:
-    """:func:`by_id`, each exercise with ``render(exercise, position in its group)``
+    """The exercises of :func:`expanded` grouped by exercise id, one exercise at a time, each
+    with ``render(exercise, position in its group)``
     (:func:`~cgtutor.sheets.variants.rendered_by_id`)."""
     return rendered_by_id(sheet, render)
 

@@ -506,14 +506,17 @@ def derived_in_workers(jobs: int) -> Iterator[None]:
 # Worker-process state with jobs > 1: the sheet and its secret.
 _WORKER: tuple[Sheet, CourseSecret | None] | None = None
 _WORKER_DRAWN = 0
+#: Draws after which a worker forgets (as often as the writer: every FORGET_EVERY students).
+_WORKER_FORGET = FORGET_EVERY
 
 
 def _worker_init(sheet: Sheet, key: CourseSecret | None) -> None:
     from cgtutor.workers import ignore_sigint
 
     ignore_sigint()
-    global _WORKER
+    global _WORKER, _WORKER_FORGET
     _WORKER = (sheet, key)
+    _WORKER_FORGET = FORGET_EVERY * max(1, sum(e.seed is None for e in sheet.exercises))
 
 
 def _worker_draw(
@@ -534,7 +537,7 @@ def _worker_draw(
         made = render(sheet, gs, tag) if render is not None else None
         out.append((gs, [get_kind(g.kind).solved_memo(g.params) for g in gs], made))
         _WORKER_DRAWN += len(gs)
-    if _WORKER_DRAWN >= FORGET_EVERY * max(1, sum(e.seed is None for e in sheet.exercises)):
+    if _WORKER_DRAWN >= _WORKER_FORGET:
         forget_variants()  # as often as the writer forgets: memory stays bounded
         _WORKER_DRAWN = 0
     return out
@@ -559,11 +562,10 @@ class _Drawer:
         """:func:`_variant` of each draw of each group (its draws and a tag), group by group
         in order, with ``render(sheet, variants, tag)`` (None without ``render``): the
         writer's own work on them, done in the worker that drew them."""
-        sheet, key = self.sheet, self.key
+        sheet = self.sheet
         if self.jobs == 1:
             for draws, tag in groups:
-                gs = [_variant(sheet, ex, student, key, redraw) for ex, student, redraw in draws]
-                yield gs, (render(sheet, gs, tag) if render is not None else None)
+                yield self._here(draws, tag, render)
             return
         from collections import deque
 
@@ -572,8 +574,7 @@ class _Drawer:
         it = iter(groups)
         if self._pool is None:  # the first group here: the workers, forked after it, start
             for draws, tag in it:  # with what it imported and set up (sympy, say)
-                gs = [_variant(sheet, ex, student, key, redraw) for ex, student, redraw in draws]
-                yield gs, (render(sheet, gs, tag) if render is not None else None)
+                yield self._here(draws, tag, render)
                 break
         pool = self._start()
         where = {id(e): i for i, e in enumerate(sheet.exercises)}
@@ -597,6 +598,14 @@ class _Drawer:
                     if memo is not None:  # here, not on arrival: after the reader's forgetting
                         get_kind(g.kind).remember_solved(g.params, memo)
                 yield gs, made
+
+    def _here(
+        self, draws: list[Draw], tag: Any, render: GroupRender | None
+    ) -> tuple[list[Exercise], Any]:
+        """One group drawn (and rendered) in this process."""
+        sheet, key = self.sheet, self.key
+        gs = [_variant(sheet, ex, student, key, redraw) for ex, student, redraw in draws]
+        return gs, (render(sheet, gs, tag) if render is not None else None)
 
     def _start(self) -> Any:
         if self._pool is None:
