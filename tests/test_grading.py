@@ -213,6 +213,43 @@ def test_fast_scalars_match_parse_answer(
         assert all(N is None or Fraction(N, D) == sc.exact for N, D, sc in fast)
 
 
+@settings(deadline=None, max_examples=300)
+@given(hs.lists(_value, min_size=1, max_size=30), hs.data(), hs.booleans())
+def test_counted_patterns_cut_as_the_general_one(
+    vals: list[str], data: hs.DataObject, comma: bool
+) -> None:
+    """The pattern written out for n values accepts exactly the texts of n values the general
+    pattern accepts, and its groups are the tokens the general scan finds."""
+    from cgtutor.grading import fast
+
+    if comma:
+        vals = [v.replace(".", ",") for v in vals]
+    seps = [data.draw(_sep) for _ in vals[1:]]
+    text = vals[0] + "".join(s + v for s, v in zip(seps, vals[1:]))
+    tight = fast._TIGHT_COMMA.search(text) is not None
+    full = fast._VFULL_COMMA if tight else fast._VFULL_DOT
+    tok = fast._VTOK_COMMA if tight else fast._VTOK_DOT
+    general = tok.findall(text) if full.match(text) else None
+    for n in {len(vals) - 1, len(vals), len(vals) + 1} - {0}:
+        m = fast._values_pattern(n, tight).match(text)
+        want = general if general is not None and len(general) == n else None
+        assert (None if m is None else list(m.groups())) == want
+
+
+def test_fast_scalars_of_more_values_than_counted() -> None:
+    """Beyond the counted patterns, the general pattern reads the same values."""
+    from cgtutor.grading import fast
+
+    n = fast._COUNTED + 6
+    text = "; ".join(f"{i},25" if i % 3 else f"{i}/7" for i in range(n))
+    got = fast_scalars(text, n, "de")
+    assert got is not None
+    assert [sc.exact for _, _, sc in got] == [
+        s.exact for s in parse_answer(text, expected_count=n, lang="de").values
+    ]
+    assert fast_scalars(text, n - 1, "de") is None and fast_scalars(text, n + 1, "de") is None
+
+
 def test_fast_scalars_examples() -> None:
     # roots and fractions of whole numbers; the grammar's refusals stay the grammar's
     got = fast_scalars("√2/2; 3/4; 2√3", 3, "de")

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
 
@@ -137,12 +138,32 @@ FastValue = tuple[int | None, int | None, Scalar]
 
 def _pre_screen(text: str, lang: str | None) -> bool:
     """False for the texts the grammar must decide (refusals of thousands separators and
-    German thousands points, over-long texts)."""
-    if (lang == "en" or "." in text) and _THOUSANDS.search(text):
+    German thousands points, over-long texts). Each pattern needs its mark (a comma, a
+    point), so a text without it is not searched."""
+    if len(text) > MAX_LENGTH:
+        return False
+    point = "." in text
+    if (lang == "en" or point) and "," in text and _THOUSANDS.search(text):
         return False  # 16,384 in English, 1,000 beside 0.5: the grammar decides (refuses)
-    if lang == "de" and _GERMAN_POINT.search(text):
-        return False  # 54.500 in German: the grammar decides (refused as ambiguous)
-    return len(text) <= MAX_LENGTH
+    return not (lang == "de" and point and _GERMAN_POINT.search(text))  # 54.500 in German
+
+
+#: Up to this many values, an answer is matched and cut into its values by one pattern made
+#: for that count (:func:`_values_pattern`); longer ones by the general pattern and a scan.
+_COUNTED = 24
+_counted: dict[tuple[int, bool], re.Pattern[str]] = {}
+
+
+def _values_pattern(n: int, comma: bool) -> re.Pattern[str]:
+    """The pattern of exactly ``n`` values (1 ≤ n ≤ :data:`_COUNTED`), one group each: the
+    general pattern (``_VFULL_*``) with its repetition written out, so it accepts the same
+    texts of n values and its groups are the tokens ``_VTOK_*`` finds in them."""
+    got = _counted.get((n, comma))
+    if got is None:
+        val, sep = (_VAL_COMMA, _SEP_COMMA) if comma else (_VAL_DOT, _SEP_DOT)
+        got = re.compile(rf"[ \t]*({val})" + rf"(?:{sep})({val})" * (n - 1) + r"[ \t]*\Z")
+        _counted[(n, comma)] = got
+    return got
 
 
 def _root(tok: str, lang: str | None) -> Scalar | None:
@@ -182,16 +203,19 @@ def fast_scalars(text: str, n: int, lang: str | None = None) -> list[FastValue] 
     """
     if not _pre_screen(text, lang):
         return None
-    if _TIGHT_COMMA.search(text):
-        if not _VFULL_COMMA.match(text):
+    comma = "," in text and _TIGHT_COMMA.search(text) is not None
+    toks: Sequence[str]
+    if 0 < n <= _COUNTED:
+        m = _values_pattern(n, comma).match(text)
+        if m is None:
             return None
-        toks = _VTOK_COMMA.findall(text)
+        toks = m.groups()
     else:
-        if not _VFULL_DOT.match(text):
+        if not (_VFULL_COMMA if comma else _VFULL_DOT).match(text):
             return None
-        toks = _VTOK_DOT.findall(text)
-    if len(toks) != n:
-        return None
+        toks = (_VTOK_COMMA if comma else _VTOK_DOT).findall(text)
+        if len(toks) != n:
+            return None
     out: list[FastValue] = []
     for t in toks:
         hit = _tokens.get(t, False)
