@@ -376,3 +376,64 @@ def test_follow_through_is_live_for_every_kind(name):
                     assert not alone.correct, (seed, later.name, text)
                     return
     pytest.fail(f"{name}: no step credited a later value computed from a wrong earlier one")
+
+
+def _answers_in_parts(k, params, rng):
+    """Exact answers of the key's length: the key, mistakes' values, zeros, and the key with
+    some parts moved (slips, far values, whole numbers off by one)."""
+    exp = k.expected(params)
+    key = [Fraction(v) for v in exp.values]
+    out = [key, [Fraction(0)] * len(key)]
+    out += [[Fraction(v) for v in m.values] for m in k.misconceptions(params)
+            if len(m.values) == len(key)]  # fmt: skip
+    if exp.parts and len(exp.parts[0]) == 3:  # a first vector along each axis (envmap's
+        for axis in range(6):  # sphere map has no m for R = (0, 0, -1))
+            moved = list(key)
+            for j, i in enumerate(exp.parts[0]):
+                moved[i] = Fraction((j == axis % 3) * (1 if axis < 3 else -1))
+            out.append(moved)
+    for _ in range(12):
+        moved = list(key)
+        for idx in exp.parts or ():
+            if rng.random() < 0.5:
+                f = rng.choice([Fraction(21, 20), Fraction(3), Fraction(-1), Fraction(1, 7)])
+                for i in idx:
+                    moved[i] = moved[i] * f + rng.choice([0, 1, Fraction(1, 3)])
+        out.append(moved)
+    return exp, out
+
+
+@pytest.mark.parametrize("name", kind_names())
+def test_follows_is_a_promise_kept(name):
+    """Where a kind promises follow-through (:meth:`Kind.follows`), it gives values for every
+    exact answer of the key's length; and grading that skips it where the first wrong part is
+    unfounded gives the same flags as grading that asks for it."""
+    import random
+
+    from cgtutor.answers import Scalar
+    from cgtutor.kinds import base as kb
+
+    k = get_kind(name)
+    rng = random.Random(21)
+    for seed in QUICK_SEEDS[:15]:
+        params = generate(name, seed).params
+        exp = k.expected(params)
+        if exp.choices is not None or exp.parts is None:
+            continue
+        exp, answers = _answers_in_parts(k, params, rng)
+        wrong = k.misconceptions(params)
+
+        class Asks(type(k)):  # the same kind, promising nothing: follow_through is asked
+            def follows(self, params):
+                return False
+
+        asks = Asks()
+        for vals in answers:
+            if k.follows(params):
+                assert k.follow_through(params, vals) is not None, (seed, vals)
+            given = [Scalar(float(v), v, None) for v in vals]
+            comps = [exp.tolerance.accepts(g, t) for g, t in zip(given, exp.values)]
+            void = kb._void_part(exp, given, comps)
+            assert kb._followed(k, params, exp, given, comps, wrong, void=void) == kb._followed(
+                asks, params, exp, given, comps, wrong, void=void
+            ), (seed, vals)

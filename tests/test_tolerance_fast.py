@@ -217,3 +217,21 @@ def test_float_band_is_the_exact_band_as_a_float(tol, x):
     """The generators' float margin (``float_band``) is bit for bit the exact band's float:
     a generator that used it would otherwise draw other variants from the same seeds."""
     assert tol.float_band(x) == float(tol.band(Fraction(x)))
+
+
+@given(
+    st.fractions(max_denominator=10**6) | st.integers(-(10**400), 10**400).map(Fraction),
+    st.sampled_from([Fraction(1, 10), Fraction(-1, 10), Fraction(0), Fraction(1, 2)]),
+    st.integers(-3, 3),
+    st.sampled_from([1, 10**-12, 10**-300, 10**-400, 10**300, 10**400]),
+)
+def test_a_slip_near_the_key_is_the_fraction_rule(k, edge, wiggle, scale):
+    """``a_slip``'s "within a tenth of the key" lets floats decide only far from the edge: it
+    agrees with the rule in Fractions at the edge itself, a hair either side of it, and for
+    values beyond the floats or below their smallest."""
+    from cgtutor.kinds.base import SLIP, _near
+
+    k = k * Fraction(scale)
+    g = k + edge * abs(k) + wiggle * abs(k) * Fraction(1, 10**15)
+    rule = (k.denominator == 1 == g.denominator and abs(g - k) <= 1) or abs(g - k) <= SLIP * abs(k)
+    assert _near(g, k) == rule

@@ -239,14 +239,9 @@ class Expected(Record):
             raise ValueError(f"Expected: unknown layout {self.layout!r}")
 
     def part_of(self) -> tuple[int, ...]:
-        """The part index of every component."""
-        if self.parts is None:
-            return tuple(range(len(self.values)))
-        out = [0] * len(self.values)
-        for k, idx in enumerate(self.parts):
-            for i in idx:
-                out[i] = k
-        return tuple(out)
+        """The part index of every component (found once for each shape of parts: grading
+        asks for every answer)."""
+        return _part_of(self.parts, len(self.values))
 
     def canonical(self, lang: str = "en") -> str:
         """A text that :func:`~cgtutor.answers.parse_answer` reads back as this answer."""
@@ -284,6 +279,17 @@ class Expected(Record):
         statement (``''``: numbers only), whether or not the key holds one (the note gives
         nothing away): e.g. "für die Randfarbe: Rand (oder b)"."""
         return format_notes(self.formats, lang)
+
+
+@functools.lru_cache(maxsize=256)
+def _part_of(parts: tuple[tuple[int, ...], ...] | None, n: int) -> tuple[int, ...]:
+    if parts is None:
+        return tuple(range(n))
+    out = [0] * n
+    for k, idx in enumerate(parts):
+        for i in idx:
+            out[i] = k
+    return tuple(out)
 
 
 class Misconception(Record):
@@ -882,6 +888,13 @@ class Kind:
         computed from the student's own earlier parts (None where nothing follows). A part
         that matches it earns its credit even where the earlier part was wrong."""
         return None
+
+    def follows(self, params: Mapping[str, Any]) -> bool:
+        """A promise: True only when :meth:`follow_through` gives values (not None) for every
+        exact answer of the key's length, so that grading may skip it where an unfounded
+        first wrong part leaves nothing to follow. False (the default) promises nothing:
+        grading then asks :meth:`follow_through`."""
+        return False
 
     def parse(
         self,
@@ -1679,6 +1692,7 @@ def _void_part(exp: Expected, given: Sequence[Scalar], comps: Sequence[bool]) ->
 #: How far (relative to the key) an earlier value may be off and still be a slip in the
 #: method, from which later parts earn follow-through.
 SLIP = Fraction(1, 10)
+_SLIP_FLOAT = float(SLIP)
 
 
 def a_slip(
@@ -1691,19 +1705,36 @@ def a_slip(
     within :data:`SLIP` of it (an arithmetic or rounding slip), or one off a whole number
     (a level or an index off by one). Another variant's value (a neighbouring seed's key
     copied) is none of these."""
-    if mistakes and _a_mistake(own, mistakes, tol):
-        return True
+    # three tests joined by "or": the cheap ones first, the named mistakes last
     right = sum(tol.accepts_number(g, k) for g, k in zip(own, key, strict=True))
     if right and 2 * right >= len(own):
         return True
+    if all(_near(g, k) for g, k in zip(own, key, strict=True)):
+        return True
+    return bool(mistakes) and _a_mistake(own, mistakes, tol)
 
-    def near(g: Number, k: Number) -> bool:
-        g, k = Fraction(g), Fraction(k)
-        if k.denominator == 1 and g.denominator == 1 and abs(g - k) <= 1:
+
+def _near(g: Number, k: Number) -> bool:
+    """One off a whole number, or within :data:`SLIP` of the key ``k``. Floats decide where
+    the two sides are apart by far more than their rounding; the exact test decides the rest
+    (and values beyond the floats)."""
+    if not isinstance(g, Fraction):
+        g = Fraction(g)
+    if not isinstance(k, Fraction):
+        k = Fraction(k)
+    if k.denominator == 1 and g.denominator == 1 and abs(g - k) <= 1:
+        return True
+    try:
+        gf, kf = float(g), float(k)
+    except OverflowError:
+        gf = kf = math.nan
+    if gf == gf:  # not beyond the floats
+        d = abs(gf - kf) - _SLIP_FLOAT * abs(kf)
+        if d > 2.0**-40 * (abs(gf) + abs(kf)) + 2.0**-1000:
+            return False
+        if d < -(2.0**-40 * (abs(gf) + abs(kf)) + 2.0**-1000):
             return True
-        return abs(g - k) <= SLIP * abs(k)
-
-    return all(near(g, k) for g, k in zip(own, key, strict=True))
+    return abs(g - k) <= SLIP * abs(k)
 
 
 def _a_mistake(own: Sequence[Number], mistakes: Sequence[Sequence[Number]], tol: Tolerance) -> bool:
@@ -1757,10 +1788,24 @@ def _followed(
     if all(comps[i] or part[i] == first_wrong for i in range(n)):
         return tuple(False for _ in range(n)), None  # no wrong part after the first: none follows
     exact = [g.exact for g in given if g.exact is not None]
+    tol = exp.tolerance
+    assert exp.parts is not None
+    if kind.follows(params):
+        # The loop below stops first at the first part with a wrong value. Where all of that
+        # part lies in the first wrong part, nothing in it can have followed, so whether it
+        # is founded does not depend on what follows; unfounded, nothing after it follows,
+        # and the kind need not compute it.
+        for k, idx in enumerate(exp.parts):
+            if all(comps[i] for i in idx):
+                continue
+            if all(part[i] == first_wrong for i in idx) and not _founded(
+                exp, exact, idx, [comps[i] for i in idx], wrong
+            ):
+                return tuple(False for _ in range(n)), k
+            break
     want = kind.follow_through(params, exact)
     if want is None:
         return tuple(False for _ in range(n)), None
-    tol = exp.tolerance
     # A wrong part that is degenerate (all zeros, a 1, an identity) is no evidence: nothing
     # after it earns follow-through (lod's ρ = 1, so λ = 0, so level 0): ``void``.
     out = []
@@ -1773,17 +1818,26 @@ def _followed(
             and (void is None or part[i] < void)
             and tol.accepts(given[i], w)
         )
-    assert exp.parts is not None
     for k, idx in enumerate(exp.parts):
         if all(comps[i] or out[i] for i in idx):
             continue  # right, or followed from what came before
-        mine = [exact[i] for i in idx]
-        key = [exp.values[i] for i in idx]
-        named = [[m.values[i] for i in idx] for m in wrong if len(m.values) == n]
-        if not founds(mine, key, [comps[i] or out[i] for i in idx], tol, named):
+        if not _founded(exp, exact, idx, [comps[i] or out[i] for i in idx], wrong):
             # an unfounded part: nothing after it follows
             return tuple(o and part[i] <= k for i, o in enumerate(out)), k
     return tuple(out), None
+
+
+def _founded(
+    exp: Expected, exact: Sequence[Fraction], idx: Sequence[int], ok: Sequence[bool],
+    wrong: Sequence[Misconception],
+) -> bool:  # fmt: skip
+    """:func:`founds` for the part ``idx`` of an answer (``exact``: its values; ``ok``: which
+    of the part's values are right or followed), the named mistakes' values there included."""
+    n = len(exp.values)
+    return founds(
+        [exact[i] for i in idx], [exp.values[i] for i in idx], ok, exp.tolerance,
+        [[m.values[i] for i in idx] for m in wrong if len(m.values) == n],
+    )  # fmt: skip
 
 
 def distinct_misconceptions(

@@ -598,6 +598,11 @@ class BumpKind(kb.Kind):
             return self.misconceptions(params)
         return kb.keep_distinct(self.expected(params), _whole_mistakes(_Setup(params)))
 
+    def follows(self, params: Mapping[str, Any]) -> bool:
+        """For every answer of the key's length, except to the Gouraud question (its parts do not
+        build on each other)."""
+        return params.get("question") != GOURAUD
+
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
     ) -> Sequence[Number | None] | None:

@@ -270,11 +270,16 @@ Grid = tuple[tuple[tuple[Fraction, ...], ...], ...]
 
 
 def _read(params: Mapping[str, Any]) -> tuple[tuple[Fraction, ...], Grid, Fraction, Fraction]:
-    texel = tuple(schema.exact(c) for c in params["texel"])
+    texel = _texel(params)
     grid = tuple(tuple(tuple(schema.exact(c) for c in cell) for cell in row)
                  for row in params["lightmap"])  # fmt: skip
     s, t = (schema.exact(c) for c in params["st"])
     return texel, grid, s, t
+
+
+def _texel(params: Mapping[str, Any]) -> tuple[Fraction, ...]:
+    """The texture's texel alone (follow-through needs no more of the exercise)."""
+    return tuple(schema.exact(c) for c in params["texel"])
 
 
 def _size(grid: Grid) -> tuple[int, int]:
@@ -546,14 +551,18 @@ class LightmapKind(kb.Kind):
             return self.misconceptions(params)
         return kb.keep_distinct(self.expected(params), _value_mistakes(params))
 
+    def follows(self, params: Mapping[str, Any]) -> bool:
+        """For every answer of the key's length, except to the Phong question (its parts do not
+        build on each other)."""
+        return params.get("question") != PHONG
+
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
     ) -> Sequence[Number | None] | None:
         """The colour from the student's own light value: texel ⊙ L (their L)."""
         if params.get("question") == PHONG or len(given) != len(LABELS):
             return None
-        texel = _read(params)[0]
-        return (None, None, None, *modulate(texel, given[:3]))
+        return (None, None, None, *modulate(_texel(params), given[:3]))
 
     # -- steps ----------------------------------------------------------------------------
     def steps(self, params: Mapping[str, Any], given: Given | None = None) -> tuple[TutorStep, ...]:

@@ -351,6 +351,10 @@ class BilinearKind(kb.Kind):
         exp = self.key(params)
         return kb.keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
 
+    def follows(self, params: Mapping[str, Any]) -> bool:
+        """For every answer of the key's length."""
+        return True
+
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
     ) -> Sequence[Number | None] | None:

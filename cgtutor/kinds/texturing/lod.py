@@ -471,6 +471,10 @@ class LodKind(kb.Kind):
         )  # fmt: skip
         return tuple(out)
 
+    def follows(self, params: Mapping[str, Any]) -> bool:
+        """For every answer of the key's length."""
+        return True
+
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
     ) -> Sequence[Number | None] | None:

@@ -706,6 +706,10 @@ class MipmapKind(kb.Kind):
                 out.append(Misconception(code, values))
         return out
 
+    def follows(self, params: Mapping[str, Any]) -> bool:
+        """For every answer of the key's length."""
+        return True
+
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
     ) -> Sequence[kb.Number | None] | None:
