@@ -7,7 +7,7 @@ Usage::
     python benchmarks/grade_bench.py --quick    # 100,000 rows
     python benchmarks/grade_bench.py --rows 300000 --jobs 1 --jobs 2 --students 300
     python benchmarks/grade_bench.py --diverse 3600   # diverse answers against parse_expr
-    python benchmarks/grade_bench.py --diverse 2000 --block 100   # alternating in blocks
+    python benchmarks/grade_bench.py --diverse 2000 --block 1   # answer by answer only
     python benchmarks/grade_bench.py --memory 160000  # RSS on distinct long answers
 
 It builds, in a temporary folder, a sheet with one shared exercise of every kind that loads
@@ -34,10 +34,12 @@ after it, so both see the same machine), its components are read by sympy's ``pa
 alone (no verdict: the cost of reading them only; ``√b`` written ``sqrt(b)``, a decimal comma
 as a point). With ``--block K`` the two alternate in blocks of K answers instead: each then
 runs on what it left in the CPU's caches, as a batch of answers does (answer by answer, each
-starts after the other's work, which costs the grader about 1.7 times its time here). It
-prints the median and mean time per answer of both and their ratios, in this thread's CPU
-time (what other processes on a shared machine disturb least) and in wall time, and how many
-answers the fast path decided.
+grading starts after a ``parse_expr`` call, which costs the grader about 1.5 to 2 times its
+time here, and ``parse_expr`` little). Without ``--block`` it runs both, answer by answer
+and in blocks of 100, one after the other in the same run (``--block`` is repeatable). For
+each it prints the median and mean time per answer of both and their ratios, in this
+thread's CPU time (what other processes on a shared machine disturb least) and in wall time,
+and how many answers the fast path decided.
 """
 
 from __future__ import annotations
@@ -424,9 +426,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--keep", type=Path, default=None, help="folder to keep the files in")
     ap.add_argument("--diverse", type=int, default=0, metavar="N",
                     help="only the diverse-answers benchmark, with N answers")  # fmt: skip
-    ap.add_argument("--block", type=int, default=1, metavar="K",
-                    help="with --diverse: alternate blocks of K answers (default 1: answer by "
-                    "answer, each right after the other's work)")  # fmt: skip
+    ap.add_argument("--block", type=int, action="append", metavar="K",
+                    help="with --diverse: alternate blocks of K answers (1: answer by answer, "
+                    "each right after the other's work); repeatable (default: 1, 100)")  # fmt: skip
     ap.add_argument("--memory", type=int, default=0, metavar="N",
                     help="only the memory run: N distinct long answers to one Grader")  # fmt: skip
     args = ap.parse_args(argv)
@@ -437,7 +439,8 @@ def main(argv: list[str] | None = None) -> None:
     print(f"folder: {folder}")
     sheet = build_sheet(folder, args.students)
     if args.diverse:
-        bench_diverse(sheet, args.diverse, max(1, args.block))
+        for block in args.block or [1, 100]:
+            bench_diverse(sheet, args.diverse, max(1, block))
         return
     if args.memory:
         bench_memory(sheet, args.memory)
