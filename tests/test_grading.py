@@ -723,7 +723,8 @@ def test_grader_equals_kind_check_on_diverse_answers(
     """Answers of every shape a class writes (the key, a mistake's or a null answer's values
     with some parts changed, random decimals, fractions and roots, German and English), to
     every numeric kind: the batch grader, warmed by other answers first, decides exactly as
-    the kind's own check, feedback included."""
+    the kind's own check, feedback included; also an answer the fast reader leaves to the
+    grammar (an expression, a German point), which the grammar reads for the shared model."""
     ex = generate(kind_name, seed)
     k = get_kind(kind_name)
     exp = k.expected(ex.params)
@@ -735,7 +736,9 @@ def test_grader_equals_kind_check_on_diverse_answers(
     vals = list(data.draw(hs.sampled_from([b for b in bases if len(b) == n])))
     parts = []
     for v in vals:
-        how = data.draw(hs.sampled_from(["same", "same", "dec", "frac", "root", "int", "near"]))
+        how = data.draw(
+            hs.sampled_from(["same", "same", "dec", "frac", "root", "int", "near", "expr", "point"])
+        )
         q = Fraction(v)
         if how == "same":
             t = f"{float(q):.{data.draw(hs.integers(0, 6))}f}"
@@ -748,6 +751,12 @@ def test_grader_equals_kind_check_on_diverse_answers(
             t = data.draw(hs.sampled_from(["√2/2", "2√3", "-√5/7", "√4", "3√11"]))
         elif how == "int":
             t = str(data.draw(hs.integers(-20, 300)))
+        elif how == "expr":  # left to the grammar: an expression
+            t = data.draw(hs.sampled_from([f"({q.numerator})/{q.denominator}", f"2*{q}/2",
+                                           "sqrt(2)/2", f"{q} + 0", "2^-1"]))  # fmt: skip
+        elif how == "point":  # a decimal point in German, where another value has one
+            parts.append(f"{float(q) + 1:.3f}")
+            continue
         else:  # the value to more places, or cut off (truncated) instead of rounded
             t = str(float(q))[: data.draw(hs.integers(3, 8))]
         parts.append(t.replace(".", ",") if lang == "de" else t)

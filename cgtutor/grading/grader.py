@@ -10,8 +10,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from cgtutor.answers import Answer
+from cgtutor.errors import AnswerFormatError
 from cgtutor.grading.fast import (
     Bound,
+    FastValue,
     accepts_value,
     accepts_values,
     bound,
@@ -82,6 +84,10 @@ class _Prepared:
     #: and their report rows, by the verdict's identity (the verdict kept beside its row)
     verdicts: dict[Any, Any] = field(default_factory=dict)
     rows: dict[int, tuple[Any, Result]] = field(default_factory=dict)
+    #: whether the kind reads answers with the answer grammar alone (no words of its own), so
+    #: that an answer the fast reader leaves to the grammar still gets the shared model's
+    #: matches and kept verdicts (with ``nulls``)
+    grammar_only: bool = False
 
 
 def _prepare(ex: Exercise, lang: str) -> _Prepared:
@@ -97,7 +103,26 @@ def _prepare(ex: Exercise, lang: str) -> _Prepared:
         nulls, prep.given_away = kind.null_evidence(ex.params, exp)
         prep.nulls = Candidates([_candidate(z, exp) for z in nulls if len(z.values) == n])
         prep.mistakes = Candidates([_candidate(m, exp) for m in wrong if len(m.values) == n])
+        t = type(kind)
+        prep.grammar_only = t.parse is Kind.parse and t.read_answer is Kind.read_answer
     return prep
+
+
+def _grammar_values(prep: _Prepared, text: str) -> list[FastValue] | Answer | None:
+    """An answer the fast reader leaves to the grammar, read by the kind (which reads it with
+    the grammar alone, :attr:`_Prepared.grammar_only`): its values as the fast reader gives
+    them when it has the key's number of values, else the parsed answer; None when the
+    grammar refuses it (then the kind's own check says why)."""
+    try:
+        answer = prep.kind.parse(prep.params, text, exp=prep.exp, lang=prep.lang)
+    except AnswerFormatError:
+        return None
+    if len(answer.values) != len(prep.exp.values):
+        return answer
+    return [
+        (None, None, sc) if sc.exact is None else (sc.exact.numerator, sc.exact.denominator, sc)
+        for sc in answer.values
+    ]
 
 
 def _candidate(m: Misconception, exp: Expected) -> Candidate:
@@ -267,17 +292,30 @@ class Grader:
         "correct" result. Everything else is decided by the kind's credit model
         (:meth:`Kind.grade`); for a kind that keeps the shared one (:func:`grade_values`),
         the matches of the key, the null answers and the mistakes are decided here with the
-        same bounds, and handed to it."""
+        same bounds, and handed to it. Where such a kind reads its answers with the grammar
+        alone, an answer the fast reader leaves to the grammar (``1.342`` in German, an
+        expression) is read by the grammar and then decided the same way."""
         if prep.fast:
             exp = prep.exp
             vals = fast_scalars(text, len(exp.values), prep.lang)
+            path = "fast"
+            if vals is None and prep.grammar_only:
+                path = "full"
+                read = _grammar_values(prep, text)
+                if isinstance(read, Answer):  # another number of values: the kind grades it
+                    self.stats["full"] += 1
+                    return self._result(prep.kind.grade(
+                        prep.params, read, prep.lang, exp=exp, wrong=prep.wrong,
+                        policy=self.policy,
+                    ))  # fmt: skip
+                vals = read
             if vals is not None:
                 comps = accepts_values(prep.exp_bounds, vals, exp)
                 right = all(comps)
                 if right:
                     hit = self._correct.get(prep.fb_key)
                     if hit is not None:
-                        self.stats["fast"] += 1
+                        self.stats[path] += 1
                         return hit
                 given = tuple(v[2] for v in vals)
                 if prep.nulls is not None:
@@ -286,7 +324,7 @@ class Grader:
                     full = grade_values(prep.kind, prep.params, exp, given, prep.lang,
                                         prep.wrong, self.policy, matched=matched,
                                         memo=prep.verdicts)  # fmt: skip
-                    self.stats["fast"] += 1
+                    self.stats[path] += 1
                     row = prep.rows.get(id(full))
                     if row is not None and row[0] is full:  # a verdict worded before
                         return row[1]
