@@ -235,3 +235,23 @@ def test_a_slip_near_the_key_is_the_fraction_rule(k, edge, wiggle, scale):
     g = k + edge * abs(k) + wiggle * abs(k) * Fraction(1, 10**15)
     rule = (k.denominator == 1 == g.denominator and abs(g - k) <= 1) or abs(g - k) <= SLIP * abs(k)
     assert _near(g, k) == rule
+
+
+_VEC3 = st.lists(_EXACT_NUMBERS, min_size=3, max_size=3)
+
+
+@given(_VEC3, _VEC3, _EXACT_NUMBERS, _EXACT_NUMBERS, st.sampled_from([-1, 1]))
+def test_exact_vector_products_are_the_fraction_formulas(a, b, hu, hv, sign):
+    """The bump map's exact vectors, reduced once on integers, are the formulas written with
+    Fractions: the dot and cross products and Blinn's N ± (h_u·T + h_v·B)."""
+    from cgtutor.math.maps import cross_exact, dot_exact, perturbed_direction
+
+    fa, fb = [Fraction(x) for x in a], [Fraction(x) for x in b]
+    dot = sum((x * y for x, y in zip(fa, fb)), Fraction(0))
+    cross = (fa[1] * fb[2] - fa[2] * fb[1], fa[2] * fb[0] - fa[0] * fb[2],
+             fa[0] * fb[1] - fa[1] * fb[0])  # fmt: skip
+    got = dot_exact(a, b), cross_exact(a, b)
+    assert got == (dot, cross) and all(type(c) is Fraction for c in (got[0], *got[1]))
+    want = tuple(n + sign * (Fraction(hu) * t + Fraction(hv) * u)
+                 for n, t, u in zip(cross, fa, fb))  # fmt: skip
+    assert perturbed_direction(a, b, hu, hv, sign) == want

@@ -39,7 +39,7 @@ from fractions import Fraction
 from typing import cast
 
 from cgtutor.errors import DegenerateTriangleError, DomainError, ZeroVectorError
-from cgtutor.math.rational import rational_sqrt, sum_of_products
+from cgtutor.math.rational import EXACT_TYPES, as_exact, rational_sqrt, sum_of_products
 from cgtutor.records import Record
 
 __all__ = [
@@ -106,8 +106,8 @@ def combine(weights: Sequence[Number], values: Sequence[Sequence[Number]]) -> tu
     n = len(values[0])
     if len(weights) != len(values):
         raise ValueError("combine() needs one weight per value")
-    if all(type(w) in _EXACT for w in weights) and all(
-        type(c) in _EXACT for v in values for c in v
+    if all(type(w) in EXACT_TYPES for w in weights) and all(
+        type(c) in EXACT_TYPES for v in values for c in v
     ):
         exact = cast("Sequence[Sequence[Fraction | int]]", values)
         ws = cast("Sequence[Fraction | int]", weights)
@@ -249,19 +249,11 @@ class Surd(Record):
         return self.coef > 0 and self.rad > 0
 
 
-_EXACT = (int, Fraction)
-
-
-def _exact(x: Fraction | float | int) -> Fraction | int:
-    """x itself when it is exact, else its exact value (a float's binary value)."""
-    return x if type(x) in _EXACT else Fraction(x)  # type: ignore[return-value]
-
-
 def dot(a: Vec, b: Vec) -> Fraction:
     """a·b, exactly (a float is taken at its exact value)."""
     if len(a) != len(b):
         raise ValueError("dot() needs two vectors of one length")
-    return sum_of_products([_exact(x) for x in a], [_exact(y) for y in b])
+    return sum_of_products([as_exact(x) for x in a], [as_exact(y) for y in b])
 
 
 def _nonzero(v: Vec, what: str) -> Fraction:

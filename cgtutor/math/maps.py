@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cgtutor.errors import DomainError
-from cgtutor.math.rational import rational_sqrt
+from cgtutor.math.rational import as_exact, rational_sqrt, sum_of_products
 from cgtutor.math.texture import Wrap, linear_texels_exact, nearest_texel_exact
 from cgtutor.records import Record
 
@@ -122,7 +122,7 @@ def dot_exact(a: Sequence[Fraction | int], b: Sequence[Fraction | int]) -> Fract
     """
     if len(a) != len(b):
         raise DomainError("A dot product needs two vectors of the same length.")
-    return sum((Fraction(x) * Fraction(y) for x, y in zip(a, b, strict=True)), Fraction(0))
+    return sum_of_products([as_exact(x) for x in a], [as_exact(y) for y in b])
 
 
 def cross_exact(a: Sequence[Fraction | int], b: Sequence[Fraction | int]) -> tuple[Fraction, ...]:
@@ -133,9 +133,13 @@ def cross_exact(a: Sequence[Fraction | int], b: Sequence[Fraction | int]) -> tup
     """
     if len(a) != 3 or len(b) != 3:
         raise DomainError("A cross product needs two vectors of three components.")
-    ax, ay, az = (Fraction(c) for c in a)
-    bx, by, bz = (Fraction(c) for c in b)
-    return (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)
+    ax, ay, az = (as_exact(c) for c in a)
+    bx, by, bz = (as_exact(c) for c in b)
+    return (
+        sum_of_products((ay, az), (bz, -by)),
+        sum_of_products((az, ax), (bx, -bz)),
+        sum_of_products((ax, ay), (by, -bx)),
+    )
 
 
 def unit_exact(v: Sequence[Fraction | int]) -> tuple[Number, ...]:
@@ -320,8 +324,9 @@ def perturbed_direction(
     ['-1/2', '1', '1']
     """
     N = cross_exact(T, B)
+    coef = (1, sign * Fraction(h_u), sign * Fraction(h_v))
     return tuple(
-        n + sign * (Fraction(h_u) * Fraction(t) + Fraction(h_v) * Fraction(b))
+        sum_of_products(coef, (n, as_exact(t), as_exact(b)))
         for n, t, b in zip(N, T, B, strict=True)
     )
 

@@ -16,7 +16,7 @@ import math
 from collections.abc import Sequence
 from fractions import Fraction
 
-__all__ = ["rational_sqrt", "sum_of_products"]
+__all__ = ["EXACT_TYPES", "as_exact", "rational_sqrt", "sum_of_products"]
 
 
 def rational_sqrt(q: Fraction | int) -> Fraction | None:
@@ -30,6 +30,16 @@ def rational_sqrt(q: Fraction | int) -> Fraction | None:
         return None
     a, b = math.isqrt(q.numerator), math.isqrt(q.denominator)
     return Fraction(a, b) if a * a == q.numerator and b * b == q.denominator else None
+
+
+#: The exact number types (a value of another, a float, is taken at its exact value).
+EXACT_TYPES = (int, Fraction)
+
+
+def as_exact(x: Fraction | float | int) -> Fraction | int:
+    """x itself when it is exact (an int or a Fraction), else its exact value (a float's
+    binary value)."""
+    return x if type(x) in EXACT_TYPES else Fraction(x)  # type: ignore[return-value]
 
 
 def sum_of_products(a: Sequence[Fraction | int], b: Sequence[Fraction | int]) -> Fraction:
