@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -255,3 +256,32 @@ def test_exact_vector_products_are_the_fraction_formulas(a, b, hu, hv, sign):
     want = tuple(n + sign * (Fraction(hu) * t + Fraction(hv) * u)
                  for n, t, u in zip(cross, fa, fb))  # fmt: skip
     assert perturbed_direction(a, b, hu, hv, sign) == want
+
+
+_POINT = st.tuples(st.fractions(max_denominator=10**6) | st.integers(-(10**9), 10**9),
+                   st.fractions(max_denominator=10**6) | st.integers(-(10**9), 10**9))  # fmt: skip
+
+
+@given(_POINT, _POINT, _POINT, _POINT, st.booleans())
+def test_barycentric_exact_is_the_fraction_formula(a, b, c, x, flat):
+    """The exact barycentric coordinates, on integers after one common denominator, are the
+    edge-function formula in Fractions, and a triangle of zero area is refused either way."""
+    from cgtutor.errors import DegenerateTriangleError
+    from cgtutor.math.texture import barycentric_exact, texcoord_at
+
+    if flat:  # c on the line through a and b
+        c = (2 * Fraction(b[0]) - Fraction(a[0]), 2 * Fraction(b[1]) - Fraction(a[1]))
+    (ax, ay), (bx, by), (cx, cy), (px, py) = (tuple(map(Fraction, p)) for p in (a, b, c, x))
+    area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+    if area == 0:
+        with pytest.raises(DegenerateTriangleError):
+            barycentric_exact(a, b, c, x)
+        return
+    want = (((cx - bx) * (py - by) - (cy - by) * (px - bx)) / area,
+            ((px - ax) * (cy - ay) - (py - ay) * (cx - ax)) / area,
+            ((bx - ax) * (py - ay) - (by - ay) * (px - ax)) / area)  # fmt: skip
+    assert barycentric_exact(a, b, c, x) == want
+    uv = ((0, 1), (Fraction(1, 3), 2), (5, Fraction(-7, 2)))
+    got = texcoord_at(a, b, c, *uv, x).uv
+    assert got == tuple(sum((w * Fraction(q[i]) for w, q in zip(want, uv)), Fraction(0))
+                        for i in range(2))  # fmt: skip

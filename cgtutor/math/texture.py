@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cgtutor.errors import AnswerFormatError, DegenerateTriangleError, DomainError
+from cgtutor.math.rational import sum_of_products
 from cgtutor.records import Record
 
 __all__ = [
@@ -528,19 +529,21 @@ def barycentric_exact(
     >>> barycentric_exact((0, 0), (4, 0), (0, 4), ("1", "1"))
     (Fraction(1, 2), Fraction(1, 4), Fraction(1, 4))
     """
-    ax_, ay = _exact_point(a, "a")
-    bx_, by = _exact_point(b, "b")
-    cx_, cy = _exact_point(c, "c")
-    px, py = _exact_point(x, "x")
+    pts = (*_exact_point(a, "a"), *_exact_point(b, "b"), *_exact_point(c, "c"),
+           *_exact_point(x, "x"))  # fmt: skip
+    # Each coordinate is a ratio of two areas, both of degree 2 in the points: scaled by one
+    # common denominator, the points are whole numbers and the areas integers.
+    den = math.lcm(*(q.denominator for q in pts))
+    ax_, ay, bx_, by, cx_, cy, px, py = (q.numerator * (den // q.denominator) for q in pts)
     A = (bx_ - ax_) * (cy - ay) - (by - ay) * (cx_ - ax_)
     if A == 0:
         raise DegenerateTriangleError(
             "The triangle has zero area (its corners are collinear), so it has no barycentric "
             "coordinates."
         )
-    lam_a = ((cx_ - bx_) * (py - by) - (cy - by) * (px - bx_)) / A
-    lam_b = ((px - ax_) * (cy - ay) - (py - ay) * (cx_ - ax_)) / A
-    lam_c = ((bx_ - ax_) * (py - ay) - (by - ay) * (px - ax_)) / A
+    lam_a = Fraction((cx_ - bx_) * (py - by) - (cy - by) * (px - bx_), A)
+    lam_b = Fraction((px - ax_) * (cy - ay) - (py - ay) * (cx_ - ax_), A)
+    lam_c = Fraction((bx_ - ax_) * (py - ay) - (by - ay) * (px - ax_), A)
     return lam_a, lam_b, lam_c
 
 
@@ -613,8 +616,8 @@ def texcoord_at(
     if exact:
         lam = barycentric_exact(a, b, c, x)
         uvs = [_exact_point(p, n) for p, n in ((uv_a, "uv_a"), (uv_b, "uv_b"), (uv_c, "uv_c"))]
-        u = sum((lam[k] * uvs[k][0] for k in range(3)), Fraction(0))
-        v = sum((lam[k] * uvs[k][1] for k in range(3)), Fraction(0))
+        u = sum_of_products(lam, [p[0] for p in uvs])
+        v = sum_of_products(lam, [p[1] for p in uvs])
         weights, uv = lam, (u, v)
     else:
         pts = [_float_pair(p, n) for p, n in ((a, "a"), (b, "b"), (c, "c"), (x, "x"))]
