@@ -798,3 +798,23 @@ def test_candidates_find_what_testing_every_one_finds(
     assert vals is not None
     want = [m for m, bs, _, _ in cands if all(accepts_value(b, v, exp) for b, v in zip(bs, vals))]
     assert Candidates(cands).hits(vals, exp) == want
+
+
+@pytest.mark.parametrize("kind_name", _numeric_kinds())
+def test_answers_left_to_the_grammar_are_graded_as_check_grades_them(kind_name: str) -> None:
+    """What the fast reader leaves to the grammar (refusals, expressions, German points,
+    another count of values) gets the kind's own verdict and wording, in both languages."""
+    ex = generate(kind_name, 3)
+    k = get_kind(kind_name)
+    exp = k.expected(ex.params)
+    n = len(exp.values)
+    texts = ["1.000; 2", "54.500", "1,5,2", "abc", "1/0", "nan", "1e309", "2^-1",
+             "; ".join(["1.250"] * n), "; ".join(["0.5*2"] * n), "; ".join(["1"] * (n + 1)),
+             "(" * 300 + "1" + ")" * 300]  # fmt: skip
+    for lang in ("de", "en"):
+        g = Grader(Sheet(title="t", lang=lang, exercises=[ex]), lang=lang)
+        g.grade("s", ex.id, exp.canonical(lang))
+        for text in texts:
+            ref = k.check(ex.params, text, lang, exp=exp, wrong=k.misconceptions(ex.params))
+            want = (str(ref.verdict), fmt_score(ref.score), ref.code or "", ref.feedback)
+            assert g.grade("s", ex.id, text)[1:] == want, (lang, text)

@@ -32,6 +32,7 @@ from cgtutor.kinds.base import (
     Verdict,
     grade_values,
     tr,
+    unreadable,
 )
 from cgtutor.sheets.sheet import Exercise, Sheet, policy_of
 from cgtutor.sheets.variants import (
@@ -108,15 +109,15 @@ def _prepare(ex: Exercise, lang: str) -> _Prepared:
     return prep
 
 
-def _grammar_values(prep: _Prepared, text: str) -> list[FastValue] | Answer | None:
+def _grammar_values(prep: _Prepared, text: str) -> list[FastValue] | Answer | AnswerFormatError:
     """An answer the fast reader leaves to the grammar, read by the kind (which reads it with
     the grammar alone, :attr:`_Prepared.grammar_only`): its values as the fast reader gives
-    them when it has the key's number of values, else the parsed answer; None when the
-    grammar refuses it (then the kind's own check says why)."""
+    them when it has the key's number of values, else the parsed answer, or the grammar's
+    refusal."""
     try:
         answer = prep.kind.parse(prep.params, text, exp=prep.exp, lang=prep.lang)
-    except AnswerFormatError:
-        return None
+    except AnswerFormatError as err:
+        return err
     if len(answer.values) != len(prep.exp.values):
         return answer
     return [
@@ -302,6 +303,9 @@ class Grader:
             if vals is None and prep.grammar_only:
                 path = "full"
                 read = _grammar_values(prep, text)
+                if isinstance(read, AnswerFormatError):  # refused: as the kind's check says
+                    self.stats["full"] += 1
+                    return self._result(unreadable(read, prep.lang))
                 if isinstance(read, Answer):  # another number of values: the kind grades it
                     self.stats["full"] += 1
                     return self._result(prep.kind.grade(

@@ -765,7 +765,7 @@ class Kind:
         try:
             answer = self.parse_step(params, st, text, lang=lang)
         except AnswerFormatError as err:
-            return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
+            return unreadable(err, lang)
         weak = self.unsupported_steps(params, given) if given else frozenset()
         return grade_step(self, st, answer.values, lang, given or {}, weak)
 
@@ -939,7 +939,7 @@ class Kind:
         try:
             answer = self.parse(params, text, exp=exp, lang=lang)
         except AnswerFormatError as err:
-            return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
+            return unreadable(err, lang)
         return self.grade(params, answer, lang, exp=exp, wrong=wrong, policy=policy)
 
     def grade(
@@ -1010,6 +1010,12 @@ class _LazyMistakes(Sequence[Misconception]):
 def _format_feedback(err: AnswerFormatError, lang: str) -> str:
     prefix = tr(lang, de="Die Antwort ist nicht lesbar", en="The answer could not be read")
     return f"{prefix}: {err.localized(lang)}"
+
+
+def unreadable(err: AnswerFormatError, lang: str) -> CheckResult:
+    """The verdict on an answer the grammar refuses: unparseable, 0, and why (one wording for
+    :meth:`Kind.check`, the steps and the batch grader)."""
+    return CheckResult(Verdict.UNPARSEABLE, 0.0, _format_feedback(err, lang), "format")
 
 
 def values_match(given: Sequence[Scalar], target: Sequence[Number], tol: Tolerance) -> bool:
