@@ -34,12 +34,12 @@ after it, so both see the same machine), its components are read by sympy's ``pa
 alone (no verdict: the cost of reading them only; ``√b`` written ``sqrt(b)``, a decimal comma
 as a point). With ``--block K`` the two alternate in blocks of K answers instead: each then
 runs on what it left in the CPU's caches, as a batch of answers does (answer by answer, each
-grading starts after a ``parse_expr`` call, which costs the grader about 1.5 to 2 times its
-time here, and ``parse_expr`` little). Without ``--block`` it runs both, answer by answer
-and in blocks of 100, one after the other in the same run (``--block`` is repeatable). For
-each it prints the median and mean time per answer of both and their ratios, in this
-thread's CPU time (what other processes on a shared machine disturb least) and in wall time,
-and how many answers the fast path decided.
+grading starts after a ``parse_expr`` call, which costs the grader about twice its time
+here, and ``parse_expr`` little: docs/performance.md). Without ``--block`` it runs both,
+answer by answer and in blocks of 100, one after the other in the same run (``--block`` is
+repeatable). For each it prints the median and mean time per answer of both and their
+ratios, in this thread's CPU time (what other processes on a shared machine disturb least)
+and in wall time, and how many answers the fast path decided.
 """
 
 from __future__ import annotations

@@ -103,11 +103,7 @@ def fast_values(text: str, n: int, lang: str | None = None) -> list[tuple[int, i
     >>> fast_values("1,5", 2) is None
     True
     """
-    if (lang == "en" or "." in text) and _THOUSANDS.search(text):
-        return None  # 16,384 in English, 1,000 beside 0.5: the grammar decides (refuses)
-    if lang == "de" and _GERMAN_POINT.search(text):
-        return None  # 54.500 in German: the grammar decides (refused as ambiguous)
-    if len(text) > MAX_LENGTH:
+    if not _pre_screen(text, lang):
         return None
     if _TIGHT_COMMA.search(text):
         if not _FULL_COMMA.match(text):

@@ -889,12 +889,15 @@ class Kind:
         that matches it earns its credit even where the earlier part was wrong."""
         return None
 
+    #: The promise of :meth:`follows` where it does not depend on the parameters.
+    FOLLOWS: bool = False
+
     def follows(self, params: Mapping[str, Any]) -> bool:
         """A promise: True only when :meth:`follow_through` gives values (not None) for every
         exact answer of the key's length, so that grading may skip it where an unfounded
         first wrong part leaves nothing to follow. False (the default) promises nothing:
-        grading then asks :meth:`follow_through`."""
-        return False
+        grading then asks :meth:`follow_through`. By default :attr:`FOLLOWS`."""
+        return self.FOLLOWS
 
     def parse(
         self,

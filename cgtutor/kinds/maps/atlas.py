@@ -406,9 +406,8 @@ class AtlasKind(kb.Kind):
         coincide with them."""
         return kb.keep_distinct(self.expected(params), _raw_misconceptions(_Ex(params)))
 
-    def follows(self, params: Mapping[str, Any]) -> bool:
-        """For every answer of the key's length."""
-        return True
+    #: follow_through gives values for every answer of the key's length
+    FOLLOWS = True
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]

@@ -351,9 +351,8 @@ class BilinearKind(kb.Kind):
         exp = self.key(params)
         return kb.keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
 
-    def follows(self, params: Mapping[str, Any]) -> bool:
-        """For every answer of the key's length."""
-        return True
+    #: follow_through gives values for every answer of the key's length
+    FOLLOWS = True
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]

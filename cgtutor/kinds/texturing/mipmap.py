@@ -706,9 +706,8 @@ class MipmapKind(kb.Kind):
                 out.append(Misconception(code, values))
         return out
 
-    def follows(self, params: Mapping[str, Any]) -> bool:
-        """For every answer of the key's length."""
-        return True
+    #: follow_through gives values for every answer of the key's length
+    FOLLOWS = True
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]

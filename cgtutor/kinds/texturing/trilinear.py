@@ -404,9 +404,8 @@ class TrilinearKind(kb.Kind):
         exp = self.expected(params)
         return kb.keep_distinct(exp, [Misconception(c, v) for c, v in _raw_mistakes(_P(params))])
 
-    def follows(self, params: Mapping[str, Any]) -> bool:
-        """For every answer of the key's length."""
-        return True
+    #: follow_through gives values for every answer of the key's length
+    FOLLOWS = True
 
     def follow_through(
         self, params: Mapping[str, Any], given: Sequence[Fraction]
