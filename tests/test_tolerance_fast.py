@@ -285,3 +285,36 @@ def test_barycentric_exact_is_the_fraction_formula(a, b, c, x, flat):
     got = texcoord_at(a, b, c, *uv, x).uv
     assert got == tuple(sum((w * Fraction(q[i]) for w, q in zip(want, uv)), Fraction(0))
                         for i in range(2))  # fmt: skip
+
+
+_GRID = st.fractions(min_value=-3, max_value=40, max_denominator=6) | st.integers(-3, 40)
+
+
+@given(st.tuples(_GRID, _GRID), st.tuples(_GRID, _GRID), st.integers(1, 40), st.integers(1, 40),
+       st.booleans())  # fmt: skip
+def test_edge_centres_on_integers_are_the_fraction_formula(a, b, width, height, through):
+    """shading-count's pixel centres on an edge, found on integers after one common
+    denominator, are the centres where the edge's column, written with Fractions, is whole."""
+    import math
+
+    from cgtutor.kinds.shading.shading_count import _edge_centres
+
+    half = Fraction(1, 2)
+    a = (Fraction(a[0]), Fraction(a[1]))
+    b = (Fraction(b[0]), Fraction(b[1]))
+    if through:  # an edge through two pixel centres, so that some centres lie on it
+        a = (math.floor(a[0]) + half, math.floor(a[1]) + half)
+        b = (math.floor(b[0]) + half, math.floor(b[1]) + 3 * half)
+    want = set()
+    for j in range(height):
+        for i in range(width):
+            cx, cy = i + half, j + half
+            on_line = (b[0] - a[0]) * (cy - a[1]) == (b[1] - a[1]) * (cx - a[0])
+            between = min(a[0], b[0]) <= cx <= max(a[0], b[0]) and min(a[1], b[1]) <= cy <= max(
+                a[1], b[1]
+            )
+            if on_line and between and a != b:
+                want.add((i, j))
+    if a == b:
+        return  # not an edge (the caller's triangles have three distinct corners)
+    assert _edge_centres(a, b, width, height) == want

@@ -106,7 +106,11 @@ def _ccw_order(pts: Sequence[Point]) -> list[int]:
 
 
 def _edge_centres(a: Point, b: Point, width: int, height: int) -> set[tuple[int, int]]:
-    """Pixels (i, j) of the viewport whose centre lies exactly on the closed segment a–b."""
+    """Pixels (i, j) of the viewport whose centre lies exactly on the closed segment a–b.
+
+    On integers: the coordinates are scaled by ``s``, twice their common denominator, so that
+    a pixel centre (i + ½, j + ½) is (i·s + s/2, j·s + s/2); the centre of row j lies on the
+    line where column i = ((j·s + s/2 − Ya)·ΔX + (Xa − s/2)·ΔY) / (s·ΔY) is a whole number."""
     out: set[tuple[int, int]] = set()
     (xa, ya), (xb, yb) = a, b
     if ya == yb:
@@ -118,10 +122,17 @@ def _edge_centres(a: Point, b: Point, width: int, height: int) -> set[tuple[int,
         return out
     lo = max(0, math.ceil(min(ya, yb) - HALF))
     hi = min(height - 1, math.floor(max(ya, yb) - HALF))
+    s = 2 * math.lcm(xa.denominator, ya.denominator, xb.denominator, yb.denominator)
+    half = s // 2
+    big_xa, big_ya = xa.numerator * (s // xa.denominator), ya.numerator * (s // ya.denominator)
+    dx = xb.numerator * (s // xb.denominator) - big_xa
+    dy = yb.numerator * (s // yb.denominator) - big_ya
+    den = s * dy
+    rest = (big_xa - half) * dy
     for row in range(lo, hi + 1):
-        col = xa + (row + HALF - ya) * (xb - xa) / (yb - ya) - HALF
-        if col.denominator == 1 and 0 <= col < width:
-            out.add((int(col), row))
+        col, r = divmod((row * s + half - big_ya) * dx + rest, den)
+        if r == 0 and 0 <= col < width:
+            out.add((col, row))
     return out
 
 

@@ -214,8 +214,8 @@ class TexcoordKind(kb.Kind):
     def generate(self, rng: random.Random) -> dict[str, Any]:
         for _ in range(MAX_TRIES):
             tri = [(rng.randint(0, GEN_MAX), rng.randint(0, GEN_MAX)) for _ in range(3)]
-            a, b, c = [(Fraction(p[0]), Fraction(p[1])) for p in tri]
-            two_a = 2 * signed_area(a, b, c)
+            (ax, ay), (bx, by), (cx, cy) = tri
+            two_a = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)  # 2·A(a, b, c), in integers
             if two_a < GEN_MIN_DOUBLE_AREA:  # counter-clockwise and not too small
                 continue
             if rng.randint(0, 2) == 0:
