@@ -161,6 +161,39 @@ def _power(x: float, m: float) -> float:
         return math.inf
 
 
+class _Floats(Record):
+    """A scene's inputs as floats, converted once per scene (every mistaken evaluation of a
+    scene reads them): the point, the normal, the eye, the reflectances, the ambient light,
+    and per light its position, colour and specular colour."""
+
+    point: FVec
+    normal: FVec
+    eye: FVec
+    r_a: FVec
+    r_d: FVec
+    r_s: FVec
+    ambient_light: FVec
+    lights: tuple[tuple[FVec, FVec, FVec], ...]
+
+
+def _f3(v: Sequence[Fraction]) -> FVec:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+@variant_cache(CACHE_SIZE)
+def _floats(sc: Scene) -> _Floats:
+    return _Floats(
+        _f3(sc.point),
+        _f3(sc.normal),
+        _f3(_eye(sc)),
+        _f3(sc.r_a),
+        _f3(sc.r_d),
+        _f3(sc.r_s),
+        _f3(sc.ambient_light),
+        tuple((_f3(x.position), _f3(x.color), _f3(x.L_s)) for x in sc.lights),
+    )
+
+
 def mistaken_terms(sc: Scene, mistakes: Iterable[str] = ()) -> Terms:
     """See :func:`_mistaken_terms` (cached on the frozen scene and the set of mistakes)."""
     return _mistaken_terms(sc, frozenset(mistakes))
@@ -179,10 +212,11 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
     convention of the scene is kept, decided by the (mistaken) N·L. Without mistakes this is
     the model of docs/conventions.md §1 (the tests hold it against :func:`key_terms`).
     """
-    x = _f(sc.point)
-    n = _f(sc.normal)
-    N = tuple(n) if NORMAL_NOT_NORMALIZED in mk else _unit(n)
-    eye = _f(_eye(sc))
+    fs = _floats(sc)
+    x = fs.point
+    n = fs.normal
+    N = n if NORMAL_NOT_NORMALIZED in mk else _unit(n)
+    eye = fs.eye
     e_dir = eye if EYE_POSITION_AS_DIRECTION in mk else _sub(eye, x)
     if EYE_REVERSED in mk:
         e_dir = _scale(-1.0, e_dir)
@@ -197,12 +231,11 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
         model = SpecularModel.BLINN if model is SpecularModel.PHONG else SpecularModel.PHONG
     m = 1.0 if NO_EXPONENT in mk else float(sc.shininess)
 
-    def color(r: Vec, c: Vec) -> FVec:
-        rf, cf = _f(r), _f(c)
+    def color(rf: FVec, cf: FVec) -> FVec:
         if LIGHT_COLOR_IGNORED in mk:
-            cf = [1.0, 1.0, 1.0]
+            cf = (1.0, 1.0, 1.0)
         if REFLECTANCE_FORGOTTEN in mk:
-            rf = [1.0, 1.0, 1.0]
+            rf = (1.0, 1.0, 1.0)
         if COLOR_NOT_COMPONENTWISE in mk:
             s = _dot(rf, cf)
             return (s, s, s)
@@ -210,8 +243,8 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
 
     diffs: list[FVec] = []
     specs: list[FVec] = []
-    for light in sc.lights:
-        d = _f(light.position) if POSITION_AS_DIRECTION in mk else _sub(_f(light.position), x)
+    for position, light_color, light_specular in fs.lights:
+        d = position if POSITION_AS_DIRECTION in mk else _sub(position, x)
         if VECTOR_REVERSED in mk:
             d = _scale(-1.0, d)
         L = d if LIGHT_NOT_NORMALIZED in mk else _unit(d)
@@ -219,7 +252,7 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
         k_d = cut(_dot(N, E)) if OBSERVER_IN_DIFFUSE in mk else n_dot_l
         if NO_CLAMP not in mk:
             k_d = max(k_d, 0.0)
-        diffs.append(_scale(k_d, color(sc.r_d, light.color)))
+        diffs.append(_scale(k_d, color(fs.r_d, light_color)))
         if DIFFUSE_COSINE_IN_SPECULAR in mk:
             cosine = n_dot_l
         elif model is SpecularModel.PHONG:
@@ -236,7 +269,7 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
         s = _power(cosine, m)
         if sc.backface is Backface.OPENGL and n_dot_l <= 0.0:
             s = 0.0
-        ks = color(sc.r_s, light.color if SPECULAR_COLOR_FROM_DIFFUSE in mk else light.L_s)
+        ks = color(fs.r_s, light_color if SPECULAR_COLOR_FROM_DIFFUSE in mk else light_specular)
         if s == 0.0:
             specs.append((0.0, 0.0, 0.0))
         elif EXPONENT_AS_FACTOR in mk:
@@ -246,14 +279,11 @@ def _mistaken_terms(sc: Scene, mk: frozenset[str]) -> Terms:
                           _power(ks[2] * cosine, m)))  # fmt: skip
         else:
             specs.append(_scale(s, ks))
-    r_amb = sc.r_d if AMBIENT_WITH_DIFFUSE_REFLECTANCE in mk else sc.r_a
-    amb = (
-        _f(r_amb)[0] * _f(sc.ambient_light)[0],
-        _f(r_amb)[1] * _f(sc.ambient_light)[1],
-        _f(r_amb)[2] * _f(sc.ambient_light)[2],
-    )
+    r_amb = fs.r_d if AMBIENT_WITH_DIFFUSE_REFLECTANCE in mk else fs.r_a
+    l_a = fs.ambient_light
+    amb = (r_amb[0] * l_a[0], r_amb[1] * l_a[1], r_amb[2] * l_a[2])
     if COLOR_NOT_COMPONENTWISE in mk:
-        amb = color(r_amb, sc.ambient_light)
+        amb = color(r_amb, l_a)
     return Terms(amb, tuple(diffs), tuple(specs))
 
 
