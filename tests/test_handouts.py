@@ -436,7 +436,10 @@ def test_the_redraws_found_while_the_files_are_written_are_the_sheets_redraws(tm
     )
     assert set(written) <= {tmp_path / "b" / q.relative_to(tmp_path / "a") for q in planned.files}
     made = {q.relative_to(tmp_path / "b") for q in (tmp_path / "b").rglob("*") if q.is_file()}
-    assert made == {q.relative_to(tmp_path / "a") for q in planned.files} | {Path("d.toml")}
+    # and the variants file beside the sheet, which only the streaming writer writes (a
+    # cache of what it drew, not one of the planned outputs: tests/test_variant_store.py)
+    assert made == {q.relative_to(tmp_path / "a") for q in planned.files} | {
+        Path("d.toml"), Path(".d.variants.jsonl")}  # fmt: skip
     for path, text in planned.files.items():
         other = tmp_path / "b" / path.relative_to(tmp_path / "a")
         assert other.read_text(encoding="utf-8") == text, other

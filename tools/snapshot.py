@@ -67,6 +67,16 @@ def run(args: list[str], input: str | None = None) -> tuple[int, str, str]:
     return code, out, err
 
 
+def _unfingerprinted(path: Path, data: bytes) -> bytes:
+    """A variants file (docs/sheets.md) with its code fingerprint masked: the fingerprint
+    changes with every change to the code, the variants it records must not."""
+    if not path.name.endswith(".variants.jsonl"):
+        return data
+    import re
+
+    return re.sub(rb'^(\{"format": "[^"]*", "code": ")[0-9a-f]{64}"', rb'\1CODE"', data, count=1)
+
+
 class Recorder:
     def __init__(self, out: Path, work: Path) -> None:
         self.out = out
@@ -94,7 +104,7 @@ class Recorder:
         files = []
         for p in sorted(self.work.rglob("*")):
             if p.is_file():
-                data = p.read_bytes()
+                data = _unfingerprinted(p, p.read_bytes())
                 rel = p.relative_to(self.work)
                 if len(data) < 200_000:
                     files.append(f"--- file {rel}\n{data.decode('utf-8', 'backslashreplace')}")
@@ -275,7 +285,7 @@ def files(rec: Recorder, root: Path) -> None:
             ):
                 parts.append(
                     f"--- file {p.relative_to(rec.work)}\n"
-                    + p.read_bytes().decode("utf-8", "backslashreplace")
+                    + _unfingerprinted(p, p.read_bytes()).decode("utf-8", "backslashreplace")
                 )
         tmp_out.write_text("\n".join(parts), "utf-8")
         rec.n += 1

@@ -146,6 +146,9 @@ def grade_cmd(answers: Path, sheet_path: Path, out: Path | None, fmt: str | None
     )  # fmt: skip
     err = sys.stderr
     progress_cb, bar = _progress(err)
+    from cgtutor.sheets import store
+
+    click.get_current_context().with_resource(store.reading())  # the variants sheet drew
     try:
         if out is None:
             res = grade_file(answers, sheet, None, opts, stream=sys.stdout,

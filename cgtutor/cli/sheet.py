@@ -335,10 +335,12 @@ def export_cmd(
     """
     from cgtutor.fsutil import AtomicOutput, atomic_write
     from cgtutor.outputs.export import write_export
+    from cgtutor.sheets import store
     from cgtutor.sheets.sheet import load_sheet
     from cgtutor.sheets.variants import derived_in_workers
 
     click.get_current_context().with_resource(derived_in_workers(jobs))
+    click.get_current_context().with_resource(store.reading())  # the variants sheet drew
 
     if solutions and fmt not in ("markdown", "latex"):
         raise click.UsageError(i18n.tr(

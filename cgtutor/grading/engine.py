@@ -44,8 +44,12 @@ IN_FLIGHT_PER_JOB = 3
 _WORKER: Grader | None = None
 
 
-def _worker_init(sheet: Sheet, lang: str | None) -> None:
+def _worker_init(sheet: Sheet, lang: str | None, stored: bool = False) -> None:
     ignore_sigint()
+    if stored:  # the command reads the sheet's variants file (a spawned worker is told so)
+        from cgtutor.sheets import store
+
+        store.enable()
     global _WORKER
     _WORKER = Grader(sheet, lang=lang)
 
@@ -212,7 +216,9 @@ def _run(
             progress(reader.size, reader.size)
         return dict(grader.stats)
     stats: dict[int, dict[str, int]] = {}
-    with start_pool(opts.jobs, _worker_init, (sheet, opts.lang)) as pool:
+    from cgtutor.sheets import store
+
+    with start_pool(opts.jobs, _worker_init, (sheet, opts.lang, store.active())) as pool:
         pending: deque[tuple[list[Record], Any]] = deque()
         limit = opts.jobs * IN_FLIGHT_PER_JOB
 

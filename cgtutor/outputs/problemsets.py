@@ -33,9 +33,10 @@ import hashlib
 import io
 import json
 import unicodedata
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgtutor import records
 from cgtutor.errors import CgtutorError, InputFileError, SheetError
@@ -60,6 +61,9 @@ from cgtutor.sheets.variants import (
     sheet_secret,
     students_of,
 )
+
+if TYPE_CHECKING:
+    from cgtutor.sheets.store import StoreWriter
 
 #: Version tag of the answer key file (bump on incompatible changes).
 KEY_FORMAT = "cgtutor-key/1"
@@ -906,7 +910,8 @@ def write_problem_set(
     stems = student_stems(students) if student_files and students else {}
     folder, records = sp.parent / name, Path(solutions_dir) / name
     with FileSet(overwrite=force, follow_symlinks=True,
-                 exists_message="{path} exists; use --force to overwrite.") as fs:  # fmt: skip
+                 exists_message="{path} exists; use --force to overwrite.") as fs, \
+            _variants_file(sp) as variants_file:  # fmt: skip
         key_file = fs.open(paths[1], make_parents=True)
         mds = []
         for lg, p in zip(langs, paths[2:], strict=False):
@@ -939,7 +944,11 @@ def write_problem_set(
 
         redraws: dict[str, dict[str, int]] | None = {} if distinct else None
         render = functools.partial(_student_outputs, name, tuple(langs), frozenset(stems))
-        for who, _exs, made in rendered_by_student(sheet, render, redraws=redraws):
+        given = {id(e) for e in sheet.exercises}
+        for who, exs, made in rendered_by_student(sheet, render, redraws=redraws):
+            for ex in exs:  # the variants drawn (not the sheet's own entries), for the
+                if id(ex) not in given and ex.variant is not None:  # commands after this
+                    variants_file.add(ex.variant, ex.params)
             entries, solved, texts = made
             if not key_started:
                 start_key(entries if who is None else {})
@@ -972,7 +981,21 @@ def write_problem_set(
             sheet = with_redraws(sheet, redraws)
         fs.open(sp, make_parents=True).write(dump_sheet(sheet, header=_sheet_header(sheet)))
         fs.commit()
+        variants_file.commit()
     return paths
+
+
+@contextmanager
+def _variants_file(sheet_path: Path) -> Iterator[StoreWriter]:
+    """The sheet's variants file (:mod:`cgtutor.sheets.store`), written beside it once the
+    sheet is (``commit``), dropped otherwise."""
+    from cgtutor.sheets.store import StoreWriter
+
+    w = StoreWriter(sheet_path)
+    try:
+        yield w
+    finally:
+        w.discard()
 
 
 def _student_outputs(

@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from cgtutor import records
 from cgtutor.errors import CgtutorError, SheetError
 from cgtutor.kinds.base import forget_variants
+from cgtutor.sheets import store
 from cgtutor.sheets.sheet import Exercise, Sheet, generate, stable_seed
 
 if TYPE_CHECKING:
@@ -160,8 +161,27 @@ def _variant(
     the sheet's secret, :func:`sheet_secret`)."""
     assert sheet.seed is not None
     seed = variant_seed(sheet.seed, student, ex.id, key, redraw)
-    g = generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
+    g = _recorded(sheet, ex, seed) or generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
     return records.replace(g, student=student, variant=f"{ex.kind}@{seed}")
+
+
+def _recorded(sheet: Sheet, ex: Exercise, seed: int) -> Exercise | None:
+    """``generate(ex.kind, seed)`` from the sheet's variants file, where a batch command reads
+    it (:mod:`cgtutor.sheets.store`) and it holds that variant: its parameters validated by
+    the kind, and used only when validating gives them back unchanged (as it does for every
+    drawn variant). Else None: the variant is drawn."""
+    params = store.lookup(sheet.path, ex.kind, seed)
+    if params is None:
+        return None
+    from cgtutor.kinds import get_kind
+
+    try:
+        valid = get_kind(ex.kind).validate(params, exercise=ex.id)
+    except Exception:  # noqa: BLE001 - whatever a damaged line raises, the variant is drawn
+        return None
+    if valid != params:
+        return None
+    return Exercise(id=ex.id, kind=ex.kind, params=valid, lang=sheet.lang, seed=seed)
 
 
 def seed_code(kind: str, seed: int) -> str:
@@ -510,10 +530,12 @@ _WORKER_DRAWN = 0
 _WORKER_FORGET = FORGET_EVERY
 
 
-def _worker_init(sheet: Sheet, key: CourseSecret | None) -> None:
+def _worker_init(sheet: Sheet, key: CourseSecret | None, stored: bool = False) -> None:
     from cgtutor.workers import ignore_sigint
 
     ignore_sigint()
+    if stored:  # the command reads the variants file (a spawned worker is told so)
+        store.enable()
     global _WORKER, _WORKER_FORGET
     _WORKER = (sheet, key)
     _WORKER_FORGET = FORGET_EVERY * max(1, sum(e.seed is None for e in sheet.exercises))
@@ -611,7 +633,8 @@ class _Drawer:
         if self._pool is None:
             from cgtutor.workers import start_pool
 
-            self._ended = start_pool(self.jobs, _worker_init, (self.sheet, self.key))
+            init = (self.sheet, self.key, store.active())
+            self._ended = start_pool(self.jobs, _worker_init, init)
             self._pool = self._ended.__enter__()
         return self._pool
 

@@ -1,0 +1,272 @@
+"""The variants file: the parameters of a roster's variants, as ``cgtutor sheet`` drew them,
+for the commands that derive them again (``export``, ``grade``).
+
+Drawing a variant (``generate(kind, seed)``: scenes drawn until one separates every named
+mistake) is most of what an export of a course costs, and every export and every grading
+run of a per-student sheet draws each student's variants again. ``cgtutor sheet --roster``
+therefore writes, beside the sheet, ``.NAME.variants.jsonl`` (``NAME`` the sheet file's stem):
+one line per variant it drew, its code ``kind@seed`` and its parameters. ``export`` and
+``grade`` read it, and take a variant's parameters from it instead of drawing it again.
+
+It is a cache, never a second truth:
+
+- **The same code.** The first line records a fingerprint of the code that drew the variants
+  (:func:`code_fingerprint`: SHA-256 of every file of the installed package, the Python and
+  numpy versions). A file written by other code is not read at all: another version of a
+  generator may draw another variant from the same seed, and the commands draw again.
+- **The same variant.** A line names the variant by kind and seed, which is all
+  ``generate`` depends on; the seed is the one the sheet's rule derives (its seed, the
+  student, the exercise, the course secret, the redraw), so a line can only serve the variant
+  it was drawn for, whatever sheet it sits beside.
+- **Read as data.** Lines are parsed as JSON (never evaluated), and the parameters are
+  validated by their kind as a sheet's are; a line that does not read, does not validate,
+  or is not what validating it gives (as every drawn variant is) is not used, and the
+  variant is drawn. A missing, unreadable or foreign file costs nothing but the time.
+- **Written only where a file was.** ``sheet`` writes it to a temporary file and renames it
+  into place only where nothing is, or a regular file; a symlink, device node or pipe at that
+  path is left alone (and no file is written). It is not one of the sheet's outputs: failing
+  to write it fails nothing.
+
+Only commands that derive many variants read it (:func:`reading`): a single ``check`` draws
+its one variant faster than it would read the fingerprint.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+import re
+import stat
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from typing import Any
+
+#: The first line's format tag.
+FORMAT = "cgtutor-variants/1"
+#: The longest line read (a variant's parameters are a few hundred bytes).
+MAX_LINE = 1 << 20
+#: The largest file read (10,000 students × 10 exercises is about 40 MB).
+MAX_FILE = 1 << 30
+#: A variant's line: its code, then its parameters (as :class:`StoreWriter` writes it).
+_LINE = re.compile(rb'\{"variant": "([a-z][a-z0-9-]*@[0-9]+)", "params": ')
+
+
+def store_path(sheet_path: str | os.PathLike[str]) -> str:
+    """Where the variants file of the sheet at ``sheet_path`` lives: beside it,
+    ``.NAME.variants.jsonl``."""
+    folder, name = os.path.split(os.fspath(sheet_path))
+    stem = name.rsplit(".", 1)[0] if "." in name else name
+    return os.path.join(folder, f".{stem}.variants.jsonl")
+
+
+@functools.lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """SHA-256 of every file of the cgtutor package (its path and bytes, in order), the
+    Python version, numpy's version and the machine's architecture: what the drawing of a
+    variant depends on besides its kind and seed."""
+    import hashlib
+    import platform
+    import sys
+
+    import numpy
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    h = hashlib.sha256()
+    h.update(f"{sys.version_info[:3]}|{numpy.__version__}|{platform.machine()}".encode())
+    found = []
+    for folder, dirs, files in os.walk(root):
+        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+        found += [os.path.join(folder, f) for f in files if not f.endswith((".pyc", ".pyo"))]
+    for path in sorted(found):
+        h.update(b"\0" + os.path.relpath(path, root).encode("utf-8", "surrogateescape") + b"\0")
+        with open(path, "rb") as f:
+            h.update(f.read())
+    return h.hexdigest()
+
+
+class VariantStore:
+    """The variants file of one sheet, indexed: :meth:`params` of a variant's code. The file
+    is read where it is asked (``os.pread``, so forked workers share no file offset)."""
+
+    def __init__(self, path: str, index: dict[str, tuple[int, int]]) -> None:
+        self.path = path
+        self.index = index
+        self._fd: int | None = None
+        self._pid = -1
+
+    @classmethod
+    def open(cls, sheet_path: str | os.PathLike[str]) -> VariantStore | None:
+        """The variants file beside ``sheet_path``, or None when there is none that this
+        code wrote (absent, not a regular file, unreadable, too large, another
+        fingerprint)."""
+        path = store_path(sheet_path)
+        try:
+            fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        except OSError:
+            return None
+        try:
+            st = os.fstat(fd)
+            if not stat.S_ISREG(st.st_mode) or st.st_size > MAX_FILE:
+                return None  # a pipe, a device, a folder: not ours to read
+            with os.fdopen(os.dup(fd), "rb") as f:
+                head = f.readline(MAX_LINE)
+                try:
+                    meta = json.loads(head)
+                except ValueError:
+                    return None
+                if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+                    return None
+                if meta.get("code") != code_fingerprint():
+                    return None
+                index: dict[str, tuple[int, int]] = {}
+                at = len(head)
+                for line in f:
+                    m = _LINE.match(line)
+                    if m is not None and line.endswith(b"}\n") and len(line) <= MAX_LINE:
+                        index[m.group(1).decode("ascii")] = (at, len(line))
+                    at += len(line)
+        except OSError:
+            return None
+        finally:
+            os.close(fd)
+        return cls(path, index)
+
+    def params(self, variant: str) -> dict[str, Any] | None:
+        """The parameters recorded for ``variant`` (``kind@seed``), unvalidated, or None."""
+        where = self.index.get(variant)
+        if where is None:
+            return None
+        try:
+            if self._fd is None or self._pid != os.getpid():
+                self._fd = os.open(self.path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+                self._pid = os.getpid()
+            line = os.pread(self._fd, where[1], where[0])
+            item = json.loads(line)
+        except (OSError, ValueError):
+            return None
+        if not isinstance(item, dict) or item.get("variant") != variant:
+            return None
+        params = item.get("params")
+        return params if isinstance(params, dict) else None
+
+    def __getstate__(self) -> dict[str, Any]:  # to a spawned worker: the index, no descriptor
+        return {"path": self.path, "index": self.index}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(state["path"], state["index"])  # type: ignore[misc]
+
+
+#: The store the batch commands read (:func:`reading`), by the sheet's path.
+_ACTIVE: dict[str, VariantStore | None] | None = None
+
+
+@contextmanager
+def reading() -> Iterator[None]:
+    """Within the block, variants derived from a sheet with a file path take their
+    parameters from its variants file where it has them (:func:`lookup`)."""
+    global _ACTIVE
+    before, _ACTIVE = _ACTIVE, {}
+    try:
+        yield
+    finally:
+        _ACTIVE = before
+
+
+def active() -> bool:
+    """True within :func:`reading` (a worker started there is told so)."""
+    return _ACTIVE is not None
+
+
+def enable() -> None:
+    """Read variants files in this process from now on (a worker of a reading command)."""
+    global _ACTIVE
+    if _ACTIVE is None:
+        _ACTIVE = {}
+
+
+def lookup(sheet_path: str | None, kind: str, seed: int) -> dict[str, Any] | None:
+    """The recorded parameters of ``kind@seed`` beside the sheet at ``sheet_path``, within
+    :func:`reading` (else None, at once)."""
+    if _ACTIVE is None or sheet_path is None:
+        return None
+    if sheet_path not in _ACTIVE:
+        _ACTIVE[sheet_path] = VariantStore.open(sheet_path)
+    store = _ACTIVE[sheet_path]
+    return store.params(f"{kind}@{seed}") if store is not None else None
+
+
+class StoreWriter:
+    """Writes the variants file of the sheet at ``sheet_path``: :meth:`add` each variant
+    drawn, then :meth:`commit` once the sheet is written (:meth:`discard` otherwise). The
+    lines wait in an unnamed temporary file (memory stays bounded); at :meth:`commit` they
+    are copied to a temporary file beside the sheet, which is renamed into place. Every
+    failure to write is swallowed: the file is a cache."""
+
+    def __init__(self, sheet_path: str | os.PathLike[str]) -> None:
+        self.target = store_path(sheet_path)
+        self._buf: Any = None
+        self._lines = 0
+        import tempfile
+
+        try:
+            self._buf = tempfile.TemporaryFile("w+", encoding="utf-8", newline="\n")
+            self._buf.write(json.dumps({"format": FORMAT, "code": code_fingerprint()}) + "\n")
+        except OSError:
+            self.discard()
+
+    def add(self, variant: str, params: Mapping[str, Any]) -> None:
+        """Record the parameters of ``variant`` (``kind@seed``)."""
+        if self._buf is None:
+            return
+        try:
+            text = json.dumps(params, ensure_ascii=False, sort_keys=True)
+            self._buf.write(f'{{"variant": {json.dumps(variant)}, "params": {text}}}\n')
+            self._lines += 1
+        except (OSError, TypeError, ValueError):
+            self.discard()
+
+    def commit(self) -> None:
+        """Rename the file into place where nothing is, or a regular file; else (and when no
+        variant was added) write nothing."""
+        buf, self._buf = self._buf, None
+        if buf is None:
+            return
+        tmp = None
+        try:
+            if not self._lines:
+                return
+            try:
+                mode: int | None = os.lstat(self.target).st_mode
+            except FileNotFoundError:
+                mode = None
+            if mode is not None and not stat.S_ISREG(mode):
+                return  # a symlink, a device node, a pipe, a folder: left alone
+            import tempfile
+
+            fd, tmp = tempfile.mkstemp(prefix=".cgtutor-variants-", suffix=".tmp",
+                                       dir=os.path.dirname(self.target) or ".")  # fmt: skip
+            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as out:
+                buf.seek(0)
+                while chunk := buf.read(1 << 20):
+                    out.write(chunk)
+            os.replace(tmp, self.target)
+            tmp = None
+        except OSError:
+            pass
+        finally:
+            buf.close()
+            if tmp is not None:
+                try:
+                    os.unlink(tmp)
+                except OSError:
+                    pass
+
+    def discard(self) -> None:
+        """Drop what was written (nothing is renamed)."""
+        buf, self._buf = self._buf, None
+        if buf is not None:
+            try:
+                buf.close()
+            except OSError:
+                pass

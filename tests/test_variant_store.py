@@ -1,0 +1,220 @@
+"""The variants file (:mod:`cgtutor.sheets.store`): ``sheet --roster`` records the variants it
+drew beside the sheet, ``export`` and ``grade`` take them from it instead of drawing them
+again, and every output is the same bytes as without it. A file of other code, a damaged or
+altered line, a pipe or a symlink at its path: the variants are drawn, nothing fails."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from cgtutor.kinds import get_kind, kind_names
+from cgtutor.kinds.base import forget_variants
+from cgtutor.sheets import store, variants
+from cgtutor.sheets.sheet import generate
+
+IDS = [f"s{i:03d}" for i in range(34)]  # at least MIN_PARALLEL_STUDENTS (workers)
+KINDS = ("mipmap", "wrap", "diffuse", "shading-count")
+FORMATS = (("json",), ("markdown",), ("markdown", "--solutions"), ("latex",), ("moodle-xml",))
+
+
+@pytest.fixture
+def course(tmp_path: Path, run) -> Path:
+    """A secret per-student sheet of four kinds, as ``cgtutor sheet --roster`` writes it."""
+    roster = tmp_path / "r.csv"
+    roster.write_text("student\n" + "\n".join(IDS) + "\n", encoding="utf-8")
+    args = [a for k in KINDS for a in ("--kind", k)]
+    r = run("sheet", *args, "--seed", "8", "--roster", str(roster), "-o",
+            str(tmp_path / "c" / "c.toml"), "--solutions-dir", str(tmp_path / "sol"))  # fmt: skip
+    assert r.exit_code == 0, r.output
+    return tmp_path / "c" / "c.toml"
+
+
+@pytest.fixture
+def drawn(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """The variants drawn in this process (``generate`` as the variant rule calls it)."""
+    got: list[str] = []
+    keep = variants.generate
+
+    def counted(kind: str, seed: int, **kw: object):  # type: ignore[no-untyped-def]
+        got.append(f"{kind}@{seed}")
+        return keep(kind, seed, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(variants, "generate", counted)
+    return got
+
+
+def _lines(sheet: Path) -> list[dict]:
+    text = Path(store.store_path(sheet)).read_text(encoding="utf-8")
+    return [json.loads(line) for line in text.splitlines()]
+
+
+def _export(run, sheet: Path, out: Path, *fmt: str, jobs: str = "1") -> bytes:
+    forget_variants()
+    r = run("export", str(sheet), "--format", fmt[0], *fmt[1:], "-o", str(out), "--force",
+            "--jobs", jobs)  # fmt: skip
+    assert r.exit_code == 0, r.output
+    return out.read_bytes()
+
+
+def test_sheet_records_every_variant_it_drew(course: Path):
+    head, *lines = _lines(course)
+    assert head == {"format": store.FORMAT, "code": store.code_fingerprint()}
+    assert len(lines) == len(IDS) * len(KINDS)
+    for item in lines:  # each line is generate(kind, seed): the variant it names
+        kind, seed = item["variant"].split("@")
+        assert item["params"] == generate(kind, int(seed)).params
+    assert (os.stat(store.store_path(course)).st_mode & 0o777) == 0o600  # as secret as the sheet
+
+
+@pytest.mark.parametrize("fmt", FORMATS, ids=" ".join)
+def test_an_export_from_the_file_is_the_same_and_draws_nothing(course, tmp_path, run, drawn,
+                                                                fmt):  # fmt: skip
+    with_file = _export(run, course, tmp_path / "a.out", *fmt)
+    assert drawn == []  # every variant came from the file
+    os.rename(store.store_path(course), tmp_path / "kept")
+    without = _export(run, course, tmp_path / "b.out", *fmt)
+    assert len(drawn) == len(IDS) * len(KINDS)
+    assert with_file == without
+
+
+def test_workers_read_the_file_and_export_the_same(course, tmp_path, run):
+    one = _export(run, course, tmp_path / "a.json", "json")
+    two = _export(run, course, tmp_path / "b.json", "json", jobs="2")
+    os.remove(store.store_path(course))
+    assert one == two == _export(run, course, tmp_path / "c.json", "json", jobs="2")
+
+
+def test_grading_from_the_file_is_the_same(course, tmp_path, run, drawn):
+    answers = tmp_path / "a.csv"
+    rows = [f"{s},{k}-1,{a}" for s in IDS[:12] for k, a in
+            zip(KINDS, ("158 133; 113 108; 128", "1 2", "0.5 0.5 0.5", "3 3 3"))]  # fmt: skip
+    answers.write_text("student,exercise,answer\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    (tmp_path / "r").mkdir()
+    reports = []
+    for name in ("a.csv", "b.csv"):
+        forget_variants()
+        r = run("grade", str(answers), "--sheet", str(course), "--out", str(tmp_path / "r" / name))
+        assert r.exit_code == 0, r.output
+        reports.append((tmp_path / "r" / name).read_bytes())
+        if name == "a.csv":
+            assert drawn == []
+            os.remove(store.store_path(course))
+    assert len(drawn) == 12 * len(KINDS)
+    assert reports[0] == reports[1]
+
+
+def test_a_file_of_other_code_is_not_read(course, tmp_path, run, drawn):
+    path = Path(store.store_path(course))
+    head, *rest = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    other = json.dumps({"format": store.FORMAT, "code": "0" * 64}) + "\n"
+    path.write_text(other + "".join(rest), encoding="utf-8")
+    _export(run, course, tmp_path / "a.json", "json")
+    assert len(drawn) == len(IDS) * len(KINDS)
+
+
+def test_damaged_and_altered_lines_are_drawn_again(course, tmp_path, run, drawn):
+    """A line that does not read, whose parameters the kind refuses, or that validating
+    changes, is not used: that variant is drawn, the others come from the file."""
+    want = _export(run, course, tmp_path / "a.json", "json")
+    path = Path(store.store_path(course))
+    head, *lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    items = [json.loads(x) for x in lines]
+    assert items[2]["variant"].startswith("diffuse@")
+    broken = items[0]["variant"]
+    refused, changed = items[1], items[2]
+    refused["params"] = {"nonsense": 1}
+    # the point written "3.0" for 3: the kind reads it, but gives 3 back
+    changed["params"]["point"] = [f"{c}.0" for c in changed["params"]["point"]]
+    new = [lines[0][:40] + "\n", json.dumps(refused) + "\n", json.dumps(changed) + "\n",
+           *lines[3:-1], lines[-1][:-5]]  # fmt: skip
+    path.write_text(head + "".join(new), encoding="utf-8")
+    forget_variants()
+    drawn.clear()
+    assert _export(run, course, tmp_path / "b.json", "json") == want
+    last = items[-1]["variant"]
+    assert sorted(drawn) == sorted([broken, refused["variant"], changed["variant"], last])
+
+
+def test_not_json_at_all_is_no_file(course, tmp_path, run, drawn):
+    Path(store.store_path(course)).write_bytes(b"\xff\x00 not a variants file\n")
+    _export(run, course, tmp_path / "a.json", "json")
+    assert len(drawn) == len(IDS) * len(KINDS)
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="named pipes")
+def test_a_pipe_or_a_symlink_at_its_path_is_left_alone(course, tmp_path, run):
+    """``sheet --force`` neither replaces nor writes to what is not a regular file at the
+    variants file's path; ``export`` does not block on a pipe there."""
+    path = Path(store.store_path(course))
+    os.remove(path)
+    os.mkfifo(path)
+    want = _export(run, course, tmp_path / "a.json", "json")  # would hang if it read the pipe
+    roster = tmp_path / "r.csv"
+    args = [a for k in KINDS for a in ("--kind", k)]
+    r = run("sheet", *args, "--seed", "8", "--roster", str(roster), "-o", str(course),
+            "--solutions-dir", str(tmp_path / "sol"), "--force")  # fmt: skip
+    assert r.exit_code == 0, r.output
+    assert path.is_fifo()
+    os.remove(path)
+    target = tmp_path / "elsewhere.jsonl"
+    target.write_text("mine\n", encoding="utf-8")
+    path.symlink_to(target)
+    r = run("sheet", *args, "--seed", "8", "--roster", str(roster), "-o", str(course),
+            "--solutions-dir", str(tmp_path / "sol"), "--force")  # fmt: skip
+    assert r.exit_code == 0, r.output
+    assert path.is_symlink() and target.read_text(encoding="utf-8") == "mine\n"
+    assert _export(run, course, tmp_path / "b.json", "json") == want
+    assert not [p for p in course.parent.iterdir() if p.name.startswith(".cgtutor-variants-")]
+
+
+def test_a_single_check_does_not_read_it(course, run, monkeypatch):
+    """Only the batch commands read the file: ``check`` of one variant draws it."""
+    opened: list[str] = []
+    monkeypatch.setattr(store.VariantStore, "open", classmethod(lambda cls, p: opened.append(p)))
+    code = next(iter(json.loads(Path(course.parent.parent / "sol" / "c.key.json").read_text(
+        encoding="utf-8"))["students"][IDS[0]].values()))["code"]  # fmt: skip
+    r = run("check", f"{course}#{code}", "1 2 3")
+    assert r.exit_code in (0, 1), r.output
+    assert opened == []
+
+
+@pytest.mark.parametrize("kind", kind_names())
+def test_every_kind_reads_back_what_it_drew(kind):
+    """The file's rule rests on this: a drawn variant's parameters survive JSON unchanged,
+    and validating them gives them back (so an altered line is told by validating it)."""
+    k = get_kind(kind)
+    for seed in range(12):
+        p = generate(kind, seed).params
+        back = json.loads(json.dumps(p, ensure_ascii=False, sort_keys=True))
+        assert back == p
+        assert k.validate(back, exercise="x") == p
+
+
+def test_the_fingerprint_follows_the_code(tmp_path, monkeypatch):
+    """The fingerprint is of the package's files: a changed byte in any of them changes it."""
+    import shutil
+
+    import cgtutor
+
+    pkg = Path(cgtutor.__file__).parent
+    copy = tmp_path / "cgtutor"
+    shutil.copytree(pkg, copy, ignore=shutil.ignore_patterns("__pycache__"))
+
+    def at(root: Path) -> str:
+        store.code_fingerprint.cache_clear()
+        monkeypatch.setattr(store, "__file__", str(root / "sheets" / "store.py"))
+        return store.code_fingerprint()
+
+    try:
+        first = at(copy)
+        assert first == at(pkg)  # the same files
+        data = copy / "data" / "slides.toml"
+        data.write_bytes(data.read_bytes() + b"\n")
+        assert at(copy) != first
+    finally:
+        monkeypatch.undo()
+        store.code_fingerprint.cache_clear()
