@@ -11,7 +11,12 @@ It writes, in a temporary folder, a roster CSV of ``--students`` ids and runs
 ``python -m cgtutor sheet --kind K1 … --roster students.csv --seed 22 -o course/course.toml``
 (a secret sheet: a course secret is created beside it, as an instructor's first run does), then
 ``python -m cgtutor export course/course.toml --format F -o FILE`` for every format ``export``
-offers (Markdown and LaTeX also with ``--solutions``). Each command runs under a small parent
+offers (Markdown and LaTeX also with ``--solutions``), then ``python -m cgtutor grade
+answers.csv --sheet course/course.toml --out report.csv`` of every student's every exercise
+answered with the key's own text (:func:`write_answers`). ``sheet`` writes the variants file
+beside the sheet (docs/sheets.md), which the exports and ``grade`` read; ``--no-variants-file``
+deletes it after ``sheet``, so that every command draws the variants again (as before it
+existed). Each command runs under a small parent
 process of its own, so ``resource.getrusage(RUSAGE_CHILDREN).ru_maxrss`` is that command's
 peak resident memory. ``--repeat N`` runs every command N times and prints the best wall time
 (the machine is shared: the fastest run is the least disturbed one) and the largest peak.
@@ -87,6 +92,21 @@ def run(cmd: list[str], cwd: Path) -> dict[str, Any]:
     return out
 
 
+def write_answers(key_file: Path, answers: Path) -> None:
+    """An answers file of the course: every student's every exercise, answered with the
+    key's own text in the sheet's language (``grade`` of a whole course, right answers)."""
+    import csv
+
+    key = json.loads(key_file.read_text(encoding="utf-8"))
+    lang = key.get("lang", "de")
+    with answers.open("w", encoding="utf-8", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["student", "exercise", "answer"])
+        for student, entries in key["students"].items():
+            for ex_id, entry in entries.items():
+                w.writerow([student, ex_id, entry["canonical"][lang]])
+
+
 def machine() -> str:
     cpu = platform.processor() or platform.machine()
     try:
@@ -111,6 +131,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=1, help="runs per command (best wall)")
     ap.add_argument("--only", action="append", help="run only these commands (sheet, FORMAT)")
     ap.add_argument("--keep", type=Path, default=None, help="folder to keep the files in")
+    ap.add_argument(
+        "--no-variants-file",
+        action="store_true",
+        help="delete the variants file after sheet (every command draws again)",
+    )
     ap.add_argument("--jobs", type=int, action="append",
                     help="--jobs of every command (worker processes; 0: one per CPU); "
                     "repeatable: each command runs with each, in turn (default: 1)")  # fmt: skip
@@ -135,6 +160,9 @@ def main(argv: list[str] | None = None) -> int:
         name = " ".join([fmt, *extra])
         commands.append((name, [*py, "export", str(sheet), "--format", fmt, *extra, "-o",
                                 str(target), "--force"], target))  # fmt: skip
+    answers, report = folder / "answers.csv", folder / "report.csv"
+    commands.append(("grade", [*py, "grade", str(answers), "--sheet", str(sheet), "--out",
+                               str(report), "--force"], report))  # fmt: skip
     print(f"machine: {machine()}")
     print(f"folder: {folder}")
     n = args.students * len(kinds)
@@ -148,6 +176,8 @@ def main(argv: list[str] | None = None) -> int:
         first_wall = None
         for j in jobs:
             runs = [run([*cmd, "--jobs", str(j)], ROOT) for _ in range(args.repeat)]
+            if name == "grade" and not answers.exists():
+                write_answers(folder / "solutions" / "course.key.json", answers)
             failed = [r for r in runs if r["rc"] != 0]
             if failed:
                 print(f"{name:22s} FAILED (exit {failed[0]['rc']}): {failed[0]['err'].strip()}")
@@ -155,6 +185,8 @@ def main(argv: list[str] | None = None) -> int:
                 if name == "sheet":
                     return 1
                 continue
+            if name == "sheet" and args.no_variants_file:
+                (sheet.parent / ".course.variants.jsonl").unlink(missing_ok=True)
             wall = min(r["wall"] for r in runs)
             mb = max(r["maxrss_kb"] for r in runs) / 1024
             size = ""
