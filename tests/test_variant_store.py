@@ -118,7 +118,8 @@ def test_a_file_of_other_code_is_not_read(course, tmp_path, run, drawn):
 
 def test_damaged_and_altered_lines_are_drawn_again(course, tmp_path, run, drawn):
     """A line that does not read, whose parameters the kind refuses, or that validating
-    changes, is not used: that variant is drawn, the others come from the file."""
+    changes, is not used: that variant is drawn, the others come from the file (also after
+    a line too long to be a variant's, and with the last line cut off)."""
     want = _export(run, course, tmp_path / "a.json", "json")
     path = Path(store.store_path(course))
     head, *lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
@@ -129,8 +130,9 @@ def test_damaged_and_altered_lines_are_drawn_again(course, tmp_path, run, drawn)
     refused["params"] = {"nonsense": 1}
     # the point written "3.0" for 3: the kind reads it, but gives 3 back
     changed["params"]["point"] = [f"{c}.0" for c in changed["params"]["point"]]
+    huge = '{"variant": "wrap@1", "params": {"x": "' + "9" * store.MAX_LINE + '"}}\n'
     new = [lines[0][:40] + "\n", json.dumps(refused) + "\n", json.dumps(changed) + "\n",
-           *lines[3:-1], lines[-1][:-5]]  # fmt: skip
+           *lines[3:10], huge, *lines[10:-1], lines[-1][:-5]]  # fmt: skip
     path.write_text(head + "".join(new), encoding="utf-8")
     forget_variants()
     drawn.clear()

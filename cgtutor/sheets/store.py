@@ -46,8 +46,9 @@ from typing import Any
 FORMAT = "cgtutor-variants/1"
 #: The longest line read (a variant's parameters are a few hundred bytes).
 MAX_LINE = 1 << 20
-#: The largest file read (10,000 students × 10 exercises is about 40 MB).
-MAX_FILE = 1 << 30
+#: The largest file read (10,000 students × 10 exercises is about 40 MB; a larger file is
+#: not read, and its variants are drawn).
+MAX_FILE = 1 << 28
 #: A variant's line: its code, then its parameters (as :class:`StoreWriter` writes it).
 _LINE = re.compile(rb'\{"variant": "([a-z][a-z0-9-]*@[0-9]+)", "params": ')
 
@@ -85,6 +86,34 @@ def code_fingerprint() -> str:
     return h.hexdigest()
 
 
+def _index(f: Any) -> dict[str, tuple[int, int]] | None:
+    """Where each variant's line of the open variants file ``f`` is (offset, length), or
+    None when its first line is not this code's."""
+    head = f.readline(MAX_LINE)
+    try:
+        meta = json.loads(head)
+    except ValueError:
+        return None
+    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+        return None
+    if meta.get("code") != code_fingerprint():
+        return None
+    index: dict[str, tuple[int, int]] = {}
+    at = len(head)
+    while line := f.readline(MAX_LINE + 1):
+        start, at = at, at + len(line)
+        if not line.endswith(b"\n"):  # longer than MAX_LINE, or the last line cut off:
+            while more := f.readline(MAX_LINE + 1):  # skipped whole
+                at += len(more)
+                if more.endswith(b"\n"):
+                    break
+            continue
+        m = _LINE.match(line)
+        if m is not None and line.endswith(b"}\n"):
+            index[m.group(1).decode("ascii")] = (start, len(line))
+    return index
+
+
 class VariantStore:
     """The variants file of one sheet, indexed: :meth:`params` of a variant's code. The file
     is read where it is asked (``os.pread``, so forked workers share no file offset)."""
@@ -105,32 +134,21 @@ class VariantStore:
             fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
         except OSError:
             return None
+        index: dict[str, tuple[int, int]] | None = None
         try:
             st = os.fstat(fd)
-            if not stat.S_ISREG(st.st_mode) or st.st_size > MAX_FILE:
-                return None  # a pipe, a device, a folder: not ours to read
-            with os.fdopen(os.dup(fd), "rb") as f:
-                head = f.readline(MAX_LINE)
-                try:
-                    meta = json.loads(head)
-                except ValueError:
-                    return None
-                if not isinstance(meta, dict) or meta.get("format") != FORMAT:
-                    return None
-                if meta.get("code") != code_fingerprint():
-                    return None
-                index: dict[str, tuple[int, int]] = {}
-                at = len(head)
-                for line in f:
-                    m = _LINE.match(line)
-                    if m is not None and line.endswith(b"}\n") and len(line) <= MAX_LINE:
-                        index[m.group(1).decode("ascii")] = (at, len(line))
-                    at += len(line)
+            if stat.S_ISREG(st.st_mode) and st.st_size <= MAX_FILE:  # not a pipe, a device
+                with os.fdopen(os.dup(fd), "rb") as f:
+                    index = _index(f)
         except OSError:
-            return None
-        finally:
             os.close(fd)
-        return cls(path, index)
+            return None
+        if index is None:
+            os.close(fd)
+            return None
+        out = cls(path, index)
+        out._fd, out._pid = fd, os.getpid()  # read where it was indexed (not a newer file)
+        return out
 
     def params(self, variant: str) -> dict[str, Any] | None:
         """The parameters recorded for ``variant`` (``kind@seed``), unvalidated, or None."""
