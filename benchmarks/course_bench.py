@@ -175,9 +175,9 @@ def main(argv: list[str] | None = None) -> int:
             continue
         first_wall = None
         for j in jobs:
-            runs = [run([*cmd, "--jobs", str(j)], ROOT) for _ in range(args.repeat)]
             if name == "grade" and not answers.exists():
                 write_answers(folder / "solutions" / "course.key.json", answers)
+            runs = [run([*cmd, "--jobs", str(j)], ROOT) for _ in range(args.repeat)]
             failed = [r for r in runs if r["rc"] != 0]
             if failed:
                 print(f"{name:22s} FAILED (exit {failed[0]['rc']}): {failed[0]['err'].strip()}")

@@ -437,3 +437,19 @@ def test_follows_is_a_promise_kept(name):
             assert kb._followed(k, params, exp, given, comps, wrong, void=void) == kb._followed(
                 asks, params, exp, given, comps, wrong, void=void
             ), (seed, vals)
+
+
+@pytest.mark.parametrize("name", kind_names())
+def test_the_key_alone_is_the_key_with_the_mistakes(name):
+    """``Kind.key`` (the key without the named mistakes, where a kind has ``compute_key``: the
+    JSON export, the key file and the records ask for it alone) is ``compute``'s key, on
+    fresh memos, for the generated seeds and every question a kind asks."""
+    from cgtutor.kinds.base import forget_variants
+
+    k = get_kind(name)
+    for seed in QUICK_SEEDS:
+        p = generate(name, seed).params
+        forget_variants()
+        k.__dict__.pop("_solved", None)
+        alone = k.key(p)
+        assert alone == k.compute(p)[0], (name, seed)

@@ -57,7 +57,7 @@ def _exercise_json(ex: Exercise, lg: str) -> dict[str, Any]:
             "answer_format": st.answer_format,
             "figures": [_figure_json(f) for f in st.figures],
         },
-        "answer": answer_record(k.expected(ex.params)),
+        "answer": answer_record(k.key(ex.params)),
     }
 
 

@@ -675,7 +675,7 @@ def _key_entry(ex: Exercise) -> dict[str, Any]:
         "seed": ex.seed,
         "variant": ex.variant,
         "code": variant_code(ex),
-        **answer_record(k.expected(ex.params)),
+        **answer_record(k.key(ex.params)),
     }
 
 

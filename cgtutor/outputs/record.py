@@ -86,7 +86,7 @@ def solution_record(ex: Exercise) -> dict[str, Any]:
         "seed": ex.seed,
         "student": ex.student,
         "variant": ex.variant,
-        "answer": answer_record(k.expected(ex.params)),
+        "answer": answer_record(k.key(ex.params)),
         "exact": sol.answer_exact,
         "decimal": sol.answer_decimal,
         "steps": [as_dict(s) for s in sol.steps],

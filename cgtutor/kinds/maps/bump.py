@@ -572,6 +572,11 @@ class BumpKind(kb.Kind):
         kept = kb.keep_distinct(exp, _whole_mistakes(st))
         return exp, tuple(kb.add_distinct(exp, kept, _finer_mistakes(st)))
 
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        if params.get("question") == GOURAUD:
+            return choice.solve(params["options"])[0]
+        return _value_expected(params)
+
     def null_evidence(
         self, params: Mapping[str, Any], exp: Expected
     ) -> tuple[tuple[Misconception, ...], tuple[bool, ...]]:

@@ -584,10 +584,17 @@ class EnvmapKind(kb.Kind):
 
     def compute(self, params: Mapping[str, Any]) -> tuple[Expected, tuple[Misconception, ...]]:
         ex = _Ex(params)
-        plan = _Plan(ex, mistakes=False)
-        exp = _expected_of(ex, _answer_steps(ex), plan.answer(ex))
+        exp = self._key_of(ex)
         kept = kb.keep_distinct(exp, _raw_misconceptions(ex))
         return exp, tuple(kb.add_distinct(exp, kept, _raw_misconceptions(ex, finer=True)))
+
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        return self._key_of(_Ex(params))
+
+    @staticmethod
+    def _key_of(ex: _Ex) -> Expected:
+        plan = _Plan(ex, mistakes=False)
+        return _expected_of(ex, _answer_steps(ex), plan.answer(ex))
 
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null

@@ -467,6 +467,9 @@ class GouraudKind(kb.Kind):
         # the separated candidates again: near the key too they are named, not "imprecise"
         return exp, (*kept, *sh.more_kept(exp, kept, [*cands, *_more(s)]))
 
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        return solved(params).expected()
+
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart (the others may coincide with one of
         them or a null answer: then grading lists every one)."""

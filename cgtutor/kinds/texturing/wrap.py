@@ -408,6 +408,9 @@ class WrapKind(kb.Kind):
         more = _finer_misconceptions(params)
         return exp, tuple(kb.add_distinct(exp, kb.keep_distinct(exp, wrong), more))
 
+    def compute_key(self, params: Mapping[str, Any]) -> Expected:
+        return _expected(params)
+
     def kept_apart(self, params: Mapping[str, Any]) -> list[Misconception]:
         """The named mistakes the generator keeps apart from each other and from the null
         answers; the finer ones (:func:`_finer_misconceptions`) may coincide with them."""
