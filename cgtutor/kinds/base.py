@@ -645,8 +645,9 @@ class Kind:
 
     def key(self, params: Mapping[str, Any]) -> Expected:
         """The answer key, without computing the named mistakes where the kind can
-        (:meth:`compute_key`) and they are not known yet: checking a right answer needs
-        none of them (:meth:`check`)."""
+        (:meth:`compute_key`) and they are not known yet: checking a right answer, a
+        statement and the JSON export need none of them (:meth:`check`). Memoised like
+        :meth:`solve` (:func:`forget_variants` clears it)."""
         if type(self).compute_key is Kind.compute_key:
             return self.expected(params)
         memo = self.__dict__.get("_solved")
@@ -656,7 +657,9 @@ class Kind:
             hit = memo.get(json.dumps(params, sort_keys=True, default=str))
             if hit is not None:
                 return hit[0]
-        return self.compute_key(params)
+        # remembered as solve remembers (a statement and the key of one export ask for it)
+        keys = self.__dict__.setdefault("_keys", {})
+        return memoised(keys, params, self.compute_key, self.SOLVE_CACHE)
 
     # -- duties every kind implements -------------------------------------------------
     def generate(self, rng: random.Random) -> dict[str, Any]:

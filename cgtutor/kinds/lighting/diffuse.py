@@ -213,7 +213,7 @@ class DiffuseKind(lc.SceneKind):
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         sc = lc.scene_of(params)
-        exp = self.expected(params)
+        exp = self.key(params)
         j = sc.light
         many = len(sc.lights) > 1
         rd = lc.point_text(sc.r_d, lang)

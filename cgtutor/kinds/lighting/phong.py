@@ -275,7 +275,7 @@ class PhongKind(lc.SceneKind):
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         sc = lc.scene_of(params)
-        exp = self.expected(params)
+        exp = self.key(params)
         assert sc.observer is not None
         n = len(sc.lights)
         m = lc.num(sc.shininess, lang)

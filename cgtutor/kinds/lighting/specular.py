@@ -241,7 +241,7 @@ class SpecularKind(lc.SceneKind):
 
     def statement(self, params: Mapping[str, Any], lang: str) -> Statement:
         sc = lc.scene_of(params)
-        exp = self.expected(params)
+        exp = self.key(params)
         j = sc.light
         many = len(sc.lights) > 1
         assert sc.observer is not None

@@ -666,7 +666,7 @@ class BumpKind(kb.Kind):
         if params.get("question") == GOURAUD:
             return choice.statement(QUESTION, params["options"], OPTIONS, lang)
         st = _Setup(params)
-        exp = self.expected(params)
+        exp = self.key(params)
         T, B, N = (point_text(v, lang) for v in (st.T, st.B, st.N))
         ij = point_text((st.i, st.j), lang)
         if st.scheme is Differences.CENTRAL:

@@ -615,7 +615,7 @@ class LightmapKind(kb.Kind):
             return choice.statement(QUESTION, params["options"], OPTIONS, lang)
         texel, grid, s, t = _read(params)
         w, h = _size(grid)
-        exp = self.expected(params)
+        exp = self.key(params)
         base = params.get("base_size")
         base_de = f" (die Textur selbst hat {base[0]}×{base[1]} Texel)" if base else ""
         base_en = f" (the texture itself has {base[0]}×{base[1]} texels)" if base else ""

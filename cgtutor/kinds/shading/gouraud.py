@@ -624,7 +624,7 @@ class GouraudKind(kb.Kind):
     # -- statement ---------------------------------------------------------------------------------
     def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         s = solved(params)
-        exp = self.expected(params)
+        exp = self.key(params)
         corners = ", ".join(f"{n} = {point_text(p, lang)}" for n, p in zip(NAMES, s.tri))
         i, j = params["pixel"]
         xc = point_text(s.x, lang)

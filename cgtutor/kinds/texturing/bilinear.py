@@ -471,7 +471,7 @@ class BilinearKind(kb.Kind):
     # -- texts ----------------------------------------------------------------------------
     def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         p = _P(params)
-        exp = self.expected(params)
+        exp = self.key(params)
         mode = str(p.mode)
         border = ""
         if p.mode is Wrap.CLAMP_TO_BORDER:

@@ -507,7 +507,7 @@ class LodKind(kb.Kind):
 
     def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         w, h, px, py, s, t = _key(params)
-        exp = self.expected(params)
+        exp = self.key(params)
         corner = point_text((s, t), lang)
         text = tr(
             lang,

@@ -872,7 +872,7 @@ class MipmapKind(kb.Kind):
     def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         channel, levels, rounding = _key(params)
         n = len(channel)
-        exp = self.expected(params)
+        exp = self.key(params)
         all_levels = list(levels) == list(range(1, n.bit_length()))
         if all_levels:
             ask = tr(

@@ -481,7 +481,7 @@ class TrilinearKind(kb.Kind):
     # -- texts ----------------------------------------------------------------------------
     def statement(self, params: Mapping[str, Any], lang: str) -> kb.Statement:
         p = _P(params)
-        exp = self.expected(params)
+        exp = self.key(params)
         rho = 2.0 ** float(p.lam)
         border = ""
         if Wrap.CLAMP_TO_BORDER in (p.ms, p.mt):
