@@ -754,3 +754,26 @@ def test_export_command_writes_refuses_and_prints(tmp_path, run):
     res = run("export", str(tmp_path / "nope.toml"), "--format", "json")
     code, _, err = res.exit_code, res.stdout, res.stderr
     assert code == 2
+
+
+def test_lms_places_of_a_fixed_band_are_those_of_every_value():
+    """lms_places finds the places of a band that does not depend on the value (places,
+    absolute) once; they are the places the rule gives for any value, and a relative band's
+    still follow the value."""
+    from fractions import Fraction
+
+    from cgtutor.answers import Tolerance
+    from cgtutor.answers.limits import MAX_PLACES
+    from cgtutor.outputs.lms import lms_places
+
+    def rule(tol: Tolerance, v: Fraction) -> int | None:
+        band = tol.band(v)
+        if band <= 0:
+            return None
+        return next((p for p in range(MAX_PLACES + 1) if Fraction(1, 2 * 10**p) <= band),
+                    MAX_PLACES)  # fmt: skip
+
+    for tol in (Tolerance.places(3), Tolerance.absolute(Fraction(1, 40)), Tolerance.absolute(0),
+                Tolerance.relative(Fraction(1, 100))):  # fmt: skip
+        for v in (Fraction(0), Fraction(1, 3), Fraction(-250), Fraction(7, 10**6), 0.1, 12.5):
+            assert lms_places(tol, v) == rule(tol, Fraction(v)), (tol, v)

@@ -21,3 +21,10 @@ def test_clean_text_replaces_each_refused_character_and_keeps_the_rest() -> None
     assert clean_text(text) == "a\ufffdb\ufffdc\ufffdd\ufffde\ufffd\tf\né\U0010fffd"
     plain = "Blatt 1 · Aufgabe 3"
     assert clean_text(plain) is plain
+
+
+def test_a_printable_character_is_one_the_rule_keeps_for_every_code_point() -> None:
+    """clean_text returns a printable text at once (str.isprintable, in C): that is sound
+    only if no printable character is one the rule refuses."""
+    refused = [hex(c) for c in range(0x110000) if chr(c).isprintable() and not _xml_char_ok(chr(c))]
+    assert refused == []

@@ -90,8 +90,8 @@ def clean_text(text: str) -> str:
     """``text`` without the characters no output format may carry: control characters
     (other than tab and line breaks), surrogates and non-characters (U+FFFE, U+FFFF, …)
     become U+FFFD, so every text is valid XML 1.0 and prints in LaTeX."""
-    if _NOT_XML.search(text) is None:
-        return text
+    if text.isprintable() or _NOT_XML.search(text) is None:  # printable: none of them (a test
+        return text  # holds it for every code point); tabs and line breaks: the pattern looks
     return _NOT_XML.sub("\ufffd", text)
 
 

@@ -19,6 +19,7 @@ reads them.
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Sequence
 from fractions import Fraction
@@ -56,7 +57,14 @@ def lms_places(tol: Tolerance, value: Number) -> int | None:
     """The decimal places a platform's answer is written with: the fewest whose rounding
     error the tolerance's band around ``value`` holds (``places(3)`` → 3), None for a band of
     0 (an exact answer)."""
-    band = tol.band(Fraction(value))
+    if tol.fixed_band is not None:  # places, absolute: the same band for every value
+        return _places_of(tol.band(Fraction(0)))
+    return _places_of(tol.band(Fraction(value)))
+
+
+@functools.lru_cache(maxsize=64)
+def _places_of(band: Fraction) -> int | None:
+    """The fewest decimal places whose rounding error ``band`` holds (None for 0)."""
     if band <= 0:
         return None
     n, d = band.numerator, band.denominator
