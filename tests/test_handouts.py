@@ -245,6 +245,26 @@ def test_markdown_links_the_pictures_it_collects():
     assert "](figures/" not in markdown.sheet_markdown(sheet)  # no pictures: tables only
 
 
+def test_pictures_are_written_as_one_set_and_kept_where_they_are_already(tmp_path):
+    """Pictures.write puts every picture in its folder; a later export finds a picture whose
+    file holds its bytes already and leaves that file as it is (its name is its content's
+    hash), and rewrites one whose file differs (damaged, or another file at that name)."""
+    import os
+
+    sheet = ps.build_sheet([ps.KindCount(k, 1) for k in PICTURED], 3, name="p", lang="en")
+    pics = figures.Pictures()
+    markdown.sheet_markdown(sheet, pictures=pics)
+    folder = tmp_path / "figures"
+    pics.write(folder)
+    assert {p.name: p.read_text(encoding="utf-8") for p in folder.iterdir()} == pics.files
+    first, second, *_ = sorted(pics.files)
+    kept = os.stat(folder / first)
+    (folder / second).write_text("damaged", encoding="utf-8")
+    pics.write(folder)
+    assert os.stat(folder / first).st_ino == kept.st_ino  # not replaced
+    assert (folder / second).read_text(encoding="utf-8") == pics.files[second]
+
+
 def test_the_triangle_is_drawn_on_its_pixel_grid_with_the_centres():
     from cgtutor.sheets.sheet import generate
 

@@ -333,7 +333,7 @@ def export_cmd(
         cgtutor export exercises/week1.toml --format latex --solutions -o week1-solutions.tex
         cgtutor export exercises/w2.toml --format moodle-xml -o w2.xml
     """
-    from cgtutor.fsutil import AtomicOutput, atomic_write
+    from cgtutor.fsutil import AtomicOutput
     from cgtutor.outputs.export import write_export
     from cgtutor.sheets import store
     from cgtutor.sheets.sheet import load_sheet
@@ -381,8 +381,7 @@ def export_cmd(
             from cgtutor.outputs.markdown import PICTURE_DIR
 
             folder = target.parent / PICTURE_DIR
-            for pic, svg_text in pictures.files.items():  # content-addressed: same name, same file
-                atomic_write(folder / pic, svg_text)
+            pictures.write(folder)  # content-addressed: same name, same file
             click.echo(i18n.tr(de=f"{len(pictures.files)} Bilder geschrieben in {folder}",
                                en=f"wrote {len(pictures.files)} pictures in {folder}"),
                        err=True)  # fmt: skip

@@ -29,15 +29,19 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from xml.sax.saxutils import escape as _xml_escape
 
 from cgtutor.answers import format_number
 from cgtutor.errors import CgtutorError
 from cgtutor.kinds.base import Figure, tr
 from cgtutor.outputs.common import one_line
+
+if TYPE_CHECKING:
+    from pathlib import Path
 from cgtutor.records import Record
 
 # ---------------------------------------------------------------------------------------------
@@ -623,6 +627,20 @@ def _svg_file_name(text: str) -> str:
     return "figure-" + hashlib.sha256(text.encode("utf-8")).hexdigest()[:12] + ".svg"
 
 
+def _same_file(path: Path, data: bytes) -> bool:
+    """True when ``path`` is a regular file (a symlink's target: one) holding ``data``."""
+    import stat
+
+    try:
+        st = os.stat(path)
+        if not stat.S_ISREG(st.st_mode) or st.st_size != len(data):
+            return False
+        with open(path, "rb") as f:
+            return f.read(len(data) + 1) == data
+    except OSError:
+        return False
+
+
 class Pictures:
     """The picture files an export writes (name → SVG text), collected while it renders
     (:meth:`add` returns the name to link to)."""
@@ -635,3 +653,17 @@ class Pictures:
         name = _svg_file_name(text)
         self.files.setdefault(name, text)
         return name
+
+    def write(self, folder: Path) -> None:
+        """Write the pictures into ``folder`` as one set of files (synced, then put in place
+        together: :class:`~cgtutor.fsutil.FileSet`). A picture whose file is there already,
+        a regular file with the same bytes (its name is its content's hash: an export
+        written before), is left as it is."""
+        from cgtutor.fsutil import FileSet
+
+        with FileSet(overwrite=True) as fs:
+            for name, text in self.files.items():
+                path = folder / name
+                if not _same_file(path, text.encode("utf-8")):
+                    fs.write(path, text, make_parents=True)
+            fs.commit()
