@@ -65,45 +65,65 @@ Candidate = tuple[Misconception, list[Bound], float, float]
 
 @dataclass
 class _Prepared:
+    """A variant as the grader grades it: the key and its bounds at once; the named mistakes
+    and, for a kind graded by the shared credit model alone, its evidence (:meth:`evidence`)
+    when the first answer needs them (a right answer needs neither, a course's grading run
+    usually meets each variant once)."""
+
     kind: Kind
     params: Mapping[str, Any]
     exp: Expected
-    wrong: list[Misconception]
     lang: str
     fast: bool
     exp_bounds: list[Bound]
     #: key of the shared "correct" cache: same kind, labels and tolerance → same text
     fb_key: tuple[str, tuple[str, ...], Any]
     answers: dict[str, Result] = field(default_factory=dict)
-    #: for a kind graded by the shared credit model alone (:func:`grade_values`): the null
-    #: answers with the bounds of their values, whether a null answer gets each component
-    #: right, and the misconceptions with their bounds (those of the key's length)
-    nulls: Candidates | None = None
-    given_away: tuple[bool, ...] = ()
-    mistakes: Candidates = field(default_factory=lambda: Candidates([]))
+    #: whether the matches of the shared credit model (:func:`grade_values`) are decided
+    #: here, with the bounds of :meth:`evidence` (the fast path, and a kind that keeps it)
+    shared: bool = False
+    _wrong: list[Misconception] | None = None
+    _evidence: tuple[Candidates, tuple[bool, ...], Candidates] | None = None
     #: the verdicts worded so far, by what the values decided (``grade_values``'s ``memo``),
     #: and their report rows, by the verdict's identity (the verdict kept beside its row)
     verdicts: dict[Any, Any] = field(default_factory=dict)
     rows: dict[int, tuple[Any, Result]] = field(default_factory=dict)
     #: whether the kind reads answers with the answer grammar alone (no words of its own), so
     #: that an answer the fast reader leaves to the grammar still gets the shared model's
-    #: matches and kept verdicts (with ``nulls``)
+    #: matches and kept verdicts (with :attr:`shared`)
     grammar_only: bool = False
+
+    @property
+    def wrong(self) -> list[Misconception]:
+        """The variant's named mistakes (computed when first asked for)."""
+        if self._wrong is None:
+            self._wrong = list(self.kind.misconceptions(self.params))
+        return self._wrong
+
+    def evidence(self) -> tuple[Candidates, tuple[bool, ...], Candidates]:
+        """For :attr:`shared`: the null answers with the bounds of their values, whether a
+        null answer gets each component right, and the named mistakes with their bounds
+        (those of the key's length); computed when first asked for."""
+        if self._evidence is None:
+            exp, n = self.exp, len(self.exp.values)
+            nulls, away = self.kind.null_evidence(self.params, exp)
+            self._evidence = (
+                Candidates([_candidate(z, exp) for z in nulls if len(z.values) == n]),
+                away,
+                Candidates([_candidate(m, exp) for m in self.wrong if len(m.values) == n]),
+            )
+        return self._evidence
 
 
 def _prepare(ex: Exercise, lang: str) -> _Prepared:
     kind = get_kind(ex.kind)
-    exp = kind.expected(ex.params)
-    wrong = list(kind.misconceptions(ex.params))
+    exp = kind.key(ex.params)  # the key alone, where the kind can: the mistakes wait
     fast = fast_capable(kind, exp)
     exp_bounds = [bound(v, exp) for v in exp.values] if fast else []
-    prep = _Prepared(kind, ex.params, exp, wrong, lang, fast, exp_bounds,
+    prep = _Prepared(kind, ex.params, exp, lang, fast, exp_bounds,
                      (kind.name, exp.labels, exp.tolerance))  # fmt: skip
     if fast and kind.shared_grade:
-        n = len(exp.values)
-        nulls, prep.given_away = kind.null_evidence(ex.params, exp)
-        prep.nulls = Candidates([_candidate(z, exp) for z in nulls if len(z.values) == n])
-        prep.mistakes = Candidates([_candidate(m, exp) for m in wrong if len(m.values) == n])
+        prep.shared = True
         t = type(kind)
         prep.grammar_only = t.parse is Kind.parse and t.read_answer is Kind.read_answer
     return prep
@@ -322,9 +342,10 @@ class Grader:
                         self.stats[path] += 1
                         return hit
                 given = tuple(v[2] for v in vals)
-                if prep.nulls is not None:
-                    matched = Matched(comps, prep.given_away, prep.nulls.hits(vals, exp),
-                                      prep.mistakes.hits(vals, exp))  # fmt: skip
+                if prep.shared:
+                    nulls, away, mistakes = prep.evidence()
+                    matched = Matched(comps, away, nulls.hits(vals, exp),
+                                      mistakes.hits(vals, exp))  # fmt: skip
                     full = grade_values(prep.kind, prep.params, exp, given, prep.lang,
                                         prep.wrong, self.policy, matched=matched,
                                         memo=prep.verdicts)  # fmt: skip
