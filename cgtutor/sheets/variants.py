@@ -4,7 +4,10 @@ A sheet made with ``cgtutor sheet --roster`` has a top-level ``seed``, ``per_stu
 and a ``students`` list; its seed-less entries are samples, and each student's variant of
 such an entry is ``generate(kind, variant_seed(sheet seed, student, exercise id))``.
 :func:`resolve_variant` (grading), :func:`expand_variants` (exports, answer keys, student
-files) and :func:`derive_variant` all follow this rule; nothing else derives a variant.
+files) and :func:`derive_variant` all follow this rule; nothing else derives a variant. In
+``export`` and ``grade`` the parameters of ``generate(kind, seed)`` may come from the sheet's
+variants file (:mod:`cgtutor.sheets.store`), which ``sheet --roster`` wrote with the same code:
+the same parameters, not drawn again.
 
 **Secret sheets.** A sheet that records ``secret_id`` derives its variants from a course
 secret (:mod:`cgtutor.sheets.secret`): ``variant_seed = HMAC-SHA256(secret, [sheet seed,
