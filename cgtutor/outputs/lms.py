@@ -58,8 +58,14 @@ def lms_places(tol: Tolerance, value: Number) -> int | None:
     error the tolerance's band around ``value`` holds (``places(3)`` → 3), None for a band of
     0 (an exact answer)."""
     if tol.fixed_band is not None:  # places, absolute: the same band for every value
-        return _places_of(tol.band(Fraction(0)))
+        return _fixed_places(tol)
     return _places_of(tol.band(Fraction(value)))
+
+
+@functools.lru_cache(maxsize=64)
+def _fixed_places(tol: Tolerance) -> int | None:
+    """:func:`lms_places` of a tolerance whose band does not depend on the value."""
+    return _places_of(tol.band(Fraction(0)))
 
 
 @functools.lru_cache(maxsize=64)
