@@ -220,3 +220,11 @@ def test_the_fingerprint_follows_the_code(tmp_path, monkeypatch):
     finally:
         monkeypatch.undo()
         store.code_fingerprint.cache_clear()
+
+
+def test_a_platform_without_pread_reads_the_same(course, tmp_path, run, drawn, monkeypatch):
+    """Where ``os.pread`` is missing (Windows), a line is read by a seek and a read."""
+    want = _export(run, course, tmp_path / "a.json", "json")
+    monkeypatch.delattr(os, "pread")
+    assert _export(run, course, tmp_path / "b.json", "json") == want
+    assert drawn == []

@@ -86,6 +86,16 @@ def code_fingerprint() -> str:
     return h.hexdigest()
 
 
+def _read_at(fd: int, n: int, offset: int) -> bytes:
+    """``n`` bytes at ``offset``: ``os.pread`` where there is one (no shared file offset),
+    else a seek and a read (each process opens the file itself)."""
+    pread = getattr(os, "pread", None)
+    if pread is not None:
+        return bytes(pread(fd, n, offset))
+    os.lseek(fd, offset, os.SEEK_SET)
+    return os.read(fd, n)
+
+
 def _index(f: Any) -> dict[str, tuple[int, int]] | None:
     """Where each variant's line of the open variants file ``f`` is (offset, length), or
     None when its first line is not this code's."""
@@ -159,7 +169,7 @@ class VariantStore:
             if self._fd is None or self._pid != os.getpid():
                 self._fd = os.open(self.path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
                 self._pid = os.getpid()
-            line = os.pread(self._fd, where[1], where[0])
+            line = _read_at(self._fd, where[1], where[0])
             item = json.loads(line)
         except (OSError, ValueError):
             return None
