@@ -126,7 +126,7 @@ def _index(f: Any) -> dict[str, tuple[int, int]] | None:
 
 class VariantStore:
     """The variants file of one sheet, indexed: :meth:`params` of a variant's code. The file
-    is read where it is asked (``os.pread``, so forked workers share no file offset)."""
+    is read where it is asked (:func:`_read_at`: forked workers share no file offset)."""
 
     def __init__(self, path: str, index: dict[str, tuple[int, int]]) -> None:
         self.path = path
