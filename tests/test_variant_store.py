@@ -18,7 +18,8 @@ from cgtutor.sheets.sheet import generate
 
 IDS = [f"s{i:03d}" for i in range(34)]  # at least MIN_PARALLEL_STUDENTS (workers)
 KINDS = ("mipmap", "wrap", "diffuse", "shading-count")
-FORMATS = (("json",), ("markdown",), ("markdown", "--solutions"), ("latex",), ("moodle-xml",))
+FORMATS = (("json",), ("markdown",), ("markdown", "--solutions"), ("latex",),
+           ("latex", "--solutions"), ("moodle-xml",), ("gift",))  # fmt: skip
 
 
 @pytest.fixture

@@ -39,10 +39,10 @@ from cgtutor.answers import format_number
 from cgtutor.errors import CgtutorError
 from cgtutor.kinds.base import Figure, tr
 from cgtutor.outputs.common import one_line
+from cgtutor.records import Record
 
 if TYPE_CHECKING:
     from pathlib import Path
-from cgtutor.records import Record
 
 # ---------------------------------------------------------------------------------------------
 # the text form (Markdown, HTML, LaTeX tables)

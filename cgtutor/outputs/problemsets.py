@@ -33,10 +33,9 @@ import hashlib
 import io
 import json
 import unicodedata
-from collections.abc import Iterable, Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from cgtutor import records
 from cgtutor.errors import CgtutorError, InputFileError, SheetError
@@ -50,6 +49,7 @@ from cgtutor.outputs.record import answer_record
 from cgtutor.records import Record
 from cgtutor.sheets.secret import CourseSecret, with_secret
 from cgtutor.sheets.sheet import MAX_STUDENTS, Exercise, Sheet, dump_sheet, generate
+from cgtutor.sheets.store import StoreWriter
 from cgtutor.sheets.variants import (
     derive_variant,
     distinct_redraws,
@@ -61,9 +61,6 @@ from cgtutor.sheets.variants import (
     sheet_secret,
     students_of,
 )
-
-if TYPE_CHECKING:
-    from cgtutor.sheets.store import StoreWriter
 
 #: Version tag of the answer key file (bump on incompatible changes).
 KEY_FORMAT = "cgtutor-key/1"
@@ -911,7 +908,7 @@ def write_problem_set(
     folder, records = sp.parent / name, Path(solutions_dir) / name
     with FileSet(overwrite=force, follow_symlinks=True,
                  exists_message="{path} exists; use --force to overwrite.") as fs, \
-            _variants_file(sp) as variants_file:  # fmt: skip
+            StoreWriter(sp) as variants_file:  # fmt: skip
         key_file = fs.open(paths[1], make_parents=True)
         mds = []
         for lg, p in zip(langs, paths[2:], strict=False):
@@ -983,19 +980,6 @@ def write_problem_set(
         fs.commit()
         variants_file.commit()
     return paths
-
-
-@contextmanager
-def _variants_file(sheet_path: Path) -> Iterator[StoreWriter]:
-    """The sheet's variants file (:mod:`cgtutor.sheets.store`), written beside it once the
-    sheet is (``commit``), dropped otherwise."""
-    from cgtutor.sheets.store import StoreWriter
-
-    w = StoreWriter(sheet_path)
-    try:
-        yield w
-    finally:
-        w.discard()
 
 
 def _student_outputs(

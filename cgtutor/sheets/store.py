@@ -12,8 +12,9 @@ It is a cache, never a second truth:
 
 - **The same code.** The first line records a fingerprint of the code that drew the variants
   (:func:`code_fingerprint`: SHA-256 of every file of the installed package, the Python and
-  numpy versions). A file written by other code is not read at all: another version of a
-  generator may draw another variant from the same seed, and the commands draw again.
+  numpy versions, the machine's architecture). A file written by other code is not read at
+  all: another version of a generator may draw another variant from the same seed, and the
+  commands draw again.
 - **The same variant.** A line names the variant by kind and seed, which is all
   ``generate`` depends on; the seed is the one the sheet's rule derives (its seed, the
   student, the exercise, the course secret, the redraw), so a line can only serve the variant
@@ -225,8 +226,9 @@ def lookup(sheet_path: str | None, kind: str, seed: int) -> dict[str, Any] | Non
 
 
 class StoreWriter:
-    """Writes the variants file of the sheet at ``sheet_path``: :meth:`add` each variant
-    drawn, then :meth:`commit` once the sheet is written (:meth:`discard` otherwise). The
+    """Writes the variants file of the sheet at ``sheet_path`` (a context manager): :meth:`add`
+    each variant drawn, then :meth:`commit` once the sheet is written; leaving the block
+    without it (an error, Ctrl-C) discards what was added (:meth:`discard`). The
     lines wait in an unnamed temporary file (memory stays bounded); at :meth:`commit` they
     are copied to a temporary file beside the sheet, which is renamed into place. Every
     failure to write is swallowed: the file is a cache."""
@@ -242,6 +244,12 @@ class StoreWriter:
             self._buf.write(json.dumps({"format": FORMAT, "code": code_fingerprint()}) + "\n")
         except OSError:
             self.discard()
+
+    def __enter__(self) -> StoreWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.discard()
 
     def add(self, variant: str, params: Mapping[str, Any]) -> None:
         """Record the parameters of ``variant`` (``kind@seed``)."""
