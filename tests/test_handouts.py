@@ -5,6 +5,8 @@ handouts that name each student, number from 1 and set every Latin-script name."
 from __future__ import annotations
 
 import base64
+import csv
+import io
 import re
 import xml.etree.ElementTree as ET
 from fractions import Fraction
@@ -488,3 +490,22 @@ def test_writers_forget_the_variants_they_wrote_and_write_the_same(monkeypatch):
     base.forget_variants()
     assert export_sheet(sheet, "moodle-xml") == kept
     assert max(len(m) for m in base._MEMOS.values()) <= 2  # one student's variant a kind
+
+
+def test_the_index_is_inert_in_a_spreadsheet_whichever_delimiter_it_splits_on(tmp_path):
+    # a roster's ids and names are the students' own text: a German spreadsheet splits the
+    # line on ";", so a formula behind one is as live as one at the start of the cell
+    evil = ["x;=cmd|' /C calc'!A0;", "a|@SUM(A1)", "b,-2+cmd|' /C calc'!A0", "+1 anna"]
+    kinds = [ps.KindCount("mipmap", 1)]
+    sheet = ps.build_sheet(kinds, 7, name="w", lang="de", students=["s1", *evil],
+                           names=[*evil, "Eve"])  # fmt: skip
+    out = ps.plan_outputs(sheet, tmp_path / "w.toml", tmp_path / "sol")
+    text = out.files[tmp_path / "w" / "index.csv"]
+    rows = list(csv.reader(io.StringIO(text)))
+    assert len(rows) == 6 and rows[0] == ["student", "name", "handout"]
+    live = [(d, part) for d in ",;\t|" for line in text.splitlines() for part in line.split(d)
+            if part.lstrip(' "')[:1] in ("=", "+", "-", "@")]  # fmt: skip
+    assert live == []
+    # the text is kept: only a ' before each formula character
+    assert rows[1][1] == "x;'=cmd|' /C calc'!A0;" and rows[2][0] == "x;'=cmd|' /C calc'!A0;"
+    assert rows[5][0] == "'+1 anna" and rows[5][1] == "Eve"

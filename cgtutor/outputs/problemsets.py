@@ -1014,6 +1014,7 @@ def _handout_texts(sub: Sheet) -> tuple[str, dict[str, str], str]:
 def handout_index(sheet: Sheet, stems: Mapping[str, str]) -> str:
     """``index.csv`` beside the handouts: per student (roster order) the id, the display name
     and the handout's file name, so that a lecturer finds each student's file."""
+    from cgtutor.grading.report import csv_cell
     from cgtutor.outputs.common import student_names
 
     names = student_names(sheet)
@@ -1021,13 +1022,10 @@ def handout_index(sheet: Sheet, stems: Mapping[str, str]) -> str:
     w = csv.writer(out, lineterminator="\n")
     w.writerow(["student", "name", "handout"])
     for sid, stem in stems.items():
-        w.writerow([_csv_safe(sid), _csv_safe(names.get(sid, "")), stem + ".md"])
+        # ids and names come from the roster: inert whichever delimiter a spreadsheet
+        # splits on (a German one splits ``x;=cmd…`` on ``;``), as in the grade reports
+        w.writerow([csv_cell(sid), csv_cell(names.get(sid, "")), stem + ".md"])
     return out.getvalue()
-
-
-def _csv_safe(cell: str) -> str:
-    """A cell a spreadsheet shows as text (a leading ``= + - @`` would start a formula)."""
-    return "'" + cell if cell[:1] in ("=", "+", "-", "@", "\t", "\r") else cell
 
 
 def _inside(folder: Path, name: str) -> Path:
