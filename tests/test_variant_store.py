@@ -5,6 +5,8 @@ altered line, a pipe or a symlink at its path: the variants are drawn, nothing f
 
 from __future__ import annotations
 
+import hashlib
+import hmac
 import json
 import os
 from pathlib import Path
@@ -12,8 +14,9 @@ from pathlib import Path
 import pytest
 
 from cgtutor.kinds import get_kind, kind_names
-from cgtutor.kinds.base import forget_variants
+from cgtutor.kinds.base import Solution, forget_variants
 from cgtutor.sheets import store, variants
+from cgtutor.sheets.secret import CourseSecret, read_secret
 from cgtutor.sheets.sheet import generate
 
 IDS = [f"s{i:03d}" for i in range(34)]  # at least MIN_PARALLEL_STUDENTS (workers)
@@ -62,8 +65,9 @@ def _export(run, sheet: Path, out: Path, *fmt: str, jobs: str = "1") -> bytes:
 
 
 def test_sheet_records_every_variant_it_drew(course: Path):
-    head, *lines = _lines(course)
+    head, *items = _lines(course)
     assert head == {"format": store.FORMAT, "code": store.code_fingerprint()}
+    lines = [item for item in items if "variant" in item]
     assert len(lines) == len(IDS) * len(KINDS)
     for item in lines:  # each line is generate(kind, seed): the variant it names
         kind, seed = item["variant"].split("@")
@@ -124,6 +128,7 @@ def test_damaged_and_altered_lines_are_drawn_again(course, tmp_path, run, drawn)
     want = _export(run, course, tmp_path / "a.json", "json")
     path = Path(store.store_path(course))
     head, *lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    lines = [x for x in lines if x.startswith('{"variant": ')]  # (no worked solutions)
     items = [json.loads(x) for x in lines]
     assert items[2]["variant"].startswith("diffuse@")
     broken = items[0]["variant"]
@@ -229,3 +234,114 @@ def test_a_platform_without_pread_reads_the_same(course, tmp_path, run, drawn, m
     monkeypatch.delattr(os, "pread")
     assert _export(run, course, tmp_path / "b.json", "json") == want
     assert drawn == []
+
+
+# -- worked solutions, signed with the course secret ----------------------------------------
+SHOWN = (("markdown", "--solutions"), ("latex", "--solutions"), ("moodle-xml",), ("gift",))
+
+
+@pytest.fixture
+def explained(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """The worked solutions worked out in this process (``explain`` of the course's kinds)."""
+    got: list[str] = []
+    for kind in KINDS:
+        cls = type(get_kind(kind))
+        keep = cls.explain
+
+        def counted(self, params, lang, _keep=keep, _kind=kind):  # type: ignore[no-untyped-def]
+            got.append(_kind)
+            return _keep(self, params, lang)
+
+        monkeypatch.setattr(cls, "explain", counted)
+    return got
+
+
+def _solutions(sheet: Path) -> dict[str, dict]:
+    return {item["solution"]: item for item in _lines(sheet)[1:] if "solution" in item}
+
+
+def test_sheet_records_every_worked_solution_signed_with_the_secret(course: Path):
+    items = _lines(course)[1:]
+    params = {i["variant"]: i["params"] for i in items if "variant" in i}
+    sols = _solutions(course)
+    assert set(sols) == {f"{v}/de" for v in params}  # in the language of the sheet's solutions
+    key = read_secret(course.parent / "cgtutor-secret")._key
+    for name, item in sols.items():
+        variant, lang = name.split("/")
+        assert item["value"] == get_kind(variant.split("@")[0]).explain(params[variant],
+                                                                        lang).fields()  # fmt: skip
+        # HMAC-SHA256 with the secret over the fingerprint, the variant, its parameters and
+        # the solution (CourseSecret's message: the parts as a JSON list)
+        texts = [json.dumps(x, ensure_ascii=False, sort_keys=True)
+                 for x in (params[variant], item["value"])]  # fmt: skip
+        msg = json.dumps(["cgtutor-sign", "cgtutor-variants-solution", store.code_fingerprint(),
+                          name, *texts])  # fmt: skip
+        assert item["tag"] == hmac.new(key, msg.encode("ascii"), hashlib.sha256).hexdigest()
+
+
+@pytest.mark.parametrize("fmt", SHOWN, ids=" ".join)
+def test_exports_show_the_recorded_solutions_and_work_out_none(course, tmp_path, run, drawn,
+                                                                explained, fmt):  # fmt: skip
+    with_file = _export(run, course, tmp_path / "a.out", *fmt)
+    assert drawn == [] and explained == []  # parameters and solutions from the file
+    os.rename(store.store_path(course), tmp_path / "kept")
+    assert _export(run, course, tmp_path / "b.out", *fmt) == with_file
+    assert len(explained) >= len(IDS) * len(KINDS)
+
+
+def test_an_altered_or_foreign_solution_is_worked_out_again(course, tmp_path, run, explained):
+    """A solution whose text was changed (its tag kept), one signed with another secret, and
+    one whose tag is cut are not shown: those three are worked out, the rest come from the
+    file, and the export is what it is without the file."""
+    want = _export(run, course, tmp_path / "a.md", "markdown", "--solutions")
+    path = Path(store.store_path(course))
+    head, *lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    at = [i for i, x in enumerate(lines) if x.startswith('{"solution": ')][:3]
+    items = [json.loads(lines[i]) for i in at]
+    params = {x["variant"]: x["params"] for x in map(json.loads, lines) if "variant" in x}
+    items[0]["value"]["answer_exact"] = r"\input{/etc/passwd}"
+    items[1]["value"]["answer_exact"] = "42"
+    other = CourseSecret(bytes(range(32)))
+    name = items[1]["solution"]
+    items[1]["tag"] = store._solution_tag(other, name, params[name.split("/")[0]],
+                                          items[1]["value"])  # fmt: skip
+    items[2]["tag"] = items[2]["tag"][:10]
+    for i, item in zip(at, items, strict=True):
+        lines[i] = json.dumps(item, ensure_ascii=False) + "\n"
+    path.write_text(head + "".join(lines), encoding="utf-8")
+    explained.clear()
+    assert _export(run, course, tmp_path / "b.md", "markdown", "--solutions") == want
+    assert len(explained) == 3
+
+
+def test_without_a_secret_no_solution_is_recorded(tmp_path, run):
+    roster = tmp_path / "r.csv"
+    roster.write_text("student\n" + "\n".join(IDS[:5]) + "\n", encoding="utf-8")
+    sheet = tmp_path / "c" / "c.toml"
+    r = run("sheet", "--kind", "diffuse", "--seed", "8", "--roster", str(roster), "--no-secret",
+            "-o", str(sheet), "--solutions-dir", str(tmp_path / "sol"))  # fmt: skip
+    assert r.exit_code == 0, r.output
+    items = _lines(sheet)[1:]
+    assert len(items) == 5 and all("variant" in i for i in items)
+
+
+@pytest.mark.parametrize("kind", kind_names())
+def test_every_kind_s_worked_solution_survives_the_file(kind):
+    k = get_kind(kind)
+    for seed in range(3):
+        p = generate(kind, seed).params
+        for lang in ("de", "en"):
+            sol = k.explain(p, lang)
+            text = json.dumps(sol.fields(), ensure_ascii=False, sort_keys=True)
+            assert Solution.from_fields(json.loads(text)) == sol
+
+
+def test_data_that_is_no_solution_is_refused():
+    good = get_kind("mipmap").explain(generate("mipmap", 1).params, "de").fields()
+    step = good["steps"][0]
+    assert Solution.from_fields(good) is not None
+    for bad in (None, [], {**good, "more": ""}, {k: v for k, v in good.items() if k != "steps"},
+                {**good, "answer_tex": 1}, {**good, "steps": {}}, {**good, "conventions": [None]},
+                {**good, "steps": [{**step, "title": 5}]}, {**good, "steps": [{"title": "x"}]},
+                {**good, "steps": ["x"]}):  # fmt: skip
+        assert Solution.from_fields(bad) is None, bad

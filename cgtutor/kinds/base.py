@@ -493,6 +493,41 @@ class Solution(Record):
         if kept != self.conventions:
             object.__setattr__(self, "conventions", kept)
 
+    def fields(self) -> dict[str, Any]:
+        """The solution as JSON data (texts only): :meth:`from_fields` gives it back."""
+        return {
+            "steps": [{n: getattr(st, n) for n in st._fields} for st in self.steps],
+            "answer_exact": self.answer_exact,
+            "answer_decimal": self.answer_decimal,
+            "answer_tex": self.answer_tex,
+            "conventions": list(self.conventions),
+        }
+
+    @classmethod
+    def from_fields(cls, data: Any) -> Solution | None:
+        """The solution of :meth:`fields`' data, or None where ``data`` is not such data
+        (a field missing or not a text)."""
+        if not isinstance(data, dict) or set(data) != _SOLUTION_FIELDS:
+            return None
+        steps, conv = data["steps"], data["conventions"]
+        texts = [data["answer_exact"], data["answer_decimal"], data["answer_tex"]]
+        if not (isinstance(steps, list) and isinstance(conv, list)):
+            return None
+        if not all(isinstance(t, str) for t in (*texts, *conv)):
+            return None
+        out = []
+        for st in steps:
+            if not (isinstance(st, dict) and set(st) == _STEP_FIELDS
+                    and all(isinstance(v, str) for v in st.values())):  # fmt: skip
+                return None
+            out.append(Step(**st))
+        return cls(steps=tuple(out), answer_exact=texts[0], answer_decimal=texts[1],
+                   answer_tex=texts[2], conventions=tuple(conv))  # fmt: skip
+
+
+_STEP_FIELDS = frozenset(Step._fields)
+_SOLUTION_FIELDS = frozenset(Solution._fields)
+
 
 class TutorStep(Record):
     """One step of a solution that a student can be asked for (``practice --steps``,

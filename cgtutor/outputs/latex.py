@@ -474,13 +474,15 @@ def _latex_pieces(
     """A student's exercises (or their worked solutions) as pieces of
     :func:`write_sheet_latex`, each student's exercises from 1 (in the worker that drew them
     where there are workers)."""
+    from cgtutor.sheets.variants import worked_solution
+
     out = []
     for n, ex in enumerate([*drawn, *fixed], 1):
         if solutions:
             k = get_kind(ex.kind)
             st = k.statement(ex.params, lg)
             figs = [figure_latex(f, lg) for f in st.figures]
-            sol = k.explain(ex.params, lg)
+            sol = worked_solution(ex, lg)
             out.append(solution_latex(f"{n}. {_title(ex, lg)}", st.text, sol, lg, figs))
             out.append(r"{\footnotesize " + tex_inline(identity_line(ex, name, lg)) + "}")
         else:

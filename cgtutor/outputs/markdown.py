@@ -244,6 +244,8 @@ def markdown_pieces(
 ) -> list[str]:
     """The exercises of a section of :func:`sheet_markdown` (or their worked solutions),
     numbered from 1, each a piece for :class:`~cgtutor.outputs.common.JoinedLines`."""
+    from cgtutor.sheets.variants import worked_solution
+
     out = []
     for n, ex in enumerate(exercises, 1):
         if solutions:
@@ -254,7 +256,7 @@ def markdown_pieces(
                 solution_markdown(
                     f"{n}. {_title(ex, lg)}",
                     st.text,
-                    k.explain(ex.params, lg),
+                    worked_solution(ex, lg),
                     lg,
                     figs,
                     identity=identity_line(ex, name, lg),

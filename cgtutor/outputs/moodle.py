@@ -121,7 +121,9 @@ def statement_html(
 
 def solution_html(ex: Exercise, lang: str) -> str:
     """The worked solution as HTML (steps as a list; math in ``\\( … \\)`` for MathJax)."""
-    sol = get_kind(ex.kind).explain(ex.params, lang)
+    from cgtutor.sheets.variants import worked_solution
+
+    sol = worked_solution(ex, lang)
     items = []
     for s in sol.steps:
         bits = [f"<strong>{html_text(s.title)}</strong>"]

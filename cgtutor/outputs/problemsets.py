@@ -47,7 +47,7 @@ from cgtutor.outputs.figures import Pictures
 from cgtutor.outputs.markdown import PICTURE_DIR, md_inline, sheet_markdown
 from cgtutor.outputs.record import answer_record
 from cgtutor.records import Record
-from cgtutor.sheets.secret import CourseSecret, with_secret
+from cgtutor.sheets.secret import CourseSecret, attached_secret, with_secret
 from cgtutor.sheets.sheet import MAX_STUDENTS, Exercise, Sheet, dump_sheet, generate
 from cgtutor.sheets.store import StoreWriter
 from cgtutor.sheets.variants import (
@@ -908,7 +908,7 @@ def write_problem_set(
     folder, records = sp.parent / name, Path(solutions_dir) / name
     with FileSet(overwrite=force, follow_symlinks=True,
                  exists_message="{path} exists; use --force to overwrite.") as fs, \
-            StoreWriter(sp) as variants_file:  # fmt: skip
+            StoreWriter(sp, attached_secret(sheet)) as variants_file:  # fmt: skip
         key_file = fs.open(paths[1], make_parents=True)
         mds = []
         for lg, p in zip(langs, paths[2:], strict=False):
@@ -943,10 +943,10 @@ def write_problem_set(
         render = functools.partial(_student_outputs, name, tuple(langs), frozenset(stems))
         given = {id(e) for e in sheet.exercises}
         for who, exs, made in rendered_by_student(sheet, render, redraws=redraws):
+            entries, solved, texts, worked = made
             for ex in exs:  # the variants drawn (not the sheet's own entries), for the
                 if id(ex) not in given and ex.variant is not None:  # commands after this
-                    variants_file.add(ex.variant, ex.params)
-            entries, solved, texts = made
+                    variants_file.add(ex.variant, ex.params, worked.get(ex.variant))
             if not key_started:
                 start_key(entries if who is None else {})
                 key_started = True
@@ -990,19 +990,39 @@ def _student_outputs(
     who: str | None,
     drawn: list[Exercise],
     fixed: list[Exercise],
-) -> tuple[dict[str, Any], list[list[str]], tuple[str, dict[str, str], str] | None]:
+) -> tuple[
+    dict[str, Any],
+    list[list[str]],
+    tuple[str, dict[str, str], str] | None,
+    dict[str, dict[str, dict[str, Any]]],
+]:
     """What :func:`write_problem_set` writes of one student's group (in the worker that drew
     it where there are workers): the key's entries, the worked solutions' pieces per
-    language, and for a student in ``with_handout`` the handout's texts."""
+    language, for a student in ``with_handout`` the handout's texts, and for a sheet with a
+    secret the drawn variants' worked solutions for the variants file (variant → language
+    → :meth:`~cgtutor.kinds.base.Solution.fields`)."""
+    from cgtutor.kinds import get_kind
     from cgtutor.outputs.markdown import markdown_pieces
+    from cgtutor.sheets.variants import forget_solutions, remember_solution
 
     exercises = [*drawn, *fixed]
     entries = {ex.id: _key_entry(ex) for ex in exercises}
-    solved = [markdown_pieces(exercises, lg, name, solutions=True) for lg in langs]
+    worked: dict[str, dict[str, dict[str, Any]]] = {}
+    if attached_secret(sheet) is not None:  # the file records them (signed): worked once
+        for ex in drawn:
+            if ex.variant is not None:
+                for lg in langs:
+                    sol = get_kind(ex.kind).explain(ex.params, lg)
+                    remember_solution(ex, lg, sol)
+                    worked.setdefault(ex.variant, {})[lg] = sol.fields()
+    try:
+        solved = [markdown_pieces(exercises, lg, name, solutions=True) for lg in langs]
+    finally:
+        forget_solutions()
     texts = None
     if who is not None and who in with_handout:
         texts = _handout_texts(student_sheet(sheet, who, derived=drawn))
-    return entries, solved, texts
+    return entries, solved, texts, worked
 
 
 def _handout_texts(sub: Sheet) -> tuple[str, dict[str, str], str]:

@@ -83,6 +83,11 @@ class CourseSecret:
         msg = json.dumps([str(p) for p in parts], ensure_ascii=True).encode("ascii")
         return hmac.new(self._key, msg, hashlib.sha256).digest()
 
+    def sign(self, *parts: object) -> str:
+        """HMAC-SHA256(secret, parts) in hex: a tag only the secret's holder can make (the
+        variants file's worked solutions, :mod:`cgtutor.sheets.store`)."""
+        return self._mac("cgtutor-sign", *parts).hex()
+
     @property
     def id(self) -> str:
         """A fingerprint of the secret (one-way; what a sheet records as ``secret_id``)."""

@@ -28,6 +28,17 @@ It is a cache, never a second truth:
   path is left alone (and no file is written). It is not one of the sheet's outputs: failing
   to write it fails nothing.
 
+**Worked solutions, signed.** A sheet with a course secret also records each variant's
+worked solution, in the languages ``sheet`` wrote them (one line per variant and language,
+after the variant's line), for the exports that show them (``--solutions``, Moodle, GIFT:
+the lighting kinds' exact solutions cost more than drawing the variant). A worked solution
+cannot be checked by validating it, and its LaTeX goes into the exports as it is; so each
+line carries an HMAC-SHA256 tag made with the course secret
+(:meth:`~cgtutor.sheets.secret.CourseSecret.sign`) over the fingerprint, the variant, the
+language, its parameters and the solution. A line whose tag is not right (edited by hand,
+or written with another secret) is not used, and the solution is worked again; without a
+secret no solution is recorded.
+
 Only commands that derive many variants read it (:func:`reading`): a single ``check`` draws
 its one variant faster than it would read the fingerprint.
 """
@@ -50,8 +61,13 @@ MAX_LINE = 1 << 20
 #: The largest file read (10,000 students × 10 exercises is about 40 MB; a larger file is
 #: not read, and its variants are drawn).
 MAX_FILE = 1 << 28
-#: A variant's line: its code, then its parameters (as :class:`StoreWriter` writes it).
-_LINE = re.compile(rb'\{"variant": "([a-z][a-z0-9-]*@[0-9]+)", "params": ')
+#: A variant's line: its code, then its parameters (as :class:`StoreWriter` writes it); a
+#: worked solution's line: the variant's code and the language, its tag, the solution.
+_LINE = re.compile(
+    rb'\{"(?:variant|solution)": "([a-z][a-z0-9-]*@[0-9]+(?:/[a-z]{2})?)", "(?:params|tag)": '
+)
+#: What a worked solution's tag is made for (:func:`_solution_tag`).
+_SOLUTION_TAG = "cgtutor-variants-solution"
 
 
 def store_path(sheet_path: str | os.PathLike[str]) -> str:
@@ -161,9 +177,10 @@ class VariantStore:
         out._fd, out._pid = fd, os.getpid()  # read where it was indexed (not a newer file)
         return out
 
-    def params(self, variant: str) -> dict[str, Any] | None:
-        """The parameters recorded for ``variant`` (``kind@seed``), unvalidated, or None."""
-        where = self.index.get(variant)
+    def _item(self, key: str, field: str) -> dict[str, Any] | None:
+        """The line of ``key`` (a variant's code, or ``code/lang``) parsed, when it names
+        ``key`` in ``field``; else None."""
+        where = self.index.get(key)
         if where is None:
             return None
         try:
@@ -174,10 +191,31 @@ class VariantStore:
             item = json.loads(line)
         except (OSError, ValueError):
             return None
-        if not isinstance(item, dict) or item.get("variant") != variant:
+        if not isinstance(item, dict) or item.get(field) != key:
             return None
-        params = item.get("params")
+        return item
+
+    def params(self, variant: str) -> dict[str, Any] | None:
+        """The parameters recorded for ``variant`` (``kind@seed``), unvalidated, or None."""
+        item = self._item(variant, "variant")
+        params = item.get("params") if item is not None else None
         return params if isinstance(params, dict) else None
+
+    def solution(
+        self, variant: str, lang: str, params: Mapping[str, Any], secret: Any
+    ) -> dict[str, Any] | None:
+        """The worked solution recorded for ``variant`` in ``lang`` (its fields), when its
+        tag is the one ``secret`` makes for it and ``params``; else None."""
+        item = self._item(f"{variant}/{lang}", "solution")
+        if item is None:
+            return None
+        tag, value = item.get("tag"), item.get("value")
+        if not isinstance(tag, str) or not isinstance(value, dict):
+            return None
+        import hmac
+
+        want = _solution_tag(secret, f"{variant}/{lang}", params, value)
+        return value if hmac.compare_digest(tag, want) else None
 
     def __getstate__(self) -> dict[str, Any]:  # to a spawned worker: the index, no descriptor
         return {"path": self.path, "index": self.index}
@@ -214,15 +252,41 @@ def enable() -> None:
         _ACTIVE = {}
 
 
-def lookup(sheet_path: str | None, kind: str, seed: int) -> dict[str, Any] | None:
-    """The recorded parameters of ``kind@seed`` beside the sheet at ``sheet_path``, within
-    :func:`reading` (else None, at once)."""
+def _store(sheet_path: str | None) -> VariantStore | None:
     if _ACTIVE is None or sheet_path is None:
         return None
     if sheet_path not in _ACTIVE:
         _ACTIVE[sheet_path] = VariantStore.open(sheet_path)
-    store = _ACTIVE[sheet_path]
+    return _ACTIVE[sheet_path]
+
+
+def lookup(sheet_path: str | None, kind: str, seed: int) -> dict[str, Any] | None:
+    """The recorded parameters of ``kind@seed`` beside the sheet at ``sheet_path``, within
+    :func:`reading` (else None, at once)."""
+    store = _store(sheet_path)
     return store.params(f"{kind}@{seed}") if store is not None else None
+
+
+def lookup_solution(
+    sheet_path: str | None, secret: Any, variant: str, lang: str, params: Mapping[str, Any]
+) -> dict[str, Any] | None:
+    """The worked solution of ``variant`` (``kind@seed``, whose parameters are ``params``)
+    in ``lang`` recorded beside the sheet at ``sheet_path`` and signed with ``secret``
+    (:meth:`VariantStore.solution`), within :func:`reading`; else None."""
+    if secret is None:
+        return None
+    store = _store(sheet_path)
+    return store.solution(variant, lang, params, secret) if store is not None else None
+
+
+def _solution_tag(secret: Any, key: str, params: Mapping[str, Any], value: Any) -> str:
+    """The tag of a worked solution's line: over the code's fingerprint, the variant and
+    language (``key``), the parameters and the solution, as their JSON texts."""
+    return str(secret.sign(
+        _SOLUTION_TAG, code_fingerprint(), key,
+        json.dumps(params, ensure_ascii=False, sort_keys=True),
+        json.dumps(value, ensure_ascii=False, sort_keys=True),
+    ))  # fmt: skip
 
 
 class StoreWriter:
@@ -231,10 +295,12 @@ class StoreWriter:
     without it (an error, Ctrl-C) discards what was added (:meth:`discard`). The
     lines wait in an unnamed temporary file (memory stays bounded); at :meth:`commit` they
     are copied to a temporary file beside the sheet, which is renamed into place. Every
-    failure to write is swallowed: the file is a cache."""
+    failure to write is swallowed: the file is a cache. ``secret``: the sheet's course secret,
+    which signs the worked solutions :meth:`add` is given (without one none is written)."""
 
-    def __init__(self, sheet_path: str | os.PathLike[str]) -> None:
+    def __init__(self, sheet_path: str | os.PathLike[str], secret: Any = None) -> None:
         self.target = store_path(sheet_path)
+        self.secret = secret
         self._buf: Any = None
         self._lines = 0
         import tempfile
@@ -251,14 +317,27 @@ class StoreWriter:
     def __exit__(self, *exc: object) -> None:
         self.discard()
 
-    def add(self, variant: str, params: Mapping[str, Any]) -> None:
-        """Record the parameters of ``variant`` (``kind@seed``)."""
+    def add(
+        self,
+        variant: str,
+        params: Mapping[str, Any],
+        solutions: Mapping[str, Mapping[str, Any]] | None = None,
+    ) -> None:
+        """Record the parameters of ``variant`` (``kind@seed``), and with a secret its worked
+        ``solutions`` (language → the solution's fields, :func:`solution_fields`)."""
         if self._buf is None:
             return
         try:
             text = json.dumps(params, ensure_ascii=False, sort_keys=True)
             self._buf.write(f'{{"variant": {json.dumps(variant)}, "params": {text}}}\n')
             self._lines += 1
+            if self.secret is None or not solutions:
+                return
+            for lang, value in solutions.items():
+                key = f"{variant}/{lang}"
+                tag = _solution_tag(self.secret, key, params, value)
+                body = json.dumps(value, ensure_ascii=False, sort_keys=True)
+                self._buf.write(f'{{"solution": "{key}", "tag": "{tag}", "value": {body}}}\n')
         except (OSError, TypeError, ValueError):
             self.discard()
 

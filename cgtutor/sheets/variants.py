@@ -40,6 +40,7 @@ from cgtutor.sheets import store
 from cgtutor.sheets.sheet import Exercise, Sheet, generate, stable_seed
 
 if TYPE_CHECKING:
+    from cgtutor.kinds.base import Solution
     from cgtutor.sheets.secret import CourseSecret
 
 #: Hex digits of a variant's code (48 bits: codes of 100 000 variants collide with odds
@@ -165,7 +166,10 @@ def _variant(
     assert sheet.seed is not None
     seed = variant_seed(sheet.seed, student, ex.id, key, redraw)
     g = _recorded(sheet, ex, seed) or generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
-    return records.replace(g, student=student, variant=f"{ex.kind}@{seed}")
+    code = f"{ex.kind}@{seed}"
+    if key is not None and store.active() and sheet.path is not None:
+        _remember(_FROM_FILE, code, (sheet.path, key))  # where its solutions may be
+    return records.replace(g, student=student, variant=code)
 
 
 def _recorded(sheet: Sheet, ex: Exercise, seed: int) -> Exercise | None:
@@ -185,6 +189,54 @@ def _recorded(sheet: Sheet, ex: Exercise, seed: int) -> Exercise | None:
     if valid != params:
         return None
     return Exercise(id=ex.id, kind=ex.kind, params=valid, lang=sheet.lang, seed=seed)
+
+
+#: Where the signed worked solutions of the variants derived within :func:`store.reading`
+#: may be (variant code → the sheet's path and secret), and the worked solutions a writer has
+#: just computed (variant code and language → parameters and solution); both bounded.
+_FROM_FILE: dict[str, tuple[str, CourseSecret]] = {}
+_WORKED: dict[tuple[str, str], tuple[Mapping[str, Any], Solution]] = {}
+_STASH_MAX = 4096
+
+
+def _remember(stash: dict[Any, Any], key: Any, value: Any) -> None:
+    if len(stash) >= _STASH_MAX:
+        stash.clear()
+    stash[key] = value
+
+
+def remember_solution(ex: Exercise, lang: str, sol: Solution) -> None:
+    """Keep ``sol``, ``explain`` of the drawn variant ``ex`` in ``lang``, for
+    :func:`worked_solution` (a writer that records it computes it first)."""
+    if ex.variant is not None:
+        _remember(_WORKED, (ex.variant, lang), (ex.params, sol))
+
+
+def forget_solutions() -> None:
+    """Drop what :func:`remember_solution` kept."""
+    _WORKED.clear()
+
+
+def worked_solution(ex: Exercise, lang: str) -> Solution:
+    """``explain`` of ``ex`` in ``lang``: the one a writer just computed
+    (:func:`remember_solution`), or the one the sheet's variants file records for the variant,
+    signed with the sheet's secret (:func:`store.lookup_solution`), else worked now. The
+    same solution every way (tests/test_variant_store.py)."""
+    from cgtutor.kinds import get_kind
+    from cgtutor.kinds.base import Solution
+
+    code = ex.variant
+    if code is not None:
+        got = _WORKED.get((code, lang))
+        if got is not None and got[0] == ex.params:
+            return got[1]
+        where = _FROM_FILE.get(code)
+        if where is not None:
+            fields = store.lookup_solution(where[0], where[1], code, lang, ex.params)
+            sol = Solution.from_fields(fields) if fields is not None else None
+            if sol is not None:
+                return sol
+    return get_kind(ex.kind).explain(ex.params, lang)
 
 
 def seed_code(kind: str, seed: int) -> str:
