@@ -9,12 +9,13 @@ import hashlib
 import hmac
 import json
 import os
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
 
 from cgtutor.kinds import get_kind, kind_names
-from cgtutor.kinds.base import Solution, forget_variants
+from cgtutor.kinds.base import Kind, Misconception, Solution, forget_variants
 from cgtutor.sheets import store, variants
 from cgtutor.sheets.secret import CourseSecret, read_secret
 from cgtutor.sheets.sheet import generate
@@ -256,37 +257,62 @@ def explained(monkeypatch: pytest.MonkeyPatch) -> list[str]:
     return got
 
 
-def _solutions(sheet: Path) -> dict[str, dict]:
-    return {item["solution"]: item for item in _lines(sheet)[1:] if "solution" in item}
+def _signed(sheet: Path) -> dict[str, dict]:
+    return {item["signed"]: item for item in _lines(sheet)[1:] if "signed" in item}
 
 
-def test_sheet_records_every_worked_solution_signed_with_the_secret(course: Path):
+def test_sheet_records_every_solution_and_mistake_signed_with_the_secret(course: Path):
     items = _lines(course)[1:]
     params = {i["variant"]: i["params"] for i in items if "variant" in i}
-    sols = _solutions(course)
-    assert set(sols) == {f"{v}/de" for v in params}  # in the language of the sheet's solutions
+    signed = _signed(course)
+    # the solutions in the language of the sheet's solutions, and the named mistakes
+    assert set(signed) == {f"{v}/{what}" for v in params for what in ("de", "mistakes")}
     key = read_secret(course.parent / "cgtutor-secret")._key
-    for name, item in sols.items():
-        variant, lang = name.split("/")
-        assert item["value"] == get_kind(variant.split("@")[0]).explain(params[variant],
-                                                                        lang).fields()  # fmt: skip
-        # HMAC-SHA256 with the secret over the fingerprint, the variant, its parameters and
-        # the solution (CourseSecret's message: the parts as a JSON list)
-        texts = [json.dumps(x, ensure_ascii=False, sort_keys=True)
-                 for x in (params[variant], item["value"])]  # fmt: skip
-        msg = json.dumps(["cgtutor-sign", "cgtutor-variants-solution", store.code_fingerprint(),
+    for name, item in signed.items():
+        variant, what = name.split("/")
+        k, p = get_kind(variant.split("@")[0]), params[variant]
+        if what == "mistakes":  # [code, values]: a Fraction as "p/q", a float as a number
+            assert item["value"] == [[m.code, [v if isinstance(v, float) else
+                                               f"{v.numerator}/{v.denominator}"
+                                               for v in m.values]]
+                                     for m in k.misconceptions(p)]  # fmt: skip
+        else:
+            assert item["value"] == k.explain(p, what).fields()
+        # HMAC-SHA256 with the secret over the fingerprint, the line's name, the variant's
+        # parameters and the value (CourseSecret's message: the parts as a JSON list)
+        texts = [json.dumps(x, ensure_ascii=False, sort_keys=True) for x in (p, item["value"])]
+        msg = json.dumps(["cgtutor-sign", "cgtutor-variants-signed", store.code_fingerprint(),
                           name, *texts])  # fmt: skip
         assert item["tag"] == hmac.new(key, msg.encode("ascii"), hashlib.sha256).hexdigest()
 
 
+@pytest.fixture
+def solved(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """The variants whose key and mistakes were asked for in this process (``Kind.solve``,
+    once per ask: ``expected`` and ``misconceptions`` each ask), by kind and parameters."""
+    got: list[str] = []
+    keep = Kind.solve
+
+    def counted(self, params):  # type: ignore[no-untyped-def]
+        got.append(self.name + json.dumps(params, sort_keys=True, default=str))
+        return keep(self, params)
+
+    monkeypatch.setattr(Kind, "solve", counted)
+    return got
+
+
 @pytest.mark.parametrize("fmt", SHOWN, ids=" ".join)
 def test_exports_show_the_recorded_solutions_and_work_out_none(course, tmp_path, run, drawn,
-                                                                explained, fmt):  # fmt: skip
+                                                                explained, solved,
+                                                                fmt):  # fmt: skip
     with_file = _export(run, course, tmp_path / "a.out", *fmt)
-    assert drawn == [] and explained == []  # parameters and solutions from the file
+    # parameters, solutions and (for the LMS formats) the mistakes from the file
+    assert drawn == [] and explained == [] and solved == []
     os.rename(store.store_path(course), tmp_path / "kept")
     assert _export(run, course, tmp_path / "b.out", *fmt) == with_file
     assert len(explained) >= len(IDS) * len(KINDS)
+    if fmt[0] in ("moodle-xml", "gift"):
+        assert len(set(solved)) >= len(IDS) * len(KINDS)  # (and the draws generate refused)
 
 
 def test_an_altered_or_foreign_solution_is_worked_out_again(course, tmp_path, run, explained):
@@ -296,15 +322,15 @@ def test_an_altered_or_foreign_solution_is_worked_out_again(course, tmp_path, ru
     want = _export(run, course, tmp_path / "a.md", "markdown", "--solutions")
     path = Path(store.store_path(course))
     head, *lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
-    at = [i for i, x in enumerate(lines) if x.startswith('{"solution": ')][:3]
+    at = [i for i, x in enumerate(lines) if x.startswith('{"signed": ') and "/de" in x][:3]
     items = [json.loads(lines[i]) for i in at]
     params = {x["variant"]: x["params"] for x in map(json.loads, lines) if "variant" in x}
     items[0]["value"]["answer_exact"] = r"\input{/etc/passwd}"
     items[1]["value"]["answer_exact"] = "42"
     other = CourseSecret(bytes(range(32)))
-    name = items[1]["solution"]
-    items[1]["tag"] = store._solution_tag(other, name, params[name.split("/")[0]],
-                                          items[1]["value"])  # fmt: skip
+    name = items[1]["signed"]
+    items[1]["tag"] = store._signed_tag(other, name, params[name.split("/")[0]],
+                                        items[1]["value"])  # fmt: skip
     items[2]["tag"] = items[2]["tag"][:10]
     for i, item in zip(at, items, strict=True):
         lines[i] = json.dumps(item, ensure_ascii=False) + "\n"
@@ -345,3 +371,49 @@ def test_data_that_is_no_solution_is_refused():
                 {**good, "steps": [{**step, "title": 5}]}, {**good, "steps": [{"title": "x"}]},
                 {**good, "steps": ["x"]}):  # fmt: skip
         assert Solution.from_fields(bad) is None, bad
+
+
+def test_altered_or_foreign_mistakes_are_computed_again(course, tmp_path, run, solved):
+    """Mistakes whose value was changed (the tag kept) or signed with another secret are not
+    used: those two variants' keys and mistakes are computed, the export is the same."""
+    want = _export(run, course, tmp_path / "a.xml", "moodle-xml")
+    path = Path(store.store_path(course))
+    head, *lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    at = [i for i, x in enumerate(lines) if x.startswith('{"signed": ') and "/mistakes" in x][:2]
+    items = [json.loads(lines[i]) for i in at]
+    params = {x["variant"]: x["params"] for x in map(json.loads, lines) if "variant" in x}
+    items[0]["value"] = items[0]["value"][1:]  # one mistake fewer: one feedback lost
+    name = items[1]["signed"]
+    items[1]["value"][0][1][0] = "1/3"
+    items[1]["tag"] = store._signed_tag(CourseSecret(bytes(range(32))), name,
+                                        params[name.split("/")[0]], items[1]["value"])  # fmt: skip
+    for i, item in zip(at, items, strict=True):
+        lines[i] = json.dumps(item, ensure_ascii=False) + "\n"
+    path.write_text(head + "".join(lines), encoding="utf-8")
+    solved.clear()
+    assert _export(run, course, tmp_path / "b.xml", "moodle-xml") == want
+    assert len(set(solved)) == 2
+
+
+@pytest.mark.parametrize("kind", kind_names())
+def test_every_kind_s_mistakes_survive_the_file(kind):
+    """Exactly: a float reads back as the same float, a Fraction as the same Fraction."""
+    k = get_kind(kind)
+    for seed in range(6):
+        wrong = k.misconceptions(generate(kind, seed).params)
+        data = [m.fields() for m in wrong]
+        assert all(d is not None for d in data)
+        back = [Misconception.from_fields(d) for d in json.loads(json.dumps(data))]
+        assert back == wrong
+        assert [[type(v) for v in m.values] for m in back if m is not None] == \
+            [[type(v) for v in m.values] for m in wrong]  # fmt: skip
+
+
+def test_data_that_is_no_mistake_is_refused():
+    m = Misconception("x", (Fraction(1, 3), 0.5))
+    assert Misconception.from_fields(json.loads(json.dumps(m.fields()))) == m
+    assert Misconception("x", (1,)).fields() is None  # an int: not a value the kinds give
+    assert Misconception("x", (float("nan"),)).fields() is None
+    for bad in (None, "x", ["x"], ["x", "1/3"], [1, []], ["x", [1]], ["x", ["1/0"]],
+                ["x", ["a/3"]], ["x", [None]], ["x", [True]], ["x", ["1/3", "2"]]):  # fmt: skip
+        assert Misconception.from_fields(bad) is None, bad

@@ -68,15 +68,15 @@ def run(args: list[str], input: str | None = None) -> tuple[int, str, str]:
 
 
 def _unfingerprinted(path: Path, data: bytes) -> bytes:
-    """A variants file (docs/sheets.md) with its code fingerprint and the tags of its worked
-    solutions masked: both change with every change to the code (a tag also with the course
-    secret), the variants and solutions it records must not."""
+    """A variants file (docs/sheets.md) with its code fingerprint and the tags of its signed
+    lines masked: both change with every change to the code (a tag also with the course
+    secret), the variants, solutions and mistakes it records must not."""
     if not path.name.endswith(".variants.jsonl"):
         return data
     import re
 
     data = re.sub(rb'^(\{"format": "[^"]*", "code": ")[0-9a-f]{64}"', rb'\1CODE"', data, count=1)
-    return re.sub(rb'^(\{"solution": "[^"]*", "tag": ")[0-9a-f]{64}"', rb'\1TAG"', data,
+    return re.sub(rb'^(\{"signed": "[^"]*", "tag": ")[0-9a-f]{64}"', rb'\1TAG"', data,
                   flags=re.MULTILINE)  # fmt: skip
 
 

@@ -298,6 +298,40 @@ class Misconception(Record):
     code: str
     values: tuple[Number, ...]
 
+    def fields(self) -> list[Any] | None:
+        """The mistake as JSON data, exactly: ``[code, values]``, a Fraction as the text
+        ``"p/q"``, a float as a finite JSON number (which reads back as the same float);
+        None where a value is neither."""
+        out: list[Any] = []
+        for v in self.values:
+            if type(v) is float and math.isfinite(v):
+                out.append(v)
+            elif type(v) is Fraction:
+                out.append(f"{v.numerator}/{v.denominator}")
+            else:
+                return None
+        return [self.code, out]
+
+    @classmethod
+    def from_fields(cls, data: Any) -> Misconception | None:
+        """The mistake of :meth:`fields`' data, or None where ``data`` is not such data."""
+        if not (isinstance(data, list) and len(data) == 2 and isinstance(data[0], str)
+                and isinstance(data[1], list)):  # fmt: skip
+            return None
+        values: list[Number] = []
+        for v in data[1]:
+            if isinstance(v, float):
+                values.append(v)
+            elif isinstance(v, str) and (m := _FRACTION_TEXT.fullmatch(v)) is not None:
+                values.append(Fraction(int(m[1]), int(m[2])))
+            else:
+                return None
+        return cls(data[0], tuple(values))
+
+
+#: A Fraction's text in :meth:`Misconception.fields`.
+_FRACTION_TEXT = re.compile(r"(-?[0-9]{1,400})/([1-9][0-9]{0,399})")
+
 
 class CheckResult(Record):
     """The verdict on one answer. ``code`` is a misconception code, ``"format"`` for an

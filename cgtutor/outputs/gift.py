@@ -46,6 +46,7 @@ from cgtutor.outputs.lms import lms_answer_format, lms_field
 from cgtutor.outputs.moodle import _question_name, moodle_category, solution_html, statement_html
 from cgtutor.records import replace
 from cgtutor.sheets.sheet import Exercise, Sheet
+from cgtutor.sheets.variants import key_and_mistakes
 
 #: Characters GIFT treats as syntax; escaped with a backslash in names and texts.
 GIFT_SPECIAL = "\\~=#{}:"
@@ -109,8 +110,7 @@ def _gift_text(lang: str, sheet_name: str | None, ex: Exercise, _n: int) -> str:
 
 def _gift_questions(ex: Exercise, lang: str, sheet_name: str | None) -> Iterable[str]:
     k = get_kind(ex.kind)
-    exp = k.expected(ex.params)
-    wrong = k.misconceptions(ex.params)
+    exp, wrong = key_and_mistakes(ex)
     st = k.statement(ex.params, lang)
     require_whole(st.figures, ex.id)
     if exp.choices is None and len(exp.values) == 1:  # one field: said as Moodle reads it

@@ -38,6 +38,7 @@ from cgtutor.outputs.latex import tex_math
 from cgtutor.outputs.lms import lms_answer_format, lms_field, numerical_field
 from cgtutor.records import replace
 from cgtutor.sheets.sheet import Exercise, Sheet
+from cgtutor.sheets.variants import key_and_mistakes, worked_solution
 
 #: Moodle: the mark of one question (a cloze question: of each embedded answer).
 MOODLE_DEFAULT_GRADE = 1
@@ -121,8 +122,6 @@ def statement_html(
 
 def solution_html(ex: Exercise, lang: str) -> str:
     """The worked solution as HTML (steps as a list; math in ``\\( … \\)`` for MathJax)."""
-    from cgtutor.sheets.variants import worked_solution
-
     sol = worked_solution(ex, lang)
     items = []
     for s in sol.steps:
@@ -346,8 +345,7 @@ def _moodle_question(
     quiz: ET.Element, ex: Exercise, lang: str, sheet_name: str | None, cdata: _Cdata, idnumber: str
 ) -> None:
     k = get_kind(ex.kind)
-    exp = k.expected(ex.params)
-    wrong = k.misconceptions(ex.params)
+    exp, wrong = key_and_mistakes(ex)
     st = k.statement(ex.params, lang)
     require_whole(st.figures, ex.id)
     feedback = solution_html(ex, lang)

@@ -994,27 +994,23 @@ def _student_outputs(
     dict[str, Any],
     list[list[str]],
     tuple[str, dict[str, str], str] | None,
-    dict[str, dict[str, dict[str, Any]]],
+    dict[str, dict[str, Any]],
 ]:
     """What :func:`write_problem_set` writes of one student's group (in the worker that drew
     it where there are workers): the key's entries, the worked solutions' pieces per
     language, for a student in ``with_handout`` the handout's texts, and for a sheet with a
-    secret the drawn variants' worked solutions for the variants file (variant → language
-    → :meth:`~cgtutor.kinds.base.Solution.fields`)."""
-    from cgtutor.kinds import get_kind
+    secret what the variants file signs of the drawn variants (variant →
+    :func:`~cgtutor.sheets.variants.signed_values`)."""
     from cgtutor.outputs.markdown import markdown_pieces
-    from cgtutor.sheets.variants import forget_solutions, remember_solution
+    from cgtutor.sheets.variants import forget_solutions, signed_values
 
     exercises = [*drawn, *fixed]
     entries = {ex.id: _key_entry(ex) for ex in exercises}
-    worked: dict[str, dict[str, dict[str, Any]]] = {}
+    worked: dict[str, dict[str, Any]] = {}
     if attached_secret(sheet) is not None:  # the file records them (signed): worked once
         for ex in drawn:
             if ex.variant is not None:
-                for lg in langs:
-                    sol = get_kind(ex.kind).explain(ex.params, lg)
-                    remember_solution(ex, lg, sol)
-                    worked.setdefault(ex.variant, {})[lg] = sol.fields()
+                worked[ex.variant] = signed_values(ex, langs)
     try:
         solved = [markdown_pieces(exercises, lg, name, solutions=True) for lg in langs]
     finally:

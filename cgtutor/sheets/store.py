@@ -28,16 +28,17 @@ It is a cache, never a second truth:
   path is left alone (and no file is written). It is not one of the sheet's outputs: failing
   to write it fails nothing.
 
-**Worked solutions, signed.** A sheet with a course secret also records each variant's
-worked solution, in the languages ``sheet`` wrote them (one line per variant and language,
-after the variant's line), for the exports that show them (``--solutions``, Moodle, GIFT:
-the lighting kinds' exact solutions cost more than drawing the variant). A worked solution
-cannot be checked by validating it, and its LaTeX goes into the exports as it is; so each
-line carries an HMAC-SHA256 tag made with the course secret
-(:meth:`~cgtutor.sheets.secret.CourseSecret.sign`) over the fingerprint, the variant, the
-language, its parameters and the solution. A line whose tag is not right (edited by hand,
-or written with another secret) is not used, and the solution is worked again; without a
-secret no solution is recorded.
+**Worked solutions and mistakes, signed.** A sheet with a course secret also records, after
+each variant's line, its worked solution in every language ``sheet`` wrote the solutions in,
+and its named mistakes (one line each, ``{"signed": "kind@seed/de", "tag": …, "value": …}``,
+``…/mistakes``), for the exports that show them (``--solutions``, Moodle, GIFT: the lighting
+kinds' exact solutions cost more than drawing the variant, and the mistakes are most of an
+LMS question). Neither can be checked by validating it, and a solution's LaTeX goes into the
+exports as it is; so each line carries an HMAC-SHA256 tag made with the course secret
+(:meth:`~cgtutor.sheets.secret.CourseSecret.sign`) over the fingerprint, the line's name, the
+variant's parameters and the value. A line whose tag is not right (edited by hand, or
+written with another secret) is not used, and the value is worked out again; without a
+secret nothing is signed.
 
 Only commands that derive many variants read it (:func:`reading`): a single ``check`` draws
 its one variant faster than it would read the fingerprint.
@@ -62,12 +63,13 @@ MAX_LINE = 1 << 20
 #: not read, and its variants are drawn).
 MAX_FILE = 1 << 28
 #: A variant's line: its code, then its parameters (as :class:`StoreWriter` writes it); a
-#: worked solution's line: the variant's code and the language, its tag, the solution.
+#: signed line: the variant's code and what it holds (a language, ``mistakes``), its tag,
+#: the value.
 _LINE = re.compile(
-    rb'\{"(?:variant|solution)": "([a-z][a-z0-9-]*@[0-9]+(?:/[a-z]{2})?)", "(?:params|tag)": '
+    rb'\{"(?:variant|signed)": "([a-z][a-z0-9-]*@[0-9]+(?:/[a-z]{2,8})?)", "(?:params|tag)": '
 )
-#: What a worked solution's tag is made for (:func:`_solution_tag`).
-_SOLUTION_TAG = "cgtutor-variants-solution"
+#: What a signed line's tag is made for (:func:`_signed_tag`).
+_SIGNED_TAG = "cgtutor-variants-signed"
 
 
 def store_path(sheet_path: str | os.PathLike[str]) -> str:
@@ -201,21 +203,19 @@ class VariantStore:
         params = item.get("params") if item is not None else None
         return params if isinstance(params, dict) else None
 
-    def solution(
-        self, variant: str, lang: str, params: Mapping[str, Any], secret: Any
-    ) -> dict[str, Any] | None:
-        """The worked solution recorded for ``variant`` in ``lang`` (its fields), when its
-        tag is the one ``secret`` makes for it and ``params``; else None."""
-        item = self._item(f"{variant}/{lang}", "solution")
+    def signed(self, name: str, params: Mapping[str, Any], secret: Any) -> Any:
+        """The value of the signed line ``name`` (``kind@seed/de``, ``kind@seed/mistakes``),
+        when its tag is the one ``secret`` makes for it and the variant's ``params``; else
+        None."""
+        item = self._item(name, "signed")
         if item is None:
             return None
         tag, value = item.get("tag"), item.get("value")
-        if not isinstance(tag, str) or not isinstance(value, dict):
+        if not isinstance(tag, str) or value is None:
             return None
         import hmac
 
-        want = _solution_tag(secret, f"{variant}/{lang}", params, value)
-        return value if hmac.compare_digest(tag, want) else None
+        return value if hmac.compare_digest(tag, _signed_tag(secret, name, params, value)) else None
 
     def __getstate__(self) -> dict[str, Any]:  # to a spawned worker: the index, no descriptor
         return {"path": self.path, "index": self.index}
@@ -267,23 +267,24 @@ def lookup(sheet_path: str | None, kind: str, seed: int) -> dict[str, Any] | Non
     return store.params(f"{kind}@{seed}") if store is not None else None
 
 
-def lookup_solution(
-    sheet_path: str | None, secret: Any, variant: str, lang: str, params: Mapping[str, Any]
-) -> dict[str, Any] | None:
-    """The worked solution of ``variant`` (``kind@seed``, whose parameters are ``params``)
-    in ``lang`` recorded beside the sheet at ``sheet_path`` and signed with ``secret``
-    (:meth:`VariantStore.solution`), within :func:`reading`; else None."""
+def lookup_signed(
+    sheet_path: str | None, secret: Any, variant: str, what: str, params: Mapping[str, Any]
+) -> Any:
+    """What the variant ``variant`` (``kind@seed``, whose parameters are ``params``) has
+    recorded as ``what`` (a language's worked solution, ``mistakes``) beside the sheet at
+    ``sheet_path``, signed with ``secret`` (:meth:`VariantStore.signed`), within
+    :func:`reading`; else None."""
     if secret is None:
         return None
     store = _store(sheet_path)
-    return store.solution(variant, lang, params, secret) if store is not None else None
+    return store.signed(f"{variant}/{what}", params, secret) if store is not None else None
 
 
-def _solution_tag(secret: Any, key: str, params: Mapping[str, Any], value: Any) -> str:
-    """The tag of a worked solution's line: over the code's fingerprint, the variant and
-    language (``key``), the parameters and the solution, as their JSON texts."""
+def _signed_tag(secret: Any, name: str, params: Mapping[str, Any], value: Any) -> str:
+    """The tag of a signed line: over the code's fingerprint, the line's name
+    (``kind@seed/what``), the variant's parameters and the value, as their JSON texts."""
     return str(secret.sign(
-        _SOLUTION_TAG, code_fingerprint(), key,
+        _SIGNED_TAG, code_fingerprint(), name,
         json.dumps(params, ensure_ascii=False, sort_keys=True),
         json.dumps(value, ensure_ascii=False, sort_keys=True),
     ))  # fmt: skip
@@ -296,7 +297,7 @@ class StoreWriter:
     lines wait in an unnamed temporary file (memory stays bounded); at :meth:`commit` they
     are copied to a temporary file beside the sheet, which is renamed into place. Every
     failure to write is swallowed: the file is a cache. ``secret``: the sheet's course secret,
-    which signs the worked solutions :meth:`add` is given (without one none is written)."""
+    which signs the values :meth:`add` is given (without one none is written)."""
 
     def __init__(self, sheet_path: str | os.PathLike[str], secret: Any = None) -> None:
         self.target = store_path(sheet_path)
@@ -321,23 +322,24 @@ class StoreWriter:
         self,
         variant: str,
         params: Mapping[str, Any],
-        solutions: Mapping[str, Mapping[str, Any]] | None = None,
+        signed: Mapping[str, Any] | None = None,
     ) -> None:
-        """Record the parameters of ``variant`` (``kind@seed``), and with a secret its worked
-        ``solutions`` (language → the solution's fields, :func:`solution_fields`)."""
+        """Record the parameters of ``variant`` (``kind@seed``), and with a secret the values
+        ``signed`` (what → JSON data: a language → its worked solution's fields,
+        ``mistakes`` → the named mistakes')."""
         if self._buf is None:
             return
         try:
             text = json.dumps(params, ensure_ascii=False, sort_keys=True)
             self._buf.write(f'{{"variant": {json.dumps(variant)}, "params": {text}}}\n')
             self._lines += 1
-            if self.secret is None or not solutions:
+            if self.secret is None or not signed:
                 return
-            for lang, value in solutions.items():
-                key = f"{variant}/{lang}"
-                tag = _solution_tag(self.secret, key, params, value)
+            for what, value in signed.items():
+                name = f"{variant}/{what}"
+                tag = _signed_tag(self.secret, name, params, value)
                 body = json.dumps(value, ensure_ascii=False, sort_keys=True)
-                self._buf.write(f'{{"solution": "{key}", "tag": "{tag}", "value": {body}}}\n')
+                self._buf.write(f'{{"signed": "{name}", "tag": "{tag}", "value": {body}}}\n')
         except (OSError, TypeError, ValueError):
             self.discard()
 

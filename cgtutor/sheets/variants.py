@@ -40,7 +40,7 @@ from cgtutor.sheets import store
 from cgtutor.sheets.sheet import Exercise, Sheet, generate, stable_seed
 
 if TYPE_CHECKING:
-    from cgtutor.kinds.base import Solution
+    from cgtutor.kinds.base import Expected, Misconception, Solution
     from cgtutor.sheets.secret import CourseSecret
 
 #: Hex digits of a variant's code (48 bits: codes of 100 000 variants collide with odds
@@ -232,11 +232,49 @@ def worked_solution(ex: Exercise, lang: str) -> Solution:
             return got[1]
         where = _FROM_FILE.get(code)
         if where is not None:
-            fields = store.lookup_solution(where[0], where[1], code, lang, ex.params)
+            fields = store.lookup_signed(where[0], where[1], code, lang, ex.params)
             sol = Solution.from_fields(fields) if fields is not None else None
             if sol is not None:
                 return sol
     return get_kind(ex.kind).explain(ex.params, lang)
+
+
+def signed_values(ex: Exercise, langs: Sequence[str]) -> dict[str, Any]:
+    """What the variants file records of the drawn variant ``ex`` under the course secret:
+    its worked solutions in ``langs`` (:func:`worked_solution`, kept for it) and its named
+    mistakes (:func:`key_and_mistakes`), as JSON data."""
+    from cgtutor.kinds import get_kind
+
+    k = get_kind(ex.kind)
+    out: dict[str, Any] = {}
+    for lg in langs:
+        sol = k.explain(ex.params, lg)
+        remember_solution(ex, lg, sol)
+        out[lg] = sol.fields()
+    wrong = [m.fields() for m in k.misconceptions(ex.params)]
+    if all(m is not None for m in wrong):
+        out["mistakes"] = wrong
+    return out
+
+
+def key_and_mistakes(ex: Exercise) -> tuple[Expected, list[Misconception]]:
+    """The key and the named mistakes of ``ex`` (``expected`` and ``misconceptions``): the
+    mistakes the sheet's variants file records for the variant, signed with the sheet's
+    secret, where it does and they are not known yet, with the key alone (``key``); else
+    both computed. The same either way (tests/test_variant_store.py)."""
+    from cgtutor.kinds import get_kind
+    from cgtutor.kinds.base import Misconception
+
+    k = get_kind(ex.kind)
+    code = ex.variant
+    where = _FROM_FILE.get(code) if code is not None else None
+    if where is not None and code is not None and k.solved_memo(ex.params) is None:
+        data = store.lookup_signed(where[0], where[1], code, "mistakes", ex.params)
+        if isinstance(data, list):
+            wrong = [Misconception.from_fields(m) for m in data]
+            if all(m is not None for m in wrong):
+                return k.key(ex.params), [m for m in wrong if m is not None]
+    return k.expected(ex.params), k.misconceptions(ex.params)
 
 
 def seed_code(kind: str, seed: int) -> str:
