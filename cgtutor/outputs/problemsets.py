@@ -1030,7 +1030,7 @@ def _handout_texts(sub: Sheet) -> tuple[str, dict[str, str], str]:
 def handout_index(sheet: Sheet, stems: Mapping[str, str]) -> str:
     """``index.csv`` beside the handouts: per student (roster order) the id, the display name
     and the handout's file name, so that a lecturer finds each student's file."""
-    from cgtutor.grading.report import csv_cell
+    from cgtutor.outputs.cells import csv_cell
     from cgtutor.outputs.common import student_names
 
     names = student_names(sheet)
