@@ -417,3 +417,24 @@ def test_data_that_is_no_mistake_is_refused():
     for bad in (None, "x", ["x"], ["x", "1/3"], [1, []], ["x", [1]], ["x", ["1/0"]],
                 ["x", ["a/3"]], ["x", [None]], ["x", [True]], ["x", ["1/3", "2"]]):  # fmt: skip
         assert Misconception.from_fields(bad) is None, bad
+
+
+def test_past_the_budget_of_signed_lines_only_parameters_are_recorded(tmp_path, run,
+                                                                      monkeypatch):  # fmt: skip
+    """The largest roster's file stays readable: past :data:`store.MAX_SIGNED` bytes of
+    signed lines, a variant's line holds its parameters only; the export is the same."""
+    monkeypatch.setattr(store, "MAX_SIGNED", 30_000)
+    roster = tmp_path / "r.csv"
+    roster.write_text("student\n" + "\n".join(IDS[:12]) + "\n", encoding="utf-8")
+    sheet = tmp_path / "c" / "c.toml"
+    r = run("sheet", "--kind", "diffuse", "--seed", "8", "--roster", str(roster), "-o",
+            str(sheet), "--solutions-dir", str(tmp_path / "sol"))  # fmt: skip
+    assert r.exit_code == 0, r.output
+    items = _lines(sheet)[1:]
+    signed = [i for i in items if "signed" in i]
+    assert len([i for i in items if "variant" in i]) == 12
+    assert 0 < len(signed) < 24  # some variants have theirs, the later ones not
+    assert sum(len(json.dumps(i, ensure_ascii=False)) + 1 for i in signed) <= 30_000
+    with_file = _export(run, sheet, tmp_path / "a.md", "markdown", "--solutions")
+    os.remove(store.store_path(sheet))
+    assert _export(run, sheet, tmp_path / "b.md", "markdown", "--solutions") == with_file

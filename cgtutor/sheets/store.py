@@ -38,7 +38,8 @@ exports as it is; so each line carries an HMAC-SHA256 tag made with the course s
 (:meth:`~cgtutor.sheets.secret.CourseSecret.sign`) over the fingerprint, the line's name, the
 variant's parameters and the value. A line whose tag is not right (edited by hand, or
 written with another secret) is not used, and the value is worked out again; without a
-secret nothing is signed.
+secret nothing is signed. Signed lines stop at :data:`MAX_SIGNED` bytes, so that the file of
+the largest roster stays below :data:`MAX_FILE`.
 
 Only commands that derive many variants read it (:func:`reading`): a single ``check`` draws
 its one variant faster than it would read the fingerprint.
@@ -59,9 +60,13 @@ from typing import Any
 FORMAT = "cgtutor-variants/1"
 #: The longest line read (a variant's parameters are a few hundred bytes).
 MAX_LINE = 1 << 20
-#: The largest file read (10,000 students × 10 exercises is about 40 MB; a larger file is
-#: not read, and its variants are drawn).
+#: The largest file read (10,000 students × 10 exercises is about 25 MB of parameters; a
+#: larger file is not read, and its variants are drawn).
 MAX_FILE = 1 << 28
+#: At most this many bytes of signed lines are written (about 4 KB a variant with one
+#: language): past it a variant's line holds its parameters only, and its solutions and
+#: mistakes are worked out when shown, so that the file of the largest roster stays readable.
+MAX_SIGNED = 3 * MAX_FILE // 4
 #: A variant's line: its code, then its parameters (as :class:`StoreWriter` writes it); a
 #: signed line: the variant's code and what it holds (a language, ``mistakes``), its tag,
 #: the value.
@@ -302,6 +307,7 @@ class StoreWriter:
     def __init__(self, sheet_path: str | os.PathLike[str], secret: Any = None) -> None:
         self.target = store_path(sheet_path)
         self.secret = secret
+        self.signed_bytes = 0
         self._buf: Any = None
         self._lines = 0
         import tempfile
@@ -333,13 +339,18 @@ class StoreWriter:
             text = json.dumps(params, ensure_ascii=False, sort_keys=True)
             self._buf.write(f'{{"variant": {json.dumps(variant)}, "params": {text}}}\n')
             self._lines += 1
-            if self.secret is None or not signed:
+            if self.secret is None or not signed or self.signed_bytes >= MAX_SIGNED:
                 return
             for what, value in signed.items():
                 name = f"{variant}/{what}"
                 tag = _signed_tag(self.secret, name, params, value)
                 body = json.dumps(value, ensure_ascii=False, sort_keys=True)
-                self._buf.write(f'{{"signed": "{name}", "tag": "{tag}", "value": {body}}}\n')
+                line = f'{{"signed": "{name}", "tag": "{tag}", "value": {body}}}\n'
+                size = len(line.encode("utf-8"))
+                if size > MAX_LINE or self.signed_bytes + size > MAX_SIGNED:
+                    continue  # not read (a line too long), or the budget is spent
+                self.signed_bytes += size
+                self._buf.write(line)
         except (OSError, TypeError, ValueError):
             self.discard()
 
