@@ -11,6 +11,8 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from cgtutor.kinds import KIND_MODULES
 from cgtutor.outputs import gift, latex, markdown, moodle
@@ -338,3 +340,14 @@ def test_markdown_renders_the_same_in_plain_and_math_aware_renderers(kind):
 def test_markdown_solutions_use_the_plain_forms():
     md = markdown.sheet_markdown(shipped_sheet("slides"), solutions=True, lang="en")
     assert "(2·√13/13, 0, 3·√13/13)" in md and "\\frac" not in md
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text(alphabet=st.sampled_from(
+    sorted({*latex._TEX_ESCAPES, *latex._TEX_UNICODE, "a", "Z", "1", " ", "é", "ß", "\n"})
+)) | st.text())  # fmt: skip
+def test_tex_chars_replace_each_special_character_escapes_first(text):
+    """The translation table does what the rule says, character by character: an escape
+    where the character has one, else its Unicode symbol's LaTeX, else the character."""
+    want = "".join(latex._TEX_ESCAPES.get(ch, latex._TEX_UNICODE.get(ch, ch)) for ch in text)
+    assert latex._tex_chars(text) == want

@@ -538,18 +538,18 @@ _TEX_MATHLIKE = re.compile(
 )
 
 
+#: Every character :func:`_tex_chars` replaces (an escape before a Unicode symbol).
+_TEX_TABLE = str.maketrans({**_TEX_UNICODE, **_TEX_ESCAPES})
+
+
 def _tex_chars(text: str) -> str:
-    out = []
-    for ch in text:
-        if ch in _TEX_ESCAPES:
-            out.append(_TEX_ESCAPES[ch])
-        elif ch in _TEX_UNICODE:
-            out.append(_TEX_UNICODE[ch])
-        else:
-            out.append(ch)
-    return "".join(out)
+    """``text`` with each of :data:`_TEX_ESCAPES` and :data:`_TEX_UNICODE` replaced."""
+    return text.translate(_TEX_TABLE)
 
 
+# The same texts come back in every variant (labels, captions, the steps' titles): the
+# escaped forms of recent ones are kept (bounded).
+@functools.lru_cache(maxsize=8192)
 def tex_escape(text: str) -> str:
     r"""Escape text for LaTeX (not math): special characters, a few Unicode symbols, control
     characters (:func:`~cgtutor.outputs.common.clean_text`); radicals and exponents written
