@@ -777,3 +777,37 @@ def test_lms_places_of_a_fixed_band_are_those_of_every_value():
                 Tolerance.relative(Fraction(1, 100))):  # fmt: skip
         for v in (Fraction(0), Fraction(1, 3), Fraction(-250), Fraction(7, 10**6), 0.1, 12.5):
             assert lms_places(tol, v) == rule(tol, Fraction(v)), (tol, v)
+
+
+_OPTION_VALUES = st.sampled_from(
+    [
+        Fraction(1, 2),
+        0.5,
+        Fraction(1, 3),
+        0.3333,
+        Fraction(0),
+        0.0,
+        Fraction(-2, 7),
+        1e-9,
+        12.5,
+        Fraction(25, 2),
+        Fraction(100),
+        Fraction(20201, 200),
+    ]
+)  # fmt: skip  (1% apart one way only)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(1, 4).flatmap(lambda n: st.lists(
+    st.lists(_OPTION_VALUES, min_size=n, max_size=n), min_size=1, max_size=9)))  # fmt: skip
+def test_agreements_are_every_pair_compared(options):
+    """The choice sets' comparison of every two options in every component, made once per
+    distinct value, is what comparing each pair gives (a relative band: not symmetric)."""
+    from cgtutor.answers.tolerance import Tolerance
+
+    n = len(options[0])
+    for tol in (Tolerance.relative(Fraction(1, 100)), Tolerance.absolute(Fraction(1, 10))):
+        eq = feedback.agreements(options, n, tol.accepts_number)
+        want = [[[tol.accepts_number(a[i], b[i]) for b in options] for a in options]
+                for i in range(n)]  # fmt: skip
+        assert eq.tolist() == want

@@ -12,7 +12,8 @@ whose feedback names both.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 from cgtutor.kinds.base import Expected, Kind, Misconception, Number, tr
 from cgtutor.records import Record, replace
@@ -85,6 +86,26 @@ def whole_wrongs(
     return [w for w, _ in choice_distractors(kind, exp, wrong, lang)]
 
 
+def agreements(
+    options: Sequence[Sequence[Number]], n: int, accepts: Callable[[Number, Number], bool]
+) -> Any:
+    """``eq[i, a, b]``: whether ``accepts(options[a][i], options[b][i])`` (not symmetric: a
+    relative band is the second value's), as a boolean array. Most options share most
+    components' values, so each component compares its distinct values once (told apart by
+    type too) and every pair of options looks its answer up."""
+    import numpy as np
+
+    count = len(options)
+    eq = np.empty((n, count, count), dtype=bool)
+    for i in range(n):
+        seen: dict[tuple[type, Number], int] = {}
+        at = np.array([seen.setdefault((type(o[i]), o[i]), len(seen)) for o in options])
+        distinct = [v for _, v in seen]
+        small = np.array([[accepts(a, b) for b in distinct] for a in distinct], dtype=bool)
+        eq[i] = small[at[:, None], at[None, :]]
+    return eq
+
+
 def choice_distractors(
     kind: Kind, exp: Expected, wrong: Sequence[Misconception], lang: str
 ) -> list[tuple[WrongAnswer, tuple[Number, ...]]]:
@@ -144,11 +165,7 @@ def choice_distractors(
 
     options = [tuple(exp.values), *(v for _, v in plain)]
     count = len(options)
-    accepts = tol.accepts_number  # not symmetric (a relative band is the second value's)
-    eq = np.array(
-        [[[accepts(oa[i], ob[i]) for ob in options] for oa in options] for i in range(n)],
-        dtype=bool,
-    ).reshape(n, count, count)
+    eq = agreements(options, n, tol.accepts_number)
     for size in range(min(len(plain), MAX_DISTRACTORS), 1, -1):
         picks = np.array(list(itertools.combinations(range(1, count), size)), dtype=np.intp)
         idx = np.concatenate([np.zeros((len(picks), 1), dtype=np.intp), picks], axis=1)
