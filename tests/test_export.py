@@ -779,22 +779,10 @@ def test_lms_places_of_a_fixed_band_are_those_of_every_value():
             assert lms_places(tol, v) == rule(tol, Fraction(v)), (tol, v)
 
 
-_OPTION_VALUES = st.sampled_from(
-    [
-        Fraction(1, 2),
-        0.5,
-        Fraction(1, 3),
-        0.3333,
-        Fraction(0),
-        0.0,
-        Fraction(-2, 7),
-        1e-9,
-        12.5,
-        Fraction(25, 2),
-        Fraction(100),
-        Fraction(20201, 200),
-    ]
-)  # fmt: skip  (1% apart one way only)
+# (100 and 20201/200 are 1 % apart one way only: a relative band is the second value's)
+_OPTION_VALUES = st.sampled_from([Fraction(1, 2), 0.5, Fraction(1, 3), 0.3333, Fraction(0), 0.0,
+                                  Fraction(-2, 7), 1e-9, 12.5, Fraction(25, 2), Fraction(100),
+                                  Fraction(20201, 200)])  # fmt: skip
 
 
 @settings(max_examples=150, deadline=None)
