@@ -14,7 +14,7 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from cgtutor.kinds import KIND_MODULES, get_kind
@@ -799,3 +799,34 @@ def test_agreements_are_every_pair_compared(options):
         want = [[[tol.accepts_number(a[i], b[i]) for b in options] for a in options]
                 for i in range(n)]  # fmt: skip
         assert eq.tolist() == want
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.one_of(st.fractions(max_denominator=10**6).filter(lambda f: abs(f) < 10**9),
+                 st.floats(-1e9, 1e9, allow_nan=False, allow_infinity=False)),
+       st.sampled_from(["places:0", "places:2", "places:3", "rel:1/100", "abs:1/20"]))  # fmt: skip
+@example(Fraction(1, 200), "places:2")  # ties: half away from zero
+@example(-0.125, "places:2")
+@example(2.675, "places:2")  # a float as its shortest repr: 2.68
+@example(Fraction(5, 2), "places:0")
+def test_an_lms_value_is_the_key_rounded_as_its_text_says(value, how):
+    """lms_value and lms_number round on integers; they are what reading back the number
+    format_number writes to the LMS places gives (half away from zero, a float as its
+    shortest repr), and that number's text."""
+    from cgtutor.answers import format_number
+    from cgtutor.answers.tolerance import Tolerance
+    from cgtutor.outputs.common import plain_decimal
+    from cgtutor.outputs.lms import lms_number, lms_places, lms_value
+
+    kind, arg = how.split(":")
+    tol = (Tolerance.places(int(arg)) if kind == "places" else
+           Tolerance.relative(Fraction(arg)) if kind == "rel" else
+           Tolerance.absolute(Fraction(arg)))  # fmt: skip
+    p = lms_places(tol, value)
+    x = Fraction(repr(value)) if isinstance(value, float) else Fraction(value)
+    want = x if p is None or x.denominator == 1 else Fraction(format_number(value, p, "en"))
+    assert lms_value(tol, value) == want
+    text = lms_number(tol, value)
+    assert Fraction(text) == want
+    assert text == (plain_decimal(want) if p is None or want.denominator == 1
+                    else format_number(want, p, "en"))  # fmt: skip

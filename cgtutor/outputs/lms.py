@@ -25,7 +25,7 @@ from collections.abc import Sequence
 from fractions import Fraction
 
 from cgtutor.answers import format_number
-from cgtutor.answers.limits import MAX_PLACES
+from cgtutor.answers.limits import MAX_DIGITS, MAX_PLACES
 from cgtutor.answers.tolerance import Tolerance
 from cgtutor.kinds.base import Expected, Kind, Misconception, Number, tr
 from cgtutor.outputs.common import plain_decimal
@@ -86,8 +86,20 @@ def _lms(tol: Tolerance, value: Number) -> tuple[Fraction, str]:
     x = Fraction(value) if not isinstance(value, float) else Fraction(repr(value))
     if p is None or x.denominator == 1:
         return x, plain_decimal(x)
-    r = Fraction(format_number(value, p, "en"))
+    # rounded half away from zero to p places, as format_number writes it (on integers)
+    num, den = x.numerator, x.denominator
+    scale = 10**p
+    if abs(num) * scale >= _TEXT_LIMIT * den:
+        format_number(value, p, "en")  # too long to write: its error, as before
+    n, rem = divmod(abs(num) * scale, den)
+    if 2 * rem >= den:
+        n += 1
+    r = Fraction(-n if num < 0 else n, scale)
     return r, plain_decimal(r) if r.denominator == 1 else format_number(r, p, "en")
+
+
+#: :func:`format_number` writes no number of ``MAX_DIGITS`` digits before the point.
+_TEXT_LIMIT = 10**MAX_DIGITS
 
 
 def lms_value(tol: Tolerance, value: Number) -> Fraction:
