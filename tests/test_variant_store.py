@@ -438,3 +438,20 @@ def test_past_the_budget_of_signed_lines_only_parameters_are_recorded(tmp_path, 
     with_file = _export(run, sheet, tmp_path / "a.md", "markdown", "--solutions")
     os.remove(store.store_path(sheet))
     assert _export(run, sheet, tmp_path / "b.md", "markdown", "--solutions") == with_file
+
+
+def test_a_command_that_reads_parameters_only_does_not_index_the_signed_lines(course):
+    """The signed lines come after the variants' lines and a section line; the parameters'
+    index stops there, and the signed lines are indexed when one is first asked for."""
+    text = Path(store.store_path(course)).read_bytes()
+    head, tail = text.split(store.SIGNED_SECTION)
+    assert b'{"signed": ' not in head and all(
+        line.startswith(b'{"signed": ') for line in tail.splitlines())  # fmt: skip
+    s = store.VariantStore.open(course)
+    assert s is not None and s.signed_at == len(head) + len(store.SIGNED_SECTION)
+    variant = json.loads(head.splitlines()[1])["variant"]
+    assert s.params(variant) is not None and all("/" not in k for k in s.index)
+    assert s._signed is None  # not read for the parameters
+    secret = read_secret(course.parent / "cgtutor-secret")
+    assert s.signed(f"{variant}/de", s.params(variant), secret) is not None
+    assert s._signed is not None and len(s._signed) == 2 * len(s.index)

@@ -28,10 +28,11 @@ It is a cache, never a second truth:
   path is left alone (and no file is written). It is not one of the sheet's outputs: failing
   to write it fails nothing.
 
-**Worked solutions and mistakes, signed.** A sheet with a course secret also records, after
-each variant's line, its worked solution in every language ``sheet`` wrote the solutions in,
-and its named mistakes (one line each, ``{"signed": "kind@seed/de", "tag": …, "value": …}``,
-``…/mistakes``), for the exports that show them (``--solutions``, Moodle, GIFT: the lighting
+**Worked solutions and mistakes, signed.** A sheet with a course secret also records each
+variant's worked solution in every language ``sheet`` wrote the solutions in, and its named
+mistakes (one line each, ``{"signed": "kind@seed/de", "tag": …, "value": …}``,
+``…/mistakes``, after the variants' lines and :data:`SIGNED_SECTION`), for the exports that
+show them (``--solutions``, Moodle, GIFT: the lighting
 kinds' exact solutions cost more than drawing the variant, and the mistakes are most of an
 LMS question). Neither can be checked by validating it, and a solution's LaTeX goes into the
 exports as it is; so each line carries an HMAC-SHA256 tag made with the course secret
@@ -75,6 +76,10 @@ _LINE = re.compile(
 )
 #: What a signed line's tag is made for (:func:`_signed_tag`).
 _SIGNED_TAG = "cgtutor-variants-signed"
+#: The line after the variants' lines and before the signed ones: a command that reads
+#: parameters only (``grade``, most exports) stops there, the signed lines are indexed when
+#: one is first asked for.
+SIGNED_SECTION = b'{"section": "signed"}\n'
 
 
 def store_path(sheet_path: str | os.PathLike[str]) -> str:
@@ -120,9 +125,10 @@ def _read_at(fd: int, n: int, offset: int) -> bytes:
     return os.read(fd, n)
 
 
-def _index(f: Any) -> dict[str, tuple[int, int]] | None:
-    """Where each variant's line of the open variants file ``f`` is (offset, length), or
-    None when its first line is not this code's."""
+def _index(f: Any) -> tuple[dict[str, tuple[int, int]], int | None] | None:
+    """Where each variant's line of the open variants file ``f`` is (offset, length), and
+    where its signed lines start (:data:`SIGNED_SECTION`; None: there are none), or None
+    when its first line is not this code's."""
     head = f.readline(MAX_LINE)
     try:
         meta = json.loads(head)
@@ -133,9 +139,16 @@ def _index(f: Any) -> dict[str, tuple[int, int]] | None:
     if meta.get("code") != code_fingerprint():
         return None
     index: dict[str, tuple[int, int]] = {}
-    at = len(head)
+    return index, _scan(f, len(head), index, stop=SIGNED_SECTION)
+
+
+def _scan(f: Any, at: int, index: dict[str, tuple[int, int]], stop: bytes | None) -> int | None:
+    """Index the lines of ``f`` from offset ``at`` (where ``f`` stands) into ``index``, up to
+    the line ``stop``: the offset after it, or None when the file ends first."""
     while line := f.readline(MAX_LINE + 1):
         start, at = at, at + len(line)
+        if line == stop:
+            return at
         if not line.endswith(b"\n"):  # longer than MAX_LINE, or the last line cut off:
             while more := f.readline(MAX_LINE + 1):  # skipped whole
                 at += len(more)
@@ -145,16 +158,21 @@ def _index(f: Any) -> dict[str, tuple[int, int]] | None:
         m = _LINE.match(line)
         if m is not None and line.endswith(b"}\n"):
             index[m.group(1).decode("ascii")] = (start, len(line))
-    return index
+    return None
 
 
 class VariantStore:
-    """The variants file of one sheet, indexed: :meth:`params` of a variant's code. The file
-    is read where it is asked (:func:`_read_at`: forked workers share no file offset)."""
+    """The variants file of one sheet, indexed: :meth:`params` of a variant's code, and
+    :meth:`signed` (its signed lines indexed when one is first asked for). The file is read
+    where it is asked (:func:`_read_at`: forked workers share no file offset)."""
 
-    def __init__(self, path: str, index: dict[str, tuple[int, int]]) -> None:
+    def __init__(
+        self, path: str, index: dict[str, tuple[int, int]], signed_at: int | None = None
+    ) -> None:
         self.path = path
         self.index = index
+        self.signed_at = signed_at
+        self._signed: dict[str, tuple[int, int]] | None = None
         self._fd: int | None = None
         self._pid = -1
 
@@ -168,33 +186,50 @@ class VariantStore:
             fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
         except OSError:
             return None
-        index: dict[str, tuple[int, int]] | None = None
+        found = None
         try:
             st = os.fstat(fd)
             if stat.S_ISREG(st.st_mode) and st.st_size <= MAX_FILE:  # not a pipe, a device
                 with os.fdopen(os.dup(fd), "rb") as f:
-                    index = _index(f)
+                    found = _index(f)
         except OSError:
             os.close(fd)
             return None
-        if index is None:
+        if found is None:
             os.close(fd)
             return None
-        out = cls(path, index)
+        out = cls(path, *found)
         out._fd, out._pid = fd, os.getpid()  # read where it was indexed (not a newer file)
         return out
 
+    def _file(self) -> int:
+        if self._fd is None or self._pid != os.getpid():
+            self._fd = os.open(self.path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+            self._pid = os.getpid()
+        return self._fd
+
+    def _signed_index(self) -> dict[str, tuple[int, int]]:
+        """Where each signed line is (indexed when first asked for)."""
+        if self._signed is None:
+            self._signed = {}
+            if self.signed_at is not None:
+                try:
+                    with os.fdopen(os.dup(self._file()), "rb") as f:
+                        f.seek(self.signed_at)
+                        _scan(f, self.signed_at, self._signed, stop=None)
+                except OSError:
+                    pass
+        return self._signed
+
     def _item(self, key: str, field: str) -> dict[str, Any] | None:
-        """The line of ``key`` (a variant's code, or ``code/lang``) parsed, when it names
-        ``key`` in ``field``; else None."""
-        where = self.index.get(key)
+        """The line of ``key`` (a variant's code, or ``code/what`` for a signed line) parsed,
+        when it names ``key`` in ``field``; else None."""
+        index = self.index if field == "variant" else self._signed_index()
+        where = index.get(key)
         if where is None:
             return None
         try:
-            if self._fd is None or self._pid != os.getpid():
-                self._fd = os.open(self.path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-                self._pid = os.getpid()
-            line = _read_at(self._fd, where[1], where[0])
+            line = _read_at(self._file(), where[1], where[0])
             item = json.loads(line)
         except (OSError, ValueError):
             return None
@@ -223,10 +258,10 @@ class VariantStore:
         return value if hmac.compare_digest(tag, _signed_tag(secret, name, params, value)) else None
 
     def __getstate__(self) -> dict[str, Any]:  # to a spawned worker: the index, no descriptor
-        return {"path": self.path, "index": self.index}
+        return {"path": self.path, "index": self.index, "signed_at": self.signed_at}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__init__(state["path"], state["index"])  # type: ignore[misc]
+        self.__init__(state["path"], state["index"], state["signed_at"])  # type: ignore[misc]
 
 
 #: The store the batch commands read (:func:`reading`), by the sheet's path.
@@ -299,8 +334,9 @@ class StoreWriter:
     """Writes the variants file of the sheet at ``sheet_path`` (a context manager): :meth:`add`
     each variant drawn, then :meth:`commit` once the sheet is written; leaving the block
     without it (an error, Ctrl-C) discards what was added (:meth:`discard`). The
-    lines wait in an unnamed temporary file (memory stays bounded); at :meth:`commit` they
-    are copied to a temporary file beside the sheet, which is renamed into place. Every
+    lines wait in unnamed temporary files (memory stays bounded; the signed ones in a file of
+    their own); at :meth:`commit` they are copied to a temporary file beside the sheet, the
+    signed lines after :data:`SIGNED_SECTION`, which is renamed into place. Every
     failure to write is swallowed: the file is a cache. ``secret``: the sheet's course secret,
     which signs the values :meth:`add` is given (without one none is written)."""
 
@@ -309,12 +345,15 @@ class StoreWriter:
         self.secret = secret
         self.signed_bytes = 0
         self._buf: Any = None
+        self._signed: Any = None
         self._lines = 0
         import tempfile
 
         try:
             self._buf = tempfile.TemporaryFile("w+", encoding="utf-8", newline="\n")
             self._buf.write(json.dumps({"format": FORMAT, "code": code_fingerprint()}) + "\n")
+            if secret is not None:
+                self._signed = tempfile.TemporaryFile("w+", encoding="utf-8", newline="\n")
         except OSError:
             self.discard()
 
@@ -339,7 +378,7 @@ class StoreWriter:
             text = json.dumps(params, ensure_ascii=False, sort_keys=True)
             self._buf.write(f'{{"variant": {json.dumps(variant)}, "params": {text}}}\n')
             self._lines += 1
-            if self.secret is None or not signed or self.signed_bytes >= MAX_SIGNED:
+            if self._signed is None or not signed or self.signed_bytes >= MAX_SIGNED:
                 return
             for what, value in signed.items():
                 name = f"{variant}/{what}"
@@ -350,7 +389,7 @@ class StoreWriter:
                 if size > MAX_LINE or self.signed_bytes + size > MAX_SIGNED:
                     continue  # not read (a line too long), or the budget is spent
                 self.signed_bytes += size
-                self._buf.write(line)
+                self._signed.write(line)
         except (OSError, TypeError, ValueError):
             self.discard()
 
@@ -358,6 +397,7 @@ class StoreWriter:
         """Rename the file into place where nothing is, or a regular file; else (and when no
         variant was added) write nothing."""
         buf, self._buf = self._buf, None
+        signed, self._signed = self._signed, None
         if buf is None:
             return
         tmp = None
@@ -378,12 +418,19 @@ class StoreWriter:
                 buf.seek(0)
                 while chunk := buf.read(1 << 20):
                     out.write(chunk)
+                if signed is not None and self.signed_bytes:
+                    out.write(SIGNED_SECTION.decode("ascii"))
+                    signed.seek(0)
+                    while chunk := signed.read(1 << 20):
+                        out.write(chunk)
             os.replace(tmp, self.target)
             tmp = None
         except OSError:
             pass
         finally:
             buf.close()
+            if signed is not None:
+                signed.close()
             if tmp is not None:
                 try:
                     os.unlink(tmp)
@@ -392,9 +439,10 @@ class StoreWriter:
 
     def discard(self) -> None:
         """Drop what was written (nothing is renamed)."""
-        buf, self._buf = self._buf, None
-        if buf is not None:
-            try:
-                buf.close()
-            except OSError:
-                pass
+        for buf in (self._buf, self._signed):
+            if buf is not None:
+                try:
+                    buf.close()
+                except OSError:
+                    pass
+        self._buf = self._signed = None
