@@ -32,10 +32,10 @@ It is a cache, never a second truth:
 variant's worked solution in every language ``sheet`` wrote the solutions in, and its named
 mistakes (one line each, ``{"signed": "kind@seed/de", "tag": …, "value": …}``,
 ``…/mistakes``, after the variants' lines and :data:`SIGNED_SECTION`), for the exports that
-show them (``--solutions``, Moodle, GIFT: the lighting
-kinds' exact solutions cost more than drawing the variant, and the mistakes are most of an
-LMS question). Neither can be checked by validating it, and a solution's LaTeX goes into the
-exports as it is; so each line carries an HMAC-SHA256 tag made with the course secret
+show them (``--solutions``, Moodle, GIFT: the lighting kinds' exact solutions cost more
+than drawing the variant, and computing the mistakes is a large part of an LMS question).
+Neither can be checked by validating it, and a solution's LaTeX goes into the exports as it
+is; so each line carries an HMAC-SHA256 tag made with the course secret
 (:meth:`~cgtutor.sheets.secret.CourseSecret.sign`) over the fingerprint, the line's name, the
 variant's parameters and the value. A line whose tag is not right (edited by hand, or
 written with another secret) is not used, and the value is worked out again; without a
@@ -61,7 +61,7 @@ from typing import Any
 FORMAT = "cgtutor-variants/1"
 #: The longest line read (a variant's parameters are a few hundred bytes).
 MAX_LINE = 1 << 20
-#: The largest file read (10,000 students × 10 exercises is about 25 MB of parameters; a
+#: The largest file read (10,000 students × 10 exercises is about 23 MB of parameters; a
 #: larger file is not read, and its variants are drawn).
 MAX_FILE = 1 << 28
 #: At most this many bytes of signed lines are written (about 4 KB a variant with one

@@ -168,7 +168,7 @@ def _variant(
     g = _recorded(sheet, ex, seed) or generate(ex.kind, seed, lang=sheet.lang, ex_id=ex.id)
     code = f"{ex.kind}@{seed}"
     if key is not None and store.active() and sheet.path is not None:
-        _remember(_FROM_FILE, code, (sheet.path, key))  # where its solutions may be
+        _remember(_FROM_FILE, code, (sheet.path, key))  # where its signed lines may be
     return records.replace(g, student=student, variant=code)
 
 
@@ -191,9 +191,10 @@ def _recorded(sheet: Sheet, ex: Exercise, seed: int) -> Exercise | None:
     return Exercise(id=ex.id, kind=ex.kind, params=valid, lang=sheet.lang, seed=seed)
 
 
-#: Where the signed worked solutions of the variants derived within :func:`store.reading`
-#: may be (variant code → the sheet's path and secret), and the worked solutions a writer has
-#: just computed (variant code and language → parameters and solution); both bounded.
+#: Where the signed lines (worked solutions, mistakes) of the variants derived within
+#: :func:`store.reading` may be (variant code → the sheet's path and secret), and the worked
+#: solutions a writer has just computed (variant code and language → parameters and
+#: solution); both bounded.
 _FROM_FILE: dict[str, tuple[str, CourseSecret]] = {}
 _WORKED: dict[tuple[str, str], tuple[Mapping[str, Any], Solution]] = {}
 _STASH_MAX = 4096
@@ -220,7 +221,7 @@ def forget_solutions() -> None:
 def worked_solution(ex: Exercise, lang: str) -> Solution:
     """``explain`` of ``ex`` in ``lang``: the one a writer just computed
     (:func:`remember_solution`), or the one the sheet's variants file records for the variant,
-    signed with the sheet's secret (:func:`store.lookup_solution`), else worked now. The
+    signed with the sheet's secret (:func:`store.lookup_signed`), else worked now. The
     same solution every way (tests/test_variant_store.py)."""
     from cgtutor.kinds import get_kind
     from cgtutor.kinds.base import Solution
