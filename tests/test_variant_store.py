@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from cgtutor.kinds import get_kind, kind_names
-from cgtutor.kinds.base import Kind, Misconception, Solution, forget_variants
+from cgtutor.kinds.base import Expected, Kind, Misconception, Solution, forget_variants
 from cgtutor.sheets import store, variants
 from cgtutor.sheets.secret import CourseSecret, read_secret
 from cgtutor.sheets.sheet import generate
@@ -272,10 +272,11 @@ def test_sheet_records_every_solution_and_mistake_signed_with_the_secret(course:
         variant, what = name.split("/")
         k, p = get_kind(variant.split("@")[0]), params[variant]
         if what == "mistakes":  # [code, values]: a Fraction as "p/q", a float as a number
-            assert item["value"] == [[m.code, [v if isinstance(v, float) else
-                                               f"{v.numerator}/{v.denominator}"
-                                               for v in m.values]]
-                                     for m in k.misconceptions(p)]  # fmt: skip
+            assert item["value"]["mistakes"] == [[m.code, [v if isinstance(v, float) else
+                                                           f"{v.numerator}/{v.denominator}"
+                                                           for v in m.values]]
+                                                 for m in k.misconceptions(p)]  # fmt: skip
+            assert Expected.from_fields(item["value"]["key"]) == k.key(p)
         else:
             assert item["value"] == k.explain(p, what).fields()
         # HMAC-SHA256 with the secret over the fingerprint, the line's name, the variant's
@@ -301,13 +302,31 @@ def solved(monkeypatch: pytest.MonkeyPatch) -> list[str]:
     return got
 
 
+@pytest.fixture
+def keyed(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """The keys computed alone in this process (``compute_key`` of the course's kinds)."""
+    got: list[str] = []
+    for kind in KINDS:
+        cls = type(get_kind(kind))
+        keep = cls.compute_key
+
+        def counted(self, params, _keep=keep, _kind=kind):  # type: ignore[no-untyped-def]
+            got.append(_kind)
+            return _keep(self, params)
+
+        monkeypatch.setattr(cls, "compute_key", counted)
+    return got
+
+
 @pytest.mark.parametrize("fmt", SHOWN, ids=" ".join)
 def test_exports_show_the_recorded_solutions_and_work_out_none(course, tmp_path, run, drawn,
-                                                                explained, solved,
+                                                                explained, solved, keyed,
                                                                 fmt):  # fmt: skip
     with_file = _export(run, course, tmp_path / "a.out", *fmt)
-    # parameters, solutions and (for the LMS formats) the mistakes from the file
+    # parameters, solutions and (for the LMS formats) the keys and mistakes from the file
     assert drawn == [] and explained == [] and solved == []
+    if fmt[0] in ("moodle-xml", "gift"):
+        assert keyed == []
     os.rename(store.store_path(course), tmp_path / "kept")
     assert _export(run, course, tmp_path / "b.out", *fmt) == with_file
     assert len(explained) >= len(IDS) * len(KINDS)
@@ -374,17 +393,18 @@ def test_data_that_is_no_solution_is_refused():
 
 
 def test_altered_or_foreign_mistakes_are_computed_again(course, tmp_path, run, solved):
-    """Mistakes whose value was changed (the tag kept) or signed with another secret are not
-    used: those two variants' keys and mistakes are computed, the export is the same."""
+    """Mistakes whose value was changed (the tag kept), or a key changed and signed with
+    another secret, are not used: those two variants' keys and mistakes are computed, the
+    export is the same."""
     want = _export(run, course, tmp_path / "a.xml", "moodle-xml")
     path = Path(store.store_path(course))
     head, *lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
     at = [i for i, x in enumerate(lines) if x.startswith('{"signed": ') and "/mistakes" in x][:2]
     items = [json.loads(lines[i]) for i in at]
     params = {x["variant"]: x["params"] for x in map(json.loads, lines) if "variant" in x}
-    items[0]["value"] = items[0]["value"][1:]  # one mistake fewer: one feedback lost
+    items[0]["value"]["mistakes"] = items[0]["value"]["mistakes"][1:]  # one feedback lost
     name = items[1]["signed"]
-    items[1]["value"][0][1][0] = "1/3"
+    items[1]["value"]["key"]["values"][0] = "1/3"  # another key
     items[1]["tag"] = store._signed_tag(CourseSecret(bytes(range(32))), name,
                                         params[name.split("/")[0]], items[1]["value"])  # fmt: skip
     for i, item in zip(at, items, strict=True):
@@ -455,3 +475,34 @@ def test_a_command_that_reads_parameters_only_does_not_index_the_signed_lines(co
     secret = read_secret(course.parent / "cgtutor-secret")
     assert s.signed(f"{variant}/de", s.params(variant), secret) is not None
     assert s._signed is not None and len(s._signed) == 2 * len(s.index)
+
+
+@pytest.mark.parametrize("kind", kind_names())
+def test_every_kind_s_key_survives_the_file(kind):
+    """Exactly, with its values' types, tolerance, shape and formats."""
+    k = get_kind(kind)
+    for seed in range(6):
+        exp = k.key(generate(kind, seed).params)
+        data = exp.fields()
+        if type(exp) is not Expected:  # a kind's own subclass: not recorded (computed)
+            assert data is None
+            continue
+        assert data is not None
+        back = Expected.from_fields(json.loads(json.dumps(data)))
+        assert back == exp
+        assert back is not None and [type(v) for v in back.values] == [type(v) for v in exp.values]
+        assert back.tolerance == exp.tolerance and back.part_of() == exp.part_of()
+
+
+def test_data_that_is_no_key_is_refused():
+    good = get_kind("mipmap").key(generate("mipmap", 1).params).fields()
+    assert good is not None and Expected.from_fields(good) is not None
+    for change in ({"values": [1]}, {"values": "1/3"}, {"labels": [1, 2, 3]},
+                   {"labels": ["R"]}, {"tolerance": ["absolute"]},
+                   {"tolerance": ["nearly", "0/1"]}, {"tolerance": ["absolute", 0.5]},
+                   {"rows": [1.5]}, {"rows": "1"}, {"choices": [None]}, {"integer": 1},
+                   {"parts": [[0], ["x"]]}, {"parts": 3}, {"formats": [3]},
+                   {"layout": "spiral"}, {"layout": 3}):  # fmt: skip
+        assert Expected.from_fields({**good, **change}) is None, change
+    assert Expected.from_fields({k: v for k, v in good.items() if k != "rows"}) is None
+    assert Expected.from_fields(None) is None and Expected.from_fields([]) is None

@@ -238,6 +238,74 @@ class Expected(Record):
         if self.layout not in LAYOUTS:
             raise ValueError(f"Expected: unknown layout {self.layout!r}")
 
+    def fields(self) -> dict[str, Any] | None:
+        """The key as JSON data, exactly (values as :meth:`Misconception.fields` writes
+        them), or None where a value is not a Fraction or a finite float, or for a kind's
+        own subclass (its methods are not data): :meth:`from_fields` gives it back."""
+        values = _number_fields(self.values)
+        if values is None or type(self) is not Expected:
+            return None
+        return {
+            "values": values,
+            "labels": list(self.labels),
+            "tolerance": [str(self.tolerance.kind), _fraction_text(self.tolerance.value)],
+            "rows": None if self.rows is None else list(self.rows),
+            "choices": None if self.choices is None else list(self.choices),
+            "integer": self.integer,
+            "parts": None if self.parts is None else [list(p) for p in self.parts],
+            "formats": None if self.formats is None else list(self.formats),
+            "layout": self.layout,
+        }
+
+    @classmethod
+    def from_fields(cls, data: Any) -> Expected | None:
+        """The key of :meth:`fields`' data, or None where ``data`` is not such data."""
+        if not isinstance(data, dict) or set(data) != _EXPECTED_FIELDS:
+            return None
+        values = _numbers_of(data["values"])
+        tol = data["tolerance"]
+        if values is None or not (isinstance(tol, list) and len(tol) == 2):
+            return None
+        tvalue = _numbers_of([tol[1]])
+        if tvalue is None or type(tvalue[0]) is not Fraction or tol[0] not in _TOLERANCE_KINDS:
+            return None
+
+        def texts(x: Any) -> tuple[str, ...] | None:
+            ok = isinstance(x, list) and all(isinstance(t, str) for t in x)
+            return tuple(x) if ok else None
+
+        def ints(x: Any) -> tuple[int, ...] | None:
+            ok = isinstance(x, list) and all(type(t) is int for t in x)
+            return tuple(x) if ok else None
+
+        labels = texts(data["labels"])
+        rows = None if data["rows"] is None else ints(data["rows"])
+        choices = None if data["choices"] is None else texts(data["choices"])
+        formats = None if data["formats"] is None else texts(data["formats"])
+        parts = None
+        if data["parts"] is not None:
+            got = [ints(p) for p in data["parts"]] if isinstance(data["parts"], list) else [None]
+            if any(p is None for p in got):
+                return None
+            parts = tuple(p for p in got if p is not None)
+        refused = (
+            labels is None
+            or (data["rows"] is not None and rows is None)
+            or (data["choices"] is not None and choices is None)
+            or (data["formats"] is not None and formats is None)
+            or type(data["integer"]) is not bool
+            or not isinstance(data["layout"], str)
+        )
+        if refused or labels is None:
+            return None
+        try:
+            return cls(values=values, labels=labels,
+                       tolerance=Tolerance(ToleranceKind(tol[0]), tvalue[0]), rows=rows,
+                       choices=choices, integer=data["integer"], parts=parts, formats=formats,
+                       layout=data["layout"])  # fmt: skip
+        except (ValueError, CgtutorError):
+            return None
+
     def part_of(self) -> tuple[int, ...]:
         """The part index of every component (found once for each shape of parts: grading
         asks for every answer)."""
@@ -302,35 +370,53 @@ class Misconception(Record):
         """The mistake as JSON data, exactly: ``[code, values]``, a Fraction as the text
         ``"p/q"``, a float as a finite JSON number (which reads back as the same float);
         None where a value is neither."""
-        out: list[Any] = []
-        for v in self.values:
-            if type(v) is float and math.isfinite(v):
-                out.append(v)
-            elif type(v) is Fraction:
-                out.append(f"{v.numerator}/{v.denominator}")
-            else:
-                return None
-        return [self.code, out]
+        values = _number_fields(self.values)
+        return None if values is None else [self.code, values]
 
     @classmethod
     def from_fields(cls, data: Any) -> Misconception | None:
         """The mistake of :meth:`fields`' data, or None where ``data`` is not such data."""
-        if not (isinstance(data, list) and len(data) == 2 and isinstance(data[0], str)
-                and isinstance(data[1], list)):  # fmt: skip
+        if not (isinstance(data, list) and len(data) == 2 and isinstance(data[0], str)):
             return None
-        values: list[Number] = []
-        for v in data[1]:
-            if isinstance(v, float):
-                values.append(v)
-            elif isinstance(v, str) and (m := _FRACTION_TEXT.fullmatch(v)) is not None:
-                values.append(Fraction(int(m[1]), int(m[2])))
-            else:
-                return None
-        return cls(data[0], tuple(values))
+        values = _numbers_of(data[1])
+        return None if values is None else cls(data[0], values)
 
 
 #: A Fraction's text in :meth:`Misconception.fields`.
 _FRACTION_TEXT = re.compile(r"(-?[0-9]{1,400})/([1-9][0-9]{0,399})")
+
+
+def _fraction_text(v: Fraction) -> str:
+    return f"{v.numerator}/{v.denominator}"
+
+
+def _number_fields(values: Sequence[Any]) -> list[Any] | None:
+    """Values as JSON data, exactly: a Fraction as ``"p/q"``, a finite float as itself;
+    None where one is neither."""
+    out: list[Any] = []
+    for v in values:
+        if type(v) is float and math.isfinite(v):
+            out.append(v)
+        elif type(v) is Fraction:
+            out.append(_fraction_text(v))
+        else:
+            return None
+    return out
+
+
+def _numbers_of(data: Any) -> tuple[Number, ...] | None:
+    """The values of :func:`_number_fields`' data, or None where it is not such data."""
+    if not isinstance(data, list):
+        return None
+    values: list[Number] = []
+    for v in data:
+        if isinstance(v, float):
+            values.append(v)
+        elif isinstance(v, str) and (m := _FRACTION_TEXT.fullmatch(v)) is not None:
+            values.append(Fraction(int(m[1]), int(m[2])))
+        else:
+            return None
+    return tuple(values)
 
 
 class CheckResult(Record):
@@ -560,6 +646,8 @@ class Solution(Record):
 
 
 _STEP_FIELDS = frozenset(Step._fields)
+_EXPECTED_FIELDS = frozenset(Expected._fields)
+_TOLERANCE_KINDS = frozenset(str(k) for k in ToleranceKind)
 _SOLUTION_FIELDS = frozenset(Solution._fields)
 
 
@@ -678,6 +766,12 @@ class Kind:
         ``params``, by :meth:`solve`'s memo rule."""
         memo = self.__dict__.setdefault("_solved", {})
         memoised(memo, params, lambda _: solved, self.SOLVE_CACHE)
+
+    def remember_key(self, params: Mapping[str, Any], exp: Expected) -> None:
+        """Remember ``exp`` (the key recorded for ``params``, as :meth:`key` computes it) as
+        :meth:`key` of ``params``, by its memo rule."""
+        keys = self.__dict__.setdefault("_keys", {})
+        memoised(keys, params, lambda _: exp, self.SOLVE_CACHE)
 
     def null_evidence(
         self, params: Mapping[str, Any], exp: Expected

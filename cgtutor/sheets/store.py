@@ -29,8 +29,8 @@ It is a cache, never a second truth:
   to write it fails nothing.
 
 **Worked solutions and mistakes, signed.** A sheet with a course secret also records each
-variant's worked solution in every language ``sheet`` wrote the solutions in, and its named
-mistakes (one line each, ``{"signed": "kind@seed/de", "tag": …, "value": …}``,
+variant's worked solution in every language ``sheet`` wrote the solutions in, and its key and
+named mistakes (one line each, ``{"signed": "kind@seed/de", "tag": …, "value": …}``,
 ``…/mistakes``, after the variants' lines and :data:`SIGNED_SECTION`), for the exports that
 show them (``--solutions``, Moodle, GIFT: the lighting kinds' exact solutions cost more
 than drawing the variant, and computing the mistakes is a large part of an LMS question).

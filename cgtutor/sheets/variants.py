@@ -242,8 +242,8 @@ def worked_solution(ex: Exercise, lang: str) -> Solution:
 
 def signed_values(ex: Exercise, langs: Sequence[str]) -> dict[str, Any]:
     """What the variants file records of the drawn variant ``ex`` under the course secret:
-    its worked solutions in ``langs`` (:func:`worked_solution`, kept for it) and its named
-    mistakes (:func:`key_and_mistakes`), as JSON data."""
+    its worked solutions in ``langs`` (:func:`worked_solution`, kept for it), and its key and
+    named mistakes (:func:`key_and_mistakes`), as JSON data."""
     from cgtutor.kinds import get_kind
 
     k = get_kind(ex.kind)
@@ -253,28 +253,31 @@ def signed_values(ex: Exercise, langs: Sequence[str]) -> dict[str, Any]:
         remember_solution(ex, lg, sol)
         out[lg] = sol.fields()
     wrong = [m.fields() for m in k.misconceptions(ex.params)]
-    if all(m is not None for m in wrong):
-        out["mistakes"] = wrong
+    key = k.key(ex.params).fields()
+    if all(m is not None for m in wrong) and key is not None:
+        out["mistakes"] = {"key": key, "mistakes": wrong}
     return out
 
 
 def key_and_mistakes(ex: Exercise) -> tuple[Expected, list[Misconception]]:
-    """The key and the named mistakes of ``ex`` (``expected`` and ``misconceptions``): the
-    mistakes the sheet's variants file records for the variant, signed with the sheet's
-    secret, where it does and they are not known yet, with the key alone (``key``); else
+    """The key and the named mistakes of ``ex`` (``expected`` and ``misconceptions``): those
+    the sheet's variants file records for the variant, signed with the sheet's secret, where
+    it does and they are not known yet (the key then remembered as :meth:`Kind.key`'s); else
     both computed. The same either way (tests/test_variant_store.py)."""
     from cgtutor.kinds import get_kind
-    from cgtutor.kinds.base import Misconception
+    from cgtutor.kinds.base import Expected, Misconception
 
     k = get_kind(ex.kind)
     code = ex.variant
     where = _FROM_FILE.get(code) if code is not None else None
     if where is not None and code is not None and k.solved_memo(ex.params) is None:
         data = store.lookup_signed(where[0], where[1], code, "mistakes", ex.params)
-        if isinstance(data, list):
-            wrong = [Misconception.from_fields(m) for m in data]
-            if all(m is not None for m in wrong):
-                return k.key(ex.params), [m for m in wrong if m is not None]
+        if isinstance(data, dict) and isinstance(data.get("mistakes"), list):
+            exp = Expected.from_fields(data.get("key"))
+            wrong = [Misconception.from_fields(m) for m in data["mistakes"]]
+            if exp is not None and all(m is not None for m in wrong):
+                k.remember_key(ex.params, exp)  # the statement asks for it too
+                return exp, [m for m in wrong if m is not None]
     return k.expected(ex.params), k.misconceptions(ex.params)
 
 
