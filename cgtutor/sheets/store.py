@@ -64,7 +64,7 @@ MAX_LINE = 1 << 20
 #: The largest file read (10,000 students × 10 exercises is about 23 MB of parameters; a
 #: larger file is not read, and its variants are drawn).
 MAX_FILE = 1 << 28
-#: At most this many bytes of signed lines are written (about 4 KB a variant with one
+#: At most this many bytes of signed lines are written (about 4.4 KB a variant with one
 #: language): past it a variant's line holds its parameters only, and its solutions and
 #: mistakes are worked out when shown, so that the file of the largest roster stays readable.
 MAX_SIGNED = 3 * MAX_FILE // 4
