@@ -241,20 +241,25 @@ def test_a_platform_without_pread_reads_the_same(course, tmp_path, run, drawn, m
 SHOWN = (("markdown", "--solutions"), ("latex", "--solutions"), ("moodle-xml",), ("gift",))
 
 
-@pytest.fixture
-def explained(monkeypatch: pytest.MonkeyPatch) -> list[str]:
-    """The worked solutions worked out in this process (``explain`` of the course's kinds)."""
+def _counted(monkeypatch: pytest.MonkeyPatch, method: str) -> list[str]:
+    """The calls of ``method`` of the course's kinds in this process, by kind."""
     got: list[str] = []
     for kind in KINDS:
         cls = type(get_kind(kind))
-        keep = cls.explain
+        keep = getattr(cls, method)
 
-        def counted(self, params, lang, _keep=keep, _kind=kind):  # type: ignore[no-untyped-def]
+        def counted(self, *args, _keep=keep, _kind=kind):  # type: ignore[no-untyped-def]
             got.append(_kind)
-            return _keep(self, params, lang)
+            return _keep(self, *args)
 
-        monkeypatch.setattr(cls, "explain", counted)
+        monkeypatch.setattr(cls, method, counted)
     return got
+
+
+@pytest.fixture
+def explained(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """The worked solutions worked out in this process (``explain`` of the course's kinds)."""
+    return _counted(monkeypatch, "explain")
 
 
 def _signed(sheet: Path) -> dict[str, dict]:
@@ -305,17 +310,7 @@ def solved(monkeypatch: pytest.MonkeyPatch) -> list[str]:
 @pytest.fixture
 def keyed(monkeypatch: pytest.MonkeyPatch) -> list[str]:
     """The keys computed alone in this process (``compute_key`` of the course's kinds)."""
-    got: list[str] = []
-    for kind in KINDS:
-        cls = type(get_kind(kind))
-        keep = cls.compute_key
-
-        def counted(self, params, _keep=keep, _kind=kind):  # type: ignore[no-untyped-def]
-            got.append(_kind)
-            return _keep(self, params)
-
-        monkeypatch.setattr(cls, "compute_key", counted)
-    return got
+    return _counted(monkeypatch, "compute_key")
 
 
 @pytest.mark.parametrize("fmt", SHOWN, ids=" ".join)
