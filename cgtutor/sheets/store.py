@@ -371,7 +371,7 @@ class StoreWriter:
     ) -> None:
         """Record the parameters of ``variant`` (``kind@seed``), and with a secret the values
         ``signed`` (what → JSON data: a language → its worked solution's fields,
-        ``mistakes`` → the named mistakes')."""
+        ``mistakes`` → the key and the named mistakes')."""
         if self._buf is None:
             return
         try:
