@@ -501,3 +501,26 @@ def test_data_that_is_no_key_is_refused():
         assert Expected.from_fields({**good, **change}) is None, change
     assert Expected.from_fields({k: v for k, v in good.items() if k != "rows"}) is None
     assert Expected.from_fields(None) is None and Expected.from_fields([]) is None
+
+
+def test_without_pread_and_in_a_spawned_worker_the_signed_lines_read_the_same(
+    course, tmp_path, run, explained, solved, monkeypatch
+):
+    """A platform without ``os.pread`` (Windows) reads the signed lines by a seek and a read;
+    a store sent to a spawned worker (pickled: the index, no descriptor) finds them too."""
+    import pickle
+
+    want = _export(run, course, tmp_path / "a.gift", "gift")
+    explained.clear()
+    solved.clear()
+    monkeypatch.delattr(os, "pread")
+    assert _export(run, course, tmp_path / "b.gift", "gift") == want
+    assert explained == [] and solved == []
+    s = store.VariantStore.open(course)
+    assert s is not None
+    sent = pickle.loads(pickle.dumps(s))
+    assert sent.signed_at == s.signed_at and sent._signed is None
+    secret = read_secret(course.parent / "cgtutor-secret")
+    name, item = next(iter(_signed(course).items()))
+    params = s.params(name.split("/")[0])
+    assert params is not None and sent.signed(name, params, secret) == item["value"]
