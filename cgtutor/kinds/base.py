@@ -43,7 +43,7 @@ from cgtutor.answers import (
 )
 from cgtutor.errors import AnswerFormatError, CgtutorError
 from cgtutor.kinds.text import LAYOUTS, answer_text, component_words, format_notes
-from cgtutor.records import Record
+from cgtutor.records import Record, as_dict
 
 if TYPE_CHECKING:
     import random
@@ -616,7 +616,7 @@ class Solution(Record):
     def fields(self) -> dict[str, Any]:
         """The solution as JSON data (texts only): :meth:`from_fields` gives it back."""
         return {
-            "steps": [{n: getattr(st, n) for n in st._fields} for st in self.steps],
+            "steps": [as_dict(st) for st in self.steps],
             "answer_exact": self.answer_exact,
             "answer_decimal": self.answer_decimal,
             "answer_tex": self.answer_tex,

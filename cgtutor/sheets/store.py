@@ -322,12 +322,19 @@ def lookup_signed(
 
 def _signed_tag(secret: Any, name: str, params: Mapping[str, Any], value: Any) -> str:
     """The tag of a signed line: over the code's fingerprint, the line's name
-    (``kind@seed/what``), the variant's parameters and the value, as their JSON texts."""
-    return str(secret.sign(
-        _SIGNED_TAG, code_fingerprint(), name,
-        json.dumps(params, ensure_ascii=False, sort_keys=True),
-        json.dumps(value, ensure_ascii=False, sort_keys=True),
-    ))  # fmt: skip
+    (``kind@seed/what``), the variant's parameters and the value, as their JSON texts
+    (:func:`_text`)."""
+    return _tag(secret, name, _text(params), _text(value))
+
+
+def _tag(secret: Any, name: str, params_text: str, value_text: str) -> str:
+    """:func:`_signed_tag` of the parameters' and the value's JSON texts."""
+    return str(secret.sign(_SIGNED_TAG, code_fingerprint(), name, params_text, value_text))
+
+
+def _text(data: Any) -> str:
+    """The JSON text the variants file writes of ``data`` (and signs)."""
+    return json.dumps(data, ensure_ascii=False, sort_keys=True)
 
 
 class StoreWriter:
@@ -375,15 +382,15 @@ class StoreWriter:
         if self._buf is None:
             return
         try:
-            text = json.dumps(params, ensure_ascii=False, sort_keys=True)
+            text = _text(params)
             self._buf.write(f'{{"variant": {json.dumps(variant)}, "params": {text}}}\n')
             self._lines += 1
             if self._signed is None or not signed or self.signed_bytes >= MAX_SIGNED:
                 return
             for what, value in signed.items():
                 name = f"{variant}/{what}"
-                tag = _signed_tag(self.secret, name, params, value)
-                body = json.dumps(value, ensure_ascii=False, sort_keys=True)
+                body = _text(value)
+                tag = _tag(self.secret, name, text, body)  # the texts written, signed
                 line = f'{{"signed": "{name}", "tag": "{tag}", "value": {body}}}\n'
                 size = len(line.encode("utf-8"))
                 if size > MAX_LINE or self.signed_bytes + size > MAX_SIGNED:
