@@ -598,6 +598,15 @@ def test_gift_escape_round_trips(text):
     assert gift_unescape(escaped) == re.sub(r"\s*\n\s*", " ", flat)
 
 
+@settings(deadline=None, max_examples=300)
+@given(st.text(alphabet=st.sampled_from("\\~=#{}:ab \n\t\r\u2028\xa0"), max_size=30) | st.text())
+def test_gift_escape_is_the_rule(text):
+    """The table holds to the rule as a regular expression states it: a backslash before
+    each special character, and a line break with the blanks around it one space."""
+    rule = re.sub(r"\s*\n\s*", " ", re.sub(r"([\\~=#{}:])", r"\\\1", text))
+    assert gift.gift_escape(text) == rule
+
+
 # ------------------------------------------------------------------------------------------
 # JSON
 # ------------------------------------------------------------------------------------------
@@ -795,7 +804,7 @@ def test_agreements_are_every_pair_compared(options):
 
     n = len(options[0])
     for tol in (Tolerance.relative(Fraction(1, 100)), Tolerance.absolute(Fraction(1, 10))):
-        eq = feedback.agreements(options, n, tol.accepts_number)
+        eq = feedback.agreements(options, n, tol)
         want = [[[tol.accepts_number(a[i], b[i]) for b in options] for a in options]
                 for i in range(n)]  # fmt: skip
         assert eq.tolist() == want

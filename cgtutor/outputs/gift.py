@@ -59,8 +59,13 @@ class GiftError(CgtutorError):
 def gift_escape(text: str) -> str:
     """Escape GIFT's special characters ``~ = # { } :`` (and ``\\``) with a backslash;
     line breaks become spaces (a blank line would end the question)."""
-    out = re.sub(r"([\\~=#{}:])", r"\\\1", text)
-    return re.sub(r"\s*\n\s*", " ", out)
+    out = text.translate(_GIFT_ESCAPES)
+    return _GIFT_BREAK.sub(" ", out) if "\n" in out else out
+
+
+#: :func:`gift_escape`'s table: each special character after a backslash.
+_GIFT_ESCAPES = str.maketrans({c: "\\" + c for c in GIFT_SPECIAL})
+_GIFT_BREAK = re.compile(r"\s*\n\s*")
 
 
 def _g(text: str) -> str:
