@@ -145,6 +145,45 @@ def test_a_wrong_answers_band_reaches_half_way_to_the_nearest_other(thousandths)
         assert Fraction(w.tolerance) == want
 
 
+_FIELD_TOLERANCES = ("places:0", "places:2", "places:3", "abs:1/40", "abs:3", "abs:0")
+_FIELD_VALUES = st.one_of(
+    st.integers(-4000, 4000).map(lambda k: Fraction(k, 2000)),  # ties at 3 places and fewer
+    st.integers(-40, 40).map(Fraction),
+    st.fractions(min_value=-10, max_value=10, max_denominator=10**4),
+    st.floats(-10, 10, allow_nan=False).map(lambda x: round(x, 4)),
+    st.integers(-40, 40).map(float),
+)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.sampled_from(_FIELD_TOLERANCES),
+    _FIELD_VALUES,
+    st.lists(st.tuples(st.sampled_from(["light-not-normalized", "normal-not-normalized",
+                                        "observer-in-diffuse"]), _FIELD_VALUES), max_size=12),
+)  # fmt: skip
+def test_a_field_built_on_integers_is_the_field_built_on_fractions(how, key, mistakes):
+    """numerical_field's integer path (a band the same for every value) gives the field its
+    Fraction path gives: the same rounded texts, groups, narrowed bands and feedback, for
+    ties, whole numbers, floats and an exact (band 0) answer."""
+    from cgtutor.answers.tolerance import Tolerance
+    from cgtutor.records import replace
+
+    kind_, arg = how.split(":")
+    tol = Tolerance.places(int(arg)) if kind_ == "places" else Tolerance.absolute(Fraction(arg))
+    ex = load_sheet(ROOT / "exercises" / "slides.toml", only="diffus").get("diffus")
+    k = get_kind("diffuse")
+    exp = replace(k.expected(ex.params), tolerance=tol)
+    exp = replace(exp, values=(key, *exp.values[1:]))
+    wrong = [Misconception(c, (v, Fraction(1), Fraction(1))) for c, v in mistakes]
+    fast = lms._numerical_scaled(k, exp, wrong, 0, "de")
+    slow = lms._numerical_fractions(k, exp, wrong, 0, "de")
+    assert fast is None or fast == slow
+    whole = all(Fraction(v).denominator == 1 for v in (key, *(v for _, v in mistakes)))
+    if tol.value or whole:
+        assert fast == slow  # the integer path took it: a band, or whole values of an exact one
+
+
 def test_mistakes_that_round_alike_share_one_answer_naming_both():
     # slides#diffus, R: key 0.66564… (3 places: 0.666). Two mistakes 0.0008 apart, 0.5006
     # and 0.5014, both round to 0.501: one answer 0.501 whose feedback names both (a band

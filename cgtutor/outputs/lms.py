@@ -116,7 +116,109 @@ def numerical_field(
     kind: Kind, exp: Expected, wrong: Sequence[Misconception], i: int, lang: str
 ) -> LmsField:
     """The answers of component ``i`` as a number: the right one (rounded, the key's band),
-    then each mistake's rounded value that differs from it (see the module docstring)."""
+    then each mistake's rounded value that differs from it (see the module docstring).
+
+    Where the tolerance's band is the same for every value (places, absolute) the values
+    are rounded to one number of places, and the field is built on the rounded values as
+    integers (:func:`_numerical_scaled`); otherwise, and near the longest number a text
+    holds, with Fractions (:func:`_numerical_fractions`). Both give the same field
+    (tests/test_handouts.py holds them equal)."""
+    field = _numerical_scaled(kind, exp, wrong, i, lang)
+    return field if field is not None else _numerical_fractions(kind, exp, wrong, i, lang)
+
+
+def _numerical_scaled(
+    kind: Kind, exp: Expected, wrong: Sequence[Misconception], i: int, lang: str
+) -> LmsField | None:
+    """:func:`numerical_field` for a band that does not depend on the value, each rounded
+    value ``n / 10^p`` kept as the integer ``n`` (a band of 0, exact answers: whole values
+    as themselves); None where the band depends on the value, a value of an exact answer is
+    not whole, or one is not finite or too long to write."""
+    tol = exp.tolerance
+    if tol.fixed_band is None:
+        return None
+    p = _fixed_places(tol)
+    exact = p is None
+    if p is None:
+        p = 0
+    right = _scaled(exp.values[i], p, exact)
+    if right is None:
+        return None
+    groups: dict[int, tuple[str, list[str]]] = {}
+    for m in wrong:  # as in _numerical_fractions
+        if len(m.values) != len(exp.values) or exp.spellings(i, m.values[i]):
+            continue
+        v = _scaled(m.values[i], p, exact)
+        if v is None:
+            return None
+        if v == right or tol.accepts_number(m.values[i], exp.values[i]):
+            continue
+        entry = groups.get(v)
+        if entry is None:
+            entry = groups[v] = (_scaled_text(v, p), [])
+        if m.code not in entry[1]:
+            entry[1].append(m.code)
+    band = tol.band(Fraction(0))
+    bands = dict.fromkeys(groups, band)
+    ordered = sorted(groups)
+    twice = 2 * 10**p
+    for a, b in zip(ordered, ordered[1:]):  # half the distance, (b − a) / (2 · 10^p), in integers
+        if (b - a) * band.denominator < twice * band.numerator:
+            half = Fraction(b - a, twice)
+            bands[a] = min(bands[a], half)
+            bands[b] = min(bands[b], half)
+    band_text = plain_decimal(band)
+    out = [LmsAnswer(_scaled_text(right, p), 100, band_text, (), right_feedback(lang))]
+    for v, (text, codes) in groups.items():
+        bv = bands[v]
+        out.append(
+            LmsAnswer(
+                text,
+                0,
+                band_text if bv is band else plain_decimal(bv),
+                tuple(codes),
+                shared_feedback(kind, codes, lang),
+            )
+        )
+    return LmsField("numerical", tuple(out))
+
+
+def _scaled(value: Number, p: int, exact: bool = False) -> int | None:
+    """``value`` rounded half away from zero to ``p`` places, times ``10^p`` (as
+    :func:`_lms` rounds it; a float read as its shortest repr); None for a value that is not
+    finite, whose text would be too long (:func:`_lms` says so), or, ``exact``, that
+    rounding would change."""
+    if type(value) is float:
+        if value - value != 0:
+            return None
+        x = Fraction(repr(value))
+        num, den = x.numerator, x.denominator
+    elif type(value) is Fraction or type(value) is int:
+        num, den = value.numerator, value.denominator
+    else:
+        return None
+    n, rem = divmod(abs(num) * 10**p, den)
+    if exact and rem:
+        return None
+    if 2 * rem >= den:
+        n += 1
+    if n >= _TEXT_LIMIT:
+        return None
+    return -n if num < 0 else n
+
+
+def _scaled_text(n: int, p: int) -> str:
+    """The text of ``n / 10^p`` as :func:`lms_number` writes it: a whole number as itself,
+    else with ``p`` places (``0.250``)."""
+    whole, frac = divmod(abs(n), 10**p)
+    sign = "-" if n < 0 else ""
+    return f"{sign}{whole}" if not frac else f"{sign}{whole}.{frac:0{p}d}"
+
+
+def _numerical_fractions(
+    kind: Kind, exp: Expected, wrong: Sequence[Misconception], i: int, lang: str
+) -> LmsField:
+    """:func:`numerical_field` with the rounded values as Fractions (any tolerance)."""
     tol = exp.tolerance
     right, right_text = _lms(tol, exp.values[i])
     groups: dict[Fraction, tuple[str, list[str]]] = {}
