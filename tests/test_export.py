@@ -804,7 +804,7 @@ def test_agreements_are_every_pair_compared(options):
 
     n = len(options[0])
     for tol in (Tolerance.relative(Fraction(1, 100)), Tolerance.absolute(Fraction(1, 10))):
-        eq = feedback.agreements(options, n, tol)
+        eq = feedback.agreements(options, n, tol.accepts_number)
         want = [[[tol.accepts_number(a[i], b[i]) for b in options] for a in options]
                 for i in range(n)]  # fmt: skip
         assert eq.tolist() == want

@@ -57,30 +57,6 @@ def test_whole_and_huge_numbers_agree_with_exact(tol, e, sign):
     assert tol.accepts(g + tiny, Fraction(e)) == exact_accepts(tol, g + tiny, Fraction(e), False)
 
 
-@given(
-    st.sampled_from([*TOLERANCES, Tolerance.significant(2), Tolerance.relative(Fraction(1, 100))]),
-    st.lists(st.fractions(min_value=-1000, max_value=1000, max_denominator=10**6), min_size=1,
-             max_size=4),
-    st.lists(st.tuples(st.integers(-3, 3), st.integers(-2, 2)), min_size=1, max_size=6),
-    st.sampled_from([0, 10**400]),
-)  # fmt: skip
-def test_a_table_of_comparisons_is_the_exact_rule_for_every_pair(tol, keys, moves, huge):
-    """accepts_table, the float decision taken for all pairs at once (the choice sets),
-    is the rule written out with Fractions for every pair: values at a band's edge moved by
-    a hair, their floats, and numbers past the float range among them."""
-    values: list = [huge + 1] if huge else []
-    for e in keys:
-        for sign, wiggle in moves:
-            g = e + sign * tol.band(e) + wiggle * Fraction(1, 10**12)
-            values += [g, float(g)]
-    table = tol.accepts_table(values, values).tolist()
-    for a, g in enumerate(values):
-        for b, e in enumerate(values):
-            inexact = isinstance(g, float) or isinstance(e, float)
-            want = exact_accepts(tol, Fraction(g), Fraction(e), inexact)
-            assert table[a][b] == want == tol.accepts(g, e), (tol, g, e)
-
-
 @given(st.integers(-(10**9) + 1, 10**9 - 1), st.sampled_from(["", "+", "0"]))
 def test_whole_tokens_read_as_the_grammar_reads_them(n, prefix):
     from cgtutor.answers import parse_answer

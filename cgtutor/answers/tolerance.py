@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from enum import StrEnum
 from fractions import Fraction
-from typing import Any, ClassVar
+from typing import ClassVar
 
 from cgtutor.answers.limits import FLOAT_SLACK_RELATIVE, MAX_PLACES
 from cgtutor.answers.numbers import _exact_of, _floor_log10, _plain_decimal
@@ -27,20 +26,6 @@ def _to_float(x: object) -> float:
     if type(x) is Fraction:
         return x.numerator / x.denominator
     return float(x)  # type: ignore[arg-type]  # an int, or what float() refuses
-
-
-def _floats(values: Sequence[object]) -> Any:
-    """:func:`_to_float` of each value as a numpy array, NaN where it raises (as
-    :meth:`Tolerance.accepts` leaves such a pair to the exact comparison)."""
-    import numpy as np
-
-    out = []
-    for x in values:
-        try:
-            out.append(_to_float(x))
-        except (OverflowError, TypeError, ValueError):
-            out.append(math.nan)
-    return np.array(out, dtype=float)
 
 
 class ToleranceKind(StrEnum):
@@ -204,33 +189,6 @@ class Tolerance(Record):
     ) -> bool:
         """:meth:`accepts` for two plain numbers (a float counts as inexact)."""
         return self.accepts(given, expected)
-
-    def accepts_table(
-        self, givens: Sequence[float | Fraction | int], expecteds: Sequence[float | Fraction | int]
-    ) -> Any:
-        """``[[self.accepts_number(g, e) for e in expecteds] for g in givens]`` as a boolean
-        numpy array: :meth:`accepts`' float decision taken for every pair at once (the same
-        float operations), the exact comparison only for the pairs it leaves open (near a
-        band's edge, past the float range, and every pair of a significant-figures
-        tolerance). For the choice sets, which compare every two options."""
-        import numpy as np
-
-        g, e = _floats(givens)[:, None], _floats(expecteds)[None, :]
-        out = np.zeros((g.shape[0], e.shape[1]), dtype=bool)
-        fband, frel = self._fband, self._frel
-        if fband is not None or frel is not None:
-            with np.errstate(invalid="ignore", over="ignore"):
-                band = fband if fband is not None else (frel or 0.0) * np.abs(e)
-                d = np.abs(g - e)
-                margin = 1e-9 * band + 1e-12 * np.maximum(np.abs(g), np.abs(e))
-                finite = np.isfinite(g) & np.isfinite(e)  # a value past floats: exactly below
-                out |= finite & (d < band - margin)
-                open_ = ~(out | (finite & (d > band + margin)))
-        else:
-            open_ = ~out
-        for a, b in zip(*np.nonzero(open_)):
-            out[a, b] = self.accepts(givens[a], expecteds[b])
-        return out
 
     def canonical_places(self) -> int | None:
         """Decimal places for writing a key so that this tolerance accepts it: ``p`` for

@@ -12,11 +12,9 @@ whose feedback names both.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
-from fractions import Fraction
+from collections.abc import Callable, Sequence
 from typing import Any
 
-from cgtutor.answers.tolerance import Tolerance
 from cgtutor.kinds.base import Expected, Kind, Misconception, Number, tr
 from cgtutor.records import Record, replace
 
@@ -88,29 +86,23 @@ def whole_wrongs(
     return [w for w, _ in choice_distractors(kind, exp, wrong, lang)]
 
 
-def agreements(options: Sequence[Sequence[Number]], n: int, tol: Tolerance) -> Any:
-    """``eq[i, a, b]``: whether ``tol.accepts_number(options[a][i], options[b][i])`` (not
-    symmetric: a relative band is the second value's), as a boolean array. Most options
-    share most components' values, so each component compares its distinct values once
-    (told apart by type too, all pairs at once: :meth:`Tolerance.accepts_table`) and every
-    pair of options looks its answer up."""
+def agreements(
+    options: Sequence[Sequence[Number]], n: int, accepts: Callable[[Number, Number], bool]
+) -> Any:
+    """``eq[i, a, b]``: whether ``accepts(options[a][i], options[b][i])`` (not symmetric: a
+    relative band is the second value's), as a boolean array. Most options share most
+    components' values, so each component compares its distinct values once (told apart by
+    type too) and every pair of options looks its answer up."""
     import numpy as np
 
     count = len(options)
     eq = np.empty((n, count, count), dtype=bool)
     for i in range(n):
-        seen: dict[tuple[Any, ...], int] = {}
-        distinct: list[Number] = []
-        at: list[int] = []
-        for o in options:  # a Fraction told apart by its terms (quicker to hash than it)
-            v = o[i]
-            key = (v.numerator, v.denominator) if type(v) is Fraction else (type(v), v)
-            k = seen.setdefault(key, len(seen))
-            if k == len(distinct):
-                distinct.append(v)
-            at.append(k)
-        ix = np.array(at)
-        eq[i] = tol.accepts_table(distinct, distinct)[ix[:, None], ix[None, :]]
+        seen: dict[tuple[type, Number], int] = {}
+        at = np.array([seen.setdefault((type(o[i]), o[i]), len(seen)) for o in options])
+        distinct = [v for _, v in seen]
+        small = np.array([[accepts(a, b) for b in distinct] for a in distinct], dtype=bool)
+        eq[i] = small[at[:, None], at[None, :]]
     return eq
 
 
@@ -147,19 +139,15 @@ def choice_distractors(
     ]
     if len(plain) < 2:
         return plain
-    # the comparisons of every two options (the key first) in every component, made once
-    options = [tuple(exp.values), *(v for _, v in plain)]
-    eq = agreements(options, n, tol)
-    # support[a]: the components where mistake a's value is not the key's, as a bit mask
-    off = (~eq[:, 1:, 0]).T.tolist()
-    support = [sum(1 << i for i, x in enumerate(row) if x) for row in off]
+    support = [
+        frozenset(i for i in range(n) if not tol.accepts_number(v[i], exp.values[i]))
+        for _, v in plain
+    ]
     for a in range(len(plain)):
         for b in range(a + 1, len(plain)):
             if support[a] & support[b]:
                 continue
-            both = tuple(
-                plain[b][1][i] if support[b] >> i & 1 else plain[a][1][i] for i in range(n)
-            )
+            both = tuple(plain[b][1][i] if i in support[b] else plain[a][1][i] for i in range(n))
             text = exp.text_for(both, lang)
             if text in groups or text == right:
                 continue
@@ -171,10 +159,13 @@ def choice_distractors(
             )
             fb += f" (1) {plain[a][0].feedback} (2) {plain[b][0].feedback}"
             return [plain[a], plain[b], (WrongAnswer(both[0], text, codes, fb), both)]
-    # stands_out(exp, pick) for every pick at once: each size's picks are scored together
+    # stands_out(exp, pick) for every pick at once: the comparisons of every two options
+    # in every component are made once, and each size's picks are scored together
     import numpy as np
 
+    options = [tuple(exp.values), *(v for _, v in plain)]
     count = len(options)
+    eq = agreements(options, n, tol.accepts_number)
     for size in range(min(len(plain), MAX_DISTRACTORS), 1, -1):
         picks = np.array(list(itertools.combinations(range(1, count), size)), dtype=np.intp)
         idx = np.concatenate([np.zeros((len(picks), 1), dtype=np.intp), picks], axis=1)
