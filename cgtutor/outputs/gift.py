@@ -59,12 +59,12 @@ class GiftError(CgtutorError):
 def gift_escape(text: str) -> str:
     """Escape GIFT's special characters ``~ = # { } :`` (and ``\\``) with a backslash;
     line breaks become spaces (a blank line would end the question)."""
-    out = text.translate(_GIFT_ESCAPES)
-    return _GIFT_BREAK.sub(" ", out) if "\n" in out else out
+    for c in GIFT_SPECIAL:  # the backslash first; one str.replace each (a scan in C: far
+        if c in text:  # quicker on long texts than a pattern, or str.translate off ASCII)
+            text = text.replace(c, "\\" + c)
+    return _GIFT_BREAK.sub(" ", text) if "\n" in text else text
 
 
-#: :func:`gift_escape`'s table: each special character after a backslash.
-_GIFT_ESCAPES = str.maketrans({c: "\\" + c for c in GIFT_SPECIAL})
 _GIFT_BREAK = re.compile(r"\s*\n\s*")
 
 
