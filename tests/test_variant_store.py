@@ -354,6 +354,23 @@ def test_an_altered_or_foreign_solution_is_worked_out_again(course, tmp_path, ru
     assert len(explained) == 3
 
 
+def test_a_second_value_behind_a_signed_one_is_refused(course, tmp_path, run, explained):
+    """The tag is checked on the value's text as the line holds it: a line that keeps its
+    tag and its signed value and adds a second ``"value"`` behind it (which JSON reads in
+    place of the first) is refused, and that solution is worked out again."""
+    want = _export(run, course, tmp_path / "a.md", "markdown", "--solutions")
+    path = Path(store.store_path(course))
+    head, *lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    i = next(i for i, x in enumerate(lines) if x.startswith('{"signed": ') and "/de" in x)
+    forged = dict(json.loads(lines[i])["value"], answer_exact=r"\input{/etc/passwd}")
+    lines[i] = lines[i][: -len("}\n")] + ', "value": ' + json.dumps(forged) + "}\n"
+    assert json.loads(lines[i])["value"] == forged  # what a reader of the JSON alone gets
+    path.write_text(head + "".join(lines), encoding="utf-8")
+    explained.clear()
+    assert _export(run, course, tmp_path / "b.md", "markdown", "--solutions") == want
+    assert len(explained) == 1
+
+
 def test_without_a_secret_no_solution_is_recorded(tmp_path, run):
     roster = tmp_path / "r.csv"
     roster.write_text("student\n" + "\n".join(IDS[:5]) + "\n", encoding="utf-8")

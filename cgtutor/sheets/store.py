@@ -224,18 +224,23 @@ class VariantStore:
     def _item(self, key: str, field: str) -> dict[str, Any] | None:
         """The line of ``key`` (a variant's code, or ``code/what`` for a signed line) parsed,
         when it names ``key`` in ``field``; else None."""
+        got = self._line(key, field)
+        return got[1] if got is not None else None
+
+    def _line(self, key: str, field: str) -> tuple[str, dict[str, Any]] | None:
+        """:meth:`_item`, with the line's text."""
         index = self.index if field == "variant" else self._signed_index()
         where = index.get(key)
         if where is None:
             return None
         try:
-            line = _read_at(self._file(), where[1], where[0])
+            line = _read_at(self._file(), where[1], where[0]).decode("utf-8")
             item = json.loads(line)
         except (OSError, ValueError):
             return None
         if not isinstance(item, dict) or item.get(field) != key:
             return None
-        return item
+        return line, item
 
     def params(self, variant: str) -> dict[str, Any] | None:
         """The parameters recorded for ``variant`` (``kind@seed``), unvalidated, or None."""
@@ -247,15 +252,26 @@ class VariantStore:
         """The value of the signed line ``name`` (``kind@seed/de``, ``kind@seed/mistakes``),
         when its tag is the one ``secret`` makes for it and the variant's ``params``; else
         None."""
-        item = self._item(name, "signed")
-        if item is None:
+        got = self._line(name, "signed")
+        if got is None:
             return None
+        line, item = got
         tag, value = item.get("tag"), item.get("value")
         if not isinstance(tag, str) or value is None:
             return None
+        # the tag is checked on the value's text as the line holds it (not written again): a
+        # right tag means it is a text the writer signed, one JSON value, so the line's value
+        # is that text's (tests/test_variant_store.py: a second value behind it is refused);
+        # a line laid out otherwise is checked on its value's JSON text (_text)
+        head = f'{{"signed": "{name}", "tag": "{tag}", "value": '
+        if line.startswith(head) and line.endswith("}\n"):
+            value_text = line[len(head) : -2]
+        else:
+            value_text = _text(value)
         import hmac
 
-        return value if hmac.compare_digest(tag, _signed_tag(secret, name, params, value)) else None
+        want = _tag(secret, name, _text(params), value_text)
+        return value if hmac.compare_digest(tag, want) else None
 
     def __getstate__(self) -> dict[str, Any]:  # to a spawned worker: the index, no descriptor
         return {"path": self.path, "index": self.index, "signed_at": self.signed_at}
