@@ -198,3 +198,20 @@ def test_the_variant_cost_benchmark_measures_each_duty():
     assert set(got) == {"generate", "explain", "gift"}
     assert all(math.isfinite(v) and v >= 0 for v in got.values())
     assert got["gift"] > 0  # a GIFT question is never free
+
+
+def test_the_lms_benchmark_compares_both_ways(capsys):
+    # benchmarks/lms_bench.py (docs/performance.md): two kinds, two seeds, one round
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "benchmarks" / "lms_bench.py"
+    spec = importlib.util.spec_from_file_location("lms_bench", path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    mod.main(["--seeds", "2", "--kind", "diffuse", "--kind", "wrap", "--rounds", "1"])
+    out = capsys.readouterr().out
+    assert "numeric fields" in out and "built on integers" in out and "gift_escape" in out
+    work, texts = mod.fields(["diffuse"], 2, "de")
+    assert len(texts) == 2 and len(work) == 6  # two variants, three colour components each
