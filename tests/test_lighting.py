@@ -536,6 +536,20 @@ def test_reference_float_agrees_with_phong():
 # --------------------------------------------------------------------------------------------
 
 
+def _halfway_slack(point, eye, light, model) -> float:
+    """Blinn-Phong's H = (L̂ + V̂)/|L̂ + V̂|: the few ulps by which the float unit vectors
+    differ from the exact ones become an error of about 16·eps/|L̂ + V̂| in H, and so in N·H.
+    Where the light is nearly opposite the eye the sum nearly cancels: at |L̂ + V̂| ≈ 1e-11
+    H from the float L̂ and V̂ may be off by about 4e-4 (the exact path is not). 0 for
+    Phong, whose R has no such cancellation."""
+    if model is not SpecularModel.BLINN:
+        return 0.0
+    to_l = np.subtract(light, point, dtype=float)
+    to_e = np.subtract(eye, point, dtype=float)
+    s = float(np.linalg.norm(to_l / np.linalg.norm(to_l) + to_e / np.linalg.norm(to_e)))
+    return 16 * EPS / s if s > 0 else math.inf
+
+
 def compare_with_exact(point, normal, eye, lights, colors, r_a, r_d, r_s, m, La, model, bf,
                        *, rel=EXACT_REL, spec_abs_per_m=16 * EPS, diff_abs=16 * EPS,
                        decision_band=0.0):  # fmt: skip
@@ -544,9 +558,10 @@ def compare_with_exact(point, normal, eye, lights, colors, r_a, r_d, r_s, m, La,
     Stated bound per component: |float − exact| <= rel·|exact| + absolute part, where the
     absolute part is diff_abs·(r_d ⊙ L_d) for diffuse (an absolute error of N·L of a few eps
     matters where N·L ≈ 0) and m·spec_abs_per_m·(r_s ⊙ L_s) for specular (x^m amplifies an
-    absolute error δ of the cosine to about m·δ). Where the exact N·L lies within
-    ``decision_band`` of 0 the facing decision may go either way (a discontinuity under
-    OPENGL): those lights' specular terms are not compared.
+    absolute error δ of the cosine to about m·δ), plus for Blinn-Phong m·(r_s ⊙ L_s) times
+    the error the halfway vector's cancellation gives N·H (:func:`_halfway_slack`). Where
+    the exact N·L lies within ``decision_band`` of 0 the facing decision may go either way (a
+    discontinuity under OPENGL): those lights' specular terms are not compared.
     """
     t = phong_terms(point, normal, eye, lights, colors, r_a=r_a, r_d=r_d, r_s=r_s, m=m,
                     ambient_light=La, model=model, backface=bf)  # fmt: skip
@@ -565,12 +580,14 @@ def compare_with_exact(point, normal, eye, lights, colors, r_a, r_d, r_s, m, La,
                 ok = False
                 continue
             e_s = to_float(steps.specular[c])
-            bound = rel * abs(e_s) + max(m, 1) * spec_abs_per_m * cs[c] + ZERO_FLOOR
+            per_m = spec_abs_per_m + _halfway_slack(point, eye, lights[j], model)
+            bound = rel * abs(e_s) + max(m, 1) * per_m * cs[c] + ZERO_FLOOR
             assert abs(t.specular[j, c] - e_s) <= bound, (j, c, t.specular[j, c], e_s)
     if ok:
         for c in range(3):
             e = to_float(ex.total[c])
-            slack = sum(diff_abs * colors[j][c] * r_d[c] + max(m, 1) * spec_abs_per_m
+            slack = sum(diff_abs * colors[j][c] * r_d[c] + max(m, 1)
+                        * (spec_abs_per_m + _halfway_slack(point, eye, lights[j], model))
                         * colors[j][c] * r_s[c] for j in range(len(lights)))  # fmt: skip
             assert abs(t.total[c] - e) <= rel * abs(e) + slack + ZERO_FLOOR
 
@@ -642,6 +659,8 @@ def test_exact_vs_float_huge_and_tiny_coordinates(scene, scale, offset, m, model
     bf=st.sampled_from(Backface),
     m=st.integers(1, 20),
 )
+@example(n=(0, -2, 1), t=1, eps_exp=-11, sign=1.0, eye=(0, -2, -4), model=SpecularModel.BLINN,
+         bf=Backface.OPENGL, m=1)  # fmt: skip  # the eye opposite the light: |L̂ + V̂| ≈ 1e-11
 def test_exact_vs_float_grazing_light(n, t, eps_exp, sign, eye, model, bf, m):
     # Light at t·u ± 10^k·n from the point 0, with u ⟂ n: N·L is within ~1e-11 of 0.
     u = np.cross(n, (1, 0, 0)) if n[1] or n[2] else np.cross(n, (0, 1, 0))
