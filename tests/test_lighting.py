@@ -540,14 +540,14 @@ def _halfway_slack(point, eye, light, model) -> float:
     """Blinn-Phong's H = (L̂ + V̂)/|L̂ + V̂|: the few ulps by which the float unit vectors
     differ from the exact ones become an error of about 16·eps/|L̂ + V̂| in H, and so in N·H.
     Where the light is nearly opposite the eye the sum nearly cancels: at |L̂ + V̂| ≈ 1e-11
-    H from the float L̂ and V̂ may be off by about 4e-4 (the exact path is not). 0 for
-    Phong, whose R has no such cancellation."""
+    H from the float L̂ and V̂ may be off by about 4e-4 (the exact path is not; the code says
+    so at OPPOSITE_TOLERANCE). 0 for Phong, whose R has no such cancellation."""
     if model is not SpecularModel.BLINN:
         return 0.0
     to_l = np.subtract(light, point, dtype=float)
     to_e = np.subtract(eye, point, dtype=float)
     s = float(np.linalg.norm(to_l / np.linalg.norm(to_l) + to_e / np.linalg.norm(to_e)))
-    return 16 * EPS / s if s > 0 else math.inf
+    return 16 * EPS / s if s > 0 else 0.0  # exactly opposite: no highlight on both paths
 
 
 def compare_with_exact(point, normal, eye, lights, colors, r_a, r_d, r_s, m, La, model, bf,
