@@ -343,8 +343,8 @@ def test_an_altered_or_foreign_solution_is_worked_out_again(course, tmp_path, ru
     items[1]["value"]["answer_exact"] = "42"
     other = CourseSecret(bytes(range(32)))
     name = items[1]["signed"]
-    items[1]["tag"] = store._signed_tag(other, name, params[name.split("/")[0]],
-                                        items[1]["value"])  # fmt: skip
+    items[1]["tag"] = store._tag(other, name, store._text(params[name.split("/")[0]]),
+                                 store._text(items[1]["value"]))  # fmt: skip
     items[2]["tag"] = items[2]["tag"][:10]
     for i, item in zip(at, items, strict=True):
         lines[i] = json.dumps(item, ensure_ascii=False) + "\n"
@@ -417,8 +417,9 @@ def test_altered_or_foreign_mistakes_are_computed_again(course, tmp_path, run, s
     items[0]["value"]["mistakes"] = items[0]["value"]["mistakes"][1:]  # one feedback lost
     name = items[1]["signed"]
     items[1]["value"]["key"]["values"][0] = "1/3"  # another key
-    items[1]["tag"] = store._signed_tag(CourseSecret(bytes(range(32))), name,
-                                        params[name.split("/")[0]], items[1]["value"])  # fmt: skip
+    items[1]["tag"] = store._tag(CourseSecret(bytes(range(32))), name,
+                                 store._text(params[name.split("/")[0]]),
+                                 store._text(items[1]["value"]))  # fmt: skip
     for i, item in zip(at, items, strict=True):
         lines[i] = json.dumps(item, ensure_ascii=False) + "\n"
     path.write_text(head + "".join(lines), encoding="utf-8")

@@ -26,6 +26,7 @@ from fractions import Fraction
 
 from cgtutor.answers import format_number
 from cgtutor.answers.limits import MAX_DIGITS, MAX_PLACES
+from cgtutor.answers.numbers import _too_long
 from cgtutor.answers.tolerance import Tolerance
 from cgtutor.kinds.base import Expected, Kind, Misconception, Number, tr
 from cgtutor.outputs.common import plain_decimal
@@ -86,16 +87,10 @@ def _lms(tol: Tolerance, value: Number) -> tuple[Fraction, str]:
     x = Fraction(value) if not isinstance(value, float) else Fraction(repr(value))
     if p is None or x.denominator == 1:
         return x, plain_decimal(x)
-    # rounded half away from zero to p places, as format_number writes it (on integers)
-    num, den = x.numerator, x.denominator
-    scale = 10**p
-    if abs(num) * scale >= _TEXT_LIMIT * den:
-        format_number(value, p, "en")  # too long to write: its error, as before
-    n, rem = divmod(abs(num) * scale, den)
-    if 2 * rem >= den:
-        n += 1
-    r = Fraction(-n if num < 0 else n, scale)
-    return r, plain_decimal(r) if r.denominator == 1 else format_number(r, p, "en")
+    n = _scaled(x, p)  # rounded half away from zero, as format_number writes it
+    if n is None:
+        raise _too_long()  # format_number's error
+    return Fraction(n, 10**p), _scaled_text(n, p)
 
 
 #: :func:`format_number` writes no number of ``MAX_DIGITS`` digits before the point.
@@ -184,10 +179,10 @@ def _numerical_scaled(
 
 
 def _scaled(value: Number, p: int, exact: bool = False) -> int | None:
-    """``value`` rounded half away from zero to ``p`` places, times ``10^p`` (as
-    :func:`_lms` rounds it; a float read as its shortest repr); None for a value that is not
-    finite, whose text would be too long (:func:`_lms` says so), or, ``exact``, that
-    rounding would change."""
+    """``value`` rounded half away from zero to ``p`` places, times ``10^p``, on integers
+    (as :func:`format_number` rounds; a float read as its shortest repr); None for a value
+    that is not finite, whose text would be too long for :func:`format_number`, or,
+    ``exact``, that rounding would change."""
     if type(value) is float:
         if value - value != 0:
             return None

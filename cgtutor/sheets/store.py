@@ -74,7 +74,7 @@ MAX_SIGNED = 3 * MAX_FILE // 4
 _LINE = re.compile(
     rb'\{"(?:variant|signed)": "([a-z][a-z0-9-]*@[0-9]+(?:/[a-z]{2,8})?)", "(?:params|tag)": '
 )
-#: What a signed line's tag is made for (:func:`_signed_tag`).
+#: What a signed line's tag is made for (:func:`_tag`).
 _SIGNED_TAG = "cgtutor-variants-signed"
 #: The line after the variants' lines and before the signed ones: a command that reads
 #: parameters only (``grade``, most exports) stops there, the signed lines are indexed when
@@ -336,15 +336,10 @@ def lookup_signed(
     return store.signed(f"{variant}/{what}", params, secret) if store is not None else None
 
 
-def _signed_tag(secret: Any, name: str, params: Mapping[str, Any], value: Any) -> str:
-    """The tag of a signed line: over the code's fingerprint, the line's name
-    (``kind@seed/what``), the variant's parameters and the value, as their JSON texts
-    (:func:`_text`)."""
-    return _tag(secret, name, _text(params), _text(value))
-
-
 def _tag(secret: Any, name: str, params_text: str, value_text: str) -> str:
-    """:func:`_signed_tag` of the parameters' and the value's JSON texts."""
+    """The tag of a signed line: over the code's fingerprint, the line's name
+    (``kind@seed/what``), and the JSON texts (:func:`_text`) of the variant's parameters and
+    the value."""
     return str(secret.sign(_SIGNED_TAG, code_fingerprint(), name, params_text, value_text))
 
 
